@@ -1,0 +1,1 @@
+//! # twistcar-algebra (placeholder until the algebra issue lands)

@@ -1,0 +1,158 @@
+//! Prescribed inputs: the steering angle φ(t) or the steering torque τ(t).
+
+use serde::Serialize;
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// One harmonic `amplitude · sin(multiple · ω t + phase)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Harmonic {
+    /// Amplitude (rad for angle input, N·m for torque input).
+    pub amplitude: f64,
+    /// Frequency as a multiple of the base frequency ω.
+    pub multiple: f64,
+    /// Phase (rad).
+    pub phase: f64,
+}
+
+/// Shape of a periodic input around its offset.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "shape", rename_all = "lowercase")]
+pub enum Shape {
+    /// A sum of harmonics (a plain sine is one harmonic of multiple 1).
+    Harmonics { terms: Vec<Harmonic> },
+    /// The prototype's triangle wave: `amplitude · (2/π) asin(sin(ω t + phase))`, in phase with a sine.
+    Triangle { amplitude: f64, phase: f64 },
+}
+
+/// A prescribed signal `offset + shape(ω t)`, with its first two derivatives.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct InputSignal {
+    /// Constant part (φ0 or τ0).
+    pub offset: f64,
+    /// Base angular frequency ω (rad/s), > 0.
+    pub omega: f64,
+    /// The periodic part.
+    pub shape: Shape,
+}
+
+impl InputSignal {
+    /// `offset + amplitude · sin(ω t + phase)`.
+    ///
+    /// ```
+    /// use twistcar_numeric::InputSignal;
+    /// let phi = InputSignal::sine(0.0, 0.6, 1.0, 0.0);
+    /// assert!((phi.value(1.0) - 0.6 * 1f64.sin()).abs() < 1e-15);
+    /// ```
+    pub fn sine(offset: f64, amplitude: f64, omega: f64, phase: f64) -> Self {
+        Self { offset, omega, shape: Shape::Harmonics { terms: vec![Harmonic { amplitude, multiple: 1.0, phase }] } }
+    }
+
+    /// `offset + amplitude · tri(ω t + phase)`, a triangle wave with the zeros and peaks of a sine.
+    pub fn triangle(offset: f64, amplitude: f64, omega: f64, phase: f64) -> Self {
+        Self { offset, omega, shape: Shape::Triangle { amplitude, phase } }
+    }
+
+    /// A constant signal.
+    pub fn constant(offset: f64) -> Self {
+        Self { offset, omega: 1.0, shape: Shape::Harmonics { terms: vec![] } }
+    }
+
+    /// Checks that every number is finite and ω > 0; names the offending field.
+    pub fn validate(&self) -> Result<(), String> {
+        if !self.offset.is_finite() {
+            return Err("offset must be finite".into());
+        }
+        if !(self.omega.is_finite() && self.omega > 0.0) {
+            return Err("omega must be finite and > 0".into());
+        }
+        match &self.shape {
+            Shape::Harmonics { terms } => {
+                for h in terms {
+                    if !(h.amplitude.is_finite() && h.multiple.is_finite() && h.phase.is_finite()) {
+                        return Err("harmonic amplitude, multiple and phase must be finite".into());
+                    }
+                    if h.multiple < 0.0 {
+                        return Err("harmonic multiples must be >= 0".into());
+                    }
+                }
+            }
+            Shape::Triangle { amplitude, phase } => {
+                if !(amplitude.is_finite() && phase.is_finite()) {
+                    return Err("amplitude and phase must be finite".into());
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The signal at t.
+    pub fn value(&self, t: f64) -> f64 {
+        self.eval(t).0
+    }
+
+    /// (value, first derivative, second derivative) at t. For the triangle wave the second
+    /// derivative is zero between kinks (its impulses are handled at [`InputSignal::kinks`]).
+    pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        let w = self.omega;
+        match &self.shape {
+            Shape::Harmonics { terms } => {
+                let (mut v, mut d, mut dd) = (self.offset, 0.0, 0.0);
+                for h in terms {
+                    let k = h.multiple * w;
+                    let (s, c) = (k * t + h.phase).sin_cos();
+                    v += h.amplitude * s;
+                    d += h.amplitude * k * c;
+                    dd -= h.amplitude * k * k * s;
+                }
+                (v, d, dd)
+            }
+            Shape::Triangle { amplitude, phase } => {
+                let arg = w * t + phase;
+                let tri = arg.sin().asin() / FRAC_PI_2;
+                let slope = if arg.cos() >= 0.0 { 1.0 } else { -1.0 };
+                (self.offset + amplitude * tri, amplitude * slope * w / FRAC_PI_2, 0.0)
+            }
+        }
+    }
+
+    /// The rate just after t (right limit), which differs from [`InputSignal::eval`] at kinks.
+    pub fn rate_after(&self, t: f64) -> f64 {
+        match &self.shape {
+            Shape::Triangle { amplitude, phase } => {
+                let arg = self.omega * t + phase;
+                // Half-period index just after the kink decides the slope's sign.
+                let k = ((arg - FRAC_PI_2) / PI + 1e-9).floor();
+                let slope = if (k as i64).rem_euclid(2) == 0 { -1.0 } else { 1.0 };
+                amplitude * slope * self.omega / FRAC_PI_2
+            }
+            Shape::Harmonics { .. } => self.eval(t).1,
+        }
+    }
+
+    /// Times in the open interval (t0, t1) where the rate jumps (triangle corners).
+    pub fn kinks(&self, t0: f64, t1: f64) -> Vec<f64> {
+        match &self.shape {
+            Shape::Harmonics { .. } => vec![],
+            Shape::Triangle { amplitude, phase } => {
+                if *amplitude == 0.0 {
+                    return vec![];
+                }
+                // ω t + ψ = π/2 + kπ
+                let first = ((self.omega * t0 + phase - FRAC_PI_2) / PI).floor() as i64;
+                let mut out = vec![];
+                let mut k = first;
+                loop {
+                    let t = (FRAC_PI_2 + k as f64 * PI - phase) / self.omega;
+                    if t >= t1 {
+                        break;
+                    }
+                    if t > t0 {
+                        out.push(t);
+                    }
+                    k += 1;
+                }
+                out
+            }
+        }
+    }
+}

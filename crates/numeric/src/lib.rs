@@ -1,0 +1,32 @@
+//! # twistcar-numeric
+//!
+//! The numerical ground truth of the project: the full, dimensional twistcar model — nonholonomic
+//! constraints (2), singular mass matrix (3), the 6×6 constrained system (4) solved with nalgebra
+//! at every right-hand-side evaluation — integrated by an own DOP853 with dense output.
+//! It also evaluates the nondimensional body-frame model (5)–(7) and the reduced (v, u, φ)
+//! equations (8)–(11) *numerically*, so the symbolic engine can be checked against it.
+//!
+//! It owns: the vehicle's mechanics as plain f64 code, inputs, the integrator, sampling and the
+//! CSV/JSON output of runs. It must not know the symbolic crates (algebra, model, perturbation):
+//! it shares no derivation code with them, which is what makes it independent evidence.
+//!
+//! ```
+//! use twistcar_numeric::{simulate, SimulationSpec};
+//! let run = simulate(&SimulationSpec::paper_fig2(2.0), &mut |_| {}).unwrap();
+//! let s = run.sample(1.0).unwrap();
+//! assert!(s.constraint_residual < 1e-9);
+//! ```
+
+pub mod body;
+mod dop853_tableau;
+pub mod input;
+pub mod integrator;
+pub mod output;
+pub mod simulation;
+pub mod vehicle;
+
+pub use body::{BodyModel, BodyVelocity, ReducedRates};
+pub use input::{Harmonic, InputSignal, Shape};
+pub use integrator::{integrate, IntegrationError, IntegratorOptions, OdeSystem, Stats, Trajectory};
+pub use simulation::{least_squares_slope, simulate, Actuation, Sample, Simulation, SimulationError, SimulationSpec, Summary};
+pub use vehicle::{Coords, Dynamics, Vehicle};

@@ -1,0 +1,364 @@
+//! Driving the full model: initial conditions, integration across input kinks, sampling, summary.
+
+use crate::input::InputSignal;
+use crate::integrator::{integrate, IntegrationError, IntegratorOptions, OdeSystem, Trajectory};
+use crate::vehicle::{Coords, Vehicle};
+use serde::Serialize;
+use std::fmt;
+
+/// What is prescribed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "input", rename_all = "lowercase")]
+pub enum Actuation {
+    /// The steering angle φ(t) is given (kinematic input); τ(t) is an output.
+    Angle { phi: InputSignal },
+    /// The steering torque τ(t) is given (mechanical input), with φ(0) and φ̇(0).
+    Torque { tau: InputSignal, phi_initial: f64, phidot_initial: f64 },
+}
+
+/// Everything one simulation needs.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SimulationSpec {
+    /// The vehicle.
+    pub vehicle: Vehicle,
+    /// The input.
+    pub actuation: Actuation,
+    /// Initial (x, y, θ) of **p** and the body.
+    pub initial_pose: [f64; 3],
+    /// Initial ẋ; ẏ(0), θ̇(0) follow from the constraints.
+    pub xdot_initial: f64,
+    /// Final time (s), > 0.
+    pub t_end: f64,
+    /// Integrator settings.
+    #[serde(skip)]
+    pub options: IntegratorOptions,
+}
+
+impl SimulationSpec {
+    /// The paper's Fig. 2 run: nominal vehicle, φ(t) = 0.6 sin t, q(0) = 0, ẋ(0) = 0.
+    pub fn paper_fig2(t_end: f64) -> Self {
+        Self {
+            vehicle: Vehicle::NOMINAL,
+            actuation: Actuation::Angle { phi: InputSignal::sine(0.0, 0.6, 1.0, 0.0) },
+            initial_pose: [0.0; 3],
+            xdot_initial: 0.0,
+            t_end,
+            options: IntegratorOptions::default(),
+        }
+    }
+}
+
+/// Why a simulation could not run or finish.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SimulationError {
+    /// A parameter is out of range (the message names it).
+    InvalidParameter(String),
+    /// The integrator stopped.
+    Integration(IntegrationError),
+}
+
+impl fmt::Display for SimulationError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::InvalidParameter(m) => f.write_str(m),
+            Self::Integration(e) => write!(f, "integration failed: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for SimulationError {}
+
+impl From<IntegrationError> for SimulationError {
+    fn from(e: IntegrationError) -> Self {
+        Self::Integration(e)
+    }
+}
+
+/// One instant of a simulated motion.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Sample {
+    pub t: f64,
+    pub x: f64,
+    pub y: f64,
+    pub theta: f64,
+    pub phi: f64,
+    pub xdot: f64,
+    pub ydot: f64,
+    pub thetadot: f64,
+    pub phidot: f64,
+    /// Forward speed of **p** in the body frame.
+    pub vx: f64,
+    /// Lateral speed of **p** in the body frame.
+    pub vy: f64,
+    /// Steering torque (input or, in angle mode, the torque the input needs).
+    pub tau: f64,
+    /// |W(q) q̇|, the drift off the constraints.
+    pub constraint_residual: f64,
+}
+
+impl Sample {
+    /// Column names, in [`Sample::values`] order.
+    pub const COLUMNS: [&'static str; 13] =
+        ["t", "x", "y", "theta", "phi", "xdot", "ydot", "thetadot", "phidot", "vx", "vy", "tau", "constraint_residual"];
+
+    /// The values, in [`Sample::COLUMNS`] order.
+    pub fn values(&self) -> [f64; 13] {
+        [
+            self.t,
+            self.x,
+            self.y,
+            self.theta,
+            self.phi,
+            self.xdot,
+            self.ydot,
+            self.thetadot,
+            self.phidot,
+            self.vx,
+            self.vy,
+            self.tau,
+            self.constraint_residual,
+        ]
+    }
+
+    /// The generalized coordinates q.
+    pub fn q(&self) -> Coords {
+        Coords::new(self.x, self.y, self.theta, self.phi)
+    }
+}
+
+/// The right-hand side of the full model as a first-order system.
+struct FullModel<'a> {
+    vehicle: Vehicle,
+    actuation: &'a Actuation,
+}
+
+impl FullModel<'_> {
+    /// Splits a state into (q, q̇); in angle mode φ, φ̇ come from the input.
+    fn unpack(&self, t: f64, y: &[f64]) -> (Coords, Coords, f64) {
+        match self.actuation {
+            Actuation::Angle { phi } => {
+                let (p, pd, pdd) = phi.eval(t);
+                (Coords::new(y[0], y[1], y[2], p), Coords::new(y[3], y[4], y[5], pd), pdd)
+            }
+            Actuation::Torque { tau, .. } => {
+                (Coords::new(y[0], y[1], y[2], y[3]), Coords::new(y[4], y[5], y[6], y[7]), tau.value(t))
+            }
+        }
+    }
+}
+
+impl OdeSystem for FullModel<'_> {
+    fn dim(&self) -> usize {
+        match self.actuation {
+            Actuation::Angle { .. } => 6,
+            Actuation::Torque { .. } => 8,
+        }
+    }
+
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), String> {
+        let (q, qd, forcing) = self.unpack(t, y);
+        match self.actuation {
+            Actuation::Angle { .. } => {
+                let d = self.vehicle.dynamics_angle(&q, &qd, forcing)?;
+                dy[..3].copy_from_slice(&[qd[0], qd[1], qd[2]]);
+                dy[3..6].copy_from_slice(&[d.qddot[0], d.qddot[1], d.qddot[2]]);
+            }
+            Actuation::Torque { .. } => {
+                let d = self.vehicle.dynamics_torque(&q, &qd, forcing)?;
+                dy[..4].copy_from_slice(qd.as_slice());
+                dy[4..].copy_from_slice(d.qddot.as_slice());
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A finished simulation: the spec and its dense trajectory.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    /// What was simulated.
+    pub spec: SimulationSpec,
+    /// Dense solution (state (x, y, θ, ẋ, ẏ, θ̇) in angle mode, (q, q̇) in torque mode).
+    pub trajectory: Trajectory,
+}
+
+/// Runs a simulation; `progress` gets the fraction done (0..=1) after each step.
+pub fn simulate(spec: &SimulationSpec, progress: &mut dyn FnMut(f64)) -> Result<Simulation, SimulationError> {
+    spec.vehicle.validate().map_err(SimulationError::InvalidParameter)?;
+    let input = match &spec.actuation {
+        Actuation::Angle { phi } => phi,
+        Actuation::Torque { tau, .. } => tau,
+    };
+    input.validate().map_err(SimulationError::InvalidParameter)?;
+    if !(spec.t_end.is_finite() && spec.t_end > 0.0) {
+        return Err(SimulationError::InvalidParameter(format!("t_end = {} is out of range: need t_end > 0", spec.t_end)));
+    }
+    let finite = spec.initial_pose.iter().chain([&spec.xdot_initial]).all(|v| v.is_finite());
+    if !finite {
+        return Err(SimulationError::InvalidParameter("the initial pose and xdot(0) must be finite".into()));
+    }
+    spec.options.validate()?;
+    let [x0, y0, th0] = spec.initial_pose;
+    let v = spec.vehicle;
+    let (state0, kinks) = match &spec.actuation {
+        Actuation::Angle { phi } => {
+            let (p, pd, _) = phi.eval(0.0);
+            let q = Coords::new(x0, y0, th0, p);
+            let qd = v.consistent_velocity(&q, spec.xdot_initial, pd).map_err(SimulationError::InvalidParameter)?;
+            (vec![x0, y0, th0, qd[0], qd[1], qd[2]], phi.kinks(0.0, spec.t_end))
+        }
+        Actuation::Torque { tau, phi_initial, phidot_initial } => {
+            if !(phi_initial.is_finite() && phidot_initial.is_finite()) {
+                return Err(SimulationError::InvalidParameter("phi(0) and phidot(0) must be finite".into()));
+            }
+            let q = Coords::new(x0, y0, th0, *phi_initial);
+            let qd = v
+                .consistent_velocity(&q, spec.xdot_initial, *phidot_initial)
+                .map_err(SimulationError::InvalidParameter)?;
+            let mut s = q.as_slice().to_vec();
+            s.extend_from_slice(qd.as_slice());
+            (s, tau.kinks(0.0, spec.t_end))
+        }
+    };
+    let mut model = FullModel { vehicle: v, actuation: &spec.actuation };
+    let mut bounds = vec![0.0];
+    bounds.extend(kinks);
+    bounds.push(spec.t_end);
+    let mut trajectory: Option<Trajectory> = None;
+    let mut state = state0;
+    for w in bounds.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if let (Some(tr), Actuation::Angle { phi }) = (&trajectory, &spec.actuation) {
+            // A corner of the prescribed angle: φ̇ jumps, so the velocities jump by an impulse.
+            let before = tr.y_end();
+            let q = Coords::new(before[0], before[1], before[2], phi.value(a));
+            let qd = Coords::new(before[3], before[4], before[5], phi.eval(a - 1e-12).1);
+            let (after, _) = v.velocity_jump(&q, &qd, phi.rate_after(a)).map_err(SimulationError::InvalidParameter)?;
+            state = vec![before[0], before[1], before[2], after[0], after[1], after[2]];
+        } else if let Some(tr) = &trajectory {
+            state = tr.y_end().to_vec();
+        }
+        let total = spec.t_end;
+        let piece = integrate(&mut model, a, &state, b, &spec.options, &mut |t| progress(t / total))?;
+        match &mut trajectory {
+            None => trajectory = Some(piece),
+            Some(tr) => tr.append(piece),
+        }
+    }
+    Ok(Simulation { spec: spec.clone(), trajectory: trajectory.expect("at least one interval") })
+}
+
+impl Simulation {
+    /// The motion at time t in [0, t_end], from the dense output.
+    pub fn sample(&self, t: f64) -> Option<Sample> {
+        let y = self.trajectory.eval(t)?;
+        let model = FullModel { vehicle: self.spec.vehicle, actuation: &self.spec.actuation };
+        let (q, qd, forcing) = model.unpack(t, &y);
+        let tau = match &self.spec.actuation {
+            Actuation::Torque { .. } => forcing,
+            Actuation::Angle { .. } => self.spec.vehicle.dynamics_angle(&q, &qd, forcing).map(|d| d.tau).unwrap_or(f64::NAN),
+        };
+        let (vx, vy) = Vehicle::body_velocity(&q, &qd);
+        Some(Sample {
+            t,
+            x: q[0],
+            y: q[1],
+            theta: q[2],
+            phi: q[3],
+            xdot: qd[0],
+            ydot: qd[1],
+            thetadot: qd[2],
+            phidot: qd[3],
+            vx,
+            vy,
+            tau,
+            constraint_residual: self.spec.vehicle.constraint_residual(&q, &qd),
+        })
+    }
+
+    /// `n` ≥ 2 samples evenly spaced over [0, t_end].
+    pub fn uniform_samples(&self, n: usize) -> Vec<Sample> {
+        let n = n.max(2);
+        let t_end = self.spec.t_end;
+        (0..n).filter_map(|i| self.sample(t_end * i as f64 / (n - 1) as f64)).collect()
+    }
+
+    /// Samples at the given times; times outside [0, t_end] are an error naming them.
+    pub fn samples_at(&self, times: &[f64]) -> Result<Vec<Sample>, String> {
+        times
+            .iter()
+            .map(|&t| self.sample(t).ok_or_else(|| format!("time {t} is outside [0, {}]", self.spec.t_end)))
+            .collect()
+    }
+
+    /// Summary over a uniform grid of `n` samples.
+    pub fn summary(&self, n: usize) -> Summary {
+        Summary::of(&self.uniform_samples(n), &self.trajectory)
+    }
+}
+
+/// Key numbers of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// Least-squares slope of v_x(t) over the run (the paper's Fig. 5c measure).
+    pub mean_forward_acceleration: f64,
+    /// Accepted integration steps.
+    pub steps: usize,
+    /// Rejected step attempts.
+    pub rejected_steps: usize,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: usize,
+    pub theta_min: f64,
+    pub theta_max: f64,
+    pub phi_min: f64,
+    pub phi_max: f64,
+    /// x(t_end) − x(0).
+    pub displacement_x: f64,
+    /// y(t_end) − y(0).
+    pub displacement_y: f64,
+    /// Largest |W q̇| on the sample grid.
+    pub max_constraint_residual: f64,
+}
+
+impl Summary {
+    fn of(samples: &[Sample], tr: &Trajectory) -> Self {
+        let ts: Vec<f64> = samples.iter().map(|s| s.t).collect();
+        let vx: Vec<f64> = samples.iter().map(|s| s.vx).collect();
+        let fold = |f: fn(&Sample) -> f64| {
+            samples.iter().map(f).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
+        };
+        let (theta_min, theta_max) = fold(|s| s.theta);
+        let (phi_min, phi_max) = fold(|s| s.phi);
+        let (first, last) = (samples[0], samples[samples.len() - 1]);
+        Summary {
+            mean_forward_acceleration: least_squares_slope(&ts, &vx),
+            steps: tr.stats.steps,
+            rejected_steps: tr.stats.rejected,
+            rhs_evaluations: tr.stats.rhs_evaluations,
+            theta_min,
+            theta_max,
+            phi_min,
+            phi_max,
+            displacement_x: last.x - first.x,
+            displacement_y: last.y - first.y,
+            max_constraint_residual: samples.iter().map(|s| s.constraint_residual).fold(0.0, f64::max),
+        }
+    }
+}
+
+/// Slope of the least-squares line through (t_i, y_i).
+pub fn least_squares_slope(t: &[f64], y: &[f64]) -> f64 {
+    let n = t.len() as f64;
+    let tm = t.iter().sum::<f64>() / n;
+    let ym = y.iter().sum::<f64>() / n;
+    let (mut num, mut den) = (0.0, 0.0);
+    for (a, b) in t.iter().zip(y) {
+        num += (a - tm) * (b - ym);
+        den += (a - tm) * (a - tm);
+    }
+    if den == 0.0 {
+        0.0
+    } else {
+        num / den
+    }
+}
