@@ -1,1 +1,89 @@
-pub fn main() -> std::process::ExitCode { std::process::ExitCode::SUCCESS }
+//! # twistcar-cli
+//!
+//! The `twistcar` command line. It only parses arguments, checks them (naming the flag and the
+//! allowed range on bad input), calls the crates, and prints. No mechanics or algebra lives here.
+
+mod progress;
+mod simulate_cmd;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Symbolic-numeric perturbation engine for the twistcar vehicle.
+#[derive(Parser, Debug)]
+#[command(name = "twistcar", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Integrate the full constrained model and print a time series (CSV) or samples + summary (JSON).
+    Simulate(Box<simulate_cmd::SimulateArgs>),
+    /// Simulate the paper's nominal vehicle and write Figs. 2, 3, 4 as SVG, with the CSV behind each.
+    Figures(simulate_cmd::FiguresArgs),
+}
+
+/// A failure to report: a one-line message and the exit code.
+#[derive(Debug)]
+pub struct CliError {
+    pub message: String,
+    pub code: u8,
+}
+
+impl CliError {
+    /// Bad input (exit code 2).
+    pub fn usage(message: impl Into<String>) -> Self {
+        Self { message: message.into(), code: 2 }
+    }
+    /// The work failed (exit code 1).
+    pub fn failed(message: impl Into<String>) -> Self {
+        Self { message: message.into(), code: 1 }
+    }
+}
+
+/// Runs the command line given by `args` (the first item is the program name), writing results
+/// to `out`.
+pub fn run<I, T>(args: I, out: &mut dyn std::io::Write) -> Result<(), CliError>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help and --version.
+            let _ = write!(out, "{e}");
+            return Ok(());
+        }
+        Err(e) => return Err(CliError::usage(one_line(&e.render().to_string()))),
+    };
+    match cli.command {
+        Command::Simulate(a) => simulate_cmd::simulate(&a, out),
+        Command::Figures(a) => simulate_cmd::figures(&a, out),
+    }
+}
+
+/// Clap's multi-line errors folded onto one line.
+fn one_line(text: &str) -> String {
+    let parts: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("For more information") && !l.starts_with("Usage:"))
+        .collect();
+    parts.join(" ").trim_start_matches("error: ").to_string()
+}
+
+/// Entry point of the binary.
+pub fn main() -> ExitCode {
+    let stdout = std::io::stdout();
+    let mut lock = stdout.lock();
+    match run(std::env::args_os(), &mut lock) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", e.message);
+            ExitCode::from(e.code)
+        }
+    }
+}

@@ -4,6 +4,9 @@
 //! Sec. II.10, and Hairer's Fortran code `dop853.f`. Stage 12 (index 12) is the FSAL
 //! evaluation f(t + h, y_new); stages 13–15 exist only for the dense output.
 
+// The published digits are kept as printed, beyond f64 precision, to compare with the source.
+#![allow(clippy::excessive_precision)]
+
 pub const STAGES: usize = 12;
 pub const STAGES_EXTENDED: usize = 16;
 

@@ -50,7 +50,7 @@ impl IntegratorOptions {
         if self.max_steps == 0 {
             return bad("max_steps must be positive");
         }
-        if !(self.max_step > 0.0) {
+        if self.max_step.is_nan() || self.max_step <= 0.0 {
             return bad("max_step must be positive");
         }
         if let Some(h) = self.fixed_step {
@@ -334,7 +334,8 @@ pub fn integrate(
     Ok(Trajectory { dim: n, segments, y_end: y, t_end, stats })
 }
 
-type EvalFn<'a> = dyn FnMut(&mut dyn OdeSystem, &mut Stats, f64, &[f64], &mut [f64]) -> Result<(), IntegrationError> + 'a;
+type EvalFn<'a> =
+    dyn FnMut(&mut dyn OdeSystem, &mut Stats, f64, &[f64], &mut [f64]) -> Result<(), IntegrationError> + 'a;
 
 /// Hairer's starting-step heuristic (`hinit` of dop853.f).
 fn initial_step(

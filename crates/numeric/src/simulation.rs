@@ -191,7 +191,10 @@ pub fn simulate(spec: &SimulationSpec, progress: &mut dyn FnMut(f64)) -> Result<
     };
     input.validate().map_err(SimulationError::InvalidParameter)?;
     if !(spec.t_end.is_finite() && spec.t_end > 0.0) {
-        return Err(SimulationError::InvalidParameter(format!("t_end = {} is out of range: need t_end > 0", spec.t_end)));
+        return Err(SimulationError::InvalidParameter(format!(
+            "t_end = {} is out of range: need t_end > 0",
+            spec.t_end
+        )));
     }
     let finite = spec.initial_pose.iter().chain([&spec.xdot_initial]).all(|v| v.is_finite());
     if !finite {
@@ -256,7 +259,9 @@ impl Simulation {
         let (q, qd, forcing) = model.unpack(t, &y);
         let tau = match &self.spec.actuation {
             Actuation::Torque { .. } => forcing,
-            Actuation::Angle { .. } => self.spec.vehicle.dynamics_angle(&q, &qd, forcing).map(|d| d.tau).unwrap_or(f64::NAN),
+            Actuation::Angle { .. } => {
+                self.spec.vehicle.dynamics_angle(&q, &qd, forcing).map(|d| d.tau).unwrap_or(f64::NAN)
+            }
         };
         let (vx, vy) = Vehicle::body_velocity(&q, &qd);
         Some(Sample {

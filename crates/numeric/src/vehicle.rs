@@ -81,10 +81,7 @@ impl Vehicle {
         let (s, c) = th.sin_cos();
         let (sp, cp) = (th + ph).sin_cos();
         let (xd, yd, thd, phd) = (qd[0], qd[1], qd[2], qd[3]);
-        Vector2::new(
-            thd * (c * xd + s * yd),
-            (thd + phd) * (cp * xd + sp * yd) + self.l2 * ph.sin() * phd * thd,
-        )
+        Vector2::new(thd * (c * xd + s * yd), (thd + phd) * (cp * xd + sp * yd) + self.l2 * ph.sin() * phd * thd)
     }
 
     /// |W(q) q̇|, zero on admissible velocities.

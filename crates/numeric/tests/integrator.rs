@@ -91,7 +91,10 @@ fn dense_output_has_order_seven_or_better_between_steps() {
 fn adaptive_run_meets_a_tight_tolerance_everywhere() {
     let opts = IntegratorOptions { rtol: 1e-12, atol: 1e-14, ..Default::default() };
     let tr = integrate(&mut Forced, 0.0, &[1.0, 0.0], 30.0, &opts, &mut |_| {}).unwrap();
-    let worst = (0..3000).map(|i| i as f64 * 0.01).map(|t| (tr.eval(t).unwrap()[0] - forced_exact(t)).abs()).fold(0.0, f64::max);
+    let worst = (0..3000)
+        .map(|i| i as f64 * 0.01)
+        .map(|t| (tr.eval(t).unwrap()[0] - forced_exact(t)).abs())
+        .fold(0.0, f64::max);
     assert!(worst < 1e-10, "max dense-output error {worst:e}");
     assert!(tr.stats.steps > 10 && tr.stats.rhs_evaluations >= 15 * tr.stats.steps);
     assert!(tr.eval(30.1).is_none() && tr.eval(-0.1).is_none());
@@ -122,7 +125,14 @@ impl OdeSystem for BlowUp {
 
 #[test]
 fn a_blow_up_ends_in_a_clear_error_not_a_hang() {
-    let r = integrate(&mut BlowUp, 0.0, &[1.0], 2.0, &IntegratorOptions { max_steps: 100_000, ..Default::default() }, &mut |_| {});
+    let r = integrate(
+        &mut BlowUp,
+        0.0,
+        &[1.0],
+        2.0,
+        &IntegratorOptions { max_steps: 100_000, ..Default::default() },
+        &mut |_| {},
+    );
     match r {
         Err(IntegrationError::StepSizeUnderflow { t, .. })
         | Err(IntegrationError::TooManySteps { t, .. })
@@ -133,7 +143,14 @@ fn a_blow_up_ends_in_a_clear_error_not_a_hang() {
 
 #[test]
 fn step_limit_and_bad_options_are_reported() {
-    let r = integrate(&mut Forced, 0.0, &[1.0, 0.0], 100.0, &IntegratorOptions { max_steps: 5, ..Default::default() }, &mut |_| {});
+    let r = integrate(
+        &mut Forced,
+        0.0,
+        &[1.0, 0.0],
+        100.0,
+        &IntegratorOptions { max_steps: 5, ..Default::default() },
+        &mut |_| {},
+    );
     assert!(matches!(r, Err(IntegrationError::TooManySteps { max_steps: 5, .. })), "{r:?}");
     let bad = IntegratorOptions { rtol: 0.0, ..Default::default() };
     let r = integrate(&mut Forced, 0.0, &[1.0, 0.0], 1.0, &bad, &mut |_| {});

@@ -59,7 +59,8 @@ fn random_state(r: &mut Rng, veh: &Vehicle) -> (Coords, Coords) {
 fn dimensional_and_body_models_agree_after_scaling() {
     let mut r = Rng(3);
     for _ in 0..40 {
-        let veh = Vehicle { m: r.range(1.0, 50.0), l1: r.range(0.1, 1.0), l2: r.range(0.1, 1.0), l3: r.range(0.05, 0.8) };
+        let veh =
+            Vehicle { m: r.range(1.0, 50.0), l1: r.range(0.1, 1.0), l2: r.range(0.1, 1.0), l3: r.range(0.05, 0.8) };
         let body = BodyModel::of(&veh);
         let (l, m, omega) = (veh.length(), veh.m, r.range(0.5, 3.0));
         let (q, qd) = random_state(&mut r, &veh);
@@ -139,7 +140,11 @@ fn reduced_equations_reproduce_the_full_model() {
     let body = BodyModel::of(&unit);
     let spec = SimulationSpec {
         vehicle: unit,
-        actuation: Actuation::Torque { tau: InputSignal::sine(0.0, 0.4, 1.0, 0.0), phi_initial: 0.2, phidot_initial: 0.0 },
+        actuation: Actuation::Torque {
+            tau: InputSignal::sine(0.0, 0.4, 1.0, 0.0),
+            phi_initial: 0.2,
+            phidot_initial: 0.0,
+        },
         initial_pose: [0.0; 3],
         xdot_initial: 0.7,
         t_end: 15.0,
@@ -149,7 +154,9 @@ fn reduced_equations_reproduce_the_full_model() {
     let s0 = full.sample(0.0).unwrap();
     let vb0 = BodyVelocity::new(s0.vx, s0.vy, s0.thetadot, s0.phidot);
     let (v0, u0) = body.reduced_coordinates(s0.phi, &vb0);
-    let red = integrate(&mut Reduced { body }, 0.0, &[v0, u0, s0.phi, 0.0], 15.0, &IntegratorOptions::default(), &mut |_| {}).unwrap();
+    let red =
+        integrate(&mut Reduced { body }, 0.0, &[v0, u0, s0.phi, 0.0], 15.0, &IntegratorOptions::default(), &mut |_| {})
+            .unwrap();
     for k in 0..=15 {
         let t = k as f64;
         let s = full.sample(t).unwrap();
@@ -168,7 +175,11 @@ fn constraints_hold_along_every_kind_of_trajectory() {
             ..SimulationSpec::paper_fig2(30.0)
         },
         SimulationSpec {
-            actuation: Actuation::Torque { tau: InputSignal::sine(0.0, 1.0, 1.0, 0.0), phi_initial: PI, phidot_initial: 0.0 },
+            actuation: Actuation::Torque {
+                tau: InputSignal::sine(0.0, 1.0, 1.0, 0.0),
+                phi_initial: PI,
+                phidot_initial: 0.0,
+            },
             ..SimulationSpec::paper_fig2(30.0)
         },
     ];
@@ -229,6 +240,7 @@ fn bad_parameters_are_named_errors() {
     assert!(bad(|s| s.vehicle.l3 = -1.0).starts_with("l3"));
     assert!(bad(|s| s.vehicle.l2 = f64::NAN).starts_with("l2"));
     assert!(bad(|s| s.t_end = -1.0).starts_with("t_end"));
-    assert!(bad(|s| s.actuation = Actuation::Angle { phi: InputSignal::sine(0.0, f64::INFINITY, 1.0, 0.0) }).contains("finite"));
+    assert!(bad(|s| s.actuation = Actuation::Angle { phi: InputSignal::sine(0.0, f64::INFINITY, 1.0, 0.0) })
+        .contains("finite"));
     assert!(bad(|s| s.actuation = Actuation::Angle { phi: InputSignal::sine(0.0, 1.0, 0.0, 0.0) }).contains("omega"));
 }

@@ -1,0 +1,174 @@
+//! The paper's simulation figures: Fig. 2 (TC, angle input), Fig. 3 (RR, two l3), Fig. 4 (torque).
+
+use crate::plot::{write_csv, LinePlot, LineStyle, Series, VehicleSnapshot};
+use crate::FigureError;
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+use twistcar_numeric::{simulate, Actuation, InputSignal, Sample, Simulation, SimulationSpec, Vehicle};
+
+/// A written file and what it shows.
+#[derive(Clone, Debug)]
+pub struct FigureFile {
+    pub path: PathBuf,
+    pub description: String,
+}
+
+fn run(spec: &SimulationSpec, progress: &mut dyn FnMut(&str, f64), name: &str) -> Result<Simulation, FigureError> {
+    simulate(spec, &mut |f| progress(name, f)).map_err(|e| FigureError::Simulation(format!("{name}: {e}")))
+}
+
+fn xy(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
+    samples.iter().map(|s| (s.t, f(s))).collect()
+}
+
+fn snapshot(v: &Vehicle, s: &Sample) -> VehicleSnapshot {
+    VehicleSnapshot { points: v.outline(&s.q()), headings: (s.theta, s.theta + s.phi), axle_half_width: 0.12 }
+}
+
+fn samples_csv(path: &Path, samples: &[Sample]) -> Result<(), FigureError> {
+    let rows: Vec<Vec<f64>> = samples.iter().map(|s| s.values().to_vec()).collect();
+    write_csv(path, &Sample::COLUMNS, &rows)
+}
+
+/// Runs the simulations behind Figs. 2, 3 and 4 of the paper and writes SVG plots and CSV data
+/// into `out`. `progress(name, fraction)` reports each run.
+pub fn paper_figures(out: &Path, progress: &mut dyn FnMut(&str, f64)) -> Result<Vec<FigureFile>, FigureError> {
+    std::fs::create_dir_all(out).map_err(|e| FigureError::Io(out.to_path_buf(), e))?;
+    let mut files = Vec::new();
+    let mut emit = |plot: &LinePlot, name: &str, what: &str| -> Result<(), FigureError> {
+        let path = out.join(format!("{name}.svg"));
+        plot.write_svg(&path, 800, if plot.equal_aspect { 640 } else { 420 })?;
+        files.push(FigureFile { path, description: what.to_string() });
+        Ok(())
+    };
+
+    // Fig. 2: TC under φ = 0.6 sin t, snapshots at t = 0, 2π, 4π, 6π.
+    let t2 = 6.0 * PI;
+    let fig2 = run(&SimulationSpec::paper_fig2(t2), progress, "fig2")?;
+    let s2 = fig2.uniform_samples(2001);
+    samples_csv(&out.join("fig2.csv"), &s2)?;
+    let veh = fig2.spec.vehicle;
+    emit(
+        &LinePlot {
+            title: "Fig. 2a  forward speed v_x(t), phi = 0.6 sin t (TC)".into(),
+            x_label: "t [s]".into(),
+            y_label: "v_x [m/s]".into(),
+            series: vec![Series::solid("", xy(&s2, |s| s.vx))],
+            ..Default::default()
+        },
+        "fig2a_vx",
+        "Fig. 2a: forward speed under steering-angle input (TC)",
+    )?;
+    emit(
+        &LinePlot {
+            title: "Fig. 2b  body angle theta(t)".into(),
+            x_label: "t [s]".into(),
+            y_label: "theta [rad]".into(),
+            series: vec![Series::solid("", xy(&s2, |s| s.theta))],
+            ..Default::default()
+        },
+        "fig2b_theta",
+        "Fig. 2b: body angle, diverging oscillations",
+    )?;
+    let snaps: Vec<VehicleSnapshot> =
+        (0..4).filter_map(|k| fig2.sample(2.0 * PI * k as f64)).map(|s| snapshot(&veh, &s)).collect();
+    emit(
+        &LinePlot {
+            title: "Fig. 2c  trajectory of p, snapshots at t = 0, 2pi, 4pi, 6pi".into(),
+            x_label: "x [m]".into(),
+            y_label: "y [m]".into(),
+            series: vec![Series::solid("p", s2.iter().map(|s| (s.x, s.y)).collect())],
+            equal_aspect: true,
+            snapshots: snaps,
+        },
+        "fig2c_trajectory",
+        "Fig. 2c: trajectory of p with vehicle snapshots",
+    )?;
+
+    // Fig. 3: RR, φ = π + 0.6 sin t, l3 = 0.2 (solid) and 0.6 (dashed).
+    let mut series = Vec::new();
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    for (k, l3) in [0.2, 0.6].into_iter().enumerate() {
+        let mut spec = SimulationSpec::paper_fig2(6.0 * PI);
+        spec.vehicle.l3 = l3;
+        spec.actuation = Actuation::Angle { phi: InputSignal::sine(PI, 0.6, 1.0, 0.0) };
+        let sim = run(&spec, progress, &format!("fig3 l3={l3}"))?;
+        let s = sim.uniform_samples(2001);
+        if k == 0 {
+            rows = s.iter().map(|x| vec![x.t, x.vx]).collect();
+        } else {
+            for (r, x) in rows.iter_mut().zip(&s) {
+                r.push(x.vx);
+            }
+        }
+        let style = if k == 0 { LineStyle::Solid } else { LineStyle::Dashed };
+        series.push(Series::solid(format!("l3 = {l3} m"), xy(&s, |x| x.vx)).with_style(style));
+    }
+    write_csv(&out.join("fig3.csv"), &["t", "vx_l3_0.2", "vx_l3_0.6"], &rows)?;
+    emit(
+        &LinePlot {
+            title: "Fig. 3  v_x(t) of the roller racer, phi = pi + 0.6 sin t".into(),
+            x_label: "t [s]".into(),
+            y_label: "v_x [m/s]".into(),
+            series,
+            ..Default::default()
+        },
+        "fig3_vx",
+        "Fig. 3: direction reversal of the roller racer with l3",
+    )?;
+
+    // Fig. 4: τ = sin t N·m from rest, φ(0) = 0 and φ(0) = π.
+    let t4 = 60.0;
+    let torque = |phi0: f64| {
+        let mut spec = SimulationSpec::paper_fig2(t4);
+        spec.actuation =
+            Actuation::Torque { tau: InputSignal::sine(0.0, 1.0, 1.0, 0.0), phi_initial: phi0, phidot_initial: 0.0 };
+        spec
+    };
+    let tc = run(&torque(0.0), progress, "fig4 phi0=0")?;
+    let rr = run(&torque(PI), progress, "fig4 phi0=pi")?;
+    let (stc, srr) = (tc.uniform_samples(3001), rr.uniform_samples(3001));
+    samples_csv(&out.join("fig4_phi0_0.csv"), &stc)?;
+    samples_csv(&out.join("fig4_phi0_pi.csv"), &srr)?;
+    emit(
+        &LinePlot {
+            title: "Fig. 4a  angles under torque tau = sin t".into(),
+            x_label: "t [s]".into(),
+            y_label: "angle [rad]".into(),
+            series: vec![
+                Series::solid("theta, phi(0) = 0", xy(&stc, |s| s.theta)),
+                Series::solid("phi, phi(0) = 0", xy(&stc, |s| s.phi)).with_style(LineStyle::Dashed),
+                Series::solid("phi, phi(0) = pi", xy(&srr, |s| s.phi)).with_style(LineStyle::Dotted),
+            ],
+            ..Default::default()
+        },
+        "fig4a_angles",
+        "Fig. 4a: decaying angles from phi(0)=0; flip from pi to 2 pi",
+    )?;
+    let snaps: Vec<VehicleSnapshot> =
+        (0..=4).filter_map(|k| tc.sample(t4 * k as f64 / 4.0)).map(|s| snapshot(&tc.spec.vehicle, &s)).collect();
+    emit(
+        &LinePlot {
+            title: "Fig. 4b  trajectory of p under torque input, phi(0) = 0".into(),
+            x_label: "x [m]".into(),
+            y_label: "y [m]".into(),
+            series: vec![Series::solid("p", stc.iter().map(|s| (s.x, s.y)).collect())],
+            equal_aspect: true,
+            snapshots: snaps,
+        },
+        "fig4b_trajectory",
+        "Fig. 4b: trajectory and snapshots under torque input",
+    )?;
+    emit(
+        &LinePlot {
+            title: "Fig. 4c  forward speed v_x(t), phi(0) = 0".into(),
+            x_label: "t [s]".into(),
+            y_label: "v_x [m/s]".into(),
+            series: vec![Series::solid("", xy(&stc, |s| s.vx))],
+            ..Default::default()
+        },
+        "fig4c_vx",
+        "Fig. 4c: forward speed under torque input",
+    )?;
+    Ok(files)
+}
