@@ -1,1 +1,43 @@
-//! # twistcar-algebra (placeholder until the algebra issue lands)
+//! # twistcar-algebra
+//!
+//! The exact term algebra every coefficient of the project comes out of:
+//!
+//! - [`Polynomial`]: sparse multivariate polynomials over ℚ ([`Rational`] = `BigRational`) in
+//!   named variables, canonical form;
+//! - [`gcd`], [`content_in`], [`square_free`]: a real multivariate GCD (recursive primitive PRS),
+//!   contents, primitive parts, Yun's square-free factorization;
+//! - [`RationalFunction`]: quotients always in lowest terms with a normalized denominator;
+//! - [`PoissonSeries`]: sums of c · t^j · cos(n t), c · t^j · sin(n t) over any [`Ring`], with
+//!   product-to-sum multiplication, d/dt and ∫₀ᵗ in closed form;
+//! - [`EpsSeries`]: truncated power series in ε over any ring, with inverse and Taylor
+//!   compositions (sin, cos, exp, 1/(1+x));
+//! - the plain text syntax ([`parse_expr`], `str::parse`) and printers (text, LaTeX).
+//!
+//! It owns arithmetic only and must not know the twistcar or any other model: no formula of the
+//! paper lives here. It is written here rather than taken from a CAS crate because it is the core
+//! of the project — its representation (canonical sparse terms, Poisson keys) is what the
+//! expansion's speed depends on — and it needs only num-bigint/num-rational underneath.
+//!
+//! ```
+//! use twistcar_algebra::RationalFunction;
+//! let r: RationalFunction = "1/(1-alpha) - 1/(1-alpha)^2".parse().unwrap();
+//! assert_eq!(r.to_string(), "-alpha/(1 - alpha)^2");
+//! ```
+
+mod eps;
+mod gcd;
+mod parse;
+mod poisson;
+mod poly;
+mod print;
+mod ratfun;
+mod ring;
+
+pub use eps::EpsSeries;
+pub use gcd::{content_and_primitive, content_in, display_factors, gcd, square_free};
+pub use parse::{parse_expr, CallFn, Expr, ParseError};
+pub use poisson::{PoissonKey, PoissonSeries, Trig};
+pub use poly::Polynomial;
+pub use print::{latex_variable, polynomial_latex, polynomial_text, rational_function_latex, rational_function_text};
+pub use ratfun::{AlgebraError, RationalFunction};
+pub use ring::{rational, rational_to_f64, Field, Rational, Ring, ToF64};

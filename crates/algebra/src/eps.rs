@@ -1,0 +1,229 @@
+//! Truncated power series in ε over any coefficient ring.
+
+use crate::ratfun::AlgebraError;
+use crate::ring::{Field, Rational, Ring};
+use num_bigint::BigInt;
+
+/// c₀ + c₁ ε + … + c_N ε^N + O(ε^(N+1)).
+///
+/// The truncation order N travels with the value: operations keep the smaller order of their
+/// operands, and exact values (constants made by [`Ring::one`], [`EpsSeries::exact`]) have
+/// order `usize::MAX`, so they never truncate anything.
+///
+/// ```
+/// use twistcar_algebra::{EpsSeries, Rational, Ring, rational};
+/// let x = EpsSeries::<Rational>::eps(6);
+/// let (s, c) = (x.sin().unwrap(), x.cos().unwrap());
+/// assert_eq!(s.mul(&s).add(&c.mul(&c)), EpsSeries::one().truncate(6));
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct EpsSeries<C> {
+    /// Coefficients c₀…, without trailing zeros; at most order + 1 of them.
+    coeffs: Vec<C>,
+    order: usize,
+}
+
+impl<C: Ring> EpsSeries<C> {
+    /// Σ coeffs[k] ε^k + O(ε^(order+1)); coefficients beyond the order are dropped.
+    pub fn new(mut coeffs: Vec<C>, order: usize) -> Self {
+        if coeffs.len() > order.saturating_add(1) {
+            coeffs.truncate(order + 1);
+        }
+        while coeffs.last().is_some_and(Ring::is_zero) {
+            coeffs.pop();
+        }
+        Self { coeffs, order }
+    }
+    /// An exact (untruncated) polynomial in ε.
+    pub fn exact(coeffs: Vec<C>) -> Self {
+        Self::new(coeffs, usize::MAX)
+    }
+    /// The constant c, exact.
+    pub fn constant(c: C) -> Self {
+        Self::exact(vec![c])
+    }
+    /// ε itself, truncated at `order`.
+    pub fn eps(order: usize) -> Self {
+        Self::new(vec![C::zero(), C::one()], order)
+    }
+    /// The truncation order N (`usize::MAX` when exact).
+    pub fn order(&self) -> usize {
+        self.order
+    }
+    /// The coefficient of ε^k (zero beyond the stored ones).
+    pub fn coeff(&self, k: usize) -> C {
+        self.coeffs.get(k).cloned().unwrap_or_else(C::zero)
+    }
+    /// The stored coefficients c₀, c₁, ….
+    pub fn coefficients(&self) -> &[C] {
+        &self.coeffs
+    }
+    /// The same series truncated at a lower order.
+    pub fn truncate(&self, order: usize) -> Self {
+        Self::new(self.coeffs.clone(), order.min(self.order))
+    }
+    /// Smallest k with c_k ≠ 0 (None for zero).
+    pub fn valuation(&self) -> Option<usize> {
+        self.coeffs.iter().position(|c| !c.is_zero())
+    }
+    /// Applies `f` to every coefficient.
+    pub fn map<D: Ring>(&self, f: impl Fn(&C) -> D) -> EpsSeries<D> {
+        EpsSeries::new(self.coeffs.iter().map(f).collect(), self.order)
+    }
+    /// Multiplies every coefficient by `c`.
+    pub fn mul_coefficient(&self, c: &C) -> Self {
+        self.map(|x| x.mul(c))
+    }
+    /// d/dε (the order drops by one).
+    pub fn derivative(&self) -> Self {
+        let coeffs = self
+            .coeffs
+            .iter()
+            .enumerate()
+            .skip(1)
+            .map(|(k, c)| c.scale(&Rational::from_integer(BigInt::from(k))))
+            .collect();
+        Self::new(coeffs, self.order.saturating_sub(1))
+    }
+    /// Σ c_k x^k for a value x in the coefficient ring (Horner).
+    pub fn eval(&self, x: &C) -> C {
+        self.coeffs.iter().rev().fold(C::zero(), |acc, c| acc.mul(x).add(c))
+    }
+
+    /// f(self) for f = Σ a_k x^k (a_k given as rationals), valid when self has no constant term.
+    fn compose_taylor(&self, a: impl Fn(usize) -> Rational) -> Result<Self, AlgebraError> {
+        if !self.coeff(0).is_zero() {
+            return Err(AlgebraError::NonzeroConstantTerm);
+        }
+        let n = self.order;
+        if n == usize::MAX && !self.coeffs.is_empty() {
+            return Err(AlgebraError::InfiniteSeries);
+        }
+        let mut acc = Self::new(vec![C::from_rational(&a(0))], n);
+        let mut power = Self::new(vec![C::one()], n);
+        let v = self.valuation().unwrap_or(usize::MAX);
+        let mut k: usize = 1;
+        while v != usize::MAX && k.saturating_mul(v) <= n {
+            power = power.mul(self);
+            let ak = a(k);
+            if ak != Rational::from_integer(0.into()) {
+                acc = acc.add(&power.scale(&ak));
+            }
+            k += 1;
+        }
+        Ok(acc)
+    }
+
+    /// sin(self), for self without constant term.
+    pub fn sin(&self) -> Result<Self, AlgebraError> {
+        self.compose_taylor(|k| if k % 2 == 1 { sign(k / 2) / factorial(k) } else { Rational::from_integer(0.into()) })
+    }
+    /// cos(self), for self without constant term.
+    pub fn cos(&self) -> Result<Self, AlgebraError> {
+        self.compose_taylor(|k| if k % 2 == 0 { sign(k / 2) / factorial(k) } else { Rational::from_integer(0.into()) })
+    }
+    /// exp(self), for self without constant term.
+    pub fn exp(&self) -> Result<Self, AlgebraError> {
+        self.compose_taylor(|k| Rational::from_integer(1.into()) / factorial(k))
+    }
+    /// 1/(1 + self), for self without constant term.
+    pub fn inv_one_plus(&self) -> Result<Self, AlgebraError> {
+        self.compose_taylor(sign)
+    }
+    /// Σ a_k self^k for a truncated series a (composition a ∘ self), self without constant term.
+    pub fn compose_into(&self, outer: &EpsSeries<C>) -> Result<Self, AlgebraError> {
+        if !self.coeff(0).is_zero() {
+            return Err(AlgebraError::NonzeroConstantTerm);
+        }
+        let n = self.order.min(outer.order);
+        let mut acc = Self::new(vec![], n);
+        for c in outer.coeffs.iter().rev() {
+            acc = acc.mul(self).add(&Self::new(vec![c.clone()], n));
+        }
+        Ok(acc)
+    }
+}
+
+fn sign(k: usize) -> Rational {
+    Rational::from_integer(if k.is_multiple_of(2) { 1 } else { -1 }.into())
+}
+
+fn factorial(k: usize) -> Rational {
+    Rational::from_integer((1..=k).fold(BigInt::from(1), |a, i| a * BigInt::from(i)))
+}
+
+impl<C: Field> EpsSeries<C> {
+    /// 1/self when c₀ is invertible, by the recurrence b_k = −b₀ Σ_{i=1..k} a_i b_(k−i).
+    pub fn inverse(&self) -> Option<Self> {
+        let b0 = self.coeff(0).inv()?;
+        let n = self.order;
+        if n == usize::MAX && self.coeffs.len() > 1 {
+            return None;
+        }
+        let mut b: Vec<C> = vec![b0.clone()];
+        for k in 1..=n.min(usize::MAX - 1) {
+            if n == usize::MAX {
+                break;
+            }
+            let mut s = C::zero();
+            for i in 1..=k.min(self.coeffs.len().saturating_sub(1)) {
+                s = s.add(&self.coeffs[i].mul(&b[k - i]));
+            }
+            b.push(s.mul(&b0).neg());
+        }
+        Some(Self::new(b, n))
+    }
+}
+
+impl<C: Ring> Ring for EpsSeries<C> {
+    fn zero() -> Self {
+        Self::exact(vec![])
+    }
+    fn one() -> Self {
+        Self::exact(vec![C::one()])
+    }
+    fn is_zero(&self) -> bool {
+        self.coeffs.is_empty()
+    }
+    fn from_rational(q: &Rational) -> Self {
+        Self::exact(vec![C::from_rational(q)])
+    }
+    fn add(&self, o: &Self) -> Self {
+        let n = self.order.min(o.order);
+        let len = self.coeffs.len().max(o.coeffs.len());
+        Self::new((0..len).map(|k| self.coeff(k).add(&o.coeff(k))).collect(), n)
+    }
+    fn sub(&self, o: &Self) -> Self {
+        let n = self.order.min(o.order);
+        let len = self.coeffs.len().max(o.coeffs.len());
+        Self::new((0..len).map(|k| self.coeff(k).sub(&o.coeff(k))).collect(), n)
+    }
+    fn neg(&self) -> Self {
+        self.map(Ring::neg)
+    }
+    fn mul(&self, o: &Self) -> Self {
+        let n = self.order.min(o.order);
+        if self.coeffs.is_empty() || o.coeffs.is_empty() {
+            return Self::new(vec![], n);
+        }
+        let len = (self.coeffs.len() + o.coeffs.len() - 1).min(n.saturating_add(1));
+        let mut out = vec![C::zero(); len];
+        for (i, a) in self.coeffs.iter().enumerate() {
+            if a.is_zero() {
+                continue;
+            }
+            for (j, b) in o.coeffs.iter().enumerate() {
+                if i + j >= len {
+                    break;
+                }
+                if !b.is_zero() {
+                    out[i + j] = out[i + j].add(&a.mul(b));
+                }
+            }
+        }
+        Self::new(out, n)
+    }
+    fn scale(&self, q: &Rational) -> Self {
+        self.map(|c| c.scale(q))
+    }
+}

@@ -1,0 +1,395 @@
+//! Poisson series in t: finite sums of c · t^j · cos(n t) and c · t^j · sin(n t).
+//!
+//! As in celestial-mechanics series processors (TRIP, Piranha), a term is keyed by its
+//! "monomial" (t-power j, harmonic n, trigonometric kind) and products are done by the
+//! product-to-sum rules, so the representation stays canonical: one term per key, n ≥ 0,
+//! no sin(0·t), no zero coefficients.
+
+use crate::ring::{Field, Rational, Ring, ToF64};
+use std::collections::BTreeMap;
+use std::fmt;
+
+/// cos or sin.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Trig {
+    Cos,
+    Sin,
+}
+
+impl Trig {
+    /// "cos" or "sin".
+    pub fn name(self) -> &'static str {
+        match self {
+            Trig::Cos => "cos",
+            Trig::Sin => "sin",
+        }
+    }
+}
+
+/// The monomial t^j · trig(n t) of a term. `cos(0 t)` is the plain power t^j.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct PoissonKey {
+    /// Power j of t.
+    pub t_power: u32,
+    /// Harmonic n ≥ 0.
+    pub harmonic: u32,
+    /// cos or sin (never sin with n = 0).
+    pub trig: Trig,
+}
+
+impl PoissonKey {
+    /// t^j cos(n t) or t^j sin(n t).
+    pub fn new(t_power: u32, harmonic: u32, trig: Trig) -> Self {
+        Self { t_power, harmonic, trig }
+    }
+}
+
+/// A finite Poisson series with coefficients in `C`.
+///
+/// ```
+/// use twistcar_algebra::{PoissonSeries, Ring, Rational, rational};
+/// let s = PoissonSeries::<Rational>::sin(1);
+/// // sin² t = 1/2 − cos(2t)/2, and its integral from 0.
+/// let s2 = s.mul(&s);
+/// assert_eq!(s2.mean(), rational(1, 2));
+/// let i = s2.integrate();
+/// assert_eq!(i.secular_part().to_string(), "1/2*t");
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct PoissonSeries<C> {
+    terms: BTreeMap<PoissonKey, C>,
+}
+
+impl<C: Ring> PoissonSeries<C> {
+    /// The constant c.
+    pub fn constant(c: C) -> Self {
+        Self::term(PoissonKey::new(0, 0, Trig::Cos), c)
+    }
+    /// c · key.
+    pub fn term(key: PoissonKey, c: C) -> Self {
+        let mut s = Self { terms: BTreeMap::new() };
+        s.add_term(key, c);
+        s
+    }
+    /// cos(n t).
+    pub fn cos(n: u32) -> Self {
+        Self::term(PoissonKey::new(0, n, Trig::Cos), C::one())
+    }
+    /// sin(n t) (zero for n = 0).
+    pub fn sin(n: u32) -> Self {
+        Self::term(PoissonKey::new(0, n, Trig::Sin), C::one())
+    }
+    /// t^j.
+    pub fn t_power(j: u32) -> Self {
+        Self::term(PoissonKey::new(j, 0, Trig::Cos), C::one())
+    }
+    /// Terms in key order.
+    pub fn terms(&self) -> impl Iterator<Item = (&PoissonKey, &C)> {
+        self.terms.iter()
+    }
+    /// Number of terms.
+    pub fn len(&self) -> usize {
+        self.terms.len()
+    }
+    /// Whether this is zero.
+    pub fn is_empty(&self) -> bool {
+        self.terms.is_empty()
+    }
+    /// Coefficient of a key (zero if absent).
+    pub fn coefficient(&self, key: &PoissonKey) -> C {
+        self.terms.get(key).cloned().unwrap_or_else(C::zero)
+    }
+
+    /// Adds c · key in place, keeping the form canonical.
+    pub fn add_term(&mut self, key: PoissonKey, c: C) {
+        if (key.trig == Trig::Sin && key.harmonic == 0) || c.is_zero() {
+            return;
+        }
+        match self.terms.get_mut(&key) {
+            Some(old) => {
+                let s = old.add(&c);
+                if s.is_zero() {
+                    self.terms.remove(&key);
+                } else {
+                    *old = s;
+                }
+            }
+            None => {
+                self.terms.insert(key, c);
+            }
+        }
+    }
+
+    /// Applies `f` to every coefficient.
+    pub fn map<D: Ring>(&self, f: impl Fn(&C) -> D) -> PoissonSeries<D> {
+        let mut out = PoissonSeries::<D>::zero();
+        for (k, c) in &self.terms {
+            out.add_term(*k, f(c));
+        }
+        out
+    }
+
+    /// Like [`PoissonSeries::map`] for a fallible `f`.
+    pub fn try_map<D: Ring, E>(&self, f: impl Fn(&C) -> Result<D, E>) -> Result<PoissonSeries<D>, E> {
+        let mut out = PoissonSeries::<D>::zero();
+        for (k, c) in &self.terms {
+            out.add_term(*k, f(c)?);
+        }
+        Ok(out)
+    }
+
+    /// Multiplies every coefficient by `c`.
+    pub fn mul_coefficient(&self, c: &C) -> Self {
+        self.map(|x| x.mul(c))
+    }
+
+    /// d/dt.
+    pub fn derivative(&self) -> Self {
+        let mut out = Self::zero();
+        for (k, c) in &self.terms {
+            if k.t_power > 0 {
+                let q = Rational::from_integer(k.t_power.into());
+                out.add_term(PoissonKey::new(k.t_power - 1, k.harmonic, k.trig), c.scale(&q));
+            }
+            if k.harmonic > 0 {
+                let n = Rational::from_integer(k.harmonic.into());
+                match k.trig {
+                    Trig::Cos => out.add_term(PoissonKey::new(k.t_power, k.harmonic, Trig::Sin), c.scale(&-n)),
+                    Trig::Sin => out.add_term(PoissonKey::new(k.t_power, k.harmonic, Trig::Cos), c.scale(&n)),
+                }
+            }
+        }
+        out
+    }
+
+    /// ∫₀ᵗ, in closed form (the secular t^(j+1) growth for n = 0 included).
+    pub fn integrate(&self) -> Self {
+        let mut out = Self::zero();
+        for (k, c) in &self.terms {
+            for (key, q) in antiderivative(*k) {
+                out.add_term(key, c.scale(&q));
+            }
+        }
+        // Subtract the antiderivative's value at 0 (its cos terms without t).
+        let at_zero = out
+            .terms
+            .iter()
+            .filter(|(k, _)| k.t_power == 0 && k.trig == Trig::Cos)
+            .fold(C::zero(), |a, (_, c)| a.add(c));
+        out.add_term(PoissonKey::new(0, 0, Trig::Cos), at_zero.neg());
+        out
+    }
+
+    /// Mean over one period of the periodic part (the constant term).
+    pub fn mean(&self) -> C {
+        self.coefficient(&PoissonKey::new(0, 0, Trig::Cos))
+    }
+
+    /// Terms with t^j, j ≥ 1.
+    pub fn secular_part(&self) -> Self {
+        Self { terms: self.terms.iter().filter(|(k, _)| k.t_power > 0).map(|(k, c)| (*k, c.clone())).collect() }
+    }
+
+    /// Terms without t (periodic in t).
+    pub fn periodic_part(&self) -> Self {
+        Self { terms: self.terms.iter().filter(|(k, _)| k.t_power == 0).map(|(k, c)| (*k, c.clone())).collect() }
+    }
+
+    /// Value at t = 0.
+    pub fn at_zero(&self) -> C {
+        self.terms.iter().filter(|(k, _)| k.t_power == 0 && k.trig == Trig::Cos).fold(C::zero(), |a, (_, c)| a.add(c))
+    }
+
+    /// Largest power of t.
+    pub fn max_t_power(&self) -> u32 {
+        self.terms.keys().map(|k| k.t_power).max().unwrap_or(0)
+    }
+    /// Largest harmonic.
+    pub fn max_harmonic(&self) -> u32 {
+        self.terms.keys().map(|k| k.harmonic).max().unwrap_or(0)
+    }
+}
+
+impl<C: Ring + ToF64> PoissonSeries<C> {
+    /// Value at t, with coefficients converted to f64.
+    pub fn eval_f64(&self, t: f64) -> f64 {
+        self.terms
+            .iter()
+            .map(|(k, c)| {
+                let trig = match k.trig {
+                    Trig::Cos => (k.harmonic as f64 * t).cos(),
+                    Trig::Sin => (k.harmonic as f64 * t).sin(),
+                };
+                c.to_f64() * t.powi(k.t_power as i32) * trig
+            })
+            .sum()
+    }
+}
+
+/// ∫ s^j trig(n s) ds as a list of (key, rational factor), by parts.
+fn antiderivative(k: PoissonKey) -> Vec<(PoissonKey, Rational)> {
+    if k.harmonic == 0 {
+        return vec![(PoissonKey::new(k.t_power + 1, 0, Trig::Cos), Rational::new(1.into(), (k.t_power + 1).into()))];
+    }
+    let n = Rational::from_integer(k.harmonic.into());
+    // ∫ s^j cos = s^j sin/n − (j/n) ∫ s^(j−1) sin;  ∫ s^j sin = −s^j cos/n + (j/n) ∫ s^(j−1) cos.
+    let mut out = Vec::new();
+    let (mut j, mut trig, mut factor) = (k.t_power, k.trig, Rational::from_integer(1.into()));
+    loop {
+        let (other, sign) = match trig {
+            Trig::Cos => (Trig::Sin, Rational::from_integer(1.into())),
+            Trig::Sin => (Trig::Cos, Rational::from_integer((-1).into())),
+        };
+        out.push((PoissonKey::new(j, k.harmonic, other), &factor * &sign / &n));
+        if j == 0 {
+            break;
+        }
+        factor = -(&factor * &sign) * Rational::from_integer(j.into()) / &n;
+        j -= 1;
+        trig = other;
+    }
+    out
+}
+
+impl<C: Ring> Ring for PoissonSeries<C> {
+    fn zero() -> Self {
+        Self { terms: BTreeMap::new() }
+    }
+    fn one() -> Self {
+        Self::constant(C::one())
+    }
+    fn is_zero(&self) -> bool {
+        self.terms.is_empty()
+    }
+    fn from_rational(q: &Rational) -> Self {
+        Self::constant(C::from_rational(q))
+    }
+    fn add(&self, o: &Self) -> Self {
+        let mut out = self.clone();
+        for (k, c) in &o.terms {
+            out.add_term(*k, c.clone());
+        }
+        out
+    }
+    fn sub(&self, o: &Self) -> Self {
+        let mut out = self.clone();
+        for (k, c) in &o.terms {
+            out.add_term(*k, c.neg());
+        }
+        out
+    }
+    fn neg(&self) -> Self {
+        Self { terms: self.terms.iter().map(|(k, c)| (*k, c.neg())).collect() }
+    }
+    fn scale(&self, q: &Rational) -> Self {
+        self.map(|c| c.scale(q))
+    }
+    /// Product-to-sum: cos a cos b = ½[cos(a−b) + cos(a+b)], sin a sin b = ½[cos(a−b) − cos(a+b)],
+    /// sin a cos b = ½[sin(a+b) + sin(a−b)].
+    fn mul(&self, o: &Self) -> Self {
+        let mut out = Self::zero();
+        let half = Rational::new(1.into(), 2.into());
+        for (ka, ca) in &self.terms {
+            for (kb, cb) in &o.terms {
+                let j = ka.t_power + kb.t_power;
+                let p = ca.mul(cb);
+                // Constant factors need no split.
+                if ka.harmonic == 0 {
+                    out.add_term(PoissonKey::new(j, kb.harmonic, kb.trig), p);
+                    continue;
+                }
+                if kb.harmonic == 0 {
+                    out.add_term(PoissonKey::new(j, ka.harmonic, ka.trig), p);
+                    continue;
+                }
+                let h = p.scale(&half);
+                let (na, nb) = (ka.harmonic, kb.harmonic);
+                let sum = na + nb;
+                let (diff, flip) = if na >= nb { (na - nb, false) } else { (nb - na, true) };
+                match (ka.trig, kb.trig) {
+                    (Trig::Cos, Trig::Cos) => {
+                        out.add_term(PoissonKey::new(j, diff, Trig::Cos), h.clone());
+                        out.add_term(PoissonKey::new(j, sum, Trig::Cos), h);
+                    }
+                    (Trig::Sin, Trig::Sin) => {
+                        out.add_term(PoissonKey::new(j, sum, Trig::Cos), h.neg());
+                        out.add_term(PoissonKey::new(j, diff, Trig::Cos), h);
+                    }
+                    (Trig::Sin, Trig::Cos) | (Trig::Cos, Trig::Sin) => {
+                        // sin x cos y = ½[sin(x+y) + sin(x−y)] with x the sine's harmonic.
+                        let sine_first = ka.trig == Trig::Sin;
+                        // x − y = ±diff; sin(−d) = −sin d.
+                        let positive = sine_first != flip;
+                        out.add_term(PoissonKey::new(j, sum, Trig::Sin), h.clone());
+                        out.add_term(PoissonKey::new(j, diff, Trig::Sin), if positive { h } else { h.neg() });
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+impl<C: Field> Field for PoissonSeries<C> {
+    /// Only nonzero constants are invertible.
+    fn inv(&self) -> Option<Self> {
+        match self.terms.iter().next() {
+            Some((k, c)) if self.terms.len() == 1 && k.t_power == 0 && k.harmonic == 0 => c.inv().map(Self::constant),
+            _ => None,
+        }
+    }
+}
+
+impl<C: Ring + fmt::Display> fmt::Display for PoissonSeries<C> {
+    /// In the parser's syntax with `t`, `sin` and `cos`, e.g. `1/2*t - 1/4*sin(2*t)`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.terms.is_empty() {
+            return f.write_str("0");
+        }
+        for (i, (k, c)) in self.terms.iter().enumerate() {
+            let mut factors: Vec<String> = Vec::new();
+            if k.t_power == 1 {
+                factors.push("t".into());
+            } else if k.t_power > 1 {
+                factors.push(format!("t^{}", k.t_power));
+            }
+            if k.harmonic > 0 {
+                let arg = if k.harmonic == 1 { "t".to_string() } else { format!("{}*t", k.harmonic) };
+                factors.push(format!("{}({arg})", k.trig.name()));
+            }
+            let text = c.to_string();
+            let (neg, body) = match text.strip_prefix('-') {
+                Some(rest) if !needs_parens(rest) => (true, rest.to_string()),
+                _ => (false, text.clone()),
+            };
+            let coeff = if needs_parens(&body) { format!("({body})") } else { body };
+            if i > 0 {
+                f.write_str(if neg { " - " } else { " + " })?;
+            } else if neg {
+                f.write_str("-")?;
+            }
+            if factors.is_empty() {
+                f.write_str(&coeff)?;
+            } else if coeff == "1" {
+                f.write_str(&factors.join("*"))?;
+            } else {
+                write!(f, "{coeff}*{}", factors.join("*"))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Whether a coefficient's text must be parenthesized before `*`.
+fn needs_parens(s: &str) -> bool {
+    let mut depth = 0i32;
+    for (i, ch) in s.char_indices() {
+        match ch {
+            '(' => depth += 1,
+            ')' => depth -= 1,
+            '+' | '-' if depth == 0 && i > 0 => return true,
+            _ => {}
+        }
+    }
+    false
+}

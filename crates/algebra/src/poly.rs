@@ -1,0 +1,629 @@
+//! Sparse multivariate polynomials over ℚ in named variables.
+
+use crate::ring::{rational_to_f64, Rational};
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_traits::{One, Signed, Zero};
+use std::cmp::Ordering;
+use std::collections::HashMap;
+use std::sync::Arc;
+
+/// Exponents of one monomial, one per variable of the owning polynomial.
+pub(crate) type Exponents = Vec<u32>;
+
+/// A polynomial over ℚ in named variables, in canonical sparse form.
+///
+/// Terms are kept sorted in descending lexicographic order of their exponents, with the
+/// variables ordered by name; zero coefficients never appear and only variables that occur are
+/// listed. Two equal polynomials therefore have identical representations.
+///
+/// ```
+/// use twistcar_algebra::Polynomial;
+/// let a = Polynomial::var("alpha");
+/// let b = Polynomial::var("beta");
+/// let p = (&a + &b) * (&a - &b);
+/// assert_eq!(p.to_string(), "alpha^2 - beta^2");
+/// assert_eq!(p.div_exact(&(&a - &b)), Some(&a + &b));
+/// ```
+#[derive(Clone, Debug)]
+pub struct Polynomial {
+    pub(crate) vars: Arc<Vec<String>>,
+    /// (exponents, nonzero coefficient), descending lex.
+    pub(crate) terms: Vec<(Exponents, Rational)>,
+}
+
+fn empty_vars() -> Arc<Vec<String>> {
+    thread_local! {
+        static EMPTY: Arc<Vec<String>> = Arc::new(Vec::new());
+    }
+    EMPTY.with(Arc::clone)
+}
+
+impl PartialEq for Polynomial {
+    fn eq(&self, other: &Self) -> bool {
+        // Canonical form: equal values have equal variable lists and terms.
+        self.terms == other.terms && (self.terms.is_empty() || self.vars == other.vars)
+    }
+}
+impl Eq for Polynomial {}
+
+impl std::hash::Hash for Polynomial {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.vars.hash(state);
+        self.terms.hash(state);
+    }
+}
+
+impl Polynomial {
+    /// The zero polynomial.
+    pub fn zero() -> Self {
+        Self { vars: empty_vars(), terms: Vec::new() }
+    }
+    /// The constant 1.
+    pub fn one() -> Self {
+        Self::constant(Rational::one())
+    }
+    /// A constant.
+    pub fn constant(c: Rational) -> Self {
+        if c.is_zero() {
+            Self::zero()
+        } else {
+            Self { vars: empty_vars(), terms: vec![(vec![], c)] }
+        }
+    }
+    /// An integer constant.
+    pub fn from_int(n: i64) -> Self {
+        Self::constant(Rational::from_integer(BigInt::from(n)))
+    }
+    /// The variable `name`.
+    pub fn var(name: &str) -> Self {
+        Self { vars: Arc::new(vec![name.to_string()]), terms: vec![(vec![1], Rational::one())] }
+    }
+
+    /// Builds a polynomial from (variable → exponent) monomials and coefficients; merges like
+    /// terms and drops zeros.
+    pub fn from_monomials<'a>(terms: impl IntoIterator<Item = (Vec<(&'a str, u32)>, Rational)>) -> Self {
+        let mut acc = Self::zero();
+        for (mono, c) in terms {
+            let mut t = Self::constant(c);
+            for (v, e) in mono {
+                t = &t * &Self::var(v).pow(e);
+            }
+            acc = &acc + &t;
+        }
+        acc
+    }
+
+    pub(crate) fn from_parts(vars: Arc<Vec<String>>, mut terms: Vec<(Exponents, Rational)>) -> Self {
+        terms.sort_unstable_by(|a, b| b.0.cmp(&a.0));
+        let mut merged: Vec<(Exponents, Rational)> = Vec::with_capacity(terms.len());
+        for (e, c) in terms {
+            match merged.last_mut() {
+                Some((le, lc)) if *le == e => *lc += c,
+                _ => {
+                    if let Some((_, lc)) = merged.last() {
+                        if lc.is_zero() {
+                            merged.pop();
+                        }
+                    }
+                    merged.push((e, c));
+                }
+            }
+        }
+        if let Some((_, lc)) = merged.last() {
+            if lc.is_zero() {
+                merged.pop();
+            }
+        }
+        Self { vars, terms: merged }.trimmed()
+    }
+
+    /// Drops variables that no longer occur.
+    fn trimmed(mut self) -> Self {
+        if self.terms.is_empty() {
+            self.vars = empty_vars();
+            return self;
+        }
+        let n = self.vars.len();
+        let used: Vec<bool> = (0..n).map(|i| self.terms.iter().any(|(e, _)| e[i] > 0)).collect();
+        if used.iter().all(|u| *u) {
+            return self;
+        }
+        let vars: Vec<String> = self.vars.iter().zip(&used).filter(|(_, u)| **u).map(|(v, _)| v.clone()).collect();
+        for (e, _) in &mut self.terms {
+            let mut k = 0;
+            for i in 0..n {
+                if used[i] {
+                    e[k] = e[i];
+                    k += 1;
+                }
+            }
+            e.truncate(k);
+        }
+        // Removing unused coordinates keeps the lex order.
+        self.vars = if vars.is_empty() { empty_vars() } else { Arc::new(vars) };
+        self
+    }
+
+    /// Rewrites `self` over the (sorted, larger) variable list `vars`.
+    pub(crate) fn embed(&self, vars: &Arc<Vec<String>>) -> Self {
+        if Arc::ptr_eq(&self.vars, vars) || *self.vars == **vars {
+            return Self { vars: vars.clone(), terms: self.terms.clone() };
+        }
+        let map: Vec<usize> =
+            self.vars.iter().map(|v| vars.binary_search(v).expect("embedding into a superset")).collect();
+        let n = vars.len();
+        let mut terms: Vec<(Exponents, Rational)> = self
+            .terms
+            .iter()
+            .map(|(e, c)| {
+                let mut ne = vec![0; n];
+                for (i, &k) in map.iter().enumerate() {
+                    ne[k] = e[i];
+                }
+                (ne, c.clone())
+            })
+            .collect();
+        terms.sort_unstable_by(|a, b| b.0.cmp(&a.0));
+        Self { vars: vars.clone(), terms }
+    }
+
+    /// Both operands over one variable list.
+    pub(crate) fn unify(a: &Self, b: &Self) -> (Self, Self) {
+        if Arc::ptr_eq(&a.vars, &b.vars) || *a.vars == *b.vars {
+            return (a.clone(), Self { vars: a.vars.clone(), terms: b.terms.clone() });
+        }
+        let mut vars: Vec<String> = a.vars.iter().chain(b.vars.iter()).cloned().collect();
+        vars.sort();
+        vars.dedup();
+        let vars = Arc::new(vars);
+        (a.embed(&vars), b.embed(&vars))
+    }
+
+    /// Whether this is zero.
+    pub fn is_zero(&self) -> bool {
+        self.terms.is_empty()
+    }
+    /// The value if this is a constant.
+    pub fn as_constant(&self) -> Option<Rational> {
+        match self.terms.as_slice() {
+            [] => Some(Rational::zero()),
+            [(e, c)] if e.iter().all(|x| *x == 0) => Some(c.clone()),
+            _ => None,
+        }
+    }
+    /// Whether this is a constant.
+    pub fn is_constant(&self) -> bool {
+        self.vars.is_empty()
+    }
+    /// The variables that occur, sorted by name.
+    pub fn variables(&self) -> &[String] {
+        &self.vars
+    }
+    /// Number of terms.
+    pub fn len(&self) -> usize {
+        self.terms.len()
+    }
+    /// Whether there are no terms (the zero polynomial).
+    pub fn is_empty(&self) -> bool {
+        self.terms.is_empty()
+    }
+    /// The terms as (variable → exponent, coefficient), descending lex order.
+    pub fn terms(&self) -> impl Iterator<Item = (Vec<(&str, u32)>, &Rational)> + '_ {
+        self.terms.iter().map(move |(e, c)| {
+            let mono = self.vars.iter().zip(e).filter(|(_, x)| **x > 0).map(|(v, x)| (v.as_str(), *x)).collect();
+            (mono, c)
+        })
+    }
+    /// Coefficient of the leading (lex-largest) term; zero for the zero polynomial.
+    pub fn leading_coefficient(&self) -> Rational {
+        self.terms.first().map(|(_, c)| c.clone()).unwrap_or_else(Rational::zero)
+    }
+    /// The constant term.
+    pub fn constant_term(&self) -> Rational {
+        match self.terms.last() {
+            Some((e, c)) if e.iter().all(|x| *x == 0) => c.clone(),
+            _ => Rational::zero(),
+        }
+    }
+
+    fn var_index(&self, var: &str) -> Option<usize> {
+        self.vars.binary_search_by(|v| v.as_str().cmp(var)).ok()
+    }
+
+    /// Degree in one variable (0 if it does not occur).
+    pub fn degree_in(&self, var: &str) -> u32 {
+        match self.var_index(var) {
+            Some(i) => self.terms.iter().map(|(e, _)| e[i]).max().unwrap_or(0),
+            None => 0,
+        }
+    }
+    /// Total degree (0 for constants, including zero).
+    pub fn total_degree(&self) -> u32 {
+        self.terms.iter().map(|(e, _)| e.iter().sum::<u32>()).max().unwrap_or(0)
+    }
+
+    /// self · q.
+    pub fn scale(&self, q: &Rational) -> Self {
+        if q.is_zero() {
+            return Self::zero();
+        }
+        Self { vars: self.vars.clone(), terms: self.terms.iter().map(|(e, c)| (e.clone(), c * q)).collect() }
+    }
+
+    fn add_sub(&self, other: &Self, negate: bool) -> Self {
+        if other.is_zero() {
+            return self.clone();
+        }
+        if self.is_zero() {
+            return if negate { other.neg() } else { other.clone() };
+        }
+        let (a, b) = Self::unify(self, other);
+        let mut out = Vec::with_capacity(a.terms.len() + b.terms.len());
+        let (mut i, mut j) = (0, 0);
+        while i < a.terms.len() || j < b.terms.len() {
+            let ord = match (a.terms.get(i), b.terms.get(j)) {
+                (Some(x), Some(y)) => x.0.cmp(&y.0),
+                (Some(_), None) => Ordering::Greater,
+                _ => Ordering::Less,
+            };
+            match ord {
+                Ordering::Greater => {
+                    out.push(a.terms[i].clone());
+                    i += 1;
+                }
+                Ordering::Less => {
+                    let (e, c) = &b.terms[j];
+                    out.push((e.clone(), if negate { -c } else { c.clone() }));
+                    j += 1;
+                }
+                Ordering::Equal => {
+                    let c = if negate { &a.terms[i].1 - &b.terms[j].1 } else { &a.terms[i].1 + &b.terms[j].1 };
+                    if !c.is_zero() {
+                        out.push((a.terms[i].0.clone(), c));
+                    }
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        Self { vars: a.vars, terms: out }.trimmed()
+    }
+
+    /// −self.
+    pub fn neg(&self) -> Self {
+        Self { vars: self.vars.clone(), terms: self.terms.iter().map(|(e, c)| (e.clone(), -c)).collect() }
+    }
+
+    /// self · other.
+    pub fn mul(&self, other: &Self) -> Self {
+        if self.is_zero() || other.is_zero() {
+            return Self::zero();
+        }
+        if let Some(c) = other.as_constant() {
+            return self.scale(&c);
+        }
+        if let Some(c) = self.as_constant() {
+            return other.scale(&c);
+        }
+        let (a, b) = Self::unify(self, other);
+        let n = a.vars.len();
+        let mut acc: HashMap<Exponents, Rational> = HashMap::with_capacity(a.terms.len() * b.terms.len());
+        for (ea, ca) in &a.terms {
+            for (eb, cb) in &b.terms {
+                let e: Exponents = (0..n).map(|k| ea[k] + eb[k]).collect();
+                let p = ca * cb;
+                match acc.get_mut(&e) {
+                    Some(c) => *c += p,
+                    None => {
+                        acc.insert(e, p);
+                    }
+                }
+            }
+        }
+        let mut terms: Vec<(Exponents, Rational)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
+        terms.sort_unstable_by(|x, y| y.0.cmp(&x.0));
+        Self { vars: a.vars, terms }.trimmed()
+    }
+
+    /// self^n.
+    pub fn pow(&self, n: u32) -> Self {
+        crate::ring::Ring::pow(self, n)
+    }
+
+    /// The quotient if `other` divides `self` exactly, else `None` (also for `other` = 0).
+    pub fn div_exact(&self, other: &Self) -> Option<Self> {
+        if other.is_zero() {
+            return None;
+        }
+        if self.is_zero() {
+            return Some(Self::zero());
+        }
+        if let Some(c) = other.as_constant() {
+            return Some(self.scale(&c.recip()));
+        }
+        let (mut r, b) = Self::unify(self, other);
+        let n = r.vars.len();
+        let (lb_e, lb_c) = b.terms[0].clone();
+        let mut q: Vec<(Exponents, Rational)> = Vec::new();
+        while let Some((le, lc)) = r.terms.first().cloned() {
+            if (0..n).any(|k| le[k] < lb_e[k]) {
+                return None;
+            }
+            let qe: Exponents = (0..n).map(|k| le[k] - lb_e[k]).collect();
+            let qc = &lc / &lb_c;
+            let t = Self { vars: r.vars.clone(), terms: vec![(qe.clone(), qc.clone())] };
+            r = Self { vars: r.vars.clone(), terms: r.terms.clone() }.add_sub_untrimmed(&t.mul_same(&b), true);
+            q.push((qe, qc));
+        }
+        Some(Self { vars: b.vars.clone(), terms: q }.trimmed())
+    }
+
+    /// Multiplication of two polynomials over the same variable list (no unification, no trim).
+    fn mul_same(&self, other: &Self) -> Self {
+        let n = self.vars.len();
+        let mut terms = Vec::with_capacity(self.terms.len() * other.terms.len());
+        for (ea, ca) in &self.terms {
+            for (eb, cb) in &other.terms {
+                terms.push(((0..n).map(|k| ea[k] + eb[k]).collect::<Exponents>(), ca * cb));
+            }
+        }
+        let mut p = Self { vars: self.vars.clone(), terms };
+        p.terms.sort_unstable_by(|a, b| b.0.cmp(&a.0));
+        let mut merged: Vec<(Exponents, Rational)> = Vec::with_capacity(p.terms.len());
+        for (e, c) in p.terms {
+            match merged.last_mut() {
+                Some((le, lc)) if *le == e => *lc += c,
+                _ => merged.push((e, c)),
+            }
+        }
+        merged.retain(|(_, c)| !c.is_zero());
+        Self { vars: self.vars.clone(), terms: merged }
+    }
+
+    fn add_sub_untrimmed(&self, other: &Self, negate: bool) -> Self {
+        let mut out = Vec::with_capacity(self.terms.len() + other.terms.len());
+        let (mut i, mut j) = (0, 0);
+        let (a, b) = (&self.terms, &other.terms);
+        while i < a.len() || j < b.len() {
+            let ord = match (a.get(i), b.get(j)) {
+                (Some(x), Some(y)) => x.0.cmp(&y.0),
+                (Some(_), None) => Ordering::Greater,
+                _ => Ordering::Less,
+            };
+            match ord {
+                Ordering::Greater => {
+                    out.push(a[i].clone());
+                    i += 1;
+                }
+                Ordering::Less => {
+                    out.push((b[j].0.clone(), if negate { -&b[j].1 } else { b[j].1.clone() }));
+                    j += 1;
+                }
+                Ordering::Equal => {
+                    let c = if negate { &a[i].1 - &b[j].1 } else { &a[i].1 + &b[j].1 };
+                    if !c.is_zero() {
+                        out.push((a[i].0.clone(), c));
+                    }
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        Self { vars: self.vars.clone(), terms: out }
+    }
+
+    /// ∂self/∂var.
+    pub fn derivative(&self, var: &str) -> Self {
+        let Some(i) = self.var_index(var) else { return Self::zero() };
+        let terms = self
+            .terms
+            .iter()
+            .filter(|(e, _)| e[i] > 0)
+            .map(|(e, c)| {
+                let mut ne = e.clone();
+                ne[i] -= 1;
+                (ne, c * Rational::from_integer(BigInt::from(e[i])))
+            })
+            .collect();
+        Self::from_parts(self.vars.clone(), terms)
+    }
+
+    /// Coefficients of powers of `var`: `result[k]` multiplies var^k (free of `var`).
+    pub fn coefficients_in(&self, var: &str) -> Vec<Polynomial> {
+        let Some(i) = self.var_index(var) else { return vec![self.clone()] };
+        let deg = self.degree_in(var) as usize;
+        let mut parts: Vec<Vec<(Exponents, Rational)>> = vec![Vec::new(); deg + 1];
+        for (e, c) in &self.terms {
+            let mut ne = e.clone();
+            ne[i] = 0;
+            parts[e[i] as usize].push((ne, c.clone()));
+        }
+        parts.into_iter().map(|t| Self::from_parts(self.vars.clone(), t)).collect()
+    }
+
+    /// Σ coeffs[k] · var^k.
+    pub fn from_coefficients_in(var: &str, coeffs: &[Polynomial]) -> Self {
+        let x = Self::var(var);
+        let mut acc = Self::zero();
+        for c in coeffs.iter().rev() {
+            acc = &(&acc * &x) + c;
+        }
+        acc
+    }
+
+    /// Replaces `var` by `value` everywhere.
+    pub fn substitute(&self, var: &str, value: &Polynomial) -> Self {
+        let coeffs = self.coefficients_in(var);
+        if coeffs.len() == 1 && self.var_index(var).is_none() {
+            return self.clone();
+        }
+        let mut acc = Self::zero();
+        for c in coeffs.iter().rev() {
+            acc = &(&acc * value) + c;
+        }
+        acc
+    }
+
+    /// Value at exact rationals; `Err(name)` names a variable without a value.
+    pub fn eval_rational(&self, point: &HashMap<String, Rational>) -> Result<Rational, String> {
+        let vals: Vec<&Rational> =
+            self.vars.iter().map(|v| point.get(v).ok_or_else(|| v.clone())).collect::<Result<_, _>>()?;
+        let mut sum = Rational::zero();
+        for (e, c) in &self.terms {
+            let mut t = c.clone();
+            for (k, &x) in e.iter().enumerate() {
+                if x > 0 {
+                    t *= num_traits::pow(vals[k].clone(), x as usize);
+                }
+            }
+            sum += t;
+        }
+        Ok(sum)
+    }
+
+    /// Value at floats; `Err(name)` names a variable without a value.
+    pub fn eval_f64(&self, point: &HashMap<String, f64>) -> Result<f64, String> {
+        let vals: Vec<f64> =
+            self.vars.iter().map(|v| point.get(v).copied().ok_or_else(|| v.clone())).collect::<Result<_, _>>()?;
+        Ok(self
+            .terms
+            .iter()
+            .map(|(e, c)| e.iter().enumerate().fold(rational_to_f64(c), |acc, (k, &x)| acc * vals[k].powi(x as i32)))
+            .sum())
+    }
+
+    /// Substitutes exact rationals for some variables, keeping the others symbolic.
+    pub fn partial_eval(&self, point: &HashMap<String, Rational>) -> Self {
+        let mut p = self.clone();
+        for (v, q) in point {
+            if p.var_index(v).is_some() {
+                p = p.substitute(v, &Self::constant(q.clone()));
+            }
+        }
+        p
+    }
+
+    /// Renames variables (the map need not cover all of them).
+    pub fn rename(&self, map: &HashMap<String, String>) -> Self {
+        let mut acc = Self::zero();
+        for (mono, c) in self.terms() {
+            let mut t = Self::constant(c.clone());
+            for (v, e) in mono {
+                let name = map.get(v).map(String::as_str).unwrap_or(v);
+                t = &t * &Self::var(name).pow(e);
+            }
+            acc = &acc + &t;
+        }
+        acc
+    }
+
+    /// (c, p) with self = c · p, p having coprime integer coefficients and a positive leading
+    /// coefficient. For zero: (0, 0).
+    pub fn rational_primitive(&self) -> (Rational, Polynomial) {
+        if self.is_zero() {
+            return (Rational::zero(), Self::zero());
+        }
+        let mut den_lcm = BigInt::one();
+        for (_, c) in &self.terms {
+            den_lcm = den_lcm.lcm(c.denom());
+        }
+        let mut num_gcd = BigInt::zero();
+        for (_, c) in &self.terms {
+            let scaled = c.numer() * (&den_lcm / c.denom());
+            num_gcd = num_gcd.gcd(&scaled);
+        }
+        let mut content = Rational::new(num_gcd, den_lcm);
+        if self.terms[0].1.is_negative() {
+            content = -content;
+        }
+        let inv = content.recip();
+        (content, self.scale(&inv))
+    }
+}
+
+impl crate::ring::Ring for Polynomial {
+    fn zero() -> Self {
+        Polynomial::zero()
+    }
+    fn one() -> Self {
+        Polynomial::one()
+    }
+    fn is_zero(&self) -> bool {
+        self.terms.is_empty()
+    }
+    fn from_rational(q: &Rational) -> Self {
+        Polynomial::constant(q.clone())
+    }
+    fn add(&self, o: &Self) -> Self {
+        self.add_sub(o, false)
+    }
+    fn sub(&self, o: &Self) -> Self {
+        self.add_sub(o, true)
+    }
+    fn mul(&self, o: &Self) -> Self {
+        Polynomial::mul(self, o)
+    }
+    fn neg(&self) -> Self {
+        Polynomial::neg(self)
+    }
+    fn scale(&self, q: &Rational) -> Self {
+        Polynomial::scale(self, q)
+    }
+}
+
+macro_rules! forward_ops {
+    ($t:ty) => {
+        impl std::ops::Add<&$t> for &$t {
+            type Output = $t;
+            fn add(self, o: &$t) -> $t {
+                crate::ring::Ring::add(self, o)
+            }
+        }
+        impl std::ops::Sub<&$t> for &$t {
+            type Output = $t;
+            fn sub(self, o: &$t) -> $t {
+                crate::ring::Ring::sub(self, o)
+            }
+        }
+        impl std::ops::Mul<&$t> for &$t {
+            type Output = $t;
+            fn mul(self, o: &$t) -> $t {
+                crate::ring::Ring::mul(self, o)
+            }
+        }
+        impl std::ops::Neg for &$t {
+            type Output = $t;
+            fn neg(self) -> $t {
+                crate::ring::Ring::neg(self)
+            }
+        }
+        impl std::ops::Add for $t {
+            type Output = $t;
+            fn add(self, o: $t) -> $t {
+                crate::ring::Ring::add(&self, &o)
+            }
+        }
+        impl std::ops::Sub for $t {
+            type Output = $t;
+            fn sub(self, o: $t) -> $t {
+                crate::ring::Ring::sub(&self, &o)
+            }
+        }
+        impl std::ops::Mul for $t {
+            type Output = $t;
+            fn mul(self, o: $t) -> $t {
+                crate::ring::Ring::mul(&self, &o)
+            }
+        }
+        impl std::ops::Neg for $t {
+            type Output = $t;
+            fn neg(self) -> $t {
+                crate::ring::Ring::neg(&self)
+            }
+        }
+    };
+}
+pub(crate) use forward_ops;
+
+forward_ops!(Polynomial);

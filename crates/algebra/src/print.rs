@@ -1,0 +1,288 @@
+//! Text and LaTeX printing. The text form is the parser's syntax, so parse(print(x)) = x.
+//!
+//! Polynomials print in descending graded order, except where ascending order avoids a leading
+//! minus sign (`1 - alpha`, as the paper writes factors). Rational functions print as
+//! constant · numerator factors / denominator factors, both factored as far as
+//! [`display_factors`] goes.
+
+use crate::gcd::display_factors;
+use crate::poly::Polynomial;
+use crate::ratfun::RationalFunction;
+use crate::ring::Rational;
+use num_traits::{One, Signed, Zero};
+use std::fmt;
+
+/// Terms in print order.
+fn ordered_terms(p: &Polynomial) -> Vec<(Vec<(&str, u32)>, &Rational)> {
+    let mut terms: Vec<_> = p.terms().collect();
+    let deg = |m: &Vec<(&str, u32)>| m.iter().map(|(_, e)| *e).sum::<u32>();
+    // Stable sort keeps lex order within a degree.
+    terms.sort_by_key(|(m, _)| std::cmp::Reverse(deg(m)));
+    // Ascending order where that avoids a leading minus: `1 - alpha`, not `-alpha + 1`.
+    if terms.first().is_some_and(|(_, c)| c.is_negative()) && p.constant_term().is_positive() {
+        terms.sort_by_key(|(m, _)| deg(m));
+    }
+    terms
+}
+
+/// The polynomial in the parser's syntax.
+pub fn polynomial_text(p: &Polynomial) -> String {
+    if p.is_zero() {
+        return "0".into();
+    }
+    let mut out = String::new();
+    for (i, (mono, c)) in ordered_terms(p).into_iter().enumerate() {
+        let neg = c.is_negative();
+        if i == 0 {
+            if neg {
+                out.push('-');
+            }
+        } else {
+            out.push_str(if neg { " - " } else { " + " });
+        }
+        let a = c.abs();
+        let mono_text: Vec<String> =
+            mono.iter().map(|(v, e)| if *e == 1 { v.to_string() } else { format!("{v}^{e}") }).collect();
+        if mono_text.is_empty() {
+            out.push_str(&rational_text(&a));
+        } else {
+            if !a.is_one() {
+                out.push_str(&rational_text(&a));
+                out.push('*');
+            }
+            out.push_str(&mono_text.join("*"));
+        }
+    }
+    out
+}
+
+fn rational_text(q: &Rational) -> String {
+    if q.is_integer() {
+        q.numer().to_string()
+    } else {
+        format!("{}/{}", q.numer(), q.denom())
+    }
+}
+
+/// A factor with its exponent, parenthesized when it is a sum.
+fn factor_text(f: &Polynomial, e: u32) -> String {
+    let base = polynomial_text(f);
+    let base = if f.len() > 1 { format!("({base})") } else { base };
+    if e == 1 {
+        base
+    } else if f.len() > 1 || !base.contains('^') {
+        format!("{base}^{e}")
+    } else {
+        format!("({base})^{e}")
+    }
+}
+
+/// Factored text of a polynomial part: (unit, list of factor texts). Monomials and sums that do
+/// not factor print expanded.
+fn factored(p: &Polynomial) -> (Rational, Vec<String>) {
+    if p.len() <= 1 {
+        // A single term: coefficient and variables.
+        let Some((mono, c)) = p.terms().next() else { return (Rational::zero(), vec![]) };
+        let fs = mono.iter().map(|(v, e)| if *e == 1 { v.to_string() } else { format!("{v}^{e}") }).collect();
+        return (c.clone(), fs);
+    }
+    let (c, fs) = display_factors(p);
+    (c, fs.iter().map(|(f, e)| factor_text(f, *e)).collect())
+}
+
+/// The rational function in the parser's syntax: a polynomial prints expanded; a fraction prints
+/// as constant · numerator factors / (denominator constant · denominator factors).
+pub fn rational_function_text(r: &RationalFunction) -> String {
+    if r.is_polynomial() {
+        return polynomial_text(r.numer());
+    }
+    let (cn, nf) = factored(r.numer());
+    let (cd, df) = factored(r.denom());
+    let k = cn / cd;
+    let (p, q) = (k.numer().clone(), k.denom().clone());
+    let mut out = String::new();
+    if p.is_negative() {
+        out.push('-');
+    }
+    let mut num_items: Vec<String> = Vec::new();
+    if !p.abs().is_one() || nf.is_empty() {
+        num_items.push(p.abs().to_string());
+    }
+    num_items.extend(nf);
+    out.push_str(&num_items.join("*"));
+    let mut den_items: Vec<String> = Vec::new();
+    if !q.is_one() {
+        den_items.push(q.to_string());
+    }
+    den_items.extend(df);
+    if den_items.len() == 1 {
+        out.push('/');
+        out.push_str(&den_items[0]);
+    } else {
+        out.push_str("/(");
+        out.push_str(&den_items.join("*"));
+        out.push(')');
+    }
+    out
+}
+
+impl fmt::Display for Polynomial {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&polynomial_text(self))
+    }
+}
+
+impl fmt::Display for RationalFunction {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&rational_function_text(self))
+    }
+}
+
+/// LaTeX for a variable name: Greek letters by name, trailing digits and `_x` as subscripts.
+pub fn latex_variable(name: &str) -> String {
+    const GREEK: [&str; 24] = [
+        "alpha",
+        "beta",
+        "gamma",
+        "delta",
+        "epsilon",
+        "zeta",
+        "eta",
+        "theta",
+        "iota",
+        "kappa",
+        "lambda",
+        "mu",
+        "nu",
+        "xi",
+        "pi",
+        "rho",
+        "sigma",
+        "tau",
+        "upsilon",
+        "phi",
+        "chi",
+        "psi",
+        "omega",
+        "varepsilon",
+    ];
+    let (stem, sub) = match name.find('_') {
+        Some(i) => (&name[..i], Some(name[i + 1..].to_string())),
+        None => {
+            let digits = name.len() - name.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+            if digits > 0 && digits < name.len() {
+                (&name[..name.len() - digits], Some(name[name.len() - digits..].to_string()))
+            } else {
+                (name, None)
+            }
+        }
+    };
+    let stem = if stem == "eps" {
+        "\\varepsilon".to_string()
+    } else if GREEK.contains(&stem) {
+        format!("\\{stem}")
+    } else if stem.len() > 1 {
+        format!("\\mathrm{{{stem}}}")
+    } else {
+        stem.to_string()
+    };
+    match sub {
+        Some(s) => format!("{stem}_{{{s}}}"),
+        None => stem,
+    }
+}
+
+fn latex_rational(q: &Rational) -> String {
+    if q.is_integer() {
+        q.numer().to_string()
+    } else {
+        format!("\\frac{{{}}}{{{}}}", q.numer(), q.denom())
+    }
+}
+
+/// The polynomial in LaTeX.
+pub fn polynomial_latex(p: &Polynomial) -> String {
+    if p.is_zero() {
+        return "0".into();
+    }
+    let mut out = String::new();
+    for (i, (mono, c)) in ordered_terms(p).into_iter().enumerate() {
+        let neg = c.is_negative();
+        if i == 0 {
+            if neg {
+                out.push('-');
+            }
+        } else {
+            out.push_str(if neg { " - " } else { " + " });
+        }
+        let a = c.abs();
+        let m: Vec<String> = mono
+            .iter()
+            .map(|(v, e)| if *e == 1 { latex_variable(v) } else { format!("{}^{{{e}}}", latex_variable(v)) })
+            .collect();
+        if m.is_empty() {
+            out.push_str(&latex_rational(&a));
+        } else {
+            if !a.is_one() {
+                out.push_str(&latex_rational(&a));
+                out.push(' ');
+            }
+            out.push_str(&m.join(" "));
+        }
+    }
+    out
+}
+
+fn latex_factors(p: &Polynomial) -> (Rational, Vec<String>) {
+    if p.len() <= 1 {
+        let Some((mono, c)) = p.terms().next() else { return (Rational::zero(), vec![]) };
+        let fs = mono
+            .iter()
+            .map(|(v, e)| if *e == 1 { latex_variable(v) } else { format!("{}^{{{e}}}", latex_variable(v)) })
+            .collect();
+        return (c.clone(), fs);
+    }
+    let (c, fs) = display_factors(p);
+    let items = fs
+        .iter()
+        .map(|(f, e)| {
+            let body = polynomial_latex(f);
+            let body = if f.len() > 1 { format!("\\left({body}\\right)") } else { body };
+            if *e == 1 {
+                body
+            } else {
+                format!("{body}^{{{e}}}")
+            }
+        })
+        .collect();
+    (c, items)
+}
+
+/// The rational function in LaTeX (`\frac{…}{…}` when there is a denominator).
+pub fn rational_function_latex(r: &RationalFunction) -> String {
+    if r.is_zero() {
+        return "0".into();
+    }
+    if r.is_polynomial() {
+        return polynomial_latex(&r.numer().clone());
+    }
+    let (cn, nf) = latex_factors(r.numer());
+    let (cd, df) = latex_factors(r.denom());
+    let k = cn / cd;
+    let sign = if k.is_negative() { "-" } else { "" };
+    let (p, q) = (k.numer().abs(), k.denom().clone());
+    let mut num: Vec<String> = Vec::new();
+    if !p.is_one() || nf.is_empty() {
+        num.push(p.to_string());
+    }
+    num.extend(nf);
+    let mut den: Vec<String> = Vec::new();
+    if !q.is_one() {
+        den.push(q.to_string());
+    }
+    den.extend(df);
+    if den.is_empty() {
+        return format!("{sign}{}", num.join(" "));
+    }
+    format!("{sign}\\frac{{{}}}{{{}}}", num.join(" "), den.join(" "))
+}
