@@ -5,6 +5,10 @@
 //! recursively in the remaining variables) and primitive part, and run pseudo-division on the
 //! primitive parts, making every remainder primitive so coefficients stay small. Variables that
 //! occur in only one operand are removed first by taking contents, which keeps the recursion shallow.
+//!
+//! That PRS is the fallback: the heuristic GCD of [`crate::heugcd`] answers first, and is much
+//! faster on the few-variable, small-coefficient inputs of perturbation expansions, where the
+//! PRS suffers coefficient-degree swell.
 
 use crate::poly::Polynomial;
 use crate::ring::Rational;
@@ -28,8 +32,22 @@ pub fn gcd(a: &Polynomial, b: &Polynomial) -> Polynomial {
     }
 }
 
-/// GCD of two nonzero primitive polynomials.
+/// GCD of two nonzero primitive polynomials: the heuristic GCD, or the PRS where it gives up.
 fn gcd_nonzero(a: &Polynomial, b: &Polynomial) -> Polynomial {
+    if a.is_constant() || b.is_constant() {
+        return Polynomial::one();
+    }
+    if a == b {
+        return a.clone();
+    }
+    if let Some((h, _, _)) = crate::heugcd::heu_gcd(a, b) {
+        return h.rational_primitive().1;
+    }
+    gcd_prs(a, b)
+}
+
+/// GCD of two nonzero primitive polynomials by the recursive primitive PRS.
+pub(crate) fn gcd_prs(a: &Polynomial, b: &Polynomial) -> Polynomial {
     if a.is_constant() || b.is_constant() {
         return Polynomial::one();
     }
@@ -253,4 +271,46 @@ fn split_by_contents(q: &Polynomial) -> Vec<Polynomial> {
         }
     }
     vec![q.rational_primitive().1]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ring::rational;
+
+    /// The heuristic GCD and the PRS are independent algorithms: they must agree.
+    #[test]
+    fn heuristic_and_prs_gcd_agree() {
+        let mut seed: u64 = 0x9E3779B97F4A7C15;
+        let mut rnd = move |m: u64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed % m
+        };
+        let vars = ["a", "b", "c"];
+        let mut poly = |terms: u64, deg: u64| {
+            let mut p = Polynomial::zero();
+            for _ in 0..terms {
+                let mut t = Polynomial::constant(rational(rnd(19) as i64 - 9, 1));
+                for v in vars {
+                    t = &t * &Polynomial::var(v).pow(rnd(deg + 1) as u32);
+                }
+                p = &p + &t;
+            }
+            p
+        };
+        for _ in 0..150 {
+            let (x, y, z) = (poly(3, 2), poly(3, 2), poly(2, 2));
+            if x.is_zero() || y.is_zero() || z.is_zero() {
+                continue;
+            }
+            let (a, b) = ((&x * &z).rational_primitive().1, (&y * &z).rational_primitive().1);
+            let prs = gcd_prs(&a, &b).rational_primitive().1;
+            let heu = crate::heugcd::heu_gcd(&a, &b).map(|(h, _, _)| h.rational_primitive().1);
+            if let Some(h) = heu {
+                assert_eq!(h, prs, "gcd({a}, {b})");
+            }
+        }
+    }
 }

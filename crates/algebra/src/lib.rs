@@ -26,6 +26,7 @@
 
 mod eps;
 mod gcd;
+mod heugcd;
 mod parse;
 mod poisson;
 mod poly;

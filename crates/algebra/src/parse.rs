@@ -291,11 +291,7 @@ pub type CallFn<'a, F> = dyn Fn(&str, &F) -> Option<Result<F, String>> + 'a;
 impl Expr {
     /// Evaluates in a field `F`: names map through `name`, calls through `call` (which returns
     /// `None` for an unknown function).
-    pub fn eval<F: Field>(
-        &self,
-        name: &dyn Fn(&str) -> F,
-        call: &CallFn<'_, F>,
-    ) -> Result<F, ParseError> {
+    pub fn eval<F: Field>(&self, name: &dyn Fn(&str) -> F, call: &CallFn<'_, F>) -> Result<F, ParseError> {
         Ok(match self {
             Expr::Number(q) => F::from_rational(q),
             Expr::Name(n, _) => name(n),

@@ -1,0 +1,222 @@
+//! Algebraic laws on random inputs (proptest).
+
+use proptest::prelude::*;
+use std::collections::HashMap;
+use twistcar_algebra::*;
+
+const VARS: [&str; 3] = ["alpha", "beta", "v0"];
+
+fn small_rational() -> impl Strategy<Value = Rational> {
+    (-6i64..=6, 1i64..=4).prop_map(|(p, q)| rational(p, q))
+}
+
+fn polynomial(max_terms: usize, max_exp: u32) -> impl Strategy<Value = Polynomial> {
+    prop::collection::vec((prop::collection::vec(0..=max_exp, 3), small_rational()), 0..=max_terms).prop_map(|terms| {
+        Polynomial::from_monomials(
+            terms.into_iter().map(|(e, c)| (VARS.iter().copied().zip(e).collect::<Vec<(&str, u32)>>(), c)),
+        )
+    })
+}
+
+fn nonzero_polynomial(max_terms: usize, max_exp: u32) -> impl Strategy<Value = Polynomial> {
+    polynomial(max_terms, max_exp).prop_filter("nonzero", |p| !p.is_zero())
+}
+
+fn rational_function() -> impl Strategy<Value = RationalFunction> {
+    (polynomial(4, 2), nonzero_polynomial(3, 2)).prop_map(|(n, d)| RationalFunction::new(n, d).unwrap())
+}
+
+fn point() -> impl Strategy<Value = HashMap<String, Rational>> {
+    prop::collection::vec((-9i64..=9, 1i64..=5), 3)
+        .prop_map(|v| VARS.iter().zip(v).map(|(n, (p, q))| (n.to_string(), rational(p, q))).collect())
+}
+
+/// Normalized up to a unit: coprime integer coefficients, positive leading coefficient.
+fn normalized(p: &Polynomial) -> Polynomial {
+    p.rational_primitive().1
+}
+
+fn is_lowest_terms(r: &RationalFunction) -> bool {
+    gcd(r.numer(), r.denom()).is_constant() && normalized(r.denom()) == *r.denom()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, .. ProptestConfig::default() })]
+
+    #[test]
+    fn polynomial_ring_axioms(a in polynomial(5, 3), b in polynomial(5, 3), c in polynomial(4, 3)) {
+        prop_assert_eq!(&(&a + &b) + &c, &a + &(&b + &c));
+        prop_assert_eq!(&a + &b, &b + &a);
+        prop_assert_eq!(&(&a * &b) * &c, &a * &(&b * &c));
+        prop_assert_eq!(&a * &b, &b * &a);
+        prop_assert_eq!(&a * &(&b + &c), &(&a * &b) + &(&a * &c));
+        prop_assert!((&a - &a).is_zero());
+        prop_assert_eq!(&a * &Polynomial::one(), a.clone());
+    }
+
+    #[test]
+    fn exact_division_inverts_multiplication(a in polynomial(5, 3), b in nonzero_polynomial(4, 2)) {
+        prop_assert_eq!((&a * &b).div_exact(&b), Some(a.clone()));
+    }
+
+    #[test]
+    fn gcd_is_multiplicative_up_to_a_unit(a in nonzero_polynomial(4, 2), b in nonzero_polynomial(4, 2), c in nonzero_polynomial(3, 2)) {
+        let lhs = gcd(&(&a * &c), &(&b * &c));
+        let rhs = normalized(&(&c * &gcd(&a, &b)));
+        prop_assert_eq!(lhs, rhs);
+    }
+
+    #[test]
+    fn gcd_divides_both_and_cofactors_are_coprime(a in nonzero_polynomial(4, 3), b in nonzero_polynomial(4, 3)) {
+        let g = gcd(&a, &b);
+        let (qa, qb) = (a.div_exact(&g), b.div_exact(&g));
+        prop_assert!(qa.is_some() && qb.is_some());
+        prop_assert!(gcd(&qa.unwrap(), &qb.unwrap()).is_constant());
+    }
+
+    #[test]
+    fn square_free_parts_multiply_back(a in nonzero_polynomial(3, 2), b in nonzero_polynomial(3, 2)) {
+        let p = &(&a * &a) * &b;
+        let (c, f) = square_free(&p);
+        let mut prod = Polynomial::constant(c);
+        for (q, e) in &f {
+            prod = &prod * &q.pow(*e);
+        }
+        prop_assert_eq!(prod, p);
+        for (q, _) in &f {
+            prop_assert!(gcd(q, &q.derivative(&q.variables()[0])).is_constant(), "{} is not square-free", q);
+        }
+    }
+
+    #[test]
+    fn rational_function_results_are_in_lowest_terms(a in rational_function(), b in rational_function()) {
+        prop_assert!(is_lowest_terms(&a.add(&b)));
+        prop_assert!(is_lowest_terms(&a.sub(&b)));
+        prop_assert!(is_lowest_terms(&a.mul(&b)));
+        if let Ok(q) = a.checked_div(&b) {
+            prop_assert!(is_lowest_terms(&q));
+            prop_assert_eq!(q.mul(&b), a.clone());
+        }
+    }
+
+    #[test]
+    fn rational_function_field_axioms(a in rational_function(), b in rational_function(), c in rational_function()) {
+        prop_assert_eq!(a.add(&b).add(&c), a.add(&b.add(&c)));
+        prop_assert_eq!(a.mul(&b.add(&c)), a.mul(&b).add(&a.mul(&c)));
+        if let Some(i) = a.inv() {
+            prop_assert_eq!(a.mul(&i), RationalFunction::one());
+        }
+    }
+
+    #[test]
+    fn evaluation_is_a_homomorphism(a in rational_function(), b in rational_function(), x in point()) {
+        let (ea, eb) = (a.eval_rational(&x), b.eval_rational(&x));
+        prop_assume!(ea.is_ok() && eb.is_ok());
+        let (ea, eb) = (ea.unwrap(), eb.unwrap());
+        let ok = |r: &RationalFunction| r.eval_rational(&x);
+        // Where the result's reduced denominator still vanishes the identity has no value to test.
+        if let Ok(v) = ok(&a.add(&b)) { prop_assert_eq!(v, &ea + &eb); }
+        if let Ok(v) = ok(&a.mul(&b)) { prop_assert_eq!(v, &ea * &eb); }
+        if !Ring::is_zero(&eb) {
+            if let Ok(v) = ok(&a.checked_div(&b).unwrap()) { prop_assert_eq!(v, &ea / &eb); }
+        }
+    }
+
+    #[test]
+    fn parse_of_print_is_identity(a in rational_function()) {
+        let text = a.to_string();
+        let back: RationalFunction = text.parse().map_err(|e| TestCaseError::fail(format!("{text}: {e}")))?;
+        prop_assert_eq!(back, a);
+    }
+}
+
+fn poisson() -> impl Strategy<Value = PoissonSeries<Rational>> {
+    prop::collection::vec((0u32..=2, 0u32..=4, any::<bool>(), small_rational()), 0..=6).prop_map(|terms| {
+        let mut s = PoissonSeries::zero();
+        for (j, n, sin, c) in terms {
+            s.add_term(PoissonKey::new(j, n, if sin { Trig::Sin } else { Trig::Cos }), c);
+        }
+        s
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, .. ProptestConfig::default() })]
+
+    #[test]
+    fn poisson_product_agrees_with_float_evaluation(a in poisson(), b in poisson(), t in -6.0f64..6.0) {
+        let p = a.mul(&b);
+        let (x, y, z) = (a.eval_f64(t), b.eval_f64(t), p.eval_f64(t));
+        prop_assert!((x * y - z).abs() <= 1e-9 * (1.0 + z.abs()), "{} * {} != {}", x, y, z);
+    }
+
+    #[test]
+    fn derivative_of_integral_is_identity(a in poisson()) {
+        prop_assert_eq!(a.integrate().derivative(), a);
+    }
+
+    #[test]
+    fn integral_of_derivative_is_f_minus_f0(a in poisson()) {
+        let f0 = PoissonSeries::constant(a.at_zero());
+        prop_assert_eq!(a.derivative().integrate(), a.sub(&f0));
+    }
+
+    #[test]
+    fn integral_vanishes_at_zero(a in poisson()) {
+        prop_assert!(Ring::is_zero(&a.integrate().at_zero()));
+    }
+}
+
+fn eps_series(constant: bool) -> impl Strategy<Value = EpsSeries<Rational>> {
+    (prop::collection::vec(small_rational(), 1..=6), 1usize..=7).prop_map(move |(mut c, n)| {
+        if !constant {
+            c[0] = rational(0, 1);
+        }
+        EpsSeries::new(c, n)
+    })
+}
+
+proptest! {
+    #[test]
+    fn series_times_inverse_is_one(s in eps_series(true)) {
+        prop_assume!(!Ring::is_zero(&s.coeff(0)));
+        let one = EpsSeries::one().truncate(s.order());
+        prop_assert_eq!(s.mul(&s.inverse().unwrap()), one);
+    }
+
+    #[test]
+    fn sin_squared_plus_cos_squared_is_one(s in eps_series(false)) {
+        let (si, co) = (s.sin().unwrap(), s.cos().unwrap());
+        prop_assert_eq!(si.mul(&si).add(&co.mul(&co)), EpsSeries::one().truncate(s.order()));
+    }
+
+    #[test]
+    fn exp_turns_sums_into_products(a in eps_series(false), b in eps_series(false)) {
+        let lhs = a.add(&b).exp().unwrap();
+        let rhs = a.exp().unwrap().mul(&b.exp().unwrap());
+        prop_assert_eq!(lhs, rhs);
+    }
+
+    #[test]
+    fn series_over_poisson_coefficients_multiply_like_functions(
+        a in prop::collection::vec(poisson(), 1..=3), b in prop::collection::vec(poisson(), 1..=3),
+        t in -3.0f64..3.0, e in -0.5f64..0.5)
+    {
+        let (sa, sb) = (EpsSeries::new(a, 4), EpsSeries::new(b, 4));
+        let p = sa.mul(&sb);
+        let ev = |s: &EpsSeries<PoissonSeries<Rational>>| {
+            s.coefficients().iter().enumerate().map(|(k, c)| c.eval_f64(t) * e.powi(k as i32)).sum::<f64>()
+        };
+        // Truncation: compare with the product of the truncated evaluations minus orders > 4.
+        let full: f64 = {
+            let mut acc = 0.0;
+            for (i, x) in sa.coefficients().iter().enumerate() {
+                for (j, y) in sb.coefficients().iter().enumerate() {
+                    if i + j <= 4 { acc += x.eval_f64(t) * y.eval_f64(t) * e.powi((i + j) as i32); }
+                }
+            }
+            acc
+        };
+        prop_assert!((ev(&p) - full).abs() <= 1e-9 * (1.0 + full.abs()));
+    }
+}
