@@ -6,7 +6,7 @@
 //! no sin(0·t), no zero coefficients.
 
 use crate::ring::{Field, Rational, Ring, ToF64};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::fmt;
 
 /// cos or sin.
@@ -251,6 +251,8 @@ fn antiderivative(k: PoissonKey) -> Vec<(PoissonKey, Rational)> {
     out
 }
 
+/// The product is the product-to-sum rule: cos a cos b = ½[cos(a−b) + cos(a+b)],
+/// sin a sin b = ½[cos(a−b) − cos(a+b)], sin a cos b = ½[sin(a+b) + sin(a−b)].
 impl<C: Ring> Ring for PoissonSeries<C> {
     fn zero() -> Self {
         Self { terms: BTreeMap::new() }
@@ -284,47 +286,63 @@ impl<C: Ring> Ring for PoissonSeries<C> {
     fn scale(&self, q: &Rational) -> Self {
         self.map(|c| c.scale(q))
     }
-    /// Product-to-sum: cos a cos b = ½[cos(a−b) + cos(a+b)], sin a sin b = ½[cos(a−b) − cos(a+b)],
-    /// sin a cos b = ½[sin(a+b) + sin(a−b)].
     fn mul(&self, o: &Self) -> Self {
-        let mut out = Self::zero();
-        let half = Rational::new(1.into(), 2.into());
+        // Contributions without the ½ of the product-to-sum rules go to `whole`, the others to
+        // `halves`, which is scaled once per key at the end: one coefficient operation fewer per
+        // product.
+        let mut whole: HashMap<PoissonKey, C> = HashMap::new();
+        let mut halves: HashMap<PoissonKey, C> = HashMap::new();
+        let add = |map: &mut HashMap<PoissonKey, C>, key: PoissonKey, c: C, negate: bool| {
+            if key.trig == Trig::Sin && key.harmonic == 0 {
+                return;
+            }
+            match map.get_mut(&key) {
+                Some(old) => *old = if negate { old.sub(&c) } else { old.add(&c) },
+                None => {
+                    map.insert(key, if negate { c.neg() } else { c });
+                }
+            }
+        };
         for (ka, ca) in &self.terms {
             for (kb, cb) in &o.terms {
                 let j = ka.t_power + kb.t_power;
                 let p = ca.mul(cb);
-                // Constant factors need no split.
                 if ka.harmonic == 0 {
-                    out.add_term(PoissonKey::new(j, kb.harmonic, kb.trig), p);
+                    add(&mut whole, PoissonKey::new(j, kb.harmonic, kb.trig), p, false);
                     continue;
                 }
                 if kb.harmonic == 0 {
-                    out.add_term(PoissonKey::new(j, ka.harmonic, ka.trig), p);
+                    add(&mut whole, PoissonKey::new(j, ka.harmonic, ka.trig), p, false);
                     continue;
                 }
-                let h = p.scale(&half);
                 let (na, nb) = (ka.harmonic, kb.harmonic);
                 let sum = na + nb;
                 let (diff, flip) = if na >= nb { (na - nb, false) } else { (nb - na, true) };
                 match (ka.trig, kb.trig) {
                     (Trig::Cos, Trig::Cos) => {
-                        out.add_term(PoissonKey::new(j, diff, Trig::Cos), h.clone());
-                        out.add_term(PoissonKey::new(j, sum, Trig::Cos), h);
+                        add(&mut halves, PoissonKey::new(j, diff, Trig::Cos), p.clone(), false);
+                        add(&mut halves, PoissonKey::new(j, sum, Trig::Cos), p, false);
                     }
                     (Trig::Sin, Trig::Sin) => {
-                        out.add_term(PoissonKey::new(j, sum, Trig::Cos), h.neg());
-                        out.add_term(PoissonKey::new(j, diff, Trig::Cos), h);
+                        add(&mut halves, PoissonKey::new(j, diff, Trig::Cos), p.clone(), false);
+                        add(&mut halves, PoissonKey::new(j, sum, Trig::Cos), p, true);
                     }
-                    (Trig::Sin, Trig::Cos) | (Trig::Cos, Trig::Sin) => {
-                        // sin x cos y = ½[sin(x+y) + sin(x−y)] with x the sine's harmonic.
-                        let sine_first = ka.trig == Trig::Sin;
-                        // x − y = ±diff; sin(−d) = −sin d.
-                        let positive = sine_first != flip;
-                        out.add_term(PoissonKey::new(j, sum, Trig::Sin), h.clone());
-                        out.add_term(PoissonKey::new(j, diff, Trig::Sin), if positive { h } else { h.neg() });
+                    _ => {
+                        // sin x cos y = ½[sin(x+y) + sin(x−y)], x the sine's harmonic; sin(−d) = −sin d.
+                        let positive = (ka.trig == Trig::Sin) != flip;
+                        add(&mut halves, PoissonKey::new(j, sum, Trig::Sin), p.clone(), false);
+                        add(&mut halves, PoissonKey::new(j, diff, Trig::Sin), p, !positive);
                     }
                 }
             }
+        }
+        let half = Rational::new(1.into(), 2.into());
+        let mut out = Self::zero();
+        for (k, c) in whole {
+            out.add_term(k, c);
+        }
+        for (k, c) in halves {
+            out.add_term(k, c.scale(&half));
         }
         out
     }

@@ -308,9 +308,13 @@ impl Polynomial {
         }
         let (a, b) = Self::unify(self, other);
         let n = a.vars.len();
-        let mut acc: HashMap<Exponents, Rational> = HashMap::with_capacity(a.terms.len() * b.terms.len());
-        for (ea, ca) in &a.terms {
-            for (eb, cb) in &b.terms {
+        // Integer numerators over one common denominator per operand: products of BigInts,
+        // and a single normalization per result term instead of one per product.
+        let (da, na) = a.integer_numerators();
+        let (db, nb) = b.integer_numerators();
+        let mut acc: HashMap<Exponents, BigInt> = HashMap::with_capacity(a.terms.len() * b.terms.len());
+        for (ea, ca) in a.terms.iter().map(|t| &t.0).zip(&na) {
+            for (eb, cb) in b.terms.iter().map(|t| &t.0).zip(&nb) {
                 let e: Exponents = (0..n).map(|k| ea[k] + eb[k]).collect();
                 let p = ca * cb;
                 match acc.get_mut(&e) {
@@ -321,9 +325,27 @@ impl Polynomial {
                 }
             }
         }
-        let mut terms: Vec<(Exponents, Rational)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
+        let den = da * db;
+        let mut terms: Vec<(Exponents, Rational)> =
+            acc.into_iter().filter(|(_, c)| !c.is_zero()).map(|(e, c)| (e, Rational::new(c, den.clone()))).collect();
         terms.sort_unstable_by(|x, y| y.0.cmp(&x.0));
         Self { vars: a.vars, terms }.trimmed()
+    }
+
+    /// (D, numerators) with coefficient_i = numerator_i / D, D the lcm of the denominators.
+    fn integer_numerators(&self) -> (BigInt, Vec<BigInt>) {
+        let mut d = BigInt::one();
+        for (_, c) in &self.terms {
+            if !c.denom().is_one() {
+                d = d.lcm(c.denom());
+            }
+        }
+        let nums = self
+            .terms
+            .iter()
+            .map(|(_, c)| if c.denom() == &d { c.numer().clone() } else { c.numer() * (&d / c.denom()) })
+            .collect();
+        (d, nums)
     }
 
     /// self^n.
@@ -342,75 +364,46 @@ impl Polynomial {
         if let Some(c) = other.as_constant() {
             return Some(self.scale(&c.recip()));
         }
-        let (mut r, b) = Self::unify(self, other);
-        let n = r.vars.len();
-        let (lb_e, lb_c) = b.terms[0].clone();
+        let (a, b) = Self::unify(self, other);
+        let n = a.vars.len();
+        // Only shared variables can divide: a quick degree check rejects most non-divisors.
+        for k in 0..n {
+            let db = b.terms.iter().map(|(e, _)| e[k]).max().unwrap_or(0);
+            let da = a.terms.iter().map(|(e, _)| e[k]).max().unwrap_or(0);
+            if db > da {
+                return None;
+            }
+        }
+        let (lb_e, lb_c) = (&b.terms[0].0, &b.terms[0].1);
+        let lb_inv = lb_c.recip();
+        // The remainder, keyed so that the first entry is the lex-largest monomial.
+        let mut r: std::collections::BTreeMap<std::cmp::Reverse<Exponents>, Rational> =
+            a.terms.iter().map(|(e, c)| (std::cmp::Reverse(e.clone()), c.clone())).collect();
         let mut q: Vec<(Exponents, Rational)> = Vec::new();
-        while let Some((le, lc)) = r.terms.first().cloned() {
+        while let Some((std::cmp::Reverse(le), lc)) = r.pop_first() {
             if (0..n).any(|k| le[k] < lb_e[k]) {
                 return None;
             }
             let qe: Exponents = (0..n).map(|k| le[k] - lb_e[k]).collect();
-            let qc = &lc / &lb_c;
-            let t = Self { vars: r.vars.clone(), terms: vec![(qe.clone(), qc.clone())] };
-            r = Self { vars: r.vars.clone(), terms: r.terms.clone() }.add_sub_untrimmed(&t.mul_same(&b), true);
+            let qc = &lc * &lb_inv;
+            for (eb, cb) in b.terms.iter().skip(1) {
+                let e: Exponents = (0..n).map(|k| qe[k] + eb[k]).collect();
+                let d = &qc * cb;
+                match r.entry(std::cmp::Reverse(e)) {
+                    std::collections::btree_map::Entry::Occupied(mut o) => {
+                        *o.get_mut() -= d;
+                        if o.get().is_zero() {
+                            o.remove();
+                        }
+                    }
+                    std::collections::btree_map::Entry::Vacant(v) => {
+                        v.insert(-d);
+                    }
+                }
+            }
             q.push((qe, qc));
         }
         Some(Self { vars: b.vars.clone(), terms: q }.trimmed())
-    }
-
-    /// Multiplication of two polynomials over the same variable list (no unification, no trim).
-    fn mul_same(&self, other: &Self) -> Self {
-        let n = self.vars.len();
-        let mut terms = Vec::with_capacity(self.terms.len() * other.terms.len());
-        for (ea, ca) in &self.terms {
-            for (eb, cb) in &other.terms {
-                terms.push(((0..n).map(|k| ea[k] + eb[k]).collect::<Exponents>(), ca * cb));
-            }
-        }
-        let mut p = Self { vars: self.vars.clone(), terms };
-        p.terms.sort_unstable_by(|a, b| b.0.cmp(&a.0));
-        let mut merged: Vec<(Exponents, Rational)> = Vec::with_capacity(p.terms.len());
-        for (e, c) in p.terms {
-            match merged.last_mut() {
-                Some((le, lc)) if *le == e => *lc += c,
-                _ => merged.push((e, c)),
-            }
-        }
-        merged.retain(|(_, c)| !c.is_zero());
-        Self { vars: self.vars.clone(), terms: merged }
-    }
-
-    fn add_sub_untrimmed(&self, other: &Self, negate: bool) -> Self {
-        let mut out = Vec::with_capacity(self.terms.len() + other.terms.len());
-        let (mut i, mut j) = (0, 0);
-        let (a, b) = (&self.terms, &other.terms);
-        while i < a.len() || j < b.len() {
-            let ord = match (a.get(i), b.get(j)) {
-                (Some(x), Some(y)) => x.0.cmp(&y.0),
-                (Some(_), None) => Ordering::Greater,
-                _ => Ordering::Less,
-            };
-            match ord {
-                Ordering::Greater => {
-                    out.push(a[i].clone());
-                    i += 1;
-                }
-                Ordering::Less => {
-                    out.push((b[j].0.clone(), if negate { -&b[j].1 } else { b[j].1.clone() }));
-                    j += 1;
-                }
-                Ordering::Equal => {
-                    let c = if negate { &a[i].1 - &b[j].1 } else { &a[i].1 + &b[j].1 };
-                    if !c.is_zero() {
-                        out.push((a[i].0.clone(), c));
-                    }
-                    i += 1;
-                    j += 1;
-                }
-            }
-        }
-        Self { vars: self.vars.clone(), terms: out }
     }
 
     /// ∂self/∂var.

@@ -4,6 +4,7 @@
 //! allowed range on bad input), calls the crates, and prints. No mechanics or algebra lives here.
 
 mod progress;
+mod simplify_cmd;
 mod simulate_cmd;
 
 use clap::{Parser, Subcommand};
@@ -23,6 +24,8 @@ enum Command {
     Simulate(Box<simulate_cmd::SimulateArgs>),
     /// Simulate the paper's nominal vehicle and write Figs. 2, 3, 4 as SVG, with the CSV behind each.
     Figures(simulate_cmd::FiguresArgs),
+    /// Bring a rational expression to lowest terms and print it factored (text, LaTeX or JSON).
+    Simplify(simplify_cmd::SimplifyArgs),
 }
 
 /// A failure to report: a one-line message and the exit code.
@@ -62,6 +65,7 @@ where
     match cli.command {
         Command::Simulate(a) => simulate_cmd::simulate(&a, out),
         Command::Figures(a) => simulate_cmd::figures(&a, out),
+        Command::Simplify(a) => simplify_cmd::simplify(&a, out),
     }
 }
 
