@@ -210,6 +210,49 @@ impl<C: Ring> PoissonSeries<C> {
     }
 }
 
+impl<C: Ring> PoissonSeries<C> {
+    /// LaTeX, with each coefficient rendered by `coeff` (wrapped in parentheses when it is a sum).
+    pub fn to_latex(&self, coeff: impl Fn(&C) -> String) -> String {
+        if self.terms.is_empty() {
+            return "0".into();
+        }
+        let mut out = String::new();
+        for (i, (k, c)) in self.terms.iter().enumerate() {
+            let mut text = coeff(c);
+            let neg = text.starts_with('-') && !needs_parens(&text[1..]);
+            if neg {
+                text.remove(0);
+            }
+            let body = if needs_parens(&text) { format!("\\left({text}\\right)") } else { text };
+            let mut factors = Vec::new();
+            match k.t_power {
+                0 => {}
+                1 => factors.push("t".to_string()),
+                j => factors.push(format!("t^{{{j}}}")),
+            }
+            if k.harmonic > 0 {
+                let arg = if k.harmonic == 1 { "t".to_string() } else { format!("{} t", k.harmonic) };
+                factors.push(format!("\\{}({arg})", k.trig.name()));
+            }
+            if i > 0 {
+                out.push_str(if neg { " - " } else { " + " });
+            } else if neg {
+                out.push('-');
+            }
+            if factors.is_empty() {
+                out.push_str(&body);
+            } else if body == "1" {
+                out.push_str(&factors.join(" "));
+            } else {
+                out.push_str(&body);
+                out.push(' ');
+                out.push_str(&factors.join(" "));
+            }
+        }
+        out
+    }
+}
+
 impl<C: Ring + ToF64> PoissonSeries<C> {
     /// Value at t, with coefficients converted to f64.
     pub fn eval_f64(&self, t: f64) -> f64 {
@@ -403,8 +446,8 @@ fn needs_parens(s: &str) -> bool {
     let mut depth = 0i32;
     for (i, ch) in s.char_indices() {
         match ch {
-            '(' => depth += 1,
-            ')' => depth -= 1,
+            '(' | '{' => depth += 1,
+            ')' | '}' => depth -= 1,
             '+' | '-' if depth == 0 && i > 0 => return true,
             _ => {}
         }

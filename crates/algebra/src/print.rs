@@ -284,5 +284,11 @@ pub fn rational_function_latex(r: &RationalFunction) -> String {
     if den.is_empty() {
         return format!("{sign}{}", num.join(" "));
     }
+    // A lone sum as the whole denominator needs no parentheses inside \frac.
+    if den.len() == 1 {
+        if let Some(inner) = den[0].strip_prefix("\\left(").and_then(|d| d.strip_suffix("\\right)")) {
+            den[0] = inner.to_string();
+        }
+    }
     format!("{sign}\\frac{{{}}}{{{}}}", num.join(" "), den.join(" "))
 }

@@ -3,6 +3,7 @@
 //! The `twistcar` command line. It only parses arguments, checks them (naming the flag and the
 //! allowed range on bad input), calls the crates, and prints. No mechanics or algebra lives here.
 
+mod expand_cmd;
 mod progress;
 mod simplify_cmd;
 mod simulate_cmd;
@@ -24,6 +25,10 @@ enum Command {
     Simulate(Box<simulate_cmd::SimulateArgs>),
     /// Simulate the paper's nominal vehicle and write Figs. 2, 3, 4 as SVG, with the CSV behind each.
     Figures(simulate_cmd::FiguresArgs),
+    /// Derive the reduced equations (9)-(12) of the twistcar and print Table 1 (text, LaTeX, Markdown, JSON).
+    Reduce(expand_cmd::ReduceArgs),
+    /// Expand the solution in the input amplitude eps to any order (coefficients exact in alpha, beta, v0).
+    Expand(expand_cmd::ExpandArgs),
     /// Bring a rational expression to lowest terms and print it factored (text, LaTeX or JSON).
     Simplify(simplify_cmd::SimplifyArgs),
 }
@@ -66,6 +71,8 @@ where
         Command::Simulate(a) => simulate_cmd::simulate(&a, out),
         Command::Figures(a) => simulate_cmd::figures(&a, out),
         Command::Simplify(a) => simplify_cmd::simplify(&a, out),
+        Command::Reduce(a) => expand_cmd::reduce_cmd(&a, out),
+        Command::Expand(a) => expand_cmd::expand_cmd(&a, out),
     }
 }
 

@@ -1,0 +1,22 @@
+//! # twistcar-model
+//!
+//! Models as symbolic data and their reduction. A [`BodyFrameModel`] holds the body-frame
+//! constraint matrix W_b(φ), mass matrix M_b, velocity terms B_b(v_b) and forcing E of (5)–(7) as
+//! expressions over the parameters and c = cos φ, s = sin φ; [`reduce`] derives, symbolically,
+//! the determinant of the 6×6 matrix of (7), the permissible directions w_v, w_u, the reduced
+//! equations (9)–(11) and the angle-input form (12) with τ eliminated.
+//!
+//! It owns: model data, functions of φ ([`ShapeFunction`], canonical modulo s² + c² = 1), the
+//! reduction and Table 1. It must not know expansions, inputs, integration or code generation.
+//! The twistcar is one value of the model type ([`BodyFrameModel::twistcar`]); no formula of
+//! Table 1 is written anywhere — every entry is derived.
+
+mod body;
+mod reduce;
+mod shape;
+mod table;
+
+pub use body::{cross4, determinant, BodyFrameModel, VELOCITY};
+pub use reduce::{reduce, ReducedEquations, ReductionError, PHIDDOT, PHIDOT, TAU, U, V};
+pub use shape::{trig_reduce, ShapeFunction, COS, SIN};
+pub use table::{table_json, table_latex, table_markdown, table_text};

@@ -1,0 +1,18 @@
+//! # twistcar-perturb
+//!
+//! Perturbation expansions of the reduced equations in the input amplitude ε, to any order,
+//! computed by the engine: the input series is substituted into the derived functions of φ, the
+//! equations are expanded and solved order by order, and every order is integrated in closed
+//! form. Coefficients are Poisson series in t over rational functions of (α, β, v0).
+//!
+//! It owns: inputs as series, the order-by-order solution, derived analysis of the series. It
+//! must not know the model's mechanics (it receives [`twistcar_model::ReducedEquations`]),
+//! integration, or code generation.
+
+mod angle;
+mod series;
+mod terms;
+
+pub use angle::{expand_angle, AngleExpansion, Configuration, V0};
+pub use series::{at_point, eval_polynomial, eval_shape, time_derivative, time_integral, Coeff, Series, TimeSeries};
+pub use terms::{latex_name, series_latex, series_terms, series_text, Term};

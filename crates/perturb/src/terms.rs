@@ -1,0 +1,63 @@
+//! Flat term lists (the JSON contract): one term per (ε power, t power, harmonic, trig).
+
+use twistcar_algebra::{EpsSeries, PoissonSeries, Ring};
+
+/// One term ε^eps · t^t · trig(harmonic · t) · coeff.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Term<C> {
+    pub eps: usize,
+    pub t: u32,
+    pub harmonic: u32,
+    pub trig: &'static str,
+    pub coeff: C,
+}
+
+/// The nonzero terms of a series, ordered by ε power then the Poisson key.
+pub fn series_terms<C: Ring>(s: &EpsSeries<PoissonSeries<C>>) -> Vec<Term<C>> {
+    let mut out = Vec::new();
+    for (k, ts) in s.coefficients().iter().enumerate() {
+        for (key, c) in ts.terms() {
+            out.push(Term { eps: k, t: key.t_power, harmonic: key.harmonic, trig: key.trig.name(), coeff: c.clone() });
+        }
+    }
+    out
+}
+
+/// One line `name[k] = …` per nonzero ε^k coefficient (`name = 0` if there is none).
+pub fn series_text<C: Ring + std::fmt::Display>(name: &str, s: &EpsSeries<PoissonSeries<C>>) -> String {
+    let mut out = String::new();
+    for (k, c) in s.coefficients().iter().enumerate() {
+        if !c.is_empty() {
+            out.push_str(&format!("{name}[{k}] = {c}\n"));
+        }
+    }
+    if out.is_empty() {
+        out = format!("{name} = 0\n");
+    }
+    out
+}
+
+/// LaTeX symbol of a quantity of the expansions.
+pub fn latex_name(n: &str) -> &'static str {
+    match n {
+        "v" => "v",
+        "u" => "u",
+        "theta" => "\\theta",
+        "vx" => "v_x",
+        "vy" => "v_y",
+        "tau" => "\\tau",
+        "phi" => "(\\phi - \\phi_0)",
+        _ => "?",
+    }
+}
+
+/// `align*` rows `name_k(t) &= … \\` per nonzero coefficient; `coeff` renders coefficients.
+pub fn series_latex<C: Ring>(name: &str, s: &EpsSeries<PoissonSeries<C>>, coeff: &dyn Fn(&C) -> String) -> String {
+    let mut out = String::new();
+    for (k, c) in s.coefficients().iter().enumerate() {
+        if !c.is_empty() {
+            out.push_str(&format!("{{{}}}_{{{k}}}(t) &= {} \\\\\n", latex_name(name), c.to_latex(coeff)));
+        }
+    }
+    out
+}
