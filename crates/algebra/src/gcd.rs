@@ -12,7 +12,7 @@
 
 use crate::poly::Polynomial;
 use crate::ring::Rational;
-use num_traits::Signed;
+use num_traits::{Signed, Zero};
 
 /// The GCD, normalized: coprime integer coefficients and a positive leading coefficient;
 /// gcd(0, 0) = 0 and gcd(p, 0) = normalized p.
@@ -232,7 +232,15 @@ pub fn display_factors(p: &Polynomial) -> (Rational, Vec<(Polynomial, u32)>) {
         }
     }
     for (q, e) in out.iter_mut() {
+        // With a constant term, make it positive; without, make the first printed term (highest
+        // total degree) positive.
         let k = q.constant_term();
+        let k = if k.is_zero() {
+            let top = q.total_degree();
+            q.terms.iter().find(|(x, _)| x.iter().sum::<u32>() == top).map(|(_, c)| c.clone()).unwrap_or(k)
+        } else {
+            k
+        };
         if k.is_negative() {
             *q = q.neg();
             if *e % 2 == 1 {
