@@ -7,6 +7,7 @@ mod expand_cmd;
 mod progress;
 mod simplify_cmd;
 mod simulate_cmd;
+mod verify_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -29,6 +30,8 @@ enum Command {
     Reduce(expand_cmd::ReduceArgs),
     /// Expand the solution in the input amplitude eps to any order (coefficients exact in alpha, beta, v0).
     Expand(expand_cmd::ExpandArgs),
+    /// Check the expansions against integration of the full model: errors, fitted and predicted slopes.
+    Verify(verify_cmd::VerifyArgs),
     /// Bring a rational expression to lowest terms and print it factored (text, LaTeX or JSON).
     Simplify(simplify_cmd::SimplifyArgs),
 }
@@ -73,6 +76,7 @@ where
         Command::Simplify(a) => simplify_cmd::simplify(&a, out),
         Command::Reduce(a) => expand_cmd::reduce_cmd(&a, out),
         Command::Expand(a) => expand_cmd::expand_cmd(&a, out),
+        Command::Verify(a) => verify_cmd::verify(&a, out),
     }
 }
 

@@ -1,0 +1,121 @@
+//! `twistcar verify`: series against integration of the full model.
+
+use crate::expand_cmd::Phi0;
+use crate::progress::Progress;
+use crate::CliError;
+use clap::{Args, ValueEnum};
+use std::io::Write;
+use std::path::PathBuf;
+use twistcar_figures::{LinePlot, Series};
+use twistcar_perturb::Configuration;
+use twistcar_verify::{default_points, verify_angle, VerifyReport};
+
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ReportFormat {
+    Text,
+    Markdown,
+    Json,
+}
+
+/// Flags of `twistcar verify`.
+#[derive(Args, Debug)]
+pub struct VerifyArgs {
+    /// Which input (only the steering angle so far).
+    #[arg(long, value_enum, default_value_t = crate::expand_cmd::InputKind::Angle)]
+    input: crate::expand_cmd::InputKind,
+    /// Nominal steering angle.
+    #[arg(long, value_enum, default_value_t = Phi0::Zero)]
+    phi0: Phi0,
+    /// Orders N of the series to check, comma-separated (each 1..=20).
+    #[arg(long, default_value = "1,2,3,4,5,6,7,8")]
+    orders: String,
+    /// Amplitudes, comma-separated, each in (0, 0.5].
+    #[arg(long, default_value = "0.01,0.02,0.05,0.1,0.2")]
+    eps: String,
+    /// End of the time window [0, T].
+    #[arg(long, default_value_t = 10.0)]
+    t_end: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+    format: ReportFormat,
+    /// Also write an SVG of log10(error of v_x) against log10(eps) for the first parameter point.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+}
+
+fn list<T: std::str::FromStr>(flag: &str, text: &str) -> Result<Vec<T>, CliError> {
+    text.split(',')
+        .map(|s| {
+            s.trim().parse::<T>().map_err(|_| CliError::usage(format!("--{flag}: '{}' is not a valid entry", s.trim())))
+        })
+        .collect()
+}
+
+/// `twistcar verify`.
+pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    if args.input == crate::expand_cmd::InputKind::Torque {
+        return Err(CliError::failed(
+            "--input torque is not implemented yet (the torque expansion is a separate issue)",
+        ));
+    }
+    let orders: Vec<usize> = list("orders", &args.orders)?;
+    if let Some(n) = orders.iter().find(|n| !(1..=20).contains(*n)) {
+        return Err(CliError::usage(format!("--orders: {n} is out of range: need 1 <= N <= 20")));
+    }
+    let eps: Vec<f64> = list("eps", &args.eps)?;
+    if let Some(e) = eps.iter().find(|e| !(e.is_finite() && **e > 0.0 && **e <= 0.5)) {
+        return Err(CliError::usage(format!("--eps: {e} is out of range: need 0 < eps <= 0.5")));
+    }
+    if !(args.t_end.is_finite() && args.t_end > 0.0 && args.t_end <= 1000.0) {
+        return Err(CliError::usage(format!("--t-end {} is out of range: need 0 < t-end <= 1000", args.t_end)));
+    }
+    let config = match args.phi0 {
+        Phi0::Zero => Configuration::Twistcar,
+        Phi0::Pi => Configuration::RollerRacer,
+    };
+    let mut progress = Progress::new();
+    let report = verify_angle(config, &default_points(), &orders, &eps, args.t_end, &mut |d, n| {
+        progress.update(&format!("simulations {d}/{n}"), d as f64 / n as f64)
+    });
+    progress.finish();
+    let report = report.map_err(CliError::failed)?;
+    if let Some(path) = &args.svg {
+        svg(&report, path)?;
+    }
+    let text = match args.format {
+        ReportFormat::Text => report.text(),
+        ReportFormat::Markdown => report.markdown(),
+        ReportFormat::Json => format!("{}\n", serde_json::to_string_pretty(&report).expect("json")),
+    };
+    out.write_all(text.as_bytes()).map_err(|e| CliError::failed(e.to_string()))?;
+    if report.all_agree() {
+        Ok(())
+    } else {
+        Err(CliError::failed("some fitted slopes disagree with the predicted order (see the report)"))
+    }
+}
+
+fn svg(report: &VerifyReport, path: &std::path::Path) -> Result<(), CliError> {
+    let first = report.rows.first().map(|r| r.point.clone()).unwrap_or_default();
+    let series = report
+        .orders
+        .iter()
+        .map(|&n| {
+            let pts = report
+                .rows
+                .iter()
+                .filter(|r| r.point == first && r.order == n && r.error_vx > 0.0)
+                .map(|r| (r.eps.log10(), r.error_vx.log10()))
+                .collect();
+            Series::solid(format!("N = {n}"), pts)
+        })
+        .collect();
+    let plot = LinePlot {
+        title: format!("error of v_x vs eps, phi0 = {}, {first}", report.configuration),
+        x_label: "log10 eps".into(),
+        y_label: "log10 max |error| on [0, T]".into(),
+        series,
+        ..Default::default()
+    };
+    plot.write_svg(path, 800, 520).map_err(|e| CliError::failed(e.to_string()))
+}

@@ -1,0 +1,274 @@
+//! # twistcar-verify
+//!
+//! Independent evidence for the expansions: the series of `twistcar-perturb`, evaluated exactly
+//! at a parameter point, against the numeric crate's integration of the full dimensional model
+//! (constraints, singular mass matrix, 6×6 solve — no shared derivation). Reports the maximum
+//! error over a time window for a grid of ε, the fitted log-log slope, and the slope the series
+//! predicts: the first omitted order whose coefficient does not vanish (found by expanding
+//! further, not assumed).
+//!
+//! It owns the comparison and its report; it must not derive anything itself.
+
+use serde::Serialize;
+use std::collections::HashMap;
+use twistcar_algebra::{rational, EpsSeries, PoissonSeries, Rational, Ring};
+use twistcar_numeric::{simulate, Actuation, InputSignal, IntegratorOptions, Simulation, SimulationSpec, Vehicle};
+use twistcar_perturb::{at_point, expand_angle, AngleExpansion, Configuration};
+
+/// A parameter point, exact.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ParameterPoint {
+    pub alpha: (i64, i64),
+    pub beta: (i64, i64),
+    pub v0: (i64, i64),
+}
+
+impl ParameterPoint {
+    fn exact(&self) -> HashMap<String, Rational> {
+        [
+            ("alpha".to_string(), rational(self.alpha.0, self.alpha.1)),
+            ("beta".to_string(), rational(self.beta.0, self.beta.1)),
+            ("v0".to_string(), rational(self.v0.0, self.v0.1)),
+        ]
+        .into()
+    }
+    fn f(x: (i64, i64)) -> f64 {
+        x.0 as f64 / x.1 as f64
+    }
+    /// `alpha=1/5,beta=1/2,v0=1/2`.
+    pub fn label(&self) -> String {
+        let s = |x: (i64, i64)| if x.1 == 1 { x.0.to_string() } else { format!("{}/{}", x.0, x.1) };
+        format!("alpha={},beta={},v0={}", s(self.alpha), s(self.beta), s(self.v0))
+    }
+}
+
+/// The three default points (the paper's α = 0.2, β = 0.5 among them).
+pub fn default_points() -> Vec<ParameterPoint> {
+    vec![
+        ParameterPoint { alpha: (1, 5), beta: (1, 2), v0: (1, 2) },
+        ParameterPoint { alpha: (3, 10), beta: (2, 5), v0: (1, 1) },
+        ParameterPoint { alpha: (1, 2), beta: (1, 4), v0: (1, 5) },
+    ]
+}
+
+/// One error measurement.
+#[derive(Clone, Debug, Serialize)]
+pub struct ErrorRow {
+    pub point: String,
+    pub order: usize,
+    pub eps: f64,
+    pub error_vx: f64,
+    pub error_theta: f64,
+}
+
+/// Fitted against predicted scaling for one (point, order, quantity).
+#[derive(Clone, Debug, Serialize)]
+pub struct SlopeFit {
+    pub point: String,
+    pub order: usize,
+    pub quantity: &'static str,
+    /// First omitted order with a nonzero coefficient at this point.
+    pub predicted: usize,
+    /// Least-squares slope of log error vs log ε, over the ε where the error is above the
+    /// integration's accuracy; `None` when fewer than two such ε remain.
+    pub fitted: Option<f64>,
+    /// How many ε entered the fit.
+    pub points_fitted: usize,
+    /// |fitted − predicted| ≤ tolerance (true when nothing could be fitted: nothing to refute).
+    pub agrees: bool,
+}
+
+/// The whole comparison.
+#[derive(Clone, Debug, Serialize)]
+pub struct VerifyReport {
+    pub configuration: &'static str,
+    pub t_end: f64,
+    pub eps: Vec<f64>,
+    pub orders: Vec<usize>,
+    /// Errors below this are at the integrator's accuracy and are not fitted.
+    pub accuracy_floor: f64,
+    pub rows: Vec<ErrorRow>,
+    pub fits: Vec<SlopeFit>,
+    /// Why some orders vanish (derived from the series).
+    pub vanishing_orders: Vec<String>,
+}
+
+fn eval(s: &EpsSeries<PoissonSeries<Rational>>, order: usize, eps: f64, t: f64) -> f64 {
+    s.coefficients().iter().take(order + 1).enumerate().map(|(k, c)| c.eval_f64(t) * eps.powi(k as i32)).sum()
+}
+
+/// Simulates the nondimensional vehicle (m = 1, l = 1, ω = 1) under φ = φ0 + ε sin t with v(0) = v0.
+pub fn simulate_angle(
+    config: Configuration,
+    point: &ParameterPoint,
+    eps: f64,
+    t_end: f64,
+) -> Result<Simulation, String> {
+    let (a, b, v0) = (ParameterPoint::f(point.alpha), ParameterPoint::f(point.beta), ParameterPoint::f(point.v0));
+    let phi0 = if config == Configuration::Twistcar { 0.0 } else { std::f64::consts::PI };
+    let spec = SimulationSpec {
+        vehicle: Vehicle { m: 1.0, l1: b, l2: 1.0 - b, l3: a },
+        actuation: Actuation::Angle { phi: InputSignal::sine(phi0, eps, 1.0, 0.0) },
+        initial_pose: [0.0; 3],
+        // v(0) = v0 and u(0) = φ̇(0)/h_u: v_x(0) = (cos φ0 − α) v0 since sin φ0 = 0.
+        xdot_initial: (phi0.cos() - a) * v0,
+        t_end,
+        options: IntegratorOptions { rtol: 1e-13, atol: 1e-15, ..Default::default() },
+    };
+    simulate(&spec, &mut |_| {}).map_err(|e| e.to_string())
+}
+
+/// Runs the comparison. `progress(done, total)` after each simulation.
+pub fn verify_angle(
+    config: Configuration,
+    points: &[ParameterPoint],
+    orders: &[usize],
+    eps_list: &[f64],
+    t_end: f64,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<VerifyReport, String> {
+    let max_order = orders.iter().copied().max().unwrap_or(1);
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
+    // Two orders beyond the largest, to know which omitted orders vanish.
+    let e: AngleExpansion = expand_angle(&reduced, config, max_order + 2, &mut |_, _| {}).map_err(|e| e.to_string())?;
+    let floor = 1e-10;
+    let mut rows = Vec::new();
+    let mut fits = Vec::new();
+    let total = points.len() * eps_list.len();
+    let mut done = 0;
+    for p in points {
+        let exact = p.exact();
+        let vx = at_point(&e.vx, &exact).map_err(|e| e.to_string())?;
+        let theta = at_point(&e.theta, &exact).map_err(|e| e.to_string())?;
+        let sims: Vec<Simulation> = eps_list
+            .iter()
+            .map(|&eps| {
+                let s = simulate_angle(config, p, eps, t_end);
+                done += 1;
+                progress(done, total);
+                s
+            })
+            .collect::<Result<_, _>>()?;
+        for &n in orders {
+            let mut errs = (Vec::new(), Vec::new());
+            for (sim, &eps) in sims.iter().zip(eps_list) {
+                let (mut ex, mut et) = (0.0f64, 0.0f64);
+                for i in 0..=400 {
+                    let t = t_end * i as f64 / 400.0;
+                    let s = sim.sample(t).expect("inside");
+                    ex = ex.max((s.vx - eval(&vx, n, eps, t)).abs());
+                    et = et.max((s.theta - eval(&theta, n, eps, t)).abs());
+                }
+                rows.push(ErrorRow { point: p.label(), order: n, eps, error_vx: ex, error_theta: et });
+                errs.0.push(ex);
+                errs.1.push(et);
+            }
+            for (quantity, series, err) in [("vx", &vx, &errs.0), ("theta", &theta, &errs.1)] {
+                let predicted = (n + 1..=max_order + 2).find(|k| !series.coeff(*k).is_zero()).unwrap_or(max_order + 3);
+                let used: Vec<(f64, f64)> = eps_list
+                    .iter()
+                    .zip(err.iter())
+                    .filter(|(_, e)| **e > floor)
+                    .map(|(x, e)| (x.ln(), e.ln()))
+                    .collect();
+                let fitted = (used.len() >= 2).then(|| {
+                    let (x, y): (Vec<f64>, Vec<f64>) = used.iter().copied().unzip();
+                    twistcar_numeric::least_squares_slope(&x, &y)
+                });
+                let agrees = fitted.is_none_or(|s| (s - predicted as f64).abs() <= 0.5);
+                fits.push(SlopeFit {
+                    point: p.label(),
+                    order: n,
+                    quantity,
+                    predicted,
+                    fitted,
+                    points_fitted: used.len(),
+                    agrees,
+                });
+            }
+        }
+    }
+    let parity = |s: &twistcar_perturb::Series| -> Vec<usize> {
+        (0..=max_order + 2).filter(|k| s.coeff(*k).is_zero()).collect()
+    };
+    let vanishing_orders = vec![
+        format!("vx vanishes identically at orders {:?}", parity(&e.vx)),
+        format!("theta vanishes identically at orders {:?}", parity(&e.theta)),
+        "reason: phi -> 2 phi0 - phi (eps -> -eps) maps solutions to mirror images, under which vx is even and theta odd".to_string(),
+    ];
+    Ok(VerifyReport {
+        configuration: config.phi0_name(),
+        t_end,
+        eps: eps_list.to_vec(),
+        orders: orders.to_vec(),
+        accuracy_floor: floor,
+        rows,
+        fits,
+        vanishing_orders,
+    })
+}
+
+impl VerifyReport {
+    /// Whether every fitted slope agrees with its prediction.
+    pub fn all_agree(&self) -> bool {
+        self.fits.iter().all(|f| f.agrees)
+    }
+
+    /// A Markdown report: slope table, then the error table.
+    pub fn markdown(&self) -> String {
+        let mut out = format!(
+            "# Series vs integration (phi0 = {}, t in [0, {}])\n\nErrors are max |series - simulation| over the window; slopes are fitted on the eps with error > {:e} (the integration's accuracy).\n\n",
+            self.configuration, self.t_end, self.accuracy_floor
+        );
+        for v in &self.vanishing_orders {
+            out.push_str(&format!("- {v}\n"));
+        }
+        out.push_str("\n| point | N | quantity | predicted slope | fitted slope | eps fitted | agrees |\n|---|---|---|---|---|---|---|\n");
+        for f in &self.fits {
+            let fitted = f.fitted.map_or("below accuracy".to_string(), |s| format!("{s:.2}"));
+            out.push_str(&format!(
+                "| {} | {} | {} | {} | {} | {} | {} |\n",
+                f.point,
+                f.order,
+                f.quantity,
+                f.predicted,
+                fitted,
+                f.points_fitted,
+                if f.agrees { "yes" } else { "NO" }
+            ));
+        }
+        out.push_str("\n| point | N | eps | error vx | error theta |\n|---|---|---|---|---|\n");
+        for r in &self.rows {
+            out.push_str(&format!(
+                "| {} | {} | {} | {:.3e} | {:.3e} |\n",
+                r.point, r.order, r.eps, r.error_vx, r.error_theta
+            ));
+        }
+        out
+    }
+
+    /// Plain text (the same tables, fixed-width).
+    pub fn text(&self) -> String {
+        let mut out = format!("series vs integration, phi0 = {}, t in [0, {}]\n", self.configuration, self.t_end);
+        for v in &self.vanishing_orders {
+            out.push_str(&format!("  {v}\n"));
+        }
+        out.push_str(&format!(
+            "{:<32} {:>2} {:>6} {:>9} {:>14} {:>6}\n",
+            "point", "N", "qty", "predicted", "fitted", "agrees"
+        ));
+        for f in &self.fits {
+            let fitted = f.fitted.map_or("below-accuracy".to_string(), |s| format!("{s:.2}"));
+            out.push_str(&format!(
+                "{:<32} {:>2} {:>6} {:>9} {:>14} {:>6}\n",
+                f.point,
+                f.order,
+                f.quantity,
+                f.predicted,
+                fitted,
+                if f.agrees { "yes" } else { "NO" }
+            ));
+        }
+        out
+    }
+}

@@ -1,0 +1,74 @@
+//! End-to-end: `twistcar reduce`, `expand` and `verify`.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_twistcar")).args(args).output().expect("binary runs")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = run(args);
+    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
+#[test]
+fn reduce_prints_the_derived_table() {
+    let doc = json(&["reduce", "--format", "json"]);
+    assert_eq!(doc["determinant"], "alpha^2*beta^2");
+    assert_eq!(doc["v_squared_after_elimination"], "0");
+    for f in ["f_v", "f_u", "f_uv", "f_tau", "g_v", "g_u", "g_uv", "g_tau", "h_u", "F", "G"] {
+        assert!(doc["functions"][f].as_str().is_some_and(|s| !s.is_empty()), "{f}");
+    }
+}
+
+#[test]
+fn expand_json_contract() {
+    let doc = json(&["expand", "--input", "angle", "--phi0", "0", "--order", "3", "--format", "json"]);
+    assert_eq!(doc["input"], "angle");
+    assert_eq!(doc["phi0"], "0");
+    assert_eq!(doc["order"], 3);
+    assert!(doc["at"].is_null());
+    for q in ["v", "u", "theta", "vx", "vy", "tau", "phi"] {
+        let terms = doc["series"][q].as_array().unwrap_or_else(|| panic!("{q}"));
+        for t in terms {
+            assert!(t["eps"].as_u64().unwrap() <= 3);
+            assert!(["cos", "sin"].contains(&t["trig"].as_str().unwrap()));
+            assert!(t["t"].is_u64() && t["harmonic"].is_u64() && t["coeff"].is_string());
+            assert!(!(t["trig"] == "sin" && t["harmonic"] == 0), "sin(0 t) must not appear");
+        }
+    }
+    // v(0) = v0 exactly: the ε⁰ term of v is the constant v0, and no other order has one at t = 0 …
+    let v = doc["series"]["v"].as_array().unwrap();
+    assert!(v.iter().any(|t| t["eps"] == 0 && t["coeff"] == "v0"));
+    // … the mean growth of v at ε²: αβ(α + β)/(2(1 − α)³) t, the coefficient of (18).
+    assert!(v
+        .iter()
+        .any(|t| t["eps"] == 2 && t["t"] == 1 && t["coeff"] == "alpha*beta*(alpha + beta)/(2*(1 - alpha)^3)"));
+}
+
+#[test]
+fn expand_at_a_point_gives_exact_rationals_and_names_vanishing_factors() {
+    let doc = json(&["expand", "--order", "2", "--format", "json", "--at", "alpha=1/5,beta=1/2,v0=3"]);
+    assert_eq!(doc["at"]["alpha"], "1/5");
+    let vx = doc["series"]["vx"].as_array().unwrap();
+    // a = ε² αβ(α+β)/(2(1−α)²) = (7/100)/(32/25) = 7/128.
+    assert!(vx.iter().any(|t| t["eps"] == 2 && t["t"] == 1 && t["coeff"] == "7/128"), "{vx:?}");
+    let out = run(&["expand", "--order", "2", "--at", "alpha=1,beta=1/2,v0=1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("1 - alpha"));
+    let out = run(&["expand", "--order", "0"]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn verify_reports_the_predicted_slopes() {
+    let doc = json(&["verify", "--orders", "2,3", "--eps", "0.02,0.05,0.1", "--format", "json"]);
+    let fits = doc["fits"].as_array().unwrap();
+    assert_eq!(fits.len(), 3 * 2 * 2);
+    for f in fits {
+        assert_eq!(f["agrees"], true, "{f}");
+        let (fitted, predicted) = (f["fitted"].as_f64().unwrap(), f["predicted"].as_f64().unwrap());
+        assert!((fitted - predicted).abs() < 0.1, "{f}");
+    }
+}
