@@ -72,3 +72,20 @@ fn verify_reports_the_predicted_slopes() {
         assert!((fitted - predicted).abs() < 0.1, "{f}");
     }
 }
+
+#[test]
+fn analyze_derives_the_sign_reversal_and_the_optimal_parameters() {
+    let doc = json(&["analyze", "--input", "angle", "--order", "4", "--format", "json"]);
+    let configs = doc["configurations"].as_array().unwrap();
+    let (tc, rr) = (&configs[0], &configs[1]);
+    assert_eq!(tc["phi0"], "0");
+    assert_eq!(tc["mean_forward_acceleration"][0]["coeff"], "alpha*beta*(alpha + beta)/(2*(1 - alpha)^2)");
+    assert!(tc["sign"]["verdict"].as_str().unwrap().starts_with("a2 > 0"));
+    assert_eq!(rr["mean_forward_acceleration"][0]["coeff"], "alpha*beta*(alpha - beta)/(2*(alpha + 1)^2)");
+    assert!(rr["sign"]["verdict"].as_str().unwrap().contains("alpha - beta"));
+    assert_eq!(rr["optimal_beta"]["method"], "exact (linear)");
+    assert_eq!(rr["optimal_beta"]["solutions"][0], "1/2*alpha");
+    assert_eq!(rr["optimal_alpha"]["solutions"][0], "beta/(beta + 2)");
+    assert_eq!(tc["theta_secular"][0]["coeff"], "-alpha*beta*(alpha + beta)/(2*(1 - alpha)^3)");
+    assert_eq!(tc["theta_secular"][0]["trig"], "cos");
+}

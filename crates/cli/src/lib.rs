@@ -3,6 +3,7 @@
 //! The `twistcar` command line. It only parses arguments, checks them (naming the flag and the
 //! allowed range on bad input), calls the crates, and prints. No mechanics or algebra lives here.
 
+mod analyze_cmd;
 mod expand_cmd;
 mod progress;
 mod simplify_cmd;
@@ -30,6 +31,8 @@ enum Command {
     Reduce(expand_cmd::ReduceArgs),
     /// Expand the solution in the input amplitude eps to any order (coefficients exact in alpha, beta, v0).
     Expand(expand_cmd::ExpandArgs),
+    /// Derived analysis of the angle expansion: mean acceleration by order, its sign, optimal parameters.
+    Analyze(analyze_cmd::AnalyzeArgs),
     /// Check the expansions against integration of the full model: errors, fitted and predicted slopes.
     Verify(verify_cmd::VerifyArgs),
     /// Bring a rational expression to lowest terms and print it factored (text, LaTeX or JSON).
@@ -77,6 +80,7 @@ where
         Command::Reduce(a) => expand_cmd::reduce_cmd(&a, out),
         Command::Expand(a) => expand_cmd::expand_cmd(&a, out),
         Command::Verify(a) => verify_cmd::verify(&a, out),
+        Command::Analyze(a) => analyze_cmd::analyze(&a, out),
     }
 }
 

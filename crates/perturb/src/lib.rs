@@ -9,10 +9,12 @@
 //! must not know the model's mechanics (it receives [`twistcar_model::ReducedEquations`]),
 //! integration, or code generation.
 
+mod analysis;
 mod angle;
 mod series;
 mod terms;
 
+pub use analysis::{factor_signs, mean_rate, secular_terms, stationary, FactorSign, Stationary};
 pub use angle::{expand_angle, AngleExpansion, Configuration, V0};
 pub use series::{at_point, eval_polynomial, eval_shape, time_derivative, time_integral, Coeff, Series, TimeSeries};
 pub use terms::{latex_name, series_latex, series_terms, series_text, Term};
