@@ -5,6 +5,7 @@
 
 mod analyze_cmd;
 mod expand_cmd;
+mod papercheck_cmd;
 mod progress;
 mod simplify_cmd;
 mod simulate_cmd;
@@ -33,6 +34,8 @@ enum Command {
     Expand(expand_cmd::ExpandArgs),
     /// Derived analysis of the angle expansion: mean acceleration by order, its sign, optimal parameters.
     Analyze(analyze_cmd::AnalyzeArgs),
+    /// Hold the paper's printed formulas of Section 3.1 against the engine; integrate to decide differences.
+    PaperCheck,
     /// Check the expansions against integration of the full model: errors, fitted and predicted slopes.
     Verify(verify_cmd::VerifyArgs),
     /// Bring a rational expression to lowest terms and print it factored (text, LaTeX or JSON).
@@ -81,6 +84,7 @@ where
         Command::Expand(a) => expand_cmd::expand_cmd(&a, out),
         Command::Verify(a) => verify_cmd::verify(&a, out),
         Command::Analyze(a) => analyze_cmd::analyze(&a, out),
+        Command::PaperCheck => papercheck_cmd::paper_check(out),
     }
 }
 

@@ -1,0 +1,11 @@
+//! `twistcar paper-check`.
+
+use crate::CliError;
+use std::io::Write;
+
+/// `twistcar paper-check`: prints the Markdown report (as committed in docs/paper-check.md).
+pub fn paper_check(out: &mut dyn Write) -> Result<(), CliError> {
+    let entries = twistcar_papercheck::parse_entries(twistcar_papercheck::SECTION_3_1).map_err(CliError::failed)?;
+    let outcomes = twistcar_papercheck::check(&entries).map_err(CliError::failed)?;
+    out.write_all(twistcar_papercheck::markdown(&outcomes).as_bytes()).map_err(|e| CliError::failed(e.to_string()))
+}

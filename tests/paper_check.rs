@@ -1,0 +1,28 @@
+//! docs/paper-check.md is what `twistcar paper-check` prints now (regenerate and diff).
+
+use std::process::Command;
+
+#[test]
+fn committed_paper_check_is_up_to_date() {
+    let out = Command::new(env!("CARGO_BIN_EXE_twistcar")).arg("paper-check").output().expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let now = String::from_utf8(out.stdout).unwrap();
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/paper-check.md");
+    let committed = std::fs::read_to_string(path).expect("docs/paper-check.md exists");
+    assert!(
+        now == committed,
+        "docs/paper-check.md is out of date: run `cargo run --release -- paper-check > docs/paper-check.md` and review the diff"
+    );
+}
+
+#[test]
+fn every_transcribed_formula_parses_and_is_judged() {
+    let entries = twistcar::papercheck::parse_entries(twistcar::papercheck::SECTION_3_1).unwrap();
+    assert_eq!(entries.len(), 8);
+    let outcomes = twistcar::papercheck::check(&entries).unwrap();
+    // Two configurations, the optima only for the roller racer.
+    assert_eq!(outcomes.len(), 2 * 8 - 2);
+    for o in outcomes.iter().filter(|o| o.difference.is_some()) {
+        assert!(o.evidence.as_deref().is_some_and(|e| e.contains("supports")), "{} lacks a verdict", o.id);
+    }
+}
