@@ -24,7 +24,7 @@ pub struct EpsSeries<C> {
 }
 
 impl<C: Ring> EpsSeries<C> {
-    /// Σ coeffs[k] ε^k + O(ε^(order+1)); coefficients beyond the order are dropped.
+    /// Σ `coeffs[k]` ε^k + O(ε^(order+1)); coefficients beyond the order are dropped.
     pub fn new(mut coeffs: Vec<C>, order: usize) -> Self {
         if coeffs.len() > order.saturating_add(1) {
             coeffs.truncate(order + 1);

@@ -7,6 +7,7 @@
 //! - [`gcd`], [`content_in`], [`square_free`]: a real multivariate GCD (recursive primitive PRS),
 //!   contents, primitive parts, Yun's square-free factorization;
 //! - [`RationalFunction`]: quotients always in lowest terms with a normalized denominator;
+//! - [`FactoredFraction`]: quotients over a factor base, GCD-free, for long expansions;
 //! - [`PoissonSeries`]: sums of c · t^j · cos(n t), c · t^j · sin(n t) over any [`Ring`], with
 //!   product-to-sum multiplication, d/dt and ∫₀ᵗ in closed form;
 //! - [`EpsSeries`]: truncated power series in ε over any ring, with inverse and Taylor
@@ -25,6 +26,7 @@
 //! ```
 
 mod eps;
+mod factored;
 mod gcd;
 mod heugcd;
 mod parse;
@@ -35,6 +37,7 @@ mod ratfun;
 mod ring;
 
 pub use eps::EpsSeries;
+pub use factored::FactoredFraction;
 pub use gcd::{content_and_primitive, content_in, display_factors, gcd, square_free};
 pub use parse::{parse_expr, CallFn, Expr, ParseError};
 pub use poisson::{PoissonKey, PoissonSeries, Trig};

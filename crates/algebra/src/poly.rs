@@ -435,7 +435,7 @@ impl Polynomial {
         parts.into_iter().map(|t| Self::from_parts(self.vars.clone(), t)).collect()
     }
 
-    /// Σ coeffs[k] · var^k.
+    /// Σ `coeffs[k]` · var^k.
     pub fn from_coefficients_in(var: &str, coeffs: &[Polynomial]) -> Self {
         let x = Self::var(var);
         let mut acc = Self::zero();
@@ -456,6 +456,47 @@ impl Polynomial {
             acc = &(&acc * value) + c;
         }
         acc
+    }
+
+    /// Whether `self` vanishes identically when `var` is set to the rational `r` (a cheap test
+    /// of divisibility by `var − r`: terms are grouped by their other exponents, no polynomial
+    /// arithmetic).
+    pub fn vanishes_at(&self, var: &str, r: &Rational) -> bool {
+        let Some(i) = self.var_index(var) else { return self.is_zero() };
+        // Integer numerators over one denominator, and r = p/q: Σ n·p^e·q^(d−e) per group.
+        let (_, nums) = self.integer_numerators();
+        let deg = self.degree_in(var) as usize;
+        let (p, q) = (r.numer().clone(), r.denom().clone());
+        let unit = p.abs().is_one() && q.is_one();
+        let (pp, qp): (Vec<BigInt>, Vec<BigInt>) = if unit {
+            (vec![], vec![])
+        } else {
+            let mut a = vec![BigInt::one()];
+            let mut b = vec![BigInt::one()];
+            for k in 1..=deg {
+                a.push(&a[k - 1] * &p);
+                b.push(&b[k - 1] * &q);
+            }
+            (a, b)
+        };
+        let negative = p.is_negative();
+        let mut sums: HashMap<Exponents, BigInt> = HashMap::new();
+        for ((e, _), n) in self.terms.iter().zip(nums) {
+            let mut key = e.clone();
+            key[i] = 0;
+            let k = e[i] as usize;
+            let v = if unit {
+                if negative && k % 2 == 1 {
+                    -n
+                } else {
+                    n
+                }
+            } else {
+                n * &pp[k] * &qp[deg - k]
+            };
+            *sums.entry(key).or_insert_with(BigInt::zero) += v;
+        }
+        sums.values().all(|v| v.is_zero())
     }
 
     /// Value at exact rationals; `Err(name)` names a variable without a value.

@@ -25,7 +25,7 @@ pub fn trig_reduce(p: &Polynomial) -> Polynomial {
     out
 }
 
-/// An element of ℚ(…)(c)[s]/(s² + c² − 1) in canonical form: denominator free of s, numerator of
+/// An element of ℚ(…)(c)\[s\]/(s² + c² − 1) in canonical form: denominator free of s, numerator of
 /// degree ≤ 1 in s, lowest terms. Equal functions of φ have equal representations.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct ShapeFunction(RationalFunction);

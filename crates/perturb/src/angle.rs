@@ -1,8 +1,8 @@
 //! The steering-angle expansion: φ(t) = φ0 + ε sin t (Proposition 1, to any order).
 
-use crate::series::{constant, eval_shape, time_derivative, time_integral, Coeff, Series, TimeSeries};
+use crate::series::{canonical, eval_shape, tidy, time_derivative, time_integral, ExpansionCoeff, Series, SeriesOver};
 use std::collections::HashMap;
-use twistcar_algebra::{AlgebraError, EpsSeries, Ring};
+use twistcar_algebra::{AlgebraError, EpsSeries, FactoredFraction, PoissonSeries, Polynomial, Ring};
 use twistcar_model::{ReducedEquations, COS, PHIDDOT, PHIDOT, SIN, TAU, U, V};
 
 /// The nominal steering angle.
@@ -72,27 +72,52 @@ pub fn expand_angle(
     order: usize,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<AngleExpansion, AlgebraError> {
+    // GCD-free arithmetic over the factor base, one canonicalization at the end.
+    let w = expand_angle_in::<FactoredFraction>(reduced, configuration, order, progress)?;
+    let c = |s: &SeriesOver<FactoredFraction>| canonical(s);
+    Ok(AngleExpansion {
+        configuration,
+        order,
+        phi: c(&w[0]),
+        v: c(&w[1]),
+        u: c(&w[2]),
+        theta: c(&w[3]),
+        vx: c(&w[4]),
+        vy: c(&w[5]),
+        tau: c(&w[6]),
+    })
+}
+
+/// The expansion over a working coefficient field: [φ − φ0, v, u, θ, v_x, v_y, τ].
+pub fn expand_angle_in<C: ExpansionCoeff>(
+    reduced: &ReducedEquations,
+    configuration: Configuration,
+    order: usize,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<[SeriesOver<C>; 7], AlgebraError> {
+    type TimeSeries<C> = PoissonSeries<C>;
+    type Series<C> = SeriesOver<C>;
     let n = order;
     let sigma = twistcar_algebra::rational(configuration.sigma(), 1);
     // x = φ − φ0 = ε sin t; cos φ = σ cos x, sin φ = σ sin x.
-    let x: Series = EpsSeries::new(vec![TimeSeries::zero(), TimeSeries::sin(1)], n);
+    let x: Series<C> = EpsSeries::new(vec![TimeSeries::zero(), TimeSeries::sin(1)], n);
     let cos_phi = x.cos()?.scale(&sigma);
     let sin_phi = x.sin()?.scale(&sigma);
     let phidot = time_derivative(&x);
     let phiddot = time_derivative(&phidot);
-    let mut values: HashMap<&str, Series> = HashMap::new();
+    let mut values: HashMap<&str, Series<C>> = HashMap::new();
     values.insert(COS, cos_phi);
     values.insert(SIN, sin_phi);
     values.insert(PHIDOT, phidot.clone());
     values.insert(PHIDDOT, phiddot);
-    let eval = |f: &twistcar_model::ShapeFunction, values: &HashMap<&str, Series>| eval_shape(f, values, n);
+    let eval = |f: &twistcar_model::ShapeFunction, values: &HashMap<&str, Series<C>>| eval_shape(f, values, n);
 
     // u = φ̇ / h_u(φ); v̇ = F v + G, order by order from v_0 = v0.
-    let u = phidot.mul(&eval(&reduced.h_u, &values)?.inverse().ok_or(AlgebraError::DivisionByZero)?);
+    let u = tidy(&phidot.mul(&eval(&reduced.h_u, &values)?.inverse().ok_or(AlgebraError::DivisionByZero)?));
     let big_f = eval(&reduced.big_f, &values)?;
     let big_g = eval(&reduced.big_g, &values)?;
-    let v0 = TimeSeries::constant(Coeff::var(V0));
-    let mut v_coeffs: Vec<TimeSeries> = vec![v0];
+    let v0 = TimeSeries::constant(C::from_polynomial(Polynomial::var(V0)));
+    let mut v_coeffs: Vec<TimeSeries<C>> = vec![v0];
     for k in 1..=n {
         let mut rate = big_g.coeff(k);
         for i in 1..=k {
@@ -101,16 +126,17 @@ pub fn expand_angle(
                 rate = rate.add(&fi.mul(&v_coeffs[k - i]));
             }
         }
-        v_coeffs.push(rate.integrate());
+        v_coeffs.push(rate.integrate().map(ExpansionCoeff::tidy));
         progress(k, n);
     }
     let v = EpsSeries::new(v_coeffs, n);
     values.insert(V, v.clone());
     values.insert(U, u.clone());
 
-    let comb = |a: &twistcar_model::ShapeFunction, b: &twistcar_model::ShapeFunction| -> Result<Series, AlgebraError> {
-        Ok(eval(a, &values)?.mul(&v).add(&eval(b, &values)?.mul(&u)))
-    };
+    let comb =
+        |a: &twistcar_model::ShapeFunction, b: &twistcar_model::ShapeFunction| -> Result<Series<C>, AlgebraError> {
+            Ok(eval(a, &values)?.mul(&v).add(&eval(b, &values)?.mul(&u)))
+        };
     let theta = time_integral(&comb(&reduced.w_v[2], &reduced.w_u[2])?);
     let vx = comb(&reduced.w_v[0], &reduced.w_u[0])?;
     let vy = comb(&reduced.w_v[1], &reduced.w_u[1])?;
@@ -123,6 +149,5 @@ pub fn expand_angle(
     let g_tau = eval(&reduced.g_tau, &values)?;
     let tau = udot.sub(&rest).mul(&g_tau.inverse().ok_or(AlgebraError::DivisionByZero)?);
     let _ = TAU;
-    let _ = constant;
-    Ok(AngleExpansion { configuration, order: n, phi: x, v, u, theta, vx, vy, tau })
+    Ok([x, v, u, tidy(&theta), tidy(&vx), tidy(&vy), tidy(&tau)])
 }

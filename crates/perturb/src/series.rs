@@ -1,7 +1,9 @@
 //! The series type of the expansions and the evaluation of model functions on it.
 
 use std::collections::HashMap;
-use twistcar_algebra::{AlgebraError, EpsSeries, PoissonSeries, Polynomial, Rational, RationalFunction, Ring};
+use twistcar_algebra::{
+    AlgebraError, EpsSeries, FactoredFraction, Field, PoissonSeries, Polynomial, Rational, RationalFunction, Ring,
+};
 use twistcar_model::ShapeFunction;
 
 /// Coefficients: rational functions of the parameters (α, β, v0).
@@ -11,21 +13,76 @@ pub type TimeSeries = PoissonSeries<Coeff>;
 /// A truncated series in ε of functions of t.
 pub type Series = EpsSeries<TimeSeries>;
 
+/// A coefficient field the expansions can compute in.
+pub trait ExpansionCoeff: Field {
+    /// A polynomial in the parameters.
+    fn from_polynomial(p: Polynomial) -> Self;
+    /// The canonical rational function.
+    fn to_rational_function(&self) -> RationalFunction;
+    /// A cheaper equal representation where the type has one (cancellations); else a clone.
+    fn tidy(&self) -> Self {
+        self.clone()
+    }
+}
+
+impl ExpansionCoeff for RationalFunction {
+    fn from_polynomial(p: Polynomial) -> Self {
+        RationalFunction::from_polynomial(p)
+    }
+    fn to_rational_function(&self) -> RationalFunction {
+        self.clone()
+    }
+}
+
+impl ExpansionCoeff for FactoredFraction {
+    fn from_polynomial(p: Polynomial) -> Self {
+        FactoredFraction::from_polynomial(p)
+    }
+    fn to_rational_function(&self) -> RationalFunction {
+        FactoredFraction::to_rational_function(self)
+    }
+    fn tidy(&self) -> Self {
+        FactoredFraction::tidy(self)
+    }
+}
+
+/// Applies [`ExpansionCoeff::tidy`] to every coefficient.
+pub fn tidy<C: ExpansionCoeff>(s: &SeriesOver<C>) -> SeriesOver<C> {
+    s.map(|ts| ts.map(ExpansionCoeff::tidy))
+}
+
+/// Series over a working coefficient field.
+pub type SeriesOver<C> = EpsSeries<PoissonSeries<C>>;
+
+/// Converts a working series to canonical rational-function coefficients.
+pub fn canonical<C: ExpansionCoeff>(s: &SeriesOver<C>) -> Series {
+    s.map(|ts| ts.map(|c| c.to_rational_function()))
+}
+
 /// A constant series.
-pub fn constant(c: Coeff, order: usize) -> Series {
-    EpsSeries::new(vec![TimeSeries::constant(c)], order)
+pub fn constant<C: ExpansionCoeff>(c: C, order: usize) -> SeriesOver<C> {
+    EpsSeries::new(vec![PoissonSeries::constant(c)], order)
 }
 
 /// Evaluates a polynomial whose variables are either parameters (kept symbolic in the
 /// coefficients) or names bound in `values` (replaced by series).
-pub fn eval_polynomial(p: &Polynomial, values: &HashMap<&str, Series>, order: usize) -> Series {
+pub fn eval_polynomial<C: ExpansionCoeff>(
+    p: &Polynomial,
+    values: &HashMap<&str, SeriesOver<C>>,
+    order: usize,
+) -> SeriesOver<C> {
     let bound: Vec<&str> = p.variables().iter().map(String::as_str).filter(|v| values.contains_key(v)).collect();
     eval_rec(p, &bound, values, order)
 }
 
-fn eval_rec(p: &Polynomial, bound: &[&str], values: &HashMap<&str, Series>, order: usize) -> Series {
+fn eval_rec<C: ExpansionCoeff>(
+    p: &Polynomial,
+    bound: &[&str],
+    values: &HashMap<&str, SeriesOver<C>>,
+    order: usize,
+) -> SeriesOver<C> {
     let Some((first, rest)) = bound.split_first() else {
-        return constant(RationalFunction::from_polynomial(p.clone()), order);
+        return constant(C::from_polynomial(p.clone()), order);
     };
     let coeffs = p.coefficients_in(first);
     let x = &values[first];
@@ -42,24 +99,28 @@ fn eval_rec(p: &Polynomial, bound: &[&str], values: &HashMap<&str, Series>, orde
 
 /// Evaluates a function of φ (and other bound names) on series; its denominator's value at
 /// ε = 0 must be invertible.
-pub fn eval_shape(f: &ShapeFunction, values: &HashMap<&str, Series>, order: usize) -> Result<Series, AlgebraError> {
+pub fn eval_shape<C: ExpansionCoeff>(
+    f: &ShapeFunction,
+    values: &HashMap<&str, SeriesOver<C>>,
+    order: usize,
+) -> Result<SeriesOver<C>, AlgebraError> {
     let num = eval_polynomial(f.rf().numer(), values, order);
     if f.rf().denom().is_constant() {
-        return Ok(num.scale(&f.rf().denom().as_constant().expect("constant").recip()));
+        return Ok(tidy(&num.scale(&f.rf().denom().as_constant().expect("constant").recip())));
     }
-    let den = eval_polynomial(f.rf().denom(), values, order);
-    let inv = den.inverse().ok_or(AlgebraError::DivisionByZero)?;
-    Ok(num.mul(&inv))
+    let den = tidy(&eval_polynomial(f.rf().denom(), values, order));
+    let inv = tidy(&den.inverse().ok_or(AlgebraError::DivisionByZero)?);
+    Ok(tidy(&num.mul(&inv)))
 }
 
 /// d/dt of every coefficient.
-pub fn time_derivative(s: &Series) -> Series {
-    s.map(TimeSeries::derivative)
+pub fn time_derivative<C: Ring>(s: &SeriesOver<C>) -> SeriesOver<C> {
+    s.map(PoissonSeries::derivative)
 }
 
 /// ∫₀ᵗ of every coefficient.
-pub fn time_integral(s: &Series) -> Series {
-    s.map(TimeSeries::integrate)
+pub fn time_integral<C: Ring>(s: &SeriesOver<C>) -> SeriesOver<C> {
+    s.map(PoissonSeries::integrate)
 }
 
 /// Substitutes exact values for parameters in every coefficient.
