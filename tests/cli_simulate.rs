@@ -145,4 +145,12 @@ fn figures_writes_svg_plots_and_their_csv() {
             assert!(body.lines().count() > 100, "{name} too short");
         }
     }
+    // Fig. 5c: at small eps the simulated mean acceleration follows the eps^2 law, at large eps
+    // the engine's order-6 law is closer than the eps^2 law.
+    let csv = std::fs::read_to_string(dir.join("fig5c_mean_acceleration.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv.lines().skip(1).map(|l| l.split(',').map(|c| c.parse().unwrap()).collect()).collect();
+    let first = &rows[0];
+    assert!((first[1] - first[2]).abs() < 0.01 * first[2], "eps = {}: {first:?}", first[0]);
+    let last = rows.last().unwrap();
+    assert!((last[1] - last[3]).abs() < (last[1] - last[2]).abs(), "eps = {}: {last:?}", last[0]);
 }

@@ -366,6 +366,22 @@ impl Polynomial {
         }
         let (a, b) = Self::unify(self, other);
         let n = a.vars.len();
+        if b.terms.len() == 1 {
+            // A monomial divides termwise.
+            let (be, bc) = &b.terms[0];
+            let inv = bc.recip();
+            let mut q = Vec::with_capacity(a.terms.len());
+            for (e, c) in &a.terms {
+                if (0..n).any(|k| e[k] < be[k]) {
+                    return None;
+                }
+                q.push(((0..n).map(|k| e[k] - be[k]).collect::<Exponents>(), c * &inv));
+            }
+            return Some(Self { vars: a.vars.clone(), terms: q }.trimmed());
+        }
+        if let Some(q) = a.div_linear(&b) {
+            return q;
+        }
         // Only shared variables can divide: a quick degree check rejects most non-divisors.
         for k in 0..n {
             let db = b.terms.iter().map(|(e, _)| e[k]).max().unwrap_or(0);
@@ -456,6 +472,58 @@ impl Polynomial {
             acc = &(&acc * value) + c;
         }
         acc
+    }
+
+    /// Division by a factor linear in one variable with constant coefficients, `a·x + b`, by
+    /// synthetic division per group of the other exponents. `None` if `d` is not of that form;
+    /// `Some(None)` if it is but does not divide.
+    fn div_linear(&self, d: &Self) -> Option<Option<Self>> {
+        if d.terms.len() != 2 {
+            return None;
+        }
+        let n = self.vars.len();
+        let (e1, a) = (&d.terms[0].0, &d.terms[0].1);
+        let (e0, b) = (&d.terms[1].0, &d.terms[1].1);
+        let i = (0..n).find(|&k| e1[k] == 1)?;
+        if e1.iter().sum::<u32>() != 1 || e0.iter().any(|x| *x != 0) {
+            return None;
+        }
+        // self = (a x + b) q: per group, coefficients c_m … c_0 in x give q by Horner with root −b/a.
+        let r = -(b / a);
+        let a_inv = a.recip();
+        let mut groups: HashMap<Exponents, Vec<(u32, &Rational)>> = HashMap::new();
+        for (e, c) in &self.terms {
+            let mut key = e.clone();
+            key[i] = 0;
+            groups.entry(key).or_default().push((e[i], c));
+        }
+        let mut q = Vec::new();
+        for (key, mut cs) in groups {
+            cs.sort_by(|x, y| y.0.cmp(&x.0));
+            let m = cs[0].0 as usize;
+            let mut dense = vec![Rational::zero(); m + 1];
+            for (k, c) in cs {
+                dense[k as usize] = c.clone();
+            }
+            // Divide by (x − r): q_{k−1} = c_k + r q_k, remainder c_0 + r q_0.
+            let mut carry = Rational::zero();
+            let mut quot = vec![Rational::zero(); m];
+            for k in (1..=m).rev() {
+                carry = &dense[k] + &(&r * &carry);
+                quot[k - 1] = carry.clone();
+            }
+            if !(&dense[0] + &(&r * &carry)).is_zero() {
+                return Some(None);
+            }
+            for (k, c) in quot.into_iter().enumerate() {
+                if !c.is_zero() {
+                    let mut e = key.clone();
+                    e[i] = k as u32;
+                    q.push((e, c * &a_inv));
+                }
+            }
+        }
+        Some(Some(Self::from_parts(self.vars.clone(), q)))
     }
 
     /// Whether `self` vanishes identically when `var` is set to the rational `r` (a cheap test

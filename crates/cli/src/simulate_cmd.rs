@@ -277,11 +277,97 @@ pub fn figures(args: &FiguresArgs, out: &mut dyn Write) -> Result<(), CliError> 
     let mut progress = Progress::new();
     let files = twistcar_figures::paper_figures(&args.out, &mut |what, f| progress.update(what, f));
     progress.finish();
-    let files = files.map_err(|e| CliError::failed(e.to_string()))?;
+    let mut files = files.map_err(|e| CliError::failed(e.to_string()))?;
+    files.extend(fig5(&args.out, &mut progress)?);
+    progress.finish();
     let mut text = String::new();
     for f in files {
         text.push_str(&format!("{}  {}\n", f.path.display(), f.description));
     }
     text.push_str(&format!("CSV data beside each plot in {}\n", args.out.display()));
     out.write_all(text.as_bytes()).map_err(|e| CliError::failed(e.to_string()))
+}
+
+/// Figs. 5a–c: series against simulation (the data comes from `twistcar-verify`).
+fn fig5(dir: &std::path::Path, progress: &mut Progress) -> Result<Vec<twistcar_figures::FigureFile>, CliError> {
+    use twistcar_figures::{write_csv, FigureFile, LinePlot, LineStyle, Series};
+    let d = twistcar_verify::fig5_data(&mut |k, n| progress.update("fig5c sweep", k as f64 / n as f64))
+        .map_err(CliError::failed)?;
+    let fail = |e: twistcar_figures::FigureError| CliError::failed(e.to_string());
+    let zip = |a: &[f64], b: &[f64]| a.iter().copied().zip(b.iter().copied()).collect::<Vec<_>>();
+    let mut out = Vec::new();
+    let plots = [
+        (
+            "fig5a_theta",
+            "Fig. 5a  theta(t): simulation vs leading order, eps = 0.5, alpha = 0.2, beta = 0.5",
+            "theta [rad]",
+            &d.theta_simulated,
+            &d.theta_series,
+            "series through eps^3",
+        ),
+        (
+            "fig5b_vx",
+            "Fig. 5b  v_x(t): simulation vs leading order, eps = 0.5",
+            "v_x",
+            &d.vx_simulated,
+            &d.vx_series,
+            "series through eps^2",
+        ),
+    ];
+    for (name, title, ylab, sim, ser, label) in plots {
+        let path = dir.join(format!("{name}.svg"));
+        LinePlot {
+            title: title.into(),
+            x_label: "t".into(),
+            y_label: ylab.into(),
+            series: vec![
+                Series::solid("simulation", zip(&d.t, sim)),
+                Series::solid(label, zip(&d.t, ser)).with_style(LineStyle::Dashed),
+            ],
+            ..Default::default()
+        }
+        .write_svg(&path, 800, 420)
+        .map_err(fail)?;
+        let rows: Vec<Vec<f64>> = d.t.iter().zip(sim.iter().zip(ser)).map(|(t, (a, b))| vec![*t, *a, *b]).collect();
+        write_csv(&dir.join(format!("{name}.csv")), &["t", "simulation", "series"], &rows).map_err(fail)?;
+        out.push(FigureFile {
+            path,
+            description: title.split("  ").next().unwrap_or(title).to_string() + ": series vs simulation",
+        });
+    }
+    let lg = |v: &[f64]| {
+        d.eps_sweep.iter().zip(v).map(|(e, a)| (e.log10(), a.abs().max(1e-300).log10())).collect::<Vec<_>>()
+    };
+    let path = dir.join("fig5c_mean_acceleration.svg");
+    LinePlot {
+        title: "Fig. 5c  mean forward acceleration vs eps (log-log)".into(),
+        x_label: "log10 eps".into(),
+        y_label: "log10 mean acceleration".into(),
+        series: vec![
+            Series::solid("simulation (least-squares slope of v_x)", lg(&d.mean_acceleration_simulated)),
+            Series::solid("a2 eps^2", lg(&d.mean_acceleration_eps2)).with_style(LineStyle::Dashed),
+            Series::solid("a2 eps^2 + a4 eps^4 + a6 eps^6", lg(&d.mean_acceleration_order6))
+                .with_style(LineStyle::Dotted),
+        ],
+        ..Default::default()
+    }
+    .write_svg(&path, 800, 520)
+    .map_err(fail)?;
+    let rows: Vec<Vec<f64>> = (0..d.eps_sweep.len())
+        .map(|i| {
+            vec![
+                d.eps_sweep[i],
+                d.mean_acceleration_simulated[i],
+                d.mean_acceleration_eps2[i],
+                d.mean_acceleration_order6[i],
+            ]
+        })
+        .collect();
+    write_csv(&dir.join("fig5c_mean_acceleration.csv"), &["eps", "simulated", "eps2_law", "order6_law"], &rows)
+        .map_err(fail)?;
+    out.push(FigureFile {
+        path,
+        description: "Fig. 5c: mean acceleration, simulation vs eps^2 and order-6 laws".into(),
+    });
+    Ok(out)
 }

@@ -272,3 +272,66 @@ impl VerifyReport {
         out
     }
 }
+
+/// The data of the paper's Fig. 5 (α = 0.2, β = 0.5, φ0 = 0, v0 = 0, as in Fig. 2).
+#[derive(Clone, Debug, Serialize)]
+pub struct Fig5Data {
+    /// Amplitude of Figs. 5a, 5b.
+    pub eps: f64,
+    pub t: Vec<f64>,
+    pub theta_simulated: Vec<f64>,
+    /// θ through ε³ (the paper's leading order (17)).
+    pub theta_series: Vec<f64>,
+    pub vx_simulated: Vec<f64>,
+    /// v_x through ε² (the paper's leading order (16)).
+    pub vx_series: Vec<f64>,
+    /// Fig. 5c: amplitudes.
+    pub eps_sweep: Vec<f64>,
+    /// Least-squares slope of the simulated v_x over [0, 10π].
+    pub mean_acceleration_simulated: Vec<f64>,
+    /// a₂ ε².
+    pub mean_acceleration_eps2: Vec<f64>,
+    /// a₂ ε² + a₄ ε⁴ + a₆ ε⁶ from the engine.
+    pub mean_acceleration_order6: Vec<f64>,
+}
+
+/// Computes Fig. 5's curves.
+pub fn fig5_data(progress: &mut dyn FnMut(usize, usize)) -> Result<Fig5Data, String> {
+    let point = ParameterPoint { alpha: (1, 5), beta: (1, 2), v0: (0, 1) };
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
+    let e = expand_angle(&reduced, Configuration::Twistcar, 6, &mut |_, _| {}).map_err(|e| e.to_string())?;
+    let exact = point.exact();
+    let vx = at_point(&e.vx, &exact).map_err(|e| e.to_string())?;
+    let theta = at_point(&e.theta, &exact).map_err(|e| e.to_string())?;
+    let eps = 0.5;
+    let sim = simulate_angle(Configuration::Twistcar, &point, eps, 20.0)?;
+    let t: Vec<f64> = (0..=800).map(|i| i as f64 * 0.025).collect();
+    let samples: Vec<_> = t.iter().map(|&x| sim.sample(x).expect("inside")).collect();
+    let sweep: Vec<f64> = (0..12).map(|i| 0.05 * (20f64).powf(i as f64 / 11.0)).collect();
+    let rate = |k: usize| -> f64 {
+        let c = twistcar_perturb::mean_rate(&e.vx, k);
+        c.eval_rational(&exact).map(|q| twistcar_algebra::rational_to_f64(&q)).unwrap_or(f64::NAN)
+    };
+    let (a2, a4, a6) = (rate(2), rate(4), rate(6));
+    let mut measured = Vec::new();
+    for (i, &x) in sweep.iter().enumerate() {
+        let run = simulate_angle(Configuration::Twistcar, &point, x, 10.0 * std::f64::consts::PI)?;
+        let s = run.uniform_samples(4001);
+        let ts: Vec<f64> = s.iter().map(|p| p.t).collect();
+        let vs: Vec<f64> = s.iter().map(|p| p.vx).collect();
+        measured.push(twistcar_numeric::least_squares_slope(&ts, &vs));
+        progress(i + 1, sweep.len());
+    }
+    Ok(Fig5Data {
+        eps,
+        theta_simulated: samples.iter().map(|s| s.theta).collect(),
+        theta_series: t.iter().map(|&x| eval(&theta, 3, eps, x)).collect(),
+        vx_simulated: samples.iter().map(|s| s.vx).collect(),
+        vx_series: t.iter().map(|&x| eval(&vx, 2, eps, x)).collect(),
+        t,
+        mean_acceleration_simulated: measured,
+        mean_acceleration_eps2: sweep.iter().map(|x| a2 * x * x).collect(),
+        mean_acceleration_order6: sweep.iter().map(|x| a2 * x * x + a4 * x.powi(4) + a6 * x.powi(6)).collect(),
+        eps_sweep: sweep,
+    })
+}
