@@ -499,7 +499,7 @@ impl Polynomial {
         }
         let mut q = Vec::new();
         for (key, mut cs) in groups {
-            cs.sort_by(|x, y| y.0.cmp(&x.0));
+            cs.sort_by_key(|x| std::cmp::Reverse(x.0));
             let m = cs[0].0 as usize;
             let mut dense = vec![Rational::zero(); m + 1];
             for (k, c) in cs {
