@@ -25,8 +25,26 @@ fn ordered_terms(p: &Polynomial) -> Vec<(Vec<(&str, u32)>, &Rational)> {
     terms
 }
 
-/// The polynomial in the parser's syntax.
-pub fn polynomial_text(p: &Polynomial) -> String {
+/// How a polynomial is written: the plain syntax or LaTeX.
+struct Style {
+    /// Writes var^e (e ≥ 1).
+    power: fn(&str, u32) -> String,
+    /// Writes a positive rational.
+    number: fn(&Rational) -> String,
+    /// Between factors of a term.
+    times: &'static str,
+}
+
+const TEXT: Style =
+    Style { power: |v, e| if e == 1 { v.to_string() } else { format!("{v}^{e}") }, number: rational_text, times: "*" };
+
+const LATEX: Style = Style {
+    power: |v, e| if e == 1 { latex_variable(v) } else { format!("{}^{{{e}}}", latex_variable(v)) },
+    number: latex_rational,
+    times: " ",
+};
+
+fn render_polynomial(p: &Polynomial, style: &Style) -> String {
     if p.is_zero() {
         return "0".into();
     }
@@ -41,19 +59,23 @@ pub fn polynomial_text(p: &Polynomial) -> String {
             out.push_str(if neg { " - " } else { " + " });
         }
         let a = c.abs();
-        let mono_text: Vec<String> =
-            mono.iter().map(|(v, e)| if *e == 1 { v.to_string() } else { format!("{v}^{e}") }).collect();
-        if mono_text.is_empty() {
-            out.push_str(&rational_text(&a));
+        let factors: Vec<String> = mono.iter().map(|(v, e)| (style.power)(v, *e)).collect();
+        if factors.is_empty() {
+            out.push_str(&(style.number)(&a));
         } else {
             if !a.is_one() {
-                out.push_str(&rational_text(&a));
-                out.push('*');
+                out.push_str(&(style.number)(&a));
+                out.push_str(style.times);
             }
-            out.push_str(&mono_text.join("*"));
+            out.push_str(&factors.join(style.times));
         }
     }
     out
+}
+
+/// The polynomial in the parser's syntax.
+pub fn polynomial_text(p: &Polynomial) -> String {
+    render_polynomial(p, &TEXT)
 }
 
 fn rational_text(q: &Rational) -> String {
@@ -202,35 +224,7 @@ fn latex_rational(q: &Rational) -> String {
 
 /// The polynomial in LaTeX.
 pub fn polynomial_latex(p: &Polynomial) -> String {
-    if p.is_zero() {
-        return "0".into();
-    }
-    let mut out = String::new();
-    for (i, (mono, c)) in ordered_terms(p).into_iter().enumerate() {
-        let neg = c.is_negative();
-        if i == 0 {
-            if neg {
-                out.push('-');
-            }
-        } else {
-            out.push_str(if neg { " - " } else { " + " });
-        }
-        let a = c.abs();
-        let m: Vec<String> = mono
-            .iter()
-            .map(|(v, e)| if *e == 1 { latex_variable(v) } else { format!("{}^{{{e}}}", latex_variable(v)) })
-            .collect();
-        if m.is_empty() {
-            out.push_str(&latex_rational(&a));
-        } else {
-            if !a.is_one() {
-                out.push_str(&latex_rational(&a));
-                out.push(' ');
-            }
-            out.push_str(&m.join(" "));
-        }
-    }
-    out
+    render_polynomial(p, &LATEX)
 }
 
 fn latex_factors(p: &Polynomial) -> (Rational, Vec<String>) {
