@@ -1,9 +1,8 @@
 //! The steering-angle expansion: φ(t) = φ0 + ε sin t (Proposition 1, to any order).
 
-use crate::series::{canonical, eval_shape, tidy, time_derivative, time_integral, ExpansionCoeff, Series, SeriesOver};
-use std::collections::HashMap;
+use crate::series::{angle_input_series, canonical, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
 use twistcar_algebra::{AlgebraError, EpsSeries, FactoredFraction, PoissonSeries, Polynomial, Ring};
-use twistcar_model::{ReducedEquations, COS, PHIDDOT, PHIDOT, SIN, TAU, U, V};
+use twistcar_model::{ReducedEquations, ShapeFunction, COS, PHIDDOT, PHIDOT, SIN};
 
 /// The nominal steering angle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -98,24 +97,22 @@ pub fn expand_angle_in<C: ExpansionCoeff>(
     type TimeSeries<C> = PoissonSeries<C>;
     type Series<C> = SeriesOver<C>;
     let n = order;
-    let sigma = twistcar_algebra::rational(configuration.sigma(), 1);
-    // x = φ − φ0 = ε sin t; cos φ = σ cos x, sin φ = σ sin x.
+    let sigma = configuration.sigma();
     let x: Series<C> = EpsSeries::new(vec![TimeSeries::zero(), TimeSeries::sin(1)], n);
-    let cos_phi = x.cos()?.scale(&sigma);
-    let sin_phi = x.sin()?.scale(&sigma);
-    let phidot = time_derivative(&x);
-    let phiddot = time_derivative(&phidot);
-    let mut values: HashMap<&str, Series<C>> = HashMap::new();
-    values.insert(COS, cos_phi);
-    values.insert(SIN, sin_phi);
-    values.insert(PHIDOT, phidot.clone());
-    values.insert(PHIDDOT, phiddot);
-    let eval = |f: &twistcar_model::ShapeFunction, values: &HashMap<&str, Series<C>>| eval_shape(f, values, n);
-
-    // u = φ̇ / h_u(φ); v̇ = F v + G, order by order from v_0 = v0.
-    let u = tidy(&phidot.mul(&eval(&reduced.h_u, &values)?.inverse().ok_or(AlgebraError::DivisionByZero)?));
-    let big_f = eval(&reduced.big_f, &values)?;
-    let big_g = eval(&reduced.big_g, &values)?;
+    // Every function of (φ, φ̇, φ̈) goes through a scalar Taylor series in φ − φ0.
+    let series = |f: &ShapeFunction| angle_input_series::<C>(f, sigma, n);
+    let div = |a: &ShapeFunction, b: &ShapeFunction| a.div(b).map_err(|_| AlgebraError::DivisionByZero);
+    let phidot = ShapeFunction::parse(PHIDOT);
+    let phiddot = ShapeFunction::parse(PHIDDOT);
+    // u = φ̇ / h_u; u̇ = φ̈/h_u − φ̇² h_u'/h_u².
+    let u_f = div(&phidot, &reduced.h_u)?;
+    let h2 = reduced.h_u.mul(&reduced.h_u);
+    let udot_f = div(&phiddot, &reduced.h_u)?.sub(&div(&phidot.mul(&phidot).mul(&reduced.h_u.d_dphi()), &h2)?);
+    let u = series(&u_f)?;
+    let big_f = series(&reduced.big_f)?;
+    let big_g = series(&reduced.big_g)?;
+    progress(0, n);
+    // v̇ = F v + G, order by order from v_0 = v0.
     let v0 = TimeSeries::constant(C::from_polynomial(Polynomial::var(V0)));
     let mut v_coeffs: Vec<TimeSeries<C>> = vec![v0];
     for k in 1..=n {
@@ -130,24 +127,19 @@ pub fn expand_angle_in<C: ExpansionCoeff>(
         progress(k, n);
     }
     let v = EpsSeries::new(v_coeffs, n);
-    values.insert(V, v.clone());
-    values.insert(U, u.clone());
-
-    let comb =
-        |a: &twistcar_model::ShapeFunction, b: &twistcar_model::ShapeFunction| -> Result<Series<C>, AlgebraError> {
-            Ok(eval(a, &values)?.mul(&v).add(&eval(b, &values)?.mul(&u)))
-        };
+    // a(φ) v + b(φ) u with b u as one function of (φ, φ̇).
+    let comb = |a: &ShapeFunction, b: &ShapeFunction| -> Result<Series<C>, AlgebraError> {
+        Ok(series(a)?.mul(&v).add(&series(&b.mul(&u_f))?))
+    };
     let theta = time_integral(&comb(&reduced.w_v[2], &reduced.w_u[2])?);
     let vx = comb(&reduced.w_v[0], &reduced.w_u[0])?;
     let vy = comb(&reduced.w_v[1], &reduced.w_u[1])?;
-    // τ from (10): u̇ = g_v v² + g_u u² + g_uv u v + g_τ τ.
-    let udot = time_derivative(&u);
-    let rest = eval(&reduced.g_v, &values)?
-        .mul(&v.mul(&v))
-        .add(&eval(&reduced.g_u, &values)?.mul(&u.mul(&u)))
-        .add(&eval(&reduced.g_uv, &values)?.mul(&u.mul(&v)));
-    let g_tau = eval(&reduced.g_tau, &values)?;
-    let tau = udot.sub(&rest).mul(&g_tau.inverse().ok_or(AlgebraError::DivisionByZero)?);
-    let _ = TAU;
+    // τ from (10): τ = (u̇ − g_u u² − g_uv u v − g_v v²)/g_τ = A + B v + C v².
+    let g = &reduced.g_tau;
+    let a_f = div(&udot_f.sub(&reduced.g_u.mul(&u_f).mul(&u_f)), g)?;
+    let b_f = div(&reduced.g_uv.mul(&u_f), g)?.neg();
+    let c_f = div(&reduced.g_v, g)?.neg();
+    let tau = series(&a_f)?.add(&series(&b_f)?.mul(&v)).add(&series(&c_f)?.mul(&v.mul(&v)));
+    let _ = (COS, SIN);
     Ok([x, v, u, tidy(&theta), tidy(&vx), tidy(&vy), tidy(&tau)])
 }

@@ -17,7 +17,7 @@ mod terms;
 pub use analysis::{factor_signs, mean_rate, secular_terms, stationary, FactorSign, Stationary};
 pub use angle::{expand_angle, expand_angle_in, AngleExpansion, Configuration, V0};
 pub use series::{
-    at_point, canonical, eval_polynomial, eval_shape, time_derivative, time_integral, Coeff, ExpansionCoeff, Series,
-    SeriesOver, TimeSeries,
+    angle_input_series, at_point, canonical, eval_polynomial, eval_shape, taylor_in_x, time_derivative, time_integral,
+    Coeff, ExpansionCoeff, Series, SeriesOver, TimeSeries,
 };
 pub use terms::{latex_name, series_latex, series_terms, series_text, Term};

@@ -142,3 +142,91 @@ pub fn at_point(
         .collect::<Result<Vec<_>, _>>()?;
     Ok(EpsSeries::new(coeffs, s.order()))
 }
+
+/// Taylor coefficients in x = φ − φ0 (cos φ0 = σ, sin φ0 = 0) of a function of φ alone, through
+/// x^n, with scalar coefficients: cos φ = σ cos x, sin φ = σ sin x as series in x.
+pub fn taylor_in_x<C: ExpansionCoeff>(f: &ShapeFunction, sigma: i64, n: usize) -> Result<EpsSeries<C>, AlgebraError> {
+    let x: EpsSeries<C> = EpsSeries::new(vec![C::zero(), C::one()], n);
+    let s = Rational::from_integer(sigma.into());
+    let mut values: HashMap<&str, EpsSeries<C>> = HashMap::new();
+    values.insert(twistcar_model::COS, x.cos()?.scale(&s));
+    values.insert(twistcar_model::SIN, x.sin()?.scale(&s));
+    let eval = |p: &Polynomial| -> EpsSeries<C> {
+        let bound: Vec<&str> = p.variables().iter().map(String::as_str).filter(|v| values.contains_key(v)).collect();
+        scalar_eval(p, &bound, &values, n)
+    };
+    let num = eval(f.rf().numer());
+    let den = eval(f.rf().denom());
+    let inv = den.inverse().ok_or(AlgebraError::DivisionByZero)?;
+    Ok(num.mul(&inv).map(ExpansionCoeff::tidy))
+}
+
+fn scalar_eval<C: ExpansionCoeff>(
+    p: &Polynomial,
+    bound: &[&str],
+    values: &HashMap<&str, EpsSeries<C>>,
+    n: usize,
+) -> EpsSeries<C> {
+    let Some((first, rest)) = bound.split_first() else {
+        return EpsSeries::new(vec![C::from_polynomial(p.clone())], n);
+    };
+    let mut acc = EpsSeries::new(vec![], n);
+    for c in p.coefficients_in(first).iter().rev() {
+        acc = acc.mul(&values[first]);
+        if !c.is_zero() {
+            acc = acc.add(&scalar_eval(c, rest, values, n));
+        }
+    }
+    acc
+}
+
+/// sin^m t · cos^i t · (−sin t)^j as a rational Poisson series.
+fn trig_monomial(m: usize, i: usize, j: usize) -> PoissonSeries<Rational> {
+    let s = PoissonSeries::<Rational>::sin(1);
+    let c = PoissonSeries::<Rational>::cos(1);
+    let mut out = PoissonSeries::one();
+    for _ in 0..m + j {
+        out = out.mul(&s);
+    }
+    for _ in 0..i {
+        out = out.mul(&c);
+    }
+    if j % 2 == 1 {
+        out = out.neg();
+    }
+    out
+}
+
+/// The ε-series of f(φ, φ̇, φ̈) under φ = φ0 + ε sin t: f is split by powers of φ̇, φ̈, each part
+/// Taylor-expanded in x = φ − φ0 with scalar coefficients, and x^m φ̇^i φ̈^j becomes
+/// ε^(m+i+j) sin^m t cos^i t (−sin t)^j.
+pub fn angle_input_series<C: ExpansionCoeff>(
+    f: &ShapeFunction,
+    sigma: i64,
+    n: usize,
+) -> Result<SeriesOver<C>, AlgebraError> {
+    use twistcar_model::{PHIDDOT, PHIDOT};
+    let den = f.rf().denom().clone();
+    if den.degree_in(PHIDOT) > 0 || den.degree_in(PHIDDOT) > 0 {
+        return Err(AlgebraError::DivisionByZero);
+    }
+    let mut out: Vec<PoissonSeries<C>> = vec![PoissonSeries::zero(); n + 1];
+    for (i, by_rate) in f.rf().numer().coefficients_in(PHIDOT).iter().enumerate() {
+        for (j, part) in by_rate.coefficients_in(PHIDDOT).iter().enumerate() {
+            if part.is_zero() || i + j > n {
+                continue;
+            }
+            let g = ShapeFunction::new(RationalFunction::new(part.clone(), den.clone()).expect("nonzero"));
+            let taylor = taylor_in_x::<C>(&g, sigma, n - i - j)?;
+            for (m, a) in taylor.coefficients().iter().enumerate() {
+                if a.is_zero() || m + i + j > n {
+                    continue;
+                }
+                let basis = trig_monomial(m, i, j);
+                let term = basis.map(|q| a.scale(q));
+                out[m + i + j] = out[m + i + j].add(&term);
+            }
+        }
+    }
+    Ok(EpsSeries::new(out, n))
+}
