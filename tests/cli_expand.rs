@@ -86,6 +86,9 @@ fn analyze_derives_the_sign_reversal_and_the_optimal_parameters() {
     assert_eq!(rr["optimal_beta"]["method"], "exact (linear)");
     assert_eq!(rr["optimal_beta"]["solutions"][0], "1/2*alpha");
     assert_eq!(rr["optimal_alpha"]["solutions"][0], "beta/(beta + 2)");
+    assert_eq!(rr["optimal_beta"]["domain"][0], "inside");
+    // For the twistcar a2 grows monotonically: the stationary point lies outside the domain.
+    assert_eq!(tc["optimal_beta"]["domain"][0], "outside");
     assert_eq!(tc["theta_secular"][0]["coeff"], "-alpha*beta*(alpha + beta)/(2*(1 - alpha)^3)");
     assert_eq!(tc["theta_secular"][0]["trig"], "cos");
 }

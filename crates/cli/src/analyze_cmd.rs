@@ -25,7 +25,7 @@ pub struct AnalyzeArgs {
 fn stationary_json(s: &Stationary) -> serde_json::Value {
     serde_json::json!({
         "variable": s.variable, "condition": s.condition, "degree": s.degree, "method": s.method,
-        "solutions": s.solutions, "numeric": s.numeric,
+        "solutions": s.solutions, "numeric": s.numeric, "domain": s.domain,
     })
 }
 
@@ -74,13 +74,22 @@ pub fn analyze(args: &AnalyzeArgs, out: &mut dyn Write) -> Result<(), CliError> 
         let sb = stationary(&a2, "beta", "alpha");
         let sa = stationary(&a2, "alpha", "beta");
         for s in [&sb, &sa] {
+            let sols: Vec<String> = s
+                .solutions
+                .iter()
+                .enumerate()
+                .map(|(i, x)| match s.domain.get(i) {
+                    Some(d) => format!("{x} ({d} 0 < {} < 1)", s.variable),
+                    None => x.clone(),
+                })
+                .collect();
             text.push_str(&format!(
                 "optimal {} (d a2/d {} = 0): condition {} = 0, {}: {}\n",
                 s.variable,
                 s.variable,
                 s.condition,
                 s.method,
-                if s.solutions.is_empty() { format!("{:?}", s.numeric) } else { s.solutions.join(" or ") }
+                if sols.is_empty() { format!("{:?}", s.numeric) } else { sols.join(" or ") }
             ));
         }
         let secular: Vec<serde_json::Value> = secular_terms(&e.theta)

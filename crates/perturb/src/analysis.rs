@@ -117,6 +117,9 @@ pub struct Stationary {
     pub solutions: Vec<String>,
     /// (value of the other parameter, root) pairs for the numeric case.
     pub numeric: Vec<(f64, f64)>,
+    /// For exact linear solutions: "inside", "outside" or "partly inside" the interval (0, 1),
+    /// read at other = 0.05, 0.10, …, 0.95.
+    pub domain: Vec<&'static str>,
 }
 
 /// Stationary points of f in `var`, exactly where ∂f/∂var = 0 is linear or quadratic in `var`.
@@ -132,12 +135,24 @@ pub fn stationary(f: &RationalFunction, var: &str, other: &str) -> Stationary {
     let degree = product.degree_in(var);
     let mut solutions = Vec::new();
     let mut numeric = Vec::new();
+    let mut domain = Vec::new();
     let method = if cond.iter().all(|p| p.degree_in(var) <= 2) && degree > 0 {
         for p in &cond {
             let c = p.coefficients_in(var);
             let rf = |q: &Polynomial| RationalFunction::from_polynomial(q.clone());
             if c.len() == 2 {
                 let r = rf(&c[0]).neg().checked_div(&rf(&c[1])).expect("nonzero leading coefficient");
+                let inside: Vec<bool> = (1..20)
+                    .filter_map(|i| {
+                        let point: HashMap<String, Rational> = [(other.to_string(), rational(i, 20))].into();
+                        r.eval_rational(&point).ok().map(|v| v > rational(0, 1) && v < rational(1, 1))
+                    })
+                    .collect();
+                domain.push(match (inside.iter().all(|b| *b), inside.iter().any(|b| *b)) {
+                    (true, _) => "inside",
+                    (false, true) => "partly inside",
+                    _ => "outside",
+                });
                 solutions.push(r.to_string());
             } else {
                 // (−b ± sqrt(b² − 4ac)) / (2a)
@@ -183,5 +198,13 @@ pub fn stationary(f: &RationalFunction, var: &str, other: &str) -> Stationary {
         }
         "numeric"
     };
-    Stationary { variable: var.to_string(), condition: polynomial_text(&product), degree, method, solutions, numeric }
+    Stationary {
+        variable: var.to_string(),
+        condition: polynomial_text(&product),
+        degree,
+        method,
+        solutions,
+        numeric,
+        domain,
+    }
 }
