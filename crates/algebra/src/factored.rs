@@ -2,19 +2,31 @@
 //!
 //! In perturbation expansions every denominator is a product of a few known factors (such as
 //! 1 − α, α, β), so sums need no GCD: raise both operands to common factor exponents and add
-//! numerators. [`FactoredFraction`] does that over a process-wide factor base; it converts to a
-//! canonical [`RationalFunction`] when the computation is done.
+//! numerators. [`FactoredFraction`] does that over a process-wide factor base, with integer
+//! numerators and one rational content, so that no operation normalizes a rational; it converts
+//! to a canonical [`RationalFunction`] when the computation is done.
 
 use crate::gcd::display_factors;
+use crate::intpoly::IntPolynomial;
 use crate::poly::Polynomial;
 use crate::ratfun::RationalFunction;
 use crate::ring::{Field, Rational, Ring, ToF64};
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_traits::One;
 use std::collections::HashMap;
 use std::sync::{OnceLock, RwLock};
 
+/// A registered factor: primitive integer polynomial, and the root if it is linear in one variable.
+struct Factor {
+    poly: Polynomial,
+    int: IntPolynomial,
+    root: Option<(String, Rational)>,
+}
+
 struct FactorBase {
-    factors: Vec<Polynomial>,
-    powers: HashMap<(usize, u32), Polynomial>,
+    factors: Vec<Factor>,
+    powers: HashMap<(usize, u32), IntPolynomial>,
 }
 
 fn base() -> &'static RwLock<FactorBase> {
@@ -24,118 +36,127 @@ fn base() -> &'static RwLock<FactorBase> {
 
 /// The id of a normalized factor, registering it if new.
 fn factor_id(f: &Polynomial) -> usize {
-    if let Some(i) = base().read().expect("lock").factors.iter().position(|g| g == f) {
+    if let Some(i) = base().read().expect("lock").factors.iter().position(|g| g.poly == *f) {
         return i;
     }
     let mut b = base().write().expect("lock");
-    if let Some(i) = b.factors.iter().position(|g| g == f) {
+    if let Some(i) = b.factors.iter().position(|g| g.poly == *f) {
         return i;
     }
-    b.factors.push(f.clone());
+    let (_, int) = IntPolynomial::from_polynomial(f);
+    let root = f.variables().iter().find(|v| f.degree_in(v) == 1).and_then(|v| {
+        let c = f.coefficients_in(v);
+        match (c[1].as_constant(), c[0].as_constant()) {
+            (Some(a), Some(b)) => Some((v.clone(), -b / a)),
+            _ => None,
+        }
+    });
+    b.factors.push(Factor { poly: f.clone(), int, root });
     b.factors.len() - 1
 }
 
-fn factor(i: usize) -> Polynomial {
-    base().read().expect("lock").factors[i].clone()
-}
-
-fn factor_power(i: usize, e: u32) -> Polynomial {
-    if e == 0 {
-        return Polynomial::one();
-    }
+fn factor_power(i: usize, e: u32) -> IntPolynomial {
     if let Some(p) = base().read().expect("lock").powers.get(&(i, e)) {
         return p.clone();
     }
-    let p = factor(i).pow(e);
+    let f = base().read().expect("lock").factors[i].int.clone();
+    let mut p = f.clone();
+    for _ in 1..e {
+        p = p.mul(&f);
+    }
     base().write().expect("lock").powers.insert((i, e), p.clone());
     p
 }
 
-/// num / Π factor(i)^e, with (i, e) sorted by i and e > 0.
+/// content · num / Π factor(i)^e, with (i, e) sorted by i and e > 0.
 #[derive(Clone, Debug)]
 pub struct FactoredFraction {
-    num: Polynomial,
+    content: Rational,
+    num: IntPolynomial,
     den: Vec<(usize, u32)>,
 }
 
-/// Whether `f` divides `p`, cheaply where possible: a single variable by its minimal exponent,
-/// a factor linear in some variable by substituting its root, otherwise by exact division.
-fn divides(p: &Polynomial, f: &Polynomial) -> Option<Polynomial> {
-    if f.len() == 1 {
-        return p.div_exact(f);
-    }
-    if let Some(v) = f.variables().iter().find(|v| f.degree_in(v) == 1) {
-        let c = f.coefficients_in(v);
-        if let (Some(a), Some(b)) = (c[1].as_constant(), c[0].as_constant()) {
-            // Root v = −b/a: p vanishes there identically iff f divides p.
-            if !p.vanishes_at(v, &(-b / a)) {
-                return None;
-            }
-        }
-    }
-    p.div_exact(f)
-}
-
 impl FactoredFraction {
-    /// Without cancellation: partial sums (inside series products) rarely cancel, so
-    /// cancellation is left to [`FactoredFraction::tidy`].
-    fn new(num: Polynomial, den: Vec<(usize, u32)>) -> Self {
-        if num.is_zero() {
-            return Self { num, den: vec![] };
+    fn make(content: Rational, num: IntPolynomial, den: Vec<(usize, u32)>) -> Self {
+        if num.is_zero() || Ring::is_zero(&content) {
+            return <Self as Ring>::zero();
         }
-        Self { num, den }
+        Self { content, num, den }
     }
 
-    /// The same value with every denominator factor that divides the numerator cancelled.
+    /// The same value with every denominator factor that divides the numerator cancelled, and
+    /// the numerator's integer content moved into the rational content.
     pub fn tidy(&self) -> Self {
-        let mut s = self.clone();
-        s.cancel();
-        s
-    }
-
-    /// Divides out factors of the denominator that divide the numerator.
-    fn cancel(&mut self) {
-        for k in 0..self.den.len() {
-            let (i, mut e) = self.den[k];
-            let f = factor(i);
+        if self.num.is_zero() {
+            return self.clone();
+        }
+        let mut num = self.num.clone();
+        let mut den = self.den.clone();
+        for slot in den.iter_mut() {
+            let (i, mut e) = *slot;
+            let (int, root) = {
+                let b = base().read().expect("lock");
+                (b.factors[i].int.clone(), b.factors[i].root.clone())
+            };
             while e > 0 {
-                match divides(&self.num, &f) {
+                if let Some((v, r)) = &root {
+                    if !num.vanishes_at(v, r) {
+                        break;
+                    }
+                }
+                match num.div_exact(&int) {
                     Some(q) => {
-                        self.num = q;
+                        num = q;
                         e -= 1;
                     }
                     None => break,
                 }
             }
-            self.den[k].1 = e;
+            slot.1 = e;
         }
-        self.den.retain(|(_, e)| *e > 0);
+        den.retain(|(_, e)| *e > 0);
+        let g = num.content();
+        let mut content = self.content.clone();
+        if !g.is_one() {
+            num = num.div_scalar(&g);
+            content *= Rational::from_integer(g);
+        }
+        Self::make(content, num, den)
     }
 
     /// A polynomial.
     pub fn from_polynomial(p: Polynomial) -> Self {
-        Self { num: p, den: vec![] }
+        let (c, num) = IntPolynomial::from_polynomial(&p);
+        Self::make(c, num, vec![])
     }
 
     /// From a rational function: its denominator's factors join the base.
     pub fn from_rational_function(r: &RationalFunction) -> Self {
-        if r.is_polynomial() {
-            let c = r.denom().as_constant().expect("constant denominator");
-            return Self::from_polynomial(r.numer().scale(&c.recip()));
-        }
         let (c, fs) = display_factors(r.denom());
-        let mut den: Vec<(usize, u32)> = fs.iter().map(|(f, e)| (factor_id(f), *e)).collect();
-        den.sort();
-        Self::new(r.numer().scale(&c.recip()), merge(den)).tidy()
+        let den: Vec<(usize, u32)> = fs.iter().map(|(f, e)| (factor_id(f), *e)).collect();
+        let mut s = Self::from_polynomial(r.numer().clone());
+        s.content /= c;
+        s.den = merge(den);
+        s.tidy()
     }
 
-    fn den_poly(&self) -> Polynomial {
-        self.den.iter().fold(Polynomial::one(), |acc, (i, e)| &acc * &factor_power(*i, *e))
+    fn den_int(&self) -> IntPolynomial {
+        let mut acc: Option<IntPolynomial> = None;
+        for (i, e) in &self.den {
+            let p = factor_power(*i, *e);
+            acc = Some(match acc {
+                None => p,
+                Some(a) => a.mul(&p),
+            });
+        }
+        acc.unwrap_or_else(|| IntPolynomial::from_polynomial(&Polynomial::one()).1)
     }
 
     /// The canonical rational function.
     pub fn to_rational_function(&self) -> RationalFunction {
-        RationalFunction::new(self.num.clone(), self.den_poly()).expect("nonzero denominator")
+        let t = self.tidy();
+        let den = t.den_int().to_polynomial(&<Rational as Ring>::one());
+        RationalFunction::new(t.num.to_polynomial(&t.content), den).expect("nonzero denominator")
     }
 }
 
@@ -153,16 +174,18 @@ fn merge(mut den: Vec<(usize, u32)>) -> Vec<(usize, u32)> {
 
 impl PartialEq for FactoredFraction {
     fn eq(&self, other: &Self) -> bool {
-        if self.den == other.den {
-            return self.num == other.num;
-        }
-        (&self.num * &other.den_poly()) == (&other.num * &self.den_poly())
+        self.sub(other).is_zero()
     }
+}
+
+/// (a, b) integers with a/b = x (b > 0).
+fn parts(x: &Rational) -> (BigInt, BigInt) {
+    (x.numer().clone(), x.denom().clone())
 }
 
 impl Ring for FactoredFraction {
     fn zero() -> Self {
-        Self { num: Polynomial::zero(), den: vec![] }
+        Self { content: <Rational as Ring>::zero(), num: IntPolynomial::zero(), den: vec![] }
     }
     fn one() -> Self {
         Self::from_polynomial(Polynomial::one())
@@ -180,29 +203,34 @@ impl Ring for FactoredFraction {
         if self.is_zero() {
             return o.clone();
         }
-        if self.den == o.den {
-            return Self::new(&self.num + &o.num, self.den.clone());
-        }
-        // Common exponents: the maximum of each factor's.
-        let mut all: Vec<usize> = self.den.iter().chain(&o.den).map(|(i, _)| *i).collect();
-        all.sort();
-        all.dedup();
-        let exp = |d: &[(usize, u32)], i: usize| d.iter().find(|(j, _)| *j == i).map_or(0, |(_, e)| *e);
-        let mut a = self.num.clone();
-        let mut b = o.num.clone();
+        // Common factor exponents: the maximum of each factor's.
+        let (mut a, mut b) = (self.num.clone(), o.num.clone());
         let mut den = Vec::new();
-        for i in all {
-            let (ea, eb) = (exp(&self.den, i), exp(&o.den, i));
-            let m = ea.max(eb);
-            if m > ea {
-                a = &a * &factor_power(i, m - ea);
+        if self.den != o.den {
+            let mut all: Vec<usize> = self.den.iter().chain(&o.den).map(|(i, _)| *i).collect();
+            all.sort();
+            all.dedup();
+            let exp = |d: &[(usize, u32)], i: usize| d.iter().find(|(j, _)| *j == i).map_or(0, |(_, e)| *e);
+            for i in all {
+                let (ea, eb) = (exp(&self.den, i), exp(&o.den, i));
+                let m = ea.max(eb);
+                if m > ea {
+                    a = a.mul(&factor_power(i, m - ea));
+                }
+                if m > eb {
+                    b = b.mul(&factor_power(i, m - eb));
+                }
+                den.push((i, m));
             }
-            if m > eb {
-                b = &b * &factor_power(i, m - eb);
-            }
-            den.push((i, m));
+        } else {
+            den = self.den.clone();
         }
-        Self::new(&a + &b, den)
+        // ca·A + cb·B = (pa·(L/qa)·A + pb·(L/qb)·B) / L with L = lcm(qa, qb).
+        let ((pa, qa), (pb, qb)) = (parts(&self.content), parts(&o.content));
+        let l = qa.lcm(&qb);
+        let (ka, kb) = (&pa * (&l / &qa), &pb * (&l / &qb));
+        let num = IntPolynomial::lincomb(&ka, &a, &kb, &b);
+        Self::make(Rational::new(BigInt::one(), l), num, den)
     }
     fn sub(&self, o: &Self) -> Self {
         self.add(&o.neg())
@@ -211,22 +239,20 @@ impl Ring for FactoredFraction {
         if self.is_zero() || o.is_zero() {
             return Self::zero();
         }
-        let num = &self.num * &o.num;
-        if self.den.is_empty() || o.den.is_empty() {
-            // Cancellation needs a factor of one denominator in the other numerator.
-            let den = if self.den.is_empty() { o.den.clone() } else { self.den.clone() };
-            return Self::new(num, den);
-        }
-        Self::new(num, merge(self.den.iter().chain(&o.den).copied().collect()))
+        Self::make(
+            &self.content * &o.content,
+            self.num.mul(&o.num),
+            merge(self.den.iter().chain(&o.den).copied().collect()),
+        )
     }
     fn neg(&self) -> Self {
-        Self { num: self.num.neg(), den: self.den.clone() }
+        Self { content: -&self.content, num: self.num.clone(), den: self.den.clone() }
     }
     fn scale(&self, q: &Rational) -> Self {
-        if q.is_zero() {
+        if Ring::is_zero(q) {
             return Self::zero();
         }
-        Self { num: self.num.scale(q), den: self.den.clone() }
+        Self { content: &self.content * q, num: self.num.clone(), den: self.den.clone() }
     }
 }
 
@@ -236,9 +262,13 @@ impl Field for FactoredFraction {
         if self.num.is_zero() {
             return None;
         }
-        let (c, fs) = display_factors(&self.num);
+        let t = self.tidy();
+        let numer = t.num.to_polynomial(&<Rational as Ring>::one());
+        let (c, fs) = display_factors(&numer);
         let den: Vec<(usize, u32)> = fs.iter().map(|(f, e)| (factor_id(f), *e)).collect();
-        Some(Self::new(self.den_poly().scale(&c.recip()), merge(den)).tidy())
+        let d = t.den_int();
+        let content = (c * &t.content).recip();
+        Some(Self::make(content, d, merge(den)).tidy())
     }
 }
 

@@ -29,6 +29,7 @@ mod eps;
 mod factored;
 mod gcd;
 mod heugcd;
+mod intpoly;
 mod parse;
 mod poisson;
 mod poly;

@@ -1,0 +1,208 @@
+//! Polynomials with integer coefficients: the numerators of [`crate::FactoredFraction`], so that
+//! sums and products never normalize a rational.
+
+use crate::poly::{Exponents, Polynomial};
+use crate::ring::Rational;
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_traits::{One, Zero};
+use std::cmp::{Ordering, Reverse};
+use std::collections::{BTreeMap, HashMap};
+use std::sync::Arc;
+
+/// Σ c · x^e with c ∈ ℤ, terms in descending lex order over sorted `vars`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) struct IntPolynomial {
+    pub vars: Arc<Vec<String>>,
+    pub terms: Vec<(Exponents, BigInt)>,
+}
+
+impl IntPolynomial {
+    pub fn zero() -> Self {
+        Self { vars: Arc::new(vec![]), terms: vec![] }
+    }
+    pub fn is_zero(&self) -> bool {
+        self.terms.is_empty()
+    }
+    /// (content, integer polynomial) of a rational polynomial.
+    pub fn from_polynomial(p: &Polynomial) -> (Rational, Self) {
+        if p.is_zero() {
+            return (Rational::zero(), Self::zero());
+        }
+        let (c, prim) = p.rational_primitive();
+        let terms = prim.terms.iter().map(|(e, q)| (e.clone(), q.numer().clone())).collect();
+        (c, Self { vars: prim.vars.clone(), terms })
+    }
+    /// content · self as a rational polynomial.
+    pub fn to_polynomial(&self, content: &Rational) -> Polynomial {
+        Polynomial::from_parts(
+            self.vars.clone(),
+            self.terms.iter().map(|(e, c)| (e.clone(), Rational::from_integer(c.clone()) * content)).collect(),
+        )
+    }
+    fn embed(&self, vars: &Arc<Vec<String>>) -> Self {
+        if Arc::ptr_eq(&self.vars, vars) || *self.vars == **vars {
+            return Self { vars: vars.clone(), terms: self.terms.clone() };
+        }
+        let map: Vec<usize> = self.vars.iter().map(|v| vars.binary_search(v).expect("superset")).collect();
+        let mut terms: Vec<(Exponents, BigInt)> = self
+            .terms
+            .iter()
+            .map(|(e, c)| {
+                let mut ne = vec![0; vars.len()];
+                for (i, &k) in map.iter().enumerate() {
+                    ne[k] = e[i];
+                }
+                (ne, c.clone())
+            })
+            .collect();
+        terms.sort_unstable_by(|a, b| b.0.cmp(&a.0));
+        Self { vars: vars.clone(), terms }
+    }
+    fn unify(a: &Self, b: &Self) -> (Self, Self) {
+        if Arc::ptr_eq(&a.vars, &b.vars) || *a.vars == *b.vars {
+            return (a.clone(), Self { vars: a.vars.clone(), terms: b.terms.clone() });
+        }
+        let mut vars: Vec<String> = a.vars.iter().chain(b.vars.iter()).cloned().collect();
+        vars.sort();
+        vars.dedup();
+        let vars = Arc::new(vars);
+        (a.embed(&vars), b.embed(&vars))
+    }
+    /// ka · a + kb · b.
+    pub fn lincomb(ka: &BigInt, a: &Self, kb: &BigInt, b: &Self) -> Self {
+        if a.is_zero() {
+            return b.scale(kb);
+        }
+        if b.is_zero() {
+            return a.scale(ka);
+        }
+        let (a, b) = Self::unify(a, b);
+        let mut out = Vec::with_capacity(a.terms.len() + b.terms.len());
+        let (mut i, mut j) = (0, 0);
+        while i < a.terms.len() || j < b.terms.len() {
+            let ord = match (a.terms.get(i), b.terms.get(j)) {
+                (Some(x), Some(y)) => x.0.cmp(&y.0),
+                (Some(_), None) => Ordering::Greater,
+                _ => Ordering::Less,
+            };
+            match ord {
+                Ordering::Greater => {
+                    out.push((a.terms[i].0.clone(), &a.terms[i].1 * ka));
+                    i += 1;
+                }
+                Ordering::Less => {
+                    out.push((b.terms[j].0.clone(), &b.terms[j].1 * kb));
+                    j += 1;
+                }
+                Ordering::Equal => {
+                    let c = &a.terms[i].1 * ka + &b.terms[j].1 * kb;
+                    if !c.is_zero() {
+                        out.push((a.terms[i].0.clone(), c));
+                    }
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        Self { vars: a.vars, terms: out }
+    }
+    pub fn scale(&self, k: &BigInt) -> Self {
+        if k.is_one() {
+            return self.clone();
+        }
+        Self { vars: self.vars.clone(), terms: self.terms.iter().map(|(e, c)| (e.clone(), c * k)).collect() }
+    }
+    pub fn mul(&self, o: &Self) -> Self {
+        if self.is_zero() || o.is_zero() {
+            return Self::zero();
+        }
+        let (a, b) = Self::unify(self, o);
+        let n = a.vars.len();
+        let mut acc: HashMap<Exponents, BigInt> = HashMap::with_capacity(a.terms.len() * b.terms.len());
+        for (ea, ca) in &a.terms {
+            for (eb, cb) in &b.terms {
+                let e: Exponents = (0..n).map(|k| ea[k] + eb[k]).collect();
+                let p = ca * cb;
+                match acc.get_mut(&e) {
+                    Some(c) => *c += p,
+                    None => {
+                        acc.insert(e, p);
+                    }
+                }
+            }
+        }
+        let mut terms: Vec<(Exponents, BigInt)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
+        terms.sort_unstable_by(|x, y| y.0.cmp(&x.0));
+        Self { vars: a.vars, terms }
+    }
+    /// gcd of the coefficients (positive), 0 for zero.
+    pub fn content(&self) -> BigInt {
+        let mut g = BigInt::zero();
+        for (_, c) in &self.terms {
+            g = g.gcd(c);
+            if g.is_one() {
+                break;
+            }
+        }
+        g
+    }
+    pub fn div_scalar(&self, k: &BigInt) -> Self {
+        Self { vars: self.vars.clone(), terms: self.terms.iter().map(|(e, c)| (e.clone(), c / k)).collect() }
+    }
+    /// self / d over ℤ for a primitive d (then ℚ- and ℤ-divisibility agree), or None.
+    pub fn div_exact(&self, d: &Self) -> Option<Self> {
+        if d.is_zero() {
+            return None;
+        }
+        if self.is_zero() {
+            return Some(Self::zero());
+        }
+        let (a, b) = Self::unify(self, d);
+        let n = a.vars.len();
+        let (lb_e, lb_c) = (&b.terms[0].0, &b.terms[0].1);
+        let mut r: BTreeMap<Reverse<Exponents>, BigInt> =
+            a.terms.iter().map(|(e, c)| (Reverse(e.clone()), c.clone())).collect();
+        let mut q = Vec::new();
+        while let Some((Reverse(le), lc)) = r.pop_first() {
+            if (0..n).any(|k| le[k] < lb_e[k]) {
+                return None;
+            }
+            let (qc, rem) = lc.div_rem(lb_c);
+            if !rem.is_zero() {
+                return None;
+            }
+            let qe: Exponents = (0..n).map(|k| le[k] - lb_e[k]).collect();
+            for (eb, cb) in b.terms.iter().skip(1) {
+                let e: Exponents = (0..n).map(|k| qe[k] + eb[k]).collect();
+                let slot = r.entry(Reverse(e.clone())).or_insert_with(BigInt::zero);
+                *slot -= &qc * cb;
+                if slot.is_zero() {
+                    r.remove(&Reverse(e));
+                }
+            }
+            q.push((qe, qc));
+        }
+        Some(Self { vars: a.vars, terms: q })
+    }
+    /// Whether self vanishes with `var` = p/q: Σ c p^e q^(d−e) per group of other exponents.
+    pub fn vanishes_at(&self, var: &str, r: &Rational) -> bool {
+        let Some(i) = self.vars.iter().position(|v| v == var) else { return self.is_zero() };
+        let deg = self.terms.iter().map(|(e, _)| e[i]).max().unwrap_or(0) as usize;
+        let (p, q) = (r.numer().clone(), r.denom().clone());
+        let mut pp = vec![BigInt::one()];
+        let mut qp = vec![BigInt::one()];
+        for k in 1..=deg {
+            pp.push(&pp[k - 1] * &p);
+            qp.push(&qp[k - 1] * &q);
+        }
+        let mut sums: HashMap<Exponents, BigInt> = HashMap::new();
+        for (e, c) in &self.terms {
+            let mut key = e.clone();
+            key[i] = 0;
+            let k = e[i] as usize;
+            *sums.entry(key).or_insert_with(BigInt::zero) += c * &pp[k] * &qp[deg - k];
+        }
+        sums.values().all(|v| v.is_zero())
+    }
+}
