@@ -156,7 +156,16 @@ impl FactoredFraction {
     pub fn to_rational_function(&self) -> RationalFunction {
         let t = self.tidy();
         let den = t.den_int().to_polynomial(&<Rational as Ring>::one());
-        RationalFunction::new(t.num.to_polynomial(&t.content), den).expect("nonzero denominator")
+        let num = t.num.to_polynomial(&t.content);
+        // Factors linear in a variable with constant coefficients are irreducible; tidy found
+        // none of them dividing the numerator, so numerator and denominator are coprime.
+        let b = base().read().expect("lock");
+        if t.den.iter().all(|(i, _)| b.factors[*i].root.is_some()) {
+            drop(b);
+            return RationalFunction::from_coprime(num, den);
+        }
+        drop(b);
+        RationalFunction::new(num, den).expect("nonzero denominator")
     }
 }
 

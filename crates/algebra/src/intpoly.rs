@@ -6,6 +6,7 @@ use crate::ring::Rational;
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::{One, Zero};
+use std::borrow::Cow;
 use std::cmp::{Ordering, Reverse};
 use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
@@ -59,15 +60,18 @@ impl IntPolynomial {
         terms.sort_unstable_by(|a, b| b.0.cmp(&a.0));
         Self { vars: vars.clone(), terms }
     }
-    fn unify(a: &Self, b: &Self) -> (Self, Self) {
+    /// Both operands over one variable list, borrowing where they already agree.
+    fn unify<'a>(a: &'a Self, b: &'a Self) -> (Cow<'a, Self>, Cow<'a, Self>) {
         if Arc::ptr_eq(&a.vars, &b.vars) || *a.vars == *b.vars {
-            return (a.clone(), Self { vars: a.vars.clone(), terms: b.terms.clone() });
+            return (Cow::Borrowed(a), Cow::Borrowed(b));
         }
         let mut vars: Vec<String> = a.vars.iter().chain(b.vars.iter()).cloned().collect();
         vars.sort();
         vars.dedup();
         let vars = Arc::new(vars);
-        (a.embed(&vars), b.embed(&vars))
+        let a2 = if *a.vars == *vars { Cow::Borrowed(a) } else { Cow::Owned(a.embed(&vars)) };
+        let b2 = if *b.vars == *vars { Cow::Borrowed(b) } else { Cow::Owned(b.embed(&vars)) };
+        (a2, b2)
     }
     /// ka · a + kb · b.
     pub fn lincomb(ka: &BigInt, a: &Self, kb: &BigInt, b: &Self) -> Self {
@@ -105,7 +109,7 @@ impl IntPolynomial {
                 }
             }
         }
-        Self { vars: a.vars, terms: out }
+        Self { vars: a.vars.clone(), terms: out }
     }
     pub fn scale(&self, k: &BigInt) -> Self {
         if k.is_one() {
@@ -134,7 +138,7 @@ impl IntPolynomial {
         }
         let mut terms: Vec<(Exponents, BigInt)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
         terms.sort_unstable_by(|x, y| y.0.cmp(&x.0));
-        Self { vars: a.vars, terms }
+        Self { vars: a.vars.clone(), terms }
     }
     /// gcd of the coefficients (positive), 0 for zero.
     pub fn content(&self) -> BigInt {
@@ -183,7 +187,7 @@ impl IntPolynomial {
             }
             q.push((qe, qc));
         }
-        Some(Self { vars: a.vars, terms: q })
+        Some(Self { vars: a.vars.clone(), terms: q })
     }
     /// Whether self vanishes with `var` = p/q: Σ c p^e q^(d−e) per group of other exponents.
     pub fn vanishes_at(&self, var: &str, r: &Rational) -> bool {

@@ -85,6 +85,14 @@ impl RationalFunction {
         Self { num: num.scale(&c.recip()), den }
     }
 
+    /// num / den for coprime parts (not checked; only the denominator's unit is normalized).
+    pub(crate) fn from_coprime(num: Polynomial, den: Polynomial) -> Self {
+        if num.is_zero() {
+            return <Self as Ring>::zero();
+        }
+        Self::normalize_unit(num, den)
+    }
+
     /// A polynomial as a rational function.
     pub fn from_polynomial(p: Polynomial) -> Self {
         Self { num: p, den: Polynomial::one() }
