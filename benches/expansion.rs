@@ -1,4 +1,4 @@
-//! The steering-angle expansion with symbolic α, β, v0 at orders 4, 8, 12, 16, beside the
+//! The steering-angle expansion with symbolic α, β, v0 at orders 4, 8, 12, 16 (and 24), beside the
 //! reduction it starts from (baseline in the same run). `benches/sympy_expansion.py` times the
 //! same expansion in SymPy.
 
@@ -18,6 +18,9 @@ fn expansion(c: &mut Criterion) {
             g.bench_function(&name, |b| b.iter(|| black_box(expand_angle(&r, config, n, &mut |_, _| {}).unwrap())));
         }
     }
+    // Order 24 once per configuration is already ~9 s a sample.
+    let name = "angle_tc_order24";
+    g.bench_function(name, |b| b.iter(|| black_box(expand_angle(&r, Configuration::Twistcar, 24, &mut |_, _| {}).unwrap())));
     g.finish();
 }
 
