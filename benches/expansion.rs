@@ -20,7 +20,9 @@ fn expansion(c: &mut Criterion) {
     }
     // Order 24 once per configuration is already ~9 s a sample.
     let name = "angle_tc_order24";
-    g.bench_function(name, |b| b.iter(|| black_box(expand_angle(&r, Configuration::Twistcar, 24, &mut |_, _| {}).unwrap())));
+    g.bench_function(name, |b| {
+        b.iter(|| black_box(expand_angle(&r, Configuration::Twistcar, 24, &mut |_, _| {}).unwrap()))
+    });
     g.finish();
 }
 

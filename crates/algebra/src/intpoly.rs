@@ -11,6 +11,17 @@ use std::cmp::{Ordering, Reverse};
 use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
 
+/// c · k, without a multiplication when k = ±1.
+fn times(c: &BigInt, k: &BigInt) -> BigInt {
+    if k.is_one() {
+        c.clone()
+    } else if (-k).is_one() {
+        -c
+    } else {
+        c * k
+    }
+}
+
 /// Σ c · x^e with c ∈ ℤ, terms in descending lex order over sorted `vars`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub(crate) struct IntPolynomial {
@@ -92,15 +103,15 @@ impl IntPolynomial {
             };
             match ord {
                 Ordering::Greater => {
-                    out.push((a.terms[i].0.clone(), &a.terms[i].1 * ka));
+                    out.push((a.terms[i].0.clone(), times(&a.terms[i].1, ka)));
                     i += 1;
                 }
                 Ordering::Less => {
-                    out.push((b.terms[j].0.clone(), &b.terms[j].1 * kb));
+                    out.push((b.terms[j].0.clone(), times(&b.terms[j].1, kb)));
                     j += 1;
                 }
                 Ordering::Equal => {
-                    let c = &a.terms[i].1 * ka + &b.terms[j].1 * kb;
+                    let c = times(&a.terms[i].1, ka) + times(&b.terms[j].1, kb);
                     if !c.is_zero() {
                         out.push((a.terms[i].0.clone(), c));
                     }
@@ -123,6 +134,33 @@ impl IntPolynomial {
         }
         let (a, b) = Self::unify(self, o);
         let n = a.vars.len();
+        // Up to 4 variables with exponent sums below 2^16: one u64 per monomial, in lex order.
+        let max_a = a.terms.iter().flat_map(|(e, _)| e.iter()).max().copied().unwrap_or(0);
+        let max_b = b.terms.iter().flat_map(|(e, _)| e.iter()).max().copied().unwrap_or(0);
+        if n <= 4 && (max_a as u64 + max_b as u64) < (1 << 16) {
+            let pack = |e: &Exponents| e.iter().fold(0u64, |k, x| (k << 16) | *x as u64);
+            let kb: Vec<u64> = b.terms.iter().map(|(e, _)| pack(e)).collect();
+            let mut acc: HashMap<u64, BigInt> = HashMap::with_capacity(a.terms.len() * b.terms.len());
+            for (ea, ca) in &a.terms {
+                let ka = pack(ea);
+                for (k2, (_, cb)) in kb.iter().zip(&b.terms) {
+                    let p = ca * cb;
+                    match acc.entry(ka + k2) {
+                        std::collections::hash_map::Entry::Occupied(mut o) => *o.get_mut() += p,
+                        std::collections::hash_map::Entry::Vacant(v) => {
+                            v.insert(p);
+                        }
+                    }
+                }
+            }
+            let mut packed: Vec<(u64, BigInt)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
+            packed.sort_unstable_by(|x, y| y.0.cmp(&x.0));
+            let terms = packed
+                .into_iter()
+                .map(|(k, c)| ((0..n).map(|i| ((k >> (16 * (n - 1 - i))) & 0xFFFF) as u32).collect::<Exponents>(), c))
+                .collect();
+            return Self { vars: a.vars.clone(), terms };
+        }
         let mut acc: HashMap<Exponents, BigInt> = HashMap::with_capacity(a.terms.len() * b.terms.len());
         for (ea, ca) in &a.terms {
             for (eb, cb) in &b.terms {
