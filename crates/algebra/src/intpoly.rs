@@ -154,7 +154,7 @@ impl IntPolynomial {
                 }
             }
             let mut packed: Vec<(u64, BigInt)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
-            packed.sort_unstable_by(|x, y| y.0.cmp(&x.0));
+            packed.sort_unstable_by_key(|x| std::cmp::Reverse(x.0));
             let terms = packed
                 .into_iter()
                 .map(|(k, c)| ((0..n).map(|i| ((k >> (16 * (n - 1 - i))) & 0xFFFF) as u32).collect::<Exponents>(), c))
