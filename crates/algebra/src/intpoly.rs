@@ -5,7 +5,7 @@ use crate::poly::{Exponents, Polynomial};
 use crate::ring::Rational;
 use num_bigint::BigInt;
 use num_integer::Integer;
-use num_traits::{One, Zero};
+use num_traits::{One, Signed, Zero};
 use std::borrow::Cow;
 use std::cmp::{Ordering, Reverse};
 use std::collections::{BTreeMap, HashMap};
@@ -246,5 +246,74 @@ impl IntPolynomial {
             *sums.entry(key).or_insert_with(BigInt::zero) += c * &pp[k] * &qp[deg - k];
         }
         sums.values().all(|v| v.is_zero())
+    }
+
+    /// The polynomial itself if all its coefficients are integers.
+    pub fn from_integer_polynomial(p: &Polynomial) -> Option<Self> {
+        let terms = p
+            .terms
+            .iter()
+            .map(|(e, c)| c.is_integer().then(|| (e.clone(), c.numer().clone())))
+            .collect::<Option<_>>()?;
+        Some(Self { vars: p.vars.clone(), terms })
+    }
+    pub fn is_constant(&self) -> bool {
+        self.terms.iter().all(|(e, _)| e.iter().all(|x| *x == 0))
+    }
+    /// The constant `c` over the same variables.
+    pub fn constant_like(&self, c: BigInt) -> Self {
+        Self { vars: self.vars.clone(), terms: vec![(vec![0; self.vars.len()], c)] }
+    }
+    pub fn max_norm(&self) -> BigInt {
+        self.terms.iter().map(|(_, c)| c.abs()).max().unwrap_or_else(BigInt::zero)
+    }
+    /// Coefficient of the lex-leading term (the polynomial must be nonzero).
+    pub fn leading(&self) -> &BigInt {
+        &self.terms[0].1
+    }
+    fn from_map(vars: Arc<Vec<String>>, map: BTreeMap<Reverse<Exponents>, BigInt>) -> Self {
+        Self { vars, terms: map.into_iter().filter(|(_, c)| !c.is_zero()).map(|(Reverse(e), c)| (e, c)).collect() }
+    }
+    /// Variable `i` set to ξ.
+    pub fn eval_var(&self, i: usize, xi: &BigInt) -> Self {
+        let deg = self.terms.iter().map(|(e, _)| e[i]).max().unwrap_or(0) as usize;
+        let mut powers = vec![BigInt::one()];
+        for k in 1..=deg {
+            let next = &powers[k - 1] * xi;
+            powers.push(next);
+        }
+        let mut map: BTreeMap<Reverse<Exponents>, BigInt> = BTreeMap::new();
+        for (e, c) in &self.terms {
+            let mut ne = e.clone();
+            ne[i] = 0;
+            *map.entry(Reverse(ne)).or_insert_with(BigInt::zero) += c * &powers[e[i] as usize];
+        }
+        Self::from_map(self.vars.clone(), map)
+    }
+    /// Rebuilds variable `i` from the ξ-adic digits (symmetric residues) of every coefficient,
+    /// with a positive leading coefficient.
+    pub fn interpolate(&self, i: usize, xi: &BigInt) -> Self {
+        let mut map: BTreeMap<Reverse<Exponents>, BigInt> = BTreeMap::new();
+        for (e, c) in &self.terms {
+            let mut n = c.clone();
+            let mut k = 0u32;
+            while !n.is_zero() {
+                let r = n.mod_floor(xi);
+                let d = if &r * 2 > *xi { r - xi } else { r };
+                n = (&n - &d) / xi;
+                if !d.is_zero() {
+                    let mut ne = e.clone();
+                    ne[i] = k;
+                    map.insert(Reverse(ne), d);
+                }
+                k += 1;
+            }
+        }
+        let out = Self::from_map(self.vars.clone(), map);
+        if out.terms.first().is_some_and(|(_, c)| c.is_negative()) {
+            out.scale(&-BigInt::one())
+        } else {
+            out
+        }
     }
 }
