@@ -74,6 +74,8 @@ pub struct FactoredFraction {
     content: Rational,
     num: IntPolynomial,
     den: Vec<(usize, u32)>,
+    /// Set by [`FactoredFraction::tidy`]: no denominator factor divides the numerator.
+    tidy: bool,
 }
 
 impl FactoredFraction {
@@ -81,13 +83,13 @@ impl FactoredFraction {
         if num.is_zero() || Ring::is_zero(&content) {
             return <Self as Ring>::zero();
         }
-        Self { content, num, den }
+        Self { content, num, den, tidy: false }
     }
 
     /// The same value with every denominator factor that divides the numerator cancelled, and
     /// the numerator's integer content moved into the rational content.
     pub fn tidy(&self) -> Self {
-        if self.num.is_zero() {
+        if self.num.is_zero() || self.tidy {
             return self.clone();
         }
         let mut num = self.num.clone();
@@ -121,7 +123,9 @@ impl FactoredFraction {
             num = num.div_scalar(&g);
             content *= Rational::from_integer(g);
         }
-        Self::make(content, num, den)
+        let mut out = Self::make(content, num, den);
+        out.tidy = true;
+        out
     }
 
     /// A polynomial.
@@ -158,11 +162,15 @@ impl FactoredFraction {
         let den = t.den_int().to_polynomial(&<Rational as Ring>::one());
         let num = t.num.to_polynomial(&t.content);
         // Factors linear in a variable with constant coefficients are irreducible; tidy found
-        // none of them dividing the numerator, so numerator and denominator are coprime.
+        // none of them dividing the numerator, so numerator and denominator are coprime; and a
+        // product of primitive factors is primitive (Gauss), so only the sign is left to fix.
         let b = base().read().expect("lock");
         if t.den.iter().all(|(i, _)| b.factors[*i].root.is_some()) {
             drop(b);
-            return RationalFunction::from_coprime(num, den);
+            if den.leading_coefficient() < <Rational as Ring>::zero() {
+                return RationalFunction::from_normalized_parts(num.neg(), den.neg());
+            }
+            return RationalFunction::from_normalized_parts(num, den);
         }
         drop(b);
         RationalFunction::new(num, den).expect("nonzero denominator")
@@ -194,7 +202,7 @@ fn parts(x: &Rational) -> (BigInt, BigInt) {
 
 impl Ring for FactoredFraction {
     fn zero() -> Self {
-        Self { content: <Rational as Ring>::zero(), num: IntPolynomial::zero(), den: vec![] }
+        Self { content: <Rational as Ring>::zero(), num: IntPolynomial::zero(), den: vec![], tidy: true }
     }
     fn one() -> Self {
         Self::from_polynomial(Polynomial::one())
@@ -255,13 +263,13 @@ impl Ring for FactoredFraction {
         )
     }
     fn neg(&self) -> Self {
-        Self { content: -&self.content, num: self.num.clone(), den: self.den.clone() }
+        Self { content: -&self.content, num: self.num.clone(), den: self.den.clone(), tidy: self.tidy }
     }
     fn scale(&self, q: &Rational) -> Self {
         if Ring::is_zero(q) {
             return Self::zero();
         }
-        Self { content: &self.content * q, num: self.num.clone(), den: self.den.clone() }
+        Self { content: &self.content * q, num: self.num.clone(), den: self.den.clone(), tidy: self.tidy }
     }
 }
 

@@ -85,12 +85,13 @@ impl RationalFunction {
         Self { num: num.scale(&c.recip()), den }
     }
 
-    /// num / den for coprime parts (not checked; only the denominator's unit is normalized).
-    pub(crate) fn from_coprime(num: Polynomial, den: Polynomial) -> Self {
+    /// num / den for coprime parts with den already normalized (integer, primitive, positive
+    /// leading coefficient). Neither is checked.
+    pub(crate) fn from_normalized_parts(num: Polynomial, den: Polynomial) -> Self {
         if num.is_zero() {
             return <Self as Ring>::zero();
         }
-        Self::normalize_unit(num, den)
+        Self { num, den }
     }
 
     /// A polynomial as a rational function.
