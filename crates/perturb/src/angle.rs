@@ -73,18 +73,14 @@ pub fn expand_angle(
 ) -> Result<AngleExpansion, AlgebraError> {
     // GCD-free arithmetic over the factor base, one canonicalization at the end.
     let w = expand_angle_in::<FactoredFraction>(reduced, configuration, order, progress)?;
-    let c = |s: &SeriesOver<FactoredFraction>| canonical(s);
-    Ok(AngleExpansion {
-        configuration,
-        order,
-        phi: c(&w[0]),
-        v: c(&w[1]),
-        u: c(&w[2]),
-        theta: c(&w[3]),
-        vx: c(&w[4]),
-        vy: c(&w[5]),
-        tau: c(&w[6]),
-    })
+    // The seven conversions are independent: two threads, τ (the largest) with φ, v, u.
+    let [phi, v, u, theta, vx, vy, tau] = &w;
+    let ((phi, v, u, tau), (theta, vx, vy)) = std::thread::scope(|scope| {
+        let h = scope.spawn(|| (canonical(phi), canonical(v), canonical(u), canonical(tau)));
+        let rest = (canonical(theta), canonical(vx), canonical(vy));
+        (h.join().expect("conversion thread panicked"), rest)
+    });
+    Ok(AngleExpansion { configuration, order, phi, v, u, theta, vx, vy, tau })
 }
 
 /// The expansion over a working coefficient field: [φ − φ0, v, u, θ, v_x, v_y, τ].
@@ -108,9 +104,13 @@ pub fn expand_angle_in<C: ExpansionCoeff>(
     let u_f = div(&phidot, &reduced.h_u)?;
     let h2 = reduced.h_u.mul(&reduced.h_u);
     let udot_f = div(&phiddot, &reduced.h_u)?.sub(&div(&phidot.mul(&phidot).mul(&reduced.h_u.d_dphi()), &h2)?);
-    let u = series(&u_f)?;
-    let big_f = series(&reduced.big_f)?;
-    let big_g = series(&reduced.big_g)?;
+    // G is the largest function of the model: its series on one core, u and F on the other.
+    let (u_and_f, big_g) = std::thread::scope(|scope| {
+        let h = scope.spawn(|| -> Result<_, AlgebraError> { Ok((series(&u_f)?, series(&reduced.big_f)?)) });
+        let g = series(&reduced.big_g);
+        (h.join().expect("expansion thread panicked"), g)
+    });
+    let (u, big_f, big_g) = u_f_pair((u_and_f, big_g))?;
     progress(0, n);
     // v̇ = F v + G, order by order from v_0 = v0.
     let v0 = TimeSeries::constant(C::from_polynomial(Polynomial::var(V0)));
@@ -131,15 +131,35 @@ pub fn expand_angle_in<C: ExpansionCoeff>(
     let comb = |a: &ShapeFunction, b: &ShapeFunction| -> Result<Series<C>, AlgebraError> {
         Ok(series(a)?.mul(&v).add(&series(&b.mul(&u_f))?))
     };
-    let theta = time_integral(&comb(&reduced.w_v[2], &reduced.w_u[2])?);
-    let vx = comb(&reduced.w_v[0], &reduced.w_u[0])?;
-    let vy = comb(&reduced.w_v[1], &reduced.w_u[1])?;
     // τ from (10): τ = (u̇ − g_u u² − g_uv u v − g_v v²)/g_τ = A + B v + C v².
     let g = &reduced.g_tau;
     let a_f = div(&udot_f.sub(&reduced.g_u.mul(&u_f).mul(&u_f)), g)?;
     let b_f = div(&reduced.g_uv.mul(&u_f), g)?.neg();
     let c_f = div(&reduced.g_v, g)?.neg();
-    let tau = series(&a_f)?.add(&series(&b_f)?.mul(&v)).add(&series(&c_f)?.mul(&v.mul(&v)));
+    let tau_of = || -> Result<Series<C>, AlgebraError> {
+        Ok(series(&a_f)?.add(&series(&b_f)?.mul(&v)).add(&series(&c_f)?.mul(&v.mul(&v))))
+    };
+    // Given v, the four products are independent: two threads (the machine has two cores).
+    let ((theta, vx, vy), tau) = std::thread::scope(|scope| {
+        let first = scope.spawn(|| -> Result<_, AlgebraError> {
+            let theta = time_integral(&comb(&reduced.w_v[2], &reduced.w_u[2])?);
+            Ok((
+                tidy(&theta),
+                tidy(&comb(&reduced.w_v[0], &reduced.w_u[0])?),
+                tidy(&comb(&reduced.w_v[1], &reduced.w_u[1])?),
+            ))
+        });
+        let tau = tau_of().map(|t| tidy(&t));
+        let first = first.join().expect("expansion thread panicked");
+        Ok::<_, AlgebraError>((first?, tau?))
+    })?;
     let _ = (COS, SIN);
-    Ok([x, v, u, tidy(&theta), tidy(&vx), tidy(&vy), tidy(&tau)])
+    Ok([x, v, u, theta, vx, vy, tau])
+}
+
+/// Unpacks the results of the concurrent F/G evaluation.
+#[allow(clippy::type_complexity)]
+fn u_f_pair<T>(r: (Result<(T, T), AlgebraError>, Result<T, AlgebraError>)) -> Result<(T, T, T), AlgebraError> {
+    let ((u, f), g) = (r.0?, r.1?);
+    Ok((u, f, g))
 }

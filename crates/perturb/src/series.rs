@@ -14,7 +14,7 @@ pub type TimeSeries = PoissonSeries<Coeff>;
 pub type Series = EpsSeries<TimeSeries>;
 
 /// A coefficient field the expansions can compute in.
-pub trait ExpansionCoeff: Field {
+pub trait ExpansionCoeff: Field + Send + Sync {
     /// A polynomial in the parameters.
     fn from_polynomial(p: Polynomial) -> Self;
     /// The canonical rational function.
