@@ -136,8 +136,9 @@ pub fn expand_angle_in<C: ExpansionCoeff>(
     let a_f = div(&udot_f.sub(&reduced.g_u.mul(&u_f).mul(&u_f)), g)?;
     let b_f = div(&reduced.g_uv.mul(&u_f), g)?.neg();
     let c_f = div(&reduced.g_v, g)?.neg();
+    // Horner: A + (B + C v) v, two products with v instead of three.
     let tau_of = || -> Result<Series<C>, AlgebraError> {
-        Ok(series(&a_f)?.add(&series(&b_f)?.mul(&v)).add(&series(&c_f)?.mul(&v.mul(&v))))
+        Ok(series(&a_f)?.add(&series(&b_f)?.add(&series(&c_f)?.mul(&v)).mul(&v)))
     };
     // Given v, the four products are independent: two threads (the machine has two cores).
     let ((theta, vx, vy), tau) = std::thread::scope(|scope| {
