@@ -2,7 +2,7 @@
 
 use crate::series::{angle_input_series, canonical, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
 use twistcar_algebra::{AlgebraError, EpsSeries, FactoredFraction, PoissonSeries, Polynomial, Ring};
-use twistcar_model::{ReducedEquations, ShapeFunction, COS, PHIDDOT, PHIDOT, SIN};
+use twistcar_model::{ReducedEquations, ShapeFunction, PHIDDOT, PHIDOT};
 
 /// The nominal steering angle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -154,7 +154,6 @@ pub fn expand_angle_in<C: ExpansionCoeff>(
         let first = first.join().expect("expansion thread panicked");
         Ok::<_, AlgebraError>((first?, tau?))
     })?;
-    let _ = (COS, SIN);
     Ok([x, v, u, theta, vx, vy, tau])
 }
 
