@@ -1,13 +1,13 @@
 //! Polynomials with integer coefficients: the numerators of [`crate::FactoredFraction`], so that
 //! sums and products never normalize a rational.
 
-use crate::poly::{Exponents, Polynomial};
+use crate::poly::{merge_terms, Exponents, Polynomial};
 use crate::ring::Rational;
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::{One, Signed, Zero};
 use std::borrow::Cow;
-use std::cmp::{Ordering, Reverse};
+use std::cmp::Reverse;
 use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
 
@@ -93,33 +93,14 @@ impl IntPolynomial {
             return a.scale(ka);
         }
         let (a, b) = Self::unify(a, b);
-        let mut out = Vec::with_capacity(a.terms.len() + b.terms.len());
-        let (mut i, mut j) = (0, 0);
-        while i < a.terms.len() || j < b.terms.len() {
-            let ord = match (a.terms.get(i), b.terms.get(j)) {
-                (Some(x), Some(y)) => x.0.cmp(&y.0),
-                (Some(_), None) => Ordering::Greater,
-                _ => Ordering::Less,
-            };
-            match ord {
-                Ordering::Greater => {
-                    out.push((a.terms[i].0.clone(), times(&a.terms[i].1, ka)));
-                    i += 1;
-                }
-                Ordering::Less => {
-                    out.push((b.terms[j].0.clone(), times(&b.terms[j].1, kb)));
-                    j += 1;
-                }
-                Ordering::Equal => {
-                    let c = times(&a.terms[i].1, ka) + times(&b.terms[j].1, kb);
-                    if !c.is_zero() {
-                        out.push((a.terms[i].0.clone(), c));
-                    }
-                    i += 1;
-                    j += 1;
-                }
-            }
-        }
+        let out = merge_terms(
+            &a.terms,
+            &b.terms,
+            |x| times(x, ka),
+            |y| times(y, kb),
+            |x, y| times(x, ka) + times(y, kb),
+            |c| c.is_zero(),
+        );
         Self { vars: a.vars.clone(), terms: out }
     }
     pub fn scale(&self, k: &BigInt) -> Self {

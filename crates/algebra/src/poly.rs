@@ -11,6 +11,46 @@ use std::sync::Arc;
 /// Exponents of one monomial, one per variable of the owning polynomial.
 pub(crate) type Exponents = Vec<u32>;
 
+/// Merges two term lists sorted in descending lex order: terms in one list only go through
+/// `left` or `right`, equal monomials through `both`; results that `is_zero` are dropped.
+pub(crate) fn merge_terms<A, B, C>(
+    a: &[(Exponents, A)],
+    b: &[(Exponents, B)],
+    left: impl Fn(&A) -> C,
+    right: impl Fn(&B) -> C,
+    both: impl Fn(&A, &B) -> C,
+    is_zero: impl Fn(&C) -> bool,
+) -> Vec<(Exponents, C)> {
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() || j < b.len() {
+        let ord = match (a.get(i), b.get(j)) {
+            (Some(x), Some(y)) => x.0.cmp(&y.0),
+            (Some(_), None) => Ordering::Greater,
+            _ => Ordering::Less,
+        };
+        let (e, c) = match ord {
+            Ordering::Greater => {
+                i += 1;
+                (&a[i - 1].0, left(&a[i - 1].1))
+            }
+            Ordering::Less => {
+                j += 1;
+                (&b[j - 1].0, right(&b[j - 1].1))
+            }
+            Ordering::Equal => {
+                i += 1;
+                j += 1;
+                (&a[i - 1].0, both(&a[i - 1].1, &b[j - 1].1))
+            }
+        };
+        if !is_zero(&c) {
+            out.push((e.clone(), c));
+        }
+    }
+    out
+}
+
 /// A polynomial over ℚ in named variables, in canonical sparse form.
 ///
 /// Terms are kept sorted in descending lexicographic order of their exponents, with the
@@ -259,34 +299,14 @@ impl Polynomial {
             return if negate { other.neg() } else { other.clone() };
         }
         let (a, b) = Self::unify(self, other);
-        let mut out = Vec::with_capacity(a.terms.len() + b.terms.len());
-        let (mut i, mut j) = (0, 0);
-        while i < a.terms.len() || j < b.terms.len() {
-            let ord = match (a.terms.get(i), b.terms.get(j)) {
-                (Some(x), Some(y)) => x.0.cmp(&y.0),
-                (Some(_), None) => Ordering::Greater,
-                _ => Ordering::Less,
-            };
-            match ord {
-                Ordering::Greater => {
-                    out.push(a.terms[i].clone());
-                    i += 1;
-                }
-                Ordering::Less => {
-                    let (e, c) = &b.terms[j];
-                    out.push((e.clone(), if negate { -c } else { c.clone() }));
-                    j += 1;
-                }
-                Ordering::Equal => {
-                    let c = if negate { &a.terms[i].1 - &b.terms[j].1 } else { &a.terms[i].1 + &b.terms[j].1 };
-                    if !c.is_zero() {
-                        out.push((a.terms[i].0.clone(), c));
-                    }
-                    i += 1;
-                    j += 1;
-                }
-            }
-        }
+        let out = merge_terms(
+            &a.terms,
+            &b.terms,
+            |x| x.clone(),
+            |y| if negate { -y } else { y.clone() },
+            |x, y| if negate { x - y } else { x + y },
+            |c| c.is_zero(),
+        );
         Self { vars: a.vars, terms: out }.trimmed()
     }
 
