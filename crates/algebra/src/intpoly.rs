@@ -1,7 +1,7 @@
 //! Polynomials with integer coefficients: the numerators of [`crate::FactoredFraction`], so that
 //! sums and products never normalize a rational.
 
-use crate::poly::{merge_terms, Exponents, Polynomial};
+use crate::poly::{embed_terms, merge_terms, Exponents, Polynomial};
 use crate::ring::Rational;
 use num_bigint::BigInt;
 use num_integer::Integer;
@@ -56,19 +56,7 @@ impl IntPolynomial {
         if Arc::ptr_eq(&self.vars, vars) || *self.vars == **vars {
             return Self { vars: vars.clone(), terms: self.terms.clone() };
         }
-        let map: Vec<usize> = self.vars.iter().map(|v| vars.binary_search(v).expect("superset")).collect();
-        let mut terms: Vec<(Exponents, BigInt)> = self
-            .terms
-            .iter()
-            .map(|(e, c)| {
-                let mut ne = vec![0; vars.len()];
-                for (i, &k) in map.iter().enumerate() {
-                    ne[k] = e[i];
-                }
-                (ne, c.clone())
-            })
-            .collect();
-        terms.sort_unstable_by(|a, b| b.0.cmp(&a.0));
+        let terms = embed_terms(&self.vars, &self.terms, vars);
         Self { vars: vars.clone(), terms }
     }
     /// Both operands over one variable list, borrowing where they already agree.

@@ -11,6 +11,23 @@ use std::sync::Arc;
 /// Exponents of one monomial, one per variable of the owning polynomial.
 pub(crate) type Exponents = Vec<u32>;
 
+/// Rewrites terms over `from` as terms over the sorted superset `to`, in descending lex order.
+pub(crate) fn embed_terms<C: Clone>(from: &[String], terms: &[(Exponents, C)], to: &[String]) -> Vec<(Exponents, C)> {
+    let map: Vec<usize> = from.iter().map(|v| to.binary_search(v).expect("embedding into a superset")).collect();
+    let mut out: Vec<(Exponents, C)> = terms
+        .iter()
+        .map(|(e, c)| {
+            let mut ne = vec![0; to.len()];
+            for (i, &k) in map.iter().enumerate() {
+                ne[k] = e[i];
+            }
+            (ne, c.clone())
+        })
+        .collect();
+    out.sort_unstable_by(|a, b| b.0.cmp(&a.0));
+    out
+}
+
 /// Merges two term lists sorted in descending lex order: terms in one list only go through
 /// `left` or `right`, equal monomials through `both`; results that `is_zero` are dropped.
 pub(crate) fn merge_terms<A, B, C>(
@@ -190,21 +207,7 @@ impl Polynomial {
         if Arc::ptr_eq(&self.vars, vars) || *self.vars == **vars {
             return Self { vars: vars.clone(), terms: self.terms.clone() };
         }
-        let map: Vec<usize> =
-            self.vars.iter().map(|v| vars.binary_search(v).expect("embedding into a superset")).collect();
-        let n = vars.len();
-        let mut terms: Vec<(Exponents, Rational)> = self
-            .terms
-            .iter()
-            .map(|(e, c)| {
-                let mut ne = vec![0; n];
-                for (i, &k) in map.iter().enumerate() {
-                    ne[k] = e[i];
-                }
-                (ne, c.clone())
-            })
-            .collect();
-        terms.sort_unstable_by(|a, b| b.0.cmp(&a.0));
+        let terms = embed_terms(&self.vars, &self.terms, vars);
         Self { vars: vars.clone(), terms }
     }
 
