@@ -43,7 +43,10 @@ fn factor_id(f: &Polynomial) -> usize {
     if let Some(i) = b.factors.iter().position(|g| g.poly == *f) {
         return i;
     }
-    let (_, int) = IntPolynomial::from_polynomial(f);
+    // The integer form must be f itself: a primitive f with a negative leading term (1 − α) has
+    // content −1, and dropping it would flip the sign of every odd power of the factor.
+    let (c, int) = IntPolynomial::from_polynomial(f);
+    let int = if c < Rational::from_integer(0.into()) { int.scale(&BigInt::from(-1)) } else { int };
     let root = f.variables().iter().find(|v| f.degree_in(v) == 1).and_then(|v| {
         let c = f.coefficients_in(v);
         match (c[1].as_constant(), c[0].as_constant()) {

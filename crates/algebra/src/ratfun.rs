@@ -152,6 +152,45 @@ impl RationalFunction {
         Ok(Self { num: base.num.pow(e), den: base.den.pow(e) })
     }
 
+    /// The exact square root with a positive rational unit, where one exists in ℚ(…): every
+    /// square-free factor of numerator and denominator has even multiplicity and the unit is the
+    /// square of a rational. `None` otherwise (the root is then not a rational function).
+    ///
+    /// ```
+    /// use twistcar_algebra::RationalFunction;
+    /// let r: RationalFunction = "4*(1-alpha)^2/(9*beta^4)".parse().unwrap();
+    /// let s = r.sqrt().unwrap();
+    /// assert_eq!(s.to_string(), "-2*(1 - alpha)/(3*beta^2)");
+    /// assert!("alpha".parse::<RationalFunction>().unwrap().sqrt().is_none());
+    /// ```
+    pub fn sqrt(&self) -> Option<Self> {
+        if self.is_zero() {
+            return Some(Self::zero());
+        }
+        let root = |p: &Polynomial| -> Option<(Rational, Polynomial)> {
+            let (c, factors) = crate::gcd::square_free(p);
+            let mut out = Polynomial::one();
+            for (f, e) in factors {
+                if e % 2 == 1 {
+                    return None;
+                }
+                out = &out * &f.pow(e / 2);
+            }
+            Some((c, out))
+        };
+        let (cn, pn) = root(&self.num)?;
+        let (cd, pd) = root(&self.den)?;
+        let c = cn / cd;
+        if c < Rational::from_integer(0.into()) {
+            return None;
+        }
+        let (n, d) = (c.numer().sqrt(), c.denom().sqrt());
+        if &(&n * &n) != c.numer() || &(&d * &d) != c.denom() {
+            return None;
+        }
+        Self::new(pn.scale(&Rational::new(n, d)), pd).ok()
+    }
+
     /// ∂/∂var.
     pub fn derivative(&self, var: &str) -> Self {
         let dn = self.num.derivative(var);

@@ -220,3 +220,30 @@ proptest! {
         prop_assert!((ev(&p) - full).abs() <= 1e-9 * (1.0 + full.abs()));
     }
 }
+
+/// Denominators built from factors such as 1 − α (negative leading term) as well as random ones.
+fn factored_input() -> impl Strategy<Value = RationalFunction> {
+    let linear = prop::sample::select(vec!["1 - alpha", "alpha", "beta - 2", "1 + v0", "alpha - beta", "3 - 2*beta"]);
+    (rational_function(), prop::collection::vec((linear, 1u32..=3), 0..=2)).prop_map(|(r, fs)| {
+        let den: RationalFunction = fs
+            .iter()
+            .fold(RationalFunction::one(), |acc, (f, e)| acc.mul(&f.parse::<RationalFunction>().unwrap().pow(*e)));
+        r.checked_div(&den).unwrap()
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, .. ProptestConfig::default() })]
+
+    /// FactoredFraction is a faithful representation: its operations agree with RationalFunction's.
+    #[test]
+    fn factored_fraction_agrees_with_rational_function(a in factored_input(), b in factored_input()) {
+        let (fa, fb) = (FactoredFraction::from_rational_function(&a), FactoredFraction::from_rational_function(&b));
+        prop_assert_eq!(fa.to_rational_function(), a.clone());
+        prop_assert_eq!(fa.add(&fb).to_rational_function(), a.add(&b));
+        prop_assert_eq!(fa.mul(&fb).to_rational_function(), a.mul(&b));
+        if !a.is_zero() {
+            prop_assert_eq!(fa.inv().unwrap().to_rational_function(), a.inv().unwrap());
+        }
+    }
+}
