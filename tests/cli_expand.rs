@@ -92,3 +92,49 @@ fn analyze_derives_the_sign_reversal_and_the_optimal_parameters() {
     assert_eq!(tc["theta_secular"][0]["coeff"], "-alpha*beta*(alpha + beta)/(2*(1 - alpha)^3)");
     assert_eq!(tc["theta_secular"][0]["trig"], "cos");
 }
+
+#[test]
+fn expand_torque_json_contract_steady_and_full() {
+    let doc = json(&["expand", "--input", "torque", "--mode", "steady", "--order", "2", "--format", "json"]);
+    assert_eq!(doc["input"], "torque");
+    assert_eq!(doc["mode"], "steady");
+    assert_eq!(doc["linearization"]["stability"], "stable");
+    // (30): the mean growth of v at eps^2 is (alpha + beta)(1 - alpha)/(2 alpha beta D1 D2).
+    let v = doc["series"]["v"].as_array().unwrap();
+    let a_v = v.iter().find(|t| t["eps"] == 2 && t["t"] == 1 && t["harmonic"] == 0).expect("secular term");
+    assert!(a_v["coeff"].as_str().unwrap().starts_with("(1 - alpha)*(alpha + beta)/(2*alpha*beta*"), "{a_v}");
+    assert!(v.iter().all(|t| t.get("exp_rate").is_none()), "steady terms carry no exp_rate");
+
+    // Full mode at the paper's point: the slowest transient is e^{-4.8 t} (28).
+    let doc = json(&[
+        "expand",
+        "--input",
+        "torque",
+        "--mode",
+        "full",
+        "--order",
+        "1",
+        "--format",
+        "json",
+        "--at",
+        "alpha=1/5,beta=1/2,v0=3",
+    ]);
+    assert_eq!(doc["mode"], "full");
+    assert_eq!(doc["linearization"]["eigenvalues"], serde_json::json!(["-24/5", "-12"]));
+    let phi = doc["series"]["phi"].as_array().unwrap();
+    assert!(phi.iter().all(|t| t["exp_rate"].is_string()));
+    assert!(phi.iter().any(|t| t["exp_rate"] == "-24/5"));
+    assert!(phi.iter().any(|t| t["exp_rate"] == "0"));
+}
+
+#[test]
+fn expand_torque_reports_the_roller_racer_instability_and_bad_flags() {
+    let out = run(&["expand", "--input", "torque", "--phi0", "pi", "--order", "1"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("unstable") && text.contains("warning"), "{text}");
+    let out = run(&["expand", "--input", "angle", "--mode", "full"]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = run(&["expand", "--input", "torque", "--order", "13"]);
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -41,7 +41,7 @@ pub use eps::EpsSeries;
 pub use factored::FactoredFraction;
 pub use gcd::{content_and_primitive, content_in, display_factors, gcd, square_free};
 pub use parse::{parse_expr, CallFn, Expr, ParseError};
-pub use poisson::{PoissonKey, PoissonSeries, Trig};
+pub use poisson::{rate_text, rate_value, PoissonKey, PoissonSeries, Rate, Trig};
 pub use poly::Polynomial;
 pub use print::{latex_variable, polynomial_latex, polynomial_text, rational_function_latex, rational_function_text};
 pub use ratfun::{AlgebraError, RationalFunction};

@@ -1,4 +1,6 @@
-//! Poisson series in t: finite sums of c · t^j · cos(n t) and c · t^j · sin(n t).
+//! Poisson series in t: finite sums of c · t^j · cos(n t) and c · t^j · sin(n t), optionally
+//! times an exponential e^{μ t} whose rate μ = a·μ₁ + b·μ₂ is an integer combination of two
+//! symbolic basis rates (the eigenvalues of a linearization, say), kept as the pair (a, b).
 //!
 //! As in celestial-mechanics series processors (TRIP, Piranha), a term is keyed by its
 //! "monomial" (t-power j, harmonic n, trigonometric kind) and products are done by the
@@ -26,7 +28,11 @@ impl Trig {
     }
 }
 
-/// The monomial t^j · trig(n t) of a term. `cos(0 t)` is the plain power t^j.
+/// The multiples (a, b) of the basis rates in an exponential factor e^{(a μ₁ + b μ₂) t}.
+pub type Rate = [i16; 2];
+
+/// The monomial t^j · trig(n t) · e^{μ t} of a term. `cos(0 t)` is the plain power t^j; the
+/// rate is (0, 0) for terms without an exponential.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct PoissonKey {
     /// Power j of t.
@@ -35,13 +41,35 @@ pub struct PoissonKey {
     pub harmonic: u32,
     /// cos or sin (never sin with n = 0).
     pub trig: Trig,
+    /// Multiples of the basis rates in the exponential factor.
+    pub rate: Rate,
 }
 
 impl PoissonKey {
     /// t^j cos(n t) or t^j sin(n t).
     pub fn new(t_power: u32, harmonic: u32, trig: Trig) -> Self {
-        Self { t_power, harmonic, trig }
+        Self { t_power, harmonic, trig, rate: [0, 0] }
     }
+    /// t^j trig(n t) e^{(a μ₁ + b μ₂) t}.
+    pub fn with_rate(t_power: u32, harmonic: u32, trig: Trig, rate: Rate) -> Self {
+        Self { t_power, harmonic, trig, rate }
+    }
+    /// Whether the term has an exponential factor.
+    pub fn has_rate(&self) -> bool {
+        self.rate != [0, 0]
+    }
+}
+
+/// a μ₁ + b μ₂ for basis rate values `mu`.
+pub fn rate_value<C: Ring>(rate: Rate, mu: &[C; 2]) -> C {
+    let q = |k: i16| Rational::from_integer(k.into());
+    let mut acc = C::zero();
+    for (k, m) in rate.iter().zip(mu) {
+        if *k != 0 {
+            acc = acc.add(&m.scale(&q(*k)));
+        }
+    }
+    acc
 }
 
 /// A finite Poisson series with coefficients in `C`.
@@ -143,27 +171,42 @@ impl<C: Ring> PoissonSeries<C> {
         self.map(|x| x.mul(c))
     }
 
-    /// d/dt.
+    /// d/dt of a series without exponential factors (their rates are taken as 0; use
+    /// [`PoissonSeries::derivative_with_rates`] otherwise).
     pub fn derivative(&self) -> Self {
+        self.derivative_with_rates(&[C::zero(), C::zero()])
+    }
+
+    /// d/dt, with the basis rates' values `mu` for the exponential factors.
+    pub fn derivative_with_rates(&self, mu: &[C; 2]) -> Self {
         let mut out = Self::zero();
         for (k, c) in &self.terms {
             if k.t_power > 0 {
                 let q = Rational::from_integer(k.t_power.into());
-                out.add_term(PoissonKey::new(k.t_power - 1, k.harmonic, k.trig), c.scale(&q));
+                out.add_term(PoissonKey::with_rate(k.t_power - 1, k.harmonic, k.trig, k.rate), c.scale(&q));
             }
             if k.harmonic > 0 {
                 let n = Rational::from_integer(k.harmonic.into());
                 match k.trig {
-                    Trig::Cos => out.add_term(PoissonKey::new(k.t_power, k.harmonic, Trig::Sin), c.scale(&-n)),
-                    Trig::Sin => out.add_term(PoissonKey::new(k.t_power, k.harmonic, Trig::Cos), c.scale(&n)),
+                    Trig::Cos => {
+                        out.add_term(PoissonKey::with_rate(k.t_power, k.harmonic, Trig::Sin, k.rate), c.scale(&-n))
+                    }
+                    Trig::Sin => {
+                        out.add_term(PoissonKey::with_rate(k.t_power, k.harmonic, Trig::Cos, k.rate), c.scale(&n))
+                    }
                 }
+            }
+            if k.has_rate() {
+                out.add_term(*k, c.mul(&rate_value(k.rate, mu)));
             }
         }
         out
     }
 
-    /// ∫₀ᵗ, in closed form (the secular t^(j+1) growth for n = 0 included).
+    /// ∫₀ᵗ, in closed form (the secular t^(j+1) growth for n = 0 included), of a series without
+    /// exponential factors (see [`PoissonSeries::solve_linear`] for those).
     pub fn integrate(&self) -> Self {
+        debug_assert!(self.terms.keys().all(|k| !k.has_rate()), "integrate() of a series with exponential factors");
         let mut out = Self::zero();
         for (k, c) in &self.terms {
             for (key, q) in antiderivative(*k) {
@@ -185,14 +228,28 @@ impl<C: Ring> PoissonSeries<C> {
         self.coefficient(&PoissonKey::new(0, 0, Trig::Cos))
     }
 
-    /// Terms with t^j, j ≥ 1.
+    /// Terms with t^j, j ≥ 1, and no exponential factor.
     pub fn secular_part(&self) -> Self {
-        Self { terms: self.terms.iter().filter(|(k, _)| k.t_power > 0).map(|(k, c)| (*k, c.clone())).collect() }
+        self.filter(|k| k.t_power > 0 && !k.has_rate())
     }
 
-    /// Terms without t (periodic in t).
+    /// Terms without t and without exponential factor (periodic in t).
     pub fn periodic_part(&self) -> Self {
-        Self { terms: self.terms.iter().filter(|(k, _)| k.t_power == 0).map(|(k, c)| (*k, c.clone())).collect() }
+        self.filter(|k| k.t_power == 0 && !k.has_rate())
+    }
+
+    /// Terms with an exponential factor (the transients, when the rates are negative).
+    pub fn exponential_part(&self) -> Self {
+        self.filter(PoissonKey::has_rate)
+    }
+
+    /// Terms without an exponential factor.
+    pub fn without_exponentials(&self) -> Self {
+        self.filter(|k| !k.has_rate())
+    }
+
+    fn filter(&self, keep: impl Fn(&PoissonKey) -> bool) -> Self {
+        Self { terms: self.terms.iter().filter(|(k, _)| keep(k)).map(|(k, c)| (*k, c.clone())).collect() }
     }
 
     /// Value at t = 0.
@@ -234,6 +291,9 @@ impl<C: Ring> PoissonSeries<C> {
                 let arg = if k.harmonic == 1 { "t".to_string() } else { format!("{} t", k.harmonic) };
                 factors.push(format!("\\{}({arg})", k.trig.name()));
             }
+            if k.has_rate() {
+                factors.push(format!("e^{{{} t}}", rate_text(k.rate, "\\mu_1", "\\mu_2", " ")));
+            }
             if i > 0 {
                 out.push_str(if neg { " - " } else { " + " });
             } else if neg {
@@ -254,8 +314,14 @@ impl<C: Ring> PoissonSeries<C> {
 }
 
 impl<C: Ring + ToF64> PoissonSeries<C> {
-    /// Value at t, with coefficients converted to f64.
+    /// Value at t, with coefficients converted to f64 (exponential factors need
+    /// [`PoissonSeries::eval_f64_with_rates`]; here their rates count as 0).
     pub fn eval_f64(&self, t: f64) -> f64 {
+        self.eval_f64_with_rates(t, [0.0, 0.0])
+    }
+
+    /// Value at t with the basis rates' values `mu`.
+    pub fn eval_f64_with_rates(&self, t: f64, mu: [f64; 2]) -> f64 {
         self.terms
             .iter()
             .map(|(k, c)| {
@@ -263,7 +329,9 @@ impl<C: Ring + ToF64> PoissonSeries<C> {
                     Trig::Cos => (k.harmonic as f64 * t).cos(),
                     Trig::Sin => (k.harmonic as f64 * t).sin(),
                 };
-                c.to_f64() * t.powi(k.t_power as i32) * trig
+                let exp =
+                    if k.has_rate() { ((k.rate[0] as f64 * mu[0] + k.rate[1] as f64 * mu[1]) * t).exp() } else { 1.0 };
+                c.to_f64() * t.powi(k.t_power as i32) * trig * exp
             })
             .sum()
     }
@@ -349,13 +417,15 @@ impl<C: Ring> Ring for PoissonSeries<C> {
         for (ka, ca) in &self.terms {
             for (kb, cb) in &o.terms {
                 let j = ka.t_power + kb.t_power;
+                let r = [ka.rate[0] + kb.rate[0], ka.rate[1] + kb.rate[1]];
+                let key = |n: u32, trig: Trig| PoissonKey::with_rate(j, n, trig, r);
                 let p = ca.mul(cb);
                 if ka.harmonic == 0 {
-                    add(&mut whole, PoissonKey::new(j, kb.harmonic, kb.trig), p, false);
+                    add(&mut whole, key(kb.harmonic, kb.trig), p, false);
                     continue;
                 }
                 if kb.harmonic == 0 {
-                    add(&mut whole, PoissonKey::new(j, ka.harmonic, ka.trig), p, false);
+                    add(&mut whole, key(ka.harmonic, ka.trig), p, false);
                     continue;
                 }
                 let (na, nb) = (ka.harmonic, kb.harmonic);
@@ -363,18 +433,18 @@ impl<C: Ring> Ring for PoissonSeries<C> {
                 let (diff, flip) = if na >= nb { (na - nb, false) } else { (nb - na, true) };
                 match (ka.trig, kb.trig) {
                     (Trig::Cos, Trig::Cos) => {
-                        add(&mut halves, PoissonKey::new(j, diff, Trig::Cos), p.clone(), false);
-                        add(&mut halves, PoissonKey::new(j, sum, Trig::Cos), p, false);
+                        add(&mut halves, key(diff, Trig::Cos), p.clone(), false);
+                        add(&mut halves, key(sum, Trig::Cos), p, false);
                     }
                     (Trig::Sin, Trig::Sin) => {
-                        add(&mut halves, PoissonKey::new(j, diff, Trig::Cos), p.clone(), false);
-                        add(&mut halves, PoissonKey::new(j, sum, Trig::Cos), p, true);
+                        add(&mut halves, key(diff, Trig::Cos), p.clone(), false);
+                        add(&mut halves, key(sum, Trig::Cos), p, true);
                     }
                     _ => {
                         // sin x cos y = ½[sin(x+y) + sin(x−y)], x the sine's harmonic; sin(−d) = −sin d.
                         let positive = (ka.trig == Trig::Sin) != flip;
-                        add(&mut halves, PoissonKey::new(j, sum, Trig::Sin), p.clone(), false);
-                        add(&mut halves, PoissonKey::new(j, diff, Trig::Sin), p, !positive);
+                        add(&mut halves, key(sum, Trig::Sin), p.clone(), false);
+                        add(&mut halves, key(diff, Trig::Sin), p, !positive);
                     }
                 }
             }
@@ -388,6 +458,69 @@ impl<C: Ring> Ring for PoissonSeries<C> {
             out.add_term(k, c.scale(&half));
         }
         out
+    }
+}
+
+impl<C: Field> PoissonSeries<C> {
+    /// The particular solution y of ẏ = λ y + self in the class of Poisson series, with the
+    /// basis rates' values `mu`: for each (rate μ, harmonic n) group,
+    /// y = e^{μt} Σ_m t^m (P_m cos nt + Q_m sin nt), the t-powers solved from the highest down
+    /// with d = μ − λ: d P_m + n Q_m = c_m − (m+1) P_{m+1}, −n P_m + d Q_m = s_m − (m+1) Q_{m+1}.
+    /// Where n = 0 and d is exactly zero (resonance) the solution gains a power of t:
+    /// P_{m+1} = c_m / (m + 1). Unique in this class up to the resonant terms' free constant, which is 0.
+    ///
+    /// ```
+    /// use twistcar_algebra::{PoissonSeries, Rational, rational, Ring};
+    /// // ẏ = −2 y + sin t: y = (2 sin t − cos t)/5.
+    /// let y = PoissonSeries::<Rational>::sin(1).solve_linear(&rational(-2, 1), &[rational(0, 1), rational(0, 1)]);
+    /// assert_eq!(y.to_string(), "-1/5*cos(t) + 2/5*sin(t)");
+    /// // λ = 0 is integration: ẏ = 1 gives t.
+    /// let t = PoissonSeries::<Rational>::one().solve_linear(&rational(0, 1), &[rational(0, 1), rational(0, 1)]);
+    /// assert_eq!(t.to_string(), "t");
+    /// ```
+    pub fn solve_linear(&self, lambda: &C, mu: &[C; 2]) -> Self {
+        let mut groups: BTreeMap<(Rate, u32), u32> = BTreeMap::new();
+        for k in self.terms.keys() {
+            let top = groups.entry((k.rate, k.harmonic)).or_insert(0);
+            *top = (*top).max(k.t_power);
+        }
+        let mut out = Self::zero();
+        for ((rate, n), top) in groups {
+            let d = rate_value(rate, mu).sub(lambda);
+            let coeff = |m: u32, trig: Trig| self.coefficient(&PoissonKey::with_rate(m, n, trig, rate));
+            let key = |m: u32, trig: Trig| PoissonKey::with_rate(m, n, trig, rate);
+            if n == 0 && d.is_zero() {
+                for m in 0..=top {
+                    let q = Rational::new(1.into(), (m + 1).into());
+                    out.add_term(key(m + 1, Trig::Cos), coeff(m, Trig::Cos).scale(&q));
+                }
+                continue;
+            }
+            let nn = C::from_rational(&Rational::from_integer(n.into()));
+            let det_inv = d.mul(&d).add(&nn.mul(&nn)).inv().expect("d^2 + n^2 is nonzero when d or n is");
+            let (mut p_next, mut q_next) = (C::zero(), C::zero());
+            for m in (0..=top).rev() {
+                let up = Rational::from_integer((m + 1).into());
+                let rc = coeff(m, Trig::Cos).sub(&p_next.scale(&up));
+                let rs = coeff(m, Trig::Sin).sub(&q_next.scale(&up));
+                let (p, q) = if n == 0 {
+                    (rc.mul(&det_inv).mul(&d), C::zero())
+                } else {
+                    (d.mul(&rc).sub(&nn.mul(&rs)).mul(&det_inv), nn.mul(&rc).add(&d.mul(&rs)).mul(&det_inv))
+                };
+                out.add_term(key(m, Trig::Cos), p.clone());
+                out.add_term(key(m, Trig::Sin), q.clone());
+                (p_next, q_next) = (p, q);
+            }
+        }
+        out
+    }
+
+    /// ∫₀ᵗ of a series that may have exponential factors, with the basis rates' values `mu`.
+    pub fn integrate_with_rates(&self, mu: &[C; 2]) -> Self {
+        let y = self.solve_linear(&C::zero(), mu);
+        let c = y.at_zero();
+        y.sub(&Self::constant(c))
     }
 }
 
@@ -418,6 +551,10 @@ impl<C: Ring + fmt::Display> fmt::Display for PoissonSeries<C> {
                 let arg = if k.harmonic == 1 { "t".to_string() } else { format!("{}*t", k.harmonic) };
                 factors.push(format!("{}({arg})", k.trig.name()));
             }
+            if k.has_rate() {
+                let r = rate_text(k.rate, "mu1", "mu2", "*");
+                factors.push(if r.contains(['+', '-']) { format!("exp(({r})*t)") } else { format!("exp({r}*t)") });
+            }
             let text = c.to_string();
             let (neg, body) = match text.strip_prefix('-') {
                 Some(rest) if !needs_parens(rest) => (true, rest.to_string()),
@@ -438,6 +575,31 @@ impl<C: Ring + fmt::Display> fmt::Display for PoissonSeries<C> {
             }
         }
         Ok(())
+    }
+}
+
+/// a·μ₁ + b·μ₂ as text with the given names and multiplication sign.
+pub fn rate_text(rate: Rate, mu1: &str, mu2: &str, times: &str) -> String {
+    let mut out = String::new();
+    for (k, name) in rate.iter().zip([mu1, mu2]) {
+        if *k == 0 {
+            continue;
+        }
+        let sign = if *k < 0 {
+            "-"
+        } else if out.is_empty() {
+            ""
+        } else {
+            "+"
+        };
+        let body = if k.abs() == 1 { name.to_string() } else { format!("{}{times}{name}", k.abs()) };
+        out.push_str(sign);
+        out.push_str(&body);
+    }
+    if out.is_empty() {
+        "0".into()
+    } else {
+        out
     }
 }
 

@@ -247,3 +247,22 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, .. ProptestConfig::default() })]
+
+    /// solve_linear solves ẏ = λ y + r exactly, resonant groups (d = 0) included.
+    #[test]
+    fn solve_linear_solves_the_equation(
+        a in poisson(), b in poisson(), ra in prop::array::uniform2(0i16..=2), rb in prop::array::uniform2(0i16..=2),
+        lambda in small_rational(), mu in prop::array::uniform2(small_rational()), resonant in any::<bool>()
+    ) {
+        let e = |r: Rate| PoissonSeries::<Rational>::term(PoissonKey::with_rate(0, 0, Trig::Cos, r), rational(1, 1));
+        let r = a.mul(&e(ra)).add(&b.mul(&e(rb)));
+        // Optionally make λ equal to one of the present rates.
+        let lambda = if resonant { rate_value(ra, &mu) } else { lambda };
+        let y = r.solve_linear(&lambda, &mu);
+        let residual = y.derivative_with_rates(&mu).sub(&y.scale(&lambda)).sub(&r);
+        prop_assert!(residual.is_empty(), "residual {}", residual);
+    }
+}

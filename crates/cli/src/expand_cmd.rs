@@ -6,10 +6,11 @@ use crate::CliError;
 use clap::{Args, ValueEnum};
 use std::collections::HashMap;
 use std::io::Write;
-use twistcar_algebra::{rational_function_latex, EpsSeries, PoissonSeries, Rational, RationalFunction, Ring};
+use twistcar_algebra::{rational_function_latex, EpsSeries, PoissonSeries, Rate, Rational, RationalFunction, Ring};
 use twistcar_model::{reduce, table_json, table_latex, table_markdown, table_text, BodyFrameModel, ReducedEquations};
 use twistcar_perturb::{
-    at_point, expand_angle, series_latex, series_terms, series_text, AngleExpansion, Configuration,
+    at_point, expand_angle, expand_torque, series_latex, series_terms, series_text, AngleExpansion, Configuration,
+    Linearization, Series, TorqueExpansion, TorqueMode,
 };
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
@@ -32,8 +33,16 @@ pub struct ReduceArgs {
 pub enum InputKind {
     /// φ(t) = φ0 + ε sin t.
     Angle,
-    /// τ(t) = ε sin t (not yet available).
+    /// τ(t) = ε sin t.
     Torque,
+}
+
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ModeArg {
+    /// Transient-free particular solution at each order (the paper's convention).
+    Steady,
+    /// The solution with the initial conditions, transients c·t^j·e^{μt}·trig(nt) included.
+    Full,
 }
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
@@ -52,10 +61,13 @@ pub struct ExpandArgs {
     /// Which input is expanded.
     #[arg(long, value_enum, default_value_t = InputKind::Angle)]
     input: InputKind,
+    /// Torque input only: which solution is kept at each order.
+    #[arg(long, value_enum, default_value_t = ModeArg::Steady)]
+    mode: ModeArg,
     /// Nominal steering angle.
     #[arg(long, value_enum, default_value_t = Phi0::Zero)]
     phi0: Phi0,
-    /// Keep every term through ε^ORDER (1..=40).
+    /// Keep every term through ε^ORDER (1..=40 for the angle input, 1..=12 for the torque input).
     #[arg(long, default_value_t = 4)]
     order: usize,
     /// Output format.
@@ -108,54 +120,137 @@ pub(crate) fn angle_expansion(phi0: Phi0, order: usize) -> Result<AngleExpansion
     e
 }
 
+/// Computes the torque expansion with progress on a terminal.
+pub(crate) fn torque_expansion(phi0: Phi0, mode: ModeArg, order: usize) -> Result<TorqueExpansion, CliError> {
+    if !(1..=12).contains(&order) {
+        return Err(CliError::usage(format!(
+            "--order {order} is out of range for --input torque: need 1 <= order <= 12"
+        )));
+    }
+    let r = reduced_twistcar()?;
+    let mode = match mode {
+        ModeArg::Steady => TorqueMode::Steady,
+        ModeArg::Full => TorqueMode::Full,
+    };
+    let mut progress = Progress::new();
+    let e = expand_torque(&r, configuration(phi0), mode, order, &mut |k, n| {
+        progress.update(&format!("order {k}/{n}"), k as f64 / n as f64)
+    })
+    .map_err(|e| CliError::failed(e.to_string()));
+    progress.finish();
+    e
+}
+
+/// Either expansion, as the printers need it.
+struct Computed<'a> {
+    configuration: Configuration,
+    order: usize,
+    quantities: Vec<(&'static str, &'a Series)>,
+    torque: Option<(&'a Linearization, TorqueMode)>,
+}
+
 /// Either symbolic coefficients or their exact values at a point.
 enum Evaluated {
     Symbolic(Vec<(&'static str, EpsSeries<PoissonSeries<RationalFunction>>)>),
     AtPoint(Vec<(&'static str, EpsSeries<PoissonSeries<Rational>>)>),
 }
 
-fn evaluate(e: &AngleExpansion, at: &Option<HashMap<String, Rational>>) -> Result<Evaluated, CliError> {
+fn at_error(err: twistcar_algebra::AlgebraError) -> CliError {
+    match err {
+        twistcar_algebra::AlgebraError::MissingValue { variable } => CliError::usage(format!(
+            "--at: no value for {variable} (give alpha, beta and v0, e.g. alpha=1/5,beta=1/2,v0=1)"
+        )),
+        other => CliError::usage(format!("--at: {other}")),
+    }
+}
+
+fn evaluate(e: &Computed, at: &Option<HashMap<String, Rational>>) -> Result<Evaluated, CliError> {
     match at {
-        None => Ok(Evaluated::Symbolic(e.quantities().into_iter().map(|(n, s)| (n, s.clone())).collect())),
+        None => Ok(Evaluated::Symbolic(e.quantities.iter().map(|(n, s)| (*n, (*s).clone())).collect())),
         Some(point) => {
             let mut out = Vec::new();
-            for (n, s) in e.quantities() {
-                let v = at_point(s, point).map_err(|err| match err {
-                    twistcar_algebra::AlgebraError::MissingValue { variable } => CliError::usage(format!(
-                        "--at: no value for {variable} (give alpha, beta and v0, e.g. alpha=1/5,beta=1/2,v0=1)"
-                    )),
-                    other => CliError::usage(format!("--at: {other}")),
-                })?;
-                out.push((n, v));
+            for (n, s) in &e.quantities {
+                out.push((*n, at_point(s, point).map_err(at_error)?));
             }
             Ok(Evaluated::AtPoint(out))
         }
     }
 }
 
+/// The eigenvalues as text (symbolic, or exact values at the point).
+fn eigenvalue_texts(l: &Linearization, at: &Option<HashMap<String, Rational>>) -> Result<[String; 2], CliError> {
+    let mut out = [String::new(), String::new()];
+    for (slot, lam) in out.iter_mut().zip(&l.eigenvalues) {
+        *slot = match at {
+            None => lam.to_string(),
+            Some(p) => lam.eval_rational(p).map_err(at_error)?.to_string(),
+        };
+    }
+    Ok(out)
+}
+
+fn exp_rate_text(rate: Rate, l: &Linearization, at: &Option<HashMap<String, Rational>>) -> Result<String, CliError> {
+    let value = twistcar_algebra::rate_value(rate, &l.eigenvalues);
+    Ok(match at {
+        None => value.to_string(),
+        Some(p) => value.eval_rational(p).map_err(at_error)?.to_string(),
+    })
+}
+
 /// `twistcar expand`.
 pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    if args.input == InputKind::Torque {
-        return Err(CliError::failed(
-            "--input torque is not implemented yet (the torque expansion is a separate issue)",
-        ));
-    }
     let at = args.at.as_deref().map(|a| parse_point("at", a)).transpose()?;
-    let e = angle_expansion(args.phi0, args.order)?;
-    let values = evaluate(&e, &at)?;
+    if args.input == InputKind::Angle && args.mode != ModeArg::Steady {
+        return Err(CliError::usage("--mode applies to --input torque only (the angle input has no transient)"));
+    }
+    let angle;
+    let torque;
+    let computed = match args.input {
+        InputKind::Angle => {
+            angle = angle_expansion(args.phi0, args.order)?;
+            Computed {
+                configuration: angle.configuration,
+                order: angle.order,
+                quantities: angle.quantities(),
+                torque: None,
+            }
+        }
+        InputKind::Torque => {
+            torque = torque_expansion(args.phi0, args.mode, args.order)?;
+            Computed {
+                configuration: torque.configuration,
+                order: torque.order,
+                quantities: torque.quantities(),
+                torque: Some((&torque.linearization, torque.mode)),
+            }
+        }
+    };
+    let text = render(&computed, args.format, &at)?;
+    write(out, &text)
+}
+
+fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rational>>) -> Result<String, CliError> {
+    let values = evaluate(e, at)?;
     let rat_latex = |q: &Rational| rational_function_latex(&RationalFunction::constant(q.clone()));
-    let text = match args.format {
+    let full = matches!(e.torque, Some((_, TorqueMode::Full)));
+    Ok(match format {
         TableFormat::Json => {
             let mut series = serde_json::Map::new();
+            let rate_of = |r: Rate| -> Result<Option<String>, CliError> {
+                match e.torque {
+                    Some((l, TorqueMode::Full)) => exp_rate_text(r, l, at).map(Some),
+                    _ => Ok(None),
+                }
+            };
             match &values {
                 Evaluated::Symbolic(list) => {
                     for (n, s) in list {
-                        series.insert(n.to_string(), terms_json(s, |c| c.to_string()));
+                        series.insert(n.to_string(), terms_json(s, |c| c.to_string(), &rate_of)?);
                     }
                 }
                 Evaluated::AtPoint(list) => {
                     for (n, s) in list {
-                        series.insert(n.to_string(), terms_json(s, |c| c.to_string()));
+                        series.insert(n.to_string(), terms_json(s, |c| c.to_string(), &rate_of)?);
                     }
                 }
             }
@@ -166,21 +261,44 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                     keys.into_iter().map(|k| (k.clone(), serde_json::Value::String(p[k].to_string()))).collect(),
                 )
             });
-            let doc = serde_json::json!({
-                "input": "angle",
+            let mut doc = serde_json::json!({
+                "input": if e.torque.is_some() { "torque" } else { "angle" },
                 "phi0": e.configuration.phi0_name(),
                 "order": e.order,
                 "at": at_json,
-                "series": series,
             });
+            if let Some((l, mode)) = e.torque {
+                doc["mode"] = serde_json::json!(mode.name());
+                doc["linearization"] = linearization_json(l, at)?;
+            }
+            doc["series"] = serde_json::Value::Object(series);
             format!("{}\n", serde_json::to_string_pretty(&doc).expect("json"))
         }
         TableFormat::Text => {
-            let mut t = format!(
-                "# twistcar, steering angle phi = {} + eps*sin(t), through eps^{}; x[k] is the coefficient of eps^k\n",
-                e.configuration.phi0_name(),
-                e.order
-            );
+            let mut t = match e.torque {
+                None => format!(
+                    "# twistcar, steering angle phi = {} + eps*sin(t), through eps^{}; x[k] is the coefficient of eps^k\n",
+                    e.configuration.phi0_name(),
+                    e.order
+                ),
+                Some((l, mode)) => {
+                    let [m1, m2] = eigenvalue_texts(l, at)?;
+                    let mut h = format!(
+                        "# twistcar, steering torque tau = eps*sin(t) about phi0 = {}, {} solution, through eps^{}; x[k] is the coefficient of eps^k\n# linearization (27): eigenvalues mu1 = {m1}, mu2 = {m2}: {}\n",
+                        e.configuration.phi0_name(),
+                        mode.name(),
+                        e.order,
+                        l.verdict()
+                    );
+                    if l.is_unstable() {
+                        h.push_str("# warning: a positive eigenvalue: phi0 is unstable, the series holds only on short times\n");
+                    }
+                    if full {
+                        h.push_str("# exp(mu*t) factors are the transients, with mu1, mu2 as above\n");
+                    }
+                    h
+                }
+            };
             match &values {
                 Evaluated::Symbolic(list) => list.iter().for_each(|(n, s)| t.push_str(&series_text(n, s))),
                 Evaluated::AtPoint(list) => list.iter().for_each(|(n, s)| t.push_str(&series_text(n, s))),
@@ -189,6 +307,15 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         }
         TableFormat::Latex | TableFormat::Markdown => {
             let mut t = String::from("\\begin{align*}\n");
+            if let Some((l, _)) = e.torque {
+                let lam: Vec<String> = match at {
+                    None => l.eigenvalues.iter().map(rational_function_latex).collect(),
+                    Some(_) => {
+                        eigenvalue_texts(l, at)?.iter().map(|x| rat_latex(&x.parse().expect("rational"))).collect()
+                    }
+                };
+                t.push_str(&format!("\\mu_1 &= {}, \\quad \\mu_2 = {} \\\\\n", lam[0], lam[1]));
+            }
             match &values {
                 Evaluated::Symbolic(list) => {
                     list.iter().for_each(|(n, s)| t.push_str(&series_latex(n, s, &|c| rational_function_latex(c))))
@@ -196,20 +323,50 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                 Evaluated::AtPoint(list) => list.iter().for_each(|(n, s)| t.push_str(&series_latex(n, s, &rat_latex))),
             }
             t.push_str("\\end{align*}\n");
-            if args.format == TableFormat::Markdown {
+            if format == TableFormat::Markdown {
                 t = format!("$$\n{t}$$\n");
             }
             t
         }
-    };
-    write(out, &text)
+    })
 }
 
-fn terms_json<C: Ring>(s: &EpsSeries<PoissonSeries<C>>, coeff: impl Fn(&C) -> String) -> serde_json::Value {
-    serde_json::Value::Array(
-        series_terms(s)
-            .into_iter()
-            .map(|t| serde_json::json!({"eps": t.eps, "t": t.t, "harmonic": t.harmonic, "trig": t.trig, "coeff": coeff(&t.coeff)}))
-            .collect(),
-    )
+fn linearization_json(
+    l: &Linearization,
+    at: &Option<HashMap<String, Rational>>,
+) -> Result<serde_json::Value, CliError> {
+    let text = |r: &RationalFunction| -> Result<String, CliError> {
+        Ok(match at {
+            None => r.to_string(),
+            Some(p) => r.eval_rational(p).map_err(at_error)?.to_string(),
+        })
+    };
+    let mut matrix = Vec::new();
+    for row in &l.matrix {
+        matrix.push(row.iter().map(&text).collect::<Result<Vec<_>, _>>()?);
+    }
+    let forcing = l.forcing.iter().map(&text).collect::<Result<Vec<_>, _>>()?;
+    Ok(serde_json::json!({
+        "variables": ["v", "u", "phi"],
+        "matrix": matrix,
+        "forcing_sin_t": forcing,
+        "eigenvalues": eigenvalue_texts(l, at)?,
+        "stability": l.verdict(),
+    }))
+}
+
+fn terms_json<C: Ring>(
+    s: &EpsSeries<PoissonSeries<C>>,
+    coeff: impl Fn(&C) -> String,
+    rate: &dyn Fn(Rate) -> Result<Option<String>, CliError>,
+) -> Result<serde_json::Value, CliError> {
+    let mut out = Vec::new();
+    for t in series_terms(s) {
+        let mut v = serde_json::json!({"eps": t.eps, "t": t.t, "harmonic": t.harmonic, "trig": t.trig, "coeff": coeff(&t.coeff)});
+        if let Some(r) = rate(t.rate)? {
+            v["exp_rate"] = serde_json::Value::String(r);
+        }
+        out.push(v);
+    }
+    Ok(serde_json::Value::Array(out))
 }

@@ -13,6 +13,7 @@ mod analysis;
 mod angle;
 mod series;
 mod terms;
+mod torque;
 
 pub use analysis::{factor_signs, mean_rate, secular_terms, stationary, FactorSign, Stationary};
 pub use angle::{expand_angle, expand_angle_in, AngleExpansion, Configuration, V0};
@@ -21,3 +22,6 @@ pub use series::{
     Coeff, ExpansionCoeff, Series, SeriesOver, TimeSeries,
 };
 pub use terms::{latex_name, series_latex, series_terms, series_text, Term};
+pub use torque::{
+    expand_torque, expand_torque_in, linearize, ExpansionError, Linearization, TorqueExpansion, TorqueMode,
+};

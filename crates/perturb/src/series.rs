@@ -17,6 +17,8 @@ pub type Series = EpsSeries<TimeSeries>;
 pub trait ExpansionCoeff: Field + Send + Sync {
     /// A polynomial in the parameters.
     fn from_polynomial(p: Polynomial) -> Self;
+    /// A rational function of the parameters.
+    fn from_rational_function(r: &RationalFunction) -> Self;
     /// The canonical rational function.
     fn to_rational_function(&self) -> RationalFunction;
     /// A cheaper equal representation where the type has one (cancellations); else a clone.
@@ -29,6 +31,9 @@ impl ExpansionCoeff for RationalFunction {
     fn from_polynomial(p: Polynomial) -> Self {
         RationalFunction::from_polynomial(p)
     }
+    fn from_rational_function(r: &RationalFunction) -> Self {
+        r.clone()
+    }
     fn to_rational_function(&self) -> RationalFunction {
         self.clone()
     }
@@ -37,6 +42,9 @@ impl ExpansionCoeff for RationalFunction {
 impl ExpansionCoeff for FactoredFraction {
     fn from_polynomial(p: Polynomial) -> Self {
         FactoredFraction::from_polynomial(p)
+    }
+    fn from_rational_function(r: &RationalFunction) -> Self {
+        FactoredFraction::from_rational_function(r)
     }
     fn to_rational_function(&self) -> RationalFunction {
         FactoredFraction::to_rational_function(self)

@@ -1,14 +1,16 @@
 //! Flat term lists (the JSON contract): one term per (ε power, t power, harmonic, trig).
 
-use twistcar_algebra::{EpsSeries, PoissonSeries, Ring};
+use twistcar_algebra::{EpsSeries, PoissonSeries, Rate, Ring};
 
-/// One term ε^eps · t^t · trig(harmonic · t) · coeff.
+/// One term ε^eps · t^t · trig(harmonic · t) · e^{(rate₀ μ₁ + rate₁ μ₂) t} · coeff.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Term<C> {
     pub eps: usize,
     pub t: u32,
     pub harmonic: u32,
     pub trig: &'static str,
+    /// Multiples of the basis rates (0, 0 without exponential factor).
+    pub rate: Rate,
     pub coeff: C,
 }
 
@@ -17,7 +19,14 @@ pub fn series_terms<C: Ring>(s: &EpsSeries<PoissonSeries<C>>) -> Vec<Term<C>> {
     let mut out = Vec::new();
     for (k, ts) in s.coefficients().iter().enumerate() {
         for (key, c) in ts.terms() {
-            out.push(Term { eps: k, t: key.t_power, harmonic: key.harmonic, trig: key.trig.name(), coeff: c.clone() });
+            out.push(Term {
+                eps: k,
+                t: key.t_power,
+                harmonic: key.harmonic,
+                trig: key.trig.name(),
+                rate: key.rate,
+                coeff: c.clone(),
+            });
         }
     }
     out

@@ -1,0 +1,350 @@
+//! The steering-torque expansion: τ(t) = ε sin t (Proposition 2, to any order).
+//!
+//! At each order k the unknowns (u_k, x_k = φ_k) satisfy the linearization about (v0, 0, φ0)
+//! forced by the lower orders, ż = A z + r_k(t). The engine diagonalizes A exactly (its
+//! eigenvalues are rational functions of α, β, v0), solves each scalar equation
+//! ẏ = λ y + r(t) in closed form, and integrates v_k and θ_k from 0.
+
+use crate::angle::{Configuration, V0};
+use crate::series::{canonical, constant, taylor_in_x, tidy, ExpansionCoeff, Series, SeriesOver};
+use std::collections::HashMap;
+use twistcar_algebra::{
+    rational, AlgebraError, EpsSeries, FactoredFraction, PoissonKey, PoissonSeries, Polynomial, Rational,
+    RationalFunction, Ring, Trig,
+};
+use twistcar_model::{ReducedEquations, ShapeFunction};
+
+/// Why the torque expansion cannot be computed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExpansionError {
+    /// Exact arithmetic failed (a division by zero).
+    Algebra(AlgebraError),
+    /// The model or the requested mode is outside what the method covers; says why.
+    Unsupported(String),
+}
+
+impl From<AlgebraError> for ExpansionError {
+    fn from(e: AlgebraError) -> Self {
+        Self::Algebra(e)
+    }
+}
+
+impl std::fmt::Display for ExpansionError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Algebra(e) => e.fmt(f),
+            Self::Unsupported(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for ExpansionError {}
+
+/// Which solution of the forced linear problems is kept at each order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TorqueMode {
+    /// The transient-free particular solution (the paper's convention).
+    Steady,
+    /// The solution with the initial conditions, transients e^{μt} included.
+    Full,
+}
+
+impl TorqueMode {
+    /// "steady" or "full".
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Steady => "steady",
+            Self::Full => "full",
+        }
+    }
+}
+
+/// The linearization (27) of (v, u, φ) about (v0, 0, φ0) and its eigenvalues (28).
+#[derive(Clone, Debug)]
+pub struct Linearization {
+    pub configuration: Configuration,
+    /// Rows and columns in the order (v, u, φ).
+    pub matrix: [[RationalFunction; 3]; 3],
+    /// The coefficient of sin t (the input ε sin t enters at order ε).
+    pub forcing: [RationalFunction; 3],
+    /// Eigenvalues of the (u, φ) block; their eigenvectors are (λ − a_φφ, a_φu).
+    pub eigenvalues: [RationalFunction; 2],
+    /// Sign of each eigenvalue on 0 < α < 1, 0 < β, v0 > 0, from the signs of its factors
+    /// (+1, −1, or 0 where a factor changes sign).
+    pub eigenvalue_signs: [i32; 2],
+}
+
+impl Linearization {
+    /// Both eigenvalues negative on the whole domain.
+    pub fn is_stable(&self) -> bool {
+        self.eigenvalue_signs.iter().all(|&s| s < 0)
+    }
+    /// Some eigenvalue positive on the whole domain.
+    pub fn is_unstable(&self) -> bool {
+        self.eigenvalue_signs.iter().any(|&s| s > 0)
+    }
+    /// "stable", "unstable" or "undetermined".
+    pub fn verdict(&self) -> &'static str {
+        if self.is_stable() {
+            "stable"
+        } else if self.is_unstable() {
+            "unstable"
+        } else {
+            "undetermined"
+        }
+    }
+}
+
+/// The torque expansion of every quantity through ε^order.
+#[derive(Clone, Debug)]
+pub struct TorqueExpansion {
+    pub configuration: Configuration,
+    pub mode: TorqueMode,
+    pub order: usize,
+    pub linearization: Linearization,
+    /// φ − φ0.
+    pub phi: Series,
+    pub v: Series,
+    pub u: Series,
+    pub theta: Series,
+    pub vx: Series,
+    pub vy: Series,
+    /// τ = ε sin t, the input.
+    pub tau: Series,
+}
+
+impl TorqueExpansion {
+    /// (name, series) in the order of the JSON contract.
+    pub fn quantities(&self) -> Vec<(&'static str, &Series)> {
+        vec![
+            ("v", &self.v),
+            ("u", &self.u),
+            ("theta", &self.theta),
+            ("vx", &self.vx),
+            ("vy", &self.vy),
+            ("tau", &self.tau),
+            ("phi", &self.phi),
+        ]
+    }
+}
+
+/// Taylor coefficients in x = φ − φ0 of the model functions the torque equations use.
+struct ModelTaylor<C> {
+    f: [Vec<C>; 4],
+    g: [Vec<C>; 4],
+    h_u: Vec<C>,
+    w_v: [Vec<C>; 3],
+    w_u: [Vec<C>; 3],
+}
+
+fn taylor<C: ExpansionCoeff>(f: &ShapeFunction, sigma: i64, n: usize) -> Result<Vec<C>, AlgebraError> {
+    let s = taylor_in_x::<C>(f, sigma, n)?;
+    Ok((0..=n).map(|k| s.coeff(k)).collect())
+}
+
+fn v0<C: ExpansionCoeff>() -> C {
+    C::from_polynomial(Polynomial::var(V0))
+}
+
+/// Derives the linearization (27) and the eigenvalues (28) for a configuration.
+pub fn linearize(reduced: &ReducedEquations, configuration: Configuration) -> Result<Linearization, ExpansionError> {
+    let sigma = configuration.sigma();
+    let t = |f: &ShapeFunction| taylor::<RationalFunction>(f, sigma, 1);
+    let (f_v, f_uv, f_tau) = (t(&reduced.f_v)?, t(&reduced.f_uv)?, t(&reduced.f_tau)?);
+    let (g_v, g_uv, g_tau) = (t(&reduced.g_v)?, t(&reduced.g_uv)?, t(&reduced.g_tau)?);
+    let h_u = t(&reduced.h_u)?;
+    // (v0, 0, φ0) must be a relative equilibrium: v̇ = u̇ = 0 there.
+    if !f_v[0].is_zero() || !g_v[0].is_zero() {
+        return Err(ExpansionError::Unsupported("u = 0, v = v0 is not a relative equilibrium at this phi0".into()));
+    }
+    let v0: RationalFunction = v0();
+    let v0sq = v0.mul(&v0);
+    let zero = RationalFunction::zero();
+    // ∂/∂v vanishes at u = 0 because f_v(φ0) = g_v(φ0) = 0; u enters through f_uv v, g_uv v; φ through f_v' v², g_v' v².
+    let matrix = [
+        [zero.clone(), f_uv[0].mul(&v0), f_v[1].mul(&v0sq)],
+        [zero.clone(), g_uv[0].mul(&v0), g_v[1].mul(&v0sq)],
+        [zero.clone(), h_u[0].clone(), zero.clone()],
+    ];
+    let forcing = [f_tau[0].clone(), g_tau[0].clone(), zero];
+    let (a, b, c, d) = (&matrix[1][1], &matrix[1][2], &matrix[2][1], &matrix[2][2]);
+    let trace = a.add(d);
+    let disc = a.sub(d).mul(&a.sub(d)).add(&b.mul(c).scale(&rational(4, 1)));
+    let root = disc
+        .sqrt()
+        .ok_or_else(|| ExpansionError::Unsupported("the eigenvalues of the (u, phi) block are not rational".into()))?;
+    if root.is_zero() {
+        return Err(ExpansionError::Unsupported("the (u, phi) block has a double eigenvalue".into()));
+    }
+    let half = rational(1, 2);
+    let eigenvalues = [trace.add(&root).scale(&half), trace.sub(&root).scale(&half)];
+    let eigenvalue_signs = [domain_sign(&eigenvalues[0]), domain_sign(&eigenvalues[1])];
+    Ok(Linearization { configuration, matrix, forcing, eigenvalues, eigenvalue_signs })
+}
+
+/// Sign of a rational function on 0 < α < 1, β > 0, v0 > 0 from its factors' signs on a grid;
+/// 0 when some factor changes sign there.
+fn domain_sign(f: &RationalFunction) -> i32 {
+    let grid = [rational(1, 10), rational(3, 10), rational(1, 2), rational(7, 10), rational(9, 10)];
+    let speeds = [rational(1, 10), rational(1, 1), rational(10, 1)];
+    let mut sign = 0;
+    for a in &grid {
+        for b in grid.iter().chain([rational(3, 1)].iter()) {
+            for s in &speeds {
+                let point: HashMap<String, Rational> =
+                    [("alpha".to_string(), a.clone()), ("beta".to_string(), b.clone()), (V0.to_string(), s.clone())]
+                        .into_iter()
+                        .collect();
+                let Ok(value) = f.eval_rational(&point) else { return 0 };
+                let here = if value > rational(0, 1) {
+                    1
+                } else if value < rational(0, 1) {
+                    -1
+                } else {
+                    0
+                };
+                if here == 0 || (sign != 0 && here != sign) {
+                    return 0;
+                }
+                sign = here;
+            }
+        }
+    }
+    sign
+}
+
+/// Expands the solution under τ = ε sin t through ε^order with φ(0) = φ0, u(0) = 0,
+/// v(0) = v0, θ(0) = 0. `progress(k, order)` is called after each order.
+pub fn expand_torque(
+    reduced: &ReducedEquations,
+    configuration: Configuration,
+    mode: TorqueMode,
+    order: usize,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<TorqueExpansion, ExpansionError> {
+    let linearization = linearize(reduced, configuration)?;
+    let w = expand_torque_in::<FactoredFraction>(reduced, &linearization, mode, order, progress)?;
+    let [phi, v, u, theta, vx, vy, tau] = w.each_ref().map(canonical);
+    Ok(TorqueExpansion { configuration, mode, order, linearization, phi, v, u, theta, vx, vy, tau })
+}
+
+/// The expansion over a working coefficient field: [φ − φ0, v, u, θ, v_x, v_y, τ].
+pub fn expand_torque_in<C: ExpansionCoeff>(
+    reduced: &ReducedEquations,
+    lin: &Linearization,
+    mode: TorqueMode,
+    order: usize,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<[SeriesOver<C>; 7], ExpansionError> {
+    let n = order;
+    let sigma = lin.configuration.sigma();
+    let t = |f: &ShapeFunction| taylor::<C>(f, sigma, n);
+    let m = ModelTaylor {
+        f: [t(&reduced.f_v)?, t(&reduced.f_u)?, t(&reduced.f_uv)?, t(&reduced.f_tau)?],
+        g: [t(&reduced.g_v)?, t(&reduced.g_u)?, t(&reduced.g_uv)?, t(&reduced.g_tau)?],
+        h_u: t(&reduced.h_u)?,
+        w_v: [t(&reduced.w_v[0])?, t(&reduced.w_v[1])?, t(&reduced.w_v[2])?],
+        w_u: [t(&reduced.w_u[0])?, t(&reduced.w_u[1])?, t(&reduced.w_u[2])?],
+    };
+    let c = |r: &RationalFunction| C::from_rational_function(r);
+    let a = &lin.matrix;
+    let (a_vu, a_vx) = (c(&a[0][1]), c(&a[0][2]));
+    let (a_xu, a_xx) = (c(&a[2][1]), c(&a[2][2]));
+    let lambda = [c(&lin.eigenvalues[0]), c(&lin.eigenvalues[1])];
+    // Eigenvectors (λ − a_xx, a_xu) as columns of S; S⁻¹ by the adjugate.
+    let s = [lambda[0].sub(&a_xx), lambda[1].sub(&a_xx)];
+    let det = a_xu.mul(&lambda[0].sub(&lambda[1]));
+    let det_inv = det.inv().ok_or(AlgebraError::DivisionByZero)?;
+
+    let tau: SeriesOver<C> = EpsSeries::new(vec![PoissonSeries::zero(), PoissonSeries::sin(1)], n);
+    let mut xs: Vec<PoissonSeries<C>> = vec![PoissonSeries::zero()];
+    let mut us: Vec<PoissonSeries<C>> = vec![PoissonSeries::zero()];
+    let mut vs: Vec<PoissonSeries<C>> = vec![PoissonSeries::constant(v0())];
+    progress(0, n);
+    for k in 1..=n {
+        // The order-k unknowns are still zero, so the order-k coefficients of the right sides
+        // are the forcing r_k from the lower orders.
+        let (x, u, v) = (EpsSeries::new(xs.clone(), k), EpsSeries::new(us.clone(), k), EpsSeries::new(vs.clone(), k));
+        let powers = x_powers(&x, k);
+        let rv = rate(&m.f, &powers, &u, &v, &tau).coeff(k);
+        let ru = rate(&m.g, &powers, &u, &v, &tau).coeff(k);
+        let rx = taylor_on(&m.h_u, &powers).mul(&u).coeff(k);
+        // y = S⁻¹ (r_u, r_x), each ẏ_i = λ_i y_i + r_i, then (u_k, x_k) = S y.
+        let r1 = ru.mul_coefficient(&a_xu).sub(&rx.mul_coefficient(&s[1])).mul_coefficient(&det_inv);
+        let r2 = rx.mul_coefficient(&s[0]).sub(&ru.mul_coefficient(&a_xu)).mul_coefficient(&det_inv);
+        let mut y1 = r1.solve_linear(&lambda[0], &lambda);
+        let mut y2 = r2.solve_linear(&lambda[1], &lambda);
+        if mode == TorqueMode::Full {
+            // Homogeneous parts c_i e^{λ_i t} so that y_i(0) = 0, hence u_k(0) = x_k(0) = 0.
+            y1 = y1.sub(&PoissonSeries::term(PoissonKey::with_rate(0, 0, Trig::Cos, [1, 0]), y1.at_zero()));
+            y2 = y2.sub(&PoissonSeries::term(PoissonKey::with_rate(0, 0, Trig::Cos, [0, 1]), y2.at_zero()));
+        }
+        let u_k = y1.mul_coefficient(&s[0]).add(&y2.mul_coefficient(&s[1])).map(ExpansionCoeff::tidy);
+        let x_k = y1.add(&y2).mul_coefficient(&a_xu).map(ExpansionCoeff::tidy);
+        let v_rate = rv.add(&u_k.mul_coefficient(&a_vu)).add(&x_k.mul_coefficient(&a_vx));
+        vs.push(v_rate.integrate_with_rates(&lambda).map(ExpansionCoeff::tidy));
+        us.push(u_k);
+        xs.push(x_k);
+        progress(k, n);
+    }
+    let (x, u, v) = (EpsSeries::new(xs, n), EpsSeries::new(us, n), EpsSeries::new(vs, n));
+    let powers = x_powers(&x, n);
+    let comb = |wv: &[C], wu: &[C]| tidy(&taylor_on(wv, &powers).mul(&v).add(&taylor_on(wu, &powers).mul(&u)));
+    let theta = comb(&m.w_v[2], &m.w_u[2]).map(|ts| ts.integrate_with_rates(&lambda));
+    let vx = comb(&m.w_v[0], &m.w_u[0]);
+    let vy = comb(&m.w_v[1], &m.w_u[1]);
+    Ok([x, v, u, theta, vx, vy, tau])
+}
+
+/// x⁰, x¹, …, x^k.
+fn x_powers<C: ExpansionCoeff>(x: &SeriesOver<C>, k: usize) -> Vec<SeriesOver<C>> {
+    let mut out = vec![constant(C::one(), k)];
+    for m in 1..=k {
+        out.push(tidy(&out[m - 1].mul(x)));
+    }
+    out
+}
+
+/// Σ_m a_m x^m from precomputed powers.
+fn taylor_on<C: ExpansionCoeff>(a: &[C], powers: &[SeriesOver<C>]) -> SeriesOver<C> {
+    let order = powers[0].order();
+    let mut acc = EpsSeries::new(vec![], order);
+    for (am, pm) in a.iter().zip(powers) {
+        if !am.is_zero() {
+            acc = acc.add(&pm.map(|ts| ts.mul_coefficient(am)));
+        }
+    }
+    acc
+}
+
+/// p_v(x) v² + p_u(x) u² + p_uv(x) u v + p_τ(x) τ.
+fn rate<C: ExpansionCoeff>(
+    p: &[Vec<C>; 4],
+    powers: &[SeriesOver<C>],
+    u: &SeriesOver<C>,
+    v: &SeriesOver<C>,
+    tau: &SeriesOver<C>,
+) -> SeriesOver<C> {
+    let on = |a: &[C]| taylor_on(a, powers);
+    // p_v v² + (p_u u + p_uv v) u, one product fewer.
+    let quadratic = on(&p[0]).mul(&v.mul(v)).add(&on(&p[1]).mul(u).add(&on(&p[2]).mul(v)).mul(u));
+    tidy(&quadratic.add(&on(&p[3]).mul(tau)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eigenvalues_are_those_of_the_block() {
+        let r = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).unwrap();
+        let l = linearize(&r, Configuration::Twistcar).unwrap();
+        // λ² − tr λ + det = 0 for both.
+        let (a, b, c) = (&l.matrix[1][1], &l.matrix[1][2], &l.matrix[2][1]);
+        for lam in &l.eigenvalues {
+            assert!(lam.mul(lam).sub(&a.mul(lam)).sub(&b.mul(c)).is_zero());
+        }
+        assert_eq!(l.verdict(), "stable");
+        assert_eq!(linearize(&r, Configuration::RollerRacer).unwrap().verdict(), "unstable");
+    }
+}

@@ -1,0 +1,161 @@
+//! The torque expansion (Proposition 2) against the numeric crate's integration of the full
+//! constrained model, which shares no derivation code with it: the `full` series must converge
+//! at the rate of its first omitted nonzero order on a short window, the `steady` series once
+//! the transient has decayed.
+
+use std::collections::HashMap;
+use twistcar_algebra::{rational, rational_to_f64, EpsSeries, PoissonSeries, Rational};
+use twistcar_numeric::{simulate, Actuation, InputSignal, IntegratorOptions, Simulation, SimulationSpec, Vehicle};
+use twistcar_perturb::{at_point, expand_torque, Configuration, TorqueExpansion, TorqueMode};
+
+type Exact = EpsSeries<PoissonSeries<Rational>>;
+
+struct Point {
+    alpha: Rational,
+    beta: Rational,
+    v0: Rational,
+}
+
+impl Point {
+    fn map(&self) -> HashMap<String, Rational> {
+        [("alpha", &self.alpha), ("beta", &self.beta), ("v0", &self.v0)]
+            .into_iter()
+            .map(|(k, v)| (k.to_string(), v.clone()))
+            .collect()
+    }
+}
+
+fn expansion(config: Configuration, mode: TorqueMode, order: usize) -> TorqueExpansion {
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).unwrap();
+    expand_torque(&reduced, config, mode, order, &mut |_, _| {}).unwrap()
+}
+
+fn rates(e: &TorqueExpansion, p: &Point) -> [f64; 2] {
+    let m = p.map();
+    e.linearization.eigenvalues.each_ref().map(|l| rational_to_f64(&l.eval_rational(&m).unwrap()))
+}
+
+fn eval(s: &Exact, eps: f64, t: f64, mu: [f64; 2], through: usize) -> f64 {
+    s.coefficients()
+        .iter()
+        .enumerate()
+        .take(through + 1)
+        .map(|(k, c)| c.eval_f64_with_rates(t, mu) * eps.powi(k as i32))
+        .sum()
+}
+
+fn simulation(config: Configuration, p: &Point, eps: f64, t_end: f64) -> Simulation {
+    let f = rational_to_f64;
+    let (a, b, v0) = (f(&p.alpha), f(&p.beta), f(&p.v0));
+    let phi0 = if config == Configuration::Twistcar { 0.0 } else { std::f64::consts::PI };
+    let spec = SimulationSpec {
+        vehicle: Vehicle { m: 1.0, l1: b, l2: 1.0 - b, l3: a },
+        actuation: Actuation::Torque {
+            tau: InputSignal::sine(0.0, eps, 1.0, 0.0),
+            phi_initial: phi0,
+            phidot_initial: 0.0,
+        },
+        initial_pose: [0.0; 3],
+        xdot_initial: (phi0.cos() - a) * v0,
+        t_end,
+        options: IntegratorOptions { rtol: 1e-13, atol: 1e-15, ..Default::default() },
+    };
+    simulate(&spec, &mut |_| {}).unwrap()
+}
+
+fn slope(eps: &[f64], err: &[f64]) -> f64 {
+    let x: Vec<f64> = eps.iter().map(|e| e.ln()).collect();
+    let y: Vec<f64> = err.iter().map(|e| e.ln()).collect();
+    twistcar_numeric::least_squares_slope(&x, &y)
+}
+
+/// The first k > n with a nonzero coefficient, if the series (computed further) has one.
+fn first_omitted(s: &Exact, n: usize) -> Option<usize> {
+    (n + 1..s.coefficients().len()).find(|&k| !s.coeff(k).is_empty())
+}
+
+/// Max errors of (φ − φ0, θ, v_x) on `window` for the series through `order`.
+fn errors(
+    config: Configuration,
+    e: &TorqueExpansion,
+    p: &Point,
+    order: usize,
+    eps: f64,
+    window: (f64, f64),
+) -> [f64; 3] {
+    let m = p.map();
+    let mu = rates(e, p);
+    let series: Vec<Exact> = [&e.phi, &e.theta, &e.vx].iter().map(|s| at_point(s, &m).unwrap()).collect();
+    let sim = simulation(config, p, eps, window.1);
+    let phi0 = if config == Configuration::Twistcar { 0.0 } else { std::f64::consts::PI };
+    let mut out = [0.0f64; 3];
+    for i in 0..=200 {
+        let t = window.0 + (window.1 - window.0) * i as f64 / 200.0;
+        let s = sim.sample(t).unwrap();
+        for (j, value) in [s.phi - phi0, s.theta, s.vx].into_iter().enumerate() {
+            out[j] = out[j].max((value - eval(&series[j], eps, t, mu, order)).abs());
+        }
+    }
+    out
+}
+
+/// Every (order, quantity) whose first omitted order lies within the expansion is checked.
+fn check_full(config: Configuration, p: Point, window: (f64, f64), expanded: usize, eps: [f64; 3]) {
+    let e = expansion(config, TorqueMode::Full, expanded);
+    let m = p.map();
+    let mut checked = 0;
+    for order in 1..expanded {
+        let errs: Vec<[f64; 3]> = eps.iter().map(|&x| errors(config, &e, &p, order, x, window)).collect();
+        for (j, name) in ["phi", "theta", "vx"].iter().enumerate() {
+            let s = [&e.phi, &e.theta, &e.vx][j];
+            let Some(want) = first_omitted(&at_point(s, &m).unwrap(), order) else { continue };
+            let want = want as f64;
+            checked += 1;
+            let col: Vec<f64> = errs.iter().map(|r| r[j]).collect();
+            let got = slope(&eps, &col);
+            eprintln!("{config:?} full N={order} {name}: errors {col:?} slope {got:.2} (want {want})");
+            assert!((got - want).abs() < 0.35, "{config:?} N={order} {name}: slope {got}, want {want}, errors {col:?}");
+        }
+    }
+    assert!(checked >= 5, "only {checked} fits");
+}
+
+#[test]
+fn full_twistcar_series_converge_at_their_order() {
+    let p = Point { alpha: rational(1, 5), beta: rational(1, 2), v0: rational(1, 1) };
+    // The forcing is 1/(alpha beta)^2 = 100 times the input: eps must be small.
+    check_full(Configuration::Twistcar, p, (0.0, 4.0), 4, [0.0025, 0.005, 0.01]);
+}
+
+#[test]
+fn full_roller_racer_series_converge_on_a_short_window() {
+    // Unstable: a positive eigenvalue, so only a short window.
+    let p = Point { alpha: rational(3, 10), beta: rational(2, 5), v0: rational(1, 3) };
+    check_full(Configuration::RollerRacer, p, (0.0, 2.0), 3, [0.001, 0.002, 0.004]);
+}
+
+#[test]
+fn every_full_order_vanishes_at_t_zero() {
+    let e = expansion(Configuration::Twistcar, TorqueMode::Full, 3);
+    for (name, s) in [("phi", &e.phi), ("u", &e.u), ("v", &e.v), ("theta", &e.theta)] {
+        for k in 1..=3 {
+            assert!(s.coeff(k).at_zero().is_zero(), "{name}[{k}](0) != 0");
+        }
+    }
+}
+
+#[test]
+fn steady_series_match_once_the_transient_has_decayed() {
+    // Slowest transient e^{-4.8 t} for alpha = 0.2, beta = 0.5, v0 = 3 (the paper's case).
+    let p = Point { alpha: rational(1, 5), beta: rational(1, 2), v0: rational(3, 1) };
+    let e = expansion(Configuration::Twistcar, TorqueMode::Steady, 3);
+    let eps = [0.02, 0.04, 0.08];
+    // After the transient the steady phi series is right to O(eps^3) at N = 1 (phi_2 = 0); the
+    // transient's integral shifts v by O(eps^2), which the steady series cannot know, so its
+    // phi stays O(eps^3) wrong at N = 3 as well.
+    let col: Vec<f64> =
+        eps.iter().map(|&x| errors(Configuration::Twistcar, &e, &p, 1, x, (5.0, 5.0 + 6.3))[0]).collect();
+    let got = slope(&eps, &col);
+    eprintln!("steady N=1 phi after the transient: errors {col:?} slope {got:.2}");
+    assert!((got - 3.0).abs() < 0.3, "slope {got}, errors {col:?}");
+}
