@@ -138,3 +138,17 @@ fn expand_torque_reports_the_roller_racer_instability_and_bad_flags() {
     let out = run(&["expand", "--input", "torque", "--order", "13"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn average_derives_the_slow_dynamics_and_long_time_laws() {
+    let doc = json(&["average", "--format", "json", "--at", "alpha=1/5,beta=1/2", "--times", "0,100"]);
+    assert_eq!(doc["growth_exponent"], "1/5");
+    assert_eq!(doc["phi_amplitude"]["t_exponent"], "-2/5");
+    assert_eq!(doc["theta_amplitude"]["t_exponent"], "-1/5");
+    assert_eq!(doc["t2_consistent"], true);
+    let rows = doc["vbar_table"]["rows"].as_array().unwrap();
+    assert_eq!(rows[0]["vbar"], 3.0);
+    assert!(rows[1]["vbar"].as_f64().unwrap() > 3.0);
+    let out = run(&["average", "--vbar0", "-1"]);
+    assert_eq!(out.status.code(), Some(2));
+}

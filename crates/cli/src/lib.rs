@@ -4,6 +4,7 @@
 //! allowed range on bad input), calls the crates, and prints. No mechanics or algebra lives here.
 
 mod analyze_cmd;
+mod average_cmd;
 mod expand_cmd;
 mod papercheck_cmd;
 mod progress;
@@ -34,6 +35,8 @@ enum Command {
     Expand(expand_cmd::ExpandArgs),
     /// Derived analysis of the angle expansion: mean acceleration by order, its sign, optimal parameters.
     Analyze(analyze_cmd::AnalyzeArgs),
+    /// Averaged slow dynamics under torque input: (30), (31), long-time laws of vbar, |phi|, |theta|.
+    Average(average_cmd::AverageArgs),
     /// Hold the paper's printed formulas of Section 3.1 against the engine; integrate to decide differences.
     PaperCheck,
     /// Check the expansions against integration of the full model: errors, fitted and predicted slopes.
@@ -84,6 +87,7 @@ where
         Command::Expand(a) => expand_cmd::expand_cmd(&a, out),
         Command::Verify(a) => verify_cmd::verify(&a, out),
         Command::Analyze(a) => analyze_cmd::analyze(&a, out),
+        Command::Average(a) => average_cmd::average(&a, out),
         Command::PaperCheck => papercheck_cmd::paper_check(out),
     }
 }

@@ -11,12 +11,14 @@
 
 mod analysis;
 mod angle;
+mod averaging;
 mod series;
 mod terms;
 mod torque;
 
 pub use analysis::{factor_signs, mean_rate, secular_terms, stationary, FactorSign, Stationary};
 pub use angle::{expand_angle, expand_angle_in, AngleExpansion, Configuration, V0};
+pub use averaging::{mean_speed, slow_dynamics, table2, vbar_polynomial_text, PowerLaw, SlowDynamics, VBAR};
 pub use series::{
     angle_input_series, at_point, canonical, eval_polynomial, eval_shape, taylor_in_x, time_derivative, time_integral,
     Coeff, ExpansionCoeff, Series, SeriesOver, TimeSeries,

@@ -159,3 +159,34 @@ fn steady_series_match_once_the_transient_has_decayed() {
     eprintln!("steady N=1 phi after the transient: errors {col:?} slope {got:.2}");
     assert!((got - 3.0).abs() < 0.3, "slope {got}, errors {col:?}");
 }
+
+/// (31) against the integration (Fig. 7a): the growth of the mean forward speed between t = 20
+/// and t = 200 at the paper's point, eps = 0.25. The engine's (31) carries the 1/5 and 1/3 of
+/// the integral of 1/a_v; the printed (31) without them predicts less than a third of the growth.
+#[test]
+fn averaged_mean_speed_follows_the_integration() {
+    let p = Point { alpha: rational(1, 5), beta: rational(1, 2), v0: rational(3, 1) };
+    let e = expansion(Configuration::Twistcar, TorqueMode::Steady, 2);
+    let s = twistcar_perturb::slow_dynamics(&e).unwrap();
+    let m: HashMap<String, Rational> =
+        [("alpha", &p.alpha), ("beta", &p.beta)].into_iter().map(|(k, v)| (k.to_string(), v.clone())).collect();
+    let coeffs = |cs: &[twistcar_algebra::RationalFunction]| -> Vec<f64> {
+        cs.iter().map(|c| rational_to_f64(&c.eval_rational(&m).unwrap())).collect()
+    };
+    let (pc, qc) = (coeffs(&s.inverse_rate), coeffs(&s.implicit));
+    let horner = |cs: &[f64], x: f64| cs.iter().rev().fold(0.0, |acc, c| acc * x + c);
+    let eps = 0.25;
+    let vbar = |t: f64| twistcar_perturb::mean_speed(&|x| horner(&qc, x), &|x| horner(&pc, x), 3.0, eps, t);
+    let sim = simulation(Configuration::Twistcar, &p, eps, 210.0);
+    // Mean of v_x/(1 - alpha) over one period around t.
+    let mean = |t0: f64| -> f64 {
+        let n = 400;
+        (0..n).map(|i| sim.sample(t0 + std::f64::consts::TAU * i as f64 / n as f64).unwrap().vx).sum::<f64>()
+            / n as f64
+            / 0.8
+    };
+    let simulated = mean(200.0) - mean(20.0);
+    let engine = vbar(200.0 + std::f64::consts::PI) - vbar(20.0 + std::f64::consts::PI);
+    eprintln!("growth of the mean speed from t = 20 to 200: simulated {simulated:.4}, engine (31) {engine:.4}");
+    assert!((simulated - engine).abs() < 0.1 * engine, "simulated {simulated}, engine {engine}");
+}
