@@ -5,6 +5,7 @@
 
 mod analyze_cmd;
 mod average_cmd;
+mod codegen_cmd;
 mod expand_cmd;
 mod papercheck_cmd;
 mod progress;
@@ -37,6 +38,8 @@ enum Command {
     Analyze(analyze_cmd::AnalyzeArgs),
     /// Averaged slow dynamics under torque input: (30), (31), long-time laws of vbar, |phi|, |theta|.
     Average(average_cmd::AverageArgs),
+    /// Emit the coefficient functions as Rust, C, Python, LaTeX or Markdown; --check guards checked-in files.
+    Codegen(codegen_cmd::CodegenArgs),
     /// Hold the paper's printed formulas of Section 3.1 against the engine; integrate to decide differences.
     PaperCheck,
     /// Check the expansions against integration of the full model: errors, fitted and predicted slopes.
@@ -88,6 +91,7 @@ where
         Command::Verify(a) => verify_cmd::verify(&a, out),
         Command::Analyze(a) => analyze_cmd::analyze(&a, out),
         Command::Average(a) => average_cmd::average(&a, out),
+        Command::Codegen(a) => codegen_cmd::codegen(&a, out),
         Command::PaperCheck => papercheck_cmd::paper_check(out),
     }
 }

@@ -1,0 +1,112 @@
+//! `twistcar codegen`: emit the coefficient functions, or check checked-in generated files.
+
+use crate::expand_cmd::{InputKind, Phi0};
+use crate::CliError;
+use clap::{Args, ValueEnum};
+use std::io::Write;
+use std::path::PathBuf;
+use twistcar_codegen::{generate, Input, Lang, Source, SOLUTIONS_COMMAND, SOLUTIONS_DIR};
+use twistcar_perturb::Configuration;
+
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LangArg {
+    /// A std-only Rust module.
+    Rust,
+    /// A C99 header (needs <math.h>).
+    C,
+    /// A plain-Python module (floats or NumPy arrays).
+    Python,
+    /// A LaTeX coefficient table (amsmath).
+    Latex,
+    /// A Markdown coefficient table.
+    Markdown,
+}
+
+/// Flags of `twistcar codegen`.
+#[derive(Args, Debug)]
+pub struct CodegenArgs {
+    /// Regenerate (or with --check, compare) the modules checked into crates/solutions.
+    #[arg(long, conflicts_with_all = ["lang", "input", "phi0", "order"])]
+    solutions: bool,
+    /// Output language.
+    #[arg(long, value_enum)]
+    lang: Option<LangArg>,
+    /// Which expansion: the angle input, or the torque input's steady solution.
+    #[arg(long, value_enum)]
+    input: Option<InputKind>,
+    /// Nominal steering angle.
+    #[arg(long, value_enum)]
+    phi0: Option<Phi0>,
+    /// Expansion order (angle: 1..=24, torque: 1..=8).
+    #[arg(long)]
+    order: Option<usize>,
+    /// Output directory (default: crates/solutions/src with --solutions, else the current directory).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Regenerate in memory and fail, naming each file, where a file in the output directory differs.
+    #[arg(long)]
+    check: bool,
+}
+
+fn lang(l: LangArg) -> Lang {
+    match l {
+        LangArg::Rust => Lang::Rust,
+        LangArg::C => Lang::C,
+        LangArg::Python => Lang::Python,
+        LangArg::Latex => Lang::Latex,
+        LangArg::Markdown => Lang::Markdown,
+    }
+}
+
+/// `twistcar codegen`.
+pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let failed = |e: &dyn std::fmt::Display| CliError::failed(e.to_string());
+    let (files, dir) = if args.solutions {
+        let dir = args.out.clone().unwrap_or_else(|| PathBuf::from(SOLUTIONS_DIR));
+        (twistcar_codegen::solutions().map_err(|e| failed(&e))?, dir)
+    } else {
+        let l = args.lang.ok_or_else(|| {
+            CliError::usage("--lang is required (rust, c, python, latex, markdown), or give --solutions")
+        })?;
+        let input = args.input.unwrap_or(InputKind::Angle);
+        let phi0 = args.phi0.unwrap_or(Phi0::Zero);
+        let order = args.order.unwrap_or(4);
+        let (range, kind) = match input {
+            InputKind::Angle => (1..=24, Input::Angle),
+            InputKind::Torque => (1..=8, Input::TorqueSteady),
+        };
+        if !range.contains(&order) {
+            return Err(CliError::usage(format!(
+                "--order {order} is out of range: need {} <= order <= {} for this input",
+                range.start(),
+                range.end()
+            )));
+        }
+        let configuration = if phi0 == Phi0::Zero { Configuration::Twistcar } else { Configuration::RollerRacer };
+        let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
+        let command = format!(
+            "twistcar codegen --lang {} --input {} --phi0 {} --order {order} --out {}",
+            lang(l).name(),
+            if input == InputKind::Angle { "angle" } else { "torque" },
+            configuration.phi0_name(),
+            dir.display()
+        );
+        let source = Source { input: kind, configuration, order };
+        (vec![generate(lang(l), &source, &command).map_err(|e| failed(&e))?], dir)
+    };
+    if args.check {
+        let drift = twistcar_codegen::check(&dir, &files);
+        if !drift.is_empty() {
+            let hint = if args.solutions { format!("; regenerate with `{SOLUTIONS_COMMAND}`") } else { String::new() };
+            return Err(CliError::failed(format!("{}{hint}", drift.join("; "))));
+        }
+        let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
+        return writeln!(out, "up to date: {} in {}", names.join(", "), dir.display()).map_err(|e| failed(&e));
+    }
+    for f in &files {
+        let path = twistcar_codegen::write_atomic(&dir, f)
+            .map_err(|e| failed(&format!("{}: {e}", dir.join(&f.name).display())))?;
+        writeln!(out, "wrote {} ({} bytes)", path.display(), f.contents.len()).map_err(|e| failed(&e))?;
+    }
+    Ok(())
+}

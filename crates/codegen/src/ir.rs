@@ -1,0 +1,437 @@
+//! The language-neutral form of a generated module: coefficient functions as numerator
+//! polynomials over shared denominator factors, and quantities as term lists.
+
+use std::collections::BTreeSet;
+use twistcar_algebra::{
+    display_factors, polynomial_text, rational_to_f64, EpsSeries, PoissonSeries, Polynomial, Rational,
+    RationalFunction, Trig,
+};
+
+/// A denominator factor shared by coefficients (computed once, checked for zero).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Factor {
+    pub poly: Polynomial,
+    /// The factor in the algebra's syntax, as the domain error names it.
+    pub text: String,
+}
+
+/// One coefficient function c(α, β, v0) = numerator / Π factor^e.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Coefficient {
+    /// `{quantity}_eps{k}_t{j}_{cos|sin}{n}`.
+    pub name: String,
+    pub value: RationalFunction,
+    /// The numerator's cofactor (what is left after its factors), with both rational units folded in.
+    pub numerator: Polynomial,
+    /// Numerator factors: (index into [`Module::factors`], exponent). Kept as factors rather
+    /// than expanded, so that small values such as 1 − α near α = 1 lose no precision.
+    pub num_factors: Vec<(usize, u32)>,
+    /// Denominator factors: (index into [`Module::factors`], exponent), by index.
+    pub factors: Vec<(usize, u32)>,
+}
+
+/// What an evaluation of some coefficients must compute first.
+#[derive(Clone, Debug, Default)]
+pub struct Needs {
+    /// Parameter powers x^k, k ≥ 2.
+    pub var_powers: BTreeSet<(String, u32)>,
+    /// Factor values f_i.
+    pub factors: BTreeSet<usize>,
+    /// Factors that are denominators (checked for zero, inverted).
+    pub inverted: BTreeSet<usize>,
+    /// f_i^e, e ≥ 2.
+    pub powers: BTreeSet<(usize, u32)>,
+    /// f_i^(−e), e ≥ 2.
+    pub inverse_powers: BTreeSet<(usize, u32)>,
+}
+
+impl Needs {
+    /// The needs of evaluating `coefficients` of `m`.
+    pub fn of<'a>(m: &Module, coefficients: impl IntoIterator<Item = &'a Coefficient>) -> Self {
+        let mut n = Needs::default();
+        for c in coefficients {
+            horner_powers(&c.numerator, &m.parameters, &mut n.var_powers);
+            for (i, e) in &c.num_factors {
+                n.factors.insert(*i);
+                if *e > 1 {
+                    n.powers.insert((*i, *e));
+                }
+            }
+            for (i, e) in &c.factors {
+                n.factors.insert(*i);
+                n.inverted.insert(*i);
+                if *e > 1 {
+                    n.inverse_powers.insert((*i, *e));
+                }
+            }
+        }
+        n
+    }
+}
+
+/// The parameter powers a factor's own evaluation function needs.
+pub fn factor_powers(p: &Polynomial, vars: &[String]) -> BTreeSet<(String, u32)> {
+    let mut out = BTreeSet::new();
+    if !compensated(p) {
+        horner_powers(p, vars, &mut out);
+    }
+    out
+}
+
+/// Name of f_i^e (e ≥ 1).
+pub fn power_name(i: usize, e: u32) -> String {
+    if e == 1 {
+        format!("f{i}")
+    } else {
+        format!("f{i}_{e}")
+    }
+}
+
+/// Name of f_i^(−e) (e ≥ 1).
+pub fn inverse_name(i: usize, e: u32) -> String {
+    if e == 1 {
+        format!("inv_f{i}")
+    } else {
+        format!("inv_f{i}_{e}")
+    }
+}
+
+/// cofactor · Π f_i^e · Π f_j^(−e) as an expression (the cofactor in Horner form).
+pub fn value_expr(c: &Coefficient, m: &Module, style: &Style) -> String {
+    let num = horner(&c.numerator, &m.parameters, style);
+    let mut parts: Vec<String> = Vec::new();
+    let mut negate = false;
+    match num.as_str() {
+        "1.0" => {}
+        "-1.0" => negate = true,
+        _ => parts.push(paren(&num)),
+    }
+    parts.extend(c.num_factors.iter().map(|(i, e)| power_name(*i, *e)));
+    parts.extend(c.factors.iter().map(|(i, e)| inverse_name(*i, *e)));
+    if parts.is_empty() {
+        parts.push("1.0".into());
+    }
+    let body = parts.join(" * ");
+    if negate {
+        format!("-{body}")
+    } else {
+        body
+    }
+}
+
+/// One term coefficient · t^j · trig(n t) of the ε^k part of a quantity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Term {
+    pub eps: usize,
+    pub t_power: u32,
+    pub harmonic: u32,
+    pub trig: Trig,
+    /// Index into [`Module::coefficients`].
+    pub coefficient: usize,
+}
+
+/// A quantity's series.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Quantity {
+    pub name: String,
+    /// What the quantity is, for doc comments.
+    pub description: String,
+    /// The series in LaTeX, for doc comments.
+    pub latex: String,
+    pub terms: Vec<Term>,
+}
+
+impl Quantity {
+    pub fn max_harmonic(&self) -> u32 {
+        self.terms.iter().map(|t| t.harmonic).max().unwrap_or(0)
+    }
+    pub fn max_t_power(&self) -> u32 {
+        self.terms.iter().map(|t| t.t_power).max().unwrap_or(0)
+    }
+    pub fn max_eps(&self) -> usize {
+        self.terms.iter().map(|t| t.eps).max().unwrap_or(0)
+    }
+}
+
+/// Everything an emitter needs for one module.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Module {
+    /// File stem and module name, e.g. `angle_tc`.
+    pub name: String,
+    /// One line saying what the series are.
+    pub title: String,
+    /// The command that regenerates the file.
+    pub command: String,
+    pub order: usize,
+    /// The nominal steering angle φ0 (0 or π).
+    pub phi0: f64,
+    /// Parameter names in argument order.
+    pub parameters: Vec<String>,
+    pub factors: Vec<Factor>,
+    pub coefficients: Vec<Coefficient>,
+    pub quantities: Vec<Quantity>,
+}
+
+/// Why a series cannot be emitted.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CodegenError(pub String);
+
+impl std::fmt::Display for CodegenError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for CodegenError {}
+
+/// What a module is built from: (name, description, series) per quantity.
+pub struct ModuleSpec<'a> {
+    pub name: String,
+    pub title: String,
+    pub command: String,
+    pub order: usize,
+    pub phi0: f64,
+    pub quantities: Vec<(&'a str, &'a str, &'a EpsSeries<PoissonSeries<RationalFunction>>)>,
+}
+
+impl Module {
+    /// Builds the module: one coefficient per nonzero term, denominators split into shared factors.
+    pub fn new(spec: ModuleSpec) -> Result<Self, CodegenError> {
+        let parameters: Vec<String> = ["alpha", "beta", "v0"].map(String::from).to_vec();
+        let mut factors: Vec<Factor> = Vec::new();
+        let mut coefficients = Vec::new();
+        let mut quantities = Vec::new();
+        for (qname, description, series) in spec.quantities {
+            let mut terms = Vec::new();
+            for (k, ts) in series.coefficients().iter().enumerate() {
+                for (key, c) in ts.terms() {
+                    if key.has_rate() {
+                        return Err(CodegenError(format!(
+                            "{qname} has transient terms exp(mu t): code generation covers expansions without them (use --mode steady)"
+                        )));
+                    }
+                    for v in c.variables() {
+                        if !parameters.contains(&v) {
+                            return Err(CodegenError(format!("{qname}: unexpected variable {v} in a coefficient")));
+                        }
+                    }
+                    let mut register = |parts: Vec<(Polynomial, u32)>| -> Vec<(usize, u32)> {
+                        let mut fs = Vec::new();
+                        for (p, e) in parts {
+                            let i = match factors.iter().position(|f| f.poly == p) {
+                                Some(i) => i,
+                                None => {
+                                    factors.push(Factor { text: polynomial_text(&p), poly: p });
+                                    factors.len() - 1
+                                }
+                            };
+                            fs.push((i, e));
+                        }
+                        fs.sort();
+                        fs
+                    };
+                    let (unit, parts) = display_factors(c.denom());
+                    let fs = register(parts);
+                    // The numerator's factors join the shared list too; the cofactor is the rational unit.
+                    let (nunit, nparts) = display_factors(c.numer());
+                    let num_fs = register(nparts);
+                    let numerator = Polynomial::constant(nunit / unit);
+                    let name = format!("{qname}_eps{k}_t{}_{}{}", key.t_power, key.trig.name(), key.harmonic);
+                    terms.push(Term {
+                        eps: k,
+                        t_power: key.t_power,
+                        harmonic: key.harmonic,
+                        trig: key.trig,
+                        coefficient: coefficients.len(),
+                    });
+                    coefficients.push(Coefficient {
+                        name,
+                        value: c.clone(),
+                        numerator,
+                        num_factors: num_fs,
+                        factors: fs,
+                    });
+                }
+            }
+            let latex =
+                twistcar_perturb::series_latex(qname, series, &|c| twistcar_algebra::rational_function_latex(c));
+            quantities.push(Quantity { name: qname.to_string(), description: description.to_string(), latex, terms });
+        }
+        Ok(Self {
+            name: spec.name,
+            title: spec.title,
+            command: spec.command,
+            order: spec.order,
+            phi0: spec.phi0,
+            parameters,
+            factors,
+            coefficients,
+            quantities,
+        })
+    }
+}
+
+/// Full-precision f64 text of a rational (shortest representation that round-trips).
+pub fn float_literal(q: &Rational) -> String {
+    let x = rational_to_f64(q);
+    let s = format!("{x:?}");
+    if s.contains(['.', 'e', 'E']) || s.contains("inf") || s.contains("NaN") {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// How an emitter writes products and powers of parameters.
+pub struct Style {
+    /// Name of x^k for k ≥ 2 (precomputed).
+    pub power: fn(&str, u32) -> String,
+    /// A double-double constant from an f64 literal.
+    pub dd_constant: fn(&str) -> String,
+    /// One compensated Horner step acc · x + a on double-double values.
+    pub dd_step: fn(&str, &str, &str) -> String,
+    /// The f64 value of a double-double.
+    pub dd_value: fn(&str) -> String,
+}
+
+/// Factors with more terms than this are evaluated by compensated Horner.
+const COMPENSATE_ABOVE: usize = 2;
+
+/// Whether a factor is evaluated by [`horner_compensated`] (else by [`horner`]).
+pub fn compensated(p: &Polynomial) -> bool {
+    p.len() > COMPENSATE_ABOVE
+}
+
+/// A factor's value: plain Horner for short ones, compensated Horner for the others, whose
+/// values come out of cancellations that plain Horner would get wrong by the condition number.
+pub fn factor_expr(p: &Polynomial, vars: &[String], style: &Style) -> String {
+    if compensated(p) {
+        horner_compensated(p, vars, style)
+    } else {
+        horner(p, vars, style)
+    }
+}
+
+/// Compensated dense multivariate Horner (Graillat, Langlois and Louvet 2005, with Dekker's
+/// error-free product): as accurate as Horner in twice the working precision, then rounded.
+/// The factors' coefficients are integers, exact in f64 below 2⁵³.
+pub fn horner_compensated(p: &Polynomial, vars: &[String], style: &Style) -> String {
+    (style.dd_value)(&dd_rec(p, vars, style))
+}
+
+fn dd_rec(p: &Polynomial, vars: &[String], style: &Style) -> String {
+    if p.is_zero() {
+        return (style.dd_constant)("0.0");
+    }
+    let Some((x, rest)) = vars.split_first() else {
+        return (style.dd_constant)(&float_literal(&p.as_constant().expect("constant after all variables")));
+    };
+    if p.degree_in(x) == 0 {
+        return dd_rec(p, rest, style);
+    }
+    let cs = p.coefficients_in(x);
+    let mut acc = dd_rec(cs.last().expect("nonzero"), rest, style);
+    for c in cs.iter().rev().skip(1) {
+        acc = (style.dd_step)(&acc, x, &dd_rec(c, rest, style));
+    }
+    acc
+}
+
+/// Multivariate Horner form of `p` in `vars` (in that nesting order) as an expression string.
+pub fn horner(p: &Polynomial, vars: &[String], style: &Style) -> String {
+    if p.is_zero() {
+        return "0.0".into();
+    }
+    let Some((x, rest)) = vars.split_first() else {
+        return float_literal(&p.as_constant().expect("constant after all variables"));
+    };
+    if p.degree_in(x) == 0 {
+        return horner(p, rest, style);
+    }
+    let cs = p.coefficients_in(x);
+    let pow = |k: u32| if k == 1 { x.clone() } else { (style.power)(x, k) };
+    let nonzero: Vec<usize> = (0..cs.len()).filter(|&k| !cs[k].is_zero()).collect();
+    // From the top: acc = c_top; then acc = c_e + x^(prev − e) · acc.
+    let top = *nonzero.last().expect("nonzero");
+    let mut acc = horner(&cs[top], rest, style);
+    let mut prev = top;
+    for &e in nonzero.iter().rev().skip(1) {
+        let c = horner(&cs[e], rest, style);
+        acc = add(&c, &mul(&pow((prev - e) as u32), &acc));
+        prev = e;
+    }
+    if prev > 0 {
+        acc = mul(&pow(prev as u32), &acc);
+    }
+    acc
+}
+
+/// a · b with the unit literals folded (b may be a sum).
+fn mul(a: &str, b: &str) -> String {
+    match b {
+        "1.0" => a.to_string(),
+        "-1.0" => format!("-{a}"),
+        _ => match b.strip_prefix('-') {
+            Some(rest) if !has_top_level_sum(rest) => format!("-{a} * {rest}"),
+            _ => format!("{a} * {}", paren(b)),
+        },
+    }
+}
+
+/// a + b, written a - b′ when b is a negated product.
+fn add(a: &str, b: &str) -> String {
+    let a = if has_top_level_sum(a) { format!("({a})") } else { a.to_string() };
+    match b.strip_prefix('-') {
+        Some(rest) if !has_top_level_sum(rest) => format!("{a} - {rest}"),
+        _ => format!("{a} + {b}"),
+    }
+}
+
+/// Whether `e` has a + or − outside parentheses (not counting a leading sign or an exponent's).
+pub(crate) fn has_top_level_sum(e: &str) -> bool {
+    let bytes = e.as_bytes();
+    let mut depth = 0i32;
+    for (i, &ch) in bytes.iter().enumerate() {
+        match ch {
+            b'(' => depth += 1,
+            b')' => depth -= 1,
+            b'+' | b'-' if depth == 0 && i > 0 && !matches!(bytes[i - 1], b'e' | b'E') => return true,
+            _ => {}
+        }
+    }
+    false
+}
+
+/// The powers x^k, k ≥ 2, that [`horner`] uses for `p`.
+pub fn horner_powers(p: &Polynomial, vars: &[String], out: &mut BTreeSet<(String, u32)>) {
+    let Some((x, rest)) = vars.split_first() else { return };
+    if p.is_zero() {
+        return;
+    }
+    if p.degree_in(x) == 0 {
+        return horner_powers(p, rest, out);
+    }
+    let cs = p.coefficients_in(x);
+    let nonzero: Vec<usize> = (0..cs.len()).filter(|&k| !cs[k].is_zero()).collect();
+    let mut prev = *nonzero.last().expect("nonzero");
+    horner_powers(&cs[prev], rest, out);
+    for &e in nonzero.iter().rev().skip(1) {
+        horner_powers(&cs[e], rest, out);
+        if prev - e >= 2 {
+            out.insert((x.clone(), (prev - e) as u32));
+        }
+        prev = e;
+    }
+    if prev >= 2 {
+        out.insert((x.clone(), prev as u32));
+    }
+}
+
+/// Parenthesizes a sum or a negated term so it can be a factor.
+pub(crate) fn paren(e: &str) -> String {
+    if has_top_level_sum(e) || e.starts_with('-') {
+        format!("({e})")
+    } else {
+        e.to_string()
+    }
+}

@@ -1,0 +1,231 @@
+//! # twistcar-codegen
+//!
+//! Turns an expansion the engine computed into code other people import: a std-only Rust
+//! module, a C99 header, a plain-Python module (floats or NumPy arrays), and LaTeX / Markdown
+//! coefficient tables. Each coefficient is written from its exact rational function: the
+//! denominator is split into shared factors (computed once, checked for zero, their inverse
+//! powers reused), numerators in multivariate Horner form, rational constants at full f64
+//! precision; evaluators build sin(nt), cos(nt) by recurrence from one sin t, cos t and sum
+//! the ε-series by Horner. Output is deterministic: the same expansion gives the same bytes.
+//!
+//! It owns: the language-neutral module form ([`Module`]), the emitters, the set of modules
+//! checked into `crates/solutions` ([`solutions`]), atomic writes and the drift check. It must
+//! not know the mechanics (it receives expansions) or how results are verified.
+//!
+//! ```
+//! use twistcar_codegen::{generate, Lang, Source};
+//! let file = generate(Lang::Python, &Source::angle_tc(2), "twistcar codegen (doc example)").unwrap();
+//! assert_eq!(file.name, "angle_tc.py");
+//! assert!(file.contents.contains("def coefficients(alpha, beta, v0):"));
+//! ```
+
+mod c;
+mod ir;
+mod python;
+mod rust;
+mod tables;
+mod text;
+
+pub use ir::{float_literal, horner, CodegenError, Coefficient, Factor, Module, ModuleSpec, Needs, Quantity, Term};
+
+use std::path::{Path, PathBuf};
+use twistcar_perturb::{expand_angle, expand_torque, Configuration, Series, TorqueMode};
+
+/// Output language.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Lang {
+    Rust,
+    C,
+    Python,
+    Latex,
+    Markdown,
+}
+
+impl Lang {
+    /// File extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Self::Rust => "rs",
+            Self::C => "h",
+            Self::Python => "py",
+            Self::Latex => "tex",
+            Self::Markdown => "md",
+        }
+    }
+    /// The `--lang` value.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Rust => "rust",
+            Self::C => "c",
+            Self::Python => "python",
+            Self::Latex => "latex",
+            Self::Markdown => "markdown",
+        }
+    }
+}
+
+/// Which expansion a module holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Input {
+    /// φ = φ0 + ε sin t.
+    Angle,
+    /// τ = ε sin t, steady solution.
+    TorqueSteady,
+}
+
+/// An expansion to generate code from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Source {
+    pub input: Input,
+    pub configuration: Configuration,
+    pub order: usize,
+}
+
+impl Source {
+    /// The twistcar angle expansion (φ0 = 0).
+    pub fn angle_tc(order: usize) -> Self {
+        Self { input: Input::Angle, configuration: Configuration::Twistcar, order }
+    }
+    /// Module name: `angle_tc`, `angle_rr`, `torque_tc`, `torque_rr`.
+    pub fn module_name(&self) -> String {
+        let i = match self.input {
+            Input::Angle => "angle",
+            Input::TorqueSteady => "torque",
+        };
+        let c = match self.configuration {
+            Configuration::Twistcar => "tc",
+            Configuration::RollerRacer => "rr",
+        };
+        format!("{i}_{c}")
+    }
+    /// Builds the language-neutral module (runs the expansion).
+    pub fn module(&self, command: &str) -> Result<Module, CodegenError> {
+        let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())
+            .map_err(|e| CodegenError(e.to_string()))?;
+        let err = |e: &dyn std::fmt::Display| CodegenError(e.to_string());
+        let (title, quantities): (String, Vec<(&'static str, &'static str, Series)>) = match self.input {
+            Input::Angle => {
+                let e = expand_angle(&reduced, self.configuration, self.order, &mut |_, _| {}).map_err(|e| err(&e))?;
+                let title = format!(
+                    "Twistcar under the steering angle phi = {} + eps sin t: closed-form series through eps^{}.",
+                    self.configuration.phi0_name(),
+                    self.order
+                );
+                let q = vec![
+                    ("v", "Reduced forward speed v", e.v),
+                    ("u", "Reduced steering rate u", e.u),
+                    ("theta", "Body angle theta", e.theta),
+                    ("vx", "Body-frame forward velocity v_x", e.vx),
+                    ("vy", "Body-frame lateral velocity v_y", e.vy),
+                    ("phi", "Steering angle phi - phi0", e.phi),
+                    ("tau", "Steering torque tau the motion needs", e.tau),
+                ];
+                (title, q)
+            }
+            Input::TorqueSteady => {
+                let e = expand_torque(&reduced, self.configuration, TorqueMode::Steady, self.order, &mut |_, _| {})
+                    .map_err(|e| err(&e))?;
+                let title = format!(
+                    "Twistcar under the steering torque tau = eps sin t about phi0 = {}: steady (transient-free) series through eps^{}.",
+                    self.configuration.phi0_name(),
+                    self.order
+                );
+                let q = vec![
+                    ("v", "Reduced forward speed v", e.v),
+                    ("u", "Reduced steering rate u", e.u),
+                    ("theta", "Body angle theta", e.theta),
+                    ("vx", "Body-frame forward velocity v_x", e.vx),
+                    ("vy", "Body-frame lateral velocity v_y", e.vy),
+                    ("phi", "Steering angle phi - phi0", e.phi),
+                    ("tau", "Steering torque tau (the input)", e.tau),
+                ];
+                (title, q)
+            }
+        };
+        let phi0 = if self.configuration == Configuration::Twistcar { 0.0 } else { std::f64::consts::PI };
+        Module::new(ModuleSpec {
+            name: self.module_name(),
+            title,
+            command: command.to_string(),
+            order: self.order,
+            phi0,
+            quantities: quantities.iter().map(|(n, d, s)| (*n, *d, s)).collect(),
+        })
+    }
+}
+
+/// A generated file: its name (relative to the output directory) and contents.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GeneratedFile {
+    pub name: String,
+    pub contents: String,
+}
+
+/// Emits one module in one language.
+pub fn emit(lang: Lang, m: &Module) -> GeneratedFile {
+    let contents = match lang {
+        Lang::Rust => rust::emit(m),
+        Lang::C => c::emit(m),
+        Lang::Python => python::emit(m),
+        Lang::Latex => tables::latex(m),
+        Lang::Markdown => tables::markdown(m),
+    };
+    GeneratedFile { name: format!("{}.{}", m.name, lang.extension()), contents }
+}
+
+/// Expands and emits.
+pub fn generate(lang: Lang, source: &Source, command: &str) -> Result<GeneratedFile, CodegenError> {
+    Ok(emit(lang, &source.module(command)?))
+}
+
+/// The command that regenerates the checked-in `twistcar-solutions` modules.
+pub const SOLUTIONS_COMMAND: &str = "cargo run --release -- codegen --solutions";
+/// Where they live, relative to the workspace root.
+pub const SOLUTIONS_DIR: &str = "crates/solutions/src";
+
+/// The modules of `twistcar-solutions`: angle_tc and angle_rr through ε⁸, torque_tc (steady) through ε⁴.
+pub fn solutions_sources() -> Vec<Source> {
+    vec![
+        Source { input: Input::Angle, configuration: Configuration::Twistcar, order: 8 },
+        Source { input: Input::Angle, configuration: Configuration::RollerRacer, order: 8 },
+        Source { input: Input::TorqueSteady, configuration: Configuration::Twistcar, order: 4 },
+    ]
+}
+
+/// The checked-in generated files, regenerated in memory.
+pub fn solutions() -> Result<Vec<GeneratedFile>, CodegenError> {
+    solutions_sources().iter().map(|s| generate(Lang::Rust, s, SOLUTIONS_COMMAND)).collect()
+}
+
+/// Writes a file atomically: a temporary file in the same directory, then a rename.
+pub fn write_atomic(dir: &Path, file: &GeneratedFile) -> std::io::Result<PathBuf> {
+    std::fs::create_dir_all(dir)?;
+    let path = dir.join(&file.name);
+    let tmp = dir.join(format!(".{}.tmp{}", file.name, std::process::id()));
+    std::fs::write(&tmp, &file.contents)?;
+    std::fs::rename(&tmp, &path).inspect_err(|_| {
+        let _ = std::fs::remove_file(&tmp);
+    })?;
+    Ok(path)
+}
+
+/// The files in `dir` that differ from (or are missing for) the generated ones, each with a reason.
+pub fn check(dir: &Path, files: &[GeneratedFile]) -> Vec<String> {
+    let mut out = Vec::new();
+    for f in files {
+        let path = dir.join(&f.name);
+        match std::fs::read_to_string(&path) {
+            Err(e) => out.push(format!("{}: cannot be read ({e})", path.display())),
+            Ok(text) if text != f.contents => {
+                let line = text
+                    .lines()
+                    .zip(f.contents.lines())
+                    .position(|(a, b)| a != b)
+                    .map_or_else(|| text.lines().count().min(f.contents.lines().count()) + 1, |i| i + 1);
+                out.push(format!("{}: differs from the generator's output (first at line {line})", path.display()));
+            }
+            Ok(_) => {}
+        }
+    }
+    out
+}
