@@ -167,15 +167,23 @@ impl FactoredFraction {
         // Factors linear in a variable with constant coefficients are irreducible; tidy found
         // none of them dividing the numerator, so numerator and denominator are coprime; and a
         // product of primitive factors is primitive (Gauss), so only the sign is left to fix.
+        // Other factors: numerator and denominator are coprime exactly when the numerator is
+        // coprime to each factor, and a GCD with one small factor is far cheaper than with the
+        // whole denominator.
         let b = base().read().expect("lock");
-        if t.den.iter().all(|(i, _)| b.factors[*i].root.is_some()) {
-            drop(b);
+        let others: Vec<Polynomial> = t
+            .den
+            .iter()
+            .filter(|(i, _)| b.factors[*i].root.is_none())
+            .map(|(i, _)| b.factors[*i].poly.clone())
+            .collect();
+        drop(b);
+        if others.iter().all(|f| crate::gcd::gcd(&num, f).is_constant()) {
             if den.leading_coefficient() < <Rational as Ring>::zero() {
                 return RationalFunction::from_normalized_parts(num.neg(), den.neg());
             }
             return RationalFunction::from_normalized_parts(num, den);
         }
-        drop(b);
         RationalFunction::new(num, den).expect("nonzero denominator")
     }
 }

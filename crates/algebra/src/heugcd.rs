@@ -13,7 +13,6 @@ use crate::intpoly::IntPolynomial;
 use crate::poly::Polynomial;
 use crate::ring::Rational;
 use num_bigint::BigInt;
-use num_integer::Integer;
 use num_traits::Signed;
 
 const TRIES: usize = 6;
@@ -33,7 +32,7 @@ fn heu(f: &IntPolynomial, g: &IntPolynomial, level: usize) -> Option<(IntPolynom
     if f.is_zero() || g.is_zero() {
         return None;
     }
-    let common = f.content().gcd(&g.content());
+    let common = crate::intpoly::big_gcd(&f.content(), &g.content());
     if f.is_constant() || g.is_constant() || level >= f.vars.len() {
         let h = f.constant_like(common.clone());
         return Some((h, f.div_scalar(&common), g.div_scalar(&common)));

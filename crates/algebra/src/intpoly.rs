@@ -151,7 +151,7 @@ impl IntPolynomial {
     pub fn content(&self) -> BigInt {
         let mut g = BigInt::zero();
         for (_, c) in &self.terms {
-            g = g.gcd(c);
+            g = big_gcd(&g, c);
             if g.is_one() {
                 break;
             }
@@ -284,5 +284,80 @@ impl IntPolynomial {
         } else {
             out
         }
+    }
+}
+
+/// gcd of two integers by Lehmer's algorithm (Knuth, TAOCP 4.5.2, Algorithm L): the quotient
+/// sequence is simulated on the leading 62 bits in machine words, and the big operands are
+/// updated once per simulated run by a 2×2 cofactor matrix, instead of once per quotient (as
+/// Euclid does) or per bit (as num-bigint's binary gcd does). For the thousand-bit values the
+/// heuristic GCD evaluates at, this is what its time goes to.
+pub fn big_gcd(a: &BigInt, b: &BigInt) -> BigInt {
+    use num_traits::{Signed, ToPrimitive};
+    let (mut x, mut y) = (a.abs(), b.abs());
+    if x < y {
+        std::mem::swap(&mut x, &mut y);
+    }
+    while !y.is_zero() {
+        if let (Some(p), Some(q)) = (x.to_u128(), y.to_u128()) {
+            let (mut p, mut q) = (p, q);
+            while q != 0 {
+                (p, q) = (q, p % q);
+            }
+            return BigInt::from(p);
+        }
+        let shift = x.bits().saturating_sub(62);
+        let mut xh = (&x >> shift).to_i128().expect("62 bits");
+        let mut yh = (&y >> shift).to_i128().expect("62 bits");
+        let (mut ca, mut cb, mut cc, mut cd) = (1i128, 0i128, 0i128, 1i128);
+        loop {
+            if yh + cc == 0 || yh + cd == 0 {
+                break;
+            }
+            let q = (xh + ca) / (yh + cc);
+            if q != (xh + cb) / (yh + cd) {
+                break;
+            }
+            (ca, cc) = (cc, ca - q * cc);
+            (cb, cd) = (cd, cb - q * cd);
+            (xh, yh) = (yh, xh - q * yh);
+        }
+        if cb == 0 {
+            let r = &x % &y;
+            x = y;
+            y = r;
+        } else {
+            let nx = &x * BigInt::from(ca) + &y * BigInt::from(cb);
+            let ny = &x * BigInt::from(cc) + &y * BigInt::from(cd);
+            x = nx;
+            y = ny;
+        }
+    }
+    x
+}
+
+#[cfg(test)]
+mod gcd_tests {
+    use super::big_gcd;
+    use num_bigint::BigInt;
+    use num_integer::Integer;
+
+    #[test]
+    fn lehmer_agrees_with_the_binary_gcd() {
+        let mut state: u64 = 12345;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state
+        };
+        for round in 0..300 {
+            let words = 1 + round % 40;
+            let mut big = |n: usize| (0..n).fold(BigInt::from(0), |acc, _| (acc << 64) + BigInt::from(next()));
+            let g = big(1 + round % 5);
+            let a = big(words) * &g;
+            let b = if round % 7 == 0 { -big(words / 2 + 1) * &g } else { big(words + round % 3) * &g };
+            assert_eq!(big_gcd(&a, &b), a.gcd(&b), "round {round}");
+        }
+        assert_eq!(big_gcd(&BigInt::from(0), &BigInt::from(-6)), BigInt::from(6));
+        assert_eq!(big_gcd(&BigInt::from(0), &BigInt::from(0)), BigInt::from(0));
     }
 }
