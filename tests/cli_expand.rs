@@ -152,3 +152,18 @@ fn average_derives_the_slow_dynamics_and_long_time_laws() {
     let out = run(&["average", "--vbar0", "-1"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn verify_torque_checks_the_full_series_against_the_integration() {
+    let doc = json(&["verify", "--input", "torque", "--orders", "1", "--eps", "0.005,0.01", "--format", "json"]);
+    assert_eq!(doc["input"], "torque");
+    assert_eq!(doc["mode"], "full");
+    let fits = doc["fits"].as_array().unwrap();
+    assert!(!fits.is_empty());
+    for f in fits {
+        assert_eq!(f["agrees"], true, "{f}");
+        assert!(f["fitted"].is_number(), "{f}");
+    }
+    let out = run(&["verify", "--input", "torque", "--orders", "4"]);
+    assert_eq!(out.status.code(), Some(2));
+}

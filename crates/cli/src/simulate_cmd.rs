@@ -280,6 +280,9 @@ pub fn figures(args: &FiguresArgs, out: &mut dyn Write) -> Result<(), CliError> 
     let mut files = files.map_err(|e| CliError::failed(e.to_string()))?;
     files.extend(fig5(&args.out, &mut progress)?);
     progress.finish();
+    progress.update("figs. 6-8 (torque input, t up to 3000)", 0.0);
+    files.extend(torque_figures(&args.out)?);
+    progress.finish();
     let mut text = String::new();
     for f in files {
         text.push_str(&format!("{}  {}\n", f.path.display(), f.description));
@@ -369,5 +372,127 @@ fn fig5(dir: &std::path::Path, progress: &mut Progress) -> Result<Vec<twistcar_f
         path,
         description: "Fig. 5c: mean acceleration, simulation vs eps^2 and order-6 laws".into(),
     });
+    Ok(out)
+}
+
+/// Figs. 6–8: torque input (the data comes from `twistcar-verify`).
+fn torque_figures(dir: &std::path::Path) -> Result<Vec<twistcar_figures::FigureFile>, CliError> {
+    use twistcar_figures::{write_csv, FigureFile, LinePlot, LineStyle, Series};
+    let fail = |e: twistcar_figures::FigureError| CliError::failed(e.to_string());
+    let zip = |a: &[f64], b: &[f64]| a.iter().copied().zip(b.iter().copied()).collect::<Vec<_>>();
+    let mut out = Vec::new();
+    let mut plot =
+        |name: &str, title: String, x: &str, y: &str, series: Vec<Series>, desc: &str| -> Result<(), CliError> {
+            let path = dir.join(format!("{name}.svg"));
+            LinePlot { title, x_label: x.into(), y_label: y.into(), series, ..Default::default() }
+                .write_svg(&path, 800, 420)
+                .map_err(fail)?;
+            out.push(FigureFile { path, description: desc.to_string() });
+            Ok(())
+        };
+    let d6 = twistcar_verify::fig6_data().map_err(CliError::failed)?;
+    for (name, label, sim, ser, order) in [
+        ("fig6a_vx", "v_x", &d6.vx_simulated, &d6.vx_series, "(26)"),
+        ("fig6b_phi", "phi [rad]", &d6.phi_simulated, &d6.phi_series, "(22)"),
+        ("fig6c_theta", "theta [rad]", &d6.theta_simulated, &d6.theta_series, "(25)"),
+    ] {
+        plot(
+            name,
+            format!(
+                "Fig. 6  {label}: torque input, simulation vs leading order {order}, eps = {}, v0 = {}",
+                d6.eps, d6.v0
+            ),
+            "t",
+            label,
+            vec![
+                Series::solid("simulation", zip(&d6.t, sim)),
+                Series::solid(format!("steady series {order}"), zip(&d6.t, ser)).with_style(LineStyle::Dashed),
+            ],
+            "Fig. 6: torque input, simulation vs the leading-order steady solution",
+        )?;
+        let rows: Vec<Vec<f64>> = d6.t.iter().zip(sim.iter().zip(ser)).map(|(t, (a, b))| vec![*t, *a, *b]).collect();
+        write_csv(&dir.join(format!("{name}.csv")), &["t", "simulation", "series"], &rows).map_err(fail)?;
+    }
+    let d7 = twistcar_verify::fig7_data().map_err(CliError::failed)?;
+    plot(
+        "fig7a_mean_speed",
+        format!("Fig. 7a  v(t), extrema, moving average, vbar(t) of (31); eps = {}, vbar0 = {}", d7.eps, d7.vbar0),
+        "t",
+        "v",
+        vec![
+            Series::solid("simulation v(t)", zip(&d7.t, &d7.v_simulated)),
+            Series::solid("extrema", d7.extrema.clone()).with_style(LineStyle::Crosses),
+            Series::solid("moving average of extrema", d7.moving_average.clone()).with_style(LineStyle::Circles),
+            Series::solid("vbar(t) from (31)", zip(&d7.t, &d7.vbar)).with_style(LineStyle::Dashed),
+        ],
+        "Fig. 7a: mean speed, simulation vs the averaged (31)",
+    )?;
+    for (name, label, c, i) in [
+        ("fig7b_phi_error", "error of phi", &d7.phi_error_constant, &d7.phi_error_improved),
+        ("fig7c_theta_error", "error of theta", &d7.theta_error_constant, &d7.theta_error_improved),
+    ] {
+        plot(
+            name,
+            format!("Fig. 7  {label}: constant v0 vs v0 -> vbar(t)"),
+            "t",
+            label,
+            vec![
+                Series::solid("constant v0", zip(&d7.t, c)),
+                Series::solid("updated vbar(t)", zip(&d7.t, i)).with_style(LineStyle::Dashed),
+            ],
+            "Fig. 7b/c: errors of the leading-order solution, constant v0 vs vbar(t)",
+        )?;
+    }
+    let rows: Vec<Vec<f64>> = (0..d7.t.len())
+        .map(|k| {
+            vec![
+                d7.t[k],
+                d7.v_simulated[k],
+                d7.vbar[k],
+                d7.phi_error_constant[k],
+                d7.phi_error_improved[k],
+                d7.theta_error_constant[k],
+                d7.theta_error_improved[k],
+            ]
+        })
+        .collect();
+    write_csv(
+        &dir.join("fig7.csv"),
+        &["t", "v", "vbar", "phi_error_constant", "phi_error_improved", "theta_error_constant", "theta_error_improved"],
+        &rows,
+    )
+    .map_err(fail)?;
+    let d8 = twistcar_verify::fig8_data(3000.0).map_err(CliError::failed)?;
+    let lg = |p: &[(f64, f64)]| {
+        p.iter().filter(|(t, a)| *t > 0.0 && *a > 0.0).map(|(t, a)| (t.log10(), a.log10())).collect::<Vec<_>>()
+    };
+    let law = |d: f64, e: f64| {
+        (1..=60)
+            .map(|i| 10f64.powf(i as f64 * 3.5 / 60.0))
+            .map(|t| (t.log10(), (d * t.powf(e)).log10()))
+            .collect::<Vec<_>>()
+    };
+    plot(
+        "fig8_decay",
+        format!(
+            "Fig. 8  peaks of |phi| and |theta - mean| (eps = {}, vbar0 = {}): fitted slopes {:.3}, {:.3}",
+            d8.eps, d8.vbar0, d8.phi_fitted, d8.theta_fitted
+        ),
+        "log10 t",
+        "log10 amplitude",
+        vec![
+            Series::solid("peaks of |phi|", lg(&d8.phi_peaks)).with_style(LineStyle::Crosses),
+            Series::solid("peaks of |theta - mean|", lg(&d8.theta_peaks)).with_style(LineStyle::Crosses),
+            Series::solid(format!("d_phi t^({:.1})", d8.phi_exponent), law(d8.d_phi, d8.phi_exponent))
+                .with_style(LineStyle::Dashed),
+            Series::solid(format!("d_theta t^({:.1})", d8.theta_exponent), law(d8.d_theta, d8.theta_exponent))
+                .with_style(LineStyle::Dashed),
+        ],
+        "Fig. 8: long-time decay of the oscillations against t^(-2/5), t^(-1/5)",
+    )?;
+    let rows: Vec<Vec<f64>> = d8.phi_peaks.iter().map(|(t, a)| vec![*t, *a]).collect();
+    write_csv(&dir.join("fig8_phi_peaks.csv"), &["t", "abs_phi"], &rows).map_err(fail)?;
+    let rows: Vec<Vec<f64>> = d8.theta_peaks.iter().map(|(t, a)| vec![*t, *a]).collect();
+    write_csv(&dir.join("fig8_theta_peaks.csv"), &["t", "theta_amplitude"], &rows).map_err(fail)?;
     Ok(out)
 }

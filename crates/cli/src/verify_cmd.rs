@@ -8,7 +8,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use twistcar_figures::{LinePlot, Series};
 use twistcar_perturb::Configuration;
-use twistcar_verify::{default_points, verify_angle, VerifyReport};
+use twistcar_verify::{default_points, default_torque_points, verify_angle, verify_torque, VerifyReport};
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ReportFormat {
@@ -20,21 +20,21 @@ pub enum ReportFormat {
 /// Flags of `twistcar verify`.
 #[derive(Args, Debug)]
 pub struct VerifyArgs {
-    /// Which input (only the steering angle so far).
+    /// Which input; the torque input is checked with its `full` series (transients included).
     #[arg(long, value_enum, default_value_t = crate::expand_cmd::InputKind::Angle)]
     input: crate::expand_cmd::InputKind,
     /// Nominal steering angle.
     #[arg(long, value_enum, default_value_t = Phi0::Zero)]
     phi0: Phi0,
-    /// Orders N of the series to check, comma-separated (each 1..=20).
-    #[arg(long, default_value = "1,2,3,4,5,6,7,8")]
-    orders: String,
-    /// Amplitudes, comma-separated, each in (0, 0.5].
-    #[arg(long, default_value = "0.01,0.02,0.05,0.1,0.2")]
-    eps: String,
-    /// End of the time window [0, T].
-    #[arg(long, default_value_t = 10.0)]
-    t_end: f64,
+    /// Orders N of the series to check, comma-separated (each 1..=20; torque 1..=3, where 3 takes minutes) [default: 1..8; torque 1,2].
+    #[arg(long)]
+    orders: Option<String>,
+    /// Amplitudes, comma-separated, each in (0, 0.5] [default: 0.01,0.02,0.05,0.1,0.2; torque 0.0025..0.02].
+    #[arg(long)]
+    eps: Option<String>,
+    /// End of the time window [0, T] [default: 10; torque 4].
+    #[arg(long)]
+    t_end: Option<f64>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
     format: ReportFormat,
@@ -53,30 +53,46 @@ fn list<T: std::str::FromStr>(flag: &str, text: &str) -> Result<Vec<T>, CliError
 
 /// `twistcar verify`.
 pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    if args.input == crate::expand_cmd::InputKind::Torque {
-        return Err(CliError::failed(
-            "--input torque is not implemented yet (the torque expansion is a separate issue)",
-        ));
+    let torque = args.input == crate::expand_cmd::InputKind::Torque;
+    // The torque input's forcing is 1/(alpha beta)^2 times the input, so its defaults are smaller.
+    let orders_text =
+        args.orders.clone().unwrap_or_else(|| if torque { "1,2,3".into() } else { "1,2,3,4,5,6,7,8".into() });
+    let eps_text = args.eps.clone().unwrap_or_else(|| {
+        if torque {
+            "0.0025,0.005,0.01,0.02".into()
+        } else {
+            "0.01,0.02,0.05,0.1,0.2".into()
+        }
+    });
+    let t_end = args.t_end.unwrap_or(if torque { 4.0 } else { 10.0 });
+    let orders: Vec<usize> = list("orders", &orders_text)?;
+    if torque {
+        // The full series is expanded two orders further; through eps^5 it takes minutes.
+        if let Some(n) = orders.iter().find(|n| !(1..=3).contains(*n)) {
+            return Err(CliError::usage(format!("--orders: {n} is out of range for --input torque: need 1 <= N <= 3")));
+        }
     }
-    let orders: Vec<usize> = list("orders", &args.orders)?;
     if let Some(n) = orders.iter().find(|n| !(1..=20).contains(*n)) {
         return Err(CliError::usage(format!("--orders: {n} is out of range: need 1 <= N <= 20")));
     }
-    let eps: Vec<f64> = list("eps", &args.eps)?;
+    let eps: Vec<f64> = list("eps", &eps_text)?;
     if let Some(e) = eps.iter().find(|e| !(e.is_finite() && **e > 0.0 && **e <= 0.5)) {
         return Err(CliError::usage(format!("--eps: {e} is out of range: need 0 < eps <= 0.5")));
     }
-    if !(args.t_end.is_finite() && args.t_end > 0.0 && args.t_end <= 1000.0) {
-        return Err(CliError::usage(format!("--t-end {} is out of range: need 0 < t-end <= 1000", args.t_end)));
+    if !(t_end.is_finite() && t_end > 0.0 && t_end <= 1000.0) {
+        return Err(CliError::usage(format!("--t-end {t_end} is out of range: need 0 < t-end <= 1000")));
     }
     let config = match args.phi0 {
         Phi0::Zero => Configuration::Twistcar,
         Phi0::Pi => Configuration::RollerRacer,
     };
     let mut progress = Progress::new();
-    let report = verify_angle(config, &default_points(), &orders, &eps, args.t_end, &mut |d, n| {
-        progress.update(&format!("simulations {d}/{n}"), d as f64 / n as f64)
-    });
+    let mut tick = |d: usize, n: usize| progress.update(&format!("simulations {d}/{n}"), d as f64 / n as f64);
+    let report = if torque {
+        verify_torque(config, &default_torque_points(), &orders, &eps, t_end, &mut tick)
+    } else {
+        verify_angle(config, &default_points(), &orders, &eps, t_end, &mut tick)
+    };
     progress.finish();
     let report = report.map_err(CliError::failed)?;
     if let Some(path) = &args.svg {

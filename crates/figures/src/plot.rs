@@ -10,6 +10,10 @@ pub enum LineStyle {
     Solid,
     Dashed,
     Dotted,
+    /// Unconnected circles (extrema, averages).
+    Circles,
+    /// Unconnected crosses.
+    Crosses,
 }
 
 /// One named curve.
@@ -127,6 +131,8 @@ impl LinePlot {
                 LineStyle::Solid => chart.draw_series(LineSeries::new(pts, style)),
                 LineStyle::Dashed => chart.draw_series(DashedLineSeries::new(pts, 8, 5, style)),
                 LineStyle::Dotted => chart.draw_series(DashedLineSeries::new(pts, 2, 4, style)),
+                LineStyle::Circles => chart.draw_series(pts.map(|p| Circle::new(p, 3, color.stroke_width(1)))),
+                LineStyle::Crosses => chart.draw_series(pts.map(|p| Cross::new(p, 3, color.stroke_width(1)))),
             }
             .map_err(|e| draw(&e))?;
             if !s.label.is_empty() {

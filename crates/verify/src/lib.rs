@@ -9,11 +9,15 @@
 //!
 //! It owns the comparison and its report; it must not derive anything itself.
 
+mod torque_figures;
+
+pub use torque_figures::{fig6_data, fig7_data, fig8_data, Fig6Data, Fig7Data, Fig8Data};
+
 use serde::Serialize;
 use std::collections::HashMap;
 use twistcar_algebra::{rational, EpsSeries, PoissonSeries, Rational, Ring};
 use twistcar_numeric::{simulate, Actuation, InputSignal, IntegratorOptions, Simulation, SimulationSpec, Vehicle};
-use twistcar_perturb::{at_point, expand_angle, AngleExpansion, Configuration};
+use twistcar_perturb::{at_point, expand_angle, expand_torque, AngleExpansion, Configuration, TorqueMode};
 
 /// A parameter point, exact.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -24,7 +28,7 @@ pub struct ParameterPoint {
 }
 
 impl ParameterPoint {
-    fn exact(&self) -> HashMap<String, Rational> {
+    pub(crate) fn exact(&self) -> HashMap<String, Rational> {
         [
             ("alpha".to_string(), rational(self.alpha.0, self.alpha.1)),
             ("beta".to_string(), rational(self.beta.0, self.beta.1)),
@@ -81,6 +85,10 @@ pub struct SlopeFit {
 /// The whole comparison.
 #[derive(Clone, Debug, Serialize)]
 pub struct VerifyReport {
+    /// "angle" or "torque".
+    pub input: &'static str,
+    /// "full" for the torque input.
+    pub mode: Option<&'static str>,
     pub configuration: &'static str,
     pub t_end: f64,
     pub eps: Vec<f64>,
@@ -93,8 +101,13 @@ pub struct VerifyReport {
     pub vanishing_orders: Vec<String>,
 }
 
-fn eval(s: &EpsSeries<PoissonSeries<Rational>>, order: usize, eps: f64, t: f64) -> f64 {
-    s.coefficients().iter().take(order + 1).enumerate().map(|(k, c)| c.eval_f64(t) * eps.powi(k as i32)).sum()
+pub(crate) fn eval(s: &EpsSeries<PoissonSeries<Rational>>, order: usize, eps: f64, t: f64, rates: [f64; 2]) -> f64 {
+    s.coefficients()
+        .iter()
+        .take(order + 1)
+        .enumerate()
+        .map(|(k, c)| c.eval_f64_with_rates(t, rates) * eps.powi(k as i32))
+        .sum()
 }
 
 /// Simulates the nondimensional vehicle (m = 1, l = 1, ω = 1) under φ = φ0 + ε sin t with v(0) = v0.
@@ -118,32 +131,38 @@ pub fn simulate_angle(
     simulate(&spec, &mut |_| {}).map_err(|e| e.to_string())
 }
 
-/// Runs the comparison. `progress(done, total)` after each simulation.
-pub fn verify_angle(
-    config: Configuration,
+type Exact = EpsSeries<PoissonSeries<Rational>>;
+
+/// The series of one parameter point: v_x, θ, and the basis rates of exponential factors.
+struct PointSeries {
+    vx: Exact,
+    theta: Exact,
+    rates: [f64; 2],
+}
+
+/// Errors and fits for every point, order and ε.
+#[allow(clippy::too_many_arguments)]
+fn compare(
     points: &[ParameterPoint],
     orders: &[usize],
     eps_list: &[f64],
     t_end: f64,
+    floor: f64,
+    series_at: &dyn Fn(&ParameterPoint) -> Result<PointSeries, String>,
+    simulate_at: &dyn Fn(&ParameterPoint, f64) -> Result<Simulation, String>,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<VerifyReport, String> {
+) -> Result<(Vec<ErrorRow>, Vec<SlopeFit>), String> {
     let max_order = orders.iter().copied().max().unwrap_or(1);
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
-    // Two orders beyond the largest, to know which omitted orders vanish.
-    let e: AngleExpansion = expand_angle(&reduced, config, max_order + 2, &mut |_, _| {}).map_err(|e| e.to_string())?;
-    let floor = 1e-10;
     let mut rows = Vec::new();
     let mut fits = Vec::new();
     let total = points.len() * eps_list.len();
     let mut done = 0;
     for p in points {
-        let exact = p.exact();
-        let vx = at_point(&e.vx, &exact).map_err(|e| e.to_string())?;
-        let theta = at_point(&e.theta, &exact).map_err(|e| e.to_string())?;
+        let ps = series_at(p)?;
         let sims: Vec<Simulation> = eps_list
             .iter()
             .map(|&eps| {
-                let s = simulate_angle(config, p, eps, t_end);
+                let s = simulate_at(p, eps);
                 done += 1;
                 progress(done, total);
                 s
@@ -156,14 +175,14 @@ pub fn verify_angle(
                 for i in 0..=400 {
                     let t = t_end * i as f64 / 400.0;
                     let s = sim.sample(t).expect("inside");
-                    ex = ex.max((s.vx - eval(&vx, n, eps, t)).abs());
-                    et = et.max((s.theta - eval(&theta, n, eps, t)).abs());
+                    ex = ex.max((s.vx - eval(&ps.vx, n, eps, t, ps.rates)).abs());
+                    et = et.max((s.theta - eval(&ps.theta, n, eps, t, ps.rates)).abs());
                 }
                 rows.push(ErrorRow { point: p.label(), order: n, eps, error_vx: ex, error_theta: et });
                 errs.0.push(ex);
                 errs.1.push(et);
             }
-            for (quantity, series, err) in [("vx", &vx, &errs.0), ("theta", &theta, &errs.1)] {
+            for (quantity, series, err) in [("vx", &ps.vx, &errs.0), ("theta", &ps.theta, &errs.1)] {
                 let predicted = (n + 1..=max_order + 2).find(|k| !series.coeff(*k).is_zero()).unwrap_or(max_order + 3);
                 let used: Vec<(f64, f64)> = eps_list
                     .iter()
@@ -188,15 +207,51 @@ pub fn verify_angle(
             }
         }
     }
-    let parity = |s: &twistcar_perturb::Series| -> Vec<usize> {
-        (0..=max_order + 2).filter(|k| s.coeff(*k).is_zero()).collect()
+    Ok((rows, fits))
+}
+
+fn vanishing(
+    vx: &twistcar_perturb::Series,
+    theta: &twistcar_perturb::Series,
+    upto: usize,
+    reason: &str,
+) -> Vec<String> {
+    let parity =
+        |s: &twistcar_perturb::Series| -> Vec<usize> { (0..=upto).filter(|k| s.coeff(*k).is_zero()).collect() };
+    vec![
+        format!("vx vanishes identically at orders {:?}", parity(vx)),
+        format!("theta vanishes identically at orders {:?}", parity(theta)),
+        reason.to_string(),
+    ]
+}
+
+/// Runs the comparison for the angle input. `progress(done, total)` after each simulation.
+pub fn verify_angle(
+    config: Configuration,
+    points: &[ParameterPoint],
+    orders: &[usize],
+    eps_list: &[f64],
+    t_end: f64,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<VerifyReport, String> {
+    let max_order = orders.iter().copied().max().unwrap_or(1);
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
+    // Two orders beyond the largest, to know which omitted orders vanish.
+    let e: AngleExpansion = expand_angle(&reduced, config, max_order + 2, &mut |_, _| {}).map_err(|e| e.to_string())?;
+    let floor = 1e-10;
+    let series_at = |p: &ParameterPoint| -> Result<PointSeries, String> {
+        let exact = p.exact();
+        Ok(PointSeries {
+            vx: at_point(&e.vx, &exact).map_err(|e| e.to_string())?,
+            theta: at_point(&e.theta, &exact).map_err(|e| e.to_string())?,
+            rates: [0.0, 0.0],
+        })
     };
-    let vanishing_orders = vec![
-        format!("vx vanishes identically at orders {:?}", parity(&e.vx)),
-        format!("theta vanishes identically at orders {:?}", parity(&e.theta)),
-        "reason: phi -> 2 phi0 - phi (eps -> -eps) maps solutions to mirror images, under which vx is even and theta odd".to_string(),
-    ];
+    let simulate_at = |p: &ParameterPoint, eps: f64| simulate_angle(config, p, eps, t_end);
+    let (rows, fits) = compare(points, orders, eps_list, t_end, floor, &series_at, &simulate_at, progress)?;
     Ok(VerifyReport {
+        input: "angle",
+        mode: None,
         configuration: config.phi0_name(),
         t_end,
         eps: eps_list.to_vec(),
@@ -204,7 +259,87 @@ pub fn verify_angle(
         accuracy_floor: floor,
         rows,
         fits,
-        vanishing_orders,
+        vanishing_orders: vanishing(&e.vx, &e.theta, max_order + 2, "reason: phi -> 2 phi0 - phi (eps -> -eps) maps solutions to mirror images, under which vx is even and theta odd"),
+    })
+}
+
+/// Simulates the nondimensional vehicle under τ = ε sin t from φ(0) = φ0, u(0) = 0, v(0) = v0.
+pub fn simulate_torque(
+    config: Configuration,
+    point: &ParameterPoint,
+    eps: f64,
+    t_end: f64,
+) -> Result<Simulation, String> {
+    let (a, b, v0) = (ParameterPoint::f(point.alpha), ParameterPoint::f(point.beta), ParameterPoint::f(point.v0));
+    let phi0 = if config == Configuration::Twistcar { 0.0 } else { std::f64::consts::PI };
+    let spec = SimulationSpec {
+        vehicle: Vehicle { m: 1.0, l1: b, l2: 1.0 - b, l3: a },
+        actuation: Actuation::Torque {
+            tau: InputSignal::sine(0.0, eps, 1.0, 0.0),
+            phi_initial: phi0,
+            phidot_initial: 0.0,
+        },
+        initial_pose: [0.0; 3],
+        xdot_initial: (phi0.cos() - a) * v0,
+        t_end,
+        options: IntegratorOptions { rtol: 1e-13, atol: 1e-15, ..Default::default() },
+    };
+    simulate(&spec, &mut |_| {}).map_err(|e| e.to_string())
+}
+
+/// The default points of the torque comparison (the forcing is 1/(αβ)² times the input).
+pub fn default_torque_points() -> Vec<ParameterPoint> {
+    vec![
+        ParameterPoint { alpha: (1, 5), beta: (1, 2), v0: (1, 1) },
+        ParameterPoint { alpha: (3, 10), beta: (2, 5), v0: (1, 2) },
+    ]
+}
+
+/// Runs the comparison for the torque input with the `full` series (transients included), which
+/// must converge at the rate of the first omitted nonzero order from t = 0.
+pub fn verify_torque(
+    config: Configuration,
+    points: &[ParameterPoint],
+    orders: &[usize],
+    eps_list: &[f64],
+    t_end: f64,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<VerifyReport, String> {
+    let max_order = orders.iter().copied().max().unwrap_or(1);
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
+    let e =
+        expand_torque(&reduced, config, TorqueMode::Full, max_order + 2, &mut |_, _| {}).map_err(|e| e.to_string())?;
+    let floor = 1e-10;
+    let series_at = |p: &ParameterPoint| -> Result<PointSeries, String> {
+        let exact = p.exact();
+        let mut rates = [0.0; 2];
+        for (r, l) in rates.iter_mut().zip(&e.linearization.eigenvalues) {
+            *r = twistcar_algebra::rational_to_f64(&l.eval_rational(&exact).map_err(|e| e.to_string())?);
+        }
+        Ok(PointSeries {
+            vx: at_point(&e.vx, &exact).map_err(|e| e.to_string())?,
+            theta: at_point(&e.theta, &exact).map_err(|e| e.to_string())?,
+            rates,
+        })
+    };
+    let simulate_at = |p: &ParameterPoint, eps: f64| simulate_torque(config, p, eps, t_end);
+    let (rows, fits) = compare(points, orders, eps_list, t_end, floor, &series_at, &simulate_at, progress)?;
+    Ok(VerifyReport {
+        input: "torque",
+        mode: Some("full"),
+        configuration: config.phi0_name(),
+        t_end,
+        eps: eps_list.to_vec(),
+        orders: orders.to_vec(),
+        accuracy_floor: floor,
+        rows,
+        fits,
+        vanishing_orders: vanishing(
+            &e.vx,
+            &e.theta,
+            max_order + 2,
+            "reason: tau -> -tau (eps -> -eps) maps solutions to mirror images, under which vx is even and theta odd",
+        ),
     })
 }
 
@@ -217,8 +352,8 @@ impl VerifyReport {
     /// A Markdown report: slope table, then the error table.
     pub fn markdown(&self) -> String {
         let mut out = format!(
-            "# Series vs integration (phi0 = {}, t in [0, {}])\n\nErrors are max |series - simulation| over the window; slopes are fitted on the eps with error > {:e} (the integration's accuracy).\n\n",
-            self.configuration, self.t_end, self.accuracy_floor
+            "# Series vs integration ({} input, phi0 = {}, t in [0, {}])\n\nErrors are max |series - simulation| over the window; slopes are fitted on the eps with error > {:e} (the integration's accuracy).\n\n",
+            self.input, self.configuration, self.t_end, self.accuracy_floor
         );
         for v in &self.vanishing_orders {
             out.push_str(&format!("- {v}\n"));
@@ -249,7 +384,10 @@ impl VerifyReport {
 
     /// Plain text (the same tables, fixed-width).
     pub fn text(&self) -> String {
-        let mut out = format!("series vs integration, phi0 = {}, t in [0, {}]\n", self.configuration, self.t_end);
+        let mut out = format!(
+            "series vs integration, {} input, phi0 = {}, t in [0, {}]\n",
+            self.input, self.configuration, self.t_end
+        );
         for v in &self.vanishing_orders {
             out.push_str(&format!("  {v}\n"));
         }
@@ -325,9 +463,9 @@ pub fn fig5_data(progress: &mut dyn FnMut(usize, usize)) -> Result<Fig5Data, Str
     Ok(Fig5Data {
         eps,
         theta_simulated: samples.iter().map(|s| s.theta).collect(),
-        theta_series: t.iter().map(|&x| eval(&theta, 3, eps, x)).collect(),
+        theta_series: t.iter().map(|&x| eval(&theta, 3, eps, x, [0.0, 0.0])).collect(),
         vx_simulated: samples.iter().map(|s| s.vx).collect(),
-        vx_series: t.iter().map(|&x| eval(&vx, 2, eps, x)).collect(),
+        vx_series: t.iter().map(|&x| eval(&vx, 2, eps, x, [0.0, 0.0])).collect(),
         t,
         mean_acceleration_simulated: measured,
         mean_acceleration_eps2: sweep.iter().map(|x| a2 * x * x).collect(),
