@@ -28,7 +28,7 @@ pub struct Cli {
 enum Command {
     /// Integrate the full constrained model and print a time series (CSV) or samples + summary (JSON).
     Simulate(Box<simulate_cmd::SimulateArgs>),
-    /// Simulate the paper's nominal vehicle and write Figs. 2, 3, 4 as SVG, with the CSV behind each.
+    /// Write the paper's Figs. 2-8 as SVG with the CSV behind each (simulations, and the engine's series beside them).
     Figures(simulate_cmd::FiguresArgs),
     /// Derive the reduced equations (9)-(12) of the twistcar and print Table 1 (text, LaTeX, Markdown, JSON).
     Reduce(expand_cmd::ReduceArgs),

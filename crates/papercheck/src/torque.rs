@@ -1,0 +1,281 @@
+//! Sections 3.2–3.3 (torque input): Proposition 2, the linearization (27)–(28), Table 2's
+//! legible entries, the averaged (30)–(31) and the long-time laws, against the engine; the
+//! integration decides differences.
+
+use crate::{parse_time_series, Entry, Outcome, Ts};
+use std::collections::HashMap;
+use twistcar_algebra::{rational, rational_to_f64, Polynomial, Rational, RationalFunction, Ring};
+use twistcar_numeric::{BodyModel, BodyVelocity};
+use twistcar_perturb::{
+    at_point, expand_torque, linearize, mean_rate, mean_speed, slow_dynamics, time_derivative, Configuration,
+    Linearization, SlowDynamics, TorqueExpansion, TorqueMode, VBAR,
+};
+use twistcar_verify::{simulate_torque, ParameterPoint};
+
+/// The transcription of Sections 3.2–3.3.
+pub const SECTION_3_2: &str = include_str!("../data/section-3.2.txt");
+
+/// The paper's point for the torque input: α = 0.2, β = 0.5, v0 = 3.
+fn paper_point() -> ParameterPoint {
+    ParameterPoint { alpha: (1, 5), beta: (1, 2), v0: (3, 1) }
+}
+
+fn exact(p: &ParameterPoint) -> HashMap<String, Rational> {
+    [
+        ("alpha".to_string(), rational(p.alpha.0, p.alpha.1)),
+        ("beta".to_string(), rational(p.beta.0, p.beta.1)),
+        ("v0".to_string(), rational(p.v0.0, p.v0.1)),
+    ]
+    .into()
+}
+
+fn quantity<'a>(e: &'a TorqueExpansion, q: &str) -> Result<&'a twistcar_perturb::Series, String> {
+    e.quantities().into_iter().find(|(n, _)| *n == q).map(|(_, s)| s).ok_or_else(|| format!("unknown quantity '{q}'"))
+}
+
+fn value(r: &RationalFunction, point: &HashMap<String, Rational>) -> f64 {
+    r.eval_rational(point).map(|q| rational_to_f64(&q)).unwrap_or(f64::NAN)
+}
+
+/// Checks every entry (σ = ±1 for the linearization, σ = 1 otherwise).
+pub fn check_torque(entries: &[Entry]) -> Result<Vec<Outcome>, String> {
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
+    let tc = expand_torque(&reduced, Configuration::Twistcar, TorqueMode::Steady, 4, &mut |_, _| {})
+        .map_err(|e| e.to_string())?;
+    let slow = slow_dynamics(&tc).map_err(|e| e.to_string())?;
+    let mut out = Vec::new();
+    for entry in entries {
+        let kind = entry.compare.0.as_str();
+        let configs: &[Configuration] = match kind {
+            "matrix" | "forcing" | "eigenvalues" => &[Configuration::Twistcar, Configuration::RollerRacer],
+            _ => &[Configuration::Twistcar],
+        };
+        for &config in configs {
+            let lin = linearize(&reduced, config).map_err(|e| e.to_string())?;
+            let diffs = differences(entry, config, &tc, &lin, &slow)?;
+            let evidence = if diffs.is_empty() { None } else { Some(evidence(entry, &tc, &slow)?) };
+            out.push(Outcome {
+                id: entry.id.clone(),
+                title: entry.title.clone(),
+                phi0: config.phi0_name(),
+                difference: (!diffs.is_empty()).then_some(diffs),
+                evidence,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// paper − engine per order (empty when the formula holds).
+fn differences(
+    entry: &Entry,
+    config: Configuration,
+    tc: &TorqueExpansion,
+    lin: &Linearization,
+    slow: &SlowDynamics,
+) -> Result<Vec<(usize, String)>, String> {
+    let sigma = config.sigma();
+    let (kind, q) = (entry.compare.0.as_str(), entry.compare.1.as_str());
+    let mut diffs = Vec::new();
+    if kind == "eigenvalues" {
+        let paper: Vec<RationalFunction> = entry
+            .orders
+            .iter()
+            .map(|(_, t)| parse_time_series(t, sigma).map(|ts| ts.mean()))
+            .collect::<Result<_, _>>()?;
+        let same = paper.len() == 2
+            && ((paper[0] == lin.eigenvalues[0] && paper[1] == lin.eigenvalues[1])
+                || (paper[0] == lin.eigenvalues[1] && paper[1] == lin.eigenvalues[0]));
+        if !same {
+            diffs.push((
+                1,
+                format!(
+                    "paper {{{}, {}}}, engine {{{}, {}}}",
+                    paper[0], paper[1], lin.eigenvalues[0], lin.eigenvalues[1]
+                ),
+            ));
+        }
+        return Ok(diffs);
+    }
+    for (k, text) in &entry.orders {
+        let paper = parse_time_series(text, sigma)?;
+        let engine: Ts = match kind {
+            "series" => quantity(tc, q)?.coeff(*k),
+            "rate" => time_derivative(quantity(tc, q)?).coeff(*k),
+            "mean" => Ts::constant(mean_rate(quantity(tc, q)?, *k)),
+            "matrix" => {
+                let (i, j) = match q {
+                    "u,u" => (1, 1),
+                    "u,phi" => (1, 2),
+                    "phi,u" => (2, 1),
+                    other => return Err(format!("unknown matrix entry '{other}'")),
+                };
+                Ts::constant(lin.matrix[i][j].clone())
+            }
+            "forcing" => Ts::constant(lin.forcing[1].clone()),
+            "slowest" => {
+                let parts: Vec<Rational> = q
+                    .split(',')
+                    .map(|x| x.parse::<Rational>().map_err(|_| format!("bad point '{q}'")))
+                    .collect::<Result<_, _>>()?;
+                let point: HashMap<String, Rational> =
+                    ["alpha", "beta", "v0"].iter().zip(parts).map(|(n, v)| (n.to_string(), v)).collect();
+                let values: Vec<Rational> = lin
+                    .eigenvalues
+                    .iter()
+                    .map(|l| l.eval_rational(&point).map_err(|e| e.to_string()))
+                    .collect::<Result<_, _>>()?;
+                let slowest = values.into_iter().max().expect("two eigenvalues");
+                Ts::constant(RationalFunction::constant(slowest))
+            }
+            "implicit" => {
+                let vb = RationalFunction::var(VBAR);
+                let mut acc = RationalFunction::zero();
+                for c in slow.implicit.iter().rev() {
+                    acc = acc.mul(&vb).add(c);
+                }
+                Ts::constant(acc)
+            }
+            "decay" => {
+                let law = if q == "phi" { &slow.phi_amplitude } else { &slow.theta_amplitude };
+                Ts::constant(RationalFunction::constant(slow.decay_exponent(law)))
+            }
+            other => return Err(format!("unknown comparison '{other}'")),
+        };
+        let d = paper.sub(&engine);
+        if !d.is_empty() {
+            diffs.push((*k, d.to_string()));
+        }
+    }
+    Ok(diffs)
+}
+
+fn slope(eps: &[f64], err: &[f64]) -> f64 {
+    let x: Vec<f64> = eps.iter().map(|e| e.ln()).collect();
+    let y: Vec<f64> = err.iter().map(|e| e.max(1e-300).ln()).collect();
+    twistcar_numeric::least_squares_slope(&x, &y)
+}
+
+/// Simulated (v, u, θ, v_x, φ) at t.
+fn simulated(sim: &twistcar_numeric::Simulation, body: &BodyModel, t: f64) -> HashMap<&'static str, f64> {
+    let s = sim.sample(t).expect("inside");
+    let vb = BodyVelocity::new(s.vx, s.vy, s.thetadot, s.phidot);
+    let (v, u) = body.reduced_coordinates(s.phi, &vb);
+    [("v", v), ("u", u), ("theta", s.theta), ("vx", s.vx), ("phi", s.phi)].into_iter().collect()
+}
+
+/// What the full-model integration says about a difference.
+fn evidence(entry: &Entry, tc: &TorqueExpansion, slow: &SlowDynamics) -> Result<String, String> {
+    let p = paper_point();
+    let point = exact(&p);
+    let body = BodyModel { alpha: 0.2, beta: 0.5 };
+    let (kind, q) = (entry.compare.0.as_str(), entry.compare.1.as_str());
+    match kind {
+        "series" | "rate" => {
+            // After the transient (slowest e^{-4.8 t}) on t in [6, 12]: a correct order-1 term
+            // leaves an error like eps^3 (the eps^2 terms of phi, u, theta vanish); a wrong one, eps.
+            let engine = quantity(tc, q)?;
+            let top = entry.orders.iter().map(|(k, _)| *k).max().unwrap_or(0);
+            let mut coeffs: Vec<Ts> = (0..=top).map(|k| engine.coeff(k)).collect();
+            for (k, text) in &entry.orders {
+                let mut ts = parse_time_series(text, 1)?;
+                if kind == "rate" {
+                    ts = ts.integrate();
+                }
+                coeffs[*k] = ts;
+            }
+            let paper = twistcar_algebra::EpsSeries::new(coeffs, top);
+            let (pa, en) = (
+                at_point(&paper, &point).map_err(|e| e.to_string())?,
+                at_point(&engine.truncate(top), &point).map_err(|e| e.to_string())?,
+            );
+            let eps = [0.01, 0.02, 0.04];
+            let mut errs = (Vec::new(), Vec::new());
+            for &e in &eps {
+                let sim = simulate_torque(Configuration::Twistcar, &p, e, 12.0)?;
+                let (mut wp, mut we) = (0.0f64, 0.0f64);
+                for i in 0..=200 {
+                    let t = 6.0 + 6.0 * i as f64 / 200.0;
+                    let truth = simulated(&sim, &body, t)[q];
+                    let ev = |s: &twistcar_algebra::EpsSeries<twistcar_algebra::PoissonSeries<Rational>>| -> f64 {
+                        s.coefficients().iter().enumerate().map(|(k, c)| c.eval_f64(t) * e.powi(k as i32)).sum()
+                    };
+                    wp = wp.max((truth - ev(&pa)).abs());
+                    we = we.max((truth - ev(&en)).abs());
+                }
+                errs.0.push(wp);
+                errs.1.push(we);
+            }
+            let (sp, se) = (slope(&eps, &errs.0), slope(&eps, &errs.1));
+            let right = |s: f64| s > top as f64 + 0.5;
+            let verdict = match (right(se), right(sp)) {
+                (true, false) => "the engine",
+                (false, true) => "the paper",
+                (true, true) => "both",
+                (false, false) => "neither",
+            };
+            Ok(format!(
+                "at {}: after the transient (t in [6, 12]) the max error of {q} for eps = 0.01, 0.02, 0.04 scales like eps^{sp:.2} with the paper's terms ({:.2e}, {:.2e}, {:.2e}) and like eps^{se:.2} with the engine's ({:.2e}, {:.2e}, {:.2e}): the simulation supports {verdict}",
+                p.label(), errs.0[0], errs.0[1], errs.0[2], errs.1[0], errs.1[1], errs.1[2]
+            ))
+        }
+        "mean" => {
+            let eps = 0.05;
+            let sim = simulate_torque(Configuration::Twistcar, &p, eps, 60.0)?;
+            let (ts, ys): (Vec<f64>, Vec<f64>) =
+                (0..=4000).map(|i| 10.0 + 50.0 * i as f64 / 4000.0).map(|t| (t, simulated(&sim, &body, t)[q])).unzip();
+            let a_sim = twistcar_numeric::least_squares_slope(&ts, &ys) / (eps * eps);
+            let paper = parse_time_series(&entry.orders[0].1, 1)?.mean();
+            let engine = mean_rate(quantity(tc, q)?, 2);
+            let (ap, ae) = (value(&paper, &point), value(&engine, &point));
+            Ok(format!(
+                "at {}: least-squares slope of the simulated {q} on [10, 60] at eps = 0.05, divided by eps^2, is {a_sim:.5}; the paper's formula gives {ap:.5}, the engine's {ae:.5}: the simulation supports the {}",
+                p.label(),
+                if (a_sim - ae).abs() < (a_sim - ap).abs() { "engine" } else { "paper" }
+            ))
+        }
+        "implicit" => {
+            // Growth of the mean speed from t = 20 to t = 200 at eps = 0.25 (Fig. 7a's case).
+            let eps = 0.25;
+            let ab: HashMap<String, Rational> =
+                [("alpha".to_string(), rational(1, 5)), ("beta".to_string(), rational(1, 2))].into_iter().collect();
+            let coeffs = |cs: &[RationalFunction]| -> Vec<f64> { cs.iter().map(|c| value(c, &ab)).collect() };
+            let h = |cs: &[f64], x: f64| cs.iter().rev().fold(0.0, |a, c| a * x + c);
+            let (pe, qe) = (coeffs(&slow.inverse_rate), coeffs(&slow.implicit));
+            // The paper's Q as coefficients in vbar.
+            let paper = parse_time_series(&entry.orders[0].1, 1)?.mean();
+            let paper_poly =
+                paper.substitute("alpha", &RationalFunction::constant(rational(1, 5))).map_err(|e| e.to_string())?;
+            let paper_poly = paper_poly
+                .substitute("beta", &RationalFunction::constant(rational(1, 2)))
+                .map_err(|e| e.to_string())?;
+            let qp: Vec<f64> = paper_poly
+                .numer()
+                .coefficients_in(VBAR)
+                .iter()
+                .map(|c: &Polynomial| {
+                    rational_to_f64(&c.as_constant().unwrap_or_else(|| rational(0, 1)))
+                        / rational_to_f64(&paper_poly.denom().as_constant().unwrap_or_else(|| rational(1, 1)))
+                })
+                .collect();
+            let dqp: Vec<f64> = qp.iter().enumerate().skip(1).map(|(k, c)| c * k as f64).collect();
+            let vbar = |q: &[f64], p: &[f64], t: f64| mean_speed(&|x| h(q, x), &|x| h(p, x), 3.0, eps, t);
+            let sim = simulate_torque(Configuration::Twistcar, &p, eps, 210.0)?;
+            let mean = |t0: f64| -> f64 {
+                (0..400)
+                    .map(|i| simulated(&sim, &body, t0 + std::f64::consts::TAU * i as f64 / 400.0)["v"])
+                    .sum::<f64>()
+                    / 400.0
+            };
+            let simulated_growth = mean(200.0) - mean(20.0);
+            let c = std::f64::consts::PI;
+            let engine_growth = vbar(&qe, &pe, 200.0 + c) - vbar(&qe, &pe, 20.0 + c);
+            let paper_growth = vbar(&qp, &dqp, 200.0 + c) - vbar(&qp, &dqp, 20.0 + c);
+            Ok(format!(
+                "at alpha=1/5,beta=1/2, vbar0 = 3, eps = 0.25: growth of the mean of v from t = 20 to 200 is {simulated_growth:.4} in the simulation, {engine_growth:.4} by the engine's (31), {paper_growth:.4} by the printed (31): the simulation supports the {} (the printed (31) lacks the 1/5 and 1/3 of the integral of 1/a_v)",
+                if (simulated_growth - engine_growth).abs() < (simulated_growth - paper_growth).abs() { "engine" } else { "paper" }
+            ))
+        }
+        _ => Ok("exact algebraic claim: no simulation needed to decide".into()),
+    }
+}
