@@ -1,6 +1,10 @@
 #!/usr/bin/env python3
 """Baseline for benches/torque.rs: the steady torque expansion in SymPy (not run by CI).
 
+A first version that let `sp.series` expand the substituted right-hand sides did not finish order 2
+in 25 minutes; this one Taylor-expands each model function in x = phi first (as the engine does)
+and substitutes the eps-polynomials afterwards.
+
     cargo build --release && pip install sympy && python3 benches/sympy_torque.py 2 3 4
 
 The same derived equations: f_*, g_*, h_u, w_v, w_u come from `twistcar reduce --format json`,
@@ -32,10 +36,18 @@ def fn(name):
 
 
 x = sp.Symbol("x")
-on_x = {c: sp.cos(x), s: sp.sin(x)}
-vdot = (fn("f_v") * V**2 + fn("f_u") * U**2 + fn("f_uv") * U * V + fn("f_tau") * TAU).subs(on_x)
-udot = (fn("g_v") * V**2 + fn("g_u") * U**2 + fn("g_uv") * U * V + fn("g_tau") * TAU).subs(on_x)
-xdot = (fn("h_u") * U).subs(on_x)
+ORDER = max([int(a) for a in sys.argv[1:]] or [3])
+
+
+def taylor(name):
+    """Taylor polynomial in x = phi of a model function, through x^ORDER."""
+    f = fn(name).subs({c: sp.cos(x), s: sp.sin(x)})
+    return sp.expand(sp.series(f, x, 0, ORDER + 1).removeO())
+
+
+vdot = taylor("f_v") * V**2 + taylor("f_u") * U**2 + taylor("f_uv") * U * V + taylor("f_tau") * TAU
+udot = taylor("g_v") * V**2 + taylor("g_u") * U**2 + taylor("g_uv") * U * V + taylor("g_tau") * TAU
+xdot = taylor("h_u") * U
 
 
 def coeff(expr, k, xs, us, vs):
@@ -46,7 +58,7 @@ def coeff(expr, k, xs, us, vs):
         V: v0 + sum(eps**i * vs[i] for i in range(1, len(vs))),
         TAU: eps * sp.sin(t),
     }
-    e = sp.series(expr.subs(sub), eps, 0, k + 1).removeO()
+    e = sp.expand(expr.subs(sub))
     return sp.expand(e.coeff(eps, k))
 
 

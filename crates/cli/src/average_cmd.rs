@@ -111,8 +111,11 @@ fn text(s: &SlowDynamics, table: &Option<Vec<(f64, f64)>>, args: &AverageArgs) -
         s.theta_amplitude.exponent
     ));
     t.push_str(&format!(
-        "improved solution (Section 3.3): replace v0 by {VBAR}(t) in Table 2 (twistcar expand --input torque --order 2)\n"
+        "improved solution (Section 3.3), Table 2 with v0 -> {VBAR}(t) from (31):\n  phi ~ eps*(b_phi*sin(t) + c_phi*cos(t)), u ~ eps*(b_u*sin(t) + c_u*cos(t)),\n  theta ~ eps*(c_theta(v0) + b_theta*sin(t) - c_theta*cos(t))  (the mean stays fixed by theta(0) = 0)\n"
     ));
+    for (name, r) in &s.improved {
+        t.push_str(&format!("  {name}({VBAR}) = {r}\n"));
+    }
     if let Some(rows) = table {
         t.push_str(&format!("t,vbar  (eps = {}, vbar0 = {})\n", args.eps, args.vbar0));
         for (time, v) in rows {
@@ -188,6 +191,7 @@ fn json(s: &SlowDynamics, table: &Option<Vec<(f64, f64)>>, args: &AverageArgs) -
         "growth_exponent": s.growth_exponent.to_string(),
         "phi_amplitude": law(&s.phi_amplitude),
         "theta_amplitude": law(&s.theta_amplitude),
+        "improved": s.improved.iter().map(|(n, r)| (n.to_string(), serde_json::Value::String(r.to_string()))).collect::<serde_json::Map<_, _>>(),
         "vbar_table": table.as_ref().map(|rows| serde_json::json!({
             "eps": args.eps,
             "vbar0": args.vbar0,

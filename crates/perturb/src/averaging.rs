@@ -83,6 +83,9 @@ pub struct SlowDynamics {
     pub phi_amplitude: PowerLaw,
     /// Oscillation amplitude of θ₁ about its mean = sqrt(b_θ² + c_θ²) for large v̄.
     pub theta_amplitude: PowerLaw,
+    /// The improved solution of Section 3.3: Table 2's entries with v0 → v̄, e.g.
+    /// φ ≈ ε (b_φ(v̄) sin t + c_φ(v̄) cos t).
+    pub improved: Vec<(&'static str, RationalFunction)>,
 }
 
 impl SlowDynamics {
@@ -150,7 +153,9 @@ pub fn slow_dynamics(e: &TorqueExpansion) -> Result<SlowDynamics, ExpansionError
     } else {
         (None, None)
     };
+    let improved = t.iter().map(|(n, r)| with_vbar(r).map(|v| (*n, v))).collect::<Result<Vec<_>, _>>()?;
     Ok(SlowDynamics {
+        improved,
         phi_amplitude: amplitude(&get("b_phi")?, &get("c_phi")?)?,
         theta_amplitude: amplitude(&get("b_theta")?, &get("c_theta")?)?,
         a_v,
