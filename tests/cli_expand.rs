@@ -167,3 +167,58 @@ fn verify_torque_checks_the_full_series_against_the_integration() {
     let out = run(&["verify", "--input", "torque", "--orders", "4"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn verify_torque_about_the_unstable_phi0_cuts_the_window_and_says_why() {
+    let doc = json(&[
+        "verify",
+        "--input",
+        "torque",
+        "--phi0",
+        "pi",
+        "--orders",
+        "1",
+        "--eps",
+        "0.005,0.01",
+        "--format",
+        "json",
+    ]);
+    // The largest eigenvalue of (28) at alpha = 1/5, beta = 1/2, v0 = 1 about phi0 = pi is 12/5.
+    let t_end = doc["t_end"].as_f64().unwrap();
+    assert!((t_end - 1.0).abs() < 1e-12, "T = 2.4 / mu = 1: {t_end}");
+    let notes = doc["notes"].as_array().unwrap();
+    assert!(notes.iter().any(|n| n.as_str().unwrap().contains("unstable")), "{notes:?}");
+    for f in doc["fits"].as_array().unwrap() {
+        assert_eq!(f["agrees"], true, "{f}");
+    }
+}
+
+#[test]
+fn verify_torque_steady_starts_on_the_steady_solution_and_converges_at_the_predicted_rates() {
+    let doc = json(&[
+        "verify",
+        "--input",
+        "torque",
+        "--mode",
+        "steady",
+        "--orders",
+        "1,3",
+        "--eps",
+        "0.005,0.01",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(doc["mode"], "steady");
+    let fits = doc["fits"].as_array().unwrap();
+    assert_eq!(fits.len(), 2 * 2 * 2, "two points, two orders, vx and theta");
+    for f in fits {
+        assert_eq!(f["agrees"], true, "{f}");
+        assert!(f["fitted"].is_number(), "{f}");
+    }
+    let notes = doc["notes"].as_array().unwrap();
+    assert!(notes.iter().any(|n| n.as_str().unwrap().contains("starts on the steady solution")), "{notes:?}");
+    let out = run(&["verify", "--mode", "steady"]);
+    assert_eq!(out.status.code(), Some(2), "--mode without --input torque is a usage error");
+    let out = run(&["verify", "--input", "torque", "--mode", "steady", "--orders", "5"]);
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -7,8 +7,10 @@ use clap::{Args, ValueEnum};
 use std::io::Write;
 use std::path::PathBuf;
 use twistcar_figures::{LinePlot, Series};
-use twistcar_perturb::Configuration;
-use twistcar_verify::{default_points, default_torque_points, verify_angle, verify_torque, VerifyReport};
+use twistcar_perturb::{Configuration, TorqueMode};
+use twistcar_verify::{
+    default_points, default_torque_points, torque_window, verify_angle, verify_torque, VerifyReport,
+};
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ReportFormat {
@@ -20,19 +22,24 @@ pub enum ReportFormat {
 /// Flags of `twistcar verify`.
 #[derive(Args, Debug)]
 pub struct VerifyArgs {
-    /// Which input; the torque input is checked with its `full` series (transients included).
+    /// Which input.
     #[arg(long, value_enum, default_value_t = crate::expand_cmd::InputKind::Angle)]
     input: crate::expand_cmd::InputKind,
+    /// Torque input only: `full` checks the series with its transients from rest; `steady` checks the
+    /// transient-free series, with the simulation started on the steady solution [default: full].
+    #[arg(long, value_enum)]
+    mode: Option<crate::expand_cmd::ModeArg>,
     /// Nominal steering angle.
     #[arg(long, value_enum, default_value_t = Phi0::Zero)]
     phi0: Phi0,
-    /// Orders N of the series to check, comma-separated (each 1..=20; torque 1..=3, where 3 takes minutes) [default: 1..8; torque 1,2].
+    /// Orders N of the series to check, comma-separated (each 1..=20; torque full 1..=3, where 3 takes about 5 minutes; torque steady 1..=4) [default: 1..8; torque 1,2].
     #[arg(long)]
     orders: Option<String>,
     /// Amplitudes, comma-separated, each in (0, 0.5] [default: 0.01,0.02,0.05,0.1,0.2; torque 0.0025..0.02].
     #[arg(long)]
     eps: Option<String>,
-    /// End of the time window [0, T] [default: 10; torque 4].
+    /// End of the time window [0, T] [default: 10; torque 4 about phi0 = 0, and about the unstable phi0 = pi
+    /// the T where e^(mu T) = 11 for the largest eigenvalue mu of (28), about 1].
     #[arg(long)]
     t_end: Option<f64>,
     /// Output format.
@@ -54,9 +61,16 @@ fn list<T: std::str::FromStr>(flag: &str, text: &str) -> Result<Vec<T>, CliError
 /// `twistcar verify`.
 pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let torque = args.input == crate::expand_cmd::InputKind::Torque;
+    if !torque && args.mode.is_some() {
+        return Err(CliError::usage("--mode applies to --input torque only (the angle input has no transients)"));
+    }
+    let mode = match args.mode {
+        Some(crate::expand_cmd::ModeArg::Steady) => TorqueMode::Steady,
+        _ => TorqueMode::Full,
+    };
     // The torque input's forcing is 1/(alpha beta)^2 times the input, so its defaults are smaller.
     let orders_text =
-        args.orders.clone().unwrap_or_else(|| if torque { "1,2,3".into() } else { "1,2,3,4,5,6,7,8".into() });
+        args.orders.clone().unwrap_or_else(|| if torque { "1,2".into() } else { "1,2,3,4,5,6,7,8".into() });
     let eps_text = args.eps.clone().unwrap_or_else(|| {
         if torque {
             "0.0025,0.005,0.01,0.02".into()
@@ -64,12 +78,33 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
             "0.01,0.02,0.05,0.1,0.2".into()
         }
     });
-    let t_end = args.t_end.unwrap_or(if torque { 4.0 } else { 10.0 });
+    let config = match args.phi0 {
+        Phi0::Zero => Configuration::Twistcar,
+        Phi0::Pi => Configuration::RollerRacer,
+    };
+    let (window, window_note) =
+        if torque { torque_window(config, &default_torque_points()).map_err(CliError::failed)? } else { (10.0, None) };
+    // A window the user chose is theirs; past the default about an unstable phi0, say what to expect.
+    let (t_end, note) = match args.t_end {
+        Some(t) if t > window && window_note.is_some() => (
+            t,
+            Some(format!(
+                "warning: T = {t} is past the default window T = {window:.4} of the unstable phi0: the omitted terms grow like e^(k mu t) and the slopes may not reach their orders"
+            )),
+        ),
+        Some(t) => (t, None),
+        None => (window, window_note),
+    };
     let orders: Vec<usize> = list("orders", &orders_text)?;
     if torque {
-        // The full series is expanded two orders further; through eps^5 it takes minutes.
-        if let Some(n) = orders.iter().find(|n| !(1..=3).contains(*n)) {
-            return Err(CliError::usage(format!("--orders: {n} is out of range for --input torque: need 1 <= N <= 3")));
+        // Each series is expanded two orders further: the full series through eps^5 takes minutes,
+        // the steady one through eps^6 about ten seconds.
+        let top = if mode == TorqueMode::Full { 3 } else { 4 };
+        if let Some(n) = orders.iter().find(|n| !(1..=top).contains(*n)) {
+            return Err(CliError::usage(format!(
+                "--orders: {n} is out of range for --input torque --mode {}: need 1 <= N <= {top}",
+                if mode == TorqueMode::Full { "full" } else { "steady" }
+            )));
         }
     }
     if let Some(n) = orders.iter().find(|n| !(1..=20).contains(*n)) {
@@ -82,19 +117,16 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if !(t_end.is_finite() && t_end > 0.0 && t_end <= 1000.0) {
         return Err(CliError::usage(format!("--t-end {t_end} is out of range: need 0 < t-end <= 1000")));
     }
-    let config = match args.phi0 {
-        Phi0::Zero => Configuration::Twistcar,
-        Phi0::Pi => Configuration::RollerRacer,
-    };
     let mut progress = Progress::new();
     let mut tick = |d: usize, n: usize| progress.update(&format!("simulations {d}/{n}"), d as f64 / n as f64);
     let report = if torque {
-        verify_torque(config, &default_torque_points(), &orders, &eps, t_end, &mut tick)
+        verify_torque(config, mode, &default_torque_points(), &orders, &eps, t_end, &mut tick)
     } else {
         verify_angle(config, &default_points(), &orders, &eps, t_end, &mut tick)
     };
     progress.finish();
-    let report = report.map_err(CliError::failed)?;
+    let mut report = report.map_err(CliError::failed)?;
+    report.notes.extend(note);
     if let Some(path) = &args.svg {
         svg(&report, path)?;
     }

@@ -87,7 +87,7 @@ pub struct SlopeFit {
 pub struct VerifyReport {
     /// "angle" or "torque".
     pub input: &'static str,
-    /// "full" for the torque input.
+    /// "full" or "steady" for the torque input.
     pub mode: Option<&'static str>,
     pub configuration: &'static str,
     pub t_end: f64,
@@ -99,6 +99,8 @@ pub struct VerifyReport {
     pub fits: Vec<SlopeFit>,
     /// Why some orders vanish (derived from the series).
     pub vanishing_orders: Vec<String>,
+    /// Anything else the reader needs to trust the window (e.g. why it was cut).
+    pub notes: Vec<String>,
 }
 
 pub(crate) fn eval(s: &EpsSeries<PoissonSeries<Rational>>, order: usize, eps: f64, t: f64, rates: [f64; 2]) -> f64 {
@@ -260,6 +262,7 @@ pub fn verify_angle(
         rows,
         fits,
         vanishing_orders: vanishing(&e.vx, &e.theta, max_order + 2, "reason: phi -> 2 phi0 - phi (eps -> -eps) maps solutions to mirror images, under which vx is even and theta odd"),
+        notes: Vec::new(),
     })
 }
 
@@ -270,17 +273,46 @@ pub fn simulate_torque(
     eps: f64,
     t_end: f64,
 ) -> Result<Simulation, String> {
-    let (a, b, v0) = (ParameterPoint::f(point.alpha), ParameterPoint::f(point.beta), ParameterPoint::f(point.v0));
-    let phi0 = if config == Configuration::Twistcar { 0.0 } else { std::f64::consts::PI };
+    let (a, v0) = (ParameterPoint::f(point.alpha), ParameterPoint::f(point.v0));
+    let start = TorqueStart { phi: 0.0, phidot: 0.0, vx: (config_phi0(config).cos() - a) * v0 };
+    simulate_torque_from(config, point, eps, t_end, start)
+}
+
+/// The initial state of a torque simulation, θ(0) = 0: φ(0) − φ0, φ̇(0) and v_x(0) (with the
+/// constraints, they fix v(0) and u(0)).
+#[derive(Clone, Copy, Debug)]
+pub struct TorqueStart {
+    pub phi: f64,
+    pub phidot: f64,
+    pub vx: f64,
+}
+
+fn config_phi0(config: Configuration) -> f64 {
+    if config == Configuration::Twistcar {
+        0.0
+    } else {
+        std::f64::consts::PI
+    }
+}
+
+/// Simulates the nondimensional vehicle under τ = ε sin t from a given initial state.
+pub fn simulate_torque_from(
+    config: Configuration,
+    point: &ParameterPoint,
+    eps: f64,
+    t_end: f64,
+    start: TorqueStart,
+) -> Result<Simulation, String> {
+    let (a, b) = (ParameterPoint::f(point.alpha), ParameterPoint::f(point.beta));
     let spec = SimulationSpec {
         vehicle: Vehicle { m: 1.0, l1: b, l2: 1.0 - b, l3: a },
         actuation: Actuation::Torque {
             tau: InputSignal::sine(0.0, eps, 1.0, 0.0),
-            phi_initial: phi0,
-            phidot_initial: 0.0,
+            phi_initial: config_phi0(config) + start.phi,
+            phidot_initial: start.phidot,
         },
         initial_pose: [0.0; 3],
-        xdot_initial: (phi0.cos() - a) * v0,
+        xdot_initial: start.vx,
         t_end,
         options: IntegratorOptions { rtol: 1e-13, atol: 1e-15, ..Default::default() },
     };
@@ -295,10 +327,51 @@ pub fn default_torque_points() -> Vec<ParameterPoint> {
     ]
 }
 
-/// Runs the comparison for the torque input with the `full` series (transients included), which
-/// must converge at the rate of the first omitted nonzero order from t = 0.
+/// The window [0, T] of the torque comparison: T = 4 where φ0 is stable; where an eigenvalue μ of (28)
+/// is positive (φ0 = π), the order-k terms grow like e^{kμt}, so the series is asymptotic only while
+/// ε e^{μt} stays small, and T = min(4, 2.4 / max μ) over the points (e^{μT} ≈ 11).
+///
+/// Returns T and, when it was cut, a sentence saying why.
+pub fn torque_window(config: Configuration, points: &[ParameterPoint]) -> Result<(f64, Option<String>), String> {
+    const STABLE_T_END: f64 = 4.0;
+    const UNSTABLE_GROWTH: f64 = 2.4;
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
+    let lin = twistcar_perturb::linearize(&reduced, config).map_err(|e| e.to_string())?;
+    let mut fastest: Option<(f64, String)> = None;
+    for p in points {
+        for l in &lin.eigenvalues {
+            let mu = twistcar_algebra::rational_to_f64(&l.eval_rational(&p.exact()).map_err(|e| e.to_string())?);
+            if mu > 0.0 && fastest.as_ref().is_none_or(|(m, _)| mu > *m) {
+                fastest = Some((mu, p.label()));
+            }
+        }
+    }
+    Ok(match fastest {
+        Some((mu, at)) if UNSTABLE_GROWTH / mu < STABLE_T_END => {
+            let t = UNSTABLE_GROWTH / mu;
+            let why = format!(
+                "phi0 = {} is unstable under torque (eigenvalue mu = {mu:.4} at {at}): the window is cut to T = {t:.4}, where e^(mu T) = {:.0}",
+                config.phi0_name(),
+                UNSTABLE_GROWTH.exp()
+            );
+            (t, Some(why))
+        }
+        _ => (STABLE_T_END, None),
+    })
+}
+
+/// Runs the comparison for the torque input.
+///
+/// - [`TorqueMode::Full`]: the series with its transients, from rest (φ(0) = φ0, u(0) = 0, v(0) = v0),
+///   must converge at the rate of the first omitted nonzero order from t = 0.
+/// - [`TorqueMode::Steady`]: the transient-free series is an exact solution of its own initial state,
+///   so the simulation starts there (φ(0), φ̇(0), v_x(0) from the steady series through two orders
+///   past the largest checked, which excites transients only beyond the orders that are fitted) and
+///   the same convergence rates must follow. Started from rest instead, the decayed transient leaves
+///   shifts the steady series cannot know (see the notes of the report).
 pub fn verify_torque(
     config: Configuration,
+    mode: TorqueMode,
     points: &[ParameterPoint],
     orders: &[usize],
     eps_list: &[f64],
@@ -307,8 +380,7 @@ pub fn verify_torque(
 ) -> Result<VerifyReport, String> {
     let max_order = orders.iter().copied().max().unwrap_or(1);
     let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
-    let e =
-        expand_torque(&reduced, config, TorqueMode::Full, max_order + 2, &mut |_, _| {}).map_err(|e| e.to_string())?;
+    let e = expand_torque(&reduced, config, mode, max_order + 2, &mut |_, _| {}).map_err(|e| e.to_string())?;
     let floor = 1e-10;
     let series_at = |p: &ParameterPoint| -> Result<PointSeries, String> {
         let exact = p.exact();
@@ -322,11 +394,35 @@ pub fn verify_torque(
             rates,
         })
     };
-    let simulate_at = |p: &ParameterPoint, eps: f64| simulate_torque(config, p, eps, t_end);
+    let simulate_at = |p: &ParameterPoint, eps: f64| -> Result<Simulation, String> {
+        match mode {
+            TorqueMode::Full => simulate_torque(config, p, eps, t_end),
+            TorqueMode::Steady => {
+                let exact = p.exact();
+                let phi = at_point(&e.phi, &exact).map_err(|e| e.to_string())?;
+                let vx = at_point(&e.vx, &exact).map_err(|e| e.to_string())?;
+                let phidot = phi.map(|c| c.derivative());
+                let at0 = |s: &Exact| eval(s, max_order + 2, eps, 0.0, [0.0; 2]);
+                let start = TorqueStart { phi: at0(&phi), phidot: at0(&phidot), vx: at0(&vx) };
+                simulate_torque_from(config, p, eps, t_end, start)
+            }
+        }
+    };
     let (rows, fits) = compare(points, orders, eps_list, t_end, floor, &series_at, &simulate_at, progress)?;
+    let notes = match mode {
+        TorqueMode::Full => Vec::new(),
+        TorqueMode::Steady => vec![format!(
+            "the simulation starts on the steady solution: phi(0), phidot(0), vx(0) from the steady series through eps^{}; \
+             from rest, the transient's integral would shift v and theta by amounts the steady series does not carry",
+            max_order + 2
+        )],
+    };
     Ok(VerifyReport {
         input: "torque",
-        mode: Some("full"),
+        mode: Some(match mode {
+            TorqueMode::Full => "full",
+            TorqueMode::Steady => "steady",
+        }),
         configuration: config.phi0_name(),
         t_end,
         eps: eps_list.to_vec(),
@@ -340,6 +436,7 @@ pub fn verify_torque(
             max_order + 2,
             "reason: tau -> -tau (eps -> -eps) maps solutions to mirror images, under which vx is even and theta odd",
         ),
+        notes,
     })
 }
 
@@ -355,7 +452,7 @@ impl VerifyReport {
             "# Series vs integration ({} input, phi0 = {}, t in [0, {}])\n\nErrors are max |series - simulation| over the window; slopes are fitted on the eps with error > {:e} (the integration's accuracy).\n\n",
             self.input, self.configuration, self.t_end, self.accuracy_floor
         );
-        for v in &self.vanishing_orders {
+        for v in self.vanishing_orders.iter().chain(&self.notes) {
             out.push_str(&format!("- {v}\n"));
         }
         out.push_str("\n| point | N | quantity | predicted slope | fitted slope | eps fitted | agrees |\n|---|---|---|---|---|---|---|\n");
@@ -388,7 +485,7 @@ impl VerifyReport {
             "series vs integration, {} input, phi0 = {}, t in [0, {}]\n",
             self.input, self.configuration, self.t_end
         );
-        for v in &self.vanishing_orders {
+        for v in self.vanishing_orders.iter().chain(&self.notes) {
             out.push_str(&format!("  {v}\n"));
         }
         out.push_str(&format!(
