@@ -164,7 +164,7 @@ fn verify_torque_checks_the_full_series_against_the_integration() {
         assert_eq!(f["agrees"], true, "{f}");
         assert!(f["fitted"].is_number(), "{f}");
     }
-    let out = run(&["verify", "--input", "torque", "--orders", "4"]);
+    let out = run(&["verify", "--input", "torque", "--orders", "9"]);
     assert_eq!(out.status.code(), Some(2));
 }
 
@@ -219,6 +219,6 @@ fn verify_torque_steady_starts_on_the_steady_solution_and_converges_at_the_predi
     assert!(notes.iter().any(|n| n.as_str().unwrap().contains("starts on the steady solution")), "{notes:?}");
     let out = run(&["verify", "--mode", "steady"]);
     assert_eq!(out.status.code(), Some(2), "--mode without --input torque is a usage error");
-    let out = run(&["verify", "--input", "torque", "--mode", "steady", "--orders", "5"]);
+    let out = run(&["verify", "--input", "torque", "--mode", "steady", "--orders", "0"]);
     assert_eq!(out.status.code(), Some(2));
 }

@@ -254,7 +254,7 @@ impl<C: Ring> PoissonSeries<C> {
 
     /// Value at t = 0.
     pub fn at_zero(&self) -> C {
-        self.terms.iter().filter(|(k, _)| k.t_power == 0 && k.trig == Trig::Cos).fold(C::zero(), |a, (_, c)| a.add(c))
+        sum_balanced(self.terms.iter().filter(|(k, _)| k.t_power == 0 && k.trig == Trig::Cos).map(|(_, c)| c.clone()))
     }
 
     /// Largest power of t.
@@ -615,4 +615,22 @@ fn needs_parens(s: &str) -> bool {
         }
     }
     false
+}
+
+/// Σ of the items by pairwise (tree) addition: for fractions with different denominators the
+/// partial sums then stay small for longer than in a left-to-right fold.
+pub(crate) fn sum_balanced<C: Ring>(items: impl Iterator<Item = C>) -> C {
+    let mut level: Vec<C> = items.collect();
+    while level.len() > 1 {
+        let mut next = Vec::with_capacity(level.len().div_ceil(2));
+        let mut it = level.into_iter();
+        while let Some(a) = it.next() {
+            next.push(match it.next() {
+                Some(b) => a.add(&b),
+                None => a,
+            });
+        }
+        level = next;
+    }
+    level.pop().unwrap_or_else(C::zero)
 }

@@ -120,8 +120,14 @@ pub(crate) fn angle_expansion(phi0: Phi0, order: usize) -> Result<AngleExpansion
     e
 }
 
-/// Computes the torque expansion with progress on a terminal.
-pub(crate) fn torque_expansion(phi0: Phi0, mode: ModeArg, order: usize) -> Result<TorqueExpansion, CliError> {
+/// Computes the torque expansion with progress on a terminal; at a full parameter point (`at`
+/// names α, β and v0) with exact constants, which is far faster than the symbolic series.
+pub(crate) fn torque_expansion(
+    phi0: Phi0,
+    mode: ModeArg,
+    order: usize,
+    at: Option<&HashMap<String, Rational>>,
+) -> Result<TorqueExpansion, CliError> {
     if !(1..=12).contains(&order) {
         return Err(CliError::usage(format!(
             "--order {order} is out of range for --input torque: need 1 <= order <= 12"
@@ -133,9 +139,13 @@ pub(crate) fn torque_expansion(phi0: Phi0, mode: ModeArg, order: usize) -> Resul
         ModeArg::Full => TorqueMode::Full,
     };
     let mut progress = Progress::new();
-    let e = expand_torque(&r, configuration(phi0), mode, order, &mut |k, n| {
-        progress.update(&format!("order {k}/{n}"), k as f64 / n as f64)
-    })
+    let mut tick = |k: usize, n: usize| progress.update(&format!("order {k}/{n}"), k as f64 / n as f64);
+    let whole_point = at.filter(|p| ["alpha", "beta", twistcar_perturb::V0].iter().all(|v| p.contains_key(*v)));
+    let e = match whole_point {
+        Some(p) => twistcar_perturb::expand_torque_at(&r, configuration(phi0), mode, order, p, &mut tick),
+        // A partial point is reported by the printers, which name the missing value.
+        None => expand_torque(&r, configuration(phi0), mode, order, &mut tick),
+    }
     .map_err(|e| CliError::failed(e.to_string()));
     progress.finish();
     e
@@ -216,7 +226,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             }
         }
         InputKind::Torque => {
-            torque = torque_expansion(args.phi0, args.mode, args.order)?;
+            torque = torque_expansion(args.phi0, args.mode, args.order, at.as_ref())?;
             Computed {
                 configuration: torque.configuration,
                 order: torque.order,

@@ -32,7 +32,7 @@ pub struct VerifyArgs {
     /// Nominal steering angle.
     #[arg(long, value_enum, default_value_t = Phi0::Zero)]
     phi0: Phi0,
-    /// Orders N of the series to check, comma-separated (each 1..=20; torque full 1..=3, where 3 takes about 5 minutes; torque steady 1..=4) [default: 1..8; torque 1,2].
+    /// Orders N of the series to check, comma-separated (each 1..=20; torque 1..=8) [default: 1..8; torque 1..6].
     #[arg(long)]
     orders: Option<String>,
     /// Amplitudes, comma-separated, each in (0, 0.5] [default: 0.01,0.02,0.05,0.1,0.2; torque 0.0025..0.02].
@@ -70,7 +70,7 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     };
     // The torque input's forcing is 1/(alpha beta)^2 times the input, so its defaults are smaller.
     let orders_text =
-        args.orders.clone().unwrap_or_else(|| if torque { "1,2".into() } else { "1,2,3,4,5,6,7,8".into() });
+        args.orders.clone().unwrap_or_else(|| if torque { "1,2,3,4,5,6".into() } else { "1,2,3,4,5,6,7,8".into() });
     let eps_text = args.eps.clone().unwrap_or_else(|| {
         if torque {
             "0.0025,0.005,0.01,0.02".into()
@@ -97,14 +97,10 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     };
     let orders: Vec<usize> = list("orders", &orders_text)?;
     if torque {
-        // Each series is expanded two orders further: the full series through eps^5 takes minutes,
-        // the steady one through eps^6 about ten seconds.
-        let top = if mode == TorqueMode::Full { 3 } else { 4 };
-        if let Some(n) = orders.iter().find(|n| !(1..=top).contains(*n)) {
-            return Err(CliError::usage(format!(
-                "--orders: {n} is out of range for --input torque --mode {}: need 1 <= N <= {top}",
-                if mode == TorqueMode::Full { "full" } else { "steady" }
-            )));
+        // Each series is expanded two orders further, at each point; past N = 8 the errors at
+        // usable eps sink below the integration's accuracy and the expansion takes minutes.
+        if let Some(n) = orders.iter().find(|n| !(1..=8).contains(*n)) {
+            return Err(CliError::usage(format!("--orders: {n} is out of range for --input torque: need 1 <= N <= 8")));
         }
     }
     if let Some(n) = orders.iter().find(|n| !(1..=20).contains(*n)) {

@@ -47,6 +47,36 @@ pub struct ReducedEquations {
 }
 
 impl ReducedEquations {
+    /// The equations with the parameters given values (α, β; anything but c, s), e.g. to expand
+    /// at one parameter point with exact constants instead of rational functions.
+    pub fn at_parameters(
+        &self,
+        point: &std::collections::HashMap<String, twistcar_algebra::Rational>,
+    ) -> Result<Self, twistcar_algebra::AlgebraError> {
+        let f = |x: &ShapeFunction| x.at_parameters(point);
+        let four = |w: &[ShapeFunction; 4]| -> Result<[ShapeFunction; 4], twistcar_algebra::AlgebraError> {
+            Ok([f(&w[0])?, f(&w[1])?, f(&w[2])?, f(&w[3])?])
+        };
+        Ok(Self {
+            model_name: self.model_name.clone(),
+            determinant: f(&self.determinant)?,
+            w_v: four(&self.w_v)?,
+            w_u: four(&self.w_u)?,
+            f_v: f(&self.f_v)?,
+            f_u: f(&self.f_u)?,
+            f_uv: f(&self.f_uv)?,
+            f_tau: f(&self.f_tau)?,
+            g_v: f(&self.g_v)?,
+            g_u: f(&self.g_u)?,
+            g_uv: f(&self.g_uv)?,
+            g_tau: f(&self.g_tau)?,
+            h_u: f(&self.h_u)?,
+            v_squared_after_elimination: f(&self.v_squared_after_elimination)?,
+            big_f: f(&self.big_f)?,
+            big_g: f(&self.big_g)?,
+        })
+    }
+
     /// (name, function) rows of Table 1, in the paper's order.
     pub fn table(&self) -> Vec<(&'static str, &ShapeFunction)> {
         vec![

@@ -58,6 +58,14 @@ impl ShapeFunction {
     pub fn rf(&self) -> &RationalFunction {
         &self.0
     }
+    /// The function with some parameters (never c, s) given values.
+    pub fn at_parameters(
+        &self,
+        point: &std::collections::HashMap<String, twistcar_algebra::Rational>,
+    ) -> Result<Self, twistcar_algebra::AlgebraError> {
+        debug_assert!(!point.contains_key(COS) && !point.contains_key(SIN));
+        Ok(Self::new(self.0.partial_eval(point)?))
+    }
     /// Whether this is zero.
     pub fn is_zero(&self) -> bool {
         self.0.is_zero()

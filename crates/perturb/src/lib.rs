@@ -25,5 +25,6 @@ pub use series::{
 };
 pub use terms::{latex_name, series_latex, series_terms, series_text, Term};
 pub use torque::{
-    expand_torque, expand_torque_in, linearize, ExpansionError, Linearization, TorqueExpansion, TorqueMode,
+    expand_torque, expand_torque_at, expand_torque_in, linearize, ExpansionError, Linearization, TorqueExpansion,
+    TorqueMode,
 };

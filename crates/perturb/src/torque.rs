@@ -72,6 +72,8 @@ pub struct Linearization {
     /// Sign of each eigenvalue on 0 < α < 1, 0 < β, v0 > 0, from the signs of its factors
     /// (+1, −1, or 0 where a factor changes sign).
     pub eigenvalue_signs: [i32; 2],
+    /// The speed of the relative equilibrium: the symbol v0, or its value after [`Linearization::at_point`].
+    pub v0: RationalFunction,
 }
 
 impl Linearization {
@@ -83,6 +85,23 @@ impl Linearization {
     pub fn is_unstable(&self) -> bool {
         self.eigenvalue_signs.iter().any(|&s| s > 0)
     }
+    /// The linearization with parameters given values (any of α, β, v0); the eigenvalue signs
+    /// are kept from the whole domain.
+    pub fn at_point(&self, point: &HashMap<String, Rational>) -> Result<Self, AlgebraError> {
+        let f = |r: &RationalFunction| r.partial_eval(point);
+        let row = |r: &[RationalFunction; 3]| -> Result<[RationalFunction; 3], AlgebraError> {
+            Ok([f(&r[0])?, f(&r[1])?, f(&r[2])?])
+        };
+        Ok(Self {
+            configuration: self.configuration,
+            matrix: [row(&self.matrix[0])?, row(&self.matrix[1])?, row(&self.matrix[2])?],
+            forcing: row(&self.forcing)?,
+            eigenvalues: [f(&self.eigenvalues[0])?, f(&self.eigenvalues[1])?],
+            eigenvalue_signs: self.eigenvalue_signs,
+            v0: f(&self.v0)?,
+        })
+    }
+
     /// "stable", "unstable" or "undetermined".
     pub fn verdict(&self) -> &'static str {
         if self.is_stable() {
@@ -179,7 +198,7 @@ pub fn linearize(reduced: &ReducedEquations, configuration: Configuration) -> Re
     let half = rational(1, 2);
     let eigenvalues = [trace.add(&root).scale(&half), trace.sub(&root).scale(&half)];
     let eigenvalue_signs = [domain_sign(&eigenvalues[0]), domain_sign(&eigenvalues[1])];
-    Ok(Linearization { configuration, matrix, forcing, eigenvalues, eigenvalue_signs })
+    Ok(Linearization { configuration, matrix, forcing, eigenvalues, eigenvalue_signs, v0 })
 }
 
 /// Sign of a rational function on 0 < α < 1, β > 0, v0 > 0 from its factors' signs on a grid;
@@ -228,6 +247,30 @@ pub fn expand_torque(
     Ok(TorqueExpansion { configuration, mode, order, linearization, phi, v, u, theta, vx, vy, tau })
 }
 
+/// The expansion at one parameter point (α, β, v0 all given): the same series as
+/// [`expand_torque`] evaluated there, computed with exact constants instead of rational
+/// functions, so orders that take minutes symbolically take milliseconds (what `verify` needs).
+/// The linearization keeps the symbolic eigenvalue signs.
+pub fn expand_torque_at(
+    reduced: &ReducedEquations,
+    configuration: Configuration,
+    mode: TorqueMode,
+    order: usize,
+    point: &HashMap<String, Rational>,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<TorqueExpansion, ExpansionError> {
+    for name in ["alpha", "beta", V0] {
+        if !point.contains_key(name) {
+            return Err(ExpansionError::Unsupported(format!("expand_torque_at needs a value for {name}")));
+        }
+    }
+    let linearization = linearize(reduced, configuration)?.at_point(point)?;
+    let at = reduced.at_parameters(point)?;
+    let w = expand_torque_in::<RationalFunction>(&at, &linearization, mode, order, progress)?;
+    let [phi, v, u, theta, vx, vy, tau] = w.each_ref().map(canonical);
+    Ok(TorqueExpansion { configuration, mode, order, linearization, phi, v, u, theta, vx, vy, tau })
+}
+
 /// The expansion over a working coefficient field: [φ − φ0, v, u, θ, v_x, v_y, τ].
 pub fn expand_torque_in<C: ExpansionCoeff>(
     reduced: &ReducedEquations,
@@ -259,7 +302,7 @@ pub fn expand_torque_in<C: ExpansionCoeff>(
     let tau: SeriesOver<C> = EpsSeries::new(vec![PoissonSeries::zero(), PoissonSeries::sin(1)], n);
     let mut xs: Vec<PoissonSeries<C>> = vec![PoissonSeries::zero()];
     let mut us: Vec<PoissonSeries<C>> = vec![PoissonSeries::zero()];
-    let mut vs: Vec<PoissonSeries<C>> = vec![PoissonSeries::constant(v0())];
+    let mut vs: Vec<PoissonSeries<C>> = vec![PoissonSeries::constant(c(&lin.v0))];
     progress(0, n);
     for k in 1..=n {
         // The order-k unknowns are still zero, so the order-k coefficients of the right sides

@@ -190,3 +190,34 @@ fn averaged_mean_speed_follows_the_integration() {
     eprintln!("growth of the mean speed from t = 20 to 200: simulated {simulated:.4}, engine (31) {engine:.4}");
     assert!((simulated - engine).abs() < 0.1 * engine, "simulated {simulated}, engine {engine}");
 }
+
+/// The expansion at a point (exact constants) is the symbolic expansion evaluated there, in both
+/// modes and both configurations, transients and their rates included.
+#[test]
+fn expansion_at_a_point_equals_the_symbolic_one_evaluated_there() {
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).unwrap();
+    let p = Point { alpha: rational(2, 7), beta: rational(3, 5), v0: rational(4, 3) }.map();
+    for config in [Configuration::Twistcar, Configuration::RollerRacer] {
+        for mode in [TorqueMode::Steady, TorqueMode::Full] {
+            let symbolic = expand_torque(&reduced, config, mode, 3, &mut |_, _| {}).unwrap();
+            let at = twistcar_perturb::expand_torque_at(&reduced, config, mode, 3, &p, &mut |_, _| {}).unwrap();
+            for ((name, s), (_, a)) in symbolic.quantities().into_iter().zip(at.quantities()) {
+                assert_eq!(at_point(s, &p).unwrap(), at_point(a, &p).unwrap(), "{name}, {config:?}, {mode:?}");
+            }
+            for (l, m) in symbolic.linearization.eigenvalues.iter().zip(&at.linearization.eigenvalues) {
+                assert_eq!(l.eval_rational(&p).unwrap(), m.as_constant().unwrap());
+            }
+        }
+    }
+    let partial: HashMap<String, Rational> = [("alpha".to_string(), rational(1, 5))].into();
+    let err = twistcar_perturb::expand_torque_at(
+        &reduced,
+        Configuration::Twistcar,
+        TorqueMode::Full,
+        2,
+        &partial,
+        &mut |_, _| {},
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("beta"), "{err}");
+}

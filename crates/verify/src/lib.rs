@@ -17,7 +17,7 @@ use serde::Serialize;
 use std::collections::HashMap;
 use twistcar_algebra::{rational, EpsSeries, PoissonSeries, Rational, Ring};
 use twistcar_numeric::{simulate, Actuation, InputSignal, IntegratorOptions, Simulation, SimulationSpec, Vehicle};
-use twistcar_perturb::{at_point, expand_angle, expand_torque, AngleExpansion, Configuration, TorqueMode};
+use twistcar_perturb::{at_point, expand_angle, expand_torque_at, AngleExpansion, Configuration, TorqueMode};
 
 /// A parameter point, exact.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -227,6 +227,25 @@ fn vanishing(
     ]
 }
 
+/// Like [`vanishing`] for series known only at points: the orders where every point's series vanishes.
+fn vanishing_at_points(
+    series: &[(&twistcar_perturb::Series, &twistcar_perturb::Series)],
+    upto: usize,
+    reason: &str,
+) -> Vec<String> {
+    let orders = |theta: bool| {
+        let zero = |s: &(&twistcar_perturb::Series, &twistcar_perturb::Series), k| {
+            if theta { s.1 } else { s.0 }.coeff(k).is_zero()
+        };
+        (0..=upto).filter(|&k| series.iter().all(|s| zero(s, k))).collect::<Vec<_>>()
+    };
+    vec![
+        format!("vx vanishes at orders {:?} at every point checked", orders(false)),
+        format!("theta vanishes at orders {:?} at every point checked", orders(true)),
+        reason.to_string(),
+    ]
+}
+
 /// Runs the comparison for the angle input. `progress(done, total)` after each simulation.
 pub fn verify_angle(
     config: Configuration,
@@ -380,9 +399,18 @@ pub fn verify_torque(
 ) -> Result<VerifyReport, String> {
     let max_order = orders.iter().copied().max().unwrap_or(1);
     let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
-    let e = expand_torque(&reduced, config, mode, max_order + 2, &mut |_, _| {}).map_err(|e| e.to_string())?;
+    // Expanded at each point with exact constants (milliseconds where the symbolic full series
+    // takes minutes), two orders past the largest checked, to know which omitted orders vanish.
+    let mut expansions = HashMap::new();
+    for p in points {
+        let e = expand_torque_at(&reduced, config, mode, max_order + 2, &p.exact(), &mut |_, _| {})
+            .map_err(|e| e.to_string())?;
+        expansions.insert(p.label(), e);
+    }
+    let expansion = |p: &ParameterPoint| expansions.get(&p.label()).ok_or_else(|| format!("no expansion at {p:?}"));
     let floor = 1e-10;
     let series_at = |p: &ParameterPoint| -> Result<PointSeries, String> {
+        let e = expansion(p)?;
         let exact = p.exact();
         let mut rates = [0.0; 2];
         for (r, l) in rates.iter_mut().zip(&e.linearization.eigenvalues) {
@@ -398,6 +426,7 @@ pub fn verify_torque(
         match mode {
             TorqueMode::Full => simulate_torque(config, p, eps, t_end),
             TorqueMode::Steady => {
+                let e = expansion(p)?;
                 let exact = p.exact();
                 let phi = at_point(&e.phi, &exact).map_err(|e| e.to_string())?;
                 let vx = at_point(&e.vx, &exact).map_err(|e| e.to_string())?;
@@ -430,9 +459,8 @@ pub fn verify_torque(
         accuracy_floor: floor,
         rows,
         fits,
-        vanishing_orders: vanishing(
-            &e.vx,
-            &e.theta,
+        vanishing_orders: vanishing_at_points(
+            &expansions.values().map(|e| (&e.vx, &e.theta)).collect::<Vec<_>>(),
             max_order + 2,
             "reason: tau -> -tau (eps -> -eps) maps solutions to mirror images, under which vx is even and theta odd",
         ),
