@@ -34,3 +34,23 @@ fn codegen_writes_and_check_detects_an_edit() {
     let bad = run(&["codegen", "--lang", "rust", "--input", "torque", "--order", "9"]);
     assert_eq!(bad.status.code(), Some(2));
 }
+
+#[test]
+fn codegen_emits_the_full_torque_series_with_its_transients() {
+    let dir = std::env::temp_dir().join(format!("twistcar-cli-codegen-full-{}", std::process::id()));
+    let d = dir.to_str().unwrap();
+    let out =
+        run(&["codegen", "--lang", "markdown", "--input", "torque", "--mode", "full", "--order", "2", "--out", d]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(dir.join("torque_full_tc.md")).unwrap();
+    assert!(text.contains("--input torque --mode full --phi0 0 --order 2"), "the preamble names the command");
+    assert!(text.contains("`phi_eps1_t0_cos0_exp_mu1`") && text.contains("e^{(\\mu_1) t}"), "{text}");
+    assert!(text.contains("| `mu1` |") && text.contains("| `mu2` |"), "the rates are tabulated");
+    let _ = std::fs::remove_dir_all(&dir);
+    for bad in [
+        vec!["codegen", "--lang", "c", "--input", "torque", "--mode", "full", "--order", "5"],
+        vec!["codegen", "--lang", "c", "--input", "angle", "--mode", "full"],
+    ] {
+        assert_eq!(run(&bad).status.code(), Some(2), "{bad:?}");
+    }
+}

@@ -2,7 +2,7 @@
 //! crate's integration of the full constrained model.
 
 use twistcar::numeric::{simulate, Actuation, InputSignal, IntegratorOptions, SimulationSpec, Vehicle};
-use twistcar_solutions::{angle_rr, angle_tc, torque_tc};
+use twistcar_solutions::{angle_rr, angle_tc, torque_full_tc, torque_tc};
 
 fn spec(alpha: f64, beta: f64, v0: f64, actuation: Actuation, phi0: f64, t_end: f64) -> SimulationSpec {
     SimulationSpec {
@@ -67,4 +67,24 @@ fn steady_torque_series_match_after_the_transient() {
     }
     eprintln!("steady torque series vs integration at eps = {eps}, t in [6, 12]: phi {e:e}");
     assert!(e < 1e-6, "phi error {e}");
+}
+
+#[test]
+fn full_torque_series_converge_to_the_integration_from_rest() {
+    // Through eps^3 with the transients: v_x's first omitted order is eps^4, theta's eps^5.
+    let (alpha, beta, v0) = (0.2, 0.5, 1.0);
+    let c = torque_full_tc::coefficients(alpha, beta, v0).unwrap();
+    let errors: Vec<(f64, f64)> = [0.005, 0.01]
+        .iter()
+        .map(|&eps| {
+            let tau = InputSignal::sine(0.0, eps, 1.0, 0.0);
+            let act = Actuation::Torque { tau, phi_initial: 0.0, phidot_initial: 0.0 };
+            let sim = simulate(&spec(alpha, beta, v0, act, 0.0, 4.0), &mut |_| {}).unwrap();
+            max_errors(&sim, 0.0, 4.0, |t| c.vx(eps, t), |t| c.theta(eps, t))
+        })
+        .collect();
+    let slope = |a: f64, b: f64| (b / a).log2();
+    let (sx, st) = (slope(errors[0].0, errors[1].0), slope(errors[0].1, errors[1].1));
+    eprintln!("full torque series vs integration at eps = 0.005, 0.01: {errors:?}, slopes vx {sx:.2}, theta {st:.2}");
+    assert!((sx - 4.0).abs() < 0.3 && (st - 5.0).abs() < 0.3, "slopes {sx}, {st}; errors {errors:?}");
 }

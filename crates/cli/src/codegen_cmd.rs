@@ -1,6 +1,6 @@
 //! `twistcar codegen`: emit the coefficient functions, or check checked-in generated files.
 
-use crate::expand_cmd::{InputKind, Phi0};
+use crate::expand_cmd::{InputKind, ModeArg, Phi0};
 use crate::CliError;
 use clap::{Args, ValueEnum};
 use std::io::Write;
@@ -26,18 +26,22 @@ pub enum LangArg {
 #[derive(Args, Debug)]
 pub struct CodegenArgs {
     /// Regenerate (or with --check, compare) the modules checked into crates/solutions.
-    #[arg(long, conflicts_with_all = ["lang", "input", "phi0", "order"])]
+    #[arg(long, conflicts_with_all = ["lang", "input", "mode", "phi0", "order"])]
     solutions: bool,
     /// Output language.
     #[arg(long, value_enum)]
     lang: Option<LangArg>,
-    /// Which expansion: the angle input, or the torque input's steady solution.
+    /// Which expansion: the angle input or the torque input.
     #[arg(long, value_enum)]
     input: Option<InputKind>,
+    /// Torque input only: the steady (transient-free) series, or the full series from rest whose
+    /// terms carry exp((a mu1 + b mu2) t) [default: steady].
+    #[arg(long, value_enum)]
+    mode: Option<ModeArg>,
     /// Nominal steering angle.
     #[arg(long, value_enum)]
     phi0: Option<Phi0>,
-    /// Expansion order (angle: 1..=24, torque: 1..=8).
+    /// Expansion order (angle: 1..=24, torque steady: 1..=8, torque full: 1..=4).
     #[arg(long)]
     order: Option<usize>,
     /// Output directory (default: crates/solutions/src with --solutions, else the current directory).
@@ -71,9 +75,16 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
         let input = args.input.unwrap_or(InputKind::Angle);
         let phi0 = args.phi0.unwrap_or(Phi0::Zero);
         let order = args.order.unwrap_or(4);
-        let (range, kind) = match input {
-            InputKind::Angle => (1..=24, Input::Angle),
-            InputKind::Torque => (1..=8, Input::TorqueSteady),
+        // The symbolic full series takes seconds at order 4 and minutes at order 5.
+        let (range, kind) = match (input, args.mode) {
+            (InputKind::Angle, None) => (1..=24, Input::Angle),
+            (InputKind::Angle, Some(_)) => {
+                return Err(CliError::usage(
+                    "--mode applies to --input torque only (the angle input has no transients)",
+                ))
+            }
+            (InputKind::Torque, None | Some(ModeArg::Steady)) => (1..=8, Input::TorqueSteady),
+            (InputKind::Torque, Some(ModeArg::Full)) => (1..=4, Input::TorqueFull),
         };
         if !range.contains(&order) {
             return Err(CliError::usage(format!(
@@ -85,9 +96,10 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
         let configuration = if phi0 == Phi0::Zero { Configuration::Twistcar } else { Configuration::RollerRacer };
         let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
         let command = format!(
-            "twistcar codegen --lang {} --input {} --phi0 {} --order {order} --out {}",
+            "twistcar codegen --lang {} --input {}{} --phi0 {} --order {order} --out {}",
             lang(l).name(),
             if input == InputKind::Angle { "angle" } else { "torque" },
+            if kind == Input::TorqueFull { " --mode full" } else { "" },
             configuration.phi0_name(),
             dir.display()
         );

@@ -1,8 +1,8 @@
 //! The C emitter: one C99 header of `static inline` functions, needing only `<math.h>`.
 
 use crate::ir::{
-    factor_expr, factor_powers, inverse_name, power_name as factor_power, value_expr, Coefficient, Module, Needs,
-    Quantity, Style,
+    factor_expr, factor_powers, inverse_name, power_name as factor_power, rate_expr, value_expr, Coefficient, Module,
+    Needs, Quantity, Style,
 };
 use crate::text::{doc_latex_lines, Writer};
 use std::collections::BTreeSet;
@@ -197,31 +197,19 @@ fn evaluator(w: &mut Writer, m: &Module, q: &Quantity, p: &str) {
         w.line(&format!("double tp[{}];", j + 1));
         w.line(&format!("tp[0] = 1.0; for (int i = 1; i <= {j}; i++) tp[i] = tp[i - 1] * t;"));
     }
-    if h == 0 && j == 0 {
+    let rates = q.rates();
+    if let Some(mu) = m.rate_coefficients {
+        for (i, r) in rates.iter().enumerate() {
+            w.line(&format!("const double x{i} = exp(({}) * t);", rate_expr(*r, mu)));
+        }
+    }
+    if h == 0 && j == 0 && rates.is_empty() {
         w.line("(void)t;");
     }
     let top = q.max_eps();
     let present: BTreeSet<usize> = q.terms.iter().map(|t| t.eps).collect();
     for k in 0..=top {
-        let parts: Vec<String> = q
-            .terms
-            .iter()
-            .filter(|t| t.eps == k)
-            .map(|t| {
-                let mut f = vec![format!("c[{}]", t.coefficient)];
-                if t.t_power > 0 {
-                    f.push(format!("tp[{}]", t.t_power));
-                }
-                if t.harmonic > 0 {
-                    f.push(format!(
-                        "{}[{}]",
-                        if t.trig == twistcar_algebra::Trig::Cos { "cn" } else { "sn" },
-                        t.harmonic
-                    ));
-                }
-                f.join(" * ")
-            })
-            .collect();
+        let parts: Vec<String> = q.terms.iter().filter(|t| t.eps == k).map(|t| t.product(&rates)).collect();
         if !parts.is_empty() {
             w.line(&format!("const double e{k} = {};", parts.join(" + ")));
         }

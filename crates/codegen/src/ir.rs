@@ -119,15 +119,50 @@ pub fn value_expr(c: &Coefficient, m: &Module, style: &Style) -> String {
     }
 }
 
-/// One term coefficient · t^j · trig(n t) of the ε^k part of a quantity.
+/// One term coefficient · t^j · e^{(a μ1 + b μ2) t} · trig(n t) of the ε^k part of a quantity.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Term {
     pub eps: usize,
     pub t_power: u32,
     pub harmonic: u32,
     pub trig: Trig,
+    /// (a, b) of the exponential factor; (0, 0) when there is none.
+    pub rate: [i16; 2],
     /// Index into [`Module::coefficients`].
     pub coefficient: usize,
+}
+
+impl Term {
+    /// The product coefficient · t^j · trig(n t) · exponential in the evaluators' common
+    /// syntax (`c`, `tp`, `cn`, `sn` arrays; `x{i}` the exponential of the quantity's i-th rate).
+    pub fn product(&self, rates: &[[i16; 2]]) -> String {
+        let mut f = vec![format!("c[{}]", self.coefficient)];
+        if self.t_power > 0 {
+            f.push(format!("tp[{}]", self.t_power));
+        }
+        if self.harmonic > 0 {
+            f.push(format!("{}[{}]", if self.trig == Trig::Cos { "cn" } else { "sn" }, self.harmonic));
+        }
+        if let Some(i) = rates.iter().position(|r| *r == self.rate) {
+            f.push(format!("x{i}"));
+        }
+        f.join(" * ")
+    }
+}
+
+/// `_exp_mu1`, `_exp_2mu1_mu2`, `_exp_neg1mu2`: the name suffix of a term with an exponential factor.
+fn rate_suffix(rate: [i16; 2]) -> String {
+    if rate == [0, 0] {
+        return String::new();
+    }
+    let part = |a: i16, mu: &str| match a {
+        0 => None,
+        1 => Some(mu.to_string()),
+        a if a < 0 => Some(format!("neg{}{mu}", -a)),
+        a => Some(format!("{a}{mu}")),
+    };
+    let parts: Vec<String> = [part(rate[0], "mu1"), part(rate[1], "mu2")].into_iter().flatten().collect();
+    format!("_exp_{}", parts.join("_"))
 }
 
 /// A quantity's series.
@@ -151,6 +186,31 @@ impl Quantity {
     pub fn max_eps(&self) -> usize {
         self.terms.iter().map(|t| t.eps).max().unwrap_or(0)
     }
+    /// The distinct nonzero exponential rates (a, b), in first-use order: the evaluator
+    /// computes e^{(a μ1 + b μ2) t} once for each.
+    pub fn rates(&self) -> Vec<[i16; 2]> {
+        let mut out: Vec<[i16; 2]> = Vec::new();
+        for t in &self.terms {
+            if t.rate != [0, 0] && !out.contains(&t.rate) {
+                out.push(t.rate);
+            }
+        }
+        out
+    }
+}
+
+/// (a μ1 + b μ2) in the evaluators' common syntax, μ_i being coefficient values `c[..]`.
+pub fn rate_expr(rate: [i16; 2], mu: [usize; 2]) -> String {
+    let mut parts = Vec::new();
+    for (a, i) in rate.iter().zip(mu) {
+        match a {
+            0 => {}
+            1 => parts.push(format!("c[{i}]")),
+            -1 => parts.push(format!("-c[{i}]")),
+            a => parts.push(format!("{a}.0 * c[{i}]")),
+        }
+    }
+    parts.join(" + ").replace("+ -", "- ")
 }
 
 /// Everything an emitter needs for one module.
@@ -170,6 +230,8 @@ pub struct Module {
     pub factors: Vec<Factor>,
     pub coefficients: Vec<Coefficient>,
     pub quantities: Vec<Quantity>,
+    /// Where the series carry e^{(a μ1 + b μ2) t}: the coefficients `mu1`, `mu2` (the eigenvalues).
+    pub rate_coefficients: Option<[usize; 2]>,
 }
 
 /// Why a series cannot be emitted.
@@ -192,6 +254,39 @@ pub struct ModuleSpec<'a> {
     pub order: usize,
     pub phi0: f64,
     pub quantities: Vec<(&'a str, &'a str, &'a EpsSeries<PoissonSeries<RationalFunction>>)>,
+    /// The rates μ1, μ2 of the exponential factors, where the series have any.
+    pub rates: Option<[RationalFunction; 2]>,
+}
+
+/// The coefficient `name` = c, its numerator and denominator split into shared factors.
+fn split_coefficient(name: String, c: &RationalFunction, factors: &mut Vec<Factor>) -> Coefficient {
+    let mut register = |parts: Vec<(Polynomial, u32)>| -> Vec<(usize, u32)> {
+        let mut fs = Vec::new();
+        for (p, e) in parts {
+            let i = match factors.iter().position(|f| f.poly == p) {
+                Some(i) => i,
+                None => {
+                    factors.push(Factor { text: polynomial_text(&p), poly: p });
+                    factors.len() - 1
+                }
+            };
+            fs.push((i, e));
+        }
+        fs.sort();
+        fs
+    };
+    let (unit, parts) = display_factors(c.denom());
+    let fs = register(parts);
+    // The numerator's factors join the shared list too; the cofactor is the rational unit.
+    let (nunit, nparts) = display_factors(c.numer());
+    let num_fs = register(nparts);
+    Coefficient {
+        name,
+        value: c.clone(),
+        numerator: Polynomial::constant(nunit / unit),
+        num_factors: num_fs,
+        factors: fs,
+    }
 }
 
 impl Module {
@@ -205,9 +300,9 @@ impl Module {
             let mut terms = Vec::new();
             for (k, ts) in series.coefficients().iter().enumerate() {
                 for (key, c) in ts.terms() {
-                    if key.has_rate() {
+                    if key.has_rate() && spec.rates.is_none() {
                         return Err(CodegenError(format!(
-                            "{qname} has transient terms exp(mu t): code generation covers expansions without them (use --mode steady)"
+                            "{qname} has transient terms exp(mu t) but the module was given no rates mu1, mu2"
                         )));
                     }
                     for v in c.variables() {
@@ -215,48 +310,38 @@ impl Module {
                             return Err(CodegenError(format!("{qname}: unexpected variable {v} in a coefficient")));
                         }
                     }
-                    let mut register = |parts: Vec<(Polynomial, u32)>| -> Vec<(usize, u32)> {
-                        let mut fs = Vec::new();
-                        for (p, e) in parts {
-                            let i = match factors.iter().position(|f| f.poly == p) {
-                                Some(i) => i,
-                                None => {
-                                    factors.push(Factor { text: polynomial_text(&p), poly: p });
-                                    factors.len() - 1
-                                }
-                            };
-                            fs.push((i, e));
-                        }
-                        fs.sort();
-                        fs
-                    };
-                    let (unit, parts) = display_factors(c.denom());
-                    let fs = register(parts);
-                    // The numerator's factors join the shared list too; the cofactor is the rational unit.
-                    let (nunit, nparts) = display_factors(c.numer());
-                    let num_fs = register(nparts);
-                    let numerator = Polynomial::constant(nunit / unit);
-                    let name = format!("{qname}_eps{k}_t{}_{}{}", key.t_power, key.trig.name(), key.harmonic);
+                    let name = format!(
+                        "{qname}_eps{k}_t{}_{}{}{}",
+                        key.t_power,
+                        key.trig.name(),
+                        key.harmonic,
+                        rate_suffix(key.rate)
+                    );
                     terms.push(Term {
                         eps: k,
                         t_power: key.t_power,
                         harmonic: key.harmonic,
                         trig: key.trig,
+                        rate: key.rate,
                         coefficient: coefficients.len(),
                     });
-                    coefficients.push(Coefficient {
-                        name,
-                        value: c.clone(),
-                        numerator,
-                        num_factors: num_fs,
-                        factors: fs,
-                    });
+                    coefficients.push(split_coefficient(name, c, &mut factors));
                 }
             }
             let latex =
                 twistcar_perturb::series_latex(qname, series, &|c| twistcar_algebra::rational_function_latex(c));
             quantities.push(Quantity { name: qname.to_string(), description: description.to_string(), latex, terms });
         }
+        let any_rate = quantities.iter().any(|q: &Quantity| !q.rates().is_empty());
+        let rate_coefficients = match (&spec.rates, any_rate) {
+            (Some([mu1, mu2]), true) => {
+                let i = coefficients.len();
+                coefficients.push(split_coefficient("mu1".into(), mu1, &mut factors));
+                coefficients.push(split_coefficient("mu2".into(), mu2, &mut factors));
+                Some([i, i + 1])
+            }
+            _ => None,
+        };
         Ok(Self {
             name: spec.name,
             title: spec.title,
@@ -267,6 +352,7 @@ impl Module {
             factors,
             coefficients,
             quantities,
+            rate_coefficients,
         })
     }
 }

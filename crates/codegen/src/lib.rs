@@ -6,7 +6,9 @@
 //! denominator is split into shared factors (computed once, checked for zero, their inverse
 //! powers reused), numerators in multivariate Horner form, rational constants at full f64
 //! precision; evaluators build sin(nt), cos(nt) by recurrence from one sin t, cos t and sum
-//! the ε-series by Horner. Output is deterministic: the same expansion gives the same bytes.
+//! the ε-series by Horner. Terms of the full torque series carry e^{(a μ1 + b μ2) t}: the
+//! rates μ1, μ2 are coefficient functions too, and each evaluator computes one exponential per
+//! distinct rate. Output is deterministic: the same expansion gives the same bytes.
 //!
 //! It owns: the language-neutral module form ([`Module`]), the emitters, the set of modules
 //! checked into `crates/solutions` ([`solutions`]), atomic writes and the drift check. It must
@@ -71,6 +73,8 @@ pub enum Input {
     Angle,
     /// τ = ε sin t, steady solution.
     TorqueSteady,
+    /// τ = ε sin t from rest (φ(0) = φ0, u(0) = 0, v(0) = v0), transients e^{(aμ1 + bμ2)t} included.
+    TorqueFull,
 }
 
 /// An expansion to generate code from.
@@ -86,11 +90,12 @@ impl Source {
     pub fn angle_tc(order: usize) -> Self {
         Self { input: Input::Angle, configuration: Configuration::Twistcar, order }
     }
-    /// Module name: `angle_tc`, `angle_rr`, `torque_tc`, `torque_rr`.
+    /// Module name: `angle_tc`, `angle_rr`, `torque_tc`, `torque_rr`, `torque_full_tc`, `torque_full_rr`.
     pub fn module_name(&self) -> String {
         let i = match self.input {
             Input::Angle => "angle",
             Input::TorqueSteady => "torque",
+            Input::TorqueFull => "torque_full",
         };
         let c = match self.configuration {
             Configuration::Twistcar => "tc",
@@ -103,6 +108,7 @@ impl Source {
         let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())
             .map_err(|e| CodegenError(e.to_string()))?;
         let err = |e: &dyn std::fmt::Display| CodegenError(e.to_string());
+        let mut rates = None;
         let (title, quantities): (String, Vec<(&'static str, &'static str, Series)>) = match self.input {
             Input::Angle => {
                 let e = expand_angle(&reduced, self.configuration, self.order, &mut |_, _| {}).map_err(|e| err(&e))?;
@@ -122,14 +128,25 @@ impl Source {
                 ];
                 (title, q)
             }
-            Input::TorqueSteady => {
-                let e = expand_torque(&reduced, self.configuration, TorqueMode::Steady, self.order, &mut |_, _| {})
+            Input::TorqueSteady | Input::TorqueFull => {
+                let mode = if self.input == Input::TorqueFull { TorqueMode::Full } else { TorqueMode::Steady };
+                let e = expand_torque(&reduced, self.configuration, mode, self.order, &mut |_, _| {})
                     .map_err(|e| err(&e))?;
-                let title = format!(
-                    "Twistcar under the steering torque tau = eps sin t about phi0 = {}: steady (transient-free) series through eps^{}.",
-                    self.configuration.phi0_name(),
-                    self.order
-                );
+                let title = match mode {
+                    TorqueMode::Steady => format!(
+                        "Twistcar under the steering torque tau = eps sin t about phi0 = {}: steady (transient-free) series through eps^{}.",
+                        self.configuration.phi0_name(),
+                        self.order
+                    ),
+                    TorqueMode::Full => format!(
+                        "Twistcar under the steering torque tau = eps sin t from rest at phi0 = {}: full series (transients exp(mu t) included) through eps^{}.",
+                        self.configuration.phi0_name(),
+                        self.order
+                    ),
+                };
+                if mode == TorqueMode::Full {
+                    rates = Some(e.linearization.eigenvalues.clone());
+                }
                 let q = vec![
                     ("v", "Reduced forward speed v", e.v),
                     ("u", "Reduced steering rate u", e.u),
@@ -150,6 +167,7 @@ impl Source {
             order: self.order,
             phi0,
             quantities: quantities.iter().map(|(n, d, s)| (*n, *d, s)).collect(),
+            rates,
         })
     }
 }
@@ -183,12 +201,14 @@ pub const SOLUTIONS_COMMAND: &str = "cargo run --release -- codegen --solutions"
 /// Where they live, relative to the workspace root.
 pub const SOLUTIONS_DIR: &str = "crates/solutions/src";
 
-/// The modules of `twistcar-solutions`: angle_tc and angle_rr through ε⁸, torque_tc (steady) through ε⁴.
+/// The modules of `twistcar-solutions`: angle_tc and angle_rr through ε⁸, torque_tc (steady)
+/// through ε⁴, torque_full_tc (from rest, with the transients) through ε³.
 pub fn solutions_sources() -> Vec<Source> {
     vec![
         Source { input: Input::Angle, configuration: Configuration::Twistcar, order: 8 },
         Source { input: Input::Angle, configuration: Configuration::RollerRacer, order: 8 },
         Source { input: Input::TorqueSteady, configuration: Configuration::Twistcar, order: 4 },
+        Source { input: Input::TorqueFull, configuration: Configuration::Twistcar, order: 3 },
     ]
 }
 

@@ -1,8 +1,8 @@
 //! The Python emitter: plain Python 3 (math only), whose functions also take NumPy arrays.
 
 use crate::ir::{
-    factor_expr, factor_powers, inverse_name, power_name as factor_power, value_expr, Coefficient, Module, Needs,
-    Quantity, Style,
+    factor_expr, factor_powers, inverse_name, power_name as factor_power, rate_expr, value_expr, Coefficient, Module,
+    Needs, Quantity, Style,
 };
 use crate::text::{doc_latex_lines, Writer};
 use std::collections::BTreeSet;
@@ -99,6 +99,14 @@ def _sin_cos(t):
 
         return numpy.sin(t), numpy.cos(t)
     return math.sin(t), math.cos(t)
+
+
+def _exp(x):
+    if _is_array(x):
+        import numpy
+
+        return numpy.exp(x)
+    return math.exp(x)
 "#;
 
 /// The Python source of a module.
@@ -234,28 +242,16 @@ fn evaluator(w: &mut Writer, m: &Module, q: &Quantity) {
             w.line("    tp.append(tp[-1] * t)");
         }
     }
+    let rates = q.rates();
+    if let Some(mu) = m.rate_coefficients {
+        for (i, r) in rates.iter().enumerate() {
+            w.line(&format!("x{i} = _exp(({}) * t)", rate_expr(*r, mu)));
+        }
+    }
     let top = q.max_eps();
     let present: BTreeSet<usize> = q.terms.iter().map(|t| t.eps).collect();
     for k in 0..=top {
-        let parts: Vec<String> = q
-            .terms
-            .iter()
-            .filter(|t| t.eps == k)
-            .map(|t| {
-                let mut f = vec![format!("c[{}]", t.coefficient)];
-                if t.t_power > 0 {
-                    f.push(format!("tp[{}]", t.t_power));
-                }
-                if t.harmonic > 0 {
-                    f.push(format!(
-                        "{}[{}]",
-                        if t.trig == twistcar_algebra::Trig::Cos { "cn" } else { "sn" },
-                        t.harmonic
-                    ));
-                }
-                f.join(" * ")
-            })
-            .collect();
+        let parts: Vec<String> = q.terms.iter().filter(|t| t.eps == k).map(|t| t.product(&rates)).collect();
         if !parts.is_empty() {
             w.line(&format!("e{k} = {}", parts.join(" + ")));
         }

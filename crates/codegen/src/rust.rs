@@ -2,8 +2,8 @@
 //! evaluators on `Coefficients` and one public function per coefficient.
 
 use crate::ir::{
-    factor_expr, factor_powers, inverse_name, power_name as factor_power, value_expr, Coefficient, Module, Needs,
-    Quantity, Style,
+    factor_expr, factor_powers, inverse_name, power_name as factor_power, rate_expr, value_expr, Coefficient, Module,
+    Needs, Quantity, Style,
 };
 use crate::text::{doc_latex_lines, Writer};
 use std::collections::BTreeSet;
@@ -294,30 +294,18 @@ fn evaluator(w: &mut Writer, m: &Module, q: &Quantity) {
         w.line("    tp[k] = tp[k - 1] * t;");
         w.line("}");
     }
-    if h == 0 && j == 0 {
+    let rates = q.rates();
+    if let Some(mu) = m.rate_coefficients {
+        for (i, r) in rates.iter().enumerate() {
+            w.line(&format!("let x{i} = (({}) * t).exp();", rate_expr(*r, mu)));
+        }
+    }
+    if h == 0 && j == 0 && rates.is_empty() {
         w.line("let _ = t;");
     }
     let top = q.max_eps();
     for k in 0..=top {
-        let parts: Vec<String> = q
-            .terms
-            .iter()
-            .filter(|t| t.eps == k)
-            .map(|t| {
-                let mut f = vec![format!("c[{}]", t.coefficient)];
-                if t.t_power > 0 {
-                    f.push(format!("tp[{}]", t.t_power));
-                }
-                if t.harmonic > 0 {
-                    f.push(format!(
-                        "{}[{}]",
-                        if t.trig == twistcar_algebra::Trig::Cos { "cn" } else { "sn" },
-                        t.harmonic
-                    ));
-                }
-                f.join(" * ")
-            })
-            .collect();
+        let parts: Vec<String> = q.terms.iter().filter(|t| t.eps == k).map(|t| t.product(&rates)).collect();
         if !parts.is_empty() {
             w.line(&format!("let e{k} = {};", parts.join(" + ")));
         }

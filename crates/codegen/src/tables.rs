@@ -14,6 +14,10 @@ fn term_latex(t: &Term) -> String {
         let arg = if t.harmonic == 1 { "t".to_string() } else { format!("{} t", t.harmonic) };
         f.push(format!("\\{}({arg})", t.trig.name()));
     }
+    if t.rate != [0, 0] {
+        let r = twistcar_algebra::rate_text(t.rate, "\\mu_1", "\\mu_2", " ");
+        f.push(format!("e^{{({r}) t}}"));
+    }
     f.join(" ")
 }
 
@@ -41,6 +45,13 @@ pub fn latex(m: &Module) -> String {
         }
         out.push_str("\\end{align*}\n");
     }
+    if let Some(mu) = m.rate_coefficients {
+        out.push_str("\n\\paragraph{Rates of the transients (the eigenvalues (28))}\n\\begin{align*}\n");
+        for (i, k) in mu.iter().enumerate() {
+            out.push_str(&format!("&\\mu_{} &&= {} \\\\\n", i + 1, rational_function_latex(&m.coefficients[*k].value)));
+        }
+        out.push_str("\\end{align*}\n");
+    }
     out
 }
 
@@ -63,6 +74,17 @@ pub fn markdown(m: &Module) -> String {
                 "| `{}` | ${}$ | ${}$ |\n",
                 c.name,
                 term_latex(t),
+                rational_function_latex(&c.value).replace('|', "\\vert ")
+            ));
+        }
+    }
+    if let Some(mu) = m.rate_coefficients {
+        out.push_str("\n## Rates of the transients (the eigenvalues (28))\n\n| coefficient | value |\n|---|---|\n");
+        for k in mu {
+            let c = &m.coefficients[k];
+            out.push_str(&format!(
+                "| `{}` | ${}$ |\n",
+                c.name,
                 rational_function_latex(&c.value).replace('|', "\\vert ")
             ));
         }

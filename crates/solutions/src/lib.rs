@@ -14,11 +14,15 @@
 //! | [`angle_tc`] | steering angle φ = ε sin t | 0 | ε⁸ |
 //! | [`angle_rr`] | steering angle φ = π + ε sin t | π | ε⁸ |
 //! | [`torque_tc`] | steering torque τ = ε sin t, steady solution | 0 | ε⁴ |
+//! | [`torque_full_tc`] | steering torque τ = ε sin t from rest, transients included | 0 | ε³ |
 //!
 //! Each module has `ORDER`, `coefficients(alpha, beta, v0) -> Result<Coefficients, DomainError>`
 //! (the error names the vanishing factor or the parameter that is not finite), evaluators
 //! `v`, `u`, `theta`, `vx`, `vy`, `phi` (φ − φ0) and `tau` on `Coefficients` taking (ε, t), and
-//! one public function per coefficient named `{quantity}_eps{k}_t{j}_{cos|sin}{n}`.
+//! one public function per coefficient named `{quantity}_eps{k}_t{j}_{cos|sin}{n}`. In
+//! `torque_full_tc` a term may also carry e^{(a μ1 + b μ2) t}, named by a suffix such as
+//! `_exp_mu1` or `_exp_2mu1_mu2`; the rates `mu1`, `mu2` (the eigenvalues (28)) are coefficient
+//! functions too.
 //! Parameters are nondimensional: α = l3/l, β = l1/l, v0 = v(0), time in units of 1/ω.
 //!
 //! ```
@@ -33,3 +37,5 @@ pub mod angle_tc;
 pub mod angle_rr;
 #[rustfmt::skip]
 pub mod torque_tc;
+#[rustfmt::skip]
+pub mod torque_full_tc;

@@ -4,7 +4,7 @@
 use std::collections::HashMap;
 use std::path::Path;
 use twistcar_algebra::{rational, rational_to_f64, Rational};
-use twistcar_solutions::{angle_rr, angle_tc, torque_tc};
+use twistcar_solutions::{angle_rr, angle_tc, torque_full_tc, torque_tc};
 
 #[test]
 fn checked_in_modules_match_the_generator() {
@@ -75,6 +75,9 @@ fn generated_coefficients_agree_with_the_exact_ones() {
     compare("torque_tc", twistcar_codegen::solutions_sources()[2], &|a, b, v| {
         torque_tc::coefficients(a, b, v).unwrap().values().to_vec()
     });
+    compare("torque_full_tc", twistcar_codegen::solutions_sources()[3], &|a, b, v| {
+        torque_full_tc::coefficients(a, b, v).unwrap().values().to_vec()
+    });
 }
 
 #[test]
@@ -105,4 +108,20 @@ fn evaluators_sum_the_terms() {
     assert!((c.tau(0.1, 1.3) - 0.1 * 1.3f64.sin()).abs() < 1e-16);
     assert_eq!(angle_tc::ORDER, 8);
     assert_eq!(torque_tc::ORDER, 4);
+    assert_eq!(torque_full_tc::ORDER, 3);
+}
+
+#[test]
+fn full_torque_series_start_from_rest() {
+    // Every order of the full series vanishes at t = 0 but v's eps^0 = v0; the transients decay.
+    let c = torque_full_tc::coefficients(0.3, 0.4, 0.7).unwrap();
+    for eps in [0.01, 0.1] {
+        let at0 = [c.phi(eps, 0.0), c.u(eps, 0.0), c.theta(eps, 0.0)];
+        // Exact cancellation in exact arithmetic; in f64 the terms (up to ~1e2 at eps = 0.1) leave
+        // rounding. A wrong integration constant would leave O(eps).
+        assert!(at0.iter().all(|x| x.abs() < 1e-12), "{at0:?}");
+        assert!((c.v(eps, 0.0) - 0.7).abs() < 1e-12, "{}", c.v(eps, 0.0));
+    }
+    let mu = [torque_full_tc::mu1(0.3, 0.4, 0.7).unwrap(), torque_full_tc::mu2(0.3, 0.4, 0.7).unwrap()];
+    assert!(mu.iter().all(|m| *m < 0.0), "twistcar torque linearization is stable: {mu:?}");
 }

@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 use std::process::Command;
 use twistcar_codegen::{generate, Lang, Source};
-use twistcar_solutions::{angle_tc, torque_tc};
+use twistcar_solutions::{angle_tc, torque_full_tc, torque_tc};
 
 const POINTS: [[f64; 3]; 3] = [[0.2, 0.5, 1.0], [0.3, 0.4, 1.0 / 3.0], [0.7, 0.45, 3.25]];
 const SAMPLES: [[f64; 2]; 3] = [[0.05, 0.0], [0.1, 2.5], [0.2, 7.0]];
@@ -34,8 +34,15 @@ fn rust_numbers(module: &str) -> Vec<f64> {
                     out.extend([c.v(s[0], s[1]), c.theta(s[0], s[1]), c.vx(s[0], s[1]), c.tau(s[0], s[1])]);
                 }
             }
-            _ => {
+            "torque_tc" => {
                 let c = torque_tc::coefficients(p[0], p[1], p[2]).unwrap();
+                out.extend(c.values());
+                for s in SAMPLES {
+                    out.extend([c.v(s[0], s[1]), c.theta(s[0], s[1]), c.vx(s[0], s[1]), c.tau(s[0], s[1])]);
+                }
+            }
+            _ => {
+                let c = torque_full_tc::coefficients(p[0], p[1], p[2]).unwrap();
                 out.extend(c.values());
                 for s in SAMPLES {
                     out.extend([c.v(s[0], s[1]), c.theta(s[0], s[1]), c.vx(s[0], s[1]), c.tau(s[0], s[1])]);
@@ -68,9 +75,13 @@ fn bad_point(module: &str) -> ([f64; 3], &'static str) {
     }
 }
 
+/// The module's generator input (the transients' exponentials are exercised by `torque_full_tc`).
 fn source(module: &str) -> Source {
-    twistcar_codegen::solutions_sources()[if module == "angle_tc" { 0 } else { 2 }]
+    let i = ["angle_tc", "angle_rr", "torque_tc", "torque_full_tc"].iter().position(|m| *m == module).unwrap();
+    twistcar_codegen::solutions_sources()[i]
 }
+
+const MODULES: [&str; 3] = ["angle_tc", "torque_tc", "torque_full_tc"];
 
 #[test]
 fn c_header_compiles_strictly_and_agrees_with_rust() {
@@ -78,7 +89,7 @@ fn c_header_compiles_strictly_and_agrees_with_rust() {
         eprintln!("skipped: no C compiler `cc` on this machine");
         return;
     }
-    for module in ["angle_tc", "torque_tc"] {
+    for module in MODULES {
         let dir = scratch(&format!("c-{module}"));
         let header = generate(Lang::C, &source(module), "test").unwrap();
         std::fs::write(dir.join(&header.name), &header.contents).unwrap();
@@ -140,7 +151,7 @@ fn python_module_runs_and_agrees_with_rust() {
         eprintln!("skipped: no python3 on this machine");
         return;
     }
-    for module in ["angle_tc", "torque_tc"] {
+    for module in MODULES {
         let dir = scratch(&format!("py-{module}"));
         let file = generate(Lang::Python, &source(module), "test").unwrap();
         std::fs::write(dir.join(&file.name), &file.contents).unwrap();
