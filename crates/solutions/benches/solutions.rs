@@ -4,7 +4,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use twistcar_numeric::{simulate, Actuation, InputSignal, IntegratorOptions, SimulationSpec, Vehicle};
-use twistcar_solutions::{angle_tc, torque_tc};
+use twistcar_solutions::{angle_tc, torque_full_tc, torque_tc};
 
 fn bench(c: &mut Criterion) {
     let (alpha, beta, v0, eps, t) = (0.2, 0.5, 1.0, 0.1, 10.0);
@@ -15,6 +15,13 @@ fn bench(c: &mut Criterion) {
     });
     c.bench_function("torque_tc order 4: coefficients()", |b| {
         b.iter(|| torque_tc::coefficients(black_box(alpha), black_box(beta), black_box(3.0)).unwrap())
+    });
+    let f = torque_full_tc::coefficients(alpha, beta, v0).unwrap();
+    c.bench_function("torque_full_tc order 3: vx(eps, t) (with e^(mu t) terms)", |b| {
+        b.iter(|| black_box(&f).vx(black_box(eps), black_box(t)))
+    });
+    c.bench_function("torque_full_tc order 3: coefficients()", |b| {
+        b.iter(|| torque_full_tc::coefficients(black_box(alpha), black_box(beta), black_box(v0)).unwrap())
     });
     // The baseline: the full model integrated to the same t with the verification tolerances.
     let spec = SimulationSpec {
