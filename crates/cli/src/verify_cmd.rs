@@ -45,6 +45,10 @@ pub struct VerifyArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
     format: ReportFormat,
+    /// Torque input about phi0 = 0: skip the long-time checks of the averaged dynamics ((31) against
+    /// the moving average of v's extrema to t = 400, the decay exponents to t = 3000; a few seconds).
+    #[arg(long)]
+    no_long_time: bool,
     /// Also write an SVG of log10(error of v_x) against log10(eps) for the first parameter point.
     #[arg(long)]
     svg: Option<PathBuf>,
@@ -123,6 +127,11 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     progress.finish();
     let mut report = report.map_err(CliError::failed)?;
     report.notes.extend(note);
+    if torque && config == Configuration::Twistcar && !args.no_long_time {
+        progress.update("long-time runs of the averaged dynamics (t up to 3000)", 0.0);
+        report.long_time = twistcar_verify::long_time_torque().map_err(CliError::failed)?;
+        progress.finish();
+    }
     if let Some(path) = &args.svg {
         svg(&report, path)?;
     }

@@ -101,6 +101,65 @@ pub struct VerifyReport {
     pub vanishing_orders: Vec<String>,
     /// Anything else the reader needs to trust the window (e.g. why it was cut).
     pub notes: Vec<String>,
+    /// The averaged slow dynamics against long runs (torque input about φ0 = 0); empty otherwise.
+    pub long_time: Vec<LongTimeCheck>,
+}
+
+/// One long-time prediction of the averaged dynamics against a long integration.
+#[derive(Clone, Debug, Serialize)]
+pub struct LongTimeCheck {
+    /// What is compared, with the run's parameters.
+    pub what: String,
+    pub predicted: f64,
+    pub measured: f64,
+    /// |measured − predicted| allowed.
+    pub tolerance: f64,
+    pub agrees: bool,
+}
+
+impl LongTimeCheck {
+    fn new(what: String, predicted: f64, measured: f64, tolerance: f64) -> Self {
+        let agrees = measured.is_finite() && (measured - predicted).abs() <= tolerance;
+        Self { what, predicted, measured, tolerance, agrees }
+    }
+}
+
+/// The averaged dynamics (30)–(31) and the long-time laws against long integrations, as in
+/// Figs. 7a and 8: v̄(t) from (31) against the moving average of the extrema of v (relative RMS
+/// over t > 50, predicted 0), and the decay exponents fitted to the peaks of |φ| and of
+/// |θ − mean| over t in [300, 3000] against the derived −2/5 and −1/5.
+pub fn long_time_torque() -> Result<Vec<LongTimeCheck>, String> {
+    let f7 = fig7_data()?;
+    let f8 = fig8_data(3000.0)?;
+    Ok(vec![
+        LongTimeCheck::new(
+            format!(
+                "vbar(t) of (31) vs moving average of the extrema of v, relative RMS over t in [50, 400] (alpha=1/5, beta=1/2, eps={}, vbar0={})",
+                f7.eps, f7.vbar0
+            ),
+            0.0,
+            f7.vbar_relative_rms,
+            0.02,
+        ),
+        LongTimeCheck::new(
+            format!(
+                "decay exponent of the peaks of |phi| over t in [300, 3000] (eps={}, vbar0={})",
+                f8.eps, f8.vbar0
+            ),
+            f8.phi_exponent,
+            f8.phi_fitted,
+            0.03,
+        ),
+        LongTimeCheck::new(
+            format!(
+                "decay exponent of the half-jumps of theta over t in [300, 3000] (eps={}, vbar0={})",
+                f8.eps, f8.vbar0
+            ),
+            f8.theta_exponent,
+            f8.theta_fitted,
+            0.03,
+        ),
+    ])
 }
 
 pub(crate) fn eval(s: &EpsSeries<PoissonSeries<Rational>>, order: usize, eps: f64, t: f64, rates: [f64; 2]) -> f64 {
@@ -282,6 +341,7 @@ pub fn verify_angle(
         fits,
         vanishing_orders: vanishing(&e.vx, &e.theta, max_order + 2, "reason: phi -> 2 phi0 - phi (eps -> -eps) maps solutions to mirror images, under which vx is even and theta odd"),
         notes: Vec::new(),
+        long_time: Vec::new(),
     })
 }
 
@@ -465,13 +525,14 @@ pub fn verify_torque(
             "reason: tau -> -tau (eps -> -eps) maps solutions to mirror images, under which vx is even and theta odd",
         ),
         notes,
+        long_time: Vec::new(),
     })
 }
 
 impl VerifyReport {
-    /// Whether every fitted slope agrees with its prediction.
+    /// Whether every fitted slope and long-time check agrees with its prediction.
     pub fn all_agree(&self) -> bool {
-        self.fits.iter().all(|f| f.agrees)
+        self.fits.iter().all(|f| f.agrees) && self.long_time.iter().all(|c| c.agrees)
     }
 
     /// A Markdown report: slope table, then the error table.
@@ -496,6 +557,19 @@ impl VerifyReport {
                 f.points_fitted,
                 if f.agrees { "yes" } else { "NO" }
             ));
+        }
+        if !self.long_time.is_empty() {
+            out.push_str("\n| long-time check | predicted | measured | tolerance | agrees |\n|---|---|---|---|---|\n");
+            for c in &self.long_time {
+                out.push_str(&format!(
+                    "| {} | {:.4} | {:.4} | {} | {} |\n",
+                    c.what,
+                    c.predicted,
+                    c.measured,
+                    c.tolerance,
+                    if c.agrees { "yes" } else { "NO" }
+                ));
+            }
         }
         out.push_str("\n| point | N | eps | error vx | error theta |\n|---|---|---|---|---|\n");
         for r in &self.rows {
@@ -530,6 +604,16 @@ impl VerifyReport {
                 f.predicted,
                 fitted,
                 if f.agrees { "yes" } else { "NO" }
+            ));
+        }
+        for c in &self.long_time {
+            out.push_str(&format!(
+                "long time: {}: predicted {:.4}, measured {:.4} (tolerance {}) {}\n",
+                c.what,
+                c.predicted,
+                c.measured,
+                c.tolerance,
+                if c.agrees { "yes" } else { "NO" }
             ));
         }
         out
