@@ -164,11 +164,12 @@ fn verify_torque_checks_the_full_series_against_the_integration() {
         assert_eq!(f["agrees"], true, "{f}");
         assert!(f["fitted"].is_number(), "{f}");
     }
-    // The averaged dynamics against long runs: (31) and the decay exponents -2/5, -1/5.
+    // Long runs: the steady phi after the transient (error eps^3, derived), (31), and the decay
+    // exponents -2/5, -1/5.
     let long = doc["long_time"].as_array().unwrap();
-    assert_eq!(long.len(), 3, "{long:?}");
+    assert_eq!(long.len(), 4, "{long:?}");
     let predicted: Vec<f64> = long.iter().map(|c| c["predicted"].as_f64().unwrap()).collect();
-    assert_eq!(predicted, [0.0, -0.4, -0.2]);
+    assert_eq!(predicted, [3.0, 0.0, -0.4, -0.2]);
     for c in long {
         assert_eq!(c["agrees"], true, "{c}");
     }

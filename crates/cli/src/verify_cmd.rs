@@ -45,8 +45,9 @@ pub struct VerifyArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
     format: ReportFormat,
-    /// Torque input about phi0 = 0: skip the long-time checks of the averaged dynamics ((31) against
-    /// the moving average of v's extrema to t = 400, the decay exponents to t = 3000; a few seconds).
+    /// Torque input about phi0 = 0: skip the long-run checks (the steady series after the transient
+    /// from rest, (31) against the moving average of v's extrema to t = 400, the decay exponents to
+    /// t = 3000; a few seconds).
     #[arg(long)]
     no_long_time: bool,
     /// Also write an SVG of log10(error of v_x) against log10(eps) for the first parameter point.

@@ -124,14 +124,66 @@ impl LongTimeCheck {
     }
 }
 
-/// The averaged dynamics (30)–(31) and the long-time laws against long integrations, as in
-/// Figs. 7a and 8: v̄(t) from (31) against the moving average of the extrema of v (relative RMS
+/// The steady series of order N from rest once the transient has decayed (the paper's α = 0.2,
+/// β = 0.5, v0 = 3; slowest transient e^{−4.8t}; t in [5, 5 + 2π]): the error slope of φ in ε
+/// against the one derived from the series: the first order where the full series without its
+/// decayed terms differs from the steady one (the transient's integral shifts v, which the steady
+/// convention cannot carry).
+pub fn steady_after_transient(order: usize) -> Result<LongTimeCheck, String> {
+    let p = ParameterPoint { alpha: (1, 5), beta: (1, 2), v0: (3, 1) };
+    let exact = p.exact();
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
+    let expand = |mode| {
+        expand_torque_at(&reduced, Configuration::Twistcar, mode, order + 2, &exact, &mut |_, _| {})
+            .map_err(|e| e.to_string())
+    };
+    let (steady, full) = (expand(TorqueMode::Steady)?, expand(TorqueMode::Full)?);
+    let s: Exact = at_point(&steady.phi, &exact).map_err(|e| e.to_string())?;
+    let f: Exact = at_point(&full.phi, &exact).map_err(|e| e.to_string())?;
+    let predicted = (0..=order + 2)
+        .find(|&k| {
+            let persistent = f.coeff(k).without_exponentials();
+            if k <= order {
+                !persistent.sub(&s.coeff(k)).is_zero()
+            } else {
+                !persistent.is_zero()
+            }
+        })
+        .unwrap_or(order + 3);
+    let eps_list = [0.005, 0.01, 0.02];
+    let (t0, t1) = (5.0, 5.0 + std::f64::consts::TAU);
+    let mut points = Vec::new();
+    for &eps in &eps_list {
+        let sim = simulate_torque(Configuration::Twistcar, &p, eps, t1)?;
+        let mut err = 0.0f64;
+        for i in 0..=400 {
+            let t = t0 + (t1 - t0) * i as f64 / 400.0;
+            let got = sim.sample(t).ok_or("sample outside the run")?.phi;
+            err = err.max((got - eval(&s, order, eps, t, [0.0; 2])).abs());
+        }
+        points.push((eps.ln(), err.ln()));
+    }
+    let (x, y): (Vec<f64>, Vec<f64>) = points.into_iter().unzip();
+    let slope = twistcar_numeric::least_squares_slope(&x, &y);
+    Ok(LongTimeCheck::new(
+        format!(
+            "steady phi of order {order} from rest after the transient, t in [5, 11.3], error slope in eps = 0.005..0.02 (alpha=1/5, beta=1/2, v0=3)"
+        ),
+        predicted as f64,
+        slope,
+        0.3,
+    ))
+}
+
+/// The steady series after the transient ([`steady_after_transient`] at N = 3), then the averaged
+/// dynamics (30)–(31) and the long-time laws against long integrations, as in Figs. 7a and 8: v̄(t) from (31) against the moving average of the extrema of v (relative RMS
 /// over t > 50, predicted 0), and the decay exponents fitted to the peaks of |φ| and of
 /// |θ − mean| over t in [300, 3000] against the derived −2/5 and −1/5.
 pub fn long_time_torque() -> Result<Vec<LongTimeCheck>, String> {
     let f7 = fig7_data()?;
     let f8 = fig8_data(3000.0)?;
     Ok(vec![
+        steady_after_transient(3)?,
         LongTimeCheck::new(
             format!(
                 "vbar(t) of (31) vs moving average of the extrema of v, relative RMS over t in [50, 400] (alpha=1/5, beta=1/2, eps={}, vbar0={})",
