@@ -178,7 +178,13 @@ impl FactoredFraction {
             .map(|(i, _)| b.factors[*i].poly.clone())
             .collect();
         drop(b);
-        if others.iter().all(|f| crate::gcd::gcd(&num, f).is_constant()) {
+        // A univariate image mod a prime usually certifies coprimality in microseconds; the
+        // exact GCD decides the rest.
+        let coprime = |f: &Polynomial| {
+            crate::modular::certainly_coprime(&t.num, &IntPolynomial::from_polynomial(f).1)
+                || crate::gcd::gcd(&num, f).is_constant()
+        };
+        if others.iter().all(coprime) {
             if den.leading_coefficient() < <Rational as Ring>::zero() {
                 return RationalFunction::from_normalized_parts(num.neg(), den.neg());
             }

@@ -30,6 +30,7 @@ mod factored;
 mod gcd;
 mod heugcd;
 mod intpoly;
+mod modular;
 mod parse;
 mod poisson;
 mod poly;

@@ -243,7 +243,11 @@ pub fn expand_torque(
 ) -> Result<TorqueExpansion, ExpansionError> {
     let linearization = linearize(reduced, configuration)?;
     let w = expand_torque_in::<FactoredFraction>(reduced, &linearization, mode, order, progress)?;
-    let [phi, v, u, theta, vx, vy, tau] = w.each_ref().map(canonical);
+    // The seven conversions to lowest terms are independent; let the machine's cores share them.
+    let [phi, v, u, theta, vx, vy, tau] = std::thread::scope(|scope| {
+        let handles = w.each_ref().map(|s| scope.spawn(|| canonical(s)));
+        handles.map(|h| h.join().expect("conversion thread panicked"))
+    });
     Ok(TorqueExpansion { configuration, mode, order, linearization, phi, v, u, theta, vx, vy, tau })
 }
 

@@ -1,0 +1,218 @@
+//! A cheap certificate that two integer polynomials are coprime, by univariate images mod a
+//! prime: what [`crate::FactoredFraction::to_rational_function`] asks of a huge numerator and
+//! each small denominator factor, where a full GCD would cost seconds.
+//!
+//! Why an image proves it: let g = gcd(a, f) and x a variable of f. Set every other variable to
+//! a value r and reduce mod a prime p. g(r) divides a(r) and f(r), and keeps its degree in x
+//! when lc_x(f)(r) ≠ 0 mod p (lc_x(g) divides lc_x(f), and p is prime). So a constant gcd of the
+//! images gives deg_x g = 0. If that holds for every variable of f, g (a divisor of f, so in
+//! f's variables only) is constant. A nonconstant image gcd proves nothing: the caller falls
+//! back to the exact GCD.
+
+use crate::intpoly::IntPolynomial;
+use num_bigint::{BigInt, Sign};
+
+/// The Mersenne prime 2⁶¹ − 1.
+const P: u64 = (1 << 61) - 1;
+
+fn mul(a: u64, b: u64) -> u64 {
+    ((a as u128 * b as u128) % P as u128) as u64
+}
+
+fn sub(a: u64, b: u64) -> u64 {
+    if a >= b {
+        a - b
+    } else {
+        a + P - b
+    }
+}
+
+fn pow(mut b: u64, mut e: u64) -> u64 {
+    let mut r = 1;
+    while e > 0 {
+        if e & 1 == 1 {
+            r = mul(r, b);
+        }
+        b = mul(b, b);
+        e >>= 1;
+    }
+    r
+}
+
+fn inv(a: u64) -> u64 {
+    pow(a, P - 2)
+}
+
+/// c mod P, for any sign.
+fn reduce(c: &BigInt) -> u64 {
+    let (sign, digits) = c.to_u64_digits();
+    // 2⁶⁴ ≡ 8 (mod 2⁶¹ − 1).
+    let r = digits.iter().rev().fold(0u64, |acc, &d| ((acc as u128 * 8 + (d % P) as u128) % P as u128) as u64);
+    if sign == Sign::Minus {
+        sub(0, r)
+    } else {
+        r
+    }
+}
+
+/// The image of `a` as a univariate polynomial (coefficients by degree) in the variable named
+/// `x`, every other variable set by `value`.
+fn image(a: &IntPolynomial, x: &str, value: &dyn Fn(&str) -> u64) -> Vec<u64> {
+    let xi = a.vars.iter().position(|v| v == x);
+    let deg = xi.map_or(0, |i| a.terms.iter().map(|(e, _)| e[i]).max().unwrap_or(0)) as usize;
+    let mut out = vec![0u64; deg + 1];
+    let points: Vec<u64> = a.vars.iter().map(|v| value(v)).collect();
+    for (e, c) in &a.terms {
+        let mut term = reduce(c);
+        for (j, &k) in e.iter().enumerate() {
+            if Some(j) != xi && k > 0 {
+                term = mul(term, pow(points[j], k as u64));
+            }
+        }
+        let d = xi.map_or(0, |i| e[i] as usize);
+        out[d] = (out[d] + term) % P;
+    }
+    while out.len() > 1 && out.last() == Some(&0) {
+        out.pop();
+    }
+    out
+}
+
+/// Degree of gcd(a, b) over GF(P), both given by coefficients; None when both are zero.
+fn gcd_degree(mut a: Vec<u64>, mut b: Vec<u64>) -> Option<usize> {
+    let trim = |v: &mut Vec<u64>| {
+        while v.last() == Some(&0) {
+            v.pop();
+        }
+    };
+    trim(&mut a);
+    trim(&mut b);
+    while !b.is_empty() {
+        // a mod b.
+        let lead = inv(*b.last().expect("nonempty"));
+        while a.len() >= b.len() {
+            let q = mul(*a.last().expect("nonempty"), lead);
+            let shift = a.len() - b.len();
+            for (i, &bi) in b.iter().enumerate() {
+                a[shift + i] = sub(a[shift + i], mul(q, bi));
+            }
+            trim(&mut a);
+        }
+        std::mem::swap(&mut a, &mut b);
+    }
+    a.len().checked_sub(1)
+}
+
+/// splitmix64: reproducible evaluation points.
+fn next(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    (z ^ (z >> 31)) % P
+}
+
+/// True only if gcd(a, f) is certainly constant (see the module docs); false means "not shown".
+pub(crate) fn certainly_coprime(a: &IntPolynomial, f: &IntPolynomial) -> bool {
+    if a.is_zero() || f.is_zero() {
+        return false;
+    }
+    let names: Vec<&String> =
+        f.vars.iter().enumerate().filter(|(i, _)| f.terms.iter().any(|(e, _)| e[*i] > 0)).map(|(_, v)| v).collect();
+    if names.is_empty() {
+        // f is a nonzero constant.
+        return true;
+    }
+    let mut state = 0x2026_1216u64;
+    'variables: for x in names {
+        for _attempt in 0..3 {
+            let mut values: Vec<(String, u64)> = Vec::new();
+            for v in a.vars.iter().chain(f.vars.iter()) {
+                if v != x && !values.iter().any(|(n, _)| n == v) {
+                    values.push((v.clone(), next(&mut state)));
+                }
+            }
+            let value = |v: &str| values.iter().find(|(n, _)| n == v).map_or(0, |(_, r)| *r);
+            let fi = image(f, x, &value);
+            let deg_f = f.terms.iter().map(|(e, _)| e[f.vars.iter().position(|v| v == x).expect("x of f")]).max();
+            if fi.len() - 1 != deg_f.unwrap_or(0) as usize {
+                // The leading coefficient vanished at this point: try another.
+                continue;
+            }
+            match gcd_degree(image(a, x, &value), fi) {
+                Some(0) => continue 'variables,
+                _ => return false,
+            }
+        }
+        return false;
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ratfun::RationalFunction;
+
+    fn int(text: &str) -> IntPolynomial {
+        let r: RationalFunction = text.parse().expect("parses");
+        IntPolynomial::from_polynomial(r.numer()).1
+    }
+
+    #[test]
+    fn reduces_big_and_negative_integers() {
+        let big: BigInt = BigInt::from(P) * BigInt::from(P) * 7 + 5;
+        assert_eq!(reduce(&big), 5);
+        assert_eq!(reduce(&BigInt::from(-3)), P - 3);
+        assert_eq!(reduce(&(BigInt::from(1u8) << 64)), 8);
+    }
+
+    #[test]
+    fn certifies_coprime_pairs_and_never_a_common_factor() {
+        let f = "1 + alpha^2*v0^2 - 2*alpha*v0^2 + v0^2";
+        let coprime = ["alpha^3*beta - 7*v0 + 2", "beta^5 + alpha*v0^3 - 11", "3", "v0^2*beta + alpha"];
+        for a in coprime {
+            assert!(certainly_coprime(&int(a), &int(f)), "{a}");
+        }
+        // A shared factor (in some of f's variables, or all of them) must never be certified.
+        let shared = [
+            format!("({f})*(alpha - beta)"),
+            format!("({f})^2*beta + ({f})*v0"),
+            "(alpha - v0)*(beta + 2)".to_string(),
+        ];
+        let g = "(alpha - v0)*(1 + beta^2)";
+        for a in &shared[..2] {
+            assert!(!certainly_coprime(&int(a), &int(f)), "{a}");
+        }
+        assert!(!certainly_coprime(&int(&shared[2]), &int(g)));
+        // A factor in a variable f's leading coefficient depends on: beta*alpha + 1 vs beta.
+        assert!(!certainly_coprime(&int("beta*(alpha + 3)"), &int("beta*alpha^2 + beta")));
+    }
+
+    use crate::ring::rational;
+    use proptest::prelude::*;
+
+    fn polynomial() -> impl Strategy<Value = crate::poly::Polynomial> {
+        prop::collection::vec((prop::collection::vec(0u32..=3, 3), -5i64..=5), 1..=5).prop_map(|terms| {
+            crate::poly::Polynomial::from_monomials(terms.into_iter().map(|(e, c)| {
+                (["alpha", "beta", "v0"].iter().copied().zip(e).collect::<Vec<(&str, u32)>>(), rational(c, 1))
+            }))
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 200, .. ProptestConfig::default() })]
+
+        /// Never certifies a pair with a common factor; whatever it certifies has a constant GCD.
+        #[test]
+        fn certificate_agrees_with_the_gcd(a in polynomial(), b in polynomial(), c in polynomial()) {
+            let i = |p: &crate::poly::Polynomial| IntPolynomial::from_polynomial(p).1;
+            if !c.is_constant() && !(&a * &c).is_zero() && !(&b * &c).is_zero() {
+                prop_assert!(!certainly_coprime(&i(&(&a * &c)), &i(&(&b * &c))));
+            }
+            if !a.is_zero() && !b.is_zero() && certainly_coprime(&i(&a), &i(&b)) {
+                prop_assert!(crate::gcd::gcd(&a, &b).is_constant());
+            }
+        }
+    }
+}
