@@ -19,11 +19,15 @@ fn dd_step(acc: &str, x: &str, a: &str) -> String {
     format!("tc_dd_step({acc}, {x}, {a})")
 }
 
+fn dd_mul(acc: &str, x: &str) -> String {
+    format!("tc_dd_mul({acc}, {x})")
+}
+
 fn dd_value(e: &str) -> String {
     format!("tc_dd_value({e})")
 }
 
-const STYLE: Style = Style { power: power_name, dd_constant, dd_step, dd_value };
+const STYLE: Style = Style { power: power_name, dd_constant, dd_step, dd_mul, dd_value };
 
 /// Compensated-Horner helpers, guarded so that several headers can be included together.
 const HELPERS: &str = r#"#ifndef TWISTCAR_DD_HELPERS
@@ -39,6 +43,15 @@ static inline tc_dd tc_dd_step(tc_dd acc, double x, tc_dd a) {
     const double pe = al * xl - (((p - ah * xh) - al * xh) - ah * xl);
     const double s = p + a.hi, z = s - p, se = (p - (s - z)) + (a.hi - z);
     tc_dd r = { s, acc.lo * x + (pe + se + a.lo) };
+    return r;
+}
+/* The step acc * x of a zero coefficient (tc_dd_step with a = 0 without the exact sum). */
+static inline tc_dd tc_dd_mul(tc_dd acc, double x) {
+    const double p = acc.hi * x;
+    const double c1 = 134217729.0 * acc.hi, ah = c1 - (c1 - acc.hi), al = acc.hi - ah;
+    const double c2 = 134217729.0 * x, xh = c2 - (c2 - x), xl = x - xh;
+    const double pe = al * xl - (((p - ah * xh) - al * xh) - ah * xl);
+    tc_dd r = { p, acc.lo * x + pe };
     return r;
 }
 #endif"#;

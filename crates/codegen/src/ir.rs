@@ -376,6 +376,8 @@ pub struct Style {
     pub dd_constant: fn(&str) -> String,
     /// One compensated Horner step acc · x + a on double-double values.
     pub dd_step: fn(&str, &str, &str) -> String,
+    /// The step acc · x for a zero coefficient: dd_step with a = 0, bit for bit, without the sum.
+    pub dd_mul: fn(&str, &str) -> String,
     /// The f64 value of a double-double.
     pub dd_value: fn(&str) -> String,
 }
@@ -418,7 +420,7 @@ fn dd_rec(p: &Polynomial, vars: &[String], style: &Style) -> String {
     let cs = p.coefficients_in(x);
     let mut acc = dd_rec(cs.last().expect("nonzero"), rest, style);
     for c in cs.iter().rev().skip(1) {
-        acc = (style.dd_step)(&acc, x, &dd_rec(c, rest, style));
+        acc = if c.is_zero() { (style.dd_mul)(&acc, x) } else { (style.dd_step)(&acc, x, &dd_rec(c, rest, style)) };
     }
     acc
 }

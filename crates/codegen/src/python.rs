@@ -19,11 +19,15 @@ fn dd_step(acc: &str, x: &str, a: &str) -> String {
     format!("_dd_step({acc}, {x}, {a})")
 }
 
+fn dd_mul(acc: &str, x: &str) -> String {
+    format!("_dd_mul({acc}, {x})")
+}
+
 fn dd_value(e: &str) -> String {
     format!("_dd_value({e})")
 }
 
-const STYLE: Style = Style { power: power_name, dd_constant, dd_step, dd_value };
+const STYLE: Style = Style { power: power_name, dd_constant, dd_step, dd_mul, dd_value };
 
 const PRELUDE: &str = r#"import math
 
@@ -87,6 +91,14 @@ def _dd_step(acc, x, a):
     z = s - p
     se = (p - (s - z)) + (a[0] - z)
     return s, acc[1] * x + (pe + se + a[1])
+
+
+def _dd_mul(acc, x):
+    """The step acc * x of a zero coefficient (_dd_step with a = 0 without the exact sum)."""
+    p = acc[0] * x
+    ah, al = _split(acc[0])
+    xh, xl = _split(x)
+    return p, acc[1] * x + (al * xl - (((p - ah * xh) - al * xh) - ah * xl))
 
 
 def _dd_value(a):

@@ -20,11 +20,15 @@ fn dd_step(acc: &str, x: &str, a: &str) -> String {
     format!("dd_step({acc}, {x}, {a})")
 }
 
+fn dd_mul(acc: &str, x: &str) -> String {
+    format!("dd_mul({acc}, {x})")
+}
+
 fn dd_value(e: &str) -> String {
     format!("{{ let (s, c) = {e}; s + c }}")
 }
 
-const STYLE: Style = Style { power: power_name, dd_constant, dd_step, dd_value };
+const STYLE: Style = Style { power: power_name, dd_constant, dd_step, dd_mul, dd_value };
 
 const HELPERS: &str = r#"
 /// Dekker's split of a into two 26-bit halves.
@@ -58,6 +62,14 @@ fn dd_step(acc: (f64, f64), x: f64, a: (f64, f64)) -> (f64, f64) {
     let (p, pe) = two_prod(acc.0, x);
     let (s, se) = two_sum(p, a.0);
     (s, acc.1 * x + (pe + se + a.1))
+}
+
+/// The step acc · x of a zero coefficient (dd_step with a = 0 without the exact sum).
+#[inline]
+#[allow(dead_code)]
+fn dd_mul(acc: (f64, f64), x: f64) -> (f64, f64) {
+    let (p, pe) = two_prod(acc.0, x);
+    (p, acc.1 * x + pe)
 }
 "#;
 
