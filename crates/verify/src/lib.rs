@@ -615,7 +615,7 @@ impl VerifyReport {
             for c in &self.long_time {
                 out.push_str(&format!(
                     "| {} | {:.4} | {:.4} | {} | {} |\n",
-                    c.what,
+                    c.what.replace('|', "\\|"),
                     c.predicted,
                     c.measured,
                     c.tolerance,
