@@ -6,7 +6,6 @@ use clap::{Args, ValueEnum};
 use std::io::Write;
 use std::path::PathBuf;
 use twistcar_codegen::{generate, Input, Lang, Source, SOLUTIONS_COMMAND, SOLUTIONS_DIR};
-use twistcar_perturb::Configuration;
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum LangArg {
@@ -93,7 +92,7 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
                 range.end()
             )));
         }
-        let configuration = if phi0 == Phi0::Zero { Configuration::Twistcar } else { Configuration::RollerRacer };
+        let configuration = crate::expand_cmd::configuration(phi0);
         let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
         let command = format!(
             "twistcar codegen --lang {} --input {}{} --phi0 {} --order {order} --out {}",

@@ -45,6 +45,16 @@ pub enum ModeArg {
     Full,
 }
 
+impl ModeArg {
+    /// The engine's mode.
+    pub(crate) fn torque_mode(self) -> TorqueMode {
+        match self {
+            Self::Steady => TorqueMode::Steady,
+            Self::Full => TorqueMode::Full,
+        }
+    }
+}
+
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Phi0 {
     /// Twistcar configuration, φ0 = 0 (σ = 1).
@@ -100,7 +110,7 @@ pub fn reduce_cmd(args: &ReduceArgs, out: &mut dyn Write) -> Result<(), CliError
     write(out, &text)
 }
 
-fn configuration(p: Phi0) -> Configuration {
+pub(crate) fn configuration(p: Phi0) -> Configuration {
     match p {
         Phi0::Zero => Configuration::Twistcar,
         Phi0::Pi => Configuration::RollerRacer,
@@ -136,10 +146,7 @@ pub(crate) fn torque_expansion(
         )));
     }
     let r = reduced_twistcar()?;
-    let mode = match mode {
-        ModeArg::Steady => TorqueMode::Steady,
-        ModeArg::Full => TorqueMode::Full,
-    };
+    let mode = mode.torque_mode();
     let mut progress = Progress::new();
     let mut tick = |k: usize, n: usize| progress.update(&format!("order {k}/{n}"), k as f64 / n as f64);
     let whole_point = at.filter(|p| ["alpha", "beta", twistcar_perturb::V0].iter().all(|v| p.contains_key(*v)));

@@ -69,10 +69,7 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if !torque && args.mode.is_some() {
         return Err(CliError::usage("--mode applies to --input torque only (the angle input has no transients)"));
     }
-    let mode = match args.mode {
-        Some(crate::expand_cmd::ModeArg::Steady) => TorqueMode::Steady,
-        _ => TorqueMode::Full,
-    };
+    let mode = args.mode.map_or(TorqueMode::Full, |m| m.torque_mode());
     // The torque input's forcing is 1/(alpha beta)^2 times the input, so its defaults are smaller.
     let orders_text =
         args.orders.clone().unwrap_or_else(|| if torque { "1,2,3,4,5,6".into() } else { "1,2,3,4,5,6,7,8".into() });
@@ -83,10 +80,7 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
             "0.01,0.02,0.05,0.1,0.2".into()
         }
     });
-    let config = match args.phi0 {
-        Phi0::Zero => Configuration::Twistcar,
-        Phi0::Pi => Configuration::RollerRacer,
-    };
+    let config = crate::expand_cmd::configuration(args.phi0);
     let (window, window_note) =
         if torque { torque_window(config, &default_torque_points()).map_err(CliError::failed)? } else { (10.0, None) };
     // A window the user chose is theirs; past the default about an unstable phi0, say what to expect.

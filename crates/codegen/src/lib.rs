@@ -159,7 +159,7 @@ impl Source {
                 (title, q)
             }
         };
-        let phi0 = if self.configuration == Configuration::Twistcar { 0.0 } else { std::f64::consts::PI };
+        let phi0 = self.configuration.phi0();
         Module::new(ModuleSpec {
             name: self.module_name(),
             title,

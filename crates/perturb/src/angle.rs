@@ -21,6 +21,13 @@ impl Configuration {
             Self::RollerRacer => -1,
         }
     }
+    /// The nominal steering angle φ0 (rad): 0 or π.
+    pub fn phi0(self) -> f64 {
+        match self {
+            Self::Twistcar => 0.0,
+            Self::RollerRacer => std::f64::consts::PI,
+        }
+    }
     /// "0" or "pi".
     pub fn phi0_name(self) -> &'static str {
         match self {

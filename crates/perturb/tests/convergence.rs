@@ -30,7 +30,7 @@ fn errors(
     let vx = at_point(&e.vx, &point).unwrap();
     let theta = at_point(&e.theta, &point).unwrap();
     let (a, b, v) = (alpha.0 as f64 / alpha.1 as f64, beta.0 as f64 / beta.1 as f64, v0.0 as f64 / v0.1 as f64);
-    let phi0 = if config == Configuration::Twistcar { 0.0 } else { std::f64::consts::PI };
+    let phi0 = config.phi0();
     // Nondimensional vehicle: m = 1, l = 1; v(0) = v0 gives v_x(0) = (cos φ0 − α) v0.
     let spec = SimulationSpec {
         vehicle: Vehicle { m: 1.0, l1: b, l2: 1.0 - b, l3: a },

@@ -47,7 +47,7 @@ fn eval(s: &Exact, eps: f64, t: f64, mu: [f64; 2], through: usize) -> f64 {
 fn simulation(config: Configuration, p: &Point, eps: f64, t_end: f64) -> Simulation {
     let f = rational_to_f64;
     let (a, b, v0) = (f(&p.alpha), f(&p.beta), f(&p.v0));
-    let phi0 = if config == Configuration::Twistcar { 0.0 } else { std::f64::consts::PI };
+    let phi0 = config.phi0();
     let spec = SimulationSpec {
         vehicle: Vehicle { m: 1.0, l1: b, l2: 1.0 - b, l3: a },
         actuation: Actuation::Torque {
@@ -87,7 +87,7 @@ fn errors(
     let mu = rates(e, p);
     let series: Vec<Exact> = [&e.phi, &e.theta, &e.vx].iter().map(|s| at_point(s, &m).unwrap()).collect();
     let sim = simulation(config, p, eps, window.1);
-    let phi0 = if config == Configuration::Twistcar { 0.0 } else { std::f64::consts::PI };
+    let phi0 = config.phi0();
     let mut out = [0.0f64; 3];
     for i in 0..=200 {
         let t = window.0 + (window.1 - window.0) * i as f64 / 200.0;

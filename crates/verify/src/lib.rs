@@ -231,7 +231,7 @@ pub fn simulate_angle(
     t_end: f64,
 ) -> Result<Simulation, String> {
     let (a, b, v0) = (ParameterPoint::f(point.alpha), ParameterPoint::f(point.beta), ParameterPoint::f(point.v0));
-    let phi0 = if config == Configuration::Twistcar { 0.0 } else { std::f64::consts::PI };
+    let phi0 = config.phi0();
     let spec = SimulationSpec {
         vehicle: Vehicle { m: 1.0, l1: b, l2: 1.0 - b, l3: a },
         actuation: Actuation::Angle { phi: InputSignal::sine(phi0, eps, 1.0, 0.0) },
@@ -323,24 +323,11 @@ fn compare(
     Ok((rows, fits))
 }
 
+/// The orders at which v_x, θ vanish in every one of `series` (one pair, symbolic: "identically";
+/// one pair per parameter point: "at every point checked"), and why.
 fn vanishing(
-    vx: &twistcar_perturb::Series,
-    theta: &twistcar_perturb::Series,
-    upto: usize,
-    reason: &str,
-) -> Vec<String> {
-    let parity =
-        |s: &twistcar_perturb::Series| -> Vec<usize> { (0..=upto).filter(|k| s.coeff(*k).is_zero()).collect() };
-    vec![
-        format!("vx vanishes identically at orders {:?}", parity(vx)),
-        format!("theta vanishes identically at orders {:?}", parity(theta)),
-        reason.to_string(),
-    ]
-}
-
-/// Like [`vanishing`] for series known only at points: the orders where every point's series vanishes.
-fn vanishing_at_points(
     series: &[(&twistcar_perturb::Series, &twistcar_perturb::Series)],
+    scope: &str,
     upto: usize,
     reason: &str,
 ) -> Vec<String> {
@@ -351,8 +338,8 @@ fn vanishing_at_points(
         (0..=upto).filter(|&k| series.iter().all(|s| zero(s, k))).collect::<Vec<_>>()
     };
     vec![
-        format!("vx vanishes at orders {:?} at every point checked", orders(false)),
-        format!("theta vanishes at orders {:?} at every point checked", orders(true)),
+        format!("vx vanishes {scope} at orders {:?}", orders(false)),
+        format!("theta vanishes {scope} at orders {:?}", orders(true)),
         reason.to_string(),
     ]
 }
@@ -391,7 +378,7 @@ pub fn verify_angle(
         accuracy_floor: floor,
         rows,
         fits,
-        vanishing_orders: vanishing(&e.vx, &e.theta, max_order + 2, "reason: phi -> 2 phi0 - phi (eps -> -eps) maps solutions to mirror images, under which vx is even and theta odd"),
+        vanishing_orders: vanishing(&[(&e.vx, &e.theta)], "identically", max_order + 2, "reason: phi -> 2 phi0 - phi (eps -> -eps) maps solutions to mirror images, under which vx is even and theta odd"),
         notes: Vec::new(),
         long_time: Vec::new(),
     })
@@ -405,7 +392,7 @@ pub fn simulate_torque(
     t_end: f64,
 ) -> Result<Simulation, String> {
     let (a, v0) = (ParameterPoint::f(point.alpha), ParameterPoint::f(point.v0));
-    let start = TorqueStart { phi: 0.0, phidot: 0.0, vx: (config_phi0(config).cos() - a) * v0 };
+    let start = TorqueStart { phi: 0.0, phidot: 0.0, vx: (config.phi0().cos() - a) * v0 };
     simulate_torque_from(config, point, eps, t_end, start)
 }
 
@@ -416,14 +403,6 @@ pub struct TorqueStart {
     pub phi: f64,
     pub phidot: f64,
     pub vx: f64,
-}
-
-fn config_phi0(config: Configuration) -> f64 {
-    if config == Configuration::Twistcar {
-        0.0
-    } else {
-        std::f64::consts::PI
-    }
 }
 
 /// Simulates the nondimensional vehicle under τ = ε sin t from a given initial state.
@@ -439,7 +418,7 @@ pub fn simulate_torque_from(
         vehicle: Vehicle { m: 1.0, l1: b, l2: 1.0 - b, l3: a },
         actuation: Actuation::Torque {
             tau: InputSignal::sine(0.0, eps, 1.0, 0.0),
-            phi_initial: config_phi0(config) + start.phi,
+            phi_initial: config.phi0() + start.phi,
             phidot_initial: start.phidot,
         },
         initial_pose: [0.0; 3],
@@ -560,10 +539,7 @@ pub fn verify_torque(
     };
     Ok(VerifyReport {
         input: "torque",
-        mode: Some(match mode {
-            TorqueMode::Full => "full",
-            TorqueMode::Steady => "steady",
-        }),
+        mode: Some(mode.name()),
         configuration: config.phi0_name(),
         t_end,
         eps: eps_list.to_vec(),
@@ -571,8 +547,9 @@ pub fn verify_torque(
         accuracy_floor: floor,
         rows,
         fits,
-        vanishing_orders: vanishing_at_points(
+        vanishing_orders: vanishing(
             &expansions.values().map(|e| (&e.vx, &e.theta)).collect::<Vec<_>>(),
+            "at every point checked",
             max_order + 2,
             "reason: tau -> -tau (eps -> -eps) maps solutions to mirror images, under which vx is even and theta odd",
         ),
