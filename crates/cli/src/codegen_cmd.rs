@@ -5,7 +5,7 @@ use crate::CliError;
 use clap::{Args, ValueEnum};
 use std::io::Write;
 use std::path::PathBuf;
-use twistcar_codegen::{generate, Input, Lang, Source, SOLUTIONS_COMMAND, SOLUTIONS_DIR};
+use twistcar_codegen::{generate, Input, Lang, ModelSource, Source, SOLUTIONS_COMMAND, SOLUTIONS_DIR};
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum LangArg {
@@ -25,8 +25,18 @@ pub enum LangArg {
 #[derive(Args, Debug)]
 pub struct CodegenArgs {
     /// Regenerate (or with --check, compare) the modules checked into crates/solutions.
-    #[arg(long, conflicts_with_all = ["lang", "input", "mode", "phi0", "order"])]
+    #[arg(long, conflicts_with_all = ["lang", "input", "mode", "phi0", "order", "model", "at"])]
     solutions: bool,
+    /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative,
+    /// sleigh-oscillator) or a model file (docs/models.md). The module's arguments are the model's
+    /// parameters and its initial speed (v0 for models of the paper's form, else vx0), except
+    /// those --at fixes; it is named after the model, e.g. twistcar_inertia_angle.
+    #[arg(long, value_name = "NAME|PATH")]
+    model: Option<String>,
+    /// With --model: values fixed before generating, NAME=P/Q,... (a damped model's base motion
+    /// is rest: vx0=0).
+    #[arg(long, value_name = "NAME=VALUE,...", requires = "model")]
+    at: Option<String>,
     /// Output language.
     #[arg(long, value_enum)]
     lang: Option<LangArg>,
@@ -94,6 +104,12 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
         let input = args.input.unwrap_or(InputKind::Angle);
         let phi0 = args.phi0.unwrap_or(Phi0::Zero);
         let order = args.order.unwrap_or(4);
+        if let Some(m) = &args.model {
+            let configuration = crate::expand_cmd::configuration(phi0);
+            let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
+            let file = model_module(args, m, lang(l), input, configuration, order, &dir)?;
+            return finish(args, &[file], &dir, out);
+        }
         let (limits, kind) = match (input, args.mode) {
             (InputKind::Angle, None) => (ExpansionKind::Angle, Input::Angle),
             (InputKind::Angle, Some(_)) => {
@@ -104,9 +120,9 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
             (InputKind::Torque, None | Some(ModeArg::Steady)) => (ExpansionKind::TorqueSteady, Input::TorqueSteady),
             (InputKind::Torque, Some(ModeArg::Full)) => (ExpansionKind::TorqueFull, Input::TorqueFull),
         };
-        crate::expand_cmd::check_order(limits, order)?;
         let configuration = crate::expand_cmd::configuration(phi0);
         let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
+        crate::expand_cmd::check_order(limits, order)?;
         let command = format!(
             "twistcar codegen --lang {} --input {}{} --phi0 {} --order {order} --out {}",
             lang(l).name(),
@@ -118,8 +134,79 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
         let source = Source { input: kind, configuration, order };
         (vec![generate(lang(l), &source, &command).map_err(|e| failed(&e))?], dir)
     };
+    finish(args, &files, &dir, out)
+}
+
+/// A model's module: its expansion with the model's parameters as the arguments.
+fn model_module(
+    args: &CodegenArgs,
+    model: &str,
+    l: Lang,
+    input: InputKind,
+    configuration: twistcar_perturb::Configuration,
+    order: usize,
+    dir: &std::path::Path,
+) -> Result<twistcar_codegen::GeneratedFile, CliError> {
+    if input == InputKind::Torque {
+        return Err(CliError::usage(
+            "--model with --input torque is not supported yet: the torque linearization is the twistcar's (use --input angle)",
+        ));
+    }
+    let file = crate::model_arg::load_model(model)?;
+    let mut source = ModelSource {
+        model: &file,
+        configuration,
+        order,
+        full: args.mode == Some(ModeArg::Full),
+        point: Default::default(),
+    };
+    let speed = source.speed_name();
+    if let Some(a) = &args.at {
+        let names: Vec<&str> = file.parameters.iter().map(String::as_str).chain([speed]).collect();
+        source.point = crate::point::parse_point("at", a, &names)?;
+    }
+    if source.paper_form() && source.full {
+        return Err(CliError::usage(format!(
+            "--mode full: {} has no damping, so its angle-input series have no transients (omit --mode)",
+            file.name
+        )));
+    }
+    let whole = file.parameters.iter().all(|p| source.point.contains_key(p));
+    let two_momenta = !source.paper_form() && twistcar_model::reduce_general(&file).is_ok_and(|r| r.free.len() > 1);
+    crate::expand_cmd::check_order(
+        if two_momenta && !whole {
+            crate::expand_cmd::ExpansionKind::GeneralSymbolicTwoMomenta
+        } else {
+            crate::expand_cmd::ExpansionKind::Angle
+        },
+        order,
+    )?;
+    let mut command = format!(
+        "twistcar codegen --model {model} --lang {} --phi0 {} --order {order}",
+        l.name(),
+        configuration.phi0_name()
+    );
+    if source.full {
+        command.push_str(" --mode full");
+    }
+    if let Some(a) = &args.at {
+        command.push_str(&format!(" --at {a}"));
+    }
+    command.push_str(&format!(" --out {}", dir.display()));
+    let module = source.module(&command).map_err(|e| CliError::usage(e.to_string()))?;
+    Ok(twistcar_codegen::emit(l, &module))
+}
+
+/// Writes the files, or with --check compares them.
+fn finish(
+    args: &CodegenArgs,
+    files: &[twistcar_codegen::GeneratedFile],
+    dir: &std::path::Path,
+    out: &mut dyn Write,
+) -> Result<(), CliError> {
+    let failed = |e: &dyn std::fmt::Display| CliError::failed(e.to_string());
     if args.check {
-        let drift = twistcar_codegen::check(&dir, &files);
+        let drift = twistcar_codegen::check(dir, files);
         if !drift.is_empty() {
             let hint = if args.solutions { format!("; regenerate with `{SOLUTIONS_COMMAND}`") } else { String::new() };
             return Err(CliError::failed(format!("{}{hint}", drift.join("; "))));
@@ -127,8 +214,8 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
         let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
         return writeln!(out, "up to date: {} in {}", names.join(", "), dir.display()).map_err(|e| failed(&e));
     }
-    for f in &files {
-        let path = twistcar_codegen::write_atomic(&dir, f)
+    for f in files {
+        let path = twistcar_codegen::write_atomic(dir, f)
             .map_err(|e| failed(&format!("{}: {e}", dir.join(&f.name).display())))?;
         writeln!(out, "wrote {} ({} bytes)", path.display(), f.contents.len()).map_err(|e| failed(&e))?;
     }

@@ -199,12 +199,12 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
         ExpansionKind::TorqueAtPoint => {
             (12, 8, "order 8 at a point takes about 2.5 s, and each further order several times more")
         }
-        // The sleigh's symbolic order 3 took 7.1 s and 195 MB, order 4 ran past 20 minutes; at a
+        // The sleigh's symbolic order 3 took 7.1 s to expand (11 s printed, 47 s through codegen) and 195 MB, order 4 ran past 20 minutes; at a
         // point order 8 takes 0.5 s (docs/models.md).
         ExpansionKind::GeneralSymbolicTwoMomenta => (
             3,
             2,
-            "order 3 symbolic takes seconds for a vehicle with two momentum variables; \
+            "order 3 symbolic takes about 11 s for a vehicle with two momentum variables (47 s with codegen); \
              --at NAME=VALUE,... (every parameter, and vx0) expands at a point in under a second",
         ),
     };

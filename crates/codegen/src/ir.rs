@@ -253,6 +253,8 @@ pub struct ModuleSpec<'a> {
     pub command: String,
     pub order: usize,
     pub phi0: f64,
+    /// The coefficients' arguments, in order (every variable of a coefficient must be one).
+    pub parameters: Vec<String>,
     pub quantities: Vec<(&'a str, &'a str, &'a EpsSeries<PoissonSeries<RationalFunction>>)>,
     /// The rates μ1, μ2 of the exponential factors, where the series have any.
     pub rates: Option<[RationalFunction; 2]>,
@@ -292,7 +294,10 @@ fn split_coefficient(name: String, c: &RationalFunction, factors: &mut Vec<Facto
 impl Module {
     /// Builds the module: one coefficient per nonzero term, denominators split into shared factors.
     pub fn new(spec: ModuleSpec) -> Result<Self, CodegenError> {
-        let parameters: Vec<String> = ["alpha", "beta", "v0"].map(String::from).to_vec();
+        let parameters = spec.parameters;
+        for name in parameters.iter().map(String::as_str).chain(spec.quantities.iter().map(|q| q.0)) {
+            crate::identifiers::check(name, &parameters)?;
+        }
         let mut factors: Vec<Factor> = Vec::new();
         let mut coefficients = Vec::new();
         let mut quantities = Vec::new();
@@ -344,8 +349,8 @@ impl Module {
         };
         Ok(Self {
             name: spec.name,
-            title: spec.title,
-            command: spec.command,
+            title: comment_safe(&spec.title),
+            command: comment_safe(&spec.command),
             order: spec.order,
             phi0: spec.phi0,
             parameters,
@@ -355,6 +360,25 @@ impl Module {
             rate_coefficients,
         })
     }
+}
+
+/// Text that can stand inside a comment or docstring of every target language: a model's
+/// description or a file path is user text, and a newline, `*/` or `"""` in it would end the
+/// comment early (a backslash, an escape in a Python docstring).
+fn comment_safe(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                ' '
+            } else if c == '\\' {
+                '/'
+            } else {
+                c
+            }
+        })
+        .collect::<String>()
+        .replace("*/", "* /")
+        .replace("\"\"\"", "'''")
 }
 
 /// Full-precision f64 text of a rational (shortest representation that round-trips).

@@ -22,13 +22,16 @@
 //! ```
 
 mod c;
+mod identifiers;
 mod ir;
+mod model_source;
 mod python;
 mod rust;
 mod tables;
 mod text;
 
 pub use ir::{float_literal, horner, CodegenError, Coefficient, Factor, Module, ModuleSpec, Needs, Quantity, Term};
+pub use model_source::ModelSource;
 
 use std::path::{Path, PathBuf};
 use twistcar_perturb::{expand_angle, expand_torque, Configuration, Series, TorqueMode};
@@ -166,6 +169,7 @@ impl Source {
             command: command.to_string(),
             order: self.order,
             phi0,
+            parameters: ["alpha", "beta", "v0"].map(String::from).to_vec(),
             quantities: quantities.iter().map(|(n, d, s)| (*n, *d, s)).collect(),
             rates,
         })

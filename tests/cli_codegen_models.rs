@@ -1,0 +1,182 @@
+//! End to end: `codegen --model` emits a model's series as code whose arguments are the model's
+//! own parameters, and the emitted code, compiled or run as a user would, converges to the
+//! generic simulation of the model at the rate its order predicts. Python and a C compiler are
+//! required (`.ci/run` installs them): a missing tool fails the test.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn twistcar(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_twistcar")).args(args).output().expect("binary runs")
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = twistcar(args);
+    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("twistcar-codegen-models-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// (vx, theta) at `t_end` from the generic simulation of `model` under psi = eps sin t.
+fn simulated(model: &str, vx0: &str, eps: f64, t_end: f64) -> (f64, f64) {
+    let csv = ok(&[
+        "simulate",
+        "--model",
+        model,
+        "--vx0",
+        vx0,
+        "--amplitude",
+        &eps.to_string(),
+        "--t-end",
+        &t_end.to_string(),
+        "--dt",
+        &t_end.to_string(),
+        "--rtol",
+        "1e-12",
+        "--atol",
+        "1e-12",
+        "--format",
+        "csv",
+    ]);
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let last: Vec<f64> = lines.last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    let col = |name: &str| last[header.iter().position(|h| *h == name).unwrap()];
+    assert_eq!(col("t"), t_end);
+    (col("vx"), col("theta"))
+}
+
+/// log2 of the error ratio between ε and ε/2: about order + 1 (or + 2 where the next order vanishes).
+fn slope(errors: [f64; 2]) -> f64 {
+    (errors[0] / errors[1]).log2()
+}
+
+fn run(program: &str, args: &[&str], dir: &Path) -> String {
+    let out = Command::new(program)
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap_or_else(|e| panic!("{program} must be installed for this test (.ci/run installs it): {e}"));
+    assert!(out.status.success(), "{program} {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap()
+}
+
+#[test]
+fn a_python_module_of_the_sleigh_converges_to_its_simulation() {
+    let dir = scratch("python");
+    let d = dir.to_str().unwrap();
+    // Symbolic in the sleigh's four parameters and vx0; the moving sleigh's transients kept.
+    let wrote = ok(&[
+        "codegen",
+        "--model",
+        "sleigh-oscillator",
+        "--lang",
+        "python",
+        "--order",
+        "2",
+        "--mode",
+        "full",
+        "--out",
+        d,
+    ]);
+    assert!(wrote.contains("sleigh_oscillator_angle_full.py"), "{wrote}");
+    let (t, vx0) = (6.0, 0.5);
+    let script = format!(
+        "import sys; sys.path.insert(0, {d:?})\n\
+         import sleigh_oscillator_angle_full as m\n\
+         k = m.coefficients(1/12, 1/4, 1/2, 1/4, {vx0})\n\
+         for eps in (0.2, 0.1):\n    print(repr(k.vx(eps, {t})), repr(k.theta(eps, {t})))\n"
+    );
+    let printed = run("python3", &["-c", &script], &dir);
+    let series: Vec<Vec<f64>> = printed.lines().map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect()).collect();
+    let mut errors = [[0.0; 2]; 2];
+    for (i, eps) in [0.2, 0.1].into_iter().enumerate() {
+        let (vx, theta) = simulated("sleigh-oscillator", "0.5", eps, t);
+        errors[0][i] = (series[i][0] - vx).abs();
+        errors[1][i] = (series[i][1] - theta).abs();
+    }
+    for (name, e) in ["vx", "theta"].iter().zip(errors) {
+        eprintln!("sleigh {name}: errors {e:?}, slope {:.2}", slope(e));
+        assert!(e[1] < 1e-2, "{name}: error {e:?}");
+        assert!(slope(e) > 2.5, "{name}: errors {e:?}, slope {} (order 2 predicts >= 3)", slope(e));
+    }
+    // The arguments are the file's parameters, and the symbolic module runs at another point.
+    let text = std::fs::read_to_string(dir.join("sleigh_oscillator_angle_full.py")).unwrap();
+    assert!(text.contains("def coefficients(ib, mp, b, r, vx0):"));
+}
+
+#[test]
+fn a_c_header_of_the_dissipative_twistcar_compiles_strictly_and_converges() {
+    let dir = scratch("c");
+    let d = dir.to_str().unwrap();
+    ok(&[
+        "codegen",
+        "--model",
+        "twistcar-dissipative",
+        "--lang",
+        "c",
+        "--order",
+        "3",
+        "--mode",
+        "full",
+        "--at",
+        "vx0=0",
+        "--out",
+        d,
+    ]);
+    let p = "twistcar_twistcar_dissipative_angle_full";
+    let t = 5.0;
+    let main = format!(
+        r#"#include <stdio.h>
+#include "twistcar_dissipative_angle_full.h"
+int main(void) {{
+    {p}_coefficients k;
+    const char *error = 0;
+    if ({p}_compute(0.2, 0.5, 0.1, 0.1, &k, &error)) {{ fprintf(stderr, "%s\n", error); return 1; }}
+    const double eps[2] = {{0.2, 0.1}};
+    for (int i = 0; i < 2; i++) printf("%.17g %.17g\n", {p}_vx(&k, eps[i], {t:?}), {p}_theta(&k, eps[i], {t:?}));
+    return 0;
+}}
+"#
+    );
+    std::fs::write(dir.join("main.c"), main).unwrap();
+    run("cc", &["-std=c99", "-Wall", "-Werror", "-O1", "main.c", "-o", "main", "-lm"], &dir);
+    let printed = run(dir.join("main").to_str().unwrap(), &[], &dir);
+    let series: Vec<Vec<f64>> = printed.lines().map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect()).collect();
+    let mut errors = [[0.0; 2]; 2];
+    for (i, eps) in [0.2, 0.1].into_iter().enumerate() {
+        let (vx, theta) = simulated("twistcar-dissipative", "0", eps, t);
+        errors[0][i] = (series[i][0] - vx).abs();
+        errors[1][i] = (series[i][1] - theta).abs();
+    }
+    for (name, e) in ["vx", "theta"].iter().zip(errors) {
+        eprintln!("dissipative {name}: errors {e:?}, slope {:.2}", slope(e));
+        assert!(e[1] < 1e-3, "{name}: error {e:?}");
+        assert!(slope(e) > 3.5, "{name}: errors {e:?}, slope {} (order 3 predicts >= 4)", slope(e));
+    }
+}
+
+#[test]
+fn names_that_cannot_be_code_are_refused_with_the_reason() {
+    let dir = scratch("names");
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/models/twistcar.toml")).unwrap();
+    let path = dir.join("lambda.toml");
+    std::fs::write(&path, text.replace("alpha", "lambda")).unwrap();
+    let out =
+        twistcar(&["codegen", "--model", path.to_str().unwrap(), "--lang", "rust", "--out", dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("'lambda'") && err.contains("keyword") && err.contains("rename it"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    // The same file still expands: only code generation needs identifiers.
+    ok(&["expand", "--model", path.to_str().unwrap(), "--order", "2"]);
+    // A model of the paper's form keeps v0 and has no transients to keep.
+    let out = twistcar(&["codegen", "--model", "twistcar-inertia", "--lang", "rust", "--mode", "full"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no damping"));
+}
