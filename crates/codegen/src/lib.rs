@@ -3,11 +3,14 @@
 //! Turns an expansion the engine computed into code other people import: a std-only Rust
 //! module, a C99 header, a plain-Python module (floats or NumPy arrays), and LaTeX / Markdown
 //! coefficient tables. Each coefficient is written from its exact rational function: the
-//! denominator is split into shared factors (computed once, checked for zero, their inverse
-//! powers reused), numerators in multivariate Horner form, rational constants at full f64
-//! precision; evaluators build sin(nt), cos(nt) by recurrence from one sin t, cos t and sum
-//! the ε-series by Horner. Terms of the full torque series carry e^{(a μ1 + b μ2) t}: the
-//! rates μ1, μ2 are coefficient functions too, and each evaluator computes one exponential per
+//! numerator and denominator are split into shared factors (computed once, denominators checked
+//! for zero), rational constants at full f64 precision. The Rust module holds them as tables
+//! ([`Tabulated`]: monomials, sparse factor terms summed in double-double, signed factor powers)
+//! walked by one small evaluator, so that a crate importing it compiles in seconds; C and Python
+//! write each factor out in (compensated) multivariate Horner form. Evaluators build sin(nt),
+//! cos(nt) by recurrence from one sin t, cos t and sum the ε-series by Horner. Terms of the full
+//! torque series carry e^{(a μ1 + b μ2) t}: the rates μ1, μ2 are coefficient functions too, and
+//! each evaluator computes one exponential per
 //! distinct rate. Output is deterministic: the same expansion gives the same bytes.
 //!
 //! It owns: the language-neutral module form ([`Module`]), the emitters, the set of modules
@@ -28,10 +31,12 @@ mod model_source;
 mod python;
 mod rust;
 mod tables;
+mod tabulated;
 mod text;
 
 pub use ir::{float_literal, horner, CodegenError, Coefficient, Factor, Module, ModuleSpec, Needs, Quantity, Term};
 pub use model_source::ModelSource;
+pub use tabulated::Tabulated;
 
 use std::path::{Path, PathBuf};
 use twistcar_perturb::{expand_angle, expand_torque, Configuration, Series, TorqueMode};

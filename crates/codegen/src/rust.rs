@@ -1,34 +1,10 @@
 //! The Rust emitter: a std-only module with `ORDER`, `DomainError`, `coefficients()`, the
 //! evaluators on `Coefficients` and one public function per coefficient.
 
-use crate::ir::{
-    factor_expr, factor_powers, inverse_name, power_name as factor_power, rate_expr, value_expr, Coefficient, Module,
-    Needs, Quantity, Style,
-};
+use crate::ir::{rate_expr, Coefficient, Module, Quantity};
+use crate::tabulated::Tabulated;
 use crate::text::{doc_latex_lines, Writer};
 use std::collections::BTreeSet;
-
-fn power_name(x: &str, k: u32) -> String {
-    format!("{x}_{k}")
-}
-
-fn dd_constant(c: &str) -> String {
-    format!("({c}, 0.0)")
-}
-
-fn dd_step(acc: &str, x: &str, a: &str) -> String {
-    format!("dd_step({acc}, {x}, {a})")
-}
-
-fn dd_mul(acc: &str, x: &str) -> String {
-    format!("dd_mul({acc}, {x})")
-}
-
-fn dd_value(e: &str) -> String {
-    format!("{{ let (s, c) = {e}; s + c }}")
-}
-
-const STYLE: Style = Style { power: power_name, dd_constant, dd_step, dd_mul, dd_value };
 
 const HELPERS: &str = r#"
 /// Dekker's split of a into two 26-bit halves.
@@ -56,20 +32,64 @@ fn two_sum(a: f64, b: f64) -> (f64, f64) {
     (s, (a - (s - z)) + (b - z))
 }
 
-/// One compensated Horner step acc · x + a (Graillat, Langlois and Louvet).
-#[inline]
-fn dd_step(acc: (f64, f64), x: f64, a: (f64, f64)) -> (f64, f64) {
-    let (p, pe) = two_prod(acc.0, x);
-    let (s, se) = two_sum(p, a.0);
-    (s, acc.1 * x + (pe + se + a.1))
+/// Every monomial's value in double-double: each is an earlier one times one parameter.
+fn monomials(x: &[f64; PARAMETERS]) -> [(f64, f64); MONOMIAL_COUNT + 1] {
+    let mut m = [(0.0, 0.0); MONOMIAL_COUNT + 1];
+    m[0] = (1.0, 0.0);
+    for (j, &(parent, var)) in MONOMIALS.iter().enumerate() {
+        let (h, l) = m[parent as usize];
+        let x = x[var as usize];
+        let (p, e) = two_prod(h, x);
+        m[j + 1] = (p, e + l * x);
+    }
+    m
 }
 
-/// The step acc · x of a zero coefficient (dd_step with a = 0 without the exact sum).
-#[inline]
-#[allow(dead_code)]
-fn dd_mul(acc: (f64, f64), x: f64) -> (f64, f64) {
-    let (p, pe) = two_prod(acc.0, x);
-    (p, acc.1 * x + pe)
+/// Factor i: its integer coefficients times its monomials, summed with error-free products and
+/// sums (Ogita, Rump and Oishi's Dot2), as accurate as twice the working precision, then rounded.
+fn factor(i: usize, m: &[(f64, f64)]) -> f64 {
+    let (mut s, mut e) = (0.0, 0.0);
+    for &(c, j) in &FACTOR_TERMS[FACTOR_START[i] as usize..FACTOR_START[i + 1] as usize] {
+        let (h, l) = m[j as usize];
+        let (p, pe) = two_prod(h, c);
+        let (t, te) = two_sum(s, p);
+        s = t;
+        e += pe + te + l * c;
+    }
+    s + e
+}
+
+/// Factor i, a denominator's zero refused.
+fn checked_factor(i: usize, m: &[(f64, f64)]) -> Result<f64, DomainError> {
+    let f = factor(i, m);
+    if f == 0.0 && DENOMINATOR[i] {
+        Err(DomainError::VanishingFactor { factor: FACTOR_TEXT[i] })
+    } else {
+        Ok(f)
+    }
+}
+
+/// Coefficient k from the factor values: its constant times its factors' signed powers.
+fn product(k: usize, f: impl Fn(usize) -> f64) -> Result<f64, DomainError> {
+    let mut v = CONSTANTS[k];
+    for &(i, e) in &POWERS[COEFFICIENT_START[k] as usize..COEFFICIENT_START[k + 1] as usize] {
+        v *= f(i as usize).powi(e as i32);
+    }
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(DomainError::Overflow { coefficient: NAMES[k] })
+    }
+}
+
+/// Coefficient k alone: only the factors it needs.
+fn coefficient(k: usize, x: &[f64; PARAMETERS]) -> Result<f64, DomainError> {
+    let m = monomials(x);
+    let mut f = [0.0; FACTORS];
+    for &(i, _) in &POWERS[COEFFICIENT_START[k] as usize..COEFFICIENT_START[k + 1] as usize] {
+        f[i as usize] = checked_factor(i as usize, &m)?;
+    }
+    product(k, |i| f[i])
 }
 "#;
 
@@ -127,9 +147,9 @@ pub fn emit(m: &Module) -> String {
     }
     w.dedent();
     w.line("}");
-    for c in &m.coefficients {
+    for (k, c) in m.coefficients.iter().enumerate() {
         w.line("");
-        single(&mut w, m, c);
+        single(&mut w, m, k, c);
     }
     w.finish()
 }
@@ -174,52 +194,73 @@ fn domain_error(w: &mut Writer, m: &Module) {
         w.line(l);
     }
     w.line("");
-    let args = m.parameters.iter().map(|p| format!("{p}: f64")).collect::<Vec<_>>().join(", ");
-    for (i, f) in m.factors.iter().enumerate() {
-        w.line(&format!("/// The factor `{}`.", f.text));
-        w.line("#[inline]");
-        w.line("#[allow(unused_variables)]");
-        w.line(&format!("fn factor{i}({args}) -> f64 {{"));
-        w.indent();
-        for (x, k) in factor_powers(&f.poly, &m.parameters) {
-            w.line(&format!("let {} = {x}.powi({k});", power_name(&x, k)));
-        }
-        w.line(&factor_expr(&f.poly, &m.parameters, &STYLE));
-        w.dedent();
-        w.line("}");
-        w.line("");
+    tables(w, m);
+}
+
+/// The module's tables (see [`Tabulated`]) as constant arrays.
+fn tables(w: &mut Writer, m: &Module) {
+    let t = Tabulated::of(m);
+    w.line("/// Number of parameters (the coefficients' arguments).");
+    w.line(&format!("const PARAMETERS: usize = {};", m.parameters.len()));
+    w.line("/// Number of denominator and numerator factors.");
+    w.line(&format!("const FACTORS: usize = {};", m.factors.len()));
+    w.line("/// Monomials 1..: (earlier monomial, parameter) whose product it is; monomial 0 is 1.");
+    w.line("/// Number of monomials besides the constant 1.");
+    w.line(&format!("const MONOMIAL_COUNT: usize = {};", t.monomials.len()));
+    w.line("static MONOMIALS: [(u32, u8); MONOMIAL_COUNT] = [");
+    rows(w, t.monomials.iter().map(|(p, v)| format!("({p}, {v})")));
+    w.line("];");
+    w.line("/// Every factor's terms: (integer coefficient, monomial).");
+    w.line(&format!("static FACTOR_TERMS: [(f64, u32); {}] = [", t.factor_terms.len()));
+    rows(w, t.factor_terms.iter().map(|(c, j)| format!("({c}, {j})")));
+    w.line("];");
+    w.line("/// Factor i's terms are FACTOR_TERMS[FACTOR_START[i]..FACTOR_START[i + 1]].");
+    w.line("static FACTOR_START: [u32; FACTORS + 1] = [");
+    rows(w, t.factor_start.iter().map(ToString::to_string));
+    w.line("];");
+    w.line("/// Whether a factor divides some coefficient (a zero there is a domain error).");
+    w.line("static DENOMINATOR: [bool; FACTORS] = [");
+    rows(w, t.denominator.iter().map(ToString::to_string));
+    w.line("];");
+    w.line("/// The denominators in the algebra's syntax, as the domain error names them.");
+    w.line("static FACTOR_TEXT: [&str; FACTORS] = [");
+    w.indent();
+    for (f, d) in m.factors.iter().zip(&t.denominator) {
+        w.line(&format!("\"{}\",", if *d { f.text.as_str() } else { "" }));
     }
-    w.line("fn nonzero(x: f64, factor: &'static str) -> Result<f64, DomainError> {");
-    w.line("    if x == 0.0 {");
-    w.line("        Err(DomainError::VanishingFactor { factor })");
-    w.line("    } else {");
-    w.line("        Ok(x)");
-    w.line("    }");
-    w.line("}");
+    w.dedent();
+    w.line("];");
+    w.line("/// Each coefficient's constant.");
+    w.line("static CONSTANTS: [f64; COEFFICIENTS] = [");
+    rows(w, t.constants.iter().cloned());
+    w.line("];");
+    w.line("/// (factor, exponent) of every coefficient's factor powers; negative for denominators.");
+    w.line(&format!("static POWERS: [(u16, i16); {}] = [", t.powers.len()));
+    rows(w, t.powers.iter().map(|(i, e)| format!("({i}, {e})")));
+    w.line("];");
+    w.line("/// Coefficient k's powers are POWERS[COEFFICIENT_START[k]..COEFFICIENT_START[k + 1]].");
+    w.line("static COEFFICIENT_START: [u32; COEFFICIENTS + 1] = [");
+    rows(w, t.coefficient_start.iter().map(ToString::to_string));
+    w.line("];");
     w.line("");
 }
 
-/// Definitions of everything `needs` lists; denominators checked for zero.
-fn define_needs(w: &mut Writer, m: &Module, n: &Needs) {
-    for (x, k) in &n.var_powers {
-        w.line(&format!("let {} = {x}.powi({k});", power_name(x, *k)));
-    }
-    let args = m.parameters.join(", ");
-    for i in &n.factors {
-        let expr = format!("factor{i}({args})");
-        if n.inverted.contains(i) {
-            w.line(&format!("let f{i} = nonzero({expr}, \"{}\")?;", m.factors[*i].text));
-            w.line(&format!("let inv_f{i} = 1.0 / f{i};"));
-        } else {
-            w.line(&format!("let f{i} = {expr};"));
+/// Array entries, several to a line.
+fn rows(w: &mut Writer, items: impl Iterator<Item = String>) {
+    w.indent();
+    let mut line = String::new();
+    for item in items {
+        if !line.is_empty() && line.len() + item.len() > 100 {
+            w.line(line.trim_end());
+            line.clear();
         }
+        line.push_str(&item);
+        line.push_str(", ");
     }
-    for (i, e) in &n.powers {
-        w.line(&format!("let {} = f{i}.powi({e});", factor_power(*i, *e)));
+    if !line.is_empty() {
+        w.line(line.trim_end());
     }
-    for (i, e) in &n.inverse_powers {
-        w.line(&format!("let {} = inv_f{i}.powi({e});", inverse_name(*i, *e)));
-    }
+    w.dedent();
 }
 
 fn coefficients_fn(w: &mut Writer, m: &Module) {
@@ -232,18 +273,14 @@ fn coefficients_fn(w: &mut Writer, m: &Module) {
     w.line(&format!("pub fn coefficients({args}) -> Result<Coefficients, DomainError> {{"));
     w.indent();
     w.line(&format!("check_finite({})?;", m.parameters.join(", ")));
-    define_needs(w, m, &Needs::of(m, &m.coefficients));
-    w.line("let values = [");
-    w.indent();
-    for c in &m.coefficients {
-        w.line(&format!("{},", value_expr(c, m, &STYLE)));
-    }
-    w.dedent();
-    w.line("];");
-    w.line("for (value, name) in values.iter().zip(NAMES) {");
-    w.line("    if !value.is_finite() {");
-    w.line("        return Err(DomainError::Overflow { coefficient: name });");
-    w.line("    }");
+    w.line(&format!("let m = monomials(&[{}]);", m.parameters.join(", ")));
+    w.line("let mut f = [0.0; FACTORS];");
+    w.line("for (i, f) in f.iter_mut().enumerate() {");
+    w.line("    *f = checked_factor(i, &m)?;");
+    w.line("}");
+    w.line("let mut values = [0.0; COEFFICIENTS];");
+    w.line("for (k, value) in values.iter_mut().enumerate() {");
+    w.line("    *value = product(k, |i| f[i])?;");
     w.line("}");
     w.line("Ok(Coefficients { values })");
     w.dedent();
@@ -336,7 +373,7 @@ fn evaluator(w: &mut Writer, m: &Module, q: &Quantity) {
     w.line("}");
 }
 
-fn single(w: &mut Writer, m: &Module, c: &Coefficient) {
+fn single(w: &mut Writer, m: &Module, k: usize, c: &Coefficient) {
     let args = m.parameters.iter().map(|p| format!("{p}: f64")).collect::<Vec<_>>().join(", ");
     w.line(&format!("/// The coefficient `{}`:", c.name));
     w.line("///");
@@ -349,13 +386,7 @@ fn single(w: &mut Writer, m: &Module, c: &Coefficient) {
     w.line(&format!("pub fn {}({args}) -> Result<f64, DomainError> {{", c.name));
     w.indent();
     w.line(&format!("check_finite({})?;", m.parameters.join(", ")));
-    define_needs(w, m, &Needs::of(m, [c]));
-    w.line(&format!("let value: f64 = {};", value_expr(c, m, &STYLE)));
-    w.line("if value.is_finite() {");
-    w.line("    Ok(value)");
-    w.line("} else {");
-    w.line(&format!("    Err(DomainError::Overflow {{ coefficient: \"{}\" }})", c.name));
-    w.line("}");
+    w.line(&format!("coefficient({k}, &[{}])", m.parameters.join(", ")));
     w.dedent();
     w.line("}");
 }

@@ -250,767 +250,596 @@ fn two_sum(a: f64, b: f64) -> (f64, f64) {
     (s, (a - (s - z)) + (b - z))
 }
 
-/// One compensated Horner step acc · x + a (Graillat, Langlois and Louvet).
-#[inline]
-fn dd_step(acc: (f64, f64), x: f64, a: (f64, f64)) -> (f64, f64) {
-    let (p, pe) = two_prod(acc.0, x);
-    let (s, se) = two_sum(p, a.0);
-    (s, acc.1 * x + (pe + se + a.1))
-}
-
-/// The step acc · x of a zero coefficient (dd_step with a = 0 without the exact sum).
-#[inline]
-#[allow(dead_code)]
-fn dd_mul(acc: (f64, f64), x: f64) -> (f64, f64) {
-    let (p, pe) = two_prod(acc.0, x);
-    (p, acc.1 * x + pe)
-}
-
-/// The factor `v0`.
-#[inline]
-#[allow(unused_variables)]
-fn factor0(alpha: f64, beta: f64, v0: f64) -> f64 {
-    v0
-}
-
-/// The factor `1 - alpha`.
-#[inline]
-#[allow(unused_variables)]
-fn factor1(alpha: f64, beta: f64, v0: f64) -> f64 {
-    1.0 - alpha
-}
-
-/// The factor `1 - alpha + beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor2(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step((-1.0, 0.0), alpha, dd_step((1.0, 0.0), beta, (1.0, 0.0))); s + c }
-}
-
-/// The factor `1 - beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor3(alpha: f64, beta: f64, v0: f64) -> f64 {
-    1.0 - beta
-}
-
-/// The factor `alpha`.
-#[inline]
-#[allow(unused_variables)]
-fn factor4(alpha: f64, beta: f64, v0: f64) -> f64 {
-    alpha
-}
-
-/// The factor `alpha*beta + beta^2 + 2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor5(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_mul((1.0, 0.0), beta), alpha, dd_step(dd_mul((1.0, 0.0), beta), beta, (2.0, 0.0))); s + c }
-}
-
-/// The factor `beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor6(alpha: f64, beta: f64, v0: f64) -> f64 {
-    beta
-}
-
-/// The factor `alpha + beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor7(alpha: f64, beta: f64, v0: f64) -> f64 {
-    beta + alpha
-}
-
-/// The factor `alpha^3 - 7*alpha^2*beta + 12*alpha*beta^2 - 9*beta^3 + 3*alpha^2 + 2*alpha*beta - 9*beta^2 - 9*alpha + 5*beta + 5`.
-#[inline]
-#[allow(unused_variables)]
-fn factor8(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-7.0, 0.0), beta, (3.0, 0.0))), alpha, dd_step(dd_step((12.0, 0.0), beta, (2.0, 0.0)), beta, (-9.0, 0.0))), alpha, dd_step(dd_step(dd_step((-9.0, 0.0), beta, (-9.0, 0.0)), beta, (5.0, 0.0)), beta, (5.0, 0.0))); s + c }
-}
-
-/// The factor `3*alpha^2*beta^2 - 3*beta^4 - 3*alpha^2*beta - 3*alpha*beta^2 - 2*alpha^2 + 3*alpha*beta - 21*beta^2 - 14*alpha + 4`.
-#[inline]
-#[allow(unused_variables)]
-fn factor9(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step((3.0, 0.0), beta, (-3.0, 0.0)), beta, (-2.0, 0.0)), alpha, dd_step(dd_step((-3.0, 0.0), beta, (3.0, 0.0)), beta, (-14.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul((-3.0, 0.0), beta), beta, (-21.0, 0.0)), beta), beta, (4.0, 0.0))); s + c }
-}
-
-/// The factor `8 - 28*alpha - 4*alpha^2 + 12*alpha*beta - 33*beta^2 - 12*alpha^2*beta - 12*alpha*beta^2 - 12*alpha*beta^3 - 15*beta^4`.
-#[inline]
-#[allow(unused_variables)]
-fn factor10(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step((-12.0, 0.0), beta, (-4.0, 0.0)), alpha, dd_step(dd_step(dd_step((-12.0, 0.0), beta, (-12.0, 0.0)), beta, (12.0, 0.0)), beta, (-28.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul((-15.0, 0.0), beta), beta, (-33.0, 0.0)), beta), beta, (8.0, 0.0))); s + c }
-}
-
-/// The factor `4*alpha*beta^2 + 5*beta^3 + 4*alpha^2 + 4*alpha*beta - 4*alpha - 5*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor11(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step((4.0, 0.0), alpha, dd_step(dd_step((4.0, 0.0), beta, (4.0, 0.0)), beta, (-4.0, 0.0))), alpha, dd_mul(dd_step(dd_mul((5.0, 0.0), beta), beta, (-5.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^2 - beta^2 - alpha - beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor12(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step((1.0, 0.0), alpha, (-1.0, 0.0)), alpha, dd_mul(dd_step((-1.0, 0.0), beta, (-1.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `61 - 155*alpha + 61*beta + 100*alpha^2 + 56*alpha*beta - 270*beta^2 + 20*alpha^3 - 264*alpha^2*beta + 525*alpha*beta^2 - 270*beta^3 - 25*alpha^4 + 116*alpha^3*beta - 105*alpha^2*beta^2 - 30*alpha*beta^3 + 225*beta^4 - alpha^5 + 31*alpha^4*beta - 150*alpha^3*beta^2 + 315*alpha^2*beta^3 - 345*alpha*beta^4 + 225*beta^5`.
-#[inline]
-#[allow(unused_variables)]
-fn factor13(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((-1.0, 0.0), alpha, dd_step((31.0, 0.0), beta, (-25.0, 0.0))), alpha, dd_step(dd_step((-150.0, 0.0), beta, (116.0, 0.0)), beta, (20.0, 0.0))), alpha, dd_step(dd_step(dd_step((315.0, 0.0), beta, (-105.0, 0.0)), beta, (-264.0, 0.0)), beta, (100.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-345.0, 0.0), beta, (-30.0, 0.0)), beta, (525.0, 0.0)), beta, (56.0, 0.0)), beta, (-155.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((225.0, 0.0), beta, (225.0, 0.0)), beta, (-270.0, 0.0)), beta, (-270.0, 0.0)), beta, (61.0, 0.0)), beta, (61.0, 0.0))); s + c }
-}
-
-/// The factor `32 - 98*alpha + 222*alpha^2 + 15*alpha*beta - 239*beta^2 + 82*alpha^3 - 27*alpha^2*beta + 706*alpha*beta^2 + 2*alpha^4 + 9*alpha^3*beta + 339*alpha^2*beta^2 + 59*alpha*beta^3 + 710*beta^4 + 3*alpha^4*beta - 79*alpha^3*beta^2 - 52*alpha^2*beta^3 + 17*alpha*beta^4 - 7*alpha^4*beta^2 + 2*alpha^3*beta^3 - 88*alpha^2*beta^4 - 81*alpha*beta^5 + 9*beta^6`.
-#[inline]
-#[allow(unused_variables)]
-fn factor14(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-7.0, 0.0), beta, (3.0, 0.0)), beta, (2.0, 0.0)), alpha, dd_step(dd_step(dd_step((2.0, 0.0), beta, (-79.0, 0.0)), beta, (9.0, 0.0)), beta, (82.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-88.0, 0.0), beta, (-52.0, 0.0)), beta, (339.0, 0.0)), beta, (-27.0, 0.0)), beta, (222.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-81.0, 0.0), beta, (17.0, 0.0)), beta, (59.0, 0.0)), beta, (706.0, 0.0)), beta, (15.0, 0.0)), beta, (-98.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((9.0, 0.0), beta), beta, (710.0, 0.0)), beta), beta, (-239.0, 0.0)), beta), beta, (32.0, 0.0))); s + c }
-}
-
-/// The factor `128 - 392*alpha + 888*alpha^2 + 240*alpha*beta - 605*beta^2 + 328*alpha^3 - 450*alpha^2*beta + 2320*alpha*beta^2 + 8*alpha^4 + 180*alpha^3*beta + 1185*alpha^2*beta^2 - 565*alpha*beta^3 + 2030*beta^4 + 30*alpha^4*beta - 10*alpha^3*beta^2 + 440*alpha^2*beta^3 + 590*alpha*beta^4 - 10*alpha^4*beta^2 + 170*alpha^3*beta^3 + 125*alpha^2*beta^4 + 315*alpha*beta^5 + 495*beta^6`.
-#[inline]
-#[allow(unused_variables)]
-fn factor15(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-10.0, 0.0), beta, (30.0, 0.0)), beta, (8.0, 0.0)), alpha, dd_step(dd_step(dd_step((170.0, 0.0), beta, (-10.0, 0.0)), beta, (180.0, 0.0)), beta, (328.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((125.0, 0.0), beta, (440.0, 0.0)), beta, (1185.0, 0.0)), beta, (-450.0, 0.0)), beta, (888.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((315.0, 0.0), beta, (590.0, 0.0)), beta, (-565.0, 0.0)), beta, (2320.0, 0.0)), beta, (240.0, 0.0)), beta, (-392.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((495.0, 0.0), beta), beta, (2030.0, 0.0)), beta), beta, (-605.0, 0.0)), beta), beta, (128.0, 0.0))); s + c }
-}
-
-/// The factor `96 - 294*alpha + 666*alpha^2 + 245*alpha*beta - 345*beta^2 + 246*alpha^3 - 465*alpha^2*beta + 1570*alpha*beta^2 + 6*alpha^4 + 195*alpha^3*beta + 905*alpha^2*beta^2 - 595*alpha*beta^3 + 1290*beta^4 + 25*alpha^4*beta + 35*alpha^3*beta^2 + 500*alpha^2*beta^3 + 615*alpha*beta^4 - 5*alpha^4*beta^2 + 110*alpha^3*beta^3 + 120*alpha^2*beta^4 + 345*alpha*beta^5 + 495*beta^6`.
-#[inline]
-#[allow(unused_variables)]
-fn factor16(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-5.0, 0.0), beta, (25.0, 0.0)), beta, (6.0, 0.0)), alpha, dd_step(dd_step(dd_step((110.0, 0.0), beta, (35.0, 0.0)), beta, (195.0, 0.0)), beta, (246.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((120.0, 0.0), beta, (500.0, 0.0)), beta, (905.0, 0.0)), beta, (-465.0, 0.0)), beta, (666.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((345.0, 0.0), beta, (615.0, 0.0)), beta, (-595.0, 0.0)), beta, (1570.0, 0.0)), beta, (245.0, 0.0)), beta, (-294.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((495.0, 0.0), beta), beta, (1290.0, 0.0)), beta), beta, (-345.0, 0.0)), beta), beta, (96.0, 0.0))); s + c }
-}
-
-/// The factor `alpha^4*beta - 28*alpha^3*beta^2 - 30*alpha^2*beta^3 - 66*alpha*beta^4 - 90*beta^5 - 5*alpha^4 - 7*alpha^3*beta - 88*alpha^2*beta^2 - 108*alpha*beta^3 - 33*alpha^3 - 31*alpha^2*beta + 110*alpha*beta^2 + 156*beta^3 + 81*alpha^2 + 103*alpha*beta - 43*alpha - 66*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor17(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), beta, (-5.0, 0.0)), alpha, dd_step(dd_step((-28.0, 0.0), beta, (-7.0, 0.0)), beta, (-33.0, 0.0))), alpha, dd_step(dd_step(dd_step((-30.0, 0.0), beta, (-88.0, 0.0)), beta, (-31.0, 0.0)), beta, (81.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-66.0, 0.0), beta, (-108.0, 0.0)), beta, (110.0, 0.0)), beta, (103.0, 0.0)), beta, (-43.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul((-90.0, 0.0), beta), beta, (156.0, 0.0)), beta), beta, (-66.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `2*alpha^4 - 6*alpha^3*beta + 16*alpha^2*beta^2 + 3*alpha*beta^3 - 27*beta^4 + 12*alpha^3 + 4*alpha^2*beta - 32*alpha*beta^2 - 27*beta^3 - 30*alpha^2 - 17*alpha*beta + 19*beta^2 + 16*alpha + 19*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor18(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step((2.0, 0.0), alpha, dd_step((-6.0, 0.0), beta, (12.0, 0.0))), alpha, dd_step(dd_step((16.0, 0.0), beta, (4.0, 0.0)), beta, (-30.0, 0.0))), alpha, dd_step(dd_step(dd_step((3.0, 0.0), beta, (-32.0, 0.0)), beta, (-17.0, 0.0)), beta, (16.0, 0.0))), alpha, dd_mul(dd_step(dd_step(dd_step((-27.0, 0.0), beta, (-27.0, 0.0)), beta, (19.0, 0.0)), beta, (19.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^4 - 6*alpha^3*beta + 5*alpha^2*beta^2 + 3*alpha*beta^3 - 9*beta^4 + 3*alpha^3 + 5*alpha^2*beta - 7*alpha*beta^2 - 9*beta^3 - 9*alpha^2 - 4*alpha*beta + 5*beta^2 + 5*alpha + 5*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor19(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-6.0, 0.0), beta, (3.0, 0.0))), alpha, dd_step(dd_step((5.0, 0.0), beta, (5.0, 0.0)), beta, (-9.0, 0.0))), alpha, dd_step(dd_step(dd_step((3.0, 0.0), beta, (-7.0, 0.0)), beta, (-4.0, 0.0)), beta, (5.0, 0.0))), alpha, dd_mul(dd_step(dd_step(dd_step((-9.0, 0.0), beta, (-9.0, 0.0)), beta, (5.0, 0.0)), beta, (5.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^7 - 127*alpha^6*beta + 1512*alpha^5*beta^2 - 6489*alpha^4*beta^3 + 14910*alpha^3*beta^4 - 21630*alpha^2*beta^5 + 18480*alpha*beta^6 - 11025*beta^7 + 119*alpha^6 - 2010*alpha^5*beta + 7623*alpha^4*beta^2 - 12684*alpha^3*beta^3 + 7350*alpha^2*beta^4 - 420*alpha*beta^5 - 11025*beta^6 + 525*alpha^5 + 615*alpha^4*beta - 13482*alpha^3*beta^2 + 32256*alpha^2*beta^3 - 42630*alpha*beta^4 + 20475*beta^5 - 1925*alpha^4 + 10100*alpha^3*beta - 12852*alpha^2*beta^2 - 2184*alpha*beta^3 + 20475*beta^4 + 35*alpha^3 - 11985*alpha^2*beta + 28098*alpha*beta^2 - 10899*beta^3 + 4389*alpha^2 + 2022*alpha*beta - 10899*beta^2 - 4529*alpha + 1385*beta + 1385`.
-#[inline]
-#[allow(unused_variables)]
-fn factor20(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-127.0, 0.0), beta, (119.0, 0.0))), alpha, dd_step(dd_step((1512.0, 0.0), beta, (-2010.0, 0.0)), beta, (525.0, 0.0))), alpha, dd_step(dd_step(dd_step((-6489.0, 0.0), beta, (7623.0, 0.0)), beta, (615.0, 0.0)), beta, (-1925.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((14910.0, 0.0), beta, (-12684.0, 0.0)), beta, (-13482.0, 0.0)), beta, (10100.0, 0.0)), beta, (35.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-21630.0, 0.0), beta, (7350.0, 0.0)), beta, (32256.0, 0.0)), beta, (-12852.0, 0.0)), beta, (-11985.0, 0.0)), beta, (4389.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((18480.0, 0.0), beta, (-420.0, 0.0)), beta, (-42630.0, 0.0)), beta, (-2184.0, 0.0)), beta, (28098.0, 0.0)), beta, (2022.0, 0.0)), beta, (-4529.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-11025.0, 0.0), beta, (-11025.0, 0.0)), beta, (20475.0, 0.0)), beta, (20475.0, 0.0)), beta, (-10899.0, 0.0)), beta, (-10899.0, 0.0)), beta, (1385.0, 0.0)), beta, (1385.0, 0.0))); s + c }
-}
-
-/// The factor `22*alpha^6*beta^2 - 14*alpha^5*beta^3 + 3598*alpha^4*beta^4 + 4275*alpha^3*beta^5 + 11970*alpha^2*beta^6 + 12600*alpha*beta^7 + 3015*beta^8 - 6*alpha^6*beta + 1466*alpha^5*beta^2 + 2006*alpha^4*beta^3 + 15203*alpha^3*beta^4 + 16425*alpha^2*beta^5 + 4545*alpha*beta^6 - 4*alpha^6 - 60*alpha^5*beta - 250*alpha^4*beta^2 + 4191*alpha^3*beta^3 - 67647*alpha^2*beta^4 - 21780*alpha*beta^5 - 88785*beta^6 - 732*alpha^5 + 390*alpha^4*beta - 54135*alpha^3*beta^2 - 15559*alpha^2*beta^3 - 119512*alpha*beta^4 - 8544*alpha^4 - 750*alpha^3*beta - 46205*alpha^2*beta^2 + 9376*alpha*beta^3 + 47533*beta^4 - 13024*alpha^3 + 600*alpha^2*beta + 36673*alpha*beta^2 + 5316*alpha^2 - 174*alpha*beta - 18211*beta^2 - 4260*alpha + 1088`.
-#[inline]
-#[allow(unused_variables)]
-fn factor21(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((22.0, 0.0), beta, (-6.0, 0.0)), beta, (-4.0, 0.0)), alpha, dd_step(dd_step(dd_step((-14.0, 0.0), beta, (1466.0, 0.0)), beta, (-60.0, 0.0)), beta, (-732.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((3598.0, 0.0), beta, (2006.0, 0.0)), beta, (-250.0, 0.0)), beta, (390.0, 0.0)), beta, (-8544.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((4275.0, 0.0), beta, (15203.0, 0.0)), beta, (4191.0, 0.0)), beta, (-54135.0, 0.0)), beta, (-750.0, 0.0)), beta, (-13024.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((11970.0, 0.0), beta, (16425.0, 0.0)), beta, (-67647.0, 0.0)), beta, (-15559.0, 0.0)), beta, (-46205.0, 0.0)), beta, (600.0, 0.0)), beta, (5316.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((12600.0, 0.0), beta, (4545.0, 0.0)), beta, (-21780.0, 0.0)), beta, (-119512.0, 0.0)), beta, (9376.0, 0.0)), beta, (36673.0, 0.0)), beta, (-174.0, 0.0)), beta, (-4260.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((3015.0, 0.0), beta), beta, (-88785.0, 0.0)), beta), beta, (47533.0, 0.0)), beta), beta, (-18211.0, 0.0)), beta), beta, (1088.0, 0.0))); s + c }
-}
-
-/// The factor `10*alpha^6*beta^2 - 478*alpha^5*beta^3 + 350*alpha^4*beta^4 - 5225*alpha^3*beta^5 - 4665*alpha^2*beta^6 - 4080*alpha*beta^7 - 8415*beta^8 - 18*alpha^6*beta + 422*alpha^5*beta^2 - 5048*alpha^4*beta^3 - 3085*alpha^3*beta^4 - 7310*alpha^2*beta^5 - 12930*alpha*beta^6 - 4*alpha^6 - 640*alpha^5*beta - 4586*alpha^4*beta^2 + 917*alpha^3*beta^3 - 53610*alpha^2*beta^4 + 10855*alpha*beta^5 - 60495*beta^6 - 732*alpha^5 - 140*alpha^4*beta - 43431*alpha^3*beta^2 + 13542*alpha^2*beta^3 - 89465*alpha*beta^4 - 8544*alpha^4 + 4440*alpha^3*beta - 44651*alpha^2*beta^2 - 8933*alpha*beta^3 + 24955*beta^4 - 13024*alpha^3 - 5810*alpha^2*beta + 24089*alpha*beta^2 + 5316*alpha^2 + 2168*alpha*beta - 12493*beta^2 - 4260*alpha + 1088`.
-#[inline]
-#[allow(unused_variables)]
-fn factor22(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((10.0, 0.0), beta, (-18.0, 0.0)), beta, (-4.0, 0.0)), alpha, dd_step(dd_step(dd_step((-478.0, 0.0), beta, (422.0, 0.0)), beta, (-640.0, 0.0)), beta, (-732.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((350.0, 0.0), beta, (-5048.0, 0.0)), beta, (-4586.0, 0.0)), beta, (-140.0, 0.0)), beta, (-8544.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-5225.0, 0.0), beta, (-3085.0, 0.0)), beta, (917.0, 0.0)), beta, (-43431.0, 0.0)), beta, (4440.0, 0.0)), beta, (-13024.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-4665.0, 0.0), beta, (-7310.0, 0.0)), beta, (-53610.0, 0.0)), beta, (13542.0, 0.0)), beta, (-44651.0, 0.0)), beta, (-5810.0, 0.0)), beta, (5316.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-4080.0, 0.0), beta, (-12930.0, 0.0)), beta, (10855.0, 0.0)), beta, (-89465.0, 0.0)), beta, (-8933.0, 0.0)), beta, (24089.0, 0.0)), beta, (2168.0, 0.0)), beta, (-4260.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-8415.0, 0.0), beta), beta, (-60495.0, 0.0)), beta), beta, (24955.0, 0.0)), beta), beta, (-12493.0, 0.0)), beta), beta, (1088.0, 0.0))); s + c }
-}
-
-/// The factor `70*alpha^6*beta^2 - 4102*alpha^5*beta^3 + 1470*alpha^4*beta^4 - 53025*alpha^3*beta^5 - 64470*alpha^2*beta^6 - 71400*alpha*beta^7 - 113085*beta^8 - 182*alpha^6*beta + 2058*alpha^5*beta^2 - 53522*alpha^4*beta^3 - 60585*alpha^3*beta^4 - 130515*alpha^2*beta^5 - 181755*alpha*beta^6 - 36*alpha^6 - 7700*alpha^5*beta - 52234*alpha^4*beta^2 - 23877*alpha^3*beta^3 - 483315*alpha^2*beta^4 + 174300*alpha*beta^5 - 448245*beta^6 - 6588*alpha^5 - 5810*alpha^4*beta - 370699*alpha^3*beta^2 + 214333*alpha^2*beta^3 - 688800*alpha*beta^4 - 76896*alpha^4 + 65450*alpha^3*beta - 380289*alpha^2*beta^2 - 132832*alpha*beta^3 + 143745*beta^4 - 117216*alpha^3 - 81760*alpha^2*beta + 165781*alpha*beta^2 + 47844*alpha^2 + 30002*alpha*beta - 90447*beta^2 - 38340*alpha + 9792`.
-#[inline]
-#[allow(unused_variables)]
-fn factor23(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((70.0, 0.0), beta, (-182.0, 0.0)), beta, (-36.0, 0.0)), alpha, dd_step(dd_step(dd_step((-4102.0, 0.0), beta, (2058.0, 0.0)), beta, (-7700.0, 0.0)), beta, (-6588.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((1470.0, 0.0), beta, (-53522.0, 0.0)), beta, (-52234.0, 0.0)), beta, (-5810.0, 0.0)), beta, (-76896.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-53025.0, 0.0), beta, (-60585.0, 0.0)), beta, (-23877.0, 0.0)), beta, (-370699.0, 0.0)), beta, (65450.0, 0.0)), beta, (-117216.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-64470.0, 0.0), beta, (-130515.0, 0.0)), beta, (-483315.0, 0.0)), beta, (214333.0, 0.0)), beta, (-380289.0, 0.0)), beta, (-81760.0, 0.0)), beta, (47844.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-71400.0, 0.0), beta, (-181755.0, 0.0)), beta, (174300.0, 0.0)), beta, (-688800.0, 0.0)), beta, (-132832.0, 0.0)), beta, (165781.0, 0.0)), beta, (30002.0, 0.0)), beta, (-38340.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-113085.0, 0.0), beta), beta, (-448245.0, 0.0)), beta), beta, (143745.0, 0.0)), beta), beta, (-90447.0, 0.0)), beta), beta, (9792.0, 0.0))); s + c }
-}
-
-/// The factor `14*alpha^6*beta^2 - 798*alpha^5*beta^3 - 399*alpha^4*beta^4 - 12425*alpha^3*beta^5 - 15645*alpha^2*beta^6 - 18480*alpha*beta^7 - 29295*beta^8 - 42*alpha^6*beta + 322*alpha^5*beta^2 - 12348*alpha^4*beta^3 - 14504*alpha^3*beta^4 - 33950*alpha^2*beta^5 - 47670*alpha*beta^6 - 8*alpha^6 - 1960*alpha^5*beta - 11865*alpha^4*beta^2 - 8743*alpha^3*beta^3 - 109809*alpha^2*beta^4 + 44695*alpha*beta^5 - 88935*beta^6 - 1464*alpha^5 - 1820*alpha^4*beta - 82320*alpha^3*beta^2 + 56042*alpha^2*beta^3 - 140154*alpha*beta^4 - 17088*alpha^4 + 17640*alpha^3*beta - 80920*alpha^2*beta^2 - 34153*alpha*beta^3 + 23051*beta^4 - 26048*alpha^3 - 21770*alpha^2*beta + 31206*alpha*beta^2 + 10632*alpha^2 + 7952*alpha*beta - 17717*beta^2 - 8520*alpha + 2176`.
-#[inline]
-#[allow(unused_variables)]
-fn factor24(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((14.0, 0.0), beta, (-42.0, 0.0)), beta, (-8.0, 0.0)), alpha, dd_step(dd_step(dd_step((-798.0, 0.0), beta, (322.0, 0.0)), beta, (-1960.0, 0.0)), beta, (-1464.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-399.0, 0.0), beta, (-12348.0, 0.0)), beta, (-11865.0, 0.0)), beta, (-1820.0, 0.0)), beta, (-17088.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-12425.0, 0.0), beta, (-14504.0, 0.0)), beta, (-8743.0, 0.0)), beta, (-82320.0, 0.0)), beta, (17640.0, 0.0)), beta, (-26048.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-15645.0, 0.0), beta, (-33950.0, 0.0)), beta, (-109809.0, 0.0)), beta, (56042.0, 0.0)), beta, (-80920.0, 0.0)), beta, (-21770.0, 0.0)), beta, (10632.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-18480.0, 0.0), beta, (-47670.0, 0.0)), beta, (44695.0, 0.0)), beta, (-140154.0, 0.0)), beta, (-34153.0, 0.0)), beta, (31206.0, 0.0)), beta, (7952.0, 0.0)), beta, (-8520.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-29295.0, 0.0), beta), beta, (-88935.0, 0.0)), beta), beta, (23051.0, 0.0)), beta), beta, (-17717.0, 0.0)), beta), beta, (2176.0, 0.0))); s + c }
-}
-
-/// The factor `2*alpha^6*beta - 154*alpha^5*beta^2 - 97*alpha^4*beta^3 - 2043*alpha^3*beta^4 - 2439*alpha^2*beta^5 - 2448*alpha*beta^6 - 3501*beta^7 - 6*alpha^6 + 46*alpha^5*beta - 1892*alpha^4*beta^2 - 2180*alpha^3*beta^3 - 4122*alpha^2*beta^4 - 5490*alpha*beta^5 - 240*alpha^5 - 407*alpha^4*beta - 357*alpha^3*beta^2 - 303*alpha^2*beta^3 + 5733*alpha*beta^4 + 8523*beta^5 - 132*alpha^4 + 156*alpha^3*beta + 6574*alpha^2*beta^2 + 9262*alpha*beta^3 + 1896*alpha^3 + 2348*alpha^2*beta - 4171*alpha*beta^2 - 6655*beta^3 - 2406*alpha^2 - 3778*alpha*beta + 888*alpha + 1633*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor25(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((2.0, 0.0), beta, (-6.0, 0.0)), alpha, dd_step(dd_step((-154.0, 0.0), beta, (46.0, 0.0)), beta, (-240.0, 0.0))), alpha, dd_step(dd_step(dd_step((-97.0, 0.0), beta, (-1892.0, 0.0)), beta, (-407.0, 0.0)), beta, (-132.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-2043.0, 0.0), beta, (-2180.0, 0.0)), beta, (-357.0, 0.0)), beta, (156.0, 0.0)), beta, (1896.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-2439.0, 0.0), beta, (-4122.0, 0.0)), beta, (-303.0, 0.0)), beta, (6574.0, 0.0)), beta, (2348.0, 0.0)), beta, (-2406.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-2448.0, 0.0), beta, (-5490.0, 0.0)), beta, (5733.0, 0.0)), beta, (9262.0, 0.0)), beta, (-4171.0, 0.0)), beta, (-3778.0, 0.0)), beta, (888.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-3501.0, 0.0), beta), beta, (8523.0, 0.0)), beta), beta, (-6655.0, 0.0)), beta), beta, (1633.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^6 - 18*alpha^5*beta + 119*alpha^4*beta^2 - 99*alpha^3*beta^3 + 90*alpha^2*beta^4 + 72*alpha*beta^5 - 423*beta^6 + 37*alpha^5 - 55*alpha^4*beta + 109*alpha^3*beta^2 + 9*alpha^2*beta^3 - 621*alpha*beta^4 - 423*beta^5 + 16*alpha^4 + 118*alpha^3*beta - 681*alpha^2*beta^2 - 513*alpha*beta^3 + 594*beta^4 - 280*alpha^3 - 186*alpha^2*beta + 640*alpha*beta^2 + 594*beta^3 + 359*alpha^2 + 328*alpha*beta - 187*beta^2 - 133*alpha - 187*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor26(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-18.0, 0.0), beta, (37.0, 0.0))), alpha, dd_step(dd_step((119.0, 0.0), beta, (-55.0, 0.0)), beta, (16.0, 0.0))), alpha, dd_step(dd_step(dd_step((-99.0, 0.0), beta, (109.0, 0.0)), beta, (118.0, 0.0)), beta, (-280.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((90.0, 0.0), beta, (9.0, 0.0)), beta, (-681.0, 0.0)), beta, (-186.0, 0.0)), beta, (359.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((72.0, 0.0), beta, (-621.0, 0.0)), beta, (-513.0, 0.0)), beta, (640.0, 0.0)), beta, (328.0, 0.0)), beta, (-133.0, 0.0))), alpha, dd_mul(dd_step(dd_step(dd_step(dd_step(dd_step((-423.0, 0.0), beta, (-423.0, 0.0)), beta, (594.0, 0.0)), beta, (594.0, 0.0)), beta, (-187.0, 0.0)), beta, (-187.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `2*alpha^6 - 50*alpha^5*beta + 188*alpha^4*beta^2 - 335*alpha^3*beta^3 + 105*alpha^2*beta^4 + 240*alpha*beta^5 - 585*beta^6 + 60*alpha^5 - 212*alpha^4*beta + 108*alpha^3*beta^2 + 295*alpha^2*beta^3 - 630*alpha*beta^4 - 585*beta^5 - 20*alpha^4 + 503*alpha^3*beta - 737*alpha^2*beta^2 - 725*alpha*beta^3 + 750*beta^4 - 320*alpha^3 - 367*alpha^2*beta + 638*alpha*beta^2 + 750*beta^3 + 450*alpha^2 + 323*alpha*beta - 197*beta^2 - 172*alpha - 197*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor27(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((2.0, 0.0), alpha, dd_step((-50.0, 0.0), beta, (60.0, 0.0))), alpha, dd_step(dd_step((188.0, 0.0), beta, (-212.0, 0.0)), beta, (-20.0, 0.0))), alpha, dd_step(dd_step(dd_step((-335.0, 0.0), beta, (108.0, 0.0)), beta, (503.0, 0.0)), beta, (-320.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((105.0, 0.0), beta, (295.0, 0.0)), beta, (-737.0, 0.0)), beta, (-367.0, 0.0)), beta, (450.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((240.0, 0.0), beta, (-630.0, 0.0)), beta, (-725.0, 0.0)), beta, (638.0, 0.0)), beta, (323.0, 0.0)), beta, (-172.0, 0.0))), alpha, dd_mul(dd_step(dd_step(dd_step(dd_step(dd_step((-585.0, 0.0), beta, (-585.0, 0.0)), beta, (750.0, 0.0)), beta, (750.0, 0.0)), beta, (-197.0, 0.0)), beta, (-197.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^6 - 30*alpha^5*beta + 119*alpha^4*beta^2 - 165*alpha^3*beta^3 + 30*alpha^2*beta^4 + 120*alpha*beta^5 - 225*beta^6 + 25*alpha^5 - 91*alpha^4*beta - 11*alpha^3*beta^2 + 135*alpha^2*beta^3 - 195*alpha*beta^4 - 225*beta^5 - 20*alpha^4 + 244*alpha^3*beta - 261*alpha^2*beta^2 - 255*alpha*beta^3 + 270*beta^4 - 100*alpha^3 - 156*alpha^2*beta + 214*alpha*beta^2 + 270*beta^3 + 155*alpha^2 + 94*alpha*beta - 61*beta^2 - 61*alpha - 61*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor28(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-30.0, 0.0), beta, (25.0, 0.0))), alpha, dd_step(dd_step((119.0, 0.0), beta, (-91.0, 0.0)), beta, (-20.0, 0.0))), alpha, dd_step(dd_step(dd_step((-165.0, 0.0), beta, (-11.0, 0.0)), beta, (244.0, 0.0)), beta, (-100.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((30.0, 0.0), beta, (135.0, 0.0)), beta, (-261.0, 0.0)), beta, (-156.0, 0.0)), beta, (155.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((120.0, 0.0), beta, (-195.0, 0.0)), beta, (-255.0, 0.0)), beta, (214.0, 0.0)), beta, (94.0, 0.0)), beta, (-61.0, 0.0))), alpha, dd_mul(dd_step(dd_step(dd_step(dd_step(dd_step((-225.0, 0.0), beta, (-225.0, 0.0)), beta, (270.0, 0.0)), beta, (270.0, 0.0)), beta, (-61.0, 0.0)), beta, (-61.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `beta^2 + alpha`.
-#[inline]
-#[allow(unused_variables)]
-fn factor29(alpha: f64, beta: f64, v0: f64) -> f64 {
-    let beta_2 = beta.powi(2);
-    beta_2 + alpha
-}
-
-/// The factor `4*alpha^2*beta^2 + 12*beta^4 + alpha^3 + 16*alpha*beta^2 + 10*alpha^2 + 4*beta^2 + alpha`.
-#[inline]
-#[allow(unused_variables)]
-fn factor30(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step(dd_mul((4.0, 0.0), beta), beta, (10.0, 0.0))), alpha, dd_step(dd_mul((16.0, 0.0), beta), beta, (1.0, 0.0))), alpha, dd_mul(dd_mul(dd_step(dd_mul((12.0, 0.0), beta), beta, (4.0, 0.0)), beta), beta)); s + c }
-}
-
-/// The factor `16*alpha^4*beta^2 + 240*alpha^2*beta^4 + 360*beta^6 + alpha^5 + 236*alpha^3*beta^2 + 600*alpha*beta^4 + 56*alpha^4 + 576*alpha^2*beta^2 + 240*beta^4 + 246*alpha^3 + 236*alpha*beta^2 + 56*alpha^2 + 16*beta^2 + alpha`.
-#[inline]
-#[allow(unused_variables)]
-fn factor31(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step(dd_mul((16.0, 0.0), beta), beta, (56.0, 0.0))), alpha, dd_step(dd_mul((236.0, 0.0), beta), beta, (246.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul((240.0, 0.0), beta), beta, (576.0, 0.0)), beta), beta, (56.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul((600.0, 0.0), beta), beta, (236.0, 0.0)), beta), beta, (1.0, 0.0))), alpha, dd_mul(dd_mul(dd_step(dd_mul(dd_step(dd_mul((360.0, 0.0), beta), beta, (240.0, 0.0)), beta), beta, (16.0, 0.0)), beta), beta)); s + c }
-}
-
-/// The factor `2 - alpha - alpha^2 + 3*alpha*beta - 3*beta^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor32(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step((-1.0, 0.0), alpha, dd_step((3.0, 0.0), beta, (-1.0, 0.0))), alpha, dd_step(dd_mul((-3.0, 0.0), beta), beta, (2.0, 0.0))); s + c }
-}
-
-/// The factor `5*alpha*beta + 3*beta^2 - alpha + 1`.
-#[inline]
-#[allow(unused_variables)]
-fn factor33(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step((5.0, 0.0), beta, (-1.0, 0.0)), alpha, dd_step(dd_mul((3.0, 0.0), beta), beta, (1.0, 0.0))); s + c }
-}
-
-/// The factor `alpha^4 - 15*alpha^3*beta + 45*alpha^2*beta^2 - 60*alpha*beta^3 + 45*beta^4 + 11*alpha^3 - 30*alpha^2*beta + 30*alpha*beta^2 - 9*alpha^2 + 45*alpha*beta - 60*beta^2 - 19*alpha + 16`.
-#[inline]
-#[allow(unused_variables)]
-fn factor34(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-15.0, 0.0), beta, (11.0, 0.0))), alpha, dd_step(dd_step((45.0, 0.0), beta, (-30.0, 0.0)), beta, (-9.0, 0.0))), alpha, dd_step(dd_step(dd_step((-60.0, 0.0), beta, (30.0, 0.0)), beta, (45.0, 0.0)), beta, (-19.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul((45.0, 0.0), beta), beta, (-60.0, 0.0)), beta), beta, (16.0, 0.0))); s + c }
-}
-
-/// The factor `5 - 9*alpha + 3*alpha^2 + 52*alpha*beta + 36*beta^2 + alpha^3 - 38*alpha^2*beta - 18*alpha*beta^2 - 14*alpha^3*beta + 12*alpha^2*beta^2 - 48*alpha*beta^3 - 54*beta^4`.
-#[inline]
-#[allow(unused_variables)]
-fn factor35(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step((-14.0, 0.0), beta, (1.0, 0.0)), alpha, dd_step(dd_step((12.0, 0.0), beta, (-38.0, 0.0)), beta, (3.0, 0.0))), alpha, dd_step(dd_step(dd_step((-48.0, 0.0), beta, (-18.0, 0.0)), beta, (52.0, 0.0)), beta, (-9.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul((-54.0, 0.0), beta), beta, (36.0, 0.0)), beta), beta, (5.0, 0.0))); s + c }
-}
-
-/// The factor `45 - 81*alpha + 27*alpha^2 + 70*alpha*beta - 173*beta^2 + 9*alpha^3 - 44*alpha^2*beta + 136*alpha*beta^2 - 26*alpha^3*beta + 106*alpha^2*beta^2 - 36*alpha*beta^3 + 111*beta^4`.
-#[inline]
-#[allow(unused_variables)]
-fn factor36(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step((-26.0, 0.0), beta, (9.0, 0.0)), alpha, dd_step(dd_step((106.0, 0.0), beta, (-44.0, 0.0)), beta, (27.0, 0.0))), alpha, dd_step(dd_step(dd_step((-36.0, 0.0), beta, (136.0, 0.0)), beta, (70.0, 0.0)), beta, (-81.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul((111.0, 0.0), beta), beta, (-173.0, 0.0)), beta), beta, (45.0, 0.0))); s + c }
-}
-
-/// The factor `5 - 9*alpha + 3*alpha^2 + 10*alpha*beta - 15*beta^2 + alpha^3 - 8*alpha^2*beta + 12*alpha*beta^2 - 2*alpha^3*beta + 6*alpha^2*beta^2 - 12*alpha*beta^3 + 9*beta^4`.
-#[inline]
-#[allow(unused_variables)]
-fn factor37(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step((-2.0, 0.0), beta, (1.0, 0.0)), alpha, dd_step(dd_step((6.0, 0.0), beta, (-8.0, 0.0)), beta, (3.0, 0.0))), alpha, dd_step(dd_step(dd_step((-12.0, 0.0), beta, (12.0, 0.0)), beta, (10.0, 0.0)), beta, (-9.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul((9.0, 0.0), beta), beta, (-15.0, 0.0)), beta), beta, (5.0, 0.0))); s + c }
-}
-
-/// The factor `alpha^3 + 4*alpha*beta^2 + 6*beta^3 + 3*alpha^2 + 3*alpha*beta - 4*alpha - 5*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor38(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step((1.0, 0.0), alpha, (3.0, 0.0)), alpha, dd_step(dd_step((4.0, 0.0), beta, (3.0, 0.0)), beta, (-4.0, 0.0))), alpha, dd_mul(dd_step(dd_mul((6.0, 0.0), beta), beta, (-5.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^3 - 2*alpha^2*beta + 3*beta^3 + alpha^2 + alpha*beta - 2*alpha - 2*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor39(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-2.0, 0.0), beta, (1.0, 0.0))), alpha, dd_step((1.0, 0.0), beta, (-2.0, 0.0))), alpha, dd_mul(dd_step(dd_mul((3.0, 0.0), beta), beta, (-2.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `272 - 519*alpha - 15*alpha^2 + 1113*alpha*beta - 1848*beta^2 + 440*alpha^3 - 1512*alpha^2*beta + 2037*alpha*beta^2 - 120*alpha^4 - 252*alpha^3*beta + 1932*alpha^2*beta^2 - 3465*alpha*beta^3 + 3150*beta^4 - 57*alpha^5 + 588*alpha^4*beta - 1638*alpha^3*beta^2 + 2100*alpha^2*beta^3 - 1575*alpha*beta^4 - alpha^6 + 63*alpha^5*beta - 483*alpha^4*beta^2 + 1470*alpha^3*beta^3 - 2520*alpha^2*beta^4 + 2415*alpha*beta^5 - 1575*beta^6`.
-#[inline]
-#[allow(unused_variables)]
-fn factor40(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-1.0, 0.0), alpha, dd_step((63.0, 0.0), beta, (-57.0, 0.0))), alpha, dd_step(dd_step((-483.0, 0.0), beta, (588.0, 0.0)), beta, (-120.0, 0.0))), alpha, dd_step(dd_step(dd_step((1470.0, 0.0), beta, (-1638.0, 0.0)), beta, (-252.0, 0.0)), beta, (440.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-2520.0, 0.0), beta, (2100.0, 0.0)), beta, (1932.0, 0.0)), beta, (-1512.0, 0.0)), beta, (-15.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((2415.0, 0.0), beta, (-1575.0, 0.0)), beta, (-3465.0, 0.0)), beta, (2037.0, 0.0)), beta, (1113.0, 0.0)), beta, (-519.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-1575.0, 0.0), beta), beta, (3150.0, 0.0)), beta), beta, (-1848.0, 0.0)), beta), beta, (272.0, 0.0))); s + c }
-}
-
-/// The factor `27*alpha^5*beta - 218*alpha^4*beta^2 + 1122*alpha^3*beta^3 + 87*alpha^2*beta^4 + 1269*alpha*beta^5 + 2115*beta^6 - alpha^5 + 489*alpha^4*beta - 271*alpha^3*beta^2 + 1644*alpha^2*beta^3 + 1653*alpha*beta^4 - 25*alpha^4 + 9*alpha^3*beta + 642*alpha^2*beta^2 - 2523*alpha*beta^3 - 3063*beta^4 + 20*alpha^3 - 1593*alpha^2*beta - 1066*alpha*beta^2 + 100*alpha^2 + 1068*alpha*beta + 913*beta^2 - 155*alpha + 61`.
-#[inline]
-#[allow(unused_variables)]
-fn factor41(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((27.0, 0.0), beta, (-1.0, 0.0)), alpha, dd_step(dd_step((-218.0, 0.0), beta, (489.0, 0.0)), beta, (-25.0, 0.0))), alpha, dd_step(dd_step(dd_step((1122.0, 0.0), beta, (-271.0, 0.0)), beta, (9.0, 0.0)), beta, (20.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((87.0, 0.0), beta, (1644.0, 0.0)), beta, (642.0, 0.0)), beta, (-1593.0, 0.0)), beta, (100.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((1269.0, 0.0), beta, (1653.0, 0.0)), beta, (-2523.0, 0.0)), beta, (-1066.0, 0.0)), beta, (1068.0, 0.0)), beta, (-155.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((2115.0, 0.0), beta), beta, (-3063.0, 0.0)), beta), beta, (913.0, 0.0)), beta), beta, (61.0, 0.0))); s + c }
-}
-
-/// The factor `47*alpha^5*beta - 776*alpha^4*beta^2 + 1240*alpha^3*beta^3 - 5280*alpha^2*beta^4 - 450*alpha*beta^5 - 3600*beta^6 - 9*alpha^5 + 687*alpha^4*beta - 3961*alpha^3*beta^2 + 340*alpha^2*beta^3 - 5385*alpha*beta^4 - 225*alpha^4 - 423*alpha^3*beta + 2479*alpha^2*beta^2 - 1130*alpha*beta^3 + 7785*beta^4 + 180*alpha^3 - 1403*alpha^2*beta + 6954*alpha*beta^2 + 900*alpha^2 + 1092*alpha*beta - 4696*beta^2 - 1395*alpha + 549`.
-#[inline]
-#[allow(unused_variables)]
-fn factor42(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((47.0, 0.0), beta, (-9.0, 0.0)), alpha, dd_step(dd_step((-776.0, 0.0), beta, (687.0, 0.0)), beta, (-225.0, 0.0))), alpha, dd_step(dd_step(dd_step((1240.0, 0.0), beta, (-3961.0, 0.0)), beta, (-423.0, 0.0)), beta, (180.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-5280.0, 0.0), beta, (340.0, 0.0)), beta, (2479.0, 0.0)), beta, (-1403.0, 0.0)), beta, (900.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-450.0, 0.0), beta, (-5385.0, 0.0)), beta, (-1130.0, 0.0)), beta, (6954.0, 0.0)), beta, (1092.0, 0.0)), beta, (-1395.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-3600.0, 0.0), beta), beta, (7785.0, 0.0)), beta), beta, (-4696.0, 0.0)), beta), beta, (549.0, 0.0))); s + c }
-}
-
-/// The factor `87*alpha^5*beta - 1368*alpha^4*beta^2 + 4360*alpha^3*beta^3 - 8280*alpha^2*beta^4 + 6270*alpha*beta^5 - 7560*beta^6 - 25*alpha^5 + 1607*alpha^4*beta - 6753*alpha^3*beta^2 + 7300*alpha^2*beta^3 - 11565*alpha*beta^4 - 625*alpha^4 + 417*alpha^3*beta + 3007*alpha^2*beta^2 - 10730*alpha*beta^3 + 16605*beta^4 + 500*alpha^3 - 6003*alpha^2*beta + 15622*alpha*beta^2 + 2500*alpha^2 + 3892*alpha*beta - 10508*beta^2 - 3875*alpha + 1525`.
-#[inline]
-#[allow(unused_variables)]
-fn factor43(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((87.0, 0.0), beta, (-25.0, 0.0)), alpha, dd_step(dd_step((-1368.0, 0.0), beta, (1607.0, 0.0)), beta, (-625.0, 0.0))), alpha, dd_step(dd_step(dd_step((4360.0, 0.0), beta, (-6753.0, 0.0)), beta, (417.0, 0.0)), beta, (500.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-8280.0, 0.0), beta, (7300.0, 0.0)), beta, (3007.0, 0.0)), beta, (-6003.0, 0.0)), beta, (2500.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((6270.0, 0.0), beta, (-11565.0, 0.0)), beta, (-10730.0, 0.0)), beta, (15622.0, 0.0)), beta, (3892.0, 0.0)), beta, (-3875.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-7560.0, 0.0), beta), beta, (16605.0, 0.0)), beta), beta, (-10508.0, 0.0)), beta), beta, (1525.0, 0.0))); s + c }
-}
-
-/// The factor `3*alpha^5*beta - 34*alpha^4*beta^2 + 170*alpha^3*beta^3 - 285*alpha^2*beta^4 + 345*alpha*beta^5 - 225*beta^6 - alpha^5 + 73*alpha^4*beta - 239*alpha^3*beta^2 + 380*alpha^2*beta^3 - 375*alpha*beta^4 - 25*alpha^4 + 33*alpha^3*beta + 86*alpha^2*beta^2 - 535*alpha*beta^3 + 525*beta^4 + 20*alpha^3 - 297*alpha^2*beta + 546*alpha*beta^2 + 100*alpha^2 + 188*alpha*beta - 359*beta^2 - 155*alpha + 61`.
-#[inline]
-#[allow(unused_variables)]
-fn factor44(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((3.0, 0.0), beta, (-1.0, 0.0)), alpha, dd_step(dd_step((-34.0, 0.0), beta, (73.0, 0.0)), beta, (-25.0, 0.0))), alpha, dd_step(dd_step(dd_step((170.0, 0.0), beta, (-239.0, 0.0)), beta, (33.0, 0.0)), beta, (20.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-285.0, 0.0), beta, (380.0, 0.0)), beta, (86.0, 0.0)), beta, (-297.0, 0.0)), beta, (100.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((345.0, 0.0), beta, (-375.0, 0.0)), beta, (-535.0, 0.0)), beta, (546.0, 0.0)), beta, (188.0, 0.0)), beta, (-155.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-225.0, 0.0), beta), beta, (525.0, 0.0)), beta), beta, (-359.0, 0.0)), beta), beta, (61.0, 0.0))); s + c }
-}
-
-/// The factor `alpha^5 - 6*alpha^4*beta + 46*alpha^3*beta^2 + 33*alpha^2*beta^3 + 63*alpha*beta^4 + 117*beta^5 + 19*alpha^4 + 9*alpha^3*beta + 76*alpha^2*beta^2 + 105*alpha*beta^3 + 3*alpha^3 + 16*alpha^2*beta - 113*alpha*beta^2 - 183*beta^3 - 67*alpha^2 - 86*alpha*beta + 44*alpha + 67*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor45(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-6.0, 0.0), beta, (19.0, 0.0))), alpha, dd_step(dd_step((46.0, 0.0), beta, (9.0, 0.0)), beta, (3.0, 0.0))), alpha, dd_step(dd_step(dd_step((33.0, 0.0), beta, (76.0, 0.0)), beta, (16.0, 0.0)), beta, (-67.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((63.0, 0.0), beta, (105.0, 0.0)), beta, (-113.0, 0.0)), beta, (-86.0, 0.0)), beta, (44.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul((117.0, 0.0), beta), beta, (-183.0, 0.0)), beta), beta, (67.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^5 - 10*alpha^4*beta + 26*alpha^3*beta^2 - 21*alpha^2*beta^3 - 9*alpha*beta^4 + 63*beta^5 + 15*alpha^4 - 23*alpha^3*beta + 8*alpha^2*beta^2 + 48*alpha*beta^3 - 9*alpha^3 + 38*alpha^2*beta - 25*alpha*beta^2 - 90*beta^3 - 31*alpha^2 - 33*alpha*beta + 24*alpha + 28*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor46(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-10.0, 0.0), beta, (15.0, 0.0))), alpha, dd_step(dd_step((26.0, 0.0), beta, (-23.0, 0.0)), beta, (-9.0, 0.0))), alpha, dd_step(dd_step(dd_step((-21.0, 0.0), beta, (8.0, 0.0)), beta, (38.0, 0.0)), beta, (-31.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-9.0, 0.0), beta, (48.0, 0.0)), beta, (-25.0, 0.0)), beta, (-33.0, 0.0)), beta, (24.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul((63.0, 0.0), beta), beta, (-90.0, 0.0)), beta), beta, (28.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^5 - 14*alpha^4*beta + 30*alpha^3*beta^2 - 15*alpha^2*beta^3 - 15*alpha*beta^4 + 45*beta^5 + 11*alpha^4 - 19*alpha^3*beta + 30*alpha*beta^3 - 9*alpha^3 + 36*alpha^2*beta - 15*alpha*beta^2 - 60*beta^3 - 19*alpha^2 - 19*alpha*beta + 16*alpha + 16*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor47(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-14.0, 0.0), beta, (11.0, 0.0))), alpha, dd_step(dd_step((30.0, 0.0), beta, (-19.0, 0.0)), beta, (-9.0, 0.0))), alpha, dd_step(dd_step(dd_mul((-15.0, 0.0), beta), beta, (36.0, 0.0)), beta, (-19.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-15.0, 0.0), beta, (30.0, 0.0)), beta, (-15.0, 0.0)), beta, (-19.0, 0.0)), beta, (16.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul((45.0, 0.0), beta), beta, (-60.0, 0.0)), beta), beta, (16.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha - beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor48(alpha: f64, beta: f64, v0: f64) -> f64 {
-    -beta + alpha
-}
-
-/// The factor `alpha^3 - 7*alpha^2*beta + 12*alpha*beta^2 - 9*beta^3 + 4*alpha^2 - 4*alpha*beta - 5*alpha + 8*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor49(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-7.0, 0.0), beta, (4.0, 0.0))), alpha, dd_step(dd_step((12.0, 0.0), beta, (-4.0, 0.0)), beta, (-5.0, 0.0))), alpha, dd_mul(dd_step(dd_mul((-9.0, 0.0), beta), beta, (8.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `10 - 8*alpha - 5*alpha^2 - 9*beta^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor50(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step((-5.0, 0.0), alpha, (-8.0, 0.0)), alpha, dd_step(dd_mul((-9.0, 0.0), beta), beta, (10.0, 0.0))); s + c }
-}
-
-/// The factor `4*alpha^2*beta - 12*alpha*beta^2 + 9*beta^3 - 6*alpha^2 + 10*alpha*beta + 6*alpha - 11*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor51(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step((4.0, 0.0), beta, (-6.0, 0.0)), alpha, dd_step(dd_step((-12.0, 0.0), beta, (10.0, 0.0)), beta, (6.0, 0.0))), alpha, dd_mul(dd_step(dd_mul((9.0, 0.0), beta), beta, (-11.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `4*alpha*beta^2 + 5*beta^3 + 2*alpha^2 + 2*alpha*beta - 2*alpha - 3*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor52(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step((2.0, 0.0), alpha, dd_step(dd_step((4.0, 0.0), beta, (2.0, 0.0)), beta, (-2.0, 0.0))), alpha, dd_mul(dd_step(dd_mul((5.0, 0.0), beta), beta, (-3.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^2 - beta^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor53(alpha: f64, beta: f64, v0: f64) -> f64 {
-    let alpha_2 = alpha.powi(2);
-    let beta_2 = beta.powi(2);
-    -beta_2 + alpha_2
-}
-
-/// The factor `alpha^5 - 31*alpha^4*beta + 150*alpha^3*beta^2 - 315*alpha^2*beta^3 + 345*alpha*beta^4 - 225*beta^5 + 26*alpha^4 - 146*alpha^3*beta + 240*alpha^2*beta^2 - 180*alpha*beta^3 + 6*alpha^3 + 159*alpha^2*beta - 375*alpha*beta^2 + 360*beta^3 - 94*alpha^2 + 154*alpha*beta + 61*alpha - 136*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor54(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-31.0, 0.0), beta, (26.0, 0.0))), alpha, dd_step(dd_step((150.0, 0.0), beta, (-146.0, 0.0)), beta, (6.0, 0.0))), alpha, dd_step(dd_step(dd_step((-315.0, 0.0), beta, (240.0, 0.0)), beta, (159.0, 0.0)), beta, (-94.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((345.0, 0.0), beta, (-180.0, 0.0)), beta, (-375.0, 0.0)), beta, (154.0, 0.0)), beta, (61.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul((-225.0, 0.0), beta), beta, (360.0, 0.0)), beta), beta, (-136.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `9*alpha^4*beta - 2*alpha^3*beta^2 + 208*alpha^2*beta^3 + 81*alpha*beta^4 + 231*beta^5 + 2*alpha^4 + 112*alpha^3*beta + 64*alpha^2*beta^2 + 262*alpha*beta^3 + 12*alpha^3 - 42*alpha^2*beta - 71*alpha*beta^2 - 389*beta^3 - 30*alpha^2 - 234*alpha*beta + 16*alpha + 155*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor55(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((9.0, 0.0), beta, (2.0, 0.0)), alpha, dd_step(dd_step((-2.0, 0.0), beta, (112.0, 0.0)), beta, (12.0, 0.0))), alpha, dd_step(dd_step(dd_step((208.0, 0.0), beta, (64.0, 0.0)), beta, (-42.0, 0.0)), beta, (-30.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((81.0, 0.0), beta, (262.0, 0.0)), beta, (-71.0, 0.0)), beta, (-234.0, 0.0)), beta, (16.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul((231.0, 0.0), beta), beta, (-389.0, 0.0)), beta), beta, (155.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `18*alpha^4*beta - 170*alpha^3*beta^2 + 355*alpha^2*beta^3 - 315*alpha*beta^4 + 465*beta^5 - 10*alpha^4 + 178*alpha^3*beta - 320*alpha^2*beta^2 + 580*alpha*beta^3 - 60*alpha^3 + 3*alpha^2*beta + 445*alpha*beta^2 - 800*beta^3 + 150*alpha^2 - 522*alpha*beta - 80*alpha + 323*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor56(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((18.0, 0.0), beta, (-10.0, 0.0)), alpha, dd_step(dd_step((-170.0, 0.0), beta, (178.0, 0.0)), beta, (-60.0, 0.0))), alpha, dd_step(dd_step(dd_step((355.0, 0.0), beta, (-320.0, 0.0)), beta, (3.0, 0.0)), beta, (150.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-315.0, 0.0), beta, (580.0, 0.0)), beta, (445.0, 0.0)), beta, (-522.0, 0.0)), beta, (-80.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul((465.0, 0.0), beta), beta, (-800.0, 0.0)), beta), beta, (323.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `11*alpha^4*beta - 110*alpha^3*beta^2 + 240*alpha^2*beta^3 - 345*alpha*beta^4 + 225*beta^5 - 10*alpha^4 + 136*alpha^3*beta - 320*alpha^2*beta^2 + 330*alpha*beta^3 - 60*alpha^3 - 14*alpha^2*beta + 415*alpha*beta^2 - 435*beta^3 + 150*alpha^2 - 334*alpha*beta - 80*alpha + 201*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor57(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((11.0, 0.0), beta, (-10.0, 0.0)), alpha, dd_step(dd_step((-110.0, 0.0), beta, (136.0, 0.0)), beta, (-60.0, 0.0))), alpha, dd_step(dd_step(dd_step((240.0, 0.0), beta, (-320.0, 0.0)), beta, (-14.0, 0.0)), beta, (150.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-345.0, 0.0), beta, (330.0, 0.0)), beta, (415.0, 0.0)), beta, (-334.0, 0.0)), beta, (-80.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul((225.0, 0.0), beta), beta, (-435.0, 0.0)), beta), beta, (201.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^4*beta - 28*alpha^3*beta^2 - 30*alpha^2*beta^3 - 66*alpha*beta^4 - 90*beta^5 - 2*alpha^4 - 10*alpha^3*beta - 64*alpha^2*beta^2 - 72*alpha*beta^3 - 12*alpha^3 - 4*alpha^2*beta + 86*alpha*beta^2 + 120*beta^3 + 30*alpha^2 + 46*alpha*beta - 16*alpha - 33*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor58(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), beta, (-2.0, 0.0)), alpha, dd_step(dd_step((-28.0, 0.0), beta, (-10.0, 0.0)), beta, (-12.0, 0.0))), alpha, dd_step(dd_step(dd_step((-30.0, 0.0), beta, (-64.0, 0.0)), beta, (-4.0, 0.0)), beta, (30.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-66.0, 0.0), beta, (-72.0, 0.0)), beta, (86.0, 0.0)), beta, (46.0, 0.0)), beta, (-16.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul((-90.0, 0.0), beta), beta, (120.0, 0.0)), beta), beta, (-33.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `2*alpha^4 - 6*alpha^3*beta + 16*alpha^2*beta^2 + 3*alpha*beta^3 - 27*beta^4 + 14*alpha^3 - 14*alpha*beta^2 - 16*alpha^2 + 3*alpha*beta + 25*beta^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor59(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step((2.0, 0.0), alpha, dd_step((-6.0, 0.0), beta, (14.0, 0.0))), alpha, dd_step(dd_mul((16.0, 0.0), beta), beta, (-16.0, 0.0))), alpha, dd_mul(dd_step(dd_step((3.0, 0.0), beta, (-14.0, 0.0)), beta, (3.0, 0.0)), beta)), alpha, dd_mul(dd_mul(dd_step(dd_mul((-27.0, 0.0), beta), beta, (25.0, 0.0)), beta), beta)); s + c }
-}
-
-/// The factor `alpha^4 - 6*alpha^3*beta + 5*alpha^2*beta^2 + 3*alpha*beta^3 - 9*beta^4 + 4*alpha^3 - 4*alpha*beta^2 - 5*alpha^2 + 3*alpha*beta + 8*beta^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor60(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-6.0, 0.0), beta, (4.0, 0.0))), alpha, dd_step(dd_mul((5.0, 0.0), beta), beta, (-5.0, 0.0))), alpha, dd_mul(dd_step(dd_step((3.0, 0.0), beta, (-4.0, 0.0)), beta, (3.0, 0.0)), beta)), alpha, dd_mul(dd_mul(dd_step(dd_mul((-9.0, 0.0), beta), beta, (8.0, 0.0)), beta), beta)); s + c }
-}
-
-/// The factor `alpha^7 - 127*alpha^6*beta + 1512*alpha^5*beta^2 - 6489*alpha^4*beta^3 + 14910*alpha^3*beta^4 - 21630*alpha^2*beta^5 + 18480*alpha*beta^6 - 11025*beta^7 + 120*alpha^6 - 2136*alpha^5*beta + 9072*alpha^4*beta^2 - 18144*alpha^3*beta^3 + 19320*alpha^2*beta^4 - 12600*alpha*beta^5 + 645*alpha^5 - 1338*alpha^4*beta - 5838*alpha^3*beta^2 + 23016*alpha^2*beta^3 - 32550*alpha*beta^4 + 25200*beta^5 - 1280*alpha^4 + 10352*alpha^3*beta - 20328*alpha^2*beta^2 + 19656*alpha*beta^3 - 1245*alpha^3 - 3543*alpha^2*beta + 15582*alpha*beta^2 - 18144*beta^3 + 3144*alpha^2 - 7176*alpha*beta - 1385*alpha + 3968*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor61(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-127.0, 0.0), beta, (120.0, 0.0))), alpha, dd_step(dd_step((1512.0, 0.0), beta, (-2136.0, 0.0)), beta, (645.0, 0.0))), alpha, dd_step(dd_step(dd_step((-6489.0, 0.0), beta, (9072.0, 0.0)), beta, (-1338.0, 0.0)), beta, (-1280.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((14910.0, 0.0), beta, (-18144.0, 0.0)), beta, (-5838.0, 0.0)), beta, (10352.0, 0.0)), beta, (-1245.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-21630.0, 0.0), beta, (19320.0, 0.0)), beta, (23016.0, 0.0)), beta, (-20328.0, 0.0)), beta, (-3543.0, 0.0)), beta, (3144.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((18480.0, 0.0), beta, (-12600.0, 0.0)), beta, (-32550.0, 0.0)), beta, (19656.0, 0.0)), beta, (15582.0, 0.0)), beta, (-7176.0, 0.0)), beta, (-1385.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-11025.0, 0.0), beta), beta, (25200.0, 0.0)), beta), beta, (-18144.0, 0.0)), beta), beta, (3968.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `26*alpha^6*beta - 14*alpha^5*beta^2 + 5782*alpha^4*beta^3 + 4275*alpha^3*beta^4 + 28770*alpha^2*beta^5 + 12600*alpha*beta^6 + 23175*beta^7 + 8*alpha^6 + 1570*alpha^5*beta + 2696*alpha^4*beta^2 + 28022*alpha^3*beta^3 + 14940*alpha^2*beta^4 + 33180*alpha*beta^5 + 320*alpha^5 + 5188*alpha^4*beta + 3021*alpha^3*beta^2 - 20658*alpha^2*beta^3 - 20295*alpha*beta^4 - 53580*beta^5 + 80*alpha^4 - 13302*alpha^3*beta - 14884*alpha^2*beta^2 - 51838*alpha*beta^3 - 2240*alpha^3 - 3802*alpha^2*beta + 9181*alpha*beta^2 + 38827*beta^3 + 2920*alpha^2 + 18752*alpha*beta - 1088*alpha - 8432*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor62(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((26.0, 0.0), beta, (8.0, 0.0)), alpha, dd_step(dd_step((-14.0, 0.0), beta, (1570.0, 0.0)), beta, (320.0, 0.0))), alpha, dd_step(dd_step(dd_step((5782.0, 0.0), beta, (2696.0, 0.0)), beta, (5188.0, 0.0)), beta, (80.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((4275.0, 0.0), beta, (28022.0, 0.0)), beta, (3021.0, 0.0)), beta, (-13302.0, 0.0)), beta, (-2240.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((28770.0, 0.0), beta, (14940.0, 0.0)), beta, (-20658.0, 0.0)), beta, (-14884.0, 0.0)), beta, (-3802.0, 0.0)), beta, (2920.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((12600.0, 0.0), beta, (33180.0, 0.0)), beta, (-20295.0, 0.0)), beta, (-51838.0, 0.0)), beta, (9181.0, 0.0)), beta, (18752.0, 0.0)), beta, (-1088.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((23175.0, 0.0), beta), beta, (-53580.0, 0.0)), beta), beta, (38827.0, 0.0)), beta), beta, (-8432.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `14*alpha^6*beta - 478*alpha^5*beta^2 + 2534*alpha^4*beta^3 - 5225*alpha^3*beta^4 + 12135*alpha^2*beta^5 - 4080*alpha*beta^6 + 11745*beta^7 - 4*alpha^6 + 626*alpha^5*beta - 3708*alpha^4*beta^2 + 11594*alpha^3*beta^3 - 6290*alpha^2*beta^4 + 17550*alpha*beta^5 - 160*alpha^5 + 1912*alpha^4*beta + 1577*alpha^3*beta^2 - 6441*alpha^2*beta^3 + 9835*alpha*beta^4 - 27135*beta^5 - 40*alpha^4 - 4458*alpha^3*beta + 8622*alpha^2*beta^2 - 27056*alpha*beta^3 + 1120*alpha^3 - 3488*alpha^2*beta - 6013*alpha*beta^2 + 19474*beta^3 - 1460*alpha^2 + 9488*alpha*beta + 544*alpha - 4094*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor63(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((14.0, 0.0), beta, (-4.0, 0.0)), alpha, dd_step(dd_step((-478.0, 0.0), beta, (626.0, 0.0)), beta, (-160.0, 0.0))), alpha, dd_step(dd_step(dd_step((2534.0, 0.0), beta, (-3708.0, 0.0)), beta, (1912.0, 0.0)), beta, (-40.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-5225.0, 0.0), beta, (11594.0, 0.0)), beta, (1577.0, 0.0)), beta, (-4458.0, 0.0)), beta, (1120.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((12135.0, 0.0), beta, (-6290.0, 0.0)), beta, (-6441.0, 0.0)), beta, (8622.0, 0.0)), beta, (-3488.0, 0.0)), beta, (-1460.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-4080.0, 0.0), beta, (17550.0, 0.0)), beta, (9835.0, 0.0)), beta, (-27056.0, 0.0)), beta, (-6013.0, 0.0)), beta, (9488.0, 0.0)), beta, (544.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((11745.0, 0.0), beta), beta, (-27135.0, 0.0)), beta), beta, (19474.0, 0.0)), beta), beta, (-4094.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `106*alpha^6*beta - 4102*alpha^5*beta^2 + 21126*alpha^4*beta^3 - 53025*alpha^3*beta^4 + 86730*alpha^2*beta^5 - 71400*alpha*beta^6 + 68355*beta^7 - 56*alpha^6 + 5034*alpha^5*beta - 35672*alpha^4*beta^2 + 89166*alpha^3*beta^3 - 96180*alpha^2*beta^4 + 112140*alpha*beta^5 - 2240*alpha^5 + 16388*alpha^4*beta + 1953*alpha^3*beta^2 - 54474*alpha^2*beta^3 + 139965*alpha*beta^4 - 167580*beta^5 - 560*alpha^4 - 37582*alpha^3*beta + 112588*alpha^2*beta^2 - 183414*alpha*beta^3 + 15680*alpha^3 - 24282*alpha^2*beta - 74767*alpha*beta^2 + 128751*beta^3 - 20440*alpha^2 + 69952*alpha*beta + 7616*alpha - 29616*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor64(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((106.0, 0.0), beta, (-56.0, 0.0)), alpha, dd_step(dd_step((-4102.0, 0.0), beta, (5034.0, 0.0)), beta, (-2240.0, 0.0))), alpha, dd_step(dd_step(dd_step((21126.0, 0.0), beta, (-35672.0, 0.0)), beta, (16388.0, 0.0)), beta, (-560.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-53025.0, 0.0), beta, (89166.0, 0.0)), beta, (1953.0, 0.0)), beta, (-37582.0, 0.0)), beta, (15680.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((86730.0, 0.0), beta, (-96180.0, 0.0)), beta, (-54474.0, 0.0)), beta, (112588.0, 0.0)), beta, (-24282.0, 0.0)), beta, (-20440.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-71400.0, 0.0), beta, (112140.0, 0.0)), beta, (139965.0, 0.0)), beta, (-183414.0, 0.0)), beta, (-74767.0, 0.0)), beta, (69952.0, 0.0)), beta, (7616.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((68355.0, 0.0), beta), beta, (-167580.0, 0.0)), beta), beta, (128751.0, 0.0)), beta), beta, (-29616.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `22*alpha^6*beta - 798*alpha^5*beta^2 + 3969*alpha^4*beta^3 - 12425*alpha^3*beta^4 + 17955*alpha^2*beta^5 - 18480*alpha*beta^6 + 11025*beta^7 - 14*alpha^6 + 1170*alpha^5*beta - 8428*alpha^4*beta^2 + 19474*alpha^3*beta^3 - 24290*alpha^2*beta^4 + 19950*alpha*beta^5 - 560*alpha^5 + 3851*alpha^4*beta - 343*alpha^3*beta^2 - 12411*alpha^2*beta^3 + 35035*alpha*beta^4 - 28875*beta^5 - 140*alpha^4 - 8994*alpha^3*beta + 27902*alpha^2*beta^2 - 34776*alpha*beta^3 + 3920*alpha^3 - 4374*alpha^2*beta - 18333*alpha*beta^2 + 23849*beta^3 - 5110*alpha^2 + 14344*alpha*beta + 1904*alpha - 6019*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor65(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((22.0, 0.0), beta, (-14.0, 0.0)), alpha, dd_step(dd_step((-798.0, 0.0), beta, (1170.0, 0.0)), beta, (-560.0, 0.0))), alpha, dd_step(dd_step(dd_step((3969.0, 0.0), beta, (-8428.0, 0.0)), beta, (3851.0, 0.0)), beta, (-140.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-12425.0, 0.0), beta, (19474.0, 0.0)), beta, (-343.0, 0.0)), beta, (-8994.0, 0.0)), beta, (3920.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((17955.0, 0.0), beta, (-24290.0, 0.0)), beta, (-12411.0, 0.0)), beta, (27902.0, 0.0)), beta, (-4374.0, 0.0)), beta, (-5110.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-18480.0, 0.0), beta, (19950.0, 0.0)), beta, (35035.0, 0.0)), beta, (-34776.0, 0.0)), beta, (-18333.0, 0.0)), beta, (14344.0, 0.0)), beta, (1904.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((11025.0, 0.0), beta), beta, (-28875.0, 0.0)), beta), beta, (23849.0, 0.0)), beta), beta, (-6019.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `2*alpha^6*beta - 154*alpha^5*beta^2 - 97*alpha^4*beta^3 - 2043*alpha^3*beta^4 - 2439*alpha^2*beta^5 - 2448*alpha*beta^6 - 3501*beta^7 - 2*alpha^6 - 10*alpha^5*beta - 1412*alpha^4*beta^2 - 1898*alpha^3*beta^3 - 3366*alpha^2*beta^4 - 4086*alpha*beta^5 - 80*alpha^5 - 355*alpha^4*beta + 219*alpha^3*beta^2 + 903*alpha^2*beta^3 + 4977*alpha*beta^4 + 7119*beta^5 - 20*alpha^4 + 634*alpha^3*beta + 4090*alpha^2*beta^2 + 5464*alpha*beta^3 + 560*alpha^3 + 550*alpha^2*beta - 2743*alpha*beta^2 - 4345*beta^3 - 730*alpha^2 - 1544*alpha*beta + 272*alpha + 723*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor66(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((2.0, 0.0), beta, (-2.0, 0.0)), alpha, dd_step(dd_step((-154.0, 0.0), beta, (-10.0, 0.0)), beta, (-80.0, 0.0))), alpha, dd_step(dd_step(dd_step((-97.0, 0.0), beta, (-1412.0, 0.0)), beta, (-355.0, 0.0)), beta, (-20.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-2043.0, 0.0), beta, (-1898.0, 0.0)), beta, (219.0, 0.0)), beta, (634.0, 0.0)), beta, (560.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-2439.0, 0.0), beta, (-3366.0, 0.0)), beta, (903.0, 0.0)), beta, (4090.0, 0.0)), beta, (550.0, 0.0)), beta, (-730.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-2448.0, 0.0), beta, (-4086.0, 0.0)), beta, (4977.0, 0.0)), beta, (5464.0, 0.0)), beta, (-2743.0, 0.0)), beta, (-1544.0, 0.0)), beta, (272.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-3501.0, 0.0), beta), beta, (7119.0, 0.0)), beta), beta, (-4345.0, 0.0)), beta), beta, (723.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^6 - 18*alpha^5*beta + 119*alpha^4*beta^2 - 99*alpha^3*beta^3 + 90*alpha^2*beta^4 + 72*alpha*beta^5 - 423*beta^6 + 38*alpha^5 - 72*alpha^4*beta + 226*alpha^3*beta^2 + 36*alpha^2*beta^3 - 396*alpha*beta^4 + 54*alpha^4 + 99*alpha^3*beta - 396*alpha^2*beta^2 - 9*alpha*beta^3 + 720*beta^4 - 226*alpha^3 + 36*alpha^2*beta + 358*alpha*beta^2 + 133*alpha^2 - 45*alpha*beta - 298*beta^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor67(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-18.0, 0.0), beta, (38.0, 0.0))), alpha, dd_step(dd_step((119.0, 0.0), beta, (-72.0, 0.0)), beta, (54.0, 0.0))), alpha, dd_step(dd_step(dd_step((-99.0, 0.0), beta, (226.0, 0.0)), beta, (99.0, 0.0)), beta, (-226.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((90.0, 0.0), beta, (36.0, 0.0)), beta, (-396.0, 0.0)), beta, (36.0, 0.0)), beta, (133.0, 0.0))), alpha, dd_mul(dd_step(dd_step(dd_step(dd_step((72.0, 0.0), beta, (-396.0, 0.0)), beta, (-9.0, 0.0)), beta, (358.0, 0.0)), beta, (-45.0, 0.0)), beta)), alpha, dd_mul(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-423.0, 0.0), beta), beta, (720.0, 0.0)), beta), beta, (-298.0, 0.0)), beta), beta)); s + c }
-}
-
-/// The factor `2*alpha^6 - 50*alpha^5*beta + 188*alpha^4*beta^2 - 335*alpha^3*beta^3 + 105*alpha^2*beta^4 + 240*alpha*beta^5 - 585*beta^6 + 62*alpha^5 - 260*alpha^4*beta + 278*alpha^3*beta^2 + 130*alpha^2*beta^3 - 510*alpha*beta^4 + 42*alpha^4 + 335*alpha^3*beta - 507*alpha^2*beta^2 - 35*alpha*beta^3 + 975*beta^4 - 278*alpha^3 + 130*alpha^2*beta + 448*alpha*beta^2 + 172*alpha^2 - 155*alpha*beta - 392*beta^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor68(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((2.0, 0.0), alpha, dd_step((-50.0, 0.0), beta, (62.0, 0.0))), alpha, dd_step(dd_step((188.0, 0.0), beta, (-260.0, 0.0)), beta, (42.0, 0.0))), alpha, dd_step(dd_step(dd_step((-335.0, 0.0), beta, (278.0, 0.0)), beta, (335.0, 0.0)), beta, (-278.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((105.0, 0.0), beta, (130.0, 0.0)), beta, (-507.0, 0.0)), beta, (130.0, 0.0)), beta, (172.0, 0.0))), alpha, dd_mul(dd_step(dd_step(dd_step(dd_step((240.0, 0.0), beta, (-510.0, 0.0)), beta, (-35.0, 0.0)), beta, (448.0, 0.0)), beta, (-155.0, 0.0)), beta)), alpha, dd_mul(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-585.0, 0.0), beta), beta, (975.0, 0.0)), beta), beta, (-392.0, 0.0)), beta), beta)); s + c }
-}
-
-/// The factor `alpha^6 - 30*alpha^5*beta + 119*alpha^4*beta^2 - 165*alpha^3*beta^3 + 30*alpha^2*beta^4 + 120*alpha*beta^5 - 225*beta^6 + 26*alpha^5 - 120*alpha^4*beta + 94*alpha^3*beta^2 + 60*alpha^2*beta^3 - 180*alpha*beta^4 + 6*alpha^4 + 165*alpha^3*beta - 216*alpha^2*beta^2 - 15*alpha*beta^3 + 360*beta^4 - 94*alpha^3 + 60*alpha^2*beta + 154*alpha*beta^2 + 61*alpha^2 - 75*alpha*beta - 136*beta^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor69(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-30.0, 0.0), beta, (26.0, 0.0))), alpha, dd_step(dd_step((119.0, 0.0), beta, (-120.0, 0.0)), beta, (6.0, 0.0))), alpha, dd_step(dd_step(dd_step((-165.0, 0.0), beta, (94.0, 0.0)), beta, (165.0, 0.0)), beta, (-94.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((30.0, 0.0), beta, (60.0, 0.0)), beta, (-216.0, 0.0)), beta, (60.0, 0.0)), beta, (61.0, 0.0))), alpha, dd_mul(dd_step(dd_step(dd_step(dd_step((120.0, 0.0), beta, (-180.0, 0.0)), beta, (-15.0, 0.0)), beta, (154.0, 0.0)), beta, (-75.0, 0.0)), beta)), alpha, dd_mul(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-225.0, 0.0), beta), beta, (360.0, 0.0)), beta), beta, (-136.0, 0.0)), beta), beta)); s + c }
-}
-
-/// The factor `5 - 9*alpha + 3*alpha^2 + 4*alpha*beta - 24*beta^2 + alpha^3 - 2*alpha^2*beta + 18*alpha*beta^2 - 2*alpha^3*beta + 12*alpha^2*beta^2 + 18*beta^4`.
-#[inline]
-#[allow(unused_variables)]
-fn factor70(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step((-2.0, 0.0), beta, (1.0, 0.0)), alpha, dd_step(dd_step((12.0, 0.0), beta, (-2.0, 0.0)), beta, (3.0, 0.0))), alpha, dd_step(dd_step((18.0, 0.0), beta, (4.0, 0.0)), beta, (-9.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul((18.0, 0.0), beta), beta, (-24.0, 0.0)), beta), beta, (5.0, 0.0))); s + c }
-}
-
-/// The factor `5 - 9*alpha + 3*alpha^2 + 6*alpha*beta - 21*beta^2 + alpha^3 - 4*alpha^2*beta + 16*alpha*beta^2 - 2*alpha^3*beta + 10*alpha^2*beta^2 - 4*alpha*beta^3 + 15*beta^4`.
-#[inline]
-#[allow(unused_variables)]
-fn factor71(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step((-2.0, 0.0), beta, (1.0, 0.0)), alpha, dd_step(dd_step((10.0, 0.0), beta, (-4.0, 0.0)), beta, (3.0, 0.0))), alpha, dd_step(dd_step(dd_step((-4.0, 0.0), beta, (16.0, 0.0)), beta, (6.0, 0.0)), beta, (-9.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul((15.0, 0.0), beta), beta, (-21.0, 0.0)), beta), beta, (5.0, 0.0))); s + c }
-}
-
-/// The factor `3*alpha^5*beta - 74*alpha^4*beta^2 + 18*alpha^3*beta^3 - 705*alpha^2*beta^4 - 243*alpha*beta^5 - 693*beta^6 - alpha^5 + 33*alpha^4*beta - 487*alpha^3*beta^2 - 180*alpha^2*beta^3 - 867*alpha*beta^4 - 25*alpha^4 - 63*alpha^3*beta + 258*alpha^2*beta^2 + 189*alpha*beta^3 + 1329*beta^4 + 20*alpha^3 + 15*alpha^2*beta + 998*alpha*beta^2 + 100*alpha^2 + 12*alpha*beta - 695*beta^2 - 155*alpha + 61`.
-#[inline]
-#[allow(unused_variables)]
-fn factor72(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((3.0, 0.0), beta, (-1.0, 0.0)), alpha, dd_step(dd_step((-74.0, 0.0), beta, (33.0, 0.0)), beta, (-25.0, 0.0))), alpha, dd_step(dd_step(dd_step((18.0, 0.0), beta, (-487.0, 0.0)), beta, (-63.0, 0.0)), beta, (20.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-705.0, 0.0), beta, (-180.0, 0.0)), beta, (258.0, 0.0)), beta, (15.0, 0.0)), beta, (100.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-243.0, 0.0), beta, (-867.0, 0.0)), beta, (189.0, 0.0)), beta, (998.0, 0.0)), beta, (12.0, 0.0)), beta, (-155.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-693.0, 0.0), beta), beta, (1329.0, 0.0)), beta), beta, (-695.0, 0.0)), beta), beta, (61.0, 0.0))); s + c }
-}
-
-/// The factor `3*alpha^5*beta - 64*alpha^4*beta^2 + 80*alpha^3*beta^3 - 540*alpha^2*beta^4 - 30*alpha*beta^5 - 540*beta^6 - alpha^5 + 43*alpha^4*beta - 389*alpha^3*beta^2 + 20*alpha^2*beta^3 - 705*alpha*beta^4 - 25*alpha^4 - 27*alpha^3*beta + 191*alpha^2*beta^2 - 70*alpha*beta^3 + 1065*beta^4 + 20*alpha^3 - 87*alpha^2*beta + 846*alpha*beta^2 + 100*alpha^2 + 68*alpha*beta - 584*beta^2 - 155*alpha + 61`.
-#[inline]
-#[allow(unused_variables)]
-fn factor73(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((3.0, 0.0), beta, (-1.0, 0.0)), alpha, dd_step(dd_step((-64.0, 0.0), beta, (43.0, 0.0)), beta, (-25.0, 0.0))), alpha, dd_step(dd_step(dd_step((80.0, 0.0), beta, (-389.0, 0.0)), beta, (-27.0, 0.0)), beta, (20.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-540.0, 0.0), beta, (20.0, 0.0)), beta, (191.0, 0.0)), beta, (-87.0, 0.0)), beta, (100.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-30.0, 0.0), beta, (-705.0, 0.0)), beta, (-70.0, 0.0)), beta, (846.0, 0.0)), beta, (68.0, 0.0)), beta, (-155.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-540.0, 0.0), beta), beta, (1065.0, 0.0)), beta), beta, (-584.0, 0.0)), beta), beta, (61.0, 0.0))); s + c }
-}
-
-/// The factor `3*alpha^5*beta - 48*alpha^4*beta^2 + 160*alpha^3*beta^3 - 324*alpha^2*beta^4 + 258*alpha*beta^5 - 324*beta^6 - alpha^5 + 59*alpha^4*beta - 261*alpha^3*beta^2 + 292*alpha^2*beta^3 - 477*alpha*beta^4 - 25*alpha^4 + 21*alpha^3*beta + 103*alpha^2*beta^2 - 422*alpha*beta^3 + 693*beta^4 + 20*alpha^3 - 231*alpha^2*beta + 634*alpha*beta^2 + 100*alpha^2 + 148*alpha*beta - 428*beta^2 - 155*alpha + 61`.
-#[inline]
-#[allow(unused_variables)]
-fn factor74(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((3.0, 0.0), beta, (-1.0, 0.0)), alpha, dd_step(dd_step((-48.0, 0.0), beta, (59.0, 0.0)), beta, (-25.0, 0.0))), alpha, dd_step(dd_step(dd_step((160.0, 0.0), beta, (-261.0, 0.0)), beta, (21.0, 0.0)), beta, (20.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-324.0, 0.0), beta, (292.0, 0.0)), beta, (103.0, 0.0)), beta, (-231.0, 0.0)), beta, (100.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((258.0, 0.0), beta, (-477.0, 0.0)), beta, (-422.0, 0.0)), beta, (634.0, 0.0)), beta, (148.0, 0.0)), beta, (-155.0, 0.0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-324.0, 0.0), beta), beta, (693.0, 0.0)), beta), beta, (-428.0, 0.0)), beta), beta, (61.0, 0.0))); s + c }
-}
-
-/// The factor `alpha^2*v0^2 - 2*alpha*v0^2 - alpha*beta + v0^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor75(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_mul(dd_mul((1.0, 0.0), v0), v0), alpha, dd_step((-1.0, 0.0), beta, dd_mul(dd_mul((-2.0, 0.0), v0), v0))), alpha, dd_mul(dd_mul((1.0, 0.0), v0), v0)); s + c }
-}
-
-/// The factor `2*alpha^2 - 3*beta^2 - 2*alpha - 3*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor76(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step((2.0, 0.0), alpha, (-2.0, 0.0)), alpha, dd_mul(dd_step((-3.0, 0.0), beta, (-3.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^4*v0^2 - 6*alpha^3*beta*v0^2 + 6*alpha^2*beta^2*v0^2 + 2*alpha^3*v0^2 + 12*alpha^2*beta*v0^2 - 12*alpha*beta^2*v0^2 - alpha^3*beta - 2*alpha^2*beta^2 - 12*alpha^2*v0^2 - 5*alpha*beta^3 - 6*alpha*beta*v0^2 + 6*beta^2*v0^2 - 4*alpha^2*beta + 14*alpha*v0^2 + 4*alpha*beta - 5*v0^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor77(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_mul(dd_mul((1.0, 0.0), v0), v0), alpha, dd_step(dd_step(dd_mul((-6.0, 0.0), v0), v0, (-1.0, 0.0)), beta, dd_mul(dd_mul((2.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_mul((6.0, 0.0), v0), v0, (-2.0, 0.0)), beta, dd_step(dd_mul((12.0, 0.0), v0), v0, (-4.0, 0.0))), beta, dd_mul(dd_mul((-12.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step((-5.0, 0.0), beta, dd_mul(dd_mul((-12.0, 0.0), v0), v0)), beta, dd_step(dd_mul((-6.0, 0.0), v0), v0, (4.0, 0.0))), beta, dd_mul(dd_mul((14.0, 0.0), v0), v0))), alpha, dd_step(dd_mul(dd_mul(dd_mul((6.0, 0.0), v0), v0), beta), beta, dd_mul(dd_mul((-5.0, 0.0), v0), v0))); s + c }
-}
-
-/// The factor `alpha^4*v0^2 - 6*alpha^3*beta*v0^2 + 6*alpha^2*beta^2*v0^2 + 2*alpha^3*v0^2 + 12*alpha^2*beta*v0^2 - 12*alpha*beta^2*v0^2 + 3*alpha^3*beta + 6*alpha^2*beta^2 - 12*alpha^2*v0^2 - 9*alpha*beta^3 - 6*alpha*beta*v0^2 + 6*beta^2*v0^2 - 12*alpha^2*beta + 14*alpha*v0^2 + 12*alpha*beta - 5*v0^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor78(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_mul(dd_mul((1.0, 0.0), v0), v0), alpha, dd_step(dd_step(dd_mul((-6.0, 0.0), v0), v0, (3.0, 0.0)), beta, dd_mul(dd_mul((2.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_mul((6.0, 0.0), v0), v0, (6.0, 0.0)), beta, dd_step(dd_mul((12.0, 0.0), v0), v0, (-12.0, 0.0))), beta, dd_mul(dd_mul((-12.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step((-9.0, 0.0), beta, dd_mul(dd_mul((-12.0, 0.0), v0), v0)), beta, dd_step(dd_mul((-6.0, 0.0), v0), v0, (12.0, 0.0))), beta, dd_mul(dd_mul((14.0, 0.0), v0), v0))), alpha, dd_step(dd_mul(dd_mul(dd_mul((6.0, 0.0), v0), v0), beta), beta, dd_mul(dd_mul((-5.0, 0.0), v0), v0))); s + c }
-}
-
-/// The factor `4*alpha^4*beta - 28*alpha^3*beta^2 - 9*alpha^2*beta^3 + 3*alpha*beta^4 - 45*beta^5 - 2*alpha^4 + 14*alpha^3*beta - 16*alpha^2*beta^2 - 48*alpha*beta^3 - 12*alpha^3 - 31*alpha^2*beta + 17*alpha*beta^2 + 78*beta^3 + 30*alpha^2 + 46*alpha*beta - 16*alpha - 33*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor79(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((4.0, 0.0), beta, (-2.0, 0.0)), alpha, dd_step(dd_step((-28.0, 0.0), beta, (14.0, 0.0)), beta, (-12.0, 0.0))), alpha, dd_step(dd_step(dd_step((-9.0, 0.0), beta, (-16.0, 0.0)), beta, (-31.0, 0.0)), beta, (30.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((3.0, 0.0), beta, (-48.0, 0.0)), beta, (17.0, 0.0)), beta, (46.0, 0.0)), beta, (-16.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul((-45.0, 0.0), beta), beta, (78.0, 0.0)), beta), beta, (-33.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^6*v0^2 - 30*alpha^5*beta*v0^2 + 120*alpha^4*beta^2*v0^2 - 180*alpha^3*beta^3*v0^2 + 120*alpha^2*beta^4*v0^2 + 24*alpha^5*v0^2 - 60*alpha^4*beta*v0^2 - 120*alpha^3*beta^2*v0^2 + 360*alpha^2*beta^3*v0^2 - 240*alpha*beta^4*v0^2 + 6*alpha^4*beta^2 - 45*alpha^4*v0^2 - 24*alpha^3*beta^3 + 360*alpha^3*beta*v0^2 - 24*alpha^2*beta^4 - 300*alpha^2*beta^2*v0^2 - 90*alpha*beta^5 - 180*alpha*beta^3*v0^2 + 120*beta^4*v0^2 - 18*alpha^4*beta - 24*alpha^3*beta^2 - 80*alpha^3*v0^2 - 108*alpha^2*beta^3 - 420*alpha^2*beta*v0^2 + 480*alpha*beta^2*v0^2 - 24*alpha^3*beta + 30*alpha^2*beta^2 + 255*alpha^2*v0^2 + 138*alpha*beta^3 + 150*alpha*beta*v0^2 - 180*beta^2*v0^2 + 90*alpha^2*beta - 216*alpha*v0^2 - 48*alpha*beta + 61*v0^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor80(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul(dd_mul((1.0, 0.0), v0), v0), alpha, dd_step(dd_mul(dd_mul((-30.0, 0.0), v0), v0), beta, dd_mul(dd_mul((24.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_mul((120.0, 0.0), v0), v0, (6.0, 0.0)), beta, dd_step(dd_mul((-60.0, 0.0), v0), v0, (-18.0, 0.0))), beta, dd_mul(dd_mul((-45.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_mul((-180.0, 0.0), v0), v0, (-24.0, 0.0)), beta, dd_step(dd_mul((-120.0, 0.0), v0), v0, (-24.0, 0.0))), beta, dd_step(dd_mul((360.0, 0.0), v0), v0, (-24.0, 0.0))), beta, dd_mul(dd_mul((-80.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul((120.0, 0.0), v0), v0, (-24.0, 0.0)), beta, dd_step(dd_mul((360.0, 0.0), v0), v0, (-108.0, 0.0))), beta, dd_step(dd_mul((-300.0, 0.0), v0), v0, (30.0, 0.0))), beta, dd_step(dd_mul((-420.0, 0.0), v0), v0, (90.0, 0.0))), beta, dd_mul(dd_mul((255.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-90.0, 0.0), beta, dd_mul(dd_mul((-240.0, 0.0), v0), v0)), beta, dd_step(dd_mul((-180.0, 0.0), v0), v0, (138.0, 0.0))), beta, dd_mul(dd_mul((480.0, 0.0), v0), v0)), beta, dd_step(dd_mul((150.0, 0.0), v0), v0, (-48.0, 0.0))), beta, dd_mul(dd_mul((-216.0, 0.0), v0), v0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_mul(dd_mul((120.0, 0.0), v0), v0), beta), beta, dd_mul(dd_mul((-180.0, 0.0), v0), v0)), beta), beta, dd_mul(dd_mul((61.0, 0.0), v0), v0))); s + c }
-}
-
-/// The factor `4*alpha^4*beta - 24*alpha^3*beta^2 - alpha^2*beta^3 + 9*alpha*beta^4 - 45*beta^5 - 2*alpha^4 + 18*alpha^3*beta - 12*alpha^2*beta^2 - 48*alpha*beta^3 - 12*alpha^3 - 35*alpha^2*beta + 11*alpha*beta^2 + 78*beta^3 + 30*alpha^2 + 46*alpha*beta - 16*alpha - 33*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor81(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((4.0, 0.0), beta, (-2.0, 0.0)), alpha, dd_step(dd_step((-24.0, 0.0), beta, (18.0, 0.0)), beta, (-12.0, 0.0))), alpha, dd_step(dd_step(dd_step((-1.0, 0.0), beta, (-12.0, 0.0)), beta, (-35.0, 0.0)), beta, (30.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((9.0, 0.0), beta, (-48.0, 0.0)), beta, (11.0, 0.0)), beta, (46.0, 0.0)), beta, (-16.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul((-45.0, 0.0), beta), beta, (78.0, 0.0)), beta), beta, (-33.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^6*v0^2 - 30*alpha^5*beta*v0^2 + 120*alpha^4*beta^2*v0^2 - 180*alpha^3*beta^3*v0^2 + 120*alpha^2*beta^4*v0^2 + 24*alpha^5*v0^2 - 60*alpha^4*beta*v0^2 - 120*alpha^3*beta^2*v0^2 + 360*alpha^2*beta^3*v0^2 - 240*alpha*beta^4*v0^2 - 12*alpha^4*beta^2 - 45*alpha^4*v0^2 - 74*alpha^3*beta^3 + 360*alpha^3*beta*v0^2 + 3*alpha^2*beta^4 - 300*alpha^2*beta^2*v0^2 - 159*alpha*beta^5 - 180*alpha*beta^3*v0^2 + 120*beta^4*v0^2 - 8*alpha^4*beta + 12*alpha^3*beta^2 - 80*alpha^3*v0^2 - 218*alpha^2*beta^3 - 420*alpha^2*beta*v0^2 + 480*alpha*beta^2*v0^2 - 90*alpha^3*beta - 15*alpha^2*beta^2 + 255*alpha^2*v0^2 + 271*alpha*beta^3 + 150*alpha*beta*v0^2 - 180*beta^2*v0^2 + 210*alpha^2*beta - 216*alpha*v0^2 - 112*alpha*beta + 61*v0^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor82(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul(dd_mul((1.0, 0.0), v0), v0), alpha, dd_step(dd_mul(dd_mul((-30.0, 0.0), v0), v0), beta, dd_mul(dd_mul((24.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_mul((120.0, 0.0), v0), v0, (-12.0, 0.0)), beta, dd_step(dd_mul((-60.0, 0.0), v0), v0, (-8.0, 0.0))), beta, dd_mul(dd_mul((-45.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_mul((-180.0, 0.0), v0), v0, (-74.0, 0.0)), beta, dd_step(dd_mul((-120.0, 0.0), v0), v0, (12.0, 0.0))), beta, dd_step(dd_mul((360.0, 0.0), v0), v0, (-90.0, 0.0))), beta, dd_mul(dd_mul((-80.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul((120.0, 0.0), v0), v0, (3.0, 0.0)), beta, dd_step(dd_mul((360.0, 0.0), v0), v0, (-218.0, 0.0))), beta, dd_step(dd_mul((-300.0, 0.0), v0), v0, (-15.0, 0.0))), beta, dd_step(dd_mul((-420.0, 0.0), v0), v0, (210.0, 0.0))), beta, dd_mul(dd_mul((255.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-159.0, 0.0), beta, dd_mul(dd_mul((-240.0, 0.0), v0), v0)), beta, dd_step(dd_mul((-180.0, 0.0), v0), v0, (271.0, 0.0))), beta, dd_mul(dd_mul((480.0, 0.0), v0), v0)), beta, dd_step(dd_mul((150.0, 0.0), v0), v0, (-112.0, 0.0))), beta, dd_mul(dd_mul((-216.0, 0.0), v0), v0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_mul(dd_mul((120.0, 0.0), v0), v0), beta), beta, dd_mul(dd_mul((-180.0, 0.0), v0), v0)), beta), beta, dd_mul(dd_mul((61.0, 0.0), v0), v0))); s + c }
-}
-
-/// The factor `4*alpha^4*beta - 16*alpha^3*beta^2 + 15*alpha^2*beta^3 + 21*alpha*beta^4 - 45*beta^5 - 2*alpha^4 + 26*alpha^3*beta - 4*alpha^2*beta^2 - 48*alpha*beta^3 - 12*alpha^3 - 43*alpha^2*beta - alpha*beta^2 + 78*beta^3 + 30*alpha^2 + 46*alpha*beta - 16*alpha - 33*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor83(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((4.0, 0.0), beta, (-2.0, 0.0)), alpha, dd_step(dd_step((-16.0, 0.0), beta, (26.0, 0.0)), beta, (-12.0, 0.0))), alpha, dd_step(dd_step(dd_step((15.0, 0.0), beta, (-4.0, 0.0)), beta, (-43.0, 0.0)), beta, (30.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((21.0, 0.0), beta, (-48.0, 0.0)), beta, (-1.0, 0.0)), beta, (46.0, 0.0)), beta, (-16.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul((-45.0, 0.0), beta), beta, (78.0, 0.0)), beta), beta, (-33.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^6*v0^2 - 30*alpha^5*beta*v0^2 + 120*alpha^4*beta^2*v0^2 - 180*alpha^3*beta^3*v0^2 + 120*alpha^2*beta^4*v0^2 + 24*alpha^5*v0^2 - 60*alpha^4*beta*v0^2 - 120*alpha^3*beta^2*v0^2 + 360*alpha^2*beta^3*v0^2 - 240*alpha*beta^4*v0^2 - 45*alpha^4*v0^2 - 30*alpha^3*beta^3 + 360*alpha^3*beta*v0^2 + 225*alpha^2*beta^4 - 300*alpha^2*beta^2*v0^2 - 225*alpha*beta^5 - 180*alpha*beta^3*v0^2 + 120*beta^4*v0^2 + 60*alpha^4*beta + 180*alpha^3*beta^2 - 80*alpha^3*v0^2 - 390*alpha^2*beta^3 - 420*alpha^2*beta*v0^2 + 480*alpha*beta^2*v0^2 - 270*alpha^3*beta - 225*alpha^2*beta^2 + 255*alpha^2*v0^2 + 465*alpha*beta^3 + 150*alpha*beta*v0^2 - 180*beta^2*v0^2 + 450*alpha^2*beta - 216*alpha*v0^2 - 240*alpha*beta + 61*v0^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor84(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul(dd_mul((1.0, 0.0), v0), v0), alpha, dd_step(dd_mul(dd_mul((-30.0, 0.0), v0), v0), beta, dd_mul(dd_mul((24.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_mul(dd_mul((120.0, 0.0), v0), v0), beta, dd_step(dd_mul((-60.0, 0.0), v0), v0, (60.0, 0.0))), beta, dd_mul(dd_mul((-45.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_mul((-180.0, 0.0), v0), v0, (-30.0, 0.0)), beta, dd_step(dd_mul((-120.0, 0.0), v0), v0, (180.0, 0.0))), beta, dd_step(dd_mul((360.0, 0.0), v0), v0, (-270.0, 0.0))), beta, dd_mul(dd_mul((-80.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul((120.0, 0.0), v0), v0, (225.0, 0.0)), beta, dd_step(dd_mul((360.0, 0.0), v0), v0, (-390.0, 0.0))), beta, dd_step(dd_mul((-300.0, 0.0), v0), v0, (-225.0, 0.0))), beta, dd_step(dd_mul((-420.0, 0.0), v0), v0, (450.0, 0.0))), beta, dd_mul(dd_mul((255.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-225.0, 0.0), beta, dd_mul(dd_mul((-240.0, 0.0), v0), v0)), beta, dd_step(dd_mul((-180.0, 0.0), v0), v0, (465.0, 0.0))), beta, dd_mul(dd_mul((480.0, 0.0), v0), v0)), beta, dd_step(dd_mul((150.0, 0.0), v0), v0, (-240.0, 0.0))), beta, dd_mul(dd_mul((-216.0, 0.0), v0), v0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_mul(dd_mul((120.0, 0.0), v0), v0), beta), beta, dd_mul(dd_mul((-180.0, 0.0), v0), v0)), beta), beta, dd_mul(dd_mul((61.0, 0.0), v0), v0))); s + c }
-}
-
-/// The factor `2*alpha^2*beta^2 + 5*alpha*beta^3 + 3*beta^4 + 2*alpha^3 + 4*alpha^2*beta + 2*alpha*beta^2 - 2*alpha^2 - 5*alpha*beta - 3*beta^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor85(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step((2.0, 0.0), alpha, dd_step(dd_step((2.0, 0.0), beta, (4.0, 0.0)), beta, (-2.0, 0.0))), alpha, dd_mul(dd_step(dd_step((5.0, 0.0), beta, (2.0, 0.0)), beta, (-5.0, 0.0)), beta)), alpha, dd_mul(dd_mul(dd_step(dd_mul((3.0, 0.0), beta), beta, (-3.0, 0.0)), beta), beta)); s + c }
-}
-
-/// The factor `alpha^3 - 3*alpha^2*beta + 4*alpha*beta^2 + 9*beta^3 + 6*alpha^2 + 6*alpha*beta - 7*alpha - 8*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor86(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-3.0, 0.0), beta, (6.0, 0.0))), alpha, dd_step(dd_step((4.0, 0.0), beta, (6.0, 0.0)), beta, (-7.0, 0.0))), alpha, dd_mul(dd_step(dd_mul((9.0, 0.0), beta), beta, (-8.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `2*alpha^3 + 2*alpha^2*beta - 3*alpha*beta^2 - 3*beta^3 - 2*alpha^2 - 5*alpha*beta - 3*beta^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor87(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step((2.0, 0.0), alpha, dd_step((2.0, 0.0), beta, (-2.0, 0.0))), alpha, dd_mul(dd_step((-3.0, 0.0), beta, (-5.0, 0.0)), beta)), alpha, dd_mul(dd_mul(dd_step((-3.0, 0.0), beta, (-3.0, 0.0)), beta), beta)); s + c }
-}
-
-/// The factor `alpha^3 - 5*alpha^2*beta + 6*beta^3 + 4*alpha^2 + 4*alpha*beta - 5*alpha - 5*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor88(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-5.0, 0.0), beta, (4.0, 0.0))), alpha, dd_step((4.0, 0.0), beta, (-5.0, 0.0))), alpha, dd_mul(dd_step(dd_mul((6.0, 0.0), beta), beta, (-5.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `6*alpha^6*beta - 206*alpha^5*beta^2 + 327*alpha^4*beta^3 - 1221*alpha^3*beta^4 - 1473*alpha^2*beta^5 + 48*alpha*beta^6 - 1575*beta^7 - 2*alpha^6 + 154*alpha^5*beta - 1252*alpha^4*beta^2 - 846*alpha^3*beta^3 - 474*alpha^2*beta^4 - 2250*alpha*beta^5 - 80*alpha^5 - 79*alpha^4*beta + 909*alpha^3*beta^2 + 21*alpha^2*beta^3 + 495*alpha*beta^4 + 3825*beta^5 - 20*alpha^4 - 426*alpha^3*beta + 1358*alpha^2*beta^2 + 3792*alpha*beta^3 + 560*alpha^3 + 1166*alpha^2*beta - 809*alpha*beta^2 - 2973*beta^3 - 730*alpha^2 - 1544*alpha*beta + 272*alpha + 723*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor89(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((6.0, 0.0), beta, (-2.0, 0.0)), alpha, dd_step(dd_step((-206.0, 0.0), beta, (154.0, 0.0)), beta, (-80.0, 0.0))), alpha, dd_step(dd_step(dd_step((327.0, 0.0), beta, (-1252.0, 0.0)), beta, (-79.0, 0.0)), beta, (-20.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-1221.0, 0.0), beta, (-846.0, 0.0)), beta, (909.0, 0.0)), beta, (-426.0, 0.0)), beta, (560.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-1473.0, 0.0), beta, (-474.0, 0.0)), beta, (21.0, 0.0)), beta, (1358.0, 0.0)), beta, (1166.0, 0.0)), beta, (-730.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((48.0, 0.0), beta, (-2250.0, 0.0)), beta, (495.0, 0.0)), beta, (3792.0, 0.0)), beta, (-809.0, 0.0)), beta, (-1544.0, 0.0)), beta, (272.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-1575.0, 0.0), beta), beta, (3825.0, 0.0)), beta), beta, (-2973.0, 0.0)), beta), beta, (723.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^8*v0^2 - 126*alpha^7*beta*v0^2 + 1386*alpha^6*beta^2*v0^2 - 5040*alpha^5*beta^3*v0^2 + 9240*alpha^4*beta^4*v0^2 - 9240*alpha^3*beta^5*v0^2 + 5040*alpha^2*beta^6*v0^2 + 118*alpha^7*v0^2 - 1764*alpha^6*beta*v0^2 + 4284*alpha^5*beta^2*v0^2 - 11760*alpha^3*beta^4*v0^2 + 18480*alpha^2*beta^5*v0^2 - 10080*alpha*beta^6*v0^2 + 36*alpha^6*beta^2 + 406*alpha^6*v0^2 - 260*alpha^5*beta^3 + 3150*alpha^5*beta*v0^2 - 96*alpha^4*beta^4 - 18690*alpha^4*beta^2*v0^2 - 1812*alpha^3*beta^5 + 29400*alpha^3*beta^3*v0^2 - 576*alpha^2*beta^6 - 15120*alpha^2*beta^4*v0^2 - 3501*alpha*beta^7 - 9240*alpha*beta^5*v0^2 + 5040*beta^6*v0^2 - 32*alpha^6*beta + 168*alpha^5*beta^2 - 2450*alpha^5*v0^2 - 1936*alpha^4*beta^3 + 7560*alpha^4*beta*v0^2 - 924*alpha^3*beta^4 + 9240*alpha^3*beta^2*v0^2 - 5484*alpha^2*beta^5 - 38640*alpha^2*beta^3*v0^2 + 28560*alpha*beta^4*v0^2 - 500*alpha^5*beta - 600*alpha^4*beta^2 + 1960*alpha^4*v0^2 - 960*alpha^3*beta^3 - 22050*alpha^3*beta*v0^2 + 1308*alpha^2*beta^4 + 20790*alpha^2*beta^2*v0^2 + 7818*alpha*beta^5 + 14280*alpha*beta^3*v0^2 - 10920*beta^4*v0^2 + 352*alpha^4*beta + 1092*alpha^3*beta^2 + 4354*alpha^3*v0^2 + 8372*alpha^2*beta^3 + 18396*alpha^2*beta*v0^2 - 24276*alpha*beta^2*v0^2 + 2012*alpha^3*beta - 696*alpha^2*beta^2 - 8918*alpha^2*v0^2 - 5405*alpha*beta^3 - 5166*alpha*beta*v0^2 + 7266*beta^2*v0^2 - 2920*alpha^2*beta + 5914*alpha*v0^2 + 1088*alpha*beta - 1385*v0^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor90(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul(dd_mul((1.0, 0.0), v0), v0), alpha, dd_step(dd_mul(dd_mul((-126.0, 0.0), v0), v0), beta, dd_mul(dd_mul((118.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_mul((1386.0, 0.0), v0), v0, (36.0, 0.0)), beta, dd_step(dd_mul((-1764.0, 0.0), v0), v0, (-32.0, 0.0))), beta, dd_mul(dd_mul((406.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_mul((-5040.0, 0.0), v0), v0, (-260.0, 0.0)), beta, dd_step(dd_mul((4284.0, 0.0), v0), v0, (168.0, 0.0))), beta, dd_step(dd_mul((3150.0, 0.0), v0), v0, (-500.0, 0.0))), beta, dd_mul(dd_mul((-2450.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul((9240.0, 0.0), v0), v0, (-96.0, 0.0)), beta, (-1936.0, 0.0)), beta, dd_step(dd_mul((-18690.0, 0.0), v0), v0, (-600.0, 0.0))), beta, dd_step(dd_mul((7560.0, 0.0), v0), v0, (352.0, 0.0))), beta, dd_mul(dd_mul((1960.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul((-9240.0, 0.0), v0), v0, (-1812.0, 0.0)), beta, dd_step(dd_mul((-11760.0, 0.0), v0), v0, (-924.0, 0.0))), beta, dd_step(dd_mul((29400.0, 0.0), v0), v0, (-960.0, 0.0))), beta, dd_step(dd_mul((9240.0, 0.0), v0), v0, (1092.0, 0.0))), beta, dd_step(dd_mul((-22050.0, 0.0), v0), v0, (2012.0, 0.0))), beta, dd_mul(dd_mul((4354.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul((5040.0, 0.0), v0), v0, (-576.0, 0.0)), beta, dd_step(dd_mul((18480.0, 0.0), v0), v0, (-5484.0, 0.0))), beta, dd_step(dd_mul((-15120.0, 0.0), v0), v0, (1308.0, 0.0))), beta, dd_step(dd_mul((-38640.0, 0.0), v0), v0, (8372.0, 0.0))), beta, dd_step(dd_mul((20790.0, 0.0), v0), v0, (-696.0, 0.0))), beta, dd_step(dd_mul((18396.0, 0.0), v0), v0, (-2920.0, 0.0))), beta, dd_mul(dd_mul((-8918.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-3501.0, 0.0), beta, dd_mul(dd_mul((-10080.0, 0.0), v0), v0)), beta, dd_step(dd_mul((-9240.0, 0.0), v0), v0, (7818.0, 0.0))), beta, dd_mul(dd_mul((28560.0, 0.0), v0), v0)), beta, dd_step(dd_mul((14280.0, 0.0), v0), v0, (-5405.0, 0.0))), beta, dd_mul(dd_mul((-24276.0, 0.0), v0), v0)), beta, dd_step(dd_mul((-5166.0, 0.0), v0), v0, (1088.0, 0.0))), beta, dd_mul(dd_mul((5914.0, 0.0), v0), v0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_mul(dd_mul((5040.0, 0.0), v0), v0), beta), beta, dd_mul(dd_mul((-10920.0, 0.0), v0), v0)), beta), beta, dd_mul(dd_mul((7266.0, 0.0), v0), v0)), beta), beta, dd_mul(dd_mul((-1385.0, 0.0), v0), v0))); s + c }
-}
-
-/// The factor `6*alpha^6*beta - 186*alpha^5*beta^2 + 427*alpha^4*beta^3 - 915*alpha^3*beta^4 - 1035*alpha^2*beta^5 + 390*alpha*beta^6 - 1575*beta^7 - 2*alpha^6 + 174*alpha^5*beta - 1056*alpha^4*beta^2 - 398*alpha^3*beta^3 - 90*alpha^2*beta^4 - 2250*alpha*beta^5 - 80*alpha^5 + 17*alpha^4*beta + 799*alpha^3*beta^2 - 533*alpha^2*beta^3 - 105*alpha*beta^4 + 3825*beta^5 - 20*alpha^4 - 678*alpha^3*beta + 994*alpha^2*beta^2 + 3792*alpha*beta^3 + 560*alpha^3 + 1302*alpha^2*beta - 551*alpha*beta^2 - 2973*beta^3 - 730*alpha^2 - 1544*alpha*beta + 272*alpha + 723*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor91(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((6.0, 0.0), beta, (-2.0, 0.0)), alpha, dd_step(dd_step((-186.0, 0.0), beta, (174.0, 0.0)), beta, (-80.0, 0.0))), alpha, dd_step(dd_step(dd_step((427.0, 0.0), beta, (-1056.0, 0.0)), beta, (17.0, 0.0)), beta, (-20.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-915.0, 0.0), beta, (-398.0, 0.0)), beta, (799.0, 0.0)), beta, (-678.0, 0.0)), beta, (560.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-1035.0, 0.0), beta, (-90.0, 0.0)), beta, (-533.0, 0.0)), beta, (994.0, 0.0)), beta, (1302.0, 0.0)), beta, (-730.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((390.0, 0.0), beta, (-2250.0, 0.0)), beta, (-105.0, 0.0)), beta, (3792.0, 0.0)), beta, (-551.0, 0.0)), beta, (-1544.0, 0.0)), beta, (272.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-1575.0, 0.0), beta), beta, (3825.0, 0.0)), beta), beta, (-2973.0, 0.0)), beta), beta, (723.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^8*v0^2 - 126*alpha^7*beta*v0^2 + 1386*alpha^6*beta^2*v0^2 - 5040*alpha^5*beta^3*v0^2 + 9240*alpha^4*beta^4*v0^2 - 9240*alpha^3*beta^5*v0^2 + 5040*alpha^2*beta^6*v0^2 + 118*alpha^7*v0^2 - 1764*alpha^6*beta*v0^2 + 4284*alpha^5*beta^2*v0^2 - 11760*alpha^3*beta^4*v0^2 + 18480*alpha^2*beta^5*v0^2 - 10080*alpha*beta^6*v0^2 - 30*alpha^6*beta^2 + 406*alpha^6*v0^2 - 356*alpha^5*beta^3 + 3150*alpha^5*beta*v0^2 - 535*alpha^4*beta^4 - 18690*alpha^4*beta^2*v0^2 - 5010*alpha^3*beta^5 + 29400*alpha^3*beta^3*v0^2 - 1050*alpha^2*beta^6 - 15120*alpha^2*beta^4*v0^2 - 6120*alpha*beta^7 - 9240*alpha*beta^5*v0^2 + 5040*beta^6*v0^2 - 26*alpha^6*beta - 380*alpha^5*beta^2 - 2450*alpha^5*v0^2 - 4786*alpha^4*beta^3 + 7560*alpha^4*beta*v0^2 - 1060*alpha^3*beta^4 + 9240*alpha^3*beta^2*v0^2 - 10020*alpha^2*beta^5 - 38640*alpha^2*beta^3*v0^2 + 28560*alpha*beta^4*v0^2 - 760*alpha^5*beta + 155*alpha^4*beta^2 + 1960*alpha^4*v0^2 - 446*alpha^3*beta^3 - 22050*alpha^3*beta*v0^2 + 1445*alpha^2*beta^4 + 20790*alpha^2*beta^2*v0^2 + 14100*alpha*beta^5 + 14280*alpha*beta^3*v0^2 - 10920*beta^4*v0^2 + 110*alpha^4*beta + 680*alpha^3*beta^2 + 4354*alpha^3*v0^2 + 15834*alpha^2*beta^3 + 18396*alpha^2*beta*v0^2 - 24276*alpha*beta^2*v0^2 + 4340*alpha^3*beta - 425*alpha^2*beta^2 - 8918*alpha^2*v0^2 - 10156*alpha*beta^3 - 5166*alpha*beta*v0^2 + 7266*beta^2*v0^2 - 5840*alpha^2*beta + 5914*alpha*v0^2 + 2176*alpha*beta - 1385*v0^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor92(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul(dd_mul((1.0, 0.0), v0), v0), alpha, dd_step(dd_mul(dd_mul((-126.0, 0.0), v0), v0), beta, dd_mul(dd_mul((118.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_mul((1386.0, 0.0), v0), v0, (-30.0, 0.0)), beta, dd_step(dd_mul((-1764.0, 0.0), v0), v0, (-26.0, 0.0))), beta, dd_mul(dd_mul((406.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_mul((-5040.0, 0.0), v0), v0, (-356.0, 0.0)), beta, dd_step(dd_mul((4284.0, 0.0), v0), v0, (-380.0, 0.0))), beta, dd_step(dd_mul((3150.0, 0.0), v0), v0, (-760.0, 0.0))), beta, dd_mul(dd_mul((-2450.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul((9240.0, 0.0), v0), v0, (-535.0, 0.0)), beta, (-4786.0, 0.0)), beta, dd_step(dd_mul((-18690.0, 0.0), v0), v0, (155.0, 0.0))), beta, dd_step(dd_mul((7560.0, 0.0), v0), v0, (110.0, 0.0))), beta, dd_mul(dd_mul((1960.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul((-9240.0, 0.0), v0), v0, (-5010.0, 0.0)), beta, dd_step(dd_mul((-11760.0, 0.0), v0), v0, (-1060.0, 0.0))), beta, dd_step(dd_mul((29400.0, 0.0), v0), v0, (-446.0, 0.0))), beta, dd_step(dd_mul((9240.0, 0.0), v0), v0, (680.0, 0.0))), beta, dd_step(dd_mul((-22050.0, 0.0), v0), v0, (4340.0, 0.0))), beta, dd_mul(dd_mul((4354.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul((5040.0, 0.0), v0), v0, (-1050.0, 0.0)), beta, dd_step(dd_mul((18480.0, 0.0), v0), v0, (-10020.0, 0.0))), beta, dd_step(dd_mul((-15120.0, 0.0), v0), v0, (1445.0, 0.0))), beta, dd_step(dd_mul((-38640.0, 0.0), v0), v0, (15834.0, 0.0))), beta, dd_step(dd_mul((20790.0, 0.0), v0), v0, (-425.0, 0.0))), beta, dd_step(dd_mul((18396.0, 0.0), v0), v0, (-5840.0, 0.0))), beta, dd_mul(dd_mul((-8918.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-6120.0, 0.0), beta, dd_mul(dd_mul((-10080.0, 0.0), v0), v0)), beta, dd_step(dd_mul((-9240.0, 0.0), v0), v0, (14100.0, 0.0))), beta, dd_mul(dd_mul((28560.0, 0.0), v0), v0)), beta, dd_step(dd_mul((14280.0, 0.0), v0), v0, (-10156.0, 0.0))), beta, dd_mul(dd_mul((-24276.0, 0.0), v0), v0)), beta, dd_step(dd_mul((-5166.0, 0.0), v0), v0, (2176.0, 0.0))), beta, dd_mul(dd_mul((5914.0, 0.0), v0), v0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_mul(dd_mul((5040.0, 0.0), v0), v0), beta), beta, dd_mul(dd_mul((-10920.0, 0.0), v0), v0)), beta), beta, dd_mul(dd_mul((7266.0, 0.0), v0), v0)), beta), beta, dd_mul(dd_mul((-1385.0, 0.0), v0), v0))); s + c }
-}
-
-/// The factor `6*alpha^6*beta - 154*alpha^5*beta^2 + 539*alpha^4*beta^3 - 531*alpha^3*beta^4 - 435*alpha^2*beta^5 + 894*alpha*beta^6 - 1575*beta^7 - 2*alpha^6 + 206*alpha^5*beta - 800*alpha^4*beta^2 + 242*alpha^3*beta^3 + 486*alpha^2*beta^4 - 2250*alpha*beta^5 - 80*alpha^5 + 161*alpha^4*beta + 671*alpha^3*beta^2 - 1309*alpha^2*beta^3 - 993*alpha*beta^4 + 3825*beta^5 - 20*alpha^4 - 1062*alpha^3*beta + 450*alpha^2*beta^2 + 3792*alpha*beta^3 + 560*alpha^3 + 1510*alpha^2*beta - 167*alpha*beta^2 - 2973*beta^3 - 730*alpha^2 - 1544*alpha*beta + 272*alpha + 723*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor93(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((6.0, 0.0), beta, (-2.0, 0.0)), alpha, dd_step(dd_step((-154.0, 0.0), beta, (206.0, 0.0)), beta, (-80.0, 0.0))), alpha, dd_step(dd_step(dd_step((539.0, 0.0), beta, (-800.0, 0.0)), beta, (161.0, 0.0)), beta, (-20.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-531.0, 0.0), beta, (242.0, 0.0)), beta, (671.0, 0.0)), beta, (-1062.0, 0.0)), beta, (560.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-435.0, 0.0), beta, (486.0, 0.0)), beta, (-1309.0, 0.0)), beta, (450.0, 0.0)), beta, (1510.0, 0.0)), beta, (-730.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((894.0, 0.0), beta, (-2250.0, 0.0)), beta, (-993.0, 0.0)), beta, (3792.0, 0.0)), beta, (-167.0, 0.0)), beta, (-1544.0, 0.0)), beta, (272.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-1575.0, 0.0), beta), beta, (3825.0, 0.0)), beta), beta, (-2973.0, 0.0)), beta), beta, (723.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^8*v0^2 - 126*alpha^7*beta*v0^2 + 1386*alpha^6*beta^2*v0^2 - 5040*alpha^5*beta^3*v0^2 + 9240*alpha^4*beta^4*v0^2 - 9240*alpha^3*beta^5*v0^2 + 5040*alpha^2*beta^6*v0^2 + 118*alpha^7*v0^2 - 1764*alpha^6*beta*v0^2 + 4284*alpha^5*beta^2*v0^2 - 11760*alpha^3*beta^4*v0^2 + 18480*alpha^2*beta^5*v0^2 - 10080*alpha*beta^6*v0^2 - 70*alpha^6*beta^2 + 406*alpha^6*v0^2 + 268*alpha^5*beta^3 + 3150*alpha^5*beta*v0^2 + 1645*alpha^4*beta^4 - 18690*alpha^4*beta^2*v0^2 - 5610*alpha^3*beta^5 + 29400*alpha^3*beta^3*v0^2 + 4110*alpha^2*beta^6 - 15120*alpha^2*beta^4*v0^2 - 8640*alpha*beta^7 - 9240*alpha*beta^5*v0^2 + 5040*beta^6*v0^2 + 78*alpha^6*beta + 180*alpha^5*beta^2 - 2450*alpha^5*v0^2 - 5402*alpha^4*beta^3 + 7560*alpha^4*beta*v0^2 + 5260*alpha^3*beta^4 + 9240*alpha^3*beta^2*v0^2 - 16020*alpha^2*beta^5 - 38640*alpha^2*beta^3*v0^2 + 28560*alpha*beta^4*v0^2 - 440*alpha^5*beta + 1735*alpha^4*beta^2 + 1960*alpha^4*v0^2 - 4582*alpha^3*beta^3 - 22050*alpha^3*beta*v0^2 - 7415*alpha^2*beta^4 + 20790*alpha^2*beta^2*v0^2 + 21780*alpha*beta^5 + 14280*alpha*beta^3*v0^2 - 10920*beta^4*v0^2 - 2330*alpha^4*beta - 5080*alpha^3*beta^2 + 4354*alpha^3*v0^2 + 27778*alpha^2*beta^3 + 18396*alpha^2*beta*v0^2 - 24276*alpha*beta^2*v0^2 + 10020*alpha^3*beta + 3235*alpha^2*beta^2 - 8918*alpha^2*v0^2 - 17492*alpha*beta^3 - 5166*alpha*beta*v0^2 + 7266*beta^2*v0^2 - 11680*alpha^2*beta + 5914*alpha*v0^2 + 4352*alpha*beta - 1385*v0^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor94(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul(dd_mul((1.0, 0.0), v0), v0), alpha, dd_step(dd_mul(dd_mul((-126.0, 0.0), v0), v0), beta, dd_mul(dd_mul((118.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_mul((1386.0, 0.0), v0), v0, (-70.0, 0.0)), beta, dd_step(dd_mul((-1764.0, 0.0), v0), v0, (78.0, 0.0))), beta, dd_mul(dd_mul((406.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_mul((-5040.0, 0.0), v0), v0, (268.0, 0.0)), beta, dd_step(dd_mul((4284.0, 0.0), v0), v0, (180.0, 0.0))), beta, dd_step(dd_mul((3150.0, 0.0), v0), v0, (-440.0, 0.0))), beta, dd_mul(dd_mul((-2450.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul((9240.0, 0.0), v0), v0, (1645.0, 0.0)), beta, (-5402.0, 0.0)), beta, dd_step(dd_mul((-18690.0, 0.0), v0), v0, (1735.0, 0.0))), beta, dd_step(dd_mul((7560.0, 0.0), v0), v0, (-2330.0, 0.0))), beta, dd_mul(dd_mul((1960.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul((-9240.0, 0.0), v0), v0, (-5610.0, 0.0)), beta, dd_step(dd_mul((-11760.0, 0.0), v0), v0, (5260.0, 0.0))), beta, dd_step(dd_mul((29400.0, 0.0), v0), v0, (-4582.0, 0.0))), beta, dd_step(dd_mul((9240.0, 0.0), v0), v0, (-5080.0, 0.0))), beta, dd_step(dd_mul((-22050.0, 0.0), v0), v0, (10020.0, 0.0))), beta, dd_mul(dd_mul((4354.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul((5040.0, 0.0), v0), v0, (4110.0, 0.0)), beta, dd_step(dd_mul((18480.0, 0.0), v0), v0, (-16020.0, 0.0))), beta, dd_step(dd_mul((-15120.0, 0.0), v0), v0, (-7415.0, 0.0))), beta, dd_step(dd_mul((-38640.0, 0.0), v0), v0, (27778.0, 0.0))), beta, dd_step(dd_mul((20790.0, 0.0), v0), v0, (3235.0, 0.0))), beta, dd_step(dd_mul((18396.0, 0.0), v0), v0, (-11680.0, 0.0))), beta, dd_mul(dd_mul((-8918.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-8640.0, 0.0), beta, dd_mul(dd_mul((-10080.0, 0.0), v0), v0)), beta, dd_step(dd_mul((-9240.0, 0.0), v0), v0, (21780.0, 0.0))), beta, dd_mul(dd_mul((28560.0, 0.0), v0), v0)), beta, dd_step(dd_mul((14280.0, 0.0), v0), v0, (-17492.0, 0.0))), beta, dd_mul(dd_mul((-24276.0, 0.0), v0), v0)), beta, dd_step(dd_mul((-5166.0, 0.0), v0), v0, (4352.0, 0.0))), beta, dd_mul(dd_mul((5914.0, 0.0), v0), v0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_mul(dd_mul((5040.0, 0.0), v0), v0), beta), beta, dd_mul(dd_mul((-10920.0, 0.0), v0), v0)), beta), beta, dd_mul(dd_mul((7266.0, 0.0), v0), v0)), beta), beta, dd_mul(dd_mul((-1385.0, 0.0), v0), v0))); s + c }
-}
-
-/// The factor `6*alpha^6*beta - 126*alpha^5*beta^2 + 487*alpha^4*beta^3 - 525*alpha^3*beta^4 - 225*alpha^2*beta^5 + 1200*alpha*beta^6 - 1575*beta^7 - 2*alpha^6 + 234*alpha^5*beta - 756*alpha^4*beta^2 + 562*alpha^3*beta^3 + 870*alpha^2*beta^4 - 2250*alpha*beta^5 - 80*alpha^5 + 257*alpha^4*beta + 709*alpha^3*beta^2 - 1643*alpha^2*beta^3 - 1545*alpha*beta^4 + 3825*beta^5 - 20*alpha^4 - 1338*alpha^3*beta + 94*alpha^2*beta^2 + 3792*alpha*beta^3 + 560*alpha^3 + 1662*alpha^2*beta + 79*alpha*beta^2 - 2973*beta^3 - 730*alpha^2 - 1544*alpha*beta + 272*alpha + 723*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor95(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((6.0, 0.0), beta, (-2.0, 0.0)), alpha, dd_step(dd_step((-126.0, 0.0), beta, (234.0, 0.0)), beta, (-80.0, 0.0))), alpha, dd_step(dd_step(dd_step((487.0, 0.0), beta, (-756.0, 0.0)), beta, (257.0, 0.0)), beta, (-20.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-525.0, 0.0), beta, (562.0, 0.0)), beta, (709.0, 0.0)), beta, (-1338.0, 0.0)), beta, (560.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step((-225.0, 0.0), beta, (870.0, 0.0)), beta, (-1643.0, 0.0)), beta, (94.0, 0.0)), beta, (1662.0, 0.0)), beta, (-730.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((1200.0, 0.0), beta, (-2250.0, 0.0)), beta, (-1545.0, 0.0)), beta, (3792.0, 0.0)), beta, (79.0, 0.0)), beta, (-1544.0, 0.0)), beta, (272.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-1575.0, 0.0), beta), beta, (3825.0, 0.0)), beta), beta, (-2973.0, 0.0)), beta), beta, (723.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^8*v0^2 - 126*alpha^7*beta*v0^2 + 1386*alpha^6*beta^2*v0^2 - 5040*alpha^5*beta^3*v0^2 + 9240*alpha^4*beta^4*v0^2 - 9240*alpha^3*beta^5*v0^2 + 5040*alpha^2*beta^6*v0^2 + 118*alpha^7*v0^2 - 1764*alpha^6*beta*v0^2 + 4284*alpha^5*beta^2*v0^2 - 11760*alpha^3*beta^4*v0^2 + 18480*alpha^2*beta^5*v0^2 - 10080*alpha*beta^6*v0^2 - 140*alpha^6*beta^2 + 406*alpha^6*v0^2 + 364*alpha^5*beta^3 + 3150*alpha^5*beta*v0^2 + 3080*alpha^4*beta^4 - 18690*alpha^4*beta^2*v0^2 - 7140*alpha^3*beta^5 + 29400*alpha^3*beta^3*v0^2 + 13440*alpha^2*beta^6 - 15120*alpha^2*beta^4*v0^2 - 11025*alpha*beta^7 - 9240*alpha*beta^5*v0^2 + 5040*beta^6*v0^2 + 224*alpha^6*beta + 840*alpha^5*beta^2 - 2450*alpha^5*v0^2 - 5376*alpha^4*beta^3 + 7560*alpha^4*beta*v0^2 + 17780*alpha^3*beta^4 + 9240*alpha^3*beta^2*v0^2 - 23100*alpha^2*beta^5 - 38640*alpha^2*beta^3*v0^2 + 28560*alpha*beta^4*v0^2 + 700*alpha^5*beta + 5600*alpha^4*beta^2 + 1960*alpha^4*v0^2 - 10976*alpha^3*beta^3 - 22050*alpha^3*beta*v0^2 - 24220*alpha^2*beta^4 + 20790*alpha^2*beta^2*v0^2 + 30450*alpha*beta^5 + 14280*alpha*beta^3*v0^2 - 10920*beta^4*v0^2 - 7280*alpha^4*beta - 16940*alpha^3*beta^2 + 4354*alpha^3*v0^2 + 43764*alpha^2*beta^3 + 18396*alpha^2*beta*v0^2 - 24276*alpha*beta^2*v0^2 + 19180*alpha^3*beta + 10640*alpha^2*beta^2 - 8918*alpha^2*v0^2 - 27041*alpha*beta^3 - 5166*alpha*beta*v0^2 + 7266*beta^2*v0^2 - 20440*alpha^2*beta + 5914*alpha*v0^2 + 7616*alpha*beta - 1385*v0^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor96(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul(dd_mul((1.0, 0.0), v0), v0), alpha, dd_step(dd_mul(dd_mul((-126.0, 0.0), v0), v0), beta, dd_mul(dd_mul((118.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_mul((1386.0, 0.0), v0), v0, (-140.0, 0.0)), beta, dd_step(dd_mul((-1764.0, 0.0), v0), v0, (224.0, 0.0))), beta, dd_mul(dd_mul((406.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_mul((-5040.0, 0.0), v0), v0, (364.0, 0.0)), beta, dd_step(dd_mul((4284.0, 0.0), v0), v0, (840.0, 0.0))), beta, dd_step(dd_mul((3150.0, 0.0), v0), v0, (700.0, 0.0))), beta, dd_mul(dd_mul((-2450.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul((9240.0, 0.0), v0), v0, (3080.0, 0.0)), beta, (-5376.0, 0.0)), beta, dd_step(dd_mul((-18690.0, 0.0), v0), v0, (5600.0, 0.0))), beta, dd_step(dd_mul((7560.0, 0.0), v0), v0, (-7280.0, 0.0))), beta, dd_mul(dd_mul((1960.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul((-9240.0, 0.0), v0), v0, (-7140.0, 0.0)), beta, dd_step(dd_mul((-11760.0, 0.0), v0), v0, (17780.0, 0.0))), beta, dd_step(dd_mul((29400.0, 0.0), v0), v0, (-10976.0, 0.0))), beta, dd_step(dd_mul((9240.0, 0.0), v0), v0, (-16940.0, 0.0))), beta, dd_step(dd_mul((-22050.0, 0.0), v0), v0, (19180.0, 0.0))), beta, dd_mul(dd_mul((4354.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_mul((5040.0, 0.0), v0), v0, (13440.0, 0.0)), beta, dd_step(dd_mul((18480.0, 0.0), v0), v0, (-23100.0, 0.0))), beta, dd_step(dd_mul((-15120.0, 0.0), v0), v0, (-24220.0, 0.0))), beta, dd_step(dd_mul((-38640.0, 0.0), v0), v0, (43764.0, 0.0))), beta, dd_step(dd_mul((20790.0, 0.0), v0), v0, (10640.0, 0.0))), beta, dd_step(dd_mul((18396.0, 0.0), v0), v0, (-20440.0, 0.0))), beta, dd_mul(dd_mul((-8918.0, 0.0), v0), v0))), alpha, dd_step(dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((-11025.0, 0.0), beta, dd_mul(dd_mul((-10080.0, 0.0), v0), v0)), beta, dd_step(dd_mul((-9240.0, 0.0), v0), v0, (30450.0, 0.0))), beta, dd_mul(dd_mul((28560.0, 0.0), v0), v0)), beta, dd_step(dd_mul((14280.0, 0.0), v0), v0, (-27041.0, 0.0))), beta, dd_mul(dd_mul((-24276.0, 0.0), v0), v0)), beta, dd_step(dd_mul((-5166.0, 0.0), v0), v0, (7616.0, 0.0))), beta, dd_mul(dd_mul((5914.0, 0.0), v0), v0))), alpha, dd_step(dd_mul(dd_step(dd_mul(dd_step(dd_mul(dd_mul(dd_mul((5040.0, 0.0), v0), v0), beta), beta, dd_mul(dd_mul((-10920.0, 0.0), v0), v0)), beta), beta, dd_mul(dd_mul((7266.0, 0.0), v0), v0)), beta), beta, dd_mul(dd_mul((-1385.0, 0.0), v0), v0))); s + c }
-}
-
-/// The factor `2*alpha^5*beta - 36*alpha^4*beta^2 - 92*alpha^3*beta^3 - 132*alpha^2*beta^4 - 192*alpha*beta^5 - 117*beta^6 - 4*alpha^5 - 24*alpha^4*beta - 124*alpha^3*beta^2 - 236*alpha^2*beta^3 - 132*alpha*beta^4 - 36*alpha^4 - 56*alpha^3*beta + 104*alpha^2*beta^2 + 328*alpha*beta^3 + 210*beta^4 + 84*alpha^3 + 212*alpha^2*beta + 128*alpha*beta^2 - 44*alpha^2 - 134*alpha*beta - 93*beta^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor97(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((2.0, 0.0), beta, (-4.0, 0.0)), alpha, dd_step(dd_step((-36.0, 0.0), beta, (-24.0, 0.0)), beta, (-36.0, 0.0))), alpha, dd_step(dd_step(dd_step((-92.0, 0.0), beta, (-124.0, 0.0)), beta, (-56.0, 0.0)), beta, (84.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-132.0, 0.0), beta, (-236.0, 0.0)), beta, (104.0, 0.0)), beta, (212.0, 0.0)), beta, (-44.0, 0.0))), alpha, dd_mul(dd_step(dd_step(dd_step(dd_step((-192.0, 0.0), beta, (-132.0, 0.0)), beta, (328.0, 0.0)), beta, (128.0, 0.0)), beta, (-134.0, 0.0)), beta)), alpha, dd_mul(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-117.0, 0.0), beta), beta, (210.0, 0.0)), beta), beta, (-93.0, 0.0)), beta), beta)); s + c }
-}
-
-/// The factor `alpha^5 - 21*alpha^4*beta + 88*alpha^3*beta^2 - 30*alpha^2*beta^3 + 27*alpha*beta^4 + 219*beta^5 + 34*alpha^4 - 66*alpha^3*beta + 112*alpha^2*beta^2 + 240*alpha*beta^3 + 36*alpha^3 + 154*alpha^2*beta - 155*alpha*beta^2 - 357*beta^3 - 178*alpha^2 - 206*alpha*beta + 107*alpha + 139*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor98(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-21.0, 0.0), beta, (34.0, 0.0))), alpha, dd_step(dd_step((88.0, 0.0), beta, (-66.0, 0.0)), beta, (36.0, 0.0))), alpha, dd_step(dd_step(dd_step((-30.0, 0.0), beta, (112.0, 0.0)), beta, (154.0, 0.0)), beta, (-178.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((27.0, 0.0), beta, (240.0, 0.0)), beta, (-155.0, 0.0)), beta, (-206.0, 0.0)), beta, (107.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul((219.0, 0.0), beta), beta, (-357.0, 0.0)), beta), beta, (139.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `4*alpha^5*beta - 12*alpha^4*beta^2 - 9*alpha^3*beta^3 + 8*alpha^2*beta^4 - 60*alpha*beta^5 - 63*beta^6 - 2*alpha^5 + 16*alpha^4*beta - 10*alpha^3*beta^2 - 100*alpha^2*beta^3 - 72*alpha*beta^4 - 20*alpha^4 - 63*alpha^3*beta - 16*alpha^2*beta^2 + 137*alpha*beta^3 + 114*beta^4 + 46*alpha^3 + 116*alpha^2*beta + 70*alpha*beta^2 - 24*alpha^2 - 73*alpha*beta - 51*beta^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor99(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((4.0, 0.0), beta, (-2.0, 0.0)), alpha, dd_step(dd_step((-12.0, 0.0), beta, (16.0, 0.0)), beta, (-20.0, 0.0))), alpha, dd_step(dd_step(dd_step((-9.0, 0.0), beta, (-10.0, 0.0)), beta, (-63.0, 0.0)), beta, (46.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((8.0, 0.0), beta, (-100.0, 0.0)), beta, (-16.0, 0.0)), beta, (116.0, 0.0)), beta, (-24.0, 0.0))), alpha, dd_mul(dd_step(dd_step(dd_step(dd_step((-60.0, 0.0), beta, (-72.0, 0.0)), beta, (137.0, 0.0)), beta, (70.0, 0.0)), beta, (-73.0, 0.0)), beta)), alpha, dd_mul(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-63.0, 0.0), beta), beta, (114.0, 0.0)), beta), beta, (-51.0, 0.0)), beta), beta)); s + c }
-}
-
-/// The factor `alpha^5 - 25*alpha^4*beta + 74*alpha^3*beta^2 - 78*alpha^2*beta^3 - 48*alpha*beta^4 + 156*beta^5 + 30*alpha^4 - 98*alpha^3*beta + 32*alpha^2*beta^2 + 168*alpha*beta^3 + 18*alpha^3 + 170*alpha^2*beta - 58*alpha*beta^2 - 246*beta^3 - 130*alpha^2 - 138*alpha*beta + 81*alpha + 91*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor100(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-25.0, 0.0), beta, (30.0, 0.0))), alpha, dd_step(dd_step((74.0, 0.0), beta, (-98.0, 0.0)), beta, (18.0, 0.0))), alpha, dd_step(dd_step(dd_step((-78.0, 0.0), beta, (32.0, 0.0)), beta, (170.0, 0.0)), beta, (-130.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-48.0, 0.0), beta, (168.0, 0.0)), beta, (-58.0, 0.0)), beta, (-138.0, 0.0)), beta, (81.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul((156.0, 0.0), beta), beta, (-246.0, 0.0)), beta), beta, (91.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `4*alpha^5*beta - 12*alpha^4*beta^2 - alpha^3*beta^3 + 36*alpha^2*beta^4 - 24*alpha*beta^5 - 45*beta^6 - 2*alpha^5 + 24*alpha^4*beta + 22*alpha^3*beta^2 - 52*alpha^2*beta^3 - 48*alpha*beta^4 - 12*alpha^4 - 55*alpha^3*beta - 44*alpha^2*beta^2 + 77*alpha*beta^3 + 78*beta^4 + 30*alpha^3 + 76*alpha^2*beta + 46*alpha*beta^2 - 16*alpha^2 - 49*alpha*beta - 33*beta^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor101(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step(dd_step((4.0, 0.0), beta, (-2.0, 0.0)), alpha, dd_step(dd_step((-12.0, 0.0), beta, (24.0, 0.0)), beta, (-12.0, 0.0))), alpha, dd_step(dd_step(dd_step((-1.0, 0.0), beta, (22.0, 0.0)), beta, (-55.0, 0.0)), beta, (30.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((36.0, 0.0), beta, (-52.0, 0.0)), beta, (-44.0, 0.0)), beta, (76.0, 0.0)), beta, (-16.0, 0.0))), alpha, dd_mul(dd_step(dd_step(dd_step(dd_step((-24.0, 0.0), beta, (-48.0, 0.0)), beta, (77.0, 0.0)), beta, (46.0, 0.0)), beta, (-49.0, 0.0)), beta)), alpha, dd_mul(dd_mul(dd_step(dd_mul(dd_step(dd_mul((-45.0, 0.0), beta), beta, (78.0, 0.0)), beta), beta, (-33.0, 0.0)), beta), beta)); s + c }
-}
-
-/// The factor `alpha^5 - 29*alpha^4*beta + 90*alpha^3*beta^2 - 60*alpha^2*beta^3 - 60*alpha*beta^4 + 120*beta^5 + 26*alpha^4 - 94*alpha^3*beta + 120*alpha*beta^3 + 6*alpha^3 + 156*alpha^2*beta - 30*alpha*beta^2 - 180*beta^3 - 94*alpha^2 - 94*alpha*beta + 61*alpha + 61*beta`.
-#[inline]
-#[allow(unused_variables)]
-fn factor102(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, dd_step((-29.0, 0.0), beta, (26.0, 0.0))), alpha, dd_step(dd_step((90.0, 0.0), beta, (-94.0, 0.0)), beta, (6.0, 0.0))), alpha, dd_step(dd_step(dd_mul((-60.0, 0.0), beta), beta, (156.0, 0.0)), beta, (-94.0, 0.0))), alpha, dd_step(dd_step(dd_step(dd_step((-60.0, 0.0), beta, (120.0, 0.0)), beta, (-30.0, 0.0)), beta, (-94.0, 0.0)), beta, (61.0, 0.0))), alpha, dd_mul(dd_step(dd_mul(dd_step(dd_mul((120.0, 0.0), beta), beta, (-180.0, 0.0)), beta), beta, (61.0, 0.0)), beta)); s + c }
-}
-
-/// The factor `alpha^4 + 7*alpha^2*beta^2 + 20*alpha*beta^3 + 12*beta^4 + 8*alpha^3 + 16*alpha^2*beta + 8*alpha*beta^2 - 9*alpha^2 - 20*alpha*beta - 11*beta^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor103(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step(dd_step(dd_step((1.0, 0.0), alpha, (8.0, 0.0)), alpha, dd_step(dd_step((7.0, 0.0), beta, (16.0, 0.0)), beta, (-9.0, 0.0))), alpha, dd_mul(dd_step(dd_step((20.0, 0.0), beta, (8.0, 0.0)), beta, (-20.0, 0.0)), beta)), alpha, dd_mul(dd_mul(dd_step(dd_mul((12.0, 0.0), beta), beta, (-11.0, 0.0)), beta), beta)); s + c }
-}
-
-/// The factor `5 - 4*alpha - alpha^2 + 6*alpha*beta - 6*beta^2`.
-#[inline]
-#[allow(unused_variables)]
-fn factor104(alpha: f64, beta: f64, v0: f64) -> f64 {
-    { let (s, c) = dd_step(dd_step((-1.0, 0.0), alpha, dd_step((6.0, 0.0), beta, (-4.0, 0.0))), alpha, dd_step(dd_mul((-6.0, 0.0), beta), beta, (5.0, 0.0))); s + c }
-}
-
-fn nonzero(x: f64, factor: &'static str) -> Result<f64, DomainError> {
-    if x == 0.0 {
-        Err(DomainError::VanishingFactor { factor })
+/// Every monomial's value in double-double: each is an earlier one times one parameter.
+fn monomials(x: &[f64; PARAMETERS]) -> [(f64, f64); MONOMIAL_COUNT + 1] {
+    let mut m = [(0.0, 0.0); MONOMIAL_COUNT + 1];
+    m[0] = (1.0, 0.0);
+    for (j, &(parent, var)) in MONOMIALS.iter().enumerate() {
+        let (h, l) = m[parent as usize];
+        let x = x[var as usize];
+        let (p, e) = two_prod(h, x);
+        m[j + 1] = (p, e + l * x);
+    }
+    m
+}
+
+/// Factor i: its integer coefficients times its monomials, summed with error-free products and
+/// sums (Ogita, Rump and Oishi's Dot2), as accurate as twice the working precision, then rounded.
+fn factor(i: usize, m: &[(f64, f64)]) -> f64 {
+    let (mut s, mut e) = (0.0, 0.0);
+    for &(c, j) in &FACTOR_TERMS[FACTOR_START[i] as usize..FACTOR_START[i + 1] as usize] {
+        let (h, l) = m[j as usize];
+        let (p, pe) = two_prod(h, c);
+        let (t, te) = two_sum(s, p);
+        s = t;
+        e += pe + te + l * c;
+    }
+    s + e
+}
+
+/// Factor i, a denominator's zero refused.
+fn checked_factor(i: usize, m: &[(f64, f64)]) -> Result<f64, DomainError> {
+    let f = factor(i, m);
+    if f == 0.0 && DENOMINATOR[i] {
+        Err(DomainError::VanishingFactor { factor: FACTOR_TEXT[i] })
     } else {
-        Ok(x)
+        Ok(f)
     }
 }
+
+/// Coefficient k from the factor values: its constant times its factors' signed powers.
+fn product(k: usize, f: impl Fn(usize) -> f64) -> Result<f64, DomainError> {
+    let mut v = CONSTANTS[k];
+    for &(i, e) in &POWERS[COEFFICIENT_START[k] as usize..COEFFICIENT_START[k + 1] as usize] {
+        v *= f(i as usize).powi(e as i32);
+    }
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(DomainError::Overflow { coefficient: NAMES[k] })
+    }
+}
+
+/// Coefficient k alone: only the factors it needs.
+fn coefficient(k: usize, x: &[f64; PARAMETERS]) -> Result<f64, DomainError> {
+    let m = monomials(x);
+    let mut f = [0.0; FACTORS];
+    for &(i, _) in &POWERS[COEFFICIENT_START[k] as usize..COEFFICIENT_START[k + 1] as usize] {
+        f[i as usize] = checked_factor(i as usize, &m)?;
+    }
+    product(k, |i| f[i])
+}
+
+/// Number of parameters (the coefficients' arguments).
+const PARAMETERS: usize = 3;
+/// Number of denominator and numerator factors.
+const FACTORS: usize = 105;
+/// Monomials 1..: (earlier monomial, parameter) whose product it is; monomial 0 is 1.
+/// Number of monomials besides the constant 1.
+const MONOMIAL_COUNT: usize = 120;
+static MONOMIALS: [(u32, u8); MONOMIAL_COUNT] = [
+    (0, 2), (0, 0), (0, 1), (3, 1), (2, 1), (4, 1), (5, 1), (2, 0), (8, 1), (8, 0), (6, 1), (9, 1),
+    (7, 1), (11, 1), (13, 1), (12, 1), (10, 1), (17, 1), (10, 0), (19, 1), (19, 0), (14, 1), (15, 1),
+    (16, 1), (18, 1), (20, 1), (22, 1), (23, 1), (24, 1), (25, 1), (26, 1), (21, 1), (32, 1), (21, 0),
+    (34, 1), (34, 0), (27, 1), (28, 1), (29, 1), (30, 1), (31, 1), (33, 1), (35, 1), (1, 2), (2, 2),
+    (45, 2), (8, 2), (47, 2), (4, 2), (49, 2), (5, 2), (51, 2), (7, 2), (53, 2), (9, 2), (55, 2),
+    (12, 2), (57, 2), (10, 2), (59, 2), (17, 2), (61, 2), (19, 2), (63, 2), (11, 2), (65, 2), (13, 2),
+    (67, 2), (15, 2), (69, 2), (16, 2), (71, 2), (24, 2), (73, 2), (18, 2), (75, 2), (25, 2), (77, 2),
+    (20, 2), (79, 2), (26, 2), (81, 2), (21, 2), (83, 2), (32, 2), (85, 2), (34, 2), (87, 2), (22, 2),
+    (89, 2), (23, 2), (91, 2), (28, 2), (93, 2), (29, 2), (95, 2), (39, 2), (97, 2), (30, 2), (99, 2),
+    (40, 2), (101, 2), (41, 2), (103, 2), (33, 2), (105, 2), (42, 2), (107, 2), (35, 2), (109, 2),
+    (43, 2), (111, 2), (36, 2), (113, 2), (36, 1), (115, 2), (116, 2), (36, 0), (118, 2), (119, 2),
+];
+/// Every factor's terms: (integer coefficient, monomial).
+static FACTOR_TERMS: [(f64, u32); 1972] = [
+    (1.0, 1), (1.0, 0), (-1.0, 2), (1.0, 0), (1.0, 3), (-1.0, 2), (1.0, 0), (-1.0, 3), (1.0, 2),
+    (2.0, 0), (1.0, 4), (1.0, 5), (1.0, 3), (1.0, 3), (1.0, 2), (5.0, 0), (5.0, 3), (-9.0, 4), (-9.0, 6),
+    (-9.0, 2), (2.0, 5), (12.0, 7), (3.0, 8), (-7.0, 9), (1.0, 10), (4.0, 0), (-21.0, 4), (-3.0, 11),
+    (-14.0, 2), (3.0, 5), (-3.0, 7), (-2.0, 8), (-3.0, 9), (3.0, 12), (8.0, 0), (-33.0, 4), (-15.0, 11),
+    (-28.0, 2), (12.0, 5), (-12.0, 7), (-12.0, 13), (-4.0, 8), (-12.0, 9), (-5.0, 3), (5.0, 6),
+    (-4.0, 2), (4.0, 5), (4.0, 7), (4.0, 8), (-1.0, 3), (-1.0, 4), (-1.0, 2), (1.0, 8), (61.0, 0),
+    (61.0, 3), (-270.0, 4), (-270.0, 6), (225.0, 11), (225.0, 14), (-155.0, 2), (56.0, 5), (525.0, 7),
+    (-30.0, 13), (-345.0, 15), (100.0, 8), (-264.0, 9), (-105.0, 12), (315.0, 16), (20.0, 10),
+    (116.0, 17), (-150.0, 18), (-25.0, 19), (31.0, 20), (-1.0, 21), (32.0, 0), (-239.0, 4), (710.0, 11),
+    (9.0, 22), (-98.0, 2), (15.0, 5), (706.0, 7), (59.0, 13), (17.0, 15), (-81.0, 23), (222.0, 8),
+    (-27.0, 9), (339.0, 12), (-52.0, 16), (-88.0, 24), (82.0, 10), (9.0, 17), (-79.0, 18), (2.0, 25),
+    (2.0, 19), (3.0, 20), (-7.0, 26), (128.0, 0), (-605.0, 4), (2030.0, 11), (495.0, 22), (-392.0, 2),
+    (240.0, 5), (2320.0, 7), (-565.0, 13), (590.0, 15), (315.0, 23), (888.0, 8), (-450.0, 9),
+    (1185.0, 12), (440.0, 16), (125.0, 24), (328.0, 10), (180.0, 17), (-10.0, 18), (170.0, 25),
+    (8.0, 19), (30.0, 20), (-10.0, 26), (96.0, 0), (-345.0, 4), (1290.0, 11), (495.0, 22), (-294.0, 2),
+    (245.0, 5), (1570.0, 7), (-595.0, 13), (615.0, 15), (345.0, 23), (666.0, 8), (-465.0, 9),
+    (905.0, 12), (500.0, 16), (120.0, 24), (246.0, 10), (195.0, 17), (35.0, 18), (110.0, 25), (6.0, 19),
+    (25.0, 20), (-5.0, 26), (-66.0, 3), (156.0, 6), (-90.0, 14), (-43.0, 2), (103.0, 5), (110.0, 7),
+    (-108.0, 13), (-66.0, 15), (81.0, 8), (-31.0, 9), (-88.0, 12), (-30.0, 16), (-33.0, 10), (-7.0, 17),
+    (-28.0, 18), (-5.0, 19), (1.0, 20), (19.0, 3), (19.0, 4), (-27.0, 6), (-27.0, 11), (16.0, 2),
+    (-17.0, 5), (-32.0, 7), (3.0, 13), (-30.0, 8), (4.0, 9), (16.0, 12), (12.0, 10), (-6.0, 17),
+    (2.0, 19), (5.0, 3), (5.0, 4), (-9.0, 6), (-9.0, 11), (5.0, 2), (-4.0, 5), (-7.0, 7), (3.0, 13),
+    (-9.0, 8), (5.0, 9), (5.0, 12), (3.0, 10), (-6.0, 17), (1.0, 19), (1385.0, 0), (1385.0, 3),
+    (-10899.0, 4), (-10899.0, 6), (20475.0, 11), (20475.0, 14), (-11025.0, 22), (-11025.0, 27),
+    (-4529.0, 2), (2022.0, 5), (28098.0, 7), (-2184.0, 13), (-42630.0, 15), (-420.0, 23), (18480.0, 28),
+    (4389.0, 8), (-11985.0, 9), (-12852.0, 12), (32256.0, 16), (7350.0, 24), (-21630.0, 29), (35.0, 10),
+    (10100.0, 17), (-13482.0, 18), (-12684.0, 25), (14910.0, 30), (-1925.0, 19), (615.0, 20),
+    (7623.0, 26), (-6489.0, 31), (525.0, 21), (-2010.0, 32), (1512.0, 33), (119.0, 34), (-127.0, 35),
+    (1.0, 36), (1088.0, 0), (-18211.0, 4), (47533.0, 11), (-88785.0, 22), (3015.0, 37), (-4260.0, 2),
+    (-174.0, 5), (36673.0, 7), (9376.0, 13), (-119512.0, 15), (-21780.0, 23), (4545.0, 28),
+    (12600.0, 38), (5316.0, 8), (600.0, 9), (-46205.0, 12), (-15559.0, 16), (-67647.0, 24),
+    (16425.0, 29), (11970.0, 39), (-13024.0, 10), (-750.0, 17), (-54135.0, 18), (4191.0, 25),
+    (15203.0, 30), (4275.0, 40), (-8544.0, 19), (390.0, 20), (-250.0, 26), (2006.0, 31), (3598.0, 41),
+    (-732.0, 21), (-60.0, 32), (1466.0, 33), (-14.0, 42), (-4.0, 34), (-6.0, 35), (22.0, 43),
+    (1088.0, 0), (-12493.0, 4), (24955.0, 11), (-60495.0, 22), (-8415.0, 37), (-4260.0, 2), (2168.0, 5),
+    (24089.0, 7), (-8933.0, 13), (-89465.0, 15), (10855.0, 23), (-12930.0, 28), (-4080.0, 38),
+    (5316.0, 8), (-5810.0, 9), (-44651.0, 12), (13542.0, 16), (-53610.0, 24), (-7310.0, 29),
+    (-4665.0, 39), (-13024.0, 10), (4440.0, 17), (-43431.0, 18), (917.0, 25), (-3085.0, 30),
+    (-5225.0, 40), (-8544.0, 19), (-140.0, 20), (-4586.0, 26), (-5048.0, 31), (350.0, 41), (-732.0, 21),
+    (-640.0, 32), (422.0, 33), (-478.0, 42), (-4.0, 34), (-18.0, 35), (10.0, 43), (9792.0, 0),
+    (-90447.0, 4), (143745.0, 11), (-448245.0, 22), (-113085.0, 37), (-38340.0, 2), (30002.0, 5),
+    (165781.0, 7), (-132832.0, 13), (-688800.0, 15), (174300.0, 23), (-181755.0, 28), (-71400.0, 38),
+    (47844.0, 8), (-81760.0, 9), (-380289.0, 12), (214333.0, 16), (-483315.0, 24), (-130515.0, 29),
+    (-64470.0, 39), (-117216.0, 10), (65450.0, 17), (-370699.0, 18), (-23877.0, 25), (-60585.0, 30),
+    (-53025.0, 40), (-76896.0, 19), (-5810.0, 20), (-52234.0, 26), (-53522.0, 31), (1470.0, 41),
+    (-6588.0, 21), (-7700.0, 32), (2058.0, 33), (-4102.0, 42), (-36.0, 34), (-182.0, 35), (70.0, 43),
+    (2176.0, 0), (-17717.0, 4), (23051.0, 11), (-88935.0, 22), (-29295.0, 37), (-8520.0, 2), (7952.0, 5),
+    (31206.0, 7), (-34153.0, 13), (-140154.0, 15), (44695.0, 23), (-47670.0, 28), (-18480.0, 38),
+    (10632.0, 8), (-21770.0, 9), (-80920.0, 12), (56042.0, 16), (-109809.0, 24), (-33950.0, 29),
+    (-15645.0, 39), (-26048.0, 10), (17640.0, 17), (-82320.0, 18), (-8743.0, 25), (-14504.0, 30),
+    (-12425.0, 40), (-17088.0, 19), (-1820.0, 20), (-11865.0, 26), (-12348.0, 31), (-399.0, 41),
+    (-1464.0, 21), (-1960.0, 32), (322.0, 33), (-798.0, 42), (-8.0, 34), (-42.0, 35), (14.0, 43),
+    (1633.0, 3), (-6655.0, 6), (8523.0, 14), (-3501.0, 27), (888.0, 2), (-3778.0, 5), (-4171.0, 7),
+    (9262.0, 13), (5733.0, 15), (-5490.0, 23), (-2448.0, 28), (-2406.0, 8), (2348.0, 9), (6574.0, 12),
+    (-303.0, 16), (-4122.0, 24), (-2439.0, 29), (1896.0, 10), (156.0, 17), (-357.0, 18), (-2180.0, 25),
+    (-2043.0, 30), (-132.0, 19), (-407.0, 20), (-1892.0, 26), (-97.0, 31), (-240.0, 21), (46.0, 32),
+    (-154.0, 33), (-6.0, 34), (2.0, 35), (-187.0, 3), (-187.0, 4), (594.0, 6), (594.0, 11), (-423.0, 14),
+    (-423.0, 22), (-133.0, 2), (328.0, 5), (640.0, 7), (-513.0, 13), (-621.0, 15), (72.0, 23),
+    (359.0, 8), (-186.0, 9), (-681.0, 12), (9.0, 16), (90.0, 24), (-280.0, 10), (118.0, 17), (109.0, 18),
+    (-99.0, 25), (16.0, 19), (-55.0, 20), (119.0, 26), (37.0, 21), (-18.0, 32), (1.0, 34), (-197.0, 3),
+    (-197.0, 4), (750.0, 6), (750.0, 11), (-585.0, 14), (-585.0, 22), (-172.0, 2), (323.0, 5),
+    (638.0, 7), (-725.0, 13), (-630.0, 15), (240.0, 23), (450.0, 8), (-367.0, 9), (-737.0, 12),
+    (295.0, 16), (105.0, 24), (-320.0, 10), (503.0, 17), (108.0, 18), (-335.0, 25), (-20.0, 19),
+    (-212.0, 20), (188.0, 26), (60.0, 21), (-50.0, 32), (2.0, 34), (-61.0, 3), (-61.0, 4), (270.0, 6),
+    (270.0, 11), (-225.0, 14), (-225.0, 22), (-61.0, 2), (94.0, 5), (214.0, 7), (-255.0, 13),
+    (-195.0, 15), (120.0, 23), (155.0, 8), (-156.0, 9), (-261.0, 12), (135.0, 16), (30.0, 24),
+    (-100.0, 10), (244.0, 17), (-11.0, 18), (-165.0, 25), (-20.0, 19), (-91.0, 20), (119.0, 26),
+    (25.0, 21), (-30.0, 32), (1.0, 34), (1.0, 4), (1.0, 2), (4.0, 4), (12.0, 11), (1.0, 2), (16.0, 7),
+    (10.0, 8), (4.0, 12), (1.0, 10), (16.0, 4), (240.0, 11), (360.0, 22), (1.0, 2), (236.0, 7),
+    (600.0, 15), (56.0, 8), (576.0, 12), (240.0, 24), (246.0, 10), (236.0, 18), (56.0, 19), (16.0, 26),
+    (1.0, 21), (2.0, 0), (-3.0, 4), (-1.0, 2), (3.0, 5), (-1.0, 8), (1.0, 0), (3.0, 4), (-1.0, 2),
+    (5.0, 5), (16.0, 0), (-60.0, 4), (45.0, 11), (-19.0, 2), (45.0, 5), (30.0, 7), (-60.0, 13),
+    (-9.0, 8), (-30.0, 9), (45.0, 12), (11.0, 10), (-15.0, 17), (1.0, 19), (5.0, 0), (36.0, 4),
+    (-54.0, 11), (-9.0, 2), (52.0, 5), (-18.0, 7), (-48.0, 13), (3.0, 8), (-38.0, 9), (12.0, 12),
+    (1.0, 10), (-14.0, 17), (45.0, 0), (-173.0, 4), (111.0, 11), (-81.0, 2), (70.0, 5), (136.0, 7),
+    (-36.0, 13), (27.0, 8), (-44.0, 9), (106.0, 12), (9.0, 10), (-26.0, 17), (5.0, 0), (-15.0, 4),
+    (9.0, 11), (-9.0, 2), (10.0, 5), (12.0, 7), (-12.0, 13), (3.0, 8), (-8.0, 9), (6.0, 12), (1.0, 10),
+    (-2.0, 17), (-5.0, 3), (6.0, 6), (-4.0, 2), (3.0, 5), (4.0, 7), (3.0, 8), (1.0, 10), (-2.0, 3),
+    (3.0, 6), (-2.0, 2), (1.0, 5), (1.0, 8), (-2.0, 9), (1.0, 10), (272.0, 0), (-1848.0, 4),
+    (3150.0, 11), (-1575.0, 22), (-519.0, 2), (1113.0, 5), (2037.0, 7), (-3465.0, 13), (-1575.0, 15),
+    (2415.0, 23), (-15.0, 8), (-1512.0, 9), (1932.0, 12), (2100.0, 16), (-2520.0, 24), (440.0, 10),
+    (-252.0, 17), (-1638.0, 18), (1470.0, 25), (-120.0, 19), (588.0, 20), (-483.0, 26), (-57.0, 21),
+    (63.0, 32), (-1.0, 34), (61.0, 0), (913.0, 4), (-3063.0, 11), (2115.0, 22), (-155.0, 2), (1068.0, 5),
+    (-1066.0, 7), (-2523.0, 13), (1653.0, 15), (1269.0, 23), (100.0, 8), (-1593.0, 9), (642.0, 12),
+    (1644.0, 16), (87.0, 24), (20.0, 10), (9.0, 17), (-271.0, 18), (1122.0, 25), (-25.0, 19),
+    (489.0, 20), (-218.0, 26), (-1.0, 21), (27.0, 32), (549.0, 0), (-4696.0, 4), (7785.0, 11),
+    (-3600.0, 22), (-1395.0, 2), (1092.0, 5), (6954.0, 7), (-1130.0, 13), (-5385.0, 15), (-450.0, 23),
+    (900.0, 8), (-1403.0, 9), (2479.0, 12), (340.0, 16), (-5280.0, 24), (180.0, 10), (-423.0, 17),
+    (-3961.0, 18), (1240.0, 25), (-225.0, 19), (687.0, 20), (-776.0, 26), (-9.0, 21), (47.0, 32),
+    (1525.0, 0), (-10508.0, 4), (16605.0, 11), (-7560.0, 22), (-3875.0, 2), (3892.0, 5), (15622.0, 7),
+    (-10730.0, 13), (-11565.0, 15), (6270.0, 23), (2500.0, 8), (-6003.0, 9), (3007.0, 12), (7300.0, 16),
+    (-8280.0, 24), (500.0, 10), (417.0, 17), (-6753.0, 18), (4360.0, 25), (-625.0, 19), (1607.0, 20),
+    (-1368.0, 26), (-25.0, 21), (87.0, 32), (61.0, 0), (-359.0, 4), (525.0, 11), (-225.0, 22),
+    (-155.0, 2), (188.0, 5), (546.0, 7), (-535.0, 13), (-375.0, 15), (345.0, 23), (100.0, 8),
+    (-297.0, 9), (86.0, 12), (380.0, 16), (-285.0, 24), (20.0, 10), (33.0, 17), (-239.0, 18),
+    (170.0, 25), (-25.0, 19), (73.0, 20), (-34.0, 26), (-1.0, 21), (3.0, 32), (67.0, 3), (-183.0, 6),
+    (117.0, 14), (44.0, 2), (-86.0, 5), (-113.0, 7), (105.0, 13), (63.0, 15), (-67.0, 8), (16.0, 9),
+    (76.0, 12), (33.0, 16), (3.0, 10), (9.0, 17), (46.0, 18), (19.0, 19), (-6.0, 20), (1.0, 21),
+    (28.0, 3), (-90.0, 6), (63.0, 14), (24.0, 2), (-33.0, 5), (-25.0, 7), (48.0, 13), (-9.0, 15),
+    (-31.0, 8), (38.0, 9), (8.0, 12), (-21.0, 16), (-9.0, 10), (-23.0, 17), (26.0, 18), (15.0, 19),
+    (-10.0, 20), (1.0, 21), (16.0, 3), (-60.0, 6), (45.0, 14), (16.0, 2), (-19.0, 5), (-15.0, 7),
+    (30.0, 13), (-15.0, 15), (-19.0, 8), (36.0, 9), (-15.0, 16), (-9.0, 10), (-19.0, 17), (30.0, 18),
+    (11.0, 19), (-14.0, 20), (1.0, 21), (-1.0, 3), (1.0, 2), (8.0, 3), (-9.0, 6), (-5.0, 2), (-4.0, 5),
+    (12.0, 7), (4.0, 8), (-7.0, 9), (1.0, 10), (10.0, 0), (-9.0, 4), (-8.0, 2), (-5.0, 8), (-11.0, 3),
+    (9.0, 6), (6.0, 2), (10.0, 5), (-12.0, 7), (-6.0, 8), (4.0, 9), (-3.0, 3), (5.0, 6), (-2.0, 2),
+    (2.0, 5), (4.0, 7), (2.0, 8), (-1.0, 4), (1.0, 8), (-136.0, 3), (360.0, 6), (-225.0, 14), (61.0, 2),
+    (154.0, 5), (-375.0, 7), (-180.0, 13), (345.0, 15), (-94.0, 8), (159.0, 9), (240.0, 12),
+    (-315.0, 16), (6.0, 10), (-146.0, 17), (150.0, 18), (26.0, 19), (-31.0, 20), (1.0, 21), (155.0, 3),
+    (-389.0, 6), (231.0, 14), (16.0, 2), (-234.0, 5), (-71.0, 7), (262.0, 13), (81.0, 15), (-30.0, 8),
+    (-42.0, 9), (64.0, 12), (208.0, 16), (12.0, 10), (112.0, 17), (-2.0, 18), (2.0, 19), (9.0, 20),
+    (323.0, 3), (-800.0, 6), (465.0, 14), (-80.0, 2), (-522.0, 5), (445.0, 7), (580.0, 13), (-315.0, 15),
+    (150.0, 8), (3.0, 9), (-320.0, 12), (355.0, 16), (-60.0, 10), (178.0, 17), (-170.0, 18), (-10.0, 19),
+    (18.0, 20), (201.0, 3), (-435.0, 6), (225.0, 14), (-80.0, 2), (-334.0, 5), (415.0, 7), (330.0, 13),
+    (-345.0, 15), (150.0, 8), (-14.0, 9), (-320.0, 12), (240.0, 16), (-60.0, 10), (136.0, 17),
+    (-110.0, 18), (-10.0, 19), (11.0, 20), (-33.0, 3), (120.0, 6), (-90.0, 14), (-16.0, 2), (46.0, 5),
+    (86.0, 7), (-72.0, 13), (-66.0, 15), (30.0, 8), (-4.0, 9), (-64.0, 12), (-30.0, 16), (-12.0, 10),
+    (-10.0, 17), (-28.0, 18), (-2.0, 19), (1.0, 20), (25.0, 4), (-27.0, 11), (3.0, 5), (-14.0, 7),
+    (3.0, 13), (-16.0, 8), (16.0, 12), (14.0, 10), (-6.0, 17), (2.0, 19), (8.0, 4), (-9.0, 11), (3.0, 5),
+    (-4.0, 7), (3.0, 13), (-5.0, 8), (5.0, 12), (4.0, 10), (-6.0, 17), (1.0, 19), (3968.0, 3),
+    (-18144.0, 6), (25200.0, 14), (-11025.0, 27), (-1385.0, 2), (-7176.0, 5), (15582.0, 7),
+    (19656.0, 13), (-32550.0, 15), (-12600.0, 23), (18480.0, 28), (3144.0, 8), (-3543.0, 9),
+    (-20328.0, 12), (23016.0, 16), (19320.0, 24), (-21630.0, 29), (-1245.0, 10), (10352.0, 17),
+    (-5838.0, 18), (-18144.0, 25), (14910.0, 30), (-1280.0, 19), (-1338.0, 20), (9072.0, 26),
+    (-6489.0, 31), (645.0, 21), (-2136.0, 32), (1512.0, 33), (120.0, 34), (-127.0, 35), (1.0, 36),
+    (-8432.0, 3), (38827.0, 6), (-53580.0, 14), (23175.0, 27), (-1088.0, 2), (18752.0, 5), (9181.0, 7),
+    (-51838.0, 13), (-20295.0, 15), (33180.0, 23), (12600.0, 28), (2920.0, 8), (-3802.0, 9),
+    (-14884.0, 12), (-20658.0, 16), (14940.0, 24), (28770.0, 29), (-2240.0, 10), (-13302.0, 17),
+    (3021.0, 18), (28022.0, 25), (4275.0, 30), (80.0, 19), (5188.0, 20), (2696.0, 26), (5782.0, 31),
+    (320.0, 21), (1570.0, 32), (-14.0, 33), (8.0, 34), (26.0, 35), (-4094.0, 3), (19474.0, 6),
+    (-27135.0, 14), (11745.0, 27), (544.0, 2), (9488.0, 5), (-6013.0, 7), (-27056.0, 13), (9835.0, 15),
+    (17550.0, 23), (-4080.0, 28), (-1460.0, 8), (-3488.0, 9), (8622.0, 12), (-6441.0, 16), (-6290.0, 24),
+    (12135.0, 29), (1120.0, 10), (-4458.0, 17), (1577.0, 18), (11594.0, 25), (-5225.0, 30), (-40.0, 19),
+    (1912.0, 20), (-3708.0, 26), (2534.0, 31), (-160.0, 21), (626.0, 32), (-478.0, 33), (-4.0, 34),
+    (14.0, 35), (-29616.0, 3), (128751.0, 6), (-167580.0, 14), (68355.0, 27), (7616.0, 2), (69952.0, 5),
+    (-74767.0, 7), (-183414.0, 13), (139965.0, 15), (112140.0, 23), (-71400.0, 28), (-20440.0, 8),
+    (-24282.0, 9), (112588.0, 12), (-54474.0, 16), (-96180.0, 24), (86730.0, 29), (15680.0, 10),
+    (-37582.0, 17), (1953.0, 18), (89166.0, 25), (-53025.0, 30), (-560.0, 19), (16388.0, 20),
+    (-35672.0, 26), (21126.0, 31), (-2240.0, 21), (5034.0, 32), (-4102.0, 33), (-56.0, 34), (106.0, 35),
+    (-6019.0, 3), (23849.0, 6), (-28875.0, 14), (11025.0, 27), (1904.0, 2), (14344.0, 5), (-18333.0, 7),
+    (-34776.0, 13), (35035.0, 15), (19950.0, 23), (-18480.0, 28), (-5110.0, 8), (-4374.0, 9),
+    (27902.0, 12), (-12411.0, 16), (-24290.0, 24), (17955.0, 29), (3920.0, 10), (-8994.0, 17),
+    (-343.0, 18), (19474.0, 25), (-12425.0, 30), (-140.0, 19), (3851.0, 20), (-8428.0, 26), (3969.0, 31),
+    (-560.0, 21), (1170.0, 32), (-798.0, 33), (-14.0, 34), (22.0, 35), (723.0, 3), (-4345.0, 6),
+    (7119.0, 14), (-3501.0, 27), (272.0, 2), (-1544.0, 5), (-2743.0, 7), (5464.0, 13), (4977.0, 15),
+    (-4086.0, 23), (-2448.0, 28), (-730.0, 8), (550.0, 9), (4090.0, 12), (903.0, 16), (-3366.0, 24),
+    (-2439.0, 29), (560.0, 10), (634.0, 17), (219.0, 18), (-1898.0, 25), (-2043.0, 30), (-20.0, 19),
+    (-355.0, 20), (-1412.0, 26), (-97.0, 31), (-80.0, 21), (-10.0, 32), (-154.0, 33), (-2.0, 34),
+    (2.0, 35), (-298.0, 4), (720.0, 11), (-423.0, 22), (-45.0, 5), (358.0, 7), (-9.0, 13), (-396.0, 15),
+    (72.0, 23), (133.0, 8), (36.0, 9), (-396.0, 12), (36.0, 16), (90.0, 24), (-226.0, 10), (99.0, 17),
+    (226.0, 18), (-99.0, 25), (54.0, 19), (-72.0, 20), (119.0, 26), (38.0, 21), (-18.0, 32), (1.0, 34),
+    (-392.0, 4), (975.0, 11), (-585.0, 22), (-155.0, 5), (448.0, 7), (-35.0, 13), (-510.0, 15),
+    (240.0, 23), (172.0, 8), (130.0, 9), (-507.0, 12), (130.0, 16), (105.0, 24), (-278.0, 10),
+    (335.0, 17), (278.0, 18), (-335.0, 25), (42.0, 19), (-260.0, 20), (188.0, 26), (62.0, 21),
+    (-50.0, 32), (2.0, 34), (-136.0, 4), (360.0, 11), (-225.0, 22), (-75.0, 5), (154.0, 7), (-15.0, 13),
+    (-180.0, 15), (120.0, 23), (61.0, 8), (60.0, 9), (-216.0, 12), (60.0, 16), (30.0, 24), (-94.0, 10),
+    (165.0, 17), (94.0, 18), (-165.0, 25), (6.0, 19), (-120.0, 20), (119.0, 26), (26.0, 21), (-30.0, 32),
+    (1.0, 34), (5.0, 0), (-24.0, 4), (18.0, 11), (-9.0, 2), (4.0, 5), (18.0, 7), (3.0, 8), (-2.0, 9),
+    (12.0, 12), (1.0, 10), (-2.0, 17), (5.0, 0), (-21.0, 4), (15.0, 11), (-9.0, 2), (6.0, 5), (16.0, 7),
+    (-4.0, 13), (3.0, 8), (-4.0, 9), (10.0, 12), (1.0, 10), (-2.0, 17), (61.0, 0), (-695.0, 4),
+    (1329.0, 11), (-693.0, 22), (-155.0, 2), (12.0, 5), (998.0, 7), (189.0, 13), (-867.0, 15),
+    (-243.0, 23), (100.0, 8), (15.0, 9), (258.0, 12), (-180.0, 16), (-705.0, 24), (20.0, 10),
+    (-63.0, 17), (-487.0, 18), (18.0, 25), (-25.0, 19), (33.0, 20), (-74.0, 26), (-1.0, 21), (3.0, 32),
+    (61.0, 0), (-584.0, 4), (1065.0, 11), (-540.0, 22), (-155.0, 2), (68.0, 5), (846.0, 7), (-70.0, 13),
+    (-705.0, 15), (-30.0, 23), (100.0, 8), (-87.0, 9), (191.0, 12), (20.0, 16), (-540.0, 24), (20.0, 10),
+    (-27.0, 17), (-389.0, 18), (80.0, 25), (-25.0, 19), (43.0, 20), (-64.0, 26), (-1.0, 21), (3.0, 32),
+    (61.0, 0), (-428.0, 4), (693.0, 11), (-324.0, 22), (-155.0, 2), (148.0, 5), (634.0, 7), (-422.0, 13),
+    (-477.0, 15), (258.0, 23), (100.0, 8), (-231.0, 9), (103.0, 12), (292.0, 16), (-324.0, 24),
+    (20.0, 10), (21.0, 17), (-261.0, 18), (160.0, 25), (-25.0, 19), (59.0, 20), (-48.0, 26), (-1.0, 21),
+    (3.0, 32), (1.0, 44), (-2.0, 46), (-1.0, 5), (1.0, 48), (-3.0, 3), (-3.0, 4), (-2.0, 2), (2.0, 8),
+    (-5.0, 44), (6.0, 50), (14.0, 46), (4.0, 5), (-6.0, 52), (-12.0, 54), (-5.0, 13), (-12.0, 48),
+    (-4.0, 9), (12.0, 56), (-2.0, 12), (6.0, 58), (2.0, 60), (-1.0, 17), (-6.0, 62), (1.0, 64),
+    (-5.0, 44), (6.0, 50), (14.0, 46), (12.0, 5), (-6.0, 52), (-12.0, 54), (-9.0, 13), (-12.0, 48),
+    (-12.0, 9), (12.0, 56), (6.0, 12), (6.0, 58), (2.0, 60), (3.0, 17), (-6.0, 62), (1.0, 64),
+    (-33.0, 3), (78.0, 6), (-45.0, 14), (-16.0, 2), (46.0, 5), (17.0, 7), (-48.0, 13), (3.0, 15),
+    (30.0, 8), (-31.0, 9), (-16.0, 12), (-9.0, 16), (-12.0, 10), (14.0, 17), (-28.0, 18), (-2.0, 19),
+    (4.0, 20), (61.0, 44), (-180.0, 50), (120.0, 66), (-216.0, 46), (-48.0, 5), (150.0, 52), (480.0, 54),
+    (138.0, 13), (-180.0, 68), (-240.0, 70), (-90.0, 23), (255.0, 48), (90.0, 9), (-420.0, 56),
+    (30.0, 12), (-300.0, 58), (-108.0, 16), (360.0, 72), (-24.0, 24), (120.0, 74), (-80.0, 60),
+    (-24.0, 17), (360.0, 62), (-24.0, 18), (-120.0, 76), (-24.0, 25), (-180.0, 78), (-45.0, 64),
+    (-18.0, 20), (-60.0, 80), (6.0, 26), (120.0, 82), (24.0, 84), (-30.0, 86), (1.0, 88), (-33.0, 3),
+    (78.0, 6), (-45.0, 14), (-16.0, 2), (46.0, 5), (11.0, 7), (-48.0, 13), (9.0, 15), (30.0, 8),
+    (-35.0, 9), (-12.0, 12), (-1.0, 16), (-12.0, 10), (18.0, 17), (-24.0, 18), (-2.0, 19), (4.0, 20),
+    (61.0, 44), (-180.0, 50), (120.0, 66), (-216.0, 46), (-112.0, 5), (150.0, 52), (480.0, 54),
+    (271.0, 13), (-180.0, 68), (-240.0, 70), (-159.0, 23), (255.0, 48), (210.0, 9), (-420.0, 56),
+    (-15.0, 12), (-300.0, 58), (-218.0, 16), (360.0, 72), (3.0, 24), (120.0, 74), (-80.0, 60),
+    (-90.0, 17), (360.0, 62), (12.0, 18), (-120.0, 76), (-74.0, 25), (-180.0, 78), (-45.0, 64),
+    (-8.0, 20), (-60.0, 80), (-12.0, 26), (120.0, 82), (24.0, 84), (-30.0, 86), (1.0, 88), (-33.0, 3),
+    (78.0, 6), (-45.0, 14), (-16.0, 2), (46.0, 5), (-1.0, 7), (-48.0, 13), (21.0, 15), (30.0, 8),
+    (-43.0, 9), (-4.0, 12), (15.0, 16), (-12.0, 10), (26.0, 17), (-16.0, 18), (-2.0, 19), (4.0, 20),
+    (61.0, 44), (-180.0, 50), (120.0, 66), (-216.0, 46), (-240.0, 5), (150.0, 52), (480.0, 54),
+    (465.0, 13), (-180.0, 68), (-240.0, 70), (-225.0, 23), (255.0, 48), (450.0, 9), (-420.0, 56),
+    (-225.0, 12), (-300.0, 58), (-390.0, 16), (360.0, 72), (225.0, 24), (120.0, 74), (-80.0, 60),
+    (-270.0, 17), (360.0, 62), (180.0, 18), (-120.0, 76), (-30.0, 25), (-180.0, 78), (-45.0, 64),
+    (60.0, 20), (-60.0, 80), (120.0, 82), (24.0, 84), (-30.0, 86), (1.0, 88), (-3.0, 4), (3.0, 11),
+    (-5.0, 5), (2.0, 7), (5.0, 13), (-2.0, 8), (4.0, 9), (2.0, 12), (2.0, 10), (-8.0, 3), (9.0, 6),
+    (-7.0, 2), (6.0, 5), (4.0, 7), (6.0, 8), (-3.0, 9), (1.0, 10), (-3.0, 4), (-3.0, 6), (-5.0, 5),
+    (-3.0, 7), (-2.0, 8), (2.0, 9), (2.0, 10), (-5.0, 3), (6.0, 6), (-5.0, 2), (4.0, 5), (4.0, 8),
+    (-5.0, 9), (1.0, 10), (723.0, 3), (-2973.0, 6), (3825.0, 14), (-1575.0, 27), (272.0, 2),
+    (-1544.0, 5), (-809.0, 7), (3792.0, 13), (495.0, 15), (-2250.0, 23), (48.0, 28), (-730.0, 8),
+    (1166.0, 9), (1358.0, 12), (21.0, 16), (-474.0, 24), (-1473.0, 29), (560.0, 10), (-426.0, 17),
+    (909.0, 18), (-846.0, 25), (-1221.0, 30), (-20.0, 19), (-79.0, 20), (-1252.0, 26), (327.0, 31),
+    (-80.0, 21), (154.0, 32), (-206.0, 33), (-2.0, 34), (6.0, 35), (-1385.0, 44), (7266.0, 50),
+    (-10920.0, 66), (5040.0, 90), (5914.0, 46), (1088.0, 5), (-5166.0, 52), (-24276.0, 54),
+    (-5405.0, 13), (14280.0, 68), (28560.0, 70), (7818.0, 23), (-9240.0, 92), (-10080.0, 94),
+    (-3501.0, 38), (-8918.0, 48), (-2920.0, 9), (18396.0, 56), (-696.0, 12), (20790.0, 58), (8372.0, 16),
+    (-38640.0, 72), (1308.0, 24), (-15120.0, 74), (-5484.0, 29), (18480.0, 96), (-576.0, 39),
+    (5040.0, 98), (4354.0, 60), (2012.0, 17), (-22050.0, 62), (1092.0, 18), (9240.0, 76), (-960.0, 25),
+    (29400.0, 78), (-924.0, 30), (-11760.0, 100), (-1812.0, 40), (-9240.0, 102), (1960.0, 64),
+    (352.0, 20), (7560.0, 80), (-600.0, 26), (-18690.0, 82), (-1936.0, 31), (-96.0, 41), (9240.0, 104),
+    (-2450.0, 84), (-500.0, 32), (3150.0, 86), (168.0, 33), (4284.0, 106), (-260.0, 42), (-5040.0, 108),
+    (406.0, 88), (-32.0, 35), (-1764.0, 110), (36.0, 43), (1386.0, 112), (118.0, 114), (-126.0, 117),
+    (1.0, 120), (723.0, 3), (-2973.0, 6), (3825.0, 14), (-1575.0, 27), (272.0, 2), (-1544.0, 5),
+    (-551.0, 7), (3792.0, 13), (-105.0, 15), (-2250.0, 23), (390.0, 28), (-730.0, 8), (1302.0, 9),
+    (994.0, 12), (-533.0, 16), (-90.0, 24), (-1035.0, 29), (560.0, 10), (-678.0, 17), (799.0, 18),
+    (-398.0, 25), (-915.0, 30), (-20.0, 19), (17.0, 20), (-1056.0, 26), (427.0, 31), (-80.0, 21),
+    (174.0, 32), (-186.0, 33), (-2.0, 34), (6.0, 35), (-1385.0, 44), (7266.0, 50), (-10920.0, 66),
+    (5040.0, 90), (5914.0, 46), (2176.0, 5), (-5166.0, 52), (-24276.0, 54), (-10156.0, 13),
+    (14280.0, 68), (28560.0, 70), (14100.0, 23), (-9240.0, 92), (-10080.0, 94), (-6120.0, 38),
+    (-8918.0, 48), (-5840.0, 9), (18396.0, 56), (-425.0, 12), (20790.0, 58), (15834.0, 16),
+    (-38640.0, 72), (1445.0, 24), (-15120.0, 74), (-10020.0, 29), (18480.0, 96), (-1050.0, 39),
+    (5040.0, 98), (4354.0, 60), (4340.0, 17), (-22050.0, 62), (680.0, 18), (9240.0, 76), (-446.0, 25),
+    (29400.0, 78), (-1060.0, 30), (-11760.0, 100), (-5010.0, 40), (-9240.0, 102), (1960.0, 64),
+    (110.0, 20), (7560.0, 80), (155.0, 26), (-18690.0, 82), (-4786.0, 31), (-535.0, 41), (9240.0, 104),
+    (-2450.0, 84), (-760.0, 32), (3150.0, 86), (-380.0, 33), (4284.0, 106), (-356.0, 42), (-5040.0, 108),
+    (406.0, 88), (-26.0, 35), (-1764.0, 110), (-30.0, 43), (1386.0, 112), (118.0, 114), (-126.0, 117),
+    (1.0, 120), (723.0, 3), (-2973.0, 6), (3825.0, 14), (-1575.0, 27), (272.0, 2), (-1544.0, 5),
+    (-167.0, 7), (3792.0, 13), (-993.0, 15), (-2250.0, 23), (894.0, 28), (-730.0, 8), (1510.0, 9),
+    (450.0, 12), (-1309.0, 16), (486.0, 24), (-435.0, 29), (560.0, 10), (-1062.0, 17), (671.0, 18),
+    (242.0, 25), (-531.0, 30), (-20.0, 19), (161.0, 20), (-800.0, 26), (539.0, 31), (-80.0, 21),
+    (206.0, 32), (-154.0, 33), (-2.0, 34), (6.0, 35), (-1385.0, 44), (7266.0, 50), (-10920.0, 66),
+    (5040.0, 90), (5914.0, 46), (4352.0, 5), (-5166.0, 52), (-24276.0, 54), (-17492.0, 13),
+    (14280.0, 68), (28560.0, 70), (21780.0, 23), (-9240.0, 92), (-10080.0, 94), (-8640.0, 38),
+    (-8918.0, 48), (-11680.0, 9), (18396.0, 56), (3235.0, 12), (20790.0, 58), (27778.0, 16),
+    (-38640.0, 72), (-7415.0, 24), (-15120.0, 74), (-16020.0, 29), (18480.0, 96), (4110.0, 39),
+    (5040.0, 98), (4354.0, 60), (10020.0, 17), (-22050.0, 62), (-5080.0, 18), (9240.0, 76),
+    (-4582.0, 25), (29400.0, 78), (5260.0, 30), (-11760.0, 100), (-5610.0, 40), (-9240.0, 102),
+    (1960.0, 64), (-2330.0, 20), (7560.0, 80), (1735.0, 26), (-18690.0, 82), (-5402.0, 31), (1645.0, 41),
+    (9240.0, 104), (-2450.0, 84), (-440.0, 32), (3150.0, 86), (180.0, 33), (4284.0, 106), (268.0, 42),
+    (-5040.0, 108), (406.0, 88), (78.0, 35), (-1764.0, 110), (-70.0, 43), (1386.0, 112), (118.0, 114),
+    (-126.0, 117), (1.0, 120), (723.0, 3), (-2973.0, 6), (3825.0, 14), (-1575.0, 27), (272.0, 2),
+    (-1544.0, 5), (79.0, 7), (3792.0, 13), (-1545.0, 15), (-2250.0, 23), (1200.0, 28), (-730.0, 8),
+    (1662.0, 9), (94.0, 12), (-1643.0, 16), (870.0, 24), (-225.0, 29), (560.0, 10), (-1338.0, 17),
+    (709.0, 18), (562.0, 25), (-525.0, 30), (-20.0, 19), (257.0, 20), (-756.0, 26), (487.0, 31),
+    (-80.0, 21), (234.0, 32), (-126.0, 33), (-2.0, 34), (6.0, 35), (-1385.0, 44), (7266.0, 50),
+    (-10920.0, 66), (5040.0, 90), (5914.0, 46), (7616.0, 5), (-5166.0, 52), (-24276.0, 54),
+    (-27041.0, 13), (14280.0, 68), (28560.0, 70), (30450.0, 23), (-9240.0, 92), (-10080.0, 94),
+    (-11025.0, 38), (-8918.0, 48), (-20440.0, 9), (18396.0, 56), (10640.0, 12), (20790.0, 58),
+    (43764.0, 16), (-38640.0, 72), (-24220.0, 24), (-15120.0, 74), (-23100.0, 29), (18480.0, 96),
+    (13440.0, 39), (5040.0, 98), (4354.0, 60), (19180.0, 17), (-22050.0, 62), (-16940.0, 18),
+    (9240.0, 76), (-10976.0, 25), (29400.0, 78), (17780.0, 30), (-11760.0, 100), (-7140.0, 40),
+    (-9240.0, 102), (1960.0, 64), (-7280.0, 20), (7560.0, 80), (5600.0, 26), (-18690.0, 82),
+    (-5376.0, 31), (3080.0, 41), (9240.0, 104), (-2450.0, 84), (700.0, 32), (3150.0, 86), (840.0, 33),
+    (4284.0, 106), (364.0, 42), (-5040.0, 108), (406.0, 88), (224.0, 35), (-1764.0, 110), (-140.0, 43),
+    (1386.0, 112), (118.0, 114), (-126.0, 117), (1.0, 120), (-93.0, 4), (210.0, 11), (-117.0, 22),
+    (-134.0, 5), (128.0, 7), (328.0, 13), (-132.0, 15), (-192.0, 23), (-44.0, 8), (212.0, 9),
+    (104.0, 12), (-236.0, 16), (-132.0, 24), (84.0, 10), (-56.0, 17), (-124.0, 18), (-92.0, 25),
+    (-36.0, 19), (-24.0, 20), (-36.0, 26), (-4.0, 21), (2.0, 32), (139.0, 3), (-357.0, 6), (219.0, 14),
+    (107.0, 2), (-206.0, 5), (-155.0, 7), (240.0, 13), (27.0, 15), (-178.0, 8), (154.0, 9), (112.0, 12),
+    (-30.0, 16), (36.0, 10), (-66.0, 17), (88.0, 18), (34.0, 19), (-21.0, 20), (1.0, 21), (-51.0, 4),
+    (114.0, 11), (-63.0, 22), (-73.0, 5), (70.0, 7), (137.0, 13), (-72.0, 15), (-60.0, 23), (-24.0, 8),
+    (116.0, 9), (-16.0, 12), (-100.0, 16), (8.0, 24), (46.0, 10), (-63.0, 17), (-10.0, 18), (-9.0, 25),
+    (-20.0, 19), (16.0, 20), (-12.0, 26), (-2.0, 21), (4.0, 32), (91.0, 3), (-246.0, 6), (156.0, 14),
+    (81.0, 2), (-138.0, 5), (-58.0, 7), (168.0, 13), (-48.0, 15), (-130.0, 8), (170.0, 9), (32.0, 12),
+    (-78.0, 16), (18.0, 10), (-98.0, 17), (74.0, 18), (30.0, 19), (-25.0, 20), (1.0, 21), (-33.0, 4),
+    (78.0, 11), (-45.0, 22), (-49.0, 5), (46.0, 7), (77.0, 13), (-48.0, 15), (-24.0, 23), (-16.0, 8),
+    (76.0, 9), (-44.0, 12), (-52.0, 16), (36.0, 24), (30.0, 10), (-55.0, 17), (22.0, 18), (-1.0, 25),
+    (-12.0, 19), (24.0, 20), (-12.0, 26), (-2.0, 21), (4.0, 32), (61.0, 3), (-180.0, 6), (120.0, 14),
+    (61.0, 2), (-94.0, 5), (-30.0, 7), (120.0, 13), (-60.0, 15), (-94.0, 8), (156.0, 9), (-60.0, 16),
+    (6.0, 10), (-94.0, 17), (90.0, 18), (26.0, 19), (-29.0, 20), (1.0, 21), (-11.0, 4), (12.0, 11),
+    (-20.0, 5), (8.0, 7), (20.0, 13), (-9.0, 8), (16.0, 9), (7.0, 12), (8.0, 10), (1.0, 19), (5.0, 0),
+    (-6.0, 4), (-4.0, 2), (6.0, 5), (-1.0, 8),
+];
+/// Factor i's terms are FACTOR_TERMS[FACTOR_START[i]..FACTOR_START[i + 1]].
+static FACTOR_START: [u32; FACTORS + 1] = [
+    0, 1, 3, 6, 8, 9, 12, 13, 15, 25, 34, 43, 49, 53, 74, 96, 118, 140, 157, 171, 185, 221, 259, 297,
+    335, 373, 404, 431, 458, 485, 487, 494, 508, 513, 517, 530, 542, 554, 566, 573, 580, 605, 629, 653,
+    677, 701, 719, 737, 754, 756, 764, 768, 775, 781, 783, 801, 818, 835, 852, 869, 879, 889, 921, 952,
+    983, 1014, 1045, 1076, 1099, 1122, 1145, 1156, 1168, 1192, 1216, 1240, 1244, 1248, 1264, 1280, 1297,
+    1332, 1349, 1384, 1401, 1435, 1444, 1452, 1459, 1466, 1497, 1559, 1590, 1652, 1683, 1745, 1776, 1838,
+    1860, 1878, 1900, 1918, 1940, 1957, 1967, 1972,
+];
+/// Whether a factor divides some coefficient (a zero there is a domain error).
+static DENOMINATOR: [bool; FACTORS] = [
+    false, true, false, false, false, false, false, false, false, false, false, false, false, false,
+    false, false, false, false, false, false, false, false, false, false, false, false, false, false,
+    false, false, false, false, false, false, false, false, false, false, false, false, false, false,
+    false, false, false, false, false, false, false, false, false, false, false, false, false, false,
+    false, false, false, false, false, false, false, false, false, false, false, false, false, false,
+    false, false, false, false, false, false, false, false, false, false, false, false, false, false,
+    false, false, false, false, false, false, false, false, false, false, false, false, false, false,
+    false, false, false, false, false, false, false,
+];
+/// The denominators in the algebra's syntax, as the domain error names them.
+static FACTOR_TEXT: [&str; FACTORS] = [
+    "",
+    "1 - alpha",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+];
+/// Each coefficient's constant.
+static CONSTANTS: [f64; COEFFICIENTS] = [
+    1.0, 0.25, -0.25, 0.25, 0.5, 0.015625, -0.020833333333333332, 0.020833333333333332,
+    0.005208333333333333, -0.005208333333333333, -0.0625, 0.125, 0.00043402777777777775,
+    -0.0006510416666666666, 0.0006510416666666666, 0.00026041666666666666, -0.00013020833333333333,
+    -4.340277777777778e-5, 4.340277777777778e-5, -0.0026041666666666665, -0.005208333333333333,
+    0.0026041666666666665, 6.781684027777777e-6, -1.0850694444444445e-5, 5.4253472222222224e-6,
+    5.4253472222222224e-6, -5.4253472222222224e-6, -1.5500992063492063e-6, 2.5834986772486774e-7,
+    1.937624007936508e-7, -1.937624007936508e-7, 5.425347222222222e-5, 0.0003255208333333333,
+    -6.510416666666667e-5, 2.170138888888889e-5, -1.0, 0.25, -0.25, -0.010416666666666666, 0.015625,
+    -0.005208333333333333, 0.00021701388888888888, -0.000390625, 0.00021701388888888888,
+    -4.340277777777778e-5, 1.0, -1.0, 1.0, 0.1111111111111111, -0.125, 0.125, 0.013888888888888888,
+    -0.041666666666666664, -0.5, 0.0044444444444444444, -0.005208333333333333, 0.005208333333333333,
+    0.0008680555555555555, -0.00028935185185185184, -0.00010416666666666667, 0.0005208333333333333,
+    0.0625, -0.006944444444444444, 9.070294784580499e-5, -0.00010850694444444444, 0.00010850694444444444,
+    2.170138888888889e-5, -7.2337962962962966e-6, -4.340277777777778e-6, 8.680555555555556e-7,
+    4.428854875283447e-7, -3.1001984126984127e-6, -0.0026041666666666665, 0.00043402777777777775,
+    -5.208333333333334e-5, 1.0, 0.25, -0.25, 0.25, 0.5, -0.015625, 0.020833333333333332,
+    -0.020833333333333332, -0.005208333333333333, -0.005208333333333333, -0.0625, -0.125,
+    0.00043402777777777775, -0.0006510416666666666, -0.0006510416666666666, 0.00026041666666666666,
+    0.00013020833333333333, -4.340277777777778e-5, -4.340277777777778e-5, -0.0026041666666666665,
+    0.005208333333333333, -0.0026041666666666665, -6.781684027777777e-6, 1.0850694444444445e-5,
+    5.4253472222222224e-6, -5.4253472222222224e-6, -5.4253472222222224e-6, 1.5500992063492063e-6,
+    2.5834986772486774e-7, -1.937624007936508e-7, -1.937624007936508e-7, 5.425347222222222e-5,
+    -0.0003255208333333333, 6.510416666666667e-5, -2.170138888888889e-5, 1.0, 1.0, 0.125, 0.125, -0.125,
+    -0.041666666666666664, 0.5, 0.005208333333333333, 0.005208333333333333, -0.0078125,
+    -0.0026041666666666665, 0.0026041666666666665, 0.0005208333333333333, -0.0625, 0.020833333333333332,
+    0.00010850694444444444, 0.00010850694444444444, -0.0001953125, -6.510416666666667e-5,
+    0.00010850694444444444, 2.170138888888889e-5, -2.170138888888889e-5, -3.1001984126984127e-6,
+    0.0026041666666666665, -0.0013020833333333333, 0.00026041666666666666, 1.0, 1.0, 1.0, -0.125, -0.125,
+    0.125, 0.041666666666666664, 0.5, 1.0, -0.005208333333333333, 0.005208333333333333, 0.0078125,
+    -0.0026041666666666665, -0.0026041666666666665, 0.0005208333333333333, -0.125, -0.125, 0.0625,
+    0.041666666666666664, 0.25, 0.00010850694444444444, -0.00010850694444444444, -0.0001953125,
+    6.510416666666667e-5, 0.00010850694444444444, -2.170138888888889e-5, -2.170138888888889e-5,
+    3.1001984126984127e-6, -0.0026041666666666665, 0.005208333333333333, 0.00390625,
+    -0.0026041666666666665, -0.0013020833333333333, 0.0005208333333333333, -0.03125,
+    -0.010416666666666666,
+];
+/// (factor, exponent) of every coefficient's factor powers; negative for denominators.
+static POWERS: [(u16, i16); 645] = [
+    (0, 1), (0, 1), (2, 1), (3, 1), (1, -2), (0, 1), (2, 1), (3, 1), (1, -2), (4, 1), (5, 1), (1, -3),
+    (4, 1), (6, 1), (7, 1), (1, -3), (0, 1), (3, 1), (8, 1), (1, -4), (0, 1), (3, 1), (8, 1), (1, -4),
+    (4, 1), (9, 1), (1, -5), (0, 1), (3, 1), (8, 1), (1, -4), (4, 1), (10, 1), (1, -5), (4, 1), (6, 1),
+    (11, 1), (1, -5), (3, 1), (4, 1), (6, 1), (12, 1), (1, -5), (0, 1), (3, 1), (13, 1), (1, -6), (0, 1),
+    (3, 1), (13, 1), (1, -6), (4, 1), (14, 1), (1, -7), (0, 1), (3, 1), (13, 1), (1, -6), (4, 1),
+    (15, 1), (1, -7), (0, 1), (3, 1), (13, 1), (1, -6), (4, 1), (16, 1), (1, -7), (4, 1), (6, 1),
+    (17, 1), (1, -7), (3, 1), (4, 1), (6, 1), (18, 1), (1, -7), (3, 1), (4, 1), (6, 1), (19, 1), (1, -7),
+    (0, 1), (3, 1), (20, 1), (1, -8), (0, 1), (3, 1), (20, 1), (1, -8), (4, 1), (21, 1), (1, -9), (0, 1),
+    (3, 1), (20, 1), (1, -8), (4, 1), (22, 1), (1, -9), (0, 1), (3, 1), (20, 1), (1, -8), (4, 1),
+    (23, 1), (1, -9), (0, 1), (3, 1), (20, 1), (1, -8), (4, 1), (24, 1), (1, -9), (4, 1), (6, 1),
+    (25, 1), (1, -9), (3, 1), (4, 1), (6, 1), (26, 1), (1, -9), (3, 1), (4, 1), (6, 1), (27, 1), (1, -9),
+    (3, 1), (4, 1), (6, 1), (28, 1), (1, -9), (1, -2), (29, 1), (1, -4), (29, 1), (1, -4), (30, 1),
+    (1, -6), (30, 1), (1, -6), (30, 1), (1, -6), (31, 1), (1, -8), (31, 1), (1, -8), (31, 1), (1, -8),
+    (31, 1), (1, -8), (0, 1), (0, 1), (4, 1), (1, -1), (0, 1), (32, 1), (1, -2), (0, 1), (32, 1),
+    (1, -2), (4, 1), (33, 1), (1, -3), (0, 1), (32, 1), (1, -2), (2, 1), (3, 1), (4, 1), (1, -3), (4, 1),
+    (6, 1), (7, 1), (1, -3), (0, 1), (34, 1), (1, -4), (0, 1), (34, 1), (1, -4), (4, 1), (35, 1),
+    (1, -5), (0, 1), (34, 1), (1, -4), (4, 1), (36, 1), (1, -5), (0, 1), (34, 1), (1, -4), (4, 1),
+    (37, 1), (1, -5), (4, 1), (6, 1), (38, 1), (1, -5), (4, 1), (6, 1), (39, 1), (1, -5), (0, 1),
+    (40, 1), (1, -6), (0, 1), (40, 1), (1, -6), (4, 1), (41, 1), (1, -7), (0, 1), (40, 1), (1, -6),
+    (4, 1), (42, 1), (1, -7), (0, 1), (40, 1), (1, -6), (4, 1), (43, 1), (1, -7), (0, 1), (40, 1),
+    (1, -6), (4, 1), (44, 1), (1, -7), (4, 1), (6, 1), (45, 1), (1, -7), (4, 1), (6, 1), (46, 1),
+    (1, -7), (4, 1), (6, 1), (47, 1), (1, -7), (0, 1), (1, 1), (0, 1), (6, 1), (48, 1), (1, -1), (0, 1),
+    (6, 1), (48, 1), (1, -1), (4, 1), (6, 1), (48, 1), (1, -2), (4, 1), (6, 1), (7, 1), (1, -2), (0, 1),
+    (6, 1), (49, 1), (1, -3), (0, 1), (6, 1), (49, 1), (1, -3), (4, 1), (6, 2), (50, 1), (1, -4), (0, 1),
+    (6, 1), (49, 1), (1, -3), (4, 1), (6, 1), (51, 1), (1, -4), (4, 1), (6, 1), (52, 1), (1, -4), (4, 1),
+    (6, 2), (53, 1), (1, -4), (0, 1), (6, 1), (54, 1), (1, -5), (0, 1), (6, 1), (54, 1), (1, -5), (4, 1),
+    (6, 1), (55, 1), (1, -6), (0, 1), (6, 1), (54, 1), (1, -5), (4, 1), (6, 1), (56, 1), (1, -6), (0, 1),
+    (6, 1), (54, 1), (1, -5), (4, 1), (6, 1), (57, 1), (1, -6), (4, 1), (6, 1), (58, 1), (1, -6), (4, 1),
+    (6, 2), (59, 1), (1, -6), (4, 1), (6, 2), (60, 1), (1, -6), (0, 1), (6, 1), (61, 1), (1, -7), (0, 1),
+    (6, 1), (61, 1), (1, -7), (4, 1), (6, 1), (62, 1), (1, -8), (0, 1), (6, 1), (61, 1), (1, -7), (4, 1),
+    (6, 1), (63, 1), (1, -8), (0, 1), (6, 1), (61, 1), (1, -7), (4, 1), (6, 1), (64, 1), (1, -8), (0, 1),
+    (6, 1), (61, 1), (1, -7), (4, 1), (6, 1), (65, 1), (1, -8), (4, 1), (6, 1), (66, 1), (1, -8), (4, 1),
+    (6, 2), (67, 1), (1, -8), (4, 1), (6, 2), (68, 1), (1, -8), (4, 1), (6, 2), (69, 1), (1, -8), (4, 1),
+    (6, 1), (1, -1), (0, 1), (6, 1), (2, 1), (3, 1), (4, 1), (6, 1), (1, -3), (0, 1), (6, 1), (32, 1),
+    (1, -2), (2, 1), (3, 1), (4, 1), (6, 1), (1, -3), (0, 1), (6, 1), (32, 1), (1, -2), (4, 1), (6, 2),
+    (7, 1), (1, -3), (4, 1), (6, 1), (70, 1), (1, -5), (0, 1), (6, 1), (34, 1), (1, -4), (4, 1), (6, 1),
+    (71, 1), (1, -5), (0, 1), (6, 1), (34, 1), (1, -4), (4, 1), (6, 1), (37, 1), (1, -5), (0, 1), (6, 1),
+    (34, 1), (1, -4), (4, 1), (6, 2), (38, 1), (1, -5), (4, 1), (6, 2), (39, 1), (1, -5), (4, 1), (6, 1),
+    (72, 1), (1, -7), (0, 1), (6, 1), (40, 1), (1, -6), (4, 1), (6, 1), (73, 1), (1, -7), (0, 1), (6, 1),
+    (40, 1), (1, -6), (4, 1), (6, 1), (74, 1), (1, -7), (0, 1), (6, 1), (40, 1), (1, -6), (4, 1), (6, 1),
+    (44, 1), (1, -7), (0, 1), (6, 1), (40, 1), (1, -6), (4, 1), (6, 2), (45, 1), (1, -7), (4, 1), (6, 2),
+    (46, 1), (1, -7), (4, 1), (6, 2), (47, 1), (1, -7), (0, 1), (4, 1), (6, 1), (7, 1), (1, -1), (4, 1),
+    (6, 1), (75, 1), (1, -2), (0, 1), (3, 1), (4, 1), (6, 1), (76, 1), (1, -3), (4, 1), (6, 1), (77, 1),
+    (1, -4), (0, 1), (3, 1), (4, 1), (6, 1), (76, 1), (1, -3), (4, 1), (6, 1), (78, 1), (1, -4), (4, 2),
+    (6, 2), (7, 2), (1, -4), (0, 1), (4, 2), (6, 2), (7, 1), (1, -3), (0, 1), (4, 1), (6, 1), (79, 1),
+    (1, -5), (4, 1), (6, 1), (80, 1), (1, -6), (0, 1), (4, 1), (6, 1), (81, 1), (1, -5), (4, 1), (6, 1),
+    (82, 1), (1, -6), (0, 1), (4, 1), (6, 1), (83, 1), (1, -5), (4, 1), (6, 1), (84, 1), (1, -6), (4, 2),
+    (6, 2), (85, 1), (1, -6), (0, 1), (4, 2), (6, 2), (86, 1), (1, -5), (3, 1), (4, 2), (6, 2), (87, 1),
+    (1, -6), (0, 1), (4, 2), (6, 2), (88, 1), (1, -5), (4, 3), (6, 3), (7, 2), (1, -6), (0, 1), (4, 1),
+    (6, 1), (89, 1), (1, -7), (4, 1), (6, 1), (90, 1), (1, -8), (0, 1), (4, 1), (6, 1), (91, 1), (1, -7),
+    (4, 1), (6, 1), (92, 1), (1, -8), (0, 1), (4, 1), (6, 1), (93, 1), (1, -7), (4, 1), (6, 1), (94, 1),
+    (1, -8), (0, 1), (4, 1), (6, 1), (95, 1), (1, -7), (4, 1), (6, 1), (96, 1), (1, -8), (4, 2), (6, 2),
+    (97, 1), (1, -8), (0, 1), (4, 2), (6, 2), (98, 1), (1, -7), (4, 2), (6, 2), (99, 1), (1, -8), (0, 1),
+    (4, 2), (6, 2), (100, 1), (1, -7), (4, 2), (6, 2), (101, 1), (1, -8), (0, 1), (4, 2), (6, 2),
+    (102, 1), (1, -7), (4, 3), (6, 3), (103, 1), (1, -8), (4, 3), (6, 3), (7, 2), (104, 1), (1, -8),
+];
+/// Coefficient k's powers are POWERS[COEFFICIENT_START[k]..COEFFICIENT_START[k + 1]].
+static COEFFICIENT_START: [u32; COEFFICIENTS + 1] = [
+    0, 1, 5, 9, 12, 16, 20, 24, 27, 31, 34, 38, 43, 47, 51, 54, 58, 61, 65, 68, 72, 77, 82, 86, 90, 93,
+    97, 100, 104, 107, 111, 114, 118, 123, 128, 133, 134, 136, 138, 140, 142, 144, 146, 148, 150, 152,
+    153, 154, 156, 159, 162, 165, 168, 172, 176, 179, 182, 185, 188, 191, 194, 197, 201, 205, 208, 211,
+    214, 217, 220, 223, 226, 229, 232, 236, 240, 244, 246, 250, 254, 258, 262, 266, 270, 274, 278, 282,
+    286, 290, 294, 298, 302, 306, 310, 314, 318, 322, 326, 330, 334, 338, 342, 346, 350, 354, 358, 362,
+    366, 370, 374, 378, 382, 385, 387, 392, 396, 401, 405, 409, 413, 417, 421, 425, 429, 433, 437, 441,
+    445, 449, 453, 457, 461, 465, 469, 473, 477, 481, 485, 485, 490, 494, 500, 504, 510, 514, 518, 523,
+    528, 532, 537, 541, 546, 550, 554, 559, 564, 569, 573, 578, 582, 587, 591, 596, 600, 605, 609, 613,
+    618, 622, 627, 631, 636, 640, 645,
+];
 
 /// All coefficient functions at one parameter point.
 #[derive(Clone, Debug, PartialEq)]
@@ -1025,303 +854,14 @@ pub struct Coefficients {
 /// vanishes, or the coefficient that overflows.
 pub fn coefficients(alpha: f64, beta: f64, v0: f64) -> Result<Coefficients, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f2 = factor2(alpha, beta, v0);
-    let f3 = factor3(alpha, beta, v0);
-    let f4 = factor4(alpha, beta, v0);
-    let f5 = factor5(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f7 = factor7(alpha, beta, v0);
-    let f8 = factor8(alpha, beta, v0);
-    let f9 = factor9(alpha, beta, v0);
-    let f10 = factor10(alpha, beta, v0);
-    let f11 = factor11(alpha, beta, v0);
-    let f12 = factor12(alpha, beta, v0);
-    let f13 = factor13(alpha, beta, v0);
-    let f14 = factor14(alpha, beta, v0);
-    let f15 = factor15(alpha, beta, v0);
-    let f16 = factor16(alpha, beta, v0);
-    let f17 = factor17(alpha, beta, v0);
-    let f18 = factor18(alpha, beta, v0);
-    let f19 = factor19(alpha, beta, v0);
-    let f20 = factor20(alpha, beta, v0);
-    let f21 = factor21(alpha, beta, v0);
-    let f22 = factor22(alpha, beta, v0);
-    let f23 = factor23(alpha, beta, v0);
-    let f24 = factor24(alpha, beta, v0);
-    let f25 = factor25(alpha, beta, v0);
-    let f26 = factor26(alpha, beta, v0);
-    let f27 = factor27(alpha, beta, v0);
-    let f28 = factor28(alpha, beta, v0);
-    let f29 = factor29(alpha, beta, v0);
-    let f30 = factor30(alpha, beta, v0);
-    let f31 = factor31(alpha, beta, v0);
-    let f32 = factor32(alpha, beta, v0);
-    let f33 = factor33(alpha, beta, v0);
-    let f34 = factor34(alpha, beta, v0);
-    let f35 = factor35(alpha, beta, v0);
-    let f36 = factor36(alpha, beta, v0);
-    let f37 = factor37(alpha, beta, v0);
-    let f38 = factor38(alpha, beta, v0);
-    let f39 = factor39(alpha, beta, v0);
-    let f40 = factor40(alpha, beta, v0);
-    let f41 = factor41(alpha, beta, v0);
-    let f42 = factor42(alpha, beta, v0);
-    let f43 = factor43(alpha, beta, v0);
-    let f44 = factor44(alpha, beta, v0);
-    let f45 = factor45(alpha, beta, v0);
-    let f46 = factor46(alpha, beta, v0);
-    let f47 = factor47(alpha, beta, v0);
-    let f48 = factor48(alpha, beta, v0);
-    let f49 = factor49(alpha, beta, v0);
-    let f50 = factor50(alpha, beta, v0);
-    let f51 = factor51(alpha, beta, v0);
-    let f52 = factor52(alpha, beta, v0);
-    let f53 = factor53(alpha, beta, v0);
-    let f54 = factor54(alpha, beta, v0);
-    let f55 = factor55(alpha, beta, v0);
-    let f56 = factor56(alpha, beta, v0);
-    let f57 = factor57(alpha, beta, v0);
-    let f58 = factor58(alpha, beta, v0);
-    let f59 = factor59(alpha, beta, v0);
-    let f60 = factor60(alpha, beta, v0);
-    let f61 = factor61(alpha, beta, v0);
-    let f62 = factor62(alpha, beta, v0);
-    let f63 = factor63(alpha, beta, v0);
-    let f64 = factor64(alpha, beta, v0);
-    let f65 = factor65(alpha, beta, v0);
-    let f66 = factor66(alpha, beta, v0);
-    let f67 = factor67(alpha, beta, v0);
-    let f68 = factor68(alpha, beta, v0);
-    let f69 = factor69(alpha, beta, v0);
-    let f70 = factor70(alpha, beta, v0);
-    let f71 = factor71(alpha, beta, v0);
-    let f72 = factor72(alpha, beta, v0);
-    let f73 = factor73(alpha, beta, v0);
-    let f74 = factor74(alpha, beta, v0);
-    let f75 = factor75(alpha, beta, v0);
-    let f76 = factor76(alpha, beta, v0);
-    let f77 = factor77(alpha, beta, v0);
-    let f78 = factor78(alpha, beta, v0);
-    let f79 = factor79(alpha, beta, v0);
-    let f80 = factor80(alpha, beta, v0);
-    let f81 = factor81(alpha, beta, v0);
-    let f82 = factor82(alpha, beta, v0);
-    let f83 = factor83(alpha, beta, v0);
-    let f84 = factor84(alpha, beta, v0);
-    let f85 = factor85(alpha, beta, v0);
-    let f86 = factor86(alpha, beta, v0);
-    let f87 = factor87(alpha, beta, v0);
-    let f88 = factor88(alpha, beta, v0);
-    let f89 = factor89(alpha, beta, v0);
-    let f90 = factor90(alpha, beta, v0);
-    let f91 = factor91(alpha, beta, v0);
-    let f92 = factor92(alpha, beta, v0);
-    let f93 = factor93(alpha, beta, v0);
-    let f94 = factor94(alpha, beta, v0);
-    let f95 = factor95(alpha, beta, v0);
-    let f96 = factor96(alpha, beta, v0);
-    let f97 = factor97(alpha, beta, v0);
-    let f98 = factor98(alpha, beta, v0);
-    let f99 = factor99(alpha, beta, v0);
-    let f100 = factor100(alpha, beta, v0);
-    let f101 = factor101(alpha, beta, v0);
-    let f102 = factor102(alpha, beta, v0);
-    let f103 = factor103(alpha, beta, v0);
-    let f104 = factor104(alpha, beta, v0);
-    let f4_2 = f4.powi(2);
-    let f4_3 = f4.powi(3);
-    let f6_2 = f6.powi(2);
-    let f6_3 = f6.powi(3);
-    let f7_2 = f7.powi(2);
-    let inv_f1_2 = inv_f1.powi(2);
-    let inv_f1_3 = inv_f1.powi(3);
-    let inv_f1_4 = inv_f1.powi(4);
-    let inv_f1_5 = inv_f1.powi(5);
-    let inv_f1_6 = inv_f1.powi(6);
-    let inv_f1_7 = inv_f1.powi(7);
-    let inv_f1_8 = inv_f1.powi(8);
-    let inv_f1_9 = inv_f1.powi(9);
-    let values = [
-        f0,
-        0.25 * f0 * f2 * f3 * inv_f1_2,
-        (-0.25) * f0 * f2 * f3 * inv_f1_2,
-        0.25 * f4 * f5 * inv_f1_3,
-        0.5 * f4 * f6 * f7 * inv_f1_3,
-        0.015625 * f0 * f3 * f8 * inv_f1_4,
-        (-0.020833333333333332) * f0 * f3 * f8 * inv_f1_4,
-        0.020833333333333332 * f4 * f9 * inv_f1_5,
-        0.005208333333333333 * f0 * f3 * f8 * inv_f1_4,
-        (-0.005208333333333333) * f4 * f10 * inv_f1_5,
-        (-0.0625) * f4 * f6 * f11 * inv_f1_5,
-        0.125 * f3 * f4 * f6 * f12 * inv_f1_5,
-        0.00043402777777777775 * f0 * f3 * f13 * inv_f1_6,
-        (-0.0006510416666666666) * f0 * f3 * f13 * inv_f1_6,
-        0.0006510416666666666 * f4 * f14 * inv_f1_7,
-        0.00026041666666666666 * f0 * f3 * f13 * inv_f1_6,
-        (-0.00013020833333333333) * f4 * f15 * inv_f1_7,
-        (-4.340277777777778e-5) * f0 * f3 * f13 * inv_f1_6,
-        4.340277777777778e-5 * f4 * f16 * inv_f1_7,
-        (-0.0026041666666666665) * f4 * f6 * f17 * inv_f1_7,
-        (-0.005208333333333333) * f3 * f4 * f6 * f18 * inv_f1_7,
-        0.0026041666666666665 * f3 * f4 * f6 * f19 * inv_f1_7,
-        6.781684027777777e-6 * f0 * f3 * f20 * inv_f1_8,
-        (-1.0850694444444445e-5) * f0 * f3 * f20 * inv_f1_8,
-        5.4253472222222224e-6 * f4 * f21 * inv_f1_9,
-        5.4253472222222224e-6 * f0 * f3 * f20 * inv_f1_8,
-        (-5.4253472222222224e-6) * f4 * f22 * inv_f1_9,
-        (-1.5500992063492063e-6) * f0 * f3 * f20 * inv_f1_8,
-        2.5834986772486774e-7 * f4 * f23 * inv_f1_9,
-        1.937624007936508e-7 * f0 * f3 * f20 * inv_f1_8,
-        (-1.937624007936508e-7) * f4 * f24 * inv_f1_9,
-        5.425347222222222e-5 * f4 * f6 * f25 * inv_f1_9,
-        0.0003255208333333333 * f3 * f4 * f6 * f26 * inv_f1_9,
-        (-6.510416666666667e-5) * f3 * f4 * f6 * f27 * inv_f1_9,
-        2.170138888888889e-5 * f3 * f4 * f6 * f28 * inv_f1_9,
-        -inv_f1_2,
-        0.25 * f29 * inv_f1_4,
-        (-0.25) * f29 * inv_f1_4,
-        (-0.010416666666666666) * f30 * inv_f1_6,
-        0.015625 * f30 * inv_f1_6,
-        (-0.005208333333333333) * f30 * inv_f1_6,
-        0.00021701388888888888 * f31 * inv_f1_8,
-        (-0.000390625) * f31 * inv_f1_8,
-        0.00021701388888888888 * f31 * inv_f1_8,
-        (-4.340277777777778e-5) * f31 * inv_f1_8,
-        f0,
-        -f0,
-        f4 * inv_f1,
-        0.1111111111111111 * f0 * f32 * inv_f1_2,
-        (-0.125) * f0 * f32 * inv_f1_2,
-        0.125 * f4 * f33 * inv_f1_3,
-        0.013888888888888888 * f0 * f32 * inv_f1_2,
-        (-0.041666666666666664) * f2 * f3 * f4 * inv_f1_3,
-        (-0.5) * f4 * f6 * f7 * inv_f1_3,
-        0.0044444444444444444 * f0 * f34 * inv_f1_4,
-        (-0.005208333333333333) * f0 * f34 * inv_f1_4,
-        0.005208333333333333 * f4 * f35 * inv_f1_5,
-        0.0008680555555555555 * f0 * f34 * inv_f1_4,
-        (-0.00028935185185185184) * f4 * f36 * inv_f1_5,
-        (-0.00010416666666666667) * f0 * f34 * inv_f1_4,
-        0.0005208333333333333 * f4 * f37 * inv_f1_5,
-        0.0625 * f4 * f6 * f38 * inv_f1_5,
-        (-0.006944444444444444) * f4 * f6 * f39 * inv_f1_5,
-        9.070294784580499e-5 * f0 * f40 * inv_f1_6,
-        (-0.00010850694444444444) * f0 * f40 * inv_f1_6,
-        0.00010850694444444444 * f4 * f41 * inv_f1_7,
-        2.170138888888889e-5 * f0 * f40 * inv_f1_6,
-        (-7.2337962962962966e-6) * f4 * f42 * inv_f1_7,
-        (-4.340277777777778e-6) * f0 * f40 * inv_f1_6,
-        8.680555555555556e-7 * f4 * f43 * inv_f1_7,
-        4.428854875283447e-7 * f0 * f40 * inv_f1_6,
-        (-3.1001984126984127e-6) * f4 * f44 * inv_f1_7,
-        (-0.0026041666666666665) * f4 * f6 * f45 * inv_f1_7,
-        0.00043402777777777775 * f4 * f6 * f46 * inv_f1_7,
-        (-5.208333333333334e-5) * f4 * f6 * f47 * inv_f1_7,
-        f0 * f1,
-        0.25 * f0 * f6 * f48 * inv_f1,
-        (-0.25) * f0 * f6 * f48 * inv_f1,
-        0.25 * f4 * f6 * f48 * inv_f1_2,
-        0.5 * f4 * f6 * f7 * inv_f1_2,
-        (-0.015625) * f0 * f6 * f49 * inv_f1_3,
-        0.020833333333333332 * f0 * f6 * f49 * inv_f1_3,
-        (-0.020833333333333332) * f4 * f6_2 * f50 * inv_f1_4,
-        (-0.005208333333333333) * f0 * f6 * f49 * inv_f1_3,
-        (-0.005208333333333333) * f4 * f6 * f51 * inv_f1_4,
-        (-0.0625) * f4 * f6 * f52 * inv_f1_4,
-        (-0.125) * f4 * f6_2 * f53 * inv_f1_4,
-        0.00043402777777777775 * f0 * f6 * f54 * inv_f1_5,
-        (-0.0006510416666666666) * f0 * f6 * f54 * inv_f1_5,
-        (-0.0006510416666666666) * f4 * f6 * f55 * inv_f1_6,
-        0.00026041666666666666 * f0 * f6 * f54 * inv_f1_5,
-        0.00013020833333333333 * f4 * f6 * f56 * inv_f1_6,
-        (-4.340277777777778e-5) * f0 * f6 * f54 * inv_f1_5,
-        (-4.340277777777778e-5) * f4 * f6 * f57 * inv_f1_6,
-        (-0.0026041666666666665) * f4 * f6 * f58 * inv_f1_6,
-        0.005208333333333333 * f4 * f6_2 * f59 * inv_f1_6,
-        (-0.0026041666666666665) * f4 * f6_2 * f60 * inv_f1_6,
-        (-6.781684027777777e-6) * f0 * f6 * f61 * inv_f1_7,
-        1.0850694444444445e-5 * f0 * f6 * f61 * inv_f1_7,
-        5.4253472222222224e-6 * f4 * f6 * f62 * inv_f1_8,
-        (-5.4253472222222224e-6) * f0 * f6 * f61 * inv_f1_7,
-        (-5.4253472222222224e-6) * f4 * f6 * f63 * inv_f1_8,
-        1.5500992063492063e-6 * f0 * f6 * f61 * inv_f1_7,
-        2.5834986772486774e-7 * f4 * f6 * f64 * inv_f1_8,
-        (-1.937624007936508e-7) * f0 * f6 * f61 * inv_f1_7,
-        (-1.937624007936508e-7) * f4 * f6 * f65 * inv_f1_8,
-        5.425347222222222e-5 * f4 * f6 * f66 * inv_f1_8,
-        (-0.0003255208333333333) * f4 * f6_2 * f67 * inv_f1_8,
-        6.510416666666667e-5 * f4 * f6_2 * f68 * inv_f1_8,
-        (-2.170138888888889e-5) * f4 * f6_2 * f69 * inv_f1_8,
-        f4 * f6 * inv_f1,
-        f0 * f6,
-        0.125 * f2 * f3 * f4 * f6 * inv_f1_3,
-        0.125 * f0 * f6 * f32 * inv_f1_2,
-        (-0.125) * f2 * f3 * f4 * f6 * inv_f1_3,
-        (-0.041666666666666664) * f0 * f6 * f32 * inv_f1_2,
-        0.5 * f4 * f6_2 * f7 * inv_f1_3,
-        0.005208333333333333 * f4 * f6 * f70 * inv_f1_5,
-        0.005208333333333333 * f0 * f6 * f34 * inv_f1_4,
-        (-0.0078125) * f4 * f6 * f71 * inv_f1_5,
-        (-0.0026041666666666665) * f0 * f6 * f34 * inv_f1_4,
-        0.0026041666666666665 * f4 * f6 * f37 * inv_f1_5,
-        0.0005208333333333333 * f0 * f6 * f34 * inv_f1_4,
-        (-0.0625) * f4 * f6_2 * f38 * inv_f1_5,
-        0.020833333333333332 * f4 * f6_2 * f39 * inv_f1_5,
-        0.00010850694444444444 * f4 * f6 * f72 * inv_f1_7,
-        0.00010850694444444444 * f0 * f6 * f40 * inv_f1_6,
-        (-0.0001953125) * f4 * f6 * f73 * inv_f1_7,
-        (-6.510416666666667e-5) * f0 * f6 * f40 * inv_f1_6,
-        0.00010850694444444444 * f4 * f6 * f74 * inv_f1_7,
-        2.170138888888889e-5 * f0 * f6 * f40 * inv_f1_6,
-        (-2.170138888888889e-5) * f4 * f6 * f44 * inv_f1_7,
-        (-3.1001984126984127e-6) * f0 * f6 * f40 * inv_f1_6,
-        0.0026041666666666665 * f4 * f6_2 * f45 * inv_f1_7,
-        (-0.0013020833333333333) * f4 * f6_2 * f46 * inv_f1_7,
-        0.00026041666666666666 * f4 * f6_2 * f47 * inv_f1_7,
-        1.0,
-        f0 * f4 * f6 * f7 * inv_f1,
-        f4 * f6 * f75 * inv_f1_2,
-        (-0.125) * f0 * f3 * f4 * f6 * f76 * inv_f1_3,
-        (-0.125) * f4 * f6 * f77 * inv_f1_4,
-        0.125 * f0 * f3 * f4 * f6 * f76 * inv_f1_3,
-        0.041666666666666664 * f4 * f6 * f78 * inv_f1_4,
-        0.5 * f4_2 * f6_2 * f7_2 * inv_f1_4,
-        f0 * f4_2 * f6_2 * f7 * inv_f1_3,
-        (-0.005208333333333333) * f0 * f4 * f6 * f79 * inv_f1_5,
-        0.005208333333333333 * f4 * f6 * f80 * inv_f1_6,
-        0.0078125 * f0 * f4 * f6 * f81 * inv_f1_5,
-        (-0.0026041666666666665) * f4 * f6 * f82 * inv_f1_6,
-        (-0.0026041666666666665) * f0 * f4 * f6 * f83 * inv_f1_5,
-        0.0005208333333333333 * f4 * f6 * f84 * inv_f1_6,
-        (-0.125) * f4_2 * f6_2 * f85 * inv_f1_6,
-        (-0.125) * f0 * f4_2 * f6_2 * f86 * inv_f1_5,
-        0.0625 * f3 * f4_2 * f6_2 * f87 * inv_f1_6,
-        0.041666666666666664 * f0 * f4_2 * f6_2 * f88 * inv_f1_5,
-        0.25 * f4_3 * f6_3 * f7_2 * inv_f1_6,
-        0.00010850694444444444 * f0 * f4 * f6 * f89 * inv_f1_7,
-        (-0.00010850694444444444) * f4 * f6 * f90 * inv_f1_8,
-        (-0.0001953125) * f0 * f4 * f6 * f91 * inv_f1_7,
-        6.510416666666667e-5 * f4 * f6 * f92 * inv_f1_8,
-        0.00010850694444444444 * f0 * f4 * f6 * f93 * inv_f1_7,
-        (-2.170138888888889e-5) * f4 * f6 * f94 * inv_f1_8,
-        (-2.170138888888889e-5) * f0 * f4 * f6 * f95 * inv_f1_7,
-        3.1001984126984127e-6 * f4 * f6 * f96 * inv_f1_8,
-        (-0.0026041666666666665) * f4_2 * f6_2 * f97 * inv_f1_8,
-        0.005208333333333333 * f0 * f4_2 * f6_2 * f98 * inv_f1_7,
-        0.00390625 * f4_2 * f6_2 * f99 * inv_f1_8,
-        (-0.0026041666666666665) * f0 * f4_2 * f6_2 * f100 * inv_f1_7,
-        (-0.0013020833333333333) * f4_2 * f6_2 * f101 * inv_f1_8,
-        0.0005208333333333333 * f0 * f4_2 * f6_2 * f102 * inv_f1_7,
-        (-0.03125) * f4_3 * f6_3 * f103 * inv_f1_8,
-        (-0.010416666666666666) * f4_3 * f6_3 * f7_2 * f104 * inv_f1_8,
-    ];
-    for (value, name) in values.iter().zip(NAMES) {
-        if !value.is_finite() {
-            return Err(DomainError::Overflow { coefficient: name });
-        }
+    let m = monomials(&[alpha, beta, v0]);
+    let mut f = [0.0; FACTORS];
+    for (i, f) in f.iter_mut().enumerate() {
+        *f = checked_factor(i, &m)?;
+    }
+    let mut values = [0.0; COEFFICIENTS];
+    for (k, value) in values.iter_mut().enumerate() {
+        *value = product(k, |i| f[i])?;
     }
     Ok(Coefficients { values })
 }
@@ -1534,13 +1074,7 @@ impl Coefficients {
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps0_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let value: f64 = f0;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps0_t0_cos0" })
-    }
+    coefficient(0, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps2_t0_cos0`:
@@ -1553,18 +1087,7 @@ pub fn v_eps0_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps2_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f2 = factor2(alpha, beta, v0);
-    let f3 = factor3(alpha, beta, v0);
-    let inv_f1_2 = inv_f1.powi(2);
-    let value: f64 = 0.25 * f0 * f2 * f3 * inv_f1_2;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps2_t0_cos0" })
-    }
+    coefficient(1, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps2_t0_cos2`:
@@ -1577,18 +1100,7 @@ pub fn v_eps2_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps2_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f2 = factor2(alpha, beta, v0);
-    let f3 = factor3(alpha, beta, v0);
-    let inv_f1_2 = inv_f1.powi(2);
-    let value: f64 = (-0.25) * f0 * f2 * f3 * inv_f1_2;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps2_t0_cos2" })
-    }
+    coefficient(2, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps2_t0_sin2`:
@@ -1601,17 +1113,7 @@ pub fn v_eps2_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps2_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f5 = factor5(alpha, beta, v0);
-    let inv_f1_3 = inv_f1.powi(3);
-    let value: f64 = 0.25 * f4 * f5 * inv_f1_3;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps2_t0_sin2" })
-    }
+    coefficient(3, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps2_t1_cos0`:
@@ -1624,18 +1126,7 @@ pub fn v_eps2_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps2_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f7 = factor7(alpha, beta, v0);
-    let inv_f1_3 = inv_f1.powi(3);
-    let value: f64 = 0.5 * f4 * f6 * f7 * inv_f1_3;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps2_t1_cos0" })
-    }
+    coefficient(4, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps4_t0_cos0`:
@@ -1648,18 +1139,7 @@ pub fn v_eps2_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps4_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f8 = factor8(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = 0.015625 * f0 * f3 * f8 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps4_t0_cos0" })
-    }
+    coefficient(5, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps4_t0_cos2`:
@@ -1672,18 +1152,7 @@ pub fn v_eps4_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps4_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f8 = factor8(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = (-0.020833333333333332) * f0 * f3 * f8 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps4_t0_cos2" })
-    }
+    coefficient(6, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps4_t0_sin2`:
@@ -1696,17 +1165,7 @@ pub fn v_eps4_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps4_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f9 = factor9(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = 0.020833333333333332 * f4 * f9 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps4_t0_sin2" })
-    }
+    coefficient(7, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps4_t0_cos4`:
@@ -1719,18 +1178,7 @@ pub fn v_eps4_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps4_t0_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f8 = factor8(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = 0.005208333333333333 * f0 * f3 * f8 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps4_t0_cos4" })
-    }
+    coefficient(8, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps4_t0_sin4`:
@@ -1743,17 +1191,7 @@ pub fn v_eps4_t0_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps4_t0_sin4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f10 = factor10(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = (-0.005208333333333333) * f4 * f10 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps4_t0_sin4" })
-    }
+    coefficient(9, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps4_t1_cos0`:
@@ -1766,18 +1204,7 @@ pub fn v_eps4_t0_sin4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps4_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f11 = factor11(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = (-0.0625) * f4 * f6 * f11 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps4_t1_cos0" })
-    }
+    coefficient(10, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps4_t1_cos2`:
@@ -1790,19 +1217,7 @@ pub fn v_eps4_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps4_t1_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f12 = factor12(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = 0.125 * f3 * f4 * f6 * f12 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps4_t1_cos2" })
-    }
+    coefficient(11, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps6_t0_cos0`:
@@ -1815,18 +1230,7 @@ pub fn v_eps4_t1_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps6_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f13 = factor13(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = 0.00043402777777777775 * f0 * f3 * f13 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps6_t0_cos0" })
-    }
+    coefficient(12, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps6_t0_cos2`:
@@ -1839,18 +1243,7 @@ pub fn v_eps6_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps6_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f13 = factor13(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = (-0.0006510416666666666) * f0 * f3 * f13 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps6_t0_cos2" })
-    }
+    coefficient(13, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps6_t0_sin2`:
@@ -1863,17 +1256,7 @@ pub fn v_eps6_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps6_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f14 = factor14(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 0.0006510416666666666 * f4 * f14 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps6_t0_sin2" })
-    }
+    coefficient(14, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps6_t0_cos4`:
@@ -1886,18 +1269,7 @@ pub fn v_eps6_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps6_t0_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f13 = factor13(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = 0.00026041666666666666 * f0 * f3 * f13 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps6_t0_cos4" })
-    }
+    coefficient(15, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps6_t0_sin4`:
@@ -1910,17 +1282,7 @@ pub fn v_eps6_t0_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps6_t0_sin4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f15 = factor15(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-0.00013020833333333333) * f4 * f15 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps6_t0_sin4" })
-    }
+    coefficient(16, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps6_t0_cos6`:
@@ -1933,18 +1295,7 @@ pub fn v_eps6_t0_sin4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps6_t0_cos6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f13 = factor13(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = (-4.340277777777778e-5) * f0 * f3 * f13 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps6_t0_cos6" })
-    }
+    coefficient(17, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps6_t0_sin6`:
@@ -1957,17 +1308,7 @@ pub fn v_eps6_t0_cos6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps6_t0_sin6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f16 = factor16(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 4.340277777777778e-5 * f4 * f16 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps6_t0_sin6" })
-    }
+    coefficient(18, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps6_t1_cos0`:
@@ -1980,18 +1321,7 @@ pub fn v_eps6_t0_sin6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps6_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f17 = factor17(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-0.0026041666666666665) * f4 * f6 * f17 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps6_t1_cos0" })
-    }
+    coefficient(19, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps6_t1_cos2`:
@@ -2004,19 +1334,7 @@ pub fn v_eps6_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps6_t1_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f18 = factor18(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-0.005208333333333333) * f3 * f4 * f6 * f18 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps6_t1_cos2" })
-    }
+    coefficient(20, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps6_t1_cos4`:
@@ -2029,19 +1347,7 @@ pub fn v_eps6_t1_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps6_t1_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f19 = factor19(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 0.0026041666666666665 * f3 * f4 * f6 * f19 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps6_t1_cos4" })
-    }
+    coefficient(21, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps8_t0_cos0`:
@@ -2054,18 +1360,7 @@ pub fn v_eps6_t1_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps8_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f20 = factor20(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = 6.781684027777777e-6 * f0 * f3 * f20 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps8_t0_cos0" })
-    }
+    coefficient(22, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps8_t0_cos2`:
@@ -2078,18 +1373,7 @@ pub fn v_eps8_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps8_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f20 = factor20(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = (-1.0850694444444445e-5) * f0 * f3 * f20 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps8_t0_cos2" })
-    }
+    coefficient(23, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps8_t0_sin2`:
@@ -2102,17 +1386,7 @@ pub fn v_eps8_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps8_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f21 = factor21(alpha, beta, v0);
-    let inv_f1_9 = inv_f1.powi(9);
-    let value: f64 = 5.4253472222222224e-6 * f4 * f21 * inv_f1_9;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps8_t0_sin2" })
-    }
+    coefficient(24, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps8_t0_cos4`:
@@ -2125,18 +1399,7 @@ pub fn v_eps8_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps8_t0_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f20 = factor20(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = 5.4253472222222224e-6 * f0 * f3 * f20 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps8_t0_cos4" })
-    }
+    coefficient(25, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps8_t0_sin4`:
@@ -2149,17 +1412,7 @@ pub fn v_eps8_t0_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps8_t0_sin4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f22 = factor22(alpha, beta, v0);
-    let inv_f1_9 = inv_f1.powi(9);
-    let value: f64 = (-5.4253472222222224e-6) * f4 * f22 * inv_f1_9;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps8_t0_sin4" })
-    }
+    coefficient(26, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps8_t0_cos6`:
@@ -2172,18 +1425,7 @@ pub fn v_eps8_t0_sin4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps8_t0_cos6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f20 = factor20(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = (-1.5500992063492063e-6) * f0 * f3 * f20 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps8_t0_cos6" })
-    }
+    coefficient(27, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps8_t0_sin6`:
@@ -2196,17 +1438,7 @@ pub fn v_eps8_t0_cos6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps8_t0_sin6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f23 = factor23(alpha, beta, v0);
-    let inv_f1_9 = inv_f1.powi(9);
-    let value: f64 = 2.5834986772486774e-7 * f4 * f23 * inv_f1_9;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps8_t0_sin6" })
-    }
+    coefficient(28, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps8_t0_cos8`:
@@ -2219,18 +1451,7 @@ pub fn v_eps8_t0_sin6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps8_t0_cos8(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f20 = factor20(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = 1.937624007936508e-7 * f0 * f3 * f20 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps8_t0_cos8" })
-    }
+    coefficient(29, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps8_t0_sin8`:
@@ -2243,17 +1464,7 @@ pub fn v_eps8_t0_cos8(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps8_t0_sin8(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f24 = factor24(alpha, beta, v0);
-    let inv_f1_9 = inv_f1.powi(9);
-    let value: f64 = (-1.937624007936508e-7) * f4 * f24 * inv_f1_9;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps8_t0_sin8" })
-    }
+    coefficient(30, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps8_t1_cos0`:
@@ -2266,18 +1477,7 @@ pub fn v_eps8_t0_sin8(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps8_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f25 = factor25(alpha, beta, v0);
-    let inv_f1_9 = inv_f1.powi(9);
-    let value: f64 = 5.425347222222222e-5 * f4 * f6 * f25 * inv_f1_9;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps8_t1_cos0" })
-    }
+    coefficient(31, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps8_t1_cos2`:
@@ -2290,19 +1490,7 @@ pub fn v_eps8_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps8_t1_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f26 = factor26(alpha, beta, v0);
-    let inv_f1_9 = inv_f1.powi(9);
-    let value: f64 = 0.0003255208333333333 * f3 * f4 * f6 * f26 * inv_f1_9;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps8_t1_cos2" })
-    }
+    coefficient(32, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps8_t1_cos4`:
@@ -2315,19 +1503,7 @@ pub fn v_eps8_t1_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps8_t1_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f27 = factor27(alpha, beta, v0);
-    let inv_f1_9 = inv_f1.powi(9);
-    let value: f64 = (-6.510416666666667e-5) * f3 * f4 * f6 * f27 * inv_f1_9;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps8_t1_cos4" })
-    }
+    coefficient(33, &[alpha, beta, v0])
 }
 
 /// The coefficient `v_eps8_t1_cos6`:
@@ -2340,19 +1516,7 @@ pub fn v_eps8_t1_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn v_eps8_t1_cos6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f28 = factor28(alpha, beta, v0);
-    let inv_f1_9 = inv_f1.powi(9);
-    let value: f64 = 2.170138888888889e-5 * f3 * f4 * f6 * f28 * inv_f1_9;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "v_eps8_t1_cos6" })
-    }
+    coefficient(34, &[alpha, beta, v0])
 }
 
 /// The coefficient `u_eps1_t0_cos1`:
@@ -2365,15 +1529,7 @@ pub fn v_eps8_t1_cos6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn u_eps1_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let inv_f1_2 = inv_f1.powi(2);
-    let value: f64 = -inv_f1_2;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "u_eps1_t0_cos1" })
-    }
+    coefficient(35, &[alpha, beta, v0])
 }
 
 /// The coefficient `u_eps3_t0_cos1`:
@@ -2386,16 +1542,7 @@ pub fn u_eps1_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn u_eps3_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f29 = factor29(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = 0.25 * f29 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "u_eps3_t0_cos1" })
-    }
+    coefficient(36, &[alpha, beta, v0])
 }
 
 /// The coefficient `u_eps3_t0_cos3`:
@@ -2408,16 +1555,7 @@ pub fn u_eps3_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn u_eps3_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f29 = factor29(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = (-0.25) * f29 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "u_eps3_t0_cos3" })
-    }
+    coefficient(37, &[alpha, beta, v0])
 }
 
 /// The coefficient `u_eps5_t0_cos1`:
@@ -2430,16 +1568,7 @@ pub fn u_eps3_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn u_eps5_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f30 = factor30(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = (-0.010416666666666666) * f30 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "u_eps5_t0_cos1" })
-    }
+    coefficient(38, &[alpha, beta, v0])
 }
 
 /// The coefficient `u_eps5_t0_cos3`:
@@ -2452,16 +1581,7 @@ pub fn u_eps5_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn u_eps5_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f30 = factor30(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = 0.015625 * f30 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "u_eps5_t0_cos3" })
-    }
+    coefficient(39, &[alpha, beta, v0])
 }
 
 /// The coefficient `u_eps5_t0_cos5`:
@@ -2474,16 +1594,7 @@ pub fn u_eps5_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn u_eps5_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f30 = factor30(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = (-0.005208333333333333) * f30 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "u_eps5_t0_cos5" })
-    }
+    coefficient(40, &[alpha, beta, v0])
 }
 
 /// The coefficient `u_eps7_t0_cos1`:
@@ -2496,16 +1607,7 @@ pub fn u_eps5_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn u_eps7_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f31 = factor31(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = 0.00021701388888888888 * f31 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "u_eps7_t0_cos1" })
-    }
+    coefficient(41, &[alpha, beta, v0])
 }
 
 /// The coefficient `u_eps7_t0_cos3`:
@@ -2518,16 +1620,7 @@ pub fn u_eps7_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn u_eps7_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f31 = factor31(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = (-0.000390625) * f31 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "u_eps7_t0_cos3" })
-    }
+    coefficient(42, &[alpha, beta, v0])
 }
 
 /// The coefficient `u_eps7_t0_cos5`:
@@ -2540,16 +1633,7 @@ pub fn u_eps7_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn u_eps7_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f31 = factor31(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = 0.00021701388888888888 * f31 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "u_eps7_t0_cos5" })
-    }
+    coefficient(43, &[alpha, beta, v0])
 }
 
 /// The coefficient `u_eps7_t0_cos7`:
@@ -2562,16 +1646,7 @@ pub fn u_eps7_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn u_eps7_t0_cos7(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f31 = factor31(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = (-4.340277777777778e-5) * f31 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "u_eps7_t0_cos7" })
-    }
+    coefficient(44, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps1_t0_cos0`:
@@ -2584,13 +1659,7 @@ pub fn u_eps7_t0_cos7(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps1_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let value: f64 = f0;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps1_t0_cos0" })
-    }
+    coefficient(45, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps1_t0_cos1`:
@@ -2603,13 +1672,7 @@ pub fn theta_eps1_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps1_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let value: f64 = -f0;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps1_t0_cos1" })
-    }
+    coefficient(46, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps1_t0_sin1`:
@@ -2622,15 +1685,7 @@ pub fn theta_eps1_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps1_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let value: f64 = f4 * inv_f1;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps1_t0_sin1" })
-    }
+    coefficient(47, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps3_t0_cos0`:
@@ -2643,17 +1698,7 @@ pub fn theta_eps1_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps3_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f32 = factor32(alpha, beta, v0);
-    let inv_f1_2 = inv_f1.powi(2);
-    let value: f64 = 0.1111111111111111 * f0 * f32 * inv_f1_2;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps3_t0_cos0" })
-    }
+    coefficient(48, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps3_t0_cos1`:
@@ -2666,17 +1711,7 @@ pub fn theta_eps3_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps3_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f32 = factor32(alpha, beta, v0);
-    let inv_f1_2 = inv_f1.powi(2);
-    let value: f64 = (-0.125) * f0 * f32 * inv_f1_2;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps3_t0_cos1" })
-    }
+    coefficient(49, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps3_t0_sin1`:
@@ -2689,17 +1724,7 @@ pub fn theta_eps3_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps3_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f33 = factor33(alpha, beta, v0);
-    let inv_f1_3 = inv_f1.powi(3);
-    let value: f64 = 0.125 * f4 * f33 * inv_f1_3;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps3_t0_sin1" })
-    }
+    coefficient(50, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps3_t0_cos3`:
@@ -2712,17 +1737,7 @@ pub fn theta_eps3_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps3_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f32 = factor32(alpha, beta, v0);
-    let inv_f1_2 = inv_f1.powi(2);
-    let value: f64 = 0.013888888888888888 * f0 * f32 * inv_f1_2;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps3_t0_cos3" })
-    }
+    coefficient(51, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps3_t0_sin3`:
@@ -2735,18 +1750,7 @@ pub fn theta_eps3_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps3_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f2 = factor2(alpha, beta, v0);
-    let f3 = factor3(alpha, beta, v0);
-    let f4 = factor4(alpha, beta, v0);
-    let inv_f1_3 = inv_f1.powi(3);
-    let value: f64 = (-0.041666666666666664) * f2 * f3 * f4 * inv_f1_3;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps3_t0_sin3" })
-    }
+    coefficient(52, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps3_t1_cos1`:
@@ -2759,18 +1763,7 @@ pub fn theta_eps3_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps3_t1_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f7 = factor7(alpha, beta, v0);
-    let inv_f1_3 = inv_f1.powi(3);
-    let value: f64 = (-0.5) * f4 * f6 * f7 * inv_f1_3;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps3_t1_cos1" })
-    }
+    coefficient(53, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps5_t0_cos0`:
@@ -2783,17 +1776,7 @@ pub fn theta_eps3_t1_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps5_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f34 = factor34(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = 0.0044444444444444444 * f0 * f34 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps5_t0_cos0" })
-    }
+    coefficient(54, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps5_t0_cos1`:
@@ -2806,17 +1789,7 @@ pub fn theta_eps5_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps5_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f34 = factor34(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = (-0.005208333333333333) * f0 * f34 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps5_t0_cos1" })
-    }
+    coefficient(55, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps5_t0_sin1`:
@@ -2829,17 +1802,7 @@ pub fn theta_eps5_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps5_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f35 = factor35(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = 0.005208333333333333 * f4 * f35 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps5_t0_sin1" })
-    }
+    coefficient(56, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps5_t0_cos3`:
@@ -2852,17 +1815,7 @@ pub fn theta_eps5_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps5_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f34 = factor34(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = 0.0008680555555555555 * f0 * f34 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps5_t0_cos3" })
-    }
+    coefficient(57, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps5_t0_sin3`:
@@ -2875,17 +1828,7 @@ pub fn theta_eps5_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps5_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f36 = factor36(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = (-0.00028935185185185184) * f4 * f36 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps5_t0_sin3" })
-    }
+    coefficient(58, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps5_t0_cos5`:
@@ -2898,17 +1841,7 @@ pub fn theta_eps5_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps5_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f34 = factor34(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = (-0.00010416666666666667) * f0 * f34 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps5_t0_cos5" })
-    }
+    coefficient(59, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps5_t0_sin5`:
@@ -2921,17 +1854,7 @@ pub fn theta_eps5_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps5_t0_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f37 = factor37(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = 0.0005208333333333333 * f4 * f37 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps5_t0_sin5" })
-    }
+    coefficient(60, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps5_t1_cos1`:
@@ -2944,18 +1867,7 @@ pub fn theta_eps5_t0_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps5_t1_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f38 = factor38(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = 0.0625 * f4 * f6 * f38 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps5_t1_cos1" })
-    }
+    coefficient(61, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps5_t1_cos3`:
@@ -2968,18 +1880,7 @@ pub fn theta_eps5_t1_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps5_t1_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f39 = factor39(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = (-0.006944444444444444) * f4 * f6 * f39 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps5_t1_cos3" })
-    }
+    coefficient(62, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps7_t0_cos0`:
@@ -2992,17 +1893,7 @@ pub fn theta_eps5_t1_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps7_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f40 = factor40(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = 9.070294784580499e-5 * f0 * f40 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps7_t0_cos0" })
-    }
+    coefficient(63, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps7_t0_cos1`:
@@ -3015,17 +1906,7 @@ pub fn theta_eps7_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps7_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f40 = factor40(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = (-0.00010850694444444444) * f0 * f40 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps7_t0_cos1" })
-    }
+    coefficient(64, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps7_t0_sin1`:
@@ -3038,17 +1919,7 @@ pub fn theta_eps7_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps7_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f41 = factor41(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 0.00010850694444444444 * f4 * f41 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps7_t0_sin1" })
-    }
+    coefficient(65, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps7_t0_cos3`:
@@ -3061,17 +1932,7 @@ pub fn theta_eps7_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps7_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f40 = factor40(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = 2.170138888888889e-5 * f0 * f40 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps7_t0_cos3" })
-    }
+    coefficient(66, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps7_t0_sin3`:
@@ -3084,17 +1945,7 @@ pub fn theta_eps7_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps7_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f42 = factor42(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-7.2337962962962966e-6) * f4 * f42 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps7_t0_sin3" })
-    }
+    coefficient(67, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps7_t0_cos5`:
@@ -3107,17 +1958,7 @@ pub fn theta_eps7_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps7_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f40 = factor40(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = (-4.340277777777778e-6) * f0 * f40 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps7_t0_cos5" })
-    }
+    coefficient(68, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps7_t0_sin5`:
@@ -3130,17 +1971,7 @@ pub fn theta_eps7_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps7_t0_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f43 = factor43(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 8.680555555555556e-7 * f4 * f43 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps7_t0_sin5" })
-    }
+    coefficient(69, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps7_t0_cos7`:
@@ -3153,17 +1984,7 @@ pub fn theta_eps7_t0_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps7_t0_cos7(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f40 = factor40(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = 4.428854875283447e-7 * f0 * f40 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps7_t0_cos7" })
-    }
+    coefficient(70, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps7_t0_sin7`:
@@ -3176,17 +1997,7 @@ pub fn theta_eps7_t0_cos7(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps7_t0_sin7(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f44 = factor44(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-3.1001984126984127e-6) * f4 * f44 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps7_t0_sin7" })
-    }
+    coefficient(71, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps7_t1_cos1`:
@@ -3199,18 +2010,7 @@ pub fn theta_eps7_t0_sin7(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps7_t1_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f45 = factor45(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-0.0026041666666666665) * f4 * f6 * f45 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps7_t1_cos1" })
-    }
+    coefficient(72, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps7_t1_cos3`:
@@ -3223,18 +2023,7 @@ pub fn theta_eps7_t1_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps7_t1_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f46 = factor46(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 0.00043402777777777775 * f4 * f6 * f46 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps7_t1_cos3" })
-    }
+    coefficient(73, &[alpha, beta, v0])
 }
 
 /// The coefficient `theta_eps7_t1_cos5`:
@@ -3247,18 +2036,7 @@ pub fn theta_eps7_t1_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn theta_eps7_t1_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f47 = factor47(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-5.208333333333334e-5) * f4 * f6 * f47 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "theta_eps7_t1_cos5" })
-    }
+    coefficient(74, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps0_t0_cos0`:
@@ -3271,14 +2049,7 @@ pub fn theta_eps7_t1_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainE
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps0_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = factor1(alpha, beta, v0);
-    let value: f64 = f0 * f1;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps0_t0_cos0" })
-    }
+    coefficient(75, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps2_t0_cos0`:
@@ -3291,17 +2062,7 @@ pub fn vx_eps0_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps2_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f48 = factor48(alpha, beta, v0);
-    let value: f64 = 0.25 * f0 * f6 * f48 * inv_f1;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps2_t0_cos0" })
-    }
+    coefficient(76, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps2_t0_cos2`:
@@ -3314,17 +2075,7 @@ pub fn vx_eps2_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps2_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f48 = factor48(alpha, beta, v0);
-    let value: f64 = (-0.25) * f0 * f6 * f48 * inv_f1;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps2_t0_cos2" })
-    }
+    coefficient(77, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps2_t0_sin2`:
@@ -3337,18 +2088,7 @@ pub fn vx_eps2_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps2_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f48 = factor48(alpha, beta, v0);
-    let inv_f1_2 = inv_f1.powi(2);
-    let value: f64 = 0.25 * f4 * f6 * f48 * inv_f1_2;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps2_t0_sin2" })
-    }
+    coefficient(78, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps2_t1_cos0`:
@@ -3361,18 +2101,7 @@ pub fn vx_eps2_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps2_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f7 = factor7(alpha, beta, v0);
-    let inv_f1_2 = inv_f1.powi(2);
-    let value: f64 = 0.5 * f4 * f6 * f7 * inv_f1_2;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps2_t1_cos0" })
-    }
+    coefficient(79, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps4_t0_cos0`:
@@ -3385,18 +2114,7 @@ pub fn vx_eps2_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps4_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f49 = factor49(alpha, beta, v0);
-    let inv_f1_3 = inv_f1.powi(3);
-    let value: f64 = (-0.015625) * f0 * f6 * f49 * inv_f1_3;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps4_t0_cos0" })
-    }
+    coefficient(80, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps4_t0_cos2`:
@@ -3409,18 +2127,7 @@ pub fn vx_eps4_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps4_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f49 = factor49(alpha, beta, v0);
-    let inv_f1_3 = inv_f1.powi(3);
-    let value: f64 = 0.020833333333333332 * f0 * f6 * f49 * inv_f1_3;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps4_t0_cos2" })
-    }
+    coefficient(81, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps4_t0_sin2`:
@@ -3433,19 +2140,7 @@ pub fn vx_eps4_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps4_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f50 = factor50(alpha, beta, v0);
-    let f6_2 = f6.powi(2);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = (-0.020833333333333332) * f4 * f6_2 * f50 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps4_t0_sin2" })
-    }
+    coefficient(82, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps4_t0_cos4`:
@@ -3458,18 +2153,7 @@ pub fn vx_eps4_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps4_t0_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f49 = factor49(alpha, beta, v0);
-    let inv_f1_3 = inv_f1.powi(3);
-    let value: f64 = (-0.005208333333333333) * f0 * f6 * f49 * inv_f1_3;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps4_t0_cos4" })
-    }
+    coefficient(83, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps4_t0_sin4`:
@@ -3482,18 +2166,7 @@ pub fn vx_eps4_t0_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps4_t0_sin4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f51 = factor51(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = (-0.005208333333333333) * f4 * f6 * f51 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps4_t0_sin4" })
-    }
+    coefficient(84, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps4_t1_cos0`:
@@ -3506,18 +2179,7 @@ pub fn vx_eps4_t0_sin4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps4_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f52 = factor52(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = (-0.0625) * f4 * f6 * f52 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps4_t1_cos0" })
-    }
+    coefficient(85, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps4_t1_cos2`:
@@ -3530,19 +2192,7 @@ pub fn vx_eps4_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps4_t1_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f53 = factor53(alpha, beta, v0);
-    let f6_2 = f6.powi(2);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = (-0.125) * f4 * f6_2 * f53 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps4_t1_cos2" })
-    }
+    coefficient(86, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps6_t0_cos0`:
@@ -3555,18 +2205,7 @@ pub fn vx_eps4_t1_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps6_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f54 = factor54(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = 0.00043402777777777775 * f0 * f6 * f54 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps6_t0_cos0" })
-    }
+    coefficient(87, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps6_t0_cos2`:
@@ -3579,18 +2218,7 @@ pub fn vx_eps6_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps6_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f54 = factor54(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = (-0.0006510416666666666) * f0 * f6 * f54 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps6_t0_cos2" })
-    }
+    coefficient(88, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps6_t0_sin2`:
@@ -3603,18 +2231,7 @@ pub fn vx_eps6_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps6_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f55 = factor55(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = (-0.0006510416666666666) * f4 * f6 * f55 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps6_t0_sin2" })
-    }
+    coefficient(89, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps6_t0_cos4`:
@@ -3627,18 +2244,7 @@ pub fn vx_eps6_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps6_t0_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f54 = factor54(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = 0.00026041666666666666 * f0 * f6 * f54 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps6_t0_cos4" })
-    }
+    coefficient(90, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps6_t0_sin4`:
@@ -3651,18 +2257,7 @@ pub fn vx_eps6_t0_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps6_t0_sin4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f56 = factor56(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = 0.00013020833333333333 * f4 * f6 * f56 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps6_t0_sin4" })
-    }
+    coefficient(91, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps6_t0_cos6`:
@@ -3675,18 +2270,7 @@ pub fn vx_eps6_t0_sin4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps6_t0_cos6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f54 = factor54(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = (-4.340277777777778e-5) * f0 * f6 * f54 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps6_t0_cos6" })
-    }
+    coefficient(92, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps6_t0_sin6`:
@@ -3699,18 +2283,7 @@ pub fn vx_eps6_t0_cos6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps6_t0_sin6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f57 = factor57(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = (-4.340277777777778e-5) * f4 * f6 * f57 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps6_t0_sin6" })
-    }
+    coefficient(93, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps6_t1_cos0`:
@@ -3723,18 +2296,7 @@ pub fn vx_eps6_t0_sin6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps6_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f58 = factor58(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = (-0.0026041666666666665) * f4 * f6 * f58 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps6_t1_cos0" })
-    }
+    coefficient(94, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps6_t1_cos2`:
@@ -3747,19 +2309,7 @@ pub fn vx_eps6_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps6_t1_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f59 = factor59(alpha, beta, v0);
-    let f6_2 = f6.powi(2);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = 0.005208333333333333 * f4 * f6_2 * f59 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps6_t1_cos2" })
-    }
+    coefficient(95, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps6_t1_cos4`:
@@ -3772,19 +2322,7 @@ pub fn vx_eps6_t1_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps6_t1_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f60 = factor60(alpha, beta, v0);
-    let f6_2 = f6.powi(2);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = (-0.0026041666666666665) * f4 * f6_2 * f60 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps6_t1_cos4" })
-    }
+    coefficient(96, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps8_t0_cos0`:
@@ -3797,18 +2335,7 @@ pub fn vx_eps6_t1_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps8_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f61 = factor61(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-6.781684027777777e-6) * f0 * f6 * f61 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps8_t0_cos0" })
-    }
+    coefficient(97, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps8_t0_cos2`:
@@ -3821,18 +2348,7 @@ pub fn vx_eps8_t0_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps8_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f61 = factor61(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 1.0850694444444445e-5 * f0 * f6 * f61 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps8_t0_cos2" })
-    }
+    coefficient(98, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps8_t0_sin2`:
@@ -3845,18 +2361,7 @@ pub fn vx_eps8_t0_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps8_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f62 = factor62(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = 5.4253472222222224e-6 * f4 * f6 * f62 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps8_t0_sin2" })
-    }
+    coefficient(99, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps8_t0_cos4`:
@@ -3869,18 +2374,7 @@ pub fn vx_eps8_t0_sin2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps8_t0_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f61 = factor61(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-5.4253472222222224e-6) * f0 * f6 * f61 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps8_t0_cos4" })
-    }
+    coefficient(100, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps8_t0_sin4`:
@@ -3893,18 +2387,7 @@ pub fn vx_eps8_t0_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps8_t0_sin4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f63 = factor63(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = (-5.4253472222222224e-6) * f4 * f6 * f63 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps8_t0_sin4" })
-    }
+    coefficient(101, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps8_t0_cos6`:
@@ -3917,18 +2400,7 @@ pub fn vx_eps8_t0_sin4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps8_t0_cos6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f61 = factor61(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 1.5500992063492063e-6 * f0 * f6 * f61 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps8_t0_cos6" })
-    }
+    coefficient(102, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps8_t0_sin6`:
@@ -3941,18 +2413,7 @@ pub fn vx_eps8_t0_cos6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps8_t0_sin6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f64 = factor64(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = 2.5834986772486774e-7 * f4 * f6 * f64 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps8_t0_sin6" })
-    }
+    coefficient(103, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps8_t0_cos8`:
@@ -3965,18 +2426,7 @@ pub fn vx_eps8_t0_sin6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps8_t0_cos8(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f61 = factor61(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-1.937624007936508e-7) * f0 * f6 * f61 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps8_t0_cos8" })
-    }
+    coefficient(104, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps8_t0_sin8`:
@@ -3989,18 +2439,7 @@ pub fn vx_eps8_t0_cos8(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps8_t0_sin8(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f65 = factor65(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = (-1.937624007936508e-7) * f4 * f6 * f65 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps8_t0_sin8" })
-    }
+    coefficient(105, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps8_t1_cos0`:
@@ -4013,18 +2452,7 @@ pub fn vx_eps8_t0_sin8(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps8_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f66 = factor66(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = 5.425347222222222e-5 * f4 * f6 * f66 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps8_t1_cos0" })
-    }
+    coefficient(106, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps8_t1_cos2`:
@@ -4037,19 +2465,7 @@ pub fn vx_eps8_t1_cos0(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps8_t1_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f67 = factor67(alpha, beta, v0);
-    let f6_2 = f6.powi(2);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = (-0.0003255208333333333) * f4 * f6_2 * f67 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps8_t1_cos2" })
-    }
+    coefficient(107, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps8_t1_cos4`:
@@ -4062,19 +2478,7 @@ pub fn vx_eps8_t1_cos2(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps8_t1_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f68 = factor68(alpha, beta, v0);
-    let f6_2 = f6.powi(2);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = 6.510416666666667e-5 * f4 * f6_2 * f68 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps8_t1_cos4" })
-    }
+    coefficient(108, &[alpha, beta, v0])
 }
 
 /// The coefficient `vx_eps8_t1_cos6`:
@@ -4087,19 +2491,7 @@ pub fn vx_eps8_t1_cos4(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vx_eps8_t1_cos6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f69 = factor69(alpha, beta, v0);
-    let f6_2 = f6.powi(2);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = (-2.170138888888889e-5) * f4 * f6_2 * f69 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vx_eps8_t1_cos6" })
-    }
+    coefficient(109, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps1_t0_cos1`:
@@ -4112,16 +2504,7 @@ pub fn vx_eps8_t1_cos6(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps1_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let value: f64 = f4 * f6 * inv_f1;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps1_t0_cos1" })
-    }
+    coefficient(110, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps1_t0_sin1`:
@@ -4134,14 +2517,7 @@ pub fn vy_eps1_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps1_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let value: f64 = f0 * f6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps1_t0_sin1" })
-    }
+    coefficient(111, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps3_t0_cos1`:
@@ -4154,19 +2530,7 @@ pub fn vy_eps1_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps3_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f2 = factor2(alpha, beta, v0);
-    let f3 = factor3(alpha, beta, v0);
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let inv_f1_3 = inv_f1.powi(3);
-    let value: f64 = 0.125 * f2 * f3 * f4 * f6 * inv_f1_3;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps3_t0_cos1" })
-    }
+    coefficient(112, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps3_t0_sin1`:
@@ -4179,18 +2543,7 @@ pub fn vy_eps3_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps3_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f32 = factor32(alpha, beta, v0);
-    let inv_f1_2 = inv_f1.powi(2);
-    let value: f64 = 0.125 * f0 * f6 * f32 * inv_f1_2;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps3_t0_sin1" })
-    }
+    coefficient(113, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps3_t0_cos3`:
@@ -4203,19 +2556,7 @@ pub fn vy_eps3_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps3_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f2 = factor2(alpha, beta, v0);
-    let f3 = factor3(alpha, beta, v0);
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let inv_f1_3 = inv_f1.powi(3);
-    let value: f64 = (-0.125) * f2 * f3 * f4 * f6 * inv_f1_3;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps3_t0_cos3" })
-    }
+    coefficient(114, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps3_t0_sin3`:
@@ -4228,18 +2569,7 @@ pub fn vy_eps3_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps3_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f32 = factor32(alpha, beta, v0);
-    let inv_f1_2 = inv_f1.powi(2);
-    let value: f64 = (-0.041666666666666664) * f0 * f6 * f32 * inv_f1_2;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps3_t0_sin3" })
-    }
+    coefficient(115, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps3_t1_sin1`:
@@ -4252,19 +2582,7 @@ pub fn vy_eps3_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps3_t1_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f7 = factor7(alpha, beta, v0);
-    let f6_2 = f6.powi(2);
-    let inv_f1_3 = inv_f1.powi(3);
-    let value: f64 = 0.5 * f4 * f6_2 * f7 * inv_f1_3;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps3_t1_sin1" })
-    }
+    coefficient(116, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps5_t0_cos1`:
@@ -4277,18 +2595,7 @@ pub fn vy_eps3_t1_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps5_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f70 = factor70(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = 0.005208333333333333 * f4 * f6 * f70 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps5_t0_cos1" })
-    }
+    coefficient(117, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps5_t0_sin1`:
@@ -4301,18 +2608,7 @@ pub fn vy_eps5_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps5_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f34 = factor34(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = 0.005208333333333333 * f0 * f6 * f34 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps5_t0_sin1" })
-    }
+    coefficient(118, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps5_t0_cos3`:
@@ -4325,18 +2621,7 @@ pub fn vy_eps5_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps5_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f71 = factor71(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = (-0.0078125) * f4 * f6 * f71 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps5_t0_cos3" })
-    }
+    coefficient(119, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps5_t0_sin3`:
@@ -4349,18 +2634,7 @@ pub fn vy_eps5_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps5_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f34 = factor34(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = (-0.0026041666666666665) * f0 * f6 * f34 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps5_t0_sin3" })
-    }
+    coefficient(120, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps5_t0_cos5`:
@@ -4373,18 +2647,7 @@ pub fn vy_eps5_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps5_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f37 = factor37(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = 0.0026041666666666665 * f4 * f6 * f37 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps5_t0_cos5" })
-    }
+    coefficient(121, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps5_t0_sin5`:
@@ -4397,18 +2660,7 @@ pub fn vy_eps5_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps5_t0_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f34 = factor34(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = 0.0005208333333333333 * f0 * f6 * f34 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps5_t0_sin5" })
-    }
+    coefficient(122, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps5_t1_sin1`:
@@ -4421,19 +2673,7 @@ pub fn vy_eps5_t0_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps5_t1_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f38 = factor38(alpha, beta, v0);
-    let f6_2 = f6.powi(2);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = (-0.0625) * f4 * f6_2 * f38 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps5_t1_sin1" })
-    }
+    coefficient(123, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps5_t1_sin3`:
@@ -4446,19 +2686,7 @@ pub fn vy_eps5_t1_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps5_t1_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f39 = factor39(alpha, beta, v0);
-    let f6_2 = f6.powi(2);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = 0.020833333333333332 * f4 * f6_2 * f39 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps5_t1_sin3" })
-    }
+    coefficient(124, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps7_t0_cos1`:
@@ -4471,18 +2699,7 @@ pub fn vy_eps5_t1_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps7_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f72 = factor72(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 0.00010850694444444444 * f4 * f6 * f72 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps7_t0_cos1" })
-    }
+    coefficient(125, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps7_t0_sin1`:
@@ -4495,18 +2712,7 @@ pub fn vy_eps7_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps7_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f40 = factor40(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = 0.00010850694444444444 * f0 * f6 * f40 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps7_t0_sin1" })
-    }
+    coefficient(126, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps7_t0_cos3`:
@@ -4519,18 +2725,7 @@ pub fn vy_eps7_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps7_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f73 = factor73(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-0.0001953125) * f4 * f6 * f73 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps7_t0_cos3" })
-    }
+    coefficient(127, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps7_t0_sin3`:
@@ -4543,18 +2738,7 @@ pub fn vy_eps7_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps7_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f40 = factor40(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = (-6.510416666666667e-5) * f0 * f6 * f40 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps7_t0_sin3" })
-    }
+    coefficient(128, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps7_t0_cos5`:
@@ -4567,18 +2751,7 @@ pub fn vy_eps7_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps7_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f74 = factor74(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 0.00010850694444444444 * f4 * f6 * f74 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps7_t0_cos5" })
-    }
+    coefficient(129, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps7_t0_sin5`:
@@ -4591,18 +2764,7 @@ pub fn vy_eps7_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps7_t0_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f40 = factor40(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = 2.170138888888889e-5 * f0 * f6 * f40 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps7_t0_sin5" })
-    }
+    coefficient(130, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps7_t0_cos7`:
@@ -4615,18 +2777,7 @@ pub fn vy_eps7_t0_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps7_t0_cos7(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f44 = factor44(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-2.170138888888889e-5) * f4 * f6 * f44 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps7_t0_cos7" })
-    }
+    coefficient(131, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps7_t0_sin7`:
@@ -4639,18 +2790,7 @@ pub fn vy_eps7_t0_cos7(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps7_t0_sin7(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f6 = factor6(alpha, beta, v0);
-    let f40 = factor40(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = (-3.1001984126984127e-6) * f0 * f6 * f40 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps7_t0_sin7" })
-    }
+    coefficient(132, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps7_t1_sin1`:
@@ -4663,19 +2803,7 @@ pub fn vy_eps7_t0_sin7(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps7_t1_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f45 = factor45(alpha, beta, v0);
-    let f6_2 = f6.powi(2);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 0.0026041666666666665 * f4 * f6_2 * f45 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps7_t1_sin1" })
-    }
+    coefficient(133, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps7_t1_sin3`:
@@ -4688,19 +2816,7 @@ pub fn vy_eps7_t1_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps7_t1_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f46 = factor46(alpha, beta, v0);
-    let f6_2 = f6.powi(2);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-0.0013020833333333333) * f4 * f6_2 * f46 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps7_t1_sin3" })
-    }
+    coefficient(134, &[alpha, beta, v0])
 }
 
 /// The coefficient `vy_eps7_t1_sin5`:
@@ -4713,19 +2829,7 @@ pub fn vy_eps7_t1_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn vy_eps7_t1_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f47 = factor47(alpha, beta, v0);
-    let f6_2 = f6.powi(2);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 0.00026041666666666666 * f4 * f6_2 * f47 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "vy_eps7_t1_sin5" })
-    }
+    coefficient(135, &[alpha, beta, v0])
 }
 
 /// The coefficient `phi_eps1_t0_sin1`:
@@ -4738,12 +2842,7 @@ pub fn vy_eps7_t1_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErro
 /// [`DomainError`] as for [`coefficients`].
 pub fn phi_eps1_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let value: f64 = 1.0;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "phi_eps1_t0_sin1" })
-    }
+    coefficient(136, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps1_t0_cos1`:
@@ -4756,18 +2855,7 @@ pub fn phi_eps1_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps1_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f7 = factor7(alpha, beta, v0);
-    let value: f64 = f0 * f4 * f6 * f7 * inv_f1;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps1_t0_cos1" })
-    }
+    coefficient(137, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps1_t0_sin1`:
@@ -4780,18 +2868,7 @@ pub fn tau_eps1_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps1_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f75 = factor75(alpha, beta, v0);
-    let inv_f1_2 = inv_f1.powi(2);
-    let value: f64 = f4 * f6 * f75 * inv_f1_2;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps1_t0_sin1" })
-    }
+    coefficient(138, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps3_t0_cos1`:
@@ -4804,20 +2881,7 @@ pub fn tau_eps1_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps3_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f76 = factor76(alpha, beta, v0);
-    let inv_f1_3 = inv_f1.powi(3);
-    let value: f64 = (-0.125) * f0 * f3 * f4 * f6 * f76 * inv_f1_3;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps3_t0_cos1" })
-    }
+    coefficient(139, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps3_t0_sin1`:
@@ -4830,18 +2894,7 @@ pub fn tau_eps3_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps3_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f77 = factor77(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = (-0.125) * f4 * f6 * f77 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps3_t0_sin1" })
-    }
+    coefficient(140, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps3_t0_cos3`:
@@ -4854,20 +2907,7 @@ pub fn tau_eps3_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps3_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f76 = factor76(alpha, beta, v0);
-    let inv_f1_3 = inv_f1.powi(3);
-    let value: f64 = 0.125 * f0 * f3 * f4 * f6 * f76 * inv_f1_3;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps3_t0_cos3" })
-    }
+    coefficient(141, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps3_t0_sin3`:
@@ -4880,18 +2920,7 @@ pub fn tau_eps3_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps3_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f78 = factor78(alpha, beta, v0);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = 0.041666666666666664 * f4 * f6 * f78 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps3_t0_sin3" })
-    }
+    coefficient(142, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps3_t1_cos1`:
@@ -4904,21 +2933,7 @@ pub fn tau_eps3_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps3_t1_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f7 = factor7(alpha, beta, v0);
-    let f4_2 = f4.powi(2);
-    let f6_2 = f6.powi(2);
-    let f7_2 = f7.powi(2);
-    let inv_f1_4 = inv_f1.powi(4);
-    let value: f64 = 0.5 * f4_2 * f6_2 * f7_2 * inv_f1_4;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps3_t1_cos1" })
-    }
+    coefficient(143, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps3_t1_sin1`:
@@ -4931,21 +2946,7 @@ pub fn tau_eps3_t1_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps3_t1_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f7 = factor7(alpha, beta, v0);
-    let f4_2 = f4.powi(2);
-    let f6_2 = f6.powi(2);
-    let inv_f1_3 = inv_f1.powi(3);
-    let value: f64 = f0 * f4_2 * f6_2 * f7 * inv_f1_3;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps3_t1_sin1" })
-    }
+    coefficient(144, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps5_t0_cos1`:
@@ -4958,19 +2959,7 @@ pub fn tau_eps3_t1_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps5_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f79 = factor79(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = (-0.005208333333333333) * f0 * f4 * f6 * f79 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps5_t0_cos1" })
-    }
+    coefficient(145, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps5_t0_sin1`:
@@ -4983,18 +2972,7 @@ pub fn tau_eps5_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps5_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f80 = factor80(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = 0.005208333333333333 * f4 * f6 * f80 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps5_t0_sin1" })
-    }
+    coefficient(146, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps5_t0_cos3`:
@@ -5007,19 +2985,7 @@ pub fn tau_eps5_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps5_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f81 = factor81(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = 0.0078125 * f0 * f4 * f6 * f81 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps5_t0_cos3" })
-    }
+    coefficient(147, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps5_t0_sin3`:
@@ -5032,18 +2998,7 @@ pub fn tau_eps5_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps5_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f82 = factor82(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = (-0.0026041666666666665) * f4 * f6 * f82 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps5_t0_sin3" })
-    }
+    coefficient(148, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps5_t0_cos5`:
@@ -5056,19 +3011,7 @@ pub fn tau_eps5_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps5_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f83 = factor83(alpha, beta, v0);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = (-0.0026041666666666665) * f0 * f4 * f6 * f83 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps5_t0_cos5" })
-    }
+    coefficient(149, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps5_t0_sin5`:
@@ -5081,18 +3024,7 @@ pub fn tau_eps5_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps5_t0_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f84 = factor84(alpha, beta, v0);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = 0.0005208333333333333 * f4 * f6 * f84 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps5_t0_sin5" })
-    }
+    coefficient(150, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps5_t1_cos1`:
@@ -5105,20 +3037,7 @@ pub fn tau_eps5_t0_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps5_t1_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f85 = factor85(alpha, beta, v0);
-    let f4_2 = f4.powi(2);
-    let f6_2 = f6.powi(2);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = (-0.125) * f4_2 * f6_2 * f85 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps5_t1_cos1" })
-    }
+    coefficient(151, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps5_t1_sin1`:
@@ -5131,21 +3050,7 @@ pub fn tau_eps5_t1_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps5_t1_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f86 = factor86(alpha, beta, v0);
-    let f4_2 = f4.powi(2);
-    let f6_2 = f6.powi(2);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = (-0.125) * f0 * f4_2 * f6_2 * f86 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps5_t1_sin1" })
-    }
+    coefficient(152, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps5_t1_cos3`:
@@ -5158,21 +3063,7 @@ pub fn tau_eps5_t1_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps5_t1_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f3 = factor3(alpha, beta, v0);
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f87 = factor87(alpha, beta, v0);
-    let f4_2 = f4.powi(2);
-    let f6_2 = f6.powi(2);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = 0.0625 * f3 * f4_2 * f6_2 * f87 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps5_t1_cos3" })
-    }
+    coefficient(153, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps5_t1_sin3`:
@@ -5185,21 +3076,7 @@ pub fn tau_eps5_t1_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps5_t1_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f88 = factor88(alpha, beta, v0);
-    let f4_2 = f4.powi(2);
-    let f6_2 = f6.powi(2);
-    let inv_f1_5 = inv_f1.powi(5);
-    let value: f64 = 0.041666666666666664 * f0 * f4_2 * f6_2 * f88 * inv_f1_5;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps5_t1_sin3" })
-    }
+    coefficient(154, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps5_t2_sin1`:
@@ -5212,21 +3089,7 @@ pub fn tau_eps5_t1_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps5_t2_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f7 = factor7(alpha, beta, v0);
-    let f4_3 = f4.powi(3);
-    let f6_3 = f6.powi(3);
-    let f7_2 = f7.powi(2);
-    let inv_f1_6 = inv_f1.powi(6);
-    let value: f64 = 0.25 * f4_3 * f6_3 * f7_2 * inv_f1_6;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps5_t2_sin1" })
-    }
+    coefficient(155, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t0_cos1`:
@@ -5239,19 +3102,7 @@ pub fn tau_eps5_t2_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f89 = factor89(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 0.00010850694444444444 * f0 * f4 * f6 * f89 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t0_cos1" })
-    }
+    coefficient(156, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t0_sin1`:
@@ -5264,18 +3115,7 @@ pub fn tau_eps7_t0_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f90 = factor90(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = (-0.00010850694444444444) * f4 * f6 * f90 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t0_sin1" })
-    }
+    coefficient(157, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t0_cos3`:
@@ -5288,19 +3128,7 @@ pub fn tau_eps7_t0_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f91 = factor91(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-0.0001953125) * f0 * f4 * f6 * f91 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t0_cos3" })
-    }
+    coefficient(158, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t0_sin3`:
@@ -5313,18 +3141,7 @@ pub fn tau_eps7_t0_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f92 = factor92(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = 6.510416666666667e-5 * f4 * f6 * f92 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t0_sin3" })
-    }
+    coefficient(159, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t0_cos5`:
@@ -5337,19 +3154,7 @@ pub fn tau_eps7_t0_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f93 = factor93(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 0.00010850694444444444 * f0 * f4 * f6 * f93 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t0_cos5" })
-    }
+    coefficient(160, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t0_sin5`:
@@ -5362,18 +3167,7 @@ pub fn tau_eps7_t0_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t0_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f94 = factor94(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = (-2.170138888888889e-5) * f4 * f6 * f94 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t0_sin5" })
-    }
+    coefficient(161, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t0_cos7`:
@@ -5386,19 +3180,7 @@ pub fn tau_eps7_t0_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t0_cos7(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f95 = factor95(alpha, beta, v0);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-2.170138888888889e-5) * f0 * f4 * f6 * f95 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t0_cos7" })
-    }
+    coefficient(162, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t0_sin7`:
@@ -5411,18 +3193,7 @@ pub fn tau_eps7_t0_cos7(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t0_sin7(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f96 = factor96(alpha, beta, v0);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = 3.1001984126984127e-6 * f4 * f6 * f96 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t0_sin7" })
-    }
+    coefficient(163, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t1_cos1`:
@@ -5435,20 +3206,7 @@ pub fn tau_eps7_t0_sin7(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t1_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f97 = factor97(alpha, beta, v0);
-    let f4_2 = f4.powi(2);
-    let f6_2 = f6.powi(2);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = (-0.0026041666666666665) * f4_2 * f6_2 * f97 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t1_cos1" })
-    }
+    coefficient(164, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t1_sin1`:
@@ -5461,21 +3219,7 @@ pub fn tau_eps7_t1_cos1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t1_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f98 = factor98(alpha, beta, v0);
-    let f4_2 = f4.powi(2);
-    let f6_2 = f6.powi(2);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 0.005208333333333333 * f0 * f4_2 * f6_2 * f98 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t1_sin1" })
-    }
+    coefficient(165, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t1_cos3`:
@@ -5488,20 +3232,7 @@ pub fn tau_eps7_t1_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t1_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f99 = factor99(alpha, beta, v0);
-    let f4_2 = f4.powi(2);
-    let f6_2 = f6.powi(2);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = 0.00390625 * f4_2 * f6_2 * f99 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t1_cos3" })
-    }
+    coefficient(166, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t1_sin3`:
@@ -5514,21 +3245,7 @@ pub fn tau_eps7_t1_cos3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t1_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f100 = factor100(alpha, beta, v0);
-    let f4_2 = f4.powi(2);
-    let f6_2 = f6.powi(2);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = (-0.0026041666666666665) * f0 * f4_2 * f6_2 * f100 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t1_sin3" })
-    }
+    coefficient(167, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t1_cos5`:
@@ -5541,20 +3258,7 @@ pub fn tau_eps7_t1_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t1_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f101 = factor101(alpha, beta, v0);
-    let f4_2 = f4.powi(2);
-    let f6_2 = f6.powi(2);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = (-0.0013020833333333333) * f4_2 * f6_2 * f101 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t1_cos5" })
-    }
+    coefficient(168, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t1_sin5`:
@@ -5567,21 +3271,7 @@ pub fn tau_eps7_t1_cos5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t1_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f0 = factor0(alpha, beta, v0);
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f102 = factor102(alpha, beta, v0);
-    let f4_2 = f4.powi(2);
-    let f6_2 = f6.powi(2);
-    let inv_f1_7 = inv_f1.powi(7);
-    let value: f64 = 0.0005208333333333333 * f0 * f4_2 * f6_2 * f102 * inv_f1_7;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t1_sin5" })
-    }
+    coefficient(169, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t2_sin1`:
@@ -5594,20 +3284,7 @@ pub fn tau_eps7_t1_sin5(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t2_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f103 = factor103(alpha, beta, v0);
-    let f4_3 = f4.powi(3);
-    let f6_3 = f6.powi(3);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = (-0.03125) * f4_3 * f6_3 * f103 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t2_sin1" })
-    }
+    coefficient(170, &[alpha, beta, v0])
 }
 
 /// The coefficient `tau_eps7_t2_sin3`:
@@ -5620,20 +3297,5 @@ pub fn tau_eps7_t2_sin1(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainErr
 /// [`DomainError`] as for [`coefficients`].
 pub fn tau_eps7_t2_sin3(alpha: f64, beta: f64, v0: f64) -> Result<f64, DomainError> {
     check_finite(alpha, beta, v0)?;
-    let f1 = nonzero(factor1(alpha, beta, v0), "1 - alpha")?;
-    let inv_f1 = 1.0 / f1;
-    let f4 = factor4(alpha, beta, v0);
-    let f6 = factor6(alpha, beta, v0);
-    let f7 = factor7(alpha, beta, v0);
-    let f104 = factor104(alpha, beta, v0);
-    let f4_3 = f4.powi(3);
-    let f6_3 = f6.powi(3);
-    let f7_2 = f7.powi(2);
-    let inv_f1_8 = inv_f1.powi(8);
-    let value: f64 = (-0.010416666666666666) * f4_3 * f6_3 * f7_2 * f104 * inv_f1_8;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(DomainError::Overflow { coefficient: "tau_eps7_t2_sin3" })
-    }
+    coefficient(171, &[alpha, beta, v0])
 }

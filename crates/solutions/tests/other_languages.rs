@@ -65,7 +65,9 @@ fn agree(lang: &str, module: &str, got: &[f64]) {
     assert_eq!(got.len(), want.len(), "{lang} {module}: count");
     for (i, (g, w)) in got.iter().zip(&want).enumerate() {
         let err = (g - w).abs() / w.abs().max(1e-300);
-        assert!(err < 1e-13 || (g - w).abs() < 1e-15, "{lang} {module} number {i}: {g} vs Rust {w}");
+        // Values that vanish exactly (θ at t = 0 from rest) come out of sums of O(1) terms, so
+        // a few units of rounding, 1e-15 each, are all either language can promise there.
+        assert!(err < 1e-13 || (g - w).abs() < 1e-14, "{lang} {module} number {i}: {g} vs Rust {w}");
     }
 }
 
