@@ -96,6 +96,12 @@ pub struct ExpandArgs {
     /// angle input only so far [default: the built-in twistcar].
     #[arg(long, value_name = "NAME|PATH")]
     model: Option<String>,
+    /// The driven shape's motion s = s0 + eps*g(t), g any trig polynomial in t with exact
+    /// coefficients: "phi = sin(t) + 1/3*sin(3*t)", "phi = cos(2*t)/2 - 0.25*sin(t)",
+    /// "phi = sin(t)^3" [default: "SHAPE = sin(t)"]. Expanded through the general reduction, so a
+    /// point names vx0 (the initial forward speed), also for the twistcar.
+    #[arg(long, value_name = "SHAPE = G(t)")]
+    gait: Option<String>,
 }
 
 fn write(out: &mut dyn Write, text: &str) -> Result<(), CliError> {
@@ -231,8 +237,11 @@ pub(crate) fn general_expansion(
     phi0: Phi0,
     order: usize,
     at: Option<&HashMap<String, Rational>>,
+    gait: Option<&twistcar_perturb::Gait>,
 ) -> Result<twistcar_perturb::GeneralAngleExpansion, CliError> {
     let reduction = twistcar_model::reduce_general(model).map_err(|e| CliError::usage(e.to_string()))?;
+    let sine = twistcar_perturb::Gait::sine(&reduction.shape);
+    let gait = gait.unwrap_or(&sine);
     let whole = at.filter(|p| model.parameters.iter().all(|n| p.contains_key(n)));
     let kind = if whole.is_none() && reduction.free.len() > 1 {
         ExpansionKind::GeneralSymbolicTwoMomenta
@@ -243,8 +252,8 @@ pub(crate) fn general_expansion(
     let mut progress = Progress::new();
     let mut tick = |k: usize, n: usize| progress.update(&format!("order {k}/{n}"), k as f64 / n as f64);
     let e = match whole {
-        Some(p) => twistcar_perturb::expand_general_angle_at(&reduction, configuration(phi0), order, p, &mut tick),
-        None => twistcar_perturb::expand_general_angle(&reduction, configuration(phi0), order, &mut tick),
+        Some(p) => twistcar_perturb::expand_general_gait_at(&reduction, configuration(phi0), gait, order, p, &mut tick),
+        None => twistcar_perturb::expand_general_gait(&reduction, configuration(phi0), gait, order, &mut tick),
     }
     .map_err(|e| CliError::usage(format!("{}: {e}", model.name)));
     progress.finish();
@@ -311,6 +320,8 @@ struct Computed<'a> {
     point_names: &'a [String],
     /// A model's transients: the basis rates mu1, mu2 of their exp(mu t) factors.
     basis_rates: Option<&'a [RationalFunction; 2]>,
+    /// The driven shape's motion, where it is not eps sin t.
+    gait: Option<&'a twistcar_perturb::Gait>,
 }
 
 /// Either symbolic coefficients or their exact values at a point.
@@ -383,10 +394,22 @@ fn basis_rate_text(
 
 /// `twistcar expand`.
 pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let model = args.model.as_deref().map(crate::model_arg::load_model).transpose()?;
+    // A gait other than sin t goes through the general reduction, the twistcar's too.
+    let model_name = args.model.as_deref().or(args.gait.as_ref().map(|_| "twistcar"));
+    let model = model_name.map(crate::model_arg::load_model).transpose()?;
+    let gait = match (&args.gait, &model) {
+        (Some(g), Some(m)) => {
+            if args.input == InputKind::Torque {
+                return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
+            }
+            Some(twistcar_perturb::Gait::parse(g, &m.shapes).map_err(|e| CliError::usage(format!("--gait: {e}")))?)
+        }
+        _ => None,
+    };
     // Models the paper's reduction takes (one shape, two constraints, no damping) keep its v0;
-    // every other model goes through the general reduction, from its initial forward speed vx0.
-    let general = model.as_ref().filter(|m| m.to_body_frame().is_err());
+    // every other model, and every gait, goes through the general reduction, from its initial
+    // forward speed vx0.
+    let general = model.as_ref().filter(|m| gait.is_some() || m.to_body_frame().is_err());
     if args.input == InputKind::Angle && args.mode != ModeArg::Steady && general.is_none() {
         return Err(CliError::usage(
             "--mode applies to --input torque, and to models with damping (the twistcar's angle input has no transient)",
@@ -411,7 +434,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         ));
     }
     if let Some(m) = general {
-        let full = general_expansion(m, args.phi0, args.order, at.as_ref())?;
+        let full = general_expansion(m, args.phi0, args.order, at.as_ref(), gait.as_ref())?;
         // `steady` (the default) drops the transients exp(mu t); `full` keeps them (from the base state).
         let expansion = if args.mode == ModeArg::Full { full } else { full.steady() };
         let computed = Computed {
@@ -422,6 +445,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             torque: None,
             point_names: &point_names,
             basis_rates: (args.mode == ModeArg::Full && expansion.has_transients()).then_some(&expansion.rates),
+            gait: gait.as_ref(),
         };
         let text = render(&computed, args.format, &at)?;
         return write(out, &text);
@@ -453,6 +477,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                 torque: None,
                 point_names: &point_names,
                 basis_rates: None,
+                gait: None,
             }
         }
         InputKind::Torque => {
@@ -465,6 +490,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                 torque: Some((&torque.linearization, torque.mode)),
                 point_names: &point_names,
                 basis_rates: None,
+                gait: None,
             }
         }
     };
@@ -512,6 +538,9 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                 "order": e.order,
                 "at": at_json,
             });
+            if let Some(g) = e.gait {
+                doc["gait"] = serde_json::json!({ g.shape.clone(): twistcar_perturb::waveform_text(&g.waveform) });
+            }
             if let Some((l, mode)) = e.torque {
                 doc["mode"] = serde_json::json!(mode.name());
                 doc["linearization"] = linearization_json(l, at)?;
@@ -522,12 +551,22 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
         TableFormat::Text => {
             let mut t = match e.torque {
                 None => {
-                    let mut h = format!(
-                        "# {}, steering angle phi = {} + eps*sin(t), through eps^{}; x[k] is the coefficient of eps^k\n",
-                        e.model,
-                        e.configuration.phi0_name(),
-                        e.order
-                    );
+                    let mut h = match e.gait {
+                        None => format!(
+                            "# {}, steering angle phi = {} + eps*sin(t), through eps^{}; x[k] is the coefficient of eps^k\n",
+                            e.model,
+                            e.configuration.phi0_name(),
+                            e.order
+                        ),
+                        Some(g) => format!(
+                            "# {}, driven shape {} = {} + eps*({}), through eps^{}; x[k] is the coefficient of eps^k\n",
+                            e.model,
+                            g.shape,
+                            e.configuration.phi0_name(),
+                            twistcar_perturb::waveform_text(&g.waveform),
+                            e.order
+                        ),
+                    };
                     if let Some(mu) = e.basis_rates {
                         h.push_str(&format!(
                             "# exp(mu*t) factors are the transients from the base state: mu1 = {}, mu2 = {}\n",

@@ -72,6 +72,11 @@ pub struct SimulateArgs {
     /// Extra harmonics added to a sine input, as AMPLITUDE:MULTIPLE:PHASE,... (frequency MULTIPLE·ω).
     #[arg(long, value_name = "A:N:PSI,...", allow_hyphen_values = true)]
     pub(crate) harmonics: Option<String>,
+    /// Angle input as a gait, the syntax of `expand --gait`: SHAPE = C + A*g(omega t) with g the
+    /// trig polynomial given, A the --amplitude (eps) and C the --offset, e.g.
+    /// "phi = sin(t) + 1/3*sin(3*t)".
+    #[arg(long, value_name = "SHAPE = G(t)", conflicts_with_all = ["harmonics", "waveform", "phase"])]
+    pub(crate) gait: Option<String>,
     /// Mass at p (kg), > 0.
     #[arg(long, default_value_t = Vehicle::NOMINAL.m, allow_negative_numbers = true)]
     pub(crate) m: f64,
@@ -180,7 +185,7 @@ impl SimulateArgs {
         check("l1", self.l1, self.l1 > 0.0, "need l1 > 0 (m); l1 = 0 (beta = 0) makes the system singular")?;
         check("l2", self.l2, self.l2 >= 0.0, "need l2 >= 0 (m)")?;
         check("l3", self.l3, self.l3 > 0.0, "need l3 > 0 (m)")?;
-        let (signal, options) = self.input_and_options()?;
+        let (signal, options) = self.input_and_options(&["phi".to_string()])?;
         let (phi_initial, phidot_initial) = (self.phi_initial.unwrap_or(0.0), self.phidot_initial.unwrap_or(0.0));
         let actuation = match self.input {
             InputKind::Angle => Actuation::Angle { phi: signal },
@@ -197,7 +202,8 @@ impl SimulateArgs {
     }
 
     /// Checks the flags every vehicle shares and builds the input signal and integrator settings.
-    pub(crate) fn input_and_options(&self) -> Result<(InputSignal, IntegratorOptions), CliError> {
+    /// `shapes` are the vehicle's shape names (a gait must drive the first).
+    pub(crate) fn input_and_options(&self, shapes: &[String]) -> Result<(InputSignal, IntegratorOptions), CliError> {
         check("omega", self.omega, self.omega > 0.0, "need omega > 0 (rad/s)")?;
         check("t-end", self.t_end, self.t_end > 0.0, "need t-end > 0 (s)")?;
         check("rtol", self.rtol, (1e-15..=1e-1).contains(&self.rtol), "need 1e-15 <= rtol <= 0.1")?;
@@ -248,6 +254,30 @@ impl SimulateArgs {
             Waveform::Sine => InputSignal::sine(self.offset, amplitude, self.omega, self.phase),
             Waveform::Triangle => InputSignal::triangle(self.offset, amplitude, self.omega, self.phase),
         };
+        if let Some(text) = &self.gait {
+            if self.input != InputKind::Angle {
+                return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
+            }
+            let gait =
+                twistcar_perturb::Gait::parse(text, shapes).map_err(|e| CliError::usage(format!("--gait: {e}")))?;
+            if gait.shape != shapes[0] {
+                return Err(CliError::usage(format!(
+                    "--gait: the input drives the first shape, {}, the others are held at 0",
+                    shapes[0]
+                )));
+            }
+            let (constant, harmonics) = gait.harmonics();
+            signal = InputSignal {
+                offset: self.offset + amplitude * constant,
+                omega: self.omega,
+                shape: Shape::Harmonics {
+                    terms: harmonics
+                        .into_iter()
+                        .map(|(a, n, phase)| Harmonic { amplitude: amplitude * a, multiple: f64::from(n), phase })
+                        .collect(),
+                },
+            };
+        }
         if let Some(h) = &self.harmonics {
             match &mut signal.shape {
                 Shape::Harmonics { terms } => terms.extend(parse_harmonics(h)?),

@@ -71,7 +71,7 @@ pub(crate) fn simulate_model(args: &SimulateArgs, model_arg: &str, out: &mut dyn
     let model = load_model(model_arg)?;
     let values = parameters(&model, args.param.as_deref())?;
     let vehicle = FileVehicle::new(&model, &values).map_err(CliError::usage)?;
-    let (signal, options) = args.input_and_options()?;
+    let (signal, options) = args.input_and_options(&model.shapes)?;
     let k = vehicle.shape_count();
     let rest = |c: f64| std::iter::repeat_with(move || InputSignal::constant(c)).take(k - 1);
     let velocity_names = model.velocity_names();

@@ -30,8 +30,13 @@ pub struct VerifyArgs {
     /// the speed: v0 for models of the paper's form (one shape, two constraints, no damping), else
     /// the initial forward speed vx0 [default: the file's [defaults] with v0 = 1/2 and v0 = 1; for
     /// the general reduction, from rest (vx0 = 0) at the defaults and at the defaults times 3/2].
-    #[arg(long, value_name = "POINT;POINT...", requires = "model")]
+    #[arg(long, value_name = "POINT;POINT...")]
     at: Option<String>,
+    /// Angle input as a gait, the syntax of `expand --gait` ("phi = sin(t) + 1/3*sin(3*t)"): its
+    /// series through the general reduction against the simulation under the same input (the
+    /// twistcar's file unless --model is given; points name vx0).
+    #[arg(long, value_name = "SHAPE = G(t)")]
+    gait: Option<String>,
     /// Which input.
     #[arg(long, value_enum, default_value_t = crate::expand_cmd::InputKind::Angle)]
     input: crate::expand_cmd::InputKind,
@@ -148,7 +153,13 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
             crate::number_text(t_end)
         )));
     }
-    let model = match &args.model {
+    if args.at.is_some() && args.model.is_none() && args.gait.is_none() {
+        return Err(CliError::usage("--at names points of a model: give --model (or --gait)"));
+    }
+    if torque && args.gait.is_some() {
+        return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
+    }
+    let model = match args.model.as_deref().or(args.gait.as_ref().map(|_| "twistcar")) {
         Some(m) if torque => {
             return Err(CliError::usage(format!(
                 "--model {m} with --input torque is not supported yet (the torque expansion is the twistcar's); use --input angle"
@@ -157,8 +168,15 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
         Some(m) => Some(crate::model_arg::load_model(m)?),
         None => None,
     };
-    // The paper's reduction where it applies (its v0 in the points), else the general one (vx0).
-    let paper = model.as_ref().filter(|m| m.to_body_frame().is_ok());
+    let gait = match (&args.gait, &model) {
+        (Some(g), Some(m)) => {
+            Some(twistcar_perturb::Gait::parse(g, &m.shapes).map_err(|e| CliError::usage(format!("--gait: {e}")))?)
+        }
+        _ => None,
+    };
+    // The paper's reduction where it applies (its v0 in the points), else the general one (vx0);
+    // a gait always takes the general one.
+    let paper = model.as_ref().filter(|m| gait.is_none() && m.to_body_frame().is_ok());
     let reduced = match paper {
         Some(m) => Some(crate::model_arg::reduced(m)?),
         None => None,
@@ -179,7 +197,9 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
         (None, None) => None,
     };
     let report = if let (Some(m), Some(points), Some(r)) = (&model, &model_points, reduction) {
-        twistcar_verify::verify_model_angle(m, r, config, points, &orders, &eps, t_end, &mut tick)
+        let sine = twistcar_perturb::Gait::sine(&m.shapes[0]);
+        let gait = gait.as_ref().unwrap_or(&sine);
+        twistcar_verify::verify_model_angle(m, r, config, gait, points, &orders, &eps, t_end, &mut tick)
     } else if torque {
         verify_torque(config, mode, &default_torque_points(), &orders, &eps, t_end, &mut tick)
     } else {

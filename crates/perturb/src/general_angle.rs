@@ -1,5 +1,6 @@
 //! The angle-input expansion of any model's [`GeneralReduction`]: the first shape
-//! s = s0 + ε sin t (s0 = 0 or π), the others at 0, from a relative equilibrium p(0) = p0.
+//! s = s0 + ε g(t) (s0 = 0 or π; g = sin t, or any [`Gait`]), the others at 0, from a relative
+//! equilibrium p(0) = p0.
 //!
 //! The momenta obey ṗ = f(s, ṡ, s̈, p), a polynomial of degree ≤ 2 in p. About a base motion
 //! that is a relative equilibrium (f = 0 at ε = 0) with linearization J = ∂f/∂p, order k solves
@@ -10,7 +11,8 @@
 //! the decaying terms. A J that couples the momenta is refused with the reason.
 
 use crate::angle::Configuration;
-use crate::series::{angle_input_series, canonical, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
+use crate::gait::Gait;
+use crate::series::{canonical, gait_input_series, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
 use std::fmt;
 use twistcar_algebra::{AlgebraError, EpsSeries, FactoredFraction, PoissonSeries, Polynomial, Ring};
 use twistcar_model::{momentum_name, GeneralReduction, ShapeFunction};
@@ -27,7 +29,9 @@ pub struct GeneralAngleExpansion {
     pub order: usize,
     /// The driven shape's name.
     pub shape: String,
-    /// s − s0 = ε sin t.
+    /// The driven shape's motion s = s0 + ε g(t).
+    pub gait: Gait,
+    /// s − s0 = ε g(t).
     pub phi: Series,
     /// θ, with θ(0) = 0.
     pub theta: Series,
@@ -79,6 +83,8 @@ pub enum GeneralExpansionError {
     Algebra(AlgebraError),
     /// The base motion is not a relative equilibrium, or not a neutral one.
     BaseMotion(String),
+    /// The gait does not drive this reduction's shape.
+    Gait(String),
 }
 
 impl fmt::Display for GeneralExpansionError {
@@ -89,7 +95,7 @@ impl fmt::Display for GeneralExpansionError {
                  (the constraints or the momenta's inertia are singular there)",
             ),
             Self::Algebra(e) => write!(f, "{e}"),
-            Self::BaseMotion(m) => f.write_str(m),
+            Self::BaseMotion(m) | Self::Gait(m) => f.write_str(m),
         }
     }
 }
@@ -129,13 +135,14 @@ fn split<C: ExpansionCoeff>(
     momenta: &[String],
     sigma: i64,
     n: usize,
+    gait: &PoissonSeries<twistcar_algebra::Rational>,
 ) -> Result<MomentumPolynomial<C>, AlgebraError> {
     let mut out = Vec::new();
     for e in monomials(momenta.len()) {
         let mono: Vec<(&str, u32)> = momenta.iter().map(String::as_str).zip(e.iter().copied()).collect();
         let c = f.coefficient(&mono);
         if !c.is_zero() {
-            out.push((e, angle_input_series::<C>(&c, sigma, n)?));
+            out.push((e, gait_input_series::<C>(&c, sigma, n, gait)?));
         }
     }
     Ok(out)
@@ -170,16 +177,15 @@ fn derivative<C: ExpansionCoeff>(poly: &MomentumPolynomial<C>, j: usize) -> Mome
 }
 
 /// Expands the model's motion through ε^order from v_x(0) = `vx0` (the free forward speed; the
-/// other free velocities start at 0), θ(0) = 0, symbolically in the parameters and vx0.
-/// `progress(k, order)` after each order.
+/// other free velocities start at 0), θ(0) = 0, symbolically in the parameters and vx0, under
+/// s = s0 + ε sin t. `progress(k, order)` after each order.
 pub fn expand_general_angle(
     reduction: &GeneralReduction,
     configuration: Configuration,
     order: usize,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralAngleExpansion, GeneralExpansionError> {
-    let (w, mu) = expand_general_angle_in::<FactoredFraction>(reduction, configuration, order, None, progress)?;
-    Ok(assemble(reduction, configuration, order, w, mu))
+    expand_general_gait(reduction, configuration, &Gait::sine(&reduction.shape), order, progress)
 }
 
 /// [`expand_general_angle`] at a parameter point: the parameters given in `point` (and vx0, if
@@ -192,20 +198,60 @@ pub fn expand_general_angle_at(
     point: &std::collections::HashMap<String, twistcar_algebra::Rational>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralAngleExpansion, GeneralExpansionError> {
+    expand_general_gait_at(reduction, configuration, &Gait::sine(&reduction.shape), order, point, progress)
+}
+
+/// [`expand_general_angle`] under any gait s = s0 + ε g(t) of the driven shape.
+pub fn expand_general_gait(
+    reduction: &GeneralReduction,
+    configuration: Configuration,
+    gait: &Gait,
+    order: usize,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<GeneralAngleExpansion, GeneralExpansionError> {
+    check_gait(reduction, gait)?;
+    let (w, mu) =
+        expand_general_angle_in::<FactoredFraction>(reduction, configuration, &gait.waveform, order, None, progress)?;
+    Ok(assemble(reduction, configuration, gait, order, w, mu))
+}
+
+/// [`expand_general_angle_at`] under any gait s = s0 + ε g(t) of the driven shape.
+pub fn expand_general_gait_at(
+    reduction: &GeneralReduction,
+    configuration: Configuration,
+    gait: &Gait,
+    order: usize,
+    point: &std::collections::HashMap<String, twistcar_algebra::Rational>,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<GeneralAngleExpansion, GeneralExpansionError> {
+    check_gait(reduction, gait)?;
     let at = reduction.at_parameters(point)?;
     let (w, mu) = expand_general_angle_in::<twistcar_algebra::RationalFunction>(
         &at,
         configuration,
+        &gait.waveform,
         order,
         point.get(VX0).cloned(),
         progress,
     )?;
-    Ok(assemble(reduction, configuration, order, w, mu))
+    Ok(assemble(reduction, configuration, gait, order, w, mu))
+}
+
+fn check_gait(reduction: &GeneralReduction, gait: &Gait) -> Result<(), GeneralExpansionError> {
+    if gait.shape == reduction.shape {
+        Ok(())
+    } else {
+        Err(GeneralExpansionError::Gait(format!(
+            "the gait drives {} but the expansion drives the first shape, {} (the others held at 0)",
+            gait.shape, reduction.shape
+        )))
+    }
 }
 
 fn assemble<C: ExpansionCoeff>(
     reduction: &GeneralReduction,
     configuration: Configuration,
+    gait: &Gait,
     order: usize,
     w: [SeriesOver<C>; 5],
     mu: [C; 2],
@@ -216,6 +262,7 @@ fn assemble<C: ExpansionCoeff>(
         configuration,
         order,
         shape: reduction.shape.clone(),
+        gait: gait.clone(),
         phi: canonical(&phi),
         theta: canonical(&theta),
         vx: canonical(&vx),
@@ -230,6 +277,7 @@ fn assemble<C: ExpansionCoeff>(
 pub fn expand_general_angle_in<C: ExpansionCoeff>(
     reduction: &GeneralReduction,
     configuration: Configuration,
+    gait: &PoissonSeries<twistcar_algebra::Rational>,
     order: usize,
     vx0: Option<twistcar_algebra::Rational>,
     progress: &mut dyn FnMut(usize, usize),
@@ -240,7 +288,7 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     let d = momenta.len();
     // The base motion is checked on the ε⁰ parts alone (cheap), before the full series.
     let rates: Vec<MomentumPolynomial<C>> =
-        reduction.rates.iter().map(|f| split::<C>(f, &momenta, sigma, 0)).collect::<Result<_, _>>()?;
+        reduction.rates.iter().map(|f| split::<C>(f, &momenta, sigma, 0, gait)).collect::<Result<_, _>>()?;
     // The base motion: the free forward speed at vx0, the other free velocities at rest.
     let base: Vec<C> = reduction
         .free
@@ -300,7 +348,7 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
         rate_of.push(r);
     }
     let rates: Vec<MomentumPolynomial<C>> =
-        reduction.rates.iter().map(|f| split::<C>(f, &momenta, sigma, n)).collect::<Result<_, _>>()?;
+        reduction.rates.iter().map(|f| split::<C>(f, &momenta, sigma, n, gait)).collect::<Result<_, _>>()?;
     progress(0, n);
     for k in 1..=n {
         let current: Vec<SeriesOver<C>> = p.iter().map(|c| EpsSeries::new(c.clone(), n)).collect();
@@ -326,9 +374,12 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     let body: Vec<SeriesOver<C>> = reduction
         .body
         .iter()
-        .map(|f| Ok(tidy(&evaluate(&split::<C>(f, &momenta, sigma, n)?, &p_series, n))))
+        .map(|f| Ok(tidy(&evaluate(&split::<C>(f, &momenta, sigma, n, gait)?, &p_series, n))))
         .collect::<Result<_, AlgebraError>>()?;
-    let phi: SeriesOver<C> = EpsSeries::new(vec![PoissonSeries::zero(), PoissonSeries::sin(1)], n);
+    let phi: SeriesOver<C> = EpsSeries::new(
+        vec![PoissonSeries::zero(), gait.map(|q| C::from_polynomial(Polynomial::constant(q.clone())))],
+        n,
+    );
     let theta = if mu.iter().all(|m| m.is_zero()) {
         tidy(&time_integral(&body[2]))
     } else {

@@ -13,6 +13,7 @@
 mod analysis;
 mod angle;
 mod averaging;
+mod gait;
 mod general_angle;
 mod series;
 mod terms;
@@ -21,13 +22,14 @@ mod torque;
 pub use analysis::{factor_signs, mean_rate, secular_terms, stationary, FactorSign, Stationary};
 pub use angle::{expand_angle, expand_angle_in, AngleExpansion, Configuration, V0};
 pub use averaging::{mean_speed, slow_dynamics, table2, vbar_polynomial_text, PowerLaw, SlowDynamics, VBAR};
+pub use gait::{waveform_text, Gait, GaitError, MAX_GAIT_HARMONIC, MAX_GAIT_TEXT};
 pub use general_angle::{
-    expand_general_angle, expand_general_angle_at, expand_general_angle_in, GeneralAngleExpansion,
-    GeneralExpansionError, VX0,
+    expand_general_angle, expand_general_angle_at, expand_general_angle_in, expand_general_gait,
+    expand_general_gait_at, GeneralAngleExpansion, GeneralExpansionError, VX0,
 };
 pub use series::{
-    angle_input_series, at_point, canonical, eval_polynomial, eval_shape, taylor_in_x, time_derivative, time_integral,
-    Coeff, ExpansionCoeff, Series, SeriesOver, TimeSeries,
+    angle_input_series, at_point, canonical, eval_polynomial, eval_shape, gait_input_series, taylor_in_x,
+    time_derivative, time_integral, Coeff, ExpansionCoeff, Series, SeriesOver, TimeSeries,
 };
 pub use terms::{latex_name, series_latex, series_terms, series_text, Term};
 pub use torque::{

@@ -188,19 +188,13 @@ fn scalar_eval<C: ExpansionCoeff>(
     acc
 }
 
-/// sin^m t · cos^i t · (−sin t)^j as a rational Poisson series.
-fn trig_monomial(m: usize, i: usize, j: usize) -> PoissonSeries<Rational> {
-    let s = PoissonSeries::<Rational>::sin(1);
-    let c = PoissonSeries::<Rational>::cos(1);
+/// g^m · ġ^i · g̈^j as a rational Poisson series (for g = sin t: sin^m t · cos^i t · (−sin t)^j).
+fn gait_monomial(g: &[PoissonSeries<Rational>; 3], m: usize, i: usize, j: usize) -> PoissonSeries<Rational> {
     let mut out = PoissonSeries::one();
-    for _ in 0..m + j {
-        out = out.mul(&s);
-    }
-    for _ in 0..i {
-        out = out.mul(&c);
-    }
-    if j % 2 == 1 {
-        out = out.neg();
+    for (base, k) in g.iter().zip([m, i, j]) {
+        for _ in 0..k {
+            out = out.mul(base);
+        }
     }
     out
 }
@@ -213,7 +207,20 @@ pub fn angle_input_series<C: ExpansionCoeff>(
     sigma: i64,
     n: usize,
 ) -> Result<SeriesOver<C>, AlgebraError> {
+    gait_input_series(f, sigma, n, &PoissonSeries::sin(1))
+}
+
+/// The ε-series of f(φ, φ̇, φ̈) under φ = φ0 + ε g(t), g a rational trig polynomial (a gait):
+/// x^m φ̇^i φ̈^j becomes ε^(m+i+j) g^m ġ^i g̈^j.
+pub fn gait_input_series<C: ExpansionCoeff>(
+    f: &ShapeFunction,
+    sigma: i64,
+    n: usize,
+    gait: &PoissonSeries<Rational>,
+) -> Result<SeriesOver<C>, AlgebraError> {
     use twistcar_model::{PHIDDOT, PHIDOT};
+    let rate = gait.derivative();
+    let motion = [gait.clone(), rate.clone(), rate.derivative()];
     let den = f.rf().denom().clone();
     if den.degree_in(PHIDOT) > 0 || den.degree_in(PHIDDOT) > 0 {
         return Err(AlgebraError::DivisionByZero);
@@ -230,7 +237,7 @@ pub fn angle_input_series<C: ExpansionCoeff>(
                 if a.is_zero() || m + i + j > n {
                     continue;
                 }
-                let basis = trig_monomial(m, i, j);
+                let basis = gait_monomial(&motion, m, i, j);
                 let term = basis.map(|q| a.scale(q));
                 out[m + i + j] = out[m + i + j].add(&term);
             }

@@ -6,7 +6,8 @@ use std::collections::HashMap;
 use twistcar_algebra::Rational;
 use twistcar_model::{GeneralReduction, ModelFile, ReducedEquations};
 use twistcar_numeric::{simulate_matrix_vehicle, InputSignal, IntegratorOptions, MatrixRunSpec, ShapeInput};
-use twistcar_perturb::{at_point, expand_angle, expand_general_angle_at, Configuration, Series};
+use twistcar_numeric::{Harmonic, Shape};
+use twistcar_perturb::{at_point, expand_angle, expand_general_gait_at, Configuration, Gait, Series};
 
 /// A parameter point of a model: each declared parameter and the reduced speed v0, exact, in
 /// the order they are named.
@@ -38,14 +39,16 @@ pub enum ModelReduction<'a> {
     General(&'a GeneralReduction),
 }
 
-/// The angle input's series (φ = φ0 + ε sin t, evaluated exactly at each point) against the
-/// generic simulation of the file, started where the series starts: pose 0, v_x(0) the series'
-/// ε⁰ value at t = 0, the other velocities from the constraints (free ones at 0).
+/// The angle input's series (the first shape s = s0 + ε g(t), g the gait, evaluated exactly at
+/// each point) against the generic simulation of the file under the same input, started where
+/// the series starts: pose 0, v_x(0) the series' ε⁰ value at t = 0, the other velocities from the
+/// constraints (free ones at 0).
 #[allow(clippy::too_many_arguments)]
 pub fn verify_model_angle(
     model: &ModelFile,
     reduction: ModelReduction<'_>,
     config: Configuration,
+    gait: &Gait,
     points: &[ModelPoint],
     orders: &[usize],
     eps_list: &[f64],
@@ -58,6 +61,13 @@ pub fn verify_model_angle(
     let mut expansions: Vec<(Series, Series)> = Vec::new();
     let mut point_rates: Vec<[f64; 2]> = Vec::new();
     match reduction {
+        ModelReduction::Paper(_) if !gait.is_sine() => {
+            return Err(format!(
+                "the paper's reduction expands {} = {} + eps sin t only: verify the gait {gait} through the general reduction",
+                gait.shape,
+                config.phi0_name()
+            ))
+        }
         ModelReduction::Paper(r) => {
             let e = expand_angle(r, config, max_order + 2, &mut |_, _| {}).map_err(|e| e.to_string())?;
             expansions.push((e.vx, e.theta));
@@ -65,7 +75,7 @@ pub fn verify_model_angle(
         }
         ModelReduction::General(r) => {
             for p in points {
-                let e = expand_general_angle_at(r, config, max_order + 2, &p.exact(), &mut |_, _| {})
+                let e = expand_general_gait_at(r, config, gait, max_order + 2, &p.exact(), &mut |_, _| {})
                     .map_err(|e| format!("{}: {e}", p.label()))?;
                 let mut rates = [0.0; 2];
                 for (slot, mu) in rates.iter_mut().zip(&e.rates) {
@@ -96,11 +106,20 @@ pub fn verify_model_angle(
         // v_x(0) is the ε⁰ term at t = 0: evaluate that term alone, not the whole series again.
         let vx_order0 = at_point(&expansion_of(index(p)).0.truncate(0), &p.exact()).map_err(|e| e.to_string())?;
         let vx0 = eval(&vx_order0, 0, eps, 0.0, [0.0; 2]);
+        let (constant, harmonics) = gait.harmonics();
+        let driven = InputSignal {
+            offset: config.phi0() + eps * constant,
+            omega: 1.0,
+            shape: Shape::Harmonics {
+                terms: harmonics
+                    .into_iter()
+                    .map(|(a, n, phase)| Harmonic { amplitude: eps * a, multiple: f64::from(n), phase })
+                    .collect(),
+            },
+        };
         let spec = MatrixRunSpec {
             input: ShapeInput::Angles(
-                std::iter::once(InputSignal::sine(config.phi0(), eps, 1.0, 0.0))
-                    .chain((1..model.shapes.len()).map(|_| InputSignal::constant(0.0)))
-                    .collect(),
+                std::iter::once(driven).chain((1..model.shapes.len()).map(|_| InputSignal::constant(0.0))).collect(),
             ),
             vx_initial: vx0,
             velocities_initial: vec![],
@@ -134,11 +153,20 @@ pub fn verify_model_angle(
             max_order + 2,
             "(derived from the series)",
         ),
-        notes: vec![format!(
+        notes: std::iter::once(format!(
             "simulated through the generic path: the entries of {} as written, evaluated in floating point, \
              the constrained equations solved at every step",
             model.name
-        )],
+        ))
+        .chain((!gait.is_sine()).then(|| {
+            format!(
+                "gait: {} = {} + eps*({}), the same input in the series and the simulation",
+                gait.shape,
+                config.phi0_name(),
+                twistcar_perturb::waveform_text(&gait.waveform)
+            )
+        }))
+        .collect(),
         long_time: Vec::new(),
     })
 }

@@ -1,0 +1,362 @@
+//! A gait: the driven shape's motion s(t) = s0 + ε g(t), g a finite trig polynomial in t with
+//! exact coefficients (ω = 1 after nondimensionalization), written as on the command line:
+//! `phi = sin(t) + 1/3*sin(3*t)`, `psi = cos(2*t)/2 - 0.25*sin(t)`, `phi = sin(t)^3`.
+//!
+//! Grammar: `NAME = SUM`; a sum of terms joined by `+`/`-`; a term is a product of factors joined
+//! by `*` and `/` (a divisor must be a number); a factor is a number (integer or decimal, read as
+//! an exact fraction), `sin(K*t)`, `cos(K*t)` (`t` for K = 1), or a parenthesized sum, with an
+//! optional integer power `^E`. Limits keep every gait small: harmonics ≤ 1000, powers ≤ 16, 40
+//! digits per number, 2000 characters.
+
+use std::fmt;
+use twistcar_algebra::{rational, PoissonSeries, Rational, Ring};
+
+/// Longest gait text accepted.
+pub const MAX_GAIT_TEXT: usize = 2000;
+/// Highest harmonic a gait may reach (its own terms or the products it writes).
+pub const MAX_GAIT_HARMONIC: u32 = 1000;
+
+/// The motion of one driven shape.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gait {
+    /// The shape's name.
+    pub shape: String,
+    /// g(t): the shape is s0 + ε g(t).
+    pub waveform: PoissonSeries<Rational>,
+}
+
+/// Why a gait cannot be read.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GaitError(pub String);
+
+impl fmt::Display for GaitError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for GaitError {}
+
+impl Gait {
+    /// s = s0 + ε sin t, the engine's default input.
+    pub fn sine(shape: &str) -> Self {
+        Self { shape: shape.to_string(), waveform: PoissonSeries::sin(1) }
+    }
+
+    /// Reads `NAME = SUM`; `shapes` are the model's (the name must be one of them).
+    pub fn parse(text: &str, shapes: &[String]) -> Result<Self, GaitError> {
+        if text.len() > MAX_GAIT_TEXT {
+            return Err(GaitError(format!("the gait is longer than {MAX_GAIT_TEXT} characters")));
+        }
+        let (name, sum) = text.split_once('=').ok_or_else(|| {
+            GaitError(format!(
+                "expected SHAPE = TRIG POLYNOMIAL IN t, e.g. \"{} = sin(t) + 1/3*sin(3*t)\"",
+                shapes.first().map_or("phi", String::as_str)
+            ))
+        })?;
+        let name = name.trim();
+        if !shapes.iter().any(|s| s == name) {
+            return Err(GaitError(format!(
+                "'{name}' is not a shape of this model (its shapes: {})",
+                shapes.join(", ")
+            )));
+        }
+        let mut p = Parser { text: sum, at: 0, depth: 0 };
+        let waveform = p.sum()?;
+        p.skip_space();
+        if p.at < sum.len() {
+            return Err(p.error("unexpected text"));
+        }
+        if waveform.is_zero() {
+            return Err(GaitError(format!("the gait of {name} is identically zero: nothing moves")));
+        }
+        Ok(Self { shape: name.to_string(), waveform })
+    }
+
+    /// Whether this is ε sin t.
+    pub fn is_sine(&self) -> bool {
+        self.waveform == PoissonSeries::sin(1)
+    }
+
+    /// The constant part of g and its harmonics as (amplitude, multiple, phase) with
+    /// a sin(nt) + b cos(nt) = R sin(nt + ψ), R = √(a² + b²), ψ = atan2(b, a), for a simulator.
+    pub fn harmonics(&self) -> (f64, Vec<(f64, u32, f64)>) {
+        let f = twistcar_algebra::rational_to_f64;
+        let mut by_n: std::collections::BTreeMap<u32, (f64, f64)> = Default::default();
+        let mut offset = 0.0;
+        for (key, c) in self.waveform.terms() {
+            if key.harmonic == 0 {
+                offset += f(c);
+            } else {
+                let e = by_n.entry(key.harmonic).or_default();
+                match key.trig {
+                    twistcar_algebra::Trig::Sin => e.0 += f(c),
+                    twistcar_algebra::Trig::Cos => e.1 += f(c),
+                }
+            }
+        }
+        (offset, by_n.into_iter().map(|(n, (a, b))| (a.hypot(b), n, b.atan2(a))).collect())
+    }
+}
+
+impl fmt::Display for Gait {
+    /// `phi = sin(t) + 1/3*sin(3*t)`: the `--gait` syntax, which [`Gait::parse`] reads back.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} = {}", self.shape, waveform_text(&self.waveform))
+    }
+}
+
+/// g(t) in the `--gait` syntax, terms by harmonic, sine before cosine.
+pub fn waveform_text(g: &PoissonSeries<Rational>) -> String {
+    let mut terms: Vec<(u32, u8, Rational)> = g
+        .terms()
+        .map(|(k, c)| (k.harmonic, if k.trig == twistcar_algebra::Trig::Sin { 0 } else { 1 }, c.clone()))
+        .collect();
+    terms.sort_by_key(|t| (t.0, t.1));
+    let mut out = String::new();
+    for (n, trig, c) in terms {
+        let base = match (n, trig) {
+            (0, _) => String::new(),
+            (1, 0) => "sin(t)".into(),
+            (1, _) => "cos(t)".into(),
+            (n, 0) => format!("sin({n}*t)"),
+            (n, _) => format!("cos({n}*t)"),
+        };
+        let negative = c < rational(0, 1);
+        let a = if negative { -c.clone() } else { c.clone() };
+        let body = match (base.is_empty(), a == rational(1, 1)) {
+            (true, _) => a.to_string(),
+            (false, true) => base,
+            (false, false) => format!("{a}*{base}"),
+        };
+        match (out.is_empty(), negative) {
+            (true, false) => out.push_str(&body),
+            (true, true) => out.push_str(&format!("-{body}")),
+            (false, false) => out.push_str(&format!(" + {body}")),
+            (false, true) => out.push_str(&format!(" - {body}")),
+        }
+    }
+    out
+}
+
+struct Parser<'a> {
+    text: &'a str,
+    at: usize,
+    depth: usize,
+}
+
+/// Deepest parenthesis nesting (each level is a few stack frames).
+const MAX_GAIT_NESTING: usize = 64;
+
+impl Parser<'_> {
+    fn error(&self, what: &str) -> GaitError {
+        let rest: String = self.text[self.at..].chars().take(20).collect();
+        GaitError(format!("{what} at character {} of the gait's right side (\"{rest}\")", self.at + 1))
+    }
+
+    fn skip_space(&mut self) {
+        while self.text[self.at..].starts_with(char::is_whitespace) {
+            self.at += self.text[self.at..].chars().next().map_or(1, char::len_utf8);
+        }
+    }
+
+    fn eat(&mut self, s: &str) -> bool {
+        self.skip_space();
+        if self.text[self.at..].starts_with(s) {
+            self.at += s.len();
+            true
+        } else {
+            false
+        }
+    }
+
+    fn sum(&mut self) -> Result<PoissonSeries<Rational>, GaitError> {
+        let mut acc = if self.eat("-") { self.product()?.neg() } else { self.product()? };
+        loop {
+            if self.eat("+") {
+                acc = acc.add(&self.product()?);
+            } else if self.eat("-") {
+                acc = acc.sub(&self.product()?);
+            } else {
+                return Ok(acc);
+            }
+        }
+    }
+
+    fn product(&mut self) -> Result<PoissonSeries<Rational>, GaitError> {
+        let mut acc = self.power()?;
+        loop {
+            if self.eat("*") {
+                let f = self.power()?;
+                if acc.max_harmonic() + f.max_harmonic() > MAX_GAIT_HARMONIC {
+                    return Err(self.error(&format!("a product reaches a harmonic above {MAX_GAIT_HARMONIC}")));
+                }
+                acc = acc.mul(&f);
+            } else if self.eat("/") {
+                let d = self.number()?;
+                if d == rational(0, 1) {
+                    return Err(self.error("division by zero"));
+                }
+                acc = acc.map(|c| c / d.clone());
+            } else {
+                return Ok(acc);
+            }
+        }
+    }
+
+    fn power(&mut self) -> Result<PoissonSeries<Rational>, GaitError> {
+        let base = self.factor()?;
+        if !self.eat("^") {
+            return Ok(base);
+        }
+        let e = self.integer()?;
+        if e > 16 || u64::from(base.max_harmonic()) * e > u64::from(MAX_GAIT_HARMONIC) {
+            return Err(self.error("the power is too large (at most 16, and harmonics up to 1000)"));
+        }
+        let mut out = PoissonSeries::one();
+        for _ in 0..e {
+            out = out.mul(&base);
+        }
+        Ok(out)
+    }
+
+    fn factor(&mut self) -> Result<PoissonSeries<Rational>, GaitError> {
+        self.skip_space();
+        if self.eat("(") {
+            self.depth += 1;
+            if self.depth > MAX_GAIT_NESTING {
+                return Err(self.error(&format!("parentheses nest deeper than {MAX_GAIT_NESTING}")));
+            }
+            let s = self.sum()?;
+            self.depth -= 1;
+            if !self.eat(")") {
+                return Err(self.error("expected ')'"));
+            }
+            return Ok(s);
+        }
+        for (name, sine) in [("sin", true), ("cos", false)] {
+            if self.eat(name) {
+                if !self.eat("(") {
+                    return Err(self.error(&format!("expected '(' after {name}")));
+                }
+                let n = if self.eat("t") {
+                    1
+                } else {
+                    self.skip_space();
+                    if !self.text[self.at..].starts_with(|c: char| c.is_ascii_digit()) {
+                        return Err(self.error(&format!("expected {name}(t) or {name}(K*t) with an integer K")));
+                    }
+                    let n = self.integer()?;
+                    if !(self.eat("*") && self.eat("t")) {
+                        return Err(self.error(&format!("expected {name}(K*t) with an integer K")));
+                    }
+                    n
+                };
+                if !self.eat(")") {
+                    return Err(self.error(&format!("expected ')' closing {name}(")));
+                }
+                if n > u64::from(MAX_GAIT_HARMONIC) {
+                    return Err(self.error(&format!("harmonic {n} is above {MAX_GAIT_HARMONIC}")));
+                }
+                let n = n as u32;
+                return Ok(match (sine, n) {
+                    (true, 0) => PoissonSeries::zero(),
+                    (true, n) => PoissonSeries::sin(n),
+                    (false, n) => PoissonSeries::cos(n),
+                });
+            }
+        }
+        let c = self.number()?;
+        Ok(PoissonSeries::constant(c))
+    }
+
+    fn digits(&mut self) -> &str {
+        let start = self.at;
+        while self.text[self.at..].starts_with(|c: char| c.is_ascii_digit()) {
+            self.at += 1;
+        }
+        &self.text[start..self.at]
+    }
+
+    fn integer(&mut self) -> Result<u64, GaitError> {
+        self.skip_space();
+        let d = self.digits().to_string();
+        if d.is_empty() {
+            return Err(self.error("expected a whole number"));
+        }
+        d.parse::<u64>().map_err(|_| self.error("the number is too large"))
+    }
+
+    fn number(&mut self) -> Result<Rational, GaitError> {
+        self.skip_space();
+        let whole = self.digits().to_string();
+        let frac = if self.text[self.at..].starts_with('.') {
+            self.at += 1;
+            self.digits().to_string()
+        } else {
+            String::new()
+        };
+        if whole.is_empty() && frac.is_empty() {
+            return Err(self.error("expected a number, sin(K*t), cos(K*t) or '('"));
+        }
+        if whole.len() + frac.len() > 40 {
+            return Err(self.error("a number has more than 40 digits"));
+        }
+        let text = format!("{whole}{frac}/1{}", "0".repeat(frac.len()));
+        text.parse::<Rational>().map_err(|_| self.error("not a number"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shapes() -> Vec<String> {
+        vec!["phi".into()]
+    }
+
+    #[test]
+    fn gaits_read_as_written_and_print_back() {
+        let g = Gait::parse("phi = sin(t) + 1/3*sin(3*t)", &shapes()).unwrap();
+        assert_eq!(g.to_string(), "phi = sin(t) + 1/3*sin(3*t)");
+        assert_eq!(Gait::parse(&g.to_string(), &shapes()).unwrap(), g);
+        let g = Gait::parse("phi=cos(2*t)/2 - 0.25*sin(t)", &shapes()).unwrap();
+        assert_eq!(g.to_string(), "phi = -1/4*sin(t) + 1/2*cos(2*t)");
+        // sin³t = (3 sin t − sin 3t)/4.
+        let g = Gait::parse("phi = sin(t)^3", &shapes()).unwrap();
+        assert_eq!(g.to_string(), "phi = 3/4*sin(t) - 1/4*sin(3*t)");
+        assert!(Gait::parse("phi = sin(t)", &shapes()).unwrap().is_sine());
+        let (offset, h) = Gait::parse("phi = 1/2 + sin(t) + cos(t)", &shapes()).unwrap().harmonics();
+        assert_eq!(offset, 0.5);
+        assert_eq!(h.len(), 1);
+        assert!((h[0].0 - 2f64.sqrt()).abs() < 1e-15 && (h[0].2 - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+    }
+
+    #[test]
+    fn bad_gaits_say_where_and_why() {
+        for (text, why) in [
+            ("sin(t)", "expected SHAPE ="),
+            ("psi = sin(t)", "not a shape"),
+            ("phi = sin(x)", "sin(K*t) with an integer K"),
+            ("phi = sin(t", "closing sin("),
+            ("phi = sin(t) +", "expected a number"),
+            ("phi = sin(t) / 0", "division by zero"),
+            ("phi = sin(1001*t)", "above 1000"),
+            ("phi = sin(600*t)*sin(600*t)", "above 1000"),
+            ("phi = sin(t)^17", "too large"),
+            ("phi = sin(t) - sin(t)", "identically zero"),
+            ("phi = sin(t) sin(t)", "unexpected text"),
+            ("phi = sin(99999999999999999999999*t)", "too large"),
+        ] {
+            let e = Gait::parse(text, &shapes()).unwrap_err().0;
+            assert!(e.contains(why), "{text}: {e}");
+        }
+        assert!(Gait::parse(&"sin(t)+".repeat(400), &shapes()).unwrap_err().0.contains("longer than"));
+        let deep = format!("phi = {}sin(t){}", "(".repeat(900), ")".repeat(900));
+        assert!(Gait::parse(&deep, &shapes()).unwrap_err().0.contains("nest deeper"));
+        // Whatever the bytes, an error and never a panic.
+        for text in ["phi = é", "phi = sin(é)", "phi = 1.", "phi = .", "phi = sin( 2 * t )", "phi = ((sin(t))"] {
+            let _ = Gait::parse(text, &shapes());
+        }
+    }
+}

@@ -1,0 +1,81 @@
+//! Gaits s = s0 + ε g(t): exact laws the expansion must obey whatever g is, checked on the
+//! twistcar's and the sleigh's general reductions.
+
+use std::collections::HashMap;
+use twistcar_algebra::{rational, Rational, Ring};
+use twistcar_model::{reduce_general, ModelFile};
+use twistcar_perturb::{expand_general_angle, expand_general_gait, expand_general_gait_at, Configuration, Gait};
+
+fn model(name: &str) -> ModelFile {
+    let path = format!("{}/../../models/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    ModelFile::parse(&path, &std::fs::read_to_string(&path).unwrap()).unwrap()
+}
+
+#[test]
+fn the_sine_gait_is_todays_expansion_exactly() {
+    let r = reduce_general(&model("twistcar")).unwrap();
+    for c in [Configuration::Twistcar, Configuration::RollerRacer] {
+        let today = expand_general_angle(&r, c, 4, &mut |_, _| {}).unwrap();
+        let gait =
+            expand_general_gait(&r, c, &Gait::parse("phi = sin(t)", &r_shapes()).unwrap(), 4, &mut |_, _| {}).unwrap();
+        assert_eq!((&gait.vx, &gait.vy, &gait.theta, &gait.phi), (&today.vx, &today.vy, &today.theta, &today.phi));
+    }
+}
+
+fn r_shapes() -> Vec<String> {
+    vec!["phi".into()]
+}
+
+#[test]
+fn a_gait_scaled_by_two_scales_the_eps_k_term_by_two_to_the_k() {
+    // s0 + ε (2g) is s0 + (2ε) g: every ε^k coefficient doubles k times, exactly.
+    let r = reduce_general(&model("twistcar")).unwrap();
+    let g = Gait::parse("phi = sin(t) + 1/3*sin(3*t)", &r_shapes()).unwrap();
+    let g2 = Gait::parse("phi = 2*sin(t) + 2/3*sin(3*t)", &r_shapes()).unwrap();
+    let one = expand_general_gait(&r, Configuration::Twistcar, &g, 4, &mut |_, _| {}).unwrap();
+    let two = expand_general_gait(&r, Configuration::Twistcar, &g2, 4, &mut |_, _| {}).unwrap();
+    for (a, b) in [(&one.vx, &two.vx), (&one.theta, &two.theta), (&one.vy, &two.vy)] {
+        for k in 0..=4 {
+            let scale = twistcar_algebra::RationalFunction::constant(rational(1 << k, 1));
+            let scaled = a.coeff(k).map(|c| c.mul(&scale));
+            assert_eq!(scaled, b.coeff(k), "eps^{k}");
+        }
+    }
+}
+
+#[test]
+fn first_order_is_linear_in_the_gait() {
+    // At order ε the motion is the linear response: the sum of the responses to each harmonic.
+    let r = reduce_general(&model("sleigh-oscillator")).unwrap();
+    let shapes = vec!["psi".to_string()];
+    let point: HashMap<String, Rational> =
+        [("ib", (1, 12)), ("mp", (1, 4)), ("b", (1, 2)), ("r", (1, 4)), ("vx0", (0, 1))]
+            .into_iter()
+            .map(|(n, (p, q))| (n.to_string(), rational(p, q)))
+            .collect();
+    let run = |text: &str| {
+        expand_general_gait_at(
+            &r,
+            Configuration::Twistcar,
+            &Gait::parse(text, &shapes).unwrap(),
+            2,
+            &point,
+            &mut |_, _| {},
+        )
+        .unwrap()
+    };
+    let (a, b, ab) = (run("psi = sin(t)"), run("psi = cos(2*t)/2"), run("psi = sin(t) + cos(2*t)/2"));
+    for (x, y, z) in [(&a.theta, &b.theta, &ab.theta), (&a.vy, &b.vy, &ab.vy), (&a.vx, &b.vx, &ab.vx)] {
+        assert_eq!(x.coeff(1).add(&y.coeff(1)), z.coeff(1));
+    }
+    // and not at order ε² (the motion is nonlinear): the cross term is there.
+    assert_ne!(a.vx.coeff(2).add(&b.vx.coeff(2)), ab.vx.coeff(2));
+}
+
+#[test]
+fn a_gait_for_another_shape_is_refused() {
+    let r = reduce_general(&model("twistcar")).unwrap();
+    let g = Gait { shape: "psi".into(), waveform: twistcar_algebra::PoissonSeries::sin(1) };
+    let e = expand_general_gait(&r, Configuration::Twistcar, &g, 2, &mut |_, _| {}).unwrap_err().to_string();
+    assert!(e.contains("drives psi") && e.contains("first shape, phi"), "{e}");
+}

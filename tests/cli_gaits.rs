@@ -1,0 +1,89 @@
+//! End to end: gaits (`--gait "phi = sin(t) + 1/3*sin(3*t)"`) on expand, simulate and verify.
+
+use std::process::{Command, Output};
+
+fn twistcar(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_twistcar")).args(args).output().expect("binary runs")
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = twistcar(args);
+    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    serde_json::from_str(&ok(args)).unwrap()
+}
+
+#[test]
+fn gait_series_converge_to_the_simulation_under_the_same_input() {
+    for (model, gait, phi0) in [
+        ("twistcar", "phi = sin(t) + 1/3*sin(3*t)", "0"),
+        ("twistcar", "phi = cos(2*t)/2 - 0.25*sin(t)", "pi"),
+        ("sleigh-oscillator", "psi = sin(t) + 1/2*cos(2*t)", "0"),
+    ] {
+        let report = json(&[
+            "verify", "--model", model, "--gait", gait, "--phi0", phi0, "--orders", "1,2,3", "--format", "json",
+        ]);
+        let fits = report["fits"].as_array().unwrap();
+        let points: std::collections::BTreeSet<&str> = fits.iter().map(|f| f["point"].as_str().unwrap()).collect();
+        assert_eq!(points.len(), 2, "{model}: two parameter points");
+        assert_eq!(fits.len(), 2 * 3 * 2, "{model}: every point, order and quantity fitted");
+        for f in fits {
+            let (predicted, fitted) = (f["predicted"].as_f64().unwrap(), f["fitted"].as_f64().unwrap());
+            assert!(f["agrees"].as_bool().unwrap() && (fitted - predicted).abs() < 0.3, "{model} {gait}: {f}");
+        }
+        let notes = report["notes"].to_string();
+        assert!(notes.contains("gait:"), "{notes}");
+    }
+}
+
+#[test]
+fn expand_records_the_gait_and_the_sine_output_is_unchanged() {
+    let doc = json(&[
+        "expand",
+        "--gait",
+        "phi = sin(t) + 1/3*sin(3*t)",
+        "--order",
+        "2",
+        "--format",
+        "json",
+        "--at",
+        "alpha=1/5,beta=1/2,vx0=1",
+    ]);
+    assert_eq!(doc["gait"]["phi"], "sin(t) + 1/3*sin(3*t)");
+    let phi = doc["series"]["phi"].as_array().unwrap();
+    assert_eq!(phi.len(), 2, "{phi:?}");
+    assert!(phi.iter().any(|t| t["harmonic"] == 3 && t["coeff"] == "1/3"));
+    // Without --gait the document has no "gait" key: today's contract.
+    let plain = json(&["expand", "--order", "2", "--format", "json"]);
+    assert!(plain.get("gait").is_none());
+}
+
+#[test]
+fn simulate_takes_the_gait_as_the_same_input_as_its_harmonics() {
+    let common = ["simulate", "--t-end", "6", "--dt", "1", "--format", "csv", "--amplitude", "0.2"];
+    let with_gait: Vec<&str> = common.iter().copied().chain(["--gait", "phi = sin(t) + 1/2*sin(3*t)"]).collect();
+    let with_harmonics: Vec<&str> = common.iter().copied().chain(["--harmonics", "0.1:3:0"]).collect();
+    assert_eq!(ok(&with_gait), ok(&with_harmonics));
+}
+
+#[test]
+fn bad_gaits_are_one_line_errors() {
+    for (args, why) in [
+        (vec!["expand", "--gait", "phi = sin(x)"], "sin(K*t) with an integer K"),
+        (vec!["expand", "--gait", "sin(t)"], "expected SHAPE ="),
+        (vec!["expand", "--gait", "psi = sin(t)"], "not a shape of this model"),
+        (vec!["expand", "--gait", "phi = sin(t)", "--input", "torque"], "applies to --input angle"),
+        (vec!["simulate", "--gait", "phi = sin(2000*t)"], "above 1000"),
+        (vec!["verify", "--gait", "phi = 0*sin(t)"], "identically zero"),
+        (vec!["simulate", "--gait", "phi = sin(t)", "--waveform", "triangle"], "cannot be used with"),
+    ] {
+        let out = twistcar(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(why), "{args:?}: {err}");
+        assert!(err.trim().lines().count() <= 3, "{args:?}: {err}");
+    }
+}
