@@ -79,3 +79,59 @@ fn a_gait_for_another_shape_is_refused() {
     let e = expand_general_gait(&r, Configuration::Twistcar, &g, 2, &mut |_, _| {}).unwrap_err().to_string();
     assert!(e.contains("drives psi") && e.contains("first shape, phi"), "{e}");
 }
+
+#[test]
+fn the_eps2_quadratic_form_gives_every_gaits_mean_motion() {
+    // Q is built from basis gaits and their pairwise sums; any other gait's mean motion, expanded
+    // directly, must be x^T Q x exactly (the ε² response is quadratic in the gait).
+    for (name, shape, point) in [
+        ("twistcar", "phi", vec![("alpha", (1, 5)), ("beta", (1, 2)), ("vx0", (1, 1))]),
+        ("twistcar", "phi", vec![("alpha", (3, 10)), ("beta", (3, 4)), ("vx0", (0, 1))]),
+        ("sleigh-oscillator", "psi", vec![("ib", (1, 12)), ("mp", (1, 4)), ("b", (1, 2)), ("r", (1, 4)), ("vx0", (0, 1))]),
+        (
+            "twistcar-dissipative",
+            "phi",
+            vec![("alpha", (1, 5)), ("beta", (1, 2)), ("cr", (1, 10)), ("cf", (1, 10)), ("vx0", (0, 1))],
+        ),
+    ] {
+        let r = reduce_general(&model(name)).unwrap();
+        let point: HashMap<String, Rational> =
+            point.into_iter().map(|(n, (p, q))| (n.to_string(), rational(p, q))).collect();
+        let form = twistcar_perturb::gait_quadratic_form(&r, Configuration::Twistcar, 2, Some(&point)).unwrap();
+        let gait = Gait::parse(&format!("{shape} = 2/3*sin(t) - 1/5*cos(t) + 3/7*sin(2*t) + 1/2*cos(2*t)"), &[shape.into()])
+            .unwrap();
+        let x = form.coordinates(&gait).unwrap();
+        let direct = expand_general_gait_at(&r, Configuration::Twistcar, &gait, 2, &point, &mut |_, _| {}).unwrap().steady();
+        let secular = twistcar_algebra::PoissonKey::new(1, 0, twistcar_algebra::Trig::Cos);
+        let forward = match form.measure {
+            twistcar_perturb::MeanMeasure::Acceleration => direct.vx.coeff(2).coefficient(&secular),
+            twistcar_perturb::MeanMeasure::Speed => {
+                direct.vx.coeff(2).coefficient(&twistcar_algebra::PoissonKey::new(0, 0, twistcar_algebra::Trig::Cos))
+            }
+        };
+        assert_eq!(form.value(&x, false), forward, "{name}: forward");
+        assert_eq!(form.value(&x, true), direct.theta.coeff(2).coefficient(&secular), "{name}: turning");
+        assert!(!forward.is_zero(), "{name}: the gait propels");
+        let dissipative = name == "twistcar-dissipative";
+        assert_eq!(form.measure == twistcar_perturb::MeanMeasure::Speed, dissipative, "{name}");
+    }
+}
+
+#[test]
+fn the_twistcars_eps2_form_snapshot() {
+    // Symbolic in alpha, beta and vx0, gaits of two harmonics (reviewed: see docs/gaits.md).
+    let r = reduce_general(&model("twistcar")).unwrap();
+    let form = twistcar_perturb::gait_quadratic_form(&r, Configuration::Twistcar, 2, None).unwrap();
+    let names = form.basis_names();
+    let mut text = format!("{} ({} of x^T Q x per eps^2)\n", form.shape, form.measure.name());
+    for (label, q) in [("forward", &form.forward), ("turning", &form.turning)] {
+        for (i, row) in q.iter().enumerate() {
+            for (j, entry) in row.iter().enumerate().skip(i) {
+                if !entry.is_zero() {
+                    text.push_str(&format!("{label} [{}, {}] = {entry}\n", names[i], names[j]));
+                }
+            }
+        }
+    }
+    insta::assert_snapshot!(text);
+}
