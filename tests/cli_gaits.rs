@@ -87,3 +87,78 @@ fn bad_gaits_are_one_line_errors() {
         assert!(err.trim().lines().count() <= 3, "{args:?}: {err}");
     }
 }
+
+/// The mean forward acceleration of a simulated run: the change of v_x's period mean between the
+/// first and the last period, over the time between them.
+fn simulated_mean_acceleration(gait: &str, eps: f64, periods: usize) -> f64 {
+    let period = 2.0 * std::f64::consts::PI;
+    let n = 400; // samples per period
+    let dt = period / n as f64;
+    let t_end = dt * (n * periods) as f64;
+    let csv = ok(&[
+        "simulate",
+        "--model",
+        "twistcar",
+        "--vx0",
+        "0",
+        "--gait",
+        gait,
+        "--amplitude",
+        &eps.to_string(),
+        "--t-end",
+        &t_end.to_string(),
+        "--dt",
+        &dt.to_string(),
+        "--rtol",
+        "1e-11",
+        "--atol",
+        "1e-12",
+        "--format",
+        "csv",
+    ]);
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "vx").unwrap();
+    let vx: Vec<f64> = lines.map(|l| l.split(',').nth(col).unwrap().parse().unwrap()).collect();
+    assert_eq!(vx.len(), n * periods + 1);
+    // Trapezoid means over one period (n intervals).
+    let mean = |from: usize| (0..n).map(|k| 0.5 * (vx[from + k] + vx[from + k + 1])).sum::<f64>() / n as f64;
+    (mean(n * (periods - 1)) - mean(0)) / (period * (periods - 1) as f64)
+}
+
+#[test]
+fn the_best_gait_claim_holds_in_simulation() {
+    // The twistcar's eps^2 mean acceleration is the same for every gait of equal effort
+    // <(ds/dt)^2> (the command says the maximum is attained by a whole family, the sine among
+    // them): a two-harmonic gait of effort 0.6^2 + 4*0.4^2 = 1 accelerates as the sine does, to
+    // within the eps^4 correction, and as the predicted eps^2 * 7/128 at the defaults.
+    let doc = json(&["gait", "--format", "json", "--harmonics", "2"]);
+    assert_eq!(doc["gait"]["phi"], "1.000000*sin(t)");
+    assert_eq!(doc["gain"].as_f64().unwrap(), 1.0);
+    assert_eq!(doc["maximizers"], 4);
+    assert_eq!(doc["start_phase_dependent"], false);
+    let predicted = doc["mean_acceleration_eps2"].as_f64().unwrap();
+    assert!((predicted - 7.0 / 128.0).abs() < 1e-15, "{predicted}");
+    let eps = 0.1;
+    let sine = simulated_mean_acceleration("phi = sin(t)", eps, 8);
+    let mixed = simulated_mean_acceleration("phi = 0.6*sin(t) + 0.4*sin(2*t)", eps, 8);
+    let single = simulated_mean_acceleration("phi = sin(2*t)", eps, 8);
+    eprintln!(
+        "mean acceleration / eps^2: sine {}, mixed {}, sin 2t {}, predicted {predicted} (sin 2t: 4x)",
+        sine / eps / eps,
+        mixed / eps / eps,
+        single / eps / eps
+    );
+    for (what, measured, want) in
+        [("sine", sine, predicted), ("mixed", mixed, predicted), ("sin 2t", single, 4.0 * predicted)]
+    {
+        let relative = (measured / (eps * eps) - want) / want;
+        assert!(
+            relative.abs() < 0.01,
+            "{what}: measured {measured}, predicted {}, relative {relative}",
+            want * eps * eps
+        );
+    }
+    // The gait's text is the --gait syntax: simulate reads it back.
+    ok(&["simulate", "--gait", &format!("phi = {}", doc["gait"]["phi"].as_str().unwrap()), "--t-end", "1"]);
+}

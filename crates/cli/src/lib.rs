@@ -9,6 +9,7 @@ mod analyze_model;
 mod average_cmd;
 mod codegen_cmd;
 mod expand_cmd;
+mod gait_cmd;
 mod model_arg;
 mod papercheck_cmd;
 mod point;
@@ -52,6 +53,9 @@ enum Command {
     /// Derived analysis of the angle expansion: mean acceleration by order, its sign, optimal parameters.
     #[command(allow_negative_numbers = true)]
     Analyze(analyze_cmd::AnalyzeArgs),
+    /// The best gait of H harmonics for a given effort at order eps^2, from the exact quadratic form.
+    #[command(allow_negative_numbers = true)]
+    Gait(gait_cmd::GaitArgs),
     /// Averaged slow dynamics under torque input: (30), (31), long-time laws of vbar, |phi|, |theta|.
     #[command(allow_negative_numbers = true)]
     Average(average_cmd::AverageArgs),
@@ -113,6 +117,7 @@ where
         Command::Verify(a) => verify_cmd::verify(&a, out),
         Command::Analyze(a) => analyze_cmd::analyze(&a, out),
         Command::Average(a) => average_cmd::average(&a, out),
+        Command::Gait(a) => gait_cmd::gait(&a, out),
         Command::Codegen(a) => codegen_cmd::codegen(&a, out),
         Command::PaperCheck => papercheck_cmd::paper_check(out),
     }

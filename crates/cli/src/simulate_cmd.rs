@@ -339,7 +339,8 @@ impl SimulateArgs {
             None => None,
         };
         let n_grid = grid_size(t_end, self.dt)?;
-        let uniform = |n: usize| (0..n).map(|i| t_end * i as f64 / (n - 1) as f64).collect::<Vec<f64>>();
+        // (t_end · i) / (n − 1) can round one ulp past t_end at i = n − 1: clamped, never outside.
+        let uniform = |n: usize| (0..n).map(|i| (t_end * i as f64 / (n - 1) as f64).min(t_end)).collect::<Vec<f64>>();
         Ok((times.unwrap_or_else(|| uniform(n_grid)), uniform(n_grid.max(1001))))
     }
 }

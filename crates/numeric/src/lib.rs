@@ -10,8 +10,9 @@
 //! shape, from which the constrained accelerations are solved the same way (with B from M by
 //! Euler–Poincaré, in floating point) and integrated by the same DOP853.
 //!
-//! It owns: the vehicle's mechanics as plain f64 code, inputs, the integrator, sampling and the
-//! CSV/JSON output of runs. It must not know the symbolic crates (algebra, model, perturbation):
+//! It owns: the vehicle's mechanics as plain f64 code, inputs, the integrator, sampling, the
+//! CSV/JSON output of runs, and the floating-point linear algebra other crates need (the
+//! constrained maximum of a quadratic form behind the best gait). It must not know the symbolic crates (algebra, model, perturbation):
 //! it shares no derivation code with them, which is what makes it independent evidence.
 //!
 //! ```
@@ -29,6 +30,7 @@ pub mod integrator;
 pub mod matrix_simulation;
 pub mod matrix_vehicle;
 pub mod output;
+pub mod quadratic;
 pub mod simulation;
 pub mod vehicle;
 
@@ -39,6 +41,7 @@ pub use integrator::{
 };
 pub use matrix_simulation::{simulate_matrix_vehicle, MatrixRun, MatrixRunSpec, MatrixSample, ShapeInput};
 pub use matrix_vehicle::{MatrixVehicle, ShapeForcing, VehicleMatrices};
+pub use quadratic::{maximize_quadratic, ConstrainedMaximum, QuadraticError};
 pub use simulation::{
     least_squares_slope, simulate, simulate_samples, Actuation, Sample, SampledRun, Simulation, SimulationError,
     SimulationSpec, Summary,

@@ -73,6 +73,32 @@ impl GaitQuadraticForm {
         Some(x)
     }
 
+    /// The forms averaged over the gait's start phase: g(t) → g(t + τ), τ uniform over a period,
+    /// rotates each harmonic's (a_n, b_n) by nτ, so the mean keeps, for each harmonic, half the
+    /// trace of its 2×2 block on the diagonal and drops every coupling between harmonics. This is
+    /// the gait's own mean motion; the difference to the raw form is what the start contributes
+    /// (a sleigh's neutral turning rate keeps the kick of the first half-cycle).
+    pub fn phase_averaged(&self) -> Self {
+        let average = |q: &Vec<Vec<RationalFunction>>| {
+            let d = self.basis.len();
+            let mut out = vec![vec![RationalFunction::zero(); d]; d];
+            let half = RationalFunction::constant(rational(1, 2));
+            for i in (0..d).step_by(2) {
+                let mean = q[i][i].add(&q[i + 1][i + 1]).mul(&half);
+                out[i][i] = mean.clone();
+                out[i + 1][i + 1] = mean;
+            }
+            out
+        };
+        Self { forward: average(&self.forward), turning: average(&self.turning), ..self.clone() }
+    }
+
+    /// Whether the mean motion is the same wherever in its cycle a gait starts.
+    pub fn is_phase_invariant(&self) -> bool {
+        let averaged = self.phase_averaged();
+        averaged.forward == self.forward && averaged.turning == self.turning
+    }
+
     /// x^T Q x for the forward form (`turning` false) or the turning form.
     pub fn value(&self, x: &[Rational], turning: bool) -> RationalFunction {
         let q = if turning { &self.turning } else { &self.forward };

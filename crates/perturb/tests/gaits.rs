@@ -87,7 +87,11 @@ fn the_eps2_quadratic_form_gives_every_gaits_mean_motion() {
     for (name, shape, point) in [
         ("twistcar", "phi", vec![("alpha", (1, 5)), ("beta", (1, 2)), ("vx0", (1, 1))]),
         ("twistcar", "phi", vec![("alpha", (3, 10)), ("beta", (3, 4)), ("vx0", (0, 1))]),
-        ("sleigh-oscillator", "psi", vec![("ib", (1, 12)), ("mp", (1, 4)), ("b", (1, 2)), ("r", (1, 4)), ("vx0", (0, 1))]),
+        (
+            "sleigh-oscillator",
+            "psi",
+            vec![("ib", (1, 12)), ("mp", (1, 4)), ("b", (1, 2)), ("r", (1, 4)), ("vx0", (0, 1))],
+        ),
         (
             "twistcar-dissipative",
             "phi",
@@ -98,10 +102,12 @@ fn the_eps2_quadratic_form_gives_every_gaits_mean_motion() {
         let point: HashMap<String, Rational> =
             point.into_iter().map(|(n, (p, q))| (n.to_string(), rational(p, q))).collect();
         let form = twistcar_perturb::gait_quadratic_form(&r, Configuration::Twistcar, 2, Some(&point)).unwrap();
-        let gait = Gait::parse(&format!("{shape} = 2/3*sin(t) - 1/5*cos(t) + 3/7*sin(2*t) + 1/2*cos(2*t)"), &[shape.into()])
-            .unwrap();
+        let gait =
+            Gait::parse(&format!("{shape} = 2/3*sin(t) - 1/5*cos(t) + 3/7*sin(2*t) + 1/2*cos(2*t)"), &[shape.into()])
+                .unwrap();
         let x = form.coordinates(&gait).unwrap();
-        let direct = expand_general_gait_at(&r, Configuration::Twistcar, &gait, 2, &point, &mut |_, _| {}).unwrap().steady();
+        let direct =
+            expand_general_gait_at(&r, Configuration::Twistcar, &gait, 2, &point, &mut |_, _| {}).unwrap().steady();
         let secular = twistcar_algebra::PoissonKey::new(1, 0, twistcar_algebra::Trig::Cos);
         let forward = match form.measure {
             twistcar_perturb::MeanMeasure::Acceleration => direct.vx.coeff(2).coefficient(&secular),

@@ -1,0 +1,194 @@
+//! `twistcar gait`: the gait of H harmonics that maximizes the mean forward motion at order ε²
+//! for a given effort, from the exact ε² quadratic form (perturb), averaged over the gait's start
+//! phase, and a symmetric eigenproblem (numeric).
+
+use crate::expand_cmd::{configuration, Phi0};
+use crate::point::parse_point;
+use crate::CliError;
+use clap::{Args, ValueEnum};
+use std::collections::HashMap;
+use std::io::Write;
+use twistcar_algebra::{rational, rational_to_f64, Rational, Trig};
+use twistcar_perturb::{gait_quadratic_form, MeanMeasure};
+
+/// What the best gait's effort is, in words (the JSON's `effort`).
+pub(crate) const EFFORT: &str = "mean squared shape rate <(ds/dt)^2> over a period, in units of that of eps*sin(t): \
+     sum over harmonics n of n^2 (a_n^2 + b_n^2) for g = sum a_n sin(nt) + b_n cos(nt)";
+
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum GaitFormat {
+    /// A summary for people.
+    Text,
+    /// The contract of issue 11 (effort, gait, mean motion of the best gait and of the sine, gain).
+    Json,
+}
+
+/// Flags of `twistcar gait`.
+#[derive(Args, Debug)]
+pub struct GaitArgs {
+    /// The vehicle: a shipped model or a model file (docs/models.md) [default: twistcar].
+    #[arg(long, value_name = "NAME|PATH")]
+    model: Option<String>,
+    /// Harmonics of the gaits searched: g = sum over n <= H of a_n sin(nt) + b_n cos(nt).
+    #[arg(long, default_value_t = 3, value_parser = crate::whole_number)]
+    harmonics: usize,
+    /// The parameter point NAME=VALUE,... (every parameter, and vx0) [default: the file's
+    /// [defaults], from rest: vx0=0].
+    #[arg(long, value_name = "NAME=VALUE,...")]
+    at: Option<String>,
+    /// Operating angle of the driven shape.
+    #[arg(long, value_enum, default_value_t = Phi0::Zero)]
+    phi0: Phi0,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = GaitFormat::Text)]
+    format: GaitFormat,
+}
+
+/// The point: the file's defaults and vx0 = 0, overridden by --at.
+fn point(model: &twistcar_model::ModelFile, at: Option<&str>) -> Result<HashMap<String, Rational>, CliError> {
+    let mut p: HashMap<String, Rational> = model.defaults.clone().into_iter().collect();
+    p.insert(twistcar_perturb::VX0.to_string(), rational(0, 1));
+    if let Some(text) = at {
+        let names: Vec<&str> = model.parameters.iter().map(String::as_str).chain([twistcar_perturb::VX0]).collect();
+        p.extend(parse_point("at", text, &names)?);
+    }
+    if let Some(missing) = model.parameters.iter().find(|n| !p.contains_key(*n)) {
+        return Err(CliError::usage(format!(
+            "--at: no value for {missing} ({} has no default for it), e.g. --at {missing}=1/5",
+            model.name
+        )));
+    }
+    Ok(p)
+}
+
+/// `a*sin(t) + b*cos(2*t)` with 6 significant digits, in the `--gait` syntax.
+fn gait_text(basis: &[(u32, Trig)], x: &[f64]) -> String {
+    let size = x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let mut out = String::new();
+    for ((n, trig), v) in basis.iter().zip(x) {
+        if v.abs() <= 1e-12 * size {
+            continue;
+        }
+        let f = if *trig == Trig::Sin { "sin" } else { "cos" };
+        let arg = if *n == 1 { "t".to_string() } else { format!("{n}*t") };
+        let magnitude = format!("{:.6}", v.abs());
+        let sign = if out.is_empty() {
+            if *v < 0.0 {
+                "-"
+            } else {
+                ""
+            }
+        } else if *v < 0.0 {
+            " - "
+        } else {
+            " + "
+        };
+        out.push_str(&format!("{sign}{magnitude}*{f}({arg})"));
+    }
+    out
+}
+
+/// `twistcar gait`.
+pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    if !(1..=8).contains(&args.harmonics) {
+        return Err(CliError::usage(format!(
+            "--harmonics {} is out of range: need 1 <= harmonics <= 8",
+            args.harmonics
+        )));
+    }
+    let model = crate::model_arg::load_model(args.model.as_deref().unwrap_or("twistcar"))?;
+    let reduction = twistcar_model::reduce_general(&model).map_err(|e| CliError::usage(e.to_string()))?;
+    let point = point(&model, args.at.as_deref())?;
+    let config = configuration(args.phi0);
+    let raw = gait_quadratic_form(&reduction, config, args.harmonics as u32, Some(&point))
+        .map_err(|e| CliError::usage(format!("{}: {e}", model.name)))?;
+    // The gait's own mean motion, wherever its cycle starts (see `phase_averaged`).
+    let start_dependent = !raw.is_phase_invariant();
+    let form = raw.phase_averaged();
+    let q: Vec<Vec<f64>> = form
+        .forward
+        .iter()
+        .map(|row| row.iter().map(|r| r.as_constant().map_or(f64::NAN, |c| rational_to_f64(&c))).collect())
+        .collect();
+    let weights: Vec<f64> = form.basis.iter().map(|(n, _)| f64::from(n * n)).collect();
+    let best = twistcar_numeric::maximize_quadratic(&q, &weights).map_err(|e| CliError::failed(e.to_string()))?;
+    let sine = q[0][0];
+    // Where the maximum is attained on a family that holds the sine, the sine is the answer.
+    let sine_is_best = (best.value - sine).abs() <= 1e-9 * best.value.abs().max(f64::MIN_POSITIVE);
+    let mut x = best.argument.clone();
+    if sine_is_best {
+        x = vec![0.0; x.len()];
+        x[0] = 1.0;
+    }
+    let text = gait_text(&form.basis, &x);
+    let gain = (sine > 0.0).then(|| best.value / sine);
+    let what = match form.measure {
+        MeanMeasure::Acceleration => "acceleration",
+        MeanMeasure::Speed => "speed",
+    };
+    let at_json: serde_json::Map<String, serde_json::Value> = {
+        let mut keys: Vec<&String> = point.keys().collect();
+        keys.sort();
+        keys.into_iter().map(|k| (k.clone(), serde_json::Value::String(point[k].to_string()))).collect()
+    };
+    let body = match args.format {
+        GaitFormat::Json => {
+            let mut doc = serde_json::json!({
+                "model": model.name,
+                "at": at_json,
+                "phi0": config.phi0_name(),
+                "harmonics": args.harmonics,
+                "effort": EFFORT,
+                "gait": { form.shape.clone(): text },
+            });
+            doc[format!("mean_{what}_eps2")] = serde_json::json!(best.value);
+            doc[format!("sine_mean_{what}_eps2")] = serde_json::json!(sine);
+            doc["gain"] = serde_json::json!(gain);
+            doc["maximizers"] = serde_json::json!(best.multiplicity);
+            doc["start_phase_dependent"] = serde_json::json!(start_dependent);
+            doc["form"] = serde_json::json!({
+                "measure": raw.measure.name(),
+                "basis": raw.basis_names(),
+                "forward": raw.forward.iter().map(|r| r.iter().map(|c| c.to_string()).collect::<Vec<_>>()).collect::<Vec<_>>(),
+                "turning": raw.turning.iter().map(|r| r.iter().map(|c| c.to_string()).collect::<Vec<_>>()).collect::<Vec<_>>(),
+            });
+            format!("{}\n", serde_json::to_string_pretty(&doc).map_err(|e| CliError::failed(e.to_string()))?)
+        }
+        GaitFormat::Text => {
+            let mut t = format!(
+                "# {}: the best gait of {} harmonics for {} = {} + eps*g(t), at {}\n# effort: {EFFORT}\n",
+                model.name,
+                args.harmonics,
+                form.shape,
+                config.phi0_name(),
+                at_json.iter().map(|(k, v)| format!("{k}={}", v.as_str().unwrap_or(""))).collect::<Vec<_>>().join(",")
+            );
+            t.push_str(&format!("best gait:  {} = {text}\n", form.shape));
+            t.push_str(&format!(
+                "mean forward {what} / eps^2{}: best {:.6e}, sine {:.6e}",
+                if start_dependent { " (averaged over start phases)" } else { "" },
+                best.value,
+                sine
+            ));
+            match gain {
+                Some(g) => t.push_str(&format!(", gain {g:.6}\n")),
+                None => t.push_str(" (the sine does not propel forward: no gain to state)\n"),
+            }
+            if start_dependent {
+                t.push_str(
+                    "note: the raw eps^2 mean depends on where in its cycle the gait starts (a neutral momentum keeps \
+                     the start's kick); the best gait maximizes the mean over start phases\n",
+                );
+            }
+            if best.multiplicity > 1 {
+                t.push_str(&format!(
+                    "note: the maximum is attained on a {}-dimensional family of gaits{}\n",
+                    best.multiplicity,
+                    if sine_is_best { ", the sine among them" } else { "" }
+                ));
+            }
+            t
+        }
+    };
+    out.write_all(body.as_bytes()).map_err(|e| CliError::failed(e.to_string()))
+}

@@ -1,0 +1,101 @@
+//! The largest value of a quadratic form under a quadratic constraint: max xᵀQx subject to
+//! xᵀ diag(e) x = 1 (e > 0), the generalized symmetric eigenproblem behind "the best gait for a
+//! given effort". With y = diag(e)^{1/2} x it is the largest eigenvalue of
+//! diag(e)^{-1/2} Q diag(e)^{-1/2}, solved by nalgebra's symmetric eigen-decomposition.
+
+use nalgebra::{DMatrix, SymmetricEigen};
+
+/// The maximum of xᵀQx on xᵀ diag(e) x = 1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConstrainedMaximum {
+    /// The largest value.
+    pub value: f64,
+    /// A maximizer, with xᵀ diag(e) x = 1 and its largest-magnitude entry positive.
+    pub argument: Vec<f64>,
+    /// How many independent maximizers there are (eigenvalues within 1e-9 relative of the
+    /// largest): more than 1 means the maximum is attained on a whole subspace.
+    pub multiplicity: usize,
+}
+
+/// Why the maximum cannot be formed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct QuadraticError(pub String);
+
+impl std::fmt::Display for QuadraticError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for QuadraticError {}
+
+/// max xᵀQx subject to xᵀ diag(e) x = 1; Q is symmetrized ((Q + Qᵀ)/2).
+///
+/// ```
+/// use twistcar_numeric::maximize_quadratic;
+/// // max 3x² + y² on x² + 4y² = 1: at x = 1, value 3.
+/// let m = maximize_quadratic(&[vec![3.0, 0.0], vec![0.0, 1.0]], &[1.0, 4.0]).unwrap();
+/// assert!((m.value - 3.0).abs() < 1e-12 && (m.argument[0] - 1.0).abs() < 1e-12);
+/// ```
+pub fn maximize_quadratic(q: &[Vec<f64>], e: &[f64]) -> Result<ConstrainedMaximum, QuadraticError> {
+    let n = e.len();
+    if n == 0 || q.len() != n || q.iter().any(|row| row.len() != n) {
+        return Err(QuadraticError(format!("need an n x n form and n weights (n = {n} weights)")));
+    }
+    if e.iter().any(|w| !(w.is_finite() && *w > 0.0)) || q.iter().flatten().any(|x| !x.is_finite()) {
+        return Err(QuadraticError("the form and the weights must be finite, the weights positive".into()));
+    }
+    let scale: Vec<f64> = e.iter().map(|w| 1.0 / w.sqrt()).collect();
+    let m = DMatrix::from_fn(n, n, |i, j| 0.5 * (q[i][j] + q[j][i]) * scale[i] * scale[j]);
+    let eigen = SymmetricEigen::new(m);
+    let (top, &value) = eigen
+        .eigenvalues
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .ok_or_else(|| QuadraticError("empty form".into()))?;
+    let size = eigen.eigenvalues.iter().fold(0.0f64, |a, l| a.max(l.abs())).max(f64::MIN_POSITIVE);
+    let multiplicity = eigen.eigenvalues.iter().filter(|l| (value - **l).abs() <= 1e-9 * size).count();
+    let y = eigen.eigenvectors.column(top);
+    let mut argument: Vec<f64> = (0..n).map(|i| y[i] * scale[i]).collect();
+    let largest = argument.iter().copied().fold(0.0f64, |a, x| if x.abs() > a.abs() { x } else { a });
+    if largest < 0.0 {
+        argument.iter_mut().for_each(|x| *x = -*x);
+    }
+    Ok(ConstrainedMaximum { value, argument, multiplicity })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_maximum_satisfies_the_constraint_and_beats_every_other_direction() {
+        let q = vec![vec![1.0, 0.8, 0.0], vec![0.8, 0.5, 0.2], vec![0.0, 0.2, -1.0]];
+        let e = [1.0, 4.0, 9.0];
+        let m = maximize_quadratic(&q, &e).unwrap();
+        let form = |x: &[f64]| (0..3).map(|i| (0..3).map(|j| x[i] * q[i][j] * x[j]).sum::<f64>()).sum::<f64>();
+        let effort = |x: &[f64]| x.iter().zip(&e).map(|(x, w)| w * x * x).sum::<f64>();
+        assert!((effort(&m.argument) - 1.0).abs() < 1e-12);
+        assert!((form(&m.argument) - m.value).abs() < 1e-12);
+        assert_eq!(m.multiplicity, 1);
+        // No direction on the constraint does better (a grid of directions).
+        for k in 0..2000 {
+            let (a, b) = (k as f64 * 0.37, k as f64 * 0.11);
+            let x = [a.cos() * b.cos(), a.sin() * b.cos(), b.sin()];
+            let s = effort(&x).sqrt();
+            let x: Vec<f64> = x.iter().map(|v| v / s).collect();
+            assert!(form(&x) <= m.value + 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_multiple_of_the_weights_is_maximal_everywhere_and_says_so() {
+        let m = maximize_quadratic(&[vec![2.0, 0.0], vec![0.0, 8.0]], &[1.0, 4.0]).unwrap();
+        assert_eq!(m.multiplicity, 2);
+        assert!((m.value - 2.0).abs() < 1e-12);
+        assert!(maximize_quadratic(&[vec![f64::NAN]], &[1.0]).is_err());
+        assert!(maximize_quadratic(&[vec![1.0]], &[0.0]).is_err());
+        assert!(maximize_quadratic(&[vec![1.0, 2.0]], &[1.0]).is_err());
+    }
+}
