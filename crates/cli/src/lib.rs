@@ -54,6 +54,11 @@ enum Command {
     #[command(allow_negative_numbers = true)]
     Analyze(analyze_cmd::AnalyzeArgs),
     /// The best gait of H harmonics for a given effort at order eps^2, from the exact quadratic form.
+    ///
+    /// The effort is the mean squared shape rate <(ds/dt)^2>, normalized so that eps*sin(t) has
+    /// effort 1; the eps^2 mean forward motion (acceleration, or steady speed with damping) is
+    /// averaged over the gait's start phase, and maximized over g = sum over n <= H of
+    /// a_n sin(nt) + b_n cos(nt). Why this effort, and what the answer means: docs/gaits.md.
     #[command(allow_negative_numbers = true)]
     Gait(gait_cmd::GaitArgs),
     /// Averaged slow dynamics under torque input: (30), (31), long-time laws of vbar, |phi|, |theta|.
