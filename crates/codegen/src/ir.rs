@@ -10,6 +10,7 @@ use twistcar_algebra::{
 /// A denominator factor shared by coefficients (computed once, checked for zero).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Factor {
+    /// The factor, primitive with a positive leading term.
     pub poly: Polynomial,
     /// The factor in the algebra's syntax, as the domain error names it.
     pub text: String,
@@ -20,6 +21,7 @@ pub struct Factor {
 pub struct Coefficient {
     /// `{quantity}_eps{k}_t{j}_{cos|sin}{n}`.
     pub name: String,
+    /// The exact coefficient.
     pub value: RationalFunction,
     /// The numerator's cofactor (what is left after its factors), with both rational units folded in.
     pub numerator: Polynomial,
@@ -122,9 +124,13 @@ pub fn value_expr(c: &Coefficient, m: &Module, style: &Style) -> String {
 /// One term coefficient · t^j · e^{(a μ1 + b μ2) t} · trig(n t) of the ε^k part of a quantity.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Term {
+    /// k of ε^k.
     pub eps: usize,
+    /// j of t^j.
     pub t_power: u32,
+    /// n of trig(n t).
     pub harmonic: u32,
+    /// cos or sin.
     pub trig: Trig,
     /// (a, b) of the exponential factor; (0, 0) when there is none.
     pub rate: [i16; 2],
@@ -168,21 +174,26 @@ fn rate_suffix(rate: [i16; 2]) -> String {
 /// A quantity's series.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Quantity {
+    /// Its name in the evaluators (`vx`, `theta`, a shape's name).
     pub name: String,
     /// What the quantity is, for doc comments.
     pub description: String,
     /// The series in LaTeX, for doc comments.
     pub latex: String,
+    /// Its terms, by order of ε.
     pub terms: Vec<Term>,
 }
 
 impl Quantity {
+    /// The highest harmonic n of its terms.
     pub fn max_harmonic(&self) -> u32 {
         self.terms.iter().map(|t| t.harmonic).max().unwrap_or(0)
     }
+    /// The highest power j of t of its terms.
     pub fn max_t_power(&self) -> u32 {
         self.terms.iter().map(|t| t.t_power).max().unwrap_or(0)
     }
+    /// The highest order of ε of its terms.
     pub fn max_eps(&self) -> usize {
         self.terms.iter().map(|t| t.eps).max().unwrap_or(0)
     }
@@ -222,13 +233,17 @@ pub struct Module {
     pub title: String,
     /// The command that regenerates the file.
     pub command: String,
+    /// The order N: every series is exact through ε^N.
     pub order: usize,
     /// The nominal steering angle φ0 (0 or π).
     pub phi0: f64,
     /// Parameter names in argument order.
     pub parameters: Vec<String>,
+    /// The shared numerator and denominator factors.
     pub factors: Vec<Factor>,
+    /// Every coefficient function (and μ1, μ2 where there are transients).
     pub coefficients: Vec<Coefficient>,
+    /// The series the evaluators sum.
     pub quantities: Vec<Quantity>,
     /// Where the series carry e^{(a μ1 + b μ2) t}: the coefficients `mu1`, `mu2` (the eigenvalues).
     pub rate_coefficients: Option<[usize; 2]>,
@@ -248,13 +263,19 @@ impl std::error::Error for CodegenError {}
 
 /// What a module is built from: (name, description, series) per quantity.
 pub struct ModuleSpec<'a> {
+    /// File stem and module name.
     pub name: String,
+    /// One line saying what the series are.
     pub title: String,
+    /// The command that regenerates the file.
     pub command: String,
+    /// The order N.
     pub order: usize,
+    /// The operating angle of the driven shape (0 or π).
     pub phi0: f64,
     /// The coefficients' arguments, in order (every variable of a coefficient must be one).
     pub parameters: Vec<String>,
+    /// (name, description, series) of each quantity, in output order.
     pub quantities: Vec<(&'a str, &'a str, &'a EpsSeries<PoissonSeries<RationalFunction>>)>,
     /// The rates μ1, μ2 of the exponential factors, where the series have any.
     pub rates: Option<[RationalFunction; 2]>,

@@ -24,6 +24,8 @@
 //! assert!(file.contents.contains("def coefficients(alpha, beta, v0):"));
 //! ```
 
+#![warn(missing_docs)]
+
 mod c;
 mod identifiers;
 mod ir;
@@ -44,10 +46,15 @@ use twistcar_perturb::{expand_angle, expand_torque, Configuration, Series, Torqu
 /// Output language.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Lang {
+    /// A std-only Rust module.
     Rust,
+    /// A C99 header.
     C,
+    /// A plain-Python module (floats or NumPy arrays).
     Python,
+    /// A LaTeX coefficient table.
     Latex,
+    /// A Markdown coefficient table.
     Markdown,
 }
 
@@ -88,8 +95,11 @@ pub enum Input {
 /// An expansion to generate code from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Source {
+    /// Which input.
     pub input: Input,
+    /// The operating angle.
     pub configuration: Configuration,
+    /// The order of ε.
     pub order: usize,
 }
 
@@ -184,7 +194,9 @@ impl Source {
 /// A generated file: its name (relative to the output directory) and contents.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct GeneratedFile {
+    /// File name, relative to the output directory.
     pub name: String,
+    /// The file's text.
     pub contents: String,
 }
 

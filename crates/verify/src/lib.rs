@@ -9,6 +9,8 @@
 //!
 //! It owns the comparison and its report; it must not derive anything itself.
 
+#![warn(missing_docs)]
+
 mod file_vehicle;
 mod model_check;
 mod torque_figures;
@@ -26,8 +28,11 @@ use twistcar_perturb::{at_point, expand_angle, expand_torque_at, AngleExpansion,
 /// A parameter point, exact.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ParameterPoint {
+    /// α as (numerator, denominator).
     pub alpha: (i64, i64),
+    /// β as (numerator, denominator).
     pub beta: (i64, i64),
+    /// The reduced speed v0 as (numerator, denominator).
     pub v0: (i64, i64),
 }
 
@@ -62,18 +67,26 @@ pub fn default_points() -> Vec<ParameterPoint> {
 /// One error measurement.
 #[derive(Clone, Debug, Serialize)]
 pub struct ErrorRow {
+    /// The parameter point's label.
     pub point: String,
+    /// The order N of the series.
     pub order: usize,
+    /// The input amplitude ε.
     pub eps: f64,
+    /// max |v_x series − simulation| over the window.
     pub error_vx: f64,
+    /// max |θ series − simulation| over the window.
     pub error_theta: f64,
 }
 
 /// Fitted against predicted scaling for one (point, order, quantity).
 #[derive(Clone, Debug, Serialize)]
 pub struct SlopeFit {
+    /// The parameter point's label.
     pub point: String,
+    /// The order N of the series.
     pub order: usize,
+    /// "vx" or "theta".
     pub quantity: &'static str,
     /// First omitted order with a nonzero coefficient at this point.
     pub predicted: usize,
@@ -96,13 +109,19 @@ pub struct VerifyReport {
     pub input: &'static str,
     /// "full" or "steady" for the torque input.
     pub mode: Option<&'static str>,
+    /// φ0: "0" or "pi".
     pub configuration: &'static str,
+    /// End of the comparison window [0, t_end].
     pub t_end: f64,
+    /// The amplitudes simulated.
     pub eps: Vec<f64>,
+    /// The orders N checked.
     pub orders: Vec<usize>,
     /// Errors below this are at the integrator's accuracy and are not fitted.
     pub accuracy_floor: f64,
+    /// Every error measured.
     pub rows: Vec<ErrorRow>,
+    /// The fitted slopes against the predicted ones.
     pub fits: Vec<SlopeFit>,
     /// Why some orders vanish (derived from the series).
     pub vanishing_orders: Vec<String>,
@@ -117,10 +136,13 @@ pub struct VerifyReport {
 pub struct LongTimeCheck {
     /// What is compared, with the run's parameters.
     pub what: String,
+    /// The averaged dynamics' prediction.
     pub predicted: f64,
+    /// What the long integration gives.
     pub measured: f64,
     /// |measured − predicted| allowed.
     pub tolerance: f64,
+    /// Whether |measured − predicted| ≤ tolerance.
     pub agrees: bool,
 }
 
@@ -428,8 +450,11 @@ pub fn simulate_torque(
 /// constraints, they fix v(0) and u(0)).
 #[derive(Clone, Copy, Debug)]
 pub struct TorqueStart {
+    /// φ(0) − φ0.
     pub phi: f64,
+    /// φ̇(0).
     pub phidot: f64,
+    /// v_x(0).
     pub vx: f64,
 }
 
@@ -698,10 +723,13 @@ impl VerifyReport {
 pub struct Fig5Data {
     /// Amplitude of Figs. 5a, 5b.
     pub eps: f64,
+    /// Sample times.
     pub t: Vec<f64>,
+    /// θ from the integration.
     pub theta_simulated: Vec<f64>,
     /// θ through ε³ (the paper's leading order (17)).
     pub theta_series: Vec<f64>,
+    /// v_x from the integration.
     pub vx_simulated: Vec<f64>,
     /// v_x through ε² (the paper's leading order (16)).
     pub vx_series: Vec<f64>,

@@ -84,14 +84,23 @@ fn point(v0: (i64, i64)) -> ParameterPoint {
 /// Fig. 6: simulation against the leading-order steady solution (26), (22), (25).
 #[derive(Clone, Debug)]
 pub struct Fig6Data {
+    /// The torque amplitude ε.
     pub eps: f64,
+    /// The base speed v0 (the steady solution's).
     pub v0: f64,
+    /// Sample times.
     pub t: Vec<f64>,
+    /// v_x from the integration.
     pub vx_simulated: Vec<f64>,
+    /// v_x from the leading-order steady solution.
     pub vx_series: Vec<f64>,
+    /// φ − φ0 from the integration.
     pub phi_simulated: Vec<f64>,
+    /// φ − φ0 from the series.
     pub phi_series: Vec<f64>,
+    /// θ from the integration.
     pub theta_simulated: Vec<f64>,
+    /// θ from the series.
     pub theta_series: Vec<f64>,
 }
 
@@ -126,18 +135,27 @@ pub fn fig6_data() -> Result<Fig6Data, String> {
 /// constant v0 and with v0 → v̄(t).
 #[derive(Clone, Debug)]
 pub struct Fig7Data {
+    /// The torque amplitude ε.
     pub eps: f64,
+    /// The initial mean speed v̄(0).
     pub vbar0: f64,
+    /// Sample times.
     pub t: Vec<f64>,
+    /// The reduced speed v from the integration.
     pub v_simulated: Vec<f64>,
     /// (t_k, v_k) at the local extrema of v.
     pub extrema: Vec<(f64, f64)>,
     /// (t_k, (v_{k−1} + 2 v_k + v_{k+1})/4).
     pub moving_average: Vec<(f64, f64)>,
+    /// v̄(t) of the averaged dynamics (31).
     pub vbar: Vec<f64>,
+    /// |φ series − simulation| with the speed held at v0.
     pub phi_error_constant: Vec<f64>,
+    /// |φ series − simulation| with v0 → v̄(t).
     pub phi_error_improved: Vec<f64>,
+    /// |θ series − simulation| with the speed held at v0.
     pub theta_error_constant: Vec<f64>,
+    /// |θ series − simulation| with v0 → v̄(t).
     pub theta_error_improved: Vec<f64>,
     /// RMS of |v̄(t_k) − moving average| over t > 50, relative to v̄.
     pub vbar_relative_rms: f64,
@@ -200,20 +218,27 @@ pub fn fig7_data() -> Result<Fig7Data, String> {
 /// Fig. 8: peaks of |φ| and of |θ − mean| on log-log axes against d_φ t^(−2/5), d_θ t^(−1/5).
 #[derive(Clone, Debug)]
 pub struct Fig8Data {
+    /// The torque amplitude ε.
     pub eps: f64,
+    /// The initial mean speed v̄(0).
     pub vbar0: f64,
+    /// End of the long run.
     pub t_end: f64,
     /// (t_k, |φ| at the k-th peak).
     pub phi_peaks: Vec<(f64, f64)>,
     /// (t_k, half the jump between consecutive extrema of θ).
     pub theta_peaks: Vec<(f64, f64)>,
+    /// The derived prefactor d_φ of |φ| ≈ d_φ t^(−2/5).
     pub d_phi: f64,
+    /// The derived prefactor d_θ of the θ oscillation ≈ d_θ t^(−1/5).
     pub d_theta: f64,
     /// Derived decay exponents (−2/5, −1/5).
     pub phi_exponent: f64,
+    /// The derived decay exponent of θ's oscillation (−1/5).
     pub theta_exponent: f64,
     /// Least-squares slopes of log peak against log t over t ≥ t_end/10.
     pub phi_fitted: f64,
+    /// The fitted slope for θ.
     pub theta_fitted: f64,
 }
 
