@@ -158,7 +158,7 @@ fn model_runs_refuse_what_does_not_apply() {
         (vec!["expand", "--model", "sleigh-oscillator", "--order", "5"], "--at"),
         (vec!["expand", "--model", "sleigh-oscillator", "--at", "ib=1/12,v0=1"], "unknown name 'v0'"),
         (vec!["verify", "--model", "twistcar-inertia", "--at", "alpha=1/5,beta=1/2"], "no value for ib"),
-        (vec!["verify", "--at", "alpha=1/5"], "required arguments were not provided"),
+        (vec!["verify", "--at", "alpha=1/5"], "give --model (or --gait)"),
         (vec!["analyze", "--at", "alpha=1/5"], "required arguments were not provided"),
     ] {
         let out = twistcar(&args);
@@ -175,7 +175,7 @@ fn a_one_constraint_vehicle_expands_through_the_general_reduction_and_verifies()
     let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!(doc["model"], "sleigh-oscillator");
     let series = doc["series"].as_object().unwrap();
-    assert_eq!(series.keys().collect::<Vec<_>>(), ["psi", "theta", "vx", "vy"], "keyed by the shape's own name");
+    assert_eq!(series.keys().collect::<Vec<_>>(), ["psi", "tau", "theta", "vx", "vy"], "keyed by the shape's own name");
     assert!(series["vx"].as_array().is_some_and(|t| !t.is_empty()), "it moves");
     assert!(stdout(&["expand", "--model", "sleigh-oscillator", "--order", "2", "--at", at, "--format", "latex"])
         .contains("\\psi"));
@@ -217,4 +217,80 @@ fn analyze_gives_a_models_mean_motion_by_order() {
     let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
     let a2 = doc["configurations"][0]["mean_forward_acceleration"][0]["coeff"].as_str().unwrap().to_string();
     assert_eq!(a2, "7/128", "0.2 * 0.5 * 0.7 / (2 * 0.64) = 7/128");
+}
+
+/// The value of a series of `expand --format json` at (eps, t), exact coefficients as f64.
+fn series_value(doc: &serde_json::Value, name: &str, eps: f64, t: f64) -> f64 {
+    let rational = |s: &str| -> f64 {
+        match s.split_once('/') {
+            Some((p, q)) => p.parse::<f64>().unwrap() / q.parse::<f64>().unwrap(),
+            None => s.parse().unwrap(),
+        }
+    };
+    doc["series"][name]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|term| {
+            let n = term["harmonic"].as_f64().unwrap();
+            let trig = if term["trig"] == "sin" { (n * t).sin() } else { (n * t).cos() };
+            assert!(term.get("exp_rate").is_none(), "steady series only");
+            rational(term["coeff"].as_str().unwrap())
+                * eps.powi(term["eps"].as_i64().unwrap() as i32)
+                * t.powi(term["t"].as_i64().unwrap() as i32)
+                * trig
+        })
+        .sum()
+}
+
+#[test]
+fn the_torque_a_models_gait_needs_converges_to_the_simulations() {
+    // tau of the general reduction (k^T (M v' + B + D v)) against the torque the generic
+    // simulator solves for at every step, for a vehicle the paper never saw.
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&[
+        "expand",
+        "--model",
+        "sleigh-oscillator",
+        "--order",
+        "3",
+        "--format",
+        "json",
+        "--at",
+        "ib=1/12,mp=1/4,b=1/2,r=1/4,vx0=0",
+    ]))
+    .unwrap();
+    let times = [1.0, 2.5, 4.0];
+    let mut errors = Vec::new();
+    for eps in [0.2, 0.1] {
+        let csv = stdout(&[
+            "simulate",
+            "--model",
+            "sleigh-oscillator",
+            "--amplitude",
+            &eps.to_string(),
+            "--t-end",
+            "4",
+            "--at-times",
+            "1,2.5,4",
+            "--rtol",
+            "1e-12",
+            "--atol",
+            "1e-12",
+            "--format",
+            "csv",
+        ]);
+        let mut lines = csv.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let col = header.iter().position(|h| *h == "tau").unwrap();
+        let simulated: Vec<f64> = lines.map(|l| l.split(',').nth(col).unwrap().parse().unwrap()).collect();
+        let error = times
+            .iter()
+            .zip(&simulated)
+            .map(|(&t, &tau)| (series_value(&doc, "tau", eps, t) - tau).abs())
+            .fold(0.0f64, f64::max);
+        errors.push(error);
+    }
+    let slope = (errors[0] / errors[1]).log2();
+    eprintln!("sleigh tau errors {errors:?}, slope {slope:.2}");
+    assert!(errors[1] < 1e-3 && slope > 3.5, "errors {errors:?}, slope {slope} (order 3 predicts >= 4)");
 }

@@ -114,6 +114,7 @@ impl ModelSource<'_> {
                 ("theta".into(), "Body angle theta".into(), e.theta),
                 ("thetadot".into(), "Body rotation rate thetadot".into(), e.thetadot),
                 (shape.clone(), shape_description, e.phi),
+                ("tau".into(), format!("Torque tau on {shape} the motion needs"), e.tau),
             ]
         };
         // Values the expansion kept symbolic (the paper's v0, say) are substituted now.

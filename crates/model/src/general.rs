@@ -8,7 +8,8 @@
 //! momentum variables, d = 3 − m of them). Projecting the body equations
 //! M_bb ξ̇ + M_bs s̈ + B_b + D_b v = W_bᵀ λ onto N eliminates λ:
 //! (Nᵀ M_bb N) ṗ = −Nᵀ [M_bb (∂ξ/∂s ṡ + K s̈) + M_bs s̈ + B_b + D_b v],
-//! with B from the file (derived from M unless given). τ is not needed for the motion.
+//! with B from the file (derived from M unless given). τ is not needed for the motion; the
+//! torque the driven shape needs follows from its own row and the body rows projected on K.
 
 use crate::file::{trig_names, ModelFile};
 use crate::reduce::{PHIDDOT, PHIDOT};
@@ -46,6 +47,10 @@ pub struct GeneralReduction {
     /// The product of the elimination's pivots: where it vanishes, the constraints do not
     /// determine the body velocity.
     pub pivots: ShapeFunction,
+    /// The torque on the driven shape the motion needs, τ = kᵀ(M v̇ + B + D v) with
+    /// k = ∂v/∂ṡ = (K, 1, 0, …) (W k = 0, so the multipliers drop out) and ṗ from `rates`: a
+    /// function of the shape, its rate and acceleration, and the momenta.
+    pub torque: ShapeFunction,
 }
 
 impl GeneralReduction {
@@ -63,6 +68,7 @@ impl GeneralReduction {
             body: [at(&self.body[0])?, at(&self.body[1])?, at(&self.body[2])?],
             rates: self.rates.iter().map(at).collect::<Result<_, _>>()?,
             pivots: at(&self.pivots)?,
+            torque: at(&self.torque)?,
         })
     }
 }
@@ -171,7 +177,7 @@ pub fn reduce_general(model: &ModelFile) -> Result<GeneralReduction, GeneralRedu
     }
     let (b_used, _) = model.velocity_terms_used();
     let mut b_body = Vec::new();
-    for b in &b_used[..3] {
+    for b in &b_used[..4] {
         // Velocities first (to fresh momentum names inside ξ), then the shape's trig variables.
         let mut r = b.clone();
         for name in &names {
@@ -227,6 +233,24 @@ pub fn reduce_general(model: &ModelFile) -> Result<GeneralReduction, GeneralRedu
         }
         _ => return Err(fail("no constraints: the body moves freely (nothing to reduce)".into())),
     };
+    // The driven shape's torque: the body rows projected on K, plus the shape's own row, with
+    // the body acceleration N ṗ + (∂ξ/∂s ṡ + K s̈) in full.
+    let mut xi_dot = xi_dot_rest.clone();
+    for (cols, rate) in n_cols.iter().zip(&rates) {
+        for (x, c) in xi_dot.iter_mut().zip(cols) {
+            *x = x.add(&c.mul(rate));
+        }
+    }
+    let mut v_dot: Vec<ShapeFunction> = xi_dot;
+    v_dot.push(phiddot.clone());
+    v_dot.extend((4..n).map(|_| ShapeFunction::poly(twistcar_algebra::Polynomial::zero())));
+    let row_force = |r: usize| dot(&mass[r], &v_dot).add(&b_body[r]).add(&dot(&damping[r], &v));
+    let mut torque = row_force(3);
+    for (r, k) in k_col.iter().enumerate() {
+        if !k.is_zero() {
+            torque = torque.add(&k.mul(&row_force(r)));
+        }
+    }
     let [b0, b1, b2] = [body[0].clone(), body[1].clone(), body[2].clone()];
     Ok(GeneralReduction {
         model_name: model.name.clone(),
@@ -235,5 +259,6 @@ pub fn reduce_general(model: &ModelFile) -> Result<GeneralReduction, GeneralRedu
         body: [b0, b1, b2],
         rates,
         pivots,
+        torque,
     })
 }

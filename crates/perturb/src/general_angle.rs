@@ -41,6 +41,8 @@ pub struct GeneralAngleExpansion {
     pub vy: Series,
     /// θ̇.
     pub thetadot: Series,
+    /// The torque on the driven shape the motion needs.
+    pub tau: Series,
     /// The basis rates μ1, μ2 of the exp(μ t) factors (the linearization's nonzero diagonal
     /// entries; 0 where unused).
     pub rates: [twistcar_algebra::RationalFunction; 2],
@@ -61,17 +63,19 @@ impl GeneralAngleExpansion {
             vx: keep(&self.vx),
             vy: keep(&self.vy),
             thetadot: keep(&self.thetadot),
+            tau: keep(&self.tau),
             ..self.clone()
         }
     }
 
-    /// (name, series) in the order of the JSON contract: vx, vy, theta, then the shape.
+    /// (name, series) in the order of the JSON contract: vx, vy, theta, the shape, tau.
     pub fn quantities(&self) -> Vec<(String, &Series)> {
         vec![
             ("vx".into(), &self.vx),
             ("vy".into(), &self.vy),
             ("theta".into(), &self.theta),
             (self.shape.clone(), &self.phi),
+            ("tau".into(), &self.tau),
         ]
     }
 }
@@ -253,10 +257,10 @@ fn assemble<C: ExpansionCoeff>(
     configuration: Configuration,
     gait: &Gait,
     order: usize,
-    w: [SeriesOver<C>; 5],
+    w: [SeriesOver<C>; 6],
     mu: [C; 2],
 ) -> GeneralAngleExpansion {
-    let [phi, theta, vx, vy, thetadot] = w;
+    let [phi, theta, vx, vy, thetadot, tau] = w;
     let rates = [mu[0].to_rational_function(), mu[1].to_rational_function()];
     GeneralAngleExpansion {
         configuration,
@@ -268,12 +272,13 @@ fn assemble<C: ExpansionCoeff>(
         vx: canonical(&vx),
         vy: canonical(&vy),
         thetadot: canonical(&thetadot),
+        tau: canonical(&tau),
         rates,
     }
 }
 
-/// The expansion over a working coefficient field: [s − s0, θ, v_x, v_y, θ̇]; v_x(0) is `vx0`
-/// when given, else the symbol vx0.
+/// The expansion over a working coefficient field: [s − s0, θ, v_x, v_y, θ̇, τ]; v_x(0) is
+/// `vx0` when given, else the symbol vx0.
 pub fn expand_general_angle_in<C: ExpansionCoeff>(
     reduction: &GeneralReduction,
     configuration: Configuration,
@@ -281,7 +286,7 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     order: usize,
     vx0: Option<twistcar_algebra::Rational>,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<([SeriesOver<C>; 5], [C; 2]), GeneralExpansionError> {
+) -> Result<([SeriesOver<C>; 6], [C; 2]), GeneralExpansionError> {
     let n = order;
     let sigma = configuration.sigma();
     let momenta: Vec<String> = reduction.free.iter().map(|v| momentum_name(v)).collect();
@@ -385,5 +390,6 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     } else {
         tidy(&body[2].map(|ts| ts.integrate_with_rates(&mu)))
     };
-    Ok(([phi, theta, body[0].clone(), body[1].clone(), body[2].clone()], mu))
+    let tau = tidy(&evaluate(&split::<C>(&reduction.torque, &momenta, sigma, n, gait)?, &p_series, n));
+    Ok(([phi, theta, body[0].clone(), body[1].clone(), body[2].clone(), tau], mu))
 }

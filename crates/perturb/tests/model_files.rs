@@ -89,12 +89,14 @@ fn the_general_reduction_reproduces_the_twistcar_path_exactly() {
         for c in [Configuration::Twistcar, Configuration::RollerRacer] {
             let old = physical(&expansion(&reduced(text), c));
             let new = expand_general_angle(&general, c, 4, &mut |_, _| {}).unwrap();
-            for (name, series) in old.iter().filter(|(n, _)| *n != "tau") {
+            // The torque too: the general reduction's k^T (M v' + B + D v) is the paper's tau.
+            for (name, series) in old.iter() {
                 let mine = match *name {
                     "vx" => &new.vx,
                     "vy" => &new.vy,
                     "theta" => &new.theta,
                     "phi" => &new.phi,
+                    "tau" => &new.tau,
                     _ => unreachable!(),
                 };
                 for k in 0..=4 {
@@ -137,11 +139,15 @@ fn the_sleighs_motion_does_not_depend_on_how_its_file_is_written() {
     assert!(scaled.contains("3*(1 + mp)"));
     for (what, text) in [("recombined", recombined), ("scaled", scaled)] {
         let e = sleigh_at_rest(&text);
+        // The torque scales with the mass matrix and ignores how the constraints are written.
+        let factor = RationalFunction::constant(rational(if what == "scaled" { 3 } else { 1 }, 1));
         for k in 0..=4 {
             assert_eq!(e.vx.coeff(k), reference.vx.coeff(k), "{what} vx eps^{k}");
             assert_eq!(e.theta.coeff(k), reference.theta.coeff(k), "{what} theta eps^{k}");
+            assert_eq!(e.tau.coeff(k), reference.tau.coeff(k).mul_coefficient(&factor), "{what} tau eps^{k}");
         }
     }
+    assert!(!reference.tau.coeff(1).is_empty());
     // At rest, driven: it drifts forward at eps^2 and turns at eps^1.
     assert!(!reference.vx.coeff(2).is_empty() && reference.vx.coeff(1).is_empty());
     assert!(!reference.theta.coeff(1).is_empty());
