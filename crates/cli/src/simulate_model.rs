@@ -70,7 +70,7 @@ pub(crate) fn simulate_model(args: &SimulateArgs, model_arg: &str, out: &mut dyn
     refuse_twistcar_flags(args)?;
     let model = load_model(model_arg)?;
     let values = parameters(&model, args.param.as_deref())?;
-    let vehicle = FileVehicle::new(&model, &values).map_err(CliError::usage)?;
+    let vehicle = FileVehicle::new(&model, &values).map_err(|e| CliError::usage(e.to_string()))?;
     let (signal, options) = args.input_and_options(&model.shapes)?;
     let k = vehicle.shape_count();
     let rest = |c: f64| std::iter::repeat_with(move || InputSignal::constant(c)).take(k - 1);

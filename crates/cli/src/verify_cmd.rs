@@ -19,6 +19,14 @@ pub enum ReportFormat {
     Json,
 }
 
+/// A request the method does not take is bad usage (exit 2); anything else is a failure.
+fn verify_failure(e: twistcar_verify::VerifyError) -> CliError {
+    match e {
+        twistcar_verify::VerifyError::Request(m) | twistcar_verify::VerifyError::Model(m) => CliError::usage(m),
+        other => CliError::failed(other.to_string()),
+    }
+}
+
 /// Flags of `twistcar verify`.
 #[derive(Args, Debug)]
 pub struct VerifyArgs {
@@ -105,7 +113,7 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     });
     let config = crate::expand_cmd::configuration(args.phi0);
     let (window, window_note) =
-        if torque { torque_window(config, &default_torque_points()).map_err(CliError::failed)? } else { (10.0, None) };
+        if torque { torque_window(config, &default_torque_points()).map_err(verify_failure)? } else { (10.0, None) };
     // A window the user chose is theirs; past the default about an unstable phi0, say what to expect.
     let (t_end, note) = match args.t_end {
         Some(t) if t > window && window_note.is_some() => (
@@ -206,11 +214,11 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
         verify_angle(config, &default_points(), &orders, &eps, t_end, &mut tick)
     };
     progress.finish();
-    let mut report = report.map_err(CliError::failed)?;
+    let mut report = report.map_err(verify_failure)?;
     report.notes.extend(note);
     if torque && config == Configuration::Twistcar && !args.no_long_time {
         progress.update("long-time runs of the averaged dynamics (t up to 3000)", 0.0);
-        report.long_time = twistcar_verify::long_time_torque().map_err(CliError::failed)?;
+        report.long_time = twistcar_verify::long_time_torque().map_err(verify_failure)?;
         progress.finish();
     }
     if let Some(path) = &args.svg {

@@ -12,8 +12,8 @@ fn zip(a: &[f64], b: &[f64]) -> Vec<(f64, f64)> {
     a.iter().copied().zip(b.iter().copied()).collect()
 }
 
-fn failed(what: &str) -> impl Fn(String) -> FigureError + '_ {
-    move |m| FigureError::Simulation(format!("{what}: {m}"))
+fn failed(what: &str) -> impl Fn(twistcar_verify::VerifyError) -> FigureError + '_ {
+    move |e| FigureError::Simulation(format!("{what}: {e}"))
 }
 
 /// Nondimensional time axis.

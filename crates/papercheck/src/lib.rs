@@ -150,7 +150,7 @@ fn errors(
     let body = BodyModel { alpha: p.alpha.0 as f64 / p.alpha.1 as f64, beta: p.beta.0 as f64 / p.beta.1 as f64 };
     eps.iter()
         .map(|&e| {
-            let sim = simulate_angle(config, &p, e, 10.0)?;
+            let sim = simulate_angle(config, &p, e, 10.0).map_err(|e| e.to_string())?;
             let mut worst = 0.0f64;
             for i in 0..=200 {
                 let t = i as f64 * 0.05;
@@ -269,7 +269,7 @@ fn evidence(config: Configuration, entry: &Entry, e: &AngleExpansion, sigma: i64
         }
         "mean" => {
             let eps = 0.1;
-            let sim = simulate_angle(config, &p, eps, 40.0)?;
+            let sim = simulate_angle(config, &p, eps, 40.0).map_err(|e| e.to_string())?;
             let samples = sim.uniform_samples(4001);
             let ts: Vec<f64> = samples.iter().map(|s| s.t).collect();
             let vx: Vec<f64> = samples.iter().map(|s| s.vx).collect();

@@ -192,7 +192,7 @@ fn evidence(entry: &Entry, tc: &TorqueExpansion, slow: &SlowDynamics) -> Result<
             let eps = [0.01, 0.02, 0.04];
             let mut errs = (Vec::new(), Vec::new());
             for &e in &eps {
-                let sim = simulate_torque(Configuration::Twistcar, &p, e, 12.0)?;
+                let sim = simulate_torque(Configuration::Twistcar, &p, e, 12.0).map_err(|e| e.to_string())?;
                 let (mut wp, mut we) = (0.0f64, 0.0f64);
                 for i in 0..=200 {
                     let t = 6.0 + 6.0 * i as f64 / 200.0;
@@ -221,7 +221,7 @@ fn evidence(entry: &Entry, tc: &TorqueExpansion, slow: &SlowDynamics) -> Result<
         }
         "mean" => {
             let eps = 0.05;
-            let sim = simulate_torque(Configuration::Twistcar, &p, eps, 60.0)?;
+            let sim = simulate_torque(Configuration::Twistcar, &p, eps, 60.0).map_err(|e| e.to_string())?;
             let (ts, ys): (Vec<f64>, Vec<f64>) =
                 (0..=4000).map(|i| 10.0 + 50.0 * i as f64 / 4000.0).map(|t| (t, simulated(&sim, &body, t)[q])).unzip();
             let a_sim = twistcar_numeric::least_squares_slope(&ts, &ys) / (eps * eps);
@@ -260,7 +260,7 @@ fn evidence(entry: &Entry, tc: &TorqueExpansion, slow: &SlowDynamics) -> Result<
                 .collect();
             let dqp: Vec<f64> = qp.iter().enumerate().skip(1).map(|(k, c)| c * k as f64).collect();
             let vbar = |q: &[f64], p: &[f64], t: f64| mean_speed(&|x| h(q, x), &|x| h(p, x), 3.0, eps, t);
-            let sim = simulate_torque(Configuration::Twistcar, &p, eps, 210.0)?;
+            let sim = simulate_torque(Configuration::Twistcar, &p, eps, 210.0).map_err(|e| e.to_string())?;
             let mean = |t0: f64| -> f64 {
                 (0..400)
                     .map(|i| simulated(&sim, &body, t0 + std::f64::consts::TAU * i as f64 / 400.0)["v"])

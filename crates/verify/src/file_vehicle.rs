@@ -61,10 +61,12 @@ pub struct FileVehicle {
 
 impl FileVehicle {
     /// The model at `point` (every declared parameter needs a value; others are ignored).
-    pub fn new(model: &ModelFile, point: &HashMap<String, Rational>) -> Result<Self, String> {
+    pub fn new(model: &ModelFile, point: &HashMap<String, Rational>) -> Result<Self, crate::VerifyError> {
         let mut values = HashMap::new();
         for p in &model.parameters {
-            let q = point.get(p).ok_or_else(|| format!("{}: no value for parameter '{p}'", model.name))?;
+            let q = point
+                .get(p)
+                .ok_or_else(|| crate::VerifyError::Model(format!("{}: no value for parameter '{p}'", model.name)))?;
             values.insert(p.clone(), q.to_f64());
         }
         Ok(Self { model: model.clone(), values, velocities: model.velocity_names() })

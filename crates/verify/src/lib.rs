@@ -11,10 +11,12 @@
 
 #![warn(missing_docs)]
 
+mod error;
 mod file_vehicle;
 mod model_check;
 mod torque_figures;
 
+pub use error::VerifyError;
 pub use file_vehicle::FileVehicle;
 pub use model_check::{verify_model_angle, ModelPoint, ModelReduction};
 pub use torque_figures::{fig6_data, fig7_data, fig8_data, Fig6Data, Fig7Data, Fig8Data};
@@ -158,17 +160,17 @@ impl LongTimeCheck {
 /// against the one derived from the series: the first order where the full series without its
 /// decayed terms differs from the steady one (the transient's integral shifts v, which the steady
 /// convention cannot carry).
-pub fn steady_after_transient(order: usize) -> Result<LongTimeCheck, String> {
+pub fn steady_after_transient(order: usize) -> Result<LongTimeCheck, VerifyError> {
     let p = ParameterPoint { alpha: (1, 5), beta: (1, 2), v0: (3, 1) };
     let exact = p.exact();
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
     let expand = |mode| {
         expand_torque_at(&reduced, Configuration::Twistcar, mode, order + 2, &exact, &mut |_, _| {})
-            .map_err(|e| e.to_string())
+            .map_err(VerifyError::from)
     };
     let (steady, full) = (expand(TorqueMode::Steady)?, expand(TorqueMode::Full)?);
-    let s: Exact = at_point(&steady.phi, &exact).map_err(|e| e.to_string())?;
-    let f: Exact = at_point(&full.phi, &exact).map_err(|e| e.to_string())?;
+    let s: Exact = at_point(&steady.phi, &exact)?;
+    let f: Exact = at_point(&full.phi, &exact)?;
     let predicted = (0..=order + 2)
         .find(|&k| {
             let persistent = f.coeff(k).without_exponentials();
@@ -187,7 +189,7 @@ pub fn steady_after_transient(order: usize) -> Result<LongTimeCheck, String> {
         let mut err = 0.0f64;
         for i in 0..=400 {
             let t = t0 + (t1 - t0) * i as f64 / 400.0;
-            let got = sim.sample(t).ok_or("sample outside the run")?.phi;
+            let got = sim.sample(t).ok_or_else(|| VerifyError::Request("sample outside the run".into()))?.phi;
             err = err.max((got - eval(&s, order, eps, t, [0.0; 2])).abs());
         }
         points.push((eps.ln(), err.ln()));
@@ -208,7 +210,7 @@ pub fn steady_after_transient(order: usize) -> Result<LongTimeCheck, String> {
 /// dynamics (30)–(31) and the long-time laws against long integrations, as in Figs. 7a and 8: v̄(t) from (31) against the moving average of the extrema of v (relative RMS
 /// over t > 50, predicted 0), and the decay exponents fitted to the peaks of |φ| and of
 /// |θ − mean| over t in [300, 3000] against the derived −2/5 and −1/5.
-pub fn long_time_torque() -> Result<Vec<LongTimeCheck>, String> {
+pub fn long_time_torque() -> Result<Vec<LongTimeCheck>, VerifyError> {
     let f7 = fig7_data()?;
     let f8 = fig8_data(3000.0)?;
     Ok(vec![
@@ -258,7 +260,7 @@ pub fn simulate_angle(
     point: &ParameterPoint,
     eps: f64,
     t_end: f64,
-) -> Result<Simulation, String> {
+) -> Result<Simulation, VerifyError> {
     let (a, b, v0) = (ParameterPoint::f(point.alpha), ParameterPoint::f(point.beta), ParameterPoint::f(point.v0));
     let phi0 = config.phi0();
     let spec = SimulationSpec {
@@ -270,7 +272,7 @@ pub fn simulate_angle(
         t_end,
         options: IntegratorOptions { rtol: 1e-13, atol: 1e-15, ..Default::default() },
     };
-    simulate(&spec, &mut |_| {}).map_err(|e| e.to_string())
+    simulate(&spec, &mut |_| {}).map_err(VerifyError::from)
 }
 
 pub(crate) type Exact = EpsSeries<PoissonSeries<Rational>>;
@@ -286,15 +288,15 @@ pub(crate) struct PointSeries {
 pub(crate) type Track = Vec<(f64, f64)>;
 
 /// How a point's simulation at an amplitude is sampled at given times.
-pub(crate) type TrackFn<'a, P> = dyn Fn(&P, f64, &[f64]) -> Result<Track, String> + 'a;
+pub(crate) type TrackFn<'a, P> = dyn Fn(&P, f64, &[f64]) -> Result<Track, VerifyError> + 'a;
 
 /// (v_x, θ) of a dedicated-simulator run at `times`.
-fn track_of(sim: Result<Simulation, String>, times: &[f64]) -> Result<Track, String> {
+fn track_of(sim: Result<Simulation, VerifyError>, times: &[f64]) -> Result<Track, VerifyError> {
     let sim = sim?;
     times
         .iter()
         .map(|&t| {
-            sim.sample(t).map(|s| (s.vx, s.theta)).ok_or_else(|| format!("t = {t} is outside the simulated window"))
+            sim.sample(t).map(|s| (s.vx, s.theta)).ok_or_else(|| VerifyError::Request(format!("t = {t} is outside the simulated window")))
         })
         .collect()
 }
@@ -308,10 +310,10 @@ pub(crate) fn compare<P>(
     eps_list: &[f64],
     t_end: f64,
     floor: f64,
-    series_at: &dyn Fn(&P) -> Result<PointSeries, String>,
+    series_at: &dyn Fn(&P) -> Result<PointSeries, VerifyError>,
     track_at: &TrackFn<'_, P>,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<(Vec<ErrorRow>, Vec<SlopeFit>), String> {
+) -> Result<(Vec<ErrorRow>, Vec<SlopeFit>), VerifyError> {
     let times: Vec<f64> = (0..=400).map(|i| t_end * i as f64 / 400.0).collect();
     let max_order = orders.iter().copied().max().unwrap_or(1);
     let mut rows = Vec::new();
@@ -399,18 +401,18 @@ pub fn verify_angle(
     eps_list: &[f64],
     t_end: f64,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<VerifyReport, String> {
+) -> Result<VerifyReport, VerifyError> {
     let max_order = orders.iter().copied().max().unwrap_or(1);
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
     // Two orders beyond the largest, to know which omitted orders vanish.
-    let e: AngleExpansion = expand_angle(&reduced, config, max_order + 2, &mut |_, _| {}).map_err(|e| e.to_string())?;
+    let e: AngleExpansion = expand_angle(&reduced, config, max_order + 2, &mut |_, _| {})?;
     // 100x the largest integration error seen at these tolerances (1.4e-14 on [0, 10]).
     let floor = 1e-12;
-    let series_at = |p: &ParameterPoint| -> Result<PointSeries, String> {
+    let series_at = |p: &ParameterPoint| -> Result<PointSeries, VerifyError> {
         let exact = p.exact();
         Ok(PointSeries {
-            vx: at_point(&e.vx, &exact).map_err(|e| e.to_string())?,
-            theta: at_point(&e.theta, &exact).map_err(|e| e.to_string())?,
+            vx: at_point(&e.vx, &exact)?,
+            theta: at_point(&e.theta, &exact)?,
             rates: [0.0, 0.0],
         })
     };
@@ -440,7 +442,7 @@ pub fn simulate_torque(
     point: &ParameterPoint,
     eps: f64,
     t_end: f64,
-) -> Result<Simulation, String> {
+) -> Result<Simulation, VerifyError> {
     let (a, v0) = (ParameterPoint::f(point.alpha), ParameterPoint::f(point.v0));
     let start = TorqueStart { phi: 0.0, phidot: 0.0, vx: (config.phi0().cos() - a) * v0 };
     simulate_torque_from(config, point, eps, t_end, start)
@@ -465,7 +467,7 @@ pub fn simulate_torque_from(
     eps: f64,
     t_end: f64,
     start: TorqueStart,
-) -> Result<Simulation, String> {
+) -> Result<Simulation, VerifyError> {
     let (a, b) = (ParameterPoint::f(point.alpha), ParameterPoint::f(point.beta));
     let spec = SimulationSpec {
         vehicle: Vehicle::nondimensional(a, b),
@@ -479,7 +481,7 @@ pub fn simulate_torque_from(
         t_end,
         options: IntegratorOptions { rtol: 1e-13, atol: 1e-15, ..Default::default() },
     };
-    simulate(&spec, &mut |_| {}).map_err(|e| e.to_string())
+    simulate(&spec, &mut |_| {}).map_err(VerifyError::from)
 }
 
 /// The default points of the torque comparison (the forcing is 1/(αβ)² times the input).
@@ -495,15 +497,15 @@ pub fn default_torque_points() -> Vec<ParameterPoint> {
 /// ε e^{μt} stays small, and T = min(4, 2.4 / max μ) over the points (e^{μT} ≈ 11).
 ///
 /// Returns T and, when it was cut, a sentence saying why.
-pub fn torque_window(config: Configuration, points: &[ParameterPoint]) -> Result<(f64, Option<String>), String> {
+pub fn torque_window(config: Configuration, points: &[ParameterPoint]) -> Result<(f64, Option<String>), VerifyError> {
     const STABLE_T_END: f64 = 4.0;
     const UNSTABLE_GROWTH: f64 = 2.4;
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
-    let lin = twistcar_perturb::linearize(&reduced, config).map_err(|e| e.to_string())?;
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
+    let lin = twistcar_perturb::linearize(&reduced, config)?;
     let mut fastest: Option<(f64, String)> = None;
     for p in points {
         for l in &lin.eigenvalues {
-            let mu = twistcar_algebra::rational_to_f64(&l.eval_rational(&p.exact()).map_err(|e| e.to_string())?);
+            let mu = twistcar_algebra::rational_to_f64(&l.eval_rational(&p.exact())?);
             if mu > 0.0 && fastest.as_ref().is_none_or(|(m, _)| mu > *m) {
                 fastest = Some((mu, p.label()));
             }
@@ -540,40 +542,40 @@ pub fn verify_torque(
     eps_list: &[f64],
     t_end: f64,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<VerifyReport, String> {
+) -> Result<VerifyReport, VerifyError> {
     let max_order = orders.iter().copied().max().unwrap_or(1);
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
     // Expanded at each point with exact constants (milliseconds where the symbolic full series
     // takes minutes), two orders past the largest checked, to know which omitted orders vanish.
     let mut expansions = HashMap::new();
     for p in points {
         let e = expand_torque_at(&reduced, config, mode, max_order + 2, &p.exact(), &mut |_, _| {})
-            .map_err(|e| e.to_string())?;
+            ?;
         expansions.insert(p.label(), e);
     }
-    let expansion = |p: &ParameterPoint| expansions.get(&p.label()).ok_or_else(|| format!("no expansion at {p:?}"));
+    let expansion = |p: &ParameterPoint| expansions.get(&p.label()).ok_or_else(|| VerifyError::Request(format!("no expansion at {p:?}")));
     let floor = 1e-10;
-    let series_at = |p: &ParameterPoint| -> Result<PointSeries, String> {
+    let series_at = |p: &ParameterPoint| -> Result<PointSeries, VerifyError> {
         let e = expansion(p)?;
         let exact = p.exact();
         let mut rates = [0.0; 2];
         for (r, l) in rates.iter_mut().zip(&e.linearization.eigenvalues) {
-            *r = twistcar_algebra::rational_to_f64(&l.eval_rational(&exact).map_err(|e| e.to_string())?);
+            *r = twistcar_algebra::rational_to_f64(&l.eval_rational(&exact)?);
         }
         Ok(PointSeries {
-            vx: at_point(&e.vx, &exact).map_err(|e| e.to_string())?,
-            theta: at_point(&e.theta, &exact).map_err(|e| e.to_string())?,
+            vx: at_point(&e.vx, &exact)?,
+            theta: at_point(&e.theta, &exact)?,
             rates,
         })
     };
-    let simulate_at = |p: &ParameterPoint, eps: f64| -> Result<Simulation, String> {
+    let simulate_at = |p: &ParameterPoint, eps: f64| -> Result<Simulation, VerifyError> {
         match mode {
             TorqueMode::Full => simulate_torque(config, p, eps, t_end),
             TorqueMode::Steady => {
                 let e = expansion(p)?;
                 let exact = p.exact();
-                let phi = at_point(&e.phi, &exact).map_err(|e| e.to_string())?;
-                let vx = at_point(&e.vx, &exact).map_err(|e| e.to_string())?;
+                let phi = at_point(&e.phi, &exact)?;
+                let vx = at_point(&e.vx, &exact)?;
                 let phidot = phi.map(|c| c.derivative());
                 let at0 = |s: &Exact| eval(s, max_order + 2, eps, 0.0, [0.0; 2]);
                 let start = TorqueStart { phi: at0(&phi), phidot: at0(&phidot), vx: at0(&vx) };
@@ -744,13 +746,13 @@ pub struct Fig5Data {
 }
 
 /// Computes Fig. 5's curves.
-pub fn fig5_data(progress: &mut dyn FnMut(usize, usize)) -> Result<Fig5Data, String> {
+pub fn fig5_data(progress: &mut dyn FnMut(usize, usize)) -> Result<Fig5Data, VerifyError> {
     let point = ParameterPoint { alpha: (1, 5), beta: (1, 2), v0: (0, 1) };
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
-    let e = expand_angle(&reduced, Configuration::Twistcar, 6, &mut |_, _| {}).map_err(|e| e.to_string())?;
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
+    let e = expand_angle(&reduced, Configuration::Twistcar, 6, &mut |_, _| {})?;
     let exact = point.exact();
-    let vx = at_point(&e.vx, &exact).map_err(|e| e.to_string())?;
-    let theta = at_point(&e.theta, &exact).map_err(|e| e.to_string())?;
+    let vx = at_point(&e.vx, &exact)?;
+    let theta = at_point(&e.theta, &exact)?;
     let eps = 0.5;
     let sim = simulate_angle(Configuration::Twistcar, &point, eps, 20.0)?;
     let t: Vec<f64> = (0..=800).map(|i| i as f64 * 0.025).collect();

@@ -1,6 +1,7 @@
 //! Series of a model file's vehicle against the generic simulation of the same file
 //! ([`FileVehicle`]), as the built-in twistcar's are checked against its dedicated simulator.
 
+use crate::VerifyError;
 use crate::{compare, eval, vanishing, FileVehicle, PointSeries, Track, VerifyReport};
 use std::collections::HashMap;
 use twistcar_algebra::Rational;
@@ -54,7 +55,7 @@ pub fn verify_model_angle(
     eps_list: &[f64],
     t_end: f64,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<VerifyReport, String> {
+) -> Result<VerifyReport, VerifyError> {
     let max_order = orders.iter().copied().max().unwrap_or(1);
     // Two orders beyond the largest, to know which omitted orders vanish: (vx, theta) per point.
     // With damping the general series carry transients exp(mu t): their rates at each point.
@@ -62,24 +63,24 @@ pub fn verify_model_angle(
     let mut point_rates: Vec<[f64; 2]> = Vec::new();
     match reduction {
         ModelReduction::Paper(_) if !gait.is_sine() => {
-            return Err(format!(
+            return Err(VerifyError::Request(format!(
                 "the paper's reduction expands {} = {} + eps sin t only: verify the gait {gait} through the general reduction",
                 gait.shape,
                 config.phi0_name()
-            ))
+            )))
         }
         ModelReduction::Paper(r) => {
-            let e = expand_angle(r, config, max_order + 2, &mut |_, _| {}).map_err(|e| e.to_string())?;
+            let e = expand_angle(r, config, max_order + 2, &mut |_, _| {})?;
             expansions.push((e.vx, e.theta));
             point_rates.push([0.0; 2]);
         }
         ModelReduction::General(r) => {
             for p in points {
                 let e = expand_general_gait_at(r, config, gait, max_order + 2, &p.exact(), &mut |_, _| {})
-                    .map_err(|e| format!("{}: {e}", p.label()))?;
+                    .map_err(|e| VerifyError::from(e).at(&p.label()))?;
                 let mut rates = [0.0; 2];
                 for (slot, mu) in rates.iter_mut().zip(&e.rates) {
-                    let q = mu.eval_rational(&p.exact()).map_err(|e| format!("{}: {e}", p.label()))?;
+                    let q = mu.eval_rational(&p.exact()).map_err(|e| VerifyError::from(e).at(&p.label()))?;
                     *slot = twistcar_algebra::rational_to_f64(&q);
                 }
                 expansions.push((e.vx, e.theta));
@@ -91,20 +92,20 @@ pub fn verify_model_angle(
     let index = |p: &ModelPoint| points.iter().position(|q| q == p).unwrap_or(0);
     // As for the twistcar: 100x the largest integration error seen at these tolerances.
     let floor = 1e-12;
-    let series_at = |p: &ModelPoint| -> Result<PointSeries, String> {
+    let series_at = |p: &ModelPoint| -> Result<PointSeries, VerifyError> {
         let exact = p.exact();
         let i = index(p);
         let (vx, theta) = expansion_of(i);
         Ok(PointSeries {
-            vx: at_point(vx, &exact).map_err(|e| format!("{}: {e}", p.label()))?,
-            theta: at_point(theta, &exact).map_err(|e| format!("{}: {e}", p.label()))?,
+            vx: at_point(vx, &exact).map_err(|e| VerifyError::from(e).at(&p.label()))?,
+            theta: at_point(theta, &exact).map_err(|e| VerifyError::from(e).at(&p.label()))?,
             rates: point_rates[i.min(point_rates.len() - 1)],
         })
     };
-    let track_at = |p: &ModelPoint, eps: f64, times: &[f64]| -> Result<Track, String> {
+    let track_at = |p: &ModelPoint, eps: f64, times: &[f64]| -> Result<Track, VerifyError> {
         let vehicle = FileVehicle::new(model, &p.exact())?;
         // v_x(0) is the ε⁰ term at t = 0: evaluate that term alone, not the whole series again.
-        let vx_order0 = at_point(&expansion_of(index(p)).0.truncate(0), &p.exact()).map_err(|e| e.to_string())?;
+        let vx_order0 = at_point(&expansion_of(index(p)).0.truncate(0), &p.exact())?;
         let vx0 = eval(&vx_order0, 0, eps, 0.0, [0.0; 2]);
         let (constant, harmonics) = gait.harmonics();
         let driven = InputSignal {
@@ -127,7 +128,7 @@ pub fn verify_model_angle(
             options: IntegratorOptions { rtol: 1e-13, atol: 1e-15, ..Default::default() },
         };
         let run = simulate_matrix_vehicle(&vehicle, &spec, times, &mut |_| {})
-            .map_err(|e| format!("{} at eps = {eps}: {e}", p.label()))?;
+            .map_err(|e| VerifyError::from(e).at(&format!("{} at eps = {eps}", p.label())))?;
         Ok(run.samples.iter().map(|s| (s.velocity[0], s.pose[2])).collect())
     };
     let (rows, fits) =

@@ -2,6 +2,7 @@
 //! series, the averaged mean speed (31) and the improved solution of Section 3.3, and the
 //! long-time decay of the oscillations.
 
+use crate::VerifyError;
 use crate::{simulate_torque, ParameterPoint};
 use std::collections::HashMap;
 use twistcar_algebra::{rational_to_f64, RationalFunction};
@@ -12,10 +13,10 @@ use twistcar_perturb::{expand_torque, mean_speed, slow_dynamics, table2, Configu
 const ALPHA: f64 = 0.2;
 const BETA: f64 = 0.5;
 
-fn steady(order: usize) -> Result<twistcar_perturb::TorqueExpansion, String> {
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
+fn steady(order: usize) -> Result<twistcar_perturb::TorqueExpansion, VerifyError> {
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
     expand_torque(&reduced, Configuration::Twistcar, TorqueMode::Steady, order, &mut |_, _| {})
-        .map_err(|e| e.to_string())
+        .map_err(VerifyError::from)
 }
 
 /// Table 2 as f64 functions of the mean speed at α = 0.2, β = 0.5.
@@ -49,15 +50,15 @@ struct MeanSpeed {
 }
 
 impl MeanSpeed {
-    fn of(s: &SlowDynamics) -> Result<Self, String> {
+    fn of(s: &SlowDynamics) -> Result<Self, VerifyError> {
         let point: HashMap<String, twistcar_algebra::Rational> = [
             ("alpha".to_string(), twistcar_algebra::rational(1, 5)),
             ("beta".to_string(), twistcar_algebra::rational(1, 2)),
         ]
         .into_iter()
         .collect();
-        let f = |cs: &[RationalFunction]| -> Result<Vec<f64>, String> {
-            cs.iter().map(|c| c.eval_rational(&point).map(|q| rational_to_f64(&q)).map_err(|e| e.to_string())).collect()
+        let f = |cs: &[RationalFunction]| -> Result<Vec<f64>, VerifyError> {
+            cs.iter().map(|c| c.eval_rational(&point).map(|q| rational_to_f64(&q)).map_err(VerifyError::from)).collect()
         };
         Ok(Self { p: f(&s.inverse_rate)?, q: f(&s.implicit)? })
     }
@@ -105,12 +106,12 @@ pub struct Fig6Data {
 }
 
 /// Computes Fig. 6 (α = 0.2, β = 0.5, v0 = 3, ε = 0.25, t ∈ [0, 60]).
-pub fn fig6_data() -> Result<Fig6Data, String> {
+pub fn fig6_data() -> Result<Fig6Data, VerifyError> {
     let (eps, v0) = (0.25, 3.0);
     let e = steady(2)?;
     let p = point((3, 1));
     let exact = p.exact();
-    let at = |s: &twistcar_perturb::Series| twistcar_perturb::at_point(s, &exact).map_err(|e| e.to_string());
+    let at = |s: &twistcar_perturb::Series| twistcar_perturb::at_point(s, &exact).map_err(VerifyError::from);
     let (vx, phi, theta) = (at(&e.vx)?, at(&e.phi)?, at(&e.theta)?);
     let sim = simulate_torque(Configuration::Twistcar, &p, eps, 60.0)?;
     let t: Vec<f64> = (0..=1200).map(|i| i as f64 * 0.05).collect();
@@ -170,11 +171,11 @@ fn extrema(t: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
 }
 
 /// Computes Fig. 7 (ε = 0.25, v̄0 = 3, t ∈ [0, 400]).
-pub fn fig7_data() -> Result<Fig7Data, String> {
+pub fn fig7_data() -> Result<Fig7Data, VerifyError> {
     let (eps, vbar0, t_end) = (0.25, 3.0, 400.0);
     let e = steady(2)?;
-    let table = Table2At { entries: table2(&e).map_err(|e| e.to_string())? };
-    let mean = MeanSpeed::of(&slow_dynamics(&e).map_err(|e| e.to_string())?)?;
+    let table = Table2At { entries: table2(&e)? };
+    let mean = MeanSpeed::of(&slow_dynamics(&e)?)?;
     let sim = simulate_torque(Configuration::Twistcar, &point((3, 1)), eps, t_end)?;
     let body = BodyModel::of(&vehicle());
     let t: Vec<f64> = (0..=16000).map(|i| i as f64 * t_end / 16000.0).collect();
@@ -243,10 +244,10 @@ pub struct Fig8Data {
 }
 
 /// Computes Fig. 8 (ε = 0.5, v̄0 = 1, t up to `t_end`, 3000 in the paper).
-pub fn fig8_data(t_end: f64) -> Result<Fig8Data, String> {
+pub fn fig8_data(t_end: f64) -> Result<Fig8Data, VerifyError> {
     let (eps, vbar0) = (0.5, 1.0);
     let e = steady(2)?;
-    let s = slow_dynamics(&e).map_err(|e| e.to_string())?;
+    let s = slow_dynamics(&e)?;
     let sim = simulate_torque(Configuration::Twistcar, &point((1, 1)), eps, t_end)?;
     let n = (t_end * 20.0) as usize;
     let t: Vec<f64> = (0..=n).map(|i| i as f64 * t_end / n as f64).collect();
@@ -263,7 +264,7 @@ pub fn fig8_data(t_end: f64) -> Result<Fig8Data, String> {
     ]
     .into_iter()
     .collect();
-    let num = |r: &RationalFunction| r.eval_rational(&ab).map(|q| rational_to_f64(&q)).map_err(|e| e.to_string());
+    let num = |r: &RationalFunction| r.eval_rational(&ab).map(|q| rational_to_f64(&q)).map_err(VerifyError::from);
     let g = rational_to_f64(&s.growth_exponent);
     let d_v = (num(&s.growth_factor)? * eps * eps).powf(g);
     let (pp, pt) = (rational_to_f64(&s.phi_amplitude.exponent), rational_to_f64(&s.theta_amplitude.exponent));
