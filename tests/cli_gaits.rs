@@ -91,31 +91,21 @@ fn bad_gaits_are_one_line_errors() {
 /// The mean forward acceleration of a simulated run: the change of v_x's period mean between the
 /// first and the last period, over the time between them.
 fn simulated_mean_acceleration(gait: &str, eps: f64, periods: usize) -> f64 {
+    simulated_mean_acceleration_of(&["--model", "twistcar", "--vx0", "0", "--gait", gait], eps, periods)
+}
+
+/// The same for any vehicle and input flags (the dedicated simulator's exact `--waveform
+/// triangle`, say).
+fn simulated_mean_acceleration_of(input: &[&str], eps: f64, periods: usize) -> f64 {
     let period = 2.0 * std::f64::consts::PI;
     let n = 400; // samples per period
     let dt = period / n as f64;
     let t_end = dt * (n * periods) as f64;
-    let csv = ok(&[
-        "simulate",
-        "--model",
-        "twistcar",
-        "--vx0",
-        "0",
-        "--gait",
-        gait,
-        "--amplitude",
-        &eps.to_string(),
-        "--t-end",
-        &t_end.to_string(),
-        "--dt",
-        &dt.to_string(),
-        "--rtol",
-        "1e-11",
-        "--atol",
-        "1e-12",
-        "--format",
-        "csv",
-    ]);
+    let (amplitude, t_end_text, dt_text) = (eps.to_string(), t_end.to_string(), dt.to_string());
+    let mut args = vec!["simulate", "--amplitude", &amplitude, "--t-end"];
+    args.extend([t_end_text.as_str(), "--dt", &dt_text, "--rtol", "1e-11", "--atol", "1e-12", "--format", "csv"]);
+    args.extend(input);
+    let csv = ok(&args);
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = header.iter().position(|h| *h == "vx").unwrap();
@@ -161,4 +151,52 @@ fn the_best_gait_claim_holds_in_simulation() {
     }
     // The gait's text is the --gait syntax: simulate reads it back.
     ok(&["simulate", "--gait", &format!("phi = {}", doc["gait"]["phi"].as_str().unwrap()), "--t-end", "1"]);
+}
+
+#[test]
+fn the_truncated_triangle_wave_predicts_the_exact_waves_mean_acceleration() {
+    // The twistcar's eps^2 mean acceleration is (7/128) sum n^2 (a_n^2 + b_n^2) eps^2 at the
+    // defaults; the triangle wave of peak A is eps * sum_k odd (-1)^((k-1)/2) sin(kt)/k^2 with
+    // eps = 8A/pi^2, so the whole wave gives (7/128)(pi^2/8) eps^2 = (7/128)(8/pi^2) A^2, and
+    // triangle(K) keeps the fraction the command reports. The exact triangle-wave simulation judges.
+    let doc = json(&[
+        "expand",
+        "--gait",
+        "phi = triangle(7)",
+        "--order",
+        "2",
+        "--format",
+        "json",
+        "--at",
+        "alpha=1/5,beta=1/2,vx0=0",
+    ]);
+    let truncation = &doc["truncation"][0];
+    assert_eq!(truncation["triangle"], 7);
+    let kept = truncation["rate_power_kept"].as_f64().unwrap();
+    let pi2 = std::f64::consts::PI.powi(2);
+    assert!((kept - (1.0 + 1.0 / 9.0 + 1.0 / 25.0 + 1.0 / 49.0) / (pi2 / 8.0)).abs() < 1e-15);
+    // The engine's eps^2 t-coefficient against the area rule (7/128) sum over odd k <= 7 of 1/k^2.
+    let secular = doc["series"]["vx"].as_array().unwrap().iter().find(|t| t["t"] == 1).unwrap()["coeff"].clone();
+    let (p, q) = secular.as_str().unwrap().split_once('/').unwrap();
+    let secular = p.parse::<f64>().unwrap() / q.parse::<f64>().unwrap();
+    let area_rule = 7.0 / 128.0 * (1.0 + 1.0 / 9.0 + 1.0 / 25.0 + 1.0 / 49.0);
+    assert!((secular - area_rule).abs() < 1e-15, "{secular} vs {area_rule}");
+    // The dedicated simulator integrates the exact wave (its corners as velocity jumps); ratios
+    // of mean accelerations are free of its dimensional scale.
+    let peak = 0.1;
+    let eps = 8.0 * peak / pi2;
+    let exact = simulated_mean_acceleration_of(&["--waveform", "triangle"], peak, 8);
+    let truncated = simulated_mean_acceleration_of(&["--gait", "phi = triangle(7)"], eps, 8);
+    let sine = simulated_mean_acceleration_of(&[], eps, 8);
+    eprintln!(
+        "triangle of peak {peak}: exact/sine {} (eps^2: pi^2/8 = {}), triangle(7)/exact {} (reported kept {kept})",
+        exact / sine,
+        pi2 / 8.0,
+        truncated / exact
+    );
+    // The whole wave is the sine's first harmonic plus harmonics 3, 5, ... of weights 1/k^2:
+    // at eps^2 its mean acceleration is the sine's times sum 1/k^2 = pi^2/8.
+    assert!((exact / sine - pi2 / 8.0).abs() < 0.02 * pi2 / 8.0, "exact/sine {}", exact / sine);
+    // The truncation's effect is what the report says: triangle(7) keeps `kept` of it.
+    assert!((truncated / exact - kept).abs() < 0.01, "ratio {} vs kept {kept}", truncated / exact);
 }

@@ -540,6 +540,18 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
             });
             if let Some(g) = e.gait {
                 doc["gait"] = serde_json::json!({ g.shape.clone(): twistcar_perturb::waveform_text(&g.waveform) });
+                if !g.triangles.is_empty() {
+                    doc["truncation"] = serde_json::Value::Array(
+                        g.triangles
+                            .iter()
+                            .map(|&k| {
+                                let (peak, rate, kept) = twistcar_perturb::triangle_truncation(k);
+                                serde_json::json!({"triangle": k, "max_deviation": peak,
+                                    "mean_square_rate_deviation": rate, "rate_power_kept": kept})
+                            })
+                            .collect(),
+                    );
+                }
             }
             if let Some((l, mode)) = e.torque {
                 doc["mode"] = serde_json::json!(mode.name());
@@ -565,7 +577,7 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                             e.configuration.phi0_name(),
                             twistcar_perturb::waveform_text(&g.waveform),
                             e.order
-                        ),
+                        ) + &truncation_lines(g),
                     };
                     if let Some(mu) = e.basis_rates {
                         h.push_str(&format!(
@@ -624,6 +636,21 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
             t
         }
     })
+}
+
+/// What each `triangle(K)` of a gait leaves out of the triangle wave, as header lines.
+fn truncation_lines(g: &twistcar_perturb::Gait) -> String {
+    g.triangles
+        .iter()
+        .map(|&k| {
+            let (peak, rate, kept) = twistcar_perturb::triangle_truncation(k);
+            format!(
+                "# triangle({k}) is the triangle wave through harmonic {k}: it leaves out at most {peak:.3e}*eps of the \
+                 angle (at the peaks) and {rate:.3e}*eps^2 of <(ds/dt)^2>, keeping {:.2}% of the wave's mean squared rate\n",
+                100.0 * kept
+            )
+        })
+        .collect()
 }
 
 fn linearization_json(

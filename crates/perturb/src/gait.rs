@@ -4,8 +4,9 @@
 //!
 //! Grammar: `NAME = SUM`; a sum of terms joined by `+`/`-`; a term is a product of factors joined
 //! by `*` and `/` (a divisor must be a number); a factor is a number (integer or decimal, read as
-//! an exact fraction), `sin(K*t)`, `cos(K*t)` (`t` for K = 1), or a parenthesized sum, with an
-//! optional integer power `^E`. Limits keep every gait small: harmonics ≤ 1000, powers ≤ 16, 40
+//! an exact fraction), `sin(K*t)`, `cos(K*t)` (`t` for K = 1), `triangle(K)` (the triangle wave
+//! through its odd harmonic K, [`triangle_series`]), or a parenthesized sum, with an optional
+//! integer power `^E`. Limits keep every gait small: harmonics ≤ 1000, powers ≤ 16, 40
 //! digits per number, 2000 characters.
 
 use std::fmt;
@@ -23,6 +24,9 @@ pub struct Gait {
     pub shape: String,
     /// g(t): the shape is s0 + ε g(t).
     pub waveform: PoissonSeries<Rational>,
+    /// The K of every `triangle(K)` the gait was written with: truncated Fourier series of
+    /// the triangle wave, whose truncation [`triangle_truncation`] quantifies.
+    pub triangles: Vec<u32>,
 }
 
 /// Why a gait cannot be read.
@@ -40,7 +44,7 @@ impl std::error::Error for GaitError {}
 impl Gait {
     /// s = s0 + ε sin t, the engine's default input.
     pub fn sine(shape: &str) -> Self {
-        Self { shape: shape.to_string(), waveform: PoissonSeries::sin(1) }
+        Self { shape: shape.to_string(), waveform: PoissonSeries::sin(1), triangles: Vec::new() }
     }
 
     /// Reads `NAME = SUM`; `shapes` are the model's (the name must be one of them).
@@ -61,7 +65,7 @@ impl Gait {
                 shapes.join(", ")
             )));
         }
-        let mut p = Parser { text: sum, at: 0, depth: 0 };
+        let mut p = Parser { text: sum, at: 0, depth: 0, triangles: Vec::new() };
         let waveform = p.sum()?;
         p.skip_space();
         if p.at < sum.len() {
@@ -70,7 +74,7 @@ impl Gait {
         if waveform.is_zero() {
             return Err(GaitError(format!("the gait of {name} is identically zero: nothing moves")));
         }
-        Ok(Self { shape: name.to_string(), waveform })
+        Ok(Self { shape: name.to_string(), waveform, triangles: p.triangles })
     }
 
     /// Whether this is ε sin t.
@@ -139,10 +143,33 @@ pub fn waveform_text(g: &PoissonSeries<Rational>) -> String {
     out
 }
 
+/// The triangle wave in phase with sin t, scaled so that its first harmonic is sin t, through
+/// harmonic K: Σ_{k odd ≤ K} (−1)^((k−1)/2) sin(kt)/k² (the whole series is (π²/8) tri(t), tri
+/// of unit peak, so its peak is π²/8 and a prescribed peak A is ε = 8A/π²).
+pub fn triangle_series(k: u32) -> PoissonSeries<Rational> {
+    let mut out = PoissonSeries::zero();
+    for n in (1..=k).step_by(2) {
+        let sign = if (n / 2) % 2 == 0 { 1 } else { -1 };
+        out = out.add(&PoissonSeries::sin(n).map(|c| c * rational(sign, i64::from(n) * i64::from(n))));
+    }
+    out
+}
+
+/// What truncating the triangle wave at harmonic K leaves out, per unit ε: the largest
+/// deviation Σ_{k odd > K} 1/k² (at the peaks) and the mean squared rate deviation
+/// ½ Σ_{k odd > K} 1/k², both below their bounds 1/(2K) and 1/(4K); and the fraction of the
+/// whole wave's ⟨ġ²⟩ = π²/16 that the truncation keeps.
+pub fn triangle_truncation(k: u32) -> (f64, f64, f64) {
+    let kept: f64 = (1..=k).step_by(2).map(|n| 1.0 / f64::from(n * n)).sum();
+    let whole = std::f64::consts::PI.powi(2) / 8.0;
+    (whole - kept, 0.5 * (whole - kept), kept / whole)
+}
+
 struct Parser<'a> {
     text: &'a str,
     at: usize,
     depth: usize,
+    triangles: Vec<u32>,
 }
 
 /// Deepest parenthesis nesting (each level is a few stack frames).
@@ -233,6 +260,20 @@ impl Parser<'_> {
                 return Err(self.error("expected ')'"));
             }
             return Ok(s);
+        }
+        if self.eat("triangle") {
+            if !self.eat("(") {
+                return Err(self.error("expected triangle(K) with an odd whole number K"));
+            }
+            let k = self.integer()?;
+            if !self.eat(")") {
+                return Err(self.error("expected ')' closing triangle("));
+            }
+            if k % 2 == 0 || k > u64::from(MAX_GAIT_HARMONIC) {
+                return Err(self.error(&format!("triangle(K) needs an odd K <= {MAX_GAIT_HARMONIC}, not {k}")));
+            }
+            self.triangles.push(k as u32);
+            return Ok(triangle_series(k as u32));
         }
         for (name, sine) in [("sin", true), ("cos", false)] {
             if self.eat(name) {
@@ -326,6 +367,12 @@ mod tests {
         let g = Gait::parse("phi = sin(t)^3", &shapes()).unwrap();
         assert_eq!(g.to_string(), "phi = 3/4*sin(t) - 1/4*sin(3*t)");
         assert!(Gait::parse("phi = sin(t)", &shapes()).unwrap().is_sine());
+        let g = Gait::parse("phi = triangle(5)", &shapes()).unwrap();
+        assert_eq!(g.to_string(), "phi = sin(t) - 1/9*sin(3*t) + 1/25*sin(5*t)");
+        let (peak, _, kept) = triangle_truncation(5);
+        assert!((peak - (std::f64::consts::PI.powi(2) / 8.0 - 1.0 - 1.0 / 9.0 - 1.0 / 25.0)).abs() < 1e-15);
+        assert!(peak < 1.0 / 10.0, "below the bound 1/(2K)");
+        assert!((kept - (1.0 - peak / (std::f64::consts::PI.powi(2) / 8.0))).abs() < 1e-15);
         let (offset, h) = Gait::parse("phi = 1/2 + sin(t) + cos(t)", &shapes()).unwrap().harmonics();
         assert_eq!(offset, 0.5);
         assert_eq!(h.len(), 1);
@@ -344,6 +391,8 @@ mod tests {
             ("phi = sin(1001*t)", "above 1000"),
             ("phi = sin(600*t)*sin(600*t)", "above 1000"),
             ("phi = sin(t)^17", "too large"),
+            ("phi = triangle(4)", "odd K"),
+            ("phi = triangle(t)", "whole number"),
             ("phi = sin(t) - sin(t)", "identically zero"),
             ("phi = sin(t) sin(t)", "unexpected text"),
             ("phi = sin(99999999999999999999999*t)", "too large"),

@@ -134,7 +134,7 @@ pub fn gait_quadratic_form(
 ) -> Result<GaitQuadraticForm, GeneralExpansionError> {
     let basis: Vec<(u32, Trig)> = (1..=harmonics).flat_map(|n| [(n, Trig::Sin), (n, Trig::Cos)]).collect();
     let expand = |g: PoissonSeries<Rational>| {
-        let gait = Gait { shape: reduction.shape.clone(), waveform: g };
+        let gait = Gait { shape: reduction.shape.clone(), waveform: g, triangles: Vec::new() };
         match point {
             Some(p) => expand_general_gait_at(reduction, configuration, &gait, 2, p, &mut |_, _| {}),
             None => expand_general_gait(reduction, configuration, &gait, 2, &mut |_, _| {}),

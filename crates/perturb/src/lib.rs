@@ -23,7 +23,9 @@ mod torque;
 pub use analysis::{factor_signs, mean_rate, secular_terms, stationary, FactorSign, Stationary};
 pub use angle::{expand_angle, expand_angle_in, AngleExpansion, Configuration, V0};
 pub use averaging::{mean_speed, slow_dynamics, table2, vbar_polynomial_text, PowerLaw, SlowDynamics, VBAR};
-pub use gait::{waveform_text, Gait, GaitError, MAX_GAIT_HARMONIC, MAX_GAIT_TEXT};
+pub use gait::{
+    triangle_series, triangle_truncation, waveform_text, Gait, GaitError, MAX_GAIT_HARMONIC, MAX_GAIT_TEXT,
+};
 pub use gait_form::{gait_quadratic_form, GaitQuadraticForm, MeanMeasure};
 pub use general_angle::{
     expand_general_angle, expand_general_angle_at, expand_general_angle_in, expand_general_gait,

@@ -296,7 +296,9 @@ fn track_of(sim: Result<Simulation, VerifyError>, times: &[f64]) -> Result<Track
     times
         .iter()
         .map(|&t| {
-            sim.sample(t).map(|s| (s.vx, s.theta)).ok_or_else(|| VerifyError::Request(format!("t = {t} is outside the simulated window")))
+            sim.sample(t)
+                .map(|s| (s.vx, s.theta))
+                .ok_or_else(|| VerifyError::Request(format!("t = {t} is outside the simulated window")))
         })
         .collect()
 }
@@ -410,11 +412,7 @@ pub fn verify_angle(
     let floor = 1e-12;
     let series_at = |p: &ParameterPoint| -> Result<PointSeries, VerifyError> {
         let exact = p.exact();
-        Ok(PointSeries {
-            vx: at_point(&e.vx, &exact)?,
-            theta: at_point(&e.theta, &exact)?,
-            rates: [0.0, 0.0],
-        })
+        Ok(PointSeries { vx: at_point(&e.vx, &exact)?, theta: at_point(&e.theta, &exact)?, rates: [0.0, 0.0] })
     };
     let track_at = |p: &ParameterPoint, eps: f64, times: &[f64]| track_of(simulate_angle(config, p, eps, t_end), times);
     let (rows, fits) =
@@ -549,11 +547,12 @@ pub fn verify_torque(
     // takes minutes), two orders past the largest checked, to know which omitted orders vanish.
     let mut expansions = HashMap::new();
     for p in points {
-        let e = expand_torque_at(&reduced, config, mode, max_order + 2, &p.exact(), &mut |_, _| {})
-            ?;
+        let e = expand_torque_at(&reduced, config, mode, max_order + 2, &p.exact(), &mut |_, _| {})?;
         expansions.insert(p.label(), e);
     }
-    let expansion = |p: &ParameterPoint| expansions.get(&p.label()).ok_or_else(|| VerifyError::Request(format!("no expansion at {p:?}")));
+    let expansion = |p: &ParameterPoint| {
+        expansions.get(&p.label()).ok_or_else(|| VerifyError::Request(format!("no expansion at {p:?}")))
+    };
     let floor = 1e-10;
     let series_at = |p: &ParameterPoint| -> Result<PointSeries, VerifyError> {
         let e = expansion(p)?;
@@ -562,11 +561,7 @@ pub fn verify_torque(
         for (r, l) in rates.iter_mut().zip(&e.linearization.eigenvalues) {
             *r = twistcar_algebra::rational_to_f64(&l.eval_rational(&exact)?);
         }
-        Ok(PointSeries {
-            vx: at_point(&e.vx, &exact)?,
-            theta: at_point(&e.theta, &exact)?,
-            rates,
-        })
+        Ok(PointSeries { vx: at_point(&e.vx, &exact)?, theta: at_point(&e.theta, &exact)?, rates })
     };
     let simulate_at = |p: &ParameterPoint, eps: f64| -> Result<Simulation, VerifyError> {
         match mode {
