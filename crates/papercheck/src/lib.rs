@@ -8,8 +8,10 @@
 //! It owns the transcription and the judging; it derives nothing itself.
 
 #![warn(missing_docs)]
+mod error;
 mod torque;
 
+pub use error::PaperCheckError;
 pub use torque::{check_torque, SECTION_3_2};
 
 use std::collections::HashMap;
@@ -37,7 +39,7 @@ pub struct Entry {
 }
 
 /// Parses the data file's blocks.
-pub fn parse_entries(text: &str) -> Result<Vec<Entry>, String> {
+pub fn parse_entries(text: &str) -> Result<Vec<Entry>, PaperCheckError> {
     let mut out = Vec::new();
     for block in text.split("\n\n") {
         let lines: Vec<&str> =
@@ -48,20 +50,27 @@ pub fn parse_entries(text: &str) -> Result<Vec<Entry>, String> {
         let mut e =
             Entry { id: String::new(), title: String::new(), compare: (String::new(), String::new()), orders: vec![] };
         for l in lines {
-            let (k, v) = l.split_once(':').ok_or_else(|| format!("line without ':' in the data file: {l}"))?;
+            let (k, v) = l
+                .split_once(':')
+                .ok_or_else(|| PaperCheckError::Transcription(format!("line without ':' in the data file: {l}")))?;
             let v = v.trim().to_string();
             match k.trim() {
                 "id" => e.id = v,
                 "title" => e.title = v,
                 "compare" => {
-                    let (a, b) = v.split_once(' ').ok_or("compare needs KIND QUANTITY")?;
+                    let (a, b) = v
+                        .split_once(' ')
+                        .ok_or_else(|| PaperCheckError::Transcription("compare needs KIND QUANTITY".into()))?;
                     e.compare = (a.to_string(), b.to_string());
                 }
                 key if key.starts_with("order ") => {
-                    let n: usize = key[6..].trim().parse().map_err(|_| format!("bad order in '{key}'"))?;
+                    let n: usize = key[6..]
+                        .trim()
+                        .parse()
+                        .map_err(|_| PaperCheckError::Transcription(format!("bad order in '{key}'")))?;
                     e.orders.push((n, v));
                 }
-                other => return Err(format!("unknown key '{other}' in the data file")),
+                other => return Err(PaperCheckError::Transcription(format!("unknown key '{other}' in the data file"))),
             }
         }
         out.push(e);
@@ -72,8 +81,8 @@ pub fn parse_entries(text: &str) -> Result<Vec<Entry>, String> {
 pub(crate) type Ts = PoissonSeries<RationalFunction>;
 
 /// Parses a formula as a Poisson series in t over rational functions, with σ given.
-pub fn parse_time_series(text: &str, sigma: i64) -> Result<Ts, String> {
-    let expr = parse_expr(text).map_err(|e| format!("{e} in '{text}'"))?;
+pub fn parse_time_series(text: &str, sigma: i64) -> Result<Ts, PaperCheckError> {
+    let expr = parse_expr(text).map_err(|e| PaperCheckError::Transcription(format!("{e} in '{text}'")))?;
     let name = |n: &str| -> Ts {
         match n {
             "t" => Ts::t_power(1),
@@ -100,7 +109,7 @@ pub fn parse_time_series(text: &str, sigma: i64) -> Result<Ts, String> {
             None => Err(format!("{f}() needs an argument k*t")),
         })
     };
-    expr.eval(&name, &call).map_err(|e| format!("{e} in '{text}'"))
+    expr.eval(&name, &call).map_err(|e| PaperCheckError::Transcription(format!("{e} in '{text}'")))
 }
 
 /// The outcome for one entry and one configuration.
@@ -145,12 +154,12 @@ fn errors(
     quantity: &str,
     s: &EpsSeries<PoissonSeries<Rational>>,
     eps: &[f64],
-) -> Result<Vec<f64>, String> {
+) -> Result<Vec<f64>, PaperCheckError> {
     let p = point_for(config);
     let body = BodyModel { alpha: p.alpha.0 as f64 / p.alpha.1 as f64, beta: p.beta.0 as f64 / p.beta.1 as f64 };
     eps.iter()
         .map(|&e| {
-            let sim = simulate_angle(config, &p, e, 10.0).map_err(|e| e.to_string())?;
+            let sim = simulate_angle(config, &p, e, 10.0)?;
             let mut worst = 0.0f64;
             for i in 0..=200 {
                 let t = i as f64 * 0.05;
@@ -162,7 +171,7 @@ fn errors(
                     "theta" => x.theta,
                     "v" => v,
                     "u" => u,
-                    other => return Err(format!("no simulated quantity '{other}'")),
+                    other => return Err(PaperCheckError::Transcription(format!("no simulated quantity '{other}'"))),
                 };
                 worst = worst.max((truth - eval(s, e, t)).abs());
             }
@@ -177,16 +186,20 @@ fn slope(eps: &[f64], err: &[f64]) -> f64 {
     twistcar_numeric::least_squares_slope(&x, &y)
 }
 
-fn quantity<'a>(e: &'a AngleExpansion, q: &str) -> Result<&'a Series, String> {
-    e.quantities().into_iter().find(|(n, _)| *n == q).map(|(_, s)| s).ok_or_else(|| format!("unknown quantity '{q}'"))
+fn quantity<'a>(e: &'a AngleExpansion, q: &str) -> Result<&'a Series, PaperCheckError> {
+    e.quantities()
+        .into_iter()
+        .find(|(n, _)| *n == q)
+        .map(|(_, s)| s)
+        .ok_or_else(|| PaperCheckError::Transcription(format!("unknown quantity '{q}'")))
 }
 
 /// Checks every entry for σ = 1 and σ = −1.
-pub fn check(entries: &[Entry]) -> Result<Vec<Outcome>, String> {
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
+pub fn check(entries: &[Entry]) -> Result<Vec<Outcome>, PaperCheckError> {
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
     let mut out = Vec::new();
     for config in [Configuration::Twistcar, Configuration::RollerRacer] {
-        let e = expand_angle(&reduced, config, 4, &mut |_, _| {}).map_err(|e| e.to_string())?;
+        let e = expand_angle(&reduced, config, 4, &mut |_, _| {})?;
         let sigma = config.sigma();
         for entry in entries {
             let (kind, q) = (&entry.compare.0, entry.compare.1.as_str());
@@ -203,10 +216,11 @@ pub fn check(entries: &[Entry]) -> Result<Vec<Outcome>, String> {
                     "optimum" => {
                         let other = if q == "beta" { "alpha" } else { "beta" };
                         let s = stationary(&mean_rate(&e.vx, 2), q, other);
-                        let sol = s.solutions.first().ok_or("no exact optimum")?;
+                        let sol =
+                            s.solutions.first().ok_or_else(|| PaperCheckError::Engine("no exact optimum".into()))?;
                         parse_time_series(sol, sigma)?
                     }
-                    other => return Err(format!("unknown comparison '{other}'")),
+                    other => return Err(PaperCheckError::Transcription(format!("unknown comparison '{other}'"))),
                 };
                 let d = paper.sub(&engine);
                 if !d.is_empty() {
@@ -227,7 +241,7 @@ pub fn check(entries: &[Entry]) -> Result<Vec<Outcome>, String> {
 }
 
 /// What the full-model integration says about a difference.
-fn evidence(config: Configuration, entry: &Entry, e: &AngleExpansion, sigma: i64) -> Result<String, String> {
+fn evidence(config: Configuration, entry: &Entry, e: &AngleExpansion, sigma: i64) -> Result<String, PaperCheckError> {
     let p = point_for(config);
     let point = exact(&p);
     let (kind, q) = (entry.compare.0.as_str(), entry.compare.1.as_str());
@@ -246,10 +260,7 @@ fn evidence(config: Configuration, entry: &Entry, e: &AngleExpansion, sigma: i64
             }
             let paper = EpsSeries::new(coeffs, top);
             let ours = engine.truncate(top);
-            let (pa, en) = (
-                at_point(&paper, &point).map_err(|e| e.to_string())?,
-                at_point(&ours, &point).map_err(|e| e.to_string())?,
-            );
+            let (pa, en) = (at_point(&paper, &point)?, at_point(&ours, &point)?);
             let eps = [0.02, 0.04, 0.08];
             let (ep, ee) = (errors(config, q, &pa, &eps)?, errors(config, q, &en, &eps)?);
             let (sp, se) = (slope(&eps, &ep), slope(&eps, &ee));
@@ -269,7 +280,7 @@ fn evidence(config: Configuration, entry: &Entry, e: &AngleExpansion, sigma: i64
         }
         "mean" => {
             let eps = 0.1;
-            let sim = simulate_angle(config, &p, eps, 40.0).map_err(|e| e.to_string())?;
+            let sim = simulate_angle(config, &p, eps, 40.0)?;
             let samples = sim.uniform_samples(4001);
             let ts: Vec<f64> = samples.iter().map(|s| s.t).collect();
             let vx: Vec<f64> = samples.iter().map(|s| s.vx).collect();

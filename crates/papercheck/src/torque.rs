@@ -2,6 +2,7 @@
 //! legible entries, the averaged (30)–(31) and the long-time laws, against the engine; the
 //! integration decides differences.
 
+use crate::PaperCheckError;
 use crate::{parse_time_series, Entry, Outcome, Ts};
 use std::collections::HashMap;
 use twistcar_algebra::{rational, rational_to_f64, Polynomial, Rational, RationalFunction, Ring};
@@ -29,8 +30,12 @@ fn exact(p: &ParameterPoint) -> HashMap<String, Rational> {
     .into()
 }
 
-fn quantity<'a>(e: &'a TorqueExpansion, q: &str) -> Result<&'a twistcar_perturb::Series, String> {
-    e.quantities().into_iter().find(|(n, _)| *n == q).map(|(_, s)| s).ok_or_else(|| format!("unknown quantity '{q}'"))
+fn quantity<'a>(e: &'a TorqueExpansion, q: &str) -> Result<&'a twistcar_perturb::Series, PaperCheckError> {
+    e.quantities()
+        .into_iter()
+        .find(|(n, _)| *n == q)
+        .map(|(_, s)| s)
+        .ok_or_else(|| PaperCheckError::Transcription(format!("unknown quantity '{q}'")))
 }
 
 fn value(r: &RationalFunction, point: &HashMap<String, Rational>) -> f64 {
@@ -38,11 +43,10 @@ fn value(r: &RationalFunction, point: &HashMap<String, Rational>) -> f64 {
 }
 
 /// Checks every entry (σ = ±1 for the linearization, σ = 1 otherwise).
-pub fn check_torque(entries: &[Entry]) -> Result<Vec<Outcome>, String> {
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).map_err(|e| e.to_string())?;
-    let tc = expand_torque(&reduced, Configuration::Twistcar, TorqueMode::Steady, 4, &mut |_, _| {})
-        .map_err(|e| e.to_string())?;
-    let slow = slow_dynamics(&tc).map_err(|e| e.to_string())?;
+pub fn check_torque(entries: &[Entry]) -> Result<Vec<Outcome>, PaperCheckError> {
+    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
+    let tc = expand_torque(&reduced, Configuration::Twistcar, TorqueMode::Steady, 4, &mut |_, _| {})?;
+    let slow = slow_dynamics(&tc)?;
     let mut out = Vec::new();
     for entry in entries {
         let kind = entry.compare.0.as_str();
@@ -51,7 +55,7 @@ pub fn check_torque(entries: &[Entry]) -> Result<Vec<Outcome>, String> {
             _ => &[Configuration::Twistcar],
         };
         for &config in configs {
-            let lin = linearize(&reduced, config).map_err(|e| e.to_string())?;
+            let lin = linearize(&reduced, config)?;
             let diffs = differences(entry, config, &tc, &lin, &slow)?;
             let evidence = if diffs.is_empty() { None } else { Some(evidence(entry, &tc, &slow)?) };
             out.push(Outcome {
@@ -73,7 +77,7 @@ fn differences(
     tc: &TorqueExpansion,
     lin: &Linearization,
     slow: &SlowDynamics,
-) -> Result<Vec<(usize, String)>, String> {
+) -> Result<Vec<(usize, String)>, PaperCheckError> {
     let sigma = config.sigma();
     let (kind, q) = (entry.compare.0.as_str(), entry.compare.1.as_str());
     let mut diffs = Vec::new();
@@ -108,7 +112,7 @@ fn differences(
                     "u,u" => (1, 1),
                     "u,phi" => (1, 2),
                     "phi,u" => (2, 1),
-                    other => return Err(format!("unknown matrix entry '{other}'")),
+                    other => return Err(PaperCheckError::Transcription(format!("unknown matrix entry '{other}'"))),
                 };
                 Ts::constant(lin.matrix[i][j].clone())
             }
@@ -116,14 +120,16 @@ fn differences(
             "slowest" => {
                 let parts: Vec<Rational> = q
                     .split(',')
-                    .map(|x| x.parse::<Rational>().map_err(|_| format!("bad point '{q}'")))
+                    .map(|x| {
+                        x.parse::<Rational>().map_err(|_| PaperCheckError::Transcription(format!("bad point '{q}'")))
+                    })
                     .collect::<Result<_, _>>()?;
                 let point: HashMap<String, Rational> =
                     ["alpha", "beta", "v0"].iter().zip(parts).map(|(n, v)| (n.to_string(), v)).collect();
                 let values: Vec<Rational> = lin
                     .eigenvalues
                     .iter()
-                    .map(|l| l.eval_rational(&point).map_err(|e| e.to_string()))
+                    .map(|l| l.eval_rational(&point).map_err(PaperCheckError::from))
                     .collect::<Result<_, _>>()?;
                 let slowest = values.into_iter().max().expect("two eigenvalues");
                 Ts::constant(RationalFunction::constant(slowest))
@@ -140,7 +146,7 @@ fn differences(
                 let law = if q == "phi" { &slow.phi_amplitude } else { &slow.theta_amplitude };
                 Ts::constant(RationalFunction::constant(slow.decay_exponent(law)))
             }
-            other => return Err(format!("unknown comparison '{other}'")),
+            other => return Err(PaperCheckError::Transcription(format!("unknown comparison '{other}'"))),
         };
         let d = paper.sub(&engine);
         if !d.is_empty() {
@@ -165,7 +171,7 @@ fn simulated(sim: &twistcar_numeric::Simulation, body: &BodyModel, t: f64) -> Ha
 }
 
 /// What the full-model integration says about a difference.
-fn evidence(entry: &Entry, tc: &TorqueExpansion, slow: &SlowDynamics) -> Result<String, String> {
+fn evidence(entry: &Entry, tc: &TorqueExpansion, slow: &SlowDynamics) -> Result<String, PaperCheckError> {
     let p = paper_point();
     let point = exact(&p);
     let body = BodyModel { alpha: 0.2, beta: 0.5 };
@@ -185,14 +191,11 @@ fn evidence(entry: &Entry, tc: &TorqueExpansion, slow: &SlowDynamics) -> Result<
                 coeffs[*k] = ts;
             }
             let paper = twistcar_algebra::EpsSeries::new(coeffs, top);
-            let (pa, en) = (
-                at_point(&paper, &point).map_err(|e| e.to_string())?,
-                at_point(&engine.truncate(top), &point).map_err(|e| e.to_string())?,
-            );
+            let (pa, en) = (at_point(&paper, &point)?, at_point(&engine.truncate(top), &point)?);
             let eps = [0.01, 0.02, 0.04];
             let mut errs = (Vec::new(), Vec::new());
             for &e in &eps {
-                let sim = simulate_torque(Configuration::Twistcar, &p, e, 12.0).map_err(|e| e.to_string())?;
+                let sim = simulate_torque(Configuration::Twistcar, &p, e, 12.0)?;
                 let (mut wp, mut we) = (0.0f64, 0.0f64);
                 for i in 0..=200 {
                     let t = 6.0 + 6.0 * i as f64 / 200.0;
@@ -221,7 +224,7 @@ fn evidence(entry: &Entry, tc: &TorqueExpansion, slow: &SlowDynamics) -> Result<
         }
         "mean" => {
             let eps = 0.05;
-            let sim = simulate_torque(Configuration::Twistcar, &p, eps, 60.0).map_err(|e| e.to_string())?;
+            let sim = simulate_torque(Configuration::Twistcar, &p, eps, 60.0)?;
             let (ts, ys): (Vec<f64>, Vec<f64>) =
                 (0..=4000).map(|i| 10.0 + 50.0 * i as f64 / 4000.0).map(|t| (t, simulated(&sim, &body, t)[q])).unzip();
             let a_sim = twistcar_numeric::least_squares_slope(&ts, &ys) / (eps * eps);
@@ -244,11 +247,8 @@ fn evidence(entry: &Entry, tc: &TorqueExpansion, slow: &SlowDynamics) -> Result<
             let (pe, qe) = (coeffs(&slow.inverse_rate), coeffs(&slow.implicit));
             // The paper's Q as coefficients in vbar.
             let paper = parse_time_series(&entry.orders[0].1, 1)?.mean();
-            let paper_poly =
-                paper.substitute("alpha", &RationalFunction::constant(rational(1, 5))).map_err(|e| e.to_string())?;
-            let paper_poly = paper_poly
-                .substitute("beta", &RationalFunction::constant(rational(1, 2)))
-                .map_err(|e| e.to_string())?;
+            let paper_poly = paper.substitute("alpha", &RationalFunction::constant(rational(1, 5)))?;
+            let paper_poly = paper_poly.substitute("beta", &RationalFunction::constant(rational(1, 2)))?;
             let qp: Vec<f64> = paper_poly
                 .numer()
                 .coefficients_in(VBAR)
@@ -260,7 +260,7 @@ fn evidence(entry: &Entry, tc: &TorqueExpansion, slow: &SlowDynamics) -> Result<
                 .collect();
             let dqp: Vec<f64> = qp.iter().enumerate().skip(1).map(|(k, c)| c * k as f64).collect();
             let vbar = |q: &[f64], p: &[f64], t: f64| mean_speed(&|x| h(q, x), &|x| h(p, x), 3.0, eps, t);
-            let sim = simulate_torque(Configuration::Twistcar, &p, eps, 210.0).map_err(|e| e.to_string())?;
+            let sim = simulate_torque(Configuration::Twistcar, &p, eps, 210.0)?;
             let mean = |t0: f64| -> f64 {
                 (0..400)
                     .map(|i| simulated(&sim, &body, t0 + std::f64::consts::TAU * i as f64 / 400.0)["v"])
