@@ -87,7 +87,10 @@ fn without_torque_the_inertia_model_keeps_its_kinetic_energy() {
 #[test]
 fn a_point_missing_a_parameter_is_an_error() {
     let err = FileVehicle::new(&model("twistcar-inertia"), &point(&[("alpha", rational(1, 5))])).unwrap_err();
-    assert!(err.contains("no value for parameter 'beta'"), "{err}");
+    assert!(
+        matches!(&err, twistcar_verify::VerifyError::Model(m) if m.contains("no value for parameter 'beta'")),
+        "{err}"
+    );
 }
 
 /// ½ vᵀ M v of a sample.
