@@ -25,25 +25,33 @@ fn scratch(name: &str) -> PathBuf {
 
 /// (vx, theta) at `t_end` from the generic simulation of `model` under psi = eps sin t.
 fn simulated(model: &str, vx0: &str, eps: f64, t_end: f64) -> (f64, f64) {
-    let csv = ok(&[
+    simulated_with(model, vx0, eps, t_end, &[])
+}
+
+/// The same with more input flags (a `--gait`).
+fn simulated_with(model: &str, vx0: &str, eps: f64, t_end: f64, input: &[&str]) -> (f64, f64) {
+    let (amplitude, t_end_text) = (eps.to_string(), t_end.to_string());
+    let mut args = vec![
         "simulate",
         "--model",
         model,
         "--vx0",
         vx0,
         "--amplitude",
-        &eps.to_string(),
+        &amplitude,
         "--t-end",
-        &t_end.to_string(),
+        &t_end_text,
         "--dt",
-        &t_end.to_string(),
+        &t_end_text,
         "--rtol",
         "1e-12",
         "--atol",
         "1e-12",
         "--format",
         "csv",
-    ]);
+    ];
+    args.extend(input);
+    let csv = ok(&args);
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let last: Vec<f64> = lines.last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
@@ -179,4 +187,31 @@ fn names_that_cannot_be_code_are_refused_with_the_reason() {
     // A model of the paper's form keeps v0 and has no transients to keep.
     let out = twistcar(&["codegen", "--model", "twistcar-inertia", "--lang", "rust", "--mode", "full"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("no damping"));
+}
+
+#[test]
+fn a_gaits_module_converges_to_the_simulation_under_that_gait() {
+    let dir = scratch("gait");
+    let d = dir.to_str().unwrap();
+    let gait = "phi = sin(t) + 1/3*sin(3*t)";
+    ok(&["codegen", "--gait", gait, "--lang", "python", "--order", "3", "--at", "alpha=1/5,beta=1/2", "--out", d]);
+    let t = 5.0;
+    let script = format!(
+        "import sys; sys.path.insert(0, {d:?})\n\
+         import twistcar_angle_gait as m\n\
+         k = m.coefficients(0.0)\n\
+         for eps in (0.2, 0.1):\n    print(repr(k.vx(eps, {t})), repr(k.theta(eps, {t})))\n"
+    );
+    let printed = run("python3", &["-c", &script], &dir);
+    let series: Vec<Vec<f64>> = printed.lines().map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect()).collect();
+    let mut errors = [[0.0; 2]; 2];
+    for (i, eps) in [0.2, 0.1].into_iter().enumerate() {
+        let (vx, theta) = simulated_with("twistcar", "0", eps, t, &["--gait", gait]);
+        errors[0][i] = (series[i][0] - vx).abs();
+        errors[1][i] = (series[i][1] - theta).abs();
+    }
+    for (name, e) in ["vx", "theta"].iter().zip(errors) {
+        eprintln!("gait module {name}: errors {e:?}, slope {:.2}", slope(e));
+        assert!(e[1] < 1e-3 && slope(e) > 3.5, "{name}: errors {e:?}, slope {} (order 3 predicts >= 4)", slope(e));
+    }
 }

@@ -25,7 +25,7 @@ pub enum LangArg {
 #[derive(Args, Debug)]
 pub struct CodegenArgs {
     /// Regenerate (or with --check, compare) the modules checked into crates/solutions.
-    #[arg(long, conflicts_with_all = ["lang", "input", "mode", "phi0", "order", "model", "at"])]
+    #[arg(long, conflicts_with_all = ["lang", "input", "mode", "phi0", "order", "model", "at", "gait"])]
     solutions: bool,
     /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative,
     /// sleigh-oscillator) or a model file (docs/models.md). The module's arguments are the model's
@@ -35,8 +35,13 @@ pub struct CodegenArgs {
     model: Option<String>,
     /// With --model: values fixed before generating, NAME=P/Q,... (a damped model's base motion
     /// is rest: vx0=0).
-    #[arg(long, value_name = "NAME=VALUE,...", requires = "model")]
+    #[arg(long, value_name = "NAME=VALUE,...")]
     at: Option<String>,
+    /// The driven shape's motion, the syntax of `expand --gait` ("phi = sin(t) + 1/3*sin(3*t)"):
+    /// the module holds that gait's series (the twistcar's file unless --model is given; its
+    /// speed argument is then vx0). The module is named ..._gait.
+    #[arg(long, value_name = "SHAPE = G(t)")]
+    gait: Option<String>,
     /// Output language.
     #[arg(long, value_enum)]
     lang: Option<LangArg>,
@@ -104,7 +109,10 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
         let input = args.input.unwrap_or(InputKind::Angle);
         let phi0 = args.phi0.unwrap_or(Phi0::Zero);
         let order = args.order.unwrap_or(4);
-        if let Some(m) = &args.model {
+        if args.at.is_some() && args.model.is_none() && args.gait.is_none() {
+            return Err(CliError::usage("--at fixes values of a model's module: give --model (or --gait)"));
+        }
+        if let Some(m) = args.model.as_deref().or(args.gait.as_ref().map(|_| "twistcar")) {
             let configuration = crate::expand_cmd::configuration(phi0);
             let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
             let file = model_module(args, m, lang(l), input, configuration, order, &dir)?;
@@ -153,12 +161,18 @@ fn model_module(
         ));
     }
     let file = crate::model_arg::load_model(model)?;
+    let gait = args
+        .gait
+        .as_deref()
+        .map(|g| twistcar_perturb::Gait::parse(g, &file.shapes).map_err(|e| CliError::usage(format!("--gait: {e}"))))
+        .transpose()?;
     let mut source = ModelSource {
         model: &file,
         configuration,
         order,
         full: args.mode == Some(ModeArg::Full),
         point: Default::default(),
+        gait: gait.clone(),
     };
     let speed = source.speed_name();
     if let Some(a) = &args.at {
@@ -191,6 +205,9 @@ fn model_module(
     }
     if let Some(a) = &args.at {
         command.push_str(&format!(" --at {a}"));
+    }
+    if let Some(g) = &gait {
+        command.push_str(&format!(" --gait \"{g}\""));
     }
     command.push_str(&format!(" --out {}", dir.display()));
     let module = source.module(&command).map_err(|e| CliError::usage(e.to_string()))?;

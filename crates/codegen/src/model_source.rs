@@ -10,7 +10,9 @@ use crate::ir::{CodegenError, Module, ModuleSpec};
 use std::collections::HashMap;
 use twistcar_algebra::{EpsSeries, PoissonSeries, Rational, RationalFunction};
 use twistcar_model::{reduce, reduce_general, ModelFile};
-use twistcar_perturb::{expand_angle, expand_general_angle, expand_general_angle_at, Configuration, Series, V0, VX0};
+use twistcar_perturb::{
+    expand_angle, expand_general_gait, expand_general_gait_at, waveform_text, Configuration, Gait, Series, V0, VX0,
+};
 
 /// A model's angle-input expansion to generate code from.
 #[derive(Clone, Debug)]
@@ -25,12 +27,15 @@ pub struct ModelSource<'a> {
     pub full: bool,
     /// Values fixed before generating (parameters, the initial speed); the rest stay arguments.
     pub point: HashMap<String, Rational>,
+    /// The driven shape's motion, where it is not ε sin t (always through the general reduction).
+    pub gait: Option<Gait>,
 }
 
 impl ModelSource<'_> {
-    /// Whether the model takes the paper's reduction (and its speed v0) rather than the general one (vx0).
+    /// Whether the model takes the paper's reduction (and its speed v0) rather than the general one
+    /// (vx0): paper-form models under the sine input.
     pub fn paper_form(&self) -> bool {
-        self.model.to_body_frame().is_ok()
+        self.gait.is_none() && self.model.to_body_frame().is_ok()
     }
 
     /// The initial-speed name of this model's expansion: v0 (paper form) or vx0.
@@ -42,8 +47,9 @@ impl ModelSource<'_> {
         }
     }
 
-    /// Module name: the model's name as an identifier, `_angle`, `_full` for the transients, and
-    /// `_pi` about s0 = π; e.g. `twistcar_inertia_angle`, `twistcar_dissipative_angle_full_pi`.
+    /// Module name: the model's name as an identifier, `_angle`, `_gait` under a gait other than
+    /// the sine, `_full` for the transients, and `_pi` about s0 = π; e.g. `twistcar_inertia_angle`,
+    /// `twistcar_dissipative_angle_full_pi`, `twistcar_angle_gait`.
     pub fn module_name(&self) -> String {
         let stem: String = self
             .model
@@ -53,8 +59,9 @@ impl ModelSource<'_> {
             .collect();
         let stem = if stem.starts_with(|c: char| c.is_ascii_alphabetic()) { stem } else { format!("model_{stem}") };
         let full = if self.full { "_full" } else { "" };
+        let gait = if self.gait.is_some() { "_gait" } else { "" };
         let pi = if self.configuration == Configuration::RollerRacer { "_pi" } else { "" };
-        format!("{stem}_angle{full}{pi}")
+        format!("{stem}_angle{gait}{full}{pi}")
     }
 
     /// Runs the expansion and builds the module.
@@ -78,7 +85,8 @@ impl ModelSource<'_> {
             .filter(|p| !self.point.contains_key(p))
             .collect();
         let shape = &model.shapes[0];
-        let shape_description = format!("Driven shape angle {shape} - {shape}0 = eps sin t");
+        let motion = self.gait.as_ref().map_or("sin t".to_string(), |g| format!("({})", waveform_text(&g.waveform)));
+        let shape_description = format!("Driven shape angle {shape} - {shape}0 = eps {motion}");
         let mut rates = None;
         let quantities: Vec<(String, String, Series)> = if self.paper_form() {
             if self.full {
@@ -98,10 +106,12 @@ impl ModelSource<'_> {
             ]
         } else {
             let reduction = reduce_general(model).map_err(|e| err(&e))?;
+            let sine = Gait::sine(&reduction.shape);
+            let gait = self.gait.as_ref().unwrap_or(&sine);
             let e = if self.point.is_empty() {
-                expand_general_angle(&reduction, self.configuration, self.order, &mut |_, _| {})
+                expand_general_gait(&reduction, self.configuration, gait, self.order, &mut |_, _| {})
             } else {
-                expand_general_angle_at(&reduction, self.configuration, self.order, &self.point, &mut |_, _| {})
+                expand_general_gait_at(&reduction, self.configuration, gait, self.order, &self.point, &mut |_, _| {})
             }
             .map_err(|e| err(&e))?;
             let e = if self.full { e } else { e.steady() };
@@ -144,7 +154,7 @@ impl ModelSource<'_> {
             format!(" at {}", p.join(", "))
         };
         let title = format!(
-            "{} ({}) under the shape input {shape} = {}eps sin t{fixed}: {} series through eps^{}.",
+            "{} ({}) under the shape input {shape} = {}eps {motion}{fixed}: {} series through eps^{}.",
             model.name,
             model.description,
             if self.configuration == Configuration::RollerRacer { "pi + " } else { "" },

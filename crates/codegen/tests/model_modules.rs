@@ -17,7 +17,8 @@ fn the_twistcar_file_gives_the_built_in_modules_coefficients() {
     let file = model("twistcar");
     for configuration in [Configuration::Twistcar, Configuration::RollerRacer] {
         let built_in = Source { input: Input::Angle, configuration, order: 4 }.module("test").unwrap();
-        let source = ModelSource { model: &file, configuration, order: 4, full: false, point: HashMap::new() };
+        let source =
+            ModelSource { model: &file, configuration, order: 4, full: false, point: HashMap::new(), gait: None };
         let from_file = source.module("test").unwrap();
         assert_eq!(from_file.parameters, built_in.parameters);
         assert_eq!(from_file.factors, built_in.factors);
@@ -43,6 +44,7 @@ fn a_point_fixes_its_values_and_leaves_the_other_arguments_symbolic() {
         order: 2,
         full: false,
         point: HashMap::new(),
+        gait: None,
     };
     let all = symbolic.module("test").unwrap();
     assert_eq!(all.parameters, ["alpha", "beta", "ib", "mu", "jf", "v0"]);
