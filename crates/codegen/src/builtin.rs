@@ -1,0 +1,114 @@
+//! The built-in twistcar's expansions as modules: which input, operating angle and order.
+
+use crate::{CodegenError, Module, ModuleSpec};
+use twistcar_perturb::{expand_angle, expand_torque, Configuration, Series, TorqueMode};
+
+/// Which expansion a module holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Input {
+    /// φ = φ0 + ε sin t.
+    Angle,
+    /// τ = ε sin t, steady solution.
+    TorqueSteady,
+    /// τ = ε sin t from rest (φ(0) = φ0, u(0) = 0, v(0) = v0), transients e^{(aμ1 + bμ2)t} included.
+    TorqueFull,
+}
+
+/// An expansion to generate code from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Source {
+    /// Which input.
+    pub input: Input,
+    /// The operating angle.
+    pub configuration: Configuration,
+    /// The order of ε.
+    pub order: usize,
+}
+
+impl Source {
+    /// The twistcar angle expansion (φ0 = 0).
+    pub fn angle_tc(order: usize) -> Self {
+        Self { input: Input::Angle, configuration: Configuration::Twistcar, order }
+    }
+    /// Module name: `angle_tc`, `angle_rr`, `torque_tc`, `torque_rr`, `torque_full_tc`, `torque_full_rr`.
+    pub fn module_name(&self) -> String {
+        let i = match self.input {
+            Input::Angle => "angle",
+            Input::TorqueSteady => "torque",
+            Input::TorqueFull => "torque_full",
+        };
+        let c = match self.configuration {
+            Configuration::Twistcar => "tc",
+            Configuration::RollerRacer => "rr",
+        };
+        format!("{i}_{c}")
+    }
+    /// Builds the language-neutral module (runs the expansion).
+    pub fn module(&self, command: &str) -> Result<Module, CodegenError> {
+        let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())
+            .map_err(|e| CodegenError(e.to_string()))?;
+        let err = |e: &dyn std::fmt::Display| CodegenError(e.to_string());
+        let mut rates = None;
+        let (title, quantities): (String, Vec<(&'static str, &'static str, Series)>) = match self.input {
+            Input::Angle => {
+                let e = expand_angle(&reduced, self.configuration, self.order, &mut |_, _| {}).map_err(|e| err(&e))?;
+                let title = format!(
+                    "Twistcar under the steering angle phi = {} + eps sin t: closed-form series through eps^{}.",
+                    self.configuration.phi0_name(),
+                    self.order
+                );
+                let q = vec![
+                    ("v", "Reduced forward speed v", e.v),
+                    ("u", "Reduced steering rate u", e.u),
+                    ("theta", "Body angle theta", e.theta),
+                    ("vx", "Body-frame forward velocity v_x", e.vx),
+                    ("vy", "Body-frame lateral velocity v_y", e.vy),
+                    ("phi", "Steering angle phi - phi0", e.phi),
+                    ("tau", "Steering torque tau the motion needs", e.tau),
+                ];
+                (title, q)
+            }
+            Input::TorqueSteady | Input::TorqueFull => {
+                let mode = if self.input == Input::TorqueFull { TorqueMode::Full } else { TorqueMode::Steady };
+                let e = expand_torque(&reduced, self.configuration, mode, self.order, &mut |_, _| {})
+                    .map_err(|e| err(&e))?;
+                let title = match mode {
+                    TorqueMode::Steady => format!(
+                        "Twistcar under the steering torque tau = eps sin t about phi0 = {}: steady (transient-free) series through eps^{}.",
+                        self.configuration.phi0_name(),
+                        self.order
+                    ),
+                    TorqueMode::Full => format!(
+                        "Twistcar under the steering torque tau = eps sin t from rest at phi0 = {}: full series (transients exp(mu t) included) through eps^{}.",
+                        self.configuration.phi0_name(),
+                        self.order
+                    ),
+                };
+                if mode == TorqueMode::Full {
+                    rates = Some(e.linearization.eigenvalues.clone());
+                }
+                let q = vec![
+                    ("v", "Reduced forward speed v", e.v),
+                    ("u", "Reduced steering rate u", e.u),
+                    ("theta", "Body angle theta", e.theta),
+                    ("vx", "Body-frame forward velocity v_x", e.vx),
+                    ("vy", "Body-frame lateral velocity v_y", e.vy),
+                    ("phi", "Steering angle phi - phi0", e.phi),
+                    ("tau", "Steering torque tau (the input)", e.tau),
+                ];
+                (title, q)
+            }
+        };
+        let phi0 = self.configuration.phi0();
+        Module::new(ModuleSpec {
+            name: self.module_name(),
+            title,
+            command: command.to_string(),
+            order: self.order,
+            phi0,
+            parameters: ["alpha", "beta", "v0"].map(String::from).to_vec(),
+            quantities: quantities.iter().map(|(n, d, s)| (*n, *d, s)).collect(),
+            rates,
+        })
+    }
+}
