@@ -6,10 +6,11 @@ use crate::PaperCheckError;
 use crate::{parse_time_series, Entry, Outcome, Ts};
 use std::collections::HashMap;
 use twistcar_algebra::{rational, rational_to_f64, Polynomial, Rational, RationalFunction, Ring};
+use twistcar_model::ReducedEquations;
 use twistcar_numeric::{BodyModel, BodyVelocity};
 use twistcar_perturb::{
-    at_point, expand_torque, linearize, mean_rate, mean_speed, slow_dynamics, time_derivative, Configuration,
-    Linearization, SlowDynamics, TorqueExpansion, TorqueMode, VBAR,
+    at_point, expand_torque, linearize, mean_rate, mean_speed, slow_dynamics, taylor_in_x, time_derivative,
+    Configuration, Linearization, SlowDynamics, TorqueExpansion, TorqueMode, VBAR,
 };
 use twistcar_verify::{simulate_torque, ParameterPoint};
 
@@ -56,8 +57,8 @@ pub fn check_torque(entries: &[Entry]) -> Result<Vec<Outcome>, PaperCheckError> 
         };
         for &config in configs {
             let lin = linearize(&reduced, config)?;
-            let diffs = differences(entry, config, &tc, &lin, &slow)?;
-            let evidence = if diffs.is_empty() { None } else { Some(evidence(entry, &tc, &slow)?) };
+            let diffs = differences(entry, config, &tc, &lin, &slow, &reduced)?;
+            let evidence = if diffs.is_empty() { None } else { Some(evidence(entry, &tc, &slow, &reduced)?) };
             out.push(Outcome {
                 id: entry.id.clone(),
                 title: entry.title.clone(),
@@ -77,6 +78,7 @@ fn differences(
     tc: &TorqueExpansion,
     lin: &Linearization,
     slow: &SlowDynamics,
+    reduced: &ReducedEquations,
 ) -> Result<Vec<(usize, String)>, PaperCheckError> {
     let sigma = config.sigma();
     let (kind, q) = (entry.compare.0.as_str(), entry.compare.1.as_str());
@@ -117,6 +119,7 @@ fn differences(
                 Ts::constant(lin.matrix[i][j].clone())
             }
             "forcing" => Ts::constant(lin.forcing[1].clone()),
+            "second" => Ts::constant(second_order_coefficients(reduced)?[second_index(q)?].clone()),
             "slowest" => {
                 let parts: Vec<Rational> = q
                     .split(',')
@@ -156,6 +159,38 @@ fn differences(
     Ok(diffs)
 }
 
+/// The engine's (29): v̇₂ = c1 u1² + c2 v0² φ1² + c3 v0 u1 φ1 + c4 φ1 sin t about φ0 = 0, from
+/// v̇ = f_v v² + f_u u² + f_uv u v + f_τ τ with v = v0 + O(ε²), u = ε u1, φ = ε φ1, τ = ε sin t:
+/// c1 = f_u(0), c2 = f_v''(0)/2, c3 = f_uv'(0), c4 = f_τ'(0) (the first-order terms vanish, (27)).
+fn second_order_coefficients(reduced: &ReducedEquations) -> Result<[RationalFunction; 4], PaperCheckError> {
+    let taylor = |f: &twistcar_model::ShapeFunction, k: usize| -> Result<RationalFunction, PaperCheckError> {
+        Ok(taylor_in_x::<RationalFunction>(f, 1, 2)?.coeff(k))
+    };
+    Ok([taylor(&reduced.f_u, 0)?, taylor(&reduced.f_v, 2)?, taylor(&reduced.f_uv, 1)?, taylor(&reduced.f_tau, 1)?])
+}
+
+/// Which of (29)'s coefficients a `second` entry names.
+fn second_index(q: &str) -> Result<usize, PaperCheckError> {
+    ["u2", "phi2", "uphi", "phitau"]
+        .iter()
+        .position(|n| *n == q)
+        .ok_or_else(|| PaperCheckError::Transcription(format!("unknown term '{q}' of (29)")))
+}
+
+/// The mean of v̇₂ (the a_v of (24)) from (29)'s four coefficients and the engine's u1, φ1.
+fn mean_growth(c: &[RationalFunction; 4], tc: &TorqueExpansion) -> RationalFunction {
+    let (u1, phi1) = (tc.u.coeff(1), tc.phi.coeff(1));
+    let v0 = RationalFunction::var(twistcar_perturb::V0);
+    let scale = |ts: &Ts, r: &RationalFunction| ts.map(|x| x.mul(r));
+    let terms = [
+        scale(&u1.mul(&u1), &c[0]),
+        scale(&phi1.mul(&phi1), &c[1].mul(&v0).mul(&v0)),
+        scale(&u1.mul(&phi1), &c[2].mul(&v0)),
+        scale(&phi1.mul(&twistcar_algebra::PoissonSeries::sin(1)), &c[3]),
+    ];
+    terms.iter().fold(Ts::zero(), |acc, t| acc.add(t)).mean()
+}
+
 fn slope(eps: &[f64], err: &[f64]) -> f64 {
     let x: Vec<f64> = eps.iter().map(|e| e.ln()).collect();
     let y: Vec<f64> = err.iter().map(|e| e.max(1e-300).ln()).collect();
@@ -171,7 +206,12 @@ fn simulated(sim: &twistcar_numeric::Simulation, body: &BodyModel, t: f64) -> Ha
 }
 
 /// What the full-model integration says about a difference.
-fn evidence(entry: &Entry, tc: &TorqueExpansion, slow: &SlowDynamics) -> Result<String, PaperCheckError> {
+fn evidence(
+    entry: &Entry,
+    tc: &TorqueExpansion,
+    slow: &SlowDynamics,
+    reduced: &ReducedEquations,
+) -> Result<String, PaperCheckError> {
     let p = paper_point();
     let point = exact(&p);
     let body = BodyModel { alpha: 0.2, beta: 0.5 };
@@ -237,6 +277,26 @@ fn evidence(entry: &Entry, tc: &TorqueExpansion, slow: &SlowDynamics) -> Result<
                 if (a_sim - ae).abs() < (a_sim - ap).abs() { "engine" } else { "paper" }
             ))
         }
+        "second" => {
+            // The printed coefficient in place of the engine's changes the mean growth a_v of v at
+            // eps^2; the simulated v's slope decides.
+            let engine = second_order_coefficients(reduced)?;
+            let mut paper = engine.clone();
+            paper[second_index(q)?] = parse_time_series(&entry.orders[0].1, 1)?.mean();
+            let (ap, ae) = (value(&mean_growth(&paper, tc), &point), value(&mean_growth(&engine, tc), &point));
+            let eps = 0.05;
+            let sim = simulate_torque(Configuration::Twistcar, &p, eps, 60.0)?;
+            let (ts, ys): (Vec<f64>, Vec<f64>) = (0..=4000)
+                .map(|i| 10.0 + 50.0 * i as f64 / 4000.0)
+                .map(|t| (t, simulated(&sim, &body, t)["v"]))
+                .unzip();
+            let a_sim = twistcar_numeric::least_squares_slope(&ts, &ys) / (eps * eps);
+            Ok(format!(
+                "at {}: with the printed coefficient, (29) gives a mean growth of v of {ap:.5} eps^2; with the engine's, {ae:.5} eps^2; the least-squares slope of the simulated v on [10, 60] at eps = 0.05, divided by eps^2, is {a_sim:.5}: the simulation supports the {}",
+                p.label(),
+                if (a_sim - ae).abs() < (a_sim - ap).abs() { "engine" } else { "paper" }
+            ))
+        }
         "implicit" => {
             // Growth of the mean speed from t = 20 to t = 200 at eps = 0.25 (Fig. 7a's case).
             let eps = 0.25;
@@ -277,5 +337,21 @@ fn evidence(entry: &Entry, tc: &TorqueExpansion, slow: &SlowDynamics) -> Result<
             ))
         }
         _ => Ok("exact algebraic claim: no simulation needed to decide".into()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_engines_29_reproduces_its_own_mean_growth() {
+        // (29) with the engine's coefficients and the engine's u1, phi1 must give exactly the
+        // engine's a_v: the check compares like with like.
+        let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).unwrap();
+        let tc = expand_torque(&reduced, Configuration::Twistcar, TorqueMode::Steady, 2, &mut |_, _| {}).unwrap();
+        let c = second_order_coefficients(&reduced).unwrap();
+        assert_eq!(mean_growth(&c, &tc), mean_rate(&tc.v, 2));
+        assert!(!mean_growth(&c, &tc).is_zero());
     }
 }
