@@ -30,12 +30,13 @@ fn every_transcribed_formula_parses_and_is_judged() {
 #[test]
 fn sections_3_2_and_3_3_are_judged_and_differences_decided_by_integration() {
     let entries = twistcar::papercheck::parse_entries(twistcar::papercheck::SECTION_3_2).unwrap();
-    assert_eq!(entries.len(), 16);
+    // (26)'s legible terms and (29)'s four coefficients among them.
+    assert_eq!(entries.len(), 21);
     let outcomes = twistcar::papercheck::check_torque(&entries).unwrap();
     // The linearization entries (4 matrix/forcing + eigenvalues) for both configurations.
-    assert_eq!(outcomes.len(), 16 + 5);
+    assert_eq!(outcomes.len(), 21 + 5);
     let differs: Vec<&str> = outcomes.iter().filter(|o| o.difference.is_some()).map(|o| o.id.as_str()).collect();
-    assert_eq!(differs, ["eq23", "eq24", "eq31"]);
+    assert_eq!(differs, ["eq23", "eq24", "eq29phi2", "eq31"]);
     for o in outcomes.iter().filter(|o| o.difference.is_some()) {
         assert!(o.evidence.as_deref().is_some_and(|e| e.contains("supports the engine")), "{}: {:?}", o.id, o.evidence);
     }
