@@ -74,6 +74,15 @@ impl Gait {
         if waveform.is_zero() {
             return Err(GaitError(format!("the gait of {name} is identically zero: nothing moves")));
         }
+        // Every accepted gait prints back in this syntax, whose numbers have at most 40 digits.
+        let long =
+            |c: &Rational| c.numer().to_string().trim_start_matches('-').len() > 40 || c.denom().to_string().len() > 40;
+        if waveform.terms().any(|(_, c)| long(c)) {
+            return Err(GaitError(
+                "a coefficient of the gait has more than 40 digits (from its products or powers): write it smaller"
+                    .into(),
+            ));
+        }
         Ok(Self { shape: name.to_string(), waveform, triangles: p.triangles })
     }
 
@@ -391,6 +400,7 @@ mod tests {
             ("phi = sin(1001*t)", "above 1000"),
             ("phi = sin(600*t)*sin(600*t)", "above 1000"),
             ("phi = sin(t)^17", "too large"),
+            ("phi = (99999999999999999999*sin(t))^3", "more than 40 digits"),
             ("phi = triangle(4)", "odd K"),
             ("phi = triangle(t)", "whole number"),
             ("phi = sin(t) - sin(t)", "identically zero"),

@@ -141,3 +141,58 @@ fn the_twistcars_eps2_form_snapshot() {
     }
     insta::assert_snapshot!(text);
 }
+
+mod fuzz {
+    use proptest::prelude::*;
+    use twistcar_perturb::Gait;
+
+    const TOKENS: [&str; 22] = [
+        "sin(",
+        "cos(",
+        "triangle(",
+        "t",
+        "2*t",
+        "*",
+        "/",
+        "+",
+        "-",
+        "(",
+        ")",
+        "^",
+        "3",
+        "16",
+        "17",
+        "1000",
+        "0.5",
+        "99999999999999999999999",
+        "é",
+        " ",
+        "0",
+        ".",
+    ];
+
+    proptest! {
+        #![proptest_config(ProptestConfig {
+            cases: std::env::var("FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(2000),
+            failure_persistence: None,
+            ..ProptestConfig::default()
+        })]
+
+        /// Token soup after "phi = ": a gait that prints back to itself, or a one-line error; never
+        /// a panic, and never slow.
+        #[test]
+        fn gait_token_soup_never_crashes(tokens in prop::collection::vec(prop::sample::select(TOKENS.to_vec()), 0..24)) {
+            let text = format!("phi = {}", tokens.concat());
+            let shapes = vec!["phi".to_string()];
+            let start = std::time::Instant::now();
+            match Gait::parse(&text, &shapes) {
+                Ok(g) => {
+                    let again = Gait::parse(&g.to_string(), &shapes).expect("printed gaits parse");
+                    prop_assert_eq!(again.waveform, g.waveform);
+                }
+                Err(e) => prop_assert!(!e.0.is_empty() && !e.0.contains('\n'), "{}", e.0),
+            }
+            prop_assert!(start.elapsed().as_secs_f64() < 2.0, "{} took {:?}", text, start.elapsed());
+        }
+    }
+}
