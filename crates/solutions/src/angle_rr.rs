@@ -193,11 +193,22 @@ pub const NAMES: [&str; COEFFICIENTS] = [
 #[derive(Clone, Debug, PartialEq)]
 pub enum DomainError {
     /// A parameter is NaN or infinite.
-    NotFinite { parameter: &'static str, value: f64 },
+    NotFinite {
+        /// The parameter's name.
+        parameter: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// A denominator factor vanishes at the point (named in the algebra's syntax).
-    VanishingFactor { factor: &'static str },
+    VanishingFactor {
+        /// The factor, in the algebra's syntax.
+        factor: &'static str,
+    },
     /// A coefficient overflows: the point is too close to a vanishing factor.
-    Overflow { coefficient: &'static str },
+    Overflow {
+        /// The coefficient's name.
+        coefficient: &'static str,
+    },
 }
 
 impl std::fmt::Display for DomainError {

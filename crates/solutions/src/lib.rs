@@ -31,6 +31,8 @@
 //! assert!((vx - 0.8).abs() < 0.05);
 //! ```
 
+#![warn(missing_docs)]
+
 #[rustfmt::skip]
 pub mod angle_tc;
 #[rustfmt::skip]
