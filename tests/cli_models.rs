@@ -294,3 +294,19 @@ fn the_torque_a_models_gait_needs_converges_to_the_simulations() {
     eprintln!("sleigh tau errors {errors:?}, slope {slope:.2}");
     assert!(errors[1] < 1e-3 && slope > 3.5, "errors {errors:?}, slope {slope} (order 3 predicts >= 4)");
 }
+
+#[test]
+fn a_model_with_denominators_in_its_constraints_reduces_through_the_general_path() {
+    // A rational constraint entry used to reach the paper's Bareiss determinant and panic there.
+    let dir = std::env::temp_dir().join(format!("twistcar-rational-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/models/twistcar.toml")).unwrap();
+    let rational = text.replace(r#"["0", "-1", "beta", "0"]"#, r#"["0", "-1", "beta/(2 + cos(phi))", "0"]"#);
+    assert_ne!(rational, text);
+    let path = dir.join("rational.toml");
+    std::fs::write(&path, rational).unwrap();
+    let p = path.to_str().unwrap();
+    assert!(stdout(&["reduce", "--model", p]).contains("general reduction"));
+    let e = stdout(&["expand", "--model", p, "--order", "2", "--at", "alpha=1/5,beta=1/2,vx0=1"]);
+    assert!(e.contains("vx[2]"), "{e}");
+}

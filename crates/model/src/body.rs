@@ -79,6 +79,9 @@ impl BodyFrameModel {
         let mut allowed: Vec<String> = self.parameters.clone();
         allowed.extend([COS, SIN].map(String::from));
         let check = |g: &ShapeFunction, extra: &[&str], what: &str| -> Result<(), String> {
+            if extra.is_empty() && what != "E" && !g.rf().is_polynomial() {
+                return Err(format!("{what} has a denominator: the reduction needs polynomial entries"));
+            }
             for v in g.rf().variables() {
                 if !allowed.contains(&v) && !extra.contains(&v.as_str()) {
                     return Err(format!("{what} uses the unknown name '{v}'"));

@@ -436,6 +436,14 @@ impl ModelFile {
         if self.damping.iter().flatten().any(|e| !e.is_zero()) {
             return Err(fail("the symbolic reduction does not handle damping yet".into()));
         }
+        // The paper's reduction works with polynomial W and M (Bareiss determinants); entries with
+        // denominators go to the general reduction instead.
+        let polynomial = |rows: &[Vec<RationalFunction>]| rows.iter().flatten().all(RationalFunction::is_polynomial);
+        if !polynomial(&self.constraints) || !polynomial(&self.mass) {
+            return Err(fail(
+                "the symbolic reduction of the paper's form needs polynomial mass and constraint entries; this model has denominators".into(),
+            ));
+        }
         let shape = &self.shapes[0];
         let (c, s) = trig_names(shape);
         let rename: HashMap<String, String> =

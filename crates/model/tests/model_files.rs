@@ -124,9 +124,28 @@ mod fuzz {
     use twistcar_model::ModelFile;
 
     const TWISTCAR: &str = include_str!("../../../models/twistcar.toml");
-    const FRAGMENTS: [&str; 20] = [
-        "\"", "[", "]", ",", "=", "\n", "#", "cos(phi)", "sin(", "alpha", "1/0", "^", "(", ")", "-", "0", "1e400", "é",
-        "shapes", "\"\"",
+    const FRAGMENTS: [&str; 21] = [
+        "\"",
+        "[",
+        "]",
+        ",",
+        "=",
+        "\n",
+        "#",
+        "cos(phi)",
+        "sin(",
+        "alpha",
+        "1/0",
+        "^",
+        "(",
+        ")",
+        "-",
+        "0",
+        "1e400",
+        "é",
+        "shapes",
+        "\"\"",
+        "/(2 + cos(phi))",
     ];
 
     proptest! {
