@@ -112,7 +112,7 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
         if args.at.is_some() && args.model.is_none() && args.gait.is_none() {
             return Err(CliError::usage("--at fixes values of a model's module: give --model (or --gait)"));
         }
-        if let Some(m) = args.model.as_deref().or(args.gait.as_ref().map(|_| "twistcar")) {
+        if let Some(m) = crate::gait_arg::model_for(args.model.as_deref(), args.gait.as_ref()) {
             let configuration = crate::expand_cmd::configuration(phi0);
             let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
             let file = model_module(args, m, lang(l), input, configuration, order, &dir)?;
@@ -161,11 +161,7 @@ fn model_module(
         ));
     }
     let file = crate::model_arg::load_model(model)?;
-    let gait = args
-        .gait
-        .as_deref()
-        .map(|g| twistcar_perturb::Gait::parse(g, &file.shapes).map_err(|e| CliError::usage(format!("--gait: {e}"))))
-        .transpose()?;
+    let gait = args.gait.as_deref().map(|g| crate::gait_arg::parse_gait(g, &file.shapes)).transpose()?;
     let mut source = ModelSource {
         model: &file,
         configuration,

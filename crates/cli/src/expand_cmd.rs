@@ -395,14 +395,14 @@ fn basis_rate_text(
 /// `twistcar expand`.
 pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError> {
     // A gait other than sin t goes through the general reduction, the twistcar's too.
-    let model_name = args.model.as_deref().or(args.gait.as_ref().map(|_| "twistcar"));
+    let model_name = crate::gait_arg::model_for(args.model.as_deref(), args.gait.as_ref());
     let model = model_name.map(crate::model_arg::load_model).transpose()?;
     let gait = match (&args.gait, &model) {
         (Some(g), Some(m)) => {
             if args.input == InputKind::Torque {
                 return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
             }
-            Some(twistcar_perturb::Gait::parse(g, &m.shapes).map_err(|e| CliError::usage(format!("--gait: {e}")))?)
+            Some(crate::gait_arg::parse_gait(g, &m.shapes)?)
         }
         _ => None,
     };

@@ -9,6 +9,7 @@ mod analyze_model;
 mod average_cmd;
 mod codegen_cmd;
 mod expand_cmd;
+mod gait_arg;
 mod gait_cmd;
 mod model_arg;
 mod papercheck_cmd;

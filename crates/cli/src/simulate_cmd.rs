@@ -258,25 +258,14 @@ impl SimulateArgs {
             if self.input != InputKind::Angle {
                 return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
             }
-            let gait =
-                twistcar_perturb::Gait::parse(text, shapes).map_err(|e| CliError::usage(format!("--gait: {e}")))?;
+            let gait = crate::gait_arg::parse_gait(text, shapes)?;
             if gait.shape != shapes[0] {
                 return Err(CliError::usage(format!(
                     "--gait: the input drives the first shape, {}, the others are held at 0",
                     shapes[0]
                 )));
             }
-            let (constant, harmonics) = gait.harmonics();
-            signal = InputSignal {
-                offset: self.offset + amplitude * constant,
-                omega: self.omega,
-                shape: Shape::Harmonics {
-                    terms: harmonics
-                        .into_iter()
-                        .map(|(a, n, phase)| Harmonic { amplitude: amplitude * a, multiple: f64::from(n), phase })
-                        .collect(),
-                },
-            };
+            signal = twistcar_verify::gait_signal(&gait, self.offset, amplitude, self.omega);
         }
         if let Some(h) = &self.harmonics {
             match &mut signal.shape {

@@ -167,7 +167,7 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if torque && args.gait.is_some() {
         return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
     }
-    let model = match args.model.as_deref().or(args.gait.as_ref().map(|_| "twistcar")) {
+    let model = match crate::gait_arg::model_for(args.model.as_deref(), args.gait.as_ref()) {
         Some(m) if torque => {
             return Err(CliError::usage(format!(
                 "--model {m} with --input torque is not supported yet (the torque expansion is the twistcar's); use --input angle"
@@ -177,9 +177,7 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
         None => None,
     };
     let gait = match (&args.gait, &model) {
-        (Some(g), Some(m)) => {
-            Some(twistcar_perturb::Gait::parse(g, &m.shapes).map_err(|e| CliError::usage(format!("--gait: {e}")))?)
-        }
+        (Some(g), Some(m)) => Some(crate::gait_arg::parse_gait(g, &m.shapes)?),
         _ => None,
     };
     // The paper's reduction where it applies (its v0 in the points), else the general one (vx0);

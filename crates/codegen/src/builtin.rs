@@ -57,16 +57,10 @@ impl Source {
                     self.configuration.phi0_name(),
                     self.order
                 );
-                let q = vec![
-                    ("v", "Reduced forward speed v", e.v),
-                    ("u", "Reduced steering rate u", e.u),
-                    ("theta", "Body angle theta", e.theta),
-                    ("vx", "Body-frame forward velocity v_x", e.vx),
-                    ("vy", "Body-frame lateral velocity v_y", e.vy),
-                    ("phi", "Steering angle phi - phi0", e.phi),
-                    ("tau", "Steering torque tau the motion needs", e.tau),
-                ];
-                (title, q)
+                (
+                    title,
+                    quantities([e.v, e.u, e.theta, e.vx, e.vy, e.phi, e.tau], "Steering torque tau the motion needs"),
+                )
             }
             Input::TorqueSteady | Input::TorqueFull => {
                 let mode = if self.input == Input::TorqueFull { TorqueMode::Full } else { TorqueMode::Steady };
@@ -87,16 +81,7 @@ impl Source {
                 if mode == TorqueMode::Full {
                     rates = Some(e.linearization.eigenvalues.clone());
                 }
-                let q = vec![
-                    ("v", "Reduced forward speed v", e.v),
-                    ("u", "Reduced steering rate u", e.u),
-                    ("theta", "Body angle theta", e.theta),
-                    ("vx", "Body-frame forward velocity v_x", e.vx),
-                    ("vy", "Body-frame lateral velocity v_y", e.vy),
-                    ("phi", "Steering angle phi - phi0", e.phi),
-                    ("tau", "Steering torque tau (the input)", e.tau),
-                ];
-                (title, q)
+                (title, quantities([e.v, e.u, e.theta, e.vx, e.vy, e.phi, e.tau], "Steering torque tau (the input)"))
             }
         };
         let phi0 = self.configuration.phi0();
@@ -111,4 +96,18 @@ impl Source {
             rates,
         })
     }
+}
+
+/// The twistcar's quantities (v, u, θ, v_x, v_y, φ, τ) with their descriptions, τ's as given.
+fn quantities(series: [Series; 7], tau: &'static str) -> Vec<(&'static str, &'static str, Series)> {
+    let names = [
+        ("v", "Reduced forward speed v"),
+        ("u", "Reduced steering rate u"),
+        ("theta", "Body angle theta"),
+        ("vx", "Body-frame forward velocity v_x"),
+        ("vy", "Body-frame lateral velocity v_y"),
+        ("phi", "Steering angle phi - phi0"),
+        ("tau", tau),
+    ];
+    names.into_iter().zip(series).map(|((n, d), s)| (n, d, s)).collect()
 }

@@ -7,7 +7,6 @@ use std::collections::HashMap;
 use twistcar_algebra::Rational;
 use twistcar_model::{GeneralReduction, ModelFile, ReducedEquations};
 use twistcar_numeric::{simulate_matrix_vehicle, InputSignal, IntegratorOptions, MatrixRunSpec, ShapeInput};
-use twistcar_numeric::{Harmonic, Shape};
 use twistcar_perturb::{at_point, expand_angle, expand_general_gait_at, Configuration, Gait, Series};
 
 /// A parameter point of a model: each declared parameter and the reduced speed v0, exact, in
@@ -107,17 +106,7 @@ pub fn verify_model_angle(
         // v_x(0) is the ε⁰ term at t = 0: evaluate that term alone, not the whole series again.
         let vx_order0 = at_point(&expansion_of(index(p)).0.truncate(0), &p.exact())?;
         let vx0 = eval(&vx_order0, 0, eps, 0.0, [0.0; 2]);
-        let (constant, harmonics) = gait.harmonics();
-        let driven = InputSignal {
-            offset: config.phi0() + eps * constant,
-            omega: 1.0,
-            shape: Shape::Harmonics {
-                terms: harmonics
-                    .into_iter()
-                    .map(|(a, n, phase)| Harmonic { amplitude: eps * a, multiple: f64::from(n), phase })
-                    .collect(),
-            },
-        };
+        let driven = crate::gait_signal(gait, config.phi0(), eps, 1.0);
         let spec = MatrixRunSpec {
             input: ShapeInput::Angles(
                 std::iter::once(driven).chain((1..model.shapes.len()).map(|_| InputSignal::constant(0.0))).collect(),
