@@ -75,6 +75,37 @@ fn run(program: &str, args: &[&str], dir: &Path) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
+/// The errors of a generated Python module's v_x and θ at time t against the simulation of
+/// `model` from `vx0` (with the extra `input` flags), at two amplitudes: [[vx; 2], [theta; 2]].
+#[allow(clippy::too_many_arguments)]
+fn python_errors(
+    dir: &Path,
+    module: &str,
+    arguments: &str,
+    amplitudes: [f64; 2],
+    t: f64,
+    model: &str,
+    vx0: &str,
+    input: &[&str],
+) -> [[f64; 2]; 2] {
+    let d = dir.to_str().unwrap();
+    let script = format!(
+        "import sys; sys.path.insert(0, {d:?})\n\
+         import {module} as m\n\
+         k = m.coefficients({arguments})\n\
+         for eps in {amplitudes:?}:\n    print(repr(k.vx(eps, {t})), repr(k.theta(eps, {t})))\n"
+    );
+    let printed = run("python3", &["-c", &script], dir);
+    let series: Vec<Vec<f64>> = printed.lines().map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect()).collect();
+    let mut errors = [[0.0; 2]; 2];
+    for (i, eps) in amplitudes.into_iter().enumerate() {
+        let (vx, theta) = simulated_with(model, vx0, eps, t, input);
+        errors[0][i] = (series[i][0] - vx).abs();
+        errors[1][i] = (series[i][1] - theta).abs();
+    }
+    errors
+}
+
 #[test]
 fn a_python_module_of_the_sleigh_converges_to_its_simulation() {
     let dir = scratch("python");
@@ -94,21 +125,16 @@ fn a_python_module_of_the_sleigh_converges_to_its_simulation() {
         d,
     ]);
     assert!(wrote.contains("sleigh_oscillator_angle_full.py"), "{wrote}");
-    let (t, vx0) = (6.0, 0.5);
-    let script = format!(
-        "import sys; sys.path.insert(0, {d:?})\n\
-         import sleigh_oscillator_angle_full as m\n\
-         k = m.coefficients(1/12, 1/4, 1/2, 1/4, {vx0})\n\
-         for eps in (0.2, 0.1):\n    print(repr(k.vx(eps, {t})), repr(k.theta(eps, {t})))\n"
+    let errors = python_errors(
+        &dir,
+        "sleigh_oscillator_angle_full",
+        "1/12, 1/4, 1/2, 1/4, 0.5",
+        [0.2, 0.1],
+        6.0,
+        "sleigh-oscillator",
+        "0.5",
+        &[],
     );
-    let printed = run("python3", &["-c", &script], &dir);
-    let series: Vec<Vec<f64>> = printed.lines().map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect()).collect();
-    let mut errors = [[0.0; 2]; 2];
-    for (i, eps) in [0.2, 0.1].into_iter().enumerate() {
-        let (vx, theta) = simulated("sleigh-oscillator", "0.5", eps, t);
-        errors[0][i] = (series[i][0] - vx).abs();
-        errors[1][i] = (series[i][1] - theta).abs();
-    }
     for (name, e) in ["vx", "theta"].iter().zip(errors) {
         eprintln!("sleigh {name}: errors {e:?}, slope {:.2}", slope(e));
         assert!(e[1] < 1e-2, "{name}: error {e:?}");
@@ -195,23 +221,50 @@ fn a_gaits_module_converges_to_the_simulation_under_that_gait() {
     let d = dir.to_str().unwrap();
     let gait = "phi = sin(t) + 1/3*sin(3*t)";
     ok(&["codegen", "--gait", gait, "--lang", "python", "--order", "3", "--at", "alpha=1/5,beta=1/2", "--out", d]);
-    let t = 5.0;
-    let script = format!(
-        "import sys; sys.path.insert(0, {d:?})\n\
-         import twistcar_angle_gait as m\n\
-         k = m.coefficients(0.0)\n\
-         for eps in (0.2, 0.1):\n    print(repr(k.vx(eps, {t})), repr(k.theta(eps, {t})))\n"
-    );
-    let printed = run("python3", &["-c", &script], &dir);
-    let series: Vec<Vec<f64>> = printed.lines().map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect()).collect();
-    let mut errors = [[0.0; 2]; 2];
-    for (i, eps) in [0.2, 0.1].into_iter().enumerate() {
-        let (vx, theta) = simulated_with("twistcar", "0", eps, t, &["--gait", gait]);
-        errors[0][i] = (series[i][0] - vx).abs();
-        errors[1][i] = (series[i][1] - theta).abs();
-    }
+    let errors = python_errors(&dir, "twistcar_angle_gait", "0.0", [0.2, 0.1], 5.0, "twistcar", "0", &["--gait", gait]);
     for (name, e) in ["vx", "theta"].iter().zip(errors) {
         eprintln!("gait module {name}: errors {e:?}, slope {:.2}", slope(e));
         assert!(e[1] < 1e-3 && slope(e) > 3.5, "{name}: errors {e:?}, slope {} (order 3 predicts >= 4)", slope(e));
+    }
+}
+
+#[test]
+fn a_torque_module_of_the_sleigh_converges_to_its_simulation_under_that_torque() {
+    let dir = scratch("torque");
+    let d = dir.to_str().unwrap();
+    // tau = eps sin t on the arm from rest: the arm drifts, so the series holds on short times
+    // and small eps (verify picks its amplitudes from the series' scale for the same reason).
+    let wrote = ok(&[
+        "codegen",
+        "--model",
+        "sleigh-oscillator",
+        "--lang",
+        "python",
+        "--input",
+        "torque",
+        "--mode",
+        "full",
+        "--order",
+        "3",
+        "--at",
+        "vx0=0",
+        "--out",
+        d,
+    ]);
+    assert!(wrote.contains("sleigh_oscillator_torque_full.py"), "{wrote}");
+    let errors = python_errors(
+        &dir,
+        "sleigh_oscillator_torque_full",
+        "1/12, 1/4, 1/2, 1/4",
+        [0.002, 0.001],
+        2.0,
+        "sleigh-oscillator",
+        "0",
+        &["--input", "torque"],
+    );
+    for (name, e) in ["vx", "theta"].iter().zip(errors) {
+        eprintln!("sleigh torque {name}: errors {e:?}, slope {:.2}", slope(e));
+        assert!(e[1] < 1e-6, "{name}: error {e:?}");
+        assert!(slope(e) > 3.5, "{name}: errors {e:?}, slope {} (order 3 predicts >= 4)", slope(e));
     }
 }

@@ -70,7 +70,10 @@ fn bad_models_are_one_line_errors() {
             "not a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator)",
         ),
         (vec!["reduce", "--model", dir.to_str().unwrap()], "not a regular file"),
-        (vec!["expand", "--model", "twistcar-inertia", "--input", "torque"], "not supported yet"),
+        (
+            vec!["expand", "--model", "twistcar-inertia", "--input", "torque"],
+            "not rational functions of the parameters",
+        ),
         (
             vec!["expand", "--model", "twistcar-inertia", "--at", "alpha=1/5,gamma=1"],
             "unknown name 'gamma' (known here: alpha, beta, ib, mu, jf, v0)",
@@ -152,7 +155,28 @@ fn model_runs_refuse_what_does_not_apply() {
         ),
         (vec!["simulate", "--model", "twistcar", "--vx0", "1e300"], "--vx0 1e300 is out of range"),
         (vec!["simulate", "--param", "alpha=1"], "required arguments were not provided"),
-        (vec!["verify", "--model", "twistcar-inertia", "--input", "torque"], "not supported yet"),
+        (
+            vec!["verify", "--model", "twistcar-inertia", "--input", "torque"],
+            "not rational functions of the parameters",
+        ),
+        (
+            vec!["expand", "--model", "twistcar-dissipative", "--input", "torque", "--order", "2"],
+            "not a relative equilibrium",
+        ),
+        (
+            vec![
+                "codegen",
+                "--model",
+                "sleigh-oscillator",
+                "--input",
+                "torque",
+                "--gait",
+                "psi = sin(t)",
+                "--lang",
+                "c",
+            ],
+            "--gait is a shape motion",
+        ),
         (vec!["expand", "--model", "twistcar-dissipative", "--order", "2"], "not a relative equilibrium"),
         (vec!["expand", "--mode", "full"], "--mode applies to --input torque, and to models with damping"),
         (vec!["expand", "--model", "sleigh-oscillator", "--order", "5"], "--at"),
@@ -309,4 +333,99 @@ fn a_model_with_denominators_in_its_constraints_reduces_through_the_general_path
     assert!(stdout(&["reduce", "--model", p]).contains("general reduction"));
     let e = stdout(&["expand", "--model", p, "--order", "2", "--at", "alpha=1/5,beta=1/2,vx0=1"]);
     assert!(e.contains("vx[2]"), "{e}");
+}
+
+#[test]
+fn torque_input_on_models_converges_to_the_simulation_in_both_modes() {
+    // From rest: the dissipative twistcar (its forward speed decays at -(cr + cf)) and the sleigh.
+    for model in ["twistcar-dissipative", "sleigh-oscillator"] {
+        for mode in ["full", "steady"] {
+            let report = stdout(&[
+                "verify", "--model", model, "--input", "torque", "--mode", mode, "--orders", "1,2,3", "--format",
+                "json",
+            ]);
+            let doc: serde_json::Value = serde_json::from_str(&report).unwrap();
+            assert_eq!((doc["input"].as_str(), doc["mode"].as_str()), (Some("torque"), Some(mode)));
+            let fits = doc["fits"].as_array().unwrap();
+            assert_eq!(fits.len(), 2 * 3 * 2, "{model} {mode}");
+            assert!(
+                fits.iter().all(|f| f["agrees"] == true && f["points_fitted"].as_u64().unwrap() >= 3),
+                "{model} {mode}: {report}"
+            );
+        }
+    }
+    // The series: tau is the input, the transient's rate is printed, JSON says which input.
+    let at = "alpha=1/5,beta=1/2,cr=1/10,cf=1/10,vx0=0";
+    let text = stdout(&[
+        "expand",
+        "--model",
+        "twistcar-dissipative",
+        "--input",
+        "torque",
+        "--mode",
+        "full",
+        "--order",
+        "2",
+        "--at",
+        at,
+    ]);
+    assert!(text.contains("torque tau = eps*sin(t) on the shape about phi = 0, full solution"), "{text}");
+    assert!(text.contains("mu1 = -1/5") && text.contains("tau[1] = sin(t)"), "{text}");
+    let json = stdout(&[
+        "expand",
+        "--model",
+        "twistcar-dissipative",
+        "--input",
+        "torque",
+        "--order",
+        "2",
+        "--at",
+        at,
+        "--format",
+        "json",
+    ]);
+    let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!((doc["input"].as_str(), doc["mode"].as_str()), (Some("torque"), Some("steady")));
+    // The twistcar's own file takes the paper's torque path: the built-in output, byte for byte.
+    assert_eq!(
+        stdout(&["expand", "--model", "twistcar", "--input", "torque", "--order", "3", "--format", "json"]),
+        stdout(&["expand", "--input", "torque", "--order", "3", "--format", "json"])
+    );
+}
+
+#[test]
+fn coupled_transients_are_expanded_and_converge() {
+    // The sleigh with its centre of mass off the knife edge's line: moving forward, its speed and
+    // turning rate are coupled at order eps^0 (J not diagonal), which used to be refused.
+    let dir = std::env::temp_dir().join(format!("twistcar-coupled-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("sleigh-offset.toml");
+    let text = include_str!("../models/sleigh-oscillator.toml")
+        .replace("[\"1 + mp\", \"0\", \"-mp*r*sin(psi)\"", "[\"1 + mp\", \"0\", \"-1/3 - mp*r*sin(psi)\"")
+        .replace(
+            "[\"-mp*r*sin(psi)\", \"1 + mp*(b + r*cos(psi))\", \"1 + ib",
+            "[\"-1/3 - mp*r*sin(psi)\", \"1 + mp*(b + r*cos(psi))\", \"1 + 1/9 + ib",
+        );
+    assert_eq!(text.matches("-1/3").count(), 2);
+    std::fs::write(&path, text).unwrap();
+    let model = path.to_str().unwrap();
+    let points = "ib=1/12,mp=1/4,b=1/2,r=1/4,vx0=1/2;ib=1/8,mp=3/8,b=3/4,r=3/8,vx0=1";
+    let report = stdout(&["verify", "--model", model, "--at", points, "--orders", "1,2,3", "--format", "json"]);
+    let doc: serde_json::Value = serde_json::from_str(&report).unwrap();
+    let fits = doc["fits"].as_array().unwrap();
+    assert_eq!(fits.len(), 2 * 3 * 2);
+    assert!(fits.iter().all(|f| f["agrees"] == true), "{report}");
+    let text = stdout(&[
+        "expand",
+        "--model",
+        model,
+        "--order",
+        "1",
+        "--mode",
+        "full",
+        "--at",
+        "ib=1/12,mp=1/4,b=1/2,r=1/4,vx0=1/2",
+    ]);
+    // The offset makes the forward speed respond at order eps, with the decaying turning mode.
+    assert!(text.contains("vx[1] = ") && text.contains("exp(mu1*t)"), "{text}");
 }

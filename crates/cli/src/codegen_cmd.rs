@@ -155,10 +155,9 @@ fn model_module(
     order: usize,
     dir: &std::path::Path,
 ) -> Result<twistcar_codegen::GeneratedFile, CliError> {
-    if input == InputKind::Torque {
-        return Err(CliError::usage(
-            "--model with --input torque is not supported yet: the torque linearization is the twistcar's (use --input angle)",
-        ));
+    let torque = input == InputKind::Torque;
+    if torque && args.gait.is_some() {
+        return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
     }
     let file = crate::model_arg::load_model(model)?;
     let gait = args.gait.as_deref().map(|g| crate::gait_arg::parse_gait(g, &file.shapes)).transpose()?;
@@ -169,13 +168,14 @@ fn model_module(
         full: args.mode == Some(ModeArg::Full),
         point: Default::default(),
         gait: gait.clone(),
+        torque,
     };
     let speed = source.speed_name();
     if let Some(a) = &args.at {
         let names: Vec<&str> = file.parameters.iter().map(String::as_str).chain([speed]).collect();
         source.point = crate::point::parse_point("at", a, &names)?;
     }
-    if source.paper_form() && source.full {
+    if source.paper_form() && source.full && !torque {
         return Err(CliError::usage(format!(
             "--mode full: {} has no damping, so its angle-input series have no transients (omit --mode)",
             file.name
@@ -183,17 +183,22 @@ fn model_module(
     }
     let whole = file.parameters.iter().all(|p| source.point.contains_key(p));
     let two_momenta = !source.paper_form() && twistcar_model::reduce_general(&file).is_ok_and(|r| r.free.len() > 1);
+    use crate::expand_cmd::ExpansionKind;
     crate::expand_cmd::check_order(
-        if two_momenta && !whole {
-            crate::expand_cmd::ExpansionKind::GeneralSymbolicTwoMomenta
-        } else {
-            crate::expand_cmd::ExpansionKind::Angle
+        match (torque, source.paper_form(), whole) {
+            (true, true, _) if source.full => ExpansionKind::TorqueFull,
+            (true, true, _) => ExpansionKind::TorqueSteady,
+            (true, false, true) => ExpansionKind::GeneralTorqueAtPoint,
+            (true, false, false) => ExpansionKind::GeneralTorqueSymbolic,
+            (false, _, false) if two_momenta => ExpansionKind::GeneralSymbolicTwoMomenta,
+            (false, _, _) => ExpansionKind::Angle,
         },
         order,
     )?;
     let mut command = format!(
-        "twistcar codegen --model {model} --lang {} --phi0 {} --order {order}",
+        "twistcar codegen --model {model} --lang {}{} --phi0 {} --order {order}",
         l.name(),
+        if torque { " --input torque" } else { "" },
         configuration.phi0_name()
     );
     if source.full {

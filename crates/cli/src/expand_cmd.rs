@@ -181,6 +181,10 @@ pub(crate) enum ExpansionKind {
     TorqueAtPoint,
     /// The general reduction with two momentum variables, symbolic in the parameters.
     GeneralSymbolicTwoMomenta,
+    /// The general reduction under torque input, symbolic in the parameters.
+    GeneralTorqueSymbolic,
+    /// The general reduction under torque input at a parameter point.
+    GeneralTorqueAtPoint,
 }
 
 /// Checks `order` against what finishes here: the largest order allowed, and above a lower one
@@ -213,6 +217,15 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
             "order 3 symbolic takes about 11 s for a vehicle with two momentum variables (47 s with codegen); \
              --at NAME=VALUE,... (every parameter, and vx0) expands at a point in under a second",
         ),
+        ExpansionKind::GeneralTorqueSymbolic => (
+            4,
+            3,
+            "torque input symbolic in the parameters slows quickly past order 3; \
+             --at NAME=VALUE,... (every parameter, and vx0) expands at a point in seconds",
+        ),
+        ExpansionKind::GeneralTorqueAtPoint => {
+            (10, 6, "torque input at a point: each order past 6 takes several times the one before")
+        }
     };
     if !(1..=max).contains(&order) {
         let hint = if kind == ExpansionKind::GeneralSymbolicTwoMomenta {
@@ -237,27 +250,45 @@ pub(crate) fn general_expansion(
     phi0: Phi0,
     order: usize,
     at: Option<&HashMap<String, Rational>>,
-    gait: Option<&twistcar_perturb::Gait>,
-) -> Result<twistcar_perturb::GeneralAngleExpansion, CliError> {
+    input: GeneralMotion<'_>,
+) -> Result<twistcar_perturb::GeneralExpansion, CliError> {
     let reduction = twistcar_model::reduce_general(model).map_err(|e| CliError::usage(e.to_string()))?;
     let sine = twistcar_perturb::Gait::sine(&reduction.shape);
-    let gait = gait.unwrap_or(&sine);
     let whole = at.filter(|p| model.parameters.iter().all(|n| p.contains_key(n)));
-    let kind = if whole.is_none() && reduction.free.len() > 1 {
-        ExpansionKind::GeneralSymbolicTwoMomenta
-    } else {
-        ExpansionKind::Angle
+    let kind = match (&input, whole) {
+        (GeneralMotion::Torque, Some(_)) => ExpansionKind::GeneralTorqueAtPoint,
+        (GeneralMotion::Torque, None) => ExpansionKind::GeneralTorqueSymbolic,
+        (GeneralMotion::Gait(_), None) if reduction.free.len() > 1 => ExpansionKind::GeneralSymbolicTwoMomenta,
+        (GeneralMotion::Gait(_), _) => ExpansionKind::Angle,
     };
     check_order(kind, order)?;
     let mut progress = Progress::new();
     let mut tick = |k: usize, n: usize| progress.update(&format!("order {k}/{n}"), k as f64 / n as f64);
-    let e = match whole {
-        Some(p) => twistcar_perturb::expand_general_gait_at(&reduction, configuration(phi0), gait, order, p, &mut tick),
-        None => twistcar_perturb::expand_general_gait(&reduction, configuration(phi0), gait, order, &mut tick),
+    let c = configuration(phi0);
+    let e = match (input, whole) {
+        (GeneralMotion::Torque, Some(p)) => {
+            twistcar_perturb::expand_general_torque_at(&reduction, c, order, p, &mut tick)
+        }
+        (GeneralMotion::Torque, None) => twistcar_perturb::expand_general_torque(&reduction, c, order, &mut tick),
+        (GeneralMotion::Gait(g), Some(p)) => {
+            twistcar_perturb::expand_general_gait_at(&reduction, c, g.unwrap_or(&sine), order, p, &mut tick)
+        }
+        (GeneralMotion::Gait(g), None) => {
+            twistcar_perturb::expand_general_gait(&reduction, c, g.unwrap_or(&sine), order, &mut tick)
+        }
     }
     .map_err(|e| CliError::usage(format!("{}: {e}", model.name)));
     progress.finish();
     e
+}
+
+/// What drives a general expansion: the first shape's motion (sin t unless a gait is given), or
+/// the torque ε sin t on it.
+pub(crate) enum GeneralMotion<'a> {
+    /// s = s0 + ε g(t).
+    Gait(Option<&'a twistcar_perturb::Gait>),
+    /// τ = ε sin t.
+    Torque,
 }
 
 /// Computes the twistcar's angle expansion with progress on a terminal.
@@ -285,8 +316,20 @@ pub(crate) fn torque_expansion(
     order: usize,
     at: Option<&HashMap<String, Rational>>,
 ) -> Result<TorqueExpansion, CliError> {
-    let r = reduced_twistcar()?;
-    let whole_point = at.filter(|p| ["alpha", "beta", twistcar_perturb::V0].iter().all(|v| p.contains_key(*v)));
+    torque_expansion_of(&reduced_twistcar()?, &["alpha".into(), "beta".into()], phi0, mode, order, at)
+}
+
+/// The torque expansion of a reduction of the paper's form whose parameters are `parameters`.
+pub(crate) fn torque_expansion_of(
+    r: &ReducedEquations,
+    parameters: &[String],
+    phi0: Phi0,
+    mode: ModeArg,
+    order: usize,
+    at: Option<&HashMap<String, Rational>>,
+) -> Result<TorqueExpansion, CliError> {
+    let whole_point =
+        at.filter(|p| parameters.iter().map(String::as_str).chain([twistcar_perturb::V0]).all(|v| p.contains_key(v)));
     check_order(
         match (whole_point, mode) {
             (Some(_), _) => ExpansionKind::TorqueAtPoint,
@@ -299,11 +342,15 @@ pub(crate) fn torque_expansion(
     let mut progress = Progress::new();
     let mut tick = |k: usize, n: usize| progress.update(&format!("order {k}/{n}"), k as f64 / n as f64);
     let e = match whole_point {
-        Some(p) => twistcar_perturb::expand_torque_at(&r, configuration(phi0), mode, order, p, &mut tick),
+        Some(p) => twistcar_perturb::expand_torque_at(r, configuration(phi0), mode, order, p, &mut tick),
         // A partial point is reported by the printers, which name the missing value.
-        None => expand_torque(&r, configuration(phi0), mode, order, &mut tick),
+        None => expand_torque(r, configuration(phi0), mode, order, &mut tick),
     }
-    .map_err(|e| CliError::failed(e.to_string()));
+    .map_err(|e| match e {
+        // What the method does not cover is a request it cannot take (exit 2), not a failure.
+        twistcar_perturb::ExpansionError::Unsupported(m) => CliError::usage(m),
+        other => CliError::failed(other.to_string()),
+    });
     progress.finish();
     e
 }
@@ -322,6 +369,8 @@ struct Computed<'a> {
     basis_rates: Option<&'a [RationalFunction; 2]>,
     /// The driven shape's motion, where it is not eps sin t.
     gait: Option<&'a twistcar_perturb::Gait>,
+    /// The general reduction under torque input, and which solution is kept.
+    general_torque: Option<TorqueMode>,
 }
 
 /// Either symbolic coefficients or their exact values at a point.
@@ -428,13 +477,12 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             Some(parse_point("at", a, &names)?)
         }
     };
-    if model.is_some() && args.input == InputKind::Torque {
-        return Err(CliError::usage(
-            "--model with --input torque is not supported yet: the torque linearization is the twistcar's (use --input angle)",
-        ));
-    }
     if let Some(m) = general {
-        let full = general_expansion(m, args.phi0, args.order, at.as_ref(), gait.as_ref())?;
+        let motion = match args.input {
+            InputKind::Torque => GeneralMotion::Torque,
+            InputKind::Angle => GeneralMotion::Gait(gait.as_ref()),
+        };
+        let full = general_expansion(m, args.phi0, args.order, at.as_ref(), motion)?;
         // `steady` (the default) drops the transients exp(mu t); `full` keeps them (from the base state).
         let expansion = if args.mode == ModeArg::Full { full } else { full.steady() };
         let computed = Computed {
@@ -446,6 +494,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             point_names: &point_names,
             basis_rates: (args.mode == ModeArg::Full && expansion.has_transients()).then_some(&expansion.rates),
             gait: gait.as_ref(),
+            general_torque: (args.input == InputKind::Torque).then(|| args.mode.torque_mode()),
         };
         let text = render(&computed, args.format, &at)?;
         return write(out, &text);
@@ -478,12 +527,23 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                 point_names: &point_names,
                 basis_rates: None,
                 gait: None,
+                general_torque: None,
             }
         }
         InputKind::Torque => {
-            torque = torque_expansion(args.phi0, args.mode, args.order, at.as_ref())?;
+            torque = match &model {
+                None => torque_expansion(args.phi0, args.mode, args.order, at.as_ref())?,
+                Some(m) => torque_expansion_of(
+                    &crate::model_arg::reduced(m)?,
+                    &m.parameters,
+                    args.phi0,
+                    args.mode,
+                    args.order,
+                    at.as_ref(),
+                )?,
+            };
             Computed {
-                model: "twistcar",
+                model: model.as_ref().map_or("twistcar", |m| m.name.as_str()),
                 configuration: torque.configuration,
                 order: torque.order,
                 quantities: torque.quantities().into_iter().map(|(n, s)| (n.to_string(), s)).collect(),
@@ -491,6 +551,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                 point_names: &point_names,
                 basis_rates: None,
                 gait: None,
+                general_torque: None,
             }
         }
     };
@@ -533,7 +594,7 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
             });
             let mut doc = serde_json::json!({
                 "model": e.model,
-                "input": if e.torque.is_some() { "torque" } else { "angle" },
+                "input": if e.torque.is_some() || e.general_torque.is_some() { "torque" } else { "angle" },
                 "phi0": e.configuration.phi0_name(),
                 "order": e.order,
                 "at": at_json,
@@ -553,6 +614,9 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                     );
                 }
             }
+            if let Some(mode) = e.general_torque {
+                doc["mode"] = serde_json::json!(mode.name());
+            }
             if let Some((l, mode)) = e.torque {
                 doc["mode"] = serde_json::json!(mode.name());
                 doc["linearization"] = linearization_json(l, at)?;
@@ -563,14 +627,22 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
         TableFormat::Text => {
             let mut t = match e.torque {
                 None => {
-                    let mut h = match e.gait {
-                        None => format!(
+                    let mut h = match (e.gait, e.general_torque) {
+                        (_, Some(mode)) => format!(
+                            "# {}, torque tau = eps*sin(t) on the shape about {} = {}, {} solution, through eps^{}; x[k] is the coefficient of eps^k\n",
+                            e.model,
+                            e.quantities.get(3).map_or("the shape", |(n, _)| n.as_str()),
+                            e.configuration.phi0_name(),
+                            mode.name(),
+                            e.order
+                        ),
+                        (None, None) => format!(
                             "# {}, steering angle phi = {} + eps*sin(t), through eps^{}; x[k] is the coefficient of eps^k\n",
                             e.model,
                             e.configuration.phi0_name(),
                             e.order
                         ),
-                        Some(g) => format!(
+                        (Some(g), None) => format!(
                             "# {}, driven shape {} = {} + eps*({}), through eps^{}; x[k] is the coefficient of eps^k\n",
                             e.model,
                             g.shape,
@@ -591,7 +663,8 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                 Some((l, mode)) => {
                     let [m1, m2] = eigenvalue_texts(l, at)?;
                     let mut h = format!(
-                        "# twistcar, steering torque tau = eps*sin(t) about phi0 = {}, {} solution, through eps^{}; x[k] is the coefficient of eps^k\n# linearization (27): eigenvalues mu1 = {m1}, mu2 = {m2}: {}\n",
+                        "# {}, steering torque tau = eps*sin(t) about phi0 = {}, {} solution, through eps^{}; x[k] is the coefficient of eps^k\n# linearization (27): eigenvalues mu1 = {m1}, mu2 = {m2}: {}\n",
+                        e.model,
                         e.configuration.phi0_name(),
                         mode.name(),
                         e.order,

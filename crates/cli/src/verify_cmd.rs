@@ -167,15 +167,9 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if torque && args.gait.is_some() {
         return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
     }
-    let model = match crate::gait_arg::model_for(args.model.as_deref(), args.gait.as_ref()) {
-        Some(m) if torque => {
-            return Err(CliError::usage(format!(
-                "--model {m} with --input torque is not supported yet (the torque expansion is the twistcar's); use --input angle"
-            )))
-        }
-        Some(m) => Some(crate::model_arg::load_model(m)?),
-        None => None,
-    };
+    let model = crate::gait_arg::model_for(args.model.as_deref(), args.gait.as_ref())
+        .map(crate::model_arg::load_model)
+        .transpose()?;
     let gait = match (&args.gait, &model) {
         (Some(g), Some(m)) => Some(crate::gait_arg::parse_gait(g, &m.shapes)?),
         _ => None,
@@ -204,8 +198,14 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     };
     let report = if let (Some(m), Some(points), Some(r)) = (&model, &model_points, reduction) {
         let sine = twistcar_perturb::Gait::sine(&m.shapes[0]);
-        let gait = gait.as_ref().unwrap_or(&sine);
-        twistcar_verify::verify_model_angle(m, r, config, gait, points, &orders, &eps, t_end, &mut tick)
+        let input = match torque {
+            true => twistcar_verify::ModelInput::Torque(mode),
+            false => twistcar_verify::ModelInput::Gait(gait.as_ref().unwrap_or(&sine)),
+        };
+        // A model's torque amplitudes default to what keeps its shape's excursion small (chosen
+        // from the series), not the twistcar's.
+        let eps: &[f64] = if torque && args.eps.is_none() { &[] } else { &eps };
+        twistcar_verify::verify_model(m, r, config, input, points, &orders, eps, t_end, &mut tick)
     } else if torque {
         verify_torque(config, mode, &default_torque_points(), &orders, &eps, t_end, &mut tick)
     } else {
@@ -214,7 +214,7 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     progress.finish();
     let mut report = report.map_err(verify_failure)?;
     report.notes.extend(note);
-    if torque && config == Configuration::Twistcar && !args.no_long_time {
+    if torque && config == Configuration::Twistcar && !args.no_long_time && model.is_none() {
         progress.update("long-time runs of the averaged dynamics (t up to 3000)", 0.0);
         report.long_time = twistcar_verify::long_time_torque().map_err(verify_failure)?;
         progress.finish();

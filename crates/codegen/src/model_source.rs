@@ -1,4 +1,4 @@
-//! A model file's angle-input expansion as a module: the coefficients are functions of the
+//! A model file's expansion (angle or torque input) as a module: the coefficients are functions of the
 //! model's own parameters (those not fixed by a point) and of its initial speed, and the
 //! quantities carry the model's shape name.
 //!
@@ -11,10 +11,11 @@ use std::collections::HashMap;
 use twistcar_algebra::{EpsSeries, PoissonSeries, Rational, RationalFunction};
 use twistcar_model::{reduce, reduce_general, ModelFile};
 use twistcar_perturb::{
-    expand_angle, expand_general_gait, expand_general_gait_at, waveform_text, Configuration, Gait, Series, V0, VX0,
+    expand_angle, expand_general_gait, expand_general_gait_at, expand_general_torque, expand_general_torque_at,
+    expand_torque, waveform_text, Configuration, Gait, Series, TorqueMode, V0, VX0,
 };
 
-/// A model's angle-input expansion to generate code from.
+/// A model's expansion to generate code from.
 #[derive(Clone, Debug)]
 pub struct ModelSource<'a> {
     /// The vehicle.
@@ -29,6 +30,8 @@ pub struct ModelSource<'a> {
     pub point: HashMap<String, Rational>,
     /// The driven shape's motion, where it is not ε sin t (always through the general reduction).
     pub gait: Option<Gait>,
+    /// The torque τ = ε sin t on the first shape is the input (`gait` is then `None`).
+    pub torque: bool,
 }
 
 impl ModelSource<'_> {
@@ -47,9 +50,10 @@ impl ModelSource<'_> {
         }
     }
 
-    /// Module name: the model's name as an identifier, `_angle`, `_gait` under a gait other than
-    /// the sine, `_full` for the transients, and `_pi` about s0 = π; e.g. `twistcar_inertia_angle`,
-    /// `twistcar_dissipative_angle_full_pi`, `twistcar_angle_gait`.
+    /// Module name: the model's name as an identifier, `_angle` or `_torque`, `_gait` under a gait
+    /// other than the sine, `_full` for the transients, and `_pi` about s0 = π; e.g.
+    /// `twistcar_inertia_angle`, `twistcar_dissipative_angle_full_pi`, `twistcar_angle_gait`,
+    /// `sleigh_oscillator_torque_full`.
     pub fn module_name(&self) -> String {
         let stem: String = self
             .model
@@ -61,7 +65,8 @@ impl ModelSource<'_> {
         let full = if self.full { "_full" } else { "" };
         let gait = if self.gait.is_some() { "_gait" } else { "" };
         let pi = if self.configuration == Configuration::RollerRacer { "_pi" } else { "" };
-        format!("{stem}_angle{gait}{full}{pi}")
+        let input = if self.torque { "torque" } else { "angle" };
+        format!("{stem}_{input}{gait}{full}{pi}")
     }
 
     /// Runs the expansion and builds the module.
@@ -88,30 +93,43 @@ impl ModelSource<'_> {
         let motion = self.gait.as_ref().map_or("sin t".to_string(), |g| format!("({})", waveform_text(&g.waveform)));
         let shape_description = format!("Driven shape angle {shape} - {shape}0 = eps {motion}");
         let mut rates = None;
-        let quantities: Vec<(String, String, Series)> = if self.paper_form() {
+        let torque_description = format!("Torque tau on {shape} (the input)");
+        let quantities: Vec<(String, String, Series)> = if self.torque && self.paper_form() {
+            let body = model.to_body_frame().map_err(|e| err(&e))?;
+            let reduced = reduce(&body).map_err(|e| err(&e))?;
+            let mode = if self.full { TorqueMode::Full } else { TorqueMode::Steady };
+            let e =
+                expand_torque(&reduced, self.configuration, mode, self.order, &mut |_, _| {}).map_err(|e| err(&e))?;
+            if self.full {
+                rates = Some(e.linearization.eigenvalues.clone());
+            }
+            paper_quantities(
+                [e.v, e.u, e.theta, e.vx, e.vy],
+                (shape, format!("Shape angle {shape} - {shape}0"), e.phi),
+                (torque_description, e.tau),
+            )
+        } else if self.paper_form() {
             if self.full {
                 return Err(err(&"the angle input of an undamped model has no transients: generate it without full"));
             }
             let body = model.to_body_frame().map_err(|e| err(&e))?;
             let reduced = reduce(&body).map_err(|e| err(&e))?;
             let e = expand_angle(&reduced, self.configuration, self.order, &mut |_, _| {}).map_err(|e| err(&e))?;
-            vec![
-                ("v".into(), "Reduced forward speed v".into(), e.v),
-                ("u".into(), "Reduced steering rate u".into(), e.u),
-                ("theta".into(), "Body angle theta".into(), e.theta),
-                ("vx".into(), "Body-frame forward velocity v_x".into(), e.vx),
-                ("vy".into(), "Body-frame lateral velocity v_y".into(), e.vy),
-                (shape.clone(), shape_description, e.phi),
-                ("tau".into(), format!("Torque tau on {shape} the motion needs"), e.tau),
-            ]
+            paper_quantities(
+                [e.v, e.u, e.theta, e.vx, e.vy],
+                (shape, shape_description, e.phi),
+                (format!("Torque tau on {shape} the motion needs"), e.tau),
+            )
         } else {
             let reduction = reduce_general(model).map_err(|e| err(&e))?;
             let sine = Gait::sine(&reduction.shape);
             let gait = self.gait.as_ref().unwrap_or(&sine);
-            let e = if self.point.is_empty() {
-                expand_general_gait(&reduction, self.configuration, gait, self.order, &mut |_, _| {})
-            } else {
-                expand_general_gait_at(&reduction, self.configuration, gait, self.order, &self.point, &mut |_, _| {})
+            let c = self.configuration;
+            let e = match (self.torque, self.point.is_empty()) {
+                (false, true) => expand_general_gait(&reduction, c, gait, self.order, &mut |_, _| {}),
+                (false, false) => expand_general_gait_at(&reduction, c, gait, self.order, &self.point, &mut |_, _| {}),
+                (true, true) => expand_general_torque(&reduction, c, self.order, &mut |_, _| {}),
+                (true, false) => expand_general_torque_at(&reduction, c, self.order, &self.point, &mut |_, _| {}),
             }
             .map_err(|e| err(&e))?;
             let e = if self.full { e } else { e.steady() };
@@ -123,8 +141,16 @@ impl ModelSource<'_> {
                 ("vy".into(), "Body-frame lateral velocity v_y".into(), e.vy),
                 ("theta".into(), "Body angle theta".into(), e.theta),
                 ("thetadot".into(), "Body rotation rate thetadot".into(), e.thetadot),
-                (shape.clone(), shape_description, e.phi),
-                ("tau".into(), format!("Torque tau on {shape} the motion needs"), e.tau),
+                (
+                    shape.clone(),
+                    if self.torque { format!("Shape angle {shape} - {shape}0") } else { shape_description },
+                    e.phi,
+                ),
+                (
+                    "tau".into(),
+                    if self.torque { torque_description } else { format!("Torque tau on {shape} the motion needs") },
+                    e.tau,
+                ),
             ]
         };
         // Values the expansion kept symbolic (the paper's v0, say) are substituted now.
@@ -153,11 +179,18 @@ impl ModelSource<'_> {
             p.sort();
             format!(" at {}", p.join(", "))
         };
+        let input = if self.torque {
+            format!("the torque input tau = eps sin t on {shape} about {shape}0 = {}", self.configuration.phi0_name())
+        } else {
+            format!(
+                "the shape input {shape} = {}eps {motion}",
+                if self.configuration == Configuration::RollerRacer { "pi + " } else { "" }
+            )
+        };
         let title = format!(
-            "{} ({}) under the shape input {shape} = {}eps {motion}{fixed}: {} series through eps^{}.",
+            "{} ({}) under {input}{fixed}: {} series through eps^{}.",
             model.name,
             model.description,
-            if self.configuration == Configuration::RollerRacer { "pi + " } else { "" },
             if self.full { "full (transients exp(mu t) included)" } else { "steady" },
             self.order
         );
@@ -172,4 +205,22 @@ impl ModelSource<'_> {
             rates,
         })
     }
+}
+
+/// The paper's reduction's quantities, in the built-in modules' order: v, u, θ, v_x, v_y, the
+/// shape (name, description, series), τ (description, series).
+fn paper_quantities(
+    [v, u, theta, vx, vy]: [Series; 5],
+    (shape, shape_description, phi): (&str, String, Series),
+    (tau_description, tau): (String, Series),
+) -> Vec<(String, String, Series)> {
+    vec![
+        ("v".into(), "Reduced forward speed v".into(), v),
+        ("u".into(), "Reduced steering rate u".into(), u),
+        ("theta".into(), "Body angle theta".into(), theta),
+        ("vx".into(), "Body-frame forward velocity v_x".into(), vx),
+        ("vy".into(), "Body-frame lateral velocity v_y".into(), vy),
+        (shape.to_string(), shape_description, phi),
+        ("tau".into(), tau_description, tau),
+    ]
 }

@@ -17,8 +17,15 @@ fn the_twistcar_file_gives_the_built_in_modules_coefficients() {
     let file = model("twistcar");
     for configuration in [Configuration::Twistcar, Configuration::RollerRacer] {
         let built_in = Source { input: Input::Angle, configuration, order: 4 }.module("test").unwrap();
-        let source =
-            ModelSource { model: &file, configuration, order: 4, full: false, point: HashMap::new(), gait: None };
+        let source = ModelSource {
+            model: &file,
+            configuration,
+            order: 4,
+            full: false,
+            point: HashMap::new(),
+            gait: None,
+            torque: false,
+        };
         let from_file = source.module("test").unwrap();
         assert_eq!(from_file.parameters, built_in.parameters);
         assert_eq!(from_file.factors, built_in.factors);
@@ -36,6 +43,31 @@ fn the_twistcar_file_gives_the_built_in_modules_coefficients() {
 }
 
 #[test]
+fn the_twistcar_files_torque_modules_are_the_built_in_ones() {
+    let file = model("twistcar");
+    for (input, full) in [(Input::TorqueSteady, false), (Input::TorqueFull, true)] {
+        let built_in = Source { input, configuration: Configuration::Twistcar, order: 3 }.module("test").unwrap();
+        let source = ModelSource {
+            model: &file,
+            configuration: Configuration::Twistcar,
+            order: 3,
+            full,
+            point: HashMap::new(),
+            gait: None,
+            torque: true,
+        };
+        let from_file = source.module("test").unwrap();
+        assert_eq!(from_file.parameters, built_in.parameters);
+        assert_eq!(from_file.factors, built_in.factors);
+        assert_eq!(from_file.coefficients, built_in.coefficients);
+        for (a, b) in from_file.quantities.iter().zip(&built_in.quantities) {
+            assert_eq!((&a.name, &a.latex, &a.terms), (&b.name, &b.latex, &b.terms));
+        }
+        assert_eq!(from_file.name, if full { "twistcar_torque_full" } else { "twistcar_torque" });
+    }
+}
+
+#[test]
 fn a_point_fixes_its_values_and_leaves_the_other_arguments_symbolic() {
     let file = model("twistcar-inertia");
     let symbolic = ModelSource {
@@ -45,6 +77,7 @@ fn a_point_fixes_its_values_and_leaves_the_other_arguments_symbolic() {
         full: false,
         point: HashMap::new(),
         gait: None,
+        torque: false,
     };
     let all = symbolic.module("test").unwrap();
     assert_eq!(all.parameters, ["alpha", "beta", "ib", "mu", "jf", "v0"]);

@@ -9,7 +9,7 @@
 
 use crate::angle::Configuration;
 use crate::gait::{waveform_text, Gait};
-use crate::general_angle::{expand_general_gait, expand_general_gait_at, GeneralAngleExpansion, GeneralExpansionError};
+use crate::general_angle::{expand_general_gait, expand_general_gait_at, GeneralExpansion, GeneralExpansionError};
 use std::collections::HashMap;
 use twistcar_algebra::{rational, PoissonKey, PoissonSeries, Rational, RationalFunction, Ring, Trig};
 use twistcar_model::GeneralReduction;
@@ -114,7 +114,7 @@ impl GaitQuadraticForm {
 }
 
 /// (mean forward, mean turning) at ε² of one expansion.
-fn means(e: &GeneralAngleExpansion, measure: MeanMeasure) -> (RationalFunction, RationalFunction) {
+fn means(e: &GeneralExpansion, measure: MeanMeasure) -> (RationalFunction, RationalFunction) {
     let steady = e.steady();
     let secular = PoissonKey::new(1, 0, Trig::Cos);
     let forward = match measure {

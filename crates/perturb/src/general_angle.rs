@@ -4,11 +4,11 @@
 //!
 //! The momenta obey ṗ = f(s, ṡ, s̈, p), a polynomial of degree ≤ 2 in p. About a base motion
 //! that is a relative equilibrium (f = 0 at ε = 0) with linearization J = ∂f/∂p, order k solves
-//! ṗ_k = J p_k + g_k(t), g_k from the orders below. Where J = 0 (the twistcar family at any speed,
-//! the sleigh from rest) that is an integral in closed form; where J is diagonal with nonzero
-//! entries (damping: the dissipative twistcar from rest) each component is ṗ = λ p + g, solved
-//! with its transient e^{λt} so that p_k(0) = 0 — the `full` solution; its `steady` part drops
-//! the decaying terms. A J that couples the momenta is refused with the reason.
+//! ṗ_k = J p_k + g_k(t), g_k from the orders below, by [`crate::LinearFlow`] with p_k(0) = 0.
+//! Where J = 0 (the twistcar family at any speed, the sleigh from rest) that is an integral in
+//! closed form; where J has nonzero eigenvalues (damping: the dissipative twistcar from rest; the
+//! moving sleigh's turning) the solution carries its transients e^{λt} — the `full` solution; its
+//! `steady` part drops them. A J whose eigenvalues are not rational is refused with the reason.
 
 use crate::angle::Configuration;
 use crate::gait::Gait;
@@ -20,18 +20,27 @@ use twistcar_model::{momentum_name, GeneralReduction, ShapeFunction};
 /// Name of the initial forward speed v_x(0) in the general expansion.
 pub const VX0: &str = "vx0";
 
+/// What drives a general expansion's shape.
+#[derive(Clone, Debug)]
+pub enum GeneralInput {
+    /// The shape's motion s = s0 + ε g(t).
+    Gait(Gait),
+    /// The torque τ = ε sin t on the shape.
+    Torque,
+}
+
 /// The expansion of a model's motion, each quantity through ε^order.
 #[derive(Clone, Debug)]
-pub struct GeneralAngleExpansion {
+pub struct GeneralExpansion {
     /// φ0 = 0 or π of the driven shape.
     pub configuration: Configuration,
     /// Highest order.
     pub order: usize,
     /// The driven shape's name.
     pub shape: String,
-    /// The driven shape's motion s = s0 + ε g(t).
-    pub gait: Gait,
-    /// s − s0 = ε g(t).
+    /// The input: the shape's motion, or the torque on it.
+    pub input: GeneralInput,
+    /// s − s0 (ε g(t) under a gait).
     pub phi: Series,
     /// θ, with θ(0) = 0.
     pub theta: Series,
@@ -41,14 +50,14 @@ pub struct GeneralAngleExpansion {
     pub vy: Series,
     /// θ̇.
     pub thetadot: Series,
-    /// The torque on the driven shape the motion needs.
+    /// The torque on the driven shape: the one the gait needs, or the input ε sin t.
     pub tau: Series,
     /// The basis rates μ1, μ2 of the exp(μ t) factors (the linearization's nonzero diagonal
     /// entries; 0 where unused).
     pub rates: [twistcar_algebra::RationalFunction; 2],
 }
 
-impl GeneralAngleExpansion {
+impl GeneralExpansion {
     /// Whether the series carry transients (a nonzero basis rate).
     pub fn has_transients(&self) -> bool {
         self.rates.iter().any(|r| !r.is_zero())
@@ -188,7 +197,7 @@ pub fn expand_general_angle(
     configuration: Configuration,
     order: usize,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<GeneralAngleExpansion, GeneralExpansionError> {
+) -> Result<GeneralExpansion, GeneralExpansionError> {
     expand_general_gait(reduction, configuration, &Gait::sine(&reduction.shape), order, progress)
 }
 
@@ -201,7 +210,7 @@ pub fn expand_general_angle_at(
     order: usize,
     point: &std::collections::HashMap<String, twistcar_algebra::Rational>,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<GeneralAngleExpansion, GeneralExpansionError> {
+) -> Result<GeneralExpansion, GeneralExpansionError> {
     expand_general_gait_at(reduction, configuration, &Gait::sine(&reduction.shape), order, point, progress)
 }
 
@@ -212,11 +221,11 @@ pub fn expand_general_gait(
     gait: &Gait,
     order: usize,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<GeneralAngleExpansion, GeneralExpansionError> {
+) -> Result<GeneralExpansion, GeneralExpansionError> {
     check_gait(reduction, gait)?;
     let (w, mu) =
         expand_general_angle_in::<FactoredFraction>(reduction, configuration, &gait.waveform, order, None, progress)?;
-    Ok(assemble(reduction, configuration, gait, order, w, mu))
+    Ok(assemble(reduction, configuration, GeneralInput::Gait(gait.clone()), order, w, mu))
 }
 
 /// [`expand_general_angle_at`] under any gait s = s0 + ε g(t) of the driven shape.
@@ -227,7 +236,7 @@ pub fn expand_general_gait_at(
     order: usize,
     point: &std::collections::HashMap<String, twistcar_algebra::Rational>,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<GeneralAngleExpansion, GeneralExpansionError> {
+) -> Result<GeneralExpansion, GeneralExpansionError> {
     check_gait(reduction, gait)?;
     let at = reduction.at_parameters(point)?;
     let (w, mu) = expand_general_angle_in::<twistcar_algebra::RationalFunction>(
@@ -238,7 +247,7 @@ pub fn expand_general_gait_at(
         point.get(VX0).cloned(),
         progress,
     )?;
-    Ok(assemble(reduction, configuration, gait, order, w, mu))
+    Ok(assemble(reduction, configuration, GeneralInput::Gait(gait.clone()), order, w, mu))
 }
 
 fn check_gait(reduction: &GeneralReduction, gait: &Gait) -> Result<(), GeneralExpansionError> {
@@ -252,21 +261,21 @@ fn check_gait(reduction: &GeneralReduction, gait: &Gait) -> Result<(), GeneralEx
     }
 }
 
-fn assemble<C: ExpansionCoeff>(
+pub(crate) fn assemble<C: ExpansionCoeff>(
     reduction: &GeneralReduction,
     configuration: Configuration,
-    gait: &Gait,
+    input: GeneralInput,
     order: usize,
     w: [SeriesOver<C>; 6],
     mu: [C; 2],
-) -> GeneralAngleExpansion {
+) -> GeneralExpansion {
     let [phi, theta, vx, vy, thetadot, tau] = w;
     let rates = [mu[0].to_rational_function(), mu[1].to_rational_function()];
-    GeneralAngleExpansion {
+    GeneralExpansion {
         configuration,
         order,
         shape: reduction.shape.clone(),
-        gait: gait.clone(),
+        input,
         phi: canonical(&phi),
         theta: canonical(&theta),
         vx: canonical(&vx),
@@ -308,7 +317,7 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     let mut p: Vec<Vec<PoissonSeries<C>>> = base.iter().map(|c| vec![PoissonSeries::constant(c.clone())]).collect();
     let p0: Vec<SeriesOver<C>> = base.iter().map(|c| constant(c).truncate(0)).collect();
     // Equilibrium at order 0, and the linearization J there (constants: s = s0, ṡ = s̈ = 0).
-    let mut lambda: Vec<C> = Vec::new();
+    let mut jacobian: Vec<Vec<C>> = Vec::new();
     for (i, f) in rates.iter().enumerate() {
         if !evaluate(f, &p0, 0).coeff(0).is_zero() {
             return Err(GeneralExpansionError::BaseMotion(format!(
@@ -318,59 +327,32 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
                 if vx0.is_none() { " (from rest it may be: expand at a point with vx0=0)" } else { "" }
             )));
         }
+        let mut row = Vec::new();
         for j in 0..d {
             let entry = evaluate(&derivative(f, j), &p0, 0).coeff(0);
-            if i != j && !entry.is_zero() {
-                return Err(GeneralExpansionError::BaseMotion(format!(
-                    "the base motion's linearization couples the momenta ({}' depends on {} at order eps^0); \
-                     coupled transients are not expanded yet{}",
-                    reduction.free[i],
-                    reduction.free[j],
-                    if vx0.is_none() { " (from rest it may not: expand at a point with vx0=0)" } else { "" }
-                )));
+            if entry.terms().any(|(k, _)| k.t_power > 0 || k.harmonic > 0 || k.has_rate()) {
+                return Err(GeneralExpansionError::BaseMotion("the linearization is not constant in time".into()));
             }
-            if i == j {
-                if entry.terms().any(|(k, _)| k.t_power > 0 || k.harmonic > 0 || k.has_rate()) {
-                    return Err(GeneralExpansionError::BaseMotion("the linearization is not constant in time".into()));
-                }
-                lambda.push(entry.at_zero());
-            }
+            row.push(entry.at_zero());
         }
+        jacobian.push(row);
     }
-    // Basis rates: the distinct nonzero diagonal entries (at most two momenta here).
-    let mut mu: [C; 2] = [C::zero(), C::zero()];
-    let mut rate_of: Vec<twistcar_algebra::Rate> = Vec::new();
-    for l in &lambda {
-        let r = if l.is_zero() {
-            [0, 0]
-        } else if mu[0].is_zero() || mu[0].sub(l).is_zero() {
-            mu[0] = l.clone();
-            [1, 0]
-        } else {
-            mu[1] = l.clone();
-            [0, 1]
-        };
-        rate_of.push(r);
-    }
+    // ṗ_k = J p_k + g_k with p_k(0) = 0: the particular solution less its start carried by the
+    // homogeneous solutions (constants where J has a zero eigenvalue).
+    let flow = crate::linear_flow::LinearFlow::new(jacobian, &reduction.free).map_err(|e| {
+        GeneralExpansionError::BaseMotion(format!(
+            "the base motion's linearization: {e}{}",
+            if vx0.is_none() { " (from rest it may not be: expand at a point with vx0=0)" } else { "" }
+        ))
+    })?;
+    let mu = flow.rates().clone();
     let rates: Vec<MomentumPolynomial<C>> =
         reduction.rates.iter().map(|f| split::<C>(f, &momenta, sigma, n, gait)).collect::<Result<_, _>>()?;
     progress(0, n);
     for k in 1..=n {
         let current: Vec<SeriesOver<C>> = p.iter().map(|c| EpsSeries::new(c.clone(), n)).collect();
-        let mut next = Vec::new();
-        for (i, f) in rates.iter().enumerate() {
-            // ṗ = λ p + g with p(0) = 0: the particular solution, then its value at 0 removed by
-            // the homogeneous e^{λ t} (a constant where λ = 0).
-            let g = evaluate(f, &current, n).coeff(k);
-            let y = g.solve_linear(&lambda[i], &mu);
-            let start = y.at_zero();
-            let homogeneous = PoissonSeries::term(
-                twistcar_algebra::PoissonKey::with_rate(0, 0, twistcar_algebra::Trig::Cos, rate_of[i]),
-                start,
-            );
-            next.push(y.sub(&homogeneous).map(ExpansionCoeff::tidy));
-        }
-        for (pi, c) in p.iter_mut().zip(next) {
+        let g: Vec<PoissonSeries<C>> = rates.iter().map(|f| evaluate(f, &current, n).coeff(k)).collect();
+        for (pi, c) in p.iter_mut().zip(flow.solve(&g)) {
             pi.push(c);
         }
         progress(k, n);

@@ -16,6 +16,8 @@ mod averaging;
 mod gait;
 mod gait_form;
 mod general_angle;
+mod general_torque;
+mod linear_flow;
 mod series;
 mod terms;
 mod torque;
@@ -29,8 +31,10 @@ pub use gait::{
 pub use gait_form::{gait_quadratic_form, GaitQuadraticForm, MeanMeasure};
 pub use general_angle::{
     expand_general_angle, expand_general_angle_at, expand_general_angle_in, expand_general_gait,
-    expand_general_gait_at, GeneralAngleExpansion, GeneralExpansionError, VX0,
+    expand_general_gait_at, GeneralExpansion, GeneralExpansionError, GeneralInput, VX0,
 };
+pub use general_torque::{expand_general_torque, expand_general_torque_at, expand_general_torque_in};
+pub use linear_flow::{LinearFlow, LinearFlowError};
 pub use series::{
     angle_input_series, at_point, canonical, eval_polynomial, eval_shape, gait_input_series, taylor_in_x,
     time_derivative, time_integral, Coeff, ExpansionCoeff, Series, SeriesOver, TimeSeries,

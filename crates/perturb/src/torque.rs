@@ -220,7 +220,15 @@ pub fn linearize(reduced: &ReducedEquations, configuration: Configuration) -> Re
     let disc = a.sub(d).mul(&a.sub(d)).add(&b.mul(c).scale(&rational(4, 1)));
     let root = disc
         .sqrt()
-        .ok_or_else(|| ExpansionError::Unsupported("the eigenvalues of the (u, phi) block are not rational".into()))?;
+        .ok_or_else(|| {
+            ExpansionError::Unsupported(
+                "the eigenvalues of the linearization's (u, phi) block are not rational functions of the parameters \
+                 (its discriminant is not a square), so its transients exp(mu t) have no exact closed form: torque input \
+                 is expanded where they are rational (the paper's twistcar and models like it; link inertia makes them \
+                 irrational)"
+                    .into(),
+            )
+        })?;
     if root.is_zero() {
         return Err(ExpansionError::Unsupported("the (u, phi) block has a double eigenvalue".into()));
     }

@@ -109,7 +109,7 @@ fn the_general_reduction_reproduces_the_twistcar_path_exactly() {
 
 const SLEIGH: &str = include_str!("../../../models/sleigh-oscillator.toml");
 
-fn sleigh_at_rest(text: &str) -> twistcar_perturb::GeneralAngleExpansion {
+fn sleigh_at_rest(text: &str) -> twistcar_perturb::GeneralExpansion {
     let general = twistcar_model::reduce_general(&ModelFile::parse("test", text).unwrap()).unwrap();
     let point: HashMap<String, Rational> =
         [("ib", (1, 12)), ("mp", (1, 4)), ("b", (1, 2)), ("r", (1, 4)), ("vx0", (0, 1))]

@@ -7,7 +7,10 @@ use std::collections::HashMap;
 use twistcar_algebra::Rational;
 use twistcar_model::{GeneralReduction, ModelFile, ReducedEquations};
 use twistcar_numeric::{simulate_matrix_vehicle, InputSignal, IntegratorOptions, MatrixRunSpec, ShapeInput};
-use twistcar_perturb::{at_point, expand_angle, expand_general_gait_at, Configuration, Gait, Series};
+use twistcar_perturb::{
+    at_point, expand_angle, expand_general_gait_at, expand_general_torque_at, expand_torque_at, Configuration, Gait,
+    Series, TorqueMode,
+};
 
 /// A parameter point of a model: each declared parameter and the reduced speed v0, exact, in
 /// the order they are named.
@@ -39,16 +42,55 @@ pub enum ModelReduction<'a> {
     General(&'a GeneralReduction),
 }
 
-/// The angle input's series (the first shape s = s0 + ε g(t), g the gait, evaluated exactly at
-/// each point) against the generic simulation of the file under the same input, started where
-/// the series starts: pose 0, v_x(0) the series' ε⁰ value at t = 0, the other velocities from the
-/// constraints (free ones at 0).
+/// What drives a model's first shape in [`verify_model`].
+#[derive(Clone, Copy, Debug)]
+pub enum ModelInput<'a> {
+    /// Its angle s = s0 + ε g(t).
+    Gait(&'a Gait),
+    /// The torque τ = ε sin t on it; `Full` from the base state, `Steady` with the simulation
+    /// started where the steady series starts.
+    Torque(TorqueMode),
+}
+
+/// One point's series, symbolic coefficients evaluated later: v_x, θ, the driven shape s − s0,
+/// the free velocities other than v_x (index into v, series), and the basis rates' values.
+struct PointExpansion {
+    vx: Series,
+    theta: Series,
+    shape: Series,
+    /// d/dt of `shape`, exponential factors included.
+    shape_rate: Series,
+    free: Vec<(usize, Series)>,
+    rates: [f64; 2],
+}
+
+fn rate_of(s: &Series, mu: &[twistcar_algebra::RationalFunction; 2]) -> Series {
+    s.map(|ts| ts.derivative_with_rates(mu))
+}
+
+fn rates_at(rates: &[twistcar_algebra::RationalFunction; 2], p: &ModelPoint) -> Result<[f64; 2], VerifyError> {
+    let mut out = [0.0; 2];
+    for (slot, mu) in out.iter_mut().zip(rates) {
+        let q = mu.eval_rational(&p.exact()).map_err(|e| VerifyError::from(e).at(&p.label()))?;
+        *slot = twistcar_algebra::rational_to_f64(&q);
+    }
+    Ok(out)
+}
+
+/// The model's series (the first shape driven by `input`, evaluated exactly at each point)
+/// against the generic simulation of the file under the same input, started where the series
+/// starts: pose 0, v_x(0) the series' value at t = 0 (its ε⁰ term from the base state; the whole
+/// series for the steady torque solution, with the shape's angle and rate and the free
+/// velocities), the other velocities from the constraints (free ones at 0 from the base state).
+/// With no amplitudes given (`eps_list` empty) they are chosen from the series' own scale (the
+/// torque on a shape with little inertia drives it far: no fixed list suits every model), and a
+/// note says how.
 #[allow(clippy::too_many_arguments)]
-pub fn verify_model_angle(
+pub fn verify_model(
     model: &ModelFile,
     reduction: ModelReduction<'_>,
     config: Configuration,
-    gait: &Gait,
+    input: ModelInput<'_>,
     points: &[ModelPoint],
     orders: &[usize],
     eps_list: &[f64],
@@ -56,107 +98,256 @@ pub fn verify_model_angle(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<VerifyReport, VerifyError> {
     let max_order = orders.iter().copied().max().unwrap_or(1);
-    // Two orders beyond the largest, to know which omitted orders vanish: (vx, theta) per point.
-    // With damping the general series carry transients exp(mu t): their rates at each point.
-    let mut expansions: Vec<(Series, Series)> = Vec::new();
-    let mut point_rates: Vec<[f64; 2]> = Vec::new();
-    match reduction {
-        ModelReduction::Paper(_) if !gait.is_sine() => {
+    // Two orders beyond the largest, to know which omitted orders vanish. With damping, or
+    // under torque, the series carry transients exp(mu t): their rates at each point.
+    let mut expansions: Vec<PointExpansion> = Vec::new();
+    let n = max_order + 2;
+    let general_free = |r: &GeneralReduction, e: &twistcar_perturb::GeneralExpansion| -> Vec<(usize, Series)> {
+        let mut free = Vec::new();
+        if r.free.iter().any(|v| v == "vy") {
+            free.push((1, e.vy.clone()));
+        }
+        if r.free.iter().any(|v| v == "thetadot") {
+            free.push((2, e.thetadot.clone()));
+        }
+        free
+    };
+    match (reduction, input) {
+        (ModelReduction::Paper(_), ModelInput::Gait(gait)) if !gait.is_sine() => {
             return Err(VerifyError::Request(format!(
                 "the paper's reduction expands {} = {} + eps sin t only: verify the gait {gait} through the general reduction",
                 gait.shape,
                 config.phi0_name()
             )))
         }
-        ModelReduction::Paper(r) => {
-            let e = expand_angle(r, config, max_order + 2, &mut |_, _| {})?;
-            expansions.push((e.vx, e.theta));
-            point_rates.push([0.0; 2]);
+        (ModelReduction::Paper(r), ModelInput::Gait(_)) => {
+            let e = expand_angle(r, config, n, &mut |_, _| {})?;
+            let none = [twistcar_algebra::RationalFunction::zero(), twistcar_algebra::RationalFunction::zero()];
+            let shape_rate = rate_of(&e.phi, &none);
+            expansions.push(PointExpansion {
+                vx: e.vx,
+                theta: e.theta,
+                shape: e.phi,
+                shape_rate,
+                free: vec![],
+                rates: [0.0; 2],
+            });
         }
-        ModelReduction::General(r) => {
+        (ModelReduction::Paper(r), ModelInput::Torque(mode)) => {
             for p in points {
-                let e = expand_general_gait_at(r, config, gait, max_order + 2, &p.exact(), &mut |_, _| {})
+                let e = expand_torque_at(r, config, mode, n, &p.exact(), &mut |_, _| {})
                     .map_err(|e| VerifyError::from(e).at(&p.label()))?;
-                let mut rates = [0.0; 2];
-                for (slot, mu) in rates.iter_mut().zip(&e.rates) {
-                    let q = mu.eval_rational(&p.exact()).map_err(|e| VerifyError::from(e).at(&p.label()))?;
-                    *slot = twistcar_algebra::rational_to_f64(&q);
+                let rates = rates_at(&e.linearization.eigenvalues, p)?;
+                let shape_rate = rate_of(&e.phi, &e.linearization.eigenvalues);
+                expansions.push(PointExpansion { vx: e.vx, theta: e.theta, shape: e.phi, shape_rate, free: vec![], rates });
+            }
+        }
+        (ModelReduction::General(r), _) => {
+            for p in points {
+                let e = match input {
+                    ModelInput::Gait(gait) => expand_general_gait_at(r, config, gait, n, &p.exact(), &mut |_, _| {}),
+                    ModelInput::Torque(mode) => expand_general_torque_at(r, config, n, &p.exact(), &mut |_, _| {})
+                        .map(|e| if mode == TorqueMode::Steady { e.steady() } else { e }),
                 }
-                expansions.push((e.vx, e.theta));
-                point_rates.push(rates);
+                .map_err(|e| VerifyError::from(e).at(&p.label()))?;
+                let rates = rates_at(&e.rates, p)?;
+                let free = general_free(r, &e);
+                let shape_rate = rate_of(&e.phi, &e.rates);
+                expansions.push(PointExpansion { vx: e.vx, theta: e.theta, shape: e.phi, shape_rate, free, rates });
             }
         }
     }
     let expansion_of = |i: usize| &expansions[i.min(expansions.len() - 1)];
     let index = |p: &ModelPoint| points.iter().position(|q| q == p).unwrap_or(0);
+    let exact_at =
+        |s: &Series, p: &ModelPoint| at_point(s, &p.exact()).map_err(|e| VerifyError::from(e).at(&p.label()));
+    let mut notes = vec![format!(
+        "simulated through the generic path: the entries of {} as written, evaluated in floating point, \
+         the constrained equations solved at every step",
+        model.name
+    )];
+    // A positive rate (an unstable base motion) makes order k grow like e^(k mu t): the series is
+    // asymptotic only while eps e^(mu t) stays small (as for the twistcar about phi0 = pi).
+    let fastest = expansions.iter().flat_map(|e| e.rates).fold(0.0_f64, f64::max);
+    let t_end = if fastest > 0.0 && 2.4 / fastest < t_end {
+        notes.push(format!(
+            "window cut to T = {:.4} = 2.4/mu: a transient grows like exp({fastest:.4} t) (the base motion is unstable)",
+            2.4 / fastest
+        ));
+        2.4 / fastest
+    } else {
+        t_end
+    };
+    // The amplitudes of each point: as given, or from the series' own scale.
+    let mut eps_of: Vec<Vec<f64>> = Vec::new();
+    for (i, p) in points.iter().enumerate() {
+        if !eps_list.is_empty() {
+            eps_of.push(eps_list.to_vec());
+            continue;
+        }
+        // Successive nonzero orders j < k of v_x and theta, with M_k the largest |coefficient|
+        // on the window, give (M_j / M_k)^(1/(k-j)), a root-test estimate of where the terms
+        // stop shrinking; the largest amplitude is a quarter of the smallest, or up to a half where
+        // the omitted terms would otherwise sink below the accuracy floor.
+        let mut radius = f64::INFINITY;
+        // The amplitude at which the first omitted term of the largest order checked reaches
+        // 1e-9 (ten times the accuracy floor, 100x the integration error): below it nothing is measured.
+        let mut visible = 0.0_f64;
+        let e = expansion_of(i);
+        for s in [&e.vx, &e.theta] {
+            let exact = exact_at(s, p)?;
+            let sizes: Vec<(usize, f64)> = (1..=n)
+                .map(|k| {
+                    let c = exact.coeff(k);
+                    let m = (0..=200)
+                        .map(|j| c.eval_f64_with_rates(t_end * j as f64 / 200.0, e.rates).abs())
+                        .fold(0.0, f64::max);
+                    (k, m)
+                })
+                .filter(|(_, m)| *m > 0.0)
+                .collect();
+            for w in sizes.windows(2) {
+                let ((j, mj), (k, mk)) = (w[0], w[1]);
+                radius = radius.min((mj / mk).powf(1.0 / (k - j) as f64));
+            }
+            if let Some(&(k, mk)) = sizes.iter().find(|(k, _)| *k > max_order) {
+                visible = visible.max((1e-9 / mk).powf(1.0 / k as f64));
+            }
+        }
+        let top = if radius.is_finite() { (radius / 4.0).max(visible).min(radius / 2.0).min(0.3) } else { 0.3 };
+        let chosen = vec![top / 8.0, top / 4.0, top / 2.0, top];
+        notes.push(format!(
+            "{}: amplitudes from the series, a quarter to a half of the smallest root-test ratio (M_j/M_k)^(1/(k-j)) \
+             of successive orders of v_x and theta on [0, {t_end:.4}] ({radius:.4e}): eps = {}",
+            p.label(),
+            chosen.iter().map(|e| format!("{e:.3e}")).collect::<Vec<_>>().join(", ")
+        ));
+        eps_of.push(chosen);
+    }
     // As for the twistcar: 100x the largest integration error seen at these tolerances.
     let floor = 1e-12;
     let series_at = |p: &ModelPoint| -> Result<PointSeries, VerifyError> {
-        let exact = p.exact();
-        let i = index(p);
-        let (vx, theta) = expansion_of(i);
-        Ok(PointSeries {
-            vx: at_point(vx, &exact).map_err(|e| VerifyError::from(e).at(&p.label()))?,
-            theta: at_point(theta, &exact).map_err(|e| VerifyError::from(e).at(&p.label()))?,
-            rates: point_rates[i.min(point_rates.len() - 1)],
-        })
+        let e = expansion_of(index(p));
+        Ok(PointSeries { vx: exact_at(&e.vx, p)?, theta: exact_at(&e.theta, p)?, rates: e.rates })
     };
     let track_at = |p: &ModelPoint, eps: f64, times: &[f64]| -> Result<Track, VerifyError> {
         let vehicle = FileVehicle::new(model, &p.exact())?;
-        // v_x(0) is the ε⁰ term at t = 0: evaluate that term alone, not the whole series again.
-        let vx_order0 = at_point(&expansion_of(index(p)).0.truncate(0), &p.exact())?;
-        let vx0 = eval(&vx_order0, 0, eps, 0.0, [0.0; 2]);
-        let driven = crate::gait_signal(gait, config.phi0(), eps, 1.0);
-        let spec = MatrixRunSpec {
-            input: ShapeInput::Angles(
-                std::iter::once(driven).chain((1..model.shapes.len()).map(|_| InputSignal::constant(0.0))).collect(),
+        let e = expansion_of(index(p));
+        // The value at t = 0 of a series: its eps^0 term from the base state, all of it for the
+        // steady torque solution (which starts off the base state).
+        let whole = matches!(input, ModelInput::Torque(TorqueMode::Steady));
+        let start = |s: &Series| -> Result<f64, VerifyError> {
+            let order = if whole { n } else { 0 };
+            Ok(eval(&exact_at(&s.truncate(order), p)?, order, eps, 0.0, e.rates))
+        };
+        let held = || (1..model.shapes.len()).map(|_| InputSignal::constant(0.0));
+        let (shape_input, velocities_initial) = match input {
+            ModelInput::Gait(gait) => (
+                ShapeInput::Angles(
+                    std::iter::once(crate::gait_signal(gait, config.phi0(), eps, 1.0)).chain(held()).collect(),
+                ),
+                vec![],
             ),
-            vx_initial: vx0,
-            velocities_initial: vec![],
+            ModelInput::Torque(_) => {
+                let (angle, rate) = if whole { (start(&e.shape)?, start(&e.shape_rate)?) } else { (0.0, 0.0) };
+                let mut velocities = Vec::new();
+                if whole {
+                    for (k, series) in &e.free {
+                        velocities.push((*k, start(series)?));
+                    }
+                }
+                (
+                    ShapeInput::Torques {
+                        torques: std::iter::once(InputSignal::sine(0.0, eps, 1.0, 0.0))
+                            .chain((1..model.shapes.len()).map(|_| InputSignal::constant(0.0)))
+                            .collect(),
+                        shapes_initial: std::iter::once(config.phi0() + angle)
+                            .chain((1..model.shapes.len()).map(|_| 0.0))
+                            .collect(),
+                        rates_initial: std::iter::once(rate).chain((1..model.shapes.len()).map(|_| 0.0)).collect(),
+                    },
+                    velocities,
+                )
+            }
+        };
+        let spec = MatrixRunSpec {
+            input: shape_input,
+            vx_initial: start(&e.vx)?,
+            velocities_initial,
             t_end,
             options: IntegratorOptions { rtol: 1e-13, atol: 1e-15, ..Default::default() },
         };
         let run = simulate_matrix_vehicle(&vehicle, &spec, times, &mut |_| {})
             .map_err(|e| VerifyError::from(e).at(&format!("{} at eps = {eps}", p.label())))?;
-        Ok(run.samples.iter().map(|s| (s.velocity[0], s.pose[2])).collect())
+        // The simulation starts at theta = 0; the steady series need not (the rotation its
+        // dropped transients made): rotating the start rotates the motion, so offset it.
+        let theta0 = if whole { start(&e.theta)? } else { 0.0 };
+        Ok(run.samples.iter().map(|s| (s.velocity[0], s.pose[2] + theta0)).collect())
     };
-    let (rows, fits) =
-        compare(points, &ModelPoint::label, orders, eps_list, t_end, floor, &series_at, &track_at, progress)?;
-    let scope = match reduction {
-        ModelReduction::Paper(_) => "identically",
-        ModelReduction::General(_) => "at every point checked",
+    let (mut rows, mut fits) = (Vec::new(), Vec::new());
+    let total = eps_of.iter().map(Vec::len).sum::<usize>();
+    let mut done = 0;
+    for (p, eps) in points.iter().zip(&eps_of) {
+        let mut tick = |d: usize, _: usize| progress(done + d, total);
+        let (r, f) = compare(
+            std::slice::from_ref(p),
+            &ModelPoint::label,
+            orders,
+            eps,
+            t_end,
+            floor,
+            &series_at,
+            &track_at,
+            &mut tick,
+        )?;
+        done += eps.len();
+        rows.extend(r);
+        fits.extend(f);
+    }
+    let mut all_eps: Vec<f64> = eps_of.concat();
+    all_eps.sort_by(f64::total_cmp);
+    all_eps.dedup();
+    let scope = match (reduction, input) {
+        (ModelReduction::Paper(_), ModelInput::Gait(_)) => "identically",
+        _ => "at every point checked",
     };
+    let (input_name, mode) = match input {
+        ModelInput::Gait(gait) => {
+            if !gait.is_sine() {
+                notes.push(format!(
+                    "gait: {} = {} + eps*({}), the same input in the series and the simulation",
+                    gait.shape,
+                    config.phi0_name(),
+                    twistcar_perturb::waveform_text(&gait.waveform)
+                ));
+            }
+            ("angle", None)
+        }
+        ModelInput::Torque(mode) => {
+            if mode == TorqueMode::Steady {
+                notes.push(
+                    "steady: the series without its transients, the simulation started where it starts \
+                     (shape angle and rate, speeds)"
+                        .into(),
+                );
+            }
+            ("torque", Some(mode.name()))
+        }
+    };
+    let pairs: Vec<(&Series, &Series)> = expansions.iter().map(|e| (&e.vx, &e.theta)).collect();
     Ok(VerifyReport {
         model: Some(model.name.clone()),
-        input: "angle",
-        mode: None,
+        input: input_name,
+        mode,
         configuration: config.phi0_name(),
         t_end,
-        eps: eps_list.to_vec(),
+        eps: all_eps,
         orders: orders.to_vec(),
         accuracy_floor: floor,
         rows,
         fits,
-        vanishing_orders: vanishing(
-            &expansions.iter().map(|(a, b)| (a, b)).collect::<Vec<_>>(),
-            scope,
-            max_order + 2,
-            "(derived from the series)",
-        ),
-        notes: std::iter::once(format!(
-            "simulated through the generic path: the entries of {} as written, evaluated in floating point, \
-             the constrained equations solved at every step",
-            model.name
-        ))
-        .chain((!gait.is_sine()).then(|| {
-            format!(
-                "gait: {} = {} + eps*({}), the same input in the series and the simulation",
-                gait.shape,
-                config.phi0_name(),
-                twistcar_perturb::waveform_text(&gait.waveform)
-            )
-        }))
-        .collect(),
+        vanishing_orders: vanishing(&pairs, scope, n, "(derived from the series)"),
+        notes,
         long_time: Vec::new(),
     })
 }

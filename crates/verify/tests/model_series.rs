@@ -5,7 +5,7 @@
 use twistcar_algebra::rational;
 use twistcar_model::{reduce, ModelFile};
 use twistcar_perturb::Configuration;
-use twistcar_verify::{verify_model_angle, ModelPoint};
+use twistcar_verify::{verify_model, ModelInput, ModelPoint};
 
 fn inertia_model() -> ModelFile {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/twistcar-inertia.toml");
@@ -26,11 +26,11 @@ fn inertia_series_converge_at_their_predicted_rates() {
         point([(3, 10), (2, 5), (1, 10), (1, 5), (1, 100), (1, 1)]),
     ];
     for config in [Configuration::Twistcar, Configuration::RollerRacer] {
-        let report = verify_model_angle(
+        let report = verify_model(
             &model,
             twistcar_verify::ModelReduction::Paper(&reduced),
             config,
-            &twistcar_perturb::Gait::sine(&model.shapes[0]),
+            ModelInput::Gait(&twistcar_perturb::Gait::sine(&model.shapes[0])),
             &points,
             &[1, 2, 3, 4],
             &[0.05, 0.1, 0.2, 0.3],
@@ -66,11 +66,11 @@ fn sleigh_series_from_the_general_reduction_converge_at_their_predicted_rates() 
     // From rest (neutral) and moving forward (the turning decays: a transient exp(mu t)).
     let points = [point([(1, 12), (1, 4), (1, 2), (1, 4), (0, 1)]), point([(1, 5), (1, 2), (1, 3), (2, 5), (1, 2)])];
     for config in [Configuration::Twistcar, Configuration::RollerRacer] {
-        let report = verify_model_angle(
+        let report = verify_model(
             &model,
             twistcar_verify::ModelReduction::General(&general),
             config,
-            &twistcar_perturb::Gait::sine(&model.shapes[0]),
+            ModelInput::Gait(&twistcar_perturb::Gait::sine(&model.shapes[0])),
             &points,
             &[1, 2, 3, 4],
             &[0.05, 0.1, 0.2, 0.3],

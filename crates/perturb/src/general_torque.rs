@@ -1,0 +1,188 @@
+//! The torque-input expansion of any model's [`GeneralReduction`]: τ = ε sin t on the first
+//! shape (the others held at 0), from a relative equilibrium with the shape at s0 = 0 or π.
+//!
+//! The reduction gives the torque the motion needs, τ = a(s) s̈ + b(s, ṡ, p), and the momenta's
+//! rates ṗ = f(s, ṡ, s̈, p). With s̈ = (τ − b)/a the state z = (p, s − s0, ṡ) obeys a first-order
+//! system ż = G(z, τ). Order k solves ż_k = A z_k + r_k(t), A = ∂G/∂z at the base state and r_k
+//! the order-k part of G on the lower orders, by [`LinearFlow`] with z_k(0) = 0: the `full`
+//! solution, transients e^{λt} included; its `steady` part drops them (the motion they leave).
+
+use crate::angle::Configuration;
+use crate::general_angle::{assemble, GeneralExpansion, GeneralExpansionError, GeneralInput, VX0};
+use crate::linear_flow::LinearFlow;
+use crate::series::{eval_shape, tidy, ExpansionCoeff, SeriesOver};
+use std::collections::HashMap;
+use twistcar_algebra::{rational, EpsSeries, FactoredFraction, PoissonSeries, Rational, RationalFunction, Ring};
+use twistcar_model::{momentum_name, GeneralReduction, ShapeFunction, COS, PHIDDOT, PHIDOT, SIN};
+
+/// The input torque's variable inside the reduced functions (not a possible parameter name).
+const TAU: &str = "τ";
+
+/// Expands the model's motion under τ = ε sin t through ε^order, symbolically in the parameters
+/// and the initial forward speed vx0 (the other free velocities and the shape at rest).
+pub fn expand_general_torque(
+    reduction: &GeneralReduction,
+    configuration: Configuration,
+    order: usize,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<GeneralExpansion, GeneralExpansionError> {
+    let (w, mu) = expand_general_torque_in::<FactoredFraction>(reduction, configuration, order, None, progress)?;
+    Ok(assemble(reduction, configuration, GeneralInput::Torque, order, w, mu))
+}
+
+/// [`expand_general_torque`] at a parameter point (and vx0, if given), with exact constants.
+pub fn expand_general_torque_at(
+    reduction: &GeneralReduction,
+    configuration: Configuration,
+    order: usize,
+    point: &HashMap<String, Rational>,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<GeneralExpansion, GeneralExpansionError> {
+    let at = reduction.at_parameters(point)?;
+    let (w, mu) =
+        expand_general_torque_in::<RationalFunction>(&at, configuration, order, point.get(VX0).cloned(), progress)?;
+    Ok(assemble(reduction, configuration, GeneralInput::Torque, order, w, mu))
+}
+
+/// The shape's acceleration and the momenta's rates as functions of (s, ṡ, p, τ).
+struct FirstOrder {
+    /// ṗ_i with s̈ eliminated.
+    rates: Vec<ShapeFunction>,
+    /// s̈ = (τ − b)/a.
+    acceleration: ShapeFunction,
+}
+
+fn first_order(reduction: &GeneralReduction) -> Result<FirstOrder, GeneralExpansionError> {
+    let refuse = |m: &str| GeneralExpansionError::BaseMotion(format!("{}: {m}", reduction.model_name));
+    let torque = &reduction.torque;
+    let a = torque.partial(PHIDDOT);
+    let momenta: Vec<String> = reduction.free.iter().map(|v| momentum_name(v)).collect();
+    let vars = a.rf().variables();
+    if a.is_zero() || vars.iter().any(|v| v == PHIDOT || v == PHIDDOT || momenta.contains(v)) {
+        return Err(refuse(
+            "the torque does not set the shape's acceleration through an inertia a(s) (tau = a(s) s'' + b): \
+             torque input is not expanded for this model",
+        ));
+    }
+    let b = ShapeFunction::new(torque.rf().substitute(PHIDDOT, &RationalFunction::zero())?);
+    let acceleration = ShapeFunction::poly(twistcar_algebra::Polynomial::var(TAU)).sub(&b).div(&a)?;
+    let rates = reduction
+        .rates
+        .iter()
+        .map(|f| Ok(ShapeFunction::new(f.rf().substitute(PHIDDOT, acceleration.rf())?)))
+        .collect::<Result<_, twistcar_algebra::AlgebraError>>()?;
+    Ok(FirstOrder { rates, acceleration })
+}
+
+/// f at the base state: the shape at s0 at rest, τ = 0, the momenta at `base`.
+fn at_base(
+    f: &ShapeFunction,
+    sigma: i64,
+    base: &[(String, RationalFunction)],
+) -> Result<RationalFunction, GeneralExpansionError> {
+    let mut r = f.rf().clone();
+    let constants = [(COS, rational(sigma, 1)), (SIN, rational(0, 1)), (PHIDOT, rational(0, 1)), (TAU, rational(0, 1))];
+    r = r.partial_eval(&constants.iter().map(|(n, q)| (n.to_string(), q.clone())).collect())?;
+    for (name, value) in base {
+        r = r.substitute(name, value)?;
+    }
+    Ok(r)
+}
+
+/// The expansion over a working coefficient field: [s − s0, θ, v_x, v_y, θ̇, τ] and the basis rates.
+pub fn expand_general_torque_in<C: ExpansionCoeff>(
+    reduction: &GeneralReduction,
+    configuration: Configuration,
+    order: usize,
+    vx0: Option<Rational>,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<([SeriesOver<C>; 6], [C; 2]), GeneralExpansionError> {
+    let n = order;
+    let sigma = configuration.sigma();
+    let system = first_order(reduction)?;
+    let momenta: Vec<String> = reduction.free.iter().map(|v| momentum_name(v)).collect();
+    let d = momenta.len();
+    // The base motion: the free forward speed at vx0, the other free velocities at rest.
+    let base: Vec<(String, RationalFunction)> = reduction
+        .free
+        .iter()
+        .zip(&momenta)
+        .map(|(v, p)| {
+            let value = match (v == "vx", &vx0) {
+                (true, Some(q)) => RationalFunction::from_rational(q),
+                (true, None) => RationalFunction::var(VX0),
+                (false, _) => RationalFunction::zero(),
+            };
+            (p.clone(), value)
+        })
+        .collect();
+    // State z = (p_1..p_d, x = s − s0, w = ṡ) and ż = G(z, τ).
+    let mut g: Vec<ShapeFunction> = system.rates.clone();
+    g.push(ShapeFunction::poly(twistcar_algebra::Polynomial::var(PHIDOT)));
+    g.push(system.acceleration.clone());
+    for (i, f) in g.iter().enumerate() {
+        if !at_base(f, sigma, &base)?.is_zero() {
+            let what = if i < d { format!("{}'", reduction.free[i]) } else { format!("{}''", reduction.shape) };
+            return Err(GeneralExpansionError::BaseMotion(format!(
+                "the base motion (vx = vx0, the other free velocities 0, the shape at rest at its operating angle, \
+                 no torque) is not a relative equilibrium: {what} is not zero there{}",
+                if vx0.is_none() { " (from rest it may be: expand at a point with vx0=0)" } else { "" }
+            )));
+        }
+    }
+    let mut a: Vec<Vec<C>> = Vec::new();
+    for f in &g {
+        let mut row = Vec::new();
+        for p in &momenta {
+            row.push(C::from_rational_function(&at_base(&f.partial(p), sigma, &base)?));
+        }
+        row.push(C::from_rational_function(&at_base(&f.d_dphi(), sigma, &base)?));
+        row.push(C::from_rational_function(&at_base(&f.partial(PHIDOT), sigma, &base)?));
+        a.push(row);
+    }
+    let mut names: Vec<String> = reduction.free.clone();
+    names.push(reduction.shape.clone());
+    names.push(format!("{}dot", reduction.shape));
+    let flow = LinearFlow::new(a, &names)
+        .map_err(|e| GeneralExpansionError::BaseMotion(format!("{}: torque input: {e}", reduction.model_name)))?;
+    let mu = flow.rates().clone();
+    let tau: SeriesOver<C> = EpsSeries::new(vec![PoissonSeries::zero(), PoissonSeries::sin(1)], n);
+    // z's coefficients by order, z_0 the base state.
+    let mut z: Vec<Vec<PoissonSeries<C>>> = base
+        .iter()
+        .map(|(_, v)| vec![PoissonSeries::constant(C::from_rational_function(v))])
+        .chain([vec![PoissonSeries::zero()], vec![PoissonSeries::zero()]])
+        .collect();
+    let values_at =
+        |z: &[Vec<PoissonSeries<C>>], k: usize| -> Result<HashMap<&str, SeriesOver<C>>, GeneralExpansionError> {
+            let series = |c: &Vec<PoissonSeries<C>>| EpsSeries::new(c.clone(), k);
+            let x = series(&z[d]);
+            let s = rational(sigma, 1);
+            let mut values: HashMap<&str, SeriesOver<C>> = HashMap::new();
+            values.insert(COS, tidy(&x.cos()?.scale(&s)));
+            values.insert(SIN, tidy(&x.sin()?.scale(&s)));
+            values.insert(PHIDOT, series(&z[d + 1]));
+            values.insert(TAU, tau.truncate(k));
+            for (i, p) in momenta.iter().enumerate() {
+                values.insert(p.as_str(), series(&z[i]));
+            }
+            Ok(values)
+        };
+    progress(0, n);
+    for k in 1..=n {
+        // The order-k unknowns are still zero: G's order-k part is the forcing from below.
+        let values = values_at(&z, k)?;
+        let r: Vec<PoissonSeries<C>> =
+            g.iter().map(|f| Ok(eval_shape(f, &values, k)?.coeff(k))).collect::<Result<_, GeneralExpansionError>>()?;
+        for (zi, next) in z.iter_mut().zip(flow.solve(&r)) {
+            zi.push(next);
+        }
+        progress(k, n);
+    }
+    let values = values_at(&z, n)?;
+    let body: Vec<SeriesOver<C>> =
+        reduction.body.iter().map(|f| eval_shape(f, &values, n)).collect::<Result<_, _>>()?;
+    let phi = EpsSeries::new(z[d].clone(), n);
+    let theta = tidy(&body[2].map(|ts| ts.integrate_with_rates(&mu)));
+    Ok(([phi, theta, body[0].clone(), body[1].clone(), body[2].clone(), tau], mu))
+}
