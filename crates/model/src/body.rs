@@ -34,7 +34,8 @@ impl BodyFrameModel {
     /// The twistcar: unit point mass at **p**, constraints (5), M_b = diag(1, 1, 0, 0),
     /// B_b = (−θ̇ v_y, θ̇ v_x, 0, 0), E = (0, 0, 0, 1)ᵀ (the steering torque acts on φ only).
     pub fn twistcar() -> Self {
-        let f = ShapeFunction::parse;
+        // The paper's entries, fixed text of this crate: a parse failure is a bug here, not bad input.
+        let f = |text: &str| ShapeFunction::parse(text).expect("the twistcar's entries parse");
         let z = || f("0");
         Self {
             name: "twistcar".into(),
@@ -188,7 +189,7 @@ pub fn primitive_vector(v: [ShapeFunction; 4]) -> [ShapeFunction; 4] {
 
 /// Σ a_i b_i.
 pub fn dot(a: &[ShapeFunction; 4], b: &[ShapeFunction; 4]) -> ShapeFunction {
-    let mut acc = ShapeFunction::parse("0");
+    let mut acc = ShapeFunction::constant(rational(0, 1));
     for i in 0..4 {
         acc = acc.add(&a[i].mul(&b[i]));
     }

@@ -159,7 +159,7 @@ pub fn reduce(model: &BodyFrameModel) -> Result<ReducedEquations, ReductionError
     }
 
     // v_b = w_v v + w_u u; v̇_b = w_v v̇ + w_u u̇ + (w_v' v + w_u' u) φ̇ with φ̇ = h_u u.
-    let (v, u, tau) = (ShapeFunction::parse(V), ShapeFunction::parse(U), ShapeFunction::parse(TAU));
+    let (v, u, tau) = (ShapeFunction::var(V), ShapeFunction::var(U), ShapeFunction::var(TAU));
     let vb: [ShapeFunction; 4] = std::array::from_fn(|i| w_v[i].mul(&v).add(&w_u[i].mul(&u)));
     let drift: [ShapeFunction; 4] =
         std::array::from_fn(|i| w_v[i].d_dphi().mul(&v).add(&w_u[i].d_dphi().mul(&u)).mul(&h_u).mul(&u));
@@ -214,8 +214,8 @@ pub fn reduce(model: &BodyFrameModel) -> Result<ReducedEquations, ReductionError
     // Angle input: τ from (10), into (9): v̇ = F v + G.
     let ratio = f_tau.div(&g_tau).map_err(|_| err("g_tau vanishes: phi cannot be prescribed"))?;
     let v2 = f_v.sub(&ratio.mul(&g_v));
-    let phidot = ShapeFunction::parse(PHIDOT);
-    let phiddot = ShapeFunction::parse(PHIDDOT);
+    let phidot = ShapeFunction::var(PHIDOT);
+    let phiddot = ShapeFunction::var(PHIDDOT);
     let u_of = phidot.div(&h_u).map_err(|_| err("h_u vanishes"))?;
     // u̇ = d/dt(φ̇/h_u) = φ̈/h_u − φ̇² h_u'/h_u².
     let udot_of = phiddot

@@ -56,8 +56,16 @@ impl ShapeFunction {
         Self::new(RationalFunction::from_polynomial(p))
     }
     /// Parses the algebra's syntax (with `cos_phi`, `sin_phi` as variables).
-    pub fn parse(text: &str) -> Self {
-        Self::new(text.parse().expect("valid model expression"))
+    pub fn parse(text: &str) -> Result<Self, twistcar_algebra::ParseError> {
+        Ok(Self::new(text.parse()?))
+    }
+    /// The variable `name` (a velocity, a rate, a parameter).
+    pub fn var(name: &str) -> Self {
+        Self::poly(Polynomial::var(name))
+    }
+    /// A rational constant.
+    pub fn constant(q: twistcar_algebra::Rational) -> Self {
+        Self::poly(Polynomial::constant(q))
     }
     /// The canonical rational function.
     pub fn rf(&self) -> &RationalFunction {

@@ -113,8 +113,8 @@ pub fn expand_angle_in<C: ExpansionCoeff>(
     // Every function of (φ, φ̇, φ̈) goes through a scalar Taylor series in φ − φ0.
     let series = |f: &ShapeFunction| angle_input_series::<C>(f, sigma, n);
     let div = |a: &ShapeFunction, b: &ShapeFunction| a.div(b).map_err(|_| AlgebraError::DivisionByZero);
-    let phidot = ShapeFunction::parse(PHIDOT);
-    let phiddot = ShapeFunction::parse(PHIDDOT);
+    let phidot = ShapeFunction::var(PHIDOT);
+    let phiddot = ShapeFunction::var(PHIDDOT);
     // u = φ̇ / h_u; u̇ = φ̈/h_u − φ̇² h_u'/h_u².
     let u_f = div(&phidot, &reduced.h_u)?;
     let h2 = reduced.h_u.mul(&reduced.h_u);

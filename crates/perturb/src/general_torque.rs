@@ -65,7 +65,7 @@ fn first_order(reduction: &GeneralReduction) -> Result<FirstOrder, GeneralExpans
         ));
     }
     let b = ShapeFunction::new(torque.rf().substitute(PHIDDOT, &RationalFunction::zero())?);
-    let acceleration = ShapeFunction::poly(twistcar_algebra::Polynomial::var(TAU)).sub(&b).div(&a)?;
+    let acceleration = ShapeFunction::var(TAU).sub(&b).div(&a)?;
     let rates = reduction
         .rates
         .iter()
@@ -118,7 +118,7 @@ pub fn expand_general_torque_in<C: ExpansionCoeff>(
         .collect();
     // State z = (p_1..p_d, x = s − s0, w = ṡ) and ż = G(z, τ).
     let mut g: Vec<ShapeFunction> = system.rates.clone();
-    g.push(ShapeFunction::poly(twistcar_algebra::Polynomial::var(PHIDOT)));
+    g.push(ShapeFunction::var(PHIDOT));
     g.push(system.acceleration.clone());
     for (i, f) in g.iter().enumerate() {
         if !at_base(f, sigma, &base)?.is_zero() {
