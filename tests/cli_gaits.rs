@@ -200,3 +200,87 @@ fn the_truncated_triangle_wave_predicts_the_exact_waves_mean_acceleration() {
     // The truncation's effect is what the report says: triangle(7) keeps `kept` of it.
     assert!((truncated / exact - kept).abs() < 0.01, "ratio {} vs kept {kept}", truncated / exact);
 }
+
+#[test]
+fn the_snakeboard_is_driven_by_both_shapes_in_phase_as_its_eps2_form_predicts() {
+    // Two shapes, one gait each: the series converge to the simulation under the same inputs.
+    let report = json(&[
+        "verify",
+        "--model",
+        "snakeboard",
+        "--gait",
+        "psi = sin(t)",
+        "--gait",
+        "phi = sin(t)",
+        "--orders",
+        "1,2,3",
+        "--format",
+        "json",
+    ]);
+    let fits = report["fits"].as_array().unwrap();
+    assert_eq!(fits.len(), 2 * 3 * 2);
+    assert!(fits.iter().all(|f| f["agrees"] == true), "{report}");
+    // psi = eps sin t, phi = eps sin(t + delta): the form says the mean forward acceleration is
+    // (jr/2) cos(delta) eps^2 (jr = 1/10 at the defaults). The simulation at eps = 0.05 over ten
+    // periods, read at whole periods (where the eps^2 oscillation -jr/4 sin 2t vanishes):
+    let eps = 0.05;
+    let predicted = 0.1 / 2.0 * eps * eps;
+    let t_end = 20.0 * std::f64::consts::PI;
+    let t_text = t_end.to_string();
+    let measured = |phi: &str| -> f64 {
+        let csv = ok(&[
+            "simulate",
+            "--model",
+            "snakeboard",
+            "--gait",
+            "psi = sin(t)",
+            "--gait",
+            phi,
+            "--amplitude",
+            "0.05",
+            "--t-end",
+            &t_text,
+            "--dt",
+            &t_text,
+            "--rtol",
+            "1e-11",
+            "--atol",
+            "1e-12",
+            "--format",
+            "csv",
+        ]);
+        let mut lines = csv.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let last: Vec<f64> = lines.last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+        last[header.iter().position(|h| *h == "vx").unwrap()] / t_end
+    };
+    let (in_phase, quarter, opposite) = (measured("phi = sin(t)"), measured("phi = cos(t)"), measured("phi = -sin(t)"));
+    assert!((in_phase / predicted - 1.0).abs() < 0.02, "in phase: {in_phase} vs {predicted}");
+    assert!(quarter.abs() < 0.02 * predicted, "a quarter period apart: {quarter}");
+    assert!((opposite / predicted + 1.0).abs() < 0.02, "opposite: {opposite} vs {}", -predicted);
+    // The best gait for the effort: both shapes, in phase (any common waveform ties, by
+    // Cauchy-Schwarz on <psi' phi'>), so its gain over the reference is 1.
+    let best = json(&["gait", "--model", "snakeboard", "--harmonics", "2", "--format", "json"]);
+    assert_eq!(
+        (best["gait"]["psi"].as_str(), best["gait"]["phi"].as_str()),
+        (Some("1.000000*sin(t)"), Some("1.000000*sin(t)"))
+    );
+    assert!((best["mean_acceleration_eps2"].as_f64().unwrap() - 0.05).abs() < 1e-12, "{best}");
+    assert_eq!(best["gain"].as_f64(), Some(1.0));
+    // The expansion records both gaits.
+    let doc = json(&[
+        "expand",
+        "--model",
+        "snakeboard",
+        "--gait",
+        "psi = sin(t)",
+        "--gait",
+        "phi = cos(t)",
+        "--order",
+        "2",
+        "--format",
+        "json",
+    ]);
+    assert_eq!((doc["gait"]["psi"].as_str(), doc["gait"]["phi"].as_str()), (Some("sin(t)"), Some("cos(t)")));
+    assert!(doc["series"]["phi"].is_array() && doc["series"]["psi"].is_array());
+}

@@ -28,7 +28,7 @@ pub struct CodegenArgs {
     #[arg(long, conflicts_with_all = ["lang", "input", "mode", "phi0", "order", "model", "at", "gait"])]
     solutions: bool,
     /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative,
-    /// sleigh-oscillator) or a model file (docs/models.md). The module's arguments are the model's
+    /// sleigh-oscillator, snakeboard) or a model file (docs/models.md). The module's arguments are the model's
     /// parameters and its initial speed (v0 for models of the paper's form, else vx0), except
     /// those --at fixes; it is named after the model, e.g. twistcar_inertia_angle.
     #[arg(long, value_name = "NAME|PATH")]
@@ -112,7 +112,7 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
         if args.at.is_some() && args.model.is_none() && args.gait.is_none() {
             return Err(CliError::usage("--at fixes values of a model's module: give --model (or --gait)"));
         }
-        if let Some(m) = crate::gait_arg::model_for(args.model.as_deref(), args.gait.as_ref()) {
+        if let Some(m) = crate::gait_arg::model_for(args.model.as_deref(), args.gait.is_some()) {
             let configuration = crate::expand_cmd::configuration(phi0);
             let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
             let file = model_module(args, m, lang(l), input, configuration, order, &dir)?;

@@ -27,8 +27,8 @@ pub struct ReduceArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]
     format: TableFormat,
-    /// The vehicle: a shipped model (twistcar, twistcar-inertia) or a model file (docs/models.md)
-    /// [default: the built-in twistcar].
+    /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, snakeboard) or a model
+    /// file (docs/models.md) [default: the built-in twistcar].
     #[arg(long, value_name = "NAME|PATH")]
     model: Option<String>,
 }
@@ -92,16 +92,19 @@ pub struct ExpandArgs {
     /// symbolic one takes minutes at order 5).
     #[arg(long, value_name = "alpha=P/Q,beta=P/Q,v0=P/Q")]
     at: Option<String>,
-    /// The vehicle: a shipped model (twistcar, twistcar-inertia) or a model file (docs/models.md);
-    /// angle input only so far [default: the built-in twistcar].
+    /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, snakeboard) or a model
+    /// file (docs/models.md); angle or torque input on its first shape, or --gait on any shapes
+    /// [default: the built-in twistcar].
     #[arg(long, value_name = "NAME|PATH")]
     model: Option<String>,
     /// The driven shape's motion s = s0 + eps*g(t), g any trig polynomial in t with exact
     /// coefficients: "phi = sin(t) + 1/3*sin(3*t)", "phi = cos(2*t)/2 - 0.25*sin(t)",
     /// "phi = sin(t)^3" [default: "SHAPE = sin(t)"]. Expanded through the general reduction, so a
-    /// point names vx0 (the initial forward speed), also for the twistcar.
+    /// point names vx0 (the initial forward speed), also for the twistcar. Repeat it to drive
+    /// several shapes, one gait each ("psi = sin(t)" "phi = cos(t)"); the first shape oscillates
+    /// about --phi0, the others about 0, and shapes without a gait are held there.
     #[arg(long, value_name = "SHAPE = G(t)")]
-    gait: Option<String>,
+    gait: Vec<String>,
 }
 
 fn write(out: &mut dyn Write, text: &str) -> Result<(), CliError> {
@@ -258,6 +261,8 @@ pub(crate) fn general_expansion(
     let kind = match (&input, whole) {
         (GeneralMotion::Torque, Some(_)) => ExpansionKind::GeneralTorqueAtPoint,
         (GeneralMotion::Torque, None) => ExpansionKind::GeneralTorqueSymbolic,
+        (GeneralMotion::Gaits(_), None) if reduction.free.len() > 1 => ExpansionKind::GeneralSymbolicTwoMomenta,
+        (GeneralMotion::Gaits(_), _) => ExpansionKind::Angle,
         (GeneralMotion::Gait(_), None) if reduction.free.len() > 1 => ExpansionKind::GeneralSymbolicTwoMomenta,
         (GeneralMotion::Gait(_), _) => ExpansionKind::Angle,
     };
@@ -276,6 +281,10 @@ pub(crate) fn general_expansion(
         (GeneralMotion::Gait(g), None) => {
             twistcar_perturb::expand_general_gait(&reduction, c, g.unwrap_or(&sine), order, &mut tick)
         }
+        (GeneralMotion::Gaits(gaits), p) => {
+            let moving = twistcar_model::reduce_general_moving(model).map_err(|e| CliError::usage(e.to_string()))?;
+            twistcar_perturb::expand_general_gaits(&moving, c, gaits, order, p, &mut tick)
+        }
     }
     .map_err(|e| CliError::usage(format!("{}: {e}", model.name)));
     progress.finish();
@@ -287,6 +296,8 @@ pub(crate) fn general_expansion(
 pub(crate) enum GeneralMotion<'a> {
     /// s = s0 + ε g(t).
     Gait(Option<&'a twistcar_perturb::Gait>),
+    /// Several shapes, one gait each (the first about s0, the others about 0).
+    Gaits(&'a [twistcar_perturb::Gait]),
     /// τ = ε sin t.
     Torque,
 }
@@ -367,8 +378,8 @@ struct Computed<'a> {
     point_names: &'a [String],
     /// A model's transients: the basis rates mu1, mu2 of their exp(mu t) factors.
     basis_rates: Option<&'a [RationalFunction; 2]>,
-    /// The driven shape's motion, where it is not eps sin t.
-    gait: Option<&'a twistcar_perturb::Gait>,
+    /// The driven shapes' motions, where they are not the first shape's eps sin t.
+    gaits: &'a [twistcar_perturb::Gait],
     /// The general reduction under torque input, and which solution is kept.
     general_torque: Option<TorqueMode>,
 }
@@ -444,21 +455,19 @@ fn basis_rate_text(
 /// `twistcar expand`.
 pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError> {
     // A gait other than sin t goes through the general reduction, the twistcar's too.
-    let model_name = crate::gait_arg::model_for(args.model.as_deref(), args.gait.as_ref());
+    let model_name = crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty());
     let model = model_name.map(crate::model_arg::load_model).transpose()?;
-    let gait = match (&args.gait, &model) {
-        (Some(g), Some(m)) => {
-            if args.input == InputKind::Torque {
-                return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
-            }
-            Some(crate::gait_arg::parse_gait(g, &m.shapes)?)
-        }
-        _ => None,
+    if args.input == InputKind::Torque && !args.gait.is_empty() {
+        return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
+    }
+    let gaits = match &model {
+        Some(m) => crate::gait_arg::parse_gaits(&args.gait, &m.shapes)?,
+        None => Vec::new(),
     };
     // Models the paper's reduction takes (one shape, two constraints, no damping) keep its v0;
     // every other model, and every gait, goes through the general reduction, from its initial
     // forward speed vx0.
-    let general = model.as_ref().filter(|m| gait.is_some() || m.to_body_frame().is_err());
+    let general = model.as_ref().filter(|m| !gaits.is_empty() || m.to_body_frame().is_err());
     if args.input == InputKind::Angle && args.mode != ModeArg::Steady && general.is_none() {
         return Err(CliError::usage(
             "--mode applies to --input torque, and to models with damping (the twistcar's angle input has no transient)",
@@ -478,9 +487,11 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         }
     };
     if let Some(m) = general {
-        let motion = match args.input {
-            InputKind::Torque => GeneralMotion::Torque,
-            InputKind::Angle => GeneralMotion::Gait(gait.as_ref()),
+        let motion = match (args.input, crate::gait_arg::first_shape_gait(&gaits, &m.shapes)) {
+            (InputKind::Torque, _) => GeneralMotion::Torque,
+            (InputKind::Angle, Some(g)) => GeneralMotion::Gait(Some(g)),
+            (InputKind::Angle, None) if gaits.is_empty() => GeneralMotion::Gait(None),
+            (InputKind::Angle, None) => GeneralMotion::Gaits(&gaits),
         };
         let full = general_expansion(m, args.phi0, args.order, at.as_ref(), motion)?;
         // `steady` (the default) drops the transients exp(mu t); `full` keeps them (from the base state).
@@ -493,7 +504,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             torque: None,
             point_names: &point_names,
             basis_rates: (args.mode == ModeArg::Full && expansion.has_transients()).then_some(&expansion.rates),
-            gait: gait.as_ref(),
+            gaits: &gaits,
             general_torque: (args.input == InputKind::Torque).then(|| args.mode.torque_mode()),
         };
         let text = render(&computed, args.format, &at)?;
@@ -526,7 +537,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                 torque: None,
                 point_names: &point_names,
                 basis_rates: None,
-                gait: None,
+                gaits: &[],
                 general_torque: None,
             }
         }
@@ -550,7 +561,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                 torque: Some((&torque.linearization, torque.mode)),
                 point_names: &point_names,
                 basis_rates: None,
-                gait: None,
+                gaits: &[],
                 general_torque: None,
             }
         }
@@ -599,19 +610,29 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                 "order": e.order,
                 "at": at_json,
             });
-            if let Some(g) = e.gait {
-                doc["gait"] = serde_json::json!({ g.shape.clone(): twistcar_perturb::waveform_text(&g.waveform) });
-                if !g.triangles.is_empty() {
-                    doc["truncation"] = serde_json::Value::Array(
-                        g.triangles
-                            .iter()
-                            .map(|&k| {
-                                let (peak, rate, kept) = twistcar_perturb::triangle_truncation(k);
-                                serde_json::json!({"triangle": k, "max_deviation": peak,
-                                    "mean_square_rate_deviation": rate, "rate_power_kept": kept})
-                            })
-                            .collect(),
-                    );
+            if !e.gaits.is_empty() {
+                doc["gait"] = serde_json::Value::Object(
+                    e.gaits
+                        .iter()
+                        .map(|g| (g.shape.clone(), serde_json::json!(twistcar_perturb::waveform_text(&g.waveform))))
+                        .collect(),
+                );
+                let truncation: Vec<serde_json::Value> = e
+                    .gaits
+                    .iter()
+                    .flat_map(|g| g.triangles.iter().map(move |&k| (g, k)))
+                    .map(|(g, k)| {
+                        let (peak, rate, kept) = twistcar_perturb::triangle_truncation(k);
+                        let mut item = serde_json::json!({"triangle": k, "max_deviation": peak,
+                            "mean_square_rate_deviation": rate, "rate_power_kept": kept});
+                        if e.gaits.len() > 1 {
+                            item["shape"] = serde_json::json!(g.shape);
+                        }
+                        item
+                    })
+                    .collect();
+                if !truncation.is_empty() {
+                    doc["truncation"] = serde_json::Value::Array(truncation);
                 }
             }
             if let Some(mode) = e.general_torque {
@@ -627,22 +648,22 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
         TableFormat::Text => {
             let mut t = match e.torque {
                 None => {
-                    let mut h = match (e.gait, e.general_torque) {
+                    let first = e.quantities.get(3).map_or("phi", |(n, _)| n.as_str());
+                    let mut h = match (e.gaits, e.general_torque) {
                         (_, Some(mode)) => format!(
-                            "# {}, torque tau = eps*sin(t) on the shape about {} = {}, {} solution, through eps^{}; x[k] is the coefficient of eps^k\n",
+                            "# {}, torque tau = eps*sin(t) on the shape about {first} = {}, {} solution, through eps^{}; x[k] is the coefficient of eps^k\n",
                             e.model,
-                            e.quantities.get(3).map_or("the shape", |(n, _)| n.as_str()),
                             e.configuration.phi0_name(),
                             mode.name(),
                             e.order
                         ),
-                        (None, None) => format!(
+                        ([], None) => format!(
                             "# {}, steering angle phi = {} + eps*sin(t), through eps^{}; x[k] is the coefficient of eps^k\n",
                             e.model,
                             e.configuration.phi0_name(),
                             e.order
                         ),
-                        (Some(g), None) => format!(
+                        ([g], None) if g.shape == first => format!(
                             "# {}, driven shape {} = {} + eps*({}), through eps^{}; x[k] is the coefficient of eps^k\n",
                             e.model,
                             g.shape,
@@ -650,6 +671,21 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                             twistcar_perturb::waveform_text(&g.waveform),
                             e.order
                         ) + &truncation_lines(g),
+                        (gaits, None) => {
+                            let motions: Vec<String> = gaits
+                                .iter()
+                                .map(|g| {
+                                    let s0 = if g.shape == first { e.configuration.phi0_name() } else { "0" };
+                                    format!("{} = {s0} + eps*({})", g.shape, twistcar_perturb::waveform_text(&g.waveform))
+                                })
+                                .collect();
+                            format!(
+                                "# {}, driven shapes {} (the others held at their operating angle), through eps^{}; x[k] is the coefficient of eps^k\n",
+                                e.model,
+                                motions.join(", "),
+                                e.order
+                            ) + &gaits.iter().map(truncation_lines).collect::<String>()
+                        }
                     };
                     if let Some(mu) = e.basis_rates {
                         h.push_str(&format!(

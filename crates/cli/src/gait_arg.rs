@@ -9,8 +9,29 @@ pub(crate) fn parse_gait(text: &str, shapes: &[String]) -> Result<Gait, CliError
     Gait::parse(text, shapes).map_err(|e| CliError::usage(format!("--gait: {e}")))
 }
 
+/// The gaits of repeated `--gait` flags for a model with these shapes: at most one per shape.
+pub(crate) fn parse_gaits(texts: &[String], shapes: &[String]) -> Result<Vec<Gait>, CliError> {
+    let mut gaits: Vec<Gait> = Vec::new();
+    for text in texts {
+        let g = parse_gait(text, shapes)?;
+        if gaits.iter().any(|h| h.shape == g.shape) {
+            return Err(CliError::usage(format!("--gait: two gaits for {}: give one per shape", g.shape)));
+        }
+        gaits.push(g);
+    }
+    Ok(gaits)
+}
+
+/// The single gait of the first shape, where that is all that is given (the single-shape path).
+pub(crate) fn first_shape_gait<'a>(gaits: &'a [Gait], shapes: &[String]) -> Option<&'a Gait> {
+    match gaits {
+        [g] if g.shape == shapes[0] => Some(g),
+        _ => None,
+    }
+}
+
 /// The model to load: `--model`'s, else the twistcar's file where a gait is given, else none
 /// (the built-in twistcar).
-pub(crate) fn model_for<'a>(model: Option<&'a str>, gait: Option<&String>) -> Option<&'a str> {
-    model.or(gait.map(|_| "twistcar"))
+pub(crate) fn model_for(model: Option<&str>, gait_given: bool) -> Option<&str> {
+    model.or(gait_given.then_some("twistcar"))
 }

@@ -9,11 +9,17 @@ use clap::{Args, ValueEnum};
 use std::collections::HashMap;
 use std::io::Write;
 use twistcar_algebra::{rational, rational_to_f64, Rational, Trig};
-use twistcar_perturb::{gait_quadratic_form, MeanMeasure};
+use twistcar_perturb::{gait_quadratic_form, gait_quadratic_form_shapes, MeanMeasure};
 
 /// What the best gait's effort is, in words (the JSON's `effort`).
 pub(crate) const EFFORT: &str = "mean squared shape rate <(ds/dt)^2> over a period, in units of that of eps*sin(t): \
      sum over harmonics n of n^2 (a_n^2 + b_n^2) for g = sum a_n sin(nt) + b_n cos(nt)";
+
+/// The effort with several shapes driven (the JSON's `effort` then).
+pub(crate) const EFFORT_SHAPES: &str =
+    "mean squared shape rate averaged over the k driven shapes, (1/k) sum_i <(ds_i/dt)^2>, \
+     in units of that of every shape at eps*sin(t): (1/k) sum over shapes and harmonics n of n^2 (a_n^2 + b_n^2); \
+     the reference gait is every shape at eps*sin(t)";
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum GaitFormat {
@@ -29,7 +35,8 @@ pub struct GaitArgs {
     /// The vehicle: a shipped model or a model file (docs/models.md) [default: twistcar].
     #[arg(long, value_name = "NAME|PATH")]
     model: Option<String>,
-    /// Harmonics of the gaits searched: g = sum over n <= H of a_n sin(nt) + b_n cos(nt).
+    /// Harmonics of the gaits searched: g = sum over n <= H of a_n sin(nt) + b_n cos(nt). A model
+    /// with several shapes is searched over all of them together (each its own g).
     #[arg(long, default_value_t = 3, value_parser = crate::whole_number)]
     harmonics: usize,
     /// The parameter point NAME=VALUE,... (every parameter, and vx0) [default: the file's
@@ -97,11 +104,18 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         )));
     }
     let model = crate::model_arg::load_model(args.model.as_deref().unwrap_or("twistcar"))?;
-    let reduction = twistcar_model::reduce_general(&model).map_err(|e| CliError::usage(e.to_string()))?;
     let point = point(&model, args.at.as_deref())?;
     let config = configuration(args.phi0);
-    let raw = gait_quadratic_form(&reduction, config, args.harmonics as u32, Some(&point))
-        .map_err(|e| CliError::usage(format!("{}: {e}", model.name)))?;
+    let several = model.shapes.len() > 1;
+    let raw = if several {
+        let moving = twistcar_model::reduce_general_moving(&model).map_err(|e| CliError::usage(e.to_string()))?;
+        gait_quadratic_form_shapes(&moving, config, &model.shapes, args.harmonics as u32, Some(&point))
+    } else {
+        let reduction = twistcar_model::reduce_general(&model).map_err(|e| CliError::usage(e.to_string()))?;
+        gait_quadratic_form(&reduction, config, args.harmonics as u32, Some(&point))
+    }
+    .map_err(|e| CliError::usage(format!("{}: {e}", model.name)))?;
+    let k = model.shapes.len() as f64;
     // The gait's own mean motion, wherever its cycle starts (see `phase_averaged`).
     let start_dependent = !raw.is_phase_invariant();
     let form = raw.phase_averaged();
@@ -110,18 +124,34 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         .iter()
         .map(|row| row.iter().map(|r| r.as_constant().map_or(f64::NAN, |c| rational_to_f64(&c))).collect())
         .collect();
-    let weights: Vec<f64> = form.basis.iter().map(|(n, _)| f64::from(n * n)).collect();
+    let weights: Vec<f64> = form.basis.iter().map(|(n, _)| f64::from(n * n) / k).collect();
     let best = twistcar_numeric::maximize_quadratic(&q, &weights).map_err(|e| CliError::failed(e.to_string()))?;
-    let sine = q[0][0];
+    // The reference: every shape at eps sin t (effort 1).
+    let reference: Vec<f64> = form.basis.iter().map(|b| if *b == (1, Trig::Sin) { 1.0 } else { 0.0 }).collect();
+    let sine: f64 =
+        (0..q.len()).map(|i| (0..q.len()).map(|j| reference[i] * q[i][j] * reference[j]).sum::<f64>()).sum();
     // Where the maximum is attained on a family that holds the sine, the sine is the answer.
     let sine_is_best = (best.value - sine).abs() <= 1e-9 * best.value.abs().max(f64::MIN_POSITIVE);
-    let mut x = best.argument.clone();
-    if sine_is_best {
-        x = vec![0.0; x.len()];
-        x[0] = 1.0;
-    }
-    let text = gait_text(&form.basis, &x);
-    let gain = (sine > 0.0).then(|| best.value / sine);
+    let x = if sine_is_best { reference } else { best.argument.clone() };
+    // Each shape's part of the gait.
+    let texts: Vec<(String, String)> = model
+        .shapes
+        .iter()
+        .filter_map(|shape| {
+            let idx: Vec<usize> = (0..form.basis.len()).filter(|&i| form.basis_shapes[i] == *shape).collect();
+            if idx.is_empty() {
+                return None;
+            }
+            let basis: Vec<(u32, Trig)> = idx.iter().map(|&i| form.basis[i]).collect();
+            let xs: Vec<f64> = idx.iter().map(|&i| x[i]).collect();
+            let t = gait_text(&basis, &xs);
+            Some((shape.clone(), if t.is_empty() { "0".to_string() } else { t }))
+        })
+        .collect();
+    let effort = if several { EFFORT_SHAPES } else { EFFORT };
+    // The reported gait's own value: the reference's, exactly, where it attains the maximum.
+    let best_value = if sine_is_best { sine } else { best.value };
+    let gain = (sine > 0.0).then(|| best_value / sine);
     let what = match form.measure {
         MeanMeasure::Acceleration => "acceleration",
         MeanMeasure::Speed => "speed",
@@ -138,10 +168,10 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                 "at": at_json,
                 "phi0": config.phi0_name(),
                 "harmonics": args.harmonics,
-                "effort": EFFORT,
-                "gait": { form.shape.clone(): text },
+                "effort": effort,
+                "gait": serde_json::Value::Object(texts.iter().map(|(s, t)| (s.clone(), serde_json::json!(t))).collect()),
             });
-            doc[format!("mean_{what}_eps2")] = serde_json::json!(best.value);
+            doc[format!("mean_{what}_eps2")] = serde_json::json!(best_value);
             doc[format!("sine_mean_{what}_eps2")] = serde_json::json!(sine);
             doc["gain"] = serde_json::json!(gain);
             doc["maximizers"] = serde_json::json!(best.multiplicity);
@@ -155,19 +185,29 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
             format!("{}\n", serde_json::to_string_pretty(&doc).map_err(|e| CliError::failed(e.to_string()))?)
         }
         GaitFormat::Text => {
+            let driven: Vec<String> = model
+                .shapes
+                .iter()
+                .enumerate()
+                .map(|(i, s)| {
+                    let g = if several { format!("g_{s}") } else { "g".to_string() };
+                    format!("{s} = {} + eps*{g}(t)", if i == 0 { config.phi0_name() } else { "0" })
+                })
+                .collect();
             let mut t = format!(
-                "# {}: the best gait of {} harmonics for {} = {} + eps*g(t), at {}\n# effort: {EFFORT}\n",
+                "# {}: the best gait of {} harmonics for {}, at {}\n# effort: {effort}\n",
                 model.name,
                 args.harmonics,
-                form.shape,
-                config.phi0_name(),
+                driven.join(", "),
                 at_json.iter().map(|(k, v)| format!("{k}={}", v.as_str().unwrap_or(""))).collect::<Vec<_>>().join(",")
             );
-            t.push_str(&format!("best gait:  {} = {text}\n", form.shape));
+            for (shape, text) in &texts {
+                t.push_str(&format!("best gait:  {shape} = {text}\n"));
+            }
             t.push_str(&format!(
                 "mean forward {what} / eps^2{}: best {:.6e}, sine {:.6e}",
                 if start_dependent { " (averaged over start phases)" } else { "" },
-                best.value,
+                best_value,
                 sine
             ));
             match gain {

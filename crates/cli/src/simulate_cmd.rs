@@ -36,8 +36,9 @@ pub enum SeriesFormat {
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
     /// Simulate this model instead of the built-in dimensional twistcar: a shipped model's name
-    /// (twistcar, twistcar-inertia) or a model file (docs/models.md). Nondimensional; its
-    /// parameters come from --param and the file's [defaults]; the input acts on its first shape.
+    /// (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, snakeboard) or a model file (docs/models.md).
+    /// Nondimensional; its parameters come from --param and the file's [defaults]; the input acts
+    /// on its first shape (--gait on any).
     #[arg(long, value_name = "NAME|PATH")]
     pub(crate) model: Option<String>,
     /// With --model: parameter values NAME=VALUE,... (exact, e.g. alpha=1/5); the file's
@@ -73,10 +74,11 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "A:N:PSI,...", allow_hyphen_values = true)]
     pub(crate) harmonics: Option<String>,
     /// Angle input as a gait, the syntax of `expand --gait`: SHAPE = C + A*g(omega t) with g the
-    /// trig polynomial given, A the --amplitude (eps) and C the --offset, e.g.
-    /// "phi = sin(t) + 1/3*sin(3*t)".
+    /// trig polynomial given, A the --amplitude (eps) and C the --offset (the first shape's; the
+    /// others oscillate about 0), e.g. "phi = sin(t) + 1/3*sin(3*t)". Repeat it to drive several
+    /// shapes of a model, one gait each; shapes without one are held at C (the first) or 0.
     #[arg(long, value_name = "SHAPE = G(t)", conflicts_with_all = ["harmonics", "waveform", "phase"])]
-    pub(crate) gait: Option<String>,
+    pub(crate) gait: Vec<String>,
     /// Mass at p (kg), > 0.
     #[arg(long, default_value_t = Vehicle::NOMINAL.m, allow_negative_numbers = true)]
     pub(crate) m: f64,
@@ -185,7 +187,8 @@ impl SimulateArgs {
         check("l1", self.l1, self.l1 > 0.0, "need l1 > 0 (m); l1 = 0 (beta = 0) makes the system singular")?;
         check("l2", self.l2, self.l2 >= 0.0, "need l2 >= 0 (m)")?;
         check("l3", self.l3, self.l3 > 0.0, "need l3 > 0 (m)")?;
-        let (signal, options) = self.input_and_options(&["phi".to_string()])?;
+        let (signals, options) = self.input_and_options(&["phi".to_string()])?;
+        let signal = signals.into_iter().next().unwrap_or_else(|| InputSignal::constant(self.offset));
         let (phi_initial, phidot_initial) = (self.phi_initial.unwrap_or(0.0), self.phidot_initial.unwrap_or(0.0));
         let actuation = match self.input {
             InputKind::Angle => Actuation::Angle { phi: signal },
@@ -201,9 +204,13 @@ impl SimulateArgs {
         })
     }
 
-    /// Checks the flags every vehicle shares and builds the input signal and integrator settings.
-    /// `shapes` are the vehicle's shape names (a gait must drive the first).
-    pub(crate) fn input_and_options(&self, shapes: &[String]) -> Result<(InputSignal, IntegratorOptions), CliError> {
+    /// Checks the flags every vehicle shares and builds each shape's input signal (the first's
+    /// from the waveform flags, or every shape's from its gait) and the integrator settings.
+    /// `shapes` are the vehicle's shape names.
+    pub(crate) fn input_and_options(
+        &self,
+        shapes: &[String],
+    ) -> Result<(Vec<InputSignal>, IntegratorOptions), CliError> {
         check("omega", self.omega, self.omega > 0.0, "need omega > 0 (rad/s)")?;
         check("t-end", self.t_end, self.t_end > 0.0, "need t-end > 0 (s)")?;
         check("rtol", self.rtol, (1e-15..=1e-1).contains(&self.rtol), "need 1e-15 <= rtol <= 0.1")?;
@@ -254,18 +261,20 @@ impl SimulateArgs {
             Waveform::Sine => InputSignal::sine(self.offset, amplitude, self.omega, self.phase),
             Waveform::Triangle => InputSignal::triangle(self.offset, amplitude, self.omega, self.phase),
         };
-        if let Some(text) = &self.gait {
+        let mut signals: Vec<InputSignal> = Vec::new();
+        if !self.gait.is_empty() {
             if self.input != InputKind::Angle {
                 return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
             }
-            let gait = crate::gait_arg::parse_gait(text, shapes)?;
-            if gait.shape != shapes[0] {
-                return Err(CliError::usage(format!(
-                    "--gait: the input drives the first shape, {}, the others are held at 0",
-                    shapes[0]
-                )));
+            let gaits = crate::gait_arg::parse_gaits(&self.gait, shapes)?;
+            for (i, shape) in shapes.iter().enumerate() {
+                let offset = if i == 0 { self.offset } else { 0.0 };
+                signals.push(match gaits.iter().find(|g| &g.shape == shape) {
+                    Some(g) => twistcar_verify::gait_signal(g, offset, amplitude, self.omega),
+                    None => InputSignal::constant(offset),
+                });
             }
-            signal = twistcar_verify::gait_signal(&gait, self.offset, amplitude, self.omega);
+            signal = signals.remove(0);
         }
         if let Some(h) = &self.harmonics {
             match &mut signal.shape {
@@ -277,7 +286,9 @@ impl SimulateArgs {
         }
         let options =
             IntegratorOptions { rtol: self.rtol, atol: self.atol, max_steps: self.max_steps, ..Default::default() };
-        Ok((signal, options))
+        // The first shape's signal, then the others': from their gaits, or held at 0.
+        let others = if signals.is_empty() { vec![InputSignal::constant(0.0); shapes.len() - 1] } else { signals };
+        Ok((std::iter::once(signal).chain(others).collect(), options))
     }
 }
 

@@ -71,7 +71,8 @@ pub(crate) fn simulate_model(args: &SimulateArgs, model_arg: &str, out: &mut dyn
     let model = load_model(model_arg)?;
     let values = parameters(&model, args.param.as_deref())?;
     let vehicle = FileVehicle::new(&model, &values).map_err(|e| CliError::usage(e.to_string()))?;
-    let (signal, options) = args.input_and_options(&model.shapes)?;
+    let (signals, options) = args.input_and_options(&model.shapes)?;
+    let signal = signals[0].clone();
     let k = vehicle.shape_count();
     let rest = |c: f64| std::iter::repeat_with(move || InputSignal::constant(c)).take(k - 1);
     let velocity_names = model.velocity_names();
@@ -93,7 +94,7 @@ pub(crate) fn simulate_model(args: &SimulateArgs, model_arg: &str, out: &mut dyn
             if args.phi_initial.is_some() || args.phidot_initial.is_some() {
                 return Err(CliError::usage("--phi-initial and --phidot-initial apply to --input torque only"));
             }
-            ShapeInput::Angles(std::iter::once(signal.clone()).chain(rest(0.0)).collect())
+            ShapeInput::Angles(signals.clone())
         }
         InputKind::Torque => {
             let mut shapes_initial = vec![0.0; k];

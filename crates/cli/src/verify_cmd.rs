@@ -31,7 +31,8 @@ fn verify_failure(e: twistcar_verify::VerifyError) -> CliError {
 #[derive(Args, Debug)]
 pub struct VerifyArgs {
     /// Check this model's series instead of the built-in twistcar's: a shipped model's name or a
-    /// model file (docs/models.md), simulated through the generic path. Angle input only, for now.
+    /// model file (docs/models.md), simulated through the generic path: angle or torque input on
+    /// its first shape, or --gait on any of its shapes.
     #[arg(long, value_name = "NAME|PATH")]
     model: Option<String>,
     /// With --model: parameter points, ';'-separated, each NAME=VALUE,... naming every parameter and
@@ -42,9 +43,10 @@ pub struct VerifyArgs {
     at: Option<String>,
     /// Angle input as a gait, the syntax of `expand --gait` ("phi = sin(t) + 1/3*sin(3*t)"): its
     /// series through the general reduction against the simulation under the same input (the
-    /// twistcar's file unless --model is given; points name vx0).
+    /// twistcar's file unless --model is given; points name vx0). Repeat it to drive several
+    /// shapes, one gait each (the others held at their operating angle).
     #[arg(long, value_name = "SHAPE = G(t)")]
-    gait: Option<String>,
+    gait: Vec<String>,
     /// Which input.
     #[arg(long, value_enum, default_value_t = crate::expand_cmd::InputKind::Angle)]
     input: crate::expand_cmd::InputKind,
@@ -161,22 +163,22 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
             crate::number_text(t_end)
         )));
     }
-    if args.at.is_some() && args.model.is_none() && args.gait.is_none() {
+    if args.at.is_some() && args.model.is_none() && args.gait.is_empty() {
         return Err(CliError::usage("--at names points of a model: give --model (or --gait)"));
     }
-    if torque && args.gait.is_some() {
+    if torque && !args.gait.is_empty() {
         return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
     }
-    let model = crate::gait_arg::model_for(args.model.as_deref(), args.gait.as_ref())
+    let model = crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty())
         .map(crate::model_arg::load_model)
         .transpose()?;
-    let gait = match (&args.gait, &model) {
-        (Some(g), Some(m)) => Some(crate::gait_arg::parse_gait(g, &m.shapes)?),
-        _ => None,
+    let gaits = match &model {
+        Some(m) => crate::gait_arg::parse_gaits(&args.gait, &m.shapes)?,
+        None => Vec::new(),
     };
     // The paper's reduction where it applies (its v0 in the points), else the general one (vx0);
     // a gait always takes the general one.
-    let paper = model.as_ref().filter(|m| gait.is_none() && m.to_body_frame().is_ok());
+    let paper = model.as_ref().filter(|m| gaits.is_empty() && m.to_body_frame().is_ok());
     let reduced = match paper {
         Some(m) => Some(crate::model_arg::reduced(m)?),
         None => None,
@@ -198,9 +200,11 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     };
     let report = if let (Some(m), Some(points), Some(r)) = (&model, &model_points, reduction) {
         let sine = twistcar_perturb::Gait::sine(&m.shapes[0]);
-        let input = match torque {
-            true => twistcar_verify::ModelInput::Torque(mode),
-            false => twistcar_verify::ModelInput::Gait(gait.as_ref().unwrap_or(&sine)),
+        let input = match (torque, crate::gait_arg::first_shape_gait(&gaits, &m.shapes)) {
+            (true, _) => twistcar_verify::ModelInput::Torque(mode),
+            (false, Some(g)) => twistcar_verify::ModelInput::Gait(g),
+            (false, None) if gaits.is_empty() => twistcar_verify::ModelInput::Gait(&sine),
+            (false, None) => twistcar_verify::ModelInput::Gaits(&gaits),
         };
         // A model's torque amplitudes default to what keeps its shape's excursion small (chosen
         // from the series), not the twistcar's.

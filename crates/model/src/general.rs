@@ -1,6 +1,8 @@
-//! The reduction of any model file under a prescribed shape motion: the first shape driven,
-//! the others held at 0. Any number m of constraints (1 ≤ m ≤ 3 on the body velocities), any
-//! number of shapes, damping.
+//! The reduction of any model file under a prescribed shape motion: every shape moving, the
+//! first one's angle, rate and acceleration named `cos_phi`/`sin_phi`, `phidot`, `phiddot`, the
+//! others' under their own names (`cos_psi`, `sin_psi`, `psidot`, `psiddot`), so that an
+//! expansion can drive several shapes or hold the others at 0 ([`GeneralReduction::holding`]).
+//! Any number m of constraints (1 ≤ m ≤ 3 on the body velocities), any number of shapes, damping.
 //!
 //! The body velocity ξ = (v_x, v_y, θ̇) solves W_b(s) ξ + W_s(s) ṡ = 0. Eliminating the
 //! constraints by exact Gaussian elimination (pivots chosen from θ̇, v_y, v_x in that order, so the
@@ -33,9 +35,13 @@ pub fn momentum_name(velocity: &str) -> String {
 pub struct GeneralReduction {
     /// The model's name.
     pub model_name: String,
-    /// The driven shape's name; its angle, rate and acceleration are `cos_phi`/`sin_phi`,
+    /// The first shape's name; its angle, rate and acceleration are `cos_phi`/`sin_phi`,
     /// `phidot`, `phiddot` in the expressions below.
     pub shape: String,
+    /// The other shapes, with the names their (cos, sin, rate, acceleration) take in the
+    /// expressions ([`shape_names`], renamed where they would be the first shape's); none once
+    /// [`GeneralReduction::holding`] has fixed them.
+    pub others: Vec<(String, [String; 4])>,
     /// The free body velocities (names among vx, vy, thetadot), whose momentum variables
     /// [`momentum_name`] the expressions use.
     pub free: Vec<String>,
@@ -47,10 +53,29 @@ pub struct GeneralReduction {
     /// The product of the elimination's pivots: where it vanishes, the constraints do not
     /// determine the body velocity.
     pub pivots: ShapeFunction,
-    /// The torque on the driven shape the motion needs, τ = kᵀ(M v̇ + B + D v) with
+    /// The torque on the first shape the motion needs, τ = kᵀ(M v̇ + B + D v) with
     /// k = ∂v/∂ṡ = (K, 1, 0, …) (W k = 0, so the multipliers drop out) and ṗ from `rates`: a
-    /// function of the shape, its rate and acceleration, and the momenta.
+    /// function of the shapes, their rates and accelerations, and the momenta.
     pub torque: ShapeFunction,
+}
+
+/// The names a shape's angle, rate and acceleration take in a reduction's expressions:
+/// (cos, sin, rate, acceleration), e.g. `cos_psi`, `sin_psi`, `psidot`, `psiddot`.
+pub fn shape_names(shape: &str) -> [String; 4] {
+    let (c, s) = trig_names(shape);
+    [c, s, format!("{shape}dot"), format!("{shape}ddot")]
+}
+
+/// The expression names of a shape other than the first (number `index`): its own, unless a
+/// shape named `phi` that is not first would take the first shape's; then suffixed by `#index`,
+/// which no name in a file can be.
+fn other_shape_names(shape: &str, index: usize) -> [String; 4] {
+    let names = shape_names(shape);
+    if names.iter().any(|n| [COS, SIN, PHIDOT, PHIDDOT].contains(&n.as_str())) {
+        names.map(|n| format!("{n}#{index}"))
+    } else {
+        names
+    }
 }
 
 impl GeneralReduction {
@@ -64,6 +89,31 @@ impl GeneralReduction {
         Ok(Self {
             model_name: self.model_name.clone(),
             shape: self.shape.clone(),
+            others: self.others.clone(),
+            free: self.free.clone(),
+            body: [at(&self.body[0])?, at(&self.body[1])?, at(&self.body[2])?],
+            rates: self.rates.iter().map(at).collect::<Result<_, _>>()?,
+            pivots: at(&self.pivots)?,
+            torque: at(&self.torque)?,
+        })
+    }
+
+    /// The reduction with the other shapes held at 0, at rest: functions of the first shape alone.
+    pub fn holding(&self) -> Result<Self, twistcar_algebra::AlgebraError> {
+        let mut frozen: HashMap<String, twistcar_algebra::Rational> = HashMap::new();
+        for (_, [c, si, rate, acceleration]) in self.others.clone() {
+            frozen.insert(c, rational(1, 1));
+            for name in [si, rate, acceleration] {
+                frozen.insert(name, rational(0, 1));
+            }
+        }
+        let at = |f: &ShapeFunction| -> Result<ShapeFunction, twistcar_algebra::AlgebraError> {
+            Ok(ShapeFunction::new(f.rf().partial_eval(&frozen)?))
+        };
+        Ok(Self {
+            model_name: self.model_name.clone(),
+            shape: self.shape.clone(),
+            others: Vec::new(),
             free: self.free.clone(),
             body: [at(&self.body[0])?, at(&self.body[1])?, at(&self.body[2])?],
             rates: self.rates.iter().map(at).collect::<Result<_, _>>()?,
@@ -87,21 +137,33 @@ impl std::error::Error for GeneralReductionError {}
 
 /// Reduces `model` with its first shape driven and the others fixed at 0.
 pub fn reduce_general(model: &ModelFile) -> Result<GeneralReduction, GeneralReductionError> {
+    reduce_general_moving(model)?
+        .holding()
+        .map_err(|e| GeneralReductionError(format!("{}: holding the other shapes at 0: {e}", model.name)))
+}
+
+/// Reduces `model` with every shape moving (prescribed): the expressions keep the other shapes'
+/// angles, rates and accelerations as variables ([`shape_names`]).
+pub fn reduce_general_moving(model: &ModelFile) -> Result<GeneralReduction, GeneralReductionError> {
     let fail = |m: String| GeneralReductionError(format!("{}: {m}", model.name));
     let driven = &model.shapes[0];
+    let others: Vec<(String, [String; 4])> =
+        model.shapes.iter().enumerate().skip(1).map(|(i, s)| (s.clone(), other_shape_names(s, i + 1))).collect();
     let names = model.velocity_names();
     let n = names.len();
-    // Shapes: the driven one as cos_phi/sin_phi and phidot/phiddot, the others at 0, at rest.
-    let mut frozen: HashMap<String, twistcar_algebra::Rational> = HashMap::new();
-    for s in &model.shapes[1..] {
-        let (c, si) = trig_names(s);
-        frozen.insert(c, rational(1, 1));
-        frozen.insert(si, rational(0, 1));
-        frozen.insert(format!("{s}dot"), rational(0, 1));
-    }
+    // Shapes: the first as cos_phi/sin_phi and phidot/phiddot, the others under their own names
+    // (renamed first where those are the first shape's).
     let (dc, ds) = trig_names(driven);
     let rename = |r: &RationalFunction| -> Result<ShapeFunction, GeneralReductionError> {
-        let mut r = r.partial_eval(&frozen).map_err(|e| fail(e.to_string()))?;
+        let mut r = r.clone();
+        for (s, internal) in &others {
+            let [c, si, _, _] = shape_names(s);
+            for (from, to) in [(c, &internal[0]), (si, &internal[1])] {
+                if &from != to && r.variables().contains(&from) {
+                    r = r.substitute(&from, &RationalFunction::var(to)).map_err(|e| fail(e.to_string()))?;
+                }
+            }
+        }
         if dc != COS {
             for (from, to) in [(dc.as_str(), COS), (ds.as_str(), SIN)] {
                 r = r.substitute(from, &RationalFunction::var(to)).map_err(|e| fail(e.to_string()))?;
@@ -119,10 +181,31 @@ pub fn reduce_general(model: &ModelFile) -> Result<GeneralReduction, GeneralRedu
     if m > 3 {
         return Err(fail(format!("{m} constraints on 3 body velocities: the vehicle cannot move")));
     }
+    // Each shape's rate and acceleration, the first's as phidot, phiddot.
+    let rate_names: Vec<String> =
+        std::iter::once(PHIDOT.to_string()).chain(others.iter().map(|(_, n)| n[2].clone())).collect();
+    let acceleration_names: Vec<String> =
+        std::iter::once(PHIDDOT.to_string()).chain(others.iter().map(|(_, n)| n[3].clone())).collect();
+    let shape_rates: Vec<ShapeFunction> = rate_names.iter().map(|r| ShapeFunction::var(r)).collect();
+    let shape_accelerations: Vec<ShapeFunction> = acceleration_names.iter().map(|r| ShapeFunction::var(r)).collect();
+    let phidot = shape_rates[0].clone();
+    let zero = || ShapeFunction::constant(rational(0, 1));
+    let sum = |terms: Vec<ShapeFunction>| terms.into_iter().fold(zero(), |acc, x| acc.add(&x));
+    // d/dt of a function of the shapes: Σ_j ∂f/∂s_j ṡ_j (the first shape's d/dφ, the others' by
+    // the chain rule through their cos and sin).
+    let time_derivative = |f: &ShapeFunction| -> ShapeFunction {
+        let mut acc = f.d_dphi().mul(&phidot);
+        for ((_, [c, si, _, _]), rate) in others.iter().zip(&shape_rates[1..]) {
+            let d = f.partial(c).mul(&ShapeFunction::var(si).neg()).add(&f.partial(si).mul(&ShapeFunction::var(c)));
+            acc = acc.add(&d.mul(rate));
+        }
+        acc
+    };
     // Gaussian elimination on [W_b | −W_s ṡ], pivots from θ̇, v_y, v_x.
-    let phidot = ShapeFunction::poly(twistcar_algebra::Polynomial::var(PHIDOT));
-    let mut rows: Vec<(Vec<ShapeFunction>, ShapeFunction)> =
-        w.iter().map(|r| (r[..3].to_vec(), r[3].mul(&phidot).neg())).collect();
+    let mut rows: Vec<(Vec<ShapeFunction>, ShapeFunction)> = w
+        .iter()
+        .map(|r| (r[..3].to_vec(), sum(r[3..].iter().zip(&shape_rates).map(|(x, y)| x.mul(y)).collect()).neg()))
+        .collect();
     let mut pivot_of_row: Vec<usize> = Vec::new();
     let mut pivots = ShapeFunction::poly(twistcar_algebra::Polynomial::one());
     for r in 0..m {
@@ -165,27 +248,30 @@ pub fn reduce_general(model: &ModelFile) -> Result<GeneralReduction, GeneralRedu
         }
         body[c] = x;
     }
-    // The full velocity v = (ξ, ṡ_1, 0, …) and B(s, v) with it.
+    // The full velocity v = (ξ, ṡ_1, ṡ_2, …) and B(s, v) with it.
     let mut velocity: HashMap<String, ShapeFunction> = HashMap::new();
     for (i, name) in names.iter().enumerate() {
-        let value = match i {
-            0..=2 => body[i].clone(),
-            3 => phidot.clone(),
-            _ => ShapeFunction::poly(twistcar_algebra::Polynomial::zero()),
-        };
+        let value = if i < 3 { body[i].clone() } else { shape_rates[i - 3].clone() };
         velocity.insert(name.clone(), value);
     }
     let (b_used, _) = model.velocity_terms_used();
     let mut b_body = Vec::new();
     for b in &b_used[..4] {
-        // Velocities first (to fresh momentum names inside ξ), then the shape's trig variables.
-        let mut r = b.clone();
-        for name in &names {
+        // The shapes' trig variables first, then the velocities all at once (through names no
+        // file can use: a velocity's value may contain another velocity's name, e.g. `phidot`).
+        let mut r = rename(b)?.rf().clone();
+        for (i, name) in names.iter().enumerate() {
             if r.variables().contains(name) {
-                r = r.substitute(name, velocity[name].rf()).map_err(|e| fail(e.to_string()))?;
+                r = r.substitute(name, &RationalFunction::var(&format!("#v{i}"))).map_err(|e| fail(e.to_string()))?;
             }
         }
-        b_body.push(rename(&r)?);
+        for (i, name) in names.iter().enumerate() {
+            let temporary = format!("#v{i}");
+            if r.variables().contains(&temporary) {
+                r = r.substitute(&temporary, velocity[name].rf()).map_err(|e| fail(e.to_string()))?;
+            }
+        }
+        b_body.push(ShapeFunction::new(r));
     }
     let v: Vec<ShapeFunction> = (0..n).map(|i| velocity[&names[i]].clone()).collect();
     let dot = |a: &[ShapeFunction], b: &[ShapeFunction]| {
@@ -194,16 +280,25 @@ pub fn reduce_general(model: &ModelFile) -> Result<GeneralReduction, GeneralRedu
             .fold(ShapeFunction::poly(twistcar_algebra::Polynomial::zero()), |acc, (x, y)| acc.add(&x.mul(y)))
     };
     // ∂ξ/∂s ṡ + K s̈: the body acceleration without the N ṗ part.
-    let phiddot = ShapeFunction::poly(twistcar_algebra::Polynomial::var(PHIDDOT));
-    let k_col: Vec<ShapeFunction> = (0..3).map(|i| body[i].partial(PHIDOT)).collect();
-    let xi_dot_rest: Vec<ShapeFunction> =
-        (0..3).map(|i| body[i].d_dphi().mul(&phidot).add(&k_col[i].mul(&phiddot))).collect();
+    let k_cols: Vec<Vec<ShapeFunction>> =
+        rate_names.iter().map(|r| (0..3).map(|i| body[i].partial(r)).collect()).collect();
+    let k_col = k_cols[0].clone();
+    let xi_dot_rest: Vec<ShapeFunction> = (0..3)
+        .map(|i| {
+            let mut acc = time_derivative(&body[i]);
+            for (k, a) in k_cols.iter().zip(&shape_accelerations) {
+                acc = acc.add(&k[i].mul(a));
+            }
+            acc
+        })
+        .collect();
     let n_cols: Vec<Vec<ShapeFunction>> =
         free.iter().map(|&f| (0..3).map(|i| body[i].partial(&momentum_name(&names[f]))).collect()).collect();
     // Residual body force without the N ṗ term, per body row.
     let residual: Vec<ShapeFunction> = (0..3)
         .map(|i| {
-            let mut acc = dot(&mass[i][..3], &xi_dot_rest).add(&mass[i][3].mul(&phiddot)).add(&b_body[i]);
+            let mut acc =
+                dot(&mass[i][..3], &xi_dot_rest).add(&dot(&mass[i][3..], &shape_accelerations)).add(&b_body[i]);
             acc = acc.add(&dot(&damping[i], &v));
             acc
         })
@@ -242,8 +337,7 @@ pub fn reduce_general(model: &ModelFile) -> Result<GeneralReduction, GeneralRedu
         }
     }
     let mut v_dot: Vec<ShapeFunction> = xi_dot;
-    v_dot.push(phiddot.clone());
-    v_dot.extend((4..n).map(|_| ShapeFunction::poly(twistcar_algebra::Polynomial::zero())));
+    v_dot.extend(shape_accelerations.iter().cloned());
     let row_force = |r: usize| dot(&mass[r], &v_dot).add(&b_body[r]).add(&dot(&damping[r], &v));
     let mut torque = row_force(3);
     for (r, k) in k_col.iter().enumerate() {
@@ -255,6 +349,7 @@ pub fn reduce_general(model: &ModelFile) -> Result<GeneralReduction, GeneralRedu
     Ok(GeneralReduction {
         model_name: model.name.clone(),
         shape: driven.clone(),
+        others,
         free: free.iter().map(|&c| names[c].clone()).collect(),
         body: [b0, b1, b2],
         rates,

@@ -28,9 +28,21 @@ fn tex(name: &str) -> String {
 }
 
 fn header(r: &GeneralReduction) -> String {
+    let others = if r.others.is_empty() {
+        "the other shapes at 0".to_string()
+    } else {
+        let moving: Vec<String> = r
+            .others
+            .iter()
+            .map(|(s, [c, si, rate, acceleration])| {
+                format!("{s} as {c} = cos({s}), {si} = sin({s}), {rate}, {acceleration}")
+            })
+            .collect();
+        format!("moving too: {}", moving.join("; "))
+    };
     format!(
         "Reduced equations of {} (general reduction), driven shape {} as phi: cos_phi = cos({s}), sin_phi = sin({s}), \
-         phidot, phiddot its rate and acceleration; the other shapes at 0; momentum variables {}",
+         phidot, phiddot its rate and acceleration; {others}; momentum variables {}",
         r.model_name,
         r.shape,
         r.free.iter().map(|v| momentum_name(v)).collect::<Vec<_>>().join(", "),

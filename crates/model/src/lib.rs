@@ -24,7 +24,9 @@ mod table;
 pub use body::{cross4, determinant, BodyFrameModel, VELOCITY};
 pub use domain::ParameterDomain;
 pub use file::{trig_names, EntryLimits, ModelFile, ModelFileError, WrittenEntries, ENTRY_LIMITS, MAX_MODEL_FILE};
-pub use general::{momentum_name, reduce_general, GeneralReduction, GeneralReductionError};
+pub use general::{
+    momentum_name, reduce_general, reduce_general_moving, shape_names, GeneralReduction, GeneralReductionError,
+};
 pub use general_table::{general_json, general_latex, general_markdown, general_text};
 pub use reduce::{reduce, ReducedEquations, ReductionError, PHIDDOT, PHIDOT, TAU, U, V};
 pub use shape::{trig_reduce, ShapeFunction, COS, SIN};

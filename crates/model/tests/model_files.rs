@@ -213,5 +213,5 @@ fn every_shipped_model_file_loads() {
         names.push(m.name);
     }
     names.sort();
-    assert_eq!(names, ["sleigh-oscillator", "twistcar", "twistcar-dissipative", "twistcar-inertia"]);
+    assert_eq!(names, ["sleigh-oscillator", "snakeboard", "twistcar", "twistcar-dissipative", "twistcar-inertia"]);
 }

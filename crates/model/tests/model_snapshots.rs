@@ -1,7 +1,7 @@
 //! The reduced equations of every shipped model, snapshot-tested: a change is a change in the
 //! engine's derivation (or in a model file) and must be reviewed, never accepted blindly.
 
-use twistcar_model::{general_text, reduce, reduce_general, table_text, ModelFile};
+use twistcar_model::{general_text, reduce, reduce_general, reduce_general_moving, table_text, ModelFile};
 
 fn model(name: &str) -> ModelFile {
     let path = format!("{}/../../models/{name}.toml", env!("CARGO_MANIFEST_DIR"));
@@ -21,4 +21,9 @@ fn twistcar_dissipative_general_reduction() {
 #[test]
 fn sleigh_oscillator_general_reduction() {
     insta::assert_snapshot!(general_text(&reduce_general(&model("sleigh-oscillator")).unwrap()));
+}
+
+#[test]
+fn snakeboard_general_reduction_with_both_shapes_moving() {
+    insta::assert_snapshot!(general_text(&reduce_general_moving(&model("snakeboard")).unwrap()));
 }

@@ -5,11 +5,15 @@
 //! whose base motion has transients, the constant term of the steady v_x,2: the mean speed it
 //! settles to) and its mean turning rate (the coefficient of t in θ_2) are x^T Q x. Q is derived,
 //! not assumed: its diagonal from the expansion of each basis gait, its off-diagonal entries by
-//! polarization, Q_ij = (m(g_i + g_j) − m(g_i) − m(g_j)) / 2.
+//! polarization, Q_ij = (m(g_i + g_j) − m(g_i) − m(g_j)) / 2. With several shapes driven
+//! ([`gait_quadratic_form_shapes`]) the basis is each shape's harmonics in turn, and the
+//! couplings between shapes are the Lie-bracket (area-rule) terms of the literature, derived.
 
 use crate::angle::Configuration;
 use crate::gait::{waveform_text, Gait};
-use crate::general_angle::{expand_general_gait, expand_general_gait_at, GeneralExpansion, GeneralExpansionError};
+use crate::general_angle::{
+    expand_general_gait, expand_general_gait_at, expand_general_gaits, GeneralExpansion, GeneralExpansionError,
+};
 use std::collections::HashMap;
 use twistcar_algebra::{rational, PoissonKey, PoissonSeries, Rational, RationalFunction, Ring, Trig};
 use twistcar_model::GeneralReduction;
@@ -36,10 +40,12 @@ impl MeanMeasure {
 /// The ε² quadratic forms of a model under gaits of H harmonics.
 #[derive(Clone, Debug)]
 pub struct GaitQuadraticForm {
-    /// The driven shape.
+    /// The (first) driven shape.
     pub shape: String,
-    /// The basis gaits: sin t, cos t, sin 2t, cos 2t, …
+    /// The basis gaits: sin t, cos t, sin 2t, cos 2t, … (of each shape in turn).
     pub basis: Vec<(u32, Trig)>,
+    /// The shape each basis gait drives.
+    pub basis_shapes: Vec<String>,
     /// What `forward` measures.
     pub measure: MeanMeasure,
     /// Forward: x^T Q x is the mean forward acceleration (or speed) coefficient of ε².
@@ -51,15 +57,22 @@ pub struct GaitQuadraticForm {
 impl GaitQuadraticForm {
     /// The basis gait i as a trig polynomial.
     pub fn basis_waveform(&self, i: usize) -> PoissonSeries<Rational> {
-        match self.basis[i] {
-            (n, Trig::Sin) => PoissonSeries::sin(n),
-            (n, Trig::Cos) => PoissonSeries::cos(n),
-        }
+        basis_waveform(self.basis[i])
     }
 
-    /// The basis gaits' names in the `--gait` syntax.
+    /// The basis gaits' names in the `--gait` syntax (`psi: sin(t)` where several shapes are driven).
     pub fn basis_names(&self) -> Vec<String> {
-        (0..self.basis.len()).map(|i| waveform_text(&self.basis_waveform(i))).collect()
+        let several = self.basis_shapes.iter().any(|s| *s != self.shape);
+        (0..self.basis.len())
+            .map(|i| {
+                let w = waveform_text(&self.basis_waveform(i));
+                if several {
+                    format!("{}: {w}", self.basis_shapes[i])
+                } else {
+                    w
+                }
+            })
+            .collect()
     }
 
     /// The coordinates of `gait` in the basis; `None` if it has a constant part or a harmonic
@@ -79,14 +92,26 @@ impl GaitQuadraticForm {
     /// the gait's own mean motion; the difference to the raw form is what the start contributes
     /// (a sleigh's neutral turning rate keeps the kick of the first half-cycle).
     pub fn phase_averaged(&self) -> Self {
+        // Each 2×2 block between two (sin, cos) pairs of the same harmonic (of one shape or two)
+        // keeps its rotation-invariant part, ((m11 + m22)/2) I + ((m12 − m21)/2) J; blocks
+        // between different harmonics average to 0. For one shape Q is symmetric, so only the
+        // diagonal blocks' half traces remain.
         let average = |q: &Vec<Vec<RationalFunction>>| {
             let d = self.basis.len();
             let mut out = vec![vec![RationalFunction::zero(); d]; d];
             let half = RationalFunction::constant(rational(1, 2));
             for i in (0..d).step_by(2) {
-                let mean = q[i][i].add(&q[i + 1][i + 1]).mul(&half);
-                out[i][i] = mean.clone();
-                out[i + 1][i + 1] = mean;
+                for j in (0..d).step_by(2) {
+                    if self.basis[i].0 != self.basis[j].0 {
+                        continue;
+                    }
+                    let trace = q[i][j].add(&q[i + 1][j + 1]).mul(&half);
+                    let twist = q[i][j + 1].sub(&q[i + 1][j]).mul(&half);
+                    out[i][j] = trace.clone();
+                    out[i + 1][j + 1] = trace;
+                    out[i][j + 1] = twist.clone();
+                    out[i + 1][j] = twist.neg();
+                }
             }
             out
         };
@@ -124,6 +149,58 @@ fn means(e: &GeneralExpansion, measure: MeanMeasure) -> (RationalFunction, Ratio
     (forward, steady.theta.coeff(2).coefficient(&secular))
 }
 
+/// (forward, turning) means at ε², and what the forward one measures.
+type Means = ((RationalFunction, RationalFunction), MeanMeasure);
+/// A square matrix of exact entries.
+type Form = Vec<Vec<RationalFunction>>;
+
+/// Q from the means of the basis gaits and their pairwise sums: `means_of(combination)` expands
+/// the gait Σ_{i ∈ combination} basis_i and returns (forward, turning) at ε².
+fn polarize(
+    d: usize,
+    means_of: &dyn Fn(&[usize]) -> Result<Means, GeneralExpansionError>,
+) -> Result<(MeanMeasure, Form, Form), GeneralExpansionError> {
+    let (first, measure) = means_of(&[0])?;
+    let mut diagonal = vec![first];
+    for i in 1..d {
+        diagonal.push(means_of(&[i])?.0);
+    }
+    let zero = || vec![vec![RationalFunction::zero(); d]; d];
+    let (mut forward, mut turning) = (zero(), zero());
+    let half = RationalFunction::constant(rational(1, 2));
+    for i in 0..d {
+        forward[i][i] = diagonal[i].0.clone();
+        turning[i][i] = diagonal[i].1.clone();
+        for j in i + 1..d {
+            let (f, t) = means_of(&[i, j])?.0;
+            let fij = f.sub(&diagonal[i].0).sub(&diagonal[j].0).mul(&half);
+            let tij = t.sub(&diagonal[i].1).sub(&diagonal[j].1).mul(&half);
+            forward[i][j] = fij.clone();
+            forward[j][i] = fij;
+            turning[i][j] = tij.clone();
+            turning[j][i] = tij;
+        }
+    }
+    Ok((measure, forward, turning))
+}
+
+fn basis_waveform(b: (u32, Trig)) -> PoissonSeries<Rational> {
+    match b {
+        (n, Trig::Sin) => PoissonSeries::sin(n),
+        (n, Trig::Cos) => PoissonSeries::cos(n),
+    }
+}
+
+/// The measure an expansion's mean is read with: the speed it settles to where it has
+/// transients, else the acceleration.
+fn measure_of(e: &GeneralExpansion) -> MeanMeasure {
+    if e.has_transients() {
+        MeanMeasure::Speed
+    } else {
+        MeanMeasure::Acceleration
+    }
+}
+
 /// The forms for gaits of up to `harmonics` harmonics, symbolic or at `point` (parameters and
 /// vx0 as exact constants).
 pub fn gait_quadratic_form(
@@ -133,39 +210,54 @@ pub fn gait_quadratic_form(
     point: Option<&HashMap<String, Rational>>,
 ) -> Result<GaitQuadraticForm, GeneralExpansionError> {
     let basis: Vec<(u32, Trig)> = (1..=harmonics).flat_map(|n| [(n, Trig::Sin), (n, Trig::Cos)]).collect();
-    let expand = |g: PoissonSeries<Rational>| {
-        let gait = Gait { shape: reduction.shape.clone(), waveform: g, triangles: Vec::new() };
-        match point {
+    let means_of = |combination: &[usize]| {
+        let waveform = combination.iter().fold(PoissonSeries::zero(), |acc, &i| acc.add(&basis_waveform(basis[i])));
+        let gait = Gait { shape: reduction.shape.clone(), waveform, triangles: Vec::new() };
+        let e = match point {
             Some(p) => expand_general_gait_at(reduction, configuration, &gait, 2, p, &mut |_, _| {}),
             None => expand_general_gait(reduction, configuration, &gait, 2, &mut |_, _| {}),
-        }
+        }?;
+        let measure = measure_of(&e);
+        Ok((means(&e, measure), measure))
     };
-    let waveform = |i: usize| match basis[i] {
-        (n, Trig::Sin) => PoissonSeries::sin(n),
-        (n, Trig::Cos) => PoissonSeries::cos(n),
-    };
-    let first = expand(waveform(0))?;
-    let measure = if first.has_transients() { MeanMeasure::Speed } else { MeanMeasure::Acceleration };
-    let d = basis.len();
-    let mut diagonal = vec![means(&first, measure)];
-    for i in 1..d {
-        diagonal.push(means(&expand(waveform(i))?, measure));
-    }
-    let zero = || vec![vec![RationalFunction::zero(); d]; d];
-    let (mut forward, mut turning) = (zero(), zero());
-    let half = RationalFunction::constant(rational(1, 2));
-    for i in 0..d {
-        forward[i][i] = diagonal[i].0.clone();
-        turning[i][i] = diagonal[i].1.clone();
-        for j in i + 1..d {
-            let (f, t) = means(&expand(waveform(i).add(&waveform(j)))?, measure);
-            let fij = f.sub(&diagonal[i].0).sub(&diagonal[j].0).mul(&half);
-            let tij = t.sub(&diagonal[i].1).sub(&diagonal[j].1).mul(&half);
-            forward[i][j] = fij.clone();
-            forward[j][i] = fij;
-            turning[i][j] = tij.clone();
-            turning[j][i] = tij;
+    let (measure, forward, turning) = polarize(basis.len(), &means_of)?;
+    let basis_shapes = vec![reduction.shape.clone(); basis.len()];
+    Ok(GaitQuadraticForm { shape: reduction.shape.clone(), basis, basis_shapes, measure, forward, turning })
+}
+
+/// The forms for gaits of several shapes at once, each of up to `harmonics` harmonics: `moving`
+/// is the reduction with every shape moving ([`twistcar_model::reduce_general_moving`]), the
+/// basis each of `shapes` in turn (sin t, cos t, sin 2t, … of the first, then of the next).
+pub fn gait_quadratic_form_shapes(
+    moving: &GeneralReduction,
+    configuration: Configuration,
+    shapes: &[String],
+    harmonics: u32,
+    point: Option<&HashMap<String, Rational>>,
+) -> Result<GaitQuadraticForm, GeneralExpansionError> {
+    let per_shape: Vec<(u32, Trig)> = (1..=harmonics).flat_map(|n| [(n, Trig::Sin), (n, Trig::Cos)]).collect();
+    let basis: Vec<(u32, Trig)> = shapes.iter().flat_map(|_| per_shape.iter().copied()).collect();
+    let basis_shapes: Vec<String> = shapes.iter().flat_map(|s| per_shape.iter().map(move |_| s.clone())).collect();
+    let means_of = |combination: &[usize]| {
+        let mut gaits: Vec<Gait> = Vec::new();
+        for &i in combination {
+            let w = basis_waveform(basis[i]);
+            match gaits.iter_mut().find(|g| g.shape == basis_shapes[i]) {
+                Some(g) => g.waveform = g.waveform.add(&w),
+                None => gaits.push(Gait { shape: basis_shapes[i].clone(), waveform: w, triangles: Vec::new() }),
+            }
         }
-    }
-    Ok(GaitQuadraticForm { shape: reduction.shape.clone(), basis, measure, forward, turning })
+        let e = expand_general_gaits(moving, configuration, &gaits, 2, point, &mut |_, _| {})?;
+        let measure = measure_of(&e);
+        Ok((means(&e, measure), measure))
+    };
+    let (measure, forward, turning) = polarize(basis.len(), &means_of)?;
+    Ok(GaitQuadraticForm {
+        shape: shapes.first().cloned().unwrap_or_default(),
+        basis,
+        basis_shapes,
+        measure,
+        forward,
+        turning,
+    })
 }

@@ -25,6 +25,8 @@ pub const VX0: &str = "vx0";
 pub enum GeneralInput {
     /// The shape's motion s = s0 + ε g(t).
     Gait(Gait),
+    /// Several shapes' motions, one gait each (the shapes without one held at 0).
+    Gaits(Vec<Gait>),
     /// The torque τ = ε sin t on the shape.
     Torque,
 }
@@ -52,9 +54,11 @@ pub struct GeneralExpansion {
     pub thetadot: Series,
     /// The torque on the driven shape: the one the gait needs, or the input ε sin t.
     pub tau: Series,
-    /// The basis rates μ1, μ2 of the exp(μ t) factors (the linearization's nonzero diagonal
-    /// entries; 0 where unused).
+    /// The basis rates μ1, μ2 of the exp(μ t) factors (the linearization's nonzero
+    /// eigenvalues; 0 where unused).
     pub rates: [twistcar_algebra::RationalFunction; 2],
+    /// The other driven shapes' s − s0 (none when only the first is driven).
+    pub other_shapes: Vec<(String, Series)>,
 }
 
 impl GeneralExpansion {
@@ -73,19 +77,23 @@ impl GeneralExpansion {
             vy: keep(&self.vy),
             thetadot: keep(&self.thetadot),
             tau: keep(&self.tau),
+            other_shapes: self.other_shapes.iter().map(|(n, s)| (n.clone(), keep(s))).collect(),
             ..self.clone()
         }
     }
 
-    /// (name, series) in the order of the JSON contract: vx, vy, theta, the shape, tau.
+    /// (name, series) in the order of the JSON contract: vx, vy, theta, the shape (and the other
+    /// driven shapes), tau.
     pub fn quantities(&self) -> Vec<(String, &Series)> {
-        vec![
+        let mut out = vec![
             ("vx".into(), &self.vx),
             ("vy".into(), &self.vy),
             ("theta".into(), &self.theta),
             (self.shape.clone(), &self.phi),
-            ("tau".into(), &self.tau),
-        ]
+        ];
+        out.extend(self.other_shapes.iter().map(|(n, s)| (n.clone(), s)));
+        out.push(("tau".into(), &self.tau));
+        out
     }
 }
 
@@ -143,19 +151,89 @@ fn monomials(d: usize) -> Vec<Vec<u32>> {
 /// A polynomial of degree ≤ 2 in the momenta, as (exponents, series of the coefficient).
 type MomentumPolynomial<C> = Vec<(Vec<u32>, SeriesOver<C>)>;
 
+/// The shapes' prescribed motion, as the expansion evaluates the reduction's functions on it.
+#[derive(Clone, Debug)]
+pub enum ShapeMotion<'a> {
+    /// The first shape s = s0 + ε g(t), the others held at 0 (a reduction with
+    /// [`GeneralReduction::holding`]): the fast single-angle Taylor path.
+    First(&'a PoissonSeries<twistcar_algebra::Rational>),
+    /// Several shapes: the first at s0 + ε g_1(t) (g_1 = 0 when not driven), each other shape
+    /// (its expression names, see [`twistcar_model::shape_names`]) at ε g_j(t).
+    Several {
+        /// g_1, or 0.
+        first: PoissonSeries<twistcar_algebra::Rational>,
+        /// (cos, sin, rate, acceleration) names and g_j of each other shape.
+        others: Vec<([String; 4], PoissonSeries<twistcar_algebra::Rational>)>,
+    },
+}
+
+impl ShapeMotion<'_> {
+    /// The first shape's g(t).
+    fn first(&self) -> &PoissonSeries<twistcar_algebra::Rational> {
+        match self {
+            Self::First(g) => g,
+            Self::Several { first, .. } => first,
+        }
+    }
+
+    /// The ε-series of a function of the shapes (and their rates and accelerations) under the motion.
+    fn series_of<C: ExpansionCoeff>(
+        &self,
+        f: &ShapeFunction,
+        sigma: i64,
+        n: usize,
+    ) -> Result<SeriesOver<C>, AlgebraError> {
+        match self {
+            Self::First(g) => gait_input_series::<C>(f, sigma, n, g),
+            Self::Several { first, others } => {
+                let sign = twistcar_algebra::rational(sigma, 1);
+                let one = twistcar_algebra::rational(1, 1);
+                let mut values: std::collections::HashMap<&str, SeriesOver<C>> = std::collections::HashMap::new();
+                let first_names =
+                    [twistcar_model::COS, twistcar_model::SIN, twistcar_model::PHIDOT, twistcar_model::PHIDDOT];
+                bind_shape(&mut values, first_names, first, &sign, n)?;
+                for (names, g) in others {
+                    bind_shape(&mut values, [&names[0], &names[1], &names[2], &names[3]], g, &one, n)?;
+                }
+                crate::series::eval_shape(f, &values, n)
+            }
+        }
+    }
+}
+
+/// Binds a shape's (cos, sin, rate, acceleration) names to their series under s = s0 + ε g(t),
+/// cos s0 = `sign`, sin s0 = 0.
+fn bind_shape<'n, C: ExpansionCoeff>(
+    values: &mut std::collections::HashMap<&'n str, SeriesOver<C>>,
+    names: [&'n str; 4],
+    g: &PoissonSeries<twistcar_algebra::Rational>,
+    sign: &twistcar_algebra::Rational,
+    n: usize,
+) -> Result<(), AlgebraError> {
+    let exact = |g: &PoissonSeries<twistcar_algebra::Rational>| -> SeriesOver<C> {
+        EpsSeries::new(vec![PoissonSeries::zero(), g.map(|q| C::from_polynomial(Polynomial::constant(q.clone())))], n)
+    };
+    let x = exact(g);
+    values.insert(names[0], tidy(&x.cos()?.scale(sign)));
+    values.insert(names[1], tidy(&x.sin()?.scale(sign)));
+    values.insert(names[2], exact(&g.derivative()));
+    values.insert(names[3], exact(&g.derivative().derivative()));
+    Ok(())
+}
+
 fn split<C: ExpansionCoeff>(
     f: &ShapeFunction,
     momenta: &[String],
     sigma: i64,
     n: usize,
-    gait: &PoissonSeries<twistcar_algebra::Rational>,
+    motion: &ShapeMotion<'_>,
 ) -> Result<MomentumPolynomial<C>, AlgebraError> {
     let mut out = Vec::new();
     for e in monomials(momenta.len()) {
         let mono: Vec<(&str, u32)> = momenta.iter().map(String::as_str).zip(e.iter().copied()).collect();
         let c = f.coefficient(&mono);
         if !c.is_zero() {
-            out.push((e, gait_input_series::<C>(&c, sigma, n, gait)?));
+            out.push((e, motion.series_of::<C>(&c, sigma, n)?));
         }
     }
     Ok(out)
@@ -223,8 +301,14 @@ pub fn expand_general_gait(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralExpansion, GeneralExpansionError> {
     check_gait(reduction, gait)?;
-    let (w, mu) =
-        expand_general_angle_in::<FactoredFraction>(reduction, configuration, &gait.waveform, order, None, progress)?;
+    let (w, mu) = expand_general_angle_in::<FactoredFraction>(
+        reduction,
+        configuration,
+        &ShapeMotion::First(&gait.waveform),
+        order,
+        None,
+        progress,
+    )?;
     Ok(assemble(reduction, configuration, GeneralInput::Gait(gait.clone()), order, w, mu))
 }
 
@@ -242,12 +326,78 @@ pub fn expand_general_gait_at(
     let (w, mu) = expand_general_angle_in::<twistcar_algebra::RationalFunction>(
         &at,
         configuration,
-        &gait.waveform,
+        &ShapeMotion::First(&gait.waveform),
         order,
         point.get(VX0).cloned(),
         progress,
     )?;
     Ok(assemble(reduction, configuration, GeneralInput::Gait(gait.clone()), order, w, mu))
+}
+
+/// The expansion under gaits of several shapes (each shape at most once; those without a gait
+/// held at 0): `moving` is the reduction with every shape moving
+/// ([`twistcar_model::reduce_general_moving`]); with `point`, at that parameter point (and vx0).
+/// The first shape oscillates about s0, the others about 0. τ is the torque on the first shape.
+pub fn expand_general_gaits(
+    moving: &GeneralReduction,
+    configuration: Configuration,
+    gaits: &[Gait],
+    order: usize,
+    point: Option<&std::collections::HashMap<String, twistcar_algebra::Rational>>,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<GeneralExpansion, GeneralExpansionError> {
+    let mut first = PoissonSeries::zero();
+    let mut others = Vec::new();
+    let mut driven: Vec<&str> = Vec::new();
+    for g in gaits {
+        if driven.contains(&g.shape.as_str()) {
+            return Err(GeneralExpansionError::Gait(format!("two gaits for {}: give one per shape", g.shape)));
+        }
+        driven.push(&g.shape);
+        if g.shape != moving.shape && !moving.others.iter().any(|(s, _)| *s == g.shape) {
+            return Err(GeneralExpansionError::Gait(format!("{} is not a shape of {}", g.shape, moving.model_name)));
+        }
+    }
+    for g in gaits.iter().filter(|g| g.shape == moving.shape) {
+        first = g.waveform.clone();
+    }
+    for (shape, names) in &moving.others {
+        let g = gaits.iter().find(|g| &g.shape == shape).map_or_else(PoissonSeries::zero, |g| g.waveform.clone());
+        others.push((shape.clone(), names.clone(), g));
+    }
+    let motion =
+        ShapeMotion::Several { first, others: others.iter().map(|(_, names, g)| (names.clone(), g.clone())).collect() };
+    let input = GeneralInput::Gaits(gaits.to_vec());
+    let mut e = match point {
+        None => {
+            let (w, mu) =
+                expand_general_angle_in::<FactoredFraction>(moving, configuration, &motion, order, None, progress)?;
+            assemble(moving, configuration, input, order, w, mu)
+        }
+        Some(p) => {
+            let at = moving.at_parameters(p)?;
+            let (w, mu) = expand_general_angle_in::<twistcar_algebra::RationalFunction>(
+                &at,
+                configuration,
+                &motion,
+                order,
+                p.get(VX0).cloned(),
+                progress,
+            )?;
+            assemble(moving, configuration, input, order, w, mu)
+        }
+    };
+    e.other_shapes = others
+        .into_iter()
+        .map(|(shape, _, g)| {
+            let x: Series = EpsSeries::new(
+                vec![PoissonSeries::zero(), g.map(twistcar_algebra::RationalFunction::from_rational)],
+                order,
+            );
+            (shape, x)
+        })
+        .collect();
+    Ok(e)
 }
 
 fn check_gait(reduction: &GeneralReduction, gait: &Gait) -> Result<(), GeneralExpansionError> {
@@ -283,6 +433,7 @@ pub(crate) fn assemble<C: ExpansionCoeff>(
         thetadot: canonical(&thetadot),
         tau: canonical(&tau),
         rates,
+        other_shapes: Vec::new(),
     }
 }
 
@@ -291,7 +442,7 @@ pub(crate) fn assemble<C: ExpansionCoeff>(
 pub fn expand_general_angle_in<C: ExpansionCoeff>(
     reduction: &GeneralReduction,
     configuration: Configuration,
-    gait: &PoissonSeries<twistcar_algebra::Rational>,
+    motion: &ShapeMotion<'_>,
     order: usize,
     vx0: Option<twistcar_algebra::Rational>,
     progress: &mut dyn FnMut(usize, usize),
@@ -302,7 +453,7 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     let d = momenta.len();
     // The base motion is checked on the ε⁰ parts alone (cheap), before the full series.
     let rates: Vec<MomentumPolynomial<C>> =
-        reduction.rates.iter().map(|f| split::<C>(f, &momenta, sigma, 0, gait)).collect::<Result<_, _>>()?;
+        reduction.rates.iter().map(|f| split::<C>(f, &momenta, sigma, 0, motion)).collect::<Result<_, _>>()?;
     // The base motion: the free forward speed at vx0, the other free velocities at rest.
     let base: Vec<C> = reduction
         .free
@@ -347,7 +498,7 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     })?;
     let mu = flow.rates().clone();
     let rates: Vec<MomentumPolynomial<C>> =
-        reduction.rates.iter().map(|f| split::<C>(f, &momenta, sigma, n, gait)).collect::<Result<_, _>>()?;
+        reduction.rates.iter().map(|f| split::<C>(f, &momenta, sigma, n, motion)).collect::<Result<_, _>>()?;
     progress(0, n);
     for k in 1..=n {
         let current: Vec<SeriesOver<C>> = p.iter().map(|c| EpsSeries::new(c.clone(), n)).collect();
@@ -361,10 +512,10 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     let body: Vec<SeriesOver<C>> = reduction
         .body
         .iter()
-        .map(|f| Ok(tidy(&evaluate(&split::<C>(f, &momenta, sigma, n, gait)?, &p_series, n))))
+        .map(|f| Ok(tidy(&evaluate(&split::<C>(f, &momenta, sigma, n, motion)?, &p_series, n))))
         .collect::<Result<_, AlgebraError>>()?;
     let phi: SeriesOver<C> = EpsSeries::new(
-        vec![PoissonSeries::zero(), gait.map(|q| C::from_polynomial(Polynomial::constant(q.clone())))],
+        vec![PoissonSeries::zero(), motion.first().map(|q| C::from_polynomial(Polynomial::constant(q.clone())))],
         n,
     );
     let theta = if mu.iter().all(|m| m.is_zero()) {
@@ -372,6 +523,6 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     } else {
         tidy(&body[2].map(|ts| ts.integrate_with_rates(&mu)))
     };
-    let tau = tidy(&evaluate(&split::<C>(&reduction.torque, &momenta, sigma, n, gait)?, &p_series, n));
+    let tau = tidy(&evaluate(&split::<C>(&reduction.torque, &momenta, sigma, n, motion)?, &p_series, n));
     Ok(([phi, theta, body[0].clone(), body[1].clone(), body[2].clone(), tau], mu))
 }

@@ -28,10 +28,11 @@ pub use averaging::{mean_speed, slow_dynamics, table2, vbar_polynomial_text, Pow
 pub use gait::{
     triangle_series, triangle_truncation, waveform_text, Gait, GaitError, MAX_GAIT_HARMONIC, MAX_GAIT_TEXT,
 };
-pub use gait_form::{gait_quadratic_form, GaitQuadraticForm, MeanMeasure};
+pub use gait_form::{gait_quadratic_form, gait_quadratic_form_shapes, GaitQuadraticForm, MeanMeasure};
 pub use general_angle::{
     expand_general_angle, expand_general_angle_at, expand_general_angle_in, expand_general_gait,
-    expand_general_gait_at, GeneralExpansion, GeneralExpansionError, GeneralInput, VX0,
+    expand_general_gait_at, expand_general_gaits, GeneralExpansion, GeneralExpansionError, GeneralInput, ShapeMotion,
+    VX0,
 };
 pub use general_torque::{expand_general_torque, expand_general_torque_at, expand_general_torque_in};
 pub use linear_flow::{LinearFlow, LinearFlowError};

@@ -128,6 +128,11 @@ fn the_twistcars_eps2_form_snapshot() {
     // Symbolic in alpha, beta and vx0, gaits of two harmonics (reviewed: see docs/gaits.md).
     let r = reduce_general(&model("twistcar")).unwrap();
     let form = twistcar_perturb::gait_quadratic_form(&r, Configuration::Twistcar, 2, None).unwrap();
+    insta::assert_snapshot!(form_text(&form));
+}
+
+/// The nonzero entries of a form's upper triangle, one per line.
+fn form_text(form: &twistcar_perturb::GaitQuadraticForm) -> String {
     let names = form.basis_names();
     let mut text = format!("{} ({} of x^T Q x per eps^2)\n", form.shape, form.measure.name());
     for (label, q) in [("forward", &form.forward), ("turning", &form.turning)] {
@@ -139,7 +144,36 @@ fn the_twistcars_eps2_form_snapshot() {
             }
         }
     }
-    insta::assert_snapshot!(text);
+    text
+}
+
+#[test]
+fn the_snakeboards_eps2_form_snapshot_and_its_drive_gait() {
+    // Both shapes, symbolic in jb, jr, jw and vx0, two harmonics each (reviewed: docs/gaits.md).
+    let file = model("snakeboard");
+    let moving = twistcar_model::reduce_general_moving(&file).unwrap();
+    let form =
+        twistcar_perturb::gait_quadratic_form_shapes(&moving, Configuration::Twistcar, &file.shapes, 2, None).unwrap();
+    insta::assert_snapshot!(form_text(&form));
+    // psi = sin t, phi = sin(t + delta) = cos(delta) sin t + sin(delta) cos t: the mean forward
+    // acceleration x^T Q x is (jr/2) cos(delta) (in phase drives it, a quarter period does not,
+    // opposite phase backs it up), whatever jb, jw and vx0.
+    let at = |c: i64, s: i64| {
+        let x = [1, 0, 0, 0, c, s, 0, 0].map(|v| twistcar_algebra::rational(v, 1));
+        form.value(&x, false)
+    };
+    let jr = twistcar_algebra::RationalFunction::var("jr");
+    let half = twistcar_algebra::RationalFunction::constant(twistcar_algebra::rational(1, 2));
+    assert_eq!(at(1, 0), jr.mul(&half));
+    assert!(at(0, 1).is_zero());
+    assert_eq!(at(-1, 0), jr.mul(&half).neg());
+    // One shape alone does not propel it.
+    let alone = |i: usize| {
+        let mut x = [0; 8].map(|v| twistcar_algebra::rational(v, 1));
+        x[i] = twistcar_algebra::rational(1, 1);
+        form.value(&x, false)
+    };
+    assert!(alone(0).is_zero() && alone(4).is_zero());
 }
 
 mod fuzz {

@@ -97,3 +97,38 @@ fn under_torque_a_recombined_constraint_is_the_same_vehicle_and_a_scaled_mass_a_
         }
     }
 }
+
+#[test]
+fn scratch_snakeboard() {
+    let file = ModelFile::parse("snakeboard", include_str!("../../../models/snakeboard.toml")).unwrap();
+    let moving = twistcar_model::reduce_general_moving(&file).unwrap();
+    eprintln!(
+        "others {:?}\nbody {:?}\nrates {}",
+        moving.others,
+        moving.body.iter().map(|b| b.to_string()).collect::<Vec<_>>(),
+        moving.rates[0]
+    );
+    let mut at: HashMap<String, Rational> = file.defaults.clone().into_iter().collect();
+    at.insert("vx0".into(), rational(0, 1));
+    for phase in ["sin(t)", "cos(t)", "-sin(t)"] {
+        let gaits = vec![
+            twistcar_perturb::Gait::parse("psi = sin(t)", &file.shapes).unwrap(),
+            twistcar_perturb::Gait::parse(&format!("phi = {phase}"), &file.shapes).unwrap(),
+        ];
+        let e = twistcar_perturb::expand_general_gaits(
+            &moving,
+            Configuration::Twistcar,
+            &gaits,
+            2,
+            Some(&at),
+            &mut |_, _| {},
+        )
+        .unwrap();
+        eprintln!(
+            "phi = {phase}: vx2 = {}\n theta1 = {} theta2 = {}",
+            e.vx.coeff(2),
+            e.theta.coeff(1),
+            e.theta.coeff(2)
+        );
+    }
+}

@@ -5,11 +5,11 @@ use crate::VerifyError;
 use crate::{compare, eval, vanishing, FileVehicle, PointSeries, Track, VerifyReport};
 use std::collections::HashMap;
 use twistcar_algebra::Rational;
-use twistcar_model::{GeneralReduction, ModelFile, ReducedEquations};
+use twistcar_model::{reduce_general_moving, GeneralReduction, ModelFile, ReducedEquations};
 use twistcar_numeric::{simulate_matrix_vehicle, InputSignal, IntegratorOptions, MatrixRunSpec, ShapeInput};
 use twistcar_perturb::{
-    at_point, expand_angle, expand_general_gait_at, expand_general_torque_at, expand_torque_at, Configuration, Gait,
-    Series, TorqueMode,
+    at_point, expand_angle, expand_general_gait_at, expand_general_gaits, expand_general_torque_at, expand_torque_at,
+    Configuration, Gait, Series, TorqueMode,
 };
 
 /// A parameter point of a model: each declared parameter and the reduced speed v0, exact, in
@@ -47,6 +47,9 @@ pub enum ModelReduction<'a> {
 pub enum ModelInput<'a> {
     /// Its angle s = s0 + ε g(t).
     Gait(&'a Gait),
+    /// Several shapes' angles, one gait each (the first about s0, the others about 0; shapes
+    /// without a gait held there), through the reduction with every shape moving.
+    Gaits(&'a [Gait]),
     /// The torque τ = ε sin t on it; `Full` from the base state, `Steady` with the simulation
     /// started where the steady series starts.
     Torque(TorqueMode),
@@ -120,6 +123,11 @@ pub fn verify_model(
                 config.phi0_name()
             )))
         }
+        (ModelReduction::Paper(_), ModelInput::Gaits(_)) => {
+            return Err(VerifyError::Request(
+                "the paper's reduction drives one shape: verify several gaits through the general reduction".into(),
+            ))
+        }
         (ModelReduction::Paper(r), ModelInput::Gait(_)) => {
             let e = expand_angle(r, config, n, &mut |_, _| {})?;
             let none = [twistcar_algebra::RationalFunction::zero(), twistcar_algebra::RationalFunction::zero()];
@@ -143,9 +151,21 @@ pub fn verify_model(
             }
         }
         (ModelReduction::General(r), _) => {
+            let moving = match input {
+                ModelInput::Gaits(_) => Some(reduce_general_moving(model).map_err(|e| VerifyError::Model(e.to_string()))?),
+                _ => None,
+            };
             for p in points {
                 let e = match input {
                     ModelInput::Gait(gait) => expand_general_gait_at(r, config, gait, n, &p.exact(), &mut |_, _| {}),
+                    ModelInput::Gaits(gaits) => expand_general_gaits(
+                        moving.as_ref().unwrap_or(r),
+                        config,
+                        gaits,
+                        n,
+                        Some(&p.exact()),
+                        &mut |_, _| {},
+                    ),
                     ModelInput::Torque(mode) => expand_general_torque_at(r, config, n, &p.exact(), &mut |_, _| {})
                         .map(|e| if mode == TorqueMode::Steady { e.steady() } else { e }),
                 }
@@ -240,14 +260,25 @@ pub fn verify_model(
             let order = if whole { n } else { 0 };
             Ok(eval(&exact_at(&s.truncate(order), p)?, order, eps, 0.0, e.rates))
         };
-        let held = || (1..model.shapes.len()).map(|_| InputSignal::constant(0.0));
+        // Each shape's angle: its gait about its operating angle (s0 for the first, 0 for the
+        // others), or held there.
+        let angles = |gaits: &[&Gait]| -> Vec<InputSignal> {
+            model
+                .shapes
+                .iter()
+                .enumerate()
+                .map(|(i, shape)| {
+                    let s0 = if i == 0 { config.phi0() } else { 0.0 };
+                    match gaits.iter().find(|g| &g.shape == shape) {
+                        Some(g) => crate::gait_signal(g, s0, eps, 1.0),
+                        None => InputSignal::constant(s0),
+                    }
+                })
+                .collect()
+        };
         let (shape_input, velocities_initial) = match input {
-            ModelInput::Gait(gait) => (
-                ShapeInput::Angles(
-                    std::iter::once(crate::gait_signal(gait, config.phi0(), eps, 1.0)).chain(held()).collect(),
-                ),
-                vec![],
-            ),
+            ModelInput::Gait(gait) => (ShapeInput::Angles(angles(&[gait])), vec![]),
+            ModelInput::Gaits(gaits) => (ShapeInput::Angles(angles(&gaits.iter().collect::<Vec<_>>())), vec![]),
             ModelInput::Torque(_) => {
                 let (angle, rate) = if whole { (start(&e.shape)?, start(&e.shape_rate)?) } else { (0.0, 0.0) };
                 let mut velocities = Vec::new();
@@ -321,6 +352,20 @@ pub fn verify_model(
                     twistcar_perturb::waveform_text(&gait.waveform)
                 ));
             }
+            ("angle", None)
+        }
+        ModelInput::Gaits(gaits) => {
+            let text: Vec<String> = gaits
+                .iter()
+                .map(|g| {
+                    let s0 = if g.shape == model.shapes[0] { config.phi0_name() } else { "0" };
+                    format!("{} = {s0} + eps*({})", g.shape, twistcar_perturb::waveform_text(&g.waveform))
+                })
+                .collect();
+            notes.push(format!(
+                "gaits: {} (shapes without one held at their operating angle), the same inputs in the series and the simulation",
+                text.join(", ")
+            ));
             ("angle", None)
         }
         ModelInput::Torque(mode) => {
