@@ -18,6 +18,7 @@ mod progress;
 mod simplify_cmd;
 mod simulate_cmd;
 mod simulate_model;
+mod sweep_cmd;
 mod verify_cmd;
 
 use clap::{Parser, Subcommand};
@@ -62,6 +63,15 @@ enum Command {
     /// a_n sin(nt) + b_n cos(nt). Why this effort, and what the answer means: docs/gaits.md.
     #[command(allow_negative_numbers = true)]
     Gait(gait_cmd::GaitArgs),
+    /// A generated solution or simulations over a grid of alpha, beta, v0, eps and t, on all cores.
+    ///
+    /// Each axis is a value, a list a,b,c or a range START:END:N. `--source series` evaluates the
+    /// closed-form modules of twistcar-solutions (each parameter point's coefficients once, then
+    /// every eps and t); `--source simulation` integrates the full equations once per (alpha, beta,
+    /// v0, eps), started as the series start, and samples every t. Rows in grid order (alpha
+    /// slowest, t fastest) as CSV or JSON: alpha, beta, v0, eps, t, vx, vy, theta, phi (phi - phi0).
+    #[command(allow_negative_numbers = true)]
+    Sweep(sweep_cmd::SweepArgs),
     /// Averaged slow dynamics under torque input: (30), (31), long-time laws of vbar, |phi|, |theta|.
     #[command(allow_negative_numbers = true)]
     Average(average_cmd::AverageArgs),
@@ -124,6 +134,7 @@ where
         Command::Analyze(a) => analyze_cmd::analyze(&a, out),
         Command::Average(a) => average_cmd::average(&a, out),
         Command::Gait(a) => gait_cmd::gait(&a, out),
+        Command::Sweep(a) => sweep_cmd::sweep_cmd(&a, out),
         Command::Codegen(a) => codegen_cmd::codegen(&a, out),
         Command::PaperCheck => papercheck_cmd::paper_check(out),
     }

@@ -14,17 +14,29 @@ pub fn simulate_angle(
     t_end: f64,
 ) -> Result<Simulation, VerifyError> {
     let (a, b, v0) = (ParameterPoint::f(point.alpha), ParameterPoint::f(point.beta), ParameterPoint::f(point.v0));
+    let options = IntegratorOptions { rtol: 1e-13, atol: 1e-15, ..Default::default() };
+    simulate(&angle_spec(config, [a, b, v0], eps, t_end, options), &mut |_| {}).map_err(VerifyError::from)
+}
+
+/// The run the angle input's series describe: the nondimensional vehicle at (α, β) under
+/// φ = φ0 + ε sin t from pose 0 with the reduced speed v(0) = v0 (the series' initial state).
+pub fn angle_spec(
+    config: Configuration,
+    [alpha, beta, v0]: [f64; 3],
+    eps: f64,
+    t_end: f64,
+    options: IntegratorOptions,
+) -> SimulationSpec {
     let phi0 = config.phi0();
-    let spec = SimulationSpec {
-        vehicle: Vehicle::nondimensional(a, b),
+    SimulationSpec {
+        vehicle: Vehicle::nondimensional(alpha, beta),
         actuation: Actuation::Angle { phi: InputSignal::sine(phi0, eps, 1.0, 0.0) },
         initial_pose: [0.0; 3],
         // v(0) = v0 and u(0) = φ̇(0)/h_u: v_x(0) = (cos φ0 − α) v0 since sin φ0 = 0.
-        xdot_initial: (phi0.cos() - a) * v0,
+        xdot_initial: (phi0.cos() - alpha) * v0,
         t_end,
-        options: IntegratorOptions { rtol: 1e-13, atol: 1e-15, ..Default::default() },
-    };
-    simulate(&spec, &mut |_| {}).map_err(VerifyError::from)
+        options,
+    }
 }
 
 /// Runs the comparison for the angle input. `progress(done, total)` after each simulation.

@@ -22,7 +22,7 @@ mod report;
 mod torque_check;
 mod torque_figures;
 
-pub use angle_check::{fig5_data, simulate_angle, verify_angle, Fig5Data};
+pub use angle_check::{angle_spec, fig5_data, simulate_angle, verify_angle, Fig5Data};
 pub(crate) use compare::{compare, eval, track_of, vanishing, Exact, PointSeries, Track};
 pub use error::VerifyError;
 pub use file_vehicle::FileVehicle;
@@ -31,7 +31,7 @@ pub use model_check::{verify_model, ModelInput, ModelPoint, ModelReduction};
 pub use point::{default_points, default_torque_points, ParameterPoint};
 pub use report::{ErrorRow, LongTimeCheck, SlopeFit, VerifyReport};
 pub use torque_check::{
-    long_time_torque, simulate_torque, simulate_torque_from, steady_after_transient, torque_window, verify_torque,
-    TorqueStart,
+    long_time_torque, simulate_torque, simulate_torque_from, steady_after_transient, torque_spec, torque_window,
+    verify_torque, TorqueStart,
 };
 pub use torque_figures::{fig6_data, fig7_data, fig8_data, Fig6Data, Fig7Data, Fig8Data};

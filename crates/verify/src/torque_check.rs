@@ -108,8 +108,7 @@ pub fn simulate_torque(
     t_end: f64,
 ) -> Result<Simulation, VerifyError> {
     let (a, v0) = (ParameterPoint::f(point.alpha), ParameterPoint::f(point.v0));
-    let start = TorqueStart { phi: 0.0, phidot: 0.0, vx: (config.phi0().cos() - a) * v0 };
-    simulate_torque_from(config, point, eps, t_end, start)
+    simulate_torque_from(config, point, eps, t_end, TorqueStart::from_rest(config, a, v0))
 }
 
 /// The initial state of a torque simulation, θ(0) = 0: φ(0) − φ0, φ̇(0) and v_x(0) (with the
@@ -124,6 +123,13 @@ pub struct TorqueStart {
     pub vx: f64,
 }
 
+impl TorqueStart {
+    /// The full torque series' start: φ(0) = φ0, u(0) = 0, v(0) = v0, so v_x(0) = (cos φ0 − α) v0.
+    pub fn from_rest(config: Configuration, alpha: f64, v0: f64) -> Self {
+        Self { phi: 0.0, phidot: 0.0, vx: (config.phi0().cos() - alpha) * v0 }
+    }
+}
+
 /// Simulates the nondimensional vehicle under τ = ε sin t from a given initial state.
 pub fn simulate_torque_from(
     config: Configuration,
@@ -133,8 +139,22 @@ pub fn simulate_torque_from(
     start: TorqueStart,
 ) -> Result<Simulation, VerifyError> {
     let (a, b) = (ParameterPoint::f(point.alpha), ParameterPoint::f(point.beta));
-    let spec = SimulationSpec {
-        vehicle: Vehicle::nondimensional(a, b),
+    let options = IntegratorOptions { rtol: 1e-13, atol: 1e-15, ..Default::default() };
+    simulate(&torque_spec(config, [a, b], eps, t_end, start, options), &mut |_| {}).map_err(VerifyError::from)
+}
+
+/// The run the torque input's series describe: the nondimensional vehicle at (α, β) under
+/// τ = ε sin t from pose 0 and the given start.
+pub fn torque_spec(
+    config: Configuration,
+    [alpha, beta]: [f64; 2],
+    eps: f64,
+    t_end: f64,
+    start: TorqueStart,
+    options: IntegratorOptions,
+) -> SimulationSpec {
+    SimulationSpec {
+        vehicle: Vehicle::nondimensional(alpha, beta),
         actuation: Actuation::Torque {
             tau: InputSignal::sine(0.0, eps, 1.0, 0.0),
             phi_initial: config.phi0() + start.phi,
@@ -143,9 +163,8 @@ pub fn simulate_torque_from(
         initial_pose: [0.0; 3],
         xdot_initial: start.vx,
         t_end,
-        options: IntegratorOptions { rtol: 1e-13, atol: 1e-15, ..Default::default() },
-    };
-    simulate(&spec, &mut |_| {}).map_err(VerifyError::from)
+        options,
+    }
 }
 
 /// The window [0, T] of the torque comparison: T = 4 where φ0 is stable; where an eigenvalue μ of (28)

@@ -1,0 +1,184 @@
+//! `twistcar sweep`: a generated solution or simulations over a grid of (α, β, v0, ε, t), on
+//! all cores, with progress, as CSV or JSON.
+
+use crate::expand_cmd::{configuration, InputKind, ModeArg, Phi0};
+use crate::progress::Progress;
+use crate::CliError;
+use clap::{Args, ValueEnum};
+use std::io::Write;
+use std::path::PathBuf;
+use std::sync::Mutex;
+use twistcar_numeric::IntegratorOptions;
+use twistcar_sweep::{sweep_into, Axis, CsvWriter, Grid, JsonWriter, SimulatedInput, Solution, Source};
+
+/// What is evaluated at each grid point.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SweepSource {
+    /// A generated closed-form solution (twistcar-solutions: angle_tc, angle_rr, torque_tc, torque_full_tc).
+    Series,
+    /// The full constrained equations, integrated, started as the series start.
+    Simulation,
+}
+
+/// Output format.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SweepFormat {
+    /// One header line, one line per row.
+    Csv,
+    /// {"source", "columns", "rows"}.
+    Json,
+}
+
+/// Flags of `twistcar sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// Evaluate the generated series or simulate.
+    #[arg(long, value_enum, default_value_t = SweepSource::Series)]
+    source: SweepSource,
+    /// What is prescribed: the steering angle phi = phi0 + eps sin t, or the torque tau = eps sin t.
+    #[arg(long, value_enum, default_value_t = InputKind::Angle)]
+    input: InputKind,
+    /// Torque input: the steady solution (series only) or the one from rest with its transients
+    /// [default: steady for series, full for simulations].
+    #[arg(long, value_enum)]
+    mode: Option<ModeArg>,
+    /// Operating angle (the generated torque solutions are about phi0 = 0 only).
+    #[arg(long, value_enum, default_value_t = Phi0::Zero)]
+    phi0: Phi0,
+    /// alpha = l3/l: a value, a list a,b,c, or START:END:N (N values, ends included), 0 < alpha < 1.
+    #[arg(long, default_value = "0.2", allow_hyphen_values = true)]
+    alpha: String,
+    /// beta = l1/l, 0 < beta <= 1 (same forms).
+    #[arg(long, default_value = "0.5", allow_hyphen_values = true)]
+    beta: String,
+    /// The reduced initial speed v0 (same forms).
+    #[arg(long, default_value = "1", allow_hyphen_values = true)]
+    v0: String,
+    /// Input amplitudes eps (same forms).
+    #[arg(long, default_value = "0.05:0.3:6", allow_hyphen_values = true)]
+    eps: String,
+    /// Times t >= 0, in units of 1/omega (same forms).
+    #[arg(long, default_value = "0:20:201", allow_hyphen_values = true)]
+    t: String,
+    /// Simulations: relative tolerance.
+    #[arg(long, default_value_t = 1e-10)]
+    rtol: f64,
+    /// Simulations: absolute tolerance.
+    #[arg(long, default_value_t = 1e-10)]
+    atol: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = SweepFormat::Csv)]
+    format: SweepFormat,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+fn axis(flag: &str, text: &str) -> Result<Axis, CliError> {
+    Axis::parse(text).map_err(|e| CliError::usage(format!("--{flag}: {e}")))
+}
+
+/// The source the flags ask for, and its description for the JSON.
+fn source(args: &SweepArgs) -> Result<(Source, String), CliError> {
+    let config = configuration(args.phi0);
+    let pi = args.phi0 == Phi0::Pi;
+    match args.source {
+        SweepSource::Series => {
+            let solution = match (args.input, args.mode, pi) {
+                (InputKind::Angle, Some(_), _) => {
+                    return Err(CliError::usage("--mode applies to --input torque (the angle input has no transients)"))
+                }
+                (InputKind::Angle, None, false) => Solution::AngleTwistcar,
+                (InputKind::Angle, None, true) => Solution::AngleRollerRacer,
+                (InputKind::Torque, _, true) => {
+                    return Err(CliError::usage(
+                        "--phi0 pi: the generated torque solutions are about phi0 = 0 (phi0 = pi is unstable); use --source simulation",
+                    ))
+                }
+                (InputKind::Torque, None | Some(ModeArg::Steady), false) => Solution::TorqueSteady,
+                (InputKind::Torque, Some(ModeArg::Full), false) => Solution::TorqueFull,
+            };
+            Ok((Source::Series(solution), format!("series: twistcar_solutions::{}", solution.module())))
+        }
+        SweepSource::Simulation => {
+            for (flag, v) in [("rtol", args.rtol), ("atol", args.atol)] {
+                if !(v.is_finite() && v > 0.0 && v <= 0.1) {
+                    return Err(CliError::usage(format!("--{flag} {v} is out of range: need 0 < {flag} <= 0.1")));
+                }
+            }
+            let input = match (args.input, args.mode) {
+                (InputKind::Angle, Some(_)) => {
+                    return Err(CliError::usage("--mode applies to --input torque (the angle input has no transients)"))
+                }
+                (InputKind::Angle, None) => SimulatedInput::Angle(config),
+                (InputKind::Torque, Some(ModeArg::Steady)) => return Err(CliError::usage(
+                    "--mode steady: a simulation starts from rest, which is the full solution's start (omit --mode)",
+                )),
+                (InputKind::Torque, _) => SimulatedInput::Torque(config),
+            };
+            let options = IntegratorOptions { rtol: args.rtol, atol: args.atol, ..Default::default() };
+            let what = match input {
+                SimulatedInput::Angle(_) => "steering angle phi = phi0 + eps sin t",
+                SimulatedInput::Torque(_) => "steering torque tau = eps sin t from rest",
+            };
+            Ok((
+                Source::Simulation { input, options },
+                format!(
+                    "simulation: {what}, phi0 = {}, rtol = {:e}, atol = {:e}",
+                    config.phi0_name(),
+                    args.rtol,
+                    args.atol
+                ),
+            ))
+        }
+    }
+}
+
+/// `twistcar sweep`.
+pub fn sweep_cmd(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let grid = Grid {
+        alpha: axis("alpha", &args.alpha)?,
+        beta: axis("beta", &args.beta)?,
+        v0: axis("v0", &args.v0)?,
+        eps: axis("eps", &args.eps)?,
+        t: axis("t", &args.t)?,
+    };
+    grid.check().map_err(|e| CliError::usage(e.to_string()))?;
+    let (source, description) = source(args)?;
+    let progress = Mutex::new(Progress::new());
+    let tick = |done: usize, total: usize| {
+        if let Ok(mut p) = progress.lock() {
+            p.update(&format!("sweep {done}/{total}"), done as f64 / total as f64);
+        }
+    };
+    // Rows go out block by block as they are computed; to a file through a temporary beside it,
+    // renamed at the end (and removed on any failure).
+    let run = |w: &mut dyn Write| -> Result<(), twistcar_sweep::SweepError> {
+        let io = |e: std::io::Error| twistcar_sweep::SweepError::Output(e.to_string());
+        match args.format {
+            SweepFormat::Csv => sweep_into(&source, &grid, &tick, &mut CsvWriter::new(w).map_err(io)?),
+            SweepFormat::Json => sweep_into(&source, &grid, &tick, &mut JsonWriter::new(w, &description).map_err(io)?),
+        }
+    };
+    let tmp = args.out.as_ref().map(|p| p.with_extension("tmp~"));
+    let result = match (&args.out, &tmp) {
+        (Some(path), Some(tmp)) => std::fs::File::create(tmp)
+            .map_err(|e| twistcar_sweep::SweepError::Output(format!("{}: {e}", tmp.display())))
+            .and_then(|f| run(&mut std::io::BufWriter::new(f)))
+            .and_then(|_| {
+                std::fs::rename(tmp, path)
+                    .map_err(|e| twistcar_sweep::SweepError::Output(format!("{}: {e}", path.display())))
+            }),
+        _ => run(&mut std::io::BufWriter::new(out)),
+    };
+    if let Ok(mut p) = progress.lock() {
+        p.finish();
+    }
+    if let (Err(_), Some(tmp)) = (&result, &tmp) {
+        let _ = std::fs::remove_file(tmp);
+    }
+    result.map_err(|e| match e {
+        twistcar_sweep::SweepError::Grid(m) => CliError::usage(m),
+        other => CliError::failed(other.to_string()),
+    })
+}

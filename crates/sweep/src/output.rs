@@ -1,0 +1,102 @@
+//! A sweep's rows as CSV or JSON, written block by block as the sweep produces them, each block
+//! formatted on all cores (numbers by `ryu`: the shortest text that reads back to the same
+//! double, several times faster than `format!`, which was most of a sweep's time).
+
+use crate::run::Row;
+use rayon::prelude::*;
+use std::io::{self, Write};
+
+/// The columns, in order.
+pub const COLUMNS: [&str; 9] = ["alpha", "beta", "v0", "eps", "t", "vx", "vy", "theta", "phi"];
+
+fn values(r: &Row) -> [f64; 9] {
+    [r.alpha, r.beta, r.v0, r.eps, r.t, r.vx, r.vy, r.theta, r.phi]
+}
+
+/// Rows as text, `sep` between values, `open`/`close` around each row, one row per line.
+fn format_block(rows: &[Row], open: &[u8], sep: &[u8], close: &[u8]) -> Vec<u8> {
+    let chunks: Vec<Vec<u8>> = rows
+        .par_chunks(4096)
+        .map(|chunk| {
+            let mut buf = Vec::with_capacity(chunk.len() * 160);
+            let mut number = ryu::Buffer::new();
+            for r in chunk {
+                buf.extend_from_slice(open);
+                for (i, x) in values(r).iter().enumerate() {
+                    if i > 0 {
+                        buf.extend_from_slice(sep);
+                    }
+                    // -0 as 0; values are finite (the solutions and the simulator refuse the rest).
+                    let text = if *x == 0.0 { "0" } else { number.format(*x) };
+                    buf.extend_from_slice(text.as_bytes());
+                }
+                buf.extend_from_slice(close);
+            }
+            buf
+        })
+        .collect();
+    chunks.concat()
+}
+
+/// Writes rows as they come: a header, then blocks in order.
+pub trait RowWriter {
+    /// The next rows, in grid order.
+    fn rows(&mut self, rows: &[Row]) -> io::Result<()>;
+    /// After the last block.
+    fn finish(&mut self) -> io::Result<()>;
+}
+
+/// CSV: a header line, one line per row.
+pub struct CsvWriter<W: Write> {
+    out: W,
+}
+
+impl<W: Write> CsvWriter<W> {
+    /// Writes the header.
+    pub fn new(mut out: W) -> io::Result<Self> {
+        writeln!(out, "{}", COLUMNS.join(","))?;
+        Ok(Self { out })
+    }
+}
+
+impl<W: Write> RowWriter for CsvWriter<W> {
+    fn rows(&mut self, rows: &[Row]) -> io::Result<()> {
+        self.out.write_all(&format_block(rows, b"", b",", b"\n"))
+    }
+    fn finish(&mut self) -> io::Result<()> {
+        self.out.flush()
+    }
+}
+
+/// JSON: `{"source": ..., "columns": [...], "rows": [[...], ...]}`.
+pub struct JsonWriter<W: Write> {
+    out: W,
+    first: bool,
+}
+
+impl<W: Write> JsonWriter<W> {
+    /// Writes the opening; `source` describes what was evaluated.
+    pub fn new(mut out: W, source: &str) -> io::Result<Self> {
+        let quoted: Vec<String> = COLUMNS.iter().map(|c| format!("\"{c}\"")).collect();
+        let source = source.replace('\\', "/").replace('"', "'");
+        write!(out, "{{\"source\": \"{source}\", \"columns\": [{}], \"rows\": [", quoted.join(", "))?;
+        Ok(Self { out, first: true })
+    }
+}
+
+impl<W: Write> RowWriter for JsonWriter<W> {
+    fn rows(&mut self, rows: &[Row]) -> io::Result<()> {
+        if rows.is_empty() {
+            return Ok(());
+        }
+        // Every row opens with ",\n  [" but the document's first, which opens with "\n  [".
+        let block = format_block(rows, b",\n  [", b", ", b"]");
+        let skip = if self.first { 1 } else { 0 };
+        self.first = false;
+        self.out.write_all(&block[skip..])
+    }
+    fn finish(&mut self) -> io::Result<()> {
+        self.out.write_all(b"\n]}\n")?;
+        self.out.flush()
+    }
+}
