@@ -268,3 +268,44 @@ fn a_torque_module_of_the_sleigh_converges_to_its_simulation_under_that_torque()
         assert!(slope(e) > 3.5, "{name}: errors {e:?}, slope {} (order 3 predicts >= 4)", slope(e));
     }
 }
+
+#[test]
+fn a_module_of_two_shapes_gaits_converges_to_the_simulation_under_both() {
+    let dir = scratch("two-shapes");
+    let d = dir.to_str().unwrap();
+    let wrote = ok(&[
+        "codegen",
+        "--model",
+        "snakeboard",
+        "--gait",
+        "psi = sin(t)",
+        "--gait",
+        "phi = sin(t) + 1/2*cos(2*t)",
+        "--lang",
+        "python",
+        "--order",
+        "3",
+        "--at",
+        "jb=1/3,jr=1/10,jw=1/100",
+        "--out",
+        d,
+    ]);
+    assert!(wrote.contains("snakeboard_angle_gait.py"), "{wrote}");
+    let text = std::fs::read_to_string(dir.join("snakeboard_angle_gait.py")).unwrap();
+    assert!(text.contains("def coefficients(vx0):") && text.contains("def psi(") && text.contains("def phi("));
+    assert!(text.contains(r#"--gait "psi = sin(t)" --gait "phi = sin(t) + 1/2*cos(2*t)""#), "the command records both");
+    let errors = python_errors(
+        &dir,
+        "snakeboard_angle_gait",
+        "0.5",
+        [0.2, 0.1],
+        5.0,
+        "snakeboard",
+        "0.5",
+        &["--gait", "psi = sin(t)", "--gait", "phi = sin(t) + 1/2*cos(2*t)"],
+    );
+    for (name, e) in ["vx", "theta"].iter().zip(errors) {
+        eprintln!("snakeboard module {name}: errors {e:?}, slope {:.2}", slope(e));
+        assert!(e[1] < 1e-3 && slope(e) > 3.5, "{name}: errors {e:?}, slope {} (order 3 predicts >= 4)", slope(e));
+    }
+}

@@ -39,9 +39,10 @@ pub struct CodegenArgs {
     at: Option<String>,
     /// The driven shape's motion, the syntax of `expand --gait` ("phi = sin(t) + 1/3*sin(3*t)"):
     /// the module holds that gait's series (the twistcar's file unless --model is given; its
-    /// speed argument is then vx0). The module is named ..._gait.
+    /// speed argument is then vx0). Repeat it to drive several shapes, one gait each. The module
+    /// is named ..._gait.
     #[arg(long, value_name = "SHAPE = G(t)")]
-    gait: Option<String>,
+    gait: Vec<String>,
     /// Output language.
     #[arg(long, value_enum)]
     lang: Option<LangArg>,
@@ -109,10 +110,10 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
         let input = args.input.unwrap_or(InputKind::Angle);
         let phi0 = args.phi0.unwrap_or(Phi0::Zero);
         let order = args.order.unwrap_or(4);
-        if args.at.is_some() && args.model.is_none() && args.gait.is_none() {
+        if args.at.is_some() && args.model.is_none() && args.gait.is_empty() {
             return Err(CliError::usage("--at fixes values of a model's module: give --model (or --gait)"));
         }
-        if let Some(m) = crate::gait_arg::model_for(args.model.as_deref(), args.gait.is_some()) {
+        if let Some(m) = crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty()) {
             let configuration = crate::expand_cmd::configuration(phi0);
             let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
             let file = model_module(args, m, lang(l), input, configuration, order, &dir)?;
@@ -156,18 +157,18 @@ fn model_module(
     dir: &std::path::Path,
 ) -> Result<twistcar_codegen::GeneratedFile, CliError> {
     let torque = input == InputKind::Torque;
-    if torque && args.gait.is_some() {
+    if torque && !args.gait.is_empty() {
         return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
     }
     let file = crate::model_arg::load_model(model)?;
-    let gait = args.gait.as_deref().map(|g| crate::gait_arg::parse_gait(g, &file.shapes)).transpose()?;
+    let gaits = crate::gait_arg::parse_gaits(&args.gait, &file.shapes)?;
     let mut source = ModelSource {
         model: &file,
         configuration,
         order,
         full: args.mode == Some(ModeArg::Full),
         point: Default::default(),
-        gait: gait.clone(),
+        gaits: gaits.clone(),
         torque,
     };
     let speed = source.speed_name();
@@ -207,7 +208,7 @@ fn model_module(
     if let Some(a) = &args.at {
         command.push_str(&format!(" --at {a}"));
     }
-    if let Some(g) = &gait {
+    for g in &gaits {
         command.push_str(&format!(" --gait \"{g}\""));
     }
     command.push_str(&format!(" --out {}", dir.display()));

@@ -9,10 +9,10 @@
 use crate::ir::{CodegenError, Module, ModuleSpec};
 use std::collections::HashMap;
 use twistcar_algebra::{EpsSeries, PoissonSeries, Rational, RationalFunction};
-use twistcar_model::{reduce, reduce_general, ModelFile};
+use twistcar_model::{reduce, reduce_general, reduce_general_moving, ModelFile};
 use twistcar_perturb::{
-    expand_angle, expand_general_gait, expand_general_gait_at, expand_general_torque, expand_general_torque_at,
-    expand_torque, waveform_text, Configuration, Gait, Series, TorqueMode, V0, VX0,
+    expand_angle, expand_general_gait, expand_general_gait_at, expand_general_gaits, expand_general_torque,
+    expand_general_torque_at, expand_torque, waveform_text, Configuration, Gait, Series, TorqueMode, V0, VX0,
 };
 
 /// A model's expansion to generate code from.
@@ -28,9 +28,10 @@ pub struct ModelSource<'a> {
     pub full: bool,
     /// Values fixed before generating (parameters, the initial speed); the rest stay arguments.
     pub point: HashMap<String, Rational>,
-    /// The driven shape's motion, where it is not ε sin t (always through the general reduction).
-    pub gait: Option<Gait>,
-    /// The torque τ = ε sin t on the first shape is the input (`gait` is then `None`).
+    /// The shapes' motions, one gait each, where they are not the first shape's ε sin t (always
+    /// through the general reduction; several shapes through the one with every shape moving).
+    pub gaits: Vec<Gait>,
+    /// The torque τ = ε sin t on the first shape is the input (`gaits` is then empty).
     pub torque: bool,
 }
 
@@ -38,7 +39,7 @@ impl ModelSource<'_> {
     /// Whether the model takes the paper's reduction (and its speed v0) rather than the general one
     /// (vx0): paper-form models under the sine input.
     pub fn paper_form(&self) -> bool {
-        self.gait.is_none() && self.model.to_body_frame().is_ok()
+        self.gaits.is_empty() && self.model.to_body_frame().is_ok()
     }
 
     /// The initial-speed name of this model's expansion: v0 (paper form) or vx0.
@@ -63,7 +64,7 @@ impl ModelSource<'_> {
             .collect();
         let stem = if stem.starts_with(|c: char| c.is_ascii_alphabetic()) { stem } else { format!("model_{stem}") };
         let full = if self.full { "_full" } else { "" };
-        let gait = if self.gait.is_some() { "_gait" } else { "" };
+        let gait = if self.gaits.is_empty() { "" } else { "_gait" };
         let pi = if self.configuration == Configuration::RollerRacer { "_pi" } else { "" };
         let input = if self.torque { "torque" } else { "angle" };
         format!("{stem}_{input}{gait}{full}{pi}")
@@ -90,7 +91,10 @@ impl ModelSource<'_> {
             .filter(|p| !self.point.contains_key(p))
             .collect();
         let shape = &model.shapes[0];
-        let motion = self.gait.as_ref().map_or("sin t".to_string(), |g| format!("({})", waveform_text(&g.waveform)));
+        let motion_of =
+            |s: &str| self.gaits.iter().find(|g| g.shape == s).map(|g| format!("({})", waveform_text(&g.waveform)));
+        let first_only = self.gaits.iter().all(|g| g.shape == *shape);
+        let motion = motion_of(shape).unwrap_or_else(|| if first_only { "sin t".into() } else { "0".into() });
         let shape_description = format!("Driven shape angle {shape} - {shape}0 = eps {motion}");
         let mut rates = None;
         let torque_description = format!("Torque tau on {shape} (the input)");
@@ -123,13 +127,18 @@ impl ModelSource<'_> {
         } else {
             let reduction = reduce_general(model).map_err(|e| err(&e))?;
             let sine = Gait::sine(&reduction.shape);
-            let gait = self.gait.as_ref().unwrap_or(&sine);
+            let gait = self.gaits.first().filter(|_| self.gaits.len() == 1 && first_only).unwrap_or(&sine);
             let c = self.configuration;
-            let e = match (self.torque, self.point.is_empty()) {
-                (false, true) => expand_general_gait(&reduction, c, gait, self.order, &mut |_, _| {}),
-                (false, false) => expand_general_gait_at(&reduction, c, gait, self.order, &self.point, &mut |_, _| {}),
-                (true, true) => expand_general_torque(&reduction, c, self.order, &mut |_, _| {}),
-                (true, false) => expand_general_torque_at(&reduction, c, self.order, &self.point, &mut |_, _| {}),
+            let point = (!self.point.is_empty()).then_some(&self.point);
+            let e = match (self.torque, point) {
+                (false, _) if !first_only || self.gaits.len() > 1 => {
+                    let moving = reduce_general_moving(model).map_err(|e| err(&e))?;
+                    expand_general_gaits(&moving, c, &self.gaits, self.order, point, &mut |_, _| {})
+                }
+                (false, None) => expand_general_gait(&reduction, c, gait, self.order, &mut |_, _| {}),
+                (false, Some(p)) => expand_general_gait_at(&reduction, c, gait, self.order, p, &mut |_, _| {}),
+                (true, None) => expand_general_torque(&reduction, c, self.order, &mut |_, _| {}),
+                (true, Some(p)) => expand_general_torque_at(&reduction, c, self.order, p, &mut |_, _| {}),
             }
             .map_err(|e| err(&e))?;
             let e = if self.full { e } else { e.steady() };
@@ -144,14 +153,20 @@ impl ModelSource<'_> {
                 (
                     shape.clone(),
                     if self.torque { format!("Shape angle {shape} - {shape}0") } else { shape_description },
-                    e.phi,
-                ),
-                (
-                    "tau".into(),
-                    if self.torque { torque_description } else { format!("Torque tau on {shape} the motion needs") },
-                    e.tau,
+                    e.phi.clone(),
                 ),
             ]
+            .into_iter()
+            .chain(e.other_shapes.iter().map(|(s, series)| {
+                let m = motion_of(s).unwrap_or_else(|| "0".into());
+                (s.clone(), format!("Driven shape angle {s} = eps {m}"), series.clone())
+            }))
+            .chain([(
+                "tau".into(),
+                if self.torque { torque_description } else { format!("Torque tau on {shape} the motion needs") },
+                e.tau,
+            )])
+            .collect()
         };
         // Values the expansion kept symbolic (the paper's v0, say) are substituted now.
         let at = |s: &Series| -> Result<Series, CodegenError> {
@@ -181,6 +196,20 @@ impl ModelSource<'_> {
         };
         let input = if self.torque {
             format!("the torque input tau = eps sin t on {shape} about {shape}0 = {}", self.configuration.phi0_name())
+        } else if !first_only || self.gaits.len() > 1 {
+            let each: Vec<String> = self
+                .gaits
+                .iter()
+                .map(|g| {
+                    let s0 = if g.shape == *shape && self.configuration == Configuration::RollerRacer {
+                        "pi + "
+                    } else {
+                        ""
+                    };
+                    format!("{} = {s0}eps ({})", g.shape, waveform_text(&g.waveform))
+                })
+                .collect();
+            format!("the shape inputs {}", each.join(", "))
         } else {
             format!(
                 "the shape input {shape} = {}eps {motion}",

@@ -23,7 +23,7 @@ fn the_twistcar_file_gives_the_built_in_modules_coefficients() {
             order: 4,
             full: false,
             point: HashMap::new(),
-            gait: None,
+            gaits: Vec::new(),
             torque: false,
         };
         let from_file = source.module("test").unwrap();
@@ -53,7 +53,7 @@ fn the_twistcar_files_torque_modules_are_the_built_in_ones() {
             order: 3,
             full,
             point: HashMap::new(),
-            gait: None,
+            gaits: Vec::new(),
             torque: true,
         };
         let from_file = source.module("test").unwrap();
@@ -76,7 +76,7 @@ fn a_point_fixes_its_values_and_leaves_the_other_arguments_symbolic() {
         order: 2,
         full: false,
         point: HashMap::new(),
-        gait: None,
+        gaits: Vec::new(),
         torque: false,
     };
     let all = symbolic.module("test").unwrap();
