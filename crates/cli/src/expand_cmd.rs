@@ -129,8 +129,14 @@ pub fn reduce_cmd(args: &ReduceArgs, out: &mut dyn Write) -> Result<(), CliError
         Some(m) => {
             let file = crate::model_arg::load_model(m)?;
             if file.to_body_frame().is_err() {
-                // Not of the paper's form: the general reduction, driven by the first shape.
-                let g = twistcar_model::reduce_general(&file).map_err(|e| CliError::usage(e.to_string()))?;
+                // Not of the paper's form: the general reduction, driven by the first shape, with
+                // every shape moving where there are several (as gaits drive them).
+                let g = if file.shapes.len() > 1 {
+                    twistcar_model::reduce_general_moving(&file)
+                } else {
+                    twistcar_model::reduce_general(&file)
+                }
+                .map_err(|e| CliError::usage(e.to_string()))?;
                 let text = match args.format {
                     TableFormat::Text => twistcar_model::general_text(&g),
                     TableFormat::Latex => twistcar_model::general_latex(&g),

@@ -91,11 +91,18 @@ pub fn general_json(r: &GeneralReduction) -> serde_json::Value {
         .zip(&r.rates)
         .map(|(v, f)| (momentum_name(v), serde_json::Value::String(f.to_string())))
         .collect();
+    let mut variables = serde_json::json!({"cos_phi": format!("cos({})", r.shape), "sin_phi": format!("sin({})", r.shape), "phidot": format!("d{}/dt", r.shape), "phiddot": format!("d2{}/dt2", r.shape)});
+    for (s, [c, si, rate, acceleration]) in &r.others {
+        variables[c] = serde_json::json!(format!("cos({s})"));
+        variables[si] = serde_json::json!(format!("sin({s})"));
+        variables[rate] = serde_json::json!(format!("d{s}/dt"));
+        variables[acceleration] = serde_json::json!(format!("d2{s}/dt2"));
+    }
     serde_json::json!({
         "model": r.model_name,
         "reduction": "general",
         "shape": r.shape,
-        "variables": {"cos_phi": format!("cos({})", r.shape), "sin_phi": format!("sin({})", r.shape), "phidot": format!("d{}/dt", r.shape), "phiddot": format!("d2{}/dt2", r.shape)},
+        "variables": variables,
         "momenta": r.free.iter().map(|v| momentum_name(v)).collect::<Vec<_>>(),
         "body": body,
         "rates": rates,
