@@ -177,6 +177,11 @@ fn model_runs_refuse_what_does_not_apply() {
             ],
             "--gait is a shape motion",
         ),
+        (vec!["expand", "--torque", "phi = sin(t)"], "give --input torque"),
+        (
+            vec!["expand", "--model", "snakeboard", "--input", "torque", "--torque", "phi = sin(t)"],
+            "acts on the first shape, psi",
+        ),
         (vec!["expand", "--model", "twistcar-dissipative", "--order", "2"], "not a relative equilibrium"),
         (vec!["expand", "--mode", "full"], "--mode applies to --input torque, and to models with damping"),
         (vec!["expand", "--model", "sleigh-oscillator", "--order", "5"], "--at"),
@@ -386,6 +391,44 @@ fn torque_input_on_models_converges_to_the_simulation_in_both_modes() {
     ]);
     let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!((doc["input"].as_str(), doc["mode"].as_str()), (Some("torque"), Some("steady")));
+    // Any torque waveform (--torque, the --gait syntax): the series converge to the simulation
+    // under that torque, and the JSON records it.
+    let report = stdout(&[
+        "verify",
+        "--model",
+        "sleigh-oscillator",
+        "--input",
+        "torque",
+        "--torque",
+        "psi = sin(t) + 1/2*cos(2*t)",
+        "--orders",
+        "1,2,3",
+        "--format",
+        "json",
+    ]);
+    let doc: serde_json::Value = serde_json::from_str(&report).unwrap();
+    let fits = doc["fits"].as_array().unwrap();
+    assert_eq!(fits.len(), 2 * 3 * 2);
+    assert!(fits.iter().all(|f| f["agrees"] == true), "{report}");
+    assert!(doc["notes"].to_string().contains("tau = eps*(sin(t) + 1/2*cos(2*t)) on psi"), "{report}");
+    let json = stdout(&[
+        "expand",
+        "--model",
+        "sleigh-oscillator",
+        "--input",
+        "torque",
+        "--torque",
+        "psi = cos(t)",
+        "--order",
+        "1",
+        "--at",
+        "ib=1/12,mp=1/4,b=1/2,r=1/4,vx0=0",
+        "--format",
+        "json",
+    ]);
+    let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(doc["torque"]["psi"], "cos(t)");
+    assert!(doc["series"]["tau"].to_string().contains("\"trig\":\"cos\""), "{json}");
     // The twistcar's own file takes the paper's torque path: the built-in output, byte for byte.
     assert_eq!(
         stdout(&["expand", "--model", "twistcar", "--input", "torque", "--order", "3", "--format", "json"]),

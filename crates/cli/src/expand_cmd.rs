@@ -105,6 +105,11 @@ pub struct ExpandArgs {
     /// about --phi0, the others about 0, and shapes without a gait are held there.
     #[arg(long, value_name = "SHAPE = G(t)")]
     gait: Vec<String>,
+    /// With --input torque: the torque's waveform on the first shape, tau = eps*g(t), in the
+    /// --gait syntax ("phi = sin(t) + 1/3*sin(3*t)") [default: sin(t)]. Expanded through the
+    /// general reduction, so a point names vx0, also for the twistcar.
+    #[arg(long, value_name = "SHAPE = G(t)")]
+    torque: Option<String>,
 }
 
 fn write(out: &mut dyn Write, text: &str) -> Result<(), CliError> {
@@ -265,8 +270,8 @@ pub(crate) fn general_expansion(
     let sine = twistcar_perturb::Gait::sine(&reduction.shape);
     let whole = at.filter(|p| model.parameters.iter().all(|n| p.contains_key(n)));
     let kind = match (&input, whole) {
-        (GeneralMotion::Torque, Some(_)) => ExpansionKind::GeneralTorqueAtPoint,
-        (GeneralMotion::Torque, None) => ExpansionKind::GeneralTorqueSymbolic,
+        (GeneralMotion::Torque | GeneralMotion::TorqueGait(_), Some(_)) => ExpansionKind::GeneralTorqueAtPoint,
+        (GeneralMotion::Torque | GeneralMotion::TorqueGait(_), None) => ExpansionKind::GeneralTorqueSymbolic,
         (GeneralMotion::Gaits(_), None) if reduction.free.len() > 1 => ExpansionKind::GeneralSymbolicTwoMomenta,
         (GeneralMotion::Gaits(_), _) => ExpansionKind::Angle,
         (GeneralMotion::Gait(_), None) if reduction.free.len() > 1 => ExpansionKind::GeneralSymbolicTwoMomenta,
@@ -281,6 +286,9 @@ pub(crate) fn general_expansion(
             twistcar_perturb::expand_general_torque_at(&reduction, c, order, p, &mut tick)
         }
         (GeneralMotion::Torque, None) => twistcar_perturb::expand_general_torque(&reduction, c, order, &mut tick),
+        (GeneralMotion::TorqueGait(g), p) => {
+            twistcar_perturb::expand_general_torque_gait(&reduction, c, g, order, p, &mut tick)
+        }
         (GeneralMotion::Gait(g), Some(p)) => {
             twistcar_perturb::expand_general_gait_at(&reduction, c, g.unwrap_or(&sine), order, p, &mut tick)
         }
@@ -306,6 +314,8 @@ pub(crate) enum GeneralMotion<'a> {
     Gaits(&'a [twistcar_perturb::Gait]),
     /// τ = ε sin t.
     Torque,
+    /// τ = ε g(t), g the gait's waveform, on the first shape.
+    TorqueGait(&'a twistcar_perturb::Gait),
 }
 
 /// Computes the twistcar's angle expansion with progress on a terminal.
@@ -388,6 +398,8 @@ struct Computed<'a> {
     gaits: &'a [twistcar_perturb::Gait],
     /// The general reduction under torque input, and which solution is kept.
     general_torque: Option<TorqueMode>,
+    /// The torque's waveform, where it is not sin t.
+    torque_gait: Option<&'a twistcar_perturb::Gait>,
 }
 
 /// Either symbolic coefficients or their exact values at a point.
@@ -461,19 +473,28 @@ fn basis_rate_text(
 /// `twistcar expand`.
 pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError> {
     // A gait other than sin t goes through the general reduction, the twistcar's too.
-    let model_name = crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty());
+    let model_name = crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty() || args.torque.is_some());
     let model = model_name.map(crate::model_arg::load_model).transpose()?;
     if args.input == InputKind::Torque && !args.gait.is_empty() {
-        return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
+        return Err(CliError::usage(
+            "--gait is a shape motion: it applies to --input angle (--torque gives a torque's)",
+        ));
+    }
+    if args.input != InputKind::Torque && args.torque.is_some() {
+        return Err(CliError::usage("--torque is the torque input's waveform: give --input torque"));
     }
     let gaits = match &model {
         Some(m) => crate::gait_arg::parse_gaits(&args.gait, &m.shapes)?,
         None => Vec::new(),
     };
+    let torque_gait = match (&args.torque, &model) {
+        (Some(t), Some(m)) => Some(crate::gait_arg::parse_torque(t, &m.shapes)?),
+        _ => None,
+    };
     // Models the paper's reduction takes (one shape, two constraints, no damping) keep its v0;
-    // every other model, and every gait, goes through the general reduction, from its initial
-    // forward speed vx0.
-    let general = model.as_ref().filter(|m| !gaits.is_empty() || m.to_body_frame().is_err());
+    // every other model, and every gait or torque waveform, goes through the general reduction,
+    // from its initial forward speed vx0.
+    let general = model.as_ref().filter(|m| !gaits.is_empty() || torque_gait.is_some() || m.to_body_frame().is_err());
     if args.input == InputKind::Angle && args.mode != ModeArg::Steady && general.is_none() {
         return Err(CliError::usage(
             "--mode applies to --input torque, and to models with damping (the twistcar's angle input has no transient)",
@@ -494,7 +515,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
     };
     if let Some(m) = general {
         let motion = match (args.input, crate::gait_arg::first_shape_gait(&gaits, &m.shapes)) {
-            (InputKind::Torque, _) => GeneralMotion::Torque,
+            (InputKind::Torque, _) => torque_gait.as_ref().map_or(GeneralMotion::Torque, GeneralMotion::TorqueGait),
             (InputKind::Angle, Some(g)) => GeneralMotion::Gait(Some(g)),
             (InputKind::Angle, None) if gaits.is_empty() => GeneralMotion::Gait(None),
             (InputKind::Angle, None) => GeneralMotion::Gaits(&gaits),
@@ -512,6 +533,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             basis_rates: (args.mode == ModeArg::Full && expansion.has_transients()).then_some(&expansion.rates),
             gaits: &gaits,
             general_torque: (args.input == InputKind::Torque).then(|| args.mode.torque_mode()),
+            torque_gait: torque_gait.as_ref(),
         };
         let text = render(&computed, args.format, &at)?;
         return write(out, &text);
@@ -545,6 +567,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                 basis_rates: None,
                 gaits: &[],
                 general_torque: None,
+                torque_gait: None,
             }
         }
         InputKind::Torque => {
@@ -569,6 +592,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                 basis_rates: None,
                 gaits: &[],
                 general_torque: None,
+                torque_gait: None,
             }
         }
     };
@@ -644,6 +668,9 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
             if let Some(mode) = e.general_torque {
                 doc["mode"] = serde_json::json!(mode.name());
             }
+            if let Some(g) = e.torque_gait {
+                doc["torque"] = serde_json::json!({ g.shape.clone(): twistcar_perturb::waveform_text(&g.waveform) });
+            }
             if let Some((l, mode)) = e.torque {
                 doc["mode"] = serde_json::json!(mode.name());
                 doc["linearization"] = linearization_json(l, at)?;
@@ -657,8 +684,9 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                     let first = e.quantities.get(3).map_or("phi", |(n, _)| n.as_str());
                     let mut h = match (e.gaits, e.general_torque) {
                         (_, Some(mode)) => format!(
-                            "# {}, torque tau = eps*sin(t) on the shape about {first} = {}, {} solution, through eps^{}; x[k] is the coefficient of eps^k\n",
+                            "# {}, torque tau = eps*{} on the shape about {first} = {}, {} solution, through eps^{}; x[k] is the coefficient of eps^k\n",
                             e.model,
+                            e.torque_gait.map_or("sin(t)".to_string(), |g| format!("({})", twistcar_perturb::waveform_text(&g.waveform))),
                             e.configuration.phi0_name(),
                             mode.name(),
                             e.order

@@ -22,6 +22,18 @@ pub(crate) fn parse_gaits(texts: &[String], shapes: &[String]) -> Result<Vec<Gai
     Ok(gaits)
 }
 
+/// `--torque`: a torque waveform on the first shape, in the `--gait` syntax.
+pub(crate) fn parse_torque(text: &str, shapes: &[String]) -> Result<Gait, CliError> {
+    let g = Gait::parse(text, shapes).map_err(|e| CliError::usage(format!("--torque: {e}")))?;
+    if g.shape != shapes[0] {
+        return Err(CliError::usage(format!(
+            "--torque: the torque input acts on the first shape, {}, not on {}",
+            shapes[0], g.shape
+        )));
+    }
+    Ok(g)
+}
+
 /// The single gait of the first shape, where that is all that is given (the single-shape path).
 pub(crate) fn first_shape_gait<'a>(gaits: &'a [Gait], shapes: &[String]) -> Option<&'a Gait> {
     match gaits {

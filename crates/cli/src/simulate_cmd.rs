@@ -79,6 +79,10 @@ pub struct SimulateArgs {
     /// shapes of a model, one gait each; shapes without one are held at C (the first) or 0.
     #[arg(long, value_name = "SHAPE = G(t)", conflicts_with_all = ["harmonics", "waveform", "phase"])]
     pub(crate) gait: Vec<String>,
+    /// Torque input as a waveform on the first shape, in the --gait syntax: tau = A*g(omega t),
+    /// A the --amplitude (eps), e.g. "phi = sin(t) + 1/3*sin(3*t)".
+    #[arg(long, value_name = "SHAPE = G(t)", conflicts_with_all = ["harmonics", "waveform", "phase", "gait"])]
+    pub(crate) torque: Option<String>,
     /// Mass at p (kg), > 0.
     #[arg(long, default_value_t = Vehicle::NOMINAL.m, allow_negative_numbers = true)]
     pub(crate) m: f64,
@@ -275,6 +279,13 @@ impl SimulateArgs {
                 });
             }
             signal = signals.remove(0);
+        }
+        if let Some(text) = &self.torque {
+            if self.input != InputKind::Torque {
+                return Err(CliError::usage("--torque is the torque input's waveform: give --input torque"));
+            }
+            let g = crate::gait_arg::parse_torque(text, shapes)?;
+            signal = twistcar_verify::gait_signal(&g, 0.0, amplitude, self.omega);
         }
         if let Some(h) = &self.harmonics {
             match &mut signal.shape {

@@ -47,6 +47,10 @@ pub struct VerifyArgs {
     /// shapes, one gait each (the others held at their operating angle).
     #[arg(long, value_name = "SHAPE = G(t)")]
     gait: Vec<String>,
+    /// With --input torque: the torque's waveform on the first shape, tau = eps*g(t), in the
+    /// --gait syntax; through the general reduction (the twistcar's file unless --model is given).
+    #[arg(long, value_name = "SHAPE = G(t)")]
+    torque: Option<String>,
     /// Which input.
     #[arg(long, value_enum, default_value_t = crate::expand_cmd::InputKind::Angle)]
     input: crate::expand_cmd::InputKind,
@@ -163,13 +167,16 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
             crate::number_text(t_end)
         )));
     }
-    if args.at.is_some() && args.model.is_none() && args.gait.is_empty() {
+    if args.torque.is_some() && !torque {
+        return Err(CliError::usage("--torque is the torque input's waveform: give --input torque"));
+    }
+    if args.at.is_some() && args.model.is_none() && args.gait.is_empty() && args.torque.is_none() {
         return Err(CliError::usage("--at names points of a model: give --model (or --gait)"));
     }
     if torque && !args.gait.is_empty() {
         return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
     }
-    let model = crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty())
+    let model = crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty() || args.torque.is_some())
         .map(crate::model_arg::load_model)
         .transpose()?;
     let gaits = match &model {
@@ -178,7 +185,11 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     };
     // The paper's reduction where it applies (its v0 in the points), else the general one (vx0);
     // a gait always takes the general one.
-    let paper = model.as_ref().filter(|m| gaits.is_empty() && m.to_body_frame().is_ok());
+    let torque_gait = match (&args.torque, &model) {
+        (Some(t), Some(m)) => Some(crate::gait_arg::parse_torque(t, &m.shapes)?),
+        _ => None,
+    };
+    let paper = model.as_ref().filter(|m| gaits.is_empty() && torque_gait.is_none() && m.to_body_frame().is_ok());
     let reduced = match paper {
         Some(m) => Some(crate::model_arg::reduced(m)?),
         None => None,
@@ -201,7 +212,7 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let report = if let (Some(m), Some(points), Some(r)) = (&model, &model_points, reduction) {
         let sine = twistcar_perturb::Gait::sine(&m.shapes[0]);
         let input = match (torque, crate::gait_arg::first_shape_gait(&gaits, &m.shapes)) {
-            (true, _) => twistcar_verify::ModelInput::Torque(mode),
+            (true, _) => twistcar_verify::ModelInput::Torque(mode, torque_gait.as_ref()),
             (false, Some(g)) => twistcar_verify::ModelInput::Gait(g),
             (false, None) if gaits.is_empty() => twistcar_verify::ModelInput::Gait(&sine),
             (false, None) => twistcar_verify::ModelInput::Gaits(&gaits),

@@ -29,6 +29,8 @@ pub enum GeneralInput {
     Gaits(Vec<Gait>),
     /// The torque τ = ε sin t on the shape.
     Torque,
+    /// The torque τ = ε g(t) on the shape, g the gait's waveform.
+    TorqueGait(Gait),
 }
 
 /// The expansion of a model's motion, each quantity through ε^order.

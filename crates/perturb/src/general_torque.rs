@@ -1,5 +1,6 @@
-//! The torque-input expansion of any model's [`GeneralReduction`]: τ = ε sin t on the first
-//! shape (the others held at 0), from a relative equilibrium with the shape at s0 = 0 or π.
+//! The torque-input expansion of any model's [`GeneralReduction`]: τ = ε sin t (or ε g(t), any
+//! exact trig polynomial) on the first shape (the others held at 0), from a relative equilibrium
+//! with the shape at s0 = 0 or π.
 //!
 //! The reduction gives the torque the motion needs, τ = a(s) s̈ + b(s, ṡ, p), and the momenta's
 //! rates ṗ = f(s, ṡ, s̈, p). With s̈ = (τ − b)/a the state z = (p, s − s0, ṡ) obeys a first-order
@@ -26,8 +27,53 @@ pub fn expand_general_torque(
     order: usize,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralExpansion, GeneralExpansionError> {
-    let (w, mu) = expand_general_torque_in::<FactoredFraction>(reduction, configuration, order, None, progress)?;
+    let sine = PoissonSeries::sin(1);
+    let (w, mu) = expand_general_torque_in::<FactoredFraction>(reduction, configuration, &sine, order, None, progress)?;
     Ok(assemble(reduction, configuration, GeneralInput::Torque, order, w, mu))
+}
+
+/// The expansion under τ = ε g(t) on the first shape, g the `torque` gait's waveform (its shape
+/// must be the first), symbolic or at `point` (parameters and vx0 as exact constants).
+pub fn expand_general_torque_gait(
+    reduction: &GeneralReduction,
+    configuration: Configuration,
+    torque: &crate::gait::Gait,
+    order: usize,
+    point: Option<&HashMap<String, Rational>>,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<GeneralExpansion, GeneralExpansionError> {
+    if torque.shape != reduction.shape {
+        return Err(GeneralExpansionError::Gait(format!(
+            "the torque acts on the first shape, {}, not on {}",
+            reduction.shape, torque.shape
+        )));
+    }
+    let input = GeneralInput::TorqueGait(torque.clone());
+    match point {
+        None => {
+            let (w, mu) = expand_general_torque_in::<FactoredFraction>(
+                reduction,
+                configuration,
+                &torque.waveform,
+                order,
+                None,
+                progress,
+            )?;
+            Ok(assemble(reduction, configuration, input, order, w, mu))
+        }
+        Some(p) => {
+            let at = reduction.at_parameters(p)?;
+            let (w, mu) = expand_general_torque_in::<RationalFunction>(
+                &at,
+                configuration,
+                &torque.waveform,
+                order,
+                p.get(VX0).cloned(),
+                progress,
+            )?;
+            Ok(assemble(reduction, configuration, input, order, w, mu))
+        }
+    }
 }
 
 /// [`expand_general_torque`] at a parameter point (and vx0, if given), with exact constants.
@@ -39,8 +85,15 @@ pub fn expand_general_torque_at(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralExpansion, GeneralExpansionError> {
     let at = reduction.at_parameters(point)?;
-    let (w, mu) =
-        expand_general_torque_in::<RationalFunction>(&at, configuration, order, point.get(VX0).cloned(), progress)?;
+    let sine = PoissonSeries::sin(1);
+    let (w, mu) = expand_general_torque_in::<RationalFunction>(
+        &at,
+        configuration,
+        &sine,
+        order,
+        point.get(VX0).cloned(),
+        progress,
+    )?;
     Ok(assemble(reduction, configuration, GeneralInput::Torque, order, w, mu))
 }
 
@@ -89,10 +142,12 @@ fn at_base(
     Ok(r)
 }
 
-/// The expansion over a working coefficient field: [s − s0, θ, v_x, v_y, θ̇, τ] and the basis rates.
+/// The expansion over a working coefficient field under τ = ε `torque`(t): [s − s0, θ, v_x, v_y,
+/// θ̇, τ] and the basis rates.
 pub fn expand_general_torque_in<C: ExpansionCoeff>(
     reduction: &GeneralReduction,
     configuration: Configuration,
+    torque: &PoissonSeries<Rational>,
     order: usize,
     vx0: Option<Rational>,
     progress: &mut dyn FnMut(usize, usize),
@@ -146,7 +201,13 @@ pub fn expand_general_torque_in<C: ExpansionCoeff>(
     let flow = LinearFlow::new(a, &names)
         .map_err(|e| GeneralExpansionError::BaseMotion(format!("{}: torque input: {e}", reduction.model_name)))?;
     let mu = flow.rates().clone();
-    let tau: SeriesOver<C> = EpsSeries::new(vec![PoissonSeries::zero(), PoissonSeries::sin(1)], n);
+    let tau: SeriesOver<C> = EpsSeries::new(
+        vec![
+            PoissonSeries::zero(),
+            torque.map(|q| C::from_polynomial(twistcar_algebra::Polynomial::constant(q.clone()))),
+        ],
+        n,
+    );
     // z's coefficients by order, z_0 the base state.
     let mut z: Vec<Vec<PoissonSeries<C>>> = base
         .iter()

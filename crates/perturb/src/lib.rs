@@ -34,7 +34,9 @@ pub use general_angle::{
     expand_general_gait_at, expand_general_gaits, GeneralExpansion, GeneralExpansionError, GeneralInput, ShapeMotion,
     VX0,
 };
-pub use general_torque::{expand_general_torque, expand_general_torque_at, expand_general_torque_in};
+pub use general_torque::{
+    expand_general_torque, expand_general_torque_at, expand_general_torque_gait, expand_general_torque_in,
+};
 pub use linear_flow::{LinearFlow, LinearFlowError};
 pub use series::{
     angle_input_series, at_point, canonical, eval_polynomial, eval_shape, gait_input_series, taylor_in_x,

@@ -8,8 +8,8 @@ use twistcar_algebra::Rational;
 use twistcar_model::{reduce_general_moving, GeneralReduction, ModelFile, ReducedEquations};
 use twistcar_numeric::{simulate_matrix_vehicle, InputSignal, IntegratorOptions, MatrixRunSpec, ShapeInput};
 use twistcar_perturb::{
-    at_point, expand_angle, expand_general_gait_at, expand_general_gaits, expand_general_torque_at, expand_torque_at,
-    Configuration, Gait, Series, TorqueMode,
+    at_point, expand_angle, expand_general_gait_at, expand_general_gaits, expand_general_torque_at,
+    expand_general_torque_gait, expand_torque_at, Configuration, Gait, Series, TorqueMode,
 };
 
 /// A parameter point of a model: each declared parameter and the reduced speed v0, exact, in
@@ -50,9 +50,9 @@ pub enum ModelInput<'a> {
     /// Several shapes' angles, one gait each (the first about s0, the others about 0; shapes
     /// without a gait held there), through the reduction with every shape moving.
     Gaits(&'a [Gait]),
-    /// The torque τ = ε sin t on it; `Full` from the base state, `Steady` with the simulation
-    /// started where the steady series starts.
-    Torque(TorqueMode),
+    /// The torque τ = ε sin t on it (or ε g(t), g the given gait's waveform); `Full` from the base
+    /// state, `Steady` with the simulation started where the steady series starts.
+    Torque(TorqueMode, Option<&'a Gait>),
 }
 
 /// One point's series, symbolic coefficients evaluated later: v_x, θ, the driven shape s − s0,
@@ -141,7 +141,13 @@ pub fn verify_model(
                 rates: [0.0; 2],
             });
         }
-        (ModelReduction::Paper(r), ModelInput::Torque(mode)) => {
+        (ModelReduction::Paper(_), ModelInput::Torque(_, Some(_))) => {
+            return Err(VerifyError::Request(
+                "the paper's reduction expands tau = eps sin t only: verify a torque waveform through the general reduction"
+                    .into(),
+            ))
+        }
+        (ModelReduction::Paper(r), ModelInput::Torque(mode, None)) => {
             for p in points {
                 let e = expand_torque_at(r, config, mode, n, &p.exact(), &mut |_, _| {})
                     .map_err(|e| VerifyError::from(e).at(&p.label()))?;
@@ -166,8 +172,11 @@ pub fn verify_model(
                         Some(&p.exact()),
                         &mut |_, _| {},
                     ),
-                    ModelInput::Torque(mode) => expand_general_torque_at(r, config, n, &p.exact(), &mut |_, _| {})
-                        .map(|e| if mode == TorqueMode::Steady { e.steady() } else { e }),
+                    ModelInput::Torque(mode, torque) => match torque {
+                        None => expand_general_torque_at(r, config, n, &p.exact(), &mut |_, _| {}),
+                        Some(g) => expand_general_torque_gait(r, config, g, n, Some(&p.exact()), &mut |_, _| {}),
+                    }
+                    .map(|e| if mode == TorqueMode::Steady { e.steady() } else { e }),
                 }
                 .map_err(|e| VerifyError::from(e).at(&p.label()))?;
                 let rates = rates_at(&e.rates, p)?;
@@ -255,7 +264,7 @@ pub fn verify_model(
         let e = expansion_of(index(p));
         // The value at t = 0 of a series: its eps^0 term from the base state, all of it for the
         // steady torque solution (which starts off the base state).
-        let whole = matches!(input, ModelInput::Torque(TorqueMode::Steady));
+        let whole = matches!(input, ModelInput::Torque(TorqueMode::Steady, _));
         let start = |s: &Series| -> Result<f64, VerifyError> {
             let order = if whole { n } else { 0 };
             Ok(eval(&exact_at(&s.truncate(order), p)?, order, eps, 0.0, e.rates))
@@ -279,8 +288,12 @@ pub fn verify_model(
         let (shape_input, velocities_initial) = match input {
             ModelInput::Gait(gait) => (ShapeInput::Angles(angles(&[gait])), vec![]),
             ModelInput::Gaits(gaits) => (ShapeInput::Angles(angles(&gaits.iter().collect::<Vec<_>>())), vec![]),
-            ModelInput::Torque(_) => {
+            ModelInput::Torque(_, torque) => {
                 let (angle, rate) = if whole { (start(&e.shape)?, start(&e.shape_rate)?) } else { (0.0, 0.0) };
+                let signal = match torque {
+                    None => InputSignal::sine(0.0, eps, 1.0, 0.0),
+                    Some(g) => crate::gait_signal(g, 0.0, eps, 1.0),
+                };
                 let mut velocities = Vec::new();
                 if whole {
                     for (k, series) in &e.free {
@@ -289,7 +302,7 @@ pub fn verify_model(
                 }
                 (
                     ShapeInput::Torques {
-                        torques: std::iter::once(InputSignal::sine(0.0, eps, 1.0, 0.0))
+                        torques: std::iter::once(signal)
                             .chain((1..model.shapes.len()).map(|_| InputSignal::constant(0.0)))
                             .collect(),
                         shapes_initial: std::iter::once(config.phi0() + angle)
@@ -368,7 +381,14 @@ pub fn verify_model(
             ));
             ("angle", None)
         }
-        ModelInput::Torque(mode) => {
+        ModelInput::Torque(mode, torque) => {
+            if let Some(g) = torque {
+                notes.push(format!(
+                    "torque: tau = eps*({}) on {}, the same input in the series and the simulation",
+                    twistcar_perturb::waveform_text(&g.waveform),
+                    g.shape
+                ));
+            }
             if mode == TorqueMode::Steady {
                 notes.push(
                     "steady: the series without its transients, the simulation started where it starts \
