@@ -483,14 +483,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
     if args.input != InputKind::Torque && args.torque.is_some() {
         return Err(CliError::usage("--torque is the torque input's waveform: give --input torque"));
     }
-    let gaits = match &model {
-        Some(m) => crate::gait_arg::parse_gaits(&args.gait, &m.shapes)?,
-        None => Vec::new(),
-    };
-    let torque_gait = match (&args.torque, &model) {
-        (Some(t), Some(m)) => Some(crate::gait_arg::parse_torque(t, &m.shapes)?),
-        _ => None,
-    };
+    let (gaits, torque_gait) = crate::gait_arg::shape_inputs(model.as_ref(), &args.gait, args.torque.as_ref())?;
     // Models the paper's reduction takes (one shape, two constraints, no damping) keep its v0;
     // every other model, and every gait or torque waveform, goes through the general reduction,
     // from its initial forward speed vx0.

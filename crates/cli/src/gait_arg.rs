@@ -34,6 +34,19 @@ pub(crate) fn parse_torque(text: &str, shapes: &[String]) -> Result<Gait, CliErr
     Ok(g)
 }
 
+/// The repeated `--gait` flags and the `--torque` flag read against the loaded model (none
+/// without one): the shapes' gaits and the torque's waveform.
+pub(crate) fn shape_inputs(
+    model: Option<&twistcar_model::ModelFile>,
+    gaits: &[String],
+    torque: Option<&String>,
+) -> Result<(Vec<Gait>, Option<Gait>), CliError> {
+    match model {
+        Some(m) => Ok((parse_gaits(gaits, &m.shapes)?, torque.map(|t| parse_torque(t, &m.shapes)).transpose()?)),
+        None => Ok((Vec::new(), None)),
+    }
+}
+
 /// The single gait of the first shape, where that is all that is given (the single-shape path).
 pub(crate) fn first_shape_gait<'a>(gaits: &'a [Gait], shapes: &[String]) -> Option<&'a Gait> {
     match gaits {

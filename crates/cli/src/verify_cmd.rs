@@ -179,16 +179,9 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let model = crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty() || args.torque.is_some())
         .map(crate::model_arg::load_model)
         .transpose()?;
-    let gaits = match &model {
-        Some(m) => crate::gait_arg::parse_gaits(&args.gait, &m.shapes)?,
-        None => Vec::new(),
-    };
+    let (gaits, torque_gait) = crate::gait_arg::shape_inputs(model.as_ref(), &args.gait, args.torque.as_ref())?;
     // The paper's reduction where it applies (its v0 in the points), else the general one (vx0);
-    // a gait always takes the general one.
-    let torque_gait = match (&args.torque, &model) {
-        (Some(t), Some(m)) => Some(crate::gait_arg::parse_torque(t, &m.shapes)?),
-        _ => None,
-    };
+    // a gait or a torque waveform always takes the general one.
     let paper = model.as_ref().filter(|m| gaits.is_empty() && torque_gait.is_none() && m.to_body_frame().is_ok());
     let reduced = match paper {
         Some(m) => Some(crate::model_arg::reduced(m)?),
