@@ -183,6 +183,11 @@ fn model_runs_refuse_what_does_not_apply() {
             "acts on the first shape, psi",
         ),
         (vec!["expand", "--model", "twistcar-dissipative", "--order", "2"], "not a relative equilibrium"),
+        // A partial point is refused before any work, naming what it leaves out.
+        (
+            vec!["expand", "--model", "twistcar-dissipative", "--order", "2", "--at", "vx0=0,cr=1/10"],
+            "no value for alpha, beta, cf",
+        ),
         (vec!["expand", "--mode", "full"], "--mode applies to --input torque, and to models with damping"),
         (vec!["expand", "--model", "sleigh-oscillator", "--order", "5"], "--at"),
         (vec!["expand", "--model", "sleigh-oscillator", "--at", "ib=1/12,v0=1"], "unknown name 'v0'"),

@@ -6,7 +6,7 @@
 //! numerators and one rational content, so that no operation normalizes a rational; it converts
 //! to a canonical [`RationalFunction`] when the computation is done.
 
-use crate::gcd::display_factors;
+use crate::display::display_factors;
 use crate::intpoly::IntPolynomial;
 use crate::poly::Polynomial;
 use crate::ratfun::RationalFunction;
@@ -54,6 +54,7 @@ fn factor_id(f: &Polynomial) -> usize {
             _ => None,
         }
     });
+    crate::known_factors::register(f);
     b.factors.push(Factor { poly: f.clone(), int, root });
     b.factors.len() - 1
 }

@@ -10,9 +10,9 @@
 //! faster on the few-variable, small-coefficient inputs of perturbation expansions, where the
 //! PRS suffers coefficient-degree swell.
 
+use crate::modular::certainly_coprime;
 use crate::poly::Polynomial;
 use crate::ring::Rational;
-use num_traits::{Signed, Zero};
 
 /// The GCD, normalized: coprime integer coefficients and a positive leading coefficient;
 /// gcd(0, 0) = 0 and gcd(p, 0) = normalized p.
@@ -39,6 +39,10 @@ fn gcd_nonzero(a: &Polynomial, b: &Polynomial) -> Polynomial {
     }
     if a == b {
         return a.clone();
+    }
+    // Most GCDs asked for are 1; a few univariate images mod a prime usually prove it.
+    if certainly_coprime(a, b) {
+        return Polynomial::one();
     }
     if let Some((h, _, _)) = crate::heugcd::heu_gcd(a, b) {
         return h.rational_primitive().1;
@@ -85,17 +89,43 @@ pub(crate) fn gcd_prs(a: &Polynomial, b: &Polynomial) -> Polynomial {
 
 /// The content of `p` with respect to `x`: the normalized GCD of its coefficients in x.
 pub fn content_in(p: &Polynomial, x: &str) -> Polynomial {
-    let coeffs = p.coefficients_in(x);
-    let mut it = coeffs.iter().filter(|c| !c.is_zero());
-    let Some(first) = it.next() else { return Polynomial::zero() };
-    let mut g = first.rational_primitive().1;
-    for c in it {
+    if p.is_zero() {
+        return Polynomial::zero();
+    }
+    // gcd(m·a, m·b) = m·gcd(a, b): the monomial part first, by exponents alone (x^k never divides
+    // a coefficient in x, so x's exponent is 0 there).
+    let m = {
+        let all = p.monomial_content();
+        let xs = Polynomial::var(x).pow(all.degree_in(x));
+        all.div_exact(&xs).expect("a power of x divides the monomial content")
+    };
+    let mut coeffs: Vec<Polynomial> = p
+        .coefficients_in(x)
+        .into_iter()
+        .filter(|c| !c.is_zero())
+        .map(|c| c.div_exact(&m).expect("the monomial content divides every coefficient"))
+        .collect();
+    // The GCD is the same in any order; from the smallest coefficient it stays small, a
+    // certificate usually shows it is 1, and a small g usually divides the rest outright.
+    coeffs.sort_by_key(Polynomial::len);
+    let mut g = coeffs[0].rational_primitive().1;
+    for c in &coeffs[1..] {
         if g.is_constant() {
             break;
         }
-        g = gcd_nonzero(&g, &c.rational_primitive().1);
+        if certainly_coprime(c, &g) {
+            g = Polynomial::one();
+            break;
+        }
+        if c.div_exact(&g).is_none() {
+            g = gcd_nonzero(&g, &c.rational_primitive().1);
+        }
     }
-    g
+    if m.is_constant() {
+        g
+    } else {
+        &m * &g
+    }
 }
 
 /// (content in x, primitive part in x) with p = content · primitive part up to a rational unit;
@@ -183,7 +213,7 @@ pub fn square_free(p: &Polynomial) -> (Rational, Vec<(Polynomial, u32)>) {
     (c, merge_equal(out))
 }
 
-fn merge_equal(list: Vec<(Polynomial, u32)>) -> Vec<(Polynomial, u32)> {
+pub(crate) fn merge_equal(list: Vec<(Polynomial, u32)>) -> Vec<(Polynomial, u32)> {
     let mut out: Vec<(Polynomial, u32)> = Vec::new();
     for (q, e) in list {
         if let Some(slot) = out.iter_mut().find(|(r, _)| *r == q) {
@@ -202,11 +232,43 @@ fn square_free_into(f: &Polynomial, out: &mut Vec<(Polynomial, u32)>) {
     let x = f.variables()[0].clone();
     let (cont, pp) = content_and_primitive(f, &x);
     square_free_into(&cont, out);
-    // Yun's algorithm in x on the primitive part.
-    let dp = pp.derivative(&x);
-    let a0 = gcd(&pp, &dp);
+    out.extend(yun(&pp, &x));
+}
+
+/// The square-free decomposition [(a₁, 1), (a₂, 2), …] (constant parts left out) of `pp`,
+/// primitive in x and normalized: aᵢ is the product of the irreducible factors of multiplicity i.
+fn yun(pp: &Polynomial, x: &str) -> Vec<(Polynomial, u32)> {
+    if pp.is_constant() {
+        return vec![];
+    }
+    let dp = pp.derivative(x);
+    if let Some(h) = repeated_part_from_contents(pp, x, &dp) {
+        // h = gcd(pp, pp') = Π a_i^(i−1), small: its own decomposition [(b_j, j)] gives
+        // a_(j+1) = b_j, and a₁ = pp / (h · Π b_j).
+        let parts = yun(&h, x);
+        let mut radical = h.clone();
+        for (b, _) in &parts {
+            radical = &radical * b;
+        }
+        let a1 = pp.div_exact(&radical).expect("h times its radical divides pp").rational_primitive().1;
+        let mut out = Vec::with_capacity(parts.len() + 1);
+        if !a1.is_constant() {
+            out.push((a1, 1));
+        }
+        out.extend(parts.into_iter().map(|(b, j)| (b, j + 1)));
+        return out;
+    }
+    if let Some(parts) = yun_by_known_factors(pp, x) {
+        return parts;
+    }
+    let a0 = gcd(pp, &dp);
+    if a0.is_constant() {
+        // Square-free: Yun's loop below would give exactly pp (c = pp, d = 0).
+        return vec![(pp.clone(), 1)];
+    }
+    let mut out = Vec::new();
     let mut c = pp.div_exact(&a0).expect("gcd divides");
-    let mut d = &dp.div_exact(&a0).expect("gcd divides") - &c.derivative(&x);
+    let mut d = &dp.div_exact(&a0).expect("gcd divides") - &c.derivative(x);
     let mut i = 1;
     while !c.is_constant() {
         let a = gcd(&c, &d);
@@ -214,71 +276,96 @@ fn square_free_into(f: &Polynomial, out: &mut Vec<(Polynomial, u32)>) {
             out.push((a.clone(), i));
         }
         c = c.div_exact(&a).expect("gcd divides");
-        d = &d.div_exact(&a).expect("gcd divides") - &c.derivative(&x);
+        d = &d.div_exact(&a).expect("gcd divides") - &c.derivative(x);
         i += 1;
     }
+    out
 }
 
-/// A factorization good for printing: square-free parts, monomial factors pulled out, and each
-/// part split further by contents in each variable. Factors are normalized to have a positive
-/// constant term where they have one (`1 - alpha` rather than `alpha - 1`), the sign moving to
-/// the constant.
-pub fn display_factors(p: &Polynomial) -> (Rational, Vec<(Polynomial, u32)>) {
-    let (mut c, sf) = square_free(p);
-    let mut out: Vec<(Polynomial, u32)> = Vec::new();
-    for (q, e) in sf {
-        for part in split_by_contents(&q) {
-            out.push((part, e));
+/// The decomposition of a large `pp` that is, up to a square-free rest, a product of powers of
+/// known factors ([`crate::known_factors`]; the denominators of expansions are), proved by certificates: the
+/// factors found are square-free and pairwise coprime and the rest is square-free and coprime
+/// to them, so each irreducible factor's multiplicity is its factor's exponent. None: not shown.
+fn yun_by_known_factors(pp: &Polynomial, x: &str) -> Option<Vec<(Polynomial, u32)>> {
+    const LARGE: usize = 64;
+    if pp.len() < LARGE {
+        return None;
+    }
+    let mut rest = pp.clone();
+    let mut found: Vec<(Polynomial, u32)> = Vec::new();
+    // x itself is a factor a polynomial primitive in x may have (a monomial content in x).
+    let candidates = std::iter::once(Polynomial::var(x)).chain(crate::known_factors::known_factors());
+    for q in candidates {
+        // A factor free of x cannot divide a polynomial primitive in x.
+        if q.degree_in(x) == 0 {
+            continue;
+        }
+        let mut m = 0;
+        while let Some(r) = rest.div_exact(&q) {
+            rest = r;
+            m += 1;
+        }
+        if m > 0 {
+            found.push((q, m));
         }
     }
-    for (q, e) in out.iter_mut() {
-        // With a constant term, make it positive; without, make the first printed term (highest
-        // total degree) positive.
-        let k = q.constant_term();
-        let k = if k.is_zero() {
-            let top = q.total_degree();
-            q.terms.iter().find(|(x, _)| x.iter().sum::<u32>() == top).map(|(_, c)| c.clone()).unwrap_or(k)
-        } else {
-            k
-        };
-        if k.is_negative() {
-            *q = q.neg();
-            if *e % 2 == 1 {
-                c = -c;
-            }
+    if found.is_empty() || found.iter().all(|(_, m)| *m == 1) && rest.is_constant() {
+        // Nothing repeated to find this way; the direct path is as cheap.
+        return None;
+    }
+    let square_free = |q: &Polynomial| {
+        let d = q.derivative(x);
+        !d.is_zero() && crate::modular::certainly_coprime(q, &d)
+    };
+    let coprime = |a: &Polynomial, b: &Polynomial| crate::modular::certainly_coprime(a, b);
+    let rest_ok = rest.is_constant() || (square_free(&rest) && found.iter().all(|(q, _)| coprime(&rest, q)));
+    let found_ok =
+        found.iter().enumerate().all(|(i, (q, _))| square_free(q) && found[i + 1..].iter().all(|(r, _)| coprime(q, r)));
+    if !(rest_ok && found_ok) {
+        return None;
+    }
+    let top = found.iter().map(|(_, m)| *m).max().unwrap_or(1);
+    let mut out = Vec::new();
+    for i in 1..=top {
+        let mut a = if i == 1 && !rest.is_constant() { rest.clone() } else { Polynomial::one() };
+        for (q, _) in found.iter().filter(|(_, m)| *m == i) {
+            a = &a * q;
+        }
+        if !a.is_constant() {
+            out.push((a.rational_primitive().1, i));
         }
     }
-    out.sort_by(|a, b| {
-        let key = |f: &Polynomial| (f.len() > 1, f.total_degree(), f.to_string());
-        key(&a.0).cmp(&key(&b.0)).then(a.1.cmp(&b.1))
-    });
-    (c, merge_equal(out))
+    Some(out)
 }
 
-fn split_by_contents(q: &Polynomial) -> Vec<Polynomial> {
-    if q.is_constant() {
-        return vec![];
+/// gcd(pp, pp') for pp primitive in x, found from the contents of pp in its other variables
+/// and proved: every repeated factor free of some variable v is a repeated factor of the (small)
+/// content in v, so h = lcm over v of gcd(c_v, ∂c_v/∂x) is the GCD whenever pp/h and pp'/h are
+/// certified coprime (gcd(pp, pp') = h · gcd(pp/h, pp'/h)). None: not shown (or h = 1), and
+/// the caller computes the GCD of the large pair itself.
+fn repeated_part_from_contents(pp: &Polynomial, x: &str, dp: &Polynomial) -> Option<Polynomial> {
+    // Small inputs: the direct GCD is cheap.
+    const LARGE: usize = 64;
+    if pp.len() < LARGE || dp.is_zero() {
+        return None;
     }
-    // Monomial factors (single variables) first.
-    for v in q.variables() {
-        let min = q.terms.iter().map(|(e, _)| e[q.vars.binary_search(v).unwrap()]).min().unwrap_or(0);
-        if min > 0 {
-            let x = Polynomial::var(v);
-            let rest = q.div_exact(&x.pow(min)).expect("monomial divides");
-            let mut out = vec![x; min as usize];
-            out.extend(split_by_contents(&rest.rational_primitive().1));
-            return out;
+    let mut h = Polynomial::one();
+    for v in pp.variables().iter().filter(|v| v.as_str() != x) {
+        let c = content_in(pp, v);
+        if c.degree_in(x) < 2 {
+            continue;
+        }
+        let hv = gcd(&c, &c.derivative(x));
+        if !hv.is_constant() {
+            let common = gcd(&h, &hv);
+            h = (&h * &hv).div_exact(&common).expect("the gcd divides the product").rational_primitive().1;
         }
     }
-    for v in q.variables() {
-        let (c, pp) = content_and_primitive(q, v);
-        if !c.is_constant() {
-            let mut out = split_by_contents(&c);
-            out.extend(split_by_contents(&pp));
-            return out;
-        }
+    if h.is_constant() {
+        return None;
     }
-    vec![q.rational_primitive().1]
+    let (p1, d1) = (pp.div_exact(&h)?, dp.div_exact(&h)?);
+    certainly_coprime(&p1, &d1).then_some(h)
 }
 
 #[cfg(test)]
@@ -319,6 +406,79 @@ mod tests {
             if let Some(h) = heu {
                 assert_eq!(h, prs, "gcd({a}, {b})");
             }
+        }
+    }
+
+    /// The square-free decomposition as Yun's algorithm alone computes it (the shortcuts of
+    /// `yun` removed; the GCD itself is tested against the PRS above): the reference the
+    /// shortcuts must reproduce exactly.
+    fn reference_square_free(p: &Polynomial) -> (Rational, Vec<(Polynomial, u32)>) {
+        fn into(f: &Polynomial, out: &mut Vec<(Polynomial, u32)>) {
+            if f.is_constant() {
+                return;
+            }
+            let x = f.variables()[0].clone();
+            let (cont, pp) = content_and_primitive(f, &x);
+            into(&cont, out);
+            let dp = pp.derivative(&x);
+            let a0 = gcd(&pp, &dp);
+            let mut c = pp.div_exact(&a0).unwrap();
+            let mut d = &dp.div_exact(&a0).unwrap() - &c.derivative(&x);
+            let mut i = 1;
+            while !c.is_constant() {
+                let a = gcd(&c, &d);
+                if !a.is_constant() {
+                    out.push((a.clone(), i));
+                }
+                c = c.div_exact(&a).unwrap();
+                d = &d.div_exact(&a).unwrap() - &c.derivative(&x);
+                i += 1;
+            }
+        }
+        let (c, f) = p.rational_primitive();
+        let mut out = Vec::new();
+        into(&f, &mut out);
+        out.sort_by_key(|a| (a.0.total_degree(), a.0.to_string()));
+        (c, merge_equal(out))
+    }
+
+    use proptest::prelude::*;
+
+    /// Up to four terms in alpha, beta, v0, often free of one of them (so that it shows in a
+    /// content).
+    fn small_polynomial() -> impl Strategy<Value = Polynomial> {
+        (prop::collection::vec((prop::collection::vec(0u32..=2, 3), -4i64..=4), 2..=4), 0usize..5).prop_map(
+            |(terms, free)| {
+                Polynomial::from_monomials(terms.into_iter().map(|(mut e, c)| {
+                    if free < 3 {
+                        e[free] = 0;
+                    }
+                    (["alpha", "beta", "v0"].iter().copied().zip(e).collect::<Vec<(&str, u32)>>(), rational(c, 1))
+                }))
+            },
+        )
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 40, .. ProptestConfig::default() })]
+
+        /// Products of powers, large enough (>= 64 terms) to take the shortcuts (contents,
+        /// known factors, certificates), decompose exactly as Yun's algorithm alone does.
+        #[test]
+        fn shortcuts_give_yuns_decomposition(
+            parts in prop::collection::vec((small_polynomial(), 1u32..=3), 2..=4),
+            learn in any::<bool>(),
+        ) {
+            let mut p = Polynomial::one();
+            for (q, e) in &parts {
+                p = &p * &q.pow(*e);
+            }
+            prop_assume!(!p.is_zero());
+            if learn {
+                crate::known_factors::learn(parts.iter().map(|(q, _)| q));
+            }
+            prop_assert_eq!(square_free(&p), reference_square_free(&p), "{}", p);
+            crate::known_factors::forget_learned();
         }
     }
 }

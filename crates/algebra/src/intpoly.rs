@@ -49,7 +49,18 @@ impl IntPolynomial {
     pub fn to_polynomial(&self, content: &Rational) -> Polynomial {
         Polynomial::from_parts(
             self.vars.clone(),
-            self.terms.iter().map(|(e, c)| (e.clone(), Rational::from_integer(c.clone()) * content)).collect(),
+            self.terms
+                .iter()
+                .map(|(e, c)| {
+                    // An integer content needs no normalization.
+                    let v = if content.is_integer() {
+                        Rational::from_integer(times(c, content.numer()))
+                    } else {
+                        Rational::from_integer(c.clone()) * content
+                    };
+                    (e.clone(), v)
+                })
+                .collect(),
         )
     }
     fn embed(&self, vars: &Arc<Vec<String>>) -> Self {

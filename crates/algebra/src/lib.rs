@@ -26,11 +26,13 @@
 //! ```
 
 #![warn(missing_docs)]
+mod display;
 mod eps;
 mod factored;
 mod gcd;
 mod heugcd;
 mod intpoly;
+mod known_factors;
 mod limits;
 mod modular;
 mod parse;
@@ -40,9 +42,10 @@ mod print;
 mod ratfun;
 mod ring;
 
+pub use display::{clear_display_factors, display_factors, prepare_display_factors, PreparedDisplay};
 pub use eps::EpsSeries;
 pub use factored::FactoredFraction;
-pub use gcd::{content_and_primitive, content_in, display_factors, gcd, square_free};
+pub use gcd::{content_and_primitive, content_in, gcd, square_free};
 pub use limits::{CallRule, Limits};
 pub use parse::{input_window, parse_expr, CallFn, Expr, ParseError, MAX_NESTING, MAX_NUMBER_DIGITS};
 pub use poisson::{rate_text, rate_value, PoissonKey, PoissonSeries, Rate, Trig};

@@ -10,13 +10,22 @@
 //! back to the exact GCD.
 
 use crate::intpoly::IntPolynomial;
+use crate::poly::Polynomial;
 use num_bigint::{BigInt, Sign};
 
 /// The Mersenne prime 2⁶¹ − 1.
 const P: u64 = (1 << 61) - 1;
 
+/// a·b mod P for a, b < P, by the Mersenne identity 2⁶¹ ≡ 1 (no 128-bit division).
 fn mul(a: u64, b: u64) -> u64 {
-    ((a as u128 * b as u128) % P as u128) as u64
+    let x = a as u128 * b as u128;
+    let r = (x as u64 & P) + (x >> 61) as u64;
+    let r = (r & P) + (r >> 61);
+    if r >= P {
+        r - P
+    } else {
+        r
+    }
 }
 
 fn sub(a: u64, b: u64) -> u64 {
@@ -45,37 +54,84 @@ fn inv(a: u64) -> u64 {
 
 /// c mod P, for any sign.
 fn reduce(c: &BigInt) -> u64 {
-    let (sign, digits) = c.to_u64_digits();
-    // 2⁶⁴ ≡ 8 (mod 2⁶¹ − 1).
-    let r = digits.iter().rev().fold(0u64, |acc, &d| ((acc as u128 * 8 + (d % P) as u128) % P as u128) as u64);
-    if sign == Sign::Minus {
+    // Σ dᵢ 2⁶⁴ⁱ with 2⁶⁴ ≡ 8 (mod 2⁶¹ − 1), least significant digit first (no allocation).
+    let mut r = 0u64;
+    let mut place = 1u64;
+    for d in c.iter_u64_digits() {
+        r = (r + mul(d % P, place)) % P;
+        place = mul(place, 8);
+    }
+    if c.sign() == Sign::Minus {
         sub(0, r)
     } else {
         r
     }
 }
 
-/// The image of `a` as a univariate polynomial (coefficients by degree) in the variable named
-/// `x`, every other variable set by `value`.
-fn image(a: &IntPolynomial, x: &str, value: &dyn Fn(&str) -> u64) -> Vec<u64> {
-    let xi = a.vars.iter().position(|v| v == x);
-    let deg = xi.map_or(0, |i| a.terms.iter().map(|(e, _)| e[i]).max().unwrap_or(0)) as usize;
-    let mut out = vec![0u64; deg + 1];
-    let points: Vec<u64> = a.vars.iter().map(|v| value(v)).collect();
-    for (e, c) in &a.terms {
-        let mut term = reduce(c);
-        for (j, &k) in e.iter().enumerate() {
-            if Some(j) != xi && k > 0 {
-                term = mul(term, pow(points[j], k as u64));
+/// A polynomial's terms with their coefficients mod P.
+pub(crate) struct Image<'a> {
+    vars: &'a [String],
+    terms: Vec<(&'a [u32], u64)>,
+}
+
+/// A polynomial seen through its coefficients mod P: integer or rational ones (a rational
+/// whose denominator is 0 mod P has no residue, and then nothing is certified).
+pub(crate) trait Residues {
+    /// The terms mod P, or None where a coefficient has no residue.
+    fn residues(&self) -> Option<Image<'_>>;
+}
+
+impl Residues for IntPolynomial {
+    fn residues(&self) -> Option<Image<'_>> {
+        Some(Image { vars: &self.vars, terms: self.terms.iter().map(|(e, c)| (e.as_slice(), reduce(c))).collect() })
+    }
+}
+
+impl Residues for Polynomial {
+    fn residues(&self) -> Option<Image<'_>> {
+        let terms = self
+            .terms
+            .iter()
+            .map(|(e, c)| {
+                let n = reduce(c.numer());
+                match reduce(c.denom()) {
+                    0 => None,
+                    1 => Some((e.as_slice(), n)),
+                    d => Some((e.as_slice(), mul(n, inv(d)))),
+                }
+            })
+            .collect::<Option<Vec<_>>>()?;
+        Some(Image { vars: &self.vars, terms })
+    }
+}
+
+impl Image<'_> {
+    fn degree_in(&self, i: usize) -> u32 {
+        self.terms.iter().map(|(e, _)| e[i]).max().unwrap_or(0)
+    }
+
+    /// The univariate image (coefficients by degree) in the variable named `x`, every other
+    /// variable set by `value`.
+    fn univariate(&self, x: &str, value: &dyn Fn(&str) -> u64) -> Vec<u64> {
+        let xi = self.vars.iter().position(|v| v == x);
+        let deg = xi.map_or(0, |i| self.degree_in(i)) as usize;
+        let mut out = vec![0u64; deg + 1];
+        let points: Vec<u64> = self.vars.iter().map(|v| value(v)).collect();
+        for (e, c) in &self.terms {
+            let mut term = *c;
+            for (j, &k) in e.iter().enumerate() {
+                if Some(j) != xi && k > 0 {
+                    term = mul(term, pow(points[j], k as u64));
+                }
             }
+            let d = xi.map_or(0, |i| e[i] as usize);
+            out[d] = (out[d] + term) % P;
         }
-        let d = xi.map_or(0, |i| e[i] as usize);
-        out[d] = (out[d] + term) % P;
+        while out.len() > 1 && out.last() == Some(&0) {
+            out.pop();
+        }
+        out
     }
-    while out.len() > 1 && out.last() == Some(&0) {
-        out.pop();
-    }
-    out
 }
 
 /// Degree of gcd(a, b) over GF(P), both given by coefficients; None when both are zero.
@@ -113,33 +169,33 @@ fn next(state: &mut u64) -> u64 {
 }
 
 /// True only if gcd(a, f) is certainly constant (see the module docs); false means "not shown".
-pub(crate) fn certainly_coprime(a: &IntPolynomial, f: &IntPolynomial) -> bool {
-    if a.is_zero() || f.is_zero() {
+pub(crate) fn certainly_coprime(a: &dyn Residues, f: &dyn Residues) -> bool {
+    let (Some(a), Some(f)) = (a.residues(), f.residues()) else { return false };
+    if a.terms.is_empty() || f.terms.is_empty() {
         return false;
     }
-    let names: Vec<&String> =
-        f.vars.iter().enumerate().filter(|(i, _)| f.terms.iter().any(|(e, _)| e[*i] > 0)).map(|(_, v)| v).collect();
+    let names: Vec<(&String, u32)> =
+        f.vars.iter().enumerate().map(|(i, v)| (v, f.degree_in(i))).filter(|(_, d)| *d > 0).collect();
     if names.is_empty() {
         // f is a nonzero constant.
         return true;
     }
     let mut state = 0x2026_1216u64;
-    'variables: for x in names {
+    'variables: for (x, deg_f) in names {
         for _attempt in 0..3 {
-            let mut values: Vec<(String, u64)> = Vec::new();
+            let mut values: Vec<(&String, u64)> = Vec::new();
             for v in a.vars.iter().chain(f.vars.iter()) {
-                if v != x && !values.iter().any(|(n, _)| n == v) {
-                    values.push((v.clone(), next(&mut state)));
+                if v != x && !values.iter().any(|(n, _)| *n == v) {
+                    values.push((v, next(&mut state)));
                 }
             }
-            let value = |v: &str| values.iter().find(|(n, _)| n == v).map_or(0, |(_, r)| *r);
-            let fi = image(f, x, &value);
-            let deg_f = f.terms.iter().map(|(e, _)| e[f.vars.iter().position(|v| v == x).expect("x of f")]).max();
-            if fi.len() - 1 != deg_f.unwrap_or(0) as usize {
+            let value = |v: &str| values.iter().find(|(n, _)| n.as_str() == v).map_or(0, |(_, r)| *r);
+            let fi = f.univariate(x, &value);
+            if fi.len() - 1 != deg_f as usize {
                 // The leading coefficient vanished at this point: try another.
                 continue;
             }
-            match gcd_degree(image(a, x, &value), fi) {
+            match gcd_degree(a.univariate(x, &value), fi) {
                 Some(0) => continue 'variables,
                 _ => return false,
             }

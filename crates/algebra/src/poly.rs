@@ -301,6 +301,12 @@ impl Polynomial {
         if q.is_zero() {
             return Self::zero();
         }
+        if q.is_one() {
+            return self.clone();
+        }
+        if (-q).is_one() {
+            return self.neg();
+        }
         Self { vars: self.vars.clone(), terms: self.terms.iter().map(|(e, c)| (e.clone(), c * q)).collect() }
     }
 
@@ -396,6 +402,9 @@ impl Polynomial {
         if let Some(c) = other.as_constant() {
             return Some(self.scale(&c.recip()));
         }
+        if self == other {
+            return Some(Self::one());
+        }
         let (a, b) = Self::unify(self, other);
         let n = a.vars.len();
         if b.terms.len() == 1 {
@@ -407,12 +416,25 @@ impl Polynomial {
                 if (0..n).any(|k| e[k] < be[k]) {
                     return None;
                 }
-                q.push(((0..n).map(|k| e[k] - be[k]).collect::<Exponents>(), c * &inv));
+                let c = if inv.is_one() { c.clone() } else { c * &inv };
+                q.push(((0..n).map(|k| e[k] - be[k]).collect::<Exponents>(), c));
             }
             return Some(Self { vars: a.vars.clone(), terms: q }.trimmed());
         }
         if let Some(q) = a.div_linear(&b) {
             return q;
+        }
+        // Integer operands divide over ℤ without normalizing a rational; for a primitive divisor
+        // a failure there is a failure over ℚ too (Gauss).
+        if let (Some(ia), Some(ib)) = (
+            crate::intpoly::IntPolynomial::from_integer_polynomial(&a),
+            crate::intpoly::IntPolynomial::from_integer_polynomial(&b),
+        ) {
+            match ia.div_exact(&ib) {
+                Some(q) => return Some(q.to_polynomial(&Rational::one()).trimmed()),
+                None if ib.content().is_one() => return None,
+                None => {}
+            }
         }
         // Only shared variables can divide: a quick degree check rejects most non-divisors.
         for k in 0..n {
@@ -454,6 +476,24 @@ impl Polynomial {
         Some(Self { vars: b.vars.clone(), terms: q }.trimmed())
     }
 
+    /// The monic monomial GCD of the terms: x^min(e) over all terms (1 for zero).
+    pub fn monomial_content(&self) -> Self {
+        let n = self.vars.len();
+        let mut min: Option<Exponents> = None;
+        for (e, _) in &self.terms {
+            match &mut min {
+                None => min = Some(e.clone()),
+                Some(m) => (0..n).for_each(|k| m[k] = m[k].min(e[k])),
+            }
+        }
+        match min {
+            Some(m) if m.iter().any(|x| *x > 0) => {
+                Self { vars: self.vars.clone(), terms: vec![(m, Rational::one())] }.trimmed()
+            }
+            _ => Self::one(),
+        }
+    }
+
     /// ∂self/∂var.
     pub fn derivative(&self, var: &str) -> Self {
         let Some(i) = self.var_index(var) else { return Self::zero() };
@@ -464,7 +504,14 @@ impl Polynomial {
             .map(|(e, c)| {
                 let mut ne = e.clone();
                 ne[i] -= 1;
-                (ne, c * Rational::from_integer(BigInt::from(e[i])))
+                // An integer coefficient times the exponent needs no normalization.
+                let k = BigInt::from(e[i]);
+                let d = if c.denom().is_one() {
+                    Rational::from_integer(c.numer() * k)
+                } else {
+                    c * Rational::from_integer(k)
+                };
+                (ne, d)
             })
             .collect();
         Self::from_parts(self.vars.clone(), terms)
@@ -660,19 +707,37 @@ impl Polynomial {
         }
         let mut den_lcm = BigInt::one();
         for (_, c) in &self.terms {
-            den_lcm = den_lcm.lcm(c.denom());
+            if !c.denom().is_one() {
+                den_lcm = den_lcm.lcm(c.denom());
+            }
         }
+        let scaled: Vec<BigInt> = if den_lcm.is_one() {
+            self.terms.iter().map(|(_, c)| c.numer().clone()).collect()
+        } else {
+            self.terms.iter().map(|(_, c)| c.numer() * (&den_lcm / c.denom())).collect()
+        };
         let mut num_gcd = BigInt::zero();
-        for (_, c) in &self.terms {
-            let scaled = c.numer() * (&den_lcm / c.denom());
-            num_gcd = num_gcd.gcd(&scaled);
+        for c in &scaled {
+            num_gcd = num_gcd.gcd(c);
+            if num_gcd.is_one() {
+                break;
+            }
         }
-        let mut content = Rational::new(num_gcd, den_lcm);
         if self.terms[0].1.is_negative() {
-            content = -content;
+            num_gcd = -num_gcd;
         }
-        let inv = content.recip();
-        (content, self.scale(&inv))
+        if num_gcd.is_one() && den_lcm.is_one() {
+            // Already primitive.
+            return (Rational::one(), self.clone());
+        }
+        // Exact integer quotients: no rational normalization per coefficient.
+        let terms = self
+            .terms
+            .iter()
+            .zip(scaled)
+            .map(|((e, _), c)| (e.clone(), Rational::from_integer(if num_gcd.is_one() { c } else { &c / &num_gcd })))
+            .collect();
+        (Rational::new(num_gcd, den_lcm), Self { vars: self.vars.clone(), terms })
     }
 }
 

@@ -5,47 +5,69 @@
 //! constant · numerator factors / denominator factors, both factored as far as
 //! [`display_factors`] goes.
 
-use crate::gcd::display_factors;
+use crate::display::shared_display_factors;
 use crate::poly::Polynomial;
 use crate::ratfun::RationalFunction;
 use crate::ring::Rational;
 use num_traits::{One, Signed, Zero};
-use std::fmt;
+use std::fmt::{self, Write as _};
 
-/// Terms in print order.
-fn ordered_terms(p: &Polynomial) -> Vec<(Vec<(&str, u32)>, &Rational)> {
-    let mut terms: Vec<_> = p.terms().collect();
-    let deg = |m: &Vec<(&str, u32)>| m.iter().map(|(_, e)| *e).sum::<u32>();
+/// Term indices in print order.
+fn ordered_terms(p: &Polynomial) -> Vec<usize> {
+    let deg: Vec<u32> = p.terms.iter().map(|(e, _)| e.iter().sum()).collect();
+    let mut order: Vec<usize> = (0..p.terms.len()).collect();
     // Stable sort keeps lex order within a degree.
-    terms.sort_by_key(|(m, _)| std::cmp::Reverse(deg(m)));
+    order.sort_by_key(|&i| std::cmp::Reverse(deg[i]));
     // Ascending order where that avoids a leading minus: `1 - alpha`, not `-alpha + 1`.
-    if terms.first().is_some_and(|(_, c)| c.is_negative()) && p.constant_term().is_positive() {
-        terms.sort_by_key(|(m, _)| deg(m));
+    if order.first().is_some_and(|&i| p.terms[i].1.is_negative()) && p.constant_term().is_positive() {
+        order.sort_by_key(|&i| deg[i]);
     }
-    terms
+    order
 }
 
 /// How a polynomial is written: the plain syntax or LaTeX.
 struct Style {
     /// Writes var^e (e ≥ 1).
-    power: fn(&str, u32) -> String,
-    /// Writes a positive rational.
-    number: fn(&Rational) -> String,
+    power: fn(&mut String, &str, u32),
+    /// Writes |q|.
+    number: fn(&mut String, &Rational),
     /// Between factors of a term.
     times: &'static str,
 }
 
-const TEXT: Style =
-    Style { power: |v, e| if e == 1 { v.to_string() } else { format!("{v}^{e}") }, number: rational_text, times: "*" };
+const TEXT: Style = Style { power: text_power, number: text_magnitude, times: "*" };
 
-const LATEX: Style = Style { power: latex_power, number: latex_rational, times: " " };
+const LATEX: Style = Style { power: |out, v, e| out.push_str(&latex_power(v, e)), number: latex_magnitude, times: " " };
+
+fn text_power(out: &mut String, v: &str, e: u32) {
+    out.push_str(v);
+    if e != 1 {
+        let _ = write!(out, "^{e}");
+    }
+}
+
+fn text_magnitude(out: &mut String, q: &Rational) {
+    let _ = write!(out, "{}", q.numer().magnitude());
+    if !q.denom().is_one() {
+        let _ = write!(out, "/{}", q.denom());
+    }
+}
+
+fn latex_magnitude(out: &mut String, q: &Rational) {
+    if q.denom().is_one() {
+        let _ = write!(out, "{}", q.numer().magnitude());
+    } else {
+        let _ = write!(out, "\\frac{{{}}}{{{}}}", q.numer().magnitude(), q.denom());
+    }
+}
 
 fn render_polynomial(p: &Polynomial, style: &Style) -> String {
     if p.is_zero() {
         return "0".into();
     }
-    let mut out = String::new();
-    for (i, (mono, c)) in ordered_terms(p).into_iter().enumerate() {
+    let mut out = String::with_capacity(16 * p.terms.len());
+    for (i, k) in ordered_terms(p).into_iter().enumerate() {
+        let (e, c) = &p.terms[k];
         let neg = c.is_negative();
         if i == 0 {
             if neg {
@@ -54,16 +76,18 @@ fn render_polynomial(p: &Polynomial, style: &Style) -> String {
         } else {
             out.push_str(if neg { " - " } else { " + " });
         }
-        let a = c.abs();
-        let factors: Vec<String> = mono.iter().map(|(v, e)| (style.power)(v, *e)).collect();
-        if factors.is_empty() {
-            out.push_str(&(style.number)(&a));
-        } else {
-            if !a.is_one() {
-                out.push_str(&(style.number)(&a));
+        let unit = c.numer().magnitude().is_one() && c.denom().is_one();
+        let mut first = true;
+        if !unit || e.iter().all(|x| *x == 0) {
+            (style.number)(&mut out, c);
+            first = false;
+        }
+        for (v, &x) in p.vars.iter().zip(e).filter(|(_, x)| **x > 0) {
+            if !first {
                 out.push_str(style.times);
             }
-            out.push_str(&factors.join(style.times));
+            (style.power)(&mut out, v, x);
+            first = false;
         }
     }
     out
@@ -72,14 +96,6 @@ fn render_polynomial(p: &Polynomial, style: &Style) -> String {
 /// The polynomial in the parser's syntax.
 pub fn polynomial_text(p: &Polynomial) -> String {
     render_polynomial(p, &TEXT)
-}
-
-fn rational_text(q: &Rational) -> String {
-    if q.is_integer() {
-        q.numer().to_string()
-    } else {
-        format!("{}/{}", q.numer(), q.denom())
-    }
 }
 
 /// A factor with its exponent, parenthesized when it is a sum.
@@ -104,8 +120,9 @@ fn factored(p: &Polynomial) -> (Rational, Vec<String>) {
         let fs = mono.iter().map(|(v, e)| if *e == 1 { v.to_string() } else { format!("{v}^{e}") }).collect();
         return (c.clone(), fs);
     }
-    let (c, fs) = display_factors(p);
-    (c, fs.iter().map(|(f, e)| factor_text(f, *e)).collect())
+    let found = shared_display_factors(p);
+    let (c, fs) = &*found;
+    (c.clone(), fs.iter().map(|(f, e)| factor_text(f, *e)).collect())
 }
 
 /// The rational function in the parser's syntax: a polynomial prints expanded; a fraction prints
@@ -236,14 +253,6 @@ pub fn latex_variable(name: &str) -> String {
     }
 }
 
-fn latex_rational(q: &Rational) -> String {
-    if q.is_integer() {
-        q.numer().to_string()
-    } else {
-        format!("\\frac{{{}}}{{{}}}", q.numer(), q.denom())
-    }
-}
-
 /// The polynomial in LaTeX.
 pub fn polynomial_latex(p: &Polynomial) -> String {
     render_polynomial(p, &LATEX)
@@ -255,7 +264,8 @@ fn latex_factors(p: &Polynomial) -> (Rational, Vec<String>) {
         let fs = mono.iter().map(|(v, e)| latex_power(v, *e)).collect();
         return (c.clone(), fs);
     }
-    let (c, fs) = display_factors(p);
+    let found = shared_display_factors(p);
+    let (c, fs) = &*found;
     let items = fs
         .iter()
         .map(|(f, e)| {
@@ -268,7 +278,7 @@ fn latex_factors(p: &Polynomial) -> (Rational, Vec<String>) {
             }
         })
         .collect();
-    (c, items)
+    (c.clone(), items)
 }
 
 /// The rational function in LaTeX (`\frac{…}{…}` when there is a denominator).

@@ -1,6 +1,7 @@
 //! Rational functions over ℚ, always in lowest terms.
 
-use crate::gcd::{display_factors, gcd};
+use crate::display::display_factors;
+use crate::gcd::gcd;
 use crate::poly::{forward_ops, Polynomial};
 use crate::ring::{Field, Rational, Ring, ToF64};
 use std::collections::HashMap;

@@ -266,6 +266,19 @@ pub(crate) fn general_expansion(
     at: Option<&HashMap<String, Rational>>,
     input: GeneralMotion<'_>,
 ) -> Result<twistcar_perturb::GeneralExpansion, CliError> {
+    // A point that leaves a parameter out would be expanded symbolically and then fail (or
+    // mislead, where the point's vx0 decides the base motion): say so before any work.
+    if let Some(p) = at {
+        let missing: Vec<&str> = model.parameters.iter().filter(|n| !p.contains_key(*n)).map(String::as_str).collect();
+        if !missing.is_empty() {
+            return Err(CliError::usage(format!(
+                "--at: no value for {} (a point of {} gives every parameter, {}, and optionally vx0)",
+                missing.join(", "),
+                model.name,
+                model.parameters.join(", ")
+            )));
+        }
+    }
     let reduction = twistcar_model::reduce_general(model).map_err(|e| CliError::usage(e.to_string()))?;
     let sine = twistcar_perturb::Gait::sine(&reduction.shape);
     let whole = at.filter(|p| model.parameters.iter().all(|n| p.contains_key(n)));
@@ -595,6 +608,13 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
 
 fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rational>>) -> Result<String, CliError> {
     let values = evaluate(e, at)?;
+    let _prepared = if let Evaluated::Symbolic(list) = &values {
+        Some(twistcar_algebra::prepare_display_factors(
+            list.iter().flat_map(|(_, s)| s.coefficients().iter().flat_map(|p| p.terms().map(|(_, c)| c))),
+        ))
+    } else {
+        None
+    };
     let rat_latex = |q: &Rational| rational_function_latex(&RationalFunction::constant(q.clone()));
     let full = matches!(e.torque, Some((_, TorqueMode::Full)));
     Ok(match format {

@@ -1,0 +1,333 @@
+//! The factorization the printers show: square-free parts, monomials pulled out, each part split
+//! by its contents ([`display_factors`]), remembered per primitive part, and computed on all
+//! cores ahead of printing by [`prepare_display_factors`].
+//!
+//! The form is fixed by the exact algorithm (snapshots and the paper-check compare printed
+//! text); the shortcuts here (modular certificates, the cache) only ever skip work whose result
+//! they have proved.
+
+use crate::gcd::{content_and_primitive, merge_equal, square_free};
+use crate::modular::certainly_coprime;
+use crate::poly::Polynomial;
+use crate::ratfun::RationalFunction;
+use crate::ring::Rational;
+use num_traits::{Signed, Zero};
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// A factorization good for printing: square-free parts, monomial factors pulled out, and each
+/// part split further by contents in each variable. Factors are normalized to have a positive
+/// constant term where they have one (`1 - alpha` rather than `alpha - 1`), the sign moving to
+/// the constant.
+pub fn display_factors(p: &Polynomial) -> (Rational, Vec<(Polynomial, u32)>) {
+    let (k, factors) = &*shared_display_factors(p);
+    (k.clone(), factors.clone())
+}
+
+type Factors = Arc<(Rational, Vec<(Polynomial, u32)>)>;
+
+/// Remembered factorizations.
+struct Cache {
+    map: HashMap<Polynomial, Factors>,
+    /// Terms of the keys, against the budget.
+    terms: usize,
+    /// Live [`PreparedDisplay`] guards: while any is, nothing is forgotten.
+    sessions: usize,
+}
+
+fn cache() -> std::sync::MutexGuard<'static, Cache> {
+    static CACHE: OnceLock<Mutex<Cache>> = OnceLock::new();
+    CACHE
+        .get_or_init(|| Mutex::new(Cache { map: HashMap::new(), terms: 0, sessions: 0 }))
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+}
+
+/// [`display_factors`] remembered: the printers ask for the same denominators over and over, and
+/// [`prepare_display_factors`] computes numerators ahead on all cores.
+pub(crate) fn shared_display_factors(p: &Polynomial) -> Factors {
+    if let Some(found) = remembered(p) {
+        return found;
+    }
+    // display_factors(u·f) = (u·k, F) where (k, F) = display_factors(f) for the primitive f, and
+    // expansions print many multiples of one polynomial (cos and sin parts, harmonics).
+    let (u, f) = p.rational_primitive();
+    if f.is_constant() {
+        return Arc::new((u, vec![]));
+    }
+    let primitive = match remembered(&f) {
+        Some(found) => found,
+        None => {
+            let found = Arc::new(display_factors_uncached(&f));
+            crate::known_factors::learn(found.1.iter().map(|(q, _)| q));
+            remember(&f, &found);
+            found
+        }
+    };
+    let found = Arc::new((u * &primitive.0, primitive.1.clone()));
+    remember(p, &found);
+    found
+}
+
+fn remembered(p: &Polynomial) -> Option<Factors> {
+    cache().map.get(p).cloned()
+}
+
+fn remember(p: &Polynomial, found: &Factors) {
+    // Outside a prepared printing, a bounded memory of small polynomials (denominators).
+    const CACHED_TERMS: usize = 4096;
+    const CACHE_TERMS: usize = 1 << 20;
+    let mut c = cache();
+    if c.sessions == 0 {
+        if p.len() > CACHED_TERMS {
+            return;
+        }
+        if c.terms + p.len() > CACHE_TERMS {
+            c.map.clear();
+            c.terms = 0;
+        }
+    }
+    c.terms += p.len();
+    c.map.insert(p.clone(), found.clone());
+}
+
+/// Forgets every remembered factorization and the factors printing learned from them
+/// (benchmarks measure the first printing).
+pub fn clear_display_factors() {
+    crate::known_factors::forget_learned();
+    let mut c = cache();
+    c.map.clear();
+    c.terms = 0;
+}
+
+fn display_factors_uncached(p: &Polynomial) -> (Rational, Vec<(Polynomial, u32)>) {
+    let (c, f) = p.rational_primitive();
+    let mut out: Vec<(Polynomial, u32)> = Vec::new();
+    if certainly_one_display_factor(&f) {
+        // What the square-free decomposition and the content splitting would return.
+        out.push((f, 1));
+        return normalized_display_factors(c, out);
+    }
+    let (c, sf) = square_free(p);
+    for (q, e) in sf {
+        for part in split_by_contents(&q) {
+            out.push((part, e));
+        }
+    }
+    normalized_display_factors(c, out)
+}
+
+/// True only if the primitive `f` is certainly its own whole display factorization: no monomial
+/// factor, a constant content in every variable, and coprime to its derivative in its first
+/// variable (so square-free in Yun's sense). The modular certificates (see [`crate::modular`])
+/// cost a few univariate images where the exact GCDs of a large numerator cost milliseconds; a
+/// "not shown" falls back to the exact path, so the printed factors never depend on it.
+fn certainly_one_display_factor(f: &Polynomial) -> bool {
+    let vars = f.variables();
+    if f.len() < 2 || vars.is_empty() {
+        return false;
+    }
+    for i in 0..vars.len() {
+        if f.terms.iter().all(|(e, _)| e[i] > 0) {
+            return false;
+        }
+    }
+    if !contents_certainly_constant(f) {
+        return false;
+    }
+    let df = f.derivative(&vars[0]);
+    !df.is_zero() && certainly_coprime(f, &df)
+}
+
+/// True only if the content of `f` in each of its variables is certainly constant: some
+/// coefficient is a constant, or two are certified coprime.
+fn contents_certainly_constant(f: &Polynomial) -> bool {
+    f.variables().iter().all(|v| {
+        let mut coeffs: Vec<Polynomial> = f.coefficients_in(v).into_iter().filter(|c| !c.is_zero()).collect();
+        if coeffs.iter().any(Polynomial::is_constant) {
+            return true;
+        }
+        coeffs.sort_by_key(Polynomial::len);
+        coeffs.len() >= 2 && coeffs[1..].iter().take(3).any(|other| certainly_coprime(other, &coeffs[0]))
+    })
+}
+
+/// Signs normalized (a positive constant term, else a positive first printed term), sorted.
+fn normalized_display_factors(mut c: Rational, mut out: Vec<(Polynomial, u32)>) -> (Rational, Vec<(Polynomial, u32)>) {
+    for (q, e) in out.iter_mut() {
+        // With a constant term, make it positive; without, make the first printed term (highest
+        // total degree) positive.
+        let k = q.constant_term();
+        let k = if k.is_zero() {
+            let top = q.total_degree();
+            q.terms.iter().find(|(x, _)| x.iter().sum::<u32>() == top).map(|(_, c)| c.clone()).unwrap_or(k)
+        } else {
+            k
+        };
+        if k.is_negative() {
+            *q = q.neg();
+            if *e % 2 == 1 {
+                c = -c;
+            }
+        }
+    }
+    out.sort_by(|a, b| {
+        let key = |f: &Polynomial| (f.len() > 1, f.total_degree(), f.to_string());
+        key(&a.0).cmp(&key(&b.0)).then(a.1.cmp(&b.1))
+    });
+    (c, merge_equal(out))
+}
+
+fn split_by_contents(q: &Polynomial) -> Vec<Polynomial> {
+    if q.is_constant() {
+        return vec![];
+    }
+    // Monomial factors (single variables) first.
+    for v in q.variables() {
+        let min = q.terms.iter().map(|(e, _)| e[q.vars.binary_search(v).unwrap()]).min().unwrap_or(0);
+        if min > 0 {
+            let x = Polynomial::var(v);
+            let rest = q.div_exact(&x.pow(min)).expect("monomial divides");
+            let mut out = vec![x; min as usize];
+            out.extend(split_by_contents(&rest.rational_primitive().1));
+            return out;
+        }
+    }
+    if contents_certainly_constant(q) {
+        return vec![q.rational_primitive().1];
+    }
+    for v in q.variables() {
+        let (c, pp) = content_and_primitive(q, v);
+        if !c.is_constant() {
+            let mut out = split_by_contents(&c);
+            out.extend(split_by_contents(&pp));
+            return out;
+        }
+    }
+    vec![q.rational_primitive().1]
+}
+
+/// While alive, every factorization [`prepare_display_factors`] computed stays remembered; when
+/// the last guard goes, the memory returns to its bounded size.
+#[must_use = "the prepared factorizations are kept only while the guard lives"]
+pub struct PreparedDisplay(());
+
+impl Drop for PreparedDisplay {
+    fn drop(&mut self) {
+        let mut c = cache();
+        c.sessions -= 1;
+        if c.sessions == 0 {
+            c.map.clear();
+            c.terms = 0;
+        }
+    }
+}
+
+/// Computes the display factors of every numerator and denominator of `values` on all cores
+/// and keeps them while the returned guard lives, so that printing the values meanwhile, in any
+/// format, only formats: factoring is nearly all of a printer's work.
+pub fn prepare_display_factors<'a>(values: impl IntoIterator<Item = &'a RationalFunction>) -> PreparedDisplay {
+    cache().sessions += 1;
+    let guard = PreparedDisplay(());
+    // Each polynomial once (denominators repeat); monomials print without factoring.
+    let mut seen = std::collections::HashSet::new();
+    let (mut numerators, mut denominators) = (Vec::new(), Vec::new());
+    for r in values {
+        for (p, list) in [(r.numer(), &mut numerators), (r.denom(), &mut denominators)] {
+            if p.len() > 1 && seen.insert(p) {
+                list.push(p);
+            }
+        }
+    }
+    // Denominators smallest first (their factors, once known, make the larger ones cheap), then
+    // numerators largest first; handed out one at a time, as the sizes differ by orders of
+    // magnitude.
+    denominators.sort_by_key(|p| p.len());
+    numerators.sort_by_key(|p| std::cmp::Reverse(p.len()));
+    let polys: Vec<&Polynomial> = denominators.into_iter().chain(numerators).collect();
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(polys.len()).max(1);
+    let next = AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|| {
+                while let Some(p) = polys.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    shared_display_factors(p);
+                }
+            });
+        }
+    });
+    guard
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ring::rational;
+    use proptest::prelude::*;
+
+    /// The content splitting without its certificate.
+    fn reference_split(q: &Polynomial) -> Vec<Polynomial> {
+        if q.is_constant() {
+            return vec![];
+        }
+        for v in q.variables() {
+            let min = q.terms.iter().map(|(e, _)| e[q.vars.binary_search(v).unwrap()]).min().unwrap_or(0);
+            if min > 0 {
+                let x = Polynomial::var(v);
+                let rest = q.div_exact(&x.pow(min)).unwrap();
+                let mut out = vec![x; min as usize];
+                out.extend(reference_split(&rest.rational_primitive().1));
+                return out;
+            }
+        }
+        for v in q.variables() {
+            let (c, pp) = content_and_primitive(q, v);
+            if !c.is_constant() {
+                let mut out = reference_split(&c);
+                out.extend(reference_split(&pp));
+                return out;
+            }
+        }
+        vec![q.rational_primitive().1]
+    }
+
+    /// The display factors without certificates or memory.
+    fn reference_display(p: &Polynomial) -> (Rational, Vec<(Polynomial, u32)>) {
+        let (c, sf) = square_free(p);
+        let out = sf.into_iter().flat_map(|(q, e)| reference_split(&q).into_iter().map(move |f| (f, e))).collect();
+        normalized_display_factors(c, out)
+    }
+
+    fn small_polynomial() -> impl Strategy<Value = Polynomial> {
+        prop::collection::vec((prop::collection::vec(0u32..=2, 3), -4i64..=4), 1..=4).prop_map(|terms| {
+            Polynomial::from_monomials(terms.into_iter().map(|(e, c)| {
+                (["alpha", "beta", "v0"].iter().copied().zip(e).collect::<Vec<(&str, u32)>>(), rational(c, 1))
+            }))
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 60, .. ProptestConfig::default() })]
+
+        /// The printed factors of u·Π qᵢ^eᵢ, first asked and asked again (remembered, and as a
+        /// multiple of a remembered one), are the reference's.
+        #[test]
+        fn display_factors_are_the_references(
+            parts in prop::collection::vec((small_polynomial(), 1u32..=3), 1..=4),
+            u in -7i64..=7,
+        ) {
+            let mut p = Polynomial::one();
+            for (q, e) in &parts {
+                p = &p * &q.pow(*e);
+            }
+            prop_assume!(!p.is_zero() && u != 0);
+            let scaled = p.scale(&rational(u, 3));
+            let want = reference_display(&p);
+            prop_assert_eq!(display_factors(&p), want.clone());
+            prop_assert_eq!(display_factors(&p), want.clone());
+            let (k, f) = display_factors(&scaled);
+            prop_assert_eq!((k, f), (want.0 * rational(u, 3), want.1));
+        }
+    }
+}

@@ -1,0 +1,60 @@
+//! Small polynomials known to occur as factors: the registered denominator factors of
+//! expansions and the factors printing has found. Square-free decomposition tries them first
+//! (and proves what it finds), because the denominators it is asked about are products of
+//! powers of a few of them.
+
+use crate::poly::Polynomial;
+use std::sync::{Mutex, OnceLock};
+
+/// Factors with more terms than this are not worth remembering: trial division by them costs
+/// about as much as the decomposition they would shortcut.
+const MAX_TERMS: usize = 32;
+/// A bound on how many are kept (each failed trial division costs time).
+const MAX_KNOWN: usize = 64;
+
+#[derive(Default)]
+struct Known {
+    /// From [`crate::FactoredFraction`]'s factor base (kept for the process's life, as it is).
+    registered: Vec<Polynomial>,
+    /// Found by printing.
+    learned: Vec<Polynomial>,
+}
+
+fn known() -> std::sync::MutexGuard<'static, Known> {
+    static KNOWN: OnceLock<Mutex<Known>> = OnceLock::new();
+    KNOWN.get_or_init(|| Mutex::new(Known::default())).lock().unwrap_or_else(|e| e.into_inner())
+}
+
+fn push(list: &mut Vec<Polynomial>, f: &Polynomial) {
+    if (2..=MAX_TERMS).contains(&f.len()) && list.len() < MAX_KNOWN && !list.contains(f) {
+        list.push(f.clone());
+    }
+}
+
+/// Remembers a factor of the factor base.
+pub(crate) fn register(f: &Polynomial) {
+    push(&mut known().registered, f);
+}
+
+/// Remembers the non-monomial factors among `factors` that printing found.
+pub(crate) fn learn<'a>(factors: impl IntoIterator<Item = &'a Polynomial>) {
+    let mut k = known();
+    for f in factors {
+        if !k.registered.contains(f) {
+            push(&mut k.learned, f);
+        }
+    }
+}
+
+/// Forgets what printing found.
+pub(crate) fn forget_learned() {
+    known().learned.clear();
+}
+
+/// The known factors, smallest first.
+pub(crate) fn known_factors() -> Vec<Polynomial> {
+    let k = known();
+    let mut list: Vec<Polynomial> = k.registered.iter().chain(&k.learned).cloned().collect();
+    list.sort_by_key(Polynomial::len);
+    list
+}
