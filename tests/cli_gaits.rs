@@ -289,3 +289,36 @@ fn the_snakeboard_is_driven_by_both_shapes_in_phase_as_its_eps2_form_predicts() 
     assert_eq!((doc["gait"]["psi"].as_str(), doc["gait"]["phi"].as_str()), (Some("sin(t)"), Some("cos(t)")));
     assert!(doc["series"]["phi"].is_array() && doc["series"]["psi"].is_array());
 }
+
+#[test]
+fn a_truncated_square_wave_torque_is_its_harmonics_with_the_truncation_reported() {
+    let expand = |torque: &str| {
+        json(&[
+            "expand",
+            "--model",
+            "twistcar-dissipative",
+            "--input",
+            "torque",
+            "--torque",
+            torque,
+            "--order",
+            "2",
+            "--at",
+            "alpha=1/5,beta=1/2,cr=1/10,cf=1/10,vx0=0",
+            "--format",
+            "json",
+        ])
+    };
+    let square = expand("phi = square(5)");
+    let written = expand("phi = sin(t) + 1/3*sin(3*t) + 1/5*sin(5*t)");
+    assert_eq!(square["series"], written["series"]);
+    assert_eq!(square["torque"]["phi"], "sin(t) + 1/3*sin(3*t) + 1/5*sin(5*t)");
+    let t = &square["truncation"][0];
+    assert_eq!(t["square"], 5);
+    // 1 + 1/9 + 1/25 of pi^2/8, and half the rest.
+    let kept_sum = 1.0 + 1.0 / 9.0 + 1.0 / 25.0;
+    let whole = std::f64::consts::PI.powi(2) / 8.0;
+    assert!((t["power_kept"].as_f64().unwrap() - kept_sum / whole).abs() < 1e-12, "{t}");
+    assert!((t["mean_square_deviation"].as_f64().unwrap() - 0.5 * (whole - kept_sum)).abs() < 1e-12, "{t}");
+    assert!(written.get("truncation").is_none());
+}

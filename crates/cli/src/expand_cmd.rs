@@ -106,8 +106,9 @@ pub struct ExpandArgs {
     #[arg(long, value_name = "SHAPE = G(t)")]
     gait: Vec<String>,
     /// With --input torque: the torque's waveform on the first shape, tau = eps*g(t), in the
-    /// --gait syntax ("phi = sin(t) + 1/3*sin(3*t)") [default: sin(t)]. Expanded through the
-    /// general reduction, so a point names vx0, also for the twistcar.
+    /// --gait syntax ("phi = sin(t) + 1/3*sin(3*t)"; "phi = square(7)" is the square wave through
+    /// harmonic 7, its truncation reported) [default: sin(t)]. Expanded through the general
+    /// reduction, so a point names vx0, also for the twistcar.
     #[arg(long, value_name = "SHAPE = G(t)")]
     torque: Option<String>,
 }
@@ -660,23 +661,11 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                         .map(|g| (g.shape.clone(), serde_json::json!(twistcar_perturb::waveform_text(&g.waveform))))
                         .collect(),
                 );
-                let truncation: Vec<serde_json::Value> = e
-                    .gaits
-                    .iter()
-                    .flat_map(|g| g.triangles.iter().map(move |&k| (g, k)))
-                    .map(|(g, k)| {
-                        let (peak, rate, kept) = twistcar_perturb::triangle_truncation(k);
-                        let mut item = serde_json::json!({"triangle": k, "max_deviation": peak,
-                            "mean_square_rate_deviation": rate, "rate_power_kept": kept});
-                        if e.gaits.len() > 1 {
-                            item["shape"] = serde_json::json!(g.shape);
-                        }
-                        item
-                    })
-                    .collect();
-                if !truncation.is_empty() {
-                    doc["truncation"] = serde_json::Value::Array(truncation);
-                }
+            }
+            let truncation: Vec<serde_json::Value> =
+                e.gaits.iter().chain(e.torque_gait).flat_map(|g| truncation_json(g, e.gaits.len() > 1)).collect();
+            if !truncation.is_empty() {
+                doc["truncation"] = serde_json::Value::Array(truncation);
             }
             if let Some(mode) = e.general_torque {
                 doc["mode"] = serde_json::json!(mode.name());
@@ -703,7 +692,7 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                             e.configuration.phi0_name(),
                             mode.name(),
                             e.order
-                        ),
+                        ) + &e.torque_gait.map_or(String::new(), truncation_lines),
                         ([], None) => format!(
                             "# {}, steering angle phi = {} + eps*sin(t), through eps^{}; x[k] is the coefficient of eps^k\n",
                             e.model,
@@ -794,17 +783,47 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
     })
 }
 
-/// What each `triangle(K)` of a gait leaves out of the triangle wave, as header lines.
+/// What each `triangle(K)` and `square(K)` of a gait leaves out of its wave, as header lines.
 fn truncation_lines(g: &twistcar_perturb::Gait) -> String {
-    g.triangles
-        .iter()
-        .map(|&k| {
-            let (peak, rate, kept) = twistcar_perturb::triangle_truncation(k);
-            format!(
-                "# triangle({k}) is the triangle wave through harmonic {k}: it leaves out at most {peak:.3e}*eps of the \
-                 angle (at the peaks) and {rate:.3e}*eps^2 of <(ds/dt)^2>, keeping {:.2}% of the wave's mean squared rate\n",
-                100.0 * kept
-            )
+    let triangles = g.triangles.iter().map(|&k| {
+        let (peak, rate, kept) = twistcar_perturb::triangle_truncation(k);
+        format!(
+            "# triangle({k}) is the triangle wave through harmonic {k}: it leaves out at most {peak:.3e}*eps of the \
+             angle (at the peaks) and {rate:.3e}*eps^2 of <(ds/dt)^2>, keeping {:.2}% of the wave's mean squared rate\n",
+            100.0 * kept
+        )
+    });
+    let squares = g.squares.iter().map(|&k| {
+        let (mean_square, kept) = twistcar_perturb::square_truncation(k);
+        format!(
+            "# square({k}) is the square wave through harmonic {k}: it leaves out {mean_square:.3e}*eps^2 of <g^2>, \
+             keeping {:.2}% of the wave's mean square; next to each jump every truncation overshoots by about 9% of \
+             the jump (Gibbs)\n",
+            100.0 * kept
+        )
+    });
+    triangles.chain(squares).collect()
+}
+
+/// The JSON `truncation` items of a gait's `triangle(K)` and `square(K)` (with the shape's name
+/// where several shapes are driven).
+fn truncation_json(g: &twistcar_perturb::Gait, name_shape: bool) -> Vec<serde_json::Value> {
+    let triangles = g.triangles.iter().map(|&k| {
+        let (peak, rate, kept) = twistcar_perturb::triangle_truncation(k);
+        serde_json::json!({"triangle": k, "max_deviation": peak, "mean_square_rate_deviation": rate,
+            "rate_power_kept": kept})
+    });
+    let squares = g.squares.iter().map(|&k| {
+        let (mean_square, kept) = twistcar_perturb::square_truncation(k);
+        serde_json::json!({"square": k, "mean_square_deviation": mean_square, "power_kept": kept})
+    });
+    triangles
+        .chain(squares)
+        .map(|mut item| {
+            if name_shape {
+                item["shape"] = serde_json::json!(g.shape);
+            }
+            item
         })
         .collect()
 }

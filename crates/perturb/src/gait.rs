@@ -5,7 +5,8 @@
 //! Grammar: `NAME = SUM`; a sum of terms joined by `+`/`-`; a term is a product of factors joined
 //! by `*` and `/` (a divisor must be a number); a factor is a number (integer or decimal, read as
 //! an exact fraction), `sin(K*t)`, `cos(K*t)` (`t` for K = 1), `triangle(K)` (the triangle wave
-//! through its odd harmonic K, [`triangle_series`]), or a parenthesized sum, with an optional
+//! through its odd harmonic K, [`triangle_series`]), `square(K)` (the square wave likewise,
+//! [`square_series`]; for torques), or a parenthesized sum, with an optional
 //! integer power `^E`. Limits keep every gait small: harmonics ≤ 1000, powers ≤ 16, 40
 //! digits per number, 2000 characters.
 
@@ -27,6 +28,8 @@ pub struct Gait {
     /// The K of every `triangle(K)` the gait was written with: truncated Fourier series of
     /// the triangle wave, whose truncation [`triangle_truncation`] quantifies.
     pub triangles: Vec<u32>,
+    /// The K of every `square(K)`, whose truncation [`square_truncation`] quantifies.
+    pub squares: Vec<u32>,
 }
 
 /// Why a gait cannot be read.
@@ -44,7 +47,7 @@ impl std::error::Error for GaitError {}
 impl Gait {
     /// s = s0 + ε sin t, the engine's default input.
     pub fn sine(shape: &str) -> Self {
-        Self { shape: shape.to_string(), waveform: PoissonSeries::sin(1), triangles: Vec::new() }
+        Self { shape: shape.to_string(), waveform: PoissonSeries::sin(1), triangles: Vec::new(), squares: Vec::new() }
     }
 
     /// Reads `NAME = SUM`; `shapes` are the model's (the name must be one of them).
@@ -65,7 +68,7 @@ impl Gait {
                 shapes.join(", ")
             )));
         }
-        let mut p = Parser { text: sum, at: 0, depth: 0, triangles: Vec::new() };
+        let mut p = Parser { text: sum, at: 0, depth: 0, triangles: Vec::new(), squares: Vec::new() };
         let waveform = p.sum()?;
         p.skip_space();
         if p.at < sum.len() {
@@ -83,7 +86,7 @@ impl Gait {
                     .into(),
             ));
         }
-        Ok(Self { shape: name.to_string(), waveform, triangles: p.triangles })
+        Ok(Self { shape: name.to_string(), waveform, triangles: p.triangles, squares: p.squares })
     }
 
     /// Whether this is ε sin t.
@@ -174,11 +177,34 @@ pub fn triangle_truncation(k: u32) -> (f64, f64, f64) {
     (whole - kept, 0.5 * (whole - kept), kept / whole)
 }
 
+/// The square wave in phase with sin t, scaled so that its first harmonic is sin t, through
+/// harmonic K: Σ_{k odd ≤ K} sin(kt)/k (the whole series is (π/4) sq(t), sq of unit height, so
+/// a prescribed height A is ε = 4A/π).
+pub fn square_series(k: u32) -> PoissonSeries<Rational> {
+    let mut out = PoissonSeries::zero();
+    for n in (1..=k).step_by(2) {
+        out = out.add(&PoissonSeries::sin(n).map(|c| c * rational(1, i64::from(n))));
+    }
+    out
+}
+
+/// What truncating the square wave at harmonic K leaves out, per unit ε: the mean squared
+/// deviation ½ Σ_{k odd > K} 1/k² (below 1/(4K)) and the fraction of the whole wave's
+/// ⟨g²⟩ = π²/16 that the truncation keeps. There is no pointwise bound: next to each jump every
+/// truncation overshoots by about 9% of the jump (Gibbs), so the series of a square-wave torque
+/// hold in the mean (the motion integrates the torque), not at the jumps of τ itself.
+pub fn square_truncation(k: u32) -> (f64, f64) {
+    let kept: f64 = (1..=k).step_by(2).map(|n| 1.0 / f64::from(n * n)).sum();
+    let whole = std::f64::consts::PI.powi(2) / 8.0;
+    (0.5 * (whole - kept), kept / whole)
+}
+
 struct Parser<'a> {
     text: &'a str,
     at: usize,
     depth: usize,
     triangles: Vec<u32>,
+    squares: Vec<u32>,
 }
 
 /// Deepest parenthesis nesting (each level is a few stack frames).
@@ -270,19 +296,27 @@ impl Parser<'_> {
             }
             return Ok(s);
         }
-        if self.eat("triangle") {
-            if !self.eat("(") {
-                return Err(self.error("expected triangle(K) with an odd whole number K"));
+        for wave in ["triangle", "square"] {
+            if self.eat(wave) {
+                if !self.eat("(") {
+                    return Err(self.error(&format!("expected {wave}(K) with an odd whole number K")));
+                }
+                let k = self.integer()?;
+                if !self.eat(")") {
+                    return Err(self.error(&format!("expected ')' closing {wave}(")));
+                }
+                if k % 2 == 0 || k > u64::from(MAX_GAIT_HARMONIC) {
+                    return Err(self.error(&format!("{wave}(K) needs an odd K <= {MAX_GAIT_HARMONIC}, not {k}")));
+                }
+                let k = k as u32;
+                return Ok(if wave == "triangle" {
+                    self.triangles.push(k);
+                    triangle_series(k)
+                } else {
+                    self.squares.push(k);
+                    square_series(k)
+                });
             }
-            let k = self.integer()?;
-            if !self.eat(")") {
-                return Err(self.error("expected ')' closing triangle("));
-            }
-            if k % 2 == 0 || k > u64::from(MAX_GAIT_HARMONIC) {
-                return Err(self.error(&format!("triangle(K) needs an odd K <= {MAX_GAIT_HARMONIC}, not {k}")));
-            }
-            self.triangles.push(k as u32);
-            return Ok(triangle_series(k as u32));
         }
         for (name, sine) in [("sin", true), ("cos", false)] {
             if self.eat(name) {
@@ -382,6 +416,25 @@ mod tests {
         assert!((peak - (std::f64::consts::PI.powi(2) / 8.0 - 1.0 - 1.0 / 9.0 - 1.0 / 25.0)).abs() < 1e-15);
         assert!(peak < 1.0 / 10.0, "below the bound 1/(2K)");
         assert!((kept - (1.0 - peak / (std::f64::consts::PI.powi(2) / 8.0))).abs() < 1e-15);
+        // The square wave's truncation, against the mean square of (π/4) sign(sin t) − g₅ by
+        // quadrature (the midpoint rule over one period; the jumps sit on cell edges).
+        let g = Gait::parse("phi = square(5)", &shapes()).unwrap();
+        assert_eq!(g.to_string(), "phi = sin(t) + 1/3*sin(3*t) + 1/5*sin(5*t)");
+        assert_eq!((g.squares.clone(), g.triangles.clone()), (vec![5], vec![]));
+        let cells = 200_000;
+        let mean_square = (0..cells)
+            .map(|i| {
+                let t = (i as f64 + 0.5) * std::f64::consts::TAU / cells as f64;
+                let d = std::f64::consts::FRAC_PI_4 * t.sin().signum()
+                    - (t.sin() + (3.0 * t).sin() / 3.0 + (5.0 * t).sin() / 5.0);
+                d * d
+            })
+            .sum::<f64>()
+            / cells as f64;
+        let (reported, kept) = square_truncation(5);
+        assert!((reported - mean_square).abs() < 1e-6, "{reported} vs {mean_square}");
+        assert!(reported < 1.0 / 20.0, "below the bound 1/(4K)");
+        assert!((kept - (1.0 - reported / (std::f64::consts::PI.powi(2) / 16.0))).abs() < 1e-12);
         let (offset, h) = Gait::parse("phi = 1/2 + sin(t) + cos(t)", &shapes()).unwrap().harmonics();
         assert_eq!(offset, 0.5);
         assert_eq!(h.len(), 1);
@@ -402,6 +455,8 @@ mod tests {
             ("phi = sin(t)^17", "too large"),
             ("phi = (99999999999999999999*sin(t))^3", "more than 40 digits"),
             ("phi = triangle(4)", "odd K"),
+            ("phi = square(2)", "square(K) needs an odd K"),
+            ("phi = square(t)", "whole number"),
             ("phi = triangle(t)", "whole number"),
             ("phi = sin(t) - sin(t)", "identically zero"),
             ("phi = sin(t) sin(t)", "unexpected text"),

@@ -212,7 +212,7 @@ pub fn gait_quadratic_form(
     let basis: Vec<(u32, Trig)> = (1..=harmonics).flat_map(|n| [(n, Trig::Sin), (n, Trig::Cos)]).collect();
     let means_of = |combination: &[usize]| {
         let waveform = combination.iter().fold(PoissonSeries::zero(), |acc, &i| acc.add(&basis_waveform(basis[i])));
-        let gait = Gait { shape: reduction.shape.clone(), waveform, triangles: Vec::new() };
+        let gait = Gait { shape: reduction.shape.clone(), waveform, triangles: Vec::new(), squares: Vec::new() };
         let e = match point {
             Some(p) => expand_general_gait_at(reduction, configuration, &gait, 2, p, &mut |_, _| {}),
             None => expand_general_gait(reduction, configuration, &gait, 2, &mut |_, _| {}),
@@ -244,7 +244,12 @@ pub fn gait_quadratic_form_shapes(
             let w = basis_waveform(basis[i]);
             match gaits.iter_mut().find(|g| g.shape == basis_shapes[i]) {
                 Some(g) => g.waveform = g.waveform.add(&w),
-                None => gaits.push(Gait { shape: basis_shapes[i].clone(), waveform: w, triangles: Vec::new() }),
+                None => gaits.push(Gait {
+                    shape: basis_shapes[i].clone(),
+                    waveform: w,
+                    triangles: Vec::new(),
+                    squares: Vec::new(),
+                }),
             }
         }
         let e = expand_general_gaits(moving, configuration, &gaits, 2, point, &mut |_, _| {})?;

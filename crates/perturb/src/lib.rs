@@ -26,7 +26,8 @@ pub use analysis::{factor_signs, mean_rate, secular_terms, stationary, FactorSig
 pub use angle::{expand_angle, expand_angle_in, AngleExpansion, Configuration, V0};
 pub use averaging::{mean_speed, slow_dynamics, table2, vbar_polynomial_text, PowerLaw, SlowDynamics, VBAR};
 pub use gait::{
-    triangle_series, triangle_truncation, waveform_text, Gait, GaitError, MAX_GAIT_HARMONIC, MAX_GAIT_TEXT,
+    square_series, square_truncation, triangle_series, triangle_truncation, waveform_text, Gait, GaitError,
+    MAX_GAIT_HARMONIC, MAX_GAIT_TEXT,
 };
 pub use gait_form::{gait_quadratic_form, gait_quadratic_form_shapes, GaitQuadraticForm, MeanMeasure};
 pub use general_angle::{

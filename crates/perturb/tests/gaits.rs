@@ -75,7 +75,12 @@ fn first_order_is_linear_in_the_gait() {
 #[test]
 fn a_gait_for_another_shape_is_refused() {
     let r = reduce_general(&model("twistcar")).unwrap();
-    let g = Gait { shape: "psi".into(), waveform: twistcar_algebra::PoissonSeries::sin(1), triangles: vec![] };
+    let g = Gait {
+        shape: "psi".into(),
+        waveform: twistcar_algebra::PoissonSeries::sin(1),
+        triangles: vec![],
+        squares: vec![],
+    };
     let e = expand_general_gait(&r, Configuration::Twistcar, &g, 2, &mut |_, _| {}).unwrap_err().to_string();
     assert!(e.contains("drives psi") && e.contains("first shape, phi"), "{e}");
 }
