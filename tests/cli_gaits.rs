@@ -322,3 +322,51 @@ fn a_truncated_square_wave_torque_is_its_harmonics_with_the_truncation_reported(
     assert!((t["mean_square_deviation"].as_f64().unwrap() - 0.5 * (whole - kept_sum)).abs() < 1e-12, "{t}");
     assert!(written.get("truncation").is_none());
 }
+
+/// The built-in twistcar's simulated (t, vx, phi) under torque input flags, on a grid of dt = 0.05.
+fn torque_run(input: &[&str], amplitude: f64, rtol: &str) -> Vec<(f64, f64, f64)> {
+    let amplitude = amplitude.to_string();
+    let mut args = vec!["simulate", "--input", "torque", "--amplitude", &amplitude, "--t-end", "6", "--dt", "0.05"];
+    args.extend(["--rtol", rtol, "--atol", "1e-13", "--format", "csv"]);
+    args.extend(input);
+    let csv = ok(&args);
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (t, vx, phi) = (col("t"), col("vx"), col("phi"));
+    lines
+        .map(|l| {
+            let f: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            (f[t], f[vx], f[phi])
+        })
+        .collect()
+}
+
+fn largest_difference(a: &[(f64, f64, f64)], b: &[(f64, f64, f64)]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter().zip(b).map(|(p, q)| (p.1 - q.1).abs().max((p.2 - q.2).abs())).fold(0.0, f64::max)
+}
+
+#[test]
+fn the_exact_square_wave_torque_is_the_limit_of_its_truncations() {
+    // A square torque of height A is (4A/pi) sum over odd k of sin(kt)/k: square(K) at eps = 4A/pi.
+    let height = 0.05;
+    let eps = 4.0 * height / std::f64::consts::PI;
+    let exact = torque_run(&["--waveform", "square"], height, "1e-11");
+    // The judge is converged: integrated piece by piece between the jumps, a tighter tolerance
+    // changes nothing visible.
+    let tighter = torque_run(&["--waveform", "square"], height, "1e-13");
+    assert!(largest_difference(&exact, &tighter) < 1e-8);
+    let motion = exact.iter().map(|p| p.1.abs().max(p.2.abs())).fold(0.0, f64::max);
+    let gaps: Vec<f64> = [1, 3, 7, 15]
+        .iter()
+        .map(|k| {
+            let torque = format!("phi = square({k})");
+            largest_difference(&exact, &torque_run(&["--torque", &torque], eps, "1e-11"))
+        })
+        .collect();
+    eprintln!("square wave of height {height}: motion {motion:.3e}, truncation gaps K = 1, 3, 7, 15: {gaps:?}");
+    // The motion integrates the torque, so the truncations converge to the exact wave's motion.
+    assert!(gaps.windows(2).all(|w| w[1] < 0.7 * w[0]), "{gaps:?}");
+    assert!(gaps[3] < 0.02 * motion, "{gaps:?} against {motion}");
+}

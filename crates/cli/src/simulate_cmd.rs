@@ -24,6 +24,9 @@ pub enum Waveform {
     Sine,
     /// Triangle wave with the zeros and peaks of the sine (the prototype's ±53° steering).
     Triangle,
+    /// Square wave offset ± amplitude with the zeros of the sine (torque input only; the
+    /// integration stops at each jump).
+    Square,
 }
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
@@ -264,6 +267,12 @@ impl SimulateArgs {
         let mut signal = match self.waveform {
             Waveform::Sine => InputSignal::sine(self.offset, amplitude, self.omega, self.phase),
             Waveform::Triangle => InputSignal::triangle(self.offset, amplitude, self.omega, self.phase),
+            Waveform::Square if self.input == InputKind::Angle => {
+                return Err(CliError::usage(
+                    "--waveform square is a torque input (a prescribed angle cannot jump): give --input torque",
+                ));
+            }
+            Waveform::Square => InputSignal::square(self.offset, amplitude, self.omega, self.phase),
         };
         let mut signals: Vec<InputSignal> = Vec::new();
         if !self.gait.is_empty() {
@@ -290,7 +299,7 @@ impl SimulateArgs {
         if let Some(h) = &self.harmonics {
             match &mut signal.shape {
                 Shape::Harmonics { terms } => terms.extend(parse_harmonics(h)?),
-                Shape::Triangle { .. } => {
+                Shape::Triangle { .. } | Shape::Square { .. } => {
                     return Err(CliError::usage("--harmonics applies to --waveform sine only"));
                 }
             }

@@ -30,6 +30,14 @@ pub enum Shape {
         /// Phase ψ (rad).
         phase: f64,
     },
+    /// The square wave `amplitude · sign(sin(ω t + phase))`, in phase with a sine: a torque
+    /// only (an angle cannot jump), integrated piece by piece between its jumps.
+    Square {
+        /// Height (N·m).
+        amplitude: f64,
+        /// Phase ψ (rad).
+        phase: f64,
+    },
 }
 
 /// A prescribed signal `offset + shape(ω t)`, with its first two derivatives.
@@ -60,6 +68,11 @@ impl InputSignal {
         Self { offset, omega, shape: Shape::Triangle { amplitude, phase } }
     }
 
+    /// `offset + amplitude · sign(sin(ω t + phase))`, a square wave with the zeros of a sine.
+    pub fn square(offset: f64, amplitude: f64, omega: f64, phase: f64) -> Self {
+        Self { offset, omega, shape: Shape::Square { amplitude, phase } }
+    }
+
     /// A constant signal.
     pub fn constant(offset: f64) -> Self {
         Self { offset, omega: 1.0, shape: Shape::Harmonics { terms: vec![] } }
@@ -84,7 +97,7 @@ impl InputSignal {
                     }
                 }
             }
-            Shape::Triangle { amplitude, phase } => {
+            Shape::Triangle { amplitude, phase } | Shape::Square { amplitude, phase } => {
                 if !(amplitude.is_finite() && phase.is_finite()) {
                     return Err("amplitude and phase must be finite".into());
                 }
@@ -120,6 +133,27 @@ impl InputSignal {
                 let slope = if arg.cos() >= 0.0 { 1.0 } else { -1.0 };
                 (self.offset + amplitude * tri, amplitude * slope * w / FRAC_PI_2, 0.0)
             }
+            Shape::Square { .. } => (self.value_within(t, t), 0.0, 0.0),
+        }
+    }
+
+    /// The value at t as seen from inside the piece between jumps that contains `inside`: at a
+    /// jump the square wave takes the value of the side being integrated (every other signal is
+    /// continuous, and this is [`InputSignal::value`]).
+    pub fn value_within(&self, t: f64, inside: f64) -> f64 {
+        match &self.shape {
+            Shape::Square { amplitude, phase } => {
+                let s = (self.omega * inside + phase).sin();
+                self.offset
+                    + if s > 0.0 {
+                        *amplitude
+                    } else if s < 0.0 {
+                        -amplitude
+                    } else {
+                        0.0
+                    }
+            }
+            _ => self.eval(t).0,
         }
     }
 
@@ -134,13 +168,34 @@ impl InputSignal {
                 amplitude * slope * self.omega / FRAC_PI_2
             }
             Shape::Harmonics { .. } => self.eval(t).1,
+            Shape::Square { .. } => 0.0,
         }
     }
 
-    /// Times in the open interval (t0, t1) where the rate jumps (triangle corners).
+    /// Times in the open interval (t0, t1) where the rate jumps (triangle corners) or the value
+    /// jumps (square-wave steps).
     pub fn kinks(&self, t0: f64, t1: f64) -> Vec<f64> {
         match &self.shape {
             Shape::Harmonics { .. } => vec![],
+            Shape::Square { amplitude, phase } => {
+                if *amplitude == 0.0 {
+                    return vec![];
+                }
+                // ω t + ψ = kπ
+                let mut k = ((self.omega * t0 + phase) / PI).floor() as i64;
+                let mut out = vec![];
+                loop {
+                    let t = (k as f64 * PI - phase) / self.omega;
+                    if t >= t1 {
+                        break;
+                    }
+                    if t > t0 {
+                        out.push(t);
+                    }
+                    k += 1;
+                }
+                out
+            }
             Shape::Triangle { amplitude, phase } => {
                 if *amplitude == 0.0 {
                     return vec![];
@@ -162,5 +217,30 @@ impl InputSignal {
                 out
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_square_wave_jumps_at_the_sines_zeros_and_each_side_keeps_its_value() {
+        let tau = InputSignal::square(0.25, 2.0, 1.0, 0.0);
+        let jumps = tau.kinks(0.0, 7.0);
+        assert_eq!(jumps.len(), 2);
+        assert!((jumps[0] - PI).abs() < 1e-15 && (jumps[1] - 2.0 * PI).abs() < 1e-15);
+        // At the jump t = π: the value of the piece being integrated.
+        assert_eq!(tau.value_within(PI, 0.5 * PI), 2.25);
+        assert_eq!(tau.value_within(PI, 1.5 * PI), -1.75);
+        assert_eq!(tau.eval(1.0), (2.25, 0.0, 0.0));
+        assert_eq!(tau.eval(4.0).0, -1.75);
+        // A phase shifts the jumps: ω t + ψ = kπ.
+        let shifted = InputSignal::square(0.0, 1.0, 2.0, 1.0);
+        let jumps = shifted.kinks(0.0, 4.0);
+        assert!(jumps.iter().all(|t| ((2.0 * t + 1.0) / PI - ((2.0 * t + 1.0) / PI).round()).abs() < 1e-12));
+        assert_eq!(jumps.len(), 2);
+        assert!(InputSignal::square(0.0, 0.0, 1.0, 0.0).kinks(0.0, 10.0).is_empty());
+        assert!(InputSignal::square(0.0, f64::NAN, 1.0, 0.0).validate().is_err());
     }
 }

@@ -204,7 +204,9 @@ pub fn simulate_matrix_vehicle(
     for g in signals {
         g.validate().map_err(bad)?;
         if !g.kinks(0.0, spec.t_end).is_empty() {
-            return Err(bad("inputs with corners (triangle waves) are not supported for model files yet".into()));
+            return Err(bad(
+                "inputs with corners or jumps (triangle and square waves) are not supported for model files yet".into(),
+            ));
         }
     }
     let n = 3 + k;

@@ -1,6 +1,6 @@
 //! Driving the full model: initial conditions, integration across input kinks, sampling, summary.
 
-use crate::input::InputSignal;
+use crate::input::{InputSignal, Shape};
 use crate::integrator::{
     integrate, integrate_streaming, IntegrationError, IntegratorOptions, OdeSystem, Stats, Trajectory,
 };
@@ -151,6 +151,8 @@ impl Sample {
 struct FullModel<'a> {
     vehicle: Vehicle,
     actuation: &'a Actuation,
+    /// A time inside the piece being integrated: which side of a jump the input takes there.
+    inside: Option<f64>,
 }
 
 impl FullModel<'_> {
@@ -162,7 +164,8 @@ impl FullModel<'_> {
                 (Coords::new(y[0], y[1], y[2], p), Coords::new(y[3], y[4], y[5], pd), pdd)
             }
             Actuation::Torque { tau, .. } => {
-                (Coords::new(y[0], y[1], y[2], y[3]), Coords::new(y[4], y[5], y[6], y[7]), tau.value(t))
+                let tau = tau.value_within(t, self.inside.unwrap_or(t));
+                (Coords::new(y[0], y[1], y[2], y[3]), Coords::new(y[4], y[5], y[6], y[7]), tau)
             }
         }
     }
@@ -276,7 +279,7 @@ pub fn simulate_samples(
     let mut next = 0;
     let mut stats = Stats::default();
     let mut y = Vec::new();
-    let sampler = FullModel { vehicle: spec.vehicle, actuation: &spec.actuation };
+    let sampler = FullModel { vehicle: spec.vehicle, actuation: &spec.actuation, inside: None };
     drive(spec, &mut |model, a, state, b| {
         let last_piece = b == spec.t_end;
         let (y_end, piece_stats) = integrate_streaming(model, a, state, b, &spec.options, &mut |step, t1, y1| {
@@ -333,6 +336,11 @@ fn drive(spec: &SimulationSpec, piece: &mut Piece<'_>) -> Result<(), SimulationE
     let [x0, y0, th0] = spec.initial_pose;
     let v = spec.vehicle;
     let (state0, kinks) = match &spec.actuation {
+        Actuation::Angle { phi: InputSignal { shape: Shape::Square { .. }, .. } } => {
+            return Err(SimulationError::InvalidParameter(
+                "a square wave is a torque input: a prescribed angle cannot jump".into(),
+            ));
+        }
         Actuation::Angle { phi } => {
             let (p, pd, _) = phi.eval(0.0);
             let q = Coords::new(x0, y0, th0, p);
@@ -352,7 +360,7 @@ fn drive(spec: &SimulationSpec, piece: &mut Piece<'_>) -> Result<(), SimulationE
             (s, tau.kinks(0.0, spec.t_end))
         }
     };
-    let mut model = FullModel { vehicle: v, actuation: &spec.actuation };
+    let mut model = FullModel { vehicle: v, actuation: &spec.actuation, inside: None };
     let mut bounds = vec![0.0];
     bounds.extend(kinks);
     bounds.push(spec.t_end);
@@ -366,6 +374,7 @@ fn drive(spec: &SimulationSpec, piece: &mut Piece<'_>) -> Result<(), SimulationE
             let (after, _) = v.velocity_jump(&q, &qd, phi.rate_after(a)).map_err(SimulationError::InvalidParameter)?;
             state = vec![state[0], state[1], state[2], after[0], after[1], after[2]];
         }
+        model.inside = Some(0.5 * (a + b));
         state = piece(&mut model, a, &state, b)?;
     }
     Ok(())
@@ -375,7 +384,7 @@ impl Simulation {
     /// The motion at time t in [0, t_end], from the dense output.
     pub fn sample(&self, t: f64) -> Option<Sample> {
         let y = self.trajectory.eval(t)?;
-        let model = FullModel { vehicle: self.spec.vehicle, actuation: &self.spec.actuation };
+        let model = FullModel { vehicle: self.spec.vehicle, actuation: &self.spec.actuation, inside: None };
         Some(model.sample(t, &y))
     }
 
