@@ -77,7 +77,11 @@ fn bad_input_is_a_one_line_error_naming_the_flag_and_range() {
     assert_one_line_error(&["simulate", "--t-end", "0"], &["--t-end", "> 0"]);
     assert_one_line_error(&["simulate", "--rtol", "1"], &["--rtol", "1e-15"]);
     assert_one_line_error(&["simulate", "--atol", "-1"], &["--atol"]);
-    assert_one_line_error(&["simulate", "--waveform", "square"], &["--waveform", "sine", "triangle"]);
+    assert_one_line_error(&["simulate", "--waveform", "sawtooth"], &["--waveform", "sine", "triangle", "square"]);
+    assert_one_line_error(
+        &["simulate", "--waveform", "square"],
+        &["--waveform square is a torque input", "--input torque"],
+    );
     assert_one_line_error(&["simulate", "--at-times", "1,x"], &["--at-times", "'x'"]);
     assert_one_line_error(&["simulate", "--at-times", "30"], &["--at-times", "outside"]);
     assert_one_line_error(&["simulate", "--harmonics", "0.1:2"], &["--harmonics"]);
