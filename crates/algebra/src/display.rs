@@ -180,6 +180,12 @@ fn normalized_display_factors(mut c: Rational, mut out: Vec<(Polynomial, u32)>) 
 }
 
 fn split_by_contents(q: &Polynomial) -> Vec<Polynomial> {
+    split_by_contents_with(q, true)
+}
+
+/// The splitting; `certify` lets a certificate that every content is constant end it early (the
+/// tests compare with it off).
+fn split_by_contents_with(q: &Polynomial, certify: bool) -> Vec<Polynomial> {
     if q.is_constant() {
         return vec![];
     }
@@ -190,18 +196,18 @@ fn split_by_contents(q: &Polynomial) -> Vec<Polynomial> {
             let x = Polynomial::var(v);
             let rest = q.div_exact(&x.pow(min)).expect("monomial divides");
             let mut out = vec![x; min as usize];
-            out.extend(split_by_contents(&rest.rational_primitive().1));
+            out.extend(split_by_contents_with(&rest.rational_primitive().1, certify));
             return out;
         }
     }
-    if contents_certainly_constant(q) {
+    if certify && contents_certainly_constant(q) {
         return vec![q.rational_primitive().1];
     }
     for v in q.variables() {
         let (c, pp) = content_and_primitive(q, v);
         if !c.is_constant() {
-            let mut out = split_by_contents(&c);
-            out.extend(split_by_contents(&pp));
+            let mut out = split_by_contents_with(&c, certify);
+            out.extend(split_by_contents_with(&pp, certify));
             return out;
         }
     }
@@ -266,45 +272,14 @@ mod tests {
     use crate::ring::rational;
     use proptest::prelude::*;
 
-    /// The content splitting without its certificate.
-    fn reference_split(q: &Polynomial) -> Vec<Polynomial> {
-        if q.is_constant() {
-            return vec![];
-        }
-        for v in q.variables() {
-            let min = q.terms.iter().map(|(e, _)| e[q.vars.binary_search(v).unwrap()]).min().unwrap_or(0);
-            if min > 0 {
-                let x = Polynomial::var(v);
-                let rest = q.div_exact(&x.pow(min)).unwrap();
-                let mut out = vec![x; min as usize];
-                out.extend(reference_split(&rest.rational_primitive().1));
-                return out;
-            }
-        }
-        for v in q.variables() {
-            let (c, pp) = content_and_primitive(q, v);
-            if !c.is_constant() {
-                let mut out = reference_split(&c);
-                out.extend(reference_split(&pp));
-                return out;
-            }
-        }
-        vec![q.rational_primitive().1]
-    }
-
     /// The display factors without certificates or memory.
     fn reference_display(p: &Polynomial) -> (Rational, Vec<(Polynomial, u32)>) {
         let (c, sf) = square_free(p);
-        let out = sf.into_iter().flat_map(|(q, e)| reference_split(&q).into_iter().map(move |f| (f, e))).collect();
+        let out = sf
+            .into_iter()
+            .flat_map(|(q, e)| split_by_contents_with(&q, false).into_iter().map(move |f| (f, e)))
+            .collect();
         normalized_display_factors(c, out)
-    }
-
-    fn small_polynomial() -> impl Strategy<Value = Polynomial> {
-        prop::collection::vec((prop::collection::vec(0u32..=2, 3), -4i64..=4), 1..=4).prop_map(|terms| {
-            Polynomial::from_monomials(terms.into_iter().map(|(e, c)| {
-                (["alpha", "beta", "v0"].iter().copied().zip(e).collect::<Vec<(&str, u32)>>(), rational(c, 1))
-            }))
-        })
     }
 
     proptest! {
@@ -314,7 +289,7 @@ mod tests {
         /// multiple of a remembered one), are the reference's.
         #[test]
         fn display_factors_are_the_references(
-            parts in prop::collection::vec((small_polynomial(), 1u32..=3), 1..=4),
+            parts in prop::collection::vec((crate::gcd::tests::small_polynomial(), 1u32..=3), 1..=4),
             u in -7i64..=7,
         ) {
             let mut p = Polynomial::one();

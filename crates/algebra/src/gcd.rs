@@ -201,12 +201,18 @@ fn primitive_prs_gcd(a: &Polynomial, b: &Polynomial, x: &str) -> Polynomial {
 /// assert_eq!((c, f), (twistcar_algebra::rational(-2, 1), vec![(&a - &Polynomial::one(), 3)]));
 /// ```
 pub fn square_free(p: &Polynomial) -> (Rational, Vec<(Polynomial, u32)>) {
+    square_free_with(p, true)
+}
+
+/// [`square_free`]; `shortcuts` lets Yun's algorithm take the proved shortcuts of [`yun`] (the
+/// tests compare with them off).
+fn square_free_with(p: &Polynomial, shortcuts: bool) -> (Rational, Vec<(Polynomial, u32)>) {
     let (c, f) = p.rational_primitive();
     if f.is_constant() {
         return (c, vec![]);
     }
     let mut out: Vec<(Polynomial, u32)> = Vec::new();
-    square_free_into(&f, &mut out);
+    square_free_into(&f, &mut out, shortcuts);
     // f and every factor are primitive with positive leading coefficients (Gauss's lemma), so
     // f is exactly the product and c is the whole unit.
     out.sort_by_key(|a| (a.0.total_degree(), a.0.to_string()));
@@ -225,27 +231,27 @@ pub(crate) fn merge_equal(list: Vec<(Polynomial, u32)>) -> Vec<(Polynomial, u32)
     out
 }
 
-fn square_free_into(f: &Polynomial, out: &mut Vec<(Polynomial, u32)>) {
+fn square_free_into(f: &Polynomial, out: &mut Vec<(Polynomial, u32)>, shortcuts: bool) {
     if f.is_constant() {
         return;
     }
     let x = f.variables()[0].clone();
     let (cont, pp) = content_and_primitive(f, &x);
-    square_free_into(&cont, out);
-    out.extend(yun(&pp, &x));
+    square_free_into(&cont, out, shortcuts);
+    out.extend(yun(&pp, &x, shortcuts));
 }
 
 /// The square-free decomposition [(a₁, 1), (a₂, 2), …] (constant parts left out) of `pp`,
 /// primitive in x and normalized: aᵢ is the product of the irreducible factors of multiplicity i.
-fn yun(pp: &Polynomial, x: &str) -> Vec<(Polynomial, u32)> {
+fn yun(pp: &Polynomial, x: &str, shortcuts: bool) -> Vec<(Polynomial, u32)> {
     if pp.is_constant() {
         return vec![];
     }
     let dp = pp.derivative(x);
-    if let Some(h) = repeated_part_from_contents(pp, x, &dp) {
+    if let Some(h) = shortcuts.then(|| repeated_part_from_contents(pp, x, &dp)).flatten() {
         // h = gcd(pp, pp') = Π a_i^(i−1), small: its own decomposition [(b_j, j)] gives
         // a_(j+1) = b_j, and a₁ = pp / (h · Π b_j).
-        let parts = yun(&h, x);
+        let parts = yun(&h, x, shortcuts);
         let mut radical = h.clone();
         for (b, _) in &parts {
             radical = &radical * b;
@@ -258,7 +264,7 @@ fn yun(pp: &Polynomial, x: &str) -> Vec<(Polynomial, u32)> {
         out.extend(parts.into_iter().map(|(b, j)| (b, j + 1)));
         return out;
     }
-    if let Some(parts) = yun_by_known_factors(pp, x) {
+    if let Some(parts) = shortcuts.then(|| yun_by_known_factors(pp, x)).flatten() {
         return parts;
     }
     let a0 = gcd(pp, &dp);
@@ -369,7 +375,7 @@ fn repeated_part_from_contents(pp: &Polynomial, x: &str, dp: &Polynomial) -> Opt
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::ring::rational;
 
@@ -409,45 +415,17 @@ mod tests {
         }
     }
 
-    /// The square-free decomposition as Yun's algorithm alone computes it (the shortcuts of
-    /// `yun` removed; the GCD itself is tested against the PRS above): the reference the
-    /// shortcuts must reproduce exactly.
-    fn reference_square_free(p: &Polynomial) -> (Rational, Vec<(Polynomial, u32)>) {
-        fn into(f: &Polynomial, out: &mut Vec<(Polynomial, u32)>) {
-            if f.is_constant() {
-                return;
-            }
-            let x = f.variables()[0].clone();
-            let (cont, pp) = content_and_primitive(f, &x);
-            into(&cont, out);
-            let dp = pp.derivative(&x);
-            let a0 = gcd(&pp, &dp);
-            let mut c = pp.div_exact(&a0).unwrap();
-            let mut d = &dp.div_exact(&a0).unwrap() - &c.derivative(&x);
-            let mut i = 1;
-            while !c.is_constant() {
-                let a = gcd(&c, &d);
-                if !a.is_constant() {
-                    out.push((a.clone(), i));
-                }
-                c = c.div_exact(&a).unwrap();
-                d = &d.div_exact(&a).unwrap() - &c.derivative(&x);
-                i += 1;
-            }
-        }
-        let (c, f) = p.rational_primitive();
-        let mut out = Vec::new();
-        into(&f, &mut out);
-        out.sort_by_key(|a| (a.0.total_degree(), a.0.to_string()));
-        (c, merge_equal(out))
-    }
-
     use proptest::prelude::*;
 
     /// Up to four terms in alpha, beta, v0, often free of one of them (so that it shows in a
     /// content).
-    fn small_polynomial() -> impl Strategy<Value = Polynomial> {
-        (prop::collection::vec((prop::collection::vec(0u32..=2, 3), -4i64..=4), 2..=4), 0usize..5).prop_map(
+    pub(crate) fn small_polynomial() -> impl Strategy<Value = Polynomial> {
+        polynomial_free_of(0usize..5)
+    }
+
+    /// The same, free of the variable `free` picks when it is below 3.
+    fn polynomial_free_of(free: std::ops::Range<usize>) -> impl Strategy<Value = Polynomial> {
+        (prop::collection::vec((prop::collection::vec(0u32..=2, 3), -4i64..=4), 2..=4), free).prop_map(
             |(terms, free)| {
                 Polynomial::from_monomials(terms.into_iter().map(|(mut e, c)| {
                     if free < 3 {
@@ -469,16 +447,34 @@ mod tests {
             parts in prop::collection::vec((small_polynomial(), 1u32..=3), 2..=4),
             learn in any::<bool>(),
         ) {
-            let mut p = Polynomial::one();
-            for (q, e) in &parts {
-                p = &p * &q.pow(*e);
-            }
-            prop_assume!(!p.is_zero());
-            if learn {
-                crate::known_factors::learn(parts.iter().map(|(q, _)| q));
-            }
-            prop_assert_eq!(square_free(&p), reference_square_free(&p), "{}", p);
-            crate::known_factors::forget_learned();
+            shortcuts_agree(&parts, learn)?;
         }
+
+        /// Factors in every variable, known beforehand: no content shows them, so the known
+        /// factors do.
+        #[test]
+        fn known_factors_give_yuns_decomposition(
+            parts in prop::collection::vec((polynomial_free_of(3..4), 1u32..=3), 2..=4),
+        ) {
+            shortcuts_agree(&parts, true)?;
+        }
+    }
+
+    fn shortcuts_agree(parts: &[(Polynomial, u32)], learn: bool) -> Result<(), TestCaseError> {
+        let mut p = Polynomial::one();
+        for (q, e) in parts {
+            p = &p * &q.pow(*e);
+        }
+        if p.is_zero() {
+            return Ok(());
+        }
+        if learn {
+            crate::known_factors::learn(parts.iter().map(|(q, _)| q));
+        }
+        // Yun's algorithm alone (the GCD itself is tested against the PRS above) is the reference.
+        let agree = square_free(&p) == square_free_with(&p, false);
+        crate::known_factors::forget_learned();
+        prop_assert!(agree, "{}", p);
+        Ok(())
     }
 }

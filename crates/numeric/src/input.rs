@@ -177,35 +177,16 @@ impl InputSignal {
     pub fn kinks(&self, t0: f64, t1: f64) -> Vec<f64> {
         match &self.shape {
             Shape::Harmonics { .. } => vec![],
-            Shape::Square { amplitude, phase } => {
+            Shape::Square { amplitude, phase } | Shape::Triangle { amplitude, phase } => {
                 if *amplitude == 0.0 {
                     return vec![];
                 }
-                // ω t + ψ = kπ
-                let mut k = ((self.omega * t0 + phase) / PI).floor() as i64;
+                // Jumps at ω t + ψ = kπ, corners at ω t + ψ = π/2 + kπ.
+                let base = if matches!(self.shape, Shape::Square { .. }) { 0.0 } else { FRAC_PI_2 };
+                let mut k = ((self.omega * t0 + phase - base) / PI).floor() as i64;
                 let mut out = vec![];
                 loop {
-                    let t = (k as f64 * PI - phase) / self.omega;
-                    if t >= t1 {
-                        break;
-                    }
-                    if t > t0 {
-                        out.push(t);
-                    }
-                    k += 1;
-                }
-                out
-            }
-            Shape::Triangle { amplitude, phase } => {
-                if *amplitude == 0.0 {
-                    return vec![];
-                }
-                // ω t + ψ = π/2 + kπ
-                let first = ((self.omega * t0 + phase - FRAC_PI_2) / PI).floor() as i64;
-                let mut out = vec![];
-                let mut k = first;
-                loop {
-                    let t = (FRAC_PI_2 + k as f64 * PI - phase) / self.omega;
+                    let t = (base + k as f64 * PI - phase) / self.omega;
                     if t >= t1 {
                         break;
                     }
