@@ -2,12 +2,10 @@
 //! one-line error that says what is wrong (exit 2 for bad input, 1 for work that failed), and
 //! never with a panic, an abort, a wrong answer or a runaway.
 
-use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-fn twistcar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_twistcar")).args(args).output().expect("binary runs")
-}
+mod common;
+use common::twistcar;
 
 /// Runs `args`, expecting exit `code` and an error message containing `says`, within `secs`.
 fn refused(args: &[&str], code: i32, says: &str, secs: u64) {

@@ -1,11 +1,8 @@
 //! End to end: `twistcar codegen` writes, `--check` passes on what it wrote and fails, naming
 //! the file, once the file is edited.
 
-use std::process::Command;
-
-fn run(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_twistcar")).args(args).output().expect("binary runs")
-}
+mod common;
+use common::twistcar as run;
 
 #[test]
 fn codegen_writes_and_check_detects_an_edit() {

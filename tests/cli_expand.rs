@@ -1,16 +1,7 @@
 //! End-to-end: `twistcar reduce`, `expand` and `verify`.
 
-use std::process::Command;
-
-fn run(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_twistcar")).args(args).output().expect("binary runs")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = run(args);
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).expect("JSON")
-}
+mod common;
+use common::{json, twistcar as run};
 
 #[test]
 fn reduce_prints_the_derived_table() {

@@ -1,20 +1,7 @@
 //! End to end: gaits (`--gait "phi = sin(t) + 1/3*sin(3*t)"`) on expand, simulate and verify.
 
-use std::process::{Command, Output};
-
-fn twistcar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_twistcar")).args(args).output().expect("binary runs")
-}
-
-fn ok(args: &[&str]) -> String {
-    let out = twistcar(args);
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8(out.stdout).unwrap()
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    serde_json::from_str(&ok(args)).unwrap()
-}
+mod common;
+use common::{json, ok, twistcar};
 
 #[test]
 fn gait_series_converge_to_the_simulation_under_the_same_input() {

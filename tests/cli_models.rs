@@ -1,16 +1,7 @@
 //! End to end: vehicles as model files (`--model`), as a user runs them.
 
-use std::process::{Command, Output};
-
-fn twistcar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_twistcar")).args(args).output().expect("binary runs")
-}
-
-fn stdout(args: &[&str]) -> String {
-    let out = twistcar(args);
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8(out.stdout).unwrap()
-}
+mod common;
+use common::{ok as stdout, twistcar};
 
 #[test]
 fn the_shipped_twistcar_file_gives_todays_output_byte_for_byte() {

@@ -1,16 +1,7 @@
 //! End-to-end: `twistcar simplify`.
 
-use std::process::Command;
-
-fn twistcar(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_twistcar")).args(args).output().expect("binary runs")
-}
-
-fn stdout(args: &[&str]) -> String {
-    let out = twistcar(args);
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8(out.stdout).unwrap()
-}
+mod common;
+use common::{ok as stdout, twistcar};
 
 #[test]
 fn the_issue_examples() {

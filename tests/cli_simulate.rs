@@ -1,10 +1,7 @@
 //! End-to-end: the `twistcar simulate` and `twistcar figures` commands as a user runs them.
 
-use std::process::Command;
-
-fn twistcar(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_twistcar")).args(args).output().expect("binary runs")
-}
+mod common;
+use common::twistcar;
 
 #[test]
 fn json_contract_samples_at_exact_times_with_summary() {

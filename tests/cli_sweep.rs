@@ -1,16 +1,7 @@
 //! End to end: `twistcar sweep` over a grid, from the generated series and from simulations.
 
-use std::process::{Command, Output};
-
-fn twistcar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_twistcar")).args(args).output().expect("binary runs")
-}
-
-fn ok(args: &[&str]) -> String {
-    let out = twistcar(args);
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8(out.stdout).unwrap()
-}
+mod common;
+use common::{ok, twistcar};
 
 fn table(csv: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     let mut lines = csv.lines();

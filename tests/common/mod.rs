@@ -1,0 +1,22 @@
+//! What the end-to-end tests share: running the built binary, and its output as text or JSON.
+
+#![allow(dead_code)]
+
+use std::process::{Command, Output};
+
+/// The binary's result for `args`.
+pub fn twistcar(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_twistcar")).args(args).output().expect("binary runs")
+}
+
+/// The standard output of a run that must succeed (its stderr in the failure message).
+pub fn ok(args: &[&str]) -> String {
+    let out = twistcar(args);
+    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// The standard output of a run that must succeed, read as JSON.
+pub fn json(args: &[&str]) -> serde_json::Value {
+    serde_json::from_str(&ok(args)).expect("JSON")
+}
