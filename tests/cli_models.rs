@@ -1,7 +1,7 @@
 //! End to end: vehicles as model files (`--model`), as a user runs them.
 
 mod common;
-use common::{ok as stdout, twistcar};
+use common::{ok as stdout, refused, twistcar};
 
 #[test]
 fn the_shipped_twistcar_file_gives_todays_output_byte_for_byte() {
@@ -70,10 +70,7 @@ fn bad_models_are_one_line_errors() {
             "unknown name 'gamma' (known here: alpha, beta, ib, mu, jf, v0)",
         ),
     ] {
-        let out = twistcar(&args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains(says) && err.lines().count() == 1, "{args:?}: {err}");
+        refused(&args, says);
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -183,7 +180,7 @@ fn model_runs_refuse_what_does_not_apply() {
         (vec!["expand", "--model", "sleigh-oscillator", "--order", "5"], "--at"),
         (vec!["expand", "--model", "sleigh-oscillator", "--at", "ib=1/12,v0=1"], "unknown name 'v0'"),
         (vec!["verify", "--model", "twistcar-inertia", "--at", "alpha=1/5,beta=1/2"], "no value for ib"),
-        (vec!["verify", "--at", "alpha=1/5"], "give --model (or --gait)"),
+        (vec!["verify", "--at", "alpha=1/5"], "give --model (or --gait,"),
         (vec!["analyze", "--at", "alpha=1/5"], "required arguments were not provided"),
     ] {
         let out = twistcar(&args);

@@ -1,7 +1,7 @@
 //! End to end: `twistcar sweep` over a grid, from the generated series and from simulations.
 
 mod common;
-use common::{ok, twistcar};
+use common::{ok, refused};
 
 fn table(csv: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     let mut lines = csv.lines();
@@ -70,9 +70,6 @@ fn bad_sweeps_are_one_line_errors() {
         (vec!["sweep", "--eps", "0:1:100000", "--t", "0:1:100000"], "rows is more than"),
         (vec!["sweep", "--source", "simulation", "--rtol", "0"], "--rtol 0 is out of range"),
     ] {
-        let out = twistcar(&args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains(says) && err.lines().count() == 1, "{args:?}: {err}");
+        refused(&args, says);
     }
 }

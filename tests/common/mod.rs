@@ -20,3 +20,12 @@ pub fn ok(args: &[&str]) -> String {
 pub fn json(args: &[&str]) -> serde_json::Value {
     serde_json::from_str(&ok(args)).expect("JSON")
 }
+
+/// Asserts that `args` is refused as bad input: exit 2, one line on stderr that says `says`.
+pub fn refused(args: &[&str], says: &str) {
+    let out = twistcar(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(err.contains(says), "{args:?}: {err}");
+    assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+}

@@ -52,7 +52,7 @@ pub fn analyze(args: &AnalyzeArgs, out: &mut dyn Write) -> Result<(), CliError> 
     let mut configs = Vec::new();
     let mut text = String::new();
     let mut latex = String::from("\\begin{align*}\n");
-    for phi0 in [Phi0::Zero, Phi0::Pi] {
+    for phi0 in [Phi0::ZERO, Phi0::PI] {
         let e = angle_expansion(phi0, args.order.max(3))?;
         let name = e.configuration.phi0_name();
         let label = if name == "0" { "twistcar (phi0 = 0)" } else { "roller racer (phi0 = pi)" };

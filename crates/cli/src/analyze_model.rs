@@ -44,7 +44,7 @@ pub(crate) fn analyze_model(
     );
     let mut latex = String::from("\\begin{align*}\n");
     let mut configs = Vec::new();
-    for phi0 in [Phi0::Zero, Phi0::Pi] {
+    for phi0 in [Phi0::ZERO, Phi0::PI] {
         let vx: Series = if paper {
             angle_expansion_of(&reduced(&model)?, phi0, order)?.vx
         } else {
@@ -52,7 +52,7 @@ pub(crate) fn analyze_model(
                 .steady()
                 .vx
         };
-        let name = if phi0 == Phi0::Zero { "0" } else { "pi" };
+        let name = if phi0 == Phi0::ZERO { "0" } else { "pi" };
         text.push_str(&format!("== {} = {name}\n", model.shapes[0]));
         let mut accel = Vec::new();
         let mut speed_terms = Vec::new();

@@ -53,8 +53,8 @@ pub struct CodegenArgs {
     /// terms carry exp((a mu1 + b mu2) t) [default: steady].
     #[arg(long, value_enum)]
     mode: Option<ModeArg>,
-    /// Nominal steering angle.
-    #[arg(long, value_enum)]
+    /// Nominal steering angle: 0 or pi.
+    #[arg(long, value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE")]
     phi0: Option<Phi0>,
     /// Expansion order (angle: 1..=40, torque steady: 1..=8, torque full: 1..=4; a note on stderr
     /// says when an order will take long).
@@ -108,13 +108,13 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
             CliError::usage("--lang is required (rust, c, python, latex, markdown), or give --solutions")
         })?;
         let input = args.input.unwrap_or(InputKind::Angle);
-        let phi0 = args.phi0.unwrap_or(Phi0::Zero);
+        let phi0 = args.phi0.unwrap_or(Phi0::ZERO);
         let order = args.order.unwrap_or(4);
         if args.at.is_some() && args.model.is_none() && args.gait.is_empty() {
             return Err(CliError::usage("--at fixes values of a model's module: give --model (or --gait)"));
         }
         if let Some(m) = crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty()) {
-            let configuration = crate::expand_cmd::configuration(phi0);
+            let configuration = crate::expand_cmd::configuration(phi0, "codegen emits series")?;
             let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
             let file = model_module(args, m, lang(l), input, configuration, order, &dir)?;
             return finish(args, &[file], &dir, out);
@@ -129,7 +129,7 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
             (InputKind::Torque, None | Some(ModeArg::Steady)) => (ExpansionKind::TorqueSteady, Input::TorqueSteady),
             (InputKind::Torque, Some(ModeArg::Full)) => (ExpansionKind::TorqueFull, Input::TorqueFull),
         };
-        let configuration = crate::expand_cmd::configuration(phi0);
+        let configuration = crate::expand_cmd::configuration(phi0, "codegen emits series")?;
         let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
         crate::expand_cmd::check_order(limits, order)?;
         let command = format!(

@@ -10,7 +10,7 @@ use twistcar_algebra::{rational_function_latex, EpsSeries, PoissonSeries, Rate, 
 use twistcar_model::{reduce, table_json, table_latex, table_markdown, table_text, BodyFrameModel, ReducedEquations};
 use twistcar_perturb::{
     at_point, expand_angle, expand_torque, series_latex, series_terms, series_text, AngleExpansion, Configuration,
-    Linearization, Series, TorqueExpansion, TorqueMode,
+    Linearization, OperatingAngle, Series, TorqueExpansion, TorqueMode,
 };
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
@@ -59,14 +59,17 @@ impl ModeArg {
     }
 }
 
-#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Phi0 {
-    /// Twistcar configuration, φ0 = 0 (σ = 1).
-    #[value(name = "0")]
-    Zero,
-    /// Roller-racer configuration, φ0 = π (σ = −1).
-    #[value(name = "pi")]
-    Pi,
+/// `--phi0`: the driven shape's operating angle.
+pub type Phi0 = OperatingAngle;
+
+/// The help of every `--phi0` that takes any operating angle.
+pub(crate) const PHI0_HELP: &str = "Operating angle of the (first) shape: 0 (the twistcar), pi (the roller racer), or \
+    any angle whose cosine and sine are rational: pi/2, -pi/2, atan2(Y, X) (e.g. atan2(4, 3)). Away from 0 and pi \
+    the locked vehicle turns: the model file's general reduction expands about that circular motion (from vx(0) = vx0)";
+
+/// Reads `--phi0` (see [`OperatingAngle::parse`]).
+pub(crate) fn phi0_value(text: &str) -> Result<Phi0, String> {
+    OperatingAngle::parse(text)
 }
 
 /// Flags of `twistcar expand`.
@@ -78,8 +81,7 @@ pub struct ExpandArgs {
     /// Torque input only: which solution is kept at each order.
     #[arg(long, value_enum, default_value_t = ModeArg::Steady)]
     mode: ModeArg,
-    /// Nominal steering angle.
-    #[arg(long, value_enum, default_value_t = Phi0::Zero)]
+    #[arg(long, default_value = "0", value_parser = phi0_value, value_name = "ANGLE", help = PHI0_HELP)]
     phi0: Phi0,
     /// Keep every term through ε^ORDER (angle 1..=40; torque steady 1..=8, full 1..=4, at a point with --at 1..=12).
     #[arg(long, default_value_t = 4, value_parser = crate::whole_number)]
@@ -179,11 +181,14 @@ pub fn reduce_cmd(args: &ReduceArgs, out: &mut dyn Write) -> Result<(), CliError
     write(out, &text)
 }
 
-pub(crate) fn configuration(p: Phi0) -> Configuration {
-    match p {
-        Phi0::Zero => Configuration::Twistcar,
-        Phi0::Pi => Configuration::RollerRacer,
-    }
+/// The paper's configuration at `--phi0` 0 or pi; `what` (the command or input) refused elsewhere.
+pub(crate) fn configuration(p: Phi0, what: &str) -> Result<Configuration, CliError> {
+    p.configuration().ok_or_else(|| {
+        CliError::usage(format!(
+            "--phi0 {p}: {what} about phi0 = 0 or pi only; other operating angles are expanded through a model \
+             file's general reduction (twistcar expand --model twistcar --phi0 {p}, angle input)"
+        ))
+    })
 }
 
 /// Which expansion an order is asked of, for its limits.
@@ -294,7 +299,7 @@ pub(crate) fn general_expansion(
     check_order(kind, order)?;
     let mut progress = Progress::new();
     let mut tick = |k: usize, n: usize| progress.update(&format!("order {k}/{n}"), k as f64 / n as f64);
-    let c = configuration(phi0);
+    let c = phi0;
     let e = match (input, whole) {
         (GeneralMotion::Torque, Some(p)) => {
             twistcar_perturb::expand_general_torque_at(&reduction, c, order, p, &mut tick)
@@ -341,7 +346,7 @@ pub(crate) fn angle_expansion(phi0: Phi0, order: usize) -> Result<AngleExpansion
 pub(crate) fn angle_expansion_of(r: &ReducedEquations, phi0: Phi0, order: usize) -> Result<AngleExpansion, CliError> {
     check_order(ExpansionKind::Angle, order)?;
     let mut progress = Progress::new();
-    let e = expand_angle(r, configuration(phi0), order, &mut |k, n| {
+    let e = expand_angle(r, configuration(phi0, "the paper's reduction expands")?, order, &mut |k, n| {
         progress.update(&format!("order {k}/{n}"), k as f64 / n as f64)
     })
     .map_err(|e| CliError::failed(e.to_string()));
@@ -383,9 +388,16 @@ pub(crate) fn torque_expansion_of(
     let mut progress = Progress::new();
     let mut tick = |k: usize, n: usize| progress.update(&format!("order {k}/{n}"), k as f64 / n as f64);
     let e = match whole_point {
-        Some(p) => twistcar_perturb::expand_torque_at(r, configuration(phi0), mode, order, p, &mut tick),
+        Some(p) => twistcar_perturb::expand_torque_at(
+            r,
+            configuration(phi0, "the torque input is expanded")?,
+            mode,
+            order,
+            p,
+            &mut tick,
+        ),
         // A partial point is reported by the printers, which name the missing value.
-        None => expand_torque(r, configuration(phi0), mode, order, &mut tick),
+        None => expand_torque(r, configuration(phi0, "the torque input is expanded")?, mode, order, &mut tick),
     }
     .map_err(|e| match e {
         // What the method does not cover is a request it cannot take (exit 2), not a failure.
@@ -400,7 +412,8 @@ pub(crate) fn torque_expansion_of(
 struct Computed<'a> {
     /// The model's name (the twistcar by default).
     model: &'a str,
-    configuration: Configuration,
+    /// The driven shape's operating angle.
+    operating_angle: OperatingAngle,
     order: usize,
     quantities: Vec<(String, &'a Series)>,
     torque: Option<(&'a Linearization, TorqueMode)>,
@@ -486,8 +499,11 @@ fn basis_rate_text(
 
 /// `twistcar expand`.
 pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    // A gait other than sin t goes through the general reduction, the twistcar's too.
-    let model_name = crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty() || args.torque.is_some());
+    // A gait other than sin t, or an operating angle other than 0 and pi, goes through the general
+    // reduction, the twistcar's too.
+    let turning = !args.phi0.is_straight();
+    let model_name =
+        crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty() || args.torque.is_some() || turning);
     let model = model_name.map(crate::model_arg::load_model).transpose()?;
     if args.input == InputKind::Torque && !args.gait.is_empty() {
         return Err(CliError::usage(
@@ -501,7 +517,8 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
     // Models the paper's reduction takes (one shape, two constraints, no damping) keep its v0;
     // every other model, and every gait or torque waveform, goes through the general reduction,
     // from its initial forward speed vx0.
-    let general = model.as_ref().filter(|m| !gaits.is_empty() || torque_gait.is_some() || m.to_body_frame().is_err());
+    let general =
+        model.as_ref().filter(|m| !gaits.is_empty() || torque_gait.is_some() || turning || m.to_body_frame().is_err());
     if args.input == InputKind::Angle && args.mode != ModeArg::Steady && general.is_none() {
         return Err(CliError::usage(
             "--mode applies to --input torque, and to models with damping (the twistcar's angle input has no transient)",
@@ -532,7 +549,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         let expansion = if args.mode == ModeArg::Full { full } else { full.steady() };
         let computed = Computed {
             model: &m.name,
-            configuration: expansion.configuration,
+            operating_angle: expansion.operating_angle,
             order: expansion.order,
             quantities: expansion.quantities(),
             torque: None,
@@ -566,7 +583,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             };
             Computed {
                 model: model.as_ref().map_or("twistcar", |m| m.name.as_str()),
-                configuration: angle.configuration,
+                operating_angle: angle.configuration.into(),
                 order: angle.order,
                 quantities: angle.quantities().into_iter().map(|(n, s)| (n.to_string(), s)).collect(),
                 torque: None,
@@ -591,7 +608,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             };
             Computed {
                 model: model.as_ref().map_or("twistcar", |m| m.name.as_str()),
-                configuration: torque.configuration,
+                operating_angle: torque.configuration.into(),
                 order: torque.order,
                 quantities: torque.quantities().into_iter().map(|(n, s)| (n.to_string(), s)).collect(),
                 torque: Some((&torque.linearization, torque.mode)),
@@ -650,7 +667,7 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
             let mut doc = serde_json::json!({
                 "model": e.model,
                 "input": if e.torque.is_some() || e.general_torque.is_some() { "torque" } else { "angle" },
-                "phi0": e.configuration.phi0_name(),
+                "phi0": e.operating_angle.to_string(),
                 "order": e.order,
                 "at": at_json,
             });
@@ -689,21 +706,21 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                             "# {}, torque tau = eps*{} on the shape about {first} = {}, {} solution, through eps^{}; x[k] is the coefficient of eps^k\n",
                             e.model,
                             e.torque_gait.map_or("sin(t)".to_string(), |g| format!("({})", twistcar_perturb::waveform_text(&g.waveform))),
-                            e.configuration.phi0_name(),
+                            e.operating_angle,
                             mode.name(),
                             e.order
                         ) + &e.torque_gait.map_or(String::new(), truncation_lines),
                         ([], None) => format!(
                             "# {}, steering angle phi = {} + eps*sin(t), through eps^{}; x[k] is the coefficient of eps^k\n",
                             e.model,
-                            e.configuration.phi0_name(),
+                            e.operating_angle,
                             e.order
                         ),
                         ([g], None) if g.shape == first => format!(
                             "# {}, driven shape {} = {} + eps*({}), through eps^{}; x[k] is the coefficient of eps^k\n",
                             e.model,
                             g.shape,
-                            e.configuration.phi0_name(),
+                            e.operating_angle,
                             twistcar_perturb::waveform_text(&g.waveform),
                             e.order
                         ) + &truncation_lines(g),
@@ -711,7 +728,7 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                             let motions: Vec<String> = gaits
                                 .iter()
                                 .map(|g| {
-                                    let s0 = if g.shape == first { e.configuration.phi0_name() } else { "0" };
+                                    let s0 = if g.shape == first { e.operating_angle.to_string() } else { "0".into() };
                                     format!("{} = {s0} + eps*({})", g.shape, twistcar_perturb::waveform_text(&g.waveform))
                                 })
                                 .collect();
@@ -723,6 +740,13 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                             ) + &gaits.iter().map(truncation_lines).collect::<String>()
                         }
                     };
+                    if !e.operating_angle.is_straight() {
+                        h.push_str(&format!(
+                            "# {first}0 = {} is not 0 or pi: the locked vehicle may turn (a circle at speed vx0 where it steers), \
+                             so the series have no parity in eps: odd orders of the mean motion need not vanish\n",
+                            e.operating_angle
+                        ));
+                    }
                     if let Some(mu) = e.basis_rates {
                         h.push_str(&format!(
                             "# exp(mu*t) factors are the transients from the base state: mu1 = {}, mu2 = {}\n",
@@ -737,7 +761,7 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                     let mut h = format!(
                         "# {}, steering torque tau = eps*sin(t) about phi0 = {}, {} solution, through eps^{}; x[k] is the coefficient of eps^k\n# linearization (27): eigenvalues mu1 = {m1}, mu2 = {m2}: {}\n",
                         e.model,
-                        e.configuration.phi0_name(),
+                        e.operating_angle,
                         mode.name(),
                         e.order,
                         l.verdict()

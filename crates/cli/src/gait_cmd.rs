@@ -43,8 +43,8 @@ pub struct GaitArgs {
     /// [defaults], from rest: vx0=0].
     #[arg(long, value_name = "NAME=VALUE,...")]
     at: Option<String>,
-    /// Operating angle of the driven shape.
-    #[arg(long, value_enum, default_value_t = Phi0::Zero)]
+    /// Operating angle of the driven shape: 0 or pi.
+    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE")]
     phi0: Phi0,
     /// Output format.
     #[arg(long, value_enum, default_value_t = GaitFormat::Text)]
@@ -105,7 +105,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
     }
     let model = crate::model_arg::load_model(args.model.as_deref().unwrap_or("twistcar"))?;
     let point = point(&model, args.at.as_deref())?;
-    let config = configuration(args.phi0);
+    let config = configuration(args.phi0, "the best gait is found")?;
     let several = model.shapes.len() > 1;
     let raw = if several {
         let moving = twistcar_model::reduce_general_moving(&model).map_err(|e| CliError::usage(e.to_string()))?;

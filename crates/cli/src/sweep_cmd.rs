@@ -43,7 +43,7 @@ pub struct SweepArgs {
     #[arg(long, value_enum)]
     mode: Option<ModeArg>,
     /// Operating angle (the generated torque solutions are about phi0 = 0 only).
-    #[arg(long, value_enum, default_value_t = Phi0::Zero)]
+    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE")]
     phi0: Phi0,
     /// alpha = l3/l: a value, a list a,b,c, or START:END:N (N values, ends included), 0 < alpha < 1.
     #[arg(long, default_value = "0.2", allow_hyphen_values = true)]
@@ -80,8 +80,8 @@ fn axis(flag: &str, text: &str) -> Result<Axis, CliError> {
 
 /// The source the flags ask for, and its description for the JSON.
 fn source(args: &SweepArgs) -> Result<(Source, String), CliError> {
-    let config = configuration(args.phi0);
-    let pi = args.phi0 == Phi0::Pi;
+    let config = configuration(args.phi0, "the sweep's sources are")?;
+    let pi = args.phi0 == Phi0::PI;
     match args.source {
         SweepSource::Series => {
             let solution = match (args.input, args.mode, pi) {

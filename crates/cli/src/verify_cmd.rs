@@ -58,8 +58,8 @@ pub struct VerifyArgs {
     /// transient-free series, with the simulation started on the steady solution [default: full].
     #[arg(long, value_enum)]
     mode: Option<crate::expand_cmd::ModeArg>,
-    /// Nominal steering angle.
-    #[arg(long, value_enum, default_value_t = Phi0::Zero)]
+    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE",
+          help = crate::expand_cmd::PHI0_HELP)]
     phi0: Phi0,
     /// Orders N of the series to check, comma-separated (each 1..=20; torque 1..=8) [default: 1..8; torque and
     /// --model 1..6].
@@ -117,9 +117,12 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
             "0.02,0.05,0.1,0.2,0.3".into()
         }
     });
-    let config = crate::expand_cmd::configuration(args.phi0);
-    let (window, window_note) =
-        if torque { torque_window(config, &default_torque_points()).map_err(verify_failure)? } else { (10.0, None) };
+    // Away from 0 and pi only a model file's general reduction expands (the twistcar's file by default).
+    let straight = args.phi0.configuration();
+    let (window, window_note) = match (torque, straight) {
+        (true, Some(config)) => torque_window(config, &default_torque_points()).map_err(verify_failure)?,
+        _ => (10.0, None),
+    };
     // A window the user chose is theirs; past the default about an unstable phi0, say what to expect.
     let (t_end, note) = match args.t_end {
         Some(t) if t > window && window_note.is_some() => (
@@ -170,19 +173,27 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if args.torque.is_some() && !torque {
         return Err(CliError::usage("--torque is the torque input's waveform: give --input torque"));
     }
-    if args.at.is_some() && args.model.is_none() && args.gait.is_empty() && args.torque.is_none() {
-        return Err(CliError::usage("--at names points of a model: give --model (or --gait)"));
+    if args.at.is_some() && args.model.is_none() && args.gait.is_empty() && args.torque.is_none() && straight.is_some()
+    {
+        return Err(CliError::usage(
+            "--at names points of a model: give --model (or --gait, or a --phi0 other than 0 and pi)",
+        ));
     }
     if torque && !args.gait.is_empty() {
         return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
     }
-    let model = crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty() || args.torque.is_some())
-        .map(crate::model_arg::load_model)
-        .transpose()?;
+    let model = crate::gait_arg::model_for(
+        args.model.as_deref(),
+        !args.gait.is_empty() || args.torque.is_some() || straight.is_none(),
+    )
+    .map(crate::model_arg::load_model)
+    .transpose()?;
     let (gaits, torque_gait) = crate::gait_arg::shape_inputs(model.as_ref(), &args.gait, args.torque.as_ref())?;
     // The paper's reduction where it applies (its v0 in the points), else the general one (vx0);
     // a gait or a torque waveform always takes the general one.
-    let paper = model.as_ref().filter(|m| gaits.is_empty() && torque_gait.is_none() && m.to_body_frame().is_ok());
+    let paper = model
+        .as_ref()
+        .filter(|m| gaits.is_empty() && torque_gait.is_none() && straight.is_some() && m.to_body_frame().is_ok());
     let reduced = match paper {
         Some(m) => Some(crate::model_arg::reduced(m)?),
         None => None,
@@ -213,16 +224,19 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
         // A model's torque amplitudes default to what keeps its shape's excursion small (chosen
         // from the series), not the twistcar's.
         let eps: &[f64] = if torque && args.eps.is_none() { &[] } else { &eps };
-        twistcar_verify::verify_model(m, r, config, input, points, &orders, eps, t_end, &mut tick)
-    } else if torque {
-        verify_torque(config, mode, &default_torque_points(), &orders, &eps, t_end, &mut tick)
+        twistcar_verify::verify_model(m, r, args.phi0, input, points, &orders, eps, t_end, &mut tick)
     } else {
-        verify_angle(config, &default_points(), &orders, &eps, t_end, &mut tick)
+        let config = crate::expand_cmd::configuration(args.phi0, "the built-in twistcar is verified")?;
+        if torque {
+            verify_torque(config, mode, &default_torque_points(), &orders, &eps, t_end, &mut tick)
+        } else {
+            verify_angle(config, &default_points(), &orders, &eps, t_end, &mut tick)
+        }
     };
     progress.finish();
     let mut report = report.map_err(verify_failure)?;
     report.notes.extend(note);
-    if torque && config == Configuration::Twistcar && !args.no_long_time && model.is_none() {
+    if torque && straight == Some(Configuration::Twistcar) && !args.no_long_time && model.is_none() {
         progress.update("long-time runs of the averaged dynamics (t up to 3000)", 0.0);
         report.long_time = twistcar_verify::long_time_torque().map_err(verify_failure)?;
         progress.finish();

@@ -164,7 +164,7 @@ fn differences(
 /// c1 = f_u(0), c2 = f_v''(0)/2, c3 = f_uv'(0), c4 = f_τ'(0) (the first-order terms vanish, (27)).
 fn second_order_coefficients(reduced: &ReducedEquations) -> Result<[RationalFunction; 4], PaperCheckError> {
     let taylor = |f: &twistcar_model::ShapeFunction, k: usize| -> Result<RationalFunction, PaperCheckError> {
-        Ok(taylor_in_x::<RationalFunction>(f, 1, 2)?.coeff(k))
+        Ok(taylor_in_x::<RationalFunction>(f, twistcar_perturb::OperatingAngle::ZERO, 2)?.coeff(k))
     };
     Ok([taylor(&reduced.f_u, 0)?, taylor(&reduced.f_v, 2)?, taylor(&reduced.f_uv, 1)?, taylor(&reduced.f_tau, 1)?])
 }

@@ -108,10 +108,9 @@ pub fn expand_angle_in<C: ExpansionCoeff>(
     type TimeSeries<C> = PoissonSeries<C>;
     type Series<C> = SeriesOver<C>;
     let n = order;
-    let sigma = configuration.sigma();
     let x: Series<C> = EpsSeries::new(vec![TimeSeries::zero(), TimeSeries::sin(1)], n);
     // Every function of (φ, φ̇, φ̈) goes through a scalar Taylor series in φ − φ0.
-    let series = |f: &ShapeFunction| angle_input_series::<C>(f, sigma, n);
+    let series = |f: &ShapeFunction| angle_input_series::<C>(f, configuration.into(), n);
     let div = |a: &ShapeFunction, b: &ShapeFunction| a.div(b).map_err(|_| AlgebraError::DivisionByZero);
     let phidot = ShapeFunction::var(PHIDOT);
     let phiddot = ShapeFunction::var(PHIDDOT);

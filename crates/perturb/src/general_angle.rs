@@ -1,6 +1,7 @@
 //! The angle-input expansion of any model's [`GeneralReduction`]: the first shape
-//! s = s0 + ε g(t) (s0 = 0 or π; g = sin t, or any [`Gait`]), the others at 0, from a relative
-//! equilibrium p(0) = p0.
+//! s = s0 + ε g(t) (s0 any [`OperatingAngle`]; g = sin t, or any [`Gait`]), the others at 0, from a
+//! relative equilibrium p(0) = p0. Where sin s0 ≠ 0 the locked vehicle of a steered model turns:
+//! the base motion is then a circle, constant in the body frame, and θ grows at its rate.
 //!
 //! The momenta obey ṗ = f(s, ṡ, s̈, p), a polynomial of degree ≤ 2 in p. About a base motion
 //! that is a relative equilibrium (f = 0 at ε = 0) with linearization J = ∂f/∂p, order k solves
@@ -10,9 +11,9 @@
 //! moving sleigh's turning) the solution carries its transients e^{λt} — the `full` solution; its
 //! `steady` part drops them. A J whose eigenvalues are not rational is refused with the reason.
 
-use crate::angle::Configuration;
 use crate::gait::Gait;
 use crate::series::{canonical, gait_input_series, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
+use crate::OperatingAngle;
 use std::fmt;
 use twistcar_algebra::{AlgebraError, EpsSeries, FactoredFraction, PoissonSeries, Polynomial, Ring};
 use twistcar_model::{momentum_name, GeneralReduction, ShapeFunction};
@@ -36,8 +37,8 @@ pub enum GeneralInput {
 /// The expansion of a model's motion, each quantity through ε^order.
 #[derive(Clone, Debug)]
 pub struct GeneralExpansion {
-    /// φ0 = 0 or π of the driven shape.
-    pub configuration: Configuration,
+    /// The driven shape's operating angle s0.
+    pub operating_angle: OperatingAngle,
     /// Highest order.
     pub order: usize,
     /// The driven shape's name.
@@ -182,20 +183,18 @@ impl ShapeMotion<'_> {
     fn series_of<C: ExpansionCoeff>(
         &self,
         f: &ShapeFunction,
-        sigma: i64,
+        s0: OperatingAngle,
         n: usize,
     ) -> Result<SeriesOver<C>, AlgebraError> {
         match self {
-            Self::First(g) => gait_input_series::<C>(f, sigma, n, g),
+            Self::First(g) => gait_input_series::<C>(f, s0, n, g),
             Self::Several { first, others } => {
-                let sign = twistcar_algebra::rational(sigma, 1);
-                let one = twistcar_algebra::rational(1, 1);
                 let mut values: std::collections::HashMap<&str, SeriesOver<C>> = std::collections::HashMap::new();
                 let first_names =
                     [twistcar_model::COS, twistcar_model::SIN, twistcar_model::PHIDOT, twistcar_model::PHIDDOT];
-                bind_shape(&mut values, first_names, first, &sign, n)?;
+                bind_shape(&mut values, first_names, first, s0, n)?;
                 for (names, g) in others {
-                    bind_shape(&mut values, [&names[0], &names[1], &names[2], &names[3]], g, &one, n)?;
+                    bind_shape(&mut values, [&names[0], &names[1], &names[2], &names[3]], g, OperatingAngle::ZERO, n)?;
                 }
                 crate::series::eval_shape(f, &values, n)
             }
@@ -203,21 +202,21 @@ impl ShapeMotion<'_> {
     }
 }
 
-/// Binds a shape's (cos, sin, rate, acceleration) names to their series under s = s0 + ε g(t),
-/// cos s0 = `sign`, sin s0 = 0.
+/// Binds a shape's (cos, sin, rate, acceleration) names to their series under s = s0 + ε g(t).
 fn bind_shape<'n, C: ExpansionCoeff>(
     values: &mut std::collections::HashMap<&'n str, SeriesOver<C>>,
     names: [&'n str; 4],
     g: &PoissonSeries<twistcar_algebra::Rational>,
-    sign: &twistcar_algebra::Rational,
+    s0: OperatingAngle,
     n: usize,
 ) -> Result<(), AlgebraError> {
     let exact = |g: &PoissonSeries<twistcar_algebra::Rational>| -> SeriesOver<C> {
         EpsSeries::new(vec![PoissonSeries::zero(), g.map(|q| C::from_polynomial(Polynomial::constant(q.clone())))], n)
     };
     let x = exact(g);
-    values.insert(names[0], tidy(&x.cos()?.scale(sign)));
-    values.insert(names[1], tidy(&x.sin()?.scale(sign)));
+    let (cos, sin) = crate::series::shifted_cos_sin(&x, s0)?;
+    values.insert(names[0], tidy(&cos));
+    values.insert(names[1], tidy(&sin));
     values.insert(names[2], exact(&g.derivative()));
     values.insert(names[3], exact(&g.derivative().derivative()));
     Ok(())
@@ -226,7 +225,7 @@ fn bind_shape<'n, C: ExpansionCoeff>(
 fn split<C: ExpansionCoeff>(
     f: &ShapeFunction,
     momenta: &[String],
-    sigma: i64,
+    s0: OperatingAngle,
     n: usize,
     motion: &ShapeMotion<'_>,
 ) -> Result<MomentumPolynomial<C>, AlgebraError> {
@@ -235,7 +234,7 @@ fn split<C: ExpansionCoeff>(
         let mono: Vec<(&str, u32)> = momenta.iter().map(String::as_str).zip(e.iter().copied()).collect();
         let c = f.coefficient(&mono);
         if !c.is_zero() {
-            out.push((e, motion.series_of::<C>(&c, sigma, n)?));
+            out.push((e, motion.series_of::<C>(&c, s0, n)?));
         }
     }
     Ok(out)
@@ -274,11 +273,11 @@ fn derivative<C: ExpansionCoeff>(poly: &MomentumPolynomial<C>, j: usize) -> Mome
 /// s = s0 + ε sin t. `progress(k, order)` after each order.
 pub fn expand_general_angle(
     reduction: &GeneralReduction,
-    configuration: Configuration,
+    s0: impl Into<OperatingAngle> + Copy,
     order: usize,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralExpansion, GeneralExpansionError> {
-    expand_general_gait(reduction, configuration, &Gait::sine(&reduction.shape), order, progress)
+    expand_general_gait(reduction, s0, &Gait::sine(&reduction.shape), order, progress)
 }
 
 /// [`expand_general_angle`] at a parameter point: the parameters given in `point` (and vx0, if
@@ -286,18 +285,18 @@ pub fn expand_general_angle(
 /// expanded where a moving one is not neutral.
 pub fn expand_general_angle_at(
     reduction: &GeneralReduction,
-    configuration: Configuration,
+    s0: impl Into<OperatingAngle> + Copy,
     order: usize,
     point: &std::collections::HashMap<String, twistcar_algebra::Rational>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralExpansion, GeneralExpansionError> {
-    expand_general_gait_at(reduction, configuration, &Gait::sine(&reduction.shape), order, point, progress)
+    expand_general_gait_at(reduction, s0, &Gait::sine(&reduction.shape), order, point, progress)
 }
 
 /// [`expand_general_angle`] under any gait s = s0 + ε g(t) of the driven shape.
 pub fn expand_general_gait(
     reduction: &GeneralReduction,
-    configuration: Configuration,
+    s0: impl Into<OperatingAngle> + Copy,
     gait: &Gait,
     order: usize,
     progress: &mut dyn FnMut(usize, usize),
@@ -305,19 +304,19 @@ pub fn expand_general_gait(
     check_gait(reduction, gait)?;
     let (w, mu) = expand_general_angle_in::<FactoredFraction>(
         reduction,
-        configuration,
+        s0,
         &ShapeMotion::First(&gait.waveform),
         order,
         None,
         progress,
     )?;
-    Ok(assemble(reduction, configuration, GeneralInput::Gait(gait.clone()), order, w, mu))
+    Ok(assemble(reduction, s0, GeneralInput::Gait(gait.clone()), order, w, mu))
 }
 
 /// [`expand_general_angle_at`] under any gait s = s0 + ε g(t) of the driven shape.
 pub fn expand_general_gait_at(
     reduction: &GeneralReduction,
-    configuration: Configuration,
+    s0: impl Into<OperatingAngle> + Copy,
     gait: &Gait,
     order: usize,
     point: &std::collections::HashMap<String, twistcar_algebra::Rational>,
@@ -327,13 +326,13 @@ pub fn expand_general_gait_at(
     let at = reduction.at_parameters(point)?;
     let (w, mu) = expand_general_angle_in::<twistcar_algebra::RationalFunction>(
         &at,
-        configuration,
+        s0,
         &ShapeMotion::First(&gait.waveform),
         order,
         point.get(VX0).cloned(),
         progress,
     )?;
-    Ok(assemble(reduction, configuration, GeneralInput::Gait(gait.clone()), order, w, mu))
+    Ok(assemble(reduction, s0, GeneralInput::Gait(gait.clone()), order, w, mu))
 }
 
 /// The expansion under gaits of several shapes (each shape at most once; those without a gait
@@ -342,7 +341,7 @@ pub fn expand_general_gait_at(
 /// The first shape oscillates about s0, the others about 0. τ is the torque on the first shape.
 pub fn expand_general_gaits(
     moving: &GeneralReduction,
-    configuration: Configuration,
+    s0: impl Into<OperatingAngle> + Copy,
     gaits: &[Gait],
     order: usize,
     point: Option<&std::collections::HashMap<String, twistcar_algebra::Rational>>,
@@ -372,21 +371,20 @@ pub fn expand_general_gaits(
     let input = GeneralInput::Gaits(gaits.to_vec());
     let mut e = match point {
         None => {
-            let (w, mu) =
-                expand_general_angle_in::<FactoredFraction>(moving, configuration, &motion, order, None, progress)?;
-            assemble(moving, configuration, input, order, w, mu)
+            let (w, mu) = expand_general_angle_in::<FactoredFraction>(moving, s0, &motion, order, None, progress)?;
+            assemble(moving, s0, input, order, w, mu)
         }
         Some(p) => {
             let at = moving.at_parameters(p)?;
             let (w, mu) = expand_general_angle_in::<twistcar_algebra::RationalFunction>(
                 &at,
-                configuration,
+                s0,
                 &motion,
                 order,
                 p.get(VX0).cloned(),
                 progress,
             )?;
-            assemble(moving, configuration, input, order, w, mu)
+            assemble(moving, s0, input, order, w, mu)
         }
     };
     e.other_shapes = others
@@ -415,7 +413,7 @@ fn check_gait(reduction: &GeneralReduction, gait: &Gait) -> Result<(), GeneralEx
 
 pub(crate) fn assemble<C: ExpansionCoeff>(
     reduction: &GeneralReduction,
-    configuration: Configuration,
+    s0: impl Into<OperatingAngle> + Copy,
     input: GeneralInput,
     order: usize,
     w: [SeriesOver<C>; 6],
@@ -424,7 +422,7 @@ pub(crate) fn assemble<C: ExpansionCoeff>(
     let [phi, theta, vx, vy, thetadot, tau] = w;
     let rates = [mu[0].to_rational_function(), mu[1].to_rational_function()];
     GeneralExpansion {
-        configuration,
+        operating_angle: s0.into(),
         order,
         shape: reduction.shape.clone(),
         input,
@@ -443,19 +441,19 @@ pub(crate) fn assemble<C: ExpansionCoeff>(
 /// `vx0` when given, else the symbol vx0.
 pub fn expand_general_angle_in<C: ExpansionCoeff>(
     reduction: &GeneralReduction,
-    configuration: Configuration,
+    s0: impl Into<OperatingAngle> + Copy,
     motion: &ShapeMotion<'_>,
     order: usize,
     vx0: Option<twistcar_algebra::Rational>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<([SeriesOver<C>; 6], [C; 2]), GeneralExpansionError> {
     let n = order;
-    let sigma = configuration.sigma();
+    let s0: OperatingAngle = s0.into();
     let momenta: Vec<String> = reduction.free.iter().map(|v| momentum_name(v)).collect();
     let d = momenta.len();
     // The base motion is checked on the ε⁰ parts alone (cheap), before the full series.
     let rates: Vec<MomentumPolynomial<C>> =
-        reduction.rates.iter().map(|f| split::<C>(f, &momenta, sigma, 0, motion)).collect::<Result<_, _>>()?;
+        reduction.rates.iter().map(|f| split::<C>(f, &momenta, s0, 0, motion)).collect::<Result<_, _>>()?;
     // The base motion: the free forward speed at vx0, the other free velocities at rest.
     let base: Vec<C> = reduction
         .free
@@ -500,7 +498,7 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     })?;
     let mu = flow.rates().clone();
     let rates: Vec<MomentumPolynomial<C>> =
-        reduction.rates.iter().map(|f| split::<C>(f, &momenta, sigma, n, motion)).collect::<Result<_, _>>()?;
+        reduction.rates.iter().map(|f| split::<C>(f, &momenta, s0, n, motion)).collect::<Result<_, _>>()?;
     progress(0, n);
     for k in 1..=n {
         let current: Vec<SeriesOver<C>> = p.iter().map(|c| EpsSeries::new(c.clone(), n)).collect();
@@ -514,7 +512,7 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     let body: Vec<SeriesOver<C>> = reduction
         .body
         .iter()
-        .map(|f| Ok(tidy(&evaluate(&split::<C>(f, &momenta, sigma, n, motion)?, &p_series, n))))
+        .map(|f| Ok(tidy(&evaluate(&split::<C>(f, &momenta, s0, n, motion)?, &p_series, n))))
         .collect::<Result<_, AlgebraError>>()?;
     let phi: SeriesOver<C> = EpsSeries::new(
         vec![PoissonSeries::zero(), motion.first().map(|q| C::from_polynomial(Polynomial::constant(q.clone())))],
@@ -525,6 +523,6 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     } else {
         tidy(&body[2].map(|ts| ts.integrate_with_rates(&mu)))
     };
-    let tau = tidy(&evaluate(&split::<C>(&reduction.torque, &momenta, sigma, n, motion)?, &p_series, n));
+    let tau = tidy(&evaluate(&split::<C>(&reduction.torque, &momenta, s0, n, motion)?, &p_series, n));
     Ok(([phi, theta, body[0].clone(), body[1].clone(), body[2].clone(), tau], mu))
 }

@@ -8,10 +8,10 @@
 //! the order-k part of G on the lower orders, by [`LinearFlow`] with z_k(0) = 0: the `full`
 //! solution, transients e^{λt} included; its `steady` part drops them (the motion they leave).
 
-use crate::angle::Configuration;
 use crate::general_angle::{assemble, GeneralExpansion, GeneralExpansionError, GeneralInput, VX0};
 use crate::linear_flow::LinearFlow;
 use crate::series::{eval_shape, tidy, ExpansionCoeff, SeriesOver};
+use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::{rational, EpsSeries, FactoredFraction, PoissonSeries, Rational, RationalFunction, Ring};
 use twistcar_model::{momentum_name, GeneralReduction, ShapeFunction, COS, PHIDDOT, PHIDOT, SIN};
@@ -23,20 +23,20 @@ const TAU: &str = "τ";
 /// and the initial forward speed vx0 (the other free velocities and the shape at rest).
 pub fn expand_general_torque(
     reduction: &GeneralReduction,
-    configuration: Configuration,
+    s0: impl Into<OperatingAngle> + Copy,
     order: usize,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralExpansion, GeneralExpansionError> {
     let sine = PoissonSeries::sin(1);
-    let (w, mu) = expand_general_torque_in::<FactoredFraction>(reduction, configuration, &sine, order, None, progress)?;
-    Ok(assemble(reduction, configuration, GeneralInput::Torque, order, w, mu))
+    let (w, mu) = expand_general_torque_in::<FactoredFraction>(reduction, s0, &sine, order, None, progress)?;
+    Ok(assemble(reduction, s0, GeneralInput::Torque, order, w, mu))
 }
 
 /// The expansion under τ = ε g(t) on the first shape, g the `torque` gait's waveform (its shape
 /// must be the first), symbolic or at `point` (parameters and vx0 as exact constants).
 pub fn expand_general_torque_gait(
     reduction: &GeneralReduction,
-    configuration: Configuration,
+    s0: impl Into<OperatingAngle> + Copy,
     torque: &crate::gait::Gait,
     order: usize,
     point: Option<&HashMap<String, Rational>>,
@@ -51,27 +51,21 @@ pub fn expand_general_torque_gait(
     let input = GeneralInput::TorqueGait(torque.clone());
     match point {
         None => {
-            let (w, mu) = expand_general_torque_in::<FactoredFraction>(
-                reduction,
-                configuration,
-                &torque.waveform,
-                order,
-                None,
-                progress,
-            )?;
-            Ok(assemble(reduction, configuration, input, order, w, mu))
+            let (w, mu) =
+                expand_general_torque_in::<FactoredFraction>(reduction, s0, &torque.waveform, order, None, progress)?;
+            Ok(assemble(reduction, s0, input, order, w, mu))
         }
         Some(p) => {
             let at = reduction.at_parameters(p)?;
             let (w, mu) = expand_general_torque_in::<RationalFunction>(
                 &at,
-                configuration,
+                s0,
                 &torque.waveform,
                 order,
                 p.get(VX0).cloned(),
                 progress,
             )?;
-            Ok(assemble(reduction, configuration, input, order, w, mu))
+            Ok(assemble(reduction, s0, input, order, w, mu))
         }
     }
 }
@@ -79,22 +73,16 @@ pub fn expand_general_torque_gait(
 /// [`expand_general_torque`] at a parameter point (and vx0, if given), with exact constants.
 pub fn expand_general_torque_at(
     reduction: &GeneralReduction,
-    configuration: Configuration,
+    s0: impl Into<OperatingAngle> + Copy,
     order: usize,
     point: &HashMap<String, Rational>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralExpansion, GeneralExpansionError> {
     let at = reduction.at_parameters(point)?;
     let sine = PoissonSeries::sin(1);
-    let (w, mu) = expand_general_torque_in::<RationalFunction>(
-        &at,
-        configuration,
-        &sine,
-        order,
-        point.get(VX0).cloned(),
-        progress,
-    )?;
-    Ok(assemble(reduction, configuration, GeneralInput::Torque, order, w, mu))
+    let (w, mu) =
+        expand_general_torque_in::<RationalFunction>(&at, s0, &sine, order, point.get(VX0).cloned(), progress)?;
+    Ok(assemble(reduction, s0, GeneralInput::Torque, order, w, mu))
 }
 
 /// The shape's acceleration and the momenta's rates as functions of (s, ṡ, p, τ).
@@ -130,11 +118,11 @@ fn first_order(reduction: &GeneralReduction) -> Result<FirstOrder, GeneralExpans
 /// f at the base state: the shape at s0 at rest, τ = 0, the momenta at `base`.
 fn at_base(
     f: &ShapeFunction,
-    sigma: i64,
+    s0: OperatingAngle,
     base: &[(String, RationalFunction)],
 ) -> Result<RationalFunction, GeneralExpansionError> {
     let mut r = f.rf().clone();
-    let constants = [(COS, rational(sigma, 1)), (SIN, rational(0, 1)), (PHIDOT, rational(0, 1)), (TAU, rational(0, 1))];
+    let constants = [(COS, s0.cos()), (SIN, s0.sin()), (PHIDOT, rational(0, 1)), (TAU, rational(0, 1))];
     r = r.partial_eval(&constants.iter().map(|(n, q)| (n.to_string(), q.clone())).collect())?;
     for (name, value) in base {
         r = r.substitute(name, value)?;
@@ -146,14 +134,14 @@ fn at_base(
 /// θ̇, τ] and the basis rates.
 pub fn expand_general_torque_in<C: ExpansionCoeff>(
     reduction: &GeneralReduction,
-    configuration: Configuration,
+    s0: impl Into<OperatingAngle> + Copy,
     torque: &PoissonSeries<Rational>,
     order: usize,
     vx0: Option<Rational>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<([SeriesOver<C>; 6], [C; 2]), GeneralExpansionError> {
     let n = order;
-    let sigma = configuration.sigma();
+    let s0: OperatingAngle = s0.into();
     let system = first_order(reduction)?;
     let momenta: Vec<String> = reduction.free.iter().map(|v| momentum_name(v)).collect();
     let d = momenta.len();
@@ -176,7 +164,7 @@ pub fn expand_general_torque_in<C: ExpansionCoeff>(
     g.push(ShapeFunction::var(PHIDOT));
     g.push(system.acceleration.clone());
     for (i, f) in g.iter().enumerate() {
-        if !at_base(f, sigma, &base)?.is_zero() {
+        if !at_base(f, s0, &base)?.is_zero() {
             let what = if i < d { format!("{}'", reduction.free[i]) } else { format!("{}''", reduction.shape) };
             return Err(GeneralExpansionError::BaseMotion(format!(
                 "the base motion (vx = vx0, the other free velocities 0, the shape at rest at its operating angle, \
@@ -189,10 +177,10 @@ pub fn expand_general_torque_in<C: ExpansionCoeff>(
     for f in &g {
         let mut row = Vec::new();
         for p in &momenta {
-            row.push(C::from_rational_function(&at_base(&f.partial(p), sigma, &base)?));
+            row.push(C::from_rational_function(&at_base(&f.partial(p), s0, &base)?));
         }
-        row.push(C::from_rational_function(&at_base(&f.d_dphi(), sigma, &base)?));
-        row.push(C::from_rational_function(&at_base(&f.partial(PHIDOT), sigma, &base)?));
+        row.push(C::from_rational_function(&at_base(&f.d_dphi(), s0, &base)?));
+        row.push(C::from_rational_function(&at_base(&f.partial(PHIDOT), s0, &base)?));
         a.push(row);
     }
     let mut names: Vec<String> = reduction.free.clone();
@@ -218,10 +206,10 @@ pub fn expand_general_torque_in<C: ExpansionCoeff>(
         |z: &[Vec<PoissonSeries<C>>], k: usize| -> Result<HashMap<&str, SeriesOver<C>>, GeneralExpansionError> {
             let series = |c: &Vec<PoissonSeries<C>>| EpsSeries::new(c.clone(), k);
             let x = series(&z[d]);
-            let s = rational(sigma, 1);
+            let (cos, sin) = crate::series::shifted_cos_sin(&x, s0)?;
             let mut values: HashMap<&str, SeriesOver<C>> = HashMap::new();
-            values.insert(COS, tidy(&x.cos()?.scale(&s)));
-            values.insert(SIN, tidy(&x.sin()?.scale(&s)));
+            values.insert(COS, tidy(&cos));
+            values.insert(SIN, tidy(&sin));
             values.insert(PHIDOT, series(&z[d + 1]));
             values.insert(TAU, tau.truncate(k));
             for (i, p) in momenta.iter().enumerate() {

@@ -18,6 +18,7 @@ mod gait_form;
 mod general_angle;
 mod general_torque;
 mod linear_flow;
+mod operating_angle;
 mod series;
 mod terms;
 mod torque;
@@ -39,6 +40,7 @@ pub use general_torque::{
     expand_general_torque, expand_general_torque_at, expand_general_torque_gait, expand_general_torque_in,
 };
 pub use linear_flow::{LinearFlow, LinearFlowError};
+pub use operating_angle::OperatingAngle;
 pub use series::{
     angle_input_series, at_point, canonical, eval_polynomial, eval_shape, gait_input_series, taylor_in_x,
     time_derivative, time_integral, Coeff, ExpansionCoeff, Series, SeriesOver, TimeSeries,

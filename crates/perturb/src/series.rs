@@ -1,5 +1,6 @@
 //! The series type of the expansions and the evaluation of model functions on it.
 
+use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::{
     AlgebraError, EpsSeries, FactoredFraction, Field, PoissonSeries, Polynomial, Rational, RationalFunction, Ring,
@@ -151,14 +152,33 @@ pub fn at_point(
     Ok(EpsSeries::new(coeffs, s.order()))
 }
 
-/// Taylor coefficients in x = φ − φ0 (cos φ0 = σ, sin φ0 = 0) of a function of φ alone, through
-/// x^n, with scalar coefficients: cos φ = σ cos x, sin φ = σ sin x as series in x.
-pub fn taylor_in_x<C: ExpansionCoeff>(f: &ShapeFunction, sigma: i64, n: usize) -> Result<EpsSeries<C>, AlgebraError> {
+/// (cos(s0 + x), sin(s0 + x)) of a series x without a constant term, by the addition theorem
+/// (one place for it: every expansion binds the driven shape's cosine and sine here).
+pub fn shifted_cos_sin<R: Ring>(
+    x: &EpsSeries<R>,
+    s0: OperatingAngle,
+) -> Result<(EpsSeries<R>, EpsSeries<R>), AlgebraError> {
+    let (c, s) = (s0.cos(), s0.sin());
+    let (cos_x, sin_x) = (x.cos()?, x.sin()?);
+    if s0.is_straight() {
+        // sin s0 = 0: the paper's σ cos x, σ sin x (and its arithmetic, bit for bit).
+        return Ok((cos_x.scale(&c), sin_x.scale(&c)));
+    }
+    Ok((cos_x.scale(&c).sub(&sin_x.scale(&s)), cos_x.scale(&s).add(&sin_x.scale(&c))))
+}
+
+/// Taylor coefficients in x = φ − φ0 of a function of φ alone, through x^n, with scalar
+/// coefficients: cos φ = cos(φ0 + x), sin φ = sin(φ0 + x) as series in x.
+pub fn taylor_in_x<C: ExpansionCoeff>(
+    f: &ShapeFunction,
+    s0: OperatingAngle,
+    n: usize,
+) -> Result<EpsSeries<C>, AlgebraError> {
     let x: EpsSeries<C> = EpsSeries::new(vec![C::zero(), C::one()], n);
-    let s = Rational::from_integer(sigma.into());
+    let (cos, sin) = shifted_cos_sin(&x, s0)?;
     let mut values: HashMap<&str, EpsSeries<C>> = HashMap::new();
-    values.insert(twistcar_model::COS, x.cos()?.scale(&s));
-    values.insert(twistcar_model::SIN, x.sin()?.scale(&s));
+    values.insert(twistcar_model::COS, cos);
+    values.insert(twistcar_model::SIN, sin);
     let eval = |p: &Polynomial| -> EpsSeries<C> {
         let bound: Vec<&str> = p.variables().iter().map(String::as_str).filter(|v| values.contains_key(v)).collect();
         scalar_eval(p, &bound, &values, n)
@@ -204,17 +224,17 @@ fn gait_monomial(g: &[PoissonSeries<Rational>; 3], m: usize, i: usize, j: usize)
 /// ε^(m+i+j) sin^m t cos^i t (−sin t)^j.
 pub fn angle_input_series<C: ExpansionCoeff>(
     f: &ShapeFunction,
-    sigma: i64,
+    s0: OperatingAngle,
     n: usize,
 ) -> Result<SeriesOver<C>, AlgebraError> {
-    gait_input_series(f, sigma, n, &PoissonSeries::sin(1))
+    gait_input_series(f, s0, n, &PoissonSeries::sin(1))
 }
 
 /// The ε-series of f(φ, φ̇, φ̈) under φ = φ0 + ε g(t), g a rational trig polynomial (a gait):
 /// x^m φ̇^i φ̈^j becomes ε^(m+i+j) g^m ġ^i g̈^j.
 pub fn gait_input_series<C: ExpansionCoeff>(
     f: &ShapeFunction,
-    sigma: i64,
+    s0: OperatingAngle,
     n: usize,
     gait: &PoissonSeries<Rational>,
 ) -> Result<SeriesOver<C>, AlgebraError> {
@@ -232,7 +252,7 @@ pub fn gait_input_series<C: ExpansionCoeff>(
                 continue;
             }
             let g = ShapeFunction::new(RationalFunction::new(part.clone(), den.clone()).expect("nonzero"));
-            let taylor = taylor_in_x::<C>(&g, sigma, n - i - j)?;
+            let taylor = taylor_in_x::<C>(&g, s0, n - i - j)?;
             for (m, a) in taylor.coefficients().iter().enumerate() {
                 if a.is_zero() || m + i + j > n {
                     continue;

@@ -7,6 +7,7 @@
 
 use crate::angle::{Configuration, V0};
 use crate::series::{canonical, constant, taylor_in_x, tidy, ExpansionCoeff, Series, SeriesOver};
+use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::{
     rational, AlgebraError, EpsSeries, FactoredFraction, PoissonKey, PoissonSeries, Polynomial, Rational,
@@ -185,8 +186,8 @@ struct ModelTaylor<C> {
     w_u: [Vec<C>; 3],
 }
 
-fn taylor<C: ExpansionCoeff>(f: &ShapeFunction, sigma: i64, n: usize) -> Result<Vec<C>, AlgebraError> {
-    let s = taylor_in_x::<C>(f, sigma, n)?;
+fn taylor<C: ExpansionCoeff>(f: &ShapeFunction, s0: OperatingAngle, n: usize) -> Result<Vec<C>, AlgebraError> {
+    let s = taylor_in_x::<C>(f, s0, n)?;
     Ok((0..=n).map(|k| s.coeff(k)).collect())
 }
 
@@ -196,8 +197,8 @@ fn v0<C: ExpansionCoeff>() -> C {
 
 /// Derives the linearization (27) and the eigenvalues (28) for a configuration.
 pub fn linearize(reduced: &ReducedEquations, configuration: Configuration) -> Result<Linearization, ExpansionError> {
-    let sigma = configuration.sigma();
-    let t = |f: &ShapeFunction| taylor::<RationalFunction>(f, sigma, 1);
+    let s0 = OperatingAngle::from(configuration);
+    let t = |f: &ShapeFunction| taylor::<RationalFunction>(f, s0, 1);
     let (f_v, f_uv, f_tau) = (t(&reduced.f_v)?, t(&reduced.f_uv)?, t(&reduced.f_tau)?);
     let (g_v, g_uv, g_tau) = (t(&reduced.g_v)?, t(&reduced.g_uv)?, t(&reduced.g_tau)?);
     let h_u = t(&reduced.h_u)?;
@@ -321,8 +322,8 @@ pub fn expand_torque_in<C: ExpansionCoeff>(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<[SeriesOver<C>; 7], ExpansionError> {
     let n = order;
-    let sigma = lin.configuration.sigma();
-    let t = |f: &ShapeFunction| taylor::<C>(f, sigma, n);
+    let s0 = OperatingAngle::from(lin.configuration);
+    let t = |f: &ShapeFunction| taylor::<C>(f, s0, n);
     let m = ModelTaylor {
         f: [t(&reduced.f_v)?, t(&reduced.f_u)?, t(&reduced.f_uv)?, t(&reduced.f_tau)?],
         g: [t(&reduced.g_v)?, t(&reduced.g_u)?, t(&reduced.g_uv)?, t(&reduced.g_tau)?],

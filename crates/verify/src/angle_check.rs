@@ -65,7 +65,7 @@ pub fn verify_angle(
         model: None,
         input: "angle",
         mode: None,
-        configuration: config.phi0_name(),
+        configuration: config.phi0_name().into(),
         t_end,
         eps: eps_list.to_vec(),
         orders: orders.to_vec(),

@@ -9,7 +9,7 @@ use twistcar_model::{reduce_general_moving, GeneralReduction, ModelFile, Reduced
 use twistcar_numeric::{simulate_matrix_vehicle, InputSignal, IntegratorOptions, MatrixRunSpec, ShapeInput};
 use twistcar_perturb::{
     at_point, expand_angle, expand_general_gait_at, expand_general_gaits, expand_general_torque_at,
-    expand_general_torque_gait, expand_torque_at, Configuration, Gait, Series, TorqueMode,
+    expand_general_torque_gait, expand_torque_at, Gait, OperatingAngle, Series, TorqueMode,
 };
 
 /// A parameter point of a model: each declared parameter and the reduced speed v0, exact, in
@@ -92,7 +92,7 @@ fn rates_at(rates: &[twistcar_algebra::RationalFunction; 2], p: &ModelPoint) -> 
 pub fn verify_model(
     model: &ModelFile,
     reduction: ModelReduction<'_>,
-    config: Configuration,
+    s0: impl Into<OperatingAngle>,
     input: ModelInput<'_>,
     points: &[ModelPoint],
     orders: &[usize],
@@ -100,6 +100,15 @@ pub fn verify_model(
     t_end: f64,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<VerifyReport, VerifyError> {
+    let s0: OperatingAngle = s0.into();
+    // The paper's reduction knows s0 = 0 and π only.
+    let paper_configuration = || {
+        s0.configuration().ok_or_else(|| {
+            VerifyError::Request(format!(
+                "the paper's reduction expands about phi0 = 0 or pi only: verify phi0 = {s0} through the general reduction"
+            ))
+        })
+    };
     let max_order = orders.iter().copied().max().unwrap_or(1);
     // Two orders beyond the largest, to know which omitted orders vanish. With damping, or
     // under torque, the series carry transients exp(mu t): their rates at each point.
@@ -120,7 +129,7 @@ pub fn verify_model(
             return Err(VerifyError::Request(format!(
                 "the paper's reduction expands {} = {} + eps sin t only: verify the gait {gait} through the general reduction",
                 gait.shape,
-                config.phi0_name()
+                s0
             )))
         }
         (ModelReduction::Paper(_), ModelInput::Gaits(_)) => {
@@ -129,7 +138,7 @@ pub fn verify_model(
             ))
         }
         (ModelReduction::Paper(r), ModelInput::Gait(_)) => {
-            let e = expand_angle(r, config, n, &mut |_, _| {})?;
+            let e = expand_angle(r, paper_configuration()?, n, &mut |_, _| {})?;
             let none = [twistcar_algebra::RationalFunction::zero(), twistcar_algebra::RationalFunction::zero()];
             let shape_rate = rate_of(&e.phi, &none);
             expansions.push(PointExpansion {
@@ -149,7 +158,7 @@ pub fn verify_model(
         }
         (ModelReduction::Paper(r), ModelInput::Torque(mode, None)) => {
             for p in points {
-                let e = expand_torque_at(r, config, mode, n, &p.exact(), &mut |_, _| {})
+                let e = expand_torque_at(r, paper_configuration()?, mode, n, &p.exact(), &mut |_, _| {})
                     .map_err(|e| VerifyError::from(e).at(&p.label()))?;
                 let rates = rates_at(&e.linearization.eigenvalues, p)?;
                 let shape_rate = rate_of(&e.phi, &e.linearization.eigenvalues);
@@ -163,18 +172,18 @@ pub fn verify_model(
             };
             for p in points {
                 let e = match input {
-                    ModelInput::Gait(gait) => expand_general_gait_at(r, config, gait, n, &p.exact(), &mut |_, _| {}),
+                    ModelInput::Gait(gait) => expand_general_gait_at(r, s0, gait, n, &p.exact(), &mut |_, _| {}),
                     ModelInput::Gaits(gaits) => expand_general_gaits(
                         moving.as_ref().unwrap_or(r),
-                        config,
+                        s0,
                         gaits,
                         n,
                         Some(&p.exact()),
                         &mut |_, _| {},
                     ),
                     ModelInput::Torque(mode, torque) => match torque {
-                        None => expand_general_torque_at(r, config, n, &p.exact(), &mut |_, _| {}),
-                        Some(g) => expand_general_torque_gait(r, config, g, n, Some(&p.exact()), &mut |_, _| {}),
+                        None => expand_general_torque_at(r, s0, n, &p.exact(), &mut |_, _| {}),
+                        Some(g) => expand_general_torque_gait(r, s0, g, n, Some(&p.exact()), &mut |_, _| {}),
                     }
                     .map(|e| if mode == TorqueMode::Steady { e.steady() } else { e }),
                 }
@@ -277,10 +286,10 @@ pub fn verify_model(
                 .iter()
                 .enumerate()
                 .map(|(i, shape)| {
-                    let s0 = if i == 0 { config.phi0() } else { 0.0 };
+                    let angle = if i == 0 { s0.radians() } else { 0.0 };
                     match gaits.iter().find(|g| &g.shape == shape) {
-                        Some(g) => crate::gait_signal(g, s0, eps, 1.0),
-                        None => InputSignal::constant(s0),
+                        Some(g) => crate::gait_signal(g, angle, eps, 1.0),
+                        None => InputSignal::constant(angle),
                     }
                 })
                 .collect()
@@ -305,7 +314,7 @@ pub fn verify_model(
                         torques: std::iter::once(signal)
                             .chain((1..model.shapes.len()).map(|_| InputSignal::constant(0.0)))
                             .collect(),
-                        shapes_initial: std::iter::once(config.phi0() + angle)
+                        shapes_initial: std::iter::once(s0.radians() + angle)
                             .chain((1..model.shapes.len()).map(|_| 0.0))
                             .collect(),
                         rates_initial: std::iter::once(rate).chain((1..model.shapes.len()).map(|_| 0.0)).collect(),
@@ -361,7 +370,7 @@ pub fn verify_model(
                 notes.push(format!(
                     "gait: {} = {} + eps*({}), the same input in the series and the simulation",
                     gait.shape,
-                    config.phi0_name(),
+                    s0,
                     twistcar_perturb::waveform_text(&gait.waveform)
                 ));
             }
@@ -371,8 +380,8 @@ pub fn verify_model(
             let text: Vec<String> = gaits
                 .iter()
                 .map(|g| {
-                    let s0 = if g.shape == model.shapes[0] { config.phi0_name() } else { "0" };
-                    format!("{} = {s0} + eps*({})", g.shape, twistcar_perturb::waveform_text(&g.waveform))
+                    let about = if g.shape == model.shapes[0] { s0.to_string() } else { "0".into() };
+                    format!("{} = {about} + eps*({})", g.shape, twistcar_perturb::waveform_text(&g.waveform))
                 })
                 .collect();
             notes.push(format!(
@@ -404,7 +413,7 @@ pub fn verify_model(
         model: Some(model.name.clone()),
         input: input_name,
         mode,
-        configuration: config.phi0_name(),
+        configuration: s0.to_string(),
         t_end,
         eps: all_eps,
         orders: orders.to_vec(),

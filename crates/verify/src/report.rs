@@ -48,8 +48,8 @@ pub struct VerifyReport {
     pub input: &'static str,
     /// "full" or "steady" for the torque input.
     pub mode: Option<&'static str>,
-    /// φ0: "0" or "pi".
-    pub configuration: &'static str,
+    /// φ0: "0", "pi", or another operating angle as `--phi0` reads it (e.g. "atan2(4, 3)").
+    pub configuration: String,
     /// End of the comparison window [0, t_end].
     pub t_end: f64,
     /// The amplitudes simulated.

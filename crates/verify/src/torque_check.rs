@@ -270,7 +270,7 @@ pub fn verify_torque(
         model: None,
         input: "torque",
         mode: Some(mode.name()),
-        configuration: config.phi0_name(),
+        configuration: config.phi0_name().into(),
         t_end,
         eps: eps_list.to_vec(),
         orders: orders.to_vec(),

@@ -1,0 +1,107 @@
+//! Operating angles other than 0 and π (issue 11): s0 with rational cosine and sine, expanded
+//! through the model file's general reduction about the locked vehicle's circular motion.
+
+mod common;
+use common::{json, ok, refused};
+
+/// (eps, harmonic, t, trig) -> exact coefficient, of one quantity's JSON terms.
+fn terms(doc: &serde_json::Value, quantity: &str) -> std::collections::BTreeMap<(u64, u64, u64, String), String> {
+    doc["series"][quantity]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| {
+            let key = (
+                t["eps"].as_u64().unwrap(),
+                t["harmonic"].as_u64().unwrap(),
+                t["t"].as_u64().unwrap(),
+                t["trig"].as_str().unwrap().to_string(),
+            );
+            (key, t["coeff"].as_str().unwrap().to_string())
+        })
+        .collect()
+}
+
+fn negated(q: &str) -> String {
+    q.strip_prefix('-').map_or_else(|| format!("-{q}"), str::to_string)
+}
+
+#[test]
+fn series_about_a_turning_angle_converge_to_the_simulation_at_every_order() {
+    // No parity: each order N leaves an error of order N + 1, odd ones too.
+    let report = json(&[
+        "verify",
+        "--phi0",
+        "atan2(4, 3)",
+        "--at",
+        "alpha=1/5,beta=1/2,vx0=1;alpha=3/10,beta=7/10,vx0=1/2",
+        "--orders",
+        "1,2,3,4,5",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(report["configuration"], "atan2(4, 3)");
+    let fits = report["fits"].as_array().unwrap();
+    assert_eq!(fits.len(), 2 * 5 * 2, "two points, five orders, vx and theta");
+    for f in fits {
+        assert_eq!(f["predicted"], f["order"].as_u64().unwrap() + 1, "{f}");
+        assert_eq!(f["agrees"], true, "{f}");
+    }
+    let vanishing: Vec<&str> =
+        report["vanishing_orders"].as_array().unwrap().iter().filter_map(|v| v.as_str()).collect();
+    for quantity in ["vx", "theta"] {
+        let line = format!("{quantity} vanishes at every point checked at orders []");
+        assert!(vanishing.contains(&line.as_str()), "no order vanishes about a turning angle: {vanishing:?}");
+    }
+}
+
+#[test]
+fn the_mirrored_angle_gives_the_mirrored_motion_exactly() {
+    // The twistcar is symmetric under reflection: s0 -> -s0 with eps -> -eps (phi -> -phi) leaves
+    // vx and mirrors theta. The engine knows nothing of this symmetry; it is a check of the
+    // expansion about two different circles.
+    let at = "alpha=1/5,beta=1/2,vx0=1";
+    let run = |s0: &str| json(&["expand", "--phi0", s0, "--order", "5", "--at", at, "--format", "json"]);
+    let (left, right) = (run("atan2(4, 3)"), run("atan2(-4, 3)"));
+    for (quantity, mirror) in [("vx", 1), ("theta", -1), ("vy", -1)] {
+        let (l, r) = (terms(&left, quantity), terms(&right, quantity));
+        assert_eq!(l.len(), r.len(), "{quantity}");
+        assert!(l.keys().any(|k| k.0 % 2 == 1), "{quantity} has odd orders");
+        for (key, q) in &l {
+            let sign = if (key.0 % 2 == 1) == (mirror == 1) { -1 } else { 1 };
+            let expected = if sign == 1 { q.clone() } else { negated(q) };
+            assert_eq!(r.get(key), Some(&expected), "{quantity} {key:?}");
+        }
+    }
+}
+
+#[test]
+fn the_base_motion_is_the_locked_vehicles_circle() {
+    // From the constraints alone: -vy + beta thetadot = 0 and
+    // sin(s0) vx + (alpha - cos(s0)) thetadot = 0, so thetadot = sin(s0) vx0 / (cos(s0) - alpha).
+    let doc =
+        json(&["expand", "--phi0", "pi/2", "--order", "1", "--at", "alpha=1/5,beta=1/2,vx0=3", "--format", "json"]);
+    let theta = terms(&doc, "theta");
+    // 1 * 3 / (0 - 1/5) = -15.
+    assert_eq!(theta.get(&(0, 0, 1, "cos".into())), Some(&"-15".to_string()), "{theta:?}");
+    let vy = terms(&doc, "vy");
+    assert_eq!(vy.get(&(0, 0, 0, "cos".into())), Some(&"-15/2".to_string()), "{vy:?}");
+    // And at order eps the turning vehicle already gains speed on average (no parity).
+    assert!(terms(&doc, "vx").keys().any(|k| k.0 == 1 && k.1 == 0), "a mean term at order eps");
+    let text = ok(&["expand", "--phi0", "pi/2", "--order", "1"]);
+    assert!(text.contains("phi0 = pi/2 is not 0 or pi") && text.contains("odd orders"), "{text}");
+}
+
+#[test]
+fn angles_without_a_rational_cosine_and_commands_that_take_0_or_pi_are_refused_in_one_line() {
+    for (args, needle) in [
+        (vec!["expand", "--phi0", "atan2(1, 1)"], "not rational"),
+        (vec!["expand", "--phi0", "pi/3"], "atan2(Y, X)"),
+        (vec!["expand", "--phi0", "atan2(0, 0)"], "no angle"),
+        (vec!["codegen", "--lang", "rust", "--phi0", "pi/2"], "0 or pi only"),
+        (vec!["gait", "--harmonics", "2", "--phi0", "pi/2"], "0 or pi only"),
+        (vec!["expand", "--input", "torque", "--phi0", "pi/2", "--order", "2"], "not a relative equilibrium"),
+    ] {
+        refused(&args, needle);
+    }
+}
