@@ -1,7 +1,7 @@
 //! End to end: gaits (`--gait "phi = sin(t) + 1/3*sin(3*t)"`) on expand, simulate and verify.
 
 mod common;
-use common::{json, ok, twistcar};
+use common::{json, ok, simulated_mean_acceleration_of, twistcar};
 
 #[test]
 fn gait_series_converge_to_the_simulation_under_the_same_input() {
@@ -79,28 +79,6 @@ fn bad_gaits_are_one_line_errors() {
 /// first and the last period, over the time between them.
 fn simulated_mean_acceleration(gait: &str, eps: f64, periods: usize) -> f64 {
     simulated_mean_acceleration_of(&["--model", "twistcar", "--vx0", "0", "--gait", gait], eps, periods)
-}
-
-/// The same for any vehicle and input flags (the dedicated simulator's exact `--waveform
-/// triangle`, say).
-fn simulated_mean_acceleration_of(input: &[&str], eps: f64, periods: usize) -> f64 {
-    let period = 2.0 * std::f64::consts::PI;
-    let n = 400; // samples per period
-    let dt = period / n as f64;
-    let t_end = dt * (n * periods) as f64;
-    let (amplitude, t_end_text, dt_text) = (eps.to_string(), t_end.to_string(), dt.to_string());
-    let mut args = vec!["simulate", "--amplitude", &amplitude, "--t-end"];
-    args.extend([t_end_text.as_str(), "--dt", &dt_text, "--rtol", "1e-11", "--atol", "1e-12", "--format", "csv"]);
-    args.extend(input);
-    let csv = ok(&args);
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = header.iter().position(|h| *h == "vx").unwrap();
-    let vx: Vec<f64> = lines.map(|l| l.split(',').nth(col).unwrap().parse().unwrap()).collect();
-    assert_eq!(vx.len(), n * periods + 1);
-    // Trapezoid means over one period (n intervals).
-    let mean = |from: usize| (0..n).map(|k| 0.5 * (vx[from + k] + vx[from + k + 1])).sum::<f64>() / n as f64;
-    (mean(n * (periods - 1)) - mean(0)) / (period * (periods - 1) as f64)
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! through the model file's general reduction about the locked vehicle's circular motion.
 
 mod common;
-use common::{json, ok, refused};
+use common::{json, ok, refused, simulated_mean_acceleration_of};
 
 /// (eps, harmonic, t, trig) -> exact coefficient, of one quantity's JSON terms.
 fn terms(doc: &serde_json::Value, quantity: &str) -> std::collections::BTreeMap<(u64, u64, u64, String), String> {
@@ -99,9 +99,38 @@ fn angles_without_a_rational_cosine_and_commands_that_take_0_or_pi_are_refused_i
         (vec!["expand", "--phi0", "pi/3"], "atan2(Y, X)"),
         (vec!["expand", "--phi0", "atan2(0, 0)"], "no angle"),
         (vec!["codegen", "--lang", "rust", "--phi0", "pi/2"], "0 or pi only"),
-        (vec!["gait", "--harmonics", "2", "--phi0", "pi/2"], "0 or pi only"),
+        (vec!["sweep", "--phi0", "pi/2"], "0 or pi only"),
         (vec!["expand", "--input", "torque", "--phi0", "pi/2", "--order", "2"], "not a relative equilibrium"),
     ] {
         refused(&args, needle);
     }
+}
+
+#[test]
+fn the_eps2_form_about_a_turning_angle_predicts_the_simulated_mean_acceleration() {
+    // The form is derived from the expansion about the circle; the simulation knows only the
+    // model file and the input phi = s0 + eps sin t with s0 = atan2(4, 3) in floating point.
+    let doc = json(&["gait", "--harmonics", "1", "--phi0", "atan2(4, 3)", "--at", "vx0=1", "--format", "json"]);
+    assert_eq!(doc["phi0"], "atan2(4, 3)");
+    let sine: f64 = {
+        let q = doc["form"]["forward"][0][0].as_str().unwrap();
+        let (p, r) = q.split_once('/').unwrap();
+        p.parse::<f64>().unwrap() / r.parse::<f64>().unwrap()
+    };
+    let s0 = 4f64.atan2(3.0).to_string();
+    // The gap is the eps^4 correction: it shrinks fourfold as eps halves.
+    let mut gaps = Vec::new();
+    for eps in [0.1, 0.05] {
+        let measured = simulated_mean_acceleration_of(
+            &["--model", "twistcar", "--vx0", "1", "--offset", &s0, "--gait", "phi = sin(t)"],
+            eps,
+            8,
+        );
+        let relative = (measured / (eps * eps) - sine) / sine;
+        eprintln!("eps {eps}: mean acceleration / eps^2 measured {}, predicted {sine}", measured / eps / eps);
+        assert!(relative.abs() < 0.02, "measured {measured}, predicted {}, relative {relative}", sine * eps * eps);
+        gaps.push(relative.abs());
+    }
+    let ratio = gaps[0] / gaps[1];
+    assert!((3.0..5.0).contains(&ratio), "the gap shrinks like eps^2: ratio {ratio}");
 }

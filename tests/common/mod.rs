@@ -29,3 +29,26 @@ pub fn refused(args: &[&str], says: &str) {
     assert!(err.contains(says), "{args:?}: {err}");
     assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
 }
+
+/// The mean forward acceleration of a simulated run under `input` (the `simulate` flags of the
+/// vehicle and its input) at amplitude `eps`: the change of v_x's period mean between the first
+/// and the last of `periods` periods, over the time between them.
+pub fn simulated_mean_acceleration_of(input: &[&str], eps: f64, periods: usize) -> f64 {
+    let period = 2.0 * std::f64::consts::PI;
+    let n = 400; // samples per period
+    let dt = period / n as f64;
+    let t_end = dt * (n * periods) as f64;
+    let (amplitude, t_end_text, dt_text) = (eps.to_string(), t_end.to_string(), dt.to_string());
+    let mut args = vec!["simulate", "--amplitude", &amplitude, "--t-end"];
+    args.extend([t_end_text.as_str(), "--dt", &dt_text, "--rtol", "1e-11", "--atol", "1e-12", "--format", "csv"]);
+    args.extend(input);
+    let csv = ok(&args);
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "vx").unwrap();
+    let vx: Vec<f64> = lines.map(|l| l.split(',').nth(col).unwrap().parse().unwrap()).collect();
+    assert_eq!(vx.len(), n * periods + 1);
+    // Trapezoid means over one period (n intervals).
+    let mean = |from: usize| (0..n).map(|k| 0.5 * (vx[from + k] + vx[from + k + 1])).sum::<f64>() / n as f64;
+    (mean(n * (periods - 1)) - mean(0)) / (period * (periods - 1) as f64)
+}

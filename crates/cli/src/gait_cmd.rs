@@ -2,7 +2,7 @@
 //! for a given effort, from the exact ε² quadratic form (perturb), averaged over the gait's start
 //! phase, and a symmetric eigenproblem (numeric).
 
-use crate::expand_cmd::{configuration, Phi0};
+use crate::expand_cmd::Phi0;
 use crate::point::parse_point;
 use crate::CliError;
 use clap::{Args, ValueEnum};
@@ -43,8 +43,8 @@ pub struct GaitArgs {
     /// [defaults], from rest: vx0=0].
     #[arg(long, value_name = "NAME=VALUE,...")]
     at: Option<String>,
-    /// Operating angle of the driven shape: 0 or pi.
-    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE")]
+    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE",
+          help = crate::expand_cmd::PHI0_HELP)]
     phi0: Phi0,
     /// Output format.
     #[arg(long, value_enum, default_value_t = GaitFormat::Text)]
@@ -105,7 +105,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
     }
     let model = crate::model_arg::load_model(args.model.as_deref().unwrap_or("twistcar"))?;
     let point = point(&model, args.at.as_deref())?;
-    let config = configuration(args.phi0, "the best gait is found")?;
+    let config = args.phi0;
     let several = model.shapes.len() > 1;
     let raw = if several {
         let moving = twistcar_model::reduce_general_moving(&model).map_err(|e| CliError::usage(e.to_string()))?;
@@ -166,7 +166,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
             let mut doc = serde_json::json!({
                 "model": model.name,
                 "at": at_json,
-                "phi0": config.phi0_name(),
+                "phi0": config.to_string(),
                 "harmonics": args.harmonics,
                 "effort": effort,
                 "gait": serde_json::Value::Object(texts.iter().map(|(s, t)| (s.clone(), serde_json::json!(t))).collect()),
@@ -191,7 +191,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                 .enumerate()
                 .map(|(i, s)| {
                     let g = if several { format!("g_{s}") } else { "g".to_string() };
-                    format!("{s} = {} + eps*{g}(t)", if i == 0 { config.phi0_name() } else { "0" })
+                    format!("{s} = {} + eps*{g}(t)", if i == 0 { config.to_string() } else { "0".into() })
                 })
                 .collect();
             let mut t = format!(

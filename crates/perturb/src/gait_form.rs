@@ -9,11 +9,11 @@
 //! ([`gait_quadratic_form_shapes`]) the basis is each shape's harmonics in turn, and the
 //! couplings between shapes are the Lie-bracket (area-rule) terms of the literature, derived.
 
-use crate::angle::Configuration;
 use crate::gait::{waveform_text, Gait};
 use crate::general_angle::{
     expand_general_gait, expand_general_gait_at, expand_general_gaits, GeneralExpansion, GeneralExpansionError,
 };
+use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::{rational, PoissonKey, PoissonSeries, Rational, RationalFunction, Ring, Trig};
 use twistcar_model::GeneralReduction;
@@ -205,7 +205,7 @@ fn measure_of(e: &GeneralExpansion) -> MeanMeasure {
 /// vx0 as exact constants).
 pub fn gait_quadratic_form(
     reduction: &GeneralReduction,
-    configuration: Configuration,
+    s0: impl Into<OperatingAngle> + Copy,
     harmonics: u32,
     point: Option<&HashMap<String, Rational>>,
 ) -> Result<GaitQuadraticForm, GeneralExpansionError> {
@@ -214,8 +214,8 @@ pub fn gait_quadratic_form(
         let waveform = combination.iter().fold(PoissonSeries::zero(), |acc, &i| acc.add(&basis_waveform(basis[i])));
         let gait = Gait { shape: reduction.shape.clone(), waveform, triangles: Vec::new(), squares: Vec::new() };
         let e = match point {
-            Some(p) => expand_general_gait_at(reduction, configuration, &gait, 2, p, &mut |_, _| {}),
-            None => expand_general_gait(reduction, configuration, &gait, 2, &mut |_, _| {}),
+            Some(p) => expand_general_gait_at(reduction, s0, &gait, 2, p, &mut |_, _| {}),
+            None => expand_general_gait(reduction, s0, &gait, 2, &mut |_, _| {}),
         }?;
         let measure = measure_of(&e);
         Ok((means(&e, measure), measure))
@@ -230,7 +230,7 @@ pub fn gait_quadratic_form(
 /// basis each of `shapes` in turn (sin t, cos t, sin 2t, … of the first, then of the next).
 pub fn gait_quadratic_form_shapes(
     moving: &GeneralReduction,
-    configuration: Configuration,
+    s0: impl Into<OperatingAngle> + Copy,
     shapes: &[String],
     harmonics: u32,
     point: Option<&HashMap<String, Rational>>,
@@ -252,7 +252,7 @@ pub fn gait_quadratic_form_shapes(
                 }),
             }
         }
-        let e = expand_general_gaits(moving, configuration, &gaits, 2, point, &mut |_, _| {})?;
+        let e = expand_general_gaits(moving, s0, &gaits, 2, point, &mut |_, _| {})?;
         let measure = measure_of(&e);
         Ok((means(&e, measure), measure))
     };
