@@ -302,3 +302,31 @@ fn a_module_of_two_shapes_gaits_converges_to_the_simulation_under_both() {
         assert!(e[1] < 1e-3 && slope(e) > 3.5, "{name}: errors {e:?}, slope {} (order 3 predicts >= 4)", slope(e));
     }
 }
+
+#[test]
+fn a_module_about_a_turning_angle_converges_to_the_simulation_about_its_phi0() {
+    // No --model: an operating angle other than 0 and pi takes the twistcar's file. The module's
+    // PHI0 (a float) is the offset the simulation drives phi about.
+    let dir = scratch("turning");
+    let d = dir.to_str().unwrap();
+    let wrote = ok(&["codegen", "--phi0", "atan2(4, 3)", "--lang", "python", "--order", "3", "--out", d]);
+    assert!(wrote.contains("twistcar_angle_atan2_4_3.py"), "{wrote}");
+    let text = std::fs::read_to_string(dir.join("twistcar_angle_atan2_4_3.py")).unwrap();
+    assert!(text.contains("PHI0 = 0.9272952180016122"), "the module carries its angle");
+    assert!(text.contains("def coefficients(alpha, beta, vx0):"));
+    let s0 = 4f64.atan2(3.0).to_string();
+    let errors = python_errors(
+        &dir,
+        "twistcar_angle_atan2_4_3",
+        "0.2, 0.5, 1.0",
+        [0.1, 0.05],
+        4.0,
+        "twistcar",
+        "1",
+        &["--offset", &s0, "--param", "alpha=0.2,beta=0.5"],
+    );
+    for (name, e) in ["vx", "theta"].iter().zip(errors) {
+        eprintln!("turning module {name}: errors {e:?}, slope {:.2}", slope(e));
+        assert!(e[1] < 1e-3 && slope(e) > 3.5, "{name}: errors {e:?}, slope {} (order 3 predicts 4)", slope(e));
+    }
+}

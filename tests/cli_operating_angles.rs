@@ -98,7 +98,6 @@ fn angles_without_a_rational_cosine_and_commands_that_take_0_or_pi_are_refused_i
         (vec!["expand", "--phi0", "atan2(1, 1)"], "not rational"),
         (vec!["expand", "--phi0", "pi/3"], "atan2(Y, X)"),
         (vec!["expand", "--phi0", "atan2(0, 0)"], "no angle"),
-        (vec!["codegen", "--lang", "rust", "--phi0", "pi/2"], "0 or pi only"),
         (vec!["sweep", "--phi0", "pi/2"], "0 or pi only"),
         (vec!["expand", "--input", "torque", "--phi0", "pi/2", "--order", "2"], "not a relative equilibrium"),
     ] {

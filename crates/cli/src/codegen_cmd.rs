@@ -53,8 +53,7 @@ pub struct CodegenArgs {
     /// terms carry exp((a mu1 + b mu2) t) [default: steady].
     #[arg(long, value_enum)]
     mode: Option<ModeArg>,
-    /// Nominal steering angle: 0 or pi.
-    #[arg(long, value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE")]
+    #[arg(long, value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE", help = crate::expand_cmd::PHI0_HELP)]
     phi0: Option<Phi0>,
     /// Expansion order (angle: 1..=40, torque steady: 1..=8, torque full: 1..=4; a note on stderr
     /// says when an order will take long).
@@ -113,10 +112,11 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
         if args.at.is_some() && args.model.is_none() && args.gait.is_empty() {
             return Err(CliError::usage("--at fixes values of a model's module: give --model (or --gait)"));
         }
-        if let Some(m) = crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty()) {
-            let configuration = crate::expand_cmd::configuration(phi0, "codegen emits series")?;
+        // A gait, or an operating angle other than 0 and pi, takes a model file (the twistcar's by default).
+        if let Some(m) = crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty() || !phi0.is_straight())
+        {
             let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
-            let file = model_module(args, m, lang(l), input, configuration, order, &dir)?;
+            let file = model_module(args, m, lang(l), input, phi0, order, &dir)?;
             return finish(args, &[file], &dir, out);
         }
         let (limits, kind) = match (input, args.mode) {
@@ -152,7 +152,7 @@ fn model_module(
     model: &str,
     l: Lang,
     input: InputKind,
-    configuration: twistcar_perturb::Configuration,
+    operating_angle: twistcar_perturb::OperatingAngle,
     order: usize,
     dir: &std::path::Path,
 ) -> Result<twistcar_codegen::GeneratedFile, CliError> {
@@ -164,7 +164,7 @@ fn model_module(
     let gaits = crate::gait_arg::parse_gaits(&args.gait, &file.shapes)?;
     let mut source = ModelSource {
         model: &file,
-        configuration,
+        operating_angle,
         order,
         full: args.mode == Some(ModeArg::Full),
         point: Default::default(),
@@ -200,7 +200,8 @@ fn model_module(
         "twistcar codegen --model {model} --lang {}{} --phi0 {} --order {order}",
         l.name(),
         if torque { " --input torque" } else { "" },
-        configuration.phi0_name()
+        // atan2(4, 3) holds a space and parentheses: quoted so that the command runs as printed.
+        if operating_angle.is_straight() { operating_angle.to_string() } else { format!("\"{operating_angle}\"") }
     );
     if source.full {
         command.push_str(" --mode full");

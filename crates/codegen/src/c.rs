@@ -82,7 +82,7 @@ pub fn emit(m: &Module) -> String {
     w.line("");
     w.line(&format!("#define {}_ORDER {}", p.to_uppercase(), m.order));
     w.line(&format!("#define {}_COEFFICIENTS {}", p.to_uppercase(), m.coefficients.len()));
-    w.line(&format!("#define {}_PHI0 {}", p.to_uppercase(), if m.phi0 == 0.0 { "0.0" } else { "3.141592653589793" }));
+    w.line(&format!("#define {}_PHI0 {}", p.to_uppercase(), crate::ir::phi0_literal(m.phi0, "3.141592653589793")));
     w.line("");
     w.line(&format!("typedef struct {{ double values[{}]; }} {p}_coefficients;", m.coefficients.len().max(1)));
     w.line("");

@@ -402,6 +402,18 @@ fn comment_safe(text: &str) -> String {
         .replace("\"\"\"", "'''")
 }
 
+/// The operating angle φ0 as a literal: `0.0`, the language's π (`pi`), or the shortest decimal
+/// that reads back as the same double (an angle such as atan2(4, 3)).
+pub fn phi0_literal(phi0: f64, pi: &str) -> String {
+    if phi0 == 0.0 {
+        "0.0".into()
+    } else if phi0 == std::f64::consts::PI {
+        pi.into()
+    } else {
+        format!("{phi0:?}")
+    }
+}
+
 /// Full-precision f64 text of a rational (shortest representation that round-trips).
 pub fn float_literal(q: &Rational) -> String {
     let x = rational_to_f64(q);

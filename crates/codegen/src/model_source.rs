@@ -12,7 +12,7 @@ use twistcar_algebra::{EpsSeries, PoissonSeries, Rational, RationalFunction};
 use twistcar_model::{reduce, reduce_general, reduce_general_moving, ModelFile};
 use twistcar_perturb::{
     expand_angle, expand_general_gait, expand_general_gait_at, expand_general_gaits, expand_general_torque,
-    expand_general_torque_at, expand_torque, waveform_text, Configuration, Gait, Series, TorqueMode, V0, VX0,
+    expand_general_torque_at, expand_torque, waveform_text, Gait, OperatingAngle, Series, TorqueMode, V0, VX0,
 };
 
 /// A model's expansion to generate code from.
@@ -20,8 +20,8 @@ use twistcar_perturb::{
 pub struct ModelSource<'a> {
     /// The vehicle.
     pub model: &'a ModelFile,
-    /// The driven shape's operating angle (0 or π).
-    pub configuration: Configuration,
+    /// The driven shape's operating angle s0.
+    pub operating_angle: OperatingAngle,
     /// Highest order of ε.
     pub order: usize,
     /// Keep the transients exp(μ t) of a damped model (else its steady part).
@@ -37,9 +37,9 @@ pub struct ModelSource<'a> {
 
 impl ModelSource<'_> {
     /// Whether the model takes the paper's reduction (and its speed v0) rather than the general one
-    /// (vx0): paper-form models under the sine input.
+    /// (vx0): paper-form models under the sine input about 0 or π.
     pub fn paper_form(&self) -> bool {
-        self.gaits.is_empty() && self.model.to_body_frame().is_ok()
+        self.gaits.is_empty() && self.operating_angle.is_straight() && self.model.to_body_frame().is_ok()
     }
 
     /// The initial-speed name of this model's expansion: v0 (paper form) or vx0.
@@ -52,9 +52,9 @@ impl ModelSource<'_> {
     }
 
     /// Module name: the model's name as an identifier, `_angle` or `_torque`, `_gait` under a gait
-    /// other than the sine, `_full` for the transients, and `_pi` about s0 = π; e.g.
-    /// `twistcar_inertia_angle`, `twistcar_dissipative_angle_full_pi`, `twistcar_angle_gait`,
-    /// `sleigh_oscillator_torque_full`.
+    /// other than the sine, `_full` for the transients, and the operating angle where it is not 0:
+    /// `_pi`, `_pi_2`, `_minus_pi_2`, `_atan2_4_3`, `_atan2_m4_3`; e.g. `twistcar_inertia_angle`,
+    /// `twistcar_dissipative_angle_full_pi`, `twistcar_angle_gait`, `sleigh_oscillator_torque_full`.
     pub fn module_name(&self) -> String {
         let stem: String = self
             .model
@@ -65,9 +65,25 @@ impl ModelSource<'_> {
         let stem = if stem.starts_with(|c: char| c.is_ascii_alphabetic()) { stem } else { format!("model_{stem}") };
         let full = if self.full { "_full" } else { "" };
         let gait = if self.gaits.is_empty() { "" } else { "_gait" };
-        let pi = if self.configuration == Configuration::RollerRacer { "_pi" } else { "" };
+        let s0 = angle_suffix(self.operating_angle);
         let input = if self.torque { "torque" } else { "angle" };
-        format!("{stem}_{input}{gait}{full}{pi}")
+        format!("{stem}_{input}{gait}{full}{s0}")
+    }
+
+    /// The paper's configuration (its reduction knows s0 = 0 and π only).
+    fn paper_configuration(&self) -> Result<twistcar_perturb::Configuration, CodegenError> {
+        self.operating_angle.configuration().ok_or_else(|| {
+            CodegenError(format!("the paper's reduction expands about 0 or pi, not {}", self.operating_angle))
+        })
+    }
+
+    /// `s0 + ` before the input's ε term, or nothing about 0.
+    fn offset_text(&self) -> String {
+        if self.operating_angle == OperatingAngle::ZERO {
+            String::new()
+        } else {
+            format!("{} + ", self.operating_angle)
+        }
     }
 
     /// Runs the expansion and builds the module.
@@ -102,8 +118,8 @@ impl ModelSource<'_> {
             let body = model.to_body_frame().map_err(|e| err(&e))?;
             let reduced = reduce(&body).map_err(|e| err(&e))?;
             let mode = if self.full { TorqueMode::Full } else { TorqueMode::Steady };
-            let e =
-                expand_torque(&reduced, self.configuration, mode, self.order, &mut |_, _| {}).map_err(|e| err(&e))?;
+            let e = expand_torque(&reduced, self.paper_configuration()?, mode, self.order, &mut |_, _| {})
+                .map_err(|e| err(&e))?;
             if self.full {
                 rates = Some(e.linearization.eigenvalues.clone());
             }
@@ -118,7 +134,8 @@ impl ModelSource<'_> {
             }
             let body = model.to_body_frame().map_err(|e| err(&e))?;
             let reduced = reduce(&body).map_err(|e| err(&e))?;
-            let e = expand_angle(&reduced, self.configuration, self.order, &mut |_, _| {}).map_err(|e| err(&e))?;
+            let e =
+                expand_angle(&reduced, self.paper_configuration()?, self.order, &mut |_, _| {}).map_err(|e| err(&e))?;
             paper_quantities(
                 [e.v, e.u, e.theta, e.vx, e.vy],
                 (shape, shape_description, e.phi),
@@ -128,7 +145,7 @@ impl ModelSource<'_> {
             let reduction = reduce_general(model).map_err(|e| err(&e))?;
             let sine = Gait::sine(&reduction.shape);
             let gait = self.gaits.first().filter(|_| self.gaits.len() == 1 && first_only).unwrap_or(&sine);
-            let c = self.configuration;
+            let c = self.operating_angle;
             let point = (!self.point.is_empty()).then_some(&self.point);
             let e = match (self.torque, point) {
                 (false, _) if !first_only || self.gaits.len() > 1 => {
@@ -195,26 +212,19 @@ impl ModelSource<'_> {
             format!(" at {}", p.join(", "))
         };
         let input = if self.torque {
-            format!("the torque input tau = eps sin t on {shape} about {shape}0 = {}", self.configuration.phi0_name())
+            format!("the torque input tau = eps sin t on {shape} about {shape}0 = {}", self.operating_angle)
         } else if !first_only || self.gaits.len() > 1 {
             let each: Vec<String> = self
                 .gaits
                 .iter()
                 .map(|g| {
-                    let s0 = if g.shape == *shape && self.configuration == Configuration::RollerRacer {
-                        "pi + "
-                    } else {
-                        ""
-                    };
+                    let s0 = if g.shape == *shape { self.offset_text() } else { String::new() };
                     format!("{} = {s0}eps ({})", g.shape, waveform_text(&g.waveform))
                 })
                 .collect();
             format!("the shape inputs {}", each.join(", "))
         } else {
-            format!(
-                "the shape input {shape} = {}eps {motion}",
-                if self.configuration == Configuration::RollerRacer { "pi + " } else { "" }
-            )
+            format!("the shape input {shape} = {}eps {motion}", self.offset_text())
         };
         let title = format!(
             "{} ({}) under {input}{fixed}: {} series through eps^{}.",
@@ -228,12 +238,29 @@ impl ModelSource<'_> {
             title,
             command: command.to_string(),
             order: self.order,
-            phi0: self.configuration.phi0(),
+            phi0: self.operating_angle.radians(),
             parameters,
             quantities: quantities.iter().map(|(n, d, s)| (n.as_str(), d.as_str(), s)).collect(),
             rates,
         })
     }
+}
+
+/// The module-name suffix of an operating angle: its `--phi0` name as an identifier.
+fn angle_suffix(s0: OperatingAngle) -> String {
+    if s0 == OperatingAngle::ZERO {
+        return String::new();
+    }
+    let name = s0.to_string().replace("-pi", "minus_pi").replace('-', "m");
+    let mut out = String::from("_");
+    for c in name.chars() {
+        match c {
+            c if c.is_ascii_alphanumeric() => out.push(c),
+            '/' | '(' | ',' => out.push('_'),
+            _ => {}
+        }
+    }
+    out
 }
 
 /// The paper's reduction's quantities, in the built-in modules' order: v, u, θ, v_x, v_y, the

@@ -147,7 +147,7 @@ pub fn emit(m: &Module) -> String {
         w.line("");
     }
     w.line(&format!("ORDER = {}", m.order));
-    w.line(&format!("PHI0 = {}", if m.phi0 == 0.0 { "0.0" } else { "math.pi" }));
+    w.line(&format!("PHI0 = {}", crate::ir::phi0_literal(m.phi0, "math.pi")));
     w.line("NAMES = (");
     w.indent();
     for c in &m.coefficients {

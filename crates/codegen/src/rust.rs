@@ -112,10 +112,7 @@ pub fn emit(m: &Module) -> String {
     w.line("/// The expansion order N: every series is exact through ε^N.");
     w.line(&format!("pub const ORDER: usize = {};", m.order));
     w.line("/// The nominal steering angle φ0 (rad).");
-    w.line(&format!(
-        "pub const PHI0: f64 = {};",
-        if m.phi0 == 0.0 { "0.0".into() } else { "std::f64::consts::PI".to_string() }
-    ));
+    w.line(&format!("pub const PHI0: f64 = {};", crate::ir::phi0_literal(m.phi0, "std::f64::consts::PI")));
     w.line("/// Number of coefficient functions.");
     w.line(&format!("pub const COEFFICIENTS: usize = {};", m.coefficients.len()));
     w.line("/// The coefficient functions' names, in the order of [`Coefficients::values`].");

@@ -19,7 +19,7 @@ fn the_twistcar_file_gives_the_built_in_modules_coefficients() {
         let built_in = Source { input: Input::Angle, configuration, order: 4 }.module("test").unwrap();
         let source = ModelSource {
             model: &file,
-            configuration,
+            operating_angle: configuration.into(),
             order: 4,
             full: false,
             point: HashMap::new(),
@@ -49,7 +49,7 @@ fn the_twistcar_files_torque_modules_are_the_built_in_ones() {
         let built_in = Source { input, configuration: Configuration::Twistcar, order: 3 }.module("test").unwrap();
         let source = ModelSource {
             model: &file,
-            configuration: Configuration::Twistcar,
+            operating_angle: Configuration::Twistcar.into(),
             order: 3,
             full,
             point: HashMap::new(),
@@ -72,7 +72,7 @@ fn a_point_fixes_its_values_and_leaves_the_other_arguments_symbolic() {
     let file = model("twistcar-inertia");
     let symbolic = ModelSource {
         model: &file,
-        configuration: Configuration::Twistcar,
+        operating_angle: Configuration::Twistcar.into(),
         order: 2,
         full: false,
         point: HashMap::new(),
