@@ -110,6 +110,9 @@ impl FactoredFraction {
                         break;
                     }
                 }
+                if crate::modular::certainly_not_divisible(&num, &int) {
+                    break;
+                }
                 match num.div_exact(&int) {
                     Some(q) => {
                         num = q;

@@ -307,7 +307,9 @@ fn yun_by_known_factors(pp: &Polynomial, x: &str) -> Option<Vec<(Polynomial, u32
             continue;
         }
         let mut m = 0;
-        while let Some(r) = rest.div_exact(&q) {
+        // A modular image rules most candidates out without the large division.
+        while !crate::modular::certainly_not_divisible(&rest, &q) {
+            let Some(r) = rest.div_exact(&q) else { break };
             rest = r;
             m += 1;
         }

@@ -205,6 +205,49 @@ pub(crate) fn certainly_coprime(a: &dyn Residues, f: &dyn Residues) -> bool {
     true
 }
 
+/// True only if q certainly does not divide p: for a variable x of q, every other variable set
+/// to a reproducible point mod P, q's image keeps its degree in x and does not divide p's image.
+/// (If q | p then p = q r with r's coefficients reducible mod P — q's image is not zero, so its
+/// content is prime to P — and the images divide.) False means "not shown": divide to know.
+pub(crate) fn certainly_not_divisible(p: &dyn Residues, q: &dyn Residues) -> bool {
+    let (Some(p), Some(q)) = (p.residues(), q.residues()) else { return false };
+    let Some((x, deg_q)) = q.vars.iter().enumerate().map(|(i, v)| (v, q.degree_in(i))).find(|(_, d)| *d > 0) else {
+        return false;
+    };
+    let mut state = 0x2026_1217u64;
+    let mut values: Vec<(&String, u64)> = Vec::new();
+    for v in p.vars.iter().chain(q.vars.iter()) {
+        if v != x && !values.iter().any(|(n, _)| *n == v) {
+            values.push((v, next(&mut state)));
+        }
+    }
+    let value = |v: &str| values.iter().find(|(n, _)| n.as_str() == v).map_or(0, |(_, r)| *r);
+    let qi = q.univariate(x, &value);
+    if qi.len() - 1 != deg_q as usize {
+        return false;
+    }
+    !remainder_is_zero(p.univariate(x, &value), &qi)
+}
+
+/// Whether b divides a over GF(P) (b's leading coefficient nonzero).
+fn remainder_is_zero(mut a: Vec<u64>, b: &[u64]) -> bool {
+    let lead = inv(*b.last().expect("nonempty"));
+    while a.last() == Some(&0) {
+        a.pop();
+    }
+    while a.len() >= b.len() {
+        let q = mul(*a.last().expect("nonempty"), lead);
+        let shift = a.len() - b.len();
+        for (i, &bi) in b.iter().enumerate() {
+            a[shift + i] = sub(a[shift + i], mul(q, bi));
+        }
+        while a.last() == Some(&0) {
+            a.pop();
+        }
+    }
+    a.is_empty()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -213,6 +256,17 @@ mod tests {
     fn int(text: &str) -> IntPolynomial {
         let r: RationalFunction = text.parse().expect("parses");
         IntPolynomial::from_polynomial(r.numer()).1
+    }
+
+    #[test]
+    fn non_divisibility_is_shown_by_an_image() {
+        let f = int("alpha^2*v0 + beta - 3");
+        let g = int("alpha*beta - v0^2 + 1");
+        let fg = f.mul(&g);
+        assert!(!certainly_not_divisible(&fg, &f));
+        assert!(!certainly_not_divisible(&fg, &g));
+        assert!(certainly_not_divisible(&fg, &int("alpha + beta")));
+        assert!(certainly_not_divisible(&f, &g));
     }
 
     #[test]
@@ -268,6 +322,19 @@ mod tests {
             }
             if !a.is_zero() && !b.is_zero() && certainly_coprime(&i(&a), &i(&b)) {
                 prop_assert!(crate::gcd::gcd(&a, &b).is_constant());
+            }
+        }
+
+        /// Never says "does not divide" of a multiple; and says it of most non-multiples.
+        #[test]
+        fn non_divisibility_is_never_claimed_of_a_multiple(a in polynomial(), c in polynomial()) {
+            let product = &a * &c;
+            if !product.is_zero() && !c.is_constant() {
+                prop_assert!(!certainly_not_divisible(&product, &c));
+                prop_assert!(!certainly_not_divisible(&IntPolynomial::from_polynomial(&product).1, &c));
+            }
+            if !c.is_constant() && certainly_not_divisible(&a, &c) {
+                prop_assert!(a.div_exact(&c).is_none());
             }
         }
     }
