@@ -1,7 +1,7 @@
 //! End to end: gaits (`--gait "phi = sin(t) + 1/3*sin(3*t)"`) on expand, simulate and verify.
 
 mod common;
-use common::{json, ok, simulated_mean_acceleration_of, twistcar};
+use common::{json, ok, period_mean_acceleration, series_value, simulated_mean_acceleration_of, twistcar};
 
 #[test]
 fn gait_series_converge_to_the_simulation_under_the_same_input() {
@@ -334,4 +334,48 @@ fn the_exact_square_wave_torque_is_the_limit_of_its_truncations() {
     // The motion integrates the torque, so the truncations converge to the exact wave's motion.
     assert!(gaps.windows(2).all(|w| w[1] < 0.7 * w[0]), "{gaps:?}");
     assert!(gaps[3] < 0.02 * motion, "{gaps:?} against {motion}");
+}
+
+#[test]
+fn the_prototypes_53_degree_triangle_gait_at_its_own_amplitude() {
+    // The paper's prototype steered by a triangle wave of peak 0.925 rad (±53°), far from small:
+    // eps = 8A/pi^2 = 0.75. The exact wave (corners integrated as corners) against the series of
+    // triangle(15) at orders 2 and 6, through the same period-mean estimate of the acceleration
+    // from rest over 8 periods, about phi0 = 0 (the twistcar) and pi (the roller racer).
+    let peak = 0.925;
+    let eps = 8.0 * peak / std::f64::consts::PI.powi(2);
+    let periods = 8;
+    let times: Vec<f64> = (0..=common::SAMPLES_PER_PERIOD * periods)
+        .map(|k| k as f64 * 2.0 * std::f64::consts::PI / common::SAMPLES_PER_PERIOD as f64)
+        .collect();
+    for (phi0, offset, forward) in [("0", "0", true), ("pi", "3.141592653589793", false)] {
+        let exact = simulated_mean_acceleration_of(&["--waveform", "triangle", "--offset", offset], peak, periods);
+        let series_at = |order: &str| {
+            let doc = json(&[
+                "expand",
+                "--gait",
+                "phi = triangle(15)",
+                "--phi0",
+                phi0,
+                "--order",
+                order,
+                "--at",
+                "alpha=1/5,beta=1/2,vx0=0",
+                "--format",
+                "json",
+            ]);
+            let vx: Vec<f64> = times.iter().map(|&t| series_value(&doc, "vx", eps, t)).collect();
+            period_mean_acceleration(&vx, periods)
+        };
+        let (second, sixth) = (series_at("2"), series_at("6"));
+        eprintln!(
+            "phi0 = {phi0}: exact triangle {exact:.5e}; triangle(15) series order 2 {second:.5e}, order 6 {sixth:.5e}"
+        );
+        // The direction of the experiments (forward about 0; backward about pi at these parameters).
+        assert_eq!(exact > 0.0, forward, "{exact}");
+        assert_eq!(second > 0.0, forward);
+        // At this amplitude eps^2 alone is 25-35% short; the higher orders close most of the gap.
+        let (gap2, gap6) = ((second - exact).abs() / exact.abs(), (sixth - exact).abs() / exact.abs());
+        assert!(gap2 > 0.2 && gap6 < 0.08 && gap6 < gap2 / 4.0, "gaps: order 2 {gap2}, order 6 {gap6}");
+    }
 }

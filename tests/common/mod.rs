@@ -34,10 +34,8 @@ pub fn refused(args: &[&str], says: &str) {
 /// vehicle and its input) at amplitude `eps`: the change of v_x's period mean between the first
 /// and the last of `periods` periods, over the time between them.
 pub fn simulated_mean_acceleration_of(input: &[&str], eps: f64, periods: usize) -> f64 {
-    let period = 2.0 * std::f64::consts::PI;
-    let n = 400; // samples per period
-    let dt = period / n as f64;
-    let t_end = dt * (n * periods) as f64;
+    let dt = 2.0 * std::f64::consts::PI / SAMPLES_PER_PERIOD as f64;
+    let t_end = dt * (SAMPLES_PER_PERIOD * periods) as f64;
     let (amplitude, t_end_text, dt_text) = (eps.to_string(), t_end.to_string(), dt.to_string());
     let mut args = vec!["simulate", "--amplitude", &amplitude, "--t-end"];
     args.extend([t_end_text.as_str(), "--dt", &dt_text, "--rtol", "1e-11", "--atol", "1e-12", "--format", "csv"]);
@@ -47,8 +45,39 @@ pub fn simulated_mean_acceleration_of(input: &[&str], eps: f64, periods: usize) 
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = header.iter().position(|h| *h == "vx").unwrap();
     let vx: Vec<f64> = lines.map(|l| l.split(',').nth(col).unwrap().parse().unwrap()).collect();
+    period_mean_acceleration(&vx, periods)
+}
+
+/// Samples per period of the mean-acceleration estimates.
+pub const SAMPLES_PER_PERIOD: usize = 400;
+
+/// The change of v_x's period mean between the first and the last of `periods` periods, over the
+/// time between them, from samples at t = k 2π/[`SAMPLES_PER_PERIOD`], k = 0..=n·periods.
+pub fn period_mean_acceleration(vx: &[f64], periods: usize) -> f64 {
+    let n = SAMPLES_PER_PERIOD;
     assert_eq!(vx.len(), n * periods + 1);
     // Trapezoid means over one period (n intervals).
     let mean = |from: usize| (0..n).map(|k| 0.5 * (vx[from + k] + vx[from + k + 1])).sum::<f64>() / n as f64;
-    (mean(n * (periods - 1)) - mean(0)) / (period * (periods - 1) as f64)
+    (mean(n * (periods - 1)) - mean(0)) / (2.0 * std::f64::consts::PI * (periods - 1) as f64)
+}
+
+/// A quantity's series from `expand ... --at ... --format json` (every coefficient a number),
+/// evaluated at amplitude `eps` and time `t`.
+pub fn series_value(doc: &serde_json::Value, quantity: &str, eps: f64, t: f64) -> f64 {
+    doc["series"][quantity]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|term| {
+            assert!(term.get("exp_rate").is_none(), "a transient: not evaluated here");
+            let coeff = term["coeff"].as_str().unwrap();
+            let c = match coeff.split_once('/') {
+                Some((p, q)) => p.parse::<f64>().unwrap() / q.parse::<f64>().unwrap(),
+                None => coeff.parse::<f64>().unwrap(),
+            };
+            let h = term["harmonic"].as_f64().unwrap();
+            let trig = if term["trig"] == "sin" { (h * t).sin() } else { (h * t).cos() };
+            c * eps.powi(term["eps"].as_i64().unwrap() as i32) * t.powi(term["t"].as_i64().unwrap() as i32) * trig
+        })
+        .sum()
 }
