@@ -172,10 +172,6 @@ fn model_runs_refuse_what_does_not_apply() {
         ),
         (vec!["expand", "--model", "twistcar-dissipative", "--order", "2"], "not a relative equilibrium"),
         // A partial point is refused before any work, naming what it leaves out.
-        (
-            vec!["expand", "--model", "twistcar-dissipative", "--order", "2", "--at", "vx0=0,cr=1/10"],
-            "no value for alpha, beta, cf",
-        ),
         (vec!["expand", "--mode", "full"], "--mode applies to --input torque, and to models with damping"),
         (vec!["expand", "--model", "sleigh-oscillator", "--order", "5"], "--at"),
         (vec!["expand", "--model", "sleigh-oscillator", "--at", "ib=1/12,v0=1"], "unknown name 'v0'"),
@@ -464,4 +460,43 @@ fn coupled_transients_are_expanded_and_converge() {
     ]);
     // The offset makes the forward speed respond at order eps, with the decaying turning mode.
     assert!(text.contains("vx[1] = ") && text.contains("exp(mu1*t)"), "{text}");
+}
+
+#[test]
+fn a_partial_point_keeps_the_parameters_it_leaves_out_symbolic() {
+    // From rest (vx0 = 0), the only base motion of the damped vehicle, symbolic in its parameters.
+    let mean_speed_term = |doc: &serde_json::Value| -> String {
+        let terms = doc["series"]["vx"].as_array().unwrap();
+        let t = terms.iter().find(|t| t["eps"] == 2 && t["harmonic"] == 0 && t["t"] == 0).expect("a mean speed term");
+        assert!(t.get("exp_rate").is_none(), "steady: no transients");
+        t["coeff"].as_str().unwrap().to_string()
+    };
+    let run = |at: &str| {
+        serde_json::from_str::<serde_json::Value>(&stdout(&[
+            "expand",
+            "--model",
+            "twistcar-dissipative",
+            "--order",
+            "3",
+            "--at",
+            at,
+            "--format",
+            "json",
+        ]))
+        .unwrap()
+    };
+    let symbolic = run("vx0=0");
+    assert_eq!(symbolic["at"], serde_json::json!({"vx0": "0"}));
+    let c2 = mean_speed_term(&symbolic);
+    for name in ["alpha", "beta", "cr", "cf"] {
+        assert!(c2.contains(name), "{c2}");
+    }
+    // Substituting afterwards (simplify --at) gives what expanding at the whole point gives.
+    let point = "alpha=3/10,beta=7/10,cr=1/5,cf=1/20";
+    let substituted = stdout(&["simplify", &c2, "--at", point]);
+    let at_point = mean_speed_term(&run(&format!("{point},vx0=0")));
+    assert_eq!(substituted.trim(), at_point);
+    // Half a point: the rest stays symbolic.
+    let half = mean_speed_term(&run("vx0=0,cr=1/10"));
+    assert!(half.contains("cf") && !half.contains("cr"), "{half}");
 }

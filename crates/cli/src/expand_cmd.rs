@@ -91,7 +91,8 @@ pub struct ExpandArgs {
     format: TableFormat,
     /// Evaluate the coefficients exactly at a parameter point, e.g. alpha=1/5,beta=1/2,v0=3 (the torque
     /// input is then expanded with exact constants: the full series to order 8 in seconds, where the
-    /// symbolic one takes minutes at order 5).
+    /// symbolic one takes minutes at order 5). For a --model (or --gait) the point may leave names
+    /// out: they stay symbolic (--at vx0=0 expands a damped model from rest in its parameters).
     #[arg(long, value_name = "alpha=P/Q,beta=P/Q,v0=P/Q")]
     at: Option<String>,
     /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, snakeboard) or a model
@@ -264,7 +265,8 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
 }
 
 /// The general reduction's angle expansion of a model, with progress on a terminal: at the point
-/// when `at` names every parameter (exact constants; vx0 too if given), else symbolically.
+/// `at` (exact constants for what it names, vx0 too if given; symbolic in the parameters it
+/// leaves out), else symbolically.
 pub(crate) fn general_expansion(
     model: &twistcar_model::ModelFile,
     phi0: Phi0,
@@ -272,21 +274,10 @@ pub(crate) fn general_expansion(
     at: Option<&HashMap<String, Rational>>,
     input: GeneralMotion<'_>,
 ) -> Result<twistcar_perturb::GeneralExpansion, CliError> {
-    // A point that leaves a parameter out would be expanded symbolically and then fail (or
-    // mislead, where the point's vx0 decides the base motion): say so before any work.
-    if let Some(p) = at {
-        let missing: Vec<&str> = model.parameters.iter().filter(|n| !p.contains_key(*n)).map(String::as_str).collect();
-        if !missing.is_empty() {
-            return Err(CliError::usage(format!(
-                "--at: no value for {} (a point of {} gives every parameter, {}, and optionally vx0)",
-                missing.join(", "),
-                model.name,
-                model.parameters.join(", ")
-            )));
-        }
-    }
     let reduction = twistcar_model::reduce_general(model).map_err(|e| CliError::usage(e.to_string()))?;
     let sine = twistcar_perturb::Gait::sine(&reduction.shape);
+    // A point that leaves parameters out keeps them symbolic (from rest with vx0=0, say): its
+    // cost is the symbolic one.
     let whole = at.filter(|p| model.parameters.iter().all(|n| p.contains_key(n)));
     let kind = match (&input, whole) {
         (GeneralMotion::Torque | GeneralMotion::TorqueGait(_), Some(_)) => ExpansionKind::GeneralTorqueAtPoint,
@@ -300,7 +291,7 @@ pub(crate) fn general_expansion(
     let mut progress = Progress::new();
     let mut tick = |k: usize, n: usize| progress.update(&format!("order {k}/{n}"), k as f64 / n as f64);
     let c = phi0;
-    let e = match (input, whole) {
+    let e = match (input, at) {
         (GeneralMotion::Torque, Some(p)) => {
             twistcar_perturb::expand_general_torque_at(&reduction, c, order, p, &mut tick)
         }
@@ -319,7 +310,10 @@ pub(crate) fn general_expansion(
             twistcar_perturb::expand_general_gaits(&moving, c, gaits, order, p, &mut tick)
         }
     }
-    .map_err(|e| CliError::usage(format!("{}: {e}", model.name)));
+    .map_err(|e| {
+        let m = e.to_string();
+        CliError::usage(if m.starts_with(&format!("{}:", model.name)) { m } else { format!("{}: {m}", model.name) })
+    });
     progress.finish();
     e
 }
@@ -419,6 +413,8 @@ struct Computed<'a> {
     torque: Option<(&'a Linearization, TorqueMode)>,
     /// What a point must name (for the message when --at leaves one out).
     point_names: &'a [String],
+    /// The point leaves parameters out: the series stay symbolic in them (already evaluated at the rest).
+    partial_point: bool,
     /// A model's transients: the basis rates mu1, mu2 of their exp(mu t) factors.
     basis_rates: Option<&'a [RationalFunction; 2]>,
     /// The driven shapes' motions, where they are not the first shape's eps sin t.
@@ -454,6 +450,19 @@ fn evaluate(e: &Computed, at: &Option<HashMap<String, Rational>>) -> Result<Eval
         };
     match at {
         None => Ok(Evaluated::Symbolic(e.quantities.iter().map(|(n, s)| (n.clone(), (*s).clone())).collect())),
+        Some(point) if e.partial_point => {
+            let mut out = Vec::new();
+            for (n, s) in &e.quantities {
+                let coeffs = s
+                    .coefficients()
+                    .iter()
+                    .map(|ts| ts.try_map(|c: &RationalFunction| c.partial_eval(point)))
+                    .collect::<Result<Vec<_>, _>>()
+                    .map_err(at_error)?;
+                out.push((n.clone(), EpsSeries::new(coeffs, s.order())));
+            }
+            Ok(Evaluated::Symbolic(out))
+        }
         Some(point) => {
             let mut out = Vec::new();
             for (n, s) in &e.quantities {
@@ -554,6 +563,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             quantities: expansion.quantities(),
             torque: None,
             point_names: &point_names,
+            partial_point: at.as_ref().is_some_and(|p| m.parameters.iter().any(|n| !p.contains_key(n))),
             basis_rates: (args.mode == ModeArg::Full && expansion.has_transients()).then_some(&expansion.rates),
             gaits: &gaits,
             general_torque: (args.input == InputKind::Torque).then(|| args.mode.torque_mode()),
@@ -569,7 +579,8 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             angle = match &model {
                 None => angle_expansion(args.phi0, args.order)?,
                 Some(m) => {
-                    // With every parameter given, expand with exact constants (v0 may stay symbolic).
+                    // With every parameter given, expand with exact constants (v0 may stay symbolic);
+                    // a partial point is substituted into the symbolic series.
                     let r = crate::model_arg::reduced(m)?;
                     let params: Option<HashMap<String, Rational>> = at
                         .as_ref()
@@ -588,6 +599,9 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                 quantities: angle.quantities().into_iter().map(|(n, s)| (n.to_string(), s)).collect(),
                 torque: None,
                 point_names: &point_names,
+                // A model's point may leave names out (v0, or parameters): they stay symbolic.
+                partial_point: model.is_some()
+                    && at.as_ref().is_some_and(|p| point_names.iter().any(|n| !p.contains_key(n))),
                 basis_rates: None,
                 gaits: &[],
                 general_torque: None,
@@ -613,6 +627,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                 quantities: torque.quantities().into_iter().map(|(n, s)| (n.to_string(), s)).collect(),
                 torque: Some((&torque.linearization, torque.mode)),
                 point_names: &point_names,
+                partial_point: false,
                 basis_rates: None,
                 gaits: &[],
                 general_torque: None,
