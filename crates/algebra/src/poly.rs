@@ -116,8 +116,19 @@ impl Eq for Polynomial {}
 
 impl std::hash::Hash for Polynomial {
     fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
-        self.vars.hash(state);
-        self.terms.hash(state);
+        // As `eq`: the variables count only where there are terms. Coefficients are in lowest
+        // terms (every Rational here is made by `Ratio::new` or arithmetic), so their numerator
+        // and denominator decide them; `Ratio`'s own hash, which must also serve unreduced
+        // ratios, runs a continued-fraction expansion with a big division per step.
+        if !self.terms.is_empty() {
+            self.vars.hash(state);
+        }
+        state.write_usize(self.terms.len());
+        for (e, c) in &self.terms {
+            e.hash(state);
+            c.numer().hash(state);
+            c.denom().hash(state);
+        }
     }
 }
 
