@@ -55,6 +55,18 @@ proptest! {
     }
 
     #[test]
+    fn equal_polynomials_hash_alike(a in polynomial(5, 3), b in polynomial(5, 3)) {
+        // The same value reached two ways.
+        use std::hash::{BuildHasher, RandomState};
+        let h = RandomState::new();
+        let twice = &(&a + &b) - &b;
+        prop_assert_eq!(&twice, &a);
+        prop_assert_eq!(h.hash_one(&twice), h.hash_one(&a));
+        let zero = &b - &b;
+        prop_assert_eq!(h.hash_one(&zero), h.hash_one(&Polynomial::zero()));
+    }
+
+    #[test]
     fn exact_division_inverts_multiplication(a in polynomial(5, 3), b in nonzero_polynomial(4, 2)) {
         prop_assert_eq!((&a * &b).div_exact(&b), Some(a.clone()));
     }
