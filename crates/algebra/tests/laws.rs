@@ -63,7 +63,7 @@ proptest! {
         prop_assert_eq!(&twice, &a);
         prop_assert_eq!(h.hash_one(&twice), h.hash_one(&a));
         let zero = &b - &b;
-        prop_assert_eq!(h.hash_one(&zero), h.hash_one(&Polynomial::zero()));
+        prop_assert_eq!(h.hash_one(&zero), h.hash_one(Polynomial::zero()));
     }
 
     #[test]
