@@ -1,17 +1,51 @@
 //! The general reduction ([`GeneralReduction`]) as text, LaTeX, Markdown and JSON.
 
-use crate::general::{momentum_name, GeneralReduction};
+use crate::general::{momentum_name, shape_names, GeneralReduction};
 use crate::shape::ShapeFunction;
-use twistcar_algebra::rational_function_latex;
+use crate::{COS, PHIDDOT, PHIDOT, SIN};
+use std::collections::HashMap;
+use twistcar_algebra::{rational_function_latex, RationalFunction};
 
-/// (name, function) rows: the body velocities, then each momentum's rate, then the pivots.
-fn rows(r: &GeneralReduction) -> Vec<(String, &ShapeFunction)> {
-    let mut out: Vec<(String, &ShapeFunction)> =
-        ["vx", "vy", "thetadot"].iter().zip(&r.body).map(|(n, f)| (n.to_string(), f)).collect();
-    for (v, f) in r.free.iter().zip(&r.rates) {
-        out.push((format!("{}dot", momentum_name(v)), f));
+/// The shapes' expression names as printed: the model's own (cos_psi, psidot, …) in place of the
+/// reduction's internal ones (the driven shape's cos_phi, …; another shape's cos_phi#2, …), unless
+/// an own name is already taken by another variable of the functions.
+fn display_names(r: &GeneralReduction) -> HashMap<String, String> {
+    let mut map: HashMap<String, String> = HashMap::new();
+    for (internal, own) in [COS, SIN, PHIDOT, PHIDDOT].iter().zip(shape_names(&r.shape)) {
+        map.insert(internal.to_string(), own);
     }
-    out.push(("pivots".into(), &r.pivots));
+    for (shape, names) in &r.others {
+        for (internal, own) in names.iter().zip(shape_names(shape)) {
+            map.insert(internal.clone(), own);
+        }
+    }
+    map.retain(|k, v| k != v);
+    let mut used: Vec<String> =
+        r.body.iter().chain(&r.rates).chain([&r.pivots]).flat_map(|f| f.rf().variables()).collect();
+    used.extend(r.free.iter().map(|v| momentum_name(v)));
+    if map.values().any(|own| used.contains(own) && !map.contains_key(own)) {
+        return HashMap::new();
+    }
+    map
+}
+
+/// (name, function) rows: the body velocities, then each momentum's rate, then the pivots, in the
+/// model's own shape names.
+fn rows(r: &GeneralReduction) -> Vec<(String, RationalFunction)> {
+    let names = display_names(r);
+    let shown = |f: &ShapeFunction| -> RationalFunction {
+        if names.is_empty() {
+            return f.rf().clone();
+        }
+        let (n, d) = (f.rf().numer().rename(&names), f.rf().denom().rename(&names));
+        RationalFunction::new(n, d).expect("a renamed nonzero denominator is nonzero")
+    };
+    let mut out: Vec<(String, RationalFunction)> =
+        ["vx", "vy", "thetadot"].iter().zip(&r.body).map(|(n, f)| (n.to_string(), shown(f))).collect();
+    for (v, f) in r.free.iter().zip(&r.rates) {
+        out.push((format!("{}dot", momentum_name(v)), shown(f)));
+    }
+    out.push(("pivots".into(), shown(&r.pivots)));
     out
 }
 
@@ -27,7 +61,13 @@ fn tex(name: &str) -> String {
     }
 }
 
+/// A name as printed.
+fn shown<'a>(names: &'a HashMap<String, String>, internal: &'a str) -> &'a str {
+    names.get(internal).map_or(internal, String::as_str)
+}
+
 fn header(r: &GeneralReduction) -> String {
+    let names = display_names(r);
     let others = if r.others.is_empty() {
         "the other shapes at 0".to_string()
     } else {
@@ -35,14 +75,18 @@ fn header(r: &GeneralReduction) -> String {
             .others
             .iter()
             .map(|(s, [c, si, rate, acceleration])| {
+                let [c, si, rate, acceleration] = [c, si, rate, acceleration].map(|n| shown(&names, n));
                 format!("{s} as {c} = cos({s}), {si} = sin({s}), {rate}, {acceleration}")
             })
             .collect();
         format!("moving too: {}", moving.join("; "))
     };
+    let [c, si, rate, acceleration] = [COS, SIN, PHIDOT, PHIDDOT].map(|n| shown(&names, n));
+    // The driven shape's names stand for it (the internal ones where its own are taken).
+    let like = c.strip_prefix("cos_").unwrap_or(c);
     format!(
-        "Reduced equations of {} (general reduction), driven shape {} as phi: cos_phi = cos({s}), sin_phi = sin({s}), \
-         phidot, phiddot its rate and acceleration; {others}; momentum variables {}",
+        "Reduced equations of {} (general reduction), driven shape {} as {like}: {c} = cos({s}), {si} = sin({s}), \
+         {rate}, {acceleration} its rate and acceleration; {others}; momentum variables {}",
         r.model_name,
         r.shape,
         r.free.iter().map(|v| momentum_name(v)).collect::<Vec<_>>().join(", "),
@@ -63,7 +107,7 @@ pub fn general_text(r: &GeneralReduction) -> String {
 pub fn general_latex(r: &GeneralReduction) -> String {
     let mut out = String::from("\\begin{align*}\n");
     for (n, f) in rows(r) {
-        out.push_str(&format!("{} &= {} \\\\\n", tex(&n), rational_function_latex(f.rf())));
+        out.push_str(&format!("{} &= {} \\\\\n", tex(&n), rational_function_latex(&f)));
     }
     out.push_str("\\end{align*}\n");
     out
@@ -73,30 +117,31 @@ pub fn general_latex(r: &GeneralReduction) -> String {
 pub fn general_markdown(r: &GeneralReduction) -> String {
     let mut out = format!("{}\n\n| function | expression |\n|---|---|\n", header(r));
     for (n, f) in rows(r) {
-        out.push_str(&format!("| ${}$ | ${}$ |\n", tex(&n), rational_function_latex(f.rf())));
+        out.push_str(&format!("| ${}$ | ${}$ |\n", tex(&n), rational_function_latex(&f)));
     }
     out
 }
 
 /// JSON: `{"model", "reduction": "general", "shape", "momenta", "body", "rates", "pivots"}`.
 pub fn general_json(r: &GeneralReduction) -> serde_json::Value {
-    let body: serde_json::Map<String, serde_json::Value> = ["vx", "vy", "thetadot"]
-        .iter()
-        .zip(&r.body)
-        .map(|(n, f)| (n.to_string(), serde_json::Value::String(f.to_string())))
-        .collect();
-    let rates: serde_json::Map<String, serde_json::Value> = r
-        .free
-        .iter()
-        .zip(&r.rates)
-        .map(|(v, f)| (momentum_name(v), serde_json::Value::String(f.to_string())))
-        .collect();
-    let mut variables = serde_json::json!({"cos_phi": format!("cos({})", r.shape), "sin_phi": format!("sin({})", r.shape), "phidot": format!("d{}/dt", r.shape), "phiddot": format!("d2{}/dt2", r.shape)});
-    for (s, [c, si, rate, acceleration]) in &r.others {
-        variables[c] = serde_json::json!(format!("cos({s})"));
-        variables[si] = serde_json::json!(format!("sin({s})"));
-        variables[rate] = serde_json::json!(format!("d{s}/dt"));
-        variables[acceleration] = serde_json::json!(format!("d2{s}/dt2"));
+    let names = display_names(r);
+    let rows = rows(r);
+    let text = |name: &str| {
+        let f = &rows.iter().find(|(n, _)| n == name).expect("a row of every function").1;
+        serde_json::Value::String(f.to_string())
+    };
+    let body: serde_json::Map<String, serde_json::Value> =
+        ["vx", "vy", "thetadot"].iter().map(|n| (n.to_string(), text(n))).collect();
+    let rates: serde_json::Map<String, serde_json::Value> =
+        r.free.iter().map(|v| (momentum_name(v), text(&format!("{}dot", momentum_name(v))))).collect();
+    let mut variables = serde_json::Map::new();
+    let shapes = std::iter::once((&r.shape, [COS, SIN, PHIDOT, PHIDDOT].map(String::from)))
+        .chain(r.others.iter().map(|(s, n)| (s, n.clone())));
+    for (s, [c, si, rate, acceleration]) in shapes {
+        variables.insert(shown(&names, &c).to_string(), serde_json::json!(format!("cos({s})")));
+        variables.insert(shown(&names, &si).to_string(), serde_json::json!(format!("sin({s})")));
+        variables.insert(shown(&names, &rate).to_string(), serde_json::json!(format!("d{s}/dt")));
+        variables.insert(shown(&names, &acceleration).to_string(), serde_json::json!(format!("d2{s}/dt2")));
     }
     serde_json::json!({
         "model": r.model_name,
@@ -106,6 +151,6 @@ pub fn general_json(r: &GeneralReduction) -> serde_json::Value {
         "momenta": r.free.iter().map(|v| momentum_name(v)).collect::<Vec<_>>(),
         "body": body,
         "rates": rates,
-        "pivots": r.pivots.to_string(),
+        "pivots": text("pivots"),
     })
 }
