@@ -232,11 +232,11 @@ fn the_snakeboard_is_driven_by_both_shapes_in_phase_as_its_eps2_form_predicts() 
     );
     assert!((best["mean_acceleration_eps2"].as_f64().unwrap() - 0.05).abs() < 1e-12, "{best}");
     assert_eq!(best["gain"].as_f64(), Some(1.0));
-    // `reduce` shows the reduction with both shapes moving, and names what each variable is.
+    // `reduce` shows the reduction with both shapes moving, in the model's own names.
     let reduced = json(&["reduce", "--model", "snakeboard", "--format", "json"]);
-    assert_eq!(reduced["variables"]["cos_phi"], "cos(psi)");
-    assert_eq!(reduced["variables"]["cos_phi#2"], "cos(phi)");
-    assert_eq!(reduced["body"]["thetadot"], "p_x*sin_phi#2/cos_phi#2", "theta' = vx tan(phi)");
+    assert_eq!(reduced["variables"]["cos_psi"], "cos(psi)");
+    assert_eq!(reduced["variables"]["cos_phi"], "cos(phi)");
+    assert_eq!(reduced["body"]["thetadot"], "p_x*sin_phi/cos_phi", "theta' = vx tan(phi)");
     // The expansion records both gaits.
     let doc = json(&[
         "expand",
