@@ -108,7 +108,8 @@ fn angles_without_a_rational_cosine_and_commands_that_take_0_or_pi_are_refused_i
 #[test]
 fn the_eps2_form_about_a_turning_angle_predicts_the_simulated_mean_acceleration() {
     // The form is derived from the expansion about the circle; the simulation knows only the
-    // model file and the input phi = s0 + eps sin t with s0 = atan2(4, 3) in floating point.
+    // model file and the input phi = s0 + eps sin t with s0 = atan2(4, 3) in floating point
+    // (`--offset` reads the same angle names as `--phi0`).
     let doc = json(&["gait", "--harmonics", "1", "--phi0", "atan2(4, 3)", "--at", "vx0=1", "--format", "json"]);
     assert_eq!(doc["phi0"], "atan2(4, 3)");
     let sine: f64 = {
@@ -116,12 +117,11 @@ fn the_eps2_form_about_a_turning_angle_predicts_the_simulated_mean_acceleration(
         let (p, r) = q.split_once('/').unwrap();
         p.parse::<f64>().unwrap() / r.parse::<f64>().unwrap()
     };
-    let s0 = 4f64.atan2(3.0).to_string();
     // The gap is the eps^4 correction: it shrinks fourfold as eps halves.
     let mut gaps = Vec::new();
     for eps in [0.1, 0.05] {
         let measured = simulated_mean_acceleration_of(
-            &["--model", "twistcar", "--vx0", "1", "--offset", &s0, "--gait", "phi = sin(t)"],
+            &["--model", "twistcar", "--vx0", "1", "--offset", "atan2(4, 3)", "--gait", "phi = sin(t)"],
             eps,
             8,
         );
@@ -132,4 +132,12 @@ fn the_eps2_form_about_a_turning_angle_predicts_the_simulated_mean_acceleration(
     }
     let ratio = gaps[0] / gaps[1];
     assert!((3.0..5.0).contains(&ratio), "the gap shrinks like eps^2: ratio {ratio}");
+}
+
+#[test]
+fn simulate_reads_the_operating_angle_by_name() {
+    let run = |offset: &str| ok(&["simulate", "--offset", offset, "--t-end", "2", "--dt", "1", "--format", "csv"]);
+    assert_eq!(run("atan2(4, 3)"), run(&4f64.atan2(3.0).to_string()));
+    assert_eq!(run("-pi/2"), run(&(-std::f64::consts::FRAC_PI_2).to_string()));
+    refused(&["simulate", "--offset", "atan2(1, 1)"], "not rational");
 }

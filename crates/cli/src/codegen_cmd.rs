@@ -53,7 +53,7 @@ pub struct CodegenArgs {
     /// terms carry exp((a mu1 + b mu2) t) [default: steady].
     #[arg(long, value_enum)]
     mode: Option<ModeArg>,
-    #[arg(long, value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE", help = crate::expand_cmd::PHI0_HELP)]
+    #[arg(long, value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE", allow_hyphen_values = true, help = crate::expand_cmd::PHI0_HELP)]
     phi0: Option<Phi0>,
     /// Expansion order (angle: 1..=40, torque steady: 1..=8, torque full: 1..=4; a note on stderr
     /// says when an order will take long).

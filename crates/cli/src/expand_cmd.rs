@@ -81,7 +81,7 @@ pub struct ExpandArgs {
     /// Torque input only: which solution is kept at each order.
     #[arg(long, value_enum, default_value_t = ModeArg::Steady)]
     mode: ModeArg,
-    #[arg(long, default_value = "0", value_parser = phi0_value, value_name = "ANGLE", help = PHI0_HELP)]
+    #[arg(long, default_value = "0", value_parser = phi0_value, value_name = "ANGLE", allow_hyphen_values = true, help = PHI0_HELP)]
     phi0: Phi0,
     /// Keep every term through ε^ORDER (angle 1..=40; torque steady 1..=8, full 1..=4, at a point with --at 1..=12).
     #[arg(long, default_value_t = 4, value_parser = crate::whole_number)]

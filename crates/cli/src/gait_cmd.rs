@@ -43,7 +43,7 @@ pub struct GaitArgs {
     /// [defaults], from rest: vx0=0].
     #[arg(long, value_name = "NAME=VALUE,...")]
     at: Option<String>,
-    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE",
+    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE", allow_hyphen_values = true,
           help = crate::expand_cmd::PHI0_HELP)]
     phi0: Phi0,
     /// Output format.

@@ -65,7 +65,9 @@ pub struct SimulateArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) amplitude: Option<f64>,
     /// Input offset C: φ0 in angle mode (0 = twistcar, 3.14159… = roller racer), τ0 in torque mode.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    /// A number, or an angle as --phi0 of expand reads it (pi, pi/2, atan2(4, 3)), so that the
+    /// simulation runs about exactly the expansion's operating angle.
+    #[arg(long, default_value = "0", allow_hyphen_values = true, value_parser = offset_value)]
     pub(crate) offset: f64,
     /// Input angular frequency ω (rad/s), > 0.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
@@ -488,5 +490,15 @@ mod tests {
         assert!(grid_size(2.0, 1e-300).is_err());
         assert!(grid_size(1.0, 0.3).unwrap_err().message.contains("does not divide"));
         assert!(grid_size(1.0, 5.0).is_err());
+    }
+}
+
+/// `--offset`: a number, or an operating angle's name (in radians).
+fn offset_value(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) => Ok(v),
+        Err(_) => twistcar_perturb::OperatingAngle::parse(text)
+            .map(twistcar_perturb::OperatingAngle::radians)
+            .map_err(|e| format!("not a number, nor an angle: {e}")),
     }
 }

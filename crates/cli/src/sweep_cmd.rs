@@ -43,7 +43,7 @@ pub struct SweepArgs {
     #[arg(long, value_enum)]
     mode: Option<ModeArg>,
     /// Operating angle (the generated torque solutions are about phi0 = 0 only).
-    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE")]
+    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE", allow_hyphen_values = true)]
     phi0: Phi0,
     /// alpha = l3/l: a value, a list a,b,c, or START:END:N (N values, ends included), 0 < alpha < 1.
     #[arg(long, default_value = "0.2", allow_hyphen_values = true)]

@@ -58,7 +58,7 @@ pub struct VerifyArgs {
     /// transient-free series, with the simulation started on the steady solution [default: full].
     #[arg(long, value_enum)]
     mode: Option<crate::expand_cmd::ModeArg>,
-    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE",
+    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE", allow_hyphen_values = true,
           help = crate::expand_cmd::PHI0_HELP)]
     phi0: Phi0,
     /// Orders N of the series to check, comma-separated (each 1..=20; torque 1..=8) [default: 1..8; torque and
