@@ -447,6 +447,16 @@ pub fn figures(args: &FiguresArgs, out: &mut dyn Write) -> Result<(), CliError> 
     out.write_all(text.as_bytes()).map_err(|e| CliError::failed(e.to_string()))
 }
 
+/// `--offset`: a number, or an operating angle's name (in radians).
+fn offset_value(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) => Ok(v),
+        Err(_) => twistcar_perturb::OperatingAngle::parse(text)
+            .map(twistcar_perturb::OperatingAngle::radians)
+            .map_err(|e| format!("not a number, nor an angle: {e}")),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -490,15 +500,5 @@ mod tests {
         assert!(grid_size(2.0, 1e-300).is_err());
         assert!(grid_size(1.0, 0.3).unwrap_err().message.contains("does not divide"));
         assert!(grid_size(1.0, 5.0).is_err());
-    }
-}
-
-/// `--offset`: a number, or an operating angle's name (in radians).
-fn offset_value(text: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(v) => Ok(v),
-        Err(_) => twistcar_perturb::OperatingAngle::parse(text)
-            .map(twistcar_perturb::OperatingAngle::radians)
-            .map_err(|e| format!("not a number, nor an angle: {e}")),
     }
 }
