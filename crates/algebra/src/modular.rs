@@ -134,27 +134,34 @@ impl Image<'_> {
     }
 }
 
+/// a mod b over GF(P), coefficients by degree (b trimmed and nonzero), trimmed.
+fn remainder(mut a: Vec<u64>, b: &[u64]) -> Vec<u64> {
+    let lead = inv(*b.last().expect("nonempty"));
+    trim(&mut a);
+    while a.len() >= b.len() {
+        let q = mul(*a.last().expect("nonempty"), lead);
+        let shift = a.len() - b.len();
+        for (i, &bi) in b.iter().enumerate() {
+            a[shift + i] = sub(a[shift + i], mul(q, bi));
+        }
+        trim(&mut a);
+    }
+    a
+}
+
+fn trim(v: &mut Vec<u64>) {
+    while v.last() == Some(&0) {
+        v.pop();
+    }
+}
+
 /// Degree of gcd(a, b) over GF(P), both given by coefficients; None when both are zero.
 fn gcd_degree(mut a: Vec<u64>, mut b: Vec<u64>) -> Option<usize> {
-    let trim = |v: &mut Vec<u64>| {
-        while v.last() == Some(&0) {
-            v.pop();
-        }
-    };
     trim(&mut a);
     trim(&mut b);
     while !b.is_empty() {
-        // a mod b.
-        let lead = inv(*b.last().expect("nonempty"));
-        while a.len() >= b.len() {
-            let q = mul(*a.last().expect("nonempty"), lead);
-            let shift = a.len() - b.len();
-            for (i, &bi) in b.iter().enumerate() {
-                a[shift + i] = sub(a[shift + i], mul(q, bi));
-            }
-            trim(&mut a);
-        }
-        std::mem::swap(&mut a, &mut b);
+        let r = remainder(a, &b);
+        a = std::mem::replace(&mut b, r);
     }
     a.len().checked_sub(1)
 }
@@ -166,6 +173,19 @@ fn next(state: &mut u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     (z ^ (z >> 31)) % P
+}
+
+/// The univariate images in x of a and f, every other variable of either set to the next
+/// reproducible point of `state`.
+fn images_in(a: &Image<'_>, f: &Image<'_>, x: &str, state: &mut u64) -> (Vec<u64>, Vec<u64>) {
+    let mut values: Vec<(&String, u64)> = Vec::new();
+    for v in a.vars.iter().chain(f.vars.iter()) {
+        if v != x && !values.iter().any(|(n, _)| *n == v) {
+            values.push((v, next(state)));
+        }
+    }
+    let value = |v: &str| values.iter().find(|(n, _)| n.as_str() == v).map_or(0, |(_, r)| *r);
+    (a.univariate(x, &value), f.univariate(x, &value))
 }
 
 /// True only if gcd(a, f) is certainly constant (see the module docs); false means "not shown".
@@ -183,19 +203,12 @@ pub(crate) fn certainly_coprime(a: &dyn Residues, f: &dyn Residues) -> bool {
     let mut state = 0x2026_1216u64;
     'variables: for (x, deg_f) in names {
         for _attempt in 0..3 {
-            let mut values: Vec<(&String, u64)> = Vec::new();
-            for v in a.vars.iter().chain(f.vars.iter()) {
-                if v != x && !values.iter().any(|(n, _)| *n == v) {
-                    values.push((v, next(&mut state)));
-                }
-            }
-            let value = |v: &str| values.iter().find(|(n, _)| n.as_str() == v).map_or(0, |(_, r)| *r);
-            let fi = f.univariate(x, &value);
+            let (ai, fi) = images_in(&a, &f, x, &mut state);
             if fi.len() - 1 != deg_f as usize {
                 // The leading coefficient vanished at this point: try another.
                 continue;
             }
-            match gcd_degree(a.univariate(x, &value), fi) {
+            match gcd_degree(ai, fi) {
                 Some(0) => continue 'variables,
                 _ => return false,
             }
@@ -214,38 +227,11 @@ pub(crate) fn certainly_not_divisible(p: &dyn Residues, q: &dyn Residues) -> boo
     let Some((x, deg_q)) = q.vars.iter().enumerate().map(|(i, v)| (v, q.degree_in(i))).find(|(_, d)| *d > 0) else {
         return false;
     };
-    let mut state = 0x2026_1217u64;
-    let mut values: Vec<(&String, u64)> = Vec::new();
-    for v in p.vars.iter().chain(q.vars.iter()) {
-        if v != x && !values.iter().any(|(n, _)| *n == v) {
-            values.push((v, next(&mut state)));
-        }
-    }
-    let value = |v: &str| values.iter().find(|(n, _)| n.as_str() == v).map_or(0, |(_, r)| *r);
-    let qi = q.univariate(x, &value);
+    let (pi, qi) = images_in(&p, &q, x, &mut 0x2026_1217u64);
     if qi.len() - 1 != deg_q as usize {
         return false;
     }
-    !remainder_is_zero(p.univariate(x, &value), &qi)
-}
-
-/// Whether b divides a over GF(P) (b's leading coefficient nonzero).
-fn remainder_is_zero(mut a: Vec<u64>, b: &[u64]) -> bool {
-    let lead = inv(*b.last().expect("nonempty"));
-    while a.last() == Some(&0) {
-        a.pop();
-    }
-    while a.len() >= b.len() {
-        let q = mul(*a.last().expect("nonempty"), lead);
-        let shift = a.len() - b.len();
-        for (i, &bi) in b.iter().enumerate() {
-            a[shift + i] = sub(a[shift + i], mul(q, bi));
-        }
-        while a.last() == Some(&0) {
-            a.pop();
-        }
-    }
-    a.is_empty()
+    !remainder(pi, &qi).is_empty()
 }
 
 #[cfg(test)]
