@@ -362,9 +362,12 @@ pub fn expand_torque_in<C: ExpansionCoeff>(
     let (x, u, v) = (EpsSeries::new(xs, n), EpsSeries::new(us, n), EpsSeries::new(vs, n));
     let powers = x_powers(&x, n);
     let comb = |wv: &[C], wu: &[C]| tidy(&taylor_on(wv, &powers).mul(&v).add(&taylor_on(wu, &powers).mul(&u)));
-    let theta = comb(&m.w_v[2], &m.w_u[2]).map(|ts| ts.integrate_with_rates(&lambda));
-    let vx = comb(&m.w_v[0], &m.w_u[0]);
-    let vy = comb(&m.w_v[1], &m.w_u[1]);
+    // The three body velocities are independent: the machine's cores share them.
+    let [thetadot, vx, vy] = std::thread::scope(|scope| {
+        let (comb, m) = (&comb, &m);
+        [2, 0, 1].map(|i| scope.spawn(move || comb(&m.w_v[i], &m.w_u[i]))).map(|h| h.join().expect("thread panicked"))
+    });
+    let theta = thetadot.map(|ts| ts.integrate_with_rates(&lambda));
     Ok([x, v, u, theta, vx, vy, tau])
 }
 
