@@ -5,6 +5,10 @@
 //! equations are expanded and solved order by order, and every order is integrated in closed
 //! form. Coefficients are Poisson series in t over rational functions of (α, β, v0).
 //!
+//! The driven shape oscillates about an [`OperatingAngle`]: 0 and π (the paper's two
+//! configurations), or any angle with rational cosine and sine, about which a steered vehicle's
+//! base motion is a circle.
+//!
 //! It owns: inputs as series, the order-by-order solution, derived analysis of the series. It
 //! must not know the model's mechanics (it receives [`twistcar_model::ReducedEquations`], or
 //! for any model file [`twistcar_model::GeneralReduction`]), integration, or code generation.
