@@ -1,7 +1,7 @@
 //! End to end: gaits (`--gait "phi = sin(t) + 1/3*sin(3*t)"`) on expand, simulate and verify.
 
 mod common;
-use common::{json, ok, period_mean_acceleration, series_value, simulated_mean_acceleration_of, twistcar};
+use common::{json, ok, period_mean_acceleration, refused, series_value, simulated_mean_acceleration_of, twistcar};
 
 #[test]
 fn gait_series_converge_to_the_simulation_under_the_same_input() {
@@ -378,4 +378,64 @@ fn the_prototypes_53_degree_triangle_gait_at_its_own_amplitude() {
         let (gap2, gap6) = ((second - exact).abs() / exact.abs(), (sixth - exact).abs() / exact.abs());
         assert!(gap2 > 0.2 && gap6 < 0.08 && gap6 < gap2 / 4.0, "gaps: order 2 {gap2}, order 6 {gap6}");
     }
+}
+
+#[test]
+fn the_eps4_form_closes_the_gap_to_the_simulation() {
+    let doc = json(&["gait", "--harmonics", "2", "--eps4", "--format", "json"]);
+    let number = |q: &str| match q.split_once('/') {
+        Some((p, r)) => p.parse::<f64>().unwrap() / r.parse::<f64>().unwrap(),
+        None => q.parse::<f64>().unwrap(),
+    };
+    let quartic = &doc["form_eps4"];
+    assert_eq!(quartic["measure"], "mean_acceleration");
+    // The sine's eps^4 coefficient is the paper reduction's a4 (analyze), a different derivation.
+    let sine_term =
+        quartic["terms"].as_array().unwrap().iter().find(|t| t["exponents"] == serde_json::json!([4, 0, 0, 0]));
+    let analyzed = json(&["analyze", "--format", "json"]);
+    let a4 = analyzed["configurations"][0]["mean_forward_acceleration"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|t| t["eps"] == 4)
+        .unwrap()["coeff"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let a4_at_defaults = ok(&["simplify", &a4, "--at", "alpha=1/5,beta=1/2"]);
+    assert_eq!(sine_term.unwrap()["coeff"].as_str().unwrap(), a4_at_defaults.trim());
+    // phi = sin t + 1/2 sin 2t: the simulated mean acceleration against a2 eps^2 and a2 eps^2 + a4 eps^4.
+    let x = [1.0, 0.0, 0.5, 0.0];
+    let q: Vec<Vec<f64>> = doc["form"]["forward"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r.as_array().unwrap().iter().map(|c| number(c.as_str().unwrap())).collect())
+        .collect();
+    let a2: f64 = (0..4).map(|i| (0..4).map(|j| x[i] * q[i][j] * x[j]).sum::<f64>()).sum();
+    let a4: f64 = quartic["terms"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| {
+            let e: Vec<i32> = t["exponents"].as_array().unwrap().iter().map(|k| k.as_i64().unwrap() as i32).collect();
+            number(t["coeff"].as_str().unwrap()) * e.iter().zip(x).map(|(&k, v)| v.powi(k)).product::<f64>()
+        })
+        .sum();
+    let mut gaps = Vec::new();
+    for eps in [0.2, 0.4] {
+        let measured = simulated_mean_acceleration_of(
+            &["--model", "twistcar", "--vx0", "0", "--gait", "phi = sin(t) + 1/2*sin(2*t)"],
+            eps,
+            8,
+        );
+        let (gap2, gap4) = ((measured - a2 * eps * eps).abs(), (measured - a2 * eps * eps - a4 * eps.powi(4)).abs());
+        eprintln!("eps {eps}: measured {measured:.6e}; eps^2 law off by {gap2:.3e}, with the eps^4 form by {gap4:.3e}");
+        assert!(gap4 < gap2 / 20.0, "eps {eps}: {gap4} vs {gap2}");
+        gaps.push(gap4);
+    }
+    let slope = (gaps[1] / gaps[0]).log2();
+    assert!((5.0..7.0).contains(&slope), "what is left scales like eps^6: slope {slope}");
+    refused(&["gait", "--eps4", "--harmonics", "3"], "--harmonics 1 to 2");
+    refused(&["gait", "--eps4", "--model", "snakeboard", "--harmonics", "1"], "one-shape models");
 }

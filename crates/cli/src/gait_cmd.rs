@@ -46,6 +46,11 @@ pub struct GaitArgs {
     #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE", allow_hyphen_values = true,
           help = crate::expand_cmd::PHI0_HELP)]
     phi0: Phi0,
+    /// Also derive the eps^4 part of the mean forward motion as an exact quartic form in the gait's
+    /// Fourier coefficients (one-shape models, --harmonics 1 or 2): where the eps^2 form is a tie,
+    /// it tells the gaits apart. JSON: `form_eps4`.
+    #[arg(long)]
+    eps4: bool,
     /// Output format.
     #[arg(long, value_enum, default_value_t = GaitFormat::Text)]
     format: GaitFormat,
@@ -104,6 +109,13 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         )));
     }
     let model = crate::model_arg::load_model(args.model.as_deref().unwrap_or("twistcar"))?;
+    if args.eps4 && (model.shapes.len() > 1 || args.harmonics > twistcar_perturb::MAX_QUARTIC_HARMONICS as usize) {
+        return Err(CliError::usage(format!(
+            "--eps4: the quartic form is derived for one-shape models and --harmonics 1 to {} (it needs (2H+3)!/(4!(2H-1)!) \
+             expansions: 35 at H = 2, 165 at H = 3)",
+            twistcar_perturb::MAX_QUARTIC_HARMONICS
+        )));
+    }
     let point = point(&model, args.at.as_deref())?;
     let config = args.phi0;
     let several = model.shapes.len() > 1;
@@ -127,7 +139,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let weights: Vec<f64> = form.basis.iter().map(|(n, _)| f64::from(n * n) / k).collect();
     let best = twistcar_numeric::maximize_quadratic(&q, &weights).map_err(|e| CliError::failed(e.to_string()))?;
     // The reference: every shape at eps sin t (effort 1).
-    let reference: Vec<f64> = form.basis.iter().map(|b| if *b == (1, Trig::Sin) { 1.0 } else { 0.0 }).collect();
+    let reference = reference_of(&form.basis);
     let sine: f64 =
         (0..q.len()).map(|i| (0..q.len()).map(|j| reference[i] * q[i][j] * reference[j]).sum::<f64>()).sum();
     // Where the maximum is attained on a family that holds the sine, the sine is the answer.
@@ -149,6 +161,22 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         })
         .collect();
     let effort = if several { EFFORT_SHAPES } else { EFFORT };
+    // The eps^4 form, and its values for the reference and the reported gait.
+    let quartic = if args.eps4 {
+        let reduction = twistcar_model::reduce_general(&model).map_err(|e| CliError::usage(e.to_string()))?;
+        let q = twistcar_perturb::gait_quartic_form(&reduction, config, args.harmonics as u32, &point)
+            .map_err(|e| CliError::usage(format!("{}: {e}", model.name)))?;
+        let value = |x: &[f64]| -> f64 {
+            q.terms
+                .iter()
+                .map(|(a, c)| rational_to_f64(c) * a.iter().zip(x).map(|(&k, v)| v.powi(k as i32)).product::<f64>())
+                .sum()
+        };
+        let (at_sine, at_best) = (value(&reference_of(&form.basis)), value(&x));
+        Some((q, at_sine, at_best))
+    } else {
+        None
+    };
     // The reported gait's own value: the reference's, exactly, where it attains the maximum.
     let best_value = if sine_is_best { sine } else { best.value };
     let gain = (sine > 0.0).then(|| best_value / sine);
@@ -176,6 +204,15 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
             doc["gain"] = serde_json::json!(gain);
             doc["maximizers"] = serde_json::json!(best.multiplicity);
             doc["start_phase_dependent"] = serde_json::json!(start_dependent);
+            if let Some((q, at_sine, at_best)) = &quartic {
+                doc["form_eps4"] = serde_json::json!({
+                    "measure": q.measure.name(),
+                    "basis": form.basis_names(),
+                    "terms": q.terms.iter().map(|(a, c)| serde_json::json!({"exponents": a, "coeff": c.to_string()})).collect::<Vec<_>>(),
+                    "sine": at_sine,
+                    "best_gait": at_best,
+                });
+            }
             doc["form"] = serde_json::json!({
                 "measure": raw.measure.name(),
                 "basis": raw.basis_names(),
@@ -220,6 +257,12 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                      the start's kick); the best gait maximizes the mean over start phases\n",
                 );
             }
+            if let Some((_, at_sine, at_best)) = &quartic {
+                t.push_str(&format!(
+                    "eps^4 part (exact quartic form in --format json): mean forward {what} / eps^4 of the sine {at_sine:.6e}, \
+                     of the best gait above {at_best:.6e}\n"
+                ));
+            }
             if best.multiplicity > 1 {
                 t.push_str(&format!(
                     "note: the maximum is attained on a {}-dimensional family of gaits{}\n",
@@ -231,4 +274,9 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         }
     };
     out.write_all(body.as_bytes()).map_err(|e| CliError::failed(e.to_string()))
+}
+
+/// Every shape at sin t: 1 on each (1, sin) basis gait, 0 elsewhere.
+fn reference_of(basis: &[(u32, Trig)]) -> Vec<f64> {
+    basis.iter().map(|b| if *b == (1, Trig::Sin) { 1.0 } else { 0.0 }).collect()
 }

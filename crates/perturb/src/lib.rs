@@ -19,6 +19,7 @@ mod angle;
 mod averaging;
 mod gait;
 mod gait_form;
+mod gait_form4;
 mod general_angle;
 mod general_torque;
 mod linear_flow;
@@ -35,6 +36,7 @@ pub use gait::{
     MAX_GAIT_HARMONIC, MAX_GAIT_TEXT,
 };
 pub use gait_form::{gait_quadratic_form, gait_quadratic_form_shapes, GaitQuadraticForm, MeanMeasure};
+pub use gait_form4::{gait_quartic_form, GaitQuarticForm, MAX_QUARTIC_HARMONICS};
 pub use general_angle::{
     expand_general_angle, expand_general_angle_at, expand_general_angle_in, expand_general_gait,
     expand_general_gait_at, expand_general_gaits, GeneralExpansion, GeneralExpansionError, GeneralInput, ShapeMotion,

@@ -1,0 +1,154 @@
+//! The mean forward motion at order ε⁴ as an exact quartic form in a gait's Fourier coefficients,
+//! at a parameter point.
+//!
+//! Under s = s0 + ε g(t), g = Σ x_i b_i(t) over the basis gaits b_i (sin t, cos t, sin 2t, …), the
+//! ε⁴ part of the mean forward acceleration (the t-coefficient of v_x at ε⁴; for a model with
+//! transients, the constant term of the steady v_x: the mean speed it settles to) is a homogeneous
+//! quartic m₄(x) = Σ_{|α| = 4} q_α x^α. It is found by interpolation: m₄ is expanded at the lattice
+//! points x = α (every |α| = 4, as many as there are coefficients; the lattice of the simplex is
+//! unisolvent for polynomials of degree 4), and the exact linear system solved. Where the ε² form
+//! is a tie (every gait of equal effort moves the twistcar alike), m₄ is what tells them apart.
+
+use crate::gait::Gait;
+use crate::gait_form::MeanMeasure;
+use crate::general_angle::{expand_general_gait_at, GeneralExpansionError};
+use crate::OperatingAngle;
+use std::collections::HashMap;
+use twistcar_algebra::{rational, PoissonKey, PoissonSeries, Rational, Ring, Trig};
+use twistcar_model::GeneralReduction;
+
+/// The ε⁴ quartic form of a one-shape model at a point.
+#[derive(Clone, Debug)]
+pub struct GaitQuarticForm {
+    /// The driven shape.
+    pub shape: String,
+    /// The basis gaits: sin t, cos t, sin 2t, cos 2t, …
+    pub basis: Vec<(u32, Trig)>,
+    /// What the form measures.
+    pub measure: MeanMeasure,
+    /// (exponents α over the basis, q_α), every |α| = 4 (zeros included), in lexicographic order.
+    pub terms: Vec<(Vec<u32>, Rational)>,
+}
+
+impl GaitQuarticForm {
+    /// m₄(x) = Σ q_α x^α.
+    pub fn value(&self, x: &[Rational]) -> Rational {
+        self.terms.iter().map(|(a, q)| q * monomial(a, x)).fold(rational(0, 1), |acc, v| acc + v)
+    }
+}
+
+/// x^α.
+fn monomial(alpha: &[u32], x: &[Rational]) -> Rational {
+    alpha.iter().zip(x).fold(rational(1, 1), |acc, (&k, xi)| acc * num_pow(xi, k))
+}
+
+fn num_pow(x: &Rational, k: u32) -> Rational {
+    (0..k).fold(rational(1, 1), |acc, _| acc * x)
+}
+
+/// Every exponent vector of n entries summing to `degree`, in lexicographic order (largest first).
+fn compositions(n: usize, degree: u32) -> Vec<Vec<u32>> {
+    if n == 1 {
+        return vec![vec![degree]];
+    }
+    let mut out = Vec::new();
+    for first in (0..=degree).rev() {
+        for rest in compositions(n - 1, degree - first) {
+            out.push(std::iter::once(first).chain(rest).collect());
+        }
+    }
+    out
+}
+
+/// The largest number of harmonics whose quartic form is computed (35 expansions at H = 2; the
+/// count grows like (2H)⁴/24).
+pub const MAX_QUARTIC_HARMONICS: u32 = 2;
+
+/// The ε⁴ form for gaits of up to `harmonics` harmonics at `point` (every parameter, and vx0).
+pub fn gait_quartic_form(
+    reduction: &GeneralReduction,
+    s0: impl Into<OperatingAngle> + Copy,
+    harmonics: u32,
+    point: &HashMap<String, Rational>,
+) -> Result<GaitQuarticForm, GeneralExpansionError> {
+    if !(1..=MAX_QUARTIC_HARMONICS).contains(&harmonics) {
+        return Err(GeneralExpansionError::Gait(format!(
+            "the eps^4 form is computed for 1 to {MAX_QUARTIC_HARMONICS} harmonics, not {harmonics}"
+        )));
+    }
+    let basis: Vec<(u32, Trig)> = (1..=harmonics).flat_map(|n| [(n, Trig::Sin), (n, Trig::Cos)]).collect();
+    let lattice = compositions(basis.len(), 4);
+    let mut measure = MeanMeasure::Acceleration;
+    let mut rhs = Vec::with_capacity(lattice.len());
+    for alpha in &lattice {
+        let waveform = basis.iter().zip(alpha).fold(PoissonSeries::<Rational>::zero(), |acc, (&(n, trig), &k)| {
+            let b = match trig {
+                Trig::Sin => PoissonSeries::sin(n),
+                Trig::Cos => PoissonSeries::cos(n),
+            };
+            acc.add(&b.scale(&rational(i64::from(k), 1)))
+        });
+        let gait = Gait { shape: reduction.shape.clone(), waveform, triangles: Vec::new(), squares: Vec::new() };
+        let e = expand_general_gait_at(reduction, s0, &gait, 4, point, &mut |_, _| {})?;
+        measure = if e.has_transients() { MeanMeasure::Speed } else { MeanMeasure::Acceleration };
+        let key = match measure {
+            MeanMeasure::Acceleration => PoissonKey::new(1, 0, Trig::Cos),
+            MeanMeasure::Speed => PoissonKey::new(0, 0, Trig::Cos),
+        };
+        let m = e.steady().vx.coeff(4).coefficient(&key);
+        rhs.push(m.as_constant().ok_or_else(|| {
+            GeneralExpansionError::Gait("the eps^4 form is computed at a point that names every parameter".into())
+        })?);
+    }
+    let x: Vec<Vec<Rational>> =
+        lattice.iter().map(|a| a.iter().map(|&k| rational(i64::from(k), 1)).collect()).collect();
+    let matrix: Vec<Vec<Rational>> = x.iter().map(|xs| lattice.iter().map(|a| monomial(a, xs)).collect()).collect();
+    let q = solve(matrix, rhs).ok_or_else(|| {
+        GeneralExpansionError::Gait("the interpolation of the eps^4 form is singular (a bug: report it)".into())
+    })?;
+    Ok(GaitQuarticForm { shape: reduction.shape.clone(), basis, measure, terms: lattice.into_iter().zip(q).collect() })
+}
+
+/// A x = b over the rationals by Gaussian elimination with a nonzero pivot; None if singular.
+fn solve(mut a: Vec<Vec<Rational>>, mut b: Vec<Rational>) -> Option<Vec<Rational>> {
+    let n = b.len();
+    for col in 0..n {
+        let pivot = (col..n).find(|&r| a[r][col] != rational(0, 1))?;
+        a.swap(col, pivot);
+        b.swap(col, pivot);
+        let pivot_row = a[col].clone();
+        let pivot_rhs = b[col].clone();
+        for (r, (row, rhs)) in a.iter_mut().zip(b.iter_mut()).enumerate() {
+            if r != col && row[col] != rational(0, 1) {
+                let f = &row[col] / &pivot_row[col];
+                for (v, p) in row[col..].iter_mut().zip(&pivot_row[col..]) {
+                    *v -= &f * p;
+                }
+                *rhs -= &f * &pivot_rhs;
+            }
+        }
+    }
+    Some((0..n).map(|i| &b[i] / &a[i][i]).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_lattice_has_one_point_per_coefficient_and_interpolates_exactly() {
+        assert_eq!(compositions(2, 4).len(), 5);
+        assert_eq!(compositions(4, 4).len(), 35);
+        // A known quartic in 3 variables is recovered from its lattice values.
+        let lattice = compositions(3, 4);
+        let truth: Vec<Rational> = (0..lattice.len()).map(|i| rational(i as i64 - 7, 3)).collect();
+        let value = |x: &[Rational]| {
+            lattice.iter().zip(&truth).map(|(a, q)| q * monomial(a, x)).fold(rational(0, 1), |s, v| s + v)
+        };
+        let points: Vec<Vec<Rational>> =
+            lattice.iter().map(|a| a.iter().map(|&k| rational(i64::from(k), 1)).collect()).collect();
+        let matrix = points.iter().map(|p| lattice.iter().map(|a| monomial(a, p)).collect()).collect();
+        let rhs = points.iter().map(|p| value(p)).collect();
+        assert_eq!(solve(matrix, rhs), Some(truth));
+    }
+}
