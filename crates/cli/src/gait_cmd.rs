@@ -173,7 +173,21 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                 .sum()
         };
         let (at_sine, at_best) = (value(&reference_of(&form.basis)), value(&x));
-        Some((q, at_sine, at_best))
+        // Where the eps^2 maximum is a whole family, the eps^4 part picks one of it.
+        let tie = (best.multiplicity > 1).then(|| {
+            let mut y = twistcar_numeric::maximize_on_family(&best.family, &value);
+            let largest = y.iter().copied().fold(0.0f64, |a, v| if v.abs() > a.abs() { v } else { a });
+            if largest < 0.0 {
+                y.iter_mut().for_each(|v| *v = -*v);
+            }
+            let v = value(&y);
+            // Where the sine attains it too, the sine is the answer (as for the eps^2 tie).
+            if (v - at_sine).abs() <= 1e-9 * v.abs().max(f64::MIN_POSITIVE) {
+                y = reference_of(&form.basis);
+            }
+            (gait_text(&form.basis, &y), v)
+        });
+        Some((q, at_sine, at_best, tie))
     } else {
         None
     };
@@ -204,7 +218,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
             doc["gain"] = serde_json::json!(gain);
             doc["maximizers"] = serde_json::json!(best.multiplicity);
             doc["start_phase_dependent"] = serde_json::json!(start_dependent);
-            if let Some((q, at_sine, at_best)) = &quartic {
+            if let Some((q, at_sine, at_best, tie)) = &quartic {
                 doc["form_eps4"] = serde_json::json!({
                     "measure": q.measure.name(),
                     "basis": form.basis_names(),
@@ -212,6 +226,13 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                     "sine": at_sine,
                     "best_gait": at_best,
                 });
+                if let Some((text, v)) = tie {
+                    doc["form_eps4"]["tie_break"] = serde_json::json!({
+                        "gait": { q.shape.clone(): text },
+                        "value": v,
+                        "gain_over_sine": (*at_sine != 0.0).then(|| v / at_sine),
+                    });
+                }
             }
             doc["form"] = serde_json::json!({
                 "measure": raw.measure.name(),
@@ -257,11 +278,19 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                      the start's kick); the best gait maximizes the mean over start phases\n",
                 );
             }
-            if let Some((_, at_sine, at_best)) = &quartic {
+            if let Some((q, at_sine, at_best, tie)) = &quartic {
                 t.push_str(&format!(
                     "eps^4 part (exact quartic form in --format json): mean forward {what} / eps^4 of the sine {at_sine:.6e}, \
                      of the best gait above {at_best:.6e}\n"
                 ));
+                if let Some((text, v)) = tie {
+                    t.push_str(&format!(
+                        "eps^4 tie-break: among the gaits of that maximal eps^2 motion, {} = {text} has the largest eps^4 \
+                         part, {v:.6e}{}\n",
+                        q.shape,
+                        if *at_sine != 0.0 { format!(" ({:.4}x the sine's)", v / at_sine) } else { String::new() }
+                    ));
+                }
             }
             if best.multiplicity > 1 {
                 t.push_str(&format!(

@@ -41,7 +41,7 @@ pub use integrator::{
 };
 pub use matrix_simulation::{simulate_matrix_vehicle, MatrixRun, MatrixRunSpec, MatrixSample, ShapeInput};
 pub use matrix_vehicle::{MatrixVehicle, ShapeForcing, VehicleMatrices};
-pub use quadratic::{maximize_quadratic, ConstrainedMaximum, QuadraticError};
+pub use quadratic::{maximize_on_family, maximize_quadratic, ConstrainedMaximum, QuadraticError};
 pub use simulation::{
     least_squares_slope, simulate, simulate_samples, Actuation, Sample, SampledRun, Simulation, SimulationError,
     SimulationSpec, Summary,

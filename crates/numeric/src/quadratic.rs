@@ -15,6 +15,9 @@ pub struct ConstrainedMaximum {
     /// How many independent maximizers there are (eigenvalues within 1e-9 relative of the
     /// largest): more than 1 means the maximum is attained on a whole subspace.
     pub multiplicity: usize,
+    /// That subspace: `multiplicity` maximizers, each of effort 1, pairwise orthogonal in the
+    /// effort's inner product (so Σ c_k f_k has effort |c|²).
+    pub family: Vec<Vec<f64>>,
 }
 
 /// Why the maximum cannot be formed.
@@ -55,19 +58,105 @@ pub fn maximize_quadratic(q: &[Vec<f64>], e: &[f64]) -> Result<ConstrainedMaximu
         .max_by(|a, b| a.1.total_cmp(b.1))
         .ok_or_else(|| QuadraticError("empty form".into()))?;
     let size = eigen.eigenvalues.iter().fold(0.0f64, |a, l| a.max(l.abs())).max(f64::MIN_POSITIVE);
-    let multiplicity = eigen.eigenvalues.iter().filter(|l| (value - **l).abs() <= 1e-9 * size).count();
+    let tops: Vec<usize> = (0..n).filter(|&k| (value - eigen.eigenvalues[k]).abs() <= 1e-9 * size).collect();
+    let multiplicity = tops.len();
+    let family = tops.iter().map(|&k| (0..n).map(|i| eigen.eigenvectors[(i, k)] * scale[i]).collect()).collect();
     let y = eigen.eigenvectors.column(top);
     let mut argument: Vec<f64> = (0..n).map(|i| y[i] * scale[i]).collect();
     let largest = argument.iter().copied().fold(0.0f64, |a, x| if x.abs() > a.abs() { x } else { a });
     if largest < 0.0 {
         argument.iter_mut().for_each(|x| *x = -*x);
     }
-    Ok(ConstrainedMaximum { value, argument, multiplicity })
+    Ok(ConstrainedMaximum { value, argument, multiplicity, family })
+}
+
+/// The point of a family of maximizers (see [`ConstrainedMaximum::family`]) where `objective`
+/// is largest: Σ c_k f_k over |c| = 1, by a deterministic scan of the sphere of c refined by
+/// gradient ascent along it (central differences). For breaking a tie of the quadratic form
+/// with a smooth higher-order term (the ε⁴ part of a gait's mean motion).
+pub fn maximize_on_family(family: &[Vec<f64>], objective: &dyn Fn(&[f64]) -> f64) -> Vec<f64> {
+    let m = family.len();
+    let n = family.first().map_or(0, Vec::len);
+    let point =
+        |c: &[f64]| -> Vec<f64> { (0..n).map(|i| c.iter().zip(family).map(|(ck, f)| ck * f[i]).sum()).collect() };
+    let normalized = |mut c: Vec<f64>| -> Vec<f64> {
+        let r = c.iter().map(|x| x * x).sum::<f64>().sqrt();
+        c.iter_mut().for_each(|x| *x /= r);
+        c
+    };
+    let value = |c: &[f64]| objective(&point(c));
+    // Scan: a reproducible spread of directions (splitmix64 Gaussians), the family's own vectors first.
+    let mut state = 0x2026_1217u64;
+    let mut uniform = || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut best: Vec<f64> = (0..m).map(|k| if k == 0 { 1.0 } else { 0.0 }).collect();
+    let mut best_value = value(&best);
+    for trial in 0..(400 * m) {
+        let c: Vec<f64> = if trial < m {
+            (0..m).map(|k| if k == trial { 1.0 } else { 0.0 }).collect()
+        } else {
+            normalized(
+                (0..m)
+                    .map(|_| (-2.0 * uniform().max(1e-300).ln()).sqrt() * (std::f64::consts::TAU * uniform()).cos())
+                    .collect(),
+            )
+        };
+        let v = value(&c);
+        if v > best_value {
+            (best, best_value) = (c, v);
+        }
+    }
+    // Refine: steps along the projected gradient, halved whenever they do not improve.
+    let mut step = 0.1;
+    while step > 1e-12 {
+        let h = 1e-6;
+        let grad: Vec<f64> = (0..m)
+            .map(|k| {
+                let mut up = best.clone();
+                let mut down = best.clone();
+                up[k] += h;
+                down[k] -= h;
+                (value(&up) - value(&down)) / (2.0 * h)
+            })
+            .collect();
+        let radial: f64 = grad.iter().zip(&best).map(|(g, c)| g * c).sum();
+        let tangent: Vec<f64> = grad.iter().zip(&best).map(|(g, c)| g - radial * c).collect();
+        let size = tangent.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if size < 1e-14 {
+            break;
+        }
+        let trial = normalized(best.iter().zip(&tangent).map(|(c, t)| c + step * t / size).collect());
+        let v = value(&trial);
+        if v > best_value {
+            (best, best_value) = (trial, v);
+        } else {
+            step /= 2.0;
+        }
+    }
+    point(&best)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_tie_is_broken_by_the_objective_on_the_family() {
+        // x² + y² + z² on x² + y² + 4z² = 1 is largest (1) on the circle z = 0; on it,
+        // x⁴ + 3x²y² + y⁴ is largest where x² = y² = 1/2 (value 5/4).
+        let m = maximize_quadratic(&[vec![1.0, 0.0, 0.0], vec![0.0, 1.0, 0.0], vec![0.0, 0.0, 1.0]], &[1.0, 1.0, 4.0])
+            .unwrap();
+        assert_eq!((m.multiplicity, m.family.len()), (2, 2));
+        let quartic = |x: &[f64]| x[0].powi(4) + 3.0 * x[0] * x[0] * x[1] * x[1] + x[1].powi(4);
+        let x = maximize_on_family(&m.family, &quartic);
+        assert!(x[2].abs() < 1e-12 && (x[0].abs() - 0.5f64.sqrt()).abs() < 1e-7, "{x:?}");
+        assert!((quartic(&x) - 1.25).abs() < 1e-12);
+    }
 
     #[test]
     fn the_maximum_satisfies_the_constraint_and_beats_every_other_direction() {
