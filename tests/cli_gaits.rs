@@ -458,4 +458,10 @@ fn the_eps4_tie_break_beats_the_sine_at_equal_effort_in_simulation() {
         eprintln!("eps {eps}: {gait} gains {measured:.4e} over the sine, predicted {want:.4e}");
         assert!(measured > 0.0 && (measured / want - 1.0).abs() < 0.15, "eps {eps}: {measured} vs {want}");
     }
+    // The figure of it beside the sine.
+    let svg = std::env::temp_dir().join(format!("twistcar-best-gait-{}.svg", std::process::id()));
+    ok(&["gait", "--harmonics", "2", "--eps4", "--svg", svg.to_str().unwrap()]);
+    let drawn = std::fs::read_to_string(&svg).unwrap();
+    assert!(drawn.contains("best gait (ε⁴ tie-break)") && drawn.contains("ε sin t"), "legend names both curves");
+    std::fs::remove_file(&svg).unwrap();
 }

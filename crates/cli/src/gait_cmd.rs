@@ -51,6 +51,10 @@ pub struct GaitArgs {
     /// it tells the gaits apart. JSON: `form_eps4`.
     #[arg(long)]
     eps4: bool,
+    /// Draw the reported gait (with --eps4, the one its eps^4 part picks where eps^2 ties) beside
+    /// eps*sin(t) over one period, as SVG.
+    #[arg(long, value_name = "PATH")]
+    svg: Option<std::path::PathBuf>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = GaitFormat::Text)]
     format: GaitFormat,
@@ -185,7 +189,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
             if (v - at_sine).abs() <= 1e-9 * v.abs().max(f64::MIN_POSITIVE) {
                 y = reference_of(&form.basis);
             }
-            (gait_text(&form.basis, &y), v)
+            (gait_text(&form.basis, &y), v, y)
         });
         Some((q, at_sine, at_best, tie))
     } else {
@@ -203,6 +207,18 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         keys.sort();
         keys.into_iter().map(|k| (k.clone(), serde_json::Value::String(point[k].to_string()))).collect()
     };
+    if let Some(path) = &args.svg {
+        let drawn: Vec<f64> = match quartic.as_ref().and_then(|(_, _, _, tie)| tie.as_ref()) {
+            Some((_, _, y)) => y.clone(),
+            None => x.clone(),
+        };
+        let label = if quartic.as_ref().is_some_and(|(_, _, _, tie)| tie.is_some()) {
+            "best gait (ε⁴ tie-break)"
+        } else {
+            "best gait (ε²)"
+        };
+        waveform_svg(path, &model, &form.basis, &form.basis_shapes, &drawn, label, args.harmonics)?;
+    }
     let body = match args.format {
         GaitFormat::Json => {
             let mut doc = serde_json::json!({
@@ -226,7 +242,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                     "sine": at_sine,
                     "best_gait": at_best,
                 });
-                if let Some((text, v)) = tie {
+                if let Some((text, v, _)) = tie {
                     doc["form_eps4"]["tie_break"] = serde_json::json!({
                         "gait": { q.shape.clone(): text },
                         "value": v,
@@ -283,7 +299,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                     "eps^4 part (exact quartic form in --format json): mean forward {what} / eps^4 of the sine {at_sine:.6e}, \
                      of the best gait above {at_best:.6e}\n"
                 ));
-                if let Some((text, v)) = tie {
+                if let Some((text, v, _)) = tie {
                     t.push_str(&format!(
                         "eps^4 tie-break: among the gaits of that maximal eps^2 motion, {} = {text} has the largest eps^4 \
                          part, {v:.6e}{}\n",
@@ -308,4 +324,51 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
 /// Every shape at sin t: 1 on each (1, sin) basis gait, 0 elsewhere.
 fn reference_of(basis: &[(u32, Trig)]) -> Vec<f64> {
     basis.iter().map(|b| if *b == (1, Trig::Sin) { 1.0 } else { 0.0 }).collect()
+}
+
+/// The gait `x` (over `basis`, each entry driving `shapes[i]`) and ε sin t over one period, one
+/// curve per driven shape, as SVG.
+fn waveform_svg(
+    path: &std::path::Path,
+    model: &twistcar_model::ModelFile,
+    basis: &[(u32, Trig)],
+    shapes: &[String],
+    x: &[f64],
+    label: &str,
+    harmonics: usize,
+) -> Result<(), CliError> {
+    use twistcar_figures::{LinePlot, LineStyle, Series};
+    let ts: Vec<f64> = (0..=400).map(|k| k as f64 * std::f64::consts::TAU / 400.0).collect();
+    let value = |shape: &str, t: f64| -> f64 {
+        basis
+            .iter()
+            .zip(x)
+            .zip(shapes)
+            .filter(|(_, s)| s.as_str() == shape)
+            .map(|((&(n, trig), c), _)| {
+                let a = f64::from(n) * t;
+                c * if trig == Trig::Sin { a.sin() } else { a.cos() }
+            })
+            .sum()
+    };
+    let mut series = Vec::new();
+    for shape in &model.shapes {
+        if !shapes.contains(shape) {
+            continue;
+        }
+        let name = if model.shapes.len() > 1 { format!("{label}: {shape}") } else { label.to_string() };
+        series.push(Series::solid(name, ts.iter().map(|&t| (t, value(shape, t))).collect()).with_width(3));
+    }
+    series.push(
+        Series::solid("ε sin t (the reference, same effort)", ts.iter().map(|&t| (t, t.sin())).collect())
+            .with_style(LineStyle::Dashed),
+    );
+    let plot = LinePlot {
+        title: format!("{}: the best gait of {harmonics} harmonics at equal effort ⟨ṡ²⟩", model.name),
+        x_label: "t  [1/ω]".into(),
+        y_label: "(s − s₀)/ε  [rad per unit ε]".into(),
+        series,
+        ..Default::default()
+    };
+    plot.write_svg(path, 800, 420).map_err(|e| CliError::failed(e.to_string()))
 }
