@@ -1,7 +1,9 @@
 //! End to end: gaits (`--gait "phi = sin(t) + 1/3*sin(3*t)"`) on expand, simulate and verify.
 
 mod common;
-use common::{json, ok, period_mean_acceleration, refused, series_value, simulated_mean_acceleration_of, twistcar};
+use common::{
+    fraction, json, ok, period_mean_acceleration, refused, series_value, simulated_mean_acceleration_of, twistcar,
+};
 
 #[test]
 fn gait_series_converge_to_the_simulation_under_the_same_input() {
@@ -142,8 +144,7 @@ fn the_truncated_triangle_wave_predicts_the_exact_waves_mean_acceleration() {
     assert!((kept - (1.0 + 1.0 / 9.0 + 1.0 / 25.0 + 1.0 / 49.0) / (pi2 / 8.0)).abs() < 1e-15);
     // The engine's eps^2 t-coefficient against the area rule (7/128) sum over odd k <= 7 of 1/k^2.
     let secular = doc["series"]["vx"].as_array().unwrap().iter().find(|t| t["t"] == 1).unwrap()["coeff"].clone();
-    let (p, q) = secular.as_str().unwrap().split_once('/').unwrap();
-    let secular = p.parse::<f64>().unwrap() / q.parse::<f64>().unwrap();
+    let secular = fraction(secular.as_str().unwrap());
     let area_rule = 7.0 / 128.0 * (1.0 + 1.0 / 9.0 + 1.0 / 25.0 + 1.0 / 49.0);
     assert!((secular - area_rule).abs() < 1e-15, "{secular} vs {area_rule}");
     // The dedicated simulator integrates the exact wave (its corners as velocity jumps); ratios
@@ -383,10 +384,6 @@ fn the_prototypes_53_degree_triangle_gait_at_its_own_amplitude() {
 #[test]
 fn the_eps4_form_closes_the_gap_to_the_simulation() {
     let doc = json(&["gait", "--harmonics", "2", "--eps4", "--format", "json"]);
-    let number = |q: &str| match q.split_once('/') {
-        Some((p, r)) => p.parse::<f64>().unwrap() / r.parse::<f64>().unwrap(),
-        None => q.parse::<f64>().unwrap(),
-    };
     let quartic = &doc["form_eps4"];
     assert_eq!(quartic["measure"], "mean_acceleration");
     // The sine's eps^4 coefficient is the paper reduction's a4 (analyze), a different derivation.
@@ -410,7 +407,7 @@ fn the_eps4_form_closes_the_gap_to_the_simulation() {
         .as_array()
         .unwrap()
         .iter()
-        .map(|r| r.as_array().unwrap().iter().map(|c| number(c.as_str().unwrap())).collect())
+        .map(|r| r.as_array().unwrap().iter().map(|c| fraction(c.as_str().unwrap())).collect())
         .collect();
     let a2: f64 = (0..4).map(|i| (0..4).map(|j| x[i] * q[i][j] * x[j]).sum::<f64>()).sum();
     let a4: f64 = quartic["terms"]
@@ -419,7 +416,7 @@ fn the_eps4_form_closes_the_gap_to_the_simulation() {
         .iter()
         .map(|t| {
             let e: Vec<i32> = t["exponents"].as_array().unwrap().iter().map(|k| k.as_i64().unwrap() as i32).collect();
-            number(t["coeff"].as_str().unwrap()) * e.iter().zip(x).map(|(&k, v)| v.powi(k)).product::<f64>()
+            fraction(t["coeff"].as_str().unwrap()) * e.iter().zip(x).map(|(&k, v)| v.powi(k)).product::<f64>()
         })
         .sum();
     let mut gaps = Vec::new();

@@ -1,7 +1,7 @@
 //! End to end: vehicles as model files (`--model`), as a user runs them.
 
 mod common;
-use common::{ok as stdout, refused, twistcar};
+use common::{ok as stdout, refused, series_value, twistcar};
 
 #[test]
 fn the_shipped_twistcar_file_gives_todays_output_byte_for_byte() {
@@ -235,30 +235,6 @@ fn analyze_gives_a_models_mean_motion_by_order() {
     let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
     let a2 = doc["configurations"][0]["mean_forward_acceleration"][0]["coeff"].as_str().unwrap().to_string();
     assert_eq!(a2, "7/128", "0.2 * 0.5 * 0.7 / (2 * 0.64) = 7/128");
-}
-
-/// The value of a series of `expand --format json` at (eps, t), exact coefficients as f64.
-fn series_value(doc: &serde_json::Value, name: &str, eps: f64, t: f64) -> f64 {
-    let rational = |s: &str| -> f64 {
-        match s.split_once('/') {
-            Some((p, q)) => p.parse::<f64>().unwrap() / q.parse::<f64>().unwrap(),
-            None => s.parse().unwrap(),
-        }
-    };
-    doc["series"][name]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|term| {
-            let n = term["harmonic"].as_f64().unwrap();
-            let trig = if term["trig"] == "sin" { (n * t).sin() } else { (n * t).cos() };
-            assert!(term.get("exp_rate").is_none(), "steady series only");
-            rational(term["coeff"].as_str().unwrap())
-                * eps.powi(term["eps"].as_i64().unwrap() as i32)
-                * t.powi(term["t"].as_i64().unwrap() as i32)
-                * trig
-        })
-        .sum()
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! through the model file's general reduction about the locked vehicle's circular motion.
 
 mod common;
-use common::{json, ok, refused, simulated_mean_acceleration_of};
+use common::{fraction, json, ok, refused, simulated_mean_acceleration_of};
 
 /// (eps, harmonic, t, trig) -> exact coefficient, of one quantity's JSON terms.
 fn terms(doc: &serde_json::Value, quantity: &str) -> std::collections::BTreeMap<(u64, u64, u64, String), String> {
@@ -112,11 +112,7 @@ fn the_eps2_form_about_a_turning_angle_predicts_the_simulated_mean_acceleration(
     // (`--offset` reads the same angle names as `--phi0`).
     let doc = json(&["gait", "--harmonics", "1", "--phi0", "atan2(4, 3)", "--at", "vx0=1", "--format", "json"]);
     assert_eq!(doc["phi0"], "atan2(4, 3)");
-    let sine: f64 = {
-        let q = doc["form"]["forward"][0][0].as_str().unwrap();
-        let (p, r) = q.split_once('/').unwrap();
-        p.parse::<f64>().unwrap() / r.parse::<f64>().unwrap()
-    };
+    let sine = fraction(doc["form"]["forward"][0][0].as_str().unwrap());
     // The gap is the eps^4 correction: it shrinks fourfold as eps halves.
     let mut gaps = Vec::new();
     for eps in [0.1, 0.05] {

@@ -61,6 +61,14 @@ pub fn period_mean_acceleration(vx: &[f64], periods: usize) -> f64 {
     (mean(n * (periods - 1)) - mean(0)) / (2.0 * std::f64::consts::PI * (periods - 1) as f64)
 }
 
+/// An exact number as printed (`-7/128`, `3`) as f64.
+pub fn fraction(q: &str) -> f64 {
+    match q.split_once('/') {
+        Some((p, r)) => p.parse::<f64>().unwrap() / r.parse::<f64>().unwrap(),
+        None => q.parse::<f64>().unwrap(),
+    }
+}
+
 /// A quantity's series from `expand ... --at ... --format json` (every coefficient a number),
 /// evaluated at amplitude `eps` and time `t`.
 pub fn series_value(doc: &serde_json::Value, quantity: &str, eps: f64, t: f64) -> f64 {
@@ -70,11 +78,7 @@ pub fn series_value(doc: &serde_json::Value, quantity: &str, eps: f64, t: f64) -
         .iter()
         .map(|term| {
             assert!(term.get("exp_rate").is_none(), "a transient: not evaluated here");
-            let coeff = term["coeff"].as_str().unwrap();
-            let c = match coeff.split_once('/') {
-                Some((p, q)) => p.parse::<f64>().unwrap() / q.parse::<f64>().unwrap(),
-                None => coeff.parse::<f64>().unwrap(),
-            };
+            let c = fraction(term["coeff"].as_str().unwrap());
             let h = term["harmonic"].as_f64().unwrap();
             let trig = if term["trig"] == "sin" { (h * t).sin() } else { (h * t).cos() };
             c * eps.powi(term["eps"].as_i64().unwrap() as i32) * t.powi(term["t"].as_i64().unwrap() as i32) * trig

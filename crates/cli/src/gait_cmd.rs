@@ -170,12 +170,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         let reduction = twistcar_model::reduce_general(&model).map_err(|e| CliError::usage(e.to_string()))?;
         let q = twistcar_perturb::gait_quartic_form(&reduction, config, args.harmonics as u32, &point)
             .map_err(|e| CliError::usage(format!("{}: {e}", model.name)))?;
-        let value = |x: &[f64]| -> f64 {
-            q.terms
-                .iter()
-                .map(|(a, c)| rational_to_f64(c) * a.iter().zip(x).map(|(&k, v)| v.powi(k as i32)).product::<f64>())
-                .sum()
-        };
+        let value = |x: &[f64]| q.value_f64(x);
         let (at_sine, at_best) = (value(&reference_of(&form.basis)), value(&x));
         // Where the eps^2 maximum is a whole family, the eps^4 part picks one of it.
         let tie = (best.multiplicity > 1).then(|| {

@@ -35,6 +35,16 @@ impl GaitQuarticForm {
     pub fn value(&self, x: &[Rational]) -> Rational {
         self.terms.iter().map(|(a, q)| q * monomial(a, x)).fold(rational(0, 1), |acc, v| acc + v)
     }
+
+    /// m₄(x) in floating point (for searching over gaits).
+    pub fn value_f64(&self, x: &[f64]) -> f64 {
+        self.terms
+            .iter()
+            .map(|(a, q)| {
+                twistcar_algebra::rational_to_f64(q) * a.iter().zip(x).map(|(&k, v)| v.powi(k as i32)).product::<f64>()
+            })
+            .sum()
+    }
 }
 
 /// x^α.
