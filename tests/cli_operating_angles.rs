@@ -137,3 +137,107 @@ fn simulate_reads_the_operating_angle_by_name() {
     assert_eq!(run("-pi/2"), run(&(-std::f64::consts::FRAC_PI_2).to_string()));
     refused(&["simulate", "--offset", "atan2(1, 1)"], "not rational");
 }
+
+#[test]
+fn a_symbolic_angle_at_a_rational_point_is_the_exact_angles_expansion() {
+    // Two derivations: the reduction rewritten in x = phi - phi0 with cos phi0, sin phi0 functions of
+    // T0 = tan(phi0/2), then T0 given; against the addition theorem inside the expansion.
+    for (t0, angle) in [("1/2", "atan2(4, 3)"), ("-1/3", "atan2(-3, 4)"), ("3", "atan2(3, -4)")] {
+        let at = format!("T0={t0}");
+        let symbolic = json(&["expand", "--phi0", "symbolic", "--order", "3", "--at", &at, "--format", "json"]);
+        let exact = json(&["expand", "--phi0", angle, "--order", "3", "--format", "json"]);
+        assert_eq!(symbolic["phi0"], "symbolic");
+        assert_eq!(symbolic["phi0_symbol"]["name"], "T0");
+        for q in ["vx", "vy", "theta", "phi", "tau"] {
+            assert_eq!(terms(&symbolic, q), terms(&exact, q), "{q} at T0 = {t0} against {angle}");
+        }
+    }
+    // T0 = 0 is phi0 = 0 through the same general reduction (a gait forces that path).
+    let symbolic = json(&["expand", "--phi0", "symbolic", "--order", "3", "--at", "T0=0", "--format", "json"]);
+    let straight = json(&["expand", "--gait", "phi = sin(t)", "--order", "3", "--format", "json"]);
+    for q in ["vx", "vy", "theta", "phi", "tau"] {
+        assert_eq!(terms(&symbolic, q), terms(&straight, q), "{q} at T0 = 0");
+    }
+}
+
+#[test]
+fn a_symbolic_angle_reaches_irrational_angles_and_its_series_converge_there() {
+    // phi0 = 1 rad has no rational cosine: only the symbolic series describe it. Evaluated at
+    // T0 = tan(1/2), order N leaves an error of order N + 1 against the simulation.
+    let doc = json(&[
+        "expand",
+        "--phi0",
+        "symbolic",
+        "--order",
+        "4",
+        "--at",
+        "alpha=1/5,beta=1/2,vx0=1",
+        "--format",
+        "json",
+    ]);
+    let point: std::collections::HashMap<String, f64> = [("T0".to_string(), 0.5f64.tan())].into();
+    let series = |q: &str, order: i64, eps: f64, t: f64| -> f64 {
+        doc["series"][q]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|term| term["eps"].as_i64().unwrap() <= order)
+            .map(|term| {
+                let c: twistcar_algebra::RationalFunction = term["coeff"].as_str().unwrap().parse().unwrap();
+                let c = c.eval_f64(&point).unwrap();
+                let h = term["harmonic"].as_f64().unwrap();
+                let trig = if term["trig"] == "sin" { (h * t).sin() } else { (h * t).cos() };
+                c * eps.powi(term["eps"].as_i64().unwrap() as i32) * t.powi(term["t"].as_i64().unwrap() as i32) * trig
+            })
+            .sum()
+    };
+    let error = |q: &str, order: i64, eps: f64| -> f64 {
+        let csv = ok(&[
+            "simulate", "--model", "twistcar", "--vx0", "1", "--offset", "1", "--gait", "phi = sin(t)", "--amplitude",
+            &eps.to_string(), "--t-end", "6", "--dt", "0.5", "--rtol", "1e-12", "--atol", "1e-13", "--format", "csv",
+        ]);
+        let mut lines = csv.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let (tc, qc) = (0, header.iter().position(|h| *h == q).unwrap());
+        lines
+            .map(|l| {
+                let row: Vec<f64> = l.split(',').map(|v| v.parse().unwrap()).collect();
+                (series(q, order, eps, row[tc]) - row[qc]).abs()
+            })
+            .fold(0.0, f64::max)
+    };
+    for q in ["vx", "theta"] {
+        for order in 1..=4 {
+            let slope = (error(q, order, 0.04) / error(q, order, 0.02)).log2();
+            eprintln!("{q} order {order}: slope {slope:.2}");
+            assert!((slope - (order + 1) as f64).abs() < 0.4, "{q} at order {order}: slope {slope}");
+        }
+    }
+}
+
+#[test]
+fn the_documented_mean_acceleration_as_a_function_of_the_angle_is_the_engines() {
+    // docs/gaits.md: a2 = alpha beta (c - alpha)(beta - alpha^2 + alpha (1 - beta) c) /
+    // (2 ((c - alpha)^2 + beta^2 s^2)^2), c = cos phi0, s = sin phi0; 7/128 at 0 and 13/128 at
+    // atan2(4, 3) are known independently (the paper; the simulation about that circle).
+    use twistcar_algebra::{rational, Rational, RationalFunction};
+    let doc = json(&["expand", "--phi0", "symbolic", "--order", "2", "--format", "json"]);
+    let terms: Vec<&serde_json::Value> =
+        doc["series"]["vx"].as_array().unwrap().iter().filter(|t| t["eps"] == 2 && t["t"] == 1).collect();
+    assert_eq!(terms.len(), 1);
+    assert_eq!((terms[0]["harmonic"].as_u64(), terms[0]["trig"].as_str()), (Some(0), Some("cos")));
+    let a2: RationalFunction = terms[0]["coeff"].as_str().unwrap().parse().unwrap();
+    for (alpha, beta) in [(rational(1, 5), rational(1, 2)), (rational(3, 10), rational(7, 10)), (rational(1, 2), rational(1, 5))]
+    {
+        for t0 in [rational(0, 1), rational(1, 2), rational(-1, 3), rational(3, 1), rational(7, 5)] {
+            let one = rational(1, 1);
+            let c = (&one - &t0 * &t0) / (&one + &t0 * &t0);
+            let s = rational(2, 1) * &t0 / (&one + &t0 * &t0);
+            let d = (&c - &alpha) * (&c - &alpha) + &beta * &beta * &s * &s;
+            let closed: Rational = &alpha * &beta * (&c - &alpha) * (&beta - &alpha * &alpha + &alpha * (&one - &beta) * &c)
+                / (rational(2, 1) * &d * &d);
+            let point = [("alpha".to_string(), alpha.clone()), ("beta".into(), beta.clone()), ("T0".into(), t0.clone())];
+            assert_eq!(a2.eval_rational(&point.into()).unwrap(), closed, "alpha {alpha}, beta {beta}, T0 {t0}");
+        }
+    }
+}

@@ -72,6 +72,64 @@ pub(crate) fn phi0_value(text: &str) -> Result<Phi0, String> {
     OperatingAngle::parse(text)
 }
 
+/// `expand --phi0`: an exact operating angle, or `symbolic`: series in T0 = tan(phi0/2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum ExpandAngle {
+    /// cos and sin rational.
+    Exact(OperatingAngle),
+    /// The angle a parameter, through its half-angle tangent.
+    Symbolic,
+}
+
+impl ExpandAngle {
+    /// Whether the locked vehicle moves straight (0 or pi); a symbolic angle may turn.
+    fn is_straight(self) -> bool {
+        matches!(self, Self::Exact(a) if a.is_straight())
+    }
+
+    /// The angle the engine expands about: a symbolic one is 0 of the shifted reduction.
+    fn exact(self) -> OperatingAngle {
+        match self {
+            Self::Exact(a) => a,
+            Self::Symbolic => OperatingAngle::ZERO,
+        }
+    }
+}
+
+impl From<OperatingAngle> for ExpandAngle {
+    fn from(a: OperatingAngle) -> Self {
+        Self::Exact(a)
+    }
+}
+
+/// The name `--phi0` reads back.
+impl std::fmt::Display for ExpandAngle {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Exact(a) => a.fmt(f),
+            Self::Symbolic => f.write_str(SYMBOLIC),
+        }
+    }
+}
+
+/// The `--phi0` value of a symbolic operating angle.
+const SYMBOLIC: &str = "symbolic";
+
+/// Reads `expand --phi0`: [`phi0_value`], or `symbolic`.
+fn expand_angle_value(text: &str) -> Result<ExpandAngle, String> {
+    if text.trim() == SYMBOLIC {
+        Ok(ExpandAngle::Symbolic)
+    } else {
+        phi0_value(text).map(ExpandAngle::Exact)
+    }
+}
+
+const EXPAND_PHI0_HELP: &str = "Operating angle of the (first) shape: 0 (the twistcar), pi (the roller racer), any \
+    angle whose cosine and sine are rational (pi/2, -pi/2, atan2(Y, X), e.g. atan2(4, 3)), or `symbolic`: the series \
+    as exact functions of T0 = tan(phi0/2) (cos phi0 = (1 - T0^2)/(1 + T0^2), sin phi0 = 2 T0/(1 + T0^2); every angle \
+    but pi, irrational ones too; --at may give T0). Away from 0 and pi the locked vehicle turns: the model file's \
+    general reduction expands about that circular motion (from vx(0) = vx0)";
+
 /// Flags of `twistcar expand`.
 #[derive(Args, Debug)]
 pub struct ExpandArgs {
@@ -81,8 +139,8 @@ pub struct ExpandArgs {
     /// Torque input only: which solution is kept at each order.
     #[arg(long, value_enum, default_value_t = ModeArg::Steady)]
     mode: ModeArg,
-    #[arg(long, default_value = "0", value_parser = phi0_value, value_name = "ANGLE", allow_hyphen_values = true, help = PHI0_HELP)]
-    phi0: Phi0,
+    #[arg(long, default_value = "0", value_parser = expand_angle_value, value_name = "ANGLE", allow_hyphen_values = true, help = EXPAND_PHI0_HELP)]
+    phi0: ExpandAngle,
     /// Keep every term through ε^ORDER (angle 1..=40; torque steady 1..=8, full 1..=4, at a point with --at 1..=12).
     #[arg(long, default_value_t = 4, value_parser = crate::whole_number)]
     order: usize,
@@ -269,12 +327,22 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
 /// leaves out), else symbolically.
 pub(crate) fn general_expansion(
     model: &twistcar_model::ModelFile,
-    phi0: Phi0,
+    phi0: impl Into<ExpandAngle>,
     order: usize,
     at: Option<&HashMap<String, Rational>>,
     input: GeneralMotion<'_>,
 ) -> Result<twistcar_perturb::GeneralExpansion, CliError> {
-    let reduction = twistcar_model::reduce_general(model).map_err(|e| CliError::usage(e.to_string()))?;
+    let phi0: ExpandAngle = phi0.into();
+    let model_error = |e: twistcar_perturb::GeneralExpansionError| {
+        let m = e.to_string();
+        CliError::usage(if m.starts_with(&format!("{}:", model.name)) { m } else { format!("{}: {m}", model.name) })
+    };
+    // A symbolic angle: the reduction in the offset from it, expanded about 0.
+    let about = |r: twistcar_model::GeneralReduction| match phi0 {
+        ExpandAngle::Exact(_) => Ok(r),
+        ExpandAngle::Symbolic => twistcar_perturb::about_symbolic_angle(&r).map_err(model_error),
+    };
+    let reduction = about(twistcar_model::reduce_general(model).map_err(|e| CliError::usage(e.to_string()))?)?;
     let sine = twistcar_perturb::Gait::sine(&reduction.shape);
     // A point that leaves parameters out keeps them symbolic (from rest with vx0=0, say): its
     // cost is the symbolic one.
@@ -290,7 +358,7 @@ pub(crate) fn general_expansion(
     check_order(kind, order)?;
     let mut progress = Progress::new();
     let mut tick = |k: usize, n: usize| progress.update(&format!("order {k}/{n}"), k as f64 / n as f64);
-    let c = phi0;
+    let c = phi0.exact();
     let e = match (input, at) {
         (GeneralMotion::Torque, Some(p)) => {
             twistcar_perturb::expand_general_torque_at(&reduction, c, order, p, &mut tick)
@@ -306,14 +374,12 @@ pub(crate) fn general_expansion(
             twistcar_perturb::expand_general_gait(&reduction, c, g.unwrap_or(&sine), order, &mut tick)
         }
         (GeneralMotion::Gaits(gaits), p) => {
-            let moving = twistcar_model::reduce_general_moving(model).map_err(|e| CliError::usage(e.to_string()))?;
+            let moving =
+                about(twistcar_model::reduce_general_moving(model).map_err(|e| CliError::usage(e.to_string()))?)?;
             twistcar_perturb::expand_general_gaits(&moving, c, gaits, order, p, &mut tick)
         }
     }
-    .map_err(|e| {
-        let m = e.to_string();
-        CliError::usage(if m.starts_with(&format!("{}:", model.name)) { m } else { format!("{}: {m}", model.name) })
-    });
+    .map_err(model_error);
     progress.finish();
     e
 }
@@ -407,7 +473,7 @@ struct Computed<'a> {
     /// The model's name (the twistcar by default).
     model: &'a str,
     /// The driven shape's operating angle.
-    operating_angle: OperatingAngle,
+    operating_angle: ExpandAngle,
     order: usize,
     quantities: Vec<(String, &'a Series)>,
     torque: Option<(&'a Linearization, TorqueMode)>,
@@ -536,7 +602,13 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
     let speed_name = if general.is_some() { twistcar_perturb::VX0 } else { twistcar_perturb::V0 };
     let point_names: Vec<String> = match &model {
         None => vec!["alpha".into(), "beta".into(), twistcar_perturb::V0.into()],
-        Some(m) => m.parameters.iter().cloned().chain([speed_name.to_string()]).collect(),
+        Some(m) => m
+            .parameters
+            .iter()
+            .cloned()
+            .chain([speed_name.to_string()])
+            .chain((args.phi0 == ExpandAngle::Symbolic).then(|| twistcar_perturb::HALF_ANGLE_TANGENT.to_string()))
+            .collect(),
     };
     let at = match (&args.at, &model) {
         (None, _) => None,
@@ -558,12 +630,15 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         let expansion = if args.mode == ModeArg::Full { full } else { full.steady() };
         let computed = Computed {
             model: &m.name,
-            operating_angle: expansion.operating_angle,
+            operating_angle: args.phi0,
             order: expansion.order,
             quantities: expansion.quantities(),
             torque: None,
             point_names: &point_names,
-            partial_point: at.as_ref().is_some_and(|p| m.parameters.iter().any(|n| !p.contains_key(n))),
+            partial_point: at.as_ref().is_some_and(|p| {
+                let symbolic = (args.phi0 == ExpandAngle::Symbolic).then_some(twistcar_perturb::HALF_ANGLE_TANGENT);
+                m.parameters.iter().map(String::as_str).chain(symbolic).any(|n| !p.contains_key(n))
+            }),
             basis_rates: (args.mode == ModeArg::Full && expansion.has_transients()).then_some(&expansion.rates),
             gaits: &gaits,
             general_torque: (args.input == InputKind::Torque).then(|| args.mode.torque_mode()),
@@ -577,7 +652,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
     let computed = match args.input {
         InputKind::Angle => {
             angle = match &model {
-                None => angle_expansion(args.phi0, args.order)?,
+                None => angle_expansion(args.phi0.exact(), args.order)?,
                 Some(m) => {
                     // With every parameter given, expand with exact constants (v0 may stay symbolic);
                     // a partial point is substituted into the symbolic series.
@@ -589,12 +664,12 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                         Some(p) => r.at_parameters(&p).map_err(|e| CliError::usage(format!("--at: {e}")))?,
                         None => r,
                     };
-                    angle_expansion_of(&r, args.phi0, args.order)?
+                    angle_expansion_of(&r, args.phi0.exact(), args.order)?
                 }
             };
             Computed {
                 model: model.as_ref().map_or("twistcar", |m| m.name.as_str()),
-                operating_angle: angle.configuration.into(),
+                operating_angle: OperatingAngle::from(angle.configuration).into(),
                 order: angle.order,
                 quantities: angle.quantities().into_iter().map(|(n, s)| (n.to_string(), s)).collect(),
                 torque: None,
@@ -610,11 +685,11 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         }
         InputKind::Torque => {
             torque = match &model {
-                None => torque_expansion(args.phi0, args.mode, args.order, at.as_ref())?,
+                None => torque_expansion(args.phi0.exact(), args.mode, args.order, at.as_ref())?,
                 Some(m) => torque_expansion_of(
                     &crate::model_arg::reduced(m)?,
                     &m.parameters,
-                    args.phi0,
+                    args.phi0.exact(),
                     args.mode,
                     args.order,
                     at.as_ref(),
@@ -622,7 +697,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             };
             Computed {
                 model: model.as_ref().map_or("twistcar", |m| m.name.as_str()),
-                operating_angle: torque.configuration.into(),
+                operating_angle: OperatingAngle::from(torque.configuration).into(),
                 order: torque.order,
                 quantities: torque.quantities().into_iter().map(|(n, s)| (n.to_string(), s)).collect(),
                 torque: Some((&torque.linearization, torque.mode)),
@@ -686,6 +761,12 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                 "order": e.order,
                 "at": at_json,
             });
+            if e.operating_angle == ExpandAngle::Symbolic {
+                doc["phi0_symbol"] = serde_json::json!({
+                    "name": twistcar_perturb::HALF_ANGLE_TANGENT,
+                    "meaning": "tan(phi0/2): cos(phi0) = (1 - T0^2)/(1 + T0^2), sin(phi0) = 2*T0/(1 + T0^2)",
+                });
+            }
             if !e.gaits.is_empty() {
                 doc["gait"] = serde_json::Value::Object(
                     e.gaits
@@ -716,26 +797,32 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
             let mut t = match e.torque {
                 None => {
                     let first = e.quantities.get(3).map_or("phi", |(n, _)| n.as_str());
+                    let s0 = match e.operating_angle {
+                        ExpandAngle::Symbolic => format!("{first}0"),
+                        exact => exact.to_string(),
+                    };
                     let mut h = match (e.gaits, e.general_torque) {
                         (_, Some(mode)) => format!(
                             "# {}, torque tau = eps*{} on the shape about {first} = {}, {} solution, through eps^{}; x[k] is the coefficient of eps^k\n",
                             e.model,
                             e.torque_gait.map_or("sin(t)".to_string(), |g| format!("({})", twistcar_perturb::waveform_text(&g.waveform))),
-                            e.operating_angle,
+                            s0,
                             mode.name(),
                             e.order
                         ) + &e.torque_gait.map_or(String::new(), truncation_lines),
                         ([], None) => format!(
-                            "# {}, steering angle phi = {} + eps*sin(t), through eps^{}; x[k] is the coefficient of eps^k\n",
+                            "# {}, {} = {} + eps*sin(t), through eps^{}; x[k] is the coefficient of eps^k\n",
                             e.model,
-                            e.operating_angle,
+                            // The paper's wording for its phi (its outputs unchanged); other shapes by name.
+                            if first == "phi" { "steering angle phi".to_string() } else { format!("driven shape {first}") },
+                            s0,
                             e.order
                         ),
                         ([g], None) if g.shape == first => format!(
                             "# {}, driven shape {} = {} + eps*({}), through eps^{}; x[k] is the coefficient of eps^k\n",
                             e.model,
                             g.shape,
-                            e.operating_angle,
+                            s0,
                             twistcar_perturb::waveform_text(&g.waveform),
                             e.order
                         ) + &truncation_lines(g),
@@ -743,7 +830,7 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                             let motions: Vec<String> = gaits
                                 .iter()
                                 .map(|g| {
-                                    let s0 = if g.shape == first { e.operating_angle.to_string() } else { "0".into() };
+                                    let s0 = if g.shape == first { s0.clone() } else { "0".into() };
                                     format!("{} = {s0} + eps*({})", g.shape, twistcar_perturb::waveform_text(&g.waveform))
                                 })
                                 .collect();
@@ -755,7 +842,14 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                             ) + &gaits.iter().map(truncation_lines).collect::<String>()
                         }
                     };
-                    if !e.operating_angle.is_straight() {
+                    if e.operating_angle == ExpandAngle::Symbolic {
+                        h.push_str(&format!(
+                            "# {first}0 is symbolic: the coefficients are functions of {t} = tan({first}0/2) \
+                             (cos {first}0 = (1 - {t}^2)/(1 + {t}^2), sin {first}0 = 2*{t}/(1 + {t}^2)), {first} is \
+                             {first} - {first}0; where sin {first}0 != 0 the locked vehicle turns and the series have no parity in eps\n",
+                            t = twistcar_perturb::HALF_ANGLE_TANGENT
+                        ));
+                    } else if !e.operating_angle.is_straight() {
                         h.push_str(&format!(
                             "# {first}0 = {} is not 0 or pi: the locked vehicle may turn (a circle at speed vx0 where it steers), \
                              so the series have no parity in eps: odd orders of the mean motion need not vanish\n",

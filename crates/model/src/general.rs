@@ -85,17 +85,7 @@ impl GeneralReduction {
         &self,
         point: &HashMap<String, twistcar_algebra::Rational>,
     ) -> Result<Self, twistcar_algebra::AlgebraError> {
-        let at = |f: &ShapeFunction| f.at_parameters(point);
-        Ok(Self {
-            model_name: self.model_name.clone(),
-            shape: self.shape.clone(),
-            others: self.others.clone(),
-            free: self.free.clone(),
-            body: [at(&self.body[0])?, at(&self.body[1])?, at(&self.body[2])?],
-            rates: self.rates.iter().map(at).collect::<Result<_, _>>()?,
-            pivots: at(&self.pivots)?,
-            torque: at(&self.torque)?,
-        })
+        self.map(self.others.clone(), |f| f.at_parameters(point))
     }
 
     /// The reduction with the other shapes held at 0, at rest: functions of the first shape alone.
@@ -107,18 +97,36 @@ impl GeneralReduction {
                 frozen.insert(name, rational(0, 1));
             }
         }
-        let at = |f: &ShapeFunction| -> Result<ShapeFunction, twistcar_algebra::AlgebraError> {
-            Ok(ShapeFunction::new(f.rf().partial_eval(&frozen)?))
-        };
+        self.map(Vec::new(), |f| Ok(ShapeFunction::new(f.rf().partial_eval(&frozen)?)))
+    }
+
+    /// The reduction in the first shape's offset x = s − s0 from an operating angle s0 given by
+    /// its cosine and sine (functions of the parameters, e.g. of a symbolic angle's half-angle
+    /// tangent): every function of s rewritten as the function of x it is
+    /// ([`ShapeFunction::shifted`]), the rates and accelerations unchanged.
+    pub fn shifted(
+        &self,
+        cos0: &twistcar_algebra::RationalFunction,
+        sin0: &twistcar_algebra::RationalFunction,
+    ) -> Result<Self, twistcar_algebra::AlgebraError> {
+        self.map(self.others.clone(), |f| f.shifted(cos0, sin0))
+    }
+
+    /// The same reduction with `f` applied to each of its functions.
+    fn map(
+        &self,
+        others: Vec<(String, [String; 4])>,
+        f: impl Fn(&ShapeFunction) -> Result<ShapeFunction, twistcar_algebra::AlgebraError>,
+    ) -> Result<Self, twistcar_algebra::AlgebraError> {
         Ok(Self {
             model_name: self.model_name.clone(),
             shape: self.shape.clone(),
-            others: Vec::new(),
+            others,
             free: self.free.clone(),
-            body: [at(&self.body[0])?, at(&self.body[1])?, at(&self.body[2])?],
-            rates: self.rates.iter().map(at).collect::<Result<_, _>>()?,
-            pivots: at(&self.pivots)?,
-            torque: at(&self.torque)?,
+            body: [f(&self.body[0])?, f(&self.body[1])?, f(&self.body[2])?],
+            rates: self.rates.iter().map(&f).collect::<Result<_, _>>()?,
+            pivots: f(&self.pivots)?,
+            torque: f(&self.torque)?,
         })
     }
 }

@@ -79,6 +79,20 @@ impl ShapeFunction {
         debug_assert!(!point.contains_key(COS) && !point.contains_key(SIN));
         Ok(Self::new(self.0.partial_eval(point)?))
     }
+    /// The function of x = φ − φ0 that f(φ) is, given cos φ0 and sin φ0 (any functions of the
+    /// parameters): cos φ ↦ cos φ0 cos x − sin φ0 sin x, sin φ ↦ sin φ0 cos x + cos φ0 sin x, with x
+    /// named φ again. A ring map that commutes with d/dφ, so shifting a reduction's functions is
+    /// the reduction of the shifted model.
+    pub fn shifted(&self, cos0: &RationalFunction, sin0: &RationalFunction) -> Result<Self, AlgebraError> {
+        // Fresh names (no expression can contain '#') for cos x, sin x while both are replaced.
+        let (cx, sx) = ("cos_phi#x", "sin_phi#x");
+        let (c, s) = (RationalFunction::var(cx), RationalFunction::var(sx));
+        let r = self.0.substitute(COS, &cos0.mul(&c).sub(&sin0.mul(&s)))?;
+        let r = r.substitute(SIN, &sin0.mul(&c).add(&cos0.mul(&s)))?;
+        let back: std::collections::HashMap<String, String> =
+            [(cx.to_string(), COS.to_string()), (sx.to_string(), SIN.to_string())].into();
+        Ok(Self::new(RationalFunction::new(r.numer().rename(&back), r.denom().rename(&back))?))
+    }
     /// Whether this is zero.
     pub fn is_zero(&self) -> bool {
         self.0.is_zero()
@@ -131,5 +145,29 @@ impl ShapeFunction {
 impl std::fmt::Display for ShapeFunction {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         self.0.fmt(f)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use twistcar_algebra::rational;
+
+    fn constant(p: i64, q: i64) -> RationalFunction {
+        RationalFunction::constant(rational(p, q))
+    }
+
+    #[test]
+    fn shifting_is_the_addition_theorem_composes_and_commutes_with_the_derivative() {
+        let f = ShapeFunction::parse("(alpha - cos_phi) * sin_phi / (2 - beta * cos_phi)").unwrap();
+        // By pi/2: cos phi -> -sin x, sin phi -> cos x.
+        let quarter = f.shifted(&constant(0, 1), &constant(1, 1)).unwrap();
+        assert_eq!(quarter, ShapeFunction::parse("(alpha + sin_phi) * cos_phi / (2 + beta * sin_phi)").unwrap());
+        // atan2(4, 3) twice is atan2(24, -7).
+        let (c, s) = (constant(3, 5), constant(4, 5));
+        let twice = f.shifted(&c, &s).unwrap().shifted(&c, &s).unwrap();
+        assert_eq!(twice, f.shifted(&constant(-7, 25), &constant(24, 25)).unwrap());
+        // d/dphi of the shifted function is the shifted derivative.
+        assert_eq!(f.shifted(&c, &s).unwrap().d_dphi(), f.d_dphi().shifted(&c, &s).unwrap());
     }
 }

@@ -25,6 +25,7 @@ mod general_torque;
 mod linear_flow;
 mod operating_angle;
 mod series;
+mod symbolic_angle;
 mod terms;
 mod torque;
 
@@ -47,6 +48,7 @@ pub use general_torque::{
 };
 pub use linear_flow::{LinearFlow, LinearFlowError};
 pub use operating_angle::OperatingAngle;
+pub use symbolic_angle::{about_symbolic_angle, half_angle_tangent, symbolic_cos_sin, HALF_ANGLE_TANGENT};
 pub use series::{
     angle_input_series, at_point, canonical, eval_polynomial, eval_shape, gait_input_series, taylor_in_x,
     time_derivative, time_integral, Coeff, ExpansionCoeff, Series, SeriesOver, TimeSeries,
