@@ -462,3 +462,92 @@ fn the_eps4_tie_break_beats_the_sine_at_equal_effort_in_simulation() {
     assert!(drawn.contains("best gait (ε⁴ tie-break)") && drawn.contains("ε sin t"), "legend names both curves");
     std::fs::remove_file(&svg).unwrap();
 }
+
+/// The simulated mean forward acceleration under the torque waveform `torque` at amplitude eps
+/// from vx0 = 1: over the second period (the first holds the shape's transient, which decays like
+/// e^(-8t/5) at the defaults).
+fn torque_mean_acceleration(torque: &str, eps: f64) -> f64 {
+    let n = common::SAMPLES_PER_PERIOD;
+    let dt = 2.0 * std::f64::consts::PI / n as f64;
+    let (amplitude, t_end, step) = (eps.to_string(), (dt * (3 * n) as f64).to_string(), dt.to_string());
+    let csv = ok(&[
+        "simulate",
+        "--model",
+        "twistcar",
+        "--vx0",
+        "1",
+        "--input",
+        "torque",
+        "--torque",
+        torque,
+        "--amplitude",
+        &amplitude,
+        "--t-end",
+        &t_end,
+        "--dt",
+        &step,
+        "--rtol",
+        "1e-12",
+        "--atol",
+        "1e-13",
+        "--format",
+        "csv",
+    ]);
+    let mut lines = csv.lines();
+    let col = lines.next().unwrap().split(',').position(|h| h == "vx").unwrap();
+    let vx: Vec<f64> = lines.map(|l| l.split(',').nth(col).unwrap().parse().unwrap()).collect();
+    period_mean_acceleration(&vx[n..], 2)
+}
+
+#[test]
+fn the_best_torque_waveform_at_equal_mean_squared_torque_beats_the_sine_by_the_predicted_gain() {
+    let doc = json(&[
+        "gait",
+        "--input",
+        "torque",
+        "--harmonics",
+        "3",
+        "--at",
+        "alpha=1/5,beta=1/2,vx0=1",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(doc["input"], "torque");
+    assert!(doc["effort"].as_str().unwrap().starts_with("mean squared torque"));
+    let gait = doc["gait"]["phi"].as_str().unwrap().to_string();
+    let (best, sine, gain) = (
+        doc["mean_acceleration_eps2"].as_f64().unwrap(),
+        doc["sine_mean_acceleration_eps2"].as_f64().unwrap(),
+        doc["gain"].as_f64().unwrap(),
+    );
+    assert!((best / sine - gain).abs() < 1e-12 && gain > 1.0, "{doc}");
+    // At equal effort: the reported waveform has the sine's mean squared torque.
+    let eps = 0.005;
+    let measured_sine = torque_mean_acceleration("phi = sin(t)", eps) / (eps * eps);
+    let measured_best = torque_mean_acceleration(&format!("phi = {gait}"), eps) / (eps * eps);
+    eprintln!("{gait}: measured {measured_best} (predicted {best}), sine {measured_sine} (predicted {sine})");
+    assert!((measured_sine / sine - 1.0).abs() < 0.005, "sine: measured {measured_sine}, predicted {sine}");
+    assert!((measured_best / best - 1.0).abs() < 0.005, "best: measured {measured_best}, predicted {best}");
+    let ratio = measured_best / measured_sine;
+    assert!((ratio / gain - 1.0).abs() < 0.005, "measured gain {ratio}, predicted {gain}");
+    // A higher harmonic is not always better: the gain of harmonic n peaks (at 3 here), so the
+    // optimum is a real waveform, not the highest harmonic allowed.
+    let six = json(&[
+        "gait",
+        "--input",
+        "torque",
+        "--harmonics",
+        "6",
+        "--at",
+        "alpha=1/5,beta=1/2,vx0=1",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(six["gait"]["phi"], doc["gait"]["phi"], "{six}");
+}
+
+#[test]
+fn a_torque_from_rest_has_no_mean_motion_to_optimize_and_says_why() {
+    refused(&["gait", "--input", "torque"], "is not periodic");
+    refused(&["gait", "--input", "torque", "--eps4", "--at", "vx0=1"], "--input torque");
+}

@@ -164,17 +164,8 @@ fn a_symbolic_angle_at_a_rational_point_is_the_exact_angles_expansion() {
 fn a_symbolic_angle_reaches_irrational_angles_and_its_series_converge_there() {
     // phi0 = 1 rad has no rational cosine: only the symbolic series describe it. Evaluated at
     // T0 = tan(1/2), order N leaves an error of order N + 1 against the simulation.
-    let doc = json(&[
-        "expand",
-        "--phi0",
-        "symbolic",
-        "--order",
-        "4",
-        "--at",
-        "alpha=1/5,beta=1/2,vx0=1",
-        "--format",
-        "json",
-    ]);
+    let doc =
+        json(&["expand", "--phi0", "symbolic", "--order", "4", "--at", "alpha=1/5,beta=1/2,vx0=1", "--format", "json"]);
     let point: std::collections::HashMap<String, f64> = [("T0".to_string(), 0.5f64.tan())].into();
     let series = |q: &str, order: i64, eps: f64, t: f64| -> f64 {
         doc["series"][q]
@@ -193,8 +184,27 @@ fn a_symbolic_angle_reaches_irrational_angles_and_its_series_converge_there() {
     };
     let error = |q: &str, order: i64, eps: f64| -> f64 {
         let csv = ok(&[
-            "simulate", "--model", "twistcar", "--vx0", "1", "--offset", "1", "--gait", "phi = sin(t)", "--amplitude",
-            &eps.to_string(), "--t-end", "6", "--dt", "0.5", "--rtol", "1e-12", "--atol", "1e-13", "--format", "csv",
+            "simulate",
+            "--model",
+            "twistcar",
+            "--vx0",
+            "1",
+            "--offset",
+            "1",
+            "--gait",
+            "phi = sin(t)",
+            "--amplitude",
+            &eps.to_string(),
+            "--t-end",
+            "6",
+            "--dt",
+            "0.5",
+            "--rtol",
+            "1e-12",
+            "--atol",
+            "1e-13",
+            "--format",
+            "csv",
         ]);
         let mut lines = csv.lines();
         let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -227,16 +237,19 @@ fn the_documented_mean_acceleration_as_a_function_of_the_angle_is_the_engines() 
     assert_eq!(terms.len(), 1);
     assert_eq!((terms[0]["harmonic"].as_u64(), terms[0]["trig"].as_str()), (Some(0), Some("cos")));
     let a2: RationalFunction = terms[0]["coeff"].as_str().unwrap().parse().unwrap();
-    for (alpha, beta) in [(rational(1, 5), rational(1, 2)), (rational(3, 10), rational(7, 10)), (rational(1, 2), rational(1, 5))]
+    for (alpha, beta) in
+        [(rational(1, 5), rational(1, 2)), (rational(3, 10), rational(7, 10)), (rational(1, 2), rational(1, 5))]
     {
         for t0 in [rational(0, 1), rational(1, 2), rational(-1, 3), rational(3, 1), rational(7, 5)] {
             let one = rational(1, 1);
             let c = (&one - &t0 * &t0) / (&one + &t0 * &t0);
             let s = rational(2, 1) * &t0 / (&one + &t0 * &t0);
             let d = (&c - &alpha) * (&c - &alpha) + &beta * &beta * &s * &s;
-            let closed: Rational = &alpha * &beta * (&c - &alpha) * (&beta - &alpha * &alpha + &alpha * (&one - &beta) * &c)
-                / (rational(2, 1) * &d * &d);
-            let point = [("alpha".to_string(), alpha.clone()), ("beta".into(), beta.clone()), ("T0".into(), t0.clone())];
+            let closed: Rational =
+                &alpha * &beta * (&c - &alpha) * (&beta - &alpha * &alpha + &alpha * (&one - &beta) * &c)
+                    / (rational(2, 1) * &d * &d);
+            let point =
+                [("alpha".to_string(), alpha.clone()), ("beta".into(), beta.clone()), ("T0".into(), t0.clone())];
             assert_eq!(a2.eval_rational(&point.into()).unwrap(), closed, "alpha {alpha}, beta {beta}, T0 {t0}");
         }
     }

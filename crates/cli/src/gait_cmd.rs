@@ -2,14 +2,14 @@
 //! for a given effort, from the exact ε² quadratic form (perturb), averaged over the gait's start
 //! phase, and a symmetric eigenproblem (numeric).
 
-use crate::expand_cmd::Phi0;
+use crate::expand_cmd::{InputKind, Phi0};
 use crate::point::parse_point;
 use crate::CliError;
 use clap::{Args, ValueEnum};
 use std::collections::HashMap;
 use std::io::Write;
 use twistcar_algebra::{rational, rational_to_f64, Rational, Trig};
-use twistcar_perturb::{gait_quadratic_form, gait_quadratic_form_shapes, MeanMeasure};
+use twistcar_perturb::{gait_quadratic_form, gait_quadratic_form_shapes, torque_quadratic_form, MeanMeasure};
 
 /// What the best gait's effort is, in words (the JSON's `effort`).
 pub(crate) const EFFORT: &str = "mean squared shape rate <(ds/dt)^2> over a period, in units of that of eps*sin(t): \
@@ -20,6 +20,11 @@ pub(crate) const EFFORT_SHAPES: &str =
     "mean squared shape rate averaged over the k driven shapes, (1/k) sum_i <(ds_i/dt)^2>, \
      in units of that of every shape at eps*sin(t): (1/k) sum over shapes and harmonics n of n^2 (a_n^2 + b_n^2); \
      the reference gait is every shape at eps*sin(t)";
+
+/// The effort of a torque waveform (the JSON's `effort` with `--input torque`).
+pub(crate) const EFFORT_TORQUE: &str = "mean squared torque <tau^2> over a period, in units of that of eps*sin(t): \
+     sum over harmonics n of (a_n^2 + b_n^2) for tau = eps*g, g = sum a_n sin(nt) + b_n cos(nt) (a motor's copper loss \
+     goes with the current squared, so with tau^2)";
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum GaitFormat {
@@ -39,6 +44,10 @@ pub struct GaitArgs {
     /// with several shapes is searched over all of them together (each its own g).
     #[arg(long, default_value_t = 3, value_parser = crate::whole_number)]
     harmonics: usize,
+    /// What the waveform drives: the shape angle (s = s0 + eps*g) or the torque on the first shape
+    /// (tau = eps*g, the others held; its effort the mean squared torque, docs/gaits.md).
+    #[arg(long, value_enum, default_value_t = InputKind::Angle)]
+    input: InputKind,
     /// The parameter point NAME=VALUE,... (every parameter, and vx0) [default: the file's
     /// [defaults], from rest: vx0=0].
     #[arg(long, value_name = "NAME=VALUE,...")]
@@ -113,6 +122,14 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         )));
     }
     let model = crate::model_arg::load_model(args.model.as_deref().unwrap_or("twistcar"))?;
+    let torque = args.input == InputKind::Torque;
+    if torque && (model.shapes.len() > 1 || args.eps4) {
+        return Err(CliError::usage(format!(
+            "--input torque: the best torque waveform is derived for one-shape models at order eps^2 ({} {})",
+            model.name,
+            if args.eps4 { "with --eps4: the quartic form is the shape input's" } else { "has several shapes" }
+        )));
+    }
     if args.eps4 && (model.shapes.len() > 1 || args.harmonics > twistcar_perturb::MAX_QUARTIC_HARMONICS as usize) {
         return Err(CliError::usage(format!(
             "--eps4: the quartic form is derived for one-shape models and --harmonics 1 to {} (it needs (2H+3)!/(4!(2H-1)!) \
@@ -123,7 +140,10 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let point = point(&model, args.at.as_deref())?;
     let config = args.phi0;
     let several = model.shapes.len() > 1;
-    let raw = if several {
+    let raw = if torque {
+        let reduction = twistcar_model::reduce_general(&model).map_err(|e| CliError::usage(e.to_string()))?;
+        torque_quadratic_form(&reduction, config, args.harmonics as u32, Some(&point))
+    } else if several {
         let moving = twistcar_model::reduce_general_moving(&model).map_err(|e| CliError::usage(e.to_string()))?;
         gait_quadratic_form_shapes(&moving, config, &model.shapes, args.harmonics as u32, Some(&point))
     } else {
@@ -140,7 +160,8 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         .iter()
         .map(|row| row.iter().map(|r| r.as_constant().map_or(f64::NAN, |c| rational_to_f64(&c))).collect())
         .collect();
-    let weights: Vec<f64> = form.basis.iter().map(|(n, _)| f64::from(n * n) / k).collect();
+    // The effort's own quadratic form: <(ds/dt)^2> weighs harmonic n by n^2, <tau^2> all alike.
+    let weights: Vec<f64> = form.basis.iter().map(|(n, _)| if torque { 1.0 } else { f64::from(n * n) / k }).collect();
     let best = twistcar_numeric::maximize_quadratic(&q, &weights).map_err(|e| CliError::failed(e.to_string()))?;
     // The reference: every shape at eps sin t (effort 1).
     let reference = reference_of(&form.basis);
@@ -164,7 +185,11 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
             Some((shape.clone(), if t.is_empty() { "0".to_string() } else { t }))
         })
         .collect();
-    let effort = if several { EFFORT_SHAPES } else { EFFORT };
+    let effort = match (torque, several) {
+        (true, _) => EFFORT_TORQUE,
+        (false, true) => EFFORT_SHAPES,
+        (false, false) => EFFORT,
+    };
     // The eps^4 form, and its values for the reference and the reported gait.
     let quartic = if args.eps4 {
         let reduction = twistcar_model::reduce_general(&model).map_err(|e| CliError::usage(e.to_string()))?;
@@ -209,10 +234,12 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         };
         let label = if quartic.as_ref().is_some_and(|(_, _, _, tie)| tie.is_some()) {
             "best gait (ε⁴ tie-break)"
+        } else if torque {
+            "best torque waveform (ε²)"
         } else {
             "best gait (ε²)"
         };
-        waveform_svg(path, &model, &form.basis, &form.basis_shapes, &drawn, label, args.harmonics)?;
+        waveform_svg(path, &model, &form, &drawn, label, args.harmonics, torque)?;
     }
     let body = match args.format {
         GaitFormat::Json => {
@@ -220,6 +247,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                 "model": model.name,
                 "at": at_json,
                 "phi0": config.to_string(),
+                "input": if torque { "torque" } else { "angle" },
                 "harmonics": args.harmonics,
                 "effort": effort,
                 "gait": serde_json::Value::Object(texts.iter().map(|(s, t)| (s.clone(), serde_json::json!(t))).collect()),
@@ -260,18 +288,24 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                 .enumerate()
                 .map(|(i, s)| {
                     let g = if several { format!("g_{s}") } else { "g".to_string() };
-                    format!("{s} = {} + eps*{g}(t)", if i == 0 { config.to_string() } else { "0".into() })
+                    if torque {
+                        format!("torque on {s} = eps*{g}(t) about {s} = {config}")
+                    } else {
+                        format!("{s} = {} + eps*{g}(t)", if i == 0 { config.to_string() } else { "0".into() })
+                    }
                 })
                 .collect();
             let mut t = format!(
-                "# {}: the best gait of {} harmonics for {}, at {}\n# effort: {effort}\n",
+                "# {}: the best {} of {} harmonics for {}, at {}\n# effort: {effort}\n",
                 model.name,
+                if torque { "torque waveform" } else { "gait" },
                 args.harmonics,
                 driven.join(", "),
                 at_json.iter().map(|(k, v)| format!("{k}={}", v.as_str().unwrap_or(""))).collect::<Vec<_>>().join(",")
             );
             for (shape, text) in &texts {
-                t.push_str(&format!("best gait:  {shape} = {text}\n"));
+                let what = if torque { "best torque:" } else { "best gait: " };
+                t.push_str(&format!("{what} {shape} = {text}\n"));
             }
             t.push_str(&format!(
                 "mean forward {what} / eps^2{}: best {:.6e}, sine {:.6e}",
@@ -305,8 +339,9 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
             }
             if best.multiplicity > 1 {
                 t.push_str(&format!(
-                    "note: the maximum is attained on a {}-dimensional family of gaits{}\n",
+                    "note: the maximum is attained on a {}-dimensional family of {}{}\n",
                     best.multiplicity,
+                    if torque { "waveforms" } else { "gaits" },
                     if sine_is_best { ", the sine among them" } else { "" }
                 ));
             }
@@ -321,18 +356,19 @@ fn reference_of(basis: &[(u32, Trig)]) -> Vec<f64> {
     basis.iter().map(|b| if *b == (1, Trig::Sin) { 1.0 } else { 0.0 }).collect()
 }
 
-/// The gait `x` (over `basis`, each entry driving `shapes[i]`) and ε sin t over one period, one
-/// curve per driven shape, as SVG.
+/// The gait (or torque waveform) `x` over the form's basis, each entry driving its shape, and ε sin t
+/// over one period, one curve per driven shape, as SVG.
 fn waveform_svg(
     path: &std::path::Path,
     model: &twistcar_model::ModelFile,
-    basis: &[(u32, Trig)],
-    shapes: &[String],
+    form: &twistcar_perturb::GaitQuadraticForm,
     x: &[f64],
     label: &str,
     harmonics: usize,
+    torque: bool,
 ) -> Result<(), CliError> {
     use twistcar_figures::{LinePlot, LineStyle, Series};
+    let (basis, shapes) = (&form.basis, &form.basis_shapes);
     let ts: Vec<f64> = (0..=400).map(|k| k as f64 * std::f64::consts::TAU / 400.0).collect();
     let value = |shape: &str, t: f64| -> f64 {
         basis
@@ -355,13 +391,24 @@ fn waveform_svg(
         series.push(Series::solid(name, ts.iter().map(|&t| (t, value(shape, t))).collect()).with_width(3));
     }
     series.push(
-        Series::solid("ε sin t (the reference, same effort)", ts.iter().map(|&t| (t, t.sin())).collect())
-            .with_style(LineStyle::Dashed),
+        Series::solid(
+            if torque { "τ = ε sin t (the reference, same effort)" } else { "ε sin t (the reference, same effort)" },
+            ts.iter().map(|&t| (t, t.sin())).collect(),
+        )
+        .with_style(LineStyle::Dashed),
     );
     let plot = LinePlot {
-        title: format!("{}: the best gait of {harmonics} harmonics at equal effort ⟨ṡ²⟩", model.name),
+        title: if torque {
+            format!("{}: the best torque waveform of {harmonics} harmonics at equal effort ⟨τ²⟩", model.name)
+        } else {
+            format!("{}: the best gait of {harmonics} harmonics at equal effort ⟨ṡ²⟩", model.name)
+        },
         x_label: "t  [1/ω]".into(),
-        y_label: "(s − s₀)/ε  [rad per unit ε]".into(),
+        y_label: if torque {
+            "τ/ε  [torque per unit ε]".into()
+        } else {
+            "(s − s₀)/ε  [rad per unit ε]".into()
+        },
         series,
         ..Default::default()
     };

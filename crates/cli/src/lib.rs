@@ -60,7 +60,9 @@ enum Command {
     /// The effort is the mean squared shape rate <(ds/dt)^2>, normalized so that eps*sin(t) has
     /// effort 1; the eps^2 mean forward motion (acceleration, or steady speed with damping) is
     /// averaged over the gait's start phase, and maximized over g = sum over n <= H of
-    /// a_n sin(nt) + b_n cos(nt). Why this effort, and what the answer means: docs/gaits.md.
+    /// a_n sin(nt) + b_n cos(nt). With --input torque the waveform is the torque tau = eps*g on the
+    /// first shape and the effort its mean squared torque <tau^2>. Why these efforts, and what the
+    /// answer means: docs/gaits.md.
     #[command(allow_negative_numbers = true)]
     Gait(gait_cmd::GaitArgs),
     /// A generated solution or simulations over a grid of alpha, beta, v0, eps and t, on all cores.

@@ -13,6 +13,7 @@ use crate::gait::{waveform_text, Gait};
 use crate::general_angle::{
     expand_general_gait, expand_general_gait_at, expand_general_gaits, GeneralExpansion, GeneralExpansionError,
 };
+use crate::general_torque::expand_general_torque_gait;
 use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::{rational, PoissonKey, PoissonSeries, Rational, RationalFunction, Ring, Trig};
@@ -265,4 +266,43 @@ pub fn gait_quadratic_form_shapes(
         forward,
         turning,
     })
+}
+
+/// The forms for torque waveforms τ = ε g(t) of up to `harmonics` harmonics on the first shape
+/// (the others held), symbolic or at `point`: the same polarization over the steady solutions of
+/// the torque input. The forward entry measures what the shape input's does (the mean
+/// acceleration, or the mean speed where the forward motion is damped: read from the shape input's
+/// base motion, which the torque input shares). An error where the shape's steady response is not
+/// periodic (a free shape at rest drifts under any torque): no mean motion to form.
+pub fn torque_quadratic_form(
+    reduction: &GeneralReduction,
+    s0: impl Into<OperatingAngle> + Copy,
+    harmonics: u32,
+    point: Option<&HashMap<String, Rational>>,
+) -> Result<GaitQuadraticForm, GeneralExpansionError> {
+    let sine = Gait::sine(&reduction.shape);
+    let base = match point {
+        Some(p) => expand_general_gait_at(reduction, s0, &sine, 1, p, &mut |_, _| {}),
+        None => expand_general_gait(reduction, s0, &sine, 1, &mut |_, _| {}),
+    }?;
+    let measure = measure_of(&base);
+    let basis: Vec<(u32, Trig)> = (1..=harmonics).flat_map(|n| [(n, Trig::Sin), (n, Trig::Cos)]).collect();
+    let means_of = |combination: &[usize]| {
+        let waveform = combination.iter().fold(PoissonSeries::zero(), |acc, &i| acc.add(&basis_waveform(basis[i])));
+        let torque = Gait { shape: reduction.shape.clone(), waveform, triangles: Vec::new(), squares: Vec::new() };
+        let e = expand_general_torque_gait(reduction, s0, &torque, 2, point, &mut |_, _| {})?;
+        let response = e.steady().phi.coeff(1);
+        if response.terms().any(|(k, _)| k.t_power > 0) {
+            return Err(GeneralExpansionError::BaseMotion(format!(
+                "the shape's steady response to the torque {} is not periodic ({} grows like t: nothing restores or \
+                 damps it at this base motion; for the twistcar family give a moving base, vx0 > 0)",
+                waveform_text(&torque.waveform),
+                reduction.shape
+            )));
+        }
+        Ok((means(&e, measure), measure))
+    };
+    let (measure, forward, turning) = polarize(basis.len(), &means_of)?;
+    let basis_shapes = vec![reduction.shape.clone(); basis.len()];
+    Ok(GaitQuadraticForm { shape: reduction.shape.clone(), basis, basis_shapes, measure, forward, turning })
 }

@@ -36,7 +36,9 @@ pub use gait::{
     square_series, square_truncation, triangle_series, triangle_truncation, waveform_text, Gait, GaitError,
     MAX_GAIT_HARMONIC, MAX_GAIT_TEXT,
 };
-pub use gait_form::{gait_quadratic_form, gait_quadratic_form_shapes, GaitQuadraticForm, MeanMeasure};
+pub use gait_form::{
+    gait_quadratic_form, gait_quadratic_form_shapes, torque_quadratic_form, GaitQuadraticForm, MeanMeasure,
+};
 pub use gait_form4::{gait_quartic_form, GaitQuarticForm, MAX_QUARTIC_HARMONICS};
 pub use general_angle::{
     expand_general_angle, expand_general_angle_at, expand_general_angle_in, expand_general_gait,
@@ -48,11 +50,11 @@ pub use general_torque::{
 };
 pub use linear_flow::{LinearFlow, LinearFlowError};
 pub use operating_angle::OperatingAngle;
-pub use symbolic_angle::{about_symbolic_angle, half_angle_tangent, symbolic_cos_sin, HALF_ANGLE_TANGENT};
 pub use series::{
     angle_input_series, at_point, canonical, eval_polynomial, eval_shape, gait_input_series, taylor_in_x,
     time_derivative, time_integral, Coeff, ExpansionCoeff, Series, SeriesOver, TimeSeries,
 };
+pub use symbolic_angle::{about_symbolic_angle, half_angle_tangent, symbolic_cos_sin, HALF_ANGLE_TANGENT};
 pub use terms::{latex_name, series_latex, series_terms, series_text, Term};
 pub use torque::{
     expand_torque, expand_torque_at, expand_torque_in, linearize, ExpansionError, Linearization, TorqueExpansion,

@@ -43,7 +43,7 @@ pub fn about_symbolic_angle(reduction: &GeneralReduction) -> Result<GeneralReduc
 #[cfg(test)]
 mod tests {
     use super::*;
-    use twistcar_algebra::Field;
+    use twistcar_algebra::Ring;
 
     #[test]
     fn the_half_angle_point_is_on_the_unit_circle() {

@@ -235,3 +235,56 @@ mod fuzz {
         }
     }
 }
+
+#[test]
+fn the_torque_form_is_the_shape_form_seen_through_the_shapes_response() {
+    // About phi0 = 0 the eps^2 mean motion under a torque is that of the shape motion it causes at
+    // order eps (vx is even in phi, so phi's eps^2 part does not move it on average): with G the
+    // torque-to-phi[1] map on the harmonics, Q_torque = G^T Q_shape G. Two expansions (the torque
+    // input's and the shape input's), one law.
+    let r = reduce_general(&model("twistcar")).unwrap();
+    let point: HashMap<String, Rational> =
+        [("alpha".to_string(), rational(1, 5)), ("beta".into(), rational(1, 2)), ("vx0".into(), rational(1, 1))].into();
+    let shape = twistcar_perturb::gait_quadratic_form(&r, Configuration::Twistcar, 2, Some(&point)).unwrap();
+    let torque = twistcar_perturb::torque_quadratic_form(&r, Configuration::Twistcar, 2, Some(&point)).unwrap();
+    assert_eq!(torque.basis, shape.basis);
+    let d = shape.basis.len();
+    // Column j of G: the coordinates of the steady phi[1] under the torque basis_j.
+    let mut g = vec![vec![rational(0, 1); d]; d];
+    for j in 0..d {
+        let tau =
+            Gait { shape: "phi".into(), waveform: shape.basis_waveform(j), triangles: Vec::new(), squares: Vec::new() };
+        let e = twistcar_perturb::expand_general_torque_gait(
+            &r,
+            Configuration::Twistcar,
+            &tau,
+            1,
+            Some(&point),
+            &mut |_, _| {},
+        )
+        .unwrap()
+        .steady();
+        let response = Gait {
+            shape: "phi".into(),
+            waveform: e.phi.coeff(1).map(|c| c.as_constant().unwrap()),
+            triangles: Vec::new(),
+            squares: Vec::new(),
+        };
+        let x = shape.coordinates(&response).expect("the response has the torque's harmonics");
+        for i in 0..d {
+            g[i][j] = x[i].clone();
+        }
+    }
+    for i in 0..d {
+        for j in 0..d {
+            let mut seen = twistcar_algebra::RationalFunction::zero();
+            for k in 0..d {
+                for l in 0..d {
+                    let w = twistcar_algebra::RationalFunction::constant(&g[k][i] * &g[l][j]);
+                    seen = seen.add(&shape.forward[k][l].mul(&w));
+                }
+            }
+            assert_eq!(torque.forward[i][j], seen, "forward [{i}][{j}]");
+        }
+    }
+}
