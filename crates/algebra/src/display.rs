@@ -12,7 +12,7 @@ use crate::poly::Polynomial;
 use crate::ratfun::RationalFunction;
 use crate::ring::Rational;
 use num_traits::{Signed, Zero};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
 
@@ -29,7 +29,7 @@ type Factors = Arc<(Rational, Vec<(Polynomial, u32)>)>;
 
 /// Remembered factorizations.
 struct Cache {
-    map: HashMap<Polynomial, Factors>,
+    map: FxHashMap<Polynomial, Factors>,
     /// Terms of the keys, against the budget.
     terms: usize,
     /// Live [`PreparedDisplay`] guards: while any is, nothing is forgotten.
@@ -39,7 +39,7 @@ struct Cache {
 fn cache() -> std::sync::MutexGuard<'static, Cache> {
     static CACHE: OnceLock<Mutex<Cache>> = OnceLock::new();
     CACHE
-        .get_or_init(|| Mutex::new(Cache { map: HashMap::new(), terms: 0, sessions: 0 }))
+        .get_or_init(|| Mutex::new(Cache { map: FxHashMap::default(), terms: 0, sessions: 0 }))
         .lock()
         .unwrap_or_else(|e| e.into_inner())
 }
@@ -237,7 +237,7 @@ pub fn prepare_display_factors<'a>(values: impl IntoIterator<Item = &'a Rational
     cache().sessions += 1;
     let guard = PreparedDisplay(());
     // Each polynomial once (denominators repeat); monomials print without factoring.
-    let mut seen = std::collections::HashSet::new();
+    let mut seen = rustc_hash::FxHashSet::default();
     let (mut numerators, mut denominators) = (Vec::new(), Vec::new());
     for r in values {
         for (p, list) in [(r.numer(), &mut numerators), (r.denom(), &mut denominators)] {

@@ -14,7 +14,7 @@ use crate::ring::{Field, Rational, Ring, ToF64};
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::One;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 use std::sync::{OnceLock, RwLock};
 
 /// A registered factor: primitive integer polynomial, and the root if it is linear in one variable.
@@ -26,12 +26,12 @@ struct Factor {
 
 struct FactorBase {
     factors: Vec<Factor>,
-    powers: HashMap<(usize, u32), IntPolynomial>,
+    powers: FxHashMap<(usize, u32), IntPolynomial>,
 }
 
 fn base() -> &'static RwLock<FactorBase> {
     static BASE: OnceLock<RwLock<FactorBase>> = OnceLock::new();
-    BASE.get_or_init(|| RwLock::new(FactorBase { factors: Vec::new(), powers: HashMap::new() }))
+    BASE.get_or_init(|| RwLock::new(FactorBase { factors: Vec::new(), powers: FxHashMap::default() }))
 }
 
 /// The id of a normalized factor, registering it if new.

@@ -6,9 +6,10 @@ use crate::ring::Rational;
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::{One, Signed, Zero};
+use rustc_hash::FxHashMap;
 use std::borrow::Cow;
 use std::cmp::Reverse;
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 use std::sync::Arc;
 
 /// c · k, without a multiplication when k = ±1.
@@ -113,50 +114,9 @@ impl IntPolynomial {
             return Self::zero();
         }
         let (a, b) = Self::unify(self, o);
-        let n = a.vars.len();
-        // Up to 4 variables with exponent sums below 2^16: one u64 per monomial, in lex order.
-        let max_a = a.terms.iter().flat_map(|(e, _)| e.iter()).max().copied().unwrap_or(0);
-        let max_b = b.terms.iter().flat_map(|(e, _)| e.iter()).max().copied().unwrap_or(0);
-        if n <= 4 && (max_a as u64 + max_b as u64) < (1 << 16) {
-            let pack = |e: &Exponents| e.iter().fold(0u64, |k, x| (k << 16) | *x as u64);
-            let kb: Vec<u64> = b.terms.iter().map(|(e, _)| pack(e)).collect();
-            let mut acc: HashMap<u64, BigInt> = HashMap::with_capacity(a.terms.len() * b.terms.len());
-            for (ea, ca) in &a.terms {
-                let ka = pack(ea);
-                for (k2, (_, cb)) in kb.iter().zip(&b.terms) {
-                    let p = ca * cb;
-                    match acc.entry(ka + k2) {
-                        std::collections::hash_map::Entry::Occupied(mut o) => *o.get_mut() += p,
-                        std::collections::hash_map::Entry::Vacant(v) => {
-                            v.insert(p);
-                        }
-                    }
-                }
-            }
-            let mut packed: Vec<(u64, BigInt)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
-            packed.sort_unstable_by_key(|x| std::cmp::Reverse(x.0));
-            let terms = packed
-                .into_iter()
-                .map(|(k, c)| ((0..n).map(|i| ((k >> (16 * (n - 1 - i))) & 0xFFFF) as u32).collect::<Exponents>(), c))
-                .collect();
-            return Self { vars: a.vars.clone(), terms };
-        }
-        let mut acc: HashMap<Exponents, BigInt> = HashMap::with_capacity(a.terms.len() * b.terms.len());
-        for (ea, ca) in &a.terms {
-            for (eb, cb) in &b.terms {
-                let e = crate::poly::product_exponents(ea, eb);
-                let p = ca * cb;
-                match acc.get_mut(&e) {
-                    Some(c) => *c += p,
-                    None => {
-                        acc.insert(e, p);
-                    }
-                }
-            }
-        }
-        let mut terms: Vec<(Exponents, BigInt)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
-        terms.sort_unstable_by(|x, y| y.0.cmp(&x.0));
-        Self { vars: a.vars.clone(), terms }
+        let ta: Vec<(&Exponents, &BigInt)> = a.terms.iter().map(|(e, c)| (e, c)).collect();
+        let tb: Vec<(&Exponents, &BigInt)> = b.terms.iter().map(|(e, c)| (e, c)).collect();
+        Self { vars: a.vars.clone(), terms: crate::product::product_terms(a.vars.len(), &ta, &tb) }
     }
     /// gcd of the coefficients (positive), 0 for zero.
     pub fn content(&self) -> BigInt {
@@ -218,7 +178,7 @@ impl IntPolynomial {
             pp.push(&pp[k - 1] * &p);
             qp.push(&qp[k - 1] * &q);
         }
-        let mut sums: HashMap<Exponents, BigInt> = HashMap::new();
+        let mut sums: FxHashMap<Exponents, BigInt> = FxHashMap::default();
         for (e, c) in &self.terms {
             let mut key = e.clone();
             key[i] = 0;

@@ -39,6 +39,7 @@ mod parse;
 mod poisson;
 mod poly;
 mod print;
+mod product;
 mod ratfun;
 mod ring;
 

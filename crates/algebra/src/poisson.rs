@@ -8,7 +8,8 @@
 //! no sin(0·t), no zero coefficients.
 
 use crate::ring::{Field, Rational, Ring, ToF64};
-use std::collections::{BTreeMap, HashMap};
+use rustc_hash::FxHashMap;
+use std::collections::BTreeMap;
 use std::fmt;
 
 /// cos or sin.
@@ -403,9 +404,9 @@ impl<C: Ring> Ring for PoissonSeries<C> {
         // Contributions without the ½ of the product-to-sum rules go to `whole`, the others to
         // `halves`, which is scaled once per key at the end: one coefficient operation fewer per
         // product.
-        let mut whole: HashMap<PoissonKey, C> = HashMap::new();
-        let mut halves: HashMap<PoissonKey, C> = HashMap::new();
-        let add = |map: &mut HashMap<PoissonKey, C>, key: PoissonKey, c: C, negate: bool| {
+        let mut whole: FxHashMap<PoissonKey, C> = FxHashMap::default();
+        let mut halves: FxHashMap<PoissonKey, C> = FxHashMap::default();
+        let add = |map: &mut FxHashMap<PoissonKey, C>, key: PoissonKey, c: C, negate: bool| {
             if key.trig == Trig::Sin && key.harmonic == 0 {
                 return;
             }

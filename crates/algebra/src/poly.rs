@@ -361,23 +361,12 @@ impl Polynomial {
         // and a single normalization per result term instead of one per product.
         let (da, na) = a.integer_numerators();
         let (db, nb) = b.integer_numerators();
-        let mut acc: HashMap<Exponents, BigInt> = HashMap::with_capacity(a.terms.len() * b.terms.len());
-        for (ea, ca) in a.terms.iter().map(|t| &t.0).zip(&na) {
-            for (eb, cb) in b.terms.iter().map(|t| &t.0).zip(&nb) {
-                let e = product_exponents(ea, eb);
-                let p = ca * cb;
-                match acc.get_mut(&e) {
-                    Some(c) => *c += p,
-                    None => {
-                        acc.insert(e, p);
-                    }
-                }
-            }
-        }
+        let ta: Vec<(&Exponents, &BigInt)> = a.terms.iter().map(|t| &t.0).zip(&na).collect();
+        let tb: Vec<(&Exponents, &BigInt)> = b.terms.iter().map(|t| &t.0).zip(&nb).collect();
+        let product = crate::product::product_terms(a.vars.len(), &ta, &tb);
         let den = da * db;
-        let mut terms: Vec<(Exponents, Rational)> =
-            acc.into_iter().filter(|(_, c)| !c.is_zero()).map(|(e, c)| (e, Rational::new(c, den.clone()))).collect();
-        terms.sort_unstable_by(|x, y| y.0.cmp(&x.0));
+        let terms: Vec<(Exponents, Rational)> =
+            product.into_iter().map(|(e, c)| (e, Rational::new(c, den.clone()))).collect();
         Self { vars: a.vars, terms }.trimmed()
     }
 
@@ -581,7 +570,7 @@ impl Polynomial {
         // self = (a x + b) q: per group, coefficients c_m … c_0 in x give q by Horner with root −b/a.
         let r = -(b / a);
         let a_inv = a.recip();
-        let mut groups: HashMap<Exponents, Vec<(u32, &Rational)>> = HashMap::new();
+        let mut groups: rustc_hash::FxHashMap<Exponents, Vec<(u32, &Rational)>> = Default::default();
         for (e, c) in &self.terms {
             let mut key = e.clone();
             key[i] = 0;
@@ -638,7 +627,7 @@ impl Polynomial {
             (a, b)
         };
         let negative = p.is_negative();
-        let mut sums: HashMap<Exponents, BigInt> = HashMap::new();
+        let mut sums: rustc_hash::FxHashMap<Exponents, BigInt> = Default::default();
         for ((e, _), n) in self.terms.iter().zip(nums) {
             let mut key = e.clone();
             key[i] = 0;

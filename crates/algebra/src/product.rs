@@ -1,0 +1,137 @@
+//! The product kernel of both polynomial types: Σ_i Σ_j (a_i b_j) x^(e_i + e_j), the operation
+//! the expansions spend most of their time in (adding fractions multiplies numerators by
+//! denominators).
+//!
+//! Two shortcuts, both exact: monomials of up to 4 variables whose exponent sums stay below 2^16
+//! are packed into one `u64` (lex order is integer order), and where every coefficient fits in an
+//! `i64` and no output coefficient (a sum of at most min(|a|, |b|) products) can leave `i128`, the
+//! products are summed in `i128`, without a big-integer allocation per product. The hash maps key
+//! on packed monomials with `rustc-hash`'s Fx hash: the keys are our own, so the default
+//! hasher's resistance to chosen keys buys nothing and costs a SipHash round per product.
+
+use crate::poly::{product_exponents, Exponents};
+use num_bigint::BigInt;
+use num_traits::{ToPrimitive, Zero};
+use rustc_hash::FxHashMap;
+use std::collections::hash_map::Entry;
+
+/// One operand's terms: exponents (over the shared variables) and integer coefficients.
+pub(crate) type Terms<'a> = [(&'a Exponents, &'a BigInt)];
+
+/// The product's terms over the same `n` variables, in descending lex order, zeros dropped.
+pub(crate) fn product_terms(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> Vec<(Exponents, BigInt)> {
+    let largest = |t: &Terms<'_>| t.iter().flat_map(|(e, _)| e.iter()).max().copied().unwrap_or(0) as u64;
+    if n <= 4 && largest(a) + largest(b) < (1 << 16) {
+        let pack = |e: &Exponents| e.iter().fold(0u64, |k, x| (k << 16) | u64::from(*x));
+        let unpack = |k: u64| -> Exponents { (0..n).map(|i| ((k >> (16 * (n - 1 - i))) & 0xFFFF) as u32).collect() };
+        let kb: Vec<u64> = b.iter().map(|(e, _)| pack(e)).collect();
+        let mut packed: Vec<(u64, BigInt)> = match small_coefficients(a, b) {
+            Some((sa, sb)) => {
+                let mut acc: FxHashMap<u64, i128> = FxHashMap::default();
+                acc.reserve(a.len() * b.len());
+                for ((ea, _), ca) in a.iter().zip(&sa) {
+                    let ka = pack(ea);
+                    for (k2, cb) in kb.iter().zip(&sb) {
+                        *acc.entry(ka + k2).or_insert(0) += i128::from(*ca) * i128::from(*cb);
+                    }
+                }
+                acc.into_iter().filter(|(_, c)| *c != 0).map(|(k, c)| (k, BigInt::from(c))).collect()
+            }
+            None => {
+                let mut acc: FxHashMap<u64, BigInt> = FxHashMap::default();
+                acc.reserve(a.len() * b.len());
+                for (ea, ca) in a {
+                    let ka = pack(ea);
+                    for (k2, (_, cb)) in kb.iter().zip(b) {
+                        let p = *ca * *cb;
+                        match acc.entry(ka + k2) {
+                            Entry::Occupied(mut o) => *o.get_mut() += p,
+                            Entry::Vacant(v) => {
+                                v.insert(p);
+                            }
+                        }
+                    }
+                }
+                acc.into_iter().filter(|(_, c)| !c.is_zero()).collect()
+            }
+        };
+        packed.sort_unstable_by_key(|x| std::cmp::Reverse(x.0));
+        return packed.into_iter().map(|(k, c)| (unpack(k), c)).collect();
+    }
+    let mut acc: FxHashMap<Exponents, BigInt> = FxHashMap::default();
+    acc.reserve(a.len() * b.len());
+    for (ea, ca) in a {
+        for (eb, cb) in b {
+            let p = *ca * *cb;
+            match acc.entry(product_exponents(ea, eb)) {
+                Entry::Occupied(mut o) => *o.get_mut() += p,
+                Entry::Vacant(v) => {
+                    v.insert(p);
+                }
+            }
+        }
+    }
+    let mut terms: Vec<(Exponents, BigInt)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
+    terms.sort_unstable_by(|x, y| y.0.cmp(&x.0));
+    terms
+}
+
+/// The coefficients as `i64`s, if each fits and no sum of min(|a|, |b|) products of them can
+/// leave `i128`.
+fn small_coefficients(a: &Terms<'_>, b: &Terms<'_>) -> Option<(Vec<i64>, Vec<i64>)> {
+    let small = |t: &Terms<'_>| t.iter().map(|(_, c)| c.to_i64()).collect::<Option<Vec<i64>>>();
+    let (sa, sb) = (small(a)?, small(b)?);
+    let largest = |s: &[i64]| s.iter().map(|c| c.unsigned_abs()).max().unwrap_or(0) as u128;
+    let terms = a.len().min(b.len()) as u128;
+    let bound = largest(&sa).checked_mul(largest(&sb))?.checked_mul(terms)?;
+    (bound < (1u128 << 127)).then_some((sa, sb))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn terms(list: &[(Vec<u32>, i128)]) -> Vec<(Exponents, BigInt)> {
+        list.iter().map(|(e, c)| (e.clone(), BigInt::from(*c))).collect()
+    }
+
+    /// The schoolbook product with nothing packed and big integers throughout.
+    fn reference(a: &[(Exponents, BigInt)], b: &[(Exponents, BigInt)]) -> Vec<(Exponents, BigInt)> {
+        let mut acc: std::collections::BTreeMap<Exponents, BigInt> = Default::default();
+        for (ea, ca) in a {
+            for (eb, cb) in b {
+                *acc.entry(product_exponents(ea, eb)).or_default() += ca * cb;
+            }
+        }
+        acc.into_iter().rev().filter(|(_, c)| !c.is_zero()).collect()
+    }
+
+    #[test]
+    fn every_path_is_the_schoolbook_product() {
+        let refs = |t: &[(Exponents, BigInt)]| -> Vec<(Exponents, BigInt)> { t.to_vec() };
+        let cases = [
+            // small coefficients, packed: the i128 path (and cancellation to zero)
+            (terms(&[(vec![1, 0], 3), (vec![0, 1], -2)]), terms(&[(vec![1, 0], 3), (vec![0, 1], 2)])),
+            // coefficients at the edge of i64: products near 2^126, still exact
+            (
+                terms(&[(vec![2], i64::MAX as i128), (vec![0], i64::MIN as i128)]),
+                terms(&[(vec![1], i64::MAX as i128), (vec![0], -1)]),
+            ),
+            // a coefficient beyond i64: the big-integer packed path
+            (terms(&[(vec![1, 1], 1 << 70), (vec![0, 0], 5)]), terms(&[(vec![1, 0], -(1 << 65)), (vec![0, 2], 7)])),
+            // five variables: nothing packed
+            (
+                terms(&[(vec![1, 0, 0, 0, 2], 4), (vec![0, 0, 0, 1, 0], -1)]),
+                terms(&[(vec![0, 1, 0, 0, 1], 9), (vec![0, 0, 0, 1, 0], 1)]),
+            ),
+            // exponents past 2^16 when summed: nothing packed
+            (terms(&[(vec![40000], 2)]), terms(&[(vec![40000], 3), (vec![0], 1)])),
+        ];
+        for (a, b) in cases {
+            let (ra, rb) = (refs(&a), refs(&b));
+            let ta: Vec<(&Exponents, &BigInt)> = ra.iter().map(|(e, c)| (e, c)).collect();
+            let tb: Vec<(&Exponents, &BigInt)> = rb.iter().map(|(e, c)| (e, c)).collect();
+            assert_eq!(product_terms(a[0].0.len(), &ta, &tb), reference(&a, &b), "{a:?} * {b:?}");
+        }
+    }
+}
