@@ -134,4 +134,27 @@ mod tests {
             assert_eq!(product_terms(a[0].0.len(), &ta, &tb), reference(&a, &b), "{a:?} * {b:?}");
         }
     }
+
+    proptest::proptest! {
+        #[test]
+        fn random_products_are_the_schoolbook_product(
+            vars in 1usize..6,
+            a in proptest::collection::vec((proptest::collection::vec(0u32..5, 5), -1i128 << 90..1i128 << 90, 0u32..3), 1..12),
+            b in proptest::collection::vec((proptest::collection::vec(0u32..5, 5), -1i128 << 90..1i128 << 90, 0u32..3), 1..12),
+        ) {
+            // Coefficients of three sizes: small, near i64, beyond it (the shift picks one).
+            let make = |t: &[(Vec<u32>, i128, u32)]| -> Vec<(Exponents, BigInt)> {
+                let mut out: std::collections::BTreeMap<Exponents, BigInt> = Default::default();
+                for (e, c, size) in t {
+                    let c = match size { 0 => c >> 80, 1 => c >> 27, _ => *c };
+                    *out.entry(e[..vars].to_vec()).or_default() += BigInt::from(c);
+                }
+                out.into_iter().rev().filter(|(_, c)| !c.is_zero()).collect()
+            };
+            let (a, b) = (make(&a), make(&b));
+            let ta: Vec<(&Exponents, &BigInt)> = a.iter().map(|(e, c)| (e, c)).collect();
+            let tb: Vec<(&Exponents, &BigInt)> = b.iter().map(|(e, c)| (e, c)).collect();
+            proptest::prop_assert_eq!(product_terms(vars, &ta, &tb), reference(&a, &b));
+        }
+    }
 }
