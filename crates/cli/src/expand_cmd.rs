@@ -276,7 +276,7 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
         ExpansionKind::TorqueSteady => (
             8,
             5,
-            "order 6 takes about 20 s (17 s of it the expansion), each further order several times more; \
+            "order 6 takes about 12 s, each further order several times more; \
              --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
         // Order 5 took 187 s (docs/performance.md): past the limit, expanding at a point is the way.
