@@ -254,3 +254,16 @@ fn the_documented_mean_acceleration_as_a_function_of_the_angle_is_the_engines() 
         }
     }
 }
+
+#[test]
+fn a_symbolic_angle_refuses_what_it_cannot_expand_in_one_line() {
+    // A model whose own parameter is called T0 would be confused with tan(phi0/2).
+    let twistcar = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/models/twistcar.toml")).unwrap();
+    let path = std::env::temp_dir().join(format!("twistcar-t0-{}.toml", std::process::id()));
+    std::fs::write(&path, twistcar.replace("beta", "T0")).unwrap();
+    refused(&["expand", "--model", path.to_str().unwrap(), "--phi0", "symbolic", "--order", "1"], "uses the name T0");
+    std::fs::remove_file(&path).unwrap();
+    // T0 is a point's name only where the angle is symbolic; torque about a turning circle is no equilibrium.
+    refused(&["expand", "--gait", "phi = sin(t)", "--at", "T0=1/2"], "unknown name 'T0'");
+    refused(&["expand", "--phi0", "symbolic", "--input", "torque", "--order", "1"], "not a relative equilibrium");
+}
