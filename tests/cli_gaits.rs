@@ -493,10 +493,7 @@ fn torque_mean_acceleration(torque: &str, eps: f64) -> f64 {
         "--format",
         "csv",
     ]);
-    let mut lines = csv.lines();
-    let col = lines.next().unwrap().split(',').position(|h| h == "vx").unwrap();
-    let vx: Vec<f64> = lines.map(|l| l.split(',').nth(col).unwrap().parse().unwrap()).collect();
-    period_mean_acceleration(&vx[n..], 2)
+    period_mean_acceleration(&common::csv_column(&csv, "vx")[n..], 2)
 }
 
 #[test]

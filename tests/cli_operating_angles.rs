@@ -206,15 +206,8 @@ fn a_symbolic_angle_reaches_irrational_angles_and_its_series_converge_there() {
             "--format",
             "csv",
         ]);
-        let mut lines = csv.lines();
-        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-        let (tc, qc) = (0, header.iter().position(|h| *h == q).unwrap());
-        lines
-            .map(|l| {
-                let row: Vec<f64> = l.split(',').map(|v| v.parse().unwrap()).collect();
-                (series(q, order, eps, row[tc]) - row[qc]).abs()
-            })
-            .fold(0.0, f64::max)
+        let (times, values) = (common::csv_column(&csv, "t"), common::csv_column(&csv, q));
+        times.iter().zip(&values).map(|(&t, v)| (series(q, order, eps, t) - v).abs()).fold(0.0, f64::max)
     };
     for q in ["vx", "theta"] {
         for order in 1..=4 {

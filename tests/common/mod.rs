@@ -40,12 +40,14 @@ pub fn simulated_mean_acceleration_of(input: &[&str], eps: f64, periods: usize) 
     let mut args = vec!["simulate", "--amplitude", &amplitude, "--t-end"];
     args.extend([t_end_text.as_str(), "--dt", &dt_text, "--rtol", "1e-11", "--atol", "1e-12", "--format", "csv"]);
     args.extend(input);
-    let csv = ok(&args);
+    period_mean_acceleration(&csv_column(&ok(&args), "vx"), periods)
+}
+
+/// The values of the column `name` of a `simulate --format csv` output.
+pub fn csv_column(csv: &str, name: &str) -> Vec<f64> {
     let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = header.iter().position(|h| *h == "vx").unwrap();
-    let vx: Vec<f64> = lines.map(|l| l.split(',').nth(col).unwrap().parse().unwrap()).collect();
-    period_mean_acceleration(&vx, periods)
+    let col = lines.next().unwrap().split(',').position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"));
+    lines.map(|l| l.split(',').nth(col).unwrap().parse().unwrap()).collect()
 }
 
 /// Samples per period of the mean-acceleration estimates.
