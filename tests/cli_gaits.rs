@@ -439,21 +439,29 @@ fn the_eps4_form_closes_the_gap_to_the_simulation() {
 
 #[test]
 fn the_eps4_tie_break_beats_the_sine_at_equal_effort_in_simulation() {
-    // Every two-harmonic gait of the twistcar's effort 1 accelerates alike at eps^2; the eps^4 form
+    // Every gait of H harmonics of the twistcar's effort 1 accelerates alike at eps^2; the eps^4 form
     // picks one, and the simulation must see it gain over the sine by the predicted eps^4 amount.
-    let doc = json(&["gait", "--harmonics", "2", "--eps4", "--format", "json"]);
-    let quartic = &doc["form_eps4"];
-    let tie = &quartic["tie_break"];
-    let gait = format!("phi = {}", tie["gait"]["phi"].as_str().unwrap());
-    let predicted = tie["value"].as_f64().unwrap() - quartic["sine"].as_f64().unwrap();
-    assert!(predicted > 1e-3, "a real tie-break: {predicted}");
-    for eps in [0.2, 0.3] {
-        let sine =
-            simulated_mean_acceleration_of(&["--model", "twistcar", "--vx0", "0", "--gait", "phi = sin(t)"], eps, 8);
-        let chosen = simulated_mean_acceleration_of(&["--model", "twistcar", "--vx0", "0", "--gait", &gait], eps, 8);
-        let (measured, want) = (chosen - sine, predicted * eps.powi(4));
-        eprintln!("eps {eps}: {gait} gains {measured:.4e} over the sine, predicted {want:.4e}");
-        assert!(measured > 0.0 && (measured / want - 1.0).abs() < 0.15, "eps {eps}: {measured} vs {want}");
+    let sine = |eps: f64| {
+        simulated_mean_acceleration_of(&["--model", "twistcar", "--vx0", "0", "--gait", "phi = sin(t)"], eps, 8)
+    };
+    let sines = [(0.2, sine(0.2)), (0.3, sine(0.3))];
+    for harmonics in ["2", "3", "4"] {
+        let doc = json(&["gait", "--harmonics", harmonics, "--eps4", "--format", "json"]);
+        let quartic = &doc["form_eps4"];
+        let tie = &quartic["tie_break"];
+        let gait = format!("phi = {}", tie["gait"]["phi"].as_str().unwrap());
+        let predicted = tie["value"].as_f64().unwrap() - quartic["sine"].as_f64().unwrap();
+        assert!(predicted > 1e-3, "a real tie-break: {predicted}");
+        for (eps, sine) in sines {
+            let chosen =
+                simulated_mean_acceleration_of(&["--model", "twistcar", "--vx0", "0", "--gait", &gait], eps, 8);
+            let (measured, want) = (chosen - sine, predicted * eps.powi(4));
+            eprintln!("H = {harmonics}, eps {eps}: {gait} gains {measured:.4e} over the sine, predicted {want:.4e}");
+            assert!(
+                measured > 0.0 && (measured / want - 1.0).abs() < 0.15,
+                "H {harmonics} eps {eps}: {measured} vs {want}"
+            );
+        }
     }
     // The figure of it beside the sine.
     let svg = std::env::temp_dir().join(format!("twistcar-best-gait-{}.svg", std::process::id()));

@@ -56,7 +56,7 @@ pub struct GaitArgs {
           help = crate::expand_cmd::PHI0_HELP)]
     phi0: Phi0,
     /// Also derive the eps^4 part of the mean forward motion as an exact quartic form in the gait's
-    /// Fourier coefficients (one-shape models, --harmonics 1 or 2): where the eps^2 form is a tie,
+    /// Fourier coefficients (one-shape models, --harmonics 1 to 4): where the eps^2 form is a tie,
     /// it tells the gaits apart. JSON: `form_eps4`.
     #[arg(long)]
     eps4: bool,
@@ -133,7 +133,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if args.eps4 && (model.shapes.len() > 1 || args.harmonics > twistcar_perturb::MAX_QUARTIC_HARMONICS as usize) {
         return Err(CliError::usage(format!(
             "--eps4: the quartic form is derived for one-shape models and --harmonics 1 to {} (it needs (2H+3)!/(4!(2H-1)!) \
-             expansions: 35 at H = 2, 165 at H = 3)",
+             expansions: 35 at H = 2, 165 at H = 3, 330 at H = 4)",
             twistcar_perturb::MAX_QUARTIC_HARMONICS
         )));
     }

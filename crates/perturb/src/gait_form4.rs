@@ -70,9 +70,9 @@ fn compositions(n: usize, degree: u32) -> Vec<Vec<u32>> {
     out
 }
 
-/// The largest number of harmonics whose quartic form is computed (35 expansions at H = 2; the
-/// count grows like (2H)⁴/24).
-pub const MAX_QUARTIC_HARMONICS: u32 = 2;
+/// The largest number of harmonics whose quartic form is computed (35 expansions at H = 2, 330 at
+/// H = 4: 2.6 s for the twistcar; the count grows like (2H)⁴/24).
+pub const MAX_QUARTIC_HARMONICS: u32 = 4;
 
 /// The ε⁴ form for gaits of up to `harmonics` harmonics at `point` (every parameter, and vx0).
 pub fn gait_quartic_form(
