@@ -402,15 +402,30 @@ fn the_eps4_form_closes_the_gap_to_the_simulation() {
     let a4_at_defaults = ok(&["simplify", &a4, "--at", "alpha=1/5,beta=1/2"]);
     assert_eq!(sine_term.unwrap()["coeff"].as_str().unwrap(), a4_at_defaults.trim());
     // phi = sin t + 1/2 sin 2t: the simulated mean acceleration against a2 eps^2 and a2 eps^2 + a4 eps^4.
-    let x = [1.0, 0.0, 0.5, 0.0];
+    the_eps4_form_closes_the_gap(
+        &doc,
+        &[1.0, 0.0, 0.5, 0.0],
+        &["--model", "twistcar", "--gait", "phi = sin(t) + 1/2*sin(2*t)"],
+        20.0,
+    );
+    refused(&["gait", "--eps4", "--harmonics", "5"], "--harmonics 1 to 4");
+    refused(&["gait", "--eps4", "--model", "snakeboard", "--harmonics", "3"], "--harmonics 1 to 2");
+}
+
+/// The gait `x` over the `gait --eps4` report's basis (given to `simulate` as `input`) from rest:
+/// its simulated mean acceleration against a2 eps^2 and a2 eps^2 + a4 eps^4, the forms' values;
+/// what the eps^4 form leaves must be `closer` times smaller at each eps and scale like eps^6.
+fn the_eps4_form_closes_the_gap(doc: &serde_json::Value, x: &[f64], input: &[&str], closer: f64) {
+    let d = x.len();
     let q: Vec<Vec<f64>> = doc["form"]["forward"]
         .as_array()
         .unwrap()
         .iter()
         .map(|r| r.as_array().unwrap().iter().map(|c| fraction(c.as_str().unwrap())).collect())
         .collect();
-    let a2: f64 = (0..4).map(|i| (0..4).map(|j| x[i] * q[i][j] * x[j]).sum::<f64>()).sum();
-    let a4: f64 = quartic["terms"]
+    assert_eq!(q.len(), d);
+    let a2: f64 = (0..d).map(|i| (0..d).map(|j| x[i] * q[i][j] * x[j]).sum::<f64>()).sum();
+    let a4: f64 = doc["form_eps4"]["terms"]
         .as_array()
         .unwrap()
         .iter()
@@ -421,20 +436,32 @@ fn the_eps4_form_closes_the_gap_to_the_simulation() {
         .sum();
     let mut gaps = Vec::new();
     for eps in [0.2, 0.4] {
-        let measured = simulated_mean_acceleration_of(
-            &["--model", "twistcar", "--vx0", "0", "--gait", "phi = sin(t) + 1/2*sin(2*t)"],
-            eps,
-            8,
-        );
+        let mut args = vec!["--vx0", "0"];
+        args.extend(input);
+        let measured = simulated_mean_acceleration_of(&args, eps, 8);
         let (gap2, gap4) = ((measured - a2 * eps * eps).abs(), (measured - a2 * eps * eps - a4 * eps.powi(4)).abs());
         eprintln!("eps {eps}: measured {measured:.6e}; eps^2 law off by {gap2:.3e}, with the eps^4 form by {gap4:.3e}");
-        assert!(gap4 < gap2 / 20.0, "eps {eps}: {gap4} vs {gap2}");
+        assert!(gap4 < gap2 / closer, "eps {eps}: {gap4} vs {gap2}");
         gaps.push(gap4);
     }
     let slope = (gaps[1] / gaps[0]).log2();
     assert!((5.0..7.0).contains(&slope), "what is left scales like eps^6: slope {slope}");
-    refused(&["gait", "--eps4", "--harmonics", "3"], "--harmonics 1 to 2");
-    refused(&["gait", "--eps4", "--model", "snakeboard", "--harmonics", "1"], "one-shape models");
+}
+
+#[test]
+fn the_eps4_form_of_two_shapes_closes_the_gap_to_the_simulation() {
+    // The snakeboard's rotor and wheels together, one harmonic each: the basis psi: sin t, cos t,
+    // phi: sin t, cos t; psi = sin t, phi = 1/2 sin t + cos t (neither in phase nor a quarter off).
+    let doc = json(&["gait", "--model", "snakeboard", "--harmonics", "1", "--eps4", "--format", "json"]);
+    assert_eq!(doc["form_eps4"]["terms"].as_array().unwrap().len(), 35, "every quartic monomial in 4 coefficients");
+    the_eps4_form_closes_the_gap(
+        &doc,
+        &[1.0, 0.0, 0.5, 1.0],
+        &["--model", "snakeboard", "--gait", "psi = sin(t)", "--gait", "phi = 1/2*sin(t) + cos(t)"],
+        // Its eps^4 part is small beside the eps^6 one (the gap 15x smaller at eps = 0.2, 4.4x at
+        // 0.4): the slope is the evidence.
+        4.0,
+    );
 }
 
 #[test]

@@ -130,11 +130,11 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
             if args.eps4 { "with --eps4: the quartic form is the shape input's" } else { "has several shapes" }
         )));
     }
-    if args.eps4 && (model.shapes.len() > 1 || args.harmonics > twistcar_perturb::MAX_QUARTIC_HARMONICS as usize) {
+    let quartic_harmonics = if model.shapes.len() > 1 { 2 } else { twistcar_perturb::MAX_QUARTIC_HARMONICS as usize };
+    if args.eps4 && args.harmonics > quartic_harmonics {
         return Err(CliError::usage(format!(
-            "--eps4: the quartic form is derived for one-shape models and --harmonics 1 to {} (it needs (2H+3)!/(4!(2H-1)!) \
-             expansions: 35 at H = 2, 165 at H = 3, 330 at H = 4)",
-            twistcar_perturb::MAX_QUARTIC_HARMONICS
+            "--eps4: the quartic form is derived for --harmonics 1 to {quartic_harmonics} here (it needs (d+3)!/(4!(d-1)!) \
+             expansions for d basis gaits: 35 at d = 4, 165 at d = 6, 330 at d = 8, 2H per shape)"
         )));
     }
     let point = point(&model, args.at.as_deref())?;
@@ -170,21 +170,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
     // Where the maximum is attained on a family that holds the sine, the sine is the answer.
     let sine_is_best = (best.value - sine).abs() <= 1e-9 * best.value.abs().max(f64::MIN_POSITIVE);
     let x = if sine_is_best { reference } else { best.argument.clone() };
-    // Each shape's part of the gait.
-    let texts: Vec<(String, String)> = model
-        .shapes
-        .iter()
-        .filter_map(|shape| {
-            let idx: Vec<usize> = (0..form.basis.len()).filter(|&i| form.basis_shapes[i] == *shape).collect();
-            if idx.is_empty() {
-                return None;
-            }
-            let basis: Vec<(u32, Trig)> = idx.iter().map(|&i| form.basis[i]).collect();
-            let xs: Vec<f64> = idx.iter().map(|&i| x[i]).collect();
-            let t = gait_text(&basis, &xs);
-            Some((shape.clone(), if t.is_empty() { "0".to_string() } else { t }))
-        })
-        .collect();
+    let texts = shape_texts(&model, &form, &x);
     let effort = match (torque, several) {
         (true, _) => EFFORT_TORQUE,
         (false, true) => EFFORT_SHAPES,
@@ -192,9 +178,15 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
     };
     // The eps^4 form, and its values for the reference and the reported gait.
     let quartic = if args.eps4 {
-        let reduction = twistcar_model::reduce_general(&model).map_err(|e| CliError::usage(e.to_string()))?;
-        let q = twistcar_perturb::gait_quartic_form(&reduction, config, args.harmonics as u32, &point)
-            .map_err(|e| CliError::usage(format!("{}: {e}", model.name)))?;
+        let h = args.harmonics as u32;
+        let q = if several {
+            let moving = twistcar_model::reduce_general_moving(&model).map_err(|e| CliError::usage(e.to_string()))?;
+            twistcar_perturb::gait_quartic_form_shapes(&moving, config, &model.shapes, h, &point)
+        } else {
+            let reduction = twistcar_model::reduce_general(&model).map_err(|e| CliError::usage(e.to_string()))?;
+            twistcar_perturb::gait_quartic_form(&reduction, config, h, &point)
+        }
+        .map_err(|e| CliError::usage(format!("{}: {e}", model.name)))?;
         let value = |x: &[f64]| q.value_f64(x);
         let (at_sine, at_best) = (value(&reference_of(&form.basis)), value(&x));
         // Where the eps^2 maximum is a whole family, the eps^4 part picks one of it.
@@ -209,7 +201,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
             if (v - at_sine).abs() <= 1e-9 * v.abs().max(f64::MIN_POSITIVE) {
                 y = reference_of(&form.basis);
             }
-            (gait_text(&form.basis, &y), v, y)
+            (shape_texts(&model, &form, &y), v, y)
         });
         Some((q, at_sine, at_best, tie))
     } else {
@@ -267,7 +259,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                 });
                 if let Some((text, v, _)) = tie {
                     doc["form_eps4"]["tie_break"] = serde_json::json!({
-                        "gait": { q.shape.clone(): text },
+                        "gait": serde_json::Value::Object(text.iter().map(|(s, t)| (s.clone(), serde_json::json!(t))).collect()),
                         "value": v,
                         "gain_over_sine": (*at_sine != 0.0).then(|| v / at_sine),
                     });
@@ -323,16 +315,16 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                      the start's kick); the best gait maximizes the mean over start phases\n",
                 );
             }
-            if let Some((q, at_sine, at_best, tie)) = &quartic {
+            if let Some((_, at_sine, at_best, tie)) = &quartic {
                 t.push_str(&format!(
                     "eps^4 part (exact quartic form in --format json): mean forward {what} / eps^4 of the sine {at_sine:.6e}, \
                      of the best gait above {at_best:.6e}\n"
                 ));
                 if let Some((text, v, _)) = tie {
                     t.push_str(&format!(
-                        "eps^4 tie-break: among the gaits of that maximal eps^2 motion, {} = {text} has the largest eps^4 \
+                        "eps^4 tie-break: among the gaits of that maximal eps^2 motion, {} has the largest eps^4 \
                          part, {v:.6e}{}\n",
-                        q.shape,
+                        text.iter().map(|(s, t)| format!("{s} = {t}")).collect::<Vec<_>>().join(", "),
                         if *at_sine != 0.0 { format!(" ({:.4}x the sine's)", v / at_sine) } else { String::new() }
                     ));
                 }
@@ -349,6 +341,28 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         }
     };
     out.write_all(body.as_bytes()).map_err(|e| CliError::failed(e.to_string()))
+}
+
+/// Each driven shape's part of the gait `x` over the form's basis, in the `--gait` syntax.
+fn shape_texts(
+    model: &twistcar_model::ModelFile,
+    form: &twistcar_perturb::GaitQuadraticForm,
+    x: &[f64],
+) -> Vec<(String, String)> {
+    model
+        .shapes
+        .iter()
+        .filter_map(|shape| {
+            let idx: Vec<usize> = (0..form.basis.len()).filter(|&i| form.basis_shapes[i] == *shape).collect();
+            if idx.is_empty() {
+                return None;
+            }
+            let basis: Vec<(u32, Trig)> = idx.iter().map(|&i| form.basis[i]).collect();
+            let xs: Vec<f64> = idx.iter().map(|&i| x[i]).collect();
+            let t = gait_text(&basis, &xs);
+            Some((shape.clone(), if t.is_empty() { "0".to_string() } else { t }))
+        })
+        .collect()
 }
 
 /// Every shape at sin t: 1 on each (1, sin) basis gait, 0 elsewhere.

@@ -11,19 +11,21 @@
 
 use crate::gait::Gait;
 use crate::gait_form::MeanMeasure;
-use crate::general_angle::{expand_general_gait_at, GeneralExpansionError};
+use crate::general_angle::{expand_general_gait_at, expand_general_gaits, GeneralExpansion, GeneralExpansionError};
 use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::{rational, PoissonKey, PoissonSeries, Rational, Ring, Trig};
 use twistcar_model::GeneralReduction;
 
-/// The ε⁴ quartic form of a one-shape model at a point.
+/// The ε⁴ quartic form of a model at a point.
 #[derive(Clone, Debug)]
 pub struct GaitQuarticForm {
-    /// The driven shape.
+    /// The (first) driven shape.
     pub shape: String,
-    /// The basis gaits: sin t, cos t, sin 2t, cos 2t, …
+    /// The basis gaits: sin t, cos t, sin 2t, cos 2t, … (of each shape in turn).
     pub basis: Vec<(u32, Trig)>,
+    /// The shape each basis gait drives.
+    pub basis_shapes: Vec<String>,
     /// What the form measures.
     pub measure: MeanMeasure,
     /// (exponents α over the basis, q_α), every |α| = 4 (zeros included), in lexicographic order.
@@ -81,25 +83,64 @@ pub fn gait_quartic_form(
     harmonics: u32,
     point: &HashMap<String, Rational>,
 ) -> Result<GaitQuarticForm, GeneralExpansionError> {
+    let shapes = [reduction.shape.clone()];
+    interpolate(&shapes, harmonics, &|gaits: Vec<Gait>| {
+        let gait = gaits.into_iter().next().expect("one shape, one gait");
+        expand_general_gait_at(reduction, s0, &gait, 4, point, &mut |_, _| {})
+    })
+}
+
+/// The ε⁴ form for gaits of several shapes at once, each of up to `harmonics` harmonics (the
+/// basis each of `shapes` in turn, as [`crate::gait_quadratic_form_shapes`]): `moving` is the
+/// reduction with every shape moving.
+pub fn gait_quartic_form_shapes(
+    moving: &GeneralReduction,
+    s0: impl Into<OperatingAngle> + Copy,
+    shapes: &[String],
+    harmonics: u32,
+    point: &HashMap<String, Rational>,
+) -> Result<GaitQuarticForm, GeneralExpansionError> {
+    interpolate(shapes, harmonics, &|gaits: Vec<Gait>| {
+        expand_general_gaits(moving, s0, &gaits, 4, Some(point), &mut |_, _| {})
+    })
+}
+
+/// m₄ interpolated at the simplex lattice: `expand(gaits)` runs the order-4 expansion under one
+/// gait per shape.
+fn interpolate(
+    shapes: &[String],
+    harmonics: u32,
+    expand: &dyn Fn(Vec<Gait>) -> Result<GeneralExpansion, GeneralExpansionError>,
+) -> Result<GaitQuarticForm, GeneralExpansionError> {
     if !(1..=MAX_QUARTIC_HARMONICS).contains(&harmonics) {
         return Err(GeneralExpansionError::Gait(format!(
             "the eps^4 form is computed for 1 to {MAX_QUARTIC_HARMONICS} harmonics, not {harmonics}"
         )));
     }
-    let basis: Vec<(u32, Trig)> = (1..=harmonics).flat_map(|n| [(n, Trig::Sin), (n, Trig::Cos)]).collect();
+    let per_shape: Vec<(u32, Trig)> = (1..=harmonics).flat_map(|n| [(n, Trig::Sin), (n, Trig::Cos)]).collect();
+    let basis: Vec<(u32, Trig)> = shapes.iter().flat_map(|_| per_shape.iter().copied()).collect();
+    let basis_shapes: Vec<String> = shapes.iter().flat_map(|s| per_shape.iter().map(move |_| s.clone())).collect();
     let lattice = compositions(basis.len(), 4);
     let mut measure = MeanMeasure::Acceleration;
     let mut rhs = Vec::with_capacity(lattice.len());
     for alpha in &lattice {
-        let waveform = basis.iter().zip(alpha).fold(PoissonSeries::<Rational>::zero(), |acc, (&(n, trig), &k)| {
-            let b = match trig {
-                Trig::Sin => PoissonSeries::sin(n),
-                Trig::Cos => PoissonSeries::cos(n),
-            };
-            acc.add(&b.scale(&rational(i64::from(k), 1)))
-        });
-        let gait = Gait { shape: reduction.shape.clone(), waveform, triangles: Vec::new(), squares: Vec::new() };
-        let e = expand_general_gait_at(reduction, s0, &gait, 4, point, &mut |_, _| {})?;
+        let gaits: Vec<Gait> = shapes
+            .iter()
+            .map(|shape| {
+                let waveform = basis.iter().zip(&basis_shapes).zip(alpha).filter(|((_, s), _)| *s == shape).fold(
+                    PoissonSeries::<Rational>::zero(),
+                    |acc, ((&(n, trig), _), &k)| {
+                        let b = match trig {
+                            Trig::Sin => PoissonSeries::sin(n),
+                            Trig::Cos => PoissonSeries::cos(n),
+                        };
+                        acc.add(&b.scale(&rational(i64::from(k), 1)))
+                    },
+                );
+                Gait { shape: shape.clone(), waveform, triangles: Vec::new(), squares: Vec::new() }
+            })
+            .collect();
+        let e = expand(gaits)?;
         measure = if e.has_transients() { MeanMeasure::Speed } else { MeanMeasure::Acceleration };
         let key = match measure {
             MeanMeasure::Acceleration => PoissonKey::new(1, 0, Trig::Cos),
@@ -116,7 +157,13 @@ pub fn gait_quartic_form(
     let q = solve(matrix, rhs).ok_or_else(|| {
         GeneralExpansionError::Gait("the interpolation of the eps^4 form is singular (a bug: report it)".into())
     })?;
-    Ok(GaitQuarticForm { shape: reduction.shape.clone(), basis, measure, terms: lattice.into_iter().zip(q).collect() })
+    Ok(GaitQuarticForm {
+        shape: shapes[0].clone(),
+        basis,
+        basis_shapes,
+        measure,
+        terms: lattice.into_iter().zip(q).collect(),
+    })
 }
 
 /// A x = b over the rationals by Gaussian elimination with a nonzero pivot; None if singular.
