@@ -401,7 +401,11 @@ fn waveform_svg(
         if !shapes.contains(shape) {
             continue;
         }
-        let name = if model.shapes.len() > 1 { format!("{label}: {shape}") } else { label.to_string() };
+        let name = if model.shapes.len() > 1 {
+            format!("{label}: {}", twistcar_figures::symbol(shape))
+        } else {
+            label.to_string()
+        };
         series.push(Series::solid(name, ts.iter().map(|&t| (t, value(shape, t))).collect()).with_width(3));
     }
     series.push(

@@ -12,10 +12,12 @@
 mod paper;
 mod plot;
 mod series;
+mod symbols;
 
 pub use paper::{paper_figures, FigureFile};
 pub use plot::{tick_label, write_csv, LinePlot, LineStyle, Series, VehicleSnapshot};
 pub use series::series_figures;
+pub use symbols::symbol;
 
 /// Why a figure could not be written.
 #[derive(Debug)]
