@@ -260,3 +260,16 @@ fn a_symbolic_angle_refuses_what_it_cannot_expand_in_one_line() {
     refused(&["expand", "--gait", "phi = sin(t)", "--at", "T0=1/2"], "unknown name 'T0'");
     refused(&["expand", "--phi0", "symbolic", "--input", "torque", "--order", "1"], "not a relative equilibrium");
 }
+
+#[test]
+fn the_text_header_names_the_driven_shape_and_its_angle() {
+    // The paper's path about pi keeps the paper's wording; a model's own shape is named as it is.
+    let pi = ok(&["expand", "--phi0", "pi", "--order", "1"]);
+    assert!(pi.starts_with("# twistcar, steering angle phi = pi + eps*sin(t), through eps^1"), "{pi}");
+    let sleigh = ok(&["expand", "--model", "sleigh-oscillator", "--order", "1", "--at", "vx0=0"]);
+    assert!(sleigh.starts_with("# sleigh-oscillator, driven shape psi = 0 + eps*sin(t)"), "{sleigh}");
+    let symbolic =
+        ok(&["expand", "--model", "sleigh-oscillator", "--phi0", "symbolic", "--order", "1", "--at", "vx0=0"]);
+    assert!(symbolic.starts_with("# sleigh-oscillator, driven shape psi = psi0 + eps*sin(t)"), "{symbolic}");
+    assert!(symbolic.contains("psi0 is symbolic: the coefficients are functions of T0 = tan(psi0/2)"), "{symbolic}");
+}

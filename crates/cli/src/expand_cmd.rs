@@ -472,6 +472,8 @@ pub(crate) fn torque_expansion_of(
 struct Computed<'a> {
     /// The model's name (the twistcar by default).
     model: &'a str,
+    /// The (first) driven shape's name.
+    shape: &'a str,
     /// The driven shape's operating angle.
     operating_angle: ExpandAngle,
     order: usize,
@@ -630,6 +632,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         let expansion = if args.mode == ModeArg::Full { full } else { full.steady() };
         let computed = Computed {
             model: &m.name,
+            shape: &m.shapes[0],
             operating_angle: args.phi0,
             order: expansion.order,
             quantities: expansion.quantities(),
@@ -669,6 +672,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             };
             Computed {
                 model: model.as_ref().map_or("twistcar", |m| m.name.as_str()),
+                shape: model.as_ref().map_or("phi", |m| m.shapes[0].as_str()),
                 operating_angle: OperatingAngle::from(angle.configuration).into(),
                 order: angle.order,
                 quantities: angle.quantities().into_iter().map(|(n, s)| (n.to_string(), s)).collect(),
@@ -697,6 +701,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             };
             Computed {
                 model: model.as_ref().map_or("twistcar", |m| m.name.as_str()),
+                shape: model.as_ref().map_or("phi", |m| m.shapes[0].as_str()),
                 operating_angle: OperatingAngle::from(torque.configuration).into(),
                 order: torque.order,
                 quantities: torque.quantities().into_iter().map(|(n, s)| (n.to_string(), s)).collect(),
@@ -796,7 +801,7 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
         TableFormat::Text => {
             let mut t = match e.torque {
                 None => {
-                    let first = e.quantities.get(3).map_or("phi", |(n, _)| n.as_str());
+                    let first = e.shape;
                     let s0 = match e.operating_angle {
                         ExpandAngle::Symbolic => format!("{first}0"),
                         exact => exact.to_string(),
