@@ -259,6 +259,9 @@ fn a_symbolic_angle_refuses_what_it_cannot_expand_in_one_line() {
     // T0 is a point's name only where the angle is symbolic; torque about a turning circle is no equilibrium.
     refused(&["expand", "--gait", "phi = sin(t)", "--at", "T0=1/2"], "unknown name 'T0'");
     refused(&["expand", "--phi0", "symbolic", "--input", "torque", "--order", "1"], "not a relative equilibrium");
+    // Commands that need numbers say where a symbolic angle is expanded.
+    refused(&["gait", "--phi0", "symbolic"], "twistcar expand --phi0 symbolic");
+    refused(&["verify", "--phi0", "symbolic"], "twistcar expand --phi0 symbolic");
 }
 
 #[test]

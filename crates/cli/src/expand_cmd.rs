@@ -69,6 +69,11 @@ pub(crate) const PHI0_HELP: &str = "Operating angle of the (first) shape: 0 (the
 
 /// Reads `--phi0` (see [`OperatingAngle::parse`]).
 pub(crate) fn phi0_value(text: &str) -> Result<Phi0, String> {
+    if text.trim() == SYMBOLIC {
+        return Err("a symbolic operating angle is expanded by `twistcar expand --phi0 symbolic` (series in \
+                    T0 = tan(phi0/2)); here give an exact angle: 0, pi, pi/2, -pi/2 or atan2(Y, X)"
+            .into());
+    }
     OperatingAngle::parse(text)
 }
 
@@ -120,7 +125,7 @@ fn expand_angle_value(text: &str) -> Result<ExpandAngle, String> {
     if text.trim() == SYMBOLIC {
         Ok(ExpandAngle::Symbolic)
     } else {
-        phi0_value(text).map(ExpandAngle::Exact)
+        OperatingAngle::parse(text).map(ExpandAngle::Exact)
     }
 }
 
