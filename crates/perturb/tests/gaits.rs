@@ -250,7 +250,7 @@ fn the_torque_form_is_the_shape_form_seen_through_the_shapes_response() {
     assert_eq!(torque.basis, shape.basis);
     let d = shape.basis.len();
     // Column j of G: the coordinates of the steady phi[1] under the torque basis_j.
-    let mut g = vec![vec![rational(0, 1); d]; d];
+    let mut columns: Vec<Vec<Rational>> = Vec::new();
     for j in 0..d {
         let tau =
             Gait { shape: "phi".into(), waveform: shape.basis_waveform(j), triangles: Vec::new(), squares: Vec::new() };
@@ -270,17 +270,14 @@ fn the_torque_form_is_the_shape_form_seen_through_the_shapes_response() {
             triangles: Vec::new(),
             squares: Vec::new(),
         };
-        let x = shape.coordinates(&response).expect("the response has the torque's harmonics");
-        for i in 0..d {
-            g[i][j] = x[i].clone();
-        }
+        columns.push(shape.coordinates(&response).expect("the response has the torque's harmonics"));
     }
     for i in 0..d {
         for j in 0..d {
             let mut seen = twistcar_algebra::RationalFunction::zero();
             for k in 0..d {
                 for l in 0..d {
-                    let w = twistcar_algebra::RationalFunction::constant(&g[k][i] * &g[l][j]);
+                    let w = twistcar_algebra::RationalFunction::constant(&columns[i][k] * &columns[j][l]);
                     seen = seen.add(&shape.forward[k][l].mul(&w));
                 }
             }
