@@ -17,7 +17,9 @@
 //! It owns arithmetic only and must not know the twistcar or any other model: no formula of the
 //! paper lives here. It is written here rather than taken from a CAS crate because it is the core
 //! of the project — its representation (canonical sparse terms, Poisson keys) is what the
-//! expansion's speed depends on — and it needs only num-bigint/num-rational underneath.
+//! expansion's speed depends on — and it needs only num-bigint/num-rational underneath, and
+//! rustc-hash for the hash maps keyed on our own monomials and polynomials (no chosen keys to
+//! resist, so a fast non-cryptographic hash; see the product kernel).
 //!
 //! ```
 //! use twistcar_algebra::RationalFunction;
