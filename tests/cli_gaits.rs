@@ -504,30 +504,12 @@ fn the_eps4_tie_break_beats_the_sine_at_equal_effort_in_simulation() {
 fn torque_mean_acceleration(torque: &str, eps: f64) -> f64 {
     let n = common::SAMPLES_PER_PERIOD;
     let dt = 2.0 * std::f64::consts::PI / n as f64;
-    let (amplitude, t_end, step) = (eps.to_string(), (dt * (3 * n) as f64).to_string(), dt.to_string());
-    let csv = ok(&[
-        "simulate",
-        "--model",
-        "twistcar",
-        "--vx0",
-        "1",
-        "--input",
-        "torque",
-        "--torque",
-        torque,
-        "--amplitude",
-        &amplitude,
-        "--t-end",
-        &t_end,
-        "--dt",
-        &step,
-        "--rtol",
-        "1e-12",
-        "--atol",
-        "1e-13",
-        "--format",
-        "csv",
-    ]);
+    let csv = common::simulated_csv(
+        &["--model", "twistcar", "--vx0", "1", "--input", "torque", "--torque", torque],
+        eps,
+        dt * (3 * n) as f64,
+        dt,
+    );
     period_mean_acceleration(&common::csv_column(&csv, "vx")[n..], 2)
 }
 

@@ -183,29 +183,12 @@ fn a_symbolic_angle_reaches_irrational_angles_and_its_series_converge_there() {
             .sum()
     };
     let error = |q: &str, order: i64, eps: f64| -> f64 {
-        let csv = ok(&[
-            "simulate",
-            "--model",
-            "twistcar",
-            "--vx0",
-            "1",
-            "--offset",
-            "1",
-            "--gait",
-            "phi = sin(t)",
-            "--amplitude",
-            &eps.to_string(),
-            "--t-end",
-            "6",
-            "--dt",
-            "0.5",
-            "--rtol",
-            "1e-12",
-            "--atol",
-            "1e-13",
-            "--format",
-            "csv",
-        ]);
+        let csv = common::simulated_csv(
+            &["--model", "twistcar", "--vx0", "1", "--offset", "1", "--gait", "phi = sin(t)"],
+            eps,
+            6.0,
+            0.5,
+        );
         let (times, values) = (common::csv_column(&csv, "t"), common::csv_column(&csv, q));
         times.iter().zip(&values).map(|(&t, v)| (series(q, order, eps, t) - v).abs()).fold(0.0, f64::max)
     };

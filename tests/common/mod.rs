@@ -43,6 +43,16 @@ pub fn simulated_mean_acceleration_of(input: &[&str], eps: f64, periods: usize) 
     period_mean_acceleration(&csv_column(&ok(&args), "vx"), periods)
 }
 
+/// The CSV of `simulate` under `input` (the vehicle and its input flags) at amplitude `eps`, sampled
+/// every `dt` through `t_end`, integrated to rtol 1e-12, atol 1e-13.
+pub fn simulated_csv(input: &[&str], eps: f64, t_end: f64, dt: f64) -> String {
+    let (amplitude, t_end, dt) = (eps.to_string(), t_end.to_string(), dt.to_string());
+    let mut args = vec!["simulate", "--amplitude", &amplitude, "--t-end", &t_end, "--dt", &dt];
+    args.extend(["--rtol", "1e-12", "--atol", "1e-13", "--format", "csv"]);
+    args.extend(input);
+    ok(&args)
+}
+
 /// The values of the column `name` of a `simulate --format csv` output.
 pub fn csv_column(csv: &str, name: &str) -> Vec<f64> {
     let mut lines = csv.lines();

@@ -185,7 +185,17 @@ fn polarize(
     Ok((measure, forward, turning))
 }
 
-fn basis_waveform(b: (u32, Trig)) -> PoissonSeries<Rational> {
+/// The basis gaits sin t, cos t, …, sin Ht, cos Ht of each of `shapes` in turn, and the shape
+/// each drives.
+pub(crate) fn harmonic_basis(shapes: &[String], harmonics: u32) -> (Vec<(u32, Trig)>, Vec<String>) {
+    let per_shape: Vec<(u32, Trig)> = (1..=harmonics).flat_map(|n| [(n, Trig::Sin), (n, Trig::Cos)]).collect();
+    let basis = shapes.iter().flat_map(|_| per_shape.iter().copied()).collect();
+    let basis_shapes = shapes.iter().flat_map(|s| per_shape.iter().map(move |_| s.clone())).collect();
+    (basis, basis_shapes)
+}
+
+/// A basis gait as a trig polynomial.
+pub(crate) fn basis_waveform(b: (u32, Trig)) -> PoissonSeries<Rational> {
     match b {
         (n, Trig::Sin) => PoissonSeries::sin(n),
         (n, Trig::Cos) => PoissonSeries::cos(n),
@@ -210,7 +220,7 @@ pub fn gait_quadratic_form(
     harmonics: u32,
     point: Option<&HashMap<String, Rational>>,
 ) -> Result<GaitQuadraticForm, GeneralExpansionError> {
-    let basis: Vec<(u32, Trig)> = (1..=harmonics).flat_map(|n| [(n, Trig::Sin), (n, Trig::Cos)]).collect();
+    let (basis, basis_shapes) = harmonic_basis(std::slice::from_ref(&reduction.shape), harmonics);
     let means_of = |combination: &[usize]| {
         let waveform = combination.iter().fold(PoissonSeries::zero(), |acc, &i| acc.add(&basis_waveform(basis[i])));
         let gait = Gait { shape: reduction.shape.clone(), waveform, triangles: Vec::new(), squares: Vec::new() };
@@ -222,7 +232,6 @@ pub fn gait_quadratic_form(
         Ok((means(&e, measure), measure))
     };
     let (measure, forward, turning) = polarize(basis.len(), &means_of)?;
-    let basis_shapes = vec![reduction.shape.clone(); basis.len()];
     Ok(GaitQuadraticForm { shape: reduction.shape.clone(), basis, basis_shapes, measure, forward, turning })
 }
 
@@ -236,9 +245,7 @@ pub fn gait_quadratic_form_shapes(
     harmonics: u32,
     point: Option<&HashMap<String, Rational>>,
 ) -> Result<GaitQuadraticForm, GeneralExpansionError> {
-    let per_shape: Vec<(u32, Trig)> = (1..=harmonics).flat_map(|n| [(n, Trig::Sin), (n, Trig::Cos)]).collect();
-    let basis: Vec<(u32, Trig)> = shapes.iter().flat_map(|_| per_shape.iter().copied()).collect();
-    let basis_shapes: Vec<String> = shapes.iter().flat_map(|s| per_shape.iter().map(move |_| s.clone())).collect();
+    let (basis, basis_shapes) = harmonic_basis(shapes, harmonics);
     let means_of = |combination: &[usize]| {
         let mut gaits: Vec<Gait> = Vec::new();
         for &i in combination {
@@ -286,7 +293,7 @@ pub fn torque_quadratic_form(
         None => expand_general_gait(reduction, s0, &sine, 1, &mut |_, _| {}),
     }?;
     let measure = measure_of(&base);
-    let basis: Vec<(u32, Trig)> = (1..=harmonics).flat_map(|n| [(n, Trig::Sin), (n, Trig::Cos)]).collect();
+    let (basis, basis_shapes) = harmonic_basis(std::slice::from_ref(&reduction.shape), harmonics);
     let means_of = |combination: &[usize]| {
         let waveform = combination.iter().fold(PoissonSeries::zero(), |acc, &i| acc.add(&basis_waveform(basis[i])));
         let torque = Gait { shape: reduction.shape.clone(), waveform, triangles: Vec::new(), squares: Vec::new() };
@@ -303,6 +310,5 @@ pub fn torque_quadratic_form(
         Ok((means(&e, measure), measure))
     };
     let (measure, forward, turning) = polarize(basis.len(), &means_of)?;
-    let basis_shapes = vec![reduction.shape.clone(); basis.len()];
     Ok(GaitQuadraticForm { shape: reduction.shape.clone(), basis, basis_shapes, measure, forward, turning })
 }

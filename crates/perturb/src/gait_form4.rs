@@ -117,9 +117,7 @@ fn interpolate(
             "the eps^4 form is computed for 1 to {MAX_QUARTIC_HARMONICS} harmonics, not {harmonics}"
         )));
     }
-    let per_shape: Vec<(u32, Trig)> = (1..=harmonics).flat_map(|n| [(n, Trig::Sin), (n, Trig::Cos)]).collect();
-    let basis: Vec<(u32, Trig)> = shapes.iter().flat_map(|_| per_shape.iter().copied()).collect();
-    let basis_shapes: Vec<String> = shapes.iter().flat_map(|s| per_shape.iter().map(move |_| s.clone())).collect();
+    let (basis, basis_shapes) = crate::gait_form::harmonic_basis(shapes, harmonics);
     let lattice = compositions(basis.len(), 4);
     let mut measure = MeanMeasure::Acceleration;
     let mut rhs = Vec::with_capacity(lattice.len());
@@ -129,12 +127,8 @@ fn interpolate(
             .map(|shape| {
                 let waveform = basis.iter().zip(&basis_shapes).zip(alpha).filter(|((_, s), _)| *s == shape).fold(
                     PoissonSeries::<Rational>::zero(),
-                    |acc, ((&(n, trig), _), &k)| {
-                        let b = match trig {
-                            Trig::Sin => PoissonSeries::sin(n),
-                            Trig::Cos => PoissonSeries::cos(n),
-                        };
-                        acc.add(&b.scale(&rational(i64::from(k), 1)))
+                    |acc, ((&b, _), &k)| {
+                        acc.add(&crate::gait_form::basis_waveform(b).scale(&rational(i64::from(k), 1)))
                     },
                 );
                 Gait { shape: shape.clone(), waveform, triangles: Vec::new(), squares: Vec::new() }
