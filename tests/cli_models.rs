@@ -193,7 +193,12 @@ fn a_one_constraint_vehicle_expands_through_the_general_reduction_and_verifies()
     let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!(doc["model"], "sleigh-oscillator");
     let series = doc["series"].as_object().unwrap();
-    assert_eq!(series.keys().collect::<Vec<_>>(), ["psi", "tau", "theta", "vx", "vy"], "keyed by the shape's own name");
+    assert_eq!(
+        series.keys().collect::<Vec<_>>(),
+        ["psi", "tau", "theta", "thetadot", "vx", "vy"],
+        "keyed by the shape's own name, and the momentum variables"
+    );
+    assert_eq!(doc["momenta"], serde_json::json!(["vx", "thetadot"]), "the momentum variables are named");
     assert!(series["vx"].as_array().is_some_and(|t| !t.is_empty()), "it moves");
     assert!(stdout(&["expand", "--model", "sleigh-oscillator", "--order", "2", "--at", at, "--format", "latex"])
         .contains("\\psi"));

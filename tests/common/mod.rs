@@ -81,16 +81,17 @@ pub fn fraction(q: &str) -> f64 {
     }
 }
 
-/// A quantity's series from `expand ... --at ... --format json` (every coefficient a number),
-/// evaluated at amplitude `eps` and time `t`.
+/// A quantity's series from `expand ... --at ... --format json` (every coefficient and
+/// transient rate a number), evaluated at amplitude `eps` and time `t`.
 pub fn series_value(doc: &serde_json::Value, quantity: &str, eps: f64, t: f64) -> f64 {
     doc["series"][quantity]
         .as_array()
         .unwrap()
         .iter()
         .map(|term| {
-            assert!(term.get("exp_rate").is_none(), "a transient: not evaluated here");
-            let c = fraction(term["coeff"].as_str().unwrap());
+            // A transient's factor exp(rate t), the rate a number at a point.
+            let decay = term.get("exp_rate").map_or(1.0, |r| (fraction(r.as_str().unwrap()) * t).exp());
+            let c = decay * fraction(term["coeff"].as_str().unwrap());
             let h = term["harmonic"].as_f64().unwrap();
             let trig = if term["trig"] == "sin" { (h * t).sin() } else { (h * t).cos() };
             c * eps.powi(term["eps"].as_i64().unwrap() as i32) * t.powi(term["t"].as_i64().unwrap() as i32) * trig

@@ -48,9 +48,16 @@ pub(crate) fn analyze_model(
         let vx: Series = if paper {
             angle_expansion_of(&reduced(&model)?, phi0, order)?.vx
         } else {
-            general_expansion(&model, phi0, order, at.as_ref(), crate::expand_cmd::GeneralMotion::Gait(None))?
-                .steady()
-                .vx
+            general_expansion(
+                &model,
+                phi0,
+                order,
+                at.as_ref(),
+                crate::expand_cmd::GeneralMotion::Gait(None),
+                &twistcar_perturb::InitialValues::none(),
+            )?
+            .steady()
+            .vx
         };
         let name = if phi0 == Phi0::ZERO { "0" } else { "pi" };
         text.push_str(&format!("== {} = {name}\n", model.shapes[0]));

@@ -1,6 +1,6 @@
 //! `twistcar reduce` and `twistcar expand`.
 
-use crate::point::parse_point;
+use crate::point::{parse_initial, parse_point};
 use crate::progress::Progress;
 use crate::CliError;
 use clap::{Args, ValueEnum};
@@ -10,7 +10,7 @@ use twistcar_algebra::{rational_function_latex, EpsSeries, PoissonSeries, Rate, 
 use twistcar_model::{reduce, table_json, table_latex, table_markdown, table_text, BodyFrameModel, ReducedEquations};
 use twistcar_perturb::{
     at_point, expand_angle, expand_torque, series_latex, series_terms, series_text, AngleExpansion, Configuration,
-    Linearization, OperatingAngle, Series, TorqueExpansion, TorqueMode,
+    Drive, InitialValues, Linearization, OperatingAngle, Series, TorqueExpansion, TorqueMode,
 };
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
@@ -177,6 +177,13 @@ pub struct ExpandArgs {
     /// reduction, so a point names vx0, also for the twistcar.
     #[arg(long, value_name = "SHAPE = G(t)")]
     torque: Option<String>,
+    /// Initial values of the free velocities other than vx (vx(0) is vx0), and under --input torque
+    /// of the shape's rate, each an exact polynomial in eps: "thetadot=eps/3" starts the sleigh
+    /// turning at eps/3 (the simulation's --initial thetadot=<that number>). An eps^0 part moves
+    /// the base state, which must stay a relative equilibrium (checked); the eps^k part is the
+    /// start of order k. Expanded through the general reduction, so a point names vx0.
+    #[arg(long, value_name = "NAME=POLY(eps),...", allow_hyphen_values = true)]
+    initial: Option<String>,
 }
 
 fn write(out: &mut dyn Write, text: &str) -> Result<(), CliError> {
@@ -336,6 +343,7 @@ pub(crate) fn general_expansion(
     order: usize,
     at: Option<&HashMap<String, Rational>>,
     input: GeneralMotion<'_>,
+    initial: &InitialValues,
 ) -> Result<twistcar_perturb::GeneralExpansion, CliError> {
     let phi0: ExpandAngle = phi0.into();
     let model_error = |e: twistcar_perturb::GeneralExpansionError| {
@@ -364,27 +372,17 @@ pub(crate) fn general_expansion(
     let mut progress = Progress::new();
     let mut tick = |k: usize, n: usize| progress.update(&format!("order {k}/{n}"), k as f64 / n as f64);
     let c = phi0.exact();
-    let e = match (input, at) {
-        (GeneralMotion::Torque, Some(p)) => {
-            twistcar_perturb::expand_general_torque_at(&reduction, c, order, p, &mut tick)
+    let moving;
+    let (reduction, drive) = match input {
+        GeneralMotion::Torque => (&reduction, Drive::Torque(None)),
+        GeneralMotion::TorqueGait(g) => (&reduction, Drive::Torque(Some(g))),
+        GeneralMotion::Gait(g) => (&reduction, Drive::Gait(g.unwrap_or(&sine))),
+        GeneralMotion::Gaits(gaits) => {
+            moving = about(twistcar_model::reduce_general_moving(model).map_err(|e| CliError::usage(e.to_string()))?)?;
+            (&moving, Drive::Gaits(gaits))
         }
-        (GeneralMotion::Torque, None) => twistcar_perturb::expand_general_torque(&reduction, c, order, &mut tick),
-        (GeneralMotion::TorqueGait(g), p) => {
-            twistcar_perturb::expand_general_torque_gait(&reduction, c, g, order, p, &mut tick)
-        }
-        (GeneralMotion::Gait(g), Some(p)) => {
-            twistcar_perturb::expand_general_gait_at(&reduction, c, g.unwrap_or(&sine), order, p, &mut tick)
-        }
-        (GeneralMotion::Gait(g), None) => {
-            twistcar_perturb::expand_general_gait(&reduction, c, g.unwrap_or(&sine), order, &mut tick)
-        }
-        (GeneralMotion::Gaits(gaits), p) => {
-            let moving =
-                about(twistcar_model::reduce_general_moving(model).map_err(|e| CliError::usage(e.to_string()))?)?;
-            twistcar_perturb::expand_general_gaits(&moving, c, gaits, order, p, &mut tick)
-        }
-    }
-    .map_err(model_error);
+    };
+    let e = twistcar_perturb::expand_general(reduction, c, drive, order, at, initial, &mut tick).map_err(model_error);
     progress.finish();
     e
 }
@@ -496,6 +494,10 @@ struct Computed<'a> {
     general_torque: Option<TorqueMode>,
     /// The torque's waveform, where it is not sin t.
     torque_gait: Option<&'a twistcar_perturb::Gait>,
+    /// The general reduction's momentum variables (named in the JSON).
+    momenta: Option<&'a [String]>,
+    /// The initial values given (name, polynomial in eps).
+    initial: &'a [(String, String)],
 }
 
 /// Either symbolic coefficients or their exact values at a point.
@@ -584,8 +586,14 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
     // A gait other than sin t, or an operating angle other than 0 and pi, goes through the general
     // reduction, the twistcar's too.
     let turning = !args.phi0.is_straight();
-    let model_name =
-        crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty() || args.torque.is_some() || turning);
+    let (initial, initial_texts) = match &args.initial {
+        Some(text) => parse_initial(text)?,
+        None => (InitialValues::none(), Vec::new()),
+    };
+    let model_name = crate::gait_arg::model_for(
+        args.model.as_deref(),
+        !args.gait.is_empty() || args.torque.is_some() || turning || args.initial.is_some(),
+    );
     let model = model_name.map(crate::model_arg::load_model).transpose()?;
     if args.input == InputKind::Torque && !args.gait.is_empty() {
         return Err(CliError::usage(
@@ -599,8 +607,9 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
     // Models the paper's reduction takes (one shape, two constraints, no damping) keep its v0;
     // every other model, and every gait or torque waveform, goes through the general reduction,
     // from its initial forward speed vx0.
-    let general =
-        model.as_ref().filter(|m| !gaits.is_empty() || torque_gait.is_some() || turning || m.to_body_frame().is_err());
+    let general = model.as_ref().filter(|m| {
+        !gaits.is_empty() || torque_gait.is_some() || turning || args.initial.is_some() || m.to_body_frame().is_err()
+    });
     if args.input == InputKind::Angle && args.mode != ModeArg::Steady && general.is_none() {
         return Err(CliError::usage(
             "--mode applies to --input torque, and to models with damping (the twistcar's angle input has no transient)",
@@ -632,7 +641,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             (InputKind::Angle, None) if gaits.is_empty() => GeneralMotion::Gait(None),
             (InputKind::Angle, None) => GeneralMotion::Gaits(&gaits),
         };
-        let full = general_expansion(m, args.phi0, args.order, at.as_ref(), motion)?;
+        let full = general_expansion(m, args.phi0, args.order, at.as_ref(), motion, &initial)?;
         // `steady` (the default) drops the transients exp(mu t); `full` keeps them (from the base state).
         let expansion = if args.mode == ModeArg::Full { full } else { full.steady() };
         let computed = Computed {
@@ -651,6 +660,8 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             gaits: &gaits,
             general_torque: (args.input == InputKind::Torque).then(|| args.mode.torque_mode()),
             torque_gait: torque_gait.as_ref(),
+            momenta: Some(&expansion.momenta),
+            initial: &initial_texts,
         };
         let text = render(&computed, args.format, &at)?;
         return write(out, &text);
@@ -690,6 +701,8 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                 gaits: &[],
                 general_torque: None,
                 torque_gait: None,
+                momenta: None,
+                initial: &[],
             }
         }
         InputKind::Torque => {
@@ -717,6 +730,8 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                 gaits: &[],
                 general_torque: None,
                 torque_gait: None,
+                momenta: None,
+                initial: &[],
             }
         }
     };
@@ -800,6 +815,14 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                 doc["mode"] = serde_json::json!(mode.name());
                 doc["linearization"] = linearization_json(l, at)?;
             }
+            if let Some(m) = e.momenta {
+                doc["momenta"] = serde_json::json!(m);
+            }
+            if !e.initial.is_empty() {
+                doc["initial"] = serde_json::Value::Object(
+                    e.initial.iter().map(|(n, v)| (n.clone(), serde_json::json!(v))).collect(),
+                );
+            }
             doc["series"] = serde_json::Value::Object(series);
             format!("{}\n", serde_json::to_string_pretty(&doc).expect("json"))
         }
@@ -865,6 +888,10 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                              so the series have no parity in eps: odd orders of the mean motion need not vanish\n",
                             e.operating_angle
                         ));
+                    }
+                    if !e.initial.is_empty() {
+                        let given: Vec<String> = e.initial.iter().map(|(n, v)| format!("{n}(0) = {v}")).collect();
+                        h.push_str(&format!("# initial values: {}\n", given.join(", ")));
                     }
                     if let Some(mu) = e.basis_rates {
                         h.push_str(&format!(

@@ -4,6 +4,7 @@
 use crate::CliError;
 use std::collections::HashMap;
 use twistcar_algebra::{input_window, Rational, RationalFunction};
+use twistcar_perturb::InitialValues;
 
 /// Parses `name=p/q,name=p/q` into exact values; `allowed` lists the names the command knows
 /// (with what they are, for the message).
@@ -47,6 +48,61 @@ pub(crate) fn parse_point(flag: &str, text: &str, allowed: &[&str]) -> Result<Ha
     Ok(out)
 }
 
+/// Parses `--initial NAME=VALUE,...`, each VALUE an exact polynomial in eps (`thetadot=eps/3`,
+/// `psidot=1/2*eps - eps^2`): the free velocities' initial values as the expansion takes them,
+/// with each value's text as read (for the output). The names are checked by the engine, which
+/// knows the model's free velocities.
+pub(crate) fn parse_initial(text: &str) -> Result<(InitialValues, Vec<(String, String)>), CliError> {
+    let flag = "--initial";
+    if text.trim().is_empty() {
+        return Err(CliError::usage(format!("{flag} is empty: give NAME=VALUE entries, e.g. thetadot=eps/3")));
+    }
+    let mut values = InitialValues::none();
+    let mut texts: Vec<(String, String)> = Vec::new();
+    for (k, raw) in text.split(',').enumerate() {
+        let item = raw.trim();
+        if item.is_empty() {
+            return Err(CliError::usage(format!("{flag}: entry {} is empty (a stray comma?)", k + 1)));
+        }
+        let (name, value) = item.split_once('=').ok_or_else(|| {
+            CliError::usage(format!("{flag}: '{}' must be NAME=VALUE, e.g. thetadot=eps/3", input_window(item, 1, 40)))
+        })?;
+        let (name, value) = (name.trim(), value.trim());
+        if name.is_empty() {
+            return Err(CliError::usage(format!("{flag}: entry {} has no name before '='", k + 1)));
+        }
+        if texts.iter().any(|(n, _)| n == name) {
+            return Err(CliError::usage(format!("{flag}: {name} is given twice")));
+        }
+        let r: RationalFunction = value.parse().map_err(|e: twistcar_algebra::ParseError| {
+            CliError::usage(format!("{flag}: value of {name}: {e} in \"{}\"", input_window(value, e.position, 40)))
+        })?;
+        let not_polynomial = || {
+            CliError::usage(format!(
+                "{flag}: value of {name} must be a polynomial in eps with exact coefficients, like eps/3 or \
+                 1/2*eps - eps^2, got '{}'",
+                input_window(value, 1, 40)
+            ))
+        };
+        let den = r.denom().as_constant().ok_or_else(not_polynomial)?;
+        if r.variables().iter().any(|v| v != EPS) {
+            return Err(not_polynomial());
+        }
+        let coefficients: Vec<Rational> = r
+            .numer()
+            .coefficients_in(EPS)
+            .iter()
+            .map(|c| c.as_constant().map(|q| q / den.clone()).ok_or_else(not_polynomial))
+            .collect::<Result<_, _>>()?;
+        values.set(name, coefficients);
+        texts.push((name.to_string(), r.to_string()));
+    }
+    Ok((values, texts))
+}
+
+/// The amplitude's name in `--initial` values.
+const EPS: &str = "eps";
+
 #[cfg(test)]
 mod tests {
     use super::parse_point;
@@ -69,6 +125,30 @@ mod tests {
             ("alpha=1/0", "division by zero"),
         ] {
             let e = parse_point("at", text, &NAMES).unwrap_err();
+            assert!(e.message.contains(says), "{text:?}: {}", e.message);
+            assert_eq!(e.code, 2);
+        }
+    }
+
+    #[test]
+    fn initial_values_are_polynomials_in_eps() {
+        let (v, texts) = super::parse_initial("thetadot=eps/3, psidot = 1/2 - 0.25*eps^2").unwrap();
+        assert_eq!(v.coefficient("thetadot", 1).to_string(), "1/3");
+        assert_eq!(v.coefficient("thetadot", 0).to_string(), "0");
+        assert_eq!(v.coefficient("psidot", 0).to_string(), "1/2");
+        assert_eq!(v.coefficient("psidot", 2).to_string(), "-1/4");
+        assert_eq!(texts.len(), 2);
+        for (text, says) in [
+            ("", "is empty"),
+            ("thetadot", "must be NAME=VALUE"),
+            ("thetadot=eps,thetadot=0", "given twice"),
+            ("thetadot=alpha*eps", "polynomial in eps"),
+            ("thetadot=1/eps", "polynomial in eps"),
+            ("thetadot=eps/(1+eps)", "polynomial in eps"),
+            ("thetadot=sin(eps)", "thetadot"),
+            ("thetadot=eps/0", "division by zero"),
+        ] {
+            let e = super::parse_initial(text).unwrap_err();
             assert!(e.message.contains(says), "{text:?}: {}", e.message);
             assert_eq!(e.code, 2);
         }

@@ -12,10 +12,12 @@
 //! `steady` part drops them. A J whose eigenvalues are not rational is refused with the reason.
 
 use crate::gait::Gait;
+use crate::general_drive::{expand_general, Drive};
+use crate::initial::InitialValues;
 use crate::series::{canonical, gait_input_series, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
 use crate::OperatingAngle;
 use std::fmt;
-use twistcar_algebra::{AlgebraError, EpsSeries, FactoredFraction, PoissonSeries, Polynomial, Ring};
+use twistcar_algebra::{AlgebraError, EpsSeries, PoissonSeries, Polynomial, Ring};
 use twistcar_model::{momentum_name, GeneralReduction, ShapeFunction};
 
 /// Name of the initial forward speed v_x(0) in the general expansion.
@@ -62,6 +64,8 @@ pub struct GeneralExpansion {
     pub rates: [twistcar_algebra::RationalFunction; 2],
     /// The other driven shapes' s − s0 (none when only the first is driven).
     pub other_shapes: Vec<(String, Series)>,
+    /// The momentum variables: the free body velocities (names among vx, vy, thetadot).
+    pub momenta: Vec<String>,
 }
 
 impl GeneralExpansion {
@@ -85,15 +89,14 @@ impl GeneralExpansion {
         }
     }
 
-    /// (name, series) in the order of the JSON contract: vx, vy, theta, the shape (and the other
-    /// driven shapes), tau.
+    /// (name, series) in the order of the JSON contract: vx, vy, theta, θ̇ where it is a momentum
+    /// variable, the shape (and the other driven shapes), tau.
     pub fn quantities(&self) -> Vec<(String, &Series)> {
-        let mut out = vec![
-            ("vx".into(), &self.vx),
-            ("vy".into(), &self.vy),
-            ("theta".into(), &self.theta),
-            (self.shape.clone(), &self.phi),
-        ];
+        let mut out = vec![("vx".into(), &self.vx), ("vy".into(), &self.vy), ("theta".into(), &self.theta)];
+        if self.momenta.iter().any(|m| m == "thetadot") {
+            out.push(("thetadot".into(), &self.thetadot));
+        }
+        out.push((self.shape.clone(), &self.phi));
         out.extend(self.other_shapes.iter().map(|(n, s)| (n.clone(), s)));
         out.push(("tau".into(), &self.tau));
         out
@@ -301,16 +304,7 @@ pub fn expand_general_gait(
     order: usize,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralExpansion, GeneralExpansionError> {
-    check_gait(reduction, gait)?;
-    let (w, mu) = expand_general_angle_in::<FactoredFraction>(
-        reduction,
-        s0,
-        &ShapeMotion::First(&gait.waveform),
-        order,
-        None,
-        progress,
-    )?;
-    Ok(assemble(reduction, s0, GeneralInput::Gait(gait.clone()), order, w, mu))
+    expand_general(reduction, s0, Drive::Gait(gait), order, None, &InitialValues::none(), progress)
 }
 
 /// [`expand_general_angle_at`] under any gait s = s0 + ε g(t) of the driven shape.
@@ -322,17 +316,7 @@ pub fn expand_general_gait_at(
     point: &std::collections::HashMap<String, twistcar_algebra::Rational>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralExpansion, GeneralExpansionError> {
-    check_gait(reduction, gait)?;
-    let at = reduction.at_parameters(point)?;
-    let (w, mu) = expand_general_angle_in::<twistcar_algebra::RationalFunction>(
-        &at,
-        s0,
-        &ShapeMotion::First(&gait.waveform),
-        order,
-        point.get(VX0).cloned(),
-        progress,
-    )?;
-    Ok(assemble(reduction, s0, GeneralInput::Gait(gait.clone()), order, w, mu))
+    expand_general(reduction, s0, Drive::Gait(gait), order, Some(point), &InitialValues::none(), progress)
 }
 
 /// The expansion under gaits of several shapes (each shape at most once; those without a gait
@@ -347,6 +331,18 @@ pub fn expand_general_gaits(
     point: Option<&std::collections::HashMap<String, twistcar_algebra::Rational>>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralExpansion, GeneralExpansionError> {
+    expand_general(moving, s0, Drive::Gaits(gaits), order, point, &InitialValues::none(), progress)
+}
+
+/// Each other shape's name and g_j(t).
+pub(crate) type OtherShapes = Vec<(String, PoissonSeries<twistcar_algebra::Rational>)>;
+
+/// The motion of several driven shapes under `gaits` (checked: each a shape of `moving`, at most
+/// once), and each other shape's g_j.
+pub(crate) fn several_shapes(
+    moving: &GeneralReduction,
+    gaits: &[Gait],
+) -> Result<(ShapeMotion<'static>, OtherShapes), GeneralExpansionError> {
     let mut first = PoissonSeries::zero();
     let mut others = Vec::new();
     let mut driven: Vec<&str> = Vec::new();
@@ -368,39 +364,10 @@ pub fn expand_general_gaits(
     }
     let motion =
         ShapeMotion::Several { first, others: others.iter().map(|(_, names, g)| (names.clone(), g.clone())).collect() };
-    let input = GeneralInput::Gaits(gaits.to_vec());
-    let mut e = match point {
-        None => {
-            let (w, mu) = expand_general_angle_in::<FactoredFraction>(moving, s0, &motion, order, None, progress)?;
-            assemble(moving, s0, input, order, w, mu)
-        }
-        Some(p) => {
-            let at = moving.at_parameters(p)?;
-            let (w, mu) = expand_general_angle_in::<twistcar_algebra::RationalFunction>(
-                &at,
-                s0,
-                &motion,
-                order,
-                p.get(VX0).cloned(),
-                progress,
-            )?;
-            assemble(moving, s0, input, order, w, mu)
-        }
-    };
-    e.other_shapes = others
-        .into_iter()
-        .map(|(shape, _, g)| {
-            let x: Series = EpsSeries::new(
-                vec![PoissonSeries::zero(), g.map(twistcar_algebra::RationalFunction::from_rational)],
-                order,
-            );
-            (shape, x)
-        })
-        .collect();
-    Ok(e)
+    Ok((motion, others.into_iter().map(|(shape, _, g)| (shape, g)).collect()))
 }
 
-fn check_gait(reduction: &GeneralReduction, gait: &Gait) -> Result<(), GeneralExpansionError> {
+pub(crate) fn check_gait(reduction: &GeneralReduction, gait: &Gait) -> Result<(), GeneralExpansionError> {
     if gait.shape == reduction.shape {
         Ok(())
     } else {
@@ -408,6 +375,26 @@ fn check_gait(reduction: &GeneralReduction, gait: &Gait) -> Result<(), GeneralEx
             "the gait drives {} but the expansion drives the first shape, {} (the others held at 0)",
             gait.shape, reduction.shape
         )))
+    }
+}
+
+/// The names whose initial values an expansion takes: the free velocities but vx (whose start is
+/// vx0), and under torque input the driven shape's rate.
+pub(crate) fn initial_names(reduction: &GeneralReduction, torque: bool) -> Vec<String> {
+    let mut names: Vec<String> = reduction.free.iter().filter(|v| *v != "vx").cloned().collect();
+    if torque {
+        names.push(format!("{}dot", reduction.shape));
+    }
+    names
+}
+
+/// How the base motion sets the free velocities other than vx, for messages.
+pub(crate) fn base_text(initial: &InitialValues) -> String {
+    let given = initial.base_text();
+    if given.is_empty() {
+        "the other free velocities 0".into()
+    } else {
+        format!("{}, the other free velocities 0", given.join(", "))
     }
 }
 
@@ -434,36 +421,44 @@ pub(crate) fn assemble<C: ExpansionCoeff>(
         tau: canonical(&tau),
         rates,
         other_shapes: Vec::new(),
+        momenta: reduction.free.clone(),
     }
 }
 
 /// The expansion over a working coefficient field: [s − s0, θ, v_x, v_y, θ̇, τ]; v_x(0) is
-/// `vx0` when given, else the symbol vx0.
+/// `vx0` when given, else the symbol vx0; the other free velocities start at `initial` (0 where
+/// not given).
 pub fn expand_general_angle_in<C: ExpansionCoeff>(
     reduction: &GeneralReduction,
     s0: impl Into<OperatingAngle> + Copy,
     motion: &ShapeMotion<'_>,
     order: usize,
     vx0: Option<twistcar_algebra::Rational>,
+    initial: &InitialValues,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<([SeriesOver<C>; 6], [C; 2]), GeneralExpansionError> {
     let n = order;
     let s0: OperatingAngle = s0.into();
     let momenta: Vec<String> = reduction.free.iter().map(|v| momentum_name(v)).collect();
     let d = momenta.len();
+    initial.check_names(&initial_names(reduction, false)).map_err(GeneralExpansionError::BaseMotion)?;
     // The base motion is checked on the ε⁰ parts alone (cheap), before the full series.
     let rates: Vec<MomentumPolynomial<C>> =
         reduction.rates.iter().map(|f| split::<C>(f, &momenta, s0, 0, motion)).collect::<Result<_, _>>()?;
-    // The base motion: the free forward speed at vx0, the other free velocities at rest.
+    // The base motion: the free forward speed at vx0, the other free velocities at their ε⁰ values.
     let base: Vec<C> = reduction
         .free
         .iter()
         .map(|v| match (v == "vx", &vx0) {
             (true, Some(q)) => C::from_polynomial(Polynomial::constant(q.clone())),
             (true, None) => C::from_polynomial(Polynomial::var(VX0)),
-            (false, _) => C::zero(),
+            (false, _) => C::from_polynomial(Polynomial::constant(initial.coefficient(v, 0))),
         })
         .collect();
+    // The order-k solution starts at the ε^k part of the initial values.
+    let start = |k: usize| -> Vec<C> {
+        reduction.free.iter().map(|v| C::from_polynomial(Polynomial::constant(initial.coefficient(v, k)))).collect()
+    };
     let constant = |c: &C| -> SeriesOver<C> { EpsSeries::new(vec![PoissonSeries::constant(c.clone())], n) };
     let mut p: Vec<Vec<PoissonSeries<C>>> = base.iter().map(|c| vec![PoissonSeries::constant(c.clone())]).collect();
     let p0: Vec<SeriesOver<C>> = base.iter().map(|c| constant(c).truncate(0)).collect();
@@ -472,8 +467,9 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     for (i, f) in rates.iter().enumerate() {
         if !evaluate(f, &p0, 0).coeff(0).is_zero() {
             return Err(GeneralExpansionError::BaseMotion(format!(
-                "the base motion (vx = vx0, the other free velocities 0, the shapes at rest) is not a relative \
-                 equilibrium: {}' is not zero there{}",
+                "the base motion (vx = vx0, {}, the shapes at rest) is not a relative equilibrium: {}' is not \
+                 zero there{}",
+                base_text(initial),
                 reduction.free[i],
                 if vx0.is_none() { " (from rest it may be: expand at a point with vx0=0)" } else { "" }
             )));
@@ -503,7 +499,7 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     for k in 1..=n {
         let current: Vec<SeriesOver<C>> = p.iter().map(|c| EpsSeries::new(c.clone(), n)).collect();
         let g: Vec<PoissonSeries<C>> = rates.iter().map(|f| evaluate(f, &current, n).coeff(k)).collect();
-        for (pi, c) in p.iter_mut().zip(flow.solve(&g)) {
+        for (pi, c) in p.iter_mut().zip(flow.solve_from(&g, &start(k))) {
             pi.push(c);
         }
         progress(k, n);

@@ -8,12 +8,14 @@
 //! the order-k part of G on the lower orders, by [`LinearFlow`] with z_k(0) = 0: the `full`
 //! solution, transients e^{λt} included; its `steady` part drops them (the motion they leave).
 
-use crate::general_angle::{assemble, GeneralExpansion, GeneralExpansionError, GeneralInput, VX0};
+use crate::general_angle::{base_text, initial_names, GeneralExpansion, GeneralExpansionError, VX0};
+use crate::general_drive::{expand_general, Drive};
+use crate::initial::InitialValues;
 use crate::linear_flow::LinearFlow;
 use crate::series::{eval_shape, tidy, ExpansionCoeff, SeriesOver};
 use crate::OperatingAngle;
 use std::collections::HashMap;
-use twistcar_algebra::{rational, EpsSeries, FactoredFraction, PoissonSeries, Rational, RationalFunction, Ring};
+use twistcar_algebra::{rational, EpsSeries, PoissonSeries, Rational, RationalFunction, Ring};
 use twistcar_model::{momentum_name, GeneralReduction, ShapeFunction, COS, PHIDDOT, PHIDOT, SIN};
 
 /// The input torque's variable inside the reduced functions (not a possible parameter name).
@@ -27,9 +29,7 @@ pub fn expand_general_torque(
     order: usize,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralExpansion, GeneralExpansionError> {
-    let sine = PoissonSeries::sin(1);
-    let (w, mu) = expand_general_torque_in::<FactoredFraction>(reduction, s0, &sine, order, None, progress)?;
-    Ok(assemble(reduction, s0, GeneralInput::Torque, order, w, mu))
+    expand_general(reduction, s0, Drive::Torque(None), order, None, &InitialValues::none(), progress)
 }
 
 /// The expansion under τ = ε g(t) on the first shape, g the `torque` gait's waveform (its shape
@@ -42,32 +42,7 @@ pub fn expand_general_torque_gait(
     point: Option<&HashMap<String, Rational>>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralExpansion, GeneralExpansionError> {
-    if torque.shape != reduction.shape {
-        return Err(GeneralExpansionError::Gait(format!(
-            "the torque acts on the first shape, {}, not on {}",
-            reduction.shape, torque.shape
-        )));
-    }
-    let input = GeneralInput::TorqueGait(torque.clone());
-    match point {
-        None => {
-            let (w, mu) =
-                expand_general_torque_in::<FactoredFraction>(reduction, s0, &torque.waveform, order, None, progress)?;
-            Ok(assemble(reduction, s0, input, order, w, mu))
-        }
-        Some(p) => {
-            let at = reduction.at_parameters(p)?;
-            let (w, mu) = expand_general_torque_in::<RationalFunction>(
-                &at,
-                s0,
-                &torque.waveform,
-                order,
-                p.get(VX0).cloned(),
-                progress,
-            )?;
-            Ok(assemble(reduction, s0, input, order, w, mu))
-        }
-    }
+    expand_general(reduction, s0, Drive::Torque(Some(torque)), order, point, &InitialValues::none(), progress)
 }
 
 /// [`expand_general_torque`] at a parameter point (and vx0, if given), with exact constants.
@@ -78,11 +53,7 @@ pub fn expand_general_torque_at(
     point: &HashMap<String, Rational>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralExpansion, GeneralExpansionError> {
-    let at = reduction.at_parameters(point)?;
-    let sine = PoissonSeries::sin(1);
-    let (w, mu) =
-        expand_general_torque_in::<RationalFunction>(&at, s0, &sine, order, point.get(VX0).cloned(), progress)?;
-    Ok(assemble(reduction, s0, GeneralInput::Torque, order, w, mu))
+    expand_general(reduction, s0, Drive::Torque(None), order, Some(point), &InitialValues::none(), progress)
 }
 
 /// The shape's acceleration and the momenta's rates as functions of (s, ṡ, p, τ).
@@ -131,13 +102,15 @@ fn at_base(
 }
 
 /// The expansion over a working coefficient field under τ = ε `torque`(t): [s − s0, θ, v_x, v_y,
-/// θ̇, τ] and the basis rates.
+/// θ̇, τ] and the basis rates. The free velocities other than vx, and the shape's rate, start at
+/// `initial` (0 where not given; the rate's ε⁰ part must be 0: the shape starts at rest).
 pub fn expand_general_torque_in<C: ExpansionCoeff>(
     reduction: &GeneralReduction,
     s0: impl Into<OperatingAngle> + Copy,
     torque: &PoissonSeries<Rational>,
     order: usize,
     vx0: Option<Rational>,
+    initial: &InitialValues,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<([SeriesOver<C>; 6], [C; 2]), GeneralExpansionError> {
     let n = order;
@@ -145,7 +118,16 @@ pub fn expand_general_torque_in<C: ExpansionCoeff>(
     let system = first_order(reduction)?;
     let momenta: Vec<String> = reduction.free.iter().map(|v| momentum_name(v)).collect();
     let d = momenta.len();
-    // The base motion: the free forward speed at vx0, the other free velocities at rest.
+    initial.check_names(&initial_names(reduction, true)).map_err(GeneralExpansionError::BaseMotion)?;
+    let rate = format!("{}dot", reduction.shape);
+    if !initial.coefficient(&rate, 0).is_zero() {
+        return Err(GeneralExpansionError::BaseMotion(format!(
+            "initial value of {rate}: the shape starts at rest at its operating angle, so its rate may start at \
+             order eps (e.g. {rate}=eps/2), not at {}",
+            initial.coefficient(&rate, 0)
+        )));
+    }
+    // The base motion: the free forward speed at vx0, the other free velocities at their ε⁰ values.
     let base: Vec<(String, RationalFunction)> = reduction
         .free
         .iter()
@@ -154,11 +136,22 @@ pub fn expand_general_torque_in<C: ExpansionCoeff>(
             let value = match (v == "vx", &vx0) {
                 (true, Some(q)) => RationalFunction::from_rational(q),
                 (true, None) => RationalFunction::var(VX0),
-                (false, _) => RationalFunction::zero(),
+                (false, _) => RationalFunction::from_rational(&initial.coefficient(v, 0)),
             };
             (p.clone(), value)
         })
         .collect();
+    // The order-k solution starts at the ε^k part of the initial values (z = (p, s − s0, ṡ)).
+    let start = |k: usize| -> Vec<C> {
+        let mut z: Vec<C> = reduction
+            .free
+            .iter()
+            .map(|v| C::from_rational_function(&RationalFunction::from_rational(&initial.coefficient(v, k))))
+            .collect();
+        z.push(C::zero());
+        z.push(C::from_rational_function(&RationalFunction::from_rational(&initial.coefficient(&rate, k))));
+        z
+    };
     // State z = (p_1..p_d, x = s − s0, w = ṡ) and ż = G(z, τ).
     let mut g: Vec<ShapeFunction> = system.rates.clone();
     g.push(ShapeFunction::var(PHIDOT));
@@ -167,8 +160,9 @@ pub fn expand_general_torque_in<C: ExpansionCoeff>(
         if !at_base(f, s0, &base)?.is_zero() {
             let what = if i < d { format!("{}'", reduction.free[i]) } else { format!("{}''", reduction.shape) };
             return Err(GeneralExpansionError::BaseMotion(format!(
-                "the base motion (vx = vx0, the other free velocities 0, the shape at rest at its operating angle, \
-                 no torque) is not a relative equilibrium: {what} is not zero there{}",
+                "the base motion (vx = vx0, {}, the shape at rest at its operating angle, no torque) is not a \
+                 relative equilibrium: {what} is not zero there{}",
+                base_text(initial),
                 if vx0.is_none() { " (from rest it may be: expand at a point with vx0=0)" } else { "" }
             )));
         }
@@ -223,7 +217,7 @@ pub fn expand_general_torque_in<C: ExpansionCoeff>(
         let values = values_at(&z, k)?;
         let r: Vec<PoissonSeries<C>> =
             g.iter().map(|f| Ok(eval_shape(f, &values, k)?.coeff(k))).collect::<Result<_, GeneralExpansionError>>()?;
-        for (zi, next) in z.iter_mut().zip(flow.solve(&r)) {
+        for (zi, next) in z.iter_mut().zip(flow.solve_from(&r, &start(k))) {
             zi.push(next);
         }
         progress(k, n);

@@ -23,7 +23,9 @@ mod gait;
 mod gait_form;
 mod gait_form4;
 mod general_angle;
+mod general_drive;
 mod general_torque;
+mod initial;
 mod linear_flow;
 mod operating_angle;
 mod series;
@@ -47,9 +49,11 @@ pub use general_angle::{
     expand_general_gait_at, expand_general_gaits, GeneralExpansion, GeneralExpansionError, GeneralInput, ShapeMotion,
     VX0,
 };
+pub use general_drive::{expand_general, Drive};
 pub use general_torque::{
     expand_general_torque, expand_general_torque_at, expand_general_torque_gait, expand_general_torque_in,
 };
+pub use initial::InitialValues;
 pub use linear_flow::{LinearFlow, LinearFlowError};
 pub use operating_angle::OperatingAngle;
 pub use series::{

@@ -199,6 +199,26 @@ impl<C: ExpansionCoeff> LinearFlow<C> {
         z.into_iter().map(|c| c.unwrap_or_else(PoissonSeries::zero).map(ExpansionCoeff::tidy)).collect()
     }
 
+    /// z with ż = A z + r and z(0) = `start`: z = start + w, ẇ = A w + (r + A start), w(0) = 0.
+    pub fn solve_from(&self, r: &[PoissonSeries<C>], start: &[C]) -> Vec<PoissonSeries<C>> {
+        if start.iter().all(|c| c.is_zero()) {
+            return self.solve(r);
+        }
+        let forced: Vec<PoissonSeries<C>> = r
+            .iter()
+            .zip(&self.a)
+            .map(|(ri, row)| {
+                let push = row.iter().zip(start).fold(C::zero(), |acc, (a, c)| acc.add(&a.mul(c)));
+                ri.add(&PoissonSeries::constant(push))
+            })
+            .collect();
+        self.solve(&forced)
+            .into_iter()
+            .zip(start)
+            .map(|(w, c)| w.add(&PoissonSeries::constant(c.clone())).map(ExpansionCoeff::tidy))
+            .collect()
+    }
+
     /// ẏ = λ y + f with y(0) = 0: the particular solution less its start times e^{λt}.
     fn scalar(&self, f: &PoissonSeries<C>, lambda: &C, rate: Rate) -> PoissonSeries<C> {
         let y = f.solve_linear(lambda, &self.mu);
@@ -278,6 +298,28 @@ mod tests {
             vec![z.clone(), z.clone(), z],
         ];
         check(a, vec![PoissonSeries::zero(), PoissonSeries::sin(1), PoissonSeries::one()]);
+    }
+
+    #[test]
+    fn a_given_start_is_taken_and_the_equation_still_holds() {
+        // The 2x2 block with eigenvalues -1, -2, and the triangular one with a neutral direction.
+        for a in [
+            vec![vec![q(0, 1), q(1, 1)], vec![q(-2, 1), q(-3, 1)]],
+            vec![vec![q(0, 1), q(1, 1)], vec![q(0, 1), q(-2, 1)]],
+        ] {
+            let flow = LinearFlow::new(a.clone(), &names(2)).unwrap();
+            let r = vec![PoissonSeries::sin(1), PoissonSeries::one()];
+            let start = [q(1, 3), q(-5, 2)];
+            let z = flow.solve_from(&r, &start);
+            for (i, e) in residual(&flow, &a, &r, &z).iter().enumerate() {
+                assert!(e.is_zero(), "row {i}: {e}");
+            }
+            for (zi, c) in z.iter().zip(&start) {
+                assert_eq!(&zi.at_zero(), c);
+            }
+            // A zero start is the plain solve, term for term.
+            assert_eq!(flow.solve_from(&r, &[q(0, 1), q(0, 1)]), flow.solve(&r));
+        }
     }
 
     #[test]
