@@ -70,6 +70,24 @@ impl<C: Ring> EpsSeries<C> {
     pub fn map<D: Ring>(&self, f: impl Fn(&C) -> D) -> EpsSeries<D> {
         EpsSeries::new(self.coeffs.iter().map(f).collect(), self.order)
     }
+    /// The coefficient of ε^k in self · other, without the product's other coefficients (the
+    /// terms summed in the order [`Ring::mul`] sums them, so the value is the same).
+    pub fn product_coeff(&self, other: &Self, k: usize) -> C {
+        let mut out = C::zero();
+        if k > self.order.min(other.order) {
+            return out;
+        }
+        for (i, a) in self.coeffs.iter().enumerate().take(k + 1) {
+            if a.is_zero() {
+                continue;
+            }
+            let b = other.coeff(k - i);
+            if !b.is_zero() {
+                out = out.add(&a.mul(&b));
+            }
+        }
+        out
+    }
     /// Multiplies every coefficient by `c`.
     pub fn mul_coefficient(&self, c: &C) -> Self {
         self.map(|x| x.mul(c))

@@ -202,7 +202,7 @@ impl IntPolynomial {
     }
     /// The constant `c` over the same variables.
     pub fn constant_like(&self, c: BigInt) -> Self {
-        Self { vars: self.vars.clone(), terms: vec![(vec![0; self.vars.len()], c)] }
+        Self { vars: self.vars.clone(), terms: vec![(smallvec::smallvec![0; self.vars.len()], c)] }
     }
     pub fn max_norm(&self) -> BigInt {
         self.terms.iter().map(|(_, c)| c.abs()).max().unwrap_or_else(BigInt::zero)

@@ -19,7 +19,9 @@
 //! of the project — its representation (canonical sparse terms, Poisson keys) is what the
 //! expansion's speed depends on — and it needs only num-bigint/num-rational underneath, and
 //! rustc-hash for the hash maps keyed on our own monomials and polynomials (no chosen keys to
-//! resist, so a fast non-cryptographic hash; see the product kernel).
+//! resist, so a fast non-cryptographic hash; see the product kernel), and smallvec for a
+//! monomial's exponents (inline up to four variables, as in the paper's expansions: one
+//! heap allocation fewer per term; malloc and free were a third of the torque expansion's samples).
 //!
 //! ```
 //! use twistcar_algebra::RationalFunction;

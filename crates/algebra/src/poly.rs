@@ -9,7 +9,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 /// Exponents of one monomial, one per variable of the owning polynomial.
-pub(crate) type Exponents = Vec<u32>;
+pub(crate) type Exponents = smallvec::SmallVec<[u32; 4]>;
 
 /// Rewrites terms over `from` as terms over the sorted superset `to`, in descending lex order.
 pub(crate) fn embed_terms<C: Clone>(from: &[String], terms: &[(Exponents, C)], to: &[String]) -> Vec<(Exponents, C)> {
@@ -17,7 +17,7 @@ pub(crate) fn embed_terms<C: Clone>(from: &[String], terms: &[(Exponents, C)], t
     let mut out: Vec<(Exponents, C)> = terms
         .iter()
         .map(|(e, c)| {
-            let mut ne = vec![0; to.len()];
+            let mut ne: Exponents = smallvec::smallvec![0; to.len()];
             for (i, &k) in map.iter().enumerate() {
                 ne[k] = e[i];
             }
@@ -146,7 +146,7 @@ impl Polynomial {
         if c.is_zero() {
             Self::zero()
         } else {
-            Self { vars: empty_vars(), terms: vec![(vec![], c)] }
+            Self { vars: empty_vars(), terms: vec![(Exponents::new(), c)] }
         }
     }
     /// An integer constant.
@@ -155,7 +155,7 @@ impl Polynomial {
     }
     /// The variable `name`.
     pub fn var(name: &str) -> Self {
-        Self { vars: Arc::new(vec![name.to_string()]), terms: vec![(vec![1], Rational::one())] }
+        Self { vars: Arc::new(vec![name.to_string()]), terms: vec![(smallvec::smallvec![1], Rational::one())] }
     }
 
     /// Builds a polynomial from (variable → exponent) monomials and coefficients; merges like

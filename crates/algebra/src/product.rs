@@ -92,7 +92,7 @@ mod tests {
     use super::*;
 
     fn terms(list: &[(Vec<u32>, i128)]) -> Vec<(Exponents, BigInt)> {
-        list.iter().map(|(e, c)| (e.clone(), BigInt::from(*c))).collect()
+        list.iter().map(|(e, c)| (e.as_slice().into(), BigInt::from(*c))).collect()
     }
 
     /// The schoolbook product with nothing packed and big integers throughout.
@@ -147,7 +147,7 @@ mod tests {
                 let mut out: std::collections::BTreeMap<Exponents, BigInt> = Default::default();
                 for (e, c, size) in t {
                     let c = match size { 0 => c >> 80, 1 => c >> 27, _ => *c };
-                    *out.entry(e[..vars].to_vec()).or_default() += BigInt::from(c);
+                    *out.entry(e[..vars].into()).or_default() += BigInt::from(c);
                 }
                 out.into_iter().rev().filter(|(_, c)| !c.is_zero()).collect()
             };

@@ -348,9 +348,9 @@ pub fn expand_torque_in<C: ExpansionCoeff>(
         // are the forcing r_k from the lower orders.
         let (x, u, v) = (EpsSeries::new(xs.clone(), k), EpsSeries::new(us.clone(), k), EpsSeries::new(vs.clone(), k));
         let powers = x_powers(&x, k);
-        let rv = rate(&m.f, &powers, &u, &v, &tau).coeff(k);
-        let ru = rate(&m.g, &powers, &u, &v, &tau).coeff(k);
-        let rx = taylor_on(&m.h_u, &powers).mul(&u).coeff(k);
+        let rv = rate(&m.f, &powers, &u, &v, &tau, k);
+        let ru = rate(&m.g, &powers, &u, &v, &tau, k);
+        let rx = taylor_on(&m.h_u, &powers).product_coeff(&u, k);
         let (u_k, x_k) = modes.solve(&ru, &rx, mode);
         let (u_k, x_k) = (u_k.map(ExpansionCoeff::tidy), x_k.map(ExpansionCoeff::tidy));
         let v_rate = rv.add(&u_k.mul_coefficient(&a_vu)).add(&x_k.mul_coefficient(&a_vx));
@@ -461,18 +461,21 @@ fn taylor_on<C: ExpansionCoeff>(a: &[C], powers: &[SeriesOver<C>]) -> SeriesOver
     acc
 }
 
-/// p_v(x) v² + p_u(x) u² + p_uv(x) u v + p_τ(x) τ.
+/// The ε^k coefficient of p_v(x) v² + p_u(x) u² + p_uv(x) u v + p_τ(x) τ (the outer products
+/// form that coefficient alone: the orders below it are not needed).
 fn rate<C: ExpansionCoeff>(
     p: &[Vec<C>; 4],
     powers: &[SeriesOver<C>],
     u: &SeriesOver<C>,
     v: &SeriesOver<C>,
     tau: &SeriesOver<C>,
-) -> SeriesOver<C> {
+    k: usize,
+) -> PoissonSeries<C> {
     let on = |a: &[C]| taylor_on(a, powers);
     // p_v v² + (p_u u + p_uv v) u, one product fewer.
-    let quadratic = on(&p[0]).mul(&v.mul(v)).add(&on(&p[1]).mul(u).add(&on(&p[2]).mul(v)).mul(u));
-    tidy(&quadratic.add(&on(&p[3]).mul(tau)))
+    let quadratic =
+        on(&p[0]).product_coeff(&v.mul(v), k).add(&on(&p[1]).mul(u).add(&on(&p[2]).mul(v)).product_coeff(u, k));
+    quadratic.add(&on(&p[3]).product_coeff(tau, k)).map(ExpansionCoeff::tidy)
 }
 
 #[cfg(test)]
