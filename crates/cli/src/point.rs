@@ -6,44 +6,60 @@ use std::collections::HashMap;
 use twistcar_algebra::{input_window, Rational, RationalFunction};
 use twistcar_perturb::InitialValues;
 
-/// Parses `name=p/q,name=p/q` into exact values; `allowed` lists the names the command knows
-/// (with what they are, for the message).
-pub(crate) fn parse_point(flag: &str, text: &str, allowed: &[&str]) -> Result<HashMap<String, Rational>, CliError> {
-    let mut out = HashMap::new();
+/// Splits `NAME=VALUE,...` into trimmed (name, value) pairs, refusing an empty list, empty or
+/// nameless entries, entries without '=' and repeated names; `example` shows an entry.
+fn entries<'t>(flag: &str, text: &'t str, example: &str) -> Result<Vec<(&'t str, &'t str)>, CliError> {
     if text.trim().is_empty() {
-        return Err(CliError::usage(format!("--{flag} is empty: give NAME=VALUE entries, e.g. alpha=1/5")));
+        return Err(CliError::usage(format!("{flag} is empty: give NAME=VALUE entries, e.g. {example}")));
     }
+    let mut out: Vec<(&str, &str)> = Vec::new();
     for (k, raw) in text.split(',').enumerate() {
         let item = raw.trim();
         if item.is_empty() {
-            return Err(CliError::usage(format!("--{flag}: entry {} is empty (a stray comma?)", k + 1)));
+            return Err(CliError::usage(format!("{flag}: entry {} is empty (a stray comma?)", k + 1)));
         }
         let (name, value) = item.split_once('=').ok_or_else(|| {
-            CliError::usage(format!("--{flag}: '{}' must be NAME=VALUE, e.g. alpha=1/5", input_window(item, 1, 40)))
+            CliError::usage(format!("{flag}: '{}' must be NAME=VALUE, e.g. {example}", input_window(item, 1, 40)))
         })?;
         let (name, value) = (name.trim(), value.trim());
         if name.is_empty() {
-            return Err(CliError::usage(format!("--{flag}: entry {} has no name before '='", k + 1)));
+            return Err(CliError::usage(format!("{flag}: entry {} has no name before '='", k + 1)));
         }
+        if out.iter().any(|(n, _)| *n == name) {
+            return Err(CliError::usage(format!("{flag}: {name} is given twice")));
+        }
+        out.push((name, value));
+    }
+    Ok(out)
+}
+
+/// An entry's value as an exact expression, a syntax error shown where it is.
+fn expression(flag: &str, name: &str, value: &str) -> Result<RationalFunction, CliError> {
+    value.parse().map_err(|e: twistcar_algebra::ParseError| {
+        CliError::usage(format!("{flag}: value of {name}: {e} in \"{}\"", input_window(value, e.position, 40)))
+    })
+}
+
+/// Parses `name=p/q,name=p/q` into exact values; `allowed` lists the names the command knows
+/// (with what they are, for the message).
+pub(crate) fn parse_point(flag: &str, text: &str, allowed: &[&str]) -> Result<HashMap<String, Rational>, CliError> {
+    let flag = format!("--{flag}");
+    let mut out = HashMap::new();
+    for (name, value) in entries(&flag, text, "alpha=1/5")? {
         if !allowed.contains(&name) {
             return Err(CliError::usage(format!(
-                "--{flag}: unknown name '{}' (known here: {})",
+                "{flag}: unknown name '{}' (known here: {})",
                 input_window(name, 1, 40),
                 allowed.join(", ")
             )));
         }
-        let r: RationalFunction = value.parse().map_err(|e: twistcar_algebra::ParseError| {
-            CliError::usage(format!("--{flag}: value of {name}: {e} in \"{}\"", input_window(value, e.position, 40)))
-        })?;
-        let q = r.as_constant().ok_or_else(|| {
+        let q = expression(&flag, name, value)?.as_constant().ok_or_else(|| {
             CliError::usage(format!(
-                "--{flag}: value of {name} must be a number like 1/5, got '{}'",
+                "{flag}: value of {name} must be a number like 1/5, got '{}'",
                 input_window(value, 1, 40)
             ))
         })?;
-        if out.insert(name.to_string(), q).is_some() {
-            return Err(CliError::usage(format!("--{flag}: {name} is given twice")));
-        }
+        out.insert(name.to_string(), q);
     }
     Ok(out)
 }
@@ -54,29 +70,10 @@ pub(crate) fn parse_point(flag: &str, text: &str, allowed: &[&str]) -> Result<Ha
 /// knows the model's free velocities.
 pub(crate) fn parse_initial(text: &str) -> Result<(InitialValues, Vec<(String, String)>), CliError> {
     let flag = "--initial";
-    if text.trim().is_empty() {
-        return Err(CliError::usage(format!("{flag} is empty: give NAME=VALUE entries, e.g. thetadot=eps/3")));
-    }
     let mut values = InitialValues::none();
     let mut texts: Vec<(String, String)> = Vec::new();
-    for (k, raw) in text.split(',').enumerate() {
-        let item = raw.trim();
-        if item.is_empty() {
-            return Err(CliError::usage(format!("{flag}: entry {} is empty (a stray comma?)", k + 1)));
-        }
-        let (name, value) = item.split_once('=').ok_or_else(|| {
-            CliError::usage(format!("{flag}: '{}' must be NAME=VALUE, e.g. thetadot=eps/3", input_window(item, 1, 40)))
-        })?;
-        let (name, value) = (name.trim(), value.trim());
-        if name.is_empty() {
-            return Err(CliError::usage(format!("{flag}: entry {} has no name before '='", k + 1)));
-        }
-        if texts.iter().any(|(n, _)| n == name) {
-            return Err(CliError::usage(format!("{flag}: {name} is given twice")));
-        }
-        let r: RationalFunction = value.parse().map_err(|e: twistcar_algebra::ParseError| {
-            CliError::usage(format!("{flag}: value of {name}: {e} in \"{}\"", input_window(value, e.position, 40)))
-        })?;
+    for (name, value) in entries(flag, text, "thetadot=eps/3")? {
+        let r = expression(flag, name, value)?;
         let not_polynomial = || {
             CliError::usage(format!(
                 "{flag}: value of {name} must be a polynomial in eps with exact coefficients, like eps/3 or \
