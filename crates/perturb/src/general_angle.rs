@@ -456,9 +456,7 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
         })
         .collect();
     // The order-k solution starts at the ε^k part of the initial values.
-    let start = |k: usize| -> Vec<C> {
-        reduction.free.iter().map(|v| C::from_polynomial(Polynomial::constant(initial.coefficient(v, k)))).collect()
-    };
+    let start = |k: usize| -> Vec<C> { initial.start(&reduction.free, k).iter().map(C::from_rational).collect() };
     let constant = |c: &C| -> SeriesOver<C> { EpsSeries::new(vec![PoissonSeries::constant(c.clone())], n) };
     let mut p: Vec<Vec<PoissonSeries<C>>> = base.iter().map(|c| vec![PoissonSeries::constant(c.clone())]).collect();
     let p0: Vec<SeriesOver<C>> = base.iter().map(|c| constant(c).truncate(0)).collect();

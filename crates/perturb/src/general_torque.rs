@@ -141,17 +141,6 @@ pub fn expand_general_torque_in<C: ExpansionCoeff>(
             (p.clone(), value)
         })
         .collect();
-    // The order-k solution starts at the ε^k part of the initial values (z = (p, s − s0, ṡ)).
-    let start = |k: usize| -> Vec<C> {
-        let mut z: Vec<C> = reduction
-            .free
-            .iter()
-            .map(|v| C::from_rational_function(&RationalFunction::from_rational(&initial.coefficient(v, k))))
-            .collect();
-        z.push(C::zero());
-        z.push(C::from_rational_function(&RationalFunction::from_rational(&initial.coefficient(&rate, k))));
-        z
-    };
     // State z = (p_1..p_d, x = s − s0, w = ṡ) and ż = G(z, τ).
     let mut g: Vec<ShapeFunction> = system.rates.clone();
     g.push(ShapeFunction::var(PHIDOT));
@@ -177,9 +166,12 @@ pub fn expand_general_torque_in<C: ExpansionCoeff>(
         row.push(C::from_rational_function(&at_base(&f.partial(PHIDOT), s0, &base)?));
         a.push(row);
     }
+    // z = (p, s − s0, ṡ) by name; the order-k solution starts at the ε^k part of their initial
+    // values (the shape's offset is never given: it starts at s0).
     let mut names: Vec<String> = reduction.free.clone();
     names.push(reduction.shape.clone());
-    names.push(format!("{}dot", reduction.shape));
+    names.push(rate.clone());
+    let start = |k: usize| -> Vec<C> { initial.start(&names, k).iter().map(C::from_rational).collect() };
     let flow = LinearFlow::new(a, &names)
         .map_err(|e| GeneralExpansionError::BaseMotion(format!("{}: torque input: {e}", reduction.model_name)))?;
     let mu = flow.rates().clone();

@@ -39,6 +39,12 @@ impl InitialValues {
             .unwrap_or_else(|| rational(0, 1))
     }
 
+    /// The ε^k parts of the values of `names`, in that order (0 where not given): the start of the
+    /// order-k solution.
+    pub fn start(&self, names: &[String], k: usize) -> Vec<Rational> {
+        names.iter().map(|n| self.coefficient(n, k)).collect()
+    }
+
     /// The names given, in the order given.
     pub fn names(&self) -> impl Iterator<Item = &str> {
         self.entries.iter().map(|(n, _)| n.as_str())
