@@ -2,12 +2,11 @@
 //! an exact polynomial in eps, checked against `simulate --initial` started at that number.
 
 mod common;
-use common::{csv_column, json, ok, refused, series_value, simulated_csv};
+use common::{json, ok, refused, series_errors, series_value};
 
 const SLEIGH: &str = "ib=1/12,mp=1/4,b=1/2,r=1/4,vx0=1";
 
-/// The largest error of the series of each quantity against the simulation at t = 0.5, 1, ..., 4,
-/// at each amplitude.
+/// [`series_errors`] with `--initial <start(eps)>` added to each simulation.
 fn errors(
     doc: &serde_json::Value,
     simulate: &[&str],
@@ -15,23 +14,8 @@ fn errors(
     amplitudes: [f64; 2],
     start: &dyn Fn(f64) -> String,
 ) -> Vec<f64> {
-    amplitudes
-        .iter()
-        .map(|&eps| {
-            let initial = start(eps);
-            let mut input = simulate.to_vec();
-            input.extend(["--initial", &initial]);
-            let csv = simulated_csv(&input, eps, 4.0, 0.5);
-            let times = csv_column(&csv, "t");
-            quantities
-                .iter()
-                .flat_map(|q| {
-                    let simulated = csv_column(&csv, q);
-                    times.iter().zip(simulated).map(move |(&t, x)| (series_value(doc, q, eps, t) - x).abs())
-                })
-                .fold(0.0f64, f64::max)
-        })
-        .collect()
+    let columns: Vec<(&str, &str)> = quantities.iter().map(|q| (*q, *q)).collect();
+    series_errors(doc, simulate, &columns, amplitudes, &|eps| vec!["--initial".into(), start(eps)])
 }
 
 #[test]

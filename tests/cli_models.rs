@@ -166,10 +166,6 @@ fn model_runs_refuse_what_does_not_apply() {
             "--gait is a shape motion",
         ),
         (vec!["expand", "--torque", "phi = sin(t)"], "give --input torque"),
-        (
-            vec!["expand", "--model", "snakeboard", "--input", "torque", "--torque", "phi = sin(t)"],
-            "acts on the first shape, psi",
-        ),
         (vec!["expand", "--model", "twistcar-dissipative", "--order", "2"], "not a relative equilibrium"),
         // A partial point is refused before any work, naming what it leaves out.
         (vec!["expand", "--mode", "full"], "--mode applies to --input torque, and to models with damping"),

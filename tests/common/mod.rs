@@ -53,6 +53,35 @@ pub fn simulated_csv(input: &[&str], eps: f64, t_end: f64, dt: f64) -> String {
     ok(&args)
 }
 
+/// The largest error of each series (JSON name) against its simulated column (CSV name) at
+/// t = 0.5, 1, ..., 4, at each amplitude: `simulate` the vehicle and input flags, `extra(eps)`
+/// flags that depend on the amplitude.
+pub fn series_errors(
+    doc: &serde_json::Value,
+    simulate: &[&str],
+    quantities: &[(&str, &str)],
+    amplitudes: [f64; 2],
+    extra: &dyn Fn(f64) -> Vec<String>,
+) -> Vec<f64> {
+    amplitudes
+        .iter()
+        .map(|&eps| {
+            let flags = extra(eps);
+            let mut input = simulate.to_vec();
+            input.extend(flags.iter().map(String::as_str));
+            let csv = simulated_csv(&input, eps, 4.0, 0.5);
+            let times = csv_column(&csv, "t");
+            quantities
+                .iter()
+                .flat_map(|(q, column)| {
+                    let simulated = csv_column(&csv, column);
+                    times.iter().zip(simulated).map(move |(&t, x)| (series_value(doc, q, eps, t) - x).abs())
+                })
+                .fold(0.0f64, f64::max)
+        })
+        .collect()
+}
+
 /// The values of the column `name` of a `simulate --format csv` output.
 pub fn csv_column(csv: &str, name: &str) -> Vec<f64> {
     let mut lines = csv.lines();

@@ -171,12 +171,14 @@ pub struct ExpandArgs {
     /// about --phi0, the others about 0, and shapes without a gait are held there.
     #[arg(long, value_name = "SHAPE = G(t)")]
     gait: Vec<String>,
-    /// With --input torque: the torque's waveform on the first shape, tau = eps*g(t), in the
-    /// --gait syntax ("phi = sin(t) + 1/3*sin(3*t)"; "phi = square(7)" is the square wave through
-    /// harmonic 7, its truncation reported) [default: sin(t)]. Expanded through the general
-    /// reduction, so a point names vx0, also for the twistcar.
+    /// With --input torque: a torque's waveform on a shape, tau = eps*g(t), in the --gait syntax
+    /// ("phi = sin(t) + 1/3*sin(3*t)"; "phi = square(7)" is the square wave through harmonic 7,
+    /// its truncation reported) [default: sin(t) on the first shape]. Repeat it for torques on
+    /// several shapes, one each ("psi = cos(t)" "phi = sin(t)"); shapes without one are held at
+    /// their operating angle. Expanded through the general reduction, so a point names vx0, also
+    /// for the twistcar.
     #[arg(long, value_name = "SHAPE = G(t)")]
-    torque: Option<String>,
+    torque: Vec<String>,
     /// Initial values of the free velocities other than vx (vx(0) is vx0), and under --input torque
     /// of the shape's rate, each an exact polynomial in eps: "thetadot=eps/3" starts the sleigh
     /// turning at eps/3 (the simulation's --initial thetadot=<that number>). An eps^0 part moves
@@ -361,8 +363,12 @@ pub(crate) fn general_expansion(
     // cost is the symbolic one.
     let whole = at.filter(|p| model.parameters.iter().all(|n| p.contains_key(n)));
     let kind = match (&input, whole) {
-        (GeneralMotion::Torque | GeneralMotion::TorqueGait(_), Some(_)) => ExpansionKind::GeneralTorqueAtPoint,
-        (GeneralMotion::Torque | GeneralMotion::TorqueGait(_), None) => ExpansionKind::GeneralTorqueSymbolic,
+        (GeneralMotion::Torque | GeneralMotion::TorqueGait(_) | GeneralMotion::Torques(_), Some(_)) => {
+            ExpansionKind::GeneralTorqueAtPoint
+        }
+        (GeneralMotion::Torque | GeneralMotion::TorqueGait(_) | GeneralMotion::Torques(_), None) => {
+            ExpansionKind::GeneralTorqueSymbolic
+        }
         (GeneralMotion::Gaits(_), None) if reduction.free.len() > 1 => ExpansionKind::GeneralSymbolicTwoMomenta,
         (GeneralMotion::Gaits(_), _) => ExpansionKind::Angle,
         (GeneralMotion::Gait(_), None) if reduction.free.len() > 1 => ExpansionKind::GeneralSymbolicTwoMomenta,
@@ -381,6 +387,10 @@ pub(crate) fn general_expansion(
             moving = about(twistcar_model::reduce_general_moving(model).map_err(|e| CliError::usage(e.to_string()))?)?;
             (&moving, Drive::Gaits(gaits))
         }
+        GeneralMotion::Torques(torques) => {
+            moving = about(twistcar_model::reduce_general_moving(model).map_err(|e| CliError::usage(e.to_string()))?)?;
+            (&moving, Drive::Torques(torques))
+        }
     };
     let e = twistcar_perturb::expand_general(reduction, c, drive, order, at, initial, &mut tick).map_err(model_error);
     progress.finish();
@@ -398,6 +408,8 @@ pub(crate) enum GeneralMotion<'a> {
     Torque,
     /// τ = ε g(t), g the gait's waveform, on the first shape.
     TorqueGait(&'a twistcar_perturb::Gait),
+    /// Torques on several shapes, one waveform each (the others held).
+    Torques(&'a [twistcar_perturb::Gait]),
 }
 
 /// Computes the twistcar's angle expansion with progress on a terminal.
@@ -492,8 +504,8 @@ struct Computed<'a> {
     gaits: &'a [twistcar_perturb::Gait],
     /// The general reduction under torque input, and which solution is kept.
     general_torque: Option<TorqueMode>,
-    /// The torque's waveform, where it is not sin t.
-    torque_gait: Option<&'a twistcar_perturb::Gait>,
+    /// The torques' waveforms, where they are not sin t on the first shape.
+    torque_gaits: &'a [twistcar_perturb::Gait],
     /// The general reduction's momentum variables (named in the JSON).
     momenta: Option<&'a [String]>,
     /// The initial values given (name, polynomial in eps).
@@ -592,7 +604,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
     };
     let model_name = crate::gait_arg::model_for(
         args.model.as_deref(),
-        !args.gait.is_empty() || args.torque.is_some() || turning || args.initial.is_some(),
+        !args.gait.is_empty() || !args.torque.is_empty() || turning || args.initial.is_some(),
     );
     let model = model_name.map(crate::model_arg::load_model).transpose()?;
     if args.input == InputKind::Torque && !args.gait.is_empty() {
@@ -600,15 +612,15 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             "--gait is a shape motion: it applies to --input angle (--torque gives a torque's)",
         ));
     }
-    if args.input != InputKind::Torque && args.torque.is_some() {
+    if args.input != InputKind::Torque && !args.torque.is_empty() {
         return Err(CliError::usage("--torque is the torque input's waveform: give --input torque"));
     }
-    let (gaits, torque_gait) = crate::gait_arg::shape_inputs(model.as_ref(), &args.gait, args.torque.as_ref())?;
+    let (gaits, torques) = crate::gait_arg::shape_inputs(model.as_ref(), &args.gait, &args.torque)?;
     // Models the paper's reduction takes (one shape, two constraints, no damping) keep its v0;
     // every other model, and every gait or torque waveform, goes through the general reduction,
     // from its initial forward speed vx0.
     let general = model.as_ref().filter(|m| {
-        !gaits.is_empty() || torque_gait.is_some() || turning || args.initial.is_some() || m.to_body_frame().is_err()
+        !gaits.is_empty() || !torques.is_empty() || turning || args.initial.is_some() || m.to_body_frame().is_err()
     });
     if args.input == InputKind::Angle && args.mode != ModeArg::Steady && general.is_none() {
         return Err(CliError::usage(
@@ -636,7 +648,11 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
     };
     if let Some(m) = general {
         let motion = match (args.input, crate::gait_arg::first_shape_gait(&gaits, &m.shapes)) {
-            (InputKind::Torque, _) => torque_gait.as_ref().map_or(GeneralMotion::Torque, GeneralMotion::TorqueGait),
+            (InputKind::Torque, _) => match crate::gait_arg::first_shape_gait(&torques, &m.shapes) {
+                Some(g) => GeneralMotion::TorqueGait(g),
+                None if torques.is_empty() => GeneralMotion::Torque,
+                None => GeneralMotion::Torques(&torques),
+            },
             (InputKind::Angle, Some(g)) => GeneralMotion::Gait(Some(g)),
             (InputKind::Angle, None) if gaits.is_empty() => GeneralMotion::Gait(None),
             (InputKind::Angle, None) => GeneralMotion::Gaits(&gaits),
@@ -659,7 +675,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             basis_rates: (args.mode == ModeArg::Full && expansion.has_transients()).then_some(&expansion.rates),
             gaits: &gaits,
             general_torque: (args.input == InputKind::Torque).then(|| args.mode.torque_mode()),
-            torque_gait: torque_gait.as_ref(),
+            torque_gaits: &torques,
             momenta: Some(&expansion.momenta),
             initial: &initial_texts,
         };
@@ -700,7 +716,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                 basis_rates: None,
                 gaits: &[],
                 general_torque: None,
-                torque_gait: None,
+                torque_gaits: &[],
                 momenta: None,
                 initial: &[],
             }
@@ -729,7 +745,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
                 basis_rates: None,
                 gaits: &[],
                 general_torque: None,
-                torque_gait: None,
+                torque_gaits: &[],
                 momenta: None,
                 initial: &[],
             }
@@ -801,15 +817,20 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                 );
             }
             let truncation: Vec<serde_json::Value> =
-                e.gaits.iter().chain(e.torque_gait).flat_map(|g| truncation_json(g, e.gaits.len() > 1)).collect();
+                e.gaits.iter().chain(e.torque_gaits).flat_map(|g| truncation_json(g, e.gaits.len() > 1)).collect();
             if !truncation.is_empty() {
                 doc["truncation"] = serde_json::Value::Array(truncation);
             }
             if let Some(mode) = e.general_torque {
                 doc["mode"] = serde_json::json!(mode.name());
             }
-            if let Some(g) = e.torque_gait {
-                doc["torque"] = serde_json::json!({ g.shape.clone(): twistcar_perturb::waveform_text(&g.waveform) });
+            if !e.torque_gaits.is_empty() {
+                doc["torque"] = serde_json::Value::Object(
+                    e.torque_gaits
+                        .iter()
+                        .map(|g| (g.shape.clone(), serde_json::json!(twistcar_perturb::waveform_text(&g.waveform))))
+                        .collect(),
+                );
             }
             if let Some((l, mode)) = e.torque {
                 doc["mode"] = serde_json::json!(mode.name());
@@ -835,36 +856,75 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                         exact => exact.to_string(),
                     };
                     let mut h = match (e.gaits, e.general_torque) {
-                        (_, Some(mode)) => format!(
-                            "# {}, torque tau = eps*{} on the shape about {first} = {}, {} solution, through eps^{}; x[k] is the coefficient of eps^k\n",
-                            e.model,
-                            e.torque_gait.map_or("sin(t)".to_string(), |g| format!("({})", twistcar_perturb::waveform_text(&g.waveform))),
-                            s0,
-                            mode.name(),
-                            e.order
-                        ) + &e.torque_gait.map_or(String::new(), truncation_lines),
+                        (_, Some(mode)) => {
+                            (if e.torque_gaits.len() <= 1 && e.torque_gaits.iter().all(|g| g.shape == first) {
+                                format!(
+                                "# {}, torque tau = eps*{} on the shape about {first} = {}, {} solution, through eps^{}; x[k] is the coefficient of eps^k\n",
+                                e.model,
+                                e.torque_gaits.first().map_or("sin(t)".to_string(), |g| format!("({})", twistcar_perturb::waveform_text(&g.waveform))),
+                                s0,
+                                mode.name(),
+                                e.order
+                            )
+                            } else {
+                                let torques: Vec<String> = e
+                                    .torque_gaits
+                                    .iter()
+                                    .map(|g| {
+                                        let name = if g.shape == first {
+                                            "tau".to_string()
+                                        } else {
+                                            format!("tau_{}", g.shape)
+                                        };
+                                        format!(
+                                            "{name} = eps*({}) on {}",
+                                            twistcar_perturb::waveform_text(&g.waveform),
+                                            g.shape
+                                        )
+                                    })
+                                    .collect();
+                                format!(
+                                    "# {}, torques {}, about {first} = {} and the other shapes' 0 (shapes without a torque held there), {} solution, through eps^{}; x[k] is the coefficient of eps^k\n",
+                                    e.model,
+                                    torques.join(", "),
+                                    s0,
+                                    mode.name(),
+                                    e.order
+                                )
+                            }) + &e.torque_gaits.iter().map(truncation_lines).collect::<String>()
+                        }
                         ([], None) => format!(
                             "# {}, {} = {} + eps*sin(t), through eps^{}; x[k] is the coefficient of eps^k\n",
                             e.model,
                             // The paper's wording for its phi (its outputs unchanged); other shapes by name.
-                            if first == "phi" { "steering angle phi".to_string() } else { format!("driven shape {first}") },
+                            if first == "phi" {
+                                "steering angle phi".to_string()
+                            } else {
+                                format!("driven shape {first}")
+                            },
                             s0,
                             e.order
                         ),
-                        ([g], None) if g.shape == first => format!(
+                        ([g], None) if g.shape == first => {
+                            format!(
                             "# {}, driven shape {} = {} + eps*({}), through eps^{}; x[k] is the coefficient of eps^k\n",
                             e.model,
                             g.shape,
                             s0,
                             twistcar_perturb::waveform_text(&g.waveform),
                             e.order
-                        ) + &truncation_lines(g),
+                        ) + &truncation_lines(g)
+                        }
                         (gaits, None) => {
                             let motions: Vec<String> = gaits
                                 .iter()
                                 .map(|g| {
                                     let s0 = if g.shape == first { s0.clone() } else { "0".into() };
-                                    format!("{} = {s0} + eps*({})", g.shape, twistcar_perturb::waveform_text(&g.waveform))
+                                    format!(
+                                        "{} = {s0} + eps*({})",
+                                        g.shape,
+                                        twistcar_perturb::waveform_text(&g.waveform)
+                                    )
                                 })
                                 .collect();
                             format!(

@@ -22,28 +22,29 @@ pub(crate) fn parse_gaits(texts: &[String], shapes: &[String]) -> Result<Vec<Gai
     Ok(gaits)
 }
 
-/// `--torque`: a torque waveform on the first shape, in the `--gait` syntax.
-pub(crate) fn parse_torque(text: &str, shapes: &[String]) -> Result<Gait, CliError> {
-    let g = Gait::parse(text, shapes).map_err(|e| CliError::usage(format!("--torque: {e}")))?;
-    if g.shape != shapes[0] {
-        return Err(CliError::usage(format!(
-            "--torque: the torque input acts on the first shape, {}, not on {}",
-            shapes[0], g.shape
-        )));
+/// The repeated `--torque` flags: torque waveforms in the `--gait` syntax, at most one per shape.
+pub(crate) fn parse_torques(texts: &[String], shapes: &[String]) -> Result<Vec<Gait>, CliError> {
+    let mut torques: Vec<Gait> = Vec::new();
+    for text in texts {
+        let g = Gait::parse(text, shapes).map_err(|e| CliError::usage(format!("--torque: {e}")))?;
+        if torques.iter().any(|h| h.shape == g.shape) {
+            return Err(CliError::usage(format!("--torque: two torques on {}: give one per shape", g.shape)));
+        }
+        torques.push(g);
     }
-    Ok(g)
+    Ok(torques)
 }
 
-/// The repeated `--gait` flags and the `--torque` flag read against the loaded model (none
-/// without one): the shapes' gaits and the torque's waveform.
+/// The repeated `--gait` and `--torque` flags read against the loaded model (none without one):
+/// the shapes' gaits and the torques' waveforms.
 pub(crate) fn shape_inputs(
     model: Option<&twistcar_model::ModelFile>,
     gaits: &[String],
-    torque: Option<&String>,
-) -> Result<(Vec<Gait>, Option<Gait>), CliError> {
+    torques: &[String],
+) -> Result<(Vec<Gait>, Vec<Gait>), CliError> {
     match model {
-        Some(m) => Ok((parse_gaits(gaits, &m.shapes)?, torque.map(|t| parse_torque(t, &m.shapes)).transpose()?)),
-        None => Ok((Vec::new(), None)),
+        Some(m) => Ok((parse_gaits(gaits, &m.shapes)?, parse_torques(torques, &m.shapes)?)),
+        None => Ok((Vec::new(), Vec::new())),
     }
 }
 

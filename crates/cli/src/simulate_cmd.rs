@@ -84,10 +84,12 @@ pub struct SimulateArgs {
     /// shapes of a model, one gait each; shapes without one are held at C (the first) or 0.
     #[arg(long, value_name = "SHAPE = G(t)", conflicts_with_all = ["harmonics", "waveform", "phase"])]
     pub(crate) gait: Vec<String>,
-    /// Torque input as a waveform on the first shape, in the --gait syntax: tau = A*g(omega t),
-    /// A the --amplitude (eps), e.g. "phi = sin(t) + 1/3*sin(3*t)".
+    /// Torque input as a waveform on a shape, in the --gait syntax: tau = A*g(omega t), A the
+    /// --amplitude (eps), e.g. "phi = sin(t) + 1/3*sin(3*t)". Repeat it for torques on several
+    /// shapes of a model, one each. Under torque input the shapes without a torque are held (the
+    /// first at --phi-initial, the others at 0), as `expand --input torque` holds them.
     #[arg(long, value_name = "SHAPE = G(t)", conflicts_with_all = ["harmonics", "waveform", "phase", "gait"])]
-    pub(crate) torque: Option<String>,
+    pub(crate) torque: Vec<String>,
     /// Mass at p (kg), > 0.
     #[arg(long, default_value_t = Vehicle::NOMINAL.m, allow_negative_numbers = true)]
     pub(crate) m: f64,
@@ -196,7 +198,7 @@ impl SimulateArgs {
         check("l1", self.l1, self.l1 > 0.0, "need l1 > 0 (m); l1 = 0 (beta = 0) makes the system singular")?;
         check("l2", self.l2, self.l2 >= 0.0, "need l2 >= 0 (m)")?;
         check("l3", self.l3, self.l3 > 0.0, "need l3 > 0 (m)")?;
-        let (signals, options) = self.input_and_options(&["phi".to_string()])?;
+        let (signals, _, options) = self.input_and_options(&["phi".to_string()])?;
         let signal = signals.into_iter().next().unwrap_or_else(|| InputSignal::constant(self.offset));
         let (phi_initial, phidot_initial) = (self.phi_initial.unwrap_or(0.0), self.phidot_initial.unwrap_or(0.0));
         let actuation = match self.input {
@@ -219,7 +221,7 @@ impl SimulateArgs {
     pub(crate) fn input_and_options(
         &self,
         shapes: &[String],
-    ) -> Result<(Vec<InputSignal>, IntegratorOptions), CliError> {
+    ) -> Result<(Vec<InputSignal>, Vec<bool>, IntegratorOptions), CliError> {
         check("omega", self.omega, self.omega > 0.0, "need omega > 0 (rad/s)")?;
         check("t-end", self.t_end, self.t_end > 0.0, "need t-end > 0 (s)")?;
         check("rtol", self.rtol, (1e-15..=1e-1).contains(&self.rtol), "need 1e-15 <= rtol <= 0.1")?;
@@ -291,12 +293,22 @@ impl SimulateArgs {
             }
             signal = signals.remove(0);
         }
-        if let Some(text) = &self.torque {
+        // Under torque input, which shapes carry a torque (the first unless --torque says).
+        let mut torqued: Vec<bool> = (0..shapes.len()).map(|i| i == 0 && self.input == InputKind::Torque).collect();
+        if !self.torque.is_empty() {
             if self.input != InputKind::Torque {
                 return Err(CliError::usage("--torque is the torque input's waveform: give --input torque"));
             }
-            let g = crate::gait_arg::parse_torque(text, shapes)?;
-            signal = twistcar_verify::gait_signal(&g, 0.0, amplitude, self.omega);
+            let torques = crate::gait_arg::parse_torques(&self.torque, shapes)?;
+            for (i, shape) in shapes.iter().enumerate() {
+                let g = torques.iter().find(|g| &g.shape == shape);
+                torqued[i] = g.is_some();
+                signals.push(match g {
+                    Some(g) => twistcar_verify::gait_signal(g, 0.0, amplitude, self.omega),
+                    None => InputSignal::constant(0.0),
+                });
+            }
+            signal = signals.remove(0);
         }
         if let Some(h) = &self.harmonics {
             match &mut signal.shape {
@@ -310,7 +322,7 @@ impl SimulateArgs {
             IntegratorOptions { rtol: self.rtol, atol: self.atol, max_steps: self.max_steps, ..Default::default() };
         // The first shape's signal, then the others': from their gaits, or held at 0.
         let others = if signals.is_empty() { vec![InputSignal::constant(0.0); shapes.len() - 1] } else { signals };
-        Ok((std::iter::once(signal).chain(others).collect(), options))
+        Ok((std::iter::once(signal).chain(others).collect(), torqued, options))
     }
 }
 

@@ -11,7 +11,7 @@ use std::collections::{BTreeMap, HashMap};
 use std::io::Write;
 use twistcar_algebra::{Rational, ToF64};
 use twistcar_numeric::{
-    output, simulate_matrix_vehicle, InputSignal, MatrixRunSpec, MatrixSample, MatrixVehicle, ShapeInput,
+    output, simulate_matrix_vehicle, InputSignal, MatrixRunSpec, MatrixSample, MatrixVehicle, ShapeDrive, ShapeInput,
 };
 use twistcar_verify::FileVehicle;
 
@@ -71,10 +71,9 @@ pub(crate) fn simulate_model(args: &SimulateArgs, model_arg: &str, out: &mut dyn
     let model = load_model(model_arg)?;
     let values = parameters(&model, args.param.as_deref())?;
     let vehicle = FileVehicle::new(&model, &values).map_err(|e| CliError::usage(e.to_string()))?;
-    let (signals, options) = args.input_and_options(&model.shapes)?;
+    let (signals, torqued, options) = args.input_and_options(&model.shapes)?;
     let signal = signals[0].clone();
     let k = vehicle.shape_count();
-    let rest = |c: f64| std::iter::repeat_with(move || InputSignal::constant(c)).take(k - 1);
     let velocity_names = model.velocity_names();
     let mut velocities_initial = Vec::new();
     if let Some(text) = &args.initial {
@@ -105,10 +104,25 @@ pub(crate) fn simulate_model(args: &SimulateArgs, model_arg: &str, out: &mut dyn
                 rates_initial[i - 3] = *x;
             }
             velocities_initial.retain(|(i, _)| *i < 3);
-            ShapeInput::Torques {
-                torques: std::iter::once(signal.clone()).chain(rest(0.0)).collect(),
-                shapes_initial,
-                rates_initial,
+            // A held shape stays where it starts, at rest.
+            if let Some(l) = (0..k).find(|&l| !torqued[l] && rates_initial[l] != 0.0) {
+                let flag =
+                    if l == 0 { "--phidot-initial".to_string() } else { format!("--initial {}dot", model.shapes[l]) };
+                return Err(CliError::usage(format!(
+                    "{flag}: {} carries no torque, so it is held (give it a --torque to let it move)",
+                    model.shapes[l]
+                )));
+            }
+            if torqued.iter().all(|&t| t) {
+                ShapeInput::Torques { torques: signals.clone(), shapes_initial, rates_initial }
+            } else {
+                let drives = (0..k)
+                    .map(|l| match torqued[l] {
+                        true => ShapeDrive::Torque(signals[l].clone()),
+                        false => ShapeDrive::Angle(InputSignal::constant(shapes_initial[l])),
+                    })
+                    .collect();
+                ShapeInput::Mixed { drives, shapes_initial, rates_initial }
             }
         }
     };

@@ -47,10 +47,12 @@ pub struct VerifyArgs {
     /// shapes, one gait each (the others held at their operating angle).
     #[arg(long, value_name = "SHAPE = G(t)")]
     gait: Vec<String>,
-    /// With --input torque: the torque's waveform on the first shape, tau = eps*g(t), in the
-    /// --gait syntax; through the general reduction (the twistcar's file unless --model is given).
+    /// With --input torque: a torque's waveform on a shape, tau = eps*g(t), in the --gait syntax
+    /// [default: sin(t) on the first shape]. Repeat it for torques on several shapes, one each;
+    /// shapes without one are held at their operating angle, in the series and the simulation.
+    /// Through the general reduction (the twistcar's file unless --model is given).
     #[arg(long, value_name = "SHAPE = G(t)")]
-    torque: Option<String>,
+    torque: Vec<String>,
     /// Which input.
     #[arg(long, value_enum, default_value_t = crate::expand_cmd::InputKind::Angle)]
     input: crate::expand_cmd::InputKind,
@@ -170,10 +172,10 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
             crate::number_text(t_end)
         )));
     }
-    if args.torque.is_some() && !torque {
+    if !args.torque.is_empty() && !torque {
         return Err(CliError::usage("--torque is the torque input's waveform: give --input torque"));
     }
-    if args.at.is_some() && args.model.is_none() && args.gait.is_empty() && args.torque.is_none() && straight.is_some()
+    if args.at.is_some() && args.model.is_none() && args.gait.is_empty() && args.torque.is_empty() && straight.is_some()
     {
         return Err(CliError::usage(
             "--at names points of a model: give --model (or --gait, or a --phi0 other than 0 and pi)",
@@ -184,16 +186,16 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     }
     let model = crate::gait_arg::model_for(
         args.model.as_deref(),
-        !args.gait.is_empty() || args.torque.is_some() || straight.is_none(),
+        !args.gait.is_empty() || !args.torque.is_empty() || straight.is_none(),
     )
     .map(crate::model_arg::load_model)
     .transpose()?;
-    let (gaits, torque_gait) = crate::gait_arg::shape_inputs(model.as_ref(), &args.gait, args.torque.as_ref())?;
+    let (gaits, torques) = crate::gait_arg::shape_inputs(model.as_ref(), &args.gait, &args.torque)?;
     // The paper's reduction where it applies (its v0 in the points), else the general one (vx0);
     // a gait or a torque waveform always takes the general one.
     let paper = model
         .as_ref()
-        .filter(|m| gaits.is_empty() && torque_gait.is_none() && straight.is_some() && m.to_body_frame().is_ok());
+        .filter(|m| gaits.is_empty() && torques.is_empty() && straight.is_some() && m.to_body_frame().is_ok());
     let reduced = match paper {
         Some(m) => Some(crate::model_arg::reduced(m)?),
         None => None,
@@ -216,7 +218,7 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let report = if let (Some(m), Some(points), Some(r)) = (&model, &model_points, reduction) {
         let sine = twistcar_perturb::Gait::sine(&m.shapes[0]);
         let input = match (torque, crate::gait_arg::first_shape_gait(&gaits, &m.shapes)) {
-            (true, _) => twistcar_verify::ModelInput::Torque(mode, torque_gait.as_ref()),
+            (true, _) => twistcar_verify::ModelInput::Torque(mode, &torques),
             (false, Some(g)) => twistcar_verify::ModelInput::Gait(g),
             (false, None) if gaits.is_empty() => twistcar_verify::ModelInput::Gait(&sine),
             (false, None) => twistcar_verify::ModelInput::Gaits(&gaits),

@@ -53,10 +53,11 @@ pub struct GeneralReduction {
     /// The product of the elimination's pivots: where it vanishes, the constraints do not
     /// determine the body velocity.
     pub pivots: ShapeFunction,
-    /// The torque on the first shape the motion needs, τ = kᵀ(M v̇ + B + D v) with
-    /// k = ∂v/∂ṡ = (K, 1, 0, …) (W k = 0, so the multipliers drop out) and ṗ from `rates`: a
-    /// function of the shapes, their rates and accelerations, and the momenta.
-    pub torque: ShapeFunction,
+    /// The torque on each shape (the first, then [`GeneralReduction::others`] in order) the
+    /// motion needs, τ_j = k_jᵀ(M v̇ + B + D v) with k_j = ∂v/∂ṡ_j = (K_j, e_j) (W k_j = 0, so
+    /// the multipliers drop out) and ṗ from `rates`: functions of the shapes, their rates and
+    /// accelerations, and the momenta.
+    pub torques: Vec<ShapeFunction>,
 }
 
 /// The names a shape's angle, rate and acceleration take in a reduction's expressions:
@@ -79,6 +80,11 @@ fn other_shape_names(shape: &str, index: usize) -> [String; 4] {
 }
 
 impl GeneralReduction {
+    /// The torque on the first shape ([`GeneralReduction::torques`]).
+    pub fn torque(&self) -> &ShapeFunction {
+        &self.torques[0]
+    }
+
     /// The reduction with the model's parameters given values (exact constants, for expanding at
     /// one parameter point).
     pub fn at_parameters(
@@ -118,6 +124,8 @@ impl GeneralReduction {
         others: Vec<(String, [String; 4])>,
         f: impl Fn(&ShapeFunction) -> Result<ShapeFunction, twistcar_algebra::AlgebraError>,
     ) -> Result<Self, twistcar_algebra::AlgebraError> {
+        // Held shapes leave the list with their names (their torques would be holding torques).
+        let torques = self.torques[..1 + others.len()].iter().map(&f).collect::<Result<_, _>>()?;
         Ok(Self {
             model_name: self.model_name.clone(),
             shape: self.shape.clone(),
@@ -126,7 +134,7 @@ impl GeneralReduction {
             body: [f(&self.body[0])?, f(&self.body[1])?, f(&self.body[2])?],
             rates: self.rates.iter().map(&f).collect::<Result<_, _>>()?,
             pivots: f(&self.pivots)?,
-            torque: f(&self.torque)?,
+            torques,
         })
     }
 }
@@ -264,7 +272,7 @@ pub fn reduce_general_moving(model: &ModelFile) -> Result<GeneralReduction, Gene
     }
     let (b_used, _) = model.velocity_terms_used();
     let mut b_body = Vec::new();
-    for b in &b_used[..4] {
+    for b in &b_used {
         // The shapes' trig variables first, then the velocities all at once (through names no
         // file can use: a velocity's value may contain another velocity's name, e.g. `phidot`).
         let mut r = rename(b)?.rf().clone();
@@ -290,7 +298,6 @@ pub fn reduce_general_moving(model: &ModelFile) -> Result<GeneralReduction, Gene
     // ∂ξ/∂s ṡ + K s̈: the body acceleration without the N ṗ part.
     let k_cols: Vec<Vec<ShapeFunction>> =
         rate_names.iter().map(|r| (0..3).map(|i| body[i].partial(r)).collect()).collect();
-    let k_col = k_cols[0].clone();
     let xi_dot_rest: Vec<ShapeFunction> = (0..3)
         .map(|i| {
             let mut acc = time_derivative(&body[i]);
@@ -336,8 +343,8 @@ pub fn reduce_general_moving(model: &ModelFile) -> Result<GeneralReduction, Gene
         }
         _ => return Err(fail("no constraints: the body moves freely (nothing to reduce)".into())),
     };
-    // The driven shape's torque: the body rows projected on K, plus the shape's own row, with
-    // the body acceleration N ṗ + (∂ξ/∂s ṡ + K s̈) in full.
+    // Each shape's torque: the body rows projected on its K column, plus the shape's own row,
+    // with the body acceleration N ṗ + (∂ξ/∂s ṡ + K s̈) in full.
     let mut xi_dot = xi_dot_rest.clone();
     for (cols, rate) in n_cols.iter().zip(&rates) {
         for (x, c) in xi_dot.iter_mut().zip(cols) {
@@ -347,12 +354,22 @@ pub fn reduce_general_moving(model: &ModelFile) -> Result<GeneralReduction, Gene
     let mut v_dot: Vec<ShapeFunction> = xi_dot;
     v_dot.extend(shape_accelerations.iter().cloned());
     let row_force = |r: usize| dot(&mass[r], &v_dot).add(&b_body[r]).add(&dot(&damping[r], &v));
-    let mut torque = row_force(3);
-    for (r, k) in k_col.iter().enumerate() {
-        if !k.is_zero() {
-            torque = torque.add(&k.mul(&row_force(r)));
-        }
-    }
+    // A body row's force only where some shape's K column reaches it.
+    let body_forces: Vec<Option<ShapeFunction>> =
+        (0..3).map(|r| k_cols.iter().any(|k| !k[r].is_zero()).then(|| row_force(r))).collect();
+    let torques: Vec<ShapeFunction> = k_cols
+        .iter()
+        .enumerate()
+        .map(|(j, k)| {
+            let mut torque = row_force(3 + j);
+            for (force, k) in body_forces.iter().zip(k) {
+                if let (Some(force), false) = (force, k.is_zero()) {
+                    torque = torque.add(&k.mul(force));
+                }
+            }
+            torque
+        })
+        .collect();
     let [b0, b1, b2] = [body[0].clone(), body[1].clone(), body[2].clone()];
     Ok(GeneralReduction {
         model_name: model.name.clone(),
@@ -362,6 +379,6 @@ pub fn reduce_general_moving(model: &ModelFile) -> Result<GeneralReduction, Gene
         body: [b0, b1, b2],
         rates,
         pivots,
-        torque,
+        torques,
     })
 }

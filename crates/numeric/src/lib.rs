@@ -39,8 +39,8 @@ pub use input::{Harmonic, InputSignal, Shape};
 pub use integrator::{
     integrate, integrate_streaming, DenseStep, IntegrationError, IntegratorOptions, OdeSystem, Stats, Trajectory,
 };
-pub use matrix_simulation::{simulate_matrix_vehicle, MatrixRun, MatrixRunSpec, MatrixSample, ShapeInput};
-pub use matrix_vehicle::{MatrixVehicle, ShapeForcing, VehicleMatrices};
+pub use matrix_simulation::{simulate_matrix_vehicle, MatrixRun, MatrixRunSpec, MatrixSample, ShapeDrive, ShapeInput};
+pub use matrix_vehicle::{MatrixVehicle, ShapeForcing, ShapeValue, VehicleMatrices};
 pub use quadratic::{maximize_on_family, maximize_quadratic, ConstrainedMaximum, QuadraticError};
 pub use simulation::{
     least_squares_slope, simulate, simulate_samples, Actuation, Sample, SampledRun, Simulation, SimulationError,

@@ -3,7 +3,9 @@
 
 use crate::input::InputSignal;
 use crate::integrator::{integrate_streaming, IntegratorOptions, OdeSystem, Stats};
-use crate::matrix_vehicle::{accelerations, consistent_velocity, constraint_residual, MatrixVehicle, ShapeForcing};
+use crate::matrix_vehicle::{
+    accelerations, consistent_velocity, constraint_residual, MatrixVehicle, ShapeForcing, ShapeValue,
+};
 use crate::simulation::SimulationError;
 use nalgebra::DVector;
 
@@ -21,6 +23,33 @@ pub enum ShapeInput {
         /// ṡ(0).
         rates_initial: Vec<f64>,
     },
+    /// Some shapes driven by torques, the others' angles prescribed (e.g. held: a constant).
+    Mixed {
+        /// Each shape's drive.
+        drives: Vec<ShapeDrive>,
+        /// s(0) of the torque-driven shapes (a prescribed one starts where its signal does).
+        shapes_initial: Vec<f64>,
+        /// ṡ(0) of the torque-driven shapes.
+        rates_initial: Vec<f64>,
+    },
+}
+
+/// What drives one shape in [`ShapeInput::Mixed`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum ShapeDrive {
+    /// Its torque τ(t).
+    Torque(InputSignal),
+    /// Its angle s(t).
+    Angle(InputSignal),
+}
+
+impl ShapeDrive {
+    /// The signal, torque or angle.
+    pub fn signal(&self) -> &InputSignal {
+        match self {
+            Self::Torque(g) | Self::Angle(g) => g,
+        }
+    }
 }
 
 /// One run of a matrix vehicle.
@@ -107,7 +136,7 @@ struct System<'a> {
 
 impl System<'_> {
     /// (s, v, forcing values) from the state: angles from the input, or from the state.
-    fn unpack(&self, t: f64, y: &[f64]) -> (Vec<f64>, DVector<f64>, Vec<f64>) {
+    fn unpack(&self, t: f64, y: &[f64]) -> (Vec<f64>, DVector<f64>, Vec<ShapeValue>) {
         let k = self.vehicle.shape_count();
         match self.input {
             ShapeInput::Angles(sig) => {
@@ -117,26 +146,37 @@ impl System<'_> {
                 for (i, (_, d, _)) in e.iter().enumerate() {
                     v[3 + i] = *d;
                 }
-                (e.iter().map(|x| x.0).collect(), v, e.iter().map(|x| x.2).collect())
+                (e.iter().map(|x| x.0).collect(), v, e.iter().map(|x| ShapeValue::Acceleration(x.2)).collect())
             }
             ShapeInput::Torques { torques, .. } => {
                 let s = y[3..3 + k].to_vec();
                 let v = DVector::from_column_slice(&y[3 + k..]);
-                (s, v, torques.iter().map(|g| g.value(t)).collect())
+                (s, v, torques.iter().map(|g| ShapeValue::Torque(g.value(t))).collect())
             }
-        }
-    }
-
-    fn forcing<'f>(&self, f: &'f [f64]) -> ShapeForcing<'f> {
-        match self.input {
-            ShapeInput::Angles(_) => ShapeForcing::Accelerations(f),
-            ShapeInput::Torques { .. } => ShapeForcing::Torques(f),
+            ShapeInput::Mixed { drives, .. } => {
+                let mut s = y[3..3 + k].to_vec();
+                let mut v = DVector::from_column_slice(&y[3 + k..]);
+                let mut f = Vec::with_capacity(k);
+                for (l, drive) in drives.iter().enumerate() {
+                    f.push(match drive {
+                        ShapeDrive::Torque(g) => ShapeValue::Torque(g.value(t)),
+                        // A prescribed shape follows its signal exactly, whatever its state holds.
+                        ShapeDrive::Angle(g) => {
+                            let (angle, rate, acceleration) = g.eval(t);
+                            s[l] = angle;
+                            v[3 + l] = rate;
+                            ShapeValue::Acceleration(acceleration)
+                        }
+                    });
+                }
+                (s, v, f)
+            }
         }
     }
 
     fn sample(&self, t: f64, y: &[f64]) -> Result<MatrixSample, String> {
         let (s, v, f) = self.unpack(t, y);
-        let a = accelerations(self.vehicle, &s, &v, self.forcing(&f))?;
+        let a = accelerations(self.vehicle, &s, &v, ShapeForcing::Mixed(&f))?;
         let m = self.vehicle.matrices(&s)?;
         Ok(MatrixSample {
             t,
@@ -154,21 +194,21 @@ impl OdeSystem for System<'_> {
         let k = self.vehicle.shape_count();
         match self.input {
             ShapeInput::Angles(_) => 6,
-            ShapeInput::Torques { .. } => 3 + k + 3 + k,
+            ShapeInput::Torques { .. } | ShapeInput::Mixed { .. } => 3 + k + 3 + k,
         }
     }
 
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), String> {
         let k = self.vehicle.shape_count();
         let (s, v, f) = self.unpack(t, y);
-        let a = accelerations(self.vehicle, &s, &v, self.forcing(&f))?;
+        let a = accelerations(self.vehicle, &s, &v, ShapeForcing::Mixed(&f))?;
         let (sin, cos) = y[2].sin_cos();
         dy[0] = cos * v[0] - sin * v[1];
         dy[1] = sin * v[0] + cos * v[1];
         dy[2] = v[2];
         match self.input {
             ShapeInput::Angles(_) => dy[3..6].copy_from_slice(&a.vdot.as_slice()[..3]),
-            ShapeInput::Torques { .. } => {
+            ShapeInput::Torques { .. } | ShapeInput::Mixed { .. } => {
                 dy[3..3 + k].copy_from_slice(&v.as_slice()[3..]);
                 dy[3 + k..].copy_from_slice(a.vdot.as_slice());
             }
@@ -194,9 +234,10 @@ pub fn simulate_matrix_vehicle(
         return Err(bad(format!("time {t} is outside [0, {}]", spec.t_end)));
     }
     spec.options.validate()?;
-    let signals = match &spec.input {
-        ShapeInput::Angles(s) => s,
-        ShapeInput::Torques { torques, .. } => torques,
+    let signals: Vec<&InputSignal> = match &spec.input {
+        ShapeInput::Angles(s) => s.iter().collect(),
+        ShapeInput::Torques { torques, .. } => torques.iter().collect(),
+        ShapeInput::Mixed { drives, .. } => drives.iter().map(ShapeDrive::signal).collect(),
     };
     if signals.len() != k {
         return Err(bad(format!("{} inputs given for {k} shapes", signals.len())));
@@ -233,6 +274,23 @@ pub fn simulate_matrix_vehicle(
             }
             shapes_initial.clone()
         }
+        ShapeInput::Mixed { drives, shapes_initial, rates_initial } => {
+            if shapes_initial.len() != k || rates_initial.len() != k {
+                return Err(bad(format!("initial shapes and rates need {k} values each")));
+            }
+            let mut s0 = shapes_initial.clone();
+            for (i, drive) in drives.iter().enumerate() {
+                let rate = match drive {
+                    ShapeDrive::Torque(_) => rates_initial[i],
+                    ShapeDrive::Angle(g) => {
+                        s0[i] = g.value(0.0);
+                        g.eval(0.0).1
+                    }
+                };
+                given.push((3 + i, rate));
+            }
+            s0
+        }
     };
     if given.iter().any(|(_, x)| !x.is_finite()) || s0.iter().any(|x| !x.is_finite()) {
         return Err(bad("initial values must be finite".into()));
@@ -240,7 +298,7 @@ pub fn simulate_matrix_vehicle(
     let m0 = vehicle.matrices(&s0).map_err(bad)?;
     let v0 = consistent_velocity(&m0, &given).map_err(bad)?;
     let mut y0 = vec![0.0; 3];
-    if let ShapeInput::Torques { .. } = spec.input {
+    if let ShapeInput::Torques { .. } | ShapeInput::Mixed { .. } = spec.input {
         y0.extend_from_slice(&s0);
         y0.extend_from_slice(v0.as_slice());
     } else {

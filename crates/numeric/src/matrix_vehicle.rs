@@ -44,6 +44,29 @@ pub enum ShapeForcing<'a> {
     Accelerations(&'a [f64]),
     /// Shape torques τ (torque input).
     Torques(&'a [f64]),
+    /// Per shape, its torque or its acceleration (some shapes driven by torques, the others'
+    /// motion prescribed, e.g. held).
+    Mixed(&'a [ShapeValue]),
+}
+
+/// What is prescribed on one shape.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ShapeValue {
+    /// Its torque τ_l; its acceleration is solved for.
+    Torque(f64),
+    /// Its acceleration s̈_l; the torque it needs is solved for.
+    Acceleration(f64),
+}
+
+impl ShapeForcing<'_> {
+    /// Shape l's prescribed value.
+    fn value(&self, l: usize) -> ShapeValue {
+        match self {
+            Self::Accelerations(a) => ShapeValue::Acceleration(a[l]),
+            Self::Torques(t) => ShapeValue::Torque(t[l]),
+            Self::Mixed(v) => v[l],
+        }
+    }
 }
 
 /// The constrained accelerations at one state.
@@ -122,10 +145,10 @@ pub fn accelerations(
             a[(n + r, j)] = m.constraints[(r, j)];
         }
     }
-    match forcing {
-        ShapeForcing::Torques(tau) => {
-            for l in 0..k {
-                rhs[3 + l] += tau[l];
+    for l in 0..k {
+        match forcing.value(l) {
+            ShapeValue::Torque(tau) => {
+                rhs[3 + l] += tau;
                 for i in 0..n {
                     a[(i, 3 + l)] = m.mass[(i, 3 + l)];
                 }
@@ -133,14 +156,12 @@ pub fn accelerations(
                     a[(n + r, 3 + l)] = m.constraints[(r, 3 + l)];
                 }
             }
-        }
-        ShapeForcing::Accelerations(sdd) => {
-            for l in 0..k {
+            ShapeValue::Acceleration(sdd) => {
                 for i in 0..n {
-                    rhs[i] -= m.mass[(i, 3 + l)] * sdd[l];
+                    rhs[i] -= m.mass[(i, 3 + l)] * sdd;
                 }
                 for r in 0..rows {
-                    rhs[n + r] -= m.constraints[(r, 3 + l)] * sdd[l];
+                    rhs[n + r] -= m.constraints[(r, 3 + l)] * sdd;
                 }
                 a[(3 + l, 3 + l)] = -1.0;
             }
@@ -155,14 +176,16 @@ pub fn accelerations(
     let mut vdot = DVector::zeros(n);
     let mut torques = DVector::zeros(k);
     vdot.rows_mut(0, 3).copy_from(&z.rows(0, 3));
-    match forcing {
-        ShapeForcing::Torques(tau) => {
-            vdot.rows_mut(3, k).copy_from(&z.rows(3, k));
-            torques.copy_from_slice(tau);
-        }
-        ShapeForcing::Accelerations(sdd) => {
-            vdot.rows_mut(3, k).copy_from_slice(sdd);
-            torques.copy_from(&z.rows(3, k));
+    for l in 0..k {
+        match forcing.value(l) {
+            ShapeValue::Torque(tau) => {
+                vdot[3 + l] = z[3 + l];
+                torques[l] = tau;
+            }
+            ShapeValue::Acceleration(sdd) => {
+                vdot[3 + l] = sdd;
+                torques[l] = z[3 + l];
+            }
         }
     }
     Ok(Accelerations { vdot, torques })

@@ -34,6 +34,8 @@ pub enum GeneralInput {
     Torque,
     /// The torque τ = ε g(t) on the shape, g the gait's waveform.
     TorqueGait(Gait),
+    /// Torques on several shapes, one waveform each (the shapes without one held).
+    Torques(Vec<Gait>),
 }
 
 /// The expansion of a model's motion, each quantity through ε^order.
@@ -64,6 +66,9 @@ pub struct GeneralExpansion {
     pub rates: [twistcar_algebra::RationalFunction; 2],
     /// The other driven shapes' s − s0 (none when only the first is driven).
     pub other_shapes: Vec<(String, Series)>,
+    /// Under torques on several shapes, the torque on each other shape (its input, or what
+    /// holding it needs); none otherwise.
+    pub other_torques: Vec<(String, Series)>,
     /// The momentum variables: the free body velocities (names among vx, vy, thetadot).
     pub momenta: Vec<String>,
 }
@@ -85,12 +90,14 @@ impl GeneralExpansion {
             thetadot: keep(&self.thetadot),
             tau: keep(&self.tau),
             other_shapes: self.other_shapes.iter().map(|(n, s)| (n.clone(), keep(s))).collect(),
+            other_torques: self.other_torques.iter().map(|(n, s)| (n.clone(), keep(s))).collect(),
             ..self.clone()
         }
     }
 
     /// (name, series) in the order of the JSON contract: vx, vy, theta, θ̇ where it is a momentum
-    /// variable, the shape (and the other driven shapes), tau.
+    /// variable, the shape (and the other driven shapes), tau (and `tau_<shape>` of the others
+    /// under torques on several shapes).
     pub fn quantities(&self) -> Vec<(String, &Series)> {
         let mut out = vec![("vx".into(), &self.vx), ("vy".into(), &self.vy), ("theta".into(), &self.theta)];
         if self.momenta.iter().any(|m| m == "thetadot") {
@@ -99,6 +106,7 @@ impl GeneralExpansion {
         out.push((self.shape.clone(), &self.phi));
         out.extend(self.other_shapes.iter().map(|(n, s)| (n.clone(), s)));
         out.push(("tau".into(), &self.tau));
+        out.extend(self.other_torques.iter().map(|(n, s)| (format!("tau_{n}"), s)));
         out
     }
 }
@@ -378,14 +386,10 @@ pub(crate) fn check_gait(reduction: &GeneralReduction, gait: &Gait) -> Result<()
     }
 }
 
-/// The names whose initial values an expansion takes: the free velocities but vx (whose start is
-/// vx0), and under torque input the driven shape's rate.
-pub(crate) fn initial_names(reduction: &GeneralReduction, torque: bool) -> Vec<String> {
-    let mut names: Vec<String> = reduction.free.iter().filter(|v| *v != "vx").cloned().collect();
-    if torque {
-        names.push(format!("{}dot", reduction.shape));
-    }
-    names
+/// The free velocities whose initial values an expansion takes: all but vx (whose start is vx0).
+/// Under torque input the driven shapes' rates join them.
+pub(crate) fn initial_names(reduction: &GeneralReduction) -> Vec<String> {
+    reduction.free.iter().filter(|v| *v != "vx").cloned().collect()
 }
 
 /// How the base motion sets the free velocities other than vx, for messages.
@@ -421,6 +425,7 @@ pub(crate) fn assemble<C: ExpansionCoeff>(
         tau: canonical(&tau),
         rates,
         other_shapes: Vec::new(),
+        other_torques: Vec::new(),
         momenta: reduction.free.clone(),
     }
 }
@@ -441,7 +446,7 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     let s0: OperatingAngle = s0.into();
     let momenta: Vec<String> = reduction.free.iter().map(|v| momentum_name(v)).collect();
     let d = momenta.len();
-    initial.check_names(&initial_names(reduction, false)).map_err(GeneralExpansionError::BaseMotion)?;
+    initial.check_names(&initial_names(reduction)).map_err(GeneralExpansionError::BaseMotion)?;
     // The base motion is checked on the ε⁰ parts alone (cheap), before the full series.
     let rates: Vec<MomentumPolynomial<C>> =
         reduction.rates.iter().map(|f| split::<C>(f, &momenta, s0, 0, motion)).collect::<Result<_, _>>()?;
@@ -517,6 +522,6 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     } else {
         tidy(&body[2].map(|ts| ts.integrate_with_rates(&mu)))
     };
-    let tau = tidy(&evaluate(&split::<C>(&reduction.torque, &momenta, s0, n, motion)?, &p_series, n));
+    let tau = tidy(&evaluate(&split::<C>(reduction.torque(), &momenta, s0, n, motion)?, &p_series, n));
     Ok(([phi, theta, body[0].clone(), body[1].clone(), body[2].clone(), tau], mu))
 }

@@ -29,7 +29,7 @@ pub fn half_angle_tangent(s0: f64) -> f64 {
 /// The reduction as functions of x = s − s0 with s0 symbolic: expanded about x = 0, its series
 /// are those about any s0, in T0.
 pub fn about_symbolic_angle(reduction: &GeneralReduction) -> Result<GeneralReduction, GeneralExpansionError> {
-    let functions = reduction.body.iter().chain(&reduction.rates).chain([&reduction.pivots, &reduction.torque]);
+    let functions = reduction.body.iter().chain(&reduction.rates).chain([&reduction.pivots]).chain(&reduction.torques);
     if functions.clone().any(|f| f.rf().variables().iter().any(|v| v == HALF_ANGLE_TANGENT)) {
         return Err(GeneralExpansionError::BaseMotion(format!(
             "the model uses the name {HALF_ANGLE_TANGENT}, which a symbolic operating angle's series use for \

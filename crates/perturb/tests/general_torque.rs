@@ -4,7 +4,10 @@
 use std::collections::HashMap;
 use twistcar_algebra::{rational, Rational, Ring, ToF64};
 use twistcar_model::{reduce, reduce_general, ModelFile};
-use twistcar_perturb::{expand_general_torque_at, expand_torque_at, Configuration, GeneralExpansion, TorqueMode};
+use twistcar_perturb::{
+    expand_general, expand_general_torque_at, expand_torque_at, Configuration, Drive, Gait, GeneralExpansion,
+    InitialValues, TorqueMode,
+};
 
 const TWISTCAR: &str = include_str!("../../../models/twistcar.toml");
 const SLEIGH: &str = include_str!("../../../models/sleigh-oscillator.toml");
@@ -98,37 +101,86 @@ fn under_torque_a_recombined_constraint_is_the_same_vehicle_and_a_scaled_mass_a_
     }
 }
 
-#[test]
-fn scratch_snakeboard() {
-    let file = ModelFile::parse("snakeboard", include_str!("../../../models/snakeboard.toml")).unwrap();
+const SNAKEBOARD: &str = include_str!("../../../models/snakeboard.toml");
+
+/// The snakeboard under torques on the shapes `torques` names (the rest held), at its defaults
+/// moving at vx0 = 1/2, through the reduction with every shape moving.
+fn snakeboard_under(text: &str, torques: &[&str], order: usize) -> GeneralExpansion {
+    let file = ModelFile::parse("snakeboard", text).unwrap();
     let moving = twistcar_model::reduce_general_moving(&file).unwrap();
-    eprintln!(
-        "others {:?}\nbody {:?}\nrates {}",
-        moving.others,
-        moving.body.iter().map(|b| b.to_string()).collect::<Vec<_>>(),
-        moving.rates[0]
-    );
+    let gaits: Vec<Gait> = torques.iter().map(|t| Gait::parse(t, &file.shapes).unwrap()).collect();
     let mut at: HashMap<String, Rational> = file.defaults.clone().into_iter().collect();
-    at.insert("vx0".into(), rational(0, 1));
-    for phase in ["sin(t)", "cos(t)", "-sin(t)"] {
-        let gaits = vec![
-            twistcar_perturb::Gait::parse("psi = sin(t)", &file.shapes).unwrap(),
-            twistcar_perturb::Gait::parse(&format!("phi = {phase}"), &file.shapes).unwrap(),
-        ];
-        let e = twistcar_perturb::expand_general_gaits(
-            &moving,
-            Configuration::Twistcar,
-            &gaits,
-            2,
-            Some(&at),
-            &mut |_, _| {},
-        )
-        .unwrap();
-        eprintln!(
-            "phi = {phase}: vx2 = {}\n theta1 = {} theta2 = {}",
-            e.vx.coeff(2),
-            e.theta.coeff(1),
-            e.theta.coeff(2)
-        );
+    at.insert("vx0".into(), rational(1, 2));
+    let drive = Drive::Torques(&gaits);
+    expand_general(&moving, Configuration::Twistcar, drive, order, Some(&at), &InitialValues::none(), &mut |_, _| {})
+        .unwrap()
+}
+
+#[test]
+fn a_torque_on_the_first_shape_with_the_others_held_is_the_holding_reductions_expansion() {
+    // Holding the axles in the solver (the moving reduction) and in the reduction (`holding`)
+    // are two routes to the same vehicle.
+    let e = snakeboard_under(SNAKEBOARD, &["psi = sin(t) + 1/2*cos(2*t)"], 3);
+    let file = ModelFile::parse("snakeboard", SNAKEBOARD).unwrap();
+    let g = Gait::parse("psi = sin(t) + 1/2*cos(2*t)", &file.shapes).unwrap();
+    let mut at: HashMap<String, Rational> = file.defaults.clone().into_iter().collect();
+    at.insert("vx0".into(), rational(1, 2));
+    let held = reduce_general(&file).unwrap();
+    let h = expand_general(
+        &held,
+        Configuration::Twistcar,
+        Drive::Torque(Some(&g)),
+        3,
+        Some(&at),
+        &InitialValues::none(),
+        &mut |_, _| {},
+    )
+    .unwrap();
+    for (name, a, b) in [
+        ("vx", &e.vx, &h.vx),
+        ("vy", &e.vy, &h.vy),
+        ("theta", &e.theta, &h.theta),
+        ("psi", &e.phi, &h.phi),
+        ("tau", &e.tau, &h.tau),
+    ] {
+        assert_eq!(a, b, "{name}");
     }
+    // The held axles stay at 0, and the series name the torque holding them.
+    assert_eq!(e.other_shapes.len(), 1);
+    assert!(e.other_shapes[0].1.coefficients().iter().all(|c| c.is_zero()));
+    assert_eq!(e.other_torques[0].0, "phi");
+    assert_eq!(
+        e.quantities().iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>(),
+        ["vx", "vy", "theta", "psi", "phi", "tau", "tau_phi"]
+    );
+}
+
+#[test]
+fn under_torques_on_two_shapes_a_scaled_mass_is_a_scaled_input() {
+    // M -> 3 M under tau_j = eps g_j is M under (eps/3) g_j: order k scales by 3^-k.
+    let torques = ["psi = sin(t)", "phi = cos(t)"];
+    let base = snakeboard_under(SNAKEBOARD, &torques, 3);
+    let tripled = SNAKEBOARD
+        .replace("[\"1\", \"0\", \"0\", \"0\", \"0\"]", "[\"3\", \"0\", \"0\", \"0\", \"0\"]")
+        .replace("[\"0\", \"1\", \"0\", \"0\", \"0\"]", "[\"0\", \"3\", \"0\", \"0\", \"0\"]")
+        .replace("\"jb + jr + 2*jw\", \"jr\"", "\"3*(jb + jr + 2*jw)\", \"3*jr\"")
+        .replace("[\"0\", \"0\", \"jr\", \"jr\", \"0\"]", "[\"0\", \"0\", \"3*jr\", \"3*jr\", \"0\"]")
+        .replace("\"2*jw\"]", "\"6*jw\"]");
+    let mass = |text: &str| text.split("mass = [").nth(1).unwrap().split("constraints").next().unwrap().to_string();
+    assert_eq!(
+        mass(&tripled).split_whitespace().collect::<String>(),
+        "[\"3\",\"0\",\"0\",\"0\",\"0\"],[\"0\",\"3\",\"0\",\"0\",\"0\"],[\"0\",\"0\",\"3*(jb+jr+2*jw)\",\"3*jr\",\"0\"],\
+         [\"0\",\"0\",\"3*jr\",\"3*jr\",\"0\"],[\"0\",\"0\",\"0\",\"0\",\"6*jw\"],]",
+        "every entry of M tripled"
+    );
+    let t = snakeboard_under(&tripled, &torques, 3);
+    let pairs = [("vx", &base.vx, &t.vx), ("theta", &base.theta, &t.theta), ("psi", &base.phi, &t.phi)];
+    for (name, a, b) in pairs.into_iter().chain([("phi", &base.other_shapes[0].1, &t.other_shapes[0].1)]) {
+        for k in 0..=3 {
+            let scale = rational(1, 3i64.pow(k as u32));
+            assert_eq!(b.coeff(k), a.coeff(k).map(|c| c.scale(&scale)), "{name} at eps^{k}");
+        }
+    }
+    // Not a test that cannot fail: the two torques move both shapes.
+    assert!(!base.phi.coeff(1).is_zero() && !base.other_shapes[0].1.coeff(1).is_zero());
 }

@@ -6,10 +6,12 @@ use crate::{compare, eval, vanishing, FileVehicle, PointSeries, Track, VerifyRep
 use std::collections::HashMap;
 use twistcar_algebra::Rational;
 use twistcar_model::{reduce_general_moving, GeneralReduction, ModelFile, ReducedEquations};
-use twistcar_numeric::{simulate_matrix_vehicle, InputSignal, IntegratorOptions, MatrixRunSpec, ShapeInput};
+use twistcar_numeric::{
+    simulate_matrix_vehicle, InputSignal, IntegratorOptions, MatrixRunSpec, ShapeDrive, ShapeInput,
+};
 use twistcar_perturb::{
-    at_point, expand_angle, expand_general_gait_at, expand_general_gaits, expand_general_torque_at,
-    expand_general_torque_gait, expand_torque_at, Gait, OperatingAngle, Series, TorqueMode,
+    at_point, expand_angle, expand_general, expand_general_gait_at, expand_general_gaits, expand_general_torque_at,
+    expand_general_torque_gait, expand_torque_at, Drive, Gait, InitialValues, OperatingAngle, Series, TorqueMode,
 };
 
 /// A parameter point of a model: each declared parameter and the reduced speed v0, exact, in
@@ -50,9 +52,10 @@ pub enum ModelInput<'a> {
     /// Several shapes' angles, one gait each (the first about s0, the others about 0; shapes
     /// without a gait held there), through the reduction with every shape moving.
     Gaits(&'a [Gait]),
-    /// The torque τ = ε sin t on it (or ε g(t), g the given gait's waveform); `Full` from the base
-    /// state, `Steady` with the simulation started where the steady series starts.
-    Torque(TorqueMode, Option<&'a Gait>),
+    /// The torque τ = ε sin t on it, or τ_j = ε g_j(t) on the shapes the gaits name (their
+    /// waveforms; shapes without one held at their operating angle); `Full` from the base state,
+    /// `Steady` with the simulation started where the steady series starts.
+    Torque(TorqueMode, &'a [Gait]),
 }
 
 /// One point's series, symbolic coefficients evaluated later: v_x, θ, the driven shape s − s0,
@@ -63,6 +66,8 @@ struct PointExpansion {
     shape: Series,
     /// d/dt of `shape`, exponential factors included.
     shape_rate: Series,
+    /// Each other shape's s and ṡ (zero where held), under torque input.
+    other_shapes: Vec<(Series, Series)>,
     free: Vec<(usize, Series)>,
     rates: [f64; 2],
 }
@@ -146,29 +151,44 @@ pub fn verify_model(
                 theta: e.theta,
                 shape: e.phi,
                 shape_rate,
+                other_shapes: vec![],
                 free: vec![],
                 rates: [0.0; 2],
             });
         }
-        (ModelReduction::Paper(_), ModelInput::Torque(_, Some(_))) => {
+        (ModelReduction::Paper(_), ModelInput::Torque(_, [_, ..])) => {
             return Err(VerifyError::Request(
                 "the paper's reduction expands tau = eps sin t only: verify a torque waveform through the general reduction"
                     .into(),
             ))
         }
-        (ModelReduction::Paper(r), ModelInput::Torque(mode, None)) => {
+        (ModelReduction::Paper(r), ModelInput::Torque(mode, [])) => {
             for p in points {
                 let e = expand_torque_at(r, paper_configuration()?, mode, n, &p.exact(), &mut |_, _| {})
                     .map_err(|e| VerifyError::from(e).at(&p.label()))?;
                 let rates = rates_at(&e.linearization.eigenvalues, p)?;
                 let shape_rate = rate_of(&e.phi, &e.linearization.eigenvalues);
-                expansions.push(PointExpansion { vx: e.vx, theta: e.theta, shape: e.phi, shape_rate, free: vec![], rates });
+                expansions.push(PointExpansion {
+                    vx: e.vx,
+                    theta: e.theta,
+                    shape: e.phi,
+                    shape_rate,
+                    other_shapes: vec![],
+                    free: vec![],
+                    rates,
+                });
             }
         }
         (ModelReduction::General(r), _) => {
-            let moving = match input {
-                ModelInput::Gaits(_) => Some(reduce_general_moving(model).map_err(|e| VerifyError::Model(e.to_string()))?),
-                _ => None,
+            // Several shapes driven (or one other than the first) take the reduction with every shape moving.
+            let several = match input {
+                ModelInput::Gaits(_) => true,
+                ModelInput::Torque(_, torques) => !matches!(torques, [] | [_] if torques.iter().all(|g| g.shape == r.shape)),
+                ModelInput::Gait(_) => false,
+            };
+            let moving = match several {
+                true => Some(reduce_general_moving(model).map_err(|e| VerifyError::Model(e.to_string()))?),
+                false => None,
             };
             for p in points {
                 let e = match input {
@@ -181,9 +201,18 @@ pub fn verify_model(
                         Some(&p.exact()),
                         &mut |_, _| {},
                     ),
-                    ModelInput::Torque(mode, torque) => match torque {
-                        None => expand_general_torque_at(r, s0, n, &p.exact(), &mut |_, _| {}),
-                        Some(g) => expand_general_torque_gait(r, s0, g, n, Some(&p.exact()), &mut |_, _| {}),
+                    ModelInput::Torque(mode, torques) => match (torques, &moving) {
+                        (_, Some(m)) => expand_general(
+                            m,
+                            s0,
+                            Drive::Torques(torques),
+                            n,
+                            Some(&p.exact()),
+                            &InitialValues::none(),
+                            &mut |_, _| {},
+                        ),
+                        ([g], None) => expand_general_torque_gait(r, s0, g, n, Some(&p.exact()), &mut |_, _| {}),
+                        _ => expand_general_torque_at(r, s0, n, &p.exact(), &mut |_, _| {}),
                     }
                     .map(|e| if mode == TorqueMode::Steady { e.steady() } else { e }),
                 }
@@ -191,7 +220,16 @@ pub fn verify_model(
                 let rates = rates_at(&e.rates, p)?;
                 let free = general_free(r, &e);
                 let shape_rate = rate_of(&e.phi, &e.rates);
-                expansions.push(PointExpansion { vx: e.vx, theta: e.theta, shape: e.phi, shape_rate, free, rates });
+                let other_shapes = e.other_shapes.iter().map(|(_, x)| (x.clone(), rate_of(x, &e.rates))).collect();
+                expansions.push(PointExpansion {
+                    vx: e.vx,
+                    theta: e.theta,
+                    shape: e.phi,
+                    shape_rate,
+                    other_shapes,
+                    free,
+                    rates,
+                });
             }
         }
     }
@@ -297,27 +335,45 @@ pub fn verify_model(
         let (shape_input, velocities_initial) = match input {
             ModelInput::Gait(gait) => (ShapeInput::Angles(angles(&[gait])), vec![]),
             ModelInput::Gaits(gaits) => (ShapeInput::Angles(angles(&gaits.iter().collect::<Vec<_>>())), vec![]),
-            ModelInput::Torque(_, torque) => {
-                let (angle, rate) = if whole { (start(&e.shape)?, start(&e.shape_rate)?) } else { (0.0, 0.0) };
-                let signal = match torque {
-                    None => InputSignal::sine(0.0, eps, 1.0, 0.0),
-                    Some(g) => crate::gait_signal(g, 0.0, eps, 1.0),
-                };
+            ModelInput::Torque(_, torques) => {
                 let mut velocities = Vec::new();
                 if whole {
                     for (k, series) in &e.free {
                         velocities.push((*k, start(series)?));
                     }
                 }
+                // Each shape: its torque (sin t on the first where none is given) from where its
+                // series starts, or held at its operating angle.
+                let (mut drives, mut shapes_initial, mut rates_initial) = (Vec::new(), Vec::new(), Vec::new());
+                for (i, shape) in model.shapes.iter().enumerate() {
+                    let torque = match torques.iter().find(|g| &g.shape == shape) {
+                        Some(g) => Some(crate::gait_signal(g, 0.0, eps, 1.0)),
+                        None if i == 0 && torques.is_empty() => Some(InputSignal::sine(0.0, eps, 1.0, 0.0)),
+                        None => None,
+                    };
+                    let about = if i == 0 { s0.radians() } else { 0.0 };
+                    // The other shapes' series are there under several torques; else they are held.
+                    let series = match i {
+                        0 => Some((&e.shape, &e.shape_rate)),
+                        _ => e.other_shapes.get(i - 1).map(|(x, rate)| (x, rate)),
+                    };
+                    let (angle, rate) = match (whole, series) {
+                        (true, Some((x, rate))) => (start(x)?, start(rate)?),
+                        _ => (0.0, 0.0),
+                    };
+                    shapes_initial.push(about + angle);
+                    rates_initial.push(rate);
+                    drives.push(match torque {
+                        Some(signal) => ShapeDrive::Torque(signal),
+                        None => ShapeDrive::Angle(InputSignal::constant(about)),
+                    });
+                }
                 (
-                    ShapeInput::Torques {
-                        torques: std::iter::once(signal)
-                            .chain((1..model.shapes.len()).map(|_| InputSignal::constant(0.0)))
-                            .collect(),
-                        shapes_initial: std::iter::once(s0.radians() + angle)
-                            .chain((1..model.shapes.len()).map(|_| 0.0))
-                            .collect(),
-                        rates_initial: std::iter::once(rate).chain((1..model.shapes.len()).map(|_| 0.0)).collect(),
+                    if drives.iter().all(|d| matches!(d, ShapeDrive::Torque(_))) {
+                        let torques = drives.into_iter().map(|d| d.signal().clone()).collect();
+                        ShapeInput::Torques { torques, shapes_initial, rates_initial }
+                    } else {
+                        ShapeInput::Mixed { drives, shapes_initial, rates_initial }
                     },
                     velocities,
                 )
@@ -390,12 +446,20 @@ pub fn verify_model(
             ));
             ("angle", None)
         }
-        ModelInput::Torque(mode, torque) => {
-            if let Some(g) = torque {
+        ModelInput::Torque(mode, torques) => {
+            if !torques.is_empty() {
+                let text: Vec<String> = torques
+                    .iter()
+                    .map(|g| {
+                        let name =
+                            if g.shape == model.shapes[0] { "tau".to_string() } else { format!("tau_{}", g.shape) };
+                        format!("{name} = eps*({}) on {}", twistcar_perturb::waveform_text(&g.waveform), g.shape)
+                    })
+                    .collect();
+                let held = if torques.len() < model.shapes.len() { " (shapes without one held)" } else { "" };
                 notes.push(format!(
-                    "torque: tau = eps*({}) on {}, the same input in the series and the simulation",
-                    twistcar_perturb::waveform_text(&g.waveform),
-                    g.shape
+                    "torque: {}{held}, the same input in the series and the simulation",
+                    text.join(", ")
                 ));
             }
             if mode == TorqueMode::Steady {

@@ -6,7 +6,7 @@ use twistcar_algebra::{rational, Rational};
 use twistcar_model::ModelFile;
 use twistcar_numeric::{
     simulate_matrix_vehicle, simulate_samples, Actuation, InputSignal, IntegratorOptions, MatrixRunSpec, MatrixVehicle,
-    ShapeInput, SimulationSpec, Vehicle,
+    ShapeDrive, ShapeInput, SimulationSpec, Vehicle,
 };
 use twistcar_verify::FileVehicle;
 
@@ -171,4 +171,56 @@ fn the_sleigh_keeps_its_energy_and_its_knife_edge_constraint() {
     let end = simulate_matrix_vehicle(&vehicle, &driven, &[60.0], &mut |_| {}).unwrap();
     let [x, y, _] = end.samples[0].pose;
     assert!(x.hypot(y) > 0.05, "moved {x}, {y}");
+}
+
+#[test]
+fn torques_on_some_shapes_and_prescribed_angles_on_others_balance_their_power() {
+    // The snakeboard, its rotor driven by a torque and its axles by a prescribed angle: the kinetic
+    // energy changes by the work of both shapes' torques (the axles' as the solver finds it).
+    let m = model("snakeboard");
+    let vehicle = FileVehicle::new(&m, &m.defaults.clone().into_iter().collect()).unwrap();
+    let drives = vec![
+        ShapeDrive::Torque(InputSignal::sine(0.0, 0.05, 1.0, 0.0)),
+        ShapeDrive::Angle(InputSignal::sine(0.0, 0.2, 1.0, 0.0)),
+    ];
+    let spec = |input: ShapeInput| MatrixRunSpec {
+        input,
+        vx_initial: 0.5,
+        velocities_initial: vec![],
+        t_end: 10.0,
+        options: IntegratorOptions::default(),
+    };
+    let mixed = ShapeInput::Mixed { drives, shapes_initial: vec![0.0, 0.0], rates_initial: vec![0.0, 0.0] };
+    let ts: Vec<f64> = (0..=4000).map(|i| 10.0 * i as f64 / 4000.0).collect();
+    let run = simulate_matrix_vehicle(&vehicle, &spec(mixed), &ts, &mut |_| {}).unwrap();
+    let power = |s: &twistcar_numeric::MatrixSample| s.torques[0] * s.velocity[3] + s.torques[1] * s.velocity[4];
+    let e0 = kinetic_energy(&vehicle, &run.samples[0]);
+    let (mut work, mut worst, mut largest) = (0.0, 0.0f64, 0.0f64);
+    for w in run.samples.windows(2) {
+        work += 0.5 * (w[1].t - w[0].t) * (power(&w[0]) + power(&w[1]));
+        worst = worst.max((kinetic_energy(&vehicle, &w[1]) - e0 - work).abs());
+        largest = largest.max(work.abs());
+        // The prescribed angle is followed exactly, the torque is the one given.
+        assert!(
+            (w[1].shapes[1] - 0.2 * w[1].t.sin()).abs() < 1e-14
+                && (w[1].torques[0] - 0.05 * w[1].t.sin()).abs() < 1e-14
+        );
+    }
+    eprintln!("snakeboard, rotor torque and axle angle: power balance off by {worst:e}, largest work {largest:e}");
+    assert!(largest > 1e-3, "the shapes do work: {largest:e}");
+    // The trapezoid rule's own error on this grid is ~3e-8.
+    assert!(worst < 1e-5 * largest, "power balance off by {worst:e} (largest work {largest:e})");
+    // Every shape under torque, Mixed is the Torques input exactly.
+    let torques = vec![InputSignal::sine(0.0, 0.05, 1.0, 0.0), InputSignal::sine(0.0, 0.001, 1.0, 0.3)];
+    let all =
+        ShapeInput::Torques { torques: torques.clone(), shapes_initial: vec![0.1, 0.0], rates_initial: vec![0.0, 0.2] };
+    let as_mixed = ShapeInput::Mixed {
+        drives: torques.into_iter().map(ShapeDrive::Torque).collect(),
+        shapes_initial: vec![0.1, 0.0],
+        rates_initial: vec![0.0, 0.2],
+    };
+    let ts: Vec<f64> = (0..=20).map(|i| 0.5 * i as f64).collect();
+    let a = simulate_matrix_vehicle(&vehicle, &spec(all), &ts, &mut |_| {}).unwrap();
+    let b = simulate_matrix_vehicle(&vehicle, &spec(as_mixed), &ts, &mut |_| {}).unwrap();
+    assert_eq!(a.samples, b.samples);
 }
