@@ -330,3 +330,36 @@ fn a_module_about_a_turning_angle_converges_to_the_simulation_about_its_phi0() {
         assert!(e[1] < 1e-3 && slope(e) > 3.5, "{name}: errors {e:?}, slope {} (order 3 predicts 4)", slope(e));
     }
 }
+
+#[test]
+fn a_module_about_a_symbolic_angle_converges_at_an_irrational_one() {
+    // `--phi0 symbolic`: the coefficients take T0 = tan(phi0/2), so phi0 = 0.7 rad (no rational
+    // cosine) is one call away; the simulation drives phi about 0.7.
+    let dir = scratch("symbolic-angle");
+    let d = dir.to_str().unwrap();
+    let wrote = ok(&["codegen", "--phi0", "symbolic", "--lang", "python", "--order", "3", "--out", d]);
+    assert!(wrote.contains("twistcar_angle_symbolic.py"), "{wrote}");
+    let text = std::fs::read_to_string(dir.join("twistcar_angle_symbolic.py")).unwrap();
+    assert!(text.contains("def coefficients(alpha, beta, vx0, T0):"), "T0 is an argument");
+    assert!(!text.contains("PHI0 ="), "no fixed angle");
+    assert!(text.contains("--phi0 symbolic"), "the command records the angle");
+    let arguments = format!("0.2, 0.5, 1.0, {:?}", 0.35f64.tan());
+    let errors = python_errors(
+        &dir,
+        "twistcar_angle_symbolic",
+        &arguments,
+        [0.1, 0.05],
+        4.0,
+        "twistcar",
+        "1",
+        &["--offset", "0.7", "--param", "alpha=0.2,beta=0.5"],
+    );
+    for (name, e) in ["vx", "theta"].iter().zip(errors) {
+        eprintln!("symbolic-angle module at phi0 = 0.7, {name}: errors {e:?}, slope {:.2}", slope(e));
+        assert!(e[1] < 1e-4 && slope(e) > 3.5, "{name}: errors {e:?}, slope {} (order 3 predicts 4)", slope(e));
+    }
+    // T0 may be fixed like any parameter; the module then has the angle's three arguments left.
+    ok(&["codegen", "--phi0", "symbolic", "--lang", "python", "--order", "2", "--at", "T0=1/2", "--out", d]);
+    let fixed = std::fs::read_to_string(dir.join("twistcar_angle_symbolic.py")).unwrap();
+    assert!(fixed.contains("def coefficients(alpha, beta, vx0):"));
+}

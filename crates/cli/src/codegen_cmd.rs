@@ -1,6 +1,6 @@
 //! `twistcar codegen`: emit the coefficient functions, or check checked-in generated files.
 
-use crate::expand_cmd::{ExpansionKind, InputKind, ModeArg, Phi0};
+use crate::expand_cmd::{ExpandAngle, ExpansionKind, InputKind, ModeArg, Phi0};
 use crate::CliError;
 use clap::{Args, ValueEnum};
 use std::io::Write;
@@ -53,8 +53,8 @@ pub struct CodegenArgs {
     /// terms carry exp((a mu1 + b mu2) t) [default: steady].
     #[arg(long, value_enum)]
     mode: Option<ModeArg>,
-    #[arg(long, value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE", allow_hyphen_values = true, help = crate::expand_cmd::PHI0_HELP)]
-    phi0: Option<Phi0>,
+    #[arg(long, value_parser = crate::expand_cmd::expand_angle_value, value_name = "ANGLE", allow_hyphen_values = true, help = crate::expand_cmd::EXPAND_PHI0_HELP)]
+    phi0: Option<ExpandAngle>,
     /// Expansion order (angle: 1..=40, torque steady: 1..=8, torque full: 1..=4; a note on stderr
     /// says when an order will take long).
     #[arg(long, value_parser = crate::whole_number)]
@@ -107,10 +107,12 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
             CliError::usage("--lang is required (rust, c, python, latex, markdown), or give --solutions")
         })?;
         let input = args.input.unwrap_or(InputKind::Angle);
-        let phi0 = args.phi0.unwrap_or(Phi0::ZERO);
+        let phi0 = args.phi0.unwrap_or(ExpandAngle::Exact(Phi0::ZERO));
         let order = args.order.unwrap_or(4);
-        if args.at.is_some() && args.model.is_none() && args.gait.is_empty() {
-            return Err(CliError::usage("--at fixes values of a model's module: give --model (or --gait)"));
+        if args.at.is_some() && args.model.is_none() && args.gait.is_empty() && phi0.is_straight() {
+            return Err(CliError::usage(
+                "--at fixes values of a model's module: give --model (or --gait, or a --phi0 other than 0 and pi)",
+            ));
         }
         // A gait, or an operating angle other than 0 and pi, takes a model file (the twistcar's by default).
         if let Some(m) = crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty() || !phi0.is_straight())
@@ -129,7 +131,7 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
             (InputKind::Torque, None | Some(ModeArg::Steady)) => (ExpansionKind::TorqueSteady, Input::TorqueSteady),
             (InputKind::Torque, Some(ModeArg::Full)) => (ExpansionKind::TorqueFull, Input::TorqueFull),
         };
-        let configuration = crate::expand_cmd::configuration(phi0, "codegen emits series")?;
+        let configuration = crate::expand_cmd::configuration(phi0.exact(), "codegen emits series")?;
         let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
         crate::expand_cmd::check_order(limits, order)?;
         let command = format!(
@@ -152,7 +154,7 @@ fn model_module(
     model: &str,
     l: Lang,
     input: InputKind,
-    operating_angle: twistcar_perturb::OperatingAngle,
+    operating_angle: ExpandAngle,
     order: usize,
     dir: &std::path::Path,
 ) -> Result<twistcar_codegen::GeneratedFile, CliError> {
@@ -173,7 +175,8 @@ fn model_module(
     };
     let speed = source.speed_name();
     if let Some(a) = &args.at {
-        let names: Vec<&str> = file.parameters.iter().map(String::as_str).chain([speed]).collect();
+        let symbolic = (operating_angle == ExpandAngle::Symbolic).then_some(twistcar_perturb::HALF_ANGLE_TANGENT);
+        let names: Vec<&str> = file.parameters.iter().map(String::as_str).chain([speed]).chain(symbolic).collect();
         source.point = crate::point::parse_point("at", a, &names)?;
     }
     if source.paper_form() && source.full && !torque {
@@ -191,6 +194,12 @@ fn model_module(
             (true, true, _) => ExpansionKind::TorqueSteady,
             (true, false, true) => ExpansionKind::GeneralTorqueAtPoint,
             (true, false, false) => ExpansionKind::GeneralTorqueSymbolic,
+            (false, _, _)
+                if operating_angle == ExpandAngle::Symbolic
+                    && !source.point.contains_key(twistcar_perturb::HALF_ANGLE_TANGENT) =>
+            {
+                ExpansionKind::SymbolicAngle
+            }
             (false, _, false) if two_momenta => ExpansionKind::GeneralSymbolicTwoMomenta,
             (false, _, _) => ExpansionKind::Angle,
         },
@@ -201,7 +210,10 @@ fn model_module(
         l.name(),
         if torque { " --input torque" } else { "" },
         // atan2(4, 3) holds a space and parentheses: quoted so that the command runs as printed.
-        if operating_angle.is_straight() { operating_angle.to_string() } else { format!("\"{operating_angle}\"") }
+        match operating_angle {
+            ExpandAngle::Exact(a) if !a.is_straight() => format!("\"{a}\""),
+            a => a.to_string(),
+        }
     );
     if source.full {
         command.push_str(" --mode full");

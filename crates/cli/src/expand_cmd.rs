@@ -71,57 +71,21 @@ pub(crate) const PHI0_HELP: &str = "Operating angle of the (first) shape: 0 (the
 pub(crate) fn phi0_value(text: &str) -> Result<Phi0, String> {
     if text.trim() == SYMBOLIC {
         return Err("a symbolic operating angle is expanded by `twistcar expand --phi0 symbolic` (series in \
-                    T0 = tan(phi0/2)); here give an exact angle: 0, pi, pi/2, -pi/2 or atan2(Y, X)"
+                    T0 = tan(phi0/2)) and `twistcar codegen --phi0 symbolic` (coefficients taking T0); here give \
+                    an exact angle: 0, pi, pi/2, -pi/2 or atan2(Y, X)"
             .into());
     }
     OperatingAngle::parse(text)
 }
 
 /// `expand --phi0`: an exact operating angle, or `symbolic`: series in T0 = tan(phi0/2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum ExpandAngle {
-    /// cos and sin rational.
-    Exact(OperatingAngle),
-    /// The angle a parameter, through its half-angle tangent.
-    Symbolic,
-}
-
-impl ExpandAngle {
-    /// Whether the locked vehicle moves straight (0 or pi); a symbolic angle may turn.
-    fn is_straight(self) -> bool {
-        matches!(self, Self::Exact(a) if a.is_straight())
-    }
-
-    /// The angle the engine expands about: a symbolic one is 0 of the shifted reduction.
-    fn exact(self) -> OperatingAngle {
-        match self {
-            Self::Exact(a) => a,
-            Self::Symbolic => OperatingAngle::ZERO,
-        }
-    }
-}
-
-impl From<OperatingAngle> for ExpandAngle {
-    fn from(a: OperatingAngle) -> Self {
-        Self::Exact(a)
-    }
-}
-
-/// The name `--phi0` reads back.
-impl std::fmt::Display for ExpandAngle {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::Exact(a) => a.fmt(f),
-            Self::Symbolic => f.write_str(SYMBOLIC),
-        }
-    }
-}
+pub(crate) use twistcar_perturb::ExpansionAngle as ExpandAngle;
 
 /// The `--phi0` value of a symbolic operating angle.
-const SYMBOLIC: &str = "symbolic";
+const SYMBOLIC: &str = twistcar_perturb::ExpansionAngle::SYMBOLIC;
 
 /// Reads `expand --phi0`: [`phi0_value`], or `symbolic`.
-fn expand_angle_value(text: &str) -> Result<ExpandAngle, String> {
+pub(crate) fn expand_angle_value(text: &str) -> Result<ExpandAngle, String> {
     if text.trim() == SYMBOLIC {
         Ok(ExpandAngle::Symbolic)
     } else {
@@ -129,7 +93,8 @@ fn expand_angle_value(text: &str) -> Result<ExpandAngle, String> {
     }
 }
 
-const EXPAND_PHI0_HELP: &str = "Operating angle of the (first) shape: 0 (the twistcar), pi (the roller racer), any \
+pub(crate) const EXPAND_PHI0_HELP: &str =
+    "Operating angle of the (first) shape: 0 (the twistcar), pi (the roller racer), any \
     angle whose cosine and sine are rational (pi/2, -pi/2, atan2(Y, X), e.g. atan2(4, 3)), or `symbolic`: the series \
     as exact functions of T0 = tan(phi0/2) (cos phi0 = (1 - T0^2)/(1 + T0^2), sin phi0 = 2 T0/(1 + T0^2); every angle \
     but pi, irrational ones too; --at may give T0). Away from 0 and pi the locked vehicle turns: the model file's \
@@ -278,6 +243,8 @@ pub(crate) enum ExpansionKind {
     GeneralTorqueSymbolic,
     /// The general reduction under torque input at a parameter point.
     GeneralTorqueAtPoint,
+    /// A gait about a symbolic operating angle (T0 = tan(phi0/2) a parameter).
+    SymbolicAngle,
 }
 
 /// Checks `order` against what finishes here: the largest order allowed, and above a lower one
@@ -319,6 +286,12 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
         ExpansionKind::GeneralTorqueAtPoint => {
             (10, 6, "torque input at a point: each order past 6 takes several times the one before")
         }
+        ExpansionKind::SymbolicAngle => (
+            8,
+            4,
+            "about a symbolic angle the twistcar's order 4 takes about 1 s, order 6 about 10 s, symbolic in every \
+             parameter; --at with T0 expands at a point",
+        ),
     };
     if !(1..=max).contains(&order) {
         let hint = if kind == ExpansionKind::GeneralSymbolicTwoMomenta {
@@ -353,10 +326,7 @@ pub(crate) fn general_expansion(
         CliError::usage(if m.starts_with(&format!("{}:", model.name)) { m } else { format!("{}: {m}", model.name) })
     };
     // A symbolic angle: the reduction in the offset from it, expanded about 0.
-    let about = |r: twistcar_model::GeneralReduction| match phi0 {
-        ExpandAngle::Exact(_) => Ok(r),
-        ExpandAngle::Symbolic => twistcar_perturb::about_symbolic_angle(&r).map_err(model_error),
-    };
+    let about = |r: twistcar_model::GeneralReduction| phi0.reduction(r).map_err(model_error);
     let reduction = about(twistcar_model::reduce_general(model).map_err(|e| CliError::usage(e.to_string()))?)?;
     let sine = twistcar_perturb::Gait::sine(&reduction.shape);
     // A point that leaves parameters out keeps them symbolic (from rest with vx0=0, say): its
@@ -368,6 +338,12 @@ pub(crate) fn general_expansion(
         }
         (GeneralMotion::Torque | GeneralMotion::TorqueGait(_) | GeneralMotion::Torques(_), None) => {
             ExpansionKind::GeneralTorqueSymbolic
+        }
+        (GeneralMotion::Gaits(_) | GeneralMotion::Gait(_), _)
+            if phi0 == ExpandAngle::Symbolic
+                && !at.is_some_and(|p| p.contains_key(twistcar_perturb::HALF_ANGLE_TANGENT)) =>
+        {
+            ExpansionKind::SymbolicAngle
         }
         (GeneralMotion::Gaits(_), None) if reduction.free.len() > 1 => ExpansionKind::GeneralSymbolicTwoMomenta,
         (GeneralMotion::Gaits(_), _) => ExpansionKind::Angle,

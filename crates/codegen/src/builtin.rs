@@ -90,7 +90,7 @@ impl Source {
             title,
             command: command.to_string(),
             order: self.order,
-            phi0,
+            phi0: Some(phi0),
             parameters: ["alpha", "beta", "v0"].map(String::from).to_vec(),
             quantities: quantities.iter().map(|(n, d, s)| (*n, *d, s)).collect(),
             rates,

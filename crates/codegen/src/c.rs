@@ -82,7 +82,15 @@ pub fn emit(m: &Module) -> String {
     w.line("");
     w.line(&format!("#define {}_ORDER {}", p.to_uppercase(), m.order));
     w.line(&format!("#define {}_COEFFICIENTS {}", p.to_uppercase(), m.coefficients.len()));
-    w.line(&format!("#define {}_PHI0 {}", p.to_uppercase(), crate::ir::phi0_literal(m.phi0, "3.141592653589793")));
+    match m.phi0 {
+        Some(phi0) => {
+            w.line(&format!("#define {}_PHI0 {}", p.to_uppercase(), crate::ir::phi0_literal(phi0, "3.141592653589793")))
+        }
+        None => w.line(&format!(
+            "/* phi0 is symbolic: the coefficients take {} = tan(phi0/2) */",
+            crate::ir::SYMBOLIC_ARGUMENT
+        )),
+    }
     w.line("");
     w.line(&format!("typedef struct {{ double values[{}]; }} {p}_coefficients;", m.coefficients.len().max(1)));
     w.line("");

@@ -236,7 +236,7 @@ pub struct Module {
     /// The order N: every series is exact through ε^N.
     pub order: usize,
     /// The nominal steering angle φ0 (0 or π).
-    pub phi0: f64,
+    pub phi0: Option<f64>,
     /// Parameter names in argument order.
     pub parameters: Vec<String>,
     /// The shared numerator and denominator factors.
@@ -271,8 +271,9 @@ pub struct ModuleSpec<'a> {
     pub command: String,
     /// The order N.
     pub order: usize,
-    /// The operating angle of the driven shape (0 or π).
-    pub phi0: f64,
+    /// The operating angle of the driven shape (rad); `None` where it is symbolic (the
+    /// coefficients then take T0 = tan(φ0/2) as an argument).
+    pub phi0: Option<f64>,
     /// The coefficients' arguments, in order (every variable of a coefficient must be one).
     pub parameters: Vec<String>,
     /// (name, description, series) of each quantity, in output order.
@@ -402,8 +403,11 @@ fn comment_safe(text: &str) -> String {
         .replace("\"\"\"", "'''")
 }
 
+/// The argument standing for tan(φ0/2) in a module about a symbolic operating angle.
+pub const SYMBOLIC_ARGUMENT: &str = twistcar_perturb::HALF_ANGLE_TANGENT;
+
 /// The operating angle φ0 as a literal: `0.0`, the language's π (`pi`), or the shortest decimal
-/// that reads back as the same double (an angle such as atan2(4, 3)).
+/// that reads back as the same double (an angle such as atan2(4, 3)). A symbolic angle has none.
 pub fn phi0_literal(phi0: f64, pi: &str) -> String {
     if phi0 == 0.0 {
         "0.0".into()

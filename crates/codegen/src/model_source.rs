@@ -12,7 +12,8 @@ use twistcar_algebra::{EpsSeries, PoissonSeries, Rational, RationalFunction};
 use twistcar_model::{reduce, reduce_general, reduce_general_moving, ModelFile};
 use twistcar_perturb::{
     expand_angle, expand_general_gait, expand_general_gait_at, expand_general_gaits, expand_general_torque,
-    expand_general_torque_at, expand_torque, waveform_text, Gait, OperatingAngle, Series, TorqueMode, V0, VX0,
+    expand_general_torque_at, expand_torque, waveform_text, ExpansionAngle, Gait, OperatingAngle, Series, TorqueMode,
+    HALF_ANGLE_TANGENT, V0, VX0,
 };
 
 /// A model's expansion to generate code from.
@@ -20,8 +21,9 @@ use twistcar_perturb::{
 pub struct ModelSource<'a> {
     /// The vehicle.
     pub model: &'a ModelFile,
-    /// The driven shape's operating angle s0.
-    pub operating_angle: OperatingAngle,
+    /// The driven shape's operating angle s0: exact, or symbolic (the coefficients then take
+    /// T0 = tan(s0/2) as an argument, so any angle but π is one call away).
+    pub operating_angle: ExpansionAngle,
     /// Highest order of ε.
     pub order: usize,
     /// Keep the transients exp(μ t) of a damped model (else its steady part).
@@ -53,7 +55,7 @@ impl ModelSource<'_> {
 
     /// Module name: the model's name as an identifier, `_angle` or `_torque`, `_gait` under a gait
     /// other than the sine, `_full` for the transients, and the operating angle where it is not 0:
-    /// `_pi`, `_pi_2`, `_minus_pi_2`, `_atan2_4_3`, `_atan2_m4_3`; e.g. `twistcar_inertia_angle`,
+    /// `_pi`, `_pi_2`, `_minus_pi_2`, `_atan2_4_3`, `_atan2_m4_3`, `_symbolic`; e.g. `twistcar_inertia_angle`,
     /// `twistcar_dissipative_angle_full_pi`, `twistcar_angle_gait`, `sleigh_oscillator_torque_full`.
     pub fn module_name(&self) -> String {
         let stem: String = self
@@ -72,17 +74,25 @@ impl ModelSource<'_> {
 
     /// The paper's configuration (its reduction knows s0 = 0 and π only).
     fn paper_configuration(&self) -> Result<twistcar_perturb::Configuration, CodegenError> {
-        self.operating_angle.configuration().ok_or_else(|| {
+        self.operating_angle.exact().configuration().filter(|_| self.operating_angle.is_straight()).ok_or_else(|| {
             CodegenError(format!("the paper's reduction expands about 0 or pi, not {}", self.operating_angle))
         })
     }
 
     /// `s0 + ` before the input's ε term, or nothing about 0.
     fn offset_text(&self) -> String {
-        if self.operating_angle == OperatingAngle::ZERO {
-            String::new()
-        } else {
-            format!("{} + ", self.operating_angle)
+        match self.operating_angle {
+            ExpansionAngle::Exact(a) if a == OperatingAngle::ZERO => String::new(),
+            ExpansionAngle::Exact(a) => format!("{a} + "),
+            ExpansionAngle::Symbolic => format!("{} + ", self.s0_text()),
+        }
+    }
+
+    /// The operating angle as the module's text names it.
+    fn s0_text(&self) -> String {
+        match self.operating_angle {
+            ExpansionAngle::Exact(a) => a.to_string(),
+            ExpansionAngle::Symbolic => format!("2 atan({HALF_ANGLE_TANGENT})"),
         }
     }
 
@@ -91,11 +101,14 @@ impl ModelSource<'_> {
         let model = self.model;
         let err = |e: &dyn std::fmt::Display| CodegenError(format!("{}: {e}", model.name));
         let speed = self.speed_name();
+        let symbolic = self.operating_angle == ExpansionAngle::Symbolic;
+        let angle_parameter = symbolic.then(|| HALF_ANGLE_TANGENT.to_string());
         for name in self.point.keys() {
-            if name != speed && !model.parameters.contains(name) {
+            if name != speed && !model.parameters.contains(name) && angle_parameter.as_ref() != Some(name) {
                 return Err(err(&format!(
-                    "no parameter {name} (the model's are {}, and {speed})",
-                    model.parameters.join(", ")
+                    "no parameter {name} (the model's are {}, and {speed}{})",
+                    model.parameters.join(", "),
+                    if symbolic { format!(", {HALF_ANGLE_TANGENT}") } else { String::new() }
                 )));
             }
         }
@@ -104,6 +117,7 @@ impl ModelSource<'_> {
             .iter()
             .cloned()
             .chain([speed.to_string()])
+            .chain(angle_parameter)
             .filter(|p| !self.point.contains_key(p))
             .collect();
         let shape = &model.shapes[0];
@@ -142,14 +156,15 @@ impl ModelSource<'_> {
                 (format!("Torque tau on {shape} the motion needs"), e.tau),
             )
         } else {
-            let reduction = reduce_general(model).map_err(|e| err(&e))?;
+            let about = |r| self.operating_angle.reduction(r).map_err(|e| err(&e));
+            let reduction = about(reduce_general(model).map_err(|e| err(&e))?)?;
             let sine = Gait::sine(&reduction.shape);
             let gait = self.gaits.first().filter(|_| self.gaits.len() == 1 && first_only).unwrap_or(&sine);
-            let c = self.operating_angle;
+            let c = self.operating_angle.exact();
             let point = (!self.point.is_empty()).then_some(&self.point);
             let e = match (self.torque, point) {
                 (false, _) if !first_only || self.gaits.len() > 1 => {
-                    let moving = reduce_general_moving(model).map_err(|e| err(&e))?;
+                    let moving = about(reduce_general_moving(model).map_err(|e| err(&e))?)?;
                     expand_general_gaits(&moving, c, &self.gaits, self.order, point, &mut |_, _| {})
                 }
                 (false, None) => expand_general_gait(&reduction, c, gait, self.order, &mut |_, _| {}),
@@ -212,7 +227,7 @@ impl ModelSource<'_> {
             format!(" at {}", p.join(", "))
         };
         let input = if self.torque {
-            format!("the torque input tau = eps sin t on {shape} about {shape}0 = {}", self.operating_angle)
+            format!("the torque input tau = eps sin t on {shape} about {shape}0 = {}", self.s0_text())
         } else if !first_only || self.gaits.len() > 1 {
             let each: Vec<String> = self
                 .gaits
@@ -238,7 +253,10 @@ impl ModelSource<'_> {
             title,
             command: command.to_string(),
             order: self.order,
-            phi0: self.operating_angle.radians(),
+            phi0: match self.operating_angle {
+                ExpansionAngle::Exact(a) => Some(a.radians()),
+                ExpansionAngle::Symbolic => None,
+            },
             parameters,
             quantities: quantities.iter().map(|(n, d, s)| (n.as_str(), d.as_str(), s)).collect(),
             rates,
@@ -247,10 +265,12 @@ impl ModelSource<'_> {
 }
 
 /// The module-name suffix of an operating angle: its `--phi0` name as an identifier.
-fn angle_suffix(s0: OperatingAngle) -> String {
-    if s0 == OperatingAngle::ZERO {
-        return String::new();
-    }
+fn angle_suffix(s0: ExpansionAngle) -> String {
+    let s0 = match s0 {
+        ExpansionAngle::Exact(a) if a == OperatingAngle::ZERO => return String::new(),
+        ExpansionAngle::Exact(a) => a,
+        ExpansionAngle::Symbolic => return format!("_{}", ExpansionAngle::SYMBOLIC),
+    };
     let name = s0.to_string().replace("-pi", "minus_pi").replace('-', "m");
     let mut out = String::from("_");
     for c in name.chars() {

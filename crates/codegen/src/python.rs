@@ -147,7 +147,12 @@ pub fn emit(m: &Module) -> String {
         w.line("");
     }
     w.line(&format!("ORDER = {}", m.order));
-    w.line(&format!("PHI0 = {}", crate::ir::phi0_literal(m.phi0, "math.pi")));
+    match m.phi0 {
+        Some(phi0) => w.line(&format!("PHI0 = {}", crate::ir::phi0_literal(phi0, "math.pi"))),
+        None => {
+            w.line(&format!("# phi0 is symbolic: the coefficients take {} = tan(phi0/2)", crate::ir::SYMBOLIC_ARGUMENT))
+        }
+    }
     w.line("NAMES = (");
     w.indent();
     for c in &m.coefficients {

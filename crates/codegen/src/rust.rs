@@ -108,11 +108,22 @@ pub fn emit(m: &Module) -> String {
     w.line("");
     w.line("#![allow(clippy::excessive_precision, clippy::unreadable_literal, clippy::too_many_lines)]");
     w.line("#![allow(clippy::approx_constant, clippy::neg_multiply, clippy::double_parens)]");
+    if m.parameters.iter().any(|p| p.chars().any(|c| c.is_ascii_uppercase())) {
+        // The arguments keep the engine's names (T0 for tan(φ0/2)).
+        w.line("#![allow(non_snake_case)]");
+    }
     w.line("");
     w.line("/// The expansion order N: every series is exact through ε^N.");
     w.line(&format!("pub const ORDER: usize = {};", m.order));
-    w.line("/// The nominal steering angle φ0 (rad).");
-    w.line(&format!("pub const PHI0: f64 = {};", crate::ir::phi0_literal(m.phi0, "std::f64::consts::PI")));
+    match m.phi0 {
+        Some(phi0) => {
+            w.line("/// The nominal steering angle φ0 (rad).");
+            w.line(&format!("pub const PHI0: f64 = {};", crate::ir::phi0_literal(phi0, "std::f64::consts::PI")));
+        }
+        None => {
+            w.line(&format!("// φ0 is symbolic: the coefficients take {} = tan(φ0/2).", crate::ir::SYMBOLIC_ARGUMENT))
+        }
+    }
     w.line("/// Number of coefficient functions.");
     w.line(&format!("pub const COEFFICIENTS: usize = {};", m.coefficients.len()));
     w.line("/// The coefficient functions' names, in the order of [`Coefficients::values`].");

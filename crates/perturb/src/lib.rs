@@ -62,7 +62,9 @@ pub use series::{
     angle_input_series, at_point, canonical, eval_polynomial, eval_shape, gait_input_series, taylor_in_x,
     time_derivative, time_integral, Coeff, ExpansionCoeff, Series, SeriesOver, TimeSeries,
 };
-pub use symbolic_angle::{about_symbolic_angle, half_angle_tangent, symbolic_cos_sin, HALF_ANGLE_TANGENT};
+pub use symbolic_angle::{
+    about_symbolic_angle, half_angle_tangent, symbolic_cos_sin, ExpansionAngle, HALF_ANGLE_TANGENT,
+};
 pub use terms::{latex_name, series_latex, series_terms, series_text, Term};
 pub use torque::{
     expand_torque, expand_torque_at, expand_torque_in, linearize, ExpansionError, Linearization, TorqueExpansion,

@@ -4,12 +4,71 @@
 //! coefficients stay rational functions, so every angle but π (T0 → ∞; give `pi` exactly) is
 //! one substitution away, irrational cosines included.
 
-use crate::GeneralExpansionError;
+use crate::{GeneralExpansionError, OperatingAngle};
 use twistcar_algebra::{rational, Polynomial, RationalFunction};
 use twistcar_model::GeneralReduction;
 
 /// The parameter that stands for tan(s0/2) in a symbolic operating angle's series.
 pub const HALF_ANGLE_TANGENT: &str = "T0";
+
+/// The operating angle an expansion is about: an exact one, or symbolic (its series in
+/// T0 = tan(s0/2), through [`about_symbolic_angle`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExpansionAngle {
+    /// cos and sin rational.
+    Exact(OperatingAngle),
+    /// The angle a parameter, through its half-angle tangent.
+    Symbolic,
+}
+
+impl ExpansionAngle {
+    /// The name a symbolic angle is given and read back by (`--phi0 symbolic`).
+    pub const SYMBOLIC: &'static str = "symbolic";
+
+    /// Whether the locked vehicle moves straight (0 or π); a symbolic angle may turn.
+    pub fn is_straight(self) -> bool {
+        matches!(self, Self::Exact(a) if a.is_straight())
+    }
+
+    /// The angle the engine expands about: a symbolic one is 0 of the shifted reduction.
+    pub fn exact(self) -> OperatingAngle {
+        match self {
+            Self::Exact(a) => a,
+            Self::Symbolic => OperatingAngle::ZERO,
+        }
+    }
+
+    /// The reduction the expansion takes: `reduction` itself about an exact angle, shifted to the
+    /// offset from a symbolic one ([`about_symbolic_angle`]).
+    pub fn reduction(self, reduction: GeneralReduction) -> Result<GeneralReduction, GeneralExpansionError> {
+        match self {
+            Self::Exact(_) => Ok(reduction),
+            Self::Symbolic => about_symbolic_angle(&reduction),
+        }
+    }
+}
+
+impl From<OperatingAngle> for ExpansionAngle {
+    fn from(a: OperatingAngle) -> Self {
+        Self::Exact(a)
+    }
+}
+
+impl From<crate::Configuration> for ExpansionAngle {
+    fn from(c: crate::Configuration) -> Self {
+        Self::Exact(c.into())
+    }
+}
+
+/// The name `--phi0` reads back.
+impl std::fmt::Display for ExpansionAngle {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Exact(a) => a.fmt(f),
+            Self::Symbolic => f.write_str(Self::SYMBOLIC),
+        }
+    }
+}
 
 /// (cos s0, sin s0) as rational functions of T0 = tan(s0/2).
 pub fn symbolic_cos_sin() -> (RationalFunction, RationalFunction) {
