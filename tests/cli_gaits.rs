@@ -499,18 +499,23 @@ fn the_eps4_tie_break_beats_the_sine_at_equal_effort_in_simulation() {
 }
 
 /// The simulated mean forward acceleration under the torque waveform `torque` at amplitude eps
-/// from vx0 = 1: over the second period (the first holds the shape's transient, which decays like
-/// e^(-8t/5) at the defaults).
-fn torque_mean_acceleration(torque: &str, eps: f64) -> f64 {
+/// from vx0 = 1: between the periods `skip` and `skip + 1` (the ones before hold the shape's
+/// transient, which decays like e^(-8t/5) at the defaults: by e^(-10) a period).
+fn torque_mean_acceleration_after(torque: &str, eps: f64, skip: usize) -> f64 {
     let n = common::SAMPLES_PER_PERIOD;
     let dt = 2.0 * std::f64::consts::PI / n as f64;
     let csv = common::simulated_csv(
         &["--model", "twistcar", "--vx0", "1", "--input", "torque", "--torque", torque],
         eps,
-        dt * (3 * n) as f64,
+        dt * ((skip + 2) * n) as f64,
         dt,
     );
-    period_mean_acceleration(&common::csv_column(&csv, "vx")[n..], 2)
+    period_mean_acceleration(&common::csv_column(&csv, "vx")[skip * n..], 2)
+}
+
+/// [`torque_mean_acceleration_after`] one period.
+fn torque_mean_acceleration(torque: &str, eps: f64) -> f64 {
+    torque_mean_acceleration_after(torque, eps, 1)
 }
 
 #[test]
@@ -563,5 +568,62 @@ fn the_best_torque_waveform_at_equal_mean_squared_torque_beats_the_sine_by_the_p
 #[test]
 fn a_torque_from_rest_has_no_mean_motion_to_optimize_and_says_why() {
     refused(&["gait", "--input", "torque"], "is not periodic");
-    refused(&["gait", "--input", "torque", "--eps4", "--at", "vx0=1"], "--input torque");
+    refused(&["gait", "--model", "snakeboard", "--input", "torque"], "snakeboard has several shapes");
+    refused(&["gait", "--input", "torque", "--eps4", "--harmonics", "4", "--at", "vx0=1"], "--harmonics 1 to 3");
+}
+
+#[test]
+fn the_eps4_form_of_torque_waveforms_is_the_expansions_and_the_simulations_next_correction() {
+    // The twistcar moving at vx0 = 1 under tau = eps g(t).
+    let at = "alpha=1/5,beta=1/2,vx0=1";
+    let doc = json(&["gait", "--input", "torque", "--harmonics", "1", "--eps4", "--at", at, "--format", "json"]);
+    assert_eq!(doc["form_eps4"]["measure"], "mean_acceleration");
+    // The form (interpolated from 5 expansions) at the sine is the t-coefficient of v_x at eps^4
+    // of the sine's own expansion, exactly.
+    let series = json(&[
+        "expand",
+        "--input",
+        "torque",
+        "--torque",
+        "phi = sin(t)",
+        "--order",
+        "4",
+        "--at",
+        at,
+        "--format",
+        "json",
+    ]);
+    let secular: Vec<&serde_json::Value> = series["series"]["vx"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|term| term["eps"] == 4 && term["t"] == 1 && term["harmonic"] == 0)
+        .collect();
+    let sine_term =
+        doc["form_eps4"]["terms"].as_array().unwrap().iter().find(|q| q["exponents"] == serde_json::json!([4, 0]));
+    assert_eq!(secular.len(), 1);
+    assert_eq!(secular[0]["coeff"], sine_term.unwrap()["coeff"], "m4(sine) = q_(4,0)");
+    // Against the simulation: the speed gained over two periods after four (the transient,
+    // e^(-8t/5), gone), less what the series through eps^2 and through eps^4 predict for the same
+    // estimate. Through eps^2 the rest is the eps^4 motion (slope 4); through eps^4 it is eps^6.
+    let n = common::SAMPLES_PER_PERIOD;
+    let dt = 2.0 * std::f64::consts::PI / n as f64;
+    let times: Vec<f64> = (4 * n..=6 * n).map(|k| k as f64 * dt).collect();
+    let (mut rest2, mut rest4) = (Vec::new(), Vec::new());
+    for eps in [0.004, 0.002] {
+        let measured = torque_mean_acceleration_after("phi = sin(t)", eps, 4);
+        let predicted = |order: i64| {
+            let vx: Vec<f64> =
+                times.iter().map(|&t| common::series_value_through(&series, "vx", eps, t, order)).collect();
+            period_mean_acceleration(&vx, 2)
+        };
+        let (r2, r4) = (measured - predicted(2), measured - predicted(4));
+        eprintln!("torque eps^4: eps {eps}: measured {measured:.6e}, less the series through eps^2 {r2:.3e}, through eps^4 {r4:.3e}");
+        rest2.push(r2.abs());
+        rest4.push(r4.abs());
+    }
+    let (slope2, slope4) = ((rest2[0] / rest2[1]).log2(), (rest4[0] / rest4[1]).log2());
+    eprintln!("slopes {slope2:.2} (eps^2 left out eps^4), {slope4:.2} (eps^4 left out eps^6)");
+    assert!(rest4[0] < 0.2 * rest2[0], "eps^4 accounts for the rest: {rest2:?} {rest4:?}");
+    assert!(slope2 > 3.5 && slope4 > 5.0, "slopes {slope2}, {slope4}");
 }

@@ -113,10 +113,16 @@ pub fn fraction(q: &str) -> f64 {
 /// A quantity's series from `expand ... --at ... --format json` (every coefficient and
 /// transient rate a number), evaluated at amplitude `eps` and time `t`.
 pub fn series_value(doc: &serde_json::Value, quantity: &str, eps: f64, t: f64) -> f64 {
+    series_value_through(doc, quantity, eps, t, i64::MAX)
+}
+
+/// [`series_value`] of the terms through eps^`order`.
+pub fn series_value_through(doc: &serde_json::Value, quantity: &str, eps: f64, t: f64, order: i64) -> f64 {
     doc["series"][quantity]
         .as_array()
         .unwrap()
         .iter()
+        .filter(|term| term["eps"].as_i64().unwrap() <= order)
         .map(|term| {
             // A transient's factor exp(rate t), the rate a number at a point.
             let decay = term.get("exp_rate").map_or(1.0, |r| (fraction(r.as_str().unwrap()) * t).exp());

@@ -123,14 +123,18 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
     }
     let model = crate::model_arg::load_model(args.model.as_deref().unwrap_or("twistcar"))?;
     let torque = args.input == InputKind::Torque;
-    if torque && (model.shapes.len() > 1 || args.eps4) {
+    if torque && model.shapes.len() > 1 {
         return Err(CliError::usage(format!(
-            "--input torque: the best torque waveform is derived for one-shape models at order eps^2 ({} {})",
-            model.name,
-            if args.eps4 { "with --eps4: the quartic form is the shape input's" } else { "has several shapes" }
+            "--input torque: the best torque waveform is derived for one-shape models ({} has several shapes)",
+            model.name
         )));
     }
-    let quartic_harmonics = if model.shapes.len() > 1 { 2 } else { twistcar_perturb::MAX_QUARTIC_HARMONICS as usize };
+    // What finishes in seconds here: torque order 4 costs more per expansion (23 s at H = 3).
+    let quartic_harmonics = match (model.shapes.len() > 1, torque) {
+        (true, _) => 2,
+        (false, true) => 3,
+        (false, false) => twistcar_perturb::MAX_QUARTIC_HARMONICS as usize,
+    };
     if args.eps4 && args.harmonics > quartic_harmonics {
         return Err(CliError::usage(format!(
             "--eps4: the quartic form is derived for --harmonics 1 to {quartic_harmonics} here (it needs (d+3)!/(4!(d-1)!) \
@@ -179,14 +183,21 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
     // The eps^4 form, and its values for the reference and the reported gait.
     let quartic = if args.eps4 {
         let h = args.harmonics as u32;
-        let q = if several {
+        let mut progress = crate::progress::Progress::new();
+        let mut tick =
+            |k: usize, n: usize| progress.update(&format!("eps^4 form: expansion {}/{n}", k + 1), k as f64 / n as f64);
+        let q = if torque {
+            let reduction = twistcar_model::reduce_general(&model).map_err(|e| CliError::usage(e.to_string()))?;
+            twistcar_perturb::torque_quartic_form(&reduction, config, h, &point, &mut tick)
+        } else if several {
             let moving = twistcar_model::reduce_general_moving(&model).map_err(|e| CliError::usage(e.to_string()))?;
-            twistcar_perturb::gait_quartic_form_shapes(&moving, config, &model.shapes, h, &point)
+            twistcar_perturb::gait_quartic_form_shapes(&moving, config, &model.shapes, h, &point, &mut tick)
         } else {
             let reduction = twistcar_model::reduce_general(&model).map_err(|e| CliError::usage(e.to_string()))?;
-            twistcar_perturb::gait_quartic_form(&reduction, config, h, &point)
-        }
-        .map_err(|e| CliError::usage(format!("{}: {e}", model.name)))?;
+            twistcar_perturb::gait_quartic_form(&reduction, config, h, &point, &mut tick)
+        };
+        progress.finish();
+        let q = q.map_err(|e| CliError::usage(format!("{}: {e}", model.name)))?;
         let value = |x: &[f64]| q.value_f64(x);
         let (at_sine, at_best) = (value(&reference_of(&form.basis)), value(&x));
         // Where the eps^2 maximum is a whole family, the eps^4 part picks one of it.

@@ -204,7 +204,7 @@ pub(crate) fn basis_waveform(b: (u32, Trig)) -> PoissonSeries<Rational> {
 
 /// The measure an expansion's mean is read with: the speed it settles to where it has
 /// transients, else the acceleration.
-fn measure_of(e: &GeneralExpansion) -> MeanMeasure {
+pub(crate) fn measure_of(e: &GeneralExpansion) -> MeanMeasure {
     if e.has_transients() {
         MeanMeasure::Speed
     } else {

@@ -8,10 +8,13 @@
 //! points x = α (every |α| = 4, as many as there are coefficients; the lattice of the simplex is
 //! unisolvent for polynomials of degree 4), and the exact linear system solved. Where the ε² form
 //! is a tie (every gait of equal effort moves the twistcar alike), m₄ is what tells them apart.
+//! The same for torque waveforms τ = ε g(t) ([`torque_quartic_form`]).
 
 use crate::gait::Gait;
 use crate::gait_form::MeanMeasure;
 use crate::general_angle::{expand_general_gait_at, expand_general_gaits, GeneralExpansion, GeneralExpansionError};
+use crate::general_drive::{expand_general, Drive};
+use crate::initial::InitialValues;
 use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::{rational, PoissonKey, PoissonSeries, Rational, Ring, Trig};
@@ -82,11 +85,41 @@ pub fn gait_quartic_form(
     s0: impl Into<OperatingAngle> + Copy,
     harmonics: u32,
     point: &HashMap<String, Rational>,
+    progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GaitQuarticForm, GeneralExpansionError> {
     let shapes = [reduction.shape.clone()];
-    interpolate(&shapes, harmonics, &|gaits: Vec<Gait>| {
+    interpolate(&shapes, harmonics, None, progress, &|gaits: Vec<Gait>| {
         let gait = gaits.into_iter().next().expect("one shape, one gait");
         expand_general_gait_at(reduction, s0, &gait, 4, point, &mut |_, _| {})
+    })
+}
+
+/// The ε⁴ form of torque waveforms τ = ε g(t) on the (first) shape of a one-shape reduction, at
+/// `point`: the ε⁴ part of the mean forward motion of the steady solution, measured as
+/// [`crate::torque_quadratic_form`] measures the ε² part (acceleration unless the shape input's
+/// base motion has transients).
+pub fn torque_quartic_form(
+    reduction: &GeneralReduction,
+    s0: impl Into<OperatingAngle> + Copy,
+    harmonics: u32,
+    point: &HashMap<String, Rational>,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<GaitQuarticForm, GeneralExpansionError> {
+    let sine = Gait::sine(&reduction.shape);
+    let measure =
+        crate::gait_form::measure_of(&expand_general_gait_at(reduction, s0, &sine, 1, point, &mut |_, _| {})?);
+    let shapes = [reduction.shape.clone()];
+    interpolate(&shapes, harmonics, Some(measure), progress, &|gaits: Vec<Gait>| {
+        let torque = gaits.into_iter().next().expect("one shape, one torque");
+        expand_general(
+            reduction,
+            s0,
+            Drive::Torque(Some(&torque)),
+            4,
+            Some(point),
+            &InitialValues::none(),
+            &mut |_, _| {},
+        )
     })
 }
 
@@ -99,17 +132,21 @@ pub fn gait_quartic_form_shapes(
     shapes: &[String],
     harmonics: u32,
     point: &HashMap<String, Rational>,
+    progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GaitQuarticForm, GeneralExpansionError> {
-    interpolate(shapes, harmonics, &|gaits: Vec<Gait>| {
+    interpolate(shapes, harmonics, None, progress, &|gaits: Vec<Gait>| {
         expand_general_gaits(moving, s0, &gaits, 4, Some(point), &mut |_, _| {})
     })
 }
 
 /// m₄ interpolated at the simplex lattice: `expand(gaits)` runs the order-4 expansion under one
-/// gait per shape.
+/// gait per shape; `measure` what is measured (`None`: the mean speed where the expansion has
+/// transients, else the mean acceleration); `progress(k, n)` after each of the n expansions.
 fn interpolate(
     shapes: &[String],
     harmonics: u32,
+    measure: Option<MeanMeasure>,
+    progress: &mut dyn FnMut(usize, usize),
     expand: &dyn Fn(Vec<Gait>) -> Result<GeneralExpansion, GeneralExpansionError>,
 ) -> Result<GaitQuarticForm, GeneralExpansionError> {
     if !(1..=MAX_QUARTIC_HARMONICS).contains(&harmonics) {
@@ -119,9 +156,11 @@ fn interpolate(
     }
     let (basis, basis_shapes) = crate::gait_form::harmonic_basis(shapes, harmonics);
     let lattice = compositions(basis.len(), 4);
+    let given = measure;
     let mut measure = MeanMeasure::Acceleration;
     let mut rhs = Vec::with_capacity(lattice.len());
-    for alpha in &lattice {
+    for (done, alpha) in lattice.iter().enumerate() {
+        progress(done, lattice.len());
         let gaits: Vec<Gait> = shapes
             .iter()
             .map(|shape| {
@@ -135,7 +174,7 @@ fn interpolate(
             })
             .collect();
         let e = expand(gaits)?;
-        measure = if e.has_transients() { MeanMeasure::Speed } else { MeanMeasure::Acceleration };
+        measure = given.unwrap_or(if e.has_transients() { MeanMeasure::Speed } else { MeanMeasure::Acceleration });
         let key = match measure {
             MeanMeasure::Acceleration => PoissonKey::new(1, 0, Trig::Cos),
             MeanMeasure::Speed => PoissonKey::new(0, 0, Trig::Cos),

@@ -45,7 +45,9 @@ pub use gait::{
 pub use gait_form::{
     gait_quadratic_form, gait_quadratic_form_shapes, torque_quadratic_form, GaitQuadraticForm, MeanMeasure,
 };
-pub use gait_form4::{gait_quartic_form, gait_quartic_form_shapes, GaitQuarticForm, MAX_QUARTIC_HARMONICS};
+pub use gait_form4::{
+    gait_quartic_form, gait_quartic_form_shapes, torque_quartic_form, GaitQuarticForm, MAX_QUARTIC_HARMONICS,
+};
 pub use general_angle::{
     expand_general_angle, expand_general_angle_at, expand_general_angle_in, expand_general_gait,
     expand_general_gait_at, expand_general_gaits, GeneralExpansion, GeneralExpansionError, GeneralInput, ShapeMotion,
