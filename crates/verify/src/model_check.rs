@@ -72,6 +72,21 @@ struct PointExpansion {
     rates: [f64; 2],
 }
 
+impl PointExpansion {
+    /// A paper-form expansion's series (one shape, no other free velocity), its basis rates `mu`
+    /// symbolic and at the point.
+    fn of_paper(
+        vx: Series,
+        theta: Series,
+        shape: Series,
+        mu: &[twistcar_algebra::RationalFunction; 2],
+        rates: [f64; 2],
+    ) -> Self {
+        let shape_rate = rate_of(&shape, mu);
+        Self { vx, theta, shape, shape_rate, other_shapes: vec![], free: vec![], rates }
+    }
+}
+
 fn rate_of(s: &Series, mu: &[twistcar_algebra::RationalFunction; 2]) -> Series {
     s.map(|ts| ts.derivative_with_rates(mu))
 }
@@ -145,16 +160,7 @@ pub fn verify_model(
         (ModelReduction::Paper(r), ModelInput::Gait(_)) => {
             let e = expand_angle(r, paper_configuration()?, n, &mut |_, _| {})?;
             let none = [twistcar_algebra::RationalFunction::zero(), twistcar_algebra::RationalFunction::zero()];
-            let shape_rate = rate_of(&e.phi, &none);
-            expansions.push(PointExpansion {
-                vx: e.vx,
-                theta: e.theta,
-                shape: e.phi,
-                shape_rate,
-                other_shapes: vec![],
-                free: vec![],
-                rates: [0.0; 2],
-            });
+            expansions.push(PointExpansion::of_paper(e.vx, e.theta, e.phi, &none, [0.0; 2]));
         }
         (ModelReduction::Paper(_), ModelInput::Torque(_, [_, ..])) => {
             return Err(VerifyError::Request(
@@ -167,16 +173,7 @@ pub fn verify_model(
                 let e = expand_torque_at(r, paper_configuration()?, mode, n, &p.exact(), &mut |_, _| {})
                     .map_err(|e| VerifyError::from(e).at(&p.label()))?;
                 let rates = rates_at(&e.linearization.eigenvalues, p)?;
-                let shape_rate = rate_of(&e.phi, &e.linearization.eigenvalues);
-                expansions.push(PointExpansion {
-                    vx: e.vx,
-                    theta: e.theta,
-                    shape: e.phi,
-                    shape_rate,
-                    other_shapes: vec![],
-                    free: vec![],
-                    rates,
-                });
+                expansions.push(PointExpansion::of_paper(e.vx, e.theta, e.phi, &e.linearization.eigenvalues, rates));
             }
         }
         (ModelReduction::General(r), _) => {
