@@ -75,6 +75,25 @@ fn a_torque_on_the_second_shape_alone_holds_the_first_and_reports_the_holding_to
     let slope = (e[0] / e[1]).log2();
     eprintln!("snakeboard, axle torque, rotor held, order 3: errors {e:?}, slope {slope:.2}");
     assert!(e[1] < 1e-4 && slope > 3.5, "errors {e:?}, slope {slope}");
+    // The simulation's JSON says how each shape was driven.
+    let run = json(&[
+        "simulate",
+        "--model",
+        "snakeboard",
+        "--input",
+        "torque",
+        "--torque",
+        "phi = cos(t)",
+        "--amplitude",
+        "0.001",
+        "--t-end",
+        "1",
+        "--format",
+        "json",
+    ]);
+    let drives: Vec<&str> =
+        run["spec"]["shapes"].as_array().unwrap().iter().map(|s| s["drive"].as_str().unwrap()).collect();
+    assert_eq!(drives, ["held", "torque"]);
     // The holding torque is not zero: the rotor would turn if it were free.
     assert!(series_value(&doc, "tau", 0.01, 1.0).abs() > 1e-4);
 }

@@ -21,10 +21,22 @@ struct ModelRunEcho<'a> {
     model: &'a str,
     parameters: BTreeMap<String, f64>,
     input: &'static str,
+    /// The first shape's signal (its torque, or its angle).
     signal: &'a InputSignal,
     shape: &'a str,
+    /// Every shape's drive, in the model's order.
+    shapes: Vec<ShapeEcho<'a>>,
     vx_initial: f64,
     t_end: f64,
+}
+
+/// One shape's drive in the JSON echo.
+#[derive(Serialize)]
+struct ShapeEcho<'a> {
+    name: &'a str,
+    /// `angle` (prescribed), `torque`, or `held` (under torque input, a shape without one).
+    drive: &'static str,
+    signal: &'a InputSignal,
 }
 
 /// Flags of the built-in dimensional vehicle, which a model does not have.
@@ -159,6 +171,21 @@ pub(crate) fn simulate_model(args: &SimulateArgs, model_arg: &str, out: &mut dyn
                 },
                 signal: &signal,
                 shape: &model.shapes[0],
+                shapes: model
+                    .shapes
+                    .iter()
+                    .zip(&signals)
+                    .zip(&torqued)
+                    .map(|((name, signal), &torqued)| ShapeEcho {
+                        name,
+                        drive: match (args.input, torqued) {
+                            (InputKind::Angle, _) => "angle",
+                            (InputKind::Torque, true) => "torque",
+                            (InputKind::Torque, false) => "held",
+                        },
+                        signal,
+                    })
+                    .collect(),
                 vx_initial,
                 t_end: args.t_end,
             };
