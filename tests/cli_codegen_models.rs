@@ -363,3 +363,26 @@ fn a_module_about_a_symbolic_angle_converges_at_an_irrational_one() {
     let fixed = std::fs::read_to_string(dir.join("twistcar_angle_symbolic.py")).unwrap();
     assert!(fixed.contains("def coefficients(alpha, beta, vx0):"));
 }
+
+#[test]
+fn a_module_of_torques_on_two_shapes_converges_to_the_simulation_of_those_torques() {
+    let dir = scratch("torques");
+    let d = dir.to_str().unwrap();
+    let torques = ["--torque", "psi = sin(t)", "--torque", "phi = cos(t)"];
+    let mut args = vec!["codegen", "--model", "snakeboard", "--input", "torque", "--lang", "python", "--order", "3"];
+    args.extend(["--at", "jb=1/3,jr=1/10,jw=1/100", "--out", d]);
+    args.extend(torques);
+    let wrote = ok(&args);
+    assert!(wrote.contains("snakeboard_torque_gait.py"), "{wrote}");
+    let text = std::fs::read_to_string(dir.join("snakeboard_torque_gait.py")).unwrap();
+    assert!(text.contains("def coefficients(vx0):") && text.contains("def tau_phi("));
+    assert!(text.contains(r#"--torque "psi = sin(t)" --torque "phi = cos(t)""#), "the command records both");
+    let simulate = [&["--input", "torque"][..], &torques[..]].concat();
+    // The axle angle is 50 eps at these parameters: small amplitudes.
+    let errors =
+        python_errors(&dir, "snakeboard_torque_gait", "0.5", [0.004, 0.002], 4.0, "snakeboard", "0.5", &simulate);
+    for (name, e) in ["vx", "theta"].iter().zip(errors) {
+        eprintln!("snakeboard torques module {name}: errors {e:?}, slope {:.2}", slope(e));
+        assert!(e[1] < 1e-4 && slope(e) > 3.5, "{name}: errors {e:?}, slope {} (order 3 predicts >= 4)", slope(e));
+    }
+}

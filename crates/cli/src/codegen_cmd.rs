@@ -25,7 +25,7 @@ pub enum LangArg {
 #[derive(Args, Debug)]
 pub struct CodegenArgs {
     /// Regenerate (or with --check, compare) the modules checked into crates/solutions.
-    #[arg(long, conflicts_with_all = ["lang", "input", "mode", "phi0", "order", "model", "at", "gait"])]
+    #[arg(long, conflicts_with_all = ["lang", "input", "mode", "phi0", "order", "model", "at", "gait", "torque"])]
     solutions: bool,
     /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative,
     /// sleigh-oscillator, snakeboard) or a model file (docs/models.md). The module's arguments are the model's
@@ -43,6 +43,12 @@ pub struct CodegenArgs {
     /// is named ..._gait.
     #[arg(long, value_name = "SHAPE = G(t)")]
     gait: Vec<String>,
+    /// With --input torque: a torque's waveform on a shape, tau = eps*g(t), the syntax of
+    /// `expand --torque`; repeat it for torques on several shapes (the shapes without one held).
+    /// Through the general reduction (the twistcar's file unless --model is given; speed vx0);
+    /// the module is named ..._torque_gait.
+    #[arg(long, value_name = "SHAPE = G(t)")]
+    torque: Vec<String>,
     /// Output language.
     #[arg(long, value_enum)]
     lang: Option<LangArg>,
@@ -109,14 +115,14 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
         let input = args.input.unwrap_or(InputKind::Angle);
         let phi0 = args.phi0.unwrap_or(ExpandAngle::Exact(Phi0::ZERO));
         let order = args.order.unwrap_or(4);
-        if args.at.is_some() && args.model.is_none() && args.gait.is_empty() && phi0.is_straight() {
+        let waveform_given = !args.gait.is_empty() || !args.torque.is_empty();
+        if args.at.is_some() && args.model.is_none() && !waveform_given && phi0.is_straight() {
             return Err(CliError::usage(
                 "--at fixes values of a model's module: give --model (or --gait, or a --phi0 other than 0 and pi)",
             ));
         }
         // A gait, or an operating angle other than 0 and pi, takes a model file (the twistcar's by default).
-        if let Some(m) = crate::gait_arg::model_for(args.model.as_deref(), !args.gait.is_empty() || !phi0.is_straight())
-        {
+        if let Some(m) = crate::gait_arg::model_for(args.model.as_deref(), waveform_given || !phi0.is_straight()) {
             let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
             let file = model_module(args, m, lang(l), input, phi0, order, &dir)?;
             return finish(args, &[file], &dir, out);
@@ -162,8 +168,12 @@ fn model_module(
     if torque && !args.gait.is_empty() {
         return Err(CliError::usage("--gait is a shape motion: it applies to --input angle"));
     }
+    if !torque && !args.torque.is_empty() {
+        return Err(CliError::usage("--torque is the torque input's waveform: give --input torque"));
+    }
     let file = crate::model_arg::load_model(model)?;
     let gaits = crate::gait_arg::parse_gaits(&args.gait, &file.shapes)?;
+    let torques = crate::gait_arg::parse_torques(&args.torque, &file.shapes)?;
     let mut source = ModelSource {
         model: &file,
         operating_angle,
@@ -172,6 +182,7 @@ fn model_module(
         point: Default::default(),
         gaits: gaits.clone(),
         torque,
+        torques: torques.clone(),
     };
     let speed = source.speed_name();
     if let Some(a) = &args.at {
@@ -223,6 +234,9 @@ fn model_module(
     }
     for g in &gaits {
         command.push_str(&format!(" --gait \"{g}\""));
+    }
+    for g in &torques {
+        command.push_str(&format!(" --torque \"{g}\""));
     }
     command.push_str(&format!(" --out {}", dir.display()));
     let module = source.module(&command).map_err(|e| CliError::usage(e.to_string()))?;

@@ -11,9 +11,9 @@ use std::collections::HashMap;
 use twistcar_algebra::{EpsSeries, PoissonSeries, Rational, RationalFunction};
 use twistcar_model::{reduce, reduce_general, reduce_general_moving, ModelFile};
 use twistcar_perturb::{
-    expand_angle, expand_general_gait, expand_general_gait_at, expand_general_gaits, expand_general_torque,
-    expand_general_torque_at, expand_torque, waveform_text, ExpansionAngle, Gait, OperatingAngle, Series, TorqueMode,
-    HALF_ANGLE_TANGENT, V0, VX0,
+    expand_angle, expand_general, expand_general_gait, expand_general_gait_at, expand_general_gaits,
+    expand_general_torque, expand_general_torque_at, expand_torque, waveform_text, Drive, ExpansionAngle, Gait,
+    InitialValues, OperatingAngle, Series, TorqueMode, HALF_ANGLE_TANGENT, V0, VX0,
 };
 
 /// A model's expansion to generate code from.
@@ -33,15 +33,22 @@ pub struct ModelSource<'a> {
     /// The shapes' motions, one gait each, where they are not the first shape's ε sin t (always
     /// through the general reduction; several shapes through the one with every shape moving).
     pub gaits: Vec<Gait>,
-    /// The torque τ = ε sin t on the first shape is the input (`gaits` is then empty).
+    /// The torque is the input (`gaits` is then empty): τ = ε sin t on the first shape, or
+    /// `torques`.
     pub torque: bool,
+    /// With `torque`: the torques' waveforms, one per shape (the shapes without one held), where
+    /// they are not ε sin t on the first shape (always through the general reduction).
+    pub torques: Vec<Gait>,
 }
 
 impl ModelSource<'_> {
     /// Whether the model takes the paper's reduction (and its speed v0) rather than the general one
     /// (vx0): paper-form models under the sine input about 0 or π.
     pub fn paper_form(&self) -> bool {
-        self.gaits.is_empty() && self.operating_angle.is_straight() && self.model.to_body_frame().is_ok()
+        self.gaits.is_empty()
+            && self.torques.is_empty()
+            && self.operating_angle.is_straight()
+            && self.model.to_body_frame().is_ok()
     }
 
     /// The initial-speed name of this model's expansion: v0 (paper form) or vx0.
@@ -66,7 +73,7 @@ impl ModelSource<'_> {
             .collect();
         let stem = if stem.starts_with(|c: char| c.is_ascii_alphabetic()) { stem } else { format!("model_{stem}") };
         let full = if self.full { "_full" } else { "" };
-        let gait = if self.gaits.is_empty() { "" } else { "_gait" };
+        let gait = if self.gaits.is_empty() && self.torques.is_empty() { "" } else { "_gait" };
         let s0 = angle_suffix(self.operating_angle);
         let input = if self.torque { "torque" } else { "angle" };
         format!("{stem}_{input}{gait}{full}{s0}")
@@ -127,7 +134,11 @@ impl ModelSource<'_> {
         let motion = motion_of(shape).unwrap_or_else(|| if first_only { "sin t".into() } else { "0".into() });
         let shape_description = format!("Driven shape angle {shape} - {shape}0 = eps {motion}");
         let mut rates = None;
-        let torque_description = format!("Torque tau on {shape} (the input)");
+        let torque_of = |s: &str| self.torques.iter().find(|g| g.shape == s);
+        let torque_description = match (self.torques.is_empty(), torque_of(shape)) {
+            (false, None) => format!("Torque tau on {shape} holding it"),
+            _ => format!("Torque tau on {shape} (the input)"),
+        };
         let quantities: Vec<(String, String, Series)> = if self.torque && self.paper_form() {
             let body = model.to_body_frame().map_err(|e| err(&e))?;
             let reduced = reduce(&body).map_err(|e| err(&e))?;
@@ -169,6 +180,32 @@ impl ModelSource<'_> {
                 }
                 (false, None) => expand_general_gait(&reduction, c, gait, self.order, &mut |_, _| {}),
                 (false, Some(p)) => expand_general_gait_at(&reduction, c, gait, self.order, p, &mut |_, _| {}),
+                (true, _) if !self.torques.is_empty() => {
+                    let none = InitialValues::none();
+                    match self.torques.as_slice() {
+                        [g] if g.shape == *shape => expand_general(
+                            &reduction,
+                            c,
+                            Drive::Torque(Some(g)),
+                            self.order,
+                            point,
+                            &none,
+                            &mut |_, _| {},
+                        ),
+                        several => {
+                            let moving = about(reduce_general_moving(model).map_err(|e| err(&e))?)?;
+                            expand_general(
+                                &moving,
+                                c,
+                                Drive::Torques(several),
+                                self.order,
+                                point,
+                                &none,
+                                &mut |_, _| {},
+                            )
+                        }
+                    }
+                }
                 (true, None) => expand_general_torque(&reduction, c, self.order, &mut |_, _| {}),
                 (true, Some(p)) => expand_general_torque_at(&reduction, c, self.order, p, &mut |_, _| {}),
             }
@@ -190,14 +227,27 @@ impl ModelSource<'_> {
             ]
             .into_iter()
             .chain(e.other_shapes.iter().map(|(s, series)| {
-                let m = motion_of(s).unwrap_or_else(|| "0".into());
-                (s.clone(), format!("Driven shape angle {s} = eps {m}"), series.clone())
+                let description = match (self.torque, torque_of(s)) {
+                    (true, Some(_)) => format!("Shape angle {s} (torque-driven)"),
+                    (true, None) => format!("Shape angle {s} (held at 0)"),
+                    (false, _) => {
+                        format!("Driven shape angle {s} = eps {}", motion_of(s).unwrap_or_else(|| "0".into()))
+                    }
+                };
+                (s.clone(), description, series.clone())
             }))
             .chain([(
                 "tau".into(),
                 if self.torque { torque_description } else { format!("Torque tau on {shape} the motion needs") },
                 e.tau,
             )])
+            .chain(e.other_torques.iter().map(|(s, series)| {
+                let description = match torque_of(s) {
+                    Some(_) => format!("Torque tau_{s} on {s} (the input)"),
+                    None => format!("Torque tau_{s} on {s} holding it"),
+                };
+                (format!("tau_{s}"), description, series.clone())
+            }))
             .collect()
         };
         // Values the expansion kept symbolic (the paper's v0, say) are substituted now.
@@ -226,7 +276,21 @@ impl ModelSource<'_> {
             p.sort();
             format!(" at {}", p.join(", "))
         };
-        let input = if self.torque {
+        let input = if self.torque && !self.torques.is_empty() {
+            let each: Vec<String> = self
+                .torques
+                .iter()
+                .map(|g| {
+                    let name = if g.shape == *shape { "tau".to_string() } else { format!("tau_{}", g.shape) };
+                    format!("{name} = eps ({}) on {}", waveform_text(&g.waveform), g.shape)
+                })
+                .collect();
+            format!(
+                "the torque inputs {} about {shape}0 = {} (shapes without one held)",
+                each.join(", "),
+                self.s0_text()
+            )
+        } else if self.torque {
             format!("the torque input tau = eps sin t on {shape} about {shape}0 = {}", self.s0_text())
         } else if !first_only || self.gaits.len() > 1 {
             let each: Vec<String> = self

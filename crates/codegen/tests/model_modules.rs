@@ -25,6 +25,7 @@ fn the_twistcar_file_gives_the_built_in_modules_coefficients() {
             point: HashMap::new(),
             gaits: Vec::new(),
             torque: false,
+            torques: vec![],
         };
         let from_file = source.module("test").unwrap();
         assert_eq!(from_file.parameters, built_in.parameters);
@@ -55,6 +56,7 @@ fn the_twistcar_files_torque_modules_are_the_built_in_ones() {
             point: HashMap::new(),
             gaits: Vec::new(),
             torque: true,
+            torques: vec![],
         };
         let from_file = source.module("test").unwrap();
         assert_eq!(from_file.parameters, built_in.parameters);
@@ -78,6 +80,7 @@ fn a_point_fixes_its_values_and_leaves_the_other_arguments_symbolic() {
         point: HashMap::new(),
         gaits: Vec::new(),
         torque: false,
+        torques: vec![],
     };
     let all = symbolic.module("test").unwrap();
     assert_eq!(all.parameters, ["alpha", "beta", "ib", "mu", "jf", "v0"]);
