@@ -113,12 +113,13 @@ fn verify_takes_torques_on_several_shapes() {
         "--orders",
         "1,2,3",
         "--at",
-        SNAKEBOARD,
+        // Two parameter points.
+        &format!("{SNAKEBOARD};jb=1/2,jr=1/5,jw=1/50,vx0=1"),
         "--format",
         "json",
     ]);
     let fits = doc["fits"].as_array().unwrap();
-    assert_eq!(fits.len(), 6);
+    assert_eq!(fits.len(), 12);
     for f in fits {
         assert_eq!(f["agrees"], true, "{f}");
     }
