@@ -11,7 +11,8 @@
 //! M_bb ξ̇ + M_bs s̈ + B_b + D_b v = W_bᵀ λ onto N eliminates λ:
 //! (Nᵀ M_bb N) ṗ = −Nᵀ [M_bb (∂ξ/∂s ṡ + K s̈) + M_bs s̈ + B_b + D_b v],
 //! with B from the file (derived from M unless given). τ is not needed for the motion; the
-//! torque the driven shape needs follows from its own row and the body rows projected on K.
+//! torque each shape needs follows from its own row and the body rows projected on its column
+//! of K (a torque-driven expansion solves those torques for the driven shapes' accelerations).
 
 use crate::file::{trig_names, ModelFile};
 use crate::reduce::{PHIDDOT, PHIDOT};

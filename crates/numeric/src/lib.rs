@@ -8,7 +8,8 @@
 //!
 //! Any other vehicle comes as a [`MatrixVehicle`]: its body-frame matrices M(s), W(s), D(s) at a
 //! shape, from which the constrained accelerations are solved the same way (with B from M by
-//! Euler–Poincaré, in floating point) and integrated by the same DOP853.
+//! Euler–Poincaré, in floating point) and integrated by the same DOP853; each shape is driven by
+//! its angle or by its torque ([`ShapeInput`], [`ShapeDrive`]).
 //!
 //! It owns: the vehicle's mechanics as plain f64 code, inputs, the integrator, sampling, the
 //! CSV/JSON output of runs, and the floating-point linear algebra other crates need (the

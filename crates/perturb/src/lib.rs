@@ -10,8 +10,9 @@
 //! base motion is a circle; or a symbolic one, through its half-angle tangent T0 = tan(s0/2)
 //! ([`about_symbolic_angle`]). The ε² (and ε⁴) mean motion under any gait or torque waveform is
 //! derived as an exact quadratic (quartic) form in its Fourier coefficients. Every expansion of a
-//! model file's reduction goes through [`expand_general`], whose free velocities start at
-//! [`InitialValues`] (exact polynomials in ε: the ε^k part starts order k).
+//! model file's reduction goes through [`expand_general`], driven by a [`Drive`] (gaits of one
+//! or several shapes, or torques on one or several, the other shapes held), whose free
+//! velocities start at [`InitialValues`] (exact polynomials in ε: the ε^k part starts order k).
 //!
 //! It owns: inputs as series, the order-by-order solution, derived analysis of the series. It
 //! must not know the model's mechanics (it receives [`twistcar_model::ReducedEquations`], or
