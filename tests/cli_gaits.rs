@@ -568,7 +568,11 @@ fn the_best_torque_waveform_at_equal_mean_squared_torque_beats_the_sine_by_the_p
 #[test]
 fn a_torque_from_rest_has_no_mean_motion_to_optimize_and_says_why() {
     refused(&["gait", "--input", "torque"], "is not periodic");
-    refused(&["gait", "--model", "snakeboard", "--input", "torque"], "snakeboard has several shapes");
+    refused(
+        &["gait", "--model", "snakeboard", "--input", "torque", "--at", "vx0=1/2"],
+        "is not periodic (psi grows like t",
+    );
+    refused(&["gait", "--model", "snakeboard", "--input", "torque", "--eps4"], "derived for one-shape models");
     refused(&["gait", "--input", "torque", "--eps4", "--harmonics", "4", "--at", "vx0=1"], "--harmonics 1 to 3");
 }
 
@@ -626,4 +630,118 @@ fn the_eps4_form_of_torque_waveforms_is_the_expansions_and_the_simulations_next_
     eprintln!("slopes {slope2:.2} (eps^2 left out eps^4), {slope4:.2} (eps^4 left out eps^6)");
     assert!(rest4[0] < 0.2 * rest2[0], "eps^4 accounts for the rest: {rest2:?} {rest4:?}");
     assert!(slope2 > 3.5 && slope4 > 5.0, "slopes {slope2}, {slope4}");
+}
+
+/// The snakeboard with viscous damping c on both shapes' joints (its torques then have a steady,
+/// periodic response; the shipped snakeboard's drift).
+const DAMPED_SNAKEBOARD: &str = r#"
+name = "snakeboard-damped"
+description = "the snakeboard with damping c in its rotor and axle joints"
+parameters = ["jb", "jr", "jw", "c"]
+shapes = ["psi", "phi"]
+mass = [
+  ["1", "0", "0", "0", "0"],
+  ["0", "1", "0", "0", "0"],
+  ["0", "0", "jb + jr + 2*jw", "jr", "0"],
+  ["0", "0", "jr", "jr", "0"],
+  ["0", "0", "0", "0", "2*jw"],
+]
+constraints = [
+  ["-sin(phi)", "cos(phi)", "cos(phi)", "0", "0"],
+  ["sin(phi)", "cos(phi)", "-cos(phi)", "0", "0"],
+]
+damping = [
+  ["0", "0", "0", "0", "0"],
+  ["0", "0", "0", "0", "0"],
+  ["0", "0", "0", "0", "0"],
+  ["0", "0", "0", "c", "0"],
+  ["0", "0", "0", "0", "c"],
+]
+[defaults]
+jb = "1/3"
+jr = "1/10"
+jw = "1/100"
+c = "1/10"
+"#;
+
+#[test]
+fn the_best_torques_on_two_shapes_beat_the_sines_by_the_predicted_gain() {
+    let path = std::env::temp_dir().join(format!("snakeboard-damped-{}.toml", std::process::id()));
+    std::fs::write(&path, DAMPED_SNAKEBOARD).unwrap();
+    let model = path.to_str().unwrap();
+    let doc = json(&[
+        "gait",
+        "--model",
+        model,
+        "--input",
+        "torque",
+        "--harmonics",
+        "1",
+        "--at",
+        "vx0=1/2",
+        "--format",
+        "json",
+    ]);
+    assert!(doc["effort"].as_str().unwrap().starts_with("mean squared torque averaged over the k shapes"));
+    let (best, sine, gain) = (
+        doc["mean_acceleration_eps2"].as_f64().unwrap(),
+        doc["sine_mean_acceleration_eps2"].as_f64().unwrap(),
+        doc["gain"].as_f64().unwrap(),
+    );
+    assert!(gain > 1.2, "a real gain: {doc}");
+    // The coefficients (a, b) of a sin t + b cos t of each shape's reported torque.
+    let coefficients = |text: &str| -> (f64, f64) {
+        let (mut a, mut b) = (0.0, 0.0);
+        for term in text.replace(" - ", " + -").split(" + ") {
+            let (c, f) = term.split_once('*').unwrap();
+            match f {
+                "sin(t)" => a = c.parse().unwrap(),
+                "cos(t)" => b = c.parse().unwrap(),
+                other => panic!("harmonic 1 only: {other}"),
+            }
+        }
+        (a, b)
+    };
+    let reported =
+        [coefficients(doc["gait"]["psi"].as_str().unwrap()), coefficients(doc["gait"]["phi"].as_str().unwrap())];
+    // The form is the mean over start phases: the simulated mean acceleration (after the joints'
+    // transients, e^(-t) and faster) averaged over four starts delta, the torques g(t + delta).
+    let eps = 0.005;
+    let measured = |torques: [(f64, f64); 2]| -> f64 {
+        let mut sum = 0.0;
+        for k in 0..4 {
+            let delta = k as f64 * std::f64::consts::FRAC_PI_2;
+            let shifted: Vec<String> = ["psi", "phi"]
+                .iter()
+                .zip(torques)
+                .map(|(s, (a, b))| {
+                    let (sa, ca) = (a * delta.cos() - b * delta.sin(), a * delta.sin() + b * delta.cos());
+                    format!("{s} = ({sa:.9})*sin(t) + ({ca:.9})*cos(t)")
+                })
+                .collect();
+            let n = common::SAMPLES_PER_PERIOD;
+            let dt = 2.0 * std::f64::consts::PI / n as f64;
+            let input = [
+                "--model",
+                model,
+                "--input",
+                "torque",
+                "--vx0",
+                "0.5",
+                "--torque",
+                &shifted[0],
+                "--torque",
+                &shifted[1],
+            ];
+            let csv = common::simulated_csv(&input, eps, dt * (8 * n) as f64, dt);
+            sum += period_mean_acceleration(&common::csv_column(&csv, "vx")[6 * n..], 2);
+        }
+        sum / 4.0 / (eps * eps)
+    };
+    let (measured_best, measured_sine) = (measured(reported), measured([(1.0, 0.0), (1.0, 0.0)]));
+    eprintln!("damped snakeboard torques: best measured {measured_best} (predicted {best}), sines {measured_sine} (predicted {sine})");
+    std::fs::remove_file(&path).unwrap();
+    assert!((measured_sine / sine - 1.0).abs() < 0.02, "sines: measured {measured_sine}, predicted {sine}");
+    assert!((measured_best / best - 1.0).abs() < 0.02, "best: measured {measured_best}, predicted {best}");
+    assert!(((measured_best / measured_sine) / gain - 1.0).abs() < 0.02, "gain {}", measured_best / measured_sine);
 }

@@ -26,6 +26,11 @@ pub(crate) const EFFORT_TORQUE: &str = "mean squared torque <tau^2> over a perio
      sum over harmonics n of (a_n^2 + b_n^2) for tau = eps*g, g = sum a_n sin(nt) + b_n cos(nt) (a motor's copper loss \
      goes with the current squared, so with tau^2)";
 
+/// The effort of torque waveforms on several shapes.
+pub(crate) const EFFORT_TORQUES: &str =
+    "mean squared torque averaged over the k shapes, (1/k) sum_i <tau_i^2>, in units of that of every shape at \
+     eps*sin(t): (1/k) sum over shapes and harmonics n of (a_n^2 + b_n^2); the reference is eps*sin(t) on every shape";
+
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum GaitFormat {
     /// A summary for people.
@@ -123,9 +128,10 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
     }
     let model = crate::model_arg::load_model(args.model.as_deref().unwrap_or("twistcar"))?;
     let torque = args.input == InputKind::Torque;
-    if torque && model.shapes.len() > 1 {
+    if torque && model.shapes.len() > 1 && args.eps4 {
         return Err(CliError::usage(format!(
-            "--input torque: the best torque waveform is derived for one-shape models ({} has several shapes)",
+            "--eps4 with --input torque: the quartic form of torques is derived for one-shape models ({} has \
+             several shapes)",
             model.name
         )));
     }
@@ -144,7 +150,16 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let point = point(&model, args.at.as_deref())?;
     let config = args.phi0;
     let several = model.shapes.len() > 1;
-    let raw = if torque {
+    let raw = if torque && several {
+        let moving = twistcar_model::reduce_general_moving(&model).map_err(|e| CliError::usage(e.to_string()))?;
+        twistcar_perturb::torque_quadratic_form_shapes(
+            &moving,
+            config,
+            &model.shapes,
+            args.harmonics as u32,
+            Some(&point),
+        )
+    } else if torque {
         let reduction = twistcar_model::reduce_general(&model).map_err(|e| CliError::usage(e.to_string()))?;
         torque_quadratic_form(&reduction, config, args.harmonics as u32, Some(&point))
     } else if several {
@@ -165,7 +180,8 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         .map(|row| row.iter().map(|r| r.as_constant().map_or(f64::NAN, |c| rational_to_f64(&c))).collect())
         .collect();
     // The effort's own quadratic form: <(ds/dt)^2> weighs harmonic n by n^2, <tau^2> all alike.
-    let weights: Vec<f64> = form.basis.iter().map(|(n, _)| if torque { 1.0 } else { f64::from(n * n) / k }).collect();
+    let weights: Vec<f64> =
+        form.basis.iter().map(|(n, _)| if torque { 1.0 / k } else { f64::from(n * n) / k }).collect();
     let best = twistcar_numeric::maximize_quadratic(&q, &weights).map_err(|e| CliError::failed(e.to_string()))?;
     // The reference: every shape at eps sin t (effort 1).
     let reference = reference_of(&form.basis);
@@ -176,7 +192,8 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let x = if sine_is_best { reference } else { best.argument.clone() };
     let texts = shape_texts(&model, &form, &x);
     let effort = match (torque, several) {
-        (true, _) => EFFORT_TORQUE,
+        (true, false) => EFFORT_TORQUE,
+        (true, true) => EFFORT_TORQUES,
         (false, true) => EFFORT_SHAPES,
         (false, false) => EFFORT,
     };

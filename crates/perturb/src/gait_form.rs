@@ -13,7 +13,9 @@ use crate::gait::{waveform_text, Gait};
 use crate::general_angle::{
     expand_general_gait, expand_general_gait_at, expand_general_gaits, GeneralExpansion, GeneralExpansionError,
 };
+use crate::general_drive::{expand_general, Drive};
 use crate::general_torque::expand_general_torque_gait;
+use crate::initial::InitialValues;
 use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::{rational, PoissonKey, PoissonSeries, Rational, RationalFunction, Ring, Trig};
@@ -194,6 +196,25 @@ pub(crate) fn harmonic_basis(shapes: &[String], harmonics: u32) -> (Vec<(u32, Tr
     (basis, basis_shapes)
 }
 
+/// The gaits of a combination of basis gaits: one per shape the combination drives, the sum of
+/// its basis gaits of that shape.
+fn combined_gaits(basis: &[(u32, Trig)], basis_shapes: &[String], combination: &[usize]) -> Vec<Gait> {
+    let mut gaits: Vec<Gait> = Vec::new();
+    for &i in combination {
+        let w = basis_waveform(basis[i]);
+        match gaits.iter_mut().find(|g| g.shape == basis_shapes[i]) {
+            Some(g) => g.waveform = g.waveform.add(&w),
+            None => gaits.push(Gait {
+                shape: basis_shapes[i].clone(),
+                waveform: w,
+                triangles: Vec::new(),
+                squares: Vec::new(),
+            }),
+        }
+    }
+    gaits
+}
+
 /// A basis gait as a trig polynomial.
 pub(crate) fn basis_waveform(b: (u32, Trig)) -> PoissonSeries<Rational> {
     match b {
@@ -247,19 +268,7 @@ pub fn gait_quadratic_form_shapes(
 ) -> Result<GaitQuadraticForm, GeneralExpansionError> {
     let (basis, basis_shapes) = harmonic_basis(shapes, harmonics);
     let means_of = |combination: &[usize]| {
-        let mut gaits: Vec<Gait> = Vec::new();
-        for &i in combination {
-            let w = basis_waveform(basis[i]);
-            match gaits.iter_mut().find(|g| g.shape == basis_shapes[i]) {
-                Some(g) => g.waveform = g.waveform.add(&w),
-                None => gaits.push(Gait {
-                    shape: basis_shapes[i].clone(),
-                    waveform: w,
-                    triangles: Vec::new(),
-                    squares: Vec::new(),
-                }),
-            }
-        }
+        let gaits = combined_gaits(&basis, &basis_shapes, combination);
         let e = expand_general_gaits(moving, s0, &gaits, 2, point, &mut |_, _| {})?;
         let measure = measure_of(&e);
         Ok((means(&e, measure), measure))
@@ -311,4 +320,57 @@ pub fn torque_quadratic_form(
     };
     let (measure, forward, turning) = polarize(basis.len(), &means_of)?;
     Ok(GaitQuadraticForm { shape: reduction.shape.clone(), basis, basis_shapes, measure, forward, turning })
+}
+
+/// The forms for torque waveforms on several shapes at once (the basis each of `shapes` in
+/// turn, as [`gait_quadratic_form_shapes`]), through the reduction with every shape moving: the
+/// polarization over the steady solutions under τ_j = ε g_j(t), every shape of `shapes` under its
+/// torque (zero where a combination gives none). The forward entry measures what the shape input's does. An error where a
+/// driven shape's steady response is not periodic (nothing restores or damps it: it drifts).
+pub fn torque_quadratic_form_shapes(
+    moving: &GeneralReduction,
+    s0: impl Into<OperatingAngle> + Copy,
+    shapes: &[String],
+    harmonics: u32,
+    point: Option<&HashMap<String, Rational>>,
+) -> Result<GaitQuadraticForm, GeneralExpansionError> {
+    let sine = Gait::sine(&moving.shape);
+    let measure = measure_of(&expand_general_gaits(moving, s0, std::slice::from_ref(&sine), 1, point, &mut |_, _| {})?);
+    let (basis, basis_shapes) = harmonic_basis(shapes, harmonics);
+    let means_of = |combination: &[usize]| {
+        // Every shape under a torque (zero where the combination has none): a shape held instead
+        // would be another vehicle, and the means would not be one quadratic form.
+        let mut torques = combined_gaits(&basis, &basis_shapes, combination);
+        for shape in shapes {
+            if !torques.iter().any(|g| &g.shape == shape) {
+                let zero = PoissonSeries::zero();
+                torques.push(Gait { shape: shape.clone(), waveform: zero, triangles: Vec::new(), squares: Vec::new() });
+            }
+        }
+        let e = expand_general(moving, s0, Drive::Torques(&torques), 2, point, &InitialValues::none(), &mut |_, _| {})?;
+        let steady = e.steady();
+        let responses = std::iter::once((&steady.shape, &steady.phi))
+            .chain(steady.other_shapes.iter().map(|(shape, x)| (shape, x)));
+        for (shape, x) in responses {
+            if x.coeff(1).terms().any(|(k, _)| k.t_power > 0) {
+                let text: Vec<String> =
+                    torques.iter().filter(|g| !g.waveform.is_zero()).map(|g| format!("{g}")).collect();
+                return Err(GeneralExpansionError::BaseMotion(format!(
+                    "the steady response of {shape} to the torques {} is not periodic ({shape} grows like t: nothing \
+                     restores or damps it at this base motion)",
+                    text.join(", ")
+                )));
+            }
+        }
+        Ok((means(&e, measure), measure))
+    };
+    let (measure, forward, turning) = polarize(basis.len(), &means_of)?;
+    Ok(GaitQuadraticForm {
+        shape: shapes.first().cloned().unwrap_or_default(),
+        basis,
+        basis_shapes,
+        measure,
+        forward,
+        turning,
+    })
 }

@@ -44,7 +44,8 @@ pub use gait::{
     MAX_GAIT_HARMONIC, MAX_GAIT_TEXT,
 };
 pub use gait_form::{
-    gait_quadratic_form, gait_quadratic_form_shapes, torque_quadratic_form, GaitQuadraticForm, MeanMeasure,
+    gait_quadratic_form, gait_quadratic_form_shapes, torque_quadratic_form, torque_quadratic_form_shapes,
+    GaitQuadraticForm, MeanMeasure,
 };
 pub use gait_form4::{
     gait_quartic_form, gait_quartic_form_shapes, torque_quartic_form, GaitQuarticForm, MAX_QUARTIC_HARMONICS,
