@@ -49,8 +49,9 @@ pub struct GaitArgs {
     /// with several shapes is searched over all of them together (each its own g).
     #[arg(long, default_value_t = 3, value_parser = crate::whole_number)]
     harmonics: usize,
-    /// What the waveform drives: the shape angle (s = s0 + eps*g) or the torque on the first shape
-    /// (tau = eps*g, the others held; its effort the mean squared torque, docs/gaits.md).
+    /// What the waveform drives: the shape angle (s = s0 + eps*g) or the torque (tau = eps*g; on
+    /// every shape of a model with several, averaged over them; its effort the mean squared torque,
+    /// docs/gaits.md).
     #[arg(long, value_enum, default_value_t = InputKind::Angle)]
     input: InputKind,
     /// The parameter point NAME=VALUE,... (every parameter, and vx0) [default: the file's
