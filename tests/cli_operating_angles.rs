@@ -259,3 +259,41 @@ fn the_text_header_names_the_driven_shape_and_its_angle() {
     assert!(symbolic.starts_with("# sleigh-oscillator, driven shape psi = psi0 + eps*sin(t)"), "{symbolic}");
     assert!(symbolic.contains("psi0 is symbolic: the coefficients are functions of T0 = tan(psi0/2)"), "{symbolic}");
 }
+
+#[test]
+fn verify_takes_a_symbolic_angle_at_points_that_name_t0() {
+    // T0 = 1/3 is the angle atan2(3, 4): the series in T0 evaluated there, against the
+    // simulation about 2 atan(1/3), fit as the exact angle's do.
+    let symbolic = json(&[
+        "verify",
+        "--phi0",
+        "symbolic",
+        "--at",
+        "alpha=1/5,beta=1/2,vx0=1,T0=1/3",
+        "--orders",
+        "1,2,3",
+        "--format",
+        "json",
+    ]);
+    let exact = json(&[
+        "verify",
+        "--phi0",
+        "atan2(3, 4)",
+        "--at",
+        "alpha=1/5,beta=1/2,vx0=1",
+        "--orders",
+        "1,2,3",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(symbolic["configuration"], "symbolic");
+    let (a, b) = (symbolic["fits"].as_array().unwrap(), exact["fits"].as_array().unwrap());
+    assert_eq!(a.len(), 6);
+    for (x, y) in a.iter().zip(b) {
+        assert_eq!(x["agrees"], true, "{x}");
+        let (fx, fy) = (x["fitted"].as_f64().unwrap(), y["fitted"].as_f64().unwrap());
+        assert!((fx - fy).abs() < 1e-6, "{x} vs {y}");
+    }
+    refused(&["verify", "--phi0", "symbolic"], "give --at with T0");
+    refused(&["verify", "--phi0", "symbolic", "--at", "alpha=1/5,beta=1/2,vx0=1"], "no value for T0");
+}

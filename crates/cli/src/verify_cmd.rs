@@ -1,6 +1,5 @@
 //! `twistcar verify`: series against integration of the full model.
 
-use crate::expand_cmd::Phi0;
 use crate::progress::Progress;
 use crate::CliError;
 use clap::{Args, ValueEnum};
@@ -60,9 +59,9 @@ pub struct VerifyArgs {
     /// transient-free series, with the simulation started on the steady solution [default: full].
     #[arg(long, value_enum)]
     mode: Option<crate::expand_cmd::ModeArg>,
-    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE", allow_hyphen_values = true,
-          help = crate::expand_cmd::PHI0_HELP)]
-    phi0: Phi0,
+    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::expand_angle_value, value_name = "ANGLE", allow_hyphen_values = true,
+          help = crate::expand_cmd::EXPAND_PHI0_HELP)]
+    phi0: crate::expand_cmd::ExpandAngle,
     /// Orders N of the series to check, comma-separated (each 1..=20; torque 1..=8) [default: 1..8; torque and
     /// --model 1..6].
     #[arg(long, allow_hyphen_values = true)]
@@ -120,7 +119,7 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
         }
     });
     // Away from 0 and pi only a model file's general reduction expands (the twistcar's file by default).
-    let straight = args.phi0.configuration();
+    let straight = args.phi0.exact().configuration().filter(|_| args.phi0.is_straight());
     let (window, window_note) = match (torque, straight) {
         (true, Some(config)) => torque_window(config, &default_torque_points()).map_err(verify_failure)?,
         _ => (10.0, None),
@@ -201,11 +200,22 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
         None => None,
     };
     let general = match (&model, paper) {
-        (Some(m), None) => Some(twistcar_model::reduce_general(m).map_err(|e| CliError::usage(e.to_string()))?),
+        (Some(m), None) => {
+            let r = twistcar_model::reduce_general(m).map_err(|e| CliError::usage(e.to_string()))?;
+            Some(args.phi0.reduction(r).map_err(|e| CliError::usage(format!("{}: {e}", m.name)))?)
+        }
         _ => None,
     };
+    let symbolic = args.phi0 == crate::expand_cmd::ExpandAngle::Symbolic;
+    if symbolic && args.at.is_none() {
+        return Err(CliError::usage(format!(
+            "--phi0 symbolic: give --at with {} = tan(phi0/2) in each point, e.g. --at alpha=1/5,beta=1/2,vx0=1,{}=1/3",
+            twistcar_perturb::HALF_ANGLE_TANGENT,
+            twistcar_perturb::HALF_ANGLE_TANGENT
+        )));
+    }
     let model_points = match &model {
-        Some(m) => Some(model_points(m, args.at.as_deref(), general.is_some())?),
+        Some(m) => Some(model_points(m, args.at.as_deref(), general.is_some(), symbolic)?),
         None => None,
     };
     let mut progress = Progress::new();
@@ -228,7 +238,7 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
         let eps: &[f64] = if torque && args.eps.is_none() { &[] } else { &eps };
         twistcar_verify::verify_model(m, r, args.phi0, input, points, &orders, eps, t_end, &mut tick)
     } else {
-        let config = crate::expand_cmd::configuration(args.phi0, "the built-in twistcar is verified")?;
+        let config = crate::expand_cmd::configuration(args.phi0.exact(), "the built-in twistcar is verified")?;
         if torque {
             verify_torque(config, mode, &default_torque_points(), &orders, &eps, t_end, &mut tick)
         } else {
@@ -265,10 +275,14 @@ fn model_points(
     model: &twistcar_model::ModelFile,
     text: Option<&str>,
     general: bool,
+    symbolic_angle: bool,
 ) -> Result<Vec<ModelPoint>, CliError> {
     let speed = if general { twistcar_perturb::VX0 } else { twistcar_perturb::V0 };
     let mut names: Vec<&str> = model.parameters.iter().map(String::as_str).collect();
     names.push(speed);
+    if symbolic_angle {
+        names.push(twistcar_perturb::HALF_ANGLE_TANGENT);
+    }
     let ordered =
         |values: std::collections::HashMap<String, twistcar_algebra::Rational>| -> Result<ModelPoint, CliError> {
             let mut out = Vec::new();

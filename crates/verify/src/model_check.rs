@@ -11,7 +11,8 @@ use twistcar_numeric::{
 };
 use twistcar_perturb::{
     at_point, expand_angle, expand_general, expand_general_gait_at, expand_general_gaits, expand_general_torque_at,
-    expand_general_torque_gait, expand_torque_at, Drive, Gait, InitialValues, OperatingAngle, Series, TorqueMode,
+    expand_general_torque_gait, expand_torque_at, Drive, ExpansionAngle, Gait, InitialValues, Series, TorqueMode,
+    HALF_ANGLE_TANGENT,
 };
 
 /// A parameter point of a model: each declared parameter and the reduced speed v0, exact, in
@@ -112,7 +113,7 @@ fn rates_at(rates: &[twistcar_algebra::RationalFunction; 2], p: &ModelPoint) -> 
 pub fn verify_model(
     model: &ModelFile,
     reduction: ModelReduction<'_>,
-    s0: impl Into<OperatingAngle>,
+    s0: impl Into<ExpansionAngle>,
     input: ModelInput<'_>,
     points: &[ModelPoint],
     orders: &[usize],
@@ -120,10 +121,30 @@ pub fn verify_model(
     t_end: f64,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<VerifyReport, VerifyError> {
-    let s0: OperatingAngle = s0.into();
+    let angle: ExpansionAngle = s0.into();
+    // A symbolic angle's series are those of the shifted reduction about 0, in T0 = tan(s0/2):
+    // each point names T0, and the simulation drives the shape about 2 atan(T0).
+    let s0 = angle.exact();
+    let offset_at = |p: &ModelPoint| -> Result<f64, VerifyError> {
+        match angle {
+            ExpansionAngle::Exact(a) => Ok(a.radians()),
+            ExpansionAngle::Symbolic => {
+                let t0 = p.exact().get(HALF_ANGLE_TANGENT).cloned().ok_or_else(|| {
+                    VerifyError::Request(format!(
+                        "a symbolic operating angle is verified at points that name {HALF_ANGLE_TANGENT} = tan(phi0/2): {} does not",
+                        p.label()
+                    ))
+                })?;
+                Ok(2.0 * twistcar_algebra::rational_to_f64(&t0).atan())
+            }
+        }
+    };
+    for p in points {
+        offset_at(p)?;
+    }
     // The paper's reduction knows s0 = 0 and π only.
     let paper_configuration = || {
-        s0.configuration().ok_or_else(|| {
+        s0.configuration().filter(|_| angle.is_straight()).ok_or_else(|| {
             VerifyError::Request(format!(
                 "the paper's reduction expands about phi0 = 0 or pi only: verify phi0 = {s0} through the general reduction"
             ))
@@ -184,7 +205,11 @@ pub fn verify_model(
                 ModelInput::Gait(_) => false,
             };
             let moving = match several {
-                true => Some(reduce_general_moving(model).map_err(|e| VerifyError::Model(e.to_string()))?),
+                true => Some(
+                    angle
+                        .reduction(reduce_general_moving(model).map_err(|e| VerifyError::Model(e.to_string()))?)
+                        .map_err(|e| VerifyError::Model(e.to_string()))?,
+                ),
                 false => None,
             };
             for p in points {
@@ -315,16 +340,17 @@ pub fn verify_model(
         };
         // Each shape's angle: its gait about its operating angle (s0 for the first, 0 for the
         // others), or held there.
+        let first_offset = offset_at(p)?;
         let angles = |gaits: &[&Gait]| -> Vec<InputSignal> {
             model
                 .shapes
                 .iter()
                 .enumerate()
                 .map(|(i, shape)| {
-                    let angle = if i == 0 { s0.radians() } else { 0.0 };
+                    let about = if i == 0 { first_offset } else { 0.0 };
                     match gaits.iter().find(|g| &g.shape == shape) {
-                        Some(g) => crate::gait_signal(g, angle, eps, 1.0),
-                        None => InputSignal::constant(angle),
+                        Some(g) => crate::gait_signal(g, about, eps, 1.0),
+                        None => InputSignal::constant(about),
                     }
                 })
                 .collect()
@@ -348,7 +374,7 @@ pub fn verify_model(
                         None if i == 0 && torques.is_empty() => Some(InputSignal::sine(0.0, eps, 1.0, 0.0)),
                         None => None,
                     };
-                    let about = if i == 0 { s0.radians() } else { 0.0 };
+                    let about = if i == 0 { first_offset } else { 0.0 };
                     // The other shapes' series are there under several torques; else they are held.
                     let series = match i {
                         0 => Some((&e.shape, &e.shape_rate)),
@@ -417,13 +443,24 @@ pub fn verify_model(
         (ModelReduction::Paper(_), ModelInput::Gait(_)) => "identically",
         _ => "at every point checked",
     };
+    // The operating angle as the notes name it.
+    let s0_text = match angle {
+        ExpansionAngle::Exact(a) => a.to_string(),
+        ExpansionAngle::Symbolic => {
+            notes.push(format!(
+                "phi0 symbolic: the series are functions of {HALF_ANGLE_TANGENT} = tan(phi0/2), evaluated at each \
+                 point's {HALF_ANGLE_TANGENT}; the simulation drives the shape about 2 atan({HALF_ANGLE_TANGENT})"
+            ));
+            format!("2 atan({HALF_ANGLE_TANGENT})")
+        }
+    };
     let (input_name, mode) = match input {
         ModelInput::Gait(gait) => {
             if !gait.is_sine() {
                 notes.push(format!(
                     "gait: {} = {} + eps*({}), the same input in the series and the simulation",
                     gait.shape,
-                    s0,
+                    s0_text,
                     twistcar_perturb::waveform_text(&gait.waveform)
                 ));
             }
@@ -433,7 +470,7 @@ pub fn verify_model(
             let text: Vec<String> = gaits
                 .iter()
                 .map(|g| {
-                    let about = if g.shape == model.shapes[0] { s0.to_string() } else { "0".into() };
+                    let about = if g.shape == model.shapes[0] { s0_text.clone() } else { "0".into() };
                     format!("{} = {about} + eps*({})", g.shape, twistcar_perturb::waveform_text(&g.waveform))
                 })
                 .collect();
@@ -474,7 +511,7 @@ pub fn verify_model(
         model: Some(model.name.clone()),
         input: input_name,
         mode,
-        configuration: s0.to_string(),
+        configuration: angle.to_string(),
         t_end,
         eps: all_eps,
         orders: orders.to_vec(),
