@@ -244,7 +244,6 @@ fn a_symbolic_angle_refuses_what_it_cannot_expand_in_one_line() {
     refused(&["expand", "--phi0", "symbolic", "--input", "torque", "--order", "1"], "not a relative equilibrium");
     // Commands that need numbers say where a symbolic angle is expanded.
     refused(&["gait", "--phi0", "symbolic"], "twistcar expand --phi0 symbolic");
-    refused(&["verify", "--phi0", "symbolic"], "twistcar expand --phi0 symbolic");
 }
 
 #[test]

@@ -151,3 +151,45 @@ fn torques_the_engine_cannot_take_are_refused_with_the_reason() {
     );
     refused(&["expand", "--model", "snakeboard", "--torque", "phi = cos(t)"], "give --input torque");
 }
+
+#[test]
+fn gaits_and_torques_may_come_from_a_file() {
+    let path = std::env::temp_dir().join(format!("twistcar-torques-{}.txt", std::process::id()));
+    std::fs::write(&path, "# the drive pair\npsi = sin(t)\n\nphi = cos(t)   # the axles\n").unwrap();
+    let file = format!("@{}", path.display());
+    let from_file = json(&[
+        "expand",
+        "--model",
+        "snakeboard",
+        "--input",
+        "torque",
+        "--torque",
+        &file,
+        "--order",
+        "2",
+        "--at",
+        SNAKEBOARD,
+        "--format",
+        "json",
+    ]);
+    assert_eq!(from_file, expand(&["psi = sin(t)", "phi = cos(t)"], "2"), "the file is the flags");
+    let gaits = json(&["expand", "--model", "snakeboard", "--gait", &file, "--order", "2", "--format", "json"]);
+    let flags = json(&[
+        "expand",
+        "--model",
+        "snakeboard",
+        "--gait",
+        "psi = sin(t)",
+        "--gait",
+        "phi = cos(t)",
+        "--order",
+        "2",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(gaits, flags);
+    std::fs::write(&path, "# nothing\n").unwrap();
+    refused(&["expand", "--model", "snakeboard", "--gait", &file], "the file holds no gait");
+    std::fs::remove_file(&path).unwrap();
+    refused(&["expand", "--model", "snakeboard", "--gait", &file], "cannot read");
+}

@@ -41,13 +41,15 @@ pub struct CodegenArgs {
     /// the module holds that gait's series (the twistcar's file unless --model is given; its
     /// speed argument is then vx0). Repeat it to drive several shapes, one gait each. The module
     /// is named ..._gait.
-    #[arg(long, value_name = "SHAPE = G(t)")]
+    /// `@PATH` reads them from a file: one `SHAPE = G(t)` per line, `#` starting a comment.
+    #[arg(long, value_name = "SHAPE = G(t)|@PATH")]
     gait: Vec<String>,
     /// With --input torque: a torque's waveform on a shape, tau = eps*g(t), the syntax of
     /// `expand --torque`; repeat it for torques on several shapes (the shapes without one held).
     /// Through the general reduction (the twistcar's file unless --model is given; speed vx0);
     /// the module is named ..._torque_gait.
-    #[arg(long, value_name = "SHAPE = G(t)")]
+    /// `@PATH` reads them from a file: one `SHAPE = G(t)` per line, `#` starting a comment.
+    #[arg(long, value_name = "SHAPE = G(t)|@PATH")]
     torque: Vec<String>,
     /// Output language.
     #[arg(long, value_enum)]

@@ -71,8 +71,8 @@ pub(crate) const PHI0_HELP: &str = "Operating angle of the (first) shape: 0 (the
 pub(crate) fn phi0_value(text: &str) -> Result<Phi0, String> {
     if text.trim() == SYMBOLIC {
         return Err("a symbolic operating angle is expanded by `twistcar expand --phi0 symbolic` (series in \
-                    T0 = tan(phi0/2)) and `twistcar codegen --phi0 symbolic` (coefficients taking T0); here give \
-                    an exact angle: 0, pi, pi/2, -pi/2 or atan2(Y, X)"
+                    T0 = tan(phi0/2)), `twistcar codegen --phi0 symbolic` (coefficients taking T0) and `twistcar verify \
+                    --phi0 symbolic` (at points naming T0); here give an exact angle: 0, pi, pi/2, -pi/2 or atan2(Y, X)"
             .into());
     }
     OperatingAngle::parse(text)
@@ -134,7 +134,8 @@ pub struct ExpandArgs {
     /// point names vx0 (the initial forward speed), also for the twistcar. Repeat it to drive
     /// several shapes, one gait each ("psi = sin(t)" "phi = cos(t)"); the first shape oscillates
     /// about --phi0, the others about 0, and shapes without a gait are held there.
-    #[arg(long, value_name = "SHAPE = G(t)")]
+    /// `@PATH` reads them from a file: one `SHAPE = G(t)` per line, `#` starting a comment.
+    #[arg(long, value_name = "SHAPE = G(t)|@PATH")]
     gait: Vec<String>,
     /// With --input torque: a torque's waveform on a shape, tau = eps*g(t), in the --gait syntax
     /// ("phi = sin(t) + 1/3*sin(3*t)"; "phi = square(7)" is the square wave through harmonic 7,
@@ -142,7 +143,8 @@ pub struct ExpandArgs {
     /// several shapes, one each ("psi = cos(t)" "phi = sin(t)"); shapes without one are held at
     /// their operating angle. Expanded through the general reduction, so a point names vx0, also
     /// for the twistcar.
-    #[arg(long, value_name = "SHAPE = G(t)")]
+    /// `@PATH` reads them from a file: one `SHAPE = G(t)` per line, `#` starting a comment.
+    #[arg(long, value_name = "SHAPE = G(t)|@PATH")]
     torque: Vec<String>,
     /// Initial values of the free velocities other than vx (vx(0) is vx0), and under --input torque
     /// of the shape's rate, each an exact polynomial in eps: "thetadot=eps/3" starts the sleigh

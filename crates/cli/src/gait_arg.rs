@@ -4,35 +4,57 @@
 use crate::CliError;
 use twistcar_perturb::Gait;
 
-/// The gait `text` for a model with these shapes, or a one-line `--gait` error.
-pub(crate) fn parse_gait(text: &str, shapes: &[String]) -> Result<Gait, CliError> {
-    Gait::parse(text, shapes).map_err(|e| CliError::usage(format!("--gait: {e}")))
-}
-
 /// The gaits of repeated `--gait` flags for a model with these shapes: at most one per shape.
+/// `@PATH` reads them from a file, one `SHAPE = G(t)` per line.
 pub(crate) fn parse_gaits(texts: &[String], shapes: &[String]) -> Result<Vec<Gait>, CliError> {
-    let mut gaits: Vec<Gait> = Vec::new();
-    for text in texts {
-        let g = parse_gait(text, shapes)?;
-        if gaits.iter().any(|h| h.shape == g.shape) {
-            return Err(CliError::usage(format!("--gait: two gaits for {}: give one per shape", g.shape)));
-        }
-        gaits.push(g);
-    }
-    Ok(gaits)
+    parse_waveforms("gait", texts, shapes, &|shape| format!("two gaits for {shape}"))
 }
 
-/// The repeated `--torque` flags: torque waveforms in the `--gait` syntax, at most one per shape.
+/// The repeated `--torque` flags: torque waveforms in the `--gait` syntax, at most one per shape
+/// (`@PATH` as for `--gait`).
 pub(crate) fn parse_torques(texts: &[String], shapes: &[String]) -> Result<Vec<Gait>, CliError> {
-    let mut torques: Vec<Gait> = Vec::new();
+    parse_waveforms("torque", texts, shapes, &|shape| format!("two torques on {shape}"))
+}
+
+/// The waveforms of a repeated `--FLAG`, each `SHAPE = G(t)` or `@PATH` (a file of them, one per
+/// line, `#` starting a comment), at most one per shape (`twice` says which was given twice).
+fn parse_waveforms(
+    flag: &str,
+    texts: &[String],
+    shapes: &[String],
+    twice: &dyn Fn(&str) -> String,
+) -> Result<Vec<Gait>, CliError> {
+    let mut lines: Vec<String> = Vec::new();
     for text in texts {
-        let g = Gait::parse(text, shapes).map_err(|e| CliError::usage(format!("--torque: {e}")))?;
-        if torques.iter().any(|h| h.shape == g.shape) {
-            return Err(CliError::usage(format!("--torque: two torques on {}: give one per shape", g.shape)));
+        match text.trim().strip_prefix('@') {
+            Some(path) => {
+                let content = std::fs::read_to_string(path)
+                    .map_err(|e| CliError::usage(format!("--{flag} @{path}: cannot read {path}: {e}")))?;
+                let before = lines.len();
+                lines.extend(
+                    content
+                        .lines()
+                        .map(|l| l.split('#').next().unwrap_or("").trim().to_string())
+                        .filter(|l| !l.is_empty()),
+                );
+                if lines.len() == before {
+                    return Err(CliError::usage(format!(
+                        "--{flag} @{path}: the file holds no {flag} (one 'SHAPE = G(t)' per line)"
+                    )));
+                }
+            }
+            None => lines.push(text.clone()),
         }
-        torques.push(g);
     }
-    Ok(torques)
+    let mut out: Vec<Gait> = Vec::new();
+    for line in &lines {
+        let g = Gait::parse(line, shapes).map_err(|e| CliError::usage(format!("--{flag}: {e}")))?;
+        if out.iter().any(|h| h.shape == g.shape) {
+            return Err(CliError::usage(format!("--{flag}: {}: give one per shape", twice(&g.shape))));
+        }
+        out.push(g);
+    }
+    Ok(out)
 }
 
 /// The repeated `--gait` and `--torque` flags read against the loaded model (none without one):

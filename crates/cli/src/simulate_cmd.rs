@@ -82,13 +82,15 @@ pub struct SimulateArgs {
     /// trig polynomial given, A the --amplitude (eps) and C the --offset (the first shape's; the
     /// others oscillate about 0), e.g. "phi = sin(t) + 1/3*sin(3*t)". Repeat it to drive several
     /// shapes of a model, one gait each; shapes without one are held at C (the first) or 0.
-    #[arg(long, value_name = "SHAPE = G(t)", conflicts_with_all = ["harmonics", "waveform", "phase"])]
+    /// `@PATH` reads them from a file: one `SHAPE = G(t)` per line, `#` starting a comment.
+    #[arg(long, value_name = "SHAPE = G(t)|@PATH", conflicts_with_all = ["harmonics", "waveform", "phase"])]
     pub(crate) gait: Vec<String>,
     /// Torque input as a waveform on a shape, in the --gait syntax: tau = A*g(omega t), A the
     /// --amplitude (eps), e.g. "phi = sin(t) + 1/3*sin(3*t)". Repeat it for torques on several
     /// shapes of a model, one each. Under torque input the shapes without a torque are held (the
     /// first at --phi-initial, the others at 0), as `expand --input torque` holds them.
-    #[arg(long, value_name = "SHAPE = G(t)", conflicts_with_all = ["harmonics", "waveform", "phase", "gait"])]
+    /// `@PATH` reads them from a file: one `SHAPE = G(t)` per line, `#` starting a comment.
+    #[arg(long, value_name = "SHAPE = G(t)|@PATH", conflicts_with_all = ["harmonics", "waveform", "phase", "gait"])]
     pub(crate) torque: Vec<String>,
     /// Mass at p (kg), > 0.
     #[arg(long, default_value_t = Vehicle::NOMINAL.m, allow_negative_numbers = true)]

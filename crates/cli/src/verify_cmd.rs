@@ -44,13 +44,15 @@ pub struct VerifyArgs {
     /// series through the general reduction against the simulation under the same input (the
     /// twistcar's file unless --model is given; points name vx0). Repeat it to drive several
     /// shapes, one gait each (the others held at their operating angle).
-    #[arg(long, value_name = "SHAPE = G(t)")]
+    /// `@PATH` reads them from a file: one `SHAPE = G(t)` per line, `#` starting a comment.
+    #[arg(long, value_name = "SHAPE = G(t)|@PATH")]
     gait: Vec<String>,
     /// With --input torque: a torque's waveform on a shape, tau = eps*g(t), in the --gait syntax
     /// [default: sin(t) on the first shape]. Repeat it for torques on several shapes, one each;
     /// shapes without one are held at their operating angle, in the series and the simulation.
     /// Through the general reduction (the twistcar's file unless --model is given).
-    #[arg(long, value_name = "SHAPE = G(t)")]
+    /// `@PATH` reads them from a file: one `SHAPE = G(t)` per line, `#` starting a comment.
+    #[arg(long, value_name = "SHAPE = G(t)|@PATH")]
     torque: Vec<String>,
     /// Which input.
     #[arg(long, value_enum, default_value_t = crate::expand_cmd::InputKind::Angle)]
