@@ -274,14 +274,8 @@ pub fn gait_quadratic_form_shapes(
         Ok((means(&e, measure), measure))
     };
     let (measure, forward, turning) = polarize(basis.len(), &means_of)?;
-    Ok(GaitQuadraticForm {
-        shape: shapes.first().cloned().unwrap_or_default(),
-        basis,
-        basis_shapes,
-        measure,
-        forward,
-        turning,
-    })
+    let shape = shapes.first().cloned().unwrap_or_default();
+    Ok(GaitQuadraticForm { shape, basis, basis_shapes, measure, forward, turning })
 }
 
 /// The forms for torque waveforms τ = ε g(t) of up to `harmonics` harmonics on the first shape
@@ -365,12 +359,6 @@ pub fn torque_quadratic_form_shapes(
         Ok((means(&e, measure), measure))
     };
     let (measure, forward, turning) = polarize(basis.len(), &means_of)?;
-    Ok(GaitQuadraticForm {
-        shape: shapes.first().cloned().unwrap_or_default(),
-        basis,
-        basis_shapes,
-        measure,
-        forward,
-        turning,
-    })
+    let shape = shapes.first().cloned().unwrap_or_default();
+    Ok(GaitQuadraticForm { shape, basis, basis_shapes, measure, forward, turning })
 }
