@@ -103,12 +103,10 @@ pub fn clear_display_factors() {
 
 fn display_factors_uncached(p: &Polynomial) -> (Rational, Vec<(Polynomial, u32)>) {
     let (c, f) = p.rational_primitive();
-    let mut out: Vec<(Polynomial, u32)> = Vec::new();
-    if certainly_one_display_factor(&f) {
-        // What the square-free decomposition and the content splitting would return.
-        out.push((f, 1));
-        return normalized_display_factors(c, out);
+    if let Some((u, out)) = display_by_known_factors(&f) {
+        return normalized_display_factors(c * u, out);
     }
+    let mut out: Vec<(Polynomial, u32)> = Vec::new();
     let (c, sf) = square_free(p);
     for (q, e) in sf {
         for part in split_by_contents(&q) {
@@ -116,6 +114,72 @@ fn display_factors_uncached(p: &Polynomial) -> (Rational, Vec<(Polynomial, u32)>
         }
     }
     normalized_display_factors(c, out)
+}
+
+/// The display factorization (u, factors) of the primitive `f`, f = u · Π factorᵢ^eᵢ, where `f`
+/// is a monomial times powers of known factors ([`crate::known_factors`]) times a rest, each
+/// non-monomial part certified square-free with constant contents, all pairwise coprime. Then
+/// the square-free part of multiplicity e is the monomials and parts of exponent e, and the
+/// content splitting of that product separates parts by their variables: parts in the same
+/// variables stay multiplied (their product's contents are constant), parts in different ones
+/// are split (the content in a variable one lacks is that one). So the exact algorithm's result
+/// is these groups; None: not shown, and the caller runs it.
+fn display_by_known_factors(f: &Polynomial) -> Option<(Rational, Vec<(Polynomial, u32)>)> {
+    if f.len() < 2 {
+        return None;
+    }
+    let m = f.monomial_content();
+    let mut rest = if m.is_constant() { f.clone() } else { f.div_exact(&m)? };
+    let mut parts: Vec<(Polynomial, u32)> = Vec::new();
+    let rest_certified = certainly_one_display_factor(&rest);
+    if !rest_certified {
+        // Large numerators: Yun's own shortcuts (contents, known factors) are cheaper than trial
+        // divisions followed by certificates of the large rest.
+        if rest.len() >= crate::gcd::LARGE {
+            return None;
+        }
+        for q in crate::known_factors::known_factors().iter() {
+            // A factor in a variable the rest lacks cannot divide it.
+            if q.variables().iter().any(|v| rest.degree_in(v) == 0) {
+                continue;
+            }
+            let mut k = 0;
+            while !rest.is_constant() && !crate::modular::certainly_not_divisible(&rest, q) {
+                let Some(r) = rest.div_exact(q) else { break };
+                rest = r;
+                k += 1;
+            }
+            if k > 0 {
+                parts.push((q.clone(), k));
+            }
+        }
+        if parts.is_empty() {
+            return None;
+        }
+    }
+    let found = parts.len();
+    let (u, rest) = rest.rational_primitive();
+    if !rest.is_constant() {
+        parts.push((rest, 1));
+    }
+    let certified = parts.iter().enumerate().all(|(i, (q, _))| {
+        (i == found && rest_certified || certainly_one_display_factor(q))
+            && parts[i + 1..].iter().all(|(r, _)| certainly_coprime(q, r))
+    });
+    if !certified {
+        return None;
+    }
+    let mut out: Vec<(Polynomial, u32)> = m.variables().iter().map(|v| (Polynomial::var(v), m.degree_in(v))).collect();
+    let mut groups: Vec<(Vec<&String>, u32, Polynomial)> = Vec::new();
+    for (q, e) in &parts {
+        let vars: Vec<&String> = q.variables().iter().filter(|v| q.degree_in(v) > 0).collect();
+        match groups.iter_mut().find(|(w, g, _)| *w == vars && g == e) {
+            Some(group) => group.2 = &group.2 * q,
+            None => groups.push((vars, *e, q.clone())),
+        }
+    }
+    out.extend(groups.into_iter().map(|(_, e, q)| (q, e)));
+    Some((u, out))
 }
 
 /// True only if the primitive `f` is certainly its own whole display factorization: no monomial
@@ -304,5 +368,48 @@ mod tests {
             let (k, f) = display_factors(&scaled);
             prop_assert_eq!((k, f), (want.0 * rational(u, 3), want.1));
         }
+
+        /// A monomial times powers of factors printing knows already (in every variable, or
+        /// free of one): the shortcut through the known factors gives the reference's factors,
+        /// grouping the parts in the same variables as the content splitting does.
+        #[test]
+        fn known_factors_give_the_references_display(
+            parts in prop::collection::vec((crate::gcd::tests::polynomial_free_of(0..6), 1u32..=3), 1..=4),
+            monomial in prop::collection::vec(0u32..=2, 3),
+        ) {
+            let mut p = Polynomial::from_monomials([(vec![("alpha", monomial[0]), ("beta", monomial[1]), ("v0", monomial[2])], rational(1, 1))]);
+            for (q, e) in &parts {
+                p = &p * &q.pow(*e);
+            }
+            prop_assume!(!p.is_zero());
+            crate::known_factors::learn(parts.iter().map(|(q, _)| q));
+            let shortcut = display_by_known_factors(&p.rational_primitive().1);
+            crate::known_factors::forget_learned();
+            let want = reference_display(&p);
+            if let Some((u, out)) = shortcut {
+                prop_assert_eq!(normalized_display_factors(p.rational_primitive().0 * u, out), want);
+            }
+        }
+    }
+
+    /// The shortcut is taken where it should be: α β² (1 − β)² (α + β)(2 + α − β) times a large
+    /// factor in all three variables, with 1 − β, α + β and 2 + α − β known, prints as the
+    /// reference does: (α + β)(2 + α − β) as one factor, as the content in v0.
+    #[test]
+    fn known_factors_shortcut_is_taken() {
+        let (a, b, v) = (Polynomial::var("alpha"), Polynomial::var("beta"), Polynomial::var("v0"));
+        let one = Polynomial::one();
+        let one_minus_beta = &one - &b;
+        let a_plus_b = &a + &b;
+        let two_a_minus_b = &(&a - &b) + &Polynomial::from_int(2);
+        let big = &(&(&(&a * &a) * &v) + &(&(&b * &v) * &v)) + &(&(&a * &b) + &one);
+        let p = &(&(&a * &b.pow(2)) * &one_minus_beta.pow(2)) * &(&(&a_plus_b * &two_a_minus_b) * &big);
+        crate::known_factors::learn([&one_minus_beta, &a_plus_b, &two_a_minus_b]);
+        let shortcut = display_by_known_factors(&p);
+        crate::known_factors::forget_learned();
+        let (u, out) = shortcut.expect("the known factors divide out and the rest is certified");
+        let want = reference_display(&p);
+        assert_eq!(want.1.len(), 5, "alpha, beta, 1 - beta, the product in alpha and beta, the large factor");
+        assert_eq!(normalized_display_factors(u, out), want);
     }
 }

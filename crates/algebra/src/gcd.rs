@@ -241,6 +241,9 @@ fn square_free_into(f: &Polynomial, out: &mut Vec<(Polynomial, u32)>, shortcuts:
     out.extend(yun(&pp, &x, shortcuts));
 }
 
+/// Polynomials with at least this many terms are large enough for [`yun`]'s shortcuts.
+pub(crate) const LARGE: usize = 64;
+
 /// The square-free decomposition [(a₁, 1), (a₂, 2), …] (constant parts left out) of `pp`,
 /// primitive in x and normalized: aᵢ is the product of the irreducible factors of multiplicity i.
 fn yun(pp: &Polynomial, x: &str, shortcuts: bool) -> Vec<(Polynomial, u32)> {
@@ -293,14 +296,14 @@ fn yun(pp: &Polynomial, x: &str, shortcuts: bool) -> Vec<(Polynomial, u32)> {
 /// factors found are square-free and pairwise coprime and the rest is square-free and coprime
 /// to them, so each irreducible factor's multiplicity is its factor's exponent. None: not shown.
 fn yun_by_known_factors(pp: &Polynomial, x: &str) -> Option<Vec<(Polynomial, u32)>> {
-    const LARGE: usize = 64;
     if pp.len() < LARGE {
         return None;
     }
     let mut rest = pp.clone();
     let mut found: Vec<(Polynomial, u32)> = Vec::new();
     // x itself is a factor a polynomial primitive in x may have (a monomial content in x).
-    let candidates = std::iter::once(Polynomial::var(x)).chain(crate::known_factors::known_factors());
+    let known = crate::known_factors::known_factors();
+    let candidates = std::iter::once(Polynomial::var(x)).chain(known.iter().cloned());
     for q in candidates {
         // A factor free of x cannot divide a polynomial primitive in x.
         if q.degree_in(x) == 0 {
@@ -353,7 +356,6 @@ fn yun_by_known_factors(pp: &Polynomial, x: &str) -> Option<Vec<(Polynomial, u32
 /// the caller computes the GCD of the large pair itself.
 fn repeated_part_from_contents(pp: &Polynomial, x: &str, dp: &Polynomial) -> Option<Polynomial> {
     // Small inputs: the direct GCD is cheap.
-    const LARGE: usize = 64;
     if pp.len() < LARGE || dp.is_zero() {
         return None;
     }
@@ -426,7 +428,7 @@ pub(crate) mod tests {
     }
 
     /// The same, free of the variable `free` picks when it is below 3.
-    fn polynomial_free_of(free: std::ops::Range<usize>) -> impl Strategy<Value = Polynomial> {
+    pub(crate) fn polynomial_free_of(free: std::ops::Range<usize>) -> impl Strategy<Value = Polynomial> {
         (prop::collection::vec((prop::collection::vec(0u32..=2, 3), -4i64..=4), 2..=4), free).prop_map(
             |(terms, free)| {
                 Polynomial::from_monomials(terms.into_iter().map(|(mut e, c)| {

@@ -4,7 +4,7 @@
 //! powers of a few of them.
 
 use crate::poly::Polynomial;
-use std::sync::{Mutex, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// Factors with more terms than this are not worth remembering: trial division by them costs
 /// about as much as the decomposition they would shortcut.
@@ -18,6 +18,8 @@ struct Known {
     registered: Vec<Polynomial>,
     /// Found by printing.
     learned: Vec<Polynomial>,
+    /// Both lists, smallest first, until either changes (every printed numerator asks).
+    sorted: Option<Arc<Vec<Polynomial>>>,
 }
 
 fn known() -> std::sync::MutexGuard<'static, Known> {
@@ -25,36 +27,49 @@ fn known() -> std::sync::MutexGuard<'static, Known> {
     KNOWN.get_or_init(|| Mutex::new(Known::default())).lock().unwrap_or_else(|e| e.into_inner())
 }
 
-fn push(list: &mut Vec<Polynomial>, f: &Polynomial) {
-    if (2..=MAX_TERMS).contains(&f.len()) && list.len() < MAX_KNOWN && !list.contains(f) {
-        list.push(f.clone());
+fn push(list: &mut Vec<Polynomial>, sorted: &mut Option<Arc<Vec<Polynomial>>>, f: &Polynomial) {
+    if !(2..=MAX_TERMS).contains(&f.len()) || list.len() >= MAX_KNOWN {
+        return;
+    }
+    // Primitive, so that a factor divided out is the one the exact algorithms would print.
+    let f = f.rational_primitive().1;
+    if !list.contains(&f) {
+        list.push(f);
+        *sorted = None;
     }
 }
 
 /// Remembers a factor of the factor base.
 pub(crate) fn register(f: &Polynomial) {
-    push(&mut known().registered, f);
+    let k = &mut *known();
+    push(&mut k.registered, &mut k.sorted, f);
 }
 
 /// Remembers the non-monomial factors among `factors` that printing found.
 pub(crate) fn learn<'a>(factors: impl IntoIterator<Item = &'a Polynomial>) {
-    let mut k = known();
+    let k = &mut *known();
     for f in factors {
         if !k.registered.contains(f) {
-            push(&mut k.learned, f);
+            push(&mut k.learned, &mut k.sorted, f);
         }
     }
 }
 
 /// Forgets what printing found.
 pub(crate) fn forget_learned() {
-    known().learned.clear();
+    let mut k = known();
+    k.learned.clear();
+    k.sorted = None;
 }
 
-/// The known factors, smallest first.
-pub(crate) fn known_factors() -> Vec<Polynomial> {
-    let k = known();
-    let mut list: Vec<Polynomial> = k.registered.iter().chain(&k.learned).cloned().collect();
-    list.sort_by_key(Polynomial::len);
-    list
+/// The known factors, primitive, smallest first.
+pub(crate) fn known_factors() -> Arc<Vec<Polynomial>> {
+    let k = &mut *known();
+    k.sorted
+        .get_or_insert_with(|| {
+            let mut list: Vec<Polynomial> = k.registered.iter().chain(&k.learned).cloned().collect();
+            list.sort_by_key(Polynomial::len);
+            Arc::new(list)
+        })
+        .clone()
 }

@@ -569,6 +569,9 @@ impl Polynomial {
         }
         // self = (a x + b) q: per group, coefficients c_m … c_0 in x give q by Horner with root −b/a.
         let r = -(b / a);
+        if let Some(q) = self.div_linear_integer(i, &r, a) {
+            return Some(q);
+        }
         let a_inv = a.recip();
         let mut groups: rustc_hash::FxHashMap<Exponents, Vec<(u32, &Rational)>> = Default::default();
         for (e, c) in &self.terms {
@@ -599,6 +602,49 @@ impl Polynomial {
                     let mut e = key.clone();
                     e[i] = k as u32;
                     q.push((e, c * &a_inv));
+                }
+            }
+        }
+        Some(Some(Self::from_parts(self.vars.clone(), q)))
+    }
+
+    /// [`Self::div_linear`] by ±(x_i − r) for an integer r, when every coefficient is an integer:
+    /// Horner's rule over ℤ, no rational normalized (the printing divides large numerators by
+    /// factors such as 1 − α). None: not this case.
+    fn div_linear_integer(&self, i: usize, r: &Rational, a: &Rational) -> Option<Option<Self>> {
+        if !r.is_integer() || !(a.is_one() || (-a).is_one()) || !self.terms.iter().all(|(_, c)| c.is_integer()) {
+            return None;
+        }
+        let r = r.numer();
+        let negate = !a.is_one();
+        let mut groups: rustc_hash::FxHashMap<Exponents, Vec<(u32, &BigInt)>> = Default::default();
+        for (e, c) in &self.terms {
+            let mut key = e.clone();
+            key[i] = 0;
+            groups.entry(key).or_default().push((e[i], c.numer()));
+        }
+        let mut q = Vec::with_capacity(self.terms.len());
+        for (key, mut cs) in groups {
+            cs.sort_by_key(|x| std::cmp::Reverse(x.0));
+            let m = cs[0].0 as usize;
+            let mut dense = vec![BigInt::zero(); m + 1];
+            for (k, c) in cs {
+                dense[k as usize] = c.clone();
+            }
+            let mut carry = BigInt::zero();
+            let mut quot = vec![BigInt::zero(); m];
+            for k in (1..=m).rev() {
+                carry = &dense[k] + &(r * &carry);
+                quot[k - 1] = carry.clone();
+            }
+            if !(&dense[0] + &(r * &carry)).is_zero() {
+                return Some(None);
+            }
+            for (k, c) in quot.into_iter().enumerate() {
+                if !c.is_zero() {
+                    let mut e = key.clone();
+                    e[i] = k as u32;
+                    q.push((e, Rational::from_integer(if negate { -c } else { c })));
                 }
             }
         }

@@ -71,6 +71,20 @@ proptest! {
         prop_assert_eq!((&a * &b).div_exact(&b), Some(a.clone()));
     }
 
+    /// By ±(x − r): the integer Horner path (integer coefficients, integer r) and the rational one.
+    #[test]
+    fn exact_division_by_a_linear_factor(a in nonzero_polynomial(6, 3), r in -3i64..=3, negate in any::<bool>(), var in 0usize..3) {
+        let x = Polynomial::var(VARS[var]);
+        let d = &x - &Polynomial::from_int(r);
+        let d = if negate { d.neg() } else { d };
+        for a in [a.clone(), normalized(&a)] {
+            let p = &a * &d;
+            prop_assert_eq!(p.div_exact(&d), Some(a.clone()));
+            // Not divisible: p + 1 is 1 at x = r.
+            prop_assert_eq!((&p + &Polynomial::one()).div_exact(&d), None);
+        }
+    }
+
     #[test]
     fn gcd_is_multiplicative_up_to_a_unit(a in nonzero_polynomial(4, 2), b in nonzero_polynomial(4, 2), c in nonzero_polynomial(3, 2)) {
         let lhs = gcd(&(&a * &c), &(&b * &c));
