@@ -5,7 +5,7 @@ use crate::poly::{embed_terms, merge_terms, Exponents, Polynomial};
 use crate::ring::Rational;
 use num_bigint::BigInt;
 use num_integer::Integer;
-use num_traits::{One, Signed, Zero};
+use num_traits::{One, Signed, ToPrimitive, Zero};
 use rustc_hash::FxHashMap;
 use std::borrow::Cow;
 use std::cmp::Reverse;
@@ -48,6 +48,9 @@ impl IntPolynomial {
     }
     /// content · self as a rational polynomial.
     pub fn to_polynomial(&self, content: &Rational) -> Polynomial {
+        // n/d in lowest terms, so c·n/d is: c·n/g over d/g with g = gcd(c, d); for a d of one
+        // word, g comes from c mod d in machine integers (no big-integer GCD per term).
+        let small_denominator = content.denom().to_u64();
         Polynomial::from_parts(
             self.vars.clone(),
             self.terms
@@ -56,6 +59,13 @@ impl IntPolynomial {
                     // An integer content needs no normalization.
                     let v = if content.is_integer() {
                         Rational::from_integer(times(c, content.numer()))
+                    } else if let Some(d) = small_denominator {
+                        let g = (c % d).magnitude().to_u64().map_or(d, |r| r.gcd(&d));
+                        if g == 1 {
+                            Rational::new_raw(times(c, content.numer()), content.denom().clone())
+                        } else {
+                            Rational::new_raw(times(&(c / g), content.numer()), BigInt::from(d / g))
+                        }
                     } else {
                         Rational::from_integer(c.clone()) * content
                     };
@@ -330,5 +340,40 @@ mod gcd_tests {
         }
         assert_eq!(big_gcd(&BigInt::from(0), &BigInt::from(-6)), BigInt::from(6));
         assert_eq!(big_gcd(&BigInt::from(0), &BigInt::from(0)), BigInt::from(0));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The one-word-denominator path gives the coefficients in lowest terms, as the rational
+        /// product does (equality and hashing rely on it).
+        #[test]
+        fn to_polynomial_is_the_rational_product(
+            coeffs in prop::collection::vec(-1_000_000i64..=1_000_000, 1..6),
+            big in any::<bool>(),
+            n in -50i64..=50,
+            d in 1i64..=720,
+        ) {
+            prop_assume!(n != 0 && coeffs.iter().all(|c| *c != 0));
+            let scale = if big { BigInt::from(10).pow(30) } else { BigInt::one() };
+            let vars = Arc::new(vec!["x".to_string()]);
+            let terms: Vec<(Exponents, BigInt)> = coeffs
+                .iter()
+                .enumerate()
+                .map(|(k, c)| (Exponents::from_slice(&[(coeffs.len() - k) as u32]), BigInt::from(*c) * &scale))
+                .collect();
+            let p = IntPolynomial { vars: vars.clone(), terms: terms.clone() };
+            let content = Rational::new(BigInt::from(n), BigInt::from(d));
+            let got = p.to_polynomial(&content);
+            for ((_, want), (_, c)) in terms.iter().zip(&got.terms) {
+                let want = Rational::from_integer(want.clone()) * &content;
+                prop_assert_eq!(c.numer(), want.numer());
+                prop_assert_eq!(c.denom(), want.denom());
+            }
+        }
     }
 }
