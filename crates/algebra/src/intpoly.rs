@@ -143,6 +143,50 @@ impl IntPolynomial {
         Self { vars: self.vars.clone(), terms: self.terms.iter().map(|(e, c)| (e.clone(), c / k)).collect() }
     }
     /// self / d over ℤ for a primitive d (then ℚ- and ℤ-divisibility agree), or None.
+    /// [`Self::div_exact`] with monomials packed into one `u64` (as [`crate::product`] packs
+    /// them: up to 4 variables, exponent sums below 2^16, lex order = integer order), so the
+    /// remainder's ordered map compares and stores machine words. None: not this case.
+    #[allow(clippy::type_complexity)]
+    fn div_exact_packed(a: &Self, b: &Self, n: usize) -> Option<Option<Vec<(Exponents, BigInt)>>> {
+        let largest = |p: &Self| p.terms.iter().flat_map(|(e, _)| e.iter()).max().copied().unwrap_or(0) as u64;
+        if n > 4 || largest(a) + largest(b) >= 1 << 16 {
+            return None;
+        }
+        let pack = |e: &Exponents| e.iter().fold(0u64, |k, x| (k << 16) | u64::from(*x));
+        let field = |k: u64, i: usize| (k >> (16 * (n - 1 - i))) & 0xFFFF;
+        let unpack = |k: u64| -> Exponents { (0..n).map(|i| field(k, i) as u32).collect() };
+        let kb: Vec<(u64, &BigInt)> = b.terms.iter().map(|(e, c)| (pack(e), c)).collect();
+        let (lead_k, lead_c) = kb[0];
+        let mut r: BTreeMap<Reverse<u64>, BigInt> =
+            a.terms.iter().map(|(e, c)| (Reverse(pack(e)), c.clone())).collect();
+        let mut q = Vec::new();
+        while let Some((Reverse(lk), lc)) = r.pop_first() {
+            if (0..n).any(|i| field(lk, i) < field(lead_k, i)) {
+                return Some(None);
+            }
+            let (qc, rem) = lc.div_rem(lead_c);
+            if !rem.is_zero() {
+                return Some(None);
+            }
+            // Fieldwise no borrow (checked above) and no carry (sums below 2^16).
+            let qk = lk - lead_k;
+            for (k, c) in &kb[1..] {
+                match r.entry(Reverse(qk + k)) {
+                    std::collections::btree_map::Entry::Occupied(mut o) => {
+                        *o.get_mut() -= &qc * *c;
+                        if o.get().is_zero() {
+                            o.remove();
+                        }
+                    }
+                    std::collections::btree_map::Entry::Vacant(v) => {
+                        v.insert(-(&qc * *c));
+                    }
+                }
+            }
+            q.push((qk, qc));
+        }
+        Some(Some(q.into_iter().map(|(k, c)| (unpack(k), c)).collect()))
+    }
     pub fn div_exact(&self, d: &Self) -> Option<Self> {
         if d.is_zero() {
             return None;
@@ -152,6 +196,9 @@ impl IntPolynomial {
         }
         let (a, b) = Self::unify(self, d);
         let n = a.vars.len();
+        if let Some(q) = Self::div_exact_packed(&a, &b, n) {
+            return q.map(|terms| Self { vars: a.vars.clone(), terms });
+        }
         let (lb_e, lb_c) = (&b.terms[0].0, &b.terms[0].1);
         let mut r: BTreeMap<Reverse<Exponents>, BigInt> =
             a.terms.iter().map(|(e, c)| (Reverse(e.clone()), c.clone())).collect();

@@ -71,6 +71,17 @@ proptest! {
         prop_assert_eq!((&a * &b).div_exact(&b), Some(a.clone()));
     }
 
+    /// Integer operands divide over ℤ (monomials packed in a machine word); a remainder is seen.
+    #[test]
+    fn exact_integer_division_inverts_multiplication(a in nonzero_polynomial(6, 3), b in nonzero_polynomial(4, 2)) {
+        let (a, b) = (normalized(&a), normalized(&b));
+        let p = &a * &b;
+        prop_assert_eq!(p.div_exact(&b), Some(a.clone()));
+        if !b.is_constant() {
+            prop_assert_eq!((&p + &Polynomial::one()).div_exact(&b), None);
+        }
+    }
+
     /// By ±(x − r): the integer Horner path (integer coefficients, integer r) and the rational one.
     #[test]
     fn exact_division_by_a_linear_factor(a in nonzero_polynomial(6, 3), r in -3i64..=3, negate in any::<bool>(), var in 0usize..3) {
