@@ -259,14 +259,14 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
         ExpansionKind::TorqueSteady => (
             8,
             5,
-            "order 6 takes about 12 s, each further order several times more; \
+            "order 6 takes about 7 s, each further order several times more; \
              --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
-        // Order 5 took 187 s (docs/performance.md): past the limit, expanding at a point is the way.
+        // Order 5 took 316 s and 1.9 GB (docs/performance.md): past the limit, expanding at a point is the way.
         ExpansionKind::TorqueFull => (
             4,
             4,
-            "the symbolic full series takes about 3 minutes at order 5; --at alpha=..,beta=..,v0=.. expands at a point in seconds",
+            "the symbolic full series takes over 5 minutes and 2 GB at order 5; --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
         ExpansionKind::TorqueAtPoint => {
             (12, 8, "order 8 at a point takes about 2.5 s, and each further order several times more")
