@@ -573,39 +573,9 @@ impl Polynomial {
             return Some(q);
         }
         let a_inv = a.recip();
-        let mut groups: rustc_hash::FxHashMap<Exponents, Vec<(u32, &Rational)>> = Default::default();
-        for (e, c) in &self.terms {
-            let mut key = e.clone();
-            key[i] = 0;
-            groups.entry(key).or_default().push((e[i], c));
-        }
-        let mut q = Vec::new();
-        for (key, mut cs) in groups {
-            cs.sort_by_key(|x| std::cmp::Reverse(x.0));
-            let m = cs[0].0 as usize;
-            let mut dense = vec![Rational::zero(); m + 1];
-            for (k, c) in cs {
-                dense[k as usize] = c.clone();
-            }
-            // Divide by (x − r): q_{k−1} = c_k + r q_k, remainder c_0 + r q_0.
-            let mut carry = Rational::zero();
-            let mut quot = vec![Rational::zero(); m];
-            for k in (1..=m).rev() {
-                carry = &dense[k] + &(&r * &carry);
-                quot[k - 1] = carry.clone();
-            }
-            if !(&dense[0] + &(&r * &carry)).is_zero() {
-                return Some(None);
-            }
-            for (k, c) in quot.into_iter().enumerate() {
-                if !c.is_zero() {
-                    let mut e = key.clone();
-                    e[i] = k as u32;
-                    q.push((e, c * &a_inv));
-                }
-            }
-        }
-        Some(Some(Self::from_parts(self.vars.clone(), q)))
+        let terms: Vec<(&Exponents, &Rational)> = self.terms.iter().map(|(e, c)| (e, c)).collect();
+        let Some(q) = divide_by_root(&terms, i, &r) else { return Some(None) };
+        Some(Some(Self::from_parts(self.vars.clone(), q.into_iter().map(|(e, c)| (e, c * &a_inv)).collect())))
     }
 
     /// [`Self::div_linear`] by ±(x_i − r) for an integer r, when every coefficient is an integer:
@@ -615,39 +585,10 @@ impl Polynomial {
         if !r.is_integer() || !(a.is_one() || (-a).is_one()) || !self.terms.iter().all(|(_, c)| c.is_integer()) {
             return None;
         }
-        let r = r.numer();
+        let terms: Vec<(&Exponents, &BigInt)> = self.terms.iter().map(|(e, c)| (e, c.numer())).collect();
+        let Some(q) = divide_by_root(&terms, i, r.numer()) else { return Some(None) };
         let negate = !a.is_one();
-        let mut groups: rustc_hash::FxHashMap<Exponents, Vec<(u32, &BigInt)>> = Default::default();
-        for (e, c) in &self.terms {
-            let mut key = e.clone();
-            key[i] = 0;
-            groups.entry(key).or_default().push((e[i], c.numer()));
-        }
-        let mut q = Vec::with_capacity(self.terms.len());
-        for (key, mut cs) in groups {
-            cs.sort_by_key(|x| std::cmp::Reverse(x.0));
-            let m = cs[0].0 as usize;
-            let mut dense = vec![BigInt::zero(); m + 1];
-            for (k, c) in cs {
-                dense[k as usize] = c.clone();
-            }
-            let mut carry = BigInt::zero();
-            let mut quot = vec![BigInt::zero(); m];
-            for k in (1..=m).rev() {
-                carry = &dense[k] + &(r * &carry);
-                quot[k - 1] = carry.clone();
-            }
-            if !(&dense[0] + &(r * &carry)).is_zero() {
-                return Some(None);
-            }
-            for (k, c) in quot.into_iter().enumerate() {
-                if !c.is_zero() {
-                    let mut e = key.clone();
-                    e[i] = k as u32;
-                    q.push((e, Rational::from_integer(if negate { -c } else { c })));
-                }
-            }
-        }
+        let q = q.into_iter().map(|(e, c)| (e, Rational::from_integer(if negate { -c } else { c }))).collect();
         Some(Some(Self::from_parts(self.vars.clone(), q)))
     }
 
@@ -872,3 +813,45 @@ macro_rules! forward_ops {
 pub(crate) use forward_ops;
 
 forward_ops!(Polynomial);
+
+/// The quotient of Σ c·x^e by (x_i − r), or None if it leaves a remainder: per group of terms
+/// alike but for x_i, Horner's rule on the dense coefficients c_m … c_0 in x_i.
+fn divide_by_root<C>(terms: &[(&Exponents, &C)], i: usize, r: &C) -> Option<Vec<(Exponents, C)>>
+where
+    C: Clone + Zero,
+    for<'a> &'a C: std::ops::Add<&'a C, Output = C> + std::ops::Mul<&'a C, Output = C>,
+{
+    let mut groups: rustc_hash::FxHashMap<Exponents, Vec<(u32, &C)>> = Default::default();
+    for (e, c) in terms {
+        let mut key = (*e).clone();
+        key[i] = 0;
+        groups.entry(key).or_default().push((e[i], *c));
+    }
+    let mut q = Vec::with_capacity(terms.len());
+    for (key, mut cs) in groups {
+        cs.sort_by_key(|x| std::cmp::Reverse(x.0));
+        let m = cs[0].0 as usize;
+        let mut dense = vec![C::zero(); m + 1];
+        for (k, c) in cs {
+            dense[k as usize] = c.clone();
+        }
+        // q_{k−1} = c_k + r q_k, remainder c_0 + r q_0.
+        let mut carry = C::zero();
+        let mut quot = vec![C::zero(); m];
+        for k in (1..=m).rev() {
+            carry = &dense[k] + &(r * &carry);
+            quot[k - 1] = carry.clone();
+        }
+        if !(&dense[0] + &(r * &carry)).is_zero() {
+            return None;
+        }
+        for (k, c) in quot.into_iter().enumerate() {
+            if !c.is_zero() {
+                let mut e = key.clone();
+                e[i] = k as u32;
+                q.push((e, c));
+            }
+        }
+    }
+    Some(q)
+}
