@@ -236,9 +236,10 @@ fn normalized_display_factors(mut c: Rational, mut out: Vec<(Polynomial, u32)>) 
             }
         }
     }
+    // The printed forms only where size and degree tie (printing a large factor costs).
     out.sort_by(|a, b| {
-        let key = |f: &Polynomial| (f.len() > 1, f.total_degree(), f.to_string());
-        key(&a.0).cmp(&key(&b.0)).then(a.1.cmp(&b.1))
+        let key = |f: &Polynomial| (f.len() > 1, f.total_degree());
+        key(&a.0).cmp(&key(&b.0)).then_with(|| a.0.to_string().cmp(&b.0.to_string())).then(a.1.cmp(&b.1))
     });
     (c, merge_equal(out))
 }

@@ -89,6 +89,8 @@ impl Residues for IntPolynomial {
 
 impl Residues for Polynomial {
     fn residues(&self) -> Option<Image<'_>> {
+        // Coefficients mostly share their denominator: its inverse is computed once.
+        let mut last_inverse = (1u64, 1u64);
         let terms = self
             .terms
             .iter()
@@ -97,7 +99,12 @@ impl Residues for Polynomial {
                 match reduce(c.denom()) {
                     0 => None,
                     1 => Some((e.as_slice(), n)),
-                    d => Some((e.as_slice(), mul(n, inv(d)))),
+                    d => {
+                        if last_inverse.0 != d {
+                            last_inverse = (d, inv(d));
+                        }
+                        Some((e.as_slice(), mul(n, last_inverse.1)))
+                    }
                 }
             })
             .collect::<Option<Vec<_>>>()?;
@@ -116,12 +123,28 @@ impl Image<'_> {
         let xi = self.vars.iter().position(|v| v == x);
         let deg = xi.map_or(0, |i| self.degree_in(i)) as usize;
         let mut out = vec![0u64; deg + 1];
-        let points: Vec<u64> = self.vars.iter().map(|v| value(v)).collect();
+        // Each other variable's powers once, up to its degree (terms share them).
+        let powers: Vec<Vec<u64>> = self
+            .vars
+            .iter()
+            .enumerate()
+            .map(|(j, v)| {
+                if Some(j) == xi {
+                    return Vec::new();
+                }
+                let point = value(v);
+                let mut list = vec![1u64];
+                for _ in 0..self.degree_in(j) {
+                    list.push(mul(*list.last().expect("nonempty"), point));
+                }
+                list
+            })
+            .collect();
         for (e, c) in &self.terms {
             let mut term = *c;
             for (j, &k) in e.iter().enumerate() {
                 if Some(j) != xi && k > 0 {
-                    term = mul(term, pow(points[j], k as u64));
+                    term = mul(term, powers[j][k as usize]);
                 }
             }
             let d = xi.map_or(0, |i| e[i] as usize);
@@ -134,15 +157,21 @@ impl Image<'_> {
     }
 }
 
-/// a mod b over GF(P), coefficients by degree (b trimmed and nonzero), trimmed.
+/// A nonzero constant multiple of a mod b over GF(P), coefficients by degree (b trimmed and
+/// nonzero), trimmed: fraction-free steps a ← b_lead·a − a_lead·xˢ·b, without the inverse of
+/// b_lead (an exponentiation, which cost more than the steps). Its callers ask only whether it
+/// is zero and for degrees of GCDs, which a constant factor does not change.
 fn remainder(mut a: Vec<u64>, b: &[u64]) -> Vec<u64> {
-    let lead = inv(*b.last().expect("nonempty"));
+    let b_lead = *b.last().expect("nonempty");
     trim(&mut a);
     while a.len() >= b.len() {
-        let q = mul(*a.last().expect("nonempty"), lead);
+        let a_lead = *a.last().expect("nonempty");
         let shift = a.len() - b.len();
+        for c in &mut a[..shift] {
+            *c = mul(*c, b_lead);
+        }
         for (i, &bi) in b.iter().enumerate() {
-            a[shift + i] = sub(a[shift + i], mul(q, bi));
+            a[shift + i] = sub(mul(a[shift + i], b_lead), mul(a_lead, bi));
         }
         trim(&mut a);
     }
