@@ -270,6 +270,9 @@ impl Ring for FactoredFraction {
         let num = IntPolynomial::lincomb(&ka, &a, &kb, &b);
         Self::make(Rational::new(BigInt::one(), l), num, den)
     }
+    fn add_reduced(&self, o: &Self) -> Self {
+        self.add(o).tidy()
+    }
     fn sub(&self, o: &Self) -> Self {
         self.add(&o.neg())
     }

@@ -620,8 +620,9 @@ fn needs_parens(s: &str) -> bool {
     false
 }
 
-/// Σ of the items by pairwise (tree) addition: for fractions with different denominators the
-/// partial sums then stay small for longer than in a left-to-right fold.
+/// Σ of the items by pairwise (tree) addition, each partial sum reduced: for fractions with
+/// different denominators the partial sums then stay small for longer than in a left-to-right
+/// fold, and cancel as they form.
 pub(crate) fn sum_balanced<C: Ring>(items: impl Iterator<Item = C>) -> C {
     let mut level: Vec<C> = items.collect();
     while level.len() > 1 {
@@ -629,7 +630,7 @@ pub(crate) fn sum_balanced<C: Ring>(items: impl Iterator<Item = C>) -> C {
         let mut it = level.into_iter();
         while let Some(a) = it.next() {
             next.push(match it.next() {
-                Some(b) => a.add(&b),
+                Some(b) => a.add_reduced(&b),
                 None => a,
             });
         }

@@ -32,6 +32,12 @@ pub trait Ring: Clone + Debug + PartialEq {
     fn from_rational(q: &Rational) -> Self;
     /// self + other.
     fn add(&self, other: &Self) -> Self;
+    /// self + other in the representation's reduced form where it has one (by default `add`):
+    /// sums of many fractions take their cancellations as they appear, instead of in one large
+    /// numerator at the end.
+    fn add_reduced(&self, other: &Self) -> Self {
+        self.add(other)
+    }
     /// self − other.
     fn sub(&self, other: &Self) -> Self;
     /// self · other.

@@ -278,6 +278,7 @@ proptest! {
         let (fa, fb) = (FactoredFraction::from_rational_function(&a), FactoredFraction::from_rational_function(&b));
         prop_assert_eq!(fa.to_rational_function(), a.clone());
         prop_assert_eq!(fa.add(&fb).to_rational_function(), a.add(&b));
+        prop_assert_eq!(fa.add_reduced(&fb).to_rational_function(), a.add(&b));
         prop_assert_eq!(fa.mul(&fb).to_rational_function(), a.mul(&b));
         if !a.is_zero() {
             prop_assert_eq!(fa.inv().unwrap().to_rational_function(), a.inv().unwrap());
