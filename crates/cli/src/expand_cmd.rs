@@ -262,11 +262,11 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
             "order 6 takes about 7 s, each further order several times more; \
              --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
-        // Order 5 took 316 s and 1.9 GB (docs/performance.md): past the limit, expanding at a point is the way.
+        // Order 5 took 3 min 51 s and 1.6 GB end to end (docs/performance.md): past the limit, expanding at a point is the way.
         ExpansionKind::TorqueFull => (
             4,
             4,
-            "the symbolic full series takes over 5 minutes and 2 GB at order 5; --at alpha=..,beta=..,v0=.. expands at a point in seconds",
+            "the symbolic full series takes about 4 minutes and 1.6 GB at order 5; --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
         ExpansionKind::TorqueAtPoint => {
             (12, 8, "order 8 at a point takes about 2.5 s, and each further order several times more")
@@ -296,10 +296,14 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
         ),
     };
     if !(1..=max).contains(&order) {
-        let hint = if kind == ExpansionKind::GeneralSymbolicTwoMomenta {
-            " symbolically for this model (two momentum variables); expand at a point with --at for higher orders"
-        } else {
-            ""
+        let hint = match kind {
+            ExpansionKind::GeneralSymbolicTwoMomenta => {
+                " symbolically for this model (two momentum variables); expand at a point with --at for higher orders"
+                    .to_string()
+            }
+            // The full series' limit is its cost: say it, and the way past it.
+            ExpansionKind::TorqueFull => format!(" ({estimate})"),
+            _ => String::new(),
         };
         return Err(CliError::usage(format!(
             "--order {order} is out of range for this input: need 1 <= order <= {max}{hint}"
