@@ -85,8 +85,12 @@ fn average_and_expand_refuse_points_outside_the_domain() {
     refused(&["expand", "--order", "1", "--at", "alpha=1/5,,beta=1/2"], 2, "entry 2 is empty", 5);
     refused(&["expand", "--order", "1", "--at", ""], 2, "--at is empty", 5);
     // Past the full series' cap, the refusal names the way on: a point.
-    refused(&["expand", "--input", "torque", "--mode", "full", "--order", "5"], 2, "need 1 <= order <= 4 (", 5);
-    refused(&["expand", "--input", "torque", "--mode", "full", "--order", "5"], 2, "--at alpha=", 5);
+    refused(
+        &["expand", "--input", "torque", "--mode", "full", "--order", "5"],
+        2,
+        "--at alpha=..,beta=..,v0=.. expands at a point in seconds)",
+        5,
+    );
     refused(&["simplify", "x+y", "--at", "z=1"], 2, "unknown name 'z'", 5);
 }
 

@@ -301,8 +301,9 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
                 " symbolically for this model (two momentum variables); expand at a point with --at for higher orders"
                     .to_string()
             }
-            // The full series' limit is its cost: say it, and the way past it.
-            ExpansionKind::TorqueFull => format!(" ({estimate})"),
+            // Where the cap is the warning's threshold, the estimate describes the first order
+            // refused: say it, and the way past it.
+            _ if warn_above == max => format!(" ({estimate})"),
             _ => String::new(),
         };
         return Err(CliError::usage(format!(
