@@ -374,8 +374,9 @@ fn repeated_part_from_contents(pp: &Polynomial, x: &str, dp: &Polynomial) -> Opt
     if h.is_constant() {
         return None;
     }
-    let (p1, d1) = (pp.div_exact(&h)?, dp.div_exact(&h)?);
-    certainly_coprime(&p1, &d1).then_some(h)
+    // h divides pp and pp' (each of its factors' exponents is at most the factor's exponent in
+    // pp less one), so the certificate works on images of the quotients, never forming them.
+    crate::modular::certainly_coprime_quotients(pp, dp, &h).then_some(h)
 }
 
 #[cfg(test)]

@@ -32,6 +32,7 @@
 #![warn(missing_docs)]
 mod display;
 mod eps;
+mod exponent_box;
 mod factored;
 mod gcd;
 mod heugcd;
@@ -46,6 +47,7 @@ mod print;
 mod product;
 mod ratfun;
 mod ring;
+mod wide;
 
 pub use display::{clear_display_factors, display_factors, prepare_display_factors, PreparedDisplay};
 pub use eps::EpsSeries;

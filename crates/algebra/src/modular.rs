@@ -204,39 +204,96 @@ fn next(state: &mut u64) -> u64 {
     (z ^ (z >> 31)) % P
 }
 
-/// The univariate images in x of a and f, every other variable of either set to the next
-/// reproducible point of `state`.
-fn images_in(a: &Image<'_>, f: &Image<'_>, x: &str, state: &mut u64) -> (Vec<u64>, Vec<u64>) {
+/// The univariate images in x of each polynomial of `list`, every other variable of any of them
+/// set to the next reproducible point of `state`.
+fn images_in(list: &[&Image<'_>], x: &str, state: &mut u64) -> Vec<Vec<u64>> {
     let mut values: Vec<(&String, u64)> = Vec::new();
-    for v in a.vars.iter().chain(f.vars.iter()) {
+    for v in list.iter().flat_map(|p| p.vars.iter()) {
         if v != x && !values.iter().any(|(n, _)| *n == v) {
             values.push((v, next(state)));
         }
     }
     let value = |v: &str| values.iter().find(|(n, _)| n.as_str() == v).map_or(0, |(_, r)| *r);
-    (a.univariate(x, &value), f.univariate(x, &value))
+    list.iter().map(|p| p.univariate(x, &value)).collect()
+}
+
+/// a / b over GF(P) (b trimmed and nonzero) if b divides a, coefficients by degree.
+fn quotient(mut a: Vec<u64>, b: &[u64]) -> Option<Vec<u64>> {
+    trim(&mut a);
+    if a.is_empty() {
+        return Some(a);
+    }
+    let lead_inverse = inv(*b.last()?);
+    let mut q = vec![0u64; (a.len() + 1).checked_sub(b.len())?];
+    for k in (0..q.len()).rev() {
+        let c = mul(a[k + b.len() - 1], lead_inverse);
+        q[k] = c;
+        for (i, &bi) in b.iter().enumerate() {
+            a[k + i] = sub(a[k + i], mul(c, bi));
+        }
+    }
+    a.iter().all(|&r| r == 0).then_some(q)
 }
 
 /// True only if gcd(a, f) is certainly constant (see the module docs); false means "not shown".
 pub(crate) fn certainly_coprime(a: &dyn Residues, f: &dyn Residues) -> bool {
+    coprime_images(a, f, None)
+}
+
+/// True only if gcd(a/h, f/h) is certainly constant, for an h that divides a and f (which the
+/// caller must know): the quotients' images are the images' quotients, so the large exact
+/// divisions are never done. (In x, h's image keeps its degree and f's does, so f/h's image has
+/// the degree of f/h, as the module docs ask.) An image h's image does not divide shows nothing.
+pub(crate) fn certainly_coprime_quotients(a: &dyn Residues, f: &dyn Residues, h: &dyn Residues) -> bool {
+    let Some(h) = h.residues() else { return false };
+    coprime_images(a, f, Some(&h))
+}
+
+/// gcd(a, f) = 1 shown by images, of a/h and f/h where h is given.
+fn coprime_images(a: &dyn Residues, f: &dyn Residues, h: Option<&Image<'_>>) -> bool {
     let (Some(a), Some(f)) = (a.residues(), f.residues()) else { return false };
     if a.terms.is_empty() || f.terms.is_empty() {
         return false;
     }
-    let names: Vec<(&String, u32)> =
-        f.vars.iter().enumerate().map(|(i, v)| (v, f.degree_in(i))).filter(|(_, d)| *d > 0).collect();
+    let h_degree = |v: &str| h.map_or(0, |h| h.vars.iter().position(|w| w == v).map_or(0, |i| h.degree_in(i)));
+    // Each variable of f/h with the degrees of f and of h in it.
+    let mut names: Vec<(&String, u32, u32)> = Vec::new();
+    for (i, v) in f.vars.iter().enumerate() {
+        let (deg_f, deg_h) = (f.degree_in(i), h_degree(v));
+        if deg_h > deg_f {
+            return false;
+        }
+        if deg_f > deg_h {
+            names.push((v, deg_f, deg_h));
+        }
+    }
     if names.is_empty() {
-        // f is a nonzero constant.
+        // f (or f/h) is a nonzero constant.
         return true;
     }
     let mut state = 0x2026_1216u64;
-    'variables: for (x, deg_f) in names {
+    'variables: for (x, deg_f, deg_h) in names {
         for _attempt in 0..3 {
-            let (ai, fi) = images_in(&a, &f, x, &mut state);
+            let mut images = match h {
+                None => images_in(&[&a, &f], x, &mut state),
+                Some(h) => images_in(&[&a, &f, h], x, &mut state),
+            };
+            let hi = if h.is_some() { images.pop() } else { None };
+            let (fi, ai) = (images.pop().expect("two images"), images.pop().expect("two images"));
             if fi.len() - 1 != deg_f as usize {
                 // The leading coefficient vanished at this point: try another.
                 continue;
             }
+            let (ai, fi) = match hi {
+                None => (ai, fi),
+                Some(hi) => {
+                    if hi.len() - 1 != deg_h as usize {
+                        continue;
+                    }
+                    let (Some(aq), Some(fq)) = (quotient(ai, &hi), quotient(fi, &hi)) else { return false };
+                    (aq, fq)
+                }
+            };
             match gcd_degree(ai, fi) {
                 Some(0) => continue 'variables,
                 _ => return false,
@@ -256,7 +313,10 @@ pub(crate) fn certainly_not_divisible(p: &dyn Residues, q: &dyn Residues) -> boo
     let Some((x, deg_q)) = q.vars.iter().enumerate().map(|(i, v)| (v, q.degree_in(i))).find(|(_, d)| *d > 0) else {
         return false;
     };
-    let (pi, qi) = images_in(&p, &q, x, &mut 0x2026_1217u64);
+    let (qi, pi) = {
+        let mut images = images_in(&[&p, &q], x, &mut 0x2026_1217u64);
+        (images.pop().expect("two images"), images.pop().expect("two images"))
+    };
     if qi.len() - 1 != deg_q as usize {
         return false;
     }
@@ -282,6 +342,19 @@ mod tests {
         assert!(!certainly_not_divisible(&fg, &g));
         assert!(certainly_not_divisible(&fg, &int("alpha + beta")));
         assert!(certainly_not_divisible(&f, &g));
+    }
+
+    #[test]
+    fn quotients_coprime_or_not_are_told_from_images() {
+        let h = int("alpha*v0 - beta^2 + 2");
+        let (f1, f2, g) = (int("alpha^2 + beta*v0 - 1"), int("beta^3 - alpha + v0"), int("alpha - beta + 3"));
+        let h2 = h.mul(&h);
+        assert!(certainly_coprime_quotients(&f1.mul(&h2), &f2.mul(&h), &h));
+        assert!(!certainly_coprime_quotients(&f1.mul(&g).mul(&h), &f2.mul(&g).mul(&h), &h));
+        // f2·h over h² is no polynomial: nothing is shown.
+        assert!(!certainly_coprime_quotients(&f1.mul(&h2), &f2.mul(&h), &h2));
+        // The plain certificate sees the common h.
+        assert!(!certainly_coprime(&f1.mul(&h), &f2.mul(&h)));
     }
 
     #[test]

@@ -2,15 +2,22 @@
 //! the expansions spend most of their time in (adding fractions multiplies numerators by
 //! denominators).
 //!
-//! Two shortcuts, both exact: monomials of up to 4 variables whose exponent sums stay below 2^16
-//! are packed into one `u64` (lex order is integer order), and where every coefficient fits in an
-//! `i64` and no output coefficient (a sum of at most min(|a|, |b|) products) can leave `i128`, the
-//! products are summed in `i128`, without a big-integer allocation per product. The hash maps key
-//! on packed monomials with `rustc-hash`'s Fx hash: the keys are our own, so the default
-//! hasher's resistance to chosen keys buys nothing and costs a SipHash round per product.
+//! Shortcuts, all exact. Where the product's exponent box is small against the work (large
+//! operands in a few variables, as the expansions' numerators are), products are summed in a
+//! flat array over the box ([`ExponentBox`]): no hashing and no sort. Otherwise monomials of up
+//! to 4 variables whose exponent sums stay below 2^16 are packed into one `u64` (lex order is
+//! integer order) and summed in a hash map. The sums themselves: where every coefficient fits in
+//! an `i64` and no output coefficient (a sum of at most min(|a|, |b|) products) can leave
+//! `i128`, in `i128`; on the flat array, where one operand's coefficients are `i64`s, in
+//! fixed-width integers of a few limbs ([`Wide`]) sized by the same bound; else in `BigInt`s.
+//! The first two avoid a big-integer allocation per product. The hash maps key on packed
+//! monomials with `rustc-hash`'s Fx hash: the keys are our own, so the default hasher's
+//! resistance to chosen keys buys nothing and costs a SipHash round per product.
 
+use crate::exponent_box::ExponentBox;
 use crate::poly::{product_exponents, Exponents};
-use num_bigint::BigInt;
+use crate::wide::{magnitude_limbs, Wide};
+use num_bigint::{BigInt, Sign};
 use num_traits::{ToPrimitive, Zero};
 use rustc_hash::FxHashMap;
 use std::collections::hash_map::Entry;
@@ -20,6 +27,9 @@ pub(crate) type Terms<'a> = [(&'a Exponents, &'a BigInt)];
 
 /// The product's terms over the same `n` variables, in descending lex order, zeros dropped.
 pub(crate) fn product_terms(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> Vec<(Exponents, BigInt)> {
+    if let Some(grid) = DenseGrid::fitting(n, a, b) {
+        return grid.product(a, b);
+    }
     let largest = |t: &Terms<'_>| t.iter().flat_map(|(e, _)| e.iter()).max().copied().unwrap_or(0) as u64;
     if n <= 4 && largest(a) + largest(b) < (1 << 16) {
         let pack = |e: &Exponents| e.iter().fold(0u64, |k, x| (k << 16) | u64::from(*x));
@@ -74,6 +84,139 @@ pub(crate) fn product_terms(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> Vec<(Expo
     let mut terms: Vec<(Exponents, BigInt)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
     terms.sort_unstable_by(|x, y| y.0.cmp(&x.0));
     terms
+}
+
+/// The product over its exponent box ([`ExponentBox`]), where the box is small against the
+/// work: each operand's terms numbered from its own corner, so that a product's number is the
+/// sum of its factors' numbers.
+struct DenseGrid {
+    grid: ExponentBox,
+    n: usize,
+}
+
+impl DenseGrid {
+    fn fitting(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> Option<Self> {
+        if n == 0 || n > 4 || a.is_empty() || b.is_empty() {
+            return None;
+        }
+        let work = a.len().checked_mul(b.len())?;
+        if work < 64 {
+            return None;
+        }
+        let (la, ha) = ExponentBox::bounds(n, a.iter().map(|(e, _)| *e));
+        let (lb, hb) = ExponentBox::bounds(n, b.iter().map(|(e, _)| *e));
+        let (mut low, mut high) = ([0u32; 4], [0u32; 4]);
+        for i in 0..n {
+            low[i] = la[i].checked_add(lb[i])?;
+            high[i] = ha[i].checked_add(hb[i])?;
+        }
+        // At most a few entries per product to zero and scan.
+        Some(Self { grid: ExponentBox::new(n, low, high, 4 * work)?, n })
+    }
+
+    /// Numbers of an operand's terms, counted from that operand's own corner.
+    fn offsets(&self, t: &Terms<'_>) -> Vec<usize> {
+        let (corner, _) = ExponentBox::bounds(self.n, t.iter().map(|(e, _)| *e));
+        t.iter().map(|(e, _)| self.grid.offset_from(&corner[..self.n], e)).collect()
+    }
+
+    fn exponents(&self, index: usize) -> Exponents {
+        self.grid.exponents(index)
+    }
+
+    fn product(&self, a: &Terms<'_>, b: &Terms<'_>) -> Vec<(Exponents, BigInt)> {
+        let (oa, ob) = (self.offsets(a), self.offsets(b));
+        match small_coefficients(a, b) {
+            Some((sa, sb)) => {
+                let mut acc = vec![0i128; self.grid.volume()];
+                for (ia, ca) in oa.iter().zip(&sa) {
+                    let ca = i128::from(*ca);
+                    for (ib, cb) in ob.iter().zip(&sb) {
+                        acc[ia + ib] += ca * i128::from(*cb);
+                    }
+                }
+                acc.into_iter()
+                    .enumerate()
+                    .rev()
+                    .filter(|(_, c)| *c != 0)
+                    .map(|(k, c)| (self.exponents(k), BigInt::from(c)))
+                    .collect()
+            }
+            None => {
+                if let Some(out) = self.wide_product(a, &oa, b, &ob) {
+                    return out;
+                }
+                let mut acc: Vec<BigInt> = vec![BigInt::zero(); self.grid.volume()];
+                for (ia, (_, ca)) in oa.iter().zip(a) {
+                    for (ib, (_, cb)) in ob.iter().zip(b) {
+                        acc[ia + ib] += *ca * *cb;
+                    }
+                }
+                acc.into_iter()
+                    .enumerate()
+                    .rev()
+                    .filter(|(_, c)| !c.is_zero())
+                    .map(|(k, c)| (self.exponents(k), c))
+                    .collect()
+            }
+        }
+    }
+
+    /// The product in fixed-width accumulators ([`Wide`]) where one operand's coefficients are
+    /// `i64`s and every sum fits in at most 8 limbs; None otherwise.
+    fn wide_product(
+        &self,
+        a: &Terms<'_>,
+        oa: &[usize],
+        b: &Terms<'_>,
+        ob: &[usize],
+    ) -> Option<Vec<(Exponents, BigInt)>> {
+        let small = |t: &Terms<'_>| t.iter().map(|(_, c)| c.to_i64()).collect::<Option<Vec<i64>>>();
+        let ((s, os), (w, ow)) = match small(a) {
+            Some(sa) => ((sa, oa), (b, ob)),
+            None => ((small(b)?, ob), (a, oa)),
+        };
+        // |sum| < max|s| · max|w| · min(|a|, |b|): that many bits and a sign.
+        let s_bits = s.iter().map(|c| 64 - c.unsigned_abs().leading_zeros() as u64).max().unwrap_or(0);
+        let w_bits = w.iter().map(|(_, c)| c.bits()).max().unwrap_or(0);
+        let count_bits = 64 - (a.len().min(b.len()) as u64).leading_zeros() as u64;
+        let limbs = (s_bits + w_bits + count_bits + 1).div_ceil(64);
+        match limbs {
+            0..=2 => self.wide::<2>(&s, os, w, ow),
+            3 => self.wide::<3>(&s, os, w, ow),
+            4 => self.wide::<4>(&s, os, w, ow),
+            5 => self.wide::<5>(&s, os, w, ow),
+            6 => self.wide::<6>(&s, os, w, ow),
+            7 | 8 => self.wide::<8>(&s, os, w, ow),
+            _ => None,
+        }
+    }
+
+    fn wide<const L: usize>(
+        &self,
+        s: &[i64],
+        os: &[usize],
+        w: &Terms<'_>,
+        ow: &[usize],
+    ) -> Option<Vec<(Exponents, BigInt)>> {
+        let limbs: Vec<([u64; L], bool)> =
+            w.iter().map(|(_, c)| Some((magnitude_limbs::<L>(c)?, c.sign() == Sign::Minus))).collect::<Option<_>>()?;
+        let mut acc = vec![Wide::<L>::ZERO; self.grid.volume()];
+        for (is, cs) in os.iter().zip(s) {
+            let (m, s_negative) = (cs.unsigned_abs(), *cs < 0);
+            for (iw, (cw, w_negative)) in ow.iter().zip(&limbs) {
+                acc[is + iw].mul_add(m, cw, s_negative != *w_negative);
+            }
+        }
+        Some(
+            acc.into_iter()
+                .enumerate()
+                .rev()
+                .filter(|(_, c)| !c.is_zero())
+                .map(|(k, c)| (self.exponents(k), c.to_bigint()))
+                .collect(),
+        )
+    }
 }
 
 /// The coefficients as `i64`s, if each fits and no sum of min(|a|, |b|) products of them can
@@ -132,6 +275,36 @@ mod tests {
             let ta: Vec<(&Exponents, &BigInt)> = ra.iter().map(|(e, c)| (e, c)).collect();
             let tb: Vec<(&Exponents, &BigInt)> = rb.iter().map(|(e, c)| (e, c)).collect();
             assert_eq!(product_terms(a[0].0.len(), &ta, &tb), reference(&a, &b), "{a:?} * {b:?}");
+        }
+    }
+
+    /// Products of dense operands (every coefficient size and accumulator) and of sparse ones:
+    /// the dense grid takes the first, the hash map the second, and each is the schoolbook product.
+    #[test]
+    fn the_dense_grid_and_the_hash_map_agree_with_the_schoolbook_product() {
+        let dense = |scale: i128| {
+            let mut list = Vec::new();
+            for i in 0..6u32 {
+                for j in 0..6u32 {
+                    list.push((vec![i + 2, j, 1], scale * (i128::from(i) - 2 * i128::from(j) + 1)));
+                }
+            }
+            terms(&list)
+        };
+        let sparse = terms(&[(vec![0, 0, 0], 1), (vec![50, 0, 3], -4), (vec![0, 60, 0], 9), (vec![7, 7, 70], 2)]);
+        // i128 sums; small times large (fixed-width sums, both ways round); large times large.
+        let pairs = [
+            (dense(1), dense(-3), true),
+            (dense(1), dense(1 << 100), true),
+            (dense(1 << 100), dense(7), true),
+            (dense(1 << 80), dense(1 << 90), true),
+            (sparse.clone(), sparse, false),
+        ];
+        for (a, b, grid) in pairs {
+            let ta: Vec<(&Exponents, &BigInt)> = a.iter().map(|(e, c)| (e, c)).collect();
+            let tb: Vec<(&Exponents, &BigInt)> = b.iter().map(|(e, c)| (e, c)).collect();
+            assert_eq!(DenseGrid::fitting(3, &ta, &tb).is_some(), grid);
+            assert_eq!(product_terms(3, &ta, &tb), reference(&a, &b));
         }
     }
 

@@ -119,7 +119,7 @@ pub struct ExpandArgs {
     format: TableFormat,
     /// Evaluate the coefficients exactly at a parameter point, e.g. alpha=1/5,beta=1/2,v0=3 (the torque
     /// input is then expanded with exact constants: the full series to order 8 in seconds, where the
-    /// symbolic one takes minutes at order 5). For a --model (or --gait) the point may leave names
+    /// symbolic one takes about a minute at order 5). For a --model (or --gait) the point may leave names
     /// out: they stay symbolic (--at vx0=0 expands a damped model from rest in its parameters).
     #[arg(long, value_name = "alpha=P/Q,beta=P/Q,v0=P/Q")]
     at: Option<String>,
@@ -262,11 +262,12 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
             "order 6 takes about 7 s, each further order several times more; \
              --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
-        // Order 5 took 3 min 51 s and 1.6 GB end to end (docs/performance.md): past the limit, expanding at a point is the way.
+        // Order 5 took 51 s and 1.6 GB end to end on a quiet machine (docs/performance.md, tenth session); it stays
+        // past the limit because codegen shares it: past it, expanding at a point is the way.
         ExpansionKind::TorqueFull => (
             4,
             4,
-            "the symbolic full series takes about 4 minutes and 1.6 GB at order 5; --at alpha=..,beta=..,v0=.. expands at a point in seconds",
+            "the symbolic full series takes about a minute and 1.6 GB at order 5; --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
         ExpansionKind::TorqueAtPoint => {
             (12, 8, "order 8 at a point takes about 2.5 s, and each further order several times more")

@@ -1,0 +1,108 @@
+//! Fixed-width signed integers of `L` 64-bit limbs (two's complement), for sums of products
+//! whose size is known ahead: the product kernel's accumulators where one operand's
+//! coefficients are machine integers and the other's are a few limbs long (the expansions'
+//! large numerators times small denominator factors). Arithmetic is modulo 2^(64·L), so partial
+//! sums may wrap; a total that fits in L limbs is exact. No allocation per operation, which is
+//! what `BigInt` costs (a temporary per product).
+
+use num_bigint::{BigInt, BigUint, Sign};
+
+/// A signed integer modulo 2^(64·L), limbs least significant first (L ≤ 8).
+#[derive(Clone, Copy)]
+pub(crate) struct Wide<const L: usize>([u64; L]);
+
+impl<const L: usize> Wide<L> {
+    pub(crate) const ZERO: Self = Self([0; L]);
+
+    /// self ← self + s·m (or − s·m when `negative`), s a magnitude and m one of L limbs.
+    #[inline]
+    pub(crate) fn mul_add(&mut self, s: u64, m: &[u64; L], negative: bool) {
+        let mut carry: u128 = 0;
+        if negative {
+            let mut borrow = false;
+            for (limb, &mi) in self.0.iter_mut().zip(m) {
+                let p = u128::from(s) * u128::from(mi) + carry;
+                carry = p >> 64;
+                let (r, b1) = limb.overflowing_sub(p as u64);
+                let (r, b2) = r.overflowing_sub(u64::from(borrow));
+                *limb = r;
+                borrow = b1 | b2;
+            }
+        } else {
+            for (limb, &mi) in self.0.iter_mut().zip(m) {
+                // (2⁶⁴ − 1) + (2⁶⁴ − 1)² + (2⁶⁴ − 1) = 2¹²⁸ − 1: no overflow.
+                let t = u128::from(*limb) + u128::from(s) * u128::from(mi) + carry;
+                *limb = t as u64;
+                carry = t >> 64;
+            }
+        }
+    }
+
+    pub(crate) fn is_zero(&self) -> bool {
+        self.0.iter().all(|&l| l == 0)
+    }
+
+    /// The value, read as a signed number of 64·L bits.
+    pub(crate) fn to_bigint(self) -> BigInt {
+        let negative = self.0[L - 1] >> 63 == 1;
+        let mut limbs = self.0;
+        if negative {
+            // |x| = !x + 1.
+            let mut carry = true;
+            for l in &mut limbs {
+                let (r, c) = (!*l).overflowing_add(u64::from(carry));
+                *l = r;
+                carry = c;
+            }
+        }
+        // One allocation: the digits from a buffer on the stack (L ≤ 8 here).
+        let mut digits = [0u32; 16];
+        for (pair, l) in digits.chunks_exact_mut(2).zip(limbs) {
+            pair.copy_from_slice(&[l as u32, (l >> 32) as u32]);
+        }
+        let magnitude = BigUint::from_slice(&digits[..2 * L]);
+        BigInt::from_biguint(if negative { Sign::Minus } else { Sign::Plus }, magnitude)
+    }
+}
+
+/// |c| as L limbs, if it fits.
+pub(crate) fn magnitude_limbs<const L: usize>(c: &BigInt) -> Option<[u64; L]> {
+    let mut out = [0u64; L];
+    for (i, d) in c.magnitude().iter_u64_digits().enumerate() {
+        *out.get_mut(i)? = d;
+    }
+    Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_traits::Zero;
+
+    proptest::proptest! {
+        /// A sum of signed products, partial sums wrapping or not, is the big-integer sum.
+        #[test]
+        fn sums_of_products_are_exact(
+            items in proptest::collection::vec((proptest::prelude::any::<u64>(), proptest::prelude::any::<[u64; 2]>(), proptest::prelude::any::<bool>()), 0..20),
+        ) {
+            let mut acc = Wide::<4>::ZERO;
+            let mut reference = BigInt::zero();
+            for (s, m, negative) in &items {
+                let m4 = [m[0], m[1], 0, 0];
+                acc.mul_add(*s, &m4, *negative);
+                let magnitude = BigInt::from(*s) * BigInt::from_biguint(Sign::Plus, BigUint::new(vec![m[0] as u32, (m[0] >> 32) as u32, m[1] as u32, (m[1] >> 32) as u32]));
+                reference += if *negative { -magnitude } else { magnitude };
+            }
+            proptest::prop_assert_eq!(acc.is_zero(), reference.is_zero());
+            proptest::prop_assert_eq!(acc.to_bigint(), reference);
+        }
+    }
+
+    #[test]
+    fn limbs_fit_or_not() {
+        let big = BigInt::from(1u8) << 130;
+        assert_eq!(magnitude_limbs::<3>(&big), Some([0, 0, 4]));
+        assert_eq!(magnitude_limbs::<2>(&big), None);
+        assert_eq!(magnitude_limbs::<2>(&-BigInt::from(5)), Some([5, 0]));
+    }
+}
