@@ -92,6 +92,8 @@ pub(crate) fn product_terms(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> Vec<(Expo
 struct DenseGrid {
     grid: ExponentBox,
     n: usize,
+    /// Each operand's least exponents.
+    corners: [[u32; 4]; 2],
 }
 
 impl DenseGrid {
@@ -111,12 +113,11 @@ impl DenseGrid {
             high[i] = ha[i].checked_add(hb[i])?;
         }
         // At most a few entries per product to zero and scan.
-        Some(Self { grid: ExponentBox::new(n, low, high, 4 * work)?, n })
+        Some(Self { grid: ExponentBox::new(n, low, high, 4 * work)?, n, corners: [la, lb] })
     }
 
     /// Numbers of an operand's terms, counted from that operand's own corner.
-    fn offsets(&self, t: &Terms<'_>) -> Vec<usize> {
-        let (corner, _) = ExponentBox::bounds(self.n, t.iter().map(|(e, _)| *e));
+    fn offsets(&self, t: &Terms<'_>, corner: &[u32; 4]) -> Vec<usize> {
         t.iter().map(|(e, _)| self.grid.offset_from(&corner[..self.n], e)).collect()
     }
 
@@ -125,9 +126,10 @@ impl DenseGrid {
     }
 
     fn product(&self, a: &Terms<'_>, b: &Terms<'_>) -> Vec<(Exponents, BigInt)> {
-        let (oa, ob) = (self.offsets(a), self.offsets(b));
-        match small_coefficients(a, b) {
-            Some((sa, sb)) => {
+        let (oa, ob) = (self.offsets(a, &self.corners[0]), self.offsets(b, &self.corners[1]));
+        let (sa, sb) = (machine_integers(a), machine_integers(b));
+        let fixed_width = match (sa, sb) {
+            (Some(sa), Some(sb)) if sums_fit_i128(&sa, &sb) => {
                 let mut acc = vec![0i128; self.grid.volume()];
                 for (ia, ca) in oa.iter().zip(&sa) {
                     let ca = i128::from(*ca);
@@ -135,59 +137,51 @@ impl DenseGrid {
                         acc[ia + ib] += ca * i128::from(*cb);
                     }
                 }
-                acc.into_iter()
+                return acc
+                    .into_iter()
                     .enumerate()
                     .rev()
                     .filter(|(_, c)| *c != 0)
                     .map(|(k, c)| (self.exponents(k), BigInt::from(c)))
-                    .collect()
+                    .collect();
             }
-            None => {
-                if let Some(out) = self.wide_product(a, &oa, b, &ob) {
-                    return out;
+            (Some(sa), _) => self.wide_product(&sa, &oa, b, &ob),
+            (None, Some(sb)) => self.wide_product(&sb, &ob, a, &oa),
+            (None, None) => None,
+        };
+        // Neither operand of machine integers: big-integer sums.
+        fixed_width.unwrap_or_else(|| {
+            let mut acc: Vec<BigInt> = vec![BigInt::zero(); self.grid.volume()];
+            for (ia, (_, ca)) in oa.iter().zip(a) {
+                for (ib, (_, cb)) in ob.iter().zip(b) {
+                    acc[ia + ib] += *ca * *cb;
                 }
-                let mut acc: Vec<BigInt> = vec![BigInt::zero(); self.grid.volume()];
-                for (ia, (_, ca)) in oa.iter().zip(a) {
-                    for (ib, (_, cb)) in ob.iter().zip(b) {
-                        acc[ia + ib] += *ca * *cb;
-                    }
-                }
-                acc.into_iter()
-                    .enumerate()
-                    .rev()
-                    .filter(|(_, c)| !c.is_zero())
-                    .map(|(k, c)| (self.exponents(k), c))
-                    .collect()
             }
-        }
+            acc.into_iter()
+                .enumerate()
+                .rev()
+                .filter(|(_, c)| !c.is_zero())
+                .map(|(k, c)| (self.exponents(k), c))
+                .collect()
+        })
     }
 
-    /// The product in fixed-width accumulators ([`Wide`]) where one operand's coefficients are
-    /// `i64`s and every sum fits in at most 8 limbs; None otherwise.
-    fn wide_product(
-        &self,
-        a: &Terms<'_>,
-        oa: &[usize],
-        b: &Terms<'_>,
-        ob: &[usize],
-    ) -> Option<Vec<(Exponents, BigInt)>> {
-        let small = |t: &Terms<'_>| t.iter().map(|(_, c)| c.to_i64()).collect::<Option<Vec<i64>>>();
-        let ((s, os), (w, ow)) = match small(a) {
-            Some(sa) => ((sa, oa), (b, ob)),
-            None => ((small(b)?, ob), (a, oa)),
-        };
+    /// The product in fixed-width accumulators ([`Wide`]) of an operand with `i64` coefficients
+    /// `s` (numbered `os`) and another `w` (numbered `ow`), where every sum fits in at most 8
+    /// limbs; None otherwise.
+    fn wide_product(&self, s: &[i64], os: &[usize], w: &Terms<'_>, ow: &[usize]) -> Option<Vec<(Exponents, BigInt)>> {
         // |sum| < max|s| · max|w| · min(|a|, |b|): that many bits and a sign.
         let s_bits = s.iter().map(|c| 64 - c.unsigned_abs().leading_zeros() as u64).max().unwrap_or(0);
         let w_bits = w.iter().map(|(_, c)| c.bits()).max().unwrap_or(0);
-        let count_bits = 64 - (a.len().min(b.len()) as u64).leading_zeros() as u64;
+        let count_bits = 64 - (s.len().min(w.len()) as u64).leading_zeros() as u64;
         let limbs = (s_bits + w_bits + count_bits + 1).div_ceil(64);
         match limbs {
-            0..=2 => self.wide::<2>(&s, os, w, ow),
-            3 => self.wide::<3>(&s, os, w, ow),
-            4 => self.wide::<4>(&s, os, w, ow),
-            5 => self.wide::<5>(&s, os, w, ow),
-            6 => self.wide::<6>(&s, os, w, ow),
-            7 | 8 => self.wide::<8>(&s, os, w, ow),
+            0..=2 => self.wide::<2>(s, os, w, ow),
+            3 => self.wide::<3>(s, os, w, ow),
+            4 => self.wide::<4>(s, os, w, ow),
+            5 => self.wide::<5>(s, os, w, ow),
+            6 => self.wide::<6>(s, os, w, ow),
+            7 | 8 => self.wide::<8>(s, os, w, ow),
             _ => None,
         }
     }
@@ -222,12 +216,20 @@ impl DenseGrid {
 /// The coefficients as `i64`s, if each fits and no sum of min(|a|, |b|) products of them can
 /// leave `i128`.
 fn small_coefficients(a: &Terms<'_>, b: &Terms<'_>) -> Option<(Vec<i64>, Vec<i64>)> {
-    let small = |t: &Terms<'_>| t.iter().map(|(_, c)| c.to_i64()).collect::<Option<Vec<i64>>>();
-    let (sa, sb) = (small(a)?, small(b)?);
+    let (sa, sb) = (machine_integers(a)?, machine_integers(b)?);
+    sums_fit_i128(&sa, &sb).then_some((sa, sb))
+}
+
+/// An operand's coefficients as `i64`s, if each fits.
+fn machine_integers(t: &Terms<'_>) -> Option<Vec<i64>> {
+    t.iter().map(|(_, c)| c.to_i64()).collect()
+}
+
+/// Whether no sum of min(|a|, |b|) products of these coefficients can leave `i128`.
+fn sums_fit_i128(sa: &[i64], sb: &[i64]) -> bool {
     let largest = |s: &[i64]| s.iter().map(|c| c.unsigned_abs()).max().unwrap_or(0) as u128;
-    let terms = a.len().min(b.len()) as u128;
-    let bound = largest(&sa).checked_mul(largest(&sb))?.checked_mul(terms)?;
-    (bound < (1u128 << 127)).then_some((sa, sb))
+    let terms = sa.len().min(sb.len()) as u128;
+    largest(sa).checked_mul(largest(sb)).and_then(|p| p.checked_mul(terms)).is_some_and(|bound| bound < (1u128 << 127))
 }
 
 #[cfg(test)]
