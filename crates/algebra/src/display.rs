@@ -7,10 +7,12 @@
 //! they have proved.
 
 use crate::gcd::{content_and_primitive, merge_equal, square_free};
+use crate::intpoly::IntPolynomial;
 use crate::modular::certainly_coprime;
 use crate::poly::Polynomial;
 use crate::ratfun::RationalFunction;
 use crate::ring::Rational;
+use num_bigint::BigInt;
 use num_traits::{Signed, Zero};
 use rustc_hash::FxHashMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -129,42 +131,16 @@ fn display_by_known_factors(f: &Polynomial) -> Option<(Rational, Vec<(Polynomial
         return None;
     }
     let m = f.monomial_content();
-    let mut rest = if m.is_constant() { f.clone() } else { f.div_exact(&m)? };
-    let mut parts: Vec<(Polynomial, u32)> = Vec::new();
-    let rest_certified = certainly_one_display_factor(&rest);
-    if !rest_certified {
-        // Large numerators: Yun's own shortcuts (contents, known factors) are cheaper than trial
-        // divisions followed by certificates of the large rest.
-        if rest.len() >= crate::gcd::LARGE {
-            return None;
-        }
-        for q in crate::known_factors::known_factors().iter() {
-            // A factor in a variable the rest lacks cannot divide it.
-            if q.variables().iter().any(|v| rest.degree_in(v) == 0) {
-                continue;
-            }
-            let mut k = 0;
-            while !rest.is_constant() && !crate::modular::certainly_not_divisible(&rest, q) {
-                let Some(r) = rest.div_exact(q) else { break };
-                rest = r;
-                k += 1;
-            }
-            if k > 0 {
-                parts.push((q.clone(), k));
-            }
-        }
-        if parts.is_empty() {
-            return None;
-        }
-    }
-    let found = parts.len();
+    let rest = if m.is_constant() { f.clone() } else { f.div_exact(&m)? };
+    // Known factors first (a few images): a denominator is all of them, and then no certificate
+    // of the large polynomial is needed.
+    let (mut parts, rest) = known_factor_powers(&rest).unwrap_or((Vec::new(), rest));
     let (u, rest) = rest.rational_primitive();
     if !rest.is_constant() {
         parts.push((rest, 1));
     }
     let certified = parts.iter().enumerate().all(|(i, (q, _))| {
-        (i == found && rest_certified || certainly_one_display_factor(q))
-            && parts[i + 1..].iter().all(|(r, _)| certainly_coprime(q, r))
+        certainly_one_display_factor(q) && parts[i + 1..].iter().all(|(r, _)| certainly_coprime(q, r))
     });
     if !certified {
         return None;
@@ -180,6 +156,40 @@ fn display_by_known_factors(f: &Polynomial) -> Option<(Rational, Vec<(Polynomial
     }
     out.extend(groups.into_iter().map(|(_, e, q)| (q, e)));
     Some((u, out))
+}
+
+/// The known factors ([`crate::known_factors`]) dividing `f` with their multiplicities, and the
+/// quotient: the multiplicities are bounds from univariate images, confirmed by one exact
+/// division by their product (a bound too high would leave a remainder). Trial divisions of a
+/// large numerator by every candidate cost far more than its images. None: not shown.
+fn known_factor_powers(f: &Polynomial) -> Option<(Vec<(Polynomial, u32)>, Polynomial)> {
+    let known = crate::known_factors::known_factors();
+    // A factor in a variable f lacks cannot divide it.
+    let present: Vec<&String> = f.variables().iter().filter(|v| f.degree_in(v) > 0).collect();
+    let candidates: Vec<&Polynomial> =
+        known.iter().filter(|q| q.variables().iter().all(|v| q.degree_in(v) == 0 || present.contains(&v))).collect();
+    let residues: Vec<&dyn crate::modular::Residues> = candidates.iter().map(|q| *q as _).collect();
+    let bounds = crate::modular::image_multiplicities(f, &residues)?;
+    let found: Vec<(Polynomial, u32)> =
+        candidates.iter().zip(bounds).filter(|(_, m)| *m > 0).map(|(q, m)| ((*q).clone(), m)).collect();
+    if found.is_empty() {
+        return Some((found, f.clone()));
+    }
+    // In integers: the factors are primitive, and f is primitive, so its content is a unit.
+    let int = |p: &Polynomial| IntPolynomial::from_polynomial(p);
+    let mut product: Option<IntPolynomial> = None;
+    for (q, m) in &found {
+        let q = int(q).1;
+        for _ in 0..*m {
+            product = Some(match product {
+                None => q.clone(),
+                Some(p) => p.mul(&q),
+            });
+        }
+    }
+    let (content, f_int) = int(f);
+    let quotient = f_int.div_exact(&product?)?;
+    Some((found, quotient.to_polynomial(&content)))
 }
 
 /// True only if the primitive `f` is certainly its own whole display factorization: no monomial
@@ -205,15 +215,27 @@ fn certainly_one_display_factor(f: &Polynomial) -> bool {
 }
 
 /// True only if the content of `f` in each of its variables is certainly constant: some
-/// coefficient is a constant, or two are certified coprime.
+/// coefficient is a constant, or the smallest is certified coprime to another, or to f with
+/// the variable set to an integer (the content divides every coefficient, so it divides the
+/// smallest and any integer combination of them, such as that value; the smallest few may share
+/// a factor the content lacks, that combination rarely does).
 fn contents_certainly_constant(f: &Polynomial) -> bool {
+    let mut int: Option<IntPolynomial> = None;
     f.variables().iter().all(|v| {
         let mut coeffs: Vec<Polynomial> = f.coefficients_in(v).into_iter().filter(|c| !c.is_zero()).collect();
         if coeffs.iter().any(Polynomial::is_constant) {
             return true;
         }
         coeffs.sort_by_key(Polynomial::len);
-        coeffs.len() >= 2 && coeffs[1..].iter().take(3).any(|other| certainly_coprime(other, &coeffs[0]))
+        if coeffs.len() < 2 {
+            return false;
+        }
+        if coeffs[1..].iter().take(3).any(|other| certainly_coprime(other, &coeffs[0])) {
+            return true;
+        }
+        let int = int.get_or_insert_with(|| IntPolynomial::from_polynomial(f).1);
+        let Some(i) = int.vars.iter().position(|w| w == v) else { return false };
+        certainly_coprime(&int.eval_var(i, &BigInt::from(1009)), &coeffs[0])
     })
 }
 
@@ -412,5 +434,28 @@ mod tests {
         let want = reference_display(&p);
         assert_eq!(want.1.len(), 5, "alpha, beta, 1 - beta, the product in alpha and beta, the large factor");
         assert_eq!(normalized_display_factors(u, out), want);
+    }
+
+    /// A denominator of an expansion: a large product of powers of known factors, one of them
+    /// with a content certificate the smallest coefficients cannot give (they share v0²), and a
+    /// known product of two others (larger, so tried after them, as trial division would). The shortcut finds them all without trial division and
+    /// prints what the reference prints.
+    #[test]
+    fn products_of_known_factors_print_from_them() {
+        let q = |t: &str| -> Polynomial { t.parse::<RationalFunction>().expect("parses").numer().clone() };
+        let minus = q("alpha - beta");
+        let plus = q("alpha + beta + 1");
+        let quadratic = q("alpha^2*v0^2 - 2*alpha*v0^2 + beta^2 + v0^2");
+        let quartic = q("alpha^4*v0^2 - 2*alpha^3*beta*v0^2 + alpha^2*beta^2*v0^2 - 2*alpha^3*v0^2 \
+             + 4*alpha^2*beta*v0^2 - 2*alpha*beta^2*v0^2 + 4*alpha^2*beta^2 + alpha^2*v0^2 - 2*alpha*beta*v0^2 + beta^2*v0^2");
+        assert!(certainly_one_display_factor(&quartic), "by f(v0 = 1009): its smallest coefficients share v0^2");
+        let both = &minus * &plus;
+        let p = &(&(&minus.pow(3) * &plus) * &quadratic.pow(2)) * &quartic.pow(2);
+        assert!(p.len() >= crate::gcd::LARGE, "large: the old trial divisions gave up here");
+        crate::known_factors::learn([&both, &minus, &plus, &quadratic, &quartic]);
+        let shortcut = display_by_known_factors(&p);
+        crate::known_factors::forget_learned();
+        let (u, out) = shortcut.expect("the known factors divide out");
+        assert_eq!(normalized_display_factors(u, out), reference_display(&p));
     }
 }

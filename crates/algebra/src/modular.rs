@@ -323,6 +323,58 @@ pub(crate) fn certainly_not_divisible(p: &dyn Residues, q: &dyn Residues) -> boo
     !remainder(pi, &qi).is_empty()
 }
 
+/// For each of `factors` in turn, an upper bound on its multiplicity in what is left of the
+/// nonzero `p` once the factors before it are divided out as often as found, as trial division
+/// in that order would find (known factors overlap: a product of two may follow them). The
+/// bound is how often the factor's univariate image divides the image of what is left, in a
+/// variable the factor has, every other variable at one reproducible point mod P (if q^m
+/// divides p, the images divide: reduction is a ring map). None: not shown (a factor without
+/// variables, a lost degree, a vanishing image), and the caller divides to know. An exact
+/// division by the product of the found powers confirms the bounds.
+pub(crate) fn image_multiplicities(p: &dyn Residues, factors: &[&dyn Residues]) -> Option<Vec<u32>> {
+    let p = p.residues()?;
+    let factors: Vec<Image<'_>> = factors.iter().map(|q| q.residues()).collect::<Option<_>>()?;
+    let mut state = 0x2026_1218u64;
+    let mut values: Vec<(&String, u64)> = Vec::new();
+    for v in std::iter::once(&p).chain(&factors).flat_map(|q| q.vars.iter()) {
+        if !values.iter().any(|(n, _)| *n == v) {
+            values.push((v, next(&mut state)));
+        }
+    }
+    let value = |v: &str| values.iter().find(|(n, _)| n.as_str() == v).map_or(0, |(_, r)| *r);
+    // What is left of p, as its image in each of its variables.
+    let names: Vec<&String> = (0..p.vars.len()).filter(|&i| p.degree_in(i) > 0).map(|i| &p.vars[i]).collect();
+    let mut left: Vec<Vec<u64>> = names.iter().map(|x| p.univariate(x, &value)).collect();
+    if left.iter().any(|image| image.iter().all(|&c| c == 0)) {
+        return None;
+    }
+    let mut out = Vec::with_capacity(factors.len());
+    for q in &factors {
+        let degree = |x: &str| q.vars.iter().position(|v| v == x).map_or(0, |j| q.degree_in(j));
+        let k = names.iter().position(|x| degree(x) > 0)?;
+        let qk = q.univariate(names[k], &value);
+        if qk.len() - 1 != degree(names[k]) as usize {
+            return None;
+        }
+        let mut m = 0;
+        while let Some(next) = quotient(left[k].clone(), &qk) {
+            left[k] = next;
+            m += 1;
+        }
+        for (j, x) in names.iter().enumerate().filter(|&(j, _)| j != k && m > 0) {
+            let qj = q.univariate(x, &value);
+            if qj.iter().all(|&c| c == 0) {
+                return None;
+            }
+            for _ in 0..m {
+                left[j] = quotient(std::mem::take(&mut left[j]), &qj)?;
+            }
+        }
+        out.push(m);
+    }
+    Some(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -425,5 +477,25 @@ mod tests {
                 prop_assert!(a.div_exact(&c).is_none());
             }
         }
+    }
+
+    #[test]
+    fn image_multiplicities_follow_trial_division_in_order() {
+        let (a, b) = (int("alpha - beta"), int("alpha*v0^2 + beta^2 + 1"));
+        let p = a.mul(&a).mul(&a).mul(&b).mul(&b).mul(&int("v0 + 3"));
+        // After alpha - beta and the quadratic are divided out, their product divides no more; a
+        // factor free of p's first variable still counts (in its own), one not dividing is 0.
+        let (ab, c, d) = (a.mul(&b), int("v0 + 3"), int("beta + 7"));
+        let list: [&dyn Residues; 5] = [&a, &b, &ab, &c, &d];
+        assert_eq!(image_multiplicities(&p, &list), Some(vec![3, 2, 0, 1, 0]));
+        // The product first: it takes one of each.
+        let list: [&dyn Residues; 3] = [&ab, &a, &b];
+        assert_eq!(image_multiplicities(&p, &list), Some(vec![2, 1, 0]));
+        // Counted in alpha, (alpha + 1)(beta + 2) leaves no beta + 2 for the image in beta.
+        let (h, k) = (int("(alpha + 1)*(beta + 2)"), int("beta + 2"));
+        let list: [&dyn Residues; 2] = [&h, &k];
+        assert_eq!(image_multiplicities(&h.mul(&int("alpha - beta")), &list), Some(vec![1, 0]));
+        // A constant has no variable to count in.
+        assert_eq!(image_multiplicities(&p, &[&int("3") as &dyn Residues]), None);
     }
 }
