@@ -6,6 +6,7 @@
 //! ẏ = λ y + r(t) in closed form, and integrates v_k and θ_k from 0.
 
 use crate::angle::{Configuration, V0};
+use crate::parallel::join;
 use crate::series::{canonical, constant, taylor_in_x, tidy, ExpansionCoeff, Series, SeriesOver};
 use crate::OperatingAngle;
 use std::collections::HashMap;
@@ -348,11 +349,12 @@ pub fn expand_torque_in<C: ExpansionCoeff>(
         // are the forcing r_k from the lower orders.
         let (x, u, v) = (EpsSeries::new(xs.clone(), k), EpsSeries::new(us.clone(), k), EpsSeries::new(vs.clone(), k));
         let powers = x_powers(&x, k);
-        let rv = rate(&m.f, &powers, &u, &v, &tau, k);
-        let ru = rate(&m.g, &powers, &u, &v, &tau, k);
-        let rx = taylor_on(&m.h_u, &powers).product_coeff(&u, k);
+        let (rv, (ru, rx)) = join(
+            || rate(&m.f, &powers, &u, &v, &tau, k),
+            || (rate(&m.g, &powers, &u, &v, &tau, k), taylor_on(&m.h_u, &powers).product_coeff(&u, k)),
+        );
         let (u_k, x_k) = modes.solve(&ru, &rx, mode);
-        let (u_k, x_k) = (u_k.map(ExpansionCoeff::tidy), x_k.map(ExpansionCoeff::tidy));
+        let (u_k, x_k) = join(|| u_k.map(ExpansionCoeff::tidy), || x_k.map(ExpansionCoeff::tidy));
         let v_rate = rv.add(&u_k.mul_coefficient(&a_vu)).add(&x_k.mul_coefficient(&a_vx));
         vs.push(v_rate.integrate_with_rates(&lambda).map(ExpansionCoeff::tidy));
         us.push(u_k);
@@ -362,12 +364,12 @@ pub fn expand_torque_in<C: ExpansionCoeff>(
     let (x, u, v) = (EpsSeries::new(xs, n), EpsSeries::new(us, n), EpsSeries::new(vs, n));
     let powers = x_powers(&x, n);
     let comb = |wv: &[C], wu: &[C]| tidy(&taylor_on(wv, &powers).mul(&v).add(&taylor_on(wu, &powers).mul(&u)));
-    // The three body velocities are independent: the machine's cores share them.
-    let [thetadot, vx, vy] = std::thread::scope(|scope| {
-        let (comb, m) = (&comb, &m);
-        [2, 0, 1].map(|i| scope.spawn(move || comb(&m.w_v[i], &m.w_u[i]))).map(|h| h.join().expect("thread panicked"))
-    });
-    let theta = thetadot.map(|ts| ts.integrate_with_rates(&lambda));
+    // The three body velocities are independent, and θ's integration constants (the longest
+    // part) follow θ̇ on its thread while v_x and v_y take the other core.
+    let (theta, (vx, vy)) = join(
+        || comb(&m.w_v[2], &m.w_u[2]).map(|ts| ts.integrate_with_rates(&lambda)),
+        || join(|| comb(&m.w_v[0], &m.w_u[0]), || comb(&m.w_v[1], &m.w_u[1])),
+    );
     Ok([x, v, u, theta, vx, vy, tau])
 }
 
@@ -420,11 +422,21 @@ impl<C: ExpansionCoeff> Modes<C> {
             Some(det_inv) => {
                 // Eigenvectors (λ_i − a_xx, a_xu) as columns of S; S⁻¹ by the adjugate.
                 let s1 = lambda[1].sub(&self.a_xx);
-                let r1 = ru.mul_coefficient(&self.a_xu).sub(&rx.mul_coefficient(&s1)).mul_coefficient(det_inv);
-                let r2 = rx.mul_coefficient(&s0).sub(&ru.mul_coefficient(&self.a_xu)).mul_coefficient(det_inv);
-                let y1 = homogeneous(r1.solve_linear(&lambda[0], lambda), [1, 0]);
-                let y2 = homogeneous(r2.solve_linear(&lambda[1], lambda), [0, 1]);
-                (y1.mul_coefficient(&s0).add(&y2.mul_coefficient(&s1)), y1.add(&y2).mul_coefficient(&self.a_xu))
+                // The two modes are independent (each with its integration constant, a large sum).
+                let (y1, y2) = join(
+                    || {
+                        let r1 = ru.mul_coefficient(&self.a_xu).sub(&rx.mul_coefficient(&s1)).mul_coefficient(det_inv);
+                        homogeneous(r1.solve_linear(&lambda[0], lambda), [1, 0])
+                    },
+                    || {
+                        let r2 = rx.mul_coefficient(&s0).sub(&ru.mul_coefficient(&self.a_xu)).mul_coefficient(det_inv);
+                        homogeneous(r2.solve_linear(&lambda[1], lambda), [0, 1])
+                    },
+                );
+                join(
+                    || y1.mul_coefficient(&s0).add(&y2.mul_coefficient(&s1)),
+                    || y1.add(&y2).mul_coefficient(&self.a_xu),
+                )
             }
             None => {
                 // S = [e1 e2], e1 = (λ − a_xx, a_xu), e2 = (1, 0): (B − λ) e2 = e1 since 2λ = tr B.
