@@ -137,7 +137,7 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
                 ))
             }
             (InputKind::Torque, None | Some(ModeArg::Steady)) => (ExpansionKind::TorqueSteady, Input::TorqueSteady),
-            (InputKind::Torque, Some(ModeArg::Full)) => (ExpansionKind::TorqueFull, Input::TorqueFull),
+            (InputKind::Torque, Some(ModeArg::Full)) => (ExpansionKind::TorqueFullCode, Input::TorqueFull),
         };
         let configuration = crate::expand_cmd::configuration(phi0.exact(), "codegen emits series")?;
         let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
@@ -203,7 +203,7 @@ fn model_module(
     use crate::expand_cmd::ExpansionKind;
     crate::expand_cmd::check_order(
         match (torque, source.paper_form(), whole) {
-            (true, true, _) if source.full => ExpansionKind::TorqueFull,
+            (true, true, _) if source.full => ExpansionKind::TorqueFullCode,
             (true, true, _) => ExpansionKind::TorqueSteady,
             (true, false, true) => ExpansionKind::GeneralTorqueAtPoint,
             (true, false, false) => ExpansionKind::GeneralTorqueSymbolic,

@@ -119,7 +119,7 @@ pub struct ExpandArgs {
     format: TableFormat,
     /// Evaluate the coefficients exactly at a parameter point, e.g. alpha=1/5,beta=1/2,v0=3 (the torque
     /// input is then expanded with exact constants: the full series to order 8 in seconds, where the
-    /// symbolic one takes about a minute at order 5). For a --model (or --gait) the point may leave names
+    /// symbolic one takes about 30 s at order 5). For a --model (or --gait) the point may leave names
     /// out: they stay symbolic (--at vx0=0 expands a damped model from rest in its parameters).
     #[arg(long, value_name = "alpha=P/Q,beta=P/Q,v0=P/Q")]
     at: Option<String>,
@@ -237,6 +237,8 @@ pub(crate) enum ExpansionKind {
     Angle,
     TorqueSteady,
     TorqueFull,
+    /// The symbolic full torque series as generated code.
+    TorqueFullCode,
     /// Either torque mode with exact constants at a parameter point.
     TorqueAtPoint,
     /// The general reduction with two momentum variables, symbolic in the parameters.
@@ -262,12 +264,19 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
             "order 6 takes about 7 s, each further order several times more; \
              --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
-        // Order 5 took 51 s and 1.6 GB end to end on a quiet machine (docs/performance.md, tenth session); it stays
-        // past the limit because codegen shares it: past it, expanding at a point is the way.
+        // Order 5 took 30 s and 1.5 GB end to end (docs/performance.md, eleventh session); order 6 was not
+        // reached: past 5, expanding at a point is the way.
         ExpansionKind::TorqueFull => (
+            5,
+            4,
+            "the symbolic full series takes about 30 s and 1.5 GB at order 5; --at alpha=..,beta=..,v0=.. expands at a point in seconds",
+        ),
+        // Its order-5 coefficients are 48 MB as JSON: too much source to compile.
+        ExpansionKind::TorqueFullCode => (
             4,
             4,
-            "the symbolic full series takes about a minute and 1.6 GB at order 5; --at alpha=..,beta=..,v0=.. expands at a point in seconds",
+            "the symbolic full series is 48 MB as JSON at order 5, too much source to compile; \
+             expand --at alpha=..,beta=..,v0=.. gives it at a point",
         ),
         ExpansionKind::TorqueAtPoint => {
             (12, 8, "order 8 at a point takes about 2.5 s, and each further order several times more")
@@ -300,6 +309,11 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
         let hint = match kind {
             ExpansionKind::GeneralSymbolicTwoMomenta => {
                 " symbolically for this model (two momentum variables); expand at a point with --at for higher orders"
+                    .to_string()
+            }
+            ExpansionKind::TorqueFull => {
+                " (order 5 takes about 30 s and 1.5 GB here, and order 6 has not been run to its end; \
+                 --at alpha=..,beta=..,v0=.. expands at a point in seconds)"
                     .to_string()
             }
             // Where the cap is the warning's threshold, the estimate describes the first order
@@ -1080,4 +1094,18 @@ fn terms_json<C: Ring>(
         out.push(v);
     }
     Ok(serde_json::Value::Array(out))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_full_series_expands_to_order_5_and_its_code_stops_at_4() {
+        assert!(check_order(ExpansionKind::TorqueFull, 5).is_ok());
+        let refused = format!("{:?}", check_order(ExpansionKind::TorqueFull, 6).unwrap_err());
+        assert!(refused.contains("--at alpha=..,beta=..,v0=.. expands at a point"), "{refused}");
+        assert!(check_order(ExpansionKind::TorqueFullCode, 4).is_ok());
+        assert!(check_order(ExpansionKind::TorqueFullCode, 5).is_err());
+    }
 }
