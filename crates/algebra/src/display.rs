@@ -132,15 +132,23 @@ fn display_by_known_factors(f: &Polynomial) -> Option<(Rational, Vec<(Polynomial
     }
     let m = f.monomial_content();
     let rest = if m.is_constant() { f.clone() } else { f.div_exact(&m)? };
-    // Known factors first (a few images): a denominator is all of them, and then no certificate
-    // of the large polynomial is needed.
-    let (mut parts, rest) = known_factor_powers(&rest).unwrap_or((Vec::new(), rest));
+    // Most small polynomials are one display factor: certified, they need no search.
+    let rest_certified = certainly_one_display_factor(&rest);
+    let (mut parts, rest) = match rest_certified {
+        true => (Vec::new(), rest),
+        false => known_factor_powers(&rest)?,
+    };
+    if parts.is_empty() && !rest_certified {
+        return None;
+    }
+    let found = parts.len();
     let (u, rest) = rest.rational_primitive();
     if !rest.is_constant() {
         parts.push((rest, 1));
     }
     let certified = parts.iter().enumerate().all(|(i, (q, _))| {
-        certainly_one_display_factor(q) && parts[i + 1..].iter().all(|(r, _)| certainly_coprime(q, r))
+        (i == found && rest_certified || certainly_one_display_factor(q))
+            && parts[i + 1..].iter().all(|(r, _)| certainly_coprime(q, r))
     });
     if !certified {
         return None;
