@@ -119,7 +119,7 @@ pub struct ExpandArgs {
     format: TableFormat,
     /// Evaluate the coefficients exactly at a parameter point, e.g. alpha=1/5,beta=1/2,v0=3 (the torque
     /// input is then expanded with exact constants: the full series to order 8 in seconds, where the
-    /// symbolic one takes about 30 s at order 5). For a --model (or --gait) the point may leave names
+    /// symbolic one takes about 35 s at order 5). For a --model (or --gait) the point may leave names
     /// out: they stay symbolic (--at vx0=0 expands a damped model from rest in its parameters).
     #[arg(long, value_name = "alpha=P/Q,beta=P/Q,v0=P/Q")]
     at: Option<String>,
@@ -264,12 +264,12 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
             "order 6 takes about 7 s, each further order several times more; \
              --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
-        // Order 5 took 30 s and 1.5 GB end to end (docs/performance.md, eleventh session); order 6 was not
+        // Order 5 took 35-43 s and 1.5-1.6 GB end to end (docs/performance.md, eleventh session); order 6 was not
         // reached: past 5, expanding at a point is the way.
         ExpansionKind::TorqueFull => (
             5,
             4,
-            "the symbolic full series takes about 30 s and 1.5 GB at order 5; --at alpha=..,beta=..,v0=.. expands at a point in seconds",
+            "the symbolic full series takes about 35 s and 1.6 GB at order 5; --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
         // Its order-5 coefficients are 48 MB as JSON: too much source to compile.
         ExpansionKind::TorqueFullCode => (
@@ -312,7 +312,7 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
                     .to_string()
             }
             ExpansionKind::TorqueFull => {
-                " (order 5 takes about 30 s and 1.5 GB here, and order 6 has not been run to its end; \
+                " (order 5 takes about 35 s and 1.6 GB here, and order 6 has not been run to its end; \
                  --at alpha=..,beta=..,v0=.. expands at a point in seconds)"
                     .to_string()
             }
