@@ -446,8 +446,8 @@ mod tests {
 
     /// A denominator of an expansion: a large product of powers of known factors, one of them
     /// with a content certificate the smallest coefficients cannot give (they share v0²), and a
-    /// known product of two others (larger, so tried after them, as trial division would). The shortcut finds them all without trial division and
-    /// prints what the reference prints.
+    /// known product of two others (larger, so tried after them, as trial division would). The
+    /// shortcut finds them all without trial division and prints what the reference prints.
     #[test]
     fn products_of_known_factors_print_from_them() {
         let q = |t: &str| -> Polynomial { t.parse::<RationalFunction>().expect("parses").numer().clone() };
