@@ -86,7 +86,7 @@ fn average_and_expand_refuse_points_outside_the_domain() {
     refused(&["expand", "--order", "1", "--at", ""], 2, "--at is empty", 5);
     // Past the full series' cap, the refusal names the way on: a point.
     refused(
-        &["expand", "--input", "torque", "--mode", "full", "--order", "6"],
+        &["expand", "--input", "torque", "--mode", "full", "--order", "7"],
         2,
         "--at alpha=..,beta=..,v0=.. expands at a point in seconds)",
         5,

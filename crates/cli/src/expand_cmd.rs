@@ -255,21 +255,24 @@ pub(crate) enum ExpansionKind {
 /// a note on stderr with the time measured on this 2-core machine (docs/performance.md).
 pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliError> {
     let (max, warn_above, estimate) = match kind {
-        ExpansionKind::Angle => {
-            (40, 24, "order 24 takes about 4 s to expand and more to print; the time grows about 50x per doubling of the order")
-        }
+        ExpansionKind::Angle => (
+            40,
+            24,
+            "order 24 takes about 4 s to expand and more to print; the time grows about 50x per doubling of the order",
+        ),
         ExpansionKind::TorqueSteady => (
             8,
             5,
             "order 6 takes about 7 s, each further order several times more; \
              --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
-        // Order 5 took 35-43 s and 1.5-1.6 GB end to end (docs/performance.md, eleventh session); order 6 was not
-        // reached: past 5, expanding at a point is the way.
+        // Order 5 took 35-43 s and 1.5-1.6 GB end to end, order 6 3 min 53 s and 5.9 GB (docs/performance.md,
+        // eleventh session); order 7 was not run: past 6, expanding at a point is the way.
         ExpansionKind::TorqueFull => (
-            5,
+            6,
             4,
-            "the symbolic full series takes about 35 s and 1.6 GB at order 5; --at alpha=..,beta=..,v0=.. expands at a point in seconds",
+            "the symbolic full series takes about 35 s and 1.6 GB at order 5, 4 minutes and 6 GB at order 6; \
+             --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
         // Its order-5 coefficients are 48 MB as JSON: too much source to compile.
         ExpansionKind::TorqueFullCode => (
@@ -312,7 +315,7 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
                     .to_string()
             }
             ExpansionKind::TorqueFull => {
-                " (order 5 takes about 35 s and 1.6 GB here, and order 6 has not been run to its end; \
+                " (order 6 takes about 4 minutes and 6 GB here, and order 7 has not been run; \
                  --at alpha=..,beta=..,v0=.. expands at a point in seconds)"
                     .to_string()
             }
@@ -1101,9 +1104,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_full_series_expands_to_order_5_and_its_code_stops_at_4() {
-        assert!(check_order(ExpansionKind::TorqueFull, 5).is_ok());
-        let refused = format!("{:?}", check_order(ExpansionKind::TorqueFull, 6).unwrap_err());
+    fn the_full_series_expands_to_order_6_and_its_code_stops_at_4() {
+        assert!(check_order(ExpansionKind::TorqueFull, 6).is_ok());
+        let refused = format!("{:?}", check_order(ExpansionKind::TorqueFull, 7).unwrap_err());
         assert!(refused.contains("--at alpha=..,beta=..,v0=.. expands at a point"), "{refused}");
         assert!(check_order(ExpansionKind::TorqueFullCode, 4).is_ok());
         assert!(check_order(ExpansionKind::TorqueFullCode, 5).is_err());
