@@ -1,5 +1,6 @@
 //! The steering-angle expansion: φ(t) = φ0 + ε sin t (Proposition 1, to any order).
 
+use crate::parallel::join;
 use crate::series::{angle_input_series, canonical, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
 use twistcar_algebra::{AlgebraError, EpsSeries, FactoredFraction, PoissonSeries, Polynomial, Ring};
 use twistcar_model::{ReducedEquations, ShapeFunction, PHIDDOT, PHIDOT};
@@ -90,11 +91,10 @@ pub fn expand_angle(
     let w = expand_angle_in::<FactoredFraction>(reduced, configuration, order, progress)?;
     // The seven conversions are independent: two threads, τ (the largest) with φ, v, u.
     let [phi, v, u, theta, vx, vy, tau] = &w;
-    let ((phi, v, u, tau), (theta, vx, vy)) = std::thread::scope(|scope| {
-        let h = scope.spawn(|| (canonical(phi), canonical(v), canonical(u), canonical(tau)));
-        let rest = (canonical(theta), canonical(vx), canonical(vy));
-        (h.join().expect("conversion thread panicked"), rest)
-    });
+    let ((theta, vx, vy), (phi, v, u, tau)) = join(
+        || (canonical(theta), canonical(vx), canonical(vy)),
+        || (canonical(phi), canonical(v), canonical(u), canonical(tau)),
+    );
     Ok(AngleExpansion { configuration, order, phi, v, u, theta, vx, vy, tau })
 }
 
@@ -119,11 +119,8 @@ pub fn expand_angle_in<C: ExpansionCoeff>(
     let h2 = reduced.h_u.mul(&reduced.h_u);
     let udot_f = div(&phiddot, &reduced.h_u)?.sub(&div(&phidot.mul(&phidot).mul(&reduced.h_u.d_dphi()), &h2)?);
     // G is the largest function of the model: its series on one core, u and F on the other.
-    let (u_and_f, big_g) = std::thread::scope(|scope| {
-        let h = scope.spawn(|| -> Result<_, AlgebraError> { Ok((series(&u_f)?, series(&reduced.big_f)?)) });
-        let g = series(&reduced.big_g);
-        (h.join().expect("expansion thread panicked"), g)
-    });
+    let (big_g, u_and_f) =
+        join(|| series(&reduced.big_g), || -> Result<_, AlgebraError> { Ok((series(&u_f)?, series(&reduced.big_f)?)) });
     let (u, big_f, big_g) = u_f_pair((u_and_f, big_g))?;
     progress(0, n);
     // v̇ = F v + G, order by order from v_0 = v0.
@@ -155,19 +152,18 @@ pub fn expand_angle_in<C: ExpansionCoeff>(
         Ok(series(&a_f)?.add(&series(&b_f)?.add(&series(&c_f)?.mul(&v)).mul(&v)))
     };
     // Given v, the four products are independent: two threads (the machine has two cores).
-    let ((theta, vx, vy), tau) = std::thread::scope(|scope| {
-        let first = scope.spawn(|| -> Result<_, AlgebraError> {
+    let (tau, first) = join(
+        || tau_of().map(|t| tidy(&t)),
+        || -> Result<_, AlgebraError> {
             let theta = time_integral(&comb(&reduced.w_v[2], &reduced.w_u[2])?);
             Ok((
                 tidy(&theta),
                 tidy(&comb(&reduced.w_v[0], &reduced.w_u[0])?),
                 tidy(&comb(&reduced.w_v[1], &reduced.w_u[1])?),
             ))
-        });
-        let tau = tau_of().map(|t| tidy(&t));
-        let first = first.join().expect("expansion thread panicked");
-        Ok::<_, AlgebraError>((first?, tau?))
-    })?;
+        },
+    );
+    let ((theta, vx, vy), tau) = (first?, tau?);
     Ok([x, v, u, theta, vx, vy, tau])
 }
 
