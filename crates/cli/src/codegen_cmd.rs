@@ -63,9 +63,12 @@ pub struct CodegenArgs {
     mode: Option<ModeArg>,
     #[arg(long, value_parser = crate::expand_cmd::expand_angle_value, value_name = "ANGLE", allow_hyphen_values = true, help = crate::expand_cmd::EXPAND_PHI0_HELP)]
     phi0: Option<ExpandAngle>,
-    /// Expansion order (angle: 1..=40, torque steady: 1..=8, torque full: 1..=4; a note on stderr
-    /// says when an order will take long).
-    #[arg(long, value_parser = crate::whole_number)]
+    #[arg(long, value_parser = crate::whole_number, help = crate::expand_cmd::order_ranges_help(
+        "Expansion order",
+        crate::expand_cmd::ExpansionKind::TorqueFullCode,
+        false,
+        "; a note on stderr says when an order will take long",
+    ))]
     order: Option<usize>,
     /// Output directory (default: crates/solutions/src with --solutions, else the current directory).
     #[arg(long)]

@@ -111,8 +111,8 @@ pub struct ExpandArgs {
     mode: ModeArg,
     #[arg(long, default_value = "0", value_parser = expand_angle_value, value_name = "ANGLE", allow_hyphen_values = true, help = EXPAND_PHI0_HELP)]
     phi0: ExpandAngle,
-    /// Keep every term through ε^ORDER (angle 1..=40; torque steady 1..=8, full 1..=4, at a point with --at 1..=12).
-    #[arg(long, default_value_t = 4, value_parser = crate::whole_number)]
+    #[arg(long, default_value_t = 4, value_parser = crate::whole_number,
+          help = order_ranges_help("Keep every term through ε^ORDER", ExpansionKind::TorqueFull, true, ""))]
     order: usize,
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]
@@ -251,10 +251,10 @@ pub(crate) enum ExpansionKind {
     SymbolicAngle,
 }
 
-/// Checks `order` against what finishes here: the largest order allowed, and above a lower one
-/// a note on stderr with the time measured on this 2-core machine (docs/performance.md).
-pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliError> {
-    let (max, warn_above, estimate) = match kind {
+/// What finishes here for `kind`: the largest order allowed, the order above which a note says
+/// it is slow, and that note (times measured on this 2-core machine, docs/performance.md).
+fn order_limits(kind: ExpansionKind) -> (usize, usize, &'static str) {
+    match kind {
         ExpansionKind::Angle => (
             40,
             24,
@@ -307,7 +307,30 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
             "about a symbolic angle the twistcar's order 4 takes about 1 s, order 6 about 10 s, symbolic in every \
              parameter; --at with T0 expands at a point",
         ),
+    }
+}
+
+/// The `--order` help of `expand` and `codegen`: each input's range from [`order_limits`], the
+/// full torque series' as `full` allows it, at a parameter point if `at_point`.
+pub(crate) fn order_ranges_help(lead: &str, full: ExpansionKind, at_point: bool, tail: &str) -> String {
+    let max = |kind| order_limits(kind).0;
+    let point = if at_point {
+        format!(", at a point with --at 1..={}", max(ExpansionKind::TorqueAtPoint))
+    } else {
+        String::new()
     };
+    format!(
+        "{lead} (angle 1..={}; torque steady 1..={}, full 1..={}{point}{tail})",
+        max(ExpansionKind::Angle),
+        max(ExpansionKind::TorqueSteady),
+        max(full),
+    )
+}
+
+/// Checks `order` against what finishes here: the largest order allowed, and above a lower one
+/// a note on stderr with the time measured on this 2-core machine (docs/performance.md).
+pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliError> {
+    let (max, warn_above, estimate) = order_limits(kind);
     if !(1..=max).contains(&order) {
         let hint = match kind {
             ExpansionKind::GeneralSymbolicTwoMomenta => {
