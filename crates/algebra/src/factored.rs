@@ -8,6 +8,7 @@
 
 use crate::display::display_factors;
 use crate::intpoly::IntPolynomial;
+use crate::parallel::join;
 use crate::poly::Polynomial;
 use crate::ratfun::RationalFunction;
 use crate::ring::{Field, Rational, Ring, ToF64};
@@ -71,6 +72,10 @@ fn factor_power(i: usize, e: u32) -> IntPolynomial {
     base().write().expect("lock").powers.insert((i, e), p.clone());
     p
 }
+
+/// Numerator terms (of the operands of a sum) from which work is split over two threads: a
+/// thread costs tens of microseconds, a product of 20,000 terms milliseconds.
+const PARALLEL_TERMS: usize = 20_000;
 
 /// content · num / Π factor(i)^e, with (i, e) sorted by i and e > 0.
 #[derive(Clone, Debug)]
@@ -241,28 +246,30 @@ impl Ring for FactoredFraction {
         if self.is_zero() {
             return o.clone();
         }
-        // Common factor exponents: the maximum of each factor's.
-        let (mut a, mut b) = (self.num.clone(), o.num.clone());
-        let mut den = Vec::new();
-        if self.den != o.den {
+        // Common factor exponents: the maximum of each factor's; each numerator times the
+        // factors its denominator lacks (two threads for large numerators: seconds each at
+        // the full series' order 5).
+        let (a, b, den) = if self.den != o.den {
             let mut all: Vec<usize> = self.den.iter().chain(&o.den).map(|(i, _)| *i).collect();
             all.sort();
             all.dedup();
             let exp = |d: &[(usize, u32)], i: usize| d.iter().find(|(j, _)| *j == i).map_or(0, |(_, e)| *e);
-            for i in all {
-                let (ea, eb) = (exp(&self.den, i), exp(&o.den, i));
-                let m = ea.max(eb);
-                if m > ea {
-                    a = a.mul(&factor_power(i, m - ea));
-                }
-                if m > eb {
-                    b = b.mul(&factor_power(i, m - eb));
-                }
-                den.push((i, m));
-            }
+            let den: Vec<(usize, u32)> = all.iter().map(|&i| (i, exp(&self.den, i).max(exp(&o.den, i)))).collect();
+            let cofactor = |x: &Self| {
+                den.iter().fold(x.num.clone(), |p, &(i, m)| match m - exp(&x.den, i) {
+                    0 => p,
+                    k => p.mul(&factor_power(i, k)),
+                })
+            };
+            let (a, b) = if self.num.terms.len() + o.num.terms.len() >= PARALLEL_TERMS {
+                join(|| cofactor(self), || cofactor(o))
+            } else {
+                (cofactor(self), cofactor(o))
+            };
+            (a, b, den)
         } else {
-            den = self.den.clone();
-        }
+            (self.num.clone(), o.num.clone(), self.den.clone())
+        };
         // ca·A + cb·B = (pa·(L/qa)·A + pb·(L/qb)·B) / L with L = lcm(qa, qb).
         let ((pa, qa), (pb, qb)) = (parts(&self.content), parts(&o.content));
         let l = qa.lcm(&qb);
@@ -272,6 +279,26 @@ impl Ring for FactoredFraction {
     }
     fn add_reduced(&self, o: &Self) -> Self {
         self.add(o).tidy()
+    }
+    /// The pairs in two runs of about equal numerator size, one on a second thread, where
+    /// they are large.
+    fn add_reduced_pairs(mut pairs: Vec<(Self, Self)>) -> Vec<Self> {
+        let size = |(a, b): &(Self, Self)| a.num.terms.len() + b.num.terms.len();
+        let total: usize = pairs.iter().map(size).sum();
+        let serial = |p: &[(Self, Self)]| -> Vec<Self> { p.iter().map(|(a, b)| a.add_reduced(b)).collect() };
+        if pairs.len() < 2 || total < PARALLEL_TERMS {
+            return serial(&pairs);
+        }
+        let mut first = 0;
+        let mut split = 0;
+        while split < pairs.len() - 1 && 2 * first < total {
+            first += size(&pairs[split]);
+            split += 1;
+        }
+        let second = pairs.split_off(split);
+        let (mut out, rest) = join(|| serial(&pairs), || serial(&second));
+        out.extend(rest);
+        out
     }
     fn sub(&self, o: &Self) -> Self {
         self.add(&o.neg())

@@ -1,7 +1,6 @@
 //! Polynomials with integer coefficients: the numerators of [`crate::FactoredFraction`], so that
 //! sums and products never normalize a rational.
 
-use crate::exponent_box::ExponentBox;
 use crate::poly::{embed_terms, merge_terms, Exponents, Polynomial};
 use crate::ring::Rational;
 use num_bigint::BigInt;
@@ -14,7 +13,7 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 /// c · k, without a multiplication when k = ±1.
-fn times(c: &BigInt, k: &BigInt) -> BigInt {
+pub(crate) fn times(c: &BigInt, k: &BigInt) -> BigInt {
     if k.is_one() {
         c.clone()
     } else if (-k).is_one() {
@@ -188,56 +187,6 @@ impl IntPolynomial {
         }
         Some(Some(q.into_iter().map(|(k, c)| (unpack(k), c)).collect()))
     }
-    /// [`Self::div_exact`] with the remainder in a flat array over a's exponent box
-    /// ([`ExponentBox`]), where a fills much of it. If d | a, then in each variable a's least
-    /// and greatest exponents are the quotient's plus d's, so every term of q·d lies in a's box
-    /// and the quotient's exponents in the box between; a quotient term outside it shows that d
-    /// does not divide. Numbers follow lex order, so the leading term is the highest nonzero
-    /// entry left. None: not this case; Some(None): not divisible.
-    #[allow(clippy::type_complexity)]
-    fn div_exact_dense(a: &Self, b: &Self, n: usize) -> Option<Option<Vec<(Exponents, BigInt)>>> {
-        if n > 4 || a.terms.len() < 64 {
-            return None;
-        }
-        let (la, ha) = ExponentBox::bounds(n, a.terms.iter().map(|(e, _)| e));
-        // Polynomials bounded in total degree fill about a sixth of their box (in 3 variables).
-        let grid = ExponentBox::new(n, la, ha, 8 * a.terms.len())?;
-        let (lb, hb) = ExponentBox::bounds(n, b.terms.iter().map(|(e, _)| e));
-        if (0..n).any(|i| la[i] < lb[i] || ha[i] < hb[i] || ha[i] - hb[i] < la[i] - lb[i]) {
-            return Some(None);
-        }
-        let (q_low, q_high): (Vec<u32>, Vec<u32>) = (0..n).map(|i| (la[i] - lb[i], ha[i] - hb[i])).unzip();
-        let divisor: Vec<(usize, &BigInt)> = b.terms.iter().map(|(e, c)| (grid.offset_from(&lb[..n], e), c)).collect();
-        let (lead_e, lead_c) = (&b.terms[0].0, &b.terms[0].1);
-        let mut r: Vec<BigInt> = vec![BigInt::zero(); grid.volume()];
-        for (e, c) in &a.terms {
-            r[grid.offset_from(&la[..n], e)] = c.clone();
-        }
-        let mut q = Vec::new();
-        for index in (0..grid.volume()).rev() {
-            if r[index].is_zero() {
-                continue;
-            }
-            let e = grid.exponents(index);
-            let in_range = (0..n).all(|i| e[i] >= lead_e[i] && (q_low[i]..=q_high[i]).contains(&(e[i] - lead_e[i])));
-            if !in_range {
-                return Some(None);
-            }
-            let (qc, rem) = std::mem::take(&mut r[index]).div_rem(lead_c);
-            if !rem.is_zero() {
-                return Some(None);
-            }
-            let qe: Exponents = (0..n).map(|i| e[i] - lead_e[i]).collect();
-            // The quotient term's number from the quotient box's corner, plus each divisor
-            // term's from d's corner, is the product term's number in a's box.
-            let base = grid.offset_from(&q_low, &qe);
-            for (offset, c) in &divisor[1..] {
-                r[base + offset] -= times(&qc, c);
-            }
-            q.push((qe, qc));
-        }
-        Some(Some(q))
-    }
     pub fn div_exact(&self, d: &Self) -> Option<Self> {
         if d.is_zero() {
             return None;
@@ -259,7 +208,7 @@ impl IntPolynomial {
             }
             return Some(Self { vars: a.vars.clone(), terms: q });
         }
-        if let Some(q) = Self::div_exact_dense(&a, &b, n) {
+        if let Some(q) = crate::dense_division::dense_quotient(&a.terms, &b.terms, n) {
             return q.map(|terms| Self { vars: a.vars.clone(), terms });
         }
         if let Some(q) = Self::div_exact_packed(&a, &b, n) {
@@ -480,15 +429,19 @@ mod tests {
             q in prop::collection::vec(-3i64..=3, 125),
             d in prop::collection::vec(((0u32..3, 0u32..3, 0u32..3), 1i64..=5, any::<bool>()), 2..4),
             nudge in ((0u32..7, 0u32..7, 0u32..7), -2i64..=2),
+            wide in any::<bool>(),
         ) {
             let q = poly3(&q.iter().enumerate().map(|(k, c)| ([k as u32 / 25, (k as u32 / 5) % 5, k as u32 % 5], *c)).collect::<Vec<_>>());
+            // Quotient coefficients of about 2^100: the fixed-width remainder takes three limbs.
+            let scale = if wide { (BigInt::one() << 100) + 7 } else { BigInt::one() };
+            let q = IntPolynomial { vars: q.vars.clone(), terms: q.terms.iter().map(|(e, c)| (e.clone(), c * &scale)).collect() };
             let d = poly3(&d.iter().map(|((x, y, z), c, neg)| ([*x, *y, *z], if *neg { -c } else { *c })).collect::<Vec<_>>());
             prop_assume!(q.terms.len() >= 64 && d.terms.len() >= 2);
             let a = q.mul(&d);
             let ((x, y, z), c) = nudge;
             let nudged = IntPolynomial::lincomb(&BigInt::one(), &a, &BigInt::one(), &poly3(&[([x, y, z], c)]));
             for (dividend, exact) in [(&a, true), (&nudged, false)] {
-                let dense = IntPolynomial::div_exact_dense(dividend, &d, 3);
+                let dense = crate::dense_division::dense_quotient(&dividend.terms, &d.terms, 3);
                 prop_assert!(dense.is_some() || dividend.terms.len() < 64);
                 let Some(dense) = dense else { continue };
                 let ordered = IntPolynomial::div_exact_packed(dividend, &d, 3).expect("packs");

@@ -12,7 +12,9 @@
 //!   product-to-sum multiplication, d/dt and ∫₀ᵗ in closed form;
 //! - [`EpsSeries`]: truncated power series in ε over any ring, with inverse and Taylor
 //!   compositions (sin, cos, exp, 1/(1+x));
-//! - the plain text syntax ([`parse_expr`], `str::parse`) and printers (text, LaTeX).
+//! - the plain text syntax ([`parse_expr`], `str::parse`) and printers (text, LaTeX);
+//! - [`join`]: two computations on two threads (a large sum's level here, the expansions'
+//!   independent halves in `twistcar-perturb`).
 //!
 //! It owns arithmetic only and must not know the twistcar or any other model: no formula of the
 //! paper lives here. It is written here rather than taken from a CAS crate because it is the core
@@ -30,6 +32,7 @@
 //! ```
 
 #![warn(missing_docs)]
+mod dense_division;
 mod display;
 mod eps;
 mod exponent_box;
@@ -40,6 +43,7 @@ mod intpoly;
 mod known_factors;
 mod limits;
 mod modular;
+mod parallel;
 mod parse;
 mod poisson;
 mod poly;
@@ -54,6 +58,7 @@ pub use eps::EpsSeries;
 pub use factored::FactoredFraction;
 pub use gcd::{content_and_primitive, content_in, gcd, square_free};
 pub use limits::{CallRule, Limits};
+pub use parallel::join;
 pub use parse::{input_window, parse_expr, CallFn, Expr, ParseError, MAX_NESTING, MAX_NUMBER_DIGITS};
 pub use poisson::{rate_text, rate_value, PoissonKey, PoissonSeries, Rate, Trig};
 pub use poly::Polynomial;

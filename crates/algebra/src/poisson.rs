@@ -626,15 +626,17 @@ fn needs_parens(s: &str) -> bool {
 pub(crate) fn sum_balanced<C: Ring>(items: impl Iterator<Item = C>) -> C {
     let mut level: Vec<C> = items.collect();
     while level.len() > 1 {
-        let mut next = Vec::with_capacity(level.len().div_ceil(2));
+        let mut pairs = Vec::with_capacity(level.len() / 2);
         let mut it = level.into_iter();
+        let mut odd = None;
         while let Some(a) = it.next() {
-            next.push(match it.next() {
-                Some(b) => a.add_reduced(&b),
-                None => a,
-            });
+            match it.next() {
+                Some(b) => pairs.push((a, b)),
+                None => odd = Some(a),
+            }
         }
-        level = next;
+        level = C::add_reduced_pairs(pairs);
+        level.extend(odd);
     }
     level.pop().unwrap_or_else(C::zero)
 }

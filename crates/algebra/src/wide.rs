@@ -38,12 +38,15 @@ impl<const L: usize> Wide<L> {
         }
     }
 
-    pub(crate) fn is_zero(&self) -> bool {
-        self.0.iter().all(|&l| l == 0)
+    /// ±m.
+    pub(crate) fn from_sign_magnitude(negative: bool, m: [u64; L]) -> Self {
+        let mut x = Self::ZERO;
+        x.mul_add(1, &m, negative);
+        x
     }
 
-    /// The value, read as a signed number of 64·L bits.
-    pub(crate) fn to_bigint(self) -> BigInt {
+    /// (whether negative, |self|), read as a signed number of 64·L bits.
+    pub(crate) fn sign_magnitude(&self) -> (bool, [u64; L]) {
         let negative = self.0[L - 1] >> 63 == 1;
         let mut limbs = self.0;
         if negative {
@@ -55,6 +58,16 @@ impl<const L: usize> Wide<L> {
                 carry = c;
             }
         }
+        (negative, limbs)
+    }
+
+    pub(crate) fn is_zero(&self) -> bool {
+        self.0.iter().all(|&l| l == 0)
+    }
+
+    /// The value, read as a signed number of 64·L bits.
+    pub(crate) fn to_bigint(self) -> BigInt {
+        let (negative, limbs) = self.sign_magnitude();
         // One allocation: the digits from a buffer on the stack (L ≤ 8 here).
         let mut digits = [0u32; 16];
         for (pair, l) in digits.chunks_exact_mut(2).zip(limbs) {
@@ -64,6 +77,42 @@ impl<const L: usize> Wide<L> {
         BigInt::from_biguint(if negative { Sign::Minus } else { Sign::Plus }, magnitude)
     }
 }
+
+/// A thread's zeroed scratch of `Wide<L>`s, kept between uses so that repeated large
+/// computations (a numerator divided by one factor after another) neither allocate nor zero
+/// and fault in fresh pages each time.
+pub(crate) trait Scratch: Sized {
+    /// f on `len` zeros; entries f leaves nonzero are zeroed after it.
+    fn with_zeros<R>(len: usize, f: impl FnOnce(&mut [Self]) -> R) -> R;
+}
+
+/// Scratch kept per thread up to this many bytes (larger ones are freed after use).
+const SCRATCH_KEPT_BYTES: usize = 128 << 20;
+
+macro_rules! scratch {
+    ($($l:literal),*) => {$(
+        impl Scratch for Wide<$l> {
+            fn with_zeros<R>(len: usize, f: impl FnOnce(&mut [Self]) -> R) -> R {
+                thread_local! {
+                    static BUFFER: std::cell::RefCell<Vec<Wide<$l>>> = const { std::cell::RefCell::new(Vec::new()) };
+                }
+                BUFFER.with_borrow_mut(|buffer| {
+                    if buffer.len() < len {
+                        buffer.resize(len, Self::ZERO);
+                    }
+                    let out = f(&mut buffer[..len]);
+                    if buffer.len() * std::mem::size_of::<Self>() > SCRATCH_KEPT_BYTES {
+                        *buffer = Vec::new();
+                    } else {
+                        buffer[..len].iter_mut().filter(|x| !x.is_zero()).for_each(|x| *x = Self::ZERO);
+                    }
+                    out
+                })
+            }
+        }
+    )*};
+}
+scratch!(2, 3, 4, 5, 6, 8);
 
 /// |c| as L limbs, if it fits.
 pub(crate) fn magnitude_limbs<const L: usize>(c: &BigInt) -> Option<[u64; L]> {

@@ -304,3 +304,19 @@ proptest! {
         prop_assert!(residual.is_empty(), "residual {}", residual);
     }
 }
+
+/// A level of a pairwise sum whose numerators pass the two-thread threshold (8 numerators of
+/// 3,276 terms) gives each pair's sum, in order, as one pair after another does.
+#[test]
+fn large_pairs_summed_on_two_threads_are_each_pairs_sum() {
+    let fraction = |shift: i64| -> FactoredFraction {
+        let text = format!("(1 + alpha + 2*beta - v0)^25 / ((alpha + {shift})*(beta - v0 + {shift}))");
+        FactoredFraction::from_rational_function(&text.parse().expect("parses"))
+    };
+    let pairs: Vec<(FactoredFraction, FactoredFraction)> =
+        (0..4).map(|k| (fraction(k + 1), fraction(-k - 2))).collect();
+    let serial: Vec<RationalFunction> = pairs.iter().map(|(a, b)| a.add_reduced(b).to_rational_function()).collect();
+    let split: Vec<RationalFunction> =
+        FactoredFraction::add_reduced_pairs(pairs).iter().map(FactoredFraction::to_rational_function).collect();
+    assert_eq!(split, serial);
+}

@@ -1,7 +1,7 @@
 //! The steering-angle expansion: φ(t) = φ0 + ε sin t (Proposition 1, to any order).
 
-use crate::parallel::join;
 use crate::series::{angle_input_series, canonical, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
+use twistcar_algebra::join;
 use twistcar_algebra::{AlgebraError, EpsSeries, FactoredFraction, PoissonSeries, Polynomial, Ring};
 use twistcar_model::{ReducedEquations, ShapeFunction, PHIDDOT, PHIDOT};
 

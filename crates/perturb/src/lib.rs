@@ -31,7 +31,6 @@ mod general_torque;
 mod initial;
 mod linear_flow;
 mod operating_angle;
-mod parallel;
 mod series;
 mod symbolic_angle;
 mod terms;

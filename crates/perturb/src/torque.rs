@@ -6,10 +6,10 @@
 //! ẏ = λ y + r(t) in closed form, and integrates v_k and θ_k from 0.
 
 use crate::angle::{Configuration, V0};
-use crate::parallel::join;
 use crate::series::{canonical, constant, taylor_in_x, tidy, ExpansionCoeff, Series, SeriesOver};
 use crate::OperatingAngle;
 use std::collections::HashMap;
+use twistcar_algebra::join;
 use twistcar_algebra::{
     rational, AlgebraError, EpsSeries, FactoredFraction, PoissonKey, PoissonSeries, Polynomial, Rational,
     RationalFunction, Ring, Trig,
