@@ -77,6 +77,24 @@ fn factor_power(i: usize, e: u32) -> IntPolynomial {
 /// thread costs tens of microseconds, a product of 20,000 terms milliseconds.
 const PARALLEL_TERMS: usize = 20_000;
 
+/// f of each item, in order: in two runs of about equal size, one on a second thread, where
+/// the sizes add up to [`PARALLEL_TERMS`] or more.
+fn on_two_threads<T: Sync, R: Send>(items: &[T], size: impl Fn(&T) -> usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let total: usize = items.iter().map(&size).sum();
+    if items.len() < 2 || total < PARALLEL_TERMS {
+        return items.iter().map(f).collect();
+    }
+    let (mut first, mut split) = (0, 0);
+    while split < items.len() - 1 && 2 * first < total {
+        first += size(&items[split]);
+        split += 1;
+    }
+    let (head, tail) = items.split_at(split);
+    let (mut out, rest) = join(|| head.iter().map(&f).collect::<Vec<R>>(), || tail.iter().map(&f).collect::<Vec<R>>());
+    out.extend(rest);
+    out
+}
+
 /// content · num / Π factor(i)^e, with (i, e) sorted by i and e > 0.
 #[derive(Clone, Debug)]
 pub struct FactoredFraction {
@@ -138,6 +156,11 @@ impl FactoredFraction {
         let mut out = Self::make(content, num, den);
         out.tidy = true;
         out
+    }
+
+    /// Each one's [`Self::tidy`], in order (on two threads where the numerators are large).
+    pub fn tidy_all(items: &[&Self]) -> Vec<Self> {
+        on_two_threads(items, |x| x.num.terms.len(), |x| x.tidy())
     }
 
     /// A polynomial.
@@ -280,25 +303,8 @@ impl Ring for FactoredFraction {
     fn add_reduced(&self, o: &Self) -> Self {
         self.add(o).tidy()
     }
-    /// The pairs in two runs of about equal numerator size, one on a second thread, where
-    /// they are large.
-    fn add_reduced_pairs(mut pairs: Vec<(Self, Self)>) -> Vec<Self> {
-        let size = |(a, b): &(Self, Self)| a.num.terms.len() + b.num.terms.len();
-        let total: usize = pairs.iter().map(size).sum();
-        let serial = |p: &[(Self, Self)]| -> Vec<Self> { p.iter().map(|(a, b)| a.add_reduced(b)).collect() };
-        if pairs.len() < 2 || total < PARALLEL_TERMS {
-            return serial(&pairs);
-        }
-        let mut first = 0;
-        let mut split = 0;
-        while split < pairs.len() - 1 && 2 * first < total {
-            first += size(&pairs[split]);
-            split += 1;
-        }
-        let second = pairs.split_off(split);
-        let (mut out, rest) = join(|| serial(&pairs), || serial(&second));
-        out.extend(rest);
-        out
+    fn add_reduced_pairs(pairs: Vec<(Self, Self)>) -> Vec<Self> {
+        on_two_threads(&pairs, |(a, b)| a.num.terms.len() + b.num.terms.len(), |(a, b)| a.add_reduced(b))
     }
     fn sub(&self, o: &Self) -> Self {
         self.add(&o.neg())

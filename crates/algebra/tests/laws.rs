@@ -320,3 +320,19 @@ fn large_pairs_summed_on_two_threads_are_each_pairs_sum() {
         FactoredFraction::add_reduced_pairs(pairs).iter().map(FactoredFraction::to_rational_function).collect();
     assert_eq!(split, serial);
 }
+
+/// Large fractions (sums with numerators of thousands of terms), tidied all at once on two
+/// threads, are each one tidied, in order.
+#[test]
+fn large_fractions_tidied_on_two_threads_are_each_tidied() {
+    let fraction = |shift: i64| -> FactoredFraction {
+        let text = format!("(1 + alpha + 2*beta - v0)^25 / ((alpha + {shift})*(beta - v0 + {shift}))");
+        FactoredFraction::from_rational_function(&text.parse().expect("parses"))
+    };
+    let items: Vec<FactoredFraction> = (1..9).map(|k| fraction(k).add(&fraction(k + 1))).collect();
+    let refs: Vec<&FactoredFraction> = items.iter().collect();
+    let each: Vec<RationalFunction> = items.iter().map(|x| x.tidy().to_rational_function()).collect();
+    let all: Vec<RationalFunction> =
+        FactoredFraction::tidy_all(&refs).iter().map(FactoredFraction::to_rational_function).collect();
+    assert_eq!(all, each);
+}

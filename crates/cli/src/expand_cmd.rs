@@ -119,7 +119,7 @@ pub struct ExpandArgs {
     format: TableFormat,
     /// Evaluate the coefficients exactly at a parameter point, e.g. alpha=1/5,beta=1/2,v0=3 (the torque
     /// input is then expanded with exact constants: the full series to order 8 in seconds, where the
-    /// symbolic one takes about 35 s at order 5). For a --model (or --gait) the point may leave names
+    /// symbolic one takes about 25 s at order 5). For a --model (or --gait) the point may leave names
     /// out: they stay symbolic (--at vx0=0 expands a damped model from rest in its parameters).
     #[arg(long, value_name = "alpha=P/Q,beta=P/Q,v0=P/Q")]
     at: Option<String>,
@@ -266,12 +266,12 @@ fn order_limits(kind: ExpansionKind) -> (usize, usize, &'static str) {
             "order 6 takes about 7 s, each further order several times more; \
              --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
-        // Order 5 took 35-43 s and 1.5-1.6 GB end to end, order 6 3 min 53 s and 5.9 GB (docs/performance.md,
-        // eleventh session); order 7 was not run: past 6, expanding at a point is the way.
+        // Order 5 took 21-30 s and 1.6 GB end to end, order 6 2 min 24 s - 3 min and 4.9 GB (docs/performance.md,
+        // twelfth session); order 7 was not run: past 6, expanding at a point is the way.
         ExpansionKind::TorqueFull => (
             6,
             4,
-            "the symbolic full series takes about 35 s and 1.6 GB at order 5, 4 minutes and 6 GB at order 6; \
+            "the symbolic full series takes about 25 s and 1.6 GB at order 5, about 3 minutes and 5 GB at order 6; \
              --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
         // Its order-5 coefficients are 48 MB as JSON: too much source to compile.
@@ -338,7 +338,7 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
                     .to_string()
             }
             ExpansionKind::TorqueFull => {
-                " (order 6 takes about 4 minutes and 6 GB here, and order 7 has not been run; \
+                " (order 6 takes about 3 minutes and 5 GB here, and order 7 has not been run; \
                  --at alpha=..,beta=..,v0=.. expands at a point in seconds)"
                     .to_string()
             }

@@ -3,7 +3,8 @@
 use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::{
-    AlgebraError, EpsSeries, FactoredFraction, Field, PoissonSeries, Polynomial, Rational, RationalFunction, Ring,
+    AlgebraError, EpsSeries, FactoredFraction, Field, PoissonKey, PoissonSeries, Polynomial, Rational,
+    RationalFunction, Ring,
 };
 use twistcar_model::ShapeFunction;
 
@@ -25,6 +26,10 @@ pub trait ExpansionCoeff: Field + Send + Sync {
     /// A cheaper equal representation where the type has one (cancellations); else a clone.
     fn tidy(&self) -> Self {
         self.clone()
+    }
+    /// Each one's [`ExpansionCoeff::tidy`], in order (the type may share them between threads).
+    fn tidy_all(items: &[&Self]) -> Vec<Self> {
+        items.iter().map(|c| c.tidy()).collect()
     }
 }
 
@@ -53,11 +58,25 @@ impl ExpansionCoeff for FactoredFraction {
     fn tidy(&self) -> Self {
         FactoredFraction::tidy(self)
     }
+    fn tidy_all(items: &[&Self]) -> Vec<Self> {
+        FactoredFraction::tidy_all(items)
+    }
 }
 
 /// Applies [`ExpansionCoeff::tidy`] to every coefficient.
 pub fn tidy<C: ExpansionCoeff>(s: &SeriesOver<C>) -> SeriesOver<C> {
-    s.map(|ts| ts.map(ExpansionCoeff::tidy))
+    s.map(tidy_terms)
+}
+
+/// Applies [`ExpansionCoeff::tidy`] to every coefficient of one Poisson series, all at once
+/// ([`ExpansionCoeff::tidy_all`]).
+pub fn tidy_terms<C: ExpansionCoeff>(ts: &PoissonSeries<C>) -> PoissonSeries<C> {
+    let (keys, coefficients): (Vec<&PoissonKey>, Vec<&C>) = ts.terms().unzip();
+    let mut out = PoissonSeries::zero();
+    for (k, c) in keys.into_iter().zip(C::tidy_all(&coefficients)) {
+        out.add_term(*k, c);
+    }
+    out
 }
 
 /// Series over a working coefficient field.

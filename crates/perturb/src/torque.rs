@@ -6,7 +6,7 @@
 //! ẏ = λ y + r(t) in closed form, and integrates v_k and θ_k from 0.
 
 use crate::angle::{Configuration, V0};
-use crate::series::{canonical, constant, taylor_in_x, tidy, ExpansionCoeff, Series, SeriesOver};
+use crate::series::{canonical, constant, taylor_in_x, tidy, tidy_terms, ExpansionCoeff, Series, SeriesOver};
 use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::join;
@@ -354,9 +354,9 @@ pub fn expand_torque_in<C: ExpansionCoeff>(
             || (rate(&m.g, &powers, &u, &v, &tau, k), taylor_on(&m.h_u, &powers).product_coeff(&u, k)),
         );
         let (u_k, x_k) = modes.solve(&ru, &rx, mode);
-        let (u_k, x_k) = join(|| u_k.map(ExpansionCoeff::tidy), || x_k.map(ExpansionCoeff::tidy));
+        let (u_k, x_k) = join(|| tidy_terms(&u_k), || tidy_terms(&x_k));
         let v_rate = rv.add(&u_k.mul_coefficient(&a_vu)).add(&x_k.mul_coefficient(&a_vx));
-        vs.push(v_rate.integrate_with_rates(&lambda).map(ExpansionCoeff::tidy));
+        vs.push(tidy_terms(&v_rate.integrate_with_rates(&lambda)));
         us.push(u_k);
         xs.push(x_k);
         progress(k, n);
@@ -484,10 +484,13 @@ fn rate<C: ExpansionCoeff>(
     k: usize,
 ) -> PoissonSeries<C> {
     let on = |a: &[C]| taylor_on(a, powers);
-    // p_v v² + (p_u u + p_uv v) u, one product fewer.
-    let quadratic =
-        on(&p[0]).product_coeff(&v.mul(v), k).add(&on(&p[1]).mul(u).add(&on(&p[2]).mul(v)).product_coeff(u, k));
-    quadratic.add(&on(&p[3]).product_coeff(tau, k)).map(ExpansionCoeff::tidy)
+    // p_v v² + ((p_u u + p_uv v) u + p_τ τ), one product fewer; the two parts on two threads
+    // (the v equation's rate alone took 50 s at order 6).
+    let (v_part, rest) = join(
+        || on(&p[0]).product_coeff(&v.mul(v), k),
+        || on(&p[1]).mul(u).add(&on(&p[2]).mul(v)).product_coeff(u, k).add(&on(&p[3]).product_coeff(tau, k)),
+    );
+    tidy_terms(&v_part.add(&rest))
 }
 
 #[cfg(test)]
