@@ -45,7 +45,9 @@ impl<const L: usize> Wide<L> {
         x
     }
 
-    /// (whether negative, |self|), read as a signed number of 64·L bits.
+    /// (whether negative, |self|), read as a signed number of 64·L bits. Inlined: the product
+    /// kernel converts every output coefficient through it.
+    #[inline(always)]
     pub(crate) fn sign_magnitude(&self) -> (bool, [u64; L]) {
         let negative = self.0[L - 1] >> 63 == 1;
         let mut limbs = self.0;
