@@ -73,8 +73,8 @@ fn factor_power(i: usize, e: u32) -> IntPolynomial {
     p
 }
 
-/// Numerator terms (of the operands of a sum) from which work is split over two threads: a
-/// thread costs tens of microseconds, a product of 20,000 terms milliseconds.
+/// Numerator terms (of a sum's operands, or of the fractions to tidy) from which work is split
+/// over two threads: a thread costs tens of microseconds, a product of 20,000 terms milliseconds.
 const PARALLEL_TERMS: usize = 20_000;
 
 /// f of each item, in order: in two runs of about equal size, one on a second thread, where

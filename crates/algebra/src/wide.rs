@@ -84,7 +84,7 @@ impl<const L: usize> Wide<L> {
 /// computations (a numerator divided by one factor after another) neither allocate nor zero
 /// and fault in fresh pages each time.
 pub(crate) trait Scratch: Sized {
-    /// f on `len` zeros; entries f leaves nonzero are zeroed after it.
+    /// f on `len` zeros (f may leave them nonzero).
     fn with_zeros<R>(len: usize, f: impl FnOnce(&mut [Self]) -> R) -> R;
 }
 
@@ -99,14 +99,15 @@ macro_rules! scratch {
                     static BUFFER: std::cell::RefCell<Vec<Wide<$l>>> = const { std::cell::RefCell::new(Vec::new()) };
                 }
                 BUFFER.with_borrow_mut(|buffer| {
+                    // Zeroed before use, not after: an f that panicked may have left entries.
+                    let kept = buffer.len().min(len);
+                    buffer[..kept].iter_mut().filter(|x| !x.is_zero()).for_each(|x| *x = Self::ZERO);
                     if buffer.len() < len {
                         buffer.resize(len, Self::ZERO);
                     }
                     let out = f(&mut buffer[..len]);
                     if buffer.len() * std::mem::size_of::<Self>() > SCRATCH_KEPT_BYTES {
                         *buffer = Vec::new();
-                    } else {
-                        buffer[..len].iter_mut().filter(|x| !x.is_zero()).for_each(|x| *x = Self::ZERO);
                     }
                     out
                 })
