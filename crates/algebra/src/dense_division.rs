@@ -11,8 +11,7 @@
 //! in fixed-width integers ([`Wide`]) sized for quotient coefficients up to 2^32 times the
 //! dividend's largest: every entry is then a's coefficient less at most |d| − 1 products, so
 //! the width bounds it, and a quotient coefficient past the bound sends the division to
-//! `BigInt`s instead (never seen on the expansions' numerators, whose quotients are smaller
-//! than the dividends). No allocation per update, which is what `BigInt` costs.
+//! `BigInt`s instead. No allocation per update, which is what `BigInt` costs.
 
 use crate::exponent_box::ExponentBox;
 use crate::intpoly::times;
