@@ -16,7 +16,7 @@
 use crate::exponent_box::ExponentBox;
 use crate::intpoly::times;
 use crate::poly::Exponents;
-use crate::wide::{magnitude_limbs, Scratch, Wide};
+use crate::wide::{magnitude_limbs, signed_bigint, Scratch, Wide};
 use num_bigint::{BigInt, Sign};
 use num_integer::Integer;
 use num_traits::{ToPrimitive, Zero};
@@ -144,7 +144,7 @@ impl Layout<'_> {
     ) -> Option<Quotient> {
         for (e, c) in a {
             let m = magnitude_limbs::<L>(c)?;
-            r[self.grid.offset_from(&self.a_low[..self.n], e)].mul_add(1, &m, c.sign() == Sign::Minus);
+            r[self.grid.offset_from(&self.a_low[..self.n], e)] = Wide::from_sign_magnitude(c.sign() == Sign::Minus, m);
         }
         let (lead_m, lead_negative) = (small[0].unsigned_abs(), small[0] < 0);
         let mut q = Vec::with_capacity(a.len());
@@ -164,7 +164,7 @@ impl Layout<'_> {
                 // r −= qc·c: a subtraction when qc·c is positive.
                 r[base + offset].mul_add(c.unsigned_abs(), &qm, q_negative == (*c < 0));
             }
-            q.push((qe, Wide::from_sign_magnitude(q_negative, qm).to_bigint()));
+            q.push((qe, signed_bigint(q_negative, qm)));
         }
         Some(Some(q))
     }

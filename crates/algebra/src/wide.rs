@@ -70,14 +70,18 @@ impl<const L: usize> Wide<L> {
     /// The value, read as a signed number of 64·L bits.
     pub(crate) fn to_bigint(self) -> BigInt {
         let (negative, limbs) = self.sign_magnitude();
-        // One allocation: the digits from a buffer on the stack (L ≤ 8 here).
-        let mut digits = [0u32; 16];
-        for (pair, l) in digits.chunks_exact_mut(2).zip(limbs) {
-            pair.copy_from_slice(&[l as u32, (l >> 32) as u32]);
-        }
-        let magnitude = BigUint::from_slice(&digits[..2 * L]);
-        BigInt::from_biguint(if negative { Sign::Minus } else { Sign::Plus }, magnitude)
+        signed_bigint(negative, limbs)
     }
+}
+
+/// ±m as a `BigInt`, m of L limbs: one allocation, the digits from a buffer on the stack (L ≤ 8).
+pub(crate) fn signed_bigint<const L: usize>(negative: bool, m: [u64; L]) -> BigInt {
+    let mut digits = [0u32; 16];
+    for (pair, l) in digits.chunks_exact_mut(2).zip(m) {
+        pair.copy_from_slice(&[l as u32, (l >> 32) as u32]);
+    }
+    let magnitude = BigUint::from_slice(&digits[..2 * L]);
+    BigInt::from_biguint(if negative { Sign::Minus } else { Sign::Plus }, magnitude)
 }
 
 /// A thread's zeroed scratch of `Wide<L>`s, kept between uses so that repeated large
