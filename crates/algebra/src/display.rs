@@ -15,7 +15,6 @@ use crate::ring::Rational;
 use num_bigint::BigInt;
 use num_traits::{Signed, Zero};
 use rustc_hash::FxHashMap;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
 
 /// A factorization good for printing: square-free parts, monomial factors pulled out, and each
@@ -103,10 +102,10 @@ pub fn clear_display_factors() {
     c.terms = 0;
 }
 
+/// The display factorization of a primitive `p` (as [`Polynomial::rational_primitive`] leaves it).
 fn display_factors_uncached(p: &Polynomial) -> (Rational, Vec<(Polynomial, u32)>) {
-    let (c, f) = p.rational_primitive();
-    if let Some((u, out)) = display_by_known_factors(&f) {
-        return normalized_display_factors(c * u, out);
+    if let Some((u, out)) = display_by_known_factors(p) {
+        return normalized_display_factors(u, out);
     }
     let mut out: Vec<(Polynomial, u32)> = Vec::new();
     let (c, sf) = square_free(p);
@@ -347,16 +346,8 @@ pub fn prepare_display_factors<'a>(values: impl IntoIterator<Item = &'a Rational
     denominators.sort_by_key(|p| p.len());
     numerators.sort_by_key(|p| std::cmp::Reverse(p.len()));
     let polys: Vec<&Polynomial> = denominators.into_iter().chain(numerators).collect();
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(polys.len()).max(1);
-    let next = AtomicUsize::new(0);
-    std::thread::scope(|scope| {
-        for _ in 0..threads {
-            scope.spawn(|| {
-                while let Some(p) = polys.get(next.fetch_add(1, Ordering::Relaxed)) {
-                    shared_display_factors(p);
-                }
-            });
-        }
+    crate::parallel::map_on_all_cores(&polys, |p| {
+        shared_display_factors(p);
     });
     guard
 }

@@ -330,6 +330,71 @@ impl IntPolynomial {
     }
 }
 
+/// a / g for a g that divides a, without a division when g = ±1.
+pub(crate) fn divided_exactly(a: &BigInt, g: &BigInt) -> BigInt {
+    if g.is_one() {
+        a.clone()
+    } else if (-g).is_one() {
+        -a
+    } else {
+        a / g
+    }
+}
+
+/// gcd of all `values` (non-negative; 0 when none is nonzero). It starts from the value of
+/// fewest bits, so every other value enters by one remainder by a small divisor, and in machine
+/// words once the gcd fits one: a polynomial's content is decided by its smallest coefficients,
+/// where a running gcd from the first (num-bigint's binary algorithm) paid for the largest.
+pub(crate) fn gcd_of_all<'a>(values: impl Iterator<Item = &'a BigInt> + Clone) -> BigInt {
+    let Some(smallest) = values.clone().filter(|v| !v.is_zero()).min_by_key(|v| v.bits()) else {
+        return BigInt::zero();
+    };
+    let mut g = smallest.abs();
+    let mut values = values;
+    let mut word = g.to_u64();
+    while word.is_none() {
+        let Some(v) = values.next() else {
+            return g;
+        };
+        let r = v % &g;
+        if !r.is_zero() {
+            g = big_gcd(&g, &r);
+            word = g.to_u64();
+        }
+    }
+    let Some(mut w) = word else {
+        return g;
+    };
+    for v in values {
+        if w == 1 {
+            break;
+        }
+        w = w.gcd(&remainder_by_word(v, w));
+    }
+    BigInt::from(w)
+}
+
+/// |v| mod w (w > 0), over v's digits from the most significant.
+fn remainder_by_word(v: &BigInt, w: u64) -> u64 {
+    v.magnitude().iter_u64_digits().rev().fold(0u64, |r, d| ((((r as u128) << 64) | d as u128) % w as u128) as u64)
+}
+
+/// lcm of all `values` (positive; 1 for none): the denominators of a polynomial's coefficients,
+/// mostly 1 or equal to the lcm so far.
+pub(crate) fn lcm_of_all<'a>(values: impl Iterator<Item = &'a BigInt>) -> BigInt {
+    let mut l = BigInt::one();
+    for d in values {
+        if d.is_one() || *d == l {
+            continue;
+        }
+        let g = big_gcd(&l, d);
+        if g != d.abs() {
+            l = (&l / g * d).abs();
+        }
+    }
+    l
+}
+
 /// gcd of two integers by Lehmer's algorithm (Knuth, TAOCP 4.5.2, Algorithm L): the quotient
 /// sequence is simulated on the leading 62 bits in machine words, and the big operands are
 /// updated once per simulated run by a 2×2 cofactor matrix, instead of once per quotient (as
@@ -402,6 +467,57 @@ mod gcd_tests {
         }
         assert_eq!(big_gcd(&BigInt::from(0), &BigInt::from(-6)), BigInt::from(6));
         assert_eq!(big_gcd(&BigInt::from(0), &BigInt::from(0)), BigInt::from(0));
+    }
+
+    /// The gcd and lcm of many values agree with folds of num-integer's, with common factors of
+    /// one word and of several (so both the big-integer phase and the machine-word one run).
+    #[test]
+    fn gcd_and_lcm_of_all_agree_with_folds() {
+        use super::{gcd_of_all, lcm_of_all};
+        use num_traits::{Signed, Zero};
+        let mut state: u64 = 777;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state >> 1
+        };
+        for round in 0..200 {
+            let common_words = round % 3;
+            let mut g = BigInt::from(1 + next() % 12);
+            for _ in 0..common_words {
+                g = (g << 64) + BigInt::from(next());
+            }
+            let values: Vec<BigInt> = (0..1 + round % 9)
+                .map(|k| {
+                    let words = 1 + (k + round) % 4;
+                    let v = (0..words).fold(BigInt::from(0), |acc, _| (acc << 60) + BigInt::from(next() % (1 << 60)));
+                    let v = if k % 3 == 1 { -v * &g } else { v * &g };
+                    if round % 11 == 0 && k == 0 {
+                        BigInt::from(0)
+                    } else {
+                        v
+                    }
+                })
+                .collect();
+            let want = values.iter().fold(BigInt::from(0), |acc, v| acc.gcd(v));
+            assert_eq!(gcd_of_all(values.iter()), want, "gcd, round {round}");
+            let denominators: Vec<BigInt> =
+                values.iter().filter(|v| !v.is_zero()).map(|v| (v % BigInt::from(1000)).abs() + 1).collect();
+            let want = denominators.iter().fold(BigInt::from(1), |acc, d| acc.lcm(d));
+            assert_eq!(lcm_of_all(denominators.iter()), want, "lcm, round {round}");
+        }
+        // Pairwise gcds larger than the whole one: every value counts, in any order.
+        for g in [BigInt::from(1), BigInt::from(7) << 130] {
+            for order in [[6, 10, 15], [10, 15, 6], [15, 6, 10], [-10, 6, -15]] {
+                let values: Vec<BigInt> = order.iter().map(|v| BigInt::from(*v) * &g).collect();
+                assert_eq!(gcd_of_all(values.iter()), g, "{order:?}");
+                assert_eq!(
+                    lcm_of_all(values.iter().map(|v| v.abs()).collect::<Vec<_>>().iter()),
+                    BigInt::from(30) * &g
+                );
+            }
+        }
+        assert_eq!(gcd_of_all(std::iter::empty()), BigInt::from(0));
+        assert_eq!(lcm_of_all(std::iter::empty()), BigInt::from(1));
     }
 }
 

@@ -58,7 +58,7 @@ pub use eps::EpsSeries;
 pub use factored::FactoredFraction;
 pub use gcd::{content_and_primitive, content_in, gcd, square_free};
 pub use limits::{CallRule, Limits};
-pub use parallel::join;
+pub use parallel::{join, map_on_all_cores};
 pub use parse::{input_window, parse_expr, CallFn, Expr, ParseError, MAX_NESTING, MAX_NUMBER_DIGITS};
 pub use poisson::{rate_text, rate_value, PoissonKey, PoissonSeries, Rate, Trig};
 pub use poly::Polynomial;

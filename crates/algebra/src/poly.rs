@@ -692,24 +692,9 @@ impl Polynomial {
         if self.is_zero() {
             return (Rational::zero(), Self::zero());
         }
-        let mut den_lcm = BigInt::one();
-        for (_, c) in &self.terms {
-            if !c.denom().is_one() {
-                den_lcm = den_lcm.lcm(c.denom());
-            }
-        }
-        let scaled: Vec<BigInt> = if den_lcm.is_one() {
-            self.terms.iter().map(|(_, c)| c.numer().clone()).collect()
-        } else {
-            self.terms.iter().map(|(_, c)| c.numer() * (&den_lcm / c.denom())).collect()
-        };
-        let mut num_gcd = BigInt::zero();
-        for c in &scaled {
-            num_gcd = num_gcd.gcd(c);
-            if num_gcd.is_one() {
-                break;
-            }
-        }
+        // With every coefficient a/b in lowest terms, the content is gcd(a) / lcm(b).
+        let den_lcm = crate::intpoly::lcm_of_all(self.terms.iter().map(|(_, c)| c.denom()));
+        let mut num_gcd = crate::intpoly::gcd_of_all(self.terms.iter().map(|(_, c)| c.numer()));
         if self.terms[0].1.is_negative() {
             num_gcd = -num_gcd;
         }
@@ -717,12 +702,15 @@ impl Polynomial {
             // Already primitive.
             return (Rational::one(), self.clone());
         }
-        // Exact integer quotients: no rational normalization per coefficient.
+        // Exact integer quotients a/g · lcm/b: no rational normalization per coefficient.
         let terms = self
             .terms
             .iter()
-            .zip(scaled)
-            .map(|((e, _), c)| (e.clone(), Rational::from_integer(if num_gcd.is_one() { c } else { &c / &num_gcd })))
+            .map(|(e, c)| {
+                let a = crate::intpoly::divided_exactly(c.numer(), &num_gcd);
+                let v = if c.denom() == &den_lcm { a } else { a * (&den_lcm / c.denom()) };
+                (e.clone(), Rational::from_integer(v))
+            })
             .collect();
         (Rational::new(num_gcd, den_lcm), Self { vars: self.vars.clone(), terms })
     }

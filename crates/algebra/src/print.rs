@@ -9,7 +9,9 @@ use crate::display::shared_display_factors;
 use crate::poly::Polynomial;
 use crate::ratfun::RationalFunction;
 use crate::ring::Rational;
-use num_traits::{One, Signed, Zero};
+use num_bigint::BigInt;
+use num_traits::{One, Signed, ToPrimitive, Zero};
+use std::borrow::Cow;
 use std::fmt::{self, Write as _};
 
 /// Term indices in print order.
@@ -27,7 +29,9 @@ fn ordered_terms(p: &Polynomial) -> Vec<usize> {
 
 /// How a polynomial is written: the plain syntax or LaTeX.
 struct Style {
-    /// Writes var^e (e ≥ 1).
+    /// A variable's printed name.
+    name: fn(&str) -> Cow<'_, str>,
+    /// Writes name^e (e ≥ 1) of a printed name.
     power: fn(&mut String, &str, u32),
     /// Writes |q|.
     number: fn(&mut String, &Rational),
@@ -35,29 +39,47 @@ struct Style {
     times: &'static str,
 }
 
-const TEXT: Style = Style { power: text_power, number: text_magnitude, times: "*" };
+const TEXT: Style = Style { name: |v| Cow::Borrowed(v), power: text_power, number: text_magnitude, times: "*" };
 
-const LATEX: Style = Style { power: |out, v, e| out.push_str(&latex_power(v, e)), number: latex_magnitude, times: " " };
+const LATEX: Style =
+    Style { name: |v| Cow::Owned(latex_variable(v)), power: latex_power_of, number: latex_magnitude, times: " " };
 
 fn text_power(out: &mut String, v: &str, e: u32) {
     out.push_str(v);
     if e != 1 {
-        let _ = write!(out, "^{e}");
+        out.push('^');
+        out.push_str(itoa::Buffer::new().format(e));
+    }
+}
+
+/// Appends |n| in decimal, through machine words where it fits (most coefficients do): that
+/// spares num-bigint's digit buffer and the formatting machinery.
+fn push_magnitude(out: &mut String, n: &BigInt) {
+    match n.magnitude().to_u128() {
+        Some(w) => out.push_str(itoa::Buffer::new().format(w)),
+        None => {
+            let _ = write!(out, "{}", n.magnitude());
+        }
     }
 }
 
 fn text_magnitude(out: &mut String, q: &Rational) {
-    let _ = write!(out, "{}", q.numer().magnitude());
+    push_magnitude(out, q.numer());
     if !q.denom().is_one() {
-        let _ = write!(out, "/{}", q.denom());
+        out.push('/');
+        push_magnitude(out, q.denom());
     }
 }
 
 fn latex_magnitude(out: &mut String, q: &Rational) {
     if q.denom().is_one() {
-        let _ = write!(out, "{}", q.numer().magnitude());
+        push_magnitude(out, q.numer());
     } else {
-        let _ = write!(out, "\\frac{{{}}}{{{}}}", q.numer().magnitude(), q.denom());
+        out.push_str("\\frac{");
+        push_magnitude(out, q.numer());
+        out.push_str("}{");
+        push_magnitude(out, q.denom());
+        out.push('}');
     }
 }
 
@@ -66,6 +88,7 @@ fn render_polynomial(p: &Polynomial, style: &Style) -> String {
         return "0".into();
     }
     let mut out = String::with_capacity(16 * p.terms.len());
+    let names: Vec<Cow<'_, str>> = p.vars.iter().map(|v| (style.name)(v)).collect();
     for (i, k) in ordered_terms(p).into_iter().enumerate() {
         let (e, c) = &p.terms[k];
         let neg = c.is_negative();
@@ -82,7 +105,7 @@ fn render_polynomial(p: &Polynomial, style: &Style) -> String {
             (style.number)(&mut out, c);
             first = false;
         }
-        for (v, &x) in p.vars.iter().zip(e).filter(|(_, x)| **x > 0) {
+        for (v, &x) in names.iter().zip(e).filter(|(_, x)| **x > 0) {
             if !first {
                 out.push_str(style.times);
             }
@@ -175,16 +198,30 @@ impl fmt::Display for RationalFunction {
 
 /// LaTeX for `name^e`: a power of cos φ is typeset `\cos^{e}{\phi}`, the unambiguous form.
 fn latex_power(name: &str, e: u32) -> String {
-    let v = latex_variable(name);
+    let mut out = String::new();
+    latex_power_of(&mut out, &latex_variable(name), e);
+    out
+}
+
+/// Writes `v^e` for a variable's LaTeX `v`, as [`latex_power`] typesets it.
+fn latex_power_of(out: &mut String, v: &str, e: u32) {
     if e == 1 {
-        return v;
+        out.push_str(v);
+        return;
     }
+    let mut digits = itoa::Buffer::new();
+    let e = digits.format(e);
     for f in ["\\cos{", "\\sin{"] {
         if let Some(arg) = v.strip_prefix(f) {
-            return format!("{}^{{{e}}}{{{arg}", &f[..f.len() - 1]);
+            for piece in [&f[..f.len() - 1], "^{", e, "}{", arg] {
+                out.push_str(piece);
+            }
+            return;
         }
     }
-    format!("{v}^{{{e}}}")
+    for piece in [v, "^{", e, "}"] {
+        out.push_str(piece);
+    }
 }
 
 /// LaTeX for a variable name: Greek letters by name, trailing digits and `_x` as subscripts.

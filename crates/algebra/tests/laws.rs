@@ -66,6 +66,37 @@ proptest! {
         prop_assert_eq!(h.hash_one(&zero), h.hash_one(Polynomial::zero()));
     }
 
+    /// p = u · f with f's coefficients coprime integers and its leading one positive, also for
+    /// coefficients of several words and contents that do not fit one.
+    #[test]
+    fn rational_primitive_splits_off_the_content(
+        a in nonzero_polynomial(6, 3),
+        words in prop::collection::vec(any::<u64>(), 0..3),
+        numer in 1i64..=12,
+        denom in 1i64..=12,
+        big in any::<bool>(),
+    ) {
+        use num_bigint::BigInt;
+        use num_integer::Integer;
+        use num_traits::{One, Signed, Zero};
+        let mut g = BigInt::from(numer);
+        for w in &words {
+            g = (g << 64) + BigInt::from(*w);
+        }
+        let scale = if big { BigInt::one() + (BigInt::one() << 70) } else { BigInt::one() };
+        let content = Rational::new(g, BigInt::from(denom));
+        let p = Polynomial::from_monomials(a.terms().enumerate().map(|(k, (m, c))| {
+            let c = c * &content;
+            (m, if k % 2 == 0 { c * Rational::from_integer(scale.clone()) } else { c })
+        }));
+        let (u, f) = p.rational_primitive();
+        prop_assert_eq!(f.scale(&u), p.clone());
+        prop_assert!(f.terms().all(|(_, c)| c.is_integer()));
+        let content = f.terms().fold(BigInt::zero(), |acc, (_, c)| acc.gcd(c.numer()));
+        prop_assert!(content.is_one());
+        prop_assert!(f.terms().next().is_some_and(|(_, c)| c.is_positive()));
+    }
+
     #[test]
     fn exact_division_inverts_multiplication(a in polynomial(5, 3), b in nonzero_polynomial(4, 2)) {
         prop_assert_eq!((&a * &b).div_exact(&b), Some(a.clone()));

@@ -6,7 +6,9 @@ use crate::CliError;
 use clap::{Args, ValueEnum};
 use std::collections::HashMap;
 use std::io::Write;
-use twistcar_algebra::{rational_function_latex, EpsSeries, PoissonSeries, Rate, Rational, RationalFunction, Ring};
+use twistcar_algebra::{
+    map_on_all_cores, rational_function_latex, EpsSeries, PoissonSeries, Rate, Rational, RationalFunction, Ring,
+};
 use twistcar_model::{reduce, table_json, table_latex, table_markdown, table_text, BodyFrameModel, ReducedEquations};
 use twistcar_perturb::{
     at_point, expand_angle, expand_torque, series_latex, series_terms, series_text, AngleExpansion, Configuration,
@@ -800,17 +802,18 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                     _ => Ok(None),
                 }
             };
-            match &values {
+            // The quantities format on all cores (their coefficients' factors are prepared).
+            let formatted = match &values {
                 Evaluated::Symbolic(list) => {
-                    for (n, s) in list {
-                        series.insert(n.to_string(), terms_json(s, |c| c.to_string(), &rate_of)?);
-                    }
+                    map_on_all_cores(list, |(n, s)| Ok((n.clone(), terms_json(s, |c| c.to_string(), &rate_of)?)))
                 }
                 Evaluated::AtPoint(list) => {
-                    for (n, s) in list {
-                        series.insert(n.to_string(), terms_json(s, |c| c.to_string(), &rate_of)?);
-                    }
+                    map_on_all_cores(list, |(n, s)| Ok((n.clone(), terms_json(s, |c| c.to_string(), &rate_of)?)))
                 }
+            };
+            for quantity in formatted {
+                let (n, terms): (String, serde_json::Value) = quantity?;
+                series.insert(n, terms);
             }
             let at_json = at.as_ref().map(|p| {
                 let mut keys: Vec<&String> = p.keys().collect();
@@ -1005,10 +1008,11 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                     h
                 }
             };
-            match &values {
-                Evaluated::Symbolic(list) => list.iter().for_each(|(n, s)| t.push_str(&series_text(n, s))),
-                Evaluated::AtPoint(list) => list.iter().for_each(|(n, s)| t.push_str(&series_text(n, s))),
-            }
+            let formatted = match &values {
+                Evaluated::Symbolic(list) => map_on_all_cores(list, |(n, s)| series_text(n, s)),
+                Evaluated::AtPoint(list) => map_on_all_cores(list, |(n, s)| series_text(n, s)),
+            };
+            formatted.iter().for_each(|q| t.push_str(q));
             t
         }
         TableFormat::Latex | TableFormat::Markdown => {
@@ -1022,12 +1026,13 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                 };
                 t.push_str(&format!("\\mu_1 &= {}, \\quad \\mu_2 = {} \\\\\n", lam[0], lam[1]));
             }
-            match &values {
+            let formatted = match &values {
                 Evaluated::Symbolic(list) => {
-                    list.iter().for_each(|(n, s)| t.push_str(&series_latex(n, s, &|c| rational_function_latex(c))))
+                    map_on_all_cores(list, |(n, s)| series_latex(n, s, &|c| rational_function_latex(c)))
                 }
-                Evaluated::AtPoint(list) => list.iter().for_each(|(n, s)| t.push_str(&series_latex(n, s, &rat_latex))),
-            }
+                Evaluated::AtPoint(list) => map_on_all_cores(list, |(n, s)| series_latex(n, s, &rat_latex)),
+            };
+            formatted.iter().for_each(|q| t.push_str(q));
             t.push_str("\\end{align*}\n");
             if format == TableFormat::Markdown {
                 t = format!("$$\n{t}$$\n");
