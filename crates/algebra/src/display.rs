@@ -13,7 +13,7 @@ use crate::poly::Polynomial;
 use crate::ratfun::RationalFunction;
 use crate::ring::Rational;
 use num_bigint::BigInt;
-use num_traits::{Signed, Zero};
+use num_traits::{One, Signed, Zero};
 use rustc_hash::FxHashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 
@@ -53,21 +53,25 @@ pub(crate) fn shared_display_factors(p: &Polynomial) -> Factors {
     }
     // display_factors(u·f) = (u·k, F) where (k, F) = display_factors(f) for the primitive f, and
     // expansions print many multiples of one polynomial (cos and sin parts, harmonics).
-    let (u, f) = p.rational_primitive();
+    let (u, f) = p.primitive_part();
     if f.is_constant() {
         return Arc::new((u, vec![]));
     }
-    let primitive = match remembered(&f) {
-        Some(found) => found,
-        None => {
-            let found = Arc::new(display_factors_uncached(&f));
-            crate::known_factors::learn(found.1.iter().map(|(q, _)| q));
-            remember(&f, &found);
-            found
-        }
-    };
+    if u.is_one() {
+        // p is its own primitive part (and was not remembered).
+        return factored_and_remembered(p);
+    }
+    let primitive = remembered(&f).unwrap_or_else(|| factored_and_remembered(&f));
     let found = Arc::new((u * &primitive.0, primitive.1.clone()));
     remember(p, &found);
+    found
+}
+
+/// The display factors of a primitive `f`, its factors learned and itself remembered.
+fn factored_and_remembered(f: &Polynomial) -> Factors {
+    let found = Arc::new(display_factors_uncached(f));
+    crate::known_factors::learn(found.1.iter().map(|(q, _)| q));
+    remember(f, &found);
     found
 }
 
@@ -141,9 +145,9 @@ fn display_by_known_factors(f: &Polynomial) -> Option<(Rational, Vec<(Polynomial
         return None;
     }
     let found = parts.len();
-    let (u, rest) = rest.rational_primitive();
+    let (u, rest) = rest.primitive_part();
     if !rest.is_constant() {
-        parts.push((rest, 1));
+        parts.push((rest.into_owned(), 1));
     }
     let certified = parts.iter().enumerate().all(|(i, (q, _))| {
         (i == found && rest_certified || certainly_one_display_factor(q))
@@ -228,7 +232,10 @@ fn certainly_one_display_factor(f: &Polynomial) -> bool {
 /// a factor the content lacks, that combination rarely does).
 fn contents_certainly_constant(f: &Polynomial) -> bool {
     let mut int: Option<IntPolynomial> = None;
-    f.variables().iter().all(|v| {
+    f.variables().iter().enumerate().all(|(i, v)| {
+        if some_coefficient_constant(f, i) {
+            return true;
+        }
         let mut coeffs: Vec<Polynomial> = f.coefficients_in(v).into_iter().filter(|c| !c.is_zero()).collect();
         if coeffs.iter().any(Polynomial::is_constant) {
             return true;
@@ -244,6 +251,20 @@ fn contents_certainly_constant(f: &Polynomial) -> bool {
         let Some(i) = int.vars.iter().position(|w| w == v) else { return false };
         certainly_coprime(&int.eval_var(i, &BigInt::from(1009)), &coeffs[0])
     })
+}
+
+/// Whether a coefficient of `f` in its variable `i` is a constant, read off the exponents: the
+/// coefficient of x_i^d is constant exactly when x_i^d itself is the only term of degree d in x_i.
+fn some_coefficient_constant(f: &Polynomial, i: usize) -> bool {
+    let degree = f.terms.iter().map(|(e, _)| e[i]).max().unwrap_or(0) as usize;
+    // Per degree in x_i: (terms, whether x_i^d is one of them).
+    let mut by_degree = vec![(0usize, false); degree + 1];
+    for (e, _) in &f.terms {
+        let slot = &mut by_degree[e[i] as usize];
+        slot.0 += 1;
+        slot.1 |= e.iter().enumerate().all(|(j, x)| j == i || *x == 0);
+    }
+    by_degree.iter().any(|&(terms, pure)| terms == 1 && pure)
 }
 
 /// Signs normalized (a positive constant term, else a positive first printed term), sorted.
@@ -370,6 +391,21 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig { cases: 60, .. ProptestConfig::default() })]
+
+        /// Reading a constant coefficient off the exponents agrees with computing the
+        /// coefficients, for products (whose coefficients rarely are constant) and sums.
+        #[test]
+        fn a_constant_coefficient_is_read_off_the_exponents(
+            a in crate::gcd::tests::small_polynomial(),
+            b in crate::gcd::tests::small_polynomial(),
+            product in any::<bool>(),
+        ) {
+            let f = if product { &a * &b } else { &a + &b };
+            for (i, v) in f.variables().iter().enumerate() {
+                let want = f.coefficients_in(v).iter().any(|c| !c.is_zero() && c.is_constant());
+                prop_assert_eq!(some_coefficient_constant(&f, i), want, "{} in {}", f, v);
+            }
+        }
 
         /// The printed factors of u·Π qᵢ^eᵢ, first asked and asked again (remembered, and as a
         /// multiple of a remembered one), are the reference's.

@@ -387,6 +387,14 @@ pub(crate) fn lcm_of_all<'a>(values: impl Iterator<Item = &'a BigInt>) -> BigInt
         if d.is_one() || *d == l {
             continue;
         }
+        if let (Some(a), Some(b)) = (l.to_u64(), d.magnitude().to_u64()) {
+            // One word each: the lcm fits two.
+            let g = a.gcd(&b);
+            if g != b {
+                l = BigInt::from(u128::from(a / g) * u128::from(b));
+            }
+            continue;
+        }
         let g = big_gcd(&l, d);
         if g != d.abs() {
             l = (&l / g * d).abs();

@@ -689,8 +689,15 @@ impl Polynomial {
     /// (c, p) with self = c · p, p having coprime integer coefficients and a positive leading
     /// coefficient. For zero: (0, 0).
     pub fn rational_primitive(&self) -> (Rational, Polynomial) {
+        let (c, p) = self.primitive_part();
+        (c, p.into_owned())
+    }
+
+    /// [`Polynomial::rational_primitive`], borrowing `self` when it is primitive already.
+    pub fn primitive_part(&self) -> (Rational, std::borrow::Cow<'_, Polynomial>) {
+        use std::borrow::Cow;
         if self.is_zero() {
-            return (Rational::zero(), Self::zero());
+            return (Rational::zero(), Cow::Owned(Self::zero()));
         }
         // With every coefficient a/b in lowest terms, the content is gcd(a) / lcm(b).
         let den_lcm = crate::intpoly::lcm_of_all(self.terms.iter().map(|(_, c)| c.denom()));
@@ -699,8 +706,7 @@ impl Polynomial {
             num_gcd = -num_gcd;
         }
         if num_gcd.is_one() && den_lcm.is_one() {
-            // Already primitive.
-            return (Rational::one(), self.clone());
+            return (Rational::one(), Cow::Borrowed(self));
         }
         // Exact integer quotients a/g · lcm/b: no rational normalization per coefficient.
         let terms = self
@@ -712,7 +718,7 @@ impl Polynomial {
                 (e.clone(), Rational::from_integer(v))
             })
             .collect();
-        (Rational::new(num_gcd, den_lcm), Self { vars: self.vars.clone(), terms })
+        (Rational::new(num_gcd, den_lcm), Cow::Owned(Self { vars: self.vars.clone(), terms }))
     }
 }
 
