@@ -257,15 +257,13 @@ pub(crate) enum ExpansionKind {
 /// it is slow, and that note (times measured on this 2-core machine, docs/performance.md).
 fn order_limits(kind: ExpansionKind) -> (usize, usize, &'static str) {
     match kind {
-        ExpansionKind::Angle => (
-            40,
-            24,
-            "order 24 takes about 4 s to expand and more to print; the time grows about 50x per doubling of the order",
-        ),
+        ExpansionKind::Angle => {
+            (40, 24, "order 24 takes about 2 s to expand and print, order 30 about 7 s, order 40 about 45 s")
+        }
         ExpansionKind::TorqueSteady => (
             8,
             5,
-            "order 6 takes about 7 s, each further order several times more; \
+            "order 6 takes about 2 s, order 7 about 8 s, order 8 about 30 s and 1.3 GB; \
              --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
         // Order 5 took 21-30 s and 1.6 GB end to end, order 6 2 min 24 s - 3 min and 4.9 GB (docs/performance.md,
@@ -284,30 +282,33 @@ fn order_limits(kind: ExpansionKind) -> (usize, usize, &'static str) {
              expand --at alpha=..,beta=..,v0=.. gives it at a point",
         ),
         ExpansionKind::TorqueAtPoint => {
-            (12, 8, "order 8 at a point takes about 2.5 s, and each further order several times more")
+            (12, 8, "order 8 at a point takes about 2.5 s, order 10 about 17 s, each further order several times more")
         }
-        // The sleigh's symbolic order 3 took 7.1 s to expand (11 s printed, 47 s through codegen) and 195 MB, order 4 ran past 20 minutes; at a
-        // point order 8 takes 0.5 s (docs/models.md).
+        // The sleigh's symbolic order 3 takes 1.5 s printed, 1.8-2.5 s through codegen (thirteenth session;
+        // 11 s and 47 s when the cap was set), order 4 ran past 20 minutes then and was not run since; at a point
+        // order 8 takes 0.5 s (docs/models.md).
         ExpansionKind::GeneralSymbolicTwoMomenta => (
             3,
             2,
-            "order 3 symbolic takes about 11 s for a vehicle with two momentum variables (47 s with codegen); \
+            "order 3 symbolic takes about 1.5 s for a vehicle with two momentum variables (2-2.5 s with codegen); \
              --at NAME=VALUE,... (every parameter, and vx0) expands at a point in under a second",
         ),
         ExpansionKind::GeneralTorqueSymbolic => (
             4,
             3,
-            "torque input symbolic in the parameters slows quickly past order 3; \
+            "torque input symbolic in the parameters: the sleigh's order 3 takes about 2 s, order 4 about 70 s; \
              --at NAME=VALUE,... (every parameter, and vx0) expands at a point in seconds",
         ),
-        ExpansionKind::GeneralTorqueAtPoint => {
-            (10, 6, "torque input at a point: each order past 6 takes several times the one before")
-        }
+        ExpansionKind::GeneralTorqueAtPoint => (
+            10,
+            6,
+            "torque input at a point: the sleigh's order 6 takes about 1 s, order 8 about 11 s, order 10 about 70 s",
+        ),
         ExpansionKind::SymbolicAngle => (
             8,
             4,
-            "about a symbolic angle the twistcar's order 4 takes about 1 s, order 6 about 10 s, symbolic in every \
-             parameter; --at with T0 expands at a point",
+            "about a symbolic angle the twistcar's order 6 takes about 1 s, order 8 about 5 s and 430 MB, symbolic \
+             in every parameter; --at with T0 expands at a point",
         ),
     }
 }
