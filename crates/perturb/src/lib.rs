@@ -28,6 +28,7 @@ mod gait_form4;
 mod general_angle;
 mod general_drive;
 mod general_torque;
+mod growing;
 mod initial;
 mod linear_flow;
 mod operating_angle;

@@ -6,7 +6,8 @@
 //! ẏ = λ y + r(t) in closed form, and integrates v_k and θ_k from 0.
 
 use crate::angle::{Configuration, V0};
-use crate::series::{canonical, constant, taylor_in_x, tidy, tidy_terms, ExpansionCoeff, Series, SeriesOver};
+use crate::growing::{GrowingPowers, GrowingSquare, GrowingTaylor};
+use crate::series::{canonical, taylor_in_x, tidy, tidy_terms, ExpansionCoeff, Series, SeriesOver};
 use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::join;
@@ -343,15 +344,27 @@ pub fn expand_torque_in<C: ExpansionCoeff>(
     let mut xs: Vec<PoissonSeries<C>> = vec![PoissonSeries::zero()];
     let mut us: Vec<PoissonSeries<C>> = vec![PoissonSeries::zero()];
     let mut vs: Vec<PoissonSeries<C>> = vec![PoissonSeries::constant(c(&lin.v0))];
+    // x's powers, the model's functions of x and v², kept from step to step (crate::growing).
+    let mut powers = GrowingPowers::new();
+    let mut f_of_x = m.f.each_ref().map(|a| GrowingTaylor::new(a));
+    let mut g_of_x = m.g.each_ref().map(|a| GrowingTaylor::new(a));
+    let mut h_u_of_x = GrowingTaylor::new(&m.h_u);
+    let mut v_squared = GrowingSquare::new(&vs[0]);
     progress(0, n);
     for k in 1..=n {
         // The order-k unknowns are still zero, so the order-k coefficients of the right sides
         // are the forcing r_k from the lower orders.
-        let (x, u, v) = (EpsSeries::new(xs.clone(), k), EpsSeries::new(us.clone(), k), EpsSeries::new(vs.clone(), k));
-        let powers = x_powers(&x, k);
+        let (u, v) = (EpsSeries::new(us.clone(), k), EpsSeries::new(vs.clone(), k));
+        powers.advance(&xs);
+        let mut taylors: Vec<&mut GrowingTaylor<C>> =
+            f_of_x.iter_mut().chain(g_of_x.iter_mut()).chain([&mut h_u_of_x]).collect();
+        GrowingTaylor::advance_all(&mut taylors, &powers);
+        v_squared.advance(&vs);
+        let vv = v_squared.series();
+        let (f, g) = (f_of_x.each_ref().map(GrowingTaylor::series), g_of_x.each_ref().map(GrowingTaylor::series));
         let (rv, (ru, rx)) = join(
-            || rate(&m.f, &powers, &u, &v, &tau, k),
-            || (rate(&m.g, &powers, &u, &v, &tau, k), taylor_on(&m.h_u, &powers).product_coeff(&u, k)),
+            || rate(&f, &vv, &u, &v, &tau, k),
+            || (rate(&g, &vv, &u, &v, &tau, k), h_u_of_x.series().product_coeff(&u, k)),
         );
         let (u_k, x_k) = modes.solve(&ru, &rx, mode);
         let (u_k, x_k) = join(|| tidy_terms(&u_k), || tidy_terms(&x_k));
@@ -361,8 +374,8 @@ pub fn expand_torque_in<C: ExpansionCoeff>(
         xs.push(x_k);
         progress(k, n);
     }
+    let powers = powers.finish(&xs);
     let (x, u, v) = (EpsSeries::new(xs, n), EpsSeries::new(us, n), EpsSeries::new(vs, n));
-    let powers = x_powers(&x, n);
     let comb = |wv: &[C], wu: &[C]| tidy(&taylor_on(wv, &powers).mul(&v).add(&taylor_on(wu, &powers).mul(&u)));
     // The three body velocities are independent, and θ's integration constants (the longest
     // part) follow θ̇ on its thread while v_x and v_y take the other core.
@@ -452,15 +465,6 @@ impl<C: ExpansionCoeff> Modes<C> {
     }
 }
 
-/// x⁰, x¹, …, x^k.
-fn x_powers<C: ExpansionCoeff>(x: &SeriesOver<C>, k: usize) -> Vec<SeriesOver<C>> {
-    let mut out = vec![constant(C::one(), k)];
-    for m in 1..=k {
-        out.push(tidy(&out[m - 1].mul(x)));
-    }
-    out
-}
-
 /// Σ_m a_m x^m from precomputed powers.
 fn taylor_on<C: ExpansionCoeff>(a: &[C], powers: &[SeriesOver<C>]) -> SeriesOver<C> {
     let order = powers[0].order();
@@ -473,22 +477,21 @@ fn taylor_on<C: ExpansionCoeff>(a: &[C], powers: &[SeriesOver<C>]) -> SeriesOver
     acc
 }
 
-/// The ε^k coefficient of p_v(x) v² + p_u(x) u² + p_uv(x) u v + p_τ(x) τ (the outer products
-/// form that coefficient alone: the orders below it are not needed).
+/// The ε^k coefficient of p_v(x) v² + p_u(x) u² + p_uv(x) u v + p_τ(x) τ, given p(x) and v²
+/// (the outer products form that coefficient alone: the orders below it are not needed).
 fn rate<C: ExpansionCoeff>(
-    p: &[Vec<C>; 4],
-    powers: &[SeriesOver<C>],
+    p: &[SeriesOver<C>; 4],
+    v_squared: &SeriesOver<C>,
     u: &SeriesOver<C>,
     v: &SeriesOver<C>,
     tau: &SeriesOver<C>,
     k: usize,
 ) -> PoissonSeries<C> {
-    let on = |a: &[C]| taylor_on(a, powers);
     // p_v v² + ((p_u u + p_uv v) u + p_τ τ), one product fewer; the two parts on two threads
     // (the v equation's rate alone took 50 s at order 6).
     let (v_part, rest) = join(
-        || on(&p[0]).product_coeff(&v.mul(v), k),
-        || on(&p[1]).mul(u).add(&on(&p[2]).mul(v)).product_coeff(u, k).add(&on(&p[3]).product_coeff(tau, k)),
+        || p[0].product_coeff(v_squared, k),
+        || p[1].mul(u).add(&p[2].mul(v)).product_coeff(u, k).add(&p[3].product_coeff(tau, k)),
     );
     tidy_terms(&v_part.add(&rest))
 }
