@@ -237,9 +237,6 @@ fn contents_certainly_constant(f: &Polynomial) -> bool {
             return true;
         }
         let mut coeffs: Vec<Polynomial> = f.coefficients_in(v).into_iter().filter(|c| !c.is_zero()).collect();
-        if coeffs.iter().any(Polynomial::is_constant) {
-            return true;
-        }
         coeffs.sort_by_key(Polynomial::len);
         if coeffs.len() < 2 {
             return false;

@@ -3,8 +3,9 @@
 //! ε^k are known and the ε^k ones are still zero; for a series x without an ε⁰ part, the ε^j
 //! coefficient of x^m (m ≥ 2) involves x's coefficients up to ε^(j−m+1) only, so every power's
 //! coefficients below ε^k were final one step earlier, and only x itself changed below ε^k (in
-//! its ε^(k−1) coefficient). Recomputing the powers in full at every step was a tenth of the
-//! full torque series' order-6 time.
+//! its ε^(k−1) coefficient). Recomputing the powers in full at every step repeated every lower
+//! order's products: 13–17 % of the torque recursion's instructions at order 4
+//! (docs/performance.md).
 
 use crate::series::{tidy_terms, ExpansionCoeff, SeriesOver};
 use twistcar_algebra::{map_on_all_cores, EpsSeries, PoissonSeries, Ring};
@@ -70,7 +71,7 @@ impl<C: ExpansionCoeff> GrowingPowers<C> {
         self.powers.into_iter().map(|p| EpsSeries::new(p, n)).collect()
     }
 
-    /// The ε^j coefficient of x^m at the current step (zero past the powers kept).
+    /// The ε^j coefficient of x^m at the current step (None past the powers kept).
     fn coefficient(&self, m: usize, j: usize) -> Option<&PoissonSeries<C>> {
         self.powers.get(m).and_then(|p| p.get(j))
     }
