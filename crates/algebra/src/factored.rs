@@ -73,26 +73,17 @@ fn factor_power(i: usize, e: u32) -> IntPolynomial {
     p
 }
 
-/// Numerator terms (of a sum's operands, or of the fractions to tidy) from which work is split
-/// over two threads: a thread costs tens of microseconds, a product of 20,000 terms milliseconds.
+/// Numerator terms (of a sum's operands, or of the fractions to tidy) from which work is spread
+/// over the cores: a thread costs tens of microseconds, a product of 20,000 terms milliseconds.
 const PARALLEL_TERMS: usize = 20_000;
 
-/// f of each item, in order: in two runs of about equal size, one on a second thread, where
-/// the sizes add up to [`PARALLEL_TERMS`] or more.
-fn on_two_threads<T: Sync, R: Send>(items: &[T], size: impl Fn(&T) -> usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
-    let total: usize = items.iter().map(&size).sum();
-    if items.len() < 2 || total < PARALLEL_TERMS {
+/// f of each item, in order: on all cores ([`crate::parallel::map_on_all_cores`]) where the
+/// sizes add up to [`PARALLEL_TERMS`] or more.
+fn on_cores_if_large<T: Sync, R: Send>(items: &[T], size: impl Fn(&T) -> usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    if items.len() < 2 || items.iter().map(size).sum::<usize>() < PARALLEL_TERMS {
         return items.iter().map(f).collect();
     }
-    let (mut first, mut split) = (0, 0);
-    while split < items.len() - 1 && 2 * first < total {
-        first += size(&items[split]);
-        split += 1;
-    }
-    let (head, tail) = items.split_at(split);
-    let (mut out, rest) = join(|| head.iter().map(&f).collect::<Vec<R>>(), || tail.iter().map(&f).collect::<Vec<R>>());
-    out.extend(rest);
-    out
+    crate::parallel::map_on_all_cores(items, f)
 }
 
 /// content · num / Π factor(i)^e, with (i, e) sorted by i and e > 0.
@@ -158,9 +149,9 @@ impl FactoredFraction {
         out
     }
 
-    /// Each one's [`Self::tidy`], in order (on two threads where the numerators are large).
+    /// Each one's [`Self::tidy`], in order (on all cores where the numerators are large).
     pub fn tidy_all(items: &[&Self]) -> Vec<Self> {
-        on_two_threads(items, |x| x.num.terms.len(), |x| x.tidy())
+        on_cores_if_large(items, |x| x.num.terms.len(), |x| x.tidy())
     }
 
     /// A polynomial.
@@ -304,7 +295,7 @@ impl Ring for FactoredFraction {
         self.add(o).tidy()
     }
     fn add_reduced_pairs(pairs: Vec<(Self, Self)>) -> Vec<Self> {
-        on_two_threads(&pairs, |(a, b)| a.num.terms.len() + b.num.terms.len(), |(a, b)| a.add_reduced(b))
+        on_cores_if_large(&pairs, |(a, b)| a.num.terms.len() + b.num.terms.len(), |(a, b)| a.add_reduced(b))
     }
     fn sub(&self, o: &Self) -> Self {
         self.add(&o.neg())

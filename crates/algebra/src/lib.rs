@@ -13,8 +13,9 @@
 //! - [`EpsSeries`]: truncated power series in ε over any ring, with inverse and Taylor
 //!   compositions (sin, cos, exp, 1/(1+x));
 //! - the plain text syntax ([`parse_expr`], `str::parse`) and printers (text, LaTeX);
-//! - [`join`]: two computations on two threads (a large sum's level here, the expansions'
-//!   independent halves in `twistcar-perturb`).
+//! - [`join`] and [`map_on_all_cores`]: two computations at once, and a map over many on all
+//!   cores (a sum's two cofactor products and a large sum's level here, the display
+//!   factorizations and printing, the expansions' independent halves in `twistcar-perturb`).
 //!
 //! It owns arithmetic only and must not know the twistcar or any other model: no formula of the
 //! paper lives here. It is written here rather than taken from a CAS crate because it is the core

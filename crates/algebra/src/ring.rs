@@ -39,7 +39,7 @@ pub trait Ring: Clone + Debug + PartialEq {
         self.add(other)
     }
     /// Each pair's [`Ring::add_reduced`], in order: one level of a pairwise sum, which a
-    /// representation may spread over two threads (by default one pair after another).
+    /// representation may spread over the cores (by default one pair after another).
     fn add_reduced_pairs(pairs: Vec<(Self, Self)>) -> Vec<Self> {
         pairs.iter().map(|(a, b)| a.add_reduced(b)).collect()
     }

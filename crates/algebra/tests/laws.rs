@@ -336,10 +336,10 @@ proptest! {
     }
 }
 
-/// A level of a pairwise sum whose numerators pass the two-thread threshold (8 numerators of
+/// A level of a pairwise sum whose numerators pass the parallel threshold (8 numerators of
 /// 3,276 terms) gives each pair's sum, in order, as one pair after another does.
 #[test]
-fn large_pairs_summed_on_two_threads_are_each_pairs_sum() {
+fn large_pairs_summed_on_all_cores_are_each_pairs_sum() {
     let fraction = |shift: i64| -> FactoredFraction {
         let text = format!("(1 + alpha + 2*beta - v0)^25 / ((alpha + {shift})*(beta - v0 + {shift}))");
         FactoredFraction::from_rational_function(&text.parse().expect("parses"))
@@ -352,10 +352,10 @@ fn large_pairs_summed_on_two_threads_are_each_pairs_sum() {
     assert_eq!(split, serial);
 }
 
-/// Large fractions (sums with numerators of thousands of terms), tidied all at once on two
-/// threads, are each one tidied, in order.
+/// Large fractions (sums with numerators of thousands of terms), tidied all at once on all
+/// cores, are each one tidied, in order.
 #[test]
-fn large_fractions_tidied_on_two_threads_are_each_tidied() {
+fn large_fractions_tidied_on_all_cores_are_each_tidied() {
     let fraction = |shift: i64| -> FactoredFraction {
         let text = format!("(1 + alpha + 2*beta - v0)^25 / ((alpha + {shift})*(beta - v0 + {shift}))");
         FactoredFraction::from_rational_function(&text.parse().expect("parses"))
