@@ -157,11 +157,11 @@ fn messages_name_the_problem() {
 fn failed_writes_leave_no_temporary_behind() {
     let dir = std::env::temp_dir().join(format!("twistcar-bad-write-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    // The target is a directory: the rename fails after the temporary was written.
+    // The target is a directory: refused as a bad output path (exit 2), nothing written.
     let target = dir.join("out.csv");
     std::fs::create_dir_all(&target).unwrap();
     let out = twistcar(&["simulate", "--t-end", "1", "--out", target.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write"));
     let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(left, vec![std::ffi::OsString::from("out.csv")], "{left:?}");

@@ -78,19 +78,25 @@ pub struct CodegenArgs {
     check: bool,
 }
 
-/// crates/solutions/src of the workspace this binary was built from, whatever the current
-/// directory: a relative path would write a stray copy (or blame the wrong files) elsewhere.
+/// crates/solutions/src of the twistcar workspace that holds the current directory (found by
+/// walking up to a Cargo.toml beside crates/solutions), or a refusal: never the tree the binary
+/// was built in, which may be another clone, or gone.
 fn solutions_dir() -> Result<PathBuf, CliError> {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let dir = root.join(SOLUTIONS_DIR);
-    if root.join("Cargo.toml").is_file() && dir.is_dir() {
-        Ok(dir.canonicalize().unwrap_or(dir))
-    } else {
-        Err(CliError::usage(format!(
-            "--solutions: the twistcar workspace this binary was built from ({}) is not here; \
+    let cwd =
+        std::env::current_dir().map_err(|e| CliError::failed(format!("--solutions: no current directory: {e}")))?;
+    let is_workspace = |dir: &std::path::Path| {
+        let manifest = dir.join("crates/solutions/Cargo.toml");
+        dir.join("Cargo.toml").is_file()
+            && dir.join(SOLUTIONS_DIR).is_dir()
+            && twistcar_files::read_input(&manifest, 1 << 16).is_ok_and(|t| t.contains("name = \"twistcar-solutions\""))
+    };
+    match cwd.ancestors().find(|d| is_workspace(d)) {
+        Some(root) => Ok(root.join(SOLUTIONS_DIR)),
+        None => Err(CliError::usage(format!(
+            "--solutions: {} is not inside a twistcar workspace (no crates/solutions above it); \
              run it from a clone of the repository or give --out DIR",
-            root.display()
-        )))
+            cwd.display()
+        ))),
     }
 }
 
@@ -265,10 +271,18 @@ fn finish(
         let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
         return writeln!(out, "up to date: {} in {}", names.join(", "), dir.display()).map_err(|e| failed(&e));
     }
+    let mut unchanged = Vec::new();
     for f in files {
-        let path = twistcar_codegen::write_atomic(dir, f)
-            .map_err(|e| failed(&format!("{}: {e}", dir.join(&f.name).display())))?;
-        writeln!(out, "wrote {} ({} bytes)", path.display(), f.contents.len()).map_err(|e| failed(&e))?;
+        let (path, changed) = twistcar_codegen::write_atomic(dir, f).map_err(CliError::write)?;
+        if changed {
+            writeln!(out, "wrote {} ({} bytes)", path.display(), f.contents.len()).map_err(|e| failed(&e))?;
+        } else {
+            unchanged.push(f.name.as_str());
+        }
+    }
+    if !unchanged.is_empty() {
+        writeln!(out, "unchanged (left untouched): {} in {}", unchanged.join(", "), dir.display())
+            .map_err(|e| failed(&e))?;
     }
     Ok(())
 }

@@ -16,6 +16,9 @@ pub(crate) fn parse_torques(texts: &[String], shapes: &[String]) -> Result<Vec<G
     parse_waveforms("torque", texts, shapes, &|shape| format!("two torques on {shape}"))
 }
 
+/// Largest file of gaits or torques read (a line per shape; far above any real one).
+const MAX_WAVEFORM_FILE: u64 = 1 << 20;
+
 /// The waveforms of a repeated `--FLAG`, each `SHAPE = G(t)` or `@PATH` (a file of them, one per
 /// line, `#` starting a comment), at most one per shape (`twice` says which was given twice).
 fn parse_waveforms(
@@ -28,8 +31,8 @@ fn parse_waveforms(
     for text in texts {
         match text.trim().strip_prefix('@') {
             Some(path) => {
-                let content = std::fs::read_to_string(path)
-                    .map_err(|e| CliError::usage(format!("--{flag} @{path}: cannot read {path}: {e}")))?;
+                let content = twistcar_files::read_input(std::path::Path::new(path), MAX_WAVEFORM_FILE)
+                    .map_err(|e| CliError::usage(format!("--{flag} @{path}: cannot read {e}")))?;
                 let before = lines.len();
                 lines.extend(
                     content

@@ -128,6 +128,9 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         )));
     }
     let model = crate::model_arg::load_model(args.model.as_deref().unwrap_or("twistcar"))?;
+    if let Some(path) = &args.svg {
+        twistcar_files::refuse_if_input(path).map_err(CliError::write)?;
+    }
     let torque = args.input == InputKind::Torque;
     if torque && model.shapes.len() > 1 && args.eps4 {
         return Err(CliError::usage(format!(
@@ -459,5 +462,5 @@ fn waveform_svg(
         series,
         ..Default::default()
     };
-    plot.write_svg(path, 800, 420).map_err(|e| CliError::failed(e.to_string()))
+    plot.write_svg(path, 800, 420).map_err(CliError::figure)
 }

@@ -108,6 +108,22 @@ impl CliError {
     pub fn failed(message: impl Into<String>) -> Self {
         Self { message: message.into(), code: 1 }
     }
+    /// A file that could not be written: a refused path (a directory, an input, a dangling
+    /// link) is bad usage, a failed write a failure.
+    pub(crate) fn write(e: twistcar_files::FileError) -> Self {
+        use twistcar_files::FileError;
+        match e {
+            FileError::Io { .. } => Self::failed(format!("cannot write {e}")),
+            _ => Self::usage(format!("cannot write {e}")),
+        }
+    }
+    /// A figure that could not be drawn or written.
+    pub(crate) fn figure(e: twistcar_figures::FigureError) -> Self {
+        match e {
+            twistcar_figures::FigureError::File(e) => Self::write(e),
+            e => Self::failed(e.to_string()),
+        }
+    }
 }
 
 /// Runs the command line given by `args` (the first item is the program name), writing results

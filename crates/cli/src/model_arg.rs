@@ -17,20 +17,19 @@ pub(crate) fn load_model(arg: &str) -> Result<ModelFile, CliError> {
     let text = match SHIPPED.iter().find(|(name, _)| *name == arg) {
         Some((_, text)) => text.to_string(),
         None => {
-            let path = std::path::Path::new(arg);
-            let meta = std::fs::metadata(path).map_err(|e| {
-                let names: Vec<&str> = SHIPPED.iter().map(|(n, _)| *n).collect();
-                CliError::usage(format!(
-                    "--model {arg}: not a shipped model ({}) nor a readable file: {e}",
-                    names.join(", ")
-                ))
-            })?;
-            if !meta.is_file() || meta.len() > MAX_MODEL_FILE as u64 {
-                return Err(CliError::usage(format!(
-                    "--model {arg}: not a regular file of at most {MAX_MODEL_FILE} bytes"
-                )));
-            }
-            std::fs::read_to_string(path).map_err(|e| CliError::usage(format!("--model {arg}: {e}")))?
+            use twistcar_files::FileError;
+            twistcar_files::read_input(std::path::Path::new(arg), MAX_MODEL_FILE as u64).map_err(|e| match e {
+                FileError::NotRegular(_) | FileError::TooLarge { .. } => {
+                    CliError::usage(format!("--model {arg}: not a regular file of at most {MAX_MODEL_FILE} bytes"))
+                }
+                e => {
+                    let names: Vec<&str> = SHIPPED.iter().map(|(n, _)| *n).collect();
+                    CliError::usage(format!(
+                        "--model {arg}: not a shipped model ({}) nor a readable file: {e}",
+                        names.join(", ")
+                    ))
+                }
+            })?
         }
     };
     ModelFile::parse(arg, &text).map_err(|e| CliError::usage(e.to_string()))

@@ -427,17 +427,11 @@ pub(crate) fn check_drift(worst: Option<(f64, f64)>, speed: f64, rtol: f64, atol
     }
 }
 
-/// Writes to the file (atomically: temporary file, then rename; the temporary is removed if
-/// either fails) or to `out`.
+/// Writes to the file (through twistcar_files: atomically over a regular file, in place on a
+/// device, never over an input) or to `out`.
 pub(crate) fn emit(path: &Option<PathBuf>, text: &str, out: &mut dyn Write) -> Result<(), CliError> {
     match path {
-        Some(p) => {
-            let tmp = p.with_extension("tmp~");
-            std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, p)).map_err(|e| {
-                let _ = std::fs::remove_file(&tmp);
-                CliError::failed(format!("cannot write {}: {e}", p.display()))
-            })
-        }
+        Some(p) => twistcar_files::write(p, text.as_bytes()).map_err(CliError::write),
         None => out.write_all(text.as_bytes()).map_err(|e| CliError::failed(format!("cannot write output: {e}"))),
     }
 }
@@ -451,7 +445,7 @@ pub fn figures(args: &FiguresArgs, out: &mut dyn Write) -> Result<(), CliError> 
             files.extend(twistcar_figures::series_figures(&args.out, &mut tick)?);
             Ok(files)
         })
-        .map_err(|e| CliError::failed(e.to_string()));
+        .map_err(CliError::figure);
     progress.finish();
     let mut text = String::new();
     for f in files? {

@@ -151,8 +151,8 @@ pub fn sweep_cmd(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> 
             p.update(&format!("sweep {done}/{total}"), done as f64 / total as f64);
         }
     };
-    // Rows go out block by block as they are computed; to a file through a temporary beside it,
-    // renamed at the end (and removed on any failure).
+    // Rows go out block by block as they are computed; to a file through twistcar_files (a
+    // temporary beside it, renamed at the end, removed on failure or on SIGINT/SIGTERM).
     let run = |w: &mut dyn Write| -> Result<(), twistcar_sweep::SweepError> {
         let io = |e: std::io::Error| twistcar_sweep::SweepError::Output(e.to_string());
         match args.format {
@@ -160,22 +160,15 @@ pub fn sweep_cmd(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> 
             SweepFormat::Json => sweep_into(&source, &grid, &tick, &mut JsonWriter::new(w, &description).map_err(io)?),
         }
     };
-    let tmp = args.out.as_ref().map(|p| p.with_extension("tmp~"));
-    let result = match (&args.out, &tmp) {
-        (Some(path), Some(tmp)) => std::fs::File::create(tmp)
-            .map_err(|e| twistcar_sweep::SweepError::Output(format!("{}: {e}", tmp.display())))
-            .and_then(|f| run(&mut std::io::BufWriter::new(f)))
-            .and_then(|_| {
-                std::fs::rename(tmp, path)
-                    .map_err(|e| twistcar_sweep::SweepError::Output(format!("{}: {e}", path.display())))
-            }),
-        _ => run(&mut std::io::BufWriter::new(out)),
+    let output = args.out.as_deref().map(twistcar_files::Output::create).transpose().map_err(CliError::write)?;
+    let result = match output {
+        Some(mut file) => {
+            run(&mut file).and_then(|_| file.commit().map_err(|e| twistcar_sweep::SweepError::Output(e.to_string())))
+        }
+        None => run(&mut std::io::BufWriter::new(out)),
     };
     if let Ok(mut p) = progress.lock() {
         p.finish();
-    }
-    if let (Err(_), Some(tmp)) = (&result, &tmp) {
-        let _ = std::fs::remove_file(tmp);
     }
     result.map_err(|e| match e {
         twistcar_sweep::SweepError::Grid(m) => CliError::usage(m),

@@ -192,6 +192,10 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     .map(crate::model_arg::load_model)
     .transpose()?;
     let (gaits, torques) = crate::gait_arg::shape_inputs(model.as_ref(), &args.gait, &args.torque)?;
+    // The inputs are read: refuse an --svg over one of them before the long work.
+    if let Some(path) = &args.svg {
+        twistcar_files::refuse_if_input(path).map_err(CliError::write)?;
+    }
     // The paper's reduction where it applies (its v0 in the points), else the general one (vx0);
     // a gait or a torque waveform always takes the general one.
     let paper = model
@@ -360,5 +364,5 @@ fn svg(report: &VerifyReport, path: &std::path::Path) -> Result<(), CliError> {
         series,
         ..Default::default()
     };
-    plot.write_svg(path, 800, 520).map_err(|e| CliError::failed(format!("cannot write {}: {e}", path.display())))
+    plot.write_svg(path, 800, 520).map_err(CliError::figure)
 }

@@ -24,6 +24,8 @@ pub use symbols::symbol;
 pub enum FigureError {
     /// Writing a file failed.
     Io(std::path::PathBuf, std::io::Error),
+    /// Writing a figure or its CSV failed (or was refused: a directory, one of the inputs).
+    File(twistcar_files::FileError),
     /// Drawing failed (plotters' message).
     Draw(String),
     /// A simulation behind a figure failed.
@@ -34,10 +36,19 @@ impl std::fmt::Display for FigureError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Self::Io(p, e) => write!(f, "cannot write {}: {e}", p.display()),
+            Self::File(e) => write!(f, "cannot write {e}"),
             Self::Draw(m) => write!(f, "drawing failed: {m}"),
             Self::Simulation(m) => write!(f, "simulation failed: {m}"),
         }
     }
 }
 
-impl std::error::Error for FigureError {}
+impl std::error::Error for FigureError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Io(_, e) => Some(e),
+            Self::File(e) => Some(e),
+            _ => None,
+        }
+    }
+}

@@ -260,94 +260,102 @@ impl LinePlot {
                 legend_at = legend_position(&fractions(x0, x1, y0, y1), box_w, box_h).0;
             }
         }
-        let root = SVGBackend::new(path, (width, height)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| draw(&e))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(&self.title, ("sans-serif", 18))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(NiceRange(x0, x1), NiceRange(y0, y1))
-            .map_err(|e| draw(&e))?;
-        let label = |v: &f64| tick_label(*v);
-        chart
-            .configure_mesh()
-            .x_desc(self.x_label.as_str())
-            .y_desc(self.y_label.as_str())
-            .x_labels(10)
-            .y_labels(10)
-            .x_label_formatter(&label)
-            .y_label_formatter(&label)
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(|e| draw(&e))?;
-        // Faint series first, so the curves that carry the message are drawn over them.
-        let mut order: Vec<usize> = (0..self.series.len()).collect();
-        order.sort_by_key(|&i| !self.series[i].faint);
-        for i in order {
-            let s = &self.series[i];
-            let color = PALETTE[i % PALETTE.len()];
-            let paint = if s.faint { color.mix(0.35) } else { color.mix(1.0) };
-            let style = paint.stroke_width(s.width);
-            let marker = s.width + 1;
-            let pts = s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite());
-            let anno = match s.style {
-                LineStyle::Solid => chart.draw_series(LineSeries::new(pts, style)),
-                LineStyle::Dashed => chart.draw_series(DashedLineSeries::new(pts, 8, 5, style)),
-                LineStyle::Dotted => chart.draw_series(DashedLineSeries::new(pts, 2, 4, style)),
-                LineStyle::Circles => chart.draw_series(pts.map(|p| Circle::new(p, marker, paint.stroke_width(1)))),
-                LineStyle::Crosses => chart.draw_series(pts.map(|p| Cross::new(p, marker, paint.stroke_width(1)))),
-            }
-            .map_err(|e| draw(&e))?;
-            if !s.label.is_empty() {
-                let ([a, b, c, d], markers) = legend_glyph(s.style);
-                let point_style = ShapeStyle { stroke_width: 1, ..style };
-                let hidden = ShapeStyle { color: TRANSPARENT, filled: false, stroke_width: 0 };
-                let (circle, cross) = match markers {
-                    Some(LineStyle::Circles) => (point_style, hidden),
-                    Some(_) => (hidden, point_style),
-                    None => (hidden, hidden),
-                };
-                let size = |st: &ShapeStyle| if st.stroke_width == 0 { 0 } else { marker };
-                let (rc, rx) = (size(&circle), size(&cross));
-                anno.label(s.label.clone()).legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(a.clone(), style)
-                        + PathElement::new(b.clone(), style)
-                        + PathElement::new(c.clone(), style)
-                        + PathElement::new(d.clone(), style)
-                        + Circle::new((6, 0), rc, circle)
-                        + Circle::new((18, 0), rc, circle)
-                        + Cross::new((6, 0), rx, cross)
-                        + Cross::new((18, 0), rx, cross)
-                });
-            }
-        }
-        for v in &self.snapshots {
-            let [rear, p, joint, front] = v.points;
-            let black = BLACK.stroke_width(2);
-            let axle = |c: (f64, f64), h: f64| {
-                let (s, co) = h.sin_cos();
-                let w = v.axle_half_width;
-                PathElement::new(vec![(c.0 + w * s, c.1 - w * co), (c.0 - w * s, c.1 + w * co)], BLACK.stroke_width(3))
-            };
-            chart.draw_series([PathElement::new(vec![rear, joint], black)]).map_err(|e| draw(&e))?;
-            chart
-                .draw_series([PathElement::new(vec![joint, front], RGBColor(90, 90, 90).stroke_width(2))])
+        // Drawn into memory, then written as one file (twistcar_files: never over a device or an input).
+        let mut text = String::new();
+        {
+            let root = SVGBackend::with_string(&mut text, (width, height)).into_drawing_area();
+            root.fill(&WHITE).map_err(|e| draw(&e))?;
+            let mut chart = ChartBuilder::on(&root)
+                .caption(&self.title, ("sans-serif", 18))
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(60)
+                .build_cartesian_2d(NiceRange(x0, x1), NiceRange(y0, y1))
                 .map_err(|e| draw(&e))?;
-            chart.draw_series([axle(rear, v.headings.0), axle(front, v.headings.1)]).map_err(|e| draw(&e))?;
-            chart.draw_series([Circle::new(p, 4, BLACK.filled())]).map_err(|e| draw(&e))?;
-        }
-        if self.series.iter().any(|s| !s.label.is_empty()) {
+            let label = |v: &f64| tick_label(*v);
             chart
-                .configure_series_labels()
-                .position(legend_at)
-                .background_style(WHITE.mix(0.9))
-                .border_style(RGBColor(180, 180, 180))
+                .configure_mesh()
+                .x_desc(self.x_label.as_str())
+                .y_desc(self.y_label.as_str())
+                .x_labels(10)
+                .y_labels(10)
+                .x_label_formatter(&label)
+                .y_label_formatter(&label)
+                .light_line_style(RGBColor(235, 235, 235))
                 .draw()
                 .map_err(|e| draw(&e))?;
+            // Faint series first, so the curves that carry the message are drawn over them.
+            let mut order: Vec<usize> = (0..self.series.len()).collect();
+            order.sort_by_key(|&i| !self.series[i].faint);
+            for i in order {
+                let s = &self.series[i];
+                let color = PALETTE[i % PALETTE.len()];
+                let paint = if s.faint { color.mix(0.35) } else { color.mix(1.0) };
+                let style = paint.stroke_width(s.width);
+                let marker = s.width + 1;
+                let pts = s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite());
+                let anno = match s.style {
+                    LineStyle::Solid => chart.draw_series(LineSeries::new(pts, style)),
+                    LineStyle::Dashed => chart.draw_series(DashedLineSeries::new(pts, 8, 5, style)),
+                    LineStyle::Dotted => chart.draw_series(DashedLineSeries::new(pts, 2, 4, style)),
+                    LineStyle::Circles => chart.draw_series(pts.map(|p| Circle::new(p, marker, paint.stroke_width(1)))),
+                    LineStyle::Crosses => chart.draw_series(pts.map(|p| Cross::new(p, marker, paint.stroke_width(1)))),
+                }
+                .map_err(|e| draw(&e))?;
+                if !s.label.is_empty() {
+                    let ([a, b, c, d], markers) = legend_glyph(s.style);
+                    let point_style = ShapeStyle { stroke_width: 1, ..style };
+                    let hidden = ShapeStyle { color: TRANSPARENT, filled: false, stroke_width: 0 };
+                    let (circle, cross) = match markers {
+                        Some(LineStyle::Circles) => (point_style, hidden),
+                        Some(_) => (hidden, point_style),
+                        None => (hidden, hidden),
+                    };
+                    let size = |st: &ShapeStyle| if st.stroke_width == 0 { 0 } else { marker };
+                    let (rc, rx) = (size(&circle), size(&cross));
+                    anno.label(s.label.clone()).legend(move |(x, y)| {
+                        EmptyElement::at((x, y))
+                            + PathElement::new(a.clone(), style)
+                            + PathElement::new(b.clone(), style)
+                            + PathElement::new(c.clone(), style)
+                            + PathElement::new(d.clone(), style)
+                            + Circle::new((6, 0), rc, circle)
+                            + Circle::new((18, 0), rc, circle)
+                            + Cross::new((6, 0), rx, cross)
+                            + Cross::new((18, 0), rx, cross)
+                    });
+                }
+            }
+            for v in &self.snapshots {
+                let [rear, p, joint, front] = v.points;
+                let black = BLACK.stroke_width(2);
+                let axle = |c: (f64, f64), h: f64| {
+                    let (s, co) = h.sin_cos();
+                    let w = v.axle_half_width;
+                    PathElement::new(
+                        vec![(c.0 + w * s, c.1 - w * co), (c.0 - w * s, c.1 + w * co)],
+                        BLACK.stroke_width(3),
+                    )
+                };
+                chart.draw_series([PathElement::new(vec![rear, joint], black)]).map_err(|e| draw(&e))?;
+                chart
+                    .draw_series([PathElement::new(vec![joint, front], RGBColor(90, 90, 90).stroke_width(2))])
+                    .map_err(|e| draw(&e))?;
+                chart.draw_series([axle(rear, v.headings.0), axle(front, v.headings.1)]).map_err(|e| draw(&e))?;
+                chart.draw_series([Circle::new(p, 4, BLACK.filled())]).map_err(|e| draw(&e))?;
+            }
+            if self.series.iter().any(|s| !s.label.is_empty()) {
+                chart
+                    .configure_series_labels()
+                    .position(legend_at)
+                    .background_style(WHITE.mix(0.9))
+                    .border_style(RGBColor(180, 180, 180))
+                    .draw()
+                    .map_err(|e| draw(&e))?;
+            }
+            root.present().map_err(|e| draw(&e))?;
         }
-        root.present().map_err(|e| draw(&e))
+        twistcar_files::write(path, text.as_bytes()).map_err(FigureError::File)
     }
 }
 
@@ -384,7 +392,7 @@ pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<f64>]) -> Result<(), 
         out.push_str(&cells.join(","));
         out.push('\n');
     }
-    std::fs::write(path, out).map_err(|e| FigureError::Io(path.to_path_buf(), e))
+    twistcar_files::write(path, out.as_bytes()).map_err(FigureError::File)
 }
 
 #[cfg(test)]

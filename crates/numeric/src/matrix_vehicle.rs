@@ -23,6 +23,25 @@ pub struct VehicleMatrices {
     pub damping: DMatrix<f64>,
 }
 
+impl VehicleMatrices {
+    /// The same constraints with each row of W (and of its shape derivatives) divided by the
+    /// row's largest entry at this shape: W v = 0 is unchanged, but rank decisions, the solve and
+    /// the residual no longer depend on how a row was scaled (a row written as 10⁻¹² × (0, 1, 0, 0)
+    /// is as good a constraint as (0, 1, 0, 0)). A zero row is left as it is.
+    pub fn equilibrated(mut self) -> Self {
+        for r in 0..self.constraints.nrows() {
+            let largest = self.constraints.row(r).amax();
+            if largest > 0.0 && largest.is_finite() {
+                self.constraints.row_mut(r).unscale_mut(largest);
+                for d in &mut self.constraint_derivatives {
+                    d.row_mut(r).unscale_mut(largest);
+                }
+            }
+        }
+        self
+    }
+}
+
 /// A vehicle the simulator is handed as matrices (as an ODE solver is handed a right-hand side).
 pub trait MatrixVehicle {
     /// Number of shape variables k (the velocity has n = 3 + k components).
@@ -119,7 +138,7 @@ pub fn accelerations(
 ) -> Result<Accelerations, String> {
     let k = vehicle.shape_count();
     let n = 3 + k;
-    let m = vehicle.matrices(s)?;
+    let m = vehicle.matrices(s)?.equilibrated();
     let rows = m.constraints.nrows();
     let b = match vehicle.velocity_terms(s, v.as_slice()) {
         Some(b) => b?,
@@ -191,14 +210,23 @@ pub fn accelerations(
     Ok(Accelerations { vdot, torques })
 }
 
-/// |W(s) v|, the drift off the constraints.
+/// |W(s) v|, the drift off the constraints, with each row of W scaled to largest entry 1
+/// ([`VehicleMatrices::equilibrated`]).
 pub fn constraint_residual(m: &VehicleMatrices, v: &DVector<f64>) -> f64 {
-    (&m.constraints * v).amax()
+    let mut worst = 0.0f64;
+    for r in 0..m.constraints.nrows() {
+        let row = m.constraints.row(r);
+        let largest = row.amax();
+        let scale = if largest > 0.0 && largest.is_finite() { largest } else { 1.0 };
+        worst = worst.max((row * v)[0].abs() / scale);
+    }
+    worst
 }
 
 /// Velocities that satisfy W(s) v = 0 with `given` components fixed (index, value): the other
 /// components are solved for in order, and those the constraints leave free are 0.
 pub fn consistent_velocity(m: &VehicleMatrices, given: &[(usize, f64)]) -> Result<DVector<f64>, String> {
+    let m = m.clone().equilibrated();
     let w = &m.constraints;
     let n = w.ncols();
     let mut v = DVector::zeros(n);
@@ -216,10 +244,14 @@ pub fn consistent_velocity(m: &VehicleMatrices, given: &[(usize, f64)]) -> Resul
             chosen = trial;
         }
     }
-    let sub = w.select_columns(&chosen);
-    let z = sub.clone().svd(true, true).solve(&rhs, 1e-12)?;
-    for (c, &j) in chosen.iter().enumerate() {
-        v[j] = z[c];
+    // Nothing to solve for (no constraints, or none the free components can meet): the check
+    // below decides (nalgebra's SVD refuses an empty matrix).
+    if !chosen.is_empty() {
+        let sub = w.select_columns(&chosen);
+        let z = sub.svd(true, true).solve(&rhs, 1e-12)?;
+        for (c, &j) in chosen.iter().enumerate() {
+            v[j] = z[c];
+        }
     }
     let scale = 1.0 + given.iter().map(|(_, x)| x.abs()).fold(0.0, f64::max);
     if (w * &v).amax() > 1e-10 * scale {

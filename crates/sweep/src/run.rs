@@ -70,12 +70,15 @@ impl fmt::Display for SweepError {
 
 impl std::error::Error for SweepError {}
 
+/// Most times one simulation of a sweep is sampled at (as `simulate`'s largest grid).
+pub const MAX_SIMULATED_TIMES: usize = 1_000_001;
+
 /// Rows held in memory at once: a sweep is evaluated and written in blocks of about this many.
 const BLOCK_ROWS: usize = 1 << 20;
 
 /// Evaluates `source` on every row of `grid` on all cores, rows in grid order (α slowest, t
-/// fastest), into memory. `progress(done, total)` is called as work units finish (parameter
-/// points for a series, runs for simulations), from any thread.
+/// fastest), into memory. `progress(done, total)` is called as work units finish (rows for a
+/// series, runs for simulations), from any thread.
 pub fn sweep(source: &Source, grid: &Grid, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Vec<Row>, SweepError> {
     struct Collect(Vec<Row>);
     impl RowWriter for Collect {
@@ -87,7 +90,7 @@ pub fn sweep(source: &Source, grid: &Grid, progress: &(dyn Fn(usize, usize) + Sy
             Ok(())
         }
     }
-    let mut all = Collect(Vec::with_capacity(grid.rows()));
+    let mut all = Collect(Vec::with_capacity(grid.rows().min(BLOCK_ROWS)));
     sweep_into(source, grid, progress, &mut all)?;
     Ok(all.0)
 }
@@ -112,9 +115,6 @@ fn sweep_blocks(
     block_rows: usize,
 ) -> Result<(), SweepError> {
     grid.check().map_err(|e| SweepError::Grid(e.0))?;
-    let done = AtomicUsize::new(0);
-    let points = grid.points();
-    let (eps, times) = (grid.eps.values(), grid.t.values());
     let output = |e: std::io::Error| SweepError::Output(e.to_string());
     let row = |[alpha, beta, v0]: [f64; 3], eps: f64, t: f64, [vx, vy, theta, phi]: [f64; 4]| Row {
         alpha,
@@ -127,39 +127,56 @@ fn sweep_blocks(
         theta,
         phi,
     };
+    // Rows are read by index (point slowest, then eps, then t), so no axis, point list or block
+    // larger than `block_rows` rows is ever formed.
+    let (n_eps, n_t) = (grid.eps.len(), grid.t.len());
     match source {
         Source::Series(solution) => {
-            let total = points.len();
-            let per_point = eps.len() * times.len();
-            for batch in points.chunks((block_rows / per_point).max(1)) {
-                let blocks: Vec<Vec<Row>> = batch
-                    .par_iter()
-                    .map(|&p| {
-                        let f = solution.at(p).map_err(|message| SweepError::Domain { point: p, message })?;
-                        let mut out = Vec::with_capacity(per_point);
-                        for &e in eps {
-                            for &t in times {
-                                out.push(row(p, e, t, f(e, t)));
-                            }
-                        }
-                        progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-                        Ok(out)
+            let (total, per_point) = (grid.rows(), n_eps * n_t);
+            let mut first = 0;
+            while first < total {
+                let end = (first + block_rows.max(1)).min(total);
+                // Each point's coefficients once per block it touches.
+                let p0 = first / per_point;
+                let evaluators = (p0..=(end - 1) / per_point)
+                    .into_par_iter()
+                    .map(|i| {
+                        let p = grid.point(i);
+                        solution.at(p).map(|f| (p, f)).map_err(|message| SweepError::Domain { point: p, message })
                     })
-                    .collect::<Result<_, SweepError>>()?;
-                writer.rows(&blocks.concat()).map_err(output)?;
+                    .collect::<Result<Vec<_>, SweepError>>()?;
+                let rows: Vec<Row> = (first..end)
+                    .into_par_iter()
+                    .map(|r| {
+                        let ((p, f), j) = (&evaluators[r / per_point - p0], r % per_point);
+                        let (e, t) = (grid.eps.value(j / n_t), grid.t.value(j % n_t));
+                        row(*p, e, t, f(e, t))
+                    })
+                    .collect();
+                writer.rows(&rows).map_err(output)?;
+                progress(end, total);
+                first = end;
             }
         }
         Source::Simulation { input, options } => {
+            if n_t > MAX_SIMULATED_TIMES {
+                return Err(SweepError::Grid(format!(
+                    "t: {n_t} times per simulation is more than the {MAX_SIMULATED_TIMES} a sweep samples; use fewer"
+                )));
+            }
+            let times: Vec<f64> = grid.t.iter().collect();
             let t_end = times.iter().copied().fold(0.0, f64::max);
             if t_end <= 0.0 {
                 return Err(SweepError::Grid("a simulation needs some t > 0".into()));
             }
-            let runs: Vec<([f64; 3], f64)> = points.iter().flat_map(|&p| eps.iter().map(move |&e| (p, e))).collect();
-            let total = runs.len();
-            for batch in runs.chunks((block_rows / times.len()).max(1)) {
-                let blocks: Vec<Vec<Row>> = batch
-                    .par_iter()
-                    .map(|&(p, e)| {
+            let total = grid.point_count() * n_eps;
+            let done = AtomicUsize::new(0);
+            let per_block = (block_rows / n_t).max(1);
+            for first in (0..total).step_by(per_block) {
+                let blocks: Vec<Vec<Row>> = (first..(first + per_block).min(total))
+                    .into_par_iter()
+                    .map(|k| {
+                        let (p, e) = (grid.point(k / n_eps), grid.eps.value(k % n_eps));
                         let [a, b, v0] = p;
                         let (spec, phi0) = match *input {
                             SimulatedInput::Angle(c) => (angle_spec(c, p, e, t_end, options.clone()), c.phi0()),
@@ -170,10 +187,10 @@ fn sweep_blocks(
                         };
                         let fail = |message: String| SweepError::Simulation { run: [a, b, v0, e], message };
                         let run =
-                            simulate_samples(&spec, &[times], &mut |_| {}).map_err(|err| fail(err.to_string()))?;
+                            simulate_samples(&spec, &[&times], &mut |_| {}).map_err(|err| fail(err.to_string()))?;
                         let out = run.samples[0]
                             .iter()
-                            .zip(times)
+                            .zip(&times)
                             .map(|(s, &t)| row(p, e, t, [s.vx, s.vy, s.theta, s.phi - phi0]))
                             .collect();
                         progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
@@ -218,12 +235,18 @@ mod tests {
         let whole = sweep(&source, &grid, &|_, _| {}).unwrap();
         let mut blocks = Blocks(Vec::new(), Vec::new(), false);
         sweep_blocks(&source, &grid, &|_, _| {}, &mut blocks, 20).unwrap();
-        // 8 rows per point, 20 rows per block: 2 points (16 rows) per block, 8 points.
-        assert_eq!(blocks.0, vec![16, 16, 16, 16]);
+        // 64 rows in blocks of 20 (a point's 8 rows may straddle two blocks).
+        assert_eq!(blocks.0, vec![20, 20, 20, 4]);
         assert!(blocks.2, "finished");
         assert_eq!(blocks.1, whole);
         // Grid order: alpha slowest, t fastest.
         assert_eq!((whole[0].alpha, whole[0].beta, whole[0].eps, whole[0].t), (0.1, 0.5, 0.1, 0.0));
         assert_eq!((whole[1].t, whole[4].eps, whole[8].beta, whole[16].alpha), (1.0, 0.2, 0.7, 0.2));
+        // One point's rows larger than a block: still blocks of at most 20 rows, same rows.
+        let long = Grid { t: Axis::range(0.0, 3.0, 50).unwrap(), ..grid };
+        let mut blocks = Blocks(Vec::new(), Vec::new(), false);
+        sweep_blocks(&source, &long, &|_, _| {}, &mut blocks, 20).unwrap();
+        assert!(blocks.0.iter().all(|&n| n <= 20) && blocks.0.iter().sum::<usize>() == 800, "{:?}", blocks.0);
+        assert_eq!(blocks.1, sweep(&source, &long, &|_, _| {}).unwrap());
     }
 }

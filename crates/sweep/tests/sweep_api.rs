@@ -64,13 +64,13 @@ fn simulations_converge_to_the_series_at_their_order() {
 fn one_thread_and_all_cores_give_the_same_rows_and_progress_counts_every_unit() {
     let source = Source::Series(Solution::AngleRollerRacer);
     let g = grid(vec![0.05, 0.1, 0.2]);
-    let seen = std::sync::atomic::AtomicUsize::new(0);
-    let all = sweep(&source, &g, &|_, total| {
-        assert_eq!(total, 4);
-        seen.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let seen = std::sync::Mutex::new(Vec::new());
+    let all = sweep(&source, &g, &|done, total| {
+        assert_eq!(total, 4 * 3 * 9, "a series' progress counts rows");
+        seen.lock().unwrap().push(done);
     })
     .unwrap();
-    assert_eq!(seen.into_inner(), 4, "one call per parameter point");
+    assert_eq!(seen.into_inner().unwrap().last(), Some(&all.len()), "the last call says every row is done");
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     let one = pool.install(|| sweep(&source, &g, &|_, _| {}).unwrap());
     assert_eq!(all, one);
