@@ -186,3 +186,19 @@ fn codegen_check_reads_only_regular_files() {
     assert!(text.contains("not a regular file"), "{text}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn model_syntax_errors_give_line_and_column_not_the_line() {
+    let dir = std::env::temp_dir().join(format!("twistcar-toml-errors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let long = dir.join("long.toml");
+    let names = vec!["\"a\""; 30_000].join(",");
+    std::fs::write(&long, format!("name = \"x\"\nparameters = [{names}\n")).unwrap();
+    refused(&["reduce", "--model", long.to_str().unwrap()], 2, "line 2, column 120014: unclosed array", 5);
+    // A file that is no model: its content (here the environment) is not echoed.
+    let out = twistcar(&["reduce", "--model", "/proc/self/environ"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.starts_with("error: /proc/self/environ: line 1, column") && !err.contains("PATH="), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -150,6 +150,25 @@ fn entry_size(r: &RationalFunction) -> Result<(), String> {
     Ok(())
 }
 
+/// A TOML error as its line, column and message, the message cut to 120 characters: toml's own
+/// text quotes the whole offending line, which may be 200 KB (a long array) or a file that is
+/// no model at all (`/proc/self/environ`).
+fn toml_error(e: &toml::de::Error, text: &str) -> String {
+    let mut message: String = e.message().trim().replace('\n', " ");
+    if message.chars().count() > 120 {
+        message = message.chars().take(117).collect::<String>() + "...";
+    }
+    match e.span() {
+        Some(span) => {
+            let before = text.get(..span.start.min(text.len())).unwrap_or(text);
+            let line = before.matches('\n').count() + 1;
+            let column = before.chars().rev().take_while(|&c| c != '\n').count() + 1;
+            format!("line {line}, column {column}: {message}")
+        }
+        None => message,
+    }
+}
+
 /// `cos_<s>` and `sin_<s>` of a shape.
 pub fn trig_names(shape: &str) -> (String, String) {
     (format!("cos_{shape}"), format!("sin_{shape}"))
@@ -162,8 +181,7 @@ impl ModelFile {
         if text.len() > MAX_MODEL_FILE {
             return Err(fail(String::new(), format!("larger than {MAX_MODEL_FILE} bytes")));
         }
-        let raw: RawModel =
-            toml::from_str(text).map_err(|e| fail(String::new(), e.to_string().trim().replace('\n', " ")))?;
+        let raw: RawModel = toml::from_str(text).map_err(|e| fail(String::new(), toml_error(&e, text)))?;
         let identifier = |s: &str| {
             s.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
                 && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
