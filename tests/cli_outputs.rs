@@ -220,6 +220,13 @@ fn a_constraint_row_written_small_is_the_same_constraint() {
     let simulate = |m: &str| ok(&["simulate", "--model", m, "--t-end", "5", "--format", "json", "--at-times", "1,5"]);
     let (scaled, plain) = (simulate(model.to_str().unwrap()), simulate("sleigh-oscillator"));
     let samples = |text: &str| serde_json::from_str::<serde_json::Value>(text).unwrap()["samples"].clone();
-    assert!(samples(&plain).as_array().is_some_and(|s| s.len() == 2), "{plain}");
-    assert_eq!(samples(&scaled), samples(&plain));
+    let (scaled, plain) = (samples(&scaled), samples(&plain));
+    assert_eq!(plain.as_array().map(Vec::len), Some(2), "{plain}");
+    // The same motion up to rounding (10^-12 is no power of two, so the row is scaled inexactly).
+    for (s, p) in scaled.as_array().unwrap().iter().zip(plain.as_array().unwrap()) {
+        for (key, value) in p.as_object().unwrap() {
+            let (a, b) = (s[key].as_f64().unwrap(), value.as_f64().unwrap());
+            assert!((a - b).abs() <= 1e-12 + 1e-9 * b.abs(), "{key}: {a} vs {b}");
+        }
+    }
 }

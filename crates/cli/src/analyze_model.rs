@@ -4,7 +4,6 @@
 
 use crate::expand_cmd::{angle_expansion_of, general_expansion, Phi0, TableFormat};
 use crate::model_arg::{load_model, reduced};
-use crate::point::parse_point;
 use crate::CliError;
 use std::collections::HashMap;
 use twistcar_algebra::{rational_function_latex, PoissonKey, Rational, RationalFunction, Trig};
@@ -34,7 +33,7 @@ pub(crate) fn analyze_model(
     let paper = model.to_body_frame().is_ok();
     let speed = if paper { twistcar_perturb::V0 } else { twistcar_perturb::VX0 };
     let names: Vec<&str> = model.parameters.iter().map(String::as_str).chain([speed]).collect();
-    let at = at_text.map(|t| parse_point("at", t, &names)).transpose()?;
+    let at = at_text.map(|t| crate::point::model_point("at", t, &names, &model)).transpose()?;
     let order = order.max(2);
     let mut text = format!(
         "# {}: mean motion under {} = {{0, pi}} + eps*sin(t), by order (from {})\n",

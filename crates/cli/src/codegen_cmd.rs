@@ -199,7 +199,7 @@ fn model_module(
     if let Some(a) = &args.at {
         let symbolic = (operating_angle == ExpandAngle::Symbolic).then_some(twistcar_perturb::HALF_ANGLE_TANGENT);
         let names: Vec<&str> = file.parameters.iter().map(String::as_str).chain([speed]).chain(symbolic).collect();
-        source.point = crate::point::parse_point("at", a, &names)?;
+        source.point = crate::point::model_point("at", a, &names, &file)?;
     }
     if source.paper_form() && source.full && !torque {
         return Err(CliError::usage(format!(

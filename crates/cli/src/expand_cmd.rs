@@ -668,9 +668,9 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
     let at = match (&args.at, &model) {
         (None, _) => None,
         (Some(a), None) => Some(twistcar_point(a, &["alpha", "beta", twistcar_perturb::V0])?),
-        (Some(a), Some(_)) => {
+        (Some(a), Some(m)) => {
             let names: Vec<&str> = point_names.iter().map(String::as_str).collect();
-            Some(parse_point("at", a, &names)?)
+            Some(crate::point::model_point("at", a, &names, m)?)
         }
     };
     if let Some(m) = general {

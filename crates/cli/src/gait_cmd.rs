@@ -3,7 +3,6 @@
 //! phase, and a symmetric eigenproblem (numeric).
 
 use crate::expand_cmd::{InputKind, Phi0};
-use crate::point::parse_point;
 use crate::CliError;
 use clap::{Args, ValueEnum};
 use std::collections::HashMap;
@@ -81,7 +80,7 @@ fn point(model: &twistcar_model::ModelFile, at: Option<&str>) -> Result<HashMap<
     p.insert(twistcar_perturb::VX0.to_string(), rational(0, 1));
     if let Some(text) = at {
         let names: Vec<&str> = model.parameters.iter().map(String::as_str).chain([twistcar_perturb::VX0]).collect();
-        p.extend(parse_point("at", text, &names)?);
+        p.extend(crate::point::model_point("at", text, &names, model)?);
     }
     if let Some(missing) = model.parameters.iter().find(|n| !p.contains_key(*n)) {
         return Err(CliError::usage(format!(

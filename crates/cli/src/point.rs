@@ -40,6 +40,18 @@ fn expression(flag: &str, name: &str, value: &str) -> Result<RationalFunction, C
     })
 }
 
+/// [`parse_point`] for a model: the values must also lie in the model's `[domains]`.
+pub(crate) fn model_point(
+    flag: &str,
+    text: &str,
+    allowed: &[&str],
+    model: &twistcar_model::ModelFile,
+) -> Result<HashMap<String, Rational>, CliError> {
+    let point = parse_point(flag, text, allowed)?;
+    twistcar_model::check_point(&model.domains, &point).map_err(|e| CliError::usage(format!("--{flag}: {e}")))?;
+    Ok(point)
+}
+
 /// Parses `name=p/q,name=p/q` into exact values; `allowed` lists the names the command knows
 /// (with what they are, for the message).
 pub(crate) fn parse_point(flag: &str, text: &str, allowed: &[&str]) -> Result<HashMap<String, Rational>, CliError> {

@@ -66,7 +66,7 @@ fn parameters(model: &twistcar_model::ModelFile, text: Option<&str>) -> Result<H
     let names: Vec<&str> = model.parameters.iter().map(String::as_str).collect();
     let mut values: HashMap<String, Rational> = model.defaults.clone().into_iter().collect();
     if let Some(t) = text {
-        values.extend(parse_point("param", t, &names)?);
+        values.extend(crate::point::model_point("param", t, &names, model)?);
     }
     if let Some(missing) = names.iter().find(|n| !values.contains_key(**n)) {
         return Err(CliError::usage(format!(

@@ -304,7 +304,7 @@ fn model_points(
             Ok(ModelPoint { values: out })
         };
     match text {
-        Some(t) => t.split(';').map(|p| ordered(crate::point::parse_point("at", p, &names)?)).collect(),
+        Some(t) => t.split(';').map(|p| ordered(crate::point::model_point("at", p, &names, model)?)).collect(),
         None => {
             // The paper's reduction: two speeds. The general one: from rest (where a sleigh's base
             // motion is neutral), at the defaults and at the defaults scaled by 3/2.

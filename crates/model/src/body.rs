@@ -67,12 +67,7 @@ impl BodyFrameModel {
     /// Checks the given parameter values against the model's domains (names without a domain,
     /// and names the model does not have, are the caller's business).
     pub fn check_parameters(&self, point: &HashMap<String, Rational>) -> Result<(), String> {
-        for d in &self.domains {
-            if let Some(q) = point.get(&d.name) {
-                d.check(q)?;
-            }
-        }
-        Ok(())
+        crate::domain::check_point(&self.domains, point)
     }
 
     /// Checks that the data use only the declared names.

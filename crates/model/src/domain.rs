@@ -35,10 +35,145 @@ impl ParameterDomain {
     }
 }
 
+impl ParameterDomain {
+    /// Reads a model file's `[domains]` entry for `name`: `"0 < alpha < 1"`, `"0 < beta <= 1"`,
+    /// `"alpha > 0"`, `"mu >= 0"`, `"x < 2"` (bounds are rational numbers, `1/2` or `0.5`).
+    pub fn parse(name: &str, text: &str) -> Result<Self, String> {
+        let bound = |s: &str| -> Result<Rational, String> {
+            let s = s.trim();
+            let v = twistcar_algebra::parse_expr(s)
+                .ok()
+                .and_then(|e| e.to_rational_function(&twistcar_algebra::Limits::default()).ok())
+                .and_then(|r| r.as_constant());
+            v.ok_or_else(|| format!("'{}' is not a number", short(s)))
+        };
+        // Split "a < name <= b" into its parts at each comparison.
+        let mut parts: Vec<(String, &str)> = Vec::new();
+        let mut rest = text;
+        let mut op = "";
+        while let Some(i) = rest.find(['<', '>']) {
+            let closed = rest[i + 1..].starts_with('=');
+            parts.push((rest[..i].trim().to_string(), op));
+            op = match (&rest[i..i + 1], closed) {
+                ("<", false) => "<",
+                ("<", true) => "<=",
+                (">", false) => ">",
+                _ => ">=",
+            };
+            rest = &rest[i + if closed { 2 } else { 1 }..];
+        }
+        parts.push((rest.trim().to_string(), op));
+        let wrong = || {
+            format!("'{}': write the interval as 'LOW < {name} < HIGH', '{name} > LOW' or '{name} < HIGH' (<= and >= for closed ends)", short(text))
+        };
+        let mut domain =
+            Self { name: name.to_string(), lower: None, upper: None, meaning: "as the model file states".into() };
+        match parts.as_slice() {
+            [(l, ""), (n, o1), (u, o2)] if n == name && o1.starts_with('<') && o2.starts_with('<') => {
+                domain.lower = Some((bound(l)?, *o1 == "<="));
+                domain.upper = Some((bound(u)?, *o2 == "<="));
+            }
+            [(n, ""), (b, o)] if n == name => match *o {
+                ">" | ">=" => domain.lower = Some((bound(b)?, *o == ">=")),
+                _ => domain.upper = Some((bound(b)?, *o == "<=")),
+            },
+            [(b, ""), (n, o)] if n == name => match *o {
+                "<" | "<=" => domain.lower = Some((bound(b)?, *o == "<=")),
+                _ => domain.upper = Some((bound(b)?, *o == ">=")),
+            },
+            _ => return Err(wrong()),
+        }
+        if let (Some((l, lc)), Some((u, uc))) = (&domain.lower, &domain.upper) {
+            if l > u || (l == u && !(*lc && *uc)) {
+                return Err(format!("'{}' holds no value", short(text)));
+            }
+        }
+        Ok(domain)
+    }
+
+    /// Sample values inside the domain, for sign checks over it: five interior points of a
+    /// bounded interval, five at growing distances from the one end of a half-line, six on both
+    /// sides of 0 for the whole line.
+    pub fn samples(&self) -> Vec<Rational> {
+        let q = |n: i64, d: i64| twistcar_algebra::rational(n, d);
+        let steps = [q(1, 10), q(3, 10), q(1, 1), q(3, 1), q(10, 1)];
+        match (&self.lower, &self.upper) {
+            (Some((l, _)), Some((u, _))) => (1..=9).step_by(2).map(|k| l + (u - l) * q(k, 10)).collect(),
+            (Some((l, _)), None) => steps.iter().map(|s| l + s).collect(),
+            (None, Some((u, _))) => steps.iter().map(|s| u - s).collect(),
+            (None, None) => [q(-10, 1), q(-1, 1), q(-1, 10), q(1, 10), q(1, 1), q(10, 1)].to_vec(),
+        }
+    }
+}
+
+/// Checks the values a point gives against the domains (names without a domain, and names
+/// that are no parameter, are the caller's business).
+pub fn check_point(
+    domains: &[ParameterDomain],
+    point: &std::collections::HashMap<String, Rational>,
+) -> Result<(), String> {
+    for d in domains {
+        if let Some(q) = point.get(&d.name) {
+            d.check(q)?;
+        }
+    }
+    Ok(())
+}
+
+/// At most 60 characters of an input, for messages.
+fn short(text: &str) -> String {
+    if text.chars().count() > 60 {
+        text.chars().take(57).collect::<String>() + "..."
+    } else {
+        text.to_string()
+    }
+}
+
 impl fmt::Display for ParameterDomain {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let l = self.lower.as_ref().map(|(l, c)| format!("{l} {} ", if *c { "<=" } else { "<" }));
         let u = self.upper.as_ref().map(|(u, c)| format!(" {} {u}", if *c { "<=" } else { "<" }));
         write!(f, "{}{}{}", l.unwrap_or_default(), self.name, u.unwrap_or_default())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ParameterDomain;
+    use twistcar_algebra::rational;
+
+    #[test]
+    fn intervals_read_as_written_and_print_back() {
+        for (text, printed) in [
+            ("0 < alpha < 1", "0 < alpha < 1"),
+            ("0<alpha<=1", "0 < alpha <= 1"),
+            ("alpha > 0", "0 < alpha"),
+            ("alpha >= 1/2", "1/2 <= alpha"),
+            ("alpha < 2", "alpha < 2"),
+            ("0.5 <= alpha", "1/2 <= alpha"),
+        ] {
+            let d = ParameterDomain::parse("alpha", text).unwrap();
+            assert_eq!(d.to_string(), printed, "{text}");
+            assert_eq!(ParameterDomain::parse("alpha", &d.to_string()).unwrap(), d, "{text}");
+        }
+        let d = ParameterDomain::parse("beta", "0 < beta <= 1").unwrap();
+        assert!(d.contains(&rational(1, 1)) && !d.contains(&rational(0, 1)) && !d.contains(&rational(3, 2)));
+        assert_eq!(d.samples(), [1, 3, 5, 7, 9].map(|k| rational(k, 10)));
+        assert!(ParameterDomain::parse("m", "m > 0").unwrap().samples().iter().all(|v| v > &rational(0, 1)));
+    }
+
+    #[test]
+    fn what_is_no_interval_is_refused() {
+        for (text, says) in [
+            ("0 < beta < 1", "write the interval"),
+            ("alpha", "write the interval"),
+            ("1 < alpha < 0", "holds no value"),
+            ("1 < alpha <= 1", "holds no value"),
+            ("x < alpha < 1", "'x' is not a number"),
+            ("0 < alpha > 1", "write the interval"),
+        ] {
+            let e = ParameterDomain::parse("alpha", text).unwrap_err();
+            assert!(e.contains(says), "{text}: {e}");
+        }
     }
 }

@@ -29,6 +29,8 @@ struct RawModel {
     velocity_terms: Option<Vec<String>>,
     #[serde(default)]
     defaults: BTreeMap<String, String>,
+    #[serde(default)]
+    domains: BTreeMap<String, String>,
 }
 
 /// A loaded, checked model: M(s), W(s), D(s) and optionally B(s, v) as exact rational functions
@@ -53,6 +55,10 @@ pub struct ModelFile {
     pub velocity_terms: Option<Vec<RationalFunction>>,
     /// Values for `simulate`.
     pub defaults: BTreeMap<String, Rational>,
+    /// Where parameters make physical sense (`[domains]`, in the order of `parameters`): points
+    /// outside are refused, and sign verdicts (stability) sample inside. A parameter the table
+    /// leaves out is taken as positive by the verdicts and is not checked.
+    pub domains: Vec<crate::ParameterDomain>,
     /// The entries as written (parsed, not simplified), for numerical evaluation that shares
     /// nothing with the symbolic reduction but the parser.
     pub written: WrittenEntries,
@@ -298,6 +304,24 @@ impl ModelFile {
                 expr(text, place.clone(), &[])?.as_constant().ok_or_else(|| fail(place, "must be a number".into()))?;
             defaults.insert(name.clone(), q);
         }
+        for name in raw.domains.keys() {
+            if !raw.parameters.contains(name) {
+                return Err(fail(format!("domains.{name}"), format!("'{name}' is not a declared parameter")));
+            }
+        }
+        let domains = raw
+            .parameters
+            .iter()
+            .filter_map(|name| raw.domains.get(name).map(|text| (name, text)))
+            .map(|(name, text)| {
+                crate::ParameterDomain::parse(name, text).map_err(|m| fail(format!("domains.{name}"), m))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        for d in &domains {
+            if let Some(q) = defaults.get(&d.name) {
+                d.check(q).map_err(|m| fail(format!("defaults.{}", d.name), m))?;
+            }
+        }
         // Every entry parsed above, so these parses succeed; errors are mapped all the same.
         let parsed = |key: &str, rows: &[Vec<String>]| -> Result<Vec<Vec<Expr>>, ModelFileError> {
             rows.iter()
@@ -331,6 +355,7 @@ impl ModelFile {
             damping,
             velocity_terms,
             defaults,
+            domains,
         };
         model.check_generic_rank().map_err(|m| fail("constraints".into(), m))?;
         Ok(model)
@@ -483,7 +508,7 @@ impl ModelFile {
             mass: [row4(&self.mass[0])?, row4(&self.mass[1])?, row4(&self.mass[2])?, row4(&self.mass[3])?],
             velocity_terms: row4(&b)?,
             forcing: [zero.clone(), zero.clone(), zero, ShapeFunction::poly(Polynomial::one())],
-            domains: Vec::new(),
+            domains: self.domains.clone(),
         })
     }
 }

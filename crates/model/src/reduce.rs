@@ -21,6 +21,10 @@ pub const PHIDDOT: &str = "phiddot";
 pub struct ReducedEquations {
     /// The model reduced.
     pub model_name: String,
+    /// The model's parameter names.
+    pub parameters: Vec<String>,
+    /// Where the parameters make physical sense (the model's; sign verdicts sample inside).
+    pub domains: Vec<crate::ParameterDomain>,
     /// det of the 6×6 matrix of (7), reduced mod s² + c² = 1.
     pub determinant: ShapeFunction,
     /// w_v: the permissible direction with φ̇ = 0.
@@ -66,6 +70,8 @@ impl ReducedEquations {
         };
         Ok(Self {
             model_name: self.model_name.clone(),
+            parameters: self.parameters.clone(),
+            domains: self.domains.clone(),
             determinant: f(&self.determinant)?,
             w_v: four(&self.w_v)?,
             w_u: four(&self.w_u)?,
@@ -226,6 +232,8 @@ pub fn reduce(model: &BodyFrameModel) -> Result<ReducedEquations, ReductionError
     let big_g = f_u.mul(&u_of).mul(&u_of).add(&ratio.mul(&udot_of.sub(&g_u.mul(&u_of).mul(&u_of))));
     Ok(ReducedEquations {
         model_name: model.name.clone(),
+        parameters: model.parameters.clone(),
+        domains: model.domains.clone(),
         determinant: det,
         w_v,
         w_u,

@@ -24,22 +24,28 @@ pub struct VehicleMatrices {
 }
 
 impl VehicleMatrices {
-    /// The same constraints with each row of W (and of its shape derivatives) divided by the
-    /// row's largest entry at this shape: W v = 0 is unchanged, but rank decisions, the solve and
-    /// the residual no longer depend on how a row was scaled (a row written as 10⁻¹² × (0, 1, 0, 0)
-    /// is as good a constraint as (0, 1, 0, 0)). A zero row is left as it is.
+    /// The same constraints with each row of W (and of its shape derivatives) scaled by the
+    /// power of two that brings the row's largest entry at this shape near 1: W v = 0 is
+    /// unchanged, but rank decisions, the solve and the residual no longer depend on how a row
+    /// was scaled (a row written as 10⁻¹² × (0, 1, 0, 0) is as good a constraint as (0, 1, 0, 0)).
+    /// Powers of two scale exactly; rows whose largest entry lies within 2^±8 of 1 and zero rows
+    /// are left as written (rescaling them would change only the rounding of every result).
     pub fn equilibrated(mut self) -> Self {
         for r in 0..self.constraints.nrows() {
-            let largest = self.constraints.row(r).amax();
-            if largest > 0.0 && largest.is_finite() {
-                self.constraints.row_mut(r).unscale_mut(largest);
-                for d in &mut self.constraint_derivatives {
-                    d.row_mut(r).unscale_mut(largest);
-                }
+            let Some(scale) = row_scale(self.constraints.row(r).amax()) else { continue };
+            self.constraints.row_mut(r).scale_mut(scale);
+            for d in &mut self.constraint_derivatives {
+                d.row_mut(r).scale_mut(scale);
             }
         }
         self
     }
+}
+
+/// The power of two a constraint row with largest entry `largest` is multiplied by, if any.
+fn row_scale(largest: f64) -> Option<f64> {
+    let exponent = largest.log2().round();
+    (largest > 0.0 && largest.is_finite() && exponent.abs() > 8.0).then(|| (-exponent).exp2())
 }
 
 /// A vehicle the simulator is handed as matrices (as an ODE solver is handed a right-hand side).
@@ -216,9 +222,7 @@ pub fn constraint_residual(m: &VehicleMatrices, v: &DVector<f64>) -> f64 {
     let mut worst = 0.0f64;
     for r in 0..m.constraints.nrows() {
         let row = m.constraints.row(r);
-        let largest = row.amax();
-        let scale = if largest > 0.0 && largest.is_finite() { largest } else { 1.0 };
-        worst = worst.max((row * v)[0].abs() / scale);
+        worst = worst.max((row * v)[0].abs() * row_scale(row.amax()).unwrap_or(1.0));
     }
     worst
 }

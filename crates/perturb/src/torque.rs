@@ -15,7 +15,7 @@ use twistcar_algebra::{
     rational, AlgebraError, EpsSeries, FactoredFraction, PoissonKey, PoissonSeries, Polynomial, Rational,
     RationalFunction, Ring, Trig,
 };
-use twistcar_model::{ReducedEquations, ShapeFunction};
+use twistcar_model::{ParameterDomain, ReducedEquations, ShapeFunction};
 
 /// Why the torque expansion cannot be computed.
 #[derive(Clone, Debug, PartialEq)]
@@ -237,37 +237,53 @@ pub fn linearize(reduced: &ReducedEquations, configuration: Configuration) -> Re
     }
     let half = rational(1, 2);
     let eigenvalues = [trace.add(&root).scale(&half), trace.sub(&root).scale(&half)];
-    let eigenvalue_signs = [domain_sign(&eigenvalues[0]), domain_sign(&eigenvalues[1])];
+    let eigenvalue_signs =
+        [domain_sign(&eigenvalues[0], &reduced.domains), domain_sign(&eigenvalues[1], &reduced.domains)];
     Ok(Linearization { configuration, matrix, forcing, eigenvalues, eigenvalue_signs, v0 })
 }
 
-/// Sign of a rational function on 0 < α < 1, β > 0, v0 > 0 from its factors' signs on a grid;
-/// 0 when some factor changes sign there.
-fn domain_sign(f: &RationalFunction) -> i32 {
-    let grid = [rational(1, 10), rational(3, 10), rational(1, 2), rational(7, 10), rational(9, 10)];
-    let speeds = [rational(1, 10), rational(1, 1), rational(10, 1)];
+/// Sign of a rational function over the model's parameter domains and v0 > 0, from its values
+/// at sample points of each variable it uses ([`ParameterDomain::samples`]; a parameter with no
+/// domain is sampled as positive, v0 at 1/10, 1, 10); 0 when it vanishes or changes sign there.
+fn domain_sign(f: &RationalFunction, domains: &[ParameterDomain]) -> i32 {
+    let positive = ParameterDomain {
+        name: String::new(),
+        lower: Some((rational(0, 1), false)),
+        upper: None,
+        meaning: String::new(),
+    };
+    let axes: Vec<(String, Vec<Rational>)> = f
+        .variables()
+        .into_iter()
+        .map(|name| {
+            let samples = if name == V0 {
+                vec![rational(1, 10), rational(1, 1), rational(10, 1)]
+            } else {
+                domains.iter().find(|d| d.name == name).unwrap_or(&positive).samples()
+            };
+            (name, samples)
+        })
+        .collect();
+    let count: usize = axes.iter().map(|(_, s)| s.len()).product();
     let mut sign = 0;
-    for a in &grid {
-        for b in grid.iter().chain([rational(3, 1)].iter()) {
-            for s in &speeds {
-                let point: HashMap<String, Rational> =
-                    [("alpha".to_string(), a.clone()), ("beta".to_string(), b.clone()), (V0.to_string(), s.clone())]
-                        .into_iter()
-                        .collect();
-                let Ok(value) = f.eval_rational(&point) else { return 0 };
-                let here = if value > rational(0, 1) {
-                    1
-                } else if value < rational(0, 1) {
-                    -1
-                } else {
-                    0
-                };
-                if here == 0 || (sign != 0 && here != sign) {
-                    return 0;
-                }
-                sign = here;
-            }
+    for mut index in 0..count {
+        let mut point: HashMap<String, Rational> = HashMap::new();
+        for (name, samples) in &axes {
+            point.insert(name.clone(), samples[index % samples.len()].clone());
+            index /= samples.len();
         }
+        let Ok(value) = f.eval_rational(&point) else { return 0 };
+        let here = if value > rational(0, 1) {
+            1
+        } else if value < rational(0, 1) {
+            -1
+        } else {
+            0
+        };
+        if here == 0 || (sign != 0 && here != sign) {
+            return 0;
+        }
+        sign = here;
     }
     sign
 }
@@ -291,7 +307,7 @@ pub fn expand_torque(
     Ok(TorqueExpansion { configuration, mode, order, linearization, phi, v, u, theta, vx, vy, tau })
 }
 
-/// The expansion at one parameter point (α, β, v0 all given): the same series as
+/// The expansion at one parameter point (every parameter of the model and v0 given): the same series as
 /// [`expand_torque`] evaluated there, computed with exact constants instead of rational
 /// functions, so orders that take minutes symbolically take milliseconds (what `verify` needs).
 /// The linearization keeps the symbolic eigenvalue signs.
@@ -303,7 +319,7 @@ pub fn expand_torque_at(
     point: &HashMap<String, Rational>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<TorqueExpansion, ExpansionError> {
-    for name in ["alpha", "beta", V0] {
+    for name in reduced.parameters.iter().map(String::as_str).chain([V0]) {
         if !point.contains_key(name) {
             return Err(ExpansionError::Unsupported(format!("expand_torque_at needs a value for {name}")));
         }
