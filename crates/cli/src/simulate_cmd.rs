@@ -144,6 +144,7 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
     pub(crate) dt: f64,
     /// Write to this file instead of stdout.
+    /// A regular file there is replaced only when the output is complete (a failed or interrupted run leaves it as it was); a device or pipe (/dev/null, a FIFO) is written in place; a file the command reads (its model, a gait file) is refused.
     #[arg(long, short)]
     pub(crate) out: Option<PathBuf>,
 }

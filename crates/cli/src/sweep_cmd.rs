@@ -69,7 +69,8 @@ pub struct SweepArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = SweepFormat::Csv)]
     format: SweepFormat,
-    /// Write to this file (atomically) instead of standard output.
+    /// Write to this file instead of standard output.
+    /// A regular file there is replaced only when the output is complete (a failed or interrupted run leaves it as it was); a device or pipe (/dev/null, a FIFO) is written in place; a file the command reads (its model, a gait file) is refused.
     #[arg(long)]
     out: Option<PathBuf>,
 }

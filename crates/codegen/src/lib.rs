@@ -14,7 +14,8 @@
 //! distinct rate. Output is deterministic: the same expansion gives the same bytes.
 //!
 //! It owns: the language-neutral module form ([`Module`]), the emitters, the set of modules
-//! checked into `crates/solutions` ([`solutions`]), atomic writes and the drift check. It must
+//! checked into `crates/solutions` ([`solutions`]), its writes (through `twistcar-files`, files
+//! whose content is unchanged left untouched) and the drift check. It must
 //! not know the mechanics (it receives expansions) or how results are verified.
 //!
 //! ```
