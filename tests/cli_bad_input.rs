@@ -202,3 +202,21 @@ fn model_syntax_errors_give_line_and_column_not_the_line() {
     assert!(err.starts_with("error: /proc/self/environ: line 1, column") && !err.contains("PATH="), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_gait_file_error_names_the_file_and_line() {
+    let dir = std::env::temp_dir().join(format!("twistcar-gait-file-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("gaits.txt");
+    std::fs::write(&file, "psi = sin(t)\n# a comment\n\nphi = cos(t) +\n").unwrap();
+    let at = format!("@{}", file.display());
+    refused(
+        &["expand", "--model", "snakeboard", "--gait", &at, "--order", "2"],
+        2,
+        &format!("--gait: {}:4: expected", file.display()),
+        5,
+    );
+    std::fs::write(&file, "psi = sin(t)\npsi = cos(t)\n").unwrap();
+    refused(&["expand", "--model", "snakeboard", "--gait", &at, "--order", "2"], 2, ":2: two gaits for psi", 5);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

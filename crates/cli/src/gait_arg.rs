@@ -27,33 +27,35 @@ fn parse_waveforms(
     shapes: &[String],
     twice: &dyn Fn(&str) -> String,
 ) -> Result<Vec<Gait>, CliError> {
-    let mut lines: Vec<String> = Vec::new();
+    // Each waveform with where it came from: a file's path and line, for its errors.
+    let mut lines: Vec<(String, Option<String>)> = Vec::new();
     for text in texts {
         match text.trim().strip_prefix('@') {
             Some(path) => {
                 let content = twistcar_files::read_input(std::path::Path::new(path), MAX_WAVEFORM_FILE)
                     .map_err(|e| CliError::usage(format!("--{flag} @{path}: cannot read {e}")))?;
                 let before = lines.len();
-                lines.extend(
-                    content
-                        .lines()
-                        .map(|l| l.split('#').next().unwrap_or("").trim().to_string())
-                        .filter(|l| !l.is_empty()),
-                );
+                for (k, l) in content.lines().enumerate() {
+                    let l = l.split('#').next().unwrap_or("").trim();
+                    if !l.is_empty() {
+                        lines.push((l.to_string(), Some(format!("{path}:{}", k + 1))));
+                    }
+                }
                 if lines.len() == before {
                     return Err(CliError::usage(format!(
                         "--{flag} @{path}: the file holds no {flag} (one 'SHAPE = G(t)' per line)"
                     )));
                 }
             }
-            None => lines.push(text.clone()),
+            None => lines.push((text.clone(), None)),
         }
     }
     let mut out: Vec<Gait> = Vec::new();
-    for line in &lines {
-        let g = Gait::parse(line, shapes).map_err(|e| CliError::usage(format!("--{flag}: {e}")))?;
+    for (line, place) in &lines {
+        let at = place.as_ref().map_or(String::new(), |p| format!(" {p}:"));
+        let g = Gait::parse(line, shapes).map_err(|e| CliError::usage(format!("--{flag}:{at} {e}")))?;
         if out.iter().any(|h| h.shape == g.shape) {
-            return Err(CliError::usage(format!("--{flag}: {}: give one per shape", twice(&g.shape))));
+            return Err(CliError::usage(format!("--{flag}:{at} {}: give one per shape", twice(&g.shape))));
         }
         out.push(g);
     }
