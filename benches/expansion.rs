@@ -26,5 +26,37 @@ fn expansion(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, expansion);
+/// One vehicle at a parameter point, the usual case (issue 32): the route `expand --at` took for
+/// the built-in twistcar until the fourteenth session (the symbolic series, then every
+/// coefficient evaluated at the point) against the one every model takes now (the reduction at
+/// the parameters, then the expansion in exact constants and v0), in the same run.
+fn at_a_point(c: &mut Criterion) {
+    use std::collections::HashMap;
+    use twistcar::algebra::rational;
+    let r = reduce(&BodyFrameModel::twistcar()).unwrap();
+    let params: HashMap<String, _> =
+        [("alpha", rational(3, 11)), ("beta", rational(5, 13))].into_iter().map(|(n, q)| (n.to_string(), q)).collect();
+    let mut point = params.clone();
+    point.insert("v0".into(), rational(7, 4));
+    let mut g = c.benchmark_group("angle_at_point");
+    g.sample_size(10);
+    for n in [12usize, 24] {
+        g.bench_function(format!("baseline_symbolic_then_evaluated_order{n}"), |b| {
+            b.iter(|| {
+                let e = expand_angle(&r, Configuration::Twistcar, n, &mut |_, _| {}).unwrap();
+                black_box(twistcar::perturb::at_point(&e.vx, &point).unwrap())
+            })
+        });
+        g.bench_function(format!("reduced_at_the_parameters_order{n}"), |b| {
+            b.iter(|| {
+                let at = r.at_parameters(&params).unwrap();
+                let e = expand_angle(&at, Configuration::Twistcar, n, &mut |_, _| {}).unwrap();
+                black_box(twistcar::perturb::at_point(&e.vx, &point).unwrap())
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, expansion, at_a_point);
 criterion_main!(benches);

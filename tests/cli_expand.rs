@@ -1,7 +1,7 @@
 //! End-to-end: `twistcar reduce`, `expand` and `verify`.
 
 mod common;
-use common::{json, twistcar as run};
+use common::{json, ok, twistcar as run};
 
 #[test]
 fn reduce_prints_the_derived_table() {
@@ -223,4 +223,25 @@ fn verify_torque_steady_starts_on_the_steady_solution_and_converges_at_the_predi
     assert_eq!(out.status.code(), Some(2), "--mode without --input torque is a usage error");
     let out = run(&["verify", "--input", "torque", "--mode", "steady", "--orders", "0"]);
     assert_eq!(out.status.code(), Some(2));
+}
+
+/// The default vehicle is the shipped `models/twistcar.toml` (issue 30): `expand` without
+/// `--model` and with `--model twistcar` give the same bytes, at a point (where the parameters
+/// are substituted before expanding: issue 32's at-a-point path), symbolically, at a partial point.
+#[test]
+fn the_default_vehicle_is_the_shipped_twistcar_file() {
+    for args in [
+        vec!["expand", "--order", "6", "--at", "alpha=3/11,beta=5/13,v0=7/4", "--format", "json"],
+        vec!["expand", "--phi0", "pi", "--order", "4", "--format", "latex"],
+        vec!["expand", "--input", "torque", "--order", "3", "--at", "alpha=1/5,beta=1/2,v0=3"],
+        vec!["expand", "--order", "3", "--at", "alpha=1/5,beta=1/2"],
+    ] {
+        let default = ok(&args);
+        let mut with_model = args.clone();
+        with_model.extend(["--model", "twistcar"]);
+        assert_eq!(default, ok(&with_model), "{args:?}");
+    }
+    // A partial point leaves the rest symbolic: v0 here.
+    let partial = ok(&["expand", "--order", "3", "--at", "alpha=1/5,beta=1/2"]);
+    assert!(partial.contains("v[0] = v0") && !partial.contains("alpha"), "{partial}");
 }

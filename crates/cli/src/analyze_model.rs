@@ -45,7 +45,7 @@ pub(crate) fn analyze_model(
     let mut configs = Vec::new();
     for phi0 in [Phi0::ZERO, Phi0::PI] {
         let vx: Series = if paper {
-            angle_expansion_of(&reduced(&model)?, phi0, order)?.vx
+            angle_expansion_of(&reduced(&model)?, phi0, order, false)?.vx
         } else {
             general_expansion(
                 &model,

@@ -1,6 +1,6 @@
 //! `twistcar reduce` and `twistcar expand`.
 
-use crate::point::{parse_initial, parse_point};
+use crate::point::parse_initial;
 use crate::progress::Progress;
 use crate::CliError;
 use clap::{Args, ValueEnum};
@@ -9,7 +9,7 @@ use std::io::Write;
 use twistcar_algebra::{
     map_on_all_cores, rational_function_latex, EpsSeries, PoissonSeries, Rate, Rational, RationalFunction, Ring,
 };
-use twistcar_model::{reduce, table_json, table_latex, table_markdown, table_text, BodyFrameModel, ReducedEquations};
+use twistcar_model::{table_json, table_latex, table_markdown, table_text, ReducedEquations};
 use twistcar_perturb::{
     at_point, expand_angle, expand_torque, series_latex, series_terms, series_text, AngleExpansion, Configuration,
     Drive, InitialValues, Linearization, OperatingAngle, Series, TorqueExpansion, TorqueMode,
@@ -161,15 +161,15 @@ fn write(out: &mut dyn Write, text: &str) -> Result<(), CliError> {
     out.write_all(text.as_bytes()).map_err(|e| CliError::failed(e.to_string()))
 }
 
-/// `--at` for the twistcar's commands: the names it knows, each value inside the model's domain.
+/// `--at` for the commands that take the default vehicle only: the names it knows, each value
+/// inside the shipped twistcar file's `[domains]`.
 pub(crate) fn twistcar_point(text: &str, names: &[&str]) -> Result<HashMap<String, Rational>, CliError> {
-    let point = parse_point("at", text, names)?;
-    BodyFrameModel::twistcar().check_parameters(&point).map_err(|e| CliError::usage(format!("--at: {e}")))?;
-    Ok(point)
+    crate::point::model_point("at", text, names, &crate::model_arg::load_model("twistcar")?)
 }
 
+/// The default vehicle's reduction: the shipped `models/twistcar.toml`, reduced.
 pub(crate) fn reduced_twistcar() -> Result<ReducedEquations, CliError> {
-    reduce(&BodyFrameModel::twistcar()).map_err(|e| CliError::failed(e.to_string()))
+    crate::model_arg::reduced(&crate::model_arg::load_model("twistcar")?)
 }
 
 /// `twistcar reduce`.
@@ -237,6 +237,8 @@ pub(crate) fn configuration(p: Phi0, what: &str) -> Result<Configuration, CliErr
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub(crate) enum ExpansionKind {
     Angle,
+    /// The angle input with every parameter given (exact constants; v0 may stay symbolic).
+    AngleAtParameters,
     TorqueSteady,
     TorqueFull,
     /// The symbolic full torque series as generated code.
@@ -259,6 +261,11 @@ fn order_limits(kind: ExpansionKind) -> (usize, usize, &'static str) {
     match kind {
         ExpansionKind::Angle => {
             (40, 24, "order 24 takes about 2 s to expand and print, order 30 about 7 s, order 40 about 45 s")
+        }
+        // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (fourteenth session): order 24 0.3 s,
+        // 30 1.0 s, 36 1.7 s, 40 2.3-2.6 s end to end.
+        ExpansionKind::AngleAtParameters => {
+            (40, 32, "at a parameter point order 32 takes about 1 s to expand and print, order 40 about 2.5 s")
         }
         ExpansionKind::TorqueSteady => (
             8,
@@ -441,12 +448,19 @@ pub(crate) enum GeneralMotion<'a> {
 
 /// Computes the twistcar's angle expansion with progress on a terminal.
 pub(crate) fn angle_expansion(phi0: Phi0, order: usize) -> Result<AngleExpansion, CliError> {
-    angle_expansion_of(&reduced_twistcar()?, phi0, order)
+    angle_expansion_of(&reduced_twistcar()?, phi0, order, false)
 }
 
 /// Computes the angle expansion of any reduced model with progress on a terminal.
-pub(crate) fn angle_expansion_of(r: &ReducedEquations, phi0: Phi0, order: usize) -> Result<AngleExpansion, CliError> {
-    check_order(ExpansionKind::Angle, order)?;
+/// `at_parameters`: `r` has every parameter given (the order's limits and notes are those of a
+/// point).
+pub(crate) fn angle_expansion_of(
+    r: &ReducedEquations,
+    phi0: Phi0,
+    order: usize,
+    at_parameters: bool,
+) -> Result<AngleExpansion, CliError> {
+    check_order(if at_parameters { ExpansionKind::AngleAtParameters } else { ExpansionKind::Angle }, order)?;
     let mut progress = Progress::new();
     let e = expand_angle(r, configuration(phi0, "the paper's reduction expands")?, order, &mut |k, n| {
         progress.update(&format!("order {k}/{n}"), k as f64 / n as f64)
@@ -629,11 +643,8 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         Some(text) => parse_initial(text)?,
         None => (InitialValues::none(), Vec::new()),
     };
-    let model_name = crate::gait_arg::model_for(
-        args.model.as_deref(),
-        !args.gait.is_empty() || !args.torque.is_empty() || turning || args.initial.is_some(),
-    );
-    let model = model_name.map(crate::model_arg::load_model).transpose()?;
+    // The vehicle is a model file: the shipped twistcar's unless --model names another.
+    let model = crate::model_arg::load_model(args.model.as_deref().unwrap_or("twistcar"))?;
     if args.input == InputKind::Torque && !args.gait.is_empty() {
         return Err(CliError::usage(
             "--gait is a shape motion: it applies to --input angle (--torque gives a torque's)",
@@ -642,11 +653,11 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
     if args.input != InputKind::Torque && !args.torque.is_empty() {
         return Err(CliError::usage("--torque is the torque input's waveform: give --input torque"));
     }
-    let (gaits, torques) = crate::gait_arg::shape_inputs(model.as_ref(), &args.gait, &args.torque)?;
+    let (gaits, torques) = crate::gait_arg::shape_inputs(Some(&model), &args.gait, &args.torque)?;
     // Models the paper's reduction takes (one shape, two constraints, no damping) keep its v0;
     // every other model, and every gait or torque waveform, goes through the general reduction,
     // from its initial forward speed vx0.
-    let general = model.as_ref().filter(|m| {
+    let general = Some(&model).filter(|m| {
         !gaits.is_empty() || !torques.is_empty() || turning || args.initial.is_some() || m.to_body_frame().is_err()
     });
     if args.input == InputKind::Angle && args.mode != ModeArg::Steady && general.is_none() {
@@ -655,24 +666,15 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         ));
     }
     let speed_name = if general.is_some() { twistcar_perturb::VX0 } else { twistcar_perturb::V0 };
-    let point_names: Vec<String> = match &model {
-        None => vec!["alpha".into(), "beta".into(), twistcar_perturb::V0.into()],
-        Some(m) => m
-            .parameters
-            .iter()
-            .cloned()
-            .chain([speed_name.to_string()])
-            .chain((args.phi0 == ExpandAngle::Symbolic).then(|| twistcar_perturb::HALF_ANGLE_TANGENT.to_string()))
-            .collect(),
-    };
-    let at = match (&args.at, &model) {
-        (None, _) => None,
-        (Some(a), None) => Some(twistcar_point(a, &["alpha", "beta", twistcar_perturb::V0])?),
-        (Some(a), Some(m)) => {
-            let names: Vec<&str> = point_names.iter().map(String::as_str).collect();
-            Some(crate::point::model_point("at", a, &names, m)?)
-        }
-    };
+    let point_names: Vec<String> = model
+        .parameters
+        .iter()
+        .cloned()
+        .chain([speed_name.to_string()])
+        .chain((args.phi0 == ExpandAngle::Symbolic).then(|| twistcar_perturb::HALF_ANGLE_TANGENT.to_string()))
+        .collect();
+    let names: Vec<&str> = point_names.iter().map(String::as_str).collect();
+    let at = args.at.as_deref().map(|a| crate::point::model_point("at", a, &names, &model)).transpose()?;
     if let Some(m) = general {
         let motion = match (args.input, crate::gait_arg::first_shape_gait(&gaits, &m.shapes)) {
             (InputKind::Torque, _) => match crate::gait_arg::first_shape_gait(&torques, &m.shapes) {
@@ -713,33 +715,28 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
     let torque;
     let computed = match args.input {
         InputKind::Angle => {
-            angle = match &model {
-                None => angle_expansion(args.phi0.exact(), args.order)?,
-                Some(m) => {
-                    // With every parameter given, expand with exact constants (v0 may stay symbolic);
-                    // a partial point is substituted into the symbolic series.
-                    let r = crate::model_arg::reduced(m)?;
-                    let params: Option<HashMap<String, Rational>> = at
-                        .as_ref()
-                        .and_then(|p| m.parameters.iter().map(|n| p.get(n).map(|q| (n.clone(), q.clone()))).collect());
-                    let r = match params {
-                        Some(p) => r.at_parameters(&p).map_err(|e| CliError::usage(format!("--at: {e}")))?,
-                        None => r,
-                    };
-                    angle_expansion_of(&r, args.phi0.exact(), args.order)?
-                }
+            // With every parameter given, expand with exact constants (v0 may stay symbolic);
+            // a partial point is substituted into the symbolic series.
+            let r = crate::model_arg::reduced(&model)?;
+            let params: Option<HashMap<String, Rational>> = at
+                .as_ref()
+                .and_then(|p| model.parameters.iter().map(|n| p.get(n).map(|q| (n.clone(), q.clone()))).collect());
+            let at_parameters = params.is_some();
+            let r = match params {
+                Some(p) => r.at_parameters(&p).map_err(|e| CliError::usage(format!("--at: {e}")))?,
+                None => r,
             };
+            angle = angle_expansion_of(&r, args.phi0.exact(), args.order, at_parameters)?;
             Computed {
-                model: model.as_ref().map_or("twistcar", |m| m.name.as_str()),
-                shape: model.as_ref().map_or("phi", |m| m.shapes[0].as_str()),
+                model: &model.name,
+                shape: &model.shapes[0],
                 operating_angle: OperatingAngle::from(angle.configuration).into(),
                 order: angle.order,
                 quantities: angle.quantities().into_iter().map(|(n, s)| (n.to_string(), s)).collect(),
                 torque: None,
                 point_names: &point_names,
                 // A model's point may leave names out (v0, or parameters): they stay symbolic.
-                partial_point: model.is_some()
-                    && at.as_ref().is_some_and(|p| point_names.iter().any(|n| !p.contains_key(n))),
+                partial_point: at.as_ref().is_some_and(|p| point_names.iter().any(|n| !p.contains_key(n))),
                 basis_rates: None,
                 gaits: &[],
                 general_torque: None,
@@ -749,20 +746,17 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
             }
         }
         InputKind::Torque => {
-            torque = match &model {
-                None => torque_expansion(args.phi0.exact(), args.mode, args.order, at.as_ref())?,
-                Some(m) => torque_expansion_of(
-                    &crate::model_arg::reduced(m)?,
-                    &m.parameters,
-                    args.phi0.exact(),
-                    args.mode,
-                    args.order,
-                    at.as_ref(),
-                )?,
-            };
+            torque = torque_expansion_of(
+                &crate::model_arg::reduced(&model)?,
+                &model.parameters,
+                args.phi0.exact(),
+                args.mode,
+                args.order,
+                at.as_ref(),
+            )?;
             Computed {
-                model: model.as_ref().map_or("twistcar", |m| m.name.as_str()),
-                shape: model.as_ref().map_or("phi", |m| m.shapes[0].as_str()),
+                model: &model.name,
+                shape: &model.shapes[0],
                 operating_angle: OperatingAngle::from(torque.configuration).into(),
                 order: torque.order,
                 quantities: torque.quantities().into_iter().map(|(n, s)| (n.to_string(), s)).collect(),

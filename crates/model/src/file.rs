@@ -30,7 +30,8 @@ struct RawModel {
     #[serde(default)]
     defaults: BTreeMap<String, String>,
     #[serde(default)]
-    domains: BTreeMap<String, String>,
+    /// Each a string (the interval) or a table `{ interval = "...", meaning = "..." }`.
+    domains: BTreeMap<String, toml::Value>,
 }
 
 /// A loaded, checked model: M(s), W(s), D(s) and optionally B(s, v) as exact rational functions
@@ -154,6 +155,24 @@ fn entry_size(r: &RationalFunction) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// A `[domains]` entry: `"0 < a < 1"`, or `{ interval = "0 < a < 1", meaning = "what a is" }`.
+fn domain_entry(entry: &toml::Value) -> Result<(&str, Option<&str>), String> {
+    fn text<'v>(v: &'v toml::Value, key: &str) -> Result<&'v str, String> {
+        v.as_str().ok_or_else(|| format!("{key} must be a string"))
+    }
+    match entry {
+        toml::Value::String(s) => Ok((s, None)),
+        toml::Value::Table(t) => {
+            if let Some(k) = t.keys().find(|k| *k != "interval" && *k != "meaning") {
+                return Err(format!("unknown key '{k}' (an entry has interval and, optionally, meaning)"));
+            }
+            let interval = t.get("interval").ok_or("needs interval = \"LOW < NAME < HIGH\"")?;
+            Ok((text(interval, "interval")?, t.get("meaning").map(|m| text(m, "meaning")).transpose()?))
+        }
+        _ => Err("must be a string like \"0 < NAME < 1\" or a table { interval = ..., meaning = ... }".into()),
+    }
 }
 
 /// A TOML error as its line, column and message, the message cut to 120 characters: toml's own
@@ -312,9 +331,15 @@ impl ModelFile {
         let domains = raw
             .parameters
             .iter()
-            .filter_map(|name| raw.domains.get(name).map(|text| (name, text)))
-            .map(|(name, text)| {
-                crate::ParameterDomain::parse(name, text).map_err(|m| fail(format!("domains.{name}"), m))
+            .filter_map(|name| raw.domains.get(name).map(|entry| (name, entry)))
+            .map(|(name, entry)| {
+                let place = format!("domains.{name}");
+                let (text, meaning) = domain_entry(entry).map_err(|m| fail(place.clone(), m))?;
+                let mut d = crate::ParameterDomain::parse(name, text).map_err(|m| fail(place, m))?;
+                if let Some(m) = meaning {
+                    d.meaning = m.to_string();
+                }
+                Ok(d)
             })
             .collect::<Result<Vec<_>, _>>()?;
         for d in &domains {

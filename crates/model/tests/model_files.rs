@@ -28,8 +28,8 @@ fn the_twistcar_file_reduces_to_the_built_in_model_bit_for_bit() {
 #[test]
 fn the_twistcar_file_states_the_built_in_domains() {
     let file = ModelFile::parse("twistcar.toml", TWISTCAR).unwrap();
+    assert_eq!(file.domains, BodyFrameModel::twistcar().domains, "intervals and meanings");
     let texts = |d: &[twistcar_model::ParameterDomain]| d.iter().map(ToString::to_string).collect::<Vec<_>>();
-    assert_eq!(texts(&file.domains), texts(&BodyFrameModel::twistcar().domains));
     assert_eq!(texts(&reduce(&file.to_body_frame().unwrap()).unwrap().domains), ["0 < alpha < 1", "0 < beta <= 1"]);
 }
 
@@ -38,10 +38,13 @@ fn bad_domains_are_refused_by_key() {
     for (edit, says) in [
         ("gamma = \"0 < gamma\"", "domains.gamma: 'gamma' is not a declared parameter"),
         ("alpha = \"0 < beta < 1\"", "domains.alpha: '0 < beta < 1': write the interval"),
+        ("alpha = { intervl = \"0 < alpha\" }", "domains.alpha: unknown key 'intervl'"),
+        ("alpha = 3", "domains.alpha: must be a string"),
         ("alpha = \"1 < alpha < 0\"", "domains.alpha: '1 < alpha < 0' holds no value"),
         ("alpha = \"alpha > 1/2\"", "defaults.alpha: alpha = 1/5 is outside the model's domain: need 1/2 < alpha"),
     ] {
-        let text = TWISTCAR.replace("alpha = \"0 < alpha < 1\"", edit);
+        let line = TWISTCAR.lines().find(|l| l.starts_with("alpha = { interval")).unwrap();
+        let text = TWISTCAR.replace(line, edit);
         assert_ne!(text, TWISTCAR);
         let e = ModelFile::parse("t.toml", &text).unwrap_err().to_string();
         assert!(e.contains(says), "{edit}: {e}");
