@@ -477,3 +477,28 @@ fn a_partial_point_keeps_the_parameters_it_leaves_out_symbolic() {
     let half = mean_speed_term(&run("vx0=0,cr=1/10"));
     assert!(half.contains("cf") && !half.contains("cr"), "{half}");
 }
+
+/// `simulate --at` takes the point as every other command does (issue 30); `--param` and `--vx0`
+/// stay as its aliases and give the same run.
+#[test]
+fn simulate_takes_the_point_as_at_with_param_and_vx0_as_aliases() {
+    let run = |flags: &[&str]| {
+        let mut args =
+            vec!["simulate", "--model", "sleigh-oscillator", "--t-end", "2", "--format", "json", "--at-times", "1,2"];
+        args.extend(flags);
+        stdout(&args)
+    };
+    let at = run(&["--at", "mp=1/3,vx0=1/2"]);
+    assert_eq!(at, run(&["--param", "mp=1/3", "--vx0", "0.5"]));
+    assert_ne!(at, run(&["--at", "mp=1/3"]), "vx0 is read from --at");
+    assert_eq!(run(&["--at", "vx0=1/2"]), run(&["--vx0", "0.5"]));
+    refused(
+        &["simulate", "--model", "sleigh-oscillator", "--at", "mp=1/3", "--param", "mp=1/2"],
+        "cannot be used with",
+    );
+    refused(
+        &["simulate", "--model", "sleigh-oscillator", "--at", "gamma=1"],
+        "--at: unknown name 'gamma' (known here: ib, mp, b, r, vx0)",
+    );
+    refused(&["simulate", "--model", "twistcar", "--at", "alpha=2"], "--at: alpha = 2 is outside the model's domain");
+}

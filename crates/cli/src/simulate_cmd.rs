@@ -44,11 +44,18 @@ pub struct SimulateArgs {
     /// on its first shape (--gait on any).
     #[arg(long, value_name = "NAME|PATH")]
     pub(crate) model: Option<String>,
+    /// With --model: the point, as every other command takes it: parameter values and the
+    /// initial forward speed vx0 (v_x(0) of the body frame), NAME=VALUE,... exact, e.g.
+    /// alpha=1/5,vx0=1/2; the file's [defaults] fill the parameters it leaves out, vx0 is 0 unless
+    /// given. --param and --vx0 are the older spellings of the same, kept as aliases.
+    #[arg(long, value_name = "NAME=VALUE,...", requires = "model", conflicts_with_all = ["param", "vx0"], allow_hyphen_values = true)]
+    pub(crate) at: Option<String>,
     /// With --model: parameter values NAME=VALUE,... (exact, e.g. alpha=1/5); the file's
-    /// [defaults] fill the rest.
+    /// [defaults] fill the rest. An alias of --at without vx0.
     #[arg(long, value_name = "NAME=VALUE,...", requires = "model")]
     pub(crate) param: Option<String>,
-    /// With --model: initial forward speed v_x(0) of the body frame [default: 0].
+    /// With --model: initial forward speed v_x(0) of the body frame [default: 0]. An alias of
+    /// --at vx0=VALUE.
     #[arg(long, allow_hyphen_values = true, requires = "model")]
     pub(crate) vx0: Option<f64>,
     /// With --model: other initial body velocities the constraints leave free, NAME=VALUE,...

@@ -61,16 +61,19 @@ fn refuse_twistcar_flags(args: &SimulateArgs) -> Result<(), CliError> {
     }
 }
 
-/// The model's parameter values: --param over the file's [defaults]; every parameter needs one.
-fn parameters(model: &twistcar_model::ModelFile, text: Option<&str>) -> Result<HashMap<String, Rational>, CliError> {
+/// The model's parameter values: those given (by --at or --param) over the file's [defaults];
+/// every parameter needs one.
+fn parameters(
+    model: &twistcar_model::ModelFile,
+    given: HashMap<String, Rational>,
+    flag: &str,
+) -> Result<HashMap<String, Rational>, CliError> {
     let names: Vec<&str> = model.parameters.iter().map(String::as_str).collect();
     let mut values: HashMap<String, Rational> = model.defaults.clone().into_iter().collect();
-    if let Some(t) = text {
-        values.extend(crate::point::model_point("param", t, &names, model)?);
-    }
+    values.extend(given);
     if let Some(missing) = names.iter().find(|n| !values.contains_key(**n)) {
         return Err(CliError::usage(format!(
-            "--param: no value for {missing} ({} has no default for it), e.g. --param {missing}=1/5",
+            "--{flag}: no value for {missing} ({} has no default for it), e.g. --{flag} {missing}=1/5",
             model.name
         )));
     }
@@ -81,7 +84,19 @@ fn parameters(model: &twistcar_model::ModelFile, text: Option<&str>) -> Result<H
 pub(crate) fn simulate_model(args: &SimulateArgs, model_arg: &str, out: &mut dyn Write) -> Result<(), CliError> {
     refuse_twistcar_flags(args)?;
     let model = load_model(model_arg)?;
-    let values = parameters(&model, args.param.as_deref())?;
+    // --at names the parameters and vx0; --param and --vx0 are its aliases (clap refuses both).
+    let names: Vec<&str> = model.parameters.iter().map(String::as_str).collect();
+    let (given, vx_at) = match (&args.at, &args.param) {
+        (Some(text), _) => {
+            let with_speed: Vec<&str> = names.iter().copied().chain([twistcar_perturb::VX0]).collect();
+            let mut point = crate::point::model_point("at", text, &with_speed, &model)?;
+            let vx0 = point.remove(twistcar_perturb::VX0).map(|q| q.to_f64());
+            (point, vx0)
+        }
+        (None, Some(text)) => (crate::point::model_point("param", text, &names, &model)?, None),
+        (None, None) => (HashMap::new(), None),
+    };
+    let values = parameters(&model, given, if args.at.is_some() { "at" } else { "param" })?;
     let vehicle = FileVehicle::new(&model, &values).map_err(|e| CliError::usage(e.to_string()))?;
     let (signals, torqued, options) = args.input_and_options(&model.shapes)?;
     let signal = signals[0].clone();
@@ -138,10 +153,11 @@ pub(crate) fn simulate_model(args: &SimulateArgs, model_arg: &str, out: &mut dyn
             }
         }
     };
-    let vx_initial = args.vx0.unwrap_or(0.0);
+    let vx_initial = vx_at.or(args.vx0).unwrap_or(0.0);
     if !(vx_initial.is_finite() && vx_initial.abs() <= 1e6) {
         return Err(CliError::usage(format!(
-            "--vx0 {} is out of range: need |value| <= 1e6",
+            "{} {} is out of range: need |value| <= 1e6",
+            if vx_at.is_some() { "--at vx0" } else { "--vx0" },
             crate::number_text(vx_initial)
         )));
     }
