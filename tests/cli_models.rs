@@ -67,7 +67,7 @@ fn bad_models_are_one_line_errors() {
         ),
         (
             vec!["expand", "--model", "twistcar-inertia", "--at", "alpha=1/5,gamma=1"],
-            "unknown name 'gamma' (known here: alpha, beta, ib, mu, jf, v0)",
+            "unknown name 'gamma' (known here: alpha, beta, ib, mu, jf, v0, vx0)",
         ),
     ] {
         refused(&args, says);
@@ -501,4 +501,38 @@ fn simulate_takes_the_point_as_at_with_param_and_vx0_as_aliases() {
         "--at: unknown name 'gamma' (known here: ib, mp, b, r, vx0)",
     );
     refused(&["simulate", "--model", "twistcar", "--at", "alpha=2"], "--at: alpha = 2 is outside the model's domain");
+}
+
+/// `vx0` on the paper's reduction (issue 30): the default twistcar takes the forward speed as
+/// every model does, converted once to its v0; with the constraint rows recombined (a matrix of
+/// determinant 3) the physical series at the same vx0 are the twistcar's, while v0 would not be.
+#[test]
+fn vx0_means_the_forward_speed_however_the_rows_are_written() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/models/twistcar.toml")).unwrap();
+    let rows = "constraints = [\n  [\"0\", \"-1\", \"beta\", \"0\"],\n  [\"sin(phi)\", \"-cos(phi)\", \"alpha - (1 - beta)*cos(phi)\", \"alpha\"],\n]";
+    assert!(text.contains(rows));
+    // Row 1 + row 2, and 3 x row 2.
+    let recombined = "constraints = [\n  [\"sin(phi)\", \"-1 - cos(phi)\", \"beta + alpha - (1 - beta)*cos(phi)\", \"alpha\"],\n  [\"3*sin(phi)\", \"-3*cos(phi)\", \"3*alpha - 3*(1 - beta)*cos(phi)\", \"3*alpha\"],\n]";
+    let dir = std::env::temp_dir().join(format!("twistcar-recombined-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("recombined.toml");
+    std::fs::write(&path, text.replace(rows, recombined)).unwrap();
+    let series = |model: Option<&str>, speed: &str| {
+        let at = format!("alpha=1/5,beta=1/2,{speed}");
+        let mut args = vec!["expand", "--order", "3", "--format", "json", "--at", &at];
+        if let Some(m) = model {
+            args.extend(["--model", m]);
+        }
+        let doc: serde_json::Value = serde_json::from_str(&stdout(&args)).unwrap();
+        doc["series"].clone()
+    };
+    let p = path.to_str().unwrap();
+    // The default vehicle: vx0 = (1 - alpha) v0 at phi0 = 0.
+    assert_eq!(series(None, "vx0=4/5"), series(None, "v0=1"));
+    for q in ["vx", "vy", "theta", "phi", "tau"] {
+        assert_eq!(series(Some(p), "vx0=4/5")[q], series(None, "vx0=4/5")[q], "{q}");
+    }
+    assert_ne!(series(Some(p), "v0=1")["theta"], series(None, "v0=1")["theta"], "v0 depends on the rows");
+    refused(&["expand", "--at", "alpha=1/5,beta=1/2,v0=1,vx0=1"], "give v0 (the reduced speed) or vx0");
+    refused(&["expand", "--at", "alpha=1/5,vx0=1"], "give beta too (or give v0)");
 }

@@ -172,6 +172,40 @@ pub(crate) fn reduced_twistcar() -> Result<ReducedEquations, CliError> {
     crate::model_arg::reduced(&crate::model_arg::load_model("twistcar")?)
 }
 
+/// A point of the paper's reduction that gives the forward speed vx0 instead of its reduced
+/// speed v0: v0 = vx0 / w_v,x(phi0), w_v,x the x component of the permissible direction at the
+/// operating angle and the point's parameters (so the meaning of vx0 does not depend on how the
+/// model's constraint rows are written, as v0's does). The point keeps vx0 beside the v0.
+fn reduced_speed(
+    mut point: HashMap<String, Rational>,
+    model: &twistcar_model::ModelFile,
+    phi0: Phi0,
+) -> Result<HashMap<String, Rational>, CliError> {
+    use twistcar_perturb::{V0, VX0};
+    let Some(vx0) = point.get(VX0).cloned() else { return Ok(point) };
+    if point.contains_key(V0) {
+        return Err(CliError::usage("--at: give v0 (the reduced speed) or vx0 (the forward speed), not both"));
+    }
+    if let Some(missing) = model.parameters.iter().find(|n| !point.contains_key(*n)) {
+        return Err(CliError::usage(format!(
+            "--at: vx0 is converted to the reduction's v0 at the parameters: give {missing} too (or give v0)"
+        )));
+    }
+    let r = crate::model_arg::reduced(model)?;
+    let mut values = point.clone();
+    values.insert(twistcar_model::COS.into(), phi0.cos());
+    values.insert(twistcar_model::SIN.into(), phi0.sin());
+    let w = r.w_v[0].rf().eval_rational(&values).map_err(|e| CliError::usage(format!("--at: {e}")))?;
+    if w == twistcar_algebra::rational(0, 1) {
+        return Err(CliError::usage(format!(
+            "--at: at {} = {phi0} the locked vehicle's forward speed does not move with v0 (w_v,x = 0): give v0",
+            model.shapes[0]
+        )));
+    }
+    point.insert(V0.into(), vx0 / w);
+    Ok(point)
+}
+
 /// `twistcar reduce`.
 pub fn reduce_cmd(args: &ReduceArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let (r, b_note) = match &args.model {
@@ -673,7 +707,9 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         .chain([speed_name.to_string()])
         .chain((args.phi0 == ExpandAngle::Symbolic).then(|| twistcar_perturb::HALF_ANGLE_TANGENT.to_string()))
         .collect();
-    let names: Vec<&str> = point_names.iter().map(String::as_str).collect();
+    // The paper's reduction also takes the forward speed vx0, converted once to its v0.
+    let names: Vec<&str> =
+        point_names.iter().map(String::as_str).chain(general.is_none().then_some(twistcar_perturb::VX0)).collect();
     let at = args.at.as_deref().map(|a| crate::point::model_point("at", a, &names, &model)).transpose()?;
     if let Some(m) = general {
         let motion = match (args.input, crate::gait_arg::first_shape_gait(&gaits, &m.shapes)) {
@@ -711,6 +747,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         let text = render(&computed, args.format, &at)?;
         return write(out, &text);
     }
+    let at = at.map(|p| reduced_speed(p, &model, args.phi0.exact())).transpose()?;
     let angle;
     let torque;
     let computed = match args.input {
