@@ -230,3 +230,22 @@ fn a_constraint_row_written_small_is_the_same_constraint() {
         }
     }
 }
+
+#[test]
+fn a_reader_that_stops_early_ends_the_run_quietly() {
+    use std::io::{BufRead, BufReader};
+    // As `twistcar sweep ... | head -1`: the reader takes one line and goes.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_twistcar"))
+        .args(["sweep", "--alpha", "0.1:0.5:200", "--beta", "0.2:0.9:50"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap()).read_line(&mut first).unwrap();
+    assert_eq!(first.trim(), "alpha,beta,v0,eps,t,vx,vy,theta,phi");
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{:?}: {err}", out.status);
+    assert!(!err.contains("error"), "{err}");
+}

@@ -187,10 +187,30 @@ fn one_line(text: &str) -> String {
     parts.join(" ").trim_start_matches("error: ").to_string()
 }
 
+/// Standard output that ends the process quietly when its reader has gone (`| head`): the
+/// reader asked for no more, which is no error of the command's (as `cat` and `rg` do).
+struct StdoutUntilClosed<W: std::io::Write>(W);
+
+impl<W: std::io::Write> std::io::Write for StdoutUntilClosed<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.0.write(buf).inspect_err(|e| quit_if_closed(e))
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.0.flush().inspect_err(|e| quit_if_closed(e))
+    }
+}
+
+fn quit_if_closed(e: &std::io::Error) {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        twistcar_files::temporaries::remove_live();
+        std::process::exit(0);
+    }
+}
+
 /// Entry point of the binary.
 pub fn main() -> ExitCode {
     let stdout = std::io::stdout();
-    let mut lock = stdout.lock();
+    let mut lock = StdoutUntilClosed(stdout.lock());
     match run(std::env::args_os(), &mut lock) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
