@@ -193,10 +193,10 @@ struct StdoutUntilClosed<W: std::io::Write>(W);
 
 impl<W: std::io::Write> std::io::Write for StdoutUntilClosed<W> {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.0.write(buf).inspect_err(|e| quit_if_closed(e))
+        self.0.write(buf).inspect_err(quit_if_closed)
     }
     fn flush(&mut self) -> std::io::Result<()> {
-        self.0.flush().inspect_err(|e| quit_if_closed(e))
+        self.0.flush().inspect_err(quit_if_closed)
     }
 }
 
