@@ -1,29 +1,52 @@
 //! # twistcar
 //!
 //! Facade of the twistcar workspace: re-exports the focused crates so that users (and the
-//! top-level end-to-end tests) reach everything through one dependency.
+//! top-level end-to-end tests) reach everything through one dependency. Data flows one way,
+//! model → reduction → expansion → code generation / verification:
 //!
-//! - [`numeric`]: the full-model simulator, the independent numerical ground truth.
-//! - [`algebra`]: the exact term algebra.
-//! - [`model`]: the vehicle as symbolic data and its reduction (Table 1).
-//! - [`perturb`]: ε-expansions of the reduced equations.
-//! - [`verify`]: series against integration of the full model.
+//! - [`model`]: vehicles as model files, their reduction (Table 1), parameter domains.
+//! - [`algebra`]: the exact term algebra (polynomials, rational functions, Poisson series).
+//! - [`perturb`]: ε-expansions of the reduced equations, to any order.
 //! - [`codegen`]: the coefficient functions emitted as Rust, C, Python, LaTeX, Markdown.
+//! - [`numeric`]: the full-model simulator, the independent numerical ground truth.
+//! - [`verify`]: series against integration of the full model, error slopes.
+//! - [`sweep`]: a generated solution or simulations over a parameter grid, on all cores.
+//! - [`papercheck`]: the paper's printed formulas against the engine.
+//! - [`figures`]: SVG figures of simulations and series (the paper's Figs. 2–8).
+//! - [`files`]: outputs that never destroy a file, bounded inputs.
+//! - [`cli`]: the `twistcar` command line.
 //!
 //! The generated series are not re-exported: `twistcar-solutions` (std only) is a dependency
 //! of its own, so that neither the binary nor a user of the engine compiles them unasked.
-//! - [`papercheck`]: the paper's printed formulas against the engine.
-//! - [`figures`]: SVG figures of simulations.
-//! - [`cli`]: the `twistcar` command line.
+//!
+//! ```
+//! use twistcar::numeric::{simulate, SimulationSpec};
+//! let run = simulate(&SimulationSpec::paper_fig2(2.0), &mut |_| {}).unwrap();
+//! assert!(run.summary(201).mean_forward_acceleration.is_finite());
+//! ```
 
+// Inlined, so that each crate's items are listed (and searchable) on this crate's pages.
+#[doc(inline)]
 pub use twistcar_algebra as algebra;
+#[doc(inline)]
 pub use twistcar_cli as cli;
+#[doc(inline)]
 pub use twistcar_codegen as codegen;
+#[doc(inline)]
 pub use twistcar_figures as figures;
+#[doc(inline)]
+pub use twistcar_files as files;
+#[doc(inline)]
 pub use twistcar_model as model;
+#[doc(inline)]
 pub use twistcar_numeric as numeric;
+#[doc(inline)]
 pub use twistcar_papercheck as papercheck;
+#[doc(inline)]
 pub use twistcar_perturb as perturb;
+#[doc(inline)]
+pub use twistcar_sweep as sweep;
+#[doc(inline)]
 pub use twistcar_verify as verify;
 
 /// The README's Rust snippets, compiled and run as doctests.
