@@ -13,7 +13,6 @@ use crate::poly::Polynomial;
 use crate::ratfun::RationalFunction;
 use crate::ring::{Field, Rational, Ring, ToF64};
 use num_bigint::BigInt;
-use num_integer::Integer;
 use num_traits::One;
 use rustc_hash::FxHashMap;
 use std::sync::{OnceLock, RwLock};
@@ -142,7 +141,7 @@ impl FactoredFraction {
         let mut content = self.content.clone();
         if !g.is_one() {
             num = num.div_scalar(&g);
-            content *= Rational::from_integer(g);
+            content = crate::rational_ops::mul(&content, &Rational::from_integer(g));
         }
         let mut out = Self::make(content, num, den);
         out.tidy = true;
@@ -286,7 +285,7 @@ impl Ring for FactoredFraction {
         };
         // ca·A + cb·B = (pa·(L/qa)·A + pb·(L/qb)·B) / L with L = lcm(qa, qb).
         let ((pa, qa), (pb, qb)) = (parts(&self.content), parts(&o.content));
-        let l = qa.lcm(&qb);
+        let l = crate::rational_ops::lcm(&qa, &qb);
         let (ka, kb) = (&pa * (&l / &qa), &pb * (&l / &qb));
         let num = IntPolynomial::lincomb(&ka, &a, &kb, &b);
         Self::make(Rational::new(BigInt::one(), l), num, den)
@@ -305,7 +304,7 @@ impl Ring for FactoredFraction {
             return Self::zero();
         }
         Self::make(
-            &self.content * &o.content,
+            crate::rational_ops::mul(&self.content, &o.content),
             self.num.mul(&o.num),
             merge(self.den.iter().chain(&o.den).copied().collect()),
         )
@@ -317,7 +316,12 @@ impl Ring for FactoredFraction {
         if Ring::is_zero(q) {
             return Self::zero();
         }
-        Self { content: &self.content * q, num: self.num.clone(), den: self.den.clone(), tidy: self.tidy }
+        Self {
+            content: crate::rational_ops::mul(&self.content, q),
+            num: self.num.clone(),
+            den: self.den.clone(),
+            tidy: self.tidy,
+        }
     }
 }
 

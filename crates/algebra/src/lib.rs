@@ -51,6 +51,7 @@ mod poly;
 mod print;
 mod product;
 mod ratfun;
+mod rational_ops;
 mod ring;
 mod wide;
 

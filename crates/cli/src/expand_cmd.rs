@@ -296,10 +296,10 @@ fn order_limits(kind: ExpansionKind) -> (usize, usize, &'static str) {
         ExpansionKind::Angle => {
             (40, 24, "order 24 takes about 2 s to expand and print, order 30 about 7 s, order 40 about 45 s")
         }
-        // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (fourteenth session): order 24 0.3 s,
-        // 30 1.0 s, 36 1.7 s, 40 2.3-2.6 s end to end.
+        // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (fourteenth session, with the Lehmer
+        // gcd in the rational constants): order 24 0.2 s, 32 0.5 s, 36 0.7 s, 40 1.3-1.5 s end to end.
         ExpansionKind::AngleAtParameters => {
-            (40, 32, "at a parameter point order 32 takes about 1 s to expand and print, order 40 about 2.5 s")
+            (40, 32, "at a parameter point order 32 takes about 0.5 s to expand and print, order 40 about 1.5 s")
         }
         ExpansionKind::TorqueSteady => (
             8,
