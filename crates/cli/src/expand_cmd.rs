@@ -179,6 +179,7 @@ pub(crate) fn reduced_twistcar() -> Result<ReducedEquations, CliError> {
 fn reduced_speed(
     mut point: HashMap<String, Rational>,
     model: &twistcar_model::ModelFile,
+    r: &ReducedEquations,
     phi0: Phi0,
 ) -> Result<HashMap<String, Rational>, CliError> {
     use twistcar_perturb::{V0, VX0};
@@ -191,7 +192,6 @@ fn reduced_speed(
             "--at: vx0 is converted to the reduction's v0 at the parameters: give {missing} too (or give v0)"
         )));
     }
-    let r = crate::model_arg::reduced(model)?;
     let mut values = point.clone();
     values.insert(twistcar_model::COS.into(), phi0.cos());
     values.insert(twistcar_model::SIN.into(), phi0.sin());
@@ -747,14 +747,15 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         let text = render(&computed, args.format, &at)?;
         return write(out, &text);
     }
-    let at = at.map(|p| reduced_speed(p, &model, args.phi0.exact())).transpose()?;
+    let reduced = crate::model_arg::reduced(&model)?;
+    let at = at.map(|p| reduced_speed(p, &model, &reduced, args.phi0.exact())).transpose()?;
     let angle;
     let torque;
     let computed = match args.input {
         InputKind::Angle => {
             // With every parameter given, expand with exact constants (v0 may stay symbolic);
             // a partial point is substituted into the symbolic series.
-            let r = crate::model_arg::reduced(&model)?;
+            let r = reduced;
             let params: Option<HashMap<String, Rational>> = at
                 .as_ref()
                 .and_then(|p| model.parameters.iter().map(|n| p.get(n).map(|q| (n.clone(), q.clone()))).collect());
@@ -784,7 +785,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         }
         InputKind::Torque => {
             torque = torque_expansion_of(
-                &crate::model_arg::reduced(&model)?,
+                &reduced,
                 &model.parameters,
                 args.phi0.exact(),
                 args.mode,
