@@ -220,3 +220,24 @@ fn a_gait_file_error_names_the_file_and_line() {
     refused(&["expand", "--model", "snakeboard", "--gait", &at, "--order", "2"], 2, ":2: two gaits for psi", 5);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_mass_matrix_that_is_not_positive_semidefinite_is_refused_by_its_minor() {
+    let dir = std::env::temp_dir().join(format!("twistcar-negative-mass-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/models/twistcar.toml")).unwrap();
+    let last = "  [\"0\", \"0\", \"0\", \"0\"],\n]";
+    assert!(text.contains(last));
+    let file = dir.join("negative.toml");
+    // A negative steering inertia: only a non-leading principal minor shows it.
+    std::fs::write(&file, text.replace(last, "  [\"0\", \"0\", \"0\", \"-1/100\"],\n]")).unwrap();
+    for command in ["reduce", "expand", "simulate"] {
+        refused(
+            &[command, "--model", file.to_str().unwrap()],
+            2,
+            "mass: is not positive semi-definite at the defaults and phi = 0: the principal minor of rows and columns 4 is -1/100",
+            5,
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

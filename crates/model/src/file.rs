@@ -382,6 +382,8 @@ impl ModelFile {
             defaults,
             domains,
         };
+        crate::mass_check::check_positive_semidefinite(&model.mass, &model.parameters, &model.shapes, &model.defaults)
+            .map_err(|m| fail("mass".into(), m))?;
         model.check_generic_rank().map_err(|m| fail("constraints".into(), m))?;
         Ok(model)
     }

@@ -17,6 +17,7 @@ mod domain;
 mod file;
 mod general;
 mod general_table;
+mod mass_check;
 mod reduce;
 mod shape;
 mod table;
