@@ -120,7 +120,9 @@ fn interrupted_sweep(dir: &Path, signal: &str) -> std::process::ExitStatus {
         assert!(start.elapsed() < Duration::from_secs(30), "no temporary appeared");
         std::thread::sleep(Duration::from_millis(20));
     }
-    assert!(Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap().success());
+    // The shell's builtin kill: present wherever sh is.
+    let kill = format!("kill {signal} {}", child.id());
+    assert!(Command::new("sh").args(["-c", &kill]).status().unwrap().success());
     child.wait().unwrap()
 }
 
