@@ -5,7 +5,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use twistcar::model::{reduce, BodyFrameModel};
-use twistcar::perturb::{expand_angle, Configuration};
+use twistcar::perturb::{expand_angle, expand_angle_from, Configuration};
 
 fn expansion(c: &mut Criterion) {
     let r = reduce(&BodyFrameModel::twistcar()).unwrap();
@@ -40,17 +40,28 @@ fn at_a_point(c: &mut Criterion) {
     point.insert("v0".into(), rational(7, 4));
     let mut g = c.benchmark_group("angle_at_point");
     g.sample_size(10);
-    for n in [12usize, 24] {
-        g.bench_function(format!("baseline_symbolic_then_evaluated_order{n}"), |b| {
-            b.iter(|| {
-                let e = expand_angle(&r, Configuration::Twistcar, n, &mut |_, _| {}).unwrap();
-                black_box(twistcar::perturb::at_point(&e.vx, &point).unwrap())
-            })
-        });
+    for n in [12usize, 24, 40] {
+        // The symbolic route takes over a minute at order 40: measured at 12 and 24 only.
+        if n <= 24 {
+            g.bench_function(format!("baseline_symbolic_then_evaluated_order{n}"), |b| {
+                b.iter(|| {
+                    let e = expand_angle(&r, Configuration::Twistcar, n, &mut |_, _| {}).unwrap();
+                    black_box(twistcar::perturb::at_point(&e.vx, &point).unwrap())
+                })
+            });
+        }
         g.bench_function(format!("reduced_at_the_parameters_order{n}"), |b| {
             b.iter(|| {
                 let at = r.at_parameters(&params).unwrap();
                 let e = expand_angle(&at, Configuration::Twistcar, n, &mut |_, _| {}).unwrap();
+                black_box(twistcar::perturb::at_point(&e.vx, &point).unwrap())
+            })
+        });
+        // The route `expand --at` takes now: the speed substituted too, every coefficient a number.
+        g.bench_function(format!("with_the_speed_too_order{n}"), |b| {
+            b.iter(|| {
+                let at = r.at_parameters(&params).unwrap();
+                let e = expand_angle_from(&at, Configuration::Twistcar, n, Some(&point["v0"]), &mut |_, _| {}).unwrap();
                 black_box(twistcar::perturb::at_point(&e.vx, &point).unwrap())
             })
         });

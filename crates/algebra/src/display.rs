@@ -437,6 +437,7 @@ mod tests {
                 p = &p * &q.pow(*e);
             }
             prop_assume!(!p.is_zero());
+            let _guard = crate::known_factors::test_guard();
             crate::known_factors::learn(parts.iter().map(|(q, _)| q));
             let shortcut = display_by_known_factors(&p.rational_primitive().1);
             crate::known_factors::forget_learned();
@@ -459,6 +460,7 @@ mod tests {
         let two_a_minus_b = &(&a - &b) + &Polynomial::from_int(2);
         let big = &(&(&(&a * &a) * &v) + &(&(&b * &v) * &v)) + &(&(&a * &b) + &one);
         let p = &(&(&a * &b.pow(2)) * &one_minus_beta.pow(2)) * &(&(&a_plus_b * &two_a_minus_b) * &big);
+        let _guard = crate::known_factors::test_guard();
         crate::known_factors::learn([&one_minus_beta, &a_plus_b, &two_a_minus_b]);
         let shortcut = display_by_known_factors(&p);
         crate::known_factors::forget_learned();
@@ -484,6 +486,7 @@ mod tests {
         let both = &minus * &plus;
         let p = &(&(&minus.pow(3) * &plus) * &quadratic.pow(2)) * &quartic.pow(2);
         assert!(p.len() >= crate::gcd::LARGE, "large: the old trial divisions gave up here");
+        let _guard = crate::known_factors::test_guard();
         crate::known_factors::learn([&both, &minus, &plus, &quadratic, &quartic]);
         let shortcut = display_by_known_factors(&p);
         crate::known_factors::forget_learned();

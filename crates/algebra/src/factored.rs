@@ -288,7 +288,10 @@ impl Ring for FactoredFraction {
         let l = crate::rational_ops::lcm(&qa, &qb);
         let (ka, kb) = (&pa * (&l / &qa), &pb * (&l / &qb));
         let num = IntPolynomial::lincomb(&ka, &a, &kb, &b);
-        Self::make(Rational::new(BigInt::one(), l), num, den)
+        // 1/L is in lowest terms with L > 0 (denominators are positive): no gcd to run (a
+        // binary gcd of 1 and a long L costs a shift per bit).
+        debug_assert!(l.sign() == num_bigint::Sign::Plus);
+        Self::make(Rational::new_raw(BigInt::one(), l), num, den)
     }
     fn add_reduced(&self, o: &Self) -> Self {
         self.add(o).tidy()

@@ -473,6 +473,7 @@ pub(crate) mod tests {
         if p.is_zero() {
             return Ok(());
         }
+        let _guard = crate::known_factors::test_guard();
         if learn {
             crate::known_factors::learn(parts.iter().map(|(q, _)| q));
         }

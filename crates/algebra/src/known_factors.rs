@@ -62,6 +62,16 @@ pub(crate) fn forget_learned() {
     k.sorted = None;
 }
 
+/// Serializes the tests that teach factors and rely on them (the list is global and bounded:
+/// a proptest teaching factors beside them could fill it or forget theirs), starting empty.
+#[cfg(test)]
+pub(crate) fn test_guard() -> std::sync::MutexGuard<'static, ()> {
+    static GUARD: Mutex<()> = Mutex::new(());
+    let guard = GUARD.lock().unwrap_or_else(|e| e.into_inner());
+    forget_learned();
+    guard
+}
+
 /// The known factors, primitive, smallest first.
 pub(crate) fn known_factors() -> Arc<Vec<Polynomial>> {
     let k = &mut *known();

@@ -2,12 +2,12 @@
 //! (the secular t-coefficient of v_x at each even order) and the steady mean forward speed (the
 //! constant term of the steady v_x, which is what a vehicle with damping settles to).
 
-use crate::expand_cmd::{angle_expansion_of, general_expansion, Phi0, TableFormat};
-use crate::model_arg::{load_model, reduced};
+use crate::expand_cmd::{Phi0, TableFormat};
+use crate::model_arg::load_model;
 use crate::CliError;
 use std::collections::HashMap;
 use twistcar_algebra::{rational_function_latex, PoissonKey, Rational, RationalFunction, Trig};
-use twistcar_perturb::{mean_rate, Series};
+use twistcar_perturb::{mean_rate, Input, Problem, Route, Series};
 
 /// The constant term of an order's coefficient (its mean over a period, for a series without
 /// secular or decaying terms).
@@ -29,12 +29,15 @@ pub(crate) fn analyze_model(
     at_text: Option<&str>,
     format: TableFormat,
 ) -> Result<String, CliError> {
-    let model = load_model(model_arg)?;
-    let paper = model.to_body_frame().is_ok();
-    let speed = if paper { twistcar_perturb::V0 } else { twistcar_perturb::VX0 };
-    let names: Vec<&str> = model.parameters.iter().map(String::as_str).chain([speed]).collect();
-    let at = at_text.map(|t| crate::point::model_point("at", t, &names, &model)).transpose()?;
-    let order = order.max(2);
+    let mut problem = Problem::new(load_model(model_arg)?, Input::Angle, order.max(2));
+    let paper = problem.route() == Route::Paper;
+    if let Some(text) = at_text {
+        let names = problem.accepted_names();
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        problem.point = Some(crate::point::model_point("at", text, &names, &problem.model)?);
+    }
+    let order = problem.order;
+    let model = &problem.model;
     let mut text = format!(
         "# {}: mean motion under {} = {{0, pi}} + eps*sin(t), by order (from {})\n",
         model.name,
@@ -44,27 +47,18 @@ pub(crate) fn analyze_model(
     let mut latex = String::from("\\begin{align*}\n");
     let mut configs = Vec::new();
     for phi0 in [Phi0::ZERO, Phi0::PI] {
-        let vx: Series = if paper {
-            angle_expansion_of(&reduced(&model)?, phi0, order, false)?.vx
-        } else {
-            general_expansion(
-                &model,
-                phi0,
-                order,
-                at.as_ref(),
-                crate::expand_cmd::GeneralMotion::Gait(None),
-                &twistcar_perturb::InitialValues::none(),
-            )?
-            .steady()
-            .vx
-        };
+        let mut about = problem.clone();
+        about.operating_angle = phi0.into();
+        let e = crate::problem_arg::expand_problem(&about)?;
+        let vx = e.vx();
+        let at = &e.point;
         let name = if phi0 == Phi0::ZERO { "0" } else { "pi" };
         text.push_str(&format!("== {} = {name}\n", model.shapes[0]));
         let mut accel = Vec::new();
         let mut speed_terms = Vec::new();
         for k in (2..=order).step_by(2) {
-            let a = value_at(&mean_rate(&vx, k), &at)?;
-            let c = value_at(&constant_term(&vx, k), &at)?;
+            let a = value_at(&mean_rate(vx, k), at)?;
+            let c = value_at(&constant_term(vx, k), at)?;
             text.push_str(&format!("mean forward acceleration, eps^{k} coefficient: {a}\n"));
             text.push_str(&format!(
                 "constant term of v_x, eps^{k} coefficient (the steady mean speed where the acceleration is 0): {c}\n"
@@ -88,7 +82,7 @@ pub(crate) fn analyze_model(
                 "model": model.name,
                 "input": "angle",
                 "order": order,
-                "at": at.as_ref().map(|p| p.iter().map(|(k, v)| (k.clone(), v.to_string())).collect::<std::collections::BTreeMap<_, _>>()),
+                "at": problem.point.as_ref().map(|p| p.iter().map(|(k, v)| (k.clone(), v.to_string())).collect::<std::collections::BTreeMap<_, _>>()),
                 "configurations": configs,
             }))
             .unwrap_or_default()

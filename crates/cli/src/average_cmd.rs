@@ -49,7 +49,7 @@ pub fn average(args: &AverageArgs, out: &mut dyn Write) -> Result<(), CliError> 
     if let Some(t) = args.times.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
         return Err(CliError::usage(format!("--times: {t} is not a time >= 0")));
     }
-    let e = torque_expansion(Phi0::ZERO, ModeArg::Steady, 4, None)?;
+    let e = torque_expansion(Phi0::ZERO, ModeArg::Steady, 4)?;
     let s = slow_dynamics(&e).map_err(|e| CliError::failed(e.to_string()))?;
     let table = match &args.at {
         None => None,

@@ -1,6 +1,6 @@
 //! `twistcar codegen`: emit the coefficient functions, or check checked-in generated files.
 
-use crate::expand_cmd::{ExpandAngle, ExpansionKind, InputKind, ModeArg, Phi0};
+use crate::expand_cmd::{ExpandAngle, ExpansionKind, InputKind, Limits, ModeArg, Phi0};
 use crate::CliError;
 use clap::{Args, ValueEnum};
 use std::io::Write;
@@ -25,7 +25,7 @@ pub enum LangArg {
 #[derive(Args, Debug)]
 pub struct CodegenArgs {
     /// Regenerate (or with --check, compare) the modules checked into crates/solutions.
-    #[arg(long, conflicts_with_all = ["lang", "input", "mode", "phi0", "order", "model", "at", "gait", "torque"])]
+    #[arg(long, conflicts_with_all = ["lang", "input", "mode", "phi0", "s0", "order", "model", "at", "gait", "torque"])]
     solutions: bool,
     /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative,
     /// sleigh-oscillator, snakeboard) or a model file (docs/models.md). The module's arguments are the model's
@@ -63,9 +63,12 @@ pub struct CodegenArgs {
     mode: Option<ModeArg>,
     #[arg(long, value_parser = crate::expand_cmd::expand_angle_value, value_name = "ANGLE", allow_hyphen_values = true, help = crate::expand_cmd::EXPAND_PHI0_HELP)]
     phi0: Option<ExpandAngle>,
+    #[arg(long, conflicts_with = "phi0", value_parser = crate::s0_arg::named_angle_value, value_name = "SHAPE=ANGLE",
+          allow_hyphen_values = true, help = crate::s0_arg::S0_HELP)]
+    s0: Option<crate::s0_arg::NamedAngle>,
     #[arg(long, value_parser = crate::whole_number, help = crate::expand_cmd::order_ranges_help(
         "Expansion order",
-        crate::expand_cmd::ExpansionKind::TorqueFullCode,
+        crate::expand_cmd::Limits::TorqueFullCode,
         false,
         "; a note on stderr says when an order will take long",
     ))]
@@ -124,7 +127,7 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
             CliError::usage("--lang is required (rust, c, python, latex, markdown), or give --solutions")
         })?;
         let input = args.input.unwrap_or(InputKind::Angle);
-        let phi0 = args.phi0.unwrap_or(ExpandAngle::Exact(Phi0::ZERO));
+        let phi0 = args.phi0.or(args.s0.as_ref().map(|s| s.angle)).unwrap_or(ExpandAngle::Exact(Phi0::ZERO));
         let order = args.order.unwrap_or(4);
         let waveform_given = !args.gait.is_empty() || !args.torque.is_empty();
         if args.at.is_some() && args.model.is_none() && !waveform_given && phi0.is_straight() {
@@ -139,15 +142,19 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
             return finish(args, &[file], &dir, out);
         }
         let (limits, kind) = match (input, args.mode) {
-            (InputKind::Angle, None) => (ExpansionKind::Angle, Input::Angle),
+            (InputKind::Angle, None) => (Limits::Expansion(ExpansionKind::Angle), Input::Angle),
             (InputKind::Angle, Some(_)) => {
                 return Err(CliError::usage(
                     "--mode applies to --input torque only (the angle input has no transients)",
                 ))
             }
-            (InputKind::Torque, None | Some(ModeArg::Steady)) => (ExpansionKind::TorqueSteady, Input::TorqueSteady),
-            (InputKind::Torque, Some(ModeArg::Full)) => (ExpansionKind::TorqueFullCode, Input::TorqueFull),
+            (InputKind::Torque, None | Some(ModeArg::Steady)) => {
+                (Limits::Expansion(ExpansionKind::TorqueSteady), Input::TorqueSteady)
+            }
+            (InputKind::Torque, Some(ModeArg::Full)) => (Limits::TorqueFullCode, Input::TorqueFull),
         };
+        // The built-in twistcar's one shape is phi.
+        crate::s0_arg::check_shape(args.s0.as_ref(), &["phi".to_string()])?;
         let configuration = crate::expand_cmd::configuration(phi0.exact(), "codegen emits series")?;
         let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("."));
         crate::expand_cmd::check_order(limits, order)?;
@@ -183,6 +190,7 @@ fn model_module(
         return Err(CliError::usage("--torque is the torque input's waveform: give --input torque"));
     }
     let file = crate::model_arg::load_model(model)?;
+    crate::s0_arg::check_shape(args.s0.as_ref(), &file.shapes)?;
     let gaits = crate::gait_arg::parse_gaits(&args.gait, &file.shapes)?;
     let torques = crate::gait_arg::parse_torques(&args.torque, &file.shapes)?;
     let mut source = ModelSource {
@@ -198,7 +206,10 @@ fn model_module(
     let speed = source.speed_name();
     if let Some(a) = &args.at {
         let symbolic = (operating_angle == ExpandAngle::Symbolic).then_some(twistcar_perturb::HALF_ANGLE_TANGENT);
-        let names: Vec<&str> = file.parameters.iter().map(String::as_str).chain([speed]).chain(symbolic).collect();
+        // The paper's reduction also takes the forward speed vx0 (converted once to its v0).
+        let forward = (speed == twistcar_perturb::V0).then_some(twistcar_perturb::VX0);
+        let names: Vec<&str> =
+            file.parameters.iter().map(String::as_str).chain([speed]).chain(symbolic).chain(forward).collect();
         source.point = crate::point::model_point("at", a, &names, &file)?;
     }
     if source.paper_form() && source.full && !torque {
@@ -209,21 +220,20 @@ fn model_module(
     }
     let whole = file.parameters.iter().all(|p| source.point.contains_key(p));
     let two_momenta = !source.paper_form() && twistcar_model::reduce_general(&file).is_ok_and(|r| r.free.len() > 1);
-    use crate::expand_cmd::ExpansionKind;
     crate::expand_cmd::check_order(
         match (torque, source.paper_form(), whole) {
-            (true, true, _) if source.full => ExpansionKind::TorqueFullCode,
-            (true, true, _) => ExpansionKind::TorqueSteady,
-            (true, false, true) => ExpansionKind::GeneralTorqueAtPoint,
-            (true, false, false) => ExpansionKind::GeneralTorqueSymbolic,
+            (true, true, _) if source.full => Limits::TorqueFullCode,
+            (true, true, _) => Limits::Expansion(ExpansionKind::TorqueSteady),
+            (true, false, true) => Limits::Expansion(ExpansionKind::GeneralTorqueAtPoint),
+            (true, false, false) => Limits::Expansion(ExpansionKind::GeneralTorqueSymbolic),
             (false, _, _)
                 if operating_angle == ExpandAngle::Symbolic
                     && !source.point.contains_key(twistcar_perturb::HALF_ANGLE_TANGENT) =>
             {
-                ExpansionKind::SymbolicAngle
+                Limits::Expansion(ExpansionKind::SymbolicAngle)
             }
-            (false, _, false) if two_momenta => ExpansionKind::GeneralSymbolicTwoMomenta,
-            (false, _, _) => ExpansionKind::Angle,
+            (false, _, false) if two_momenta => Limits::Expansion(ExpansionKind::GeneralSymbolicTwoMomenta),
+            (false, _, _) => Limits::Expansion(ExpansionKind::Angle),
         },
         order,
     )?;

@@ -1,7 +1,5 @@
 //! `twistcar reduce` and `twistcar expand`.
 
-use crate::point::parse_initial;
-use crate::progress::Progress;
 use crate::CliError;
 use clap::{Args, ValueEnum};
 use std::collections::HashMap;
@@ -11,8 +9,8 @@ use twistcar_algebra::{
 };
 use twistcar_model::{table_json, table_latex, table_markdown, table_text, ReducedEquations};
 use twistcar_perturb::{
-    at_point, expand_angle, expand_torque, series_latex, series_terms, series_text, AngleExpansion, Configuration,
-    Drive, InitialValues, Linearization, OperatingAngle, Series, TorqueExpansion, TorqueMode,
+    at_point, series_latex, series_terms, series_text, AngleExpansion, Configuration, Linearization, OperatingAngle,
+    Problem, Series, Solution, TorqueExpansion, TorqueMode,
 };
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
@@ -113,10 +111,17 @@ pub struct ExpandArgs {
     mode: ModeArg,
     #[arg(long, default_value = "0", value_parser = expand_angle_value, value_name = "ANGLE", allow_hyphen_values = true, help = EXPAND_PHI0_HELP)]
     phi0: ExpandAngle,
+    #[arg(long, conflicts_with = "phi0", value_parser = crate::s0_arg::named_angle_value, value_name = "SHAPE=ANGLE",
+          allow_hyphen_values = true, help = crate::s0_arg::S0_HELP)]
+    s0: Option<crate::s0_arg::NamedAngle>,
     #[arg(long, default_value_t = 4, value_parser = crate::whole_number,
-          help = order_ranges_help("Keep every term through ε^ORDER", ExpansionKind::TorqueFull, true, ""))]
+          help = order_ranges_help("Keep every term through ε^ORDER", Limits::Expansion(ExpansionKind::TorqueFull), true, ""))]
     order: usize,
-    /// Output format.
+    /// Output format. Text and JSON say where a symbolic result does not hold (`# conditions:`,
+    /// `"conditions": [{"denominator_factor", "vanishes"}]`: the factors of its denominators that
+    /// vanish inside the parameters' domains or at a speed 0, such as vx0 = 0 or alpha - beta = 0)
+    /// and whether the series are the transient-free solution of a problem with transients
+    /// (`# steady:`, `"transient_free": true`).
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]
     format: TableFormat,
     /// Evaluate the coefficients exactly at a parameter point, e.g. alpha=1/5,beta=1/2,v0=3 (the torque
@@ -172,47 +177,16 @@ pub(crate) fn reduced_twistcar() -> Result<ReducedEquations, CliError> {
     crate::model_arg::reduced(&crate::model_arg::load_model("twistcar")?)
 }
 
-/// A point of the paper's reduction that gives the forward speed vx0 instead of its reduced
-/// speed v0: v0 = vx0 / w_v,x(phi0), w_v,x the x component of the permissible direction at the
-/// operating angle and the point's parameters (so the meaning of vx0 does not depend on how the
-/// model's constraint rows are written, as v0's does). The point keeps vx0 beside the v0.
-fn reduced_speed(
-    mut point: HashMap<String, Rational>,
-    model: &twistcar_model::ModelFile,
-    r: &ReducedEquations,
-    phi0: Phi0,
-) -> Result<HashMap<String, Rational>, CliError> {
-    use twistcar_perturb::{V0, VX0};
-    let Some(vx0) = point.get(VX0).cloned() else { return Ok(point) };
-    if point.contains_key(V0) {
-        return Err(CliError::usage("--at: give v0 (the reduced speed) or vx0 (the forward speed), not both"));
-    }
-    if let Some(missing) = model.parameters.iter().find(|n| !point.contains_key(*n)) {
-        return Err(CliError::usage(format!(
-            "--at: vx0 is converted to the reduction's v0 at the parameters: give {missing} too (or give v0)"
-        )));
-    }
-    let mut values = point.clone();
-    values.insert(twistcar_model::COS.into(), phi0.cos());
-    values.insert(twistcar_model::SIN.into(), phi0.sin());
-    let w = r.w_v[0].rf().eval_rational(&values).map_err(|e| CliError::usage(format!("--at: {e}")))?;
-    if w == twistcar_algebra::rational(0, 1) {
-        return Err(CliError::usage(format!(
-            "--at: at {} = {phi0} the locked vehicle's forward speed does not move with v0 (w_v,x = 0): give v0",
-            model.shapes[0]
-        )));
-    }
-    point.insert(V0.into(), vx0 / w);
-    Ok(point)
-}
-
 /// `twistcar reduce`.
 pub fn reduce_cmd(args: &ReduceArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let (r, b_note) = match &args.model {
         None => (reduced_twistcar()?, None),
         Some(m) => {
             let file = crate::model_arg::load_model(m)?;
-            if file.to_body_frame().is_err() {
+            let sine_about_zero = ExpandAngle::Exact(OperatingAngle::ZERO);
+            if twistcar_perturb::Route::of(&file, &[], sine_about_zero, &twistcar_perturb::InitialValues::none())
+                == twistcar_perturb::Route::General
+            {
                 // Not of the paper's form: the general reduction, driven by the first shape, with
                 // every shape moving where there are several (as gaits drive them).
                 let g = if file.shapes.len() > 1 {
@@ -267,41 +241,38 @@ pub(crate) fn configuration(p: Phi0, what: &str) -> Result<Configuration, CliErr
     })
 }
 
-/// Which expansion an order is asked of, for its limits.
+/// The engine's cost class of a planned expansion ([`twistcar_perturb::Plan::kind`]).
+pub(crate) use twistcar_perturb::ExpansionKind;
+
+/// What an order is checked against: an expansion's kind, or the symbolic full torque series as
+/// generated code (whose source, not its expansion, is the limit).
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
-pub(crate) enum ExpansionKind {
-    Angle,
-    /// The angle input with every parameter given (exact constants; v0 may stay symbolic).
-    AngleAtParameters,
-    TorqueSteady,
-    TorqueFull,
+pub(crate) enum Limits {
+    /// An expansion of this kind.
+    Expansion(ExpansionKind),
     /// The symbolic full torque series as generated code.
     TorqueFullCode,
-    /// Either torque mode with exact constants at a parameter point.
-    TorqueAtPoint,
-    /// The general reduction with two momentum variables, symbolic in the parameters.
-    GeneralSymbolicTwoMomenta,
-    /// The general reduction under torque input, symbolic in the parameters.
-    GeneralTorqueSymbolic,
-    /// The general reduction under torque input at a parameter point.
-    GeneralTorqueAtPoint,
-    /// A gait about a symbolic operating angle (T0 = tan(phi0/2) a parameter).
-    SymbolicAngle,
+}
+
+impl From<ExpansionKind> for Limits {
+    fn from(kind: ExpansionKind) -> Self {
+        Self::Expansion(kind)
+    }
 }
 
 /// What finishes here for `kind`: the largest order allowed, the order above which a note says
 /// it is slow, and that note (times measured on this 2-core machine, docs/performance.md).
-fn order_limits(kind: ExpansionKind) -> (usize, usize, &'static str) {
+fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
     match kind {
-        ExpansionKind::Angle => {
+        Limits::Expansion(ExpansionKind::Angle) => {
             (40, 24, "order 24 takes about 2 s to expand and print, order 30 about 7 s, order 40 about 45 s")
         }
         // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (fourteenth session, with the Lehmer
         // gcd in the rational constants): order 24 0.2 s, 32 0.5 s, 36 0.7 s, 40 1.3-1.5 s end to end.
-        ExpansionKind::AngleAtParameters => {
+        Limits::Expansion(ExpansionKind::AngleAtParameters) => {
             (40, 32, "at a parameter point order 32 takes about 0.5 s to expand and print, order 40 about 1.5 s")
         }
-        ExpansionKind::TorqueSteady => (
+        Limits::Expansion(ExpansionKind::TorqueSteady) => (
             8,
             5,
             "order 6 takes about 2 s, order 7 about 8 s, order 8 about 30 s and 1.3 GB; \
@@ -309,43 +280,43 @@ fn order_limits(kind: ExpansionKind) -> (usize, usize, &'static str) {
         ),
         // Order 5 took 18-30 s and 1.6 GB end to end, order 6 2 min 17 s - 3 min and 4.9-5.1 GB (docs/performance.md,
         // twelfth and thirteenth sessions); order 7 was not run: past 6, expanding at a point is the way.
-        ExpansionKind::TorqueFull => (
+        Limits::Expansion(ExpansionKind::TorqueFull) => (
             6,
             4,
             "the symbolic full series takes about 25 s and 1.6 GB at order 5, about 3 minutes and 5 GB at order 6; \
              --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
         // Its order-5 coefficients are 48 MB as JSON: too much source to compile.
-        ExpansionKind::TorqueFullCode => (
+        Limits::TorqueFullCode => (
             4,
             4,
             "the symbolic full series is 48 MB as JSON at order 5, too much source to compile; \
              expand --at alpha=..,beta=..,v0=.. gives it at a point",
         ),
-        ExpansionKind::TorqueAtPoint => {
+        Limits::Expansion(ExpansionKind::TorqueAtPoint) => {
             (12, 8, "order 8 at a point takes about 2.5 s, order 10 about 17 s, each further order several times more")
         }
         // The sleigh's symbolic order 3 takes 1.5 s printed, 1.8-2.5 s through codegen (thirteenth session;
         // 11 s and 47 s when the cap was set), order 4 ran past 20 minutes then and was not run since; at a point
         // order 8 takes 0.5 s (docs/models.md).
-        ExpansionKind::GeneralSymbolicTwoMomenta => (
+        Limits::Expansion(ExpansionKind::GeneralSymbolicTwoMomenta) => (
             3,
             2,
             "order 3 symbolic takes about 1.5 s for a vehicle with two momentum variables (2-2.5 s with codegen); \
              --at NAME=VALUE,... (every parameter, and vx0) expands at a point in under a second",
         ),
-        ExpansionKind::GeneralTorqueSymbolic => (
+        Limits::Expansion(ExpansionKind::GeneralTorqueSymbolic) => (
             4,
             3,
             "torque input symbolic in the parameters: the sleigh's order 3 takes about 2 s, order 4 about 70 s; \
              --at NAME=VALUE,... (every parameter, and vx0) expands at a point in seconds",
         ),
-        ExpansionKind::GeneralTorqueAtPoint => (
+        Limits::Expansion(ExpansionKind::GeneralTorqueAtPoint) => (
             10,
             6,
             "torque input at a point: the sleigh's order 6 takes about 1 s, order 8 about 11 s, order 10 about 70 s",
         ),
-        ExpansionKind::SymbolicAngle => (
+        Limits::Expansion(ExpansionKind::SymbolicAngle) => (
             8,
             4,
             "about a symbolic angle the twistcar's order 6 takes about 1 s, order 8 about 5 s and 430 MB, symbolic \
@@ -356,32 +327,33 @@ fn order_limits(kind: ExpansionKind) -> (usize, usize, &'static str) {
 
 /// The `--order` help of `expand` and `codegen`: each input's range from [`order_limits`], the
 /// full torque series' as `full` allows it, at a parameter point if `at_point`.
-pub(crate) fn order_ranges_help(lead: &str, full: ExpansionKind, at_point: bool, tail: &str) -> String {
-    let max = |kind| order_limits(kind).0;
+pub(crate) fn order_ranges_help(lead: &str, full: Limits, at_point: bool, tail: &str) -> String {
+    let max = |kind: Limits| order_limits(kind).0;
     let point = if at_point {
-        format!(", at a point with --at 1..={}", max(ExpansionKind::TorqueAtPoint))
+        format!(", at a point with --at 1..={}", max(ExpansionKind::TorqueAtPoint.into()))
     } else {
         String::new()
     };
     format!(
         "{lead} (angle 1..={}; torque steady 1..={}, full 1..={}{point}{tail})",
-        max(ExpansionKind::Angle),
-        max(ExpansionKind::TorqueSteady),
+        max(ExpansionKind::Angle.into()),
+        max(ExpansionKind::TorqueSteady.into()),
         max(full),
     )
 }
 
 /// Checks `order` against what finishes here: the largest order allowed, and above a lower one
 /// a note on stderr with the time measured on this 2-core machine (docs/performance.md).
-pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliError> {
+pub(crate) fn check_order(kind: impl Into<Limits>, order: usize) -> Result<(), CliError> {
+    let kind = kind.into();
     let (max, warn_above, estimate) = order_limits(kind);
     if !(1..=max).contains(&order) {
         let hint = match kind {
-            ExpansionKind::GeneralSymbolicTwoMomenta => {
+            Limits::Expansion(ExpansionKind::GeneralSymbolicTwoMomenta) => {
                 " symbolically for this model (two momentum variables); expand at a point with --at for higher orders"
                     .to_string()
             }
-            ExpansionKind::TorqueFull => {
+            Limits::Expansion(ExpansionKind::TorqueFull) => {
                 " (order 6 takes about 3 minutes and 5 GB here, and order 7 has not been run; \
                  --at alpha=..,beta=..,v0=.. expands at a point in seconds)"
                     .to_string()
@@ -401,161 +373,35 @@ pub(crate) fn check_order(kind: ExpansionKind, order: usize) -> Result<(), CliEr
     Ok(())
 }
 
-/// The general reduction's angle expansion of a model, with progress on a terminal: at the point
-/// `at` (exact constants for what it names, vx0 too if given; symbolic in the parameters it
-/// leaves out), else symbolically.
-pub(crate) fn general_expansion(
-    model: &twistcar_model::ModelFile,
-    phi0: impl Into<ExpandAngle>,
+/// The default vehicle's expansion under `input` about 0 or pi, symbolic, through the paper's
+/// reduction (for the commands that report the paper's v, u view).
+fn paper_expansion(
+    input: twistcar_perturb::Input,
+    phi0: Phi0,
+    mode: ModeArg,
     order: usize,
-    at: Option<&HashMap<String, Rational>>,
-    input: GeneralMotion<'_>,
-    initial: &InitialValues,
-) -> Result<twistcar_perturb::GeneralExpansion, CliError> {
-    let phi0: ExpandAngle = phi0.into();
-    let model_error = |e: twistcar_perturb::GeneralExpansionError| {
-        let m = e.to_string();
-        CliError::usage(if m.starts_with(&format!("{}:", model.name)) { m } else { format!("{}: {m}", model.name) })
-    };
-    // A symbolic angle: the reduction in the offset from it, expanded about 0.
-    let about = |r: twistcar_model::GeneralReduction| phi0.reduction(r).map_err(model_error);
-    let reduction = about(twistcar_model::reduce_general(model).map_err(|e| CliError::usage(e.to_string()))?)?;
-    let sine = twistcar_perturb::Gait::sine(&reduction.shape);
-    // A point that leaves parameters out keeps them symbolic (from rest with vx0=0, say): its
-    // cost is the symbolic one.
-    let whole = at.filter(|p| model.parameters.iter().all(|n| p.contains_key(n)));
-    let kind = match (&input, whole) {
-        (GeneralMotion::Torque | GeneralMotion::TorqueGait(_) | GeneralMotion::Torques(_), Some(_)) => {
-            ExpansionKind::GeneralTorqueAtPoint
-        }
-        (GeneralMotion::Torque | GeneralMotion::TorqueGait(_) | GeneralMotion::Torques(_), None) => {
-            ExpansionKind::GeneralTorqueSymbolic
-        }
-        (GeneralMotion::Gaits(_) | GeneralMotion::Gait(_), _)
-            if phi0 == ExpandAngle::Symbolic
-                && !at.is_some_and(|p| p.contains_key(twistcar_perturb::HALF_ANGLE_TANGENT)) =>
-        {
-            ExpansionKind::SymbolicAngle
-        }
-        (GeneralMotion::Gaits(_), None) if reduction.free.len() > 1 => ExpansionKind::GeneralSymbolicTwoMomenta,
-        (GeneralMotion::Gaits(_), _) => ExpansionKind::Angle,
-        (GeneralMotion::Gait(_), None) if reduction.free.len() > 1 => ExpansionKind::GeneralSymbolicTwoMomenta,
-        (GeneralMotion::Gait(_), _) => ExpansionKind::Angle,
-    };
-    check_order(kind, order)?;
-    let mut progress = Progress::new();
-    let mut tick = |k: usize, n: usize| progress.update(&format!("order {k}/{n}"), k as f64 / n as f64);
-    let c = phi0.exact();
-    let moving;
-    let (reduction, drive) = match input {
-        GeneralMotion::Torque => (&reduction, Drive::Torque(None)),
-        GeneralMotion::TorqueGait(g) => (&reduction, Drive::Torque(Some(g))),
-        GeneralMotion::Gait(g) => (&reduction, Drive::Gait(g.unwrap_or(&sine))),
-        GeneralMotion::Gaits(gaits) => {
-            moving = about(twistcar_model::reduce_general_moving(model).map_err(|e| CliError::usage(e.to_string()))?)?;
-            (&moving, Drive::Gaits(gaits))
-        }
-        GeneralMotion::Torques(torques) => {
-            moving = about(twistcar_model::reduce_general_moving(model).map_err(|e| CliError::usage(e.to_string()))?)?;
-            (&moving, Drive::Torques(torques))
-        }
-    };
-    let e = twistcar_perturb::expand_general(reduction, c, drive, order, at, initial, &mut tick).map_err(model_error);
-    progress.finish();
-    e
+) -> Result<Solution, CliError> {
+    let mut problem = Problem::new(crate::model_arg::load_model("twistcar")?, input, order);
+    problem.operating_angle = configuration(phi0, "the paper's reduction expands")?.into();
+    problem.mode = mode.torque_mode();
+    Ok(crate::problem_arg::expand_problem(&problem)?.solution)
 }
 
-/// What drives a general expansion: the first shape's motion (sin t unless a gait is given), or
-/// the torque ε sin t on it.
-pub(crate) enum GeneralMotion<'a> {
-    /// s = s0 + ε g(t).
-    Gait(Option<&'a twistcar_perturb::Gait>),
-    /// Several shapes, one gait each (the first about s0, the others about 0).
-    Gaits(&'a [twistcar_perturb::Gait]),
-    /// τ = ε sin t.
-    Torque,
-    /// τ = ε g(t), g the gait's waveform, on the first shape.
-    TorqueGait(&'a twistcar_perturb::Gait),
-    /// Torques on several shapes, one waveform each (the others held).
-    Torques(&'a [twistcar_perturb::Gait]),
-}
-
-/// Computes the twistcar's angle expansion with progress on a terminal.
+/// The default vehicle's angle expansion (the paper's v, u view), with progress on a terminal.
 pub(crate) fn angle_expansion(phi0: Phi0, order: usize) -> Result<AngleExpansion, CliError> {
-    angle_expansion_of(&reduced_twistcar()?, phi0, order, false)
-}
-
-/// Computes the angle expansion of any reduced model with progress on a terminal.
-/// `at_parameters`: `r` has every parameter given (the order's limits and notes are those of a
-/// point).
-pub(crate) fn angle_expansion_of(
-    r: &ReducedEquations,
-    phi0: Phi0,
-    order: usize,
-    at_parameters: bool,
-) -> Result<AngleExpansion, CliError> {
-    check_order(if at_parameters { ExpansionKind::AngleAtParameters } else { ExpansionKind::Angle }, order)?;
-    let mut progress = Progress::new();
-    let e = expand_angle(r, configuration(phi0, "the paper's reduction expands")?, order, &mut |k, n| {
-        progress.update(&format!("order {k}/{n}"), k as f64 / n as f64)
-    })
-    .map_err(|e| CliError::failed(e.to_string()));
-    progress.finish();
-    e
-}
-
-/// Computes the torque expansion with progress on a terminal; at a full parameter point (`at`
-/// names α, β and v0) with exact constants, which is far faster than the symbolic series.
-pub(crate) fn torque_expansion(
-    phi0: Phi0,
-    mode: ModeArg,
-    order: usize,
-    at: Option<&HashMap<String, Rational>>,
-) -> Result<TorqueExpansion, CliError> {
-    torque_expansion_of(&reduced_twistcar()?, &["alpha".into(), "beta".into()], phi0, mode, order, at)
-}
-
-/// The torque expansion of a reduction of the paper's form whose parameters are `parameters`.
-pub(crate) fn torque_expansion_of(
-    r: &ReducedEquations,
-    parameters: &[String],
-    phi0: Phi0,
-    mode: ModeArg,
-    order: usize,
-    at: Option<&HashMap<String, Rational>>,
-) -> Result<TorqueExpansion, CliError> {
-    let whole_point =
-        at.filter(|p| parameters.iter().map(String::as_str).chain([twistcar_perturb::V0]).all(|v| p.contains_key(v)));
-    check_order(
-        match (whole_point, mode) {
-            (Some(_), _) => ExpansionKind::TorqueAtPoint,
-            (None, ModeArg::Steady) => ExpansionKind::TorqueSteady,
-            (None, ModeArg::Full) => ExpansionKind::TorqueFull,
-        },
-        order,
-    )?;
-    let mode = mode.torque_mode();
-    let mut progress = Progress::new();
-    let mut tick = |k: usize, n: usize| progress.update(&format!("order {k}/{n}"), k as f64 / n as f64);
-    let e = match whole_point {
-        Some(p) => twistcar_perturb::expand_torque_at(
-            r,
-            configuration(phi0, "the torque input is expanded")?,
-            mode,
-            order,
-            p,
-            &mut tick,
-        ),
-        // A partial point is reported by the printers, which name the missing value.
-        None => expand_torque(r, configuration(phi0, "the torque input is expanded")?, mode, order, &mut tick),
+    match paper_expansion(twistcar_perturb::Input::Angle, phi0, ModeArg::Steady, order)? {
+        Solution::Angle(e) => Ok(*e),
+        _ => Err(CliError::failed("the twistcar's file is not of the paper's form")),
     }
-    .map_err(|e| match e {
-        // What the method does not cover is a request it cannot take (exit 2), not a failure.
-        twistcar_perturb::ExpansionError::Unsupported(m) => CliError::usage(m),
-        other => CliError::failed(other.to_string()),
-    });
-    progress.finish();
-    e
+}
+
+/// The default vehicle's symbolic torque expansion (the paper's v, u view), with progress on a
+/// terminal.
+pub(crate) fn torque_expansion(phi0: Phi0, mode: ModeArg, order: usize) -> Result<TorqueExpansion, CliError> {
+    match paper_expansion(twistcar_perturb::Input::Torque, phi0, mode, order)? {
+        Solution::Torque(e) => Ok(*e),
+        _ => Err(CliError::failed("the twistcar's file is not of the paper's form")),
+    }
 }
 
 /// Either expansion, as the printers need it.
@@ -585,6 +431,10 @@ struct Computed<'a> {
     momenta: Option<&'a [String]>,
     /// The initial values given (name, polynomial in eps).
     initial: &'a [(String, String)],
+    /// The steady series of a problem with transients (said in the header and the JSON).
+    transient_free: bool,
+    /// The model's parameter domains (where a symbolic result's denominators may vanish).
+    domains: &'a [twistcar_model::ParameterDomain],
 }
 
 /// Either symbolic coefficients or their exact values at a point.
@@ -670,147 +520,49 @@ fn basis_rate_text(
 
 /// `twistcar expand`.
 pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    // A gait other than sin t, or an operating angle other than 0 and pi, goes through the general
-    // reduction, the twistcar's too.
-    let turning = !args.phi0.is_straight();
-    let (initial, initial_texts) = match &args.initial {
-        Some(text) => parse_initial(text)?,
-        None => (InitialValues::none(), Vec::new()),
+    let built = crate::problem_arg::build_problem(&crate::problem_arg::ProblemFlags {
+        model: args.model.as_deref(),
+        input: args.input,
+        mode: args.mode,
+        operating_angle: crate::s0_arg::operating_angle(args.phi0, args.s0.as_ref()),
+        s0: args.s0.as_ref(),
+        order: args.order,
+        at: args.at.as_deref(),
+        gait: &args.gait,
+        torque: &args.torque,
+        initial: args.initial.as_deref(),
+    })?;
+    let problem = &built.problem;
+    let e = crate::problem_arg::expand_problem(problem)?;
+    let point_names = problem.point_names();
+    let (gaits, torque_gaits): (&[twistcar_perturb::Gait], &[twistcar_perturb::Gait]) = match problem.input {
+        twistcar_perturb::Input::Angle => (&problem.waveforms, &[]),
+        twistcar_perturb::Input::Torque => (&[], &problem.waveforms),
     };
-    // The vehicle is a model file: the shipped twistcar's unless --model names another.
-    let model = crate::model_arg::load_model(args.model.as_deref().unwrap_or("twistcar"))?;
-    if args.input == InputKind::Torque && !args.gait.is_empty() {
-        return Err(CliError::usage(
-            "--gait is a shape motion: it applies to --input angle (--torque gives a torque's)",
-        ));
-    }
-    if args.input != InputKind::Torque && !args.torque.is_empty() {
-        return Err(CliError::usage("--torque is the torque input's waveform: give --input torque"));
-    }
-    let (gaits, torques) = crate::gait_arg::shape_inputs(Some(&model), &args.gait, &args.torque)?;
-    // Models the paper's reduction takes (one shape, two constraints, no damping) keep its v0;
-    // every other model, and every gait or torque waveform, goes through the general reduction,
-    // from its initial forward speed vx0.
-    let general = Some(&model).filter(|m| {
-        !gaits.is_empty() || !torques.is_empty() || turning || args.initial.is_some() || m.to_body_frame().is_err()
-    });
-    if args.input == InputKind::Angle && args.mode != ModeArg::Steady && general.is_none() {
-        return Err(CliError::usage(
-            "--mode applies to --input torque, and to models with damping (the twistcar's angle input has no transient)",
-        ));
-    }
-    let speed_name = if general.is_some() { twistcar_perturb::VX0 } else { twistcar_perturb::V0 };
-    let point_names: Vec<String> = model
-        .parameters
-        .iter()
-        .cloned()
-        .chain([speed_name.to_string()])
-        .chain((args.phi0 == ExpandAngle::Symbolic).then(|| twistcar_perturb::HALF_ANGLE_TANGENT.to_string()))
-        .collect();
-    // The paper's reduction also takes the forward speed vx0, converted once to its v0.
-    let names: Vec<&str> =
-        point_names.iter().map(String::as_str).chain(general.is_none().then_some(twistcar_perturb::VX0)).collect();
-    let at = args.at.as_deref().map(|a| crate::point::model_point("at", a, &names, &model)).transpose()?;
-    if let Some(m) = general {
-        let motion = match (args.input, crate::gait_arg::first_shape_gait(&gaits, &m.shapes)) {
-            (InputKind::Torque, _) => match crate::gait_arg::first_shape_gait(&torques, &m.shapes) {
-                Some(g) => GeneralMotion::TorqueGait(g),
-                None if torques.is_empty() => GeneralMotion::Torque,
-                None => GeneralMotion::Torques(&torques),
-            },
-            (InputKind::Angle, Some(g)) => GeneralMotion::Gait(Some(g)),
-            (InputKind::Angle, None) if gaits.is_empty() => GeneralMotion::Gait(None),
-            (InputKind::Angle, None) => GeneralMotion::Gaits(&gaits),
-        };
-        let full = general_expansion(m, args.phi0, args.order, at.as_ref(), motion, &initial)?;
-        // `steady` (the default) drops the transients exp(mu t); `full` keeps them (from the base state).
-        let expansion = if args.mode == ModeArg::Full { full } else { full.steady() };
-        let computed = Computed {
-            model: &m.name,
-            shape: &m.shapes[0],
-            operating_angle: args.phi0,
-            order: expansion.order,
-            quantities: expansion.quantities(),
-            torque: None,
-            point_names: &point_names,
-            partial_point: at.as_ref().is_some_and(|p| {
-                let symbolic = (args.phi0 == ExpandAngle::Symbolic).then_some(twistcar_perturb::HALF_ANGLE_TANGENT);
-                m.parameters.iter().map(String::as_str).chain(symbolic).any(|n| !p.contains_key(n))
-            }),
-            basis_rates: (args.mode == ModeArg::Full && expansion.has_transients()).then_some(&expansion.rates),
-            gaits: &gaits,
-            general_torque: (args.input == InputKind::Torque).then(|| args.mode.torque_mode()),
-            torque_gaits: &torques,
-            momenta: Some(&expansion.momenta),
-            initial: &initial_texts,
-        };
-        let text = render(&computed, args.format, &at)?;
-        return write(out, &text);
-    }
-    let reduced = crate::model_arg::reduced(&model)?;
-    let at = at.map(|p| reduced_speed(p, &model, &reduced, args.phi0.exact())).transpose()?;
-    let angle;
-    let torque;
-    let computed = match args.input {
-        InputKind::Angle => {
-            // With every parameter given, expand with exact constants (v0 may stay symbolic);
-            // a partial point is substituted into the symbolic series.
-            let r = reduced;
-            let params: Option<HashMap<String, Rational>> = at
-                .as_ref()
-                .and_then(|p| model.parameters.iter().map(|n| p.get(n).map(|q| (n.clone(), q.clone()))).collect());
-            let at_parameters = params.is_some();
-            let r = match params {
-                Some(p) => r.at_parameters(&p).map_err(|e| CliError::usage(format!("--at: {e}")))?,
-                None => r,
-            };
-            angle = angle_expansion_of(&r, args.phi0.exact(), args.order, at_parameters)?;
-            Computed {
-                model: &model.name,
-                shape: &model.shapes[0],
-                operating_angle: OperatingAngle::from(angle.configuration).into(),
-                order: angle.order,
-                quantities: angle.quantities().into_iter().map(|(n, s)| (n.to_string(), s)).collect(),
-                torque: None,
-                point_names: &point_names,
-                // A model's point may leave names out (v0, or parameters): they stay symbolic.
-                partial_point: at.as_ref().is_some_and(|p| point_names.iter().any(|n| !p.contains_key(n))),
-                basis_rates: None,
-                gaits: &[],
-                general_torque: None,
-                torque_gaits: &[],
-                momenta: None,
-                initial: &[],
-            }
-        }
-        InputKind::Torque => {
-            torque = torque_expansion_of(
-                &reduced,
-                &model.parameters,
-                args.phi0.exact(),
-                args.mode,
-                args.order,
-                at.as_ref(),
-            )?;
-            Computed {
-                model: &model.name,
-                shape: &model.shapes[0],
-                operating_angle: OperatingAngle::from(torque.configuration).into(),
-                order: torque.order,
-                quantities: torque.quantities().into_iter().map(|(n, s)| (n.to_string(), s)).collect(),
-                torque: Some((&torque.linearization, torque.mode)),
-                point_names: &point_names,
-                partial_point: false,
-                basis_rates: None,
-                gaits: &[],
-                general_torque: None,
-                torque_gaits: &[],
-                momenta: None,
-                initial: &[],
-            }
-        }
+    let operating_angle = match &e.solution {
+        Solution::Angle(a) => OperatingAngle::from(a.configuration).into(),
+        Solution::Torque(t) => OperatingAngle::from(t.configuration).into(),
+        Solution::General(_) => problem.operating_angle,
     };
-    let text = render(&computed, args.format, &at)?;
+    let computed = Computed {
+        model: &problem.model.name,
+        shape: &problem.model.shapes[0],
+        operating_angle,
+        order: e.order(),
+        quantities: e.quantities(),
+        torque: e.linearization(),
+        point_names: &point_names,
+        partial_point: e.partial,
+        basis_rates: e.basis_rates(),
+        gaits,
+        general_torque: e.general_torque(),
+        torque_gaits,
+        momenta: e.momenta(),
+        initial: &built.initial_texts,
+        transient_free: e.drops_transients(),
+        domains: &problem.model.domains,
+    };
+    let text = render(&computed, args.format, &e.point)?;
     write(out, &text)
 }
 
@@ -824,6 +576,14 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
         None
     };
     let rat_latex = |q: &Rational| rational_function_latex(&RationalFunction::constant(q.clone()));
+    let conditions = match &values {
+        Evaluated::Symbolic(list) => twistcar_perturb::conditions(
+            list.iter().flat_map(|(_, s)| s.coefficients().iter().flat_map(|p| p.terms().map(|(_, c)| c))),
+            e.domains,
+            &[twistcar_perturb::V0, twistcar_perturb::VX0, twistcar_perturb::HALF_ANGLE_TANGENT],
+        ),
+        Evaluated::AtPoint(_) => Vec::new(),
+    };
     let full = matches!(e.torque, Some((_, TorqueMode::Full)));
     Ok(match format {
         TableFormat::Json => {
@@ -904,6 +664,15 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                     e.initial.iter().map(|(n, v)| (n.clone(), serde_json::json!(v))).collect(),
                 );
             }
+            if e.transient_free {
+                doc["transient_free"] = serde_json::json!(true);
+            }
+            doc["conditions"] = serde_json::Value::Array(
+                conditions
+                    .iter()
+                    .map(|c| serde_json::json!({"denominator_factor": c.factor, "vanishes": c.vanishes}))
+                    .collect(),
+            );
             doc["series"] = serde_json::Value::Object(series);
             format!("{}\n", serde_json::to_string_pretty(&doc).expect("json"))
         }
@@ -1041,6 +810,20 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                     h
                 }
             };
+            if e.transient_free {
+                t.push_str(
+                    "# steady: the transient-free solution; the transients exp(mu*t) of a start from the base state \
+                     are dropped (--mode full keeps them), so a simulation started there differs until they decay\n",
+                );
+            }
+            if !conditions.is_empty() {
+                let zeros: Vec<String> = conditions.iter().map(|c| format!("{} = 0", c.factor)).collect();
+                t.push_str(&format!(
+                    "# conditions: the coefficients divide by factors that vanish where {} (inside the parameters' \
+                     domains or at a speed 0): the series do not hold there\n",
+                    zeros.join(", ")
+                ));
+            }
             let formatted = match &values {
                 Evaluated::Symbolic(list) => map_on_all_cores(list, |(n, s)| series_text(n, s)),
                 Evaluated::AtPoint(list) => map_on_all_cores(list, |(n, s)| series_text(n, s)),
@@ -1169,7 +952,7 @@ mod tests {
         assert!(check_order(ExpansionKind::TorqueFull, 6).is_ok());
         let refused = format!("{:?}", check_order(ExpansionKind::TorqueFull, 7).unwrap_err());
         assert!(refused.contains("--at alpha=..,beta=..,v0=.. expands at a point"), "{refused}");
-        assert!(check_order(ExpansionKind::TorqueFullCode, 4).is_ok());
-        assert!(check_order(ExpansionKind::TorqueFullCode, 5).is_err());
+        assert!(check_order(Limits::TorqueFullCode, 4).is_ok());
+        assert!(check_order(Limits::TorqueFullCode, 5).is_err());
     }
 }

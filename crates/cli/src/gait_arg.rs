@@ -75,14 +75,6 @@ pub(crate) fn shape_inputs(
     }
 }
 
-/// The single gait of the first shape, where that is all that is given (the single-shape path).
-pub(crate) fn first_shape_gait<'a>(gaits: &'a [Gait], shapes: &[String]) -> Option<&'a Gait> {
-    match gaits {
-        [g] if g.shape == shapes[0] => Some(g),
-        _ => None,
-    }
-}
-
 /// The model to load: `--model`'s, else the twistcar's file where a gait is given, else none
 /// (the built-in twistcar).
 pub(crate) fn model_for(model: Option<&str>, gait_given: bool) -> Option<&str> {

@@ -131,6 +131,10 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         twistcar_files::refuse_if_input(path).map_err(CliError::write)?;
     }
     let torque = args.input == InputKind::Torque;
+    if torque {
+        // Every shape carries a torque of the waveform sought.
+        model.check_torque_determined(&model.shapes).map_err(|m| CliError::usage(format!("{}: {m}", model.name)))?;
+    }
     if torque && model.shapes.len() > 1 && args.eps4 {
         return Err(CliError::usage(format!(
             "--eps4 with --input torque: the quartic form of torques is derived for one-shape models ({} has \

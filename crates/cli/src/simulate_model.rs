@@ -123,6 +123,8 @@ pub(crate) fn simulate_model(args: &SimulateArgs, model_arg: &str, out: &mut dyn
             ShapeInput::Angles(signals.clone())
         }
         InputKind::Torque => {
+            let names: Vec<String> = (0..k).filter(|&l| torqued[l]).map(|l| model.shapes[l].clone()).collect();
+            model.check_torque_determined(&names).map_err(|m| CliError::usage(format!("{}: {m}", model.name)))?;
             let mut shapes_initial = vec![0.0; k];
             shapes_initial[0] = args.phi_initial.unwrap_or(0.0);
             let mut rates_initial = vec![0.0; k];

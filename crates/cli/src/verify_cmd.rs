@@ -64,6 +64,9 @@ pub struct VerifyArgs {
     #[arg(long, default_value = "0", value_parser = crate::expand_cmd::expand_angle_value, value_name = "ANGLE", allow_hyphen_values = true,
           help = crate::expand_cmd::EXPAND_PHI0_HELP)]
     phi0: crate::expand_cmd::ExpandAngle,
+    #[arg(long, conflicts_with = "phi0", value_parser = crate::s0_arg::named_angle_value, value_name = "SHAPE=ANGLE",
+          allow_hyphen_values = true, help = crate::s0_arg::S0_HELP)]
+    s0: Option<crate::s0_arg::NamedAngle>,
     /// Orders N of the series to check, comma-separated (each 1..=20; torque 1..=8) [default: 1..8; torque and
     /// --model 1..6].
     #[arg(long, allow_hyphen_values = true)]
@@ -98,6 +101,7 @@ fn list<T: std::str::FromStr>(flag: &str, text: &str) -> Result<Vec<T>, CliError
 
 /// `twistcar verify`.
 pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let phi0 = crate::s0_arg::operating_angle(args.phi0, args.s0.as_ref());
     let torque = args.input == crate::expand_cmd::InputKind::Torque;
     if !torque && args.mode.is_some() {
         return Err(CliError::usage("--mode applies to --input torque only (the angle input has no transients)"));
@@ -121,7 +125,7 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
         }
     });
     // Away from 0 and pi only a model file's general reduction expands (the twistcar's file by default).
-    let straight = args.phi0.exact().configuration().filter(|_| args.phi0.is_straight());
+    let straight = phi0.exact().configuration().filter(|_| phi0.is_straight());
     let (window, window_note) = match (torque, straight) {
         (true, Some(config)) => torque_window(config, &default_torque_points()).map_err(verify_failure)?,
         _ => (10.0, None),
@@ -191,28 +195,32 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     )
     .map(crate::model_arg::load_model)
     .transpose()?;
+    // The built-in twistcar's one shape is phi.
+    let shapes = model.as_ref().map_or_else(|| vec!["phi".to_string()], |m| m.shapes.clone());
+    crate::s0_arg::check_shape(args.s0.as_ref(), &shapes)?;
     let (gaits, torques) = crate::gait_arg::shape_inputs(model.as_ref(), &args.gait, &args.torque)?;
     // The inputs are read: refuse an --svg over one of them before the long work.
     if let Some(path) = &args.svg {
         twistcar_files::refuse_if_input(path).map_err(CliError::write)?;
     }
-    // The paper's reduction where it applies (its v0 in the points), else the general one (vx0);
-    // a gait or a torque waveform always takes the general one.
-    let paper = model
-        .as_ref()
-        .filter(|m| gaits.is_empty() && torques.is_empty() && straight.is_some() && m.to_body_frame().is_ok());
-    let reduced = match paper {
-        Some(m) => Some(crate::model_arg::reduced(m)?),
+    // The model's problem: its order and point are set per point by the check. The paper's
+    // reduction where it applies (its v0 in the points), else the general one (vx0).
+    let problem = model.as_ref().map(|m| {
+        let input = if torque { twistcar_perturb::Input::Torque } else { twistcar_perturb::Input::Angle };
+        let mut p = twistcar_perturb::Problem::new(m.clone(), input, 1);
+        p.waveforms = if torque { torques.clone() } else { gaits.clone() };
+        p.operating_angle = phi0;
+        // The angle input's series keep their transients too: the simulation starts at the base state.
+        p.mode = mode;
+        p
+    });
+    let reduced = match &problem {
+        Some(p) if p.route() == twistcar_perturb::Route::Paper => Some(crate::model_arg::reduced(&p.model)?),
+        // The model reduces (else a one-line refusal before any simulation).
+        Some(p) => p.plan().map(|_| None).map_err(crate::problem_arg::problem_error)?,
         None => None,
     };
-    let general = match (&model, paper) {
-        (Some(m), None) => {
-            let r = twistcar_model::reduce_general(m).map_err(|e| CliError::usage(e.to_string()))?;
-            Some(args.phi0.reduction(r).map_err(|e| CliError::usage(format!("{}: {e}", m.name)))?)
-        }
-        _ => None,
-    };
-    let symbolic = args.phi0 == crate::expand_cmd::ExpandAngle::Symbolic;
+    let symbolic = phi0 == crate::expand_cmd::ExpandAngle::Symbolic;
     if symbolic && args.at.is_none() {
         return Err(CliError::usage(format!(
             "--phi0 symbolic: give --at with {} = tan(phi0/2) in each point, e.g. --at alpha=1/5,beta=1/2,vx0=1,{}=1/3",
@@ -221,30 +229,18 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
         )));
     }
     let model_points = match &model {
-        Some(m) => Some(model_points(m, args.at.as_deref(), general.is_some(), symbolic)?),
+        Some(m) => Some(model_points(m, args.at.as_deref(), reduced.as_ref(), phi0.exact(), symbolic)?),
         None => None,
     };
     let mut progress = Progress::new();
     let mut tick = |d: usize, n: usize| progress.update(&format!("simulations {d}/{n}"), d as f64 / n as f64);
-    let reduction = match (&reduced, &general) {
-        (Some(r), _) => Some(twistcar_verify::ModelReduction::Paper(r)),
-        (None, Some(g)) => Some(twistcar_verify::ModelReduction::General(g)),
-        (None, None) => None,
-    };
-    let report = if let (Some(m), Some(points), Some(r)) = (&model, &model_points, reduction) {
-        let sine = twistcar_perturb::Gait::sine(&m.shapes[0]);
-        let input = match (torque, crate::gait_arg::first_shape_gait(&gaits, &m.shapes)) {
-            (true, _) => twistcar_verify::ModelInput::Torque(mode, &torques),
-            (false, Some(g)) => twistcar_verify::ModelInput::Gait(g),
-            (false, None) if gaits.is_empty() => twistcar_verify::ModelInput::Gait(&sine),
-            (false, None) => twistcar_verify::ModelInput::Gaits(&gaits),
-        };
+    let report = if let (Some(p), Some(points)) = (&problem, &model_points) {
         // A model's torque amplitudes default to what keeps its shape's excursion small (chosen
         // from the series), not the twistcar's.
         let eps: &[f64] = if torque && args.eps.is_none() { &[] } else { &eps };
-        twistcar_verify::verify_model(m, r, args.phi0, input, points, &orders, eps, t_end, &mut tick)
+        twistcar_verify::verify_model(p, points, &orders, eps, t_end, &mut tick)
     } else {
-        let config = crate::expand_cmd::configuration(args.phi0.exact(), "the built-in twistcar is verified")?;
+        let config = crate::expand_cmd::configuration(phi0.exact(), "the built-in twistcar is verified")?;
         if torque {
             verify_torque(config, mode, &default_torque_points(), &orders, &eps, t_end, &mut tick)
         } else {
@@ -275,20 +271,33 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     }
 }
 
-/// `--at` of a model: ';'-separated points naming every parameter and v0, or the file's
-/// defaults at two speeds.
+/// `--at` of a model: ';'-separated points naming every parameter and the speed, or the file's
+/// defaults at two speeds. `paper`: the paper's reduction expands the model (its speed v0, which
+/// a point may give as the forward speed vx0, converted once about `s0`).
 fn model_points(
     model: &twistcar_model::ModelFile,
     text: Option<&str>,
-    general: bool,
+    paper: Option<&twistcar_model::ReducedEquations>,
+    s0: twistcar_perturb::OperatingAngle,
     symbolic_angle: bool,
 ) -> Result<Vec<ModelPoint>, CliError> {
+    let general = paper.is_none();
     let speed = if general { twistcar_perturb::VX0 } else { twistcar_perturb::V0 };
     let mut names: Vec<&str> = model.parameters.iter().map(String::as_str).collect();
     names.push(speed);
     if symbolic_angle {
         names.push(twistcar_perturb::HALF_ANGLE_TANGENT);
     }
+    let accepted: Vec<&str> = names.iter().copied().chain(paper.map(|_| twistcar_perturb::VX0)).collect();
+    let converted = |values: std::collections::HashMap<String, twistcar_algebra::Rational>| match paper {
+        Some(r) => {
+            let mut values = twistcar_perturb::with_reduced_speed(values, r, &model.shapes[0], s0)
+                .map_err(crate::problem_arg::problem_error)?;
+            values.remove(twistcar_perturb::VX0);
+            Ok(values)
+        }
+        None => Ok(values),
+    };
     let ordered =
         |values: std::collections::HashMap<String, twistcar_algebra::Rational>| -> Result<ModelPoint, CliError> {
             let mut out = Vec::new();
@@ -304,7 +313,9 @@ fn model_points(
             Ok(ModelPoint { values: out })
         };
     match text {
-        Some(t) => t.split(';').map(|p| ordered(crate::point::model_point("at", p, &names, model)?)).collect(),
+        Some(t) => {
+            t.split(';').map(|p| ordered(converted(crate::point::model_point("at", p, &accepted, model)?)?)).collect()
+        }
         None => {
             // The paper's reduction: two speeds. The general one: from rest (where a sleigh's base
             // motion is neutral), at the defaults and at the defaults scaled by 3/2.

@@ -9,11 +9,10 @@
 use crate::ir::{CodegenError, Module, ModuleSpec};
 use std::collections::HashMap;
 use twistcar_algebra::{EpsSeries, PoissonSeries, Rational, RationalFunction};
-use twistcar_model::{reduce, reduce_general, reduce_general_moving, ModelFile};
+use twistcar_model::ModelFile;
 use twistcar_perturb::{
-    expand_angle, expand_general, expand_general_gait, expand_general_gait_at, expand_general_gaits,
-    expand_general_torque, expand_general_torque_at, expand_torque, waveform_text, Drive, ExpansionAngle, Gait,
-    InitialValues, OperatingAngle, Series, TorqueMode, HALF_ANGLE_TANGENT, V0, VX0,
+    waveform_text, ExpansionAngle, Gait, InitialValues, Input, OperatingAngle, Problem, ProblemError, Route, Series,
+    Solution, TorqueMode, HALF_ANGLE_TANGENT, V0, VX0,
 };
 
 /// A model's expansion to generate code from.
@@ -42,13 +41,23 @@ pub struct ModelSource<'a> {
 }
 
 impl ModelSource<'_> {
+    /// The expansion problem this module is generated from (its point fixed where it gives
+    /// values).
+    pub fn problem(&self) -> Problem {
+        let input = if self.torque { Input::Torque } else { Input::Angle };
+        let mut problem = Problem::new(self.model.clone(), input, self.order);
+        problem.waveforms = if self.torque { self.torques.clone() } else { self.gaits.clone() };
+        problem.operating_angle = self.operating_angle;
+        problem.mode = if self.full { TorqueMode::Full } else { TorqueMode::Steady };
+        problem.point = (!self.point.is_empty()).then(|| self.point.clone());
+        problem
+    }
+
     /// Whether the model takes the paper's reduction (and its speed v0) rather than the general one
-    /// (vx0): paper-form models under the sine input about 0 or π.
+    /// (vx0): paper-form models under the sine input about 0 or π ([`Route::of`]).
     pub fn paper_form(&self) -> bool {
-        self.gaits.is_empty()
-            && self.torques.is_empty()
-            && self.operating_angle.is_straight()
-            && self.model.to_body_frame().is_ok()
+        let waveforms = if self.torque { &self.torques } else { &self.gaits };
+        Route::of(self.model, waveforms, self.operating_angle, &InitialValues::none()) == Route::Paper
     }
 
     /// The initial-speed name of this model's expansion: v0 (paper form) or vx0.
@@ -79,13 +88,6 @@ impl ModelSource<'_> {
         format!("{stem}_{input}{gait}{full}{s0}")
     }
 
-    /// The paper's configuration (its reduction knows s0 = 0 and π only).
-    fn paper_configuration(&self) -> Result<twistcar_perturb::Configuration, CodegenError> {
-        self.operating_angle.exact().configuration().filter(|_| self.operating_angle.is_straight()).ok_or_else(|| {
-            CodegenError(format!("the paper's reduction expands about 0 or pi, not {}", self.operating_angle))
-        })
-    }
-
     /// `s0 + ` before the input's ε term, or nothing about 0.
     fn offset_text(&self) -> String {
         match self.operating_angle {
@@ -110,8 +112,14 @@ impl ModelSource<'_> {
         let speed = self.speed_name();
         let symbolic = self.operating_angle == ExpansionAngle::Symbolic;
         let angle_parameter = symbolic.then(|| HALF_ANGLE_TANGENT.to_string());
+        // The paper's v0 may be given as the forward speed vx0 (converted by the plan).
+        let forward_speed = (speed == V0).then_some(VX0);
         for name in self.point.keys() {
-            if name != speed && !model.parameters.contains(name) && angle_parameter.as_ref() != Some(name) {
+            if name != speed
+                && Some(name.as_str()) != forward_speed
+                && !model.parameters.contains(name)
+                && angle_parameter.as_ref() != Some(name)
+            {
                 return Err(err(&format!(
                     "no parameter {name} (the model's are {}, and {speed}{})",
                     model.parameters.join(", "),
@@ -119,13 +127,25 @@ impl ModelSource<'_> {
                 )));
             }
         }
+        if self.paper_form() && self.full && !self.torque {
+            return Err(err(&"the angle input of an undamped model has no transients: generate it without full"));
+        }
+        let problem_error = |e| match e {
+            // The general expansion's message, prefixed here as everywhere in this module.
+            ProblemError::General { source, .. } => err(&source),
+            e => err(&e),
+        };
+        let problem = self.problem();
+        let plan = problem.plan().map_err(problem_error)?;
+        // The values fixed: the point's, with v0 beside a given vx0 on the paper's route.
+        let point = plan.point().cloned().unwrap_or_default();
         let parameters: Vec<String> = model
             .parameters
             .iter()
             .cloned()
             .chain([speed.to_string()])
             .chain(angle_parameter)
-            .filter(|p| !self.point.contains_key(p))
+            .filter(|p| !point.contains_key(p))
             .collect();
         let shape = &model.shapes[0];
         let motion_of =
@@ -139,123 +159,75 @@ impl ModelSource<'_> {
             (false, None) => format!("Torque tau on {shape} holding it"),
             _ => format!("Torque tau on {shape} (the input)"),
         };
-        let quantities: Vec<(String, String, Series)> = if self.torque && self.paper_form() {
-            let body = model.to_body_frame().map_err(|e| err(&e))?;
-            let reduced = reduce(&body).map_err(|e| err(&e))?;
-            let mode = if self.full { TorqueMode::Full } else { TorqueMode::Steady };
-            let e = expand_torque(&reduced, self.paper_configuration()?, mode, self.order, &mut |_, _| {})
-                .map_err(|e| err(&e))?;
-            if self.full {
-                rates = Some(e.linearization.eigenvalues.clone());
-            }
-            paper_quantities(
-                [e.v, e.u, e.theta, e.vx, e.vy],
-                (shape, format!("Shape angle {shape} - {shape}0"), e.phi),
-                (torque_description, e.tau),
-            )
-        } else if self.paper_form() {
-            if self.full {
-                return Err(err(&"the angle input of an undamped model has no transients: generate it without full"));
-            }
-            let body = model.to_body_frame().map_err(|e| err(&e))?;
-            let reduced = reduce(&body).map_err(|e| err(&e))?;
-            let e =
-                expand_angle(&reduced, self.paper_configuration()?, self.order, &mut |_, _| {}).map_err(|e| err(&e))?;
-            paper_quantities(
-                [e.v, e.u, e.theta, e.vx, e.vy],
-                (shape, shape_description, e.phi),
-                (format!("Torque tau on {shape} the motion needs"), e.tau),
-            )
-        } else {
-            let about = |r| self.operating_angle.reduction(r).map_err(|e| err(&e));
-            let reduction = about(reduce_general(model).map_err(|e| err(&e))?)?;
-            let sine = Gait::sine(&reduction.shape);
-            let gait = self.gaits.first().filter(|_| self.gaits.len() == 1 && first_only).unwrap_or(&sine);
-            let c = self.operating_angle.exact();
-            let point = (!self.point.is_empty()).then_some(&self.point);
-            let e = match (self.torque, point) {
-                (false, _) if !first_only || self.gaits.len() > 1 => {
-                    let moving = about(reduce_general_moving(model).map_err(|e| err(&e))?)?;
-                    expand_general_gaits(&moving, c, &self.gaits, self.order, point, &mut |_, _| {})
+        let expansion = plan.expand(&mut |_, _| {}).map_err(problem_error)?;
+        let quantities: Vec<(String, String, Series)> = match expansion.solution {
+            Solution::Torque(e) => {
+                let e = *e;
+                if self.full {
+                    rates = Some(e.linearization.eigenvalues.clone());
                 }
-                (false, None) => expand_general_gait(&reduction, c, gait, self.order, &mut |_, _| {}),
-                (false, Some(p)) => expand_general_gait_at(&reduction, c, gait, self.order, p, &mut |_, _| {}),
-                (true, _) if !self.torques.is_empty() => {
-                    let none = InitialValues::none();
-                    match self.torques.as_slice() {
-                        [g] if g.shape == *shape => expand_general(
-                            &reduction,
-                            c,
-                            Drive::Torque(Some(g)),
-                            self.order,
-                            point,
-                            &none,
-                            &mut |_, _| {},
-                        ),
-                        several => {
-                            let moving = about(reduce_general_moving(model).map_err(|e| err(&e))?)?;
-                            expand_general(
-                                &moving,
-                                c,
-                                Drive::Torques(several),
-                                self.order,
-                                point,
-                                &none,
-                                &mut |_, _| {},
-                            )
+                paper_quantities(
+                    [e.v, e.u, e.theta, e.vx, e.vy],
+                    (shape, format!("Shape angle {shape} - {shape}0"), e.phi),
+                    (torque_description, e.tau),
+                )
+            }
+            Solution::Angle(e) => {
+                let e = *e;
+                paper_quantities(
+                    [e.v, e.u, e.theta, e.vx, e.vy],
+                    (shape, shape_description, e.phi),
+                    (format!("Torque tau on {shape} the motion needs"), e.tau),
+                )
+            }
+            Solution::General(e) => {
+                let e = *e;
+                if self.full && e.has_transients() {
+                    rates = Some(e.rates.clone());
+                }
+                vec![
+                    ("vx".into(), "Body-frame forward velocity v_x".into(), e.vx),
+                    ("vy".into(), "Body-frame lateral velocity v_y".into(), e.vy),
+                    ("theta".into(), "Body angle theta".into(), e.theta),
+                    ("thetadot".into(), "Body rotation rate thetadot".into(), e.thetadot),
+                    (
+                        shape.clone(),
+                        if self.torque { format!("Shape angle {shape} - {shape}0") } else { shape_description },
+                        e.phi.clone(),
+                    ),
+                ]
+                .into_iter()
+                .chain(e.other_shapes.iter().map(|(s, series)| {
+                    let description = match (self.torque, torque_of(s)) {
+                        (true, Some(_)) => format!("Shape angle {s} (torque-driven)"),
+                        (true, None) => format!("Shape angle {s} (held at 0)"),
+                        (false, _) => {
+                            format!("Driven shape angle {s} = eps {}", motion_of(s).unwrap_or_else(|| "0".into()))
                         }
-                    }
-                }
-                (true, None) => expand_general_torque(&reduction, c, self.order, &mut |_, _| {}),
-                (true, Some(p)) => expand_general_torque_at(&reduction, c, self.order, p, &mut |_, _| {}),
+                    };
+                    (s.clone(), description, series.clone())
+                }))
+                .chain([(
+                    "tau".into(),
+                    if self.torque { torque_description } else { format!("Torque tau on {shape} the motion needs") },
+                    e.tau,
+                )])
+                .chain(e.other_torques.iter().map(|(s, series)| {
+                    let description = match torque_of(s) {
+                        Some(_) => format!("Torque tau_{s} on {s} (the input)"),
+                        None => format!("Torque tau_{s} on {s} holding it"),
+                    };
+                    (format!("tau_{s}"), description, series.clone())
+                }))
+                .collect()
             }
-            .map_err(|e| err(&e))?;
-            let e = if self.full { e } else { e.steady() };
-            if self.full && e.has_transients() {
-                rates = Some(e.rates.clone());
-            }
-            vec![
-                ("vx".into(), "Body-frame forward velocity v_x".into(), e.vx),
-                ("vy".into(), "Body-frame lateral velocity v_y".into(), e.vy),
-                ("theta".into(), "Body angle theta".into(), e.theta),
-                ("thetadot".into(), "Body rotation rate thetadot".into(), e.thetadot),
-                (
-                    shape.clone(),
-                    if self.torque { format!("Shape angle {shape} - {shape}0") } else { shape_description },
-                    e.phi.clone(),
-                ),
-            ]
-            .into_iter()
-            .chain(e.other_shapes.iter().map(|(s, series)| {
-                let description = match (self.torque, torque_of(s)) {
-                    (true, Some(_)) => format!("Shape angle {s} (torque-driven)"),
-                    (true, None) => format!("Shape angle {s} (held at 0)"),
-                    (false, _) => {
-                        format!("Driven shape angle {s} = eps {}", motion_of(s).unwrap_or_else(|| "0".into()))
-                    }
-                };
-                (s.clone(), description, series.clone())
-            }))
-            .chain([(
-                "tau".into(),
-                if self.torque { torque_description } else { format!("Torque tau on {shape} the motion needs") },
-                e.tau,
-            )])
-            .chain(e.other_torques.iter().map(|(s, series)| {
-                let description = match torque_of(s) {
-                    Some(_) => format!("Torque tau_{s} on {s} (the input)"),
-                    None => format!("Torque tau_{s} on {s} holding it"),
-                };
-                (format!("tau_{s}"), description, series.clone())
-            }))
-            .collect()
         };
         // Values the expansion kept symbolic (the paper's v0, say) are substituted now.
         let at = |s: &Series| -> Result<Series, CodegenError> {
             let coeffs = s
                 .coefficients()
                 .iter()
-                .map(|ts| ts.try_map(|c: &RationalFunction| c.partial_eval(&self.point)))
+                .map(|ts| ts.try_map(|c: &RationalFunction| c.partial_eval(&point)))
                 .collect::<Result<Vec<PoissonSeries<RationalFunction>>, _>>()
                 .map_err(|e| err(&e))?;
             Ok(EpsSeries::new(coeffs, s.order()))
@@ -263,16 +235,15 @@ impl ModelSource<'_> {
         let quantities: Vec<(String, String, Series)> =
             quantities.into_iter().map(|(n, d, s)| Ok((n, d, at(&s)?))).collect::<Result<_, CodegenError>>()?;
         let rates = match rates {
-            Some([a, b]) => Some([
-                a.partial_eval(&self.point).map_err(|e| err(&e))?,
-                b.partial_eval(&self.point).map_err(|e| err(&e))?,
-            ]),
+            Some([a, b]) => {
+                Some([a.partial_eval(&point).map_err(|e| err(&e))?, b.partial_eval(&point).map_err(|e| err(&e))?])
+            }
             None => None,
         };
-        let fixed = if self.point.is_empty() {
+        let fixed = if point.is_empty() {
             String::new()
         } else {
-            let mut p: Vec<String> = self.point.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+            let mut p: Vec<String> = point.iter().map(|(k, v)| format!("{k} = {v}")).collect();
             p.sort();
             format!(" at {}", p.join(", "))
         };

@@ -393,51 +393,96 @@ impl ModelFile {
         velocity_names(&self.shapes)
     }
 
-    /// W has rank m, and [M Wᵀ; W 0] is invertible, at generic states (exact arithmetic at two
-    /// rational points; a coincidence at one point is not an error).
+    /// W has rank m, and the accelerations are determined under angle input (every shape
+    /// prescribed), at generic states (exact arithmetic at two rational points; a coincidence
+    /// at one point is not an error). A shape direction without inertia is allowed: only a
+    /// torque on it is refused ([`Self::check_torque_determined`]).
     fn check_generic_rank(&self) -> Result<(), String> {
-        let n = self.mass.len();
         let m = self.constraints.len();
-        let mut rank_ok = false;
-        let mut determined = false;
-        for (p, (c, s)) in
-            [(rational(2, 7), (rational(3, 5), rational(4, 5))), (rational(3, 11), (rational(5, 13), rational(12, 13)))]
-        {
-            let mut point: HashMap<String, Rational> = self.parameters.iter().map(|q| (q.clone(), p.clone())).collect();
-            for sh in &self.shapes {
-                let (cn, sn) = trig_names(sh);
-                point.insert(cn, c.clone());
-                point.insert(sn, s.clone());
-            }
-            let at = |r: &RationalFunction| r.eval_rational(&point).ok();
+        let rank_ok = self.generic_points().iter().any(|point| {
+            let at = |r: &RationalFunction| r.eval_rational(point).ok();
             let w: Option<Vec<Vec<Rational>>> =
                 self.constraints.iter().map(|row| row.iter().map(at).collect()).collect();
-            let big: Option<Vec<Vec<Rational>>> = (0..n + m)
-                .map(|i| {
-                    (0..n + m)
-                        .map(|j| match (i < n, j < n) {
-                            (true, true) => at(&self.mass[i][j]),
-                            (true, false) => at(&self.constraints[j - n][i]),
-                            (false, true) => at(&self.constraints[i - n][j]),
-                            (false, false) => Some(rational(0, 1)),
-                        })
-                        .collect()
-                })
-                .collect();
-            if let (Some(w), Some(big)) = (w, big) {
-                rank_ok |= rank(w) == m;
-                determined |= rank(big) == n + m;
-            }
-        }
+            w.is_some_and(|w| rank(w) == m)
+        });
         if !rank_ok {
             return Err(format!(
                 "the {m} rows have rank < {m} at generic states: a row is a combination of the others"
             ));
         }
-        if !determined {
-            return Err("the accelerations are not determined: [M W^T; W 0] is singular at generic states (no mass or inertia in a free direction?)".into());
+        if !self.determined_with(&[]) {
+            return Err("the accelerations are not determined: [M W^T; W 0] on the body velocities is singular at \
+                        generic states (no mass or inertia in a free direction of the body?)"
+                .into());
         }
         Ok(())
+    }
+
+    /// Two rational points of generic parameters and shapes.
+    fn generic_points(&self) -> Vec<HashMap<String, Rational>> {
+        [(rational(2, 7), (rational(3, 5), rational(4, 5))), (rational(3, 11), (rational(5, 13), rational(12, 13)))]
+            .into_iter()
+            .map(|(p, (c, s))| {
+                let mut point: HashMap<String, Rational> =
+                    self.parameters.iter().map(|q| (q.clone(), p.clone())).collect();
+                for sh in &self.shapes {
+                    let (cn, sn) = trig_names(sh);
+                    point.insert(cn, c.clone());
+                    point.insert(sn, s.clone());
+                }
+                point
+            })
+            .collect()
+    }
+
+    /// Whether the accelerations are determined with the shapes `free` (indices) driven by
+    /// torques and the others prescribed: [M_JJ W_Jᵀ; W_J 0] invertible at a generic point, J the
+    /// body velocities and those shapes' rates.
+    fn determined_with(&self, free: &[usize]) -> bool {
+        let columns: Vec<usize> = (0..3).chain(free.iter().map(|l| 3 + l)).collect();
+        let (j, m) = (columns.len(), self.constraints.len());
+        self.generic_points().iter().any(|point| {
+            let at = |r: &RationalFunction| r.eval_rational(point).ok();
+            let big: Option<Vec<Vec<Rational>>> = (0..j + m)
+                .map(|a| {
+                    (0..j + m)
+                        .map(|b| match (a < j, b < j) {
+                            (true, true) => at(&self.mass[columns[a]][columns[b]]),
+                            (true, false) => at(&self.constraints[b - j][columns[a]]),
+                            (false, true) => at(&self.constraints[a - j][columns[b]]),
+                            (false, false) => Some(rational(0, 1)),
+                        })
+                        .collect()
+                })
+                .collect();
+            big.is_some_and(|big| rank(big) == j + m)
+        })
+    }
+
+    /// Refuses torques on `torqued` (shape names; the other shapes held) where the
+    /// accelerations they leave free are not determined: a shape direction without inertia
+    /// (a massless wheel platform, say) can be prescribed but not driven by a torque.
+    pub fn check_torque_determined(&self, torqued: &[String]) -> Result<(), String> {
+        let index = |name: &String| self.shapes.iter().position(|s| s == name);
+        let free: Vec<usize> = torqued.iter().filter_map(index).collect();
+        if self.determined_with(&free) {
+            return Ok(());
+        }
+        // Name the shape that cannot carry a torque (alone), else the set.
+        let culprit = free.iter().find(|&&l| !self.determined_with(&[l]));
+        Err(match culprit {
+            Some(&l) => format!(
+                "a torque on {} leaves its acceleration undetermined: [M W^T; W 0] on the body velocities and \
+                 {}dot is singular at generic states (no inertia in its direction); prescribe its angle instead \
+                 (--input angle, --gait)",
+                self.shapes[l], self.shapes[l]
+            ),
+            None => format!(
+                "torques on {} leave the accelerations undetermined: [M W^T; W 0] on the body velocities and \
+                 their rates is singular at generic states; prescribe an angle instead",
+                torqued.join(", ")
+            ),
+        })
     }
 
     /// B(s, v) derived from the kinetic energy ½ vᵀ M v (Euler–Poincaré on SE(2) with shapes):

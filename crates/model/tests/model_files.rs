@@ -109,8 +109,11 @@ fn malformed_files_are_refused_by_place() {
         ),
         "rank < 2",
     );
+    // No mass at all: the body's free direction has no inertia (refused whatever drives it).
     refused(
-        &TWISTCAR.replace("[\"1\", \"0\", \"0\", \"0\"]", "[\"0\", \"0\", \"0\", \"0\"]"),
+        &TWISTCAR
+            .replace("[\"1\", \"0\", \"0\", \"0\"]", "[\"0\", \"0\", \"0\", \"0\"]")
+            .replace("[\"0\", \"1\", \"0\", \"0\"]", "[\"0\", \"0\", \"0\", \"0\"]"),
         "accelerations are not determined",
     );
     refused(
@@ -240,4 +243,23 @@ fn every_shipped_model_file_loads() {
     }
     names.sort();
     assert_eq!(names, ["sleigh-oscillator", "snakeboard", "twistcar", "twistcar-dissipative", "twistcar-inertia"]);
+}
+
+/// The snakeboard with massless wheel platforms (no inertia in the axle direction phi, a standard
+/// simplification): its accelerations are determined when phi is prescribed, so it loads; only a
+/// torque on phi is refused, naming it, while a torque on the rotor psi (phi held) is not.
+#[test]
+fn a_shape_without_inertia_loads_and_only_a_torque_on_it_is_refused() {
+    let massless = include_str!("../../../models/snakeboard.toml")
+        .replace("\"jb + jr + 2*jw\"", "\"jb + jr\"")
+        .replace("[\"0\", \"0\", \"0\", \"0\", \"2*jw\"]", "[\"0\", \"0\", \"0\", \"0\", \"0\"]");
+    assert_ne!(massless, include_str!("../../../models/snakeboard.toml"), "the replacements applied");
+    let model = ModelFile::parse("massless", &massless).unwrap();
+    let refusal = model.check_torque_determined(&["phi".into()]).unwrap_err();
+    assert!(refusal.starts_with("a torque on phi leaves its acceleration undetermined"), "{refusal}");
+    let both = model.check_torque_determined(&["psi".into(), "phi".into()]).unwrap_err();
+    assert!(both.contains("a torque on phi"), "the shape without inertia is named: {both}");
+    assert_eq!(model.check_torque_determined(&["psi".into()]), Ok(()));
+    let shipped = ModelFile::parse("snakeboard", include_str!("../../../models/snakeboard.toml")).unwrap();
+    assert_eq!(shipped.check_torque_determined(&["psi".into(), "phi".into()]), Ok(()));
 }

@@ -2,7 +2,7 @@
 
 use crate::series::{angle_input_series, canonical, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
 use twistcar_algebra::join;
-use twistcar_algebra::{AlgebraError, EpsSeries, FactoredFraction, PoissonSeries, Polynomial, Ring};
+use twistcar_algebra::{AlgebraError, EpsSeries, FactoredFraction, PoissonSeries, Polynomial, Rational, Ring};
 use twistcar_model::{ReducedEquations, ShapeFunction, PHIDDOT, PHIDOT};
 
 /// The nominal steering angle.
@@ -87,8 +87,20 @@ pub fn expand_angle(
     order: usize,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<AngleExpansion, AlgebraError> {
+    expand_angle_from(reduced, configuration, order, None, progress)
+}
+
+/// [`expand_angle`] with v(0) = `v0` where given (an exact constant: at a parameter point every
+/// coefficient is then one rational number), else the symbol v0.
+pub fn expand_angle_from(
+    reduced: &ReducedEquations,
+    configuration: Configuration,
+    order: usize,
+    v0: Option<&Rational>,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<AngleExpansion, AlgebraError> {
     // GCD-free arithmetic over the factor base, one canonicalization at the end.
-    let w = expand_angle_in::<FactoredFraction>(reduced, configuration, order, progress)?;
+    let w = expand_angle_speed_in::<FactoredFraction>(reduced, configuration, order, v0, progress)?;
     // The seven conversions are independent: two threads, τ (the largest) with φ, v, u.
     let [phi, v, u, theta, vx, vy, tau] = &w;
     let ((theta, vx, vy), (phi, v, u, tau)) = join(
@@ -103,6 +115,17 @@ pub fn expand_angle_in<C: ExpansionCoeff>(
     reduced: &ReducedEquations,
     configuration: Configuration,
     order: usize,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<[SeriesOver<C>; 7], AlgebraError> {
+    expand_angle_speed_in(reduced, configuration, order, None, progress)
+}
+
+/// [`expand_angle_in`] from v(0) = `v0` where given, else the symbol v0.
+fn expand_angle_speed_in<C: ExpansionCoeff>(
+    reduced: &ReducedEquations,
+    configuration: Configuration,
+    order: usize,
+    v0: Option<&Rational>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<[SeriesOver<C>; 7], AlgebraError> {
     type TimeSeries<C> = PoissonSeries<C>;
@@ -124,7 +147,10 @@ pub fn expand_angle_in<C: ExpansionCoeff>(
     let (u, big_f, big_g) = u_f_pair((u_and_f, big_g))?;
     progress(0, n);
     // v̇ = F v + G, order by order from v_0 = v0.
-    let v0 = TimeSeries::constant(C::from_polynomial(Polynomial::var(V0)));
+    let v0 = TimeSeries::constant(match v0 {
+        Some(q) => C::from_rational(q),
+        None => C::from_polynomial(Polynomial::var(V0)),
+    });
     let mut v_coeffs: Vec<TimeSeries<C>> = vec![v0];
     for k in 1..=n {
         let mut rate = big_g.coeff(k);

@@ -9,10 +9,17 @@
 //! configurations), or any angle with rational cosine and sine, about which a steered vehicle's
 //! base motion is a circle; or a symbolic one, through its half-angle tangent T0 = tan(s0/2)
 //! ([`about_symbolic_angle`]). The ε² (and ε⁴) mean motion under any gait or torque waveform is
-//! derived as an exact quadratic (quartic) form in its Fourier coefficients. Every expansion of a
-//! model file's reduction goes through [`expand_general`], driven by a [`Drive`] (gaits of one
-//! or several shapes, or torques on one or several, the other shapes held), whose free
-//! velocities start at [`InitialValues`] (exact polynomials in ε: the ε^k part starts order k).
+//! derived as an exact quadratic (quartic) form in its Fourier coefficients.
+//!
+//! The entry point is one [`Problem`] (the model, what drives its shapes, the operating angle,
+//! the order, the parameter point, the initial values, the mode) and [`expand`]: the algorithm is
+//! chosen in one place ([`Route::of`]: the paper's (v, u) reduction for a model of its form under
+//! the sine about 0 or π, the general reduction otherwise), its cost class is told before any
+//! work ([`Plan::kind`]), and a symbolic result names the factors of its denominators that vanish
+//! inside the parameters' domains ([`conditions`]). The general reduction's expansion is
+//! [`expand_general`], driven by a [`Drive`] (gaits of one or several shapes, or torques on one
+//! or several, the other shapes held), whose free velocities start at [`InitialValues`] (exact
+//! polynomials in ε: the ε^k part starts order k).
 //!
 //! It owns: inputs as series, the order-by-order solution, derived analysis of the series. It
 //! must not know the model's mechanics (it receives [`twistcar_model::ReducedEquations`], or
@@ -22,6 +29,7 @@
 mod analysis;
 mod angle;
 mod averaging;
+mod conditions;
 mod gait;
 mod gait_form;
 mod gait_form4;
@@ -32,14 +40,16 @@ mod growing;
 mod initial;
 mod linear_flow;
 mod operating_angle;
+mod problem;
 mod series;
 mod symbolic_angle;
 mod terms;
 mod torque;
 
 pub use analysis::{factor_signs, mean_rate, secular_terms, stationary, FactorSign, Stationary};
-pub use angle::{expand_angle, expand_angle_in, AngleExpansion, Configuration, V0};
+pub use angle::{expand_angle, expand_angle_from, expand_angle_in, AngleExpansion, Configuration, V0};
 pub use averaging::{mean_speed, slow_dynamics, table2, vbar_polynomial_text, PowerLaw, SlowDynamics, VBAR};
+pub use conditions::{conditions, Condition};
 pub use gait::{
     square_series, square_truncation, triangle_series, triangle_truncation, waveform_text, Gait, GaitError,
     MAX_GAIT_HARMONIC, MAX_GAIT_TEXT,
@@ -63,6 +73,9 @@ pub use general_torque::{
 pub use initial::InitialValues;
 pub use linear_flow::{LinearFlow, LinearFlowError};
 pub use operating_angle::OperatingAngle;
+pub use problem::{
+    expand, with_reduced_speed, Expansion, ExpansionKind, Input, Plan, Problem, ProblemError, Route, Solution,
+};
 pub use series::{
     angle_input_series, at_point, canonical, eval_polynomial, eval_shape, gait_input_series, taylor_in_x,
     time_derivative, time_integral, Coeff, ExpansionCoeff, Series, SeriesOver, TimeSeries,

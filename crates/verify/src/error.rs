@@ -79,3 +79,18 @@ impl From<twistcar_numeric::SimulationError> for VerifyError {
         Self::Simulation(e.to_string())
     }
 }
+
+impl From<twistcar_perturb::ProblemError> for VerifyError {
+    fn from(e: twistcar_perturb::ProblemError) -> Self {
+        use twistcar_perturb::ProblemError as P;
+        match e {
+            P::Angle(a) => Self::Evaluation(a),
+            P::Torque(t) => Self::from(t),
+            P::General { source, .. } => Self::from(source),
+            P::Reduction { source, .. } => Self::from(source),
+            P::Model(m) => Self::Model(m.to_string()),
+            P::GeneralReduction(m) => Self::Model(m.to_string()),
+            P::Point(m) | P::Undetermined(m) => Self::Request(m),
+        }
+    }
+}

@@ -5,14 +5,12 @@ use crate::VerifyError;
 use crate::{compare, eval, vanishing, FileVehicle, PointSeries, Track, VerifyReport};
 use std::collections::HashMap;
 use twistcar_algebra::Rational;
-use twistcar_model::{reduce_general_moving, GeneralReduction, ModelFile, ReducedEquations};
+
 use twistcar_numeric::{
     simulate_matrix_vehicle, InputSignal, IntegratorOptions, MatrixRunSpec, ShapeDrive, ShapeInput,
 };
 use twistcar_perturb::{
-    at_point, expand_angle, expand_general, expand_general_gait_at, expand_general_gaits, expand_general_torque_at,
-    expand_general_torque_gait, expand_torque_at, Drive, ExpansionAngle, Gait, InitialValues, Series, TorqueMode,
-    HALF_ANGLE_TANGENT,
+    at_point, expand, ExpansionAngle, Gait, Input, Problem, Route, Series, Solution, TorqueMode, HALF_ANGLE_TANGENT,
 };
 
 /// A parameter point of a model: each declared parameter and the reduced speed v0, exact, in
@@ -34,20 +32,9 @@ impl ModelPoint {
     }
 }
 
-/// Which reduction a model's series come from.
+/// What drives a model's shapes in [`verify_model`] (read off its problem).
 #[derive(Clone, Copy, Debug)]
-pub enum ModelReduction<'a> {
-    /// The paper's reduction (one shape, two constraints, no damping), symbolic, with the
-    /// reduced speed v0 in each point.
-    Paper(&'a ReducedEquations),
-    /// The general reduction, expanded at each point, with the initial forward speed vx0 in
-    /// each point.
-    General(&'a GeneralReduction),
-}
-
-/// What drives a model's first shape in [`verify_model`].
-#[derive(Clone, Copy, Debug)]
-pub enum ModelInput<'a> {
+enum ModelInput<'a> {
     /// Its angle s = s0 + ε g(t).
     Gait(&'a Gait),
     /// Several shapes' angles, one gait each (the first about s0, the others about 0; shapes
@@ -57,6 +44,18 @@ pub enum ModelInput<'a> {
     /// waveforms; shapes without one held at their operating angle); `Full` from the base state,
     /// `Steady` with the simulation started where the steady series starts.
     Torque(TorqueMode, &'a [Gait]),
+}
+
+impl<'a> ModelInput<'a> {
+    /// The input of `problem`; `sine` is ε sin t on its first shape.
+    fn of(problem: &'a Problem, sine: &'a Gait) -> Self {
+        match (problem.input, problem.waveforms.as_slice()) {
+            (Input::Torque, torques) => Self::Torque(problem.mode, torques),
+            (Input::Angle, []) => Self::Gait(sine),
+            (Input::Angle, [g]) if g.shape == problem.model.shapes[0] => Self::Gait(g),
+            (Input::Angle, gaits) => Self::Gaits(gaits),
+        }
+    }
 }
 
 /// One point's series, symbolic coefficients evaluated later: v_x, θ, the driven shape s − s0,
@@ -109,22 +108,23 @@ fn rates_at(rates: &[twistcar_algebra::RationalFunction; 2], p: &ModelPoint) -> 
 /// With no amplitudes given (`eps_list` empty) they are chosen from the series' own scale (the
 /// torque on a shape with little inertia drives it far: no fixed list suits every model), and a
 /// note says how.
-#[allow(clippy::too_many_arguments)]
+/// The problem gives the model, what drives it, the operating angle and the mode; its order
+/// and point are set here (two orders beyond the largest checked, at each point).
 pub fn verify_model(
-    model: &ModelFile,
-    reduction: ModelReduction<'_>,
-    s0: impl Into<ExpansionAngle>,
-    input: ModelInput<'_>,
+    problem: &Problem,
     points: &[ModelPoint],
     orders: &[usize],
     eps_list: &[f64],
     t_end: f64,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<VerifyReport, VerifyError> {
-    let angle: ExpansionAngle = s0.into();
+    let model = &problem.model;
+    let sine = Gait::sine(&model.shapes[0]);
+    let input = ModelInput::of(problem, &sine);
+    let paper = problem.route() == Route::Paper;
+    let angle = problem.operating_angle;
     // A symbolic angle's series are those of the shifted reduction about 0, in T0 = tan(s0/2):
     // each point names T0, and the simulation drives the shape about 2 atan(T0).
-    let s0 = angle.exact();
     let offset_at = |p: &ModelPoint| -> Result<f64, VerifyError> {
         match angle {
             ExpansionAngle::Exact(a) => Ok(a.radians()),
@@ -142,117 +142,46 @@ pub fn verify_model(
     for p in points {
         offset_at(p)?;
     }
-    // The paper's reduction knows s0 = 0 and π only.
-    let paper_configuration = || {
-        s0.configuration().filter(|_| angle.is_straight()).ok_or_else(|| {
-            VerifyError::Request(format!(
-                "the paper's reduction expands about phi0 = 0 or pi only: verify phi0 = {s0} through the general reduction"
-            ))
-        })
-    };
     let max_order = orders.iter().copied().max().unwrap_or(1);
     // Two orders beyond the largest, to know which omitted orders vanish. With damping, or
     // under torque, the series carry transients exp(mu t): their rates at each point.
     let mut expansions: Vec<PointExpansion> = Vec::new();
     let n = max_order + 2;
-    let general_free = |r: &GeneralReduction, e: &twistcar_perturb::GeneralExpansion| -> Vec<(usize, Series)> {
-        let mut free = Vec::new();
-        if r.free.iter().any(|v| v == "vy") {
-            free.push((1, e.vy.clone()));
-        }
-        if r.free.iter().any(|v| v == "thetadot") {
-            free.push((2, e.thetadot.clone()));
-        }
-        free
-    };
-    match (reduction, input) {
-        (ModelReduction::Paper(_), ModelInput::Gait(gait)) if !gait.is_sine() => {
-            return Err(VerifyError::Request(format!(
-                "the paper's reduction expands {} = {} + eps sin t only: verify the gait {gait} through the general reduction",
-                gait.shape,
-                s0
-            )))
-        }
-        (ModelReduction::Paper(_), ModelInput::Gaits(_)) => {
-            return Err(VerifyError::Request(
-                "the paper's reduction drives one shape: verify several gaits through the general reduction".into(),
-            ))
-        }
-        (ModelReduction::Paper(r), ModelInput::Gait(_)) => {
-            let e = expand_angle(r, paper_configuration()?, n, &mut |_, _| {})?;
-            let none = [twistcar_algebra::RationalFunction::zero(), twistcar_algebra::RationalFunction::zero()];
-            expansions.push(PointExpansion::of_paper(e.vx, e.theta, e.phi, &none, [0.0; 2]));
-        }
-        (ModelReduction::Paper(_), ModelInput::Torque(_, [_, ..])) => {
-            return Err(VerifyError::Request(
-                "the paper's reduction expands tau = eps sin t only: verify a torque waveform through the general reduction"
-                    .into(),
-            ))
-        }
-        (ModelReduction::Paper(r), ModelInput::Torque(mode, [])) => {
-            for p in points {
-                let e = expand_torque_at(r, paper_configuration()?, mode, n, &p.exact(), &mut |_, _| {})
-                    .map_err(|e| VerifyError::from(e).at(&p.label()))?;
-                let rates = rates_at(&e.linearization.eigenvalues, p)?;
-                expansions.push(PointExpansion::of_paper(e.vx, e.theta, e.phi, &e.linearization.eigenvalues, rates));
+    let mut at = problem.clone();
+    at.order = n;
+    // The paper's angle input is expanded once, symbolically, and evaluated at each point.
+    let shared = paper && problem.input == Input::Angle;
+    for p in points {
+        at.point = (!shared).then(|| p.exact());
+        let e = expand(&at, &mut |_, _| {}).map_err(|e| VerifyError::from(e).at(&p.label()))?;
+        expansions.push(match e.solution {
+            Solution::Angle(e) => {
+                let e = *e;
+                let none = [twistcar_algebra::RationalFunction::zero(), twistcar_algebra::RationalFunction::zero()];
+                PointExpansion::of_paper(e.vx, e.theta, e.phi, &none, [0.0; 2])
             }
-        }
-        (ModelReduction::General(r), _) => {
-            // Several shapes driven (or one other than the first) take the reduction with every shape moving.
-            let several = match input {
-                ModelInput::Gaits(_) => true,
-                ModelInput::Torque(_, torques) => !matches!(torques, [] | [_] if torques.iter().all(|g| g.shape == r.shape)),
-                ModelInput::Gait(_) => false,
-            };
-            let moving = match several {
-                true => Some(
-                    angle
-                        .reduction(reduce_general_moving(model).map_err(|e| VerifyError::Model(e.to_string()))?)
-                        .map_err(|e| VerifyError::Model(e.to_string()))?,
-                ),
-                false => None,
-            };
-            for p in points {
-                let e = match input {
-                    ModelInput::Gait(gait) => expand_general_gait_at(r, s0, gait, n, &p.exact(), &mut |_, _| {}),
-                    ModelInput::Gaits(gaits) => expand_general_gaits(
-                        moving.as_ref().unwrap_or(r),
-                        s0,
-                        gaits,
-                        n,
-                        Some(&p.exact()),
-                        &mut |_, _| {},
-                    ),
-                    ModelInput::Torque(mode, torques) => match (torques, &moving) {
-                        (_, Some(m)) => expand_general(
-                            m,
-                            s0,
-                            Drive::Torques(torques),
-                            n,
-                            Some(&p.exact()),
-                            &InitialValues::none(),
-                            &mut |_, _| {},
-                        ),
-                        ([g], None) => expand_general_torque_gait(r, s0, g, n, Some(&p.exact()), &mut |_, _| {}),
-                        _ => expand_general_torque_at(r, s0, n, &p.exact(), &mut |_, _| {}),
-                    }
-                    .map(|e| if mode == TorqueMode::Steady { e.steady() } else { e }),
-                }
-                .map_err(|e| VerifyError::from(e).at(&p.label()))?;
+            Solution::Torque(e) => {
+                let e = *e;
+                let rates = rates_at(&e.linearization.eigenvalues, p)?;
+                PointExpansion::of_paper(e.vx, e.theta, e.phi, &e.linearization.eigenvalues, rates)
+            }
+            Solution::General(e) => {
+                let e = *e;
                 let rates = rates_at(&e.rates, p)?;
-                let free = general_free(r, &e);
+                let mut free = Vec::new();
+                if e.momenta.iter().any(|v| v == "vy") {
+                    free.push((1, e.vy.clone()));
+                }
+                if e.momenta.iter().any(|v| v == "thetadot") {
+                    free.push((2, e.thetadot.clone()));
+                }
                 let shape_rate = rate_of(&e.phi, &e.rates);
                 let other_shapes = e.other_shapes.iter().map(|(_, x)| (x.clone(), rate_of(x, &e.rates))).collect();
-                expansions.push(PointExpansion {
-                    vx: e.vx,
-                    theta: e.theta,
-                    shape: e.phi,
-                    shape_rate,
-                    other_shapes,
-                    free,
-                    rates,
-                });
+                PointExpansion { vx: e.vx, theta: e.theta, shape: e.phi, shape_rate, other_shapes, free, rates }
             }
+        });
+        if shared {
+            break;
         }
     }
     let expansion_of = |i: usize| &expansions[i.min(expansions.len() - 1)];
@@ -439,10 +368,7 @@ pub fn verify_model(
     let mut all_eps: Vec<f64> = eps_of.concat();
     all_eps.sort_by(f64::total_cmp);
     all_eps.dedup();
-    let scope = match (reduction, input) {
-        (ModelReduction::Paper(_), ModelInput::Gait(_)) => "identically",
-        _ => "at every point checked",
-    };
+    let scope = if shared { "identically" } else { "at every point checked" };
     // The operating angle as the notes name it.
     let s0_text = match angle {
         ExpansionAngle::Exact(a) => a.to_string(),

@@ -3,9 +3,19 @@
 //! points and both operating angles.
 
 use twistcar_algebra::rational;
-use twistcar_model::{reduce, ModelFile};
+use twistcar_model::ModelFile;
 use twistcar_perturb::Configuration;
-use twistcar_verify::{verify_model, ModelInput, ModelPoint};
+use twistcar_perturb::{Input, Problem, TorqueMode};
+use twistcar_verify::{verify_model, ModelPoint};
+
+/// The angle input on the model's first shape about `config`, its series with their transients
+/// (the simulation starts at the base state).
+fn angle_problem(model: &ModelFile, config: Configuration) -> Problem {
+    let mut p = Problem::new(model.clone(), Input::Angle, 1);
+    p.operating_angle = config.into();
+    p.mode = TorqueMode::Full;
+    p
+}
 
 fn inertia_model() -> ModelFile {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/twistcar-inertia.toml");
@@ -20,24 +30,15 @@ fn point(values: [(i64, i64); 6]) -> ModelPoint {
 #[test]
 fn inertia_series_converge_at_their_predicted_rates() {
     let model = inertia_model();
-    let reduced = reduce(&model.to_body_frame().unwrap()).unwrap();
     let points = [
         point([(1, 5), (1, 2), (1, 20), (1, 10), (1, 200), (1, 2)]),
         point([(3, 10), (2, 5), (1, 10), (1, 5), (1, 100), (1, 1)]),
     ];
     for config in [Configuration::Twistcar, Configuration::RollerRacer] {
-        let report = verify_model(
-            &model,
-            twistcar_verify::ModelReduction::Paper(&reduced),
-            config,
-            ModelInput::Gait(&twistcar_perturb::Gait::sine(&model.shapes[0])),
-            &points,
-            &[1, 2, 3, 4],
-            &[0.05, 0.1, 0.2, 0.3],
-            6.0,
-            &mut |_, _| {},
-        )
-        .unwrap();
+        let problem = angle_problem(&model, config);
+        assert_eq!(problem.route(), twistcar_perturb::Route::Paper);
+        let report =
+            verify_model(&problem, &points, &[1, 2, 3, 4], &[0.05, 0.1, 0.2, 0.3], 6.0, &mut |_, _| {}).unwrap();
         for f in &report.fits {
             assert!(
                 f.agrees,
@@ -66,18 +67,10 @@ fn sleigh_series_from_the_general_reduction_converge_at_their_predicted_rates() 
     // From rest (neutral) and moving forward (the turning decays: a transient exp(mu t)).
     let points = [point([(1, 12), (1, 4), (1, 2), (1, 4), (0, 1)]), point([(1, 5), (1, 2), (1, 3), (2, 5), (1, 2)])];
     for config in [Configuration::Twistcar, Configuration::RollerRacer] {
-        let report = verify_model(
-            &model,
-            twistcar_verify::ModelReduction::General(&general),
-            config,
-            ModelInput::Gait(&twistcar_perturb::Gait::sine(&model.shapes[0])),
-            &points,
-            &[1, 2, 3, 4],
-            &[0.05, 0.1, 0.2, 0.3],
-            6.0,
-            &mut |_, _| {},
-        )
-        .unwrap();
+        let problem = angle_problem(&model, config);
+        assert_eq!(problem.route(), twistcar_perturb::Route::General);
+        let report =
+            verify_model(&problem, &points, &[1, 2, 3, 4], &[0.05, 0.1, 0.2, 0.3], 6.0, &mut |_, _| {}).unwrap();
         for f in &report.fits {
             assert!(f.agrees && f.points_fitted >= 3, "{config:?} {f:?}");
         }

@@ -1,0 +1,50 @@
+//! `--s0 SHAPE=ANGLE`: the operating angle, naming the shape it belongs to (`--phi0 ANGLE` is
+//! the same for the model's first shape, whatever its name, and stays as the short form).
+
+use crate::expand_cmd::{expand_angle_value, ExpandAngle};
+use crate::CliError;
+
+/// The help of every `--s0`.
+pub(crate) const S0_HELP: &str = "The operating angle, naming its shape: SHAPE=ANGLE, e.g. psi=pi/2 or \
+    phi=symbolic (ANGLE as for --phi0). The shape must be the model's first (the others oscillate about 0); \
+    --phi0 ANGLE is the same for the first shape whatever its name";
+
+/// A parsed `--s0`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) struct NamedAngle {
+    /// The shape named.
+    pub shape: String,
+    /// Its operating angle.
+    pub angle: ExpandAngle,
+}
+
+/// Reads `--s0 SHAPE=ANGLE`.
+pub(crate) fn named_angle_value(text: &str) -> Result<NamedAngle, String> {
+    let (shape, angle) =
+        text.split_once('=').ok_or_else(|| format!("give SHAPE=ANGLE, e.g. psi=pi/2 (got '{}')", text.trim()))?;
+    let shape = shape.trim();
+    if shape.is_empty() {
+        return Err("give the shape's name before '=', e.g. psi=pi/2".into());
+    }
+    Ok(NamedAngle { shape: shape.to_string(), angle: expand_angle_value(angle)? })
+}
+
+/// The operating angle: `--s0`'s where given (clap refuses it beside `--phi0`), else `--phi0`'s.
+pub(crate) fn operating_angle(phi0: ExpandAngle, s0: Option<&NamedAngle>) -> ExpandAngle {
+    s0.map_or(phi0, |s| s.angle)
+}
+
+/// Checks that `--s0` names the model's first shape.
+pub(crate) fn check_shape(s0: Option<&NamedAngle>, shapes: &[String]) -> Result<(), CliError> {
+    match s0 {
+        Some(s) if shapes.first() != Some(&s.shape) => {
+            let why = if shapes.contains(&s.shape) {
+                format!("only the first shape, {}, has an operating angle other than 0 here", shapes[0])
+            } else {
+                format!("the model's shapes are {}", shapes.join(", "))
+            };
+            Err(CliError::usage(format!("--s0 {}: {why}", s.shape)))
+        }
+        _ => Ok(()),
+    }
+}

@@ -1,0 +1,563 @@
+//! One expansion problem and the one place that decides how it is expanded.
+//!
+//! A [`Problem`] is everything an expansion needs: the model, what drives its shapes, the
+//! operating angle, the order, the parameter point (symbolic where absent), the initial values
+//! and the mode. [`Problem::plan`] reduces the model and chooses the algorithm — the paper's
+//! two-constraint reduction in (v, u) where the model has that form and is driven by the sine
+//! about 0 or π with no initial values given (its series are the paper's `v, u` view, and its
+//! speed is the reduced v0), the general reduction otherwise — and [`Plan::expand`] runs it.
+//! Callers look at [`Plan::kind`] (its cost class, for limits on the order) between the two.
+
+use crate::angle::{expand_angle_from, AngleExpansion, V0};
+use crate::gait::Gait;
+use crate::general_angle::{GeneralExpansion, GeneralExpansionError, VX0};
+use crate::general_drive::{expand_general, Drive};
+use crate::initial::InitialValues;
+use crate::series::Series;
+use crate::symbolic_angle::{ExpansionAngle, HALF_ANGLE_TANGENT};
+use crate::torque::{expand_torque, expand_torque_at, ExpansionError, Linearization, TorqueExpansion, TorqueMode};
+use std::collections::HashMap;
+use std::fmt;
+use twistcar_algebra::{AlgebraError, Rational, RationalFunction};
+use twistcar_model::{
+    reduce, reduce_general, reduce_general_moving, GeneralReduction, GeneralReductionError, ModelFile, ModelFileError,
+    ReducedEquations, ReductionError,
+};
+
+/// What drives the model's shapes.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Input {
+    /// The shapes' angles are prescribed: s = s0 + ε g(t).
+    Angle,
+    /// Torques on the shapes are prescribed: τ = ε g(t).
+    Torque,
+}
+
+/// An expansion problem: a model and everything its expansion in ε needs.
+#[derive(Clone, Debug)]
+pub struct Problem {
+    /// The vehicle.
+    pub model: ModelFile,
+    /// Whether the shapes' angles or the torques on them are prescribed.
+    pub input: Input,
+    /// The prescribed waveforms, one per driven shape (the shape's motion under angle input, its
+    /// torque's under torque input); the shapes without one are held at their operating angle.
+    /// Empty: ε sin t on the first shape.
+    pub waveforms: Vec<Gait>,
+    /// The first shape's operating angle (the others' is 0).
+    pub operating_angle: ExpansionAngle,
+    /// Every term through ε^order is kept.
+    pub order: usize,
+    /// Which solution is kept where the series have transients.
+    pub mode: TorqueMode,
+    /// Exact values of parameters (and of the speed, and of T0 about a symbolic angle); the
+    /// names it leaves out stay symbolic. The initial forward speed is `vx0` for every model; a
+    /// model expanded by the paper's reduction also takes its reduced speed `v0`.
+    pub point: Option<HashMap<String, Rational>>,
+    /// Initial values of the free velocities (exact polynomials in ε).
+    pub initial: InitialValues,
+}
+
+/// Which algorithm expands a problem.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Route {
+    /// The paper's reduction in (v, u): one shape, two constraints, the sine about 0 or π.
+    Paper,
+    /// The general reduction in the model's momentum variables: every other problem.
+    General,
+}
+
+impl Route {
+    /// The one place the algorithm is chosen: the paper's reduction for a model of its form
+    /// driven by the sine on its shape about 0 or π from the base state, the general one
+    /// otherwise.
+    pub fn of(model: &ModelFile, waveforms: &[Gait], operating_angle: ExpansionAngle, initial: &InitialValues) -> Self {
+        if waveforms.is_empty() && operating_angle.is_straight() && initial.is_empty() && model.to_body_frame().is_ok()
+        {
+            Self::Paper
+        } else {
+            Self::General
+        }
+    }
+}
+
+/// What a planned expansion costs, by algorithm and by what is symbolic (the order's limits
+/// are set per kind).
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum ExpansionKind {
+    /// Angle input, symbolic in the parameters.
+    Angle,
+    /// The paper's angle input with every parameter given (exact constants; v0 may stay symbolic).
+    AngleAtParameters,
+    /// The paper's torque input, steady, symbolic.
+    TorqueSteady,
+    /// The paper's torque input, full, symbolic.
+    TorqueFull,
+    /// The paper's torque input at a whole parameter point (either mode).
+    TorqueAtPoint,
+    /// The general reduction with two momentum variables, symbolic in the parameters.
+    GeneralSymbolicTwoMomenta,
+    /// The general reduction under torque input, symbolic in the parameters.
+    GeneralTorqueSymbolic,
+    /// The general reduction under torque input at a parameter point.
+    GeneralTorqueAtPoint,
+    /// A gait about a symbolic operating angle (T0 = tan(s0/2) a parameter).
+    SymbolicAngle,
+}
+
+/// Why a problem cannot be expanded.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ProblemError {
+    /// The model file does not have the form the chosen reduction needs.
+    Model(ModelFileError),
+    /// The paper's reduction of the model failed.
+    Reduction {
+        /// The model's name.
+        model: String,
+        /// Why.
+        source: ReductionError,
+    },
+    /// The general reduction of the model failed.
+    GeneralReduction(GeneralReductionError),
+    /// The point cannot be used (a value the reduction cannot take, or vx0 that cannot be
+    /// converted to the paper's v0).
+    Point(String),
+    /// The paper's angle expansion failed.
+    Angle(AlgebraError),
+    /// The paper's torque expansion failed, or does not cover the model.
+    Torque(ExpansionError),
+    /// The torques leave an acceleration undetermined (a shape direction without inertia).
+    Undetermined(String),
+    /// The general expansion failed.
+    General {
+        /// The model's name.
+        model: String,
+        /// Why.
+        source: GeneralExpansionError,
+    },
+}
+
+impl fmt::Display for ProblemError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Model(e) => write!(f, "{e}"),
+            Self::Reduction { model, source } => write!(f, "{model}: {source}"),
+            Self::GeneralReduction(e) => write!(f, "{e}"),
+            Self::Point(m) | Self::Undetermined(m) => f.write_str(m),
+            Self::Angle(e) => write!(f, "{e}"),
+            Self::Torque(e) => write!(f, "{e}"),
+            Self::General { model, source } => {
+                let m = source.to_string();
+                if m.starts_with(&format!("{model}:")) {
+                    f.write_str(&m)
+                } else {
+                    write!(f, "{model}: {m}")
+                }
+            }
+        }
+    }
+}
+
+impl std::error::Error for ProblemError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Model(e) => Some(e),
+            Self::Reduction { source, .. } => Some(source),
+            Self::GeneralReduction(e) => Some(e),
+            Self::Angle(e) => Some(e),
+            Self::Torque(e) => Some(e),
+            Self::General { source, .. } => Some(source),
+            Self::Point(_) | Self::Undetermined(_) => None,
+        }
+    }
+}
+
+impl Problem {
+    /// The sine input ε sin t on the model's first shape about 0, steady, symbolic, from the
+    /// base state.
+    pub fn new(model: ModelFile, input: Input, order: usize) -> Self {
+        Self {
+            model,
+            input,
+            waveforms: Vec::new(),
+            operating_angle: ExpansionAngle::Exact(crate::OperatingAngle::ZERO),
+            order,
+            mode: TorqueMode::Steady,
+            point: None,
+            initial: InitialValues::none(),
+        }
+    }
+
+    /// Which algorithm expands this problem ([`Route::of`]).
+    pub fn route(&self) -> Route {
+        Route::of(&self.model, &self.waveforms, self.operating_angle, &self.initial)
+    }
+
+    /// The name the series give the initial speed: the paper's reduced speed v0, or the forward
+    /// speed vx0.
+    pub fn speed_name(&self) -> &'static str {
+        match self.route() {
+            Route::Paper => V0,
+            Route::General => VX0,
+        }
+    }
+
+    /// The names a whole point gives: the parameters, the speed ([`Self::speed_name`]) and T0
+    /// about a symbolic angle.
+    pub fn point_names(&self) -> Vec<String> {
+        self.model
+            .parameters
+            .iter()
+            .cloned()
+            .chain([self.speed_name().to_string()])
+            .chain((self.operating_angle == ExpansionAngle::Symbolic).then(|| HALF_ANGLE_TANGENT.to_string()))
+            .collect()
+    }
+
+    /// The names a point may give: [`Self::point_names`], and vx0 where the speed is the paper's
+    /// v0 (converted once, see [`Plan::point`]).
+    pub fn accepted_names(&self) -> Vec<String> {
+        let mut names = self.point_names();
+        if self.route() == Route::Paper {
+            names.push(VX0.to_string());
+        }
+        names
+    }
+
+    /// Reduces the model and chooses the algorithm; nothing is expanded yet.
+    pub fn plan(&self) -> Result<Plan<'_>, ProblemError> {
+        if self.input == Input::Torque {
+            let torqued: Vec<String> = match self.waveforms.as_slice() {
+                [] => vec![self.model.shapes[0].clone()],
+                given => given.iter().map(|g| g.shape.clone()).collect(),
+            };
+            self.model
+                .check_torque_determined(&torqued)
+                .map_err(|m| ProblemError::Undetermined(format!("{}: {m}", self.model.name)))?;
+        }
+        match self.route() {
+            Route::Paper => self.paper_plan(),
+            Route::General => self.general_plan(),
+        }
+    }
+
+    /// The paper's reduction, at the point's parameters where it gives them all (angle input).
+    fn paper_plan(&self) -> Result<Plan<'_>, ProblemError> {
+        let body = self.model.to_body_frame().map_err(ProblemError::Model)?;
+        let reduced =
+            reduce(&body).map_err(|source| ProblemError::Reduction { model: self.model.name.clone(), source })?;
+        let point = self.point.clone().map(|p| self.reduced_speed(p, &reduced)).transpose()?;
+        let parameters: Option<HashMap<String, Rational>> = point
+            .as_ref()
+            .and_then(|p| self.model.parameters.iter().map(|n| p.get(n).map(|q| (n.clone(), q.clone()))).collect());
+        let (kind, work) = match self.input {
+            Input::Angle => match parameters {
+                Some(p) => {
+                    let at = reduced.at_parameters(&p).map_err(|e| ProblemError::Point(e.to_string()))?;
+                    // With the speed too, every coefficient is one rational number.
+                    let v0 = point.as_ref().and_then(|q| q.get(V0)).cloned();
+                    (ExpansionKind::AngleAtParameters, Work::PaperAngle(at, v0))
+                }
+                None => (ExpansionKind::Angle, Work::PaperAngle(reduced, None)),
+            },
+            Input::Torque => {
+                let whole = point.as_ref().is_some_and(|p| {
+                    self.model.parameters.iter().map(String::as_str).chain([V0]).all(|v| p.contains_key(v))
+                });
+                let kind = match (whole, self.mode) {
+                    (true, _) => ExpansionKind::TorqueAtPoint,
+                    (false, TorqueMode::Steady) => ExpansionKind::TorqueSteady,
+                    (false, TorqueMode::Full) => ExpansionKind::TorqueFull,
+                };
+                (kind, Work::PaperTorque { reduced, whole })
+            }
+        };
+        Ok(Plan { problem: self, kind, point, work })
+    }
+
+    /// A point of the paper's reduction that gives the forward speed vx0 instead of its reduced
+    /// speed v0: v0 = vx0 / w_v,x(s0), w_v,x the x component of the permissible direction at the
+    /// operating angle and the point's parameters (so that vx0 means the same however the
+    /// model's constraint rows are written, as v0 does not). The point keeps vx0 beside v0.
+    fn reduced_speed(
+        &self,
+        point: HashMap<String, Rational>,
+        r: &ReducedEquations,
+    ) -> Result<HashMap<String, Rational>, ProblemError> {
+        with_reduced_speed(point, r, &self.model.shapes[0], self.operating_angle.exact())
+    }
+
+    /// The general reduction with the other shapes held (about a symbolic angle, in the offset
+    /// from it); the one with every shape moving is formed when the drive needs it.
+    fn general_plan(&self) -> Result<Plan<'_>, ProblemError> {
+        let holding = self.about(reduce_general(&self.model).map_err(ProblemError::GeneralReduction)?)?;
+        // A point that leaves parameters out keeps them symbolic: its cost is the symbolic one.
+        let whole = self.point.as_ref().is_some_and(|p| self.model.parameters.iter().all(|n| p.contains_key(n)));
+        let kind = match self.input {
+            Input::Torque if whole => ExpansionKind::GeneralTorqueAtPoint,
+            Input::Torque => ExpansionKind::GeneralTorqueSymbolic,
+            Input::Angle
+                if self.operating_angle == ExpansionAngle::Symbolic
+                    && !self.point.as_ref().is_some_and(|p| p.contains_key(HALF_ANGLE_TANGENT)) =>
+            {
+                ExpansionKind::SymbolicAngle
+            }
+            Input::Angle if !whole && holding.free.len() > 1 => ExpansionKind::GeneralSymbolicTwoMomenta,
+            Input::Angle => ExpansionKind::Angle,
+        };
+        Ok(Plan { problem: self, kind, point: self.point.clone(), work: Work::General(holding) })
+    }
+
+    /// `reduction` about the operating angle (shifted to the offset from a symbolic one).
+    fn about(&self, reduction: GeneralReduction) -> Result<GeneralReduction, ProblemError> {
+        self.operating_angle.reduction(reduction).map_err(|e| self.general_error(e))
+    }
+
+    fn general_error(&self, source: GeneralExpansionError) -> ProblemError {
+        ProblemError::General { model: self.model.name.clone(), source }
+    }
+
+    /// The one waveform given, where it drives the first shape (else none).
+    fn first_shape_waveform(&self) -> Option<&Gait> {
+        match self.waveforms.as_slice() {
+            [g] if g.shape == self.model.shapes[0] => Some(g),
+            _ => None,
+        }
+    }
+}
+
+/// `point` with the paper's reduced speed v0 beside the forward speed vx0 it gives (unchanged
+/// where it gives no vx0): v0 = vx0 / w_v,x(s0), w_v,x the x component of the permissible
+/// direction of `reduced` at the operating angle `s0` of its shape `shape` and the point's
+/// parameters.
+pub fn with_reduced_speed(
+    mut point: HashMap<String, Rational>,
+    reduced: &ReducedEquations,
+    shape: &str,
+    s0: crate::OperatingAngle,
+) -> Result<HashMap<String, Rational>, ProblemError> {
+    let Some(vx0) = point.get(VX0).cloned() else { return Ok(point) };
+    if point.contains_key(V0) {
+        return Err(ProblemError::Point("give v0 (the reduced speed) or vx0 (the forward speed), not both".into()));
+    }
+    if let Some(missing) = reduced.parameters.iter().find(|n| !point.contains_key(*n)) {
+        return Err(ProblemError::Point(format!(
+            "vx0 is converted to the reduction's v0 at the parameters: give {missing} too (or give v0)"
+        )));
+    }
+    let mut values = point.clone();
+    values.insert(twistcar_model::COS.into(), s0.cos());
+    values.insert(twistcar_model::SIN.into(), s0.sin());
+    let w = reduced.w_v[0].rf().eval_rational(&values).map_err(|e| ProblemError::Point(e.to_string()))?;
+    if w == twistcar_algebra::rational(0, 1) {
+        return Err(ProblemError::Point(format!(
+            "at {} = {s0} the locked vehicle's forward speed does not move with v0 (w_v,x = 0): give v0",
+            shape
+        )));
+    }
+    point.insert(V0.into(), vx0 / w);
+    Ok(point)
+}
+
+/// A problem with its model reduced and its algorithm chosen.
+#[derive(Debug)]
+pub struct Plan<'p> {
+    problem: &'p Problem,
+    kind: ExpansionKind,
+    point: Option<HashMap<String, Rational>>,
+    work: Work,
+}
+
+/// What is left to do.
+#[derive(Debug)]
+enum Work {
+    /// The paper's angle expansion of this reduction (at the parameters, where given), from
+    /// the speed v0 where the point gives it with them.
+    PaperAngle(ReducedEquations, Option<Rational>),
+    /// The paper's torque expansion; `whole`: the point gives every parameter and v0.
+    PaperTorque { reduced: ReducedEquations, whole: bool },
+    /// The general expansion; the reduction holds the other shapes.
+    General(GeneralReduction),
+}
+
+impl Plan<'_> {
+    /// The expansion's cost class (for the order's limits).
+    pub fn kind(&self) -> ExpansionKind {
+        self.kind
+    }
+
+    /// The algorithm chosen.
+    pub fn route(&self) -> Route {
+        match self.work {
+            Work::PaperAngle(..) | Work::PaperTorque { .. } => Route::Paper,
+            Work::General(_) => Route::General,
+        }
+    }
+
+    /// The point the series are expanded at: the problem's, with v0 beside a given vx0 on the
+    /// paper's route.
+    pub fn point(&self) -> Option<&HashMap<String, Rational>> {
+        self.point.as_ref()
+    }
+
+    /// Runs the expansion; `progress(k, order)` after each order.
+    pub fn expand(self, progress: &mut dyn FnMut(usize, usize)) -> Result<Expansion, ProblemError> {
+        let p = self.problem;
+        let configuration = || {
+            p.operating_angle.exact().configuration().ok_or_else(|| {
+                ProblemError::Point(format!("the paper's reduction expands about 0 or pi, not {}", p.operating_angle))
+            })
+        };
+        let solution = match &self.work {
+            Work::PaperAngle(r, v0) => Solution::Angle(Box::new(
+                expand_angle_from(r, configuration()?, p.order, v0.as_ref(), progress).map_err(ProblemError::Angle)?,
+            )),
+            Work::PaperTorque { reduced, whole } => {
+                let e = match (&self.point, whole) {
+                    (Some(at), true) => expand_torque_at(reduced, configuration()?, p.mode, p.order, at, progress),
+                    // A partial point is evaluated at the end (the missing value named there).
+                    _ => expand_torque(reduced, configuration()?, p.mode, p.order, progress),
+                };
+                Solution::Torque(Box::new(e.map_err(ProblemError::Torque)?))
+            }
+            Work::General(holding) => {
+                let sine = Gait::sine(&holding.shape);
+                let moving;
+                let (reduction, drive) = match (p.input, p.first_shape_waveform()) {
+                    (Input::Torque, Some(g)) => (holding, Drive::Torque(Some(g))),
+                    (Input::Torque, None) if p.waveforms.is_empty() => (holding, Drive::Torque(None)),
+                    (Input::Angle, Some(g)) => (holding, Drive::Gait(g)),
+                    (Input::Angle, None) if p.waveforms.is_empty() => (holding, Drive::Gait(&sine)),
+                    (input, None) => {
+                        moving = p.about(reduce_general_moving(&p.model).map_err(ProblemError::GeneralReduction)?)?;
+                        let drive = match input {
+                            Input::Angle => Drive::Gaits(&p.waveforms),
+                            Input::Torque => Drive::Torques(&p.waveforms),
+                        };
+                        (&moving, drive)
+                    }
+                };
+                let s0 = p.operating_angle.exact();
+                let e = expand_general(reduction, s0, drive, p.order, self.point.as_ref(), &p.initial, progress)
+                    .map_err(|e| p.general_error(e))?;
+                // `steady` drops the transients exp(mu t); `full` keeps them (from the base state).
+                Solution::General(Box::new(if p.mode == TorqueMode::Full { e } else { e.steady() }))
+            }
+        };
+        let partial = match (&self.point, &solution) {
+            (None, _) | (_, Solution::Torque(_)) => false,
+            (Some(at), Solution::Angle(_)) => p.point_names().iter().any(|n| !at.contains_key(n)),
+            (Some(at), Solution::General(_)) => {
+                let symbolic = (p.operating_angle == ExpansionAngle::Symbolic).then_some(HALF_ANGLE_TANGENT);
+                p.model.parameters.iter().map(String::as_str).chain(symbolic).any(|n| !at.contains_key(n))
+            }
+        };
+        Ok(Expansion { solution, point: self.point, partial, mode: p.mode, input: p.input })
+    }
+}
+
+/// Expands a problem: [`Problem::plan`], then [`Plan::expand`].
+pub fn expand(problem: &Problem, progress: &mut dyn FnMut(usize, usize)) -> Result<Expansion, ProblemError> {
+    problem.plan()?.expand(progress)
+}
+
+/// A problem's expansion: its series and the point they are at.
+#[derive(Clone, Debug)]
+pub struct Expansion {
+    /// The series, as the algorithm that computed them gives them.
+    pub solution: Solution,
+    /// The point expanded at ([`Plan::point`]).
+    pub point: Option<HashMap<String, Rational>>,
+    /// The point leaves names out that the series still hold (they stay symbolic; the printers
+    /// substitute the rest).
+    pub partial: bool,
+    mode: TorqueMode,
+    input: Input,
+}
+
+/// The series of an expansion, by algorithm.
+#[derive(Clone, Debug)]
+pub enum Solution {
+    /// The paper's angle input: v, u, θ, v_x, v_y, τ, φ.
+    Angle(Box<AngleExpansion>),
+    /// The paper's torque input, with the linearization (27).
+    Torque(Box<TorqueExpansion>),
+    /// The general reduction's series in the model's names.
+    General(Box<GeneralExpansion>),
+}
+
+impl Expansion {
+    /// The highest order kept.
+    pub fn order(&self) -> usize {
+        match &self.solution {
+            Solution::Angle(e) => e.order,
+            Solution::Torque(e) => e.order,
+            Solution::General(e) => e.order,
+        }
+    }
+
+    /// (name, series) in the order of the JSON contract.
+    pub fn quantities(&self) -> Vec<(String, &Series)> {
+        fn named<'s>(q: Vec<(&'static str, &'s Series)>) -> Vec<(String, &'s Series)> {
+            q.into_iter().map(|(n, s)| (n.to_string(), s)).collect()
+        }
+        match &self.solution {
+            Solution::Angle(e) => named(e.quantities()),
+            Solution::Torque(e) => named(e.quantities()),
+            Solution::General(e) => e.quantities(),
+        }
+    }
+
+    /// The paper's torque linearization and mode, where the paper's torque expansion ran.
+    pub fn linearization(&self) -> Option<(&Linearization, TorqueMode)> {
+        match &self.solution {
+            Solution::Torque(e) => Some((&e.linearization, e.mode)),
+            _ => None,
+        }
+    }
+
+    /// The general reduction's momentum variables.
+    pub fn momenta(&self) -> Option<&[String]> {
+        match &self.solution {
+            Solution::General(e) => Some(&e.momenta),
+            _ => None,
+        }
+    }
+
+    /// The basis rates μ1, μ2 of the general series' exp(μ t) factors, where the full series
+    /// has transients.
+    pub fn basis_rates(&self) -> Option<&[RationalFunction; 2]> {
+        match &self.solution {
+            Solution::General(e) if self.mode == TorqueMode::Full && e.has_transients() => Some(&e.rates),
+            _ => None,
+        }
+    }
+
+    /// The general reduction's torque input mode (the paper's is in [`Self::linearization`]).
+    pub fn general_torque(&self) -> Option<TorqueMode> {
+        match &self.solution {
+            Solution::General(_) if self.input == Input::Torque => Some(self.mode),
+            _ => None,
+        }
+    }
+
+    /// Whether the series are the transient-free (steady) solution of a problem whose full
+    /// solution has transients: every torque input, and a model with damping under angle input.
+    pub fn drops_transients(&self) -> bool {
+        self.mode == TorqueMode::Steady
+            && match &self.solution {
+                Solution::Angle(_) => false,
+                Solution::Torque(_) => true,
+                Solution::General(e) => self.input == Input::Torque || e.has_transients(),
+            }
+    }
+
+    /// The forward speed v_x.
+    pub fn vx(&self) -> &Series {
+        match &self.solution {
+            Solution::Angle(e) => &e.vx,
+            Solution::Torque(e) => &e.vx,
+            Solution::General(e) => &e.vx,
+        }
+    }
+}

@@ -1,0 +1,128 @@
+//! End to end: one problem for every command (issue 30): vx0 and `--s0` on every route, the
+//! conditions a symbolic result holds under, and the steady series said to be transient-free.
+
+mod common;
+use common::{json, ok, refused};
+
+#[test]
+fn vx0_is_the_forward_speed_for_codegen_and_verify_on_the_papers_route_too() {
+    let dir = std::env::temp_dir().join(format!("twistcar-problem-{}", std::process::id()));
+    let out = dir.to_str().unwrap();
+    ok(&[
+        "codegen",
+        "--model",
+        "twistcar",
+        "--lang",
+        "python",
+        "--order",
+        "2",
+        "--at",
+        "alpha=1/5,beta=1/2,vx0=4/5",
+        "--out",
+        out,
+    ]);
+    let module = std::fs::read_to_string(dir.join("twistcar_angle.py")).unwrap();
+    assert!(module.contains("at alpha = 1/5, beta = 1/2, v0 = 1, vx0 = 4/5"), "{}", &module[..300]);
+    let by_v0 = {
+        ok(&[
+            "codegen",
+            "--model",
+            "twistcar",
+            "--lang",
+            "python",
+            "--order",
+            "2",
+            "--at",
+            "alpha=1/5,beta=1/2,v0=1",
+            "--out",
+            out,
+        ]);
+        std::fs::read_to_string(dir.join("twistcar_angle.py")).unwrap()
+    };
+    // The same coefficients: the modules differ only in their title and command lines.
+    let body = |m: &str| {
+        m.lines().filter(|l| !l.contains("alpha = 1/5") && !l.contains("--at")).collect::<Vec<_>>().join("\n")
+    };
+    assert_eq!(body(&module), body(&by_v0));
+    std::fs::remove_dir_all(&dir).unwrap();
+    let report = ok(&["verify", "--model", "twistcar", "--at", "alpha=1/5,beta=1/2,vx0=4/5", "--orders", "1,2"]);
+    assert!(report.contains("alpha=1/5,beta=1/2,v0=1 "), "{report}");
+}
+
+#[test]
+fn s0_names_the_shape_whose_operating_angle_it_sets() {
+    let by_name = ok(&["expand", "--model", "sleigh-oscillator", "--s0", "psi=pi/2", "--order", "1"]);
+    assert_eq!(by_name, ok(&["expand", "--model", "sleigh-oscillator", "--phi0", "pi/2", "--order", "1"]));
+    assert_eq!(ok(&["expand", "--s0", "phi=pi", "--order", "2"]), ok(&["expand", "--phi0", "pi", "--order", "2"]));
+    refused(&["expand", "--model", "sleigh-oscillator", "--s0", "phi=0"], "--s0 phi: the model's shapes are psi");
+    refused(
+        &["expand", "--model", "snakeboard", "--s0", "phi=pi/2"],
+        "--s0 phi: only the first shape, psi, has an operating angle other than 0 here",
+    );
+    refused(&["expand", "--s0", "phi=0", "--phi0", "0"], "cannot be used with");
+    refused(&["expand", "--s0", "pi/2"], "give SHAPE=ANGLE");
+}
+
+#[test]
+fn symbolic_results_state_their_conditions_and_steady_ones_that_they_drop_transients() {
+    let sleigh = json(&["expand", "--model", "sleigh-oscillator", "--order", "1", "--format", "json"]);
+    assert_eq!(sleigh["conditions"], serde_json::json!([{"denominator_factor": "vx0", "vanishes": "at vx0 = 0"}]));
+    assert_eq!(sleigh["transient_free"], true);
+    let paper = json(&["expand", "--order", "4", "--format", "json"]);
+    assert_eq!(paper["conditions"], serde_json::json!([]));
+    assert!(paper.get("transient_free").is_none(), "the twistcar's angle input has no transients");
+    let full = ok(&["expand", "--input", "torque", "--mode", "full", "--order", "2"]);
+    assert!(full.contains("# conditions: ") && full.contains("alpha - beta = 0"), "{full}");
+    assert!(!full.contains("# steady:"));
+    let steady = json(&["expand", "--input", "torque", "--order", "2", "--format", "json"]);
+    assert_eq!(steady["transient_free"], true);
+    let at_point = json(&[
+        "expand",
+        "--input",
+        "torque",
+        "--mode",
+        "full",
+        "--order",
+        "2",
+        "--at",
+        "alpha=1/5,beta=1/2,v0=1",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(at_point["conditions"], serde_json::json!([]));
+    let turning = ok(&["expand", "--phi0", "atan2(4, 3)", "--order", "2"]);
+    assert!(turning.contains("3 - 5*alpha = 0"), "cos(phi0) = alpha: {turning}");
+}
+
+/// Issue 30's determinacy per input: the snakeboard with massless wheel platforms expands and
+/// verifies under angle input (its series converge to the simulation at their predicted rates:
+/// verify exits 0 only if every fitted slope agrees), and a torque on the massless axle is
+/// refused by every command, naming it.
+#[test]
+fn the_massless_platform_snakeboard_expands_and_verifies_under_angle_input() {
+    let dir = std::env::temp_dir().join(format!("twistcar-massless-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("massless.toml");
+    let text = include_str!("../models/snakeboard.toml")
+        .replace("\"jb + jr + 2*jw\"", "\"jb + jr\"")
+        .replace("[\"0\", \"0\", \"0\", \"0\", \"2*jw\"]", "[\"0\", \"0\", \"0\", \"0\", \"0\"]");
+    std::fs::write(&path, text).unwrap();
+    let m = path.to_str().unwrap();
+    let gaits = ["--gait", "psi = sin(t)", "--gait", "phi = sin(t)"];
+    let point = "jb=1/3,jr=1/10,jw=1/100,vx0=1/2";
+    let mut expand = vec!["expand", "--model", m, "--order", "2", "--at", point, "--format", "json"];
+    expand.extend(gaits);
+    let series = json(&expand);
+    assert!(series["series"]["vx"].as_array().is_some_and(|t| !t.is_empty()));
+    let mut verify = vec!["verify", "--model", m, "--at", point, "--orders", "1,2,3"];
+    verify.extend(gaits);
+    let report = ok(&verify);
+    assert_eq!(report.matches(" yes").count(), 6, "{report}");
+    let refusal = "a torque on phi leaves its acceleration undetermined";
+    refused(&["expand", "--model", m, "--input", "torque", "--torque", "phi = sin(t)", "--order", "2"], refusal);
+    refused(&["simulate", "--model", m, "--input", "torque", "--torque", "phi = sin(t)"], refusal);
+    refused(&["gait", "--model", m, "--input", "torque"], refusal);
+    // The rotor has inertia: a torque on it, the axles held, is expanded.
+    ok(&["expand", "--model", m, "--input", "torque", "--order", "2", "--at", point]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
