@@ -267,10 +267,11 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         Limits::Expansion(ExpansionKind::Angle) => {
             (40, 24, "order 24 takes about 2 s to expand and print, order 30 about 7 s, order 40 about 45 s")
         }
-        // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (fourteenth session, with the Lehmer
-        // gcd in the rational constants): order 24 0.2 s, 32 0.5 s, 36 0.7 s, 40 1.3-1.5 s end to end.
+        // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (fifteenth session: the speed substituted
+        // too, sums without a gcd of 1 and their lcm): order 24 0.09 s, 36 0.42-0.44 s, 40 0.64-0.69 s
+        // end to end (docs/performance.md).
         Limits::Expansion(ExpansionKind::AngleAtParameters) => {
-            (40, 32, "at a parameter point order 32 takes about 0.5 s to expand and print, order 40 about 1.5 s")
+            (40, 36, "at a parameter point order 36 takes about 0.45 s to expand and print, order 40 about 0.7 s")
         }
         Limits::Expansion(ExpansionKind::TorqueSteady) => (
             8,
@@ -293,12 +294,17 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
             "the symbolic full series is 48 MB as JSON at order 5, too much source to compile; \
              expand --at alpha=..,beta=..,v0=.. gives it at a point",
         ),
-        Limits::Expansion(ExpansionKind::TorqueAtPoint) => {
-            (12, 8, "order 8 at a point takes about 2.5 s, order 10 about 17 s, each further order several times more")
-        }
+        // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (fifteenth session): steady 0.2 s at order 8,
+        // 0.6 s at 10, 1.5 s at 12; full 3 s at 8, 19 s at 10, 106 s at 12.
+        Limits::Expansion(ExpansionKind::TorqueAtPoint) => (
+            12,
+            8,
+            "at a point the steady series takes about 0.6 s at order 10 and 1.5 s at 12, the full one about 3 s at \
+             order 8, 20 s at 10 and 2 minutes at 12",
+        ),
         // The sleigh's symbolic order 3 takes 1.5 s printed, 1.8-2.5 s through codegen (thirteenth session;
         // 11 s and 47 s when the cap was set), order 4 ran past 20 minutes then and was not run since; at a point
-        // order 8 takes 0.5 s (docs/models.md).
+        // order 8 takes 0.1 s, order 12 about 1 s (docs/models.md, fifteenth session).
         Limits::Expansion(ExpansionKind::GeneralSymbolicTwoMomenta) => (
             3,
             2,
@@ -314,7 +320,7 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         Limits::Expansion(ExpansionKind::GeneralTorqueAtPoint) => (
             10,
             6,
-            "torque input at a point: the sleigh's order 6 takes about 1 s, order 8 about 11 s, order 10 about 70 s",
+            "torque input at a point: the sleigh's order 6 takes about 0.2 s, order 8 about 1.6 s, order 10 about 11 s",
         ),
         Limits::Expansion(ExpansionKind::SymbolicAngle) => (
             8,

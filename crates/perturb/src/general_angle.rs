@@ -500,8 +500,10 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
         reduction.rates.iter().map(|f| split::<C>(f, &momenta, s0, n, motion)).collect::<Result<_, _>>()?;
     progress(0, n);
     for k in 1..=n {
-        let current: Vec<SeriesOver<C>> = p.iter().map(|c| EpsSeries::new(c.clone(), n)).collect();
-        let g: Vec<PoissonSeries<C>> = rates.iter().map(|f| evaluate(f, &current, n).coeff(k)).collect();
+        // Order k of the forcing needs the series through ε^k only (products truncate at the
+        // lower order): forming them through ε^n at every order made the run O(n) times longer.
+        let current: Vec<SeriesOver<C>> = p.iter().map(|c| EpsSeries::new(c.clone(), k)).collect();
+        let g: Vec<PoissonSeries<C>> = rates.iter().map(|f| evaluate(f, &current, k).coeff(k)).collect();
         for (pi, c) in p.iter_mut().zip(flow.solve_from(&g, &start(k))) {
             pi.push(c);
         }

@@ -84,7 +84,7 @@ pub fn expand_general(
         Some(p) => {
             let at = reduction.at_parameters(p)?;
             let (w, mu, o) =
-                solve::<RationalFunction>(&at, s0, &prepared, order, p.get(VX0).cloned(), initial, progress)?;
+                solve::<FactoredFraction>(&at, s0, &prepared, order, p.get(VX0).cloned(), initial, progress)?;
             (assemble(reduction, s0, input, order, w, mu), canonical_others(o))
         }
     };
