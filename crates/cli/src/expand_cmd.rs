@@ -28,7 +28,7 @@ pub struct ReduceArgs {
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]
     format: TableFormat,
     /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, snakeboard) or a model
-    /// file (docs/models.md) [default: the built-in twistcar].
+    /// file (docs/models.md) [default: twistcar, the shipped models/twistcar.toml].
     #[arg(long, value_name = "NAME|PATH")]
     model: Option<String>,
 }
@@ -132,7 +132,7 @@ pub struct ExpandArgs {
     at: Option<String>,
     /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, snakeboard) or a model
     /// file (docs/models.md); angle or torque input on its first shape, or --gait on any shapes
-    /// [default: the built-in twistcar].
+    /// [default: twistcar, the shipped models/twistcar.toml].
     #[arg(long, value_name = "NAME|PATH")]
     model: Option<String>,
     /// The driven shape's motion s = s0 + eps*g(t), g any trig polynomial in t with exact

@@ -31,8 +31,9 @@ use std::process::ExitCode;
 #[command(
     name = "twistcar",
     version,
-    about = "Derives the twistcar's reduced equations, expands its motion in the input amplitude eps to any \
-             order, emits the coefficients as code, and checks every series against integration of the full model.",
+    about = "Derives a vehicle's reduced equations (a model file; the twistcar of Chakon & Or 2017 by default), \
+             expands its motion in the input amplitude eps to any order, emits the coefficients as code, and checks \
+             every series against integration of the full model.",
     long_about = None
 )]
 pub struct Cli {
@@ -48,10 +49,10 @@ enum Command {
     /// Write the paper's Figs. 2-8 as SVG with the CSV behind each (simulations, and the engine's series beside them).
     #[command(allow_negative_numbers = true)]
     Figures(simulate_cmd::FiguresArgs),
-    /// Derive the reduced equations (9)-(12) of the twistcar and print Table 1 (text, LaTeX, Markdown, JSON).
+    /// Derive a model's reduced equations (for the default twistcar the paper's (9)-(12) and Table 1) and print them (text, LaTeX, Markdown, JSON).
     #[command(allow_negative_numbers = true)]
     Reduce(expand_cmd::ReduceArgs),
-    /// Expand the solution in the input amplitude eps to any order (coefficients exact in alpha, beta, v0).
+    /// Expand a model's motion in the input amplitude eps to any order (coefficients exact in its parameters, or at a point).
     #[command(allow_negative_numbers = true)]
     Expand(expand_cmd::ExpandArgs),
     /// Derived analysis of the angle expansion: mean acceleration by order, its sign, optimal parameters.

@@ -84,12 +84,18 @@ fn header(r: &GeneralReduction) -> String {
     let [c, si, rate, acceleration] = [COS, SIN, PHIDOT, PHIDDOT].map(|n| shown(&names, n));
     // The driven shape's names stand for it (the internal ones where its own are taken).
     let like = c.strip_prefix("cos_").unwrap_or(c);
+    let momenta: Vec<String> = r.free.iter().map(|v| momentum_name(v)).collect();
+    let examples: Vec<String> = r.free.iter().zip(&momenta).map(|(v, p)| format!("{v} = {p}")).collect();
     format!(
         "Reduced equations of {} (general reduction), driven shape {} as {like}: {c} = cos({s}), {si} = sin({s}), \
-         {rate}, {acceleration} its rate and acceleration; {others}; momentum variables {}",
+         {rate}, {acceleration} its rate and acceleration; {others}; momentum variables {}\n\
+         # the momentum variables are the body velocities the constraints leave free ({}); each NAMEdot line is \
+         its rate, and `pivots` the product of the elimination's pivots: where it vanishes the constraints do not \
+         fix the body velocities",
         r.model_name,
         r.shape,
-        r.free.iter().map(|v| momentum_name(v)).collect::<Vec<_>>().join(", "),
+        momenta.join(", "),
+        examples.join(", "),
         s = r.shape
     )
 }
@@ -115,7 +121,8 @@ pub fn general_latex(r: &GeneralReduction) -> String {
 
 /// A Markdown table with LaTeX cells.
 pub fn general_markdown(r: &GeneralReduction) -> String {
-    let mut out = format!("{}\n\n| function | expression |\n|---|---|\n", header(r));
+    // The header's second line is a paragraph of its own here (not a Markdown heading).
+    let mut out = format!("{}\n\n| function | expression |\n|---|---|\n", header(r).replace("\n# ", "\n\n"));
     for (n, f) in rows(r) {
         out.push_str(&format!("| ${}$ | ${}$ |\n", tex(&n), rational_function_latex(&f)));
     }

@@ -17,6 +17,9 @@ pub(crate) fn eval(s: &EpsSeries<PoissonSeries<Rational>>, order: usize, eps: f6
 
 pub(crate) type Exact = EpsSeries<PoissonSeries<Rational>>;
 
+/// How far a fitted slope may lie from the predicted order and still agree.
+pub(crate) const SLOPE_TOLERANCE: f64 = 0.5;
+
 /// The series of one parameter point: v_x, θ, and the basis rates of exponential factors.
 pub(crate) struct PointSeries {
     pub(crate) vx: Exact,
@@ -98,7 +101,7 @@ pub(crate) fn compare<P>(
                     twistcar_numeric::least_squares_slope(&x, &y)
                 });
                 // Nothing fitted is nothing shown: such a row never agrees.
-                let agrees = fitted.is_some_and(|s| (s - predicted as f64).abs() <= 0.5);
+                let agrees = fitted.is_some_and(|s| (s - predicted as f64).abs() <= SLOPE_TOLERANCE);
                 fits.push(SlopeFit {
                     point: label(p),
                     order: n,

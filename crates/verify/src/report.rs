@@ -166,6 +166,14 @@ impl VerifyReport {
         for v in self.vanishing_orders.iter().chain(&self.notes) {
             out.push_str(&format!("  {v}\n"));
         }
+        if !self.fits.is_empty() {
+            out.push_str(&format!(
+                "  predicted, fitted: slopes of log max|series through eps^N - simulation| against log eps (the order \
+                 of the first term the series leaves out, and the least-squares fit over the amplitudes checked); \
+                 agrees: within {}\n",
+                crate::compare::SLOPE_TOLERANCE
+            ));
+        }
         out.push_str(&format!(
             "{:<width$} {:>2} {:>6} {:>9} {:>14} {:>6}\n",
             "point", "N", "qty", "predicted", "fitted", "agrees"
