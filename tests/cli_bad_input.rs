@@ -241,3 +241,24 @@ fn a_mass_matrix_that_is_not_positive_semidefinite_is_refused_by_its_minor() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Issue 31's runaways inside the limits: a point value of ten thousand digits (10 s at order 2
+/// before, more at every order) and a gait whose series reach thousands of harmonics (triangle(999)
+/// at order 3 would take hours) are refused at once, saying why; what finishes stays allowed.
+#[test]
+fn work_that_would_run_away_is_refused_before_it_starts() {
+    refused(&["expand", "--order", "2", "--at", "alpha=1/10^10000,beta=1/2,v0=1"], 2, "has about 10001 digits", 5);
+    refused(&["simulate", "--model", "sleigh-oscillator", "--at", "vx0=10^400", "--t-end", "1"], 2, "at most 300", 5);
+    let at = "alpha=1/5,beta=1/2,vx0=1";
+    refused(&["expand", "--gait", "phi = triangle(999)", "--order", "3", "--at", at], 2, "reach harmonic 2997", 5);
+    refused(
+        &["expand", "--input", "torque", "--torque", "phi = square(999)", "--order", "2", "--at", at],
+        2,
+        "reach harmonic 1998",
+        5,
+    );
+    refused(&["codegen", "--gait", "phi = triangle(999)", "--lang", "python", "--order", "3"], 2, "reach harmonic", 5);
+    // A single high harmonic reaches few distinct ones (multiples of 20): allowed.
+    assert!(twistcar(&["expand", "--gait", "phi = sin(20*t)", "--order", "8", "--at", at]).status.success());
+    assert!(twistcar(&["expand", "--gait", "phi = triangle(99)", "--order", "2", "--at", at]).status.success());
+}

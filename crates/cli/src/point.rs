@@ -40,6 +40,25 @@ fn expression(flag: &str, name: &str, value: &str) -> Result<RationalFunction, C
     })
 }
 
+/// The most decimal digits a point's value may have in its numerator and denominator together:
+/// exact arithmetic with `1/10^10000` ran 10 s at order 2 and grows with every order; no
+/// physical parameter needs more.
+const MAX_POINT_DIGITS: u64 = 300;
+
+/// Refuses a value whose exact arithmetic would run away ([`MAX_POINT_DIGITS`]).
+fn check_size(flag: &str, name: &str, q: &Rational) -> Result<(), CliError> {
+    // Digits from bits: log10(2) = 0.30103.
+    let bits = q.numer().bits() + q.denom().bits();
+    let digits = (bits as f64 * std::f64::consts::LOG10_2).ceil() as u64;
+    if digits > MAX_POINT_DIGITS {
+        return Err(CliError::usage(format!(
+            "{flag}: value of {name} has about {digits} digits (numerator and denominator): at most \
+             {MAX_POINT_DIGITS}, since exact arithmetic with it would run away"
+        )));
+    }
+    Ok(())
+}
+
 /// [`parse_point`] for a model: the values must also lie in the model's `[domains]`.
 pub(crate) fn model_point(
     flag: &str,
@@ -71,6 +90,7 @@ pub(crate) fn parse_point(flag: &str, text: &str, allowed: &[&str]) -> Result<Ha
                 input_window(value, 1, 40)
             ))
         })?;
+        check_size(&flag, name, &q)?;
         out.insert(name.to_string(), q);
     }
     Ok(out)

@@ -75,6 +75,7 @@ pub use linear_flow::{LinearFlow, LinearFlowError};
 pub use operating_angle::OperatingAngle;
 pub use problem::{
     expand, with_reduced_speed, Expansion, ExpansionKind, Input, Plan, Problem, ProblemError, Route, Solution,
+    MAX_HARMONIC_REACH,
 };
 pub use series::{
     angle_input_series, at_point, canonical, eval_polynomial, eval_shape, gait_input_series, taylor_in_x,

@@ -105,6 +105,18 @@ pub enum ExpansionKind {
     SymbolicAngle,
 }
 
+/// The most harmonic steps (order × highest harmonic / their gcd) a waveform's series may reach:
+/// triangle(199) at order 3 (597) takes about 20 s here, order 4 of it (796) over 30 s.
+pub const MAX_HARMONIC_REACH: u64 = 640;
+
+fn gcd(a: u32, b: u32) -> u32 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
+
 /// Why a problem cannot be expanded.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ProblemError {
@@ -128,6 +140,8 @@ pub enum ProblemError {
     Torque(ExpansionError),
     /// The torques leave an acceleration undetermined (a shape direction without inertia).
     Undetermined(String),
+    /// The series would be too large to form (said before anything is formed).
+    TooLarge(String),
     /// The general expansion failed.
     General {
         /// The model's name.
@@ -143,7 +157,7 @@ impl fmt::Display for ProblemError {
             Self::Model(e) => write!(f, "{e}"),
             Self::Reduction { model, source } => write!(f, "{model}: {source}"),
             Self::GeneralReduction(e) => write!(f, "{e}"),
-            Self::Point(m) | Self::Undetermined(m) => f.write_str(m),
+            Self::Point(m) | Self::Undetermined(m) | Self::TooLarge(m) => f.write_str(m),
             Self::Angle(e) => write!(f, "{e}"),
             Self::Torque(e) => write!(f, "{e}"),
             Self::General { model, source } => {
@@ -167,7 +181,7 @@ impl std::error::Error for ProblemError {
             Self::Angle(e) => Some(e),
             Self::Torque(e) => Some(e),
             Self::General { source, .. } => Some(source),
-            Self::Point(_) | Self::Undetermined(_) => None,
+            Self::Point(_) | Self::Undetermined(_) | Self::TooLarge(_) => None,
         }
     }
 }
@@ -226,6 +240,7 @@ impl Problem {
 
     /// Reduces the model and chooses the algorithm; nothing is expanded yet.
     pub fn plan(&self) -> Result<Plan<'_>, ProblemError> {
+        self.check_harmonic_reach()?;
         if self.input == Input::Torque {
             let torqued: Vec<String> = match self.waveforms.as_slice() {
                 [] => vec![self.model.shapes[0].clone()],
@@ -239,6 +254,31 @@ impl Problem {
             Route::Paper => self.paper_plan(),
             Route::General => self.general_plan(),
         }
+    }
+
+    /// Refuses waveforms whose series would reach too many harmonics at this order: order N
+    /// reaches harmonics up to N·H (H the waveform's highest) in steps of the gcd d of its
+    /// harmonics, and each product of two coefficients costs the square of their terms
+    /// (measured: triangle(99) at order 3 takes 2.3 s, triangle(199) 21 s, triangle(999) hours).
+    fn check_harmonic_reach(&self) -> Result<(), ProblemError> {
+        for g in &self.waveforms {
+            let harmonics: Vec<u32> = g.waveform.terms().map(|(k, _)| k.harmonic).filter(|&n| n > 0).collect();
+            let Some(&highest) = harmonics.iter().max() else { continue };
+            let step = harmonics.iter().fold(0, |d, &n| gcd(d, n));
+            let reach = self.order as u64 * u64::from(highest / step);
+            if reach > MAX_HARMONIC_REACH {
+                return Err(ProblemError::TooLarge(format!(
+                    "{}: the series through eps^{} of this waveform reach harmonic {} in {} steps (order x its \
+                     highest harmonic {highest} / their gcd {step} = {reach}, more than the {MAX_HARMONIC_REACH} \
+                     that finish in about a minute here): lower the order or the waveform's harmonics",
+                    g.shape,
+                    self.order,
+                    self.order as u64 * u64::from(highest),
+                    reach
+                )));
+            }
+        }
+        Ok(())
     }
 
     /// The paper's reduction, at the point's parameters where it gives them all (angle input).
