@@ -266,6 +266,79 @@ fn evaluate<C: ExpansionCoeff>(poly: &MomentumPolynomial<C>, p: &[SeriesOver<C>]
     acc
 }
 
+/// The products p_i p_j of momentum series, coefficient by coefficient, kept across orders: at
+/// order k the coefficients below k are final (p is known through ε^(k-1)).
+struct MomentumProducts<C> {
+    /// (i, j) with i ≤ j → the final coefficients q_0, q_1, … of p_i p_j.
+    pairs: std::collections::HashMap<(usize, usize), Vec<PoissonSeries<C>>>,
+}
+
+impl<C> Default for MomentumProducts<C> {
+    fn default() -> Self {
+        Self { pairs: std::collections::HashMap::new() }
+    }
+}
+
+impl<C: ExpansionCoeff> MomentumProducts<C> {
+    /// Coefficient k of Σ c_α p^α with p's coefficients through k − 1 (its ε^k part, not known
+    /// yet, taken as 0: the linear flow carries it).
+    fn forcing(&mut self, poly: &MomentumPolynomial<C>, p: &[Vec<PoissonSeries<C>>], k: usize) -> PoissonSeries<C> {
+        let coefficient = |q: &[PoissonSeries<C>], m: usize| q.get(m).cloned().unwrap_or_else(PoissonSeries::zero);
+        let mut acc = PoissonSeries::zero();
+        for (e, c) in poly {
+            let factors: Vec<usize> =
+                e.iter().enumerate().flat_map(|(i, &n)| std::iter::repeat_n(i, n as usize)).collect();
+            // Σ_a c_a · (the product's coefficient k − a).
+            let term = match factors.as_slice() {
+                [] => c.coeff(k),
+                [i] => (1..=k).fold(PoissonSeries::zero(), |sum, a| {
+                    let x = coefficient(&p[*i], k - a);
+                    if x.is_zero() {
+                        sum
+                    } else {
+                        sum.add(&c.coeff(a).mul(&x))
+                    }
+                }),
+                [i, j] => {
+                    let final_through = self.pair(p, *i, *j, k);
+                    // The product's coefficient k without the unknown p_k: Σ over 1 ≤ b ≤ k − 1.
+                    let partial = (1..k).fold(PoissonSeries::zero(), |sum, b| {
+                        sum.add(&coefficient(&p[*i], b).mul(&coefficient(&p[*j], k - b)))
+                    });
+                    (0..=k).fold(PoissonSeries::zero(), |sum, a| {
+                        let q = if a == 0 { partial.clone() } else { coefficient(final_through, k - a) };
+                        let ca = c.coeff(a);
+                        if q.is_zero() || ca.is_zero() {
+                            sum
+                        } else {
+                            sum.add(&ca.mul(&q))
+                        }
+                    })
+                }
+                // Degree three and more (not met in the shipped models): the truncated series.
+                _ => {
+                    let current: Vec<SeriesOver<C>> = p.iter().map(|c| EpsSeries::new(c.clone(), k)).collect();
+                    evaluate(&vec![(e.clone(), c.clone())], &current, k).coeff(k)
+                }
+            };
+            acc = acc.add(&term);
+        }
+        acc
+    }
+
+    /// The final coefficients q_0 … q_(k−1) of p_i p_j (formed once each).
+    fn pair(&mut self, p: &[Vec<PoissonSeries<C>>], i: usize, j: usize, k: usize) -> &[PoissonSeries<C>] {
+        let (i, j) = (i.min(j), i.max(j));
+        let q = self.pairs.entry((i, j)).or_default();
+        let at = |s: &[PoissonSeries<C>], m: usize| s.get(m).cloned().unwrap_or_else(PoissonSeries::zero);
+        while q.len() < k {
+            let m = q.len();
+            q.push((0..=m).fold(PoissonSeries::zero(), |sum, b| sum.add(&at(&p[i], b).mul(&at(&p[j], m - b)))));
+        }
+        q
+    }
+}
+
 /// ∂/∂p_j of a momentum polynomial.
 fn derivative<C: ExpansionCoeff>(poly: &MomentumPolynomial<C>, j: usize) -> MomentumPolynomial<C> {
     poly.iter()
@@ -499,11 +572,11 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     let rates: Vec<MomentumPolynomial<C>> =
         reduction.rates.iter().map(|f| split::<C>(f, &momenta, s0, n, motion)).collect::<Result<_, _>>()?;
     progress(0, n);
+    let mut products = MomentumProducts::default();
     for k in 1..=n {
-        // Order k of the forcing needs the series through ε^k only (products truncate at the
-        // lower order): forming them through ε^n at every order made the run O(n) times longer.
-        let current: Vec<SeriesOver<C>> = p.iter().map(|c| EpsSeries::new(c.clone(), k)).collect();
-        let g: Vec<PoissonSeries<C>> = rates.iter().map(|f| evaluate(f, &current, k).coeff(k)).collect();
+        // Order k of the forcing from p through ε^(k-1), the products of momenta kept across
+        // orders (forming every series through ε^n at every order made the run O(n²) times longer).
+        let g: Vec<PoissonSeries<C>> = rates.iter().map(|f| products.forcing(f, &p, k)).collect();
         for (pi, c) in p.iter_mut().zip(flow.solve_from(&g, &start(k))) {
             pi.push(c);
         }
