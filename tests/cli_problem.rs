@@ -8,37 +8,13 @@ use common::{json, ok, refused};
 fn vx0_is_the_forward_speed_for_codegen_and_verify_on_the_papers_route_too() {
     let dir = std::env::temp_dir().join(format!("twistcar-problem-{}", std::process::id()));
     let out = dir.to_str().unwrap();
-    ok(&[
-        "codegen",
-        "--model",
-        "twistcar",
-        "--lang",
-        "python",
-        "--order",
-        "2",
-        "--at",
-        "alpha=1/5,beta=1/2,vx0=4/5",
-        "--out",
-        out,
-    ]);
-    let module = std::fs::read_to_string(dir.join("twistcar_angle.py")).unwrap();
-    assert!(module.contains("at alpha = 1/5, beta = 1/2, v0 = 1, vx0 = 4/5"), "{}", &module[..300]);
-    let by_v0 = {
-        ok(&[
-            "codegen",
-            "--model",
-            "twistcar",
-            "--lang",
-            "python",
-            "--order",
-            "2",
-            "--at",
-            "alpha=1/5,beta=1/2,v0=1",
-            "--out",
-            out,
-        ]);
+    let module_at = |point: &str| {
+        ok(&["codegen", "--model", "twistcar", "--lang", "python", "--order", "2", "--at", point, "--out", out]);
         std::fs::read_to_string(dir.join("twistcar_angle.py")).unwrap()
     };
+    let module = module_at("alpha=1/5,beta=1/2,vx0=4/5");
+    assert!(module.contains("at alpha = 1/5, beta = 1/2, v0 = 1, vx0 = 4/5"), "{}", &module[..300]);
+    let by_v0 = module_at("alpha=1/5,beta=1/2,v0=1");
     // The same coefficients: the modules differ only in their title and command lines.
     let body = |m: &str| {
         m.lines().filter(|l| !l.contains("alpha = 1/5") && !l.contains("--at")).collect::<Vec<_>>().join("\n")
