@@ -262,3 +262,38 @@ fn work_that_would_run_away_is_refused_before_it_starts() {
     assert!(twistcar(&["expand", "--gait", "phi = sin(20*t)", "--order", "8", "--at", at]).status.success());
     assert!(twistcar(&["expand", "--gait", "phi = triangle(99)", "--order", "2", "--at", at]).status.success());
 }
+
+/// Issue 31: an input the integrator cannot follow (a gait whose peak is 4^8 radians, a forward
+/// speed of 10^6) ran 18-69 s before the old fixed step limit of 5 million ended it; the default
+/// limit now grows with the window's input periods (200000 + 2000 per period) and ends it in
+/// seconds, saying why, while the longest shipped runs (t = 1000 under the triangle wave, t = 3000
+/// under torque) take a tenth of their limit.
+#[test]
+fn an_input_the_integrator_cannot_follow_stops_in_seconds() {
+    let fast = "phi = (sin(t) + sin(2*t) + sin(3*t) + sin(4*t))^8";
+    refused(
+        &["simulate", "--gait", fast, "--t-end", "1"],
+        1,
+        "changes faster there than the tolerances can follow",
+        15,
+    );
+    refused(&["simulate", "--xdot0", "1e6", "--t-end", "1"], 1, "after 200318 steps", 15);
+    for long in [
+        vec![
+            "simulate",
+            "--amplitude",
+            "0.925",
+            "--waveform",
+            "triangle",
+            "--t-end",
+            "1000",
+            "--format",
+            "json",
+            "--at-times",
+            "1000",
+        ],
+        vec!["simulate", "--input", "torque", "--t-end", "3000", "--format", "json", "--at-times", "3000"],
+    ] {
+        assert!(twistcar(&long).status.success(), "{long:?}");
+    }
+}

@@ -138,9 +138,11 @@ pub struct SimulateArgs {
     /// Absolute tolerance, in (0, 1].
     #[arg(long, default_value = "1e-12", allow_negative_numbers = true)]
     pub(crate) atol: f64,
-    /// Step limit of the integrator.
-    #[arg(long, default_value_t = 5_000_000, value_parser = crate::whole_number)]
-    pub(crate) max_steps: usize,
+    /// Step limit of the integrator [default: 200000 + 2000 per input period in the window,
+    /// omega * t-end / 2 pi: ten times what the longest shipped runs take per period, so that an
+    /// input the integrator cannot follow (a huge amplitude or rate) stops in seconds, saying so].
+    #[arg(long, value_parser = crate::whole_number)]
+    pub(crate) max_steps: Option<usize>,
     /// Output format: csv (time series) or json (samples and summary).
     #[arg(long, value_enum, default_value_t = SeriesFormat::Csv)]
     pub(crate) format: SeriesFormat,
@@ -237,7 +239,7 @@ impl SimulateArgs {
         check("rtol", self.rtol, (1e-15..=1e-1).contains(&self.rtol), "need 1e-15 <= rtol <= 0.1")?;
         check("atol", self.atol, self.atol > 0.0 && self.atol <= 1.0, "need 0 < atol <= 1")?;
         check("dt", self.dt, self.dt > 0.0, "need dt > 0 (s)")?;
-        if self.max_steps == 0 {
+        if self.max_steps == Some(0) {
             return Err(CliError::usage("--max-steps 0 is out of range: need max-steps >= 1"));
         }
         if self.input == InputKind::Angle {
@@ -329,10 +331,19 @@ impl SimulateArgs {
             }
         }
         let options =
-            IntegratorOptions { rtol: self.rtol, atol: self.atol, max_steps: self.max_steps, ..Default::default() };
+            IntegratorOptions { rtol: self.rtol, atol: self.atol, max_steps: self.step_limit(), ..Default::default() };
         // The first shape's signal, then the others': from their gaits, or held at 0.
         let others = if signals.is_empty() { vec![InputSignal::constant(0.0); shapes.len() - 1] } else { signals };
         Ok((std::iter::once(signal).chain(others).collect(), torqued, options))
+    }
+}
+
+impl SimulateArgs {
+    /// `--max-steps`, or its default from the window's input periods (measured on this machine:
+    /// the shipped runs take 100-700 steps per period at rtol 1e-12, the triangle wave the most).
+    fn step_limit(&self) -> usize {
+        let periods = self.omega * self.t_end / std::f64::consts::TAU;
+        self.max_steps.unwrap_or(200_000 + (2_000.0 * periods.max(0.0)).min(1e9) as usize)
     }
 }
 

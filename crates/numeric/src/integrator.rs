@@ -110,7 +110,11 @@ impl fmt::Display for IntegrationError {
                 write!(f, "step size underflow at t = {t} (h = {h:e}): the solution is not smooth there")
             }
             Self::TooManySteps { t, max_steps } => {
-                write!(f, "stopped at t = {t} after {max_steps} steps (raise the step limit or loosen rtol)")
+                write!(
+                    f,
+                    "stopped at t = {t} after {max_steps} steps: the solution changes faster there than the \
+                     tolerances can follow (a very large amplitude, rate or speed?); raise the step limit or loosen rtol"
+                )
             }
             Self::RightHandSide { t, message } => write!(f, "at t = {t}: {message}"),
             Self::NonFinite { t } => write!(f, "the state became non-finite at t = {t}"),
