@@ -102,3 +102,19 @@ fn the_massless_platform_snakeboard_expands_and_verifies_under_angle_input() {
     ok(&["expand", "--model", m, "--input", "torque", "--order", "2", "--at", point]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Generated modules document where they do not hold (issue 30 item 6): the sleigh's module says
+/// that it is not defined at vx0 = 0, the twistcar's (no such factor) says nothing of the kind.
+#[test]
+fn generated_modules_state_their_conditions() {
+    let dir = std::env::temp_dir().join(format!("twistcar-conditions-{}", std::process::id()));
+    let out = dir.to_str().unwrap();
+    ok(&["codegen", "--model", "sleigh-oscillator", "--lang", "rust", "--order", "2", "--out", out]);
+    let sleigh = std::fs::read_to_string(dir.join("sleigh_oscillator_angle.rs")).unwrap();
+    let title = sleigh.lines().next().unwrap();
+    assert!(title.contains("Not defined where vx0 = 0"), "{title}");
+    ok(&["codegen", "--model", "twistcar", "--lang", "rust", "--order", "2", "--out", out]);
+    let paper = std::fs::read_to_string(dir.join("twistcar_angle.rs")).unwrap();
+    assert!(!paper.contains("Not defined where"), "{}", paper.lines().next().unwrap());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -276,8 +276,25 @@ impl ModelSource<'_> {
         } else {
             format!("the shape input {shape} = {}eps {motion}", self.offset_text())
         };
+        // Where the module does not hold: the denominators' factors that vanish inside the
+        // parameters' domains or at a speed 0 (its functions refuse such arguments).
+        let conditions = twistcar_perturb::conditions(
+            quantities.iter().flat_map(|(_, _, s)| s.coefficients().iter().flat_map(|p| p.terms().map(|(_, c)| c))),
+            &model.domains,
+            &[V0, VX0, HALF_ANGLE_TANGENT],
+        );
+        let singular = if conditions.is_empty() {
+            String::new()
+        } else {
+            let zeros: Vec<String> = conditions.iter().map(|c| format!("{} = 0", c.factor)).collect();
+            format!(
+                " Not defined where {} (factors of the coefficients' denominators that vanish inside the parameters' \
+                 domains or at a speed 0): the functions refuse those arguments.",
+                zeros.join(", ")
+            )
+        };
         let title = format!(
-            "{} ({}) under {input}{fixed}: {} series through eps^{}.",
+            "{} ({}) under {input}{fixed}: {} series through eps^{}.{singular}",
             model.name,
             model.description,
             if self.full { "full (transients exp(mu t) included)" } else { "steady" },
