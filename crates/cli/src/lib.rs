@@ -21,6 +21,7 @@ mod simplify_cmd;
 mod simulate_cmd;
 mod simulate_model;
 mod sweep_cmd;
+mod sweep_model;
 mod verify_cmd;
 
 use clap::{Parser, Subcommand};
@@ -68,7 +69,7 @@ enum Command {
     /// answer means: docs/gaits.md.
     #[command(allow_negative_numbers = true)]
     Gait(gait_cmd::GaitArgs),
-    /// A generated solution or simulations over a grid of alpha, beta, v0, eps and t, on all cores.
+    /// A generated solution or simulations over a grid of alpha, beta, v0, eps and t, on all cores; or any model over its own parameters (--model, --axis).
     ///
     /// Each axis is a value, a list a,b,c or a range START:END:N. `--source series` evaluates the
     /// closed-form modules of twistcar-solutions (each parameter point's coefficients once, then

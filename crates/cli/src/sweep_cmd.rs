@@ -39,7 +39,8 @@ pub struct SweepArgs {
     #[arg(long, value_enum, default_value_t = InputKind::Angle)]
     input: InputKind,
     /// Torque input: the steady solution (series only) or the one from rest with its transients
-    /// [default: steady for series, full for simulations].
+    /// [default: steady for series, full for simulations; with --model full, the motion from the
+    /// point's base state, for either input].
     #[arg(long, value_enum)]
     mode: Option<ModeArg>,
     /// Operating angle (the generated torque solutions are about phi0 = 0 only).
@@ -66,6 +67,20 @@ pub struct SweepArgs {
     /// Simulations: absolute tolerance.
     #[arg(long, default_value_t = 1e-10)]
     atol: f64,
+    /// Sweep this model over its own parameters instead (a shipped name or a model file): each
+    /// point's series are expanded exactly there (through --order) and evaluated at every eps
+    /// and t; columns: the parameters, the speed (vx0, or the paper's v0 for a model of its
+    /// form), eps, t, vx, vy, theta and the driven shape. --axis gives the values.
+    #[arg(long, value_name = "NAME|PATH", conflicts_with_all = ["alpha", "beta", "v0"])]
+    model: Option<String>,
+    /// With --model: a parameter's or the speed's values, NAME=VALUES in the forms above
+    /// (mp=0.1:0.5:5, vx0=1); repeat it. A parameter not given takes the model's [defaults],
+    /// the speed 1.
+    #[arg(long, value_name = "NAME=VALUES", requires = "model", allow_hyphen_values = true)]
+    axis: Vec<String>,
+    /// With --model: the series' order.
+    #[arg(long, default_value_t = 4, value_parser = crate::whole_number, requires = "model")]
+    order: usize,
     /// Output format.
     #[arg(long, value_enum, default_value_t = SweepFormat::Csv)]
     format: SweepFormat,
@@ -137,6 +152,38 @@ fn source(args: &SweepArgs) -> Result<(Source, String), CliError> {
 
 /// `twistcar sweep`.
 pub fn sweep_cmd(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    if let Some(model) = &args.model {
+        let flags = crate::sweep_model::ModelSweepFlags {
+            model,
+            axes: &args.axis,
+            input: args.input,
+            mode: args.mode,
+            phi0: args.phi0,
+            order: args.order,
+            eps: &args.eps,
+            t: &args.t,
+            simulate: args.source == SweepSource::Simulation,
+        };
+        let (grid, source, columns, description) = crate::sweep_model::prepare(&flags)?;
+        let format = args.format;
+        return deliver(args.out.as_deref(), out, &|w, tick| {
+            let io = |e: std::io::Error| twistcar_sweep::SweepError::Output(e.to_string());
+            match format {
+                SweepFormat::Csv => twistcar_sweep::sweep_model_into(
+                    &grid,
+                    &*source,
+                    tick,
+                    &mut twistcar_sweep::TableCsv::new(w, &columns).map_err(io)?,
+                ),
+                SweepFormat::Json => twistcar_sweep::sweep_model_into(
+                    &grid,
+                    &*source,
+                    tick,
+                    &mut twistcar_sweep::TableJson::new(w, &description, &columns).map_err(io)?,
+                ),
+            }
+        });
+    }
     let grid = Grid {
         alpha: axis("alpha", &args.alpha)?,
         beta: axis("beta", &args.beta)?,
@@ -146,27 +193,35 @@ pub fn sweep_cmd(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> 
     };
     grid.check().map_err(|e| CliError::usage(e.to_string()))?;
     let (source, description) = source(args)?;
+    let format = args.format;
+    deliver(args.out.as_deref(), out, &|w, tick| {
+        let io = |e: std::io::Error| twistcar_sweep::SweepError::Output(e.to_string());
+        match format {
+            SweepFormat::Csv => sweep_into(&source, &grid, tick, &mut CsvWriter::new(w).map_err(io)?),
+            SweepFormat::Json => sweep_into(&source, &grid, tick, &mut JsonWriter::new(w, &description).map_err(io)?),
+        }
+    })
+}
+
+/// Writes what `run` produces, with progress, to `--out` (through twistcar_files: a temporary
+/// beside it, renamed at the end, removed on failure or on SIGINT/SIGTERM) or to `out`.
+#[allow(clippy::type_complexity)]
+fn deliver(
+    path: Option<&std::path::Path>,
+    out: &mut dyn Write,
+    run: &dyn Fn(&mut dyn Write, &(dyn Fn(usize, usize) + Sync)) -> Result<(), twistcar_sweep::SweepError>,
+) -> Result<(), CliError> {
     let progress = Mutex::new(Progress::new());
     let tick = |done: usize, total: usize| {
         if let Ok(mut p) = progress.lock() {
             p.update(&format!("sweep {done}/{total}"), done as f64 / total as f64);
         }
     };
-    // Rows go out block by block as they are computed; to a file through twistcar_files (a
-    // temporary beside it, renamed at the end, removed on failure or on SIGINT/SIGTERM).
-    let run = |w: &mut dyn Write| -> Result<(), twistcar_sweep::SweepError> {
-        let io = |e: std::io::Error| twistcar_sweep::SweepError::Output(e.to_string());
-        match args.format {
-            SweepFormat::Csv => sweep_into(&source, &grid, &tick, &mut CsvWriter::new(w).map_err(io)?),
-            SweepFormat::Json => sweep_into(&source, &grid, &tick, &mut JsonWriter::new(w, &description).map_err(io)?),
-        }
-    };
-    let output = args.out.as_deref().map(twistcar_files::Output::create).transpose().map_err(CliError::write)?;
+    let output = path.map(twistcar_files::Output::create).transpose().map_err(CliError::write)?;
     let result = match output {
-        Some(mut file) => {
-            run(&mut file).and_then(|_| file.commit().map_err(|e| twistcar_sweep::SweepError::Output(e.to_string())))
-        }
-        None => run(&mut std::io::BufWriter::new(out)),
+        Some(mut file) => run(&mut file, &tick)
+            .and_then(|_| file.commit().map_err(|e| twistcar_sweep::SweepError::Output(e.to_string()))),
+        None => run(&mut std::io::BufWriter::new(out), &tick),
     };
     if let Ok(mut p) = progress.lock() {
         p.finish();

@@ -7,7 +7,9 @@
 //!
 //! It owns: the grid ([`Axis`], [`Grid`]), what is evaluated ([`Source`]), the parallel run with
 //! progress ([`sweep`], [`sweep_into`]) and its rows as CSV or JSON, written block by block
-//! ([`CsvWriter`], [`JsonWriter`]). It must not
+//! ([`CsvWriter`], [`JsonWriter`]); and any model's sweep over its own named axes
+//! ([`ModelGrid`], [`sweep_model_into`], [`TableCsv`], [`TableJson`]), each point evaluated by
+//! what the caller hands it. It must not
 //! know how the series are derived or generated, nor how the equations are integrated: it calls
 //! the generated modules and the simulator as any user would.
 //!
@@ -28,11 +30,13 @@
 #![warn(missing_docs)]
 
 mod grid;
+mod model;
 mod output;
 mod run;
 mod source;
 
 pub use grid::{Axis, AxisError, Grid, MAX_ROWS};
-pub use output::{CsvWriter, JsonWriter, RowWriter, COLUMNS};
+pub use model::{sweep_model_into, ModelGrid, PointEvaluator, PointSource};
+pub use output::{CsvWriter, JsonWriter, RowWriter, TableCsv, TableJson, TableWriter, COLUMNS};
 pub use run::{sweep, sweep_into, Row, SweepError};
 pub use source::{SimulatedInput, Solution, Source};

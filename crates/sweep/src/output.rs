@@ -15,6 +15,17 @@ fn values(r: &Row) -> [f64; 9] {
 
 /// Rows as text, `sep` between values, `open`/`close` around each row, one row per line.
 fn format_block(rows: &[Row], open: &[u8], sep: &[u8], close: &[u8]) -> Vec<u8> {
+    format_values(rows, values, open, sep, close)
+}
+
+/// [`format_block`] of any rows, `values` reading each row's numbers.
+fn format_values<R: Sync, V: AsRef<[f64]>>(
+    rows: &[R],
+    values: impl Fn(&R) -> V + Sync,
+    open: &[u8],
+    sep: &[u8],
+    close: &[u8],
+) -> Vec<u8> {
     let chunks: Vec<Vec<u8>> = rows
         .par_chunks(4096)
         .map(|chunk| {
@@ -22,7 +33,7 @@ fn format_block(rows: &[Row], open: &[u8], sep: &[u8], close: &[u8]) -> Vec<u8> 
             let mut number = ryu::Buffer::new();
             for r in chunk {
                 buf.extend_from_slice(open);
-                for (i, x) in values(r).iter().enumerate() {
+                for (i, x) in values(r).as_ref().iter().enumerate() {
                     if i > 0 {
                         buf.extend_from_slice(sep);
                     }
@@ -91,6 +102,68 @@ impl<W: Write> RowWriter for JsonWriter<W> {
         }
         // Every row opens with ",\n  [" but the document's first, which opens with "\n  [".
         let block = format_block(rows, b",\n  [", b", ", b"]");
+        let skip = if self.first { 1 } else { 0 };
+        self.first = false;
+        self.out.write_all(&block[skip..])
+    }
+    fn finish(&mut self) -> io::Result<()> {
+        self.out.write_all(b"\n]}\n")?;
+        self.out.flush()
+    }
+}
+
+/// Writes a model sweep's rows (columns named by the caller) as they come.
+pub trait TableWriter {
+    /// The next rows, in grid order.
+    fn rows(&mut self, rows: &[Vec<f64>]) -> io::Result<()>;
+    /// After the last block.
+    fn finish(&mut self) -> io::Result<()>;
+}
+
+/// A model sweep as CSV: a header line of the given columns, one line per row.
+pub struct TableCsv<W: Write> {
+    out: W,
+}
+
+impl<W: Write> TableCsv<W> {
+    /// Writes the header.
+    pub fn new(mut out: W, columns: &[String]) -> io::Result<Self> {
+        writeln!(out, "{}", columns.join(","))?;
+        Ok(Self { out })
+    }
+}
+
+impl<W: Write> TableWriter for TableCsv<W> {
+    fn rows(&mut self, rows: &[Vec<f64>]) -> io::Result<()> {
+        self.out.write_all(&format_values(rows, Vec::clone, b"", b",", b"\n"))
+    }
+    fn finish(&mut self) -> io::Result<()> {
+        self.out.flush()
+    }
+}
+
+/// A model sweep as JSON: `{"source": ..., "columns": [...], "rows": [[...], ...]}`.
+pub struct TableJson<W: Write> {
+    out: W,
+    first: bool,
+}
+
+impl<W: Write> TableJson<W> {
+    /// Writes the opening; `source` describes what was evaluated.
+    pub fn new(mut out: W, source: &str, columns: &[String]) -> io::Result<Self> {
+        let quoted: Vec<String> = columns.iter().map(|c| format!("\"{}\"", c.replace('"', "'"))).collect();
+        let source = source.replace('\\', "/").replace('"', "'");
+        write!(out, "{{\"source\": \"{source}\", \"columns\": [{}], \"rows\": [", quoted.join(", "))?;
+        Ok(Self { out, first: true })
+    }
+}
+
+impl<W: Write> TableWriter for TableJson<W> {
+    fn rows(&mut self, rows: &[Vec<f64>]) -> io::Result<()> {
+        if rows.is_empty() {
+            return Ok(());
+        }
+        let block = format_values(rows, Vec::clone, b",\n  [", b", ", b"]");
         let skip = if self.first { 1 } else { 0 };
         self.first = false;
         self.out.write_all(&block[skip..])

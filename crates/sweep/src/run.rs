@@ -44,6 +44,13 @@ pub enum SweepError {
         /// The module's message.
         message: String,
     },
+    /// A model's point could not be evaluated (named `name=value,...`).
+    ModelPoint {
+        /// The point.
+        point: String,
+        /// Why.
+        message: String,
+    },
     /// The rows could not be written.
     Output(String),
     /// A simulation failed.
@@ -60,6 +67,7 @@ impl fmt::Display for SweepError {
         match self {
             Self::Grid(m) => f.write_str(m),
             Self::Output(m) => write!(f, "cannot write the rows: {m}"),
+            Self::ModelPoint { point, message } => write!(f, "at {point}: {message}"),
             Self::Domain { point: [a, b, v], message } => write!(f, "at alpha={a}, beta={b}, v0={v}: {message}"),
             Self::Simulation { run: [a, b, v, e], message } => {
                 write!(f, "simulation at alpha={a}, beta={b}, v0={v}, eps={e}: {message}")
