@@ -118,3 +118,46 @@ fn generated_modules_state_their_conditions() {
     assert!(!paper.contains("Not defined where"), "{}", paper.lines().next().unwrap());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The two routes on one physical problem: the twistcar's torque input through the paper's
+/// reduction (vx0 converted to its v0) and through the general one (the same torque given as a
+/// waveform) have the same mean forward acceleration (the t term of vx at eps^2), exactly; and a
+/// point of the parameters alone keeps the general series symbolic in vx0 (it was refused).
+#[test]
+fn both_routes_give_the_same_mean_acceleration_and_a_point_may_leave_the_speed_out() {
+    let at = "alpha=1/5,beta=1/2,vx0=1/2";
+    let paper = json(&["expand", "--input", "torque", "--order", "2", "--at", at, "--format", "json"]);
+    let general = json(&[
+        "expand",
+        "--input",
+        "torque",
+        "--torque",
+        "phi = sin(t)",
+        "--order",
+        "2",
+        "--at",
+        at,
+        "--format",
+        "json",
+    ]);
+    let secular = |doc: &serde_json::Value| -> Vec<String> {
+        let terms = doc["series"]["vx"].as_array().unwrap();
+        terms.iter().filter(|t| t["t"] == 1).map(|t| format!("{} {}", t["eps"], t["coeff"])).collect()
+    };
+    // 448/29 = (1 - alpha) a_v(vx0/(1 - alpha)) at vx0 = 1/2 with `average`'s (30)
+    // a_v = 7000/((16 v^2 + 1)(64 v^2 + 25)) at alpha = 1/5, beta = 1/2 (worked by hand).
+    assert_eq!(secular(&paper), ["2 \"448/29\""]);
+    assert_eq!(secular(&paper), secular(&general));
+    let symbolic = ok(&[
+        "expand",
+        "--model",
+        "snakeboard",
+        "--input",
+        "torque",
+        "--order",
+        "2",
+        "--at",
+        "jb=1/3,jr=1/10,jw=1/100",
+    ]);
+    assert!(symbolic.contains("vx[0] = vx0"), "{symbolic}");
+}

@@ -487,10 +487,8 @@ impl Plan<'_> {
         let partial = match (&self.point, &solution) {
             (None, _) | (_, Solution::Torque(_)) => false,
             (Some(at), Solution::Angle(_)) => p.point_names().iter().any(|n| !at.contains_key(n)),
-            (Some(at), Solution::General(_)) => {
-                let symbolic = (p.operating_angle == ExpansionAngle::Symbolic).then_some(HALF_ANGLE_TANGENT);
-                p.model.parameters.iter().map(String::as_str).chain(symbolic).any(|n| !at.contains_key(n))
-            }
+            // vx0 too: a point of the parameters alone keeps the series symbolic in the speed.
+            (Some(at), Solution::General(_)) => p.point_names().iter().any(|n| !at.contains_key(n)),
         };
         Ok(Expansion { solution, point: self.point, partial, mode: p.mode, input: p.input })
     }
