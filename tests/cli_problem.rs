@@ -161,3 +161,26 @@ fn both_routes_give_the_same_mean_acceleration_and_a_point_may_leave_the_speed_o
     ]);
     assert!(symbolic.contains("vx[0] = vx0"), "{symbolic}");
 }
+
+/// `average --model` (issue 30 item 5): a model of the paper's form takes the paper's averaging
+/// in its own names (the twistcar with alpha, beta renamed a, b prints the same (30)-(31) with
+/// the names replaced), a model of the general form its mean forward acceleration a(vbar), and a
+/// model with two momentum variables is refused in one line.
+#[test]
+fn average_takes_a_model_in_its_own_names() {
+    let dir = std::env::temp_dir().join(format!("twistcar-average-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("ab.toml");
+    let renamed = include_str!("../models/twistcar.toml").replace("alpha", "a").replace("beta", "b");
+    std::fs::write(&path, renamed).unwrap();
+    let by_model = ok(&["average", "--model", path.to_str().unwrap()]);
+    let expected = ok(&["average"]).replace("alpha", "a").replace("beta", "b");
+    assert_eq!(by_model, expected);
+    std::fs::remove_dir_all(&dir).unwrap();
+    // The snakeboard's rotor alone, its axles held straight, turns the board without propelling
+    // it: no mean forward acceleration at any speed, at order 2 and 4.
+    let board = json(&["average", "--model", "snakeboard", "--at", "jb=1/3,jr=1/10,jw=1/100", "--format", "json"]);
+    assert_eq!((board["a_v"].as_str(), board["a_v4"].as_str()), (Some("0"), Some("0")));
+    assert_eq!(board["momenta"], serde_json::json!(["vx"]));
+    refused(&["average", "--model", "sleigh-oscillator"], "leave 2 momentum variables (vx, thetadot)");
+}

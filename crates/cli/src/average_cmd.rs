@@ -1,6 +1,6 @@
 //! `twistcar average`: the averaged slow dynamics (30)-(31) and the long-time laws.
 
-use crate::expand_cmd::{torque_expansion, twistcar_point, ModeArg, Phi0, TableFormat};
+use crate::expand_cmd::{ModeArg, TableFormat};
 use crate::CliError;
 use clap::Args;
 use std::collections::HashMap;
@@ -15,8 +15,15 @@ pub struct AverageArgs {
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]
     format: TableFormat,
     /// Also solve (31) for vbar(t) at alpha and beta, e.g. alpha=1/5,beta=1/2 (with --eps and --vbar0).
+    /// With --model: the model's parameter point (every parameter gives the eps^4 correction too).
     #[arg(long, value_name = "alpha=P/Q,beta=P/Q")]
     at: Option<String>,
+    /// Average this model instead (a shipped name or a model file, with one momentum variable,
+    /// through the general reduction): d vbar/dt = eps^2 a(vbar) with a the mean forward
+    /// acceleration of its steady torque series from vx0 = vbar, in its own names (the paper's
+    /// (31) and long-time laws are the twistcar's; the vbar(t) table is not printed).
+    #[arg(long, value_name = "NAME|PATH")]
+    model: Option<String>,
     /// Input amplitude for the vbar(t) table.
     #[arg(long, default_value_t = 0.25)]
     eps: f64,
@@ -49,12 +56,25 @@ pub fn average(args: &AverageArgs, out: &mut dyn Write) -> Result<(), CliError> 
     if let Some(t) = args.times.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
         return Err(CliError::usage(format!("--times: {t} is not a time >= 0")));
     }
-    let e = torque_expansion(Phi0::ZERO, ModeArg::Steady, 4)?;
+    // The vehicle: the shipped twistcar's file unless --model names another; a model of the
+    // paper's form takes the paper's averaging, any other the general one.
+    let model = crate::model_arg::load_model(args.model.as_deref().unwrap_or("twistcar"))?;
+    let mut problem = twistcar_perturb::Problem::new(model, twistcar_perturb::Input::Torque, 4);
+    if problem.route() == twistcar_perturb::Route::General {
+        let text = crate::average_model::average_model(problem.model, args.at.as_deref(), args.format)?;
+        return out.write_all(text.as_bytes()).map_err(|e| CliError::failed(e.to_string()));
+    }
+    problem.mode = ModeArg::Steady.torque_mode();
+    let e = match crate::problem_arg::expand_problem(&problem)?.solution {
+        twistcar_perturb::Solution::Torque(e) => *e,
+        _ => return Err(CliError::failed("the paper's route did not give the paper's torque series")),
+    };
     let s = slow_dynamics(&e).map_err(|e| CliError::failed(e.to_string()))?;
     let table = match &args.at {
         None => None,
         Some(a) => {
-            let point = twistcar_point(a, &["alpha", "beta"])?;
+            let names: Vec<&str> = problem.model.parameters.iter().map(String::as_str).collect();
+            let point = crate::point::model_point("at", a, &names, &problem.model)?;
             let p = poly_eval(&s.inverse_rate, &point)?;
             let q = poly_eval(&s.implicit, &point)?;
             let rows: Vec<(f64, f64)> = args
@@ -67,7 +87,7 @@ pub fn average(args: &AverageArgs, out: &mut dyn Write) -> Result<(), CliError> 
     };
     let text = match args.format {
         TableFormat::Json => json(&s, &table, args),
-        TableFormat::Text => text(&s, &table, args),
+        TableFormat::Text => text(&s, &table, args, &problem.model),
         TableFormat::Latex | TableFormat::Markdown => {
             let l = latex(&s);
             if args.format == TableFormat::Markdown {
@@ -80,8 +100,18 @@ pub fn average(args: &AverageArgs, out: &mut dyn Write) -> Result<(), CliError> 
     out.write_all(text.as_bytes()).map_err(|e| CliError::failed(e.to_string()))
 }
 
-fn text(s: &SlowDynamics, table: &Option<Vec<(f64, f64)>>, args: &AverageArgs) -> String {
-    let mut t = String::from("# twistcar, steering torque tau = eps*sin(t) about phi0 = 0: averaged mean speed vbar\n");
+fn text(
+    s: &SlowDynamics,
+    table: &Option<Vec<(f64, f64)>>,
+    args: &AverageArgs,
+    model: &twistcar_model::ModelFile,
+) -> String {
+    // The paper's wording for its phi (its output unchanged), the shape's name otherwise.
+    let torque = match model.shapes[0].as_str() {
+        "phi" => "steering torque tau = eps*sin(t) about phi0 = 0".to_string(),
+        shape => format!("torque tau = eps*sin(t) on {shape} about {shape}0 = 0"),
+    };
+    let mut t = format!("# {}, {torque}: averaged mean speed vbar\n", model.name);
     t.push_str(&format!("(30) d vbar/dt = eps^2 a_v(vbar), a_v = {}\n", s.a_v));
     if let Some(a4) = &s.a_v4 {
         t.push_str(&format!("     next correction: + eps^4 a_v4(vbar), a_v4 = {a4}\n"));

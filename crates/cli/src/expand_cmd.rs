@@ -10,7 +10,7 @@ use twistcar_algebra::{
 use twistcar_model::{table_json, table_latex, table_markdown, table_text, ReducedEquations};
 use twistcar_perturb::{
     at_point, series_latex, series_terms, series_text, AngleExpansion, Configuration, Linearization, OperatingAngle,
-    Problem, Series, Solution, TorqueExpansion, TorqueMode,
+    Problem, Series, Solution, TorqueMode,
 };
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
@@ -164,12 +164,6 @@ pub struct ExpandArgs {
 
 fn write(out: &mut dyn Write, text: &str) -> Result<(), CliError> {
     out.write_all(text.as_bytes()).map_err(|e| CliError::failed(e.to_string()))
-}
-
-/// `--at` for the commands that take the default vehicle only: the names it knows, each value
-/// inside the shipped twistcar file's `[domains]`.
-pub(crate) fn twistcar_point(text: &str, names: &[&str]) -> Result<HashMap<String, Rational>, CliError> {
-    crate::point::model_point("at", text, names, &crate::model_arg::load_model("twistcar")?)
 }
 
 /// The default vehicle's reduction: the shipped `models/twistcar.toml`, reduced.
@@ -397,15 +391,6 @@ fn paper_expansion(
 pub(crate) fn angle_expansion(phi0: Phi0, order: usize) -> Result<AngleExpansion, CliError> {
     match paper_expansion(twistcar_perturb::Input::Angle, phi0, ModeArg::Steady, order)? {
         Solution::Angle(e) => Ok(*e),
-        _ => Err(CliError::failed("the twistcar's file is not of the paper's form")),
-    }
-}
-
-/// The default vehicle's symbolic torque expansion (the paper's v, u view), with progress on a
-/// terminal.
-pub(crate) fn torque_expansion(phi0: Phi0, mode: ModeArg, order: usize) -> Result<TorqueExpansion, CliError> {
-    match paper_expansion(twistcar_perturb::Input::Torque, phi0, mode, order)? {
-        Solution::Torque(e) => Ok(*e),
         _ => Err(CliError::failed("the twistcar's file is not of the paper's form")),
     }
 }

@@ -7,6 +7,7 @@
 mod analyze_cmd;
 mod analyze_model;
 mod average_cmd;
+mod average_model;
 mod codegen_cmd;
 mod expand_cmd;
 mod gait_arg;
