@@ -1,7 +1,7 @@
 //! Products and lcms of rationals reduced with the algebra's Lehmer gcd ([`big_gcd`]) instead of
 //! num-integer's binary one, which `num_rational::Ratio`'s operators call on every result: for
 //! the constants of an expansion at a parameter point (hundreds of digits at order 24) the binary
-//! gcd was half the run (`perf`, docs/performance.md). The results are the same rationals in
+//! gcd was half the run (`perf`, docs/performance-history.md). The results are the same rationals in
 //! lowest terms with a positive denominator, so nothing downstream can tell.
 
 use crate::intpoly::big_gcd;

@@ -273,7 +273,7 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
             "order 6 takes about 2 s, order 7 about 8 s, order 8 about 30 s and 1.3 GB; \
              --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
-        // Order 5 took 18-30 s and 1.6 GB end to end, order 6 2 min 17 s - 3 min and 4.9-5.1 GB (docs/performance.md,
+        // Order 5 took 18-30 s and 1.6 GB end to end, order 6 2 min 17 s - 3 min and 4.9-5.1 GB (docs/performance-history.md,
         // twelfth and thirteenth sessions); order 7 was not run: past 6, expanding at a point is the way.
         Limits::Expansion(ExpansionKind::TorqueFull) => (
             6,

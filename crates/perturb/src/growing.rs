@@ -5,7 +5,7 @@
 //! coefficients below ε^k were final one step earlier, and only x itself changed below ε^k (in
 //! its ε^(k−1) coefficient). Recomputing the powers in full at every step repeated every lower
 //! order's products: 13–17 % of the torque recursion's instructions at order 4
-//! (docs/performance.md).
+//! (docs/performance-history.md).
 
 use crate::series::{tidy_terms, ExpansionCoeff, SeriesOver};
 use twistcar_algebra::{map_on_all_cores, EpsSeries, PoissonSeries, Ring};
