@@ -84,7 +84,8 @@ pub(crate) fn expand_problem(problem: &Problem) -> Result<Expansion, CliError> {
 pub(crate) fn problem_error(e: ProblemError) -> CliError {
     match e {
         ProblemError::Point(m) => CliError::usage(format!("--at: {m}")),
-        ProblemError::Undetermined(m) | ProblemError::TooLarge(m) => CliError::usage(m),
+        ProblemError::TooLarge(m) => CliError::usage(m),
+        ProblemError::Undetermined { .. } => CliError::usage(e.to_string()),
         ProblemError::Model(_) | ProblemError::GeneralReduction(_) | ProblemError::General { .. } => {
             CliError::usage(e.to_string())
         }

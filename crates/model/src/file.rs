@@ -79,6 +79,36 @@ pub struct WrittenEntries {
     pub velocity_terms: Option<Vec<Expr>>,
 }
 
+/// Torques that leave an acceleration undetermined ([`ModelFile::check_torque_determined`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum UndeterminedTorque {
+    /// This shape alone cannot carry a torque: no inertia in its direction.
+    Shape(String),
+    /// These shapes together cannot.
+    Shapes(Vec<String>),
+}
+
+impl fmt::Display for UndeterminedTorque {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Shape(s) => write!(
+                f,
+                "a torque on {s} leaves its acceleration undetermined: [M W^T; W 0] on the body velocities and \
+                 {s}dot is singular at generic states (no inertia in its direction); prescribe its angle instead \
+                 (--input angle, --gait)"
+            ),
+            Self::Shapes(all) => write!(
+                f,
+                "torques on {} leave the accelerations undetermined: [M W^T; W 0] on the body velocities and \
+                 their rates is singular at generic states; prescribe an angle instead",
+                all.join(", ")
+            ),
+        }
+    }
+}
+
+impl std::error::Error for UndeterminedTorque {}
+
 /// What is wrong with a model file, and where.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ModelFileError {
@@ -462,26 +492,16 @@ impl ModelFile {
     /// Refuses torques on `torqued` (shape names; the other shapes held) where the
     /// accelerations they leave free are not determined: a shape direction without inertia
     /// (a massless wheel platform, say) can be prescribed but not driven by a torque.
-    pub fn check_torque_determined(&self, torqued: &[String]) -> Result<(), String> {
+    pub fn check_torque_determined(&self, torqued: &[String]) -> Result<(), UndeterminedTorque> {
         let index = |name: &String| self.shapes.iter().position(|s| s == name);
         let free: Vec<usize> = torqued.iter().filter_map(index).collect();
         if self.determined_with(&free) {
             return Ok(());
         }
         // Name the shape that cannot carry a torque (alone), else the set.
-        let culprit = free.iter().find(|&&l| !self.determined_with(&[l]));
-        Err(match culprit {
-            Some(&l) => format!(
-                "a torque on {} leaves its acceleration undetermined: [M W^T; W 0] on the body velocities and \
-                 {}dot is singular at generic states (no inertia in its direction); prescribe its angle instead \
-                 (--input angle, --gait)",
-                self.shapes[l], self.shapes[l]
-            ),
-            None => format!(
-                "torques on {} leave the accelerations undetermined: [M W^T; W 0] on the body velocities and \
-                 their rates is singular at generic states; prescribe an angle instead",
-                torqued.join(", ")
-            ),
+        Err(match free.iter().find(|&&l| !self.determined_with(&[l])) {
+            Some(&l) => UndeterminedTorque::Shape(self.shapes[l].clone()),
+            None => UndeterminedTorque::Shapes(torqued.to_vec()),
         })
     }
 

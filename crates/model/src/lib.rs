@@ -24,7 +24,10 @@ mod table;
 
 pub use body::{cross4, determinant, BodyFrameModel, VELOCITY};
 pub use domain::{check_point, ParameterDomain};
-pub use file::{trig_names, EntryLimits, ModelFile, ModelFileError, WrittenEntries, ENTRY_LIMITS, MAX_MODEL_FILE};
+pub use file::{
+    trig_names, EntryLimits, ModelFile, ModelFileError, UndeterminedTorque, WrittenEntries, ENTRY_LIMITS,
+    MAX_MODEL_FILE,
+};
 pub use general::{
     momentum_name, reduce_general, reduce_general_moving, shape_names, GeneralReduction, GeneralReductionError,
 };

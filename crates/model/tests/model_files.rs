@@ -256,9 +256,10 @@ fn a_shape_without_inertia_loads_and_only_a_torque_on_it_is_refused() {
     assert_ne!(massless, include_str!("../../../models/snakeboard.toml"), "the replacements applied");
     let model = ModelFile::parse("massless", &massless).unwrap();
     let refusal = model.check_torque_determined(&["phi".into()]).unwrap_err();
-    assert!(refusal.starts_with("a torque on phi leaves its acceleration undetermined"), "{refusal}");
+    assert_eq!(refusal, twistcar_model::UndeterminedTorque::Shape("phi".into()));
+    assert!(refusal.to_string().starts_with("a torque on phi leaves its acceleration undetermined"), "{refusal}");
     let both = model.check_torque_determined(&["psi".into(), "phi".into()]).unwrap_err();
-    assert!(both.contains("a torque on phi"), "the shape without inertia is named: {both}");
+    assert_eq!(both, twistcar_model::UndeterminedTorque::Shape("phi".into()), "the shape without inertia is named");
     assert_eq!(model.check_torque_determined(&["psi".into()]), Ok(()));
     let shipped = ModelFile::parse("snakeboard", include_str!("../../../models/snakeboard.toml")).unwrap();
     assert_eq!(shipped.check_torque_determined(&["psi".into(), "phi".into()]), Ok(()));

@@ -139,7 +139,12 @@ pub enum ProblemError {
     /// The paper's torque expansion failed, or does not cover the model.
     Torque(ExpansionError),
     /// The torques leave an acceleration undetermined (a shape direction without inertia).
-    Undetermined(String),
+    Undetermined {
+        /// The model's name.
+        model: String,
+        /// Which torque.
+        source: twistcar_model::UndeterminedTorque,
+    },
     /// The series would be too large to form (said before anything is formed).
     TooLarge(String),
     /// The general expansion failed.
@@ -157,7 +162,8 @@ impl fmt::Display for ProblemError {
             Self::Model(e) => write!(f, "{e}"),
             Self::Reduction { model, source } => write!(f, "{model}: {source}"),
             Self::GeneralReduction(e) => write!(f, "{e}"),
-            Self::Point(m) | Self::Undetermined(m) | Self::TooLarge(m) => f.write_str(m),
+            Self::Point(m) | Self::TooLarge(m) => f.write_str(m),
+            Self::Undetermined { model, source } => write!(f, "{model}: {source}"),
             Self::Angle(e) => write!(f, "{e}"),
             Self::Torque(e) => write!(f, "{e}"),
             Self::General { model, source } => {
@@ -181,7 +187,8 @@ impl std::error::Error for ProblemError {
             Self::Angle(e) => Some(e),
             Self::Torque(e) => Some(e),
             Self::General { source, .. } => Some(source),
-            Self::Point(_) | Self::Undetermined(_) | Self::TooLarge(_) => None,
+            Self::Undetermined { source, .. } => Some(source),
+            Self::Point(_) | Self::TooLarge(_) => None,
         }
     }
 }
@@ -248,7 +255,7 @@ impl Problem {
             };
             self.model
                 .check_torque_determined(&torqued)
-                .map_err(|m| ProblemError::Undetermined(format!("{}: {m}", self.model.name)))?;
+                .map_err(|source| ProblemError::Undetermined { model: self.model.name.clone(), source })?;
         }
         match self.route() {
             Route::Paper => self.paper_plan(),

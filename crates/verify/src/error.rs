@@ -90,7 +90,8 @@ impl From<twistcar_perturb::ProblemError> for VerifyError {
             P::Reduction { source, .. } => Self::from(source),
             P::Model(m) => Self::Model(m.to_string()),
             P::GeneralReduction(m) => Self::Model(m.to_string()),
-            P::Point(m) | P::Undetermined(m) | P::TooLarge(m) => Self::Request(m),
+            P::Point(m) | P::TooLarge(m) => Self::Request(m),
+            e @ P::Undetermined { .. } => Self::Request(e.to_string()),
         }
     }
 }
