@@ -88,27 +88,17 @@ pub struct JsonWriter<W: Write> {
 impl<W: Write> JsonWriter<W> {
     /// Writes the opening; `source` describes what was evaluated.
     pub fn new(mut out: W, source: &str) -> io::Result<Self> {
-        let quoted: Vec<String> = COLUMNS.iter().map(|c| format!("\"{c}\"")).collect();
-        let source = source.replace('\\', "/").replace('"', "'");
-        write!(out, "{{\"source\": \"{source}\", \"columns\": [{}], \"rows\": [", quoted.join(", "))?;
+        json_open(&mut out, source, COLUMNS.iter().copied())?;
         Ok(Self { out, first: true })
     }
 }
 
 impl<W: Write> RowWriter for JsonWriter<W> {
     fn rows(&mut self, rows: &[Row]) -> io::Result<()> {
-        if rows.is_empty() {
-            return Ok(());
-        }
-        // Every row opens with ",\n  [" but the document's first, which opens with "\n  [".
-        let block = format_block(rows, b",\n  [", b", ", b"]");
-        let skip = if self.first { 1 } else { 0 };
-        self.first = false;
-        self.out.write_all(&block[skip..])
+        json_rows(&mut self.out, &mut self.first, rows, values)
     }
     fn finish(&mut self) -> io::Result<()> {
-        self.out.write_all(b"\n]}\n")?;
-        self.out.flush()
+        json_close(&mut self.out)
     }
 }
 
@@ -151,25 +141,46 @@ pub struct TableJson<W: Write> {
 impl<W: Write> TableJson<W> {
     /// Writes the opening; `source` describes what was evaluated.
     pub fn new(mut out: W, source: &str, columns: &[String]) -> io::Result<Self> {
-        let quoted: Vec<String> = columns.iter().map(|c| format!("\"{}\"", c.replace('"', "'"))).collect();
-        let source = source.replace('\\', "/").replace('"', "'");
-        write!(out, "{{\"source\": \"{source}\", \"columns\": [{}], \"rows\": [", quoted.join(", "))?;
+        json_open(&mut out, source, columns.iter().map(String::as_str))?;
         Ok(Self { out, first: true })
     }
 }
 
 impl<W: Write> TableWriter for TableJson<W> {
     fn rows(&mut self, rows: &[Vec<f64>]) -> io::Result<()> {
-        if rows.is_empty() {
-            return Ok(());
-        }
-        let block = format_values(rows, Vec::clone, b",\n  [", b", ", b"]");
-        let skip = if self.first { 1 } else { 0 };
-        self.first = false;
-        self.out.write_all(&block[skip..])
+        json_rows(&mut self.out, &mut self.first, rows, Vec::clone)
     }
     fn finish(&mut self) -> io::Result<()> {
-        self.out.write_all(b"\n]}\n")?;
-        self.out.flush()
+        json_close(&mut self.out)
     }
+}
+
+/// The JSON document's opening: its source and column names (quotes in them made single).
+fn json_open<'c>(out: &mut impl Write, source: &str, columns: impl Iterator<Item = &'c str>) -> io::Result<()> {
+    let quoted: Vec<String> = columns.map(|c| format!("\"{}\"", c.replace('"', "'"))).collect();
+    let source = source.replace('\\', "/").replace('"', "'");
+    write!(out, "{{\"source\": \"{source}\", \"columns\": [{}], \"rows\": [", quoted.join(", "))
+}
+
+/// One block of JSON rows: every row opens with ",\n  [" but the document's first, which opens
+/// with "\n  [".
+fn json_rows<R: Sync, V: AsRef<[f64]>>(
+    out: &mut impl Write,
+    first: &mut bool,
+    rows: &[R],
+    values: impl Fn(&R) -> V + Sync,
+) -> io::Result<()> {
+    if rows.is_empty() {
+        return Ok(());
+    }
+    let block = format_values(rows, values, b",\n  [", b", ", b"]");
+    let skip = if *first { 1 } else { 0 };
+    *first = false;
+    out.write_all(&block[skip..])
+}
+
+/// The JSON document's end.
+fn json_close(out: &mut impl Write) -> io::Result<()> {
+    out.write_all(b"\n]}\n")?;
+    out.flush()
 }
