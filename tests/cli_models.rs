@@ -1,7 +1,7 @@
 //! End to end: vehicles as model files (`--model`), as a user runs them.
 
 mod common;
-use common::{ok as stdout, refused, series_value, twistcar};
+use common::{csv, ok as stdout, refused, series_value, twistcar};
 
 #[test]
 fn the_shipped_twistcar_file_gives_todays_output_byte_for_byte() {
@@ -73,12 +73,6 @@ fn bad_models_are_one_line_errors() {
         refused(&args, says);
     }
     std::fs::remove_dir_all(&dir).unwrap();
-}
-
-fn csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut lines = text.lines();
-    let header = lines.next().unwrap().split(',').map(String::from).collect();
-    (header, lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect())
 }
 
 #[test]

@@ -2,13 +2,7 @@
 //! point's series the engine's exact expansion there.
 
 mod common;
-use common::{json, ok, refused, series_value};
-
-fn csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut lines = text.lines();
-    let header = lines.next().unwrap().split(',').map(String::from).collect();
-    (header, lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect())
-}
+use common::{csv, json, ok, refused, series_value};
 
 /// The twistcar through its model file, expanded at each point, against the generated module
 /// `angle_tc` (through eps^8, evaluated by its own code) on the same grid: the same rows to

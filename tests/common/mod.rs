@@ -82,6 +82,13 @@ pub fn series_errors(
         .collect()
 }
 
+/// A CSV table of numbers: its header and its rows.
+pub fn csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    (header, lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect())
+}
+
 /// The values of the column `name` of a `simulate --format csv` output.
 pub fn csv_column(csv: &str, name: &str) -> Vec<f64> {
     let mut lines = csv.lines();
