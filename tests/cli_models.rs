@@ -58,12 +58,16 @@ fn bad_models_are_one_line_errors() {
         (vec!["reduce", "--model", bad.to_str().unwrap()], "mass, row 2, column 3: is not symmetric"),
         (
             vec!["reduce", "--model", "no-such-model"],
-            "not a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, snakeboard)",
+            "not a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, sleigh-drag, snakeboard)",
         ),
         (vec!["reduce", "--model", dir.to_str().unwrap()], "not a regular file"),
         (
-            vec!["expand", "--model", "twistcar-inertia", "--input", "torque"],
-            "not rational functions of the parameters",
+            vec!["expand", "--model", "twistcar-inertia", "--input", "torque", "--mode", "full", "--order", "2"],
+            "block are not rational (--mode steady, the transient-free series, needs no eigenvalue)",
+        ),
+        (
+            vec!["expand", "--model", "twistcar-inertia", "--input", "torque", "--order", "3"],
+            "need 1 <= order <= 2 (the transient-free series where the transients have no closed form",
         ),
         (
             vec!["expand", "--model", "twistcar-inertia", "--at", "alpha=1/5,gamma=1"],
@@ -138,8 +142,19 @@ fn model_runs_refuse_what_does_not_apply() {
         (vec!["simulate", "--model", "twistcar", "--vx0", "1e300"], "--vx0 1e300 is out of range"),
         (vec!["simulate", "--param", "alpha=1"], "required arguments were not provided"),
         (
-            vec!["verify", "--model", "twistcar-inertia", "--input", "torque"],
-            "not rational functions of the parameters",
+            // Complex rates at this point: the full series has no closed form (steady verifies).
+            vec![
+                "verify",
+                "--model",
+                "twistcar-inertia",
+                "--input",
+                "torque",
+                "--mode",
+                "full",
+                "--at",
+                "alpha=1/3,beta=1/2,ib=1/10,mu=1/10,jf=1/10,v0=1",
+            ],
+            "(they are complex: an oscillating transient) (--mode steady",
         ),
         (
             vec!["expand", "--model", "twistcar-dissipative", "--input", "torque", "--order", "2"],
@@ -434,6 +449,56 @@ fn coupled_transients_are_expanded_and_converge() {
 }
 
 #[test]
+fn three_transient_rates_are_named_in_every_output() {
+    // The sleigh with drag from rest under a torque on its arm: rates -cx/(1 + mp) = -2/5 and the
+    // (thetadot, psidot) block's -2 and -192/13 (models/sleigh-drag.toml derives them).
+    let at = "ib=1/12,mp=1/4,b=1/2,r=1/4,cx=1/2,cw=5/2,c=1/5,vx0=0";
+    let base = ["expand", "--model", "sleigh-drag", "--input", "torque", "--mode", "full", "--order", "2", "--at", at];
+    let text = stdout(&base);
+    let header = text.lines().find(|l| l.starts_with("# exp(mu*t)")).unwrap();
+    let mut named: Vec<&str> = header.split(": ").nth(1).unwrap().split(", ").collect();
+    named.sort();
+    assert_eq!(named, ["mu1 = -2/5", "mu2 = -2", "mu3 = -192/13"], "{header}");
+    // Products of two different transients appear at order eps^2.
+    assert!(text.contains("exp((mu2+mu3)*t)") || text.contains("exp((mu1+mu3)*t)"), "{text}");
+    let json = common::json(&[&base[..], &["--format", "json"]].concat());
+    let exps: Vec<String> = json["series"]["vx"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|term| term["exp_rate"].as_str().map(String::from))
+        .collect();
+    for rate in ["-2/5", "-2", "-192/13"] {
+        assert!(exps.iter().any(|e| e == rate), "{rate} in {exps:?}");
+    }
+    let latex = stdout(&[&base[..], &["--format", "latex"]].concat());
+    assert!(latex.contains("\\mu_3"), "{latex}");
+    // The generated module evaluates mu3 and its exponentials.
+    let dir = std::env::temp_dir().join(format!("twistcar-three-rates-{}", std::process::id()));
+    stdout(&[
+        "codegen",
+        "--model",
+        "sleigh-drag",
+        "--input",
+        "torque",
+        "--mode",
+        "full",
+        "--order",
+        "2",
+        "--at",
+        at,
+        "--lang",
+        "python",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let module = std::fs::read_dir(&dir).unwrap().next().unwrap().unwrap().path();
+    let code = std::fs::read_to_string(&module).unwrap();
+    assert!(code.contains("mu3"), "{code}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn a_partial_point_keeps_the_parameters_it_leaves_out_symbolic() {
     // From rest (vx0 = 0), the only base motion of the damped vehicle, symbolic in its parameters.
     let mean_speed_term = |doc: &serde_json::Value| -> String {
@@ -529,4 +594,41 @@ fn vx0_means_the_forward_speed_however_the_rows_are_written() {
     assert_ne!(series(Some(p), "v0=1")["theta"], series(None, "v0=1")["theta"], "v0 depends on the rows");
     refused(&["expand", "--at", "alpha=1/5,beta=1/2,v0=1,vx0=1"], "give v0 (the reduced speed) or vx0");
     refused(&["expand", "--at", "alpha=1/5,vx0=1"], "give beta too (or give v0)");
+}
+
+#[test]
+fn steady_series_say_how_they_left_the_transients_out() {
+    // The paper's route: every order from the steady ones below, v[k](0) = 0.
+    let doc = common::json(&["expand", "--input", "torque", "--order", "2", "--format", "json"]);
+    assert_eq!(
+        (&doc["transient_free"], &doc["steady_convention"]),
+        (&serde_json::json!(true), &serde_json::json!("neutral_start"))
+    );
+    // The sleigh moving forward: the settled part of its full series.
+    let at = "ib=1/12,mp=1/4,b=1/2,r=1/4,vx0=1";
+    let doc = common::json(&[
+        "expand",
+        "--model",
+        "sleigh-oscillator",
+        "--input",
+        "torque",
+        "--order",
+        "2",
+        "--at",
+        at,
+        "--format",
+        "json",
+    ]);
+    assert_eq!(doc["steady_convention"], "settled");
+    // Link inertia (issue 33): no closed form for the transients, steady series all the same,
+    // symbolic in its five parameters and v0, and the text says which convention.
+    let text = stdout(&["expand", "--model", "twistcar-inertia", "--input", "torque", "--order", "2"]);
+    assert!(
+        text.contains("# steady: the transient-free solution, each order solved from the steady ones below"),
+        "{text}"
+    );
+    assert!(text.contains("vx[2] = ") && text.contains("jf") && text.contains("v0"), "{}", &text[..400]);
+    // Nothing left out (angle input on the twistcar): no field.
+    let doc = common::json(&["expand", "--order", "2", "--format", "json"]);
+    assert!(doc.get("steady_convention").is_none() && doc.get("transient_free").is_none(), "{doc}");
 }

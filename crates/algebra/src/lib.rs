@@ -62,7 +62,9 @@ pub use gcd::{content_and_primitive, content_in, gcd, square_free};
 pub use limits::{CallRule, Limits};
 pub use parallel::{join, map_on_all_cores};
 pub use parse::{input_window, parse_expr, CallFn, Expr, ParseError, MAX_NESTING, MAX_NUMBER_DIGITS};
-pub use poisson::{rate_text, rate_value, PoissonKey, PoissonSeries, Rate, Trig};
+pub use poisson::{
+    basis_rate_latex, basis_rate_name, rate_text, rate_value, PoissonKey, PoissonSeries, Rate, Trig, MAX_RATES,
+};
 pub use poly::Polynomial;
 pub use print::{latex_variable, polynomial_latex, polynomial_text, rational_function_latex, rational_function_text};
 pub use ratfun::{AlgebraError, RationalFunction};

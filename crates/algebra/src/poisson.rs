@@ -1,6 +1,7 @@
 //! Poisson series in t: finite sums of c · t^j · cos(n t) and c · t^j · sin(n t), optionally
-//! times an exponential e^{μ t} whose rate μ = a·μ₁ + b·μ₂ is an integer combination of two
-//! symbolic basis rates (the eigenvalues of a linearization, say), kept as the pair (a, b).
+//! times an exponential e^{μ t} whose rate μ = a₁·μ₁ + a₂·μ₂ + … is an integer combination of
+//! symbolic basis rates (the distinct eigenvalues of a linearization, say), kept as the
+//! multiples (a₁, a₂, …) ([`Rate`], at most [`MAX_RATES`] of them).
 //!
 //! As in celestial-mechanics series processors (TRIP, Piranha), a term is keyed by its
 //! "monomial" (t-power j, harmonic n, trigonometric kind) and products are done by the
@@ -31,11 +32,76 @@ impl Trig {
     }
 }
 
-/// The multiples (a, b) of the basis rates in an exponential factor e^{(a μ₁ + b μ₂) t}.
-pub type Rate = [i16; 2];
+/// How many basis rates a [`Rate`] can combine: a linearization with more distinct nonzero
+/// eigenvalues is refused by its solver. A vehicle's linearization has one eigenvalue per
+/// momentum variable and two per torque-driven shape, so eight covers two momenta and three
+/// driven shapes; the key stays small (16 bytes of multiples) because every term carries one.
+pub const MAX_RATES: usize = 8;
+
+/// The multiples (a₁, …, a_R) of the basis rates in an exponential factor
+/// e^{(a₁ μ₁ + … + a_R μ_R) t}: a fixed array, so that keys stay `Copy` and compare
+/// lexicographically (μ₁'s multiple first), as the two-rate keys they extend did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Rate([i16; MAX_RATES]);
+
+impl Rate {
+    /// No exponential factor: every multiple 0.
+    pub const ZERO: Rate = Rate([0; MAX_RATES]);
+
+    /// The basis rate μ_{k+1} itself (multiple 1 at index k), or `None` past [`MAX_RATES`].
+    pub fn basis(k: usize) -> Option<Rate> {
+        let mut m = [0; MAX_RATES];
+        *m.get_mut(k)? = 1;
+        Some(Rate(m))
+    }
+
+    /// The rate with these leading multiples (the rest 0), or `None` if there are more than
+    /// [`MAX_RATES`].
+    pub fn from_multiples(multiples: &[i16]) -> Option<Rate> {
+        let mut m = [0; MAX_RATES];
+        m.get_mut(..multiples.len())?.copy_from_slice(multiples);
+        Some(Rate(m))
+    }
+
+    /// The multiples, μ₁'s first.
+    pub fn multiples(&self) -> &[i16; MAX_RATES] {
+        &self.0
+    }
+
+    /// Whether every multiple is 0 (no exponential factor).
+    pub fn is_zero(&self) -> bool {
+        *self == Rate::ZERO
+    }
+
+    /// The rate of a product of two exponentials. A multiple beyond i16 would take an
+    /// expansion of order 32767, far past every order limit.
+    #[must_use]
+    pub fn plus(self, o: Rate) -> Rate {
+        let mut m = self.0;
+        for (a, b) in m.iter_mut().zip(o.0) {
+            *a += b;
+        }
+        Rate(m)
+    }
+
+    /// How many leading basis rates the multiples use (the index of the last nonzero one, plus 1).
+    pub fn used(&self) -> usize {
+        self.0.iter().rposition(|&k| k != 0).map_or(0, |i| i + 1)
+    }
+}
+
+impl Rate {
+    /// a μ₁ + b μ₂ (a `const` form of [`Rate::from_multiples`] for two rates).
+    pub const fn from_pair([a, b]: [i16; 2]) -> Rate {
+        let mut m = [0; MAX_RATES];
+        m[0] = a;
+        m[1] = b;
+        Rate(m)
+    }
+}
 
 /// The monomial t^j · trig(n t) · e^{μ t} of a term. `cos(0 t)` is the plain power t^j; the
-/// rate is (0, 0) for terms without an exponential.
+/// rate is [`Rate::ZERO`] for terms without an exponential.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct PoissonKey {
     /// Power j of t.
@@ -51,23 +117,25 @@ pub struct PoissonKey {
 impl PoissonKey {
     /// t^j cos(n t) or t^j sin(n t).
     pub fn new(t_power: u32, harmonic: u32, trig: Trig) -> Self {
-        Self { t_power, harmonic, trig, rate: [0, 0] }
+        Self { t_power, harmonic, trig, rate: Rate::ZERO }
     }
-    /// t^j trig(n t) e^{(a μ₁ + b μ₂) t}.
+    /// t^j trig(n t) e^{(a₁ μ₁ + a₂ μ₂ + …) t}.
     pub fn with_rate(t_power: u32, harmonic: u32, trig: Trig, rate: Rate) -> Self {
         Self { t_power, harmonic, trig, rate }
     }
     /// Whether the term has an exponential factor.
     pub fn has_rate(&self) -> bool {
-        self.rate != [0, 0]
+        !self.rate.is_zero()
     }
 }
 
-/// a μ₁ + b μ₂ for basis rate values `mu`.
-pub fn rate_value<C: Ring>(rate: Rate, mu: &[C; 2]) -> C {
+/// a₁ μ₁ + a₂ μ₂ + … for basis rate values `mu` (a rate using more basis rates than `mu` has is
+/// a bug of the caller: the missing ones count as 0).
+pub fn rate_value<C: Ring>(rate: Rate, mu: &[C]) -> C {
+    debug_assert!(rate.used() <= mu.len(), "rate {rate:?} with {} basis rates", mu.len());
     let q = |k: i16| Rational::from_integer(k.into());
     let mut acc = C::zero();
-    for (k, m) in rate.iter().zip(mu) {
+    for (k, m) in rate.multiples().iter().zip(mu) {
         if *k != 0 {
             acc = acc.add(&m.scale(&q(*k)));
         }
@@ -177,11 +245,11 @@ impl<C: Ring> PoissonSeries<C> {
     /// d/dt of a series without exponential factors (their rates are taken as 0; use
     /// [`PoissonSeries::derivative_with_rates`] otherwise).
     pub fn derivative(&self) -> Self {
-        self.derivative_with_rates(&[C::zero(), C::zero()])
+        self.derivative_with_rates(&[])
     }
 
     /// d/dt, with the basis rates' values `mu` for the exponential factors.
-    pub fn derivative_with_rates(&self, mu: &[C; 2]) -> Self {
+    pub fn derivative_with_rates(&self, mu: &[C]) -> Self {
         let mut out = Self::zero();
         for (k, c) in &self.terms {
             if k.t_power > 0 {
@@ -295,7 +363,7 @@ impl<C: Ring> PoissonSeries<C> {
                 factors.push(format!("\\{}({arg})", k.trig.name()));
             }
             if k.has_rate() {
-                factors.push(format!("e^{{{} t}}", rate_text(k.rate, "\\mu_1", "\\mu_2", " ")));
+                factors.push(format!("e^{{{} t}}", rate_text(k.rate, &basis_rate_latex, " ")));
             }
             if i > 0 {
                 out.push_str(if neg { " - " } else { " + " });
@@ -320,11 +388,11 @@ impl<C: Ring + ToF64> PoissonSeries<C> {
     /// Value at t, with coefficients converted to f64 (exponential factors need
     /// [`PoissonSeries::eval_f64_with_rates`]; here their rates count as 0).
     pub fn eval_f64(&self, t: f64) -> f64 {
-        self.eval_f64_with_rates(t, [0.0, 0.0])
+        self.eval_f64_with_rates(t, &[])
     }
 
     /// Value at t with the basis rates' values `mu`.
-    pub fn eval_f64_with_rates(&self, t: f64, mu: [f64; 2]) -> f64 {
+    pub fn eval_f64_with_rates(&self, t: f64, mu: &[f64]) -> f64 {
         self.terms
             .iter()
             .map(|(k, c)| {
@@ -332,8 +400,12 @@ impl<C: Ring + ToF64> PoissonSeries<C> {
                     Trig::Cos => (k.harmonic as f64 * t).cos(),
                     Trig::Sin => (k.harmonic as f64 * t).sin(),
                 };
-                let exp =
-                    if k.has_rate() { ((k.rate[0] as f64 * mu[0] + k.rate[1] as f64 * mu[1]) * t).exp() } else { 1.0 };
+                let exp = if k.has_rate() {
+                    let rate: f64 = k.rate.multiples().iter().zip(mu).map(|(&a, m)| f64::from(a) * m).sum();
+                    (rate * t).exp()
+                } else {
+                    1.0
+                };
                 c.to_f64() * t.powi(k.t_power as i32) * trig * exp
             })
             .sum()
@@ -420,7 +492,7 @@ impl<C: Ring> Ring for PoissonSeries<C> {
         for (ka, ca) in &self.terms {
             for (kb, cb) in &o.terms {
                 let j = ka.t_power + kb.t_power;
-                let r = [ka.rate[0] + kb.rate[0], ka.rate[1] + kb.rate[1]];
+                let r = ka.rate.plus(kb.rate);
                 let key = |n: u32, trig: Trig| PoissonKey::with_rate(j, n, trig, r);
                 let p = ca.mul(cb);
                 if ka.harmonic == 0 {
@@ -475,13 +547,13 @@ impl<C: Field> PoissonSeries<C> {
     /// ```
     /// use twistcar_algebra::{PoissonSeries, Rational, rational, Ring};
     /// // ẏ = −2 y + sin t: y = (2 sin t − cos t)/5.
-    /// let y = PoissonSeries::<Rational>::sin(1).solve_linear(&rational(-2, 1), &[rational(0, 1), rational(0, 1)]);
+    /// let y = PoissonSeries::<Rational>::sin(1).solve_linear(&rational(-2, 1), &[]);
     /// assert_eq!(y.to_string(), "-1/5*cos(t) + 2/5*sin(t)");
     /// // λ = 0 is integration: ẏ = 1 gives t.
-    /// let t = PoissonSeries::<Rational>::one().solve_linear(&rational(0, 1), &[rational(0, 1), rational(0, 1)]);
+    /// let t = PoissonSeries::<Rational>::one().solve_linear(&rational(0, 1), &[]);
     /// assert_eq!(t.to_string(), "t");
     /// ```
-    pub fn solve_linear(&self, lambda: &C, mu: &[C; 2]) -> Self {
+    pub fn solve_linear(&self, lambda: &C, mu: &[C]) -> Self {
         let mut groups: BTreeMap<(Rate, u32), u32> = BTreeMap::new();
         for k in self.terms.keys() {
             let top = groups.entry((k.rate, k.harmonic)).or_insert(0);
@@ -520,7 +592,7 @@ impl<C: Field> PoissonSeries<C> {
     }
 
     /// ∫₀ᵗ of a series that may have exponential factors, with the basis rates' values `mu`.
-    pub fn integrate_with_rates(&self, mu: &[C; 2]) -> Self {
+    pub fn integrate_with_rates(&self, mu: &[C]) -> Self {
         let y = self.solve_linear(&C::zero(), mu);
         let c = y.at_zero();
         y.sub(&Self::constant(c))
@@ -555,7 +627,7 @@ impl<C: Ring + fmt::Display> fmt::Display for PoissonSeries<C> {
                 factors.push(format!("{}({arg})", k.trig.name()));
             }
             if k.has_rate() {
-                let r = rate_text(k.rate, "mu1", "mu2", "*");
+                let r = rate_text(k.rate, &basis_rate_name, "*");
                 factors.push(if r.contains(['+', '-']) { format!("exp(({r})*t)") } else { format!("exp({r}*t)") });
             }
             let text = c.to_string();
@@ -581,13 +653,28 @@ impl<C: Ring + fmt::Display> fmt::Display for PoissonSeries<C> {
     }
 }
 
-/// a·μ₁ + b·μ₂ as text with the given names and multiplication sign.
-pub fn rate_text(rate: Rate, mu1: &str, mu2: &str, times: &str) -> String {
+/// `mu1`, `mu2`, …: the name of the basis rate of index i in text outputs and generated code.
+pub fn basis_rate_name(i: usize) -> String {
+    format!("mu{}", i + 1)
+}
+
+/// `\mu_1`, `\mu_2`, …: its LaTeX (braced from μ₁₀ on).
+pub fn basis_rate_latex(i: usize) -> String {
+    match i + 1 {
+        n @ 0..=9 => format!("\\mu_{n}"),
+        n => format!("\\mu_{{{n}}}"),
+    }
+}
+
+/// a₁·μ₁ + a₂·μ₂ + … as text, `name(i)` naming the basis rate of index i, with the given
+/// multiplication sign.
+pub fn rate_text(rate: Rate, name: &dyn Fn(usize) -> String, times: &str) -> String {
     let mut out = String::new();
-    for (k, name) in rate.iter().zip([mu1, mu2]) {
+    for (i, k) in rate.multiples().iter().enumerate() {
         if *k == 0 {
             continue;
         }
+        let name = name(i);
         let sign = if *k < 0 {
             "-"
         } else if out.is_empty() {

@@ -320,16 +320,18 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 128, .. ProptestConfig::default() })]
 
-    /// solve_linear solves ẏ = λ y + r exactly, resonant groups (d = 0) included.
+    /// solve_linear solves ẏ = λ y + r exactly, resonant groups (d = 0) included, with three
+    /// basis rates (products of exponentials add their multiples).
     #[test]
     fn solve_linear_solves_the_equation(
-        a in poisson(), b in poisson(), ra in prop::array::uniform2(0i16..=2), rb in prop::array::uniform2(0i16..=2),
-        lambda in small_rational(), mu in prop::array::uniform2(small_rational()), resonant in any::<bool>()
+        a in poisson(), b in poisson(), ra in prop::array::uniform3(-1i16..=2), rb in prop::array::uniform3(0i16..=2),
+        lambda in small_rational(), mu in prop::array::uniform3(small_rational()), resonant in any::<bool>()
     ) {
         let e = |r: Rate| PoissonSeries::<Rational>::term(PoissonKey::with_rate(0, 0, Trig::Cos, r), rational(1, 1));
-        let r = a.mul(&e(ra)).add(&b.mul(&e(rb)));
+        let (ra, rb) = (Rate::from_multiples(&ra).unwrap(), Rate::from_multiples(&rb).unwrap());
+        let r = a.mul(&e(ra)).add(&b.mul(&e(rb))).mul(&e(ra));
         // Optionally make λ equal to one of the present rates.
-        let lambda = if resonant { rate_value(ra, &mu) } else { lambda };
+        let lambda = if resonant { rate_value(ra.plus(ra), &mu) } else { lambda };
         let y = r.solve_linear(&lambda, &mu);
         let residual = y.derivative_with_rates(&mu).sub(&y.scale(&lambda)).sub(&r);
         prop_assert!(residual.is_empty(), "residual {}", residual);

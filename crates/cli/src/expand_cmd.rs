@@ -27,7 +27,7 @@ pub struct ReduceArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]
     format: TableFormat,
-    /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, snakeboard) or a model
+    /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, sleigh-drag, snakeboard) or a model
     /// file (docs/models.md) [default: twistcar, the shipped models/twistcar.toml].
     #[arg(long, value_name = "NAME|PATH")]
     model: Option<String>,
@@ -121,7 +121,9 @@ pub struct ExpandArgs {
     /// `"conditions": [{"denominator_factor", "vanishes"}]`: the factors of its denominators that
     /// vanish inside the parameters' domains or at a speed 0, such as vx0 = 0 or alpha - beta = 0)
     /// and whether the series are the transient-free solution of a problem with transients
-    /// (`# steady:`, `"transient_free": true`).
+    /// (`# steady:`, `"transient_free": true`, and how: `"steady_convention"`: "settled", the
+    /// motion a start from the base state settles into; "neutral_start", each order from the
+    /// steady ones below, its neutral parts starting at 0 — docs/models.md, the steady convention).
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]
     format: TableFormat,
     /// Evaluate the coefficients exactly at a parameter point, e.g. alpha=1/5,beta=1/2,v0=3 (the torque
@@ -130,7 +132,7 @@ pub struct ExpandArgs {
     /// out: they stay symbolic (--at vx0=0 expands a damped model from rest in its parameters).
     #[arg(long, value_name = "alpha=P/Q,beta=P/Q,v0=P/Q")]
     at: Option<String>,
-    /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, snakeboard) or a model
+    /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, sleigh-drag, snakeboard) or a model
     /// file (docs/models.md); angle or torque input on its first shape, or --gait on any shapes
     /// [default: twistcar, the shipped models/twistcar.toml].
     #[arg(long, value_name = "NAME|PATH")]
@@ -311,6 +313,15 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
             "torque input symbolic in the parameters: the sleigh's order 3 takes about 2 s, order 4 about 70 s; \
              --at NAME=VALUE,... (every parameter, and vx0) expands at a point in seconds",
         ),
+        // twistcar-inertia's torque (five parameters and v0): order 2 2.9 s, order 3 past 2 minutes; the
+        // sleigh with drag from rest: order 2 0.55 s, order 3 past 100 s (sixteenth session).
+        Limits::Expansion(ExpansionKind::GeneralTransientFreeSymbolic) => (
+            2,
+            2,
+            "the transient-free series where the transients have no closed form (irrational or complex rates), \
+             symbolic in the parameters: order 2 takes seconds, order 3 minutes; --at NAME=VALUE,... (every \
+             parameter) expands at a point in a second",
+        ),
         Limits::Expansion(ExpansionKind::GeneralTorqueAtPoint) => (
             10,
             6,
@@ -410,8 +421,8 @@ struct Computed<'a> {
     point_names: &'a [String],
     /// The point leaves parameters out: the series stay symbolic in them (already evaluated at the rest).
     partial_point: bool,
-    /// A model's transients: the basis rates mu1, mu2 of their exp(mu t) factors.
-    basis_rates: Option<&'a [RationalFunction; 2]>,
+    /// A model's transients: the basis rates mu1, mu2, ... of their exp(mu t) factors.
+    basis_rates: Option<&'a [RationalFunction]>,
     /// The driven shapes' motions, where they are not the first shape's eps sin t.
     gaits: &'a [twistcar_perturb::Gait],
     /// The general reduction under torque input, and which solution is kept.
@@ -422,8 +433,9 @@ struct Computed<'a> {
     momenta: Option<&'a [String]>,
     /// The initial values given (name, polynomial in eps).
     initial: &'a [(String, String)],
-    /// The steady series of a problem with transients (said in the header and the JSON).
-    transient_free: bool,
+    /// How the steady series of a problem with transients left them out (said in the header and
+    /// the JSON); `None` where nothing was left out.
+    transient_free: Option<twistcar_perturb::SteadyConvention>,
     /// The model's parameter domains (where a symbolic result's denominators may vanish).
     domains: &'a [twistcar_model::ParameterDomain],
 }
@@ -496,10 +508,10 @@ fn exp_rate_text(rate: Rate, l: &Linearization, at: &Option<HashMap<String, Rati
     })
 }
 
-/// a mu1 + b mu2 of a model's basis rates (exact at the point, if given).
+/// a1 mu1 + a2 mu2 + ... of a model's basis rates (exact at the point, if given).
 fn basis_rate_text(
     rate: Rate,
-    mu: &[RationalFunction; 2],
+    mu: &[RationalFunction],
     at: &Option<HashMap<String, Rational>>,
 ) -> Result<String, CliError> {
     let value = twistcar_algebra::rate_value(rate, mu);
@@ -550,7 +562,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         torque_gaits,
         momenta: e.momenta(),
         initial: &built.initial_texts,
-        transient_free: e.drops_transients(),
+        transient_free: e.steady_convention(),
         domains: &problem.model.domains,
     };
     let text = render(&computed, args.format, &e.point)?;
@@ -582,7 +594,7 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
             let rate_of = |r: Rate| -> Result<Option<String>, CliError> {
                 match (e.torque, e.basis_rates) {
                     (Some((l, TorqueMode::Full)), _) => exp_rate_text(r, l, at).map(Some),
-                    (None, Some(mu)) if r != [0, 0] => basis_rate_text(r, mu, at).map(Some),
+                    (None, Some(mu)) if !r.is_zero() => basis_rate_text(r, mu, at).map(Some),
                     _ => Ok(None),
                 }
             };
@@ -655,8 +667,12 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                     e.initial.iter().map(|(n, v)| (n.clone(), serde_json::json!(v))).collect(),
                 );
             }
-            if e.transient_free {
+            if let Some(convention) = e.transient_free {
                 doc["transient_free"] = serde_json::json!(true);
+                doc["steady_convention"] = serde_json::json!(match convention {
+                    twistcar_perturb::SteadyConvention::Settled => "settled",
+                    twistcar_perturb::SteadyConvention::NeutralStart => "neutral_start",
+                });
             }
             doc["conditions"] = serde_json::Value::Array(
                 conditions
@@ -774,10 +790,19 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                         h.push_str(&format!("# initial values: {}\n", given.join(", ")));
                     }
                     if let Some(mu) = e.basis_rates {
+                        let named = (0..mu.len())
+                            .map(|i| {
+                                let basis = Rate::basis(i).ok_or_else(|| CliError::failed("too many basis rates"))?;
+                                Ok(format!(
+                                    "{} = {}",
+                                    twistcar_algebra::basis_rate_name(i),
+                                    basis_rate_text(basis, mu, at)?
+                                ))
+                            })
+                            .collect::<Result<Vec<String>, CliError>>()?;
                         h.push_str(&format!(
-                            "# exp(mu*t) factors are the transients from the base state: mu1 = {}, mu2 = {}\n",
-                            basis_rate_text([1, 0], mu, at)?,
-                            basis_rate_text([0, 1], mu, at)?
+                            "# exp(mu*t) factors are the transients from the base state: {}\n",
+                            named.join(", ")
                         ));
                     }
                     h
@@ -801,11 +826,18 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                     h
                 }
             };
-            if e.transient_free {
-                t.push_str(
+            match e.transient_free {
+                Some(twistcar_perturb::SteadyConvention::Settled) => t.push_str(
                     "# steady: the transient-free solution; the transients exp(mu*t) of a start from the base state \
                      are dropped (--mode full keeps them), so a simulation started there differs until they decay\n",
-                );
+                ),
+                Some(twistcar_perturb::SteadyConvention::NeutralStart) => t.push_str(
+                    "# steady: the transient-free solution, each order solved from the steady ones below, its neutral \
+                     parts (the speed, theta) starting at 0 at every order: a simulation started from its value at t = 0 \
+                     follows it; one started at the base state (--mode full: the transients exp(mu*t) included) settles \
+                     to it up to an offset of order eps^2 in the neutral parts\n",
+                ),
+                None => {}
             }
             if !conditions.is_empty() {
                 let zeros: Vec<String> = conditions.iter().map(|c| format!("{} = 0", c.factor)).collect();

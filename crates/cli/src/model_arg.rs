@@ -4,11 +4,12 @@ use crate::CliError;
 use twistcar_model::{reduce, ModelFile, ReducedEquations, MAX_MODEL_FILE};
 
 /// The models compiled into the binary.
-pub(crate) const SHIPPED: [(&str, &str); 5] = [
+pub(crate) const SHIPPED: [(&str, &str); 6] = [
     ("twistcar", include_str!("../../../models/twistcar.toml")),
     ("twistcar-inertia", include_str!("../../../models/twistcar-inertia.toml")),
     ("twistcar-dissipative", include_str!("../../../models/twistcar-dissipative.toml")),
     ("sleigh-oscillator", include_str!("../../../models/sleigh-oscillator.toml")),
+    ("sleigh-drag", include_str!("../../../models/sleigh-drag.toml")),
     ("snakeboard", include_str!("../../../models/snakeboard.toml")),
 ];
 

@@ -5,7 +5,7 @@
 use crate::expand_cmd::{check_order, InputKind, ModeArg, Phi0};
 use crate::CliError;
 use std::collections::HashMap;
-use twistcar_algebra::Rational;
+use twistcar_algebra::{Rational, RationalFunction};
 use twistcar_perturb::{at_point, Input, Problem, Route, Solution, TorqueMode};
 use twistcar_sweep::{Axis, ModelGrid, PointEvaluator};
 
@@ -129,7 +129,7 @@ pub(crate) fn prepare(flags: &ModelSweepFlags<'_>) -> Result<(ModelGrid, BoxedSo
                     let mut power = 1.0;
                     let mut sum = 0.0;
                     for c in s.coefficients() {
-                        sum += power * c.eval_f64_with_rates(t, mu);
+                        sum += power * c.eval_f64_with_rates(t, &mu);
                         power *= eps;
                     }
                     sum
@@ -160,17 +160,14 @@ fn decimal_rational(x: f64) -> Option<Rational> {
 }
 
 /// The basis rates of the series' exponential factors at the point (0 where they have none).
-fn rates_at(e: &twistcar_perturb::Expansion, point: &HashMap<String, Rational>) -> Result<[f64; 2], String> {
-    let rates = match (&e.solution, e.basis_rates()) {
-        (Solution::Torque(t), _) if t.mode == TorqueMode::Full => Some(t.linearization.eigenvalues.clone()),
-        (_, Some(mu)) => Some(mu.clone()),
-        _ => None,
+fn rates_at(e: &twistcar_perturb::Expansion, point: &HashMap<String, Rational>) -> Result<Vec<f64>, String> {
+    let rates: &[RationalFunction] = match (&e.solution, e.basis_rates()) {
+        (Solution::Torque(t), _) if t.mode == TorqueMode::Full => &t.linearization.eigenvalues,
+        (_, Some(mu)) => mu,
+        _ => &[],
     };
-    let mut out = [0.0; 2];
-    if let Some(mu) = rates {
-        for (slot, m) in out.iter_mut().zip(&mu) {
-            *slot = twistcar_algebra::rational_to_f64(&m.eval_rational(point).map_err(|err| err.to_string())?);
-        }
-    }
-    Ok(out)
+    rates
+        .iter()
+        .map(|m| Ok(twistcar_algebra::rational_to_f64(&m.eval_rational(point).map_err(|err| err.to_string())?)))
+        .collect()
 }

@@ -79,7 +79,7 @@ impl Source {
                     ),
                 };
                 if mode == TorqueMode::Full {
-                    rates = Some(e.linearization.eigenvalues.clone());
+                    rates = Some(e.linearization.eigenvalues.to_vec());
                 }
                 (title, quantities([e.v, e.u, e.theta, e.vx, e.vy, e.phi, e.tau], "Steering torque tau (the input)"))
             }

@@ -219,7 +219,7 @@ fn evaluator(w: &mut Writer, m: &Module, q: &Quantity, p: &str) {
         w.line(&format!("tp[0] = 1.0; for (int i = 1; i <= {j}; i++) tp[i] = tp[i - 1] * t;"));
     }
     let rates = q.rates();
-    if let Some(mu) = m.rate_coefficients {
+    if let Some(mu) = &m.rate_coefficients {
         for (i, r) in rates.iter().enumerate() {
             w.line(&format!("const double x{i} = exp(({}) * t);", rate_expr(*r, mu)));
         }

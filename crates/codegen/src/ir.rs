@@ -3,8 +3,8 @@
 
 use std::collections::BTreeSet;
 use twistcar_algebra::{
-    display_factors, polynomial_text, rational_to_f64, EpsSeries, PoissonSeries, Polynomial, Rational,
-    RationalFunction, Trig,
+    basis_rate_name, display_factors, polynomial_text, rational_to_f64, EpsSeries, PoissonSeries, Polynomial, Rate,
+    Rational, RationalFunction, Trig,
 };
 
 /// A denominator factor shared by coefficients (computed once, checked for zero).
@@ -132,8 +132,8 @@ pub struct Term {
     pub harmonic: u32,
     /// cos or sin.
     pub trig: Trig,
-    /// (a, b) of the exponential factor; (0, 0) when there is none.
-    pub rate: [i16; 2],
+    /// The multiples of the basis rates in the exponential factor; zero when there is none.
+    pub rate: Rate,
     /// Index into [`Module::coefficients`].
     pub coefficient: usize,
 }
@@ -141,7 +141,7 @@ pub struct Term {
 impl Term {
     /// The product coefficient · t^j · trig(n t) · exponential in the evaluators' common
     /// syntax (`c`, `tp`, `cn`, `sn` arrays; `x{i}` the exponential of the quantity's i-th rate).
-    pub fn product(&self, rates: &[[i16; 2]]) -> String {
+    pub fn product(&self, rates: &[Rate]) -> String {
         let mut f = vec![format!("c[{}]", self.coefficient)];
         if self.t_power > 0 {
             f.push(format!("tp[{}]", self.t_power));
@@ -157,17 +157,24 @@ impl Term {
 }
 
 /// `_exp_mu1`, `_exp_2mu1_mu2`, `_exp_neg1mu2`: the name suffix of a term with an exponential factor.
-fn rate_suffix(rate: [i16; 2]) -> String {
-    if rate == [0, 0] {
+fn rate_suffix(rate: Rate) -> String {
+    if rate.is_zero() {
         return String::new();
     }
-    let part = |a: i16, mu: &str| match a {
-        0 => None,
-        1 => Some(mu.to_string()),
-        a if a < 0 => Some(format!("neg{}{mu}", -a)),
-        a => Some(format!("{a}{mu}")),
-    };
-    let parts: Vec<String> = [part(rate[0], "mu1"), part(rate[1], "mu2")].into_iter().flatten().collect();
+    let parts: Vec<String> = rate
+        .multiples()
+        .iter()
+        .enumerate()
+        .filter_map(|(i, &a)| {
+            let mu = basis_rate_name(i);
+            match a {
+                0 => None,
+                1 => Some(mu),
+                a if a < 0 => Some(format!("neg{}{mu}", -a)),
+                a => Some(format!("{a}{mu}")),
+            }
+        })
+        .collect();
     format!("_exp_{}", parts.join("_"))
 }
 
@@ -197,12 +204,12 @@ impl Quantity {
     pub fn max_eps(&self) -> usize {
         self.terms.iter().map(|t| t.eps).max().unwrap_or(0)
     }
-    /// The distinct nonzero exponential rates (a, b), in first-use order: the evaluator
-    /// computes e^{(a μ1 + b μ2) t} once for each.
-    pub fn rates(&self) -> Vec<[i16; 2]> {
-        let mut out: Vec<[i16; 2]> = Vec::new();
+    /// The distinct nonzero exponential rates, in first-use order: the evaluator computes
+    /// e^{(a₁ μ1 + a₂ μ2 + …) t} once for each.
+    pub fn rates(&self) -> Vec<Rate> {
+        let mut out: Vec<Rate> = Vec::new();
         for t in &self.terms {
-            if t.rate != [0, 0] && !out.contains(&t.rate) {
+            if !t.rate.is_zero() && !out.contains(&t.rate) {
                 out.push(t.rate);
             }
         }
@@ -210,10 +217,11 @@ impl Quantity {
     }
 }
 
-/// (a μ1 + b μ2) in the evaluators' common syntax, μ_i being coefficient values `c[..]`.
-pub fn rate_expr(rate: [i16; 2], mu: [usize; 2]) -> String {
+/// (a₁ μ1 + a₂ μ2 + …) in the evaluators' common syntax, μ_i being coefficient values `c[..]`
+/// (`mu[i]` the index of μ_{i+1}).
+pub fn rate_expr(rate: Rate, mu: &[usize]) -> String {
     let mut parts = Vec::new();
-    for (a, i) in rate.iter().zip(mu) {
+    for (a, &i) in rate.multiples().iter().zip(mu) {
         match a {
             0 => {}
             1 => parts.push(format!("c[{i}]")),
@@ -241,12 +249,13 @@ pub struct Module {
     pub parameters: Vec<String>,
     /// The shared numerator and denominator factors.
     pub factors: Vec<Factor>,
-    /// Every coefficient function (and μ1, μ2 where there are transients).
+    /// Every coefficient function (and μ1, μ2, … where there are transients).
     pub coefficients: Vec<Coefficient>,
     /// The series the evaluators sum.
     pub quantities: Vec<Quantity>,
-    /// Where the series carry e^{(a μ1 + b μ2) t}: the coefficients `mu1`, `mu2` (the eigenvalues).
-    pub rate_coefficients: Option<[usize; 2]>,
+    /// Where the series carry e^{(a₁ μ1 + a₂ μ2 + …) t}: the coefficients `mu1`, `mu2`, … (the
+    /// eigenvalues).
+    pub rate_coefficients: Option<Vec<usize>>,
 }
 
 /// Why a series cannot be emitted.
@@ -278,8 +287,8 @@ pub struct ModuleSpec<'a> {
     pub parameters: Vec<String>,
     /// (name, description, series) of each quantity, in output order.
     pub quantities: Vec<(&'a str, &'a str, &'a EpsSeries<PoissonSeries<RationalFunction>>)>,
-    /// The rates μ1, μ2 of the exponential factors, where the series have any.
-    pub rates: Option<[RationalFunction; 2]>,
+    /// The rates μ1, μ2, … of the exponential factors, where the series have any.
+    pub rates: Option<Vec<RationalFunction>>,
 }
 
 /// The coefficient `name` = c, its numerator and denominator split into shared factors.
@@ -329,7 +338,7 @@ impl Module {
                 for (key, c) in ts.terms() {
                     if key.has_rate() && spec.rates.is_none() {
                         return Err(CodegenError(format!(
-                            "{qname} has transient terms exp(mu t) but the module was given no rates mu1, mu2"
+                            "{qname} has transient terms exp(mu t) but the module was given no rates mu1, mu2, ..."
                         )));
                     }
                     for v in c.variables() {
@@ -361,11 +370,12 @@ impl Module {
         }
         let any_rate = quantities.iter().any(|q: &Quantity| !q.rates().is_empty());
         let rate_coefficients = match (&spec.rates, any_rate) {
-            (Some([mu1, mu2]), true) => {
+            (Some(mu), true) => {
                 let i = coefficients.len();
-                coefficients.push(split_coefficient("mu1".into(), mu1, &mut factors));
-                coefficients.push(split_coefficient("mu2".into(), mu2, &mut factors));
-                Some([i, i + 1])
+                for (k, m) in mu.iter().enumerate() {
+                    coefficients.push(split_coefficient(basis_rate_name(k), m, &mut factors));
+                }
+                Some((i..i + mu.len()).collect())
             }
             _ => None,
         };

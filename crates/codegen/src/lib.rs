@@ -9,7 +9,7 @@
 //! walked by one small evaluator, so that a crate importing it compiles in seconds; C and Python
 //! write each factor out in (compensated) multivariate Horner form. Evaluators build sin(nt),
 //! cos(nt) by recurrence from one sin t, cos t and sum the ε-series by Horner. Terms of the full
-//! torque series carry e^{(a μ1 + b μ2) t}: the rates μ1, μ2 are coefficient functions too, and
+//! torque series carry e^{(a₁ μ1 + a₂ μ2 + …) t}: the rates μ1, μ2, … are coefficient functions too, and
 //! each evaluator computes one exponential per
 //! distinct rate. Output is deterministic: the same expansion gives the same bytes.
 //!

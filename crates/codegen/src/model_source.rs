@@ -164,7 +164,7 @@ impl ModelSource<'_> {
             Solution::Torque(e) => {
                 let e = *e;
                 if self.full {
-                    rates = Some(e.linearization.eigenvalues.clone());
+                    rates = Some(e.linearization.eigenvalues.to_vec());
                 }
                 paper_quantities(
                     [e.v, e.u, e.theta, e.vx, e.vy],
@@ -235,9 +235,7 @@ impl ModelSource<'_> {
         let quantities: Vec<(String, String, Series)> =
             quantities.into_iter().map(|(n, d, s)| Ok((n, d, at(&s)?))).collect::<Result<_, CodegenError>>()?;
         let rates = match rates {
-            Some([a, b]) => {
-                Some([a.partial_eval(&point).map_err(|e| err(&e))?, b.partial_eval(&point).map_err(|e| err(&e))?])
-            }
+            Some(mu) => Some(mu.iter().map(|m| m.partial_eval(&point).map_err(|e| err(&e))).collect::<Result<_, _>>()?),
             None => None,
         };
         let fixed = if point.is_empty() {

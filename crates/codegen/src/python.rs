@@ -260,7 +260,7 @@ fn evaluator(w: &mut Writer, m: &Module, q: &Quantity) {
         }
     }
     let rates = q.rates();
-    if let Some(mu) = m.rate_coefficients {
+    if let Some(mu) = &m.rate_coefficients {
         for (i, r) in rates.iter().enumerate() {
             w.line(&format!("x{i} = _exp(({}) * t)", rate_expr(*r, mu)));
         }

@@ -363,7 +363,7 @@ fn evaluator(w: &mut Writer, m: &Module, q: &Quantity) {
         w.line("}");
     }
     let rates = q.rates();
-    if let Some(mu) = m.rate_coefficients {
+    if let Some(mu) = &m.rate_coefficients {
         for (i, r) in rates.iter().enumerate() {
             w.line(&format!("let x{i} = (({}) * t).exp();", rate_expr(*r, mu)));
         }

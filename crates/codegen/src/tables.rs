@@ -14,8 +14,8 @@ fn term_latex(t: &Term) -> String {
         let arg = if t.harmonic == 1 { "t".to_string() } else { format!("{} t", t.harmonic) };
         f.push(format!("\\{}({arg})", t.trig.name()));
     }
-    if t.rate != [0, 0] {
-        let r = twistcar_algebra::rate_text(t.rate, "\\mu_1", "\\mu_2", " ");
+    if !t.rate.is_zero() {
+        let r = twistcar_algebra::rate_text(t.rate, &twistcar_algebra::basis_rate_latex, " ");
         f.push(format!("e^{{({r}) t}}"));
     }
     f.join(" ")
@@ -45,10 +45,11 @@ pub fn latex(m: &Module) -> String {
         }
         out.push_str("\\end{align*}\n");
     }
-    if let Some(mu) = m.rate_coefficients {
+    if let Some(mu) = &m.rate_coefficients {
         out.push_str("\n\\paragraph{Rates of the transients (the eigenvalues (28))}\n\\begin{align*}\n");
         for (i, k) in mu.iter().enumerate() {
-            out.push_str(&format!("&\\mu_{} &&= {} \\\\\n", i + 1, rational_function_latex(&m.coefficients[*k].value)));
+            let value = rational_function_latex(&m.coefficients[*k].value);
+            out.push_str(&format!("&{} &&= {value} \\\\\n", twistcar_algebra::basis_rate_latex(i)));
         }
         out.push_str("\\end{align*}\n");
     }
@@ -78,9 +79,9 @@ pub fn markdown(m: &Module) -> String {
             ));
         }
     }
-    if let Some(mu) = m.rate_coefficients {
+    if let Some(mu) = &m.rate_coefficients {
         out.push_str("\n## Rates of the transients (the eigenvalues (28))\n\n| coefficient | value |\n|---|---|\n");
-        for k in mu {
+        for &k in mu {
             let c = &m.coefficients[k];
             out.push_str(&format!(
                 "| `{}` | ${}$ |\n",

@@ -242,7 +242,10 @@ fn every_shipped_model_file_loads() {
         names.push(m.name);
     }
     names.sort();
-    assert_eq!(names, ["sleigh-oscillator", "snakeboard", "twistcar", "twistcar-dissipative", "twistcar-inertia"]);
+    assert_eq!(
+        names,
+        ["sleigh-drag", "sleigh-oscillator", "snakeboard", "twistcar", "twistcar-dissipative", "twistcar-inertia"]
+    );
 }
 
 /// The snakeboard with massless wheel platforms (no inertia in the axle direction phi, a standard

@@ -61,9 +61,14 @@ pub struct GeneralExpansion {
     pub thetadot: Series,
     /// The torque on the driven shape: the one the gait needs, or the input ε sin t.
     pub tau: Series,
-    /// The basis rates μ1, μ2 of the exp(μ t) factors (the linearization's nonzero
-    /// eigenvalues; 0 where unused).
-    pub rates: [twistcar_algebra::RationalFunction; 2],
+    /// The basis rates μ1, μ2, … of the exp(μ t) factors (the linearization's distinct nonzero
+    /// eigenvalues): at least two entries, 0 where unused (the two-rate form outputs print).
+    pub rates: Vec<twistcar_algebra::RationalFunction>,
+    /// Whether the linearization about the base motion has a nonzero eigenvalue: a start from
+    /// the base state carries transients (which a steady expansion leaves out).
+    pub transients: bool,
+    /// How its steady series are (or would be) found: [`crate::SteadyConvention`].
+    pub convention: crate::SteadyConvention,
     /// The other driven shapes' s − s0 (none when only the first is driven).
     pub other_shapes: Vec<(String, Series)>,
     /// Under torques on several shapes, the torque on each other shape (its input, or what
@@ -74,9 +79,38 @@ pub struct GeneralExpansion {
 }
 
 impl GeneralExpansion {
-    /// Whether the series carry transients (a nonzero basis rate).
+    /// Whether a start from the base state carries transients: the full series' exponential
+    /// factors, which the steady series leave out.
     pub fn has_transients(&self) -> bool {
-        self.rates.iter().any(|r| !r.is_zero())
+        self.transients
+    }
+
+    /// Every series and rate with `var` replaced by `value` (a model's symbolic vx0 written in
+    /// another speed, say).
+    pub fn substitute(&self, var: &str, value: &twistcar_algebra::RationalFunction) -> Result<Self, AlgebraError> {
+        let sub = |s: &Series| -> Result<Series, AlgebraError> {
+            let coeffs = s
+                .coefficients()
+                .iter()
+                .map(|ts| ts.try_map(|c: &twistcar_algebra::RationalFunction| c.substitute(var, value)))
+                .collect::<Result<Vec<_>, _>>()?;
+            Ok(EpsSeries::new(coeffs, s.order()))
+        };
+        let named = |list: &[(String, Series)]| -> Result<Vec<(String, Series)>, AlgebraError> {
+            list.iter().map(|(n, s)| Ok((n.clone(), sub(s)?))).collect()
+        };
+        Ok(Self {
+            phi: sub(&self.phi)?,
+            theta: sub(&self.theta)?,
+            vx: sub(&self.vx)?,
+            vy: sub(&self.vy)?,
+            thetadot: sub(&self.thetadot)?,
+            tau: sub(&self.tau)?,
+            rates: self.rates.iter().map(|r| r.substitute(var, value)).collect::<Result<_, _>>()?,
+            other_shapes: named(&self.other_shapes)?,
+            other_torques: named(&self.other_torques)?,
+            ..self.clone()
+        })
     }
 
     /// The steady part: every term with an exponential factor dropped.
@@ -120,6 +154,16 @@ pub enum GeneralExpansionError {
     BaseMotion(String),
     /// The gait does not drive this reduction's shape.
     Gait(String),
+    /// The linearization about the base motion defeats the solver: `prefix`, the reason,
+    /// `suffix` make the message.
+    Linearization {
+        /// What was being solved.
+        prefix: String,
+        /// Why it failed.
+        source: crate::FlowError,
+        /// A hint after the reason.
+        suffix: String,
+    },
 }
 
 impl fmt::Display for GeneralExpansionError {
@@ -131,11 +175,20 @@ impl fmt::Display for GeneralExpansionError {
             ),
             Self::Algebra(e) => write!(f, "{e}"),
             Self::BaseMotion(m) | Self::Gait(m) => f.write_str(m),
+            Self::Linearization { prefix, source, suffix } => write!(f, "{prefix}{source}{suffix}"),
         }
     }
 }
 
-impl std::error::Error for GeneralExpansionError {}
+impl std::error::Error for GeneralExpansionError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Algebra(e) => Some(e),
+            Self::Linearization { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
 
 impl From<AlgebraError> for GeneralExpansionError {
     fn from(e: AlgebraError) -> Self {
@@ -480,11 +533,11 @@ pub(crate) fn assemble<C: ExpansionCoeff>(
     s0: impl Into<OperatingAngle> + Copy,
     input: GeneralInput,
     order: usize,
-    w: [SeriesOver<C>; 6],
-    mu: [C; 2],
+    solution: crate::general_torque::ModelSolution<C>,
 ) -> GeneralExpansion {
-    let [phi, theta, vx, vy, thetadot, tau] = w;
-    let rates = [mu[0].to_rational_function(), mu[1].to_rational_function()];
+    let [phi, theta, vx, vy, thetadot, tau] = solution.series;
+    let mut rates: Vec<_> = solution.rates.iter().map(ExpansionCoeff::to_rational_function).collect();
+    rates.resize(rates.len().max(2), twistcar_algebra::RationalFunction::zero());
     GeneralExpansion {
         operating_angle: s0.into(),
         order,
@@ -497,6 +550,8 @@ pub(crate) fn assemble<C: ExpansionCoeff>(
         thetadot: canonical(&thetadot),
         tau: canonical(&tau),
         rates,
+        transients: solution.transients,
+        convention: solution.convention,
         other_shapes: Vec::new(),
         other_torques: Vec::new(),
         momenta: reduction.free.clone(),
@@ -505,16 +560,18 @@ pub(crate) fn assemble<C: ExpansionCoeff>(
 
 /// The expansion over a working coefficient field: [s − s0, θ, v_x, v_y, θ̇, τ]; v_x(0) is
 /// `vx0` when given, else the symbol vx0; the other free velocities start at `initial` (0 where
-/// not given).
-pub fn expand_general_angle_in<C: ExpansionCoeff>(
+/// not given); in `Steady` mode the transient-free solution whose neutral part starts there.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn expand_general_angle_in<C: ExpansionCoeff>(
     reduction: &GeneralReduction,
     s0: impl Into<OperatingAngle> + Copy,
     motion: &ShapeMotion<'_>,
     order: usize,
     vx0: Option<twistcar_algebra::Rational>,
     initial: &InitialValues,
+    solve: crate::flow::Solve,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<([SeriesOver<C>; 6], [C; 2]), GeneralExpansionError> {
+) -> Result<crate::general_torque::ModelSolution<C>, GeneralExpansionError> {
     let n = order;
     let s0: OperatingAngle = s0.into();
     let momenta: Vec<String> = reduction.free.iter().map(|v| momentum_name(v)).collect();
@@ -562,13 +619,17 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
     }
     // ṗ_k = J p_k + g_k with p_k(0) = 0: the particular solution less its start carried by the
     // homogeneous solutions (constants where J has a zero eigenvalue).
-    let flow = crate::linear_flow::LinearFlow::new(jacobian, &reduction.free).map_err(|e| {
-        GeneralExpansionError::BaseMotion(format!(
-            "the base motion's linearization: {e}{}",
-            if vx0.is_none() { " (from rest it may not be: expand at a point with vx0=0)" } else { "" }
-        ))
-    })?;
-    let mu = flow.rates().clone();
+    let linearization_error = |source: crate::FlowError| GeneralExpansionError::Linearization {
+        prefix: "the base motion's linearization: ".into(),
+        source,
+        suffix: if vx0.is_none() {
+            " (from rest it may not be: expand at a point with vx0=0)".into()
+        } else {
+            String::new()
+        },
+    };
+    let flow = crate::flow::Flow::new(jacobian, &reduction.free, solve).map_err(linearization_error)?;
+    let mu = flow.rates();
     let rates: Vec<MomentumPolynomial<C>> =
         reduction.rates.iter().map(|f| split::<C>(f, &momenta, s0, n, motion)).collect::<Result<_, _>>()?;
     progress(0, n);
@@ -577,7 +638,7 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
         // Order k of the forcing from p through ε^(k-1), the products of momenta kept across
         // orders (forming every series through ε^n at every order made the run O(n²) times longer).
         let g: Vec<PoissonSeries<C>> = rates.iter().map(|f| products.forcing(f, &p, k)).collect();
-        for (pi, c) in p.iter_mut().zip(flow.solve_from(&g, &start(k))) {
+        for (pi, c) in p.iter_mut().zip(flow.solve_from(&g, &start(k)).map_err(linearization_error)?) {
             pi.push(c);
         }
         progress(k, n);
@@ -598,5 +659,11 @@ pub fn expand_general_angle_in<C: ExpansionCoeff>(
         tidy(&body[2].map(|ts| ts.integrate_with_rates(&mu)))
     };
     let tau = tidy(&evaluate(&split::<C>(reduction.torque(), &momenta, s0, n, motion)?, &p_series, n));
-    Ok(([phi, theta, body[0].clone(), body[1].clone(), body[2].clone(), tau], mu))
+    Ok(crate::general_torque::ModelSolution {
+        series: [phi, theta, body[0].clone(), body[1].clone(), body[2].clone(), tau],
+        rates: mu,
+        transients: flow.has_transients(),
+        others: Vec::new(),
+        convention: flow.convention(),
+    })
 }

@@ -2,14 +2,16 @@
 //! of the first shape, gaits of several shapes, a torque on the first, or torques on several), symbolically or at a
 //! parameter point, from given initial values.
 
+use crate::flow::Solve;
 use crate::gait::Gait;
 use crate::general_angle::{
     assemble, check_gait, expand_general_angle_in, several_shapes, GeneralExpansion, GeneralExpansionError,
     GeneralInput, ShapeMotion, VX0,
 };
-use crate::general_torque::{expand_general_torque_in, TorqueSolution};
+use crate::general_torque::{expand_general_torque_in, ModelSolution};
 use crate::initial::InitialValues;
 use crate::series::{canonical, ExpansionCoeff, Series, SeriesOver};
+use crate::torque::TorqueMode;
 use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::{EpsSeries, FactoredFraction, PoissonSeries, Rational, RationalFunction, Ring};
@@ -36,7 +38,8 @@ pub enum Drive<'a> {
 /// Expands the model's motion under `drive` through ε^order: symbolically in the parameters and
 /// vx0, or with `point`'s values (parameters, vx0) as exact constants where it gives them, which
 /// is far faster. The free velocities other than vx (and under torque input the shape's rate)
-/// start at `initial`.
+/// start at `initial`; the series keep the transients of that start ([`expand_general_steady`]
+/// gives the transient-free ones).
 pub fn expand_general(
     reduction: &GeneralReduction,
     s0: impl Into<OperatingAngle> + Copy,
@@ -46,6 +49,110 @@ pub fn expand_general(
     initial: &InitialValues,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GeneralExpansion, GeneralExpansionError> {
+    expand_general_in_mode(reduction, s0, drive, order, point, initial, TorqueMode::Full, progress)
+}
+
+/// [`expand_general`]'s transient-free series (`--mode steady`): every order solved from the
+/// steady orders below it in Poisson series without exponentials ([`crate::SteadyFlow`]), the
+/// neutral directions (the linearization's generalized kernel) starting where `initial`'s do. No
+/// eigenvalue is needed, so a model whose rates are irrational or complex is served too.
+pub fn expand_general_steady(
+    reduction: &GeneralReduction,
+    s0: impl Into<OperatingAngle> + Copy,
+    drive: Drive<'_>,
+    order: usize,
+    point: Option<&HashMap<String, Rational>>,
+    initial: &InitialValues,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<GeneralExpansion, GeneralExpansionError> {
+    expand_general_in_mode(reduction, s0, drive, order, point, initial, TorqueMode::Steady, progress)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn expand_general_in_mode(
+    reduction: &GeneralReduction,
+    s0: impl Into<OperatingAngle> + Copy,
+    drive: Drive<'_>,
+    order: usize,
+    point: Option<&HashMap<String, Rational>>,
+    initial: &InitialValues,
+    mode: TorqueMode,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<GeneralExpansion, GeneralExpansionError> {
+    let sine = PoissonSeries::sin(1);
+    let (input, prepared, others) = prepare(reduction, drive, &sine)?;
+    let at;
+    let (reduction_used, vx0) = match point {
+        None => (reduction, None),
+        Some(p) => {
+            at = reduction.at_parameters(p)?;
+            (&at, p.get(VX0).cloned())
+        }
+    };
+    let how = match mode {
+        TorqueMode::Full => Solve::Full,
+        TorqueMode::Steady => steady_solve_prepared(reduction, s0, &prepared, vx0.clone(), initial),
+    };
+    let mut solved = solve::<FactoredFraction>(reduction_used, s0, &prepared, order, vx0, initial, how, progress)?;
+    let solved_others = canonical_others(std::mem::take(&mut solved.others));
+    let mut e = assemble(reduction, s0, input, order, solved);
+    if how == Solve::Settled {
+        // The steady series are the full solution's terms without exponential factors.
+        e = e.steady();
+    }
+    e.other_shapes = others
+        .into_iter()
+        .map(|(shape, g)| {
+            let x: Series = EpsSeries::new(vec![PoissonSeries::zero(), g.map(RationalFunction::from_rational)], order);
+            (shape, x)
+        })
+        .collect();
+    if matches!(drive, Drive::Torques(_)) {
+        e.other_shapes = solved_others.iter().map(|(shape, x, _)| (shape.clone(), x.clone())).collect();
+        e.other_torques = solved_others.into_iter().map(|(shape, _, tau)| (shape, tau)).collect();
+    }
+    Ok(e)
+}
+
+/// Whether the steady series of `drive` (from `point`'s vx0, where it gives one) come without
+/// a closed form for the transients ([`crate::SteadyConvention::NeutralStart`]): decided on the
+/// symbolic linearization, so that every point of a model gets the same convention.
+pub fn steady_without_closed_form(
+    reduction: &GeneralReduction,
+    s0: impl Into<OperatingAngle> + Copy,
+    drive: Drive<'_>,
+    point: Option<&HashMap<String, Rational>>,
+    initial: &InitialValues,
+) -> Result<bool, GeneralExpansionError> {
+    let sine = PoissonSeries::sin(1);
+    let (_, prepared, _) = prepare(reduction, drive, &sine)?;
+    let vx0 = point.and_then(|p| p.get(VX0).cloned());
+    Ok(steady_solve_prepared(reduction, s0, &prepared, vx0, initial) == Solve::NeutralStart)
+}
+
+/// One convention for the whole model, whatever the point: the settled motion where the symbolic
+/// linearization has a closed form (so at every point), else the transient-free solution from
+/// the start (a point whose rates happen to be rational gets it too).
+fn steady_solve_prepared(
+    reduction: &GeneralReduction,
+    s0: impl Into<OperatingAngle> + Copy,
+    prepared: &Prepared<'_>,
+    vx0: Option<Rational>,
+    initial: &InitialValues,
+) -> Solve {
+    let probe = solve::<FactoredFraction>(reduction, s0, prepared, 0, vx0, initial, Solve::Settled, &mut |_, _| {});
+    match probe {
+        Err(GeneralExpansionError::Linearization { source: crate::FlowError::Full(_), .. }) => Solve::NeutralStart,
+        _ => Solve::Settled,
+    }
+}
+
+/// The input's description, the solvers' form of it, and the other shapes' gaits.
+fn prepare<'a>(
+    reduction: &GeneralReduction,
+    drive: Drive<'a>,
+    sine: &'a PoissonSeries<Rational>,
+) -> Result<(GeneralInput, Prepared<'a>, crate::general_angle::OtherShapes), GeneralExpansionError> {
     let input = match drive {
         Drive::Gait(g) => {
             check_gait(reduction, g)?;
@@ -64,7 +171,6 @@ pub fn expand_general(
         }
         Drive::Torques(gaits) => GeneralInput::Torques(gaits.to_vec()),
     };
-    let sine = PoissonSeries::sin(1);
     let mut others = Vec::new();
     let prepared = match drive {
         Drive::Gait(g) => Prepared::Angle(ShapeMotion::First(&g.waveform)),
@@ -73,33 +179,10 @@ pub fn expand_general(
             others = other;
             Prepared::Angle(motion)
         }
-        Drive::Torque(g) => Prepared::Torque(vec![(0, g.map_or(&sine, |g| &g.waveform))]),
+        Drive::Torque(g) => Prepared::Torque(vec![(0, g.map_or(sine, |g| &g.waveform))]),
         Drive::Torques(gaits) => Prepared::Torque(torqued_shapes(reduction, gaits)?),
     };
-    let (mut e, solved_others) = match point {
-        None => {
-            let (w, mu, o) = solve::<FactoredFraction>(reduction, s0, &prepared, order, None, initial, progress)?;
-            (assemble(reduction, s0, input, order, w, mu), canonical_others(o))
-        }
-        Some(p) => {
-            let at = reduction.at_parameters(p)?;
-            let (w, mu, o) =
-                solve::<FactoredFraction>(&at, s0, &prepared, order, p.get(VX0).cloned(), initial, progress)?;
-            (assemble(reduction, s0, input, order, w, mu), canonical_others(o))
-        }
-    };
-    e.other_shapes = others
-        .into_iter()
-        .map(|(shape, g)| {
-            let x: Series = EpsSeries::new(vec![PoissonSeries::zero(), g.map(RationalFunction::from_rational)], order);
-            (shape, x)
-        })
-        .collect();
-    if matches!(drive, Drive::Torques(_)) {
-        e.other_shapes = solved_others.iter().map(|(shape, x, _)| (shape.clone(), x.clone())).collect();
-        e.other_torques = solved_others.into_iter().map(|(shape, _, tau)| (shape, tau)).collect();
-    }
-    Ok(e)
+    Ok((input, prepared, others))
 }
 
 /// The solver's other shapes (s, τ) in canonical form.
@@ -144,6 +227,7 @@ enum Prepared<'a> {
 
 /// The expansion over one coefficient field: [s − s0, θ, v_x, v_y, θ̇, τ], the basis rates, and
 /// under torque input the other shapes' s and τ.
+#[allow(clippy::too_many_arguments)]
 fn solve<C: ExpansionCoeff>(
     reduction: &GeneralReduction,
     s0: impl Into<OperatingAngle> + Copy,
@@ -151,15 +235,15 @@ fn solve<C: ExpansionCoeff>(
     order: usize,
     vx0: Option<Rational>,
     initial: &InitialValues,
+    how: Solve,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<TorqueSolution<C>, GeneralExpansionError> {
+) -> Result<ModelSolution<C>, GeneralExpansionError> {
     match input {
         Prepared::Angle(motion) => {
-            let (w, mu) = expand_general_angle_in::<C>(reduction, s0, motion, order, vx0, initial, progress)?;
-            Ok((w, mu, Vec::new()))
+            expand_general_angle_in::<C>(reduction, s0, motion, order, vx0, initial, how, progress)
         }
         Prepared::Torque(torques) => {
-            expand_general_torque_in::<C>(reduction, s0, torques, order, vx0, initial, progress)
+            expand_general_torque_in::<C>(reduction, s0, torques, order, vx0, initial, how, progress)
         }
     }
 }

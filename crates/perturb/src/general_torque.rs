@@ -8,10 +8,10 @@
 //! the order-k part of G on the lower orders, by [`LinearFlow`] with z_k(0) = 0: the `full`
 //! solution, transients e^{λt} included; its `steady` part drops them (the motion they leave).
 
+use crate::flow::Flow;
 use crate::general_angle::{base_text, initial_names, GeneralExpansion, GeneralExpansionError, VX0};
 use crate::general_drive::{expand_general, Drive};
 use crate::initial::InitialValues;
-use crate::linear_flow::LinearFlow;
 use crate::series::{eval_shape, tidy, ExpansionCoeff, SeriesOver};
 use crate::OperatingAngle;
 use std::collections::HashMap;
@@ -238,24 +238,41 @@ fn shape_derivative(f: &ShapeFunction, s: &TorqueShape<'_>) -> ShapeFunction {
     f.partial(c).mul(&ShapeFunction::var(si).neg()).add(&f.partial(si).mul(&ShapeFunction::var(c)))
 }
 
-/// A torque-input expansion's series over a working field: [s − s0, θ, v_x, v_y, θ̇, τ] of the
-/// first shape, the basis rates, and each other shape's s (about 0) and torque.
-pub type TorqueSolution<C> = ([SeriesOver<C>; 6], [C; 2], Vec<(String, SeriesOver<C>, SeriesOver<C>)>);
+/// A model expansion's series over a working field.
+pub struct ModelSolution<C> {
+    /// [s − s0, θ, v_x, v_y, θ̇, τ] of the first shape.
+    pub series: [SeriesOver<C>; 6],
+    /// The basis rates of the exponential factors (none in a steady solution).
+    pub rates: Vec<C>,
+    /// Whether the linearization has a nonzero eigenvalue: a start off the steady solution (the
+    /// base state, say) carries transients.
+    pub transients: bool,
+    /// Under torques on several shapes, each other shape's s (about 0) and torque.
+    pub others: Vec<(String, SeriesOver<C>, SeriesOver<C>)>,
+    /// How the steady series are found (in steady mode the series still carry the transients
+    /// where this is [`SteadyConvention::Settled`]: they are dropped at the end).
+    pub convention: crate::SteadyConvention,
+}
 
 /// The expansion over a working coefficient field under τ_j = ε g_j(t) on the shapes `torques`
 /// names (index 0 the first shape, i the reduction's other shape i; the rest held at their
 /// angles, at rest): [s − s0, θ, v_x, v_y, θ̇, τ] of the first shape, the basis rates, and the
 /// other shapes' s and τ. The free velocities other than vx, and the driven shapes' rates, start
-/// at `initial` (0 where not given; a rate's ε⁰ part must be 0: the shapes start at rest).
-pub fn expand_general_torque_in<C: ExpansionCoeff>(
+/// at `initial` (0 where not given; a rate's ε⁰ part must be 0: the shapes start at rest); in
+/// `Steady` mode the transient-free solution whose neutral part starts there ([`SteadyFlow`]).
+///
+/// [`SteadyFlow`]: crate::SteadyFlow
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn expand_general_torque_in<C: ExpansionCoeff>(
     reduction: &GeneralReduction,
     s0: impl Into<OperatingAngle> + Copy,
     torques: &[(usize, &PoissonSeries<Rational>)],
     order: usize,
     vx0: Option<Rational>,
     initial: &InitialValues,
+    solve: crate::flow::Solve,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<TorqueSolution<C>, GeneralExpansionError> {
+) -> Result<ModelSolution<C>, GeneralExpansionError> {
     let n = order;
     let shapes = torque_shapes(reduction, s0.into(), torques);
     let driven: Vec<&TorqueShape<'_>> = shapes.iter().filter(|s| s.torque.is_some()).collect();
@@ -331,9 +348,24 @@ pub fn expand_general_torque_in<C: ExpansionCoeff>(
     names.extend(driven.iter().map(|s| s.shape.clone()));
     names.extend(rate_names.iter().cloned());
     let start = |k: usize| -> Vec<C> { initial.start(&names, k).iter().map(C::from_rational).collect() };
-    let flow = LinearFlow::new(a, &names)
-        .map_err(|e| GeneralExpansionError::BaseMotion(format!("{}: torque input: {e}", reduction.model_name)))?;
-    let mu = flow.rates().clone();
+    let a_vx: Vec<C> = match reduction.free.iter().position(|v| v == "vx") {
+        Some(i) => a.iter().map(|row| row[i].clone()).collect(),
+        None => Vec::new(),
+    };
+    let flow_error = |source: crate::FlowError| {
+        let hint = matches!(source, crate::FlowError::Full(_)) && solve == crate::flow::Solve::Full;
+        GeneralExpansionError::Linearization {
+            prefix: format!("{}: torque input: ", reduction.model_name),
+            source,
+            suffix: if hint {
+                " (--mode steady, the transient-free series, needs no eigenvalue)".into()
+            } else {
+                String::new()
+            },
+        }
+    };
+    let flow = Flow::new(a, &names, solve).map_err(flow_error)?;
+    let mu = flow.rates();
     let input = |g: &PoissonSeries<Rational>| -> SeriesOver<C> {
         EpsSeries::new(
             vec![
@@ -372,8 +404,25 @@ pub fn expand_general_torque_in<C: ExpansionCoeff>(
         let values = values_at(&z, k)?;
         let r: Vec<PoissonSeries<C>> =
             g.iter().map(|f| Ok(eval_shape(f, &values, k)?.coeff(k))).collect::<Result<_, GeneralExpansionError>>()?;
-        for (zi, next) in z.iter_mut().zip(flow.solve_from(&r, &start(k))) {
+        let solved = flow.solve_from(&r, &start(k)).map_err(flow_error)?;
+        for (zi, next) in z.iter_mut().zip(solved) {
             zi.push(next);
+        }
+        if let (crate::SteadyConvention::NeutralStart, Some(speed), Some(vx)) =
+            (flow.convention(), initial.reduced_speed(), reduction.free.iter().position(|v| v == "vx"))
+        {
+            // The paper's convention: its reduced speed's ε^k part starts at 0.
+            let delta = speed.correction(&values_at(&z, k)?, &z[vx], &z[d + m], k)?;
+            if !delta.is_zero() {
+                if (0..z.len()).any(|i| !a_vx[i].is_zero()) {
+                    return Err(GeneralExpansionError::BaseMotion(format!(
+                        "{}: the paper's steady convention needs the base speed to be free (a constant change of \
+                         vx solving the linearization), which it is not here",
+                        reduction.model_name
+                    )));
+                }
+                z[vx][k] = z[vx][k].add(&PoissonSeries::constant(delta));
+            }
         }
         progress(k, n);
     }
@@ -395,5 +444,11 @@ pub fn expand_general_torque_in<C: ExpansionCoeff>(
     };
     let theta = tidy(&body[2].map(|ts| ts.integrate_with_rates(&mu)));
     let others = (1..shapes.len()).map(|i| (shapes[i].shape.clone(), angle(i), torque_series[i].clone())).collect();
-    Ok(([angle(0), theta, body[0].clone(), body[1].clone(), body[2].clone(), torque_series[0].clone()], mu, others))
+    Ok(ModelSolution {
+        series: [angle(0), theta, body[0].clone(), body[1].clone(), body[2].clone(), torque_series[0].clone()],
+        rates: mu,
+        transients: flow.has_transients(),
+        others,
+        convention: flow.convention(),
+    })
 }

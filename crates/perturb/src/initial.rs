@@ -5,12 +5,16 @@
 //! engine checks it); c_k for k ≥ 1 is the initial value of the order-k solution, which the
 //! linear solve of that order takes as its start. A value that is not given is 0, as before.
 
+use crate::reduced_speed::ReducedSpeed;
 use twistcar_algebra::{rational, Rational};
 
 /// Initial values by name, each the coefficients of ε⁰, ε¹, … (trailing zeros allowed).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct InitialValues {
     entries: Vec<(String, Vec<Rational>)>,
+    /// For a model of the paper's form in the general reduction: the steady series' neutral
+    /// speed is the paper's reduced speed v, v_k(0) = 0 ([`ReducedSpeed`]).
+    reduced_speed: Option<ReducedSpeed>,
 }
 
 impl InitialValues {
@@ -23,6 +27,17 @@ impl InitialValues {
     pub fn set(&mut self, name: &str, coefficients: Vec<Rational>) {
         self.entries.retain(|(n, _)| n != name);
         self.entries.push((name.to_string(), coefficients));
+    }
+
+    /// The same values, the steady series' neutral speed being the paper's reduced speed.
+    pub fn with_reduced_speed(mut self, speed: ReducedSpeed) -> Self {
+        self.reduced_speed = Some(speed);
+        self
+    }
+
+    /// The paper's reduced speed, where the steady series start it at 0.
+    pub fn reduced_speed(&self) -> Option<&ReducedSpeed> {
+        self.reduced_speed.as_ref()
     }
 
     /// Whether nothing is given (or everything given is 0).

@@ -30,6 +30,7 @@ mod analysis;
 mod angle;
 mod averaging;
 mod conditions;
+mod flow;
 mod gait;
 mod gait_form;
 mod gait_form4;
@@ -41,7 +42,9 @@ mod initial;
 mod linear_flow;
 mod operating_angle;
 mod problem;
+mod reduced_speed;
 mod series;
+mod steady_flow;
 mod symbolic_angle;
 mod terms;
 mod torque;
@@ -50,6 +53,7 @@ pub use analysis::{factor_signs, mean_rate, secular_terms, stationary, FactorSig
 pub use angle::{expand_angle, expand_angle_from, expand_angle_in, AngleExpansion, Configuration, V0};
 pub use averaging::{mean_speed, slow_dynamics, table2, vbar_polynomial_text, PowerLaw, SlowDynamics, VBAR};
 pub use conditions::{conditions, Condition};
+pub use flow::{FlowError, SteadyConvention};
 pub use gait::{
     square_series, square_truncation, triangle_series, triangle_truncation, waveform_text, Gait, GaitError,
     MAX_GAIT_HARMONIC, MAX_GAIT_TEXT,
@@ -62,14 +66,11 @@ pub use gait_form4::{
     gait_quartic_form, gait_quartic_form_shapes, torque_quartic_form, GaitQuarticForm, MAX_QUARTIC_HARMONICS,
 };
 pub use general_angle::{
-    expand_general_angle, expand_general_angle_at, expand_general_angle_in, expand_general_gait,
-    expand_general_gait_at, expand_general_gaits, GeneralExpansion, GeneralExpansionError, GeneralInput, ShapeMotion,
-    VX0,
+    expand_general_angle, expand_general_angle_at, expand_general_gait, expand_general_gait_at, expand_general_gaits,
+    GeneralExpansion, GeneralExpansionError, GeneralInput, ShapeMotion, VX0,
 };
-pub use general_drive::{expand_general, Drive};
-pub use general_torque::{
-    expand_general_torque, expand_general_torque_at, expand_general_torque_gait, expand_general_torque_in,
-};
+pub use general_drive::{expand_general, expand_general_steady, Drive};
+pub use general_torque::{expand_general_torque, expand_general_torque_at, expand_general_torque_gait};
 pub use initial::InitialValues;
 pub use linear_flow::{LinearFlow, LinearFlowError};
 pub use operating_angle::OperatingAngle;
@@ -77,10 +78,12 @@ pub use problem::{
     expand, with_reduced_speed, Expansion, ExpansionKind, Input, Plan, Problem, ProblemError, Route, Solution,
     MAX_HARMONIC_REACH,
 };
+pub use reduced_speed::ReducedSpeed;
 pub use series::{
     angle_input_series, at_point, canonical, eval_polynomial, eval_shape, gait_input_series, taylor_in_x,
     time_derivative, time_integral, Coeff, ExpansionCoeff, Series, SeriesOver, TimeSeries,
 };
+pub use steady_flow::{SteadyFlow, SteadyFlowError};
 pub use symbolic_angle::{
     about_symbolic_angle, half_angle_tangent, symbolic_cos_sin, ExpansionAngle, HALF_ANGLE_TANGENT,
 };

@@ -5,12 +5,14 @@
 //! components of "ż_i depends on z_j"), so that each block is solved after the blocks it depends
 //! on. A block of one variable is the scalar ẏ = λ y + f; a block of two is diagonalized (or put
 //! in Jordan form where its eigenvalues coincide) with its eigenvalues from the exact square root
-//! of the discriminant. Larger irreducible blocks, complex eigenvalues and more than two distinct
-//! nonzero eigenvalues (the Poisson keys carry two basis rates) are refused with the reason.
+//! of the discriminant. Each distinct nonzero eigenvalue becomes a basis rate of the Poisson keys
+//! (μ1, μ2, … in the order the blocks are solved). Larger irreducible blocks, complex
+//! eigenvalues and more distinct nonzero eigenvalues than a key carries
+//! ([`twistcar_algebra::MAX_RATES`]) are refused with the reason.
 
 use crate::series::ExpansionCoeff;
 use std::fmt;
-use twistcar_algebra::{rational, PoissonKey, PoissonSeries, Rate, Ring, Trig};
+use twistcar_algebra::{rational, PoissonKey, PoissonSeries, Rate, Ring, Trig, MAX_RATES};
 
 /// Why a linearization cannot be solved in closed form here.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -38,7 +40,7 @@ enum Block<C> {
 pub struct LinearFlow<C> {
     a: Vec<Vec<C>>,
     blocks: Vec<Block<C>>,
-    mu: [C; 2],
+    mu: Vec<C>,
 }
 
 impl<C: ExpansionCoeff> LinearFlow<C> {
@@ -70,20 +72,23 @@ impl<C: ExpansionCoeff> LinearFlow<C> {
         // A component depends on another only if it reaches strictly more: fewer first.
         let closure = |c: &[usize]| (0..n).filter(|&j| c.contains(&j) || c.iter().any(|&i| reach[i][j])).count();
         components.sort_by_key(|c| closure(c));
-        let mut mu: [C; 2] = [C::zero(), C::zero()];
+        let mut mu: Vec<C> = Vec::new();
         let mut rate_of = |l: &C| -> Result<Rate, LinearFlowError> {
             if l.is_zero() {
-                return Ok([0, 0]);
+                return Ok(Rate::ZERO);
             }
-            for (k, m) in mu.iter_mut().enumerate() {
-                if m.is_zero() {
-                    *m = l.clone();
+            let k = match mu.iter().position(|m| m.sub(l).is_zero()) {
+                Some(k) => k,
+                None => {
+                    mu.push(l.clone());
+                    mu.len() - 1
                 }
-                if m.sub(l).is_zero() {
-                    return Ok(if k == 0 { [1, 0] } else { [0, 1] });
-                }
-            }
-            Err(LinearFlowError("the linearization has more than two distinct nonzero eigenvalues".into()))
+            };
+            Rate::basis(k).ok_or_else(|| {
+                LinearFlowError(format!(
+                    "the linearization has more than {MAX_RATES} distinct nonzero eigenvalues (transient rates)"
+                ))
+            })
         };
         let mut blocks = Vec::new();
         for c in components {
@@ -129,8 +134,9 @@ impl<C: ExpansionCoeff> LinearFlow<C> {
         Ok(Self { a, blocks, mu })
     }
 
-    /// The basis rates μ1, μ2 of the exp(μt) factors (the distinct nonzero eigenvalues; 0 where unused).
-    pub fn rates(&self) -> &[C; 2] {
+    /// The basis rates μ1, μ2, … of the exp(μt) factors: the distinct nonzero eigenvalues, in
+    /// the order their blocks are solved (none when every eigenvalue is 0).
+    pub fn rates(&self) -> &[C] {
         &self.mu
     }
 
@@ -335,9 +341,32 @@ mod tests {
             vec![vec![z.clone(), o.clone(), z.clone()], vec![z.clone(), z.clone(), o.clone()], vec![o, z.clone(), z]];
         let e = LinearFlow::new(a, &names(3)).unwrap_err();
         assert!(e.0.contains("z0, z1, z2"), "{e}");
-        // Three distinct nonzero rates.
-        let a =
-            vec![vec![q(-1, 1), q(0, 1), q(0, 1)], vec![q(0, 1), q(-2, 1), q(0, 1)], vec![q(0, 1), q(0, 1), q(-3, 1)]];
-        assert!(LinearFlow::new(a, &names(3)).is_err());
+        // More distinct nonzero rates than a key carries.
+        let n = MAX_RATES + 1;
+        let diagonal = |n: usize| -> Vec<Vec<RationalFunction>> {
+            (0..n).map(|i| (0..n).map(|j| if i == j { q(-(i as i64) - 1, 1) } else { q(0, 1) }).collect()).collect()
+        };
+        let e = LinearFlow::new(diagonal(n), &names(n)).unwrap_err();
+        assert!(e.0.contains(&format!("more than {MAX_RATES} distinct")), "{e}");
+        // As many as it carries are solved.
+        LinearFlow::new(diagonal(MAX_RATES), &names(MAX_RATES)).unwrap();
+    }
+
+    #[test]
+    fn three_distinct_rates_coupled_and_repeated() {
+        // A decoupled rate -1, the 2x2 block [[0, 1], [-6, -5]] (rates -2, -3) forced by z0, and
+        // a fourth variable decaying at -2 again (the same basis rate): three basis rates.
+        let z = q(0, 1);
+        let a = vec![
+            vec![q(-1, 1), z.clone(), z.clone(), z.clone()],
+            vec![q(1, 1), z.clone(), q(1, 1), z.clone()],
+            vec![z.clone(), q(-6, 1), q(-5, 1), z.clone()],
+            vec![z.clone(), q(1, 1), z.clone(), q(-2, 1)],
+        ];
+        let r = vec![PoissonSeries::one(), PoissonSeries::sin(1), PoissonSeries::t_power(1), PoissonSeries::cos(2)];
+        let flow = check(a, r);
+        let mut rates = flow.rates().to_vec();
+        rates.sort_by_key(|x| x.as_constant());
+        assert_eq!(rates, vec![q(-3, 1), q(-2, 1), q(-1, 1)]);
     }
 }

@@ -9,16 +9,18 @@
 //! Callers look at [`Plan::kind`] (its cost class, for limits on the order) between the two.
 
 use crate::angle::{expand_angle_from, AngleExpansion, V0};
+use crate::flow::SteadyConvention;
 use crate::gait::Gait;
 use crate::general_angle::{GeneralExpansion, GeneralExpansionError, VX0};
-use crate::general_drive::{expand_general, Drive};
+use crate::general_drive::{expand_general, expand_general_steady, Drive};
 use crate::initial::InitialValues;
+use crate::reduced_speed::ReducedSpeed;
 use crate::series::Series;
 use crate::symbolic_angle::{ExpansionAngle, HALF_ANGLE_TANGENT};
 use crate::torque::{expand_torque, expand_torque_at, ExpansionError, Linearization, TorqueExpansion, TorqueMode};
 use std::collections::HashMap;
 use std::fmt;
-use twistcar_algebra::{AlgebraError, Rational, RationalFunction};
+use twistcar_algebra::{AlgebraError, Rational, RationalFunction, Ring};
 use twistcar_model::{
     reduce, reduce_general, reduce_general_moving, GeneralReduction, GeneralReductionError, ModelFile, ModelFileError,
     ReducedEquations, ReductionError,
@@ -101,6 +103,9 @@ pub enum ExpansionKind {
     GeneralTorqueSymbolic,
     /// The general reduction under torque input at a parameter point.
     GeneralTorqueAtPoint,
+    /// The general reduction's transient-free series where the transients have no closed form
+    /// (irrational or complex rates), symbolic in the parameters.
+    GeneralTransientFreeSymbolic,
     /// A gait about a symbolic operating angle (T0 = tan(s0/2) a parameter).
     SymbolicAngle,
 }
@@ -307,6 +312,9 @@ impl Problem {
                 }
                 None => (ExpansionKind::Angle, Work::PaperAngle(reduced, None)),
             },
+            Input::Torque if self.paper_rates_irrational(&reduced) => {
+                return self.general_plan_in_reduced_speed(&reduced, point);
+            }
             Input::Torque => {
                 let whole = point.as_ref().is_some_and(|p| {
                     self.model.parameters.iter().map(String::as_str).chain([V0]).all(|v| p.contains_key(v))
@@ -334,14 +342,94 @@ impl Problem {
         with_reduced_speed(point, r, &self.model.shapes[0], self.operating_angle.exact())
     }
 
+    /// Whether the paper's (u, φ) block has irrational eigenvalues (link inertia, say): its torque
+    /// path has no closed form then, and the general reduction serves the problem.
+    fn paper_rates_irrational(&self, reduced: &ReducedEquations) -> bool {
+        self.operating_angle
+            .exact()
+            .configuration()
+            .is_some_and(|c| matches!(crate::torque::linearize(reduced, c), Err(ExpansionError::IrrationalRates)))
+    }
+
+    /// The general plan for a model of the paper's form whose series speak of its reduced speed
+    /// v0: the point gets vx0 = w_v,x(s0) v0 where it gives v0, and a symbolic speed is written
+    /// back as v0 after the expansion ([`Work::General`]'s `reduced_speed`).
+    fn general_plan_in_reduced_speed(
+        &self,
+        reduced: &ReducedEquations,
+        point: Option<HashMap<String, Rational>>,
+    ) -> Result<Plan<'_>, ProblemError> {
+        let mut values: HashMap<String, RationalFunction> = HashMap::new();
+        values.insert(twistcar_model::COS.into(), RationalFunction::from_rational(&self.operating_angle.exact().cos()));
+        values.insert(twistcar_model::SIN.into(), RationalFunction::from_rational(&self.operating_angle.exact().sin()));
+        let mut w = reduced.w_v[0].rf().clone();
+        for (name, value) in &values {
+            w = w.substitute(name, value).map_err(|e| ProblemError::Point(e.to_string()))?;
+        }
+        let point = match point {
+            Some(mut p) if !p.contains_key(VX0) && p.contains_key(V0) => {
+                let at = w.partial_eval(&p).map_err(|e| ProblemError::Point(e.to_string()))?;
+                if let Some(w0) = at.as_constant() {
+                    let vx0 = w0 * p[V0].clone();
+                    p.insert(VX0.into(), vx0);
+                }
+                Some(p)
+            }
+            p => p,
+        };
+        let speed = Self::reduced_speed_of(reduced, point.as_ref())?;
+        let mut plan = self.general_plan_at(point)?;
+        if let Work::General { speed_start, v0_rewrite, .. } = &mut plan.work {
+            *speed_start = Some(speed);
+            *v0_rewrite = Some(w);
+        }
+        Ok(plan)
+    }
+
+    /// The paper's reduced speed of `reduced` (at the point's parameters, where given).
+    fn reduced_speed_of(
+        reduced: &ReducedEquations,
+        point: Option<&HashMap<String, Rational>>,
+    ) -> Result<ReducedSpeed, ProblemError> {
+        let speed =
+            ReducedSpeed { w_v_x: reduced.w_v[0].clone(), w_u_x: reduced.w_u[0].clone(), h_u: reduced.h_u.clone() };
+        match point {
+            Some(p) => speed.at_parameters(p).map_err(|e| ProblemError::Point(e.to_string())),
+            None => Ok(speed),
+        }
+    }
+
     /// The general reduction with the other shapes held (about a symbolic angle, in the offset
-    /// from it); the one with every shape moving is formed when the drive needs it.
+    /// from it); the one with every shape moving is formed when the drive needs it. A model of
+    /// the paper's form under a torque on its shape keeps the paper's steady convention (its
+    /// reduced speed starts at 0), so the route taken never shows in its series.
     fn general_plan(&self) -> Result<Plan<'_>, ProblemError> {
+        let mut plan = self.general_plan_at(self.point.clone())?;
+        let paper_convention = self.input == Input::Torque
+            && self.initial.is_empty()
+            && matches!(self.operating_angle, ExpansionAngle::Exact(_))
+            && (self.waveforms.is_empty() || self.first_shape_waveform().is_some());
+        if paper_convention {
+            if let Ok(body) = self.model.to_body_frame() {
+                let reduced = reduce(&body)
+                    .map_err(|source| ProblemError::Reduction { model: self.model.name.clone(), source })?;
+                if let Work::General { speed_start, .. } = &mut plan.work {
+                    *speed_start = Some(Self::reduced_speed_of(&reduced, self.point.as_ref())?);
+                }
+            }
+        }
+        Ok(plan)
+    }
+
+    fn general_plan_at(&self, point: Option<HashMap<String, Rational>>) -> Result<Plan<'_>, ProblemError> {
         let holding = self.about(reduce_general(&self.model).map_err(ProblemError::GeneralReduction)?)?;
         // A point that leaves parameters out keeps them symbolic: its cost is the symbolic one.
-        let whole = self.point.as_ref().is_some_and(|p| self.model.parameters.iter().all(|n| p.contains_key(n)));
+        let whole = point.as_ref().is_some_and(|p| self.model.parameters.iter().all(|n| p.contains_key(n)));
         let kind = match self.input {
             Input::Torque if whole => ExpansionKind::GeneralTorqueAtPoint,
+            _ if !whole && self.transient_free_without_closed_form(&holding, point.as_ref())? => {
+                ExpansionKind::GeneralTransientFreeSymbolic
+            }
             Input::Torque => ExpansionKind::GeneralTorqueSymbolic,
             Input::Angle
                 if self.operating_angle == ExpansionAngle::Symbolic
@@ -352,7 +440,30 @@ impl Problem {
             Input::Angle if !whole && holding.free.len() > 1 => ExpansionKind::GeneralSymbolicTwoMomenta,
             Input::Angle => ExpansionKind::Angle,
         };
-        Ok(Plan { problem: self, kind, point: self.point.clone(), work: Work::General(holding) })
+        Ok(Plan { problem: self, kind, point, work: Work::General { holding, speed_start: None, v0_rewrite: None } })
+    }
+
+    /// Whether a symbolic steady expansion of the one-shape drive takes the transient-free solver
+    /// (no closed form for the transients), whose symbolic cost grows fast with the order.
+    fn transient_free_without_closed_form(
+        &self,
+        holding: &GeneralReduction,
+        point: Option<&HashMap<String, Rational>>,
+    ) -> Result<bool, ProblemError> {
+        if self.mode != TorqueMode::Steady {
+            return Ok(false);
+        }
+        let sine = Gait::sine(&holding.shape);
+        let drive = match (self.input, self.first_shape_waveform()) {
+            (Input::Torque, Some(g)) => Drive::Torque(Some(g)),
+            (Input::Torque, None) if self.waveforms.is_empty() => Drive::Torque(None),
+            (Input::Angle, Some(g)) => Drive::Gait(g),
+            (Input::Angle, None) if self.waveforms.is_empty() => Drive::Gait(&sine),
+            _ => return Ok(false),
+        };
+        let s0 = self.operating_angle.exact();
+        crate::general_drive::steady_without_closed_form(holding, s0, drive, point, &self.initial)
+            .map_err(|e| self.general_error(e))
     }
 
     /// `reduction` about the operating angle (shifted to the offset from a symbolic one).
@@ -423,8 +534,11 @@ enum Work {
     PaperAngle(ReducedEquations, Option<Rational>),
     /// The paper's torque expansion; `whole`: the point gives every parameter and v0.
     PaperTorque { reduced: ReducedEquations, whole: bool },
-    /// The general expansion; the reduction holds the other shapes.
-    General(GeneralReduction),
+    /// The general expansion; the reduction holds the other shapes. For a model of the paper's
+    /// form: `speed_start`, its reduced speed (the steady series start it at 0, as the paper's
+    /// do), and `v0_rewrite`, w with vx0 = w v0 where a symbolic vx0 is written as the v0 its
+    /// other results use.
+    General { holding: GeneralReduction, speed_start: Option<ReducedSpeed>, v0_rewrite: Option<RationalFunction> },
 }
 
 impl Plan<'_> {
@@ -437,7 +551,7 @@ impl Plan<'_> {
     pub fn route(&self) -> Route {
         match self.work {
             Work::PaperAngle(..) | Work::PaperTorque { .. } => Route::Paper,
-            Work::General(_) => Route::General,
+            Work::General { .. } => Route::General,
         }
     }
 
@@ -467,7 +581,7 @@ impl Plan<'_> {
                 };
                 Solution::Torque(Box::new(e.map_err(ProblemError::Torque)?))
             }
-            Work::General(holding) => {
+            Work::General { holding, speed_start, v0_rewrite } => {
                 let sine = Gait::sine(&holding.shape);
                 let moving;
                 let (reduction, drive) = match (p.input, p.first_shape_waveform()) {
@@ -485,10 +599,20 @@ impl Plan<'_> {
                     }
                 };
                 let s0 = p.operating_angle.exact();
-                let e = expand_general(reduction, s0, drive, p.order, self.point.as_ref(), &p.initial, progress)
+                // `full` keeps the transients exp(mu t) of the start from the base state; `steady`
+                // is the transient-free solution (no eigenvalue needed).
+                let expand = if p.mode == TorqueMode::Full { expand_general } else { expand_general_steady };
+                let initial = match speed_start {
+                    Some(speed) => p.initial.clone().with_reduced_speed(speed.clone()),
+                    None => p.initial.clone(),
+                };
+                let mut e = expand(reduction, s0, drive, p.order, self.point.as_ref(), &initial, progress)
                     .map_err(|e| p.general_error(e))?;
-                // `steady` drops the transients exp(mu t); `full` keeps them (from the base state).
-                Solution::General(Box::new(if p.mode == TorqueMode::Full { e } else { e.steady() }))
+                if let Some(w) = v0_rewrite {
+                    let speed = RationalFunction::var(V0).mul(w);
+                    e = e.substitute(VX0, &speed).map_err(|e| ProblemError::Point(e.to_string()))?;
+                }
+                Solution::General(Box::new(e))
             }
         };
         let partial = match (&self.point, &solution) {
@@ -569,9 +693,9 @@ impl Expansion {
         }
     }
 
-    /// The basis rates μ1, μ2 of the general series' exp(μ t) factors, where the full series
-    /// has transients.
-    pub fn basis_rates(&self) -> Option<&[RationalFunction; 2]> {
+    /// The basis rates μ1, μ2, … of the general series' exp(μ t) factors (at least two, 0 where
+    /// unused), where the full series has transients.
+    pub fn basis_rates(&self) -> Option<&[RationalFunction]> {
         match &self.solution {
             Solution::General(e) if self.mode == TorqueMode::Full && e.has_transients() => Some(&e.rates),
             _ => None,
@@ -595,6 +719,21 @@ impl Expansion {
                 Solution::Torque(_) => true,
                 Solution::General(e) => self.input == Input::Torque || e.has_transients(),
             }
+    }
+
+    /// How the steady series left the transients out, where [`Self::drops_transients`]: the
+    /// paper's route solves each order from the steady ones below with its reduced speed and θ
+    /// starting at 0 ([`SteadyConvention::NeutralStart`]), as the general reduction does where the
+    /// transients have no closed form; elsewhere the general reduction's steady series are the
+    /// full solution's settled part ([`SteadyConvention::Settled`]).
+    pub fn steady_convention(&self) -> Option<SteadyConvention> {
+        if !self.drops_transients() {
+            return None;
+        }
+        Some(match &self.solution {
+            Solution::Angle(_) | Solution::Torque(_) => SteadyConvention::NeutralStart,
+            Solution::General(e) => e.convention,
+        })
     }
 
     /// The forward speed v_x.

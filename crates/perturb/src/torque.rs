@@ -12,10 +12,14 @@ use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::join;
 use twistcar_algebra::{
-    rational, AlgebraError, EpsSeries, FactoredFraction, PoissonKey, PoissonSeries, Polynomial, Rational,
+    rational, AlgebraError, EpsSeries, FactoredFraction, PoissonKey, PoissonSeries, Polynomial, Rate, Rational,
     RationalFunction, Ring, Trig,
 };
 use twistcar_model::{ParameterDomain, ReducedEquations, ShapeFunction};
+
+/// The (u, x) block's two modes: e^{μ1 t} and e^{μ2 t}.
+const MU1: Rate = Rate::from_pair([1, 0]);
+const MU2: Rate = Rate::from_pair([0, 1]);
 
 /// Why the torque expansion cannot be computed.
 #[derive(Clone, Debug, PartialEq)]
@@ -24,6 +28,10 @@ pub enum ExpansionError {
     Algebra(AlgebraError),
     /// The model or the requested mode is outside what the method covers; says why.
     Unsupported(String),
+    /// The (u, φ) block's eigenvalues are not rational functions of the parameters: the full
+    /// series' transients have no closed form here (the steady series is served by the general
+    /// reduction, which needs no eigenvalue).
+    IrrationalRates,
 }
 
 impl From<AlgebraError> for ExpansionError {
@@ -37,6 +45,12 @@ impl std::fmt::Display for ExpansionError {
         match self {
             Self::Algebra(e) => e.fmt(f),
             Self::Unsupported(m) => f.write_str(m),
+            Self::IrrationalRates => f.write_str(
+                "the eigenvalues of the linearization's (u, phi) block are not rational functions of the parameters \
+                 (its discriminant is not a square), so its transients exp(mu t) have no exact closed form: --mode full \
+                 is expanded where they are rational (the paper's twistcar and models like it; link inertia makes them \
+                 irrational); --mode steady, the transient-free series, needs no eigenvalue",
+            ),
         }
     }
 }
@@ -221,17 +235,7 @@ pub fn linearize(reduced: &ReducedEquations, configuration: Configuration) -> Re
     let (a, b, c, d) = (&matrix[1][1], &matrix[1][2], &matrix[2][1], &matrix[2][2]);
     let trace = a.add(d);
     let disc = a.sub(d).mul(&a.sub(d)).add(&b.mul(c).scale(&rational(4, 1)));
-    let root = disc
-        .sqrt()
-        .ok_or_else(|| {
-            ExpansionError::Unsupported(
-                "the eigenvalues of the linearization's (u, phi) block are not rational functions of the parameters \
-                 (its discriminant is not a square), so its transients exp(mu t) have no exact closed form: torque input \
-                 is expanded where they are rational (the paper's twistcar and models like it; link inertia makes them \
-                 irrational)"
-                    .into(),
-            )
-        })?;
+    let root = disc.sqrt().ok_or(ExpansionError::IrrationalRates)?;
     if root.is_zero() {
         return Err(ExpansionError::Unsupported("the (u, phi) block has a double eigenvalue".into()));
     }
@@ -436,11 +440,11 @@ impl<C: ExpansionCoeff> Modes<C> {
         mode: TorqueMode,
     ) -> (PoissonSeries<C>, PoissonSeries<C>) {
         let lambda = &self.lambda;
-        let homogeneous = |y: PoissonSeries<C>, rate: [i16; 2]| {
+        let homogeneous = |y: PoissonSeries<C>, rate: Rate| {
             if mode == TorqueMode::Full {
                 let y0 = y.at_zero();
                 // e^{0 t} = 1: a zero eigenvalue (v0 = 0) gives a plain constant, in canonical form.
-                let rate = if twistcar_algebra::rate_value(rate, lambda).is_zero() { [0, 0] } else { rate };
+                let rate = if twistcar_algebra::rate_value(rate, lambda).is_zero() { Rate::ZERO } else { rate };
                 y.sub(&PoissonSeries::term(PoissonKey::with_rate(0, 0, Trig::Cos, rate), y0))
             } else {
                 y
@@ -455,11 +459,11 @@ impl<C: ExpansionCoeff> Modes<C> {
                 let (y1, y2) = join(
                     || {
                         let r1 = ru.mul_coefficient(&self.a_xu).sub(&rx.mul_coefficient(&s1)).mul_coefficient(det_inv);
-                        homogeneous(r1.solve_linear(&lambda[0], lambda), [1, 0])
+                        homogeneous(r1.solve_linear(&lambda[0], lambda), MU1)
                     },
                     || {
                         let r2 = rx.mul_coefficient(&s0).sub(&ru.mul_coefficient(&self.a_xu)).mul_coefficient(det_inv);
-                        homogeneous(r2.solve_linear(&lambda[1], lambda), [0, 1])
+                        homogeneous(r2.solve_linear(&lambda[1], lambda), MU2)
                     },
                 );
                 join(
@@ -473,8 +477,8 @@ impl<C: ExpansionCoeff> Modes<C> {
                 let a_xu_inv = self.a_xu.inv().expect("a_xu is nonzero");
                 let r1 = rx.mul_coefficient(&a_xu_inv);
                 let r2 = ru.sub(&r1.mul_coefficient(&s0));
-                let y2 = homogeneous(r2.solve_linear(&lambda[0], lambda), [1, 0]);
-                let y1 = homogeneous(r1.add(&y2).solve_linear(&lambda[0], lambda), [1, 0]);
+                let y2 = homogeneous(r2.solve_linear(&lambda[0], lambda), MU1);
+                let y1 = homogeneous(r1.add(&y2).solve_linear(&lambda[0], lambda), MU1);
                 (y1.mul_coefficient(&s0).add(&y2), y1.mul_coefficient(&self.a_xu))
             }
         }

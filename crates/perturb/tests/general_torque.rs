@@ -35,14 +35,14 @@ fn the_twistcar_through_the_general_path_is_the_papers_torque_solution() {
         let t = expand_torque_at(&paper, c, TorqueMode::Full, 3, &p, &mut |_, _| {}).unwrap();
         let e = general(TWISTCAR, c, 3, &g);
         let mu_paper = t.linearization.eigenvalues.each_ref().map(|l| l.to_f64());
-        let mu_general = e.rates.each_ref().map(|l| l.to_f64());
+        let mu_general: Vec<f64> = e.rates.iter().map(|l| l.to_f64()).collect();
         for (name, a, b) in
             [("vx", &t.vx, &e.vx), ("vy", &t.vy, &e.vy), ("theta", &t.theta, &e.theta), ("phi", &t.phi, &e.phi)]
         {
             for k in 0..=3 {
                 for time in [0.0, 0.7, 2.5, 6.0] {
-                    let va = a.coeff(k).eval_f64_with_rates(time, mu_paper);
-                    let vb = b.coeff(k).eval_f64_with_rates(time, mu_general);
+                    let va = a.coeff(k).eval_f64_with_rates(time, &mu_paper);
+                    let vb = b.coeff(k).eval_f64_with_rates(time, &mu_general);
                     assert!((va - vb).abs() <= 1e-12 * (1.0 + va.abs()), "{name} eps^{k} {c:?} t={time}: {va} vs {vb}");
                 }
             }

@@ -3,7 +3,7 @@
 //! denominators that vanish where it is asked for — factors that really make it fail there.
 
 use std::collections::HashMap;
-use twistcar_algebra::{rational, AlgebraError, Rational};
+use twistcar_algebra::{rational, AlgebraError, Rational, Ring};
 use twistcar_model::ModelFile;
 use twistcar_perturb::{
     at_point, conditions, expand, ExpansionAngle, ExpansionKind, Gait, Input, OperatingAngle, Problem, Route, Solution,
@@ -92,4 +92,88 @@ fn the_listed_conditions_are_where_the_symbolic_series_divide_by_zero() {
         .collect();
     assert!(conditions(&coefficients, &p.model.domains, &["v0"]).is_empty());
     assert!(matches!(angle.solution, Solution::Angle(_)));
+}
+
+const INERTIA: &str = include_str!("../../../models/twistcar-inertia.toml");
+const SLEIGH_DRAG: &str = include_str!("../../../models/sleigh-drag.toml");
+
+fn steady_torque(text: &str, order: usize, at: Option<HashMap<String, Rational>>) -> twistcar_perturb::Expansion {
+    let mut p = Problem::new(model(text), Input::Torque, order);
+    p.point = at;
+    expand(&p, &mut |_, _| {}).unwrap()
+}
+
+/// Issue 33: the steady torque series need no eigenvalue. The inertia twistcar's (u, phi) rates
+/// are irrational, so the general reduction serves it (the paper's route has no closed form),
+/// and it keeps the paper's speed v0 and steady convention: with its inertias at 0 it is the
+/// paper's twistcar term for term, through two different reductions and solvers.
+#[test]
+fn the_inertia_twistcar_steady_torque_series_tend_to_the_papers_as_the_inertias_vanish() {
+    let p = Problem::new(model(INERTIA), Input::Torque, 3);
+    assert_eq!(p.route(), Route::Paper, "a model of the paper's form");
+    assert_eq!(p.plan().unwrap().route(), Route::General, "its (u, phi) rates are irrational");
+    let limit = point(&[
+        ("alpha", rational(1, 5)),
+        ("beta", rational(1, 2)),
+        ("ib", rational(0, 1)),
+        ("mu", rational(0, 1)),
+        ("jf", rational(0, 1)),
+        ("v0", rational(1, 1)),
+    ]);
+    let inertia = steady_torque(INERTIA, 3, Some(limit));
+    assert_eq!(inertia.steady_convention(), Some(twistcar_perturb::SteadyConvention::NeutralStart));
+    let paper_point = point(&[("alpha", rational(1, 5)), ("beta", rational(1, 2)), ("v0", rational(1, 1))]);
+    let paper = steady_torque(TWISTCAR, 3, Some(paper_point));
+    assert!(matches!(paper.solution, Solution::Torque(_)));
+    let series = |e: &twistcar_perturb::Expansion| -> HashMap<String, String> {
+        e.quantities().into_iter().map(|(n, s)| (n, format!("{s:?}"))).collect()
+    };
+    let (a, b) = (series(&inertia), series(&paper));
+    for name in ["vx", "vy", "theta", "phi", "tau"] {
+        assert_eq!(a[name], b[name], "{name}");
+    }
+    // Symbolically (order 2, five parameters and v0) too, in the paper's speed v0.
+    let symbolic = steady_torque(INERTIA, 2, None);
+    let vars: std::collections::BTreeSet<String> = symbolic
+        .quantities()
+        .iter()
+        .flat_map(|(_, s)| {
+            s.coefficients().iter().flat_map(|p| p.terms().flat_map(|(_, c)| c.variables())).collect::<Vec<_>>()
+        })
+        .collect();
+    assert!(vars.contains("v0") && !vars.contains("vx0") && vars.contains("jf"), "{vars:?}");
+}
+
+/// A model of the general form whose rates are irrational symbolically (the sleigh with drag)
+/// gets the transient-free solution at every point, even where its rates happen to be rational
+/// (its defaults): one convention per model. There the full series exists too, and through ε²
+/// the steady series differ from its settled part only in the constants of the neutral
+/// directions (ψ, which no spring restores, and θ: the offsets the transients leave there).
+#[test]
+fn one_steady_convention_per_model_whatever_the_point() {
+    let mut at: HashMap<String, Rational> = model(SLEIGH_DRAG).defaults.into_iter().collect();
+    at.insert("vx0".into(), rational(0, 1));
+    let steady = steady_torque(SLEIGH_DRAG, 3, Some(at.clone()));
+    assert_eq!(steady.steady_convention(), Some(twistcar_perturb::SteadyConvention::NeutralStart));
+    let mut p = Problem::new(model(SLEIGH_DRAG), Input::Torque, 3);
+    p.point = Some(at);
+    p.mode = TorqueMode::Full;
+    let full = expand(&p, &mut |_, _| {}).unwrap();
+    let settled = |s: &twistcar_perturb::Series, k: usize| s.coeff(k).without_exponentials();
+    let mut offsets = 0;
+    for ((name, a), (_, b)) in steady.quantities().into_iter().zip(full.quantities()) {
+        // Through eps^2 (from eps^3 on a neutral offset also shifts the oscillation it drives).
+        for k in 0..=2 {
+            let difference = a.coeff(k).sub(&settled(b, k));
+            assert!(
+                difference.terms().all(|(key, _)| key.t_power == 0 && key.harmonic == 0),
+                "{name}[{k}] differs by more than a constant: {difference}"
+            );
+            offsets += usize::from(!difference.is_zero());
+        }
+    }
+    assert!(offsets > 0, "the two conventions differ in some neutral constant");
+    // The sleigh itself (rational rates): the settled part of the full series, as before.
+    let sleigh = steady_torque(SLEIGH, 2, None);
+    assert_eq!(sleigh.steady_convention(), Some(twistcar_perturb::SteadyConvention::Settled));
 }

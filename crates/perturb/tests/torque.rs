@@ -40,7 +40,7 @@ fn eval(s: &Exact, eps: f64, t: f64, mu: [f64; 2], through: usize) -> f64 {
         .iter()
         .enumerate()
         .take(through + 1)
-        .map(|(k, c)| c.eval_f64_with_rates(t, mu) * eps.powi(k as i32))
+        .map(|(k, c)| c.eval_f64_with_rates(t, &mu) * eps.powi(k as i32))
         .sum()
 }
 

@@ -56,7 +56,7 @@ pub fn verify_angle(
     let floor = 1e-12;
     let series_at = |p: &ParameterPoint| -> Result<PointSeries, VerifyError> {
         let exact = p.exact();
-        Ok(PointSeries { vx: at_point(&e.vx, &exact)?, theta: at_point(&e.theta, &exact)?, rates: [0.0, 0.0] })
+        Ok(PointSeries { vx: at_point(&e.vx, &exact)?, theta: at_point(&e.theta, &exact)?, rates: Vec::new() })
     };
     let track_at = |p: &ParameterPoint, eps: f64, times: &[f64]| track_of(simulate_angle(config, p, eps, t_end), times);
     let (rows, fits) =
@@ -133,9 +133,9 @@ pub fn fig5_data(progress: &mut dyn FnMut(usize, usize)) -> Result<Fig5Data, Ver
     Ok(Fig5Data {
         eps,
         theta_simulated: samples.iter().map(|s| s.theta).collect(),
-        theta_series: t.iter().map(|&x| eval(&theta, 3, eps, x, [0.0, 0.0])).collect(),
+        theta_series: t.iter().map(|&x| eval(&theta, 3, eps, x, &[])).collect(),
         vx_simulated: samples.iter().map(|s| s.vx).collect(),
-        vx_series: t.iter().map(|&x| eval(&vx, 2, eps, x, [0.0, 0.0])).collect(),
+        vx_series: t.iter().map(|&x| eval(&vx, 2, eps, x, &[])).collect(),
         t,
         mean_acceleration_simulated: measured,
         mean_acceleration_eps2: sweep.iter().map(|x| a2 * x * x).collect(),

@@ -6,7 +6,7 @@ use crate::{ErrorRow, SlopeFit, VerifyError};
 use twistcar_algebra::{EpsSeries, PoissonSeries, Rational, Ring};
 use twistcar_numeric::Simulation;
 
-pub(crate) fn eval(s: &EpsSeries<PoissonSeries<Rational>>, order: usize, eps: f64, t: f64, rates: [f64; 2]) -> f64 {
+pub(crate) fn eval(s: &EpsSeries<PoissonSeries<Rational>>, order: usize, eps: f64, t: f64, rates: &[f64]) -> f64 {
     s.coefficients()
         .iter()
         .take(order + 1)
@@ -24,7 +24,7 @@ pub(crate) const SLOPE_TOLERANCE: f64 = 0.5;
 pub(crate) struct PointSeries {
     pub(crate) vx: Exact,
     pub(crate) theta: Exact,
-    pub(crate) rates: [f64; 2],
+    pub(crate) rates: Vec<f64>,
 }
 
 /// (v_x, θ) of a simulation at requested times.
@@ -81,8 +81,8 @@ pub(crate) fn compare<P>(
             for (sim, &eps) in sims.iter().zip(eps_list) {
                 let (mut ex, mut et) = (0.0f64, 0.0f64);
                 for (&t, &(vx, theta)) in times.iter().zip(sim) {
-                    ex = ex.max((vx - eval(&ps.vx, n, eps, t, ps.rates)).abs());
-                    et = et.max((theta - eval(&ps.theta, n, eps, t, ps.rates)).abs());
+                    ex = ex.max((vx - eval(&ps.vx, n, eps, t, &ps.rates)).abs());
+                    et = et.max((theta - eval(&ps.theta, n, eps, t, &ps.rates)).abs());
                 }
                 rows.push(ErrorRow { point: label(p), order: n, eps, error_vx: ex, error_theta: et });
                 errs.0.push(ex);

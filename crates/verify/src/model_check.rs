@@ -69,7 +69,7 @@ struct PointExpansion {
     /// Each other shape's s and ṡ (zero where held), under torque input.
     other_shapes: Vec<(Series, Series)>,
     free: Vec<(usize, Series)>,
-    rates: [f64; 2],
+    rates: Vec<f64>,
 }
 
 impl PointExpansion {
@@ -79,25 +79,26 @@ impl PointExpansion {
         vx: Series,
         theta: Series,
         shape: Series,
-        mu: &[twistcar_algebra::RationalFunction; 2],
-        rates: [f64; 2],
+        mu: &[twistcar_algebra::RationalFunction],
+        rates: Vec<f64>,
     ) -> Self {
         let shape_rate = rate_of(&shape, mu);
         Self { vx, theta, shape, shape_rate, other_shapes: vec![], free: vec![], rates }
     }
 }
 
-fn rate_of(s: &Series, mu: &[twistcar_algebra::RationalFunction; 2]) -> Series {
+fn rate_of(s: &Series, mu: &[twistcar_algebra::RationalFunction]) -> Series {
     s.map(|ts| ts.derivative_with_rates(mu))
 }
 
-fn rates_at(rates: &[twistcar_algebra::RationalFunction; 2], p: &ModelPoint) -> Result<[f64; 2], VerifyError> {
-    let mut out = [0.0; 2];
-    for (slot, mu) in out.iter_mut().zip(rates) {
-        let q = mu.eval_rational(&p.exact()).map_err(|e| VerifyError::from(e).at(&p.label()))?;
-        *slot = twistcar_algebra::rational_to_f64(&q);
-    }
-    Ok(out)
+fn rates_at(rates: &[twistcar_algebra::RationalFunction], p: &ModelPoint) -> Result<Vec<f64>, VerifyError> {
+    rates
+        .iter()
+        .map(|mu| {
+            let q = mu.eval_rational(&p.exact()).map_err(|e| VerifyError::from(e).at(&p.label()))?;
+            Ok(twistcar_algebra::rational_to_f64(&q))
+        })
+        .collect()
 }
 
 /// The model's series (the first shape driven by `input`, evaluated exactly at each point)
@@ -157,8 +158,8 @@ pub fn verify_model(
         expansions.push(match e.solution {
             Solution::Angle(e) => {
                 let e = *e;
-                let none = [twistcar_algebra::RationalFunction::zero(), twistcar_algebra::RationalFunction::zero()];
-                PointExpansion::of_paper(e.vx, e.theta, e.phi, &none, [0.0; 2])
+                let none: [twistcar_algebra::RationalFunction; 0] = [];
+                PointExpansion::of_paper(e.vx, e.theta, e.phi, &none, Vec::new())
             }
             Solution::Torque(e) => {
                 let e = *e;
@@ -195,7 +196,7 @@ pub fn verify_model(
     )];
     // A positive rate (an unstable base motion) makes order k grow like e^(k mu t): the series is
     // asymptotic only while eps e^(mu t) stays small (as for the twistcar about phi0 = pi).
-    let fastest = expansions.iter().flat_map(|e| e.rates).fold(0.0_f64, f64::max);
+    let fastest = expansions.iter().flat_map(|e| e.rates.iter().copied()).fold(0.0_f64, f64::max);
     let t_end = if fastest > 0.0 && 2.4 / fastest < t_end {
         notes.push(format!(
             "window cut to T = {:.4} = 2.4/mu: a transient grows like exp({fastest:.4} t) (the base motion is unstable)",
@@ -227,7 +228,7 @@ pub fn verify_model(
                 .map(|k| {
                     let c = exact.coeff(k);
                     let m = (0..=200)
-                        .map(|j| c.eval_f64_with_rates(t_end * j as f64 / 200.0, e.rates).abs())
+                        .map(|j| c.eval_f64_with_rates(t_end * j as f64 / 200.0, &e.rates).abs())
                         .fold(0.0, f64::max);
                     (k, m)
                 })
@@ -255,7 +256,7 @@ pub fn verify_model(
     let floor = 1e-12;
     let series_at = |p: &ModelPoint| -> Result<PointSeries, VerifyError> {
         let e = expansion_of(index(p));
-        Ok(PointSeries { vx: exact_at(&e.vx, p)?, theta: exact_at(&e.theta, p)?, rates: e.rates })
+        Ok(PointSeries { vx: exact_at(&e.vx, p)?, theta: exact_at(&e.theta, p)?, rates: e.rates.clone() })
     };
     let track_at = |p: &ModelPoint, eps: f64, times: &[f64]| -> Result<Track, VerifyError> {
         let vehicle = FileVehicle::new(model, &p.exact())?;
@@ -265,7 +266,7 @@ pub fn verify_model(
         let whole = matches!(input, ModelInput::Torque(TorqueMode::Steady, _));
         let start = |s: &Series| -> Result<f64, VerifyError> {
             let order = if whole { n } else { 0 };
-            Ok(eval(&exact_at(&s.truncate(order), p)?, order, eps, 0.0, e.rates))
+            Ok(eval(&exact_at(&s.truncate(order), p)?, order, eps, 0.0, &e.rates))
         };
         // Each shape's angle: its gait about its operating angle (s0 for the first, 0 for the
         // others), or held there.

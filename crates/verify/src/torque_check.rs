@@ -45,7 +45,7 @@ pub fn steady_after_transient(order: usize) -> Result<LongTimeCheck, VerifyError
         for i in 0..=400 {
             let t = t0 + (t1 - t0) * i as f64 / 400.0;
             let got = sim.sample(t).ok_or_else(|| VerifyError::Request("sample outside the run".into()))?.phi;
-            err = err.max((got - eval(&s, order, eps, t, [0.0; 2])).abs());
+            err = err.max((got - eval(&s, order, eps, t, &[])).abs());
         }
         points.push((eps.ln(), err.ln()));
     }
@@ -234,10 +234,12 @@ pub fn verify_torque(
     let series_at = |p: &ParameterPoint| -> Result<PointSeries, VerifyError> {
         let e = expansion(p)?;
         let exact = p.exact();
-        let mut rates = [0.0; 2];
-        for (r, l) in rates.iter_mut().zip(&e.linearization.eigenvalues) {
-            *r = twistcar_algebra::rational_to_f64(&l.eval_rational(&exact)?);
-        }
+        let rates = e
+            .linearization
+            .eigenvalues
+            .iter()
+            .map(|l| Ok(twistcar_algebra::rational_to_f64(&l.eval_rational(&exact)?)))
+            .collect::<Result<_, VerifyError>>()?;
         Ok(PointSeries { vx: at_point(&e.vx, &exact)?, theta: at_point(&e.theta, &exact)?, rates })
     };
     let simulate_at = |p: &ParameterPoint, eps: f64| -> Result<Simulation, VerifyError> {
@@ -249,7 +251,7 @@ pub fn verify_torque(
                 let phi = at_point(&e.phi, &exact)?;
                 let vx = at_point(&e.vx, &exact)?;
                 let phidot = phi.map(|c| c.derivative());
-                let at0 = |s: &Exact| eval(s, max_order + 2, eps, 0.0, [0.0; 2]);
+                let at0 = |s: &Exact| eval(s, max_order + 2, eps, 0.0, &[]);
                 let start = TorqueStart { phi: at0(&phi), phidot: at0(&phidot), vx: at0(&vx) };
                 simulate_torque_from(config, p, eps, t_end, start)
             }

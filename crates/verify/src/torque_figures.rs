@@ -117,7 +117,7 @@ pub fn fig6_data() -> Result<Fig6Data, VerifyError> {
     let t: Vec<f64> = (0..=1200).map(|i| i as f64 * 0.05).collect();
     let samples: Vec<Sample> = t.iter().map(|&x| sim.sample(x).expect("inside")).collect();
     let series = |s: &twistcar_algebra::EpsSeries<twistcar_algebra::PoissonSeries<twistcar_algebra::Rational>>, n| {
-        t.iter().map(|&x| crate::eval(s, n, eps, x, [0.0, 0.0])).collect::<Vec<f64>>()
+        t.iter().map(|&x| crate::eval(s, n, eps, x, &[])).collect::<Vec<f64>>()
     };
     Ok(Fig6Data {
         eps,

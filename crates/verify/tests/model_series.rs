@@ -113,3 +113,70 @@ fn the_dissipative_twistcar_settles_to_its_steady_mean_speed() {
     assert!(errors[1] < 0.05 * mean2 * 0.01, "eps = 0.1: error {:e} vs mean {:e}", errors[1], mean2 * 0.01);
     assert!((slope - 4.0).abs() < 0.3, "error of the eps^2 law scales like eps^{slope:.2}, expected eps^4");
 }
+
+/// Three transient rates (the sleigh with drag, a torque on its arm from rest): vx decays at
+/// -cx/(1 + mp) on its own and (thetadot, psidot) at the roots of a quadratic, all rational at the
+/// model's defaults. The full series, with every product of the three exponentials, converges to
+/// the simulation at the rate its order predicts.
+#[test]
+fn three_transient_rates_under_torque_converge_at_their_predicted_rates() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/sleigh-drag.toml");
+    let model = ModelFile::parse("sleigh-drag", &std::fs::read_to_string(path).unwrap()).unwrap();
+    let mut values: std::collections::HashMap<String, twistcar_algebra::Rational> =
+        model.defaults.clone().into_iter().collect();
+    values.insert("vx0".into(), rational(0, 1));
+    let mut problem = Problem::new(model, Input::Torque, 1);
+    problem.mode = TorqueMode::Full;
+    problem.point = Some(values.clone());
+    // The rates, from the linearization -M^-1 D at rest written out by hand (the file's comment).
+    let q = |n: &str| values[n].clone();
+    let (ib, mp, b, r, cx, cw, c) = (q("ib"), q("mp"), q("b"), q("r"), q("cx"), q("cw"), q("c"));
+    let one = rational(1, 1);
+    let a = one.clone() + ib + mp.clone() * (b.clone() + r.clone()) * (b.clone() + r.clone());
+    let bb = mp.clone() * (r.clone() * r.clone() + b * r.clone());
+    let cc = mp.clone() * r.clone() * r;
+    let (qa, qb, qc) = (a.clone() * cc.clone() - bb.clone() * bb, cw.clone() * cc + c.clone() * a, cw * c);
+    let disc = qb.clone() * qb.clone() - rational(4, 1) * qa.clone() * qc;
+    assert_eq!(disc, rational(6889, 147456), "the defaults make it the square of 83/384");
+    let root = rational(83, 384);
+    let two = rational(2, 1);
+    let mut expected =
+        vec![-cx / (one + mp), -(qb.clone() + root.clone()) / (two.clone() * qa.clone()), -(qb - root) / (two * qa)];
+    expected.sort();
+    let e = twistcar_perturb::expand(&problem, &mut |_, _| {}).unwrap();
+    let mut rates: Vec<_> = e.basis_rates().unwrap().iter().map(|m| m.as_constant().unwrap()).collect();
+    rates.sort();
+    assert_eq!(rates, expected, "three distinct rates: -2/5, -2, -192/13");
+    let point = ModelPoint { values: values.into_iter().collect() };
+    let report = verify_model(&problem, &[point], &[1, 2, 3], &[0.01, 0.02, 0.04, 0.08], 4.0, &mut |_, _| {}).unwrap();
+    for f in &report.fits {
+        assert!(f.agrees && f.points_fitted >= 3, "{f:?}");
+    }
+    assert_eq!(report.fits.len(), 6);
+}
+
+/// Issue 33: a motor-driven twistcar with link inertia. Its transients have no closed form at
+/// these points (complex rates at the first, real irrational ones at the second), and its steady
+/// (transient-free) torque series, found without eigenvalues, converge to the simulation started
+/// on them at the rate their order predicts.
+#[test]
+fn the_inertia_twistcar_steady_torque_series_converge_without_eigenvalues() {
+    let model = inertia_model();
+    let mut problem = Problem::new(model, Input::Torque, 1);
+    problem.mode = TorqueMode::Steady;
+    let complex = point([(1, 3), (1, 2), (1, 10), (1, 10), (1, 10), (1, 1)]);
+    let irrational = point([(1, 4), (2, 3), (1, 2), (1, 2), (1, 3), (2, 1)]);
+    // Neither point has a full series: the refusal says why.
+    for (p, says) in [(&complex, "complex"), (&irrational, "not rational")] {
+        let mut full = problem.clone();
+        full.mode = TorqueMode::Full;
+        full.point = Some(p.values.iter().cloned().collect());
+        let e = twistcar_perturb::expand(&full, &mut |_, _| {}).unwrap_err().to_string();
+        assert!(e.contains(says), "{e}");
+    }
+    let report = verify_model(&problem, &[complex, irrational], &[1, 2, 3, 4], &[], 4.0, &mut |_, _| {}).unwrap();
+    for f in &report.fits {
+        assert!(f.agrees && f.points_fitted >= 3, "{f:?}");
+    }
+    assert_eq!(report.fits.len(), 2 * 4 * 2);
+}
