@@ -745,3 +745,48 @@ fn the_best_torques_on_two_shapes_beat_the_sines_by_the_predicted_gain() {
     assert!((measured_best / best - 1.0).abs() < 0.02, "best: measured {measured_best}, predicted {best}");
     assert!(((measured_best / measured_sine) / gain - 1.0).abs() < 0.02, "gain {}", measured_best / measured_sine);
 }
+
+#[test]
+fn the_text_names_the_mean_it_maximizes() {
+    // The label of the gait named and the measure are two words (the fifteenth session printed the
+    // label in the measure's place: "mean forward best gait:  / eps^2").
+    let text = common::ok(&["gait", "--harmonics", "2"]);
+    assert!(text.contains("\nmean forward acceleration / eps^2: best "), "{text}");
+    let text = common::ok(&["gait", "--model", "twistcar-dissipative", "--at", "vx0=0"]);
+    assert!(text.contains("\nmean forward speed / eps^2: best "), "{text}");
+}
+
+/// Issue 33: the torque waveform of a link with inertia where its transients have no closed form
+/// (complex rates at this point): the steady series need no eigenvalue, so the form is found.
+#[test]
+fn a_torque_waveform_is_optimized_where_the_transients_have_no_closed_form() {
+    let at = "alpha=1/3,beta=1/2,ib=1/10,mu=1/10,jf=1/10,vx0=2/3";
+    let doc = json(&["gait", "--model", "twistcar-inertia", "--input", "torque", "--at", at, "--format", "json"]);
+    // The form at the sine is the secular term of v_x at eps^2 of the sine's own expansion.
+    let series = json(&[
+        "expand",
+        "--model",
+        "twistcar-inertia",
+        "--input",
+        "torque",
+        "--order",
+        "2",
+        "--at",
+        at,
+        "--format",
+        "json",
+    ]);
+    let secular: Vec<f64> = series["series"]["vx"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|term| term["eps"] == 2 && term["t"] == 1 && term["harmonic"] == 0)
+        .map(|term| {
+            let (p, q) = term["coeff"].as_str().unwrap().split_once('/').unwrap();
+            p.parse::<f64>().unwrap() / q.parse::<f64>().unwrap()
+        })
+        .collect();
+    assert_eq!(secular.len(), 1);
+    let sine = doc["sine_mean_acceleration_eps2"].as_f64().unwrap();
+    assert!((sine - secular[0]).abs() < 1e-12 && sine > 0.0, "{sine} vs {secular:?}");
+}

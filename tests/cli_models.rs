@@ -160,6 +160,7 @@ fn model_runs_refuse_what_does_not_apply() {
             vec!["expand", "--model", "twistcar-dissipative", "--input", "torque", "--order", "2"],
             "not a relative equilibrium",
         ),
+        (vec!["average", "--model", "twistcar-inertia"], "its (u, phi) rates are irrational there: not derived yet"),
         (
             vec![
                 "codegen",

@@ -65,6 +65,15 @@ pub fn average(args: &AverageArgs, out: &mut dyn Write) -> Result<(), CliError> 
         return out.write_all(text.as_bytes()).map_err(|e| CliError::failed(e.to_string()));
     }
     problem.mode = ModeArg::Steady.torque_mode();
+    let plan = problem.plan().map_err(crate::problem_arg::problem_error)?;
+    if plan.route() == twistcar_perturb::Route::General {
+        return Err(CliError::usage(format!(
+            "--model {}: the paper's averaged dynamics (30)-(31) need its torque series in closed form in the \
+             parameters, and its (u, phi) rates are irrational there: not derived yet; \
+             expand --model {} --input torque --at ... gives its steady series at a point",
+            problem.model.name, problem.model.name
+        )));
+    }
     let e = match crate::problem_arg::expand_problem(&problem)?.solution {
         twistcar_perturb::Solution::Torque(e) => *e,
         _ => return Err(CliError::failed("the paper's route did not give the paper's torque series")),

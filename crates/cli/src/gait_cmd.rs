@@ -331,14 +331,14 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                 at_json.iter().map(|(k, v)| format!("{k}={}", v.as_str().unwrap_or(""))).collect::<Vec<_>>().join(",")
             );
             // Where a whole family ties, the one named is one of many (the note below says which family).
-            let what = match (torque, best.multiplicity > 1) {
+            let label = match (torque, best.multiplicity > 1) {
                 (false, false) => "best gait: ",
                 (true, false) => "best torque:",
                 (false, true) => "one best gait of a tied family:",
                 (true, true) => "one best torque of a tied family:",
             };
             for (shape, text) in &texts {
-                t.push_str(&format!("{what} {shape} = {text}\n"));
+                t.push_str(&format!("{label} {shape} = {text}\n"));
             }
             t.push_str(&format!(
                 "mean forward {what} / eps^2{}: best {:.6e}, sine {:.6e}",

@@ -13,8 +13,7 @@ use crate::gait::{waveform_text, Gait};
 use crate::general_angle::{
     expand_general_gait, expand_general_gait_at, expand_general_gaits, GeneralExpansion, GeneralExpansionError,
 };
-use crate::general_drive::{expand_general, Drive};
-use crate::general_torque::expand_general_torque_gait;
+use crate::general_drive::{expand_general_steady, Drive};
 use crate::initial::InitialValues;
 use crate::OperatingAngle;
 use std::collections::HashMap;
@@ -300,7 +299,9 @@ pub fn torque_quadratic_form(
     let means_of = |combination: &[usize]| {
         let waveform = combination.iter().fold(PoissonSeries::zero(), |acc, &i| acc.add(&basis_waveform(basis[i])));
         let torque = Gait { shape: reduction.shape.clone(), waveform, triangles: Vec::new(), squares: Vec::new() };
-        let e = expand_general_torque_gait(reduction, s0, &torque, 2, point, &mut |_, _| {})?;
+        // The steady series (no eigenvalue needed where the transients have no closed form).
+        let none = InitialValues::none();
+        let e = expand_general_steady(reduction, s0, Drive::Torque(Some(&torque)), 2, point, &none, &mut |_, _| {})?;
         let response = e.steady().phi.coeff(1);
         if response.terms().any(|(k, _)| k.t_power > 0) {
             return Err(GeneralExpansionError::BaseMotion(format!(
@@ -341,7 +342,8 @@ pub fn torque_quadratic_form_shapes(
                 torques.push(Gait { shape: shape.clone(), waveform: zero, triangles: Vec::new(), squares: Vec::new() });
             }
         }
-        let e = expand_general(moving, s0, Drive::Torques(&torques), 2, point, &InitialValues::none(), &mut |_, _| {})?;
+        let none = InitialValues::none();
+        let e = expand_general_steady(moving, s0, Drive::Torques(&torques), 2, point, &none, &mut |_, _| {})?;
         let steady = e.steady();
         let responses = std::iter::once((&steady.shape, &steady.phi))
             .chain(steady.other_shapes.iter().map(|(shape, x)| (shape, x)));

@@ -13,7 +13,7 @@
 use crate::gait::Gait;
 use crate::gait_form::MeanMeasure;
 use crate::general_angle::{expand_general_gait_at, expand_general_gaits, GeneralExpansion, GeneralExpansionError};
-use crate::general_drive::{expand_general, Drive};
+use crate::general_drive::{expand_general_steady, Drive};
 use crate::initial::InitialValues;
 use crate::OperatingAngle;
 use std::collections::HashMap;
@@ -111,7 +111,7 @@ pub fn torque_quartic_form(
     let shapes = [reduction.shape.clone()];
     interpolate(&shapes, harmonics, Some(measure), progress, &|gaits: Vec<Gait>| {
         let torque = gaits.into_iter().next().expect("one shape, one torque");
-        expand_general(
+        expand_general_steady(
             reduction,
             s0,
             Drive::Torque(Some(&torque)),
