@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 mod common;
-use common::{ok, twistcar};
+use common::{json, ok, twistcar};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("twistcar-codegen-models-{name}-{}", std::process::id()));
@@ -384,5 +384,93 @@ fn a_module_of_torques_on_two_shapes_converges_to_the_simulation_of_those_torque
     for (name, e) in ["vx", "theta"].iter().zip(errors) {
         eprintln!("snakeboard torques module {name}: errors {e:?}, slope {:.2}", slope(e));
         assert!(e[1] < 1e-4 && slope(e) > 3.5, "{name}: errors {e:?}, slope {} (order 3 predicts >= 4)", slope(e));
+    }
+}
+
+/// Issue 33: the steady torque module of a link with inertia where its transients have no closed
+/// form (complex rates at these parameters), as Python and as C, gives the series `expand` prints
+/// at the point to 1e-13.
+#[test]
+fn steady_torque_modules_without_a_closed_form_for_the_transients_agree_with_the_series() {
+    let dir = scratch("inertia-torque");
+    let d = dir.to_str().unwrap();
+    let parameters = "alpha=1/3,beta=1/2,ib=1/10,mu=1/10,jf=1/10";
+    for lang in ["python", "c"] {
+        let wrote = ok(&[
+            "codegen",
+            "--model",
+            "twistcar-inertia",
+            "--input",
+            "torque",
+            "--order",
+            "3",
+            "--at",
+            parameters,
+            "--lang",
+            lang,
+            "--out",
+            d,
+        ]);
+        assert!(wrote.contains("twistcar_inertia_torque"), "{wrote}");
+    }
+    let at = format!("{parameters},v0=1");
+    let series = json(&[
+        "expand",
+        "--model",
+        "twistcar-inertia",
+        "--input",
+        "torque",
+        "--order",
+        "3",
+        "--at",
+        &at,
+        "--format",
+        "json",
+    ]);
+    let times = [0.0, 0.7, 2.5, 6.0];
+    let amplitudes = [0.05, 0.2];
+    let script = format!(
+        "import sys; sys.path.insert(0, {d:?})\nimport twistcar_inertia_torque as m\nk = m.coefficients(1.0)\n\
+         for eps in {amplitudes:?}:\n    for t in {times:?}:\n        print(repr(k.vx(eps, t)), repr(k.theta(eps, t)))\n"
+    );
+    let python = run("python3", &["-c", &script], &dir);
+    let p = "twistcar_twistcar_inertia_torque";
+    let main = format!(
+        r#"#include <stdio.h>
+#include "twistcar_inertia_torque.h"
+int main(void) {{
+    {p}_coefficients k;
+    const char *error = 0;
+    if ({p}_compute(1.0, &k, &error)) {{ fprintf(stderr, "%s\n", error); return 1; }}
+    const double eps[2] = {{{}, {}}};
+    const double t[4] = {{{}, {}, {}, {}}};
+    for (int i = 0; i < 2; i++) for (int j = 0; j < 4; j++) printf("%.17g %.17g\n", {p}_vx(&k, eps[i], t[j]), {p}_theta(&k, eps[i], t[j]));
+    return 0;
+}}
+"#,
+        amplitudes[0], amplitudes[1], times[0], times[1], times[2], times[3]
+    );
+    std::fs::write(dir.join("main.c"), main).unwrap();
+    run("cc", &["-std=c99", "-Wall", "-Werror", "-O1", "main.c", "-o", "main", "-lm"], &dir);
+    let c = run(dir.join("main").to_str().unwrap(), &[], &dir);
+    let rows = |text: &str| -> Vec<Vec<f64>> {
+        text.lines().map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect()).collect()
+    };
+    let (python, c) = (rows(&python), rows(&c));
+    assert_eq!((python.len(), c.len()), (8, 8));
+    let mut row = 0;
+    for eps in amplitudes {
+        for t in times {
+            for (q, name) in ["vx", "theta"].iter().enumerate() {
+                let exact = common::series_value_through(&series, name, eps, t, 3);
+                for (lang, got) in [("python", python[row][q]), ("c", c[row][q])] {
+                    assert!(
+                        (got - exact).abs() <= 1e-13 * (1.0 + exact.abs()),
+                        "{lang} {name} eps {eps} t {t}: {got} vs {exact}"
+                    );
+                }
+            }
+            row += 1;
+        }
     }
 }
