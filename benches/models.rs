@@ -92,5 +92,29 @@ fn symbolic(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, simulator, symbolic);
+/// Issue 33: steady torque series at a point without eigenvalues (`SteadyFlow`, the inertia
+/// twistcar where its rates are complex) beside the paper's eigen-decomposed torque path on the
+/// twistcar, order 8, in the same run.
+fn steady_torque(c: &mut Criterion) {
+    use twistcar::perturb::{expand, Input, Problem};
+    let mut g = c.benchmark_group("steady_torque_at_point");
+    g.sample_size(10);
+    let at = |pairs: &[(&str, i64, i64)]| -> std::collections::HashMap<String, twistcar::algebra::Rational> {
+        pairs.iter().map(|(n, p, q)| (n.to_string(), rational(*p, *q))).collect()
+    };
+    let mut paper = Problem::new(ModelFile::parse("twistcar", TWISTCAR).unwrap(), Input::Torque, 8);
+    paper.point = Some(at(&[("alpha", 1, 3), ("beta", 1, 2), ("v0", 1, 1)]));
+    g.bench_function("baseline_paper_twistcar_order8", |b| {
+        b.iter(|| black_box(expand(&paper, &mut |_, _| {}).unwrap()))
+    });
+    let mut inertia = Problem::new(ModelFile::parse("twistcar-inertia", INERTIA).unwrap(), Input::Torque, 8);
+    inertia.point =
+        Some(at(&[("alpha", 1, 3), ("beta", 1, 2), ("ib", 1, 10), ("mu", 1, 10), ("jf", 1, 10), ("v0", 1, 1)]));
+    g.bench_function("inertia_without_eigenvalues_order8", |b| {
+        b.iter(|| black_box(expand(&inertia, &mut |_, _| {}).unwrap()))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, simulator, symbolic, steady_torque);
 criterion_main!(benches);
