@@ -4,6 +4,7 @@
 //! velocity is v_b = (v_x, v_y, θ̇, φ̇). Nothing here is symbolic: the reduced right-hand sides
 //! come from solving (7) with nalgebra and projecting onto the permissible directions w_v, w_u.
 
+use crate::dynamics_error::DynamicsError;
 use crate::vehicle::{solve6, Vehicle};
 use nalgebra::{Matrix2x4, Matrix6, Vector2, Vector4, Vector6};
 
@@ -73,13 +74,18 @@ impl BodyModel {
     }
 
     /// Torque given: v̇_b from (7).
-    pub fn body_rates_torque(&self, phi: f64, vb: &BodyVelocity, tau: f64) -> Result<BodyVelocity, String> {
+    pub fn body_rates_torque(&self, phi: f64, vb: &BodyVelocity, tau: f64) -> Result<BodyVelocity, DynamicsError> {
         let z = solve6(self.system_matrix(phi), self.rhs(phi, vb, tau))?;
         Ok(BodyVelocity::new(z[0], z[1], z[2], z[3]))
     }
 
     /// Angle given: (7) with the fourth column swapped for (E, 0); returns (v̇_b, τ).
-    pub fn body_rates_angle(&self, phi: f64, vb: &BodyVelocity, phi_ddot: f64) -> Result<(BodyVelocity, f64), String> {
+    pub fn body_rates_angle(
+        &self,
+        phi: f64,
+        vb: &BodyVelocity,
+        phi_ddot: f64,
+    ) -> Result<(BodyVelocity, f64), DynamicsError> {
         let mut a = self.system_matrix(phi);
         let mut b = self.rhs(phi, vb, 0.0);
         for r in 0..6 {
@@ -124,7 +130,7 @@ impl BodyModel {
     }
 
     /// Reduced equations (9)–(11) with torque given.
-    pub fn reduced_torque(&self, v: f64, u: f64, phi: f64, tau: f64) -> Result<ReducedRates, String> {
+    pub fn reduced_torque(&self, v: f64, u: f64, phi: f64, tau: f64) -> Result<ReducedRates, DynamicsError> {
         let vb = self.body_velocity(v, u, phi);
         let vb_dot = self.body_rates_torque(phi, &vb, tau)?;
         let (vdot, udot) = self.project(v, u, phi, &vb_dot);
@@ -132,10 +138,16 @@ impl BodyModel {
     }
 
     /// Reduced equations with the angle given: u = φ̇ / h_u(φ) from (11), τ from (10), v̇ from (12).
-    pub fn reduced_angle(&self, v: f64, phi: f64, phidot: f64, phi_ddot: f64) -> Result<(f64, ReducedRates), String> {
+    pub fn reduced_angle(
+        &self,
+        v: f64,
+        phi: f64,
+        phidot: f64,
+        phi_ddot: f64,
+    ) -> Result<(f64, ReducedRates), DynamicsError> {
         let hu = self.permissible(phi)[2][3];
         if hu == 0.0 {
-            return Err("h_u(phi) vanishes: phi cannot be prescribed here".into());
+            return Err(DynamicsError::Singular("h_u(phi) vanishes: phi cannot be prescribed here"));
         }
         let u = phidot / hu;
         let vb = self.body_velocity(v, u, phi);

@@ -51,6 +51,18 @@ pub struct InputSignal {
     pub shape: Shape,
 }
 
+/// Why an input signal cannot drive a simulation (a non-finite or negative setting, named).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct InvalidSignal(pub &'static str);
+
+impl std::fmt::Display for InvalidSignal {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.0)
+    }
+}
+
+impl std::error::Error for InvalidSignal {}
+
 impl InputSignal {
     /// `offset + amplitude · sin(ω t + phase)`.
     ///
@@ -79,27 +91,27 @@ impl InputSignal {
     }
 
     /// Checks that every number is finite and ω > 0; names the offending field.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), InvalidSignal> {
         if !self.offset.is_finite() {
-            return Err("offset must be finite".into());
+            return Err(InvalidSignal("offset must be finite"));
         }
         if !(self.omega.is_finite() && self.omega > 0.0) {
-            return Err("omega must be finite and > 0".into());
+            return Err(InvalidSignal("omega must be finite and > 0"));
         }
         match &self.shape {
             Shape::Harmonics { terms } => {
                 for h in terms {
                     if !(h.amplitude.is_finite() && h.multiple.is_finite() && h.phase.is_finite()) {
-                        return Err("harmonic amplitude, multiple and phase must be finite".into());
+                        return Err(InvalidSignal("harmonic amplitude, multiple and phase must be finite"));
                     }
                     if h.multiple < 0.0 {
-                        return Err("harmonic multiples must be >= 0".into());
+                        return Err(InvalidSignal("harmonic multiples must be >= 0"));
                     }
                 }
             }
             Shape::Triangle { amplitude, phase } | Shape::Square { amplitude, phase } => {
                 if !(amplitude.is_finite() && phase.is_finite()) {
-                    return Err("amplitude and phase must be finite".into());
+                    return Err(InvalidSignal("amplitude and phase must be finite"));
                 }
             }
         }

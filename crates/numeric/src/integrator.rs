@@ -6,6 +6,7 @@
 //! The tableau is Hairer's; the order is checked by tests on problems with known solutions.
 
 use crate::dop853_tableau::{A, C, D, E3, E5, STAGES, STAGES_EXTENDED};
+use crate::dynamics_error::DynamicsError;
 use std::fmt;
 
 /// A first-order system y' = f(t, y).
@@ -13,7 +14,7 @@ pub trait OdeSystem {
     /// Number of state components.
     fn dim(&self) -> usize;
     /// Writes f(t, y) into `dy`. An `Err` aborts the integration with that message.
-    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), String>;
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), DynamicsError>;
 }
 
 /// Settings of one integration.
@@ -85,8 +86,8 @@ pub enum IntegrationError {
     RightHandSide {
         /// Where it failed.
         t: f64,
-        /// The right-hand side's message.
-        message: String,
+        /// Why.
+        source: DynamicsError,
     },
     /// The state became infinite or NaN.
     NonFinite {
@@ -116,7 +117,7 @@ impl fmt::Display for IntegrationError {
                      tolerances can follow (a very large amplitude, rate or speed?); raise the step limit or loosen rtol"
                 )
             }
-            Self::RightHandSide { t, message } => write!(f, "at t = {t}: {message}"),
+            Self::RightHandSide { t, source } => write!(f, "at t = {t}: {source}"),
             Self::NonFinite { t } => write!(f, "the state became non-finite at t = {t}"),
             Self::InvalidInterval { t0, t_end } => {
                 write!(f, "invalid time interval [{t0}, {t_end}]: need finite t0 < t_end")
@@ -125,7 +126,14 @@ impl fmt::Display for IntegrationError {
     }
 }
 
-impl std::error::Error for IntegrationError {}
+impl std::error::Error for IntegrationError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::RightHandSide { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
 
 /// Work counters of an integration.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -281,7 +289,7 @@ pub fn integrate_streaming(
     let mut t = t0;
     let mut eval = |sys: &mut dyn OdeSystem, stats: &mut Stats, t: f64, y: &[f64], dy: &mut [f64]| {
         stats.rhs_evaluations += 1;
-        sys.rhs(t, y, dy).map_err(|message| IntegrationError::RightHandSide { t, message })
+        sys.rhs(t, y, dy).map_err(|source| IntegrationError::RightHandSide { t, source })
     };
     eval(sys, &mut stats, t, &y, &mut k[0])?;
     let mut h = match opts.fixed_step {

@@ -26,6 +26,7 @@
 #![warn(missing_docs)]
 pub mod body;
 mod dop853_tableau;
+pub mod dynamics_error;
 pub mod input;
 pub mod integrator;
 pub mod matrix_simulation;
@@ -36,7 +37,8 @@ pub mod simulation;
 pub mod vehicle;
 
 pub use body::{BodyModel, BodyVelocity, ReducedRates};
-pub use input::{Harmonic, InputSignal, Shape};
+pub use dynamics_error::DynamicsError;
+pub use input::{Harmonic, InputSignal, InvalidSignal, Shape};
 pub use integrator::{
     integrate, integrate_streaming, DenseStep, IntegrationError, IntegratorOptions, OdeSystem, Stats, Trajectory,
 };

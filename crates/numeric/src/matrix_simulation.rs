@@ -1,6 +1,7 @@
 //! Simulating any [`MatrixVehicle`]: the initial state from the constraints, DOP853 on the pose
 //! and the velocities (and the shapes, under torque input), samples at requested times.
 
+use crate::dynamics_error::DynamicsError;
 use crate::input::InputSignal;
 use crate::integrator::{integrate_streaming, IntegratorOptions, OdeSystem, Stats};
 use crate::matrix_vehicle::{
@@ -174,7 +175,7 @@ impl System<'_> {
         }
     }
 
-    fn sample(&self, t: f64, y: &[f64]) -> Result<MatrixSample, String> {
+    fn sample(&self, t: f64, y: &[f64]) -> Result<MatrixSample, DynamicsError> {
         let (s, v, f) = self.unpack(t, y);
         let a = accelerations(self.vehicle, &s, &v, ShapeForcing::Mixed(&f))?;
         let m = self.vehicle.matrices(&s)?;
@@ -198,7 +199,7 @@ impl OdeSystem for System<'_> {
         }
     }
 
-    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), String> {
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), DynamicsError> {
         let k = self.vehicle.shape_count();
         let (s, v, f) = self.unpack(t, y);
         let a = accelerations(self.vehicle, &s, &v, ShapeForcing::Mixed(&f))?;
@@ -243,7 +244,7 @@ pub fn simulate_matrix_vehicle(
         return Err(bad(format!("{} inputs given for {k} shapes", signals.len())));
     }
     for g in signals {
-        g.validate().map_err(bad)?;
+        g.validate().map_err(|e| bad(e.to_string()))?;
         if !g.kinks(0.0, spec.t_end).is_empty() {
             return Err(bad(
                 "inputs with corners or jumps (triangle and square waves) are not supported for model files yet".into(),
@@ -295,8 +296,8 @@ pub fn simulate_matrix_vehicle(
     if given.iter().any(|(_, x)| !x.is_finite()) || s0.iter().any(|x| !x.is_finite()) {
         return Err(bad("initial values must be finite".into()));
     }
-    let m0 = vehicle.matrices(&s0).map_err(bad)?;
-    let v0 = consistent_velocity(&m0, &given).map_err(bad)?;
+    let m0 = vehicle.matrices(&s0).map_err(SimulationError::Dynamics)?;
+    let v0 = consistent_velocity(&m0, &given).map_err(SimulationError::Dynamics)?;
     let mut y0 = vec![0.0; 3];
     if let ShapeInput::Torques { .. } | ShapeInput::Mixed { .. } = spec.input {
         y0.extend_from_slice(&s0);
@@ -333,7 +334,7 @@ pub fn simulate_matrix_vehicle(
         .zip(times)
         .map(|(state, &t)| {
             let state = state.ok_or_else(|| bad(format!("time {t} was not reached")))?;
-            system.sample(t, &state).map_err(bad)
+            system.sample(t, &state).map_err(SimulationError::Dynamics)
         })
         .collect::<Result<Vec<_>, _>>()?;
     Ok(MatrixRun { samples, stats })

@@ -6,6 +6,7 @@
 //! from the kinetic energy ½ vᵀ M v by the Euler–Poincaré equations on SE(2), evaluated here in
 //! floating point from M and ∂M/∂s (or is given by the vehicle as written in its model).
 
+use crate::dynamics_error::DynamicsError;
 use nalgebra::{DMatrix, DVector};
 
 /// M, W, D and the shape derivatives of M and W at one shape s.
@@ -55,9 +56,9 @@ pub trait MatrixVehicle {
     /// Name of shape i (for output columns).
     fn shape_name(&self, i: usize) -> String;
     /// The matrices at shape s (length k).
-    fn matrices(&self, s: &[f64]) -> Result<VehicleMatrices, String>;
+    fn matrices(&self, s: &[f64]) -> Result<VehicleMatrices, DynamicsError>;
     /// B(s, v) where the vehicle gives it explicitly; `None` derives it from M.
-    fn velocity_terms(&self, _s: &[f64], _v: &[f64]) -> Option<Result<DVector<f64>, String>> {
+    fn velocity_terms(&self, _s: &[f64], _v: &[f64]) -> Option<Result<DVector<f64>, DynamicsError>> {
         None
     }
 }
@@ -141,7 +142,7 @@ pub fn accelerations(
     s: &[f64],
     v: &DVector<f64>,
     forcing: ShapeForcing<'_>,
-) -> Result<Accelerations, String> {
+) -> Result<Accelerations, DynamicsError> {
     let k = vehicle.shape_count();
     let n = 3 + k;
     let m = vehicle.matrices(s)?.equilibrated();
@@ -192,11 +193,9 @@ pub fn accelerations(
             }
         }
     }
-    let z = a.lu().solve(&rhs).ok_or_else(|| {
-        format!("the accelerations are not determined at shape {s:?}: the constrained system is singular")
-    })?;
+    let z = a.lu().solve(&rhs).ok_or_else(|| DynamicsError::Undetermined { shape: s.to_vec() })?;
     if z.iter().any(|x| !x.is_finite()) {
-        return Err(format!("the accelerations are not finite at shape {s:?}"));
+        return Err(DynamicsError::NotFinite { shape: s.to_vec() });
     }
     let mut vdot = DVector::zeros(n);
     let mut torques = DVector::zeros(k);
@@ -229,7 +228,7 @@ pub fn constraint_residual(m: &VehicleMatrices, v: &DVector<f64>) -> f64 {
 
 /// Velocities that satisfy W(s) v = 0 with `given` components fixed (index, value): the other
 /// components are solved for in order, and those the constraints leave free are 0.
-pub fn consistent_velocity(m: &VehicleMatrices, given: &[(usize, f64)]) -> Result<DVector<f64>, String> {
+pub fn consistent_velocity(m: &VehicleMatrices, given: &[(usize, f64)]) -> Result<DVector<f64>, DynamicsError> {
     let m = m.clone().equilibrated();
     let w = &m.constraints;
     let n = w.ncols();
@@ -252,19 +251,14 @@ pub fn consistent_velocity(m: &VehicleMatrices, given: &[(usize, f64)]) -> Resul
     // below decides (nalgebra's SVD refuses an empty matrix).
     if !chosen.is_empty() {
         let sub = w.select_columns(&chosen);
-        let z = sub.svd(true, true).solve(&rhs, 1e-12)?;
+        let z = sub.svd(true, true).solve(&rhs, 1e-12).map_err(DynamicsError::Singular)?;
         for (c, &j) in chosen.iter().enumerate() {
             v[j] = z[c];
         }
     }
     let scale = 1.0 + given.iter().map(|(_, x)| x.abs()).fold(0.0, f64::max);
     if (w * &v).amax() > 1e-10 * scale {
-        return Err(format!(
-            "the constraints cannot hold at t = 0: the velocities left to solve for span rank {} of the {} \
-             constraints (a singular configuration, or an initial value given that the constraints determine)",
-            chosen.len(),
-            w.nrows()
-        ));
+        return Err(DynamicsError::Inconsistent { rank: chosen.len(), constraints: w.nrows() });
     }
     Ok(v)
 }

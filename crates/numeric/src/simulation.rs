@@ -1,5 +1,6 @@
 //! Driving the full model: initial conditions, integration across input kinks, sampling, summary.
 
+use crate::dynamics_error::DynamicsError;
 use crate::input::{InputSignal, Shape};
 use crate::integrator::{
     integrate, integrate_streaming, IntegrationError, IntegratorOptions, OdeSystem, Stats, Trajectory,
@@ -65,6 +66,9 @@ impl SimulationSpec {
 pub enum SimulationError {
     /// A parameter is out of range (the message names it).
     InvalidParameter(String),
+    /// The vehicle or its start is unusable: a parameter out of range, or a start the
+    /// constraints cannot hold.
+    Dynamics(DynamicsError),
     /// The integrator stopped.
     Integration(IntegrationError),
 }
@@ -73,12 +77,21 @@ impl fmt::Display for SimulationError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::InvalidParameter(m) => f.write_str(m),
+            Self::Dynamics(e) => e.fmt(f),
             Self::Integration(e) => write!(f, "integration failed: {e}"),
         }
     }
 }
 
-impl std::error::Error for SimulationError {}
+impl std::error::Error for SimulationError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Dynamics(e) => Some(e),
+            Self::Integration(e) => Some(e),
+            Self::InvalidParameter(_) => None,
+        }
+    }
+}
 
 impl From<IntegrationError> for SimulationError {
     fn from(e: IntegrationError) -> Self {
@@ -206,7 +219,7 @@ impl OdeSystem for FullModel<'_> {
         }
     }
 
-    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), String> {
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), DynamicsError> {
         let (q, qd, forcing) = self.unpack(t, y);
         match self.actuation {
             Actuation::Angle { .. } => {
@@ -316,12 +329,12 @@ type Piece<'p> = dyn for<'m> FnMut(&mut FullModel<'m>, f64, &[f64], f64) -> Resu
 
 /// Checks the spec, then integrates piece by piece between the input's kinks.
 fn drive(spec: &SimulationSpec, piece: &mut Piece<'_>) -> Result<(), SimulationError> {
-    spec.vehicle.validate().map_err(SimulationError::InvalidParameter)?;
+    spec.vehicle.validate().map_err(SimulationError::Dynamics)?;
     let input = match &spec.actuation {
         Actuation::Angle { phi } => phi,
         Actuation::Torque { tau, .. } => tau,
     };
-    input.validate().map_err(SimulationError::InvalidParameter)?;
+    input.validate().map_err(|e| SimulationError::InvalidParameter(e.to_string()))?;
     if !(spec.t_end.is_finite() && spec.t_end > 0.0) {
         return Err(SimulationError::InvalidParameter(format!(
             "t_end = {} is out of range: need t_end > 0",
@@ -344,7 +357,7 @@ fn drive(spec: &SimulationSpec, piece: &mut Piece<'_>) -> Result<(), SimulationE
         Actuation::Angle { phi } => {
             let (p, pd, _) = phi.eval(0.0);
             let q = Coords::new(x0, y0, th0, p);
-            let qd = v.consistent_velocity(&q, spec.xdot_initial, pd).map_err(SimulationError::InvalidParameter)?;
+            let qd = v.consistent_velocity(&q, spec.xdot_initial, pd).map_err(SimulationError::Dynamics)?;
             (vec![x0, y0, th0, qd[0], qd[1], qd[2]], phi.kinks(0.0, spec.t_end))
         }
         Actuation::Torque { tau, phi_initial, phidot_initial } => {
@@ -352,9 +365,8 @@ fn drive(spec: &SimulationSpec, piece: &mut Piece<'_>) -> Result<(), SimulationE
                 return Err(SimulationError::InvalidParameter("phi(0) and phidot(0) must be finite".into()));
             }
             let q = Coords::new(x0, y0, th0, *phi_initial);
-            let qd = v
-                .consistent_velocity(&q, spec.xdot_initial, *phidot_initial)
-                .map_err(SimulationError::InvalidParameter)?;
+            let qd =
+                v.consistent_velocity(&q, spec.xdot_initial, *phidot_initial).map_err(SimulationError::Dynamics)?;
             let mut s = q.as_slice().to_vec();
             s.extend_from_slice(qd.as_slice());
             (s, tau.kinks(0.0, spec.t_end))
@@ -371,7 +383,7 @@ fn drive(spec: &SimulationSpec, piece: &mut Piece<'_>) -> Result<(), SimulationE
             // A corner of the prescribed angle: φ̇ jumps, so the velocities jump by an impulse.
             let q = Coords::new(state[0], state[1], state[2], phi.value(a));
             let qd = Coords::new(state[3], state[4], state[5], phi.eval(a - 1e-12).1);
-            let (after, _) = v.velocity_jump(&q, &qd, phi.rate_after(a)).map_err(SimulationError::InvalidParameter)?;
+            let (after, _) = v.velocity_jump(&q, &qd, phi.rate_after(a)).map_err(SimulationError::Dynamics)?;
             state = vec![state[0], state[1], state[2], after[0], after[1], after[2]];
         }
         model.inside = Some(0.5 * (a + b));

@@ -5,6 +5,7 @@
 //! whose direction is θ + φ. So φ = 0 folds the link back under the body (twistcar) and φ = π
 //! unfolds it forward (roller racer).
 
+use crate::dynamics_error::DynamicsError;
 use nalgebra::{Matrix2x4, Matrix6, Vector2, Vector4, Vector6};
 use serde::Serialize;
 
@@ -40,12 +41,12 @@ impl Vehicle {
     pub const NOMINAL: Vehicle = Vehicle { m: 30.0, l1: 0.5, l2: 0.5, l3: 0.2 };
 
     /// Checks the parameters, naming the one out of range.
-    pub fn validate(&self) -> Result<(), String> {
-        let check = |name: &str, v: f64, ok: bool, range: &str| {
-            if v.is_finite() && ok {
+    pub fn validate(&self) -> Result<(), DynamicsError> {
+        let check = |name: &'static str, value: f64, ok: bool, range: &'static str| {
+            if value.is_finite() && ok {
                 Ok(())
             } else {
-                Err(format!("{name} = {v} is out of range: need {range}"))
+                Err(DynamicsError::Parameter { name, value, range })
             }
         };
         check("m", self.m, self.m > 0.0, "m > 0 (kg)")?;
@@ -113,7 +114,7 @@ impl Vehicle {
     }
 
     /// Torque given: solves (4) for q̈ and Λ.
-    pub fn dynamics_torque(&self, q: &Coords, qd: &Coords, tau: f64) -> Result<Dynamics, String> {
+    pub fn dynamics_torque(&self, q: &Coords, qd: &Coords, tau: f64) -> Result<Dynamics, DynamicsError> {
         let (a, b) = self.system(q, qd, tau);
         let z = solve6(a, b)?;
         Ok(Dynamics { qddot: Coords::new(z[0], z[1], z[2], z[3]), tau, lambda: Vector2::new(z[4], z[5]) })
@@ -121,7 +122,7 @@ impl Vehicle {
 
     /// Steering angle given: φ̈ is known and τ unknown, so the fourth column of (4) is swapped
     /// with the forcing column (E, 0).
-    pub fn dynamics_angle(&self, q: &Coords, qd: &Coords, phi_ddot: f64) -> Result<Dynamics, String> {
+    pub fn dynamics_angle(&self, q: &Coords, qd: &Coords, phi_ddot: f64) -> Result<Dynamics, DynamicsError> {
         let (mut a, mut b) = self.system(q, qd, 0.0);
         swap_steering_column(&mut a, &mut b, phi_ddot);
         let z = solve6(a, b)?;
@@ -130,7 +131,12 @@ impl Vehicle {
 
     /// Velocity just after a jump of φ̇ to `phidot_after` (a corner of a triangle wave): the
     /// impulsive form of (4), M Δq̇ = E τ̂ + Wᵀ Λ̂ with W q̇⁺ = 0. Returns (q̇⁺, τ̂).
-    pub fn velocity_jump(&self, q: &Coords, qd_before: &Coords, phidot_after: f64) -> Result<(Coords, f64), String> {
+    pub fn velocity_jump(
+        &self,
+        q: &Coords,
+        qd_before: &Coords,
+        phidot_after: f64,
+    ) -> Result<(Coords, f64), DynamicsError> {
         let (mut a, mut b) = self.system(q, qd_before, 0.0);
         // Unknowns Δẋ, Δẏ, Δθ̇, τ̂, Λ̂; constraint rows: W Δq̇ = −W q̇⁻.
         let resid = self.constraint_matrix(q) * qd_before;
@@ -143,7 +149,7 @@ impl Vehicle {
     }
 
     /// Admissible initial velocity from ẋ(0) and φ̇(0): ẏ(0), θ̇(0) solve the constraints (2).
-    pub fn consistent_velocity(&self, q: &Coords, xdot: f64, phidot: f64) -> Result<Coords, String> {
+    pub fn consistent_velocity(&self, q: &Coords, xdot: f64, phidot: f64) -> Result<Coords, DynamicsError> {
         let w = self.constraint_matrix(q);
         // Columns of ẏ and θ̇; the rest moves to the right.
         let a = nalgebra::Matrix2::new(w[(0, 1)], w[(0, 2)], w[(1, 1)], w[(1, 2)]);
@@ -152,18 +158,15 @@ impl Vehicle {
         let scale = a.abs().max().max(1e-300);
         if (q[3].cos() - self.alpha()).abs() <= 1e-12 {
             // The body-frame constraints in (v_y, θ̇) have determinant cos φ − α.
-            return Err(format!(
-                "cos(phi(0)) = alpha = l3/(l1 + l2) = {}: the two wheel constraints coincide here and do not \
-                 determine the motion (the vehicle is singular at this steering angle; alpha = 1 at phi = 0)",
-                self.alpha()
-            ));
+            return Err(DynamicsError::CoincidentWheels { alpha: self.alpha() });
         }
         if det.abs() <= 1e-12 * scale * scale {
-            return Err("the constraints do not determine ydot(0), thetadot(0) from xdot(0) at this pose \
-                 (heading along the y axis?)"
-                .into());
+            return Err(DynamicsError::Singular(
+                "the constraints do not determine ydot(0), thetadot(0) from xdot(0) at this pose (heading along the \
+                 y axis?)",
+            ));
         }
-        let s = a.try_inverse().ok_or("singular initial-velocity system")? * r;
+        let s = a.try_inverse().ok_or(DynamicsError::Singular("singular initial-velocity system"))? * r;
         Ok(Coords::new(xdot, s[0], s[1], phidot))
     }
 
@@ -198,12 +201,13 @@ fn swap_steering_column(a: &mut Matrix6<f64>, b: &mut Vector6<f64>, known: f64) 
 }
 
 /// LU solve with a clear error when the matrix is (numerically) singular.
-pub(crate) fn solve6(a: Matrix6<f64>, b: Vector6<f64>) -> Result<Vector6<f64>, String> {
+pub(crate) fn solve6(a: Matrix6<f64>, b: Vector6<f64>) -> Result<Vector6<f64>, DynamicsError> {
     let lu = a.lu();
-    let z = lu.solve(&b).ok_or("the 6x6 constraint system is singular (is l1 > 0 and l3 > 0?)")?;
+    let z =
+        lu.solve(&b).ok_or(DynamicsError::Singular("the 6x6 constraint system is singular (is l1 > 0 and l3 > 0?)"))?;
     if z.iter().all(|v| v.is_finite()) {
         Ok(z)
     } else {
-        Err("the 6x6 constraint system is singular (non-finite solution)".into())
+        Err(DynamicsError::Singular("the 6x6 constraint system is singular (non-finite solution)"))
     }
 }

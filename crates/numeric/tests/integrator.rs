@@ -1,6 +1,6 @@
 //! The integrator against problems with known solutions: order, dense output, errors.
 
-use twistcar_numeric::{integrate, IntegrationError, IntegratorOptions, OdeSystem};
+use twistcar_numeric::{integrate, DynamicsError, IntegrationError, IntegratorOptions, OdeSystem};
 
 /// y' = cos(t) y, y(0) = 1: y = exp(sin t). Non-autonomous on purpose (every stage's time matters).
 struct ExpSin;
@@ -8,7 +8,7 @@ impl OdeSystem for ExpSin {
     fn dim(&self) -> usize {
         1
     }
-    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), String> {
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), DynamicsError> {
         dy[0] = t.cos() * y[0];
         Ok(())
     }
@@ -20,7 +20,7 @@ impl OdeSystem for Forced {
     fn dim(&self) -> usize {
         2
     }
-    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), String> {
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), DynamicsError> {
         dy[0] = y[1];
         dy[1] = -y[0] + (2.0 * t).cos();
         Ok(())
@@ -117,7 +117,7 @@ impl OdeSystem for BlowUp {
     fn dim(&self) -> usize {
         1
     }
-    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), String> {
+    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), DynamicsError> {
         dy[0] = y[0] * y[0];
         Ok(())
     }
@@ -164,9 +164,9 @@ impl OdeSystem for Failing {
     fn dim(&self) -> usize {
         1
     }
-    fn rhs(&mut self, t: f64, _y: &[f64], dy: &mut [f64]) -> Result<(), String> {
+    fn rhs(&mut self, t: f64, _y: &[f64], dy: &mut [f64]) -> Result<(), DynamicsError> {
         if t > 0.5 {
-            return Err("singular".into());
+            return Err(DynamicsError::Singular("singular"));
         }
         dy[0] = 1.0;
         Ok(())
@@ -177,8 +177,8 @@ impl OdeSystem for Failing {
 fn right_hand_side_errors_propagate_with_the_time() {
     let r = integrate(&mut Failing, 0.0, &[0.0], 1.0, &IntegratorOptions::default(), &mut |_| {});
     match r {
-        Err(IntegrationError::RightHandSide { t, message }) => {
-            assert!(t > 0.5 && message == "singular");
+        Err(IntegrationError::RightHandSide { t, source }) => {
+            assert!(t > 0.5 && source == DynamicsError::Singular("singular"));
         }
         other => panic!("{other:?}"),
     }

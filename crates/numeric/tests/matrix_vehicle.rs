@@ -3,8 +3,8 @@
 
 use nalgebra::DMatrix;
 use twistcar_numeric::{
-    simulate_matrix_vehicle, simulate_samples, Actuation, InputSignal, IntegratorOptions, MatrixRunSpec, MatrixVehicle,
-    ShapeInput, SimulationSpec, Vehicle, VehicleMatrices,
+    simulate_matrix_vehicle, simulate_samples, Actuation, DynamicsError, InputSignal, IntegratorOptions, MatrixRunSpec,
+    MatrixVehicle, ShapeInput, SimulationSpec, Vehicle, VehicleMatrices,
 };
 
 struct MatrixTwistcar {
@@ -19,7 +19,7 @@ impl MatrixVehicle for MatrixTwistcar {
     fn shape_name(&self, _: usize) -> String {
         "phi".into()
     }
-    fn matrices(&self, s: &[f64]) -> Result<VehicleMatrices, String> {
+    fn matrices(&self, s: &[f64]) -> Result<VehicleMatrices, DynamicsError> {
         let (sn, c) = s[0].sin_cos();
         let (a, b) = (self.alpha, self.beta);
         Ok(VehicleMatrices {

@@ -126,7 +126,7 @@ impl OdeSystem for Reduced {
     fn dim(&self) -> usize {
         4
     }
-    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), String> {
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), DynamicsError> {
         let r = self.body.reduced_torque(y[0], y[1], y[2], 0.4 * t.sin())?;
         let vb = self.body.body_velocity(y[0], y[1], y[2]);
         dy.copy_from_slice(&[r.vdot, r.udot, r.phidot, vb[2]]);
@@ -232,6 +232,7 @@ fn bad_parameters_are_named_errors() {
         f(&mut s);
         match simulate(&s, &mut |_| {}) {
             Err(SimulationError::InvalidParameter(m)) => m,
+            Err(SimulationError::Dynamics(e)) => e.to_string(),
             other => panic!("expected an error, got {:?}", other.map(|_| ())),
         }
     };

@@ -8,6 +8,7 @@ use nalgebra::{DMatrix, DVector};
 use std::collections::HashMap;
 use twistcar_algebra::{Expr, Field, Rational, Ring, ToF64};
 use twistcar_model::ModelFile;
+use twistcar_numeric::DynamicsError;
 use twistcar_numeric::{MatrixVehicle, VehicleMatrices};
 
 /// A value and its derivative along one direction (a shape).
@@ -73,7 +74,7 @@ impl FileVehicle {
     }
 
     /// Evaluates one entry at s, differentiated along shape `along` (none: slope 0).
-    fn entry(&self, e: &Expr, s: &[f64], v: &[f64], along: Option<usize>) -> Result<Dual, String> {
+    fn entry(&self, e: &Expr, s: &[f64], v: &[f64], along: Option<usize>) -> Result<Dual, DynamicsError> {
         let velocities = &self.velocities;
         let name = |n: &str| -> Dual {
             if let Some(i) = self.model.shapes.iter().position(|s_name| s_name == n) {
@@ -92,16 +93,18 @@ impl FileVehicle {
                 _ => None,
             }
         };
-        let d = e.eval(&name, &call).map_err(|err| format!("{}: {err} at shape {s:?}", self.model.name))?;
+        let d = e
+            .eval(&name, &call)
+            .map_err(|err| DynamicsError::Model(format!("{}: {err} at shape {s:?}", self.model.name)))?;
         if !(d.value.is_finite() && d.slope.is_finite()) {
-            return Err(format!("{}: an entry is not finite at shape {s:?}", self.model.name));
+            return Err(DynamicsError::Model(format!("{}: an entry is not finite at shape {s:?}", self.model.name)));
         }
         Ok(d)
     }
 
     /// The matrix at s and its derivative along each shape: one dual pass per shape, the first
     /// also giving the values.
-    fn matrix(&self, rows: &[Vec<Expr>], s: &[f64]) -> Result<(DMatrix<f64>, Vec<DMatrix<f64>>), String> {
+    fn matrix(&self, rows: &[Vec<Expr>], s: &[f64]) -> Result<(DMatrix<f64>, Vec<DMatrix<f64>>), DynamicsError> {
         let (r, c) = (rows.len(), rows.first().map_or(0, Vec::len));
         let mut value = DMatrix::zeros(r, c);
         let mut slopes = vec![DMatrix::zeros(r, c); s.len()];
@@ -129,7 +132,7 @@ impl MatrixVehicle for FileVehicle {
         self.model.shapes[i].clone()
     }
 
-    fn matrices(&self, s: &[f64]) -> Result<VehicleMatrices, String> {
+    fn matrices(&self, s: &[f64]) -> Result<VehicleMatrices, DynamicsError> {
         let w = &self.model.written;
         let k = self.shape_count();
         let n = 3 + k;
@@ -143,7 +146,7 @@ impl MatrixVehicle for FileVehicle {
         Ok(VehicleMatrices { mass, mass_derivatives, constraints, constraint_derivatives, damping })
     }
 
-    fn velocity_terms(&self, s: &[f64], v: &[f64]) -> Option<Result<DVector<f64>, String>> {
+    fn velocity_terms(&self, s: &[f64], v: &[f64]) -> Option<Result<DVector<f64>, DynamicsError>> {
         let b = self.model.written.velocity_terms.as_ref()?;
         Some(
             b.iter()
