@@ -75,7 +75,7 @@ pub(crate) fn phi0_value(text: &str) -> Result<Phi0, String> {
                     --phi0 symbolic` (at points naming T0); here give an exact angle: 0, pi, pi/2, -pi/2 or atan2(Y, X)"
             .into());
     }
-    OperatingAngle::parse(text)
+    OperatingAngle::parse(text).map_err(|e| e.to_string())
 }
 
 /// `expand --phi0`: an exact operating angle, or `symbolic`: series in T0 = tan(phi0/2).
@@ -89,7 +89,7 @@ pub(crate) fn expand_angle_value(text: &str) -> Result<ExpandAngle, String> {
     if text.trim() == SYMBOLIC {
         Ok(ExpandAngle::Symbolic)
     } else {
-        OperatingAngle::parse(text).map(ExpandAngle::Exact)
+        OperatingAngle::parse(text).map(ExpandAngle::Exact).map_err(|e| e.to_string())
     }
 }
 

@@ -90,6 +90,7 @@ pub(crate) fn problem_error(e: ProblemError) -> CliError {
             CliError::usage(e.to_string())
         }
         ProblemError::Torque(twistcar_perturb::ExpansionError::Unsupported(m)) => CliError::usage(m),
+        ProblemError::Torque(twistcar_perturb::ExpansionError::IrrationalRates) => CliError::usage(e.to_string()),
         ProblemError::Reduction { .. } | ProblemError::Angle(_) | ProblemError::Torque(_) => {
             CliError::failed(e.to_string())
         }

@@ -154,6 +154,8 @@ pub enum GeneralExpansionError {
     BaseMotion(String),
     /// The gait does not drive this reduction's shape.
     Gait(String),
+    /// An initial value was given for a velocity that is not free.
+    Initial(crate::initial::InitialValueError),
     /// The linearization about the base motion defeats the solver: `prefix`, the reason,
     /// `suffix` make the message.
     Linearization {
@@ -176,6 +178,7 @@ impl fmt::Display for GeneralExpansionError {
             Self::Algebra(e) => write!(f, "{e}"),
             Self::BaseMotion(m) | Self::Gait(m) => f.write_str(m),
             Self::Linearization { prefix, source, suffix } => write!(f, "{prefix}{source}{suffix}"),
+            Self::Initial(e) => e.fmt(f),
         }
     }
 }
@@ -185,6 +188,7 @@ impl std::error::Error for GeneralExpansionError {
         match self {
             Self::Algebra(e) => Some(e),
             Self::Linearization { source, .. } => Some(source),
+            Self::Initial(e) => Some(e),
             _ => None,
         }
     }
@@ -576,7 +580,7 @@ pub(crate) fn expand_general_angle_in<C: ExpansionCoeff>(
     let s0: OperatingAngle = s0.into();
     let momenta: Vec<String> = reduction.free.iter().map(|v| momentum_name(v)).collect();
     let d = momenta.len();
-    initial.check_names(&initial_names(reduction)).map_err(GeneralExpansionError::BaseMotion)?;
+    initial.check_names(&initial_names(reduction)).map_err(GeneralExpansionError::Initial)?;
     // The base motion is checked on the ε⁰ parts alone (cheap), before the full series.
     let rates: Vec<MomentumPolynomial<C>> =
         reduction.rates.iter().map(|f| split::<C>(f, &momenta, s0, 0, motion)).collect::<Result<_, _>>()?;

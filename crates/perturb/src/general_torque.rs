@@ -283,7 +283,7 @@ pub(crate) fn expand_general_torque_in<C: ExpansionCoeff>(
     let rate_names: Vec<String> = driven.iter().map(|s| format!("{}dot", s.shape)).collect();
     let mut allowed: Vec<String> = initial_names(reduction);
     allowed.extend(rate_names.iter().cloned());
-    initial.check_names(&allowed).map_err(GeneralExpansionError::BaseMotion)?;
+    initial.check_names(&allowed).map_err(GeneralExpansionError::Initial)?;
     for rate in &rate_names {
         if !initial.coefficient(rate, 0).is_zero() {
             return Err(GeneralExpansionError::BaseMotion(format!(

@@ -8,6 +8,38 @@
 use crate::reduced_speed::ReducedSpeed;
 use twistcar_algebra::{rational, Rational};
 
+/// An initial value given for a velocity the model does not leave free.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum InitialValueError {
+    /// `name` is not among the `free` velocities (none: only vx is free, and it starts at vx0).
+    NotFree {
+        /// The name given.
+        name: String,
+        /// What may be given.
+        free: Vec<String>,
+    },
+}
+
+impl std::fmt::Display for InitialValueError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::NotFree { name, free } if free.is_empty() => write!(
+                f,
+                "initial value of {name}: the model has no free velocity besides vx, whose start is vx0 (the others \
+                 follow from the constraints)"
+            ),
+            Self::NotFree { name, free } => write!(
+                f,
+                "initial value of {name}: not free here (free: {}; vx(0) is vx0, the others follow from the \
+                 constraints)",
+                free.join(", ")
+            ),
+        }
+    }
+}
+
+impl std::error::Error for InitialValueError {}
+
 /// Initial values by name, each the coefficients of ε⁰, ε¹, … (trailing zeros allowed).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct InitialValues {
@@ -66,17 +98,10 @@ impl InitialValues {
     }
 
     /// Refuses a name outside `allowed` (with what may be given instead).
-    pub fn check_names(&self, allowed: &[String]) -> Result<(), String> {
+    pub fn check_names(&self, allowed: &[String]) -> Result<(), InitialValueError> {
         match self.names().find(|n| !allowed.iter().any(|a| a == n)) {
             None => Ok(()),
-            Some(n) if allowed.is_empty() => Err(format!(
-                "initial value of {n}: the model has no free velocity besides vx, whose start is vx0 (the others \
-                 follow from the constraints)"
-            )),
-            Some(n) => Err(format!(
-                "initial value of {n}: not free here (free: {}; vx(0) is vx0, the others follow from the constraints)",
-                allowed.join(", ")
-            )),
+            Some(n) => Err(InitialValueError::NotFree { name: n.to_string(), free: allowed.to_vec() }),
         }
     }
 
@@ -108,9 +133,9 @@ mod tests {
         v.set("thetadot", vec![rational(2, 1)]);
         assert_eq!(v.base_text(), vec!["thetadot = 2".to_string()]);
         assert!(v.check_names(&["thetadot".into()]).is_ok());
-        let e = v.check_names(&["vy".into()]).unwrap_err();
+        let e = v.check_names(&["vy".into()]).unwrap_err().to_string();
         assert!(e.contains("not free here") && e.contains("vy"), "{e}");
-        let e = v.check_names(&[]).unwrap_err();
+        let e = v.check_names(&[]).unwrap_err().to_string();
         assert!(e.contains("no free velocity besides vx"), "{e}");
     }
 }

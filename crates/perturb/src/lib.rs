@@ -71,9 +71,9 @@ pub use general_angle::{
 };
 pub use general_drive::{expand_general, expand_general_steady, Drive};
 pub use general_torque::{expand_general_torque, expand_general_torque_at, expand_general_torque_gait};
-pub use initial::InitialValues;
+pub use initial::{InitialValueError, InitialValues};
 pub use linear_flow::{LinearFlow, LinearFlowError};
-pub use operating_angle::OperatingAngle;
+pub use operating_angle::{AngleError, OperatingAngle};
 pub use problem::{
     expand, with_reduced_speed, Expansion, ExpansionKind, Input, Plan, Problem, ProblemError, Route, Solution,
     MAX_HARMONIC_REACH,

@@ -18,6 +18,68 @@ pub struct OperatingAngle {
 /// The largest |a|, |b|, c accepted: their squares stay far inside i64.
 const LARGEST: i64 = 1 << 30;
 
+/// Why a text or a point gives no operating angle with exact cosine and sine.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum AngleError {
+    /// atan2's numbers are too large to scale to integers here.
+    TooLarge,
+    /// atan2(0, 0).
+    NoAngle,
+    /// The point (x, y) = (a, b)/g lies at the irrational distance √(a² + b²) from 0.
+    Irrational {
+        /// (y, x) as given.
+        point: Box<(Rational, Rational)>,
+        /// The point's integer coordinates, reduced.
+        a: i64,
+        /// See `a`.
+        b: i64,
+    },
+    /// The text is none of the forms read.
+    Unknown {
+        /// The text.
+        text: String,
+    },
+    /// atan2 was given one number.
+    OneNumber {
+        /// The text.
+        text: String,
+    },
+    /// A part of atan2 is not an exact number (with the parser's reason, where it has one).
+    NotANumber {
+        /// The text.
+        text: String,
+        /// The part.
+        part: String,
+        /// Why it does not parse.
+        reason: Option<String>,
+    },
+}
+
+impl std::fmt::Display for AngleError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::TooLarge => f.write_str("atan2(y, x): the numbers are too large"),
+            Self::NoAngle => f.write_str("atan2(0, 0) has no angle"),
+            Self::Irrational { point, a, b } => write!(
+                f,
+                "atan2({}, {}): the cosine and sine of this angle are not rational ({b}^2 + {a}^2 = {} is not a \
+                 square); the expansion needs them exact, e.g. atan2(4, 3) or atan2(5, 12)",
+                point.0,
+                point.1,
+                a * a + b * b
+            ),
+            Self::Unknown { text } => write!(f, "{text:?}: give 0, pi, pi/2, -pi/2 or atan2(Y, X) (e.g. atan2(4, 3))"),
+            Self::OneNumber { text } => write!(f, "{text:?}: atan2 takes two numbers, Y and X"),
+            Self::NotANumber { text, part, reason: Some(e) } => {
+                write!(f, "{text:?}: {part:?} is not an exact number ({e})")
+            }
+            Self::NotANumber { text, part, reason: None } => write!(f, "{text:?}: {part:?} is not an exact number"),
+        }
+    }
+}
+
+impl std::error::Error for AngleError {}
+
 impl OperatingAngle {
     /// s0 = 0: the twistcar's straight configuration.
     pub const ZERO: Self = Self { a: 1, b: 0, c: 1 };
@@ -26,34 +88,32 @@ impl OperatingAngle {
 
     /// The angle of the point (x, y) = (xn/xd, yn/yd), atan2(y, x), if its distance from the
     /// origin is rational and nonzero.
-    pub fn atan2(y: &Rational, x: &Rational) -> Result<Self, String> {
+    pub fn atan2(y: &Rational, x: &Rational) -> Result<Self, AngleError> {
         // (x, y) ∝ (X, Y) integers: scale by the denominators' product.
         let scale = Rational::from_integer(x.denom() * y.denom());
         let small = |v: &Rational| i64::try_from((v * &scale).to_integer()).ok().filter(|v| v.abs() <= LARGEST);
         let (Some(mut a), Some(mut b)) = (small(x), small(y)) else {
-            return Err("atan2(y, x): the numbers are too large".into());
+            return Err(AngleError::TooLarge);
         };
         if a == 0 && b == 0 {
-            return Err("atan2(0, 0) has no angle".into());
+            return Err(AngleError::NoAngle);
         }
         let g = gcd(a.unsigned_abs(), b.unsigned_abs()) as i64;
         a /= g;
         b /= g;
         let square = a * a + b * b;
         let c = (square as f64).sqrt().round() as i64;
-        let c = (c - 1..=c + 1).find(|r| *r > 0 && r * r == square).ok_or_else(|| {
-            format!(
-                "atan2({y}, {x}): the cosine and sine of this angle are not rational ({}^2 + {}^2 = {square} is not a \
-                 square); the expansion needs them exact, e.g. atan2(4, 3) or atan2(5, 12)",
-                b, a
-            )
+        let c = (c - 1..=c + 1).find(|r| *r > 0 && r * r == square).ok_or_else(|| AngleError::Irrational {
+            point: Box::new((y.clone(), x.clone())),
+            a,
+            b,
         })?;
         Ok(Self { a, b, c })
     }
 
     /// Reads `0`, `pi`, `-pi`, `pi/2`, `-pi/2`, `3*pi/2`, or `atan2(Y, X)` with Y, X exact numbers
     /// (integers, fractions, decimals) whose point (X, Y) lies at a rational distance from 0.
-    pub fn parse(text: &str) -> Result<Self, String> {
+    pub fn parse(text: &str) -> Result<Self, AngleError> {
         let compact: String = text.chars().filter(|c| !c.is_whitespace()).collect();
         let quarter = |a, b| Ok(Self { a, b, c: 1 });
         match compact.as_str() {
@@ -66,12 +126,13 @@ impl OperatingAngle {
         let inner = compact
             .strip_prefix("atan2(")
             .and_then(|r| r.strip_suffix(')'))
-            .ok_or_else(|| format!("{text:?}: give 0, pi, pi/2, -pi/2 or atan2(Y, X) (e.g. atan2(4, 3))"))?;
-        let (y, x) = inner.split_once(',').ok_or_else(|| format!("{text:?}: atan2 takes two numbers, Y and X"))?;
-        let number = |s: &str| -> Result<Rational, String> {
-            let r: twistcar_algebra::RationalFunction =
-                s.parse().map_err(|e| format!("{text:?}: {s:?} is not an exact number ({e})"))?;
-            r.as_constant().ok_or_else(|| format!("{text:?}: {s:?} is not an exact number"))
+            .ok_or_else(|| AngleError::Unknown { text: text.to_string() })?;
+        let (y, x) = inner.split_once(',').ok_or_else(|| AngleError::OneNumber { text: text.to_string() })?;
+        let number = |s: &str| -> Result<Rational, AngleError> {
+            let not_a_number =
+                |reason: Option<String>| AngleError::NotANumber { text: text.to_string(), part: s.to_string(), reason };
+            let r: twistcar_algebra::RationalFunction = s.parse().map_err(|e| not_a_number(Some(format!("{e}"))))?;
+            r.as_constant().ok_or_else(|| not_a_number(None))
         };
         Self::atan2(&number(y)?, &number(x)?)
     }
@@ -169,12 +230,18 @@ mod tests {
     #[test]
     fn irrational_cosines_and_nonsense_are_refused_with_the_reason() {
         let e = OperatingAngle::parse("atan2(1, 1)").unwrap_err();
-        assert!(e.contains("not rational") && e.contains("atan2(4, 3)"), "{e}");
-        assert!(OperatingAngle::parse("atan2(0, 0)").unwrap_err().contains("no angle"));
-        assert!(OperatingAngle::parse("pi/3").unwrap_err().contains("atan2(Y, X)"));
-        assert!(OperatingAngle::parse("atan2(1)").unwrap_err().contains("two numbers"));
-        assert!(OperatingAngle::parse("atan2(x, 1)").unwrap_err().contains("not an exact number"));
+        assert!(matches!(e, AngleError::Irrational { a: 1, b: 1, .. }), "{e:?}");
+        let text = e.to_string();
+        assert!(text.contains("not rational") && text.contains("atan2(4, 3)"), "{text}");
+        let says = |t: &str, what: &str| {
+            let e = OperatingAngle::parse(t).unwrap_err().to_string();
+            assert!(e.contains(what), "{t}: {e}");
+        };
+        says("atan2(0, 0)", "no angle");
+        says("pi/3", "atan2(Y, X)");
+        says("atan2(1)", "two numbers");
+        says("atan2(x, 1)", "not an exact number");
         assert!(OperatingAngle::parse("atan2(1e300, 1)").is_err());
-        assert!(OperatingAngle::parse("atan2(99999999999999999999, 1)").unwrap_err().contains("too large"));
+        assert_eq!(OperatingAngle::parse("atan2(99999999999999999999, 1)"), Err(AngleError::TooLarge));
     }
 }
