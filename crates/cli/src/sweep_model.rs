@@ -112,7 +112,7 @@ pub(crate) fn prepare(flags: &ModelSweepFlags<'_>) -> Result<(ModelGrid, BoxedSo
     let source: BoxedSource = Box::new(move |values: &[f64]| {
         let mut at = problem.clone();
         let point = exact_point(&names, values)?;
-        twistcar_model::check_point(&at.model.domains, &point)?;
+        twistcar_model::check_point(&at.model.domains, &point).map_err(|e| e.to_string())?;
         at.point = Some(point);
         let e = at.plan().and_then(|p| p.expand(&mut |_, _| {})).map_err(|e| e.to_string())?;
         let used = e.point.clone().unwrap_or_default();

@@ -66,7 +66,7 @@ impl BodyFrameModel {
 
     /// Checks the given parameter values against the model's domains (names without a domain,
     /// and names the model does not have, are the caller's business).
-    pub fn check_parameters(&self, point: &HashMap<String, Rational>) -> Result<(), String> {
+    pub fn check_parameters(&self, point: &HashMap<String, Rational>) -> Result<(), crate::OutsideDomain> {
         crate::domain::check_point(&self.domains, point)
     }
 

@@ -25,27 +25,71 @@ impl ParameterDomain {
         above && below
     }
 
-    /// `Err` with a message naming the parameter, its value and the domain, if `q` is outside.
-    pub fn check(&self, q: &Rational) -> Result<(), String> {
+    /// `Err` naming the parameter, its value and the domain, if `q` is outside.
+    pub fn check(&self, q: &Rational) -> Result<(), OutsideDomain> {
         if self.contains(q) {
             Ok(())
         } else {
-            Err(format!("{} = {q} is outside the model's domain: need {self} ({})", self.name, self.meaning))
+            Err(OutsideDomain(Box::new((self.clone(), q.clone()))))
         }
     }
 }
 
+/// A parameter value outside its domain: the domain and the value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutsideDomain(pub Box<(ParameterDomain, Rational)>);
+
+impl fmt::Display for OutsideDomain {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (d, q) = &*self.0;
+        write!(f, "{} = {q} is outside the model's domain: need {d} ({})", d.name, d.meaning)
+    }
+}
+
+impl std::error::Error for OutsideDomain {}
+
+/// Why a `[domains]` entry cannot be read.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum DomainError {
+    /// A bound is not a number (the bound, shortened).
+    NotANumber(String),
+    /// The text is not one of the interval forms (the text, shortened; the parameter).
+    Malformed {
+        /// The text.
+        text: String,
+        /// The parameter it is for.
+        name: String,
+    },
+    /// The interval holds no value (the text, shortened).
+    Empty(String),
+}
+
+impl fmt::Display for DomainError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NotANumber(s) => write!(f, "'{s}' is not a number"),
+            Self::Malformed { text, name } => write!(
+                f,
+                "'{text}': write the interval as 'LOW < {name} < HIGH', '{name} > LOW' or '{name} < HIGH' (<= and >= for closed ends)"
+            ),
+            Self::Empty(text) => write!(f, "'{text}' holds no value"),
+        }
+    }
+}
+
+impl std::error::Error for DomainError {}
+
 impl ParameterDomain {
     /// Reads a model file's `[domains]` entry for `name`: `"0 < alpha < 1"`, `"0 < beta <= 1"`,
     /// `"alpha > 0"`, `"mu >= 0"`, `"x < 2"` (bounds are rational numbers, `1/2` or `0.5`).
-    pub fn parse(name: &str, text: &str) -> Result<Self, String> {
-        let bound = |s: &str| -> Result<Rational, String> {
+    pub fn parse(name: &str, text: &str) -> Result<Self, DomainError> {
+        let bound = |s: &str| -> Result<Rational, DomainError> {
             let s = s.trim();
             let v = twistcar_algebra::parse_expr(s)
                 .ok()
                 .and_then(|e| e.to_rational_function(&twistcar_algebra::Limits::default()).ok())
                 .and_then(|r| r.as_constant());
-            v.ok_or_else(|| format!("'{}' is not a number", short(s)))
+            v.ok_or_else(|| DomainError::NotANumber(short(s)))
         };
         // Split "a < name <= b" into its parts at each comparison.
         let mut parts: Vec<(String, &str)> = Vec::new();
@@ -63,9 +107,7 @@ impl ParameterDomain {
             rest = &rest[i + if closed { 2 } else { 1 }..];
         }
         parts.push((rest.trim().to_string(), op));
-        let wrong = || {
-            format!("'{}': write the interval as 'LOW < {name} < HIGH', '{name} > LOW' or '{name} < HIGH' (<= and >= for closed ends)", short(text))
-        };
+        let wrong = || DomainError::Malformed { text: short(text), name: name.to_string() };
         let mut domain =
             Self { name: name.to_string(), lower: None, upper: None, meaning: "as the model file states".into() };
         match parts.as_slice() {
@@ -85,7 +127,7 @@ impl ParameterDomain {
         }
         if let (Some((l, lc)), Some((u, uc))) = (&domain.lower, &domain.upper) {
             if l > u || (l == u && !(*lc && *uc)) {
-                return Err(format!("'{}' holds no value", short(text)));
+                return Err(DomainError::Empty(short(text)));
             }
         }
         Ok(domain)
@@ -111,7 +153,7 @@ impl ParameterDomain {
 pub fn check_point(
     domains: &[ParameterDomain],
     point: &std::collections::HashMap<String, Rational>,
-) -> Result<(), String> {
+) -> Result<(), OutsideDomain> {
     for d in domains {
         if let Some(q) = point.get(&d.name) {
             d.check(q)?;
@@ -172,7 +214,7 @@ mod tests {
             ("x < alpha < 1", "'x' is not a number"),
             ("0 < alpha > 1", "write the interval"),
         ] {
-            let e = ParameterDomain::parse("alpha", text).unwrap_err();
+            let e = ParameterDomain::parse("alpha", text).unwrap_err().to_string();
             assert!(e.contains(says), "{text}: {e}");
         }
     }

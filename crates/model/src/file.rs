@@ -365,7 +365,7 @@ impl ModelFile {
             .map(|(name, entry)| {
                 let place = format!("domains.{name}");
                 let (text, meaning) = domain_entry(entry).map_err(|m| fail(place.clone(), m))?;
-                let mut d = crate::ParameterDomain::parse(name, text).map_err(|m| fail(place, m))?;
+                let mut d = crate::ParameterDomain::parse(name, text).map_err(|e| fail(place, e.to_string()))?;
                 if let Some(m) = meaning {
                     d.meaning = m.to_string();
                 }
@@ -374,7 +374,7 @@ impl ModelFile {
             .collect::<Result<Vec<_>, _>>()?;
         for d in &domains {
             if let Some(q) = defaults.get(&d.name) {
-                d.check(q).map_err(|m| fail(format!("defaults.{}", d.name), m))?;
+                d.check(q).map_err(|e| fail(format!("defaults.{}", d.name), e.to_string()))?;
             }
         }
         // Every entry parsed above, so these parses succeed; errors are mapped all the same.
