@@ -781,10 +781,7 @@ fn a_torque_waveform_is_optimized_where_the_transients_have_no_closed_form() {
         .unwrap()
         .iter()
         .filter(|term| term["eps"] == 2 && term["t"] == 1 && term["harmonic"] == 0)
-        .map(|term| {
-            let (p, q) = term["coeff"].as_str().unwrap().split_once('/').unwrap();
-            p.parse::<f64>().unwrap() / q.parse::<f64>().unwrap()
-        })
+        .map(|term| common::fraction(term["coeff"].as_str().unwrap()))
         .collect();
     assert_eq!(secular.len(), 1);
     let sine = doc["sine_mean_acceleration_eps2"].as_f64().unwrap();
