@@ -1,5 +1,6 @@
 //! Sparse multivariate polynomials over ℚ in named variables.
 
+use crate::ratfun::AlgebraError;
 use crate::ring::{rational_to_f64, Rational};
 use num_bigint::BigInt;
 use num_integer::Integer;
@@ -633,10 +634,11 @@ impl Polynomial {
         sums.values().all(|v| v.is_zero())
     }
 
-    /// Value at exact rationals; `Err(name)` names a variable without a value.
-    pub fn eval_rational(&self, point: &HashMap<String, Rational>) -> Result<Rational, String> {
+    /// Value at exact rationals; the error names a variable without a value.
+    pub fn eval_rational(&self, point: &HashMap<String, Rational>) -> Result<Rational, AlgebraError> {
+        let missing = |v: &String| AlgebraError::MissingValue { variable: v.clone() };
         let vals: Vec<&Rational> =
-            self.vars.iter().map(|v| point.get(v).ok_or_else(|| v.clone())).collect::<Result<_, _>>()?;
+            self.vars.iter().map(|v| point.get(v).ok_or_else(|| missing(v))).collect::<Result<_, _>>()?;
         let mut sum = Rational::zero();
         for (e, c) in &self.terms {
             let mut t = c.clone();
@@ -650,10 +652,11 @@ impl Polynomial {
         Ok(sum)
     }
 
-    /// Value at floats; `Err(name)` names a variable without a value.
-    pub fn eval_f64(&self, point: &HashMap<String, f64>) -> Result<f64, String> {
+    /// Value at floats; the error names a variable without a value.
+    pub fn eval_f64(&self, point: &HashMap<String, f64>) -> Result<f64, AlgebraError> {
+        let missing = |v: &String| AlgebraError::MissingValue { variable: v.clone() };
         let vals: Vec<f64> =
-            self.vars.iter().map(|v| point.get(v).copied().ok_or_else(|| v.clone())).collect::<Result<_, _>>()?;
+            self.vars.iter().map(|v| point.get(v).copied().ok_or_else(|| missing(v))).collect::<Result<_, _>>()?;
         Ok(self
             .terms
             .iter()

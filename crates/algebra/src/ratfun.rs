@@ -242,22 +242,20 @@ impl RationalFunction {
 
     /// Value at exact rationals; names a vanishing denominator factor or a missing variable.
     pub fn eval_rational(&self, point: &HashMap<String, Rational>) -> Result<Rational, AlgebraError> {
-        let missing = |v: String| AlgebraError::MissingValue { variable: v };
-        let d = self.den.eval_rational(point).map_err(missing)?;
+        let d = self.den.eval_rational(point)?;
         if d.is_zero() {
             return Err(self.vanishing_factor(point));
         }
-        Ok(self.num.eval_rational(point).map_err(missing)? / d)
+        Ok(self.num.eval_rational(point)? / d)
     }
 
     /// Value at floats (a NaN-free error where the denominator is exactly zero).
     pub fn eval_f64(&self, point: &HashMap<String, f64>) -> Result<f64, AlgebraError> {
-        let missing = |v: String| AlgebraError::MissingValue { variable: v };
-        let d = self.den.eval_f64(point).map_err(missing)?;
+        let d = self.den.eval_f64(point)?;
         if d == 0.0 {
             return Err(AlgebraError::VanishingDenominator { factor: crate::print::polynomial_text(&self.den) });
         }
-        Ok(self.num.eval_f64(point).map_err(missing)? / d)
+        Ok(self.num.eval_f64(point)? / d)
     }
 }
 
