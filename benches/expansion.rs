@@ -4,24 +4,27 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use twistcar::model::{reduce, BodyFrameModel};
+use twistcar::model::reduce;
 use twistcar::perturb::{expand_angle, expand_angle_from, Configuration};
 
 fn expansion(c: &mut Criterion) {
-    let r = reduce(&BodyFrameModel::twistcar()).unwrap();
+    let r = reduce(&twistcar::shipped::twistcar()).unwrap();
     let mut g = c.benchmark_group("expansion");
     g.sample_size(10);
-    g.bench_function("baseline_reduce_table1", |b| b.iter(|| black_box(reduce(&BodyFrameModel::twistcar()).unwrap())));
+    g.bench_function("baseline_reduce_table1", |b| {
+        let m = twistcar::shipped::twistcar();
+        b.iter(|| black_box(reduce(&m).unwrap()))
+    });
     for n in [4usize, 8, 12, 16] {
-        for config in [Configuration::Twistcar, Configuration::RollerRacer] {
-            let name = format!("angle_{}_order{n}", if config == Configuration::Twistcar { "tc" } else { "rr" });
+        for config in [Configuration::Zero, Configuration::Pi] {
+            let name = format!("angle_{}_order{n}", if config == Configuration::Zero { "tc" } else { "rr" });
             g.bench_function(&name, |b| b.iter(|| black_box(expand_angle(&r, config, n, &mut |_, _| {}).unwrap())));
         }
     }
     // Order 24 once per configuration is already ~9 s a sample.
     let name = "angle_tc_order24";
     g.bench_function(name, |b| {
-        b.iter(|| black_box(expand_angle(&r, Configuration::Twistcar, 24, &mut |_, _| {}).unwrap()))
+        b.iter(|| black_box(expand_angle(&r, Configuration::Zero, 24, &mut |_, _| {}).unwrap()))
     });
     g.finish();
 }
@@ -33,7 +36,7 @@ fn expansion(c: &mut Criterion) {
 fn at_a_point(c: &mut Criterion) {
     use std::collections::HashMap;
     use twistcar::algebra::rational;
-    let r = reduce(&BodyFrameModel::twistcar()).unwrap();
+    let r = reduce(&twistcar::shipped::twistcar()).unwrap();
     let params: HashMap<String, _> =
         [("alpha", rational(3, 11)), ("beta", rational(5, 13))].into_iter().map(|(n, q)| (n.to_string(), q)).collect();
     let mut point = params.clone();
@@ -45,7 +48,7 @@ fn at_a_point(c: &mut Criterion) {
         if n <= 24 {
             g.bench_function(format!("baseline_symbolic_then_evaluated_order{n}"), |b| {
                 b.iter(|| {
-                    let e = expand_angle(&r, Configuration::Twistcar, n, &mut |_, _| {}).unwrap();
+                    let e = expand_angle(&r, Configuration::Zero, n, &mut |_, _| {}).unwrap();
                     black_box(twistcar::perturb::at_point(&e.vx, &point).unwrap())
                 })
             });
@@ -53,7 +56,7 @@ fn at_a_point(c: &mut Criterion) {
         g.bench_function(format!("reduced_at_the_parameters_order{n}"), |b| {
             b.iter(|| {
                 let at = r.at_parameters(&params).unwrap();
-                let e = expand_angle(&at, Configuration::Twistcar, n, &mut |_, _| {}).unwrap();
+                let e = expand_angle(&at, Configuration::Zero, n, &mut |_, _| {}).unwrap();
                 black_box(twistcar::perturb::at_point(&e.vx, &point).unwrap())
             })
         });
@@ -61,7 +64,7 @@ fn at_a_point(c: &mut Criterion) {
         g.bench_function(format!("with_the_speed_too_order{n}"), |b| {
             b.iter(|| {
                 let at = r.at_parameters(&params).unwrap();
-                let e = expand_angle_from(&at, Configuration::Twistcar, n, Some(&point["v0"]), &mut |_, _| {}).unwrap();
+                let e = expand_angle_from(&at, Configuration::Zero, n, Some(&point["v0"]), &mut |_, _| {}).unwrap();
                 black_box(twistcar::perturb::at_point(&e.vx, &point).unwrap())
             })
         });

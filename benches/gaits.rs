@@ -14,11 +14,11 @@ fn forms(c: &mut Criterion) {
     let mut g = c.benchmark_group("gait_form");
     g.sample_size(10);
     g.bench_function("baseline_sine_expansion_order2_symbolic", |b| {
-        b.iter(|| black_box(expand_general_angle(&r, Configuration::Twistcar, 2, &mut |_, _| {}).unwrap()))
+        b.iter(|| black_box(expand_general_angle(&r, Configuration::Zero, 2, &mut |_, _| {}).unwrap()))
     });
     for h in [1, 3, 10] {
         g.bench_function(format!("twistcar_symbolic_h{h}"), |b| {
-            b.iter(|| black_box(gait_quadratic_form(&r, Configuration::Twistcar, black_box(h), None).unwrap()))
+            b.iter(|| black_box(gait_quadratic_form(&r, Configuration::Zero, black_box(h), None).unwrap()))
         });
     }
     g.finish();

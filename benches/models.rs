@@ -8,7 +8,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use twistcar::algebra::rational;
-use twistcar::model::{reduce, reduce_general, BodyFrameModel, ModelFile};
+use twistcar::model::{reduce, reduce_general, ModelFile};
 use twistcar::numeric::{
     matrix_vehicle::{accelerations, ShapeForcing},
     simulate_matrix_vehicle, simulate_samples, Actuation, Coords, InputSignal, IntegratorOptions, MatrixRunSpec,
@@ -72,20 +72,23 @@ fn simulator(c: &mut Criterion) {
 fn symbolic(c: &mut Criterion) {
     let mut g = c.benchmark_group("model_symbolic");
     g.sample_size(10);
-    g.bench_function("baseline_builtin_reduce", |b| b.iter(|| black_box(reduce(&BodyFrameModel::twistcar()).unwrap())));
+    g.bench_function("baseline_builtin_reduce", |b| {
+        let m = twistcar::shipped::twistcar();
+        b.iter(|| black_box(reduce(&m).unwrap()))
+    });
     g.bench_function("file_parse_and_reduce", |b| {
         b.iter(|| black_box(reduce(&ModelFile::parse("t", TWISTCAR).unwrap().to_body_frame().unwrap()).unwrap()))
     });
     g.bench_function("file_general_reduce", |b| {
         b.iter(|| black_box(reduce_general(&ModelFile::parse("t", TWISTCAR).unwrap()).unwrap()))
     });
-    let paper = reduce(&BodyFrameModel::twistcar()).unwrap();
+    let paper = reduce(&twistcar::shipped::twistcar()).unwrap();
     let general = reduce_general(&ModelFile::parse("t", TWISTCAR).unwrap()).unwrap();
     g.bench_function("baseline_paper_expand_order6", |b| {
-        b.iter(|| black_box(expand_angle(&paper, Configuration::Twistcar, 6, &mut |_, _| {}).unwrap()))
+        b.iter(|| black_box(expand_angle(&paper, Configuration::Zero, 6, &mut |_, _| {}).unwrap()))
     });
     g.bench_function("general_expand_order6", |b| {
-        b.iter(|| black_box(expand_general_angle(&general, Configuration::Twistcar, 6, &mut |_, _| {}).unwrap()))
+        b.iter(|| black_box(expand_general_angle(&general, Configuration::Zero, 6, &mut |_, _| {}).unwrap()))
     });
     let inertia = ModelFile::parse("i", INERTIA).unwrap();
     g.bench_function("inertia_reduce", |b| b.iter(|| black_box(reduce(&inertia.to_body_frame().unwrap()).unwrap())));

@@ -6,7 +6,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use twistcar::algebra::clear_display_factors;
-use twistcar::model::{reduce, BodyFrameModel};
+use twistcar::model::reduce;
 use twistcar::perturb::{expand_angle, expand_torque, Configuration, TorqueMode};
 
 fn cli(args: &[&str]) -> Vec<u8> {
@@ -17,11 +17,11 @@ fn cli(args: &[&str]) -> Vec<u8> {
 }
 
 fn render(c: &mut Criterion) {
-    let r = reduce(&BodyFrameModel::twistcar()).unwrap();
+    let r = reduce(&twistcar::shipped::twistcar()).unwrap();
     let mut g = c.benchmark_group("render");
     g.sample_size(10);
     g.bench_function("expansion_angle_order12", |b| {
-        b.iter(|| black_box(expand_angle(&r, Configuration::Twistcar, 12, &mut |_, _| {}).unwrap()))
+        b.iter(|| black_box(expand_angle(&r, Configuration::Zero, 12, &mut |_, _| {}).unwrap()))
     });
     for format in ["json", "text", "latex", "markdown"] {
         g.bench_function(format!("cli_angle_order12_{format}"), |b| {
@@ -29,7 +29,7 @@ fn render(c: &mut Criterion) {
         });
     }
     g.bench_function("expansion_torque_steady_order4", |b| {
-        b.iter(|| black_box(expand_torque(&r, Configuration::Twistcar, TorqueMode::Steady, 4, &mut |_, _| {}).unwrap()))
+        b.iter(|| black_box(expand_torque(&r, Configuration::Zero, TorqueMode::Steady, 4, &mut |_, _| {}).unwrap()))
     });
     g.bench_function("cli_torque_steady_order4_json", |b| {
         b.iter(|| black_box(cli(&["expand", "--input", "torque", "--order", "4", "--format", "json"])))

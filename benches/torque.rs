@@ -6,15 +6,18 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use twistcar::algebra::rational;
-use twistcar::model::{reduce, BodyFrameModel};
+use twistcar::model::reduce;
 use twistcar::perturb::{expand_torque, expand_torque_at, Configuration, TorqueMode};
 
 fn torque(c: &mut Criterion) {
-    let r = reduce(&BodyFrameModel::twistcar()).unwrap();
+    let r = reduce(&twistcar::shipped::twistcar()).unwrap();
     let mut g = c.benchmark_group("torque");
     g.sample_size(10);
-    g.bench_function("baseline_reduce_table1", |b| b.iter(|| black_box(reduce(&BodyFrameModel::twistcar()).unwrap())));
-    let run = |mode: TorqueMode, n: usize| expand_torque(&r, Configuration::Twistcar, mode, n, &mut |_, _| {}).unwrap();
+    g.bench_function("baseline_reduce_table1", |b| {
+        let m = twistcar::shipped::twistcar();
+        b.iter(|| black_box(reduce(&m).unwrap()))
+    });
+    let run = |mode: TorqueMode, n: usize| expand_torque(&r, Configuration::Zero, mode, n, &mut |_, _| {}).unwrap();
     for n in [2usize, 3, 4, 5, 6] {
         g.bench_function(format!("steady_tc_order{n}"), |b| b.iter(|| black_box(run(TorqueMode::Steady, n))));
     }
@@ -25,8 +28,7 @@ fn torque(c: &mut Criterion) {
         .into_iter()
         .map(|(k, v)| (k.to_string(), v))
         .collect();
-    let at =
-        |n: usize| expand_torque_at(&r, Configuration::Twistcar, TorqueMode::Full, n, &point, &mut |_, _| {}).unwrap();
+    let at = |n: usize| expand_torque_at(&r, Configuration::Zero, TorqueMode::Full, n, &point, &mut |_, _| {}).unwrap();
     for n in [3usize, 5, 8] {
         g.bench_function(format!("full_tc_at_point_order{n}"), |b| b.iter(|| black_box(at(n))));
     }

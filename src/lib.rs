@@ -10,7 +10,8 @@
 //! - [`codegen`]: the coefficient functions emitted as Rust, C, Python, LaTeX, Markdown.
 //! - [`numeric`]: the full-model simulator, the independent numerical ground truth.
 //! - [`verify`]: series against integration of the full model, error slopes.
-//! - [`sweep`]: a generated solution or simulations over a parameter grid, on all cores.
+//! - [`shipped`]: the shipped vehicles' model files, by name (the paper's twistcar among them).
+//! - [`sweep`]: what the caller evaluates (a closed form, simulations) over a grid, on all cores.
 //! - [`papercheck`]: the paper's printed formulas against the engine.
 //! - [`figures`]: SVG figures of simulations and series (the paper's Figs. 2–8).
 //! - [`files`]: outputs that never destroy a file, bounded inputs.
@@ -44,6 +45,8 @@ pub use twistcar_numeric as numeric;
 pub use twistcar_papercheck as papercheck;
 #[doc(inline)]
 pub use twistcar_perturb as perturb;
+#[doc(inline)]
+pub use twistcar_shipped as shipped;
 #[doc(inline)]
 pub use twistcar_sweep as sweep;
 #[doc(inline)]

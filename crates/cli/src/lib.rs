@@ -21,6 +21,7 @@ mod s0_arg;
 mod simplify_cmd;
 mod simulate_cmd;
 mod simulate_model;
+mod sweep_builtin;
 mod sweep_cmd;
 mod sweep_model;
 mod verify_cmd;

@@ -3,20 +3,10 @@
 use crate::CliError;
 use twistcar_model::{reduce, ModelFile, ReducedEquations, MAX_MODEL_FILE};
 
-/// The models compiled into the binary.
-pub(crate) const SHIPPED: [(&str, &str); 6] = [
-    ("twistcar", include_str!("../../../models/twistcar.toml")),
-    ("twistcar-inertia", include_str!("../../../models/twistcar-inertia.toml")),
-    ("twistcar-dissipative", include_str!("../../../models/twistcar-dissipative.toml")),
-    ("sleigh-oscillator", include_str!("../../../models/sleigh-oscillator.toml")),
-    ("sleigh-drag", include_str!("../../../models/sleigh-drag.toml")),
-    ("snakeboard", include_str!("../../../models/snakeboard.toml")),
-];
-
 /// Loads and checks a shipped model or a file.
 pub(crate) fn load_model(arg: &str) -> Result<ModelFile, CliError> {
-    let text = match SHIPPED.iter().find(|(name, _)| *name == arg) {
-        Some((_, text)) => text.to_string(),
+    let text = match twistcar_shipped::text(arg) {
+        Some(text) => text.to_string(),
         None => {
             use twistcar_files::FileError;
             twistcar_files::read_input(std::path::Path::new(arg), MAX_MODEL_FILE as u64).map_err(|e| match e {
@@ -24,7 +14,7 @@ pub(crate) fn load_model(arg: &str) -> Result<ModelFile, CliError> {
                     CliError::usage(format!("--model {arg}: not a regular file of at most {MAX_MODEL_FILE} bytes"))
                 }
                 e => {
-                    let names: Vec<&str> = SHIPPED.iter().map(|(n, _)| *n).collect();
+                    let names: Vec<&str> = twistcar_shipped::names().collect();
                     CliError::usage(format!(
                         "--model {arg}: not a shipped model ({}) nor a readable file: {e}",
                         names.join(", ")

@@ -3,13 +3,14 @@
 
 use crate::expand_cmd::{configuration, InputKind, ModeArg, Phi0};
 use crate::progress::Progress;
+use crate::sweep_builtin::{SimulatedInput, Solution, QUANTITIES};
 use crate::CliError;
 use clap::{Args, ValueEnum};
 use std::io::Write;
 use std::path::PathBuf;
 use std::sync::Mutex;
 use twistcar_numeric::IntegratorOptions;
-use twistcar_sweep::{sweep_into, Axis, CsvWriter, Grid, JsonWriter, SimulatedInput, Solution, Source};
+use twistcar_sweep::{sweep_into, Axis, Grid, Source, SweepError, TableCsv, TableJson};
 
 /// What is evaluated at each grid point.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
@@ -69,8 +70,10 @@ pub struct SweepArgs {
     atol: f64,
     /// Sweep this model over its own parameters instead (a shipped name or a model file): each
     /// point's series are expanded exactly there (through --order) and evaluated at every eps
-    /// and t; columns: the parameters, the speed (vx0, or the paper's v0 for a model of its
-    /// form), eps, t, vx, vy, theta and the driven shape. --axis gives the values.
+    /// and t, or with --source simulation the model file's own simulation is run at each point
+    /// and eps, started where those series start; columns: the parameters, the speed (vx0, or
+    /// the paper's v0 for a model of its form), eps, t, vx, vy, theta and the driven shape
+    /// (its excursion from the operating angle). --axis gives the values.
     #[arg(long, value_name = "NAME|PATH", conflicts_with_all = ["alpha", "beta", "v0"])]
     model: Option<String>,
     /// With --model: a parameter's or the speed's values, NAME=VALUES in the forms above
@@ -94,8 +97,14 @@ fn axis(flag: &str, text: &str) -> Result<Axis, CliError> {
     Axis::parse(text).map_err(|e| CliError::usage(format!("--{flag}: {e}")))
 }
 
+/// What the default vehicle's sweep evaluates.
+enum BuiltinSource {
+    Series(Solution),
+    Simulation { input: SimulatedInput, options: IntegratorOptions },
+}
+
 /// The source the flags ask for, and its description for the JSON.
-fn source(args: &SweepArgs) -> Result<(Source, String), CliError> {
+fn source(args: &SweepArgs) -> Result<(BuiltinSource, String), CliError> {
     let config = configuration(args.phi0, "the sweep's sources are")?;
     let pi = args.phi0 == Phi0::PI;
     match args.source {
@@ -104,8 +113,8 @@ fn source(args: &SweepArgs) -> Result<(Source, String), CliError> {
                 (InputKind::Angle, Some(_), _) => {
                     return Err(CliError::usage("--mode applies to --input torque (the angle input has no transients)"))
                 }
-                (InputKind::Angle, None, false) => Solution::AngleTwistcar,
-                (InputKind::Angle, None, true) => Solution::AngleRollerRacer,
+                (InputKind::Angle, None, false) => Solution::AngleAtZero,
+                (InputKind::Angle, None, true) => Solution::AngleAtPi,
                 (InputKind::Torque, _, true) => {
                     return Err(CliError::usage(
                         "--phi0 pi: the generated torque solutions are about phi0 = 0 (phi0 = pi is unstable); use --source simulation",
@@ -114,7 +123,7 @@ fn source(args: &SweepArgs) -> Result<(Source, String), CliError> {
                 (InputKind::Torque, None | Some(ModeArg::Steady), false) => Solution::TorqueSteady,
                 (InputKind::Torque, Some(ModeArg::Full), false) => Solution::TorqueFull,
             };
-            Ok((Source::Series(solution), format!("series: twistcar_solutions::{}", solution.module())))
+            Ok((BuiltinSource::Series(solution), format!("series: twistcar_solutions::{}", solution.module())))
         }
         SweepSource::Simulation => {
             for (flag, v) in [("rtol", args.rtol), ("atol", args.atol)] {
@@ -138,7 +147,7 @@ fn source(args: &SweepArgs) -> Result<(Source, String), CliError> {
                 SimulatedInput::Torque(_) => "steering torque tau = eps sin t from rest",
             };
             Ok((
-                Source::Simulation { input, options },
+                BuiltinSource::Simulation { input, options },
                 format!(
                     "simulation: {what}, phi0 = {}, rtol = {:e}, atol = {:e}",
                     config.phi0_name(),
@@ -162,54 +171,46 @@ pub fn sweep_cmd(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> 
             order: args.order,
             eps: &args.eps,
             t: &args.t,
-            simulate: args.source == SweepSource::Simulation,
+            simulate: (args.source == SweepSource::Simulation).then_some((args.rtol, args.atol)),
         };
         let (grid, source, columns, description) = crate::sweep_model::prepare(&flags)?;
-        let format = args.format;
-        return deliver(args.out.as_deref(), out, &|w, tick| {
-            let io = |e: std::io::Error| twistcar_sweep::SweepError::Output(e.to_string());
-            match format {
-                SweepFormat::Csv => twistcar_sweep::sweep_model_into(
-                    &grid,
-                    &*source,
-                    tick,
-                    &mut twistcar_sweep::TableCsv::new(w, &columns).map_err(io)?,
-                ),
-                SweepFormat::Json => twistcar_sweep::sweep_model_into(
-                    &grid,
-                    &*source,
-                    tick,
-                    &mut twistcar_sweep::TableJson::new(w, &description, &columns).map_err(io)?,
-                ),
-            }
-        });
+        return deliver(args.out.as_deref(), out, args.format, &grid, source.source(), &columns, &description);
     }
-    let grid = Grid {
-        alpha: axis("alpha", &args.alpha)?,
-        beta: axis("beta", &args.beta)?,
-        v0: axis("v0", &args.v0)?,
-        eps: axis("eps", &args.eps)?,
-        t: axis("t", &args.t)?,
-    };
-    grid.check().map_err(|e| CliError::usage(e.to_string()))?;
+    let grid = crate::sweep_builtin::grid(
+        axis("alpha", &args.alpha)?,
+        axis("beta", &args.beta)?,
+        axis("v0", &args.v0)?,
+        axis("eps", &args.eps)?,
+        axis("t", &args.t)?,
+    )
+    .map_err(|e| CliError::usage(e.to_string()))?;
     let (source, description) = source(args)?;
-    let format = args.format;
-    deliver(args.out.as_deref(), out, &|w, tick| {
-        let io = |e: std::io::Error| twistcar_sweep::SweepError::Output(e.to_string());
-        match format {
-            SweepFormat::Csv => sweep_into(&source, &grid, tick, &mut CsvWriter::new(w).map_err(io)?),
-            SweepFormat::Json => sweep_into(&source, &grid, tick, &mut JsonWriter::new(w, &description).map_err(io)?),
+    let columns = grid.columns(&QUANTITIES.map(String::from));
+    match source {
+        BuiltinSource::Series(solution) => {
+            let at = move |p: &[f64]| solution.at(p);
+            deliver(args.out.as_deref(), out, args.format, &grid, Source::Series(&at), &columns, &description)
         }
-    })
+        BuiltinSource::Simulation { input, options } => {
+            let run = move |p: &[f64], eps: f64, times: &[f64]| {
+                crate::sweep_builtin::simulate(input, &options, p, eps, times)
+            };
+            deliver(args.out.as_deref(), out, args.format, &grid, Source::Simulation(&run), &columns, &description)
+        }
+    }
 }
 
-/// Writes what `run` produces, with progress, to `--out` (through twistcar_files: a temporary
-/// beside it, renamed at the end, removed on failure or on SIGINT/SIGTERM) or to `out`.
-#[allow(clippy::type_complexity)]
+/// Sweeps `grid` with `source` and writes the rows in `format`, with progress, to `--out`
+/// (through twistcar_files: a temporary beside it, renamed at the end, removed on failure or on
+/// SIGINT/SIGTERM) or to `out`.
 fn deliver(
     path: Option<&std::path::Path>,
     out: &mut dyn Write,
-    run: &dyn Fn(&mut dyn Write, &(dyn Fn(usize, usize) + Sync)) -> Result<(), twistcar_sweep::SweepError>,
+    format: SweepFormat,
+    grid: &Grid,
+    source: Source<'_>,
+    columns: &[String],
+    description: &str,
 ) -> Result<(), CliError> {
     let progress = Mutex::new(Progress::new());
     let tick = |done: usize, total: usize| {
@@ -217,17 +218,30 @@ fn deliver(
             p.update(&format!("sweep {done}/{total}"), done as f64 / total as f64);
         }
     };
+    let run = |w: &mut dyn Write| -> Result<(), SweepError> {
+        match format {
+            SweepFormat::Csv => {
+                sweep_into(grid, source, &tick, &mut TableCsv::new(w, columns).map_err(SweepError::Output)?)
+            }
+            SweepFormat::Json => sweep_into(
+                grid,
+                source,
+                &tick,
+                &mut TableJson::new(w, description, columns).map_err(SweepError::Output)?,
+            ),
+        }
+    };
     let output = path.map(twistcar_files::Output::create).transpose().map_err(CliError::write)?;
     let result = match output {
-        Some(mut file) => run(&mut file, &tick)
-            .and_then(|_| file.commit().map_err(|e| twistcar_sweep::SweepError::Output(e.to_string()))),
-        None => run(&mut std::io::BufWriter::new(out), &tick),
+        Some(mut file) => run(&mut file)
+            .and_then(|_| file.commit().map_err(|e| SweepError::Output(std::io::Error::other(e.to_string())))),
+        None => run(&mut std::io::BufWriter::new(out)),
     };
     if let Ok(mut p) = progress.lock() {
         p.finish();
     }
     result.map_err(|e| match e {
-        twistcar_sweep::SweepError::Grid(m) => CliError::usage(m),
+        SweepError::Grid(m) => CliError::usage(m.to_string()),
         other => CliError::failed(other.to_string()),
     })
 }

@@ -7,7 +7,7 @@ use crate::CliError;
 use std::collections::HashMap;
 use twistcar_algebra::{Rational, RationalFunction};
 use twistcar_perturb::{at_point, Input, Problem, Route, Solution, TorqueMode};
-use twistcar_sweep::{Axis, ModelGrid, PointEvaluator};
+use twistcar_sweep::{Axis, Grid, PointEvaluator, PointSource, RunSource, SourceError};
 
 /// The flags of a model sweep.
 pub(crate) struct ModelSweepFlags<'a> {
@@ -19,20 +19,30 @@ pub(crate) struct ModelSweepFlags<'a> {
     pub order: usize,
     pub eps: &'a str,
     pub t: &'a str,
-    pub simulate: bool,
+    /// Simulate instead, with these tolerances (rtol, atol).
+    pub simulate: Option<(f64, f64)>,
 }
 
-/// What evaluates a point of the grid.
-pub(crate) type BoxedSource = Box<dyn Fn(&[f64]) -> Result<PointEvaluator, String> + Sync>;
+/// What evaluates a point of the grid: its series, or its simulations.
+pub(crate) enum ModelSource {
+    /// The exact expansion at each point, evaluated at every (eps, t).
+    Series(Box<PointSource<'static>>),
+    /// The generic simulation of the model file at each point and eps, sampled at every t.
+    Simulation(Box<RunSource<'static>>),
+}
 
-/// The grid, the point evaluator, the columns and the JSON's description of a model sweep.
-pub(crate) fn prepare(flags: &ModelSweepFlags<'_>) -> Result<(ModelGrid, BoxedSource, Vec<String>, String), CliError> {
-    if flags.simulate {
-        return Err(CliError::usage(
-            "--source simulation with --model is not built yet: sweep the model's series, and check them against its \
-             simulation with `twistcar verify --model`",
-        ));
+impl ModelSource {
+    /// As the sweep crate runs it.
+    pub(crate) fn source(&self) -> twistcar_sweep::Source<'_> {
+        match self {
+            Self::Series(f) => twistcar_sweep::Source::Series(&**f),
+            Self::Simulation(f) => twistcar_sweep::Source::Simulation(&**f),
+        }
     }
+}
+
+/// The grid, what evaluates it, the columns and the JSON's description of a model sweep.
+pub(crate) fn prepare(flags: &ModelSweepFlags<'_>) -> Result<(Grid, ModelSource, Vec<String>, String), CliError> {
     let model = crate::model_arg::load_model(flags.model)?;
     let input = if flags.input == InputKind::Torque { Input::Torque } else { Input::Angle };
     if input == Input::Angle && flags.mode.is_some() && model.to_body_frame().is_ok() {
@@ -75,7 +85,7 @@ pub(crate) fn prepare(flags: &ModelSweepFlags<'_>) -> Result<(ModelGrid, BoxedSo
         };
         axes.push((n.clone(), axis));
     }
-    let grid = ModelGrid {
+    let grid = Grid {
         axes,
         eps: Axis::parse(flags.eps).map_err(|e| CliError::usage(format!("--eps: {e}")))?,
         t: Axis::parse(flags.t).map_err(|e| CliError::usage(format!("--t: {e}")))?,
@@ -101,20 +111,39 @@ pub(crate) fn prepare(flags: &ModelSweepFlags<'_>) -> Result<(ModelGrid, BoxedSo
     };
     let quantities = vec!["vx".to_string(), "vy".into(), "theta".into(), shape.clone()];
     let columns = grid.columns(&quantities);
-    let description = format!(
-        "series: {} expanded exactly at each point through eps^{} ({} input about {} = {}), evaluated in floating point",
-        problem.model.name,
-        problem.order,
+    let what = format!(
+        "{} input about {} = {}",
         if input == Input::Torque { "torque" } else { "angle" },
         problem.model.shapes[0],
         flags.phi0
     );
-    let source: BoxedSource = Box::new(move |values: &[f64]| {
+    if let Some((rtol, atol)) = flags.simulate {
+        let description = format!(
+            "simulation: {} ({what}), started where its series through eps^{} start, the entries as written evaluated \
+             in floating point, rtol = {rtol:e}, atol = {atol:e}",
+            problem.model.name, problem.order
+        );
+        let options = twistcar_numeric::IntegratorOptions { rtol, atol, ..Default::default() };
+        let run = move |values: &[f64], eps: f64, times: &[f64]| -> Result<Vec<Vec<f64>>, SourceError> {
+            let point = exact_point(&names, values)?;
+            twistcar_model::check_point(&problem.model.domains, &point)?;
+            let point =
+                twistcar_verify::ModelPoint { values: names.iter().map(|n| (n.clone(), point[n].clone())).collect() };
+            let samples = twistcar_verify::simulate_model(&problem, &point, eps, times, options.clone())?;
+            Ok(samples.into_iter().map(Vec::from).collect())
+        };
+        return Ok((grid, ModelSource::Simulation(Box::new(run)), columns, description));
+    }
+    let description = format!(
+        "series: {} expanded exactly at each point through eps^{} ({what}), evaluated in floating point",
+        problem.model.name, problem.order,
+    );
+    let source = ModelSource::Series(Box::new(move |values: &[f64]| {
         let mut at = problem.clone();
         let point = exact_point(&names, values)?;
-        twistcar_model::check_point(&at.model.domains, &point).map_err(|e| e.to_string())?;
+        twistcar_model::check_point(&at.model.domains, &point)?;
         at.point = Some(point);
-        let e = at.plan().and_then(|p| p.expand(&mut |_, _| {})).map_err(|e| e.to_string())?;
+        let e = at.plan().and_then(|p| p.expand(&mut |_, _| {}))?;
         let used = e.point.clone().unwrap_or_default();
         let exact = |name: &str| -> Result<_, String> {
             let (_, s) = e.quantities().into_iter().find(|(n, _)| n == name).ok_or(format!("no series {name}"))?;
@@ -136,7 +165,7 @@ pub(crate) fn prepare(flags: &ModelSweepFlags<'_>) -> Result<(ModelGrid, BoxedSo
                 })
                 .collect()
         }) as PointEvaluator)
-    });
+    }));
     Ok((grid, source, columns, description))
 }
 

@@ -250,7 +250,7 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     progress.finish();
     let mut report = report.map_err(verify_failure)?;
     report.notes.extend(note);
-    if torque && straight == Some(Configuration::Twistcar) && !args.no_long_time && model.is_none() {
+    if torque && straight == Some(Configuration::Zero) && !args.no_long_time && model.is_none() {
         progress.update("long-time runs of the averaged dynamics (t up to 3000)", 0.0);
         report.long_time = twistcar_verify::long_time_torque().map_err(verify_failure)?;
         progress.finish();

@@ -28,7 +28,7 @@ pub struct Source {
 impl Source {
     /// The twistcar angle expansion (φ0 = 0).
     pub fn angle_tc(order: usize) -> Self {
-        Self { input: Input::Angle, configuration: Configuration::Twistcar, order }
+        Self { input: Input::Angle, configuration: Configuration::Zero, order }
     }
     /// Module name: `angle_tc`, `angle_rr`, `torque_tc`, `torque_rr`, `torque_full_tc`, `torque_full_rr`.
     pub fn module_name(&self) -> String {
@@ -38,15 +38,14 @@ impl Source {
             Input::TorqueFull => "torque_full",
         };
         let c = match self.configuration {
-            Configuration::Twistcar => "tc",
-            Configuration::RollerRacer => "rr",
+            Configuration::Zero => "tc",
+            Configuration::Pi => "rr",
         };
         format!("{i}_{c}")
     }
     /// Builds the language-neutral module (runs the expansion).
     pub fn module(&self, command: &str) -> Result<Module, CodegenError> {
-        let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())
-            .map_err(|e| CodegenError(e.to_string()))?;
+        let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar()).map_err(|e| CodegenError(e.to_string()))?;
         let err = |e: &dyn std::fmt::Display| CodegenError(e.to_string());
         let mut rates = None;
         let (title, quantities): (String, Vec<(&'static str, &'static str, Series)>) = match self.input {

@@ -111,10 +111,10 @@ pub const SOLUTIONS_DIR: &str = "crates/solutions/src";
 /// through ε⁴, torque_full_tc (from rest, with the transients) through ε³.
 pub fn solutions_sources() -> Vec<Source> {
     vec![
-        Source { input: Input::Angle, configuration: Configuration::Twistcar, order: 8 },
-        Source { input: Input::Angle, configuration: Configuration::RollerRacer, order: 8 },
-        Source { input: Input::TorqueSteady, configuration: Configuration::Twistcar, order: 4 },
-        Source { input: Input::TorqueFull, configuration: Configuration::Twistcar, order: 3 },
+        Source { input: Input::Angle, configuration: Configuration::Zero, order: 8 },
+        Source { input: Input::Angle, configuration: Configuration::Pi, order: 8 },
+        Source { input: Input::TorqueSteady, configuration: Configuration::Zero, order: 4 },
+        Source { input: Input::TorqueFull, configuration: Configuration::Zero, order: 3 },
     ]
 }
 

@@ -15,7 +15,7 @@ fn model(name: &str) -> ModelFile {
 #[test]
 fn the_twistcar_file_gives_the_built_in_modules_coefficients() {
     let file = model("twistcar");
-    for configuration in [Configuration::Twistcar, Configuration::RollerRacer] {
+    for configuration in [Configuration::Zero, Configuration::Pi] {
         let built_in = Source { input: Input::Angle, configuration, order: 4 }.module("test").unwrap();
         let source = ModelSource {
             model: &file,
@@ -38,7 +38,7 @@ fn the_twistcar_file_gives_the_built_in_modules_coefficients() {
         assert_eq!(from_file.quantities.len(), built_in.quantities.len());
         assert_eq!(
             from_file.name,
-            if configuration == Configuration::Twistcar { "twistcar_angle" } else { "twistcar_angle_pi" }
+            if configuration == Configuration::Zero { "twistcar_angle" } else { "twistcar_angle_pi" }
         );
     }
 }
@@ -47,10 +47,10 @@ fn the_twistcar_file_gives_the_built_in_modules_coefficients() {
 fn the_twistcar_files_torque_modules_are_the_built_in_ones() {
     let file = model("twistcar");
     for (input, full) in [(Input::TorqueSteady, false), (Input::TorqueFull, true)] {
-        let built_in = Source { input, configuration: Configuration::Twistcar, order: 3 }.module("test").unwrap();
+        let built_in = Source { input, configuration: Configuration::Zero, order: 3 }.module("test").unwrap();
         let source = ModelSource {
             model: &file,
-            operating_angle: Configuration::Twistcar.into(),
+            operating_angle: Configuration::Zero.into(),
             order: 3,
             full,
             point: HashMap::new(),
@@ -74,7 +74,7 @@ fn a_point_fixes_its_values_and_leaves_the_other_arguments_symbolic() {
     let file = model("twistcar-inertia");
     let symbolic = ModelSource {
         model: &file,
-        operating_angle: Configuration::Twistcar.into(),
+        operating_angle: Configuration::Zero.into(),
         order: 2,
         full: false,
         point: HashMap::new(),

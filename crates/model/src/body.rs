@@ -31,39 +31,6 @@ pub struct BodyFrameModel {
 }
 
 impl BodyFrameModel {
-    /// The twistcar: unit point mass at **p**, constraints (5), M_b = diag(1, 1, 0, 0),
-    /// B_b = (−θ̇ v_y, θ̇ v_x, 0, 0), E = (0, 0, 0, 1)ᵀ (the steering torque acts on φ only).
-    pub fn twistcar() -> Self {
-        // The paper's entries, fixed text of this crate: a parse failure is a bug here, not bad input.
-        let f = |text: &str| ShapeFunction::parse(text).expect("the twistcar's entries parse");
-        let z = || f("0");
-        Self {
-            name: "twistcar".into(),
-            parameters: vec!["alpha".into(), "beta".into()],
-            constraints: [
-                [z(), f("-1"), f("beta"), z()],
-                [f("sin_phi"), f("-cos_phi"), f("alpha - (1 - beta)*cos_phi"), f("alpha")],
-            ],
-            mass: [[f("1"), z(), z(), z()], [z(), f("1"), z(), z()], [z(), z(), z(), z()], [z(), z(), z(), z()]],
-            velocity_terms: [f("-thetadot*vy"), f("thetadot*vx"), z(), z()],
-            forcing: [z(), z(), z(), f("1")],
-            domains: vec![
-                ParameterDomain {
-                    name: "alpha".into(),
-                    lower: Some((rational(0, 1), false)),
-                    upper: Some((rational(1, 1), false)),
-                    meaning: "alpha = l3/(l1 + l2); alpha = 1 makes the vehicle singular".into(),
-                },
-                ParameterDomain {
-                    name: "beta".into(),
-                    lower: Some((rational(0, 1), false)),
-                    upper: Some((rational(1, 1), true)),
-                    meaning: "beta = l1/(l1 + l2)".into(),
-                },
-            ],
-        }
-    }
-
     /// Checks the given parameter values against the model's domains (names without a domain,
     /// and names the model does not have, are the caller's business).
     pub fn check_parameters(&self, point: &HashMap<String, Rational>) -> Result<(), crate::OutsideDomain> {

@@ -8,8 +8,9 @@
 //!
 //! It owns: model data, functions of φ ([`ShapeFunction`], canonical modulo s² + c² = 1), the
 //! reduction and Table 1. It must not know expansions, inputs, integration or code generation.
-//! The twistcar is one value of the model type ([`BodyFrameModel::twistcar`]); no formula of
-//! Table 1 is written anywhere — every entry is derived.
+//! It knows no vehicle: the paper's twistcar is a model file like any other
+//! (`models/twistcar.toml`, compiled in by `twistcar-shipped`); no formula of Table 1 is written
+//! anywhere — every entry is derived.
 
 #![warn(missing_docs)]
 mod body;

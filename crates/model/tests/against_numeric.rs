@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 use twistcar_algebra::{rational_to_f64, Rational};
-use twistcar_model::{reduce, BodyFrameModel, ShapeFunction, COS, PHIDDOT, PHIDOT, SIN};
+use twistcar_model::{reduce, ShapeFunction, COS, PHIDDOT, PHIDOT, SIN};
 use twistcar_numeric::BodyModel;
 
 struct Rng(u64);
@@ -33,7 +33,7 @@ fn eval(f: &ShapeFunction, alpha: f64, beta: f64, phi: f64, extra: &[(&str, f64)
 
 #[test]
 fn determinant_and_permissible_directions() {
-    let r = reduce(&BodyFrameModel::twistcar()).unwrap();
+    let r = reduce(&twistcar_shipped::twistcar()).unwrap();
     assert_eq!(r.determinant.to_string(), "alpha^2*beta^2");
     assert!(r.v_squared_after_elimination.is_zero(), "the v^2 terms must cancel in (12)");
     let mut rng = Rng(99);
@@ -50,7 +50,7 @@ fn determinant_and_permissible_directions() {
 
 #[test]
 fn reduced_equations_match_the_numeric_solve_at_random_states() {
-    let r = reduce(&BodyFrameModel::twistcar()).unwrap();
+    let r = reduce(&twistcar_shipped::twistcar()).unwrap();
     let mut rng = Rng(7);
     for _ in 0..200 {
         let (a, b) = (rng.next(0.05, 0.95), rng.next(0.05, 0.95));

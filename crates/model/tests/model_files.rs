@@ -1,24 +1,60 @@
-//! Model files: the shipped twistcar reduces to exactly the built-in model's equations, B
+//! Model files: the shipped twistcar reduces to exactly the paper's equations (written out here), B
 //! derived from M is the paper's, and every malformed file is refused by key, row and column.
 
-use twistcar_model::{reduce, BodyFrameModel, ModelFile};
+use twistcar_algebra::rational;
+use twistcar_model::{reduce, BodyFrameModel, ModelFile, ParameterDomain, ShapeFunction};
 
 const TWISTCAR: &str = include_str!("../../../models/twistcar.toml");
 const INERTIA: &str = include_str!("../../../models/twistcar-inertia.toml");
+
+/// The paper's twistcar written out here, independently of the file: unit point mass at **p**,
+/// constraints (5), M_b = diag(1, 1, 0, 0), B_b = (−θ̇ v_y, θ̇ v_x, 0, 0), E = (0, 0, 0, 1)ᵀ (the
+/// steering torque acts on φ only).
+fn paper_twistcar() -> BodyFrameModel {
+    let f = |text: &str| ShapeFunction::parse(text).expect("the twistcar's entries parse");
+    let z = || f("0");
+    BodyFrameModel {
+        name: "twistcar".into(),
+        parameters: vec!["alpha".into(), "beta".into()],
+        constraints: [
+            [z(), f("-1"), f("beta"), z()],
+            [f("sin_phi"), f("-cos_phi"), f("alpha - (1 - beta)*cos_phi"), f("alpha")],
+        ],
+        mass: [[f("1"), z(), z(), z()], [z(), f("1"), z(), z()], [z(), z(), z(), z()], [z(), z(), z(), z()]],
+        velocity_terms: [f("-thetadot*vy"), f("thetadot*vx"), z(), z()],
+        forcing: [z(), z(), z(), f("1")],
+        domains: vec![
+            ParameterDomain {
+                name: "alpha".into(),
+                lower: Some((rational(0, 1), false)),
+                upper: Some((rational(1, 1), false)),
+                meaning: "alpha = l3/(l1 + l2); alpha = 1 makes the vehicle singular".into(),
+            },
+            ParameterDomain {
+                name: "beta".into(),
+                lower: Some((rational(0, 1), false)),
+                upper: Some((rational(1, 1), true)),
+                meaning: "beta = l1/(l1 + l2)".into(),
+            },
+        ],
+    }
+}
 
 fn table(r: &twistcar_model::ReducedEquations) -> Vec<String> {
     r.table().iter().map(|(name, f)| format!("{name} = {f}")).collect()
 }
 
 #[test]
-fn the_twistcar_file_reduces_to_the_built_in_model_bit_for_bit() {
+fn the_twistcar_file_reduces_to_the_papers_model_bit_for_bit() {
     let file = ModelFile::parse("twistcar.toml", TWISTCAR).unwrap();
     let (b, same) = file.velocity_terms_used();
     assert_eq!(same, None);
     let b: Vec<String> = b.iter().map(ToString::to_string).collect();
     assert_eq!(b, ["-thetadot*vy", "thetadot*vx", "0", "0"], "Euler-Poincare B for M = diag(1, 1, 0, 0)");
     let from_file = reduce(&file.to_body_frame().unwrap()).unwrap();
-    let built_in = reduce(&BodyFrameModel::twistcar()).unwrap();
+    let built_in = reduce(&paper_twistcar()).unwrap();
+    let shipped = reduce(&twistcar_shipped::twistcar()).unwrap();
+    assert_eq!(table(&shipped), table(&built_in), "what the shipped crate hands out");
     assert_eq!(table(&from_file), table(&built_in));
     assert_eq!(from_file.big_f, built_in.big_f);
     assert_eq!(from_file.big_g, built_in.big_g);
@@ -26,9 +62,9 @@ fn the_twistcar_file_reduces_to_the_built_in_model_bit_for_bit() {
 }
 
 #[test]
-fn the_twistcar_file_states_the_built_in_domains() {
+fn the_twistcar_file_states_the_papers_domains() {
     let file = ModelFile::parse("twistcar.toml", TWISTCAR).unwrap();
-    assert_eq!(file.domains, BodyFrameModel::twistcar().domains, "intervals and meanings");
+    assert_eq!(file.domains, paper_twistcar().domains, "intervals and meanings");
     let texts = |d: &[twistcar_model::ParameterDomain]| d.iter().map(ToString::to_string).collect::<Vec<_>>();
     assert_eq!(texts(&reduce(&file.to_body_frame().unwrap()).unwrap().domains), ["0 < alpha < 1", "0 < beta <= 1"]);
 }

@@ -129,9 +129,9 @@ pub struct Outcome {
 
 fn point_for(c: Configuration) -> ParameterPoint {
     match c {
-        Configuration::Twistcar => ParameterPoint { alpha: (1, 5), beta: (1, 2), v0: (1, 2) },
+        Configuration::Zero => ParameterPoint { alpha: (1, 5), beta: (1, 2), v0: (1, 2) },
         // l3 > l1 (alpha > beta), where the paper says the roller racer moves forward.
-        Configuration::RollerRacer => ParameterPoint { alpha: (3, 10), beta: (1, 5), v0: (1, 2) },
+        Configuration::Pi => ParameterPoint { alpha: (3, 10), beta: (1, 5), v0: (1, 2) },
     }
 }
 
@@ -196,14 +196,14 @@ fn quantity<'a>(e: &'a AngleExpansion, q: &str) -> Result<&'a Series, PaperCheck
 
 /// Checks every entry for σ = 1 and σ = −1.
 pub fn check(entries: &[Entry]) -> Result<Vec<Outcome>, PaperCheckError> {
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
+    let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar())?;
     let mut out = Vec::new();
-    for config in [Configuration::Twistcar, Configuration::RollerRacer] {
+    for config in [Configuration::Zero, Configuration::Pi] {
         let e = expand_angle(&reduced, config, 4, &mut |_, _| {})?;
         let sigma = config.sigma();
         for entry in entries {
             let (kind, q) = (&entry.compare.0, entry.compare.1.as_str());
-            if kind == "optimum" && config == Configuration::Twistcar {
+            if kind == "optimum" && config == Configuration::Zero {
                 continue; // the paper states the optima for the roller racer
             }
             let mut diffs = Vec::new();

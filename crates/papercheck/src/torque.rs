@@ -45,15 +45,15 @@ fn value(r: &RationalFunction, point: &HashMap<String, Rational>) -> f64 {
 
 /// Checks every entry (σ = ±1 for the linearization, σ = 1 otherwise).
 pub fn check_torque(entries: &[Entry]) -> Result<Vec<Outcome>, PaperCheckError> {
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
-    let tc = expand_torque(&reduced, Configuration::Twistcar, TorqueMode::Steady, 4, &mut |_, _| {})?;
+    let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar())?;
+    let tc = expand_torque(&reduced, Configuration::Zero, TorqueMode::Steady, 4, &mut |_, _| {})?;
     let slow = slow_dynamics(&tc)?;
     let mut out = Vec::new();
     for entry in entries {
         let kind = entry.compare.0.as_str();
         let configs: &[Configuration] = match kind {
-            "matrix" | "forcing" | "eigenvalues" => &[Configuration::Twistcar, Configuration::RollerRacer],
-            _ => &[Configuration::Twistcar],
+            "matrix" | "forcing" | "eigenvalues" => &[Configuration::Zero, Configuration::Pi],
+            _ => &[Configuration::Zero],
         };
         for &config in configs {
             let lin = linearize(&reduced, config)?;
@@ -235,7 +235,7 @@ fn evidence(
             let eps = [0.01, 0.02, 0.04];
             let mut errs = (Vec::new(), Vec::new());
             for &e in &eps {
-                let sim = simulate_torque(Configuration::Twistcar, &p, e, 12.0)?;
+                let sim = simulate_torque(Configuration::Zero, &p, e, 12.0)?;
                 let (mut wp, mut we) = (0.0f64, 0.0f64);
                 for i in 0..=200 {
                     let t = 6.0 + 6.0 * i as f64 / 200.0;
@@ -264,7 +264,7 @@ fn evidence(
         }
         "mean" => {
             let eps = 0.05;
-            let sim = simulate_torque(Configuration::Twistcar, &p, eps, 60.0)?;
+            let sim = simulate_torque(Configuration::Zero, &p, eps, 60.0)?;
             let (ts, ys): (Vec<f64>, Vec<f64>) =
                 (0..=4000).map(|i| 10.0 + 50.0 * i as f64 / 4000.0).map(|t| (t, simulated(&sim, &body, t)[q])).unzip();
             let a_sim = twistcar_numeric::least_squares_slope(&ts, &ys) / (eps * eps);
@@ -285,7 +285,7 @@ fn evidence(
             paper[second_index(q)?] = parse_time_series(&entry.orders[0].1, 1)?.mean();
             let (ap, ae) = (value(&mean_growth(&paper, tc), &point), value(&mean_growth(&engine, tc), &point));
             let eps = 0.05;
-            let sim = simulate_torque(Configuration::Twistcar, &p, eps, 60.0)?;
+            let sim = simulate_torque(Configuration::Zero, &p, eps, 60.0)?;
             let (ts, ys): (Vec<f64>, Vec<f64>) = (0..=4000)
                 .map(|i| 10.0 + 50.0 * i as f64 / 4000.0)
                 .map(|t| (t, simulated(&sim, &body, t)["v"]))
@@ -320,7 +320,7 @@ fn evidence(
                 .collect();
             let dqp: Vec<f64> = qp.iter().enumerate().skip(1).map(|(k, c)| c * k as f64).collect();
             let vbar = |q: &[f64], p: &[f64], t: f64| mean_speed(&|x| h(q, x), &|x| h(p, x), 3.0, eps, t);
-            let sim = simulate_torque(Configuration::Twistcar, &p, eps, 210.0)?;
+            let sim = simulate_torque(Configuration::Zero, &p, eps, 210.0)?;
             let mean = |t0: f64| -> f64 {
                 (0..400)
                     .map(|i| simulated(&sim, &body, t0 + std::f64::consts::TAU * i as f64 / 400.0)["v"])
@@ -348,8 +348,8 @@ mod tests {
     fn the_engines_29_reproduces_its_own_mean_growth() {
         // (29) with the engine's coefficients and the engine's u1, phi1 must give exactly the
         // engine's a_v: the check compares like with like.
-        let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).unwrap();
-        let tc = expand_torque(&reduced, Configuration::Twistcar, TorqueMode::Steady, 2, &mut |_, _| {}).unwrap();
+        let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar()).unwrap();
+        let tc = expand_torque(&reduced, Configuration::Zero, TorqueMode::Steady, 2, &mut |_, _| {}).unwrap();
         let c = second_order_coefficients(&reduced).unwrap();
         assert_eq!(mean_growth(&c, &tc), mean_rate(&tc.v, 2));
         assert!(!mean_growth(&c, &tc).is_zero());

@@ -5,35 +5,36 @@ use twistcar_algebra::join;
 use twistcar_algebra::{AlgebraError, EpsSeries, FactoredFraction, PoissonSeries, Polynomial, Rational, Ring};
 use twistcar_model::{ReducedEquations, ShapeFunction, PHIDDOT, PHIDOT};
 
-/// The nominal steering angle.
+/// The nominal angle of the (v, u) reduction's shape: 0 or π (the paper's two configurations,
+/// the two where that reduction stays rational).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Configuration {
     /// φ0 = 0, σ = 1.
-    Twistcar,
+    Zero,
     /// φ0 = π, σ = −1.
-    RollerRacer,
+    Pi,
 }
 
 impl Configuration {
     /// σ = cos φ0.
     pub fn sigma(self) -> i64 {
         match self {
-            Self::Twistcar => 1,
-            Self::RollerRacer => -1,
+            Self::Zero => 1,
+            Self::Pi => -1,
         }
     }
     /// The nominal steering angle φ0 (rad): 0 or π.
     pub fn phi0(self) -> f64 {
         match self {
-            Self::Twistcar => 0.0,
-            Self::RollerRacer => std::f64::consts::PI,
+            Self::Zero => 0.0,
+            Self::Pi => std::f64::consts::PI,
         }
     }
     /// "0" or "pi".
     pub fn phi0_name(self) -> &'static str {
         match self {
-            Self::Twistcar => "0",
-            Self::RollerRacer => "pi",
+            Self::Zero => "0",
+            Self::Pi => "pi",
         }
     }
 }

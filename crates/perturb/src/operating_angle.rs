@@ -161,8 +161,8 @@ impl OperatingAngle {
     /// The paper's configuration, at s0 = 0 or π.
     pub fn configuration(self) -> Option<Configuration> {
         match (self.a, self.b) {
-            (1, 0) => Some(Configuration::Twistcar),
-            (-1, 0) => Some(Configuration::RollerRacer),
+            (1, 0) => Some(Configuration::Zero),
+            (-1, 0) => Some(Configuration::Pi),
             _ => None,
         }
     }
@@ -171,8 +171,8 @@ impl OperatingAngle {
 impl From<Configuration> for OperatingAngle {
     fn from(c: Configuration) -> Self {
         match c {
-            Configuration::Twistcar => Self::ZERO,
-            Configuration::RollerRacer => Self::PI,
+            Configuration::Zero => Self::ZERO,
+            Configuration::Pi => Self::PI,
         }
     }
 }
@@ -223,7 +223,7 @@ mod tests {
         assert_eq!(p("atan2(0, -2)"), OperatingAngle::PI);
         assert_eq!(p("-pi"), OperatingAngle::PI);
         assert_eq!(p("3*pi/2"), p("-pi/2"));
-        assert_eq!(OperatingAngle::from(Configuration::RollerRacer).configuration(), Some(Configuration::RollerRacer));
+        assert_eq!(OperatingAngle::from(Configuration::Pi).configuration(), Some(Configuration::Pi));
         assert_eq!(p("pi/2").configuration(), None);
     }
 

@@ -522,14 +522,14 @@ mod tests {
 
     #[test]
     fn eigenvalues_are_those_of_the_block() {
-        let r = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).unwrap();
-        let l = linearize(&r, Configuration::Twistcar).unwrap();
+        let r = twistcar_model::reduce(&twistcar_shipped::twistcar()).unwrap();
+        let l = linearize(&r, Configuration::Zero).unwrap();
         // λ² − tr λ + det = 0 for both.
         let (a, b, c) = (&l.matrix[1][1], &l.matrix[1][2], &l.matrix[2][1]);
         for lam in &l.eigenvalues {
             assert!(lam.mul(lam).sub(&a.mul(lam)).sub(&b.mul(c)).is_zero());
         }
         assert_eq!(l.verdict(), "stable");
-        assert_eq!(linearize(&r, Configuration::RollerRacer).unwrap().verdict(), "unstable");
+        assert_eq!(linearize(&r, Configuration::Pi).unwrap().verdict(), "unstable");
     }
 }

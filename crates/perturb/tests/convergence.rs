@@ -19,7 +19,7 @@ fn errors(
     beta: (i64, i64),
     v0: (i64, i64),
 ) -> (f64, f64) {
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).unwrap();
+    let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar()).unwrap();
     let e = expand_angle(&reduced, config, order, &mut |_, _| {}).unwrap();
     let point: HashMap<String, Rational> = [
         ("alpha".to_string(), rational(alpha.0, alpha.1)),
@@ -76,10 +76,10 @@ fn check(config: Configuration, alpha: (i64, i64), beta: (i64, i64), v0: (i64, i
 
 #[test]
 fn twistcar_series_converge_at_their_order() {
-    check(Configuration::Twistcar, (1, 5), (1, 2), (1, 2));
+    check(Configuration::Zero, (1, 5), (1, 2), (1, 2));
 }
 
 #[test]
 fn roller_racer_series_converge_at_their_order() {
-    check(Configuration::RollerRacer, (3, 10), (2, 5), (1, 3));
+    check(Configuration::Pi, (3, 10), (2, 5), (1, 3));
 }

@@ -4,7 +4,7 @@ use twistcar_algebra::rational_function_latex;
 use twistcar_perturb::{expand_angle, series_latex, series_text, Configuration};
 
 fn expansion(config: Configuration) -> twistcar_perturb::AngleExpansion {
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).unwrap();
+    let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar()).unwrap();
     expand_angle(&reduced, config, 4, &mut |_, _| {}).unwrap()
 }
 
@@ -21,20 +21,20 @@ fn latex(config: Configuration) -> String {
 
 #[test]
 fn twistcar_order4_text() {
-    insta::assert_snapshot!(text(Configuration::Twistcar));
+    insta::assert_snapshot!(text(Configuration::Zero));
 }
 
 #[test]
 fn roller_racer_order4_text() {
-    insta::assert_snapshot!(text(Configuration::RollerRacer));
+    insta::assert_snapshot!(text(Configuration::Pi));
 }
 
 #[test]
 fn twistcar_order4_latex() {
-    insta::assert_snapshot!(latex(Configuration::Twistcar));
+    insta::assert_snapshot!(latex(Configuration::Zero));
 }
 
 #[test]
 fn roller_racer_order4_latex() {
-    insta::assert_snapshot!(latex(Configuration::RollerRacer));
+    insta::assert_snapshot!(latex(Configuration::Pi));
 }

@@ -14,7 +14,7 @@ fn model(name: &str) -> ModelFile {
 #[test]
 fn the_sine_gait_is_todays_expansion_exactly() {
     let r = reduce_general(&model("twistcar")).unwrap();
-    for c in [Configuration::Twistcar, Configuration::RollerRacer] {
+    for c in [Configuration::Zero, Configuration::Pi] {
         let today = expand_general_angle(&r, c, 4, &mut |_, _| {}).unwrap();
         let gait =
             expand_general_gait(&r, c, &Gait::parse("phi = sin(t)", &r_shapes()).unwrap(), 4, &mut |_, _| {}).unwrap();
@@ -32,8 +32,8 @@ fn a_gait_scaled_by_two_scales_the_eps_k_term_by_two_to_the_k() {
     let r = reduce_general(&model("twistcar")).unwrap();
     let g = Gait::parse("phi = sin(t) + 1/3*sin(3*t)", &r_shapes()).unwrap();
     let g2 = Gait::parse("phi = 2*sin(t) + 2/3*sin(3*t)", &r_shapes()).unwrap();
-    let one = expand_general_gait(&r, Configuration::Twistcar, &g, 4, &mut |_, _| {}).unwrap();
-    let two = expand_general_gait(&r, Configuration::Twistcar, &g2, 4, &mut |_, _| {}).unwrap();
+    let one = expand_general_gait(&r, Configuration::Zero, &g, 4, &mut |_, _| {}).unwrap();
+    let two = expand_general_gait(&r, Configuration::Zero, &g2, 4, &mut |_, _| {}).unwrap();
     for (a, b) in [(&one.vx, &two.vx), (&one.theta, &two.theta), (&one.vy, &two.vy)] {
         for k in 0..=4 {
             let scale = twistcar_algebra::RationalFunction::constant(rational(1 << k, 1));
@@ -54,15 +54,8 @@ fn first_order_is_linear_in_the_gait() {
             .map(|(n, (p, q))| (n.to_string(), rational(p, q)))
             .collect();
     let run = |text: &str| {
-        expand_general_gait_at(
-            &r,
-            Configuration::Twistcar,
-            &Gait::parse(text, &shapes).unwrap(),
-            2,
-            &point,
-            &mut |_, _| {},
-        )
-        .unwrap()
+        expand_general_gait_at(&r, Configuration::Zero, &Gait::parse(text, &shapes).unwrap(), 2, &point, &mut |_, _| {})
+            .unwrap()
     };
     let (a, b, ab) = (run("psi = sin(t)"), run("psi = cos(2*t)/2"), run("psi = sin(t) + cos(2*t)/2"));
     for (x, y, z) in [(&a.theta, &b.theta, &ab.theta), (&a.vy, &b.vy, &ab.vy), (&a.vx, &b.vx, &ab.vx)] {
@@ -81,7 +74,7 @@ fn a_gait_for_another_shape_is_refused() {
         triangles: vec![],
         squares: vec![],
     };
-    let e = expand_general_gait(&r, Configuration::Twistcar, &g, 2, &mut |_, _| {}).unwrap_err().to_string();
+    let e = expand_general_gait(&r, Configuration::Zero, &g, 2, &mut |_, _| {}).unwrap_err().to_string();
     assert!(e.contains("drives psi") && e.contains("first shape, phi"), "{e}");
 }
 
@@ -106,13 +99,13 @@ fn the_eps2_quadratic_form_gives_every_gaits_mean_motion() {
         let r = reduce_general(&model(name)).unwrap();
         let point: HashMap<String, Rational> =
             point.into_iter().map(|(n, (p, q))| (n.to_string(), rational(p, q))).collect();
-        let form = twistcar_perturb::gait_quadratic_form(&r, Configuration::Twistcar, 2, Some(&point)).unwrap();
+        let form = twistcar_perturb::gait_quadratic_form(&r, Configuration::Zero, 2, Some(&point)).unwrap();
         let gait =
             Gait::parse(&format!("{shape} = 2/3*sin(t) - 1/5*cos(t) + 3/7*sin(2*t) + 1/2*cos(2*t)"), &[shape.into()])
                 .unwrap();
         let x = form.coordinates(&gait).unwrap();
         let direct =
-            expand_general_gait_at(&r, Configuration::Twistcar, &gait, 2, &point, &mut |_, _| {}).unwrap().steady();
+            expand_general_gait_at(&r, Configuration::Zero, &gait, 2, &point, &mut |_, _| {}).unwrap().steady();
         let secular = twistcar_algebra::PoissonKey::new(1, 0, twistcar_algebra::Trig::Cos);
         let forward = match form.measure {
             twistcar_perturb::MeanMeasure::Acceleration => direct.vx.coeff(2).coefficient(&secular),
@@ -132,7 +125,7 @@ fn the_eps2_quadratic_form_gives_every_gaits_mean_motion() {
 fn the_twistcars_eps2_form_snapshot() {
     // Symbolic in alpha, beta and vx0, gaits of two harmonics (reviewed: see docs/gaits.md).
     let r = reduce_general(&model("twistcar")).unwrap();
-    let form = twistcar_perturb::gait_quadratic_form(&r, Configuration::Twistcar, 2, None).unwrap();
+    let form = twistcar_perturb::gait_quadratic_form(&r, Configuration::Zero, 2, None).unwrap();
     insta::assert_snapshot!(form_text(&form));
 }
 
@@ -158,7 +151,7 @@ fn the_snakeboards_eps2_form_snapshot_and_its_drive_gait() {
     let file = model("snakeboard");
     let moving = twistcar_model::reduce_general_moving(&file).unwrap();
     let form =
-        twistcar_perturb::gait_quadratic_form_shapes(&moving, Configuration::Twistcar, &file.shapes, 2, None).unwrap();
+        twistcar_perturb::gait_quadratic_form_shapes(&moving, Configuration::Zero, &file.shapes, 2, None).unwrap();
     insta::assert_snapshot!(form_text(&form));
     // psi = sin t, phi = sin(t + delta) = cos(delta) sin t + sin(delta) cos t: the mean forward
     // acceleration x^T Q x is (jr/2) cos(delta) (in phase drives it, a quarter period does not,
@@ -245,8 +238,8 @@ fn the_torque_form_is_the_shape_form_seen_through_the_shapes_response() {
     let r = reduce_general(&model("twistcar")).unwrap();
     let point: HashMap<String, Rational> =
         [("alpha".to_string(), rational(1, 5)), ("beta".into(), rational(1, 2)), ("vx0".into(), rational(1, 1))].into();
-    let shape = twistcar_perturb::gait_quadratic_form(&r, Configuration::Twistcar, 2, Some(&point)).unwrap();
-    let torque = twistcar_perturb::torque_quadratic_form(&r, Configuration::Twistcar, 2, Some(&point)).unwrap();
+    let shape = twistcar_perturb::gait_quadratic_form(&r, Configuration::Zero, 2, Some(&point)).unwrap();
+    let torque = twistcar_perturb::torque_quadratic_form(&r, Configuration::Zero, 2, Some(&point)).unwrap();
     assert_eq!(torque.basis, shape.basis);
     let d = shape.basis.len();
     // Column j of G: the coordinates of the steady phi[1] under the torque basis_j.
@@ -256,7 +249,7 @@ fn the_torque_form_is_the_shape_form_seen_through_the_shapes_response() {
             Gait { shape: "phi".into(), waveform: shape.basis_waveform(j), triangles: Vec::new(), squares: Vec::new() };
         let e = twistcar_perturb::expand_general_torque_gait(
             &r,
-            Configuration::Twistcar,
+            Configuration::Zero,
             &tau,
             1,
             Some(&point),

@@ -27,7 +27,7 @@ fn the_twistcar_through_the_general_path_is_the_papers_torque_solution() {
     // full series must agree exactly, transients included.
     let file = ModelFile::parse("twistcar", TWISTCAR).unwrap();
     let paper = reduce(&file.to_body_frame().unwrap()).unwrap();
-    for (c, cos0) in [(Configuration::Twistcar, 1), (Configuration::RollerRacer, -1)] {
+    for (c, cos0) in [(Configuration::Zero, 1), (Configuration::Pi, -1)] {
         let (alpha, beta, v0) = (rational(1, 5), rational(1, 2), rational(1, 1));
         let p = point(&[("alpha", alpha.clone()), ("beta", beta.clone()), ("v0", v0.clone())]);
         let vx0 = (rational(cos0, 1) - alpha.clone()) * v0;
@@ -54,8 +54,7 @@ fn sleigh_at_rest(text: &str, order: usize) -> GeneralExpansion {
     let file = ModelFile::parse("test", text).unwrap();
     let mut at: HashMap<String, Rational> = file.defaults.clone().into_iter().collect();
     at.insert("vx0".into(), rational(0, 1));
-    expand_general_torque_at(&reduce_general(&file).unwrap(), Configuration::Twistcar, order, &at, &mut |_, _| {})
-        .unwrap()
+    expand_general_torque_at(&reduce_general(&file).unwrap(), Configuration::Zero, order, &at, &mut |_, _| {}).unwrap()
 }
 
 #[test]
@@ -112,7 +111,7 @@ fn snakeboard_under(text: &str, torques: &[&str], order: usize) -> GeneralExpans
     let mut at: HashMap<String, Rational> = file.defaults.clone().into_iter().collect();
     at.insert("vx0".into(), rational(1, 2));
     let drive = Drive::Torques(&gaits);
-    expand_general(&moving, Configuration::Twistcar, drive, order, Some(&at), &InitialValues::none(), &mut |_, _| {})
+    expand_general(&moving, Configuration::Zero, drive, order, Some(&at), &InitialValues::none(), &mut |_, _| {})
         .unwrap()
 }
 
@@ -128,7 +127,7 @@ fn a_torque_on_the_first_shape_with_the_others_held_is_the_holding_reductions_ex
     let held = reduce_general(&file).unwrap();
     let h = expand_general(
         &held,
-        Configuration::Twistcar,
+        Configuration::Zero,
         Drive::Torque(Some(&g)),
         3,
         Some(&at),

@@ -43,7 +43,7 @@ fn recombined_constraint_rows_give_the_same_motion() {
          [\"2*sin(phi)\", \"-2*cos(phi)\", \"2*(alpha - (1 - beta)*cos(phi))\", \"2*alpha\"],",
     );
     assert_ne!(recombined, TWISTCAR);
-    for c in [Configuration::Twistcar, Configuration::RollerRacer] {
+    for c in [Configuration::Zero, Configuration::Pi] {
         assert_eq!(physical(&expansion(&reduced(&recombined), c)), physical(&expansion(&reduced(TWISTCAR), c)));
     }
 }
@@ -56,7 +56,7 @@ fn a_scaled_mass_matrix_gives_the_same_motion_and_a_scaled_torque() {
     );
     assert_ne!(scaled, TWISTCAR);
     let (a, b) =
-        (expansion(&reduced(&scaled), Configuration::Twistcar), expansion(&reduced(TWISTCAR), Configuration::Twistcar));
+        (expansion(&reduced(&scaled), Configuration::Zero), expansion(&reduced(TWISTCAR), Configuration::Zero));
     let drop_tau = |v: Vec<(&'static str, Series)>| v.into_iter().filter(|(n, _)| *n != "tau").collect::<Vec<_>>();
     assert_eq!(drop_tau(physical(&a)), drop_tau(physical(&b)));
     let three = RationalFunction::constant(rational(3, 1));
@@ -69,7 +69,7 @@ fn a_scaled_mass_matrix_gives_the_same_motion_and_a_scaled_torque() {
 fn with_the_inertias_at_zero_the_inertia_model_is_the_paper_vehicle() {
     let zero: HashMap<String, Rational> = ["ib", "mu", "jf"].iter().map(|n| (n.to_string(), rational(0, 1))).collect();
     let limit = reduced(INERTIA).at_parameters(&zero).unwrap();
-    for c in [Configuration::Twistcar, Configuration::RollerRacer] {
+    for c in [Configuration::Zero, Configuration::Pi] {
         let (a, b) = (expansion(&limit, c), expansion(&reduced(TWISTCAR), c));
         let all = |e: &AngleExpansion| e.quantities().into_iter().map(|(n, s)| (n, s.clone())).collect::<Vec<_>>();
         assert_eq!(all(&a), all(&b));
@@ -86,7 +86,7 @@ fn the_general_reduction_reproduces_the_twistcar_path_exactly() {
         let file = ModelFile::parse("test", text).unwrap();
         let general = reduce_general(&file).unwrap();
         assert_eq!(general.free, ["vx"], "the forward speed is the momentum variable");
-        for c in [Configuration::Twistcar, Configuration::RollerRacer] {
+        for c in [Configuration::Zero, Configuration::Pi] {
             let old = physical(&expansion(&reduced(text), c));
             let new = expand_general_angle(&general, c, 4, &mut |_, _| {}).unwrap();
             // The torque too: the general reduction's k^T (M v' + B + D v) is the paper's tau.
@@ -116,7 +116,7 @@ fn sleigh_at_rest(text: &str) -> twistcar_perturb::GeneralExpansion {
             .into_iter()
             .map(|(n, (p, q))| (n.to_string(), rational(p, q)))
             .collect();
-    twistcar_perturb::expand_general_angle_at(&general, Configuration::Twistcar, 4, &point, &mut |_, _| {}).unwrap()
+    twistcar_perturb::expand_general_angle_at(&general, Configuration::Zero, 4, &point, &mut |_, _| {}).unwrap()
 }
 
 #[test]
@@ -159,13 +159,13 @@ fn decaying_directions_carry_their_transients_and_non_equilibria_are_refused() {
     use twistcar_perturb::expand_general_angle;
     // The sleigh moving at vx0: its turning decays at a rate proportional to vx0.
     let sleigh = reduce_general(&ModelFile::parse("s", SLEIGH).unwrap()).unwrap();
-    let e = expand_general_angle(&sleigh, Configuration::Twistcar, 2, &mut |_, _| {}).unwrap();
+    let e = expand_general_angle(&sleigh, Configuration::Zero, 2, &mut |_, _| {}).unwrap();
     assert!(e.has_transients() && e.rates[0].variables().contains(&"vx0".to_string()), "{:?}", e.rates);
     assert!(e.rates[1].is_zero());
     // Damping with vx0 free: the base motion decelerates, so it is no equilibrium (at rest it is).
     let damped =
         reduce_general(&ModelFile::parse("d", include_str!("../../../models/twistcar-dissipative.toml")).unwrap())
             .unwrap();
-    let err = expand_general_angle(&damped, Configuration::Twistcar, 2, &mut |_, _| {}).unwrap_err().to_string();
+    let err = expand_general_angle(&damped, Configuration::Zero, 2, &mut |_, _| {}).unwrap_err().to_string();
     assert!(err.contains("not a relative equilibrium") && err.contains("vx0=0"), "{err}");
 }

@@ -20,8 +20,8 @@ fn point(m: &ModelFile, speed: (&str, i64)) -> HashMap<String, Rational> {
 #[test]
 fn twistcar_inertia_order3_at_its_defaults() {
     let m = model("twistcar-inertia");
-    let e = expand_angle(&reduce(&m.to_body_frame().unwrap()).unwrap(), Configuration::Twistcar, 3, &mut |_, _| {})
-        .unwrap();
+    let e =
+        expand_angle(&reduce(&m.to_body_frame().unwrap()).unwrap(), Configuration::Zero, 3, &mut |_, _| {}).unwrap();
     let p = point(&m, ("v0", 1));
     let text: String =
         [("vx", &e.vx), ("theta", &e.theta)].iter().map(|(n, s)| series_text(n, &at_point(s, &p).unwrap())).collect();
@@ -33,8 +33,8 @@ fn general_models_order3_at_their_defaults_from_rest() {
     for name in ["twistcar-dissipative", "sleigh-oscillator"] {
         let m = model(name);
         let p = point(&m, ("vx0", 0));
-        let e = expand_general_angle_at(&reduce_general(&m).unwrap(), Configuration::Twistcar, 3, &p, &mut |_, _| {})
-            .unwrap();
+        let e =
+            expand_general_angle_at(&reduce_general(&m).unwrap(), Configuration::Zero, 3, &p, &mut |_, _| {}).unwrap();
         let text: String = e.quantities().iter().map(|(n, s)| series_text(n, &at_point(s, &p).unwrap())).collect();
         insta::assert_snapshot!(name, format!("mu1 = {}, mu2 = {}\n{text}", e.rates[0], e.rates[1]));
     }

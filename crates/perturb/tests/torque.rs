@@ -26,7 +26,7 @@ impl Point {
 }
 
 fn expansion(config: Configuration, mode: TorqueMode, order: usize) -> TorqueExpansion {
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).unwrap();
+    let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar()).unwrap();
     expand_torque(&reduced, config, mode, order, &mut |_, _| {}).unwrap()
 }
 
@@ -124,19 +124,19 @@ fn check_full(config: Configuration, p: Point, window: (f64, f64), expanded: usi
 fn full_twistcar_series_converge_at_their_order() {
     let p = Point { alpha: rational(1, 5), beta: rational(1, 2), v0: rational(1, 1) };
     // The forcing is 1/(alpha beta)^2 = 100 times the input: eps must be small.
-    check_full(Configuration::Twistcar, p, (0.0, 4.0), 4, [0.0025, 0.005, 0.01]);
+    check_full(Configuration::Zero, p, (0.0, 4.0), 4, [0.0025, 0.005, 0.01]);
 }
 
 #[test]
 fn full_roller_racer_series_converge_on_a_short_window() {
     // Unstable: a positive eigenvalue, so only a short window.
     let p = Point { alpha: rational(3, 10), beta: rational(2, 5), v0: rational(1, 3) };
-    check_full(Configuration::RollerRacer, p, (0.0, 2.0), 3, [0.001, 0.002, 0.004]);
+    check_full(Configuration::Pi, p, (0.0, 2.0), 3, [0.001, 0.002, 0.004]);
 }
 
 #[test]
 fn every_full_order_vanishes_at_t_zero() {
-    let e = expansion(Configuration::Twistcar, TorqueMode::Full, 3);
+    let e = expansion(Configuration::Zero, TorqueMode::Full, 3);
     for (name, s) in [("phi", &e.phi), ("u", &e.u), ("v", &e.v), ("theta", &e.theta)] {
         for k in 1..=3 {
             assert!(s.coeff(k).at_zero().is_zero(), "{name}[{k}](0) != 0");
@@ -148,13 +148,12 @@ fn every_full_order_vanishes_at_t_zero() {
 fn steady_series_match_once_the_transient_has_decayed() {
     // Slowest transient e^{-4.8 t} for alpha = 0.2, beta = 0.5, v0 = 3 (the paper's case).
     let p = Point { alpha: rational(1, 5), beta: rational(1, 2), v0: rational(3, 1) };
-    let e = expansion(Configuration::Twistcar, TorqueMode::Steady, 3);
+    let e = expansion(Configuration::Zero, TorqueMode::Steady, 3);
     let eps = [0.02, 0.04, 0.08];
     // After the transient the steady phi series is right to O(eps^3) at N = 1 (phi_2 = 0); the
     // transient's integral shifts v by O(eps^2), which the steady series cannot know, so its
     // phi stays O(eps^3) wrong at N = 3 as well.
-    let col: Vec<f64> =
-        eps.iter().map(|&x| errors(Configuration::Twistcar, &e, &p, 1, x, (5.0, 5.0 + 6.3))[0]).collect();
+    let col: Vec<f64> = eps.iter().map(|&x| errors(Configuration::Zero, &e, &p, 1, x, (5.0, 5.0 + 6.3))[0]).collect();
     let got = slope(&eps, &col);
     eprintln!("steady N=1 phi after the transient: errors {col:?} slope {got:.2}");
     assert!((got - 3.0).abs() < 0.3, "slope {got}, errors {col:?}");
@@ -166,7 +165,7 @@ fn steady_series_match_once_the_transient_has_decayed() {
 #[test]
 fn averaged_mean_speed_follows_the_integration() {
     let p = Point { alpha: rational(1, 5), beta: rational(1, 2), v0: rational(3, 1) };
-    let e = expansion(Configuration::Twistcar, TorqueMode::Steady, 2);
+    let e = expansion(Configuration::Zero, TorqueMode::Steady, 2);
     let s = twistcar_perturb::slow_dynamics(&e).unwrap();
     let m: HashMap<String, Rational> =
         [("alpha", &p.alpha), ("beta", &p.beta)].into_iter().map(|(k, v)| (k.to_string(), v.clone())).collect();
@@ -177,7 +176,7 @@ fn averaged_mean_speed_follows_the_integration() {
     let horner = |cs: &[f64], x: f64| cs.iter().rev().fold(0.0, |acc, c| acc * x + c);
     let eps = 0.25;
     let vbar = |t: f64| twistcar_perturb::mean_speed(&|x| horner(&qc, x), &|x| horner(&pc, x), 3.0, eps, t);
-    let sim = simulation(Configuration::Twistcar, &p, eps, 210.0);
+    let sim = simulation(Configuration::Zero, &p, eps, 210.0);
     // Mean of v_x/(1 - alpha) over one period around t.
     let mean = |t0: f64| -> f64 {
         let n = 400;
@@ -195,9 +194,9 @@ fn averaged_mean_speed_follows_the_integration() {
 /// modes and both configurations, transients and their rates included.
 #[test]
 fn expansion_at_a_point_equals_the_symbolic_one_evaluated_there() {
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).unwrap();
+    let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar()).unwrap();
     let p = Point { alpha: rational(2, 7), beta: rational(3, 5), v0: rational(4, 3) }.map();
-    for config in [Configuration::Twistcar, Configuration::RollerRacer] {
+    for config in [Configuration::Zero, Configuration::Pi] {
         for mode in [TorqueMode::Steady, TorqueMode::Full] {
             let symbolic = expand_torque(&reduced, config, mode, 3, &mut |_, _| {}).unwrap();
             let at = twistcar_perturb::expand_torque_at(&reduced, config, mode, 3, &p, &mut |_, _| {}).unwrap();
@@ -212,7 +211,7 @@ fn expansion_at_a_point_equals_the_symbolic_one_evaluated_there() {
     let partial: HashMap<String, Rational> = [("alpha".to_string(), rational(1, 5))].into();
     let err = twistcar_perturb::expand_torque_at(
         &reduced,
-        Configuration::Twistcar,
+        Configuration::Zero,
         TorqueMode::Full,
         2,
         &partial,

@@ -8,8 +8,8 @@ use twistcar_perturb::{
 };
 
 fn steady(order: usize) -> TorqueExpansion {
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar()).unwrap();
-    expand_torque(&reduced, Configuration::Twistcar, TorqueMode::Steady, order, &mut |_, _| {}).unwrap()
+    let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar()).unwrap();
+    expand_torque(&reduced, Configuration::Zero, TorqueMode::Steady, order, &mut |_, _| {}).unwrap()
 }
 
 #[test]

@@ -101,68 +101,76 @@ impl Axis {
     }
 }
 
-/// The swept values: every combination of α, β, v0, ε and t.
+/// Every combination of the named axes' values, then ε, then t (the first axis slowest): the
+/// rows of a sweep. The axes are the caller's (a model's parameters and speed, say); their
+/// domains too, since only the caller knows the model.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Grid {
-    /// α = l3/l.
-    pub alpha: Axis,
-    /// β = l1/l.
-    pub beta: Axis,
-    /// The reduced speed v(0) = v0.
-    pub v0: Axis,
+    /// (name, values) of each swept parameter (and speed), in column order.
+    pub axes: Vec<(String, Axis)>,
     /// The input amplitude ε.
     pub eps: Axis,
-    /// The times t (in units of 1/ω), ≥ 0.
+    /// The times t ≥ 0.
     pub t: Axis,
 }
 
 impl Grid {
-    /// How many parameter points (α, β, v0) there are.
+    /// How many points of the named axes there are.
     pub fn point_count(&self) -> usize {
-        self.alpha.len().saturating_mul(self.beta.len()).saturating_mul(self.v0.len())
+        self.axes.iter().fold(1usize, |n, (_, a)| n.saturating_mul(a.len()))
     }
 
-    /// Parameter point `i` (`i < point_count()`), α slowest.
-    pub fn point(&self, i: usize) -> [f64; 3] {
-        let (nb, nv) = (self.beta.len(), self.v0.len());
-        [self.alpha.value(i / (nb * nv)), self.beta.value(i / nv % nb), self.v0.value(i % nv)]
+    /// Point `i` (`i < point_count()`), the first axis slowest.
+    pub fn point(&self, mut i: usize) -> Vec<f64> {
+        let mut out = vec![0.0; self.axes.len()];
+        for (slot, (_, axis)) in out.iter_mut().zip(&self.axes).rev() {
+            *slot = axis.value(i % axis.len());
+            i /= axis.len();
+        }
+        out
     }
 
     /// Rows the sweep produces.
     pub fn rows(&self) -> usize {
-        [&self.alpha, &self.beta, &self.v0, &self.eps, &self.t].iter().fold(1usize, |n, a| n.saturating_mul(a.len()))
+        self.point_count().saturating_mul(self.eps.len()).saturating_mul(self.t.len())
     }
 
-    /// Checks the grid against the model's domain and the size limit: 0 < α < 1, 0 < β ≤ 1,
-    /// t ≥ 0, every axis nonempty, at most [`MAX_ROWS`] rows.
-    pub fn check(&self) -> Result<(), AxisError> {
-        for (name, axis) in
-            [("alpha", &self.alpha), ("beta", &self.beta), ("v0", &self.v0), ("eps", &self.eps), ("t", &self.t)]
-        {
+    /// Checks what costs nothing to check: every axis nonempty, at most [`MAX_ROWS`] rows (before
+    /// any check that reads every value).
+    pub fn check_size(&self) -> Result<(), AxisError> {
+        let named = self.axes.iter().map(|(n, a)| (n.as_str(), a));
+        for (name, axis) in named.chain([("eps", &self.eps), ("t", &self.t)]) {
             if axis.is_empty() {
                 return Err(AxisError(format!("{name}: no values")));
             }
         }
-        // The size first: the domain checks below read every value.
         if self.rows() > MAX_ROWS {
             return Err(AxisError(format!("{} rows is more than the {MAX_ROWS} one sweep may write", self.rows())));
         }
-        if let Some(a) = self.alpha.iter().find(|&a| !(a > 0.0 && a < 1.0)) {
-            return Err(AxisError(format!("alpha = {a} is outside 0 < alpha < 1")));
-        }
-        if let Some(b) = self.beta.iter().find(|&b| !(b > 0.0 && b <= 1.0)) {
-            return Err(AxisError(format!("beta = {b} is outside 0 < beta <= 1")));
-        }
+        Ok(())
+    }
+
+    /// [`Grid::check_size`], then the ranges every sweep has: 0 ≤ t ≤ 10⁶, |ε| ≤ 10.
+    pub fn check(&self) -> Result<(), AxisError> {
+        self.check_size()?;
         if let Some(t) = self.t.iter().find(|t| !(0.0..=1e6).contains(t)) {
             return Err(AxisError(format!("t = {t} is outside 0 <= t <= 1e6")));
         }
         if let Some(e) = self.eps.iter().find(|&e| e.abs() > 10.0) {
             return Err(AxisError(format!("eps = {e} is outside |eps| <= 10 (the series are in small eps)")));
         }
-        if let Some(v) = self.v0.iter().find(|&v| v.abs() > 1e6) {
-            return Err(AxisError(format!("v0 = {v} is outside |v0| <= 1e6")));
-        }
         Ok(())
+    }
+
+    /// The columns: the axes' names, eps, t, then `quantities`.
+    pub fn columns(&self, quantities: &[String]) -> Vec<String> {
+        let fixed = self.axes.iter().map(|(n, _)| n.clone()).chain(["eps".to_string(), "t".to_string()]);
+        fixed.chain(quantities.iter().cloned()).collect()
+    }
+
+    /// `name=value, ...` of a point, for messages.
+    pub fn point_text(&self, p: &[f64]) -> String {
+        self.axes.iter().zip(p).map(|((n, _), v)| format!("{n}={v}")).collect::<Vec<_>>().join(", ")
     }
 }
 
@@ -186,26 +194,36 @@ mod tests {
     fn a_huge_range_is_refused_by_the_grid_before_anything_is_formed() {
         let one = || Axis::list(vec![0.5]);
         let grid = Grid {
-            alpha: Axis::parse("0.1:0.5:1000000000000").unwrap(),
-            beta: one(),
-            v0: one(),
+            axes: vec![("a".into(), Axis::parse("0.1:0.5:1000000000000").unwrap()), ("b".into(), one())],
             eps: one(),
             t: Axis::parse("0:1:2").unwrap(),
         };
         assert_eq!(grid.rows(), 2_000_000_000_000);
         let e = grid.check().unwrap_err().to_string();
         assert!(e.contains("2000000000000 rows is more than"), "{e}");
-        // Points are read by index, alpha slowest.
+        // Points are read by index, the first axis slowest.
         let g = Grid {
-            alpha: Axis::parse("0.1:0.3:3").unwrap(),
-            beta: Axis::list(vec![0.5, 0.7]),
-            v0: one(),
+            axes: vec![("a".into(), Axis::parse("0.1:0.3:3").unwrap()), ("b".into(), Axis::list(vec![0.5, 0.7]))],
             eps: one(),
             t: one(),
         };
-        let points: Vec<[f64; 3]> = (0..g.point_count()).map(|i| g.point(i)).collect();
+        let points: Vec<Vec<f64>> = (0..g.point_count()).map(|i| g.point(i)).collect();
         assert_eq!(points.len(), 6);
-        assert_eq!(points[3], [g.alpha.value(1), 0.7, 0.5]);
-        assert_eq!(points[5], [0.3, 0.7, 0.5]);
+        assert_eq!(points[3], [g.axes[0].1.value(1), 0.7]);
+        assert_eq!(points[5], [0.3, 0.7]);
+        assert_eq!(g.point_text(&points[5]), "a=0.3, b=0.7");
+    }
+
+    #[test]
+    fn every_sweep_keeps_t_and_eps_in_range_and_no_axis_empty() {
+        let grid = |eps: Vec<f64>, t: Vec<f64>| Grid {
+            axes: vec![("a".into(), Axis::list(vec![1.0]))],
+            eps: Axis::list(eps),
+            t: Axis::list(t),
+        };
+        assert!(grid(vec![0.1], vec![0.0, 1e6]).check().is_ok());
+        assert_eq!(grid(vec![0.1], vec![-1.0]).check().unwrap_err().0, "t = -1 is outside 0 <= t <= 1e6");
+        assert!(grid(vec![11.0], vec![1.0]).check().unwrap_err().0.starts_with("eps = 11 is outside"));
+        assert_eq!(grid(vec![], vec![1.0]).check_size().unwrap_err().0, "eps: no values");
     }
 }

@@ -1,42 +1,41 @@
 //! # twistcar-sweep
 //!
-//! Design sweeps: the twistcar's motion over a grid of parameters (α, β, v0), amplitudes ε and
-//! times t, from a generated closed-form solution (`twistcar-solutions`) or from simulations of
-//! the full constrained equations (`twistcar-numeric`, started as the series are, by
-//! `twistcar-verify`'s run specs), spread over all cores with rayon.
+//! Design sweeps: a vehicle's motion over a grid of named parameters, amplitudes ε and times t,
+//! from what the caller hands it — a closed form evaluated at every (ε, t) of a point (a
+//! generated module, an exact expansion at the point), or one simulation per point and
+//! amplitude — spread over all cores with rayon, its rows written block by block as CSV or JSON.
 //!
-//! It owns: the grid ([`Axis`], [`Grid`]), what is evaluated ([`Source`]), the parallel run with
-//! progress ([`sweep`], [`sweep_into`]) and its rows as CSV or JSON, written block by block
-//! ([`CsvWriter`], [`JsonWriter`]); and any model's sweep over its own named axes
-//! ([`ModelGrid`], [`sweep_model_into`], [`TableCsv`], [`TableJson`]), each point evaluated by
-//! what the caller hands it. It must not
-//! know how the series are derived or generated, nor how the equations are integrated: it calls
-//! the generated modules and the simulator as any user would.
+//! It owns: the grid ([`Axis`], [`Grid`]: named axes, ε, t, their size and range checks), the
+//! parallel run with progress ([`sweep`], [`sweep_into`], [`Source`]) and the rows' text
+//! ([`TableCsv`], [`TableJson`]). It must not know any vehicle, its parameters' names or
+//! domains, nor how the series are derived or the equations integrated: the CLI builds the
+//! sources from the model, the generated modules and the simulator.
 //!
 //! ```
-//! use twistcar_sweep::{sweep, Axis, Grid, Source, Solution};
+//! use twistcar_sweep::{sweep, Axis, Grid, PointEvaluator, Source, SourceError};
 //! let grid = Grid {
-//!     alpha: Axis::list(vec![0.2]),
-//!     beta: Axis::list(vec![0.5]),
-//!     v0: Axis::list(vec![1.0]),
+//!     axes: vec![("v0".to_string(), Axis::list(vec![1.0, 2.0]))],
 //!     eps: Axis::range(0.05, 0.2, 4).unwrap(),
 //!     t: Axis::range(0.0, 10.0, 11).unwrap(),
 //! };
-//! let rows = sweep(&Source::Series(Solution::AngleTwistcar), &grid, &|_, _| {}).unwrap();
-//! assert_eq!(rows.len(), 4 * 11);
-//! assert!((rows[0].vx - 0.8).abs() < 1e-12); // (1 - alpha) v0 at t = 0
+//! // x(t) = v0 t + eps sin t, say.
+//! let series = |p: &[f64]| -> Result<PointEvaluator, SourceError> {
+//!     let v0 = p[0];
+//!     Ok(Box::new(move |eps, t| vec![v0 * t + eps * t.sin()]))
+//! };
+//! let rows = sweep(&grid, Source::Series(&series), &|_, _| {}).unwrap();
+//! assert_eq!(rows.len(), 2 * 4 * 11);
+//! assert_eq!(rows[1], [1.0, 0.05, 1.0, 1.0 + 0.05 * 1f64.sin()]); // v0, eps, t, x
 //! ```
 
 #![warn(missing_docs)]
 
 mod grid;
-mod model;
 mod output;
 mod run;
 mod source;
 
 pub use grid::{Axis, AxisError, Grid, MAX_ROWS};
-pub use model::{sweep_model_into, ModelGrid, PointEvaluator, PointSource};
-pub use output::{CsvWriter, JsonWriter, RowWriter, TableCsv, TableJson, TableWriter, COLUMNS};
-pub use run::{sweep, sweep_into, Row, SweepError};
-pub use source::{SimulatedInput, Solution, Source};
+pub use output::{TableCsv, TableJson, TableWriter};
+pub use run::{sweep, sweep_into, SweepError, MAX_SIMULATED_TIMES};
+pub use source::{PointEvaluator, PointSource, RunSource, Source, SourceError};

@@ -2,23 +2,11 @@
 //! formatted on all cores (numbers by `ryu`: the shortest text that reads back to the same
 //! double, several times faster than `format!`, which was most of a sweep's time).
 
-use crate::run::Row;
 use rayon::prelude::*;
 use std::io::{self, Write};
 
-/// The columns, in order.
-pub const COLUMNS: [&str; 9] = ["alpha", "beta", "v0", "eps", "t", "vx", "vy", "theta", "phi"];
-
-fn values(r: &Row) -> [f64; 9] {
-    [r.alpha, r.beta, r.v0, r.eps, r.t, r.vx, r.vy, r.theta, r.phi]
-}
-
-/// Rows as text, `sep` between values, `open`/`close` around each row, one row per line.
-fn format_block(rows: &[Row], open: &[u8], sep: &[u8], close: &[u8]) -> Vec<u8> {
-    format_values(rows, values, open, sep, close)
-}
-
-/// [`format_block`] of any rows, `values` reading each row's numbers.
+/// Rows as text, `values` reading each row's numbers, `sep` between values, `open`/`close`
+/// around each row, one row per line.
 fn format_values<R: Sync, V: AsRef<[f64]>>(
     rows: &[R],
     values: impl Fn(&R) -> V + Sync,
@@ -49,60 +37,8 @@ fn format_values<R: Sync, V: AsRef<[f64]>>(
     chunks.concat()
 }
 
-/// Writes rows as they come: a header, then blocks in order.
-pub trait RowWriter {
-    /// The next rows, in grid order.
-    fn rows(&mut self, rows: &[Row]) -> io::Result<()>;
-    /// After the last block.
-    fn finish(&mut self) -> io::Result<()>;
-}
-
-/// CSV: a header line, one line per row.
-pub struct CsvWriter<W: Write> {
-    out: W,
-}
-
-impl<W: Write> CsvWriter<W> {
-    /// Writes the header.
-    pub fn new(mut out: W) -> io::Result<Self> {
-        writeln!(out, "{}", COLUMNS.join(","))?;
-        Ok(Self { out })
-    }
-}
-
-impl<W: Write> RowWriter for CsvWriter<W> {
-    fn rows(&mut self, rows: &[Row]) -> io::Result<()> {
-        self.out.write_all(&format_block(rows, b"", b",", b"\n"))
-    }
-    fn finish(&mut self) -> io::Result<()> {
-        self.out.flush()
-    }
-}
-
-/// JSON: `{"source": ..., "columns": [...], "rows": [[...], ...]}`.
-pub struct JsonWriter<W: Write> {
-    out: W,
-    first: bool,
-}
-
-impl<W: Write> JsonWriter<W> {
-    /// Writes the opening; `source` describes what was evaluated.
-    pub fn new(mut out: W, source: &str) -> io::Result<Self> {
-        json_open(&mut out, source, COLUMNS.iter().copied())?;
-        Ok(Self { out, first: true })
-    }
-}
-
-impl<W: Write> RowWriter for JsonWriter<W> {
-    fn rows(&mut self, rows: &[Row]) -> io::Result<()> {
-        json_rows(&mut self.out, &mut self.first, rows, values)
-    }
-    fn finish(&mut self) -> io::Result<()> {
-        json_close(&mut self.out)
-    }
-}
-
-/// Writes a model sweep's rows (columns named by the caller) as they come.
+/// Writes a sweep's rows (columns named by the caller) as they come: a header, then blocks in
+/// order.
 pub trait TableWriter {
     /// The next rows, in grid order.
     fn rows(&mut self, rows: &[Vec<f64>]) -> io::Result<()>;
@@ -110,7 +46,7 @@ pub trait TableWriter {
     fn finish(&mut self) -> io::Result<()>;
 }
 
-/// A model sweep as CSV: a header line of the given columns, one line per row.
+/// A sweep as CSV: a header line of the given columns, one line per row.
 pub struct TableCsv<W: Write> {
     out: W,
 }
@@ -132,7 +68,7 @@ impl<W: Write> TableWriter for TableCsv<W> {
     }
 }
 
-/// A model sweep as JSON: `{"source": ..., "columns": [...], "rows": [[...], ...]}`.
+/// A sweep as JSON: `{"source": ..., "columns": [...], "rows": [[...], ...]}`.
 pub struct TableJson<W: Write> {
     out: W,
     first: bool,

@@ -49,7 +49,7 @@ pub fn verify_angle(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<VerifyReport, VerifyError> {
     let max_order = orders.iter().copied().max().unwrap_or(1);
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
+    let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar())?;
     // Two orders beyond the largest, to know which omitted orders vanish.
     let e: AngleExpansion = expand_angle(&reduced, config, max_order + 2, &mut |_, _| {})?;
     // 100x the largest integration error seen at these tolerances (1.4e-14 on [0, 10]).
@@ -106,13 +106,13 @@ pub struct Fig5Data {
 /// Computes Fig. 5's curves.
 pub fn fig5_data(progress: &mut dyn FnMut(usize, usize)) -> Result<Fig5Data, VerifyError> {
     let point = ParameterPoint { alpha: (1, 5), beta: (1, 2), v0: (0, 1) };
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
-    let e = expand_angle(&reduced, Configuration::Twistcar, 6, &mut |_, _| {})?;
+    let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar())?;
+    let e = expand_angle(&reduced, Configuration::Zero, 6, &mut |_, _| {})?;
     let exact = point.exact();
     let vx = at_point(&e.vx, &exact)?;
     let theta = at_point(&e.theta, &exact)?;
     let eps = 0.5;
-    let sim = simulate_angle(Configuration::Twistcar, &point, eps, 20.0)?;
+    let sim = simulate_angle(Configuration::Zero, &point, eps, 20.0)?;
     let t: Vec<f64> = (0..=800).map(|i| i as f64 * 0.025).collect();
     let samples: Vec<_> = t.iter().map(|&x| sim.sample(x).expect("inside")).collect();
     let sweep: Vec<f64> = (0..12).map(|i| 0.05 * (20f64).powf(i as f64 / 11.0)).collect();
@@ -123,7 +123,7 @@ pub fn fig5_data(progress: &mut dyn FnMut(usize, usize)) -> Result<Fig5Data, Ver
     let (a2, a4, a6) = (rate(2), rate(4), rate(6));
     let mut measured = Vec::new();
     for (i, &x) in sweep.iter().enumerate() {
-        let run = simulate_angle(Configuration::Twistcar, &point, x, 10.0 * std::f64::consts::PI)?;
+        let run = simulate_angle(Configuration::Zero, &point, x, 10.0 * std::f64::consts::PI)?;
         let s = run.uniform_samples(4001);
         let ts: Vec<f64> = s.iter().map(|p| p.t).collect();
         let vs: Vec<f64> = s.iter().map(|p| p.vx).collect();

@@ -27,7 +27,7 @@ pub(crate) use compare::{compare, eval, track_of, vanishing, Exact, PointSeries,
 pub use error::VerifyError;
 pub use file_vehicle::FileVehicle;
 pub use gait_signal::gait_signal;
-pub use model_check::{verify_model, ModelPoint};
+pub use model_check::{simulate_model, verify_model, ModelPoint};
 pub use point::{default_points, default_torque_points, ParameterPoint};
 pub use report::{ErrorRow, LongTimeCheck, SlopeFit, VerifyReport};
 pub use torque_check::{

@@ -32,6 +32,143 @@ impl ModelPoint {
     }
 }
 
+/// A point's series as the comparison reads them, from the expansion there (or the shared
+/// symbolic one).
+fn point_expansion(solution: Solution, p: &ModelPoint) -> Result<PointExpansion, VerifyError> {
+    Ok(match solution {
+        Solution::Angle(e) => {
+            let e = *e;
+            let none: [twistcar_algebra::RationalFunction; 0] = [];
+            PointExpansion::of_paper(e.vx, e.theta, e.phi, &none, Vec::new())
+        }
+        Solution::Torque(e) => {
+            let e = *e;
+            let rates = rates_at(&e.linearization.eigenvalues, p)?;
+            PointExpansion::of_paper(e.vx, e.theta, e.phi, &e.linearization.eigenvalues, rates)
+        }
+        Solution::General(e) => {
+            let e = *e;
+            let rates = rates_at(&e.rates, p)?;
+            let mut free = Vec::new();
+            if e.momenta.iter().any(|v| v == "vy") {
+                free.push((1, e.vy.clone()));
+            }
+            if e.momenta.iter().any(|v| v == "thetadot") {
+                free.push((2, e.thetadot.clone()));
+            }
+            let shape_rate = rate_of(&e.phi, &e.rates);
+            let other_shapes = e.other_shapes.iter().map(|(_, x)| (x.clone(), rate_of(x, &e.rates))).collect();
+            PointExpansion { vx: e.vx, theta: e.theta, shape: e.phi, shape_rate, other_shapes, free, rates }
+        }
+    })
+}
+
+/// How a model's simulation is driven and started (where its series start), for
+/// [`verify_model`] and [`simulate_model`].
+struct RunSetup<'a> {
+    model: &'a twistcar_model::ModelFile,
+    input: ModelInput<'a>,
+    /// The series' order (a steady solution starts at its whole value).
+    n: usize,
+}
+
+impl RunSetup<'_> {
+    /// The run at point `p` and amplitude `eps` on [0, t_end], the first shape about `first_offset`;
+    /// and the angle θ(0) the simulation's θ is offset by.
+    fn spec(
+        &self,
+        e: &PointExpansion,
+        p: &ModelPoint,
+        eps: f64,
+        t_end: f64,
+        first_offset: f64,
+        options: IntegratorOptions,
+    ) -> Result<(MatrixRunSpec, f64), VerifyError> {
+        // The value at t = 0 of a series: its eps^0 term from the base state, all of it for the
+        // steady torque solution (which starts off the base state).
+        let (model, input) = (self.model, self.input);
+        let whole = matches!(input, ModelInput::Torque(TorqueMode::Steady, _));
+        let start = |s: &Series| -> Result<f64, VerifyError> {
+            let order = if whole { self.n } else { 0 };
+            Ok(eval(
+                &at_point(&s.truncate(order), &p.exact()).map_err(|err| VerifyError::from(err).at(&p.label()))?,
+                order,
+                eps,
+                0.0,
+                &e.rates,
+            ))
+        };
+        // Each shape's angle: its gait about its operating angle (s0 for the first, 0 for the
+        // others), or held there.
+        let angles = |gaits: &[&Gait]| -> Vec<InputSignal> {
+            model
+                .shapes
+                .iter()
+                .enumerate()
+                .map(|(i, shape)| {
+                    let about = if i == 0 { first_offset } else { 0.0 };
+                    match gaits.iter().find(|g| &g.shape == shape) {
+                        Some(g) => crate::gait_signal(g, about, eps, 1.0),
+                        None => InputSignal::constant(about),
+                    }
+                })
+                .collect()
+        };
+        let (shape_input, velocities_initial) = match input {
+            ModelInput::Gait(gait) => (ShapeInput::Angles(angles(&[gait])), vec![]),
+            ModelInput::Gaits(gaits) => (ShapeInput::Angles(angles(&gaits.iter().collect::<Vec<_>>())), vec![]),
+            ModelInput::Torque(_, torques) => {
+                let mut velocities = Vec::new();
+                if whole {
+                    for (k, series) in &e.free {
+                        velocities.push((*k, start(series)?));
+                    }
+                }
+                // Each shape: its torque (sin t on the first where none is given) from where its
+                // series starts, or held at its operating angle.
+                let (mut drives, mut shapes_initial, mut rates_initial) = (Vec::new(), Vec::new(), Vec::new());
+                for (i, shape) in model.shapes.iter().enumerate() {
+                    let torque = match torques.iter().find(|g| &g.shape == shape) {
+                        Some(g) => Some(crate::gait_signal(g, 0.0, eps, 1.0)),
+                        None if i == 0 && torques.is_empty() => Some(InputSignal::sine(0.0, eps, 1.0, 0.0)),
+                        None => None,
+                    };
+                    let about = if i == 0 { first_offset } else { 0.0 };
+                    // The other shapes' series are there under several torques; else they are held.
+                    let series = match i {
+                        0 => Some((&e.shape, &e.shape_rate)),
+                        _ => e.other_shapes.get(i - 1).map(|(x, rate)| (x, rate)),
+                    };
+                    let (angle, rate) = match (whole, series) {
+                        (true, Some((x, rate))) => (start(x)?, start(rate)?),
+                        _ => (0.0, 0.0),
+                    };
+                    shapes_initial.push(about + angle);
+                    rates_initial.push(rate);
+                    drives.push(match torque {
+                        Some(signal) => ShapeDrive::Torque(signal),
+                        None => ShapeDrive::Angle(InputSignal::constant(about)),
+                    });
+                }
+                (
+                    if drives.iter().all(|d| matches!(d, ShapeDrive::Torque(_))) {
+                        let torques = drives.into_iter().map(|d| d.signal().clone()).collect();
+                        ShapeInput::Torques { torques, shapes_initial, rates_initial }
+                    } else {
+                        ShapeInput::Mixed { drives, shapes_initial, rates_initial }
+                    },
+                    velocities,
+                )
+            }
+        };
+        let spec = MatrixRunSpec { input: shape_input, vx_initial: start(&e.vx)?, velocities_initial, t_end, options };
+        // The simulation starts at theta = 0; the steady series need not (the rotation its
+        // dropped transients made): rotating the start rotates the motion, so offset it.
+        let theta0 = if whole { start(&e.theta)? } else { 0.0 };
+        Ok((spec, theta0))
+    }
+}
+
 /// What drives a model's shapes in [`verify_model`] (read off its problem).
 #[derive(Clone, Copy, Debug)]
 enum ModelInput<'a> {
@@ -155,32 +292,7 @@ pub fn verify_model(
     for p in points {
         at.point = (!shared).then(|| p.exact());
         let e = expand(&at, &mut |_, _| {}).map_err(|e| VerifyError::from(e).at(&p.label()))?;
-        expansions.push(match e.solution {
-            Solution::Angle(e) => {
-                let e = *e;
-                let none: [twistcar_algebra::RationalFunction; 0] = [];
-                PointExpansion::of_paper(e.vx, e.theta, e.phi, &none, Vec::new())
-            }
-            Solution::Torque(e) => {
-                let e = *e;
-                let rates = rates_at(&e.linearization.eigenvalues, p)?;
-                PointExpansion::of_paper(e.vx, e.theta, e.phi, &e.linearization.eigenvalues, rates)
-            }
-            Solution::General(e) => {
-                let e = *e;
-                let rates = rates_at(&e.rates, p)?;
-                let mut free = Vec::new();
-                if e.momenta.iter().any(|v| v == "vy") {
-                    free.push((1, e.vy.clone()));
-                }
-                if e.momenta.iter().any(|v| v == "thetadot") {
-                    free.push((2, e.thetadot.clone()));
-                }
-                let shape_rate = rate_of(&e.phi, &e.rates);
-                let other_shapes = e.other_shapes.iter().map(|(_, x)| (x.clone(), rate_of(x, &e.rates))).collect();
-                PointExpansion { vx: e.vx, theta: e.theta, shape: e.phi, shape_rate, other_shapes, free, rates }
-            }
-        });
+        expansions.push(point_expansion(e.solution, p)?);
         if shared {
             break;
         }
@@ -258,92 +370,13 @@ pub fn verify_model(
         let e = expansion_of(index(p));
         Ok(PointSeries { vx: exact_at(&e.vx, p)?, theta: exact_at(&e.theta, p)?, rates: e.rates.clone() })
     };
+    let setup = RunSetup { model, input, n };
     let track_at = |p: &ModelPoint, eps: f64, times: &[f64]| -> Result<Track, VerifyError> {
         let vehicle = FileVehicle::new(model, &p.exact())?;
-        let e = expansion_of(index(p));
-        // The value at t = 0 of a series: its eps^0 term from the base state, all of it for the
-        // steady torque solution (which starts off the base state).
-        let whole = matches!(input, ModelInput::Torque(TorqueMode::Steady, _));
-        let start = |s: &Series| -> Result<f64, VerifyError> {
-            let order = if whole { n } else { 0 };
-            Ok(eval(&exact_at(&s.truncate(order), p)?, order, eps, 0.0, &e.rates))
-        };
-        // Each shape's angle: its gait about its operating angle (s0 for the first, 0 for the
-        // others), or held there.
-        let first_offset = offset_at(p)?;
-        let angles = |gaits: &[&Gait]| -> Vec<InputSignal> {
-            model
-                .shapes
-                .iter()
-                .enumerate()
-                .map(|(i, shape)| {
-                    let about = if i == 0 { first_offset } else { 0.0 };
-                    match gaits.iter().find(|g| &g.shape == shape) {
-                        Some(g) => crate::gait_signal(g, about, eps, 1.0),
-                        None => InputSignal::constant(about),
-                    }
-                })
-                .collect()
-        };
-        let (shape_input, velocities_initial) = match input {
-            ModelInput::Gait(gait) => (ShapeInput::Angles(angles(&[gait])), vec![]),
-            ModelInput::Gaits(gaits) => (ShapeInput::Angles(angles(&gaits.iter().collect::<Vec<_>>())), vec![]),
-            ModelInput::Torque(_, torques) => {
-                let mut velocities = Vec::new();
-                if whole {
-                    for (k, series) in &e.free {
-                        velocities.push((*k, start(series)?));
-                    }
-                }
-                // Each shape: its torque (sin t on the first where none is given) from where its
-                // series starts, or held at its operating angle.
-                let (mut drives, mut shapes_initial, mut rates_initial) = (Vec::new(), Vec::new(), Vec::new());
-                for (i, shape) in model.shapes.iter().enumerate() {
-                    let torque = match torques.iter().find(|g| &g.shape == shape) {
-                        Some(g) => Some(crate::gait_signal(g, 0.0, eps, 1.0)),
-                        None if i == 0 && torques.is_empty() => Some(InputSignal::sine(0.0, eps, 1.0, 0.0)),
-                        None => None,
-                    };
-                    let about = if i == 0 { first_offset } else { 0.0 };
-                    // The other shapes' series are there under several torques; else they are held.
-                    let series = match i {
-                        0 => Some((&e.shape, &e.shape_rate)),
-                        _ => e.other_shapes.get(i - 1).map(|(x, rate)| (x, rate)),
-                    };
-                    let (angle, rate) = match (whole, series) {
-                        (true, Some((x, rate))) => (start(x)?, start(rate)?),
-                        _ => (0.0, 0.0),
-                    };
-                    shapes_initial.push(about + angle);
-                    rates_initial.push(rate);
-                    drives.push(match torque {
-                        Some(signal) => ShapeDrive::Torque(signal),
-                        None => ShapeDrive::Angle(InputSignal::constant(about)),
-                    });
-                }
-                (
-                    if drives.iter().all(|d| matches!(d, ShapeDrive::Torque(_))) {
-                        let torques = drives.into_iter().map(|d| d.signal().clone()).collect();
-                        ShapeInput::Torques { torques, shapes_initial, rates_initial }
-                    } else {
-                        ShapeInput::Mixed { drives, shapes_initial, rates_initial }
-                    },
-                    velocities,
-                )
-            }
-        };
-        let spec = MatrixRunSpec {
-            input: shape_input,
-            vx_initial: start(&e.vx)?,
-            velocities_initial,
-            t_end,
-            options: IntegratorOptions { rtol: 1e-13, atol: 1e-15, ..Default::default() },
-        };
+        let options = IntegratorOptions { rtol: 1e-13, atol: 1e-15, ..Default::default() };
+        let (spec, theta0) = setup.spec(expansion_of(index(p)), p, eps, t_end, offset_at(p)?, options)?;
         let run = simulate_matrix_vehicle(&vehicle, &spec, times, &mut |_| {})
             .map_err(|e| VerifyError::from(e).at(&format!("{} at eps = {eps}", p.label())))?;
-        // The simulation starts at theta = 0; the steady series need not (the rotation its
-        // dropped transients made): rotating the start rotates the motion, so offset it.
-        let theta0 = if whole { start(&e.theta)? } else { 0.0 };
         Ok(run.samples.iter().map(|s| (s.velocity[0], s.pose[2] + theta0)).collect())
     };
     let (mut rows, mut fits) = (Vec::new(), Vec::new());
@@ -449,4 +482,43 @@ pub fn verify_model(
         notes,
         long_time: Vec::new(),
     })
+}
+
+/// The model's simulation at `point` and amplitude `eps`, driven and started as [`verify_model`]
+/// drives and starts it (where the series of `problem` start: pose 0, the shapes about their
+/// operating angles, v_x(0) the series' value at t = 0 — its ε⁰ term from the base state, all of
+/// the steady torque solution), sampled at `times`: (v_x, v_y, θ, s − s0) of the first shape s,
+/// the columns a model sweep's series give.
+pub fn simulate_model(
+    problem: &Problem,
+    point: &ModelPoint,
+    eps: f64,
+    times: &[f64],
+    options: IntegratorOptions,
+) -> Result<Vec<[f64; 4]>, VerifyError> {
+    let model = &problem.model;
+    let sine = Gait::sine(&model.shapes[0]);
+    let input = ModelInput::of(problem, &sine);
+    let offset = match problem.operating_angle {
+        ExpansionAngle::Exact(a) => a.radians(),
+        ExpansionAngle::Symbolic => {
+            return Err(VerifyError::Request("a simulation needs an operating angle, not a symbolic one".into()))
+        }
+    };
+    // Only the series' values at t = 0 are read: order 1 unless the steady solution starts at
+    // its whole value.
+    let mut at = problem.clone();
+    at.point = Some(point.exact());
+    if !matches!(input, ModelInput::Torque(TorqueMode::Steady, _)) {
+        at.order = 1;
+    }
+    let e = expand(&at, &mut |_, _| {}).map_err(|e| VerifyError::from(e).at(&point.label()))?;
+    let e = point_expansion(e.solution, point)?;
+    let t_end = times.iter().copied().fold(0.0, f64::max);
+    let setup = RunSetup { model, input, n: at.order };
+    let (spec, theta0) = setup.spec(&e, point, eps, t_end, offset, options)?;
+    let vehicle = FileVehicle::new(model, &point.exact())?;
+    let run = simulate_matrix_vehicle(&vehicle, &spec, times, &mut |_| {})
+        .map_err(|e| VerifyError::from(e).at(&format!("{} at eps = {eps}", point.label())))?;
+    Ok(run.samples.iter().map(|s| [s.velocity[0], s.velocity[1], s.pose[2] + theta0, s.shapes[0] - offset]).collect())
 }

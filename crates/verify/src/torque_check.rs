@@ -18,9 +18,9 @@ use twistcar_perturb::{at_point, expand_torque_at, Configuration, TorqueMode};
 pub fn steady_after_transient(order: usize) -> Result<LongTimeCheck, VerifyError> {
     let p = ParameterPoint { alpha: (1, 5), beta: (1, 2), v0: (3, 1) };
     let exact = p.exact();
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
+    let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar())?;
     let expand = |mode| {
-        expand_torque_at(&reduced, Configuration::Twistcar, mode, order + 2, &exact, &mut |_, _| {})
+        expand_torque_at(&reduced, Configuration::Zero, mode, order + 2, &exact, &mut |_, _| {})
             .map_err(VerifyError::from)
     };
     let (steady, full) = (expand(TorqueMode::Steady)?, expand(TorqueMode::Full)?);
@@ -40,7 +40,7 @@ pub fn steady_after_transient(order: usize) -> Result<LongTimeCheck, VerifyError
     let (t0, t1) = (5.0, 5.0 + std::f64::consts::TAU);
     let mut points = Vec::new();
     for &eps in &eps_list {
-        let sim = simulate_torque(Configuration::Twistcar, &p, eps, t1)?;
+        let sim = simulate_torque(Configuration::Zero, &p, eps, t1)?;
         let mut err = 0.0f64;
         for i in 0..=400 {
             let t = t0 + (t1 - t0) * i as f64 / 400.0;
@@ -175,7 +175,7 @@ pub fn torque_spec(
 pub fn torque_window(config: Configuration, points: &[ParameterPoint]) -> Result<(f64, Option<String>), VerifyError> {
     const STABLE_T_END: f64 = 4.0;
     const UNSTABLE_GROWTH: f64 = 2.4;
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
+    let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar())?;
     let lin = twistcar_perturb::linearize(&reduced, config)?;
     let mut fastest: Option<(f64, String)> = None;
     for p in points {
@@ -219,7 +219,7 @@ pub fn verify_torque(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<VerifyReport, VerifyError> {
     let max_order = orders.iter().copied().max().unwrap_or(1);
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
+    let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar())?;
     // Expanded at each point with exact constants (milliseconds where the symbolic full series
     // takes minutes), two orders past the largest checked, to know which omitted orders vanish.
     let mut expansions = HashMap::new();

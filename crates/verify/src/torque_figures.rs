@@ -14,9 +14,8 @@ const ALPHA: f64 = 0.2;
 const BETA: f64 = 0.5;
 
 fn steady(order: usize) -> Result<twistcar_perturb::TorqueExpansion, VerifyError> {
-    let reduced = twistcar_model::reduce(&twistcar_model::BodyFrameModel::twistcar())?;
-    expand_torque(&reduced, Configuration::Twistcar, TorqueMode::Steady, order, &mut |_, _| {})
-        .map_err(VerifyError::from)
+    let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar())?;
+    expand_torque(&reduced, Configuration::Zero, TorqueMode::Steady, order, &mut |_, _| {}).map_err(VerifyError::from)
 }
 
 /// Table 2 as f64 functions of the mean speed at α = 0.2, β = 0.5.
@@ -113,7 +112,7 @@ pub fn fig6_data() -> Result<Fig6Data, VerifyError> {
     let exact = p.exact();
     let at = |s: &twistcar_perturb::Series| twistcar_perturb::at_point(s, &exact).map_err(VerifyError::from);
     let (vx, phi, theta) = (at(&e.vx)?, at(&e.phi)?, at(&e.theta)?);
-    let sim = simulate_torque(Configuration::Twistcar, &p, eps, 60.0)?;
+    let sim = simulate_torque(Configuration::Zero, &p, eps, 60.0)?;
     let t: Vec<f64> = (0..=1200).map(|i| i as f64 * 0.05).collect();
     let samples: Vec<Sample> = t.iter().map(|&x| sim.sample(x).expect("inside")).collect();
     let series = |s: &twistcar_algebra::EpsSeries<twistcar_algebra::PoissonSeries<twistcar_algebra::Rational>>, n| {
@@ -176,7 +175,7 @@ pub fn fig7_data() -> Result<Fig7Data, VerifyError> {
     let e = steady(2)?;
     let table = Table2At { entries: table2(&e)? };
     let mean = MeanSpeed::of(&slow_dynamics(&e)?)?;
-    let sim = simulate_torque(Configuration::Twistcar, &point((3, 1)), eps, t_end)?;
+    let sim = simulate_torque(Configuration::Zero, &point((3, 1)), eps, t_end)?;
     let body = BodyModel::of(&vehicle());
     let t: Vec<f64> = (0..=16000).map(|i| i as f64 * t_end / 16000.0).collect();
     let samples: Vec<Sample> = t.iter().map(|&x| sim.sample(x).expect("inside")).collect();
@@ -248,7 +247,7 @@ pub fn fig8_data(t_end: f64) -> Result<Fig8Data, VerifyError> {
     let (eps, vbar0) = (0.5, 1.0);
     let e = steady(2)?;
     let s = slow_dynamics(&e)?;
-    let sim = simulate_torque(Configuration::Twistcar, &point((1, 1)), eps, t_end)?;
+    let sim = simulate_torque(Configuration::Zero, &point((1, 1)), eps, t_end)?;
     let n = (t_end * 20.0) as usize;
     let t: Vec<f64> = (0..=n).map(|i| i as f64 * t_end / n as f64).collect();
     let samples: Vec<Sample> = t.iter().map(|&x| sim.sample(x).expect("inside")).collect();

@@ -9,7 +9,7 @@ use twistcar_verify::{verify_torque, ParameterPoint};
 fn check(points: &[ParameterPoint], eps: &[f64]) {
     let orders = [1, 2, 3];
     let report =
-        verify_torque(Configuration::Twistcar, TorqueMode::Full, points, &orders, eps, 4.0, &mut |_, _| {}).unwrap();
+        verify_torque(Configuration::Zero, TorqueMode::Full, points, &orders, eps, 4.0, &mut |_, _| {}).unwrap();
     assert_eq!(report.fits.len(), points.len() * orders.len() * 2);
     for f in &report.fits {
         assert!(f.agrees, "{f:?}");

@@ -34,7 +34,7 @@ fn inertia_series_converge_at_their_predicted_rates() {
         point([(1, 5), (1, 2), (1, 20), (1, 10), (1, 200), (1, 2)]),
         point([(3, 10), (2, 5), (1, 10), (1, 5), (1, 100), (1, 1)]),
     ];
-    for config in [Configuration::Twistcar, Configuration::RollerRacer] {
+    for config in [Configuration::Zero, Configuration::Pi] {
         let problem = angle_problem(&model, config);
         assert_eq!(problem.route(), twistcar_perturb::Route::Paper);
         let report =
@@ -66,7 +66,7 @@ fn sleigh_series_from_the_general_reduction_converge_at_their_predicted_rates() 
     };
     // From rest (neutral) and moving forward (the turning decays: a transient exp(mu t)).
     let points = [point([(1, 12), (1, 4), (1, 2), (1, 4), (0, 1)]), point([(1, 5), (1, 2), (1, 3), (2, 5), (1, 2)])];
-    for config in [Configuration::Twistcar, Configuration::RollerRacer] {
+    for config in [Configuration::Zero, Configuration::Pi] {
         let problem = angle_problem(&model, config);
         assert_eq!(problem.route(), twistcar_perturb::Route::General);
         let report =
@@ -89,8 +89,8 @@ fn the_dissipative_twistcar_settles_to_its_steady_mean_speed() {
     let mut point: std::collections::HashMap<String, twistcar_algebra::Rational> =
         model.defaults.clone().into_iter().collect();
     point.insert("vx0".into(), rational(0, 1));
-    let e = twistcar_perturb::expand_general_angle_at(&general, Configuration::Twistcar, 4, &point, &mut |_, _| {})
-        .unwrap();
+    let e =
+        twistcar_perturb::expand_general_angle_at(&general, Configuration::Zero, 4, &point, &mut |_, _| {}).unwrap();
     assert!(e.has_transients(), "damping brings exp(mu t)");
     let mean2 = twistcar_algebra::rational_to_f64(&e.steady().vx.coeff(2).mean().as_constant().unwrap());
     assert!(mean2 > 0.0, "it moves forward from rest");
