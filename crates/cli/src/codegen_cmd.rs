@@ -121,7 +121,7 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
             Some(d) => d.clone(),
             None => solutions_dir()?,
         };
-        (twistcar_codegen::solutions().map_err(|e| failed(&e))?, dir)
+        (twistcar_codegen::solutions(&crate::expand_cmd::reduced_twistcar()?).map_err(|e| failed(&e))?, dir)
     } else {
         let l = args.lang.ok_or_else(|| {
             CliError::usage("--lang is required (rust, c, python, latex, markdown), or give --solutions")
@@ -167,7 +167,8 @@ pub fn codegen(args: &CodegenArgs, out: &mut dyn Write) -> Result<(), CliError> 
             dir.display()
         );
         let source = Source { input: kind, configuration, order };
-        (vec![generate(lang(l), &source, &command).map_err(|e| failed(&e))?], dir)
+        let twistcar = crate::expand_cmd::reduced_twistcar()?;
+        (vec![generate(lang(l), &twistcar, &source, &command).map_err(|e| failed(&e))?], dir)
     };
     finish(args, &files, &dir, out)
 }

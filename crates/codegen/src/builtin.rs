@@ -1,7 +1,9 @@
-//! The built-in twistcar's expansions as modules: which input, operating angle and order.
+//! Expansions of a model in the paper's (v, u) form as modules: which input, operating angle and
+//! order (the model's reduction is the caller's: the checked-in set is the shipped twistcar's).
 
 use crate::{CodegenError, Module, ModuleSpec};
-use twistcar_perturb::{expand_angle, expand_torque, Configuration, Series, TorqueMode};
+use twistcar_model::ReducedEquations;
+use twistcar_perturb::{expand_angle, expand_torque, Configuration, Series, TorqueMode, V0};
 
 /// Which expansion a module holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -26,11 +28,13 @@ pub struct Source {
 }
 
 impl Source {
-    /// The twistcar angle expansion (φ0 = 0).
+    /// The angle expansion about φ0 = 0.
     pub fn angle_tc(order: usize) -> Self {
         Self { input: Input::Angle, configuration: Configuration::Zero, order }
     }
-    /// Module name: `angle_tc`, `angle_rr`, `torque_tc`, `torque_rr`, `torque_full_tc`, `torque_full_rr`.
+    /// Module name: `angle_tc`, `angle_rr`, `torque_tc`, `torque_rr`, `torque_full_tc`,
+    /// `torque_full_rr` (the paper's names of the two configurations, φ0 = 0 and π, kept: they
+    /// are file names others import).
     pub fn module_name(&self) -> String {
         let i = match self.input {
             Input::Angle => "angle",
@@ -43,16 +47,17 @@ impl Source {
         };
         format!("{i}_{c}")
     }
-    /// Builds the language-neutral module (runs the expansion).
-    pub fn module(&self, command: &str) -> Result<Module, CodegenError> {
-        let reduced = twistcar_model::reduce(&twistcar_shipped::twistcar()).map_err(|e| CodegenError(e.to_string()))?;
+    /// Builds the language-neutral module of `reduced`'s expansion (runs it); its title names
+    /// the model.
+    pub fn module(&self, reduced: &ReducedEquations, command: &str) -> Result<Module, CodegenError> {
+        let vehicle = capitalized(&reduced.model_name);
         let err = |e: &dyn std::fmt::Display| CodegenError(e.to_string());
         let mut rates = None;
         let (title, quantities): (String, Vec<(&'static str, &'static str, Series)>) = match self.input {
             Input::Angle => {
-                let e = expand_angle(&reduced, self.configuration, self.order, &mut |_, _| {}).map_err(|e| err(&e))?;
+                let e = expand_angle(reduced, self.configuration, self.order, &mut |_, _| {}).map_err(|e| err(&e))?;
                 let title = format!(
-                    "Twistcar under the steering angle phi = {} + eps sin t: closed-form series through eps^{}.",
+                    "{vehicle} under the steering angle phi = {} + eps sin t: closed-form series through eps^{}.",
                     self.configuration.phi0_name(),
                     self.order
                 );
@@ -63,16 +68,16 @@ impl Source {
             }
             Input::TorqueSteady | Input::TorqueFull => {
                 let mode = if self.input == Input::TorqueFull { TorqueMode::Full } else { TorqueMode::Steady };
-                let e = expand_torque(&reduced, self.configuration, mode, self.order, &mut |_, _| {})
+                let e = expand_torque(reduced, self.configuration, mode, self.order, &mut |_, _| {})
                     .map_err(|e| err(&e))?;
                 let title = match mode {
                     TorqueMode::Steady => format!(
-                        "Twistcar under the steering torque tau = eps sin t about phi0 = {}: steady (transient-free) series through eps^{}.",
+                        "{vehicle} under the steering torque tau = eps sin t about phi0 = {}: steady (transient-free) series through eps^{}.",
                         self.configuration.phi0_name(),
                         self.order
                     ),
                     TorqueMode::Full => format!(
-                        "Twistcar under the steering torque tau = eps sin t from rest at phi0 = {}: full series (transients exp(mu t) included) through eps^{}.",
+                        "{vehicle} under the steering torque tau = eps sin t from rest at phi0 = {}: full series (transients exp(mu t) included) through eps^{}.",
                         self.configuration.phi0_name(),
                         self.order
                     ),
@@ -90,14 +95,20 @@ impl Source {
             command: command.to_string(),
             order: self.order,
             phi0: Some(phi0),
-            parameters: ["alpha", "beta", "v0"].map(String::from).to_vec(),
+            parameters: reduced.parameters.iter().cloned().chain([V0.to_string()]).collect(),
             quantities: quantities.iter().map(|(n, d, s)| (*n, *d, s)).collect(),
             rates,
         })
     }
 }
 
-/// The twistcar's quantities (v, u, θ, v_x, v_y, φ, τ) with their descriptions, τ's as given.
+/// "Twistcar" of "twistcar": a title's first word.
+fn capitalized(name: &str) -> String {
+    let mut chars = name.chars();
+    chars.next().map(|c| c.to_uppercase().chain(chars).collect()).unwrap_or_default()
+}
+
+/// The paper form's quantities (v, u, θ, v_x, v_y, φ, τ) with their descriptions, τ's as given.
 fn quantities(series: [Series; 7], tau: &'static str) -> Vec<(&'static str, &'static str, Series)> {
     let names = [
         ("v", "Reduced forward speed v"),

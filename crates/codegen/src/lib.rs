@@ -16,11 +16,13 @@
 //! It owns: the language-neutral module form ([`Module`]), the emitters, the set of modules
 //! checked into `crates/solutions` ([`solutions`]), its writes (through `twistcar-files`, files
 //! whose content is unchanged left untouched) and the drift check. It must
-//! not know the mechanics (it receives expansions) or how results are verified.
+//! not know the mechanics (it receives expansions) or how results are verified, nor any vehicle
+//! (it is handed a model, or the reduction of one).
 //!
 //! ```
 //! use twistcar_codegen::{generate, Lang, Source};
-//! let file = generate(Lang::Python, &Source::angle_tc(2), "twistcar codegen (doc example)").unwrap();
+//! let twistcar = twistcar_model::reduce(&twistcar_shipped::twistcar()).unwrap();
+//! let file = generate(Lang::Python, &twistcar, &Source::angle_tc(2), "twistcar codegen (doc example)").unwrap();
 //! assert_eq!(file.name, "angle_tc.py");
 //! assert!(file.contents.contains("def coefficients(alpha, beta, v0):"));
 //! ```
@@ -45,6 +47,7 @@ pub use ir::{float_literal, horner, CodegenError, Coefficient, Factor, Module, M
 pub use model_source::ModelSource;
 pub use tabulated::Tabulated;
 
+use twistcar_model::ReducedEquations;
 use twistcar_perturb::Configuration;
 
 /// Output language.
@@ -97,9 +100,14 @@ pub fn emit(lang: Lang, m: &Module) -> GeneratedFile {
     GeneratedFile { name: format!("{}.{}", m.name, lang.extension()), contents }
 }
 
-/// Expands and emits.
-pub fn generate(lang: Lang, source: &Source, command: &str) -> Result<GeneratedFile, CodegenError> {
-    Ok(emit(lang, &source.module(command)?))
+/// Expands `reduced` as `source` says and emits.
+pub fn generate(
+    lang: Lang,
+    reduced: &ReducedEquations,
+    source: &Source,
+    command: &str,
+) -> Result<GeneratedFile, CodegenError> {
+    Ok(emit(lang, &source.module(reduced, command)?))
 }
 
 /// The command that regenerates the checked-in `twistcar-solutions` modules.
@@ -118,7 +126,8 @@ pub fn solutions_sources() -> Vec<Source> {
     ]
 }
 
-/// The checked-in generated files, regenerated in memory.
-pub fn solutions() -> Result<Vec<GeneratedFile>, CodegenError> {
-    solutions_sources().iter().map(|s| generate(Lang::Rust, s, SOLUTIONS_COMMAND)).collect()
+/// The checked-in generated files, regenerated in memory from `twistcar`, the shipped
+/// twistcar's reduction (`models/twistcar.toml`).
+pub fn solutions(twistcar: &ReducedEquations) -> Result<Vec<GeneratedFile>, CodegenError> {
+    solutions_sources().iter().map(|s| generate(Lang::Rust, twistcar, s, SOLUTIONS_COMMAND)).collect()
 }

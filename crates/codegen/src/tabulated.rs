@@ -102,8 +102,9 @@ mod tests {
 
     #[test]
     fn the_tables_rebuild_every_factor_and_coefficient_exactly() {
-        let m =
-            Source { input: Input::TorqueSteady, configuration: Configuration::Zero, order: 2 }.module("test").unwrap();
+        let m = Source { input: Input::TorqueSteady, configuration: Configuration::Zero, order: 2 }
+            .module(&twistcar_model::reduce(&twistcar_shipped::twistcar()).unwrap(), "test")
+            .unwrap();
         let t = Tabulated::of(&m);
         // Monomial j's exponents from its chain of parents.
         let mut exps: Vec<Vec<u32>> = vec![vec![0; m.parameters.len()]];

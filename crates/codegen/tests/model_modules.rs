@@ -12,11 +12,17 @@ fn model(name: &str) -> ModelFile {
     ModelFile::parse(&path, &std::fs::read_to_string(&path).unwrap()).unwrap()
 }
 
+/// The paper form's reduction of a model file (what the built-in modules expand).
+fn paper_form(file: &ModelFile) -> twistcar_model::ReducedEquations {
+    twistcar_model::reduce(&file.to_body_frame().unwrap()).unwrap()
+}
+
 #[test]
 fn the_twistcar_file_gives_the_built_in_modules_coefficients() {
     let file = model("twistcar");
     for configuration in [Configuration::Zero, Configuration::Pi] {
-        let built_in = Source { input: Input::Angle, configuration, order: 4 }.module("test").unwrap();
+        let built_in =
+            Source { input: Input::Angle, configuration, order: 4 }.module(&paper_form(&file), "test").unwrap();
         let source = ModelSource {
             model: &file,
             operating_angle: configuration.into(),
@@ -47,7 +53,8 @@ fn the_twistcar_file_gives_the_built_in_modules_coefficients() {
 fn the_twistcar_files_torque_modules_are_the_built_in_ones() {
     let file = model("twistcar");
     for (input, full) in [(Input::TorqueSteady, false), (Input::TorqueFull, true)] {
-        let built_in = Source { input, configuration: Configuration::Zero, order: 3 }.module("test").unwrap();
+        let built_in =
+            Source { input, configuration: Configuration::Zero, order: 3 }.module(&paper_form(&file), "test").unwrap();
         let source = ModelSource {
             model: &file,
             operating_angle: Configuration::Zero.into(),

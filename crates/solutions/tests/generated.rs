@@ -6,9 +6,14 @@ use std::path::Path;
 use twistcar_algebra::{rational, rational_to_f64, Rational};
 use twistcar_solutions::{angle_rr, angle_tc, torque_full_tc, torque_tc};
 
+/// The shipped twistcar's reduction, which the checked-in modules expand.
+fn twistcar() -> twistcar_model::ReducedEquations {
+    twistcar_model::reduce(&twistcar_shipped::twistcar()).unwrap()
+}
+
 #[test]
 fn checked_in_modules_match_the_generator() {
-    let files = twistcar_codegen::solutions().expect("generation");
+    let files = twistcar_codegen::solutions(&twistcar()).expect("generation");
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let drift = twistcar_codegen::check(&dir, &files);
     assert!(
@@ -43,7 +48,7 @@ fn points() -> Vec<[(i64, i64); 3]> {
 }
 
 fn compare(name: &str, source: twistcar_codegen::Source, generated: &dyn Fn(f64, f64, f64) -> Vec<f64>) {
-    let module = source.module("test").unwrap();
+    let module = source.module(&twistcar(), "test").unwrap();
     for p in points() {
         let q: Vec<Rational> = p.iter().map(|(a, b)| rational(*a, *b)).collect();
         let map: HashMap<String, Rational> =
