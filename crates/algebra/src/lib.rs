@@ -61,7 +61,7 @@ pub use factored::FactoredFraction;
 pub use gcd::{content_and_primitive, content_in, gcd, square_free};
 pub use limits::{CallRule, Limits};
 pub use parallel::{join, map_on_all_cores};
-pub use parse::{input_window, parse_expr, CallFn, Expr, ParseError, MAX_NESTING, MAX_NUMBER_DIGITS};
+pub use parse::{input_window, parse_expr, CallError, CallFn, Expr, ParseError, MAX_NESTING, MAX_NUMBER_DIGITS};
 pub use poisson::{
     basis_rate_latex, basis_rate_name, rate_text, rate_value, PoissonKey, PoissonSeries, Rate, Trig, MAX_RATES,
 };

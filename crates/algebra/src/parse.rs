@@ -324,13 +324,23 @@ pub fn input_window(src: &str, position: usize, width: usize) -> String {
     format!("{}{body}{}", if start > 0 { "…" } else { "" }, if start + width < n { "…" } else { "" })
 }
 
-/// How an evaluator treats a call `f(x)`: `None` for an unknown function, else its value or a
-/// message.
-pub type CallFn<'a, F> = dyn Fn(&str, &F) -> Option<Result<F, String>> + 'a;
+/// Why a call `f(x)` has no value in an evaluator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CallError {
+    /// The evaluator has no function of this name.
+    UnknownFunction,
+    /// The function does not take this argument: what it needs (`"an argument k*t"`).
+    Argument {
+        /// The argument it takes, as a message completes "f() needs ...".
+        needs: &'static str,
+    },
+}
+
+/// How an evaluator treats a call `f(x)`: its value, or why it has none.
+pub type CallFn<'a, F> = dyn Fn(&str, &F) -> Result<F, CallError> + 'a;
 
 impl Expr {
-    /// Evaluates in a field `F`: names map through `name`, calls through `call` (which returns
-    /// `None` for an unknown function).
+    /// Evaluates in a field `F`: names map through `name`, calls through `call`.
     pub fn eval<F: Field>(&self, name: &dyn Fn(&str) -> F, call: &CallFn<'_, F>) -> Result<F, ParseError> {
         Ok(match self {
             Expr::Number(q) => F::from_rational(q),
@@ -373,10 +383,12 @@ impl Expr {
             }
             Expr::Call(f, arg, pos) => {
                 let a = arg.eval(name, call)?;
-                match call(f, &a) {
-                    Some(r) => r.map_err(|m| ParseError { message: m, position: *pos })?,
-                    None => return Err(ParseError { message: format!("unknown function '{f}'"), position: *pos }),
-                }
+                let message = match call(f, &a) {
+                    Ok(v) => return Ok(v),
+                    Err(CallError::UnknownFunction) => format!("unknown function '{f}'"),
+                    Err(CallError::Argument { needs }) => format!("{f}() needs {needs}"),
+                };
+                return Err(ParseError { message, position: *pos });
             }
         })
     }

@@ -37,17 +37,17 @@ impl BodyFrameModel {
         crate::domain::check_point(&self.domains, point)
     }
 
-    /// Checks that the data use only the declared names.
-    pub fn validate(&self) -> Result<(), String> {
+    /// Checks that the data use only the declared names, and that W and M are polynomial.
+    pub fn validate(&self) -> Result<(), InvalidEntry> {
         let mut allowed: Vec<String> = self.parameters.clone();
         allowed.extend([COS, SIN].map(String::from));
-        let check = |g: &ShapeFunction, extra: &[&str], what: &str| -> Result<(), String> {
-            if extra.is_empty() && what != "E" && !g.rf().is_polynomial() {
-                return Err(format!("{what} has a denominator: the reduction needs polynomial entries"));
+        let check = |g: &ShapeFunction, extra: &[&str], entry: &'static str| -> Result<(), InvalidEntry> {
+            if extra.is_empty() && entry != "E" && !g.rf().is_polynomial() {
+                return Err(InvalidEntry::Denominator { entry });
             }
             for v in g.rf().variables() {
                 if !allowed.contains(&v) && !extra.contains(&v.as_str()) {
-                    return Err(format!("{what} uses the unknown name '{v}'"));
+                    return Err(InvalidEntry::UnknownName { entry, name: v });
                 }
             }
             Ok(())
@@ -71,6 +71,36 @@ impl BodyFrameModel {
         Ok(())
     }
 }
+
+/// An entry of a body-frame model the reduction cannot take.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum InvalidEntry {
+    /// A constraint or mass-matrix entry with a denominator.
+    Denominator {
+        /// Which kind of entry ("a constraint entry", "a mass-matrix entry", "B_b").
+        entry: &'static str,
+    },
+    /// An entry naming neither a parameter nor cos/sin of the shape (nor, in B_b, a velocity).
+    UnknownName {
+        /// Which kind of entry.
+        entry: &'static str,
+        /// The name.
+        name: String,
+    },
+}
+
+impl std::fmt::Display for InvalidEntry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Denominator { entry } => {
+                write!(f, "{entry} has a denominator: the reduction needs polynomial entries")
+            }
+            Self::UnknownName { entry, name } => write!(f, "{entry} uses the unknown name '{name}'"),
+        }
+    }
+}
+
+impl std::error::Error for InvalidEntry {}
 
 /// Entries as polynomials (the constraint matrix of a model is polynomial in c, s).
 pub(crate) fn poly_of(f: &ShapeFunction) -> Polynomial {

@@ -23,7 +23,7 @@ mod reduce;
 mod shape;
 mod table;
 
-pub use body::{cross4, determinant, BodyFrameModel, VELOCITY};
+pub use body::{cross4, determinant, BodyFrameModel, InvalidEntry, VELOCITY};
 pub use domain::{check_point, DomainError, OutsideDomain, ParameterDomain};
 pub use file::{
     trig_names, EntryLimits, ModelFile, ModelFileError, UndeterminedTorque, WrittenEntries, ENTRY_LIMITS,

@@ -110,15 +110,30 @@ impl ReducedEquations {
 
 /// Why a model cannot be reduced.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ReductionError(pub String);
+pub enum ReductionError {
+    /// An entry the reduction cannot take.
+    Entry(crate::InvalidEntry),
+    /// The model is not of the paper's form (rank, permissible directions, what it says).
+    Form(String),
+}
 
 impl std::fmt::Display for ReductionError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
+        match self {
+            Self::Entry(e) => write!(f, "{e}"),
+            Self::Form(m) => f.write_str(m),
+        }
     }
 }
 
-impl std::error::Error for ReductionError {}
+impl std::error::Error for ReductionError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Entry(e) => Some(e),
+            Self::Form(_) => None,
+        }
+    }
+}
 
 fn sf(p: Polynomial) -> ShapeFunction {
     ShapeFunction::poly(p)
@@ -126,8 +141,8 @@ fn sf(p: Polynomial) -> ShapeFunction {
 
 /// Derives the reduced equations of `model`.
 pub fn reduce(model: &BodyFrameModel) -> Result<ReducedEquations, ReductionError> {
-    model.validate().map_err(ReductionError)?;
-    let err = |m: &str| ReductionError(m.to_string());
+    model.validate().map_err(ReductionError::Entry)?;
+    let err = |m: &str| ReductionError::Form(m.to_string());
     // det of [[M, Wᵀ], [W, 0]].
     // The 6×6 matrix [[M, Wᵀ], [W, 0]] entry by entry.
     let entry = |i: usize, j: usize| -> Polynomial {
@@ -151,11 +166,11 @@ pub fn reduce(model: &BodyFrameModel) -> Result<ReducedEquations, ReductionError
     let w_u = orient(primitive_vector(cross4(r1, r2, &w_v)), 3, &model.parameters);
     for (name, w) in [("w_v", &w_v), ("w_u", &w_u)] {
         if w.iter().all(ShapeFunction::is_zero) {
-            return Err(ReductionError(format!("{name} vanishes: the constraints do not have rank 2")));
+            return Err(ReductionError::Form(format!("{name} vanishes: the constraints do not have rank 2")));
         }
         for row in &model.constraints {
             if !dot(row, w).is_zero() {
-                return Err(ReductionError(format!("{name} is not permissible (internal error)")));
+                return Err(ReductionError::Form(format!("{name} is not permissible (internal error)")));
             }
         }
     }

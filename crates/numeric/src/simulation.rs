@@ -407,14 +407,6 @@ impl Simulation {
         (0..n).filter_map(|i| self.sample(t_end * i as f64 / (n - 1) as f64)).collect()
     }
 
-    /// Samples at the given times; times outside [0, t_end] are an error naming them.
-    pub fn samples_at(&self, times: &[f64]) -> Result<Vec<Sample>, String> {
-        times
-            .iter()
-            .map(|&t| self.sample(t).ok_or_else(|| format!("time {t} is outside [0, {}]", self.spec.t_end)))
-            .collect()
-    }
-
     /// Summary over a uniform grid of `n` samples.
     pub fn summary(&self, n: usize) -> Summary {
         Summary::of(&self.uniform_samples(n), self.trajectory.stats)

@@ -15,7 +15,7 @@ pub use error::PaperCheckError;
 pub use torque::{check_torque, SECTION_3_2};
 
 use std::collections::HashMap;
-use twistcar_algebra::{parse_expr, rational, EpsSeries, PoissonSeries, Rational, RationalFunction, Ring};
+use twistcar_algebra::{parse_expr, rational, CallError, EpsSeries, PoissonSeries, Rational, RationalFunction, Ring};
 use twistcar_numeric::BodyModel;
 use twistcar_perturb::{
     at_point, expand_angle, mean_rate, stationary, time_derivative, AngleExpansion, Configuration, Series,
@@ -90,24 +90,24 @@ pub fn parse_time_series(text: &str, sigma: i64) -> Result<Ts, PaperCheckError> 
             other => Ts::constant(RationalFunction::var(other)),
         }
     };
-    let call = |f: &str, arg: &Ts| -> Option<Result<Ts, String>> {
+    let call = |f: &str, arg: &Ts| -> Result<Ts, CallError> {
         let trig = match f {
             "sin" => 0,
             "cos" => 1,
-            _ => return None,
+            _ => return Err(CallError::UnknownFunction),
         };
         // The argument must be k*t with a nonnegative integer k.
         let k = arg.terms().next().and_then(|(key, c)| {
             let ok = arg.len() == 1 && key.t_power == 1 && key.harmonic == 0;
             c.as_constant().filter(|q| ok && q.is_integer() && *q >= rational(0, 1))
         });
-        Some(match k {
+        match k {
             Some(q) => {
                 let n: u32 = q.numer().try_into().expect("small harmonic");
                 Ok(if trig == 0 { Ts::sin(n) } else { Ts::cos(n) })
             }
-            None => Err(format!("{f}() needs an argument k*t")),
-        })
+            None => Err(CallError::Argument { needs: "an argument k*t" }),
+        }
     };
     expr.eval(&name, &call).map_err(|e| PaperCheckError::Transcription(format!("{e} in '{text}'")))
 }

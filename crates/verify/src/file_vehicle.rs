@@ -6,7 +6,7 @@
 
 use nalgebra::{DMatrix, DVector};
 use std::collections::HashMap;
-use twistcar_algebra::{Expr, Field, Rational, Ring, ToF64};
+use twistcar_algebra::{CallError, Expr, Field, Rational, Ring, ToF64};
 use twistcar_model::ModelFile;
 use twistcar_numeric::DynamicsError;
 use twistcar_numeric::{MatrixVehicle, VehicleMatrices};
@@ -85,12 +85,12 @@ impl FileVehicle {
             }
             Dual { value: self.values.get(n).copied().unwrap_or(f64::NAN), slope: 0.0 }
         };
-        let call = |f: &str, a: &Dual| -> Option<Result<Dual, String>> {
+        let call = |f: &str, a: &Dual| -> Result<Dual, CallError> {
             let (sn, c) = a.value.sin_cos();
             match f {
-                "cos" => Some(Ok(Dual { value: c, slope: -sn * a.slope })),
-                "sin" => Some(Ok(Dual { value: sn, slope: c * a.slope })),
-                _ => None,
+                "cos" => Ok(Dual { value: c, slope: -sn * a.slope }),
+                "sin" => Ok(Dual { value: sn, slope: c * a.slope }),
+                _ => Err(CallError::UnknownFunction),
             }
         };
         let d = e
