@@ -13,6 +13,7 @@ mod expand_cmd;
 mod gait_arg;
 mod gait_cmd;
 mod model_arg;
+pub use model_arg::load_model;
 mod papercheck_cmd;
 mod point;
 mod problem_arg;

@@ -3,8 +3,8 @@
 use crate::CliError;
 use twistcar_model::{reduce, ModelFile, ReducedEquations, MAX_MODEL_FILE};
 
-/// Loads and checks a shipped model or a file.
-pub(crate) fn load_model(arg: &str) -> Result<ModelFile, CliError> {
+/// Loads and checks a shipped model (by name) or a model file (by path), as `--model` does.
+pub fn load_model(arg: &str) -> Result<ModelFile, CliError> {
     let text = match twistcar_shipped::text(arg) {
         Some(text) => text.to_string(),
         None => {

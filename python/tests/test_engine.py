@@ -1,0 +1,187 @@
+"""The Python package against the command line and the generated modules.
+
+The command line runs as its own process (``TWISTCAR_BIN``, the binary `cargo test` built; the
+Rust test `tests/python_package.rs` sets it): what Python gets in process must be what the
+command line prints. Generated Python modules evaluate the same series by their own code
+(compensated Horner, shared factors), an independent check of ``Expansion.evaluate``.
+"""
+
+import importlib.util
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from fractions import Fraction
+
+import numpy as np
+import pytest
+
+import twistcar
+
+BIN = os.environ["TWISTCAR_BIN"]  # no binary, no test: a KeyError fails the run
+
+
+def cli(*args):
+    done = subprocess.run([BIN, *args], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    return done.stdout
+
+
+def load_module(path):
+    spec = importlib.util.spec_from_file_location(os.path.basename(path)[:-3], path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+TWISTCAR_POINT = {"alpha": "1/5", "beta": "1/2", "v0": 1}
+SLEIGH_POINT = {"ib": "1/12", "mp": "1/4", "b": "1/2", "r": "1/4", "vx0": 1}
+
+
+def test_models_load_with_their_declarations():
+    assert twistcar.shipped_models()[0] == "twistcar"
+    m = twistcar.Model.load("twistcar")
+    assert (m.parameters, m.shapes, m.speed) == (["alpha", "beta"], ["phi"], "v0")
+    assert m.defaults == {"alpha": Fraction(1, 5), "beta": Fraction(1, 2)}
+    assert m.domains == ["0 < alpha < 1", "0 < beta <= 1"]
+    sleigh = twistcar.Model.load("sleigh-oscillator")
+    assert (sleigh.shapes, sleigh.speed) == (["psi"], "vx0")
+    here = os.path.dirname(__file__)
+    by_path = twistcar.Model.load(os.path.join(here, "..", "..", "models", "snakeboard.toml"))
+    assert by_path.shapes == ["psi", "phi"]
+
+
+@pytest.mark.parametrize(
+    "model, args",
+    [
+        ("twistcar", dict(order=4, at=TWISTCAR_POINT)),
+        ("twistcar", dict(order=3, at=TWISTCAR_POINT, input="torque", mode="full")),
+        ("sleigh-oscillator", dict(order=3, at=SLEIGH_POINT, input="torque", mode="full")),
+        ("sleigh-oscillator", dict(order=2)),
+    ],
+)
+def test_exact_coefficients_are_the_command_lines_json(model, args):
+    e = twistcar.Model.load(model).expand(**args)
+    flags = ["expand", "--model", model, "--order", str(args["order"]), "--input", args.get("input", "angle")]
+    if "at" in args:
+        flags += ["--at", ",".join(f"{k}={v}" for k, v in args["at"].items())]
+    if "mode" in args:
+        flags += ["--mode", args["mode"]]
+    document = json.loads(cli(*flags, "--format", "json"))
+    assert e.json == document
+    assert e.quantities == list(document["series"])
+    for name, terms in document["series"].items():
+        ours = e.terms(name)
+        assert len(ours) == len(terms)
+        for t, d in zip(ours, terms):
+            assert str(t.coeff) == d["coeff"] and (t.eps_power, t.t_power, t.harmonic, t.trig) == (
+                d["eps"], d["t"], d["harmonic"], d["trig"])
+            assert isinstance(t.coeff, Fraction) or "at" not in args, "exact numbers at a point"
+    if "at" in args:
+        assert e.at == {k: Fraction(str(v)) for k, v in args["at"].items()}
+    else:
+        assert e.at is None and e.conditions, "a symbolic sleigh series divides by vx0 and says so"
+
+
+def test_evaluate_agrees_with_the_generated_python_modules(tmp_path):
+    eps = np.array([0.05, 0.1, 0.2])[:, None]
+    t = np.linspace(0.0, 12.0, 25)[None, :]
+    # The paper's twistcar under the angle (its generated module takes the point as arguments).
+    twistcar.run("codegen", "--lang", "python", "--input", "angle", "--order", "6", "--out", str(tmp_path))
+    module = load_module(str(tmp_path / "angle_tc.py")).coefficients(0.2, 0.5, 1.0)
+    e = twistcar.Model.load("twistcar").expand(order=6, at=TWISTCAR_POINT)
+    values = e.evaluate(eps, t)
+    for q in ["v", "u", "theta", "vx", "vy", "phi", "tau"]:
+        theirs = np.vectorize(getattr(module, q))(eps, t)
+        assert np.max(np.abs(values[q] - theirs)) < 1e-13 * max(1.0, np.max(np.abs(theirs))), q
+    # A model with three transient-rate products (the sleigh from its base state under torque).
+    out = tmp_path / "sleigh"
+    at = ",".join(f"{k}={v}" for k, v in SLEIGH_POINT.items())
+    twistcar.run("codegen", "--model", "sleigh-oscillator", "--lang", "python", "--input", "torque", "--mode", "full",
+                 "--order", "3", "--at", at, "--out", str(out))
+    module = load_module(str(out / "sleigh_oscillator_torque_full.py")).coefficients()
+    e = twistcar.Model.load("sleigh-oscillator").expand(order=3, at=SLEIGH_POINT, input="torque", mode="full")
+    values = e.evaluate(eps, t)
+    for q in ["vx", "vy", "theta", "psi", "tau"]:
+        theirs = np.vectorize(getattr(module, q))(eps, t)
+        # To 1e-13 of the quantity's scale (theta grows to 10^4 over the window).
+        assert np.max(np.abs(values[q] - theirs)) < 1e-13 * max(1.0, np.max(np.abs(theirs))), q
+        assert np.max(np.abs(theirs)) > 0 or q == "vy", f"{q}: something was compared"
+
+
+def test_simulate_returns_the_command_lines_samples_as_arrays():
+    m = twistcar.Model.load("sleigh-oscillator")
+    run = m.simulate(t_end=4.0, eps=0.3, dt=0.5, at={"mp": "1/4", "vx0": 1})
+    document = json.loads(cli("simulate", "--model", "sleigh-oscillator", "--t-end", "4.0", "--amplitude", "0.3",
+                              "--dt", "0.5", "--at", "mp=1/4,vx0=1", "--format", "json"))
+    assert list(run) == list(document["samples"][0])
+    for column in run:
+        assert isinstance(run[column], np.ndarray)
+        assert run[column].tolist() == [s[column] for s in document["samples"]], column
+    assert run["t"].tolist() == [0.5 * k for k in range(9)]
+    assert run.summary == document["summary"]
+    assert run["vx"][0] == 1.0 and run["psi"].max() > 0.2
+
+
+def test_errors_are_exceptions_with_the_engines_message_and_code():
+    m = twistcar.Model.load("twistcar")
+    with pytest.raises(twistcar.TwistcarError) as bad:
+        m.expand(order=2, at={"gamma": 1})
+    assert str(bad.value).startswith("--at: unknown name 'gamma'") and bad.value.code == 2
+    with pytest.raises(twistcar.TwistcarError) as missing:
+        twistcar.Model.load("no/such/model.toml")
+    assert "not a shipped model" in str(missing.value) and missing.value.code == 2
+    done = subprocess.run([BIN, "expand", "--order", "2", "--at", "gamma=1"], capture_output=True, text=True)
+    assert done.stderr.strip() == f"error: {bad.value}", "the command line's message, word for word"
+    symbolic = m.expand(order=2)
+    with pytest.raises(twistcar.TwistcarError):
+        symbolic.evaluate(0.1, 1.0)
+
+
+def test_symbolic_series_convert_to_sympy_and_render_as_latex():
+    import sympy
+
+    e = twistcar.Model.load("twistcar").expand(order=2)
+    vx = e.to_sympy("vx")
+    alpha, beta, v0, eps, t = sympy.symbols("alpha beta v0 eps t")
+    # At the point, SymPy's value is the exact expansion's there.
+    at_point = twistcar.Model.load("twistcar").expand(order=2, at=TWISTCAR_POINT)
+    value = vx.subs({alpha: sympy.Rational(1, 5), beta: sympy.Rational(1, 2), v0: 1, eps: sympy.Rational(1, 10),
+                     t: 3})
+    ours = at_point.evaluate(0.1, 3.0)["vx"]
+    assert abs(float(value) - float(ours)) < 1e-14
+    flags = ["expand", "--model", "twistcar", "--order", "2", "--input", "angle"]
+    assert e.to_latex() == cli(*flags, "--format", "latex") and "\\alpha" in e.to_latex()
+    assert e.text() == cli(*flags) and e.text().startswith("#")
+
+
+def test_ctrl_c_interrupts_long_work_at_once():
+    # A symbolic expansion through eps^30 takes seconds; SIGINT a second in must end it at once.
+    script = "import twistcar\ntry:\n    twistcar.Model.load('twistcar').expand(order=30)\n" \
+             "except KeyboardInterrupt:\n    print('interrupted')\n"
+    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                             text=True)
+    time.sleep(1.0)
+    assert child.poll() is None, "still working when interrupted"
+    sent = time.time()
+    child.send_signal(signal.SIGINT)
+    out, _ = child.communicate(timeout=60)
+    assert out.strip() == "interrupted"
+    assert time.time() - sent < 1.0, "KeyboardInterrupt came at once, not when the work ended"
+
+
+def test_the_readme_python_example_runs():
+    here = os.path.dirname(__file__)
+    readme = open(os.path.join(here, "..", "..", "README.md"), encoding="utf-8").read()
+    start = readme.index("```python\n") + len("```python\n")
+    code = readme[start:readme.index("```", start)]
+    assert "twistcar.Model.load" in code
+    namespace = {}
+    exec(compile(code, "README.md", "exec"), namespace)
+    assert namespace["agreement"] < 1e-3, "the README's series and simulation agree as it says"
+
+
+if __name__ == "__main__":
+    sys.exit(pytest.main([__file__]))

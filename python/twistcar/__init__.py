@@ -1,0 +1,320 @@
+"""twistcar from Python: exact perturbation series of nonholonomic vehicles, in process.
+
+The engine is the Rust one of the ``twistcar`` command line, linked into this package: every
+call here builds the command line's own flags and runs them in this process (the GIL released,
+Ctrl-C honoured), so the numbers are the command line's, bit for bit, and its errors arrive as
+:class:`TwistcarError` with its one-line message.
+
+Quick start::
+
+    import twistcar
+    m = twistcar.Model.load("twistcar")            # a shipped model, or a path to a model file
+    e = m.expand(order=4, at={"alpha": "1/5", "beta": "1/2", "v0": 1})
+    e.coefficients("vx", 2)                         # exact terms of eps^2 (fractions.Fraction)
+    vx = e.evaluate(eps=0.1, t=numpy.linspace(0, 20, 201))["vx"]
+    run = m.simulate(t_end=20, eps=0.1, at={"alpha": "1/5", "beta": "1/2"})
+    run["vx"]                                       # NumPy arrays by column
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from ._twistcar import TwistcarError, __version__
+from ._twistcar import model_info as _model_info
+from ._twistcar import run as _run
+from ._twistcar import shipped as _shipped
+
+__all__ = ["Model", "Expansion", "Term", "Simulation", "TwistcarError", "shipped_models", "run", "__version__"]
+
+Number = Union[int, str, Fraction]
+Point = Mapping[str, Number]
+
+
+def run(*args: str) -> str:
+    """Runs ``twistcar ARGS...`` in this process and returns its standard output.
+
+    The escape hatch for what the classes below do not wrap: ``twistcar.run("paper-check")``.
+    Raises :class:`TwistcarError` (``str(e)`` the message, ``e.code`` the exit code: 2 for bad
+    input, 1 for failed work) where the command line exits with an error.
+    """
+    return _run([str(a) for a in args])
+
+
+def shipped_models() -> List[str]:
+    """The names of the models shipped with the engine (``Model.load`` takes each)."""
+    return list(_shipped())
+
+
+def _exact(value: Number) -> str:
+    """A point value as the engine reads it: an exact number's text (``1/5``, ``0.2``, ``3``)."""
+    if isinstance(value, bool):
+        raise TypeError(f"{value!r} is not a number")
+    if isinstance(value, (int, Fraction)):
+        return str(value)
+    if isinstance(value, float):
+        # Its shortest decimal text: 0.2 is 1/5, not the double nearest it (as `sweep` reads grids).
+        return repr(value)
+    if isinstance(value, str):
+        return value.strip()
+    raise TypeError(f"{value!r} is not a number: give an int, a Fraction, a float or a text such as '1/5'")
+
+
+def _point_flag(point: Point) -> str:
+    return ",".join(f"{name}={_exact(v)}" for name, v in point.items())
+
+
+def _fraction_or_text(text: str) -> Union[Fraction, str]:
+    """An exact coefficient: a Fraction where it is a number, else its rational function's text."""
+    try:
+        return Fraction(text)
+    except (ValueError, ZeroDivisionError):
+        return text
+
+
+@dataclass(frozen=True)
+class Term:
+    """One term ``coeff * eps**eps_power * t**t_power * trig(harmonic*t) * exp(rate*t)``.
+
+    ``coeff`` and ``rate`` are exact: Fractions at a point, rational-function texts otherwise.
+    """
+
+    coeff: Union[Fraction, str]
+    eps_power: int
+    t_power: int
+    harmonic: int
+    trig: str
+    rate: Union[Fraction, str] = Fraction(0)
+
+    @classmethod
+    def _of(cls, d: Mapping[str, Any]) -> "Term":
+        return cls(
+            coeff=_fraction_or_text(d["coeff"]),
+            eps_power=int(d["eps"]),
+            t_power=int(d["t"]),
+            harmonic=int(d["harmonic"]),
+            trig=d["trig"],
+            rate=_fraction_or_text(d.get("exp_rate", "0")),
+        )
+
+
+class Expansion:
+    """The ε-series of every quantity of one expansion, as the engine computed them exactly.
+
+    Attributes: ``order``, ``model``, ``input`` ("angle" or "torque"), ``at`` (the point, exact,
+    or None where symbolic), ``conditions`` (where a symbolic result is singular: a list of
+    ``{"denominator_factor", "vanishes"}``), ``quantities`` (the series' names), ``json`` (the
+    command line's JSON document, parsed).
+    """
+
+    def __init__(self, document: Mapping[str, Any], flags: Sequence[str]):
+        self.json: Dict[str, Any] = dict(document)
+        self._flags = list(flags)
+        self.order: int = int(document["order"])
+        self.model: str = document["model"]
+        self.input: str = document["input"]
+        at = document.get("at")
+        self.at: Optional[Dict[str, Fraction]] = None if at is None else {k: Fraction(v) for k, v in at.items()}
+        self.conditions: List[Dict[str, str]] = list(document.get("conditions", []))
+        self._series: Dict[str, List[Term]] = {
+            name: [Term._of(t) for t in terms] for name, terms in document["series"].items()
+        }
+        self.quantities: List[str] = list(self._series)
+
+    def __repr__(self) -> str:
+        where = "symbolic" if self.at is None else ",".join(f"{k}={v}" for k, v in self.at.items())
+        return f"<Expansion of {self.model} ({self.input} input) through eps^{self.order}, {where}>"
+
+    def terms(self, quantity: str) -> List[Term]:
+        """Every term of a quantity's series."""
+        try:
+            return list(self._series[quantity])
+        except KeyError:
+            raise KeyError(f"no series {quantity!r}: the series are {', '.join(self.quantities)}") from None
+
+    def coefficients(self, quantity: str, k: int) -> List[Term]:
+        """The terms of eps^k in a quantity's series."""
+        return [t for t in self.terms(quantity) if t.eps_power == k]
+
+    def evaluate(self, eps: Any, t: Any, quantities: Optional[Iterable[str]] = None) -> Dict[str, np.ndarray]:
+        """Each quantity's series through eps^order at (eps, t), broadcast as NumPy broadcasts.
+
+        Needs a point (the coefficients must be numbers): expand with ``at=...``.
+        """
+        if self.at is None:
+            error = TwistcarError("a symbolic expansion has no values: expand at a point (at={...}) to evaluate it")
+            error.code = 2
+            raise error
+        eps_a, t_a = np.broadcast_arrays(np.asarray(eps, dtype=float), np.asarray(t, dtype=float))
+        out: Dict[str, np.ndarray] = {}
+        for name in quantities if quantities is not None else self.quantities:
+            total = np.zeros(eps_a.shape)
+            for term in self.terms(name):
+                value = float(term.coeff) * eps_a**term.eps_power
+                if term.t_power:
+                    value = value * t_a**term.t_power
+                if term.harmonic or term.trig == "sin":
+                    trig = np.sin if term.trig == "sin" else np.cos
+                    value = value * trig(term.harmonic * t_a)
+                if term.rate != 0:
+                    value = value * np.exp(float(term.rate) * t_a)
+                total = total + value
+            out[name] = total
+        return out
+
+    def to_latex(self) -> str:
+        """The series as LaTeX (the command line's ``--format latex``)."""
+        return run(*self._flags, "--format", "latex")
+
+    def text(self) -> str:
+        """The series as text (the command line's default output)."""
+        return run(*self._flags, "--format", "text")
+
+    def to_sympy(self, quantity: str) -> Any:
+        """A quantity's series as a SymPy expression in eps, t and the parameters (needs SymPy)."""
+        import sympy
+
+        eps, t = sympy.symbols("eps t")
+        symbols: Dict[str, Any] = {"eps": eps, "t": t}
+
+        def exact(text: str) -> Any:
+            # Every name a symbol (beta, gamma, ... are SymPy functions by default).
+            for name in re.findall(r"[A-Za-z_][A-Za-z_0-9]*", text):
+                symbols.setdefault(name, sympy.Symbol(name))
+            return sympy.parse_expr(text.replace("^", "**"), local_dict=symbols)
+
+        total = sympy.Integer(0)
+        for term in self.terms(quantity):
+            trig = sympy.sin if term.trig == "sin" else sympy.cos
+            total += (
+                exact(str(term.coeff))
+                * eps**term.eps_power
+                * t**term.t_power
+                * trig(term.harmonic * t)
+                * sympy.exp(exact(str(term.rate)) * t)
+            )
+        return total
+
+
+class Simulation(dict):
+    """A simulation of the full constrained equations: each sample column as a NumPy array
+    (``t``, the pose, the shapes, the velocities, the torques, the constraint residual), and
+    ``summary`` (the command line's summary numbers)."""
+
+    summary: Dict[str, Any]
+
+
+class Model:
+    """A vehicle: a shipped model or a model file (docs/models.md), as ``--model`` names it.
+
+    Attributes: ``name``, ``description``, ``parameters``, ``shapes``, ``defaults`` (exact),
+    ``domains`` (their texts), ``speed`` (what a point calls the initial speed: ``vx0``, or the
+    paper's ``v0`` for a model of its form).
+    """
+
+    def __init__(self, reference: str, info: Mapping[str, Any]):
+        self.reference = reference
+        self.name: str = info["name"]
+        self.description: str = info["description"]
+        self.parameters: List[str] = list(info["parameters"])
+        self.shapes: List[str] = list(info["shapes"])
+        self.defaults: Dict[str, Fraction] = {k: Fraction(v) for k, v in info["defaults"]}
+        self.domains: List[str] = list(info["domains"])
+        self.speed: str = info["speed"]
+
+    @classmethod
+    def load(cls, model: str = "twistcar") -> "Model":
+        """Loads a shipped model by name (``shipped_models()``) or a model file by path."""
+        return cls(str(model), _model_info(str(model)))
+
+    def __repr__(self) -> str:
+        return f"<Model {self.name}: parameters {', '.join(self.parameters)}; shapes {', '.join(self.shapes)}>"
+
+    def reduce(self, format: str = "text") -> Union[str, Dict[str, Any]]:
+        """The reduced equations: text, "latex", "markdown", or "json" (parsed)."""
+        out = run("reduce", "--model", self.reference, "--format", format)
+        return json.loads(out) if format == "json" else out
+
+    def expand(
+        self,
+        order: int,
+        at: Optional[Point] = None,
+        input: str = "angle",
+        mode: Optional[str] = None,
+        s0: Optional[Mapping[str, str]] = None,
+        gait: Optional[Union[str, Sequence[str]]] = None,
+        torque: Optional[Union[str, Sequence[str]]] = None,
+    ) -> Expansion:
+        """Expands the motion in the input amplitude eps through eps^order, exactly.
+
+        - ``at``: a parameter point ``{"alpha": "1/5", "vx0": 1}`` (exact values: ints,
+          Fractions, texts; floats by their shortest decimal text); names left out stay
+          symbolic; None: symbolic in every parameter.
+        - ``input``: "angle" (the driven shape prescribed) or "torque" (the torque on it).
+        - ``mode``: under torque, "steady" (the transient-free solution) or "full" (with the
+          transients from the base state); None: the command line's default.
+        - ``s0``: the operating angle of the driven shape, ``{"phi": "pi/2"}`` or "symbolic".
+        - ``gait`` / ``torque``: waveforms as the command line writes them, ``"phi = sin(t)"``
+          (several for several shapes).
+        """
+        flags = ["expand", "--model", self.reference, "--order", str(order), "--input", input]
+        if at:
+            flags += ["--at", _point_flag(at)]
+        if mode is not None:
+            flags += ["--mode", mode]
+        for shape, angle in (s0 or {}).items():
+            flags += ["--s0", f"{shape}={angle}"]
+        for flag, waves in (("--gait", gait), ("--torque", torque)):
+            for w in [waves] if isinstance(waves, str) else (waves or []):
+                flags += [flag, w]
+        document = json.loads(run(*flags, "--format", "json"))
+        return Expansion(document, flags)
+
+    def simulate(
+        self,
+        t_end: float,
+        at: Optional[Point] = None,
+        input: str = "angle",
+        eps: Optional[float] = None,
+        gait: Optional[Union[str, Sequence[str]]] = None,
+        torque: Optional[Union[str, Sequence[str]]] = None,
+        dt: Optional[float] = None,
+        times: Optional[Sequence[float]] = None,
+        rtol: Optional[float] = None,
+        atol: Optional[float] = None,
+    ) -> Simulation:
+        """Integrates the model's full constrained equations (the command line's ``simulate``).
+
+        ``at`` gives the parameters and the initial speed (``vx0``); ``eps`` the input's
+        amplitude; ``gait``/``torque`` waveforms; samples every ``dt`` or at ``times``.
+        Returns the columns as NumPy arrays, the summary as ``.summary``.
+        """
+        flags = ["simulate", "--model", self.reference, "--t-end", repr(float(t_end)), "--input", input]
+        if at:
+            flags += ["--at", _point_flag(at)]
+        if eps is not None:
+            flags += ["--amplitude", repr(float(eps))]
+        for flag, waves in (("--gait", gait), ("--torque", torque)):
+            for w in [waves] if isinstance(waves, str) else (waves or []):
+                flags += [flag, w]
+        if dt is not None:
+            flags += ["--dt", repr(float(dt))]
+        if times is not None:
+            flags += ["--at-times", ",".join(repr(float(x)) for x in times)]
+        for flag, v in (("--rtol", rtol), ("--atol", atol)):
+            if v is not None:
+                flags += [flag, repr(float(v))]
+        document = json.loads(run(*flags, "--format", "json"))
+        samples = document.pop("samples")
+        result = Simulation()
+        columns = list(samples[0]) if samples else []
+        for c in columns:
+            result[c] = np.fromiter((s[c] for s in samples), dtype=float, count=len(samples))
+        result.summary = document.get("summary", {})
+        return result
