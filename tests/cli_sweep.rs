@@ -73,3 +73,42 @@ fn bad_sweeps_are_one_line_errors() {
         refused(&args, says);
     }
 }
+
+/// `--shard K/N` (issue 36): the shards' outputs concatenated in order are the whole sweep's,
+/// byte for byte, for the default vehicle's series and a model's simulations; every point's rows
+/// stay in one shard, and a shard with no point is empty.
+#[test]
+fn shards_concatenated_are_the_whole_sweep_byte_for_byte() {
+    let sweeps: [&[&str]; 2] = [
+        &["sweep", "--alpha", "0.1:0.4:7", "--beta", "0.5,0.7", "--eps", "0.1,0.2", "--t", "0:5:6"],
+        &[
+            "sweep",
+            "--model",
+            "sleigh-oscillator",
+            "--source",
+            "simulation",
+            "--axis",
+            "mp=0.1:0.5:5",
+            "--eps",
+            "0.1",
+            "--t",
+            "0:2:3",
+        ],
+    ];
+    for base in sweeps {
+        let whole = ok(base);
+        for n in [2, 3, 5] {
+            let mut joined = String::new();
+            for k in 1..=n {
+                let shard = format!("{k}/{n}");
+                let part = ok(&base.iter().copied().chain(["--shard", &shard]).collect::<Vec<_>>());
+                assert_eq!(part.starts_with("alpha,") || part.starts_with("ib,"), k == 1, "header in shard 1 only");
+                joined.push_str(&part);
+            }
+            assert_eq!(joined, whole, "{base:?} in {n} shards");
+        }
+    }
+    let empty = ok(&["sweep", "--alpha", "0.2", "--shard", "2/3"]);
+    assert_eq!(empty, "", "one point, and shard 2 of 3 has none");
+    refused(&["sweep", "--shard", "4/3"], "give K/N with 1 <= K <= N");
+}

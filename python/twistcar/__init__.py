@@ -18,6 +18,7 @@ Quick start::
 
 from __future__ import annotations
 
+import io
 import json
 import re
 from dataclasses import dataclass
@@ -31,7 +32,17 @@ from ._twistcar import model_info as _model_info
 from ._twistcar import run as _run
 from ._twistcar import shipped as _shipped
 
-__all__ = ["Model", "Expansion", "Term", "Simulation", "TwistcarError", "shipped_models", "run", "__version__"]
+__all__ = [
+    "Model",
+    "Expansion",
+    "Term",
+    "Simulation",
+    "TwistcarError",
+    "shipped_models",
+    "sweep",
+    "run",
+    "__version__",
+]
 
 Number = Union[int, str, Fraction]
 Point = Mapping[str, Number]
@@ -318,3 +329,81 @@ class Model:
             result[c] = np.fromiter((s[c] for s in samples), dtype=float, count=len(samples))
         result.summary = document.get("summary", {})
         return result
+
+
+def _values_text(values: Any) -> str:
+    """An axis as the command line reads it: a text (``"0.1:0.5:5"``, ``"0.1,0.2"``) as given, a
+    number or a sequence of numbers as a list of their exact texts."""
+    if isinstance(values, str):
+        return values
+    if np.ndim(values) == 0:
+        values = [values]
+    return ",".join(_exact(v.item() if isinstance(v, np.generic) else v) for v in values)
+
+
+def _sweep_csv(flags: Sequence[str], shard: Optional[str] = None) -> str:
+    """One sweep (or one shard of it) as CSV: what a Dask task runs on its worker."""
+    extra = ["--shard", shard] if shard else []
+    return run(*flags, *extra, "--format", "csv")
+
+
+def _table(text: str, as_frame: bool) -> Any:
+    header, _, body = text.partition("\n")
+    columns = header.split(",")
+    data = np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2) if body.strip() else np.zeros((0, len(columns)))
+    table = {c: data[:, i].copy() for i, c in enumerate(columns)}
+    if not as_frame:
+        return table
+    import pandas
+
+    return pandas.DataFrame(table, columns=columns)
+
+
+def sweep(
+    model: Union[str, "Model"],
+    axes: Optional[Mapping[str, Any]] = None,
+    eps: Any = "0.05:0.3:6",
+    t: Any = "0:20:201",
+    source: str = "series",
+    order: int = 4,
+    input: str = "angle",
+    mode: Optional[str] = None,
+    client: Any = None,
+    shards: Optional[int] = None,
+    progress: Optional[Any] = None,
+    as_frame: bool = True,
+) -> Any:
+    """A model's motion over a grid of its own parameters, amplitudes and times (the command
+    line's ``sweep --model``), on all local cores or on a Dask cluster.
+
+    - ``axes``: ``{"mp": [0.1, 0.2], "vx0": "0:1:5"}`` (a parameter not given takes the model's
+      default, the speed 1); ``eps``, ``t`` alike.
+    - ``source``: "series" (each point's series expanded exactly there through ``order``) or
+      "simulation" (the model file's own simulation at each point and eps, started where the
+      series start).
+    - ``client``: a ``dask.distributed.Client``: the grid is cut into ``shards`` blocks (default
+      four per worker thread), each a task running the engine on a worker (``sweep --shard K/N``),
+      gathered in order; the rows are those of one machine's sweep, bit for bit.
+      ``progress(done, total)`` is called as shards finish.
+    - Returns a pandas DataFrame (``as_frame=False``: a dict of NumPy arrays), columns the
+      parameters, the speed, eps, t, vx, vy, theta and the driven shape.
+    """
+    reference = model.reference if isinstance(model, Model) else str(model)
+    flags = ["sweep", "--model", reference, "--source", source, "--order", str(order), "--input", input]
+    for name, values in (axes or {}).items():
+        flags += ["--axis", f"{name}={_values_text(values)}"]
+    flags += ["--eps", _values_text(eps), "--t", _values_text(t)]
+    if mode is not None:
+        flags += ["--mode", mode]
+    if client is None:
+        return _table(_sweep_csv(flags), as_frame)
+    count = shards if shards is not None else 4 * max(1, sum(client.nthreads().values()))
+    if count < 1:
+        raise ValueError(f"shards = {count}: need at least one")
+    futures = [client.submit(_sweep_csv, flags, f"{k}/{count}", pure=False) for k in range(1, count + 1)]
+    if progress is not None:
+        from dask.distributed import as_completed
+
+        for done, _ in enumerate(as_completed(futures), start=1):
+            progress(done, count)
+    return _table("".join(client.gather(futures)), as_frame)

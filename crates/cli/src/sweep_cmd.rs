@@ -10,7 +10,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::sync::Mutex;
 use twistcar_numeric::IntegratorOptions;
-use twistcar_sweep::{sweep_into, Axis, Grid, Source, SweepError, TableCsv, TableJson};
+use twistcar_sweep::{sweep_shard_into, Axis, Grid, Shard, Source, SweepError, TableCsv, TableJson};
 
 /// What is evaluated at each grid point.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
@@ -87,10 +87,20 @@ pub struct SweepArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = SweepFormat::Csv)]
     format: SweepFormat,
+    /// Only shard K of N (for SLURM arrays, Dask, any scheduler): the grid's points cut into N
+    /// contiguous runs of nearly equal size, each point's rows whole. A CSV shard after the first
+    /// has no header line, so the shards' outputs concatenated in order are the whole sweep's,
+    /// byte for byte; a JSON shard is a document of its own rows.
+    #[arg(long, value_name = "K/N", value_parser = shard_value)]
+    shard: Option<Shard>,
     /// Write to this file instead of standard output.
     /// A regular file there is replaced only when the output is complete (a failed or interrupted run leaves it as it was); a device or pipe (/dev/null, a FIFO) is written in place; a file the command reads (its model, a gait file) is refused.
     #[arg(long)]
     out: Option<PathBuf>,
+}
+
+fn shard_value(text: &str) -> Result<Shard, String> {
+    Shard::parse(text).map_err(|e| e.to_string())
 }
 
 fn axis(flag: &str, text: &str) -> Result<Axis, CliError> {
@@ -174,7 +184,15 @@ pub fn sweep_cmd(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> 
             simulate: (args.source == SweepSource::Simulation).then_some((args.rtol, args.atol)),
         };
         let (grid, source, columns, description) = crate::sweep_model::prepare(&flags)?;
-        return deliver(args.out.as_deref(), out, args.format, &grid, source.source(), &columns, &description);
+        return deliver(
+            args.out.as_deref(),
+            out,
+            (args.format, args.shard.unwrap_or(Shard::WHOLE)),
+            &grid,
+            source.source(),
+            &columns,
+            &description,
+        );
     }
     let grid = crate::sweep_builtin::grid(
         axis("alpha", &args.alpha)?,
@@ -189,13 +207,29 @@ pub fn sweep_cmd(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> 
     match source {
         BuiltinSource::Series(solution) => {
             let at = move |p: &[f64]| solution.at(p);
-            deliver(args.out.as_deref(), out, args.format, &grid, Source::Series(&at), &columns, &description)
+            deliver(
+                args.out.as_deref(),
+                out,
+                (args.format, args.shard.unwrap_or(Shard::WHOLE)),
+                &grid,
+                Source::Series(&at),
+                &columns,
+                &description,
+            )
         }
         BuiltinSource::Simulation { input, options } => {
             let run = move |p: &[f64], eps: f64, times: &[f64]| {
                 crate::sweep_builtin::simulate(input, &options, p, eps, times)
             };
-            deliver(args.out.as_deref(), out, args.format, &grid, Source::Simulation(&run), &columns, &description)
+            deliver(
+                args.out.as_deref(),
+                out,
+                (args.format, args.shard.unwrap_or(Shard::WHOLE)),
+                &grid,
+                Source::Simulation(&run),
+                &columns,
+                &description,
+            )
         }
     }
 }
@@ -206,7 +240,7 @@ pub fn sweep_cmd(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> 
 fn deliver(
     path: Option<&std::path::Path>,
     out: &mut dyn Write,
-    format: SweepFormat,
+    (format, shard): (SweepFormat, Shard),
     grid: &Grid,
     source: Source<'_>,
     columns: &[String],
@@ -220,11 +254,14 @@ fn deliver(
     };
     let run = |w: &mut dyn Write| -> Result<(), SweepError> {
         match format {
-            SweepFormat::Csv => {
-                sweep_into(grid, source, &tick, &mut TableCsv::new(w, columns).map_err(SweepError::Output)?)
+            SweepFormat::Csv if shard.is_first() => {
+                let mut table = TableCsv::new(w, columns).map_err(SweepError::Output)?;
+                sweep_shard_into(grid, shard, source, &tick, &mut table)
             }
-            SweepFormat::Json => sweep_into(
+            SweepFormat::Csv => sweep_shard_into(grid, shard, source, &tick, &mut TableCsv::continuing(w)),
+            SweepFormat::Json => sweep_shard_into(
                 grid,
+                shard,
                 source,
                 &tick,
                 &mut TableJson::new(w, description, columns).map_err(SweepError::Output)?,

@@ -6,7 +6,8 @@
 //! amplitude — spread over all cores with rayon, its rows written block by block as CSV or JSON.
 //!
 //! It owns: the grid ([`Axis`], [`Grid`]: named axes, ε, t, their size and range checks), the
-//! parallel run with progress ([`sweep`], [`sweep_into`], [`Source`]) and the rows' text
+//! parallel run with progress ([`sweep`], [`sweep_into`], [`Source`]), its cut into shards for
+//! schedulers ([`Shard`], [`sweep_shard_into`]) and the rows' text
 //! ([`TableCsv`], [`TableJson`]). It must not know any vehicle, its parameters' names or
 //! domains, nor how the series are derived or the equations integrated: the CLI builds the
 //! sources from the model, the generated modules and the simulator.
@@ -37,5 +38,5 @@ mod source;
 
 pub use grid::{Axis, AxisError, Grid, MAX_ROWS};
 pub use output::{TableCsv, TableJson, TableWriter};
-pub use run::{sweep, sweep_into, SweepError, MAX_SIMULATED_TIMES};
+pub use run::{sweep, sweep_into, sweep_shard_into, Shard, SweepError, MAX_SIMULATED_TIMES};
 pub use source::{PointEvaluator, PointSource, RunSource, Source, SourceError};

@@ -57,6 +57,12 @@ impl<W: Write> TableCsv<W> {
         writeln!(out, "{}", columns.join(","))?;
         Ok(Self { out })
     }
+
+    /// Rows only, no header: a shard after the first, so that the shards concatenated are the
+    /// whole table.
+    pub fn continuing(out: W) -> Self {
+        Self { out }
+    }
 }
 
 impl<W: Write> TableWriter for TableCsv<W> {

@@ -14,6 +14,44 @@ pub const MAX_SIMULATED_TIMES: usize = 1_000_001;
 /// Rows held in memory at once: a sweep is evaluated and written in blocks of about this many.
 const BLOCK_ROWS: usize = 1 << 20;
 
+/// Shard `index` of `count` (1-based, as `--shard K/N`): the points of the grid cut into `count`
+/// contiguous runs of nearly equal size, each point's rows whole, so that the shards' rows in
+/// order are the whole sweep's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// Which, 1 ≤ index ≤ count.
+    pub index: usize,
+    /// Of how many.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole grid.
+    pub const WHOLE: Self = Self { index: 1, count: 1 };
+
+    /// Parses `K/N` (1 ≤ K ≤ N).
+    pub fn parse(text: &str) -> Result<Self, AxisError> {
+        let bad = || AxisError(format!("'{text}': give K/N with 1 <= K <= N, e.g. 3/8"));
+        let (k, n) = text.split_once('/').ok_or_else(bad)?;
+        let (index, count) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+        if index == 0 || index > count {
+            return Err(bad());
+        }
+        Ok(Self { index, count })
+    }
+
+    /// Whether this is the first shard (the one a CSV header belongs to).
+    pub fn is_first(self) -> bool {
+        self.index == 1
+    }
+
+    /// Its points among `points` (those of a grid): [⌊(K−1)P/N⌋, ⌊KP/N⌋).
+    pub fn points(self, points: usize) -> std::ops::Range<usize> {
+        let cut = |k: usize| ((k as u128 * points as u128) / self.count as u128) as usize;
+        cut(self.index - 1)..cut(self.index)
+    }
+}
+
 /// Why a sweep stopped: a bad grid, a point or run its source could not evaluate, or output
 /// that could not be written.
 #[derive(Debug)]
@@ -93,18 +131,31 @@ pub fn sweep_into(
     progress: &(dyn Fn(usize, usize) + Sync),
     writer: &mut dyn TableWriter,
 ) -> Result<(), SweepError> {
-    sweep_blocks(grid, source, progress, writer, BLOCK_ROWS)
+    sweep_blocks(grid, Shard::WHOLE, source, progress, writer, BLOCK_ROWS)
 }
 
-/// [`sweep_into`] in blocks of about `block_rows` rows.
+/// [`sweep_into`] of one shard's rows only (its points' rows, in grid order).
+pub fn sweep_shard_into(
+    grid: &Grid,
+    shard: Shard,
+    source: Source<'_>,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    writer: &mut dyn TableWriter,
+) -> Result<(), SweepError> {
+    sweep_blocks(grid, shard, source, progress, writer, BLOCK_ROWS)
+}
+
+/// [`sweep_shard_into`] in blocks of about `block_rows` rows.
 fn sweep_blocks(
     grid: &Grid,
+    shard: Shard,
     source: Source<'_>,
     progress: &(dyn Fn(usize, usize) + Sync),
     writer: &mut dyn TableWriter,
     block_rows: usize,
 ) -> Result<(), SweepError> {
     grid.check().map_err(SweepError::Grid)?;
+    let points = shard.points(grid.point_count());
     let output = SweepError::Output;
     // Rows are read by index (point slowest, then eps, then t), so no axis, point list or block
     // larger than `block_rows` rows is ever formed.
@@ -114,8 +165,8 @@ fn sweep_blocks(
     };
     match source {
         Source::Series(at) => {
-            let (total, per_point) = (grid.rows(), n_eps * n_t);
-            let mut first = 0;
+            let per_point = n_eps * n_t;
+            let (mut first, total) = (points.start * per_point, points.end * per_point);
             while first < total {
                 let end = (first + block_rows.max(1)).min(total);
                 // Each point's evaluator once per block it touches.
@@ -138,7 +189,7 @@ fn sweep_blocks(
                     })
                     .collect();
                 writer.rows(&rows).map_err(output)?;
-                progress(end, total);
+                progress(end - points.start * per_point, total - points.start * per_point);
                 first = end;
             }
         }
@@ -152,11 +203,11 @@ fn sweep_blocks(
             if times.iter().copied().fold(0.0, f64::max) <= 0.0 {
                 return Err(SweepError::Grid(AxisError("a simulation needs some t > 0".into())));
             }
-            let total = grid.point_count() * n_eps;
+            let (runs, total) = (points.start * n_eps..points.end * n_eps, points.len() * n_eps);
             let done = AtomicUsize::new(0);
             let per_block = (block_rows / n_t).max(1);
-            for first in (0..total).step_by(per_block) {
-                let blocks: Vec<Result<Vec<Vec<f64>>, SweepError>> = (first..(first + per_block).min(total))
+            for first in runs.clone().step_by(per_block) {
+                let blocks: Vec<Result<Vec<Vec<f64>>, SweepError>> = (first..(first + per_block).min(runs.end))
                     .into_par_iter()
                     .map(|k| {
                         let (p, e) = (grid.point(k / n_eps), grid.eps.value(k % n_eps));
@@ -244,7 +295,7 @@ mod tests {
         };
         let whole = sweep(&grid, Source::Series(&sum), &|_, _| {}).unwrap();
         let mut blocks = Blocks(Vec::new(), Vec::new(), false);
-        sweep_blocks(&grid, Source::Series(&sum), &|_, _| {}, &mut blocks, 20).unwrap();
+        sweep_blocks(&grid, Shard::WHOLE, Source::Series(&sum), &|_, _| {}, &mut blocks, 20).unwrap();
         // 64 rows in blocks of 20 (a point's 8 rows may straddle two blocks).
         assert_eq!(blocks.0, vec![20, 20, 20, 4]);
         assert!(blocks.2, "finished");
@@ -255,9 +306,42 @@ mod tests {
         // One point's rows larger than a block: still blocks of at most 20 rows, same rows.
         let long = Grid { t: Axis::range(0.0, 3.0, 50).unwrap(), ..grid };
         let mut blocks = Blocks(Vec::new(), Vec::new(), false);
-        sweep_blocks(&long, Source::Series(&sum), &|_, _| {}, &mut blocks, 20).unwrap();
+        sweep_blocks(&long, Shard::WHOLE, Source::Series(&sum), &|_, _| {}, &mut blocks, 20).unwrap();
         assert!(blocks.0.iter().all(|&n| n <= 20) && blocks.0.iter().sum::<usize>() == 800, "{:?}", blocks.0);
         assert_eq!(blocks.1, sweep(&long, Source::Series(&sum), &|_, _| {}).unwrap());
+    }
+
+    #[test]
+    fn shards_in_order_are_the_whole_sweep_for_either_source() {
+        let grid = Grid {
+            axes: vec![("a".into(), Axis::range(0.0, 1.0, 7).unwrap())],
+            eps: Axis::list(vec![0.1, 0.2]),
+            t: Axis::range(0.0, 2.0, 3).unwrap(),
+        };
+        let run = |p: &[f64], e: f64, times: &[f64]| -> Result<Vec<Vec<f64>>, SourceError> {
+            Ok(times.iter().map(|t| vec![p[0] * e + t]).collect())
+        };
+        for source in [Source::Series(&sum), Source::Simulation(&run)] {
+            let whole = sweep(&grid, source, &|_, _| {}).unwrap();
+            for count in [1, 2, 3, 7, 10] {
+                let mut parts = Vec::new();
+                let mut sizes = Vec::new();
+                for index in 1..=count {
+                    let mut out = Blocks(Vec::new(), Vec::new(), false);
+                    let shard = Shard { index, count };
+                    sweep_blocks(&grid, shard, source, &|_, _| {}, &mut out, 4).unwrap();
+                    sizes.push(shard.points(7).len());
+                    parts.extend(out.1);
+                }
+                assert_eq!(parts, whole, "{count} shards");
+                assert_eq!(sizes.iter().sum::<usize>(), 7);
+                assert!(sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 1, "{sizes:?}");
+            }
+        }
+        assert_eq!(Shard::parse("3/8"), Ok(Shard { index: 3, count: 8 }));
+        for bad in ["0/3", "4/3", "3", "a/b", "1/0"] {
+            assert!(Shard::parse(bad).is_err(), "{bad}");
+        }
     }
 
     #[test]
@@ -276,7 +360,7 @@ mod tests {
             assert_eq!(total, 6, "runs, not rows");
             counted.fetch_add(1, Ordering::Relaxed);
         };
-        sweep_blocks(&grid, Source::Simulation(&run), &progress, &mut blocks, 7).unwrap();
+        sweep_blocks(&grid, Shard::WHOLE, Source::Simulation(&run), &progress, &mut blocks, 7).unwrap();
         assert_eq!(counted.into_inner(), 6);
         // Two runs of three times per block of at most 7 rows.
         assert_eq!(blocks.0, vec![6, 6, 6]);
