@@ -64,11 +64,12 @@ def test_models_load_with_their_declarations():
 )
 def test_exact_coefficients_are_the_command_lines_json(model, args):
     e = twistcar.Model.load(model).expand(**args)
-    flags = ["expand", "--model", model, "--order", str(args["order"]), "--input", args.get("input", "angle")]
+    flags = ["expand", "--model", model, "--input", args.get("input", "angle")]
     if "at" in args:
         flags += ["--at", ",".join(f"{k}={v}" for k, v in args["at"].items())]
     if "mode" in args:
         flags += ["--mode", args["mode"]]
+    flags += ["--order", str(args["order"])]
     document = json.loads(cli(*flags, "--format", "json"))
     assert e.json == document
     assert e.quantities == list(document["series"])
@@ -152,9 +153,27 @@ def test_symbolic_series_convert_to_sympy_and_render_as_latex():
                      t: 3})
     ours = at_point.evaluate(0.1, 3.0)["vx"]
     assert abs(float(value) - float(ours)) < 1e-14
-    flags = ["expand", "--model", "twistcar", "--order", "2", "--input", "angle"]
+    flags = ["expand", "--model", "twistcar", "--input", "angle", "--order", "2"]
     assert e.to_latex() == cli(*flags, "--format", "latex") and "\\alpha" in e.to_latex()
     assert e.text() == cli(*flags) and e.text().startswith("#")
+
+
+def test_verify_gait_and_codegen_give_the_command_lines_results(tmp_path):
+    sleigh = twistcar.Model.load("sleigh-oscillator")
+    report = sleigh.verify(orders=[1, 2], at=SLEIGH_POINT)
+    document = json.loads(cli("verify", "--model", "sleigh-oscillator", "--input", "angle", "--orders", "1,2", "--at",
+                              "ib=1/12,mp=1/4,b=1/2,r=1/4,vx0=1", "--format", "json"))
+    assert report == document
+    assert report["fits"] and all(f["agrees"] for f in report["fits"])
+    best = sleigh.gait(harmonics=2, at=SLEIGH_POINT)
+    assert best == json.loads(cli("gait", "--model", "sleigh-oscillator", "--harmonics", "2", "--input", "angle",
+                                  "--at", "ib=1/12,mp=1/4,b=1/2,r=1/4,vx0=1", "--format", "json"))
+    paths = sleigh.codegen("python", tmp_path, order=2, at=SLEIGH_POINT)
+    assert paths == [str(tmp_path / "sleigh_oscillator_angle.py")]
+    assert sleigh.codegen("python", tmp_path, order=2, at=SLEIGH_POINT) == paths, "unchanged, same path"
+    module = load_module(paths[0]).coefficients()
+    e = sleigh.expand(order=2, at=SLEIGH_POINT)
+    assert abs(module.vx(0.1, 2.0) - e.evaluate(0.1, 2.0)["vx"]) < 1e-13
 
 
 def test_ctrl_c_interrupts_long_work_at_once():

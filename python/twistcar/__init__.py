@@ -274,7 +274,21 @@ class Model:
         - ``gait`` / ``torque``: waveforms as the command line writes them, ``"phi = sin(t)"``
           (several for several shapes).
         """
-        flags = ["expand", "--model", self.reference, "--order", str(order), "--input", input]
+        flags = ["expand", *self._problem_flags(at, input, mode, s0, gait, torque), "--order", str(order)]
+        document = json.loads(run(*flags, "--format", "json"))
+        return Expansion(document, flags)
+
+    def _problem_flags(
+        self,
+        at: Optional[Point],
+        input: str,
+        mode: Optional[str],
+        s0: Optional[Mapping[str, str]],
+        gait: Optional[Union[str, Sequence[str]]],
+        torque: Optional[Union[str, Sequence[str]]],
+    ) -> List[str]:
+        """The flags every expanding command shares (one place: the command line's own names)."""
+        flags = ["--model", self.reference, "--input", input]
         if at:
             flags += ["--at", _point_flag(at)]
         if mode is not None:
@@ -284,8 +298,67 @@ class Model:
         for flag, waves in (("--gait", gait), ("--torque", torque)):
             for w in [waves] if isinstance(waves, str) else (waves or []):
                 flags += [flag, w]
-        document = json.loads(run(*flags, "--format", "json"))
-        return Expansion(document, flags)
+        return flags
+
+    def verify(
+        self,
+        orders: Sequence[int] = (1, 2, 3, 4),
+        at: Optional[Union[Point, Sequence[Point]]] = None,
+        input: str = "angle",
+        mode: Optional[str] = None,
+        eps: Optional[Sequence[float]] = None,
+        t_end: Optional[float] = None,
+        gait: Optional[Union[str, Sequence[str]]] = None,
+        torque: Optional[Union[str, Sequence[str]]] = None,
+    ) -> Dict[str, Any]:
+        """The series against the full equations' integration (the command line's ``verify``):
+        the errors (``rows``), the fitted error slopes against eps with what each order predicts
+        (``fits``, each with ``agrees``), notes. ``at`` one point or a list of points."""
+        points = [at] if isinstance(at, Mapping) else list(at or [])
+        flags = ["verify", *self._problem_flags(None, input, mode, None, gait, torque)]
+        flags += ["--orders", ",".join(str(n) for n in orders)]
+        if points:
+            flags += ["--at", ";".join(_point_flag(p) for p in points)]
+        if eps is not None:
+            flags += ["--eps", ",".join(repr(float(e)) for e in eps)]
+        if t_end is not None:
+            flags += ["--t-end", repr(float(t_end))]
+        return json.loads(run(*flags, "--format", "json"))
+
+    def gait(self, harmonics: int = 3, at: Optional[Point] = None, input: str = "angle") -> Dict[str, Any]:
+        """The gait of up to ``harmonics`` harmonics that moves the vehicle most at order eps^2
+        for its effort (the command line's ``gait``): the exact quadratic form, its maximizers,
+        the best gait and its gain over the sine."""
+        flags = ["gait", "--model", self.reference, "--harmonics", str(harmonics), "--input", input]
+        if at:
+            flags += ["--at", _point_flag(at)]
+        return json.loads(run(*flags, "--format", "json"))
+
+    def codegen(
+        self,
+        lang: str,
+        out: str,
+        order: int = 2,
+        at: Optional[Point] = None,
+        input: str = "angle",
+        mode: Optional[str] = None,
+        s0: Optional[Mapping[str, str]] = None,
+        gait: Optional[Union[str, Sequence[str]]] = None,
+        torque: Optional[Union[str, Sequence[str]]] = None,
+    ) -> List[str]:
+        """Writes the expansion's coefficient functions as a module in ``lang`` (rust, c,
+        python, latex, markdown) into the directory ``out`` (a file whose content is unchanged
+        is left untouched); returns the module's path."""
+        flags = ["codegen", *self._problem_flags(at, input, mode, s0, gait, torque)]
+        flags += ["--lang", lang, "--order", str(order), "--out", str(out)]
+        paths = []
+        for line in run(*flags).splitlines():
+            if line.startswith("wrote "):
+                paths.append(line[len("wrote "):].rsplit(" (", 1)[0])
+            elif line.startswith("unchanged (left untouched): "):
+                names, _, directory = line[len("unchanged (left untouched): "):].rpartition(" in ")
+                paths += [f"{directory}/{n.strip()}" for n in names.split(",")]
+        return paths
 
     def simulate(
         self,
