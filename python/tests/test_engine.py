@@ -197,9 +197,10 @@ def test_the_readme_python_example_runs():
     start = readme.index("```python\n") + len("```python\n")
     code = readme[start:readme.index("```", start)]
     assert "twistcar.Model.load" in code
-    namespace = {}
+    namespace = {"__name__": "__main__"}
     exec(compile(code, "README.md", "exec"), namespace)
     assert namespace["agreement"] < 1e-3, "the README's series and simulation agree as it says"
+    assert len(namespace["rows"]) == 9 * 2 * 2 * 201, "the Dask sweep ran"
 
 
 if __name__ == "__main__":

@@ -133,10 +133,9 @@ class Expansion:
         at = document.get("at")
         self.at: Optional[Dict[str, Fraction]] = None if at is None else {k: Fraction(v) for k, v in at.items()}
         self.conditions: List[Dict[str, str]] = list(document.get("conditions", []))
-        self._series: Dict[str, List[Term]] = {
-            name: [Term._of(t) for t in terms] for name, terms in document["series"].items()
-        }
-        self.quantities: List[str] = list(self._series)
+        self.quantities: List[str] = list(document["series"])
+        # Each quantity's terms are built when first asked for (most callers read a few).
+        self._series: Dict[str, List[Term]] = {}
 
     def __repr__(self) -> str:
         where = "symbolic" if self.at is None else ",".join(f"{k}={v}" for k, v in self.at.items())
@@ -144,10 +143,12 @@ class Expansion:
 
     def terms(self, quantity: str) -> List[Term]:
         """Every term of a quantity's series."""
-        try:
-            return list(self._series[quantity])
-        except KeyError:
-            raise KeyError(f"no series {quantity!r}: the series are {', '.join(self.quantities)}") from None
+        if quantity not in self._series:
+            terms = self.json["series"].get(quantity)
+            if terms is None:
+                raise KeyError(f"no series {quantity!r}: the series are {', '.join(self.quantities)}")
+            self._series[quantity] = [Term._of(t) for t in terms]
+        return list(self._series[quantity])
 
     def coefficients(self, quantity: str, k: int) -> List[Term]:
         """The terms of eps^k in a quantity's series."""

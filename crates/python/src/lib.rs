@@ -13,6 +13,11 @@
 
 #![warn(missing_docs)]
 
+// The engine's exact algebra allocates a big integer per coefficient: mimalloc, as the binary
+// has (docs/performance.md), for the Rust side only (Python keeps its own allocator).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
