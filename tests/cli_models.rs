@@ -58,7 +58,7 @@ fn bad_models_are_one_line_errors() {
         (vec!["reduce", "--model", bad.to_str().unwrap()], "mass, row 2, column 3: is not symmetric"),
         (
             vec!["reduce", "--model", "no-such-model"],
-            "not a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, sleigh-drag, snakeboard)",
+            "not a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, sleigh-drag, snakeboard, wheeled-snake)",
         ),
         (vec!["reduce", "--model", dir.to_str().unwrap()], "not a regular file"),
         (

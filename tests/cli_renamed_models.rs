@@ -108,6 +108,8 @@ fn the_other_shipped_models_renamed_give_the_same_results() {
     same_under_renaming("sleigh-oscillator", &["expand", "--order", "3"], Some("ib=1/12,mp=1/4,b=1/2,r=1/4,vx0=0"));
     same_under_renaming("sleigh-oscillator", &["reduce"], None);
     same_under_renaming("snakeboard", &["reduce"], None);
+    // A principally kinematic vehicle: its connection, and a gait of both joints.
+    same_under_renaming("wheeled-snake", &["reduce", "--format", "json"], None);
     // Three transient rates mu1, mu2, mu3 (the sleigh with drag, a torque from rest).
     same_under_renaming(
         "sleigh-drag",

@@ -28,7 +28,7 @@ pub struct CodegenArgs {
     #[arg(long, conflicts_with_all = ["lang", "input", "mode", "phi0", "s0", "order", "model", "at", "gait", "torque"])]
     solutions: bool,
     /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative,
-    /// sleigh-oscillator, sleigh-drag, snakeboard) or a model file (docs/models.md). The module's arguments are the model's
+    /// sleigh-oscillator, sleigh-drag, snakeboard, wheeled-snake) or a model file (docs/models.md). The module's arguments are the model's
     /// parameters and its initial speed (v0 for models of the paper's form, else vx0), except
     /// those --at fixes; it is named after the model, e.g. twistcar_inertia_angle.
     #[arg(long, value_name = "NAME|PATH")]

@@ -27,7 +27,7 @@ pub struct ReduceArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]
     format: TableFormat,
-    /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, sleigh-drag, snakeboard) or a model
+    /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, sleigh-drag, snakeboard, wheeled-snake) or a model
     /// file (docs/models.md) [default: twistcar, the shipped models/twistcar.toml].
     #[arg(long, value_name = "NAME|PATH")]
     model: Option<String>,
@@ -132,7 +132,7 @@ pub struct ExpandArgs {
     /// out: they stay symbolic (--at vx0=0 expands a damped model from rest in its parameters).
     #[arg(long, value_name = "alpha=P/Q,beta=P/Q,v0=P/Q")]
     at: Option<String>,
-    /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, sleigh-drag, snakeboard) or a model
+    /// The vehicle: a shipped model (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, sleigh-drag, snakeboard, wheeled-snake) or a model
     /// file (docs/models.md); angle or torque input on its first shape, or --gait on any shapes
     /// [default: twistcar, the shipped models/twistcar.toml].
     #[arg(long, value_name = "NAME|PATH")]

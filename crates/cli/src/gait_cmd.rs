@@ -248,6 +248,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let what = match form.measure {
         MeanMeasure::Acceleration => "acceleration",
         MeanMeasure::Speed => "speed",
+        MeanMeasure::Velocity => "velocity",
     };
     let at_json: serde_json::Map<String, serde_json::Value> = {
         let mut keys: Vec<&String> = point.keys().collect();

@@ -39,7 +39,7 @@ pub enum SeriesFormat {
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
     /// Simulate this model instead of the built-in dimensional twistcar: a shipped model's name
-    /// (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, sleigh-drag, snakeboard) or a model file (docs/models.md).
+    /// (twistcar, twistcar-inertia, twistcar-dissipative, sleigh-oscillator, sleigh-drag, snakeboard, wheeled-snake) or a model file (docs/models.md).
     /// Nondimensional; its parameters come from --param and the file's [defaults]; the input acts
     /// on its first shape (--gait on any).
     #[arg(long, value_name = "NAME|PATH")]

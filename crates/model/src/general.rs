@@ -61,6 +61,14 @@ pub struct GeneralReduction {
     pub torques: Vec<ShapeFunction>,
 }
 
+impl GeneralReduction {
+    /// Whether the vehicle is principally kinematic: the constraints leave no body velocity
+    /// free (no momentum), so the body's motion is the shapes' alone, ξ = −A(s) ṡ.
+    pub fn is_kinematic(&self) -> bool {
+        self.free.is_empty()
+    }
+}
+
 /// The names a shape's angle, rate and acceleration take in a reduction's expressions:
 /// (cos, sin, rate, acceleration), e.g. `cos_psi`, `sin_psi`, `psidot`, `psiddot`.
 pub fn shape_names(shape: &str) -> [String; 4] {

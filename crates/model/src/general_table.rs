@@ -86,6 +86,19 @@ fn header(r: &GeneralReduction) -> String {
     let like = c.strip_prefix("cos_").unwrap_or(c);
     let momenta: Vec<String> = r.free.iter().map(|v| momentum_name(v)).collect();
     let examples: Vec<String> = r.free.iter().zip(&momenta).map(|(v, p)| format!("{v} = {p}")).collect();
+    if r.is_kinematic() {
+        return format!(
+            "Reduced equations of {} (general reduction), driven shape {} as {like}: {c} = cos({s}), {si} = sin({s}), \
+             {rate}, {acceleration} its rate and acceleration; {others}; no momentum variables\n\
+             # principally kinematic: the constraints fix the body velocities (vx, vy, thetadot) from the shape \
+             rates, so the lines below are its local connection A(s) (body velocity = -A(s) times the shape rates), \
+             and `pivots` the product of the elimination's pivots: where it vanishes (a singular configuration) the \
+             constraints do not fix the body velocities",
+            r.model_name,
+            r.shape,
+            s = r.shape
+        );
+    }
     format!(
         "Reduced equations of {} (general reduction), driven shape {} as {like}: {c} = cos({s}), {si} = sin({s}), \
          {rate}, {acceleration} its rate and acceleration; {others}; momentum variables {}\n\
@@ -156,6 +169,7 @@ pub fn general_json(r: &GeneralReduction) -> serde_json::Value {
         "shape": r.shape,
         "variables": variables,
         "momenta": r.free.iter().map(|v| momentum_name(v)).collect::<Vec<_>>(),
+        "kinematic": r.is_kinematic(),
         "body": body,
         "rates": rates,
         "pivots": text("pivots"),

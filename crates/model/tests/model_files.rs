@@ -280,8 +280,19 @@ fn every_shipped_model_file_loads() {
     names.sort();
     assert_eq!(
         names,
-        ["sleigh-drag", "sleigh-oscillator", "snakeboard", "twistcar", "twistcar-dissipative", "twistcar-inertia"]
+        [
+            "sleigh-drag",
+            "sleigh-oscillator",
+            "snakeboard",
+            "twistcar",
+            "twistcar-dissipative",
+            "twistcar-inertia",
+            "wheeled-snake"
+        ]
     );
+    let mut shipped: Vec<&str> = twistcar_shipped::names().collect();
+    shipped.sort();
+    assert_eq!(names, shipped, "every file under models/ is shipped, and only those");
 }
 
 /// The snakeboard with massless wheel platforms (no inertia in the axle direction phi, a standard

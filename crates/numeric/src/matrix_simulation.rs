@@ -58,7 +58,8 @@ impl ShapeDrive {
 pub struct MatrixRunSpec {
     /// The input.
     pub input: ShapeInput,
-    /// v_x(0).
+    /// v_x(0) (ignored where the constraints fix the body velocity from the shape rates: a
+    /// principally kinematic vehicle's v_x(0) is what its gait's initial rates give).
     pub vx_initial: f64,
     /// Other initial velocity components fixed by the user (index into v, value).
     pub velocities_initial: Vec<(usize, f64)>,
@@ -297,6 +298,11 @@ pub fn simulate_matrix_vehicle(
         return Err(bad("initial values must be finite".into()));
     }
     let m0 = vehicle.matrices(&s0).map_err(SimulationError::Dynamics)?;
+    // Where the constraints fix the whole body velocity (v_x, v_y, θ̇) from the shape rates (a
+    // principally kinematic vehicle away from its singular configurations), v_x(0) is theirs.
+    if m0.constraints.columns(0, 3).rank(1e-10) == 3 {
+        given.retain(|&(i, _)| i != 0);
+    }
     let v0 = consistent_velocity(&m0, &given).map_err(SimulationError::Dynamics)?;
     let mut y0 = vec![0.0; 3];
     if let ShapeInput::Torques { .. } | ShapeInput::Mixed { .. } = spec.input {

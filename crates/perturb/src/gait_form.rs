@@ -27,14 +27,19 @@ pub enum MeanMeasure {
     Acceleration,
     /// The steady mean forward speed: the constant term of the steady v_x at ε² (with transients).
     Speed,
+    /// A principally kinematic vehicle's mean forward velocity in the frame it started in (no
+    /// momentum, so no acceleration): the constant term of v_x − θ v_y at ε², its displacement
+    /// per period over 2π (the body frame turns by θ = O(ε) while it moves by v = O(ε)).
+    Velocity,
 }
 
 impl MeanMeasure {
-    /// `mean_acceleration` or `mean_speed`.
+    /// `mean_acceleration`, `mean_speed` or `mean_velocity`.
     pub fn name(self) -> &'static str {
         match self {
             Self::Acceleration => "mean_acceleration",
             Self::Speed => "mean_speed",
+            Self::Velocity => "mean_velocity",
         }
     }
 }
@@ -147,6 +152,10 @@ fn means(e: &GeneralExpansion, measure: MeanMeasure) -> (RationalFunction, Ratio
     let forward = match measure {
         MeanMeasure::Acceleration => steady.vx.coeff(2).coefficient(&secular),
         MeanMeasure::Speed => steady.vx.coeff(2).coefficient(&PoissonKey::new(0, 0, Trig::Cos)),
+        MeanMeasure::Velocity => {
+            let turned = steady.theta.coeff(1).mul(&steady.vy.coeff(1));
+            steady.vx.coeff(2).sub(&turned).coefficient(&PoissonKey::new(0, 0, Trig::Cos))
+        }
     };
     (forward, steady.theta.coeff(2).coefficient(&secular))
 }
@@ -222,10 +231,13 @@ pub(crate) fn basis_waveform(b: (u32, Trig)) -> PoissonSeries<Rational> {
     }
 }
 
-/// The measure an expansion's mean is read with: the speed it settles to where it has
-/// transients, else the acceleration.
+/// The measure an expansion's mean is read with: the velocity of a principally kinematic
+/// vehicle (no momentum), the speed it settles to where it has transients, else the
+/// acceleration.
 pub(crate) fn measure_of(e: &GeneralExpansion) -> MeanMeasure {
-    if e.has_transients() {
+    if e.momenta.is_empty() {
+        MeanMeasure::Velocity
+    } else if e.has_transients() {
         MeanMeasure::Speed
     } else {
         MeanMeasure::Acceleration

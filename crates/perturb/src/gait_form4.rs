@@ -174,10 +174,15 @@ fn interpolate(
             })
             .collect();
         let e = expand(gaits)?;
-        measure = given.unwrap_or(if e.has_transients() { MeanMeasure::Speed } else { MeanMeasure::Acceleration });
+        measure = given.unwrap_or_else(|| crate::gait_form::measure_of(&e));
         let key = match measure {
             MeanMeasure::Acceleration => PoissonKey::new(1, 0, Trig::Cos),
             MeanMeasure::Speed => PoissonKey::new(0, 0, Trig::Cos),
+            MeanMeasure::Velocity => return Err(GeneralExpansionError::Gait(
+                "the eps^4 form of a principally kinematic vehicle's mean velocity (no momentum) is not built yet: \
+                     its frame terms at eps^4 (theta times v_y to third order) are not derived"
+                    .into(),
+            )),
         };
         let m = e.steady().vx.coeff(4).coefficient(&key);
         rhs.push(m.as_constant().ok_or_else(|| {

@@ -112,6 +112,7 @@ fn the_eps2_quadratic_form_gives_every_gaits_mean_motion() {
             twistcar_perturb::MeanMeasure::Speed => {
                 direct.vx.coeff(2).coefficient(&twistcar_algebra::PoissonKey::new(0, 0, twistcar_algebra::Trig::Cos))
             }
+            twistcar_perturb::MeanMeasure::Velocity => panic!("{name} has a momentum: it is not kinematic"),
         };
         assert_eq!(form.value(&x, false), forward, "{name}: forward");
         assert_eq!(form.value(&x, true), direct.theta.coeff(2).coefficient(&secular), "{name}: turning");

@@ -21,13 +21,14 @@
 use twistcar_model::{BodyFrameModel, ModelFile, ModelFileError};
 
 /// (name, TOML text) of each shipped model, the default vehicle first.
-pub const SHIPPED: [(&str, &str); 6] = [
+pub const SHIPPED: [(&str, &str); 7] = [
     ("twistcar", include_str!("../../../models/twistcar.toml")),
     ("twistcar-inertia", include_str!("../../../models/twistcar-inertia.toml")),
     ("twistcar-dissipative", include_str!("../../../models/twistcar-dissipative.toml")),
     ("sleigh-oscillator", include_str!("../../../models/sleigh-oscillator.toml")),
     ("sleigh-drag", include_str!("../../../models/sleigh-drag.toml")),
     ("snakeboard", include_str!("../../../models/snakeboard.toml")),
+    ("wheeled-snake", include_str!("../../../models/wheeled-snake.toml")),
 ];
 
 /// The names of the shipped models, in [`SHIPPED`]'s order.

@@ -1,0 +1,115 @@
+//! End to end: a principally kinematic vehicle (issue 34), the shipped three-link wheeled snake.
+//! Its reduction says it has no momentum and prints its local connection; `gait` measures what
+//! moves such a vehicle (its mean velocity: it has no momentum to accelerate) and names a gait
+//! that moves it; the simulation starts from the velocities the constraints give for the gait's
+//! initial rates and moves as the ε² prediction says.
+
+mod common;
+use common::{csv, json, ok};
+
+const AT: &str = "j=1/3";
+
+#[test]
+fn the_reduction_says_it_is_kinematic_and_gives_the_connection() {
+    let text = ok(&["reduce", "--model", "wheeled-snake"]);
+    assert!(text.contains("no momentum variables") && text.contains("principally kinematic"), "{text}");
+    let doc = json(&["reduce", "--model", "wheeled-snake", "--format", "json"]);
+    assert_eq!(doc["kinematic"], true);
+    assert_eq!(doc["momenta"].as_array().map(Vec::len), Some(0));
+    assert_eq!(doc["body"]["vy"], "0", "the middle wheel does not slip");
+    // A vehicle with a momentum is not kinematic.
+    let sleigh = json(&["reduce", "--model", "sleigh-oscillator", "--format", "json"]);
+    assert_eq!(sleigh["kinematic"], false);
+}
+
+/// The ε² gait form of both joints about (s1, s2) = (pi/2, 0) (off the singular s1 + s2 = 0):
+/// the best gait moves the snake (the old measure, the mean acceleration, was identically zero
+/// and named a gait that does not move), and a simulation over one period moves it by the
+/// predicted mean velocity within 2 % (0.01 % at eps = 0.05).
+#[test]
+fn the_best_gait_moves_the_snake_as_the_simulation_confirms() {
+    let doc = json(&[
+        "gait",
+        "--model",
+        "wheeled-snake",
+        "--harmonics",
+        "2",
+        "--phi0",
+        "pi/2",
+        "--at",
+        AT,
+        "--format",
+        "json",
+    ]);
+    let predicted = doc["mean_velocity_eps2"].as_f64().expect("the measure is the mean velocity");
+    assert!((predicted - 0.5).abs() < 1e-12, "{predicted}");
+    assert!(doc.get("mean_acceleration_eps2").is_none());
+    let text = ok(&["gait", "--model", "wheeled-snake", "--harmonics", "1", "--phi0", "pi/2", "--at", AT]);
+    assert!(text.contains("mean forward velocity / eps^2: best 5.000000e-1"), "{text}");
+    // The named gait (s1 = pi/2 + eps cos t, s2 = eps sin t), simulated from the constraints'
+    // velocities at t = 0 (no vx0 asked for), over one period.
+    assert!(text.contains("s1 = 1.000000*cos(t)") && text.contains("s2 = 1.000000*sin(t)"), "{text}");
+    let period = std::f64::consts::TAU.to_string();
+    for (eps, tolerance) in [("0.05", 1e-3), ("0.2", 0.02)] {
+        let run = ok(&[
+            "simulate",
+            "--model",
+            "wheeled-snake",
+            "--gait",
+            "s1 = cos(t)",
+            "--gait",
+            "s2 = sin(t)",
+            "--amplitude",
+            eps,
+            "--offset",
+            &std::f64::consts::FRAC_PI_2.to_string(),
+            "--t-end",
+            &period,
+            "--dt",
+            &period,
+            "--rtol",
+            "1e-12",
+            "--atol",
+            "1e-14",
+        ]);
+        let (header, rows) = csv(&run);
+        let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+        let last = rows.last().unwrap();
+        let e: f64 = eps.parse().unwrap();
+        let simulated = last[col("x")] / (std::f64::consts::TAU * e * e);
+        assert!((simulated - predicted).abs() < tolerance * predicted, "eps {eps}: {simulated} vs {predicted}");
+        // It started where the constraints put it: moving, with no slip at any wheel.
+        assert!(rows[0][col("xdot")].abs() > 0.1 * e, "v_x(0) from the gait's initial rates");
+        assert!(rows.iter().all(|r| r[col("constraint_residual")] < 1e-9));
+    }
+}
+
+/// The series of both joints' gait converge to the model file's simulation, started from the
+/// constraints' velocities, at the rate their order predicts.
+#[test]
+fn the_snakes_series_converge_to_its_simulation() {
+    let text = ok(&[
+        "verify",
+        "--model",
+        "wheeled-snake",
+        "--s0",
+        "s1=pi/2",
+        "--gait",
+        "s1 = cos(t)",
+        "--gait",
+        "s2 = sin(t)",
+        "--orders",
+        "1,2,3",
+        "--at",
+        "j=1/3,vx0=0",
+        "--format",
+        "json",
+    ]);
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let fits = doc["fits"].as_array().unwrap();
+    assert_eq!(fits.len(), 6, "vx and theta at N = 1, 2, 3");
+    for f in fits {
+        assert_eq!(f["agrees"], true, "{f}");
+        assert_eq!(f["predicted"].as_f64().unwrap(), f["order"].as_f64().unwrap() + 1.0, "{f}");
+    }
+}
