@@ -25,10 +25,10 @@ fn xy(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
 
 /// The vehicle at a sample, drawn `scale` times its size about p (so it stays readable beside a
 /// long trajectory; the title says when it is enlarged).
-fn snapshot(v: &Vehicle, s: &Sample, scale: f64) -> VehicleSnapshot {
+fn snapshot(v: &Vehicle, s: &Sample, scale: f64, label: &'static str) -> VehicleSnapshot {
     let p = (s.x, s.y);
     let points = v.outline(&s.q()).map(|(x, y)| (p.0 + scale * (x - p.0), p.1 + scale * (y - p.1)));
-    VehicleSnapshot { points, headings: (s.theta, s.theta + s.phi), axle_half_width: 0.12 * scale }
+    VehicleSnapshot { points, headings: (s.theta, s.theta + s.phi), axle_half_width: 0.12 * scale, label }
 }
 
 fn samples_csv(path: &Path, samples: &[Sample]) -> Result<(), FigureError> {
@@ -76,16 +76,19 @@ pub fn paper_figures(out: &Path, progress: &mut dyn FnMut(&str, f64)) -> Result<
         "fig2b_theta",
         "Fig. 2b: body angle, diverging oscillations",
     )?;
-    let snaps: Vec<VehicleSnapshot> =
-        (0..4).filter_map(|k| fig2.sample(2.0 * PI * k as f64)).map(|s| snapshot(&veh, &s, 1.0)).collect();
+    let snaps: Vec<VehicleSnapshot> = (0..4)
+        .filter_map(|k| fig2.sample(2.0 * PI * k as f64).map(|s| (k, s)))
+        .map(|(k, s)| snapshot(&veh, &s, 1.0, ["t = 0", "t = 2π", "t = 4π", "t = 6π"][k]))
+        .collect();
     emit(
         &LinePlot {
-            title: "Fig. 2c  trajectory of p, vehicle at t = 0, 2π, 4π, 6π s".into(),
+            title: "Fig. 2c  trajectory of p, vehicle at t = 0, 2π, 4π, 6π s (earlier: lighter)".into(),
             x_label: "x [m]".into(),
             y_label: "y [m]".into(),
-            series: vec![Series::solid("p", s2.iter().map(|s| (s.x, s.y)).collect())],
+            series: vec![Series::solid("trajectory of p", s2.iter().map(|s| (s.x, s.y)).collect())],
             equal_aspect: true,
             snapshots: snaps,
+            ..Default::default()
         },
         "fig2c_trajectory",
         "Fig. 2c: trajectory of p with vehicle snapshots",
@@ -151,16 +154,19 @@ pub fn paper_figures(out: &Path, progress: &mut dyn FnMut(&str, f64)) -> Result<
         "fig4a_angles",
         "Fig. 4a: decaying angles from phi(0)=0; flip from pi to 2 pi",
     )?;
-    let snaps: Vec<VehicleSnapshot> =
-        (0..=4).filter_map(|k| tc.sample(t4 * k as f64 / 4.0)).map(|s| snapshot(&tc.spec.vehicle, &s, 4.0)).collect();
+    let snaps: Vec<VehicleSnapshot> = (0..=4)
+        .filter_map(|k| tc.sample(t4 * k as f64 / 4.0).map(|s| (k, s)))
+        .map(|(k, s)| snapshot(&tc.spec.vehicle, &s, 4.0, ["t = 0", "t = 15 s", "t = 30 s", "t = 45 s", "t = 60 s"][k]))
+        .collect();
     emit(
         &LinePlot {
             title: "Fig. 4b  trajectory of p under τ = sin t N·m, φ(0) = 0; vehicle at t = 0, 15, 30, 45, 60 s, drawn 4× enlarged".into(),
             x_label: "x [m]".into(),
             y_label: "y [m]".into(),
-            series: vec![Series::solid("p", stc.iter().map(|s| (s.x, s.y)).collect())],
+            series: vec![Series::solid("trajectory of p", stc.iter().map(|s| (s.x, s.y)).collect())],
             equal_aspect: true,
             snapshots: snaps,
+            ..Default::default()
         },
         "fig4b_trajectory",
         "Fig. 4b: trajectory and snapshots under torque input",

@@ -65,6 +65,8 @@ pub struct VehicleSnapshot {
     pub headings: (f64, f64),
     /// Half-length of the drawn axles.
     pub axle_half_width: f64,
+    /// Written beside it ("t = 2π"); empty: none.
+    pub label: &'static str,
 }
 
 /// A 2-D line plot.
@@ -82,6 +84,10 @@ pub struct LinePlot {
     pub equal_aspect: bool,
     /// Vehicles to draw over the curves.
     pub snapshots: Vec<VehicleSnapshot>,
+    /// A logarithmic x axis (points with x ≤ 0 are not drawn).
+    pub log_x: bool,
+    /// A logarithmic y axis (points with y ≤ 0 are not drawn).
+    pub log_y: bool,
 }
 
 /// Ten distinguishable colours (matplotlib's tab10 order), so series do not repeat colours.
@@ -98,31 +104,70 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
 ];
 
-/// A linear axis whose ticks are exact multiples k·step of a 1-2-5 step: plotters' own float
-/// axis accumulates the step and drops the last tick to rounding (Fig. 7a's 4.0).
+/// An axis from lo to hi, linear or logarithmic. Linear ticks are exact multiples k·step of a 1-2-5
+/// step (plotters' own float axis accumulates the step and drops the last tick to rounding: Fig.
+/// 7a's 4.0); logarithmic ones are the powers of ten in range, with 2 and 5 times them where
+/// the range spans less than two and a half decades.
 #[derive(Clone, Debug)]
-struct NiceRange(f64, f64);
+struct AxisRange {
+    lo: f64,
+    hi: f64,
+    log: bool,
+}
 
-impl Ranged for NiceRange {
+impl AxisRange {
+    /// Where `v` lies, as the axis measures it (log10 v on a log axis).
+    fn coordinate(&self, v: f64) -> f64 {
+        if self.log {
+            v.log10()
+        } else {
+            v
+        }
+    }
+}
+
+impl Ranged for AxisRange {
     type FormatOption = plotters::coord::ranged1d::DefaultFormatting;
     type ValueType = f64;
 
     fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
-        let span = self.1 - self.0;
-        if span == 0.0 {
+        let (a, b) = (self.coordinate(self.lo), self.coordinate(self.hi));
+        let span = b - a;
+        if span == 0.0 || !span.is_finite() {
             return (limit.0 + limit.1) / 2;
         }
-        let f = ((v - self.0) / span).clamp(-10.0, 11.0);
+        let f = ((self.coordinate(*v) - a) / span).clamp(-10.0, 11.0);
+        let f = if f.is_nan() { -10.0 } else { f };
         limit.0 + (f64::from(limit.1 - limit.0) * f).round() as i32
     }
 
     fn key_points<Hint: plotters::coord::ranged1d::KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
-        nice_ticks(self.0, self.1, hint.max_num_points())
+        if self.log {
+            log_ticks(self.lo, self.hi)
+        } else {
+            nice_ticks(self.lo, self.hi, hint.max_num_points())
+        }
     }
 
     fn range(&self) -> std::ops::Range<f64> {
-        self.0..self.1
+        self.lo..self.hi
     }
+}
+
+/// The ticks of a log axis over [lo, hi] (0 < lo < hi): 10^k, and 2·10^k, 5·10^k where the
+/// range spans less than two and a half decades.
+fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+        return vec![];
+    }
+    let (first, last) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let multiples: &[f64] = if (hi / lo).log10() < 2.5 { &[1.0, 2.0, 5.0] } else { &[1.0] };
+    (first..=last)
+        .flat_map(|k| multiples.iter().map(move |m| m * 10f64.powi(k)))
+        // Printed from the decimal text of m·10^k, so 0.1 is 0.1, not 0.30000000000000004/3.
+        .map(|v| format!("{v:e}").parse::<f64>().unwrap_or(v))
+        .filter(|v| *v >= lo * (1.0 - 1e-12) && *v <= hi * (1.0 + 1e-12))
+        .collect()
 }
 
 /// Multiples of the smallest 1-2-5 step that gives at most `max` ticks in [lo, hi].
@@ -194,11 +239,16 @@ fn legend_position(fractions: &[(f64, f64)], box_w: f64, box_h: f64) -> (SeriesL
 }
 
 impl LinePlot {
+    /// Whether a point can be drawn: finite, and positive along a log axis.
+    fn drawable(&self, x: f64, y: f64) -> bool {
+        x.is_finite() && y.is_finite() && (!self.log_x || x > 0.0) && (!self.log_y || y > 0.0)
+    }
+
     fn bounds(&self) -> (f64, f64, f64, f64) {
         let pts = self.series.iter().flat_map(|s| s.points.iter().copied());
         let snaps = self.snapshots.iter().flat_map(|v| v.points.iter().copied());
         let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-        for (x, y) in pts.chain(snaps).filter(|(x, y)| x.is_finite() && y.is_finite()) {
+        for (x, y) in pts.chain(snaps).filter(|&(x, y)| self.drawable(x, y)) {
             x0 = x0.min(x);
             x1 = x1.max(x);
             y0 = y0.min(y);
@@ -207,19 +257,34 @@ impl LinePlot {
         if !x0.is_finite() {
             return (0.0, 1.0, 0.0, 1.0);
         }
-        let pad = |a: f64, b: f64| {
-            let d = if b > a { (b - a) * 0.05 } else { 0.5 };
-            (a - d, b + d)
+        // 5 % of the range on each side: of its logarithm on a log axis.
+        let pad = |a: f64, b: f64, log: bool| {
+            if log {
+                let (la, lb) = (a.log10(), b.log10());
+                let d = if lb > la { (lb - la) * 0.05 } else { 0.5 };
+                (10f64.powf(la - d), 10f64.powf(lb + d))
+            } else {
+                let d = if b > a { (b - a) * 0.05 } else { 0.5 };
+                (a - d, b + d)
+            }
         };
-        let (x0, x1) = pad(x0, x1);
-        let (y0, y1) = pad(y0, y1);
+        let (x0, x1) = pad(x0, x1, self.log_x);
+        let (y0, y1) = pad(y0, y1, self.log_y);
         (x0, x1, y0, y1)
     }
 
     /// Renders to an SVG file of `width`×`height` pixels.
+    /// An equal-aspect plot of data wider than the plot area shrinks to the data's height (at
+    /// least 240 pixels) instead of leaving most of its height empty.
     pub fn write_svg(&self, path: &Path, width: u32, height: u32) -> Result<(), FigureError> {
         let draw = |e: &dyn std::fmt::Display| FigureError::Draw(e.to_string());
         let (mut x0, mut x1, mut y0, mut y1) = self.bounds();
+        let mut height = height;
+        if self.equal_aspect {
+            let pw = (width - 90) as f64;
+            let fitted = (pw * (y1 - y0) / (x1 - x0)).ceil() as u32 + 80;
+            height = height.min(fitted.max(240));
+        }
         if self.equal_aspect {
             // Plot area is roughly (width-90) × (height-80) pixels; widen the tighter axis.
             let (pw, ph) = ((width - 90) as f64, (height - 80) as f64);
@@ -241,12 +306,15 @@ impl LinePlot {
             / plot_w)
             .min(1.0);
         let box_h = ((labelled.len() as f64 * 19.0 + 14.0) / plot_h).min(1.0);
+        let (lx, ly) = (self.log_x, self.log_y);
+        let at = |v: f64, log: bool| if log { v.log10() } else { v };
         let fractions = |x0: f64, x1: f64, y0: f64, y1: f64| -> Vec<(f64, f64)> {
+            let (x0, x1, y0, y1) = (at(x0, lx), at(x1, lx), at(y0, ly), at(y1, ly));
             self.series
                 .iter()
                 .flat_map(|s| s.points.iter().copied())
-                .filter(|(x, y)| x.is_finite() && y.is_finite())
-                .map(|(x, y)| ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0)))
+                .filter(|&(x, y)| self.drawable(x, y))
+                .map(|(x, y)| ((at(x, lx) - x0) / (x1 - x0), (at(y, ly) - y0) / (y1 - y0)))
                 .collect()
         };
         let mut legend_at = SeriesLabelPosition::UpperRight;
@@ -255,8 +323,8 @@ impl LinePlot {
             legend_at = pos;
             if covered > 0 && !self.equal_aspect {
                 // Every place covers data: make room above it, and put the legend there.
-                let grow = (y1 - y0) * (box_h + 0.04) / (1.0 - box_h - 0.04).max(0.2);
-                y1 += grow;
+                let grow = (at(y1, ly) - at(y0, ly)) * (box_h + 0.04) / (1.0 - box_h - 0.04).max(0.2);
+                y1 = if ly { 10f64.powf(y1.log10() + grow) } else { y1 + grow };
                 legend_at = legend_position(&fractions(x0, x1, y0, y1), box_w, box_h).0;
             }
         }
@@ -270,7 +338,10 @@ impl LinePlot {
                 .margin(12)
                 .x_label_area_size(40)
                 .y_label_area_size(60)
-                .build_cartesian_2d(NiceRange(x0, x1), NiceRange(y0, y1))
+                .build_cartesian_2d(
+                    AxisRange { lo: x0, hi: x1, log: self.log_x },
+                    AxisRange { lo: y0, hi: y1, log: self.log_y },
+                )
                 .map_err(|e| draw(&e))?;
             let label = |v: &f64| tick_label(*v);
             chart
@@ -293,7 +364,7 @@ impl LinePlot {
                 let paint = if s.faint { color.mix(0.35) } else { color.mix(1.0) };
                 let style = paint.stroke_width(s.width);
                 let marker = s.width + 1;
-                let pts = s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite());
+                let pts = s.points.iter().copied().filter(|&(x, y)| self.drawable(x, y));
                 let anno = match s.style {
                     LineStyle::Solid => chart.draw_series(LineSeries::new(pts, style)),
                     LineStyle::Dashed => chart.draw_series(DashedLineSeries::new(pts, 8, 5, style)),
@@ -319,30 +390,60 @@ impl LinePlot {
                             + PathElement::new(b.clone(), style)
                             + PathElement::new(c.clone(), style)
                             + PathElement::new(d.clone(), style)
-                            + Circle::new((6, 0), rc, circle)
-                            + Circle::new((18, 0), rc, circle)
-                            + Cross::new((6, 0), rx, cross)
-                            + Cross::new((18, 0), rx, cross)
+                            + Circle::new((12, 0), rc, circle)
+                            + Cross::new((12, 0), rx, cross)
                     });
                 }
             }
-            for v in &self.snapshots {
+            let count = self.snapshots.len();
+            for (k, v) in self.snapshots.iter().enumerate() {
                 let [rear, p, joint, front] = v.points;
-                let black = BLACK.stroke_width(2);
+                // Earlier instants lighter, so that overlapping snapshots stay apart.
+                let grey = (150.0 * (count - 1 - k) as f64 / count.max(1) as f64) as u8;
+                let ink = RGBColor(grey, grey, grey);
+                let link = RGBColor(grey.max(90), grey.max(90), grey.max(90));
                 let axle = |c: (f64, f64), h: f64| {
                     let (s, co) = h.sin_cos();
                     let w = v.axle_half_width;
                     PathElement::new(
                         vec![(c.0 + w * s, c.1 - w * co), (c.0 - w * s, c.1 + w * co)],
-                        BLACK.stroke_width(3),
+                        ink.stroke_width(3),
                     )
                 };
-                chart.draw_series([PathElement::new(vec![rear, joint], black)]).map_err(|e| draw(&e))?;
+                chart.draw_series([PathElement::new(vec![rear, joint], ink.stroke_width(2))]).map_err(|e| draw(&e))?;
                 chart
-                    .draw_series([PathElement::new(vec![joint, front], RGBColor(90, 90, 90).stroke_width(2))])
+                    .draw_series([PathElement::new(vec![joint, front], link.stroke_width(2))])
                     .map_err(|e| draw(&e))?;
                 chart.draw_series([axle(rear, v.headings.0), axle(front, v.headings.1)]).map_err(|e| draw(&e))?;
-                chart.draw_series([Circle::new(p, 4, BLACK.filled())]).map_err(|e| draw(&e))?;
+                chart.draw_series([Circle::new(p, 4, ink.filled())]).map_err(|e| draw(&e))?;
+                if !v.label.is_empty() {
+                    // Beside the rear axle's end on the body's left, aligned away from the body
+                    // (and from the trajectory through p, which runs along it).
+                    use plotters::style::text_anchor::{HPos, Pos, VPos};
+                    let (s, co) = v.headings.0.sin_cos();
+                    let (nx, ny) = (-s, co);
+                    let w = v.axle_half_width;
+                    let end = (rear.0 + w * nx, rear.1 + w * ny);
+                    let h = if nx < -0.3 {
+                        HPos::Right
+                    } else if nx > 0.3 {
+                        HPos::Left
+                    } else {
+                        HPos::Center
+                    };
+                    let vpos = if ny > 0.3 {
+                        VPos::Bottom
+                    } else if ny < -0.3 {
+                        VPos::Top
+                    } else {
+                        VPos::Center
+                    };
+                    let style = ("sans-serif", 13).into_font().color(&ink).pos(Pos::new(h, vpos));
+                    let offset = ((nx * 6.0).round() as i32, (-ny * 6.0).round() as i32);
+                    chart
+                        .draw_series([EmptyElement::at(end) + Text::new(v.label, offset, style)])
+                        .map_err(|e| draw(&e))?;
+                }
             }
             if self.series.iter().any(|s| !s.label.is_empty()) {
                 chart
@@ -360,7 +461,7 @@ impl LinePlot {
 }
 
 /// The legend's sample of a series, drawn as the series is: four line pieces (one for a solid
-/// line, dashes, dots) and two markers, relative to the legend entry's anchor; unused parts are
+/// line, dashes, dots) and one marker, relative to the legend entry's anchor; unused parts are
 /// empty or invisible, so every style has one element type.
 type Glyph = ([Vec<(i32, i32)>; 4], Option<LineStyle>);
 
@@ -397,7 +498,7 @@ pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<f64>]) -> Result<(), 
 
 #[cfg(test)]
 mod tests {
-    use super::{legend_position, nice_ticks, tick_label, LinePlot, LineStyle, Series};
+    use super::{legend_position, log_ticks, nice_ticks, tick_label, LinePlot, LineStyle, Series};
     use plotters::prelude::SeriesLabelPosition;
 
     #[test]
@@ -429,7 +530,7 @@ mod tests {
         assert_eq!(lines(&legend(&svg(LineStyle::Dashed))), 2);
         assert_eq!(lines(&legend(&svg(LineStyle::Dotted))), 4);
         let circles = svg(LineStyle::Circles);
-        assert!(legend(&circles).matches("<circle").count() >= 2, "{}", legend(&circles));
+        assert_eq!(legend(&circles).matches("<circle").count(), 1, "one marker: {}", legend(&circles));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
@@ -438,6 +539,43 @@ mod tests {
         assert_eq!(nice_ticks(2.95, 4.11, 10), vec![3.0, 3.2, 3.4000000000000004, 3.6, 3.8000000000000003, 4.0]);
         assert_eq!(nice_ticks(0.0, 400.0, 10), (0..=8).map(|k| k as f64 * 50.0).collect::<Vec<_>>());
         assert!(nice_ticks(1.0, 1.0, 10).is_empty());
+    }
+
+    #[test]
+    fn log_ticks_are_decades_and_their_halves_and_fifths_on_short_ranges() {
+        assert_eq!(log_ticks(0.8, 3500.0), vec![1.0, 10.0, 100.0, 1000.0]);
+        assert_eq!(log_ticks(0.05, 0.9), vec![0.05, 0.1, 0.2, 0.5]);
+        assert!(log_ticks(0.0, 1.0).is_empty() && log_ticks(2.0, 1.0).is_empty());
+    }
+
+    #[test]
+    fn a_log_axis_spaces_decades_evenly_and_drops_what_it_cannot_show() {
+        let dir = std::env::temp_dir().join(format!("twistcar-log-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("p.svg");
+        let power: Vec<(f64, f64)> = (0..=30).map(|i| 10f64.powf(i as f64 / 10.0)).map(|t| (t, t.powf(-0.4))).collect();
+        let mut with_zero = power.clone();
+        with_zero.push((0.0, 1.0));
+        let plot = LinePlot {
+            series: vec![Series::solid("law", with_zero).with_style(LineStyle::Crosses)],
+            log_x: true,
+            log_y: true,
+            ..Default::default()
+        };
+        plot.write_svg(&path, 600, 400).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        // The x position of each decade's tick label: evenly spaced on a log axis.
+        let x_of = |label: &str| -> f64 {
+            let end = text.find(&format!(">\n{label}\n</text>")).unwrap_or_else(|| panic!("no tick {label}"));
+            let start = text[..end].rfind("<text x=\"").unwrap() + "<text x=\"".len();
+            text[start..].split('"').next().unwrap().parse().unwrap()
+        };
+        // (1 is a tick of the y axis too: the x axis from 10 on.)
+        let xs: Vec<f64> = ["10", "100", "1000"].iter().map(|l| x_of(l)).collect();
+        let gaps: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
+        assert!(gaps.iter().all(|g| (g - gaps[0]).abs() <= 1.0 && *g > 50.0), "{xs:?}");
+        assert!(!text.contains("NaN") && !text.contains("inf"), "the point at t = 0 is left out");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -78,23 +78,23 @@ fn fig5(dir: &Path, progress: &mut dyn FnMut(&str, f64)) -> Result<Vec<FigureFil
         let rows: Vec<Vec<f64>> = d.t.iter().zip(sim.iter().zip(ser)).map(|(t, (a, b))| vec![*t, *a, *b]).collect();
         write_csv(&dir.join(format!("{name}.csv")), &["t", "simulation", "series"], &rows)?;
     }
-    let lg = |v: &[f64]| {
-        d.eps_sweep.iter().zip(v).map(|(e, a)| (e.log10(), a.abs().max(1e-300).log10())).collect::<Vec<_>>()
-    };
+    let lg = |v: &[f64]| d.eps_sweep.iter().zip(v).map(|(e, a)| (*e, a.abs())).collect::<Vec<_>>();
     // The simulation as markers, the laws as lines: the order-6 law lies on the markers.
     out.push(plot(
         dir,
         "fig5c_mean_acceleration",
         LinePlot {
             title: "Fig. 5c  mean forward acceleration vs ε (log-log), α = 0.2, β = 0.5".into(),
-            x_label: "log₁₀ ε".into(),
-            y_label: "log₁₀ mean acceleration  [l ω²]".into(),
+            x_label: "ε  [rad]".into(),
+            y_label: "|mean forward acceleration|  [l ω²]".into(),
             series: vec![
                 Series::solid("simulation (least-squares slope of v_x)", lg(&d.mean_acceleration_simulated))
                     .with_style(LineStyle::Circles),
                 Series::solid("a₂ ε²", lg(&d.mean_acceleration_eps2)).with_style(LineStyle::Dashed),
                 Series::solid("a₂ ε² + a₄ ε⁴ + a₆ ε⁶", lg(&d.mean_acceleration_order6)).with_width(1),
             ],
+            log_x: true,
+            log_y: true,
             ..Default::default()
         },
         520,
@@ -209,14 +209,8 @@ fn torque_figures(dir: &Path) -> Result<Vec<FigureFile>, FigureError> {
         &rows,
     )?;
     let d8 = twistcar_verify::fig8_data(3000.0).map_err(failed("fig. 8"))?;
-    let lg = |p: &[(f64, f64)]| {
-        p.iter().filter(|(t, a)| *t > 0.0 && *a > 0.0).map(|(t, a)| (t.log10(), a.log10())).collect::<Vec<_>>()
-    };
     let law = |d: f64, e: f64| {
-        (1..=60)
-            .map(|i| 10f64.powf(i as f64 * 3.5 / 60.0))
-            .map(|t| (t.log10(), (d * t.powf(e)).log10()))
-            .collect::<Vec<_>>()
+        (1..=60).map(|i| 10f64.powf(i as f64 * 3.5 / 60.0)).map(|t| (t, d * t.powf(e))).collect::<Vec<_>>()
     };
     out.push(plot(
         dir,
@@ -226,16 +220,18 @@ fn torque_figures(dir: &Path) -> Result<Vec<FigureFile>, FigureError> {
                 "Fig. 8  peaks of |φ| and |θ − mean| (ε = {}, v̄₀ = {}): fitted slopes {:.3}, {:.3}",
                 d8.eps, d8.vbar0, d8.phi_fitted, d8.theta_fitted
             ),
-            x_label: "log₁₀ t  [t in 1/ω]".into(),
-            y_label: "log₁₀ amplitude  [rad]".into(),
+            x_label: "t  [1/ω]".into(),
+            y_label: "amplitude  [rad]".into(),
             series: vec![
-                Series::solid("peaks of |φ|", lg(&d8.phi_peaks)).with_style(LineStyle::Crosses),
-                Series::solid("peaks of |θ − mean|", lg(&d8.theta_peaks)).with_style(LineStyle::Crosses),
+                Series::solid("peaks of |φ|", d8.phi_peaks.clone()).with_style(LineStyle::Crosses),
+                Series::solid("peaks of |θ − mean|", d8.theta_peaks.clone()).with_style(LineStyle::Crosses),
                 Series::solid(format!("d_φ t^({:.1})", d8.phi_exponent), law(d8.d_phi, d8.phi_exponent))
                     .with_style(LineStyle::Dashed),
                 Series::solid(format!("d_θ t^({:.1})", d8.theta_exponent), law(d8.d_theta, d8.theta_exponent))
                     .with_style(LineStyle::Dashed),
             ],
+            log_x: true,
+            log_y: true,
             ..Default::default()
         },
         420,
