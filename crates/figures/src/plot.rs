@@ -32,12 +32,14 @@ pub struct Series {
     pub width: u32,
     /// Drawn half-transparent, behind the curves that carry the message (a dense oscillation).
     pub faint: bool,
+    /// The palette's colour to draw it in (default: its place among the series).
+    pub colour: Option<usize>,
 }
 
 impl Series {
     /// A solid curve.
     pub fn solid(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Self { label: label.into(), points, style: LineStyle::Solid, width: 2, faint: false }
+        Self { label: label.into(), points, style: LineStyle::Solid, width: 2, faint: false, colour: None }
     }
     /// The same curve with another stroke.
     pub fn with_style(mut self, style: LineStyle) -> Self {
@@ -52,6 +54,11 @@ impl Series {
     /// The same curve, drawn faint.
     pub fn faint(mut self) -> Self {
         self.faint = true;
+        self
+    }
+    /// The same curve in the palette's colour `k` (a faint companion in its curve's colour).
+    pub fn with_colour(mut self, k: usize) -> Self {
+        self.colour = Some(k);
         self
     }
 }
@@ -360,7 +367,7 @@ impl LinePlot {
             order.sort_by_key(|&i| !self.series[i].faint);
             for i in order {
                 let s = &self.series[i];
-                let color = PALETTE[i % PALETTE.len()];
+                let color = PALETTE[s.colour.unwrap_or(i) % PALETTE.len()];
                 let paint = if s.faint { color.mix(0.35) } else { color.mix(1.0) };
                 let style = paint.stroke_width(s.width);
                 let marker = s.width + 1;

@@ -179,10 +179,16 @@ fn torque_figures(dir: &Path) -> Result<Vec<FigureFile>, FigureError> {
             LinePlot {
                 title: format!("Fig. 7  error of the leading-order {what}: constant v₀ vs v₀ → v̄(t)"),
                 x_label: T_AXIS.into(),
-                y_label: format!("error of {what}  [rad]"),
+                y_label: format!("|error of {what}|  [rad]"),
+                // The error oscillates 64 times over the window: its |value| faint, and the
+                // largest |value| of each period of the input as the curve to read.
                 series: vec![
-                    Series::solid("constant v₀", zip(&d7.t, c)),
-                    Series::solid("v₀ → v̄(t)", zip(&d7.t, i)).with_style(LineStyle::Dashed),
+                    Series::solid("", zip(&d7.t, &magnitudes(c))).with_width(1).faint().with_colour(0),
+                    Series::solid("", zip(&d7.t, &magnitudes(i))).with_width(1).faint().with_colour(1),
+                    Series::solid("constant v₀: largest |error| of each period", envelope(&d7.t, c)).with_colour(0),
+                    Series::solid("v₀ → v̄(t): largest |error| of each period", envelope(&d7.t, i))
+                        .with_style(LineStyle::Dashed)
+                        .with_colour(1),
                 ],
                 ..Default::default()
             },
@@ -242,4 +248,51 @@ fn torque_figures(dir: &Path) -> Result<Vec<FigureFile>, FigureError> {
     let rows: Vec<Vec<f64>> = d8.theta_peaks.iter().map(|(t, a)| vec![*t, *a]).collect();
     write_csv(&dir.join("fig8_theta_peaks.csv"), &["t", "theta_amplitude"], &rows)?;
     Ok(out)
+}
+
+/// |e| of each sample.
+fn magnitudes(e: &[f64]) -> Vec<f64> {
+    e.iter().map(|x| x.abs()).collect()
+}
+
+/// The largest |e| of each period 2π of the input, at the time it is reached.
+fn envelope(t: &[f64], e: &[f64]) -> Vec<(f64, f64)> {
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    let mut current: Option<(i64, f64, f64)> = None;
+    for (&ti, &ei) in t.iter().zip(e) {
+        let period = (ti / std::f64::consts::TAU).floor() as i64;
+        match current {
+            Some((p, _, m)) if p == period => {
+                if ei.abs() > m {
+                    current = Some((p, ti, ei.abs()));
+                }
+            }
+            _ => {
+                if let Some((_, tm, m)) = current {
+                    out.push((tm, m));
+                }
+                current = Some((period, ti, ei.abs()));
+            }
+        }
+    }
+    if let Some((_, tm, m)) = current {
+        out.push((tm, m));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_envelope_is_the_largest_magnitude_of_each_period() {
+        let t: Vec<f64> = (0..=400).map(|k| k as f64 * 0.05 * std::f64::consts::PI).collect();
+        let e: Vec<f64> = t.iter().map(|t| (1.0 + t) * (3.0 * t).sin()).collect();
+        let env = super::envelope(&t, &e);
+        assert_eq!(env.len(), 11, "t from 0 to 20 pi: ten periods and the last sample");
+        for w in env.windows(2) {
+            assert!(w[1].1 > w[0].1, "growing amplitude: {env:?}");
+        }
+        let (tm, m) = env[3];
+        assert!((m - (1.0 + tm)).abs() < 0.02 * m, "near the peak of |sin 3t|: {tm} {m}");
+    }
 }
