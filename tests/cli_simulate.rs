@@ -1,7 +1,7 @@
-//! End-to-end: the `twistcar simulate` and `twistcar figures` commands as a user runs them.
+//! End-to-end: the `twistcar simulate` and `twistcar figures` commands as a user runs them, and the figures `verify --svg` draws.
 
 mod common;
-use common::twistcar;
+use common::{ok, twistcar};
 
 #[test]
 fn json_contract_samples_at_exact_times_with_summary() {
@@ -154,4 +154,20 @@ fn figures_writes_svg_plots_and_their_csv() {
     assert!((first[1] - first[2]).abs() < 0.01 * first[2], "eps = {}: {first:?}", first[0]);
     let last = rows.last().unwrap();
     assert!((last[1] - last[3]).abs() < (last[1] - last[2]).abs(), "eps = {}: {last:?}", last[0]);
+}
+
+/// `verify --svg`: orders whose v_x series are the same (odd orders add nothing to v_x about
+/// phi0 = 0) are one curve whose legend names both, so the legend lists what a reader sees; the
+/// axes are logarithmic in eps and the error themselves.
+#[test]
+fn verify_svg_names_orders_with_equal_errors_together() {
+    let dir = std::env::temp_dir().join(format!("twistcar-verify-svg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("v.svg");
+    ok(&["verify", "--orders", "1,2,3", "--no-long-time", "--svg", path.to_str().unwrap()]);
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert!(svg.contains("N = 2, 3 (the same v_x series)"), "merged legend");
+    assert!(svg.contains("\nN = 1\n") && !svg.contains("\nN = 3\n"), "N = 1 alone, N = 3 not apart");
+    assert!(svg.contains("ε  [rad]") && !svg.contains("log₁₀"), "log axes, not log10 labels");
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -344,23 +344,40 @@ fn model_points(
     }
 }
 
+/// The orders one curve of `verify --svg` stands for, and its (eps, error) points.
+type OrderCurve = (Vec<usize>, Vec<(f64, f64)>);
+
 fn svg(report: &VerifyReport, path: &std::path::Path) -> Result<(), CliError> {
     let first = report.rows.first().map(|r| r.point.clone()).unwrap_or_default();
-    let series = report
-        .orders
-        .iter()
-        .map(|&n| {
-            let pts = report
-                .rows
-                .iter()
-                .filter(|r| r.point == first && r.order == n && r.error_vx > 0.0)
-                .map(|r| (r.eps.log10(), r.error_vx.log10()))
-                .collect();
-            // Orders whose omitted terms vanish have equal errors: solid under dashed, both visible.
-            if n % 2 == 0 {
-                Series::solid(format!("N = {n}"), pts).with_width(3)
+    // Orders whose v_x series are the same (the terms between vanish: odd orders add nothing to
+    // v_x about phi0 = 0) have the same errors: one curve, its legend naming every such order.
+    let mut groups: Vec<OrderCurve> = Vec::new();
+    for &n in &report.orders {
+        let pts: Vec<(f64, f64)> = report
+            .rows
+            .iter()
+            .filter(|r| r.point == first && r.order == n && r.error_vx > 0.0)
+            .map(|r| (r.eps, r.error_vx))
+            .collect();
+        match groups.last_mut() {
+            Some((orders, same)) if *same == pts => orders.push(n),
+            _ => groups.push((vec![n], pts)),
+        }
+    }
+    let series = groups
+        .into_iter()
+        .enumerate()
+        .map(|(k, (orders, pts))| {
+            let names: Vec<String> = orders.iter().map(ToString::to_string).collect();
+            let label = match orders.len() {
+                1 => format!("N = {}", names[0]),
+                _ => format!("N = {} (the same v_x series)", names.join(", ")),
+            };
+            let line = Series::solid(label, pts);
+            if k % 2 == 0 {
+                line.with_width(3)
             } else {
-                Series::solid(format!("N = {n}"), pts).with_style(twistcar_figures::LineStyle::Dashed)
+                line.with_style(twistcar_figures::LineStyle::Dashed)
             }
         })
         .collect();
@@ -370,9 +387,11 @@ fn svg(report: &VerifyReport, path: &std::path::Path) -> Result<(), CliError> {
             report.model.as_ref().map(|m| format!(" ({m})")).unwrap_or_default(),
             if report.configuration == "pi" { "π" } else { "0" }
         ),
-        x_label: "log₁₀ ε".into(),
-        y_label: format!("log₁₀ max |error of v_x| on [0, {}]  [l ω]", report.t_end),
+        x_label: "ε  [rad]".into(),
+        y_label: format!("max |error of v_x| on [0, {}]  [l ω]", report.t_end),
         series,
+        log_x: true,
+        log_y: true,
         ..Default::default()
     };
     plot.write_svg(path, 800, 520).map_err(CliError::figure)

@@ -255,28 +255,34 @@ fn magnitudes(e: &[f64]) -> Vec<f64> {
     e.iter().map(|x| x.abs()).collect()
 }
 
-/// The largest |e| of each period 2π of the input, at the time it is reached.
+/// The largest |e| of each period 2π of the input, at the time it is reached; a last period
+/// sampled over less than half its length is left out (its largest value is no envelope).
 fn envelope(t: &[f64], e: &[f64]) -> Vec<(f64, f64)> {
+    let period_of = |t: f64| (t / std::f64::consts::TAU).floor() as i64;
     let mut out: Vec<(f64, f64)> = Vec::new();
-    let mut current: Option<(i64, f64, f64)> = None;
+    // (period, first time in it, time of the largest |e|, that |e|)
+    let mut current: Option<(i64, f64, f64, f64)> = None;
     for (&ti, &ei) in t.iter().zip(e) {
-        let period = (ti / std::f64::consts::TAU).floor() as i64;
         match current {
-            Some((p, _, m)) if p == period => {
+            Some((p, first, tm, m)) if p == period_of(ti) => {
                 if ei.abs() > m {
-                    current = Some((p, ti, ei.abs()));
+                    current = Some((p, first, ti, ei.abs()));
+                } else {
+                    current = Some((p, first, tm, m));
                 }
             }
             _ => {
-                if let Some((_, tm, m)) = current {
+                if let Some((_, _, tm, m)) = current {
                     out.push((tm, m));
                 }
-                current = Some((period, ti, ei.abs()));
+                current = Some((period_of(ti), ti, ti, ei.abs()));
             }
         }
     }
-    if let Some((_, tm, m)) = current {
-        out.push((tm, m));
+    if let (Some((_, first, tm, m)), Some(&last)) = (current, t.last()) {
+        if last - first >= 0.5 * std::f64::consts::TAU {
+            out.push((tm, m));
+        }
     }
     out
 }
@@ -288,7 +294,7 @@ mod tests {
         let t: Vec<f64> = (0..=400).map(|k| k as f64 * 0.05 * std::f64::consts::PI).collect();
         let e: Vec<f64> = t.iter().map(|t| (1.0 + t) * (3.0 * t).sin()).collect();
         let env = super::envelope(&t, &e);
-        assert_eq!(env.len(), 11, "t from 0 to 20 pi: ten periods and the last sample");
+        assert_eq!(env.len(), 10, "t from 0 to 20 pi: ten periods (the last sample alone is no period)");
         for w in env.windows(2) {
             assert!(w[1].1 > w[0].1, "growing amplitude: {env:?}");
         }
