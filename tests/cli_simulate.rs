@@ -126,6 +126,8 @@ fn figures_writes_svg_plots_and_their_csv() {
     let _ = std::fs::remove_dir_all(&dir);
     let out = twistcar(&["figures", "--out", dir.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let listing = String::from_utf8_lossy(&out.stdout);
+    assert!(listing.lines().last().unwrap().starts_with("units: Figs. 2-4 are the paper's dimensional"), "{listing}");
     for name in [
         "fig2a_vx.svg",
         "fig2b_theta.svg",

@@ -471,6 +471,13 @@ pub fn figures(args: &FiguresArgs, out: &mut dyn Write) -> Result<(), CliError> 
         text.push_str(&format!("{}  {}\n", f.path.display(), f.description));
     }
     text.push_str(&format!("CSV data beside each plot in {}\n", args.out.display()));
+    text.push_str(
+        "units: Figs. 2-4 are the paper's dimensional simulations (m = 30 kg, l1 = l2 = 0.5 m, l3 = 0.2 m, inputs at \
+         omega = 1 rad/s: times in s, lengths in m, speeds in m/s, torques in N*m); Figs. 5-8 are in the expansions' \
+         nondimensional variables (times in 1/omega, lengths in l = l1 + l2, speeds in l*omega, angles in rad, the \
+         torque in units of m l^2 omega^2): with l = 1 m and omega = 1 rad/s, times, lengths and speeds agree in \
+         value\n",
+    );
     out.write_all(text.as_bytes()).map_err(|e| CliError::failed(e.to_string()))
 }
 
