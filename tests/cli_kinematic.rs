@@ -5,7 +5,7 @@
 //! initial rates and moves as the ε² prediction says.
 
 mod common;
-use common::{csv, json, ok};
+use common::{csv, json, ok, refused};
 
 const AT: &str = "j=1/3";
 
@@ -101,7 +101,7 @@ fn the_snakes_series_converge_to_its_simulation() {
         "--orders",
         "1,2,3",
         "--at",
-        "j=1/3,vx0=0",
+        "j=1/3",
         "--format",
         "json",
     ]);
@@ -112,4 +112,18 @@ fn the_snakes_series_converge_to_its_simulation() {
         assert_eq!(f["agrees"], true, "{f}");
         assert_eq!(f["predicted"].as_f64().unwrap(), f["order"].as_f64().unwrap() + 1.0, "{f}");
     }
+}
+
+/// No command asks a kinematic vehicle for an initial speed, and one given is refused in words
+/// (it was silently not used).
+#[test]
+fn no_command_takes_a_speed_the_vehicle_does_not_have() {
+    let says = "principally kinematic";
+    refused(&["expand", "--model", "wheeled-snake", "--s0", "s1=pi/2", "--order", "2", "--at", "j=1/3,vx0=1"], says);
+    refused(&["simulate", "--model", "wheeled-snake", "--vx0", "1", "--t-end", "1"], says);
+    refused(&["simulate", "--model", "wheeled-snake", "--at", "j=1/3,vx0=1", "--t-end", "1"], says);
+    let text = ok(&["gait", "--model", "wheeled-snake", "--phi0", "pi/2", "--harmonics", "1"]);
+    assert!(text.lines().next().unwrap().ends_with("at j=1/3"), "no vx0 in the point: {text}");
+    // A vehicle with a momentum keeps its speed.
+    ok(&["expand", "--model", "sleigh-oscillator", "--order", "1", "--at", "vx0=1"]);
 }

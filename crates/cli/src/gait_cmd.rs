@@ -74,12 +74,17 @@ pub struct GaitArgs {
     format: GaitFormat,
 }
 
-/// The point: the file's defaults and vx0 = 0, overridden by --at.
+/// The point: the file's defaults and vx0 = 0 (no speed for a kinematic vehicle), overridden
+/// by --at.
 fn point(model: &twistcar_model::ModelFile, at: Option<&str>) -> Result<HashMap<String, Rational>, CliError> {
     let mut p: HashMap<String, Rational> = model.defaults.clone().into_iter().collect();
-    p.insert(twistcar_perturb::VX0.to_string(), rational(0, 1));
+    // A principally kinematic vehicle has no speed of its own to start from.
+    let speed = (!twistcar_perturb::is_kinematic(model)).then_some(twistcar_perturb::VX0);
+    if let Some(v) = speed {
+        p.insert(v.to_string(), rational(0, 1));
+    }
     if let Some(text) = at {
-        let names: Vec<&str> = model.parameters.iter().map(String::as_str).chain([twistcar_perturb::VX0]).collect();
+        let names: Vec<&str> = model.parameters.iter().map(String::as_str).chain(speed).collect();
         p.extend(crate::point::model_point("at", text, &names, model)?);
     }
     if let Some(missing) = model.parameters.iter().find(|n| !p.contains_key(*n)) {

@@ -4,7 +4,7 @@
 use crate::expand_cmd::{check_order, ExpandAngle, InputKind, ModeArg};
 use crate::progress::Progress;
 use crate::CliError;
-use twistcar_perturb::{Expansion, InitialValues, Input, Problem, ProblemError, Route};
+use twistcar_perturb::{Expansion, InitialValues, Input, Problem, ProblemError, Route, VX0};
 
 /// The flags that say what is expanded (as `expand` takes them).
 pub(crate) struct ProblemFlags<'a> {
@@ -61,6 +61,14 @@ pub(crate) fn build_problem(flags: &ProblemFlags<'_>) -> Result<BuiltProblem, Cl
         ));
     }
     if let Some(text) = flags.at {
+        let names_speed = text.split(',').any(|entry| entry.split('=').next().map(str::trim) == Some(VX0));
+        if names_speed && twistcar_perturb::is_kinematic(&problem.model) {
+            return Err(CliError::usage(format!(
+                "--at vx0: {} is principally kinematic (its constraints fix the body velocity from the shape rates): \
+                 its motion starts with the velocity its gait gives, so there is no vx0 to set; leave it out",
+                problem.model.name
+            )));
+        }
         let names = problem.accepted_names();
         let names: Vec<&str> = names.iter().map(String::as_str).collect();
         problem.point = Some(crate::point::model_point("at", text, &names, &problem.model)?);

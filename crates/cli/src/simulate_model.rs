@@ -155,6 +155,14 @@ pub(crate) fn simulate_model(args: &SimulateArgs, model_arg: &str, out: &mut dyn
             }
         }
     };
+    if (vx_at.is_some() || args.vx0.is_some()) && twistcar_perturb::is_kinematic(&model) {
+        return Err(CliError::usage(format!(
+            "{}: {} is principally kinematic (its constraints fix the body velocity from the shape rates): it \
+             starts with the velocity its gait's initial rates give, so there is no vx0 to set; leave it out",
+            if vx_at.is_some() { "--at vx0" } else { "--vx0" },
+            model.name
+        )));
+    }
     let vx_initial = vx_at.or(args.vx0).unwrap_or(0.0);
     if !(vx_initial.is_finite() && vx_initial.abs() <= 1e6) {
         return Err(CliError::usage(format!(

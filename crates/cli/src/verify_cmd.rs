@@ -284,7 +284,11 @@ fn model_points(
     let general = paper.is_none();
     let speed = if general { twistcar_perturb::VX0 } else { twistcar_perturb::V0 };
     let mut names: Vec<&str> = model.parameters.iter().map(String::as_str).collect();
-    names.push(speed);
+    // A principally kinematic vehicle has no initial speed: its gait sets it.
+    let kinematic = general && twistcar_perturb::is_kinematic(model);
+    if !kinematic {
+        names.push(speed);
+    }
     if symbolic_angle {
         names.push(twistcar_perturb::HALF_ANGLE_TANGENT);
     }

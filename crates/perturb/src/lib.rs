@@ -75,8 +75,8 @@ pub use initial::{InitialValueError, InitialValues};
 pub use linear_flow::{LinearFlow, LinearFlowError};
 pub use operating_angle::{AngleError, OperatingAngle};
 pub use problem::{
-    expand, with_reduced_speed, Expansion, ExpansionKind, Input, Plan, Problem, ProblemError, Route, Solution,
-    MAX_HARMONIC_REACH,
+    expand, is_kinematic, with_reduced_speed, Expansion, ExpansionKind, Input, Plan, Problem, ProblemError, Route,
+    Solution, MAX_HARMONIC_REACH,
 };
 pub use reduced_speed::ReducedSpeed;
 pub use series::{

@@ -198,6 +198,13 @@ impl std::error::Error for ProblemError {
     }
 }
 
+/// Whether the model is principally kinematic: its constraints fix the whole body velocity
+/// from the shape rates (no momentum), so it has no initial speed of its own.
+pub fn is_kinematic(model: &ModelFile) -> bool {
+    // At least three constraints to fix three body velocities: the reduction only then.
+    model.constraints.len() >= 3 && reduce_general(model).is_ok_and(|r| r.is_kinematic())
+}
+
 impl Problem {
     /// The sine input ε sin t on the model's first shape about 0, steady, symbolic, from the
     /// base state.
@@ -228,14 +235,16 @@ impl Problem {
         }
     }
 
-    /// The names a whole point gives: the parameters, the speed ([`Self::speed_name`]) and T0
-    /// about a symbolic angle.
+    /// The names a whole point gives: the parameters, the speed ([`Self::speed_name`]; none for a
+    /// principally kinematic vehicle, [`is_kinematic`]) and T0 about a symbolic angle.
     pub fn point_names(&self) -> Vec<String> {
+        // A principally kinematic vehicle has no initial speed to give: its gait sets it.
+        let speed = (self.route() == Route::Paper || !is_kinematic(&self.model)).then(|| self.speed_name().to_string());
         self.model
             .parameters
             .iter()
             .cloned()
-            .chain([self.speed_name().to_string()])
+            .chain(speed)
             .chain((self.operating_angle == ExpansionAngle::Symbolic).then(|| HALF_ANGLE_TANGENT.to_string()))
             .collect()
     }
