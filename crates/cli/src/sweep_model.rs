@@ -54,7 +54,8 @@ pub(crate) fn prepare(flags: &ModelSweepFlags<'_>) -> Result<(Grid, ModelSource,
     // full series unless --mode steady asks for the transient-free one.
     problem.mode = flags.mode.map_or(TorqueMode::Full, ModeArg::torque_mode);
     let speed = problem.speed_name().to_string();
-    let names: Vec<String> = problem.model.parameters.iter().cloned().chain([speed.clone()]).collect();
+    // The parameters and the speed (none for a kinematic vehicle: its gait sets its velocity).
+    let names: Vec<String> = problem.point_names();
     // Each name's axis: as given, else the model's default (the speed 1).
     let mut given: HashMap<String, Axis> = HashMap::new();
     for entry in flags.axes {
