@@ -191,6 +191,40 @@ def test_ctrl_c_interrupts_long_work_at_once():
     assert time.time() - sent < 1.0, "KeyboardInterrupt came at once, not when the work ended"
 
 
+def test_the_reduced_equations_as_sympy_are_the_command_lines():
+    import sympy
+
+    snake = twistcar.Model.load("wheeled-snake").reduce_sympy()
+    s1, s2, s1dot, s2dot = sympy.symbols("s1 s2 s1dot s2dot")
+    assert snake["vy"] == 0
+    # The connection at (pi/2, 0) is what the expansion's first order moves by there: under
+    # s1 = pi/2 + eps sin t, s2 = eps cos t, v_x,1 = cos t + sin t / 2 and theta_1 = (1 - cos t)/2.
+    at = {s1: sympy.pi / 2, s2: 0}
+    assert sympy.simplify(snake["vx"].subs(at) - (s1dot - s2dot / 2)) == 0
+    assert sympy.simplify(snake["thetadot"].subs(at) + s2dot / 2) == 0
+    e = twistcar.Model.load("wheeled-snake").expand(order=1, at={"j": "1/3"}, s0={"s1": "pi/2"},
+                                                    gait=["s1 = sin(t)", "s2 = cos(t)"])
+    t = sympy.Symbol("t")
+    assert sympy.simplify(e.to_sympy("vx").coeff(sympy.Symbol("eps"), 1) - (sympy.cos(t) + sympy.sin(t) / 2)) == 0
+    paper = twistcar.Model.load("twistcar").reduce_sympy()
+    phi, alpha, beta = sympy.symbols("phi alpha beta")
+    assert sympy.simplify(paper["w_v"][0] - (sympy.cos(phi) - alpha)) == 0
+    assert sympy.simplify(paper["determinant"] - alpha**2 * beta**2) == 0
+
+
+def test_the_quickstart_verifies_its_expansion_and_draws_it(tmp_path):
+    here = os.path.dirname(__file__)
+    spec = importlib.util.spec_from_file_location("quickstart", os.path.join(here, "..", "..", "examples",
+                                                                            "quickstart.py"))
+    quickstart = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(quickstart)
+    result = quickstart.main(str(tmp_path))
+    assert result["slope"] > 5.5, "order 4 leaves eps^6 out (odd orders vanish): the error falls faster than eps^5"
+    assert result["errors"][0.1] < 1e-9
+    with open(result["figure"], "rb") as png:
+        assert png.read(8) == b"\x89PNG\r\n\x1a\n"
+
+
 def test_the_readme_python_example_runs():
     here = os.path.dirname(__file__)
     readme = open(os.path.join(here, "..", "..", "README.md"), encoding="utf-8").read()
@@ -199,7 +233,7 @@ def test_the_readme_python_example_runs():
     assert "twistcar.Model.load" in code
     namespace = {"__name__": "__main__"}
     exec(compile(code, "README.md", "exec"), namespace)
-    assert namespace["agreement"] < 1e-3, "the README's series and simulation agree as it says"
+    assert 1e-12 < namespace["agreement"] < 1e-9, "the README's series and simulation agree as it says (1.0e-10)"
     assert len(namespace["rows"]) == 9 * 2 * 2 * 201, "the Dask sweep ran"
 
 

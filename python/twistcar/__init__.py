@@ -253,6 +253,38 @@ class Model:
         out = run("reduce", "--model", self.reference, "--format", format)
         return json.loads(out) if format == "json" else out
 
+    def reduce_sympy(self) -> Dict[str, Any]:
+        """The reduced equations as SymPy expressions (needs SymPy), by name: the paper form's
+        functions (F, G, ..., w_v, w_u) or the general reduction's body velocities and momentum
+        rates; cos_s, sin_s become cos(s), sin(s) of each shape s, rates stay symbols (sdot)."""
+        import sympy
+
+        document = self.reduce("json")
+        symbols: Dict[str, Any] = {}
+        trig = {}
+        for name, meaning in document.get("variables", {}).items():
+            head, _, argument = meaning.partition("(")
+            if head in ("cos", "sin") and argument.endswith(")"):
+                shape = sympy.Symbol(argument[:-1])
+                trig[name] = (sympy.cos if head == "cos" else sympy.sin)(shape)
+
+        def exact(text: str) -> Any:
+            for name in re.findall(r"[A-Za-z_][A-Za-z_0-9]*", text):
+                symbols.setdefault(name, trig.get(name, sympy.Symbol(name)))
+            return sympy.parse_expr(text.replace("^", "**"), local_dict=symbols)
+
+        out: Dict[str, Any] = {}
+        for key in ("functions", "body", "rates"):
+            for name, text in document.get(key, {}).items():
+                out[name] = exact(text)
+        for key in ("w_v", "w_u"):
+            if isinstance(document.get(key), list):
+                out[key] = [exact(text) for text in document[key]]
+        for key in ("determinant", "pivots"):
+            if isinstance(document.get(key), str):
+                out[key] = exact(document[key])
+        return out
+
     def expand(
         self,
         order: int,
