@@ -89,6 +89,21 @@ def _fraction_or_text(text: str) -> Union[Fraction, str]:
         return text
 
 
+def _sympy_reader(named: Dict[str, Any]) -> Any:
+    """A reader of the engine's expression texts into SymPy: every name a symbol (beta, gamma
+    are SymPy functions by default), but those `named` gives an expression of their own."""
+    import sympy
+
+    symbols: Dict[str, Any] = {"eps": sympy.Symbol("eps"), "t": sympy.Symbol("t")}
+
+    def read(text: str) -> Any:
+        for name in re.findall(r"[A-Za-z_][A-Za-z_0-9]*", text):
+            symbols.setdefault(name, named.get(name, sympy.Symbol(name)))
+        return sympy.parse_expr(text.replace("^", "**"), local_dict=symbols)
+
+    return read
+
+
 @dataclass(frozen=True)
 class Term:
     """One term ``coeff * eps**eps_power * t**t_power * trig(harmonic*t) * exp(rate*t)``.
@@ -193,14 +208,7 @@ class Expansion:
         import sympy
 
         eps, t = sympy.symbols("eps t")
-        symbols: Dict[str, Any] = {"eps": eps, "t": t}
-
-        def exact(text: str) -> Any:
-            # Every name a symbol (beta, gamma, ... are SymPy functions by default).
-            for name in re.findall(r"[A-Za-z_][A-Za-z_0-9]*", text):
-                symbols.setdefault(name, sympy.Symbol(name))
-            return sympy.parse_expr(text.replace("^", "**"), local_dict=symbols)
-
+        exact = _sympy_reader({})
         total = sympy.Integer(0)
         for term in self.terms(quantity):
             trig = sympy.sin if term.trig == "sin" else sympy.cos
@@ -260,19 +268,13 @@ class Model:
         import sympy
 
         document = self.reduce("json")
-        symbols: Dict[str, Any] = {}
         trig = {}
         for name, meaning in document.get("variables", {}).items():
             head, _, argument = meaning.partition("(")
             if head in ("cos", "sin") and argument.endswith(")"):
                 shape = sympy.Symbol(argument[:-1])
                 trig[name] = (sympy.cos if head == "cos" else sympy.sin)(shape)
-
-        def exact(text: str) -> Any:
-            for name in re.findall(r"[A-Za-z_][A-Za-z_0-9]*", text):
-                symbols.setdefault(name, trig.get(name, sympy.Symbol(name)))
-            return sympy.parse_expr(text.replace("^", "**"), local_dict=symbols)
-
+        exact = _sympy_reader(trig)
         out: Dict[str, Any] = {}
         for key in ("functions", "body", "rates"):
             for name, text in document.get(key, {}).items():
