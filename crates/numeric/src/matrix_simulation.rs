@@ -300,7 +300,9 @@ pub fn simulate_matrix_vehicle(
     let m0 = vehicle.matrices(&s0).map_err(SimulationError::Dynamics)?;
     // Where the constraints fix the whole body velocity (v_x, v_y, θ̇) from the shape rates (a
     // principally kinematic vehicle away from its singular configurations), v_x(0) is theirs.
-    if m0.constraints.columns(0, 3).rank(1e-10) == 3 {
+    // (At least three rows first: nalgebra's SVD refuses an empty matrix; rows scaled to largest
+    // entry 1, so that a row written small is not taken for none.)
+    if m0.constraints.nrows() >= 3 && m0.clone().equilibrated().constraints.columns(0, 3).rank(1e-10) == 3 {
         given.retain(|&(i, _)| i != 0);
     }
     let v0 = consistent_velocity(&m0, &given).map_err(SimulationError::Dynamics)?;
