@@ -11,9 +11,9 @@ use twistcar::algebra::rational;
 use twistcar::model::{reduce, reduce_general, ModelFile};
 use twistcar::numeric::{
     matrix_vehicle::{accelerations, ShapeForcing},
-    simulate_matrix_vehicle, simulate_samples, Actuation, Coords, InputSignal, IntegratorOptions, MatrixRunSpec,
-    ShapeInput, SimulationSpec, Vehicle,
+    simulate_matrix_vehicle, InputSignal, IntegratorOptions, MatrixRunSpec, ShapeInput,
 };
+use twistcar::paper_vehicle::{simulate_samples, Actuation, Coords, SimulationSpec, Vehicle};
 use twistcar::perturb::{expand_angle, expand_general_angle, Configuration};
 use twistcar::verify::FileVehicle;
 

@@ -4,7 +4,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use twistcar::numeric::{simulate, Coords, IntegratorOptions, SimulationSpec, Vehicle};
+use twistcar::numeric::IntegratorOptions;
+use twistcar::paper_vehicle::{simulate, Coords, SimulationSpec, Vehicle};
 
 fn rhs(c: &mut Criterion) {
     let v = Vehicle::NOMINAL;

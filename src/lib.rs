@@ -8,7 +8,9 @@
 //! - [`algebra`]: the exact term algebra (polynomials, rational functions, Poisson series).
 //! - [`perturb`]: ε-expansions of the reduced equations, to any order.
 //! - [`codegen`]: the coefficient functions emitted as Rust, C, Python, LaTeX, Markdown.
-//! - [`numeric`]: the full-model simulator, the independent numerical ground truth.
+//! - [`numeric`]: the full-model simulator of any vehicle, the independent numerical ground truth.
+//! - [`paper_vehicle`]: the paper's twistcar integrated from its own equations, the default
+//!   vehicle's oracle.
 //! - [`verify`]: series against integration of the full model, error slopes.
 //! - [`shipped`]: the shipped vehicles' model files, by name (the paper's twistcar among them).
 //! - [`sweep`]: what the caller evaluates (a closed form, simulations) over a grid, on all cores.
@@ -21,7 +23,7 @@
 //! of its own, so that neither the binary nor a user of the engine compiles them unasked.
 //!
 //! ```
-//! use twistcar::numeric::{simulate, SimulationSpec};
+//! use twistcar::paper_vehicle::{simulate, SimulationSpec};
 //! let run = simulate(&SimulationSpec::paper_fig2(2.0), &mut |_| {}).unwrap();
 //! assert!(run.summary(201).mean_forward_acceleration.is_finite());
 //! ```
@@ -41,6 +43,8 @@ pub use twistcar_files as files;
 pub use twistcar_model as model;
 #[doc(inline)]
 pub use twistcar_numeric as numeric;
+#[doc(inline)]
+pub use twistcar_paper_vehicle as paper_vehicle;
 #[doc(inline)]
 pub use twistcar_papercheck as papercheck;
 #[doc(inline)]

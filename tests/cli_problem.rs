@@ -37,6 +37,23 @@ fn s0_names_the_shape_whose_operating_angle_it_sets() {
     );
     refused(&["expand", "--s0", "phi=0", "--phi0", "0"], "cannot be used with");
     refused(&["expand", "--s0", "pi/2"], "give SHAPE=ANGLE");
+    // gait and sweep take it too (their angles are exact: no symbolic one).
+    let gait = ["gait", "--model", "wheeled-snake", "--harmonics", "1", "--format", "json"];
+    let by_name = ok(&[&gait[..], &["--s0", "s1=pi/2"]].concat());
+    assert_eq!(by_name, ok(&[&gait[..], &["--phi0", "pi/2"]].concat()));
+    assert!(by_name.contains("\"mean_velocity_eps2\""), "{by_name}");
+    refused(
+        &["gait", "--model", "wheeled-snake", "--s0", "s2=pi/2"],
+        "only the first shape, s1, has an operating angle",
+    );
+    refused(&["gait", "--s0", "phi=symbolic"], "--s0 phi=symbolic: a symbolic operating angle is expanded by");
+    let sweep = ["sweep", "--model", "sleigh-oscillator", "--order", "2", "--eps", "0.1", "--t", "0:1:3"];
+    let by_name = ok(&[&sweep[..], &["--s0", "psi=pi/2"]].concat());
+    assert_eq!(by_name, ok(&[&sweep[..], &["--phi0", "pi/2"]].concat()));
+    assert_ne!(by_name, ok(&sweep), "pi/2 is not the default operating angle 0");
+    let builtin = ["sweep", "--eps", "0.1", "--t", "0:1:3"];
+    assert_eq!(ok(&[&builtin[..], &["--s0", "phi=pi"]].concat()), ok(&[&builtin[..], &["--phi0", "pi"]].concat()));
+    refused(&[&builtin[..], &["--s0", "psi=pi"]].concat(), "--s0 psi: the model's shapes are phi");
 }
 
 #[test]

@@ -30,13 +30,13 @@ fn json_samples_match_the_library() {
         twistcar(&["simulate", "--format", "json", "--at-times", "3.5", "--input", "torque", "--phi-initial", "0.1"]);
     assert!(out.status.success());
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let mut spec = twistcar::numeric::SimulationSpec::paper_fig2(20.0);
-    spec.actuation = twistcar::numeric::Actuation::Torque {
+    let mut spec = twistcar::paper_vehicle::SimulationSpec::paper_fig2(20.0);
+    spec.actuation = twistcar::paper_vehicle::Actuation::Torque {
         tau: twistcar::numeric::InputSignal::sine(0.0, 1.0, 1.0, 0.0),
         phi_initial: 0.1,
         phidot_initial: 0.0,
     };
-    let s = twistcar::numeric::simulate(&spec, &mut |_| {}).unwrap().sample(3.5).unwrap();
+    let s = twistcar::paper_vehicle::simulate(&spec, &mut |_| {}).unwrap().sample(3.5).unwrap();
     assert_eq!(doc["samples"][0]["theta"].as_f64().unwrap(), s.theta);
     assert_eq!(doc["samples"][0]["tau"].as_f64().unwrap(), 3.5f64.sin());
 }

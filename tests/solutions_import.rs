@@ -1,7 +1,8 @@
 //! End to end: the generated `twistcar_solutions` imported as a user would, against the numeric
 //! crate's integration of the full constrained model.
 
-use twistcar::numeric::{simulate, Actuation, InputSignal, IntegratorOptions, SimulationSpec, Vehicle};
+use twistcar::numeric::{InputSignal, IntegratorOptions};
+use twistcar::paper_vehicle::{simulate, Actuation, SimulationSpec, Vehicle};
 use twistcar_solutions::{angle_rr, angle_tc, torque_full_tc, torque_tc};
 
 fn spec(alpha: f64, beta: f64, v0: f64, actuation: Actuation, phi0: f64, t_end: f64) -> SimulationSpec {
@@ -17,7 +18,7 @@ fn spec(alpha: f64, beta: f64, v0: f64, actuation: Actuation, phi0: f64, t_end: 
 
 /// Max |series − integration| of v_x and θ on [t0, t1].
 fn max_errors(
-    sim: &twistcar::numeric::Simulation,
+    sim: &twistcar::paper_vehicle::Simulation,
     t0: f64,
     t1: f64,
     vx: impl Fn(f64) -> f64,

@@ -60,6 +60,9 @@ pub struct GaitArgs {
     #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE", allow_hyphen_values = true,
           help = crate::expand_cmd::PHI0_HELP)]
     phi0: Phi0,
+    #[arg(long, conflicts_with = "phi0", value_parser = crate::s0_arg::named_angle_value, value_name = "SHAPE=ANGLE",
+          allow_hyphen_values = true, help = crate::s0_arg::S0_HELP)]
+    s0: Option<crate::s0_arg::NamedAngle>,
     /// Also derive the eps^4 part of the mean forward motion as an exact quartic form in the gait's
     /// Fourier coefficients (one-shape models, --harmonics 1 to 4): where the eps^2 form is a tie,
     /// it tells the gaits apart. JSON: `form_eps4`.
@@ -160,7 +163,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         )));
     }
     let point = point(&model, args.at.as_deref())?;
-    let config = args.phi0;
+    let config = crate::s0_arg::exact_operating_angle(args.phi0, args.s0.as_ref(), &model.shapes)?;
     let several = model.shapes.len() > 1;
     let raw = if torque && several {
         let moving = twistcar_model::reduce_general_moving(&model).map_err(|e| CliError::usage(e.to_string()))?;

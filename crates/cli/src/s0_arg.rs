@@ -34,6 +34,25 @@ pub(crate) fn operating_angle(phi0: ExpandAngle, s0: Option<&NamedAngle>) -> Exp
     s0.map_or(phi0, |s| s.angle)
 }
 
+/// The exact operating angle of a command that takes no symbolic one (`gait`, `sweep`): `--s0`'s
+/// where given, checked against the model's shapes, else `--phi0`'s.
+pub(crate) fn exact_operating_angle(
+    phi0: crate::expand_cmd::Phi0,
+    s0: Option<&NamedAngle>,
+    shapes: &[String],
+) -> Result<crate::expand_cmd::Phi0, CliError> {
+    check_shape(s0, shapes)?;
+    match s0.map(|s| (s, s.angle)) {
+        None => Ok(phi0),
+        Some((_, ExpandAngle::Exact(a))) => Ok(a),
+        Some((s, ExpandAngle::Symbolic)) => Err(CliError::usage(format!(
+            "--s0 {}=symbolic: a symbolic operating angle is expanded by `twistcar expand`, `codegen` and `verify`; \
+             here give an exact angle: 0, pi, pi/2, -pi/2 or atan2(Y, X)",
+            s.shape
+        ))),
+    }
+}
+
 /// Checks that `--s0` names the model's first shape.
 pub(crate) fn check_shape(s0: Option<&NamedAngle>, shapes: &[String]) -> Result<(), CliError> {
     match s0 {

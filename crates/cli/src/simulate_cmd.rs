@@ -5,10 +5,9 @@ use crate::CliError;
 use clap::{Args, ValueEnum};
 use std::io::Write;
 use std::path::PathBuf;
-use twistcar_numeric::{
-    output, simulate_samples, Actuation, Harmonic, InputSignal, IntegratorOptions, Sample, Shape, SimulationSpec,
-    Summary, Vehicle,
-};
+use twistcar_numeric::{Harmonic, InputSignal, IntegratorOptions, Shape};
+use twistcar_paper_vehicle::output;
+use twistcar_paper_vehicle::{simulate_samples, Actuation, Sample, SimulationSpec, Summary, Vehicle};
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum InputKind {

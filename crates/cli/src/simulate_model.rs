@@ -41,7 +41,7 @@ struct ShapeEcho<'a> {
 
 /// Flags of the built-in dimensional vehicle, which a model does not have.
 fn refuse_twistcar_flags(args: &SimulateArgs) -> Result<(), CliError> {
-    let nominal = twistcar_numeric::Vehicle::NOMINAL;
+    let nominal = twistcar_paper_vehicle::Vehicle::NOMINAL;
     let set = [
         ("m", args.m != nominal.m),
         ("l1", args.l1 != nominal.l1),

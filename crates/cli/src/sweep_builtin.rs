@@ -3,11 +3,12 @@
 //! the dedicated simulator started as those series start. The sweep crate runs them as it runs
 //! any source.
 
-use twistcar_numeric::{simulate_samples, IntegratorOptions};
+use twistcar_numeric::IntegratorOptions;
+use twistcar_paper_vehicle::simulate_samples;
+use twistcar_papercheck::{angle_spec, torque_spec, TorqueStart};
 use twistcar_perturb::Configuration;
 use twistcar_solutions::{angle_rr, angle_tc, torque_full_tc, torque_tc};
 use twistcar_sweep::{Axis, AxisError, Grid, PointEvaluator, SourceError};
-use twistcar_verify::{angle_spec, torque_spec, TorqueStart};
 
 /// The columns after the grid's: the motion, then the steering angle's excursion.
 pub(crate) const QUANTITIES: [&str; 4] = ["vx", "vy", "theta", "phi"];

@@ -47,6 +47,9 @@ pub struct SweepArgs {
     /// Operating angle (the generated torque solutions are about phi0 = 0 only).
     #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE", allow_hyphen_values = true)]
     phi0: Phi0,
+    #[arg(long, conflicts_with = "phi0", value_parser = crate::s0_arg::named_angle_value, value_name = "SHAPE=ANGLE",
+          allow_hyphen_values = true, help = crate::s0_arg::S0_HELP)]
+    s0: Option<crate::s0_arg::NamedAngle>,
     /// alpha = l3/l: a value, a list a,b,c, or START:END:N (N values, ends included), 0 < alpha < 1.
     #[arg(long, default_value = "0.2", allow_hyphen_values = true)]
     alpha: String,
@@ -115,8 +118,9 @@ enum BuiltinSource {
 
 /// The source the flags ask for, and its description for the JSON.
 fn source(args: &SweepArgs) -> Result<(BuiltinSource, String), CliError> {
-    let config = configuration(args.phi0, "the sweep's sources are")?;
-    let pi = args.phi0 == Phi0::PI;
+    let phi0 = crate::s0_arg::exact_operating_angle(args.phi0, args.s0.as_ref(), &["phi".to_string()])?;
+    let config = configuration(phi0, "the sweep's sources are")?;
+    let pi = phi0 == Phi0::PI;
     match args.source {
         SweepSource::Series => {
             let solution = match (args.input, args.mode, pi) {
@@ -178,6 +182,7 @@ pub fn sweep_cmd(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> 
             input: args.input,
             mode: args.mode,
             phi0: args.phi0,
+            s0: args.s0.as_ref(),
             order: args.order,
             eps: &args.eps,
             t: &args.t,

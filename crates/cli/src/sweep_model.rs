@@ -16,6 +16,8 @@ pub(crate) struct ModelSweepFlags<'a> {
     pub input: InputKind,
     pub mode: Option<ModeArg>,
     pub phi0: Phi0,
+    /// `--s0 SHAPE=ANGLE`, where given instead of `--phi0`.
+    pub s0: Option<&'a crate::s0_arg::NamedAngle>,
     pub order: usize,
     pub eps: &'a str,
     pub t: &'a str,
@@ -49,7 +51,8 @@ pub(crate) fn prepare(flags: &ModelSweepFlags<'_>) -> Result<(Grid, ModelSource,
         return Err(CliError::usage("--mode applies to --input torque, and to models with damping"));
     }
     let mut problem = Problem::new(model, input, flags.order);
-    problem.operating_angle = flags.phi0.into();
+    let angle = crate::s0_arg::exact_operating_angle(flags.phi0, flags.s0, &problem.model.shapes)?;
+    problem.operating_angle = angle.into();
     // The rows are the motion from the point's base state (as a simulation's would be): the
     // full series unless --mode steady asks for the transient-free one.
     problem.mode = flags.mode.map_or(TorqueMode::Full, ModeArg::torque_mode);
@@ -116,7 +119,7 @@ pub(crate) fn prepare(flags: &ModelSweepFlags<'_>) -> Result<(Grid, ModelSource,
         "{} input about {} = {}",
         if input == Input::Torque { "torque" } else { "angle" },
         problem.model.shapes[0],
-        flags.phi0
+        angle
     );
     if let Some((rtol, atol)) = flags.simulate {
         let description = format!(

@@ -6,10 +6,9 @@ use clap::{Args, ValueEnum};
 use std::io::Write;
 use std::path::PathBuf;
 use twistcar_figures::{LinePlot, Series};
+use twistcar_papercheck::{default_points, default_torque_points, torque_window, verify_angle, verify_torque};
 use twistcar_perturb::{Configuration, TorqueMode};
-use twistcar_verify::{
-    default_points, default_torque_points, torque_window, verify_angle, verify_torque, ModelPoint, VerifyReport,
-};
+use twistcar_verify::{ModelPoint, VerifyReport};
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ReportFormat {
@@ -252,7 +251,7 @@ pub fn verify(args: &VerifyArgs, out: &mut dyn Write) -> Result<(), CliError> {
     report.notes.extend(note);
     if torque && straight == Some(Configuration::Zero) && !args.no_long_time && model.is_none() {
         progress.update("long-time runs of the averaged dynamics (t up to 3000)", 0.0);
-        report.long_time = twistcar_verify::long_time_torque().map_err(verify_failure)?;
+        report.long_time = twistcar_papercheck::long_time_torque().map_err(verify_failure)?;
         progress.finish();
     }
     if let Some(path) = &args.svg {

@@ -1,5 +1,5 @@
 //! Expansions of a model in the paper's (v, u) form as modules: which input, operating angle and
-//! order (the model's reduction is the caller's: the checked-in set is the shipped twistcar's).
+//! order (the model's reduction is the caller's: the checked-in set is the default vehicle's).
 
 use crate::{CodegenError, Module, ModuleSpec};
 use twistcar_model::ReducedEquations;
@@ -102,7 +102,7 @@ impl Source {
     }
 }
 
-/// "Twistcar" of "twistcar": a title's first word.
+/// "Sleigh" of "sleigh": a title's first word.
 fn capitalized(name: &str) -> String {
     let mut chars = name.chars();
     chars.next().map(|c| c.to_uppercase().chain(chars).collect()).unwrap_or_default()

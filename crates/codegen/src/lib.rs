@@ -126,8 +126,8 @@ pub fn solutions_sources() -> Vec<Source> {
     ]
 }
 
-/// The checked-in generated files, regenerated in memory from `twistcar`, the shipped
-/// twistcar's reduction (`models/twistcar.toml`).
-pub fn solutions(twistcar: &ReducedEquations) -> Result<Vec<GeneratedFile>, CodegenError> {
-    solutions_sources().iter().map(|s| generate(Lang::Rust, twistcar, s, SOLUTIONS_COMMAND)).collect()
+/// The checked-in generated files, regenerated in memory from `reduced`, the default vehicle's
+/// reduction (`twistcar_shipped::twistcar()`).
+pub fn solutions(reduced: &ReducedEquations) -> Result<Vec<GeneratedFile>, CodegenError> {
+    solutions_sources().iter().map(|s| generate(Lang::Rust, reduced, s, SOLUTIONS_COMMAND)).collect()
 }

@@ -4,7 +4,8 @@ use crate::plot::{write_csv, LinePlot, LineStyle, Series, VehicleSnapshot};
 use crate::FigureError;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
-use twistcar_numeric::{simulate, Actuation, InputSignal, Sample, Simulation, SimulationSpec, Vehicle};
+use twistcar_numeric::InputSignal;
+use twistcar_paper_vehicle::{simulate, Actuation, Sample, Simulation, SimulationSpec, Vehicle};
 
 /// A written file and what it shows.
 #[derive(Clone, Debug)]

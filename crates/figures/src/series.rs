@@ -35,7 +35,7 @@ fn plot(dir: &Path, name: &str, plot: LinePlot, height: u32, description: &str) 
 }
 
 fn fig5(dir: &Path, progress: &mut dyn FnMut(&str, f64)) -> Result<Vec<FigureFile>, FigureError> {
-    let d = twistcar_verify::fig5_data(&mut |k, n| progress("fig5c sweep", k as f64 / n as f64))
+    let d = twistcar_papercheck::fig5_data(&mut |k, n| progress("fig5c sweep", k as f64 / n as f64))
         .map_err(failed("fig. 5"))?;
     let mut out = Vec::new();
     let plots = [
@@ -116,7 +116,7 @@ fn fig5(dir: &Path, progress: &mut dyn FnMut(&str, f64)) -> Result<Vec<FigureFil
 
 fn torque_figures(dir: &Path) -> Result<Vec<FigureFile>, FigureError> {
     let mut out = Vec::new();
-    let d6 = twistcar_verify::fig6_data().map_err(failed("fig. 6"))?;
+    let d6 = twistcar_papercheck::fig6_data().map_err(failed("fig. 6"))?;
     for (name, what, y_label, sim, ser, eq) in [
         ("fig6a_vx", "v_x", "v_x  [l ω]", &d6.vx_simulated, &d6.vx_series, "(26)"),
         ("fig6b_phi", "φ", "φ  [rad]", &d6.phi_simulated, &d6.phi_series, "(22)"),
@@ -144,7 +144,7 @@ fn torque_figures(dir: &Path) -> Result<Vec<FigureFile>, FigureError> {
         let rows: Vec<Vec<f64>> = d6.t.iter().zip(sim.iter().zip(ser)).map(|(t, (a, b))| vec![*t, *a, *b]).collect();
         write_csv(&dir.join(format!("{name}.csv")), &["t", "simulation", "series"], &rows)?;
     }
-    let d7 = twistcar_verify::fig7_data().map_err(failed("fig. 7"))?;
+    let d7 = twistcar_papercheck::fig7_data().map_err(failed("fig. 7"))?;
     // The oscillation is a faint band; the mean-speed curves are drawn over it, heavier.
     out.push(plot(
         dir,
@@ -214,7 +214,7 @@ fn torque_figures(dir: &Path) -> Result<Vec<FigureFile>, FigureError> {
         &["t", "v", "vbar", "phi_error_constant", "phi_error_improved", "theta_error_constant", "theta_error_improved"],
         &rows,
     )?;
-    let d8 = twistcar_verify::fig8_data(3000.0).map_err(failed("fig. 8"))?;
+    let d8 = twistcar_papercheck::fig8_data(3000.0).map_err(failed("fig. 8"))?;
     let law = |d: f64, e: f64| {
         (1..=60).map(|i| 10f64.powf(i as f64 * 3.5 / 60.0)).map(|t| (t, d * t.powf(e))).collect::<Vec<_>>()
     };

@@ -268,7 +268,7 @@ pub fn reduce(model: &BodyFrameModel) -> Result<ReducedEquations, ReductionError
 }
 
 /// Orientation, the paper's convention: v moves along the arc with θ̇ = +sin φ · (…) v, so
-/// w_v[2] is positive at φ = π/2; u has h_u(0) < 0 (φ̇ = −(α − 1)² u at φ = 0 for the twistcar).
+/// w_v[2] is positive at φ = π/2; u has h_u(0) < 0 (φ̇ = −(α − 1)² u at φ = 0 for the paper's vehicle).
 /// Signs are read at the reference point where every parameter is 1/7 (away from degeneracies).
 fn orient(w: [ShapeFunction; 4], k: usize, params: &[String]) -> [ShapeFunction; 4] {
     let mut point: std::collections::HashMap<String, twistcar_algebra::Rational> =

@@ -4,7 +4,7 @@
 use std::collections::HashMap;
 use twistcar_algebra::{rational_to_f64, Rational};
 use twistcar_model::{reduce, ShapeFunction, COS, PHIDDOT, PHIDOT, SIN};
-use twistcar_numeric::BodyModel;
+use twistcar_paper_vehicle::BodyModel;
 
 struct Rng(u64);
 impl Rng {

@@ -17,11 +17,6 @@ pub enum DynamicsError {
     },
     /// A linear system of the motion has no (finite) solution; says which and why.
     Singular(&'static str),
-    /// The two wheel constraints coincide at the start: cos φ(0) = α.
-    CoincidentWheels {
-        /// α = l3/(l1 + l2).
-        alpha: f64,
-    },
     /// The constrained system for the accelerations is singular at these shape angles.
     Undetermined {
         /// The shape angles.
@@ -39,8 +34,8 @@ pub enum DynamicsError {
         /// The number of constraints.
         constraints: usize,
     },
-    /// A vehicle's own matrices failed to evaluate (the evaluator's message: a model file's
-    /// entry dividing by zero there, say).
+    /// The vehicle's own evaluation refused the state, with its message: a model file's entry
+    /// dividing by zero there, or a dedicated vehicle's own singular configuration.
     Model(String),
 }
 
@@ -49,11 +44,6 @@ impl fmt::Display for DynamicsError {
         match self {
             Self::Parameter { name, value, range } => write!(f, "{name} = {value} is out of range: need {range}"),
             Self::Singular(why) => f.write_str(why),
-            Self::CoincidentWheels { alpha } => write!(
-                f,
-                "cos(phi(0)) = alpha = l3/(l1 + l2) = {alpha}: the two wheel constraints coincide here and do not \
-                 determine the motion (the vehicle is singular at this steering angle; alpha = 1 at phi = 0)"
-            ),
             Self::Undetermined { shape } => {
                 write!(f, "the accelerations are not determined at shape {shape:?}: the constrained system is singular")
             }

@@ -7,7 +7,7 @@ use crate::integrator::{integrate_streaming, IntegratorOptions, OdeSystem, Stats
 use crate::matrix_vehicle::{
     accelerations, consistent_velocity, constraint_residual, MatrixVehicle, ShapeForcing, ShapeValue,
 };
-use crate::simulation::SimulationError;
+use crate::simulation_error::SimulationError;
 use nalgebra::DVector;
 
 /// What drives the shapes.
@@ -87,7 +87,7 @@ pub struct MatrixSample {
 }
 
 impl MatrixSample {
-    /// Column names of [`MatrixSample::values`] for a vehicle: those of the twistcar's samples,
+    /// Column names of [`MatrixSample::values`] for a vehicle: those of a one-shape vehicle's samples,
     /// with each shape's own name (`t, x, y, theta, <s>…, xdot, ydot, thetadot, <s>dot…, vx, vy,
     /// tau (tau_<s>… for several shapes), constraint_residual`).
     pub fn columns(vehicle: &dyn MatrixVehicle) -> Vec<String> {

@@ -1,21 +1,11 @@
-//! Machine-readable output: CSV time series and the JSON contract of `twistcar simulate`.
+//! Machine-readable output: CSV time series and the JSON contract of `twistcar simulate` for
+//! any matrix vehicle, and the CSV cell every table of the project is written with.
 
+use crate::fit::least_squares_slope;
 use crate::integrator::Stats;
 use crate::matrix_simulation::MatrixSample;
-use crate::simulation::{least_squares_slope, Sample, Summary};
 use serde::Serialize;
 use std::fmt::Write;
-
-/// The samples as CSV with a header row ([`Sample::COLUMNS`]); full f64 precision.
-pub fn samples_csv(samples: &[Sample]) -> String {
-    let mut out = Sample::COLUMNS.join(",");
-    out.push('\n');
-    for s in samples {
-        let row: Vec<String> = s.values().iter().map(|v| csv_number(*v)).collect();
-        let _ = writeln!(out, "{}", row.join(","));
-    }
-    out
-}
 
 /// A CSV cell: shortest round-trip exponent form, with −0 written as 0 (readers and people
 /// take "-0e0" for a sign that carries meaning).
@@ -25,17 +15,6 @@ pub fn csv_number(v: f64) -> String {
     } else {
         format!("{v:e}")
     }
-}
-
-/// `{"samples": [...], "summary": {...}}`, the JSON contract other tools read.
-pub fn simulation_json(samples: &[Sample], summary: &Summary, spec: &impl Serialize) -> String {
-    #[derive(Serialize)]
-    struct Doc<'a, S: Serialize> {
-        spec: &'a S,
-        samples: &'a [Sample],
-        summary: &'a Summary,
-    }
-    serde_json::to_string_pretty(&Doc { spec, samples, summary }).expect("samples are finite")
 }
 
 /// A matrix vehicle's samples as CSV under `columns` ([`MatrixSample::columns`]).
@@ -50,7 +29,7 @@ pub fn matrix_samples_csv(columns: &[String], samples: &[MatrixSample]) -> Strin
 }
 
 /// `{"spec": ..., "samples": [{column: value}], "summary": {...}}` for a matrix vehicle, with the
-/// twistcar's summary keys (`<shape>_min`, `<shape>_max` for each shape); `uniform` are the
+/// same summary keys for every vehicle (`<shape>_min`, `<shape>_max` for each shape); `uniform` are the
 /// samples of a uniform grid the summary is taken over.
 pub fn matrix_simulation_json(
     columns: &[String],

@@ -1,26 +1,47 @@
 //! # twistcar-papercheck
 //!
-//! Holds the paper's printed formulas (transcribed once, in `data/`) against the engine and,
-//! where they differ, lets the full-model integration decide: a series term is supported by
-//! the simulation when replacing the engine's coefficient by the paper's destroys the
-//! truncation error's ε-scaling; a mean acceleration by the least-squares slope of v_x.
+//! The paper (Chakon & Or 2017) against the engine, and the one crate besides the figures that
+//! names its vehicle:
 //!
-//! It owns the transcription and the judging; it derives nothing itself.
+//! - its printed formulas (transcribed once, in `data/`) against the engine's and, where they
+//!   differ, the full-model integration decides: a series term is supported by the simulation
+//!   when replacing the engine's coefficient by the paper's destroys the truncation error's
+//!   ε-scaling; a mean acceleration by the least-squares slope of v_x;
+//! - the paper's twistcar (`models/twistcar.toml`) under the steering angle and torque: its
+//!   series against its dedicated integrator (`twistcar-paper-vehicle`), on the paper's
+//!   parameter points — what `twistcar verify` without `--model` reports — with the long-time
+//!   checks of the averaged dynamics;
+//! - the data of the paper's Figs. 5–8.
+//!
+//! It owns the transcription, the paper's points and windows, and the judging (through
+//! `twistcar-verify`'s comparison); it derives nothing itself.
 
 #![warn(missing_docs)]
+mod angle_check;
 mod error;
+mod point;
 mod torque;
+mod torque_check;
+mod torque_figures;
+mod track;
 
+pub use angle_check::{angle_spec, fig5_data, simulate_angle, verify_angle, Fig5Data};
 pub use error::PaperCheckError;
+pub use point::{default_points, default_torque_points, ParameterPoint};
 pub use torque::{check_torque, SECTION_3_2};
+pub use torque_check::{
+    long_time_torque, simulate_torque, simulate_torque_from, steady_after_transient, torque_spec, torque_window,
+    verify_torque, TorqueStart,
+};
+pub use torque_figures::{fig6_data, fig7_data, fig8_data, Fig6Data, Fig7Data, Fig8Data};
+pub(crate) use track::track_of;
 
 use std::collections::HashMap;
 use twistcar_algebra::{parse_expr, rational, CallError, EpsSeries, PoissonSeries, Rational, RationalFunction, Ring};
-use twistcar_numeric::BodyModel;
+use twistcar_paper_vehicle::BodyModel;
 use twistcar_perturb::{
     at_point, expand_angle, mean_rate, stationary, time_derivative, AngleExpansion, Configuration, Series,
 };
-use twistcar_verify::{simulate_angle, ParameterPoint};
 
 /// The transcription of Section 3.1.
 pub const SECTION_3_1: &str = include_str!("../data/section-3.1.txt");
@@ -164,7 +185,7 @@ fn errors(
             for i in 0..=200 {
                 let t = i as f64 * 0.05;
                 let x = sim.sample(t).expect("inside");
-                let vb = twistcar_numeric::BodyVelocity::new(x.vx, x.vy, x.thetadot, x.phidot);
+                let vb = twistcar_paper_vehicle::BodyVelocity::new(x.vx, x.vy, x.thetadot, x.phidot);
                 let (v, u) = body.reduced_coordinates(x.phi, &vb);
                 let truth = match quantity {
                     "vx" => x.vx,

@@ -4,15 +4,15 @@
 
 use crate::PaperCheckError;
 use crate::{parse_time_series, Entry, Outcome, Ts};
+use crate::{simulate_torque, ParameterPoint};
 use std::collections::HashMap;
 use twistcar_algebra::{rational, rational_to_f64, Polynomial, Rational, RationalFunction, Ring};
 use twistcar_model::ReducedEquations;
-use twistcar_numeric::{BodyModel, BodyVelocity};
+use twistcar_paper_vehicle::{BodyModel, BodyVelocity};
 use twistcar_perturb::{
     at_point, expand_torque, linearize, mean_rate, mean_speed, slow_dynamics, taylor_in_x, time_derivative,
     Configuration, Linearization, SlowDynamics, TorqueExpansion, TorqueMode, VBAR,
 };
-use twistcar_verify::{simulate_torque, ParameterPoint};
 
 /// The transcription of Sections 3.2–3.3.
 pub const SECTION_3_2: &str = include_str!("../data/section-3.2.txt");
@@ -198,7 +198,7 @@ fn slope(eps: &[f64], err: &[f64]) -> f64 {
 }
 
 /// Simulated (v, u, θ, v_x, φ) at t.
-fn simulated(sim: &twistcar_numeric::Simulation, body: &BodyModel, t: f64) -> HashMap<&'static str, f64> {
+fn simulated(sim: &twistcar_paper_vehicle::Simulation, body: &BodyModel, t: f64) -> HashMap<&'static str, f64> {
     let s = sim.sample(t).expect("inside");
     let vb = BodyVelocity::new(s.vx, s.vy, s.thetadot, s.phidot);
     let (v, u) = body.reduced_coordinates(s.phi, &vb);

@@ -316,9 +316,12 @@ pub fn torque_quadratic_form(
         let e = expand_general_steady(reduction, s0, Drive::Torque(Some(&torque)), 2, point, &none, &mut |_, _| {})?;
         let response = e.steady().phi.coeff(1);
         if response.terms().any(|(k, _)| k.t_power > 0) {
+            // A moving base restores the shape of some vehicles; say so only where the base is at rest.
+            let moving = point.and_then(|p| p.get("vx0")).is_some_and(|v| *v != rational(0, 1));
+            let hint = if moving { "" } else { "; where the motion restores the shape, give a moving base, vx0 > 0" };
             return Err(GeneralExpansionError::BaseMotion(format!(
                 "the shape's steady response to the torque {} is not periodic ({} grows like t: nothing restores or \
-                 damps it at this base motion; for the twistcar family give a moving base, vx0 > 0)",
+                 damps it at this base motion{hint})",
                 waveform_text(&torque.waveform),
                 reduction.shape
             )));

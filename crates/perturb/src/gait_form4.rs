@@ -7,7 +7,7 @@
 //! quartic m₄(x) = Σ_{|α| = 4} q_α x^α. It is found by interpolation: m₄ is expanded at the lattice
 //! points x = α (every |α| = 4, as many as there are coefficients; the lattice of the simplex is
 //! unisolvent for polynomials of degree 4), and the exact linear system solved. Where the ε² form
-//! is a tie (every gait of equal effort moves the twistcar alike), m₄ is what tells them apart.
+//! is a tie (every gait of equal effort moves a vehicle of the paper's form alike), m₄ is what tells them apart.
 //! The same for torque waveforms τ = ε g(t) ([`torque_quartic_form`]).
 
 use crate::gait::Gait;
@@ -76,7 +76,7 @@ fn compositions(n: usize, degree: u32) -> Vec<Vec<u32>> {
 }
 
 /// The largest number of harmonics whose quartic form is computed (35 expansions at H = 2, 330 at
-/// H = 4: 2.6 s for the twistcar; the count grows like (2H)⁴/24).
+/// H = 4: 2.6 s for the default vehicle; the count grows like (2H)⁴/24).
 pub const MAX_QUARTIC_HARMONICS: u32 = 4;
 
 /// The ε⁴ form for gaits of up to `harmonics` harmonics at `point` (every parameter, and vx0).

@@ -6,8 +6,8 @@
 //! The momenta obey ṗ = f(s, ṡ, s̈, p), a polynomial of degree ≤ 2 in p. About a base motion
 //! that is a relative equilibrium (f = 0 at ε = 0) with linearization J = ∂f/∂p, order k solves
 //! ṗ_k = J p_k + g_k(t), g_k from the orders below, by [`crate::LinearFlow`] with p_k(0) = 0.
-//! Where J = 0 (the twistcar family at any speed, the sleigh from rest) that is an integral in
-//! closed form; where J has nonzero eigenvalues (damping: the dissipative twistcar from rest; the
+//! Where J = 0 (a vehicle of the paper's form at any speed, a sleigh from rest) that is an integral in
+//! closed form; where J has nonzero eigenvalues (damping: a dissipative vehicle from rest; the
 //! moving sleigh's turning) the solution carries its transients e^{λt} — the `full` solution; its
 //! `steady` part drops them. A J whose eigenvalues are not rational is refused with the reason.
 

@@ -81,9 +81,9 @@ impl std::fmt::Display for AngleError {
 impl std::error::Error for AngleError {}
 
 impl OperatingAngle {
-    /// s0 = 0: the twistcar's straight configuration.
+    /// s0 = 0.
     pub const ZERO: Self = Self { a: 1, b: 0, c: 1 };
-    /// s0 = π: the roller racer's.
+    /// s0 = π.
     pub const PI: Self = Self { a: -1, b: 0, c: 1 };
 
     /// The angle of the point (x, y) = (xn/xd, yn/yd), atan2(y, x), if its distance from the

@@ -48,8 +48,8 @@ impl std::fmt::Display for ExpansionError {
             Self::IrrationalRates => f.write_str(
                 "the eigenvalues of the linearization's (u, phi) block are not rational functions of the parameters \
                  (its discriminant is not a square), so its transients exp(mu t) have no exact closed form: --mode full \
-                 is expanded where they are rational (the paper's twistcar and models like it; link inertia makes them \
-                 irrational); --mode steady, the transient-free series, needs no eigenvalue",
+                 is expanded where they are rational (the paper's massless-link form and models like it; link inertia \
+                 makes them irrational); --mode steady, the transient-free series, needs no eigenvalue",
             ),
         }
     }

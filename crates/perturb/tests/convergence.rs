@@ -3,7 +3,8 @@
 
 use std::collections::HashMap;
 use twistcar_algebra::{rational, EpsSeries, PoissonSeries, Rational};
-use twistcar_numeric::{simulate, Actuation, InputSignal, IntegratorOptions, SimulationSpec, Vehicle};
+use twistcar_numeric::{InputSignal, IntegratorOptions};
+use twistcar_paper_vehicle::{simulate, Actuation, SimulationSpec, Vehicle};
 use twistcar_perturb::{at_point, expand_angle, Configuration};
 
 fn eval(s: &EpsSeries<PoissonSeries<Rational>>, eps: f64, t: f64) -> f64 {

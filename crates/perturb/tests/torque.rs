@@ -5,7 +5,8 @@
 
 use std::collections::HashMap;
 use twistcar_algebra::{rational, rational_to_f64, EpsSeries, PoissonSeries, Rational};
-use twistcar_numeric::{simulate, Actuation, InputSignal, IntegratorOptions, Simulation, SimulationSpec, Vehicle};
+use twistcar_numeric::{InputSignal, IntegratorOptions};
+use twistcar_paper_vehicle::{simulate, Actuation, Simulation, SimulationSpec, Vehicle};
 use twistcar_perturb::{at_point, expand_torque, Configuration, TorqueExpansion, TorqueMode};
 
 type Exact = EpsSeries<PoissonSeries<Rational>>;

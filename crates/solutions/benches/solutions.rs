@@ -3,7 +3,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use twistcar_numeric::{simulate, Actuation, InputSignal, IntegratorOptions, SimulationSpec, Vehicle};
+use twistcar_numeric::{InputSignal, IntegratorOptions};
+use twistcar_paper_vehicle::{simulate, Actuation, SimulationSpec, Vehicle};
 use twistcar_solutions::{angle_tc, torque_full_tc, torque_tc};
 
 fn bench(c: &mut Criterion) {

@@ -5,7 +5,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use twistcar_numeric::{simulate_samples, IntegratorOptions};
+use twistcar_numeric::IntegratorOptions;
+use twistcar_paper_vehicle::simulate_samples;
 use twistcar_perturb::Configuration;
 use twistcar_sweep::{sweep, Axis, Grid, PointEvaluator, Source, SourceError};
 
@@ -45,7 +46,7 @@ fn angle_tc(p: &[f64]) -> Result<PointEvaluator, SourceError> {
 /// The dedicated simulator under φ = ε sin t, as `twistcar sweep --source simulation` runs it.
 fn simulated(p: &[f64], eps: f64, times: &[f64]) -> Result<Vec<Vec<f64>>, SourceError> {
     let options = IntegratorOptions { rtol: 1e-10, atol: 1e-10, ..Default::default() };
-    let spec = twistcar_verify::angle_spec(Configuration::Zero, [p[0], p[1], p[2]], eps, 20.0, options);
+    let spec = twistcar_papercheck::angle_spec(Configuration::Zero, [p[0], p[1], p[2]], eps, 20.0, options);
     let run = simulate_samples(&spec, &[times], &mut |_| {})?;
     Ok(run.samples[0].iter().map(|s| vec![s.vx, s.vy, s.theta, s.phi]).collect())
 }

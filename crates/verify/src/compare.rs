@@ -4,9 +4,9 @@
 
 use crate::{ErrorRow, SlopeFit, VerifyError};
 use twistcar_algebra::{EpsSeries, PoissonSeries, Rational, Ring};
-use twistcar_numeric::Simulation;
 
-pub(crate) fn eval(s: &EpsSeries<PoissonSeries<Rational>>, order: usize, eps: f64, t: f64, rates: &[f64]) -> f64 {
+/// The series `s` through ε^`order` at (ε, t), with the basis rates of its exponential factors.
+pub fn eval(s: &EpsSeries<PoissonSeries<Rational>>, order: usize, eps: f64, t: f64, rates: &[f64]) -> f64 {
     s.coefficients()
         .iter()
         .take(order + 1)
@@ -15,40 +15,33 @@ pub(crate) fn eval(s: &EpsSeries<PoissonSeries<Rational>>, order: usize, eps: f6
         .sum()
 }
 
-pub(crate) type Exact = EpsSeries<PoissonSeries<Rational>>;
+/// A series in ε with exact Poisson-series coefficients.
+pub type Exact = EpsSeries<PoissonSeries<Rational>>;
 
 /// How far a fitted slope may lie from the predicted order and still agree.
-pub(crate) const SLOPE_TOLERANCE: f64 = 0.5;
+pub const SLOPE_TOLERANCE: f64 = 0.5;
 
 /// The series of one parameter point: v_x, θ, and the basis rates of exponential factors.
-pub(crate) struct PointSeries {
-    pub(crate) vx: Exact,
-    pub(crate) theta: Exact,
-    pub(crate) rates: Vec<f64>,
+pub struct PointSeries {
+    /// The forward speed v_x.
+    pub vx: Exact,
+    /// The heading θ.
+    pub theta: Exact,
+    /// The basis rates μ1, μ2, ... of the exponential factors, in floating point.
+    pub rates: Vec<f64>,
 }
 
 /// (v_x, θ) of a simulation at requested times.
-pub(crate) type Track = Vec<(f64, f64)>;
+pub type Track = Vec<(f64, f64)>;
 
 /// How a point's simulation at an amplitude is sampled at given times.
-pub(crate) type TrackFn<'a, P> = dyn Fn(&P, f64, &[f64]) -> Result<Track, VerifyError> + 'a;
+pub type TrackFn<'a, P> = dyn Fn(&P, f64, &[f64]) -> Result<Track, VerifyError> + 'a;
 
-/// (v_x, θ) of a dedicated-simulator run at `times`.
-pub(crate) fn track_of(sim: Result<Simulation, VerifyError>, times: &[f64]) -> Result<Track, VerifyError> {
-    let sim = sim?;
-    times
-        .iter()
-        .map(|&t| {
-            sim.sample(t)
-                .map(|s| (s.vx, s.theta))
-                .ok_or_else(|| VerifyError::Request(format!("t = {t} is outside the simulated window")))
-        })
-        .collect()
-}
-
-/// Errors and fits for every point, order and ε.
+/// Errors and fits for every point, order and ε: `series_at` gives a point's series,
+/// `track_at` its simulation's (v_x, θ) at an amplitude and the window's times; errors at or
+/// below `floor` (the integration's accuracy) are not fitted.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn compare<P>(
+pub fn compare<P>(
     points: &[P],
     label: &dyn Fn(&P) -> String,
     orders: &[usize],
@@ -119,7 +112,7 @@ pub(crate) fn compare<P>(
 
 /// The orders at which v_x, θ vanish in every one of `series` (one pair, symbolic: "identically";
 /// one pair per parameter point: "at every point checked"), and why.
-pub(crate) fn vanishing(
+pub fn vanishing(
     series: &[(&twistcar_perturb::Series, &twistcar_perturb::Series)],
     scope: &str,
     upto: usize,

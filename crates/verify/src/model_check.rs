@@ -1,5 +1,5 @@
 //! Series of a model file's vehicle against the generic simulation of the same file
-//! ([`FileVehicle`]), as the built-in twistcar's are checked against its dedicated simulator.
+//! ([`FileVehicle`]), as the default vehicle's are checked against its dedicated simulator (`twistcar-papercheck`).
 
 use crate::VerifyError;
 use crate::{compare, eval, vanishing, FileVehicle, PointSeries, Track, VerifyReport};
@@ -307,7 +307,7 @@ pub fn verify_model(
         model.name
     )];
     // A positive rate (an unstable base motion) makes order k grow like e^(k mu t): the series is
-    // asymptotic only while eps e^(mu t) stays small (as for the twistcar about phi0 = pi).
+    // asymptotic only while eps e^(mu t) stays small (as for a vehicle about an unstable operating angle).
     let fastest = expansions.iter().flat_map(|e| e.rates.iter().copied()).fold(0.0_f64, f64::max);
     let t_end = if fastest > 0.0 && 2.4 / fastest < t_end {
         notes.push(format!(
@@ -364,7 +364,7 @@ pub fn verify_model(
         ));
         eps_of.push(chosen);
     }
-    // As for the twistcar: 100x the largest integration error seen at these tolerances.
+    // As for the default vehicle: 100x the largest integration error seen at these tolerances.
     let floor = 1e-12;
     let series_at = |p: &ModelPoint| -> Result<PointSeries, VerifyError> {
         let e = expansion_of(index(p));

@@ -41,7 +41,7 @@ pub struct SlopeFit {
 /// The whole comparison.
 #[derive(Clone, Debug, Serialize)]
 pub struct VerifyReport {
-    /// The model file's name, for a model other than the built-in twistcar.
+    /// The model file's name, for a model other than the default vehicle.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model: Option<String>,
     /// "angle" or "torque".
@@ -86,14 +86,15 @@ pub struct LongTimeCheck {
 }
 
 impl LongTimeCheck {
-    pub(crate) fn new(what: String, predicted: f64, measured: f64, tolerance: f64) -> Self {
+    /// A check of `measured` against `predicted` within `tolerance` (a non-finite measurement never agrees).
+    pub fn new(what: String, predicted: f64, measured: f64, tolerance: f64) -> Self {
         let agrees = measured.is_finite() && (measured - predicted).abs() <= tolerance;
         Self { what, predicted, measured, tolerance, agrees }
     }
 }
 
 impl VerifyReport {
-    /// " of <model>" for a model file's report, else nothing (the built-in twistcar's titles stay).
+    /// " of <model>" for a model file's report, else nothing (the default vehicle's titles stay).
     fn model_title(&self) -> String {
         self.model.as_ref().map(|m| format!(" of {m}")).unwrap_or_default()
     }

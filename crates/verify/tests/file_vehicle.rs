@@ -5,9 +5,9 @@ use std::collections::HashMap;
 use twistcar_algebra::{rational, Rational};
 use twistcar_model::ModelFile;
 use twistcar_numeric::{
-    simulate_matrix_vehicle, simulate_samples, Actuation, InputSignal, IntegratorOptions, MatrixRunSpec, MatrixVehicle,
-    ShapeDrive, ShapeInput, SimulationSpec, Vehicle,
+    simulate_matrix_vehicle, InputSignal, IntegratorOptions, MatrixRunSpec, MatrixVehicle, ShapeDrive, ShapeInput,
 };
+use twistcar_paper_vehicle::{simulate_samples, Actuation, SimulationSpec, Vehicle};
 use twistcar_verify::FileVehicle;
 
 fn model(name: &str) -> ModelFile {

@@ -3,7 +3,7 @@
 //! of phi and theta (Fig. 7b, c), and the oscillations decay like t^(-2/5) and t^(-1/5) with the
 //! derived prefactors d_phi, d_theta (Fig. 8).
 
-use twistcar_verify::{fig7_data, fig8_data};
+use twistcar_papercheck::{fig7_data, fig8_data};
 
 fn rms(t: &[f64], e: &[f64], t0: f64) -> f64 {
     let v: Vec<f64> = t.iter().zip(e).filter(|(x, _)| **x >= t0).map(|(_, y)| y * y).collect();

@@ -2,6 +2,7 @@
 
 use std::f64::consts::PI;
 use twistcar_numeric::*;
+use twistcar_paper_vehicle::*;
 
 fn run(actuation: Actuation, l3: f64, t_end: f64) -> Simulation {
     let mut spec = SimulationSpec::paper_fig2(t_end);

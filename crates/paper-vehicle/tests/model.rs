@@ -3,6 +3,7 @@
 
 use std::f64::consts::PI;
 use twistcar_numeric::*;
+use twistcar_paper_vehicle::*;
 
 /// A small deterministic generator (xorshift64*), so failures reproduce.
 struct Rng(u64);

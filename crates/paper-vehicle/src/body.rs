@@ -4,9 +4,9 @@
 //! velocity is v_b = (v_x, v_y, θ̇, φ̇). Nothing here is symbolic: the reduced right-hand sides
 //! come from solving (7) with nalgebra and projecting onto the permissible directions w_v, w_u.
 
-use crate::dynamics_error::DynamicsError;
 use crate::vehicle::{solve6, Vehicle};
 use nalgebra::{Matrix2x4, Matrix6, Vector2, Vector4, Vector6};
+use twistcar_numeric::DynamicsError;
 
 /// The twistcar in body-frame, nondimensional form.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -5,9 +5,9 @@
 //! whose direction is θ + φ. So φ = 0 folds the link back under the body (twistcar) and φ = π
 //! unfolds it forward (roller racer).
 
-use crate::dynamics_error::DynamicsError;
 use nalgebra::{Matrix2x4, Matrix6, Vector2, Vector4, Vector6};
 use serde::Serialize;
+use twistcar_numeric::DynamicsError;
 
 /// Physical parameters: mass m (kg) at **p**, lengths l1, l2, l3 (m).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -158,7 +158,11 @@ impl Vehicle {
         let scale = a.abs().max().max(1e-300);
         if (q[3].cos() - self.alpha()).abs() <= 1e-12 {
             // The body-frame constraints in (v_y, θ̇) have determinant cos φ − α.
-            return Err(DynamicsError::CoincidentWheels { alpha: self.alpha() });
+            return Err(DynamicsError::Model(format!(
+                "cos(phi(0)) = alpha = l3/(l1 + l2) = {}: the two wheel constraints coincide here and do not \
+                 determine the motion (the vehicle is singular at this steering angle; alpha = 1 at phi = 0)",
+                self.alpha()
+            )));
         }
         if det.abs() <= 1e-12 * scale * scale {
             return Err(DynamicsError::Singular(

@@ -2,12 +2,12 @@
 //! series, the averaged mean speed (31) and the improved solution of Section 3.3, and the
 //! long-time decay of the oscillations.
 
-use crate::VerifyError;
 use crate::{simulate_torque, ParameterPoint};
 use std::collections::HashMap;
 use twistcar_algebra::{rational_to_f64, RationalFunction};
-use twistcar_numeric::{BodyModel, BodyVelocity, Sample, Vehicle};
+use twistcar_paper_vehicle::{BodyModel, BodyVelocity, Sample, Vehicle};
 use twistcar_perturb::{expand_torque, mean_speed, slow_dynamics, table2, Configuration, SlowDynamics, TorqueMode};
+use twistcar_verify::VerifyError;
 
 /// The paper's vehicle for Figs. 6–8: α = 0.2, β = 0.5.
 const ALPHA: f64 = 0.2;
@@ -116,7 +116,7 @@ pub fn fig6_data() -> Result<Fig6Data, VerifyError> {
     let t: Vec<f64> = (0..=1200).map(|i| i as f64 * 0.05).collect();
     let samples: Vec<Sample> = t.iter().map(|&x| sim.sample(x).expect("inside")).collect();
     let series = |s: &twistcar_algebra::EpsSeries<twistcar_algebra::PoissonSeries<twistcar_algebra::Rational>>, n| {
-        t.iter().map(|&x| crate::eval(s, n, eps, x, &[])).collect::<Vec<f64>>()
+        t.iter().map(|&x| twistcar_verify::eval(s, n, eps, x, &[])).collect::<Vec<f64>>()
     };
     Ok(Fig6Data {
         eps,

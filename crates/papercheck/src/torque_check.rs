@@ -1,14 +1,13 @@
 //! The built-in twistcar under the steering torque: the comparison window, the full and steady
 //! series against the dedicated simulator, and the long-time checks of the averaged dynamics.
 
-use crate::{
-    compare, eval, fig7_data, fig8_data, track_of, vanishing, Exact, LongTimeCheck, ParameterPoint, PointSeries,
-    VerifyError, VerifyReport,
-};
+use crate::{fig7_data, fig8_data, track_of, ParameterPoint};
 use std::collections::HashMap;
 use twistcar_algebra::Ring;
-use twistcar_numeric::{simulate, Actuation, InputSignal, IntegratorOptions, Simulation, SimulationSpec, Vehicle};
+use twistcar_numeric::{InputSignal, IntegratorOptions};
+use twistcar_paper_vehicle::{simulate, Actuation, Simulation, SimulationSpec, Vehicle};
 use twistcar_perturb::{at_point, expand_torque_at, Configuration, TorqueMode};
+use twistcar_verify::{compare, eval, vanishing, Exact, LongTimeCheck, PointSeries, VerifyError, VerifyReport};
 
 /// The steady series of order N from rest once the transient has decayed (the paper's α = 0.2,
 /// β = 0.5, v0 = 3; slowest transient e^{−4.8t}; t in [5, 5 + 2π]): the error slope of φ in ε

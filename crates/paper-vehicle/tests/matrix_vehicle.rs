@@ -3,9 +3,10 @@
 
 use nalgebra::DMatrix;
 use twistcar_numeric::{
-    simulate_matrix_vehicle, simulate_samples, Actuation, DynamicsError, InputSignal, IntegratorOptions, MatrixRunSpec,
-    MatrixVehicle, ShapeInput, SimulationSpec, Vehicle, VehicleMatrices,
+    simulate_matrix_vehicle, DynamicsError, InputSignal, IntegratorOptions, MatrixRunSpec, MatrixVehicle, ShapeInput,
+    VehicleMatrices,
 };
+use twistcar_paper_vehicle::{simulate_samples, Actuation, SimulationSpec, Vehicle};
 
 struct MatrixTwistcar {
     alpha: f64,

@@ -1,10 +1,12 @@
 //! The built-in twistcar under the steering angle: its series against the dedicated simulator,
 //! and the data of the paper's Fig. 5.
 
-use crate::{compare, eval, track_of, vanishing, ParameterPoint, PointSeries, VerifyError, VerifyReport};
+use crate::{track_of, ParameterPoint};
 use serde::Serialize;
-use twistcar_numeric::{simulate, Actuation, InputSignal, IntegratorOptions, Simulation, SimulationSpec, Vehicle};
+use twistcar_numeric::{InputSignal, IntegratorOptions};
+use twistcar_paper_vehicle::{simulate, Actuation, Simulation, SimulationSpec, Vehicle};
 use twistcar_perturb::{at_point, expand_angle, AngleExpansion, Configuration};
+use twistcar_verify::{compare, eval, vanishing, PointSeries, VerifyError, VerifyReport};
 
 /// Simulates the nondimensional vehicle (m = 1, l = 1, ω = 1) under φ = φ0 + ε sin t with v(0) = v0.
 pub fn simulate_angle(

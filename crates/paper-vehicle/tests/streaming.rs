@@ -1,7 +1,8 @@
 //! Sampling while integrating (memory independent of the step count) gives exactly the values
 //! of the stored dense trajectory.
 
-use twistcar_numeric::{simulate, simulate_samples, Actuation, InputSignal, SimulationSpec, Summary};
+use twistcar_numeric::InputSignal;
+use twistcar_paper_vehicle::{simulate, simulate_samples, Actuation, SimulationSpec, Summary};
 
 fn specs() -> Vec<SimulationSpec> {
     let mut triangle = SimulationSpec::paper_fig2(12.0);

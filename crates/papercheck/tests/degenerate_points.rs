@@ -3,8 +3,8 @@
 //! series expanded at the point itself (Jordan basis, t e^(mu t) terms) converges to the
 //! integration of the full model at the order it predicts.
 
+use twistcar_papercheck::{verify_torque, ParameterPoint};
 use twistcar_perturb::{Configuration, TorqueMode};
-use twistcar_verify::{verify_torque, ParameterPoint};
 
 fn check(points: &[ParameterPoint], eps: &[f64]) {
     let orders = [1, 2, 3];

@@ -1,13 +1,12 @@
 //! Driving the full model: initial conditions, integration across input kinks, sampling, summary.
 
-use crate::dynamics_error::DynamicsError;
-use crate::input::{InputSignal, Shape};
-use crate::integrator::{
-    integrate, integrate_streaming, IntegrationError, IntegratorOptions, OdeSystem, Stats, Trajectory,
-};
 use crate::vehicle::{Coords, Vehicle};
 use serde::Serialize;
-use std::fmt;
+use twistcar_numeric::least_squares_slope;
+use twistcar_numeric::{
+    integrate, integrate_streaming, DynamicsError, InputSignal, IntegrationError, IntegratorOptions, OdeSystem, Shape,
+    SimulationError, Stats, Trajectory,
+};
 
 /// What is prescribed.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -58,44 +57,6 @@ impl SimulationSpec {
             t_end,
             options: IntegratorOptions::default(),
         }
-    }
-}
-
-/// Why a simulation could not run or finish.
-#[derive(Clone, Debug, PartialEq)]
-pub enum SimulationError {
-    /// A parameter is out of range (the message names it).
-    InvalidParameter(String),
-    /// The vehicle or its start is unusable: a parameter out of range, or a start the
-    /// constraints cannot hold.
-    Dynamics(DynamicsError),
-    /// The integrator stopped.
-    Integration(IntegrationError),
-}
-
-impl fmt::Display for SimulationError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::InvalidParameter(m) => f.write_str(m),
-            Self::Dynamics(e) => e.fmt(f),
-            Self::Integration(e) => write!(f, "integration failed: {e}"),
-        }
-    }
-}
-
-impl std::error::Error for SimulationError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            Self::Dynamics(e) => Some(e),
-            Self::Integration(e) => Some(e),
-            Self::InvalidParameter(_) => None,
-        }
-    }
-}
-
-impl From<IntegrationError> for SimulationError {
-    fn from(e: IntegrationError) -> Self {
-        Self::Integration(e)
     }
 }
 
@@ -464,22 +425,5 @@ impl Summary {
             displacement_y: last.y - first.y,
             max_constraint_residual: samples.iter().map(|s| s.constraint_residual).fold(0.0, f64::max),
         }
-    }
-}
-
-/// Slope of the least-squares line through (t_i, y_i).
-pub fn least_squares_slope(t: &[f64], y: &[f64]) -> f64 {
-    let n = t.len() as f64;
-    let tm = t.iter().sum::<f64>() / n;
-    let ym = y.iter().sum::<f64>() / n;
-    let (mut num, mut den) = (0.0, 0.0);
-    for (a, b) in t.iter().zip(y) {
-        num += (a - tm) * (b - ym);
-        den += (a - tm) * (a - tm);
-    }
-    if den == 0.0 {
-        0.0
-    } else {
-        num / den
     }
 }
