@@ -5,7 +5,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use twistcar::model::reduce;
-use twistcar::perturb::{expand_angle, expand_angle_from, Configuration};
+use twistcar::perturb::{expand_angle, expand_angle_exact, expand_angle_modular, Configuration};
 
 fn expansion(c: &mut Criterion) {
     let r = reduce(&twistcar::shipped::twistcar()).unwrap();
@@ -60,11 +60,20 @@ fn at_a_point(c: &mut Criterion) {
                 black_box(twistcar::perturb::at_point(&e.vx, &point).unwrap())
             })
         });
-        // The route `expand --at` takes now: the speed substituted too, every coefficient a number.
+        // The speed substituted too, every coefficient a number, in exact arithmetic (the route
+        // `expand --at` took before the modular one, and takes below order 16).
         g.bench_function(format!("with_the_speed_too_order{n}"), |b| {
             b.iter(|| {
                 let at = r.at_parameters(&params).unwrap();
-                let e = expand_angle_from(&at, Configuration::Zero, n, Some(&point["v0"]), &mut |_, _| {}).unwrap();
+                let e = expand_angle_exact(&at, Configuration::Zero, n, Some(&point["v0"]), &mut |_, _| {}).unwrap();
+                black_box(twistcar::perturb::at_point(&e.vx, &point).unwrap())
+            })
+        });
+        // Images modulo word-sized primes, rebuilt (`expand --at` from order 16 on).
+        g.bench_function(format!("modular_order{n}"), |b| {
+            b.iter(|| {
+                let at = r.at_parameters(&params).unwrap();
+                let e = expand_angle_modular(&at, Configuration::Zero, n, &point["v0"]).unwrap();
                 black_box(twistcar::perturb::at_point(&e.vx, &point).unwrap())
             })
         });

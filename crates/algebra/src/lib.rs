@@ -48,6 +48,7 @@ mod parallel;
 mod parse;
 mod poisson;
 mod poly;
+mod prime_field;
 mod print;
 mod product;
 mod ratfun;
@@ -66,6 +67,7 @@ pub use poisson::{
     basis_rate_latex, basis_rate_name, rate_text, rate_value, PoissonKey, PoissonSeries, Rate, Trig, MAX_RATES,
 };
 pub use poly::Polynomial;
+pub use prime_field::{spoil_image, with_prime, word_primes, ImageBasis, ModP, MAX_PRIMES};
 pub use print::{latex_variable, polynomial_latex, polynomial_text, rational_function_latex, rational_function_text};
 pub use ratfun::{AlgebraError, RationalFunction};
 pub use ring::{rational, rational_to_f64, Field, Rational, Ring, ToF64};

@@ -280,8 +280,8 @@ impl<C: Ring> PoissonSeries<C> {
         debug_assert!(self.terms.keys().all(|k| !k.has_rate()), "integrate() of a series with exponential factors");
         let mut out = Self::zero();
         for (k, c) in &self.terms {
-            for (key, q) in antiderivative(*k) {
-                out.add_term(key, c.scale(&q));
+            for (key, q) in antiderivative(*k).iter() {
+                out.add_term(*key, c.scale(q));
             }
         }
         // Subtract the antiderivative's value at 0 (its cos terms without t).
@@ -412,8 +412,31 @@ impl<C: Ring + ToF64> PoissonSeries<C> {
     }
 }
 
-/// ∫ s^j trig(n s) ds as a list of (key, rational factor), by parts.
-fn antiderivative(k: PoissonKey) -> Vec<(PoissonKey, Rational)> {
+/// The terms of an antiderivative: (key, rational factor).
+type Antiderivative = std::rc::Rc<Vec<(PoissonKey, Rational)>>;
+
+/// ∫ s^j trig(n s) ds as a list of (key, rational factor), by parts: formed once per key and
+/// thread (an expansion integrates the same few hundred keys at every order).
+fn antiderivative(k: PoissonKey) -> Antiderivative {
+    thread_local! {
+        static FORMED: std::cell::RefCell<std::collections::HashMap<PoissonKey, Antiderivative>> =
+            std::cell::RefCell::new(std::collections::HashMap::new());
+    }
+    if let Some(v) = FORMED.with(|f| f.borrow().get(&k).cloned()) {
+        return v;
+    }
+    let v = std::rc::Rc::new(antiderivative_by_parts(k));
+    // A bound on what a thread keeps: keys beyond it are formed each time.
+    FORMED.with(|f| {
+        let mut f = f.borrow_mut();
+        if f.len() < 100_000 {
+            f.insert(k, v.clone());
+        }
+    });
+    v
+}
+
+fn antiderivative_by_parts(k: PoissonKey) -> Vec<(PoissonKey, Rational)> {
     if k.harmonic == 0 {
         return vec![(PoissonKey::new(k.t_power + 1, 0, Trig::Cos), Rational::new(1.into(), (k.t_power + 1).into()))];
     }

@@ -263,11 +263,11 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         Limits::Expansion(ExpansionKind::Angle) => {
             (40, 24, "order 24 takes about 2 s to expand and print, order 30 about 7 s, order 40 about 45 s")
         }
-        // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (fifteenth session: the speed substituted
-        // too, sums without a gcd of 1 and their lcm): order 24 0.09 s, 36 0.42-0.44 s, 40 0.64-0.69 s
-        // end to end (docs/performance.md).
+        // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (eighteenth session: images modulo word
+        // primes from order 16 on): order 24 0.08 s, 36 0.22 s, 40 0.28 s end to end
+        // (docs/performance.md).
         Limits::Expansion(ExpansionKind::AngleAtParameters) => {
-            (40, 36, "at a parameter point order 36 takes about 0.45 s to expand and print, order 40 about 0.7 s")
+            (40, 36, "at a parameter point order 36 takes about 0.25 s to expand and print, order 40 about 0.3 s")
         }
         Limits::Expansion(ExpansionKind::TorqueSteady) => (
             8,

@@ -1,5 +1,6 @@
 //! The steering-angle expansion: φ(t) = φ0 + ε sin t (Proposition 1, to any order).
 
+use crate::modular_angle::expand_angle_modular;
 use crate::series::{angle_input_series, canonical, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
 use twistcar_algebra::join;
 use twistcar_algebra::{AlgebraError, EpsSeries, FactoredFraction, PoissonSeries, Polynomial, Rational, Ring};
@@ -100,6 +101,25 @@ pub fn expand_angle_from(
     v0: Option<&Rational>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<AngleExpansion, AlgebraError> {
+    if let Some(v0) = v0.filter(|_| order >= MODULAR_FROM_ORDER && parameter_free(reduced)) {
+        // Every coefficient is one number: images modulo word-sized primes, rebuilt.
+        if let Some(e) = expand_angle_modular(reduced, configuration, order, v0) {
+            progress(order, order);
+            return Ok(e);
+        }
+    }
+    expand_angle_exact(reduced, configuration, order, v0, progress)
+}
+
+/// [`expand_angle_from`] in exact arithmetic throughout (no modular route): what that route is
+/// checked and measured against.
+pub fn expand_angle_exact(
+    reduced: &ReducedEquations,
+    configuration: Configuration,
+    order: usize,
+    v0: Option<&Rational>,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<AngleExpansion, AlgebraError> {
     // GCD-free arithmetic over the factor base, one canonicalization at the end.
     let w = expand_angle_speed_in::<FactoredFraction>(reduced, configuration, order, v0, progress)?;
     // The seven conversions are independent: two threads, τ (the largest) with φ, v, u.
@@ -109,6 +129,19 @@ pub fn expand_angle_from(
         || (canonical(phi), canonical(v), canonical(u), canonical(tau)),
     );
     Ok(AngleExpansion { configuration, order, phi, v, u, theta, vx, vy, tau })
+}
+
+/// From this order on an expansion at a point goes through images modulo word-sized primes
+/// (below it the exact arithmetic is as fast: the crossover measured, docs/performance.md).
+const MODULAR_FROM_ORDER: usize = 16;
+
+/// Whether no function of the reduction names a parameter (the reduction at a parameter point).
+fn parameter_free(reduced: &ReducedEquations) -> bool {
+    let functions =
+        reduced.table().into_iter().map(|(_, f)| f).chain([&reduced.determinant, &reduced.big_f, &reduced.big_g]);
+    let functions = functions.chain(reduced.w_v.iter()).chain(reduced.w_u.iter());
+    let mut names = functions.flat_map(|f| f.rf().variables());
+    names.all(|v| !reduced.parameters.contains(&v))
 }
 
 /// The expansion over a working coefficient field: [φ − φ0, v, u, θ, v_x, v_y, τ].
@@ -122,17 +155,74 @@ pub fn expand_angle_in<C: ExpansionCoeff>(
 }
 
 /// [`expand_angle_in`] from v(0) = `v0` where given, else the symbol v0.
-fn expand_angle_speed_in<C: ExpansionCoeff>(
+pub(crate) fn expand_angle_speed_in<C: ExpansionCoeff>(
     reduced: &ReducedEquations,
     configuration: Configuration,
     order: usize,
     v0: Option<&Rational>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<[SeriesOver<C>; 7], AlgebraError> {
-    type TimeSeries<C> = PoissonSeries<C>;
-    type Series<C> = SeriesOver<C>;
-    let n = order;
-    let x: Series<C> = EpsSeries::new(vec![TimeSeries::zero(), TimeSeries::sin(1)], n);
+    let inputs = angle_inputs::<C>(reduced, configuration, order)?;
+    progress(0, order);
+    let v0 = match v0 {
+        Some(q) => C::from_rational(q),
+        None => C::from_polynomial(Polynomial::var(V0)),
+    };
+    Ok(angle_from_inputs(&inputs, order, &v0, progress))
+}
+
+/// The reduction's functions as ε-series under the input: what the angle expansion multiplies.
+#[derive(Clone, Debug)]
+pub(crate) struct AngleInputs<C> {
+    /// u = φ̇ / h_u.
+    u: SeriesOver<C>,
+    /// F and G of v̇ = F v + G.
+    big_f: SeriesOver<C>,
+    big_g: SeriesOver<C>,
+    /// (a, b u) for the rows a(φ) v + b(φ) u of v_x, v_y, θ̇ (w_v, w_u).
+    rows: [(SeriesOver<C>, SeriesOver<C>); 3],
+    /// (A, B, C) of τ = A + B v + C v².
+    tau: [SeriesOver<C>; 3],
+}
+
+impl<C: Ring> AngleInputs<C> {
+    /// The same series with their coefficients replaced by `values`, in
+    /// [`AngleInputs::coefficients`]' order (a missing value is zero).
+    pub(crate) fn with_coefficients<D: Ring>(&self, values: Vec<D>) -> AngleInputs<D> {
+        let mut next = values.into_iter();
+        let mut m = |s: &SeriesOver<C>| -> SeriesOver<D> {
+            let coefficients = s.coefficients().iter().map(|ts| {
+                let mut out = PoissonSeries::zero();
+                for (k, _) in ts.terms() {
+                    out.add_term(*k, next.next().unwrap_or_else(D::zero));
+                }
+                out
+            });
+            EpsSeries::new(coefficients.collect(), s.order())
+        };
+        let (u, big_f, big_g) = (m(&self.u), m(&self.big_f), m(&self.big_g));
+        let [(a0, b0), (a1, b1), (a2, b2)] = &self.rows;
+        let rows = [(m(a0), m(b0)), (m(a1), m(b1)), (m(a2), m(b2))];
+        let [t0, t1, t2] = &self.tau;
+        let tau = [m(t0), m(t1), m(t2)];
+        AngleInputs { u, big_f, big_g, rows, tau }
+    }
+
+    /// Every coefficient, in a fixed order (that of [`AngleInputs::map`]).
+    pub(crate) fn coefficients(&self) -> Vec<&C> {
+        let mut all: Vec<&SeriesOver<C>> = vec![&self.u, &self.big_f, &self.big_g];
+        all.extend(self.rows.iter().flat_map(|(a, b)| [a, b]));
+        all.extend(self.tau.iter());
+        all.into_iter().flat_map(|s| s.coefficients().iter().flat_map(|ts| ts.terms().map(|(_, c)| c))).collect()
+    }
+}
+
+/// The input series of the reduction's functions through ε^n.
+pub(crate) fn angle_inputs<C: ExpansionCoeff>(
+    reduced: &ReducedEquations,
+    configuration: Configuration,
+    n: usize,
+) -> Result<AngleInputs<C>, AlgebraError> {
     // Every function of (φ, φ̇, φ̈) goes through a scalar Taylor series in φ − φ0.
     let series = |f: &ShapeFunction| angle_input_series::<C>(f, configuration.into(), n);
     let div = |a: &ShapeFunction, b: &ShapeFunction| a.div(b).map_err(|_| AlgebraError::DivisionByZero);
@@ -142,17 +232,44 @@ fn expand_angle_speed_in<C: ExpansionCoeff>(
     let u_f = div(&phidot, &reduced.h_u)?;
     let h2 = reduced.h_u.mul(&reduced.h_u);
     let udot_f = div(&phiddot, &reduced.h_u)?.sub(&div(&phidot.mul(&phidot).mul(&reduced.h_u.d_dphi()), &h2)?);
-    // G is the largest function of the model: its series on one core, u and F on the other.
-    let (big_g, u_and_f) =
-        join(|| series(&reduced.big_g), || -> Result<_, AlgebraError> { Ok((series(&u_f)?, series(&reduced.big_f)?)) });
-    let (u, big_f, big_g) = u_f_pair((u_and_f, big_g))?;
-    progress(0, n);
+    // τ from (10): τ = (u̇ − g_u u² − g_uv u v − g_v v²)/g_τ = A + B v + C v².
+    let g = &reduced.g_tau;
+    let tau_f = [
+        div(&udot_f.sub(&reduced.g_u.mul(&u_f).mul(&u_f)), g)?,
+        div(&reduced.g_uv.mul(&u_f), g)?.neg(),
+        div(&reduced.g_v, g)?.neg(),
+    ];
+    let row_f = |i: usize| (&reduced.w_v[i], reduced.w_u[i].mul(&u_f));
+    // G and τ's parts are the largest functions of the model: on one core, the rest on the other.
+    let (left, right) = join(
+        || -> Result<_, AlgebraError> {
+            Ok((series(&reduced.big_g)?, [series(&tau_f[0])?, series(&tau_f[1])?, series(&tau_f[2])?]))
+        },
+        || -> Result<_, AlgebraError> {
+            let row = |i: usize| -> Result<_, AlgebraError> {
+                let (a, bu) = row_f(i);
+                Ok((series(a)?, series(&bu)?))
+            };
+            Ok((series(&u_f)?, series(&reduced.big_f)?, [row(0)?, row(1)?, row(2)?]))
+        },
+    );
+    let ((big_g, tau), (u, big_f, rows)) = (left?, right?);
+    Ok(AngleInputs { u, big_f, big_g, rows, tau })
+}
+
+/// The expansion from its input series, with v(0) = `v0`: [φ − φ0, v, u, θ, v_x, v_y, τ].
+pub(crate) fn angle_from_inputs<C: ExpansionCoeff>(
+    inputs: &AngleInputs<C>,
+    n: usize,
+    v0: &C,
+    progress: &mut dyn FnMut(usize, usize),
+) -> [SeriesOver<C>; 7] {
+    type TimeSeries<C> = PoissonSeries<C>;
+    type Series<C> = SeriesOver<C>;
+    let AngleInputs { u, big_f, big_g, rows, tau } = inputs;
+    let x: Series<C> = EpsSeries::new(vec![TimeSeries::zero(), TimeSeries::sin(1)], n);
     // v̇ = F v + G, order by order from v_0 = v0.
-    let v0 = TimeSeries::constant(match v0 {
-        Some(q) => C::from_rational(q),
-        None => C::from_polynomial(Polynomial::var(V0)),
-    });
-    let mut v_coeffs: Vec<TimeSeries<C>> = vec![v0];
+    let mut v_coeffs: Vec<TimeSeries<C>> = vec![TimeSeries::constant(v0.clone())];
     for k in 1..=n {
         let mut rate = big_g.coeff(k);
         for i in 1..=k {
@@ -165,38 +282,13 @@ fn expand_angle_speed_in<C: ExpansionCoeff>(
         progress(k, n);
     }
     let v = EpsSeries::new(v_coeffs, n);
-    // a(φ) v + b(φ) u with b u as one function of (φ, φ̇).
-    let comb = |a: &ShapeFunction, b: &ShapeFunction| -> Result<Series<C>, AlgebraError> {
-        Ok(series(a)?.mul(&v).add(&series(&b.mul(&u_f))?))
-    };
-    // τ from (10): τ = (u̇ − g_u u² − g_uv u v − g_v v²)/g_τ = A + B v + C v².
-    let g = &reduced.g_tau;
-    let a_f = div(&udot_f.sub(&reduced.g_u.mul(&u_f).mul(&u_f)), g)?;
-    let b_f = div(&reduced.g_uv.mul(&u_f), g)?.neg();
-    let c_f = div(&reduced.g_v, g)?.neg();
+    // a(φ) v + b(φ) u.
+    let comb = |i: usize| rows[i].0.mul(&v).add(&rows[i].1);
     // Horner: A + (B + C v) v, two products with v instead of three.
-    let tau_of = || -> Result<Series<C>, AlgebraError> {
-        Ok(series(&a_f)?.add(&series(&b_f)?.add(&series(&c_f)?.mul(&v)).mul(&v)))
-    };
+    let tau_of = || tau[0].add(&tau[1].add(&tau[2].mul(&v)).mul(&v));
     // Given v, the four products are independent: two threads (the machine has two cores).
-    let (tau, first) = join(
-        || tau_of().map(|t| tidy(&t)),
-        || -> Result<_, AlgebraError> {
-            let theta = time_integral(&comb(&reduced.w_v[2], &reduced.w_u[2])?);
-            Ok((
-                tidy(&theta),
-                tidy(&comb(&reduced.w_v[0], &reduced.w_u[0])?),
-                tidy(&comb(&reduced.w_v[1], &reduced.w_u[1])?),
-            ))
-        },
-    );
-    let ((theta, vx, vy), tau) = (first?, tau?);
-    Ok([x, v, u, theta, vx, vy, tau])
-}
-
-/// Unpacks the results of the concurrent F/G evaluation.
-#[allow(clippy::type_complexity)]
-fn u_f_pair<T>(r: (Result<(T, T), AlgebraError>, Result<T, AlgebraError>)) -> Result<(T, T, T), AlgebraError> {
-    let ((u, f), g) = (r.0?, r.1?);
-    Ok((u, f, g))
+    let rows_of = || (tidy(&time_integral(&comb(2))), tidy(&comb(0)), tidy(&comb(1)));
+    let (tau, (theta, vx, vy)) =
+        if C::PARALLEL { join(|| tidy(&tau_of()), rows_of) } else { (tidy(&tau_of()), rows_of()) };
+    [x, v, u.clone(), theta, vx, vy, tau]
 }

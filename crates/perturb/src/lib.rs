@@ -40,6 +40,7 @@ mod general_torque;
 mod growing;
 mod initial;
 mod linear_flow;
+mod modular_angle;
 mod operating_angle;
 mod problem;
 mod reduced_speed;
@@ -50,7 +51,9 @@ mod terms;
 mod torque;
 
 pub use analysis::{factor_signs, mean_rate, secular_terms, stationary, FactorSign, Stationary};
-pub use angle::{expand_angle, expand_angle_from, expand_angle_in, AngleExpansion, Configuration, V0};
+pub use angle::{
+    expand_angle, expand_angle_exact, expand_angle_from, expand_angle_in, AngleExpansion, Configuration, V0,
+};
 pub use averaging::{mean_speed, slow_dynamics, table2, vbar_polynomial_text, PowerLaw, SlowDynamics, VBAR};
 pub use conditions::{conditions, Condition};
 pub use flow::{FlowError, SteadyConvention};
@@ -73,6 +76,7 @@ pub use general_drive::{expand_general, expand_general_steady, Drive};
 pub use general_torque::{expand_general_torque, expand_general_torque_at, expand_general_torque_gait};
 pub use initial::{InitialValueError, InitialValues};
 pub use linear_flow::{LinearFlow, LinearFlowError};
+pub use modular_angle::expand_angle_modular;
 pub use operating_angle::{AngleError, OperatingAngle};
 pub use problem::{
     expand, is_kinematic, with_reduced_speed, Expansion, ExpansionKind, Input, Plan, Problem, ProblemError, Route,

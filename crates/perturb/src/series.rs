@@ -3,8 +3,8 @@
 use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::{
-    AlgebraError, EpsSeries, FactoredFraction, Field, PoissonKey, PoissonSeries, Polynomial, Rational,
-    RationalFunction, Ring,
+    spoil_image, AlgebraError, EpsSeries, FactoredFraction, Field, ModP, PoissonKey, PoissonSeries, Polynomial,
+    Rational, RationalFunction, Ring,
 };
 use twistcar_model::ShapeFunction;
 
@@ -17,6 +17,9 @@ pub type Series = EpsSeries<TimeSeries>;
 
 /// A coefficient field the expansions can compute in.
 pub trait ExpansionCoeff: Field + Send + Sync {
+    /// Whether work over this field may be spread over threads (not where its context belongs
+    /// to the thread: [`ModP`]'s prime).
+    const PARALLEL: bool = true;
     /// A polynomial in the parameters.
     fn from_polynomial(p: Polynomial) -> Self;
     /// A rational function of the parameters.
@@ -60,6 +63,36 @@ impl ExpansionCoeff for FactoredFraction {
     }
     fn tidy_all(items: &[&Self]) -> Vec<Self> {
         FactoredFraction::tidy_all(items)
+    }
+}
+
+/// The image modulo a word-sized prime of an expansion at a point, where every coefficient is a
+/// number (`crate::modular_angle`). A coefficient that is not a number has no image: it marks
+/// the image unusable (the exact run then decides), as does asking for the canonical form,
+/// which an image does not know.
+impl ExpansionCoeff for ModP {
+    const PARALLEL: bool = false;
+    fn from_polynomial(p: Polynomial) -> Self {
+        match p.as_constant() {
+            Some(q) => ModP::from_rational(&q),
+            None => {
+                spoil_image();
+                ModP::zero()
+            }
+        }
+    }
+    fn from_rational_function(r: &RationalFunction) -> Self {
+        match r.as_constant() {
+            Some(q) => ModP::from_rational(&q),
+            None => {
+                spoil_image();
+                ModP::zero()
+            }
+        }
+    }
+    fn to_rational_function(&self) -> RationalFunction {
+        spoil_image();
+        RationalFunction::zero()
     }
 }
 
@@ -227,15 +260,36 @@ fn scalar_eval<C: ExpansionCoeff>(
     acc
 }
 
-/// g^m · ġ^i · g̈^j as a rational Poisson series (for g = sin t: sin^m t · cos^i t · (−sin t)^j).
-fn gait_monomial(g: &[PoissonSeries<Rational>; 3], m: usize, i: usize, j: usize) -> PoissonSeries<Rational> {
-    let mut out = PoissonSeries::one();
-    for (base, k) in g.iter().zip([m, i, j]) {
-        for _ in 0..k {
-            out = out.mul(base);
-        }
+/// g^m · ġ^i · g̈^j as rational Poisson series (for g = sin t: sin^m t · cos^i t · (−sin t)^j),
+/// from the powers of g, ġ, g̈ formed once for all of one function's terms.
+struct GaitMonomials {
+    motion: [PoissonSeries<Rational>; 3],
+    /// powers[b][k] = motion[b]^k, as far as asked.
+    powers: [Vec<PoissonSeries<Rational>>; 3],
+}
+
+impl GaitMonomials {
+    fn new(motion: [PoissonSeries<Rational>; 3]) -> Self {
+        Self { motion, powers: [0, 1, 2].map(|_| vec![PoissonSeries::one()]) }
     }
-    out
+
+    fn power(&mut self, b: usize, k: usize) -> &PoissonSeries<Rational> {
+        while self.powers[b].len() <= k {
+            let next = self.powers[b].last().map(|p| p.mul(&self.motion[b])).unwrap_or_else(PoissonSeries::one);
+            self.powers[b].push(next);
+        }
+        &self.powers[b][k]
+    }
+
+    fn monomial(&mut self, m: usize, i: usize, j: usize) -> PoissonSeries<Rational> {
+        let mut out = self.power(0, m).clone();
+        for (b, k) in [(1, i), (2, j)] {
+            if k > 0 {
+                out = out.mul(self.power(b, k));
+            }
+        }
+        out
+    }
 }
 
 /// The ε-series of f(φ, φ̇, φ̈) under φ = φ0 + ε sin t: f is split by powers of φ̇, φ̈, each part
@@ -259,7 +313,7 @@ pub fn gait_input_series<C: ExpansionCoeff>(
 ) -> Result<SeriesOver<C>, AlgebraError> {
     use twistcar_model::{PHIDDOT, PHIDOT};
     let rate = gait.derivative();
-    let motion = [gait.clone(), rate.clone(), rate.derivative()];
+    let mut monomials = GaitMonomials::new([gait.clone(), rate.clone(), rate.derivative()]);
     let den = f.rf().denom().clone();
     if den.degree_in(PHIDOT) > 0 || den.degree_in(PHIDDOT) > 0 {
         return Err(AlgebraError::DivisionByZero);
@@ -276,7 +330,7 @@ pub fn gait_input_series<C: ExpansionCoeff>(
                 if a.is_zero() || m + i + j > n {
                     continue;
                 }
-                let basis = gait_monomial(&motion, m, i, j);
+                let basis = monomials.monomial(m, i, j);
                 let term = basis.map(|q| a.scale(q));
                 out[m + i + j] = out[m + i + j].add(&term);
             }
