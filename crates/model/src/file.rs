@@ -159,49 +159,86 @@ pub struct EntryLimits {
     pub terms: usize,
 }
 
-fn entry_size(r: &RationalFunction) -> Result<(), String> {
+/// An entry past [`ENTRY_LIMITS`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum EntryTooLarge {
+    Terms(usize),
+    Degree(u32, String),
+    Digits(usize),
+}
+
+impl fmt::Display for EntryTooLarge {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let l = ENTRY_LIMITS;
+        match self {
+            Self::Terms(n) => write!(f, "has {n} terms, more than a model entry may have ({})", l.terms),
+            Self::Degree(d, v) => write!(f, "has degree {d} in {v}, more than a model entry may have ({})", l.degree),
+            Self::Digits(n) => {
+                write!(f, "has a {n}-digit number, more than a model entry may have ({} digits)", l.digits)
+            }
+        }
+    }
+}
+
+fn entry_size(r: &RationalFunction) -> Result<(), EntryTooLarge> {
     let l = ENTRY_LIMITS;
     for p in [r.numer(), r.denom()] {
         if p.len() > l.terms {
-            return Err(format!("has {} terms, more than a model entry may have ({})", p.len(), l.terms));
+            return Err(EntryTooLarge::Terms(p.len()));
         }
         for v in p.variables() {
             if p.degree_in(v) > l.degree {
-                return Err(format!(
-                    "has degree {} in {v}, more than a model entry may have ({})",
-                    p.degree_in(v),
-                    l.degree
-                ));
+                return Err(EntryTooLarge::Degree(p.degree_in(v), v.clone()));
             }
         }
         for (_, c) in p.terms() {
             let digits = c.numer().to_string().trim_start_matches('-').len().max(c.denom().to_string().len());
             if digits > l.digits {
-                return Err(format!(
-                    "has a {digits}-digit number, more than a model entry may have ({} digits)",
-                    l.digits
-                ));
+                return Err(EntryTooLarge::Digits(digits));
             }
         }
     }
     Ok(())
 }
 
+/// A `[domains]` entry of the wrong form.
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum DomainEntryError {
+    /// `interval` or `meaning` is not a string.
+    NotText(&'static str),
+    UnknownKey(String),
+    NoInterval,
+    WrongForm,
+}
+
+impl fmt::Display for DomainEntryError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NotText(key) => write!(f, "{key} must be a string"),
+            Self::UnknownKey(k) => write!(f, "unknown key '{k}' (an entry has interval and, optionally, meaning)"),
+            Self::NoInterval => f.write_str("needs interval = \"LOW < NAME < HIGH\""),
+            Self::WrongForm => {
+                f.write_str("must be a string like \"0 < NAME < 1\" or a table { interval = ..., meaning = ... }")
+            }
+        }
+    }
+}
+
 /// A `[domains]` entry: `"0 < a < 1"`, or `{ interval = "0 < a < 1", meaning = "what a is" }`.
-fn domain_entry(entry: &toml::Value) -> Result<(&str, Option<&str>), String> {
-    fn text<'v>(v: &'v toml::Value, key: &str) -> Result<&'v str, String> {
-        v.as_str().ok_or_else(|| format!("{key} must be a string"))
+fn domain_entry(entry: &toml::Value) -> Result<(&str, Option<&str>), DomainEntryError> {
+    fn text<'v>(v: &'v toml::Value, key: &'static str) -> Result<&'v str, DomainEntryError> {
+        v.as_str().ok_or(DomainEntryError::NotText(key))
     }
     match entry {
         toml::Value::String(s) => Ok((s, None)),
         toml::Value::Table(t) => {
             if let Some(k) = t.keys().find(|k| *k != "interval" && *k != "meaning") {
-                return Err(format!("unknown key '{k}' (an entry has interval and, optionally, meaning)"));
+                return Err(DomainEntryError::UnknownKey(k.clone()));
             }
-            let interval = t.get("interval").ok_or("needs interval = \"LOW < NAME < HIGH\"")?;
+            let interval = t.get("interval").ok_or(DomainEntryError::NoInterval)?;
             Ok((text(interval, "interval")?, t.get("meaning").map(|m| text(m, "meaning")).transpose()?))
         }
-        _ => Err("must be a string like \"0 < NAME < 1\" or a table { interval = ..., meaning = ... }".into()),
+        _ => Err(DomainEntryError::WrongForm),
     }
 }
 
@@ -221,6 +258,29 @@ fn toml_error(e: &toml::de::Error, text: &str) -> String {
             format!("line {line}, column {column}: {message}")
         }
         None => message,
+    }
+}
+
+/// Why the constraints or the mass do not make a vehicle at generic states.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum GenericRankError {
+    /// The m rows have rank below m.
+    RowsDependent(usize),
+    /// [M Wᵀ; W 0] on the body velocities is singular.
+    Undetermined,
+}
+
+impl fmt::Display for GenericRankError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::RowsDependent(m) => {
+                write!(f, "the {m} rows have rank < {m} at generic states: a row is a combination of the others")
+            }
+            Self::Undetermined => f.write_str(
+                "the accelerations are not determined: [M W^T; W 0] on the body velocities is singular at generic \
+                 states (no mass or inertia in a free direction of the body?)",
+            ),
+        }
     }
 }
 
@@ -279,7 +339,7 @@ impl ModelFile {
         allowed_b.extend(velocities.iter().cloned());
         let expr = |text: &str, place: String, names: &[String]| -> Result<RationalFunction, ModelFileError> {
             let value = evaluate(text, &raw.shapes).map_err(|e| fail(place.clone(), format!("{e} in \"{text}\"")))?;
-            entry_size(&value).map_err(|m| fail(place.clone(), m))?;
+            entry_size(&value).map_err(|e| fail(place.clone(), e.to_string()))?;
             if let Some(v) = value.variables().into_iter().find(|v| !names.contains(v)) {
                 return Err(fail(place, format!("unknown name '{v}' (declared: {})", names.join(", "))));
             }
@@ -364,7 +424,7 @@ impl ModelFile {
             .filter_map(|name| raw.domains.get(name).map(|entry| (name, entry)))
             .map(|(name, entry)| {
                 let place = format!("domains.{name}");
-                let (text, meaning) = domain_entry(entry).map_err(|m| fail(place.clone(), m))?;
+                let (text, meaning) = domain_entry(entry).map_err(|e| fail(place.clone(), e.to_string()))?;
                 let mut d = crate::ParameterDomain::parse(name, text).map_err(|e| fail(place, e.to_string()))?;
                 if let Some(m) = meaning {
                     d.meaning = m.to_string();
@@ -413,8 +473,8 @@ impl ModelFile {
             domains,
         };
         crate::mass_check::check_positive_semidefinite(&model.mass, &model.parameters, &model.shapes, &model.defaults)
-            .map_err(|m| fail("mass".into(), m))?;
-        model.check_generic_rank().map_err(|m| fail("constraints".into(), m))?;
+            .map_err(|e| fail("mass".into(), e.to_string()))?;
+        model.check_generic_rank().map_err(|e| fail("constraints".into(), e.to_string()))?;
         Ok(model)
     }
 
@@ -427,7 +487,7 @@ impl ModelFile {
     /// prescribed), at generic states (exact arithmetic at two rational points; a coincidence
     /// at one point is not an error). A shape direction without inertia is allowed: only a
     /// torque on it is refused ([`Self::check_torque_determined`]).
-    fn check_generic_rank(&self) -> Result<(), String> {
+    fn check_generic_rank(&self) -> Result<(), GenericRankError> {
         let m = self.constraints.len();
         let rank_ok = self.generic_points().iter().any(|point| {
             let at = |r: &RationalFunction| r.eval_rational(point).ok();
@@ -436,14 +496,10 @@ impl ModelFile {
             w.is_some_and(|w| rank(w) == m)
         });
         if !rank_ok {
-            return Err(format!(
-                "the {m} rows have rank < {m} at generic states: a row is a combination of the others"
-            ));
+            return Err(GenericRankError::RowsDependent(m));
         }
         if !self.determined_with(&[]) {
-            return Err("the accelerations are not determined: [M W^T; W 0] on the body velocities is singular at \
-                        generic states (no mass or inertia in a free direction of the body?)"
-                .into());
+            return Err(GenericRankError::Undetermined);
         }
         Ok(())
     }

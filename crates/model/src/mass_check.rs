@@ -9,6 +9,31 @@ use twistcar_algebra::{rational, Field, Rational, RationalFunction, Ring};
 /// Largest matrix whose 2^n − 1 principal minors are computed (n = 3 + shapes).
 const MAX_SIZE: usize = 10;
 
+/// A principal minor of the mass matrix that is negative at the defaults and a shape angle.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct NotSemiDefinite {
+    /// The shapes' angles, e.g. "phi = 0".
+    at: String,
+    /// The rows and columns of the minor, from 1.
+    rows: Vec<usize>,
+    /// Its value.
+    minor: Rational,
+}
+
+impl std::fmt::Display for NotSemiDefinite {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let rows: Vec<String> = self.rows.iter().map(usize::to_string).collect();
+        write!(
+            f,
+            "is not positive semi-definite at the defaults and {}: the principal minor of rows and columns {} is {}, \
+             so some motion would have negative kinetic energy",
+            self.at,
+            rows.join(", "),
+            self.minor
+        )
+    }
+}
+
 /// `Err` naming the shape and the principal minor that is negative, at the defaults. A model
 /// without a default for every parameter is not checked (no point is known to be physical).
 pub(crate) fn check_positive_semidefinite(
@@ -16,7 +41,7 @@ pub(crate) fn check_positive_semidefinite(
     parameters: &[String],
     shapes: &[String],
     defaults: &std::collections::BTreeMap<String, Rational>,
-) -> Result<(), String> {
+) -> Result<(), NotSemiDefinite> {
     let n = mass.len();
     if n > MAX_SIZE || parameters.iter().any(|p| !defaults.contains_key(p)) {
         return Ok(());
@@ -40,14 +65,8 @@ pub(crate) fn check_positive_semidefinite(
             let rows: Vec<usize> = (0..n).filter(|i| subset & (1 << i) != 0).collect();
             let minor = determinant(rows.iter().map(|&i| rows.iter().map(|&j| m[i][j].clone()).collect()).collect());
             if minor < rational(0, 1) {
-                let names: Vec<String> = rows.iter().map(|i| (i + 1).to_string()).collect();
                 let at: Vec<String> = shapes.iter().map(|sh| format!("{sh} = {shown}")).collect();
-                return Err(format!(
-                    "is not positive semi-definite at the defaults and {}: the principal minor of rows and columns {} \
-                     is {minor}, so some motion would have negative kinetic energy",
-                    at.join(", "),
-                    names.join(", ")
-                ));
+                return Err(NotSemiDefinite { at: at.join(", "), rows: rows.iter().map(|i| i + 1).collect(), minor });
             }
         }
     }
@@ -96,8 +115,10 @@ mod tests {
         // non-leading principal minor is negative.
         assert!(check_positive_semidefinite(&[vec![c(1), c(0)], vec![c(0), c(0)]], &[], &[], &none).is_ok());
         let e = check_positive_semidefinite(&[vec![c(0), c(1)], vec![c(1), c(0)]], &[], &[], &none).unwrap_err();
-        assert!(e.contains("rows and columns 1, 2 is -1"), "{e}");
+        assert_eq!((e.rows.clone(), e.minor.clone()), (vec![1, 2], rational(-1, 1)));
+        assert!(e.to_string().contains("rows and columns 1, 2 is -1"), "{e}");
         let e = check_positive_semidefinite(&[vec![c(0), c(0)], vec![c(0), c(-1)]], &[], &[], &none).unwrap_err();
-        assert!(e.contains("rows and columns 2 is -1"), "{e}");
+        assert_eq!(e.rows, vec![2]);
+        assert!(e.to_string().contains("rows and columns 2 is -1"), "{e}");
     }
 }
