@@ -71,6 +71,22 @@ fn simulate_refuses_what_double_precision_cannot_represent() {
 }
 
 #[test]
+fn errors_blame_the_flag_that_caused_them_and_shorten_long_numbers() {
+    // The run is too long: both flags of the product are named (it blamed --omega alone).
+    refused(&["simulate", "--t-end", "1e300"], 2, "--omega 1 with --t-end 1e300 is out of range", 5);
+    // A vehicle length double precision cannot hold (it asked "heading along the y axis?").
+    refused(&["simulate", "--l1", "1e300"], 1, "l1 = 1e300 is out of range: need 1e-6 <= l1 <= 1e6 (m)", 5);
+    refused(&["simulate", "--amplitude", "1e300"], 2, "--amplitude 1e300 is out of range", 5);
+    // Numbers in messages in exponent form, not 300 digits.
+    refused(&["simulate", "--t-end", "1e-300"], 2, "does not divide t-end = 1e-300 (t-end/dt = 2e-299)", 5);
+    refused(&["sweep", "--t", "1e300", "--eps", "0.1"], 2, "t = 1e300 is outside 0 <= t <= 1e6", 5);
+    // --at-times replaces the output grid: a --dt that does not divide t-end is no error then.
+    let out = twistcar(&["simulate", "--t-end", "1e-9", "--at-times", "0,1e-9"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 3, "the header and the two times asked");
+}
+
+#[test]
 fn average_and_expand_refuse_points_outside_the_domain() {
     for (at, says) in [
         ("alpha=1/5,beta=0", "beta = 0 is outside the model's domain"),

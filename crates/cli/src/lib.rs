@@ -177,11 +177,7 @@ pub(crate) fn whole_number(text: &str) -> Result<usize, String> {
 
 /// A number as a person writes it: 1e-12 rather than 0.000000000001.
 pub(crate) fn number_text(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && !(1e-4..1e7).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
+    twistcar_numeric::output::message_number(v)
 }
 
 /// Clap's multi-line errors folded onto one line.

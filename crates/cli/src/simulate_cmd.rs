@@ -268,17 +268,21 @@ impl SimulateArgs {
         for (flag, v) in [("x0", self.x0), ("y0", self.y0)] {
             check(flag, v, v.abs() <= 1e9, "need |value| <= 1e9 (m): beyond that the motion is lost in rounding")?;
         }
-        check(
-            "omega",
-            self.omega,
-            self.omega * self.t_end <= 1e7,
-            "need omega * t-end <= 1e7 (at most 1.6 million input periods in the run)",
-        )?;
+        // Both are finite and positive here (checked above): the product is a number.
+        if self.omega * self.t_end > 1e7 {
+            return Err(CliError::usage(format!(
+                "--omega {} with --t-end {} is out of range: need omega * t-end <= 1e7 (at most 1.6 million input \
+                 periods in the run)",
+                crate::number_text(self.omega),
+                crate::number_text(self.t_end)
+            )));
+        }
         let amplitude = self.amplitude.unwrap_or(match self.input {
             InputKind::Angle => 0.6,
             InputKind::Torque => 1.0,
         });
-        check("amplitude", amplitude, true, "need a finite number")?;
+        // As for the angles above: past 1e6 (rad, or N·m) double precision cannot resolve the motion.
+        check("amplitude", amplitude, amplitude.abs() <= 1e6, "need a finite |amplitude| <= 1e6")?;
         let mut signal = match self.waveform {
             Waveform::Sine => InputSignal::sine(self.offset, amplitude, self.omega, self.phase),
             Waveform::Triangle => InputSignal::triangle(self.offset, amplitude, self.omega, self.phase),
@@ -392,7 +396,13 @@ impl SimulateArgs {
             }
             None => None,
         };
-        let n_grid = grid_size(t_end, self.dt)?;
+        // --at-times replaces the output grid: --dt then only sets the summary's grid, so a
+        // spacing that does not fit t-end falls back to 1001 points there.
+        let n_grid = match (&times, grid_size(t_end, self.dt)) {
+            (_, Ok(n)) => n,
+            (Some(_), Err(_)) => 1001,
+            (None, Err(e)) => return Err(e),
+        };
         // (t_end · i) / (n − 1) can round one ulp past t_end at i = n − 1: clamped, never outside.
         let uniform = |n: usize| (0..n).map(|i| (t_end * i as f64 / (n - 1) as f64).min(t_end)).collect::<Vec<f64>>();
         Ok((times.unwrap_or_else(|| uniform(n_grid)), uniform(n_grid.max(1001))))
@@ -408,18 +418,22 @@ fn grid_size(t_end: f64, dt: f64) -> Result<usize, CliError> {
     let steps = t_end / dt;
     if steps.is_nan() || steps + 1.0 > MAX_GRID as f64 {
         return Err(CliError::usage(format!(
-            "--dt {} gives {:.0} samples over t-end = {t_end}: at most {MAX_GRID} (need dt >= {:e}), \
+            "--dt {} gives {:.0} samples over t-end = {}: at most {MAX_GRID} (need dt >= {:e}), \
              or sample chosen times with --at-times",
             crate::number_text(dt),
             steps + 1.0,
+            crate::number_text(t_end),
             t_end / (MAX_GRID - 1) as f64
         )));
     }
     let n = steps.round();
     if n < 1.0 || (steps - n).abs() > 1e-9 * steps.max(1.0) {
         return Err(CliError::usage(format!(
-            "--dt {dt} does not divide t-end = {t_end} (t-end/dt = {steps}): the grid would not have spacing dt; \
-             choose dt = t-end/N"
+            "--dt {} does not divide t-end = {} (t-end/dt = {}): the grid would not have spacing dt; \
+             choose dt = t-end/N",
+            crate::number_text(dt),
+            crate::number_text(t_end),
+            crate::number_text(steps)
         )));
     }
     Ok(n as usize + 1)

@@ -42,7 +42,9 @@ pub enum DynamicsError {
 impl fmt::Display for DynamicsError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::Parameter { name, value, range } => write!(f, "{name} = {value} is out of range: need {range}"),
+            Self::Parameter { name, value, range } => {
+                write!(f, "{name} = {} is out of range: need {range}", crate::output::message_number(*value))
+            }
             Self::Singular(why) => f.write_str(why),
             Self::Undetermined { shape } => {
                 write!(f, "the accelerations are not determined at shape {shape:?}: the constrained system is singular")

@@ -7,6 +7,16 @@ use crate::matrix_simulation::MatrixSample;
 use serde::Serialize;
 use std::fmt::Write;
 
+/// A number in a message: as written for moderate magnitudes, in exponent form outside
+/// [1e-4, 1e7) (`1e300`, not its 301 digits).
+pub fn message_number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e7).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 /// A CSV cell: shortest round-trip exponent form, with −0 written as 0 (readers and people
 /// take "-0e0" for a sign that carries meaning).
 pub fn csv_number(v: f64) -> String {

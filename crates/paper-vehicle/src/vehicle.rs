@@ -49,10 +49,18 @@ impl Vehicle {
                 Err(DynamicsError::Parameter { name, value, range })
             }
         };
-        check("m", self.m, self.m > 0.0, "m > 0 (kg)")?;
-        check("l1", self.l1, self.l1 > 0.0, "l1 > 0 (m); l1 = 0 makes the constraint system singular")?;
-        check("l2", self.l2, self.l2 >= 0.0, "l2 >= 0 (m)")?;
-        check("l3", self.l3, self.l3 > 0.0, "l3 > 0 (m)")
+        // Beyond 1e6 (and below 1e-6 against the others) double precision cannot keep the 6x6
+        // system's rank: its entries mix lengths, their products and 1.
+        let scale = |v: f64| v <= 1e6;
+        check("m", self.m, self.m > 0.0 && scale(self.m), "0 < m <= 1e6 (kg)")?;
+        check(
+            "l1",
+            self.l1,
+            self.l1 >= 1e-6 && scale(self.l1),
+            "1e-6 <= l1 <= 1e6 (m); l1 = 0 makes the constraint system singular",
+        )?;
+        check("l2", self.l2, self.l2 >= 0.0 && scale(self.l2), "0 <= l2 <= 1e6 (m)")?;
+        check("l3", self.l3, self.l3 >= 1e-6 && scale(self.l3), "1e-6 <= l3 <= 1e6 (m)")
     }
 
     /// The nondimensional vehicle of the reduced equations: unit mass and body length l = 1,

@@ -1,6 +1,7 @@
 //! The grid: one axis per swept quantity, its rows the Cartesian product.
 
 use std::fmt;
+use twistcar_numeric::output::message_number;
 
 /// Most rows one sweep may produce (a 10⁸-row sweep is 6 GB of CSV: say so before starting).
 pub const MAX_ROWS: usize = 100_000_000;
@@ -154,10 +155,13 @@ impl Grid {
     pub fn check(&self) -> Result<(), AxisError> {
         self.check_size()?;
         if let Some(t) = self.t.iter().find(|t| !(0.0..=1e6).contains(t)) {
-            return Err(AxisError(format!("t = {t} is outside 0 <= t <= 1e6")));
+            return Err(AxisError(format!("t = {} is outside 0 <= t <= 1e6", message_number(t))));
         }
         if let Some(e) = self.eps.iter().find(|&e| e.abs() > 10.0) {
-            return Err(AxisError(format!("eps = {e} is outside |eps| <= 10 (the series are in small eps)")));
+            return Err(AxisError(format!(
+                "eps = {} is outside |eps| <= 10 (the series are in small eps)",
+                message_number(e)
+            )));
         }
         Ok(())
     }
