@@ -80,6 +80,23 @@ fn errors_blame_the_flag_that_caused_them_and_shorten_long_numbers() {
     // Numbers in messages in exponent form, not 300 digits.
     refused(&["simulate", "--t-end", "1e-300"], 2, "does not divide t-end = 1e-300 (t-end/dt = 2e-299)", 5);
     refused(&["sweep", "--t", "1e300", "--eps", "0.1"], 2, "t = 1e300 is outside 0 <= t <= 1e6", 5);
+    // A sweep of simulations past its budget of simulated time is refused before any run or
+    // header (it ran past 60 s with no message off a terminal).
+    let long =
+        ["sweep", "--model", "sleigh-oscillator", "--source", "simulation", "--t", "0:1000000:3", "--eps", "0.1"];
+    refused(
+        &long,
+        2,
+        "1 simulation to t = 1000000 integrate 1000000 units of time, more than the 500000 one sweep may",
+        5,
+    );
+    assert!(twistcar(&long).stdout.is_empty(), "no header before the refusal");
+    refused(
+        &["sweep", "--source", "simulation", "--alpha", "0.1:0.5:100", "--t", "0:1000:3"],
+        2,
+        "more than the 500000",
+        5,
+    );
     // --at-times replaces the output grid: a --dt that does not divide t-end is no error then.
     let out = twistcar(&["simulate", "--t-end", "1e-9", "--at-times", "0,1e-9"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));

@@ -65,6 +65,35 @@ fn a_pipe_output_gets_the_bytes_and_stays_a_pipe() {
 }
 
 #[test]
+fn a_pipe_output_of_a_command_that_read_a_model_is_written_not_waited_on() {
+    // Comparing the output with the model read opened the FIFO for reading, which blocked
+    // until a writer came: this very process. The run is given 30 s, not forever.
+    let dir = scratch("pipe-model");
+    let fifo = dir.join("run.csv");
+    mkfifo(&fifo);
+    let reader = drain(&fifo);
+    let model = concat!(env!("CARGO_MANIFEST_DIR"), "/models/sleigh-oscillator.toml");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_twistcar"))
+        .args(["simulate", "--model", model, "--t-end", "1", "-o", fifo.to_str().unwrap()])
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if start.elapsed() > std::time::Duration::from_secs(30) {
+            child.kill().unwrap();
+            panic!("simulate --model ... -o FIFO blocked");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    assert!(status.success());
+    assert!(reader.join().unwrap().starts_with("t,x,y,theta,psi"));
+    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+}
+
+#[test]
 fn an_input_is_never_overwritten() {
     let dir = scratch("inputs");
     let model = dir.join("my.toml");

@@ -251,6 +251,12 @@ fn deliver(
     columns: &[String],
     description: &str,
 ) -> Result<(), CliError> {
+    // What the sweep would refuse, refused before a header is written.
+    grid.check().map_err(|e| CliError::usage(e.to_string()))?;
+    if let Source::Simulation(_) = source {
+        let points = shard.points(grid.point_count()).len();
+        grid.check_simulated_time(points).map_err(|e| CliError::usage(e.to_string()))?;
+    }
     let progress = Mutex::new(Progress::new());
     let tick = |done: usize, total: usize| {
         if let Ok(mut p) = progress.lock() {

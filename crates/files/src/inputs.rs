@@ -42,8 +42,24 @@ pub fn read_input(path: &Path, limit: u64) -> Result<String, FileError> {
 /// Refuses `path` when it is (the same file as) one of the inputs read so far.
 pub fn refuse_if_input(path: &Path) -> Result<(), FileError> {
     let inputs = INPUTS.lock().map(|i| i.clone()).unwrap_or_default();
-    if inputs.iter().any(|input| same_file::is_same_file(input, path).unwrap_or(false)) {
+    if inputs.iter().any(|input| same_file(input, path)) {
         return Err(FileError::IsInput(path.to_path_buf()));
     }
     Ok(())
+}
+
+/// Whether `a` and `b` are one file, from their metadata: opening them (as `same-file` does)
+/// would block on a FIFO until a writer comes — the writer being this process.
+#[cfg(unix)]
+fn same_file(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(x), Ok(y)) => (x.dev(), x.ino()) == (y.dev(), y.ino()),
+        _ => false,
+    }
+}
+
+#[cfg(not(unix))]
+fn same_file(a: &Path, b: &Path) -> bool {
+    same_file::is_same_file(a, b).unwrap_or(false)
 }

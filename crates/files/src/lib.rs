@@ -21,7 +21,8 @@
 //!
 //! Hand-written rather than taken from `tempfile`/`atomicwrites`: those replace whatever is at
 //! the path (the defect this crate exists to prevent) and know nothing of inputs or signals.
-//! Signals go through `ctrlc` and file identity through `same-file`, both small and made for it.
+//! Signals go through `ctrlc`, small and made for it; file identity is (device, inode) from the
+//! metadata on Unix (`same-file` elsewhere: it opens the files, which blocks on a FIFO).
 //!
 //! ```
 //! let dir = std::env::temp_dir().join(format!("twistcar-files-doc-{}", std::process::id()));

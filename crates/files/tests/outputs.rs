@@ -56,8 +56,21 @@ fn a_fifo_is_written_in_place_and_read_by_its_reader() {
         let fifo = fifo.clone();
         std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
     };
-    write(&fifo, b"through the pipe\n").unwrap();
+    // With an input read (its identity compared with every output), the write must not open
+    // the FIFO to compare it: that open blocked until a writer came, the writer being us.
+    let input = dir.join("input.toml");
+    std::fs::write(&input, "x").unwrap();
+    read_input(&input, 10).unwrap();
+    let (done, wrote) = std::sync::mpsc::channel();
+    let writer = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || done.send(write(&fifo, b"through the pipe\n").map_err(|e| e.to_string())))
+    };
+    let result = wrote.recv_timeout(std::time::Duration::from_secs(20)).expect("the write to a FIFO blocked");
+    result.unwrap();
+    writer.join().unwrap().unwrap();
     assert_eq!(reader.join().unwrap(), "through the pipe\n");
+    std::fs::remove_file(&input).unwrap();
     assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo(), "the FIFO was replaced");
     assert_eq!(listing(&dir), ["pipe"]);
 }

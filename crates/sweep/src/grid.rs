@@ -6,6 +6,11 @@ use twistcar_numeric::output::message_number;
 /// Most rows one sweep may produce (a 10⁸-row sweep is 6 GB of CSV: say so before starting).
 pub const MAX_ROWS: usize = 100_000_000;
 
+/// Most simulated time one sweep of simulations may integrate (runs × the largest t): about
+/// 15 s of the default vehicle's runs and 100 s of a model file's on this 2-core machine
+/// (docs/performance.md: 10⁴ runs to t = 20 in about 5 s; 400 sleigh runs to t = 20 in 1.6 s).
+pub const MAX_SIMULATED_TIME: f64 = 5e5;
+
 /// The values of one swept quantity: a list, or a range kept as its ends and count (so that
 /// `0:1:1000000000000` costs nothing before the grid's size is checked).
 #[derive(Clone, Debug, PartialEq)]
@@ -166,6 +171,26 @@ impl Grid {
         Ok(())
     }
 
+    /// For simulations of `points` of the grid's points (one run per point and ε, to the largest
+    /// t; a shard's points, so that a grid cut into shards runs): at most [`MAX_SIMULATED_TIME`]
+    /// of simulated time, before any run starts.
+    pub fn check_simulated_time(&self, points: usize) -> Result<(), AxisError> {
+        let runs = points.saturating_mul(self.eps.len());
+        let t_max = self.t.iter().fold(0.0f64, f64::max);
+        let total = runs as f64 * t_max;
+        if total > MAX_SIMULATED_TIME {
+            return Err(AxisError(format!(
+                "{runs} simulation{} to t = {} integrate {} units of time, more than the {} one sweep may: give fewer \
+                 points or amplitudes, or a shorter --t",
+                if runs == 1 { "" } else { "s" },
+                message_number(t_max),
+                message_number(total),
+                message_number(MAX_SIMULATED_TIME)
+            )));
+        }
+        Ok(())
+    }
+
     /// The columns: the axes' names, eps, t, then `quantities`.
     pub fn columns(&self, quantities: &[String]) -> Vec<String> {
         let fixed = self.axes.iter().map(|(n, _)| n.clone()).chain(["eps".to_string(), "t".to_string()]);
@@ -192,6 +217,23 @@ mod tests {
         for bad in ["", "a", "0:1", "0:1:x", "0:1:0", "inf", "1:2:3:4", "nan"] {
             assert!(Axis::parse(bad).is_err(), "{bad}");
         }
+    }
+
+    #[test]
+    fn simulations_are_bounded_by_their_simulated_time_per_shard() {
+        let grid = Grid {
+            axes: vec![("a".into(), Axis::parse("0.1:0.5:40").unwrap())],
+            eps: Axis::list(vec![0.1]),
+            t: Axis::parse("0:20000:3").unwrap(),
+        };
+        // 40 runs to t = 20000: 8e5 units, past the budget; half of them (one shard of two) is not.
+        let e = grid.check_simulated_time(40).unwrap_err().to_string();
+        assert!(
+            e.starts_with("40 simulations to t = 20000 integrate 800000 units of time, more than the 500000"),
+            "{e}"
+        );
+        assert!(grid.check_simulated_time(20).is_ok());
+        assert!(grid.check_simulated_time(25).is_ok() && grid.check_simulated_time(26).is_err(), "the bound is 5e5");
     }
 
     #[test]

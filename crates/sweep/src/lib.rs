@@ -36,7 +36,7 @@ mod output;
 mod run;
 mod source;
 
-pub use grid::{Axis, AxisError, Grid, MAX_ROWS};
+pub use grid::{Axis, AxisError, Grid, MAX_ROWS, MAX_SIMULATED_TIME};
 pub use output::{TableCsv, TableJson, TableWriter};
 pub use run::{sweep, sweep_into, sweep_shard_into, Shard, SweepError, MAX_SIMULATED_TIMES};
 pub use source::{PointEvaluator, PointSource, RunSource, Source, SourceError};

@@ -156,6 +156,9 @@ fn sweep_blocks(
 ) -> Result<(), SweepError> {
     grid.check().map_err(SweepError::Grid)?;
     let points = shard.points(grid.point_count());
+    if let Source::Simulation(_) = source {
+        grid.check_simulated_time(points.len()).map_err(SweepError::Grid)?;
+    }
     let output = SweepError::Output;
     // Rows are read by index (point slowest, then eps, then t), so no axis, point list or block
     // larger than `block_rows` rows is ever formed.
