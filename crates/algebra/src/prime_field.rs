@@ -410,10 +410,7 @@ fn half_extended_gcd(a: BigInt, b: BigInt, bound: &BigInt) -> (BigInt, BigInt) {
         }
         if cb == 0 {
             // No quotient was certain: one full step.
-            let (q, r) = r0.div_rem(&r1);
-            r0 = std::mem::replace(&mut r1, r);
-            let t = &t0 - &q * &t1;
-            t0 = std::mem::replace(&mut t1, t);
+            euclid_step(&mut r0, &mut r1, &mut t0, &mut t1);
         } else {
             let (ba, bb, bc, bd) = (BigInt::from(ca), BigInt::from(cb), BigInt::from(cc), BigInt::from(cd));
             (r0, r1) = (&ba * &r0 + &bb * &r1, &bc * &r0 + &bd * &r1);
@@ -421,12 +418,17 @@ fn half_extended_gcd(a: BigInt, b: BigInt, bound: &BigInt) -> (BigInt, BigInt) {
         }
     }
     while r1 > *bound {
-        let (q, r) = r0.div_rem(&r1);
-        r0 = std::mem::replace(&mut r1, r);
-        let t = &t0 - &q * &t1;
-        t0 = std::mem::replace(&mut t1, t);
+        euclid_step(&mut r0, &mut r1, &mut t0, &mut t1);
     }
     (r1, t1)
+}
+
+/// One step of the extended Euclidean algorithm: (r0, r1) → (r1, r0 mod r1), the cofactors alike.
+fn euclid_step(r0: &mut BigInt, r1: &mut BigInt, t0: &mut BigInt, t1: &mut BigInt) {
+    let (q, r) = r0.div_rem(r1);
+    *r0 = std::mem::replace(r1, r);
+    let t = &*t0 - &q * &*t1;
+    *t0 = std::mem::replace(t1, t);
 }
 
 #[cfg(test)]
