@@ -43,12 +43,12 @@ fn modular_series(
 ) -> Option<[Series; 7]> {
     // The input series once, exactly; each image maps their numbers.
     let inputs = angle_inputs::<FactoredFraction>(reduced, configuration, order).ok()?;
-    let numbers: Vec<Rational> =
+    let input_numbers: Vec<Rational> =
         inputs.coefficients().into_iter().map(|c| c.to_rational_function().as_constant()).collect::<Option<_>>()?;
     // The residues of every number of the image modulo p (read while p is set).
     let image = |p: u64| -> Option<BTreeMap<Slot, u64>> {
         with_prime(p, || {
-            let values = ModP::images(&numbers.iter().collect::<Vec<_>>())?;
+            let values = ModP::images(&input_numbers.iter().collect::<Vec<_>>())?;
             let inputs = inputs.with_coefficients(values);
             let image = angle_from_inputs(&inputs, order, &ModP::from_rational(v0), &mut |_, _| {});
             let mut out = BTreeMap::new();
@@ -69,9 +69,9 @@ fn modular_series(
     // A number not rebuilt from the images so far (at first the last: τ's highest order, the
     // largest); all are tried only once it can be.
     let mut probe: Option<Slot> = None;
-    // Images two primes at a time, one per core.
     // Numbers rebuilt, waiting for the next images to confirm them.
     let mut rebuilt: Option<Vec<Rational>> = None;
+    // Images two primes at a time, one per core.
     for pair in primes.chunks_exact(2) {
         let (a, b) = join(|| image(pair[0]), || image(pair[1]));
         let images = [(pair[0], a?), (pair[1], b?)];
