@@ -101,6 +101,7 @@ fn errors_blame_the_flag_that_caused_them_and_shorten_long_numbers() {
     let out = twistcar(&["simulate", "--t-end", "1e-9", "--at-times", "0,1e-9"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 3, "the header and the two times asked");
+    refused(&["simulate", "--at-times", "0,1e300"], 2, "--at-times: 1e300 is outside [0, t-end = 20]", 5);
 }
 
 #[test]
@@ -311,6 +312,9 @@ fn an_input_the_integrator_cannot_follow_stops_in_seconds() {
         15,
     );
     refused(&["simulate", "--xdot0", "1e6", "--t-end", "1"], 1, "after 200318 steps", 15);
+    // Where it stops is a number in exponent form (it printed 37 zeros after the point).
+    let huge = "phi = 1234567890123456789012345678901234567890*sin(t)";
+    refused(&["simulate", "--gait", huge, "--t-end", "1"], 1, "e-37 after 200318 steps", 15);
     for long in [
         vec![
             "simulate",

@@ -249,6 +249,15 @@ fn analyze_gives_a_models_mean_motion_by_order() {
 }
 
 #[test]
+fn a_slow_order_is_noted_once_though_analyze_expands_twice() {
+    // analyze expands about 0 and about pi: the same order, one note (it printed two).
+    let out = twistcar(&["analyze", "--model", "twistcar", "--order", "37", "--at", "alpha=1/5,beta=1/2,vx0=1"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert_eq!(err.matches("note: --order 37 is slow here").count(), 1, "{err}");
+}
+
+#[test]
 fn the_torque_a_models_gait_needs_converges_to_the_simulations() {
     // tau of the general reduction (k^T (M v' + B + D v)) against the torque the generic
     // simulator solves for at every step, for a vehicle the paper never saw.

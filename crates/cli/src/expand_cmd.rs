@@ -378,7 +378,9 @@ pub(crate) fn check_order(kind: impl Into<Limits>, order: usize) -> Result<(), C
             "--order {order} is out of range for this input: need 1 <= order <= {max}{hint}"
         )));
     }
-    if order > warn_above {
+    // Once per process: `analyze` expands about both operating angles, the same order twice.
+    static SLOW_NOTE_SHOWN: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    if order > warn_above && !SLOW_NOTE_SHOWN.swap(true, std::sync::atomic::Ordering::Relaxed) {
         eprintln!("note: --order {order} is slow here: {estimate}");
     }
     Ok(())

@@ -79,6 +79,11 @@ enum Command {
     /// every eps and t); `--source simulation` integrates the full equations once per (alpha, beta,
     /// v0, eps), started as the series start, and samples every t. Rows in grid order (alpha
     /// slowest, t fastest) as CSV or JSON: alpha, beta, v0, eps, t, vx, vy, theta, phi (phi - phi0).
+    ///
+    /// Series are checked against their own error estimate at each point's largest |eps| and t:
+    /// where the last order's term is more than 10 % of the sum of the terms' magnitudes, one
+    /// warning on stderr names the worst place, and JSON adds "series_out_of_range" (order,
+    /// tolerance, at, quantity, last_term_fraction) after the rows.
     #[command(allow_negative_numbers = true)]
     Sweep(sweep_cmd::SweepArgs),
     /// Averaged slow dynamics under torque input: (30), (31), long-time laws of vbar, |phi|, |theta|.

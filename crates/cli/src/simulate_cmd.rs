@@ -390,7 +390,11 @@ impl SimulateArgs {
             Some(text) => {
                 let ts = parse_list("at-times", text)?;
                 if let Some(t) = ts.iter().find(|t| !(0.0..=t_end).contains(*t)) {
-                    return Err(CliError::usage(format!("--at-times: {t} is outside [0, t-end = {t_end}]")));
+                    return Err(CliError::usage(format!(
+                        "--at-times: {} is outside [0, t-end = {}]",
+                        crate::number_text(*t),
+                        crate::number_text(t_end)
+                    )));
                 }
                 Some(ts)
             }
@@ -452,8 +456,9 @@ pub(crate) fn check_drift(worst: Option<(f64, f64)>, speed: f64, rtol: f64, atol
     let promised = 1e3 * (rtol * speed.max(1.0)).max(atol);
     match worst {
         Some((t, residual)) if residual > promised => Err(CliError::failed(format!(
-            "the run drifted off its constraints: residual {residual:e} at t = {t} exceeds 1e3 x the tolerances ({promised:e}); \
-             the integration cannot be trusted here (extreme inputs or a near-singular configuration?)"
+            "the run drifted off its constraints: residual {residual:e} at t = {} exceeds 1e3 x the tolerances ({promised:e}); \
+             the integration cannot be trusted here (extreme inputs or a near-singular configuration?)",
+            crate::number_text(t)
         ))),
         _ => Ok(()),
     }

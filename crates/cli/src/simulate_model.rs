@@ -228,7 +228,10 @@ fn check_residual<'a>(samples: impl Iterator<Item = &'a MatrixSample>, rtol: f64
     let mut speed = 1.0f64;
     for s in samples {
         if s.values().iter().any(|v| !v.is_finite()) {
-            return Err(CliError::failed(format!("the simulation produced non-finite values at t = {}", s.t)));
+            return Err(CliError::failed(format!(
+                "the simulation produced non-finite values at t = {}",
+                crate::number_text(s.t)
+            )));
         }
         speed = s.velocity.iter().fold(speed, |m, v| m.max(v.abs()));
         if worst.is_none_or(|w| s.constraint_residual > w.constraint_residual) {

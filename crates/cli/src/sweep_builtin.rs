@@ -37,6 +37,16 @@ impl Solution {
         }
     }
 
+    /// The module's order (its series run through eps^order).
+    pub(crate) fn order(self) -> usize {
+        match self {
+            Self::AngleAtZero => angle_tc::ORDER,
+            Self::AngleAtPi => angle_rr::ORDER,
+            Self::TorqueSteady => torque_tc::ORDER,
+            Self::TorqueFull => torque_full_tc::ORDER,
+        }
+    }
+
     /// The module's coefficients at a point (alpha, beta, v0), as an evaluator of (v_x, v_y, θ,
     /// φ − φ0); the module's domain error where it is not defined.
     pub(crate) fn at(self, p: &[f64]) -> Result<PointEvaluator, SourceError> {

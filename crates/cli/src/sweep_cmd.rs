@@ -10,7 +10,10 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::sync::Mutex;
 use twistcar_numeric::IntegratorOptions;
-use twistcar_sweep::{sweep_shard_into, Axis, Grid, Shard, Source, SweepError, TableCsv, TableJson};
+use twistcar_sweep::{
+    sweep_shard_into, Axis, Grid, RangeExcess, Shard, Source, SweepError, SweepReport, TableCsv, TableJson,
+    SERIES_RANGE_TOLERANCE,
+};
 
 /// What is evaluated at each grid point.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
@@ -217,7 +220,7 @@ pub fn sweep_cmd(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> 
                 out,
                 (args.format, args.shard.unwrap_or(Shard::WHOLE)),
                 &grid,
-                Source::Series(&at),
+                Source::Truncated { at: &at, order: solution.order() },
                 &columns,
                 &description,
             )
@@ -263,7 +266,7 @@ fn deliver(
             p.update(&format!("sweep {done}/{total}"), done as f64 / total as f64);
         }
     };
-    let run = |w: &mut dyn Write| -> Result<(), SweepError> {
+    let run = |w: &mut dyn Write| -> Result<SweepReport, SweepError> {
         match format {
             SweepFormat::Csv if shard.is_first() => {
                 let mut table = TableCsv::new(w, columns).map_err(SweepError::Output)?;
@@ -281,15 +284,36 @@ fn deliver(
     };
     let output = path.map(twistcar_files::Output::create).transpose().map_err(CliError::write)?;
     let result = match output {
-        Some(mut file) => run(&mut file)
-            .and_then(|_| file.commit().map_err(|e| SweepError::Output(std::io::Error::other(e.to_string())))),
+        Some(mut file) => run(&mut file).and_then(|report| {
+            file.commit().map(|_| report).map_err(|e| SweepError::Output(std::io::Error::other(e.to_string())))
+        }),
         None => run(&mut std::io::BufWriter::new(out)),
     };
     if let Ok(mut p) = progress.lock() {
         p.finish();
     }
-    result.map_err(|e| match e {
+    let report = result.map_err(|e| match e {
         SweepError::Grid(m) => CliError::usage(m.to_string()),
         other => CliError::failed(other.to_string()),
-    })
+    })?;
+    if let Some(excess) = &report.out_of_range {
+        eprintln!("{}", out_of_range_warning(excess, grid, columns));
+    }
+    Ok(())
+}
+
+/// The one line a sweep prints where its series left their range.
+fn out_of_range_warning(excess: &RangeExcess, grid: &Grid, columns: &[String]) -> String {
+    let quantity = columns.get(excess.point.len() + 2 + excess.quantity).map_or("a quantity", String::as_str);
+    format!(
+        "warning: the series are outside their range at {}, eps = {}, t = {}: the eps^{} term of {quantity} is {:.0}% \
+         of its terms' sum there (more than the {:.0}% this warns at), so rows at large eps and t are not to be trusted; \
+         sweep smaller eps or t, a higher --order, or --source simulation",
+        grid.point_text(&excess.point),
+        crate::number_text(excess.eps),
+        crate::number_text(excess.t),
+        excess.order,
+        100.0 * excess.fraction,
+        100.0 * SERIES_RANGE_TOLERANCE,
+    )
 }

@@ -27,8 +27,8 @@ pub(crate) struct ModelSweepFlags<'a> {
 
 /// What evaluates a point of the grid: its series, or its simulations.
 pub(crate) enum ModelSource {
-    /// The exact expansion at each point, evaluated at every (eps, t).
-    Series(Box<PointSource<'static>>),
+    /// The exact expansion at each point through eps^order, evaluated at every (eps, t).
+    Series(Box<PointSource<'static>>, usize),
     /// The generic simulation of the model file at each point and eps, sampled at every t.
     Simulation(Box<RunSource<'static>>),
 }
@@ -37,7 +37,7 @@ impl ModelSource {
     /// As the sweep crate runs it.
     pub(crate) fn source(&self) -> twistcar_sweep::Source<'_> {
         match self {
-            Self::Series(f) => twistcar_sweep::Source::Series(&**f),
+            Self::Series(f, order) => twistcar_sweep::Source::Truncated { at: &**f, order: *order },
             Self::Simulation(f) => twistcar_sweep::Source::Simulation(&**f),
         }
     }
@@ -142,34 +142,38 @@ pub(crate) fn prepare(flags: &ModelSweepFlags<'_>) -> Result<(Grid, ModelSource,
         "series: {} expanded exactly at each point through eps^{} ({what}), evaluated in floating point",
         problem.model.name, problem.order,
     );
-    let source = ModelSource::Series(Box::new(move |values: &[f64]| {
-        let mut at = problem.clone();
-        let point = exact_point(&names, values)?;
-        twistcar_model::check_point(&at.model.domains, &point)?;
-        at.point = Some(point);
-        let e = at.plan().and_then(|p| p.expand(&mut |_, _| {}))?;
-        let used = e.point.clone().unwrap_or_default();
-        let exact = |name: &str| -> Result<_, String> {
-            let (_, s) = e.quantities().into_iter().find(|(n, _)| n == name).ok_or(format!("no series {name}"))?;
-            at_point(s, &used).map_err(|err| err.to_string())
-        };
-        let series = [exact("vx")?, exact("vy")?, exact("theta")?, exact(&shape)?];
-        let mu = rates_at(&e, &used)?;
-        Ok(Box::new(move |eps: f64, t: f64| {
-            series
-                .iter()
-                .map(|s| {
-                    let mut power = 1.0;
-                    let mut sum = 0.0;
-                    for c in s.coefficients() {
-                        sum += power * c.eval_f64_with_rates(t, &mu);
-                        power *= eps;
-                    }
-                    sum
-                })
-                .collect()
-        }) as PointEvaluator)
-    }));
+    let order = problem.order;
+    let source = ModelSource::Series(
+        Box::new(move |values: &[f64]| {
+            let mut at = problem.clone();
+            let point = exact_point(&names, values)?;
+            twistcar_model::check_point(&at.model.domains, &point)?;
+            at.point = Some(point);
+            let e = at.plan().and_then(|p| p.expand(&mut |_, _| {}))?;
+            let used = e.point.clone().unwrap_or_default();
+            let exact = |name: &str| -> Result<_, String> {
+                let (_, s) = e.quantities().into_iter().find(|(n, _)| n == name).ok_or(format!("no series {name}"))?;
+                at_point(s, &used).map_err(|err| err.to_string())
+            };
+            let series = [exact("vx")?, exact("vy")?, exact("theta")?, exact(&shape)?];
+            let mu = rates_at(&e, &used)?;
+            Ok(Box::new(move |eps: f64, t: f64| {
+                series
+                    .iter()
+                    .map(|s| {
+                        let mut power = 1.0;
+                        let mut sum = 0.0;
+                        for c in s.coefficients() {
+                            sum += power * c.eval_f64_with_rates(t, &mu);
+                            power *= eps;
+                        }
+                        sum
+                    })
+                    .collect()
+            }) as PointEvaluator)
+        }),
+        order,
+    );
     Ok((grid, source, columns, description))
 }
 

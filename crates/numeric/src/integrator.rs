@@ -7,6 +7,7 @@
 
 use crate::dop853_tableau::{A, C, D, E3, E5, STAGES, STAGES_EXTENDED};
 use crate::dynamics_error::DynamicsError;
+use crate::output::message_number;
 use std::fmt;
 
 /// A first-order system y' = f(t, y).
@@ -108,17 +109,22 @@ impl fmt::Display for IntegrationError {
         match self {
             Self::InvalidOptions(m) => write!(f, "invalid integrator options: {m}"),
             Self::StepSizeUnderflow { t, h } => {
-                write!(f, "step size underflow at t = {t} (h = {h:e}): the solution is not smooth there")
+                write!(
+                    f,
+                    "step size underflow at t = {} (h = {h:e}): the solution is not smooth there",
+                    message_number(*t)
+                )
             }
             Self::TooManySteps { t, max_steps } => {
                 write!(
                     f,
-                    "stopped at t = {t} after {max_steps} steps: the solution changes faster there than the \
-                     tolerances can follow (a very large amplitude, rate or speed?); raise the step limit or loosen rtol"
+                    "stopped at t = {} after {max_steps} steps: the solution changes faster there than the \
+                     tolerances can follow (a very large amplitude, rate or speed?); raise the step limit or loosen rtol",
+                    message_number(*t)
                 )
             }
-            Self::RightHandSide { t, source } => write!(f, "at t = {t}: {source}"),
-            Self::NonFinite { t } => write!(f, "the state became non-finite at t = {t}"),
+            Self::RightHandSide { t, source } => write!(f, "at t = {}: {source}", message_number(*t)),
+            Self::NonFinite { t } => write!(f, "the state became non-finite at t = {}", message_number(*t)),
             Self::InvalidInterval { t0, t_end } => {
                 write!(f, "invalid time interval [{t0}, {t_end}]: need finite t0 < t_end")
             }

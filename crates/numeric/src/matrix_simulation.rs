@@ -7,6 +7,7 @@ use crate::integrator::{integrate_streaming, IntegratorOptions, OdeSystem, Stats
 use crate::matrix_vehicle::{
     accelerations, consistent_velocity, constraint_residual, MatrixVehicle, ShapeForcing, ShapeValue,
 };
+use crate::output::message_number;
 use crate::simulation_error::SimulationError;
 use nalgebra::DVector;
 
@@ -233,7 +234,7 @@ pub fn simulate_matrix_vehicle(
         return Err(bad(format!("t_end = {} is out of range: need t_end > 0", spec.t_end)));
     }
     if let Some(t) = times.iter().find(|t| !(**t >= 0.0 && **t <= spec.t_end)) {
-        return Err(bad(format!("time {t} is outside [0, {}]", spec.t_end)));
+        return Err(bad(format!("time {} is outside [0, {}]", message_number(*t), message_number(spec.t_end))));
     }
     spec.options.validate()?;
     let signals: Vec<&InputSignal> = match &spec.input {

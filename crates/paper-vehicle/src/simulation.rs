@@ -3,6 +3,7 @@
 use crate::vehicle::{Coords, Vehicle};
 use serde::Serialize;
 use twistcar_numeric::least_squares_slope;
+use twistcar_numeric::output::message_number;
 use twistcar_numeric::{
     integrate, integrate_streaming, DynamicsError, InputSignal, IntegrationError, IntegratorOptions, OdeSystem, Shape,
     SimulationError, Stats, Trajectory,
@@ -243,7 +244,11 @@ pub fn simulate_samples(
     progress: &mut dyn FnMut(f64),
 ) -> Result<SampledRun, SimulationError> {
     if let Some(t) = times.iter().flat_map(|l| l.iter()).find(|t| !(**t >= 0.0 && **t <= spec.t_end)) {
-        return Err(SimulationError::InvalidParameter(format!("time {t} is outside [0, {}]", spec.t_end)));
+        return Err(SimulationError::InvalidParameter(format!(
+            "time {} is outside [0, {}]",
+            message_number(*t),
+            message_number(spec.t_end)
+        )));
     }
     // All requested times in increasing order, with where each result goes.
     let mut order: Vec<(f64, usize, usize)> =

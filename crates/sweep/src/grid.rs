@@ -105,6 +105,15 @@ impl Axis {
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
+
+    /// The value of largest magnitude (0 for none), from a range's ends without forming it.
+    pub fn largest_magnitude(&self) -> f64 {
+        let pick = |a: f64, b: f64| if b.abs() > a.abs() { b } else { a };
+        match &self.0 {
+            Values::List(v) => v.iter().copied().fold(0.0, pick),
+            Values::Range { start, end, .. } => pick(*start, *end),
+        }
+    }
 }
 
 /// Every combination of the named axes' values, then ε, then t (the first axis slowest): the

@@ -6,7 +6,8 @@
 //! amplitude — spread over all cores with rayon, its rows written block by block as CSV or JSON.
 //!
 //! It owns: the grid ([`Axis`], [`Grid`]: named axes, ε, t, their size and range checks), the
-//! parallel run with progress ([`sweep`], [`sweep_into`], [`Source`]), its cut into shards for
+//! parallel run with progress ([`sweep`], [`sweep_into`], [`Source`]), the series' range check
+//! ([`series_range`]: the last order's term against the sum), its cut into shards for
 //! schedulers ([`Shard`], [`sweep_shard_into`]) and the rows' text
 //! ([`TableCsv`], [`TableJson`]). It must not know any vehicle, its parameters' names or
 //! domains, nor how the series are derived or the equations integrated: the CLI builds the
@@ -34,9 +35,11 @@
 mod grid;
 mod output;
 mod run;
+pub mod series_range;
 mod source;
 
 pub use grid::{Axis, AxisError, Grid, MAX_ROWS, MAX_SIMULATED_TIME};
 pub use output::{TableCsv, TableJson, TableWriter};
-pub use run::{sweep, sweep_into, sweep_shard_into, Shard, SweepError, MAX_SIMULATED_TIMES};
+pub use run::{sweep, sweep_into, sweep_shard_into, Shard, SweepError, SweepReport, MAX_SIMULATED_TIMES};
+pub use series_range::{RangeExcess, SERIES_RANGE_TOLERANCE};
 pub use source::{PointEvaluator, PointSource, RunSource, Source, SourceError};

@@ -2,6 +2,7 @@
 //! formatted on all cores (numbers by `ryu`: the shortest text that reads back to the same
 //! double, several times faster than `format!`, which was most of a sweep's time).
 
+use crate::series_range::{RangeExcess, SERIES_RANGE_TOLERANCE};
 use rayon::prelude::*;
 use std::io::{self, Write};
 
@@ -44,6 +45,11 @@ pub trait TableWriter {
     fn rows(&mut self, rows: &[Vec<f64>]) -> io::Result<()>;
     /// After the last block.
     fn finish(&mut self) -> io::Result<()>;
+    /// Before [`TableWriter::finish`], where a truncated series was out of its range (the
+    /// worst place): JSON records it, CSV has no place for it (the CLI says it on stderr).
+    fn out_of_range(&mut self, _excess: &RangeExcess) -> io::Result<()> {
+        Ok(())
+    }
 }
 
 /// A sweep as CSV: a header line of the given columns, one line per row.
@@ -74,17 +80,21 @@ impl<W: Write> TableWriter for TableCsv<W> {
     }
 }
 
-/// A sweep as JSON: `{"source": ..., "columns": [...], "rows": [[...], ...]}`.
+/// A sweep as JSON: `{"source": ..., "columns": [...], "rows": [[...], ...]}`, and where a
+/// truncated series was out of its range, `"series_out_of_range": {"order", "tolerance",
+/// "at": {column: value, ...}, "quantity", "last_term_fraction"}` after the rows.
 pub struct TableJson<W: Write> {
     out: W,
     first: bool,
+    columns: Vec<String>,
+    excess: Option<String>,
 }
 
 impl<W: Write> TableJson<W> {
     /// Writes the opening; `source` describes what was evaluated.
     pub fn new(mut out: W, source: &str, columns: &[String]) -> io::Result<Self> {
         json_open(&mut out, source, columns.iter().map(String::as_str))?;
-        Ok(Self { out, first: true })
+        Ok(Self { out, first: true, columns: columns.to_vec(), excess: None })
     }
 }
 
@@ -93,7 +103,30 @@ impl<W: Write> TableWriter for TableJson<W> {
         json_rows(&mut self.out, &mut self.first, rows, Vec::clone)
     }
     fn finish(&mut self) -> io::Result<()> {
-        json_close(&mut self.out)
+        match self.excess.take() {
+            Some(field) => {
+                write!(self.out, "\n], \"series_out_of_range\": {field}}}\n")?;
+                self.out.flush()
+            }
+            None => json_close(&mut self.out),
+        }
+    }
+    fn out_of_range(&mut self, excess: &RangeExcess) -> io::Result<()> {
+        let name = |i: usize| self.columns.get(i).map_or_else(|| format!("column {i}"), |c| c.replace('"', "'"));
+        let number = |x: f64| ryu::Buffer::new().format(x).to_string();
+        let mut at: Vec<String> =
+            excess.point.iter().enumerate().map(|(i, v)| format!("\"{}\": {}", name(i), number(*v))).collect();
+        at.push(format!("\"eps\": {}", number(excess.eps)));
+        at.push(format!("\"t\": {}", number(excess.t)));
+        self.excess = Some(format!(
+            "{{\"order\": {}, \"tolerance\": {}, \"at\": {{{}}}, \"quantity\": \"{}\", \"last_term_fraction\": {}}}",
+            excess.order,
+            number(SERIES_RANGE_TOLERANCE),
+            at.join(", "),
+            name(excess.point.len() + 2 + excess.quantity),
+            number(excess.fraction)
+        ));
+        Ok(())
     }
 }
 

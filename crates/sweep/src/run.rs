@@ -3,6 +3,7 @@
 
 use crate::grid::{AxisError, Grid};
 use crate::output::TableWriter;
+use crate::series_range::{last_term_fractions, RangeExcess, SERIES_RANGE_TOLERANCE};
 use crate::source::{Source, SourceError};
 use rayon::prelude::*;
 use std::fmt;
@@ -99,6 +100,14 @@ impl std::error::Error for SweepError {
     }
 }
 
+/// What a finished sweep found besides its rows.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SweepReport {
+    /// For a [`Source::Truncated`] series: the worst place it was out of its range (the last
+    /// order's term more than [`SERIES_RANGE_TOLERANCE`] of its terms), if any.
+    pub out_of_range: Option<RangeExcess>,
+}
+
 /// Evaluates `source` on every row of `grid` on all cores, rows in grid order (the first axis
 /// slowest, t fastest), into memory. `progress(done, total)` is called as work units finish
 /// (rows for a series, runs for simulations), from any thread.
@@ -130,7 +139,7 @@ pub fn sweep_into(
     source: Source<'_>,
     progress: &(dyn Fn(usize, usize) + Sync),
     writer: &mut dyn TableWriter,
-) -> Result<(), SweepError> {
+) -> Result<SweepReport, SweepError> {
     sweep_blocks(grid, Shard::WHOLE, source, progress, writer, BLOCK_ROWS)
 }
 
@@ -141,7 +150,7 @@ pub fn sweep_shard_into(
     source: Source<'_>,
     progress: &(dyn Fn(usize, usize) + Sync),
     writer: &mut dyn TableWriter,
-) -> Result<(), SweepError> {
+) -> Result<SweepReport, SweepError> {
     sweep_blocks(grid, shard, source, progress, writer, BLOCK_ROWS)
 }
 
@@ -153,7 +162,7 @@ fn sweep_blocks(
     progress: &(dyn Fn(usize, usize) + Sync),
     writer: &mut dyn TableWriter,
     block_rows: usize,
-) -> Result<(), SweepError> {
+) -> Result<SweepReport, SweepError> {
     grid.check().map_err(SweepError::Grid)?;
     let points = shard.points(grid.point_count());
     if let Source::Simulation(_) = source {
@@ -166,8 +175,15 @@ fn sweep_blocks(
     let row = |p: &[f64], e: f64, t: f64, values: &[f64]| -> Vec<f64> {
         p.iter().copied().chain([e, t]).chain(values.iter().copied()).collect()
     };
+    let mut report = SweepReport::default();
     match source {
-        Source::Series(at) => {
+        Source::Series(at) | Source::Truncated { at, .. } => {
+            let order = match source {
+                Source::Truncated { order, .. } => Some(order),
+                _ => None,
+            };
+            // Where the series are least likely to hold: the largest |eps| and t.
+            let (far_eps, far_t) = (grid.eps.largest_magnitude(), grid.t.largest_magnitude());
             let per_point = n_eps * n_t;
             let (mut first, total) = (points.start * per_point, points.end * per_point);
             while first < total {
@@ -183,6 +199,33 @@ fn sweep_blocks(
                     })
                     .collect::<Vec<_>>();
                 let evaluators = first_error(evaluators)?;
+                if let Some(order) = order {
+                    let firsts = p0.max(first.div_ceil(per_point))..=(end - 1) / per_point;
+                    let worst = evaluators[firsts.start() - p0..=firsts.end() - p0]
+                        .par_iter()
+                        .filter_map(|(p, f)| {
+                            let fractions = last_term_fractions(f, order, far_eps, far_t);
+                            let (quantity, fraction) =
+                                fractions
+                                    .into_iter()
+                                    .enumerate()
+                                    .fold((0, 0.0), |w, (q, x)| if x > w.1 { (q, x) } else { w });
+                            (fraction > SERIES_RANGE_TOLERANCE).then(|| RangeExcess {
+                                order,
+                                point: p.clone(),
+                                eps: far_eps,
+                                t: far_t,
+                                quantity,
+                                fraction,
+                            })
+                        })
+                        .reduce_with(|a, b| if b.fraction > a.fraction { b } else { a });
+                    if let Some(w) = worst {
+                        if report.out_of_range.as_ref().is_none_or(|r| w.fraction > r.fraction) {
+                            report.out_of_range = Some(w);
+                        }
+                    }
+                }
                 let rows: Vec<Vec<f64>> = (first..end)
                     .into_par_iter()
                     .map(|r| {
@@ -229,7 +272,11 @@ fn sweep_blocks(
             }
         }
     }
-    writer.finish().map_err(output)
+    if let Some(excess) = &report.out_of_range {
+        writer.out_of_range(excess).map_err(output)?;
+    }
+    writer.finish().map_err(output)?;
+    Ok(report)
 }
 
 /// The values, or the error of the first failure in grid order (rayon's own collection into a
@@ -283,6 +330,46 @@ mod tests {
             .unwrap_err();
         assert_eq!(e.to_string(), "at a=1, b=0: no value at 1");
         assert_eq!(std::error::Error::source(&e).map(|s| s.to_string()).as_deref(), Some("no value at 1"));
+    }
+
+    #[test]
+    fn a_truncated_series_reports_where_it_leaves_its_range_and_json_records_it() {
+        // x = 1 + eps t + (a eps t)^2 through eps^2: out of range where a eps t is large.
+        let series = |p: &[f64]| -> Result<PointEvaluator, SourceError> {
+            let a = p[0];
+            Ok(Box::new(move |e, t| vec![1.0 + e * t + (a * e * t).powi(2)]))
+        };
+        let grid = |t_end: f64| Grid {
+            axes: vec![("a".into(), Axis::list(vec![0.5, 3.0, 2.0]))],
+            eps: Axis::list(vec![0.01, -0.1]),
+            t: Axis::range(0.0, t_end, 3).unwrap(),
+        };
+        let truncated = Source::Truncated { at: &series, order: 2 };
+        let mut out = Blocks(Vec::new(), Vec::new(), false);
+        let report = sweep_blocks(&grid(100.0), Shard::WHOLE, truncated, &|_, _| {}, &mut out, 4).unwrap();
+        let worst = report.out_of_range.expect("out of range at a = 3, eps = -0.1, t = 100");
+        assert_eq!((worst.point.as_slice(), worst.eps, worst.t, worst.quantity), ([3.0].as_slice(), -0.1, 100.0, 0));
+        assert!((worst.fraction - 900.0 / 911.0).abs() < 1e-12, "{}", worst.fraction);
+        // The same rows as an unchecked series; in range on a short grid; no check for Series.
+        assert_eq!(out.1, sweep(&grid(100.0), Source::Series(&series), &|_, _| {}).unwrap());
+        let mut out = Blocks(Vec::new(), Vec::new(), false);
+        assert_eq!(
+            sweep_blocks(&grid(0.01), Shard::WHOLE, truncated, &|_, _| {}, &mut out, 4).unwrap().out_of_range,
+            None
+        );
+        let mut out = Blocks(Vec::new(), Vec::new(), false);
+        let unchecked = sweep_blocks(&grid(100.0), Shard::WHOLE, Source::Series(&series), &|_, _| {}, &mut out, 4);
+        assert_eq!(unchecked.unwrap().out_of_range, None);
+        // JSON: the field after the rows, names from the columns.
+        let columns: Vec<String> = ["a", "eps", "t", "x"].map(String::from).to_vec();
+        let mut text = Vec::new();
+        let mut json = crate::TableJson::new(&mut text, "test", &columns).unwrap();
+        sweep_blocks(&grid(100.0), Shard::WHOLE, truncated, &|_, _| {}, &mut json, 4).unwrap();
+        let text = String::from_utf8(text).unwrap();
+        let field = "], \"series_out_of_range\": {\"order\": 2, \"tolerance\": 0.1, \"at\": {\"a\": 3.0, \"eps\": -0.1, \"t\": 100.0}, \"quantity\": \"x\", \"last_term_fraction\": ";
+        let (_, fraction) = text.split_once(field).unwrap_or_else(|| panic!("{text}"));
+        let fraction: f64 = fraction.trim_end().trim_end_matches('}').parse().unwrap();
+        assert!((fraction - 900.0 / 911.0).abs() < 1e-12 && text.ends_with("}}\n"), "{text}");
     }
 
     #[test]

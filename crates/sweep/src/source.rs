@@ -19,6 +19,15 @@ pub type RunSource<'a> = dyn Fn(&[f64], f64, &[f64]) -> Result<Vec<Vec<f64>>, So
 pub enum Source<'a> {
     /// A closed form: each point's evaluator once, then every (ε, t); progress counts rows.
     Series(&'a PointSource<'a>),
+    /// A series through ε^order, swept as [`Source::Series`], its range checked at each point's
+    /// largest |ε| and t ([`crate::series_range`]): the worst place it is out of range is
+    /// reported ([`crate::SweepReport`]) and handed to the writer.
+    Truncated {
+        /// Each point's evaluator.
+        at: &'a PointSource<'a>,
+        /// The series' order N (a polynomial of degree N in ε).
+        order: usize,
+    },
     /// A simulation per (point, ε), sampled at every t; progress counts runs.
     Simulation(&'a RunSource<'a>),
 }
