@@ -14,6 +14,8 @@
 //! - [`verify`]: series against integration of the full model, error slopes.
 //! - [`shipped`]: the shipped vehicles' model files, by name (the paper's twistcar among them).
 //! - [`sweep`]: what the caller evaluates (a closed form, simulations) over a grid, on all cores.
+//! - [`geometry`]: a kinematic vehicle's local connection, constraint curvature and displacement
+//!   per gait cycle, exactly.
 //! - [`papercheck`]: the paper's printed formulas against the engine.
 //! - [`figures`]: SVG figures of simulations and series (the paper's Figs. 2–8).
 //! - [`files`]: outputs that never destroy a file, bounded inputs.
@@ -39,6 +41,8 @@ pub use twistcar_codegen as codegen;
 pub use twistcar_figures as figures;
 #[doc(inline)]
 pub use twistcar_files as files;
+#[doc(inline)]
+pub use twistcar_geometry as geometry;
 #[doc(inline)]
 pub use twistcar_model as model;
 #[doc(inline)]

@@ -79,7 +79,10 @@ pub struct GaitArgs {
 
 /// The point: the file's defaults and vx0 = 0 (no speed for a kinematic vehicle), overridden
 /// by --at.
-fn point(model: &twistcar_model::ModelFile, at: Option<&str>) -> Result<HashMap<String, Rational>, CliError> {
+pub(crate) fn point(
+    model: &twistcar_model::ModelFile,
+    at: Option<&str>,
+) -> Result<HashMap<String, Rational>, CliError> {
     let mut p: HashMap<String, Rational> = model.defaults.clone().into_iter().collect();
     // A principally kinematic vehicle has no speed of its own to start from.
     let speed = (!twistcar_perturb::is_kinematic(model)).then_some(twistcar_perturb::VX0);

@@ -12,6 +12,7 @@ mod codegen_cmd;
 mod expand_cmd;
 mod gait_arg;
 mod gait_cmd;
+mod geometry_cmd;
 mod model_arg;
 pub use model_arg::load_model;
 mod papercheck_cmd;
@@ -86,6 +87,16 @@ enum Command {
     /// tolerance, at, quantity, last_term_fraction) after the rows.
     #[command(allow_negative_numbers = true)]
     Sweep(sweep_cmd::SweepArgs),
+    /// A principally kinematic vehicle's geometry: its local connection, constraint curvature, a gait's displacement per cycle, and sysplotter's pictures.
+    ///
+    /// For a vehicle whose constraints leave no momentum (the wheeled snake), the body velocity
+    /// is -A(s) times the shape rates; a small gait s = s0 + eps*rho(t) moves it per cycle by
+    /// -eps^2 S F(s0), S the area rho encloses and F = dA - [A_1, A_2] the constraint curvature
+    /// (docs/geometry.md). All exact in the shapes' cosines and sines; --out DIR draws the
+    /// connection's vector fields and the curvature's height functions over the two shapes
+    /// (SVG, with the gait's path), and writes the values sampled (CSV).
+    #[command(allow_negative_numbers = true)]
+    Geometry(geometry_cmd::GeometryArgs),
     /// Averaged slow dynamics under torque input: (30), (31), long-time laws of vbar, |phi|, |theta|.
     #[command(allow_negative_numbers = true)]
     Average(average_cmd::AverageArgs),
@@ -164,6 +175,7 @@ where
         Command::Analyze(a) => analyze_cmd::analyze(&a, out),
         Command::Average(a) => average_cmd::average(&a, out),
         Command::Gait(a) => gait_cmd::gait(&a, out),
+        Command::Geometry(a) => geometry_cmd::geometry(&a, out),
         Command::Sweep(a) => sweep_cmd::sweep_cmd(&a, out),
         Command::Codegen(a) => codegen_cmd::codegen(&a, out),
         Command::PaperCheck => papercheck_cmd::paper_check(out),

@@ -5,15 +5,18 @@
 //! engine's series beside the simulations, from the verify crate.
 //!
 //! It owns: plot layout (legends drawn as their curves, placed where they cover the fewest data
-//! points; tick labels without rounding noise or "-0"), vehicle snapshots, file writing. It must
+//! points; tick labels without rounding noise or "-0"), colour maps with arrows and paths over a
+//! plane of two shapes ([`FieldPlot`], sysplotter's pictures), vehicle snapshots, file writing. It must
 //! not know how the data was derived: it takes samples and curves and draws them.
 
 #![warn(missing_docs)]
+mod field;
 mod paper;
 mod plot;
 mod series;
 mod symbols;
 
+pub use field::{FieldPlot, OnGrid};
 pub use paper::{paper_figures, FigureFile};
 pub use plot::{tick_label, write_csv, LinePlot, LineStyle, Series, VehicleSnapshot};
 pub use series::series_figures;

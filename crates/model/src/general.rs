@@ -62,6 +62,15 @@ pub struct GeneralReduction {
 }
 
 impl GeneralReduction {
+    /// Every shape with the names its (cos, sin, rate, acceleration) take in the expressions:
+    /// the first shape's are [`COS`], [`SIN`], [`PHIDOT`], [`PHIDDOT`], then
+    /// [`GeneralReduction::others`] in order.
+    pub fn shape_variables(&self) -> Vec<(&str, [String; 4])> {
+        std::iter::once((self.shape.as_str(), [COS, SIN, PHIDOT, PHIDDOT].map(String::from)))
+            .chain(self.others.iter().map(|(s, n)| (s.as_str(), n.clone())))
+            .collect()
+    }
+
     /// Whether the vehicle is principally kinematic: the constraints leave no body velocity
     /// free (no momentum), so the body's motion is the shapes' alone, ξ = −A(s) ṡ.
     pub fn is_kinematic(&self) -> bool {

@@ -9,7 +9,7 @@ use twistcar_algebra::{rational_function_latex, RationalFunction};
 /// The shapes' expression names as printed: the model's own (cos_psi, psidot, …) in place of the
 /// reduction's internal ones (the driven shape's cos_phi, …; another shape's cos_phi#2, …), unless
 /// an own name is already taken by another variable of the functions.
-fn display_names(r: &GeneralReduction) -> HashMap<String, String> {
+pub fn display_names(r: &GeneralReduction) -> HashMap<String, String> {
     let mut map: HashMap<String, String> = HashMap::new();
     for (internal, own) in [COS, SIN, PHIDOT, PHIDDOT].iter().zip(shape_names(&r.shape)) {
         map.insert(internal.to_string(), own);
@@ -155,9 +155,7 @@ pub fn general_json(r: &GeneralReduction) -> serde_json::Value {
     let rates: serde_json::Map<String, serde_json::Value> =
         r.free.iter().map(|v| (momentum_name(v), text(&format!("{}dot", momentum_name(v))))).collect();
     let mut variables = serde_json::Map::new();
-    let shapes = std::iter::once((&r.shape, [COS, SIN, PHIDOT, PHIDDOT].map(String::from)))
-        .chain(r.others.iter().map(|(s, n)| (s, n.clone())));
-    for (s, [c, si, rate, acceleration]) in shapes {
+    for (s, [c, si, rate, acceleration]) in r.shape_variables() {
         variables.insert(shown(&names, &c).to_string(), serde_json::json!(format!("cos({s})")));
         variables.insert(shown(&names, &si).to_string(), serde_json::json!(format!("sin({s})")));
         variables.insert(shown(&names, &rate).to_string(), serde_json::json!(format!("d{s}/dt")));

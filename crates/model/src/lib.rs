@@ -32,7 +32,7 @@ pub use file::{
 pub use general::{
     momentum_name, reduce_general, reduce_general_moving, shape_names, GeneralReduction, GeneralReductionError,
 };
-pub use general_table::{general_json, general_latex, general_markdown, general_text};
+pub use general_table::{display_names, general_json, general_latex, general_markdown, general_text};
 pub use reduce::{reduce, ReducedEquations, ReductionError, PHIDDOT, PHIDOT, TAU, U, V};
-pub use shape::{trig_reduce, ShapeFunction, COS, SIN};
+pub use shape::{trig_reduce, trig_reduce_in, ShapeFunction, COS, SIN};
 pub use table::{table_json, table_latex, table_markdown, table_text};

@@ -1,0 +1,114 @@
+//! The connection and the curvature sampled over a square of the two shapes' plane, for
+//! pictures: sysplotter's vector fields and height functions, from the exact functions.
+
+use crate::connection::Connection;
+use crate::GeometryError;
+use std::collections::HashMap;
+use twistcar_algebra::RationalFunction;
+
+/// Where |pivots| is at most this, the point is taken as singular (the pivots are O(1) away
+/// from the singular set; on it rounding leaves about 1e-16).
+const SINGULAR: f64 = 1e-9;
+
+/// How far beside a removable 0/0 the function is evaluated.
+const OFF: f64 = 1e-4;
+
+/// The body components, as the pictures and outputs name them.
+pub const COMPONENTS: [&str; 3] = ["x", "y", "theta"];
+
+/// Values on an n × n grid of (s₁, s₂) ∈ [lo, hi]²; `[i][k]` is s₁ = axis[i], s₂ = axis[k].
+/// On the singular set (where the pivots vanish) the values are NaN.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShapeGrid {
+    /// The two shapes' names.
+    pub shapes: [String; 2],
+    /// The sample values along each shape.
+    pub axis: Vec<f64>,
+    /// `connection[c][j]`: component c (x, y, θ) of A_j.
+    pub connection: [[Vec<Vec<f64>>; 2]; 3],
+    /// The curvature's components (x, y, θ).
+    pub curvature: [Vec<Vec<f64>>; 3],
+    /// The elimination's pivots (zero on the singular set).
+    pub pivots: Vec<Vec<f64>>,
+}
+
+impl ShapeGrid {
+    /// Samples `connection` (every parameter given a value) and its `curvature` at n × n points
+    /// of [lo, hi]².
+    pub fn sample(
+        connection: &Connection,
+        curvature: &[RationalFunction; 3],
+        (lo, hi): (f64, f64),
+        n: usize,
+    ) -> Result<Self, GeometryError> {
+        if connection.columns.len() != 2 {
+            let (model, shapes) = (connection.model_name.clone(), connection.columns.len());
+            return Err(GeometryError::ShapeCount { model, shapes });
+        }
+        let axis: Vec<f64> = (0..n).map(|i| lo + (hi - lo) * i as f64 / (n.max(2) - 1) as f64).collect();
+        let value = |f: &RationalFunction, point: &HashMap<String, f64>| -> Result<f64, GeometryError> {
+            match f.eval_f64(point) {
+                Ok(v) if v.is_finite() => Ok(v),
+                Ok(_)
+                | Err(
+                    twistcar_algebra::AlgebraError::DivisionByZero
+                    | twistcar_algebra::AlgebraError::VanishingDenominator { .. },
+                ) => Ok(f64::NAN),
+                Err(e) => Err(e.into()),
+            }
+        };
+        let at = |a: f64, b: f64| -> HashMap<String, f64> {
+            let mut point = HashMap::new();
+            for ((c, s), x) in connection.angles.iter().zip([a, b]) {
+                point.insert(c.clone(), x.cos());
+                point.insert(s.clone(), x.sin());
+            }
+            point
+        };
+        // On the singular set (the pivots vanish) nothing is defined: NaN. Elsewhere a 0/0 of
+        // the written form (its denominators vanish where the function does not, as on the
+        // snake's s1 = s2) takes the function's limit from points beside it.
+        let grid = |f: &RationalFunction| -> Result<Vec<Vec<f64>>, GeometryError> {
+            let mut rows = Vec::with_capacity(n);
+            for &a in &axis {
+                let mut row = Vec::with_capacity(n);
+                for &b in &axis {
+                    let pivot = value(&connection.pivots, &at(a, b))?;
+                    let v = if pivot.is_nan() || pivot.abs() <= SINGULAR {
+                        f64::NAN
+                    } else {
+                        let v = value(f, &at(a, b))?;
+                        if v.is_nan() {
+                            // The mean of two points 1e-4 off on either side: first-order
+                            // errors cancel (about 1e-8), and rounding in the 0/0 stays small.
+                            (value(f, &at(a + OFF, b - OFF))? + value(f, &at(a - OFF, b + OFF))?) / 2.0
+                        } else {
+                            v
+                        }
+                    };
+                    row.push(v);
+                }
+                rows.push(row);
+            }
+            Ok(rows)
+        };
+        let column = |c: usize| -> Result<[Vec<Vec<f64>>; 2], GeometryError> {
+            Ok([grid(&connection.columns[0][c])?, grid(&connection.columns[1][c])?])
+        };
+        Ok(Self {
+            shapes: [connection.shapes[0].clone(), connection.shapes[1].clone()],
+            connection: [column(0)?, column(1)?, column(2)?],
+            curvature: [grid(&curvature[0])?, grid(&curvature[1])?, grid(&curvature[2])?],
+            pivots: {
+                let mut rows = Vec::with_capacity(n);
+                for &a in &axis {
+                    rows.push(
+                        axis.iter().map(|&b| value(&connection.pivots, &at(a, b))).collect::<Result<Vec<_>, _>>()?,
+                    );
+                }
+                rows
+            },
+            axis,
+        })
+    }
+}
