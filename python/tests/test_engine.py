@@ -8,6 +8,7 @@ command line prints. Generated Python modules evaluate the same series by their 
 
 import importlib.util
 import json
+import math
 import os
 import signal
 import subprocess
@@ -174,6 +175,23 @@ def test_verify_gait_and_codegen_give_the_command_lines_results(tmp_path):
     module = load_module(paths[0]).coefficients()
     e = sleigh.expand(order=2, at=SLEIGH_POINT)
     assert abs(module.vx(0.1, 2.0) - e.evaluate(0.1, 2.0)["vx"]) < 1e-13
+
+
+def test_a_kinematic_vehicles_geometry_is_the_command_lines_and_its_cycle_moves_it(tmp_path):
+    snake = twistcar.Model.load("wheeled-snake")
+    gait = ["s1 = cos(t)", "s2 = sin(t)"]
+    doc = snake.geometry(s0={"s1": "pi/2"}, gait=gait, out=tmp_path)
+    assert doc == json.loads(cli("geometry", "--model", "wheeled-snake", "--eps", "0.5", "--s0", "s1=pi/2", "--gait",
+                                 gait[0], "--gait", gait[1], "--out", str(tmp_path), "--format", "json"))
+    assert doc["connection"]["y"] == {"s1": "0", "s2": "0"}
+    per_cycle = Fraction(doc["displacement_per_cycle_over_eps2_pi"]["x"])
+    assert per_cycle == 1
+    assert (tmp_path / "curvature_x.svg").exists() and (tmp_path / "connection.csv").exists()
+    # One period of the simulation at eps = 0.05 moves the snake by pi eps^2 within 0.1 %.
+    eps = 0.05
+    run = snake.simulate(t_end=2 * math.pi, eps=eps, gait=gait, offset="pi/2", times=[2 * math.pi], rtol=1e-12,
+                         atol=1e-14)
+    assert abs(run["x"][-1] - math.pi * eps * eps * float(per_cycle)) < 1e-3 * math.pi * eps * eps
 
 
 def test_ctrl_c_interrupts_long_work_at_once():

@@ -369,6 +369,33 @@ class Model:
             flags += ["--at", _point_flag(at)]
         return json.loads(run(*flags, "--format", "json"))
 
+    def geometry(
+        self,
+        s0: Optional[Mapping[str, str]] = None,
+        gait: Optional[Union[str, Sequence[str]]] = None,
+        at: Optional[Point] = None,
+        out: Optional[str] = None,
+        eps: float = 0.5,
+    ) -> Dict[str, Any]:
+        """A principally kinematic vehicle's geometry (the command line's ``geometry``): its local
+        connection A(s) (``["connection"][component][shape]``, body velocity = -A(s) times the
+        shape rates), its constraint curvature F = dA - [A_1, A_2] (``["curvature"]``) exact in
+        the shapes' cosines and sines, and with ``gait`` (one ``"SHAPE = G(t)"`` per shape, about
+        the operating point ``s0``, e.g. ``{"s1": "pi/2"}``) the displacement per cycle to eps^2:
+        ``["displacement_per_cycle_over_eps2_pi"]`` and ``["mean_velocity_eps2"]`` as exact
+        texts (``fractions.Fraction(text)``). ``out``: a directory for sysplotter's pictures (SVG)
+        and the sampled values (CSV), the path drawn at amplitude ``eps``."""
+        flags = ["geometry", "--model", self.reference, "--eps", repr(float(eps))]
+        if at:
+            flags += ["--at", _point_flag(at)]
+        for shape, angle in (s0 or {}).items():
+            flags += ["--s0", f"{shape}={angle}"]
+        for g in [gait] if isinstance(gait, str) else (gait or []):
+            flags += ["--gait", g]
+        if out is not None:
+            flags += ["--out", str(out)]
+        return json.loads(run(*flags, "--format", "json"))
+
     def codegen(
         self,
         lang: str,
@@ -407,11 +434,13 @@ class Model:
         times: Optional[Sequence[float]] = None,
         rtol: Optional[float] = None,
         atol: Optional[float] = None,
+        offset: Optional[Union[float, str]] = None,
     ) -> Simulation:
         """Integrates the model's full constrained equations (the command line's ``simulate``).
 
         ``at`` gives the parameters and the initial speed (``vx0``); ``eps`` the input's
-        amplitude; ``gait``/``torque`` waveforms; samples every ``dt`` or at ``times``.
+        amplitude; ``gait``/``torque`` waveforms; samples every ``dt`` or at ``times``;
+        ``offset`` the first shape's operating angle (a number, or ``"pi/2"``, ``"atan2(4, 3)"``).
         Returns the columns as NumPy arrays, the summary as ``.summary``.
         """
         flags = ["simulate", "--model", self.reference, "--t-end", repr(float(t_end)), "--input", input]
@@ -429,6 +458,8 @@ class Model:
         for flag, v in (("--rtol", rtol), ("--atol", atol)):
             if v is not None:
                 flags += [flag, repr(float(v))]
+        if offset is not None:
+            flags += ["--offset", offset if isinstance(offset, str) else repr(float(offset))]
         document = json.loads(run(*flags, "--format", "json"))
         samples = document.pop("samples")
         result = Simulation()
