@@ -4,7 +4,7 @@
 
 use crate::PaperCheckError;
 use crate::{parse_time_series, Entry, Outcome, Ts};
-use crate::{simulate_torque, ParameterPoint};
+use crate::{simulate_torque, ParameterPoint, TorqueStart};
 use std::collections::HashMap;
 use twistcar_algebra::{rational, rational_to_f64, Polynomial, Rational, RationalFunction, Ring};
 use twistcar_model::ReducedEquations;
@@ -119,6 +119,21 @@ fn differences(
                 Ts::constant(lin.matrix[i][j].clone())
             }
             "forcing" => Ts::constant(lin.forcing[1].clone()),
+            "start" => {
+                // The printed form a_x t + b_x sin 2t + c_x (cos 2t - 1): only harmonics 0 and 2
+                // and t^1 (a term outside it is a difference of its own), and 0 at t = 0.
+                let engine = quantity(tc, q)?.coeff(*k);
+                let outside: Vec<String> = engine
+                    .terms()
+                    .filter(|(key, _)| !(key.t_power == 0 && [0, 2].contains(&key.harmonic)))
+                    .filter(|(key, _)| !(key.t_power == 1 && key.harmonic == 0))
+                    .map(|(key, c)| format!("{c} ({key:?})"))
+                    .collect();
+                if !outside.is_empty() {
+                    diffs.push((*k, format!("terms outside the printed form: {}", outside.join(", "))));
+                }
+                Ts::constant(engine.at_zero())
+            }
             "second" => Ts::constant(second_order_coefficients(reduced)?[second_index(q)?].clone()),
             "slowest" => {
                 let parts: Vec<Rational> = q
@@ -336,8 +351,74 @@ fn evidence(
                 if (simulated_growth - engine_growth).abs() < (simulated_growth - paper_growth).abs() { "engine" } else { "paper" }
             ))
         }
+        "start" => start_evidence(tc, q, &p, &point, &body),
         _ => Ok("exact algebraic claim: no simulation needed to decide".into()),
     }
+}
+
+/// A printed form that fixes a quantity's ε² part at t = 0 (as (26)'s c_x (cos 2t − 1) does)
+/// fixes the run's start. Two runs decide it, each started on the steady solution (22)–(25)
+/// through ε² (φ, φ̇ as the engine's series give them at t = 0): one from v(0) = v0 (the start
+/// the engine's steady series and the paper's v of (24) share), one from the v_x(0) the printed
+/// form says. Against each, the engine's series and the printed form with the engine's own
+/// coefficients (its constant replaced by the printed one): the right pair errs like ε³ on
+/// t in [0, 12], the wrong like ε².
+fn start_evidence(
+    tc: &TorqueExpansion,
+    q: &str,
+    p: &ParameterPoint,
+    point: &HashMap<String, Rational>,
+    body: &BodyModel,
+) -> Result<String, PaperCheckError> {
+    let series = |s: &twistcar_perturb::Series| at_point(&s.truncate(2), point);
+    let (phi, vx) = (series(&tc.phi)?, series(quantity(tc, q)?)?);
+    let phidot = twistcar_perturb::time_derivative(&phi);
+    let value = |s: &twistcar_algebra::EpsSeries<twistcar_algebra::PoissonSeries<Rational>>, e: f64, t: f64| -> f64 {
+        s.coefficients().iter().enumerate().map(|(k, c)| c.eval_f64(t) * e.powi(k as i32)).sum()
+    };
+    // The printed form: the engine's v_x with its eps^2 part moved to vanish at t = 0.
+    let shift = vx.coeff(2).at_zero();
+    let mut coeffs = vx.coefficients().to_vec();
+    coeffs[2] = coeffs[2].sub(&twistcar_algebra::PoissonSeries::constant(shift.clone()));
+    let printed = twistcar_algebra::EpsSeries::new(coeffs, 2);
+    let eps = [0.01, 0.02, 0.04];
+    let mut errors = [[Vec::new(), Vec::new()], [Vec::new(), Vec::new()]];
+    for &e in &eps {
+        for (run, start_vx) in [value(&vx, e, 0.0), value(&printed, e, 0.0)].into_iter().enumerate() {
+            let start = TorqueStart { phi: value(&phi, e, 0.0), phidot: value(&phidot, e, 0.0), vx: start_vx };
+            let sim = crate::simulate_torque_from(Configuration::Zero, p, e, 12.0, start)?;
+            let (mut engine, mut paper) = (0.0f64, 0.0f64);
+            for i in 0..=240 {
+                let t = 12.0 * i as f64 / 240.0;
+                let truth = simulated(&sim, body, t)[q];
+                engine = engine.max((truth - value(&vx, e, t)).abs());
+                paper = paper.max((truth - value(&printed, e, t)).abs());
+            }
+            errors[run][0].push(engine);
+            errors[run][1].push(paper);
+        }
+    }
+    let slopes = errors.clone().map(|[a, b]| [slope(&eps, &a), slope(&eps, &b)]);
+    let right = |s: f64| s > 2.5;
+    Ok(format!(
+        "at {}: the engine's {q} at eps^2 is {} at t = 0. Started on the steady solution through eps^2 from v(0) = v0 (the \
+         start of the engine's steady series and of the paper's (24)), a run's max error on [0, 12] for eps = 0.01, 0.02, 0.04 \
+         scales like eps^{:.2} with the engine's series and like eps^{:.2} with the printed form; started from the \
+         v_x(0) = (1 - alpha) v0 + O(eps^3) the printed form says, like eps^{:.2} with the engine's and eps^{:.2} with the \
+         printed form: {}",
+        p.label(),
+        shift,
+        slopes[0][0],
+        slopes[0][1],
+        slopes[1][0],
+        slopes[1][1],
+        match (right(slopes[0][0]), right(slopes[0][1]), right(slopes[1][0]), right(slopes[1][1])) {
+            (true, false, false, true) => {
+                "each form describes its own start, and the printed (26) is the run from v_x(0) = (1 - alpha) v0: not the one the paper derives it from ((26) from (22)-(24) by v_x = (cos phi - alpha) v + alpha (beta^2 + 1) u sin phi, whose (24) starts v at v0 by its c_v (1 - cos 2t)), where v_x starts off (1 - alpha) v0 at eps^2; the simulation supports the engine"
+            }
+            _ => "the simulation does not separate them as the starts predict",
+        }
+    ))
 }
 
 #[cfg(test)]
