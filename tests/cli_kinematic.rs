@@ -114,6 +114,132 @@ fn the_snakes_series_converge_to_its_simulation() {
     }
 }
 
+/// Both joints' torques (tau for s1, tau_s2 for s2: the second is new with several gaits) against
+/// the torques the simulator solves for at every step: order 3 errs like eps^4.
+#[test]
+fn the_torques_both_joints_need_converge_to_the_simulation() {
+    let gait = ["--gait", "s1 = cos(t)", "--gait", "s2 = sin(t)"];
+    let mut args = vec!["expand", "--model", "wheeled-snake", "--s0", "s1=pi/2", "--order", "3", "--at", AT];
+    args.extend(gait);
+    args.extend(["--format", "json"]);
+    let doc = json(&args);
+    let times = [1.0, 2.5, 4.0];
+    for (series, column) in [("tau", "tau_s1"), ("tau_s2", "tau_s2")] {
+        let mut errors = Vec::new();
+        for eps in [0.1, 0.05] {
+            let amplitude = eps.to_string();
+            let offset = std::f64::consts::FRAC_PI_2.to_string();
+            let mut run = vec!["simulate", "--model", "wheeled-snake", "--amplitude", &amplitude, "--offset", &offset];
+            run.extend(gait);
+            run.extend(["--t-end", "4", "--at-times", "1,2.5,4", "--rtol", "1e-12", "--atol", "1e-14", "--at", AT]);
+            let (header, rows) = csv(&ok(&run));
+            let col = header.iter().position(|h| h == column).unwrap_or_else(|| panic!("{column} in {header:?}"));
+            let error = times
+                .iter()
+                .zip(&rows)
+                .map(|(&t, r)| (common::series_value(&doc, series, eps, t) - r[col]).abs())
+                .fold(0.0f64, f64::max);
+            errors.push(error);
+        }
+        let slope = (errors[0] / errors[1]).log2();
+        assert!(errors[1] < 1e-3 && slope > 3.5, "{series}: errors {errors:?}, slope {slope} (order 3 predicts 4)");
+    }
+}
+
+/// One period of the snake's simulation under `gaits` at `eps` about (pi/2, 0): (x, theta) at its
+/// end and the mean over the period of tau_s1^2 + tau_s2^2, each over eps^2.
+fn one_period(g1: &str, g2: &str, eps: f64) -> (f64, f64, f64) {
+    let period = std::f64::consts::TAU;
+    let times: Vec<String> = (0..=400).map(|k| (period * k as f64 / 400.0).to_string()).collect();
+    let (amplitude, offset, t_end, at_times) =
+        (eps.to_string(), std::f64::consts::FRAC_PI_2.to_string(), period.to_string(), times.join(","));
+    let run = ok(&[
+        "simulate",
+        "--model",
+        "wheeled-snake",
+        "--gait",
+        g1,
+        "--gait",
+        g2,
+        "--amplitude",
+        &amplitude,
+        "--offset",
+        &offset,
+        "--t-end",
+        &t_end,
+        "--at-times",
+        &at_times,
+        "--rtol",
+        "1e-12",
+        "--atol",
+        "1e-14",
+        "--at",
+        AT,
+    ]);
+    let (header, rows) = csv(&run);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let last = rows.last().unwrap();
+    let squared: f64 =
+        rows[..400].iter().map(|r| r[col("tau_s1")].powi(2) + r[col("tau_s2")].powi(2)).sum::<f64>() / 400.0;
+    (last[col("x")] / (period * eps * eps), last[col("theta")] / (period * eps * eps), squared / (eps * eps))
+}
+
+/// `gait --objective`: turning maximizes the turning rate, efficiency the motion per mean squared
+/// torque, displacement is the kinematic snake's forward measure and is refused for a vehicle
+/// that accelerates. Each best gait, simulated, does what its headline says.
+#[test]
+fn each_objective_names_a_gait_that_does_what_it_says() {
+    let best = |objective: &str| {
+        json(&[
+            "gait",
+            "--model",
+            "wheeled-snake",
+            "--phi0",
+            "pi/2",
+            "--harmonics",
+            "1",
+            "--at",
+            AT,
+            "--objective",
+            objective,
+            "--format",
+            "json",
+        ])
+    };
+    let gaits = |doc: &serde_json::Value| {
+        let g = |s: &str| format!("{s} = {}", doc["gait"][s].as_str().unwrap());
+        (g("s1"), g("s2"))
+    };
+    // Turning: 1/4 eps^2 per unit time at unit effort; one period turns the snake by that.
+    let turning = best("turning");
+    assert_eq!(turning["objective"], "turning");
+    let rate = turning["mean_turning_rate_eps2"].as_f64().unwrap();
+    let (g1, g2) = gaits(&turning);
+    let (_, theta, _) = one_period(&g1, &g2, 0.02);
+    assert!((theta - rate).abs() < 0.01 * rate, "turning {theta} simulated vs {rate}");
+    // Efficiency: the reported motion per mean squared torque is the simulation's as eps -> 0
+    // (the error falls like eps^2), and it is several times the forward gait's.
+    let efficient = best("efficiency");
+    let ratio = efficient["mean_velocity_per_mean_squared_torque"].as_f64().unwrap();
+    let (g1, g2) = gaits(&efficient);
+    let simulated = |eps: f64| {
+        let (x, _, squared) = one_period(&g1, &g2, eps);
+        x / squared
+    };
+    let (coarse, fine) = (simulated(0.02), simulated(0.01));
+    assert!((fine - ratio).abs() < 0.01 * ratio, "efficiency {fine} simulated at eps = 0.01 vs {ratio}");
+    assert!(((coarse - ratio) / (fine - ratio)).log2() > 1.5, "converges: {coarse}, {fine} -> {ratio}");
+    let forward = best("forward");
+    let (f1, f2) = gaits(&forward);
+    let (x, _, squared) = one_period(&f1, &f2, 0.01);
+    assert!(x / squared < 0.5 * fine, "the forward gait moves less per torque: {} vs {fine}", x / squared);
+    // Displacement is the kinematic vehicle's forward measure; a vehicle that accelerates has none.
+    let displacement = best("displacement");
+    assert_eq!(displacement["mean_velocity_eps2"], forward["mean_velocity_eps2"]);
+    refused(&["gait", "--objective", "displacement"], "accelerates at eps^2");
+    refused(&["gait", "--objective", "turning", "--eps4"], "--eps4 with --objective turning");
+}
+
 /// No command asks a kinematic vehicle for an initial speed, and one given is refused in words
 /// (it was silently not used).
 #[test]

@@ -38,6 +38,28 @@ pub enum GaitFormat {
     Json,
 }
 
+/// What `gait` maximizes.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Objective {
+    /// The mean forward motion at eps^2 that fits the vehicle: the mean velocity of a principally
+    /// kinematic vehicle, the settled speed of a damped one, else the mean acceleration; per unit
+    /// of the effort.
+    Forward,
+    /// The mean turning rate (counterclockwise, eps^2), per unit of the effort.
+    Turning,
+    /// The displacement per period, i.e. the mean velocity: the forward measure of a kinematic or
+    /// damped vehicle (refused for one that accelerates: its displacement per period grows).
+    Displacement,
+    /// The mean forward motion per mean squared torque the gait needs, sum over the shapes of
+    /// <tau^2> (both at eps^2): the gait with the most motion for a motor's copper loss.
+    Efficiency,
+}
+
+/// The effort of `--objective efficiency` (the JSON's `effort` then).
+pub(crate) const EFFORT_MEAN_SQUARED_TORQUE: &str = "mean squared torque the gait needs, sum over the driven shapes \
+     of <tau^2> over a period, at order eps^2 (from the expansion's tau: the torques that move each shape as the gait \
+     says)";
+
 /// Flags of `twistcar gait`.
 #[derive(Args, Debug)]
 pub struct GaitArgs {
@@ -72,6 +94,11 @@ pub struct GaitArgs {
     /// eps*sin(t) over one period, as SVG.
     #[arg(long, value_name = "PATH")]
     svg: Option<std::path::PathBuf>,
+    /// What to maximize: forward (the class's mean forward motion per effort), turning (the
+    /// mean turning rate), displacement (the mean velocity; kinematic and damped vehicles), or
+    /// efficiency (the mean forward motion per mean squared torque <tau^2> the gait needs).
+    #[arg(long, value_enum, default_value_t = Objective::Forward)]
+    objective: Objective,
     /// Output format.
     #[arg(long, value_enum, default_value_t = GaitFormat::Text)]
     format: GaitFormat,
@@ -159,6 +186,18 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         (false, true) => 3,
         (false, false) => twistcar_perturb::MAX_QUARTIC_HARMONICS as usize,
     };
+    if args.eps4 && args.objective != Objective::Forward {
+        return Err(CliError::usage(format!(
+            "--eps4 with --objective {}: the quartic form is of the forward motion (--objective forward)",
+            objective_name(args.objective)
+        )));
+    }
+    if torque && args.objective == Objective::Efficiency {
+        return Err(CliError::usage(
+            "--objective efficiency with --input torque: under torque input the effort is already the mean squared \
+             torque <tau^2> (--objective forward)",
+        ));
+    }
     if args.eps4 && args.harmonics > quartic_harmonics {
         return Err(CliError::usage(format!(
             "--eps4: the quartic form is derived for --harmonics 1 to {quartic_harmonics} here (it needs (d+3)!/(4!(d-1)!) \
@@ -192,24 +231,48 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
     // The gait's own mean motion, wherever its cycle starts (see `phase_averaged`).
     let start_dependent = !raw.is_phase_invariant();
     let form = raw.phase_averaged();
-    let q: Vec<Vec<f64>> = form
-        .forward
-        .iter()
-        .map(|row| row.iter().map(|r| r.as_constant().map_or(f64::NAN, |c| rational_to_f64(&c))).collect())
-        .collect();
+    if args.objective == Objective::Displacement && form.measure == MeanMeasure::Acceleration {
+        return Err(CliError::usage(format!(
+            "--objective displacement: {} accelerates at eps^2 (nothing damps its forward motion), so its displacement \
+             per period grows without bound; --objective forward maximizes the mean acceleration",
+            model.name
+        )));
+    }
+    let numbers = |m: &Vec<Vec<twistcar_algebra::RationalFunction>>| -> Vec<Vec<f64>> {
+        m.iter()
+            .map(|row| row.iter().map(|r| r.as_constant().map_or(f64::NAN, |c| rational_to_f64(&c))).collect())
+            .collect()
+    };
+    let q: Vec<Vec<f64>> = numbers(if args.objective == Objective::Turning { &form.turning } else { &form.forward });
     // The effort's own quadratic form: <(ds/dt)^2> weighs harmonic n by n^2, <tau^2> all alike.
     let weights: Vec<f64> =
         form.basis.iter().map(|(n, _)| if torque { 1.0 / k } else { f64::from(n * n) / k }).collect();
-    let best = twistcar_numeric::maximize_quadratic(&q, &weights).map_err(|e| CliError::failed(e.to_string()))?;
+    let torque_form = numbers(&form.torque_effort);
+    let best = match args.objective {
+        Objective::Efficiency => twistcar_numeric::maximize_ratio(&q, &torque_form).map_err(|e| {
+            CliError::usage(format!(
+                "--objective efficiency: {}: the mean squared torque is 0 for some gait at eps^2 ({e}), so the motion per \
+                 torque is unbounded; --objective forward measures it per unit of the shape rate instead",
+                model.name
+            ))
+        })?,
+        _ => twistcar_numeric::maximize_quadratic(&q, &weights).map_err(|e| CliError::failed(e.to_string()))?,
+    };
     // The reference: every shape at eps sin t (effort 1).
     let reference = reference_of(&form.basis);
-    let sine: f64 =
-        (0..q.len()).map(|i| (0..q.len()).map(|j| reference[i] * q[i][j] * reference[j]).sum::<f64>()).sum();
+    let quadratic = |m: &[Vec<f64>], x: &[f64]| -> f64 {
+        (0..x.len()).map(|i| (0..x.len()).map(|j| x[i] * m[i][j] * x[j]).sum::<f64>()).sum()
+    };
+    let sine: f64 = match args.objective {
+        Objective::Efficiency => quadratic(&q, &reference) / quadratic(&torque_form, &reference),
+        _ => quadratic(&q, &reference),
+    };
     // Where the maximum is attained on a family that holds the sine, the sine is the answer.
     let sine_is_best = (best.value - sine).abs() <= 1e-9 * best.value.abs().max(f64::MIN_POSITIVE);
     let x = if sine_is_best { reference } else { best.argument.clone() };
     let texts = shape_texts(&model, &form, &x);
     let effort = match (torque, several) {
+        _ if args.objective == Objective::Efficiency => EFFORT_MEAN_SQUARED_TORQUE,
         (true, false) => EFFORT_TORQUE,
         (true, true) => EFFORT_TORQUES,
         (false, true) => EFFORT_SHAPES,
@@ -291,8 +354,22 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                 "effort": effort,
                 "gait": serde_json::Value::Object(texts.iter().map(|(s, t)| (s.clone(), serde_json::json!(t))).collect()),
             });
-            doc[format!("mean_{what}_eps2")] = serde_json::json!(best_value);
-            doc[format!("sine_mean_{what}_eps2")] = serde_json::json!(sine);
+            let key = match args.objective {
+                Objective::Forward | Objective::Displacement => format!("mean_{what}_eps2"),
+                Objective::Turning => "mean_turning_rate_eps2".to_string(),
+                Objective::Efficiency => format!("mean_{what}_per_mean_squared_torque"),
+            };
+            doc[&key] = serde_json::json!(best_value);
+            doc[format!("sine_{key}")] = serde_json::json!(sine);
+            if args.objective != Objective::Forward {
+                doc["objective"] = serde_json::json!(objective_name(args.objective));
+                // The reported gait's forward and turning means and its mean squared torque.
+                doc["best_gait"] = serde_json::json!({
+                    format!("mean_{what}_eps2"): quadratic(&numbers(&form.forward), &x),
+                    "mean_turning_rate_eps2": quadratic(&numbers(&form.turning), &x),
+                    "mean_squared_torque_eps2": quadratic(&torque_form, &x),
+                });
+            }
             doc["gain"] = serde_json::json!(gain);
             doc["maximizers"] = serde_json::json!(best.multiplicity);
             doc["start_phase_dependent"] = serde_json::json!(start_dependent);
@@ -352,14 +429,22 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
             for (shape, text) in &texts {
                 t.push_str(&format!("{label} {shape} = {text}\n"));
             }
+            let measured = match args.objective {
+                Objective::Forward | Objective::Displacement => format!("mean forward {what} / eps^2"),
+                Objective::Turning => "mean turning rate / eps^2".to_string(),
+                Objective::Efficiency => format!("mean forward {what} / mean squared torque"),
+            };
             t.push_str(&format!(
-                "mean forward {what} / eps^2{}: best {:.6e}, sine {:.6e}",
+                "{measured}{}: best {:.6e}, sine {:.6e}",
                 if start_dependent { " (averaged over start phases)" } else { "" },
                 best_value,
                 sine
             ));
             match gain {
                 Some(g) => t.push_str(&format!(", gain {g:.6}\n")),
+                None if args.objective == Objective::Turning => {
+                    t.push_str(" (the sine does not turn it: no gain to state)\n")
+                }
                 None => t.push_str(" (the sine does not propel forward: no gain to state)\n"),
             }
             if start_dependent {
@@ -394,6 +479,16 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         }
     };
     out.write_all(body.as_bytes()).map_err(|e| CliError::failed(e.to_string()))
+}
+
+/// The objective as `--objective` names it.
+fn objective_name(o: Objective) -> &'static str {
+    match o {
+        Objective::Forward => "forward",
+        Objective::Turning => "turning",
+        Objective::Displacement => "displacement",
+        Objective::Efficiency => "efficiency",
+    }
 }
 
 /// Each driven shape's part of the gait `x` over the form's basis, in the `--gait` syntax.

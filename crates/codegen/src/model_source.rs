@@ -213,9 +213,10 @@ impl ModelSource<'_> {
                     e.tau,
                 )])
                 .chain(e.other_torques.iter().map(|(s, series)| {
-                    let description = match torque_of(s) {
-                        Some(_) => format!("Torque tau_{s} on {s} (the input)"),
-                        None => format!("Torque tau_{s} on {s} holding it"),
+                    let description = match (torque_of(s), self.torque) {
+                        (Some(_), _) => format!("Torque tau_{s} on {s} (the input)"),
+                        (None, true) => format!("Torque tau_{s} on {s} holding it"),
+                        (None, false) => format!("Torque tau_{s} on {s} its gait needs"),
                     };
                     (format!("tau_{s}"), description, series.clone())
                 }))

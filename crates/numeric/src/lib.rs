@@ -49,5 +49,5 @@ pub use integrator::{
 };
 pub use matrix_simulation::{simulate_matrix_vehicle, MatrixRun, MatrixRunSpec, MatrixSample, ShapeDrive, ShapeInput};
 pub use matrix_vehicle::{MatrixVehicle, ShapeForcing, ShapeValue, VehicleMatrices};
-pub use quadratic::{maximize_on_family, maximize_quadratic, ConstrainedMaximum, QuadraticError};
+pub use quadratic::{maximize_on_family, maximize_quadratic, maximize_ratio, ConstrainedMaximum, QuadraticError};
 pub use simulation_error::SimulationError;

@@ -1,7 +1,9 @@
 //! The largest value of a quadratic form under a quadratic constraint: max xᵀQx subject to
 //! xᵀ diag(e) x = 1 (e > 0), the generalized symmetric eigenproblem behind "the best gait for a
 //! given effort". With y = diag(e)^{1/2} x it is the largest eigenvalue of
-//! diag(e)^{-1/2} Q diag(e)^{-1/2}, solved by nalgebra's symmetric eigen-decomposition.
+//! diag(e)^{-1/2} Q diag(e)^{-1/2}, solved by nalgebra's symmetric eigen-decomposition; for a
+//! constraint xᵀTx = 1 of any positive definite T (a gait's mean squared torque), the same with
+//! T's Cholesky factor ([`maximize_ratio`]).
 
 use nalgebra::{DMatrix, SymmetricEigen};
 
@@ -50,6 +52,48 @@ pub fn maximize_quadratic(q: &[Vec<f64>], e: &[f64]) -> Result<ConstrainedMaximu
     }
     let scale: Vec<f64> = e.iter().map(|w| 1.0 / w.sqrt()).collect();
     let m = DMatrix::from_fn(n, n, |i, j| 0.5 * (q[i][j] + q[j][i]) * scale[i] * scale[j]);
+    largest_of(m, &|y| (0..n).map(|i| y[i] * scale[i]).collect())
+}
+
+/// max xᵀQx subject to xᵀTx = 1 for a symmetric positive definite T (Q and T symmetrized):
+/// with T = L Lᵀ (Cholesky) and y = Lᵀx, the largest eigenvalue of L⁻¹ Q L⁻ᵀ. An error where T
+/// is not positive definite (a direction costs nothing: the ratio xᵀQx / xᵀTx is unbounded).
+///
+/// ```
+/// use twistcar_numeric::maximize_ratio;
+/// // max x² + 2xy on 2x² + 2xy + y² = 1.
+/// let m = maximize_ratio(&[vec![1.0, 1.0], vec![1.0, 0.0]], &[vec![2.0, 1.0], vec![1.0, 1.0]]).unwrap();
+/// let x = &m.argument;
+/// assert!((2.0 * x[0] * x[0] + 2.0 * x[0] * x[1] + x[1] * x[1] - 1.0).abs() < 1e-12);
+/// assert!((x[0] * x[0] + 2.0 * x[0] * x[1] - m.value).abs() < 1e-12);
+/// ```
+pub fn maximize_ratio(q: &[Vec<f64>], t: &[Vec<f64>]) -> Result<ConstrainedMaximum, QuadraticError> {
+    let n = t.len();
+    let square = |a: &[Vec<f64>]| a.len() == n && a.iter().all(|row| row.len() == n);
+    if n == 0 || !square(q) || !square(t) {
+        return Err(QuadraticError(format!("need two n x n forms (n = {n})")));
+    }
+    if q.iter().chain(t).flatten().any(|x| !x.is_finite()) {
+        return Err(QuadraticError("the forms must be finite".into()));
+    }
+    let symmetric = |a: &[Vec<f64>]| DMatrix::from_fn(n, n, |i, j| 0.5 * (a[i][j] + a[j][i]));
+    let size = t.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
+    let cholesky = nalgebra::Cholesky::new(symmetric(t))
+        .filter(|c| c.l().diagonal().iter().all(|d| *d > 1e-12 * size.sqrt()))
+        .ok_or_else(|| {
+            QuadraticError("the constraint's form is not positive definite: some direction costs nothing".into())
+        })?;
+    let l = cholesky.l();
+    let l_inv = l.clone().try_inverse().ok_or_else(|| QuadraticError("the constraint's form is singular".into()))?;
+    let m = &l_inv * symmetric(q) * l_inv.transpose();
+    let m = 0.5 * (&m + m.transpose());
+    let back = l_inv.transpose();
+    largest_of(m, &|y| (0..n).map(|i| (0..n).map(|k| back[(i, k)] * y[k]).sum()).collect())
+}
+
+/// The largest eigenvalue of the symmetric `m`, its eigenvectors mapped back by `back` (y ↦ x).
+fn largest_of(m: DMatrix<f64>, back: &dyn Fn(&[f64]) -> Vec<f64>) -> Result<ConstrainedMaximum, QuadraticError> {
+    let n = m.nrows();
     let eigen = SymmetricEigen::new(m);
     let (top, &value) = eigen
         .eigenvalues
@@ -60,9 +104,9 @@ pub fn maximize_quadratic(q: &[Vec<f64>], e: &[f64]) -> Result<ConstrainedMaximu
     let size = eigen.eigenvalues.iter().fold(0.0f64, |a, l| a.max(l.abs())).max(f64::MIN_POSITIVE);
     let tops: Vec<usize> = (0..n).filter(|&k| (value - eigen.eigenvalues[k]).abs() <= 1e-9 * size).collect();
     let multiplicity = tops.len();
-    let family = tops.iter().map(|&k| (0..n).map(|i| eigen.eigenvectors[(i, k)] * scale[i]).collect()).collect();
-    let y = eigen.eigenvectors.column(top);
-    let mut argument: Vec<f64> = (0..n).map(|i| y[i] * scale[i]).collect();
+    let column = |k: usize| -> Vec<f64> { eigen.eigenvectors.column(k).iter().copied().collect() };
+    let family = tops.iter().map(|&k| back(&column(k))).collect();
+    let mut argument: Vec<f64> = back(&column(top));
     let largest = argument.iter().copied().fold(0.0f64, |a, x| if x.abs() > a.abs() { x } else { a });
     if largest < 0.0 {
         argument.iter_mut().for_each(|x| *x = -*x);
@@ -176,6 +220,32 @@ mod tests {
             let x: Vec<f64> = x.iter().map(|v| v / s).collect();
             assert!(form(&x) <= m.value + 1e-12);
         }
+    }
+
+    #[test]
+    fn a_general_constraint_is_the_weighted_one_in_its_own_coordinates() {
+        // With T diagonal the ratio is the weighted maximum; with T = Aᵀ diag(e) A (A invertible)
+        // it is the weighted maximum of the form transformed by A.
+        let q = vec![vec![1.0, 0.8, 0.0], vec![0.8, 0.5, 0.2], vec![0.0, 0.2, -1.0]];
+        let e = [1.0, 4.0, 9.0];
+        let diagonal: Vec<Vec<f64>> =
+            (0..3).map(|i| (0..3).map(|j| if i == j { e[i] } else { 0.0 }).collect()).collect();
+        let (a, b) = (maximize_quadratic(&q, &e).unwrap(), maximize_ratio(&q, &diagonal).unwrap());
+        assert!((a.value - b.value).abs() < 1e-12);
+        let t = vec![vec![2.0, 1.0, 0.0], vec![1.0, 3.0, 1.0], vec![0.0, 1.0, 4.0]];
+        let m = maximize_ratio(&q, &t).unwrap();
+        let form =
+            |f: &[Vec<f64>], x: &[f64]| (0..3).map(|i| (0..3).map(|j| x[i] * f[i][j] * x[j]).sum::<f64>()).sum::<f64>();
+        assert!((form(&t, &m.argument) - 1.0).abs() < 1e-12);
+        assert!((form(&q, &m.argument) - m.value).abs() < 1e-12);
+        for k in 0..2000 {
+            let (u, v) = (k as f64 * 0.37, k as f64 * 0.11);
+            let x = [u.cos() * v.cos(), u.sin() * v.cos(), v.sin()];
+            assert!(form(&q, &x) / form(&t, &x) <= m.value + 1e-12);
+        }
+        // A direction that costs nothing: refused.
+        let singular = vec![vec![1.0, 0.0], vec![0.0, 0.0]];
+        assert!(maximize_ratio(&[vec![1.0, 0.0], vec![0.0, 1.0]], &singular).is_err());
     }
 
     #[test]

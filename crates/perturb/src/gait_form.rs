@@ -59,6 +59,9 @@ pub struct GaitQuadraticForm {
     pub forward: Vec<Vec<RationalFunction>>,
     /// Turning: x^T R x is the mean turning rate coefficient of ε².
     pub turning: Vec<Vec<RationalFunction>>,
+    /// Torque: x^T T x is the ε² coefficient of the mean squared torque Σ_j ⟨τ_j²⟩ the motion
+    /// needs, summed over the shapes (under torque input, that of the input itself).
+    pub torque_effort: Vec<Vec<RationalFunction>>,
 }
 
 impl GaitQuadraticForm {
@@ -122,7 +125,12 @@ impl GaitQuadraticForm {
             }
             out
         };
-        Self { forward: average(&self.forward), turning: average(&self.turning), ..self.clone() }
+        Self {
+            forward: average(&self.forward),
+            turning: average(&self.turning),
+            torque_effort: average(&self.torque_effort),
+            ..self.clone()
+        }
     }
 
     /// Whether the mean motion is the same wherever in its cycle a gait starts.
@@ -145,8 +153,8 @@ impl GaitQuadraticForm {
     }
 }
 
-/// (mean forward, mean turning) at ε² of one expansion.
-fn means(e: &GeneralExpansion, measure: MeanMeasure) -> (RationalFunction, RationalFunction) {
+/// (mean forward, mean turning, mean squared torque) at ε² of one expansion.
+fn means(e: &GeneralExpansion, measure: MeanMeasure) -> [RationalFunction; 3] {
     let steady = e.steady();
     let secular = PoissonKey::new(1, 0, Trig::Cos);
     let forward = match measure {
@@ -157,11 +165,16 @@ fn means(e: &GeneralExpansion, measure: MeanMeasure) -> (RationalFunction, Ratio
             steady.vx.coeff(2).sub(&turned).coefficient(&PoissonKey::new(0, 0, Trig::Cos))
         }
     };
-    (forward, steady.theta.coeff(2).coefficient(&secular))
+    let torques = std::iter::once(&steady.tau).chain(steady.other_torques.iter().map(|(_, t)| t));
+    let squared = torques.fold(RationalFunction::zero(), |acc, t| {
+        let t1 = t.coeff(1);
+        acc.add(&t1.mul(&t1).mean())
+    });
+    [forward, steady.theta.coeff(2).coefficient(&secular), squared]
 }
 
-/// (forward, turning) means at ε², and what the forward one measures.
-type Means = ((RationalFunction, RationalFunction), MeanMeasure);
+/// (forward, turning, squared torque) means at ε², and what the forward one measures.
+type Means = ([RationalFunction; 3], MeanMeasure);
 /// A square matrix of exact entries.
 type Form = Vec<Vec<RationalFunction>>;
 
@@ -170,29 +183,28 @@ type Form = Vec<Vec<RationalFunction>>;
 fn polarize(
     d: usize,
     means_of: &dyn Fn(&[usize]) -> Result<Means, GeneralExpansionError>,
-) -> Result<(MeanMeasure, Form, Form), GeneralExpansionError> {
+) -> Result<(MeanMeasure, [Form; 3]), GeneralExpansionError> {
     let (first, measure) = means_of(&[0])?;
     let mut diagonal = vec![first];
     for i in 1..d {
         diagonal.push(means_of(&[i])?.0);
     }
-    let zero = || vec![vec![RationalFunction::zero(); d]; d];
-    let (mut forward, mut turning) = (zero(), zero());
+    let mut forms: [Form; 3] = std::array::from_fn(|_| vec![vec![RationalFunction::zero(); d]; d]);
     let half = RationalFunction::constant(rational(1, 2));
     for i in 0..d {
-        forward[i][i] = diagonal[i].0.clone();
-        turning[i][i] = diagonal[i].1.clone();
+        for (m, form) in forms.iter_mut().enumerate() {
+            form[i][i] = diagonal[i][m].clone();
+        }
         for j in i + 1..d {
-            let (f, t) = means_of(&[i, j])?.0;
-            let fij = f.sub(&diagonal[i].0).sub(&diagonal[j].0).mul(&half);
-            let tij = t.sub(&diagonal[i].1).sub(&diagonal[j].1).mul(&half);
-            forward[i][j] = fij.clone();
-            forward[j][i] = fij;
-            turning[i][j] = tij.clone();
-            turning[j][i] = tij;
+            let pair = means_of(&[i, j])?.0;
+            for (m, form) in forms.iter_mut().enumerate() {
+                let fij = pair[m].sub(&diagonal[i][m]).sub(&diagonal[j][m]).mul(&half);
+                form[i][j] = fij.clone();
+                form[j][i] = fij;
+            }
         }
     }
-    Ok((measure, forward, turning))
+    Ok((measure, forms))
 }
 
 /// The basis gaits sin t, cos t, …, sin Ht, cos Ht of each of `shapes` in turn, and the shape
@@ -263,8 +275,16 @@ pub fn gait_quadratic_form(
         let measure = measure_of(&e);
         Ok((means(&e, measure), measure))
     };
-    let (measure, forward, turning) = polarize(basis.len(), &means_of)?;
-    Ok(GaitQuadraticForm { shape: reduction.shape.clone(), basis, basis_shapes, measure, forward, turning })
+    let (measure, [forward, turning, torque_effort]) = polarize(basis.len(), &means_of)?;
+    Ok(GaitQuadraticForm {
+        shape: reduction.shape.clone(),
+        basis,
+        basis_shapes,
+        measure,
+        forward,
+        turning,
+        torque_effort,
+    })
 }
 
 /// The forms for gaits of several shapes at once, each of up to `harmonics` harmonics: `moving`
@@ -284,9 +304,9 @@ pub fn gait_quadratic_form_shapes(
         let measure = measure_of(&e);
         Ok((means(&e, measure), measure))
     };
-    let (measure, forward, turning) = polarize(basis.len(), &means_of)?;
+    let (measure, [forward, turning, torque_effort]) = polarize(basis.len(), &means_of)?;
     let shape = shapes.first().cloned().unwrap_or_default();
-    Ok(GaitQuadraticForm { shape, basis, basis_shapes, measure, forward, turning })
+    Ok(GaitQuadraticForm { shape, basis, basis_shapes, measure, forward, turning, torque_effort })
 }
 
 /// The forms for torque waveforms τ = ε g(t) of up to `harmonics` harmonics on the first shape
@@ -328,8 +348,16 @@ pub fn torque_quadratic_form(
         }
         Ok((means(&e, measure), measure))
     };
-    let (measure, forward, turning) = polarize(basis.len(), &means_of)?;
-    Ok(GaitQuadraticForm { shape: reduction.shape.clone(), basis, basis_shapes, measure, forward, turning })
+    let (measure, [forward, turning, torque_effort]) = polarize(basis.len(), &means_of)?;
+    Ok(GaitQuadraticForm {
+        shape: reduction.shape.clone(),
+        basis,
+        basis_shapes,
+        measure,
+        forward,
+        turning,
+        torque_effort,
+    })
 }
 
 /// The forms for torque waveforms on several shapes at once (the basis each of `shapes` in
@@ -375,7 +403,7 @@ pub fn torque_quadratic_form_shapes(
         }
         Ok((means(&e, measure), measure))
     };
-    let (measure, forward, turning) = polarize(basis.len(), &means_of)?;
+    let (measure, [forward, turning, torque_effort]) = polarize(basis.len(), &means_of)?;
     let shape = shapes.first().cloned().unwrap_or_default();
-    Ok(GaitQuadraticForm { shape, basis, basis_shapes, measure, forward, turning })
+    Ok(GaitQuadraticForm { shape, basis, basis_shapes, measure, forward, turning, torque_effort })
 }

@@ -71,8 +71,8 @@ pub struct GeneralExpansion {
     pub convention: crate::SteadyConvention,
     /// The other driven shapes' s − s0 (none when only the first is driven).
     pub other_shapes: Vec<(String, Series)>,
-    /// Under torques on several shapes, the torque on each other shape (its input, or what
-    /// holding it needs); none otherwise.
+    /// With several shapes driven, the torque on each other shape: its input or what holding it
+    /// needs (torque input), or what its gait needs (angle input); none otherwise.
     pub other_torques: Vec<(String, Series)>,
     /// The momentum variables: the free body velocities (names among vx, vy, thetadot).
     pub momenta: Vec<String>,
@@ -663,11 +663,23 @@ pub(crate) fn expand_general_angle_in<C: ExpansionCoeff>(
         tidy(&body[2].map(|ts| ts.integrate_with_rates(&mu)))
     };
     let tau = tidy(&evaluate(&split::<C>(reduction.torque(), &momenta, s0, n, motion)?, &p_series, n));
+    // With several shapes driven, each other shape's motion and the torque it needs.
+    let mut others = Vec::new();
+    if let ShapeMotion::Several { others: driven, .. } = motion {
+        for (((shape, _), f), (_, g)) in reduction.others.iter().zip(reduction.torques.iter().skip(1)).zip(driven) {
+            let x: SeriesOver<C> = EpsSeries::new(
+                vec![PoissonSeries::zero(), g.map(|q| C::from_polynomial(Polynomial::constant(q.clone())))],
+                n,
+            );
+            let torque = tidy(&evaluate(&split::<C>(f, &momenta, s0, n, motion)?, &p_series, n));
+            others.push((shape.clone(), x, torque));
+        }
+    }
     Ok(crate::general_torque::ModelSolution {
         series: [phi, theta, body[0].clone(), body[1].clone(), body[2].clone(), tau],
         rates: mu,
         transients: flow.has_transients(),
-        others: Vec::new(),
+        others,
         convention: flow.convention(),
     })
 }

@@ -96,6 +96,10 @@ fn expand_general_in_mode(
     let mut solved = solve::<FactoredFraction>(reduction_used, s0, &prepared, order, vx0, initial, how, progress)?;
     let solved_others = canonical_others(std::mem::take(&mut solved.others));
     let mut e = assemble(reduction, s0, input, order, solved);
+    if matches!(drive, Drive::Gaits(_)) {
+        // The torques the other driven shapes need (their motion is their gaits').
+        e.other_torques = solved_others.iter().map(|(shape, _, tau)| (shape.clone(), tau.clone())).collect();
+    }
     if how == Solve::Settled {
         // The steady series are the full solution's terms without exponential factors.
         e = e.steady();
