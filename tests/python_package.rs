@@ -37,6 +37,24 @@ fn the_python_package_installs_with_pip_and_its_tests_pass() {
             .env("CARGO_TARGET_DIR", root.join("target"))
             .env("MATURIN_PEP517_ARGS", "--profile dev"),
     );
+    // A library loaded with dlopen gets only glibc's static TLS surplus (about 1.6 KB) for its
+    // thread-locals: a 2 KB table, then nalgebra's matrix product (matrixmultiply's 1 KB
+    // buffer), each made `import twistcar` fail with "cannot allocate memory in static TLS
+    // block". Keep well inside it.
+    let extension = std::fs::read_dir(venv.join("lib"))
+        .unwrap()
+        .filter_map(Result::ok)
+        .map(|python| python.path().join("site-packages").join("twistcar"))
+        .flat_map(|package| std::fs::read_dir(package).into_iter().flatten().filter_map(Result::ok))
+        .map(|entry| entry.path())
+        .find(|path| path.extension().is_some_and(|e| e == "so"))
+        .expect("the installed extension module");
+    let tls = tls_size(&std::fs::read(&extension).unwrap());
+    assert!(
+        tls > 0 && tls < 1024,
+        "{}: {tls} bytes of thread-local storage; the static TLS surplus is about 1600",
+        extension.display()
+    );
     run(
         "pytest python/tests",
         Command::new(&python)
@@ -45,4 +63,15 @@ fn the_python_package_installs_with_pip_and_its_tests_pass() {
             .env("TWISTCAR_BIN", env!("CARGO_BIN_EXE_twistcar"))
             .current_dir(&dir),
     );
+}
+
+/// The size in memory of an ELF64 little-endian file's PT_TLS segment (0 without one).
+fn tls_size(elf: &[u8]) -> u64 {
+    let word = |at: usize, n: usize| -> u64 { elf[at..at + n].iter().rev().fold(0, |a, b| (a << 8) | u64::from(*b)) };
+    assert_eq!(&elf[..5], b"\x7fELF\x02", "an ELF64 file");
+    let (table, size, count) = (word(0x20, 8) as usize, word(0x36, 2) as usize, word(0x38, 2) as usize);
+    (0..count)
+        .map(|k| table + k * size)
+        .find(|&header| word(header, 4) == 7) // PT_TLS
+        .map_or(0, |header| word(header + 0x28, 8)) // p_memsz
 }

@@ -85,10 +85,17 @@ pub fn maximize_ratio(q: &[Vec<f64>], t: &[Vec<f64>]) -> Result<ConstrainedMaxim
         })?;
     let l = cholesky.l();
     let l_inv = l.clone().try_inverse().ok_or_else(|| QuadraticError("the constraint's form is singular".into()))?;
-    let m = &l_inv * symmetric(q) * l_inv.transpose();
-    let m = 0.5 * (&m + m.transpose());
-    let back = l_inv.transpose();
-    largest_of(m, &|y| (0..n).map(|i| (0..n).map(|k| back[(i, k)] * y[k]).sum()).collect())
+    // L⁻¹ Q L⁻ᵀ by hand: nalgebra's matrix product links matrixmultiply, whose 1 KB thread-local
+    // buffer does not fit the static TLS a dlopen'ed library gets (the Python extension failed
+    // to import).
+    let qs = symmetric(q);
+    let lq = DMatrix::from_fn(n, n, |i, j| (0..n).map(|k| l_inv[(i, k)] * qs[(k, j)]).sum::<f64>());
+    let m = DMatrix::from_fn(n, n, |i, j| {
+        let a: f64 = (0..n).map(|k| lq[(i, k)] * l_inv[(j, k)]).sum();
+        let b: f64 = (0..n).map(|k| lq[(j, k)] * l_inv[(i, k)]).sum();
+        0.5 * (a + b)
+    });
+    largest_of(m, &|y| (0..n).map(|i| (0..n).map(|k| l_inv[(k, i)] * y[k]).sum()).collect())
 }
 
 /// The largest eigenvalue of the symmetric `m`, its eigenvectors mapped back by `back` (y ↦ x).
