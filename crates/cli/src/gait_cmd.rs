@@ -2,7 +2,7 @@
 //! for a given effort, from the exact ε² quadratic form (perturb), averaged over the gait's start
 //! phase, and a symmetric eigenproblem (numeric).
 
-use crate::expand_cmd::{InputKind, Phi0};
+use crate::expand_cmd::InputKind;
 use crate::CliError;
 use clap::{Args, ValueEnum};
 use std::collections::HashMap;
@@ -79,12 +79,8 @@ pub struct GaitArgs {
     /// [defaults], from rest: vx0=0].
     #[arg(long, value_name = "NAME=VALUE,...")]
     at: Option<String>,
-    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE", allow_hyphen_values = true,
-          help = crate::expand_cmd::PHI0_HELP)]
-    phi0: Phi0,
-    #[arg(long, conflicts_with = "phi0", value_parser = crate::s0_arg::named_angle_value, value_name = "SHAPE=ANGLE",
-          allow_hyphen_values = true, help = crate::s0_arg::S0_HELP)]
-    s0: Option<crate::s0_arg::NamedAngle>,
+    #[command(flatten)]
+    angle: crate::s0_arg::ExactAngleArgs,
     /// Also derive the eps^4 part of the mean forward motion as an exact quartic form in the gait's
     /// Fourier coefficients (one-shape models, --harmonics 1 to 4): where the eps^2 form is a tie,
     /// it tells the gaits apart. JSON: `form_eps4`.
@@ -205,7 +201,7 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
         )));
     }
     let point = point(&model, args.at.as_deref())?;
-    let config = crate::s0_arg::exact_operating_angle(args.phi0, args.s0.as_ref(), &model.shapes)?;
+    let config = args.angle.angle(&model.shapes)?;
     let several = model.shapes.len() > 1;
     let raw = if torque && several {
         let moving = twistcar_model::reduce_general_moving(&model).map_err(|e| CliError::usage(e.to_string()))?;

@@ -34,12 +34,8 @@ pub struct GeometryArgs {
     /// [defaults]]; the printed functions keep the parameters symbolic.
     #[arg(long, value_name = "NAME=VALUE,...")]
     at: Option<String>,
-    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE", allow_hyphen_values = true,
-          help = crate::expand_cmd::PHI0_HELP)]
-    phi0: Phi0,
-    #[arg(long, conflicts_with = "phi0", value_parser = crate::s0_arg::named_angle_value, value_name = "SHAPE=ANGLE",
-          allow_hyphen_values = true, help = crate::s0_arg::S0_HELP)]
-    s0: Option<crate::s0_arg::NamedAngle>,
+    #[command(flatten)]
+    angle: crate::s0_arg::ExactAngleArgs,
     /// The gait about the operating point, one per shape (repeat): each shape is s0 + eps*G(t),
     /// G a trigonometric polynomial of period 2 pi ("s1 = cos(t)", "s2 = sin(t)"; @PATH reads a
     /// file of them). Gives the displacement per cycle, and draws the path on the pictures.
@@ -129,7 +125,7 @@ pub fn geometry(args: &GeometryArgs, out: &mut dyn Write) -> Result<(), CliError
         )));
     }
     let point = crate::gait_cmd::point(&model, args.at.as_deref())?;
-    let angle = crate::s0_arg::exact_operating_angle(args.phi0, args.s0.as_ref(), &model.shapes)?;
+    let angle = args.angle.angle(&model.shapes)?;
     let cycle = match &curvature {
         Some(f) if !args.gait.is_empty() => Some(cycle(&connection, f, &model, &point, angle, args)?),
         _ => None,

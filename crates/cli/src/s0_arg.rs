@@ -53,6 +53,25 @@ pub(crate) fn exact_operating_angle(
     }
 }
 
+/// `--phi0 ANGLE` or `--s0 SHAPE=ANGLE`, an exact angle (the commands that take no symbolic one
+/// and no other meaning for `--phi0`: `gait`, `geometry`).
+#[derive(clap::Args, Debug)]
+pub(crate) struct ExactAngleArgs {
+    #[arg(long, default_value = "0", value_parser = crate::expand_cmd::phi0_value, value_name = "ANGLE", allow_hyphen_values = true,
+          help = crate::expand_cmd::PHI0_HELP)]
+    phi0: crate::expand_cmd::Phi0,
+    #[arg(long, conflicts_with = "phi0", value_parser = named_angle_value, value_name = "SHAPE=ANGLE",
+          allow_hyphen_values = true, help = S0_HELP)]
+    s0: Option<NamedAngle>,
+}
+
+impl ExactAngleArgs {
+    /// The operating angle of the first of `shapes` ([`exact_operating_angle`]).
+    pub(crate) fn angle(&self, shapes: &[String]) -> Result<crate::expand_cmd::Phi0, CliError> {
+        exact_operating_angle(self.phi0, self.s0.as_ref(), shapes)
+    }
+}
+
 /// Checks that `--s0` names the model's first shape.
 pub(crate) fn check_shape(s0: Option<&NamedAngle>, shapes: &[String]) -> Result<(), CliError> {
     match s0 {
