@@ -6,7 +6,7 @@ use crate::FigureError;
 use plotters::prelude::*;
 use std::path::Path;
 
-/// Values on the grid `axis` × `axis`: `values[i][k]` at (x, y) = (axis[i], axis[k]).
+/// Values on the grid `axis` × `axis`: `values[i][k]` at (x, y) = (`axis[i]`, `axis[k]`).
 #[derive(Clone, Debug, Default)]
 pub struct OnGrid<T> {
     /// The sample positions along each axis.

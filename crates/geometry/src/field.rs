@@ -16,7 +16,7 @@ const OFF: f64 = 1e-4;
 /// The body components, as the pictures and outputs name them.
 pub const COMPONENTS: [&str; 3] = ["x", "y", "theta"];
 
-/// Values on an n × n grid of (s₁, s₂) ∈ [lo, hi]²; `[i][k]` is s₁ = axis[i], s₂ = axis[k].
+/// Values on an n × n grid of (s₁, s₂) ∈ [lo, hi]²; `[i][k]` is s₁ = `axis[i]`, s₂ = `axis[k]`.
 /// On the singular set (where the pivots vanish) the values are NaN.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShapeGrid {
