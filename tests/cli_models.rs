@@ -1,7 +1,7 @@
 //! End to end: vehicles as model files (`--model`), as a user runs them.
 
 mod common;
-use common::{csv, ok as stdout, refused, series_value, twistcar};
+use common::{csv, json, ok as stdout, refused, series_value, twistcar};
 
 #[test]
 fn the_shipped_twistcar_file_gives_todays_output_byte_for_byte() {
@@ -246,6 +246,68 @@ fn analyze_gives_a_models_mean_motion_by_order() {
     let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
     let a2 = doc["configurations"][0]["mean_forward_acceleration"][0]["coeff"].as_str().unwrap().to_string();
     assert_eq!(a2, "7/128", "0.2 * 0.5 * 0.7 / (2 * 0.64) = 7/128");
+}
+
+/// Order 4 of a model with two momentum variables (the sleigh; it was capped at 3, order 4 having
+/// run past 20 minutes): symbolic in r and vx0, then evaluated at r = 1/4, vx0 = 1, every term
+/// equals the expansion at that whole point (the fully symbolic order 4 was checked so too: 41
+/// terms, 16 s).
+#[test]
+fn the_sleighs_order_four_in_symbols_is_its_order_four_at_a_point() {
+    use std::collections::HashMap;
+    use twistcar::algebra::{Rational, RationalFunction};
+    let partial = json(&[
+        "expand",
+        "--model",
+        "sleigh-oscillator",
+        "--order",
+        "4",
+        "--at",
+        "ib=1/12,mp=1/4,b=1/2",
+        "--format",
+        "json",
+    ]);
+    let whole = json(&[
+        "expand",
+        "--model",
+        "sleigh-oscillator",
+        "--order",
+        "4",
+        "--at",
+        "ib=1/12,mp=1/4,b=1/2,r=1/4,vx0=1",
+        "--format",
+        "json",
+    ]);
+    let point: HashMap<String, Rational> =
+        [("r".to_string(), "1/4".parse().unwrap()), ("vx0".to_string(), "1".parse().unwrap())].into();
+    let value = |text: &str| -> Rational { text.parse::<RationalFunction>().unwrap().eval_rational(&point).unwrap() };
+    let terms = |doc: &serde_json::Value, q: &str| -> HashMap<String, Rational> {
+        let mut out: HashMap<String, Rational> = HashMap::new();
+        for t in doc["series"][q].as_array().unwrap() {
+            let rate = t.get("exp_rate").map(|r| value(r.as_str().unwrap()).to_string()).unwrap_or_default();
+            let key = format!("{} {} {} {} {rate}", t["eps"], t["harmonic"], t["t"], t["trig"]);
+            let c = value(t["coeff"].as_str().unwrap());
+            let sum = out.get(&key).cloned().map_or(c.clone(), |s| s + c);
+            out.insert(key, sum);
+        }
+        out.retain(|_, c| *c != Rational::from_integer(0.into()));
+        out
+    };
+    let quantities: Vec<&String> = whole["series"].as_object().unwrap().keys().collect();
+    assert!(quantities.len() >= 5, "{quantities:?}");
+    for q in quantities {
+        let (a, b) = (terms(&partial, q), terms(&whole, q));
+        assert_eq!(a, b, "{q}");
+        // vx's orders are even, theta's odd: each has its top order's terms.
+        let top = match q.as_str() {
+            "vx" => Some("4 "),
+            "theta" => Some("3 "),
+            _ => None,
+        };
+        if let Some(k) = top {
+            assert!(a.keys().any(|key| key.starts_with(k)), "{q} has eps^{k}terms");
+        }
+    }
 }
 
 #[test]

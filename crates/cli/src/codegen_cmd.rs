@@ -233,7 +233,7 @@ fn model_module(
             {
                 Limits::Expansion(ExpansionKind::SymbolicAngle)
             }
-            (false, _, false) if two_momenta => Limits::Expansion(ExpansionKind::GeneralSymbolicTwoMomenta),
+            (false, _, false) if two_momenta => Limits::TwoMomentaCode,
             (false, _, _) => Limits::Expansion(ExpansionKind::Angle),
         },
         order,

@@ -248,6 +248,8 @@ pub(crate) enum Limits {
     Expansion(ExpansionKind),
     /// The symbolic full torque series as generated code.
     TorqueFullCode,
+    /// A symbolic expansion with two momentum variables as generated code.
+    TwoMomentaCode,
 }
 
 impl From<ExpansionKind> for Limits {
@@ -298,14 +300,23 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
             "at a point the steady series takes about 0.6 s at order 10 and 1.5 s at 12, the full one about 3 s at \
              order 8, 20 s at 10 and 2 minutes at 12",
         ),
-        // The sleigh's symbolic order 3 takes 1.5 s printed, 1.8-2.5 s through codegen (thirteenth session;
-        // 11 s and 47 s when the cap was set), order 4 ran past 20 minutes then and was not run since; at a point
-        // order 8 takes 0.1 s, order 12 about 1 s (docs/models.md, fifteenth session).
+        // The sleigh's symbolic order 3 takes 1.5 s printed, order 4 16 s and 0.4 GB (nineteenth session; it ran
+        // past 20 minutes in the thirteenth), order 5 past 2.5 minutes and 9 GB (stopped); at a point order 8
+        // takes 0.1 s, order 12 about 1 s (docs/models.md, fifteenth session).
         Limits::Expansion(ExpansionKind::GeneralSymbolicTwoMomenta) => (
+            4,
+            3,
+            "order 4 symbolic takes about 16 s and 0.4 GB for a vehicle with two momentum variables (order 3 1.5 s, \
+             order 5 more than 2.5 minutes and 9 GB); --at NAME=VALUE,... (every parameter, and vx0) expands at a \
+             point in under a second",
+        ),
+        // Its order-4 module is 15 MB of Rust (19 s to generate): too much source to compile.
+        Limits::TwoMomentaCode => (
             3,
             2,
-            "order 3 symbolic takes about 1.5 s for a vehicle with two momentum variables (2-2.5 s with codegen); \
-             --at NAME=VALUE,... (every parameter, and vx0) expands at a point in under a second",
+            "order 3 symbolic takes about 2-2.5 s through codegen for a vehicle with two momentum variables (its \
+             order-4 module would be 15 MB of source); --at NAME=VALUE,... (every parameter, and vx0) generates the \
+             module at a point",
         ),
         Limits::Expansion(ExpansionKind::GeneralTorqueSymbolic) => (
             4,
@@ -360,7 +371,7 @@ pub(crate) fn check_order(kind: impl Into<Limits>, order: usize) -> Result<(), C
     let (max, warn_above, estimate) = order_limits(kind);
     if !(1..=max).contains(&order) {
         let hint = match kind {
-            Limits::Expansion(ExpansionKind::GeneralSymbolicTwoMomenta) => {
+            Limits::Expansion(ExpansionKind::GeneralSymbolicTwoMomenta) | Limits::TwoMomentaCode => {
                 " symbolically for this model (two momentum variables); expand at a point with --at for higher orders"
                     .to_string()
             }
