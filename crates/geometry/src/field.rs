@@ -10,6 +10,10 @@ use twistcar_algebra::RationalFunction;
 /// from the singular set; on it rounding leaves about 1e-16).
 const SINGULAR: f64 = 1e-9;
 
+/// A denominator at most this times its largest coefficient counts as zero (rounding in an
+/// expanded product of O(1) trigonometric values leaves about 1e-16 of it).
+const VANISHING: f64 = 1e-12;
+
 /// How far beside a removable 0/0 the function is evaluated.
 const OFF: f64 = 1e-4;
 
@@ -46,16 +50,18 @@ impl ShapeGrid {
             return Err(GeometryError::ShapeCount { model, shapes });
         }
         let axis: Vec<f64> = (0..n).map(|i| lo + (hi - lo) * i as f64 / (n.max(2) - 1) as f64).collect();
+        // NaN where the written form's denominator is 0 to rounding: an expanded product such as
+        // (cos s1 - cos s2)(...) leaves about 1e-17 instead of 0 at s1 = s2, and the quotient of
+        // two such residues is noise, not the function's value.
         let value = |f: &RationalFunction, point: &HashMap<String, f64>| -> Result<f64, GeometryError> {
-            match f.eval_f64(point) {
-                Ok(v) if v.is_finite() => Ok(v),
-                Ok(_)
-                | Err(
-                    twistcar_algebra::AlgebraError::DivisionByZero
-                    | twistcar_algebra::AlgebraError::VanishingDenominator { .. },
-                ) => Ok(f64::NAN),
-                Err(e) => Err(e.into()),
+            let scale =
+                f.denom().terms().map(|(_, c)| twistcar_algebra::rational_to_f64(c).abs()).fold(0.0f64, f64::max);
+            let den = f.denom().eval_f64(point)?;
+            if den.abs() <= VANISHING * scale {
+                return Ok(f64::NAN);
             }
+            let v = f.numer().eval_f64(point)? / den;
+            Ok(if v.is_finite() { v } else { f64::NAN })
         };
         let at = |a: f64, b: f64| -> HashMap<String, f64> {
             let mut point = HashMap::new();

@@ -100,4 +100,16 @@ fn the_sampled_fields_are_the_exact_functions_off_the_singular_set() {
             }
         }
     }
+    // F_y's written denominator (cos s1 + 1)(cos s1 - cos s2)(cos s2 + 1), expanded, leaves a
+    // rounding residue instead of 0 on s1 = s2 at most points of a fine grid (the pictures
+    // showed white cells there): every diagonal point takes the limit -1/(2 (1 + cos s) sin s).
+    let fine = ShapeGrid::sample(&c, &f, (-3.0, 3.0), 61).unwrap();
+    for (i, &a) in fine.axis.iter().enumerate() {
+        if a.abs() < 1e-9 {
+            continue;
+        }
+        let limit = -1.0 / (2.0 * (1.0 + a.cos()) * a.sin());
+        let v = fine.curvature[1][i][i];
+        assert!((v - limit).abs() < 1e-6 * limit.abs().max(1.0), "F_y at s1 = s2 = {a}: {v} vs {limit}");
+    }
 }
