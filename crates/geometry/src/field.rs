@@ -4,7 +4,7 @@
 use crate::connection::Connection;
 use crate::GeometryError;
 use std::collections::HashMap;
-use twistcar_algebra::RationalFunction;
+use twistcar_algebra::{rational_to_f64, RationalFunction};
 
 /// Where |pivots| is at most this, the point is taken as singular (the pivots are O(1) away
 /// from the singular set; on it rounding leaves about 1e-16).
@@ -52,10 +52,9 @@ impl ShapeGrid {
         let axis: Vec<f64> = (0..n).map(|i| lo + (hi - lo) * i as f64 / (n.max(2) - 1) as f64).collect();
         // NaN where the written form's denominator is 0 to rounding: an expanded product such as
         // (cos s1 - cos s2)(...) leaves about 1e-17 instead of 0 at s1 = s2, and the quotient of
-        // two such residues is noise, not the function's value.
-        let value = |f: &RationalFunction, point: &HashMap<String, f64>| -> Result<f64, GeometryError> {
-            let scale =
-                f.denom().terms().map(|(_, c)| twistcar_algebra::rational_to_f64(c).abs()).fold(0.0f64, f64::max);
+        // two such residues is noise, not the function's value. `scale`: the denominator's
+        // largest coefficient.
+        let value = |f: &RationalFunction, scale: f64, point: &HashMap<String, f64>| -> Result<f64, GeometryError> {
             let den = f.denom().eval_f64(point)?;
             if den.abs() <= VANISHING * scale {
                 return Ok(f64::NAN);
@@ -63,6 +62,8 @@ impl ShapeGrid {
             let v = f.numer().eval_f64(point)? / den;
             Ok(if v.is_finite() { v } else { f64::NAN })
         };
+        let scale_of =
+            |f: &RationalFunction| f.denom().terms().map(|(_, c)| rational_to_f64(c).abs()).fold(0.0f64, f64::max);
         let at = |a: f64, b: f64| -> HashMap<String, f64> {
             let mut point = HashMap::new();
             for ((c, s), x) in connection.angles.iter().zip([a, b]) {
@@ -71,23 +72,29 @@ impl ShapeGrid {
             }
             point
         };
+        let pivot_scale = scale_of(&connection.pivots);
+        let pivots = axis
+            .iter()
+            .map(|&a| axis.iter().map(|&b| value(&connection.pivots, pivot_scale, &at(a, b))).collect())
+            .collect::<Result<Vec<Vec<f64>>, _>>()?;
         // On the singular set (the pivots vanish) nothing is defined: NaN. Elsewhere a 0/0 of
         // the written form (its denominators vanish where the function does not, as on the
         // snake's s1 = s2) takes the function's limit from points beside it.
         let grid = |f: &RationalFunction| -> Result<Vec<Vec<f64>>, GeometryError> {
+            let scale = scale_of(f);
             let mut rows = Vec::with_capacity(n);
-            for &a in &axis {
+            for (i, &a) in axis.iter().enumerate() {
                 let mut row = Vec::with_capacity(n);
-                for &b in &axis {
-                    let pivot = value(&connection.pivots, &at(a, b))?;
+                for (k, &b) in axis.iter().enumerate() {
+                    let pivot = pivots[i][k];
                     let v = if pivot.is_nan() || pivot.abs() <= SINGULAR {
                         f64::NAN
                     } else {
-                        let v = value(f, &at(a, b))?;
+                        let v = value(f, scale, &at(a, b))?;
                         if v.is_nan() {
                             // The mean of two points 1e-4 off on either side: first-order
                             // errors cancel (about 1e-8), and rounding in the 0/0 stays small.
-                            (value(f, &at(a + OFF, b - OFF))? + value(f, &at(a - OFF, b + OFF))?) / 2.0
+                            (value(f, scale, &at(a + OFF, b - OFF))? + value(f, scale, &at(a - OFF, b + OFF))?) / 2.0
                         } else {
                             v
                         }
@@ -105,15 +112,7 @@ impl ShapeGrid {
             shapes: [connection.shapes[0].clone(), connection.shapes[1].clone()],
             connection: [column(0)?, column(1)?, column(2)?],
             curvature: [grid(&curvature[0])?, grid(&curvature[1])?, grid(&curvature[2])?],
-            pivots: {
-                let mut rows = Vec::with_capacity(n);
-                for &a in &axis {
-                    rows.push(
-                        axis.iter().map(|&b| value(&connection.pivots, &at(a, b))).collect::<Result<Vec<_>, _>>()?,
-                    );
-                }
-                rows
-            },
+            pivots,
             axis,
         })
     }
