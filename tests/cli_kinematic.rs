@@ -240,6 +240,23 @@ fn each_objective_names_a_gait_that_does_what_it_says() {
     refused(&["gait", "--objective", "turning", "--eps4"], "--eps4 with --objective turning");
 }
 
+/// An operating point on the singular set (the straight snake, s1 = s2 = 0: the default) is
+/// refused in one line naming the point and the pivots that vanish there (it said "division by
+/// zero: a function of the model vanishes at the operating angle").
+#[test]
+fn the_straight_snake_is_refused_as_a_singular_configuration() {
+    let says = "the operating point s1 = 0, s2 = 0 is a singular configuration: the elimination's pivots";
+    refused(&["gait", "--model", "wheeled-snake", "--harmonics", "1"], says);
+    let gaits = ["--gait", "s1 = cos(t)", "--gait", "s2 = sin(t)"];
+    refused(&[&["expand", "--model", "wheeled-snake", "--order", "2"][..], &gaits].concat(), says);
+    refused(
+        &["expand", "--model", "wheeled-snake", "--order", "2"],
+        "the operating point s1 = 0 is a singular configuration",
+    );
+    // Off it, the same gaits expand.
+    ok(&[&["expand", "--model", "wheeled-snake", "--order", "2", "--s0", "s1=pi/2"][..], &gaits].concat());
+}
+
 /// No command asks a kinematic vehicle for an initial speed, and one given is refused in words
 /// (it was silently not used).
 #[test]

@@ -156,6 +156,14 @@ pub enum GeneralExpansionError {
     Gait(String),
     /// An initial value was given for a velocity that is not free.
     Initial(crate::initial::InitialValueError),
+    /// The operating point is a singular configuration: the elimination's pivots vanish there,
+    /// so the constraints do not determine the body velocity.
+    Singular {
+        /// The point, `s1 = 0, s2 = 0`.
+        point: String,
+        /// The pivots as the model writes them (empty where too long to quote).
+        pivots: String,
+    },
     /// The linearization about the base motion defeats the solver: `prefix`, the reason,
     /// `suffix` make the message.
     Linearization {
@@ -176,6 +184,13 @@ impl fmt::Display for GeneralExpansionError {
                  (the constraints or the momenta's inertia are singular there)",
             ),
             Self::Algebra(e) => write!(f, "{e}"),
+            Self::Singular { point, pivots } => write!(
+                f,
+                "the operating point {point} is a singular configuration: the elimination's pivots{} vanish \
+                 there, so the constraints do not determine the body velocity; expand about another operating angle \
+                 (--s0)",
+                if pivots.is_empty() { String::new() } else { format!(" ({pivots})") }
+            ),
             Self::BaseMotion(m) | Self::Gait(m) => f.write_str(m),
             Self::Linearization { prefix, source, suffix } => write!(f, "{prefix}{source}{suffix}"),
             Self::Initial(e) => e.fmt(f),

@@ -81,6 +81,7 @@ fn expand_general_in_mode(
 ) -> Result<GeneralExpansion, GeneralExpansionError> {
     let sine = PoissonSeries::sin(1);
     let (input, prepared, others) = prepare(reduction, drive, &sine)?;
+    check_not_singular(reduction, s0.into())?;
     let at;
     let (reduction_used, vx0) = match point {
         None => (reduction, None),
@@ -116,6 +117,35 @@ fn expand_general_in_mode(
         e.other_torques = solved_others.into_iter().map(|(shape, _, tau)| (shape, tau)).collect();
     }
     Ok(e)
+}
+
+/// Refuses an operating point (the first shape at `s0`, the others at 0) where the
+/// elimination's pivots vanish for every value of the parameters: the constraints do not
+/// determine the body velocity there (the straight wheeled snake). Named in one line, before any
+/// expansion divides by them.
+fn check_not_singular(reduction: &GeneralReduction, s0: OperatingAngle) -> Result<(), GeneralExpansionError> {
+    let constant = |q: Rational| RationalFunction::constant(q);
+    let mut pivots = reduction.pivots.rf().substitute(twistcar_model::COS, &constant(s0.cos()))?;
+    pivots = pivots.substitute(twistcar_model::SIN, &constant(s0.sin()))?;
+    for (_, names) in &reduction.others {
+        pivots = pivots.substitute(&names[0], &RationalFunction::one())?;
+        pivots = pivots.substitute(&names[1], &RationalFunction::zero())?;
+    }
+    if !pivots.is_zero() {
+        return Ok(());
+    }
+    let point = std::iter::once(format!("{} = {s0}", reduction.shape))
+        .chain(reduction.others.iter().map(|(shape, _)| format!("{shape} = 0")))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let names = twistcar_model::display_names(reduction);
+    let shown = reduction.pivots.rf();
+    let text = RationalFunction::new(shown.numer().rename(&names), shown.denom().rename(&names))
+        .map_or_else(|_| shown.to_string(), |r| r.to_string());
+    Err(GeneralExpansionError::Singular {
+        point,
+        pivots: if text.len() <= 100 { format!("{text} = 0") } else { String::new() },
+    })
 }
 
 /// Whether the steady series of `drive` (from `point`'s vx0, where it gives one) come without
