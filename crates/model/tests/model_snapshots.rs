@@ -27,3 +27,9 @@ fn sleigh_oscillator_general_reduction() {
 fn snakeboard_general_reduction_with_both_shapes_moving() {
     insta::assert_snapshot!(general_text(&reduce_general_moving(&model("snakeboard")).unwrap()));
 }
+
+#[test]
+fn wheeled_snake_general_reduction_with_both_shapes_moving() {
+    // Principally kinematic: no momentum variables; the body lines are its local connection.
+    insta::assert_snapshot!(general_text(&reduce_general_moving(&model("wheeled-snake")).unwrap()));
+}

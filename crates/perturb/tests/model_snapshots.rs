@@ -3,8 +3,11 @@
 
 use std::collections::HashMap;
 use twistcar_algebra::{rational, Rational};
-use twistcar_model::{reduce, reduce_general, ModelFile};
-use twistcar_perturb::{at_point, expand_angle, expand_general_angle_at, series_text, Configuration};
+use twistcar_model::{reduce, reduce_general, reduce_general_moving, ModelFile};
+use twistcar_perturb::{
+    at_point, expand_angle, expand_general_angle_at, expand_general_gaits, series_text, Configuration, Gait,
+    OperatingAngle,
+};
 
 fn model(name: &str) -> ModelFile {
     let path = format!("{}/../../models/{name}.toml", env!("CARGO_MANIFEST_DIR"));
@@ -38,4 +41,18 @@ fn general_models_order3_at_their_defaults_from_rest() {
         let text: String = e.quantities().iter().map(|(n, s)| series_text(n, &at_point(s, &p).unwrap())).collect();
         insta::assert_snapshot!(name, format!("mu1 = {}, mu2 = {}\n{text}", e.rates[0], e.rates[1]));
     }
+}
+
+#[test]
+fn the_wheeled_snake_order3_about_a_right_angle() {
+    // A principally kinematic vehicle about (s1, s2) = (pi/2, 0) (off its singular s1 + s2 = 0),
+    // both joints driven: s1 = pi/2 + eps cos t, s2 = eps sin t; no speed of its own.
+    let m = model("wheeled-snake");
+    let p: HashMap<String, Rational> = m.defaults.clone().into_iter().collect();
+    let gaits = [Gait::parse("s1 = cos(t)", &m.shapes).unwrap(), Gait::parse("s2 = sin(t)", &m.shapes).unwrap()];
+    let right = OperatingAngle::atan2(&rational(1, 1), &rational(0, 1)).unwrap();
+    let e = expand_general_gaits(&reduce_general_moving(&m).unwrap(), right, &gaits, 3, Some(&p), &mut |_, _| {})
+        .unwrap();
+    let text: String = e.quantities().iter().map(|(n, s)| series_text(n, &at_point(s, &p).unwrap())).collect();
+    insta::assert_snapshot!(text);
 }
