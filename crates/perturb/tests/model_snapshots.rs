@@ -51,8 +51,8 @@ fn the_wheeled_snake_order3_about_a_right_angle() {
     let p: HashMap<String, Rational> = m.defaults.clone().into_iter().collect();
     let gaits = [Gait::parse("s1 = cos(t)", &m.shapes).unwrap(), Gait::parse("s2 = sin(t)", &m.shapes).unwrap()];
     let right = OperatingAngle::atan2(&rational(1, 1), &rational(0, 1)).unwrap();
-    let e = expand_general_gaits(&reduce_general_moving(&m).unwrap(), right, &gaits, 3, Some(&p), &mut |_, _| {})
-        .unwrap();
+    let e =
+        expand_general_gaits(&reduce_general_moving(&m).unwrap(), right, &gaits, 3, Some(&p), &mut |_, _| {}).unwrap();
     let text: String = e.quantities().iter().map(|(n, s)| series_text(n, &at_point(s, &p).unwrap())).collect();
     insta::assert_snapshot!(text);
 }
