@@ -334,3 +334,12 @@ fn an_input_the_integrator_cannot_follow_stops_in_seconds() {
         assert!(twistcar(&long).status.success(), "{long:?}");
     }
 }
+
+#[test]
+fn simplify_gives_up_at_its_timeout_and_says_so() {
+    // Lowest terms of this sum take about 0.3 s here: a 0.05 s limit stops it, the default not.
+    let hard = "((a+b+c+d+e)^10 - (a-b+c-d+e)^10)/((a+b+e)^7*(c-d)^6) + 1/(a+b+c+e)^8";
+    refused(&["simplify", "--timeout", "0.05", hard], 1, "gave up after 0.05 s", 5);
+    let out = twistcar(&["simplify", hard]);
+    assert!(out.status.success() && out.stdout.len() > 1000, "{}", String::from_utf8_lossy(&out.stderr));
+}

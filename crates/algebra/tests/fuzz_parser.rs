@@ -4,7 +4,8 @@
 //! every value must print to text that parses back to itself.
 //!
 //! Cases per property: `FUZZ_CASES` (default 2000, what CI runs); docs/reliability.md records
-//! a longer run.
+//! a longer run. The checked-in corpus (`tests/corpus/expressions.txt`: the inputs that broke
+//! the parser before) is replayed through the same check on every run.
 
 use proptest::prelude::*;
 use std::time::{Duration, Instant};
@@ -68,6 +69,20 @@ fn exercise(src: &str) -> Result<(), TestCaseError> {
         }
     }
     Ok(())
+}
+
+/// The corpus's inputs: its lines that are not comments.
+fn corpus(text: &str) -> Vec<&str> {
+    text.lines().filter(|l| !l.starts_with('#')).collect()
+}
+
+#[test]
+fn the_checked_in_corpus_replays() {
+    let inputs = corpus(include_str!("corpus/expressions.txt"));
+    assert!(inputs.len() >= 25, "the corpus lost its inputs: {}", inputs.len());
+    for src in inputs {
+        exercise(src).unwrap_or_else(|e| panic!("{src:?}: {e}"));
+    }
 }
 
 /// A random well-formed expression of bounded size.

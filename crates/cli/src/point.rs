@@ -196,10 +196,30 @@ mod tests {
             prop::sample::select(vec!["alpha", "beta", "v0", "gamma", "=", "==", ",", " ", "1/5", "-3", "0.5", "(", ")", "x^2", "1e400", "é", "inf"]),
             0..30,
         )) {
-            match parse_point("at", &parts.concat(), &NAMES) {
-                Ok(p) => prop_assert!(p.keys().all(|k| NAMES.contains(&k.as_str()))),
-                Err(e) => prop_assert!(e.message.starts_with("--at") && e.code == 2, "{}", e.message),
+            exercise(&parts.concat())?;
+        }
+    }
+
+    /// A point with known names only, or an error naming `--at` (exit code 2), quoting little.
+    fn exercise(text: &str) -> Result<(), TestCaseError> {
+        match parse_point("at", text, &NAMES) {
+            Ok(p) => prop_assert!(p.keys().all(|k| NAMES.contains(&k.as_str()))),
+            Err(e) => {
+                prop_assert!(e.message.starts_with("--at") && e.code == 2 && e.message.len() < 400, "{}", e.message)
             }
+        }
+        Ok(())
+    }
+
+    /// The checked-in corpus (`tests/corpus/at_points.txt`: lists refused badly or that ran away
+    /// before) through the same check, on every run.
+    #[test]
+    fn the_checked_in_corpus_replays() {
+        let lists: Vec<&str> =
+            include_str!("../tests/corpus/at_points.txt").lines().filter(|l| !l.starts_with('#')).collect();
+        assert!(lists.len() >= 12, "the corpus lost its lists: {}", lists.len());
+        for text in lists {
+            exercise(text).unwrap_or_else(|e| panic!("{:?}: {e}", &text[..text.len().min(60)]));
         }
     }
 }

@@ -53,6 +53,9 @@ impl Solution {
         let (a, b, v0) = (p[0], p[1], p[2]);
         macro_rules! evaluator {
             ($m:ident) => {{
+                // The sweep checks the series' range itself, once for the grid and naming the
+                // point (the module would warn at the first evaluation, without the point).
+                $m::set_range_warnings(false);
                 let c = $m::coefficients(a, b, v0)?;
                 Box::new(move |eps: f64, t: f64| vec![c.vx(eps, t), c.vy(eps, t), c.theta(eps, t), c.phi(eps, t)])
                     as PointEvaluator

@@ -204,6 +204,17 @@ impl Quantity {
     pub fn max_eps(&self) -> usize {
         self.terms.iter().map(|t| t.eps).max().unwrap_or(0)
     }
+    /// The ε^k parts the evaluator's range check weighs, k = 0..=order: each part's variable
+    /// (`e{k}`) or `None` where the quantity has no ε^k term. `None` as a whole where there is
+    /// no check: an order below 2 (no estimate), or no term at the module's order (the last
+    /// order's term is 0 there, so the series is never out of range by it).
+    pub fn range_parts(&self, order: usize) -> Option<Vec<Option<String>>> {
+        let present: BTreeSet<usize> = self.terms.iter().map(|t| t.eps).collect();
+        if order < 2 || !present.contains(&order) {
+            return None;
+        }
+        Some((0..=order).map(|k| present.contains(&k).then(|| format!("e{k}"))).collect())
+    }
     /// The distinct nonzero exponential rates, in first-use order: the evaluator computes
     /// e^{(a₁ μ1 + a₂ μ2 + …) t} once for each.
     pub fn rates(&self) -> Vec<Rate> {

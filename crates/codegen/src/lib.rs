@@ -11,7 +11,11 @@
 //! cos(nt) by recurrence from one sin t, cos t and sum the ε-series by Horner. Terms of the full
 //! torque series carry e^{(a₁ μ1 + a₂ μ2 + …) t}: the rates μ1, μ2, … are coefficient functions too, and
 //! each evaluator computes one exponential per
-//! distinct rate. Output is deterministic: the same expansion gives the same bytes.
+//! distinct rate. Every evaluator checks its series' range as `twistcar-numeric` defines it (the
+//! last order's term against the sum of the terms' magnitudes) and, the first time a series is
+//! evaluated out of its range, warns once on stderr (Rust, C) or with a `SeriesRangeWarning`
+//! (Python); each module has its switch to turn that off. Output is deterministic: the same
+//! expansion gives the same bytes.
 //!
 //! It owns: the language-neutral module form ([`Module`]), the emitters, the set of modules
 //! checked into `crates/solutions` ([`solutions`]), its writes (through `twistcar-files`, files

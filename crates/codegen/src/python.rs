@@ -119,6 +119,63 @@ def _exp(x):
 
         return numpy.exp(x)
     return math.exp(x)
+
+
+class SeriesRangeWarning(RuntimeWarning):
+    """A series evaluated where its last order's term is more than RANGE_TOLERANCE of its terms."""
+
+
+# A series is out of its range where its eps^ORDER term is more than this share of the sum of
+# its terms' magnitudes: the next order is then as large as the error this one promises.
+RANGE_TOLERANCE = @TOLERANCE@
+# False turns off the SeriesRangeWarning the evaluators give, once per process, the first time
+# a series is evaluated out of its range.
+RANGE_WARNINGS = True
+_range_warned = False
+
+
+def last_term_fraction(parts, eps):
+    """|eps^N e_N| / sum_k |eps^k e_k| of one quantity's eps^k parts e_k(t), N the last index.
+
+    0 where every term is 0 or their sum is not finite; arrays broadcast.
+    """
+    if _is_array(eps) or any(_is_array(e) for e in parts):
+        import numpy
+
+        terms = [numpy.abs(numpy.asarray(e) * numpy.asarray(eps) ** k) for k, e in enumerate(parts)]
+        total = sum(terms)
+        with numpy.errstate(invalid="ignore", divide="ignore"):
+            return numpy.where((total > 0) & numpy.isfinite(total), terms[-1] / total, 0.0)
+    terms = [abs(e * eps**k) for k, e in enumerate(parts)]
+    total = sum(terms)
+    return terms[-1] / total if total > 0 and math.isfinite(total) else 0.0
+
+
+def _check_range(quantity, eps, t, parts):
+    global _range_warned
+    if _range_warned or not RANGE_WARNINGS:
+        return
+    fraction = last_term_fraction(parts, eps)
+    if _is_array(fraction):
+        import numpy
+
+        if not numpy.any(fraction > RANGE_TOLERANCE):
+            return
+        i = int(numpy.argmax(fraction))
+        eps_b, t_b, fraction_b = numpy.broadcast_arrays(eps, t, fraction)
+        eps, t, fraction = float(eps_b.flat[i]), float(t_b.flat[i]), float(fraction_b.flat[i])
+    elif not fraction > RANGE_TOLERANCE:
+        return
+    import warnings
+
+    _range_warned = True
+    warnings.warn(
+        f"{__name__}: the series are outside their range at eps = {eps:g}, t = {t:g}: the eps^{ORDER} term of "
+        f"{quantity} is {100 * fraction:.0f}% of its terms' sum there (more than the @PERCENT@% this warns at); "
+        "use a smaller eps or t, or a higher order (warned once; RANGE_WARNINGS = False turns it off)",
+        SeriesRangeWarning,
+        stacklevel=3,
+    )
 "#;
 
 /// The Python source of a module.
@@ -130,7 +187,10 @@ pub fn emit(m: &Module) -> String {
     w.line(&format!("Every series is exact through eps^{}. Functions take floats or NumPy arrays.", m.order));
     w.line("\"\"\"");
     w.line("");
-    for l in PRELUDE.lines() {
+    let prelude = PRELUDE
+        .replace("@TOLERANCE@", &format!("{:?}", twistcar_numeric::SERIES_RANGE_TOLERANCE))
+        .replace("@PERCENT@", &format!("{:.0}", 100.0 * twistcar_numeric::SERIES_RANGE_TOLERANCE));
+    for l in prelude.lines() {
         w.line(l);
     }
     w.line("");
@@ -276,6 +336,10 @@ fn evaluator(w: &mut Writer, m: &Module, q: &Quantity) {
     let mut acc = format!("e{top}");
     for k in (0..top).rev() {
         acc = if present.contains(&k) { format!("({acc}) * eps + e{k}") } else { format!("({acc}) * eps") };
+    }
+    if let Some(parts) = q.range_parts(m.order) {
+        let parts: Vec<&str> = parts.iter().map(|p| p.as_deref().unwrap_or("0.0")).collect();
+        w.line(&format!("_check_range(\"{}\", eps, t, ({}))", q.name, parts.join(", ")));
     }
     // Constant series still broadcast over array arguments.
     if h == 0 && j == 0 {

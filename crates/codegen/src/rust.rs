@@ -136,6 +136,7 @@ pub fn emit(m: &Module) -> String {
     w.line("];");
     w.line("");
     domain_error(&mut w, m);
+    range_check(&mut w, m);
     w.line("/// All coefficient functions at one parameter point.");
     w.line("#[derive(Clone, Debug, PartialEq)]");
     w.line("pub struct Coefficients {");
@@ -215,6 +216,67 @@ fn domain_error(w: &mut Writer, m: &Module) {
     w.line("");
     tables(w, m);
 }
+
+/// The range check every evaluator makes: the last order's term against the terms (the
+/// definition of `twistcar_numeric::series_range`), one warning on stderr per process.
+fn range_check(w: &mut Writer, m: &Module) {
+    let text = RANGE_CHECK
+        .replace("@TOLERANCE@", &format!("{:?}", twistcar_numeric::SERIES_RANGE_TOLERANCE))
+        .replace("@PERCENT@", &format!("{:.0}", 100.0 * twistcar_numeric::SERIES_RANGE_TOLERANCE))
+        .replace("@MODULE@", &m.name);
+    for l in text.lines().skip(1) {
+        w.line(l);
+    }
+    w.line("");
+}
+
+const RANGE_CHECK: &str = r#"
+/// A series is out of its range where its ε^[`ORDER`] term is more than this share of the sum of
+/// its terms' magnitudes: the next order is then as large as the error this one promises.
+pub const RANGE_TOLERANCE: f64 = @TOLERANCE@;
+
+static RANGE_WARNINGS: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(true);
+static RANGE_WARNED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Turns off (or on again) the warning the evaluators print on stderr, once per process, the
+/// first time a series is evaluated out of its range (see [`last_term_fraction`]).
+pub fn set_range_warnings(on: bool) {
+    RANGE_WARNINGS.store(on, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// |ε^N e_N| / Σ_k |ε^k e_k| of one quantity's ε^k parts `parts[k]` = e_k(t), N the last
+/// index: 0 where every term is 0 or their sum is not finite.
+pub fn last_term_fraction(parts: &[f64], eps: f64) -> f64 {
+    let (mut total, mut last, mut power) = (0.0, 0.0, 1.0);
+    for e in parts {
+        last = (e * power).abs();
+        total += last;
+        power *= eps;
+    }
+    if total > 0.0 && total.is_finite() {
+        last / total
+    } else {
+        0.0
+    }
+}
+
+#[inline]
+fn check_range(quantity: &str, eps: f64, t: f64, parts: &[f64]) {
+    use std::sync::atomic::Ordering::Relaxed;
+    if !RANGE_WARNINGS.load(Relaxed) {
+        return;
+    }
+    let fraction = last_term_fraction(parts, eps);
+    if fraction > RANGE_TOLERANCE && !RANGE_WARNED.swap(true, Relaxed) {
+        eprintln!(
+            "warning: @MODULE@: the series are outside their range at eps = {eps}, t = {t}: the eps^{ORDER} term of \
+             {quantity} is {:.0}% of its terms' sum there (more than the @PERCENT@% this warns at); use a smaller eps or \
+             t, or a higher order (warned once; set_range_warnings(false) turns it off)",
+            100.0 * fraction
+        );
+    }
+}
+"#;
 
 /// The module's tables (see [`Tabulated`]) as constant arrays.
 fn tables(w: &mut Writer, m: &Module) {
@@ -387,7 +449,16 @@ fn evaluator(w: &mut Writer, m: &Module, q: &Quantity) {
     if top == 0 {
         w.line("let _ = eps;");
     }
-    w.line(&acc.replacen(&format!("(e{top})"), &format!("e{top}"), 1));
+    let value = acc.replacen(&format!("(e{top})"), &format!("e{top}"), 1);
+    match q.range_parts(m.order) {
+        Some(parts) => {
+            let parts: Vec<&str> = parts.iter().map(|p| p.as_deref().unwrap_or("0.0")).collect();
+            w.line(&format!("let value = {value};"));
+            w.line(&format!("check_range(\"{}\", eps, t, &[{}]);", q.name, parts.join(", ")));
+            w.line("value");
+        }
+        None => w.line(&value),
+    }
     w.dedent();
     w.line("}");
 }

@@ -232,23 +232,44 @@ mod fuzz {
                 text.splice(i..end, insert.chars());
             }
             let text: String = text.into_iter().collect();
-            match ModelFile::parse("fuzz.toml", &text) {
-                Ok(m) => {
-                    // Reduce only what differs from the original (an edit in a comment changes
-                    // nothing, and a reduction costs a second in a debug build).
-                    let original = ModelFile::parse("original", TWISTCAR).unwrap();
-                    let key = |m: &ModelFile| format!("{:?}{:?}{:?}{:?}", m.parameters, m.mass, m.constraints, m.damping);
-                    if key(&m) != key(&original) {
-                        let start = std::time::Instant::now();
-                        let _ = m.to_body_frame().map(|b| twistcar_model::reduce(&b));
-                        let _ = twistcar_model::reduce_general(&m);
-                        // Never a hang: a reduction takes milliseconds (a second unoptimized).
-                        let took = start.elapsed().as_secs_f64();
-                        prop_assert!(took < 20.0, "reducing took {took:.1} s: {text:?}");
-                    }
+            exercise("fuzz.toml", &text)?;
+        }
+    }
+
+    /// A model (then reduced both ways within 20 s) or an error naming the file; never a panic.
+    fn exercise(name: &str, text: &str) -> Result<(), TestCaseError> {
+        match ModelFile::parse(name, text) {
+            Ok(m) => {
+                // Reduce only what differs from the original (an edit in a comment changes
+                // nothing, and a reduction costs a second in a debug build).
+                let original = ModelFile::parse("original", TWISTCAR).unwrap();
+                let key = |m: &ModelFile| format!("{:?}{:?}{:?}{:?}", m.parameters, m.mass, m.constraints, m.damping);
+                if key(&m) != key(&original) {
+                    let start = std::time::Instant::now();
+                    let _ = m.to_body_frame().map(|b| twistcar_model::reduce(&b));
+                    let _ = twistcar_model::reduce_general(&m);
+                    // Never a hang: a reduction takes milliseconds (a second unoptimized).
+                    let took = start.elapsed().as_secs_f64();
+                    prop_assert!(took < 20.0, "reducing took {took:.1} s: {name}");
                 }
-                Err(e) => prop_assert!(e.to_string().starts_with("fuzz.toml: ")),
             }
+            Err(e) => prop_assert!(e.to_string().starts_with(&format!("{name}: ")), "{e}"),
+        }
+        Ok(())
+    }
+
+    /// The checked-in corpus (`tests/corpus/*.toml`: model files that panicked, ran away or were
+    /// accepted wrongly before) through the same check, on every run.
+    #[test]
+    fn the_checked_in_corpus_replays() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus");
+        let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+        files.sort();
+        assert!(files.len() >= 7, "the corpus lost its files: {}", files.len());
+        for path in files {
+            let name = path.file_name().unwrap().to_string_lossy().to_string();
+            let text = std::fs::read_to_string(&path).unwrap();
+            exercise(&name, &text).unwrap_or_else(|e| panic!("{name}: {e}"));
         }
     }
 }

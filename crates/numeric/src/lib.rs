@@ -8,8 +8,9 @@
 //!
 //! It owns: the constrained mechanics of a matrix vehicle as plain f64 code, input signals, the
 //! integrator, sampling, the CSV/JSON output of runs, the least-squares slope measurements are
-//! fitted with, and the floating-point linear algebra other crates need (the constrained maximum
-//! of a quadratic form behind the best gait). It must not know the symbolic crates (algebra,
+//! fitted with, a truncated series' range estimate ([`series_range`]), and the floating-point
+//! linear algebra other crates need (the constrained maximum of a quadratic form behind the best
+//! gait). It must not know the symbolic crates (algebra,
 //! model, perturbation) — it shares no derivation code with them, which is what makes it
 //! independent evidence — nor any particular vehicle: the paper's twistcar, integrated from its
 //! own equations, is `twistcar-paper-vehicle`, built on this crate.
@@ -39,6 +40,7 @@ pub mod matrix_simulation;
 pub mod matrix_vehicle;
 pub mod output;
 pub mod quadratic;
+pub mod series_range;
 pub mod simulation_error;
 
 pub use dynamics_error::DynamicsError;
@@ -50,4 +52,5 @@ pub use integrator::{
 pub use matrix_simulation::{simulate_matrix_vehicle, MatrixRun, MatrixRunSpec, MatrixSample, ShapeDrive, ShapeInput};
 pub use matrix_vehicle::{MatrixVehicle, ShapeForcing, ShapeValue, VehicleMatrices};
 pub use quadratic::{maximize_on_family, maximize_quadratic, maximize_ratio, ConstrainedMaximum, QuadraticError};
+pub use series_range::{last_term_fraction, SERIES_RANGE_TOLERANCE};
 pub use simulation_error::SimulationError;

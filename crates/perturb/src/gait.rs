@@ -8,13 +8,18 @@
 //! through its odd harmonic K, [`triangle_series`]), `square(K)` (the square wave likewise,
 //! [`square_series`]; for torques), or a parenthesized sum, with an optional
 //! integer power `^E`. Limits keep every gait small: harmonics ≤ 1000, powers ≤ 16, 40
-//! digits per number, 2000 characters.
+//! digits per number (also in what a product is bound to reach), 5·10⁵ term products in all, and 250,000 characters (enough for the
+//! printed form of any gait these limits allow: 2001 terms of two 40-digit numbers, so every
+//! accepted gait prints to text that is accepted again).
 
 use std::fmt;
 use twistcar_algebra::{rational, PoissonSeries, Rational, Ring};
 
-/// Longest gait text accepted.
-pub const MAX_GAIT_TEXT: usize = 2000;
+/// Longest gait text accepted: the longest printed form of a gait the other limits allow.
+pub const MAX_GAIT_TEXT: usize = 250_000;
+/// Most term products one gait's products and powers may take: what bounds the parser's work
+/// (a flat sum, however long, takes none).
+pub const MAX_GAIT_TERM_PRODUCTS: usize = 500_000;
 /// Highest harmonic a gait may reach (its own terms or the products it writes).
 pub const MAX_GAIT_HARMONIC: u32 = 1000;
 
@@ -68,7 +73,7 @@ impl Gait {
                 shapes.join(", ")
             )));
         }
-        let mut p = Parser { text: sum, at: 0, depth: 0, triangles: Vec::new(), squares: Vec::new() };
+        let mut p = Parser { text: sum, at: 0, depth: 0, products: 0, triangles: Vec::new(), squares: Vec::new() };
         let waveform = p.sum()?;
         p.skip_space();
         if p.at < sum.len() {
@@ -203,9 +208,15 @@ struct Parser<'a> {
     text: &'a str,
     at: usize,
     depth: usize,
+    /// Term products taken so far (bounded by [`MAX_GAIT_TERM_PRODUCTS`]).
+    products: usize,
     triangles: Vec<u32>,
     squares: Vec<u32>,
 }
+
+/// The bits a product's coefficient denominators may be bound to reach (twice the 40 digits a
+/// gait's numbers may have; the result is held to 40 digits after).
+const MAX_DENOMINATOR_BITS: u64 = 266;
 
 /// Deepest parenthesis nesting (each level is a few stack frames).
 const MAX_GAIT_NESTING: usize = 64;
@@ -235,14 +246,42 @@ impl Parser<'_> {
     fn sum(&mut self) -> Result<PoissonSeries<Rational>, GaitError> {
         let mut acc = if self.eat("-") { self.product()?.neg() } else { self.product()? };
         loop {
-            if self.eat("+") {
-                acc = acc.add(&self.product()?);
+            // In place: a long flat sum (a printed gait) is read in linear time.
+            let negate = if self.eat("+") {
+                false
             } else if self.eat("-") {
-                acc = acc.sub(&self.product()?);
+                true
             } else {
                 return Ok(acc);
+            };
+            for (key, c) in self.product()?.terms() {
+                acc.add_term(*key, if negate { -c.clone() } else { c.clone() });
             }
         }
+    }
+
+    /// Counts `a.len() * b.len()` term products against the gait's budget, and refuses a product
+    /// whose coefficients could outgrow the digit limit before it is formed: each coefficient of
+    /// a·b is a sum of at most 2·min(|a|, |b|) products a_i b_j / 2, so its denominator has at
+    /// most one bit more than that many times the bits of the largest denominators of a and b (sums of fractions
+    /// with unlike denominators are what made `triangle(499)*triangle(499)` take 6 s).
+    fn spend(&mut self, a: &PoissonSeries<Rational>, b: &PoissonSeries<Rational>) -> Result<(), GaitError> {
+        // ⌊log₂⌋ of the largest denominator: 0 for integers, whose sums stay integers.
+        let bits = |s: &PoissonSeries<Rational>| s.terms().map(|(_, c)| c.denom().bits() - 1).max().unwrap_or(0);
+        let reach = 2 * (a.len().min(b.len()) as u64) * (bits(a) + bits(b)) + 1;
+        if reach > MAX_DENOMINATOR_BITS {
+            return Err(self.error(
+                "a product's coefficients would have more than 40 digits (sums of fractions with unlike denominators): \
+                 write it smaller",
+            ));
+        }
+        self.products = self.products.saturating_add(a.len().saturating_mul(b.len()));
+        if self.products > MAX_GAIT_TERM_PRODUCTS {
+            return Err(self.error(&format!(
+                "the gait's products and powers take more than {MAX_GAIT_TERM_PRODUCTS} term products"
+            )));
+        }
+        Ok(())
     }
 
     fn product(&mut self) -> Result<PoissonSeries<Rational>, GaitError> {
@@ -253,6 +292,7 @@ impl Parser<'_> {
                 if acc.max_harmonic() + f.max_harmonic() > MAX_GAIT_HARMONIC {
                     return Err(self.error(&format!("a product reaches a harmonic above {MAX_GAIT_HARMONIC}")));
                 }
+                self.spend(&acc, &f)?;
                 acc = acc.mul(&f);
             } else if self.eat("/") {
                 let d = self.number()?;
@@ -277,6 +317,7 @@ impl Parser<'_> {
         }
         let mut out = PoissonSeries::one();
         for _ in 0..e {
+            self.spend(&out, &base)?;
             out = out.mul(&base);
         }
         Ok(out)
@@ -442,6 +483,22 @@ mod tests {
     }
 
     #[test]
+    fn the_longest_printed_gaits_read_back() {
+        // triangle(999) prints as 500 terms (about 20,000 characters, more than the old limit
+        // of 2000 on what is read: found by the gait corpus), a flat sum read in linear time.
+        for (text, longer_than) in
+            [("phi = triangle(999)", 2000), ("phi = (sin(t)+sin(2*t)+sin(3*t)+sin(4*t))^16", 1000)]
+        {
+            let g = Gait::parse(text, &shapes()).unwrap();
+            let printed = g.to_string();
+            assert!(printed.len() > longer_than, "{text}: {} characters", printed.len());
+            let start = std::time::Instant::now();
+            assert_eq!(Gait::parse(&printed, &shapes()).unwrap().waveform, g.waveform, "{text}");
+            assert!(start.elapsed().as_secs_f64() < 2.0, "{text}: {:?}", start.elapsed());
+        }
+    }
+
+    #[test]
     fn bad_gaits_say_where_and_why() {
         for (text, why) in [
             ("sin(t)", "expected SHAPE ="),
@@ -465,7 +522,19 @@ mod tests {
             let e = Gait::parse(text, &shapes()).unwrap_err().0;
             assert!(e.contains(why), "{text}: {e}");
         }
-        assert!(Gait::parse(&"sin(t)+".repeat(400), &shapes()).unwrap_err().0.contains("longer than"));
+        assert!(Gait::parse(&"sin(t)+".repeat(40_000), &shapes()).unwrap_err().0.contains("longer than"));
+        // Products are what costs: ten products of two 250-term sums are refused after eight,
+        // and a product of two triangle waves before it is formed (it took 6 s to be refused).
+        let wave = format!("({})", (1..=250).map(|k| format!("sin({k}*t)")).collect::<Vec<_>>().join("+"));
+        let products = format!("phi = {}", vec![format!("{wave}*{wave}"); 10].join(" + "));
+        let start = std::time::Instant::now();
+        let e = Gait::parse(&products, &shapes()).unwrap_err().0;
+        assert!(e.contains("term products"), "{e}");
+        let triangles = Gait::parse("phi = triangle(499)*triangle(499)", &shapes()).unwrap_err().0;
+        assert!(triangles.contains("unlike denominators"), "{triangles}");
+        assert!(start.elapsed().as_secs_f64() < 10.0, "{:?}", start.elapsed());
+        // A wave times one harmonic stays (each coefficient has at most two contributions).
+        assert!(Gait::parse("phi = triangle(999)*sin(t)", &shapes()).is_ok());
         let deep = format!("phi = {}sin(t){}", "(".repeat(900), ")".repeat(900));
         assert!(Gait::parse(&deep, &shapes()).unwrap_err().0.contains("nest deeper"));
         // Whatever the bytes, an error and never a panic.

@@ -59,7 +59,7 @@ pub use conditions::{conditions, Condition};
 pub use flow::{FlowError, SteadyConvention};
 pub use gait::{
     square_series, square_truncation, triangle_series, triangle_truncation, waveform_text, Gait, GaitError,
-    MAX_GAIT_HARMONIC, MAX_GAIT_TEXT,
+    MAX_GAIT_HARMONIC, MAX_GAIT_TERM_PRODUCTS, MAX_GAIT_TEXT,
 };
 pub use gait_form::{
     gait_quadratic_form, gait_quadratic_form_shapes, torque_quadratic_form, torque_quadratic_form_shapes,

@@ -215,17 +215,33 @@ mod fuzz {
         /// a panic, and never slow.
         #[test]
         fn gait_token_soup_never_crashes(tokens in prop::collection::vec(prop::sample::select(TOKENS.to_vec()), 0..24)) {
-            let text = format!("phi = {}", tokens.concat());
-            let shapes = vec!["phi".to_string()];
-            let start = std::time::Instant::now();
-            match Gait::parse(&text, &shapes) {
-                Ok(g) => {
-                    let again = Gait::parse(&g.to_string(), &shapes).expect("printed gaits parse");
-                    prop_assert_eq!(again.waveform, g.waveform);
-                }
-                Err(e) => prop_assert!(!e.0.is_empty() && !e.0.contains('\n'), "{}", e.0),
+            exercise(&format!("phi = {}", tokens.concat()))?;
+        }
+    }
+
+    /// A gait that prints back to itself, or a one-line error; never a panic, and never slow.
+    fn exercise(text: &str) -> Result<(), TestCaseError> {
+        let shapes = vec!["phi".to_string()];
+        let start = std::time::Instant::now();
+        match Gait::parse(text, &shapes) {
+            Ok(g) => {
+                let again = Gait::parse(&g.to_string(), &shapes).expect("printed gaits parse");
+                prop_assert_eq!(again.waveform, g.waveform);
             }
-            prop_assert!(start.elapsed().as_secs_f64() < 2.0, "{} took {:?}", text, start.elapsed());
+            Err(e) => prop_assert!(!e.0.is_empty() && !e.0.contains('\n'), "{}", e.0),
+        }
+        prop_assert!(start.elapsed().as_secs_f64() < 2.0, "{} took {:?}", text, start.elapsed());
+        Ok(())
+    }
+
+    /// The checked-in corpus (`tests/corpus/gaits.txt`: gaits that broke the parser or ran away
+    /// before) through the same check, on every run.
+    #[test]
+    fn the_checked_in_corpus_replays() {
+        let gaits: Vec<&str> = include_str!("corpus/gaits.txt").lines().filter(|l| !l.starts_with('#')).collect();
+        assert!(gaits.len() >= 12, "the corpus lost its gaits: {}", gaits.len());
+        for text in gaits {
+            exercise(text).unwrap_or_else(|e| panic!("{text:?}: {e}"));
         }
     }
 }

@@ -852,6 +852,52 @@ static COEFFICIENT_START: [u32; COEFFICIENTS + 1] = [
     618, 622, 627, 631, 636, 640, 645,
 ];
 
+/// A series is out of its range where its ε^[`ORDER`] term is more than this share of the sum of
+/// its terms' magnitudes: the next order is then as large as the error this one promises.
+pub const RANGE_TOLERANCE: f64 = 0.1;
+
+static RANGE_WARNINGS: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(true);
+static RANGE_WARNED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Turns off (or on again) the warning the evaluators print on stderr, once per process, the
+/// first time a series is evaluated out of its range (see [`last_term_fraction`]).
+pub fn set_range_warnings(on: bool) {
+    RANGE_WARNINGS.store(on, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// |ε^N e_N| / Σ_k |ε^k e_k| of one quantity's ε^k parts `parts[k]` = e_k(t), N the last
+/// index: 0 where every term is 0 or their sum is not finite.
+pub fn last_term_fraction(parts: &[f64], eps: f64) -> f64 {
+    let (mut total, mut last, mut power) = (0.0, 0.0, 1.0);
+    for e in parts {
+        last = (e * power).abs();
+        total += last;
+        power *= eps;
+    }
+    if total > 0.0 && total.is_finite() {
+        last / total
+    } else {
+        0.0
+    }
+}
+
+#[inline]
+fn check_range(quantity: &str, eps: f64, t: f64, parts: &[f64]) {
+    use std::sync::atomic::Ordering::Relaxed;
+    if !RANGE_WARNINGS.load(Relaxed) {
+        return;
+    }
+    let fraction = last_term_fraction(parts, eps);
+    if fraction > RANGE_TOLERANCE && !RANGE_WARNED.swap(true, Relaxed) {
+        eprintln!(
+            "warning: angle_tc: the series are outside their range at eps = {eps}, t = {t}: the eps^{ORDER} term of \
+             {quantity} is {:.0}% of its terms' sum there (more than the 10% this warns at); use a smaller eps or \
+             t, or a higher order (warned once; set_range_warnings(false) turns it off)",
+            100.0 * fraction
+        );
+    }
+}
+
 /// All coefficient functions at one parameter point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Coefficients {
@@ -912,7 +958,9 @@ impl Coefficients {
         let e4 = c[5] + c[6] * cn[2] + c[7] * sn[2] + c[8] * cn[4] + c[9] * sn[4] + c[10] * tp[1] + c[11] * tp[1] * cn[2];
         let e6 = c[12] + c[13] * cn[2] + c[14] * sn[2] + c[15] * cn[4] + c[16] * sn[4] + c[17] * cn[6] + c[18] * sn[6] + c[19] * tp[1] + c[20] * tp[1] * cn[2] + c[21] * tp[1] * cn[4];
         let e8 = c[22] + c[23] * cn[2] + c[24] * sn[2] + c[25] * cn[4] + c[26] * sn[4] + c[27] * cn[6] + c[28] * sn[6] + c[29] * cn[8] + c[30] * sn[8] + c[31] * tp[1] + c[32] * tp[1] * cn[2] + c[33] * tp[1] * cn[4] + c[34] * tp[1] * cn[6];
-        (((((((e8 * eps) * eps + e6) * eps) * eps + e4) * eps) * eps + e2) * eps) * eps + e0
+        let value = (((((((e8 * eps) * eps + e6) * eps) * eps + e4) * eps) * eps + e2) * eps) * eps + e0;
+        check_range("v", eps, t, &[e0, 0.0, e2, 0.0, e4, 0.0, e6, 0.0, e8]);
+        value
     }
 
     /// Reduced steering rate u through ε^8:
@@ -997,7 +1045,9 @@ impl Coefficients {
         let e4 = c[80] + c[81] * cn[2] + c[82] * sn[2] + c[83] * cn[4] + c[84] * sn[4] + c[85] * tp[1] + c[86] * tp[1] * cn[2];
         let e6 = c[87] + c[88] * cn[2] + c[89] * sn[2] + c[90] * cn[4] + c[91] * sn[4] + c[92] * cn[6] + c[93] * sn[6] + c[94] * tp[1] + c[95] * tp[1] * cn[2] + c[96] * tp[1] * cn[4];
         let e8 = c[97] + c[98] * cn[2] + c[99] * sn[2] + c[100] * cn[4] + c[101] * sn[4] + c[102] * cn[6] + c[103] * sn[6] + c[104] * cn[8] + c[105] * sn[8] + c[106] * tp[1] + c[107] * tp[1] * cn[2] + c[108] * tp[1] * cn[4] + c[109] * tp[1] * cn[6];
-        (((((((e8 * eps) * eps + e6) * eps) * eps + e4) * eps) * eps + e2) * eps) * eps + e0
+        let value = (((((((e8 * eps) * eps + e6) * eps) * eps + e4) * eps) * eps + e2) * eps) * eps + e0;
+        check_range("vx", eps, t, &[e0, 0.0, e2, 0.0, e4, 0.0, e6, 0.0, e8]);
+        value
     }
 
     /// Body-frame lateral velocity v_y through ε^8:

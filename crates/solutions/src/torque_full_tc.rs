@@ -3160,6 +3160,52 @@ static COEFFICIENT_START: [u32; COEFFICIENTS + 1] = [
     859, 868, 876, 884, 892, 899, 907, 915, 923, 923, 926, 929,
 ];
 
+/// A series is out of its range where its ε^[`ORDER`] term is more than this share of the sum of
+/// its terms' magnitudes: the next order is then as large as the error this one promises.
+pub const RANGE_TOLERANCE: f64 = 0.1;
+
+static RANGE_WARNINGS: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(true);
+static RANGE_WARNED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Turns off (or on again) the warning the evaluators print on stderr, once per process, the
+/// first time a series is evaluated out of its range (see [`last_term_fraction`]).
+pub fn set_range_warnings(on: bool) {
+    RANGE_WARNINGS.store(on, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// |ε^N e_N| / Σ_k |ε^k e_k| of one quantity's ε^k parts `parts[k]` = e_k(t), N the last
+/// index: 0 where every term is 0 or their sum is not finite.
+pub fn last_term_fraction(parts: &[f64], eps: f64) -> f64 {
+    let (mut total, mut last, mut power) = (0.0, 0.0, 1.0);
+    for e in parts {
+        last = (e * power).abs();
+        total += last;
+        power *= eps;
+    }
+    if total > 0.0 && total.is_finite() {
+        last / total
+    } else {
+        0.0
+    }
+}
+
+#[inline]
+fn check_range(quantity: &str, eps: f64, t: f64, parts: &[f64]) {
+    use std::sync::atomic::Ordering::Relaxed;
+    if !RANGE_WARNINGS.load(Relaxed) {
+        return;
+    }
+    let fraction = last_term_fraction(parts, eps);
+    if fraction > RANGE_TOLERANCE && !RANGE_WARNED.swap(true, Relaxed) {
+        eprintln!(
+            "warning: torque_full_tc: the series are outside their range at eps = {eps}, t = {t}: the eps^{ORDER} term of \
+             {quantity} is {:.0}% of its terms' sum there (more than the 10% this warns at); use a smaller eps or \
+             t, or a higher order (warned once; set_range_warnings(false) turns it off)",
+            100.0 * fraction
+        );
+    }
+}
+
 /// All coefficient functions at one parameter point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Coefficients {
@@ -3254,7 +3300,9 @@ impl Coefficients {
         let x8 = ((2.0 * c[133]) * t).exp();
         let e1 = c[12] * x0 + c[13] * x1 + c[14] * cn[1] + c[15] * sn[1];
         let e3 = c[16] * x0 + c[17] * x2 + c[18] * x1 + c[19] * x3 + c[20] * x4 + c[21] * x5 + c[22] * cn[1] + c[23] * cn[1] * x6 + c[24] * cn[1] * x7 + c[25] * cn[1] * x8 + c[26] * sn[1] + c[27] * sn[1] * x6 + c[28] * sn[1] * x7 + c[29] * sn[1] * x8 + c[30] * cn[2] * x0 + c[31] * cn[2] * x1 + c[32] * sn[2] * x0 + c[33] * sn[2] * x1 + c[34] * cn[3] + c[35] * sn[3] + c[36] * tp[1] * x0 + c[37] * tp[1] * x1 + c[38] * tp[1] * cn[1] + c[39] * tp[1] * sn[1] + c[40] * tp[2] * x0 + c[41] * tp[2] * x1;
-        ((e3 * eps) * eps + e1) * eps
+        let value = ((e3 * eps) * eps + e1) * eps;
+        check_range("u", eps, t, &[0.0, e1, 0.0, e3]);
+        value
     }
 
     /// Body angle theta through ε^3:
@@ -3286,7 +3334,9 @@ impl Coefficients {
         let x5 = ((2.0 * c[133]) * t).exp();
         let e1 = c[42] + c[43] * x0 + c[44] * cn[1] + c[45] * sn[1];
         let e3 = c[46] + c[47] * x1 + c[48] * x0 + c[49] * x2 + c[50] * cn[1] + c[51] * cn[1] * x3 + c[52] * cn[1] * x4 + c[53] * cn[1] * x5 + c[54] * sn[1] + c[55] * sn[1] * x3 + c[56] * sn[1] * x4 + c[57] * sn[1] * x5 + c[58] * cn[2] * x1 + c[59] * cn[2] * x0 + c[60] * sn[2] * x1 + c[61] * sn[2] * x0 + c[62] * cn[3] + c[63] * sn[3] + c[64] * tp[1] * x0 + c[65] * tp[1] * cn[1] + c[66] * tp[1] * sn[1] + c[67] * tp[2] * x0;
-        ((e3 * eps) * eps + e1) * eps
+        let value = ((e3 * eps) * eps + e1) * eps;
+        check_range("theta", eps, t, &[0.0, e1, 0.0, e3]);
+        value
     }
 
     /// Body-frame forward velocity v_x through ε^3:
@@ -3347,7 +3397,9 @@ impl Coefficients {
         let x5 = ((2.0 * c[133]) * t).exp();
         let e1 = c[78] * x0 + c[79] * cn[1] + c[80] * sn[1];
         let e3 = c[81] * x1 + c[82] * x0 + c[83] * x2 + c[84] * cn[1] + c[85] * cn[1] * x3 + c[86] * cn[1] * x4 + c[87] * cn[1] * x5 + c[88] * sn[1] + c[89] * sn[1] * x3 + c[90] * sn[1] * x4 + c[91] * sn[1] * x5 + c[92] * cn[2] * x1 + c[93] * cn[2] * x0 + c[94] * sn[2] * x1 + c[95] * sn[2] * x0 + c[96] * cn[3] + c[97] * sn[3] + c[98] * tp[1] * x0 + c[99] * tp[1] * cn[1] + c[100] * tp[1] * sn[1] + c[101] * tp[2] * x0;
-        ((e3 * eps) * eps + e1) * eps
+        let value = ((e3 * eps) * eps + e1) * eps;
+        check_range("vy", eps, t, &[0.0, e1, 0.0, e3]);
+        value
     }
 
     /// Steering angle phi - phi0 through ε^3:
@@ -3382,7 +3434,9 @@ impl Coefficients {
         let x8 = ((2.0 * c[133]) * t).exp();
         let e1 = c[102] * x0 + c[103] * x1 + c[104] * cn[1] + c[105] * sn[1];
         let e3 = c[106] * x0 + c[107] * x2 + c[108] * x1 + c[109] * x3 + c[110] * x4 + c[111] * x5 + c[112] * cn[1] + c[113] * cn[1] * x6 + c[114] * cn[1] * x7 + c[115] * cn[1] * x8 + c[116] * sn[1] + c[117] * sn[1] * x6 + c[118] * sn[1] * x7 + c[119] * sn[1] * x8 + c[120] * cn[2] * x0 + c[121] * cn[2] * x1 + c[122] * sn[2] * x0 + c[123] * sn[2] * x1 + c[124] * cn[3] + c[125] * sn[3] + c[126] * tp[1] * x0 + c[127] * tp[1] * x1 + c[128] * tp[1] * cn[1] + c[129] * tp[1] * sn[1] + c[130] * tp[2] * x0 + c[131] * tp[2] * x1;
-        ((e3 * eps) * eps + e1) * eps
+        let value = ((e3 * eps) * eps + e1) * eps;
+        check_range("phi", eps, t, &[0.0, e1, 0.0, e3]);
+        value
     }
 
     /// Steering torque tau (the input) through ε^3:

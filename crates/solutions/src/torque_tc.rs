@@ -2278,6 +2278,52 @@ static COEFFICIENT_START: [u32; COEFFICIENTS + 1] = [
     305, 313, 321, 325, 329, 335, 342, 349, 357, 363, 370, 377, 383, 390, 396, 405, 413, 420, 428, 428,
 ];
 
+/// A series is out of its range where its ε^[`ORDER`] term is more than this share of the sum of
+/// its terms' magnitudes: the next order is then as large as the error this one promises.
+pub const RANGE_TOLERANCE: f64 = 0.1;
+
+static RANGE_WARNINGS: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(true);
+static RANGE_WARNED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Turns off (or on again) the warning the evaluators print on stderr, once per process, the
+/// first time a series is evaluated out of its range (see [`last_term_fraction`]).
+pub fn set_range_warnings(on: bool) {
+    RANGE_WARNINGS.store(on, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// |ε^N e_N| / Σ_k |ε^k e_k| of one quantity's ε^k parts `parts[k]` = e_k(t), N the last
+/// index: 0 where every term is 0 or their sum is not finite.
+pub fn last_term_fraction(parts: &[f64], eps: f64) -> f64 {
+    let (mut total, mut last, mut power) = (0.0, 0.0, 1.0);
+    for e in parts {
+        last = (e * power).abs();
+        total += last;
+        power *= eps;
+    }
+    if total > 0.0 && total.is_finite() {
+        last / total
+    } else {
+        0.0
+    }
+}
+
+#[inline]
+fn check_range(quantity: &str, eps: f64, t: f64, parts: &[f64]) {
+    use std::sync::atomic::Ordering::Relaxed;
+    if !RANGE_WARNINGS.load(Relaxed) {
+        return;
+    }
+    let fraction = last_term_fraction(parts, eps);
+    if fraction > RANGE_TOLERANCE && !RANGE_WARNED.swap(true, Relaxed) {
+        eprintln!(
+            "warning: torque_tc: the series are outside their range at eps = {eps}, t = {t}: the eps^{ORDER} term of \
+             {quantity} is {:.0}% of its terms' sum there (more than the 10% this warns at); use a smaller eps or \
+             t, or a higher order (warned once; set_range_warnings(false) turns it off)",
+            100.0 * fraction
+        );
+    }
+}
+
 /// All coefficient functions at one parameter point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Coefficients {
@@ -2334,7 +2380,9 @@ impl Coefficients {
         let e0 = c[0];
         let e2 = c[1] + c[2] * cn[2] + c[3] * sn[2] + c[4] * tp[1];
         let e4 = c[5] + c[6] * cn[2] + c[7] * sn[2] + c[8] * cn[4] + c[9] * sn[4] + c[10] * tp[1] + c[11] * tp[1] * cn[2] + c[12] * tp[1] * sn[2] + c[13] * tp[2];
-        (((e4 * eps) * eps + e2) * eps) * eps + e0
+        let value = (((e4 * eps) * eps + e2) * eps) * eps + e0;
+        check_range("v", eps, t, &[e0, 0.0, e2, 0.0, e4]);
+        value
     }
 
     /// Reduced steering rate u through ε^4:
@@ -2414,7 +2462,9 @@ impl Coefficients {
         let e0 = c[32];
         let e2 = c[33] + c[34] * cn[2] + c[35] * sn[2] + c[36] * tp[1];
         let e4 = c[37] + c[38] * cn[2] + c[39] * sn[2] + c[40] * cn[4] + c[41] * sn[4] + c[42] * tp[1] + c[43] * tp[1] * cn[2] + c[44] * tp[1] * sn[2] + c[45] * tp[2];
-        (((e4 * eps) * eps + e2) * eps) * eps + e0
+        let value = (((e4 * eps) * eps + e2) * eps) * eps + e0;
+        check_range("vx", eps, t, &[e0, 0.0, e2, 0.0, e4]);
+        value
     }
 
     /// Body-frame lateral velocity v_y through ε^4:

@@ -39,6 +39,7 @@ fn simulation_grid() -> Grid {
 
 /// angle_tc's (v_x, v_y, θ, φ) at a point, as `twistcar sweep` evaluates it.
 fn angle_tc(p: &[f64]) -> Result<PointEvaluator, SourceError> {
+    twistcar_solutions::angle_tc::set_range_warnings(false);
     let c = twistcar_solutions::angle_tc::coefficients(p[0], p[1], p[2])?;
     Ok(Box::new(move |e, t| vec![c.vx(e, t), c.vy(e, t), c.theta(e, t), c.phi(e, t)]))
 }

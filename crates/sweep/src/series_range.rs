@@ -7,11 +7,7 @@
 //! monomial form). No source needs to expose its orders.
 
 use crate::source::PointEvaluator;
-
-/// A series is out of its range where the last order's term is more than this fraction of the
-/// sum of its terms' magnitudes (10 %: the next term is then of the same size as the error
-/// the order promises to be small).
-pub const SERIES_RANGE_TOLERANCE: f64 = 0.1;
+pub use twistcar_numeric::SERIES_RANGE_TOLERANCE;
 
 /// The worst place a swept series was found out of range.
 #[derive(Clone, Debug, PartialEq)]
@@ -62,18 +58,7 @@ pub fn last_term_fractions(f: &PointEvaluator, order: usize, eps: f64, t: f64) -
     if order < 2 {
         return Vec::new();
     }
-    series_terms(f, order, eps, t)
-        .iter()
-        .map(|terms| {
-            let total: f64 = terms.iter().map(|a| a.abs()).sum();
-            let last = terms[order].abs();
-            if total > 0.0 && total.is_finite() {
-                last / total
-            } else {
-                0.0
-            }
-        })
-        .collect()
+    series_terms(f, order, eps, t).iter().map(|terms| twistcar_numeric::last_term_fraction(terms)).collect()
 }
 
 #[cfg(test)]

@@ -76,32 +76,7 @@ proptest! {
         t in axis_text(),
         shard in (1usize..5, 1usize..5),
     ) {
-        let start = Instant::now();
-        let parsed: Result<Vec<Axis>, _> = named.iter().map(|s| Axis::parse(s)).collect();
-        let (Ok(axes), Ok(eps), Ok(t)) = (parsed, Axis::parse(&eps), Axis::parse(&t)) else {
-            return Ok(());
-        };
-        let grid = Grid { axes: axes.into_iter().enumerate().map(|(i, a)| (format!("p{i}"), a)).collect(), eps, t };
-        if grid.check().is_err() || grid.rows() > 20_000 {
-            prop_assert!(start.elapsed() < Duration::from_secs(2), "checks took {:?}", start.elapsed());
-            return Ok(());
-        }
-        let source = Source::Truncated { at: &series, order: 3 };
-        let rows = sweep(&grid, source, &|_, _| {}).map_err(|e| TestCaseError::fail(e.to_string()))?;
-        prop_assert_eq!(rows.len(), grid.rows());
-        prop_assert!(rows.iter().all(|r| r.len() == grid.axes.len() + 3 && r.iter().all(|v| v.is_finite())));
-        // The shards of a cut, in order, are the whole table.
-        let (index, count) = (shard.0.min(shard.1), shard.1);
-        let mut whole = Vec::new();
-        for k in 1..=count {
-            let mut csv = Vec::new();
-            sweep_shard_into(&grid, Shard { index: k, count }, source, &|_, _| {}, &mut TableCsv::continuing(&mut csv))
-                .map_err(|e| TestCaseError::fail(e.to_string()))?;
-            whole.extend(csv);
-        }
-        let lines = String::from_utf8(whole).unwrap().lines().count();
-        prop_assert_eq!(lines, grid.rows(), "shard {}/{} of {} rows", index, count, grid.rows());
-        prop_assert!(start.elapsed() < Duration::from_secs(2), "took {:?}", start.elapsed());
+        exercise(&named, &eps, &t, shard)?;
     }
 
     #[test]
@@ -113,6 +88,52 @@ proptest! {
             prop_assert!(1 <= s.index && s.index <= s.count, "{text}: {s:?}");
             let cut = s.points(1000);
             prop_assert!(cut.start <= cut.end && cut.end <= 1000);
+        }
+    }
+}
+
+/// A grid or an error, quickly; a grid that passes its checks sweeps to exactly its rows, and
+/// the shards of a cut, in order, are the whole table.
+fn exercise(named: &[String], eps: &str, t: &str, shard: (usize, usize)) -> Result<(), TestCaseError> {
+    let start = Instant::now();
+    let parsed: Result<Vec<Axis>, _> = named.iter().map(|s| Axis::parse(s)).collect();
+    let (Ok(axes), Ok(eps), Ok(t)) = (parsed, Axis::parse(eps), Axis::parse(t)) else {
+        return Ok(());
+    };
+    let grid = Grid { axes: axes.into_iter().enumerate().map(|(i, a)| (format!("p{i}"), a)).collect(), eps, t };
+    if grid.check().is_err() || grid.rows() > 20_000 {
+        prop_assert!(start.elapsed() < Duration::from_secs(2), "checks took {:?}", start.elapsed());
+        return Ok(());
+    }
+    let source = Source::Truncated { at: &series, order: 3 };
+    let rows = sweep(&grid, source, &|_, _| {}).map_err(|e| TestCaseError::fail(e.to_string()))?;
+    prop_assert_eq!(rows.len(), grid.rows());
+    prop_assert!(rows.iter().all(|r| r.len() == grid.axes.len() + 3 && r.iter().all(|v| v.is_finite())));
+    // The shards of a cut, in order, are the whole table.
+    let (index, count) = (shard.0.min(shard.1), shard.1);
+    let mut whole = Vec::new();
+    for k in 1..=count {
+        let mut csv = Vec::new();
+        sweep_shard_into(&grid, Shard { index: k, count }, source, &|_, _| {}, &mut TableCsv::continuing(&mut csv))
+            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        whole.extend(csv);
+    }
+    let lines = String::from_utf8(whole).unwrap().lines().count();
+    prop_assert_eq!(lines, grid.rows(), "shard {}/{} of {} rows", index, count, grid.rows());
+    prop_assert!(start.elapsed() < Duration::from_secs(2), "took {:?}", start.elapsed());
+    Ok(())
+}
+
+/// The checked-in corpus (`tests/corpus/grids.txt`: grids that aborted or were refused badly
+/// before) through the same check, on every run, cut into 2 and 3 shards.
+#[test]
+fn the_checked_in_corpus_replays() {
+    let lines: Vec<&str> = include_str!("corpus/grids.txt").lines().filter(|l| !l.starts_with('#')).collect();
+    assert!(lines.len() >= 10, "the corpus lost its grids: {}", lines.len());
+    for line in lines {
+        let fields: Vec<String> = line.split(';').map(|f| f.trim().to_string()).collect();
+        for shard in [(1, 2), (2, 3)] {
+            exercise(&fields[2..], &fields[0], &fields[1], shard).unwrap_or_else(|e| panic!("{line:?}: {e}"));
         }
     }
 }
