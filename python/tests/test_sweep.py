@@ -32,7 +32,17 @@ def test_a_local_sweep_is_the_command_lines():
     assert np.array_equal(table["psi"], rows[:, -1])
 
 
-def test_a_dask_sweep_on_two_worker_processes_is_the_local_one():
+def test_a_local_sweep_written_as_parquet_reads_back_as_the_frame(tmp_path):
+    import pandas
+
+    frame = twistcar.sweep("sleigh-oscillator", AXES, eps=[0.1, 0.2], t="0:10:11", order=3)
+    path = str(tmp_path / "sweep.parquet")
+    assert twistcar.sweep("sleigh-oscillator", AXES, eps=[0.1, 0.2], t="0:10:11", order=3, parquet=path) == path
+    back = pandas.read_parquet(path)
+    assert back.equals(frame) and back.shape == (3 * 3 * 2 * 11, 11)
+
+
+def test_a_dask_sweep_on_two_worker_processes_is_the_local_one(tmp_path):
     from dask.distributed import Client, LocalCluster
 
     local = twistcar.sweep("sleigh-oscillator", AXES, eps=[0.1, 0.2], t="0:10:11", order=3, as_frame=False)
@@ -42,6 +52,16 @@ def test_a_dask_sweep_on_two_worker_processes_is_the_local_one():
         remote = twistcar.sweep("sleigh-oscillator", AXES, eps=[0.1, 0.2], t="0:10:11", order=3, client=client,
                                 shards=5, progress=lambda done, total: seen.append((done, total)), as_frame=False)
         workers = client.run(os.getpid)
+        # Written as Parquet where each shard ran: a dataset directory that reads back whole.
+        parts = twistcar.sweep("sleigh-oscillator", AXES, eps=[0.1, 0.2], t="0:10:11", order=3, client=client,
+                               shards=3, parquet=str(tmp_path / "parts"))
+    assert sorted(os.listdir(parts)) == [f"part-{k:05d}.parquet" for k in (1, 2, 3)]
+    import pandas
+
+    back = pandas.read_parquet(parts)
+    assert list(back.columns) == list(local)
+    for column in local:
+        assert np.array_equal(back[column].to_numpy(), local[column]), column
     assert len(set(workers.values())) == 2 and os.getpid() not in workers.values(), "two other processes"
     assert seen[-1] == (5, 5) and len(seen) == 5
     assert list(remote) == list(local)

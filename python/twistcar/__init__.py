@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import io
 import json
+import os
 import re
 from dataclasses import dataclass
 from fractions import Fraction
@@ -486,6 +487,17 @@ def _sweep_csv(flags: Sequence[str], shard: Optional[str] = None) -> str:
     return run(*flags, *extra, "--format", "csv")
 
 
+def _sweep_parquet(flags: Sequence[str], shard: str, path: str) -> int:
+    """One shard written as Parquet where it ran (the JSON of a shard carries its columns, which
+    the CSV of every shard after the first leaves out); its row count."""
+    import pandas
+
+    document = json.loads(run(*flags, "--shard", shard, "--format", "json"))
+    rows = np.array(document["rows"], dtype=float).reshape(-1, len(document["columns"]))
+    pandas.DataFrame(rows, columns=document["columns"]).to_parquet(path, index=False)
+    return len(rows)
+
+
 def _table(text: str, as_frame: bool) -> Any:
     header, _, body = text.partition("\n")
     columns = header.split(",")
@@ -511,6 +523,7 @@ def sweep(
     shards: Optional[int] = None,
     progress: Optional[Any] = None,
     as_frame: bool = True,
+    parquet: Optional[str] = None,
 ) -> Any:
     """A model's motion over a grid of its own parameters, amplitudes and times (the command
     line's ``sweep --model``), on all local cores or on a Dask cluster.
@@ -526,6 +539,11 @@ def sweep(
       ``progress(done, total)`` is called as shards finish.
     - Returns a pandas DataFrame (``as_frame=False``: a dict of NumPy arrays), columns the
       parameters, the speed, eps, t, vx, vy, theta and the driven shape.
+    - ``parquet``: a path: the rows are written as Parquet (pandas with pyarrow) instead, and the
+      path is returned. Without a client, one file; with one, a dataset directory of one file per
+      shard (``part-00001.parquet``, ...), each written by the worker that ran the shard, so the
+      rows never pass through the scheduler (the path must be one every worker can write, a
+      shared filesystem on a cluster); ``pandas.read_parquet(path)`` reads the whole in order.
     """
     reference = model.reference if isinstance(model, Model) else str(model)
     flags = ["sweep", "--model", reference, "--source", source, "--order", str(order), "--input", input]
@@ -535,14 +553,28 @@ def sweep(
     if mode is not None:
         flags += ["--mode", mode]
     if client is None:
+        if parquet is not None:
+            _table(_sweep_csv(flags), True).to_parquet(parquet, index=False)
+            return parquet
         return _table(_sweep_csv(flags), as_frame)
     count = shards if shards is not None else 4 * max(1, sum(client.nthreads().values()))
     if count < 1:
         raise ValueError(f"shards = {count}: need at least one")
-    futures = [client.submit(_sweep_csv, flags, f"{k}/{count}", pure=False) for k in range(1, count + 1)]
+    if parquet is not None:
+        os.makedirs(parquet, exist_ok=True)
+        futures = [
+            client.submit(_sweep_parquet, flags, f"{k}/{count}", os.path.join(parquet, f"part-{k:05d}.parquet"),
+                          pure=False)
+            for k in range(1, count + 1)
+        ]
+    else:
+        futures = [client.submit(_sweep_csv, flags, f"{k}/{count}", pure=False) for k in range(1, count + 1)]
     if progress is not None:
         from dask.distributed import as_completed
 
         for done, _ in enumerate(as_completed(futures), start=1):
             progress(done, count)
+    if parquet is not None:
+        client.gather(futures)
+        return parquet
     return _table("".join(client.gather(futures)), as_frame)
