@@ -257,3 +257,41 @@ def test_the_readme_python_example_runs():
 
 if __name__ == "__main__":
     sys.exit(pytest.main([__file__]))
+
+
+def test_evaluate_warns_once_where_the_generated_module_does(tmp_path):
+    """Expansion.evaluate and a generated module judge the series' range by the same estimate."""
+    import warnings
+
+    twistcar.run("codegen", "--lang", "python", "--input", "torque", "--mode", "full", "--order", "3",
+                 "--out", str(tmp_path))
+    module = load_module(str(tmp_path / "torque_full_tc.py"))
+    k = module.coefficients(0.2, 0.5, 1.0)
+    e = twistcar.Model.load("twistcar").expand(order=3, at=TWISTCAR_POINT, input="torque", mode="full")
+    quantities = ["vx", "vy", "theta", "phi"]
+    for eps, t, out in [(0.1, 1e6, True), (0.3, 5.0, True), (0.05, 2.0, False), (0.01, 0.5, False)]:
+        module._range_warned = twistcar._range_warned = False
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            for q in quantities:
+                getattr(k, q)(eps, t)
+            e.evaluate(eps, t, quantities)
+        assert [w.category.__name__ for w in caught] == (["SeriesRangeWarning"] * 2 if out else []), (eps, t)
+        if out:
+            assert f"at eps = {eps:g}, t = {t:g}" in str(caught[1].message), str(caught[1].message)
+    # Once per process: after one warning, none.
+    twistcar._range_warned = False
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        e.evaluate(np.array([0.3, 0.01]), 5.0)
+        e.evaluate(0.3, 5.0)
+    assert len(caught) == 1 and "at eps = 0.3, t = 5" in str(caught[0].message)
+    twistcar._range_warned = False
+    twistcar.RANGE_WARNINGS = False
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            e.evaluate(0.3, 5.0)
+        assert caught == []
+    finally:
+        twistcar.RANGE_WARNINGS = True

@@ -39,11 +39,24 @@ __all__ = [
     "Term",
     "Simulation",
     "TwistcarError",
+    "SeriesRangeWarning",
+    "RANGE_TOLERANCE",
     "shipped_models",
     "sweep",
     "run",
     "__version__",
 ]
+
+class SeriesRangeWarning(RuntimeWarning):
+    """A series evaluated where its last order's term is more than RANGE_TOLERANCE of its terms."""
+
+
+# A series is out of its range where its eps^order term is more than this share of the sum of
+# its terms' magnitudes (the sweep's and the generated modules' estimate, twistcar-numeric's).
+RANGE_TOLERANCE = 0.1
+# False turns off the SeriesRangeWarning Expansion.evaluate gives, once per process.
+RANGE_WARNINGS = True
+_range_warned = False
 
 Number = Union[int, str, Fraction]
 Point = Mapping[str, Number]
@@ -173,7 +186,10 @@ class Expansion:
     def evaluate(self, eps: Any, t: Any, quantities: Optional[Iterable[str]] = None) -> Dict[str, np.ndarray]:
         """Each quantity's series through eps^order at (eps, t), broadcast as NumPy broadcasts.
 
-        Needs a point (the coefficients must be numbers): expand with ``at=...``.
+        Needs a point (the coefficients must be numbers): expand with ``at=...``. Where a series'
+        eps^order term is more than ``RANGE_TOLERANCE`` of the sum of its terms' magnitudes (the
+        series out of its range), a :class:`SeriesRangeWarning` is given, once per process
+        (``twistcar.RANGE_WARNINGS = False`` turns it off).
         """
         if self.at is None:
             error = TwistcarError("a symbolic expansion has no values: expand at a point (at={...}) to evaluate it")
@@ -182,7 +198,8 @@ class Expansion:
         eps_a, t_a = np.broadcast_arrays(np.asarray(eps, dtype=float), np.asarray(t, dtype=float))
         out: Dict[str, np.ndarray] = {}
         for name in quantities if quantities is not None else self.quantities:
-            total = np.zeros(eps_a.shape)
+            # Each order's part eps^k c_k(t): their sum, and the range estimate from them.
+            parts: Dict[int, np.ndarray] = {}
             for term in self.terms(name):
                 value = float(term.coeff) * eps_a**term.eps_power
                 if term.t_power:
@@ -192,8 +209,10 @@ class Expansion:
                     value = value * trig(term.harmonic * t_a)
                 if term.rate != 0:
                     value = value * np.exp(float(term.rate) * t_a)
-                total = total + value
-            out[name] = total
+                parts[term.eps_power] = parts.get(term.eps_power, np.zeros(eps_a.shape)) + value
+            out[name] = sum(parts.values(), np.zeros(eps_a.shape))
+            if self.order >= 2 and self.order in parts:
+                _check_range(self.model, name, self.order, eps_a, t_a, parts)
         return out
 
     def to_latex(self) -> str:
@@ -469,6 +488,32 @@ class Model:
             result[c] = np.fromiter((s[c] for s in samples), dtype=float, count=len(samples))
         result.summary = document.get("summary", {})
         return result
+
+
+def _check_range(model: str, quantity: str, order: int, eps: np.ndarray, t: np.ndarray,
+                 parts: Mapping[int, np.ndarray]) -> None:
+    """A SeriesRangeWarning, once per process, where |eps^N c_N| exceeds RANGE_TOLERANCE of
+    sum_k |eps^k c_k| (N the order), naming the worst (eps, t)."""
+    global _range_warned
+    if _range_warned or not RANGE_WARNINGS:
+        return
+    total = sum((np.abs(p) for p in parts.values()), np.zeros(eps.shape))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        fraction = np.where((total > 0) & np.isfinite(total), np.abs(parts[order]) / total, 0.0)
+    if not np.any(fraction > RANGE_TOLERANCE):
+        return
+    import warnings
+
+    i = int(np.argmax(fraction))
+    _range_warned = True
+    warnings.warn(
+        f"{model}: the series are outside their range at eps = {float(eps.flat[i]):g}, t = {float(t.flat[i]):g}: "
+        f"the eps^{order} term of {quantity} is {100 * float(fraction.flat[i]):.0f}% of its terms' sum there (more "
+        f"than the {100 * RANGE_TOLERANCE:.0f}% this warns at); use a smaller eps or t, or a higher order (warned "
+        "once; twistcar.RANGE_WARNINGS = False turns it off)",
+        SeriesRangeWarning,
+        stacklevel=3,
+    )
 
 
 def _values_text(values: Any) -> str:
