@@ -4,7 +4,6 @@
 //! required (`.ci/run` installs them): a missing tool fails the test.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 mod common;
 use common::{json, ok, twistcar};
@@ -59,13 +58,7 @@ fn slope(errors: [f64; 2]) -> f64 {
 }
 
 fn run(program: &str, args: &[&str], dir: &Path) -> String {
-    let out = Command::new(program)
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap_or_else(|e| panic!("{program} must be installed for this test (.ci/run installs it): {e}"));
-    assert!(out.status.success(), "{program} {args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8(out.stdout).unwrap()
+    String::from_utf8(common::tool(program, args, dir).stdout).unwrap()
 }
 
 /// The errors of a generated Python module's v_x and θ at time t against the simulation of

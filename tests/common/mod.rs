@@ -4,6 +4,18 @@
 
 use std::process::{Command, Output};
 
+/// Another program's result (python3, cc, a compiled test program) run in `dir`; it must
+/// succeed, and a missing program fails the test (`.ci/run` installs what the tests need).
+pub fn tool(program: &str, args: &[&str], dir: &std::path::Path) -> Output {
+    let out = Command::new(program)
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap_or_else(|e| panic!("{program} must be installed for this test (.ci/run installs it): {e}"));
+    assert!(out.status.success(), "{program} {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    out
+}
+
 /// The binary's result for `args`.
 pub fn twistcar(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_twistcar")).args(args).output().expect("binary runs")
