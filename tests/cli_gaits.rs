@@ -787,3 +787,40 @@ fn a_torque_waveform_is_optimized_where_the_transients_have_no_closed_form() {
     let sine = doc["sine_mean_acceleration_eps2"].as_f64().unwrap();
     assert!((sine - secular[0]).abs() < 1e-12 && sine > 0.0, "{sine} vs {secular:?}");
 }
+
+/// `gait --amplitude` on a vehicle with momentum (issue 34 item 4 on the twistcar): at eps = 0.5
+/// the search on the order-6 series finds the gait the brute-force search on the simulation
+/// finds (their simulated mean accelerations over the first period agree to 1e-5), the series'
+/// prediction of it agrees with its simulation within 0.1 % at order 6 (not at order 2: the
+/// eps^2 value is 7 % off there), and it beats the eps^2 optimum (the sine) in simulation.
+#[test]
+fn the_finite_amplitude_search_on_the_twistcar_agrees_with_brute_force() {
+    let search = |how: &str, order: &str| {
+        common::json(&[
+            "gait",
+            "--harmonics",
+            "2",
+            "--at",
+            "alpha=1/5,beta=1/2,vx0=1",
+            "--amplitude",
+            "0.5",
+            "--order",
+            order,
+            "--search",
+            how,
+            "--evaluations",
+            "400",
+            "--format",
+            "json",
+        ])["finite_amplitude"]
+            .clone()
+    };
+    let (series, brute) = (search("series", "6"), search("simulation", "2"));
+    let value = |f: &serde_json::Value| f["best"]["simulated"].as_f64().unwrap();
+    assert!((value(&series) - value(&brute)).abs() <= 1e-5 * value(&brute), "{series} against {brute}");
+    let predicted = |order: &str| series["best"]["predicted_by_order"][order].as_f64().unwrap();
+    assert!((predicted("6") - value(&series)).abs() <= 1e-3 * value(&series), "{series}");
+    assert!((predicted("2") - value(&series)).abs() >= 0.05 * value(&series), "{series}");
+    assert_eq!(series["best"]["agreement_order"], 4);
+    assert!(value(&series) > 1.002 * series["eps2_optimum"]["simulated"].as_f64().unwrap(), "{series}");
+}

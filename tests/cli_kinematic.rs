@@ -270,3 +270,66 @@ fn no_command_takes_a_speed_the_vehicle_does_not_have() {
     // A vehicle with a momentum keeps its speed.
     ok(&["expand", "--model", "sleigh-oscillator", "--order", "1", "--at", "vx0=1"]);
 }
+
+/// `gait --amplitude`: the best gait at a finite amplitude (issue 34 item 4). At eps = 0.5 the
+/// search on the order-4 series finds a gait whose simulated mean velocity beats the eps^2
+/// optimum's by more than 10 %; a fresh simulation of the printed gait gives the reported value
+/// within 1 %; the brute-force search on the simulation itself finds no better gait (within 1 %);
+/// and the series' prediction converges to the simulation as its order says (its error relative
+/// to the eps^2 motion falls like eps^2 at order 2 and eps^4 at order 4).
+#[test]
+fn the_finite_amplitude_search_beats_the_eps2_optimum_in_simulation() {
+    let search = |how: &str, eps: &str, evaluations: &str| {
+        json(&[
+            "gait",
+            "--model",
+            "wheeled-snake",
+            "--s0",
+            "s1=pi/2",
+            "--harmonics",
+            "1",
+            "--at",
+            AT,
+            "--amplitude",
+            eps,
+            "--order",
+            "4",
+            "--search",
+            how,
+            "--evaluations",
+            evaluations,
+            "--format",
+            "json",
+        ])
+    };
+    let doc = search("series", "0.5", "200");
+    let f = &doc["finite_amplitude"];
+    let (start, best) = (f["eps2_optimum"]["simulated"].as_f64().unwrap(), f["best"]["simulated"].as_f64().unwrap());
+    assert!(best > 1.1 * start, "the search's gait {best} against the eps^2 optimum's {start}");
+    // A fresh simulation of the gait as printed (6 decimals).
+    let gait = |s: &str| format!("{s} = {}", f["best_gait"][s].as_str().unwrap());
+    let (x, _, _) = one_period(&gait("s1"), &gait("s2"), 0.5);
+    let fresh = x * 0.25; // one_period divides by eps^2
+    assert!((fresh - best).abs() <= 0.01 * best, "fresh simulation {fresh} against the reported {best}");
+    // Brute force: the simplex on the simulation from the same start.
+    let brute = search("simulation", "0.5", "300");
+    let optimum = brute["finite_amplitude"]["best"]["simulated"].as_f64().unwrap();
+    assert!(best >= 0.99 * optimum, "series search {best}, simulation search {optimum}");
+    // The model converges: relative errors at eps = 0.05 and 0.1 for the eps^2 optimum.
+    let errors = |eps: &str| -> (f64, f64) {
+        let d = &search("series", eps, "10")["finite_amplitude"]["eps2_optimum"];
+        let s = d["simulated"].as_f64().unwrap();
+        let rel = |k: &str| ((d["predicted_by_order"][k].as_f64().unwrap() - s) / s).abs();
+        (rel("2"), rel("4"))
+    };
+    let ((a2, a4), (b2, b4)) = (errors("0.05"), errors("0.1"));
+    let (slope2, slope4) = ((b2 / a2).log2(), (b4 / a4).log2());
+    assert!((1.7..2.3).contains(&slope2), "order 2: relative error slope {slope2} ({a2:e}, {b2:e})");
+    assert!((3.5..4.5).contains(&slope4), "order 4: relative error slope {slope4} ({a4:e}, {b4:e})");
+    // Outside its class, refused in one line.
+    refused(&["gait", "--model", "sleigh-oscillator", "--amplitude", "0.5"], "principally kinematic");
+    refused(
+        &["gait", "--model", "wheeled-snake", "--s0", "s1=pi/2", "--amplitude", "2"],
+        "--amplitude 2 is out of range",
+    );
+}

@@ -95,6 +95,23 @@ pub struct GaitArgs {
     /// efficiency (the mean forward motion per mean squared torque <tau^2> the gait needs).
     #[arg(long, value_enum, default_value_t = Objective::Forward)]
     objective: Objective,
+    /// Also search the best gait at this finite amplitude eps (principally kinematic vehicles,
+    /// angle input): its mean velocity x(T)/T over one period at the same effort, from the eps^2
+    /// optimum, the order --order series at the gait as the model (or --search simulation), the
+    /// full model's simulation as the judge: both objectives, for the eps^2 optimum and the one
+    /// found, and the lowest order whose prediction is within 1 % of the simulation. JSON:
+    /// `finite_amplitude`.
+    #[arg(long, value_name = "EPS")]
+    amplitude: Option<f64>,
+    /// With --amplitude: the series order the search's model is expanded to (2 to 8).
+    #[arg(long, default_value_t = 4, value_parser = crate::whole_number)]
+    order: usize,
+    /// With --amplitude: what the search climbs, the series at the gait or the simulation.
+    #[arg(long, value_enum, default_value_t = crate::gait_finite::Search::Series)]
+    search: crate::gait_finite::Search,
+    /// With --amplitude: at most this many evaluations of the objective.
+    #[arg(long, default_value_t = 200, value_parser = crate::whole_number)]
+    evaluations: usize,
     /// Output format.
     #[arg(long, value_enum, default_value_t = GaitFormat::Text)]
     format: GaitFormat,
@@ -159,6 +176,23 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
             "--harmonics {} is out of range: need 1 <= harmonics <= 8",
             args.harmonics
         )));
+    }
+    if let Some(eps) = args.amplitude {
+        if !(eps.is_finite() && eps > 0.0 && eps <= 1.0) {
+            return Err(CliError::usage(format!(
+                "--amplitude {} is out of range: need 0 < amplitude <= 1 (rad)",
+                crate::number_text(eps)
+            )));
+        }
+        if !(2..=8).contains(&args.order) {
+            return Err(CliError::usage(format!("--order {} is out of range: need 2 <= order <= 8", args.order)));
+        }
+        if !(10..=5000).contains(&args.evaluations) {
+            return Err(CliError::usage(format!(
+                "--evaluations {} is out of range: need 10 <= evaluations <= 5000",
+                args.evaluations
+            )));
+        }
     }
     let model = crate::model_arg::load_model(args.model.as_deref().unwrap_or("twistcar"))?;
     if let Some(path) = &args.svg {
@@ -312,6 +346,55 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
     } else {
         None
     };
+    let finite = match args.amplitude {
+        None => None,
+        Some(eps) => {
+            if torque || form.measure == MeanMeasure::Speed || args.eps4 {
+                let why = if form.measure == MeanMeasure::Speed {
+                    format!("{} is damped (its settled speed is not a one-period measure)", model.name)
+                } else if torque {
+                    "drop --input torque".to_string()
+                } else {
+                    "drop --eps4".to_string()
+                };
+                return Err(CliError::usage(format!(
+                    "--amplitude: the finite-amplitude search is derived under angle input for kinematic vehicles \
+                     (their mean velocity over a period) and undamped ones (their mean acceleration): {why}"
+                )));
+            }
+            if !matches!(args.objective, Objective::Forward | Objective::Displacement) {
+                return Err(CliError::usage(format!(
+                    "--amplitude with --objective {}: the finite-amplitude search maximizes the mean forward motion \
+                     (--objective forward)",
+                    objective_name(args.objective)
+                )));
+            }
+            let vx0 = point.get(twistcar_perturb::VX0).map_or(0.0, rational_to_f64);
+            let moving = twistcar_model::reduce_general_moving(&model).map_err(|e| CliError::usage(e.to_string()))?;
+            let search = crate::gait_finite::FiniteAmplitude {
+                model: &model,
+                moving: &moving,
+                point: &point,
+                s0: config,
+                basis: &form.basis,
+                shapes: &form.basis_shapes,
+                weights: &weights,
+                eps,
+                order: args.order,
+                measure: form.measure,
+                vx0,
+            };
+            let mut progress = crate::progress::Progress::new();
+            let budget = args.evaluations;
+            let found = search.optimize(&x, args.search, budget, &mut |k| {
+                progress.update(&format!("amplitude {eps}: evaluation {k}/{budget}"), k as f64 / budget as f64)
+            });
+            progress.finish();
+            let found = found?;
+            let texts = shape_texts(&model, &form, &found.best.x);
+            Some((found, texts))
+        }
+    };
     // The reported gait's own value: the reference's, exactly, where it attains the maximum.
     let best_value = if sine_is_best { sine } else { best.value };
     let gain = (sine > 0.0).then(|| best_value / sine);
@@ -384,6 +467,32 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                         "gain_over_sine": (*at_sine != 0.0).then(|| v / at_sine),
                     });
                 }
+            }
+            if let Some((found, texts)) = &finite {
+                let judged = |j: &crate::gait_finite::Judged| {
+                    serde_json::json!({
+                        "predicted_by_order": j.predicted.iter().enumerate().map(|(i, p)| (format!("{}", i + 2), serde_json::json!(p))).collect::<serde_json::Map<_, _>>(),
+                        "simulated": j.simulated,
+                        "agreement_order": j.agreement_order(),
+                    })
+                };
+                doc["finite_amplitude"] = serde_json::json!({
+                    "amplitude": args.amplitude,
+                    "order": args.order,
+                    "search": match args.search { crate::gait_finite::Search::Series => "series", crate::gait_finite::Search::Simulation => "simulation" },
+                    "objective": if form.measure == MeanMeasure::Velocity {
+                        "mean velocity x(T)/T over one period T = 2 pi, in the frame the vehicle starts in, at effort 1"
+                    } else {
+                        "mean acceleration (vx(T) - vx(0))/T over the first period T = 2 pi from the base state, at effort 1"
+                    },
+                    "agreement_tolerance": crate::gait_finite::AGREEMENT,
+                    "eps2_optimum": judged(&found.start),
+                    "best_gait": serde_json::Value::Object(texts.iter().map(|(s, t)| (s.clone(), serde_json::json!(t))).collect()),
+                    "best": judged(&found.best),
+                    "gain_over_eps2_optimum_simulated": found.best.simulated / found.start.simulated,
+                    "evaluations": found.evaluations,
+                    "converged": found.converged,
+                });
             }
             doc["form"] = serde_json::json!({
                 "measure": raw.measure.name(),
@@ -462,6 +571,39 @@ pub fn gait(args: &GaitArgs, out: &mut dyn Write) -> Result<(), CliError> {
                         if *at_sine != 0.0 { format!(" ({:.4}x the sine's)", v / at_sine) } else { String::new() }
                     ));
                 }
+            }
+            if let Some((found, texts)) = &finite {
+                let eps = args.amplitude.unwrap_or(0.0);
+                let line = |name: &str, j: &crate::gait_finite::Judged| {
+                    format!(
+                        "{name}: mean {what} predicted {} (orders 2..{}), simulated {:.6e}; {}\n",
+                        j.predicted.iter().map(|p| format!("{p:.6e}")).collect::<Vec<_>>().join(", "),
+                        args.order,
+                        j.simulated,
+                        match j.agreement_order() {
+                            Some(n) => format!("the series agree within 1 % from order {n}"),
+                            None => format!("no order up to {} agrees within 1 %", args.order),
+                        }
+                    )
+                };
+                t.push_str(&format!(
+                    "at amplitude eps = {eps} (effort 1; the search climbed the {}, {} evaluations{}):\n",
+                    match args.search {
+                        crate::gait_finite::Search::Series => format!("order-{} series", args.order),
+                        crate::gait_finite::Search::Simulation => "simulation".to_string(),
+                    },
+                    found.evaluations,
+                    if found.converged { "" } else { ", budget reached" }
+                ));
+                t.push_str(&line("  the eps^2 optimum", &found.start));
+                for (shape, text) in texts {
+                    t.push_str(&format!("  best gait at this amplitude: {shape} = {text}\n"));
+                }
+                t.push_str(&line("  it", &found.best));
+                t.push_str(&format!(
+                    "  simulated gain over the eps^2 optimum: {:.6}\n",
+                    found.best.simulated / found.start.simulated
+                ));
             }
             if best.multiplicity > 1 {
                 t.push_str(&format!(

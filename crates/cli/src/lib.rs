@@ -12,6 +12,7 @@ mod codegen_cmd;
 mod expand_cmd;
 mod gait_arg;
 mod gait_cmd;
+mod gait_finite;
 mod geometry_cmd;
 mod model_arg;
 pub use model_arg::load_model;

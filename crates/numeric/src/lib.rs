@@ -10,7 +10,7 @@
 //! integrator, sampling, the CSV/JSON output of runs, the least-squares slope measurements are
 //! fitted with, a truncated series' range estimate ([`series_range`]), and the floating-point
 //! linear algebra other crates need (the constrained maximum of a quadratic form behind the best
-//! gait). It must not know the symbolic crates (algebra,
+//! gait, the simplex search behind its finite-amplitude optimum). It must not know the symbolic crates (algebra,
 //! model, perturbation) — it shares no derivation code with them, which is what makes it
 //! independent evidence — nor any particular vehicle: the paper's twistcar, integrated from its
 //! own equations, is `twistcar-paper-vehicle`, built on this crate.
@@ -38,6 +38,7 @@ pub mod input;
 pub mod integrator;
 pub mod matrix_simulation;
 pub mod matrix_vehicle;
+pub mod nelder_mead;
 pub mod output;
 pub mod quadratic;
 pub mod series_range;
@@ -51,6 +52,7 @@ pub use integrator::{
 };
 pub use matrix_simulation::{simulate_matrix_vehicle, MatrixRun, MatrixRunSpec, MatrixSample, ShapeDrive, ShapeInput};
 pub use matrix_vehicle::{MatrixVehicle, ShapeForcing, ShapeValue, VehicleMatrices};
+pub use nelder_mead::{maximize_simplex, SimplexMaximum, SimplexOptions};
 pub use quadratic::{maximize_on_family, maximize_quadratic, maximize_ratio, ConstrainedMaximum, QuadraticError};
 pub use series_range::{last_term_fraction, SERIES_RANGE_TOLERANCE};
 pub use simulation_error::SimulationError;
