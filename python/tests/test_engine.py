@@ -295,3 +295,14 @@ def test_evaluate_warns_once_where_the_generated_module_does(tmp_path):
         assert caught == []
     finally:
         twistcar.RANGE_WARNINGS = True
+
+
+def test_the_finite_amplitude_gait_is_the_command_lines():
+    snake = twistcar.Model.load("wheeled-snake")
+    doc = snake.gait(harmonics=1, s0={"s1": "pi/2"}, amplitude=0.5, search="simulation")
+    cli = json.loads(subprocess.run(
+        [BIN, "gait", "--model", "wheeled-snake", "--harmonics", "1", "--s0", "s1=pi/2", "--amplitude", "0.5",
+         "--search", "simulation", "--format", "json"], capture_output=True, text=True, check=True).stdout)
+    assert doc["finite_amplitude"] == cli["finite_amplitude"]
+    found = doc["finite_amplitude"]
+    assert found["best"]["simulated"] > 1.1 * found["eps2_optimum"]["simulated"]

@@ -380,13 +380,38 @@ class Model:
             flags += ["--t-end", repr(float(t_end))]
         return json.loads(run(*flags, "--format", "json"))
 
-    def gait(self, harmonics: int = 3, at: Optional[Point] = None, input: str = "angle") -> Dict[str, Any]:
+    def gait(
+        self,
+        harmonics: int = 3,
+        at: Optional[Point] = None,
+        input: str = "angle",
+        s0: Optional[Mapping[str, str]] = None,
+        objective: str = "forward",
+        amplitude: Optional[float] = None,
+        order: int = 4,
+        search: str = "series",
+        evaluations: int = 200,
+    ) -> Dict[str, Any]:
         """The gait of up to ``harmonics`` harmonics that moves the vehicle most at order eps^2
         for its effort (the command line's ``gait``): the exact quadratic form, its maximizers,
-        the best gait and its gain over the sine."""
-        flags = ["gait", "--model", self.reference, "--harmonics", str(harmonics), "--input", input]
+        the best gait and its gain over the sine.
+
+        - ``s0``: the first shape's operating angle, e.g. ``{"s1": "pi/2"}``; ``objective``:
+          "forward", "turning", "displacement" or "efficiency".
+        - ``amplitude``: also the best gait at this finite eps (``["finite_amplitude"]``): the
+          simplex search from the eps^2 optimum on the order-``order`` series at the gait
+          (``search="series"``) or on the simulation (``"simulation"``), at most ``evaluations``
+          steps; the simulation judges, and the series' prediction is given at every order.
+        """
+        flags = ["gait", "--model", self.reference, "--harmonics", str(harmonics), "--input", input,
+                 "--objective", objective]
         if at:
             flags += ["--at", _point_flag(at)]
+        for shape, angle in (s0 or {}).items():
+            flags += ["--s0", f"{shape}={angle}"]
+        if amplitude is not None:
+            flags += ["--amplitude", repr(float(amplitude)), "--order", str(order), "--search", search,
+                      "--evaluations", str(evaluations)]
         return json.loads(run(*flags, "--format", "json"))
 
     def geometry(
