@@ -38,6 +38,7 @@ mod general_angle;
 mod general_drive;
 mod general_torque;
 mod growing;
+mod images;
 mod initial;
 mod linear_flow;
 mod modular_angle;

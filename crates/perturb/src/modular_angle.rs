@@ -11,8 +11,7 @@ use crate::angle::{angle_from_inputs, angle_inputs, AngleExpansion, Configuratio
 use crate::series::Series;
 use std::collections::BTreeMap;
 use twistcar_algebra::{
-    join, with_prime, word_primes, EpsSeries, FactoredFraction, ImageBasis, ModP, PoissonKey, PoissonSeries, Rational,
-    RationalFunction, Ring,
+    with_prime, EpsSeries, FactoredFraction, ModP, PoissonKey, PoissonSeries, Rational, RationalFunction, Ring,
 };
 use twistcar_model::ReducedEquations;
 
@@ -61,83 +60,19 @@ fn modular_series(
         })
         .flatten()
     };
-    let primes = word_primes();
-    // Every number seen so far with its residues, one per prime used; a number missing from an
-    // image is ≡ 0 there.
-    let mut basis = ImageBasis::default();
-    let mut numbers: BTreeMap<Slot, Vec<u64>> = BTreeMap::new();
-    // A number not rebuilt from the images so far (at first the last: τ's highest order, the
-    // largest); all are tried only once it can be.
-    let mut probe: Option<Slot> = None;
-    // Numbers rebuilt, waiting for the next images to confirm them.
-    let mut rebuilt: Option<Vec<Rational>> = None;
-    // Images two primes at a time, one per core.
-    for pair in primes.chunks_exact(2) {
-        let (a, b) = join(|| image(pair[0]), || image(pair[1]));
-        let images = [(pair[0], a?), (pair[1], b?)];
-        if let Some(values) = rebuilt.take() {
-            // Both new images must agree with every number (and hold no other).
-            let agrees = images.iter().all(|(p, residues)| {
-                residues.keys().all(|slot| numbers.contains_key(slot))
-                    && numbers
-                        .keys()
-                        .zip(&values)
-                        .all(|(slot, q)| ImageBasis::agrees(q, residues.get(slot).copied().unwrap_or(0), *p))
-            });
-            if agrees {
-                return Some(assemble(numbers.keys().zip(values), order));
-            }
-        }
-        for (p, residues) in images {
-            let used = basis.primes().len();
-            for (slot, images) in numbers.iter_mut() {
-                images.push(residues.get(slot).copied().unwrap_or(0));
-            }
-            for (slot, r) in residues {
-                numbers.entry(slot).or_insert_with(|| {
-                    let mut images = vec![0; used];
-                    images.push(r);
-                    images
-                });
-            }
-            basis.push(p);
-        }
-        let ready = match probe.as_ref().or(numbers.keys().next_back()) {
-            Some(slot) => basis.rational(&numbers[slot]).is_some(),
-            None => true,
-        };
-        if !ready {
-            continue;
-        }
-        // Rebuild every number, the last (largest) first.
-        let mut values = Vec::with_capacity(numbers.len());
-        probe = None;
-        for (slot, images) in numbers.iter().rev() {
-            match basis.rational(images) {
-                Some(q) => values.push(q),
-                None => {
-                    probe = Some(*slot);
-                    break;
-                }
-            }
-        }
-        if probe.is_none() {
-            values.reverse();
-            rebuilt = Some(values);
-        }
-    }
-    None
+    let numbers = crate::images::rebuild(image)?;
+    Some(assemble(numbers.iter(), order))
 }
 
 /// The seven series from their numbers.
-fn assemble<'a>(numbers: impl Iterator<Item = (&'a Slot, Rational)>, order: usize) -> [Series; 7] {
+fn assemble<'a>(numbers: impl Iterator<Item = (&'a Slot, &'a Rational)>, order: usize) -> [Series; 7] {
     let mut coefficients: [Vec<PoissonSeries<RationalFunction>>; 7] = Default::default();
     for (&(q, k, key), value) in numbers {
         let c = &mut coefficients[q];
         if c.len() <= k {
             c.resize(k + 1, PoissonSeries::zero());
         }
-        c[k].add_term(key, RationalFunction::constant(value));
+        c[k].add_term(key, RationalFunction::constant(value.clone()));
     }
     coefficients.map(|c| EpsSeries::new(c, order))
 }
