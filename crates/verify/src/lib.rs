@@ -14,6 +14,7 @@
 #![warn(missing_docs)]
 
 mod compare;
+mod compiled_entry;
 mod error;
 mod file_vehicle;
 mod gait_signal;
