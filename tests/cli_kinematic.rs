@@ -327,7 +327,7 @@ fn the_finite_amplitude_search_beats_the_eps2_optimum_in_simulation() {
     assert!((1.7..2.3).contains(&slope2), "order 2: relative error slope {slope2} ({a2:e}, {b2:e})");
     assert!((3.5..4.5).contains(&slope4), "order 4: relative error slope {slope4} ({a4:e}, {b4:e})");
     // Outside its class, refused in one line.
-    refused(&["gait", "--model", "sleigh-oscillator", "--amplitude", "0.5"], "principally kinematic");
+    refused(&["gait", "--model", "twistcar-dissipative", "--amplitude", "0.5"], "is damped");
     refused(
         &["gait", "--model", "wheeled-snake", "--s0", "s1=pi/2", "--amplitude", "2"],
         "--amplitude 2 is out of range",

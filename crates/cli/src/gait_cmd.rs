@@ -95,12 +95,13 @@ pub struct GaitArgs {
     /// efficiency (the mean forward motion per mean squared torque <tau^2> the gait needs).
     #[arg(long, value_enum, default_value_t = Objective::Forward)]
     objective: Objective,
-    /// Also search the best gait at this finite amplitude eps (principally kinematic vehicles,
-    /// angle input): its mean velocity x(T)/T over one period at the same effort, from the eps^2
-    /// optimum, the order --order series at the gait as the model (or --search simulation), the
-    /// full model's simulation as the judge: both objectives, for the eps^2 optimum and the one
-    /// found, and the lowest order whose prediction is within 1 % of the simulation. JSON:
-    /// `finite_amplitude`.
+    /// Also search the best gait at this finite amplitude eps (angle input): over one period T
+    /// = 2 pi at the same effort, a principally kinematic vehicle's mean velocity x(T)/T, an
+    /// undamped one's mean acceleration (vx(T) - vx(0))/T from its base state (damped vehicles
+    /// are refused). From the eps^2 optimum, with the order --order series at the gait as the
+    /// model (or --search simulation), the full model's simulation as the judge: both
+    /// objectives, for the eps^2 optimum and the one found, and the lowest order whose
+    /// prediction is within 1 % of the simulation. JSON: `finite_amplitude`.
     #[arg(long, value_name = "EPS")]
     amplitude: Option<f64>,
     /// With --amplitude: the series order the search's model is expanded to (2 to 8).
