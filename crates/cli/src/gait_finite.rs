@@ -117,21 +117,14 @@ impl FiniteAmplitude<'_> {
         };
         let (vx, vy, theta) = (at(&e.vx)?, at(&e.vy)?, at(&e.theta)?);
         if self.measure == MeanMeasure::Acceleration {
-            let mut power = self.eps * self.eps;
-            let mut sum = 0.0;
+            // v_x's change over the period through each order (its periodic parts change by 0).
+            let change = |k: usize| {
+                vx.coefficients().get(k).map_or(0.0, |c| self.eps.powi(k as i32) * (c.eval_f64(TAU) - c.eval_f64(0.0)))
+            };
+            let mut sum = change(0) + change(1);
             return Ok((2..=self.order)
                 .map(|k| {
-                    if k == 2 {
-                        // The orders below 2 are periodic: no change over a period.
-                        for j in 0..2 {
-                            sum += vx
-                                .coefficients()
-                                .get(j)
-                                .map_or(0.0, |c| self.eps.powi(j as i32) * (c.eval_f64(TAU) - c.eval_f64(0.0)));
-                        }
-                    }
-                    sum += vx.coefficients().get(k).map_or(0.0, |c| power * (c.eval_f64(TAU) - c.eval_f64(0.0)));
-                    power *= self.eps;
+                    sum += change(k);
                     sum / TAU
                 })
                 .collect());
