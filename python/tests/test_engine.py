@@ -118,7 +118,10 @@ def test_simulate_returns_the_command_lines_samples_as_arrays():
     run = m.simulate(t_end=4.0, eps=0.3, dt=0.5, at={"mp": "1/4", "vx0": 1})
     document = json.loads(cli("simulate", "--model", "sleigh-oscillator", "--t-end", "4.0", "--amplitude", "0.3",
                               "--dt", "0.5", "--at", "mp=1/4,vx0=1", "--format", "json"))
-    assert list(run) == list(document["samples"][0])
+    header = cli("simulate", "--model", "sleigh-oscillator", "--t-end", "4.0", "--amplitude", "0.3", "--dt", "0.5",
+                 "--at", "mp=1/4,vx0=1").splitlines()[0]
+    assert list(run) == header.split(",")  # the CSV's order (a JSON sample's keys come sorted)
+    assert set(run) == set(document["samples"][0])
     for column in run:
         assert isinstance(run[column], np.ndarray)
         assert run[column].tolist() == [s[column] for s in document["samples"]], column
@@ -230,17 +233,35 @@ def test_the_reduced_equations_as_sympy_are_the_command_lines():
     assert sympy.simplify(paper["determinant"] - alpha**2 * beta**2) == 0
 
 
+EXAMPLES = os.path.join(os.path.dirname(__file__), "..", "..", "examples")
+
+
 def test_the_quickstart_verifies_its_expansion_and_draws_it(tmp_path):
-    here = os.path.dirname(__file__)
-    spec = importlib.util.spec_from_file_location("quickstart", os.path.join(here, "..", "..", "examples",
-                                                                            "quickstart.py"))
-    quickstart = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(quickstart)
-    result = quickstart.main(str(tmp_path))
-    assert result["slope"] > 5.5, "order 4 leaves eps^6 out (odd orders vanish): the error falls faster than eps^5"
-    assert result["errors"][0.1] < 1e-9
-    with open(result["figure"], "rb") as png:
+    done = subprocess.run([sys.executable, os.path.join(EXAMPLES, "quickstart.py"), str(tmp_path)],
+                          capture_output=True, text=True, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    slope = float(done.stdout.split("; slope ")[1].split()[0])
+    assert slope > 5.5, "order 4 leaves eps^6 out (odd orders vanish): the error falls faster than eps^5"
+    with open(tmp_path / "quickstart.png", "rb") as png:
         assert png.read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_quickstart_notebook_is_the_script_rendered_and_runs(tmp_path, monkeypatch):
+    """Its cells are the script's (render_notebook.py --check), and run in order in one
+    namespace, as a kernel runs them, they verify the expansion and draw the figure."""
+    check = subprocess.run([sys.executable, os.path.join(EXAMPLES, "render_notebook.py"), "--check"],
+                           capture_output=True, text=True)
+    assert check.returncode == 0, check.stderr
+    notebook = json.load(open(os.path.join(EXAMPLES, "quickstart.ipynb"), encoding="utf-8"))
+    code = ["".join(c["source"]) for c in notebook["cells"] if c["cell_type"] == "code"]
+    assert len(code) >= 4 and any(o["output_type"] == "display_data" for c in notebook["cells"]
+                                  for o in c.get("outputs", [])), "rendered with its figure"
+    monkeypatch.setenv("QUICKSTART_OUT", str(tmp_path))
+    namespace = {"__name__": "quickstart"}
+    for i, source in enumerate(code):
+        exec(compile(source, f"quickstart.ipynb code cell {i}", "exec"), namespace)
+    assert namespace["slope"] > 5.5 and namespace["errors"][0.1] < 1e-9
+    assert namespace["figure"] == str(tmp_path / "quickstart.png") and os.path.getsize(namespace["figure"]) > 10**4
 
 
 def test_the_readme_python_example_runs():

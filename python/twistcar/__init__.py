@@ -18,13 +18,12 @@ Quick start::
 
 from __future__ import annotations
 
-import io
 import json
 import os
 import re
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -32,6 +31,8 @@ from ._twistcar import TwistcarError, __version__
 from ._twistcar import model_info as _model_info
 from ._twistcar import run as _run
 from ._twistcar import shipped as _shipped
+from ._twistcar import simulate_columns as _simulate_columns
+from ._twistcar import sweep_rows as _sweep_rows_native
 
 __all__ = [
     "Model",
@@ -43,6 +44,10 @@ __all__ = [
     "RANGE_TOLERANCE",
     "shipped_models",
     "sweep",
+    "simplify",
+    "paper_check",
+    "figures",
+    "codegen_solutions",
     "run",
     "__version__",
 ]
@@ -251,14 +256,16 @@ class Simulation(dict):
 
 
 class Model:
-    """A vehicle: a shipped model or a model file (docs/models.md), as ``--model`` names it.
+    """A vehicle: a shipped model or a model file (docs/models.md), as ``--model`` names it
+    (``Model.load``), or the command line's built-in default vehicle (``Model.builtin()``).
 
     Attributes: ``name``, ``description``, ``parameters``, ``shapes``, ``defaults`` (exact),
     ``domains`` (their texts), ``speed`` (what a point calls the initial speed: ``vx0``, or the
     paper's ``v0`` for a model of its form).
     """
 
-    def __init__(self, reference: str, info: Mapping[str, Any]):
+    def __init__(self, reference: Optional[str], info: Mapping[str, Any]):
+        # None: the command line's built-in default vehicle (no --model).
         self.reference = reference
         self.name: str = info["name"]
         self.description: str = info["description"]
@@ -273,12 +280,28 @@ class Model:
         """Loads a shipped model by name (``shipped_models()``) or a model file by path."""
         return cls(str(model), _model_info(str(model)))
 
+    @classmethod
+    def builtin(cls) -> "Model":
+        """The command line's built-in default vehicle, as a command without ``--model`` runs
+        it: the paper's twistcar (Chakon & Or 2017) on its own routes. Its series are those of
+        ``Model.load("twistcar")``; what differs is what only the paper's vehicle has:
+        ``simulate`` integrates the dimensional vehicle (SI units; ``m``, ``l1``, ``l2``, ``l3``,
+        ``waveform``, ...), ``verify`` checks against the paper's own simulator (orders to 8, its
+        long-time laws), ``analyze`` and ``average`` are the paper's analyses, ``codegen`` names
+        its modules as ``crates/solutions`` does, and ``sweep`` takes the axes alpha, beta, v0."""
+        return cls(None, _model_info("twistcar"))
+
     def __repr__(self) -> str:
-        return f"<Model {self.name}: parameters {', '.join(self.parameters)}; shapes {', '.join(self.shapes)}>"
+        which = "built-in " if self.reference is None else ""
+        return f"<Model {which}{self.name}: parameters {', '.join(self.parameters)}; shapes {', '.join(self.shapes)}>"
+
+    def _model_flags(self) -> List[str]:
+        """``--model REF``, or nothing for the built-in vehicle."""
+        return [] if self.reference is None else ["--model", self.reference]
 
     def reduce(self, format: str = "text") -> Union[str, Dict[str, Any]]:
         """The reduced equations: text, "latex", "markdown", or "json" (parsed)."""
-        out = run("reduce", "--model", self.reference, "--format", format)
+        out = run("reduce", *self._model_flags(), "--format", format)
         return json.loads(out) if format == "json" else out
 
     def reduce_sympy(self) -> Dict[str, Any]:
@@ -316,6 +339,7 @@ class Model:
         s0: Optional[Mapping[str, str]] = None,
         gait: Optional[Union[str, Sequence[str]]] = None,
         torque: Optional[Union[str, Sequence[str]]] = None,
+        initial: Optional[Mapping[str, str]] = None,
     ) -> Expansion:
         """Expands the motion in the input amplitude eps through eps^order, exactly.
 
@@ -328,8 +352,12 @@ class Model:
         - ``s0``: the operating angle of the driven shape, ``{"phi": "pi/2"}`` or "symbolic".
         - ``gait`` / ``torque``: waveforms as the command line writes them, ``"phi = sin(t)"``
           (several for several shapes).
+        - ``initial``: free velocities started at exact polynomials in eps,
+          ``{"thetadot": "eps/3"}`` (with ``mode="full"``).
         """
         flags = ["expand", *self._problem_flags(at, input, mode, s0, gait, torque), "--order", str(order)]
+        if initial:
+            flags += ["--initial", ",".join(f"{name}={value}" for name, value in initial.items())]
         document = json.loads(run(*flags, "--format", "json"))
         return Expansion(document, flags)
 
@@ -343,13 +371,12 @@ class Model:
         torque: Optional[Union[str, Sequence[str]]],
     ) -> List[str]:
         """The flags every expanding command shares (one place: the command line's own names)."""
-        flags = ["--model", self.reference, "--input", input]
+        flags = [*self._model_flags(), "--input", input]
         if at:
             flags += ["--at", _point_flag(at)]
         if mode is not None:
             flags += ["--mode", mode]
-        for shape, angle in (s0 or {}).items():
-            flags += ["--s0", f"{shape}={angle}"]
+        flags += _s0_flags(s0)
         for flag, waves in (("--gait", gait), ("--torque", torque)):
             for w in [waves] if isinstance(waves, str) else (waves or []):
                 flags += [flag, w]
@@ -357,7 +384,7 @@ class Model:
 
     def verify(
         self,
-        orders: Sequence[int] = (1, 2, 3, 4),
+        orders: Optional[Sequence[int]] = (1, 2, 3, 4),
         at: Optional[Union[Point, Sequence[Point]]] = None,
         input: str = "angle",
         mode: Optional[str] = None,
@@ -365,13 +392,24 @@ class Model:
         t_end: Optional[float] = None,
         gait: Optional[Union[str, Sequence[str]]] = None,
         torque: Optional[Union[str, Sequence[str]]] = None,
+        s0: Optional[Union[str, Mapping[str, str]]] = None,
+        svg: Optional[str] = None,
+        long_time: bool = True,
     ) -> Dict[str, Any]:
         """The series against the full equations' integration (the command line's ``verify``):
         the errors (``rows``), the fitted error slopes against eps with what each order predicts
-        (``fits``, each with ``agrees``), notes. ``at`` one point or a list of points."""
+        (``fits``, each with ``agrees``), notes. ``at`` one point or a list of points; ``orders``
+        None: the command line's default (1-8 on the built-in vehicle's angle route); ``s0`` the
+        operating angle; ``svg`` a path for the error plot; ``long_time=False`` skips the
+        built-in vehicle's long-time torque checks (``--no-long-time``)."""
         points = [at] if isinstance(at, Mapping) else list(at or [])
-        flags = ["verify", *self._problem_flags(None, input, mode, None, gait, torque)]
-        flags += ["--orders", ",".join(str(n) for n in orders)]
+        flags = ["verify", *self._problem_flags(None, input, mode, s0, gait, torque)]
+        if orders is not None:
+            flags += ["--orders", ",".join(str(n) for n in orders)]
+        if svg is not None:
+            flags += ["--svg", str(svg)]
+        if not long_time:
+            flags += ["--no-long-time"]
         if points:
             flags += ["--at", ";".join(_point_flag(p) for p in points)]
         if eps is not None:
@@ -391,6 +429,8 @@ class Model:
         order: int = 4,
         search: str = "series",
         evaluations: int = 200,
+        eps4: bool = False,
+        svg: Optional[str] = None,
     ) -> Dict[str, Any]:
         """The gait of up to ``harmonics`` harmonics that moves the vehicle most at order eps^2
         for its effort (the command line's ``gait``): the exact quadratic form, its maximizers,
@@ -402,13 +442,18 @@ class Model:
           simplex search from the eps^2 optimum on the order-``order`` series at the gait
           (``search="series"``) or on the simulation (``"simulation"``), at most ``evaluations``
           steps; the simulation judges, and the series' prediction is given at every order.
+        - ``eps4``: also the eps^4 quartic form on the eps^2 optimum's family (it breaks ties);
+          ``svg``: a path for the plot of the best gait.
         """
-        flags = ["gait", "--model", self.reference, "--harmonics", str(harmonics), "--input", input,
+        flags = ["gait", *self._model_flags(), "--harmonics", str(harmonics), "--input", input,
                  "--objective", objective]
         if at:
             flags += ["--at", _point_flag(at)]
-        for shape, angle in (s0 or {}).items():
-            flags += ["--s0", f"{shape}={angle}"]
+        flags += _s0_flags(s0)
+        if eps4:
+            flags += ["--eps4"]
+        if svg is not None:
+            flags += ["--svg", str(svg)]
         if amplitude is not None:
             flags += ["--amplitude", repr(float(amplitude)), "--order", str(order), "--search", search,
                       "--evaluations", str(evaluations)]
@@ -430,11 +475,10 @@ class Model:
         ``["displacement_per_cycle_over_eps2_pi"]`` and ``["mean_velocity_eps2"]`` as exact
         texts (``fractions.Fraction(text)``). ``out``: a directory for sysplotter's pictures (SVG)
         and the sampled values (CSV), the path drawn at amplitude ``eps``."""
-        flags = ["geometry", "--model", self.reference, "--eps", repr(float(eps))]
+        flags = ["geometry", *self._model_flags(), "--eps", repr(float(eps))]
         if at:
             flags += ["--at", _point_flag(at)]
-        for shape, angle in (s0 or {}).items():
-            flags += ["--s0", f"{shape}={angle}"]
+        flags += _s0_flags(s0)
         for g in [gait] if isinstance(gait, str) else (gait or []):
             flags += ["--gait", g]
         if out is not None:
@@ -469,7 +513,7 @@ class Model:
 
     def simulate(
         self,
-        t_end: float,
+        t_end: Optional[float] = None,
         at: Optional[Point] = None,
         input: str = "angle",
         eps: Optional[float] = None,
@@ -480,39 +524,152 @@ class Model:
         rtol: Optional[float] = None,
         atol: Optional[float] = None,
         offset: Optional[Union[float, str]] = None,
+        waveform: Optional[str] = None,
+        omega: Optional[float] = None,
+        phase: Optional[float] = None,
+        harmonics: Optional[str] = None,
+        initial: Optional[Mapping[str, Number]] = None,
+        phi_initial: Optional[float] = None,
+        phidot_initial: Optional[float] = None,
+        max_steps: Optional[int] = None,
+        vehicle: Optional[Mapping[str, float]] = None,
     ) -> Simulation:
-        """Integrates the model's full constrained equations (the command line's ``simulate``).
+        """Integrates the full constrained equations (the command line's ``simulate``).
 
-        ``at`` gives the parameters and the initial speed (``vx0``); ``eps`` the input's
-        amplitude; ``gait``/``torque`` waveforms; samples every ``dt`` or at ``times``;
-        ``offset`` the first shape's operating angle (a number, or ``"pi/2"``, ``"atan2(4, 3)"``).
-        Returns the columns as NumPy arrays, the summary as ``.summary``.
+        - ``t_end``: the final time (None: the command line's default, 20).
+        - ``at``: the parameters and the initial speed (``vx0``), exact or floats.
+        - ``input``: "angle" or "torque"; ``eps`` the input's amplitude (``--amplitude``);
+          ``waveform`` ("sine", "triangle", ...), ``omega``, ``phase``, ``harmonics``
+          (``"A:N:PSI,..."``) or ``gait``/``torque`` waveforms (``"phi = sin(t)"``).
+        - Samples every ``dt`` or at ``times`` (``--at-times``); ``rtol``, ``atol``,
+          ``max_steps`` the integrator's.
+        - ``offset``: the first shape's operating angle (a number, or ``"pi/2"``,
+          ``"atan2(4, 3)"``); ``initial``: free velocities' initial values
+          (``{"thetadot": 0.1}``); ``phi_initial``, ``phidot_initial``: the driven shape's under
+          torque input.
+        - ``vehicle``: on the built-in vehicle (``Model.builtin()``), its dimensional
+          parameters and start in SI units: ``m`` (kg), ``l1``, ``l2``, ``l3`` (m), ``xdot0``
+          (m/s), ``x0``, ``y0`` (m), ``theta0`` (rad).
+
+        Returns the columns as NumPy arrays (``run["vx"]``; on the built-in vehicle t, x, y,
+        theta, phi, their rates, vx, vy, tau and the constraint residual), the summary as
+        ``.summary``. The samples cross from the engine as one buffer, bit for bit the
+        command line's JSON numbers.
         """
-        flags = ["simulate", "--model", self.reference, "--t-end", repr(float(t_end)), "--input", input]
+        flags = ["simulate", *self._model_flags(), "--input", input]
+        if t_end is not None:
+            flags += ["--t-end", repr(float(t_end))]
         if at:
             flags += ["--at", _point_flag(at)]
-        if eps is not None:
-            flags += ["--amplitude", repr(float(eps))]
+        for flag, value in (("--amplitude", eps), ("--omega", omega), ("--phase", phase), ("--dt", dt),
+                            ("--rtol", rtol), ("--atol", atol), ("--phi-initial", phi_initial),
+                            ("--phidot-initial", phidot_initial)):
+            if value is not None:
+                flags += [flag, repr(float(value))]
+        for flag, text in (("--waveform", waveform), ("--harmonics", harmonics)):
+            if text is not None:
+                flags += [flag, text]
+        if max_steps is not None:
+            flags += ["--max-steps", str(int(max_steps))]
         for flag, waves in (("--gait", gait), ("--torque", torque)):
             for w in [waves] if isinstance(waves, str) else (waves or []):
                 flags += [flag, w]
-        if dt is not None:
-            flags += ["--dt", repr(float(dt))]
         if times is not None:
             flags += ["--at-times", ",".join(repr(float(x)) for x in times)]
-        for flag, v in (("--rtol", rtol), ("--atol", atol)):
-            if v is not None:
-                flags += [flag, repr(float(v))]
         if offset is not None:
             flags += ["--offset", offset if isinstance(offset, str) else repr(float(offset))]
-        document = json.loads(run(*flags, "--format", "json"))
-        samples = document.pop("samples")
+        if initial:
+            flags += ["--initial", _point_flag(initial)]
+        for name, value in (vehicle or {}).items():
+            if name not in _VEHICLE_FLAGS:
+                raise TypeError(f"vehicle: {name!r} is not one of {', '.join(_VEHICLE_FLAGS)}")
+            flags += [f"--{name}", repr(float(value))]
+        # The samples come as one buffer of floats, column after column (the JSON's numbers bit
+        # for bit, without a conversion per sample); each column is a view into it.
+        names, data, rows, document = _simulate_columns([*flags, "--format", "json"])
+        table = np.frombuffer(data, dtype=np.float64).reshape(len(names), rows)
         result = Simulation()
-        columns = list(samples[0]) if samples else []
-        for c in columns:
-            result[c] = np.fromiter((s[c] for s in samples), dtype=float, count=len(samples))
-        result.summary = document.get("summary", {})
+        for name, column in zip(names, table):
+            result[name] = column
+        result.summary = json.loads(document).get("summary", {})
         return result
+
+    def analyze(self, input: str = "angle", order: Optional[int] = None,
+                at: Optional[Point] = None) -> Dict[str, Any]:
+        """The mean forward acceleration by order, its sign and the best parameters (the command
+        line's ``analyze``, parsed JSON); ``at`` a parameter point (models)."""
+        flags = ["analyze", *self._model_flags(), "--input", input]
+        if order is not None:
+            flags += ["--order", str(order)]
+        if at:
+            flags += ["--at", _point_flag(at)]
+        return json.loads(run(*flags, "--format", "json"))
+
+    def average(self, at: Optional[Point] = None, eps: Optional[float] = None, vbar0: Optional[float] = None,
+                times: Optional[Sequence[float]] = None) -> Dict[str, Any]:
+        """The averaged slow dynamics under torque input (the command line's ``average``, parsed
+        JSON): d vbar/dt = eps^2 a(vbar); on the built-in vehicle the paper's (30), (31) and
+        long-time laws, and with ``at`` (alpha, beta), ``eps``, ``vbar0`` the vbar(t) table at
+        ``times``."""
+        flags = ["average", *self._model_flags()]
+        if at:
+            flags += ["--at", _point_flag(at)]
+        for flag, value in (("--eps", eps), ("--vbar0", vbar0)):
+            if value is not None:
+                flags += [flag, repr(float(value))]
+        if times is not None:
+            flags += ["--times", ",".join(repr(float(x)) for x in times)]
+        return json.loads(run(*flags, "--format", "json"))
+
+
+# The built-in vehicle's dimensional flags (simulate's ``vehicle``).
+_VEHICLE_FLAGS = ("m", "l1", "l2", "l3", "xdot0", "x0", "y0", "theta0")
+
+
+def _s0_flags(s0: Optional[Union[str, Mapping[str, str]]]) -> List[str]:
+    """``--s0 SHAPE=ANGLE`` for each shape given; the text "symbolic" for the first shape's
+    operating angle as a symbol (``--phi0 symbolic``)."""
+    if isinstance(s0, str):
+        return ["--phi0", s0]
+    return [f for shape, angle in (s0 or {}).items() for f in ("--s0", f"{shape}={angle}")]
+
+
+def simplify(expression: str, format: str = "text", at: Optional[Point] = None,
+             timeout: Optional[float] = None) -> Union[str, Dict[str, Any]]:
+    """A rational expression in lowest terms, factored (the command line's ``simplify``): text,
+    "latex", or "json" (parsed: the result, its parts and factors); ``at`` substitutes exact
+    values; ``timeout`` in seconds."""
+    flags = ["simplify", expression, "--format", format]
+    if at:
+        flags += ["--at", _point_flag(at)]
+    if timeout is not None:
+        flags += ["--timeout", repr(float(timeout))]
+    out = run(*flags)
+    return json.loads(out) if format == "json" else out
+
+
+def paper_check() -> str:
+    """The paper's printed formulas (Chakon & Or 2017, Sections 3.1-3.3) held against the engine,
+    differences decided by integration (the command line's ``paper-check``; docs/paper-check.md)."""
+    return run("paper-check")
+
+
+def figures(out: str = "figures") -> List[str]:
+    """Writes the paper's Figs. 2-8 as SVG with the CSV behind each into ``out`` (the command
+    line's ``figures``); returns the figures' paths."""
+    listing = run("figures", "--out", str(out))
+    return [line.split("  ", 1)[0] for line in listing.splitlines() if line.split("  ", 1)[0].endswith(".svg")]
+
+
+def codegen_solutions(check: bool = False, out: Optional[str] = None) -> str:
+    """Regenerates the checked-in modules of ``crates/solutions`` in the workspace around the
+    current directory (the command line's ``codegen --solutions``; ``out`` another directory
+    instead); ``check=True`` only compares, and raises TwistcarError naming a file that drifted.
+    Returns the command line's report."""
+    flags = ["codegen", "--solutions", *(["--check"] if check else [])]
+    if out is not None:
+        flags += ["--out", str(out)]
+    return run(*flags)
 
 
 def _check_range(model: str, quantity: str, order: int, eps: np.ndarray, t: np.ndarray,
@@ -551,27 +708,26 @@ def _values_text(values: Any) -> str:
     return ",".join(_exact(v.item() if isinstance(v, np.generic) else v) for v in values)
 
 
-def _sweep_csv(flags: Sequence[str], shard: Optional[str] = None) -> str:
-    """One sweep (or one shard of it) as CSV: what a Dask task runs on its worker."""
+def _sweep_rows(flags: Sequence[str], shard: Optional[str] = None) -> Tuple[List[str], bytearray]:
+    """One sweep (or one shard of it) as (columns, rows as float64 bytes): what a Dask task runs
+    on its worker (bytes travel back cheaply; the numbers are the CSV's)."""
     extra = ["--shard", shard] if shard else []
-    return run(*flags, *extra, "--format", "csv")
+    return _sweep_rows_native([*flags, *extra])
 
 
 def _sweep_parquet(flags: Sequence[str], shard: str, path: str) -> int:
-    """One shard written as Parquet where it ran (the JSON of a shard carries its columns, which
-    the CSV of every shard after the first leaves out); its row count."""
-    import pandas
-
-    document = json.loads(run(*flags, "--shard", shard, "--format", "json"))
-    rows = np.array(document["rows"], dtype=float).reshape(-1, len(document["columns"]))
-    pandas.DataFrame(rows, columns=document["columns"]).to_parquet(path, index=False)
-    return len(rows)
+    """One shard written as Parquet where it ran; its row count."""
+    frame = _table([_sweep_rows(flags, shard)], True)
+    frame.to_parquet(path, index=False)
+    return len(frame)
 
 
-def _table(text: str, as_frame: bool) -> Any:
-    header, _, body = text.partition("\n")
-    columns = header.split(",")
-    data = np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2) if body.strip() else np.zeros((0, len(columns)))
+def _table(parts: Sequence[Tuple[List[str], bytearray]], as_frame: bool) -> Any:
+    """The rows of `parts` (in order; the same columns) as one table: a dict of NumPy arrays,
+    or a pandas DataFrame."""
+    columns = parts[0][0]
+    data = np.frombuffer(b"".join(bytes(rows) for _, rows in parts) if len(parts) > 1 else parts[0][1],
+                         dtype=np.float64).reshape(-1, len(columns))
     table = {c: data[:, i].copy() for i, c in enumerate(columns)}
     if not as_frame:
         return table
@@ -594,12 +750,18 @@ def sweep(
     progress: Optional[Any] = None,
     as_frame: bool = True,
     parquet: Optional[str] = None,
+    s0: Optional[Union[str, Mapping[str, str]]] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
 ) -> Any:
     """A model's motion over a grid of its own parameters, amplitudes and times (the command
     line's ``sweep --model``), on all local cores or on a Dask cluster.
 
+    - ``model``: a Model or its name; ``Model.builtin()`` sweeps the built-in vehicle's
+      generated solutions (``twistcar-solutions``) or its simulations over alpha, beta and v0.
     - ``axes``: ``{"mp": [0.1, 0.2], "vx0": "0:1:5"}`` (a parameter not given takes the model's
-      default, the speed 1); ``eps``, ``t`` alike.
+      default, the speed 1); ``eps``, ``t`` alike. ``s0`` the operating angle; ``rtol``,
+      ``atol`` the simulations' tolerances.
     - ``source``: "series" (each point's series expanded exactly there through ``order``) or
       "simulation" (the model file's own simulation at each point and eps, started where the
       series start).
@@ -615,18 +777,24 @@ def sweep(
       rows never pass through the scheduler (the path must be one every worker can write, a
       shared filesystem on a cluster); ``pandas.read_parquet(path)`` reads the whole in order.
     """
-    reference = model.reference if isinstance(model, Model) else str(model)
-    flags = ["sweep", "--model", reference, "--source", source, "--order", str(order), "--input", input]
+    model = model if isinstance(model, Model) else Model.load(str(model))
+    flags = ["sweep", *model._model_flags(), "--source", source, "--order", str(order), "--input", input]
     for name, values in (axes or {}).items():
-        flags += ["--axis", f"{name}={_values_text(values)}"]
+        # The built-in vehicle's axes are flags of their own (--alpha, --beta, --v0).
+        flags += [f"--{name}", _values_text(values)] if model.reference is None else \
+            ["--axis", f"{name}={_values_text(values)}"]
     flags += ["--eps", _values_text(eps), "--t", _values_text(t)]
     if mode is not None:
         flags += ["--mode", mode]
+    flags += _s0_flags(s0)
+    for flag, value in (("--rtol", rtol), ("--atol", atol)):
+        if value is not None:
+            flags += [flag, repr(float(value))]
     if client is None:
         if parquet is not None:
-            _table(_sweep_csv(flags), True).to_parquet(parquet, index=False)
+            _table([_sweep_rows(flags)], True).to_parquet(parquet, index=False)
             return parquet
-        return _table(_sweep_csv(flags), as_frame)
+        return _table([_sweep_rows(flags)], as_frame)
     count = shards if shards is not None else 4 * max(1, sum(client.nthreads().values()))
     if count < 1:
         raise ValueError(f"shards = {count}: need at least one")
@@ -638,7 +806,7 @@ def sweep(
             for k in range(1, count + 1)
         ]
     else:
-        futures = [client.submit(_sweep_csv, flags, f"{k}/{count}", pure=False) for k in range(1, count + 1)]
+        futures = [client.submit(_sweep_rows, flags, f"{k}/{count}", pure=False) for k in range(1, count + 1)]
     if progress is not None:
         from dask.distributed import as_completed
 
@@ -647,4 +815,4 @@ def sweep(
     if parquet is not None:
         client.gather(futures)
         return parquet
-    return _table("".join(client.gather(futures)), as_frame)
+    return _table(client.gather(futures), as_frame)

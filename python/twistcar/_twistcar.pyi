@@ -1,6 +1,6 @@
 """The native half of the package (crates/python): the engine's command line, in process."""
 
-from typing import Any, Dict, List
+from typing import Any, Dict, List, Tuple
 
 __version__: str
 
@@ -12,6 +12,14 @@ class TwistcarError(Exception):
 
 def run(args: List[str]) -> str:
     """Runs `twistcar ARGS...` in this process (GIL released, Ctrl-C honoured); its standard output."""
+
+def simulate_columns(args: List[str]) -> Tuple[List[str], bytearray, int, str]:
+    """Runs `twistcar simulate ARGS...` in this process: (column names, the samples as
+    native float64 bytes column after column, the number of samples, the JSON without samples)."""
+
+def sweep_rows(args: List[str]) -> Tuple[List[str], bytearray]:
+    """Runs `twistcar sweep ARGS...` in this process: (column names, the rows as native float64
+    bytes, row after row)."""
 
 def shipped() -> List[str]:
     """The names of the shipped models, the default vehicle first."""

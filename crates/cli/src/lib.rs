@@ -150,6 +150,83 @@ impl CliError {
     }
 }
 
+/// A simulation as numbers: what `simulate ... --format json` prints, with its samples as one
+/// column-major table instead of one JSON object per sample.
+#[derive(Debug, Clone)]
+pub struct SimulationColumns {
+    /// The columns' names, as the JSON samples' keys and the CSV header name them.
+    pub names: Vec<String>,
+    /// The samples: column after column, `rows` values each.
+    pub values: Vec<f64>,
+    /// The number of samples.
+    pub rows: usize,
+    /// The JSON document without its samples: `{"spec": ..., "summary": ...}`.
+    pub document: String,
+}
+
+impl SimulationColumns {
+    /// The table of `rows` samples whose values `row(r)` gives, under `names`.
+    fn of(names: Vec<String>, rows: usize, row: impl Fn(usize) -> Vec<f64>, document: String) -> Self {
+        let mut values = vec![0.0; rows * names.len()];
+        for r in 0..rows {
+            for (c, v) in row(r).into_iter().enumerate() {
+                values[c * rows + r] = v;
+            }
+        }
+        Self { names, values, rows, document }
+    }
+}
+
+/// Runs `simulate ...` given by `args` (the first item is the program name; any `--format` is
+/// the JSON's) and returns its samples as columns: the same numbers, bit for bit, as its JSON,
+/// without writing them as text (the Python package's arrays).
+pub fn simulate_columns<I, T>(args: I) -> Result<SimulationColumns, CliError>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = Cli::try_parse_from(args).map_err(|e| CliError::usage(one_line(&e.render().to_string())))?;
+    let Command::Simulate(args) = cli.command else {
+        return Err(CliError::usage("simulate_columns runs `simulate ...` only"));
+    };
+    if args.out.is_some() {
+        return Err(CliError::usage("--out: the samples are returned as columns, not written"));
+    }
+    Ok(match &args.model {
+        Some(model) => {
+            let run = simulate_model::run_model(&args, model, true)?;
+            let document = run.document_without_samples();
+            SimulationColumns::of(run.columns.clone(), run.samples.len(), |r| run.samples[r].values(), document)
+        }
+        None => {
+            let run = simulate_cmd::run_builtin(&args, true)?;
+            let names = twistcar_paper_vehicle::Sample::COLUMNS.iter().map(|c| c.to_string()).collect();
+            let document = run.document_without_samples();
+            SimulationColumns::of(names, run.samples.len(), |r| run.samples[r].values().to_vec(), document)
+        }
+    })
+}
+
+/// Runs `sweep ...` given by `args` (the first item is the program name; `--format` and `--out`
+/// do not apply) and returns its columns' names and its rows as native-endian `f64` bytes, row
+/// after row: the numbers its CSV prints, without the text (the Python package's tables).
+pub fn sweep_rows<I, T>(args: I) -> Result<(Vec<String>, Vec<u8>), CliError>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = Cli::try_parse_from(args).map_err(|e| CliError::usage(one_line(&e.render().to_string())))?;
+    let Command::Sweep(args) = cli.command else {
+        return Err(CliError::usage("sweep_rows runs `sweep ...` only"));
+    };
+    if args.out.is_some() {
+        return Err(CliError::usage("--out: the rows are returned, not written"));
+    }
+    let mut rows = Vec::new();
+    let columns = sweep_cmd::sweep_to(&args, sweep_cmd::SweepFormat::Binary, &mut rows)?;
+    Ok((columns, rows))
+}
+
 /// Runs the command line given by `args` (the first item is the program name), writing results
 /// to `out`.
 pub fn run<I, T>(args: I, out: &mut dyn std::io::Write) -> Result<(), CliError>

@@ -5,7 +5,7 @@ use crate::CliError;
 use clap::{Args, ValueEnum};
 use std::io::Write;
 use std::path::PathBuf;
-use twistcar_numeric::{Harmonic, InputSignal, IntegratorOptions, Shape};
+use twistcar_numeric::{Harmonic, InputSignal, IntegratorOptions, Shape, Stats};
 use twistcar_paper_vehicle::output;
 use twistcar_paper_vehicle::{simulate_samples, Actuation, Sample, SimulationSpec, Summary, Vehicle};
 
@@ -355,10 +355,44 @@ pub fn simulate(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError
     if let Some(model) = &args.model {
         return crate::simulate_model::simulate_model(args, model, out);
     }
+    let run = run_builtin(args, args.format == SeriesFormat::Json)?;
+    let text = match args.format {
+        SeriesFormat::Csv => output::samples_csv(&run.samples),
+        SeriesFormat::Json => output::simulation_json(&run.samples, &run.summary(), &run.spec) + "\n",
+    };
+    emit(&args.out, &text, out)
+}
+
+/// The built-in vehicle's simulation as `simulate` runs it, before it is written.
+pub(crate) struct BuiltinRun {
+    /// The samples at the output times.
+    pub samples: Vec<Sample>,
+    /// The samples of the summary's uniform grid (empty unless asked for).
+    uniform: Vec<Sample>,
+    stats: Stats,
+    spec: SimulationSpec,
+}
+
+impl BuiltinRun {
+    /// The JSON output's summary, over the uniform grid.
+    fn summary(&self) -> Summary {
+        Summary::of(&self.uniform, self.stats)
+    }
+
+    /// The JSON document `simulate --format json` writes, without its samples.
+    pub(crate) fn document_without_samples(&self) -> String {
+        let doc = serde_json::json!({ "spec": self.spec, "summary": self.summary() });
+        serde_json::to_string_pretty(&doc).unwrap_or_default()
+    }
+}
+
+/// Runs the built-in vehicle's `simulate` up to its samples; `with_summary` adds the summary's
+/// uniform grid.
+pub(crate) fn run_builtin(args: &SimulateArgs, with_summary: bool) -> Result<BuiltinRun, CliError> {
     let spec = args.spec()?;
     let (output_times, summary_times) = args.sample_times(spec.t_end)?;
     let mut lists: Vec<&[f64]> = vec![&output_times];
-    if args.format == SeriesFormat::Json {
+    if with_summary {
         lists.push(&summary_times);
     }
     let mut progress = Progress::new();
@@ -372,14 +406,10 @@ pub fn simulate(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError
         }
         check_residual(list, &spec.options)?;
     }
-    let text = match args.format {
-        SeriesFormat::Csv => output::samples_csv(&run.samples[0]),
-        SeriesFormat::Json => {
-            let summary = Summary::of(&run.samples[1], run.stats);
-            output::simulation_json(&run.samples[0], &summary, &spec) + "\n"
-        }
-    };
-    emit(&args.out, &text, out)
+    let mut lists = run.samples.into_iter();
+    let samples = lists.next().unwrap_or_default();
+    let uniform = lists.next().unwrap_or_default();
+    Ok(BuiltinRun { samples, uniform, stats: run.stats, spec })
 }
 
 impl SimulateArgs {

@@ -12,6 +12,7 @@ use std::io::Write;
 use twistcar_algebra::{Rational, ToF64};
 use twistcar_numeric::{
     output, simulate_matrix_vehicle, InputSignal, MatrixRunSpec, MatrixSample, MatrixVehicle, ShapeDrive, ShapeInput,
+    Stats,
 };
 use twistcar_verify::FileVehicle;
 
@@ -82,6 +83,78 @@ fn parameters(
 
 /// `twistcar simulate --model M`.
 pub(crate) fn simulate_model(args: &SimulateArgs, model_arg: &str, out: &mut dyn Write) -> Result<(), CliError> {
+    let run = run_model(args, model_arg, args.format == SeriesFormat::Json)?;
+    let text = match args.format {
+        SeriesFormat::Csv => output::matrix_samples_csv(&run.columns, &run.samples),
+        SeriesFormat::Json => {
+            output::matrix_simulation_json(&run.columns, &run.samples, &run.uniform, run.stats, &run.echo()) + "\n"
+        }
+    };
+    emit(&args.out, &text, out)
+}
+
+/// A model's simulation as `simulate --model` runs it, before it is written.
+pub(crate) struct ModelRun {
+    /// The samples' column names ([`MatrixSample::columns`]).
+    pub columns: Vec<String>,
+    /// The samples at the output times.
+    pub samples: Vec<MatrixSample>,
+    /// The samples of the summary's uniform grid (empty unless asked for).
+    pub uniform: Vec<MatrixSample>,
+    /// The integrator's counts.
+    pub stats: Stats,
+    model: twistcar_model::ModelFile,
+    values: HashMap<String, Rational>,
+    input: InputKind,
+    signals: Vec<InputSignal>,
+    torqued: Vec<bool>,
+    vx_initial: f64,
+    t_end: f64,
+}
+
+impl ModelRun {
+    /// What the JSON output echoes of the run.
+    fn echo(&self) -> ModelRunEcho<'_> {
+        ModelRunEcho {
+            model: &self.model.name,
+            parameters: self.values.iter().map(|(n, q)| (n.clone(), q.to_f64())).collect(),
+            input: match self.input {
+                InputKind::Angle => "angle",
+                InputKind::Torque => "torque",
+            },
+            signal: &self.signals[0],
+            shape: &self.model.shapes[0],
+            shapes: self
+                .model
+                .shapes
+                .iter()
+                .zip(&self.signals)
+                .zip(&self.torqued)
+                .map(|((name, signal), &torqued)| ShapeEcho {
+                    name,
+                    drive: match (self.input, torqued) {
+                        (InputKind::Angle, _) => "angle",
+                        (InputKind::Torque, true) => "torque",
+                        (InputKind::Torque, false) => "held",
+                    },
+                    signal,
+                })
+                .collect(),
+            vx_initial: self.vx_initial,
+            t_end: self.t_end,
+        }
+    }
+
+    /// The JSON document `simulate --model M --format json` writes, without its samples.
+    pub(crate) fn document_without_samples(&self) -> String {
+        let summary = output::matrix_simulation_summary(&self.columns, &self.samples, &self.uniform, self.stats);
+        let doc = serde_json::json!({ "spec": self.echo(), "summary": summary });
+        serde_json::to_string_pretty(&doc).unwrap_or_default()
+    }
+}
+
+/// Runs `simulate --model M` up to its samples; `with_summary` adds the summary's uniform grid.
+pub(crate) fn run_model(args: &SimulateArgs, model_arg: &str, with_summary: bool) -> Result<ModelRun, CliError> {
     refuse_twistcar_flags(args)?;
     let model = load_model(model_arg)?;
     // --at names the parameters and vx0; --param and --vx0 are its aliases (clap refuses both).
@@ -99,7 +172,6 @@ pub(crate) fn simulate_model(args: &SimulateArgs, model_arg: &str, out: &mut dyn
     let values = parameters(&model, given, if args.at.is_some() { "at" } else { "param" })?;
     let vehicle = FileVehicle::new(&model, &values).map_err(|e| CliError::usage(e.to_string()))?;
     let (signals, torqued, options) = args.input_and_options(&model.shapes)?;
-    let signal = signals[0].clone();
     let k = vehicle.shape_count();
     let velocity_names = model.velocity_names();
     let mut velocities_initial = Vec::new();
@@ -174,51 +246,29 @@ pub(crate) fn simulate_model(args: &SimulateArgs, model_arg: &str, out: &mut dyn
     let spec = MatrixRunSpec { input, vx_initial, velocities_initial, t_end: args.t_end, options: options.clone() };
     let (output_times, summary_times) = args.sample_times(args.t_end)?;
     let mut all = output_times.clone();
-    if args.format == SeriesFormat::Json {
+    if with_summary {
         all.extend(&summary_times);
     }
     let mut progress = Progress::new();
     let run = simulate_matrix_vehicle(&vehicle, &spec, &all, &mut |f| progress.update("simulating", f))
         .map_err(|e| CliError::failed(format!("{}: {e}", model.name)));
     progress.finish();
-    let run = run?;
-    let (samples, uniform) = run.samples.split_at(output_times.len());
-    check_residual(samples.iter().chain(uniform), options.rtol, options.atol)?;
-    let columns = MatrixSample::columns(&vehicle);
-    let text = match args.format {
-        SeriesFormat::Csv => output::matrix_samples_csv(&columns, samples),
-        SeriesFormat::Json => {
-            let echo = ModelRunEcho {
-                model: &model.name,
-                parameters: values.iter().map(|(n, q)| (n.clone(), q.to_f64())).collect(),
-                input: match args.input {
-                    InputKind::Angle => "angle",
-                    InputKind::Torque => "torque",
-                },
-                signal: &signal,
-                shape: &model.shapes[0],
-                shapes: model
-                    .shapes
-                    .iter()
-                    .zip(&signals)
-                    .zip(&torqued)
-                    .map(|((name, signal), &torqued)| ShapeEcho {
-                        name,
-                        drive: match (args.input, torqued) {
-                            (InputKind::Angle, _) => "angle",
-                            (InputKind::Torque, true) => "torque",
-                            (InputKind::Torque, false) => "held",
-                        },
-                        signal,
-                    })
-                    .collect(),
-                vx_initial,
-                t_end: args.t_end,
-            };
-            output::matrix_simulation_json(&columns, samples, uniform, run.stats, &echo) + "\n"
-        }
-    };
-    emit(&args.out, &text, out)
+    let mut run = run?;
+    let uniform = run.samples.split_off(output_times.len());
+    check_residual(run.samples.iter().chain(&uniform), options.rtol, options.atol)?;
+    Ok(ModelRun {
+        columns: MatrixSample::columns(&vehicle),
+        samples: run.samples,
+        uniform,
+        stats: run.stats,
+        model,
+        values,
+        input: args.input,
+        signals,
+        torqued,
+        vx_initial,
+        t_end: args.t_end,
+    })
 }
 
 /// As for the built-in vehicle: non-finite values are never printed, and a run that drifted off

@@ -11,8 +11,8 @@ use std::path::PathBuf;
 use std::sync::Mutex;
 use twistcar_numeric::IntegratorOptions;
 use twistcar_sweep::{
-    sweep_shard_into, Axis, Grid, RangeExcess, Shard, Source, SweepError, SweepReport, TableCsv, TableJson,
-    SERIES_RANGE_TOLERANCE,
+    sweep_shard_into, Axis, Grid, RangeExcess, Shard, Source, SweepError, SweepReport, TableBinary, TableCsv,
+    TableJson, SERIES_RANGE_TOLERANCE,
 };
 
 /// What is evaluated at each grid point.
@@ -31,6 +31,9 @@ pub enum SweepFormat {
     Csv,
     /// {"source", "columns", "rows"}.
     Json,
+    /// Native-endian f64 rows, no header: [`crate::sweep_columns`] only, not a flag value.
+    #[value(skip)]
+    Binary,
 }
 
 /// Flags of `twistcar sweep`.
@@ -102,7 +105,7 @@ pub struct SweepArgs {
     /// Write to this file instead of standard output.
     /// A regular file there is replaced only when the output is complete (a failed or interrupted run leaves it as it was); a device or pipe (/dev/null, a FIFO) is written in place; a file the command reads (its model, a gait file) is refused.
     #[arg(long)]
-    out: Option<PathBuf>,
+    pub(crate) out: Option<PathBuf>,
 }
 
 fn shard_value(text: &str) -> Result<Shard, String> {
@@ -178,6 +181,11 @@ fn source(args: &SweepArgs) -> Result<(BuiltinSource, String), CliError> {
 
 /// `twistcar sweep`.
 pub fn sweep_cmd(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    sweep_to(args, args.format, out).map(|_| ())
+}
+
+/// The sweep `args` give, written in `format` to `--out` or `out`; its columns.
+pub(crate) fn sweep_to(args: &SweepArgs, format: SweepFormat, out: &mut dyn Write) -> Result<Vec<String>, CliError> {
     if let Some(model) = &args.model {
         let flags = crate::sweep_model::ModelSweepFlags {
             model,
@@ -192,15 +200,16 @@ pub fn sweep_cmd(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> 
             simulate: (args.source == SweepSource::Simulation).then_some((args.rtol, args.atol)),
         };
         let (grid, source, columns, description) = crate::sweep_model::prepare(&flags)?;
-        return deliver(
+        deliver(
             args.out.as_deref(),
             out,
-            (args.format, args.shard.unwrap_or(Shard::WHOLE)),
+            (format, args.shard.unwrap_or(Shard::WHOLE)),
             &grid,
             source.source(),
             &columns,
             &description,
-        );
+        )?;
+        return Ok(columns);
     }
     let grid = crate::sweep_builtin::grid(
         axis("alpha", &args.alpha)?,
@@ -212,13 +221,13 @@ pub fn sweep_cmd(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> 
     .map_err(|e| CliError::usage(e.to_string()))?;
     let (source, description) = source(args)?;
     let columns = grid.columns(&QUANTITIES.map(String::from));
-    match source {
+    let delivered = match source {
         BuiltinSource::Series(solution) => {
             let at = move |p: &[f64]| solution.at(p);
             deliver(
                 args.out.as_deref(),
                 out,
-                (args.format, args.shard.unwrap_or(Shard::WHOLE)),
+                (format, args.shard.unwrap_or(Shard::WHOLE)),
                 &grid,
                 Source::Truncated { at: &at, order: solution.order() },
                 &columns,
@@ -232,14 +241,15 @@ pub fn sweep_cmd(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> 
             deliver(
                 args.out.as_deref(),
                 out,
-                (args.format, args.shard.unwrap_or(Shard::WHOLE)),
+                (format, args.shard.unwrap_or(Shard::WHOLE)),
                 &grid,
                 Source::Simulation(&run),
                 &columns,
                 &description,
             )
         }
-    }
+    };
+    delivered.map(|()| columns)
 }
 
 /// Sweeps `grid` with `source` and writes the rows in `format`, with progress, to `--out`
@@ -273,6 +283,7 @@ fn deliver(
                 sweep_shard_into(grid, shard, source, &tick, &mut table)
             }
             SweepFormat::Csv => sweep_shard_into(grid, shard, source, &tick, &mut TableCsv::continuing(w)),
+            SweepFormat::Binary => sweep_shard_into(grid, shard, source, &tick, &mut TableBinary::new(w)),
             SweepFormat::Json => sweep_shard_into(
                 grid,
                 shard,

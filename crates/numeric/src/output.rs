@@ -48,10 +48,28 @@ pub fn matrix_simulation_json(
     stats: Stats,
     spec: &impl Serialize,
 ) -> String {
-    use serde_json::{json, Map, Value};
+    use serde_json::{json, Value};
     let row = |s: &MatrixSample| -> Value {
         Value::Object(columns.iter().cloned().zip(s.values().into_iter().map(Value::from)).collect())
     };
+    let doc = json!({
+        "spec": spec,
+        "samples": samples.iter().map(row).collect::<Vec<_>>(),
+        "summary": matrix_simulation_summary(columns, samples, uniform, stats),
+    });
+    serde_json::to_string_pretty(&doc).unwrap_or_default()
+}
+
+/// The `summary` object of [`matrix_simulation_json`]: the mean forward acceleration, the
+/// integrator's counts, the ranges of θ and of each shape over `uniform`, the displacement over
+/// it, and the worst constraint residual over both lists.
+pub fn matrix_simulation_summary(
+    columns: &[String],
+    samples: &[MatrixSample],
+    uniform: &[MatrixSample],
+    stats: Stats,
+) -> serde_json::Value {
+    use serde_json::{json, Map, Value};
     let ts: Vec<f64> = uniform.iter().map(|s| s.t).collect();
     let vx: Vec<f64> = uniform.iter().map(|s| s.velocity[0]).collect();
     let range = |f: &dyn Fn(&MatrixSample) -> f64| {
@@ -78,10 +96,5 @@ pub fn matrix_simulation_json(
     }
     let worst = uniform.iter().chain(samples).map(|s| s.constraint_residual).fold(0.0, f64::max);
     summary.insert("max_constraint_residual".into(), json!(worst));
-    let doc = json!({
-        "spec": spec,
-        "samples": samples.iter().map(row).collect::<Vec<_>>(),
-        "summary": Value::Object(summary),
-    });
-    serde_json::to_string_pretty(&doc).unwrap_or_default()
+    Value::Object(summary)
 }

@@ -39,7 +39,7 @@ pub mod series_range;
 mod source;
 
 pub use grid::{Axis, AxisError, Grid, MAX_ROWS, MAX_SIMULATED_TIME};
-pub use output::{TableCsv, TableJson, TableWriter};
+pub use output::{TableBinary, TableCsv, TableJson, TableWriter};
 pub use run::{sweep, sweep_into, sweep_shard_into, Shard, SweepError, SweepReport, MAX_SIMULATED_TIMES};
 pub use series_range::{RangeExcess, SERIES_RANGE_TOLERANCE};
 pub use source::{PointEvaluator, PointSource, RunSource, Source, SourceError};

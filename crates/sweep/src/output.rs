@@ -1,4 +1,4 @@
-//! A sweep's rows as CSV or JSON, written block by block as the sweep produces them, each block
+//! A sweep's rows as CSV or JSON (or raw doubles for a caller in the same process), written block by block as the sweep produces them, each block
 //! formatted on all cores (numbers by `ryu`: the shortest text that reads back to the same
 //! double, several times faster than `format!`, which was most of a sweep's time).
 
@@ -74,6 +74,33 @@ impl<W: Write> TableCsv<W> {
 impl<W: Write> TableWriter for TableCsv<W> {
     fn rows(&mut self, rows: &[Vec<f64>]) -> io::Result<()> {
         self.out.write_all(&format_values(rows, Vec::clone, b"", b",", b"\n"))
+    }
+    fn finish(&mut self) -> io::Result<()> {
+        self.out.flush()
+    }
+}
+
+/// A sweep as numbers: each row's values as native-endian `f64` bytes, row after row, no
+/// header (the caller knows the columns): for a caller in the same process that wants arrays,
+/// not text (the Python package). −0 is written as 0, as CSV and JSON write it.
+pub struct TableBinary<W: Write> {
+    out: W,
+}
+
+impl<W: Write> TableBinary<W> {
+    /// Rows to come into `out`.
+    pub fn new(out: W) -> Self {
+        Self { out }
+    }
+}
+
+impl<W: Write> TableWriter for TableBinary<W> {
+    fn rows(&mut self, rows: &[Vec<f64>]) -> io::Result<()> {
+        let mut buf = Vec::with_capacity(rows.iter().map(Vec::len).sum::<usize>() * 8);
+        for x in rows.iter().flatten() {
+            buf.extend_from_slice(&(if *x == 0.0 { 0.0f64 } else { *x }).to_ne_bytes());
+        }
+        self.out.write_all(&buf)
     }
     fn finish(&mut self) -> io::Result<()> {
         self.out.flush()
