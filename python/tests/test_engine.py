@@ -233,6 +233,30 @@ def test_the_reduced_equations_as_sympy_are_the_command_lines():
     assert sympy.simplify(paper["determinant"] - alpha**2 * beta**2) == 0
 
 
+def test_irrational_rates_come_as_surds_and_converge_to_the_simulation():
+    """Issue 33: the inertia twistcar's full torque series where its rates are irrational: exact
+    in Q(sqrt(D)), conjugate pairs, and through eps^4 its error falls like eps^6."""
+    m = twistcar.Model.load("twistcar-inertia")
+    at = {"alpha": "1/4", "beta": "2/3", "ib": "1/2", "mu": "1/2", "jf": "1/3", "v0": 2}
+    e = m.expand(order=4, at=at, input="torque", mode="full")
+    assert e.sqrt_of == Fraction(1164681, 850084)
+    pairs = [t for t in e.terms("phi") if isinstance(t.rate, twistcar.Surd)]
+    assert pairs and all(
+        any(u.rate == t.rate.conjugate() and u.coeff == t.coeff.conjugate() and u.harmonic == t.harmonic
+            and u.eps_power == t.eps_power for u in pairs)
+        for t in pairs if isinstance(t.coeff, twistcar.Surd))
+    simulated_at = {**{k: v for k, v in at.items() if k != "v0"}, "vx0": "3/2"}  # vx0 = (1 - alpha) v0
+    t = np.linspace(0.0, 4.0, 41)
+    errors = []
+    for eps in (0.05, 0.2):
+        run = m.simulate(t_end=4.0, eps=eps, times=t, at=simulated_at, input="torque")
+        errors.append(np.max(np.abs(e.evaluate(eps, t)["vx"] - run["vx"])))
+    slope = math.log(errors[1] / errors[0]) / math.log(4.0)
+    assert 5.5 < slope < 6.5, (errors, slope)
+    x = e.to_sympy("phi").subs({"eps": 0.1, "t": 1.3})
+    assert abs(float(x) - float(e.evaluate(0.1, 1.3)["phi"])) < 1e-15
+
+
 EXAMPLES = os.path.join(os.path.dirname(__file__), "..", "..", "examples")
 
 

@@ -442,6 +442,16 @@ def _(cli, py):
     same_json(INERTIA.verify(orders=[1, 2, 3, 4, 5], input="torque", mode="steady"), cli)
 
 
+@twin("expand   --model twistcar-inertia --input torque --mode full --order 2 --at alpha=1/4,beta=2/3,ib=1/2,mu=1/2,jf=1/3,v0=2",
+      json_flag=True)
+def _(cli, py):
+    at = {"alpha": "1/4", "beta": "2/3", "ib": "1/2", "mu": "1/2", "jf": "1/3", "v0": 2}
+    python = INERTIA.expand(order=2, input="torque", mode="full", at=at)
+    same_json(python.json, cli)
+    assert python.sqrt_of == Fraction(1164681, 850084)
+    assert any(isinstance(t.coeff, twistcar.Surd) for t in python.terms("vx"))
+
+
 @twin("expand   --model sleigh-drag --input torque --mode full --order 2 --at ib=1/12,mp=1/4,b=1/2,r=1/4,cx=1/2,cw=5/2,c=1/5,vx0=0",
       json_flag=True)
 def _(cli, py):

@@ -38,6 +38,7 @@ __all__ = [
     "Model",
     "Expansion",
     "Term",
+    "Surd",
     "Simulation",
     "TwistcarError",
     "SeriesRangeWarning",
@@ -124,28 +125,70 @@ def _sympy_reader(named: Dict[str, Any]) -> Any:
 
 
 @dataclass(frozen=True)
+class Surd:
+    """An exact number ``p + q*sqrt(d)`` of the field Q(sqrt(d)), d a rational that is no
+    square: the coefficients and rates of a full expansion at a point whose transient rates are
+    irrational (the JSON's ``sqrt_discriminant``, the symbol ``sqrtD``). ``float(x)`` is its value."""
+
+    p: Fraction
+    q: Fraction
+    d: Fraction
+
+    def __float__(self) -> float:
+        return float(self.p) + float(self.q) * float(self.d) ** 0.5
+
+    def conjugate(self) -> "Surd":
+        """``p - q*sqrt(d)``: the term of the other rate of the pair."""
+        return Surd(self.p, -self.q, self.d)
+
+    def __str__(self) -> str:
+        return f"{self.p} + {self.q}*sqrtD" if self.q else str(self.p)
+
+
+def _surd_or_text(text: str, d: Fraction) -> Union[Fraction, Surd, str]:
+    """An exact coefficient or rate in Q(sqrt(d)): "a*sqrtD + b" (the engine's form at a
+    point) as a Surd, a plain number as a Fraction, anything else as its text."""
+    plain = _fraction_or_text(text)
+    if not isinstance(plain, str):
+        return plain
+    p = q = Fraction(0)
+    for term in re.findall(r"[+-]?[^+-]+", text.replace(" ", "")):
+        sign, body = (-1 if term.startswith("-") else 1), term.lstrip("+-")
+        try:
+            if body.endswith("sqrtD"):
+                q += sign * Fraction(body[: -len("sqrtD")].rstrip("*") or "1")
+            else:
+                p += sign * Fraction(body)
+        except (ValueError, ZeroDivisionError):
+            return text
+    return Surd(p, q, d)
+
+
+@dataclass(frozen=True)
 class Term:
     """One term ``coeff * eps**eps_power * t**t_power * trig(harmonic*t) * exp(rate*t)``.
 
-    ``coeff`` and ``rate`` are exact: Fractions at a point, rational-function texts otherwise.
+    ``coeff`` and ``rate`` are exact: Fractions at a point (:class:`Surd` where the point's
+    transient rates are irrational), rational-function texts otherwise.
     """
 
-    coeff: Union[Fraction, str]
+    coeff: Union[Fraction, "Surd", str]
     eps_power: int
     t_power: int
     harmonic: int
     trig: str
-    rate: Union[Fraction, str] = Fraction(0)
+    rate: Union[Fraction, "Surd", str] = Fraction(0)
 
     @classmethod
-    def _of(cls, d: Mapping[str, Any]) -> "Term":
+    def _of(cls, d: Mapping[str, Any], sqrt_of: Optional[Fraction] = None) -> "Term":
+        exact = _fraction_or_text if sqrt_of is None else (lambda text: _surd_or_text(text, sqrt_of))
         return cls(
-            coeff=_fraction_or_text(d["coeff"]),
+            coeff=exact(d["coeff"]),
             eps_power=int(d["eps"]),
             t_power=int(d["t"]),
             harmonic=int(d["harmonic"]),
             trig=d["trig"],
-            rate=_fraction_or_text(d.get("exp_rate", "0")),
+            rate=exact(d.get("exp_rate", "0")),
         )
 
 
@@ -168,6 +211,9 @@ class Expansion:
         self.at: Optional[Dict[str, Fraction]] = None if at is None else {k: Fraction(v) for k, v in at.items()}
         self.conditions: List[Dict[str, str]] = list(document.get("conditions", []))
         self.quantities: List[str] = list(document["series"])
+        # Where the point's transient rates are irrational: D, the coefficients in Q(sqrt(D)).
+        root = document.get("sqrt_discriminant")
+        self.sqrt_of: Optional[Fraction] = None if root is None else Fraction(root["square"])
         # Each quantity's terms are built when first asked for (most callers read a few).
         self._series: Dict[str, List[Term]] = {}
 
@@ -181,7 +227,7 @@ class Expansion:
             terms = self.json["series"].get(quantity)
             if terms is None:
                 raise KeyError(f"no series {quantity!r}: the series are {', '.join(self.quantities)}")
-            self._series[quantity] = [Term._of(t) for t in terms]
+            self._series[quantity] = [Term._of(t, self.sqrt_of) for t in terms]
         return list(self._series[quantity])
 
     def coefficients(self, quantity: str, k: int) -> List[Term]:
@@ -233,18 +279,24 @@ class Expansion:
         import sympy
 
         eps, t = sympy.symbols("eps t")
-        exact = _sympy_reader({})
+        exact = _sympy_reader({} if self.sqrt_of is None else {"sqrtD": sympy.sqrt(sympy.Rational(
+            self.sqrt_of.numerator, self.sqrt_of.denominator))})
         total = sympy.Integer(0)
         for term in self.terms(quantity):
             trig = sympy.sin if term.trig == "sin" else sympy.cos
             total += (
-                exact(str(term.coeff))
+                exact(_text(term.coeff))
                 * eps**term.eps_power
                 * t**term.t_power
                 * trig(term.harmonic * t)
-                * sympy.exp(exact(str(term.rate)) * t)
+                * sympy.exp(exact(_text(term.rate)) * t)
             )
         return total
+
+
+def _text(x: Union[Fraction, Surd, str]) -> str:
+    """An exact value as the engine writes it (a Surd with the symbol sqrtD)."""
+    return f"({x.p}) + ({x.q})*sqrtD" if isinstance(x, Surd) else str(x)
 
 
 class Simulation(dict):

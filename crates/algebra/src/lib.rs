@@ -60,6 +60,7 @@ pub use display::{clear_display_factors, display_factors, prepare_display_factor
 pub use eps::EpsSeries;
 pub use factored::FactoredFraction;
 pub use gcd::{content_and_primitive, content_in, gcd, square_free};
+pub use intpoly::big_gcd;
 pub use limits::{CallRule, Limits};
 pub use parallel::{join, map_on_all_cores};
 pub use parse::{input_window, parse_expr, CallError, CallFn, Expr, ParseError, MAX_NESTING, MAX_NUMBER_DIGITS};

@@ -277,6 +277,9 @@ pub fn latex_variable(name: &str) -> String {
     };
     let stem = if stem == "eps" {
         "\\varepsilon".to_string()
+    } else if let Some(radicand) = stem.strip_prefix("sqrt").filter(|r| !r.is_empty()) {
+        // The root of a named quantity: sqrtD is the square root of D.
+        format!("\\sqrt{{{radicand}}}")
     } else if GREEK.contains(&stem) {
         format!("\\{stem}")
     } else if stem.len() > 1 {

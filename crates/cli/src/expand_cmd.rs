@@ -300,13 +300,14 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
             "at a point the steady series takes about 0.6 s at order 10 and 1.5 s at 12, the full one about 3 s at \
              order 8, 20 s at 10 and 2 minutes at 12",
         ),
-        // The sleigh's symbolic order 3 takes 1.5 s printed, order 4 16 s and 0.4 GB (nineteenth session; it ran
-        // past 20 minutes in the thirteenth), order 5 past 2.5 minutes and 9 GB (stopped); at a point order 8
-        // takes 0.1 s, order 12 about 1 s (docs/models.md, fifteenth session).
+        // The sleigh's symbolic order 3 takes 4.2 s printed (the nineteenth session's 1.5 s was not
+        // reproduced: 4.2 s with that session's binary too), order 4 15-16 s and 0.4 GB (it ran past 20
+        // minutes in the thirteenth), order 5 past 2.5 minutes and 9 GB (stopped); at a point order 8 takes
+        // 0.06 s, order 12 about 1 s (`python3 benches/slow_notes.py`, twenty-first session).
         Limits::Expansion(ExpansionKind::GeneralSymbolicTwoMomenta) => (
             4,
             3,
-            "order 4 symbolic takes about 16 s and 0.4 GB for a vehicle with two momentum variables (order 3 1.5 s, \
+            "order 4 symbolic takes about 16 s and 0.4 GB for a vehicle with two momentum variables (order 3 4 s, \
              order 5 more than 2.5 minutes and 9 GB); --at NAME=VALUE,... (every parameter, and vx0) expands at a \
              point in under a second",
         ),
@@ -336,7 +337,9 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         Limits::Expansion(ExpansionKind::GeneralTorqueAtPoint) => (
             10,
             6,
-            "torque input at a point: the sleigh's order 6 takes about 0.2 s, order 8 about 1.6 s, order 10 about 11 s",
+            "torque input at a point: the sleigh's order 6 takes about 0.2 s, order 8 about 1.6 s, order 10 about 11 s; \
+             where the rates are irrational (the series in Q(sqrt(D))) the inertia twistcar's order 6 about 1 s, \
+             order 8 about 11 s",
         ),
         Limits::Expansion(ExpansionKind::SymbolicAngle) => (
             8,
@@ -451,6 +454,8 @@ struct Computed<'a> {
     transient_free: Option<twistcar_perturb::SteadyConvention>,
     /// The model's parameter domains (where a symbolic result's denominators may vanish).
     domains: &'a [twistcar_model::ParameterDomain],
+    /// Where the series are exact in Q(√D) (irrational rates at a point): D.
+    sqrt_of: Option<&'a Rational>,
 }
 
 /// Either symbolic coefficients or their exact values at a point.
@@ -577,6 +582,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         initial: &built.initial_texts,
         transient_free: e.steady_convention(),
         domains: &problem.model.domains,
+        sqrt_of: e.sqrt_of(),
     };
     let text = render(&computed, args.format, &e.point)?;
     write(out, &text)
@@ -674,6 +680,14 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
             }
             if let Some(m) = e.momenta {
                 doc["momenta"] = serde_json::json!(m);
+            }
+            if let Some(d) = e.sqrt_of {
+                doc["sqrt_discriminant"] = serde_json::json!({
+                    "symbol": twistcar_perturb::SQRT_D,
+                    "square": d.to_string(),
+                    "value": twistcar_algebra::rational_to_f64(&twistcar_perturb::sqrt_within(d, 120)),
+                    "meaning": SQRT_D_MEANING,
+                });
             }
             if !e.initial.is_empty() {
                 doc["initial"] = serde_json::Value::Object(
@@ -818,6 +832,9 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                             named.join(", ")
                         ));
                     }
+                    if let Some(d) = e.sqrt_of {
+                        h.push_str(&format!("# {} = sqrt({d}): {SQRT_D_MEANING}\n", twistcar_perturb::SQRT_D));
+                    }
                     h
                 }
                 Some((l, mode)) => {
@@ -878,6 +895,9 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                 };
                 t.push_str(&format!("\\mu_1 &= {}, \\quad \\mu_2 = {} \\\\\n", lam[0], lam[1]));
             }
+            if let Some(d) = e.sqrt_of {
+                t.push_str(&format!("D &= {} \\\\\n", rat_latex(d)));
+            }
             let formatted = match &values {
                 Evaluated::Symbolic(list) => {
                     map_on_all_cores(list, |(n, s)| series_latex(n, s, &|c| rational_function_latex(c)))
@@ -893,6 +913,11 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
         }
     })
 }
+
+/// What the symbol sqrtD is, where the rates are irrational at a point.
+const SQRT_D_MEANING: &str = "the linearization's transient rates are irrational here, the roots of a \
+     characteristic quadratic whose discriminant D is no square: the rates and coefficients are exact in \
+     Q(sqrt(D)), written with sqrtD (terms in exp(mu1*t) and exp(mu2*t) are conjugate under sqrtD -> -sqrtD)";
 
 /// What each `triangle(K)` and `square(K)` of a gait leaves out of its wave, as header lines.
 fn truncation_lines(g: &twistcar_perturb::Gait) -> String {

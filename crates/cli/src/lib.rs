@@ -177,6 +177,15 @@ impl SimulationColumns {
     }
 }
 
+/// The command `args` give (the first item is the program name), or the one-line usage error.
+fn parsed<I, T>(args: I) -> Result<Command, CliError>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    Cli::try_parse_from(args).map(|cli| cli.command).map_err(|e| CliError::usage(one_line(&e.render().to_string())))
+}
+
 /// Runs `simulate ...` given by `args` (the first item is the program name; any `--format` is
 /// the JSON's) and returns its samples as columns: the same numbers, bit for bit, as its JSON,
 /// without writing them as text (the Python package's arrays).
@@ -185,8 +194,7 @@ where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
 {
-    let cli = Cli::try_parse_from(args).map_err(|e| CliError::usage(one_line(&e.render().to_string())))?;
-    let Command::Simulate(args) = cli.command else {
+    let Command::Simulate(args) = parsed(args)? else {
         return Err(CliError::usage("simulate_columns runs `simulate ...` only"));
     };
     if args.out.is_some() {
@@ -215,8 +223,7 @@ where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
 {
-    let cli = Cli::try_parse_from(args).map_err(|e| CliError::usage(one_line(&e.render().to_string())))?;
-    let Command::Sweep(args) = cli.command else {
+    let Command::Sweep(args) = parsed(args)? else {
         return Err(CliError::usage("sweep_rows runs `sweep ...` only"));
     };
     if args.out.is_some() {

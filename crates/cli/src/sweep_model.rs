@@ -149,7 +149,10 @@ pub(crate) fn prepare(flags: &ModelSweepFlags<'_>) -> Result<(Grid, ModelSource,
             let point = exact_point(&names, values)?;
             twistcar_model::check_point(&at.model.domains, &point)?;
             at.point = Some(point);
-            let e = at.plan().and_then(|p| p.expand(&mut |_, _| {}))?;
+            let e = at
+                .plan()
+                .and_then(|p| p.expand(&mut |_, _| {}))
+                .and_then(twistcar_perturb::Expansion::in_floating_point)?;
             let used = e.point.clone().unwrap_or_default();
             let exact = |name: &str| -> Result<_, String> {
                 let (_, s) = e.quantities().into_iter().find(|(n, _)| n == name).ok_or(format!("no series {name}"))?;

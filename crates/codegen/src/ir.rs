@@ -353,6 +353,13 @@ impl Module {
                         )));
                     }
                     for v in c.variables() {
+                        if v == twistcar_perturb::SQRT_D {
+                            return Err(CodegenError(format!(
+                                "{qname}: the series hold {v} = sqrt(D) (the transient rates are irrational at this \
+                                 point): generated modules do not evaluate it yet; `expand` gives these series \
+                                 exactly, `verify` checks them, and a point with rational rates generates"
+                            )));
+                        }
                         if !parameters.contains(&v) {
                             return Err(CodegenError(format!("{qname}: unexpected variable {v} in a coefficient")));
                         }

@@ -76,6 +76,10 @@ pub struct GeneralExpansion {
     pub other_torques: Vec<(String, Series)>,
     /// The momentum variables: the free body velocities (names among vx, vy, thetadot).
     pub momenta: Vec<String>,
+    /// Where the rates are irrational (at a parameter point): D, a rational that is not a
+    /// square, whose root the coefficients and rates contain as the symbol
+    /// [`crate::SQRT_D`] (they are in Q(√D)); `None` where they are rational.
+    pub sqrt_of: Option<twistcar_algebra::Rational>,
 }
 
 impl GeneralExpansion {
@@ -574,6 +578,7 @@ pub(crate) fn assemble<C: ExpansionCoeff>(
         other_shapes: Vec::new(),
         other_torques: Vec::new(),
         momenta: reduction.free.clone(),
+        sqrt_of: None,
     }
 }
 

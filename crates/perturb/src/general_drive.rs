@@ -11,6 +11,7 @@ use crate::general_angle::{
 use crate::general_torque::{expand_general_torque_in, ModelSolution};
 use crate::initial::InitialValues;
 use crate::series::{canonical, ExpansionCoeff, Series, SeriesOver};
+use crate::surd::{Surd, SurdField};
 use crate::torque::TorqueMode;
 use crate::OperatingAngle;
 use std::collections::HashMap;
@@ -94,9 +95,35 @@ fn expand_general_in_mode(
         TorqueMode::Full => Solve::Full,
         TorqueMode::Steady => steady_solve_prepared(reduction, s0, &prepared, vx0.clone(), initial),
     };
-    let mut solved = solve::<FactoredFraction>(reduction_used, s0, &prepared, order, vx0, initial, how, progress)?;
-    let solved_others = canonical_others(std::mem::take(&mut solved.others));
-    let mut e = assemble(reduction, s0, input, order, solved);
+    let (mut e, solved_others) =
+        match solve::<FactoredFraction>(reduction_used, s0, &prepared, order, vx0.clone(), initial, how, progress) {
+            Ok(mut solved) => {
+                let others = canonical_others(std::mem::take(&mut solved.others));
+                (assemble(reduction, s0, input, order, solved), others)
+            }
+            // At a point whose rates are irrational and real the series are exact in Q(√D).
+            Err(GeneralExpansionError::Linearization { source: crate::FlowError::Full(flow), prefix, suffix })
+                if flow.1.as_deref().is_some_and(|d| *d > Rational::from_integer(0.into())) =>
+            {
+                let d = flow.1.as_deref().cloned().unwrap_or_default();
+                let unusable = || GeneralExpansionError::Linearization {
+                    source: crate::FlowError::Full(flow.clone()),
+                    prefix: prefix.clone(),
+                    suffix: suffix.clone(),
+                };
+                let field = SurdField::enter(&d).ok_or_else(unusable)?;
+                let mut solved = solve::<Surd>(reduction_used, s0, &prepared, order, vx0, initial, how, progress)?;
+                if field.spoiled() {
+                    // A parameter left symbolic: Q(√D) has no place for it.
+                    return Err(unusable());
+                }
+                let others = canonical_others(std::mem::take(&mut solved.others));
+                let mut e = assemble(reduction, s0, input, order, solved);
+                e.sqrt_of = Some(d);
+                (e, others)
+            }
+            Err(e) => return Err(e),
+        };
     if matches!(drive, Drive::Gaits(_)) {
         // The torques the other driven shapes need (their motion is their gaits').
         e.other_torques = solved_others.iter().map(|(shape, _, tau)| (shape.clone(), tau.clone())).collect();

@@ -47,6 +47,7 @@ mod problem;
 mod reduced_speed;
 mod series;
 mod steady_flow;
+mod surd;
 mod symbolic_angle;
 mod terms;
 mod torque;
@@ -89,6 +90,7 @@ pub use series::{
     time_derivative, time_integral, Coeff, ExpansionCoeff, Series, SeriesOver, TimeSeries,
 };
 pub use steady_flow::{SteadyFlow, SteadyFlowError};
+pub use surd::{rational_sqrt, sqrt_within, Surd, SurdField, SQRT_D};
 pub use symbolic_angle::{
     about_symbolic_angle, half_angle_tangent, symbolic_cos_sin, ExpansionAngle, HALF_ANGLE_TANGENT,
 };

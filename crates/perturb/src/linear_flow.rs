@@ -6,17 +6,27 @@
 //! on. A block of one variable is the scalar ẏ = λ y + f; a block of two is diagonalized (or put
 //! in Jordan form where its eigenvalues coincide) with its eigenvalues from the exact square root
 //! of the discriminant. Each distinct nonzero eigenvalue becomes a basis rate of the Poisson keys
-//! (μ1, μ2, … in the order the blocks are solved). Larger irreducible blocks, complex
-//! eigenvalues and more distinct nonzero eigenvalues than a key carries
+//! (μ1, μ2, … in the order the blocks are solved). The square root is the coefficient field's
+//! ([`crate::ExpansionCoeff::sqrt`]): over Q(√D) ([`crate::Surd`]) a block with discriminant D
+//! diagonalizes where over the rationals it does not. Larger irreducible blocks, eigenvalues
+//! outside the field (complex ones, here) and more distinct nonzero eigenvalues than a key carries
 //! ([`twistcar_algebra::MAX_RATES`]) are refused with the reason.
 
 use crate::series::ExpansionCoeff;
 use std::fmt;
 use twistcar_algebra::{rational, PoissonKey, PoissonSeries, Rate, Ring, Trig, MAX_RATES};
 
-/// Why a linearization cannot be solved in closed form here.
+/// Why a linearization cannot be solved in closed form here: the reason, and where a 2×2
+/// block's eigenvalues are irrational with a discriminant that is a number (at a parameter
+/// point), that number — the field Q(√D) ([`crate::Surd`]) holds them.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct LinearFlowError(pub String);
+pub struct LinearFlowError(pub String, pub Option<Box<twistcar_algebra::Rational>>);
+
+impl LinearFlowError {
+    fn new(reason: String) -> Self {
+        Self(reason, None)
+    }
+}
 
 impl fmt::Display for LinearFlowError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -85,7 +95,7 @@ impl<C: ExpansionCoeff> LinearFlow<C> {
                 }
             };
             Rate::basis(k).ok_or_else(|| {
-                LinearFlowError(format!(
+                LinearFlowError::new(format!(
                     "the linearization has more than {MAX_RATES} distinct nonzero eigenvalues (transient rates)"
                 ))
             })
@@ -103,18 +113,21 @@ impl<C: ExpansionCoeff> LinearFlow<C> {
                     let trace = b[0][0].add(&b[1][1]);
                     let diff = b[0][0].sub(&b[1][1]);
                     let disc = diff.mul(&diff).add(&b[0][1].mul(&b[1][0]).scale(&rational(4, 1)));
-                    let root = disc.to_rational_function().sqrt().ok_or_else(|| {
-                        LinearFlowError(format!(
-                            "the eigenvalues of the linearization's ({}, {}) block are not rational{}",
-                            names[i],
-                            names[j],
-                            match disc.to_rational_function().as_constant() {
-                                Some(q) if q < rational(0, 1) => " (they are complex: an oscillating transient)",
-                                _ => "",
-                            }
-                        ))
+                    let root = disc.sqrt().ok_or_else(|| {
+                        let number = disc.to_rational_function().as_constant();
+                        LinearFlowError(
+                            format!(
+                                "the eigenvalues of the linearization's ({}, {}) block are not rational{}",
+                                names[i],
+                                names[j],
+                                match &number {
+                                    Some(q) if *q < rational(0, 1) => " (they are complex: an oscillating transient)",
+                                    _ => "",
+                                }
+                            ),
+                            number.map(Box::new),
+                        )
                     })?;
-                    let root = C::from_rational_function(&root);
                     let half = rational(1, 2);
                     let lambda = trace.add(&root).scale(&half);
                     let lambda2 = trace.sub(&root).scale(&half);
@@ -124,7 +137,7 @@ impl<C: ExpansionCoeff> LinearFlow<C> {
                 }
                 _ => {
                     let list: Vec<&str> = c.iter().map(|&k| names[k].as_str()).collect();
-                    return Err(LinearFlowError(format!(
+                    return Err(LinearFlowError::new(format!(
                         "the linearization couples {} irreducibly; eigenvalues of blocks larger than 2x2 are not found",
                         list.join(", ")
                     )));

@@ -627,8 +627,11 @@ impl Plan<'_> {
         let partial = match (&self.point, &solution) {
             (None, _) | (_, Solution::Torque(_)) => false,
             (Some(at), Solution::Angle(_)) => p.point_names().iter().any(|n| !at.contains_key(n)),
-            // vx0 too: a point of the parameters alone keeps the series symbolic in the speed.
-            (Some(at), Solution::General(_)) => p.point_names().iter().any(|n| !at.contains_key(n)),
+            // vx0 too: a point of the parameters alone keeps the series symbolic in the speed;
+            // series in Q(√D) keep the symbol sqrtD.
+            (Some(at), Solution::General(e)) => {
+                e.sqrt_of.is_some() || p.point_names().iter().any(|n| !at.contains_key(n))
+            }
         };
         Ok(Expansion { solution, point: self.point, partial, mode: p.mode, input: p.input })
     }
@@ -692,6 +695,30 @@ impl Expansion {
             Solution::Torque(e) => Some((&e.linearization, e.mode)),
             _ => None,
         }
+    }
+
+    /// Where the series are exact in Q(√D) (irrational rates at a point): D, whose root they
+    /// hold as the symbol [`crate::SQRT_D`].
+    pub fn sqrt_of(&self) -> Option<&Rational> {
+        match &self.solution {
+            Solution::General(e) => e.sqrt_of.as_ref(),
+            _ => None,
+        }
+    }
+
+    /// The series for evaluation in floating point: where they are exact in Q(√D), √D replaced
+    /// by a rational within 2^−120 of it (invisible in f64), so that code taking exact points
+    /// evaluates them; otherwise unchanged.
+    pub fn in_floating_point(self) -> Result<Self, ProblemError> {
+        let Solution::General(e) = &self.solution else {
+            return Ok(self);
+        };
+        let Some(d) = &e.sqrt_of else {
+            return Ok(self);
+        };
+        let root = RationalFunction::constant(crate::sqrt_within(d, 120));
+        let e = e.substitute(crate::SQRT_D, &root).map_err(|err| ProblemError::Point(err.to_string()))?;
+        Ok(Self { solution: Solution::General(Box::new(e)), ..self })
     }
 
     /// The general reduction's momentum variables.

@@ -30,6 +30,11 @@ pub trait ExpansionCoeff: Field + Send + Sync {
     fn tidy(&self) -> Self {
         self.clone()
     }
+    /// A square root in this field, where it has one (the eigenvalues of a 2×2 block need the
+    /// root of its discriminant); by default where the canonical rational function has one.
+    fn sqrt(&self) -> Option<Self> {
+        self.to_rational_function().sqrt().map(|r| Self::from_rational_function(&r))
+    }
     /// Each one's [`ExpansionCoeff::tidy`], in order (the type may share them between threads).
     fn tidy_all(items: &[&Self]) -> Vec<Self> {
         items.iter().map(|c| c.tidy()).collect()

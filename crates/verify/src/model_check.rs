@@ -291,7 +291,10 @@ pub fn verify_model(
     let shared = paper && problem.input == Input::Angle;
     for p in points {
         at.point = (!shared).then(|| p.exact());
-        let e = expand(&at, &mut |_, _| {}).map_err(|e| VerifyError::from(e).at(&p.label()))?;
+        // Series in Q(√D) (irrational rates at the point) are compared in floating point.
+        let e = expand(&at, &mut |_, _| {})
+            .and_then(twistcar_perturb::Expansion::in_floating_point)
+            .map_err(|e| VerifyError::from(e).at(&p.label()))?;
         expansions.push(point_expansion(e.solution, p)?);
         if shared {
             break;

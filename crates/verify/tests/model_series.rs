@@ -2,7 +2,7 @@
 //! generic simulation of its model file at the rate their order predicts, at two parameter
 //! points and both operating angles.
 
-use twistcar_algebra::rational;
+use twistcar_algebra::{rational, Rational};
 use twistcar_model::ModelFile;
 use twistcar_perturb::Configuration;
 use twistcar_perturb::{Input, Problem, TorqueMode};
@@ -166,17 +166,36 @@ fn the_inertia_twistcar_steady_torque_series_converge_without_eigenvalues() {
     problem.mode = TorqueMode::Steady;
     let complex = point([(1, 3), (1, 2), (1, 10), (1, 10), (1, 10), (1, 1)]);
     let irrational = point([(1, 4), (2, 3), (1, 2), (1, 2), (1, 3), (2, 1)]);
-    // Neither point has a full series: the refusal says why.
-    for (p, says) in [(&complex, "complex"), (&irrational, "not rational")] {
-        let mut full = problem.clone();
-        full.mode = TorqueMode::Full;
-        full.point = Some(p.values.iter().cloned().collect());
-        let e = twistcar_perturb::expand(&full, &mut |_, _| {}).unwrap_err().to_string();
-        assert!(e.contains(says), "{e}");
-    }
+    // The complex point has no full series yet: the refusal says why.
+    let mut full = problem.clone();
+    full.mode = TorqueMode::Full;
+    full.point = Some(complex.values.iter().cloned().collect());
+    let e = twistcar_perturb::expand(&full, &mut |_, _| {}).unwrap_err().to_string();
+    assert!(e.contains("complex"), "{e}");
     let report = verify_model(&problem, &[complex, irrational], &[1, 2, 3, 4], &[], 4.0, &mut |_, _| {}).unwrap();
     for f in &report.fits {
         assert!(f.agrees && f.points_fitted >= 3, "{f:?}");
     }
     assert_eq!(report.fits.len(), 2 * 4 * 2);
+}
+
+/// Issue 33 item 2: at a point whose transient rates are real and irrational the full torque
+/// series is exact in Q(√D) (D the (φ, φ̇) block's discriminant), and converges to the
+/// simulation from the base state at the rate its order predicts.
+#[test]
+fn the_inertia_twistcar_full_torque_series_at_irrational_rates_converge() {
+    let mut problem = Problem::new(inertia_model(), Input::Torque, 1);
+    problem.mode = TorqueMode::Full;
+    let irrational = point([(1, 4), (2, 3), (1, 2), (1, 2), (1, 3), (2, 1)]);
+    let mut at = problem.clone();
+    at.order = 2;
+    at.point = Some(irrational.values.iter().cloned().collect());
+    let e = twistcar_perturb::expand(&at, &mut |_, _| {}).unwrap();
+    let d = e.sqrt_of().cloned().expect("the series are in Q(sqrt(D))");
+    assert_eq!(d, Rational::new(1164681.into(), 850084.into()));
+    let report = verify_model(&problem, &[irrational], &[1, 2, 3], &[], 4.0, &mut |_, _| {}).unwrap();
+    for f in &report.fits {
+        assert!(f.agrees && f.points_fitted >= 3, "{f:?}");
+    }
+    assert_eq!(report.fits.len(), 3 * 2);
 }
