@@ -100,27 +100,7 @@ fn the_transient_free_part_of_the_first_order_is_the_steady_series() {
 }
 
 #[test]
-fn what_does_not_take_sqrt_d_yet_says_so() {
-    refused(
-        &[
-            "codegen",
-            "--model",
-            "twistcar-inertia",
-            "--input",
-            "torque",
-            "--mode",
-            "full",
-            "--order",
-            "2",
-            "--at",
-            POINT,
-            "--lang",
-            "python",
-            "--out",
-            "/tmp/twistcar-never-written",
-        ],
-        "generated modules do not evaluate it yet",
-    );
+fn complex_rates_are_refused_saying_so() {
     refused(
         &[
             "expand",
@@ -137,5 +117,111 @@ fn what_does_not_take_sqrt_d_yet_says_so() {
         ],
         "complex",
     );
-    assert!(!std::path::Path::new("/tmp/twistcar-never-written").exists());
+}
+
+/// The exact series' value through eps^order at (eps, t), sqrtD as a rational within 2^-120 of it.
+fn exact_value(doc: &serde_json::Value, quantity: &str, eps: f64, t: f64) -> f64 {
+    let d: twistcar::algebra::Rational = doc["sqrt_discriminant"]["square"].as_str().unwrap().parse().unwrap();
+    let root = RationalFunction::constant(twistcar::perturb::sqrt_within(&d, 120));
+    let number = |text: &str| -> f64 {
+        let r: RationalFunction = text.parse().unwrap();
+        twistcar::algebra::ToF64::to_f64(&r.substitute("sqrtD", &root).unwrap())
+    };
+    doc["series"][quantity]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|term| {
+            let rate = term.get("exp_rate").map_or(0.0, |r| number(r.as_str().unwrap()));
+            let h = term["harmonic"].as_f64().unwrap();
+            let trig = if term["trig"] == "sin" { (h * t).sin() } else { (h * t).cos() };
+            number(term["coeff"].as_str().unwrap())
+                * (rate * t).exp()
+                * eps.powi(term["eps"].as_i64().unwrap() as i32)
+                * t.powi(term["t"].as_i64().unwrap() as i32)
+                * trig
+        })
+        .sum()
+}
+
+#[test]
+fn generated_rust_c_and_python_modules_evaluate_sqrt_d_once_and_agree() {
+    let dir = std::env::temp_dir().join(format!("twistcar-irrational-modules-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let d = dir.to_str().unwrap();
+    for lang in ["rust", "c", "python"] {
+        ok(&[
+            "codegen",
+            "--model",
+            "twistcar-inertia",
+            "--input",
+            "torque",
+            "--mode",
+            "full",
+            "--order",
+            "3",
+            "--at",
+            POINT,
+            "--lang",
+            lang,
+            "--out",
+            d,
+        ]);
+    }
+    let python_source = std::fs::read_to_string(dir.join("twistcar_inertia_torque_full.py")).unwrap();
+    assert!(python_source.contains("sqrtD = 1.170503116304215  # sqrt(1164681/850084), correctly rounded"));
+    let (times, amplitudes) = ([0.0, 0.7, 2.5, 6.0], [0.05, 0.2]);
+    let script = format!(
+        "import sys; sys.path.insert(0, {d:?})\nimport twistcar_inertia_torque_full as m\nk = m.coefficients()\n\
+         for eps in {amplitudes:?}:\n    for t in {times:?}:\n        print(repr(k.vx(eps, t)), repr(k.phi(eps, t)))\n"
+    );
+    let python = common::tool("python3", &["-c", &script], &dir).stdout;
+    let p = "twistcar_twistcar_inertia_torque_full";
+    let c_main = format!(
+        "#include <stdio.h>\n#include \"twistcar_inertia_torque_full.h\"\nint main(void) {{\n    {p}_coefficients k;\n    \
+         const char *error = 0;\n    if ({p}_compute(&k, &error)) {{ fprintf(stderr, \"%s\\n\", error); return 1; }}\n    \
+         const double eps[2] = {{{}, {}}};\n    const double t[4] = {{{}, {}, {}, {}}};\n    \
+         for (int i = 0; i < 2; i++) for (int j = 0; j < 4; j++) printf(\"%.17g %.17g\\n\", {p}_vx(&k, eps[i], t[j]), \
+         {p}_phi(&k, eps[i], t[j]));\n    return 0;\n}}\n",
+        amplitudes[0], amplitudes[1], times[0], times[1], times[2], times[3]
+    );
+    std::fs::write(dir.join("main.c"), c_main).unwrap();
+    common::tool("cc", &["-std=c99", "-Wall", "-Werror", "-O1", "main.c", "-o", "main_c", "-lm"], &dir);
+    let c = common::tool(dir.join("main_c").to_str().unwrap(), &[], &dir).stdout;
+    let rust_main = format!(
+        "#[allow(dead_code)]\nmod twistcar_inertia_torque_full;\nuse twistcar_inertia_torque_full as m;\nfn main() {{\n    \
+         let k = m::coefficients().unwrap();\n    for eps in {amplitudes:?} {{\n        for t in {times:?} {{\n            \
+         println!(\"{{:?}} {{:?}}\", k.vx(eps, t), k.phi(eps, t));\n        }}\n    }}\n}}\n"
+    );
+    std::fs::write(dir.join("main.rs"), rust_main).unwrap();
+    common::tool("rustc", &["--edition", "2021", "-O", "main.rs", "-o", "main_rs"], &dir);
+    let rust = common::tool(dir.join("main_rs").to_str().unwrap(), &[], &dir).stdout;
+    let rows = |out: Vec<u8>| -> Vec<Vec<f64>> {
+        String::from_utf8(out).unwrap().lines().map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect()).collect()
+    };
+    let (rust, c, python) = (rows(rust), rows(c), rows(python));
+    assert_eq!((rust.len(), c.len(), python.len()), (8, 8, 8));
+    let doc = json(&args(&full("3", "json")));
+    let mut row = 0;
+    for eps in amplitudes {
+        for t in times {
+            for (q, name) in ["vx", "phi"].iter().enumerate() {
+                let exact = exact_value(&doc, name, eps, t);
+                let r = rust[row][q];
+                assert!(
+                    (r - exact).abs() <= 1e-13 * (1.0 + exact.abs()),
+                    "rust {name} eps {eps} t {t}: {r} vs {exact}"
+                );
+                for (lang, got) in [("c", c[row][q]), ("python", python[row][q])] {
+                    assert!(
+                        (got - r).abs() <= 1e-13 * (1.0 + r.abs()),
+                        "{lang} {name} eps {eps} t {t}: {got} vs rust {r}"
+                    );
+                }
+            }
+            row += 1;
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -98,6 +98,7 @@ impl Source {
             parameters: reduced.parameters.iter().cloned().chain([V0.to_string()]).collect(),
             quantities: quantities.iter().map(|(n, d, s)| (*n, *d, s)).collect(),
             rates,
+            derived: Vec::new(),
         })
     }
 }

@@ -164,8 +164,11 @@ pub fn emit(m: &Module) -> String {
     w.line("");
     // Shared evaluation.
     w.line("/* Every coefficient function at one point, sharing powers and denominator factors. */");
-    w.line(&format!("static inline int {p}_compute({args}, {p}_coefficients *out, const char **error) {{"));
+    // The arguments, each followed by ", " (none where every value is fixed).
+    let public: String = m.arguments().iter().map(|x| format!("double {x}, ")).collect();
+    w.line(&format!("static inline int {p}_compute({public}{p}_coefficients *out, const char **error) {{"));
     w.indent();
+    define_derived(&mut w, m);
     w.line(&format!("if ({p}_check(error, {})) return 1;", m.parameters.join(", ")));
     define_needs(&mut w, m, &Needs::of(m, &m.coefficients));
     for (k, c) in m.coefficients.iter().enumerate() {
@@ -184,11 +187,18 @@ pub fn emit(m: &Module) -> String {
     }
     for c in &m.coefficients {
         w.line("");
-        single(&mut w, m, c, &p, &args);
+        single(&mut w, m, c, &p, &public);
     }
     w.line("");
     w.line(&format!("#endif /* {guard} */"));
     w.finish()
+}
+
+/// The constants the coefficients use that are not arguments (√D of series in Q(√D)).
+fn define_derived(w: &mut Writer, m: &Module) {
+    for (name, value, what) in &m.derived {
+        w.line(&format!("const double {name} = {value:?}; /* {what}, correctly rounded */"));
+    }
 }
 
 /// Definitions of everything `needs` lists; denominators checked for zero.
@@ -303,8 +313,9 @@ fn evaluator(w: &mut Writer, m: &Module, q: &Quantity, p: &str) {
 
 fn single(w: &mut Writer, m: &Module, c: &Coefficient, p: &str, args: &str) {
     w.line(&format!("/* {} = {} */", c.name, twistcar_algebra::rational_function_text(&c.value).replace("*/", "* /")));
-    w.line(&format!("static inline int {p}_{}({args}, double *value, const char **error) {{", c.name));
+    w.line(&format!("static inline int {p}_{}({args}double *value, const char **error) {{", c.name));
     w.indent();
+    define_derived(w, m);
     w.line(&format!("if ({p}_check(error, {})) return 1;", m.parameters.join(", ")));
     define_needs(w, m, &Needs::of(m, [c]));
     w.line(&format!("*value = {};", value_expr(c, m, &STYLE)));

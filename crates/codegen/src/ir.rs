@@ -267,6 +267,16 @@ pub struct Module {
     /// Where the series carry e^{(a₁ μ1 + a₂ μ2 + …) t}: the coefficients `mu1`, `mu2`, … (the
     /// eigenvalues).
     pub rate_coefficients: Option<Vec<usize>>,
+    /// Constants among [`Module::parameters`] that are not arguments: each entry point defines
+    /// them first ([`ModuleSpec::derived`]).
+    pub derived: Vec<(String, f64, String)>,
+}
+
+impl Module {
+    /// The entry points' arguments: [`Module::parameters`] without the derived constants.
+    pub fn arguments(&self) -> Vec<&str> {
+        self.parameters.iter().map(String::as_str).filter(|p| !self.derived.iter().any(|(d, _, _)| d == p)).collect()
+    }
 }
 
 /// Why a series cannot be emitted.
@@ -300,6 +310,9 @@ pub struct ModuleSpec<'a> {
     pub quantities: Vec<(&'a str, &'a str, &'a EpsSeries<PoissonSeries<RationalFunction>>)>,
     /// The rates μ1, μ2, … of the exponential factors, where the series have any.
     pub rates: Option<Vec<RationalFunction>>,
+    /// Variables of the coefficients that are not arguments but constants the module computes
+    /// once in each entry point: (name, value, what it is), as √D of series in Q(√D).
+    pub derived: Vec<(String, f64, String)>,
 }
 
 /// The coefficient `name` = c, its numerator and denominator split into shared factors.
@@ -353,7 +366,7 @@ impl Module {
                         )));
                     }
                     for v in c.variables() {
-                        if v == twistcar_perturb::SQRT_D {
+                        if v == twistcar_perturb::SQRT_D && !parameters.contains(&v) {
                             return Err(CodegenError(format!(
                                 "{qname}: the series hold {v} = sqrt(D) (the transient rates are irrational at this \
                                  point): generated modules do not evaluate it yet; `expand` gives these series \
@@ -408,6 +421,7 @@ impl Module {
             coefficients,
             quantities,
             rate_coefficients,
+            derived: spec.derived,
         })
     }
 }

@@ -12,7 +12,7 @@ use twistcar_algebra::{EpsSeries, PoissonSeries, Rational, RationalFunction};
 use twistcar_model::ModelFile;
 use twistcar_perturb::{
     waveform_text, ExpansionAngle, Gait, InitialValues, Input, OperatingAngle, Problem, ProblemError, Route, Series,
-    Solution, TorqueMode, HALF_ANGLE_TANGENT, V0, VX0,
+    Solution, TorqueMode, HALF_ANGLE_TANGENT, SQRT_D, V0, VX0,
 };
 
 /// A model's expansion to generate code from.
@@ -154,6 +154,7 @@ impl ModelSource<'_> {
         let motion = motion_of(shape).unwrap_or_else(|| if first_only { "sin t".into() } else { "0".into() });
         let shape_description = format!("Driven shape angle {shape} - {shape}0 = eps {motion}");
         let mut rates = None;
+        let mut sqrt_of: Option<Rational> = None;
         let torque_of = |s: &str| self.torques.iter().find(|g| g.shape == s);
         let torque_description = match (self.torques.is_empty(), torque_of(shape)) {
             (false, None) => format!("Torque tau on {shape} holding it"),
@@ -185,6 +186,7 @@ impl ModelSource<'_> {
                 if self.full && e.has_transients() {
                     rates = Some(e.rates.clone());
                 }
+                sqrt_of = e.sqrt_of.clone();
                 vec![
                     ("vx".into(), "Body-frame forward velocity v_x".into(), e.vx),
                     ("vy".into(), "Body-frame lateral velocity v_y".into(), e.vy),
@@ -292,8 +294,14 @@ impl ModelSource<'_> {
                 zeros.join(", ")
             )
         };
+        let irrational = sqrt_of.as_ref().map_or(String::new(), |d| {
+            format!(
+                " The transient rates are irrational here: the coefficients are exact in Q(sqrtD), sqrtD = sqrt({d}), \
+                 which each entry point defines once (correctly rounded)."
+            )
+        });
         let title = format!(
-            "{} ({}) under {input}{fixed}: {} series through eps^{}.{singular}",
+            "{} ({}) under {input}{fixed}: {} series through eps^{}.{singular}{irrational}",
             model.name,
             model.description,
             if self.full { "full (transients exp(mu t) included)" } else { "steady" },
@@ -308,9 +316,17 @@ impl ModelSource<'_> {
                 ExpansionAngle::Exact(a) => Some(a.radians()),
                 ExpansionAngle::Symbolic => None,
             },
-            parameters,
+            parameters: parameters.into_iter().chain(sqrt_of.iter().map(|_| SQRT_D.to_string())).collect(),
             quantities: quantities.iter().map(|(n, d, s)| (n.as_str(), d.as_str(), s)).collect(),
             rates,
+            // Series in Q(√D): √D, correctly rounded, defined once in each entry point.
+            derived: sqrt_of
+                .iter()
+                .map(|d| {
+                    let root = twistcar_algebra::rational_to_f64(&twistcar_perturb::sqrt_within(d, 120));
+                    (SQRT_D.to_string(), root, format!("sqrt({d})"))
+                })
+                .collect(),
         })
     }
 }

@@ -221,7 +221,7 @@ pub fn emit(m: &Module) -> String {
     w.dedent();
     w.line(")");
     w.line("");
-    let args = m.parameters.join(", ");
+    let args = m.arguments().join(", ");
     w.line("");
     w.line("class Coefficients:");
     w.indent();
@@ -241,9 +241,10 @@ pub fn emit(m: &Module) -> String {
     w.line(&format!("def coefficients({args}):"));
     w.indent();
     w.line("\"\"\"Every coefficient function at once, sharing powers and denominator factors.\"\"\"");
-    for x in &m.parameters {
+    for x in m.arguments() {
         w.line(&format!("_check_finite(\"{x}\", {x})"));
     }
+    define_derived(&mut w, m);
     define_needs(&mut w, m, &Needs::of(m, &m.coefficients));
     w.line("values = (");
     w.indent();
@@ -260,6 +261,13 @@ pub fn emit(m: &Module) -> String {
         single(&mut w, m, c, &args);
     }
     w.finish()
+}
+
+/// The constants the coefficients use that are not arguments (√D of series in Q(√D)).
+fn define_derived(w: &mut Writer, m: &Module) {
+    for (name, value, what) in &m.derived {
+        w.line(&format!("{name} = {value:?}  # {what}, correctly rounded"));
+    }
 }
 
 /// Definitions of everything `needs` lists; denominators checked for zero.
@@ -354,9 +362,10 @@ fn single(w: &mut Writer, m: &Module, c: &Coefficient, args: &str) {
     w.line(&format!("def {}({args}):", c.name));
     w.indent();
     w.line(&format!("r\"\"\"{}\"\"\"", twistcar_algebra::rational_function_latex(&c.value)));
-    for x in &m.parameters {
+    for x in m.arguments() {
         w.line(&format!("_check_finite(\"{x}\", {x})"));
     }
+    define_derived(w, m);
     define_needs(w, m, &Needs::of(m, [c]));
     w.line(&format!("return _finite({}, \"{}\")", value_expr(c, m, &STYLE), c.name));
     w.dedent();

@@ -344,8 +344,15 @@ fn rows(w: &mut Writer, items: impl Iterator<Item = String>) {
     w.dedent();
 }
 
+/// The constants the coefficients use that are not arguments (√D of series in Q(√D)).
+fn define_derived(w: &mut Writer, m: &Module) {
+    for (name, value, what) in &m.derived {
+        w.line(&format!("let {name} = {value:?}_f64; // {what}, correctly rounded"));
+    }
+}
+
 fn coefficients_fn(w: &mut Writer, m: &Module) {
-    let args = m.parameters.iter().map(|p| format!("{p}: f64")).collect::<Vec<_>>().join(", ");
+    let args = m.arguments().iter().map(|p| format!("{p}: f64")).collect::<Vec<_>>().join(", ");
     w.line("/// Evaluates every coefficient function once, sharing powers and denominator factors.");
     w.line("///");
     w.line("/// # Errors");
@@ -353,6 +360,7 @@ fn coefficients_fn(w: &mut Writer, m: &Module) {
     w.line("/// vanishes, or the coefficient that overflows.");
     w.line(&format!("pub fn coefficients({args}) -> Result<Coefficients, DomainError> {{"));
     w.indent();
+    define_derived(w, m);
     w.line(&format!("check_finite({})?;", m.parameters.join(", ")));
     w.line(&format!("let m = monomials(&[{}]);", m.parameters.join(", ")));
     w.line("let mut f = [0.0; FACTORS];");
@@ -464,7 +472,7 @@ fn evaluator(w: &mut Writer, m: &Module, q: &Quantity) {
 }
 
 fn single(w: &mut Writer, m: &Module, k: usize, c: &Coefficient) {
-    let args = m.parameters.iter().map(|p| format!("{p}: f64")).collect::<Vec<_>>().join(", ");
+    let args = m.arguments().iter().map(|p| format!("{p}: f64")).collect::<Vec<_>>().join(", ");
     w.line(&format!("/// The coefficient `{}`:", c.name));
     w.line("///");
     w.line("/// ```text");
@@ -475,6 +483,7 @@ fn single(w: &mut Writer, m: &Module, k: usize, c: &Coefficient) {
     w.line("/// [`DomainError`] as for [`coefficients`].");
     w.line(&format!("pub fn {}({args}) -> Result<f64, DomainError> {{", c.name));
     w.indent();
+    define_derived(w, m);
     w.line(&format!("check_finite({})?;", m.parameters.join(", ")));
     w.line(&format!("coefficient({k}, &[{}])", m.parameters.join(", ")));
     w.dedent();
