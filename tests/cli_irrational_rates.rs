@@ -10,12 +10,17 @@ use twistcar::algebra::{RationalFunction, Ring};
 
 const POINT: &str = "alpha=1/4,beta=2/3,ib=1/2,mu=1/2,jf=1/3,v0=2";
 
-fn full(order: &str, format: &str) -> Vec<String> {
-    ["expand", "--model", "twistcar-inertia", "--input", "torque", "--mode", "full", "--order", order, "--at", POINT]
+/// `COMMAND --model twistcar-inertia --input torque --mode full --order ORDER --at AT REST...`.
+fn inertia_full(command: &str, order: &str, at: &str, rest: &[&str]) -> Vec<String> {
+    [command, "--model", "twistcar-inertia", "--input", "torque", "--mode", "full", "--order", order, "--at", at]
         .iter()
+        .chain(rest)
         .map(|s| s.to_string())
-        .chain(["--format".to_string(), format.to_string()])
         .collect()
+}
+
+fn full(order: &str, format: &str) -> Vec<String> {
+    inertia_full("expand", order, POINT, &["--format", format])
 }
 
 fn args(v: &[String]) -> Vec<&str> {
@@ -101,47 +106,8 @@ fn the_transient_free_part_of_the_first_order_is_the_steady_series() {
 
 #[test]
 fn complex_rates_are_refused_saying_so() {
-    refused(
-        &[
-            "expand",
-            "--model",
-            "twistcar-inertia",
-            "--input",
-            "torque",
-            "--mode",
-            "full",
-            "--order",
-            "2",
-            "--at",
-            "alpha=1/3,beta=1/2,ib=1/10,mu=1/10,jf=1/10,v0=1",
-        ],
-        "complex",
-    );
-}
-
-/// The exact series' value through eps^order at (eps, t), sqrtD as a rational within 2^-120 of it.
-fn exact_value(doc: &serde_json::Value, quantity: &str, eps: f64, t: f64) -> f64 {
-    let d: twistcar::algebra::Rational = doc["sqrt_discriminant"]["square"].as_str().unwrap().parse().unwrap();
-    let root = RationalFunction::constant(twistcar::perturb::sqrt_within(&d, 120));
-    let number = |text: &str| -> f64 {
-        let r: RationalFunction = text.parse().unwrap();
-        twistcar::algebra::ToF64::to_f64(&r.substitute("sqrtD", &root).unwrap())
-    };
-    doc["series"][quantity]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|term| {
-            let rate = term.get("exp_rate").map_or(0.0, |r| number(r.as_str().unwrap()));
-            let h = term["harmonic"].as_f64().unwrap();
-            let trig = if term["trig"] == "sin" { (h * t).sin() } else { (h * t).cos() };
-            number(term["coeff"].as_str().unwrap())
-                * (rate * t).exp()
-                * eps.powi(term["eps"].as_i64().unwrap() as i32)
-                * t.powi(term["t"].as_i64().unwrap() as i32)
-                * trig
-        })
-        .sum()
+    let complex = inertia_full("expand", "2", "alpha=1/3,beta=1/2,ib=1/10,mu=1/10,jf=1/10,v0=1", &[]);
+    refused(&args(&complex), "complex");
 }
 
 #[test]
@@ -151,23 +117,7 @@ fn generated_rust_c_and_python_modules_evaluate_sqrt_d_once_and_agree() {
     std::fs::create_dir_all(&dir).unwrap();
     let d = dir.to_str().unwrap();
     for lang in ["rust", "c", "python"] {
-        ok(&[
-            "codegen",
-            "--model",
-            "twistcar-inertia",
-            "--input",
-            "torque",
-            "--mode",
-            "full",
-            "--order",
-            "3",
-            "--at",
-            POINT,
-            "--lang",
-            lang,
-            "--out",
-            d,
-        ]);
+        ok(&args(&inertia_full("codegen", "3", POINT, &["--lang", lang, "--out", d])));
     }
     let python_source = std::fs::read_to_string(dir.join("twistcar_inertia_torque_full.py")).unwrap();
     assert!(python_source.contains("sqrtD = 1.170503116304215  # sqrt(1164681/850084), correctly rounded"));
@@ -207,7 +157,7 @@ fn generated_rust_c_and_python_modules_evaluate_sqrt_d_once_and_agree() {
     for eps in amplitudes {
         for t in times {
             for (q, name) in ["vx", "phi"].iter().enumerate() {
-                let exact = exact_value(&doc, name, eps, t);
+                let exact = common::series_value(&doc, name, eps, t);
                 let r = rust[row][q];
                 assert!(
                     (r - exact).abs() <= 1e-13 * (1.0 + exact.abs()),

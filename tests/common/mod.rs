@@ -137,6 +137,21 @@ pub fn series_value(doc: &serde_json::Value, quantity: &str, eps: f64, t: f64) -
 
 /// [`series_value`] of the terms through eps^`order`.
 pub fn series_value_through(doc: &serde_json::Value, quantity: &str, eps: f64, t: f64, order: i64) -> f64 {
+    // Series in Q(sqrt(D)) (JSON "sqrt_discriminant") write their numbers with sqrtD: read them as
+    // rational functions with sqrtD a rational within 2^-120 of it.
+    let root = doc["sqrt_discriminant"]["square"].as_str().map(|d| {
+        let d: twistcar::algebra::Rational = d.parse().unwrap();
+        twistcar::algebra::RationalFunction::constant(twistcar::perturb::sqrt_within(&d, 120))
+    });
+    let fraction = |text: &str| -> f64 {
+        match &root {
+            None => fraction(text),
+            Some(root) => {
+                let r: twistcar::algebra::RationalFunction = text.parse().unwrap();
+                twistcar::algebra::ToF64::to_f64(&r.substitute("sqrtD", root).unwrap())
+            }
+        }
+    };
     doc["series"][quantity]
         .as_array()
         .unwrap()
