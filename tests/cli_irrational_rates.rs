@@ -1,7 +1,9 @@
 //! Issue 33 item 2, end to end: the motor-driven twistcar with link inertia at a point whose
 //! transient rates are real and irrational. Its full torque series come out exact in Q(√D) — the
 //! coefficients and rates written with sqrtD, D named in every output — and the two rates'
-//! terms are conjugate (sqrtD → −sqrtD), as a real solution's must be.
+//! terms are conjugate (sqrtD → −sqrtD), as a real solution's must be. At a point whose rates
+//! are complex (D < 0) the same series are written in real forms e^{σt} cos(ωt), e^{σt} sin(ωt),
+//! equal to the conjugate terms' sum in complex arithmetic.
 
 mod common;
 
@@ -104,10 +106,98 @@ fn the_transient_free_part_of_the_first_order_is_the_steady_series() {
     }
 }
 
+/// The complex point: D < 0, the rates -35/51 +- sqrtD/2 a conjugate pair.
+const COMPLEX: &str = "alpha=1/3,beta=1/2,ib=1/10,mu=1/10,jf=1/10,v0=1";
+
+/// p and q of an exact number p + q*sqrtD as the JSON writes it.
+fn parts(x: &str) -> (f64, f64) {
+    let r: RationalFunction = x.parse().unwrap();
+    let at = |v: i64| {
+        let point = std::collections::HashMap::from([("sqrtD".to_string(), twistcar::algebra::rational(v, 1))]);
+        twistcar::algebra::rational_to_f64(&r.eval_rational(&point).unwrap())
+    };
+    (at(0), at(1) - at(0))
+}
+
+/// z1 z2 for complex numbers as (re, im).
+fn times((a, b): (f64, f64), (c, d): (f64, f64)) -> (f64, f64) {
+    (a * c - b * d, a * d + b * c)
+}
+
+/// A term's factor t^j trig(n t).
+fn plain(term: &serde_json::Value, t: f64) -> f64 {
+    let n = term["harmonic"].as_f64().unwrap() * t;
+    let trig = if term["trig"] == "sin" { n.sin() } else { n.cos() };
+    t.powi(term["t"].as_i64().unwrap() as i32) * trig
+}
+
 #[test]
-fn complex_rates_are_refused_saying_so() {
-    let complex = inertia_full("expand", "2", "alpha=1/3,beta=1/2,ib=1/10,mu=1/10,jf=1/10,v0=1", &[]);
-    refused(&args(&complex), "complex");
+fn complex_rates_come_in_real_forms_equal_to_the_sum_of_the_conjugate_terms() {
+    let doc = json(&args(&inertia_full("expand", "3", COMPLEX, &["--format", "json"])));
+    let root = &doc["sqrt_discriminant"];
+    assert_eq!(root["square"].as_str(), Some("-1084/2601"));
+    let w = (1084f64 / 2601f64).sqrt();
+    assert!((root["imaginary"].as_f64().unwrap() - w).abs() < 1e-15);
+    let rates = &doc["complex_rates"];
+    assert_eq!((rates["sigma"].as_str(), rates["omega"].as_str()), (Some("-35/51"), Some("1/2*sqrt(1084/2601)")));
+    let omega = rates["omega_value"].as_f64().unwrap();
+    assert!((omega - w / 2.0).abs() < 1e-15);
+    let mut checked = 0;
+    for (name, exact_terms) in doc["series"].as_object().unwrap() {
+        let real_terms = doc["real_forms"][name].as_array().unwrap();
+        for t in [0.0, 0.4, 1.3, 3.7, 9.0] {
+            for k in 0..=3 {
+                let of_order = |terms: &Vec<serde_json::Value>| -> Vec<serde_json::Value> {
+                    terms.iter().filter(|u| u["eps"] == k).cloned().collect()
+                };
+                // The exact terms in complex arithmetic, sqrtD = i*sqrt(-D): c exp(rate t) t^j trig(n t).
+                let mut sum = (0.0, 0.0);
+                for u in of_order(exact_terms.as_array().unwrap()) {
+                    let (p, q) = parts(u["coeff"].as_str().unwrap());
+                    let (rp, rq) = u["exp_rate"].as_str().map_or((0.0, 0.0), parts);
+                    let grow = (rp * t).exp();
+                    let e = (grow * (rq * w * t).cos(), grow * (rq * w * t).sin());
+                    let z = times((p, q * w), e);
+                    sum = (sum.0 + z.0 * plain(&u, t), sum.1 + z.1 * plain(&u, t));
+                }
+                // The real forms: c [omega] t^j trig(n t) exp(r t) osc(k omega t).
+                let real: f64 = of_order(real_terms)
+                    .iter()
+                    .map(|u| {
+                        let c = parts(u["coeff"].as_str().unwrap()).0;
+                        let r = u["exp_rate"].as_str().map_or(0.0, |x| parts(x).0);
+                        let phase = u["oscillation"].as_f64().unwrap() * omega * t;
+                        let osc = if u["oscillation_trig"] == "sin" { phase.sin() } else { phase.cos() };
+                        let scale = if u["times_omega"] == true { omega } else { 1.0 };
+                        c * scale * plain(u, t) * (r * t).exp() * osc
+                    })
+                    .sum();
+                let size = 1.0 + sum.0.abs();
+                assert!(sum.1.abs() < 1e-12 * size, "{name}[{k}] at t = {t}: imaginary part {}", sum.1);
+                assert!((real - sum.0).abs() < 1e-12 * size, "{name}[{k}] at t = {t}: {real} vs {}", sum.0);
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 5 * 4 * 5, "{checked}");
+    // Text and LaTeX write the real forms and say what sigma, omega and D are.
+    let text = ok(&args(&inertia_full("expand", "1", COMPLEX, &[])));
+    assert!(text.contains("# sqrtD = sqrt(-1084/2601) (imaginary): "), "{text}");
+    assert!(text.contains("mu1 = sigma + i*omega, mu2 = sigma - i*omega with sigma = -35/51"), "{text}");
+    assert!(text.contains("phi[1] = 4032/1933*exp(sigma*t)*cos(omega*t) + "), "{text}");
+    assert!(!text.lines().filter(|l| !l.starts_with('#')).any(|l| l.contains("sqrtD") || l.contains("mu1")), "{text}");
+    let latex = ok(&args(&inertia_full("expand", "1", COMPLEX, &["--format", "latex"])));
+    assert!(
+        latex.contains("\\mu_1 &= \\sigma + i \\omega") && latex.contains("e^{\\sigma t} \\cos(\\omega t)"),
+        "{latex}"
+    );
+    // Generated modules of real forms are not written yet: refused in one line.
+    let dir = std::env::temp_dir().join(format!("twistcar-complex-modules-{}", std::process::id()));
+    refused(
+        &args(&inertia_full("codegen", "2", COMPLEX, &["--lang", "python", "--out", dir.to_str().unwrap()])),
+        "complex",
+    );
+    assert!(!dir.exists(), "nothing written");
 }
 
 #[test]

@@ -257,6 +257,28 @@ def test_irrational_rates_come_as_surds_and_converge_to_the_simulation():
     assert abs(float(x) - float(e.evaluate(0.1, 1.3)["phi"])) < 1e-15
 
 
+def test_complex_rates_evaluate_in_complex_arithmetic_and_converge_to_the_simulation():
+    """Issue 33: where the inertia twistcar's rates are complex (D < 0) the exact terms, summed
+    with sqrtD = i*sqrt(-D), are real, equal the engine's real forms, and converge like eps^6."""
+    m = twistcar.Model.load("twistcar-inertia")
+    at = {"alpha": "1/3", "beta": "1/2", "ib": "1/10", "mu": "1/10", "jf": "1/10", "v0": 1}
+    e = m.expand(order=4, at=at, input="torque", mode="full")
+    assert e.sqrt_of == Fraction(-1084, 2601)
+    surd = next(t.coeff for t in e.terms("phi") if isinstance(t.coeff, twistcar.Surd))
+    with pytest.raises(TypeError, match="complex"):
+        float(surd)
+    simulated_at = {**{k: v for k, v in at.items() if k != "v0"}, "vx0": "2/3"}  # vx0 = (1 - alpha) v0
+    t = np.linspace(0.0, 4.0, 41)
+    errors = []
+    for eps in (0.05, 0.2):
+        run = m.simulate(t_end=4.0, eps=eps, times=t, at=simulated_at, input="torque")
+        errors.append(np.max(np.abs(e.evaluate(eps, t)["vx"] - run["vx"])))
+    slope = math.log(errors[1] / errors[0]) / math.log(4.0)
+    assert 5.5 < slope < 6.5, (errors, slope)
+    x = complex(e.to_sympy("phi").subs({"eps": 0.1, "t": 1.3}).evalf(30))
+    assert abs(x.imag) < 1e-14 and abs(x.real - float(e.evaluate(0.1, 1.3)["phi"])) < 1e-14
+
+
 EXAMPLES = os.path.join(os.path.dirname(__file__), "..", "..", "examples")
 
 

@@ -18,6 +18,7 @@ Quick start::
 
 from __future__ import annotations
 
+import cmath
 import json
 import os
 import re
@@ -128,14 +129,20 @@ def _sympy_reader(named: Dict[str, Any]) -> Any:
 class Surd:
     """An exact number ``p + q*sqrt(d)`` of the field Q(sqrt(d)), d a rational that is no
     square: the coefficients and rates of a full expansion at a point whose transient rates are
-    irrational (the JSON's ``sqrt_discriminant``, the symbol ``sqrtD``). ``float(x)`` is its value."""
+    irrational (the JSON's ``sqrt_discriminant``, the symbol ``sqrtD``). ``float(x)`` is its value;
+    where d < 0 (complex rates: sqrtD = i*sqrt(-d)) ``complex(x)`` is, and ``float`` refuses."""
 
     p: Fraction
     q: Fraction
     d: Fraction
 
     def __float__(self) -> float:
+        if self.d < 0 and self.q:
+            raise TypeError(f"{self} is complex (sqrtD = i*sqrt({-self.d})): use complex()")
         return float(self.p) + float(self.q) * float(self.d) ** 0.5
+
+    def __complex__(self) -> complex:
+        return complex(self.p) + complex(self.q) * cmath.sqrt(float(self.d))
 
     def conjugate(self) -> "Surd":
         """``p - q*sqrt(d)``: the term of the other rate of the pair."""
@@ -247,20 +254,24 @@ class Expansion:
             error.code = 2
             raise error
         eps_a, t_a = np.broadcast_arrays(np.asarray(eps, dtype=float), np.asarray(t, dtype=float))
+        # Complex rates (D < 0): each term in complex arithmetic, sqrtD = i*sqrt(-D); the terms of a
+        # conjugate pair sum to a real value, so each order's part is its real part.
+        number = complex if self.sqrt_of is not None and self.sqrt_of < 0 else float
         out: Dict[str, np.ndarray] = {}
         for name in quantities if quantities is not None else self.quantities:
             # Each order's part eps^k c_k(t): their sum, and the range estimate from them.
             parts: Dict[int, np.ndarray] = {}
             for term in self.terms(name):
-                value = float(term.coeff) * eps_a**term.eps_power
+                value = number(term.coeff) * eps_a**term.eps_power
                 if term.t_power:
                     value = value * t_a**term.t_power
                 if term.harmonic or term.trig == "sin":
                     trig = np.sin if term.trig == "sin" else np.cos
                     value = value * trig(term.harmonic * t_a)
                 if term.rate != 0:
-                    value = value * np.exp(float(term.rate) * t_a)
+                    value = value * np.exp(number(term.rate) * t_a)
                 parts[term.eps_power] = parts.get(term.eps_power, np.zeros(eps_a.shape)) + value
+            parts = {k: np.real(v) if number is complex else v for k, v in parts.items()}
             out[name] = sum(parts.values(), np.zeros(eps_a.shape))
             if self.order >= 2 and self.order in parts:
                 _check_range(self.model, name, self.order, eps_a, t_a, parts)

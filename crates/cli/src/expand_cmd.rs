@@ -45,7 +45,8 @@ pub enum InputKind {
 pub enum ModeArg {
     /// Transient-free particular solution at each order (the paper's convention).
     Steady,
-    /// The solution with the initial conditions, transients c·t^j·e^{μt}·trig(nt) included.
+    /// The solution with the initial conditions, transients c·t^j·e^{μt}·trig(nt) included (rates
+    /// irrational at a point: exact in Q(sqrt(D)); complex: written as e^{σt}·cos(ωt), e^{σt}·sin(ωt)).
     Full,
 }
 
@@ -456,6 +457,8 @@ struct Computed<'a> {
     domains: &'a [twistcar_model::ParameterDomain],
     /// Where the series are exact in Q(√D) (irrational rates at a point): D.
     sqrt_of: Option<&'a Rational>,
+    /// Where the rates are complex at the point: the series in real forms.
+    real_forms: Option<&'a twistcar_perturb::RealForms>,
 }
 
 /// Either symbolic coefficients or their exact values at a point.
@@ -555,6 +558,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
     })?;
     let problem = &built.problem;
     let e = crate::problem_arg::expand_problem(problem)?;
+    let real_forms = e.real_forms().map_err(crate::problem_arg::problem_error)?;
     let point_names = problem.point_names();
     let (gaits, torque_gaits): (&[twistcar_perturb::Gait], &[twistcar_perturb::Gait]) = match problem.input {
         twistcar_perturb::Input::Angle => (&problem.waveforms, &[]),
@@ -583,6 +587,7 @@ pub fn expand_cmd(args: &ExpandArgs, out: &mut dyn Write) -> Result<(), CliError
         transient_free: e.steady_convention(),
         domains: &problem.model.domains,
         sqrt_of: e.sqrt_of(),
+        real_forms: real_forms.as_ref(),
     };
     let text = render(&computed, args.format, &e.point)?;
     write(out, &text)
@@ -681,13 +686,37 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
             if let Some(m) = e.momenta {
                 doc["momenta"] = serde_json::json!(m);
             }
-            if let Some(d) = e.sqrt_of {
-                doc["sqrt_discriminant"] = serde_json::json!({
-                    "symbol": twistcar_perturb::SQRT_D,
-                    "square": d.to_string(),
-                    "value": twistcar_algebra::rational_to_f64(&twistcar_perturb::sqrt_within(d, 120)),
-                    "meaning": SQRT_D_MEANING,
-                });
+            match (e.sqrt_of, e.real_forms) {
+                (Some(d), None) => {
+                    doc["sqrt_discriminant"] = serde_json::json!({
+                        "symbol": twistcar_perturb::SQRT_D,
+                        "square": d.to_string(),
+                        "value": twistcar_algebra::rational_to_f64(&twistcar_perturb::sqrt_within(d, 120)),
+                        "meaning": SQRT_D_MEANING,
+                    });
+                }
+                (Some(d), Some(forms)) => {
+                    let pair = &forms.rates;
+                    let minus_d = -d.clone();
+                    doc["sqrt_discriminant"] = serde_json::json!({
+                        "symbol": twistcar_perturb::SQRT_D,
+                        "square": d.to_string(),
+                        "imaginary": twistcar_algebra::rational_to_f64(&twistcar_perturb::sqrt_within(&minus_d, 120)),
+                        "meaning": SQRT_D_COMPLEX_MEANING,
+                    });
+                    doc["complex_rates"] = serde_json::json!({
+                        "pair": [
+                            twistcar_algebra::basis_rate_name(pair.first),
+                            twistcar_algebra::basis_rate_name(pair.second),
+                        ],
+                        "sigma": pair.sigma.to_string(),
+                        "omega": omega_text(pair),
+                        "omega_value": pair.omega(),
+                        "meaning": complex_rates_text(pair),
+                    });
+                    doc["real_forms"] = real_forms_json(forms);
+                }
+                _ => {}
             }
             if !e.initial.is_empty() {
                 doc["initial"] = serde_json::Value::Object(
@@ -832,8 +861,16 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                             named.join(", ")
                         ));
                     }
-                    if let Some(d) = e.sqrt_of {
-                        h.push_str(&format!("# {} = sqrt({d}): {SQRT_D_MEANING}\n", twistcar_perturb::SQRT_D));
+                    match (e.sqrt_of, e.real_forms) {
+                        (Some(d), None) => {
+                            h.push_str(&format!("# {} = sqrt({d}): {SQRT_D_MEANING}\n", twistcar_perturb::SQRT_D))
+                        }
+                        (Some(d), Some(forms)) => h.push_str(&format!(
+                            "# {} = sqrt({d}) (imaginary): {}\n",
+                            twistcar_perturb::SQRT_D,
+                            complex_rates_text(&forms.rates)
+                        )),
+                        _ => {}
                     }
                     h
                 }
@@ -877,9 +914,14 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                     zeros.join(", ")
                 ));
             }
-            let formatted = match &values {
-                Evaluated::Symbolic(list) => map_on_all_cores(list, |(n, s)| series_text(n, s)),
-                Evaluated::AtPoint(list) => map_on_all_cores(list, |(n, s)| series_text(n, s)),
+            let formatted = match (&values, e.real_forms) {
+                (_, Some(forms)) => forms
+                    .quantities
+                    .iter()
+                    .map(|(n, s)| twistcar_perturb::real_series_text(n, s, &forms.rates))
+                    .collect(),
+                (Evaluated::Symbolic(list), None) => map_on_all_cores(list, |(n, s)| series_text(n, s)),
+                (Evaluated::AtPoint(list), None) => map_on_all_cores(list, |(n, s)| series_text(n, s)),
             };
             formatted.iter().for_each(|q| t.push_str(q));
             t
@@ -898,11 +940,28 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
             if let Some(d) = e.sqrt_of {
                 t.push_str(&format!("D &= {} \\\\\n", rat_latex(d)));
             }
-            let formatted = match &values {
-                Evaluated::Symbolic(list) => {
+            if let Some(forms) = e.real_forms {
+                let pair = &forms.rates;
+                let (first, second) =
+                    if pair_sign_positive(pair) { (pair.first, pair.second) } else { (pair.second, pair.first) };
+                t.push_str(&format!(
+                    "{} &= \\sigma + i \\omega, \\quad {} = \\sigma - i \\omega, \\quad \\sigma = {}, \\quad \\omega = {} \\sqrt{{-D}} \\\\\n",
+                    twistcar_algebra::basis_rate_latex(first),
+                    twistcar_algebra::basis_rate_latex(second),
+                    rat_latex(&pair.sigma),
+                    rat_latex(&pair.omega_multiple),
+                ));
+            }
+            let formatted = match (&values, e.real_forms) {
+                (_, Some(forms)) => forms
+                    .quantities
+                    .iter()
+                    .map(|(n, s)| twistcar_perturb::real_series_latex(n, s, &forms.rates, &rat_latex))
+                    .collect(),
+                (Evaluated::Symbolic(list), None) => {
                     map_on_all_cores(list, |(n, s)| series_latex(n, s, &|c| rational_function_latex(c)))
                 }
-                Evaluated::AtPoint(list) => map_on_all_cores(list, |(n, s)| series_latex(n, s, &rat_latex)),
+                (Evaluated::AtPoint(list), None) => map_on_all_cores(list, |(n, s)| series_latex(n, s, &rat_latex)),
             };
             formatted.iter().for_each(|q| t.push_str(q));
             t.push_str("\\end{align*}\n");
@@ -918,6 +977,75 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
 const SQRT_D_MEANING: &str = "the linearization's transient rates are irrational here, the roots of a \
      characteristic quadratic whose discriminant D is no square: the rates and coefficients are exact in \
      Q(sqrt(D)), written with sqrtD (terms in exp(mu1*t) and exp(mu2*t) are conjugate under sqrtD -> -sqrtD)";
+
+/// What the symbol sqrtD is, where the rates are complex at a point.
+const SQRT_D_COMPLEX_MEANING: &str = "the linearization's transient rates are complex here, the roots of a \
+     characteristic quadratic whose discriminant D is negative: the rates and coefficients are exact in Q(sqrt(D)), \
+     written with sqrtD = i*sqrt(-D) (terms in exp(mu1*t) and exp(mu2*t) are complex conjugates, their sums real: \
+     real_forms writes them so)";
+
+/// Whether the pair's first rate is σ + iω (else σ − iω).
+fn pair_sign_positive(pair: &twistcar_perturb::ComplexRates) -> bool {
+    pair.is_first_upper()
+}
+
+/// ω = |b| sqrt(−D), exact.
+fn omega_text(pair: &twistcar_perturb::ComplexRates) -> String {
+    let root = format!("sqrt({})", -pair.square.clone());
+    if pair.omega_multiple == Rational::from_integer(1.into()) {
+        root
+    } else {
+        format!("{}*{root}", pair.omega_multiple)
+    }
+}
+
+/// The complex pair in words: which rate is σ + iω, σ and ω, and how the series are written.
+fn complex_rates_text(pair: &twistcar_perturb::ComplexRates) -> String {
+    let (upper, lower) = if pair_sign_positive(pair) { (pair.first, pair.second) } else { (pair.second, pair.first) };
+    format!(
+        "the transient rates are complex here: {} = sigma + i*omega, {} = sigma - i*omega with sigma = {} and omega = {} = {:.15}; \
+         each conjugate pair of terms c*exp(mu*t) + conj(c)*exp(conj(mu)*t) is written in its real form with \
+         exp(sigma*t)*cos(omega*t) and exp(sigma*t)*sin(omega*t) (exact: the coefficients are rational, times omega where written)",
+        twistcar_algebra::basis_rate_name(upper),
+        twistcar_algebra::basis_rate_name(lower),
+        pair.sigma,
+        omega_text(pair),
+        pair.omega()
+    )
+}
+
+/// The JSON `real_forms`: per quantity, its terms in real forms, in the `series` terms' fields
+/// (`exp_rate` the real rate, a number) and the oscillating factor's.
+fn real_forms_json(forms: &twistcar_perturb::RealForms) -> serde_json::Value {
+    let pair = &forms.rates;
+    let term_json = |k: usize, term: &twistcar_perturb::RealTerm| {
+        let mut item = serde_json::json!({
+            "coeff": term.coeff.to_string(),
+            "eps": k,
+            "harmonic": term.key.harmonic,
+            "t": term.key.t_power,
+            "trig": term.key.trig.name(),
+            "oscillation": term.oscillation,
+            "oscillation_trig": term.oscillation_trig.name(),
+            "times_omega": term.times_omega,
+        });
+        if term.key.has_rate() {
+            item["exp_rate"] = serde_json::json!(pair.real_rate(term.key.rate).to_string());
+        }
+        item
+    };
+    serde_json::Value::Object(
+        forms
+            .quantities
+            .iter()
+            .map(|(name, s)| {
+                let terms =
+                    s.orders.iter().enumerate().flat_map(|(k, terms)| terms.iter().map(move |t| term_json(k, t)));
+                (name.clone(), serde_json::Value::Array(terms.collect()))
+            })
+            .collect(),
+    )
+}
 
 /// What each `triangle(K)` and `square(K)` of a gait leaves out of its wave, as header lines.
 fn truncation_lines(g: &twistcar_perturb::Gait) -> String {

@@ -149,10 +149,19 @@ pub(crate) fn prepare(flags: &ModelSweepFlags<'_>) -> Result<(Grid, ModelSource,
             let point = exact_point(&names, values)?;
             twistcar_model::check_point(&at.model.domains, &point)?;
             at.point = Some(point);
-            let e = at
-                .plan()
-                .and_then(|p| p.expand(&mut |_, _| {}))
-                .and_then(twistcar_perturb::Expansion::in_floating_point)?;
+            let e = at.plan().and_then(|p| p.expand(&mut |_, _| {}))?;
+            // Complex rates: the series in real forms.
+            if let Some(forms) = e.real_forms()? {
+                let real = |name: &str| -> Result<_, String> {
+                    forms.quantity(name).cloned().ok_or(format!("no series {name}"))
+                };
+                let series = [real("vx")?, real("vy")?, real("theta")?, real(&shape)?];
+                let (rates, omega) = (forms.rates.collapsed_rates(), forms.rates.omega());
+                return Ok(Box::new(move |eps: f64, t: f64| {
+                    series.iter().map(|s| s.eval_f64(order, eps, t, &rates, omega)).collect()
+                }) as PointEvaluator);
+            }
+            let e = e.in_floating_point()?;
             let used = e.point.clone().unwrap_or_default();
             let exact = |name: &str| -> Result<_, String> {
                 let (_, s) = e.quantities().into_iter().find(|(n, _)| n == name).ok_or(format!("no series {name}"))?;

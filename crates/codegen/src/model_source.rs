@@ -187,6 +187,13 @@ impl ModelSource<'_> {
                     rates = Some(e.rates.clone());
                 }
                 sqrt_of = e.sqrt_of.clone();
+                if let Some(d) = sqrt_of.as_ref().filter(|d| num_traits::Signed::is_negative(*d)) {
+                    return Err(err(&format!(
+                        "the transient rates are complex at this point (D = {d} < 0): generated modules of the real \
+                         forms exp(sigma*t)*cos(omega*t) are not written yet (expand prints and verify checks them); \
+                         generate --mode steady, or at a point whose rates are real"
+                    )));
+                }
                 vec![
                     ("vx".into(), "Body-frame forward velocity v_x".into(), e.vx),
                     ("vy".into(), "Body-frame lateral velocity v_y".into(), e.vy),

@@ -58,7 +58,7 @@ pub fn verify_angle(
     let floor = 1e-12;
     let series_at = |p: &ParameterPoint| -> Result<PointSeries, VerifyError> {
         let exact = p.exact();
-        Ok(PointSeries { vx: at_point(&e.vx, &exact)?, theta: at_point(&e.theta, &exact)?, rates: Vec::new() })
+        Ok(PointSeries::exact(at_point(&e.vx, &exact)?, at_point(&e.theta, &exact)?, Vec::new()))
     };
     let track_at = |p: &ParameterPoint, eps: f64, times: &[f64]| track_of(simulate_angle(config, p, eps, t_end), times);
     let (rows, fits) =

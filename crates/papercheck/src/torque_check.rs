@@ -239,7 +239,7 @@ pub fn verify_torque(
             .iter()
             .map(|l| Ok(twistcar_algebra::rational_to_f64(&l.eval_rational(&exact)?)))
             .collect::<Result<_, VerifyError>>()?;
-        Ok(PointSeries { vx: at_point(&e.vx, &exact)?, theta: at_point(&e.theta, &exact)?, rates })
+        Ok(PointSeries::exact(at_point(&e.vx, &exact)?, at_point(&e.theta, &exact)?, rates))
     };
     let simulate_at = |p: &ParameterPoint, eps: f64| -> Result<Simulation, VerifyError> {
         match mode {

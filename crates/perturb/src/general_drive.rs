@@ -101,9 +101,10 @@ fn expand_general_in_mode(
                 let others = canonical_others(std::mem::take(&mut solved.others));
                 (assemble(reduction, s0, input, order, solved), others)
             }
-            // At a point whose rates are irrational and real the series are exact in Q(√D).
+            // At a point whose rates are irrational (real, or complex: D < 0) the series are exact
+            // in Q(√D) (complex ones are written in real forms by `crate::RealForms`).
             Err(GeneralExpansionError::Linearization { source: crate::FlowError::Full(flow), prefix, suffix })
-                if flow.1.as_deref().is_some_and(|d| *d > Rational::from_integer(0.into())) =>
+                if flow.1.as_deref().is_some_and(|d| !d.is_zero()) =>
             {
                 let d = flow.1.as_deref().cloned().unwrap_or_default();
                 let unusable = || GeneralExpansionError::Linearization {

@@ -44,6 +44,7 @@ mod linear_flow;
 mod modular_angle;
 mod operating_angle;
 mod problem;
+mod real_forms;
 mod reduced_speed;
 mod series;
 mod steady_flow;
@@ -84,6 +85,7 @@ pub use problem::{
     expand, is_kinematic, with_reduced_speed, Expansion, ExpansionKind, Input, Plan, Problem, ProblemError, Route,
     Solution, MAX_HARMONIC_REACH,
 };
+pub use real_forms::{ComplexRates, RealFormError, RealForms, RealSeries, RealTerm};
 pub use reduced_speed::ReducedSpeed;
 pub use series::{
     angle_input_series, at_point, canonical, eval_polynomial, eval_shape, gait_input_series, taylor_in_x,
@@ -94,7 +96,7 @@ pub use surd::{rational_sqrt, sqrt_within, Surd, SurdField, SQRT_D};
 pub use symbolic_angle::{
     about_symbolic_angle, half_angle_tangent, symbolic_cos_sin, ExpansionAngle, HALF_ANGLE_TANGENT,
 };
-pub use terms::{latex_name, series_latex, series_terms, series_text, Term};
+pub use terms::{latex_name, real_series_latex, real_series_text, series_latex, series_terms, series_text, Term};
 pub use torque::{
     expand_torque, expand_torque_at, expand_torque_in, linearize, ExpansionError, Linearization, TorqueExpansion,
     TorqueMode,

@@ -716,9 +716,34 @@ impl Expansion {
         let Some(d) = &e.sqrt_of else {
             return Ok(self);
         };
+        if num_traits::Signed::is_negative(d) {
+            return Err(ProblemError::Point(format!(
+                "the transient rates are complex here (D = {d} < 0): the series are evaluated in their real forms \
+                 (Expansion::real_forms), not with a real sqrt(D)"
+            )));
+        }
         let root = RationalFunction::constant(crate::sqrt_within(d, 120));
         let e = e.substitute(crate::SQRT_D, &root).map_err(|err| ProblemError::Point(err.to_string()))?;
         Ok(Self { solution: Solution::General(Box::new(e)), ..self })
+    }
+
+    /// Where the rates are complex at the point (the series in Q(√D), D < 0): the conjugate pair
+    /// and every quantity in real forms e^{σ t} cos(k ω t), e^{σ t} sin(k ω t); `None` elsewhere.
+    pub fn real_forms(&self) -> Result<Option<crate::RealForms>, ProblemError> {
+        let Solution::General(e) = &self.solution else {
+            return Ok(None);
+        };
+        let Some(d) = e.sqrt_of.as_ref().filter(|d| num_traits::Signed::is_negative(*d)) else {
+            return Ok(None);
+        };
+        let failed = |err: crate::RealFormError| ProblemError::Point(err.to_string());
+        let rates = crate::ComplexRates::of(&e.rates, d).map_err(failed)?;
+        let quantities = self
+            .quantities()
+            .into_iter()
+            .map(|(n, s)| Ok((n, rates.real_forms(s).map_err(failed)?)))
+            .collect::<Result<Vec<_>, ProblemError>>()?;
+        Ok(Some(crate::RealForms { rates, quantities }))
     }
 
     /// The general reduction's momentum variables.

@@ -76,3 +76,133 @@ pub fn series_latex<C: Ring>(name: &str, s: &EpsSeries<PoissonSeries<C>>, coeff:
     }
     out
 }
+
+/// The name of basis rate i in real forms: σ for the conjugate pair's collapsed slot, μ_k else.
+fn real_rate_name(pair: &crate::ComplexRates, latex: bool) -> impl Fn(usize) -> String + '_ {
+    move |i| match (i == pair.first, latex) {
+        (true, false) => "sigma".into(),
+        (true, true) => "\\sigma".into(),
+        (false, false) => twistcar_algebra::basis_rate_name(i),
+        (false, true) => twistcar_algebra::basis_rate_latex(i),
+    }
+}
+
+/// One line `name[k] = …` per nonzero ε^k coefficient of a series in real forms, in the text
+/// syntax of [`series_text`] with the factors exp(a*sigma*t) and cos(k*omega*t), sin(k*omega*t)
+/// (`name = 0` if there is none).
+pub fn real_series_text(name: &str, s: &crate::RealSeries, pair: &crate::ComplexRates) -> String {
+    let rate_name = real_rate_name(pair, false);
+    let mut out = String::new();
+    for (k, terms) in s.orders.iter().enumerate() {
+        if terms.is_empty() {
+            continue;
+        }
+        let mut line = String::new();
+        for (i, term) in terms.iter().enumerate() {
+            let key = term.key;
+            let mut factors: Vec<String> = Vec::new();
+            if term.times_omega {
+                factors.push("omega".into());
+            }
+            match key.t_power {
+                0 => {}
+                1 => factors.push("t".into()),
+                j => factors.push(format!("t^{j}")),
+            }
+            if key.harmonic > 0 {
+                let arg = if key.harmonic == 1 { "t".to_string() } else { format!("{}*t", key.harmonic) };
+                factors.push(format!("{}({arg})", key.trig.name()));
+            }
+            if key.has_rate() {
+                let r = twistcar_algebra::rate_text(key.rate, &rate_name, "*");
+                factors.push(if r.contains(['+', '-']) { format!("exp(({r})*t)") } else { format!("exp({r}*t)") });
+            }
+            if term.oscillation > 0 {
+                let arg =
+                    if term.oscillation == 1 { "omega*t".to_string() } else { format!("{}*omega*t", term.oscillation) };
+                factors.push(format!("{}({arg})", term.oscillation_trig.name()));
+            }
+            let text = term.coeff.to_string();
+            let (neg, body) = match text.strip_prefix('-') {
+                Some(rest) => (true, rest.to_string()),
+                None => (false, text),
+            };
+            line.push_str(match (i, neg) {
+                (0, true) => "-",
+                (0, false) => "",
+                (_, true) => " - ",
+                (_, false) => " + ",
+            });
+            line.push_str(&match (factors.is_empty(), body.as_str()) {
+                (true, _) => body,
+                (false, "1") => factors.join("*"),
+                (false, _) => format!("{body}*{}", factors.join("*")),
+            });
+        }
+        out.push_str(&format!("{name}[{k}] = {line}\n"));
+    }
+    if out.is_empty() {
+        out = format!("{name} = 0\n");
+    }
+    out
+}
+
+/// `align*` rows `name_k(t) &= … \\` of a series in real forms; `coeff` renders its rational
+/// coefficients (a sign first where negative).
+pub fn real_series_latex(
+    name: &str,
+    s: &crate::RealSeries,
+    pair: &crate::ComplexRates,
+    coeff: &dyn Fn(&twistcar_algebra::Rational) -> String,
+) -> String {
+    let rate_name = real_rate_name(pair, true);
+    let mut out = String::new();
+    for (k, terms) in s.orders.iter().enumerate() {
+        if terms.is_empty() {
+            continue;
+        }
+        let mut line = String::new();
+        for (i, term) in terms.iter().enumerate() {
+            let key = term.key;
+            let mut factors: Vec<String> = Vec::new();
+            if term.times_omega {
+                factors.push("\\omega".into());
+            }
+            match key.t_power {
+                0 => {}
+                1 => factors.push("t".into()),
+                j => factors.push(format!("t^{{{j}}}")),
+            }
+            if key.harmonic > 0 {
+                let arg = if key.harmonic == 1 { "t".to_string() } else { format!("{} t", key.harmonic) };
+                factors.push(format!("\\{}({arg})", key.trig.name()));
+            }
+            if key.has_rate() {
+                factors.push(format!("e^{{{} t}}", twistcar_algebra::rate_text(key.rate, &rate_name, " ")));
+            }
+            if term.oscillation > 0 {
+                let arg = if term.oscillation == 1 {
+                    "\\omega t".to_string()
+                } else {
+                    format!("{} \\omega t", term.oscillation)
+                };
+                factors.push(format!("\\{}({arg})", term.oscillation_trig.name()));
+            }
+            let neg = term.coeff < twistcar_algebra::Rational::from_integer(0.into());
+            let body = coeff(&if neg { -term.coeff.clone() } else { term.coeff.clone() });
+            line.push_str(match (i, neg) {
+                (0, true) => "-",
+                (0, false) => "",
+                (_, true) => " - ",
+                (_, false) => " + ",
+            });
+            line.push_str(&match (factors.is_empty(), body.as_str()) {
+                (true, _) => body,
+                (false, "1") => factors.join(" "),
+                (false, _) => format!("{body} {}", factors.join(" ")),
+            });
+        }
+        out.push_str(&format!("{{{}}}_{{{k}}}(t) &= {line} \\\\\n", latex_name(name)));
+    }
+    out
+}

@@ -4,6 +4,7 @@
 
 use crate::{ErrorRow, SlopeFit, VerifyError};
 use twistcar_algebra::{EpsSeries, PoissonSeries, Rational, Ring};
+use twistcar_perturb::RealSeries;
 
 /// The series `s` through ε^`order` at (ε, t), with the basis rates of its exponential factors.
 pub fn eval(s: &EpsSeries<PoissonSeries<Rational>>, order: usize, eps: f64, t: f64, rates: &[f64]) -> f64 {
@@ -21,14 +22,55 @@ pub type Exact = EpsSeries<PoissonSeries<Rational>>;
 /// How far a fitted slope may lie from the predicted order and still agree.
 pub const SLOPE_TOLERANCE: f64 = 0.5;
 
-/// The series of one parameter point: v_x, θ, and the basis rates of exponential factors.
+/// One quantity's series at a point, ready for floating point.
+#[derive(Clone, Debug)]
+pub enum PointQuantity {
+    /// Exact Poisson-series coefficients, with the basis rates of their exponential factors.
+    Exact(Exact, Vec<f64>),
+    /// Where the rates are complex: the real forms, with the collapsed basis rates and ω
+    /// ([`twistcar_perturb::ComplexRates`]).
+    Real(RealSeries, Vec<f64>, f64),
+}
+
+impl PointQuantity {
+    /// The series through ε^`order` at (ε, t).
+    pub fn value(&self, order: usize, eps: f64, t: f64) -> f64 {
+        match self {
+            Self::Exact(s, rates) => eval(s, order, eps, t, rates),
+            Self::Real(s, rates, omega) => s.eval_f64(order, eps, t, rates, *omega),
+        }
+    }
+
+    /// The ε^k coefficient at t.
+    pub fn order_value(&self, k: usize, t: f64) -> f64 {
+        match self {
+            Self::Exact(s, rates) => s.coeff(k).eval_f64_with_rates(t, rates),
+            Self::Real(s, rates, omega) => s.order_value(k, t, rates, *omega),
+        }
+    }
+
+    /// Whether the ε^k coefficient vanishes identically.
+    pub fn order_is_zero(&self, k: usize) -> bool {
+        match self {
+            Self::Exact(s, _) => s.coeff(k).is_zero(),
+            Self::Real(s, _, _) => s.orders.get(k).is_none_or(Vec::is_empty),
+        }
+    }
+}
+
+/// The series of one parameter point: v_x and θ.
 pub struct PointSeries {
     /// The forward speed v_x.
-    pub vx: Exact,
+    pub vx: PointQuantity,
     /// The heading θ.
-    pub theta: Exact,
-    /// The basis rates μ1, μ2, ... of the exponential factors, in floating point.
-    pub rates: Vec<f64>,
+    pub theta: PointQuantity,
+}
+
+impl PointSeries {
+    /// Exact series with the basis rates μ1, μ2, … of their exponential factors.
+    pub fn exact(vx: Exact, theta: Exact, rates: Vec<f64>) -> Self {
+        Self { vx: PointQuantity::Exact(vx, rates.clone()), theta: PointQuantity::Exact(theta, rates) }
+    }
 }
 
 /// (v_x, θ) of a simulation at requested times.
@@ -74,15 +116,15 @@ pub fn compare<P>(
             for (sim, &eps) in sims.iter().zip(eps_list) {
                 let (mut ex, mut et) = (0.0f64, 0.0f64);
                 for (&t, &(vx, theta)) in times.iter().zip(sim) {
-                    ex = ex.max((vx - eval(&ps.vx, n, eps, t, &ps.rates)).abs());
-                    et = et.max((theta - eval(&ps.theta, n, eps, t, &ps.rates)).abs());
+                    ex = ex.max((vx - ps.vx.value(n, eps, t)).abs());
+                    et = et.max((theta - ps.theta.value(n, eps, t)).abs());
                 }
                 rows.push(ErrorRow { point: label(p), order: n, eps, error_vx: ex, error_theta: et });
                 errs.0.push(ex);
                 errs.1.push(et);
             }
             for (quantity, series, err) in [("vx", &ps.vx, &errs.0), ("theta", &ps.theta, &errs.1)] {
-                let predicted = (n + 1..=max_order + 2).find(|k| !series.coeff(*k).is_zero()).unwrap_or(max_order + 3);
+                let predicted = (n + 1..=max_order + 2).find(|k| !series.order_is_zero(*k)).unwrap_or(max_order + 3);
                 let used: Vec<(f64, f64)> = eps_list
                     .iter()
                     .zip(err.iter())

@@ -21,7 +21,7 @@ mod gait_signal;
 mod model_check;
 mod report;
 
-pub use compare::{compare, eval, vanishing, Exact, PointSeries, Track, TrackFn, SLOPE_TOLERANCE};
+pub use compare::{compare, eval, vanishing, Exact, PointQuantity, PointSeries, Track, TrackFn, SLOPE_TOLERANCE};
 pub use error::VerifyError;
 pub use file_vehicle::FileVehicle;
 pub use gait_signal::gait_signal;

@@ -2,7 +2,7 @@
 //! ([`FileVehicle`]), as the default vehicle's are checked against its dedicated simulator (`twistcar-papercheck`).
 
 use crate::VerifyError;
-use crate::{compare, eval, vanishing, FileVehicle, PointSeries, Track, VerifyReport};
+use crate::{compare, eval, vanishing, FileVehicle, PointQuantity, PointSeries, Track, VerifyReport};
 use std::collections::HashMap;
 use twistcar_algebra::Rational;
 
@@ -32,14 +32,53 @@ impl ModelPoint {
     }
 }
 
+/// A point's expansion for floating point: series in Q(√D) with √D a rational within 2^−120 of
+/// it, or where the rates are complex, v_x and θ in real forms.
+fn evaluable(e: twistcar_perturb::Expansion, p: &ModelPoint) -> Result<PointExpansion, VerifyError> {
+    let at_p = |e: twistcar_perturb::ProblemError| VerifyError::from(e).at(&p.label());
+    let forms = e.real_forms().map_err(at_p)?;
+    let e = if forms.is_some() { e } else { e.in_floating_point().map_err(at_p)? };
+    point_expansion(e.solution, p, forms)
+}
+
 /// A point's series as the comparison reads them, from the expansion there (or the shared
 /// symbolic one).
-fn point_expansion(solution: Solution, p: &ModelPoint) -> Result<PointExpansion, VerifyError> {
+fn point_expansion(
+    solution: Solution,
+    p: &ModelPoint,
+    forms: Option<twistcar_perturb::RealForms>,
+) -> Result<PointExpansion, VerifyError> {
     Ok(match solution {
         Solution::Angle(e) => {
             let e = *e;
             let none: [twistcar_algebra::RationalFunction; 0] = [];
             PointExpansion::of_paper(e.vx, e.theta, e.phi, &none, Vec::new())
+        }
+        Solution::General(e) if forms.is_some() => {
+            // Complex rates: v_x and θ compared in real forms; the start (the base state, order 0)
+            // needs no rate. The rates' real parts say whether a transient grows.
+            let forms = forms.unwrap_or_else(|| unreachable!());
+            let real = |name: &str| {
+                forms
+                    .quantity(name)
+                    .cloned()
+                    .map(|s| PointQuantity::Real(s, forms.rates.collapsed_rates(), forms.rates.omega()))
+            };
+            let missing = || VerifyError::Request("the real forms lack v_x or theta".into());
+            let (vx_real, theta_real) = (real("vx").ok_or_else(missing)?, real("theta").ok_or_else(missing)?);
+            let e = *e;
+            let rates = forms.rates.real_parts.iter().map(twistcar_algebra::rational_to_f64).collect();
+            let base = |s: &Series| s.truncate(0);
+            PointExpansion {
+                vx: e.vx.clone(),
+                theta: e.theta.clone(),
+                shape: base(&e.phi),
+                shape_rate: base(&e.phi),
+                other_shapes: e.other_shapes.iter().map(|(_, x)| (base(x), base(x))).collect(),
+                free: Vec::new(),
+                rates,
+                real: Some((vx_real, theta_real)),
+            }
         }
         Solution::Torque(e) => {
             let e = *e;
@@ -58,7 +97,7 @@ fn point_expansion(solution: Solution, p: &ModelPoint) -> Result<PointExpansion,
             }
             let shape_rate = rate_of(&e.phi, &e.rates);
             let other_shapes = e.other_shapes.iter().map(|(_, x)| (x.clone(), rate_of(x, &e.rates))).collect();
-            PointExpansion { vx: e.vx, theta: e.theta, shape: e.phi, shape_rate, other_shapes, free, rates }
+            PointExpansion { vx: e.vx, theta: e.theta, shape: e.phi, shape_rate, other_shapes, free, rates, real: None }
         }
     })
 }
@@ -207,6 +246,10 @@ struct PointExpansion {
     other_shapes: Vec<(Series, Series)>,
     free: Vec<(usize, Series)>,
     rates: Vec<f64>,
+    /// Where the rates are complex: v_x and θ in real forms (the comparison reads these; the
+    /// shapes' series above are then their base-state terms only, all a start from the base
+    /// state reads).
+    real: Option<(PointQuantity, PointQuantity)>,
 }
 
 impl PointExpansion {
@@ -220,7 +263,7 @@ impl PointExpansion {
         rates: Vec<f64>,
     ) -> Self {
         let shape_rate = rate_of(&shape, mu);
-        Self { vx, theta, shape, shape_rate, other_shapes: vec![], free: vec![], rates }
+        Self { vx, theta, shape, shape_rate, other_shapes: vec![], free: vec![], rates, real: None }
     }
 }
 
@@ -291,11 +334,10 @@ pub fn verify_model(
     let shared = paper && problem.input == Input::Angle;
     for p in points {
         at.point = (!shared).then(|| p.exact());
-        // Series in Q(√D) (irrational rates at the point) are compared in floating point.
-        let e = expand(&at, &mut |_, _| {})
-            .and_then(twistcar_perturb::Expansion::in_floating_point)
-            .map_err(|e| VerifyError::from(e).at(&p.label()))?;
-        expansions.push(point_expansion(e.solution, p)?);
+        // Series in Q(√D) (irrational rates at the point) are compared in floating point; where
+        // the rates are complex, in their real forms.
+        let e = expand(&at, &mut |_, _| {}).map_err(|e| VerifyError::from(e).at(&p.label()))?;
+        expansions.push(evaluable(e, p)?);
         if shared {
             break;
         }
@@ -304,6 +346,14 @@ pub fn verify_model(
     let index = |p: &ModelPoint| points.iter().position(|q| q == p).unwrap_or(0);
     let exact_at =
         |s: &Series, p: &ModelPoint| at_point(s, &p.exact()).map_err(|e| VerifyError::from(e).at(&p.label()));
+    // v_x and θ at a point as the comparison evaluates them.
+    let series_at = |p: &ModelPoint| -> Result<PointSeries, VerifyError> {
+        let e = expansion_of(index(p));
+        Ok(match &e.real {
+            Some((vx, theta)) => PointSeries { vx: vx.clone(), theta: theta.clone() },
+            None => PointSeries::exact(exact_at(&e.vx, p)?, exact_at(&e.theta, p)?, e.rates.clone()),
+        })
+    };
     let mut notes = vec![format!(
         "simulated through the generic path: the entries of {} as written, evaluated in floating point, \
          the constrained equations solved at every step",
@@ -323,7 +373,7 @@ pub fn verify_model(
     };
     // The amplitudes of each point: as given, or from the series' own scale.
     let mut eps_of: Vec<Vec<f64>> = Vec::new();
-    for (i, p) in points.iter().enumerate() {
+    for p in points {
         if !eps_list.is_empty() {
             eps_of.push(eps_list.to_vec());
             continue;
@@ -336,15 +386,11 @@ pub fn verify_model(
         // The amplitude at which the first omitted term of the largest order checked reaches
         // 1e-9 (ten times the accuracy floor, 100x the integration error): below it nothing is measured.
         let mut visible = 0.0_f64;
-        let e = expansion_of(i);
-        for s in [&e.vx, &e.theta] {
-            let exact = exact_at(s, p)?;
+        let at_p = series_at(p)?;
+        for s in [&at_p.vx, &at_p.theta] {
             let sizes: Vec<(usize, f64)> = (1..=n)
                 .map(|k| {
-                    let c = exact.coeff(k);
-                    let m = (0..=200)
-                        .map(|j| c.eval_f64_with_rates(t_end * j as f64 / 200.0, &e.rates).abs())
-                        .fold(0.0, f64::max);
+                    let m = (0..=200).map(|j| s.order_value(k, t_end * j as f64 / 200.0).abs()).fold(0.0, f64::max);
                     (k, m)
                 })
                 .filter(|(_, m)| *m > 0.0)
@@ -369,10 +415,6 @@ pub fn verify_model(
     }
     // As for the default vehicle: 100x the largest integration error seen at these tolerances.
     let floor = 1e-12;
-    let series_at = |p: &ModelPoint| -> Result<PointSeries, VerifyError> {
-        let e = expansion_of(index(p));
-        Ok(PointSeries { vx: exact_at(&e.vx, p)?, theta: exact_at(&e.theta, p)?, rates: e.rates.clone() })
-    };
     let setup = RunSetup { model, input, n };
     let track_at = |p: &ModelPoint, eps: f64, times: &[f64]| -> Result<Track, VerifyError> {
         let vehicle = FileVehicle::new(model, &p.exact())?;
@@ -516,7 +558,7 @@ pub fn simulate_model(
         at.order = 1;
     }
     let e = expand(&at, &mut |_, _| {}).map_err(|e| VerifyError::from(e).at(&point.label()))?;
-    let e = point_expansion(e.solution, point)?;
+    let e = evaluable(e, point)?;
     let t_end = times.iter().copied().fold(0.0, f64::max);
     let setup = RunSetup { model, input, n: at.order };
     let (spec, theta0) = setup.spec(&e, point, eps, t_end, offset, options)?;

@@ -155,8 +155,8 @@ fn three_transient_rates_under_torque_converge_at_their_predicted_rates() {
     assert_eq!(report.fits.len(), 6);
 }
 
-/// Issue 33: a motor-driven twistcar with link inertia. Its transients have no closed form at
-/// these points (complex rates at the first, real irrational ones at the second), and its steady
+/// Issue 33: a motor-driven twistcar with link inertia. Its transients have no rational closed
+/// form at these points (complex rates at the first, real irrational ones at the second), and its steady
 /// (transient-free) torque series, found without eigenvalues, converge to the simulation started
 /// on them at the rate their order predicts.
 #[test]
@@ -166,12 +166,6 @@ fn the_inertia_twistcar_steady_torque_series_converge_without_eigenvalues() {
     problem.mode = TorqueMode::Steady;
     let complex = point([(1, 3), (1, 2), (1, 10), (1, 10), (1, 10), (1, 1)]);
     let irrational = point([(1, 4), (2, 3), (1, 2), (1, 2), (1, 3), (2, 1)]);
-    // The complex point has no full series yet: the refusal says why.
-    let mut full = problem.clone();
-    full.mode = TorqueMode::Full;
-    full.point = Some(complex.values.iter().cloned().collect());
-    let e = twistcar_perturb::expand(&full, &mut |_, _| {}).unwrap_err().to_string();
-    assert!(e.contains("complex"), "{e}");
     let report = verify_model(&problem, &[complex, irrational], &[1, 2, 3, 4], &[], 4.0, &mut |_, _| {}).unwrap();
     for f in &report.fits {
         assert!(f.agrees && f.points_fitted >= 3, "{f:?}");
@@ -194,6 +188,28 @@ fn the_inertia_twistcar_full_torque_series_at_irrational_rates_converge() {
     let d = e.sqrt_of().cloned().expect("the series are in Q(sqrt(D))");
     assert_eq!(d, Rational::new(1164681.into(), 850084.into()));
     let report = verify_model(&problem, &[irrational], &[1, 2, 3], &[], 4.0, &mut |_, _| {}).unwrap();
+    for f in &report.fits {
+        assert!(f.agrees && f.points_fitted >= 3, "{f:?}");
+    }
+    assert_eq!(report.fits.len(), 3 * 2);
+}
+
+/// Issue 33 items 2 and 4: at a point whose transient rates are complex (D < 0) the full torque
+/// series, exact in Q(√D) and compared in their real forms e^{σt} cos(ωt), e^{σt} sin(ωt),
+/// converge to the simulation from the base state at the rate their order predicts.
+#[test]
+fn the_inertia_twistcar_full_torque_series_at_complex_rates_converge() {
+    let mut problem = Problem::new(inertia_model(), Input::Torque, 1);
+    problem.mode = TorqueMode::Full;
+    let complex = point([(1, 3), (1, 2), (1, 10), (1, 10), (1, 10), (1, 1)]);
+    let mut at = problem.clone();
+    at.order = 2;
+    at.point = Some(complex.values.iter().cloned().collect());
+    let e = twistcar_perturb::expand(&at, &mut |_, _| {}).unwrap();
+    assert_eq!(e.sqrt_of().cloned(), Some(Rational::new((-1084).into(), 2601.into())));
+    let forms = e.real_forms().unwrap().expect("complex rates have real forms");
+    assert_eq!(forms.rates.sigma, Rational::new((-35).into(), 51.into()));
+    let report = verify_model(&problem, &[complex], &[1, 2, 3], &[], 4.0, &mut |_, _| {}).unwrap();
     for f in &report.fits {
         assert!(f.agrees && f.points_fitted >= 3, "{f:?}");
     }
