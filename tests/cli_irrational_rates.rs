@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{json, ok, refused};
+use common::{json, ok};
 use twistcar::algebra::{RationalFunction, Ring};
 
 const POINT: &str = "alpha=1/4,beta=2/3,ib=1/2,mu=1/2,jf=1/3,v0=2";
@@ -131,6 +131,33 @@ fn plain(term: &serde_json::Value, t: f64) -> f64 {
     t.powi(term["t"].as_i64().unwrap() as i32) * trig
 }
 
+/// Σ c exp(rate t) t^j trig(n t) over exact terms in complex arithmetic, sqrtD = i*w.
+fn complex_sum(terms: &[serde_json::Value], w: f64, t: f64) -> (f64, f64) {
+    let mut sum = (0.0, 0.0);
+    for u in terms {
+        let (p, q) = parts(u["coeff"].as_str().unwrap());
+        let (rp, rq) = u["exp_rate"].as_str().map_or((0.0, 0.0), parts);
+        let grow = (rp * t).exp();
+        let e = (grow * (rq * w * t).cos(), grow * (rq * w * t).sin());
+        let z = times((p, q * w), e);
+        sum = (sum.0 + z.0 * plain(u, t), sum.1 + z.1 * plain(u, t));
+    }
+    sum
+}
+
+/// A quantity's exact series at the complex point through the document's order at (eps, t):
+/// the real part of its terms summed in complex arithmetic, sqrtD = i*sqrt(1084/2601).
+fn complex_point_value(doc: &serde_json::Value, name: &str, eps: f64, t: f64) -> f64 {
+    let w = (1084f64 / 2601f64).sqrt();
+    let terms = doc["series"][name].as_array().unwrap();
+    (0..=doc["order"].as_u64().unwrap())
+        .map(|k| {
+            let of_order: Vec<serde_json::Value> = terms.iter().filter(|u| u["eps"] == k).cloned().collect();
+            complex_sum(&of_order, w, t).0 * eps.powi(k as i32)
+        })
+        .sum()
+}
+
 #[test]
 fn complex_rates_come_in_real_forms_equal_to_the_sum_of_the_conjugate_terms() {
     let doc = json(&args(&inertia_full("expand", "3", COMPLEX, &["--format", "json"])));
@@ -150,16 +177,8 @@ fn complex_rates_come_in_real_forms_equal_to_the_sum_of_the_conjugate_terms() {
                 let of_order = |terms: &Vec<serde_json::Value>| -> Vec<serde_json::Value> {
                     terms.iter().filter(|u| u["eps"] == k).cloned().collect()
                 };
-                // The exact terms in complex arithmetic, sqrtD = i*sqrt(-D): c exp(rate t) t^j trig(n t).
-                let mut sum = (0.0, 0.0);
-                for u in of_order(exact_terms.as_array().unwrap()) {
-                    let (p, q) = parts(u["coeff"].as_str().unwrap());
-                    let (rp, rq) = u["exp_rate"].as_str().map_or((0.0, 0.0), parts);
-                    let grow = (rp * t).exp();
-                    let e = (grow * (rq * w * t).cos(), grow * (rq * w * t).sin());
-                    let z = times((p, q * w), e);
-                    sum = (sum.0 + z.0 * plain(&u, t), sum.1 + z.1 * plain(&u, t));
-                }
+                // The exact terms in complex arithmetic, sqrtD = i*sqrt(-D).
+                let sum = complex_sum(&of_order(exact_terms.as_array().unwrap()), w, t);
                 // The real forms: c [omega] t^j trig(n t) exp(r t) osc(k omega t).
                 let real: f64 = of_order(real_terms)
                     .iter()
@@ -191,26 +210,40 @@ fn complex_rates_come_in_real_forms_equal_to_the_sum_of_the_conjugate_terms() {
         latex.contains("\\mu_1 &= \\sigma + i \\omega") && latex.contains("e^{\\sigma t} \\cos(\\omega t)"),
         "{latex}"
     );
-    // Generated modules of real forms are not written yet: refused in one line.
-    let dir = std::env::temp_dir().join(format!("twistcar-complex-modules-{}", std::process::id()));
-    refused(
-        &args(&inertia_full("codegen", "2", COMPLEX, &["--lang", "python", "--out", dir.to_str().unwrap()])),
-        "complex",
-    );
-    assert!(!dir.exists(), "nothing written");
 }
 
 #[test]
 fn generated_rust_c_and_python_modules_evaluate_sqrt_d_once_and_agree() {
-    let dir = std::env::temp_dir().join(format!("twistcar-irrational-modules-{}", std::process::id()));
+    let constant = "sqrtD = 1.170503116304215  # sqrt(1164681/850084), correctly rounded";
+    generated_modules_agree(POINT, "irrational", constant, &common::series_value);
+}
+
+#[test]
+fn generated_modules_of_real_forms_agree_with_the_conjugate_terms_sum() {
+    // omega = sqrt(1084/2601)/2 = sqrt(271)/51 (to an ulp: f64's quotient rounds twice).
+    assert!((0.3227858359442025f64 - 271f64.sqrt() / 51.0).abs() < 1e-16);
+    let constant = "omega = 0.3227858359442025  # 1/2*sqrt(1084/2601), correctly rounded";
+    generated_modules_agree(COMPLEX, "complex", constant, &complex_point_value);
+}
+
+/// The Rust, C and Python modules of the full series at `at` (order 3) give v_x and phi within
+/// 1e-13 of `exact` (the series from `expand`'s JSON) and of each other; the Python module
+/// defines its constant as `constant` says.
+fn generated_modules_agree(
+    at: &str,
+    tag: &str,
+    constant: &str,
+    exact: &dyn Fn(&serde_json::Value, &str, f64, f64) -> f64,
+) {
+    let dir = std::env::temp_dir().join(format!("twistcar-{tag}-modules-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let d = dir.to_str().unwrap();
     for lang in ["rust", "c", "python"] {
-        ok(&args(&inertia_full("codegen", "3", POINT, &["--lang", lang, "--out", d])));
+        ok(&args(&inertia_full("codegen", "3", at, &["--lang", lang, "--out", d])));
     }
     let python_source = std::fs::read_to_string(dir.join("twistcar_inertia_torque_full.py")).unwrap();
-    assert!(python_source.contains("sqrtD = 1.170503116304215  # sqrt(1164681/850084), correctly rounded"));
+    assert!(python_source.contains(constant), "{constant}");
     let (times, amplitudes) = ([0.0, 0.7, 2.5, 6.0], [0.05, 0.2]);
     let script = format!(
         "import sys; sys.path.insert(0, {d:?})\nimport twistcar_inertia_torque_full as m\nk = m.coefficients()\n\
@@ -242,12 +275,12 @@ fn generated_rust_c_and_python_modules_evaluate_sqrt_d_once_and_agree() {
     };
     let (rust, c, python) = (rows(rust), rows(c), rows(python));
     assert_eq!((rust.len(), c.len(), python.len()), (8, 8, 8));
-    let doc = json(&args(&full("3", "json")));
+    let doc = json(&args(&inertia_full("expand", "3", at, &["--format", "json"])));
     let mut row = 0;
     for eps in amplitudes {
         for t in times {
             for (q, name) in ["vx", "phi"].iter().enumerate() {
-                let exact = common::series_value(&doc, name, eps, t);
+                let exact = exact(&doc, name, eps, t);
                 let r = rust[row][q];
                 assert!(
                     (r - exact).abs() <= 1e-13 * (1.0 + exact.abs()),

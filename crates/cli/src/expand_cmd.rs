@@ -46,7 +46,8 @@ pub enum ModeArg {
     /// Transient-free particular solution at each order (the paper's convention).
     Steady,
     /// The solution with the initial conditions, transients c·t^j·e^{μt}·trig(nt) included (rates
-    /// irrational at a point: exact in Q(sqrt(D)); complex: written as e^{σt}·cos(ωt), e^{σt}·sin(ωt)).
+    /// irrational at a point: exact in Q(sqrt(D)), JSON sqrt_discriminant; complex: written as
+    /// e^{σt}·cos(ωt), e^{σt}·sin(ωt), JSON complex_rates and real_forms).
     Full,
 }
 
@@ -710,7 +711,7 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
                             twistcar_algebra::basis_rate_name(pair.second),
                         ],
                         "sigma": pair.sigma.to_string(),
-                        "omega": omega_text(pair),
+                        "omega": pair.omega_expression(),
                         "omega_value": pair.omega(),
                         "meaning": complex_rates_text(pair),
                     });
@@ -989,16 +990,6 @@ fn pair_sign_positive(pair: &twistcar_perturb::ComplexRates) -> bool {
     pair.is_first_upper()
 }
 
-/// ω = |b| sqrt(−D), exact.
-fn omega_text(pair: &twistcar_perturb::ComplexRates) -> String {
-    let root = format!("sqrt({})", -pair.square.clone());
-    if pair.omega_multiple == Rational::from_integer(1.into()) {
-        root
-    } else {
-        format!("{}*{root}", pair.omega_multiple)
-    }
-}
-
 /// The complex pair in words: which rate is σ + iω, σ and ω, and how the series are written.
 fn complex_rates_text(pair: &twistcar_perturb::ComplexRates) -> String {
     let (upper, lower) = if pair_sign_positive(pair) { (pair.first, pair.second) } else { (pair.second, pair.first) };
@@ -1009,7 +1000,7 @@ fn complex_rates_text(pair: &twistcar_perturb::ComplexRates) -> String {
         twistcar_algebra::basis_rate_name(upper),
         twistcar_algebra::basis_rate_name(lower),
         pair.sigma,
-        omega_text(pair),
+        pair.omega_expression(),
         pair.omega()
     )
 }

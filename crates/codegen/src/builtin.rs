@@ -1,7 +1,7 @@
 //! Expansions of a model in the paper's (v, u) form as modules: which input, operating angle and
 //! order (the model's reduction is the caller's: the checked-in set is the default vehicle's).
 
-use crate::{CodegenError, Module, ModuleSpec};
+use crate::{CodegenError, Module, ModuleSpec, SpecSeries};
 use twistcar_model::ReducedEquations;
 use twistcar_perturb::{expand_angle, expand_torque, Configuration, Series, TorqueMode, V0};
 
@@ -96,9 +96,10 @@ impl Source {
             order: self.order,
             phi0: Some(phi0),
             parameters: reduced.parameters.iter().cloned().chain([V0.to_string()]).collect(),
-            quantities: quantities.iter().map(|(n, d, s)| (*n, *d, s)).collect(),
+            quantities: quantities.iter().map(|(n, d, s)| (*n, *d, SpecSeries::Poisson(s))).collect(),
             rates,
             derived: Vec::new(),
+            oscillating: None,
         })
     }
 }

@@ -1,8 +1,8 @@
 //! The C emitter: one C99 header of `static inline` functions, needing only `<math.h>`.
 
 use crate::ir::{
-    factor_expr, factor_powers, inverse_name, power_name as factor_power, rate_expr, value_expr, Coefficient, Module,
-    Needs, Quantity, Style,
+    factor_expr, factor_powers, inverse_name, power_name as factor_power, value_expr, Coefficient, Module, Needs,
+    Quantity, Style,
 };
 use crate::text::{doc_latex_lines, Writer};
 use std::collections::BTreeSet;
@@ -273,10 +273,11 @@ fn evaluator(w: &mut Writer, m: &Module, q: &Quantity, p: &str) {
         w.line(&format!("double tp[{}];", j + 1));
         w.line(&format!("tp[0] = 1.0; for (int i = 1; i <= {j}; i++) tp[i] = tp[i - 1] * t;"));
     }
-    let rates = q.rates();
+    let rates = q.exponentials();
     if let Some(mu) = &m.rate_coefficients {
-        for (i, r) in rates.iter().enumerate() {
-            w.line(&format!("const double x{i} = exp(({}) * t);", rate_expr(*r, mu)));
+        let omega = m.oscillating.map(|(w, _)| w);
+        for (i, x) in rates.iter().enumerate() {
+            w.line(&format!("const double x{i} = {};", x.expr(mu, omega, &|f, a| format!("{f}({a})"))));
         }
     }
     if h == 0 && j == 0 && rates.is_empty() {

@@ -121,6 +121,61 @@ pub fn value_expr(c: &Coefficient, m: &Module, style: &Style) -> String {
     }
 }
 
+/// The oscillating factor cos(k ω t) or sin(k ω t) of a term in real forms (series whose
+/// transient rates are complex, σ ± iω); k = 0 is none.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Oscillation {
+    /// k, the multiple of ω (0: no factor).
+    pub multiple: u32,
+    /// cos or sin.
+    pub trig: Trig,
+}
+
+impl Oscillation {
+    /// No oscillating factor.
+    pub const NONE: Oscillation = Oscillation { multiple: 0, trig: Trig::Cos };
+
+    /// Whether there is a factor.
+    pub fn is_some(&self) -> bool {
+        self.multiple > 0
+    }
+
+    /// `_cos2omega`: its part of a coefficient's name (empty for none).
+    fn suffix(&self) -> String {
+        match self.multiple {
+            0 => String::new(),
+            1 => format!("_{}omega", self.trig.name()),
+            k => format!("_{}{k}omega", self.trig.name()),
+        }
+    }
+}
+
+/// A factor e^{(a₁ μ1 + …) t} · osc(k ω t) that terms share: the evaluator computes it once.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Exponential {
+    /// The rate's multiples of the basis rates.
+    pub rate: Rate,
+    /// The oscillating factor, where the series are in real forms.
+    pub oscillation: Oscillation,
+}
+
+impl Exponential {
+    /// The factor's expression in an evaluator: `exp` and `cos`/`sin` applied as `call` writes
+    /// them (`call("exp", "x")`), μ_i being coefficient values `c[mu[i]]`, ω `c[omega]`.
+    pub fn expr(&self, mu: &[usize], omega: Option<usize>, call: &dyn Fn(&str, &str) -> String) -> String {
+        let mut parts = Vec::new();
+        if !self.rate.is_zero() {
+            parts.push(call("exp", &format!("({}) * t", rate_expr(self.rate, mu))));
+        }
+        if let (true, Some(w)) = (self.oscillation.is_some(), omega) {
+            let k = self.oscillation.multiple;
+            let arg = if k == 1 { format!("c[{w}] * t") } else { format!("{k}.0 * c[{w}] * t") };
+            parts.push(call(self.oscillation.trig.name(), &arg));
+        }
+        parts.join(" * ")
+    }
+}
+
 /// One term coefficient · t^j · e^{(a μ1 + b μ2) t} · trig(n t) of the ε^k part of a quantity.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Term {
@@ -134,14 +189,16 @@ pub struct Term {
     pub trig: Trig,
     /// The multiples of the basis rates in the exponential factor; zero when there is none.
     pub rate: Rate,
+    /// The oscillating factor of a term in real forms ([`Oscillation::NONE`] elsewhere).
+    pub oscillation: Oscillation,
     /// Index into [`Module::coefficients`].
     pub coefficient: usize,
 }
 
 impl Term {
     /// The product coefficient · t^j · trig(n t) · exponential in the evaluators' common
-    /// syntax (`c`, `tp`, `cn`, `sn` arrays; `x{i}` the exponential of the quantity's i-th rate).
-    pub fn product(&self, rates: &[Rate]) -> String {
+    /// syntax (`c`, `tp`, `cn`, `sn` arrays; `x{i}` the quantity's i-th exponential factor).
+    pub fn product(&self, exponentials: &[Exponential]) -> String {
         let mut f = vec![format!("c[{}]", self.coefficient)];
         if self.t_power > 0 {
             f.push(format!("tp[{}]", self.t_power));
@@ -149,15 +206,21 @@ impl Term {
         if self.harmonic > 0 {
             f.push(format!("{}[{}]", if self.trig == Trig::Cos { "cn" } else { "sn" }, self.harmonic));
         }
-        if let Some(i) = rates.iter().position(|r| *r == self.rate) {
+        if let Some(i) = exponentials.iter().position(|x| *x == self.exponential()) {
             f.push(format!("x{i}"));
         }
         f.join(" * ")
     }
+
+    /// Its exponential (and oscillating) factor.
+    pub fn exponential(&self) -> Exponential {
+        Exponential { rate: self.rate, oscillation: self.oscillation }
+    }
 }
 
-/// `_exp_mu1`, `_exp_2mu1_mu2`, `_exp_neg1mu2`: the name suffix of a term with an exponential factor.
-fn rate_suffix(rate: Rate) -> String {
+/// `_exp_mu1`, `_exp_2mu1_mu2`, `_exp_neg1mu2`: the name suffix of a term with an exponential
+/// factor, `name(i)` naming basis rate i.
+fn rate_suffix(rate: Rate, name: &dyn Fn(usize) -> String) -> String {
     if rate.is_zero() {
         return String::new();
     }
@@ -166,7 +229,7 @@ fn rate_suffix(rate: Rate) -> String {
         .iter()
         .enumerate()
         .filter_map(|(i, &a)| {
-            let mu = basis_rate_name(i);
+            let mu = name(i);
             match a {
                 0 => None,
                 1 => Some(mu),
@@ -215,13 +278,14 @@ impl Quantity {
         }
         Some((0..=order).map(|k| present.contains(&k).then(|| format!("e{k}"))).collect())
     }
-    /// The distinct nonzero exponential rates, in first-use order: the evaluator computes
-    /// e^{(a₁ μ1 + a₂ μ2 + …) t} once for each.
-    pub fn rates(&self) -> Vec<Rate> {
-        let mut out: Vec<Rate> = Vec::new();
+    /// The distinct exponential (and oscillating) factors, in first-use order: the evaluator
+    /// computes e^{(a₁ μ1 + a₂ μ2 + …) t} · osc(k ω t) once for each.
+    pub fn exponentials(&self) -> Vec<Exponential> {
+        let mut out: Vec<Exponential> = Vec::new();
         for t in &self.terms {
-            if !t.rate.is_zero() && !out.contains(&t.rate) {
-                out.push(t.rate);
+            let x = t.exponential();
+            if (!t.rate.is_zero() || t.oscillation.is_some()) && !out.contains(&x) {
+                out.push(x);
             }
         }
         out
@@ -265,8 +329,11 @@ pub struct Module {
     /// The series the evaluators sum.
     pub quantities: Vec<Quantity>,
     /// Where the series carry e^{(a₁ μ1 + a₂ μ2 + …) t}: the coefficients `mu1`, `mu2`, … (the
-    /// eigenvalues).
+    /// eigenvalues), by basis slot (in real forms σ in the pair's first slot; its second slot,
+    /// never multiplied, names σ's coefficient too).
     pub rate_coefficients: Option<Vec<usize>>,
+    /// Where the series are in real forms: the coefficient ω and the pair's unused slot.
+    pub oscillating: Option<(usize, usize)>,
     /// Constants among [`Module::parameters`] that are not arguments: each entry point defines
     /// them first ([`ModuleSpec::derived`]).
     pub derived: Vec<(String, f64, String)>,
@@ -307,12 +374,62 @@ pub struct ModuleSpec<'a> {
     /// The coefficients' arguments, in order (every variable of a coefficient must be one).
     pub parameters: Vec<String>,
     /// (name, description, series) of each quantity, in output order.
-    pub quantities: Vec<(&'a str, &'a str, &'a EpsSeries<PoissonSeries<RationalFunction>>)>,
+    pub quantities: Vec<(&'a str, &'a str, SpecSeries<'a>)>,
     /// The rates μ1, μ2, … of the exponential factors, where the series have any.
     pub rates: Option<Vec<RationalFunction>>,
     /// Variables of the coefficients that are not arguments but constants the module computes
     /// once in each entry point: (name, value, what it is), as √D of series in Q(√D).
     pub derived: Vec<(String, f64, String)>,
+    /// Where the series are in real forms (complex rates σ ± iω): the pair's slots. `rates` are
+    /// then the collapsed ones (σ in the first slot), and ω a derived constant named `omega`.
+    pub oscillating: Option<Oscillating>,
+}
+
+/// A quantity's series as a module is given it.
+#[derive(Clone, Copy, Debug)]
+pub enum SpecSeries<'a> {
+    /// Poisson series with exponential factors of the basis rates.
+    Poisson(&'a EpsSeries<PoissonSeries<RationalFunction>>),
+    /// Real forms of series whose transient rates are complex.
+    Real(&'a twistcar_perturb::RealSeries),
+}
+
+/// The conjugate pair of a module in real forms.
+#[derive(Clone, Copy, Debug)]
+pub struct Oscillating {
+    /// The slot of σ (the pair's first basis rate).
+    pub sigma: usize,
+    /// The pair's second slot (its multiples are 0 in real forms).
+    pub unused: usize,
+}
+
+/// The name of ω's derived constant and coefficient in modules of real forms.
+pub const OMEGA: &str = "omega";
+
+/// Each term of a quantity's series: (ε power, key, oscillation, coefficient).
+fn spec_terms(series: SpecSeries<'_>) -> Vec<(usize, twistcar_algebra::PoissonKey, Oscillation, RationalFunction)> {
+    match series {
+        SpecSeries::Poisson(s) => s
+            .coefficients()
+            .iter()
+            .enumerate()
+            .flat_map(|(k, ts)| ts.terms().map(move |(key, c)| (k, *key, Oscillation::NONE, c.clone())))
+            .collect(),
+        SpecSeries::Real(s) => s
+            .orders
+            .iter()
+            .enumerate()
+            .flat_map(|(k, terms)| {
+                terms.iter().map(move |t| {
+                    let mut c = RationalFunction::constant(t.coeff.clone());
+                    if t.times_omega {
+                        c = twistcar_algebra::Ring::mul(&c, &RationalFunction::var(OMEGA));
+                    }
+                    (k, t.key, Oscillation { multiple: t.oscillation, trig: t.oscillation_trig }, c)
+                })
+            })
+            .collect(),
+    }
 }
 
 /// The coefficient `name` = c, its numerator and denominator split into shared factors.
@@ -356,59 +473,90 @@ impl Module {
         let mut factors: Vec<Factor> = Vec::new();
         let mut coefficients = Vec::new();
         let mut quantities = Vec::new();
+        let rate_name = |i: usize| match spec.oscillating {
+            Some(o) if i == o.sigma => "sigma".to_string(),
+            _ => basis_rate_name(i),
+        };
         for (qname, description, series) in spec.quantities {
             let mut terms = Vec::new();
-            for (k, ts) in series.coefficients().iter().enumerate() {
-                for (key, c) in ts.terms() {
-                    if key.has_rate() && spec.rates.is_none() {
+            for (k, key, oscillation, c) in spec_terms(series) {
+                if key.has_rate() && spec.rates.is_none() {
+                    return Err(CodegenError(format!(
+                        "{qname} has transient terms exp(mu t) but the module was given no rates mu1, mu2, ..."
+                    )));
+                }
+                for v in c.variables() {
+                    if v == twistcar_perturb::SQRT_D && !parameters.contains(&v) {
                         return Err(CodegenError(format!(
-                            "{qname} has transient terms exp(mu t) but the module was given no rates mu1, mu2, ..."
+                            "{qname}: the series hold {v} = sqrt(D) (the transient rates are irrational at this \
+                             point): generated modules do not evaluate it yet; `expand` gives these series \
+                             exactly, `verify` checks them, and a point with rational rates generates"
                         )));
                     }
-                    for v in c.variables() {
-                        if v == twistcar_perturb::SQRT_D && !parameters.contains(&v) {
-                            return Err(CodegenError(format!(
-                                "{qname}: the series hold {v} = sqrt(D) (the transient rates are irrational at this \
-                                 point): generated modules do not evaluate it yet; `expand` gives these series \
-                                 exactly, `verify` checks them, and a point with rational rates generates"
-                            )));
-                        }
-                        if !parameters.contains(&v) {
-                            return Err(CodegenError(format!("{qname}: unexpected variable {v} in a coefficient")));
-                        }
+                    if !parameters.contains(&v) {
+                        return Err(CodegenError(format!("{qname}: unexpected variable {v} in a coefficient")));
                     }
-                    let name = format!(
-                        "{qname}_eps{k}_t{}_{}{}{}",
-                        key.t_power,
-                        key.trig.name(),
-                        key.harmonic,
-                        rate_suffix(key.rate)
-                    );
-                    terms.push(Term {
-                        eps: k,
-                        t_power: key.t_power,
-                        harmonic: key.harmonic,
-                        trig: key.trig,
-                        rate: key.rate,
-                        coefficient: coefficients.len(),
-                    });
-                    coefficients.push(split_coefficient(name, c, &mut factors));
                 }
+                let name = format!(
+                    "{qname}_eps{k}_t{}_{}{}{}{}",
+                    key.t_power,
+                    key.trig.name(),
+                    key.harmonic,
+                    rate_suffix(key.rate, &rate_name),
+                    oscillation.suffix()
+                );
+                terms.push(Term {
+                    eps: k,
+                    t_power: key.t_power,
+                    harmonic: key.harmonic,
+                    trig: key.trig,
+                    rate: key.rate,
+                    oscillation,
+                    coefficient: coefficients.len(),
+                });
+                coefficients.push(split_coefficient(name, &c, &mut factors));
             }
-            let latex =
-                twistcar_perturb::series_latex(qname, series, &|c| twistcar_algebra::rational_function_latex(c));
+            let latex = match series {
+                SpecSeries::Poisson(s) => {
+                    twistcar_perturb::series_latex(qname, s, &|c| twistcar_algebra::rational_function_latex(c))
+                }
+                SpecSeries::Real(s) => {
+                    let rational = |q: &Rational| {
+                        twistcar_algebra::rational_function_latex(&RationalFunction::constant(q.clone()))
+                    };
+                    let latex_rate = |i: usize| match spec.oscillating {
+                        Some(o) if i == o.sigma => "\\sigma".to_string(),
+                        _ => twistcar_algebra::basis_rate_latex(i),
+                    };
+                    twistcar_perturb::real_series_latex_named(qname, s, &latex_rate, &rational)
+                }
+            };
             quantities.push(Quantity { name: qname.to_string(), description: description.to_string(), latex, terms });
         }
-        let any_rate = quantities.iter().any(|q: &Quantity| !q.rates().is_empty());
+        let any_rate = quantities.iter().any(|q: &Quantity| !q.exponentials().is_empty());
         let rate_coefficients = match (&spec.rates, any_rate) {
             (Some(mu), true) => {
-                let i = coefficients.len();
+                let mut slots = Vec::new();
                 for (k, m) in mu.iter().enumerate() {
-                    coefficients.push(split_coefficient(basis_rate_name(k), m, &mut factors));
+                    match spec.oscillating {
+                        // The pair's second slot is never multiplied: it names σ's coefficient.
+                        Some(o) if k == o.unused => slots.push(slots.get(o.sigma).copied().unwrap_or(0)),
+                        _ => {
+                            slots.push(coefficients.len());
+                            coefficients.push(split_coefficient(rate_name(k), m, &mut factors));
+                        }
+                    }
                 }
-                Some((i..i + mu.len()).collect())
+                Some(slots)
             }
             _ => None,
+        };
+        let oscillating = match spec.oscillating {
+            Some(o) => {
+                coefficients.push(split_coefficient(OMEGA.into(), &RationalFunction::var(OMEGA), &mut factors));
+                Some((coefficients.len() - 1, o.unused))
+            }
+            None => None,
         };
         Ok(Self {
             name: spec.name,
@@ -421,6 +569,7 @@ impl Module {
             coefficients,
             quantities,
             rate_coefficients,
+            oscillating,
             derived: spec.derived,
         })
     }

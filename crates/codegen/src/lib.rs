@@ -47,7 +47,10 @@ mod text;
 
 pub use builtin::{Input, Source};
 pub use files::{check, write_atomic, GeneratedFile, MAX_CHECKED_FILE};
-pub use ir::{float_literal, horner, CodegenError, Coefficient, Factor, Module, ModuleSpec, Needs, Quantity, Term};
+pub use ir::{
+    float_literal, horner, CodegenError, Coefficient, Exponential, Factor, Module, ModuleSpec, Needs, Oscillating,
+    Oscillation, Quantity, SpecSeries, Term, OMEGA,
+};
 pub use model_source::ModelSource;
 pub use tabulated::Tabulated;
 

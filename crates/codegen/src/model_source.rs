@@ -6,7 +6,7 @@
 //! reduction, as `expand --model` does, and keep its reduced coordinates v, u and speed v0;
 //! every other model goes through the general reduction from its initial forward speed vx0.
 
-use crate::ir::{CodegenError, Module, ModuleSpec};
+use crate::ir::{CodegenError, Module, ModuleSpec, Oscillating, SpecSeries};
 use std::collections::HashMap;
 use twistcar_algebra::{EpsSeries, PoissonSeries, Rational, RationalFunction};
 use twistcar_model::ModelFile;
@@ -187,13 +187,6 @@ impl ModelSource<'_> {
                     rates = Some(e.rates.clone());
                 }
                 sqrt_of = e.sqrt_of.clone();
-                if let Some(d) = sqrt_of.as_ref().filter(|d| num_traits::Signed::is_negative(*d)) {
-                    return Err(err(&format!(
-                        "the transient rates are complex at this point (D = {d} < 0): generated modules of the real \
-                         forms exp(sigma*t)*cos(omega*t) are not written yet (expand prints and verify checks them); \
-                         generate --mode steady, or at a point whose rates are real"
-                    )));
-                }
                 vec![
                     ("vx".into(), "Body-frame forward velocity v_x".into(), e.vx),
                     ("vy".into(), "Body-frame lateral velocity v_y".into(), e.vy),
@@ -244,10 +237,39 @@ impl ModelSource<'_> {
         };
         let quantities: Vec<(String, String, Series)> =
             quantities.into_iter().map(|(n, d, s)| Ok((n, d, at(&s)?))).collect::<Result<_, CodegenError>>()?;
-        let rates = match rates {
+        let mut rates: Option<Vec<RationalFunction>> = match rates {
             Some(mu) => Some(mu.iter().map(|m| m.partial_eval(&point).map_err(|e| err(&e))).collect::<Result<_, _>>()?),
             None => None,
         };
+        // Complex rates (D < 0): the series in real forms, the rates collapsed to their real
+        // parts (σ in the pair's first slot), ω a constant of each entry point.
+        let complex = match (&sqrt_of, &rates) {
+            (Some(d), Some(mu)) if num_traits::Signed::is_negative(d) => {
+                Some(twistcar_perturb::ComplexRates::of(mu, d).map_err(|e| err(&e))?)
+            }
+            _ => None,
+        };
+        let real_forms: Vec<twistcar_perturb::RealSeries> = match &complex {
+            Some(pair) => {
+                quantities.iter().map(|(_, _, s)| pair.real_forms(s).map_err(|e| err(&e))).collect::<Result<_, _>>()?
+            }
+            None => Vec::new(),
+        };
+        if let Some(pair) = &complex {
+            rates = Some(
+                pair.real_parts
+                    .iter()
+                    .enumerate()
+                    .map(|(i, q)| {
+                        RationalFunction::constant(if i == pair.second {
+                            Rational::from_integer(0.into())
+                        } else {
+                            q.clone()
+                        })
+                    })
+                    .collect(),
+            );
+        }
         let fixed = if point.is_empty() {
             String::new()
         } else {
@@ -301,12 +323,21 @@ impl ModelSource<'_> {
                 zeros.join(", ")
             )
         };
-        let irrational = sqrt_of.as_ref().map_or(String::new(), |d| {
-            format!(
+        let irrational = match (&sqrt_of, &complex) {
+            (Some(_), Some(pair)) => format!(
+                " The transient rates are complex here, sigma +- i omega with sigma = {} and omega = {}: the series \
+                 are in real forms exp(sigma t) cos(omega t), exp(sigma t) sin(omega t), with omega a constant each \
+                 entry point defines once (correctly rounded).",
+                pair.sigma,
+                pair.omega_expression()
+            ),
+            (Some(d), None) => format!(
                 " The transient rates are irrational here: the coefficients are exact in Q(sqrtD), sqrtD = sqrt({d}), \
                  which each entry point defines once (correctly rounded)."
-            )
-        });
+            ),
+            _ => String::new(),
+        };
+        let root_name = if complex.is_some() { crate::ir::OMEGA.to_string() } else { SQRT_D.to_string() };
         let title = format!(
             "{} ({}) under {input}{fixed}: {} series through eps^{}.{singular}{irrational}",
             model.name,
@@ -323,17 +354,26 @@ impl ModelSource<'_> {
                 ExpansionAngle::Exact(a) => Some(a.radians()),
                 ExpansionAngle::Symbolic => None,
             },
-            parameters: parameters.into_iter().chain(sqrt_of.iter().map(|_| SQRT_D.to_string())).collect(),
-            quantities: quantities.iter().map(|(n, d, s)| (n.as_str(), d.as_str(), s)).collect(),
-            rates,
-            // Series in Q(√D): √D, correctly rounded, defined once in each entry point.
-            derived: sqrt_of
+            parameters: parameters.into_iter().chain(sqrt_of.iter().map(|_| root_name.clone())).collect(),
+            quantities: quantities
                 .iter()
-                .map(|d| {
-                    let root = twistcar_algebra::rational_to_f64(&twistcar_perturb::sqrt_within(d, 120));
-                    (SQRT_D.to_string(), root, format!("sqrt({d})"))
+                .enumerate()
+                .map(|(i, (n, d, s))| {
+                    let series = real_forms.get(i).map_or(SpecSeries::Poisson(s), SpecSeries::Real);
+                    (n.as_str(), d.as_str(), series)
                 })
                 .collect(),
+            rates,
+            // Series in Q(√D): √D, correctly rounded, defined once in each entry point.
+            derived: match (&sqrt_of, &complex) {
+                (Some(_), Some(pair)) => vec![(root_name, pair.omega(), pair.omega_expression())],
+                (Some(d), None) => {
+                    let root = twistcar_algebra::rational_to_f64(&twistcar_perturb::sqrt_within(d, 120));
+                    vec![(SQRT_D.to_string(), root, format!("sqrt({d})"))]
+                }
+                _ => Vec::new(),
+            },
+            oscillating: complex.as_ref().map(|pair| Oscillating { sigma: pair.first, unused: pair.second }),
         })
     }
 }

@@ -1,8 +1,8 @@
 //! The Python emitter: plain Python 3 (math only), whose functions also take NumPy arrays.
 
 use crate::ir::{
-    factor_expr, factor_powers, inverse_name, power_name as factor_power, rate_expr, value_expr, Coefficient, Module,
-    Needs, Quantity, Style,
+    factor_expr, factor_powers, inverse_name, power_name as factor_power, value_expr, Coefficient, Module, Needs,
+    Quantity, Style,
 };
 use crate::text::{doc_latex_lines, Writer};
 use std::collections::BTreeSet;
@@ -327,10 +327,11 @@ fn evaluator(w: &mut Writer, m: &Module, q: &Quantity) {
             w.line("    tp.append(tp[-1] * t)");
         }
     }
-    let rates = q.rates();
+    let rates = q.exponentials();
     if let Some(mu) = &m.rate_coefficients {
-        for (i, r) in rates.iter().enumerate() {
-            w.line(&format!("x{i} = _exp(({}) * t)", rate_expr(*r, mu)));
+        let omega = m.oscillating.map(|(w, _)| w);
+        for (i, x) in rates.iter().enumerate() {
+            w.line(&format!("x{i} = {}", x.expr(mu, omega, &|f, a| python_call(f, a))));
         }
     }
     let top = q.max_eps();
@@ -369,4 +370,13 @@ fn single(w: &mut Writer, m: &Module, c: &Coefficient, args: &str) {
     define_needs(w, m, &Needs::of(m, [c]));
     w.line(&format!("return _finite({}, \"{}\")", value_expr(c, m, &STYLE), c.name));
     w.dedent();
+}
+
+/// `_exp(a)`, and cos or sin through the prelude's `_sin_cos` (which serves NumPy arrays too).
+fn python_call(f: &str, a: &str) -> String {
+    match f {
+        "cos" => format!("_sin_cos({a})[1]"),
+        "sin" => format!("_sin_cos({a})[0]"),
+        _ => format!("_{f}({a})"),
+    }
 }

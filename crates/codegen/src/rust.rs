@@ -1,7 +1,7 @@
 //! The Rust emitter: a std-only module with `ORDER`, `DomainError`, `coefficients()`, the
 //! evaluators on `Coefficients` and one public function per coefficient.
 
-use crate::ir::{rate_expr, Coefficient, Module, Quantity};
+use crate::ir::{Coefficient, Module, Quantity};
 use crate::tabulated::Tabulated;
 use crate::text::{doc_latex_lines, Writer};
 use std::collections::BTreeSet;
@@ -432,10 +432,11 @@ fn evaluator(w: &mut Writer, m: &Module, q: &Quantity) {
         w.line("    tp[k] = tp[k - 1] * t;");
         w.line("}");
     }
-    let rates = q.rates();
+    let rates = q.exponentials();
     if let Some(mu) = &m.rate_coefficients {
-        for (i, r) in rates.iter().enumerate() {
-            w.line(&format!("let x{i} = (({}) * t).exp();", rate_expr(*r, mu)));
+        let omega = m.oscillating.map(|(w, _)| w);
+        for (i, x) in rates.iter().enumerate() {
+            w.line(&format!("let x{i} = {};", x.expr(mu, omega, &|f, a| format!("({a}).{f}()"))));
         }
     }
     if h == 0 && j == 0 && rates.is_empty() {

@@ -3,7 +3,20 @@
 use crate::ir::{Module, Term};
 use twistcar_algebra::rational_function_latex;
 
-fn term_latex(t: &Term) -> String {
+/// Basis rate i's LaTeX in `m` (σ for the collapsed slot of series in real forms).
+fn rate_latex(m: &Module, i: usize) -> String {
+    match m.oscillating {
+        Some(_) if m.rate_coefficients.as_ref().and_then(|mu| mu.get(i)) == Some(&sigma_index(m)) => "\\sigma".into(),
+        _ => twistcar_algebra::basis_rate_latex(i),
+    }
+}
+
+/// The coefficient σ of a module in real forms: the first rate coefficient named so.
+fn sigma_index(m: &Module) -> usize {
+    m.coefficients.iter().position(|c| c.name == "sigma").unwrap_or(usize::MAX)
+}
+
+fn term_latex(t: &Term, m: &Module) -> String {
     let mut f = vec![format!("\\varepsilon^{{{}}}", t.eps)];
     match t.t_power {
         0 => {}
@@ -15,8 +28,13 @@ fn term_latex(t: &Term) -> String {
         f.push(format!("\\{}({arg})", t.trig.name()));
     }
     if !t.rate.is_zero() {
-        let r = twistcar_algebra::rate_text(t.rate, &twistcar_algebra::basis_rate_latex, " ");
+        let r = twistcar_algebra::rate_text(t.rate, &|i| rate_latex(m, i), " ");
         f.push(format!("e^{{({r}) t}}"));
+    }
+    if t.oscillation.is_some() {
+        let k = t.oscillation.multiple;
+        let arg = if k == 1 { "\\omega t".to_string() } else { format!("{k} \\omega t") };
+        f.push(format!("\\{}({arg})", t.oscillation.trig.name()));
     }
     f.join(" ")
 }
@@ -39,7 +57,7 @@ pub fn latex(m: &Module) -> String {
             out.push_str(&format!(
                 "&\\texttt{{{}}} \\quad [{}] &&= {} \\\\\n",
                 c.name.replace('_', "\\_"),
-                term_latex(t),
+                term_latex(t, m),
                 rational_function_latex(&c.value)
             ));
         }
@@ -48,8 +66,15 @@ pub fn latex(m: &Module) -> String {
     if let Some(mu) = &m.rate_coefficients {
         out.push_str("\n\\paragraph{Rates of the transients (the eigenvalues (28))}\n\\begin{align*}\n");
         for (i, k) in mu.iter().enumerate() {
+            if m.oscillating.is_some_and(|(_, unused)| unused == i) {
+                continue;
+            }
             let value = rational_function_latex(&m.coefficients[*k].value);
-            out.push_str(&format!("&{} &&= {value} \\\\\n", twistcar_algebra::basis_rate_latex(i)));
+            out.push_str(&format!("&{} &&= {value} \\\\\n", rate_latex(m, i)));
+        }
+        if let Some((w, _)) = m.oscillating {
+            let what = m.derived.first().map_or(String::new(), |(_, _, what)| what.clone());
+            out.push_str(&format!("&\\omega &&= \\texttt{{{}}} = {what} \\\\\n", m.coefficients[w].name));
         }
         out.push_str("\\end{align*}\n");
     }
@@ -74,14 +99,17 @@ pub fn markdown(m: &Module) -> String {
             out.push_str(&format!(
                 "| `{}` | ${}$ | ${}$ |\n",
                 c.name,
-                term_latex(t),
+                term_latex(t, m),
                 rational_function_latex(&c.value).replace('|', "\\vert ")
             ));
         }
     }
     if let Some(mu) = &m.rate_coefficients {
         out.push_str("\n## Rates of the transients (the eigenvalues (28))\n\n| coefficient | value |\n|---|---|\n");
-        for &k in mu {
+        for (i, &k) in mu.iter().enumerate() {
+            if m.oscillating.is_some_and(|(_, unused)| unused == i) {
+                continue;
+            }
             let c = &m.coefficients[k];
             out.push_str(&format!(
                 "| `{}` | ${}$ |\n",

@@ -96,7 +96,10 @@ pub use surd::{rational_sqrt, sqrt_within, Surd, SurdField, SQRT_D};
 pub use symbolic_angle::{
     about_symbolic_angle, half_angle_tangent, symbolic_cos_sin, ExpansionAngle, HALF_ANGLE_TANGENT,
 };
-pub use terms::{latex_name, real_series_latex, real_series_text, series_latex, series_terms, series_text, Term};
+pub use terms::{
+    latex_name, real_series_latex, real_series_latex_named, real_series_text, series_latex, series_terms, series_text,
+    Term,
+};
 pub use torque::{
     expand_torque, expand_torque_at, expand_torque_in, linearize, ExpansionError, Linearization, TorqueExpansion,
     TorqueMode,

@@ -148,6 +148,16 @@ impl ComplexRates {
         rational_to_f64(&(root * self.omega_multiple.clone()))
     }
 
+    /// ω exactly, as text: `1/2*sqrt(1084/2601)` (|b| √(−D)).
+    pub fn omega_expression(&self) -> String {
+        let root = format!("sqrt({})", -self.square.clone());
+        if self.omega_multiple == Rational::from_integer(1.into()) {
+            root
+        } else {
+            format!("{}*{root}", self.omega_multiple)
+        }
+    }
+
     /// The real parts of the basis rates in floating point, the pair's collapsed slot σ and the
     /// other's 0 (the rates a [`RealTerm`]'s key multiplies).
     pub fn collapsed_rates(&self) -> Vec<f64> {

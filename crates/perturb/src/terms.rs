@@ -155,7 +155,16 @@ pub fn real_series_latex(
     pair: &crate::ComplexRates,
     coeff: &dyn Fn(&twistcar_algebra::Rational) -> String,
 ) -> String {
-    let rate_name = real_rate_name(pair, true);
+    real_series_latex_named(name, s, &real_rate_name(pair, true), coeff)
+}
+
+/// [`real_series_latex`] with `rate_name` giving basis rate i's LaTeX.
+pub fn real_series_latex_named(
+    name: &str,
+    s: &crate::RealSeries,
+    rate_name: &dyn Fn(usize) -> String,
+    coeff: &dyn Fn(&twistcar_algebra::Rational) -> String,
+) -> String {
     let mut out = String::new();
     for (k, terms) in s.orders.iter().enumerate() {
         if terms.is_empty() {
@@ -178,7 +187,7 @@ pub fn real_series_latex(
                 factors.push(format!("\\{}({arg})", key.trig.name()));
             }
             if key.has_rate() {
-                factors.push(format!("e^{{{} t}}", twistcar_algebra::rate_text(key.rate, &rate_name, " ")));
+                factors.push(format!("e^{{{} t}}", twistcar_algebra::rate_text(key.rate, rate_name, " ")));
             }
             if term.oscillation > 0 {
                 let arg = if term.oscillation == 1 {
