@@ -142,19 +142,10 @@ fn model_runs_refuse_what_does_not_apply() {
         (vec!["simulate", "--model", "twistcar", "--vx0", "1e300"], "--vx0 1e300 is out of range"),
         (vec!["simulate", "--param", "alpha=1"], "required arguments were not provided"),
         (
-            // Complex rates at this point: the full series has no closed form (steady verifies).
-            vec![
-                "verify",
-                "--model",
-                "twistcar-inertia",
-                "--input",
-                "torque",
-                "--mode",
-                "full",
-                "--at",
-                "alpha=1/3,beta=1/2,ib=1/10,mu=1/10,jf=1/10,v0=1",
-            ],
-            "(they are complex: an oscillating transient) (--mode steady",
+            // Symbolically the rates are no rational functions: the full series needs a point
+            // (where they are rational, irrational or complex; the steady series do not).
+            vec!["expand", "--model", "twistcar-inertia", "--input", "torque", "--mode", "full", "--order", "2"],
+            "are not rational",
         ),
         (
             vec!["expand", "--model", "twistcar-dissipative", "--input", "torque", "--order", "2"],
