@@ -63,7 +63,8 @@ fn bad_models_are_one_line_errors() {
         (vec!["reduce", "--model", dir.to_str().unwrap()], "not a regular file"),
         (
             vec!["expand", "--model", "twistcar-inertia", "--input", "torque", "--mode", "full", "--order", "2"],
-            "block are not rational (--mode steady, the transient-free series, needs no eigenvalue)",
+            "block are not rational (--mode steady, the transient-free series, needs no eigenvalue; at a point, --at, \
+             the full series is exact where the rates are irrational or complex)",
         ),
         (
             vec!["expand", "--model", "twistcar-inertia", "--input", "torque", "--order", "3"],

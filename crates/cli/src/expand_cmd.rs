@@ -302,15 +302,15 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
             "at a point the steady series takes about 0.6 s at order 10 and 1.5 s at 12, the full one about 3 s at \
              order 8, 20 s at 10 and 2 minutes at 12",
         ),
-        // The sleigh's symbolic order 3 takes 4.2 s printed (the nineteenth session's 1.5 s was not
-        // reproduced: 4.2 s with that session's binary too), order 4 15-16 s and 0.4 GB (it ran past 20
-        // minutes in the thirteenth), order 5 past 2.5 minutes and 9 GB (stopped); at a point order 8 takes
-        // 0.06 s, order 12 about 1 s (`python3 benches/slow_notes.py`, twenty-first session).
+        // The sleigh's symbolic order 3 takes 2.0 s printed, order 4 14.6 s and 0.4 GB (4.2 s and 15-16 s
+        // before the conditions' signs were taken in integers; it ran past 20 minutes in the thirteenth
+        // session), order 5 was killed at 9 min 44 s and 24 GB (this machine's memory); at a point order 8
+        // takes 0.07 s, order 12 about 1 s (`python3 benches/slow_notes.py`, twenty-second session).
         Limits::Expansion(ExpansionKind::GeneralSymbolicTwoMomenta) => (
             4,
             3,
-            "order 4 symbolic takes about 16 s and 0.4 GB for a vehicle with two momentum variables (order 3 4 s, \
-             order 5 more than 2.5 minutes and 9 GB); --at NAME=VALUE,... (every parameter, and vx0) expands at a \
+            "order 4 symbolic takes about 15 s and 0.4 GB for a vehicle with two momentum variables (order 3 2 s, \
+             order 5 more than 9 minutes and 24 GB); --at NAME=VALUE,... (every parameter, and vx0) expands at a \
              point in under a second",
         ),
         // Its order-4 module is 15 MB of Rust (19 s to generate): too much source to compile.
@@ -327,14 +327,15 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
             "torque input symbolic in the parameters: the sleigh's order 3 takes about 2 s, order 4 about 70 s; \
              --at NAME=VALUE,... (every parameter, and vx0) expands at a point in seconds",
         ),
-        // twistcar-inertia's torque (five parameters and v0): order 2 2.9 s, order 3 past 2 minutes; the
+        // twistcar-inertia's torque (five parameters and v0): order 2 0.5 s (2.9 s before the conditions'
+        // signs were taken in integers, twenty-second session), order 3 past 10 minutes (stopped); the
         // sleigh with drag from rest: order 2 0.55 s, order 3 past 100 s (sixteenth session).
         Limits::Expansion(ExpansionKind::GeneralTransientFreeSymbolic) => (
             2,
             2,
             "the transient-free series where the transients have no closed form (irrational or complex rates), \
-             symbolic in the parameters: order 2 takes seconds, order 3 minutes; --at NAME=VALUE,... (every \
-             parameter) expands at a point in a second",
+             symbolic in the parameters: order 2 takes under a second, order 3 more than 10 minutes; --at \
+             NAME=VALUE,... (every parameter) expands at a point in a second",
         ),
         Limits::Expansion(ExpansionKind::GeneralTorqueAtPoint) => (
             10,

@@ -8,7 +8,9 @@
 //! that is 0 at a sample, or takes both signs, vanishes inside (by continuity); one of constant
 //! sign at every sample is not listed (no zero was found, which is evidence, not proof).
 
-use std::collections::{HashMap, HashSet};
+use num_bigint::{BigInt, Sign};
+use num_traits::{One, Zero};
+use std::collections::HashSet;
 use twistcar_algebra::{display_factors, polynomial_text, rational, Polynomial, Rational, RationalFunction};
 use twistcar_model::ParameterDomain;
 
@@ -85,25 +87,82 @@ fn vanishes_at_a_sample(p: &Polynomial, vars: &[String], domains: &[ParameterDom
     let count = total.min(MAX_SAMPLES);
     // Beyond MAX_SAMPLES, every index (total / count) apart: a spread, deterministic subset.
     let stride = total / count.max(1);
+    let signs = IntegerSigns::new(p, vars, &grids);
     let (mut positive, mut negative) = (false, false);
-    let mut point = HashMap::new();
+    let mut at = vec![0; vars.len()];
     for k in 0..count {
         let mut index = k.saturating_mul(stride);
-        for (v, g) in vars.iter().zip(&grids) {
-            point.insert(v.clone(), g[index % g.len()].clone());
+        for (slot, g) in at.iter_mut().zip(&grids) {
+            *slot = index % g.len();
             index /= g.len();
         }
-        match p.eval_rational(&point) {
-            Ok(value) if value == rational(0, 1) => return true,
-            Ok(value) if value > rational(0, 1) => positive = true,
-            Ok(_) => negative = true,
-            Err(_) => {}
+        match signs.sign(&at) {
+            Sign::NoSign => return true,
+            Sign::Plus => positive = true,
+            Sign::Minus => negative = true,
         }
         if positive && negative {
             return true;
         }
     }
     false
+}
+
+/// The sign of a polynomial at grid points, in integers: with every sample n/d (d > 0) and
+/// D_i the degree in variable i, p · Π d_i^{D_i} · L (L > 0 clearing the coefficients'
+/// denominators) is Σ c · Π n_i^{e_i} d_i^{D_i − e_i} with integer c, of p's sign, and no
+/// fraction is reduced on the way (the rational evaluation's gcds were most of a symbolic
+/// expansion's conditions).
+struct IntegerSigns {
+    /// (integer coefficient, exponent per variable).
+    terms: Vec<(BigInt, Vec<u32>)>,
+    /// Per variable, per sample: n^e · d^(D − e) for e = 0..=D.
+    factors: Vec<Vec<Vec<BigInt>>>,
+}
+
+impl IntegerSigns {
+    fn new(p: &Polynomial, vars: &[String], grids: &[Vec<Rational>]) -> Self {
+        let lcm = p.terms().fold(BigInt::one(), |l, (_, c)| num_integer::Integer::lcm(&l, c.denom()));
+        let terms = p
+            .terms()
+            .map(|(mono, c)| {
+                let exponents =
+                    vars.iter().map(|v| mono.iter().find(|(w, _)| *w == v.as_str()).map_or(0, |(_, e)| *e)).collect();
+                (c.numer() * (&lcm / c.denom()), exponents)
+            })
+            .collect();
+        let factors = vars
+            .iter()
+            .zip(grids)
+            .map(|(v, grid)| {
+                let degree = p.degree_in(v);
+                grid.iter()
+                    .map(|q| {
+                        (0..=degree)
+                            .map(|e| {
+                                num_traits::pow(q.numer().clone(), e as usize)
+                                    * num_traits::pow(q.denom().clone(), (degree - e) as usize)
+                            })
+                            .collect()
+                    })
+                    .collect()
+            })
+            .collect();
+        Self { terms, factors }
+    }
+
+    /// The sign at the point whose sample index per variable is `at`.
+    fn sign(&self, at: &[usize]) -> Sign {
+        let mut sum = BigInt::zero();
+        for (c, exponents) in &self.terms {
+            let mut term = c.clone();
+            for (i, &e) in exponents.iter().enumerate() {
+                term *= &self.factors[i][at[i]][e as usize];
+            }
+            sum += term;
+        }
+        sum.sign()
+    }
 }
 
 #[cfg(test)]

@@ -354,13 +354,17 @@ pub(crate) fn expand_general_torque_in<C: ExpansionCoeff>(
     };
     let flow_error = |source: crate::FlowError| {
         let hint = matches!(source, crate::FlowError::Full(_)) && solve == crate::flow::Solve::Full;
+        // A discriminant that is no number: the parameters are symbolic, and a point would serve.
+        let symbolic = matches!(&source, crate::FlowError::Full(e) if e.1.is_none() && e.0.contains("not rational"));
         GeneralExpansionError::Linearization {
             prefix: format!("{}: torque input: ", reduction.model_name),
             source,
-            suffix: if hint {
-                " (--mode steady, the transient-free series, needs no eigenvalue)".into()
-            } else {
-                String::new()
+            suffix: match (hint, symbolic) {
+                (true, true) => " (--mode steady, the transient-free series, needs no eigenvalue; at a point, --at, \
+                     the full series is exact where the rates are irrational or complex)"
+                    .into(),
+                (true, false) => " (--mode steady, the transient-free series, needs no eigenvalue)".into(),
+                _ => String::new(),
             },
         }
     };

@@ -138,8 +138,10 @@ impl<C: ExpansionCoeff> LinearFlow<C> {
                 _ => {
                     let list: Vec<&str> = c.iter().map(|&k| names[k].as_str()).collect();
                     return Err(LinearFlowError::new(format!(
-                        "the linearization couples {} irreducibly; eigenvalues of blocks larger than 2x2 are not found",
-                        list.join(", ")
+                        "the linearization couples {} irreducibly: its characteristic polynomial there has degree {} \
+                         (eigenvalues of blocks larger than 2x2 are not found)",
+                        list.join(", "),
+                        list.len()
                     )));
                 }
             }
@@ -353,7 +355,7 @@ mod tests {
         let a =
             vec![vec![z.clone(), o.clone(), z.clone()], vec![z.clone(), z.clone(), o.clone()], vec![o, z.clone(), z]];
         let e = LinearFlow::new(a, &names(3)).unwrap_err();
-        assert!(e.0.contains("z0, z1, z2"), "{e}");
+        assert!(e.0.contains("z0, z1, z2") && e.0.contains("degree 3"), "{e}");
         // More distinct nonzero rates than a key carries.
         let n = MAX_RATES + 1;
         let diagonal = |n: usize| -> Vec<Vec<RationalFunction>> {
