@@ -233,6 +233,18 @@ def test_the_reduced_equations_as_sympy_are_the_command_lines():
     assert sympy.simplify(paper["determinant"] - alpha**2 * beta**2) == 0
 
 
+def _vx_error_slope(m, e, at, vx0):
+    """The slope of log max|series - simulation| of v_x against log eps (eps = 0.05, 0.2; t in
+    [0, 4]), the simulation at the point with the forward speed vx0 = (1 - alpha) v0."""
+    simulated_at = {**{k: v for k, v in at.items() if k != "v0"}, "vx0": vx0}
+    t = np.linspace(0.0, 4.0, 41)
+    errors = []
+    for eps in (0.05, 0.2):
+        run = m.simulate(t_end=4.0, eps=eps, times=t, at=simulated_at, input="torque")
+        errors.append(np.max(np.abs(e.evaluate(eps, t)["vx"] - run["vx"])))
+    return math.log(errors[1] / errors[0]) / math.log(4.0), errors
+
+
 def test_irrational_rates_come_as_surds_and_converge_to_the_simulation():
     """Issue 33: the inertia twistcar's full torque series where its rates are irrational: exact
     in Q(sqrt(D)), conjugate pairs, and through eps^4 its error falls like eps^6."""
@@ -245,13 +257,7 @@ def test_irrational_rates_come_as_surds_and_converge_to_the_simulation():
         any(u.rate == t.rate.conjugate() and u.coeff == t.coeff.conjugate() and u.harmonic == t.harmonic
             and u.eps_power == t.eps_power for u in pairs)
         for t in pairs if isinstance(t.coeff, twistcar.Surd))
-    simulated_at = {**{k: v for k, v in at.items() if k != "v0"}, "vx0": "3/2"}  # vx0 = (1 - alpha) v0
-    t = np.linspace(0.0, 4.0, 41)
-    errors = []
-    for eps in (0.05, 0.2):
-        run = m.simulate(t_end=4.0, eps=eps, times=t, at=simulated_at, input="torque")
-        errors.append(np.max(np.abs(e.evaluate(eps, t)["vx"] - run["vx"])))
-    slope = math.log(errors[1] / errors[0]) / math.log(4.0)
+    slope, errors = _vx_error_slope(m, e, at, "3/2")
     assert 5.5 < slope < 6.5, (errors, slope)
     x = e.to_sympy("phi").subs({"eps": 0.1, "t": 1.3})
     assert abs(float(x) - float(e.evaluate(0.1, 1.3)["phi"])) < 1e-15
@@ -259,7 +265,8 @@ def test_irrational_rates_come_as_surds_and_converge_to_the_simulation():
 
 def test_complex_rates_evaluate_in_complex_arithmetic_and_converge_to_the_simulation():
     """Issue 33: where the inertia twistcar's rates are complex (D < 0) the exact terms, summed
-    with sqrtD = i*sqrt(-D), are real, equal the engine's real forms, and converge like eps^6."""
+    with sqrtD = i*sqrt(-D), are real, equal the engine's real forms (the JSON's real_forms), and
+    converge like eps^6."""
     m = twistcar.Model.load("twistcar-inertia")
     at = {"alpha": "1/3", "beta": "1/2", "ib": "1/10", "mu": "1/10", "jf": "1/10", "v0": 1}
     e = m.expand(order=4, at=at, input="torque", mode="full")
@@ -267,13 +274,16 @@ def test_complex_rates_evaluate_in_complex_arithmetic_and_converge_to_the_simula
     surd = next(t.coeff for t in e.terms("phi") if isinstance(t.coeff, twistcar.Surd))
     with pytest.raises(TypeError, match="complex"):
         float(surd)
-    simulated_at = {**{k: v for k, v in at.items() if k != "v0"}, "vx0": "2/3"}  # vx0 = (1 - alpha) v0
-    t = np.linspace(0.0, 4.0, 41)
-    errors = []
-    for eps in (0.05, 0.2):
-        run = m.simulate(t_end=4.0, eps=eps, times=t, at=simulated_at, input="torque")
-        errors.append(np.max(np.abs(e.evaluate(eps, t)["vx"] - run["vx"])))
-    slope = math.log(errors[1] / errors[0]) / math.log(4.0)
+    omega = e.json["complex_rates"]["omega_value"]
+    for eps, t in ((0.1, 1.3), (0.2, 3.5)):
+        real_form = sum(
+            float(Fraction(u["coeff"])) * (omega if u["times_omega"] else 1.0) * eps ** u["eps"] * t ** u["t"]
+            * (math.sin if u["trig"] == "sin" else math.cos)(u["harmonic"] * t)
+            * math.exp(float(Fraction(u.get("exp_rate", "0"))) * t)
+            * (math.sin if u["oscillation_trig"] == "sin" else math.cos)(u["oscillation"] * omega * t)
+            for u in e.json["real_forms"]["phi"])
+        assert abs(real_form - float(e.evaluate(eps, t)["phi"])) < 1e-13, (eps, t)
+    slope, errors = _vx_error_slope(m, e, at, "2/3")
     assert 5.5 < slope < 6.5, (errors, slope)
     x = complex(e.to_sympy("phi").subs({"eps": 0.1, "t": 1.3}).evalf(30))
     assert abs(x.imag) < 1e-14 and abs(x.real - float(e.evaluate(0.1, 1.3)["phi"])) < 1e-14

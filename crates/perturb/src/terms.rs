@@ -87,59 +87,88 @@ fn real_rate_name(pair: &crate::ComplexRates, latex: bool) -> impl Fn(usize) -> 
     }
 }
 
+/// How a series in real forms is written: text (the parser's syntax) or LaTeX.
+struct Notation<'a> {
+    /// ω's name.
+    omega: &'static str,
+    /// The multiplication sign between factors and in arguments.
+    times: &'static str,
+    /// Before a function's name (`\\` in LaTeX).
+    function: &'static str,
+    /// t^j, j ≥ 2.
+    t_power: fn(u32) -> String,
+    /// The exponential of a rate.
+    exp: &'a dyn Fn(twistcar_algebra::Rate) -> String,
+    /// A coefficient's magnitude.
+    coeff: &'a dyn Fn(&twistcar_algebra::Rational) -> String,
+}
+
+/// The terms of one order, signs between them, in `n`'s notation.
+fn real_terms_line(terms: &[crate::RealTerm], n: &Notation<'_>) -> String {
+    let mut line = String::new();
+    for (i, term) in terms.iter().enumerate() {
+        let key = term.key;
+        let mut factors: Vec<String> = Vec::new();
+        if term.times_omega {
+            factors.push(n.omega.into());
+        }
+        match key.t_power {
+            0 => {}
+            1 => factors.push("t".into()),
+            j => factors.push((n.t_power)(j)),
+        }
+        let multiple = |k: u32, of: &str| if k == 1 { of.to_string() } else { format!("{k}{}{of}", n.times) };
+        if key.harmonic > 0 {
+            factors.push(format!("{}{}({})", n.function, key.trig.name(), multiple(key.harmonic, "t")));
+        }
+        if key.has_rate() {
+            factors.push((n.exp)(key.rate));
+        }
+        if term.oscillation > 0 {
+            let arg = multiple(term.oscillation, &format!("{}{}t", n.omega, n.times));
+            factors.push(format!("{}{}({arg})", n.function, term.oscillation_trig.name()));
+        }
+        let neg = term.coeff < twistcar_algebra::Rational::from_integer(0.into());
+        let body = (n.coeff)(&if neg { -term.coeff.clone() } else { term.coeff.clone() });
+        line.push_str(match (i, neg) {
+            (0, true) => "-",
+            (0, false) => "",
+            (_, true) => " - ",
+            (_, false) => " + ",
+        });
+        line.push_str(&match (factors.is_empty(), body.as_str()) {
+            (true, _) => body,
+            (false, "1") => factors.join(n.times),
+            (false, _) => format!("{body}{}{}", n.times, factors.join(n.times)),
+        });
+    }
+    line
+}
+
 /// One line `name[k] = …` per nonzero ε^k coefficient of a series in real forms, in the text
 /// syntax of [`series_text`] with the factors exp(a*sigma*t) and cos(k*omega*t), sin(k*omega*t)
 /// (`name = 0` if there is none).
 pub fn real_series_text(name: &str, s: &crate::RealSeries, pair: &crate::ComplexRates) -> String {
     let rate_name = real_rate_name(pair, false);
+    let exp = |rate| {
+        let r = twistcar_algebra::rate_text(rate, &rate_name, "*");
+        if r.contains(['+', '-']) {
+            format!("exp(({r})*t)")
+        } else {
+            format!("exp({r}*t)")
+        }
+    };
+    let notation = Notation {
+        omega: "omega",
+        times: "*",
+        function: "",
+        t_power: |j| format!("t^{j}"),
+        exp: &exp,
+        coeff: &|q| q.to_string(),
+    };
     let mut out = String::new();
-    for (k, terms) in s.orders.iter().enumerate() {
-        if terms.is_empty() {
-            continue;
-        }
-        let mut line = String::new();
-        for (i, term) in terms.iter().enumerate() {
-            let key = term.key;
-            let mut factors: Vec<String> = Vec::new();
-            if term.times_omega {
-                factors.push("omega".into());
-            }
-            match key.t_power {
-                0 => {}
-                1 => factors.push("t".into()),
-                j => factors.push(format!("t^{j}")),
-            }
-            if key.harmonic > 0 {
-                let arg = if key.harmonic == 1 { "t".to_string() } else { format!("{}*t", key.harmonic) };
-                factors.push(format!("{}({arg})", key.trig.name()));
-            }
-            if key.has_rate() {
-                let r = twistcar_algebra::rate_text(key.rate, &rate_name, "*");
-                factors.push(if r.contains(['+', '-']) { format!("exp(({r})*t)") } else { format!("exp({r}*t)") });
-            }
-            if term.oscillation > 0 {
-                let arg =
-                    if term.oscillation == 1 { "omega*t".to_string() } else { format!("{}*omega*t", term.oscillation) };
-                factors.push(format!("{}({arg})", term.oscillation_trig.name()));
-            }
-            let text = term.coeff.to_string();
-            let (neg, body) = match text.strip_prefix('-') {
-                Some(rest) => (true, rest.to_string()),
-                None => (false, text),
-            };
-            line.push_str(match (i, neg) {
-                (0, true) => "-",
-                (0, false) => "",
-                (_, true) => " - ",
-                (_, false) => " + ",
-            });
-            line.push_str(&match (factors.is_empty(), body.as_str()) {
-                (true, _) => body,
-                (false, "1") => factors.join("*"),
-                (false, _) => format!("{body}*{}", factors.join("*")),
-            });
-        }
-        out.push_str(&format!("{name}[{k}] = {line}\n"));
+    for (k, terms) in s.orders.iter().enumerate().filter(|(_, terms)| !terms.is_empty()) {
+        out.push_str(&format!("{name}[{k}] = {}\n", real_terms_line(terms, &notation)));
     }
     if out.is_empty() {
         out = format!("{name} = 0\n");
@@ -165,52 +194,12 @@ pub fn real_series_latex_named(
     rate_name: &dyn Fn(usize) -> String,
     coeff: &dyn Fn(&twistcar_algebra::Rational) -> String,
 ) -> String {
+    let exp = |rate| format!("e^{{{} t}}", twistcar_algebra::rate_text(rate, rate_name, " "));
+    let notation =
+        Notation { omega: "\\omega", times: " ", function: "\\", t_power: |j| format!("t^{{{j}}}"), exp: &exp, coeff };
     let mut out = String::new();
-    for (k, terms) in s.orders.iter().enumerate() {
-        if terms.is_empty() {
-            continue;
-        }
-        let mut line = String::new();
-        for (i, term) in terms.iter().enumerate() {
-            let key = term.key;
-            let mut factors: Vec<String> = Vec::new();
-            if term.times_omega {
-                factors.push("\\omega".into());
-            }
-            match key.t_power {
-                0 => {}
-                1 => factors.push("t".into()),
-                j => factors.push(format!("t^{{{j}}}")),
-            }
-            if key.harmonic > 0 {
-                let arg = if key.harmonic == 1 { "t".to_string() } else { format!("{} t", key.harmonic) };
-                factors.push(format!("\\{}({arg})", key.trig.name()));
-            }
-            if key.has_rate() {
-                factors.push(format!("e^{{{} t}}", twistcar_algebra::rate_text(key.rate, rate_name, " ")));
-            }
-            if term.oscillation > 0 {
-                let arg = if term.oscillation == 1 {
-                    "\\omega t".to_string()
-                } else {
-                    format!("{} \\omega t", term.oscillation)
-                };
-                factors.push(format!("\\{}({arg})", term.oscillation_trig.name()));
-            }
-            let neg = term.coeff < twistcar_algebra::Rational::from_integer(0.into());
-            let body = coeff(&if neg { -term.coeff.clone() } else { term.coeff.clone() });
-            line.push_str(match (i, neg) {
-                (0, true) => "-",
-                (0, false) => "",
-                (_, true) => " - ",
-                (_, false) => " + ",
-            });
-            line.push_str(&match (factors.is_empty(), body.as_str()) {
-                (true, _) => body,
-                (false, "1") => factors.join(" "),
-                (false, _) => format!("{body} {}", factors.join(" ")),
-            });
-        }
+    for (k, terms) in s.orders.iter().enumerate().filter(|(_, terms)| !terms.is_empty()) {
+        let line = real_terms_line(terms, &notation);
         out.push_str(&format!("{{{}}}_{{{k}}}(t) &= {line} \\\\\n", latex_name(name)));
     }
     out
