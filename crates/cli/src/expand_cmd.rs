@@ -944,8 +944,7 @@ fn render(e: &Computed, format: TableFormat, at: &Option<HashMap<String, Rationa
             }
             if let Some(forms) = e.real_forms {
                 let pair = &forms.rates;
-                let (first, second) =
-                    if pair_sign_positive(pair) { (pair.first, pair.second) } else { (pair.second, pair.first) };
+                let (first, second) = pair.upper_and_lower();
                 t.push_str(&format!(
                     "{} &= \\sigma + i \\omega, \\quad {} = \\sigma - i \\omega, \\quad \\sigma = {}, \\quad \\omega = {} \\sqrt{{-D}} \\\\\n",
                     twistcar_algebra::basis_rate_latex(first),
@@ -986,14 +985,9 @@ const SQRT_D_COMPLEX_MEANING: &str = "the linearization's transient rates are co
      written with sqrtD = i*sqrt(-D) (terms in exp(mu1*t) and exp(mu2*t) are complex conjugates, their sums real: \
      real_forms writes them so)";
 
-/// Whether the pair's first rate is σ + iω (else σ − iω).
-fn pair_sign_positive(pair: &twistcar_perturb::ComplexRates) -> bool {
-    pair.is_first_upper()
-}
-
 /// The complex pair in words: which rate is σ + iω, σ and ω, and how the series are written.
 fn complex_rates_text(pair: &twistcar_perturb::ComplexRates) -> String {
-    let (upper, lower) = if pair_sign_positive(pair) { (pair.first, pair.second) } else { (pair.second, pair.first) };
+    let (upper, lower) = pair.upper_and_lower();
     format!(
         "the transient rates are complex here: {} = sigma + i*omega, {} = sigma - i*omega with sigma = {} and omega = {} = {:.15}; \
          each conjugate pair of terms c*exp(mu*t) + conj(c)*exp(conj(mu)*t) is written in its real form with \

@@ -332,8 +332,8 @@ pub struct Module {
     /// eigenvalues), by basis slot (in real forms σ in the pair's first slot; its second slot,
     /// never multiplied, names σ's coefficient too).
     pub rate_coefficients: Option<Vec<usize>>,
-    /// Where the series are in real forms: the coefficient ω and the pair's unused slot.
-    pub oscillating: Option<(usize, usize)>,
+    /// Where the series are in real forms: the coefficient ω, and the pair's slots.
+    pub oscillating: Option<(usize, Oscillating)>,
     /// Constants among [`Module::parameters`] that are not arguments: each entry point defines
     /// them first ([`ModuleSpec::derived`]).
     pub derived: Vec<(String, f64, String)>,
@@ -395,12 +395,22 @@ pub enum SpecSeries<'a> {
 }
 
 /// The conjugate pair of a module in real forms.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Oscillating {
     /// The slot of σ (the pair's first basis rate).
     pub sigma: usize,
     /// The pair's second slot (its multiples are 0 in real forms).
     pub unused: usize,
+}
+
+/// Basis rate i's name (LaTeX where `latex`): σ for the collapsed slot of series in real forms.
+pub fn rate_name(oscillating: Option<Oscillating>, i: usize, latex: bool) -> String {
+    match (oscillating, latex) {
+        (Some(o), false) if i == o.sigma => "sigma".into(),
+        (Some(o), true) if i == o.sigma => "\\sigma".into(),
+        (_, false) => basis_rate_name(i),
+        (_, true) => twistcar_algebra::basis_rate_latex(i),
+    }
 }
 
 /// The name of ω's derived constant and coefficient in modules of real forms.
@@ -473,10 +483,7 @@ impl Module {
         let mut factors: Vec<Factor> = Vec::new();
         let mut coefficients = Vec::new();
         let mut quantities = Vec::new();
-        let rate_name = |i: usize| match spec.oscillating {
-            Some(o) if i == o.sigma => "sigma".to_string(),
-            _ => basis_rate_name(i),
-        };
+        let slot_name = |i: usize| rate_name(spec.oscillating, i, false);
         for (qname, description, series) in spec.quantities {
             let mut terms = Vec::new();
             for (k, key, oscillation, c) in spec_terms(series) {
@@ -502,7 +509,7 @@ impl Module {
                     key.t_power,
                     key.trig.name(),
                     key.harmonic,
-                    rate_suffix(key.rate, &rate_name),
+                    rate_suffix(key.rate, &slot_name),
                     oscillation.suffix()
                 );
                 terms.push(Term {
@@ -524,10 +531,7 @@ impl Module {
                     let rational = |q: &Rational| {
                         twistcar_algebra::rational_function_latex(&RationalFunction::constant(q.clone()))
                     };
-                    let latex_rate = |i: usize| match spec.oscillating {
-                        Some(o) if i == o.sigma => "\\sigma".to_string(),
-                        _ => twistcar_algebra::basis_rate_latex(i),
-                    };
+                    let latex_rate = |i: usize| rate_name(spec.oscillating, i, true);
                     twistcar_perturb::real_series_latex_named(qname, s, &latex_rate, &rational)
                 }
             };
@@ -543,7 +547,7 @@ impl Module {
                         Some(o) if k == o.unused => slots.push(slots.get(o.sigma).copied().unwrap_or(0)),
                         _ => {
                             slots.push(coefficients.len());
-                            coefficients.push(split_coefficient(rate_name(k), m, &mut factors));
+                            coefficients.push(split_coefficient(slot_name(k), m, &mut factors));
                         }
                     }
                 }
@@ -554,7 +558,7 @@ impl Module {
         let oscillating = match spec.oscillating {
             Some(o) => {
                 coefficients.push(split_coefficient(OMEGA.into(), &RationalFunction::var(OMEGA), &mut factors));
-                Some((coefficients.len() - 1, o.unused))
+                Some((coefficients.len() - 1, o))
             }
             None => None,
         };

@@ -256,19 +256,7 @@ impl ModelSource<'_> {
             None => Vec::new(),
         };
         if let Some(pair) = &complex {
-            rates = Some(
-                pair.real_parts
-                    .iter()
-                    .enumerate()
-                    .map(|(i, q)| {
-                        RationalFunction::constant(if i == pair.second {
-                            Rational::from_integer(0.into())
-                        } else {
-                            q.clone()
-                        })
-                    })
-                    .collect(),
-            );
+            rates = Some(pair.collapsed_real_parts().into_iter().map(RationalFunction::constant).collect());
         }
         let fixed = if point.is_empty() {
             String::new()

@@ -5,15 +5,7 @@ use twistcar_algebra::rational_function_latex;
 
 /// Basis rate i's LaTeX in `m` (σ for the collapsed slot of series in real forms).
 fn rate_latex(m: &Module, i: usize) -> String {
-    match m.oscillating {
-        Some(_) if m.rate_coefficients.as_ref().and_then(|mu| mu.get(i)) == Some(&sigma_index(m)) => "\\sigma".into(),
-        _ => twistcar_algebra::basis_rate_latex(i),
-    }
-}
-
-/// The coefficient σ of a module in real forms: the first rate coefficient named so.
-fn sigma_index(m: &Module) -> usize {
-    m.coefficients.iter().position(|c| c.name == "sigma").unwrap_or(usize::MAX)
+    crate::ir::rate_name(m.oscillating.map(|(_, o)| o), i, true)
 }
 
 fn term_latex(t: &Term, m: &Module) -> String {
@@ -66,7 +58,7 @@ pub fn latex(m: &Module) -> String {
     if let Some(mu) = &m.rate_coefficients {
         out.push_str("\n\\paragraph{Rates of the transients (the eigenvalues (28))}\n\\begin{align*}\n");
         for (i, k) in mu.iter().enumerate() {
-            if m.oscillating.is_some_and(|(_, unused)| unused == i) {
+            if m.oscillating.is_some_and(|(_, o)| o.unused == i) {
                 continue;
             }
             let value = rational_function_latex(&m.coefficients[*k].value);
@@ -107,7 +99,7 @@ pub fn markdown(m: &Module) -> String {
     if let Some(mu) = &m.rate_coefficients {
         out.push_str("\n## Rates of the transients (the eigenvalues (28))\n\n| coefficient | value |\n|---|---|\n");
         for (i, &k) in mu.iter().enumerate() {
-            if m.oscillating.is_some_and(|(_, unused)| unused == i) {
+            if m.oscillating.is_some_and(|(_, o)| o.unused == i) {
                 continue;
             }
             let c = &m.coefficients[k];

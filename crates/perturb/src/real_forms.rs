@@ -161,14 +161,24 @@ impl ComplexRates {
     /// The real parts of the basis rates in floating point, the pair's collapsed slot σ and the
     /// other's 0 (the rates a [`RealTerm`]'s key multiplies).
     pub fn collapsed_rates(&self) -> Vec<f64> {
-        let mut out: Vec<f64> = self.real_parts.iter().map(rational_to_f64).collect();
-        out[self.second] = 0.0;
-        out
+        self.collapsed_real_parts().iter().map(rational_to_f64).collect()
     }
 
-    /// Whether the pair's first rate is σ + iω (its √D multiple positive), else σ − iω.
-    pub fn is_first_upper(&self) -> bool {
-        self.sign > 0
+    /// The basis indices of σ + iω and σ − iω (the first rate's √D multiple decides which).
+    pub fn upper_and_lower(&self) -> (usize, usize) {
+        if self.sign > 0 {
+            (self.first, self.second)
+        } else {
+            (self.second, self.first)
+        }
+    }
+
+    /// The rates a [`RealTerm`]'s key multiplies, exact: every basis rate's real part, the
+    /// pair's first slot σ and its second 0 (never multiplied).
+    pub fn collapsed_real_parts(&self) -> Vec<Rational> {
+        let mut out = self.real_parts.clone();
+        out[self.second] = Rational::from_integer(0.into());
+        out
     }
 
     /// The real rate of a [`RealTerm`]'s key: its multiples of the collapsed basis (σ in the

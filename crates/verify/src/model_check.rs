@@ -48,16 +48,15 @@ fn point_expansion(
     p: &ModelPoint,
     forms: Option<twistcar_perturb::RealForms>,
 ) -> Result<PointExpansion, VerifyError> {
-    Ok(match solution {
-        Solution::Angle(e) => {
+    Ok(match (solution, forms) {
+        (Solution::Angle(e), _) => {
             let e = *e;
             let none: [twistcar_algebra::RationalFunction; 0] = [];
             PointExpansion::of_paper(e.vx, e.theta, e.phi, &none, Vec::new())
         }
-        Solution::General(e) if forms.is_some() => {
+        (Solution::General(e), Some(forms)) => {
             // Complex rates: v_x and θ compared in real forms; the start (the base state, order 0)
             // needs no rate. The rates' real parts say whether a transient grows.
-            let forms = forms.unwrap_or_else(|| unreachable!());
             let real = |name: &str| {
                 forms
                     .quantity(name)
@@ -70,22 +69,22 @@ fn point_expansion(
             let rates = forms.rates.real_parts.iter().map(twistcar_algebra::rational_to_f64).collect();
             let base = |s: &Series| s.truncate(0);
             PointExpansion {
-                vx: e.vx.clone(),
-                theta: e.theta.clone(),
                 shape: base(&e.phi),
                 shape_rate: base(&e.phi),
                 other_shapes: e.other_shapes.iter().map(|(_, x)| (base(x), base(x))).collect(),
+                vx: e.vx,
+                theta: e.theta,
                 free: Vec::new(),
                 rates,
                 real: Some((vx_real, theta_real)),
             }
         }
-        Solution::Torque(e) => {
+        (Solution::Torque(e), _) => {
             let e = *e;
             let rates = rates_at(&e.linearization.eigenvalues, p)?;
             PointExpansion::of_paper(e.vx, e.theta, e.phi, &e.linearization.eigenvalues, rates)
         }
-        Solution::General(e) => {
+        (Solution::General(e), None) => {
             let e = *e;
             let rates = rates_at(&e.rates, p)?;
             let mut free = Vec::new();
