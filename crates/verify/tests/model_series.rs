@@ -173,25 +173,30 @@ fn the_inertia_twistcar_steady_torque_series_converge_without_eigenvalues() {
     assert_eq!(report.fits.len(), 2 * 4 * 2);
 }
 
+/// The inertia twistcar's full torque series at `at`: its order-2 expansion there (for the
+/// caller's checks of the field), after checking that N = 1..3 converge to the simulation from
+/// the base state at the rates their orders predict.
+fn full_torque_series_converge_at(at: &ModelPoint) -> twistcar_perturb::Expansion {
+    let mut problem = Problem::new(inertia_model(), Input::Torque, 1);
+    problem.mode = TorqueMode::Full;
+    let report = verify_model(&problem, std::slice::from_ref(at), &[1, 2, 3], &[], 4.0, &mut |_, _| {}).unwrap();
+    for f in &report.fits {
+        assert!(f.agrees && f.points_fitted >= 3, "{f:?}");
+    }
+    assert_eq!(report.fits.len(), 3 * 2);
+    problem.order = 2;
+    problem.point = Some(at.values.iter().cloned().collect());
+    twistcar_perturb::expand(&problem, &mut |_, _| {}).unwrap()
+}
+
 /// Issue 33 item 2: at a point whose transient rates are real and irrational the full torque
 /// series is exact in Q(√D) (D the (φ, φ̇) block's discriminant), and converges to the
 /// simulation from the base state at the rate its order predicts.
 #[test]
 fn the_inertia_twistcar_full_torque_series_at_irrational_rates_converge() {
-    let mut problem = Problem::new(inertia_model(), Input::Torque, 1);
-    problem.mode = TorqueMode::Full;
-    let irrational = point([(1, 4), (2, 3), (1, 2), (1, 2), (1, 3), (2, 1)]);
-    let mut at = problem.clone();
-    at.order = 2;
-    at.point = Some(irrational.values.iter().cloned().collect());
-    let e = twistcar_perturb::expand(&at, &mut |_, _| {}).unwrap();
+    let e = full_torque_series_converge_at(&point([(1, 4), (2, 3), (1, 2), (1, 2), (1, 3), (2, 1)]));
     let d = e.sqrt_of().cloned().expect("the series are in Q(sqrt(D))");
     assert_eq!(d, Rational::new(1164681.into(), 850084.into()));
-    let report = verify_model(&problem, &[irrational], &[1, 2, 3], &[], 4.0, &mut |_, _| {}).unwrap();
-    for f in &report.fits {
-        assert!(f.agrees && f.points_fitted >= 3, "{f:?}");
-    }
-    assert_eq!(report.fits.len(), 3 * 2);
 }
 
 /// Issue 33 items 2 and 4: at a point whose transient rates are complex (D < 0) the full torque
@@ -199,19 +204,8 @@ fn the_inertia_twistcar_full_torque_series_at_irrational_rates_converge() {
 /// converge to the simulation from the base state at the rate their order predicts.
 #[test]
 fn the_inertia_twistcar_full_torque_series_at_complex_rates_converge() {
-    let mut problem = Problem::new(inertia_model(), Input::Torque, 1);
-    problem.mode = TorqueMode::Full;
-    let complex = point([(1, 3), (1, 2), (1, 10), (1, 10), (1, 10), (1, 1)]);
-    let mut at = problem.clone();
-    at.order = 2;
-    at.point = Some(complex.values.iter().cloned().collect());
-    let e = twistcar_perturb::expand(&at, &mut |_, _| {}).unwrap();
+    let e = full_torque_series_converge_at(&point([(1, 3), (1, 2), (1, 10), (1, 10), (1, 10), (1, 1)]));
     assert_eq!(e.sqrt_of().cloned(), Some(Rational::new((-1084).into(), 2601.into())));
     let forms = e.real_forms().unwrap().expect("complex rates have real forms");
     assert_eq!(forms.rates.sigma, Rational::new((-35).into(), 51.into()));
-    let report = verify_model(&problem, &[complex], &[1, 2, 3], &[], 4.0, &mut |_, _| {}).unwrap();
-    for f in &report.fits {
-        assert!(f.agrees && f.points_fitted >= 3, "{f:?}");
-    }
-    assert_eq!(report.fits.len(), 3 * 2);
 }
