@@ -60,8 +60,9 @@ fn at_a_point(c: &mut Criterion) {
                 black_box(twistcar::perturb::at_point(&e.vx, &point).unwrap())
             })
         });
-        // The speed substituted too, every coefficient a number, in exact arithmetic (the route
-        // `expand --at` took before the modular one, and takes below order 16).
+        // The speed substituted too, every coefficient a number, in exact arithmetic (numbers
+        // over a base of denominator integers since the twenty-third session: the route `expand
+        // --at` takes below order 28).
         g.bench_function(format!("with_the_speed_too_order{n}"), |b| {
             b.iter(|| {
                 let at = r.at_parameters(&params).unwrap();
@@ -81,5 +82,56 @@ fn at_a_point(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, expansion, at_a_point);
+/// Exact arithmetic at a parameter point (issue 32), same run: every coefficient a number held
+/// as a rational function (`FactoredFraction`, and `RationalFunction` for the torque input: the
+/// routes `expand --at` took before the twenty-third session) against numbers over a base of
+/// denominator integers (`FactoredNumber`, no GCD per operation), the angle input at orders 12
+/// and 24 and the full torque series at order 8, the reductions formed outside the loop.
+fn numbers_at_a_point(c: &mut Criterion) {
+    use std::collections::HashMap;
+    use twistcar::algebra::{rational, FactoredFraction, FactoredNumber, NumberBase, RationalFunction};
+    use twistcar::perturb::{canonical, expand_angle_speed_in, expand_torque_in, linearize, TorqueMode};
+    let r = reduce(&twistcar::shipped::twistcar()).unwrap();
+    let point: HashMap<String, _> = [("alpha", rational(3, 11)), ("beta", rational(5, 13)), ("v0", rational(7, 4))]
+        .into_iter()
+        .map(|(n, q)| (n.to_string(), q))
+        .collect();
+    let at = r.at_parameters(&point).unwrap();
+    let v0 = &point["v0"];
+    let mut g = c.benchmark_group("numbers_at_point");
+    g.sample_size(10);
+    for n in [12usize, 24] {
+        g.bench_function(format!("baseline_factored_fraction_angle_order{n}"), |b| {
+            b.iter(|| {
+                let w =
+                    expand_angle_speed_in::<FactoredFraction>(&at, Configuration::Zero, n, Some(v0), &mut |_, _| {});
+                black_box(canonical(&w.unwrap()[4]))
+            })
+        });
+        g.bench_function(format!("factored_number_angle_order{n}"), |b| {
+            b.iter(|| {
+                let _base = NumberBase::enter();
+                let w = expand_angle_speed_in::<FactoredNumber>(&at, Configuration::Zero, n, Some(v0), &mut |_, _| {});
+                black_box(canonical(&w.unwrap()[4]))
+            })
+        });
+    }
+    let lin = linearize(&r, Configuration::Zero).unwrap().at_point(&point).unwrap();
+    g.bench_function("baseline_rational_function_torque_full_order8", |b| {
+        b.iter(|| {
+            let w = expand_torque_in::<RationalFunction>(&at, &lin, TorqueMode::Full, 8, &mut |_, _| {});
+            black_box(canonical(&w.unwrap()[4]))
+        })
+    });
+    g.bench_function("factored_number_torque_full_order8", |b| {
+        b.iter(|| {
+            let _base = NumberBase::enter();
+            let w = expand_torque_in::<FactoredNumber>(&at, &lin, TorqueMode::Full, 8, &mut |_, _| {});
+            black_box(canonical(&w.unwrap()[4]))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, expansion, at_a_point, numbers_at_a_point);
 criterion_main!(benches);

@@ -8,6 +8,8 @@
 //!   contents, primitive parts, Yun's square-free factorization;
 //! - [`RationalFunction`]: quotients always in lowest terms with a normalized denominator;
 //! - [`FactoredFraction`]: quotients over a factor base, GCD-free, for long expansions;
+//! - [`FactoredNumber`]: its numbers' analogue at a parameter point, an integer over powers of
+//!   integers registered in a per-computation [`NumberBase`];
 //! - [`PoissonSeries`]: sums of c · t^j · cos(n t), c · t^j · sin(n t) over any [`Ring`], with
 //!   product-to-sum multiplication, d/dt and ∫₀ᵗ in closed form;
 //! - [`EpsSeries`]: truncated power series in ε over any ring, with inverse and Taylor
@@ -38,6 +40,7 @@ mod display;
 mod eps;
 mod exponent_box;
 mod factored;
+mod factored_number;
 mod gcd;
 mod heugcd;
 mod intpoly;
@@ -59,6 +62,7 @@ mod wide;
 pub use display::{clear_display_factors, display_factors, prepare_display_factors, PreparedDisplay};
 pub use eps::EpsSeries;
 pub use factored::FactoredFraction;
+pub use factored_number::{FactoredNumber, NumberBase};
 pub use gcd::{content_and_primitive, content_in, gcd, square_free};
 pub use intpoly::big_gcd;
 pub use limits::{CallRule, Limits};

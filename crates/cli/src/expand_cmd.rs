@@ -294,18 +294,20 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
             "the symbolic full series is 48 MB as JSON at order 5, too much source to compile; \
              expand --at alpha=..,beta=..,v0=.. gives it at a point",
         ),
-        // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (fifteenth session): steady 0.2 s at order 8,
-        // 0.6 s at 10, 1.5 s at 12; full 3 s at 8, 19 s at 10, 106 s at 12.
+        // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (twenty-third session, in numbers over a base
+        // of denominator integers; `python3 benches/slow_notes.py`): steady 0.06 s at order 10, 0.13 s
+        // at 12; full 0.46 s at 8, 2.2 s at 10, 10.6 s at 12 (0.6 s, 1.5 s; 3 s, 19 s, 106 s before).
         Limits::Expansion(ExpansionKind::TorqueAtPoint) => (
             12,
             8,
-            "at a point the steady series takes about 0.6 s at order 10 and 1.5 s at 12, the full one about 3 s at \
-             order 8, 20 s at 10 and 2 minutes at 12",
+            "at a point the steady series takes about 0.06 s at order 10 and 0.13 s at 12, the full one about 0.5 s \
+             at order 8, 2 s at 10 and 11 s at 12",
         ),
         // The sleigh's symbolic order 3 takes 2.0 s printed, order 4 14.6 s and 0.4 GB (4.2 s and 15-16 s
         // before the conditions' signs were taken in integers; it ran past 20 minutes in the thirteenth
         // session), order 5 was killed at 9 min 44 s and 24 GB (this machine's memory); at a point order 8
-        // takes 0.07 s, order 12 about 1 s (`python3 benches/slow_notes.py`, twenty-second session).
+        // takes 0.05 s, order 12 0.25 s in numbers over a base of denominator integers (0.07 s and about
+        // 0.7 s in rational functions; `python3 benches/slow_notes.py`, twenty-third session).
         Limits::Expansion(ExpansionKind::GeneralSymbolicTwoMomenta) => (
             4,
             3,
@@ -337,10 +339,13 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
              symbolic in the parameters: order 2 takes under a second, order 3 more than 10 minutes; --at \
              NAME=VALUE,... (every parameter) expands at a point in a second",
         ),
+        // The sleigh at ib=1/12, mp=1/4, b=1/2, r=1/4, vx0=1 (twenty-third session, in numbers over a
+        // base of denominator integers): order 6 0.10 s, 8 0.74 s, 10 4.3 s (0.2 s, 1.6 s, 11 s before);
+        // the inertia twistcar in Q(sqrt(D)) 1.2 s at 6, 14 s at 8.
         Limits::Expansion(ExpansionKind::GeneralTorqueAtPoint) => (
             10,
             6,
-            "torque input at a point: the sleigh's order 6 takes about 0.2 s, order 8 about 1.6 s, order 10 about 11 s; \
+            "torque input at a point: the sleigh's order 6 takes about 0.1 s, order 8 about 0.75 s, order 10 about 4.3 s; \
              where the rates are irrational (the series in Q(sqrt(D))) the inertia twistcar's order 6 about 1 s, \
              order 8 about 11 s",
         ),

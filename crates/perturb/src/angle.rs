@@ -3,7 +3,9 @@
 use crate::modular_angle::expand_angle_modular;
 use crate::series::{angle_input_series, canonical, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
 use twistcar_algebra::join;
-use twistcar_algebra::{AlgebraError, EpsSeries, FactoredFraction, PoissonSeries, Polynomial, Rational, Ring};
+use twistcar_algebra::{
+    AlgebraError, EpsSeries, FactoredFraction, FactoredNumber, NumberBase, PoissonSeries, Polynomial, Rational, Ring,
+};
 use twistcar_model::{ReducedEquations, ShapeFunction, PHIDDOT, PHIDOT};
 
 /// The nominal angle of the (v, u) reduction's shape: 0 or π (the paper's two configurations,
@@ -120,20 +122,35 @@ pub fn expand_angle_exact(
     v0: Option<&Rational>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<AngleExpansion, AlgebraError> {
+    if v0.is_some() && parameter_free(reduced) {
+        // Every coefficient a number: numbers over a base of denominator integers.
+        let _base = NumberBase::enter();
+        let w = expand_angle_speed_in::<FactoredNumber>(reduced, configuration, order, v0, progress)?;
+        return Ok(in_canonical_form(configuration, order, &w));
+    }
     // GCD-free arithmetic over the factor base, one canonicalization at the end.
     let w = expand_angle_speed_in::<FactoredFraction>(reduced, configuration, order, v0, progress)?;
-    // The seven conversions are independent: two threads, τ (the largest) with φ, v, u.
-    let [phi, v, u, theta, vx, vy, tau] = &w;
-    let ((theta, vx, vy), (phi, v, u, tau)) = join(
-        || (canonical(theta), canonical(vx), canonical(vy)),
-        || (canonical(phi), canonical(v), canonical(u), canonical(tau)),
-    );
-    Ok(AngleExpansion { configuration, order, phi, v, u, theta, vx, vy, tau })
+    Ok(in_canonical_form(configuration, order, &w))
+}
+
+/// The seven series in canonical form (on two threads where the field allows: τ, the largest,
+/// with φ, v, u).
+fn in_canonical_form<C: ExpansionCoeff>(
+    configuration: Configuration,
+    order: usize,
+    w: &[SeriesOver<C>; 7],
+) -> AngleExpansion {
+    let [phi, v, u, theta, vx, vy, tau] = w;
+    let first = || (canonical(theta), canonical(vx), canonical(vy));
+    let second = || (canonical(phi), canonical(v), canonical(u), canonical(tau));
+    let ((theta, vx, vy), (phi, v, u, tau)) = if C::PARALLEL { join(first, second) } else { (first(), second()) };
+    AngleExpansion { configuration, order, phi, v, u, theta, vx, vy, tau }
 }
 
 /// From this order on an expansion at a point goes through images modulo word-sized primes
-/// (below it the exact arithmetic is as fast: the crossover measured, docs/performance.md).
-const MODULAR_FROM_ORDER: usize = 16;
+/// (below it the exact numbers over a base of denominator integers are faster: the crossover
+/// measured, docs/performance.md).
+const MODULAR_FROM_ORDER: usize = 28;
 
 /// Whether no function of the reduction names a parameter (the reduction at a parameter point).
 fn parameter_free(reduced: &ReducedEquations) -> bool {
@@ -155,7 +172,7 @@ pub fn expand_angle_in<C: ExpansionCoeff>(
 }
 
 /// [`expand_angle_in`] from v(0) = `v0` where given, else the symbol v0.
-pub(crate) fn expand_angle_speed_in<C: ExpansionCoeff>(
+pub fn expand_angle_speed_in<C: ExpansionCoeff>(
     reduced: &ReducedEquations,
     configuration: Configuration,
     order: usize,
@@ -241,18 +258,17 @@ pub(crate) fn angle_inputs<C: ExpansionCoeff>(
     ];
     let row_f = |i: usize| (&reduced.w_v[i], reduced.w_u[i].mul(&u_f));
     // G and τ's parts are the largest functions of the model: on one core, the rest on the other.
-    let (left, right) = join(
-        || -> Result<_, AlgebraError> {
-            Ok((series(&reduced.big_g)?, [series(&tau_f[0])?, series(&tau_f[1])?, series(&tau_f[2])?]))
-        },
-        || -> Result<_, AlgebraError> {
-            let row = |i: usize| -> Result<_, AlgebraError> {
-                let (a, bu) = row_f(i);
-                Ok((series(a)?, series(&bu)?))
-            };
-            Ok((series(&u_f)?, series(&reduced.big_f)?, [row(0)?, row(1)?, row(2)?]))
-        },
-    );
+    let big_g_and_tau = || -> Result<_, AlgebraError> {
+        Ok((series(&reduced.big_g)?, [series(&tau_f[0])?, series(&tau_f[1])?, series(&tau_f[2])?]))
+    };
+    let the_rest = || -> Result<_, AlgebraError> {
+        let row = |i: usize| -> Result<_, AlgebraError> {
+            let (a, bu) = row_f(i);
+            Ok((series(a)?, series(&bu)?))
+        };
+        Ok((series(&u_f)?, series(&reduced.big_f)?, [row(0)?, row(1)?, row(2)?]))
+    };
+    let (left, right) = if C::PARALLEL { join(big_g_and_tau, the_rest) } else { (big_g_and_tau(), the_rest()) };
     let ((big_g, tau), (u, big_f, rows)) = (left?, right?);
     Ok(AngleInputs { u, big_f, big_g, rows, tau })
 }

@@ -15,8 +15,10 @@ use crate::surd::{Surd, SurdField};
 use crate::torque::TorqueMode;
 use crate::OperatingAngle;
 use std::collections::HashMap;
-use twistcar_algebra::{EpsSeries, FactoredFraction, PoissonSeries, Rational, RationalFunction, Ring};
-use twistcar_model::GeneralReduction;
+use twistcar_algebra::{
+    EpsSeries, FactoredFraction, FactoredNumber, NumberBase, PoissonSeries, Rational, RationalFunction, Ring,
+};
+use twistcar_model::{momentum_name, GeneralReduction};
 
 /// What drives a general expansion.
 #[derive(Clone, Copy, Debug)]
@@ -95,36 +97,46 @@ fn expand_general_in_mode(
         TorqueMode::Full => Solve::Full,
         TorqueMode::Steady => steady_solve_prepared(reduction, s0, &prepared, vx0.clone(), initial),
     };
-    let (mut e, solved_others) =
-        match solve::<FactoredFraction>(reduction_used, s0, &prepared, order, vx0.clone(), initial, how, progress) {
-            Ok(mut solved) => {
-                let others = canonical_others(std::mem::take(&mut solved.others));
-                (assemble(reduction, s0, input, order, solved), others)
+    // At a point that gives every parameter and vx0, every coefficient is a number: numbers
+    // over a base of denominator integers (no GCD per operation) instead of rational functions.
+    let numbers = point.is_some() && vx0.is_some() && parameter_free(reduction_used);
+    let by_numbers = numbers.then(|| {
+        let base = NumberBase::enter();
+        let run = solve::<FactoredNumber>(reduction_used, s0, &prepared, order, vx0.clone(), initial, how, progress)
+            .map(|solved| finished(reduction, s0, input.clone(), order, solved));
+        // A value that is not a number after all: the rational functions' run decides.
+        (!base.spoiled()).then_some(run)
+    });
+    let solved = match by_numbers.flatten() {
+        Some(run) => run,
+        None => solve::<FactoredFraction>(reduction_used, s0, &prepared, order, vx0.clone(), initial, how, progress)
+            .map(|solved| finished(reduction, s0, input.clone(), order, solved)),
+    };
+    let (mut e, solved_others) = match solved {
+        Ok(done) => done,
+        // At a point whose rates are irrational (real, or complex: D < 0) the series are exact
+        // in Q(√D) (complex ones are written in real forms by `crate::RealForms`).
+        Err(GeneralExpansionError::Linearization { source: crate::FlowError::Full(flow), prefix, suffix })
+            if flow.1.as_deref().is_some_and(|d| !d.is_zero()) =>
+        {
+            let d = flow.1.as_deref().cloned().unwrap_or_default();
+            let unusable = || GeneralExpansionError::Linearization {
+                source: crate::FlowError::Full(flow.clone()),
+                prefix: prefix.clone(),
+                suffix: suffix.clone(),
+            };
+            let field = SurdField::enter(&d).ok_or_else(unusable)?;
+            let solved = solve::<Surd>(reduction_used, s0, &prepared, order, vx0, initial, how, progress)?;
+            if field.spoiled() {
+                // A parameter left symbolic: Q(√D) has no place for it.
+                return Err(unusable());
             }
-            // At a point whose rates are irrational (real, or complex: D < 0) the series are exact
-            // in Q(√D) (complex ones are written in real forms by `crate::RealForms`).
-            Err(GeneralExpansionError::Linearization { source: crate::FlowError::Full(flow), prefix, suffix })
-                if flow.1.as_deref().is_some_and(|d| !d.is_zero()) =>
-            {
-                let d = flow.1.as_deref().cloned().unwrap_or_default();
-                let unusable = || GeneralExpansionError::Linearization {
-                    source: crate::FlowError::Full(flow.clone()),
-                    prefix: prefix.clone(),
-                    suffix: suffix.clone(),
-                };
-                let field = SurdField::enter(&d).ok_or_else(unusable)?;
-                let mut solved = solve::<Surd>(reduction_used, s0, &prepared, order, vx0, initial, how, progress)?;
-                if field.spoiled() {
-                    // A parameter left symbolic: Q(√D) has no place for it.
-                    return Err(unusable());
-                }
-                let others = canonical_others(std::mem::take(&mut solved.others));
-                let mut e = assemble(reduction, s0, input, order, solved);
-                e.sqrt_of = Some(d);
-                (e, others)
-            }
-            Err(e) => return Err(e),
-        };
+            let (mut e, others) = finished(reduction, s0, input, order, solved);
+            e.sqrt_of = Some(d);
+            (e, others)
+        }
+        Err(e) => return Err(e),
+    };
     if matches!(drive, Drive::Gaits(_)) {
         // The torques the other driven shapes need (their motion is their gaits').
         e.other_torques = solved_others.iter().map(|(shape, _, tau)| (shape.clone(), tau.clone())).collect();
@@ -245,6 +257,29 @@ fn prepare<'a>(
         Drive::Torques(gaits) => Prepared::Torque(torqued_shapes(reduction, gaits)?),
     };
     Ok((input, prepared, others))
+}
+
+/// The expansion and the other shapes' (s, τ) from a solution over a working field, in
+/// canonical form (numbers leave their base here: call it while the base lives).
+fn finished<C: ExpansionCoeff>(
+    reduction: &GeneralReduction,
+    s0: impl Into<OperatingAngle> + Copy,
+    input: GeneralInput,
+    order: usize,
+    mut solved: ModelSolution<C>,
+) -> (GeneralExpansion, Vec<(String, Series, Series)>) {
+    let others = canonical_others(std::mem::take(&mut solved.others));
+    (assemble(reduction, s0, input, order, solved), others)
+}
+
+/// Whether the reduction's functions are of the shapes and momenta alone (every parameter
+/// given a value).
+fn parameter_free(reduction: &GeneralReduction) -> bool {
+    let mut known: std::collections::HashSet<String> =
+        reduction.shape_variables().into_iter().flat_map(|(_, names)| names).collect();
+    known.extend(reduction.free.iter().map(|v| momentum_name(v)));
+    let functions = reduction.body.iter().chain(&reduction.rates).chain(&reduction.torques).chain([&reduction.pivots]);
+    functions.flat_map(|f| f.rf().variables()).all(|v| known.contains(&v))
 }
 
 /// The solver's other shapes (s, τ) in canonical form.

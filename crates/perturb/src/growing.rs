@@ -7,8 +7,8 @@
 //! order's products: 13–17 % of the torque recursion's instructions at order 4
 //! (docs/performance-history.md).
 
-use crate::series::{tidy_terms, ExpansionCoeff, SeriesOver};
-use twistcar_algebra::{map_on_all_cores, EpsSeries, PoissonSeries, Ring};
+use crate::series::{map_for, tidy_terms, ExpansionCoeff, SeriesOver};
+use twistcar_algebra::{EpsSeries, PoissonSeries, Ring};
 
 /// x⁰, x¹, …, x^k of a series x with x₀ = 0, through ε^k at step k.
 pub(crate) struct GrowingPowers<C: ExpansionCoeff> {
@@ -39,7 +39,7 @@ impl<C: ExpansionCoeff> GrowingPowers<C> {
         }
         let lower = &self.powers;
         let exponents: Vec<usize> = (2..=k).collect();
-        let new = map_on_all_cores(&exponents, |&m| {
+        let new = map_for::<C, _, _>(&exponents, |&m| {
             // (x^m)_k = Σ_{i=1}^{k−1} (x^{m−1})_{k−i} x_i, all factors from earlier steps; for
             // x² the sum is symmetric, so each product x_i x_{k−i} is formed once.
             let mut sum = PoissonSeries::zero();
@@ -94,7 +94,7 @@ impl<C: ExpansionCoeff> GrowingTaylor<C> {
     /// ε^(k−1) coefficient, and the ε^k one is Σ_{m ≥ 2} a_m (x^m)_k. The series advance on all
     /// cores (the model's nine functions of x took 18 s one after the other at order 6).
     pub fn advance_all(all: &mut [&mut GrowingTaylor<C>], powers: &GrowingPowers<C>) {
-        let updates = map_on_all_cores(all, |t| t.next_coefficients(powers));
+        let updates = map_for::<C, _, _>(all, |t| t.next_coefficients(powers));
         for (t, (previous, new)) in all.iter_mut().zip(updates) {
             let k = t.coefficients.len();
             t.coefficients[k - 1] = previous;

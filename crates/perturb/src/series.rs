@@ -3,8 +3,8 @@
 use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::{
-    spoil_image, AlgebraError, EpsSeries, FactoredFraction, Field, ModP, PoissonKey, PoissonSeries, Polynomial,
-    Rational, RationalFunction, Ring,
+    spoil_image, AlgebraError, EpsSeries, FactoredFraction, FactoredNumber, Field, ModP, NumberBase, PoissonKey,
+    PoissonSeries, Polynomial, Rational, RationalFunction, Ring,
 };
 use twistcar_model::ShapeFunction;
 
@@ -71,6 +71,30 @@ impl ExpansionCoeff for FactoredFraction {
     }
 }
 
+/// Numbers at a parameter point over a base of denominator integers (no GCD per operation). A
+/// coefficient that is not a number has no place here: it marks the run unusable
+/// ([`NumberBase::spoiled`]; the rational functions' run then decides).
+impl ExpansionCoeff for FactoredNumber {
+    const PARALLEL: bool = false;
+    fn from_polynomial(p: Polynomial) -> Self {
+        p.as_constant().map_or_else(spoil_number, |q| FactoredNumber::from_rational(&q))
+    }
+    fn from_rational_function(r: &RationalFunction) -> Self {
+        r.as_constant().map_or_else(spoil_number, |q| FactoredNumber::from_rational(&q))
+    }
+    fn to_rational_function(&self) -> RationalFunction {
+        RationalFunction::constant(self.to_rational())
+    }
+    fn tidy(&self) -> Self {
+        FactoredNumber::tidy(self)
+    }
+}
+
+fn spoil_number() -> FactoredNumber {
+    NumberBase::spoil();
+    FactoredNumber::zero()
+}
+
 /// The image modulo a word-sized prime of an expansion at a point, where every coefficient is a
 /// number (`crate::modular_angle`). A coefficient that is not a number has no image: it marks
 /// the image unusable (the exact run then decides), as does asking for the canonical form,
@@ -98,6 +122,28 @@ impl ExpansionCoeff for ModP {
     fn to_rational_function(&self) -> RationalFunction {
         spoil_image();
         RationalFunction::zero()
+    }
+}
+
+/// `a` and `b` on two threads where work over `C` may be spread ([`ExpansionCoeff::PARALLEL`]),
+/// else one after the other.
+pub(crate) fn join_for<C: ExpansionCoeff, A: Send, B: Send>(
+    a: impl FnOnce() -> A + Send,
+    b: impl FnOnce() -> B + Send,
+) -> (A, B) {
+    if C::PARALLEL {
+        twistcar_algebra::join(a, b)
+    } else {
+        (a(), b())
+    }
+}
+
+/// f of each item on all cores where work over `C` may be spread, else in turn.
+pub(crate) fn map_for<C: ExpansionCoeff, T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    if C::PARALLEL {
+        twistcar_algebra::map_on_all_cores(items, f)
+    } else {
+        items.iter().map(f).collect()
     }
 }
 

@@ -7,13 +7,12 @@
 
 use crate::angle::{Configuration, V0};
 use crate::growing::{GrowingPowers, GrowingSquare, GrowingTaylor};
-use crate::series::{canonical, taylor_in_x, tidy, tidy_terms, ExpansionCoeff, Series, SeriesOver};
+use crate::series::{canonical, join_for, taylor_in_x, tidy, tidy_terms, ExpansionCoeff, Series, SeriesOver};
 use crate::OperatingAngle;
 use std::collections::HashMap;
-use twistcar_algebra::join;
 use twistcar_algebra::{
-    rational, AlgebraError, EpsSeries, FactoredFraction, PoissonKey, PoissonSeries, Polynomial, Rate, Rational,
-    RationalFunction, Ring, Trig,
+    rational, AlgebraError, EpsSeries, FactoredFraction, FactoredNumber, NumberBase, PoissonKey, PoissonSeries,
+    Polynomial, Rate, Rational, RationalFunction, Ring, Trig,
 };
 use twistcar_model::{ParameterDomain, ReducedEquations, ShapeFunction};
 
@@ -330,7 +329,9 @@ pub fn expand_torque_at(
     }
     let linearization = linearize(reduced, configuration)?.at_point(point)?;
     let at = reduced.at_parameters(point)?;
-    let w = expand_torque_in::<RationalFunction>(&at, &linearization, mode, order, progress)?;
+    // Every coefficient a number: numbers over a base of denominator integers.
+    let _base = NumberBase::enter();
+    let w = expand_torque_in::<FactoredNumber>(&at, &linearization, mode, order, progress)?;
     let [phi, v, u, theta, vx, vy, tau] = w.each_ref().map(canonical);
     Ok(TorqueExpansion { configuration, mode, order, linearization, phi, v, u, theta, vx, vy, tau })
 }
@@ -382,12 +383,12 @@ pub fn expand_torque_in<C: ExpansionCoeff>(
         v_squared.advance(&vs);
         let vv = v_squared.series();
         let (f, g) = (f_of_x.each_ref().map(GrowingTaylor::series), g_of_x.each_ref().map(GrowingTaylor::series));
-        let (rv, (ru, rx)) = join(
+        let (rv, (ru, rx)) = join_for::<C, _, _>(
             || rate(&f, &vv, &u, &v, &tau, k),
             || (rate(&g, &vv, &u, &v, &tau, k), h_u_of_x.series().product_coeff(&u, k)),
         );
         let (u_k, x_k) = modes.solve(&ru, &rx, mode);
-        let (u_k, x_k) = join(|| tidy_terms(&u_k), || tidy_terms(&x_k));
+        let (u_k, x_k) = join_for::<C, _, _>(|| tidy_terms(&u_k), || tidy_terms(&x_k));
         let v_rate = rv.add(&u_k.mul_coefficient(&a_vu)).add(&x_k.mul_coefficient(&a_vx));
         vs.push(tidy_terms(&v_rate.integrate_with_rates(&lambda)));
         us.push(u_k);
@@ -399,9 +400,9 @@ pub fn expand_torque_in<C: ExpansionCoeff>(
     let comb = |wv: &[C], wu: &[C]| tidy(&taylor_on(wv, &powers).mul(&v).add(&taylor_on(wu, &powers).mul(&u)));
     // The three body velocities are independent, and θ's integration constants (the longest
     // part) follow θ̇ on its thread while v_x and v_y take the other core.
-    let (theta, (vx, vy)) = join(
+    let (theta, (vx, vy)) = join_for::<C, _, _>(
         || comb(&m.w_v[2], &m.w_u[2]).map(|ts| ts.integrate_with_rates(&lambda)),
-        || join(|| comb(&m.w_v[0], &m.w_u[0]), || comb(&m.w_v[1], &m.w_u[1])),
+        || join_for::<C, _, _>(|| comb(&m.w_v[0], &m.w_u[0]), || comb(&m.w_v[1], &m.w_u[1])),
     );
     Ok([x, v, u, theta, vx, vy, tau])
 }
@@ -456,7 +457,7 @@ impl<C: ExpansionCoeff> Modes<C> {
                 // Eigenvectors (λ_i − a_xx, a_xu) as columns of S; S⁻¹ by the adjugate.
                 let s1 = lambda[1].sub(&self.a_xx);
                 // The two modes are independent (each with its integration constant, a large sum).
-                let (y1, y2) = join(
+                let (y1, y2) = join_for::<C, _, _>(
                     || {
                         let r1 = ru.mul_coefficient(&self.a_xu).sub(&rx.mul_coefficient(&s1)).mul_coefficient(det_inv);
                         homogeneous(r1.solve_linear(&lambda[0], lambda), MU1)
@@ -466,7 +467,7 @@ impl<C: ExpansionCoeff> Modes<C> {
                         homogeneous(r2.solve_linear(&lambda[1], lambda), MU2)
                     },
                 );
-                join(
+                join_for::<C, _, _>(
                     || y1.mul_coefficient(&s0).add(&y2.mul_coefficient(&s1)),
                     || y1.add(&y2).mul_coefficient(&self.a_xu),
                 )
@@ -509,7 +510,7 @@ fn rate<C: ExpansionCoeff>(
 ) -> PoissonSeries<C> {
     // p_v v² + ((p_u u + p_uv v) u + p_τ τ), one product fewer; the two parts on two threads
     // (the v equation's rate alone took 50 s at order 6).
-    let (v_part, rest) = join(
+    let (v_part, rest) = join_for::<C, _, _>(
         || p[0].product_coeff(v_squared, k),
         || p[1].mul(u).add(&p[2].mul(v)).product_coeff(u, k).add(&p[3].product_coeff(tau, k)),
     );
