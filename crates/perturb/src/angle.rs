@@ -1,8 +1,7 @@
 //! The steering-angle expansion: φ(t) = φ0 + ε sin t (Proposition 1, to any order).
 
 use crate::modular_angle::expand_angle_modular;
-use crate::series::{angle_input_series, canonical, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
-use twistcar_algebra::join;
+use crate::series::{angle_input_series, canonical, join_for, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
 use twistcar_algebra::{
     AlgebraError, EpsSeries, FactoredFraction, FactoredNumber, NumberBase, PoissonSeries, Polynomial, Rational, Ring,
 };
@@ -143,7 +142,7 @@ fn in_canonical_form<C: ExpansionCoeff>(
     let [phi, v, u, theta, vx, vy, tau] = w;
     let first = || (canonical(theta), canonical(vx), canonical(vy));
     let second = || (canonical(phi), canonical(v), canonical(u), canonical(tau));
-    let ((theta, vx, vy), (phi, v, u, tau)) = if C::PARALLEL { join(first, second) } else { (first(), second()) };
+    let ((theta, vx, vy), (phi, v, u, tau)) = join_for::<C, _, _>(first, second);
     AngleExpansion { configuration, order, phi, v, u, theta, vx, vy, tau }
 }
 
@@ -268,7 +267,7 @@ pub(crate) fn angle_inputs<C: ExpansionCoeff>(
         };
         Ok((series(&u_f)?, series(&reduced.big_f)?, [row(0)?, row(1)?, row(2)?]))
     };
-    let (left, right) = if C::PARALLEL { join(big_g_and_tau, the_rest) } else { (big_g_and_tau(), the_rest()) };
+    let (left, right) = join_for::<C, _, _>(big_g_and_tau, the_rest);
     let ((big_g, tau), (u, big_f, rows)) = (left?, right?);
     Ok(AngleInputs { u, big_f, big_g, rows, tau })
 }
@@ -304,7 +303,6 @@ pub(crate) fn angle_from_inputs<C: ExpansionCoeff>(
     let tau_of = || tau[0].add(&tau[1].add(&tau[2].mul(&v)).mul(&v));
     // Given v, the four products are independent: two threads (the machine has two cores).
     let rows_of = || (tidy(&time_integral(&comb(2))), tidy(&comb(0)), tidy(&comb(1)));
-    let (tau, (theta, vx, vy)) =
-        if C::PARALLEL { join(|| tidy(&tau_of()), rows_of) } else { (tidy(&tau_of()), rows_of()) };
+    let (tau, (theta, vx, vy)) = join_for::<C, _, _>(|| tidy(&tau_of()), rows_of);
     [x, v, u.clone(), theta, vx, vy, tau]
 }
