@@ -5,7 +5,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use twistcar::model::reduce;
-use twistcar::perturb::{expand_angle, expand_angle_exact, expand_angle_modular, Configuration};
+use twistcar::perturb::{expand_angle, expand_angle_from, expand_angle_modular, Configuration};
 
 fn expansion(c: &mut Criterion) {
     let r = reduce(&twistcar::shipped::twistcar()).unwrap();
@@ -62,15 +62,16 @@ fn at_a_point(c: &mut Criterion) {
         });
         // The speed substituted too, every coefficient a number, in exact arithmetic (numbers
         // over a base of denominator integers since the twenty-third session: the route `expand
-        // --at` takes below order 28).
+        // --at` takes).
         g.bench_function(format!("with_the_speed_too_order{n}"), |b| {
             b.iter(|| {
                 let at = r.at_parameters(&params).unwrap();
-                let e = expand_angle_exact(&at, Configuration::Zero, n, Some(&point["v0"]), &mut |_, _| {}).unwrap();
+                let e = expand_angle_from(&at, Configuration::Zero, n, Some(&point["v0"]), &mut |_, _| {}).unwrap();
                 black_box(twistcar::perturb::at_point(&e.vx, &point).unwrap())
             })
         });
-        // Images modulo word-sized primes, rebuilt (`expand --at` from order 16 on).
+        // Images modulo word-sized primes, rebuilt (`expand --at` from order 16 on until the
+        // twenty-third session).
         g.bench_function(format!("modular_order{n}"), |b| {
             b.iter(|| {
                 let at = r.at_parameters(&params).unwrap();

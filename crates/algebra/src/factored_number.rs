@@ -5,7 +5,10 @@
 //! (the linearization's determinants at each harmonic, the small integers of integration) raised
 //! to powers. As [`crate::FactoredFraction`] does for polynomials, a sum raises both operands to
 //! common exponents and adds integer numerators: no GCD per operation, where a rational's
-//! normalization (a GCD of 600-digit integers at every addition) was most of such a run. A
+//! normalization (a GCD of 600-digit integers at every addition) was most of such a run. Each
+//! new denominator is split over the primes below 100 and the integers registered before (what
+//! is left is registered), so that a common denominator stays near the least one: registered
+//! whole, 4, 24 and 720 beside 2 made every sum of their fractions carry spare factors. A
 //! number is reduced once, when it leaves ([`FactoredNumber::to_rational`]), and on request
 //! ([`FactoredNumber::tidy`]: the registered integers that divide the numerator cancelled).
 //!
@@ -22,19 +25,28 @@ use num_traits::{One, Signed, Zero};
 use rustc_hash::FxHashMap as HashMap;
 use std::cell::RefCell;
 
-/// The registered integers (each > 1), their powers as computed, and whether a value without a
-/// place here (a coefficient that is not a number) was met.
+/// The registered integers (each > 1), their powers as computed, each denominator met with
+/// its exponents over them, and whether a value without a place here (a coefficient that is
+/// not a number) was met.
 #[derive(Default)]
 struct Base {
     factors: Vec<BigInt>,
     ids: HashMap<BigInt, u32>,
     /// powers[i][k − 1] = factor(i)^k.
     powers: Vec<Vec<BigInt>>,
+    /// Each integer made a denominator, as exponents over the factors.
+    split: HashMap<BigInt, Vec<(u32, u32)>>,
     /// Products of several factors' powers, as raising to a common denominator needs them
     /// (the same few lists recur across a series' terms).
     products: HashMap<Vec<(u32, u32)>, BigInt>,
     spoiled: bool,
 }
+
+/// The primes that denominators are split over by trial division first: the factorials and
+/// powers of 2 of Taylor series and integrals, and the small parts of determinants, become
+/// powers of a few factors, so that a sum's common denominator is near the least one.
+const SMALL_PRIMES: [u32; 25] =
+    [2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79, 83, 89, 97];
 
 impl Base {
     fn id(&mut self, n: &BigInt) -> u32 {
@@ -46,6 +58,51 @@ impl Base {
         self.powers.push(vec![n.clone()]);
         self.ids.insert(n.clone(), i);
         i
+    }
+
+    /// n > 1 as exponents over the factors: its small primes split off, then the registered
+    /// factors that divide what is left, the rest registered as one factor.
+    fn exponents(&mut self, n: &BigInt) -> Vec<(u32, u32)> {
+        if let Some(e) = self.split.get(n) {
+            return e.clone();
+        }
+        let mut rest = n.clone();
+        let mut out: Vec<(u32, u32)> = Vec::new();
+        let divide_out = |rest: &mut BigInt, f: &BigInt| -> u32 {
+            let mut e = 0;
+            loop {
+                let (q, r) = rest.div_rem(f);
+                if !r.is_zero() {
+                    return e;
+                }
+                *rest = q;
+                e += 1;
+            }
+        };
+        for p in SMALL_PRIMES {
+            let p = BigInt::from(p);
+            let e = divide_out(&mut rest, &p);
+            if e > 0 {
+                out.push((self.id(&p), e));
+            }
+        }
+        if !rest.is_one() {
+            for i in 0..self.factors.len() {
+                let f = self.factors[i].clone();
+                if f > BigInt::from(SMALL_PRIMES[SMALL_PRIMES.len() - 1]) {
+                    let e = divide_out(&mut rest, &f);
+                    if e > 0 {
+                        out.push((i as u32, e));
+                    }
+                }
+            }
+        }
+        if !rest.is_one() {
+            out.push((self.id(&rest), 1));
+        }
+        out.sort_unstable();
+        self.split.insert(n.clone(), out.clone());
+        out
     }
 
     /// factor(i)^k, k > 0.
@@ -262,8 +319,8 @@ impl Ring for FactoredNumber {
         if q.denom().is_one() {
             return Self::make(q.numer().clone(), Vec::new());
         }
-        let i = with_base(|b| b.id(q.denom()));
-        Self::make(q.numer().clone(), vec![(i, 1)])
+        let den = with_base(|b| b.exponents(q.denom()));
+        Self::make(q.numer().clone(), den)
     }
     fn add(&self, other: &Self) -> Self {
         if self.is_zero() {
@@ -307,8 +364,8 @@ impl Field for FactoredNumber {
         if magnitude.is_one() {
             return Some(Self::make(num, Vec::new()));
         }
-        let i = with_base(|b| b.id(&magnitude));
-        Some(Self::make(num, vec![(i, 1)]))
+        let den = with_base(|b| b.exponents(&magnitude));
+        Some(Self::make(num, den))
     }
 }
 
@@ -345,9 +402,28 @@ mod tests {
     }
 
     #[test]
+    fn denominators_are_split_over_the_small_primes_and_the_factors_before() {
+        let _base = NumberBase::enter();
+        let factors = |q: Rational| -> Vec<(String, u32)> {
+            let x = FactoredNumber::from_rational(&q);
+            with_base(|b| x.den.iter().map(|&(i, e)| (b.factors[i as usize].to_string(), e)).collect())
+        };
+        let named = |pairs: &[(&str, u32)]| pairs.iter().map(|(f, e)| (f.to_string(), *e)).collect::<Vec<_>>();
+        // 720 = 2^4 3^2 5, and 1/6! + 1/4! needs no factor the two do not share.
+        assert_eq!(factors(rational(1, 720)), named(&[("2", 4), ("3", 2), ("5", 1)]));
+        // 107209 is prime and above 100: registered whole, then found in 4 · 107209^2.
+        assert_eq!(factors(rational(1, 107209)), named(&[("107209", 1)]));
+        assert_eq!(factors(rational(3, 4 * 107209 * 107209)), named(&[("2", 2), ("107209", 2)]));
+        let sum =
+            FactoredNumber::from_rational(&rational(1, 720)).add(&FactoredNumber::from_rational(&rational(1, 24)));
+        assert_eq!(sum.to_rational(), rational(31, 720));
+        assert_eq!(with_base(|b| b.times(&BigInt::one(), &sum.den)), BigInt::from(720), "the least common denominator");
+    }
+
+    #[test]
     fn tidy_cancels_the_registered_integers_that_divide_the_numerator() {
         let _base = NumberBase::enter();
-        // 1/6 + 1/6 + 1/6 over 6 twice: 3·6/36 = 1/2; tidy leaves 18/36 to 3/6 (6 divides 18 once).
+        // (1/36 + 1/36 + 1/36) · 6 = 18/(2^2 3^2): tidy cancels 2 once and 3 twice, leaving 1/2.
         let sixth = FactoredNumber::from_rational(&rational(1, 6));
         let sum = sixth
             .mul(&sixth)
@@ -355,7 +431,8 @@ mod tests {
             .add(&sixth.mul(&sixth))
             .mul(&FactoredNumber::from_rational(&rational(6, 1)));
         let tidied = sum.tidy();
-        assert_eq!((tidied.num.clone(), tidied.den.len()), (BigInt::from(3), 1));
+        assert_eq!((tidied.num.clone(), tidied.den.len()), (BigInt::from(1), 1));
+        assert_eq!(sum.num, BigInt::from(18), "no cancellation before tidy");
         assert_eq!(tidied.to_rational(), rational(1, 2));
         // The base is the guard's: a fresh one registers from scratch.
         drop(_base);

@@ -267,11 +267,11 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         Limits::Expansion(ExpansionKind::Angle) => {
             (40, 24, "order 24 takes about 2 s to expand and print, order 30 about 7 s, order 40 about 45 s")
         }
-        // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (eighteenth session: images modulo word
-        // primes from order 16 on): order 24 0.08 s, 36 0.22 s, 40 0.28 s end to end
-        // (docs/performance.md).
+        // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (twenty-third session, in numbers over a base
+        // of denominator integers): order 24 0.048 s, 36 0.17 s, 40 0.24 s end to end (0.08 s, 0.22 s,
+        // 0.28 s by images modulo word primes before; docs/performance.md).
         Limits::Expansion(ExpansionKind::AngleAtParameters) => {
-            (40, 36, "at a parameter point order 36 takes about 0.25 s to expand and print, order 40 about 0.3 s")
+            (40, 36, "at a parameter point order 36 takes about 0.17 s to expand and print, order 40 about 0.24 s")
         }
         Limits::Expansion(ExpansionKind::TorqueSteady) => (
             8,
@@ -295,18 +295,18 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
              expand --at alpha=..,beta=..,v0=.. gives it at a point",
         ),
         // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (twenty-third session, in numbers over a base
-        // of denominator integers; `python3 benches/slow_notes.py`): steady 0.06 s at order 10, 0.13 s
-        // at 12; full 0.46 s at 8, 2.2 s at 10, 10.6 s at 12 (0.6 s, 1.5 s; 3 s, 19 s, 106 s before).
+        // of denominator integers; `python3 benches/slow_notes.py`): steady 0.04 s at order 10, 0.10 s
+        // at 12; full 0.29 s at 8, 1.7 s at 10, 7.2 s at 12 (0.6 s, 1.5 s; 3 s, 19 s, 106 s before).
         Limits::Expansion(ExpansionKind::TorqueAtPoint) => (
             12,
             8,
-            "at a point the steady series takes about 0.06 s at order 10 and 0.13 s at 12, the full one about 0.5 s \
-             at order 8, 2 s at 10 and 11 s at 12",
+            "at a point the steady series takes about 0.04 s at order 10 and 0.1 s at 12, the full one about 0.3 s \
+             at order 8, 1.7 s at 10 and 7 s at 12",
         ),
         // The sleigh's symbolic order 3 takes 2.0 s printed, order 4 14.6 s and 0.4 GB (4.2 s and 15-16 s
         // before the conditions' signs were taken in integers; it ran past 20 minutes in the thirteenth
         // session), order 5 was killed at 9 min 44 s and 24 GB (this machine's memory); at a point order 8
-        // takes 0.05 s, order 12 0.25 s in numbers over a base of denominator integers (0.07 s and about
+        // takes 0.03 s, order 12 0.21 s in numbers over a base of denominator integers (0.07 s and about
         // 0.7 s in rational functions; `python3 benches/slow_notes.py`, twenty-third session).
         Limits::Expansion(ExpansionKind::GeneralSymbolicTwoMomenta) => (
             4,
@@ -340,12 +340,12 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
              NAME=VALUE,... (every parameter) expands at a point in a second",
         ),
         // The sleigh at ib=1/12, mp=1/4, b=1/2, r=1/4, vx0=1 (twenty-third session, in numbers over a
-        // base of denominator integers): order 6 0.10 s, 8 0.74 s, 10 4.3 s (0.2 s, 1.6 s, 11 s before);
-        // the inertia twistcar in Q(sqrt(D)) 1.2 s at 6, 14 s at 8.
+        // base of denominator integers): order 6 0.10 s, 8 0.59 s, 10 3.2 s (0.2 s, 1.6 s, 11 s before);
+        // the inertia twistcar in Q(sqrt(D)) 0.94 s at 6, 10.4 s at 8.
         Limits::Expansion(ExpansionKind::GeneralTorqueAtPoint) => (
             10,
             6,
-            "torque input at a point: the sleigh's order 6 takes about 0.1 s, order 8 about 0.75 s, order 10 about 4.3 s; \
+            "torque input at a point: the sleigh's order 6 takes about 0.1 s, order 8 about 0.6 s, order 10 about 3 s; \
              where the rates are irrational (the series in Q(sqrt(D))) the inertia twistcar's order 6 about 1 s, \
              order 8 about 11 s",
         ),

@@ -1,6 +1,5 @@
 //! The steering-angle expansion: φ(t) = φ0 + ε sin t (Proposition 1, to any order).
 
-use crate::modular_angle::expand_angle_modular;
 use crate::series::{angle_input_series, canonical, join_for, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
 use twistcar_algebra::{
     AlgebraError, EpsSeries, FactoredFraction, FactoredNumber, NumberBase, PoissonSeries, Polynomial, Rational, Ring,
@@ -94,27 +93,9 @@ pub fn expand_angle(
 }
 
 /// [`expand_angle`] with v(0) = `v0` where given (an exact constant: at a parameter point every
-/// coefficient is then one rational number), else the symbol v0.
+/// coefficient is then one rational number, computed in numbers over a base of denominator
+/// integers), else the symbol v0.
 pub fn expand_angle_from(
-    reduced: &ReducedEquations,
-    configuration: Configuration,
-    order: usize,
-    v0: Option<&Rational>,
-    progress: &mut dyn FnMut(usize, usize),
-) -> Result<AngleExpansion, AlgebraError> {
-    if let Some(v0) = v0.filter(|_| order >= MODULAR_FROM_ORDER && parameter_free(reduced)) {
-        // Every coefficient is one number: images modulo word-sized primes, rebuilt.
-        if let Some(e) = expand_angle_modular(reduced, configuration, order, v0) {
-            progress(order, order);
-            return Ok(e);
-        }
-    }
-    expand_angle_exact(reduced, configuration, order, v0, progress)
-}
-
-/// [`expand_angle_from`] in exact arithmetic throughout (no modular route): what that route is
-/// checked and measured against.
-pub fn expand_angle_exact(
     reduced: &ReducedEquations,
     configuration: Configuration,
     order: usize,
@@ -145,11 +126,6 @@ fn in_canonical_form<C: ExpansionCoeff>(
     let ((theta, vx, vy), (phi, v, u, tau)) = join_for::<C, _, _>(first, second);
     AngleExpansion { configuration, order, phi, v, u, theta, vx, vy, tau }
 }
-
-/// From this order on an expansion at a point goes through images modulo word-sized primes
-/// (below it the exact numbers over a base of denominator integers are faster: the crossover
-/// measured, docs/performance.md).
-const MODULAR_FROM_ORDER: usize = 28;
 
 /// Whether no function of the reduction names a parameter (the reduction at a parameter point).
 fn parameter_free(reduced: &ReducedEquations) -> bool {

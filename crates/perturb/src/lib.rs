@@ -55,8 +55,7 @@ mod torque;
 
 pub use analysis::{factor_signs, mean_rate, secular_terms, stationary, FactorSign, Stationary};
 pub use angle::{
-    expand_angle, expand_angle_exact, expand_angle_from, expand_angle_in, expand_angle_speed_in, AngleExpansion,
-    Configuration, V0,
+    expand_angle, expand_angle_from, expand_angle_in, expand_angle_speed_in, AngleExpansion, Configuration, V0,
 };
 pub use averaging::{mean_speed, slow_dynamics, table2, vbar_polynomial_text, PowerLaw, SlowDynamics, VBAR};
 pub use conditions::{conditions, Condition};

@@ -5,7 +5,10 @@
 //! against two more primes' images. The input series (the reduction's functions under the input)
 //! are formed once, exactly, and mapped to each prime; the images run two at a time, one per
 //! core. The result is the exact expansion's, number for number; where an image is unusable (a
-//! divisor ≡ 0 mod p) or the primes run out, `None` hands the work back to the exact run.
+//! divisor ≡ 0 mod p) or the primes run out, `None`. `expand --at` took this route from order
+//! 16 on until the exact numbers over a base of denominator integers ([`crate::expand_angle_from`])
+//! became faster at every order a point allows (through 40, measured: docs/performance.md); it
+//! stays as an independent computation of the same numbers, which the tests check that one against.
 
 use crate::angle::{angle_from_inputs, angle_inputs, AngleExpansion, Configuration};
 use crate::series::Series;

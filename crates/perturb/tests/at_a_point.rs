@@ -1,6 +1,6 @@
 //! The angle expansion at a parameter point with the speed given, rebuilt from images modulo
-//! word-sized primes (what `expand_angle_from` takes from order 28 on), and in exact numbers over
-//! a base of denominator integers (below it), against the symbolic expansion evaluated at that point:
+//! word-sized primes and in exact numbers over a base of denominator integers (what
+//! `expand_angle_from` computes in), against the symbolic expansion evaluated at that point:
 //! the same number in every coefficient, both configurations, a negative and a zero speed, and
 //! points whose numbers need few or many primes.
 
@@ -30,7 +30,6 @@ fn the_expansion_at_a_point_is_the_symbolic_one_evaluated_there() {
         let at = reduced.at_parameters(&parameters).unwrap();
         let fast = expand_angle_modular(&at, config, order, &v0).expect("the modular route serves a point");
         let chosen = expand_angle_from(&at, config, order, Some(&v0), &mut |_, _| {}).unwrap();
-        // Below order 28 expand_angle_from computes in exact numbers: the same result.
         assert_eq!(fast.v, chosen.v, "the modular route and the numbers' run agree");
         // Symbolic in v0 at the parameters, then evaluated: the exact arithmetic throughout.
         let exact = expand_angle(&at, config, order, &mut |_, _| {}).unwrap();
