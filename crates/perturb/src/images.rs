@@ -1,7 +1,7 @@
 //! Exact numbers from their images modulo word-sized primes: the Chinese remainder theorem and
 //! rational reconstruction over as many primes as the numbers' sizes need, each rebuilt set
-//! confirmed by two more primes' images. What every route at a parameter point shares (the
-//! paper's angle expansion, the general expansion of a model file).
+//! confirmed by two more primes' images (the modular angle expansion's, an independent
+//! computation of the numbers the exact run gives at a point).
 
 use std::collections::BTreeMap;
 use twistcar_algebra::{join, word_primes, ImageBasis, Rational};

@@ -24,8 +24,7 @@ type Slot = (usize, usize, PoissonKey);
 /// The angle expansion at a point (`reduced` at the parameters, the speed `v0`) by images
 /// modulo word-sized primes alone, or `None` where this route cannot give it (a coefficient that
 /// is not a number, a divisor ≡ 0 modulo a prime, more than [`twistcar_algebra::MAX_PRIMES`]
-/// primes needed). [`crate::expand_angle_from`] takes it from order 16 on and falls back to
-/// the exact arithmetic.
+/// primes needed). [`crate::expand_angle_from`] computes the same numbers exactly (faster).
 pub fn expand_angle_modular(
     reduced: &ReducedEquations,
     configuration: Configuration,
