@@ -341,13 +341,14 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         ),
         // The sleigh at ib=1/12, mp=1/4, b=1/2, r=1/4, vx0=1 (twenty-third session, in numbers over a
         // base of denominator integers): order 6 0.10 s, 8 0.59 s, 10 3.2 s (0.2 s, 1.6 s, 11 s before);
-        // the inertia twistcar in Q(sqrt(D)) 0.94 s at 6, 10.4 s at 8.
+        // the inertia twistcar in Q(sqrt(D)), p + q sqrt(D) with p, q such numbers: 0.46 s at 6, 3.0 s at 8
+        // (1.5 s and 15.6 s with a GCD per operation, same sitting).
         Limits::Expansion(ExpansionKind::GeneralTorqueAtPoint) => (
             10,
             6,
             "torque input at a point: the sleigh's order 6 takes about 0.1 s, order 8 about 0.6 s, order 10 about 3 s; \
-             where the rates are irrational (the series in Q(sqrt(D))) the inertia twistcar's order 6 about 1 s, \
-             order 8 about 11 s",
+             where the rates are irrational (the series in Q(sqrt(D))) the inertia twistcar's order 6 about 0.5 s, \
+             order 8 about 3 s",
         ),
         Limits::Expansion(ExpansionKind::SymbolicAngle) => (
             8,

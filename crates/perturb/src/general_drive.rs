@@ -126,6 +126,7 @@ fn expand_general_in_mode(
                 suffix: suffix.clone(),
             };
             let field = SurdField::enter(&d).ok_or_else(unusable)?;
+            let _base = NumberBase::enter();
             let solved = solve::<Surd>(reduction_used, s0, &prepared, order, vx0, initial, how, progress)?;
             if field.spoiled() {
                 // A parameter left symbolic: Q(√D) has no place for it.

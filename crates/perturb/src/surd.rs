@@ -12,9 +12,9 @@
 
 use crate::series::ExpansionCoeff;
 use num_bigint::BigInt;
-use num_traits::{One, Zero};
+use num_traits::One;
 use std::cell::{Cell, RefCell};
-use twistcar_algebra::{big_gcd, Field, Polynomial, Rational, RationalFunction, Ring, ToF64};
+use twistcar_algebra::{FactoredNumber, Field, Polynomial, Rational, RationalFunction, Ring, ToF64};
 
 /// The symbol √D is written as in the series leaving the field.
 pub const SQRT_D: &str = "sqrtD";
@@ -25,20 +25,14 @@ thread_local! {
     static SPOILED: Cell<bool> = const { Cell::new(false) };
 }
 
-/// D = n/m in lowest terms, and R = n·m: √D = √R / m, so numbers are (a + b√R)/c in integers.
+/// D.
 #[derive(Clone, Debug)]
 struct Radicand {
     d: Rational,
-    r: BigInt,
-    m: BigInt,
 }
 
 fn radicand() -> Radicand {
-    FIELD.with(|f| f.borrow().as_deref().cloned()).unwrap_or_else(|| Radicand {
-        d: <Rational as Ring>::zero(),
-        r: BigInt::zero(),
-        m: BigInt::one(),
-    })
+    FIELD.with(|f| f.borrow().as_deref().cloned()).unwrap_or_else(|| Radicand { d: <Rational as Ring>::zero() })
 }
 
 /// The running thread's field Q(√D), while the guard lives.
@@ -54,7 +48,7 @@ impl SurdField {
             return None;
         }
         SPOILED.with(|s| s.set(false));
-        let field = Radicand { d: d.clone(), r: d.numer() * d.denom(), m: d.denom().clone() };
+        let field = Radicand { d: d.clone() };
         let previous = FIELD.with(|s| s.replace(Some(Box::new(field))));
         Some(Self { previous })
     }
@@ -91,66 +85,54 @@ pub fn sqrt_within(d: &Rational, bits: u32) -> Rational {
     Rational::new(root, d.denom() * scale)
 }
 
-/// p + q·√D, D the running thread's ([`SurdField::enter`]): held as (a + b√R)/c in integers
-/// (R = n·m for D = n/m, c > 0, gcd(a, b, c) = 1), each result reduced by one gcd of three
-/// (the algebra's Lehmer gcd: num-rational's binary one on every part was 85 % of a run).
+/// p + q·√D, D the running thread's ([`SurdField::enter`]): p and q exact numbers over the
+/// running computation's base of denominator integers ([`FactoredNumber`], entered with
+/// [`twistcar_algebra::NumberBase::enter`]), so that no operation takes a GCD (one of three integers per operation
+/// was most of a run in Q(√D) before).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Surd {
-    a: BigInt,
-    b: BigInt,
-    c: BigInt,
+    p: FactoredNumber,
+    q: FactoredNumber,
 }
 
 impl Surd {
-    /// (a + b√R)/c in lowest terms, c > 0.
-    fn reduced(a: BigInt, b: BigInt, c: BigInt) -> Self {
-        let (a, b, c) = if c.sign() == num_bigint::Sign::Minus { (-a, -b, -c) } else { (a, b, c) };
-        if a.is_zero() && b.is_zero() {
-            return Self { a, b, c: BigInt::one() };
-        }
-        let g = big_gcd(&big_gcd(&a, &b), &c);
-        if g.is_one() {
-            Self { a, b, c }
-        } else {
-            Self { a: a / &g, b: b / &g, c: c / &g }
-        }
-    }
-
     /// √D itself.
     pub fn root() -> Self {
-        let field = radicand();
-        // √D = √R / m.
-        Self::reduced(BigInt::zero(), BigInt::one(), field.m)
+        Self { p: FactoredNumber::zero(), q: FactoredNumber::one() }
     }
 
     /// A rational number.
     pub fn rational(p: Rational) -> Self {
-        Self { a: p.numer().clone(), b: BigInt::zero(), c: p.denom().clone() }
+        Self { p: FactoredNumber::from_rational(&p), q: FactoredNumber::zero() }
     }
 
     /// Its rational part p.
     pub fn rational_part(&self) -> Rational {
-        Rational::new(self.a.clone(), self.c.clone())
+        self.p.to_rational()
     }
 
     /// Its coefficient q of √D.
     pub fn root_part(&self) -> Rational {
-        // b√R/c = (b m / c) √D.
-        Rational::new(&self.b * radicand().m, self.c.clone())
+        self.q.to_rational()
     }
 
     /// Its conjugate p − q·√D.
     pub fn conjugate(&self) -> Self {
-        Self { a: self.a.clone(), b: -&self.b, c: self.c.clone() }
+        Self { p: self.p.clone(), q: self.q.neg() }
     }
 
     /// Its value, √D as the nearest double (D > 0), or NaN where D < 0.
     pub fn value(&self) -> f64 {
         let f = twistcar_algebra::rational_to_f64;
-        if self.b.is_zero() {
+        if self.q.is_zero() {
             return f(&self.rational_part());
         }
         f(&self.rational_part()) + f(&self.root_part()) * f(&sqrt_within(&radicand().d, 120))
+    }
+
+    /// D as a number of the running base.
+    fn d() -> FactoredNumber {
+        FactoredNumber::from_rational(&radicand().d)
     }
 }
 
@@ -161,54 +143,47 @@ fn spoil() -> Surd {
 
 impl Ring for Surd {
     fn zero() -> Self {
-        Self { a: BigInt::zero(), b: BigInt::zero(), c: BigInt::one() }
+        Self { p: FactoredNumber::zero(), q: FactoredNumber::zero() }
     }
     fn one() -> Self {
-        Self { a: BigInt::one(), b: BigInt::zero(), c: BigInt::one() }
+        Self { p: FactoredNumber::one(), q: FactoredNumber::zero() }
     }
     fn is_zero(&self) -> bool {
-        self.a.is_zero() && self.b.is_zero()
+        self.p.is_zero() && self.q.is_zero()
     }
     fn from_rational(q: &Rational) -> Self {
         Self::rational(q.clone())
     }
     fn add(&self, o: &Self) -> Self {
-        if self.c == o.c {
-            return Self::reduced(&self.a + &o.a, &self.b + &o.b, self.c.clone());
-        }
-        let g = big_gcd(&self.c, &o.c);
-        let (sc, oc) = (&self.c / &g, &o.c / &g);
-        Self::reduced(&self.a * &oc + &o.a * &sc, &self.b * &oc + &o.b * &sc, &self.c * &oc)
+        Self { p: self.p.add(&o.p), q: self.q.add(&o.q) }
     }
     fn sub(&self, o: &Self) -> Self {
-        self.add(&o.neg())
+        Self { p: self.p.sub(&o.p), q: self.q.sub(&o.q) }
     }
     fn mul(&self, o: &Self) -> Self {
-        let c = &self.c * &o.c;
-        if self.b.is_zero() && o.b.is_zero() {
-            return Self::reduced(&self.a * &o.a, BigInt::zero(), c);
+        if self.q.is_zero() && o.q.is_zero() {
+            return Self { p: self.p.mul(&o.p), q: FactoredNumber::zero() };
         }
-        let r = radicand().r;
-        let a = &self.a * &o.a + &self.b * &o.b * r;
-        let b = &self.a * &o.b + &self.b * &o.a;
-        Self::reduced(a, b, c)
+        // (p + q√D)(p' + q'√D) = pp' + qq'D + (pq' + qp')√D.
+        let p = self.p.mul(&o.p).add(&self.q.mul(&o.q).mul(&Self::d()));
+        let q = self.p.mul(&o.q).add(&self.q.mul(&o.p));
+        Self { p, q }
     }
     fn neg(&self) -> Self {
-        Self { a: -&self.a, b: -&self.b, c: self.c.clone() }
+        Self { p: self.p.neg(), q: self.q.neg() }
     }
-    fn scale(&self, q: &Rational) -> Self {
-        Self::reduced(&self.a * q.numer(), &self.b * q.numer(), &self.c * q.denom())
+    fn scale(&self, r: &Rational) -> Self {
+        let r = FactoredNumber::from_rational(r);
+        Self { p: self.p.mul(&r), q: self.q.mul(&r) }
     }
 }
 
 impl Field for Surd {
     fn inv(&self) -> Option<Self> {
-        // c/(a + b√R) = c (a − b√R)/(a² − b²R); the norm is 0 only at 0, R being no square.
-        let norm = &self.a * &self.a - &self.b * &self.b * radicand().r;
-        if norm.is_zero() {
-            return None;
-        }
-        Some(Self::reduced(&self.c * &self.a, -(&self.c * &self.b), norm))
+        // 1/(p + q√D) = (p − q√D)/(p² − q²D); the norm is 0 only at 0, D being no square.
+        let norm = self.p.mul(&self.p).sub(&self.q.mul(&self.q).mul(&Self::d()));
+        let inv = norm.inv()?;
+        Some(Self { p: self.p.mul(&inv), q: self.q.neg().mul(&inv) })
     }
 }
 
@@ -228,7 +203,7 @@ impl ExpansionCoeff for Surd {
     }
     fn to_rational_function(&self) -> RationalFunction {
         let p = RationalFunction::constant(self.rational_part());
-        if self.b.is_zero() {
+        if self.q.is_zero() {
             return p;
         }
         let root = RationalFunction::var(SQRT_D);
@@ -236,7 +211,7 @@ impl ExpansionCoeff for Surd {
     }
     fn sqrt(&self) -> Option<Self> {
         // √x for rational x: rational, or a rational multiple of √D.
-        if !self.b.is_zero() {
+        if !self.q.is_zero() {
             return None;
         }
         let x = self.rational_part();
@@ -272,7 +247,7 @@ mod tests {
         fn the_field_laws_hold_in_q_sqrt_d(x in parts(), y in parts(), z in parts(), d in 0usize..3) {
             // An integer, a fraction, a fraction whose numerator and denominator share no square.
             let d = [rational(5, 1), rational(8, 3), rational(1164681, 850084)][d].clone();
-            let _field = SurdField::enter(&d).unwrap();
+            let (_field, _base) = (SurdField::enter(&d).unwrap(), twistcar_algebra::NumberBase::enter());
             let (x, y, z) = (surd(x.0, x.1), surd(y.0, y.1), surd(z.0, z.1));
             prop_assert_eq!(x.mul(&y.add(&z)), x.mul(&y).add(&x.mul(&z)));
             prop_assert_eq!(x.mul(&y).mul(&z), x.mul(&y.mul(&z)));
@@ -292,7 +267,7 @@ mod tests {
 
     #[test]
     fn square_roots_are_found_in_the_field() {
-        let _field = SurdField::enter(&rational(8, 3)).unwrap();
+        let (_field, _base) = (SurdField::enter(&rational(8, 3)).unwrap(), twistcar_algebra::NumberBase::enter());
         // Q(sqrt(8/3)) = Q(sqrt(6)): sqrt(6) = 3/2 sqrt(8/3).
         let six = Surd::rational(rational(6, 1));
         let root = six.sqrt().unwrap();
@@ -310,7 +285,7 @@ mod tests {
 
     #[test]
     fn leaving_the_field_writes_the_symbol_and_a_parameter_spoils_the_run() {
-        let field = SurdField::enter(&rational(5, 1)).unwrap();
+        let (field, _base) = (SurdField::enter(&rational(5, 1)).unwrap(), twistcar_algebra::NumberBase::enter());
         let x = surd(rational(1, 2), rational(-3, 4));
         assert_eq!(x.to_rational_function().to_string(), "1/2 - 3/4*sqrtD");
         assert!(!field.spoiled());
