@@ -36,9 +36,6 @@ struct Base {
     powers: Vec<Vec<BigInt>>,
     /// Each integer made a denominator, as exponents over the factors.
     split: HashMap<BigInt, Vec<(u32, u32)>>,
-    /// Products of several factors' powers, as raising to a common denominator needs them
-    /// (the same few lists recur across a series' terms).
-    products: HashMap<Vec<(u32, u32)>, BigInt>,
     spoiled: bool,
 }
 
@@ -117,30 +114,16 @@ impl Base {
 
     /// n · Π factor(i)^k over `powers` (i, k), k > 0.
     fn times(&mut self, n: &BigInt, powers: &[(u32, u32)]) -> BigInt {
-        match powers {
-            [] => n.clone(),
-            [(i, k)] => n * self.power(*i, *k),
-            _ => {
-                if let Some(p) = self.products.get(powers) {
-                    return n * p;
-                }
-                if self.products.len() >= MAX_PRODUCTS {
-                    self.products.clear();
-                }
-                let mut p = self.power(powers[0].0, powers[0].1).clone();
-                for &(i, k) in &powers[1..] {
-                    p *= self.power(i, k);
-                }
-                let out = n * &p;
-                self.products.insert(powers.to_vec(), p);
-                out
-            }
+        let Some((&(i, k), rest)) = powers.split_first() else {
+            return n.clone();
+        };
+        let mut out = n * self.power(i, k);
+        for &(i, k) in rest {
+            out *= self.power(i, k);
         }
+        out
     }
 }
-
-/// How many products of powers a base keeps (then it starts afresh: memory stays bounded).
-const MAX_PRODUCTS: usize = 1 << 14;
 
 thread_local! {
     // Boxed: a Python extension's thread-local block must stay small.
