@@ -11,6 +11,7 @@ machine: a loaded one measures the load.
 
 import subprocess
 import sys
+import tempfile
 import time
 
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
@@ -38,12 +39,15 @@ CLAIMS = [
     ("TorqueAtPoint", "full order 8 about 0.3 s", 0.3, f"expand --input torque --mode full --order 8 --at {POINT}"),
     ("TorqueAtPoint", "full order 10 about 1.7 s", 1.7, f"expand --input torque --mode full --order 10 --at {POINT}"),
     ("TorqueAtPoint", "full order 12 about 7 s", 7, f"expand --input torque --mode full --order 12 --at {POINT}"),
-    ("GeneralSymbolicTwoMomenta", "order 3 2 s", 2, "expand --model sleigh-oscillator --order 3"),
-    ("GeneralSymbolicTwoMomenta", "order 4 about 15 s", 15, "expand --model sleigh-oscillator --order 4"),
+    ("GeneralSymbolicTwoMomenta", "order 3 under a second (bound)", 1, "expand --model sleigh-oscillator --order 3"),
+    ("GeneralSymbolicTwoMomenta", "order 4 about 4 s", 4, "expand --model sleigh-oscillator --order 4"),
+    ("GeneralSymbolicTwoMomenta", "order 5 about 16 minutes", 960, "expand --model sleigh-oscillator --order 5"),
     ("GeneralSymbolicTwoMomenta", "at a point in under a second (bound)", 1, f"expand --model sleigh-oscillator --order 8 --at {SLEIGH}"),
-    ("GeneralTorqueSymbolic", "the sleigh's order 3 about 2 s", 2,
+    ("TwoMomentaCode", "order 3 about 1 s through codegen", 1,
+     f"codegen --model sleigh-oscillator --order 3 --lang rust --out {tempfile.mkdtemp()}"),
+    ("GeneralTorqueSymbolic", "the sleigh's order 3 about 1 s", 1,
      "expand --model sleigh-oscillator --input torque --order 3"),
-    ("GeneralTorqueSymbolic", "order 4 about 70 s", 70, "expand --model sleigh-oscillator --input torque --order 4"),
+    ("GeneralTorqueSymbolic", "order 4 about 25 s", 25, "expand --model sleigh-oscillator --input torque --order 4"),
     ("GeneralTransientFreeSymbolic", "order 2 takes under a second (bound)", 1,
      "expand --model twistcar-inertia --input torque --order 2"),
     ("GeneralTorqueAtPoint", "the sleigh's order 6 about 0.1 s", 0.1,

@@ -171,7 +171,7 @@ fn model_runs_refuse_what_does_not_apply() {
         (vec!["expand", "--model", "twistcar-dissipative", "--order", "2"], "not a relative equilibrium"),
         // A partial point is refused before any work, naming what it leaves out.
         (vec!["expand", "--mode", "full"], "--mode applies to --input torque, and to models with damping"),
-        (vec!["expand", "--model", "sleigh-oscillator", "--order", "5"], "--at"),
+        (vec!["expand", "--model", "sleigh-oscillator", "--order", "6"], "--at"),
         (vec!["expand", "--model", "sleigh-oscillator", "--at", "ib=1/12,v0=1"], "unknown name 'v0'"),
         (vec!["verify", "--model", "twistcar-inertia", "--at", "alpha=1/5,beta=1/2"], "no value for ib"),
         (vec!["verify", "--at", "alpha=1/5"], "give --model (or --gait,"),

@@ -13,7 +13,7 @@
 //! the width bounds it, and a quotient coefficient past the bound sends the division to
 //! `BigInt`s instead. No allocation per update, which is what `BigInt` costs.
 
-use crate::exponent_box::ExponentBox;
+use crate::exponent_box::{ExponentBox, MAX_BOX_VARS};
 use crate::intpoly::times;
 use crate::poly::Exponents;
 use crate::wide::{magnitude_limbs, signed_bigint, Scratch, Wide};
@@ -40,7 +40,7 @@ fn dense_quotient_with_margin(
     n: usize,
     margin: u64,
 ) -> Option<Quotient> {
-    if n > 4 || a.len() < 64 {
+    if n > MAX_BOX_VARS || a.len() < 64 {
         return None;
     }
     let (la, ha) = ExponentBox::bounds(n, a.iter().map(|(e, _)| e));
@@ -89,9 +89,9 @@ fn dense_quotient_with_margin(
 struct Layout<'g> {
     grid: &'g ExponentBox,
     n: usize,
-    a_low: [u32; 4],
-    q_low: [u32; 4],
-    q_high: [u32; 4],
+    a_low: [u32; MAX_BOX_VARS],
+    q_low: [u32; MAX_BOX_VARS],
+    q_high: [u32; MAX_BOX_VARS],
     lead: Exponents,
     divisor: Vec<usize>,
 }
@@ -218,6 +218,40 @@ mod tests {
         (univariate(&a), univariate(&[BigInt::from(1), BigInt::from(-1)]), univariate(&q))
     }
 
+    /// Five variables (the sleigh's symbols): a dense dividend d·q is divided in its box, back
+    /// to q, and d·q + 1 is found not divisible.
+    #[test]
+    fn five_variables_divide_in_the_box() {
+        let mut q: Terms = Vec::new();
+        for i in 0..3u32 {
+            for j in 0..3u32 {
+                for k in 0..3u32 {
+                    q.push((
+                        Exponents::from_slice(&[i, j, k, (i + k) % 2, 1]),
+                        BigInt::from(i64::from(i * 9 + j * 3 + k) - 11),
+                    ));
+                }
+            }
+        }
+        q.sort_by(|x, y| y.0.cmp(&x.0));
+        q.retain(|(_, c)| !c.is_zero());
+        let d: Terms = vec![
+            (Exponents::from_slice(&[1, 0, 0, 0, 1]), BigInt::from(3)),
+            (Exponents::from_slice(&[0, 0, 1, 0, 0]), BigInt::from(-2)),
+            (Exponents::from_slice(&[0, 0, 0, 0, 0]), BigInt::from(1)),
+        ];
+        let (tq, td): (Vec<_>, Vec<_>) =
+            (q.iter().map(|(e, c)| (e, c)).collect(), d.iter().map(|(e, c)| (e, c)).collect());
+        let a = crate::product::product_terms(5, &tq, &td);
+        assert_eq!(dense_quotient(&a, &d, 5), Some(Some(q)), "d divides d·q");
+        let mut plus_one = a.clone();
+        match plus_one.last_mut() {
+            Some((e, c)) if e.iter().all(|x| *x == 0) => *c += 1,
+            _ => plus_one.push((Exponents::from_slice(&[0, 0, 0, 0, 0]), BigInt::from(1))),
+        }
+        assert_eq!(dense_quotient(&plus_one, &d, 5), Some(None), "d does not divide d·q + 1");
+    }
+
     #[test]
     fn a_quotient_past_the_margin_is_divided_in_big_integers() {
         let (a, d, q) = growing_quotient();
@@ -226,13 +260,13 @@ mod tests {
         assert!(q_bits > a_bits, "the quotient outgrows the dividend");
         // With no margin the fixed-width division stops at the first large quotient
         // coefficient and the big-integer one finishes it; with the default it never leaves.
-        let grid = ExponentBox::new(1, [0; 4], [63, 0, 0, 0], 8 * a.len()).unwrap();
+        let grid = ExponentBox::new(1, [0; MAX_BOX_VARS], [63, 0, 0, 0, 0, 0, 0, 0], 8 * a.len()).unwrap();
         let layout = Layout {
             grid: &grid,
             n: 1,
-            a_low: [0; 4],
-            q_low: [0; 4],
-            q_high: [62, 0, 0, 0],
+            a_low: [0; MAX_BOX_VARS],
+            q_low: [0; MAX_BOX_VARS],
+            q_high: [62, 0, 0, 0, 0, 0, 0, 0],
             lead: Exponents::from_slice(&[1]),
             divisor: vec![1, 0],
         };

@@ -1,4 +1,4 @@
-//! Dense exponent boxes: the monomials of up to 4 variables between a least and a greatest
+//! Dense exponent boxes: the monomials of up to [`MAX_BOX_VARS`] variables between a least and a greatest
 //! exponent per variable, numbered in mixed radix with the first variable most significant, so
 //! that descending number is descending lex order (the order polynomials keep their terms in).
 //! Where a polynomial fills much of its box (the expansions' large numerators in α, β, v0 do),
@@ -7,12 +7,15 @@
 
 use crate::poly::Exponents;
 
+/// The most variables a box (and its fixed-size bound arrays) takes.
+pub(crate) const MAX_BOX_VARS: usize = 8;
+
 /// A box of monomials and its numbering.
 pub(crate) struct ExponentBox {
     n: usize,
-    low: [u32; 4],
-    high: [u32; 4],
-    stride: [usize; 4],
+    low: [u32; MAX_BOX_VARS],
+    high: [u32; MAX_BOX_VARS],
+    stride: [usize; MAX_BOX_VARS],
     volume: usize,
 }
 
@@ -20,13 +23,13 @@ impl ExponentBox {
     /// Flat arrays over a box are zeroed and scanned whole: a bounded size (32 MB of `i128`s).
     pub(crate) const MAX_VOLUME: usize = 1 << 21;
 
-    /// The box from `low` to `high` (n ≤ 4 variables), if its volume is at most `limit` and
+    /// The box from `low` to `high` (n ≤ [`MAX_BOX_VARS`] variables), if its volume is at most `limit` and
     /// [`Self::MAX_VOLUME`].
-    pub(crate) fn new(n: usize, low: [u32; 4], high: [u32; 4], limit: usize) -> Option<Self> {
-        if n == 0 || n > 4 || (0..n).any(|i| low[i] > high[i]) {
+    pub(crate) fn new(n: usize, low: [u32; MAX_BOX_VARS], high: [u32; MAX_BOX_VARS], limit: usize) -> Option<Self> {
+        if n == 0 || n > MAX_BOX_VARS || (0..n).any(|i| low[i] > high[i]) {
             return None;
         }
-        let (mut stride, mut volume) = ([0usize; 4], 1usize);
+        let (mut stride, mut volume) = ([0usize; MAX_BOX_VARS], 1usize);
         for i in (0..n).rev() {
             stride[i] = volume;
             volume = volume.checked_mul((high[i] - low[i]) as usize + 1)?;
@@ -34,11 +37,14 @@ impl ExponentBox {
         (volume <= limit.min(Self::MAX_VOLUME)).then_some(Self { n, low, high, stride, volume })
     }
 
-    /// Least and greatest exponent of each of the first n ≤ 4 variables over the terms.
-    pub(crate) fn bounds<'a>(n: usize, exponents: impl Iterator<Item = &'a Exponents>) -> ([u32; 4], [u32; 4]) {
-        let (mut low, mut high) = ([u32::MAX; 4], [0u32; 4]);
+    /// Least and greatest exponent of each of the first n ≤ [`MAX_BOX_VARS`] variables over the terms.
+    pub(crate) fn bounds<'a>(
+        n: usize,
+        exponents: impl Iterator<Item = &'a Exponents>,
+    ) -> ([u32; MAX_BOX_VARS], [u32; MAX_BOX_VARS]) {
+        let (mut low, mut high) = ([u32::MAX; MAX_BOX_VARS], [0u32; MAX_BOX_VARS]);
         for e in exponents {
-            for i in 0..n.min(4) {
+            for i in 0..n.min(MAX_BOX_VARS) {
                 low[i] = low[i].min(e[i]);
                 high[i] = high[i].max(e[i]);
             }
@@ -70,13 +76,16 @@ mod tests {
 
     #[test]
     fn numbers_run_in_lex_order_and_come_back() {
-        let b = ExponentBox::new(3, [1, 0, 2, 0], [3, 2, 4, 0], 1000).expect("fits");
+        let b = ExponentBox::new(3, [1, 0, 2, 0, 0, 0, 0, 0], [3, 2, 4, 0, 0, 0, 0, 0], 1000).expect("fits");
         assert_eq!(b.volume(), 27);
         let mut all: Vec<Exponents> = (0..b.volume()).map(|k| b.exponents(k)).collect();
         assert!(all.windows(2).all(|w| w[0] < w[1]), "ascending numbers are ascending lex order");
         for (k, e) in all.drain(..).enumerate() {
             assert_eq!(b.offset_from(&[1, 0, 2], &e), k);
         }
-        assert!(ExponentBox::new(3, [0; 4], [2, 2, 2, 0], 26).is_none(), "27 entries exceed the limit");
+        assert!(
+            ExponentBox::new(3, [0; MAX_BOX_VARS], [2, 2, 2, 0, 0, 0, 0, 0], 26).is_none(),
+            "27 entries exceed the limit"
+        );
     }
 }

@@ -1,6 +1,7 @@
 //! Polynomials with integer coefficients: the numerators of [`crate::FactoredFraction`], so that
 //! sums and products never normalize a rational.
 
+use crate::packed_monomial::{largest_exponent, Packing};
 use crate::poly::{embed_terms, merge_terms, Exponents, Polynomial};
 use crate::ring::Rational;
 use num_bigint::BigInt;
@@ -143,18 +144,16 @@ impl IntPolynomial {
         Self { vars: self.vars.clone(), terms: self.terms.iter().map(|(e, c)| (e.clone(), c / k)).collect() }
     }
     /// self / d over ℤ for a primitive d (then ℚ- and ℤ-divisibility agree), or None.
-    /// [`Self::div_exact`] with monomials packed into one `u64` (as [`crate::product`] packs
-    /// them: up to 4 variables, exponent sums below 2^16, lex order = integer order), so the
-    /// remainder's ordered map compares and stores machine words. None: not this case.
+    /// [`Self::div_exact`] with monomials packed into one `u64` ([`Packing`], as
+    /// [`crate::product`] packs them), so the remainder's ordered map compares and stores
+    /// machine words. None: not this case.
     #[allow(clippy::type_complexity)]
     fn div_exact_packed(a: &Self, b: &Self, n: usize) -> Option<Option<Vec<(Exponents, BigInt)>>> {
-        let largest = |p: &Self| p.terms.iter().flat_map(|(e, _)| e.iter()).max().copied().unwrap_or(0) as u64;
-        if n > 4 || largest(a) + largest(b) >= 1 << 16 {
-            return None;
-        }
-        let pack = |e: &Exponents| e.iter().fold(0u64, |k, x| (k << 16) | u64::from(*x));
-        let field = |k: u64, i: usize| (k >> (16 * (n - 1 - i))) & 0xFFFF;
-        let unpack = |k: u64| -> Exponents { (0..n).map(|i| field(k, i) as u32).collect() };
+        let largest = |p: &Self| largest_exponent(p.terms.iter().map(|(e, _)| e));
+        let packing = Packing::for_sum(n, largest(a), largest(b))?;
+        let pack = |e: &Exponents| packing.pack(e);
+        let field = |k: u64, i: usize| packing.field(k, i);
+        let unpack = |k: u64| packing.unpack(k);
         let kb: Vec<(u64, &BigInt)> = b.terms.iter().map(|(e, c)| (pack(e), c)).collect();
         let (lead_k, lead_c) = kb[0];
         let mut r: BTreeMap<Reverse<u64>, BigInt> =
@@ -168,7 +167,7 @@ impl IntPolynomial {
             if !rem.is_zero() {
                 return Some(None);
             }
-            // Fieldwise no borrow (checked above) and no carry (sums below 2^16).
+            // Fieldwise no borrow (checked above) and no carry (the packing fits the sums).
             let qk = lk - lead_k;
             for (k, c) in &kb[1..] {
                 match r.entry(Reverse(qk + k)) {

@@ -25,8 +25,9 @@
 //! expansion's speed depends on — and it needs only num-bigint/num-rational underneath, and
 //! rustc-hash for the hash maps keyed on our own monomials and polynomials (no chosen keys to
 //! resist, so a fast non-cryptographic hash; see the product kernel), and smallvec for a
-//! monomial's exponents (inline up to four variables, as in the paper's expansions: one
-//! heap allocation fewer per term; malloc and free were a third of the torque expansion's samples).
+//! monomial's exponents (inline up to six variables, as in the paper's expansions and the
+//! shipped models' five or six symbols: one heap allocation fewer per term; malloc and free
+//! were a third of the torque expansion's samples).
 //!
 //! ```
 //! use twistcar_algebra::RationalFunction;
@@ -47,6 +48,7 @@ mod intpoly;
 mod known_factors;
 mod limits;
 mod modular;
+mod packed_monomial;
 mod parallel;
 mod parse;
 mod poisson;

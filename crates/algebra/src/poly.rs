@@ -10,7 +10,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 /// Exponents of one monomial, one per variable of the owning polynomial.
-pub(crate) type Exponents = smallvec::SmallVec<[u32; 4]>;
+pub(crate) type Exponents = smallvec::SmallVec<[u32; 6]>;
 
 /// Rewrites terms over `from` as terms over the sorted superset `to`, in descending lex order.
 pub(crate) fn embed_terms<C: Clone>(from: &[String], terms: &[(Exponents, C)], to: &[String]) -> Vec<(Exponents, C)> {

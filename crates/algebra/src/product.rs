@@ -5,8 +5,8 @@
 //! Shortcuts, all exact. Where the product's exponent box is small against the work (large
 //! operands in a few variables, as the expansions' numerators are), products are summed in a
 //! flat array over the box ([`ExponentBox`]): no hashing and no sort. Otherwise monomials of up
-//! to 4 variables whose exponent sums stay below 2^16 are packed into one `u64` (lex order is
-//! integer order) and summed in a hash map. The sums themselves: where every coefficient fits in
+//! to 8 variables whose exponent sums fit ⌊64/n⌋ bits are packed into one `u64` (lex order is
+//! integer order, [`Packing`]) and summed in a hash map. The sums themselves: where every coefficient fits in
 //! an `i64` and no output coefficient (a sum of at most min(|a|, |b|) products) can leave
 //! `i128`, in `i128`; on the flat array, where one operand's coefficients are `i64`s, in
 //! fixed-width integers of a few limbs ([`Wide`]) sized by the same bound; else in `BigInt`s.
@@ -14,7 +14,8 @@
 //! monomials with `rustc-hash`'s Fx hash: the keys are our own, so the default hasher's
 //! resistance to chosen keys buys nothing and costs a SipHash round per product.
 
-use crate::exponent_box::ExponentBox;
+use crate::exponent_box::{ExponentBox, MAX_BOX_VARS};
+use crate::packed_monomial::{largest_exponent, Packing};
 use crate::poly::{product_exponents, Exponents};
 use crate::wide::{magnitude_limbs, Wide};
 use num_bigint::{BigInt, Sign};
@@ -30,17 +31,16 @@ pub(crate) fn product_terms(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> Vec<(Expo
     if let Some(grid) = DenseGrid::fitting(n, a, b) {
         return grid.product(a, b);
     }
-    let largest = |t: &Terms<'_>| t.iter().flat_map(|(e, _)| e.iter()).max().copied().unwrap_or(0) as u64;
-    if n <= 4 && largest(a) + largest(b) < (1 << 16) {
-        let pack = |e: &Exponents| e.iter().fold(0u64, |k, x| (k << 16) | u64::from(*x));
-        let unpack = |k: u64| -> Exponents { (0..n).map(|i| ((k >> (16 * (n - 1 - i))) & 0xFFFF) as u32).collect() };
-        let kb: Vec<u64> = b.iter().map(|(e, _)| pack(e)).collect();
+    let largest = |t: &Terms<'_>| largest_exponent(t.iter().map(|(e, _)| *e));
+    if let Some(packing) = Packing::for_sum(n, largest(a), largest(b)) {
+        let kb: Vec<u64> = b.iter().map(|(e, _)| packing.pack(e)).collect();
+        let capacity = expected_terms(n, a, b);
         let mut packed: Vec<(u64, BigInt)> = match small_coefficients(a, b) {
             Some((sa, sb)) => {
                 let mut acc: FxHashMap<u64, i128> = FxHashMap::default();
-                acc.reserve(a.len() * b.len());
+                acc.reserve(capacity);
                 for ((ea, _), ca) in a.iter().zip(&sa) {
-                    let ka = pack(ea);
+                    let ka = packing.pack(ea);
                     for (k2, cb) in kb.iter().zip(&sb) {
                         *acc.entry(ka + k2).or_insert(0) += i128::from(*ca) * i128::from(*cb);
                     }
@@ -49,9 +49,9 @@ pub(crate) fn product_terms(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> Vec<(Expo
             }
             None => {
                 let mut acc: FxHashMap<u64, BigInt> = FxHashMap::default();
-                acc.reserve(a.len() * b.len());
+                acc.reserve(capacity);
                 for (ea, ca) in a {
-                    let ka = pack(ea);
+                    let ka = packing.pack(ea);
                     for (k2, (_, cb)) in kb.iter().zip(b) {
                         let p = *ca * *cb;
                         match acc.entry(ka + k2) {
@@ -66,10 +66,10 @@ pub(crate) fn product_terms(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> Vec<(Expo
             }
         };
         packed.sort_unstable_by_key(|x| std::cmp::Reverse(x.0));
-        return packed.into_iter().map(|(k, c)| (unpack(k), c)).collect();
+        return packed.into_iter().map(|(k, c)| (packing.unpack(k), c)).collect();
     }
     let mut acc: FxHashMap<Exponents, BigInt> = FxHashMap::default();
-    acc.reserve(a.len() * b.len());
+    acc.reserve(expected_terms(n, a, b));
     for (ea, ca) in a {
         for (eb, cb) in b {
             let p = *ca * *cb;
@@ -86,6 +86,27 @@ pub(crate) fn product_terms(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> Vec<(Expo
     terms
 }
 
+/// Room to reserve for the product's distinct monomials: at most |a|·|b| and the product's
+/// exponent box, and no more than a few times the operands' terms (the map grows past that
+/// where it must): a product of two 20,000-term numerators in five variables has far fewer than
+/// the 4·10^8 distinct terms that reserving |a|·|b| allocated — 7.6 GB, which ended the sleigh's
+/// symbolic order 5.
+fn expected_terms(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> usize {
+    let work = a.len().saturating_mul(b.len());
+    let (la, ha) = ExponentBox::bounds(n, a.iter().map(|(e, _)| *e));
+    let (lb, hb) = ExponentBox::bounds(n, b.iter().map(|(e, _)| *e));
+    let volume = if n > MAX_BOX_VARS || a.is_empty() || b.is_empty() {
+        usize::MAX
+    } else {
+        (0..n)
+            .try_fold(1usize, |v, i| {
+                v.checked_mul((u64::from(ha[i]) + u64::from(hb[i]) - u64::from(la[i]) - u64::from(lb[i])) as usize + 1)
+            })
+            .unwrap_or(usize::MAX)
+    };
+    work.min(volume).min(4 * (a.len() + b.len()))
+}
+
 /// The product over its exponent box ([`ExponentBox`]), where the box is small against the
 /// work: each operand's terms numbered from its own corner, so that a product's number is the
 /// sum of its factors' numbers.
@@ -93,12 +114,12 @@ struct DenseGrid {
     grid: ExponentBox,
     n: usize,
     /// Each operand's least exponents.
-    corners: [[u32; 4]; 2],
+    corners: [[u32; MAX_BOX_VARS]; 2],
 }
 
 impl DenseGrid {
     fn fitting(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> Option<Self> {
-        if n == 0 || n > 4 || a.is_empty() || b.is_empty() {
+        if n == 0 || n > MAX_BOX_VARS || a.is_empty() || b.is_empty() {
             return None;
         }
         let work = a.len().checked_mul(b.len())?;
@@ -107,7 +128,7 @@ impl DenseGrid {
         }
         let (la, ha) = ExponentBox::bounds(n, a.iter().map(|(e, _)| *e));
         let (lb, hb) = ExponentBox::bounds(n, b.iter().map(|(e, _)| *e));
-        let (mut low, mut high) = ([0u32; 4], [0u32; 4]);
+        let (mut low, mut high) = ([0u32; MAX_BOX_VARS], [0u32; MAX_BOX_VARS]);
         for i in 0..n {
             low[i] = la[i].checked_add(lb[i])?;
             high[i] = ha[i].checked_add(hb[i])?;
@@ -117,7 +138,7 @@ impl DenseGrid {
     }
 
     /// Numbers of an operand's terms, counted from that operand's own corner.
-    fn offsets(&self, t: &Terms<'_>, corner: &[u32; 4]) -> Vec<usize> {
+    fn offsets(&self, t: &Terms<'_>, corner: &[u32; MAX_BOX_VARS]) -> Vec<usize> {
         t.iter().map(|(e, _)| self.grid.offset_from(&corner[..self.n], e)).collect()
     }
 
@@ -264,12 +285,22 @@ mod tests {
             ),
             // a coefficient beyond i64: the big-integer packed path
             (terms(&[(vec![1, 1], 1 << 70), (vec![0, 0], 5)]), terms(&[(vec![1, 0], -(1 << 65)), (vec![0, 2], 7)])),
-            // five variables: nothing packed
+            // five variables: packed in 12-bit fields
             (
                 terms(&[(vec![1, 0, 0, 0, 2], 4), (vec![0, 0, 0, 1, 0], -1)]),
                 terms(&[(vec![0, 1, 0, 0, 1], 9), (vec![0, 0, 0, 1, 0], 1)]),
             ),
-            // exponents past 2^16 when summed: nothing packed
+            // five variables whose exponents sum past 2^12: nothing packed
+            (
+                terms(&[(vec![3000, 0, 0, 0, 2], 4), (vec![0, 0, 0, 1, 0], -1)]),
+                terms(&[(vec![1500, 1, 0, 0, 1], 9), (vec![0, 0, 0, 1, 0], 1)]),
+            ),
+            // nine variables: nothing packed
+            (
+                terms(&[(vec![1, 0, 0, 0, 2, 0, 0, 0, 1], 4), (vec![0, 0, 0, 1, 0, 0, 3, 0, 0], -1)]),
+                terms(&[(vec![0, 1, 0, 0, 1, 0, 0, 2, 0], 9), (vec![0, 0, 0, 1, 0, 0, 0, 0, 0], 1)]),
+            ),
+            // one variable, exponents past 2^16 when summed: packed in a 32-bit field
             (terms(&[(vec![40000], 2)]), terms(&[(vec![40000], 3), (vec![0], 1)])),
         ];
         for (a, b) in cases {
@@ -310,12 +341,36 @@ mod tests {
         }
     }
 
+    /// Five and six variables (the sleigh's and the inertia twistcar's symbols): dense operands
+    /// take the grid, and the product is the schoolbook one.
+    #[test]
+    fn the_dense_grid_serves_five_and_six_variables() {
+        for n in [5usize, 6] {
+            let mut list = Vec::new();
+            for i in 0..3u32 {
+                for j in 0..3u32 {
+                    for k in 0..3u32 {
+                        let mut e = vec![i, j, k, (i + j) % 2, 1];
+                        e.resize(n, k % 2);
+                        list.push((e, i128::from(i * 9 + j * 3 + k) - 13));
+                    }
+                }
+            }
+            let a = terms(&list);
+            let ta: Vec<(&Exponents, &BigInt)> = a.iter().map(|(e, c)| (e, c)).collect();
+            assert!(DenseGrid::fitting(n, &ta, &ta).is_some(), "{n} variables");
+            let mut sorted = a.clone();
+            sorted.sort_by(|x, y| y.0.cmp(&x.0));
+            assert_eq!(product_terms(n, &ta, &ta), reference(&sorted, &sorted));
+        }
+    }
+
     proptest::proptest! {
         #[test]
         fn random_products_are_the_schoolbook_product(
-            vars in 1usize..6,
-            a in proptest::collection::vec((proptest::collection::vec(0u32..5, 5), -1i128 << 90..1i128 << 90, 0u32..3), 1..12),
-            b in proptest::collection::vec((proptest::collection::vec(0u32..5, 5), -1i128 << 90..1i128 << 90, 0u32..3), 1..12),
+            vars in 1usize..10,
+            a in proptest::collection::vec((proptest::collection::vec(0u32..5, 9), -1i128 << 90..1i128 << 90, 0u32..3), 1..12),
+            b in proptest::collection::vec((proptest::collection::vec(0u32..5, 9), -1i128 << 90..1i128 << 90, 0u32..3), 1..12),
         ) {
             // Coefficients of three sizes: small, near i64, beyond it (the shift picks one).
             let make = |t: &[(Vec<u32>, i128, u32)]| -> Vec<(Exponents, BigInt)> {

@@ -303,30 +303,30 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
             "at a point the steady series takes about 0.04 s at order 10 and 0.1 s at 12, the full one about 0.3 s \
              at order 8, 1.7 s at 10 and 7 s at 12",
         ),
-        // The sleigh's symbolic order 3 takes 2.0 s printed, order 4 14.6 s and 0.4 GB (4.2 s and 15-16 s
-        // before the conditions' signs were taken in integers; it ran past 20 minutes in the thirteenth
-        // session), order 5 was killed at 9 min 44 s and 24 GB (this machine's memory); at a point order 8
-        // takes 0.03 s, order 12 0.21 s in numbers over a base of denominator integers (0.07 s and about
-        // 0.7 s in rational functions; `python3 benches/slow_notes.py`, twenty-third session).
+        // The sleigh's symbolic order 3 takes 0.8 s printed, order 4 4.0 s and 0.23 GB, order 5 16 min and
+        // 4.0 GB (twenty-fourth session, with five-variable monomials packed into machine words: 2.0 s, 14.6 s
+        // and 0.4 GB before, and order 5 killed at 9 min 44 s and 24 GB, one product reserving 7.6 GB for
+        // its |a|·|b| terms); at a point order 8 takes 0.03 s, order 12 0.21 s in numbers over a base of
+        // denominator integers (`python3 benches/slow_notes.py`).
         Limits::Expansion(ExpansionKind::GeneralSymbolicTwoMomenta) => (
-            4,
+            5,
             3,
-            "order 4 symbolic takes about 15 s and 0.4 GB for a vehicle with two momentum variables (order 3 2 s, \
-             order 5 more than 9 minutes and 24 GB); --at NAME=VALUE,... (every parameter, and vx0) expands at a \
-             point in under a second",
+            "order 4 symbolic takes about 4 s for a vehicle with two momentum variables (order 3 under a second), \
+             order 5 about 16 minutes and 4 GB; --at NAME=VALUE,... (every parameter, and vx0) expands at a point \
+             in under a second",
         ),
         // Its order-4 module is 15 MB of Rust (19 s to generate): too much source to compile.
         Limits::TwoMomentaCode => (
             3,
             2,
-            "order 3 symbolic takes about 2-2.5 s through codegen for a vehicle with two momentum variables (its \
+            "order 3 symbolic takes about 1 s through codegen for a vehicle with two momentum variables (its \
              order-4 module would be 15 MB of source); --at NAME=VALUE,... (every parameter, and vx0) generates the \
              module at a point",
         ),
         Limits::Expansion(ExpansionKind::GeneralTorqueSymbolic) => (
             4,
             3,
-            "torque input symbolic in the parameters: the sleigh's order 3 takes about 2 s, order 4 about 70 s; \
+            "torque input symbolic in the parameters: the sleigh's order 3 takes about 1 s, order 4 about 25 s; \
              --at NAME=VALUE,... (every parameter, and vx0) expands at a point in seconds",
         ),
         // twistcar-inertia's torque (five parameters and v0): order 2 0.5 s (2.9 s before the conditions'
