@@ -241,6 +241,11 @@ impl IntPolynomial {
     /// Whether self vanishes with `var` = p/q: Σ c p^e q^(d−e) per group of other exponents.
     pub fn vanishes_at(&self, var: &str, r: &Rational) -> bool {
         let Some(i) = self.vars.iter().position(|v| v == var) else { return self.is_zero() };
+        if r.is_zero() {
+            // At var = 0 only the terms free of var are left, and distinct terms do not cancel
+            // (the sleigh's factor vx0 is tried at every tidy: a tenth of its symbolic run).
+            return self.terms.iter().all(|(e, _)| e[i] > 0);
+        }
         let deg = self.terms.iter().map(|(e, _)| e[i]).max().unwrap_or(0) as usize;
         let (p, q) = (r.numer().clone(), r.denom().clone());
         let mut pp = vec![BigInt::one()];
@@ -544,6 +549,23 @@ mod tests {
     }
 
     proptest! {
+        /// Vanishing at a variable's zero (read off the exponents) and at other rationals (summed)
+        /// agree with evaluating the polynomial there.
+        #[test]
+        fn vanishing_is_evaluation_to_zero(
+            items in prop::collection::vec(((0u32..3, 0u32..3, 0u32..3), -3i64..=3), 0..6),
+            num in -2i64..=2,
+        ) {
+            let p = poly3(&items.iter().map(|((a, b, c), k)| ([*a, *b, *c], *k)).collect::<Vec<_>>());
+            let r = Rational::new(num.into(), 2.into());
+            // Zero at b = r for every a, c: the polynomial in a, c with b = r has no terms.
+            let mut left: BTreeMap<(u32, u32), Rational> = BTreeMap::new();
+            for (e, c) in &p.terms {
+                *left.entry((e[0], e[2])).or_default() += Rational::from_integer(c.clone()) * r.pow(e[1] as i32);
+            }
+            prop_assert_eq!(p.vanishes_at("b", &r), left.values().all(|v| v.is_zero()));
+        }
+
         /// The dense division takes large dividends and agrees with the ordered-map division
         /// (an independent implementation) on multiples and on multiples plus a perturbation,
         /// which may or may not leave them divisible.

@@ -359,42 +359,43 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
     /// Coefficient k of Σ c_α p^α with p's coefficients through k − 1 (its ε^k part, not known
     /// yet, taken as 0: the linear flow carries it).
     fn forcing(&mut self, poly: &MomentumPolynomial<C>, p: &[Vec<PoissonSeries<C>>], k: usize) -> PoissonSeries<C> {
-        let coefficient = |q: &[PoissonSeries<C>], m: usize| q.get(m).cloned().unwrap_or_else(PoissonSeries::zero);
+        // Coefficients by reference (cloning a series per product was a tenth of a run at a point).
+        let zero = PoissonSeries::zero();
+        let coefficient = |q: &[PoissonSeries<C>], m: usize| q.get(m).unwrap_or(&zero).clone();
         let mut acc = PoissonSeries::zero();
         for (e, c) in poly {
             let factors: Vec<usize> =
                 e.iter().enumerate().flat_map(|(i, &n)| std::iter::repeat_n(i, n as usize)).collect();
+            let c = c.coefficients();
+            let at = nonzero_at::<C>;
             // Σ_a c_a · (the product's coefficient k − a).
             let term = match factors.as_slice() {
-                [] => c.coeff(k),
-                [i] => (1..=k).fold(PoissonSeries::zero(), |sum, a| {
-                    let x = coefficient(&p[*i], k - a);
-                    if x.is_zero() {
-                        sum
-                    } else {
-                        sum.add(&c.coeff(a).mul(&x))
-                    }
+                [] => coefficient(c, k),
+                [i] => (1..=k).fold(PoissonSeries::zero(), |sum, a| match (at(c, a), at(&p[*i], k - a)) {
+                    (Some(ca), Some(x)) => sum.add(&ca.mul(x)),
+                    _ => sum,
                 }),
                 [i, j] => {
-                    let final_through = self.pair(p, *i, *j, k);
                     // The product's coefficient k without the unknown p_k: Σ over 1 ≤ b ≤ k − 1.
-                    let partial = (1..k).fold(PoissonSeries::zero(), |sum, b| {
-                        sum.add(&coefficient(&p[*i], b).mul(&coefficient(&p[*j], k - b)))
-                    });
+                    let partial =
+                        (1..k).fold(PoissonSeries::zero(), |sum, b| match (at(&p[*i], b), at(&p[*j], k - b)) {
+                            (Some(x), Some(y)) => sum.add(&x.mul(y)),
+                            _ => sum,
+                        });
+                    let final_through = self.pair(p, *i, *j, k);
                     (0..=k).fold(PoissonSeries::zero(), |sum, a| {
-                        let q = if a == 0 { partial.clone() } else { coefficient(final_through, k - a) };
-                        let ca = c.coeff(a);
-                        if q.is_zero() || ca.is_zero() {
-                            sum
-                        } else {
-                            sum.add(&ca.mul(&q))
+                        let q = if a == 0 { Some(&partial).filter(|x| !x.is_zero()) } else { at(final_through, k - a) };
+                        match (at(c, a), q) {
+                            (Some(ca), Some(q)) => sum.add(&ca.mul(q)),
+                            _ => sum,
                         }
                     })
                 }
                 // Degree three and more (not met in the shipped models): the truncated series.
                 _ => {
                     let current: Vec<SeriesOver<C>> = p.iter().map(|c| EpsSeries::new(c.clone(), k)).collect();
-                    evaluate(&vec![(e.clone(), c.clone())], &current, k).coeff(k)
+                    let whole = EpsSeries::new(c.to_vec(), k);
+                    evaluate(&vec![(e.clone(), whole)], &current, k).coeff(k)
                 }
             };
             acc = acc.add(&term);
@@ -406,13 +407,21 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
     fn pair(&mut self, p: &[Vec<PoissonSeries<C>>], i: usize, j: usize, k: usize) -> &[PoissonSeries<C>] {
         let (i, j) = (i.min(j), i.max(j));
         let q = self.pairs.entry((i, j)).or_default();
-        let at = |s: &[PoissonSeries<C>], m: usize| s.get(m).cloned().unwrap_or_else(PoissonSeries::zero);
+        let at = nonzero_at::<C>;
         while q.len() < k {
             let m = q.len();
-            q.push((0..=m).fold(PoissonSeries::zero(), |sum, b| sum.add(&at(&p[i], b).mul(&at(&p[j], m - b)))));
+            q.push((0..=m).fold(PoissonSeries::zero(), |sum, b| match (at(&p[i], b), at(&p[j], m - b)) {
+                (Some(x), Some(y)) => sum.add(&x.mul(y)),
+                _ => sum,
+            }));
         }
         q
     }
+}
+
+/// Coefficient m of a series' coefficient list, where it is there and nonzero.
+fn nonzero_at<C: ExpansionCoeff>(q: &[PoissonSeries<C>], m: usize) -> Option<&PoissonSeries<C>> {
+    q.get(m).filter(|x| !x.is_zero())
 }
 
 /// ∂/∂p_j of a momentum polynomial.
