@@ -134,5 +134,52 @@ fn numbers_at_a_point(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, expansion, at_a_point, numbers_at_a_point);
+/// A vehicle with two momentum variables (issue 33 item 3): the sleigh with an oscillator under
+/// ψ = ε sin t, its transient-free series as `expand --model sleigh-oscillator` computes them,
+/// symbolic in its five parameters and vx0 (orders 3 and 4) and at a point (orders 8 and 12),
+/// beside the model's reduction (baseline, same run).
+fn two_momenta(c: &mut Criterion) {
+    use std::collections::HashMap;
+    use twistcar::algebra::rational;
+    use twistcar::perturb::{expand_general_steady, Drive, Gait, InitialValues};
+    let file = twistcar::shipped::load("sleigh-oscillator").unwrap().unwrap();
+    let general = twistcar::model::reduce_general(&file).unwrap();
+    let sine = Gait::sine(&general.shape);
+    let point: HashMap<String, _> = [
+        ("ib", rational(1, 12)),
+        ("mp", rational(1, 4)),
+        ("b", rational(1, 2)),
+        ("r", rational(1, 4)),
+        ("vx0", rational(1, 1)),
+    ]
+    .into_iter()
+    .map(|(n, q)| (n.to_string(), q))
+    .collect();
+    let mut g = c.benchmark_group("two_momenta");
+    g.sample_size(10);
+    g.bench_function("baseline_reduce_general", |b| {
+        b.iter(|| black_box(twistcar::model::reduce_general(&file).unwrap()))
+    });
+    let none = InitialValues::none();
+    for (n, at) in [(3usize, None), (4, None), (8, Some(&point)), (12, Some(&point))] {
+        let name = format!("sleigh_{}_order{n}", if at.is_some() { "at_point" } else { "symbolic" });
+        g.bench_function(&name, |b| {
+            b.iter(|| {
+                let e = expand_general_steady(
+                    &general,
+                    Configuration::Zero,
+                    Drive::Gait(&sine),
+                    n,
+                    at,
+                    &none,
+                    &mut |_, _| {},
+                );
+                black_box(e.unwrap())
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, expansion, at_a_point, numbers_at_a_point, two_momenta);
 criterion_main!(benches);
