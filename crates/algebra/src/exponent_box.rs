@@ -1,9 +1,9 @@
-//! Dense exponent boxes: the monomials of up to [`MAX_BOX_VARS`] variables between a least and a greatest
-//! exponent per variable, numbered in mixed radix with the first variable most significant, so
-//! that descending number is descending lex order (the order polynomials keep their terms in).
-//! Where a polynomial fills much of its box (the expansions' large numerators in α, β, v0 do),
-//! a flat array over the box replaces hash maps and ordered maps in products and divisions: no
-//! hashing, no tree, no sort.
+//! Dense exponent boxes: the monomials of up to [`MAX_BOX_VARS`] variables between a least and a
+//! greatest exponent per variable, numbered in mixed radix with the first variable most
+//! significant, so that descending number is descending lex order (the order polynomials keep their
+//! terms in). Where a polynomial fills much of its box (the expansions' large numerators in α, β,
+//! v0 do), a flat array over the box replaces hash maps and ordered maps in products and divisions:
+//! no hashing, no tree, no sort.
 
 use crate::poly::Exponents;
 
@@ -23,8 +23,8 @@ impl ExponentBox {
     /// Flat arrays over a box are zeroed and scanned whole: a bounded size (32 MB of `i128`s).
     pub(crate) const MAX_VOLUME: usize = 1 << 21;
 
-    /// The box from `low` to `high` (n ≤ [`MAX_BOX_VARS`] variables), if its volume is at most `limit` and
-    /// [`Self::MAX_VOLUME`].
+    /// The box from `low` to `high` (n ≤ [`MAX_BOX_VARS`] variables), if its volume is at most
+    /// `limit` and [`Self::MAX_VOLUME`].
     pub(crate) fn new(n: usize, low: [u32; MAX_BOX_VARS], high: [u32; MAX_BOX_VARS], limit: usize) -> Option<Self> {
         if n == 0 || n > MAX_BOX_VARS || (0..n).any(|i| low[i] > high[i]) {
             return None;
@@ -37,7 +37,8 @@ impl ExponentBox {
         (volume <= limit.min(Self::MAX_VOLUME)).then_some(Self { n, low, high, stride, volume })
     }
 
-    /// Least and greatest exponent of each of the first n ≤ [`MAX_BOX_VARS`] variables over the terms.
+    /// Least and greatest exponent of each of the first n ≤ [`MAX_BOX_VARS`] variables over the
+    /// terms.
     pub(crate) fn bounds<'a>(
         n: usize,
         exponents: impl Iterator<Item = &'a Exponents>,

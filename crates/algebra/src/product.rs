@@ -5,10 +5,10 @@
 //! Shortcuts, all exact. Where the product's exponent box is small against the work (large
 //! operands in a few variables, as the expansions' numerators are), products are summed in a
 //! flat array over the box ([`ExponentBox`]): no hashing and no sort. Otherwise monomials of up
-//! to 8 variables whose exponent sums fit ⌊64/n⌋ bits are packed into one `u64` (lex order is
-//! integer order, [`Packing`]) and summed in a hash map. The sums themselves: where every coefficient fits in
-//! an `i64` and no output coefficient (a sum of at most min(|a|, |b|) products) can leave
-//! `i128`, in `i128`; on the flat array, where one operand's coefficients are `i64`s, in
+//! to 8 variables whose exponent sums fit min(⌊64/n⌋, 32) bits are packed into one `u64` (lex
+//! order is integer order, [`Packing`]) and summed in a hash map. The sums themselves: where
+//! every coefficient fits in an `i64` and no output coefficient (a sum of at most min(|a|, |b|)
+//! products) can leave `i128`, in `i128`; on the flat array, where one operand's coefficients are `i64`s, in
 //! fixed-width integers of a few limbs ([`Wide`]) sized by the same bound; else in `BigInt`s.
 //! The first two avoid a big-integer allocation per product. The hash maps key on packed
 //! monomials with `rustc-hash`'s Fx hash: the keys are our own, so the default hasher's
@@ -34,7 +34,7 @@ pub(crate) fn product_terms(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> Vec<(Expo
     let largest = |t: &Terms<'_>| largest_exponent(t.iter().map(|(e, _)| *e));
     if let Some(packing) = Packing::for_sum(n, largest(a), largest(b)) {
         let kb: Vec<u64> = b.iter().map(|(e, _)| packing.pack(e)).collect();
-        let capacity = expected_terms(n, a, b);
+        let capacity = expected_terms(a, b);
         let mut packed: Vec<(u64, BigInt)> = match small_coefficients(a, b) {
             Some((sa, sb)) => {
                 let mut acc: FxHashMap<u64, i128> = FxHashMap::default();
@@ -69,7 +69,7 @@ pub(crate) fn product_terms(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> Vec<(Expo
         return packed.into_iter().map(|(k, c)| (packing.unpack(k), c)).collect();
     }
     let mut acc: FxHashMap<Exponents, BigInt> = FxHashMap::default();
-    acc.reserve(expected_terms(n, a, b));
+    acc.reserve(expected_terms(a, b));
     for (ea, ca) in a {
         for (eb, cb) in b {
             let p = *ca * *cb;
@@ -86,25 +86,13 @@ pub(crate) fn product_terms(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> Vec<(Expo
     terms
 }
 
-/// Room to reserve for the product's distinct monomials: at most |a|·|b| and the product's
-/// exponent box, and no more than a few times the operands' terms (the map grows past that
-/// where it must): a product of two 20,000-term numerators in five variables has far fewer than
-/// the 4·10^8 distinct terms that reserving |a|·|b| allocated — 7.6 GB, which ended the sleigh's
-/// symbolic order 5.
-fn expected_terms(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> usize {
-    let work = a.len().saturating_mul(b.len());
-    let (la, ha) = ExponentBox::bounds(n, a.iter().map(|(e, _)| *e));
-    let (lb, hb) = ExponentBox::bounds(n, b.iter().map(|(e, _)| *e));
-    let volume = if n > MAX_BOX_VARS || a.is_empty() || b.is_empty() {
-        usize::MAX
-    } else {
-        (0..n)
-            .try_fold(1usize, |v, i| {
-                v.checked_mul((u64::from(ha[i]) + u64::from(hb[i]) - u64::from(la[i]) - u64::from(lb[i])) as usize + 1)
-            })
-            .unwrap_or(usize::MAX)
-    };
-    work.min(volume).min(4 * (a.len() + b.len()))
+/// Room to reserve for the product's distinct monomials: at most |a|·|b|, and no more than
+/// 4(|a| + |b|) ahead of need (the map grows past that where it must). Where the exponent box
+/// is small against |a|·|b| the dense grid takes the product instead; a sparse product of two
+/// 20,000-term numerators in five variables has far fewer than the 4·10^8 distinct terms that
+/// reserving |a|·|b| allocated — 7.6 GB, which ended the sleigh's symbolic order 5.
+fn expected_terms(a: &Terms<'_>, b: &Terms<'_>) -> usize {
+    a.len().saturating_mul(b.len()).min(4 * (a.len() + b.len()))
 }
 
 /// The product over its exponent box ([`ExponentBox`]), where the box is small against the
