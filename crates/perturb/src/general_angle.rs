@@ -359,9 +359,7 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
     /// Coefficient k of Σ c_α p^α with p's coefficients through k − 1 (its ε^k part, not known
     /// yet, taken as 0: the linear flow carries it).
     fn forcing(&mut self, poly: &MomentumPolynomial<C>, p: &[Vec<PoissonSeries<C>>], k: usize) -> PoissonSeries<C> {
-        // Coefficients by reference (cloning a series per product was a tenth of a run at a point).
-        let zero = PoissonSeries::zero();
-        let coefficient = |q: &[PoissonSeries<C>], m: usize| q.get(m).unwrap_or(&zero).clone();
+        // Coefficients by reference: no series cloned per product.
         let mut acc = PoissonSeries::zero();
         for (e, c) in poly {
             let factors: Vec<usize> =
@@ -370,25 +368,16 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
             let at = nonzero_at::<C>;
             // Σ_a c_a · (the product's coefficient k − a).
             let term = match factors.as_slice() {
-                [] => coefficient(c, k),
-                [i] => (1..=k).fold(PoissonSeries::zero(), |sum, a| match (at(c, a), at(&p[*i], k - a)) {
-                    (Some(ca), Some(x)) => sum.add(&ca.mul(x)),
-                    _ => sum,
-                }),
+                [] => c.get(k).cloned().unwrap_or_else(PoissonSeries::zero),
+                [i] => (1..=k).fold(PoissonSeries::zero(), |sum, a| plus_product(sum, at(c, a), at(&p[*i], k - a))),
                 [i, j] => {
                     // The product's coefficient k without the unknown p_k: Σ over 1 ≤ b ≤ k − 1.
-                    let partial =
-                        (1..k).fold(PoissonSeries::zero(), |sum, b| match (at(&p[*i], b), at(&p[*j], k - b)) {
-                            (Some(x), Some(y)) => sum.add(&x.mul(y)),
-                            _ => sum,
-                        });
+                    let partial = (1..k)
+                        .fold(PoissonSeries::zero(), |sum, b| plus_product(sum, at(&p[*i], b), at(&p[*j], k - b)));
                     let final_through = self.pair(p, *i, *j, k);
                     (0..=k).fold(PoissonSeries::zero(), |sum, a| {
                         let q = if a == 0 { Some(&partial).filter(|x| !x.is_zero()) } else { at(final_through, k - a) };
-                        match (at(c, a), q) {
-                            (Some(ca), Some(q)) => sum.add(&ca.mul(q)),
-                            _ => sum,
-                        }
+                        plus_product(sum, at(c, a), q)
                     })
                 }
                 // Degree three and more (not met in the shipped models): the truncated series.
@@ -410,12 +399,21 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
         let at = nonzero_at::<C>;
         while q.len() < k {
             let m = q.len();
-            q.push((0..=m).fold(PoissonSeries::zero(), |sum, b| match (at(&p[i], b), at(&p[j], m - b)) {
-                (Some(x), Some(y)) => sum.add(&x.mul(y)),
-                _ => sum,
-            }));
+            q.push((0..=m).fold(PoissonSeries::zero(), |sum, b| plus_product(sum, at(&p[i], b), at(&p[j], m - b))));
         }
         q
+    }
+}
+
+/// sum + x·y, where both factors are there (and nonzero).
+fn plus_product<C: ExpansionCoeff>(
+    sum: PoissonSeries<C>,
+    x: Option<&PoissonSeries<C>>,
+    y: Option<&PoissonSeries<C>>,
+) -> PoissonSeries<C> {
+    match (x, y) {
+        (Some(x), Some(y)) => sum.add(&x.mul(y)),
+        _ => sum,
     }
 }
 
