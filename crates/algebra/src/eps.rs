@@ -73,20 +73,24 @@ impl<C: Ring> EpsSeries<C> {
     /// The coefficient of ε^k in self · other, without the product's other coefficients (the
     /// terms summed in the order [`Ring::mul`] sums them, so the value is the same).
     pub fn product_coeff(&self, other: &Self, k: usize) -> C {
-        let mut out = C::zero();
-        if k > self.order.min(other.order) {
-            return out;
-        }
-        for (i, a) in self.coeffs.iter().enumerate().take(k + 1) {
-            if a.is_zero() {
+        Self::products_coeff(&[(self, other)], k)
+    }
+    /// The coefficient of ε^k in Σ aᵢ · bᵢ over the `pairs`, every product of coefficients
+    /// summed together ([`Ring::sum_all`]).
+    pub fn products_coeff(pairs: &[(&Self, &Self)], k: usize) -> C {
+        let mut products = Vec::new();
+        for (a, b) in pairs {
+            if k > a.order.min(b.order) {
                 continue;
             }
-            let b = other.coeff(k - i);
-            if !b.is_zero() {
-                out = out.add(&a.mul(&b));
+            for (i, x) in a.coeffs.iter().enumerate().take(k + 1) {
+                match b.coeffs.get(k - i) {
+                    Some(y) if !x.is_zero() && !y.is_zero() => products.push(x.mul(y)),
+                    _ => {}
+                }
             }
         }
-        out
+        C::sum_all(products)
     }
     /// Multiplies every coefficient by `c`.
     pub fn mul_coefficient(&self, c: &C) -> Self {
@@ -209,12 +213,24 @@ impl<C: Ring> Ring for EpsSeries<C> {
     fn add(&self, o: &Self) -> Self {
         let n = self.order.min(o.order);
         let len = self.coeffs.len().max(o.coeffs.len());
-        Self::new((0..len).map(|k| self.coeff(k).add(&o.coeff(k))).collect(), n)
+        let sum = |k: usize| match (self.coeffs.get(k), o.coeffs.get(k)) {
+            (Some(a), Some(b)) => a.add(b),
+            (Some(a), None) => a.clone(),
+            (None, Some(b)) => b.clone(),
+            (None, None) => C::zero(),
+        };
+        Self::new((0..len).map(sum).collect(), n)
     }
     fn sub(&self, o: &Self) -> Self {
         let n = self.order.min(o.order);
         let len = self.coeffs.len().max(o.coeffs.len());
-        Self::new((0..len).map(|k| self.coeff(k).sub(&o.coeff(k))).collect(), n)
+        let difference = |k: usize| match (self.coeffs.get(k), o.coeffs.get(k)) {
+            (Some(a), Some(b)) => a.sub(b),
+            (Some(a), None) => a.clone(),
+            (None, Some(b)) => b.neg(),
+            (None, None) => C::zero(),
+        };
+        Self::new((0..len).map(difference).collect(), n)
     }
     fn neg(&self) -> Self {
         self.map(Ring::neg)
@@ -225,23 +241,25 @@ impl<C: Ring> Ring for EpsSeries<C> {
             return Self::new(vec![], n);
         }
         let len = (self.coeffs.len() + o.coeffs.len() - 1).min(n.saturating_add(1));
-        let mut out = vec![C::zero(); len];
-        for (i, a) in self.coeffs.iter().enumerate() {
-            if a.is_zero() {
-                continue;
-            }
-            for (j, b) in o.coeffs.iter().enumerate() {
-                if i + j >= len {
-                    break;
-                }
-                if !b.is_zero() {
-                    out[i + j] = out[i + j].add(&a.mul(b));
-                }
-            }
-        }
+        // Coefficient by coefficient, each one's products summed together.
+        let out = (0..len).map(|k| self.product_coeff(o, k)).collect();
         Self::new(out, n)
     }
     fn scale(&self, q: &Rational) -> Self {
         self.map(|c| c.scale(q))
+    }
+    /// Each order's coefficients summed together ([`Ring::sum_all`]).
+    fn sum_all(items: Vec<Self>) -> Self {
+        let order = items.iter().map(|x| x.order).min().unwrap_or(usize::MAX);
+        let len = items.iter().map(|x| x.coeffs.len()).max().unwrap_or(0).min(order.saturating_add(1));
+        let mut by_order: Vec<Vec<C>> = (0..len).map(|_| Vec::new()).collect();
+        for item in items {
+            for (k, c) in item.coeffs.into_iter().enumerate().take(len) {
+                if !c.is_zero() {
+                    by_order[k].push(c);
+                }
+            }
+        }
+        Self::new(by_order.into_iter().map(C::sum_all).collect(), order)
     }
 }

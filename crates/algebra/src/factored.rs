@@ -293,6 +293,60 @@ impl Ring for FactoredFraction {
         debug_assert!(l.sign() == num_bigint::Sign::Plus);
         Self::make(Rational::new_raw(BigInt::one(), l), num, den)
     }
+    const SUMS_TOGETHER: bool = true;
+    /// One common denominator for all the items (each factor at its largest exponent, the
+    /// contents' least common multiple): items of equal denominators add first, and each such
+    /// group's numerator is raised once, by the product of the factors it lacks. The result is
+    /// the one the pairwise sum gives (the same numerator over the same denominator) whenever
+    /// no partial sum of that vanishes.
+    fn sum_all(items: Vec<Self>) -> Self {
+        let mut items: Vec<Self> = items.into_iter().filter(|x| !x.is_zero()).collect();
+        if items.len() <= 2 {
+            let mut items = items.into_iter();
+            let first = items.next().unwrap_or_else(Self::zero);
+            return items.fold(first, |acc, x| acc.add(&x));
+        }
+        let mut den: Vec<(usize, u32)> = Vec::new();
+        for x in &items {
+            for &(i, e) in &x.den {
+                match den.iter_mut().find(|(j, _)| *j == i) {
+                    Some(slot) => slot.1 = slot.1.max(e),
+                    None => den.push((i, e)),
+                }
+            }
+        }
+        den.sort();
+        let l = items.iter().fold(BigInt::one(), |l, x| crate::rational_ops::lcm(&l, x.content.denom()));
+        items.sort_by(|a, b| a.den.cmp(&b.den));
+        let groups: Vec<&[Self]> = items.chunk_by(|a, b| a.den == b.den).collect();
+        let raised = on_cores_if_large(
+            &groups,
+            |g| g.iter().map(|x| x.num.terms.len()).sum(),
+            |group| {
+                let scaled: Vec<(BigInt, &IntPolynomial)> =
+                    group.iter().map(|x| (x.content.numer() * (&l / x.content.denom()), &x.num)).collect();
+                let sum = IntPolynomial::sum_scaled(&scaled);
+                let exp = |i: usize| group[0].den.iter().find(|(j, _)| *j == i).map_or(0, |(_, e)| *e);
+                let mut cofactor: Option<IntPolynomial> = None;
+                for &(i, m) in &den {
+                    if m > exp(i) {
+                        let p = factor_power(i, m - exp(i));
+                        cofactor = Some(match cofactor {
+                            None => p,
+                            Some(c) => c.mul(&p),
+                        });
+                    }
+                }
+                match cofactor {
+                    Some(c) if !sum.is_zero() => sum.mul(&c),
+                    _ => sum,
+                }
+            },
+        );
+        let one = BigInt::one();
+        let parts: Vec<(BigInt, &IntPolynomial)> = raised.iter().map(|p| (one.clone(), p)).collect();
+        Self::make(Rational::new_raw(BigInt::one(), l), IntPolynomial::sum_scaled(&parts), den)
+    }
     fn add_reduced(&self, o: &Self) -> Self {
         self.add(o).tidy()
     }

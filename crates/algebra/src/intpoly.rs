@@ -114,6 +114,30 @@ impl IntPolynomial {
         );
         Self { vars: a.vars.clone(), terms: out }
     }
+    /// Σ kᵢ · pᵢ, merged pairwise in a balanced tree: every term is copied about log₂(n) times,
+    /// where adding one part after another copies the growing sum n times.
+    pub fn sum_scaled(parts: &[(BigInt, &Self)]) -> Self {
+        let one = BigInt::one();
+        let mut level: Vec<Self> = parts
+            .chunks(2)
+            .map(|pair| match pair {
+                [(ka, a), (kb, b)] => Self::lincomb(ka, a, kb, b),
+                [(k, a)] => a.scale(k),
+                _ => unreachable!("chunks of two"),
+            })
+            .collect();
+        while level.len() > 1 {
+            level = level
+                .chunks(2)
+                .map(|pair| match pair {
+                    [a, b] => Self::lincomb(&one, a, &one, b),
+                    [a] => a.clone(),
+                    _ => unreachable!("chunks of two"),
+                })
+                .collect();
+        }
+        level.pop().unwrap_or_else(Self::zero)
+    }
     pub fn scale(&self, k: &BigInt) -> Self {
         if k.is_one() {
             return self.clone();

@@ -45,6 +45,7 @@ mod factored_number;
 mod gcd;
 mod heugcd;
 mod intpoly;
+mod key_sums;
 mod known_factors;
 mod limits;
 mod modular;

@@ -8,8 +8,8 @@
 //! product-to-sum rules, so the representation stays canonical: one term per key, n ≥ 0,
 //! no sin(0·t), no zero coefficients.
 
+use crate::key_sums::KeySums;
 use crate::ring::{Field, Rational, Ring, ToF64};
-use rustc_hash::FxHashMap;
 use std::collections::BTreeMap;
 use std::fmt;
 
@@ -499,17 +499,11 @@ impl<C: Ring> Ring for PoissonSeries<C> {
         // Contributions without the ½ of the product-to-sum rules go to `whole`, the others to
         // `halves`, which is scaled once per key at the end: one coefficient operation fewer per
         // product.
-        let mut whole: FxHashMap<PoissonKey, C> = FxHashMap::default();
-        let mut halves: FxHashMap<PoissonKey, C> = FxHashMap::default();
-        let add = |map: &mut FxHashMap<PoissonKey, C>, key: PoissonKey, c: C, negate: bool| {
-            if key.trig == Trig::Sin && key.harmonic == 0 {
-                return;
-            }
-            match map.get_mut(&key) {
-                Some(old) => *old = if negate { old.sub(&c) } else { old.add(&c) },
-                None => {
-                    map.insert(key, if negate { c.neg() } else { c });
-                }
+        let mut whole = KeySums::new();
+        let mut halves = KeySums::new();
+        let add = |sums: &mut KeySums<PoissonKey, C>, key: PoissonKey, c: C, negate: bool| {
+            if key.trig != Trig::Sin || key.harmonic != 0 {
+                sums.add(key, c, negate);
             }
         };
         for (ka, ca) in &self.terms {
@@ -549,11 +543,25 @@ impl<C: Ring> Ring for PoissonSeries<C> {
         }
         let half = Rational::new(1.into(), 2.into());
         let mut out = Self::zero();
-        for (k, c) in whole {
+        for (k, c) in whole.into_sums() {
             out.add_term(k, c);
         }
-        for (k, c) in halves {
+        for (k, c) in halves.into_sums() {
             out.add_term(k, c.scale(&half));
+        }
+        out
+    }
+    /// Each key's coefficients summed ([`KeySums`]), no series cloned.
+    fn sum_all(items: Vec<Self>) -> Self {
+        let mut sums = KeySums::new();
+        for item in items {
+            for (k, c) in item.terms {
+                sums.add(k, c, false);
+            }
+        }
+        let mut out = Self::zero();
+        for (k, c) in sums.into_sums() {
+            out.add_term(k, c);
         }
         out
     }

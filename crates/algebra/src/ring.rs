@@ -43,6 +43,17 @@ pub trait Ring: Clone + Debug + PartialEq {
     fn add_reduced_pairs(pairs: Vec<(Self, Self)>) -> Vec<Self> {
         pairs.iter().map(|(a, b)| a.add_reduced(b)).collect()
     }
+    /// Whether sums of many items are worth gathering for [`Ring::sum_all`] rather than added as
+    /// they come (by default not: for numbers the gathering costs more than it saves).
+    const SUMS_TOGETHER: bool = false;
+    /// Σ of the items (by default added left to right). A representation whose sums take a
+    /// common denominator overrides it to take that denominator once for all the items, where
+    /// pairwise additions raise the growing partial sum again at every new factor.
+    fn sum_all(items: Vec<Self>) -> Self {
+        let mut items = items.into_iter();
+        let first = items.next().unwrap_or_else(Self::zero);
+        items.fold(first, |acc, x| acc.add(&x))
+    }
     /// self − other.
     fn sub(&self, other: &Self) -> Self;
     /// self · other.

@@ -318,6 +318,59 @@ proptest! {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, .. ProptestConfig::default() })]
+
+    /// Summed together (one common denominator, equal denominators first), fractions give their
+    /// sum: some items repeated (equal denominators), some zero, some cancelling, and their
+    /// negations (a sum that vanishes).
+    #[test]
+    fn fractions_summed_together_are_their_sum(
+        items in prop::collection::vec(factored_input(), 0..=7),
+        repeats in prop::collection::vec(0usize..8, 0..=3),
+        cancel in any::<bool>(),
+    ) {
+        let mut all: Vec<RationalFunction> = items.clone();
+        all.extend(repeats.iter().filter_map(|&i| items.get(i).cloned()));
+        if cancel {
+            all.extend(items.iter().map(RationalFunction::neg));
+        }
+        let sum = all.iter().fold(RationalFunction::zero(), |acc, x| acc.add(x));
+        let fractions: Vec<FactoredFraction> = all.iter().map(FactoredFraction::from_rational_function).collect();
+        prop_assert_eq!(FactoredFraction::sum_all(fractions.clone()).to_rational_function(), sum.clone());
+        // Over series: each key's, each order's coefficients summed together.
+        let series: Vec<PoissonSeries<FactoredFraction>> = fractions
+            .iter()
+            .enumerate()
+            .map(|(i, f)| PoissonSeries::term(PoissonKey::new(0, i as u32 % 3, Trig::Cos), f.clone()))
+            .collect();
+        let by_key = PoissonSeries::sum_all(series.clone());
+        let folded = series.iter().fold(PoissonSeries::zero(), |acc, x| acc.add(x));
+        prop_assert!(by_key.sub(&folded).is_empty());
+        let eps: Vec<EpsSeries<FactoredFraction>> =
+            fractions.iter().enumerate().map(|(i, f)| EpsSeries::new(vec![f.clone(); i % 3 + 1], 1)).collect();
+        let by_order = EpsSeries::sum_all(eps.clone());
+        let folded = eps.iter().fold(EpsSeries::new(vec![], 1), |acc, x| acc.add(x));
+        // The sum of no series is the exact zero; of series through ε¹, a series through ε¹.
+        prop_assert_eq!(by_order.order(), if eps.is_empty() { usize::MAX } else { 1 });
+        prop_assert!(by_order.sub(&folded).coefficients().is_empty());
+    }
+}
+
+/// Summed together, large fractions (past the parallel threshold, raised on all cores) give
+/// their pairwise sum.
+#[test]
+fn large_fractions_summed_together_are_their_sum() {
+    let fraction = |shift: i64| -> FactoredFraction {
+        let text =
+            format!("(1 + alpha + 2*beta - v0)^25 / ((alpha + {shift})^{}*(beta - v0 + {shift}))", shift % 3 + 1);
+        FactoredFraction::from_rational_function(&text.parse().expect("parses"))
+    };
+    let items: Vec<FactoredFraction> = (1..8).map(fraction).chain([fraction(2), fraction(5)]).collect();
+    let pairwise = items.iter().fold(FactoredFraction::zero(), |acc, x| acc.add(x));
+    assert_eq!(FactoredFraction::sum_all(items).to_rational_function(), pairwise.to_rational_function());
+}
+
+proptest! {
     #![proptest_config(ProptestConfig { cases: 128, .. ProptestConfig::default() })]
 
     /// solve_linear solves ẏ = λ y + r exactly, resonant groups (d = 0) included, with three

@@ -8,7 +8,7 @@
 //! (docs/performance-history.md).
 
 use crate::series::{map_for, tidy_terms, ExpansionCoeff, SeriesOver};
-use twistcar_algebra::{EpsSeries, PoissonSeries, Ring};
+use twistcar_algebra::{EpsSeries, PoissonSeries, Rational, Ring};
 
 /// x⁰, x¹, …, x^k of a series x with x₀ = 0, through ε^k at step k.
 pub(crate) struct GrowingPowers<C: ExpansionCoeff> {
@@ -42,7 +42,8 @@ impl<C: ExpansionCoeff> GrowingPowers<C> {
         let new = map_for::<C, _, _>(&exponents, |&m| {
             // (x^m)_k = Σ_{i=1}^{k−1} (x^{m−1})_{k−i} x_i, all factors from earlier steps; for
             // x² the sum is symmetric, so each product x_i x_{k−i} is formed once.
-            let mut sum = PoissonSeries::zero();
+            let two = Rational::from_integer(2.into());
+            let mut products = Vec::new();
             for (i, xi) in xs.iter().enumerate().skip(1) {
                 let j = k - i;
                 if m == 2 && j < i {
@@ -51,10 +52,10 @@ impl<C: ExpansionCoeff> GrowingPowers<C> {
                 let lower = &lower[m - 1][j];
                 if !xi.is_zero() && !lower.is_zero() {
                     let product = lower.mul(xi);
-                    sum = if m == 2 && j != i { sum.add(&product).add(&product) } else { sum.add(&product) };
+                    products.push(if m == 2 && j != i { product.scale(&two) } else { product });
                 }
             }
-            tidy_terms(&sum)
+            tidy_terms(&PoissonSeries::sum_all(products))
         });
         for (m, c) in exponents.into_iter().zip(new) {
             self.powers[m].push(c);
@@ -111,14 +112,14 @@ impl<C: ExpansionCoeff> GrowingTaylor<C> {
                 previous = previous.add(&x.mul_coefficient(a1));
             }
         }
-        let mut new = PoissonSeries::zero();
+        let mut terms = Vec::new();
         for (m, am) in self.a.iter().enumerate().skip(2) {
             match powers.coefficient(m, k) {
-                Some(p) if !am.is_zero() && !p.is_zero() => new = new.add(&p.mul_coefficient(am)),
+                Some(p) if !am.is_zero() && !p.is_zero() => terms.push(p.mul_coefficient(am)),
                 _ => {}
             }
         }
-        (previous, new)
+        (previous, PoissonSeries::sum_all(terms))
     }
 
     /// The series through ε^k.
@@ -148,13 +149,8 @@ impl<C: ExpansionCoeff> GrowingSquare<C> {
                 self.coefficients[k - 1] = self.coefficients[k - 1].add(&cross).add(&cross);
             }
         }
-        let mut sum = PoissonSeries::zero();
-        for i in 1..k {
-            if !vs[i].is_zero() && !vs[k - i].is_zero() {
-                sum = sum.add(&vs[i].mul(&vs[k - i]));
-            }
-        }
-        self.coefficients.push(sum);
+        let products = (1..k).filter(|&i| !vs[i].is_zero() && !vs[k - i].is_zero()).map(|i| vs[i].mul(&vs[k - i]));
+        self.coefficients.push(PoissonSeries::sum_all(products.collect()));
     }
 
     /// v² through ε^k.

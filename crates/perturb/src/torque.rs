@@ -371,6 +371,8 @@ pub fn expand_torque_in<C: ExpansionCoeff>(
     let mut g_of_x = m.g.each_ref().map(|a| GrowingTaylor::new(a));
     let mut h_u_of_x = GrowingTaylor::new(&m.h_u);
     let mut v_squared = GrowingSquare::new(&vs[0]);
+    // p_u u + p_uv v of the v and u equations through ε^(k−1) at step k (see `rate`).
+    let (mut f_rate_of_u, mut g_rate_of_u) = (Vec::new(), Vec::new());
     progress(0, n);
     for k in 1..=n {
         // The order-k unknowns are still zero, so the order-k coefficients of the right sides
@@ -384,8 +386,8 @@ pub fn expand_torque_in<C: ExpansionCoeff>(
         let vv = v_squared.series();
         let (f, g) = (f_of_x.each_ref().map(GrowingTaylor::series), g_of_x.each_ref().map(GrowingTaylor::series));
         let (rv, (ru, rx)) = join_for::<C, _, _>(
-            || rate(&f, &vv, &u, &v, &tau, k),
-            || (rate(&g, &vv, &u, &v, &tau, k), h_u_of_x.series().product_coeff(&u, k)),
+            || rate(&f, &mut f_rate_of_u, &vv, &u, &v, &tau, k),
+            || (rate(&g, &mut g_rate_of_u, &vv, &u, &v, &tau, k), h_u_of_x.series().product_coeff(&u, k)),
         );
         let (u_k, x_k) = modes.solve(&ru, &rx, mode);
         let (u_k, x_k) = join_for::<C, _, _>(|| tidy_terms(&u_k), || tidy_terms(&x_k));
@@ -397,7 +399,11 @@ pub fn expand_torque_in<C: ExpansionCoeff>(
     }
     let powers = powers.finish(&xs);
     let (x, u, v) = (EpsSeries::new(xs, n), EpsSeries::new(us, n), EpsSeries::new(vs, n));
-    let comb = |wv: &[C], wu: &[C]| tidy(&taylor_on(wv, &powers).mul(&v).add(&taylor_on(wu, &powers).mul(&u)));
+    let comb = |wv: &[C], wu: &[C]| {
+        let (wv, wu) = (taylor_on(wv, &powers), taylor_on(wu, &powers));
+        let pairs = [(&wv, &v), (&wu, &u)];
+        tidy(&EpsSeries::new((0..=n).map(|k| EpsSeries::products_coeff(&pairs, k)).collect(), n))
+    };
     // The three body velocities are independent, and θ's integration constants (the longest
     // part) follow θ̇ on its thread while v_x and v_y take the other core.
     let (theta, (vx, vy)) = join_for::<C, _, _>(
@@ -489,30 +495,37 @@ impl<C: ExpansionCoeff> Modes<C> {
 /// Σ_m a_m x^m from precomputed powers.
 fn taylor_on<C: ExpansionCoeff>(a: &[C], powers: &[SeriesOver<C>]) -> SeriesOver<C> {
     let order = powers[0].order();
-    let mut acc = EpsSeries::new(vec![], order);
-    for (am, pm) in a.iter().zip(powers) {
-        if !am.is_zero() {
-            acc = acc.add(&pm.map(|ts| ts.mul_coefficient(am)));
-        }
-    }
-    acc
+    let terms =
+        a.iter().zip(powers).filter(|(am, _)| !am.is_zero()).map(|(am, pm)| pm.map(|ts| ts.mul_coefficient(am)));
+    EpsSeries::sum_all(terms.chain([EpsSeries::new(vec![], order)]).collect())
 }
 
 /// The ε^k coefficient of p_v(x) v² + p_u(x) u² + p_uv(x) u v + p_τ(x) τ, given p(x) and v²
 /// (the outer products form that coefficient alone: the orders below it are not needed).
+///
+/// It is p_v v² + (w u + p_τ τ) with w = p_u u + p_uv v, one product fewer, and `w` keeps w's
+/// coefficients from step to step: u₀ = 0, so the ε^k coefficient of w u needs w through
+/// ε^(k−1), and w's ε^(k−1) coefficient, new at step k, has every factor final (p's and the
+/// unknowns' through ε^(k−1)). Forming w in full at every step recomputed all its lower
+/// coefficients and its top one, which no step needs: 40 % of the torque recursion at order 8.
 fn rate<C: ExpansionCoeff>(
     p: &[SeriesOver<C>; 4],
+    w: &mut Vec<PoissonSeries<C>>,
     v_squared: &SeriesOver<C>,
     u: &SeriesOver<C>,
     v: &SeriesOver<C>,
     tau: &SeriesOver<C>,
     k: usize,
 ) -> PoissonSeries<C> {
-    // p_v v² + ((p_u u + p_uv v) u + p_τ τ), one product fewer; the two parts on two threads
-    // (the v equation's rate alone took 50 s at order 6).
+    debug_assert!(u.coeff(0).is_zero() && w.len() == k - 1, "u has an ε⁰ part, or w is not through ε^(k−2)");
+    // The two parts on two threads (the v equation's rate alone took 50 s at order 6).
     let (v_part, rest) = join_for::<C, _, _>(
         || p[0].product_coeff(v_squared, k),
-        || p[1].mul(u).add(&p[2].mul(v)).product_coeff(u, k).add(&p[3].product_coeff(tau, k)),
+        || {
+            w.push(tidy_terms(&EpsSeries::products_coeff(&[(&p[1], u), (&p[2], v)], k - 1)));
+            let w_through = EpsSeries::new(w.clone(), k);
+            EpsSeries::products_coeff(&[(&w_through, u), (&p[3], tau)], k)
+        },
     );
     tidy_terms(&v_part.add(&rest))
 }

@@ -1,0 +1,58 @@
+//! Contributions to a series' coefficients, gathered per key and summed as the coefficient ring
+//! prefers: one after another ([`Ring::add`]), or together ([`Ring::sum_all`]) where
+//! [`Ring::SUMS_TOGETHER`] says that pairwise sums would raise a growing partial sum to a
+//! common denominator again at every new factor.
+
+use crate::ring::Ring;
+use rustc_hash::FxHashMap;
+use std::hash::Hash;
+
+/// Items kept per key before they are summed together: bounds the products alive at once.
+const GATHERED: usize = 32;
+
+/// The sums per key of the contributions added so far.
+pub(crate) enum KeySums<K, C> {
+    /// Each key's running sum.
+    Running(FxHashMap<K, C>),
+    /// Each key's contributions, summed together every [`GATHERED`] items and at the end.
+    Gathered(FxHashMap<K, Vec<C>>),
+}
+
+impl<K: Hash + Eq, C: Ring> KeySums<K, C> {
+    /// No contributions yet.
+    pub fn new() -> Self {
+        if C::SUMS_TOGETHER {
+            Self::Gathered(FxHashMap::default())
+        } else {
+            Self::Running(FxHashMap::default())
+        }
+    }
+
+    /// Adds `c` (or −c) to the sum of `key`.
+    pub fn add(&mut self, key: K, c: C, negate: bool) {
+        match self {
+            Self::Running(map) => match map.get_mut(&key) {
+                Some(old) => *old = if negate { old.sub(&c) } else { old.add(&c) },
+                None => {
+                    map.insert(key, if negate { c.neg() } else { c });
+                }
+            },
+            Self::Gathered(map) => {
+                let parts = map.entry(key).or_default();
+                parts.push(if negate { c.neg() } else { c });
+                if parts.len() == GATHERED {
+                    let sum = C::sum_all(std::mem::take(parts));
+                    parts.push(sum);
+                }
+            }
+        }
+    }
+
+    /// Each key with its sum (zero sums included), in no particular order.
+    pub fn into_sums(self) -> Vec<(K, C)> {
+        match self {
+            Self::Running(map) => map.into_iter().collect(),
+            Self::Gathered(map) => map.into_iter().map(|(k, parts)| (k, C::sum_all(parts))).collect(),
+        }
+    }
+}
