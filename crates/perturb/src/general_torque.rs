@@ -12,6 +12,7 @@ use crate::flow::Flow;
 use crate::general_angle::{base_text, initial_names, GeneralExpansion, GeneralExpansionError, VX0};
 use crate::general_drive::{expand_general, Drive};
 use crate::initial::InitialValues;
+use crate::relaxed::Relaxed;
 use crate::series::{eval_shape, tidy, ExpansionCoeff, SeriesOver};
 use crate::OperatingAngle;
 use std::collections::HashMap;
@@ -402,12 +403,28 @@ pub(crate) fn expand_general_torque_in<C: ExpansionCoeff>(
             }
             Ok(values)
         };
+    // G evaluated order by order on z and τ (crate::relaxed): inputs z_0.., then the torques.
+    let mut relaxed = Relaxed::new();
+    let mut bound: HashMap<&str, usize> = HashMap::new();
+    for (i, p) in momenta.iter().enumerate() {
+        bound.insert(p.as_str(), relaxed.input(i));
+    }
+    for (j, s) in driven.iter().enumerate() {
+        let x = relaxed.input(d + j);
+        let (cos, sin) = relaxed.shifted_cos_sin(x, s.s0);
+        bound.insert(s.names[0].as_str(), cos);
+        bound.insert(s.names[1].as_str(), sin);
+        bound.insert(s.names[2].as_str(), relaxed.input(d + m + j));
+        bound.insert(s.tau.as_str(), relaxed.input(z.len() + j));
+    }
+    let g_nodes: Vec<usize> = g.iter().map(|f| relaxed.add_function(f, &bound)).collect();
     progress(0, n);
     for k in 1..=n {
         // The order-k unknowns are still zero: G's order-k part is the forcing from below.
-        let values = values_at(&z, k)?;
-        let r: Vec<PoissonSeries<C>> =
-            g.iter().map(|f| Ok(eval_shape(f, &values, k)?.coeff(k))).collect::<Result<_, GeneralExpansionError>>()?;
+        let inputs: Vec<&[PoissonSeries<C>]> =
+            z.iter().map(Vec::as_slice).chain(taus.iter().map(EpsSeries::coefficients)).collect();
+        relaxed.step(&inputs)?;
+        let r: Vec<PoissonSeries<C>> = g_nodes.iter().map(|&i| relaxed.top(i).clone()).collect();
         let solved = flow.solve_from(&r, &start(k)).map_err(flow_error)?;
         for (zi, next) in z.iter_mut().zip(solved) {
             zi.push(next);

@@ -46,6 +46,7 @@ mod operating_angle;
 mod problem;
 mod real_forms;
 mod reduced_speed;
+mod relaxed;
 mod series;
 mod steady_flow;
 mod surd;
