@@ -187,6 +187,22 @@ fn messages_name_the_problem() {
     refused(&["verify", "--orders", "1", "--eps", "0.1,0.2", "--svg", "/proc/x/y.svg"], 1, "/proc/x/y.svg", 30);
 }
 
+/// An output directory given as a file or a device is refused by name (the system's own error
+/// said "File exists"), and the file is left as it was.
+#[test]
+fn an_output_directory_that_is_a_file_is_refused() {
+    let dir = std::env::temp_dir().join(format!("twistcar-not-a-dir-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("notes.txt");
+    std::fs::write(&file, "mine").unwrap();
+    let f = file.to_str().unwrap();
+    refused(&["codegen", "--lang", "rust", "--order", "2", "--out", f], 2, "not a directory", 30);
+    refused(&["codegen", "--lang", "c", "--order", "2", "--out", "/dev/stdout"], 2, "/dev/stdout: not a directory", 30);
+    refused(&["figures", "--out", f], 2, "not a directory", 30);
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "mine");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn failed_writes_leave_no_temporary_behind() {
     let dir = std::env::temp_dir().join(format!("twistcar-bad-write-{}", std::process::id()));

@@ -338,7 +338,7 @@ fn pictures(
     let f = curvature.clone().map(|g| g.partial_eval(point).unwrap_or(g));
     let fine = ShapeGrid::sample(&at, &f, range, resolution).map_err(failed)?;
     let coarse = ShapeGrid::sample(&at, &f, range, (resolution / 4).max(5)).map_err(failed)?;
-    std::fs::create_dir_all(dir).map_err(|e| CliError::failed(format!("cannot create {}: {e}", dir.display())))?;
+    twistcar_files::create_dir(dir).map_err(CliError::write)?;
     let shape_label = |j: usize| format!("{} [rad]", symbol(&connection.shapes[j]));
     let component_label = ["x", "y", "θ"];
     let mut paths: Vec<Series> = Vec::new();

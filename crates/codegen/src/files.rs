@@ -17,7 +17,7 @@ pub struct GeneratedFile {
 /// already identical is left untouched (its modification time too, so builds that depend on it
 /// stay fresh). Returns the path and whether the file changed.
 pub fn write_atomic(dir: &Path, file: &GeneratedFile) -> Result<(PathBuf, bool), twistcar_files::FileError> {
-    std::fs::create_dir_all(dir).map_err(|e| twistcar_files::FileError::Io { path: dir.to_path_buf(), source: e })?;
+    twistcar_files::create_dir(dir)?;
     let path = dir.join(&file.name);
     let changed = twistcar_files::write_if_changed(&path, file.contents.as_bytes())?;
     Ok((path, changed))

@@ -40,7 +40,7 @@ fn samples_csv(path: &Path, samples: &[Sample]) -> Result<(), FigureError> {
 /// Runs the simulations behind Figs. 2, 3 and 4 of the paper and writes SVG plots and CSV data
 /// into `out`. `progress(name, fraction)` reports each run.
 pub fn paper_figures(out: &Path, progress: &mut dyn FnMut(&str, f64)) -> Result<Vec<FigureFile>, FigureError> {
-    std::fs::create_dir_all(out).map_err(|e| FigureError::Io(out.to_path_buf(), e))?;
+    twistcar_files::create_dir(out).map_err(FigureError::File)?;
     let mut files = Vec::new();
     let mut emit = |plot: &LinePlot, name: &str, what: &str| -> Result<(), FigureError> {
         let path = out.join(format!("{name}.svg"));

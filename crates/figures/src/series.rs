@@ -21,7 +21,7 @@ const T_AXIS: &str = "t  [1/ω]";
 
 /// Writes Figs. 5a–c, 6a–c, 7a–c and 8 with their CSV into `dir`; `progress(what, fraction)`.
 pub fn series_figures(dir: &Path, progress: &mut dyn FnMut(&str, f64)) -> Result<Vec<FigureFile>, FigureError> {
-    std::fs::create_dir_all(dir).map_err(|e| FigureError::Io(dir.to_path_buf(), e))?;
+    twistcar_files::create_dir(dir).map_err(FigureError::File)?;
     let mut out = fig5(dir, progress)?;
     progress("figs. 6-8 (torque input, t up to 3000)", 0.0);
     out.extend(torque_figures(dir)?);

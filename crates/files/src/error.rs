@@ -14,6 +14,8 @@ pub enum FileError {
     },
     /// The output path is a directory.
     IsDirectory(PathBuf),
+    /// An output directory's path is something else (a file, a device).
+    NotDirectory(PathBuf),
     /// The output path is a symbolic link to nothing: replacing it would destroy the link.
     DanglingLink(PathBuf),
     /// The output path is a file this process read as input.
@@ -41,6 +43,9 @@ impl std::fmt::Display for FileError {
         match self {
             Self::Io { path, source } => write!(f, "{}: {source}", path.display()),
             Self::IsDirectory(p) => write!(f, "{}: is a directory; give a file name", p.display()),
+            Self::NotDirectory(p) => {
+                write!(f, "{}: not a directory (this output is a directory of files; give its path)", p.display())
+            }
             Self::DanglingLink(p) => {
                 write!(f, "{}: is a symbolic link to a missing file; writing would replace the link", p.display())
             }

@@ -37,11 +37,13 @@
 
 #![warn(missing_docs)]
 
+mod dirs;
 mod error;
 mod inputs;
 mod output;
 pub mod temporaries;
 
+pub use dirs::create_dir;
 pub use error::FileError;
 pub use inputs::{read_input, refuse_if_input};
 pub use output::{write, write_if_changed, Output};
