@@ -273,10 +273,12 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         Limits::Expansion(ExpansionKind::AngleAtParameters) => {
             (40, 36, "at a parameter point order 36 takes about 0.17 s to expand and print, order 40 about 0.24 s")
         }
+        // Order 6 1.5 s, 7 6.0 s, 8 18.8 s and 1.3 GB (twenty-fifth session, sums taken together and
+        // w = p_u u + p_uv v kept from step to step: order 8 27 s before, same sitting).
         Limits::Expansion(ExpansionKind::TorqueSteady) => (
             8,
             5,
-            "order 6 takes about 2 s, order 7 about 8 s, order 8 about 30 s and 1.3 GB; \
+            "order 6 takes about 1.5 s, order 7 about 6 s, order 8 about 20 s and 1.3 GB; \
              --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
         // Order 5 took 18-30 s and 1.6 GB end to end, order 6 2 min 17 s - 3 min and 4.9-5.1 GB (docs/performance-history.md,
@@ -296,12 +298,13 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         ),
         // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (twenty-third session, in numbers over a base
         // of denominator integers; `python3 benches/slow_notes.py`): steady 0.04 s at order 10, 0.10 s
-        // at 12; full 0.29 s at 8, 1.7 s at 10, 7.2 s at 12 (0.6 s, 1.5 s; 3 s, 19 s, 106 s before).
+        // at 12; full 0.29 s at 8, 1.7 s at 10, 7.2 s at 12 (0.6 s, 1.5 s; 3 s, 19 s, 106 s before);
+        // twenty-fifth session: full 1.27 s at 10, 5.3 s at 12 (w kept from step to step).
         Limits::Expansion(ExpansionKind::TorqueAtPoint) => (
             12,
             8,
             "at a point the steady series takes about 0.04 s at order 10 and 0.1 s at 12, the full one about 0.3 s \
-             at order 8, 1.7 s at 10 and 7 s at 12",
+             at order 8, 1.3 s at 10 and 5 s at 12",
         ),
         // The sleigh's symbolic order 3 takes 0.8 s printed, order 4 4.0 s and 0.23 GB, order 5 16 min and
         // 4.0 GB (twenty-fourth session, with five-variable monomials packed into machine words: 2.0 s, 14.6 s
@@ -326,11 +329,12 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         Limits::Expansion(ExpansionKind::GeneralTorqueSymbolic) => (
             4,
             3,
-            "torque input symbolic in the parameters: the sleigh's order 3 takes about 1 s, order 4 about 25 s; \
+            "torque input symbolic in the parameters: the sleigh's order 3 takes about 1 s, order 4 about 17 s; \
              --at NAME=VALUE,... (every parameter, and vx0) expands at a point in seconds",
         ),
         // twistcar-inertia's torque (five parameters and v0): order 2 0.5 s (2.9 s before the conditions'
-        // signs were taken in integers, twenty-second session), order 3 past 10 minutes (stopped); the
+        // signs were taken in integers, twenty-second session), order 3 past 10 minutes (stopped; past 20
+        // minutes with its right sides evaluated order by order, twenty-fifth session); the
         // sleigh with drag from rest: order 2 0.55 s, order 3 past 100 s (sixteenth session).
         Limits::Expansion(ExpansionKind::GeneralTransientFreeSymbolic) => (
             2,
@@ -342,13 +346,15 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         // The sleigh at ib=1/12, mp=1/4, b=1/2, r=1/4, vx0=1 (twenty-third session, in numbers over a
         // base of denominator integers): order 6 0.10 s, 8 0.59 s, 10 3.2 s (0.2 s, 1.6 s, 11 s before);
         // the inertia twistcar in Q(sqrt(D)), p + q sqrt(D) with p, q such numbers: 0.46 s at 6, 3.0 s at 8
-        // (1.5 s and 15.6 s with a GCD per operation, same sitting).
+        // (1.5 s and 15.6 s with a GCD per operation, same sitting). Twenty-fifth session, the right
+        // sides evaluated order by order (crate::relaxed in perturb): the sleigh 0.08 s, 0.36 s, 1.6 s;
+        // Q(sqrt(D)) 0.31 s, 1.7 s.
         Limits::Expansion(ExpansionKind::GeneralTorqueAtPoint) => (
             10,
             6,
-            "torque input at a point: the sleigh's order 6 takes about 0.1 s, order 8 about 0.6 s, order 10 about 3 s; \
-             where the rates are irrational (the series in Q(sqrt(D))) the inertia twistcar's order 6 about 0.5 s, \
-             order 8 about 3 s",
+            "torque input at a point: the sleigh's order 6 takes about 0.1 s, order 8 about 0.4 s, order 10 about \
+             1.6 s; where the rates are irrational (the series in Q(sqrt(D))) the inertia twistcar's order 6 about \
+             0.3 s, order 8 about 2 s",
         ),
         Limits::Expansion(ExpansionKind::SymbolicAngle) => (
             8,
