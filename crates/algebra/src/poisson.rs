@@ -551,7 +551,8 @@ impl<C: Ring> Ring for PoissonSeries<C> {
         }
         out
     }
-    /// Each key's coefficients summed ([`KeySums`]), no series cloned.
+    /// Each key's coefficients summed as the coefficient ring prefers ([`Ring::sum_all`] where it
+    /// gathers them), no series cloned.
     fn sum_all(items: Vec<Self>) -> Self {
         let mut sums = KeySums::new();
         for item in items {
