@@ -70,8 +70,8 @@ impl<C: Ring> EpsSeries<C> {
     pub fn map<D: Ring>(&self, f: impl Fn(&C) -> D) -> EpsSeries<D> {
         EpsSeries::new(self.coeffs.iter().map(f).collect(), self.order)
     }
-    /// The coefficient of ε^k in self · other, without the product's other coefficients (the
-    /// terms summed in the order [`Ring::mul`] sums them, so the value is the same).
+    /// The coefficient of ε^k in self · other, without the product's other coefficients
+    /// ([`Ring::mul`] forms each of its coefficients so).
     pub fn product_coeff(&self, other: &Self, k: usize) -> C {
         Self::products_coeff(&[(self, other)], k)
     }
