@@ -92,6 +92,26 @@ impl<C: Ring> EpsSeries<C> {
         }
         C::sum_all(products)
     }
+    /// self · self, each product of two different coefficients formed once and doubled (half
+    /// the products of [`Ring::mul`]).
+    pub fn square(&self) -> Self {
+        let two = Rational::from_integer(BigInt::from(2));
+        let len = (2 * self.coeffs.len()).saturating_sub(1).min(self.order.saturating_add(1));
+        let coefficient = |k: usize| {
+            let mut products = Vec::new();
+            for i in 0..=k / 2 {
+                match (self.coeffs.get(i), self.coeffs.get(k - i)) {
+                    (Some(x), Some(y)) if !x.is_zero() && !y.is_zero() => {
+                        let p = x.mul(y);
+                        products.push(if 2 * i == k { p } else { p.scale(&two) });
+                    }
+                    _ => {}
+                }
+            }
+            C::sum_all(products)
+        };
+        Self::new((0..len).map(coefficient).collect(), self.order)
+    }
     /// Multiplies every coefficient by `c`.
     pub fn mul_coefficient(&self, c: &C) -> Self {
         self.map(|x| x.mul(c))

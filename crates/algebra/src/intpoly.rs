@@ -1,6 +1,7 @@
 //! Polynomials with integer coefficients: the numerators of [`crate::FactoredFraction`], so that
 //! sums and products never normalize a rational.
 
+use crate::fixed_gcd::FixedGcd;
 use crate::packed_monomial::{largest_exponent, Packing};
 use crate::poly::{embed_terms, merge_terms, Exponents, Polynomial};
 use crate::ring::Rational;
@@ -49,26 +50,25 @@ impl IntPolynomial {
     }
     /// content · self as a rational polynomial.
     pub fn to_polynomial(&self, content: &Rational) -> Polynomial {
-        // n/d in lowest terms, so c·n/d is: c·n/g over d/g with g = gcd(c, d); for a d of one
-        // word, g comes from c mod d in machine integers (no big-integer GCD per term).
-        let small_denominator = content.denom().to_u64();
+        // n/d in lowest terms, so c·n/d is c/g · n over d/g with g = gcd(c, d), taken in machine
+        // words (fixed_gcd.rs) rather than by num-rational's product.
+        // An integer content needs no normalization.
+        let fixed = (!content.is_integer()).then(|| FixedGcd::new(content.denom()));
         Polynomial::from_parts(
             self.vars.clone(),
             self.terms
                 .iter()
                 .map(|(e, c)| {
-                    // An integer content needs no normalization.
-                    let v = if content.is_integer() {
-                        Rational::from_integer(times(c, content.numer()))
-                    } else if let Some(d) = small_denominator {
-                        let g = (c % d).magnitude().to_u64().map_or(d, |r| r.gcd(&d));
-                        if g == 1 {
-                            Rational::new_raw(times(c, content.numer()), content.denom().clone())
-                        } else {
-                            Rational::new_raw(times(&(c / g), content.numer()), BigInt::from(d / g))
+                    let v = match &fixed {
+                        None => Rational::from_integer(times(c, content.numer())),
+                        Some(fixed) => {
+                            let g = fixed.gcd(c);
+                            if g.is_one() {
+                                Rational::new_raw(times(c, content.numer()), content.denom().clone())
+                            } else {
+                                Rational::new_raw(times(&(c / &g), content.numer()), content.denom() / &g)
+                            }
                         }
-                    } else {
-                        Rational::from_integer(c.clone()) * content
                     };
                     (e.clone(), v)
                 })

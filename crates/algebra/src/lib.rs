@@ -42,6 +42,7 @@ mod eps;
 mod exponent_box;
 mod factored;
 mod factored_number;
+mod fixed_gcd;
 mod gcd;
 mod heugcd;
 mod intpoly;

@@ -160,6 +160,72 @@ pub struct PoissonSeries<C> {
 }
 
 impl<C: Ring> PoissonSeries<C> {
+    /// The product with a series over another coefficient ring, each pair of coefficients
+    /// multiplied by `times`: [`Ring::mul`] for two series over `C`, a rational scaling for a
+    /// rational trig polynomial ([`PoissonSeries::scaled_by`]).
+    pub fn product_with<D>(&self, o: &PoissonSeries<D>, times: impl Fn(&C, &D) -> C) -> Self {
+        // Contributions without the ½ of the product-to-sum rules go to `whole`, the others to
+        // `halves`, which is scaled once per key at the end: one coefficient operation fewer per
+        // product.
+        let mut whole = KeySums::new();
+        let mut halves = KeySums::new();
+        let add = |sums: &mut KeySums<PoissonKey, C>, key: PoissonKey, c: C, negate: bool| {
+            if key.trig != Trig::Sin || key.harmonic != 0 {
+                sums.add(key, c, negate);
+            }
+        };
+        for (ka, ca) in &self.terms {
+            for (kb, cb) in &o.terms {
+                let j = ka.t_power + kb.t_power;
+                let r = ka.rate.plus(kb.rate);
+                let key = |n: u32, trig: Trig| PoissonKey::with_rate(j, n, trig, r);
+                let p = times(ca, cb);
+                if ka.harmonic == 0 {
+                    add(&mut whole, key(kb.harmonic, kb.trig), p, false);
+                    continue;
+                }
+                if kb.harmonic == 0 {
+                    add(&mut whole, key(ka.harmonic, ka.trig), p, false);
+                    continue;
+                }
+                let (na, nb) = (ka.harmonic, kb.harmonic);
+                let sum = na + nb;
+                let (diff, flip) = if na >= nb { (na - nb, false) } else { (nb - na, true) };
+                match (ka.trig, kb.trig) {
+                    (Trig::Cos, Trig::Cos) => {
+                        add(&mut halves, key(diff, Trig::Cos), p.clone(), false);
+                        add(&mut halves, key(sum, Trig::Cos), p, false);
+                    }
+                    (Trig::Sin, Trig::Sin) => {
+                        add(&mut halves, key(diff, Trig::Cos), p.clone(), false);
+                        add(&mut halves, key(sum, Trig::Cos), p, true);
+                    }
+                    _ => {
+                        // sin x cos y = ½[sin(x+y) + sin(x−y)], x the sine's harmonic; sin(−d) = −sin d.
+                        let positive = (ka.trig == Trig::Sin) != flip;
+                        add(&mut halves, key(sum, Trig::Sin), p.clone(), false);
+                        add(&mut halves, key(diff, Trig::Sin), p, !positive);
+                    }
+                }
+            }
+        }
+        let half = Rational::new(1.into(), 2.into());
+        let mut out = Self::zero();
+        for (k, c) in whole.into_sums() {
+            out.add_term(k, c);
+        }
+        for (k, c) in halves.into_sums() {
+            out.add_term(k, c.scale(&half));
+        }
+        out
+    }
+
+    /// The product with a rational trig polynomial: each coefficient only scaled by rationals, so
+    /// no two coefficients of `C` are multiplied.
+    pub fn scaled_by(&self, s: &PoissonSeries<Rational>) -> Self {
+        self.product_with(s, C::scale)
+    }
+
     /// The constant c.
     pub fn constant(c: C) -> Self {
         Self::term(PoissonKey::new(0, 0, Trig::Cos), c)
@@ -496,60 +562,7 @@ impl<C: Ring> Ring for PoissonSeries<C> {
         self.map(|c| c.scale(q))
     }
     fn mul(&self, o: &Self) -> Self {
-        // Contributions without the ½ of the product-to-sum rules go to `whole`, the others to
-        // `halves`, which is scaled once per key at the end: one coefficient operation fewer per
-        // product.
-        let mut whole = KeySums::new();
-        let mut halves = KeySums::new();
-        let add = |sums: &mut KeySums<PoissonKey, C>, key: PoissonKey, c: C, negate: bool| {
-            if key.trig != Trig::Sin || key.harmonic != 0 {
-                sums.add(key, c, negate);
-            }
-        };
-        for (ka, ca) in &self.terms {
-            for (kb, cb) in &o.terms {
-                let j = ka.t_power + kb.t_power;
-                let r = ka.rate.plus(kb.rate);
-                let key = |n: u32, trig: Trig| PoissonKey::with_rate(j, n, trig, r);
-                let p = ca.mul(cb);
-                if ka.harmonic == 0 {
-                    add(&mut whole, key(kb.harmonic, kb.trig), p, false);
-                    continue;
-                }
-                if kb.harmonic == 0 {
-                    add(&mut whole, key(ka.harmonic, ka.trig), p, false);
-                    continue;
-                }
-                let (na, nb) = (ka.harmonic, kb.harmonic);
-                let sum = na + nb;
-                let (diff, flip) = if na >= nb { (na - nb, false) } else { (nb - na, true) };
-                match (ka.trig, kb.trig) {
-                    (Trig::Cos, Trig::Cos) => {
-                        add(&mut halves, key(diff, Trig::Cos), p.clone(), false);
-                        add(&mut halves, key(sum, Trig::Cos), p, false);
-                    }
-                    (Trig::Sin, Trig::Sin) => {
-                        add(&mut halves, key(diff, Trig::Cos), p.clone(), false);
-                        add(&mut halves, key(sum, Trig::Cos), p, true);
-                    }
-                    _ => {
-                        // sin x cos y = ½[sin(x+y) + sin(x−y)], x the sine's harmonic; sin(−d) = −sin d.
-                        let positive = (ka.trig == Trig::Sin) != flip;
-                        add(&mut halves, key(sum, Trig::Sin), p.clone(), false);
-                        add(&mut halves, key(diff, Trig::Sin), p, !positive);
-                    }
-                }
-            }
-        }
-        let half = Rational::new(1.into(), 2.into());
-        let mut out = Self::zero();
-        for (k, c) in whole.into_sums() {
-            out.add_term(k, c);
-        }
-        for (k, c) in halves.into_sums() {
-            out.add_term(k, c.scale(&half));
-        }
-        out
+        self.product_with(o, C::mul)
     }
     /// Each key's coefficients summed as the coefficient ring prefers ([`Ring::sum_all`] where it
     /// gathers them), no series cloned.

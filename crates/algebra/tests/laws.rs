@@ -266,6 +266,20 @@ proptest! {
     }
 
     #[test]
+    fn a_square_is_the_product_with_itself(a in prop::collection::vec(poisson(), 0..=5), n in 0usize..=6) {
+        let s = EpsSeries::new(a, n);
+        prop_assert_eq!(s.square(), s.mul(&s));
+    }
+
+    #[test]
+    fn scaling_by_a_rational_trig_polynomial_is_the_product(a in poisson(), b in poisson()) {
+        let over = |p: &PoissonSeries<Rational>| p.map(FactoredFraction::from_rational);
+        let scaled = over(&a).scaled_by(&b);
+        prop_assert!(scaled.sub(&over(&a).mul(&over(&b))).is_zero());
+        prop_assert_eq!(a.scaled_by(&b), a.mul(&b));
+    }
+
+    #[test]
     fn series_over_poisson_coefficients_multiply_like_functions(
         a in prop::collection::vec(poisson(), 1..=3), b in prop::collection::vec(poisson(), 1..=3),
         t in -3.0f64..3.0, e in -0.5f64..0.5)

@@ -1,6 +1,9 @@
 //! The steering-angle expansion: φ(t) = φ0 + ε sin t (Proposition 1, to any order).
 
-use crate::series::{angle_input_series, canonical, join_for, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
+use crate::gait_series::GaitSeries;
+use crate::series::{
+    angle_input_series, canonical, gait_series, join_for, tidy, time_integral, ExpansionCoeff, Series, SeriesOver,
+};
 use twistcar_algebra::{
     AlgebraError, EpsSeries, FactoredFraction, FactoredNumber, NumberBase, PoissonSeries, Polynomial, Rational, Ring,
 };
@@ -163,18 +166,19 @@ pub fn expand_angle_speed_in<C: ExpansionCoeff>(
     Ok(angle_from_inputs(&inputs, order, &v0, progress))
 }
 
-/// The reduction's functions as ε-series under the input: what the angle expansion multiplies.
+/// The reduction's functions as ε-series under the input: what the angle expansion multiplies
+/// (those it multiplies by series kept as pieces, [`GaitSeries`]).
 #[derive(Clone, Debug)]
 pub(crate) struct AngleInputs<C> {
     /// u = φ̇ / h_u.
     u: SeriesOver<C>,
     /// F and G of v̇ = F v + G.
-    big_f: SeriesOver<C>,
+    big_f: GaitSeries<C>,
     big_g: SeriesOver<C>,
     /// (a, b u) for the rows a(φ) v + b(φ) u of v_x, v_y, θ̇ (w_v, w_u).
-    rows: [(SeriesOver<C>, SeriesOver<C>); 3],
+    rows: [(GaitSeries<C>, SeriesOver<C>); 3],
     /// (A, B, C) of τ = A + B v + C v².
-    tau: [SeriesOver<C>; 3],
+    tau: (SeriesOver<C>, GaitSeries<C>, GaitSeries<C>),
 }
 
 impl<C: Ring> AngleInputs<C> {
@@ -192,20 +196,26 @@ impl<C: Ring> AngleInputs<C> {
             });
             EpsSeries::new(coefficients.collect(), s.order())
         };
-        let (u, big_f, big_g) = (m(&self.u), m(&self.big_f), m(&self.big_g));
-        let [(a0, b0), (a1, b1), (a2, b2)] = &self.rows;
-        let rows = [(m(a0), m(b0)), (m(a1), m(b1)), (m(a2), m(b2))];
-        let [t0, t1, t2] = &self.tau;
-        let tau = [m(t0), m(t1), m(t2)];
-        AngleInputs { u, big_f, big_g, rows, tau }
+        let (u, big_g) = (m(&self.u), m(&self.big_g));
+        let [(_, b0), (_, b1), (_, b2)] = &self.rows;
+        let (b0, b1, b2) = (m(b0), m(b1), m(b2));
+        let tau_a = m(&self.tau.0);
+        let big_f = self.big_f.with_scalars(&mut next);
+        let [(a0, _), (a1, _), (a2, _)] = &self.rows;
+        let (a0, a1, a2) = (a0.with_scalars(&mut next), a1.with_scalars(&mut next), a2.with_scalars(&mut next));
+        let tau = (tau_a, self.tau.1.with_scalars(&mut next), self.tau.2.with_scalars(&mut next));
+        AngleInputs { u, big_f, big_g, rows: [(a0, b0), (a1, b1), (a2, b2)], tau }
     }
 
-    /// Every coefficient, in a fixed order (that of [`AngleInputs::map`]).
+    /// Every coefficient, in a fixed order (that of [`AngleInputs::with_coefficients`]): the
+    /// series' coefficients term by term, then the pieces' scalars.
     pub(crate) fn coefficients(&self) -> Vec<&C> {
-        let mut all: Vec<&SeriesOver<C>> = vec![&self.u, &self.big_f, &self.big_g];
-        all.extend(self.rows.iter().flat_map(|(a, b)| [a, b]));
-        all.extend(self.tau.iter());
-        all.into_iter().flat_map(|s| s.coefficients().iter().flat_map(|ts| ts.terms().map(|(_, c)| c))).collect()
+        let series: Vec<&SeriesOver<C>> =
+            vec![&self.u, &self.big_g, &self.rows[0].1, &self.rows[1].1, &self.rows[2].1, &self.tau.0];
+        let pieces: Vec<&GaitSeries<C>> =
+            vec![&self.big_f, &self.rows[0].0, &self.rows[1].0, &self.rows[2].0, &self.tau.1, &self.tau.2];
+        let terms = series.into_iter().flat_map(|s| s.coefficients().iter().flat_map(|ts| ts.terms().map(|(_, c)| c)));
+        terms.chain(pieces.into_iter().flat_map(GaitSeries::scalars)).collect()
     }
 }
 
@@ -216,7 +226,9 @@ pub(crate) fn angle_inputs<C: ExpansionCoeff>(
     n: usize,
 ) -> Result<AngleInputs<C>, AlgebraError> {
     // Every function of (φ, φ̇, φ̈) goes through a scalar Taylor series in φ − φ0.
+    let sin = PoissonSeries::sin(1);
     let series = |f: &ShapeFunction| angle_input_series::<C>(f, configuration.into(), n);
+    let pieces = |f: &ShapeFunction| gait_series::<C>(f, configuration.into(), n, &sin);
     let div = |a: &ShapeFunction, b: &ShapeFunction| a.div(b).map_err(|_| AlgebraError::DivisionByZero);
     let phidot = ShapeFunction::var(PHIDOT);
     let phiddot = ShapeFunction::var(PHIDDOT);
@@ -226,22 +238,20 @@ pub(crate) fn angle_inputs<C: ExpansionCoeff>(
     let udot_f = div(&phiddot, &reduced.h_u)?.sub(&div(&phidot.mul(&phidot).mul(&reduced.h_u.d_dphi()), &h2)?);
     // τ from (10): τ = (u̇ − g_u u² − g_uv u v − g_v v²)/g_τ = A + B v + C v².
     let g = &reduced.g_tau;
-    let tau_f = [
-        div(&udot_f.sub(&reduced.g_u.mul(&u_f).mul(&u_f)), g)?,
-        div(&reduced.g_uv.mul(&u_f), g)?.neg(),
-        div(&reduced.g_v, g)?.neg(),
-    ];
+    let tau_a = div(&udot_f.sub(&reduced.g_u.mul(&u_f).mul(&u_f)), g)?;
+    let tau_b = div(&reduced.g_uv.mul(&u_f), g)?.neg();
+    let tau_c = div(&reduced.g_v, g)?.neg();
     let row_f = |i: usize| (&reduced.w_v[i], reduced.w_u[i].mul(&u_f));
     // G and τ's parts are the largest functions of the model: on one core, the rest on the other.
     let big_g_and_tau = || -> Result<_, AlgebraError> {
-        Ok((series(&reduced.big_g)?, [series(&tau_f[0])?, series(&tau_f[1])?, series(&tau_f[2])?]))
+        Ok((series(&reduced.big_g)?, (series(&tau_a)?, pieces(&tau_b)?, pieces(&tau_c)?)))
     };
     let the_rest = || -> Result<_, AlgebraError> {
         let row = |i: usize| -> Result<_, AlgebraError> {
             let (a, bu) = row_f(i);
-            Ok((series(a)?, series(&bu)?))
+            Ok((pieces(a)?, series(&bu)?))
         };
-        Ok((series(&u_f)?, series(&reduced.big_f)?, [row(0)?, row(1)?, row(2)?]))
+        Ok((series(&u_f)?, pieces(&reduced.big_f)?, [row(0)?, row(1)?, row(2)?]))
     };
     let (left, right) = join_for::<C, _, _>(big_g_and_tau, the_rest);
     let ((big_g, tau), (u, big_f, rows)) = (left?, right?);
@@ -262,22 +272,24 @@ pub(crate) fn angle_from_inputs<C: ExpansionCoeff>(
     // v̇ = F v + G, order by order from v_0 = v0.
     let mut v_coeffs: Vec<TimeSeries<C>> = vec![TimeSeries::constant(v0.clone())];
     for k in 1..=n {
-        let mut rate = big_g.coeff(k);
-        for i in 1..=k {
-            let fi = big_f.coeff(i);
-            if !fi.is_zero() && !v_coeffs[k - i].is_zero() {
-                rate = rate.add(&fi.mul(&v_coeffs[k - i]));
-            }
-        }
-        v_coeffs.push(rate.integrate().map(ExpansionCoeff::tidy));
+        let mut parts = vec![big_g.coeff(k)];
+        parts.extend(big_f.product_parts(k, 1, |j| v_coeffs.get(j)));
+        v_coeffs.push(TimeSeries::sum_all(parts).integrate().map(ExpansionCoeff::tidy));
         progress(k, n);
     }
     let v = EpsSeries::new(v_coeffs, n);
     // a(φ) v + b(φ) u.
     let comb = |i: usize| rows[i].0.mul(&v).add(&rows[i].1);
-    // Horner: A + (B + C v) v, two products with v instead of three.
-    let tau_of = || tau[0].add(&tau[1].add(&tau[2].mul(&v)).mul(&v));
-    // Given v, the four products are independent: two threads (the machine has two cores).
+    // A + B v + C v²: v² (where C is not zero) only as far as C's lowest order leaves it
+    // needed, squared (half the products of (B + C v)·v), and B, C multiplied by pieces.
+    let tau_of = || {
+        let linear = tau.0.add(&tau.1.mul(&v));
+        match tau.2.valuation() {
+            Some(lowest) => linear.add(&tau.2.mul(&v.truncate(n.saturating_sub(lowest)).square())),
+            None => linear,
+        }
+    };
+    // Given v, the products are independent: two threads (the machine has two cores).
     let rows_of = || (tidy(&time_integral(&comb(2))), tidy(&comb(0)), tidy(&comb(1)));
     let (tau, (theta, vx, vy)) = join_for::<C, _, _>(|| tidy(&tau_of()), rows_of);
     [x, v, u.clone(), theta, vx, vy, tau]

@@ -34,6 +34,7 @@ mod flow;
 mod gait;
 mod gait_form;
 mod gait_form4;
+mod gait_series;
 mod general_angle;
 mod general_drive;
 mod general_torque;

@@ -1,5 +1,6 @@
 //! The series type of the expansions and the evaluation of model functions on it.
 
+use crate::gait_series::GaitSeries;
 use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::{
@@ -362,6 +363,17 @@ pub fn gait_input_series<C: ExpansionCoeff>(
     n: usize,
     gait: &PoissonSeries<Rational>,
 ) -> Result<SeriesOver<C>, AlgebraError> {
+    Ok(gait_series(f, s0, n, gait)?.to_series())
+}
+
+/// [`gait_input_series`] with each coefficient kept as its pieces: a Taylor coefficient times
+/// g^m ġ^i g̈^j ([`GaitSeries`]).
+pub(crate) fn gait_series<C: ExpansionCoeff>(
+    f: &ShapeFunction,
+    s0: OperatingAngle,
+    n: usize,
+    gait: &PoissonSeries<Rational>,
+) -> Result<GaitSeries<C>, AlgebraError> {
     use twistcar_model::{PHIDDOT, PHIDOT};
     let rate = gait.derivative();
     let mut monomials = GaitMonomials::new([gait.clone(), rate.clone(), rate.derivative()]);
@@ -369,7 +381,7 @@ pub fn gait_input_series<C: ExpansionCoeff>(
     if den.degree_in(PHIDOT) > 0 || den.degree_in(PHIDDOT) > 0 {
         return Err(AlgebraError::DivisionByZero);
     }
-    let mut out: Vec<PoissonSeries<C>> = vec![PoissonSeries::zero(); n + 1];
+    let mut out = GaitSeries::zero(n);
     for (i, by_rate) in f.rf().numer().coefficients_in(PHIDOT).iter().enumerate() {
         for (j, part) in by_rate.coefficients_in(PHIDDOT).iter().enumerate() {
             if part.is_zero() || i + j > n {
@@ -381,11 +393,9 @@ pub fn gait_input_series<C: ExpansionCoeff>(
                 if a.is_zero() || m + i + j > n {
                     continue;
                 }
-                let basis = monomials.monomial(m, i, j);
-                let term = basis.map(|q| a.scale(q));
-                out[m + i + j] = out[m + i + j].add(&term);
+                out.push(m + i + j, a.clone(), monomials.monomial(m, i, j));
             }
         }
     }
-    Ok(EpsSeries::new(out, n))
+    Ok(out)
 }
