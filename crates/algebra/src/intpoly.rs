@@ -114,10 +114,10 @@ impl IntPolynomial {
         );
         Self { vars: a.vars.clone(), terms: out }
     }
-    /// Σ kᵢ · pᵢ, merged pairwise in a balanced tree: every term is copied about log₂(n) times,
-    /// where adding one part after another copies the growing sum n times.
+    /// Σ kᵢ · pᵢ, merged pairwise in a balanced tree: every term is scaled once and then moved
+    /// up about log₂(n) levels, where adding one part after another copies the growing sum n
+    /// times.
     pub fn sum_scaled(parts: &[(BigInt, &Self)]) -> Self {
-        let one = BigInt::one();
         let mut level: Vec<Self> = parts
             .chunks(2)
             .map(|pair| match pair {
@@ -126,17 +126,63 @@ impl IntPolynomial {
                 _ => unreachable!("chunks of two"),
             })
             .collect();
+        // The upper levels own their operands: their terms are moved, not copied.
         while level.len() > 1 {
-            level = level
-                .chunks(2)
-                .map(|pair| match pair {
-                    [a, b] => Self::lincomb(&one, a, &one, b),
-                    [a] => a.clone(),
-                    _ => unreachable!("chunks of two"),
-                })
-                .collect();
+            let mut parts = level.into_iter();
+            level = Vec::with_capacity(parts.len() / 2 + 1);
+            while let Some(a) = parts.next() {
+                level.push(match parts.next() {
+                    Some(b) => Self::sum_owned(a, b),
+                    None => a,
+                });
+            }
         }
         level.pop().unwrap_or_else(Self::zero)
+    }
+    /// a + b, both consumed: their terms moved into the sum, coefficients of one monomial added
+    /// in place (where [`Self::lincomb`] copies every term).
+    fn sum_owned(a: Self, b: Self) -> Self {
+        if a.is_zero() {
+            return b;
+        }
+        if b.is_zero() {
+            return a;
+        }
+        let (a, b) = if Arc::ptr_eq(&a.vars, &b.vars) || *a.vars == *b.vars {
+            (a, b)
+        } else {
+            let (x, y) = Self::unify(&a, &b);
+            (x.into_owned(), y.into_owned())
+        };
+        let vars = a.vars.clone();
+        let mut out = Vec::with_capacity(a.terms.len() + b.terms.len());
+        let (mut left, mut right) = (a.terms.into_iter().peekable(), b.terms.into_iter().peekable());
+        loop {
+            let ord = match (left.peek(), right.peek()) {
+                (Some(x), Some(y)) => x.0.cmp(&y.0),
+                (Some(_), None) => {
+                    out.extend(left);
+                    break;
+                }
+                (None, Some(_)) => {
+                    out.extend(right);
+                    break;
+                }
+                (None, None) => break,
+            };
+            match ord {
+                std::cmp::Ordering::Greater => out.extend(left.next()),
+                std::cmp::Ordering::Less => out.extend(right.next()),
+                std::cmp::Ordering::Equal => {
+                    let ((e, mut c), (_, d)) = (left.next().expect("peeked"), right.next().expect("peeked"));
+                    c += d;
+                    if !c.is_zero() {
+                        out.push((e, c));
+                    }
+                }
+            }
+        }
+        Self { vars, terms: out }
     }
     pub fn scale(&self, k: &BigInt) -> Self {
         if k.is_one() {

@@ -278,19 +278,22 @@ pub(crate) fn angle_from_inputs<C: ExpansionCoeff>(
         progress(k, n);
     }
     let v = EpsSeries::new(v_coeffs, n);
-    // a(φ) v + b(φ) u.
-    let comb = |i: usize| rows[i].0.mul(&v).add(&rows[i].1);
-    // A + B v + C v²: v² (where C is not zero) only as far as C's lowest order leaves it
-    // needed, squared (half the products of (B + C v)·v), and B, C multiplied by pieces.
+    // τ = A + B v + C v² and the rows a(φ) v + b(φ) u, on two threads (the machine has two
+    // cores): on one, v² (where C is not zero) only as far as C's lowest order leaves it
+    // needed, squared (half the products of (B + C v)·v), and C v²; on the other, the three
+    // a(φ) v and B v together, all by pieces (a(φ) share their trig polynomials).
+    let c_v2 = || tau.2.valuation().map(|lowest| tau.2.mul(&v.truncate(n.saturating_sub(lowest)).square()));
+    let by_v = || GaitSeries::mul_all(&[&rows[0].0, &rows[1].0, &rows[2].0, &tau.1], &v);
+    let (c_v2, by_v) = join_for::<C, _, _>(c_v2, by_v);
     let tau_of = || {
-        let linear = tau.0.add(&tau.1.mul(&v));
-        match tau.2.valuation() {
-            Some(lowest) => linear.add(&tau.2.mul(&v.truncate(n.saturating_sub(lowest)).square())),
+        let linear = tau.0.add(&by_v[3]);
+        tidy(&match &c_v2 {
+            Some(c) => linear.add(c),
             None => linear,
-        }
+        })
     };
-    // Given v, the products are independent: two threads (the machine has two cores).
+    let comb = |i: usize| by_v[i].add(&rows[i].1);
     let rows_of = || (tidy(&time_integral(&comb(2))), tidy(&comb(0)), tidy(&comb(1)));
-    let (tau, (theta, vx, vy)) = join_for::<C, _, _>(|| tidy(&tau_of()), rows_of);
+    let (tau, (theta, vx, vy)) = join_for::<C, _, _>(tau_of, rows_of);
     [x, v, u.clone(), theta, vx, vy, tau]
 }

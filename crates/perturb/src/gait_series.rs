@@ -75,11 +75,41 @@ impl<C: Ring> GaitSeries<C> {
     /// self · v, through self's order and as far as v's reaches (v through ε^m gives the product
     /// through ε^(m + self's valuation)).
     pub(crate) fn mul(&self, v: &SeriesOver<C>) -> SeriesOver<C> {
-        let order = self.order.min(v.order().saturating_add(self.valuation().unwrap_or(0)));
-        let coefficients = (0..=order)
-            .map(|k| PoissonSeries::sum_all(self.product_parts(k, 0, |j| v.coefficients().get(j))))
-            .collect();
-        EpsSeries::new(coefficients, order)
+        Self::mul_all(&[self], v).pop().expect("one product")
+    }
+
+    /// The products of several functions with one series v, each as [`GaitSeries::mul`]: a trig
+    /// polynomial that pieces of several functions share (functions of φ alone all have sin^m t)
+    /// scales each of v's coefficients once for all of them.
+    pub(crate) fn mul_all(functions: &[&Self], v: &SeriesOver<C>) -> Vec<SeriesOver<C>> {
+        let orders: Vec<usize> =
+            functions.iter().map(|f| f.order.min(v.order().saturating_add(f.valuation().unwrap_or(0)))).collect();
+        let mut coefficients: Vec<Vec<PoissonSeries<C>>> = vec![Vec::new(); functions.len()];
+        for k in 0..=orders.iter().copied().max().unwrap_or(0) {
+            let mut parts: Vec<Vec<PoissonSeries<C>>> = vec![Vec::new(); functions.len()];
+            for i in 0..=k {
+                let Some(w) = v.coefficients().get(k - i).filter(|w| !w.is_zero()) else { continue };
+                let mut scaled: Vec<(&PoissonSeries<Rational>, PoissonSeries<C>)> = Vec::new();
+                for (f, function) in functions.iter().enumerate() {
+                    if k > orders[f] {
+                        continue;
+                    }
+                    for (c, s) in function.pieces[i].iter().filter(|(c, _)| !c.is_zero()) {
+                        let at = scaled.iter().position(|(t, _)| *t == s).unwrap_or_else(|| {
+                            scaled.push((s, w.scaled_by(s)));
+                            scaled.len() - 1
+                        });
+                        parts[f].push(scaled[at].1.map(|x| x.mul(c)));
+                    }
+                }
+            }
+            for (f, p) in parts.into_iter().enumerate() {
+                if k <= orders[f] {
+                    coefficients[f].push(PoissonSeries::sum_all(p));
+                }
+            }
+        }
+        coefficients.into_iter().zip(orders).map(|(c, order)| EpsSeries::new(c, order)).collect()
     }
 
     /// Every scalar, in a fixed order (that of [`GaitSeries::with_scalars`]).
@@ -150,5 +180,18 @@ mod tests {
         assert!(zero(&short.sub(&summed.mul(&v))));
         let again = pieces.with_scalars(&mut pieces.scalars().cloned().collect::<Vec<_>>().into_iter());
         assert!(zero(&again.mul(&v).sub(&product)));
+        // Together with a function of φ alone (sharing the trig polynomials sin^m t of some
+        // pieces, and starting at ε⁰): each product as alone.
+        let g = ShapeFunction::parse("(1 + alpha*cos_phi)/(3 - sin_phi)").unwrap();
+        let g: GaitSeries<FactoredFraction> = gait_series(&g, s0, n - 1, &gait).unwrap();
+        for w in [v.clone(), v.truncate(n - 2)] {
+            let both = GaitSeries::mul_all(&[&pieces, &g], &w);
+            let alone = [pieces.mul(&w), g.mul(&w)];
+            for (x, y) in both.iter().zip(&alone) {
+                assert_eq!(x.order(), y.order());
+                assert!(!zero(x) && zero(&x.sub(y)));
+            }
+            assert!(zero(&both[1].sub(&g.to_series().mul(&w))));
+        }
     }
 }
