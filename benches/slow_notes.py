@@ -24,9 +24,9 @@ IRRATIONAL = "alpha=1/4,beta=2/3,ib=1/2,mu=1/2,jf=1/3,v0=2"  # twistcar-inertia'
 
 # (the note's kind, what it claims, seconds claimed, the command line)
 CLAIMS = [
-    ("Angle", "order 24 about 2 s", 2, "expand --input angle --phi0 0 --order 24"),
-    ("Angle", "order 30 about 7 s", 7, "expand --input angle --phi0 0 --order 30"),
-    ("Angle", "order 40 about 45 s", 45, "expand --input angle --phi0 0 --order 40"),
+    ("Angle", "order 24 about 1.5 s", 1.5, "expand --input angle --phi0 0 --order 24"),
+    ("Angle", "order 30 about 5 s", 5, "expand --input angle --phi0 0 --order 30"),
+    ("Angle", "order 40 about 25 s", 25, "expand --input angle --phi0 0 --order 40"),
     ("AngleAtParameters", "order 36 about 0.17 s", 0.17, f"expand --input angle --phi0 0 --order 36 --at {POINT}"),
     ("AngleAtParameters", "order 40 about 0.24 s", 0.24, f"expand --input angle --phi0 0 --order 40 --at {POINT}"),
     ("TorqueSteady", "order 6 about 1.5 s", 1.5, "expand --input torque --mode steady --order 6"),

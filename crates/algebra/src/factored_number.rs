@@ -321,6 +321,34 @@ impl Ring for FactoredNumber {
     fn sub(&self, other: &Self) -> Self {
         self.add(&other.neg())
     }
+    /// In place: self's numerator raised only where `other` brings a factor self lacks, and
+    /// `other`'s added to it without a copy of self's.
+    fn add_in_place(&mut self, other: &Self, negate: bool) {
+        if other.is_zero() {
+            return;
+        }
+        if self.is_zero() {
+            *self = if negate { other.neg() } else { other.clone() };
+            return;
+        }
+        if self.den != other.den {
+            let den = merge(&self.den, &other.den, u32::max);
+            if den != self.den {
+                self.num = self.raised(&den);
+                self.den = den;
+            }
+        }
+        let raised = (other.den != self.den).then(|| other.raised(&self.den));
+        let addend = raised.as_ref().unwrap_or(&other.num);
+        if negate {
+            self.num -= addend;
+        } else {
+            self.num += addend;
+        }
+        if self.num.is_zero() {
+            self.den.clear();
+        }
+    }
     fn mul(&self, other: &Self) -> Self {
         if self.is_zero() || other.is_zero() {
             return Self::zero();
@@ -381,6 +409,25 @@ mod tests {
             prop_assert_eq!(x.mul(&y.add(&z)), x.mul(&y).add(&x.mul(&z)));
             prop_assert_eq!(x.add(&y).add(&z), x.add(&y.add(&z)));
             prop_assert_eq!(x.sub(&x).is_zero(), true);
+        }
+
+        // A running sum added to in place: the value of the sums, whichever operand has the
+        // larger denominator, and zero (with no denominator left) where it cancels.
+        #[test]
+        fn sums_in_place_are_sums(a in number(), b in number(), c in number()) {
+            let _base = NumberBase::enter();
+            let f = |q: &Rational| FactoredNumber::from_rational(q);
+            let (x, y, z) = (f(&a), f(&b).mul(&f(&c)), f(&c));
+            let mut acc = x.clone();
+            acc.add_in_place(&y, false);
+            prop_assert_eq!(acc.to_rational(), &a + &b * &c);
+            acc.add_in_place(&z, true);
+            prop_assert_eq!(acc.to_rational(), &a + &b * &c - &c);
+            acc.add_in_place(&acc.clone(), true);
+            prop_assert!(acc.is_zero() && acc.den.is_empty());
+            let mut zero = FactoredNumber::zero();
+            zero.add_in_place(&z, true);
+            prop_assert_eq!(zero.to_rational(), -c);
         }
     }
 

@@ -32,7 +32,7 @@ impl<K: Hash + Eq, C: Ring> KeySums<K, C> {
     pub fn add(&mut self, key: K, c: C, negate: bool) {
         match self {
             Self::Running(map) => match map.get_mut(&key) {
-                Some(old) => *old = if negate { old.sub(&c) } else { old.add(&c) },
+                Some(old) => old.add_in_place(&c, negate),
                 None => {
                     map.insert(key, if negate { c.neg() } else { c });
                 }

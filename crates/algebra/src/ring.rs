@@ -46,13 +46,22 @@ pub trait Ring: Clone + Debug + PartialEq {
     /// Whether sums of many items are worth gathering for [`Ring::sum_all`] rather than added as
     /// they come (by default not: for numbers the gathering costs more than it saves).
     const SUMS_TOGETHER: bool = false;
+    /// self ← self + other, or self − other where `negate`: by default a new sum; a
+    /// representation whose sums can reuse self's storage (a running sum's numerator, where
+    /// `other` needs no larger denominator) overrides it.
+    fn add_in_place(&mut self, other: &Self, negate: bool) {
+        *self = if negate { self.sub(other) } else { self.add(other) };
+    }
     /// Σ of the items (by default added left to right). A representation whose sums take a
     /// common denominator overrides it to take that denominator once for all the items, where
     /// pairwise additions raise the growing partial sum again at every new factor.
     fn sum_all(items: Vec<Self>) -> Self {
         let mut items = items.into_iter();
         let first = items.next().unwrap_or_else(Self::zero);
-        items.fold(first, |acc, x| acc.add(&x))
+        items.fold(first, |mut acc, x| {
+            acc.add_in_place(&x, false);
+            acc
+        })
     }
     /// self − other.
     fn sub(&self, other: &Self) -> Self;

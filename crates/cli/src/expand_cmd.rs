@@ -264,8 +264,10 @@ impl From<ExpansionKind> for Limits {
 /// it is slow, and that note (times measured on this 2-core machine, docs/performance.md).
 fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
     match kind {
+        // Order 24 0.9-1.7 s, 30 4.5-5.2 s, 40 24-25 s (twenty-sixth session, the functions
+        // multiplied by v as pieces and v² squared: order 40 51 s before, same sitting).
         Limits::Expansion(ExpansionKind::Angle) => {
-            (40, 24, "order 24 takes about 2 s to expand and print, order 30 about 7 s, order 40 about 45 s")
+            (40, 24, "order 24 takes about 1.5 s to expand and print, order 30 about 5 s, order 40 about 25 s")
         }
         // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (twenty-third session, in numbers over a base
         // of denominator integers): order 24 0.048 s, 36 0.17 s, 40 0.24 s end to end (0.08 s, 0.22 s,
