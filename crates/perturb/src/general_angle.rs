@@ -359,37 +359,39 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
     /// Coefficient k of Σ c_α p^α with p's coefficients through k − 1 (its ε^k part, not known
     /// yet, taken as 0: the linear flow carries it).
     fn forcing(&mut self, poly: &MomentumPolynomial<C>, p: &[Vec<PoissonSeries<C>>], k: usize) -> PoissonSeries<C> {
-        // Coefficients by reference: no series cloned per product.
-        let mut acc = PoissonSeries::zero();
+        // Coefficients by reference: no series cloned per product; every product of the order
+        // summed together (`sum_all`: a running sum added to in place, or one common
+        // denominator), where adding each to the sum so far copied the sum every time.
+        let mut terms = Vec::new();
         for (e, c) in poly {
             let factors: Vec<usize> =
                 e.iter().enumerate().flat_map(|(i, &n)| std::iter::repeat_n(i, n as usize)).collect();
             let c = c.coefficients();
             let at = nonzero_at::<C>;
             // Σ_a c_a · (the product's coefficient k − a).
-            let term = match factors.as_slice() {
-                [] => c.get(k).cloned().unwrap_or_else(PoissonSeries::zero),
-                [i] => (1..=k).fold(PoissonSeries::zero(), |sum, a| plus_product(sum, at(c, a), at(&p[*i], k - a))),
+            match factors.as_slice() {
+                [] => terms.extend(c.get(k).cloned()),
+                [i] => terms.extend((1..=k).filter_map(|a| product(at(c, a), at(&p[*i], k - a)))),
                 [i, j] => {
                     // The product's coefficient k without the unknown p_k: Σ over 1 ≤ b ≤ k − 1.
-                    let partial = (1..k)
-                        .fold(PoissonSeries::zero(), |sum, b| plus_product(sum, at(&p[*i], b), at(&p[*j], k - b)));
+                    let partial = PoissonSeries::sum_all(
+                        (1..k).filter_map(|b| product(at(&p[*i], b), at(&p[*j], k - b))).collect(),
+                    );
                     let final_through = self.pair(p, *i, *j, k);
-                    (0..=k).fold(PoissonSeries::zero(), |sum, a| {
+                    terms.extend((0..=k).filter_map(|a| {
                         let q = if a == 0 { Some(&partial).filter(|x| !x.is_zero()) } else { at(final_through, k - a) };
-                        plus_product(sum, at(c, a), q)
-                    })
+                        product(at(c, a), q)
+                    }));
                 }
                 // Degree three and more (not met in the shipped models): the truncated series.
                 _ => {
                     let current: Vec<SeriesOver<C>> = p.iter().map(|c| EpsSeries::new(c.clone(), k)).collect();
                     let whole = EpsSeries::new(c.to_vec(), k);
-                    evaluate(&vec![(e.clone(), whole)], &current, k).coeff(k)
+                    terms.push(evaluate(&vec![(e.clone(), whole)], &current, k).coeff(k));
                 }
-            };
-            acc = acc.add(&term);
+            }
         }
-        acc
+        PoissonSeries::sum_all(terms)
     }
 
     /// The final coefficients q_0 … q_(k−1) of p_i p_j (formed once each).
@@ -399,22 +401,15 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
         let at = nonzero_at::<C>;
         while q.len() < k {
             let m = q.len();
-            q.push((0..=m).fold(PoissonSeries::zero(), |sum, b| plus_product(sum, at(&p[i], b), at(&p[j], m - b))));
+            q.push(PoissonSeries::sum_all((0..=m).filter_map(|b| product(at(&p[i], b), at(&p[j], m - b))).collect()));
         }
         q
     }
 }
 
-/// sum + x·y, where both factors are there (and nonzero).
-fn plus_product<C: ExpansionCoeff>(
-    sum: PoissonSeries<C>,
-    x: Option<&PoissonSeries<C>>,
-    y: Option<&PoissonSeries<C>>,
-) -> PoissonSeries<C> {
-    match (x, y) {
-        (Some(x), Some(y)) => sum.add(&x.mul(y)),
-        _ => sum,
-    }
+/// x·y, where both factors are there (and nonzero).
+fn product<C: ExpansionCoeff>(x: Option<&PoissonSeries<C>>, y: Option<&PoissonSeries<C>>) -> Option<PoissonSeries<C>> {
+    Some(x?.mul(y?))
 }
 
 /// Coefficient m of a series' coefficient list, where it is there and nonzero.
