@@ -55,12 +55,31 @@ impl<C: Ring> GaitSeries<C> {
     where
         C: 'a,
     {
-        let mut parts = Vec::new();
-        for i in from..=k.min(self.order) {
+        Self::parts_all(&[self], k, from, w).pop().expect("one function")
+    }
+
+    /// [`GaitSeries::product_parts`] of each function, each s · w(k − i) formed once for all
+    /// the functions whose pieces share that trig polynomial s.
+    fn parts_all<'a>(
+        functions: &[&Self],
+        k: usize,
+        from: usize,
+        w: impl Fn(usize) -> Option<&'a PoissonSeries<C>>,
+    ) -> Vec<Vec<PoissonSeries<C>>>
+    where
+        C: 'a,
+    {
+        let mut parts: Vec<Vec<PoissonSeries<C>>> = vec![Vec::new(); functions.len()];
+        for i in from..=k {
             let Some(wj) = w(k - i).filter(|wj| !wj.is_zero()) else { continue };
-            for (c, s) in &self.pieces[i] {
-                if !c.is_zero() {
-                    parts.push(wj.scaled_by(s).map(|x| x.mul(c)));
+            let mut scaled: Vec<(&PoissonSeries<Rational>, PoissonSeries<C>)> = Vec::new();
+            for (f, function) in functions.iter().enumerate() {
+                for (c, s) in function.pieces.get(i).into_iter().flatten().filter(|(c, _)| !c.is_zero()) {
+                    let at = scaled.iter().position(|(t, _)| *t == s).unwrap_or_else(|| {
+                        scaled.push((s, wj.scaled_by(s)));
+                        scaled.len() - 1
+                    });
+                    parts[f].push(scaled[at].1.map(|x| x.mul(c)));
                 }
             }
         }
@@ -86,27 +105,12 @@ impl<C: Ring> GaitSeries<C> {
             functions.iter().map(|f| f.order.min(v.order().saturating_add(f.valuation().unwrap_or(0)))).collect();
         let mut coefficients: Vec<Vec<PoissonSeries<C>>> = vec![Vec::new(); functions.len()];
         for k in 0..=orders.iter().copied().max().unwrap_or(0) {
-            let mut parts: Vec<Vec<PoissonSeries<C>>> = vec![Vec::new(); functions.len()];
-            for i in 0..=k {
-                let Some(w) = v.coefficients().get(k - i).filter(|w| !w.is_zero()) else { continue };
-                let mut scaled: Vec<(&PoissonSeries<Rational>, PoissonSeries<C>)> = Vec::new();
-                for (f, function) in functions.iter().enumerate() {
-                    if k > orders[f] {
-                        continue;
-                    }
-                    for (c, s) in function.pieces[i].iter().filter(|(c, _)| !c.is_zero()) {
-                        let at = scaled.iter().position(|(t, _)| *t == s).unwrap_or_else(|| {
-                            scaled.push((s, w.scaled_by(s)));
-                            scaled.len() - 1
-                        });
-                        parts[f].push(scaled[at].1.map(|x| x.mul(c)));
-                    }
-                }
-            }
-            for (f, p) in parts.into_iter().enumerate() {
-                if k <= orders[f] {
-                    coefficients[f].push(PoissonSeries::sum_all(p));
-                }
+            // Only the functions whose product reaches ε^k.
+            let reaching: Vec<usize> = (0..functions.len()).filter(|&f| k <= orders[f]).collect();
+            let these: Vec<&Self> = reaching.iter().map(|&f| functions[f]).collect();
+            let parts = Self::parts_all(&these, k, 0, |j| v.coefficients().get(j));
+            for (f, p) in reaching.into_iter().zip(parts) {
+                coefficients[f].push(PoissonSeries::sum_all(p));
             }
         }
         coefficients.into_iter().zip(orders).map(|(c, order)| EpsSeries::new(c, order)).collect()
