@@ -228,6 +228,41 @@ fn merge(mut den: Vec<(usize, u32)>) -> Vec<(usize, u32)> {
     out
 }
 
+/// Disjoint pairs of the items, closest denominators first (greedy): the distance of two is Σ
+/// over the factors of |exponent difference| × the factor's number of terms, ties to the
+/// smaller numerators. An odd item out is left.
+fn closest_pairs(items: &[FactoredFraction]) -> Vec<(usize, usize)> {
+    let size: FxHashMap<usize, usize> = {
+        let b = base().read().expect("lock");
+        items.iter().flat_map(|x| &x.den).map(|&(i, _)| (i, b.factors[i].int.terms.len())).collect()
+    };
+    let distance = |x: &FactoredFraction, y: &FactoredFraction| -> usize {
+        let exp = |d: &[(usize, u32)], i: usize| d.iter().find(|(j, _)| *j == i).map_or(0, |(_, e)| *e);
+        let mut all: Vec<usize> = x.den.iter().chain(&y.den).map(|(i, _)| *i).collect();
+        all.sort();
+        all.dedup();
+        all.iter().map(|&i| exp(&x.den, i).abs_diff(exp(&y.den, i)) as usize * size[&i]).sum()
+    };
+    let mut candidates = Vec::with_capacity(items.len() * items.len() / 2);
+    for a in 0..items.len() {
+        for b in a + 1..items.len() {
+            let terms = items[a].num.terms.len() + items[b].num.terms.len();
+            candidates.push((distance(&items[a], &items[b]), terms, a, b));
+        }
+    }
+    candidates.sort_unstable();
+    let mut used = vec![false; items.len()];
+    let mut pairs = Vec::with_capacity(items.len() / 2);
+    for (_, _, a, b) in candidates {
+        if !used[a] && !used[b] {
+            used[a] = true;
+            used[b] = true;
+            pairs.push((a, b));
+        }
+    }
+    pairs
+}
+
 impl PartialEq for FactoredFraction {
     fn eq(&self, other: &Self) -> bool {
         self.sub(other).is_zero()
@@ -347,6 +382,25 @@ impl Ring for FactoredFraction {
         let parts: Vec<(BigInt, &IntPolynomial)> = raised.iter().map(|p| (one.clone(), p)).collect();
         Self::make(Rational::new_raw(BigInt::one(), l), IntPolynomial::sum_scaled(&parts), den)
     }
+    /// The items tidied, then summed level by level, each level pairing first the items whose
+    /// denominators differ least (each factor's exponent difference times its size): items that
+    /// share a factor the total lacks meet before a common denominator spreads it over the other
+    /// partial sums. (The sleigh's order-5 angle constant: pairs of 200,000-term numerators raised
+    /// to one of a million terms, 50 s each, in the order the series' keys came.)
+    fn sum_reduced(items: Vec<Self>) -> Self {
+        let nonzero: Vec<&Self> = items.iter().filter(|x| !x.is_zero()).collect();
+        let mut level = Self::tidy_all(&nonzero);
+        drop(items);
+        while level.len() > 1 {
+            let pairs = closest_pairs(&level);
+            let mut slots: Vec<Option<Self>> = level.into_iter().map(Some).collect();
+            let pairs: Vec<(Self, Self)> =
+                pairs.iter().filter_map(|&(a, b)| Some((slots[a].take()?, slots[b].take()?))).collect();
+            level = Self::add_reduced_pairs(pairs);
+            level.extend(slots.into_iter().flatten());
+        }
+        level.pop().unwrap_or_else(Self::zero)
+    }
     fn add_reduced(&self, o: &Self) -> Self {
         self.add(o).tidy()
     }
@@ -401,5 +455,29 @@ impl Field for FactoredFraction {
 impl ToF64 for FactoredFraction {
     fn to_f64(&self) -> f64 {
         self.to_rational_function().to_f64()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fraction(text: &str) -> FactoredFraction {
+        FactoredFraction::from_rational_function(&text.parse().expect("parses"))
+    }
+
+    #[test]
+    fn pairs_the_closest_denominators_first() {
+        // 0 and 2 share (1 + a)^2, 1 and 3 share (b^2 + 4): they pair, whatever the order.
+        let items = [
+            fraction("1/(1 + a)^2"),
+            fraction("a/(b^2 + 4)"),
+            fraction("b/(1 + a)^2"),
+            fraction("1/((b^2 + 4)*(1 + a))"),
+            fraction("1/(b - 7)^3"),
+        ];
+        assert_eq!(closest_pairs(&items), vec![(0, 2), (1, 3)]);
+        let sum = items.iter().fold(FactoredFraction::zero(), |acc, x| acc.add(x));
+        assert_eq!(FactoredFraction::sum_reduced(items.to_vec()).to_rational_function(), sum.to_rational_function());
     }
 }

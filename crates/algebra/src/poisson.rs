@@ -391,7 +391,9 @@ impl<C: Ring> PoissonSeries<C> {
 
     /// Value at t = 0.
     pub fn at_zero(&self) -> C {
-        sum_balanced(self.terms.iter().filter(|(k, _)| k.t_power == 0 && k.trig == Trig::Cos).map(|(_, c)| c.clone()))
+        C::sum_reduced(
+            self.terms.iter().filter(|(k, _)| k.t_power == 0 && k.trig == Trig::Cos).map(|(_, c)| c.clone()).collect(),
+        )
     }
 
     /// Largest power of t.
@@ -636,6 +638,33 @@ impl<C: Field> PoissonSeries<C> {
         out
     }
 
+    /// The constant z − P(ż) for this series z, P = [`Self::solve_linear`] with λ = 0: the t⁰
+    /// coefficients of the groups that resonate there (harmonic 0, rate value 0 at `mu`), which
+    /// the particular solution leaves out.
+    ///
+    /// ```
+    /// use twistcar_algebra::{rational, PoissonKey, PoissonSeries, Rate, Ring, Trig};
+    /// // z = 3 + t + cos t + 2 e^{μ₁t} with μ₁ = −1: P(ż) leaves out the 3.
+    /// let mu = [rational(-1, 1)];
+    /// let decay = PoissonKey::with_rate(0, 0, Trig::Cos, Rate::basis(0).unwrap());
+    /// let z = PoissonSeries::constant(rational(3, 1))
+    ///     .add(&PoissonSeries::t_power(1))
+    ///     .add(&PoissonSeries::cos(1))
+    ///     .add(&PoissonSeries::term(decay, rational(2, 1)));
+    /// assert_eq!(z.resonant_constant(&mu), rational(3, 1));
+    /// let back = z.derivative_with_rates(&mu).solve_linear(&rational(0, 1), &mu);
+    /// assert_eq!(back, z.sub(&PoissonSeries::constant(rational(3, 1))));
+    /// ```
+    pub fn resonant_constant(&self, mu: &[C]) -> C {
+        C::sum_reduced(
+            self.terms
+                .iter()
+                .filter(|(k, _)| k.t_power == 0 && k.harmonic == 0 && rate_value(k.rate, mu).is_zero())
+                .map(|(_, c)| c.clone())
+                .collect(),
+        )
+    }
+
     /// ∫₀ᵗ of a series that may have exponential factors, with the basis rates' values `mu`.
     pub fn integrate_with_rates(&self, mu: &[C]) -> Self {
         let y = self.solve_linear(&C::zero(), mu);
@@ -750,25 +779,4 @@ fn needs_parens(s: &str) -> bool {
         }
     }
     false
-}
-
-/// Σ of the items by pairwise (tree) addition, each partial sum reduced: for fractions with
-/// different denominators the partial sums then stay small for longer than in a left-to-right
-/// fold, and cancel as they form.
-pub(crate) fn sum_balanced<C: Ring>(items: impl Iterator<Item = C>) -> C {
-    let mut level: Vec<C> = items.collect();
-    while level.len() > 1 {
-        let mut pairs = Vec::with_capacity(level.len() / 2);
-        let mut it = level.into_iter();
-        let mut odd = None;
-        while let Some(a) = it.next() {
-            match it.next() {
-                Some(b) => pairs.push((a, b)),
-                None => odd = Some(a),
-            }
-        }
-        level = C::add_reduced_pairs(pairs);
-        level.extend(odd);
-    }
-    level.pop().unwrap_or_else(C::zero)
 }

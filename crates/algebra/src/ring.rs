@@ -43,6 +43,28 @@ pub trait Ring: Clone + Debug + PartialEq {
     fn add_reduced_pairs(pairs: Vec<(Self, Self)>) -> Vec<Self> {
         pairs.iter().map(|(a, b)| a.add_reduced(b)).collect()
     }
+    /// Σ of the items by pairwise (tree) addition, each partial sum reduced
+    /// ([`Ring::add_reduced_pairs`]): for fractions with different denominators the partial sums
+    /// then stay small for longer than in a left-to-right fold, and cancel as they form. By
+    /// default the items pair in the order given; a representation that sees its denominators
+    /// overrides it to pair the closest ones first.
+    fn sum_reduced(items: Vec<Self>) -> Self {
+        let mut level = items;
+        while level.len() > 1 {
+            let mut pairs = Vec::with_capacity(level.len() / 2);
+            let mut it = level.into_iter();
+            let mut odd = None;
+            while let Some(a) = it.next() {
+                match it.next() {
+                    Some(b) => pairs.push((a, b)),
+                    None => odd = Some(a),
+                }
+            }
+            level = Self::add_reduced_pairs(pairs);
+            level.extend(odd);
+        }
+        level.pop().unwrap_or_else(Self::zero)
+    }
     /// Whether sums of many items are worth gathering for [`Ring::sum_all`] rather than added as
     /// they come (by default not: for numbers the gathering costs more than it saves).
     const SUMS_TOGETHER: bool = false;

@@ -334,8 +334,8 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 64, .. ProptestConfig::default() })]
 
-    /// Summed together (one common denominator, equal denominators first), fractions give their
-    /// sum: some items repeated (equal denominators), some zero, some cancelling, and their
+    /// Summed together (one common denominator, equal denominators first) or pairwise (closest
+    /// denominators first), fractions give their sum: some items repeated (equal denominators), some zero, some cancelling, and their
     /// negations (a sum that vanishes).
     #[test]
     fn fractions_summed_together_are_their_sum(
@@ -351,6 +351,8 @@ proptest! {
         let sum = all.iter().fold(RationalFunction::zero(), |acc, x| acc.add(x));
         let fractions: Vec<FactoredFraction> = all.iter().map(FactoredFraction::from_rational_function).collect();
         prop_assert_eq!(FactoredFraction::sum_all(fractions.clone()).to_rational_function(), sum.clone());
+        // Pairwise, closest denominators first.
+        prop_assert_eq!(FactoredFraction::sum_reduced(fractions.clone()).to_rational_function(), sum.clone());
         // Over series: each key's, each order's coefficients summed together.
         let series: Vec<PoissonSeries<FactoredFraction>> = fractions
             .iter()

@@ -14,6 +14,7 @@
 use crate::gait::Gait;
 use crate::general_drive::{expand_general, Drive};
 use crate::initial::InitialValues;
+use crate::integral_constant::AngleConstant;
 use crate::series::{canonical, gait_input_series, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
 use crate::OperatingAngle;
 use std::fmt;
@@ -654,12 +655,23 @@ pub(crate) fn expand_general_angle_in<C: ExpansionCoeff>(
             String::new()
         },
     };
+    // θ̇'s linear part at the base, for θ's integration constants (`integral_constant`).
+    let angle = split::<C>(&reduction.body[2], &momenta, s0, 0, motion)?;
+    let linear: Option<Vec<C>> = (0..d)
+        .map(|j| {
+            let entry = evaluate(&derivative(&angle, j), &p0, 0).coeff(0);
+            let constant = !entry.terms().any(|(k, _)| k.t_power > 0 || k.harmonic > 0 || k.has_rate());
+            constant.then(|| entry.at_zero())
+        })
+        .collect();
+    let angle_constant = linear.and_then(|e| AngleConstant::new(&jacobian, e));
     let flow = crate::flow::Flow::new(jacobian, &reduction.free, solve).map_err(linearization_error)?;
     let mu = flow.rates();
     let rates: Vec<MomentumPolynomial<C>> =
         reduction.rates.iter().map(|f| split::<C>(f, &momenta, s0, n, motion)).collect::<Result<_, _>>()?;
     progress(0, n);
     let mut products = MomentumProducts::default();
+    let mut forcings = Vec::with_capacity(n);
     for k in 1..=n {
         // Order k of the forcing from p through ε^(k-1), the products of momenta kept across
         // orders (forming every series through ε^n at every order made the run O(n²) times longer).
@@ -667,6 +679,7 @@ pub(crate) fn expand_general_angle_in<C: ExpansionCoeff>(
         for (pi, c) in p.iter_mut().zip(flow.solve_from(&g, &start(k)).map_err(linearization_error)?) {
             pi.push(c);
         }
+        forcings.push(g);
         progress(k, n);
     }
     let p_series: Vec<SeriesOver<C>> = p.into_iter().map(|c| EpsSeries::new(c, n)).collect();
@@ -681,6 +694,23 @@ pub(crate) fn expand_general_angle_in<C: ExpansionCoeff>(
     );
     let theta = if mu.iter().all(|m| m.is_zero()) {
         tidy(&time_integral(&body[2]))
+    } else if let Some(angle_constant) = &angle_constant {
+        // Rates come only from the full solution, whose every order starts at its start.
+        let orders = (0..=n)
+            .map(|k| {
+                let thetadot = body[2].coeff(k);
+                let y = thetadot.solve_linear(&C::zero(), &mu);
+                let y0 = match k {
+                    0 => y.at_zero(),
+                    _ => {
+                        let pk: Vec<PoissonSeries<C>> = p_series.iter().map(|pj| pj.coeff(k)).collect();
+                        angle_constant.at_zero(&thetadot, &pk, &forcings[k - 1], &start(k), &mu)
+                    }
+                };
+                y.sub(&PoissonSeries::constant(y0))
+            })
+            .collect();
+        tidy(&EpsSeries::new(orders, n))
     } else {
         tidy(&body[2].map(|ts| ts.integrate_with_rates(&mu)))
     };

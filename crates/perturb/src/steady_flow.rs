@@ -17,6 +17,9 @@
 //! one with rational rates. It is the paper's steady convention (its v_k(0) = 0, v the neutral
 //! speed), so the paper's route and this one give the same series.
 
+use crate::exact_matrix::{
+    add, column_space, identity, inverse, mat_mul, mat_vec, null_space, scale, sub, zeros, Matrix,
+};
 use crate::series::ExpansionCoeff;
 use std::collections::BTreeMap;
 use std::fmt;
@@ -53,8 +56,6 @@ impl fmt::Display for SteadyFlowError {
 }
 
 impl std::error::Error for SteadyFlowError {}
-
-type Matrix<C> = Vec<Vec<C>>;
 
 /// ż = A z + r solved in the class of Poisson series without exponentials.
 #[derive(Debug)]
@@ -240,116 +241,6 @@ impl<C: ExpansionCoeff> SteadyFlow<C> {
         });
         inv.clone().ok_or(SteadyFlowError::Resonance { harmonic: n })
     }
-}
-
-fn zeros<C: Ring>(d: usize) -> Vec<C> {
-    vec![C::zero(); d]
-}
-
-fn identity<C: Ring>(d: usize) -> Matrix<C> {
-    (0..d).map(|i| (0..d).map(|j| if i == j { C::one() } else { C::zero() }).collect()).collect()
-}
-
-fn add<C: Ring>(a: &[C], b: &[C]) -> Vec<C> {
-    a.iter().zip(b).map(|(x, y)| x.add(y)).collect()
-}
-
-fn sub<C: Ring>(a: &[C], b: &[C]) -> Vec<C> {
-    a.iter().zip(b).map(|(x, y)| x.sub(y)).collect()
-}
-
-fn scale<C: Ring>(a: &[C], c: &C) -> Vec<C> {
-    a.iter().map(|x| x.mul(c)).collect()
-}
-
-fn mat_vec<C: Ring>(m: &Matrix<C>, v: &[C]) -> Vec<C> {
-    m.iter()
-        .map(|row| {
-            row.iter()
-                .zip(v)
-                .filter(|(a, b)| !a.is_zero() && !b.is_zero())
-                .fold(C::zero(), |acc, (a, b)| acc.add(&a.mul(b)))
-        })
-        .collect()
-}
-
-fn mat_mul<C: Ring>(a: &Matrix<C>, b: &Matrix<C>) -> Matrix<C> {
-    let cols = b.first().map_or(0, Vec::len);
-    a.iter()
-        .map(|row| {
-            (0..cols)
-                .map(|j| {
-                    row.iter()
-                        .zip(b)
-                        .filter(|(x, brow)| !x.is_zero() && !brow[j].is_zero())
-                        .fold(C::zero(), |acc, (x, brow)| acc.add(&x.mul(&brow[j])))
-                })
-                .collect()
-        })
-        .collect()
-}
-
-/// Reduced row echelon form of `m` and its pivot columns (exact: the first nonzero entry pivots).
-fn row_reduce<C: ExpansionCoeff>(m: &Matrix<C>) -> (Matrix<C>, Vec<usize>) {
-    let mut r: Matrix<C> = m.clone();
-    let rows = r.len();
-    let cols = r.first().map_or(0, Vec::len);
-    let mut pivots = Vec::new();
-    let mut row = 0;
-    for col in 0..cols {
-        let Some(p) = (row..rows).find(|&i| !r[i][col].is_zero()) else { continue };
-        r.swap(row, p);
-        let Some(inv) = r[row][col].inv() else { continue };
-        r[row] = r[row].iter().map(|x| x.mul(&inv).tidy()).collect();
-        for i in 0..rows {
-            if i != row && !r[i][col].is_zero() {
-                let f = r[i][col].clone();
-                let pivot_row = r[row].clone();
-                r[i] = r[i].iter().zip(&pivot_row).map(|(x, y)| x.sub(&f.mul(y)).tidy()).collect();
-            }
-        }
-        pivots.push(col);
-        row += 1;
-        if row == rows {
-            break;
-        }
-    }
-    (r, pivots)
-}
-
-/// A basis of {x : m x = 0}.
-fn null_space<C: ExpansionCoeff>(m: &Matrix<C>) -> Vec<Vec<C>> {
-    let cols = m.first().map_or(0, Vec::len);
-    let (r, pivots) = row_reduce(m);
-    (0..cols)
-        .filter(|c| !pivots.contains(c))
-        .map(|free| {
-            let mut x = zeros(cols);
-            x[free] = C::one();
-            for (row, &p) in pivots.iter().enumerate() {
-                x[p] = r[row][free].neg();
-            }
-            x
-        })
-        .collect()
-}
-
-/// A basis of m's column space: its pivot columns.
-fn column_space<C: ExpansionCoeff>(m: &Matrix<C>) -> Vec<Vec<C>> {
-    let (_, pivots) = row_reduce(m);
-    pivots.iter().map(|&c| m.iter().map(|row| row[c].clone()).collect()).collect()
-}
-
-/// m⁻¹, or `None` where m is singular.
-fn inverse<C: ExpansionCoeff>(m: &Matrix<C>) -> Option<Matrix<C>> {
-    let d = m.len();
-    let augmented: Matrix<C> =
-        m.iter().zip(identity::<C>(d)).map(|(row, e)| row.iter().cloned().chain(e).collect()).collect();
-    let (r, pivots) = row_reduce(&augmented);
-    if pivots.len() < d || pivots[..d].iter().enumerate().any(|(i, &p)| p != i) {
-        return None;
-    }
-    Some(r.into_iter().map(|row| row[d..].to_vec()).collect())
 }
 
 #[cfg(test)]
