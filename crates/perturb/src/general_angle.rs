@@ -431,6 +431,13 @@ fn derivative<C: ExpansionCoeff>(poly: &MomentumPolynomial<C>, j: usize) -> Mome
         .collect()
 }
 
+/// ∂f/∂p_j at the base motion `p0`, where it is constant in time.
+fn base_derivative<C: ExpansionCoeff>(f: &MomentumPolynomial<C>, j: usize, p0: &[SeriesOver<C>]) -> Option<C> {
+    let entry = evaluate(&derivative(f, j), p0, 0).coeff(0);
+    let constant = !entry.terms().any(|(k, _)| k.t_power > 0 || k.harmonic > 0 || k.has_rate());
+    constant.then(|| entry.at_zero())
+}
+
 /// Expands the model's motion through ε^order from v_x(0) = `vx0` (the free forward speed; the
 /// other free velocities start at 0), θ(0) = 0, symbolically in the parameters and vx0, under
 /// s = s0 + ε sin t. `progress(k, order)` after each order.
@@ -634,14 +641,10 @@ pub(crate) fn expand_general_angle_in<C: ExpansionCoeff>(
                 if vx0.is_none() { " (from rest it may be: expand at a point with vx0=0)" } else { "" }
             )));
         }
-        let mut row = Vec::new();
-        for j in 0..d {
-            let entry = evaluate(&derivative(f, j), &p0, 0).coeff(0);
-            if entry.terms().any(|(k, _)| k.t_power > 0 || k.harmonic > 0 || k.has_rate()) {
-                return Err(GeneralExpansionError::BaseMotion("the linearization is not constant in time".into()));
-            }
-            row.push(entry.at_zero());
-        }
+        let row: Option<Vec<C>> = (0..d).map(|j| base_derivative(f, j, &p0)).collect();
+        let Some(row) = row else {
+            return Err(GeneralExpansionError::BaseMotion("the linearization is not constant in time".into()));
+        };
         jacobian.push(row);
     }
     // ṗ_k = J p_k + g_k with p_k(0) = 0: the particular solution less its start carried by the
@@ -657,13 +660,7 @@ pub(crate) fn expand_general_angle_in<C: ExpansionCoeff>(
     };
     // θ̇'s linear part at the base, for θ's integration constants (`integral_constant`).
     let angle = split::<C>(&reduction.body[2], &momenta, s0, 0, motion)?;
-    let linear: Option<Vec<C>> = (0..d)
-        .map(|j| {
-            let entry = evaluate(&derivative(&angle, j), &p0, 0).coeff(0);
-            let constant = !entry.terms().any(|(k, _)| k.t_power > 0 || k.harmonic > 0 || k.has_rate());
-            constant.then(|| entry.at_zero())
-        })
-        .collect();
+    let linear: Option<Vec<C>> = (0..d).map(|j| base_derivative(&angle, j, &p0)).collect();
     let angle_constant = linear.and_then(|e| AngleConstant::new(&jacobian, e));
     let flow = crate::flow::Flow::new(jacobian, &reduction.free, solve).map_err(linearization_error)?;
     let mu = flow.rates();
