@@ -41,7 +41,7 @@ CLAIMS = [
     ("TorqueAtPoint", "full order 12 about 5 s", 5, f"expand --input torque --mode full --order 12 --at {POINT}"),
     ("GeneralSymbolicTwoMomenta", "order 3 under a second (bound)", 1, "expand --model sleigh-oscillator --order 3"),
     ("GeneralSymbolicTwoMomenta", "order 4 about 4 s", 4, "expand --model sleigh-oscillator --order 4"),
-    ("GeneralSymbolicTwoMomenta", "order 5 about 8 minutes", 480, "expand --model sleigh-oscillator --order 5"),
+    ("GeneralSymbolicTwoMomenta", "order 5 about 1.5 minutes", 90, "expand --model sleigh-oscillator --order 5"),
     ("GeneralSymbolicTwoMomenta", "at a point in under a second (bound)", 1, f"expand --model sleigh-oscillator --order 8 --at {SLEIGH}"),
     ("TwoMomentaCode", "order 3 about 1 s through codegen", 1,
      f"codegen --model sleigh-oscillator --order 3 --lang rust --out {tempfile.mkdtemp()}"),

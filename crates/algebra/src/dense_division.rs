@@ -16,7 +16,7 @@
 use crate::exponent_box::{ExponentBox, MAX_BOX_VARS};
 use crate::intpoly::times;
 use crate::poly::Exponents;
-use crate::wide::{magnitude_limbs, signed_bigint, Scratch, Wide};
+use crate::wide::{bits, magnitude_limbs, signed_bigint, Scratch, Wide};
 use num_bigint::{BigInt, Sign};
 use num_integer::Integer;
 use num_traits::{ToPrimitive, Zero};
@@ -61,13 +61,9 @@ fn dense_quotient_with_margin(
     };
     if let Some(small) = d.iter().map(|(_, c)| c.to_i64()).collect::<Option<Vec<i64>>>() {
         let a_bits = a.iter().map(|(_, c)| c.bits()).max().unwrap_or(0);
-        let d_bits = small.iter().map(|c| 64 - u64::from(c.unsigned_abs().leading_zeros())).max().unwrap_or(0);
-        let count_bits = 64 - u64::from((d.len() as u64).leading_zeros());
-        // |entry| < 2^a_bits + (|d| − 1)·2^q_bits·2^d_bits < 2^(q_bits + d_bits + count_bits + 1),
-        // and L limbs hold magnitudes below 2^(64L − 1).
-        let q_bits = a_bits + margin;
+        let (q_bits, limbs) = limbs_with_margin(a_bits, &small, margin);
         let volume = grid.volume();
-        let fixed = match (q_bits + d_bits + count_bits + 2).div_ceil(64) {
+        let fixed = match limbs {
             0..=2 => Wide::<2>::with_zeros(volume, |r| layout.wide(a, &small, q_bits, r)),
             3 => Wide::<3>::with_zeros(volume, |r| layout.wide(a, &small, q_bits, r)),
             4 => Wide::<4>::with_zeros(volume, |r| layout.wide(a, &small, q_bits, r)),
@@ -81,6 +77,22 @@ fn dense_quotient_with_margin(
         }
     }
     Some(layout.big(a, d))
+}
+
+/// The quotient's bound 2^q_bits and the limbs that hold every remainder entry, for a dividend
+/// whose largest coefficient has `a_bits` bits and a divisor of machine-integer coefficients:
+/// (q_bits, limbs).
+pub(crate) fn fixed_width_limbs(a_bits: u64, small: &[i64]) -> (u64, u64) {
+    limbs_with_margin(a_bits, small, QUOTIENT_MARGIN_BITS)
+}
+
+fn limbs_with_margin(a_bits: u64, small: &[i64], margin: u64) -> (u64, u64) {
+    let d_bits = small.iter().map(|c| 64 - u64::from(c.unsigned_abs().leading_zeros())).max().unwrap_or(0);
+    let count_bits = 64 - u64::from((small.len() as u64).leading_zeros());
+    // |entry| < 2^a_bits + (|d| − 1)·2^q_bits·2^d_bits < 2^(q_bits + d_bits + count_bits + 1),
+    // and L limbs hold magnitudes below 2^(64L − 1).
+    let q_bits = a_bits + margin;
+    (q_bits, (q_bits + d_bits + count_bits + 2).div_ceil(64))
 }
 
 /// Where each term lives: a's box, the quotient's exponent range in it, d's terms numbered
@@ -171,7 +183,7 @@ impl Layout<'_> {
 }
 
 /// m / k for a magnitude of L limbs (k ≠ 0), if k divides it.
-fn div_exact_small<const L: usize>(m: [u64; L], k: u64) -> Option<[u64; L]> {
+pub(crate) fn div_exact_small<const L: usize>(m: [u64; L], k: u64) -> Option<[u64; L]> {
     if k == 1 {
         return Some(m);
     }
@@ -183,11 +195,6 @@ fn div_exact_small<const L: usize>(m: [u64; L], k: u64) -> Option<[u64; L]> {
         rem = cur % u128::from(k);
     }
     (rem == 0).then_some(q)
-}
-
-/// The number of bits of a magnitude.
-fn bits<const L: usize>(m: &[u64; L]) -> u64 {
-    (0..L).rev().find(|&i| m[i] != 0).map_or(0, |i| 64 * i as u64 + 64 - u64::from(m[i].leading_zeros()))
 }
 
 #[cfg(test)]

@@ -53,6 +53,11 @@ impl ExponentBox {
         (low, high)
     }
 
+    /// The least exponents (the box's own corner).
+    pub(crate) fn low(&self) -> &[u32] {
+        &self.low[..self.n]
+    }
+
     pub(crate) fn volume(&self) -> usize {
         self.volume
     }
@@ -65,9 +70,16 @@ impl ExponentBox {
 
     /// The monomial numbered `index`.
     pub(crate) fn exponents(&self, index: usize) -> Exponents {
-        (0..self.n)
-            .map(|i| self.low[i] + ((index / self.stride[i]) % ((self.high[i] - self.low[i]) as usize + 1)) as u32)
-            .collect()
+        // Digits into a buffer on the stack, then one copy: collecting an iterator into the
+        // small vector pushed digit by digit (a seventh of a large product's time).
+        let mut digits = [0u32; MAX_BOX_VARS];
+        let mut rest = index;
+        for i in (0..self.n).rev() {
+            let width = (self.high[i] - self.low[i]) as usize + 1;
+            digits[i] = self.low[i] + (rest % width) as u32;
+            rest /= width;
+        }
+        Exponents::from_slice(&digits[..self.n])
     }
 }
 

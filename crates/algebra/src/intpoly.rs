@@ -221,40 +221,15 @@ impl IntPolynomial {
     fn div_exact_packed(a: &Self, b: &Self, n: usize) -> Option<Option<Vec<(Exponents, BigInt)>>> {
         let largest = |p: &Self| largest_exponent(p.terms.iter().map(|(e, _)| e));
         let packing = Packing::for_sum(n, largest(a), largest(b))?;
-        let pack = |e: &Exponents| packing.pack(e);
-        let field = |k: u64, i: usize| packing.field(k, i);
-        let unpack = |k: u64| packing.unpack(k);
-        let kb: Vec<(u64, &BigInt)> = b.terms.iter().map(|(e, c)| (pack(e), c)).collect();
-        let (lead_k, lead_c) = kb[0];
-        let mut r: BTreeMap<Reverse<u64>, BigInt> =
-            a.terms.iter().map(|(e, c)| (Reverse(pack(e)), c.clone())).collect();
-        let mut q = Vec::new();
-        while let Some((Reverse(lk), lc)) = r.pop_first() {
-            if (0..n).any(|i| field(lk, i) < field(lead_k, i)) {
-                return Some(None);
+        fn packed(packing: Packing, p: &IntPolynomial) -> Vec<(u64, &BigInt)> {
+            let mut t: Vec<(u64, &BigInt)> = p.terms.iter().map(|(e, c)| (packing.pack(e), c)).collect();
+            if !t.windows(2).all(|w| w[0].0 > w[1].0) {
+                t.sort_unstable_by_key(|x| Reverse(x.0));
             }
-            let (qc, rem) = lc.div_rem(lead_c);
-            if !rem.is_zero() {
-                return Some(None);
-            }
-            // Fieldwise no borrow (checked above) and no carry (the packing fits the sums).
-            let qk = lk - lead_k;
-            for (k, c) in &kb[1..] {
-                match r.entry(Reverse(qk + k)) {
-                    std::collections::btree_map::Entry::Occupied(mut o) => {
-                        *o.get_mut() -= &qc * *c;
-                        if o.get().is_zero() {
-                            o.remove();
-                        }
-                    }
-                    std::collections::btree_map::Entry::Vacant(v) => {
-                        v.insert(-(&qc * *c));
-                    }
-                }
-            }
-            q.push((qk, qc));
+            t
         }
-        Some(Some(q.into_iter().map(|(k, c)| (unpack(k), c)).collect()))
+        let q = crate::heap_division::heap_quotient(packing, n, &packed(packing, a), &packed(packing, b));
+        Some(q.map(|q| q.into_iter().map(|(k, c)| (packing.unpack(k), c)).collect()))
     }
     pub fn div_exact(&self, d: &Self) -> Option<Self> {
         if d.is_zero() {

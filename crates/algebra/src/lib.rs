@@ -44,6 +44,7 @@ mod factored;
 mod factored_number;
 mod fixed_gcd;
 mod gcd;
+mod heap_division;
 mod heugcd;
 mod intpoly;
 mod key_sums;
@@ -61,6 +62,7 @@ mod product;
 mod ratfun;
 mod rational_ops;
 mod ring;
+mod sliced_product;
 mod wide;
 
 pub use display::{clear_display_factors, display_factors, prepare_display_factors, PreparedDisplay};

@@ -29,6 +29,11 @@ impl Packing {
         Self::fitting(n, a.checked_add(b)?)
     }
 
+    /// Bits per exponent field.
+    pub(crate) fn field_bits(self) -> u32 {
+        self.bits
+    }
+
     fn mask(self) -> u64 {
         (1u64 << self.bits) - 1
     }
@@ -45,7 +50,12 @@ impl Packing {
 
     /// The exponents of key k.
     pub(crate) fn unpack(self, k: u64) -> Exponents {
-        (0..self.n).map(|i| self.field(k, i) as u32).collect()
+        // Fields into a buffer on the stack, then one copy (as `ExponentBox::exponents`).
+        let mut fields = [0u32; 8];
+        for (i, f) in fields.iter_mut().enumerate().take(self.n) {
+            *f = self.field(k, i) as u32;
+        }
+        Exponents::from_slice(&fields[..self.n])
     }
 }
 

@@ -17,6 +17,7 @@
 use crate::exponent_box::{ExponentBox, MAX_BOX_VARS};
 use crate::packed_monomial::{largest_exponent, Packing};
 use crate::poly::{product_exponents, Exponents};
+use crate::sliced_product::SlicePlan;
 use crate::wide::{magnitude_limbs, Wide};
 use num_bigint::{BigInt, Sign};
 use num_traits::{ToPrimitive, Zero};
@@ -34,13 +35,16 @@ pub(crate) fn product_terms(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> Vec<(Expo
     let largest = |t: &Terms<'_>| largest_exponent(t.iter().map(|(e, _)| *e));
     if let Some(packing) = Packing::for_sum(n, largest(a), largest(b)) {
         let kb: Vec<u64> = b.iter().map(|(e, _)| packing.pack(e)).collect();
+        let ka: Vec<u64> = a.iter().map(|(e, _)| packing.pack(e)).collect();
+        if let Some(plan) = SlicePlan::choose(packing, n, &ka, &kb) {
+            return sliced(&plan, &ka, &kb, a, b).into_iter().map(|(k, c)| (packing.unpack(k), c)).collect();
+        }
         let capacity = expected_terms(a, b);
         let mut packed: Vec<(u64, BigInt)> = match small_coefficients(a, b) {
             Some((sa, sb)) => {
                 let mut acc: FxHashMap<u64, i128> = FxHashMap::default();
                 acc.reserve(capacity);
-                for ((ea, _), ca) in a.iter().zip(&sa) {
-                    let ka = packing.pack(ea);
+                for (ka, ca) in ka.iter().zip(&sa) {
                     for (k2, cb) in kb.iter().zip(&sb) {
                         *acc.entry(ka + k2).or_insert(0) += i128::from(*ca) * i128::from(*cb);
                     }
@@ -50,8 +54,7 @@ pub(crate) fn product_terms(n: usize, a: &Terms<'_>, b: &Terms<'_>) -> Vec<(Expo
             None => {
                 let mut acc: FxHashMap<u64, BigInt> = FxHashMap::default();
                 acc.reserve(capacity);
-                for (ea, ca) in a {
-                    let ka = packing.pack(ea);
+                for (ka, (_, ca)) in ka.iter().zip(a) {
                     for (k2, (_, cb)) in kb.iter().zip(b) {
                         let p = *ca * *cb;
                         match acc.entry(ka + k2) {
@@ -179,12 +182,7 @@ impl DenseGrid {
     /// `s` (numbered `os`) and another `w` (numbered `ow`), where every sum fits in at most 8
     /// limbs; None otherwise.
     fn wide_product(&self, s: &[i64], os: &[usize], w: &Terms<'_>, ow: &[usize]) -> Option<Vec<(Exponents, BigInt)>> {
-        // |sum| < max|s| · max|w| · min(|a|, |b|): that many bits and a sign.
-        let s_bits = s.iter().map(|c| 64 - c.unsigned_abs().leading_zeros() as u64).max().unwrap_or(0);
-        let w_bits = w.iter().map(|(_, c)| c.bits()).max().unwrap_or(0);
-        let count_bits = 64 - (s.len().min(w.len()) as u64).leading_zeros() as u64;
-        let limbs = (s_bits + w_bits + count_bits + 1).div_ceil(64);
-        match limbs {
+        match sum_limbs(s, w) {
             0..=2 => self.wide::<2>(s, os, w, ow),
             3 => self.wide::<3>(s, os, w, ow),
             4 => self.wide::<4>(s, os, w, ow),
@@ -219,6 +217,70 @@ impl DenseGrid {
                 .map(|(k, c)| (self.exponents(k), c.to_bigint()))
                 .collect(),
         )
+    }
+}
+
+/// Limbs enough for every sum of products of `s`'s and `w`'s coefficients (a sum of at most
+/// min(|s|, |w|) of them): |sum| < max|s| · max|w| · min(|s|, |w|), that many bits and a sign.
+fn sum_limbs(s: &[i64], w: &Terms<'_>) -> u64 {
+    let s_bits = s.iter().map(|c| 64 - c.unsigned_abs().leading_zeros() as u64).max().unwrap_or(0);
+    let w_bits = w.iter().map(|(_, c)| c.bits()).max().unwrap_or(0);
+    let count_bits = 64 - (s.len().min(w.len()) as u64).leading_zeros() as u64;
+    (s_bits + w_bits + count_bits + 1).div_ceil(64)
+}
+
+/// A sparse product summed slice by slice ([`SlicePlan`]): in `i128` where the coefficients
+/// allow, in fixed-width integers where one operand's are `i64`s, else in `BigInt`s.
+fn sliced(plan: &SlicePlan, ka: &[u64], kb: &[u64], a: &Terms<'_>, b: &Terms<'_>) -> Vec<(u64, BigInt)> {
+    let (sa, sb) = (machine_integers(a), machine_integers(b));
+    let fixed_width = match (sa, sb) {
+        (Some(sa), Some(sb)) if sums_fit_i128(&sa, &sb) => {
+            let sums = plan.sum(ka, kb, 0i128, |s, i, j| *s += i128::from(sa[i]) * i128::from(sb[j]), |s| *s == 0);
+            return sums.into_iter().map(|(k, c)| (k, BigInt::from(c))).collect();
+        }
+        (Some(sa), _) => sliced_wide(plan, ka, kb, &sa, b, false),
+        (None, Some(sb)) => sliced_wide(plan, ka, kb, &sb, a, true),
+        (None, None) => None,
+    };
+    fixed_width.unwrap_or_else(|| plan.sum(ka, kb, BigInt::zero(), |s, i, j| *s += a[i].1 * b[j].1, |s| s.is_zero()))
+}
+
+/// [`sliced`] in [`Wide`] sums: `s` the `i64` operand's coefficients, `w` the other's; `s_is_b`
+/// says which side s is (the plan's sums name a's term first). None past 8 limbs.
+fn sliced_wide(
+    plan: &SlicePlan,
+    ka: &[u64],
+    kb: &[u64],
+    s: &[i64],
+    w: &Terms<'_>,
+    s_is_b: bool,
+) -> Option<Vec<(u64, BigInt)>> {
+    fn with<const L: usize>(
+        plan: &SlicePlan,
+        ka: &[u64],
+        kb: &[u64],
+        s: &[i64],
+        w: &Terms<'_>,
+        s_is_b: bool,
+    ) -> Option<Vec<(u64, BigInt)>> {
+        let limbs: Vec<([u64; L], bool)> =
+            w.iter().map(|(_, c)| Some((magnitude_limbs::<L>(c)?, c.sign() == Sign::Minus))).collect::<Option<_>>()?;
+        let add = |acc: &mut Wide<L>, i: usize, j: usize| {
+            let (is, iw) = if s_is_b { (j, i) } else { (i, j) };
+            let (cw, w_negative) = &limbs[iw];
+            acc.mul_add(s[is].unsigned_abs(), cw, (s[is] < 0) != *w_negative);
+        };
+        let sums = plan.sum(ka, kb, Wide::<L>::ZERO, add, |c| c.is_zero());
+        Some(sums.into_iter().map(|(k, c)| (k, c.to_bigint())).collect())
+    }
+    match sum_limbs(s, w) {
+        0..=2 => with::<2>(plan, ka, kb, s, w, s_is_b),
+        3 => with::<3>(plan, ka, kb, s, w, s_is_b),
+        4 => with::<4>(plan, ka, kb, s, w, s_is_b),
+        5 => with::<5>(plan, ka, kb, s, w, s_is_b),
+        6 => with::<6>(plan, ka, kb, s, w, s_is_b),
+        7 | 8 => with::<8>(plan, ka, kb, s, w, s_is_b),
+        _ => None,
     }
 }
 
@@ -326,6 +388,36 @@ mod tests {
             let tb: Vec<(&Exponents, &BigInt)> = b.iter().map(|(e, c)| (e, c)).collect();
             assert_eq!(DenseGrid::fitting(3, &ta, &tb).is_some(), grid);
             assert_eq!(product_terms(3, &ta, &tb), reference(&a, &b));
+        }
+    }
+
+    /// Sparse products large enough to be summed slice by slice, in each kind of sum (i128,
+    /// fixed width either way round, big integers): the schoolbook product.
+    #[test]
+    fn sliced_sums_are_the_schoolbook_product() {
+        let sparse = |count: u32, seed: u32, scale: i128| {
+            let list: Vec<(Vec<u32>, i128)> = (0..count)
+                .map(|t| {
+                    let e =
+                        vec![(t * 7 + seed) % 6, 40 * ((t * 3 + seed) % 7), 50 * ((t * 11) % 5), (t + seed) % 9, t % 4];
+                    (e, scale * (i128::from(t % 17) - 8))
+                })
+                .collect();
+            let mut merged: std::collections::BTreeMap<Exponents, BigInt> = Default::default();
+            for (e, c) in &list {
+                *merged.entry(e.as_slice().into()).or_default() += BigInt::from(*c);
+            }
+            merged.into_iter().rev().filter(|(_, c)| !c.is_zero()).collect::<Vec<_>>()
+        };
+        for (sa, sb) in [(1, 1), (1, 1 << 100), (1 << 100, 3), (1 << 90, 1 << 100)] {
+            let (a, b) = (sparse(300, 1, sa), sparse(200, 2, sb));
+            let ta: Vec<(&Exponents, &BigInt)> = a.iter().map(|(e, c)| (e, c)).collect();
+            let tb: Vec<(&Exponents, &BigInt)> = b.iter().map(|(e, c)| (e, c)).collect();
+            assert!(DenseGrid::fitting(5, &ta, &tb).is_none(), "sparse");
+            let packing = Packing::for_sum(5, 300, 300).expect("fits");
+            let keys = |t: &Terms<'_>| t.iter().map(|(e, _)| packing.pack(e)).collect::<Vec<u64>>();
+            assert!(SlicePlan::choose(packing, 5, &keys(&ta), &keys(&tb)).is_some(), "split");
+            assert_eq!(product_terms(5, &ta, &tb), reference(&a, &b), "coefficients {sa} and {sb}");
         }
     }
 

@@ -121,6 +121,11 @@ macro_rules! scratch {
 }
 scratch!(2, 3, 4, 5, 6, 8);
 
+/// The number of bits of a magnitude of L limbs.
+pub(crate) fn bits<const L: usize>(m: &[u64; L]) -> u64 {
+    (0..L).rev().find(|&i| m[i] != 0).map_or(0, |i| 64 * i as u64 + 64 - u64::from(m[i].leading_zeros()))
+}
+
 /// |c| as L limbs, if it fits.
 pub(crate) fn magnitude_limbs<const L: usize>(c: &BigInt) -> Option<[u64; L]> {
     let mut out = [0u64; L];
