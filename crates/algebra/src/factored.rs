@@ -8,6 +8,7 @@
 
 use crate::display::display_factors;
 use crate::intpoly::IntPolynomial;
+use crate::modular::Residues;
 use crate::parallel::join;
 use crate::poly::Polynomial;
 use crate::ratfun::RationalFunction;
@@ -27,11 +28,19 @@ struct Factor {
 struct FactorBase {
     factors: Vec<Factor>,
     powers: FxHashMap<(usize, u32), IntPolynomial>,
+    /// Whole denominators multiplied out, by their factor lists (a series' coefficients share a
+    /// few: printing the sleigh's order 5 multiplied each one out again per coefficient).
+    products: FxHashMap<Vec<(usize, u32)>, IntPolynomial>,
 }
+
+/// Denominators kept multiplied out, at most (the map is emptied when full).
+const PRODUCTS_KEPT: usize = 256;
 
 fn base() -> &'static RwLock<FactorBase> {
     static BASE: OnceLock<RwLock<FactorBase>> = OnceLock::new();
-    BASE.get_or_init(|| RwLock::new(FactorBase { factors: Vec::new(), powers: FxHashMap::default() }))
+    BASE.get_or_init(|| {
+        RwLock::new(FactorBase { factors: Vec::new(), powers: FxHashMap::default(), products: FxHashMap::default() })
+    })
 }
 
 /// The id of a normalized factor, registering it if new.
@@ -111,6 +120,8 @@ impl FactoredFraction {
         }
         let mut num = self.num.clone();
         let mut den = self.den.clone();
+        // The numerator's residues, taken again only after a division changed it.
+        let mut image = None;
         for slot in den.iter_mut() {
             let (i, mut e) = *slot;
             let (int, root) = {
@@ -123,11 +134,13 @@ impl FactoredFraction {
                         break;
                     }
                 }
-                if crate::modular::certainly_not_divisible(&num, &int) {
+                let residues = image.get_or_insert_with(|| num.residues());
+                if residues.as_ref().is_some_and(|p| crate::modular::certainly_not_divided(p, &int)) {
                     break;
                 }
                 match num.div_exact(&int) {
                     Some(q) => {
+                        image = None;
                         num = q;
                         e -= 1;
                     }
@@ -170,6 +183,22 @@ impl FactoredFraction {
     }
 
     fn den_int(&self) -> IntPolynomial {
+        if self.den.len() < 2 {
+            return self.den_multiplied();
+        }
+        if let Some(p) = base().read().expect("lock").products.get(&self.den) {
+            return p.clone();
+        }
+        let p = self.den_multiplied();
+        let mut b = base().write().expect("lock");
+        if b.products.len() >= PRODUCTS_KEPT {
+            b.products.clear();
+        }
+        b.products.insert(self.den.clone(), p.clone());
+        p
+    }
+
+    fn den_multiplied(&self) -> IntPolynomial {
         let mut acc: Option<IntPolynomial> = None;
         for (i, e) in &self.den {
             let p = factor_power(*i, *e);
@@ -202,8 +231,11 @@ impl FactoredFraction {
         drop(b);
         // A univariate image mod a prime usually certifies coprimality in microseconds; the
         // exact GCD decides the rest.
+        let image = t.num.residues();
         let coprime = |f: &Polynomial| {
-            crate::modular::certainly_coprime(&t.num, &IntPolynomial::from_polynomial(f).1)
+            image
+                .as_ref()
+                .is_some_and(|a| crate::modular::certainly_coprime_to(a, &IntPolynomial::from_polynomial(f).1))
                 || crate::gcd::gcd(&num, f).is_constant()
         };
         if others.iter().all(coprime) {

@@ -12,6 +12,7 @@
 use crate::intpoly::IntPolynomial;
 use crate::poly::Polynomial;
 use num_bigint::{BigInt, Sign};
+use std::cell::RefCell;
 
 /// The Mersenne prime 2⁶¹ − 1.
 const P: u64 = (1 << 61) - 1;
@@ -68,10 +69,26 @@ fn reduce(c: &BigInt) -> u64 {
     }
 }
 
-/// A polynomial's terms with their coefficients mod P.
+/// A polynomial's terms with their coefficients mod P, and the univariate images taken of it
+/// so far: a numerator tested against each of its denominator's factors in turn is imaged once
+/// per variable and point, not once per factor.
 pub(crate) struct Image<'a> {
     vars: &'a [String],
     terms: Vec<(&'a [u32], u64)>,
+    /// The latest few univariate images taken.
+    taken: RefCell<Vec<TakenImage>>,
+}
+
+/// (the variable's index, every variable's value but its own, the image).
+type TakenImage = (Option<usize>, Vec<u64>, Vec<u64>);
+
+/// Univariate images an [`Image`] keeps.
+const IMAGES_KEPT: usize = 8;
+
+impl<'a> Image<'a> {
+    fn new(vars: &'a [String], terms: Vec<(&'a [u32], u64)>) -> Self {
+        Self { vars, terms, taken: RefCell::new(Vec::new()) }
+    }
 }
 
 /// A polynomial seen through its coefficients mod P: integer or rational ones (a rational
@@ -83,7 +100,7 @@ pub(crate) trait Residues {
 
 impl Residues for IntPolynomial {
     fn residues(&self) -> Option<Image<'_>> {
-        Some(Image { vars: &self.vars, terms: self.terms.iter().map(|(e, c)| (e.as_slice(), reduce(c))).collect() })
+        Some(Image::new(&self.vars, self.terms.iter().map(|(e, c)| (e.as_slice(), reduce(c))).collect()))
     }
 }
 
@@ -108,7 +125,7 @@ impl Residues for Polynomial {
                 }
             })
             .collect::<Option<Vec<_>>>()?;
-        Some(Image { vars: &self.vars, terms })
+        Some(Image::new(&self.vars, terms))
     }
 }
 
@@ -121,6 +138,23 @@ impl Image<'_> {
     /// variable set by `value`.
     fn univariate(&self, x: &str, value: &dyn Fn(&str) -> u64) -> Vec<u64> {
         let xi = self.vars.iter().position(|v| v == x);
+        let point: Vec<u64> =
+            (0..self.vars.len()).map(|j| if Some(j) == xi { 0 } else { value(&self.vars[j]) }).collect();
+        let taken = self.taken.borrow().iter().find(|(i, p, _)| *i == xi && *p == point).map(|t| t.2.clone());
+        if let Some(image) = taken {
+            return image;
+        }
+        let image = self.univariate_at(xi, &point);
+        let mut kept = self.taken.borrow_mut();
+        if kept.len() == IMAGES_KEPT {
+            kept.remove(0);
+        }
+        kept.push((xi, point, image.clone()));
+        image
+    }
+
+    /// The univariate image in variable `xi` (None: a constant image), variable j at point[j].
+    fn univariate_at(&self, xi: Option<usize>, point: &[u64]) -> Vec<u64> {
         let deg = xi.map_or(0, |i| self.degree_in(i)) as usize;
         let mut out = vec![0u64; deg + 1];
         // Each other variable's powers once, up to its degree (terms share them).
@@ -128,14 +162,13 @@ impl Image<'_> {
             .vars
             .iter()
             .enumerate()
-            .map(|(j, v)| {
+            .map(|(j, _)| {
                 if Some(j) == xi {
                     return Vec::new();
                 }
-                let point = value(v);
                 let mut list = vec![1u64];
                 for _ in 0..self.degree_in(j) {
-                    list.push(mul(*list.last().expect("nonempty"), point));
+                    list.push(mul(*list.last().expect("nonempty"), point[j]));
                 }
                 list
             })
@@ -237,6 +270,11 @@ fn quotient(mut a: Vec<u64>, b: &[u64]) -> Option<Vec<u64>> {
 
 /// True only if gcd(a, f) is certainly constant (see the module docs); false means "not shown".
 pub(crate) fn certainly_coprime(a: &dyn Residues, f: &dyn Residues) -> bool {
+    a.residues().is_some_and(|a| coprime_images(&a, f, None))
+}
+
+/// [`certainly_coprime`] for a taken once ([`Residues::residues`]) and tested against many f.
+pub(crate) fn certainly_coprime_to(a: &Image<'_>, f: &dyn Residues) -> bool {
     coprime_images(a, f, None)
 }
 
@@ -245,13 +283,13 @@ pub(crate) fn certainly_coprime(a: &dyn Residues, f: &dyn Residues) -> bool {
 /// divisions are never done. (In x, h's image keeps its degree and f's does, so f/h's image has
 /// the degree of f/h, as the module docs ask.) An image h's image does not divide shows nothing.
 pub(crate) fn certainly_coprime_quotients(a: &dyn Residues, f: &dyn Residues, h: &dyn Residues) -> bool {
-    let Some(h) = h.residues() else { return false };
-    coprime_images(a, f, Some(&h))
+    let (Some(a), Some(h)) = (a.residues(), h.residues()) else { return false };
+    coprime_images(&a, f, Some(&h))
 }
 
 /// gcd(a, f) = 1 shown by images, of a/h and f/h where h is given.
-fn coprime_images(a: &dyn Residues, f: &dyn Residues, h: Option<&Image<'_>>) -> bool {
-    let (Some(a), Some(f)) = (a.residues(), f.residues()) else { return false };
+fn coprime_images(a: &Image<'_>, f: &dyn Residues, h: Option<&Image<'_>>) -> bool {
+    let Some(f) = f.residues() else { return false };
     if a.terms.is_empty() || f.terms.is_empty() {
         return false;
     }
@@ -275,8 +313,8 @@ fn coprime_images(a: &dyn Residues, f: &dyn Residues, h: Option<&Image<'_>>) -> 
     'variables: for (x, deg_f, deg_h) in names {
         for _attempt in 0..3 {
             let mut images = match h {
-                None => images_in(&[&a, &f], x, &mut state),
-                Some(h) => images_in(&[&a, &f, h], x, &mut state),
+                None => images_in(&[a, &f], x, &mut state),
+                Some(h) => images_in(&[a, &f, h], x, &mut state),
             };
             let hi = if h.is_some() { images.pop() } else { None };
             let (fi, ai) = (images.pop().expect("two images"), images.pop().expect("two images"));
@@ -309,12 +347,18 @@ fn coprime_images(a: &dyn Residues, f: &dyn Residues, h: Option<&Image<'_>>) -> 
 /// (If q | p then p = q r with r's coefficients reducible mod P — q's image is not zero, so its
 /// content is prime to P — and the images divide.) False means "not shown": divide to know.
 pub(crate) fn certainly_not_divisible(p: &dyn Residues, q: &dyn Residues) -> bool {
-    let (Some(p), Some(q)) = (p.residues(), q.residues()) else { return false };
+    p.residues().is_some_and(|p| certainly_not_divided(&p, q))
+}
+
+/// [`certainly_not_divisible`] for p taken once ([`Residues::residues`]) and tested against
+/// many q.
+pub(crate) fn certainly_not_divided(p: &Image<'_>, q: &dyn Residues) -> bool {
+    let Some(q) = q.residues() else { return false };
     let Some((x, deg_q)) = q.vars.iter().enumerate().map(|(i, v)| (v, q.degree_in(i))).find(|(_, d)| *d > 0) else {
         return false;
     };
     let (qi, pi) = {
-        let mut images = images_in(&[&p, &q], x, &mut 0x2026_1217u64);
+        let mut images = images_in(&[p, &q], x, &mut 0x2026_1217u64);
         (images.pop().expect("two images"), images.pop().expect("two images"))
     };
     if qi.len() - 1 != deg_q as usize {
@@ -394,6 +438,26 @@ mod tests {
         assert!(!certainly_not_divisible(&fg, &g));
         assert!(certainly_not_divisible(&fg, &int("alpha + beta")));
         assert!(certainly_not_divisible(&f, &g));
+    }
+
+    /// One image of p tested against many factors answers as fresh images do, imaging p once per
+    /// variable and point.
+    #[test]
+    fn an_image_taken_once_serves_every_factor() {
+        let (f, g) = (int("alpha^2*v0 + beta - 3"), int("alpha*beta - v0^2 + 1"));
+        let fg = f.mul(&g);
+        let image = fg.residues().expect("integer coefficients");
+        let factors = [&f, &g, &int("alpha + beta"), &int("alpha*v0 - 2"), &int("alpha^3 - beta")];
+        for q in factors {
+            assert_eq!(certainly_not_divided(&image, q), certainly_not_divisible(&fg, q));
+            assert_eq!(certainly_coprime_to(&image, q), certainly_coprime(&fg, q));
+        }
+        let taken = image.taken.borrow();
+        // At most one per variable for each of the two point sequences (not-divided, coprime).
+        assert!(!taken.is_empty() && taken.len() <= 2 * 3, "{} images for {} factors", taken.len(), factors.len());
+        for (xi, point, kept) in taken.iter() {
+            assert_eq!(kept, &image.univariate_at(*xi, point), "a kept image is the image");
+        }
     }
 
     #[test]

@@ -255,10 +255,9 @@ fn sliced_wide(
     w: &Terms<'_>,
     s_is_b: bool,
 ) -> Option<Vec<(u64, BigInt)>> {
-    fn with<const L: usize>(
+    fn sums<const L: usize>(
         plan: &SlicePlan,
-        ka: &[u64],
-        kb: &[u64],
+        (ka, kb): (&[u64], &[u64]),
         s: &[i64],
         w: &Terms<'_>,
         s_is_b: bool,
@@ -273,13 +272,14 @@ fn sliced_wide(
         let sums = plan.sum(ka, kb, Wide::<L>::ZERO, add, |c| c.is_zero());
         Some(sums.into_iter().map(|(k, c)| (k, c.to_bigint())).collect())
     }
+    let keys = (ka, kb);
     match sum_limbs(s, w) {
-        0..=2 => with::<2>(plan, ka, kb, s, w, s_is_b),
-        3 => with::<3>(plan, ka, kb, s, w, s_is_b),
-        4 => with::<4>(plan, ka, kb, s, w, s_is_b),
-        5 => with::<5>(plan, ka, kb, s, w, s_is_b),
-        6 => with::<6>(plan, ka, kb, s, w, s_is_b),
-        7 | 8 => with::<8>(plan, ka, kb, s, w, s_is_b),
+        0..=2 => sums::<2>(plan, keys, s, w, s_is_b),
+        3 => sums::<3>(plan, keys, s, w, s_is_b),
+        4 => sums::<4>(plan, keys, s, w, s_is_b),
+        5 => sums::<5>(plan, keys, s, w, s_is_b),
+        6 => sums::<6>(plan, keys, s, w, s_is_b),
+        7 | 8 => sums::<8>(plan, keys, s, w, s_is_b),
         _ => None,
     }
 }

@@ -19,7 +19,7 @@ use std::collections::hash_map::Entry;
 const PRODUCTS_PER_PAIR: usize = 128;
 
 /// A slice's flat array takes at most this many bytes (it stays in cache and is reused).
-const FLAT_BYTES: usize = 1 << 18;
+const FLAT_BYTES: usize = 1 << 21;
 
 /// Below this many products one map over the whole product stays in cache: no split.
 const LEAST_PRODUCTS: usize = 1 << 15;

@@ -308,9 +308,9 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
             "at a point the steady series takes about 0.04 s at order 10 and 0.1 s at 12, the full one about 0.3 s \
              at order 8, 1.3 s at 10 and 5 s at 12",
         ),
-        // The sleigh's symbolic order 3 takes 0.8 s printed, order 4 about 3 s and 0.23 GB, order 5 1 min 24 s
-        // and 3.2 GB (twenty-ninth session, sparse products summed slice by slice and exact division by
-        // a heap of the divisor's terms: 8 min before; twenty-eighth session, θ's constants from the
+        // The sleigh's symbolic order 3 takes 0.8 s printed, order 4 about 3 s and 0.23 GB, order 5 71-82 s
+        // and 2.4 GB (twenty-ninth session, sparse products summed slice by slice and exact division by
+        // a heap of the divisor's terms: 8 min and 3.2 GB before; twenty-eighth session, θ's constants from the
         // momenta's equation: 16 min and 4.0 GB before that; twenty-fourth session, with five-variable monomials packed into machine words: 2.0 s,
         // 14.6 s and 0.4 GB before, and order 5 killed at 9 min 44 s and 24 GB); at a point order 8 takes
         // 0.03 s, order 12 0.21 s in numbers over a base of denominator integers
@@ -318,8 +318,8 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         Limits::Expansion(ExpansionKind::GeneralSymbolicTwoMomenta) => (
             5,
             3,
-            "order 4 symbolic takes about 4 s for a vehicle with two momentum variables (order 3 under a second), \
-             order 5 about 1.5 minutes and 3 GB; --at NAME=VALUE,... (every parameter, and vx0) expands at a point \
+            "order 4 symbolic takes about 3 s for a vehicle with two momentum variables (order 3 under a second), \
+             order 5 about 80 s and 2.4 GB; --at NAME=VALUE,... (every parameter, and vx0) expands at a point \
              in under a second",
         ),
         // Its order-4 module is 15 MB of Rust (19 s to generate): too much source to compile.

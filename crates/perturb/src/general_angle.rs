@@ -130,7 +130,17 @@ impl GeneralExpansion {
             tau: keep(&self.tau),
             other_shapes: self.other_shapes.iter().map(|(n, s)| (n.clone(), keep(s))).collect(),
             other_torques: self.other_torques.iter().map(|(n, s)| (n.clone(), keep(s))).collect(),
-            ..self.clone()
+            // The rest field by field: `..self.clone()` cloned every series too (the sleigh's
+            // order 5: tens of megabytes of terms, cloned to be dropped).
+            operating_angle: self.operating_angle,
+            order: self.order,
+            shape: self.shape.clone(),
+            input: self.input.clone(),
+            rates: self.rates.clone(),
+            transients: self.transients,
+            convention: self.convention,
+            momenta: self.momenta.clone(),
+            sqrt_of: self.sqrt_of.clone(),
         }
     }
 
