@@ -33,8 +33,9 @@ struct FactorBase {
     products: FxHashMap<Vec<(usize, u32)>, IntPolynomial>,
 }
 
-/// Denominators kept multiplied out, at most (the map is emptied when full).
-const PRODUCTS_KEPT: usize = 256;
+/// Terms of the denominators kept multiplied out, at most (about 64 MB; the map is emptied
+/// when full): a count of entries would not bound them, one can have a hundred thousand terms.
+const PRODUCT_TERMS_KEPT: usize = 1 << 20;
 
 fn base() -> &'static RwLock<FactorBase> {
     static BASE: OnceLock<RwLock<FactorBase>> = OnceLock::new();
@@ -191,10 +192,13 @@ impl FactoredFraction {
         }
         let p = self.den_multiplied();
         let mut b = base().write().expect("lock");
-        if b.products.len() >= PRODUCTS_KEPT {
-            b.products.clear();
+        if p.terms.len() <= PRODUCT_TERMS_KEPT {
+            let kept: usize = b.products.values().map(|q| q.terms.len()).sum();
+            if kept + p.terms.len() > PRODUCT_TERMS_KEPT {
+                b.products.clear();
+            }
+            b.products.insert(self.den.clone(), p.clone());
         }
-        b.products.insert(self.den.clone(), p.clone());
         p
     }
 
