@@ -2,7 +2,7 @@
 //! sums and products never normalize a rational.
 
 use crate::fixed_gcd::FixedGcd;
-use crate::packed_monomial::{largest_exponent, Packing};
+use crate::packed_monomial::{descending_by, largest_exponent, Packing};
 use crate::poly::{embed_terms, merge_terms, Exponents, Polynomial};
 use crate::ring::Rational;
 use num_bigint::BigInt;
@@ -223,7 +223,7 @@ impl IntPolynomial {
         let packing = Packing::for_sum(n, largest(a), largest(b))?;
         fn packed(packing: Packing, p: &IntPolynomial) -> Vec<(u64, &BigInt)> {
             let mut t: Vec<(u64, &BigInt)> = p.terms.iter().map(|(e, c)| (packing.pack(e), c)).collect();
-            if !t.windows(2).all(|w| w[0].0 > w[1].0) {
+            if !descending_by(&t, |x| x.0) {
                 t.sort_unstable_by_key(|x| Reverse(x.0));
             }
             t

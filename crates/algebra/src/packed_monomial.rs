@@ -59,6 +59,12 @@ impl Packing {
     }
 }
 
+/// Whether items are in descending order of their packed keys (so that grouping and merging
+/// need no sort first).
+pub(crate) fn descending_by<T>(items: &[T], key: impl Fn(&T) -> u64) -> bool {
+    items.windows(2).all(|w| key(&w[0]) >= key(&w[1]))
+}
+
 /// The largest exponent in a list of monomials (0 for none).
 pub(crate) fn largest_exponent<'a>(exponents: impl Iterator<Item = &'a Exponents>) -> u64 {
     exponents.flat_map(|e| e.iter()).max().copied().unwrap_or(0) as u64

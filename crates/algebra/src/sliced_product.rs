@@ -11,7 +11,7 @@
 //! bookkeeping is per pair, the summing per product).
 
 use crate::exponent_box::{ExponentBox, MAX_BOX_VARS};
-use crate::packed_monomial::Packing;
+use crate::packed_monomial::{descending_by, Packing};
 use rustc_hash::FxHashMap;
 use std::collections::hash_map::Entry;
 
@@ -35,7 +35,7 @@ struct Groups {
 impl Groups {
     fn new(keys: &[u64], fields: &Fields) -> Self {
         let mut order: Vec<u32> = (0..keys.len() as u32).collect();
-        if !keys.windows(2).all(|w| w[0] >= w[1]) {
+        if !descending_by(keys, |k| *k) {
             order.sort_unstable_by_key(|&i| std::cmp::Reverse(keys[i as usize]));
         }
         let mut groups: Vec<(u64, Vec<u32>)> = Vec::new();
@@ -84,7 +84,7 @@ impl Fields {
 
 /// Distinct prefixes of the first m fields among sorted-or-not keys.
 fn distinct_prefixes(keys: &[u64], shift: u32) -> usize {
-    if keys.windows(2).all(|w| w[0] >= w[1]) {
+    if descending_by(keys, |k| *k) {
         1 + keys.windows(2).filter(|w| w[0] >> shift != w[1] >> shift).count()
     } else {
         let mut prefixes: Vec<u64> = keys.iter().map(|k| k >> shift).collect();
