@@ -183,6 +183,16 @@ impl FactoredFraction {
         s.tidy()
     }
 
+    /// Its value where it is a nonzero number (no denominator, a constant numerator).
+    fn as_number(&self) -> Option<Rational> {
+        match self.num.terms.as_slice() {
+            [(e, c)] if self.den.is_empty() && e.iter().all(|x| *x == 0) => {
+                Some(crate::rational_ops::mul(&self.content, &Rational::from_integer(c.clone())))
+            }
+            _ => None,
+        }
+    }
+
     fn den_int(&self) -> IntPolynomial {
         if self.den.len() < 2 {
             return self.den_multiplied();
@@ -450,6 +460,14 @@ impl Ring for FactoredFraction {
         if self.is_zero() || o.is_zero() {
             return Self::zero();
         }
+        // A number times a fraction: its content scaled, still tidy where it was (a product of
+        // polynomials would copy the numerator and lose that).
+        if let Some(k) = o.as_number() {
+            return self.scale(&k);
+        }
+        if let Some(k) = self.as_number() {
+            return o.scale(&k);
+        }
         Self::make(
             crate::rational_ops::mul(&self.content, &o.content),
             self.num.mul(&o.num),
@@ -515,5 +533,24 @@ mod tests {
         assert_eq!(closest_pairs(&items), vec![(0, 2), (1, 3)]);
         let sum = items.iter().fold(FactoredFraction::zero(), |acc, x| acc.add(x));
         assert_eq!(FactoredFraction::sum_reduced(items.to_vec()).to_rational_function(), sum.to_rational_function());
+    }
+
+    /// A number times a fraction (either side) is the product of the rational functions, and
+    /// stays tidy; a polynomial that only looks small is not taken for a number.
+    #[test]
+    fn numbers_multiply_by_scaling() {
+        let x = fraction("(a^2 - 3*b)/((1 + a)^2*(b^2 + 4))").tidy();
+        for number in ["3/7", "-2", "5*a/a"] {
+            let k = fraction(number);
+            assert!(k.as_number().is_some(), "{number} is a number");
+            let want = x.to_rational_function().mul(&k.to_rational_function());
+            for product in [k.mul(&x), x.mul(&k)] {
+                assert!(product.tidy, "{number}: still tidy");
+                assert_eq!(product.to_rational_function(), want, "{number}");
+            }
+        }
+        for not_a_number in ["a", "1/(1 + a)", "2*b^2"] {
+            assert!(fraction(not_a_number).as_number().is_none(), "{not_a_number}");
+        }
     }
 }

@@ -15,6 +15,7 @@ use crate::wide::{bits, magnitude_limbs, signed_bigint, Wide};
 use num_bigint::{BigInt, Sign};
 use num_integer::Integer;
 use num_traits::{ToPrimitive, Zero};
+use std::collections::binary_heap::PeekMut;
 use std::collections::BinaryHeap;
 
 /// a / b over keys packed by `packing` (n fields), each operand's terms in descending key order,
@@ -110,16 +111,21 @@ fn divide<A: Arithmetic>(
         if a_key == Some(m) {
             from_a += 1;
         }
-        while let Some(&(key, j)) = heap.peek() {
+        while let Some(mut top) = heap.peek_mut() {
+            let (key, j) = *top;
             if key != m {
                 break;
             }
-            heap.pop();
             arithmetic.subtract(&mut sum, &q[next[j]].1, j);
             next[j] += 1;
+            // The stream's next product replaces it at the top: one sift instead of a pop's and
+            // a push's.
             match q.get(next[j]) {
-                Some((qk, _)) => heap.push((qk + b[j].0, j)),
-                None => waiting.push(j),
+                Some((qk, _)) => *top = (qk + b[j].0, j),
+                None => {
+                    PeekMut::pop(top);
+                    waiting.push(j);
+                }
             }
         }
         if arithmetic.is_zero(&sum) {

@@ -25,6 +25,11 @@ pub(crate) fn times(c: &BigInt, k: &BigInt) -> BigInt {
     }
 }
 
+/// From this many terms on, a dividend is divided in parts on the idle cores where the divisor
+/// lacks a variable ([`IntPolynomial::div_exact`]): the sleigh's order 5 divides numerators of
+/// two million terms, seconds each on one core.
+const SPLIT_DIVIDEND_TERMS: usize = 1 << 16;
+
 /// Σ c · x^e with c ∈ ℤ, terms in descending lex order over sorted `vars`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub(crate) struct IntPolynomial {
@@ -195,6 +200,21 @@ impl IntPolynomial {
             return Self::zero();
         }
         let (a, b) = Self::unify(self, o);
+        // A monomial times a polynomial: each term shifted and scaled, the order kept (the
+        // general product would pack, sum and sort a million terms to multiply by a number).
+        for (one, other) in [(&b, &a), (&a, &b)] {
+            if let [(e, c)] = one.terms.as_slice() {
+                let shifted = other.terms.iter().map(|(f, d)| {
+                    let exponents: Exponents = if e.iter().all(|x| *x == 0) {
+                        f.clone()
+                    } else {
+                        e.iter().zip(f).map(|(x, y)| x + y).collect()
+                    };
+                    (exponents, c * d)
+                });
+                return Self { vars: a.vars.clone(), terms: shifted.collect() };
+            }
+        }
         let ta: Vec<(&Exponents, &BigInt)> = a.terms.iter().map(|(e, c)| (e, c)).collect();
         let tb: Vec<(&Exponents, &BigInt)> = b.terms.iter().map(|(e, c)| (e, c)).collect();
         Self { vars: a.vars.clone(), terms: crate::product::product_terms(a.vars.len(), &ta, &tb) }
@@ -228,8 +248,55 @@ impl IntPolynomial {
             }
             t
         }
-        let q = crate::heap_division::heap_quotient(packing, n, &packed(packing, a), &packed(packing, b));
+        let (a, b) = (packed(packing, a), packed(packing, b));
+        let q = match Self::split_field(packing, n, &a, &b) {
+            Some(field) => Self::quotient_by_parts(packing, n, field, &a, &b),
+            None => crate::heap_division::heap_quotient(packing, n, &a, &b),
+        };
         Some(q.map(|q| q.into_iter().map(|(k, c)| (packing.unpack(k), c)).collect()))
+    }
+
+    /// A field (variable) that the divisor b lacks and in which a large dividend a has several
+    /// exponents, where a core is idle to share the parts: then b divides a exactly iff it
+    /// divides each of a's parts of one exponent there, and the parts are independent.
+    fn split_field(packing: Packing, n: usize, a: &[(u64, &BigInt)], b: &[(u64, &BigInt)]) -> Option<usize> {
+        if a.len() < SPLIT_DIVIDEND_TERMS || crate::parallel::idle_cores() == 0 {
+            return None;
+        }
+        let distinct = |i: usize| {
+            let mut seen: Vec<u64> = a.iter().map(|(k, _)| packing.field(*k, i)).collect();
+            seen.sort_unstable();
+            seen.dedup();
+            seen.len()
+        };
+        (0..n)
+            .filter(|&i| b.iter().all(|(k, _)| packing.field(*k, i) == 0))
+            .map(|i| (distinct(i), i))
+            .filter(|&(parts, _)| parts > 1)
+            .max()
+            .map(|(_, i)| i)
+    }
+
+    /// [`crate::heap_division::heap_quotient`] of each part of a with one exponent in `field`
+    /// (which b lacks), on the idle cores; the quotient's terms descending.
+    fn quotient_by_parts(
+        packing: Packing,
+        n: usize,
+        field: usize,
+        a: &[(u64, &BigInt)],
+        b: &[(u64, &BigInt)],
+    ) -> Option<Vec<(u64, BigInt)>> {
+        let mut parts: BTreeMap<u64, Vec<(u64, &BigInt)>> = BTreeMap::new();
+        for &(k, c) in a {
+            // Each part keeps a's descending order.
+            parts.entry(packing.field(k, field)).or_default().push((k, c));
+        }
+        let parts: Vec<Vec<(u64, &BigInt)>> = parts.into_values().collect();
+        let quotients =
+            crate::parallel::map_on_all_cores(&parts, |part| crate::heap_division::heap_quotient(packing, n, part, b));
+        let mut q: Vec<(u64, BigInt)> = quotients.into_iter().collect::<Option<Vec<_>>>()?.concat();
+        q.sort_unstable_by_key(|t| Reverse(t.0));
+        Some(q)
     }
     pub fn div_exact(&self, d: &Self) -> Option<Self> {
         if d.is_zero() {
@@ -583,6 +650,11 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    /// Packed terms by reference, as the divisions take them.
+    fn by_ref(p: &[(u64, BigInt)]) -> Vec<(u64, &BigInt)> {
+        p.iter().map(|(k, c)| (*k, c)).collect()
+    }
+
     /// A polynomial in a, b, c from (exponents, coefficient) pairs, like terms summed.
     fn poly3(items: &[([u32; 3], i64)]) -> IntPolynomial {
         let mut acc: BTreeMap<Exponents, BigInt> = BTreeMap::new();
@@ -640,6 +712,54 @@ mod tests {
                     prop_assert_eq!(dense, Some(q.terms.clone()));
                 }
             }
+        }
+
+        /// Division in parts of one exponent of a variable the divisor lacks (as large
+        /// dividends are divided on two cores) agrees with the whole division, exact or not.
+        #[test]
+        fn division_by_parts_is_the_whole_division(
+            q in prop::collection::vec(((0u32..4, 0u32..4, 0u32..4), -9i64..=9), 1..40),
+            d in prop::collection::vec(((0u32..3, 0u32..3), 1i64..=5, any::<bool>()), 2..4),
+            nudge in ((0u32..7, 0u32..7, 0u32..7), -2i64..=2),
+        ) {
+            let q = poly3(&q.iter().map(|((x, y, z), c)| ([*x, *y, *z], *c)).collect::<Vec<_>>());
+            // The divisor in a and c only: b is the variable to split by.
+            let d = poly3(&d.iter().map(|((x, z), c, neg)| ([*x, 0, *z], if *neg { -c } else { *c })).collect::<Vec<_>>());
+            prop_assume!(d.terms.len() >= 2 && !q.is_zero());
+            let a = q.mul(&d);
+            let ((x, y, z), c) = nudge;
+            let nudged = IntPolynomial::lincomb(&BigInt::one(), &a, &BigInt::one(), &poly3(&[([x, y, z], c)]));
+            for dividend in [&a, &nudged] {
+                let largest = |p: &IntPolynomial| largest_exponent(p.terms.iter().map(|(e, _)| e));
+                let packing = Packing::for_sum(3, largest(dividend), largest(&d)).expect("packs");
+                let pack = |p: &IntPolynomial| -> Vec<(u64, BigInt)> { p.terms.iter().map(|(e, c)| (packing.pack(e), c.clone())).collect() };
+                let (pa, pb) = (pack(dividend), pack(&d));
+                let (ra, rb) = (by_ref(&pa), by_ref(&pb));
+                let whole = crate::heap_division::heap_quotient(packing, 3, &ra, &rb);
+                prop_assert_eq!(IntPolynomial::quotient_by_parts(packing, 3, 1, &ra, &rb), whole.clone());
+                if std::ptr::eq(dividend, &a) {
+                    prop_assert_eq!(whole, Some(pack(&q)));
+                }
+            }
+        }
+
+        /// A monomial times a polynomial (termwise, the order kept) is the general product.
+        #[test]
+        fn monomial_products_are_general_products(
+            p in prop::collection::vec(((0u32..4, 0u32..4, 0u32..4), -9i64..=9), 1..30),
+            m in ((0u32..3, 0u32..3, 0u32..3), -5i64..=5),
+        ) {
+            let p = poly3(&p.iter().map(|((x, y, z), c)| ([*x, *y, *z], *c)).collect::<Vec<_>>());
+            let ((x, y, z), c) = m;
+            let m = poly3(&[([x, y, z], c)]);
+            prop_assume!(!p.is_zero() && !m.is_zero());
+            let general = |a: &IntPolynomial, b: &IntPolynomial| {
+                let ta: Vec<(&Exponents, &BigInt)> = a.terms.iter().map(|(e, c)| (e, c)).collect();
+                let tb: Vec<(&Exponents, &BigInt)> = b.terms.iter().map(|(e, c)| (e, c)).collect();
+                crate::product::product_terms(3, &ta, &tb)
+            };
+            prop_assert_eq!(&p.mul(&m).terms, &general(&p, &m));
+            prop_assert_eq!(&m.mul(&p).terms, &general(&m, &p));
         }
 
         /// The one-word-denominator path gives the coefficients in lowest terms, as the rational

@@ -8,7 +8,8 @@
 //! pairs of groups that contribute to it and to nothing else. Each slice is then summed alone, its
 //! map cleared and reused, and the slices come out in descending order with only each slice
 //! sorted. m is the deepest split whose group pairs stay few against the products (their
-//! bookkeeping is per pair, the summing per product).
+//! bookkeeping is per pair, the summing per product). Slices being independent, a large
+//! product's runs of slices are summed on the idle cores ([`crate::parallel`]).
 
 use crate::exponent_box::{ExponentBox, MAX_BOX_VARS};
 use crate::packed_monomial::{descending_by, Packing};
@@ -23,6 +24,17 @@ const FLAT_BYTES: usize = 1 << 21;
 
 /// Below this many products one map over the whole product stays in cache: no split.
 const LEAST_PRODUCTS: usize = 1 << 15;
+
+/// From this many products on, runs of slices are summed on the idle cores (slices are
+/// independent); below it a thread costs more than it saves.
+const PARALLEL_PRODUCTS: usize = 1 << 21;
+
+/// A product shared among cores is cut into this many runs of about equal work (so a run's
+/// uneven cost still shares the cores).
+const RUNS: usize = 8;
+
+/// One slice: its pairs of groups (output prefix, a's group, b's group), one prefix.
+type Slice<'p> = &'p [(u64, u32, u32)];
 
 /// An operand's terms grouped by the first m fields of their packed keys.
 struct Groups {
@@ -134,18 +146,65 @@ impl SlicePlan {
     /// summed alone, `add(sum, i, j)` adding the product of a's term i and b's term j. A slice
     /// whose box of remaining exponents is small against its products is summed in a flat array
     /// over that box (as [`crate::product`]'s dense grid), others in a hash map.
-    pub(crate) fn sum<S: Clone>(
+    pub(crate) fn sum<S: Clone + Send + Sync>(
         &self,
         ka: &[u64],
         kb: &[u64],
         zero: S,
-        add: impl Fn(&mut S, usize, usize),
-        is_zero: impl Fn(&S) -> bool,
+        add: impl Fn(&mut S, usize, usize) + Sync,
+        is_zero: impl Fn(&S) -> bool + Sync,
+    ) -> Vec<(u64, S)> {
+        let runs = if self.products(&self.pairs) < PARALLEL_PRODUCTS { 1 } else { RUNS };
+        self.sum_in_runs(runs, ka, kb, &zero, &add, &is_zero)
+    }
+
+    /// [`Self::sum`] in `runs` runs of slices of about equal work, in order, shared among the
+    /// idle cores.
+    fn sum_in_runs<S: Clone + Send + Sync>(
+        &self,
+        runs: usize,
+        ka: &[u64],
+        kb: &[u64],
+        zero: &S,
+        add: &(impl Fn(&mut S, usize, usize) + Sync),
+        is_zero: &(impl Fn(&S) -> bool + Sync),
+    ) -> Vec<(u64, S)> {
+        let slices: Vec<Slice<'_>> = self.slices().collect();
+        if runs < 2 {
+            return self.sum_slices(&slices, ka, kb, zero, add, is_zero);
+        }
+        let work = self.products(&self.pairs);
+        let mut cut: Vec<&[Slice<'_>]> = Vec::with_capacity(runs);
+        let (mut from, mut in_run) = (0, 0);
+        for (i, pairs) in slices.iter().enumerate() {
+            in_run += self.products(pairs);
+            if in_run * runs >= work || i + 1 == slices.len() {
+                cut.push(&slices[from..=i]);
+                (from, in_run) = (i + 1, 0);
+            }
+        }
+        crate::parallel::map_on_all_cores(&cut, |run| self.sum_slices(run, ka, kb, zero, add, is_zero)).concat()
+    }
+
+    /// The products of the given pairs of groups.
+    fn products(&self, pairs: &[(u64, u32, u32)]) -> usize {
+        pairs.iter().map(|&(_, ga, gb)| self.a.groups[ga as usize].1.len() * self.b.groups[gb as usize].1.len()).sum()
+    }
+
+    /// [`Self::sum`] of the given slices, in their order.
+    fn sum_slices<S: Clone>(
+        &self,
+        slices: &[Slice<'_>],
+        ka: &[u64],
+        kb: &[u64],
+        zero: &S,
+        add: &impl Fn(&mut S, usize, usize),
+        is_zero: &impl Fn(&S) -> bool,
     ) -> Vec<(u64, S)> {
         let mut out: Vec<(u64, S)> = Vec::new();
         let mut map: FxHashMap<u64, S> = FxHashMap::default();
         let mut flat: Vec<S> = Vec::new();
-        for pairs in self.slices() {
+        for &pairs in slices {
             let prefix = pairs[0].0;
             match self.flat_box::<S>(pairs) {
                 Some(slice_box) => {
@@ -202,11 +261,7 @@ impl SlicePlan {
     /// The box a slice of sums of type S is summed over, where flat: at most 4 entries per
     /// product and [`FLAT_BYTES`] in all.
     fn flat_box<S>(&self, pairs: &[(u64, u32, u32)]) -> Option<ExponentBox> {
-        let products: usize = pairs
-            .iter()
-            .map(|&(_, ga, gb)| self.a.groups[ga as usize].1.len() * self.b.groups[gb as usize].1.len())
-            .sum();
-        self.slice_box(pairs, (4 * products).min(FLAT_BYTES / std::mem::size_of::<S>().max(1)))
+        self.slice_box(pairs, (4 * self.products(pairs)).min(FLAT_BYTES / std::mem::size_of::<S>().max(1)))
     }
 
     /// The box of a slice's remaining exponents (the sums of its pairs' bounds), if its volume
@@ -305,6 +360,12 @@ mod tests {
             let plan = SlicePlan::choose(packing, 4, &ra, &kb).expect("a split pays");
             let sums = plan.sum(&ra, &kb, 0i128, |s, i, j| *s += i128::from(rca[i] * cb[j]), |s| *s == 0);
             assert_eq!(sums, expected, "spread {spread}, unsorted");
+            // In runs of slices, as a large product is shared among the cores.
+            for runs in [2, 5, 1000] {
+                let add = |s: &mut i128, i: usize, j: usize| *s += i128::from(rca[i] * cb[j]);
+                let in_runs = plan.sum_in_runs(runs, &ra, &kb, &0i128, &add, &|s: &i128| *s == 0);
+                assert_eq!(in_runs, expected, "spread {spread}, {runs} runs");
+            }
         }
     }
 

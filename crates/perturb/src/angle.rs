@@ -2,7 +2,8 @@
 
 use crate::gait_series::GaitSeries;
 use crate::series::{
-    angle_input_series, canonical, gait_series, join_for, tidy, time_integral, ExpansionCoeff, Series, SeriesOver,
+    angle_input_series, canonical, gait_series, join_for, tidy, tidy_terms, time_integral, ExpansionCoeff, Series,
+    SeriesOver,
 };
 use twistcar_algebra::{
     AlgebraError, EpsSeries, FactoredFraction, FactoredNumber, NumberBase, PoissonSeries, Polynomial, Rational, Ring,
@@ -274,7 +275,7 @@ pub(crate) fn angle_from_inputs<C: ExpansionCoeff>(
     for k in 1..=n {
         let mut parts = vec![big_g.coeff(k)];
         parts.extend(big_f.product_parts(k, 1, |j| v_coeffs.get(j)));
-        v_coeffs.push(TimeSeries::sum_all(parts).integrate().map(ExpansionCoeff::tidy));
+        v_coeffs.push(tidy_terms(&TimeSeries::sum_all(parts).integrate()));
         progress(k, n);
     }
     let v = EpsSeries::new(v_coeffs, n);

@@ -15,7 +15,10 @@ use crate::gait::Gait;
 use crate::general_drive::{expand_general, Drive};
 use crate::initial::InitialValues;
 use crate::integral_constant::AngleConstant;
-use crate::series::{canonical, gait_input_series, tidy, time_integral, ExpansionCoeff, Series, SeriesOver};
+use crate::series::{
+    canonical_all, gait_input_series, map_for, solve_linear_on_cores, tidy, time_integral, ExpansionCoeff, Series,
+    SeriesOver,
+};
 use crate::OperatingAngle;
 use std::fmt;
 use twistcar_algebra::{AlgebraError, EpsSeries, PoissonSeries, Polynomial, Ring};
@@ -369,7 +372,20 @@ impl<C> Default for MomentumProducts<C> {
 impl<C: ExpansionCoeff> MomentumProducts<C> {
     /// Coefficient k of Σ c_α p^α with p's coefficients through k − 1 (its ε^k part, not known
     /// yet, taken as 0: the linear flow carries it).
-    fn forcing(&mut self, poly: &MomentumPolynomial<C>, p: &[Vec<PoissonSeries<C>>], k: usize) -> PoissonSeries<C> {
+    /// Forms, for every product of two momenta in `polys`, its final coefficients through k − 1
+    /// (before the order's forcings, which then only read them).
+    fn prepare(&mut self, polys: &[MomentumPolynomial<C>], p: &[Vec<PoissonSeries<C>>], k: usize) {
+        for (e, _) in polys.iter().flatten() {
+            let factors: Vec<usize> =
+                e.iter().enumerate().flat_map(|(i, &n)| std::iter::repeat_n(i, n as usize)).collect();
+            if let [i, j] = factors.as_slice() {
+                self.pair(p, *i, *j, k);
+            }
+        }
+    }
+
+    /// The order-k forcing of one momentum's rate `poly`, from p through ε^(k−1) ([`Self::prepare`]d).
+    fn forcing(&self, poly: &MomentumPolynomial<C>, p: &[Vec<PoissonSeries<C>>], k: usize) -> PoissonSeries<C> {
         // Coefficients by reference: no series cloned per product; every product of the order
         // summed together (`sum_all`: a running sum added to in place, or one common
         // denominator), where adding each to the sum so far copied the sum every time.
@@ -388,7 +404,7 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
                     let partial = PoissonSeries::sum_all(
                         (1..k).filter_map(|b| product(at(&p[*i], b), at(&p[*j], k - b))).collect(),
                     );
-                    let final_through = self.pair(p, *i, *j, k);
+                    let final_through = self.pairs.get(&(*i.min(j), *i.max(j))).map_or(&[][..], Vec::as_slice);
                     terms.extend((0..=k).filter_map(|a| {
                         let q = if a == 0 { Some(&partial).filter(|x| !x.is_zero()) } else { at(final_through, k - a) };
                         product(at(c, a), q)
@@ -578,7 +594,7 @@ pub(crate) fn assemble<C: ExpansionCoeff>(
     order: usize,
     solution: crate::general_torque::ModelSolution<C>,
 ) -> GeneralExpansion {
-    let [phi, theta, vx, vy, thetadot, tau] = solution.series;
+    let [phi, theta, vx, vy, thetadot, tau] = canonical_all(solution.series.each_ref());
     let mut rates: Vec<_> = solution.rates.iter().map(ExpansionCoeff::to_rational_function).collect();
     rates.resize(rates.len().max(2), twistcar_algebra::RationalFunction::zero());
     GeneralExpansion {
@@ -586,12 +602,12 @@ pub(crate) fn assemble<C: ExpansionCoeff>(
         order,
         shape: reduction.shape.clone(),
         input,
-        phi: canonical(&phi),
-        theta: canonical(&theta),
-        vx: canonical(&vx),
-        vy: canonical(&vy),
-        thetadot: canonical(&thetadot),
-        tau: canonical(&tau),
+        phi,
+        theta,
+        vx,
+        vy,
+        thetadot,
+        tau,
         rates,
         transients: solution.transients,
         convention: solution.convention,
@@ -682,7 +698,8 @@ pub(crate) fn expand_general_angle_in<C: ExpansionCoeff>(
     for k in 1..=n {
         // Order k of the forcing from p through ε^(k-1), the products of momenta kept across
         // orders (forming every series through ε^n at every order made the run O(n²) times longer).
-        let g: Vec<PoissonSeries<C>> = rates.iter().map(|f| products.forcing(f, &p, k)).collect();
+        products.prepare(&rates, &p, k);
+        let g: Vec<PoissonSeries<C>> = map_for::<C, _, _>(&rates, |f| products.forcing(f, &p, k));
         for (pi, c) in p.iter_mut().zip(flow.solve_from(&g, &start(k)).map_err(linearization_error)?) {
             pi.push(c);
         }
@@ -690,11 +707,25 @@ pub(crate) fn expand_general_angle_in<C: ExpansionCoeff>(
         progress(k, n);
     }
     let p_series: Vec<SeriesOver<C>> = p.into_iter().map(|c| EpsSeries::new(c, n)).collect();
-    let body: Vec<SeriesOver<C>> = reduction
+    // The body velocities, the torque and the other shapes' torques: independent evaluations.
+    let held_torques = match motion {
+        ShapeMotion::Several { others: driven, .. } => reduction.others.len().min(driven.len()),
+        ShapeMotion::First(_) => 0,
+    };
+    let functions: Vec<&ShapeFunction> = reduction
         .body
         .iter()
-        .map(|f| Ok(tidy(&evaluate(&split::<C>(f, &momenta, s0, n, motion)?, &p_series, n))))
-        .collect::<Result<_, AlgebraError>>()?;
+        .chain([reduction.torque()])
+        .chain(reduction.torques.iter().skip(1).take(held_torques))
+        .collect();
+    let mut body = map_for::<C, _, _>(&functions, |f| -> Result<SeriesOver<C>, AlgebraError> {
+        Ok(tidy(&evaluate(&split::<C>(f, &momenta, s0, n, motion)?, &p_series, n)))
+    })
+    .into_iter()
+    .collect::<Result<Vec<_>, _>>()?;
+    // [v_x, v_y, θ̇, τ, the other torques…] as `functions` are.
+    let other_torques: Vec<SeriesOver<C>> = body.drain(4..).collect();
+    let tau = body.swap_remove(3);
     let phi: SeriesOver<C> = EpsSeries::new(
         vec![PoissonSeries::zero(), motion.first().map(|q| C::from_polynomial(Polynomial::constant(q.clone())))],
         n,
@@ -703,34 +734,32 @@ pub(crate) fn expand_general_angle_in<C: ExpansionCoeff>(
         tidy(&time_integral(&body[2]))
     } else if let Some(angle_constant) = &angle_constant {
         // Rates come only from the full solution, whose every order starts at its start.
-        let orders = (0..=n)
-            .map(|k| {
-                let thetadot = body[2].coeff(k);
-                let y = thetadot.solve_linear(&C::zero(), &mu);
-                let y0 = match k {
-                    0 => y.at_zero(),
-                    _ => {
-                        let pk: Vec<PoissonSeries<C>> = p_series.iter().map(|pj| pj.coeff(k)).collect();
-                        angle_constant.at_zero(&thetadot, &pk, &forcings[k - 1], &start(k), &mu)
-                    }
-                };
-                y.sub(&PoissonSeries::constant(y0))
-            })
-            .collect();
+        let orders: Vec<usize> = (0..=n).collect();
+        // Each order's constant on its own: the orders share the cores.
+        let orders = map_for::<C, _, _>(&orders, |&k| {
+            let thetadot = body[2].coeff(k);
+            let y = solve_linear_on_cores(&thetadot, &C::zero(), &mu);
+            let y0 = match k {
+                0 => y.at_zero(),
+                _ => {
+                    let pk: Vec<PoissonSeries<C>> = p_series.iter().map(|pj| pj.coeff(k)).collect();
+                    angle_constant.at_zero(&thetadot, &pk, &forcings[k - 1], &start(k), &mu)
+                }
+            };
+            y.sub(&PoissonSeries::constant(y0))
+        });
         tidy(&EpsSeries::new(orders, n))
     } else {
         tidy(&body[2].map(|ts| ts.integrate_with_rates(&mu)))
     };
-    let tau = tidy(&evaluate(&split::<C>(reduction.torque(), &momenta, s0, n, motion)?, &p_series, n));
     // With several shapes driven, each other shape's motion and the torque it needs.
     let mut others = Vec::new();
     if let ShapeMotion::Several { others: driven, .. } = motion {
-        for (((shape, _), f), (_, g)) in reduction.others.iter().zip(reduction.torques.iter().skip(1)).zip(driven) {
+        for (((shape, _), torque), (_, g)) in reduction.others.iter().zip(other_torques).zip(driven) {
             let x: SeriesOver<C> = EpsSeries::new(
                 vec![PoissonSeries::zero(), g.map(|q| C::from_polynomial(Polynomial::constant(q.clone())))],
                 n,
             );
-            let torque = tidy(&evaluate(&split::<C>(f, &momenta, s0, n, motion)?, &p_series, n));
             others.push((shape.clone(), x, torque));
         }
     }

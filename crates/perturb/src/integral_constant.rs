@@ -14,7 +14,7 @@
 //! was solved, only that it starts at the given start.
 
 use crate::exact_matrix::{solve_consistent, transpose};
-use crate::series::ExpansionCoeff;
+use crate::series::{solve_linear_on_cores, ExpansionCoeff};
 use twistcar_algebra::{PoissonSeries, Ring};
 
 /// θ̇'s linear part e at the base and a w with Jᵀw = e.
@@ -54,7 +54,7 @@ impl<C: ExpansionCoeff> AngleConstant<C> {
                 rest = rest.sub(&gj.mul_coefficient(w));
             }
         }
-        let mut value = rest.solve_linear(&C::zero(), mu).at_zero();
+        let mut value = solve_linear_on_cores(&rest, &C::zero(), mu).at_zero();
         for ((w, pj), s) in self.weights.iter().zip(p).zip(start) {
             if !w.is_zero() {
                 value = value.add(&w.mul(&s.sub(&pj.resonant_constant(mu))));

@@ -12,7 +12,7 @@
 //! outside the field (complex ones, here) and more distinct nonzero eigenvalues than a key carries
 //! ([`twistcar_algebra::MAX_RATES`]) are refused with the reason.
 
-use crate::series::ExpansionCoeff;
+use crate::series::{solve_linear_on_cores, tidy_terms, ExpansionCoeff};
 use std::fmt;
 use twistcar_algebra::{rational, PoissonKey, PoissonSeries, Rate, Ring, Trig, MAX_RATES};
 
@@ -217,7 +217,7 @@ impl<C: ExpansionCoeff> LinearFlow<C> {
                 }
             }
         }
-        z.into_iter().map(|c| c.unwrap_or_else(PoissonSeries::zero).map(ExpansionCoeff::tidy)).collect()
+        z.into_iter().map(|c| tidy_terms(&c.unwrap_or_else(PoissonSeries::zero))).collect()
     }
 
     /// z with ż = A z + r and z(0) = `start`: z = start + w, ẇ = A w + (r + A start), w(0) = 0.
@@ -236,13 +236,13 @@ impl<C: ExpansionCoeff> LinearFlow<C> {
         self.solve(&forced)
             .into_iter()
             .zip(start)
-            .map(|(w, c)| w.add(&PoissonSeries::constant(c.clone())).map(ExpansionCoeff::tidy))
+            .map(|(w, c)| tidy_terms(&w.add(&PoissonSeries::constant(c.clone()))))
             .collect()
     }
 
     /// ẏ = λ y + f with y(0) = 0: the particular solution less its start times e^{λt}.
     fn scalar(&self, f: &PoissonSeries<C>, lambda: &C, rate: Rate) -> PoissonSeries<C> {
-        let y = f.solve_linear(lambda, &self.mu);
+        let y = solve_linear_on_cores(f, lambda, &self.mu);
         let start = y.at_zero();
         y.sub(&PoissonSeries::term(PoissonKey::with_rate(0, 0, Trig::Cos, rate), start))
     }

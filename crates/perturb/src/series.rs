@@ -164,12 +164,53 @@ pub fn tidy_terms<C: ExpansionCoeff>(ts: &PoissonSeries<C>) -> PoissonSeries<C> 
     out
 }
 
+/// [`PoissonSeries::solve_linear`] with its (rate, harmonic) groups, which it solves
+/// independently, shared among the cores where work over `C` may be spread (each group's
+/// t-powers form one chain of coefficient operations).
+pub fn solve_linear_on_cores<C: ExpansionCoeff>(s: &PoissonSeries<C>, lambda: &C, mu: &[C]) -> PoissonSeries<C> {
+    let mut groups: std::collections::BTreeMap<_, PoissonSeries<C>> = std::collections::BTreeMap::new();
+    for (k, c) in s.terms() {
+        groups.entry((k.rate, k.harmonic)).or_insert_with(PoissonSeries::zero).add_term(*k, c.clone());
+    }
+    if groups.len() < 2 {
+        return s.solve_linear(lambda, mu);
+    }
+    let groups: Vec<PoissonSeries<C>> = groups.into_values().collect();
+    let mut out = PoissonSeries::zero();
+    // The groups' solutions have disjoint keys.
+    for part in map_for::<C, _, _>(&groups, |g| g.solve_linear(lambda, mu)) {
+        for (k, c) in part.terms() {
+            out.add_term(*k, c.clone());
+        }
+    }
+    out
+}
+
 /// Series over a working coefficient field.
 pub type SeriesOver<C> = EpsSeries<PoissonSeries<C>>;
 
 /// Converts a working series to canonical rational-function coefficients.
 pub fn canonical<C: ExpansionCoeff>(s: &SeriesOver<C>) -> Series {
     s.map(|ts| ts.map(|c| c.to_rational_function()))
+}
+
+/// [`canonical`] of each series, every coefficient of them all shared among the cores where work
+/// over `C` may be spread ([`map_for`]) (the sleigh's order 5: seconds of multiplied-out denominators).
+pub fn canonical_all<C: ExpansionCoeff, const N: usize>(all: [&SeriesOver<C>; N]) -> [Series; N] {
+    let items: Vec<&C> =
+        all.iter().flat_map(|s| s.coefficients().iter().flat_map(|ts| ts.terms().map(|(_, c)| c))).collect();
+    let mut converted = map_for::<C, _, _>(&items, |c| c.to_rational_function()).into_iter();
+    // In `all`'s order, as they were flattened.
+    all.map(|s| {
+        let coefficients = s.coefficients().iter().map(|ts| {
+            let mut out = PoissonSeries::zero();
+            for ((k, _), c) in ts.terms().zip(converted.by_ref()) {
+                out.add_term(*k, c);
+            }
+            out
+        });
+        EpsSeries::new(coefficients.collect(), s.order())
+    })
 }
 
 /// A constant series.
@@ -398,4 +439,49 @@ pub(crate) fn gait_series<C: ExpansionCoeff>(
         }
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use twistcar_algebra::{rational, Rate, Trig};
+
+    /// A series with several (rate, harmonic) groups and t-powers, symbolic coefficients.
+    fn forcing() -> PoissonSeries<FactoredFraction> {
+        let c = |text: &str| FactoredFraction::from_rational_function(&text.parse().expect("parses"));
+        let mut s = PoissonSeries::zero();
+        let decay = Rate::basis(0).expect("a basis rate");
+        for (m, n, trig, rate, text) in [
+            (0, 0, Trig::Cos, Rate::ZERO, "a/(1 + b)"),
+            (2, 0, Trig::Cos, Rate::ZERO, "b^2"),
+            (1, 1, Trig::Sin, Rate::ZERO, "1/(a - 2)"),
+            (0, 3, Trig::Cos, Rate::ZERO, "a*b"),
+            (0, 0, Trig::Cos, decay, "3/(a^2 + 1)"),
+            (1, 2, Trig::Sin, decay, "b - a"),
+        ] {
+            s.add_term(PoissonKey::with_rate(m, n, trig, rate), c(text));
+        }
+        s
+    }
+
+    /// The groups solved on the cores give the whole series' particular solution, at λ = 0
+    /// (with a resonant group) and at a symbolic λ.
+    #[test]
+    fn solving_by_groups_is_solving_the_series() {
+        let s = forcing();
+        let mu = [FactoredFraction::from_rational_function(&"-a/(1 + b)".parse().expect("parses"))];
+        for lambda in [FactoredFraction::zero(), FactoredFraction::from_rational(&rational(-1, 3))] {
+            let whole = canonical_all([&EpsSeries::new(vec![s.solve_linear(&lambda, &mu)], 0)]);
+            let by_groups = canonical_all([&EpsSeries::new(vec![solve_linear_on_cores(&s, &lambda, &mu)], 0)]);
+            assert_eq!(by_groups, whole);
+        }
+    }
+
+    /// Every coefficient of several series converted at once lands in its own series and key.
+    #[test]
+    fn canonical_all_is_canonical_of_each() {
+        let a = EpsSeries::new(vec![forcing(), PoissonSeries::zero(), forcing().mul(&forcing())], 2);
+        let b = EpsSeries::new(vec![PoissonSeries::sin(2).mul_coefficient(&FactoredFraction::one())], 0);
+        assert_eq!(canonical_all([&a, &b, &a]), [canonical(&a), canonical(&b), canonical(&a)]);
+    }
 }

@@ -20,7 +20,7 @@
 use crate::exact_matrix::{
     add, column_space, identity, inverse, mat_mul, mat_vec, null_space, scale, sub, zeros, Matrix,
 };
-use crate::series::ExpansionCoeff;
+use crate::series::{tidy_terms, ExpansionCoeff};
 use std::collections::BTreeMap;
 use std::fmt;
 use std::sync::Mutex;
@@ -225,7 +225,7 @@ impl<C: ExpansionCoeff> SteadyFlow<C> {
                 }
             }
         }
-        Ok(z.into_iter().map(|s| s.map(ExpansionCoeff::tidy)).collect())
+        Ok(z.iter().map(tidy_terms).collect())
     }
 
     /// (A² + n² I)⁻¹, or the resonance.
