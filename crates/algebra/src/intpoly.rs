@@ -263,11 +263,17 @@ impl IntPolynomial {
         if a.len() < SPLIT_DIVIDEND_TERMS || crate::parallel::idle_cores() == 0 {
             return None;
         }
+        // One flag per exponent where they are small (no sort of the dividend's fields).
         let distinct = |i: usize| {
-            let mut seen: Vec<u64> = a.iter().map(|(k, _)| packing.field(*k, i)).collect();
-            seen.sort_unstable();
-            seen.dedup();
-            seen.len()
+            let largest = a.iter().map(|(k, _)| packing.field(*k, i)).max().unwrap_or(0);
+            if largest >= 1 << 16 {
+                let mut seen: Vec<u64> = a.iter().map(|(k, _)| packing.field(*k, i)).collect();
+                seen.sort_unstable();
+                seen.dedup();
+                return seen.len();
+            }
+            let mut seen = vec![false; largest as usize + 1];
+            a.iter().filter(|(k, _)| !std::mem::replace(&mut seen[packing.field(*k, i) as usize], true)).count()
         };
         (0..n)
             .filter(|&i| b.iter().all(|(k, _)| packing.field(*k, i) == 0))

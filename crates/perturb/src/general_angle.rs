@@ -370,29 +370,26 @@ impl<C> Default for MomentumProducts<C> {
 }
 
 impl<C: ExpansionCoeff> MomentumProducts<C> {
-    /// Coefficient k of Σ c_α p^α with p's coefficients through k − 1 (its ε^k part, not known
-    /// yet, taken as 0: the linear flow carries it).
     /// Forms, for every product of two momenta in `polys`, its final coefficients through k − 1
     /// (before the order's forcings, which then only read them).
     fn prepare(&mut self, polys: &[MomentumPolynomial<C>], p: &[Vec<PoissonSeries<C>>], k: usize) {
         for (e, _) in polys.iter().flatten() {
-            let factors: Vec<usize> =
-                e.iter().enumerate().flat_map(|(i, &n)| std::iter::repeat_n(i, n as usize)).collect();
-            if let [i, j] = factors.as_slice() {
+            if let [i, j] = momentum_factors(e).as_slice() {
                 self.pair(p, *i, *j, k);
             }
         }
     }
 
-    /// The order-k forcing of one momentum's rate `poly`, from p through ε^(k−1) ([`Self::prepare`]d).
+    /// Coefficient k of Σ c_α p^α with p's coefficients through k − 1 (its ε^k part, not known
+    /// yet, taken as 0: the linear flow carries it), the products of two momenta
+    /// [`Self::prepare`]d.
     fn forcing(&self, poly: &MomentumPolynomial<C>, p: &[Vec<PoissonSeries<C>>], k: usize) -> PoissonSeries<C> {
         // Coefficients by reference: no series cloned per product; every product of the order
         // summed together (`sum_all`: a running sum added to in place, or one common
         // denominator), where adding each to the sum so far copied the sum every time.
         let mut terms = Vec::new();
         for (e, c) in poly {
-            let factors: Vec<usize> =
-                e.iter().enumerate().flat_map(|(i, &n)| std::iter::repeat_n(i, n as usize)).collect();
+            let factors = momentum_factors(e);
             let c = c.coefficients();
             let at = nonzero_at::<C>;
             // Σ_a c_a · (the product's coefficient k − a).
@@ -432,6 +429,11 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
         }
         q
     }
+}
+
+/// A monomial's momenta, each as often as its exponent (p0² p1 → [0, 0, 1]).
+fn momentum_factors(e: &[u32]) -> Vec<usize> {
+    e.iter().enumerate().flat_map(|(i, &n)| std::iter::repeat_n(i, n as usize)).collect()
 }
 
 /// x·y, where both factors are there (and nonzero).

@@ -168,12 +168,14 @@ pub fn tidy_terms<C: ExpansionCoeff>(ts: &PoissonSeries<C>) -> PoissonSeries<C> 
 /// independently, shared among the cores where work over `C` may be spread (each group's
 /// t-powers form one chain of coefficient operations).
 pub fn solve_linear_on_cores<C: ExpansionCoeff>(s: &PoissonSeries<C>, lambda: &C, mu: &[C]) -> PoissonSeries<C> {
+    let mut first = s.terms().map(|(k, _)| (k.rate, k.harmonic));
+    let one_group = first.next().is_none_or(|g| first.all(|h| h == g));
+    if one_group {
+        return s.solve_linear(lambda, mu);
+    }
     let mut groups: std::collections::BTreeMap<_, PoissonSeries<C>> = std::collections::BTreeMap::new();
     for (k, c) in s.terms() {
         groups.entry((k.rate, k.harmonic)).or_insert_with(PoissonSeries::zero).add_term(*k, c.clone());
-    }
-    if groups.len() < 2 {
-        return s.solve_linear(lambda, mu);
     }
     let groups: Vec<PoissonSeries<C>> = groups.into_values().collect();
     let mut out = PoissonSeries::zero();
