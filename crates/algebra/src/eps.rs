@@ -76,7 +76,7 @@ impl<C: Ring> EpsSeries<C> {
         Self::products_coeff(&[(self, other)], k)
     }
     /// The coefficient of ε^k in Σ aᵢ · bᵢ over the `pairs`, every product of coefficients
-    /// summed together ([`Ring::sum_all`]).
+    /// summed together ([`Ring::sum_of_products`]).
     pub fn products_coeff(pairs: &[(&Self, &Self)], k: usize) -> C {
         let mut products = Vec::new();
         for (a, b) in pairs {
@@ -85,12 +85,12 @@ impl<C: Ring> EpsSeries<C> {
             }
             for (i, x) in a.coeffs.iter().enumerate().take(k + 1) {
                 match b.coeffs.get(k - i) {
-                    Some(y) if !x.is_zero() && !y.is_zero() => products.push(x.mul(y)),
+                    Some(y) if !x.is_zero() && !y.is_zero() => products.push((x, y)),
                     _ => {}
                 }
             }
         }
-        C::sum_all(products)
+        C::sum_of_products(&products)
     }
     /// self · self, each product of two different coefficients formed once and doubled (half
     /// the products of [`Ring::mul`]).

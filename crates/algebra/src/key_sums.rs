@@ -48,6 +48,20 @@ impl<K: Hash + Eq, C: Ring> KeySums<K, C> {
         }
     }
 
+    /// Adds `c` (or −c) to the sum of `key`, copying it only where the key is new or its
+    /// contributions are gathered (a product that goes to two keys is copied once, not twice).
+    pub fn add_ref(&mut self, key: K, c: &C, negate: bool) {
+        match self {
+            Self::Running(map) => match map.get_mut(&key) {
+                Some(old) => old.add_in_place(c, negate),
+                None => {
+                    map.insert(key, if negate { c.neg() } else { c.clone() });
+                }
+            },
+            Self::Gathered(_) => self.add(key, c.clone(), negate),
+        }
+    }
+
     /// Each key with its sum (zero sums included), in no particular order.
     pub fn into_sums(self) -> Vec<(K, C)> {
         match self {

@@ -8,7 +8,11 @@
 //! that waits for the ones it started gives its core back while it waits, and where no core is
 //! idle the work runs on the calling thread. Two levels that each took both cores made the
 //! sleigh's order 5 spend 5 % more CPU on the same work.
+//!
+//! A started thread joins the caller's base of denominator integers, where it has one
+//! ([`crate::FactoredNumber`]): the numbers of an expansion at a point cross between them.
 
+use crate::factored_number::SharedBase;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Mutex, OnceLock};
 
@@ -62,9 +66,11 @@ pub fn join<A, B: Send>(a: impl FnOnce() -> A, b: impl FnOnce() -> B + Send) -> 
     if claim(1) == 0 {
         return (a(), b());
     }
+    let base = SharedBase::of_this_thread();
     std::thread::scope(|scope| {
         let handle = scope.spawn(move || {
             let _claimed = Claimed;
+            let _base = base.map(SharedBase::enter);
             b()
         });
         let a = a();
@@ -93,8 +99,10 @@ pub fn map_on_all_cores<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Syn
     std::thread::scope(|scope| {
         let handles: Vec<_> = (0..started)
             .map(|_| {
+                let base = SharedBase::of_this_thread();
                 scope.spawn(move || {
                     let _claimed = Claimed;
+                    let _base = base.map(SharedBase::enter);
                     work()
                 })
             })

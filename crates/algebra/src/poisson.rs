@@ -159,33 +159,46 @@ pub struct PoissonSeries<C> {
     terms: BTreeMap<PoissonKey, C>,
 }
 
-impl<C: Ring> PoissonSeries<C> {
-    /// The product with a series over another coefficient ring, each pair of coefficients
-    /// multiplied by `times`: [`Ring::mul`] for two series over `C`, a rational scaling for a
-    /// rational trig polynomial ([`PoissonSeries::scaled_by`]).
-    pub fn product_with<D>(&self, o: &PoissonSeries<D>, times: impl Fn(&C, &D) -> C) -> Self {
-        // Contributions without the ½ of the product-to-sum rules go to `whole`, the others to
-        // `halves`, which is scaled once per key at the end: one coefficient operation fewer per
-        // product.
-        let mut whole = KeySums::new();
-        let mut halves = KeySums::new();
+/// The contributions of products of series to each key of their sum, gathered before any
+/// key's sum is formed: a sum of products ([`Ring::sum_of_products`]) adds every product's
+/// coefficients to one set of sums, instead of forming each product's series and adding those.
+struct ProductSums<C> {
+    /// Contributions without the ½ of the product-to-sum rules.
+    whole: KeySums<PoissonKey, C>,
+    /// The others, scaled once per key at the end: one coefficient operation fewer per product.
+    halves: KeySums<PoissonKey, C>,
+}
+
+impl<C: Ring> ProductSums<C> {
+    fn new() -> Self {
+        Self { whole: KeySums::new(), halves: KeySums::new() }
+    }
+
+    /// Adds the contributions of a · b, each pair of coefficients multiplied by `times`.
+    fn add_product<D>(&mut self, a: &PoissonSeries<C>, b: &PoissonSeries<D>, times: impl Fn(&C, &D) -> C) {
+        let (whole, halves) = (&mut self.whole, &mut self.halves);
         let add = |sums: &mut KeySums<PoissonKey, C>, key: PoissonKey, c: C, negate: bool| {
             if key.trig != Trig::Sin || key.harmonic != 0 {
                 sums.add(key, c, negate);
             }
         };
-        for (ka, ca) in &self.terms {
-            for (kb, cb) in &o.terms {
+        let add_ref = |sums: &mut KeySums<PoissonKey, C>, key: PoissonKey, c: &C, negate: bool| {
+            if key.trig != Trig::Sin || key.harmonic != 0 {
+                sums.add_ref(key, c, negate);
+            }
+        };
+        for (ka, ca) in &a.terms {
+            for (kb, cb) in &b.terms {
                 let j = ka.t_power + kb.t_power;
                 let r = ka.rate.plus(kb.rate);
                 let key = |n: u32, trig: Trig| PoissonKey::with_rate(j, n, trig, r);
                 let p = times(ca, cb);
                 if ka.harmonic == 0 {
-                    add(&mut whole, key(kb.harmonic, kb.trig), p, false);
+                    add(whole, key(kb.harmonic, kb.trig), p, false);
                     continue;
                 }
                 if kb.harmonic == 0 {
-                    add(&mut whole, key(ka.harmonic, ka.trig), p, false);
+                    add(whole, key(ka.harmonic, ka.trig), p, false);
                     continue;
                 }
                 let (na, nb) = (ka.harmonic, kb.harmonic);
@@ -193,31 +206,46 @@ impl<C: Ring> PoissonSeries<C> {
                 let (diff, flip) = if na >= nb { (na - nb, false) } else { (nb - na, true) };
                 match (ka.trig, kb.trig) {
                     (Trig::Cos, Trig::Cos) => {
-                        add(&mut halves, key(diff, Trig::Cos), p.clone(), false);
-                        add(&mut halves, key(sum, Trig::Cos), p, false);
+                        add_ref(halves, key(diff, Trig::Cos), &p, false);
+                        add(halves, key(sum, Trig::Cos), p, false);
                     }
                     (Trig::Sin, Trig::Sin) => {
-                        add(&mut halves, key(diff, Trig::Cos), p.clone(), false);
-                        add(&mut halves, key(sum, Trig::Cos), p, true);
+                        add_ref(halves, key(diff, Trig::Cos), &p, false);
+                        add(halves, key(sum, Trig::Cos), p, true);
                     }
                     _ => {
                         // sin x cos y = ½[sin(x+y) + sin(x−y)], x the sine's harmonic; sin(−d) = −sin d.
                         let positive = (ka.trig == Trig::Sin) != flip;
-                        add(&mut halves, key(sum, Trig::Sin), p.clone(), false);
-                        add(&mut halves, key(diff, Trig::Sin), p, !positive);
+                        add_ref(halves, key(sum, Trig::Sin), &p, false);
+                        add(halves, key(diff, Trig::Sin), p, !positive);
                     }
                 }
             }
         }
+    }
+
+    /// The sum of the products added.
+    fn finish(self) -> PoissonSeries<C> {
         let half = Rational::new(1.into(), 2.into());
-        let mut out = Self::zero();
-        for (k, c) in whole.into_sums() {
+        let mut out = PoissonSeries::zero();
+        for (k, c) in self.whole.into_sums() {
             out.add_term(k, c);
         }
-        for (k, c) in halves.into_sums() {
+        for (k, c) in self.halves.into_sums() {
             out.add_term(k, c.scale(&half));
         }
         out
+    }
+}
+
+impl<C: Ring> PoissonSeries<C> {
+    /// The product with a series over another coefficient ring, each pair of coefficients
+    /// multiplied by `times`: [`Ring::mul`] for two series over `C`, a rational scaling for a
+    /// rational trig polynomial ([`PoissonSeries::scaled_by`]).
+    pub fn product_with<D>(&self, o: &PoissonSeries<D>, times: impl Fn(&C, &D) -> C) -> Self {
+        let mut sums = ProductSums::new();
+        sums.add_product(self, o, times);
+        sums.finish()
     }
 
     /// The product with a rational trig polynomial: each coefficient only scaled by rationals, so
@@ -565,6 +593,14 @@ impl<C: Ring> Ring for PoissonSeries<C> {
     }
     fn mul(&self, o: &Self) -> Self {
         self.product_with(o, C::mul)
+    }
+    /// Every product's coefficients added to one set of sums per key.
+    fn sum_of_products(pairs: &[(&Self, &Self)]) -> Self {
+        let mut sums = ProductSums::new();
+        for (a, b) in pairs {
+            sums.add_product(a, b, C::mul);
+        }
+        sums.finish()
     }
     /// Each key's coefficients summed as the coefficient ring prefers ([`Ring::sum_all`] where it
     /// gathers them), no series cloned.

@@ -85,6 +85,12 @@ pub trait Ring: Clone + Debug + PartialEq {
             acc
         })
     }
+    /// Σ aᵢ · bᵢ over the pairs: by default the products summed by [`Ring::sum_all`]; a
+    /// representation whose products are themselves sums (a series') overrides it to add every
+    /// product's parts to one sum.
+    fn sum_of_products(pairs: &[(&Self, &Self)]) -> Self {
+        Self::sum_all(pairs.iter().map(|(a, b)| a.mul(b)).collect())
+    }
     /// self − other.
     fn sub(&self, other: &Self) -> Self;
     /// self · other.

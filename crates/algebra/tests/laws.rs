@@ -271,6 +271,20 @@ proptest! {
         prop_assert_eq!(s.square(), s.mul(&s));
     }
 
+    // One set of sums for all the products: the sum of the products, over rationals and over
+    // numbers on a base of denominator integers (whose sums raise to common denominators).
+    #[test]
+    fn a_sum_of_products_is_the_sum_of_the_products(pairs in prop::collection::vec((poisson(), poisson()), 0..=4)) {
+        let refs: Vec<(&PoissonSeries<Rational>, &PoissonSeries<Rational>)> = pairs.iter().map(|(a, b)| (a, b)).collect();
+        let summed = pairs.iter().fold(PoissonSeries::zero(), |acc, (a, b)| acc.add(&a.mul(b)));
+        prop_assert_eq!(PoissonSeries::sum_of_products(&refs), summed.clone());
+        let _base = NumberBase::enter();
+        let over = |p: &PoissonSeries<Rational>| p.map(FactoredNumber::from_rational);
+        let numbers: Vec<_> = pairs.iter().map(|(a, b)| (over(a), over(b))).collect();
+        let refs: Vec<_> = numbers.iter().map(|(a, b)| (a, b)).collect();
+        prop_assert_eq!(PoissonSeries::sum_of_products(&refs).map(FactoredNumber::to_rational), summed);
+    }
+
     #[test]
     fn scaling_by_a_rational_trig_polynomial_is_the_product(a in poisson(), b in poisson()) {
         let over = |p: &PoissonSeries<Rational>| p.map(FactoredFraction::from_rational);

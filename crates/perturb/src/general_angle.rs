@@ -371,12 +371,24 @@ impl<C> Default for MomentumProducts<C> {
 
 impl<C: ExpansionCoeff> MomentumProducts<C> {
     /// Forms, for every product of two momenta in `polys`, its final coefficients through k − 1
-    /// (before the order's forcings, which then only read them).
+    /// (before the order's forcings, which then only read them), the products side by side.
     fn prepare(&mut self, polys: &[MomentumPolynomial<C>], p: &[Vec<PoissonSeries<C>>], k: usize) {
-        for (e, _) in polys.iter().flatten() {
-            if let [i, j] = momentum_factors(e).as_slice() {
-                self.pair(p, *i, *j, k);
-            }
+        let mut wanted: Vec<(usize, usize)> = polys
+            .iter()
+            .flatten()
+            .filter_map(|(e, _)| match momentum_factors(e).as_slice() {
+                [i, j] => Some((*i.min(j), *i.max(j))),
+                _ => None,
+            })
+            .collect();
+        wanted.sort_unstable();
+        wanted.dedup();
+        let formed = |pair: &(usize, usize)| self.pairs.get(pair).map_or(0, Vec::len);
+        let grown = map_for::<C, _, _>(&wanted, |&(i, j)| {
+            (formed(&(i, j))..k).map(|m| pair_coefficient(p, i, j, m)).collect::<Vec<_>>()
+        });
+        for (pair, new) in wanted.into_iter().zip(grown) {
+            self.pairs.entry(pair).or_default().extend(new);
         }
     }
 
@@ -385,26 +397,34 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
     /// [`Self::prepare`]d.
     fn forcing(&self, poly: &MomentumPolynomial<C>, p: &[Vec<PoissonSeries<C>>], k: usize) -> PoissonSeries<C> {
         // Coefficients by reference: no series cloned per product; every product of the order
-        // summed together (`sum_all`: a running sum added to in place, or one common
-        // denominator), where adding each to the sum so far copied the sum every time.
+        // added to one sum (`sum_of_products`), no product's series formed on its own.
+        let at = nonzero_at::<C>;
         let mut terms = Vec::new();
-        for (e, c) in poly {
+        // The products of two momenta's coefficient k without the unknown p_k (Σ over
+        // 1 ≤ b ≤ k − 1), formed first: the pairs below borrow them.
+        let partials: Vec<Option<PoissonSeries<C>>> = poly
+            .iter()
+            .map(|(e, _)| match momentum_factors(e).as_slice() {
+                [i, j] => Some(PoissonSeries::sum_of_products(
+                    &(1..k).filter_map(|b| Some((at(&p[*i], b)?, at(&p[*j], k - b)?))).collect::<Vec<_>>(),
+                ))
+                .filter(|x| !x.is_zero()),
+                _ => None,
+            })
+            .collect();
+        let mut pairs = Vec::new();
+        for ((e, c), partial) in poly.iter().zip(&partials) {
             let factors = momentum_factors(e);
             let c = c.coefficients();
-            let at = nonzero_at::<C>;
             // Σ_a c_a · (the product's coefficient k − a).
             match factors.as_slice() {
                 [] => terms.extend(c.get(k).cloned()),
-                [i] => terms.extend((1..=k).filter_map(|a| product(at(c, a), at(&p[*i], k - a)))),
+                [i] => pairs.extend((1..=k).filter_map(|a| Some((at(c, a)?, at(&p[*i], k - a)?)))),
                 [i, j] => {
-                    // The product's coefficient k without the unknown p_k: Σ over 1 ≤ b ≤ k − 1.
-                    let partial = PoissonSeries::sum_all(
-                        (1..k).filter_map(|b| product(at(&p[*i], b), at(&p[*j], k - b))).collect(),
-                    );
                     let final_through = self.pairs.get(&(*i.min(j), *i.max(j))).map_or(&[][..], Vec::as_slice);
-                    terms.extend((0..=k).filter_map(|a| {
-                        let q = if a == 0 { Some(&partial).filter(|x| !x.is_zero()) } else { at(final_through, k - a) };
-                        product(at(c, a), q)
+                    pairs.extend((0..=k).filter_map(|a| {
+                        let q = if a == 0 { partial.as_ref() } else { at(final_through, k - a) };
+                        Some((at(c, a)?, q?))
                     }));
                 }
                 // Degree three and more (not met in the shipped models): the truncated series.
@@ -415,30 +435,22 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
                 }
             }
         }
+        terms.push(PoissonSeries::sum_of_products(&pairs));
         PoissonSeries::sum_all(terms)
     }
+}
 
-    /// The final coefficients q_0 … q_(k−1) of p_i p_j (formed once each).
-    fn pair(&mut self, p: &[Vec<PoissonSeries<C>>], i: usize, j: usize, k: usize) -> &[PoissonSeries<C>] {
-        let (i, j) = (i.min(j), i.max(j));
-        let q = self.pairs.entry((i, j)).or_default();
-        let at = nonzero_at::<C>;
-        while q.len() < k {
-            let m = q.len();
-            q.push(PoissonSeries::sum_all((0..=m).filter_map(|b| product(at(&p[i], b), at(&p[j], m - b))).collect()));
-        }
-        q
-    }
+/// Coefficient m of p_i p_j, from the momenta's coefficients through m.
+fn pair_coefficient<C: ExpansionCoeff>(p: &[Vec<PoissonSeries<C>>], i: usize, j: usize, m: usize) -> PoissonSeries<C> {
+    let at = nonzero_at::<C>;
+    PoissonSeries::sum_of_products(
+        &(0..=m).filter_map(|b| Some((at(&p[i], b)?, at(&p[j], m - b)?))).collect::<Vec<_>>(),
+    )
 }
 
 /// A monomial's momenta, each as often as its exponent (p0² p1 → [0, 0, 1]).
 fn momentum_factors(e: &[u32]) -> Vec<usize> {
     e.iter().enumerate().flat_map(|(i, &n)| std::iter::repeat_n(i, n as usize)).collect()
-}
-
-/// x·y, where both factors are there (and nonzero).
-fn product<C: ExpansionCoeff>(x: Option<&PoissonSeries<C>>, y: Option<&PoissonSeries<C>>) -> Option<PoissonSeries<C>> {
-    Some(x?.mul(y?))
 }
 
 /// Coefficient m of a series' coefficient list, where it is there and nonzero.

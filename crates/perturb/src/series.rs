@@ -76,7 +76,6 @@ impl ExpansionCoeff for FactoredFraction {
 /// coefficient that is not a number has no place here: it marks the run unusable
 /// ([`NumberBase::spoiled`]; the rational functions' run then decides).
 impl ExpansionCoeff for FactoredNumber {
-    const PARALLEL: bool = false;
     fn from_polynomial(p: Polynomial) -> Self {
         p.as_constant().map_or_else(spoil_number, |q| FactoredNumber::from_rational(&q))
     }
