@@ -428,16 +428,48 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
                     }));
                 }
                 // Degree three and more (not met in the shipped models): the truncated series.
-                _ => {
-                    let current: Vec<SeriesOver<C>> = p.iter().map(|c| EpsSeries::new(c.clone(), k)).collect();
-                    let whole = EpsSeries::new(c.to_vec(), k);
-                    terms.push(evaluate(&vec![(e.clone(), whole)], &current, k).coeff(k));
-                }
+                _ => terms.push(truncated_term(e, c, p, k)),
             }
         }
         terms.push(PoissonSeries::sum_of_products(&pairs));
         PoissonSeries::sum_all(terms)
     }
+
+    /// Coefficient k of Σ c_α p^α with p's coefficients through k, the products of two momenta
+    /// [`Self::prepare`]d through k.
+    fn coefficient(&self, poly: &MomentumPolynomial<C>, p: &[Vec<PoissonSeries<C>>], k: usize) -> PoissonSeries<C> {
+        let at = nonzero_at::<C>;
+        let mut terms = Vec::new();
+        let mut pairs = Vec::new();
+        for (e, c) in poly {
+            let c = c.coefficients();
+            match momentum_factors(e).as_slice() {
+                [] => terms.extend(c.get(k).cloned()),
+                [i] => pairs.extend((0..=k).filter_map(|a| Some((at(c, a)?, at(&p[*i], k - a)?)))),
+                [i, j] => {
+                    let q = self.pairs.get(&(*i.min(j), *i.max(j))).map_or(&[][..], Vec::as_slice);
+                    pairs.extend((0..=k).filter_map(|a| Some((at(c, a)?, at(q, k - a)?))));
+                }
+                // Degree three and more (not met in the shipped models): the truncated series.
+                _ => terms.push(truncated_term(e, c, p, k)),
+            }
+        }
+        terms.push(PoissonSeries::sum_of_products(&pairs));
+        PoissonSeries::sum_all(terms)
+    }
+}
+
+/// Coefficient k of c · p^e from the truncated series, p's coefficients as far as they are
+/// known (through k − 1 in a forcing: its ε^k part then left out).
+fn truncated_term<C: ExpansionCoeff>(
+    e: &[u32],
+    c: &[PoissonSeries<C>],
+    p: &[Vec<PoissonSeries<C>>],
+    k: usize,
+) -> PoissonSeries<C> {
+    let current: Vec<SeriesOver<C>> = p.iter().map(|c| EpsSeries::new(c.clone(), k)).collect();
+    let whole = EpsSeries::new(c.to_vec(), k);
+    evaluate(&vec![(e.to_vec(), whole)], &current, k).coeff(k)
 }
 
 /// Coefficient m of p_i p_j, from the momenta's coefficients through m.
@@ -720,8 +752,9 @@ pub(crate) fn expand_general_angle_in<C: ExpansionCoeff>(
         forcings.push(g);
         progress(k, n);
     }
-    let p_series: Vec<SeriesOver<C>> = p.into_iter().map(|c| EpsSeries::new(c, n)).collect();
-    // The body velocities, the torque and the other shapes' torques: independent evaluations.
+    // The body velocities, the torque and the other shapes' torques: each order of each an
+    // independent sum of products (the momenta's products formed once for all), the largest
+    // first, so that the cores share them evenly.
     let held_torques = match motion {
         ShapeMotion::Several { others: driven, .. } => reduction.others.len().min(driven.len()),
         ShapeMotion::First(_) => 0,
@@ -732,11 +765,17 @@ pub(crate) fn expand_general_angle_in<C: ExpansionCoeff>(
         .chain([reduction.torque()])
         .chain(reduction.torques.iter().skip(1).take(held_torques))
         .collect();
-    let mut body = map_for::<C, _, _>(&functions, |f| -> Result<SeriesOver<C>, AlgebraError> {
-        Ok(tidy(&evaluate(&split::<C>(f, &momenta, s0, n, motion)?, &p_series, n)))
-    })
-    .into_iter()
-    .collect::<Result<Vec<_>, _>>()?;
+    let polys: Vec<MomentumPolynomial<C>> =
+        functions.iter().map(|f| split::<C>(f, &momenta, s0, n, motion)).collect::<Result<_, AlgebraError>>()?;
+    products.prepare(&polys, &p, n + 1);
+    let items: Vec<(usize, usize)> = (0..=n).rev().flat_map(|k| (0..polys.len()).map(move |f| (f, k))).collect();
+    let mut orders: Vec<Vec<PoissonSeries<C>>> = polys.iter().map(|_| vec![PoissonSeries::zero(); n + 1]).collect();
+    let done = map_for::<C, _, _>(&items, |&(f, k)| products.coefficient(&polys[f], &p, k));
+    for ((f, k), c) in items.into_iter().zip(done) {
+        orders[f][k] = c;
+    }
+    let mut body: Vec<SeriesOver<C>> = orders.into_iter().map(|c| tidy(&EpsSeries::new(c, n))).collect();
+    let p_series: Vec<SeriesOver<C>> = p.into_iter().map(|c| EpsSeries::new(c, n)).collect();
     // [v_x, v_y, θ̇, τ, the other torques…] as `functions` are.
     let other_torques: Vec<SeriesOver<C>> = body.drain(4..).collect();
     let tau = body.swap_remove(3);
