@@ -301,12 +301,14 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (twenty-third session, in numbers over a base
         // of denominator integers; `python3 benches/slow_notes.py`): steady 0.04 s at order 10, 0.10 s
         // at 12; full 0.29 s at 8, 1.7 s at 10, 7.2 s at 12 (0.6 s, 1.5 s; 3 s, 19 s, 106 s before);
-        // twenty-fifth session: full 1.27 s at 10, 5.3 s at 12 (w kept from step to step).
+        // twenty-fifth session: full 1.27 s at 10, 5.3 s at 12 (w kept from step to step); thirty-first
+        // session (the numbers on both cores): steady 0.04 s at 10, 0.06 s at 12; full 0.21 s at 8,
+        // 0.66-0.81 s at 10, 3.7 s at 12.
         Limits::Expansion(ExpansionKind::TorqueAtPoint) => (
             12,
             8,
-            "at a point the steady series takes about 0.04 s at order 10 and 0.1 s at 12, the full one about 0.3 s \
-             at order 8, 1.3 s at 10 and 5 s at 12",
+            "at a point the steady series takes about 0.04 s at order 10 and 0.06 s at 12, the full one about 0.2 s \
+             at order 8, 0.8 s at 10 and 4 s at 12",
         ),
         // The sleigh's symbolic order 3 takes 0.8 s printed, order 4 about 3 s and 0.23 GB, order 5 71-82 s
         // and 2.4 GB (twenty-ninth session, sparse products summed slice by slice and exact division by
@@ -314,19 +316,21 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         // momenta's equation: 16 min and 4.0 GB before that; twenty-fourth session, with five-variable monomials packed into machine words: 2.0 s,
         // 14.6 s and 0.4 GB before, and order 5 killed at 9 min 44 s and 24 GB); at a point order 8 takes
         // 0.03 s, order 12 0.21 s in numbers over a base of denominator integers
-        // (`python3 benches/slow_notes.py`).
+        // (`python3 benches/slow_notes.py`). Thirty-first session (the body velocities order by order
+        // from the momenta's products): order 4 1.3-1.5 s, order 5 53-71 s (the same binary in two
+        // sittings) and 2.6 GB; at a point order 12 0.11-0.13 s.
         Limits::Expansion(ExpansionKind::GeneralSymbolicTwoMomenta) => (
             5,
             3,
-            "order 4 symbolic takes about 3 s for a vehicle with two momentum variables (order 3 under a second), \
-             order 5 about 80 s and 2.4 GB; --at NAME=VALUE,... (every parameter, and vx0) expands at a point \
+            "order 4 symbolic takes about 1.5 s for a vehicle with two momentum variables (order 3 under a second), \
+             order 5 about a minute and 2.6 GB; --at NAME=VALUE,... (every parameter, and vx0) expands at a point \
              in under a second",
         ),
         // Its order-4 module is 15 MB of Rust (19 s to generate): too much source to compile.
         Limits::TwoMomentaCode => (
             3,
             2,
-            "order 3 symbolic takes about 1 s through codegen for a vehicle with two momentum variables (its \
+            "order 3 symbolic takes about 0.5 s through codegen for a vehicle with two momentum variables (its \
              order-4 module would be 15 MB of source); --at NAME=VALUE,... (every parameter, and vx0) generates the \
              module at a point",
         ),
