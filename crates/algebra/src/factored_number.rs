@@ -269,13 +269,12 @@ impl Base {
     /// divides up to that power, then one division by that power — where a pass per factor
     /// was a third of a run in Q(√D), with 2 cancelled a hundred times over.
     fn cancel_factor(&self, n: &mut BigInt, i: u32, mut e: u32) -> u32 {
-        let f = &self.factors[i as usize];
-        if f == &BigInt::from(2) {
+        let (f, words) = (&self.factors[i as usize], &self.words[i as usize]);
+        if words.first() == Some(&2) {
             let j = n.trailing_zeros().map_or(0, |z| z.min(u64::from(e)) as u32);
             *n >>= j;
             return e - j;
         }
-        let words = &self.words[i as usize];
         let below = words.partition_point(|&p| p < 1 << 32);
         if below == 0 {
             while e > 0 {

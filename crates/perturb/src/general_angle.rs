@@ -394,14 +394,11 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
 
     /// Coefficient k of Σ c_α p^α with p's coefficients through k − 1 (its ε^k part, not known
     /// yet, taken as 0: the linear flow carries it), the products of two momenta
-    /// [`Self::prepare`]d.
+    /// [`Self::prepare`]d through k − 1.
     fn forcing(&self, poly: &MomentumPolynomial<C>, p: &[Vec<PoissonSeries<C>>], k: usize) -> PoissonSeries<C> {
-        // Coefficients by reference: no series cloned per product; every product of the order
-        // added to one sum (`sum_of_products`), no product's series formed on its own.
         let at = nonzero_at::<C>;
-        let mut terms = Vec::new();
         // The products of two momenta's coefficient k without the unknown p_k (Σ over
-        // 1 ≤ b ≤ k − 1), formed first: the pairs below borrow them.
+        // 1 ≤ b ≤ k − 1): p_k and the products' q_k are not formed yet.
         let partials: Vec<Option<PoissonSeries<C>>> = poly
             .iter()
             .map(|(e, _)| match momentum_factors(e).as_slice() {
@@ -412,43 +409,41 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
                 _ => None,
             })
             .collect();
-        let mut pairs = Vec::new();
-        for ((e, c), partial) in poly.iter().zip(&partials) {
-            let factors = momentum_factors(e);
-            let c = c.coefficients();
-            // Σ_a c_a · (the product's coefficient k − a).
-            match factors.as_slice() {
-                [] => terms.extend(c.get(k).cloned()),
-                [i] => pairs.extend((1..=k).filter_map(|a| Some((at(c, a)?, at(&p[*i], k - a)?)))),
-                [i, j] => {
-                    let final_through = self.pairs.get(&(*i.min(j), *i.max(j))).map_or(&[][..], Vec::as_slice);
-                    pairs.extend((0..=k).filter_map(|a| {
-                        let q = if a == 0 { partial.as_ref() } else { at(final_through, k - a) };
-                        Some((at(c, a)?, q?))
-                    }));
-                }
-                // Degree three and more (not met in the shipped models): the truncated series.
-                _ => terms.push(truncated_term(e, c, p, k)),
-            }
-        }
-        terms.push(PoissonSeries::sum_of_products(&pairs));
-        PoissonSeries::sum_all(terms)
+        self.sum_at(poly, p, k, &partials)
     }
 
     /// Coefficient k of Σ c_α p^α with p's coefficients through k, the products of two momenta
     /// [`Self::prepare`]d through k.
     fn coefficient(&self, poly: &MomentumPolynomial<C>, p: &[Vec<PoissonSeries<C>>], k: usize) -> PoissonSeries<C> {
+        self.sum_at(poly, p, k, &vec![None; poly.len()])
+    }
+
+    /// Coefficient k of Σ c_α p^α = Σ_α Σ_a c_α,a · (p^α)_(k−a), from the momenta's coefficients
+    /// and their products as far as they are formed; where a product's coefficient k is not
+    /// formed, its monomial's `partials` entry stands for it. Coefficients by reference: every
+    /// product of the order added to one sum (`sum_of_products`), no product's series formed on
+    /// its own, no series cloned.
+    fn sum_at(
+        &self,
+        poly: &MomentumPolynomial<C>,
+        p: &[Vec<PoissonSeries<C>>],
+        k: usize,
+        partials: &[Option<PoissonSeries<C>>],
+    ) -> PoissonSeries<C> {
         let at = nonzero_at::<C>;
         let mut terms = Vec::new();
         let mut pairs = Vec::new();
-        for (e, c) in poly {
+        for ((e, c), partial) in poly.iter().zip(partials) {
             let c = c.coefficients();
             match momentum_factors(e).as_slice() {
                 [] => terms.extend(c.get(k).cloned()),
                 [i] => pairs.extend((0..=k).filter_map(|a| Some((at(c, a)?, at(&p[*i], k - a)?)))),
                 [i, j] => {
                     let q = self.pairs.get(&(*i.min(j), *i.max(j))).map_or(&[][..], Vec::as_slice);
-                    pairs.extend((0..=k).filter_map(|a| Some((at(c, a)?, at(q, k - a)?))));
+                    pairs.extend((0..=k).filter_map(|a| {
+                        let qa = if a == 0 { at(q, k).or(partial.as_ref()) } else { at(q, k - a) };
+                        Some((at(c, a)?, qa?))
+                    }));
                 }
                 // Degree three and more (not met in the shipped models): the truncated series.
                 _ => terms.push(truncated_term(e, c, p, k)),
