@@ -16,7 +16,7 @@ use crate::ring::{Field, Rational, Ring, ToF64};
 use num_bigint::BigInt;
 use num_traits::One;
 use rustc_hash::FxHashMap;
-use std::sync::{OnceLock, RwLock};
+use std::sync::{Mutex, OnceLock, RwLock};
 
 /// A registered factor: primitive integer polynomial, and the root if it is linear in one variable.
 struct Factor {
@@ -427,6 +427,27 @@ impl Ring for FactoredFraction {
         let one = BigInt::one();
         let parts: Vec<(BigInt, &IntPolynomial)> = raised.iter().map(|p| (one.clone(), p)).collect();
         Self::make(Rational::new_raw(BigInt::one(), l), IntPolynomial::sum_scaled(&parts), den)
+    }
+    /// The groups' sums on the cores where they are large, the largest first (a series' keys'
+    /// sums differ in size by orders of magnitude).
+    fn sum_each(groups: Vec<Vec<Self>>) -> Vec<Self> {
+        let sizes: Vec<usize> = groups.iter().map(|g| g.iter().map(|x| x.num.terms.len()).sum()).collect();
+        let mut order: Vec<usize> = (0..groups.len()).collect();
+        order.sort_by_key(|&i| std::cmp::Reverse(sizes[i]));
+        let mut groups: Vec<Option<Vec<Self>>> = groups.into_iter().map(Some).collect();
+        // Each group taken out of its slot by the thread that sums it.
+        let largest_first: Vec<(usize, Mutex<Option<Vec<Self>>>)> =
+            order.iter().map(|&i| (sizes[i], Mutex::new(groups[i].take()))).collect();
+        let sums = on_cores_if_large(
+            &largest_first,
+            |(size, _)| *size,
+            |(_, g)| Self::sum_all(g.lock().unwrap_or_else(|e| e.into_inner()).take().unwrap_or_default()),
+        );
+        let mut out: Vec<Option<Self>> = (0..order.len()).map(|_| None).collect();
+        for (i, sum) in order.into_iter().zip(sums) {
+            out[i] = Some(sum);
+        }
+        out.into_iter().flatten().collect()
     }
     /// The items tidied, then summed level by level, each level pairing first the items whose
     /// denominators differ least (each factor's exponent difference times its size): items that

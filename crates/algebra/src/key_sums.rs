@@ -64,9 +64,30 @@ impl<K: Hash + Eq, C: Ring> KeySums<K, C> {
 
     /// Each key with its sum (zero sums included), in no particular order.
     pub fn into_sums(self) -> Vec<(K, C)> {
-        match self {
-            Self::Running(map) => map.into_iter().collect(),
-            Self::Gathered(map) => map.into_iter().map(|(k, parts)| (k, C::sum_all(parts))).collect(),
+        let [sums] = Self::into_sums_of([self]);
+        sums
+    }
+
+    /// [`KeySums::into_sums`] of each, the gathered contributions of all summed together by one
+    /// [`Ring::sum_each`] (so that one large key's sum need not wait for another's).
+    pub fn into_sums_of<const N: usize>(all: [Self; N]) -> [Vec<(K, C)>; N] {
+        let mut keys: Vec<(usize, K)> = Vec::new();
+        let mut groups: Vec<Vec<C>> = Vec::new();
+        let mut out: [Vec<(K, C)>; N] = std::array::from_fn(|_| Vec::new());
+        for (i, sums) in all.into_iter().enumerate() {
+            match sums {
+                Self::Running(map) => out[i].extend(map),
+                Self::Gathered(map) => {
+                    for (k, parts) in map {
+                        keys.push((i, k));
+                        groups.push(parts);
+                    }
+                }
+            }
         }
+        for ((i, k), sum) in keys.into_iter().zip(C::sum_each(groups)) {
+            out[i].push((k, sum));
+        }
+        out
     }
 }

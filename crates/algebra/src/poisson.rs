@@ -228,10 +228,11 @@ impl<C: Ring> ProductSums<C> {
     fn finish(self) -> PoissonSeries<C> {
         let half = Rational::new(1.into(), 2.into());
         let mut out = PoissonSeries::zero();
-        for (k, c) in self.whole.into_sums() {
+        let [whole, halves] = KeySums::into_sums_of([self.whole, self.halves]);
+        for (k, c) in whole {
             out.add_term(k, c);
         }
-        for (k, c) in self.halves.into_sums() {
+        for (k, c) in halves {
             out.add_term(k, c.scale(&half));
         }
         out

@@ -85,6 +85,11 @@ pub trait Ring: Clone + Debug + PartialEq {
             acc
         })
     }
+    /// Each group's [`Ring::sum_all`], in order (by default one after another): a representation
+    /// whose large sums take long may spread the groups over the cores.
+    fn sum_each(groups: Vec<Vec<Self>>) -> Vec<Self> {
+        groups.into_iter().map(Self::sum_all).collect()
+    }
     /// Σ aᵢ · bᵢ over the pairs: by default the products summed by [`Ring::sum_all`]; a
     /// representation whose products are themselves sums (a series') overrides it to add every
     /// product's parts to one sum.

@@ -367,6 +367,13 @@ proptest! {
         prop_assert_eq!(FactoredFraction::sum_all(fractions.clone()).to_rational_function(), sum.clone());
         // Pairwise, closest denominators first.
         prop_assert_eq!(FactoredFraction::sum_reduced(fractions.clone()).to_rational_function(), sum.clone());
+        // Groups of different sizes summed each (largest first), in their order.
+        let groups: Vec<Vec<FactoredFraction>> = (0..=fractions.len()).map(|n| fractions[..n].to_vec()).collect();
+        let each: Vec<RationalFunction> =
+            FactoredFraction::sum_each(groups.clone()).iter().map(FactoredFraction::to_rational_function).collect();
+        let expected: Vec<RationalFunction> =
+            groups.into_iter().map(|g| FactoredFraction::sum_all(g).to_rational_function()).collect();
+        prop_assert_eq!(each, expected);
         // Over series: each key's, each order's coefficients summed together.
         let series: Vec<PoissonSeries<FactoredFraction>> = fractions
             .iter()

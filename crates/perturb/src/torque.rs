@@ -7,7 +7,7 @@
 
 use crate::angle::{Configuration, V0};
 use crate::growing::{GrowingPowers, GrowingSquare, GrowingTaylor};
-use crate::series::{canonical, join_for, taylor_in_x, tidy, tidy_terms, ExpansionCoeff, Series, SeriesOver};
+use crate::series::{canonical, join_for, map_for, taylor_in_x, tidy_terms, ExpansionCoeff, Series, SeriesOver};
 use crate::OperatingAngle;
 use std::collections::HashMap;
 use twistcar_algebra::{
@@ -402,7 +402,11 @@ pub fn expand_torque_in<C: ExpansionCoeff>(
     let comb = |wv: &[C], wu: &[C]| {
         let (wv, wu) = (taylor_on(wv, &powers), taylor_on(wu, &powers));
         let pairs = [(&wv, &v), (&wu, &u)];
-        tidy(&EpsSeries::new((0..=n).map(|k| EpsSeries::products_coeff(&pairs, k)).collect(), n))
+        // The orders on the cores, the largest (last) first.
+        let orders: Vec<usize> = (0..=n).rev().collect();
+        let mut coeffs = map_for::<C, _, _>(&orders, |&k| tidy_terms(&EpsSeries::products_coeff(&pairs, k)));
+        coeffs.reverse();
+        EpsSeries::new(coeffs, n)
     };
     // The three body velocities are independent, and θ's integration constants (the longest
     // part) follow θ̇ on its thread while v_x and v_y take the other core.
