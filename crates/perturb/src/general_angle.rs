@@ -361,18 +361,32 @@ fn evaluate<C: ExpansionCoeff>(poly: &MomentumPolynomial<C>, p: &[SeriesOver<C>]
 struct MomentumProducts<C> {
     /// (i, j) with i ≤ j → the final coefficients q_0, q_1, … of p_i p_j.
     pairs: std::collections::HashMap<(usize, usize), Vec<PoissonSeries<C>>>,
+    /// (i, j) → (m, Σ_{1 ≤ b ≤ m−1} p_i[b] p_j[m−b]): the products of order m without the
+    /// unknown p_m, formed once for the order's forcings and then completed to q_m by the two
+    /// products with p_m (q_m = that + p_i[0] p_j[m] + p_i[m] p_j[0]).
+    partials: std::collections::HashMap<(usize, usize), (usize, PoissonSeries<C>)>,
 }
 
 impl<C> Default for MomentumProducts<C> {
     fn default() -> Self {
-        Self { pairs: std::collections::HashMap::new() }
+        Self { pairs: Default::default(), partials: Default::default() }
     }
 }
 
 impl<C: ExpansionCoeff> MomentumProducts<C> {
-    /// Forms, for every product of two momenta in `polys`, its final coefficients through k − 1
-    /// (before the order's forcings, which then only read them), the products side by side.
+    /// Forms, for every product of two momenta in `polys`, its final coefficients through k − 1,
+    /// the products side by side.
     fn prepare(&mut self, polys: &[MomentumPolynomial<C>], p: &[Vec<PoissonSeries<C>>], k: usize) {
+        self.grow(polys, p, k, false);
+    }
+
+    /// [`Self::prepare`], and each product's order-k part without p_k, for the order-k forcings
+    /// ([`Self::forcing`]), which then only read them.
+    fn prepare_forcings(&mut self, polys: &[MomentumPolynomial<C>], p: &[Vec<PoissonSeries<C>>], k: usize) {
+        self.grow(polys, p, k, true);
+    }
+
+    fn grow(&mut self, polys: &[MomentumPolynomial<C>], p: &[Vec<PoissonSeries<C>>], k: usize, partials: bool) {
         let mut wanted: Vec<(usize, usize)> = polys
             .iter()
             .flatten()
@@ -385,27 +399,36 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
         wanted.dedup();
         let formed = |pair: &(usize, usize)| self.pairs.get(pair).map_or(0, Vec::len);
         let grown = map_for::<C, _, _>(&wanted, |&(i, j)| {
-            (formed(&(i, j))..k).map(|m| pair_coefficient(p, i, j, m)).collect::<Vec<_>>()
+            let q: Vec<PoissonSeries<C>> = (formed(&(i, j))..k)
+                .map(|m| match self.partials.get(&(i, j)) {
+                    Some((at, partial)) if *at == m => completed(p, i, j, m, partial),
+                    _ => pair_coefficient(p, i, j, m),
+                })
+                .collect();
+            (q, partials.then(|| partial_coefficient(p, i, j, k)))
         });
-        for (pair, new) in wanted.into_iter().zip(grown) {
+        for (pair, (new, partial)) in wanted.into_iter().zip(grown) {
             self.pairs.entry(pair).or_default().extend(new);
+            match partial {
+                Some(partial) => self.partials.insert(pair, (k, partial)),
+                None => self.partials.remove(&pair),
+            };
         }
     }
 
     /// Coefficient k of Σ c_α p^α with p's coefficients through k − 1 (its ε^k part, not known
     /// yet, taken as 0: the linear flow carries it), the products of two momenta
-    /// [`Self::prepare`]d through k − 1.
+    /// [`Self::prepare_forcings`]d for k.
     fn forcing(&self, poly: &MomentumPolynomial<C>, p: &[Vec<PoissonSeries<C>>], k: usize) -> PoissonSeries<C> {
-        let at = nonzero_at::<C>;
-        // The products of two momenta's coefficient k without the unknown p_k (Σ over
-        // 1 ≤ b ≤ k − 1): p_k and the products' q_k are not formed yet.
-        let partials: Vec<Option<PoissonSeries<C>>> = poly
+        // The products of two momenta's coefficient k without the unknown p_k: p_k and the
+        // products' q_k are not formed yet.
+        let partials: Vec<Option<&PoissonSeries<C>>> = poly
             .iter()
             .map(|(e, _)| match momentum_factors(e).as_slice() {
-                [i, j] => Some(PoissonSeries::sum_of_products(
-                    &(1..k).filter_map(|b| Some((at(&p[*i], b)?, at(&p[*j], k - b)?))).collect::<Vec<_>>(),
-                ))
-                .filter(|x| !x.is_zero()),
+                [i, j] => match self.partials.get(&(*i.min(j), *i.max(j))) {
+                    Some((at, partial)) if *at == k && !partial.is_zero() => Some(partial),
+                    _ => None,
+                },
                 _ => None,
             })
             .collect();
@@ -428,7 +451,7 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
         poly: &MomentumPolynomial<C>,
         p: &[Vec<PoissonSeries<C>>],
         k: usize,
-        partials: &[Option<PoissonSeries<C>>],
+        partials: &[Option<&PoissonSeries<C>>],
     ) -> PoissonSeries<C> {
         let at = nonzero_at::<C>;
         let mut terms = Vec::new();
@@ -441,7 +464,7 @@ impl<C: ExpansionCoeff> MomentumProducts<C> {
                 [i, j] => {
                     let q = self.pairs.get(&(*i.min(j), *i.max(j))).map_or(&[][..], Vec::as_slice);
                     pairs.extend((0..=k).filter_map(|a| {
-                        let qa = if a == 0 { at(q, k).or(partial.as_ref()) } else { at(q, k - a) };
+                        let qa = if a == 0 { at(q, k).or(*partial) } else { at(q, k - a) };
                         Some((at(c, a)?, qa?))
                     }));
                 }
@@ -469,10 +492,41 @@ fn truncated_term<C: ExpansionCoeff>(
 
 /// Coefficient m of p_i p_j, from the momenta's coefficients through m.
 fn pair_coefficient<C: ExpansionCoeff>(p: &[Vec<PoissonSeries<C>>], i: usize, j: usize, m: usize) -> PoissonSeries<C> {
+    pair_sum(p, i, j, m, 0..=m)
+}
+
+/// Coefficient m of p_i p_j without the unknown p_m (Σ over 1 ≤ b ≤ m − 1).
+fn partial_coefficient<C: ExpansionCoeff>(
+    p: &[Vec<PoissonSeries<C>>],
+    i: usize,
+    j: usize,
+    m: usize,
+) -> PoissonSeries<C> {
+    pair_sum(p, i, j, m, 1..m)
+}
+
+/// Coefficient m of p_i p_j from its [`partial_coefficient`] and p_m: the two products left.
+fn completed<C: ExpansionCoeff>(
+    p: &[Vec<PoissonSeries<C>>],
+    i: usize,
+    j: usize,
+    m: usize,
+    partial: &PoissonSeries<C>,
+) -> PoissonSeries<C> {
+    debug_assert!(m > 0, "no order-0 partial");
+    partial.add(&pair_sum(p, i, j, m, [0, m].into_iter()))
+}
+
+/// Σ p_i[b] p_j[m − b] over the `b`s.
+fn pair_sum<C: ExpansionCoeff>(
+    p: &[Vec<PoissonSeries<C>>],
+    i: usize,
+    j: usize,
+    m: usize,
+    b: impl Iterator<Item = usize>,
+) -> PoissonSeries<C> {
     let at = nonzero_at::<C>;
-    PoissonSeries::sum_of_products(
-        &(0..=m).filter_map(|b| Some((at(&p[i], b)?, at(&p[j], m - b)?))).collect::<Vec<_>>(),
-    )
+    PoissonSeries::sum_of_products(&b.filter_map(|b| Some((at(&p[i], b)?, at(&p[j], m - b)?))).collect::<Vec<_>>())
 }
 
 /// A monomial's momenta, each as often as its exponent (p0² p1 → [0, 0, 1]).
@@ -739,7 +793,7 @@ pub(crate) fn expand_general_angle_in<C: ExpansionCoeff>(
     for k in 1..=n {
         // Order k of the forcing from p through ε^(k-1), the products of momenta kept across
         // orders (forming every series through ε^n at every order made the run O(n²) times longer).
-        products.prepare(&rates, &p, k);
+        products.prepare_forcings(&rates, &p, k);
         let g: Vec<PoissonSeries<C>> = map_for::<C, _, _>(&rates, |f| products.forcing(f, &p, k));
         for (pi, c) in p.iter_mut().zip(flow.solve_from(&g, &start(k)).map_err(linearization_error)?) {
             pi.push(c);
@@ -818,4 +872,32 @@ pub(crate) fn expand_general_angle_in<C: ExpansionCoeff>(
         others,
         convention: flow.convention(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use twistcar_algebra::{PoissonKey, RationalFunction, Trig};
+
+    /// A momentum's coefficient m: symbolic, with sines, cosines and a power of t.
+    fn coefficient(i: usize, m: usize) -> PoissonSeries<RationalFunction> {
+        let c = |text: String| text.parse::<RationalFunction>().unwrap();
+        PoissonSeries::term(PoissonKey::new(0, m as u32 % 3, Trig::Cos), c(format!("(alpha + {m})/(beta + {i} + 1)")))
+            .add(&PoissonSeries::term(PoissonKey::new(1, 1, Trig::Sin), c(format!("{m}*alpha - {i}*beta"))))
+    }
+
+    /// A product's coefficient completed from its part without p_m is the whole sum, for a
+    /// momentum squared and two different ones, both with an ε⁰ part.
+    #[test]
+    fn a_completed_partial_is_the_products_coefficient() {
+        let p: Vec<Vec<PoissonSeries<RationalFunction>>> =
+            (0..2).map(|i| (0..=4).map(|m| coefficient(i, m)).collect()).collect();
+        for (i, j) in [(0, 0), (0, 1), (1, 1)] {
+            for m in 1..=4 {
+                let partial = partial_coefficient(&p, i, j, m);
+                assert_eq!(completed(&p, i, j, m, &partial), pair_coefficient(&p, i, j, m), "p{i} p{j} at {m}");
+                assert_ne!(partial, pair_coefficient(&p, i, j, m));
+            }
+        }
+    }
 }
