@@ -164,6 +164,42 @@ impl<C: Ring> EpsSeries<C> {
     pub fn cos(&self) -> Result<Self, AlgebraError> {
         self.compose_taylor(|k| if k % 2 == 0 { sign(k / 2) / factorial(k) } else { Rational::from_integer(0.into()) })
     }
+    /// (cos(self), sin(self)) together, for self without constant term, by the recurrences of
+    /// c' = −x' s and s' = x' c: k c_k = −Σ_{j=1}^{k} j x_j s_(k−j), k s_k = Σ j x_j c_(k−j),
+    /// each coefficient one sum of products ([`Ring::sum_of_products`]), O(n²) products in all
+    /// where the Taylor series of each take the powers of self (O(n³)).
+    pub fn cos_sin(&self) -> Result<(Self, Self), AlgebraError> {
+        if !self.coeff(0).is_zero() {
+            return Err(AlgebraError::NonzeroConstantTerm);
+        }
+        let n = self.order;
+        if n == usize::MAX && !self.coeffs.is_empty() {
+            return Err(AlgebraError::InfiniteSeries);
+        }
+        // j x_j, for j ≥ 1 (x_0 is zero).
+        let weighted: Vec<C> = self
+            .coeffs
+            .iter()
+            .enumerate()
+            .map(|(j, x)| if j <= 1 || x.is_zero() { x.clone() } else { x.scale(&Rational::from_integer(j.into())) })
+            .collect();
+        let (mut cos, mut sin) = (vec![C::one()], vec![C::zero()]);
+        let last = if self.coeffs.is_empty() { 0 } else { n };
+        for k in 1..=last {
+            let sum = |other: &[C]| {
+                let pairs: Vec<(&C, &C)> = (1..=k.min(weighted.len().saturating_sub(1)))
+                    .filter(|&j| !weighted[j].is_zero() && !other[k - j].is_zero())
+                    .map(|j| (&weighted[j], &other[k - j]))
+                    .collect();
+                C::sum_of_products(&pairs)
+            };
+            let (c, s) = (sum(&sin), sum(&cos));
+            let k_inverse = Rational::new(1.into(), k.into());
+            cos.push(c.scale(&-k_inverse.clone()));
+            sin.push(s.scale(&k_inverse));
+        }
+        Ok((Self::new(cos, n), Self::new(sin, n)))
+    }
     /// exp(self), for self without constant term.
     pub fn exp(&self) -> Result<Self, AlgebraError> {
         self.compose_taylor(|k| Rational::from_integer(1.into()) / factorial(k))

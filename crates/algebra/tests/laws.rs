@@ -259,6 +259,11 @@ proptest! {
     }
 
     #[test]
+    fn cos_and_sin_together_are_cos_and_sin(s in eps_series(false)) {
+        prop_assert_eq!(s.cos_sin().unwrap(), (s.cos().unwrap(), s.sin().unwrap()));
+    }
+
+    #[test]
     fn exp_turns_sums_into_products(a in eps_series(false), b in eps_series(false)) {
         let lhs = a.add(&b).exp().unwrap();
         let rhs = a.exp().unwrap().mul(&b.exp().unwrap());

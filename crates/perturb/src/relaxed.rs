@@ -11,7 +11,7 @@
 //! cos(s0 + x) by its Taylor series in x took all powers of x anew.
 
 use crate::operating_angle::OperatingAngle;
-use crate::series::{tidy_terms, ExpansionCoeff};
+use crate::series::{map_for, tidy_terms, ExpansionCoeff};
 use std::collections::HashMap;
 use twistcar_algebra::{AlgebraError, Field, PoissonSeries, Polynomial, Rational, Ring};
 use twistcar_model::ShapeFunction;
@@ -33,6 +33,22 @@ enum Node<C> {
     Trig { x: usize, sine: bool, partner: usize },
 }
 
+/// Products of terms in one level from which it is formed on all cores.
+const PARALLEL_PRODUCTS: usize = 2_000;
+
+impl<C> Node<C> {
+    /// The nodes whose coefficient of the same order this one's needs (a cosine's partner only
+    /// at lower orders).
+    fn operands(&self) -> Vec<usize> {
+        match self {
+            Node::Input(_) | Node::Constant(_) => vec![],
+            Node::Linear(terms) => terms.iter().map(|(_, n)| *n).collect(),
+            Node::Product(a, b) | Node::Quotient(a, b) => vec![*a, *b],
+            Node::Trig { x, .. } => vec![*x],
+        }
+    }
+}
+
 /// Functions of the inputs, each a node, evaluated order by order.
 pub(crate) struct Relaxed<C: ExpansionCoeff> {
     nodes: Vec<Node<C>>,
@@ -46,12 +62,21 @@ pub(crate) struct Relaxed<C: ExpansionCoeff> {
     outputs: Vec<usize>,
     /// Steps taken.
     k: usize,
+    /// The nodes by level ([`Relaxed::levels`]), found at the first step.
+    levels: Vec<Vec<usize>>,
 }
 
 impl<C: ExpansionCoeff> Relaxed<C> {
     /// No functions yet.
     pub fn new() -> Self {
-        Self { nodes: Vec::new(), coefficients: Vec::new(), tidied: Vec::new(), outputs: Vec::new(), k: 0 }
+        Self {
+            nodes: Vec::new(),
+            coefficients: Vec::new(),
+            tidied: Vec::new(),
+            outputs: Vec::new(),
+            k: 0,
+            levels: Vec::new(),
+        }
     }
 
     fn push(&mut self, node: Node<C>) -> usize {
@@ -143,14 +168,56 @@ impl<C: ExpansionCoeff> Relaxed<C> {
         if k >= 2 {
             self.finalize(k - 1, inputs)?;
         }
+        if self.levels.is_empty() {
+            self.levels = self.levels();
+        }
         for j in if k == 1 { 0..=1 } else { k..=k } {
-            for i in 0..self.nodes.len() {
-                let c = self.coefficient(i, j, inputs)?;
-                let c = if self.tidied[i] { tidy_terms(&c) } else { c };
-                self.coefficients[i].push(c);
+            for level in &self.levels {
+                let form = |&i: &usize| {
+                    let c = self.coefficient(i, j, inputs)?;
+                    Ok(if self.tidied[i] { tidy_terms(&c) } else { c })
+                };
+                // On the cores where the level's products are many (a thread costs tens of
+                // microseconds, a thousand products of terms at a point about as much).
+                let work: usize = level.iter().map(|&i| self.products(i, j)).sum();
+                let formed: Vec<Result<PoissonSeries<C>, AlgebraError>> = if work >= PARALLEL_PRODUCTS {
+                    map_for::<C, _, _>(level, form)
+                } else {
+                    level.iter().map(form).collect()
+                };
+                for (&i, c) in level.iter().zip(formed) {
+                    self.coefficients[i].push(c?);
+                }
             }
         }
         Ok(())
+    }
+
+    /// The products of terms that node i's ε^j coefficient takes (about: its operands' terms).
+    fn products(&self, i: usize, j: usize) -> usize {
+        let len = |n: usize, l: usize| self.coefficients[n].get(l).map_or(0, PoissonSeries::len);
+        let pairs = |a: usize, b: usize, ls: std::ops::Range<usize>| ls.map(|l| len(a, l) * len(b, j - l)).sum();
+        match &self.nodes[i] {
+            Node::Product(a, b) => pairs(*a, *b, 0..j + 1),
+            Node::Quotient(_, b) => pairs(i, *b, 0..j),
+            Node::Trig { x, partner, .. } => pairs(*x, *partner, 1..j + 1),
+            _ => 0,
+        }
+    }
+
+    /// The nodes by level: a node's ε^j coefficient needs its operands' ε^j, so each level
+    /// (one more than its deepest operand's) depends only on the levels before it.
+    fn levels(&self) -> Vec<Vec<usize>> {
+        let mut level = vec![0usize; self.nodes.len()];
+        let mut levels: Vec<Vec<usize>> = Vec::new();
+        for (i, node) in self.nodes.iter().enumerate() {
+            level[i] = node.operands().iter().map(|&o| level[o] + 1).max().unwrap_or(0);
+            if levels.len() <= level[i] {
+                levels.resize(level[i] + 1, Vec::new());
+            }
+            levels[level[i]].push(i);
+        }
+        levels
     }
 
     /// The ε^j coefficients formed at the step before, with the inputs' ε^j parts then zero,
@@ -224,23 +291,23 @@ impl<C: ExpansionCoeff> Relaxed<C> {
             Node::Linear(terms) => PoissonSeries::sum_all(
                 terms.iter().filter(|(_, n)| !at(*n, j).is_zero()).map(|(c, n)| at(*n, j).mul_coefficient(c)).collect(),
             ),
-            Node::Product(a, b) => PoissonSeries::sum_all(
-                (0..=j)
+            Node::Product(a, b) => PoissonSeries::sum_of_products(
+                &(0..=j)
                     .filter(|&l| !at(*a, l).is_zero() && !at(*b, j - l).is_zero())
-                    .map(|l| at(*a, l).mul(at(*b, j - l)))
-                    .collect(),
+                    .map(|l| (at(*a, l), at(*b, j - l)))
+                    .collect::<Vec<_>>(),
             ),
             Node::Quotient(a, b) => {
                 // As `EpsSeries::inverse` takes it: only a nonzero constant is invertible.
                 let inv = at(*b, 0).inv().ok_or(AlgebraError::DivisionByZero)?;
                 // q_j = (a_j − Σ_{l<j} q_l b_(j−l)) / b_0.
-                let mut parts: Vec<PoissonSeries<C>> = vec![at(*a, j).clone()];
-                for l in 0..j {
-                    if !at(i, l).is_zero() && !at(*b, j - l).is_zero() {
-                        parts.push(at(i, l).mul(at(*b, j - l)).neg());
-                    }
-                }
-                PoissonSeries::sum_all(parts).mul(&inv)
+                let known = PoissonSeries::sum_of_products(
+                    &(0..j)
+                        .filter(|&l| !at(i, l).is_zero() && !at(*b, j - l).is_zero())
+                        .map(|l| (at(i, l), at(*b, j - l)))
+                        .collect::<Vec<_>>(),
+                );
+                at(*a, j).sub(&known).mul(&inv)
             }
             Node::Trig { x, sine, partner } => {
                 if j == 0 {

@@ -305,7 +305,7 @@ pub fn shifted_cos_sin<R: Ring>(
     s0: OperatingAngle,
 ) -> Result<(EpsSeries<R>, EpsSeries<R>), AlgebraError> {
     let (c, s) = (s0.cos(), s0.sin());
-    let (cos_x, sin_x) = (x.cos()?, x.sin()?);
+    let (cos_x, sin_x) = x.cos_sin()?;
     if s0.is_straight() {
         // sin s0 = 0: the paper's σ cos x, σ sin x (and its arithmetic, bit for bit).
         return Ok((cos_x.scale(&c), sin_x.scale(&c)));
