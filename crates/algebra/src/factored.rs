@@ -341,8 +341,7 @@ impl Ring for FactoredFraction {
             return o.clone();
         }
         // Common factor exponents: the maximum of each factor's; each numerator times the
-        // factors its denominator lacks (two threads for large numerators: seconds each at
-        // the full series' order 5).
+        // factors its denominator lacks (seconds each at the full series' order 5).
         let (a, b, den) = if self.den != o.den {
             let mut all: Vec<usize> = self.den.iter().chain(&o.den).map(|(i, _)| *i).collect();
             all.sort();
@@ -355,7 +354,12 @@ impl Ring for FactoredFraction {
                     k => p.mul(&factor_power(i, k)),
                 })
             };
-            let (a, b) = if self.num.terms.len() + o.num.terms.len() >= PARALLEL_TERMS {
+            // Two threads only where both sides multiply and neither is far the smaller: else
+            // the large product, started while the other thread still held its core, would
+            // run alone where its slices could take both cores (`sliced_product`).
+            let raised = |x: &Self| den.iter().any(|&(i, m)| m > exp(&x.den, i));
+            let (na, nb) = (self.num.terms.len(), o.num.terms.len());
+            let (a, b) = if raised(self) && raised(o) && na + nb >= PARALLEL_TERMS && 8 * na.min(nb) >= na.max(nb) {
                 join(|| cofactor(self), || cofactor(o))
             } else {
                 (cofactor(self), cofactor(o))
