@@ -249,6 +249,20 @@ impl<C: Ring> PoissonSeries<C> {
         sums.finish()
     }
 
+    /// Σ 2·aᵢ·bᵢ over `doubled` plus Σ cⱼ·dⱼ over `once`, as one sum of products
+    /// ([`Ring::sum_of_products`]): a square's products of two different factors formed once.
+    pub fn sum_of_products_doubling(doubled: &[(&Self, &Self)], once: &[(&Self, &Self)]) -> Self {
+        let two = Rational::from_integer(2.into());
+        let mut sums = ProductSums::new();
+        for (a, b) in doubled {
+            sums.add_product(a, b, |x, y| x.mul(y).scale(&two));
+        }
+        for (a, b) in once {
+            sums.add_product(a, b, C::mul);
+        }
+        sums.finish()
+    }
+
     /// The product with a rational trig polynomial: each coefficient only scaled by rationals, so
     /// no two coefficients of `C` are multiplied.
     pub fn scaled_by(&self, s: &PoissonSeries<Rational>) -> Self {

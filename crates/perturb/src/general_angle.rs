@@ -517,7 +517,8 @@ fn completed<C: ExpansionCoeff>(
     partial.add(&pair_sum(p, i, j, m, [0, m].into_iter()))
 }
 
-/// Σ p_i[b] p_j[m − b] over the `b`s.
+/// Σ p_i[b] p_j[m − b] over the `b`s, a set that b ↦ m − b maps onto itself: for a square
+/// (i = j) each product of two different coefficients formed once and doubled.
 fn pair_sum<C: ExpansionCoeff>(
     p: &[Vec<PoissonSeries<C>>],
     i: usize,
@@ -526,7 +527,14 @@ fn pair_sum<C: ExpansionCoeff>(
     b: impl Iterator<Item = usize>,
 ) -> PoissonSeries<C> {
     let at = nonzero_at::<C>;
-    PoissonSeries::sum_of_products(&b.filter_map(|b| Some((at(&p[i], b)?, at(&p[j], m - b)?))).collect::<Vec<_>>())
+    let pairs = |bs: &mut dyn Iterator<Item = usize>| -> Vec<_> {
+        bs.filter_map(|b| Some((at(&p[i], b)?, at(&p[j], m - b)?))).collect()
+    };
+    if i != j {
+        return PoissonSeries::sum_of_products(&pairs(&mut b.into_iter()));
+    }
+    let (lower, middle): (Vec<usize>, Vec<usize>) = b.filter(|&b| 2 * b <= m).partition(|&b| 2 * b < m);
+    PoissonSeries::sum_of_products_doubling(&pairs(&mut lower.into_iter()), &pairs(&mut middle.into_iter()))
 }
 
 /// A monomial's momenta, each as often as its exponent (p0² p1 → [0, 0, 1]).
@@ -886,13 +894,18 @@ mod tests {
             .add(&PoissonSeries::term(PoissonKey::new(1, 1, Trig::Sin), c(format!("{m}*alpha - {i}*beta"))))
     }
 
-    /// A product's coefficient completed from its part without p_m is the whole sum, for a
-    /// momentum squared and two different ones, both with an ε⁰ part.
+    /// A product's coefficient (a square's products of two different coefficients doubled) is
+    /// the sum of all its products, and completed from its part without p_m it is the same, for
+    /// a momentum squared and two different ones, both with an ε⁰ part.
     #[test]
     fn a_completed_partial_is_the_products_coefficient() {
         let p: Vec<Vec<PoissonSeries<RationalFunction>>> =
             (0..2).map(|i| (0..=4).map(|m| coefficient(i, m)).collect()).collect();
         for (i, j) in [(0, 0), (0, 1), (1, 1)] {
+            for m in 0..=4 {
+                let all: Vec<_> = (0..=m).map(|b| (&p[i][b], &p[j][m - b])).collect();
+                assert_eq!(pair_coefficient(&p, i, j, m), PoissonSeries::sum_of_products(&all), "p{i} p{j} at {m}");
+            }
             for m in 1..=4 {
                 let partial = partial_coefficient(&p, i, j, m);
                 assert_eq!(completed(&p, i, j, m, &partial), pair_coefficient(&p, i, j, m), "p{i} p{j} at {m}");
