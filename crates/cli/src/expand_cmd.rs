@@ -337,7 +337,7 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         Limits::Expansion(ExpansionKind::GeneralTorqueSymbolic) => (
             4,
             3,
-            "torque input symbolic in the parameters: the sleigh's order 3 takes about 1 s, order 4 about 17 s; \
+            "torque input symbolic in the parameters: the sleigh's order 3 takes about 0.6 s, order 4 about 10 s; \
              --at NAME=VALUE,... (every parameter, and vx0) expands at a point in seconds",
         ),
         // twistcar-inertia's torque (five parameters and v0): order 2 0.5 s (2.9 s before the conditions'
@@ -356,18 +356,19 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         // the inertia twistcar in Q(sqrt(D)), p + q sqrt(D) with p, q such numbers: 0.46 s at 6, 3.0 s at 8
         // (1.5 s and 15.6 s with a GCD per operation, same sitting). Twenty-fifth session, the right
         // sides evaluated order by order (crate::relaxed in perturb): the sleigh 0.08 s, 0.36 s, 1.6 s;
-        // Q(sqrt(D)) 0.31 s, 1.7 s.
+        // Q(sqrt(D)) 0.31 s, 1.7 s. Thirty-second session, the relaxed evaluation level by level on the
+        // cores: the sleigh 0.08 s, 0.23-0.25 s, 1.0-1.2 s (2.1 s the session's starting binary).
         Limits::Expansion(ExpansionKind::GeneralTorqueAtPoint) => (
             10,
             6,
-            "torque input at a point: the sleigh's order 6 takes about 0.1 s, order 8 about 0.4 s, order 10 about \
-             1.6 s; where the rates are irrational (the series in Q(sqrt(D))) the inertia twistcar's order 6 about \
+            "torque input at a point: the sleigh's order 6 takes about 0.08 s, order 8 about 0.25 s, order 10 about \
+             1 s; where the rates are irrational (the series in Q(sqrt(D))) the inertia twistcar's order 6 about \
              0.3 s, order 8 about 2 s",
         ),
         Limits::Expansion(ExpansionKind::SymbolicAngle) => (
             8,
             4,
-            "about a symbolic angle the twistcar's order 6 takes about 1 s, order 8 about 5 s and 430 MB, symbolic \
+            "about a symbolic angle the twistcar's order 6 takes about 0.6 s, order 8 about 3 s and 400 MB, symbolic \
              in every parameter; --at with T0 expands at a point",
         ),
     }
