@@ -5,7 +5,7 @@
 use std::time::{Duration, Instant};
 
 mod common;
-use common::twistcar;
+use common::{scratch, twistcar};
 
 /// Runs `args`, expecting exit `code` and an error message containing `says`, within `secs`.
 fn refused(args: &[&str], code: i32, says: &str, secs: u64) {
@@ -191,8 +191,7 @@ fn messages_name_the_problem() {
 /// said "File exists"), and the file is left as it was.
 #[test]
 fn an_output_directory_that_is_a_file_is_refused() {
-    let dir = std::env::temp_dir().join(format!("twistcar-not-a-dir-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("not-a-dir");
     let file = dir.join("notes.txt");
     std::fs::write(&file, "mine").unwrap();
     let f = file.to_str().unwrap();
@@ -200,13 +199,11 @@ fn an_output_directory_that_is_a_file_is_refused() {
     refused(&["codegen", "--lang", "c", "--order", "2", "--out", "/dev/stdout"], 2, "/dev/stdout: not a directory", 30);
     refused(&["figures", "--out", f], 2, "not a directory", 30);
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "mine");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn failed_writes_leave_no_temporary_behind() {
-    let dir = std::env::temp_dir().join(format!("twistcar-bad-write-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("bad-write");
     // The target is a directory: refused as a bad output path (exit 2), nothing written.
     let target = dir.join("out.csv");
     std::fs::create_dir_all(&target).unwrap();
@@ -215,14 +212,12 @@ fn failed_writes_leave_no_temporary_behind() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write"));
     let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(left, vec![std::ffi::OsString::from("out.csv")], "{left:?}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[cfg(unix)]
 #[test]
 fn codegen_check_reads_only_regular_files() {
-    let dir = std::env::temp_dir().join(format!("twistcar-check-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("check");
     let gen = twistcar(&["codegen", "--lang", "python", "--order", "2", "--out", dir.to_str().unwrap()]);
     assert!(gen.status.success(), "{}", String::from_utf8_lossy(&gen.stderr));
     let file = std::fs::read_dir(&dir).unwrap().next().unwrap().unwrap().path();
@@ -234,13 +229,11 @@ fn codegen_check_reads_only_regular_files() {
     assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
     let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     assert!(text.contains("not a regular file"), "{text}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn model_syntax_errors_give_line_and_column_not_the_line() {
-    let dir = std::env::temp_dir().join(format!("twistcar-toml-errors-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("toml-errors");
     let long = dir.join("long.toml");
     let names = vec!["\"a\""; 30_000].join(",");
     std::fs::write(&long, format!("name = \"x\"\nparameters = [{names}\n")).unwrap();
@@ -250,13 +243,11 @@ fn model_syntax_errors_give_line_and_column_not_the_line() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.starts_with("error: /proc/self/environ: line 1, column") && !err.contains("PATH="), "{err}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn a_gait_file_error_names_the_file_and_line() {
-    let dir = std::env::temp_dir().join(format!("twistcar-gait-file-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("gait-file");
     let file = dir.join("gaits.txt");
     std::fs::write(&file, "psi = sin(t)\n# a comment\n\nphi = cos(t) +\n").unwrap();
     let at = format!("@{}", file.display());
@@ -268,13 +259,11 @@ fn a_gait_file_error_names_the_file_and_line() {
     );
     std::fs::write(&file, "psi = sin(t)\npsi = cos(t)\n").unwrap();
     refused(&["expand", "--model", "snakeboard", "--gait", &at, "--order", "2"], 2, ":2: two gaits for psi", 5);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn a_mass_matrix_that_is_not_positive_semidefinite_is_refused_by_its_minor() {
-    let dir = std::env::temp_dir().join(format!("twistcar-negative-mass-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("negative-mass");
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/models/twistcar.toml")).unwrap();
     let last = "  [\"0\", \"0\", \"0\", \"0\"],\n]";
     assert!(text.contains(last));
@@ -289,7 +278,6 @@ fn a_mass_matrix_that_is_not_positive_semidefinite_is_refused_by_its_minor() {
             5,
         );
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// Issue 31's runaways inside the limits: a point value of ten thousand digits (10 s at order 2

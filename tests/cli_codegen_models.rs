@@ -3,16 +3,13 @@
 //! generic simulation of the model at the rate its order predicts. Python and a C compiler are
 //! required (`.ci/run` installs them): a missing tool fails the test.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 mod common;
-use common::{json, ok, twistcar};
+use common::{json, ok, twistcar, Scratch};
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("twistcar-codegen-models-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+fn scratch(name: &str) -> Scratch {
+    common::scratch(&format!("codegen-models-{name}"))
 }
 
 /// (vx, theta) at `t_end` from the generic simulation of `model` under psi = eps sin t.

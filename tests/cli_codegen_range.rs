@@ -6,13 +6,10 @@
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::{ok, tool as run, twistcar};
+use common::{ok, tool as run, twistcar, Scratch};
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("twistcar-codegen-range-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+fn scratch(name: &str) -> Scratch {
+    common::scratch(&format!("codegen-range-{name}"))
 }
 
 /// The paper's full torque series through eps^3 (the sweep's `--input torque --mode full`

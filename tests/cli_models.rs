@@ -1,7 +1,7 @@
 //! End to end: vehicles as model files (`--model`), as a user runs them.
 
 mod common;
-use common::{csv, json, ok as stdout, refused, series_value, twistcar};
+use common::{csv, json, ok as stdout, refused, scratch, series_value, twistcar};
 
 #[test]
 fn the_shipped_twistcar_file_gives_todays_output_byte_for_byte() {
@@ -48,8 +48,7 @@ fn a_vehicle_the_engine_has_never_seen_reduces_and_expands() {
 
 #[test]
 fn bad_models_are_one_line_errors() {
-    let dir = std::env::temp_dir().join(format!("twistcar-models-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("models");
     let bad = dir.join("bad.toml");
     let text = include_str!("../models/twistcar.toml")
         .replace("[\"0\", \"1\", \"0\", \"0\"],", "[\"0\", \"1\", \"2\", \"0\"],");
@@ -77,7 +76,6 @@ fn bad_models_are_one_line_errors() {
     ] {
         refused(&args, says);
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -366,8 +364,7 @@ fn the_torque_a_models_gait_needs_converges_to_the_simulations() {
 #[test]
 fn a_model_with_denominators_in_its_constraints_reduces_through_the_general_path() {
     // A rational constraint entry used to reach the paper's Bareiss determinant and panic there.
-    let dir = std::env::temp_dir().join(format!("twistcar-rational-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("rational");
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/models/twistcar.toml")).unwrap();
     let rational = text.replace(r#"["0", "-1", "beta", "0"]"#, r#"["0", "-1", "beta/(2 + cos(phi))", "0"]"#);
     assert_ne!(rational, text);
@@ -479,8 +476,7 @@ fn torque_input_on_models_converges_to_the_simulation_in_both_modes() {
 fn coupled_transients_are_expanded_and_converge() {
     // The sleigh with its centre of mass off the knife edge's line: moving forward, its speed and
     // turning rate are coupled at order eps^0 (J not diagonal), which used to be refused.
-    let dir = std::env::temp_dir().join(format!("twistcar-coupled-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("coupled");
     let path = dir.join("sleigh-offset.toml");
     let text = include_str!("../models/sleigh-oscillator.toml")
         .replace("[\"1 + mp\", \"0\", \"-mp*r*sin(psi)\"", "[\"1 + mp\", \"0\", \"-1/3 - mp*r*sin(psi)\"")
@@ -538,7 +534,7 @@ fn three_transient_rates_are_named_in_every_output() {
     let latex = stdout(&[&base[..], &["--format", "latex"]].concat());
     assert!(latex.contains("\\mu_3"), "{latex}");
     // The generated module evaluates mu3 and its exponentials.
-    let dir = std::env::temp_dir().join(format!("twistcar-three-rates-{}", std::process::id()));
+    let dir = scratch("three-rates");
     stdout(&[
         "codegen",
         "--model",
@@ -559,7 +555,6 @@ fn three_transient_rates_are_named_in_every_output() {
     let module = std::fs::read_dir(&dir).unwrap().next().unwrap().unwrap().path();
     let code = std::fs::read_to_string(&module).unwrap();
     assert!(code.contains("mu3"), "{code}");
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -636,8 +631,7 @@ fn vx0_means_the_forward_speed_however_the_rows_are_written() {
     assert!(text.contains(rows));
     // Row 1 + row 2, and 3 x row 2.
     let recombined = "constraints = [\n  [\"sin(phi)\", \"-1 - cos(phi)\", \"beta + alpha - (1 - beta)*cos(phi)\", \"alpha\"],\n  [\"3*sin(phi)\", \"-3*cos(phi)\", \"3*alpha - 3*(1 - beta)*cos(phi)\", \"3*alpha\"],\n]";
-    let dir = std::env::temp_dir().join(format!("twistcar-recombined-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("recombined");
     let path = dir.join("recombined.toml");
     std::fs::write(&path, text.replace(rows, recombined)).unwrap();
     let series = |model: Option<&str>, speed: &str| {

@@ -3,18 +3,15 @@
 //! into the workspace it is run in and reports only what it changed.
 
 use std::os::unix::fs::FileTypeExt;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
 mod common;
-use common::{ok, refused, twistcar};
+use common::{ok, refused, twistcar, Scratch};
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("twistcar-outputs-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+fn scratch(name: &str) -> Scratch {
+    common::scratch(&format!("outputs-{name}"))
 }
 
 fn listing(dir: &Path) -> Vec<String> {

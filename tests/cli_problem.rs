@@ -2,7 +2,7 @@
 //! conditions a symbolic result holds under, and the steady series said to be transient-free.
 
 mod common;
-use common::{json, ok, refused};
+use common::{json, ok, refused, scratch};
 
 #[test]
 fn vx0_is_the_forward_speed_for_codegen_and_verify_on_the_papers_route_too() {
@@ -93,8 +93,7 @@ fn symbolic_results_state_their_conditions_and_steady_ones_that_they_drop_transi
 /// refused by every command, naming it.
 #[test]
 fn the_massless_platform_snakeboard_expands_and_verifies_under_angle_input() {
-    let dir = std::env::temp_dir().join(format!("twistcar-massless-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("massless");
     let path = dir.join("massless.toml");
     let text = include_str!("../models/snakeboard.toml")
         .replace("\"jb + jr + 2*jw\"", "\"jb + jr\"")
@@ -117,7 +116,6 @@ fn the_massless_platform_snakeboard_expands_and_verifies_under_angle_input() {
     refused(&["gait", "--model", m, "--input", "torque"], refusal);
     // The rotor has inertia: a torque on it, the axles held, is expanded.
     ok(&["expand", "--model", m, "--input", "torque", "--order", "2", "--at", point]);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// Generated modules document where they do not hold (issue 30 item 6): the sleigh's module says
@@ -185,15 +183,13 @@ fn both_routes_give_the_same_mean_acceleration_and_a_point_may_leave_the_speed_o
 /// model with two momentum variables is refused in one line.
 #[test]
 fn average_takes_a_model_in_its_own_names() {
-    let dir = std::env::temp_dir().join(format!("twistcar-average-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("average");
     let path = dir.join("ab.toml");
     let renamed = include_str!("../models/twistcar.toml").replace("alpha", "a").replace("beta", "b");
     std::fs::write(&path, renamed).unwrap();
     let by_model = ok(&["average", "--model", path.to_str().unwrap()]);
     let expected = ok(&["average"]).replace("alpha", "a").replace("beta", "b");
     assert_eq!(by_model, expected);
-    std::fs::remove_dir_all(&dir).unwrap();
     // The snakeboard's rotor alone, its axles held straight, turns the board without propelling
     // it: no mean forward acceleration at any speed, at order 2 and 4.
     let board = json(&["average", "--model", "snakeboard", "--at", "jb=1/3,jr=1/10,jw=1/100", "--format", "json"]);

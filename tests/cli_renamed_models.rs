@@ -6,10 +6,11 @@
 use std::path::PathBuf;
 
 mod common;
-use common::ok;
+use common::{ok, scratch, Scratch};
 
-/// The shipped model's file with every parameter and shape renamed, its path, and the names.
-fn renamed(model: &str) -> (PathBuf, Vec<String>) {
+/// The shipped model's file with every parameter and shape renamed: its directory (removed when
+/// dropped), its path, and the names.
+fn renamed(model: &str) -> (Scratch, PathBuf, Vec<String>) {
     let text = std::fs::read_to_string(format!("{}/models/{model}.toml", env!("CARGO_MANIFEST_DIR"))).unwrap();
     let list = |key: &str| -> Vec<String> {
         let line = text.lines().find(|l| l.starts_with(&format!("{key} = ["))).unwrap();
@@ -37,11 +38,10 @@ fn renamed(model: &str) -> (PathBuf, Vec<String>) {
         }
     }
     flush(&mut word, &mut out);
-    let dir = std::env::temp_dir().join(format!("twistcar-renamed-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("renamed");
     let path = dir.join(format!("{model}.toml"));
     std::fs::write(&path, out).unwrap();
-    (path, names)
+    (dir, path, names)
 }
 
 /// `text` with every `NAME_r` of `names` back to `NAME` (and the renamed file's path to the
@@ -57,7 +57,7 @@ fn back(text: &str, names: &[String], path: &str, model: &str) -> String {
 /// The command's output for the shipped model and for the renamed one (names restored); `at`
 /// is written with the shipped names and renamed for the copy.
 fn same_under_renaming(model: &str, command: &[&str], at: Option<&str>) {
-    let (path, names) = renamed(model);
+    let (_dir, path, names) = renamed(model);
     let p = path.to_str().unwrap();
     let run = |m: &str, point: Option<String>| {
         let mut args: Vec<String> = command.iter().map(|s| s.to_string()).collect();
@@ -129,7 +129,7 @@ fn a_model_file_point_outside_its_domains_is_refused() {
         &["expand", "--model", "twistcar", "--order", "2", "--at", "alpha=2,beta=1/2,v0=1"],
         "alpha = 2 is outside the model's domain: need 0 < alpha < 1",
     );
-    let (path, _) = renamed("twistcar");
+    let (_dir, path, _) = renamed("twistcar");
     common::refused(
         &["expand", "--model", path.to_str().unwrap(), "--order", "2", "--at", "alpha_r=1,beta_r=1/2,v0=1"],
         "alpha_r = 1 is outside the model's domain: need 0 < alpha_r < 1",

@@ -1,7 +1,7 @@
 //! End-to-end: the `twistcar simulate` and `twistcar figures` commands as a user runs them, and the figures `verify --svg` draws.
 
 mod common;
-use common::{ok, twistcar};
+use common::{ok, scratch, twistcar};
 
 #[test]
 fn json_contract_samples_at_exact_times_with_summary() {
@@ -163,13 +163,11 @@ fn figures_writes_svg_plots_and_their_csv() {
 /// axes are logarithmic in eps and the error themselves.
 #[test]
 fn verify_svg_names_orders_with_equal_errors_together() {
-    let dir = std::env::temp_dir().join(format!("twistcar-verify-svg-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("verify-svg");
     let path = dir.join("v.svg");
     ok(&["verify", "--orders", "1,2,3", "--no-long-time", "--svg", path.to_str().unwrap()]);
     let svg = std::fs::read_to_string(&path).unwrap();
     assert!(svg.contains("N = 2, 3 (the same v_x series)"), "merged legend");
     assert!(svg.contains("\nN = 1\n") && !svg.contains("\nN = 3\n"), "N = 1 alone, N = 3 not apart");
     assert!(svg.contains("ε  [rad]") && !svg.contains("log₁₀"), "log axes, not log10 labels");
-    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,7 +1,7 @@
 //! End to end: `twistcar sweep` over a grid, from the generated series and from simulations.
 
 mod common;
-use common::{ok, refused};
+use common::{ok, refused, scratch};
 
 fn table(csv: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     let mut lines = csv.lines();
@@ -47,8 +47,7 @@ fn a_sweep_of_the_series_agrees_with_a_sweep_of_simulations() {
 
 #[test]
 fn json_and_file_output() {
-    let dir = std::env::temp_dir().join(format!("twistcar-sweep-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("sweep");
     let path = dir.join("rows.json");
     ok(&["sweep", "--format", "json", "--eps", "0.1,0.2", "--t", "0:1:3", "--out", path.to_str().unwrap()]);
     let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();

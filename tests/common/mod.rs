@@ -2,7 +2,41 @@
 
 #![allow(dead_code)]
 
+use std::path::Path;
 use std::process::{Command, Output};
+
+/// A test's scratch directory (`twistcar-{name}-…` in the system's temporary directory): removed
+/// when the test ends, kept (and its path printed) when the test fails, to be looked at.
+pub struct Scratch(Option<tempfile::TempDir>);
+
+/// A new, empty scratch directory whose name starts `twistcar-{name}-`.
+pub fn scratch(name: &str) -> Scratch {
+    let dir = tempfile::Builder::new().prefix(&format!("twistcar-{name}-")).tempdir();
+    Scratch(Some(dir.expect("a scratch directory in the system's temporary directory")))
+}
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        self.0.as_ref().expect("held until dropped").path()
+    }
+}
+
+impl AsRef<Path> for Scratch {
+    fn as_ref(&self) -> &Path {
+        self
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            if let Some(dir) = self.0.take() {
+                eprintln!("the failed test's files are kept in {}", dir.keep().display());
+            }
+        }
+    }
+}
 
 /// Another program's result (python3, cc, a compiled test program) run in `dir`; it must
 /// succeed, and a missing program fails the test (`.ci/run` installs what the tests need).

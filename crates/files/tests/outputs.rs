@@ -1,14 +1,12 @@
 //! The output policy through the crate's API: what each kind of path gets.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use twistcar_files::{read_input, write, write_if_changed, FileError, Output};
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("twistcar-files-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A new, empty directory named `twistcar-files-{name}-…`, removed when dropped.
+fn scratch(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("twistcar-files-{name}-")).tempdir().unwrap()
 }
 
 /// The names in `dir`, sorted.
@@ -22,14 +20,15 @@ fn listing(dir: &Path) -> Vec<String> {
 #[test]
 fn a_regular_file_is_replaced_whole_and_keeps_its_permissions() {
     use std::os::unix::fs::PermissionsExt;
-    let dir = scratch("replace");
+    let tmp = scratch("replace");
+    let dir = tmp.path();
     let path = dir.join("out.csv");
     std::fs::write(&path, "old").unwrap();
     std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o640)).unwrap();
     write(&path, b"new contents").unwrap();
     assert_eq!(std::fs::read_to_string(&path).unwrap(), "new contents");
     assert_eq!(std::fs::metadata(&path).unwrap().permissions().mode() & 0o777, 0o640);
-    assert_eq!(listing(&dir), ["out.csv"]);
+    assert_eq!(listing(dir), ["out.csv"]);
 }
 
 #[test]
@@ -49,7 +48,8 @@ fn a_device_is_written_in_place_and_stays_a_device() {
 #[test]
 fn a_fifo_is_written_in_place_and_read_by_its_reader() {
     use std::os::unix::fs::FileTypeExt;
-    let dir = scratch("fifo");
+    let tmp = scratch("fifo");
+    let dir = tmp.path();
     let fifo = dir.join("pipe");
     assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
     let reader = {
@@ -72,12 +72,13 @@ fn a_fifo_is_written_in_place_and_read_by_its_reader() {
     assert_eq!(reader.join().unwrap(), "through the pipe\n");
     std::fs::remove_file(&input).unwrap();
     assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo(), "the FIFO was replaced");
-    assert_eq!(listing(&dir), ["pipe"]);
+    assert_eq!(listing(dir), ["pipe"]);
 }
 
 #[test]
 fn an_input_of_this_process_is_never_an_output() {
-    let dir = scratch("input");
+    let tmp = scratch("input");
+    let dir = tmp.path();
     let model = dir.join("model.toml");
     std::fs::write(&model, "name = \"m\"\n").unwrap();
     assert_eq!(read_input(&model, 1000).unwrap(), "name = \"m\"\n");
@@ -89,33 +90,35 @@ fn an_input_of_this_process_is_never_an_output() {
         assert!(e.to_string().contains("is one of this command's inputs"), "{e}");
     }
     assert_eq!(std::fs::read_to_string(&model).unwrap(), "name = \"m\"\n");
-    assert_eq!(listing(&dir), ["model.toml"]);
+    assert_eq!(listing(dir), ["model.toml"]);
 }
 
 #[test]
 fn an_uncommitted_output_changes_nothing_and_leaves_no_temporary() {
-    let dir = scratch("uncommitted");
+    let tmp = scratch("uncommitted");
+    let dir = tmp.path();
     let path = dir.join("out.csv");
     std::fs::write(&path, "kept").unwrap();
     {
         let mut out = Output::create(&path).unwrap();
         out.write_all(b"half a result").unwrap();
-        assert_eq!(listing(&dir).len(), 2, "the temporary lies beside the target while written");
+        assert_eq!(listing(dir).len(), 2, "the temporary lies beside the target while written");
     }
     assert_eq!(std::fs::read_to_string(&path).unwrap(), "kept");
-    assert_eq!(listing(&dir), ["out.csv"]);
+    assert_eq!(listing(dir), ["out.csv"]);
 }
 
 #[test]
 fn a_stale_temporary_of_a_dead_process_is_removed_by_the_next_write() {
-    let dir = scratch("stale");
+    let tmp = scratch("stale");
+    let dir = tmp.path();
     let path = dir.join("sw.csv");
     // No process has this id (above Linux's largest pid_max, 2^22).
     let stale = dir.join(".sw.csv.999999999-0.twistcar-tmp");
     let foreign = dir.join(".sw.csv.notes");
     std::fs::write(&stale, "left by a killed run").unwrap();
     std::fs::write(&foreign, "a user's file").unwrap();
-    assert_eq!(twistcar_files::temporaries::stale(&dir, "sw.csv"), vec![stale.clone()]);
+    assert_eq!(twistcar_files::temporaries::stale(dir, "sw.csv"), vec![stale.clone()]);
     write(&path, b"rows").unwrap();
     assert!(!stale.exists());
     assert!(foreign.exists(), "only the temporaries' own names are removed");
@@ -123,7 +126,8 @@ fn a_stale_temporary_of_a_dead_process_is_removed_by_the_next_write() {
 
 #[test]
 fn a_symbolic_link_stays_and_its_target_is_replaced() {
-    let dir = scratch("link");
+    let tmp = scratch("link");
+    let dir = tmp.path();
     let target = dir.join("target.csv");
     let link = dir.join("link.csv");
     std::fs::write(&target, "old").unwrap();
@@ -139,14 +143,16 @@ fn a_symbolic_link_stays_and_its_target_is_replaced() {
 
 #[test]
 fn a_directory_is_refused() {
-    let dir = scratch("directory");
-    let e = write(&dir, b"x").unwrap_err();
+    let tmp = scratch("directory");
+    let dir = tmp.path();
+    let e = write(dir, b"x").unwrap_err();
     assert!(matches!(e, FileError::IsDirectory(_)), "{e}");
 }
 
 #[test]
 fn unchanged_content_is_not_rewritten() {
-    let dir = scratch("unchanged");
+    let tmp = scratch("unchanged");
+    let dir = tmp.path();
     let path = dir.join("module.rs");
     assert!(write_if_changed(&path, b"fn f() {}\n").unwrap());
     let before = std::fs::metadata(&path).unwrap().modified().unwrap();
@@ -160,7 +166,8 @@ fn unchanged_content_is_not_rewritten() {
 #[test]
 fn inputs_that_are_not_bounded_regular_files_are_refused_unread() {
     assert!(matches!(read_input(Path::new("/dev/zero"), 1 << 20).unwrap_err(), FileError::NotRegular(_)));
-    let dir = scratch("large");
+    let tmp = scratch("large");
+    let dir = tmp.path();
     let big = dir.join("big.txt");
     std::fs::write(&big, vec![b'x'; 2000]).unwrap();
     assert!(matches!(read_input(&big, 1000).unwrap_err(), FileError::TooLarge { limit: 1000, .. }));
