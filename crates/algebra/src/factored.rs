@@ -130,8 +130,16 @@ impl FactoredFraction {
                 (b.factors[i].int.clone(), b.factors[i].root.clone())
             };
             while e > 0 {
+                // A root at 0 is read off the terms; any other by one value mod P first (the exact
+                // substitution took 4 % of the sleigh's order 5 over numerators of millions of
+                // terms); where that value is 0 the images and the division below decide.
                 if let Some((v, r)) = &root {
-                    if !num.vanishes_at(v, r) {
+                    let certainly_not_a_root = if r.is_zero() {
+                        !num.vanishes_at(v, r)
+                    } else {
+                        crate::modular::certainly_nonzero_at(&num, v, r)
+                    };
+                    if certainly_not_a_root {
                         break;
                     }
                 }

@@ -1,6 +1,8 @@
 //! A cheap certificate that two integer polynomials are coprime, by univariate images mod a
 //! prime: what [`crate::FactoredFraction::to_rational_function`] asks of a huge numerator and
-//! each small denominator factor, where a full GCD would cost seconds.
+//! each small denominator factor, where a full GCD would cost seconds; and, from the same
+//! arithmetic mod P, that a factor does not divide a numerator, or that a linear factor's root
+//! is not one of the numerator's ([`certainly_nonzero_at`]), before any division is tried.
 //!
 //! Why an image proves it: let g = gcd(a, f) and x a variable of f. Set every other variable to
 //! a value r and reduce mod a prime p. g(r) divides a(r) and f(r), and keeps its degree in x
@@ -367,6 +369,44 @@ pub(crate) fn certainly_not_divided(p: &Image<'_>, q: &dyn Residues) -> bool {
     !remainder(pi, &qi).is_empty()
 }
 
+/// True only if p certainly does not vanish where its variable `var` is r: p's value there,
+/// every other variable at a reproducible point, is not 0 mod P (a polynomial whose image is
+/// nonzero is nonzero). One pass over the terms in machine words, no image kept: the cheap
+/// first test of a linear factor's root before any division. False means "not shown".
+pub(crate) fn certainly_nonzero_at(p: &IntPolynomial, var: &str, r: &num_rational::BigRational) -> bool {
+    let Some(xi) = p.vars.iter().position(|v| v == var) else { return !p.is_zero() };
+    let denominator = reduce(r.denom());
+    if denominator == 0 {
+        return false;
+    }
+    let mut state = 0x2026_1225u64;
+    let point: Vec<u64> = (0..p.vars.len())
+        .map(|j| if j == xi { mul(reduce(r.numer()), inv(denominator)) } else { next(&mut state) })
+        .collect();
+    // Each variable's powers once, up to its degree (terms share them).
+    let powers: Vec<Vec<u64>> = (0..p.vars.len())
+        .map(|j| {
+            let degree = p.terms.iter().map(|(e, _)| e[j]).max().unwrap_or(0);
+            let mut list = vec![1u64];
+            for _ in 0..degree {
+                list.push(mul(*list.last().expect("nonempty"), point[j]));
+            }
+            list
+        })
+        .collect();
+    let mut value = 0u64;
+    for (e, c) in &p.terms {
+        let mut term = reduce(c);
+        for (j, &k) in e.iter().enumerate() {
+            if k > 0 {
+                term = mul(term, powers[j][k as usize]);
+            }
+        }
+        value = (value + term) % P;
+    }
+    value != 0
+}
+
 /// For each of `factors` in turn, an upper bound on its multiplicity in what is left of the
 /// nonzero `p` once the factors before it are divided out as often as found, as trial division
 /// in that order would find (known factors overlap: a product of two may follow them). The
@@ -438,6 +478,30 @@ mod tests {
         assert!(!certainly_not_divisible(&fg, &g));
         assert!(certainly_not_divisible(&fg, &int("alpha + beta")));
         assert!(certainly_not_divisible(&f, &g));
+    }
+
+    /// A root's value mod P: never "nonzero" where p vanishes (multiples of the linear factor,
+    /// coefficients past 64 bits among them), "nonzero" where it does not.
+    #[test]
+    fn a_value_mod_p_shows_a_polynomial_is_not_zero_at_a_root() {
+        let q = |n: i64, d: i64| num_rational::BigRational::new(n.into(), d.into());
+        let g_text = "alpha^2*v0 + 123456789012345678901234567890*beta^3 - 7";
+        let g = int(g_text);
+        for (factor, r) in [("2*beta - 3", q(3, 2)), ("5*v0 + 4", q(-4, 5)), ("alpha - 1", q(1, 1))] {
+            let var = ["alpha", "beta", "v0"].into_iter().find(|v| factor.contains(v)).expect("a variable");
+            let multiple = int(factor).mul(&g).mul(&g);
+            assert!(multiple.vanishes_at(var, &r));
+            assert!(!certainly_nonzero_at(&multiple, var, &r), "{factor}");
+            assert!(!g.vanishes_at(var, &r));
+            assert!(certainly_nonzero_at(&g, var, &r), "{factor}");
+            // Not a root: off by one term.
+            let off = int(&format!("({factor})*({g_text})^2 + alpha*beta*v0"));
+            assert!(certainly_nonzero_at(&off, var, &r), "{factor}");
+        }
+        // A variable p lacks: p's own value decides; a denominator of P: nothing is shown.
+        assert!(certainly_nonzero_at(&g, "gamma", &q(2, 3)));
+        let p_itself = num_rational::BigRational::new(1.into(), BigInt::from(P));
+        assert!(!certainly_nonzero_at(&g, "beta", &p_itself));
     }
 
     /// One image of p tested against many factors answers as fresh images do, imaging p once per
