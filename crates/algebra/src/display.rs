@@ -12,7 +12,6 @@ use crate::modular::certainly_coprime;
 use crate::poly::Polynomial;
 use crate::ratfun::RationalFunction;
 use crate::ring::Rational;
-use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
 use rustc_hash::FxHashMap;
 use std::sync::{Arc, Mutex, OnceLock};
@@ -231,7 +230,6 @@ fn certainly_one_display_factor(f: &Polynomial) -> bool {
 /// smallest and any integer combination of them, such as that value; the smallest few may share
 /// a factor the content lacks, that combination rarely does).
 fn contents_certainly_constant(f: &Polynomial) -> bool {
-    let mut int: Option<IntPolynomial> = None;
     f.variables().iter().enumerate().all(|(i, v)| {
         if some_coefficient_constant(f, i) {
             return true;
@@ -244,9 +242,9 @@ fn contents_certainly_constant(f: &Polynomial) -> bool {
         if coeffs[1..].iter().take(3).any(|other| certainly_coprime(other, &coeffs[0])) {
             return true;
         }
-        let int = int.get_or_insert_with(|| IntPolynomial::from_polynomial(f).1);
-        let Some(i) = int.vars.iter().position(|w| w == v) else { return false };
-        certainly_coprime(&int.eval_var(i, &BigInt::from(1009)), &coeffs[0])
+        // f at v = 1009 by its images mod P, never formed (formed in big integers it was a
+        // quarter of printing's factoring in the torque's symbolic order 8).
+        crate::modular::certainly_coprime_where(f, v, 1009, &coeffs[0])
     })
 }
 

@@ -242,10 +242,22 @@ fn next(state: &mut u64) -> u64 {
 /// The univariate images in x of each polynomial of `list`, every other variable of any of them
 /// set to the next reproducible point of `state`.
 fn images_in(list: &[&Image<'_>], x: &str, state: &mut u64) -> Vec<Vec<u64>> {
+    images_in_fixing(list, x, state, None)
+}
+
+/// [`images_in`] with the variable `fixed.0`, where any polynomial has it, at `fixed.1`.
+fn images_in_fixing(list: &[&Image<'_>], x: &str, state: &mut u64, fixed: Option<(&str, u64)>) -> Vec<Vec<u64>> {
     let mut values: Vec<(&String, u64)> = Vec::new();
     for v in list.iter().flat_map(|p| p.vars.iter()) {
         if v != x && !values.iter().any(|(n, _)| *n == v) {
-            values.push((v, next(state)));
+            // The fixed variable draws its point too: the others get the points they would get
+            // with the substitution made first.
+            let drawn = next(state);
+            let value = match fixed {
+                Some((name, value)) if name == v.as_str() => value,
+                _ => drawn,
+            };
+            values.push((v, value));
         }
     }
     let value = |v: &str| values.iter().find(|(n, _)| n.as_str() == v).map_or(0, |(_, r)| *r);
@@ -275,6 +287,13 @@ pub(crate) fn certainly_coprime(a: &dyn Residues, f: &dyn Residues) -> bool {
     a.residues().is_some_and(|a| coprime_images(&a, f, None))
 }
 
+/// True only if gcd(a with `var` set to `value`, f) is certainly constant, for an f free of
+/// `var`: a's images with `var` at `value` are the images of that substitution, which is never
+/// formed.
+pub(crate) fn certainly_coprime_where(a: &dyn Residues, var: &str, value: u64, f: &dyn Residues) -> bool {
+    a.residues().is_some_and(|a| coprime_images_fixing(&a, f, None, Some((var, value))))
+}
+
 /// [`certainly_coprime`] for a taken once ([`Residues::residues`]) and tested against many f.
 pub(crate) fn certainly_coprime_to(a: &Image<'_>, f: &dyn Residues) -> bool {
     coprime_images(a, f, None)
@@ -291,6 +310,11 @@ pub(crate) fn certainly_coprime_quotients(a: &dyn Residues, f: &dyn Residues, h:
 
 /// gcd(a, f) = 1 shown by images, of a/h and f/h where h is given.
 fn coprime_images(a: &Image<'_>, f: &dyn Residues, h: Option<&Image<'_>>) -> bool {
+    coprime_images_fixing(a, f, h, None)
+}
+
+/// [`coprime_images`] with one variable fixed ([`images_in_fixing`]).
+fn coprime_images_fixing(a: &Image<'_>, f: &dyn Residues, h: Option<&Image<'_>>, fixed: Option<(&str, u64)>) -> bool {
     let Some(f) = f.residues() else { return false };
     if a.terms.is_empty() || f.terms.is_empty() {
         return false;
@@ -315,8 +339,8 @@ fn coprime_images(a: &Image<'_>, f: &dyn Residues, h: Option<&Image<'_>>) -> boo
     'variables: for (x, deg_f, deg_h) in names {
         for _attempt in 0..3 {
             let mut images = match h {
-                None => images_in(&[a, &f], x, &mut state),
-                Some(h) => images_in(&[a, &f, h], x, &mut state),
+                None => images_in_fixing(&[a, &f], x, &mut state, fixed),
+                Some(h) => images_in_fixing(&[a, &f, h], x, &mut state, fixed),
             };
             let hi = if h.is_some() { images.pop() } else { None };
             let (fi, ai) = (images.pop().expect("two images"), images.pop().expect("two images"));
@@ -502,6 +526,21 @@ mod tests {
         assert!(certainly_nonzero_at(&g, "gamma", &q(2, 3)));
         let p_itself = num_rational::BigRational::new(1.into(), BigInt::from(P));
         assert!(!certainly_nonzero_at(&g, "beta", &p_itself));
+    }
+
+    /// a with a variable fixed answers as the substitution formed first does.
+    #[test]
+    fn a_fixed_variable_answers_as_the_substitution_does() {
+        let a = int("(alpha*v0 + beta)*(v0^2 + beta + alpha)");
+        let i = a.vars.iter().position(|v| v == "v0").expect("v0");
+        let at_1009 = a.eval_var(i, &BigInt::from(1009));
+        let shared = int("alpha*1009 + beta");
+        for f in [int("alpha + 3"), int("alpha*beta - 1"), shared.clone(), shared.mul(&int("beta + 2"))] {
+            assert_eq!(certainly_coprime_where(&a, "v0", 1009, &f), certainly_coprime(&at_1009, &f));
+        }
+        // A factor the substitution shares is never certified; one it lacks is.
+        assert!(!certainly_coprime_where(&a, "v0", 1009, &shared));
+        assert!(certainly_coprime_where(&a, "v0", 1009, &int("alpha + 3")));
     }
 
     /// One image of p tested against many factors answers as fresh images do, imaging p once per
