@@ -168,11 +168,7 @@ impl Image<'_> {
                 if Some(j) == xi {
                     return Vec::new();
                 }
-                let mut list = vec![1u64];
-                for _ in 0..self.degree_in(j) {
-                    list.push(mul(*list.last().expect("nonempty"), point[j]));
-                }
-                list
+                powers_to(point[j], self.degree_in(j))
             })
             .collect();
         for (e, c) in &self.terms {
@@ -190,6 +186,15 @@ impl Image<'_> {
         }
         out
     }
+}
+
+/// 1, x, x², …, x^degree mod P.
+fn powers_to(x: u64, degree: u32) -> Vec<u64> {
+    let mut list = vec![1u64];
+    for _ in 0..degree {
+        list.push(mul(*list.last().expect("nonempty"), x));
+    }
+    list
 }
 
 /// A nonzero constant multiple of a mod b over GF(P), coefficients by degree (b trimmed and
@@ -408,16 +413,8 @@ pub(crate) fn certainly_nonzero_at(p: &IntPolynomial, var: &str, r: &num_rationa
         .map(|j| if j == xi { mul(reduce(r.numer()), inv(denominator)) } else { next(&mut state) })
         .collect();
     // Each variable's powers once, up to its degree (terms share them).
-    let powers: Vec<Vec<u64>> = (0..p.vars.len())
-        .map(|j| {
-            let degree = p.terms.iter().map(|(e, _)| e[j]).max().unwrap_or(0);
-            let mut list = vec![1u64];
-            for _ in 0..degree {
-                list.push(mul(*list.last().expect("nonempty"), point[j]));
-            }
-            list
-        })
-        .collect();
+    let powers: Vec<Vec<u64>> =
+        (0..p.vars.len()).map(|j| powers_to(point[j], p.terms.iter().map(|(e, _)| e[j]).max().unwrap_or(0))).collect();
     let mut value = 0u64;
     for (e, c) in &p.terms {
         let mut term = reduce(c);
