@@ -18,7 +18,7 @@ use crate::exponent_box::{ExponentBox, MAX_BOX_VARS};
 use crate::packed_monomial::{largest_exponent, Packing};
 use crate::poly::{product_exponents, Exponents};
 use crate::sliced_product::SlicePlan;
-use crate::wide::{magnitude_limbs, Wide};
+use crate::wide::{magnitude_limbs, Scratch, Wide};
 use num_bigint::{BigInt, Sign};
 use num_traits::{ToPrimitive, Zero};
 use rustc_hash::FxHashMap;
@@ -142,20 +142,15 @@ impl DenseGrid {
         let (sa, sb) = (machine_integers(a), machine_integers(b));
         let fixed_width = match (sa, sb) {
             (Some(sa), Some(sb)) if sums_fit_i128(&sa, &sb) => {
-                let mut acc = vec![0i128; self.grid.volume()];
-                for (ia, ca) in oa.iter().zip(&sa) {
-                    let ca = i128::from(*ca);
-                    for (ib, cb) in ob.iter().zip(&sb) {
-                        acc[ia + ib] += ca * i128::from(*cb);
+                return i128::with_zeros(self.grid.volume(), |acc| {
+                    for (ia, ca) in oa.iter().zip(&sa) {
+                        let ca = i128::from(*ca);
+                        for (ib, cb) in ob.iter().zip(&sb) {
+                            acc[ia + ib] += ca * i128::from(*cb);
+                        }
                     }
-                }
-                return acc
-                    .into_iter()
-                    .enumerate()
-                    .rev()
-                    .filter(|(_, c)| *c != 0)
-                    .map(|(k, c)| (self.exponents(k), BigInt::from(c)))
-                    .collect();
+                    self.drain(acc, |c| BigInt::from(c))
+                });
             }
             (Some(sa), _) => self.wide_product(&sa, &oa, b, &ob),
             (None, Some(sb)) => self.wide_product(&sb, &ob, a, &oa),
@@ -199,24 +194,38 @@ impl DenseGrid {
         os: &[usize],
         w: &Terms<'_>,
         ow: &[usize],
-    ) -> Option<Vec<(Exponents, BigInt)>> {
+    ) -> Option<Vec<(Exponents, BigInt)>>
+    where
+        Wide<L>: Scratch,
+    {
         let limbs: Vec<([u64; L], bool)> =
             w.iter().map(|(_, c)| Some((magnitude_limbs::<L>(c)?, c.sign() == Sign::Minus))).collect::<Option<_>>()?;
-        let mut acc = vec![Wide::<L>::ZERO; self.grid.volume()];
-        for (is, cs) in os.iter().zip(s) {
-            let (m, s_negative) = (cs.unsigned_abs(), *cs < 0);
-            for (iw, (cw, w_negative)) in ow.iter().zip(&limbs) {
-                acc[is + iw].mul_add(m, cw, s_negative != *w_negative);
+        Some(Wide::<L>::with_zeros(self.grid.volume(), |acc| {
+            for (is, cs) in os.iter().zip(s) {
+                let (m, s_negative) = (cs.unsigned_abs(), *cs < 0);
+                for (iw, (cw, w_negative)) in ow.iter().zip(&limbs) {
+                    acc[is + iw].mul_add(m, cw, s_negative != *w_negative);
+                }
+            }
+            self.drain(acc, Wide::to_bigint)
+        }))
+    }
+
+    /// The nonzero sums as terms in descending order, each entry left zero behind it (the
+    /// thread's scratch then needs no second pass to clear).
+    fn drain<T: Copy + Default + PartialEq>(
+        &self,
+        acc: &mut [T],
+        big: impl Fn(T) -> BigInt,
+    ) -> Vec<(Exponents, BigInt)> {
+        let zero = T::default();
+        let mut terms = Vec::new();
+        for (k, c) in acc.iter_mut().enumerate().rev() {
+            if *c != zero {
+                terms.push((self.exponents(k), big(std::mem::replace(c, zero))));
             }
         }
-        Some(
-            acc.into_iter()
-                .enumerate()
-                .rev()
-                .filter(|(_, c)| !c.is_zero())
-                .map(|(k, c)| (self.exponents(k), c.to_bigint()))
-                .collect(),
-        )
+        terms
     }
 }
 

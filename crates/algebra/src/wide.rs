@@ -8,8 +8,14 @@
 use num_bigint::{BigInt, BigUint, Sign};
 
 /// A signed integer modulo 2^(64·L), limbs least significant first (L ≤ 8).
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Wide<const L: usize>([u64; L]);
+
+impl<const L: usize> Default for Wide<L> {
+    fn default() -> Self {
+        Self::ZERO
+    }
+}
 
 impl<const L: usize> Wide<L> {
     pub(crate) const ZERO: Self = Self([0; L]);
@@ -84,9 +90,10 @@ pub(crate) fn signed_bigint<const L: usize>(negative: bool, m: [u64; L]) -> BigI
     BigInt::from_biguint(if negative { Sign::Minus } else { Sign::Plus }, magnitude)
 }
 
-/// A thread's zeroed scratch of `Wide<L>`s, kept between uses so that repeated large
-/// computations (a numerator divided by one factor after another) neither allocate nor zero
-/// and fault in fresh pages each time.
+/// A thread's zeroed scratch of fixed-width sums (`Wide<L>`, `i128`), kept between uses so that
+/// repeated large computations (a numerator divided by one factor after another, the dense
+/// products' flat arrays) neither allocate nor zero and fault in fresh pages each time: the
+/// products' fresh arrays were 6 % of the torque's order 8 in the kernel's page zeroing.
 pub(crate) trait Scratch: Sized {
     /// f on `len` zeros (f may leave them nonzero).
     fn with_zeros<R>(len: usize, f: impl FnOnce(&mut [Self]) -> R) -> R;
@@ -96,18 +103,19 @@ pub(crate) trait Scratch: Sized {
 const SCRATCH_KEPT_BYTES: usize = 128 << 20;
 
 macro_rules! scratch {
-    ($($l:literal),*) => {$(
-        impl Scratch for Wide<$l> {
+    ($($t:ty = $zero:expr),*) => {$(
+        impl Scratch for $t {
             fn with_zeros<R>(len: usize, f: impl FnOnce(&mut [Self]) -> R) -> R {
                 thread_local! {
-                    static BUFFER: std::cell::RefCell<Vec<Wide<$l>>> = const { std::cell::RefCell::new(Vec::new()) };
+                    static BUFFER: std::cell::RefCell<Vec<$t>> = const { std::cell::RefCell::new(Vec::new()) };
                 }
+                const ZERO: $t = $zero;
                 BUFFER.with_borrow_mut(|buffer| {
                     // Zeroed before use, not after: an f that panicked may have left entries.
                     let kept = buffer.len().min(len);
-                    buffer[..kept].iter_mut().filter(|x| !x.is_zero()).for_each(|x| *x = Self::ZERO);
+                    buffer[..kept].iter_mut().filter(|x| **x != ZERO).for_each(|x| *x = ZERO);
                     if buffer.len() < len {
-                        buffer.resize(len, Self::ZERO);
+                        buffer.resize(len, ZERO);
                     }
                     let out = f(&mut buffer[..len]);
                     if buffer.len() * std::mem::size_of::<Self>() > SCRATCH_KEPT_BYTES {
@@ -119,7 +127,7 @@ macro_rules! scratch {
         }
     )*};
 }
-scratch!(2, 3, 4, 5, 6, 8);
+scratch!(Wide<2> = Wide::ZERO, Wide<3> = Wide::ZERO, Wide<4> = Wide::ZERO, Wide<5> = Wide::ZERO, Wide<6> = Wide::ZERO, Wide<8> = Wide::ZERO, i128 = 0);
 
 /// The number of bits of a magnitude of L limbs.
 pub(crate) fn bits<const L: usize>(m: &[u64; L]) -> u64 {
