@@ -11,6 +11,7 @@ use crate::intpoly::IntPolynomial;
 use crate::modular::Residues;
 use crate::parallel::join;
 use crate::poly::Polynomial;
+use crate::raised_sum::{raised_sum, RaisedPart};
 use crate::ratfun::RationalFunction;
 use crate::ring::{Field, Rational, Ring, ToF64};
 use num_bigint::BigInt;
@@ -328,6 +329,36 @@ fn parts(x: &Rational) -> (BigInt, BigInt) {
     (x.numer().clone(), x.denom().clone())
 }
 
+impl FactoredFraction {
+    /// Σ x.num · (content numerator · l / content denominator) · (the factors of `den` x's
+    /// denominator lacks), the numerator of the items' sum over `den` and 1/l, in one dense
+    /// raised sum (raised_sum.rs) where it fits; None otherwise.
+    fn raised_over(items: &[&Self], den: &[(usize, u32)], l: &BigInt) -> Option<IntPolynomial> {
+        let factors: Vec<IntPolynomial> = {
+            let b = base().read().expect("lock");
+            den.iter().map(|&(i, _)| b.factors[i].int.clone()).collect()
+        };
+        let parts: Vec<RaisedPart<'_>> = items
+            .iter()
+            .map(|x| {
+                let exp = |i: usize| x.den.iter().find(|(j, _)| *j == i).map_or(0, |(_, e)| *e);
+                RaisedPart {
+                    poly: &x.num,
+                    scale: x.content.numer() * (l / x.content.denom()),
+                    missing: den
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, &(i, m))| m > exp(i))
+                        .map(|(k, &(i, m))| (k, m - exp(i)))
+                        .collect(),
+                }
+            })
+            .collect();
+        let refs: Vec<&IntPolynomial> = factors.iter().collect();
+        raised_sum(&parts, &refs)
+    }
+}
+
 impl Ring for FactoredFraction {
     fn zero() -> Self {
         Self { content: <Rational as Ring>::zero(), num: IntPolynomial::zero(), den: vec![], tidy: true }
@@ -356,6 +387,10 @@ impl Ring for FactoredFraction {
             all.dedup();
             let exp = |d: &[(usize, u32)], i: usize| d.iter().find(|(j, _)| *j == i).map_or(0, |(_, e)| *e);
             let den: Vec<(usize, u32)> = all.iter().map(|&i| (i, exp(&self.den, i).max(exp(&o.den, i)))).collect();
+            let l = crate::rational_ops::lcm(self.content.denom(), o.content.denom());
+            if let Some(num) = Self::raised_over(&[self, o], &den, &l) {
+                return Self::make(Rational::new_raw(BigInt::one(), l), num, den);
+            }
             let cofactor = |x: &Self| {
                 den.iter().fold(x.num.clone(), |p, &(i, m)| match m - exp(&x.den, i) {
                     0 => p,
@@ -388,8 +423,9 @@ impl Ring for FactoredFraction {
     }
     const SUMS_TOGETHER: bool = true;
     /// One common denominator for all the items (each factor at its largest exponent, the
-    /// contents' least common multiple): items of equal denominators add first, and each such
-    /// group's numerator is raised once, by the product of the factors it lacks. The result is
+    /// contents' least common multiple), the numerators raised to it and summed in one dense
+    /// sum where it fits (raised_sum.rs); else items of equal denominators add first, and each
+    /// such group's numerator is raised once, by the product of the factors it lacks. The result is
     /// the one the pairwise sum gives (the same numerator over the same denominator) whenever
     /// no partial sum of that vanishes.
     fn sum_all(items: Vec<Self>) -> Self {
@@ -411,6 +447,10 @@ impl Ring for FactoredFraction {
         den.sort();
         let l = items.iter().fold(BigInt::one(), |l, x| crate::rational_ops::lcm(&l, x.content.denom()));
         items.sort_by(|a, b| a.den.cmp(&b.den));
+        let all: Vec<&Self> = items.iter().collect();
+        if let Some(num) = Self::raised_over(&all, &den, &l) {
+            return Self::make(Rational::new_raw(BigInt::one(), l), num, den);
+        }
         let groups: Vec<&[Self]> = items.chunk_by(|a, b| a.den == b.den).collect();
         let raised = on_cores_if_large(
             &groups,

@@ -59,6 +59,7 @@ mod poly;
 mod prime_field;
 mod print;
 mod product;
+mod raised_sum;
 mod ratfun;
 mod rational_ops;
 mod ring;

@@ -142,14 +142,14 @@ impl DenseGrid {
         let (sa, sb) = (machine_integers(a), machine_integers(b));
         let fixed_width = match (sa, sb) {
             (Some(sa), Some(sb)) if sums_fit_i128(&sa, &sb) => {
-                return i128::with_zeros(self.grid.volume(), |acc| {
+                return i128::with_zeros_left_zero(self.grid.volume(), |acc| {
                     for (ia, ca) in oa.iter().zip(&sa) {
                         let ca = i128::from(*ca);
                         for (ib, cb) in ob.iter().zip(&sb) {
                             acc[ia + ib] += ca * i128::from(*cb);
                         }
                     }
-                    self.drain(acc, |c| BigInt::from(c))
+                    self.drain(acc, oa.len().max(ob.len()), BigInt::from)
                 });
             }
             (Some(sa), _) => self.wide_product(&sa, &oa, b, &ob),
@@ -200,26 +200,28 @@ impl DenseGrid {
     {
         let limbs: Vec<([u64; L], bool)> =
             w.iter().map(|(_, c)| Some((magnitude_limbs::<L>(c)?, c.sign() == Sign::Minus))).collect::<Option<_>>()?;
-        Some(Wide::<L>::with_zeros(self.grid.volume(), |acc| {
+        Some(Wide::<L>::with_zeros_left_zero(self.grid.volume(), |acc| {
             for (is, cs) in os.iter().zip(s) {
                 let (m, s_negative) = (cs.unsigned_abs(), *cs < 0);
                 for (iw, (cw, w_negative)) in ow.iter().zip(&limbs) {
                     acc[is + iw].mul_add(m, cw, s_negative != *w_negative);
                 }
             }
-            self.drain(acc, Wide::to_bigint)
+            self.drain(acc, os.len().max(ow.len()), Wide::to_bigint)
         }))
     }
 
     /// The nonzero sums as terms in descending order, each entry left zero behind it (the
-    /// thread's scratch then needs no second pass to clear).
+    /// thread's scratch then needs no second pass to clear); room for `at_least` terms taken at
+    /// once (a product has at least as many as its larger operand, but for cancellations).
     fn drain<T: Copy + Default + PartialEq>(
         &self,
         acc: &mut [T],
+        at_least: usize,
         big: impl Fn(T) -> BigInt,
     ) -> Vec<(Exponents, BigInt)> {
         let zero = T::default();
-        let mut terms = Vec::new();
+        let mut terms = Vec::with_capacity(at_least);
         for (k, c) in acc.iter_mut().enumerate().rev() {
             if *c != zero {
                 terms.push((self.exponents(k), big(std::mem::replace(c, zero))));

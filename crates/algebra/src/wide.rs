@@ -44,6 +44,12 @@ impl<const L: usize> Wide<L> {
         }
     }
 
+    /// self ← self + c·v.
+    #[inline]
+    pub(crate) fn add_multiple(&mut self, c: i64, v: &Self) {
+        self.mul_add(c.unsigned_abs(), &v.0, c < 0);
+    }
+
     /// ±m.
     pub(crate) fn from_sign_magnitude(negative: bool, m: [u64; L]) -> Self {
         let mut x = Self::ZERO;
@@ -92,42 +98,112 @@ pub(crate) fn signed_bigint<const L: usize>(negative: bool, m: [u64; L]) -> BigI
 
 /// A thread's zeroed scratch of fixed-width sums (`Wide<L>`, `i128`), kept between uses so that
 /// repeated large computations (a numerator divided by one factor after another, the dense
-/// products' flat arrays) neither allocate nor zero and fault in fresh pages each time: the
-/// products' fresh arrays were 6 % of the torque's order 8 in the kernel's page zeroing.
+/// products' flat arrays, the raised sums' accumulators) neither allocate nor zero and fault in
+/// fresh pages each time: the products' fresh arrays were 6 % of the torque's order 8 in the
+/// kernel's page zeroing.
 pub(crate) trait Scratch: Sized {
     /// f on `len` zeros (f may leave them nonzero).
     fn with_zeros<R>(len: usize, f: impl FnOnce(&mut [Self]) -> R) -> R;
+    /// f on `len` zeros, f leaving them zero when it returns (as a product's read-out does), so
+    /// that the next use needs no pass to clear them.
+    fn with_zeros_left_zero<R>(len: usize, f: impl FnOnce(&mut [Self]) -> R) -> R;
+    /// A buffer of at least `len` zeros from the thread's pool (several at once, where
+    /// [`Self::with_zeros`] lends one).
+    fn take_zeros(len: usize) -> Vec<Self>;
+    /// A buffer back into the pool; every entry must be zero again.
+    fn give_back(buffer: Vec<Self>);
 }
 
-/// Scratch kept per thread up to this many bytes (larger ones are freed after use).
+/// Scratch kept per thread up to this many bytes (larger ones are freed after use), the same
+/// again for the pool.
 const SCRATCH_KEPT_BYTES: usize = 128 << 20;
 
 macro_rules! scratch {
     ($($t:ty = $zero:expr),*) => {$(
         impl Scratch for $t {
             fn with_zeros<R>(len: usize, f: impl FnOnce(&mut [Self]) -> R) -> R {
-                thread_local! {
-                    static BUFFER: std::cell::RefCell<Vec<$t>> = const { std::cell::RefCell::new(Vec::new()) };
+                Self::lend(len, false, f)
+            }
+            fn with_zeros_left_zero<R>(len: usize, f: impl FnOnce(&mut [Self]) -> R) -> R {
+                Self::lend(len, true, f)
+            }
+            fn take_zeros(len: usize) -> Vec<Self> {
+                let mut buffer = Self::pool(|pool| pool.pop()).unwrap_or_default();
+                if buffer.len() < len {
+                    buffer.resize(len, $zero);
                 }
-                const ZERO: $t = $zero;
-                BUFFER.with_borrow_mut(|buffer| {
-                    // Zeroed before use, not after: an f that panicked may have left entries.
-                    let kept = buffer.len().min(len);
-                    buffer[..kept].iter_mut().filter(|x| **x != ZERO).for_each(|x| *x = ZERO);
+                buffer
+            }
+            fn give_back(buffer: Vec<Self>) {
+                debug_assert!(buffer.iter().all(|x| *x == $zero), "a scratch buffer given back dirty");
+                Self::pool(|pool| {
+                    let entries: usize = pool.iter().map(Vec::len).sum::<usize>() + buffer.len();
+                    if entries * std::mem::size_of::<Self>() <= SCRATCH_KEPT_BYTES {
+                        pool.push(buffer);
+                    }
+                });
+            }
+        }
+        impl ScratchCells for $t {
+            fn lend<R>(len: usize, left_zero: bool, f: impl FnOnce(&mut [Self]) -> R) -> R {
+                thread_local! {
+                    /// The lent buffer, and whether all of it is zero.
+                    static BUFFER: std::cell::RefCell<(Vec<$t>, bool)> = const { std::cell::RefCell::new((Vec::new(), true)) };
+                }
+                BUFFER.with_borrow_mut(|(buffer, clean)| {
+                    if !*clean {
+                        // Cleared before use, not after: an f that panicked may have left entries.
+                        let kept = buffer.len().min(len);
+                        buffer[..kept].iter_mut().filter(|x| **x != $zero).for_each(|x| *x = $zero);
+                        buffer[kept..].fill($zero);
+                    }
+                    *clean = false;
                     if buffer.len() < len {
-                        buffer.resize(len, ZERO);
+                        buffer.resize(len, $zero);
                     }
                     let out = f(&mut buffer[..len]);
+                    *clean = left_zero;
                     if buffer.len() * std::mem::size_of::<Self>() > SCRATCH_KEPT_BYTES {
                         *buffer = Vec::new();
+                        *clean = true;
                     }
                     out
                 })
             }
+            fn pool<R>(f: impl FnOnce(&mut Vec<Vec<Self>>) -> R) -> R {
+                thread_local! {
+                    static POOL: std::cell::RefCell<Vec<Vec<$t>>> = const { std::cell::RefCell::new(Vec::new()) };
+                }
+                POOL.with_borrow_mut(f)
+            }
         }
     )*};
 }
+
+/// The thread-local cells behind [`Scratch`].
+trait ScratchCells: Sized {
+    fn lend<R>(len: usize, left_zero: bool, f: impl FnOnce(&mut [Self]) -> R) -> R;
+    fn pool<R>(f: impl FnOnce(&mut Vec<Vec<Self>>) -> R) -> R;
+}
+
 scratch!(Wide<2> = Wide::ZERO, Wide<3> = Wide::ZERO, Wide<4> = Wide::ZERO, Wide<5> = Wide::ZERO, Wide<6> = Wide::ZERO, Wide<8> = Wide::ZERO, i128 = 0);
+
+/// a · b mod 2^(64·L) for magnitudes of L limbs (exact where the product fits).
+pub(crate) fn truncated_product<const L: usize>(a: &[u64; L], b: &[u64; L]) -> [u64; L] {
+    let mut out = [0u64; L];
+    for (i, &ai) in a.iter().enumerate() {
+        if ai == 0 {
+            continue;
+        }
+        let mut carry: u128 = 0;
+        for j in 0..L - i {
+            let t = u128::from(out[i + j]) + u128::from(ai) * u128::from(b[j]) + carry;
+            out[i + j] = t as u64;
+            carry = t >> 64;
+        }
+    }
+    out
+}
 
 /// The number of bits of a magnitude of L limbs.
 pub(crate) fn bits<const L: usize>(m: &[u64; L]) -> u64 {
