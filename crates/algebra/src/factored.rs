@@ -83,6 +83,39 @@ fn factor_power(i: usize, e: u32) -> IntPolynomial {
     p
 }
 
+/// From this many terms on, a numerator is raised by a factor's power one factor at a time.
+const RAISED_STEP_BY_STEP_TERMS: usize = 1024;
+
+/// p · Π f_i^(m_i) for registered factors i. A large p is multiplied by each factor m times
+/// rather than by the power or by the whole product: the products coalesce, so a step's result
+/// grows far less than the factor's size (the sleigh's order 5: 570,000 terms times a 20-term
+/// factor's cube of 508 terms, 2.1 s, where three steps grow 1.3× each; a 17,000-term sum times
+/// a cofactor of 54,000 terms, 3.7 s), and |p| · |f| per step is what the products cost.
+/// Monomial factors and small p take the cached power in one product.
+fn raised_by(p: IntPolynomial, powers: &[(usize, u32)]) -> IntPolynomial {
+    if p.is_zero() {
+        return p;
+    }
+    let factors: Vec<(usize, IntPolynomial, u32)> = {
+        let b = base().read().expect("lock");
+        powers.iter().filter(|(_, m)| *m > 0).map(|&(i, m)| (i, b.factors[i].int.clone(), m)).collect()
+    };
+    let mut order: Vec<&(usize, IntPolynomial, u32)> = factors.iter().collect();
+    // The larger factors first, while the numerator is smallest.
+    order.sort_by_key(|(_, f, _)| std::cmp::Reverse(f.terms.len()));
+    let mut p = p;
+    for &(i, ref f, m) in order {
+        if f.terms.len() == 1 || p.terms.len() < RAISED_STEP_BY_STEP_TERMS {
+            p = p.mul(&factor_power(i, m));
+        } else {
+            for _ in 0..m {
+                p = p.mul(f);
+            }
+        }
+    }
+    p
+}
+
 /// Numerator terms (of a sum's operands, or of the fractions to tidy) from which work is spread
 /// over the cores: a thread costs tens of microseconds, a product of 20,000 terms milliseconds.
 const PARALLEL_TERMS: usize = 20_000;
@@ -392,10 +425,8 @@ impl Ring for FactoredFraction {
                 return Self::make(Rational::new_raw(BigInt::one(), l), num, den);
             }
             let cofactor = |x: &Self| {
-                den.iter().fold(x.num.clone(), |p, &(i, m)| match m - exp(&x.den, i) {
-                    0 => p,
-                    k => p.mul(&factor_power(i, k)),
-                })
+                let missing: Vec<(usize, u32)> = den.iter().map(|&(i, m)| (i, m - exp(&x.den, i))).collect();
+                raised_by(x.num.clone(), &missing)
             };
             // Two threads only where both sides multiply and neither is far the smaller: else
             // the large product, started while the other thread still held its core, would
@@ -458,22 +489,9 @@ impl Ring for FactoredFraction {
             |group| {
                 let scaled: Vec<(BigInt, &IntPolynomial)> =
                     group.iter().map(|x| (x.content.numer() * (&l / x.content.denom()), &x.num)).collect();
-                let sum = IntPolynomial::sum_scaled(&scaled);
                 let exp = |i: usize| group[0].den.iter().find(|(j, _)| *j == i).map_or(0, |(_, e)| *e);
-                let mut cofactor: Option<IntPolynomial> = None;
-                for &(i, m) in &den {
-                    if m > exp(i) {
-                        let p = factor_power(i, m - exp(i));
-                        cofactor = Some(match cofactor {
-                            None => p,
-                            Some(c) => c.mul(&p),
-                        });
-                    }
-                }
-                match cofactor {
-                    Some(c) if !sum.is_zero() => sum.mul(&c),
-                    _ => sum,
-                }
+                let missing: Vec<(usize, u32)> = den.iter().map(|&(i, m)| (i, m - exp(i))).collect();
+                raised_by(IntPolynomial::sum_scaled(&scaled), &missing)
             },
         );
         let one = BigInt::one();
