@@ -130,7 +130,7 @@ pub struct ExpandArgs {
     format: TableFormat,
     /// Evaluate the coefficients exactly at a parameter point, e.g. alpha=1/5,beta=1/2,v0=3 (the torque
     /// input is then expanded with exact constants: the full series to order 8 in seconds, where the
-    /// symbolic one takes about 25 s at order 5). For a --model (or --gait) the point may leave names
+    /// symbolic one takes about 15 s at order 5). For a --model (or --gait) the point may leave names
     /// out: they stay symbolic (--at vx0=0 expands a damped model from rest in its parameters).
     #[arg(long, value_name = "alpha=P/Q,beta=P/Q,v0=P/Q")]
     at: Option<String>,
@@ -265,30 +265,35 @@ impl From<ExpansionKind> for Limits {
 fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
     match kind {
         // Order 24 0.9-1.7 s, 30 4.5-5.2 s, 40 24-25 s (twenty-sixth session, the functions
-        // multiplied by v as pieces and v² squared: order 40 51 s before, same sitting).
+        // multiplied by v as pieces and v² squared: order 40 51 s before, same sitting); thirty-fourth
+        // session (fractions summed in one dense raised sum): 0.77 s, 2.3 s, 12.5 s.
         Limits::Expansion(ExpansionKind::Angle) => {
-            (40, 24, "order 24 takes about 1.5 s to expand and print, order 30 about 5 s, order 40 about 25 s")
+            (40, 24, "order 24 takes about 0.8 s to expand and print, order 30 about 2.5 s, order 40 about 12 s")
         }
         // Measured at alpha = 3/11, beta = 5/13, v0 = 7/4 (twenty-third session, in numbers over a base
         // of denominator integers): order 24 0.048 s, 36 0.17 s, 40 0.24 s end to end (0.08 s, 0.22 s,
-        // 0.28 s by images modulo word primes before; docs/performance.md).
+        // 0.28 s by images modulo word primes before; docs/performance.md); thirty-fourth session 0.10 s
+        // and 0.12 s.
         Limits::Expansion(ExpansionKind::AngleAtParameters) => {
-            (40, 36, "at a parameter point order 36 takes about 0.17 s to expand and print, order 40 about 0.24 s")
+            (40, 36, "at a parameter point order 36 takes about 0.1 s to expand and print, order 40 about 0.12 s")
         }
         // Order 6 1.5 s, 7 6.0 s, 8 18.8 s and 1.3 GB (twenty-fifth session, sums taken together and
-        // w = p_u u + p_uv v kept from step to step: order 8 27 s before, same sitting).
+        // w = p_u u + p_uv v kept from step to step: order 8 27 s before, same sitting); thirty-fourth
+        // session (fractions summed in one dense raised sum): 0.82 s, 3.2 s, 8.3-8.5 s and 1.3 GB.
         Limits::Expansion(ExpansionKind::TorqueSteady) => (
             8,
             5,
-            "order 6 takes about 1.5 s, order 7 about 6 s, order 8 about 20 s and 1.3 GB; \
+            "order 6 takes about 0.8 s, order 7 about 3 s, order 8 about 8 s and 1.3 GB; \
              --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
         // Order 5 took 18-30 s and 1.6 GB end to end, order 6 2 min 17 s - 3 min and 4.9-5.1 GB (docs/performance-history.md,
-        // twelfth and thirteenth sessions); order 7 was not run: past 6, expanding at a point is the way.
+        // twelfth and thirteenth sessions); thirty-fourth session (fractions summed in one dense raised
+        // sum): 14.4-15.3 s and 1.9 GB, 60.5-61.5 s and 5.6 GB. Order 7 was not run: past 6, expanding at
+        // a point is the way.
         Limits::Expansion(ExpansionKind::TorqueFull) => (
             6,
             4,
-            "the symbolic full series takes about 25 s and 1.6 GB at order 5, about 3 minutes and 5 GB at order 6; \
+            "the symbolic full series takes about 15 s and 1.9 GB at order 5, about a minute and 5.6 GB at order 6; \
              --at alpha=..,beta=..,v0=.. expands at a point in seconds",
         ),
         // Its order-5 coefficients are 48 MB as JSON: too much source to compile.
@@ -403,7 +408,7 @@ pub(crate) fn check_order(kind: impl Into<Limits>, order: usize) -> Result<(), C
                     .to_string()
             }
             Limits::Expansion(ExpansionKind::TorqueFull) => {
-                " (order 6 takes about 3 minutes and 5 GB here, and order 7 has not been run; \
+                " (order 6 takes about a minute and 5.6 GB here, and order 7 has not been run; \
                  --at alpha=..,beta=..,v0=.. expands at a point in seconds)"
                     .to_string()
             }
