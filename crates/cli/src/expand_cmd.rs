@@ -348,12 +348,14 @@ fn order_limits(kind: Limits) -> (usize, usize, &'static str) {
         // twistcar-inertia's torque (five parameters and v0): order 2 0.5 s (2.9 s before the conditions'
         // signs were taken in integers, twenty-second session), order 3 past 10 minutes (stopped; past 20
         // minutes with its right sides evaluated order by order, twenty-fifth session); the
-        // sleigh with drag from rest: order 2 0.55 s, order 3 past 100 s (sixteenth session).
+        // sleigh with drag from rest: order 2 0.55 s, order 3 past 100 s (sixteenth session). Thirty-
+        // fourth session, after the dense raised sum: twistcar-inertia's order 3 still past 200 s
+        // (stopped by `timeout 200`, the cap lifted for the run).
         Limits::Expansion(ExpansionKind::GeneralTransientFreeSymbolic) => (
             2,
             2,
             "the transient-free series where the transients have no closed form (irrational or complex rates), \
-             symbolic in the parameters: order 2 takes under a second, order 3 more than 10 minutes; --at \
+             symbolic in the parameters: order 2 takes under a second, order 3 more than 3 minutes; --at \
              NAME=VALUE,... (every parameter) expands at a point in a second",
         ),
         // The sleigh at ib=1/12, mp=1/4, b=1/2, r=1/4, vx0=1 (twenty-third session, in numbers over a
