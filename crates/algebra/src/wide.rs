@@ -147,25 +147,24 @@ macro_rules! scratch {
         impl ScratchCells for $t {
             fn lend<R>(len: usize, left_zero: bool, f: impl FnOnce(&mut [Self]) -> R) -> R {
                 thread_local! {
-                    /// The lent buffer, and whether all of it is zero.
-                    static BUFFER: std::cell::RefCell<(Vec<$t>, bool)> = const { std::cell::RefCell::new((Vec::new(), true)) };
+                    /// The lent buffer, and how many of its first entries may be nonzero.
+                    static BUFFER: std::cell::RefCell<(Vec<$t>, usize)> = const { std::cell::RefCell::new((Vec::new(), 0)) };
                 }
-                BUFFER.with_borrow_mut(|(buffer, clean)| {
-                    if !*clean {
-                        // Cleared before use, not after: an f that panicked may have left entries.
-                        let kept = buffer.len().min(len);
-                        buffer[..kept].iter_mut().filter(|x| **x != $zero).for_each(|x| *x = $zero);
-                        buffer[kept..].fill($zero);
-                    }
-                    *clean = false;
+                BUFFER.with_borrow_mut(|(buffer, dirty)| {
+                    // Cleared before use, not after: an f that panicked may have left entries.
+                    let stale = (*dirty).min(buffer.len());
+                    buffer[..stale].iter_mut().filter(|x| **x != $zero).for_each(|x| *x = $zero);
+                    *dirty = len;
                     if buffer.len() < len {
                         buffer.resize(len, $zero);
                     }
                     let out = f(&mut buffer[..len]);
-                    *clean = left_zero;
+                    if left_zero {
+                        *dirty = 0;
+                    }
                     if buffer.len() * std::mem::size_of::<Self>() > SCRATCH_KEPT_BYTES {
                         *buffer = Vec::new();
-                        *clean = true;
+                        *dirty = 0;
                     }
                     out
                 })
@@ -241,6 +240,21 @@ mod tests {
             proptest::prop_assert_eq!(acc.is_zero(), reference.is_zero());
             proptest::prop_assert_eq!(acc.to_bigint(), reference);
         }
+    }
+
+    #[test]
+    fn lent_scratch_is_zero_whatever_the_last_user_left() {
+        // A user that leaves entries, then shorter and longer loans: every one sees zeros.
+        Wide::<3>::with_zeros(100, |b| b.iter_mut().for_each(|x| *x = Wide::from_sign_magnitude(true, [7, 0, 0])));
+        assert!(Wide::<3>::with_zeros_left_zero(10, |b| b.iter().all(Wide::is_zero)));
+        assert!(Wide::<3>::with_zeros(300, |b| b.iter().all(Wide::is_zero)));
+        // A user that promises zeros and keeps the promise: the next loan skips the clearing pass
+        // and still sees zeros.
+        Wide::<3>::with_zeros_left_zero(50, |b| b[49] = Wide::ZERO);
+        assert!(Wide::<3>::with_zeros(300, |b| b.iter().all(Wide::is_zero)));
+        let pool = Wide::<3>::take_zeros(64);
+        assert!(pool.len() >= 64 && pool.iter().all(Wide::is_zero));
+        Wide::<3>::give_back(pool);
     }
 
     #[test]
