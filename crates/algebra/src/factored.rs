@@ -412,6 +412,8 @@ impl Ring for FactoredFraction {
         if self.is_zero() {
             return o.clone();
         }
+        // ca·A + cb·B = (pa·(L/qa)·A + pb·(L/qb)·B) / L with L = lcm(qa, qb).
+        let l = crate::rational_ops::lcm(self.content.denom(), o.content.denom());
         // Common factor exponents: the maximum of each factor's; each numerator times the
         // factors its denominator lacks (seconds each at the full series' order 5).
         let (a, b, den) = if self.den != o.den {
@@ -420,7 +422,6 @@ impl Ring for FactoredFraction {
             all.dedup();
             let exp = |d: &[(usize, u32)], i: usize| d.iter().find(|(j, _)| *j == i).map_or(0, |(_, e)| *e);
             let den: Vec<(usize, u32)> = all.iter().map(|&i| (i, exp(&self.den, i).max(exp(&o.den, i)))).collect();
-            let l = crate::rational_ops::lcm(self.content.denom(), o.content.denom());
             if let Some(num) = Self::raised_over(&[self, o], &den, &l) {
                 return Self::make(Rational::new_raw(BigInt::one(), l), num, den);
             }
@@ -442,9 +443,7 @@ impl Ring for FactoredFraction {
         } else {
             (self.num.clone(), o.num.clone(), self.den.clone())
         };
-        // ca·A + cb·B = (pa·(L/qa)·A + pb·(L/qb)·B) / L with L = lcm(qa, qb).
         let ((pa, qa), (pb, qb)) = (parts(&self.content), parts(&o.content));
-        let l = crate::rational_ops::lcm(&qa, &qb);
         let (ka, kb) = (&pa * (&l / &qa), &pb * (&l / &qb));
         let num = IntPolynomial::lincomb(&ka, &a, &kb, &b);
         // 1/L is in lowest terms with L > 0 (denominators are positive): no gcd to run (a
